@@ -1,0 +1,2 @@
+/* coupling.c: placeholder until its issue lands. */
+typedef int rail_placeholder_coupling;

@@ -1,0 +1,2 @@
+/* interference.c: placeholder until its issue lands. */
+typedef int rail_placeholder_interference;

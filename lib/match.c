@@ -1,0 +1,2 @@
+/* match.c: placeholder until its issue lands. */
+typedef int rail_placeholder_match;

@@ -1,0 +1,50 @@
+# librail is built from one static library per concept, so that a module (and
+# its tests) builds even while another module is being worked on, and so that
+# each tool links only what it uses.
+lib_inc = include_directories('.')
+
+rail_core = static_library('rail_core',
+  'error.c', 'stream.c', 'quantity.c', 'sha256.c',
+  include_directories : config_inc,
+  dependencies : [m_dep])
+rail_core_dep = declare_dependency(link_with : rail_core,
+  include_directories : [lib_inc, config_inc], dependencies : [m_dep])
+
+rail_signal = static_library('rail_signal',
+  'recording.c', 'window.c', 'welch.c', 'peaks.c',
+  include_directories : config_inc,
+  dependencies : [rail_core_dep, sndfile_dep, fftw_dep])
+rail_signal_dep = declare_dependency(link_with : rail_signal,
+  dependencies : [rail_core_dep, sndfile_dep, fftw_dep])
+
+rail_model = static_library('rail_model',
+  'params.c', 'receptance.c', 'vehicle.c', 'coupling.c', 'interference.c',
+  'match.c',
+  include_directories : config_inc,
+  dependencies : [rail_core_dep, lapacke_dep])
+rail_model_dep = declare_dependency(link_with : rail_model,
+  dependencies : [rail_core_dep, lapacke_dep])
+
+rail_store = static_library('rail_store',
+  'store.c',
+  include_directories : config_inc,
+  dependencies : [rail_core_dep, hdf5_dep])
+rail_store_dep = declare_dependency(link_with : rail_store,
+  dependencies : [rail_core_dep, hdf5_dep])
+
+rail_synth = static_library('rail_synth',
+  'synth.c',
+  include_directories : config_inc,
+  dependencies : [rail_model_dep, sndfile_dep, fftw_dep])
+rail_synth_dep = declare_dependency(link_with : rail_synth,
+  dependencies : [rail_model_dep, sndfile_dep, fftw_dep])
+
+rail_plot = static_library('rail_plot',
+  'plot.c',
+  include_directories : config_inc,
+  dependencies : [rail_core_dep, rail_store_dep, plplot_dep])
+rail_plot_dep = declare_dependency(link_with : rail_plot,
+  dependencies : [rail_core_dep, rail_store_dep, plplot_dep])
+
+librail_dep = declare_dependency(dependencies : [rail_core_dep, rail_signal_dep,
+  rail_model_dep, rail_store_dep, rail_synth_dep, rail_plot_dep])

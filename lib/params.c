@@ -1,0 +1,2 @@
+/* params.c: placeholder until its issue lands. */
+typedef int rail_placeholder_params;

@@ -1,0 +1,2 @@
+/* peaks.c: placeholder until its issue lands. */
+typedef int rail_placeholder_peaks;

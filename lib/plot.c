@@ -1,0 +1,2 @@
+/* plot.c: placeholder until its issue lands. */
+typedef int rail_placeholder_plot;

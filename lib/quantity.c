@@ -1,0 +1,334 @@
+#include "quantity.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rail.h"
+
+/* Dimensions as exponents of metre, kilogram, second. */
+struct dim {
+	double factor;
+	int e[3];
+};
+
+struct unit {
+	const char *name;
+	double factor;
+	int m, kg, s;
+};
+
+static const struct unit units[] = {
+	{ "m", 1, 1, 0, 0 },
+	{ "g", 1e-3, 0, 1, 0 },
+	{ "t", 1e3, 0, 1, 0 },
+	{ "s", 1, 0, 0, 1 },
+	{ "min", 60, 0, 0, 1 },
+	{ "h", 3600, 0, 0, 1 },
+	{ "Hz", 1, 0, 0, -1 },
+	{ "N", 1, 1, 1, -2 },
+	{ "Pa", 1, -1, 1, -2 },
+	{ "J", 1, 2, 1, -2 },
+	{ "W", 1, 2, 1, -3 },
+	{ "rad", 1, 0, 0, 0 },
+	{ "1", 1, 0, 0, 0 },
+};
+
+static const struct {
+	const char *p;
+	double f;
+} prefixes[] = {
+	{ "G", 1e9 }, { "M", 1e6 }, { "k", 1e3 }, { "c", 1e-2 },
+	{ "m", 1e-3 }, { "u", 1e-6 }, { "\xc2\xb5", 1e-6 }, { "n", 1e-9 },
+};
+
+static const struct unit *
+find_unit(const char *s, size_t len)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof units / sizeof units[0]; i++)
+		if (strlen(units[i].name) == len &&
+		    strncmp(units[i].name, s, len) == 0)
+			return &units[i];
+	return NULL;
+}
+
+/* One unit symbol with an optional prefix: "km", "MN", "Hz". */
+static int
+parse_symbol(const char *s, size_t len, struct dim *d)
+{
+	const struct unit *u;
+	size_t i;
+
+	if ((u = find_unit(s, len)) == NULL) {
+		for (i = 0; i < sizeof prefixes / sizeof prefixes[0]; i++) {
+			size_t pl = strlen(prefixes[i].p);
+
+			if (len > pl && strncmp(s, prefixes[i].p, pl) == 0 &&
+			    (u = find_unit(s + pl, len - pl)) != NULL &&
+			    strcmp(u->name, "1") != 0) {
+				d->factor = prefixes[i].f * u->factor;
+				goto found;
+			}
+		}
+		return -1;
+	}
+	d->factor = u->factor;
+found:
+	d->e[0] = u->m;
+	d->e[1] = u->kg;
+	d->e[2] = u->s;
+	return 0;
+}
+
+/* A unit expression: terms like "km", "m2", "s-2", "m^2" joined by
+ * "/", "*", "." or spaces; "/" divides by the next term only. */
+static int
+parse_unit(const char *s, struct dim *out)
+{
+	const char *p = s;
+	int div = 0, any = 0;
+
+	out->factor = 1;
+	out->e[0] = out->e[1] = out->e[2] = 0;
+	for (;;) {
+		struct dim d;
+		const char *start;
+		long ex = 1;
+
+		while (*p == ' ' || *p == '*' || *p == '.')
+			p++;
+		if (*p == '\0')
+			break;
+		if (*p == '/') {
+			if (div || !any)
+				return -1;
+			div = 1;
+			p++;
+			continue;
+		}
+		start = p;
+		if (*p == '1' && (p[1] == '\0' || p[1] == ' ' || p[1] == '/')) {
+			p++;
+		} else {
+			while (*p && (isalpha((unsigned char)*p) ||
+			    (unsigned char)*p >= 0x80))
+				p++;
+		}
+		if (p == start)
+			return -1;
+		if (parse_symbol(start, (size_t)(p - start), &d) < 0)
+			return -1;
+		if (*p == '^')
+			p++;
+		if (*p == '-' || *p == '+' || isdigit((unsigned char)*p)) {
+			char *end;
+
+			errno = 0;
+			ex = strtol(p, &end, 10);
+			if (end == p || errno || ex < -8 || ex > 8)
+				return -1;
+			p = end;
+		}
+		if (div)
+			ex = -ex;
+		div = 0;
+		out->factor *= pow(d.factor, (double)ex);
+		for (int k = 0; k < 3; k++)
+			out->e[k] += d.e[k] * (int)ex;
+		any = 1;
+	}
+	if (div)
+		return -1;
+	return 0;
+}
+
+static void
+dim_name(const struct dim *d, char *buf, size_t size)
+{
+	static const char *sym[3] = { "m", "kg", "s" };
+	size_t used = 0;
+	int k;
+
+	buf[0] = '\0';
+	for (k = 0; k < 3; k++) {
+		if (d->e[k] == 0)
+			continue;
+		used += (size_t)snprintf(buf + used, size > used ? size - used : 0,
+		    "%s%s%d", used ? " " : "", sym[k], d->e[k]);
+	}
+	if (used == 0)
+		snprintf(buf, size, "1");
+}
+
+int
+rail_quantity_parse(const char *s, const char *unit, double *v)
+{
+	struct dim want, got;
+	char *end;
+	double x;
+
+	if (unit == NULL || *unit == '\0')
+		unit = "1";
+	if (parse_unit(unit, &want) < 0)
+		return rail_fail("internal: bad unit '%s'", unit);
+	if (s == NULL)
+		return rail_fail("missing value");
+	while (*s == ' ')
+		s++;
+	if (*s == '\0')
+		return rail_fail("empty value");
+	errno = 0;
+	x = strtod(s, &end);
+	if (end == s)
+		return rail_fail("'%s' is not a number", s);
+	if (errno == ERANGE && isinf(x))
+		return rail_fail("'%s' is out of range", s);
+	if (!isfinite(x))
+		return rail_fail("'%s' is not a finite number", s);
+	while (*end == ' ')
+		end++;
+	if (*end == '\0') {
+		*v = x;
+		return 0;
+	}
+	if (parse_unit(end, &got) < 0)
+		return rail_fail("'%s': unknown unit '%s'", s, end);
+	if (memcmp(got.e, want.e, sizeof got.e) != 0) {
+		char a[64], b[64];
+
+		dim_name(&got, a, sizeof a);
+		dim_name(&want, b, sizeof b);
+		return rail_fail("'%s': unit '%s' is %s, expected %s (%s)", s, end,
+		    a, unit, b);
+	}
+	*v = x * got.factor / want.factor;
+	if (!isfinite(*v))
+		return rail_fail("'%s' is out of range", s);
+	return 0;
+}
+
+int
+rail_list_parse(const char *s, const char *unit, double **out, size_t *n)
+{
+	char *copy, *p, *q;
+	double *v = NULL;
+	size_t cnt = 1, i = 0;
+
+	*out = NULL;
+	*n = 0;
+	if (s == NULL || *s == '\0')
+		return rail_fail("empty list");
+	for (p = (char *)s; *p; p++)
+		if (*p == ',')
+			cnt++;
+	if (cnt > RAIL_LIST_MAX)
+		return rail_fail("list of more than %u values", RAIL_LIST_MAX);
+	if ((copy = rail_strdup(s)) == NULL)
+		return -1;
+	if ((v = rail_calloc(cnt, sizeof *v)) == NULL) {
+		free(copy);
+		return -1;
+	}
+	for (p = copy; ; p = q + 1) {
+		q = strchr(p, ',');
+		if (q)
+			*q = '\0';
+		if (rail_quantity_parse(p, unit, &v[i]) < 0) {
+			free(copy);
+			free(v);
+			return -1;
+		}
+		i++;
+		if (q == NULL)
+			break;
+	}
+	free(copy);
+	*out = v;
+	*n = i;
+	return 0;
+}
+
+/* Split "a:b[:c]" into at most three parts; returns the count or -1. */
+static int
+split_colon(const char *s, char parts[3][128])
+{
+	int k = 0;
+	const char *p = s;
+
+	for (;;) {
+		const char *q = strchr(p, ':');
+		size_t len = q ? (size_t)(q - p) : strlen(p);
+
+		if (k == 3 || len >= 128)
+			return -1;
+		memcpy(parts[k], p, len);
+		parts[k][len] = '\0';
+		k++;
+		if (q == NULL)
+			break;
+		p = q + 1;
+	}
+	return k;
+}
+
+int
+rail_grid_parse(const char *s, const char *unit, double **out, size_t *n)
+{
+	char parts[3][128];
+	double lo, hi, step, span, count;
+	double *v;
+	size_t i, cnt;
+	int k;
+
+	*out = NULL;
+	*n = 0;
+	if (s == NULL || strchr(s, ':') == NULL)
+		return rail_list_parse(s, unit, out, n);
+	if (strchr(s, ',') != NULL)
+		return rail_fail("'%s': use LO:HI:STEP or a comma list, not both", s);
+	if ((k = split_colon(s, parts)) != 3)
+		return rail_fail("'%s': expected LO:HI:STEP", s);
+	if (rail_quantity_parse(parts[0], unit, &lo) < 0 ||
+	    rail_quantity_parse(parts[1], unit, &hi) < 0 ||
+	    rail_quantity_parse(parts[2], unit, &step) < 0)
+		return -1;
+	if (!(step > 0))
+		return rail_fail("'%s': STEP must be positive", s);
+	if (hi < lo)
+		return rail_fail("'%s': HI is below LO", s);
+	span = (hi - lo) / step;
+	/* Inclusive of HI when it lies on the grid, up to rounding. */
+	count = floor(span * (1 + 1e-12) + 1e-9) + 1;
+	if (count > RAIL_LIST_MAX)
+		return rail_fail("'%s': more than %u points", s, RAIL_LIST_MAX);
+	cnt = (size_t)count;
+	if ((v = rail_calloc(cnt, sizeof *v)) == NULL)
+		return -1;
+	for (i = 0; i < cnt; i++)
+		v[i] = lo + (double)i * step;
+	if (cnt > 1 && v[cnt - 1] > hi)
+		v[cnt - 1] = hi;
+	*out = v;
+	*n = cnt;
+	return 0;
+}
+
+int
+rail_band_parse(const char *s, const char *unit, double *lo, double *hi)
+{
+	char parts[3][128];
+
+	if (s == NULL || split_colon(s, parts) != 2)
+		return rail_fail("'%s': expected LO:HI", s ? s : "");
+	if (rail_quantity_parse(parts[0], unit, lo) < 0 ||
+	    rail_quantity_parse(parts[1], unit, hi) < 0)
+		return -1;
+	if (!(*lo < *hi))
+		return rail_fail("'%s': LO must be below HI", s);
+	return 0;
+}

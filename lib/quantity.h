@@ -1,0 +1,24 @@
+/*
+ * Quantities on the command line: an SI number, or a number with a unit
+ * ("60km/h", "2.5m", "40MN/m", "10kHz", "66.67 MN/m2").  The unit expected
+ * is named in the same syntax; the result is always in SI.
+ */
+#ifndef RAIL_QUANTITY_H
+#define RAIL_QUANTITY_H
+
+#include <stddef.h>
+
+/* Largest list or grid the parsers build, so a typo cannot ask for 1e12. */
+#define RAIL_LIST_MAX 10000000u
+
+/* Parse s as a quantity of the dimension of `unit` ("m/s", "Hz", "N/m",
+ * "1" or "" for a pure number); 0 and *v in SI, or -1 with a message. */
+int rail_quantity_parse(const char *s, const char *unit, double *v);
+/* "LO:HI:STEP" (inclusive; STEP > 0) or "A,B,C" or a single value. */
+int rail_grid_parse(const char *s, const char *unit, double **v, size_t *n);
+/* "A,B,C": a comma-separated list of at least one quantity. */
+int rail_list_parse(const char *s, const char *unit, double **v, size_t *n);
+/* "LO:HI" with LO < HI. */
+int rail_band_parse(const char *s, const char *unit, double *lo, double *hi);
+
+#endif

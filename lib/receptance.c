@@ -1,0 +1,2 @@
+/* receptance.c: placeholder until its issue lands. */
+typedef int rail_placeholder_receptance;

@@ -1,0 +1,2 @@
+/* recording.c: placeholder until its issue lands. */
+typedef int rail_placeholder_recording;

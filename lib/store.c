@@ -1,0 +1,2 @@
+/* store.c: placeholder until its issue lands. */
+typedef int rail_placeholder_store;

@@ -1,0 +1,2 @@
+/* synth.c: placeholder until its issue lands. */
+typedef int rail_placeholder_synth;

@@ -1,0 +1,2 @@
+/* vehicle.c: placeholder until its issue lands. */
+typedef int rail_placeholder_vehicle;

@@ -1,0 +1,2 @@
+/* welch.c: placeholder until its issue lands. */
+typedef int rail_placeholder_welch;

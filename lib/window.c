@@ -1,0 +1,2 @@
+/* window.c: placeholder until its issue lands. */
+typedef int rail_placeholder_window;

@@ -1,0 +1,38 @@
+project('railtools', 'c',
+  version : '0.1.0',
+  license : 'ISC',
+  meson_version : '>= 1.0',
+  default_options : ['c_std=c11', 'warning_level=3', 'buildtype=debugoptimized'])
+
+cc = meson.get_compiler('c')
+fs = import('fs')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE',
+  cc.get_supported_arguments(['-Wshadow', '-Wstrict-prototypes',
+    '-Wmissing-prototypes', '-Wno-unused-parameter', '-Wvla']),
+  language : 'c')
+
+m_dep = cc.find_library('m')
+sndfile_dep = dependency('sndfile')
+fftw_dep = dependency('fftw3')
+hdf5_dep = dependency('hdf5', language : 'c', components : ['hl'])
+lapacke_dep = dependency('lapacke')
+plplot_dep = dependency('plplot')
+threads_dep = dependency('threads')
+
+# One interpreter for every Python-based test: Debian's, where python3-scipy,
+# python3-numpy and python3-h5py live (a pyenv python3 earlier on PATH lacks them).
+python = find_program('/usr/bin/python3', 'python3')
+
+conf = configuration_data()
+conf.set_quoted('RAIL_VERSION', meson.project_version())
+conf.set_quoted('RAIL_DATADIR', get_option('prefix') / get_option('datadir') / 'railtools')
+conf.set_quoted('RAIL_SRCDATADIR', meson.project_source_root() / 'data')
+configure_file(output : 'rail_config.h', configuration : conf)
+config_inc = include_directories('.')
+
+subdir('lib')
+subdir('tools')
+subdir('man')
+subdir('data')
+subdir('tests')
+subdir('bench')

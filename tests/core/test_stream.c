@@ -1,0 +1,179 @@
+/* The rail stream reader and writer: exact round trip, metadata carried,
+ * several blocks, and line-numbered rejection of malformed input. */
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../unit.h"
+#include "stream.h"
+
+static rail_block *
+read_one(const char *text, int *rc)
+{
+	FILE *f = fmemopen((void *)text, strlen(text), "r");
+	rail_reader *r = rail_reader_new(f, "in");
+	rail_block *b = NULL;
+
+	*rc = rail_reader_next(r, &b);
+	rail_reader_free(r);
+	fclose(f);
+	return b;
+}
+
+static void
+expect_error(const char *text, const char *needle, const char *what)
+{
+	int rc;
+	rail_block *b = read_one(text, &rc);
+
+	CHECK(rc == -1 && strstr(rail_error(), needle) != NULL,
+	    "rejects %s (%s)", what, rail_error());
+	rail_block_free(b);
+}
+
+static void
+test_round_trip(void)
+{
+	static const double vals[] = { 0.1, 1.0 / 3, DBL_MIN, DBL_MAX,
+	    -DBL_TRUE_MIN, 5e-324, 123456789.123456789, -0.0, 1e300, NAN,
+	    INFINITY, -INFINITY };
+	size_t n = sizeof vals / sizeof vals[0], i;
+	rail_block *b = rail_block_new("psd", "run07/ch1"), *c;
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *f = open_memstream(&buf, &len);
+	rail_reader *r;
+	int rc, exact = 1;
+
+	rail_block_set(b, "source", "runs/run07.wav");
+	rail_block_set_double(b, "fs_hz", 10000);
+	rail_block_add_column(b, "x", "1");
+	rail_block_add_column(b, "y", "m2 s-4 Hz-1");
+	for (i = 0; i < n; i++) {
+		double row[2] = { vals[i], (double)i };
+		rail_block_append_row(b, row);
+	}
+	CHECK(rail_block_write(f, b) == 0, "writes a block");
+	CHECK(rail_block_write(f, b) == 0, "writes a second block");
+	fclose(f);
+	f = fmemopen(buf, len, "r");
+	r = rail_reader_new(f, "mem");
+	rc = rail_reader_next(r, &c);
+	CHECK(rc == 1, "reads the block back");
+	CHECK(strcmp(rail_block_table(c), "psd") == 0 &&
+	    strcmp(rail_block_record(c), "run07/ch1") == 0, "table and record");
+	CHECK(rail_block_get(c, "source") &&
+	    strcmp(rail_block_get(c, "source"), "runs/run07.wav") == 0,
+	    "metadata kept");
+	CHECK(strcmp(rail_block_column_unit(c, 1), "m2 s-4 Hz-1") == 0,
+	    "units kept");
+	CHECK(rail_block_nrows(c) == n, "row count");
+	for (i = 0; i < n; i++) {
+		double a = rail_block_value(c, i, 0);
+		if (isnan(vals[i]) ? !isnan(a) :
+		    memcmp(&a, &vals[i], sizeof a) != 0)
+			exact = 0;
+	}
+	CHECK(exact, "every double reads back bit for bit (incl. -0, subnormals)");
+	rail_block_free(c);
+	CHECK(rail_reader_next(r, &c) == 1, "second block of the stream");
+	rail_block_free(c);
+	CHECK(rail_reader_next(r, &c) == 0, "then the end");
+	rail_reader_free(r);
+	fclose(f);
+	free(buf);
+	rail_block_free(b);
+}
+
+static void
+test_meta(void)
+{
+	rail_block *a = rail_block_new("psd", "r"), *b = rail_block_new("peaks", "r");
+	double v;
+
+	rail_block_set(a, "speed_mps", "16.5");
+	rail_block_set(a, "store", "s.h5");
+	rail_block_set(b, "store", "other.h5");
+	CHECK(rail_block_inherit(b, a) == 0, "inherit");
+	CHECK(strcmp(rail_block_get(b, "store"), "s.h5") == 0, "inherit replaces");
+	CHECK(rail_block_get_double(b, "speed_mps", &v) == 0 && v == 16.5,
+	    "numeric metadata");
+	CHECK(rail_block_get_double(b, "nothere", &v) == -1, "missing key");
+	CHECK(rail_block_set(b, "bad key", "x") == -1, "key with a space refused");
+	CHECK(rail_block_set(b, "k", "two\nlines") == -1, "multi-line value refused");
+	CHECK(rail_block_set(b, "columns", "x") == -1, "reserved key refused");
+	rail_block_unset(b, "store");
+	CHECK(rail_block_get(b, "store") == NULL, "unset");
+	rail_block_free(a);
+	rail_block_free(b);
+}
+
+static void
+test_malformed(void)
+{
+	int rc;
+	rail_block *b;
+
+	expect_error("hello\n", "line 1: not a rail stream", "text that is not a stream");
+	expect_error("# rail-stream 2\n", "line 1: unsupported", "another version");
+	expect_error("# rail-stream 1\n# record: r\n# columns: a\n1\n",
+	    "line 4: block without a '# table:'", "missing table");
+	expect_error("# rail-stream 1\n# table: t\n# columns: a\n1\n",
+	    "without a '# record:'", "missing record");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n1\n",
+	    "without a '# columns:'", "missing columns");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\tb\n1\t2\n3\n",
+	    "line 6: 1 values in a row of 2", "short row");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n2\t3\n",
+	    "line 6: more than 1", "long row");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n1x\n",
+	    "line 6: '1x' is not a number", "bad cell");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n# k: v\n",
+	    "line 6: metadata after", "metadata after data");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\tb\n# units: x\ty\tz\n",
+	    "3 units for 2 columns", "unit count");
+	expect_error("# rail-stream 1\n# table: t\n# table: u\n",
+	    "line 3: 'table' given twice", "duplicate table");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\ta\n1\t2\n",
+	    "duplicate column", "duplicate column names");
+	expect_error("\x7f" "ELF\x01\x02\x00\x00", "line 1", "binary junk");
+	b = read_one("", &rc);
+	CHECK(rc == 0 && b == NULL, "empty input is an empty stream");
+	b = read_one("# rail-stream 1\n# table: peaks\n# record: r\n# columns: a\n", &rc);
+	CHECK(rc == 1 && b && rail_block_nrows(b) == 0, "a block with no rows");
+	rail_block_free(b);
+	b = read_one("# rail-stream 1\r\n# table: t\r\n# record: r\r\n# columns: a\r\n"
+	    "# a comment\r\n1\r\n\r\nnan\r\n", &rc);
+	CHECK(rc == 1 && b && rail_block_nrows(b) == 2 &&
+	    isnan(rail_block_value(b, 1, 0)), "CRLF, comments, blank lines, nan");
+	rail_block_free(b);
+}
+
+static void
+test_long_line(void)
+{
+	size_t n = RAIL_STREAM_MAX_LINE + 100;
+	char *text = malloc(n + 64);
+	int rc;
+	rail_block *b;
+
+	strcpy(text, "# rail-stream 1\n# table: t\n# record: r\n# columns: a\n");
+	size_t off = strlen(text);
+	memset(text + off, '1', n);
+	text[off + n] = '\0';
+	b = read_one(text, &rc);
+	CHECK(rc == -1 && strstr(rail_error(), "line 5: line longer") != NULL,
+	    "a line beyond the limit is refused (%s)", rail_error());
+	rail_block_free(b);
+	free(text);
+}
+
+int
+main(void)
+{
+	test_round_trip();
+	test_meta();
+	test_malformed();
+	test_long_line();
+	return unit_done();
+}

@@ -1,0 +1,124 @@
+"""Shared helpers for railtools' Python tests: where the tools are, running
+them, reading the rail stream independently of the C reader, and TAP output
+that meson counts."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+BUILD = os.environ.get("RAIL_BUILD", "build")
+SRC = os.environ.get("RAIL_SRC", ".")
+
+
+def tool(name):
+    """Path of a built tool (tools/NAME in the build tree)."""
+    return os.path.join(BUILD, "tools", name)
+
+
+def run(args, input=None, expect=None, env=None, timeout=600):
+    """Run a command (args[0] may be a tool name); returns CompletedProcess
+    with bytes stdout/stderr.  expect: required exit status, or None."""
+    if not os.path.sep in args[0] and os.path.exists(tool(args[0])):
+        args = [tool(args[0])] + list(args[1:])
+    if isinstance(input, str):
+        input = input.encode()
+    p = subprocess.run(args, input=input, stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, env=env, timeout=timeout)
+    if expect is not None and p.returncode != expect:
+        raise AssertionError("%s exited %d, expected %d\nstderr: %s" % (
+            " ".join(map(str, args)), p.returncode, expect,
+            p.stderr.decode(errors="replace")))
+    return p
+
+
+class Block:
+    def __init__(self):
+        self.meta = {}
+        self.columns = []
+        self.units = []
+        self.rows = []
+
+    @property
+    def table(self):
+        return self.meta.get("table")
+
+    @property
+    def record(self):
+        return self.meta.get("record")
+
+    def array(self):
+        return np.array(self.rows, dtype=float).reshape(-1, len(self.columns))
+
+    def col(self, name):
+        return self.array()[:, self.columns.index(name)]
+
+
+def parse_stream(text):
+    """Parse rail-stream text with Python only (an independent reader)."""
+    if isinstance(text, bytes):
+        text = text.decode()
+    blocks = []
+    cur = None
+    for line in text.split("\n"):
+        if line == "# rail-stream 1":
+            cur = Block()
+            blocks.append(cur)
+            continue
+        if not line.strip():
+            continue
+        if cur is None:
+            raise ValueError("data before '# rail-stream 1': %r" % line)
+        if line.startswith("#"):
+            if ":" not in line:
+                continue
+            key, value = line[1:].split(":", 1)
+            key = key.strip()
+            if key == "columns":
+                cur.columns = [c.strip() for c in value[1:].split("\t")]
+            elif key == "units":
+                cur.units = [u.strip() for u in value[1:].split("\t")]
+            else:
+                cur.meta[key] = value.strip()
+            continue
+        cur.rows.append([float(x) for x in line.split("\t")])
+    return blocks
+
+
+class Tap:
+    """TAP output: meson counts each check; exit status is the verdict."""
+
+    def __init__(self):
+        self.n = 0
+        self.failed = 0
+
+    def ok(self, cond, desc, detail=None):
+        self.n += 1
+        if cond:
+            print("ok %d - %s" % (self.n, desc))
+        else:
+            self.failed += 1
+            print("not ok %d - %s" % (self.n, desc))
+            if detail is not None:
+                for line in str(detail).splitlines():
+                    print("#   " + line)
+        sys.stdout.flush()
+        return cond
+
+    def close(self, a, b, rtol, desc, atol=0.0):
+        a = np.asarray(a, dtype=float)
+        b = np.asarray(b, dtype=float)
+        if a.shape != b.shape:
+            return self.ok(False, desc, "shapes %s and %s" % (a.shape, b.shape))
+        err = np.abs(a - b)
+        tol = atol + rtol * np.abs(b)
+        good = bool(np.all(err <= tol))
+        worst = "" if a.size == 0 else "worst at %d: got %.17g expected %.17g" % (
+            int(np.argmax(err - tol)), a.flat[int(np.argmax(err - tol))],
+            b.flat[int(np.argmax(err - tol))])
+        return self.ok(good, desc, worst)
+
+    def done(self):
+        print("1..%d" % self.n)
+        sys.exit(1 if self.failed else 0)

@@ -1,0 +1,114 @@
+#include "cli.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "quantity.h"
+
+const char *cli_progname = "rail";
+
+void
+cli_init(const char *name)
+{
+	cli_progname = name;
+}
+
+void
+cli_warn(const char *file, const char *fmt, ...)
+{
+	va_list ap;
+
+	fflush(stdout);
+	if (file != NULL)
+		fprintf(stderr, "%s: %s: ", cli_progname, file);
+	else
+		fprintf(stderr, "%s: ", cli_progname);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+noreturn void
+cli_usage_error(const char *fmt, ...)
+{
+	va_list ap;
+
+	fprintf(stderr, "%s: ", cli_progname);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fprintf(stderr, "\nTry '%s --help' for more information.\n",
+	    cli_progname);
+	exit(CLI_EXIT_USAGE);
+}
+
+noreturn void
+cli_version(void)
+{
+	printf("%s (railtools) %s\n", cli_progname, rail_version());
+	exit(cli_finish(CLI_EXIT_OK));
+}
+
+double
+cli_quantity(const char *opt, const char *arg, const char *unit)
+{
+	double v;
+
+	if (rail_quantity_parse(arg, unit, &v) < 0)
+		cli_usage_error("%s: %s", opt, rail_error());
+	return v;
+}
+
+long
+cli_long(const char *opt, const char *arg, long lo, long hi)
+{
+	char *end;
+	long v;
+
+	errno = 0;
+	v = strtol(arg, &end, 10);
+	if (end == arg || *end != '\0' || errno == ERANGE)
+		cli_usage_error("%s: '%s' is not a whole number", opt, arg);
+	if (v < lo || v > hi) {
+		if (hi == LONG_MAX)
+			cli_usage_error("%s: %ld is below %ld", opt, v, lo);
+		cli_usage_error("%s: %ld is outside %ld to %ld", opt, v, lo, hi);
+	}
+	return v;
+}
+
+FILE *
+cli_open(const char *path)
+{
+	FILE *f;
+
+	if (strcmp(path, "-") == 0)
+		return stdin;
+	if ((f = fopen(path, "r")) == NULL) {
+		rail_fail("%s", strerror(errno));
+		return NULL;
+	}
+	return f;
+}
+
+void
+cli_close(FILE *f)
+{
+	if (f != NULL && f != stdin)
+		fclose(f);
+}
+
+int
+cli_finish(int status)
+{
+	if (fflush(stdout) == EOF || ferror(stdout)) {
+		if (errno != EPIPE)
+			cli_warn("stdout", "%s", strerror(errno));
+		return CLI_EXIT_DATA;
+	}
+	return status;
+}

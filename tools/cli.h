@@ -1,0 +1,36 @@
+/*
+ * What every tool shares: its name in messages, err(3)-style reports
+ * ("railwelch: runs/r1.wav: message"), usage errors (exit 2) and checked
+ * numeric option arguments.  Only tools print; the library never does.
+ */
+#ifndef RAIL_CLI_H
+#define RAIL_CLI_H
+
+#include <stdio.h>
+#include <stdnoreturn.h>
+
+#include "rail.h"
+
+#define CLI_EXIT_OK 0
+#define CLI_EXIT_DATA 1
+#define CLI_EXIT_USAGE 2
+
+extern const char *cli_progname;
+
+void cli_init(const char *name);
+/* "prog: file: message" (file may be NULL) on stderr. */
+void cli_warn(const char *file, const char *fmt, ...) RAIL_PRINTF(2, 3);
+/* "prog: message\nTry 'prog --help' for more information." and exit 2. */
+noreturn void cli_usage_error(const char *fmt, ...) RAIL_PRINTF(1, 2);
+/* "prog (railtools) VERSION" on stdout, exit 0. */
+noreturn void cli_version(void);
+/* Option arguments, checked; a bad one is a usage error naming the option. */
+double cli_quantity(const char *opt, const char *arg, const char *unit);
+long cli_long(const char *opt, const char *arg, long lo, long hi);
+/* Open a named input ("-" is stdin); NULL with a message in rail_error(). */
+FILE *cli_open(const char *path);
+void cli_close(FILE *f);
+/* Flush stdout; a write error (full disk) is reported and exits 1. */
+int cli_finish(int status);
+
+#endif

@@ -1,0 +1,14 @@
+/* railplot: placeholder until its issue lands. */
+#include <stdio.h>
+
+#include "cli.h"
+
+int
+main(int argc, char **argv)
+{
+	(void)argc;
+	(void)argv;
+	cli_init("railplot");
+	cli_warn(NULL, "not implemented yet");
+	return 1;
+}
