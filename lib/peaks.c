@@ -1,2 +1,535 @@
-/* peaks.c: placeholder until its issue lands. */
-typedef int rail_placeholder_peaks;
+/*
+ * Peaks with the definitions of scipy.signal.find_peaks, and the peaks of
+ * a PSD on its dB curve (SPEC §4).
+ *
+ * The curve searched is the whole 10 log10(psd) curve; the band only
+ * selects, afterwards, the peaks whose bin lies in it.  Prominence is a
+ * property of the whole curve (a peak's bases are where the curve climbs
+ * back above it), so a peak near a band edge keeps the prominence it has
+ * in the spectrum instead of one cut by an arbitrary edge.
+ */
+#include "peaks.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int
+rail_local_maxima(const double *x, size_t n, size_t **mid, size_t **left,
+    size_t **right, size_t *count)
+{
+	size_t *m = NULL, *l = NULL, *r = NULL, i, ahead, k = 0, cap;
+
+	*count = 0;
+	if (mid != NULL)
+		*mid = NULL;
+	if (left != NULL)
+		*left = NULL;
+	if (right != NULL)
+		*right = NULL;
+	/* At most one maximum every two samples. */
+	cap = n / 2 + 1;
+	if ((m = rail_calloc(cap, sizeof *m)) == NULL ||
+	    (l = rail_calloc(cap, sizeof *l)) == NULL ||
+	    (r = rail_calloc(cap, sizeof *r)) == NULL) {
+		free(m);
+		free(l);
+		return -1;
+	}
+	for (i = 1; i + 1 < n; i++) {
+		if (!(x[i - 1] < x[i]))
+			continue;
+		/* Walk over a plateau; it must end lower, before the end. */
+		ahead = i + 1;
+		while (ahead < n - 1 && x[ahead] == x[i])
+			ahead++;
+		if (x[ahead] < x[i]) {
+			l[k] = i;
+			r[k] = ahead - 1;
+			m[k] = (i + ahead - 1) / 2;
+			k++;
+			i = ahead;	/* the loop's i++ steps past it */
+		}
+	}
+	*count = k;
+	if (mid != NULL)
+		*mid = m;
+	else
+		free(m);
+	if (left != NULL)
+		*left = l;
+	else
+		free(l);
+	if (right != NULL)
+		*right = r;
+	else
+		free(r);
+	return 0;
+}
+
+struct prio {
+	double p;
+	size_t k;
+};
+
+/* Ascending priority; equal ones in index order (a stable sort). */
+static int
+prio_cmp(const void *a, const void *b)
+{
+	const struct prio *x = a, *y = b;
+
+	if (x->p < y->p)
+		return -1;
+	if (x->p > y->p)
+		return 1;
+	return x->k < y->k ? -1 : x->k > y->k;
+}
+
+int
+rail_select_by_distance(const size_t *peaks, const double *priority,
+    size_t count, double distance, unsigned char *keep)
+{
+	struct prio *order;
+	size_t i, j, k, d;
+
+	for (i = 0; i < count; i++)
+		keep[i] = 1;
+	if (!(distance >= 1) || count == 0)
+		return 0;
+	if (!(distance < 1e15))
+		return rail_fail("distance %g samples is too large", distance);
+	d = (size_t)ceil(distance);
+	if ((order = rail_calloc(count, sizeof *order)) == NULL)
+		return -1;
+	for (i = 0; i < count; i++) {
+		order[i].p = priority[i];
+		order[i].k = i;
+	}
+	qsort(order, count, sizeof *order, prio_cmp);
+	for (i = count; i-- > 0;) {
+		j = order[i].k;
+		if (!keep[j])
+			continue;
+		for (k = j; k-- > 0 && peaks[j] - peaks[k] < d;)
+			keep[k] = 0;
+		for (k = j + 1; k < count && peaks[k] - peaks[j] < d; k++)
+			keep[k] = 0;
+	}
+	free(order);
+	return 0;
+}
+
+int
+rail_peak_prominences(const double *x, size_t n, const size_t *peaks,
+    size_t count, double wlen, double *prominence, size_t *left_base,
+    size_t *right_base)
+{
+	size_t p, i, lo, hi, half = 0, peak;
+	double lmin, rmin;
+	int windowed = 0;
+
+	if (wlen != 0) {
+		if (!(wlen > 1))
+			return rail_fail("window length %g samples: must exceed 1",
+			    wlen);
+		if (wlen < 1e15) {
+			half = (size_t)ceil(wlen) / 2;
+			windowed = 1;
+		}
+	}
+	for (p = 0; p < count; p++) {
+		peak = peaks[p];
+		if (peak >= n)
+			return rail_fail("peak %zu is not an index of %zu samples",
+			    peak, n);
+		lo = 0;
+		hi = n - 1;
+		if (windowed) {
+			lo = peak > half ? peak - half : 0;
+			hi = peak + half < hi ? peak + half : hi;
+		}
+		/* The lowest point on each side before the curve rises above
+		 * the peak (or the window ends). */
+		lmin = x[peak];
+		left_base[p] = peak;
+		for (i = peak; x[i] <= x[peak]; i--) {
+			if (x[i] < lmin) {
+				lmin = x[i];
+				left_base[p] = i;
+			}
+			if (i == lo)
+				break;
+		}
+		rmin = x[peak];
+		right_base[p] = peak;
+		for (i = peak; i <= hi && x[i] <= x[peak]; i++)
+			if (x[i] < rmin) {
+				rmin = x[i];
+				right_base[p] = i;
+			}
+		prominence[p] = x[peak] - (lmin > rmin ? lmin : rmin);
+	}
+	return 0;
+}
+
+int
+rail_peak_widths(const double *x, size_t n, const size_t *peaks,
+    size_t count, double rel_height, const double *prominence,
+    const size_t *left_base, const size_t *right_base, double *width,
+    double *width_height, double *left_ip, double *right_ip)
+{
+	size_t p, i, lo, hi, peak;
+	double h, l, r;
+
+	if (!(rel_height >= 0))
+		return rail_fail("relative height %g: must be at least 0",
+		    rel_height);
+	for (p = 0; p < count; p++) {
+		peak = peaks[p];
+		lo = left_base[p];
+		hi = right_base[p];
+		if (!(lo <= peak && peak <= hi && hi < n))
+			return rail_fail("bases %zu, %zu do not surround peak "
+			    "%zu", lo, hi, peak);
+		h = x[peak] - prominence[p] * rel_height;
+		/* Step outwards while the curve stays above h, then place the
+		 * crossing between the last two samples. */
+		for (i = peak; lo < i && h < x[i]; i--)
+			;
+		l = (double)i;
+		if (x[i] < h)
+			l += (h - x[i]) / (x[i + 1] - x[i]);
+		for (i = peak; i < hi && h < x[i]; i++)
+			;
+		r = (double)i;
+		if (x[i] < h)
+			r -= (h - x[i]) / (x[i - 1] - x[i]);
+		width[p] = r - l;
+		width_height[p] = h;
+		left_ip[p] = l;
+		right_ip[p] = r;
+	}
+	return 0;
+}
+
+int
+rail_find_peaks(const double *x, size_t n, const rail_find_opts *o,
+    rail_peak **out, size_t *count)
+{
+	size_t *mid = NULL, *left = NULL, *right = NULL;
+	size_t *lb = NULL, *rb = NULL, m, i, k;
+	double *pri = NULL, *prom = NULL, *w = NULL, *wh = NULL, *lip = NULL;
+	double *rip = NULL;
+	unsigned char *keep = NULL;
+	rail_peak *pk = NULL;
+	int rc = -1;
+
+	*out = NULL;
+	*count = 0;
+	if (rail_local_maxima(x, n, &mid, &left, &right, &m) < 0)
+		return -1;
+	if (m == 0) {
+		rc = 0;
+		goto out;
+	}
+	if ((pri = rail_calloc(m, sizeof *pri)) == NULL ||
+	    (keep = rail_calloc(m, 1)) == NULL ||
+	    (prom = rail_calloc(m, sizeof *prom)) == NULL ||
+	    (lb = rail_calloc(m, sizeof *lb)) == NULL ||
+	    (rb = rail_calloc(m, sizeof *rb)) == NULL)
+		goto out;
+	for (i = 0; i < m; i++)
+		pri[i] = x[mid[i]];
+	if (rail_select_by_distance(mid, pri, m, o->distance, keep) < 0)
+		goto out;
+	for (i = k = 0; i < m; i++)
+		if (keep[i]) {
+			mid[k] = mid[i];
+			left[k] = left[i];
+			right[k] = right[i];
+			k++;
+		}
+	m = k;
+	if (rail_peak_prominences(x, n, mid, m, o->wlen, prom, lb, rb) < 0)
+		goto out;
+	for (i = k = 0; i < m; i++)
+		if (o->min_prominence <= prom[i]) {
+			mid[k] = mid[i];
+			left[k] = left[i];
+			right[k] = right[i];
+			prom[k] = prom[i];
+			lb[k] = lb[i];
+			rb[k] = rb[i];
+			k++;
+		}
+	m = k;
+	if (m == 0) {
+		rc = 0;
+		goto out;
+	}
+	if ((w = rail_calloc(m, sizeof *w)) == NULL ||
+	    (wh = rail_calloc(m, sizeof *wh)) == NULL ||
+	    (lip = rail_calloc(m, sizeof *lip)) == NULL ||
+	    (rip = rail_calloc(m, sizeof *rip)) == NULL ||
+	    (pk = rail_calloc(m, sizeof *pk)) == NULL)
+		goto out;
+	if (rail_peak_widths(x, n, mid, m, o->rel_height, prom, lb, rb, w, wh,
+	    lip, rip) < 0)
+		goto out;
+	for (i = 0; i < m; i++) {
+		pk[i].index = mid[i];
+		pk[i].left_edge = left[i];
+		pk[i].right_edge = right[i];
+		pk[i].prominence = prom[i];
+		pk[i].left_base = lb[i];
+		pk[i].right_base = rb[i];
+		pk[i].width = w[i];
+		pk[i].width_height = wh[i];
+		pk[i].left_ip = lip[i];
+		pk[i].right_ip = rip[i];
+	}
+	*out = pk;
+	pk = NULL;
+	*count = m;
+	rc = 0;
+out:
+	free(mid);
+	free(left);
+	free(right);
+	free(pri);
+	free(keep);
+	free(prom);
+	free(lb);
+	free(rb);
+	free(w);
+	free(wh);
+	free(lip);
+	free(rip);
+	free(pk);
+	return rc;
+}
+
+double
+rail_peak_parabolic(const double *y, size_t n, size_t k)
+{
+	double a, b, c, den, d;
+
+	if (k == 0 || k + 1 >= n)
+		return 0;
+	a = y[k - 1];
+	b = y[k];
+	c = y[k + 1];
+	if (!isfinite(a) || !isfinite(b) || !isfinite(c))
+		return 0;
+	den = a - 2 * b + c;
+	if (!(den < 0))
+		return 0;
+	d = 0.5 * (a - c) / den;
+	if (d > 0.5)
+		d = 0.5;
+	if (d < -0.5)
+		d = -0.5;
+	return d;
+}
+
+void
+rail_peaks_opts_default(rail_peaks_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->band_lo = 400;
+	o->band_hi = 1000;
+	o->min_prominence_db = 3;
+}
+
+struct cand {
+	size_t i;	/* into the peaks found */
+	double prom;
+};
+
+/* Most prominent first; equal prominences in frequency order. */
+static int
+cand_cmp(const void *a, const void *b)
+{
+	const struct cand *x = a, *y = b;
+
+	if (x->prom > y->prom)
+		return -1;
+	if (x->prom < y->prom)
+		return 1;
+	return x->i < y->i ? -1 : x->i > y->i;
+}
+
+static int
+size_cmp(const void *a, const void *b)
+{
+	size_t x = ((const struct cand *)a)->i, y = ((const struct cand *)b)->i;
+
+	return x < y ? -1 : x > y;
+}
+
+/* The bin spacing: fs_hz / nfft when the metadata has both, else the
+ * spacing of the frequency column, which must be uniform either way. */
+static int
+psd_df(const rail_block *psd, const double *f, size_t n, double *df)
+{
+	double fs, nfft, d;
+	size_t i;
+
+	if (n < 2)
+		return rail_fail("%zu frequencies: too few for peaks", n);
+	d = (f[n - 1] - f[0]) / (double)(n - 1);
+	if (rail_block_get(psd, "fs_hz") != NULL &&
+	    rail_block_get(psd, "nfft") != NULL) {
+		if (rail_block_get_double(psd, "fs_hz", &fs) < 0 ||
+		    rail_block_get_double(psd, "nfft", &nfft) < 0)
+			return -1;
+		if (!(fs > 0) || !(nfft >= 1))
+			return rail_fail("fs_hz %g and nfft %g: not a sampling",
+			    fs, nfft);
+		d = fs / nfft;
+	}
+	if (!(d > 0) || !isfinite(d))
+		return rail_fail("freq_hz does not increase");
+	for (i = 0; i < n; i++)
+		if (!(fabs(f[i] - (f[0] + (double)i * d)) <= 1e-6 * d))
+			return rail_fail("freq_hz is not a uniform grid of %.17g Hz"
+			    " (row %zu: %.17g Hz)", d, i + 1, f[i]);
+	*df = d;
+	return 0;
+}
+
+/* The psd column keeps the unit of the psd it came from. */
+static int
+add_columns(rail_block *b, const char *punit)
+{
+	static const char *cols[][2] = {
+		{ "freq_hz", "Hz" }, { "bin", "1" }, { "psd", NULL },
+		{ "level_db", "dB" }, { "prominence_db", "dB" },
+		{ "width_hz", "Hz" }, { "significant", "1" },
+		{ "left_base_hz", "Hz" }, { "right_base_hz", "Hz" },
+	};
+	size_t j;
+
+	for (j = 0; j < sizeof cols / sizeof cols[0]; j++)
+		if (rail_block_add_column(b, cols[j][0],
+		    cols[j][1] ? cols[j][1] : punit ? punit : "") < 0)
+			return -1;
+	return 0;
+}
+
+rail_block *
+rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
+{
+	rail_block *b = NULL;
+	const double *f, *p, *plo = NULL, *phi = NULL;
+	double *y = NULL, df = 0, row[9], sig, bhi;
+	long jf, jp, jlo, jhi;
+	size_t n, i, m = 0, nc = 0;
+	rail_peak *pk = NULL;
+	struct cand *c = NULL;
+	rail_find_opts fo;
+
+	jf = rail_block_find_column(psd, "freq_hz");
+	jp = rail_block_find_column(psd, "psd");
+	if (jf < 0 || jp < 0) {
+		rail_fail("table %s: no %s column", rail_block_table(psd),
+		    jf < 0 ? "freq_hz" : "psd");
+		return NULL;
+	}
+	jlo = rail_block_find_column(psd, "psd_lo");
+	jhi = rail_block_find_column(psd, "psd_hi");
+	n = rail_block_nrows(psd);
+	f = rail_block_column(psd, (size_t)jf);
+	p = rail_block_column(psd, (size_t)jp);
+	if (jlo >= 0 && jhi >= 0) {
+		plo = rail_block_column(psd, (size_t)jlo);
+		phi = rail_block_column(psd, (size_t)jhi);
+	}
+	if (psd_df(psd, f, n, &df) < 0)
+		return NULL;
+	if ((y = rail_calloc(n, sizeof *y)) == NULL)
+		return NULL;
+	for (i = 0; i < n; i++) {
+		if (!(p[i] >= 0)) {
+			rail_fail("psd is %g at %.17g Hz (row %zu)", p[i], f[i],
+			    i + 1);
+			goto fail;
+		}
+		y[i] = 10 * log10(p[i]);
+	}
+	fo.min_prominence = o->min_prominence_db;
+	fo.wlen = o->wlen_hz > 0 ? o->wlen_hz / df : 0;
+	fo.distance = o->distance_hz > 0 ? o->distance_hz / df : 0;
+	fo.rel_height = 0.5;
+	if (fo.wlen != 0 && !(fo.wlen > 1)) {
+		rail_fail("--wlen %g Hz is not more than one bin (%.6g Hz)",
+		    o->wlen_hz, df);
+		goto fail;
+	}
+	if (rail_find_peaks(y, n, &fo, &pk, &m) < 0)
+		goto fail;
+	/* Keep the peaks whose bin lies in the band, then the most
+	 * prominent --max of them, reported in frequency order. */
+	if (m > 0 && (c = rail_calloc(m, sizeof *c)) == NULL)
+		goto fail;
+	for (i = 0; i < m; i++)
+		if (f[pk[i].index] >= o->band_lo && f[pk[i].index] <= o->band_hi) {
+			c[nc].i = i;
+			c[nc].prom = pk[i].prominence;
+			nc++;
+		}
+	if (o->max_peaks > 0 && nc > o->max_peaks) {
+		qsort(c, nc, sizeof *c, cand_cmp);
+		nc = o->max_peaks;
+		qsort(c, nc, sizeof *c, size_cmp);
+	}
+	if ((b = rail_block_new("peaks", rail_block_record(psd))) == NULL ||
+	    rail_block_inherit(b, psd) < 0 ||
+	    rail_block_set_double(b, "band_lo_hz", o->band_lo) < 0 ||
+	    rail_block_set_double(b, "band_hi_hz", o->band_hi) < 0 ||
+	    rail_block_set_double(b, "min_prominence_db",
+	    o->min_prominence_db) < 0 ||
+	    rail_block_set_double(b, "wlen_hz", o->wlen_hz) < 0 ||
+	    rail_block_set_double(b, "distance_hz", o->distance_hz) < 0 ||
+	    rail_block_setf(b, "max_peaks", "%zu", o->max_peaks) < 0 ||
+	    rail_block_set_double(b, "df_hz", df) < 0 ||
+	    rail_block_set(b, "interpolation", "parabolic-db") < 0 ||
+	    rail_block_setf(b, "n_peaks", "%zu", nc) < 0 ||
+	    add_columns(b, rail_block_column_unit(psd, (size_t)jp)) < 0)
+		goto fail;
+	if (rail_block_reserve(b, nc) < 0)
+		goto fail;
+	for (i = 0; i < nc; i++) {
+		const rail_peak *q = &pk[c[i].i];
+		size_t k = q->index;
+
+		sig = NAN;
+		if (plo != NULL) {
+			bhi = phi[q->left_base] > phi[q->right_base] ?
+			    phi[q->left_base] : phi[q->right_base];
+			if (!isnan(plo[k]) && !isnan(bhi))
+				sig = plo[k] > bhi ? 1 : 0;
+		}
+		row[0] = f[k] + rail_peak_parabolic(y, n, k) * df;
+		row[1] = (double)k;
+		row[2] = p[k];
+		row[3] = y[k];
+		row[4] = q->prominence;
+		row[5] = q->width * df;
+		row[6] = sig;
+		row[7] = f[q->left_base];
+		row[8] = f[q->right_base];
+		if (rail_block_append_row(b, row) < 0)
+			goto fail;
+	}
+	free(y);
+	free(pk);
+	free(c);
+	return b;
+fail:
+	rail_block_free(b);
+	free(y);
+	free(pk);
+	free(c);
+	return NULL;
+}

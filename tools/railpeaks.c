@@ -1,14 +1,219 @@
-/* railpeaks: placeholder until its issue lands. */
+/*
+ * railpeaks: the peaks of each psd block of a rail stream (SPEC §4), one
+ * peaks block per psd block, stored too when the stream names a store.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "peaks.h"
+#include "quantity.h"
+#include "store.h"
+#include "stream.h"
+
+static const char usage_text[] =
+    "usage: railpeaks [-h] [-V] [-b lo:hi] [-d hz] [-n count] [-o store]\n"
+    "                 [-p db] [-w hz] [--no-store] [file ...]\n"
+    "  -b, --band LO:HI      search band (default 400:1000 Hz; units allowed)\n"
+    "  -d, --distance HZ     minimal distance between peaks (higher first)\n"
+    "  -n, --max N           keep the N most prominent peaks of the band\n"
+    "  -o, --store STORE     store the peaks tables into STORE\n"
+    "  -p, --prominence DB   minimal prominence in dB (default 3)\n"
+    "  -w, --wlen HZ         window of the prominence search (default: all)\n"
+    "      --no-store        do not store, even when the stream names a store\n"
+    "  -h, --help            this help\n"
+    "  -V, --version         the version\n";
+
+static int no_store;
+static char *store_opt;		/* absolute path of -o */
+
+/* A number of decibels, "3" or "3dB". */
+static double
+decibels(const char *opt, const char *arg)
+{
+	char buf[64];
+	size_t len = strlen(arg);
+
+	if (len >= sizeof buf)
+		cli_usage_error("%s: '%s' is too long", opt, arg);
+	memcpy(buf, arg, len + 1);
+	if (len > 2 && strcmp(buf + len - 2, "dB") == 0)
+		buf[len - 2] = '\0';
+	return cli_quantity(opt, buf, "1");
+}
+
+/* The store path in the stream is absolute, so that a later tool run from
+ * another folder finds the same file. */
+static char *
+absolute(const char *path)
+{
+	char cwd[PATH_MAX], *s;
+	size_t n;
+
+	if (path[0] == '/')
+		return rail_strdup(path);
+	if (getcwd(cwd, sizeof cwd) == NULL)
+		return rail_strdup(path);
+	n = strlen(cwd) + strlen(path) + 2;
+	if ((s = rail_malloc(n)) != NULL)
+		snprintf(s, n, "%s/%s", cwd, path);
+	return s;
+}
+
+static int
+process(const char *name, FILE *f, const rail_peaks_opts *o)
+{
+	rail_reader *r;
+	rail_block *in, *out;
+	const char *store;
+	int rc, status = 0;
+
+	if ((r = rail_reader_new(f, name)) == NULL) {
+		cli_warn(name, "%s", rail_error());
+		return 1;
+	}
+	while ((rc = rail_reader_next(r, &in)) > 0) {
+		if (strcmp(rail_block_table(in), "psd") != 0) {
+			cli_warn(name, "record %s: table '%s' is not a psd table",
+			    rail_block_record(in), rail_block_table(in));
+			status = 1;
+			rail_block_free(in);
+			continue;
+		}
+		if ((out = rail_peaks_block(in, o)) == NULL) {
+			cli_warn(name, "record %s: %s", rail_block_record(in),
+			    rail_error());
+			status = 1;
+			rail_block_free(in);
+			continue;
+		}
+		rail_block_free(in);
+		if (store_opt != NULL && rail_block_set(out, "store",
+		    store_opt) < 0) {
+			cli_warn(name, "%s", rail_error());
+			status = 1;
+		}
+		if (rail_block_write(stdout, out) < 0 || fflush(stdout) == EOF) {
+			if (errno != EPIPE)
+				cli_warn("stdout", "%s", rail_error());
+			rail_block_free(out);
+			rail_reader_free(r);
+			exit(CLI_EXIT_DATA);
+		}
+		store = rail_block_get(out, "store");
+		if (!no_store && store != NULL && *store != '\0' &&
+		    rail_store_put_table(store, out) < 0) {
+			cli_warn(name, "record %s: storing the peaks: %s",
+			    rail_block_record(out), rail_error());
+			status = 1;
+		}
+		rail_block_free(out);
+	}
+	if (rc < 0) {
+		/* The reader's message already names the input and line. */
+		fflush(stdout);
+		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
+		status = 1;
+	}
+	rail_reader_free(r);
+	return status;
+}
 
 int
 main(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
+	static const struct option longopts[] = {
+		{ "band", required_argument, NULL, 'b' },
+		{ "distance", required_argument, NULL, 'd' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "max", required_argument, NULL, 'n' },
+		{ "no-store", no_argument, NULL, 'N' },
+		{ "prominence", required_argument, NULL, 'p' },
+		{ "store", required_argument, NULL, 'o' },
+		{ "version", no_argument, NULL, 'V' },
+		{ "wlen", required_argument, NULL, 'w' },
+		{ NULL, 0, NULL, 0 }
+	};
+	rail_peaks_opts o;
+	FILE *f;
+	int ch, i, status = 0;
+
 	cli_init("railpeaks");
-	cli_warn(NULL, "not implemented yet");
-	return 1;
+	rail_peaks_opts_default(&o);
+	while ((ch = getopt_long(argc, argv, "b:d:hn:o:p:Vw:", longopts,
+	    NULL)) != -1) {
+		switch (ch) {
+		case 'b':
+			if (rail_band_parse(optarg, "Hz", &o.band_lo,
+			    &o.band_hi) < 0)
+				cli_usage_error("--band: %s", rail_error());
+			if (o.band_lo < 0)
+				cli_usage_error("--band: %s: negative frequency",
+				    optarg);
+			break;
+		case 'd':
+			o.distance_hz = cli_quantity("--distance", optarg, "Hz");
+			if (o.distance_hz < 0)
+				cli_usage_error("--distance: %s is negative",
+				    optarg);
+			break;
+		case 'h':
+			fputs(usage_text, stdout);
+			return cli_finish(CLI_EXIT_OK);
+		case 'n':
+			o.max_peaks = (size_t)cli_long("--max", optarg, 1,
+			    LONG_MAX);
+			break;
+		case 'N':
+			no_store = 1;
+			break;
+		case 'o':
+			free(store_opt);
+			if ((store_opt = absolute(optarg)) == NULL) {
+				cli_warn(NULL, "%s", rail_error());
+				return CLI_EXIT_DATA;
+			}
+			break;
+		case 'p':
+			o.min_prominence_db = decibels("--prominence", optarg);
+			if (o.min_prominence_db < 0)
+				cli_usage_error("--prominence: %s is negative",
+				    optarg);
+			break;
+		case 'V':
+			cli_version();
+		case 'w':
+			o.wlen_hz = cli_quantity("--wlen", optarg, "Hz");
+			if (!(o.wlen_hz > 0))
+				cli_usage_error("--wlen: %s is not positive",
+				    optarg);
+			break;
+		default:
+			fprintf(stderr, "Try '%s --help' for more information.\n",
+			    cli_progname);
+			return CLI_EXIT_USAGE;
+		}
+	}
+	if (no_store && store_opt != NULL)
+		cli_usage_error("--store and --no-store exclude each other");
+	argc -= optind;
+	argv += optind;
+	if (argc == 0)
+		status |= process("-", stdin, &o);
+	for (i = 0; i < argc; i++) {
+		if ((f = cli_open(argv[i])) == NULL) {
+			cli_warn(argv[i], "%s", rail_error());
+			status = 1;
+			continue;
+		}
+		status |= process(argv[i], f, &o);
+		cli_close(f);
+	}
+	free(store_opt);
+	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
 }

@@ -1,0 +1,103 @@
+/*
+ * Peaks of a sampled curve with the semantics of scipy.signal.find_peaks
+ * (local maxima with plateaus, distance, prominence with an optional
+ * window, widths by linear interpolation), and the peaks of a psd block on
+ * its dB curve (SPEC §4).  Indices are 0-based sample numbers.
+ */
+#ifndef RAIL_PEAKS_H
+#define RAIL_PEAKS_H
+
+#include <stddef.h>
+
+#include "rail.h"
+#include "stream.h"
+
+/*
+ * Local maxima, plateaus included: x[i-1] < x[i] = ... = x[j] > x[j+1].
+ * mid[k] is (i + j) / 2 rounded down, left[k] = i, right[k] = j.  The first
+ * and last samples are never maxima.  Any of the three arrays may be NULL;
+ * the others are allocated (free them).  Comparisons involving nan fail,
+ * so nan samples never take part in a maximum.
+ */
+int rail_local_maxima(const double *x, size_t n, size_t **mid,
+    size_t **left, size_t **right, size_t *count);
+
+/*
+ * scipy's distance rule: peaks are visited from the highest priority down
+ * (equal priorities: the later peak first) and every peak still kept
+ * removes the kept peaks closer than ceil(distance) samples.  keep[k] is
+ * set to 1 or 0.  distance below 1 keeps everything.
+ */
+int rail_select_by_distance(const size_t *peaks, const double *priority,
+    size_t count, double distance, unsigned char *keep);
+
+/*
+ * scipy's wlen: a window of wlen samples centred on the peak, wlen rounded
+ * up to an integer; the search reaches ceil(wlen) / 2 (rounded down)
+ * samples either side, so an even count acts as the next odd one.  0 means
+ * no window (the whole curve); otherwise wlen must exceed 1.
+ */
+int rail_peak_prominences(const double *x, size_t n, const size_t *peaks,
+    size_t count, double wlen, double *prominence, size_t *left_base,
+    size_t *right_base);
+
+/*
+ * Widths at rel_height (>= 0) of the prominence below each peak, between
+ * the bases; the crossings are interpolated linearly between samples and a
+ * sample exactly at the evaluation height counts as the crossing.
+ */
+int rail_peak_widths(const double *x, size_t n, const size_t *peaks,
+    size_t count, double rel_height, const double *prominence,
+    const size_t *left_base, const size_t *right_base, double *width,
+    double *width_height, double *left_ip, double *right_ip);
+
+typedef struct {
+	double min_prominence;	/* keep prominence >= this (-inf: all) */
+	double wlen;		/* samples; 0: no window */
+	double distance;	/* samples; < 1: no distance rule */
+	double rel_height;	/* for the widths; scipy's default is 0.5 */
+} rail_find_opts;
+
+typedef struct {
+	size_t index, left_edge, right_edge;
+	double prominence;
+	size_t left_base, right_base;
+	double width, width_height, left_ip, right_ip;
+} rail_peak;
+
+/*
+ * find_peaks(x, distance=, prominence=(min, None), wlen=, width=(None,
+ * None), rel_height=), in scipy's order: maxima, distance on the heights,
+ * prominence, widths.  *out (ascending index) is allocated; free it.
+ */
+int rail_find_peaks(const double *x, size_t n, const rail_find_opts *o,
+    rail_peak **out, size_t *count);
+
+/*
+ * Sub-bin position of a maximum at k: the vertex of the parabola through
+ * (k-1, y[k-1]), (k, y[k]), (k+1, y[k+1]), as an offset in [-0.5, 0.5]
+ * samples; 0 at the ends of the curve, on a flat top (three equal values)
+ * or when the three values are not finite.
+ */
+double rail_peak_parabolic(const double *y, size_t n, size_t k);
+
+typedef struct {
+	double band_lo, band_hi;	/* Hz; peaks whose bin lies inside */
+	double min_prominence_db;	/* default 3 */
+	double wlen_hz;			/* 0: none */
+	double distance_hz;		/* 0: none */
+	size_t max_peaks;		/* 0: all; else the most prominent */
+} rail_peaks_opts;
+
+void rail_peaks_opts_default(rail_peaks_opts *o);
+
+/*
+ * The peaks block of a psd block (columns freq_hz and psd, optional psd_lo
+ * and psd_hi): every metadata entry of psd, then band_lo_hz, band_hi_hz,
+ * min_prominence_db, wlen_hz, distance_hz, max_peaks, df_hz,
+ * interpolation, n_peaks.  NULL with a message on bad data (a non-uniform
+ * or too short frequency axis, a negative or nan psd, a window too short).
+ */
+rail_block *rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o);
+
+#endif
