@@ -78,4 +78,71 @@ int rail_predict(const rail_params *p, double speed, double spacing_m,
 int rail_model_rail_accel_psd(const rail_params *p, double speed,
     const double *f_hz, size_t n, double *psd);
 
+/*
+ * Additions by the model module (not used across modules unless named in
+ * their own headers).  Track, receptance.c:
+ */
+/* Coefficients c[0..4] of N(k) and m[0..2] of M(k) (Eq. 4-5). */
+void rail_quartic(const rail_params *p, double f_hz, double speed,
+    double complex c[5], double complex m[3]);
+/* The critical speed (m/s) of the undamped track for a static load. */
+double rail_critical_speed(const rail_params *p);
+/* Poles and the coefficients they are roots of. */
+int rail_poles_coef(const rail_params *p, double f_hz, double speed,
+    double complex k[4], double complex c[5], double complex m[3]);
+/* Poles and the wave amplitudes M(k_n)/N'(k_n) for rail_receptance_at. */
+int rail_residues(const rail_params *p, double f_hz, double speed,
+    double complex k[4], double complex res[4]);
+double complex rail_receptance_at(const double complex k[4],
+    const double complex res[4], double xi);
+/* Decay rate (dB/m) of the wave of pole k: 20 log10(e) |Im k|. */
+double rail_decay_db_m(double complex k);
+
+/* Vehicle, vehicle.c: the 10-DOF half vehicle of Eq. 8 (DOFs: body bounce,
+ * body pitch, bogie 1 bounce and pitch, bogie 2 bounce and pitch, wheels
+ * 1-4, leading first; displacements positive downwards).  Row-major 10x10. */
+#define RAIL_VEHICLE_NDOF 10
+void rail_vehicle_matrices(const rail_params *p, double *m, double *c,
+    double *k);
+/* Eq. 11-14: H_w = I_T H_v I_T^T, 4x4 row-major (m/N); f > 0. */
+int rail_vehicle_wheel_frf(const rail_params *p, double f_hz,
+    double complex *Hw);
+/* Appendix A: a free wheel, -1/(mw omega^2). */
+double complex rail_free_wheel_frf(const rail_params *p, double f_hz);
+
+/* Coupling, coupling.c: wheels on the rail (Eq. 15-23). */
+typedef enum {
+	RAIL_EXC_UNCORRELATED,	/* B = I */
+	RAIL_EXC_CORRELATED,	/* Eq. 23, the same profile under each wheel */
+	RAIL_EXC_ACTIVE		/* only wheel `active` excited */
+} rail_excitation;
+
+typedef struct {
+	size_t n;		/* number of wheels */
+	const double *x;	/* positions (m), leading wheel first */
+	int vehicle;		/* 1: the 10-DOF half vehicle (n = 4) */
+	rail_excitation excitation;
+	size_t active;		/* 0-based, for RAIL_EXC_ACTIVE */
+	int moving_irregularity;	/* V = 0 in the receptances */
+} rail_system;
+
+/* One-sided PSD per Hz of the FRA profile seen at speed V (m2 Hz-1):
+ * 2 pi S_r(omega/V)/V with S_r of Eq. 10. */
+double rail_fra_psd_hz(const rail_params *p, double f_hz, double speed);
+/*
+ * At one frequency: K_d (n x n, row-major; may be NULL), the force PSDs
+ * diag S_f (N2 Hz-1), the rail displacement PSDs diag S_Ut at the contact
+ * points (m2 Hz-1) and the phase (rad) of each force relative to the
+ * reference wheel (the active one, else wheel 1) -- any of them NULL.
+ */
+int rail_forces(const rail_params *p, const rail_system *sys, double speed,
+    double f_hz, double complex *Kd, double *force_psd, double *rail_psd,
+    double *phase);
+
+/* Interference, interference.c, for a spacing L (Eq. 27, 32, 36, 24):
+ * eta_i = H(-L) K_d, eta_r = H(L) H(-L) K_d^2 with the single-wheel K_d of
+ * Eq. 27, and the denominator D^2 - H(L) H(-L) of Eq. 24-25. */
+int rail_eta(const rail_params *p, double f_hz, double speed, double L,
+    double complex *eta_i, double complex *eta_r, double complex *denom);
+
 #endif

@@ -1,18 +1,539 @@
-/* params.c: placeholder until the model issue lands (same signatures). */
+/*
+ * Model parameters: the data files of data/ (rail-params(5)), overrides
+ * "NAME=VALUE" with SPEC §5's names, and axle layouts of trains.
+ *
+ * A parameter file is a list of "NAME = VALUE [UNIT]" lines; "#" starts a
+ * comment, blank lines are ignored.  VALUE may carry any unit of the right
+ * dimension (lib/quantity.h), and a quotient "40MN/m / 0.6m" divides by a
+ * length (a fastener stiffness over its spacing).  Setting fra_class looks
+ * the class constants up in the fra file (keys fra_Av_N and fra_Oc_N).
+ * Layout keys (train, wheels) may appear in any parameter file.
+ */
 #include "model.h"
 
-int rail_data_path(const char *name, char *buf, size_t size)
-{ (void)buf; (void)size; return rail_fail("%s: not implemented yet", name); }
-int rail_params_default(rail_params *p)
-{ (void)p; return rail_fail("model parameters: not implemented yet"); }
-int rail_params_load(rail_params *p, const char *path)
-{ (void)p; return rail_fail("%s: not implemented yet", path); }
-int rail_params_set(rail_params *p, const char *assignment)
-{ (void)p; return rail_fail("%s: not implemented yet", assignment); }
-int rail_params_check(const rail_params *p)
-{ (void)p; return rail_fail("not implemented yet"); }
-int rail_layout_load(rail_layout *l, const char *file_or_preset)
-{ (void)l; return rail_fail("%s: not implemented yet", file_or_preset); }
-void rail_layout_free(rail_layout *l) { (void)l; }
-int rail_layout_spacings(const rail_layout *l, double max_m, double **sp, size_t *n)
-{ (void)l; (void)max_m; *sp = NULL; *n = 0; return rail_fail("not implemented yet"); }
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "quantity.h"
+#include "rail_config.h"
+
+enum check { POS, NONNEG, ANY };
+
+static const struct pdef {
+	const char *name;
+	size_t off;
+	const char *unit;
+	enum check check;
+} pdefs[] = {
+	{ "EI", offsetof(rail_params, EI), "N m2", POS },
+	{ "GA", offsetof(rail_params, GA), "N", POS },
+	{ "kappa", offsetof(rail_params, kappa), "1", POS },
+	{ "rhoA", offsetof(rail_params, rhoA), "kg/m", POS },
+	{ "rhoI", offsetof(rail_params, rhoI), "kg m", NONNEG },
+	{ "s", offsetof(rail_params, s), "N/m2", POS },
+	{ "eta_s", offsetof(rail_params, eta_s), "1", NONNEG },
+	{ "eta_rail", offsetof(rail_params, eta_rail), "1", NONNEG },
+	{ "mb", offsetof(rail_params, mb), "kg", POS },
+	{ "Jb", offsetof(rail_params, Jb), "kg m2", POS },
+	{ "mt", offsetof(rail_params, mt), "kg", POS },
+	{ "Jt", offsetof(rail_params, Jt), "kg m2", POS },
+	{ "mw", offsetof(rail_params, mw), "kg", POS },
+	{ "a", offsetof(rail_params, a), "m", POS },
+	{ "b", offsetof(rail_params, b), "m", POS },
+	{ "k1", offsetof(rail_params, k1), "N/m", POS },
+	{ "c1", offsetof(rail_params, c1), "N s/m", NONNEG },
+	{ "k2", offsetof(rail_params, k2), "N/m", POS },
+	{ "c2", offsetof(rail_params, c2), "N s/m", NONNEG },
+	{ "kc", offsetof(rail_params, kc), "N/m", POS },
+	{ "fra_k", offsetof(rail_params, fra_k), "1", POS },
+	{ "fra_Av", offsetof(rail_params, fra_Av), "m", POS },
+	{ "fra_Oc", offsetof(rail_params, fra_Oc), "rad/m", POS },
+};
+#define NPDEF (sizeof pdefs / sizeof pdefs[0])
+
+static double *
+field(rail_params *p, const struct pdef *d)
+{
+	return (double *)(void *)((char *)p + d->off);
+}
+
+static const struct pdef *
+find_pdef(const char *name)
+{
+	size_t i;
+
+	for (i = 0; i < NPDEF; i++)
+		if (strcmp(pdefs[i].name, name) == 0)
+			return &pdefs[i];
+	return NULL;
+}
+
+static int
+is_file(const char *path)
+{
+	struct stat st;
+
+	return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+int
+rail_data_path(const char *name, char *buf, size_t size)
+{
+	const char *dirs[3];
+	size_t i;
+	int k;
+
+	if (name == NULL || *name == '\0')
+		return rail_fail("empty data file name");
+	/* A path (or an existing file in the working folder) is taken as is. */
+	if (strchr(name, '/') != NULL || is_file(name)) {
+		if (snprintf(buf, size, "%s", name) >= (int)size)
+			return rail_fail("%s: path too long", name);
+		if (!is_file(buf))
+			return rail_fail("%s: no such file", name);
+		return 0;
+	}
+	dirs[0] = getenv("RAILTOOLS_DATA");
+	dirs[1] = RAIL_DATADIR;
+	dirs[2] = RAIL_SRCDATADIR;
+	for (i = 0; i < 3; i++) {
+		if (dirs[i] == NULL || *dirs[i] == '\0')
+			continue;
+		for (k = 0; k < 2; k++) {
+			if (snprintf(buf, size, "%s/%s%s", dirs[i], name,
+			    k ? ".params" : "") >= (int)size)
+				continue;
+			if (is_file(buf))
+				return 0;
+		}
+	}
+	return rail_fail("%s: no such parameter file or preset (looked in "
+	    "$RAILTOOLS_DATA, %s and %s)", name, RAIL_DATADIR, RAIL_SRCDATADIR);
+}
+
+/* Trim leading and trailing blanks in place. */
+static char *
+trim(char *s)
+{
+	char *e;
+
+	while (isspace((unsigned char)*s))
+		s++;
+	e = s + strlen(s);
+	while (e > s && isspace((unsigned char)e[-1]))
+		*--e = '\0';
+	return s;
+}
+
+/*
+ * A quantity, or a quotient "Q / D" of a quantity by a length (the split is
+ * at a "/" followed by a number): "40MN/m/0.6m" is 40 MN/m over 0.6 m.
+ */
+static int
+parse_value(const char *s, const char *unit, double *v)
+{
+	const char *q;
+	char num[256], numunit[64];
+	double x, d;
+
+	const char *slash = NULL;
+
+	for (q = s; *q; q++) {
+		const char *r = q + 1;
+
+		while (*r == ' ')
+			r++;
+		if (*q == '/' && q > s && (isdigit((unsigned char)*r) ||
+		    *r == '.'))
+			slash = q;
+	}
+	if (slash == NULL)
+		return rail_quantity_parse(s, unit, v);
+	if ((size_t)(slash - s) >= sizeof num)
+		return rail_fail("'%s': too long", s);
+	memcpy(num, s, (size_t)(slash - s));
+	num[slash - s] = '\0';
+	q = slash + 1;
+	snprintf(numunit, sizeof numunit, "%s m", unit);
+	if (rail_quantity_parse(trim(num), numunit, &x) < 0 ||
+	    rail_quantity_parse(q, "m", &d) < 0)
+		return -1;
+	if (!(d > 0))
+		return rail_fail("'%s': the divisor must be a positive length", s);
+	*v = x / d;
+	return 0;
+}
+
+/* Look the constants of FRA class cls up in the fra file. */
+static int
+fra_lookup(int cls, double *av, double *oc)
+{
+	char path[4096], line[1024], kav[32], koc[32];
+	FILE *f;
+	int lineno = 0, have = 0;
+
+	if (rail_data_path("fra", path, sizeof path) < 0)
+		return -1;
+	if ((f = fopen(path, "r")) == NULL)
+		return rail_fail("%s: %s", path, strerror(errno));
+	snprintf(kav, sizeof kav, "fra_Av_%d", cls);
+	snprintf(koc, sizeof koc, "fra_Oc_%d", cls);
+	while (fgets(line, sizeof line, f) != NULL) {
+		char *h, *eq, *name, *val;
+
+		lineno++;
+		if ((h = strchr(line, '#')) != NULL)
+			*h = '\0';
+		if ((eq = strchr(line, '=')) == NULL)
+			continue;
+		*eq = '\0';
+		name = trim(line);
+		val = trim(eq + 1);
+		if (strcmp(name, kav) == 0) {
+			if (parse_value(val, "m", av) < 0)
+				goto bad;
+			have |= 1;
+		} else if (strcmp(name, koc) == 0) {
+			if (parse_value(val, "rad/m", oc) < 0)
+				goto bad;
+			have |= 2;
+		}
+	}
+	fclose(f);
+	if (have != 3)
+		return rail_fail("%s: no constants for FRA class %d", path, cls);
+	return 0;
+bad:
+	fclose(f);
+	{
+		char msg[1024];
+
+		snprintf(msg, sizeof msg, "%s", rail_error());
+		return rail_fail("%s: line %d: %s", path, lineno, msg);
+	}
+}
+
+/* Names that belong to the layout or the class table, not to rail_params. */
+static int
+is_aux_name(const char *name)
+{
+	if (strcmp(name, "train") == 0 || strcmp(name, "wheels") == 0)
+		return 1;
+	if ((strncmp(name, "fra_Av_", 7) == 0 || strncmp(name, "fra_Oc_", 7) == 0)
+	    && name[7] >= '1' && name[7] <= '6' && name[8] == '\0')
+		return 1;
+	return 0;
+}
+
+static int
+set_one(rail_params *p, const char *name, const char *val)
+{
+	const struct pdef *d;
+	double v;
+
+	if (strcmp(name, "fra_class") == 0) {
+		char *end;
+		long c;
+
+		errno = 0;
+		c = strtol(val, &end, 10);
+		if (end == val || *trim(end) != '\0' || errno)
+			return rail_fail("fra_class: '%s' is not a whole number",
+			    val);
+		if (c < 1 || c > 6)
+			return rail_fail("fra_class: %ld is outside 1 to 6", c);
+		if (fra_lookup((int)c, &p->fra_Av, &p->fra_Oc) < 0)
+			return -1;
+		p->fra_class = (int)c;
+		return 0;
+	}
+	if ((d = find_pdef(name)) == NULL)
+		return rail_fail("unknown parameter '%s'", name);
+	if (parse_value(val, d->unit, &v) < 0) {
+		rail_error_prefix(name);
+		return -1;
+	}
+	if (d->check == POS && !(v > 0))
+		return rail_fail("%s: %g must be positive", name, v);
+	if (d->check == NONNEG && !(v >= 0))
+		return rail_fail("%s: %g must not be negative", name, v);
+	*field(p, d) = v;
+	return 0;
+}
+
+int
+rail_params_set(rail_params *p, const char *assignment)
+{
+	char buf[1024], *eq, *name, *val;
+
+	if (snprintf(buf, sizeof buf, "%s", assignment) >= (int)sizeof buf)
+		return rail_fail("'%.40s...': too long", assignment);
+	if ((eq = strchr(buf, '=')) == NULL)
+		return rail_fail("'%s': expected NAME=VALUE", assignment);
+	*eq = '\0';
+	name = trim(buf);
+	val = trim(eq + 1);
+	if (*val == '\0')
+		return rail_fail("%s: empty value", name);
+	return set_one(p, name, val);
+}
+
+int
+rail_params_load(rail_params *p, const char *path)
+{
+	char line[4096];
+	FILE *f;
+	int lineno = 0;
+
+	if ((f = fopen(path, "r")) == NULL)
+		return rail_fail("%s: %s", path, strerror(errno));
+	while (fgets(line, sizeof line, f) != NULL) {
+		char *h, *eq, *name, *val;
+
+		lineno++;
+		if (strchr(line, '\n') == NULL && !feof(f)) {
+			fclose(f);
+			return rail_fail("%s: line %d: line too long", path,
+			    lineno);
+		}
+		if ((h = strchr(line, '#')) != NULL)
+			*h = '\0';
+		if (*trim(line) == '\0')
+			continue;
+		if ((eq = strchr(line, '=')) == NULL) {
+			fclose(f);
+			return rail_fail("%s: line %d: expected NAME = VALUE",
+			    path, lineno);
+		}
+		*eq = '\0';
+		name = trim(line);
+		val = trim(eq + 1);
+		if (*val == '\0') {
+			fclose(f);
+			return rail_fail("%s: line %d: %s: empty value", path,
+			    lineno, name);
+		}
+		if (is_aux_name(name))
+			continue;
+		if (set_one(p, name, val) < 0) {
+			char msg[1024];
+
+			snprintf(msg, sizeof msg, "%s", rail_error());
+			fclose(f);
+			return rail_fail("%s: line %d: %s", path, lineno, msg);
+		}
+	}
+	if (ferror(f)) {
+		fclose(f);
+		return rail_fail("%s: read error", path);
+	}
+	fclose(f);
+	return 0;
+}
+
+static int
+load_named(rail_params *p, const char *name)
+{
+	char path[4096];
+
+	if (rail_data_path(name, path, sizeof path) < 0)
+		return -1;
+	return rail_params_load(p, path);
+}
+
+int
+rail_params_default(rail_params *p)
+{
+	memset(p, 0, sizeof *p);
+	if (load_named(p, "track-viaduct") < 0 ||
+	    load_named(p, "vehicle-metro") < 0 ||
+	    load_named(p, "fra") < 0)
+		return -1;
+	return rail_params_check(p);
+}
+
+int
+rail_params_check(const rail_params *p)
+{
+	size_t i;
+
+	for (i = 0; i < NPDEF; i++) {
+		double v = *(const double *)(const void *)
+		    ((const char *)p + pdefs[i].off);
+
+		if (!isfinite(v))
+			return rail_fail("%s: not a finite number", pdefs[i].name);
+		if (pdefs[i].check == POS && !(v > 0))
+			return rail_fail("%s: %g must be positive (missing from "
+			    "the parameter files?)", pdefs[i].name, v);
+		if (pdefs[i].check == NONNEG && !(v >= 0))
+			return rail_fail("%s: %g must not be negative",
+			    pdefs[i].name, v);
+	}
+	if (p->fra_class < 1 || p->fra_class > 6)
+		return rail_fail("fra_class: %d is outside 1 to 6", p->fra_class);
+	if (!(p->a > p->b))
+		return rail_fail("a = %g m must exceed b = %g m (the bogies "
+		    "would overlap)", p->a, p->b);
+	return 0;
+}
+
+/* Layouts: "wheels = x1, x2, ..." (m, leading wheel first) in a train file,
+ * or the four wheels of a vehicle file's a and b. */
+int
+rail_layout_load(rail_layout *l, const char *file_or_preset)
+{
+	char path[4096], line[8192], *wheels = NULL, *train = NULL;
+	rail_params p;
+	FILE *f;
+	int lineno = 0, wline = 0;
+	double *x = NULL;
+	size_t n = 0, i;
+
+	memset(l, 0, sizeof *l);
+	if (rail_data_path(file_or_preset, path, sizeof path) < 0)
+		return -1;
+	if ((f = fopen(path, "r")) == NULL)
+		return rail_fail("%s: %s", path, strerror(errno));
+	while (fgets(line, sizeof line, f) != NULL) {
+		char *h, *eq, *name, *val;
+
+		lineno++;
+		if ((h = strchr(line, '#')) != NULL)
+			*h = '\0';
+		if ((eq = strchr(line, '=')) == NULL)
+			continue;
+		*eq = '\0';
+		name = trim(line);
+		val = trim(eq + 1);
+		if (strcmp(name, "wheels") == 0) {
+			free(wheels);
+			wheels = rail_strdup(val);
+			wline = lineno;
+		} else if (strcmp(name, "train") == 0) {
+			free(train);
+			train = rail_strdup(val);
+		}
+	}
+	fclose(f);
+	if (wheels != NULL) {
+		if (rail_list_parse(wheels, "m", &x, &n) < 0) {
+			char msg[1024];
+
+			snprintf(msg, sizeof msg, "%s", rail_error());
+			free(wheels);
+			free(train);
+			return rail_fail("%s: line %d: wheels: %s", path, wline,
+			    msg);
+		}
+		free(wheels);
+		for (i = 1; i < n; i++)
+			if (!(x[i] < x[i - 1])) {
+				free(x);
+				free(train);
+				return rail_fail("%s: line %d: wheels: positions "
+				    "must decrease from the leading wheel", path,
+				    wline);
+			}
+	} else {
+		/* A vehicle file: its four wheels, leading first. */
+		memset(&p, 0, sizeof p);
+		if (rail_params_load(&p, path) < 0) {
+			free(train);
+			return -1;
+		}
+		if (!(p.a > p.b && p.b > 0)) {
+			free(train);
+			return rail_fail("%s: neither wheels nor a > b > 0 given",
+			    path);
+		}
+		if ((x = rail_calloc(4, sizeof *x)) == NULL) {
+			free(train);
+			return -1;
+		}
+		x[0] = p.a + p.b;
+		x[1] = p.a - p.b;
+		x[2] = -p.a + p.b;
+		x[3] = -p.a - p.b;
+		n = 4;
+	}
+	if (train == NULL) {
+		const char *base = strrchr(path, '/');
+		char *dot;
+
+		train = rail_strdup(base ? base + 1 : path);
+		if (train && (dot = strrchr(train, '.')) != NULL &&
+		    strcmp(dot, ".params") == 0)
+			*dot = '\0';
+	}
+	if (train == NULL) {
+		free(x);
+		return -1;
+	}
+	l->name = train;
+	l->x = x;
+	l->n = n;
+	return 0;
+}
+
+void
+rail_layout_free(rail_layout *l)
+{
+	if (l == NULL)
+		return;
+	free(l->name);
+	free(l->x);
+	l->name = NULL;
+	l->x = NULL;
+	l->n = 0;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+int
+rail_layout_spacings(const rail_layout *l, double max_m, double **sp,
+    size_t *n)
+{
+	double *d;
+	size_t i, j, m = 0, k;
+
+	*sp = NULL;
+	*n = 0;
+	if (l->n < 2)
+		return rail_fail("%s: fewer than two wheels", l->name);
+	if ((d = rail_calloc(l->n * (l->n - 1) / 2, sizeof *d)) == NULL)
+		return -1;
+	for (i = 0; i < l->n; i++)
+		for (j = i + 1; j < l->n; j++) {
+			double s = fabs(l->x[i] - l->x[j]);
+
+			if (s > 0 && s <= max_m)
+				d[m++] = s;
+		}
+	qsort(d, m, sizeof *d, cmp_double);
+	/* Merge spacings within 1 mm of the first of their group. */
+	for (i = 0, k = 0; i < m; ) {
+		double first = d[i];
+
+		j = i;
+		while (j < m && d[j] - first <= 1e-3)
+			j++;
+		d[k++] = first;
+		i = j;
+	}
+	*sp = d;
+	*n = k;
+	return 0;
+}

@@ -1,2 +1,107 @@
-/* vehicle.c: placeholder until its issue lands. */
-typedef int rail_placeholder_vehicle;
+/*
+ * The vehicle of the reference paper, §4.1-4.2: a half car body on two
+ * bogies, each on two wheels, rigid bodies joined by spring-dampers
+ * (primary k1, c1 per wheel, secondary k2, c2 per bogie), 10 DOFs, Eq. 8.
+ * Displacements are positive downwards like the rail's; a pitch theta
+ * moves the point at x (positive towards the front) by x theta.
+ */
+#include "model.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#define N RAIL_VEHICLE_NDOF
+
+enum { ZB, TB, ZT1, TT1, ZT2, TT2, ZW1 };
+
+/* Add the element of one spring (stiffness or damping v) whose elongation
+ * is g . u to the matrix a. */
+static void
+add_spring(double *a, const double *g, double v)
+{
+	int i, j;
+
+	for (i = 0; i < N; i++)
+		for (j = 0; j < N; j++)
+			a[i * N + j] += v * g[i] * g[j];
+}
+
+void
+rail_vehicle_matrices(const rail_params *p, double *m, double *c, double *k)
+{
+	double g[N];
+	int j, w;
+
+	memset(m, 0, N * N * sizeof *m);
+	memset(c, 0, N * N * sizeof *c);
+	memset(k, 0, N * N * sizeof *k);
+	m[ZB * N + ZB] = p->mb;
+	m[TB * N + TB] = p->Jb;
+	m[ZT1 * N + ZT1] = m[ZT2 * N + ZT2] = p->mt;
+	m[TT1 * N + TT1] = m[TT2 * N + TT2] = p->Jt;
+	for (w = 0; w < 4; w++)
+		m[(ZW1 + w) * (N + 1)] = p->mw;
+	for (j = 0; j < 2; j++) {
+		int zt = j ? ZT2 : ZT1, tt = j ? TT2 : TT1;
+		double xa = j ? -p->a : p->a;
+
+		/* Secondary suspension: bogie centre against the body at xa. */
+		memset(g, 0, sizeof g);
+		g[zt] = 1;
+		g[ZB] = -1;
+		g[TB] = -xa;
+		add_spring(k, g, p->k2);
+		add_spring(c, g, p->c2);
+		/* Primary suspensions: wheels against the bogie at +-b. */
+		for (w = 0; w < 2; w++) {
+			double xb = w ? -p->b : p->b;
+
+			memset(g, 0, sizeof g);
+			g[ZW1 + 2 * j + w] = 1;
+			g[zt] = -1;
+			g[tt] = -xb;
+			add_spring(k, g, p->k1);
+			add_spring(c, g, p->c1);
+		}
+	}
+}
+
+int
+rail_vehicle_wheel_frf(const rail_params *p, double f_hz, double complex *Hw)
+{
+	double m[N * N], c[N * N], k[N * N], w = 2 * M_PI * f_hz;
+	lapack_complex_double a[N * N], x[N * 4];
+	lapack_int ipiv[N];
+	int i, j;
+
+	if (!(f_hz > 0) || !isfinite(f_hz))
+		return rail_fail("vehicle FRF at %g Hz: the frequency must be "
+		    "positive (the vehicle is free at 0 Hz)", f_hz);
+	rail_vehicle_matrices(p, m, c, k);
+	/* Column-major -m w^2 + i w c + k; the matrix is symmetric anyway. */
+	for (i = 0; i < N; i++)
+		for (j = 0; j < N; j++)
+			a[j * N + i] = -m[i * N + j] * w * w +
+			    I * w * c[i * N + j] + k[i * N + j];
+	memset(x, 0, sizeof x);
+	for (j = 0; j < 4; j++)
+		x[j * N + ZW1 + j] = 1;
+	/* Only the wheel columns of H_v are needed: solve for four of them. */
+	if (LAPACKE_zgesv(LAPACK_COL_MAJOR, N, 4, a, N, ipiv, x, N) != 0)
+		return rail_fail("vehicle FRF at %g Hz: singular dynamic "
+		    "stiffness", f_hz);
+	/* Eq. 14: H_w = I_T H_v I_T^T, the wheel rows of those columns. */
+	for (i = 0; i < 4; i++)
+		for (j = 0; j < 4; j++)
+			Hw[i * 4 + j] = x[j * N + ZW1 + i];
+	return 0;
+}
+
+double complex
+rail_free_wheel_frf(const rail_params *p, double f_hz)
+{
+	double w = 2 * M_PI * f_hz;
+
+	return -1 / (p->mw * w * w);
+}
