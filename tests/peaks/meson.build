@@ -1,0 +1,7 @@
+test('test_find_peaks', executable('test_find_peaks', 'test_find_peaks.c',
+    dependencies : rail_signal_dep),
+  protocol : 'tap', suite : ['unit', 'peaks'])
+foreach t : ['peaks_scipy.py']
+  test(t, python, args : files(t), env : test_env, protocol : 'tap',
+    depends : tools['railpeaks'], suite : ['scipy', 'peaks'], timeout : 120)
+endforeach
