@@ -207,7 +207,8 @@ rail_quantity_parse(const char *s, const char *unit, double *v)
 		    a, unit, b);
 	}
 	*v = x * got.factor / want.factor;
-	if (!isfinite(*v))
+	/* Overflow, and underflow of a non-zero value to 0, are refused. */
+	if (!isfinite(*v) || (*v == 0 && x != 0))
 		return rail_fail("'%s' is out of range", s);
 	return 0;
 }

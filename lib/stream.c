@@ -558,6 +558,12 @@ read_line(rail_reader *r)
 {
 	int c;
 
+	/* The buffer must exist even for an empty first line. */
+	if (r->line == NULL) {
+		if ((r->line = rail_malloc(4096)) == NULL)
+			return -1;
+		r->cap = 4096;
+	}
 	r->len = 0;
 	for (;;) {
 		c = getc(r->f);
@@ -791,11 +797,16 @@ rail_reader_next(rail_reader *r, rail_block **out)
 		} while (*trim(r->line) == '\0');
 	}
 	r->pending = 0;
-	if (!is_magic(r->line))
+	/* A bad start ends the stream too, as every other error does. */
+	if (!is_magic(r->line)) {
+		r->eof = 1;
 		return rfail(r, "not a rail stream (expected '%s')",
 		    RAIL_STREAM_MAGIC);
-	if (strcmp(trim(r->line), RAIL_STREAM_MAGIC) != 0)
+	}
+	if (strcmp(trim(r->line), RAIL_STREAM_MAGIC) != 0) {
+		r->eof = 1;
 		return rfail(r, "unsupported stream version '%s'", r->line + 14);
+	}
 	/* Placeholders; the header gives the real names. */
 	if ((b = rail_block_new("?", "?")) == NULL)
 		return -1;
