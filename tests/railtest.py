@@ -3,6 +3,7 @@ them, reading the rail stream independently of the C reader, and TAP output
 that meson counts."""
 
 import os
+import shlex
 import subprocess
 import sys
 
@@ -17,11 +18,25 @@ def tool(name):
     return os.path.join(BUILD, "tools", name)
 
 
+def command(args):
+    """args with a tool name resolved to the build tree and, for a built
+    tool, prefixed by $RAIL_TOOL_WRAPPER (e.g. valgrind; tests/run)."""
+    args = list(args)
+    if not os.path.sep in str(args[0]) and os.path.exists(tool(args[0])):
+        args[0] = tool(args[0])
+    wrapper = os.environ.get("RAIL_TOOL_WRAPPER")
+    if wrapper and os.path.dirname(os.path.abspath(str(args[0]))) == \
+            os.path.abspath(tool("")).rstrip(os.path.sep):
+        args = shlex.split(wrapper) + args
+    return args
+
+
 def run(args, input=None, expect=None, env=None, timeout=600):
     """Run a command (args[0] may be a tool name); returns CompletedProcess
     with bytes stdout/stderr.  expect: required exit status, or None."""
-    if not os.path.sep in args[0] and os.path.exists(tool(args[0])):
-        args = [tool(args[0])] + list(args[1:])
+    args = command(args)
+    if os.environ.get("RAIL_TOOL_WRAPPER"):
+        timeout *= 20
     if isinstance(input, str):
         input = input.encode()
     p = subprocess.run(args, input=input, stdout=subprocess.PIPE,

@@ -1,0 +1,33 @@
+# Fuzz targets.  Each fuzz_NAME.c defines LLVMFuzzerTestOneInput.  In every
+# build, replay.c runs it over corpus/NAME and regress/NAME (suite unit).
+# With -Dfuzz=true (CC=clang) the targets are also built as libFuzzer
+# programs, the parsers compiled into them with coverage; tests/fuzz/run
+# runs them for a bounded time.
+core_src = files('../../lib/error.c', '../../lib/stream.c',
+  '../../lib/quantity.c', '../../lib/sha256.c')
+
+# name : [library sources besides the core, dependencies for the replay]
+fuzz_targets = {
+  'stream' : [[], [rail_core_dep]],
+  'roundtrip' : [[], [rail_core_dep]],
+  'quantity' : [[], [rail_core_dep]],
+}
+
+fuzz_flags = ['-fsanitize=fuzzer,address,undefined',
+  '-fno-sanitize-recover=all', '-fno-omit-frame-pointer', '-g']
+fuzz_exes = {}
+foreach name, spec : fuzz_targets
+  replay = executable('replay_' + name, ['replay.c', 'fuzz_' + name + '.c'],
+    dependencies : spec[1])
+  test('fuzz_' + name, replay,
+    args : [meson.current_source_dir() / 'corpus' / name,
+      meson.current_source_dir() / 'regress' / name],
+    protocol : 'tap', suite : ['unit', 'fuzz'])
+  if get_option('fuzz')
+    fuzz_exes += { name : executable('fuzz_' + name,
+      ['fuzz_' + name + '.c'] + core_src + spec[0],
+      c_args : fuzz_flags, link_args : fuzz_flags,
+      include_directories : [lib_inc, config_inc],
+      dependencies : [m_dep]) }
+  endif
+endforeach
