@@ -82,6 +82,12 @@ int rail_model_rail_accel_psd(const rail_params *p, double speed,
  * Additions by the model module (not used across modules unless named in
  * their own headers).  Track, receptance.c:
  */
+/* Parameter enumeration for metadata, params.c: entry i of count, its SI
+ * unit (UDUNITS) and value; NULL past the end. */
+size_t rail_params_count(void);
+const char *rail_params_entry(const rail_params *p, size_t i,
+    const char **unit, double *value);
+
 /* Coefficients c[0..4] of N(k) and m[0..2] of M(k) (Eq. 4-5). */
 void rail_quartic(const rail_params *p, double f_hz, double speed,
     double complex c[5], double complex m[3]);

@@ -537,3 +537,35 @@ rail_layout_spacings(const rail_layout *l, double max_m, double **sp,
 	*n = k;
 	return 0;
 }
+
+size_t
+rail_params_count(void)
+{
+	return NPDEF + 1;
+}
+
+/* Parameter i (0 .. count-1): its name, SI unit (UDUNITS) and value;
+ * fra_class comes last. */
+const char *
+rail_params_entry(const rail_params *p, size_t i, const char **unit,
+    double *value)
+{
+	static const char *udunits[NPDEF] = {
+		"N m2", "N", "1", "kg m-1", "kg m", "N m-2", "1", "1",
+		"kg", "kg m2", "kg", "kg m2", "kg", "m", "m", "N m-1",
+		"N s m-1", "N m-1", "N s m-1", "N m-1", "1", "m", "rad m-1",
+	};
+
+	if (i < NPDEF) {
+		*unit = udunits[i];
+		*value = *(const double *)(const void *)
+		    ((const char *)p + pdefs[i].off);
+		return pdefs[i].name;
+	}
+	if (i == NPDEF) {
+		*unit = "1";
+		*value = p->fra_class;
+		return "fra_class";
+	}
+	return NULL;
+}

@@ -1,14 +1,579 @@
-/* railmodel: placeholder until its issue lands. */
+/*
+ * railmodel: the embedded track/vehicle model as tables in the rail stream
+ * -- receptances, poles and decay rates, eta_i/eta_r, contact force PSDs
+ * and predicted interference frequencies.  The physics is in lib/.
+ */
+#include <getopt.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
+#include "model.h"
+#include "quantity.h"
+#include "stream.h"
+
+enum cmd { RECEPTANCE, POLES, ETA, FORCES, PREDICT };
+
+static const char *cmdnames[] = { "receptance", "poles", "eta", "forces",
+    "predict" };
+
+struct opts {
+	enum cmd cmd;
+	const char *freq, *xi, *spacing, *positions, *track, *vehicle;
+	const char *wheels, *excitation;
+	char **sets;
+	size_t nsets;
+	double speed, band_lo, band_hi;
+	int moving_irregularity;
+};
+
+static void
+usage(FILE *f)
+{
+	fprintf(f,
+"usage: railmodel receptance [--xi LIST] [common options]\n"
+"       railmodel poles [common options]\n"
+"       railmodel eta [--spacing L] [common options]\n"
+"       railmodel forces [--excitation uncorrelated|correlated|active:N]\n"
+"                 [--positions LIST] [--spacing L] [--wheels 1|2|4|N|vehicle]\n"
+"                 [common options]\n"
+"       railmodel predict [--band LO:HI] [--spacing LIST] [common options]\n"
+"common options: [--freq LO:HI:STEP|LIST] [--moving-irregularity]\n"
+"                [--set NAME=VALUE] [--speed V] [--track FILE]\n"
+"                [--vehicle FILE]\n"
+"       railmodel -h | --help | -V | --version\n");
+}
+
+static void
+die_model(const char *what)
+{
+	cli_warn(NULL, "%s%s%s", what ? what : "", what ? ": " : "",
+	    rail_error());
+	exit(cli_finish(CLI_EXIT_DATA));
+}
+
+/* Defaults (Tables 1, 2, FRA 6), then --track, --vehicle, then --set. */
+static void
+load_params(const struct opts *o, rail_params *p)
+{
+	char path[4096];
+	size_t i;
+
+	if (rail_params_default(p) < 0)
+		die_model(NULL);
+	if (o->track) {
+		if (rail_data_path(o->track, path, sizeof path) < 0 ||
+		    rail_params_load(p, path) < 0)
+			die_model(NULL);
+	}
+	if (o->vehicle) {
+		if (rail_data_path(o->vehicle, path, sizeof path) < 0 ||
+		    rail_params_load(p, path) < 0)
+			die_model(NULL);
+	}
+	for (i = 0; i < o->nsets; i++)
+		if (rail_params_set(p, o->sets[i]) < 0)
+			cli_usage_error("--set: %s", rail_error());
+	if (rail_params_check(p) < 0)
+		cli_usage_error("parameters: %s", rail_error());
+}
+
+static void
+put_meta(rail_block *b, const struct opts *o, const rail_params *p)
+{
+	size_t i, n = rail_params_count();
+
+	rail_block_set(b, "model", "Timoshenko beam on a damped foundation, "
+	    "residues (reference paper Eq. 1-41)");
+	rail_block_set(b, "subcommand", cmdnames[o->cmd]);
+	rail_block_set(b, "track_file", o->track ? o->track : "track-viaduct");
+	rail_block_set(b, "vehicle_file", o->vehicle ? o->vehicle :
+	    "vehicle-metro");
+	rail_block_set_double(b, "speed_mps", o->speed);
+	rail_block_set(b, "moving_irregularity", o->moving_irregularity ?
+	    "yes" : "no");
+	rail_block_set_double(b, "critical_speed_mps", rail_critical_speed(p));
+	for (i = 0; i < n; i++) {
+		const char *unit, *name;
+		double v;
+
+		name = rail_params_entry(p, i, &unit, &v);
+		rail_block_set_double(b, name, v);
+	}
+}
+
+static void
+emit(rail_block *b)
+{
+	if (rail_block_write(stdout, b) < 0) {
+		cli_warn("stdout", "%s", rail_error());
+		rail_block_free(b);
+		exit(CLI_EXIT_DATA);
+	}
+	rail_block_free(b);
+}
+
+static rail_block *
+new_block(const struct opts *o, const rail_params *p)
+{
+	char rec[64];
+	rail_block *b;
+
+	snprintf(rec, sizeof rec, "model/%s", cmdnames[o->cmd]);
+	if ((b = rail_block_new(cmdnames[o->cmd], rec)) == NULL)
+		die_model(NULL);
+	put_meta(b, o, p);
+	return b;
+}
+
+static void
+grid(const char *opt, const char *s, const char *unit, double **v, size_t *n)
+{
+	if (rail_grid_parse(s, unit, v, n) < 0)
+		cli_usage_error("%s: %s", opt, rail_error());
+}
+
+static double
+receptance_speed(const struct opts *o)
+{
+	return o->moving_irregularity ? 0 : o->speed;
+}
+
+static void
+do_receptance(const struct opts *o, const rail_params *p)
+{
+	double *f, *xi;
+	size_t nf, nx, i, j;
+	double complex *H;
+	rail_block *b = new_block(o, p);
+
+	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	grid("--xi", o->xi ? o->xi : "0", "m", &xi, &nx);
+	if ((H = rail_calloc(nx * nf, sizeof *H)) == NULL)
+		die_model(NULL);
+	/* The poles depend on the frequency and speed only: once per row. */
+	for (i = 0; i < nf; i++)
+		if (rail_receptance(p, f[i], receptance_speed(o), xi, nx,
+		    H + i * nx) < 0)
+			die_model("receptance");
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "xi_m", "m");
+	rail_block_add_column(b, "re", "m N-1");
+	rail_block_add_column(b, "im", "m N-1");
+	rail_block_add_column(b, "mag", "m N-1");
+	rail_block_add_column(b, "arg", "rad");
+	rail_block_reserve(b, nf * nx);
+	/* Long format, one curve per distance. */
+	for (j = 0; j < nx; j++)
+		for (i = 0; i < nf; i++) {
+			double complex h = H[i * nx + j];
+			double row[6];
+
+			row[0] = f[i];
+			row[1] = xi[j];
+			row[2] = creal(h);
+			row[3] = cimag(h);
+			row[4] = cabs(h);
+			row[5] = carg(h);
+			rail_block_append_row(b, row);
+		}
+	emit(b);
+	free(H);
+	free(f);
+	free(xi);
+}
+
+static void
+do_poles(const struct opts *o, const rail_params *p)
+{
+	double *f;
+	size_t nf, i;
+	rail_block *b = new_block(o, p);
+	static const char *cols[] = { "k1_re", "k1_im", "k2_re", "k2_im",
+	    "k3_re", "k3_im", "k4_re", "k4_im" };
+
+	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	rail_block_add_column(b, "freq_hz", "Hz");
+	for (i = 0; i < 8; i++)
+		rail_block_add_column(b, cols[i], "rad m-1");
+	rail_block_add_column(b, "decay1_db_m", "dB m-1");
+	rail_block_add_column(b, "decay2_db_m", "dB m-1");
+	rail_block_add_column(b, "decay3_db_m", "dB m-1");
+	rail_block_add_column(b, "decay4_db_m", "dB m-1");
+	rail_block_reserve(b, nf);
+	for (i = 0; i < nf; i++) {
+		double complex k[4];
+		double row[13];
+		int j;
+
+		if (rail_poles(p, f[i], receptance_speed(o), k) < 0)
+			die_model("poles");
+		row[0] = f[i];
+		for (j = 0; j < 4; j++) {
+			row[1 + 2 * j] = creal(k[j]);
+			row[2 + 2 * j] = cimag(k[j]);
+			row[9 + j] = rail_decay_db_m(k[j]);
+		}
+		rail_block_append_row(b, row);
+	}
+	emit(b);
+	free(f);
+}
+
+static double
+one_spacing(const struct opts *o, const rail_params *p)
+{
+	double L;
+
+	if (o->spacing == NULL)
+		return 2 * p->b;
+	L = cli_quantity("--spacing", o->spacing, "m");
+	if (!(L > 0))
+		cli_usage_error("--spacing: must be positive");
+	return L;
+}
+
+static void
+do_eta(const struct opts *o, const rail_params *p)
+{
+	double *f, L = one_spacing(o, p);
+	size_t nf, i;
+	rail_block *b = new_block(o, p);
+
+	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	rail_block_set_double(b, "spacing_m", L);
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "eta_i_mag", "1");
+	rail_block_add_column(b, "eta_i_arg", "rad");
+	rail_block_add_column(b, "eta_r_mag", "1");
+	rail_block_add_column(b, "eta_r_arg", "rad");
+	rail_block_add_column(b, "denom_mag", "m2 N-2");
+	rail_block_reserve(b, nf);
+	for (i = 0; i < nf; i++) {
+		double complex ei, er, dn;
+		double row[6];
+
+		if (rail_eta(p, f[i], receptance_speed(o), L, &ei, &er, &dn) < 0)
+			die_model("eta");
+		row[0] = f[i];
+		row[1] = cabs(ei);
+		row[2] = carg(ei);
+		row[3] = cabs(er);
+		row[4] = carg(er);
+		row[5] = cabs(dn);
+		rail_block_append_row(b, row);
+	}
+	emit(b);
+	free(f);
+}
+
+static void
+do_forces(const struct opts *o, const rail_params *p)
+{
+	double *f, *x = NULL, *psd, *upsd, *ph;
+	size_t nf, i, j, n = 0;
+	rail_system sys;
+	rail_block *b;
+	char buf[64];
+
+	memset(&sys, 0, sizeof sys);
+	if (o->wheels == NULL || strcmp(o->wheels, "vehicle") == 0) {
+		sys.vehicle = 1;
+		n = 4;
+	} else {
+		n = (size_t)cli_long("--wheels", o->wheels, 1, 1000);
+	}
+	if (o->positions) {
+		size_t np;
+
+		if (rail_list_parse(o->positions, "m", &x, &np) < 0)
+			cli_usage_error("--positions: %s", rail_error());
+		if (np != n)
+			cli_usage_error("--positions: %zu positions for %zu "
+			    "wheels", np, n);
+		for (i = 1; i < n; i++)
+			if (!(x[i] < x[i - 1]))
+				cli_usage_error("--positions: must decrease from "
+				    "the leading wheel");
+		if (sys.vehicle && (fabs(x[0] - x[1] - 2 * p->b) > 1e-9 ||
+		    fabs(x[2] - x[3] - 2 * p->b) > 1e-9 ||
+		    fabs(x[0] - x[2] - 2 * p->a) > 1e-9))
+			cli_usage_error("--positions: the vehicle's wheels are "
+			    "at +-a +-b; use --set a=... b=...");
+	} else {
+		double L = one_spacing(o, p);
+
+		if ((x = rail_calloc(n, sizeof *x)) == NULL)
+			die_model(NULL);
+		if (n == 4) {
+			x[0] = p->a + p->b;
+			x[1] = p->a - p->b;
+			x[2] = -p->a + p->b;
+			x[3] = -p->a - p->b;
+		} else {
+			for (i = 0; i < n; i++)
+				x[i] = -(double)i * L;
+		}
+	}
+	sys.n = n;
+	sys.x = x;
+	sys.moving_irregularity = o->moving_irregularity;
+	if (o->excitation == NULL || strcmp(o->excitation, "uncorrelated") == 0)
+		sys.excitation = RAIL_EXC_UNCORRELATED;
+	else if (strcmp(o->excitation, "correlated") == 0)
+		sys.excitation = RAIL_EXC_CORRELATED;
+	else if (strncmp(o->excitation, "active:", 7) == 0) {
+		sys.excitation = RAIL_EXC_ACTIVE;
+		sys.active = (size_t)cli_long("--excitation", o->excitation + 7,
+		    1, (long)n) - 1;
+	} else
+		cli_usage_error("--excitation: '%s': expected uncorrelated, "
+		    "correlated or active:N", o->excitation);
+	if (!(o->speed > 0))
+		cli_usage_error("--speed: forces need a positive speed");
+
+	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	for (i = 0; i < nf; i++)
+		if (!(f[i] > 0))
+			cli_usage_error("--freq: frequencies must be positive "
+			    "for forces");
+	psd = rail_calloc(nf * n, sizeof *psd);
+	upsd = rail_calloc(nf * n, sizeof *upsd);
+	ph = rail_calloc(nf * n, sizeof *ph);
+	if (psd == NULL || upsd == NULL || ph == NULL)
+		die_model(NULL);
+	for (i = 0; i < nf; i++)
+		if (rail_forces(p, &sys, o->speed, f[i], NULL, psd + i * n,
+		    upsd + i * n, ph + i * n) < 0)
+			die_model("forces");
+
+	b = new_block(o, p);
+	rail_block_set(b, "wheels", sys.vehicle ? "vehicle" : o->wheels);
+	rail_block_setf(b, "n_wheels", "%zu", n);
+	{
+		char *s = NULL;
+		size_t len = 0;
+		FILE *m = open_memstream(&s, &len);
+
+		for (i = 0; m && i < n; i++)
+			fprintf(m, "%s%s", i ? "," : "",
+			    rail_format_double(buf, sizeof buf, x[i]));
+		if (m) {
+			fclose(m);
+			rail_block_set(b, "positions_m", s);
+			free(s);
+		}
+	}
+	if (sys.excitation == RAIL_EXC_ACTIVE)
+		rail_block_setf(b, "excitation", "active:%zu", sys.active + 1);
+	else
+		rail_block_set(b, "excitation", sys.excitation ==
+		    RAIL_EXC_CORRELATED ? "correlated" : "uncorrelated");
+	rail_block_set(b, "irregularity", "FRA (Eq. 10), one-sided");
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "wheel", "1");
+	rail_block_add_column(b, "psd", "N2 Hz-1");
+	rail_block_add_column(b, "rail_psd", "m2 Hz-1");
+	rail_block_add_column(b, "phase_rad", "rad");
+	rail_block_reserve(b, nf * n);
+	/* Long format: one curve per wheel. */
+	for (j = 0; j < n; j++)
+		for (i = 0; i < nf; i++) {
+			double row[5];
+
+			row[0] = f[i];
+			row[1] = (double)(j + 1);
+			row[2] = psd[i * n + j];
+			row[3] = upsd[i * n + j];
+			row[4] = ph[i * n + j];
+			rail_block_append_row(b, row);
+		}
+	emit(b);
+	free(psd);
+	free(upsd);
+	free(ph);
+	free(f);
+	free(x);
+}
+
+static void
+do_predict(const struct opts *o, const rail_params *p)
+{
+	double *sp = NULL;
+	size_t nsp = 0, i, j;
+	rail_block *b;
+	double V = receptance_speed(o);
+
+	if (o->spacing) {
+		if (rail_list_parse(o->spacing, "m", &sp, &nsp) < 0)
+			cli_usage_error("--spacing: %s", rail_error());
+		for (i = 0; i < nsp; i++)
+			if (!(sp[i] > 0))
+				cli_usage_error("--spacing: must be positive");
+	} else {
+		rail_layout l;
+
+		/* Every spacing of the vehicle's (or train's) axle layout. */
+		if (rail_layout_load(&l, o->vehicle ? o->vehicle :
+		    "vehicle-metro") < 0)
+			die_model(NULL);
+		if (rail_layout_spacings(&l, INFINITY, &sp, &nsp) < 0)
+			die_model(NULL);
+		rail_layout_free(&l);
+	}
+	b = new_block(o, p);
+	rail_block_set_double(b, "band_lo_hz", o->band_lo);
+	rail_block_set_double(b, "band_hi_hz", o->band_hi);
+	rail_block_add_column(b, "order", "1");
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "spacing_m", "m");
+	rail_block_add_column(b, "eta_r_mag", "1");
+	rail_block_add_column(b, "amplification", "1");
+	rail_block_add_column(b, "wavelength_m", "m");
+	for (i = 0; i < nsp; i++) {
+		rail_prediction *pr;
+		size_t np;
+
+		if (rail_predict(p, V, sp[i], o->band_lo, o->band_hi, &pr,
+		    &np) < 0)
+			die_model("predict");
+		for (j = 0; j < np; j++) {
+			double row[6];
+
+			row[0] = pr[j].order;
+			row[1] = pr[j].freq_hz;
+			row[2] = pr[j].spacing_m;
+			row[3] = pr[j].eta_r_mag;
+			row[4] = pr[j].amplification;
+			row[5] = o->speed > 0 ? o->speed / pr[j].freq_hz : NAN;
+			rail_block_append_row(b, row);
+		}
+		free(pr);
+	}
+	emit(b);
+	free(sp);
+}
 
 int
 main(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
+	static const struct option longopts[] = {
+		{ "band", required_argument, NULL, 'b' },
+		{ "excitation", required_argument, NULL, 'e' },
+		{ "freq", required_argument, NULL, 'f' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "moving-irregularity", no_argument, NULL, 'm' },
+		{ "positions", required_argument, NULL, 'p' },
+		{ "set", required_argument, NULL, 'S' },
+		{ "spacing", required_argument, NULL, 'L' },
+		{ "speed", required_argument, NULL, 'v' },
+		{ "track", required_argument, NULL, 't' },
+		{ "vehicle", required_argument, NULL, 'c' },
+		{ "version", no_argument, NULL, 'V' },
+		{ "wheels", required_argument, NULL, 'w' },
+		{ "xi", required_argument, NULL, 'x' },
+		{ NULL, 0, NULL, 0 }
+	};
+	struct opts o;
+	rail_params p;
+	size_t i;
+	int ch;
+
 	cli_init("railmodel");
-	cli_warn(NULL, "not implemented yet");
-	return 1;
+	memset(&o, 0, sizeof o);
+	o.speed = 40;
+	o.band_lo = 400;
+	o.band_hi = 1000;
+	if ((o.sets = calloc((size_t)argc, sizeof *o.sets)) == NULL) {
+		cli_warn(NULL, "out of memory");
+		return CLI_EXIT_DATA;
+	}
+	while ((ch = getopt_long(argc, argv, "hV", longopts, NULL)) != -1) {
+		switch (ch) {
+		case 'b':
+			if (rail_band_parse(optarg, "Hz", &o.band_lo,
+			    &o.band_hi) < 0)
+				cli_usage_error("--band: %s", rail_error());
+			if (o.band_lo < 0)
+				cli_usage_error("--band: LO must not be negative");
+			break;
+		case 'c':
+			o.vehicle = optarg;
+			break;
+		case 'e':
+			o.excitation = optarg;
+			break;
+		case 'f':
+			o.freq = optarg;
+			break;
+		case 'h':
+			usage(stdout);
+			return cli_finish(CLI_EXIT_OK);
+		case 'L':
+			o.spacing = optarg;
+			break;
+		case 'm':
+			o.moving_irregularity = 1;
+			break;
+		case 'p':
+			o.positions = optarg;
+			break;
+		case 'S':
+			o.sets[o.nsets++] = optarg;
+			break;
+		case 't':
+			o.track = optarg;
+			break;
+		case 'v':
+			o.speed = cli_quantity("--speed", optarg, "m/s");
+			if (o.speed < 0)
+				cli_usage_error("--speed: must not be negative");
+			break;
+		case 'V':
+			cli_version();
+		case 'w':
+			o.wheels = optarg;
+			break;
+		case 'x':
+			o.xi = optarg;
+			break;
+		default:
+			usage(stderr);
+			return CLI_EXIT_USAGE;
+		}
+	}
+	argc -= optind;
+	argv += optind;
+	if (argc != 1)
+		cli_usage_error(argc ? "one subcommand only" :
+		    "missing subcommand (receptance, poles, eta, forces or "
+		    "predict)");
+	for (i = 0; i < sizeof cmdnames / sizeof cmdnames[0]; i++)
+		if (strcmp(argv[0], cmdnames[i]) == 0)
+			break;
+	if (i == sizeof cmdnames / sizeof cmdnames[0])
+		cli_usage_error("unknown subcommand '%s'", argv[0]);
+	o.cmd = (enum cmd)i;
+	load_params(&o, &p);
+	switch (o.cmd) {
+	case RECEPTANCE:
+		do_receptance(&o, &p);
+		break;
+	case POLES:
+		do_poles(&o, &p);
+		break;
+	case ETA:
+		do_eta(&o, &p);
+		break;
+	case FORCES:
+		do_forces(&o, &p);
+		break;
+	case PREDICT:
+		do_predict(&o, &p);
+		break;
+	}
+	free(o.sets);
+	return cli_finish(CLI_EXIT_OK);
 }
