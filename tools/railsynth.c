@@ -20,6 +20,7 @@
 
 #define BLOCK 4096
 #define ACCEL "m/s2"
+#define MODEL_FMIN 20.0
 
 static void
 usage(void)
@@ -231,8 +232,15 @@ add_model(rail_synth *s, const rail_params *p, double speed, double fs)
 		goto out;
 	for (i = 0; i < n; i++)
 		f[i] = (double)(i + 1) * df;
-	if (rail_model_rail_accel_psd(p, speed, f, n, psd) < 0)
-		goto out;
+	/* The model is evaluated point by point: at the lowest frequencies
+	 * (below MODEL_FMIN) its roots may touch the real axis, and there the
+	 * rail acceleration, which falls as f^4, is taken as zero. */
+	for (i = 0; i < n; i++)
+		if (rail_model_rail_accel_psd(p, speed, &f[i], 1, &psd[i]) < 0) {
+			if (f[i] >= MODEL_FMIN)
+				goto out;
+			psd[i] = 0;
+		}
 	st = rail_synth_add_psd(s, f, psd, n);
 out:
 	if (st < 0)
