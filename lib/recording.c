@@ -1,2 +1,951 @@
-/* recording.c: placeholder until its issue lands. */
-typedef int rail_placeholder_recording;
+/*
+ * Readers for recordings: libsndfile for sound files, a strict parser for
+ * text tables.  Both produce interleaved frames of every channel in a
+ * bounded buffer; rail_recording_read then selects, calibrates, checks and
+ * takes statistics of the channels wanted.
+ */
+#include "recording.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <sndfile.h>
+
+#include "rail.h"
+#include "sha256.h"
+#include "stream.h"
+
+enum { K_SOUND, K_TEXT };
+
+/* Interleaved values held at a time, whatever the number of channels. */
+#define RAW_VALUES 65536u
+#define SNIFF 4096
+
+struct cstat {
+	int64_t n;
+	double shift, s1, s2;
+	size_t runs;
+	int64_t first;
+	double prev;
+	int runlen;
+};
+
+struct rail_recording {
+	int kind;
+	int fd;			/* sound: owned by sf; text: by f */
+	SNDFILE *sf;
+	SF_INFO info;
+	FILE *f;
+	char fmt[160];
+	int nch;
+	double fs;
+	int64_t frames;
+	int full_scale;
+	int has_sha;
+	char sha[65];
+	off_t fsize;
+
+	int *sel;
+	double *scale;
+	size_t nsel;
+	struct cstat *st;
+
+	int64_t g0, g1, pos;
+	double *ibuf;
+	size_t icap;		/* frames */
+
+	/* text */
+	char delim;		/* ',', ';', '\t', or ' ' for any blanks */
+	int ncols, tcol;
+	char *line;
+	long lineno, data_lineno;
+	off_t data_off;
+	double dt, tprev;
+};
+
+static int
+is_text(const unsigned char *b, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		if (b[i] < 0x20 && b[i] != '\t' && b[i] != '\n' &&
+		    b[i] != '\r' && b[i] != '\f')
+			return 0;
+	return 1;
+}
+
+/* Copy stdin to an unlinked temporary file, hashing it on the way. */
+static int
+spool_stdin(rail_recording *r)
+{
+	FILE *tmp;
+	rail_sha256 c;
+	char buf[65536];
+	size_t n;
+	int fd;
+
+	if ((tmp = tmpfile()) == NULL)
+		return rail_fail("cannot make a temporary file for stdin: %s",
+		    strerror(errno));
+	rail_sha256_init(&c);
+	while ((n = fread(buf, 1, sizeof buf, stdin)) > 0) {
+		rail_sha256_update(&c, buf, n);
+		if (fwrite(buf, 1, n, tmp) != n) {
+			fclose(tmp);
+			return rail_fail("cannot copy stdin to a temporary "
+			    "file: %s", strerror(errno));
+		}
+	}
+	if (ferror(stdin)) {
+		fclose(tmp);
+		return rail_fail("read error: %s", strerror(errno));
+	}
+	if (fflush(tmp) == EOF || (fd = dup(fileno(tmp))) < 0) {
+		fclose(tmp);
+		return rail_fail("temporary file: %s", strerror(errno));
+	}
+	fclose(tmp);
+	rail_sha256_hex(&c, r->sha);
+	r->has_sha = 1;
+	r->fd = fd;
+	return 0;
+}
+
+/* ---- text ---- */
+
+/* Next line into r->line without its end of line: 1, 0 at EOF, or -1. */
+static int
+text_line(rail_recording *r)
+{
+	size_t n;
+
+	if (fgets(r->line, RAIL_TEXT_MAX_LINE + 2, r->f) == NULL) {
+		if (ferror(r->f))
+			return rail_fail("read error: %s", strerror(errno));
+		return 0;
+	}
+	r->lineno++;
+	n = strlen(r->line);
+	if (n > 0 && r->line[n - 1] == '\n')
+		r->line[--n] = '\0';
+	else if (!feof(r->f))
+		return rail_fail("line %ld: longer than %u bytes", r->lineno,
+		    RAIL_TEXT_MAX_LINE);
+	if (n > 0 && r->line[n - 1] == '\r')
+		r->line[--n] = '\0';
+	if (r->lineno == 1 && strncmp(r->line, "\xef\xbb\xbf", 3) == 0)
+		memmove(r->line, r->line + 3, n - 2);
+	return 1;
+}
+
+static int
+blank_or_comment(const char *s)
+{
+	while (*s == ' ' || *s == '\t')
+		s++;
+	return *s == '\0' || *s == '#';
+}
+
+/* Split s in place into at most max fields; the count, or -1 if more. */
+static int
+split(char *s, char delim, char **fld, int max)
+{
+	int n = 0;
+	char *p = s, *e;
+
+	if (delim == ' ') {
+		for (;;) {
+			while (*p == ' ' || *p == '\t')
+				p++;
+			if (*p == '\0')
+				return n;
+			if (n == max)
+				return -1;
+			fld[n++] = p;
+			while (*p != '\0' && *p != ' ' && *p != '\t')
+				p++;
+			if (*p != '\0')
+				*p++ = '\0';
+		}
+	}
+	for (;;) {
+		if (n == max)
+			return -1;
+		fld[n++] = p;
+		e = strchr(p, delim);
+		if (e != NULL)
+			*e = '\0';
+		/* Trim blanks around the cell. */
+		while (*fld[n - 1] == ' ' || *fld[n - 1] == '\t')
+			fld[n - 1]++;
+		p = fld[n - 1] + strlen(fld[n - 1]);
+		while (p > fld[n - 1] && (p[-1] == ' ' || p[-1] == '\t'))
+			*--p = '\0';
+		if (e == NULL)
+			return n;
+		p = e + 1;
+	}
+}
+
+static int
+count_fields(const char *line, char delim)
+{
+	int n = 0;
+	const char *p = line;
+
+	if (delim == ' ') {
+		for (;;) {
+			while (*p == ' ' || *p == '\t')
+				p++;
+			if (*p == '\0')
+				return n;
+			n++;
+			while (*p != '\0' && *p != ' ' && *p != '\t')
+				p++;
+		}
+	}
+	for (n = 1; *p != '\0'; p++)
+		if (*p == delim)
+			n++;
+	return n;
+}
+
+static int
+time_name(const char *s)
+{
+	char b[32];
+	size_t i, n;
+
+	while (*s == '"' || *s == '\'')
+		s++;
+	n = strcspn(s, "\"'");
+	if (n >= sizeof b)
+		return 0;
+	for (i = 0; i < n; i++)
+		b[i] = (char)tolower((unsigned char)s[i]);
+	b[n] = '\0';
+	if (strcmp(b, "t") == 0 || strcmp(b, "time") == 0)
+		return 1;
+	/* "time_s", "t [s]", "time(s)": the name and then a unit. */
+	if ((strncmp(b, "time", 4) == 0 && strchr(" _[(", b[4]) != NULL &&
+	    b[4] != '\0') ||
+	    (b[0] == 't' && b[1] != '\0' && strchr(" _[(", b[1]) != NULL))
+		return 1;
+	return 0;
+}
+
+/*
+ * Parse the data row in r->line: channel values into out[0..nch-1] and the
+ * time into *t.  Every cell must be a finite number.
+ */
+static int
+text_row(rail_recording *r, double *out, double *t)
+{
+	char *fld[4096], **fp = fld, **big = NULL;
+	int n, j, c;
+	double v;
+
+	if (r->ncols > 4096) {
+		if ((big = rail_malloc((size_t)r->ncols * sizeof *big)) == NULL)
+			return -1;
+		fp = big;
+	}
+	n = split(r->line, r->delim, fp, r->ncols);
+	if (n != r->ncols) {
+		free(big);
+		if (n < 0)
+			return rail_fail("line %ld: more than %d cells", r->lineno,
+			    r->ncols);
+		return rail_fail("line %ld: %d cells, expected %d", r->lineno,
+		    n, r->ncols);
+	}
+	for (j = 0, c = 0; j < n; j++) {
+		if (rail_parse_double(fp[j], &v) < 0) {
+			rail_fail("line %ld, column %d: '%.40s' is not a number",
+			    r->lineno, j + 1, fp[j]);
+			free(big);
+			return -1;
+		}
+		if (!isfinite(v)) {
+			rail_fail("line %ld, column %d: %s sample", r->lineno,
+			    j + 1, isnan(v) ? "NaN" : "infinite");
+			free(big);
+			return -1;
+		}
+		if (j == r->tcol)
+			*t = v;
+		else
+			out[c++] = v;
+	}
+	free(big);
+	return 0;
+}
+
+/* The next data row (skipping blanks and comments): 1, 0 at EOF, -1. */
+static int
+text_next(rail_recording *r, double *out)
+{
+	double t = 0, step;
+	int k;
+
+	do {
+		if ((k = text_line(r)) <= 0)
+			return k;
+	} while (blank_or_comment(r->line));
+	if (text_row(r, out, &t) < 0)
+		return -1;
+	if (r->tcol >= 0) {
+		if (r->pos > 0) {
+			step = t - r->tprev;
+			if (fabs(step - r->dt) > 0.01 * r->dt)
+				return rail_fail("line %ld: time column not evenly "
+				    "spaced (step %.9g s, expected %.9g s)",
+				    r->lineno, step, r->dt);
+		}
+		r->tprev = t;
+	}
+	return 1;
+}
+
+static int
+text_rewind(rail_recording *r)
+{
+	if (fseeko(r->f, r->data_off, SEEK_SET) < 0)
+		return rail_fail("cannot rewind: %s", strerror(errno));
+	r->lineno = r->data_lineno;
+	r->pos = 0;
+	return 0;
+}
+
+static int
+text_open(rail_recording *r, const rail_recording_opts *o)
+{
+	char *fld[4096];
+	off_t off;
+	int k, n, j, header = 0, found;
+	double v, t0 = 0, tl = 0, *row;
+	long rows;
+	const char *dn;
+
+	if ((r->f = fdopen(r->fd, "r")) == NULL)
+		return rail_fail("%s", strerror(errno));
+	r->fd = -1;
+	if ((r->line = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL)
+		return -1;
+	r->tcol = -1;
+	for (;;) {
+		off = ftello(r->f);
+		if ((k = text_line(r)) < 0)
+			return -1;
+		if (k == 0)
+			return rail_fail("no data rows");
+		if (!blank_or_comment(r->line))
+			break;
+	}
+	if (strchr(r->line, '\t') != NULL)
+		r->delim = '\t';
+	else if (strchr(r->line, ',') != NULL)
+		r->delim = ',';
+	else if (strchr(r->line, ';') != NULL)
+		r->delim = ';';
+	else
+		r->delim = ' ';
+	r->ncols = count_fields(r->line, r->delim);
+	if (r->ncols > 4096)
+		return rail_fail("line %ld: more than 4096 columns", r->lineno);
+	n = split(r->line, r->delim, fld, r->ncols);
+	for (j = 0; j < n; j++)
+		if (rail_parse_double(fld[j], &v) < 0)
+			header = 1;
+	if (header) {
+		for (j = 0; j < n && o->time_column == 0; j++)
+			if (time_name(fld[j])) {
+				r->tcol = j;
+				break;
+			}
+		r->data_off = ftello(r->f);
+		r->data_lineno = r->lineno;
+	} else {
+		r->data_off = off;
+		r->data_lineno = r->lineno - 1;
+	}
+	if (o->time_column > 0) {
+		if (o->time_column > r->ncols)
+			return rail_fail("--time-column %ld: the table has %d "
+			    "columns", o->time_column, r->ncols);
+		r->tcol = (int)o->time_column - 1;
+	}
+	r->nch = r->ncols - (r->tcol >= 0);
+	if (r->nch < 1)
+		return rail_fail("no data column besides the time column");
+	if ((row = rail_malloc((size_t)r->nch * sizeof *row)) == NULL)
+		return -1;
+	if (text_rewind(r) < 0) {
+		free(row);
+		return -1;
+	}
+	/* The rate of a time column: its mean step over the first rows. */
+	if (r->tcol >= 0) {
+		r->dt = INFINITY;	/* no spacing check during the scan */
+		for (rows = 0, found = 1; rows < 1001; rows++) {
+			if ((found = text_next(r, row)) < 0) {
+				free(row);
+				return -1;
+			}
+			if (found == 0)
+				break;
+			if (rows == 0)
+				t0 = r->tprev;
+			tl = r->tprev;
+			r->pos++;
+		}
+		if (rows < 2) {
+			free(row);
+			return rail_fail("the time column needs two rows or more");
+		}
+		if (!(tl > t0)) {
+			free(row);
+			return rail_fail("the time column does not increase");
+		}
+		r->dt = (tl - t0) / (double)(rows - 1);
+		if (text_rewind(r) < 0) {
+			free(row);
+			return -1;
+		}
+	}
+	free(row);
+	if (o->rate > 0)
+		r->fs = o->rate;
+	else if (r->tcol >= 0)
+		r->fs = 1 / r->dt;
+	else
+		return rail_fail("no sample rate: give --rate, or a time column "
+		    "(named t or time, or --time-column)");
+	r->frames = -1;
+	dn = r->delim == '\t' ? "tab" : r->delim == ',' ? "comma" :
+	    r->delim == ';' ? "semicolon" : "blank";
+	snprintf(r->fmt, sizeof r->fmt, "text (%s-separated%s%s)", dn,
+	    header ? ", header" : "", r->tcol >= 0 ? ", time column" : "");
+	return 0;
+}
+
+/* ---- sound files ---- */
+
+static int
+sound_open(rail_recording *r)
+{
+	SF_FORMAT_INFO fi;
+	char major[64] = "?", sub[64] = "?";
+
+	memset(&r->info, 0, sizeof r->info);
+	r->sf = sf_open_fd(r->fd, SFM_READ, &r->info, 1);
+	if (r->sf == NULL) {
+		r->fd = -1;	/* libsndfile closed it */
+		return rail_fail("not a sound file or a text table "
+		    "(libsndfile: %s)", sf_strerror(NULL));
+	}
+	r->fd = -1;
+	if (r->info.channels < 1 || r->info.samplerate < 1)
+		return rail_fail("%d channels at %d Hz", r->info.channels,
+		    r->info.samplerate);
+	r->nch = r->info.channels;
+	r->fs = r->info.samplerate;
+	r->frames = r->info.frames;
+	r->full_scale = 1;
+	fi.format = r->info.format & SF_FORMAT_TYPEMASK;
+	if (sf_command(NULL, SFC_GET_FORMAT_INFO, &fi, sizeof fi) == 0)
+		snprintf(major, sizeof major, "%s", fi.name);
+	fi.format = r->info.format & SF_FORMAT_SUBMASK;
+	if (sf_command(NULL, SFC_GET_FORMAT_INFO, &fi, sizeof fi) == 0)
+		snprintf(sub, sizeof sub, "%s", fi.name);
+	snprintf(r->fmt, sizeof r->fmt, "%s, %s", major, sub);
+	return 0;
+}
+
+/* ---- common ---- */
+
+rail_recording *
+rail_recording_open(const char *path, const rail_recording_opts *o)
+{
+	rail_recording *r;
+	unsigned char head[SNIFF];
+	struct stat sb;
+	ssize_t n;
+
+	if ((r = rail_calloc(1, sizeof *r)) == NULL)
+		return NULL;
+	r->fd = -1;
+	r->g1 = -1;
+	if (strcmp(path, "-") == 0) {
+		if (spool_stdin(r) < 0)
+			goto fail;
+	} else if ((r->fd = open(path, O_RDONLY)) < 0) {
+		rail_fail("%s", strerror(errno));
+		goto fail;
+	}
+	if (fstat(r->fd, &sb) == 0)
+		r->fsize = sb.st_size;
+	if (S_ISDIR(sb.st_mode)) {
+		rail_fail("is a directory");
+		goto fail;
+	}
+	if ((n = pread(r->fd, head, sizeof head, 0)) < 0) {
+		rail_fail("%s", strerror(errno));
+		goto fail;
+	}
+	if (n == 0) {
+		rail_fail("empty %s", strcmp(path, "-") == 0 ? "input" : "file");
+		goto fail;
+	}
+	if (is_text(head, (size_t)n)) {
+		r->kind = K_TEXT;
+		if (text_open(r, o) < 0)
+			goto fail;
+	} else {
+		r->kind = K_SOUND;
+		if (sound_open(r) < 0)
+			goto fail;
+		if (o->rate > 0)
+			r->fs = o->rate;
+	}
+	r->icap = RAW_VALUES / (size_t)r->nch;
+	if (r->icap == 0)
+		r->icap = 1;
+	if ((r->ibuf = rail_malloc(r->icap * (size_t)r->nch *
+	    sizeof *r->ibuf)) == NULL)
+		goto fail;
+	if (rail_recording_select(r, NULL, 0, NULL, 0) < 0)
+		goto fail;
+	return r;
+fail:
+	rail_recording_close(r);
+	return NULL;
+}
+
+void
+rail_recording_close(rail_recording *r)
+{
+	if (r == NULL)
+		return;
+	if (r->sf != NULL)
+		sf_close(r->sf);
+	if (r->f != NULL)
+		fclose(r->f);
+	if (r->fd >= 0)
+		close(r->fd);
+	free(r->line);
+	free(r->ibuf);
+	free(r->sel);
+	free(r->scale);
+	free(r->st);
+	free(r);
+}
+
+int
+rail_recording_channels(const rail_recording *r)
+{
+	return r->nch;
+}
+
+double
+rail_recording_rate(const rail_recording *r)
+{
+	return r->fs;
+}
+
+int64_t
+rail_recording_frames(const rail_recording *r)
+{
+	return r->frames;
+}
+
+const char *
+rail_recording_format(const rail_recording *r)
+{
+	return r->fmt;
+}
+
+int
+rail_recording_full_scale(const rail_recording *r)
+{
+	return r->full_scale;
+}
+
+const char *
+rail_recording_sha256(const rail_recording *r)
+{
+	return r->has_sha ? r->sha : NULL;
+}
+
+int
+rail_recording_select(rail_recording *r, const int *ch, size_t nch,
+    const double *scale, size_t nscale)
+{
+	int *sel;
+	double *sc;
+	struct cstat *st;
+	size_t j, n = ch != NULL ? nch : (size_t)r->nch;
+
+	if (n == 0)
+		return rail_fail("no channel selected");
+	if (nscale > 1 && nscale != n)
+		return rail_fail("%zu scale factors for %zu channels", nscale, n);
+	for (j = 0; ch != NULL && j < n; j++)
+		if (ch[j] < 1 || ch[j] > r->nch)
+			return rail_fail("no channel %d (the recording has %d)",
+			    ch[j], r->nch);
+	sel = rail_malloc(n * sizeof *sel);
+	sc = rail_malloc(n * sizeof *sc);
+	st = rail_calloc(n, sizeof *st);
+	if (sel == NULL || sc == NULL || st == NULL) {
+		free(sel);
+		free(sc);
+		free(st);
+		return -1;
+	}
+	for (j = 0; j < n; j++) {
+		sel[j] = ch != NULL ? ch[j] : (int)j + 1;
+		sc[j] = nscale == 0 ? 1 : scale[nscale == 1 ? 0 : j];
+		st[j].first = -1;
+	}
+	free(r->sel);
+	free(r->scale);
+	free(r->st);
+	r->sel = sel;
+	r->scale = sc;
+	r->st = st;
+	r->nsel = n;
+	return 0;
+}
+
+size_t
+rail_recording_nselected(const rail_recording *r)
+{
+	return r->nsel;
+}
+
+int
+rail_recording_selected(const rail_recording *r, size_t j)
+{
+	return r->sel[j];
+}
+
+/* Raw interleaved frames into r->ibuf: the count, 0 at the end, or -1. */
+static long
+fill_raw(rail_recording *r, size_t want)
+{
+	sf_count_t got;
+	size_t i;
+	int k;
+
+	if (r->kind == K_SOUND) {
+		got = sf_readf_double(r->sf, r->ibuf, (sf_count_t)want);
+		if (got < 0)
+			return rail_fail("read error: %s", sf_strerror(r->sf));
+		if (got == 0 && r->frames >= 0 && r->pos < r->frames)
+			return rail_fail("truncated: the header announces %lld "
+			    "frames, the data end after %lld",
+			    (long long)r->frames, (long long)r->pos);
+		return (long)got;
+	}
+	for (i = 0; i < want; i++) {
+		k = text_next(r, r->ibuf + i * (size_t)r->nch);
+		if (k < 0)
+			return -1;
+		if (k == 0)
+			break;
+		r->pos++;
+	}
+	r->pos -= (int64_t)i;	/* the caller advances pos */
+	return (long)i;
+}
+
+int
+rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
+{
+	size_t j;
+	int64_t skip;
+	long got;
+
+	if (first < 0)
+		first = 0;
+	for (j = 0; j < r->nsel; j++) {
+		memset(&r->st[j], 0, sizeof r->st[j]);
+		r->st[j].first = -1;
+	}
+	r->g0 = first;
+	r->g1 = last;
+	if (r->kind == K_SOUND) {
+		if (r->frames >= 0 && first > r->frames)
+			first = r->frames;
+		if (sf_seek(r->sf, first, SEEK_SET) == first) {
+			r->pos = first;
+			return 0;
+		}
+		if (sf_seek(r->sf, 0, SEEK_SET) != 0)
+			return rail_fail("cannot seek: %s", sf_strerror(r->sf));
+		r->pos = 0;
+	} else if (text_rewind(r) < 0)
+		return -1;
+	while (r->pos < first) {
+		skip = first - r->pos;
+		if (skip > (int64_t)r->icap)
+			skip = (int64_t)r->icap;
+		if ((got = fill_raw(r, (size_t)skip)) < 0)
+			return -1;
+		if (got == 0)
+			break;
+		r->pos += got;
+	}
+	return 0;
+}
+
+static int
+nonfinite(rail_recording *r, size_t n)
+{
+	size_t i, j;
+	double v;
+
+	for (i = 0; i < n; i++)
+		for (j = 0; j < r->nsel; j++) {
+			v = r->ibuf[i * (size_t)r->nch + (size_t)(r->sel[j] - 1)];
+			if (!isfinite(v))
+				return rail_fail("channel %d: %s sample at frame "
+				    "%lld (t = %.6f s)", r->sel[j],
+				    isnan(v) ? "NaN" : "infinite",
+				    (long long)(r->pos + (int64_t)i),
+				    (double)(r->pos + (int64_t)i) / r->fs);
+		}
+	return 0;
+}
+
+long
+rail_recording_read(rail_recording *r, double *const *chan, size_t max)
+{
+	size_t want = max, i, j, nch = (size_t)r->nch;
+	long got;
+	const double *in;
+	double *out, k, v, d, s1, s2, sh, prev;
+	struct cstat *st;
+	int runlen;
+
+	if (r->g1 >= 0 && r->pos >= r->g1)
+		return 0;
+	if (want > r->icap)
+		want = r->icap;
+	if (r->g1 >= 0 && (int64_t)want > r->g1 - r->pos)
+		want = (size_t)(r->g1 - r->pos);
+	if ((got = fill_raw(r, want)) <= 0)
+		return got;
+	for (j = 0; j < r->nsel; j++) {
+		in = r->ibuf + (r->sel[j] - 1);
+		out = chan[j];
+		k = r->scale[j];
+		st = &r->st[j];
+		if (st->n == 0)
+			st->shift = in[0] * k;
+		sh = st->shift;
+		s1 = s2 = 0;
+		for (i = 0; i < (size_t)got; i++) {
+			v = in[i * nch] * k;
+			out[i] = v;
+			d = v - sh;
+			s1 += d;
+			s2 += d * d;
+		}
+		if (!isfinite(s1) || !isfinite(s2)) {
+			if (nonfinite(r, (size_t)got) < 0)
+				return -1;
+		}
+		st->s1 += s1;
+		st->s2 += s2;
+		st->n += got;
+		if (!r->full_scale)
+			continue;
+		/* Clipping: runs of equal samples within 1 % of full scale. */
+		prev = st->prev;
+		runlen = st->runlen;
+		for (i = 0; i < (size_t)got; i++) {
+			v = in[i * nch];
+			if (fabs(v) >= 0.99 && fabs(v) <= 1.0) {
+				runlen = v == prev ? runlen + 1 : 1;
+				if (runlen == 3) {
+					if (st->runs++ == 0)
+						st->first = r->pos + (int64_t)i - 2;
+				}
+			} else
+				runlen = 0;
+			prev = v;
+		}
+		st->prev = prev;
+		st->runlen = runlen;
+	}
+	r->pos += got;
+	return got;
+}
+
+int64_t
+rail_recording_position(const rail_recording *r)
+{
+	return r->pos;
+}
+
+double
+rail_recording_progress(const rail_recording *r)
+{
+	off_t at;
+
+	if (r->kind == K_SOUND && r->frames > 0)
+		return (double)r->pos / (double)r->frames;
+	if (r->kind == K_TEXT && r->fsize > 0 && (at = ftello(r->f)) >= 0)
+		return (double)at / (double)r->fsize;
+	return -1;
+}
+
+void
+rail_recording_stats(const rail_recording *r, size_t j,
+    rail_channel_stats *out)
+{
+	const struct cstat *st = &r->st[j];
+	double m, var;
+
+	out->n = st->n;
+	out->clipped_runs = st->runs;
+	out->first_clip = st->first;
+	if (st->n == 0) {
+		out->mean = out->std = NAN;
+		return;
+	}
+	m = st->s1 / (double)st->n;
+	var = st->s2 / (double)st->n - m * m;
+	out->mean = st->shift + m;
+	out->std = var > 0 ? sqrt(var) : 0;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return x < y ? -1 : x > y;
+}
+
+int
+rail_recording_passage(rail_recording *r, int64_t *first, int64_t *last)
+{
+	int64_t g0 = r->g0, g1 = r->g1, L, a, b, end;
+	size_t nsel = r->nsel, j, i, nenv = 0, capenv = 0, imax, lo, hi, at;
+	double *buf = NULL, **chan = NULL, *env = NULL, *sorted = NULL;
+	double *s1 = NULL, *s2 = NULL, *sh = NULL, ms, floor_, peak, thr;
+	size_t bridge, fill = 0;
+	long got;
+	int rc = -1;
+
+	L = llround(RAIL_PASSAGE_FRAME_S * r->fs);
+	if (L < 1)
+		L = 1;
+	buf = rail_malloc(nsel * 4096 * sizeof *buf);
+	chan = rail_malloc(nsel * sizeof *chan);
+	s1 = rail_calloc(nsel, sizeof *s1);
+	s2 = rail_calloc(nsel, sizeof *s2);
+	sh = rail_calloc(nsel, sizeof *sh);
+	if (buf == NULL || chan == NULL || s1 == NULL || s2 == NULL ||
+	    sh == NULL)
+		goto out;
+	for (j = 0; j < nsel; j++)
+		chan[j] = buf + j * 4096;
+	if (rail_recording_gate(r, g0, g1) < 0)
+		goto out;
+	while ((got = rail_recording_read(r, chan, 4096)) > 0) {
+		for (i = 0; i < (size_t)got; i++) {
+			for (j = 0; j < nsel; j++) {
+				double d;
+
+				if (fill == 0)
+					sh[j] = chan[j][i];
+				d = chan[j][i] - sh[j];
+				s1[j] += d;
+				s2[j] += d * d;
+			}
+			if (++fill < (size_t)L)
+				continue;
+			for (ms = 0, j = 0; j < nsel; j++) {
+				double m = s1[j] / (double)L;
+
+				ms += s2[j] / (double)L - m * m;
+				s1[j] = s2[j] = 0;
+			}
+			fill = 0;
+			if (nenv == capenv) {
+				double *e;
+
+				capenv = capenv ? 2 * capenv : 1024;
+				if ((e = rail_realloc(env, capenv *
+				    sizeof *e)) == NULL)
+					goto out;
+				env = e;
+			}
+			env[nenv++] = sqrt(ms > 0 ? ms / (double)nsel : 0);
+		}
+	}
+	if (got < 0)
+		goto out;
+	end = rail_recording_position(r);
+	if (nenv < 3) {
+		rail_fail("--passage: too short to find a pass-by (%.3g s)",
+		    (double)(end - g0) / r->fs);
+		goto out;
+	}
+	if ((sorted = rail_malloc(nenv * sizeof *sorted)) == NULL)
+		goto out;
+	memcpy(sorted, env, nenv * sizeof *env);
+	qsort(sorted, nenv, sizeof *sorted, cmp_double);
+	floor_ = sorted[(size_t)(RAIL_PASSAGE_FLOOR_QUANTILE *
+	    (double)(nenv - 1))];
+	for (imax = 0, i = 1; i < nenv; i++)
+		if (env[i] > env[imax])
+			imax = i;
+	peak = env[imax];
+	if (!(peak > 0) || peak < RAIL_PASSAGE_MIN_RATIO * floor_) {
+		rail_fail("--passage: no pass-by stands out of the noise "
+		    "(loudest 0.1 s %.3g dB above the floor, needs 6 dB)",
+		    floor_ > 0 && peak > 0 ? 20 * log10(peak / floor_) : 0.0);
+		goto out;
+	}
+	if (floor_ < peak * 1e-6)
+		floor_ = peak * 1e-6;
+	thr = sqrt(floor_ * peak);
+	bridge = (size_t)llround(RAIL_PASSAGE_BRIDGE_S / RAIL_PASSAGE_FRAME_S);
+	for (lo = at = imax; at-- > 0 && lo - at < bridge; )
+		if (env[at] >= thr)
+			lo = at;
+	for (hi = at = imax; ++at < nenv && at - hi < bridge; )
+		if (env[at] >= thr)
+			hi = at;
+	a = g0 + (int64_t)lo * L - llround(RAIL_PASSAGE_MARGIN_S * r->fs);
+	b = g0 + (int64_t)(hi + 1) * L + llround(RAIL_PASSAGE_MARGIN_S * r->fs);
+	if (a < g0)
+		a = g0;
+	if (b > end)
+		b = end;
+	*first = a;
+	*last = b;
+	rc = rail_recording_gate(r, a, b);
+out:
+	free(buf);
+	free(chan);
+	free(s1);
+	free(s2);
+	free(sh);
+	free(env);
+	free(sorted);
+	return rc;
+}

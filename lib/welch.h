@@ -1,0 +1,71 @@
+/*
+ * Welch's averaged periodogram with the semantics of scipy.signal.welch
+ * (one-sided, real input): segments of nperseg samples every
+ * nperseg - noverlap samples, each detrended, windowed, zero-padded to nfft
+ * and transformed; the trailing partial segment is dropped.  The
+ * accumulator is fed block by block and keeps O(nfft) memory (median
+ * averaging keeps one value per segment and bin, as it must).
+ */
+#ifndef RAIL_WELCH_H
+#define RAIL_WELCH_H
+
+#include <stddef.h>
+
+enum rail_detrend { RAIL_DETREND_NONE, RAIL_DETREND_CONSTANT,
+	RAIL_DETREND_LINEAR };
+enum rail_scaling { RAIL_SCALING_DENSITY, RAIL_SCALING_SPECTRUM };
+enum rail_average { RAIL_AVERAGE_MEAN, RAIL_AVERAGE_MEDIAN };
+
+typedef struct {
+	size_t nperseg;		/* > 0 */
+	size_t noverlap;	/* < nperseg */
+	size_t nfft;		/* >= nperseg */
+	const double *window;	/* nperseg values (copied) */
+	enum rail_detrend detrend;
+	enum rail_scaling scaling;
+	enum rail_average average;
+	unsigned fftw_flags;	/* 0: FFTW_ESTIMATE */
+} rail_welch_opts;
+
+typedef struct rail_welch rail_welch;
+
+rail_welch *rail_welch_new(const rail_welch_opts *o);
+void rail_welch_free(rail_welch *w);
+/* Feed n more samples; 0, or -1 with a message (out of memory). */
+int rail_welch_feed(rail_welch *w, const double *x, size_t n);
+size_t rail_welch_nsegments(const rail_welch *w);
+/* Number of one-sided bins: nfft / 2 + 1. */
+size_t rail_welch_nbins(const rail_welch *w);
+/*
+ * The estimate at sample rate fs: freq[] (Hz) and psd[] of nbins values.
+ * -1 with a message when no whole segment was fed.  May be called once.
+ */
+int rail_welch_result(rail_welch *w, double fs, double *freq, double *psd);
+/* Equivalent noise bandwidth fs * sum(w^2) / sum(w)^2, in Hz. */
+double rail_welch_enbw(const rail_welch *w, double fs);
+/*
+ * Equivalent degrees of freedom of the estimate (Percival and Walden 1993,
+ * Eq. 292b, for overlapped windowed segments; times (ln 2)^2 for the
+ * median), for the segments fed so far.
+ */
+double rail_welch_dof(const rail_welch *w);
+/*
+ * Chi-square interval of probability p around psd[] (nbins values) with
+ * rail_welch_dof() degrees of freedom (half of them at the unpaired DC and
+ * Nyquist bins): lo = nu psd / q(1 - a/2), hi = nu psd / q(a/2).
+ */
+int rail_welch_interval(const rail_welch *w, double p, const double *psd,
+    double *lo, double *hi);
+
+/* The EDOF formula alone, for a window of nperseg points. */
+double rail_welch_edof(const double *win, size_t nperseg, size_t noverlap,
+    size_t nseg);
+/* scipy's median bias: the median of n chi2(2)/2 periodograms over the mean. */
+double rail_median_bias(size_t n);
+
+/* Regularized lower incomplete gamma P(a, x). */
+double rail_gamma_p(double a, double x);
+/* Quantile of the chi-square distribution with nu > 0 degrees of freedom. */
+double rail_chi2_quantile(double p, double nu);
+
+#endif
