@@ -1,14 +1,490 @@
-/* railmatch: placeholder until its issue lands. */
+/*
+ * railmatch: pair the peaks of each peaks block with the interference
+ * frequencies the model predicts for the train's wheel spacings (SPEC §5);
+ * --summary adds one campaign block.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "match.h"
+#include "model.h"
+#include "quantity.h"
+#include "store.h"
+#include "stream.h"
+
+static const char usage_text[] =
+    "usage: railmatch [-hV] [-b lo:hi] [-o store] [-s speed] [-t tol]\n"
+    "                 [--max-spacing L] [--min-eta E] [--no-store]\n"
+    "                 [--set name=value ...] [--spacing L ...] [--summary]\n"
+    "                 [--track file] [--train file|preset] [--vehicle file]\n"
+    "                 [file ...]\n"
+    "  -b, --band LO:HI        band of the predictions (default: the peaks')\n"
+    "  -o, --store STORE       store the matches (and summary) into STORE\n"
+    "  -s, --speed V           train speed (default: the stream's speed_mps\n"
+    "                          or speed)\n"
+    "  -t, --tolerance T       HZ or PCT% (default: max(2 bins, 3%))\n"
+    "      --max-spacing L     longest spacing of the train used (default 20m)\n"
+    "      --min-eta E         smallest |eta_r| predicted (default 0.3)\n"
+    "      --no-store          do not store, even when the stream names a store\n"
+    "      --set NAME=VALUE    override a model parameter (repeatable)\n"
+    "      --spacing L         a wheel spacing instead of a train (repeatable)\n"
+    "      --summary           add a campaign summary block at the end\n"
+    "      --track FILE        track parameters (default: Table 1)\n"
+    "      --train FILE|PRESET axle layout (default: train-metro3)\n"
+    "      --vehicle FILE      vehicle parameters (default: Table 2)\n"
+    "  -h, --help              this help\n"
+    "  -V, --version           the version\n";
+
+static struct {
+	double speed;			/* 0: from the stream */
+	double band_lo, band_hi;	/* both 0: from the stream */
+	rail_tolerance tol;
+	double min_eta;
+	double max_spacing;
+	double *spacing;
+	size_t nspacing;
+	const char *train;
+	int summary;
+	int no_store;
+	char *store;
+	rail_params params;
+} opt;
+
+/* The predictions of the last block, reused while speed, band and df stay
+ * the same (they do across a campaign at one speed). */
+static struct {
+	double speed, lo, hi, df;
+	rail_prediction *pred;
+	size_t n;
+	int valid;
+} cache;
+
+static rail_campaign *campaign;
+
+static char *
+absolute(const char *path)
+{
+	char cwd[PATH_MAX], *s;
+	size_t n;
+
+	if (path[0] == '/' || getcwd(cwd, sizeof cwd) == NULL)
+		return rail_strdup(path);
+	n = strlen(cwd) + strlen(path) + 2;
+	if ((s = rail_malloc(n)) != NULL)
+		snprintf(s, n, "%s/%s", cwd, path);
+	return s;
+}
+
+static int
+block_speed(const rail_block *b, double *v)
+{
+	const char *s;
+
+	if (opt.speed > 0) {
+		*v = opt.speed;
+		return 0;
+	}
+	if ((s = rail_block_get(b, "speed_mps")) != NULL) {
+		if (rail_parse_double(s, v) < 0 || !(*v > 0) || !isfinite(*v))
+			return rail_fail("speed_mps '%s' is not a positive number",
+			    s);
+		return 0;
+	}
+	if ((s = rail_block_get(b, "speed")) != NULL) {
+		if (rail_quantity_parse(s, "m/s", v) < 0)
+			return rail_fail("speed: %s", rail_error());
+		if (!(*v > 0))
+			return rail_fail("speed '%s' is not positive", s);
+		return 0;
+	}
+	return rail_fail("no speed: give --speed, or set it upstream "
+	    "(railwelch --meta speed=60km/h)");
+}
+
+/* The bin spacing of the PSD the peaks came from; 0 when unknown (the
+ * default tolerance is then 3 % alone). */
+static double
+block_df(const rail_block *b)
+{
+	double df, fs, nfft;
+
+	if (rail_block_get_double(b, "df_hz", &df) == 0 && df > 0)
+		return df;
+	if (rail_block_get_double(b, "fs_hz", &fs) == 0 &&
+	    rail_block_get_double(b, "nfft", &nfft) == 0 && fs > 0 && nfft > 0)
+		return fs / nfft;
+	rail_error_clear();
+	return 0;
+}
+
+static int
+block_band(const rail_block *b, double *lo, double *hi)
+{
+	if (opt.band_hi > 0) {
+		*lo = opt.band_lo;
+		*hi = opt.band_hi;
+		return 0;
+	}
+	if (rail_block_get_double(b, "band_lo_hz", lo) < 0 ||
+	    rail_block_get_double(b, "band_hi_hz", hi) < 0)
+		return rail_fail("%s; give --band", rail_error());
+	if (!(*lo < *hi) || !(*lo >= 0))
+		return rail_fail("band %g:%g Hz in the metadata is empty", *lo,
+		    *hi);
+	return 0;
+}
+
+static int
+predictions(double speed, double lo, double hi, double df)
+{
+	if (cache.valid && cache.speed == speed && cache.lo == lo &&
+	    cache.hi == hi && cache.df == df)
+		return 0;
+	free(cache.pred);
+	cache.pred = NULL;
+	cache.valid = 0;
+	if (rail_match_predictions(&opt.params, speed, opt.spacing,
+	    opt.nspacing, lo, hi, &opt.tol, df, opt.min_eta, &cache.pred,
+	    &cache.n) < 0)
+		return -1;
+	cache.speed = speed;
+	cache.lo = lo;
+	cache.hi = hi;
+	cache.df = df;
+	cache.valid = 1;
+	return 0;
+}
+
+/* The model behind the predictions, in the metadata: the spacings and
+ * their source, the limits, and every parameter (SI). */
+static int
+describe(rail_block *b)
+{
+	char buf[8192], num[40];
+	size_t i, len = 0;
+	const char *name, *unit;
+	double v;
+
+	buf[0] = '\0';
+	for (i = 0; i < opt.nspacing && len + 48 < sizeof buf; i++)
+		len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%s",
+		    i ? "," : "", rail_format_double(num, sizeof num,
+		    opt.spacing[i]));
+	if (rail_block_set(b, "train", opt.train ? opt.train : "spacings") < 0 ||
+	    rail_block_set(b, "spacings_m", buf) < 0 ||
+	    rail_block_set_double(b, "max_spacing_m", opt.max_spacing) < 0 ||
+	    rail_block_set_double(b, "min_eta", opt.min_eta) < 0)
+		return -1;
+	for (i = 0; (name = rail_params_entry(&opt.params, i, &unit, &v)) !=
+	    NULL; i++) {
+		char key[64];
+
+		snprintf(key, sizeof key, "param_%s", name);
+		if (rail_block_set_double(b, key, v) < 0)
+			return -1;
+	}
+	return 0;
+}
+
+static int
+put(const char *name, rail_block *b, const char *what)
+{
+	const char *store = rail_block_get(b, "store");
+
+	if (opt.no_store || store == NULL || *store == '\0')
+		return 0;
+	if (rail_store_put_table(store, b) < 0) {
+		cli_warn(name, "record %s: storing the %s: %s",
+		    rail_block_record(b), what, rail_error());
+		return 1;
+	}
+	return 0;
+}
+
+static void
+write_block(rail_block *b)
+{
+	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
+		if (errno != EPIPE)
+			cli_warn("stdout", "%s", rail_error());
+		exit(CLI_EXIT_DATA);
+	}
+}
+
+static int
+one_block(const char *name, const rail_block *in)
+{
+	rail_block *out;
+	double speed, lo, hi, df;
+	int status = 0;
+
+	if (strcmp(rail_block_table(in), "peaks") != 0)
+		return rail_fail("table '%s' is not a peaks table",
+		    rail_block_table(in));
+	if (block_speed(in, &speed) < 0 || block_band(in, &lo, &hi) < 0)
+		return -1;
+	df = block_df(in);
+	if (predictions(speed, lo, hi, df) < 0)
+		return -1;
+	if ((out = rail_match_block(in, speed, cache.pred, cache.n, &opt.tol,
+	    df, NULL)) == NULL)
+		return -1;
+	if (describe(out) < 0 ||
+	    (opt.store != NULL && rail_block_set(out, "store", opt.store) < 0)) {
+		rail_block_free(out);
+		return -1;
+	}
+	write_block(out);
+	status = put(name, out, "matches");
+	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
+	    cache.n, df) < 0) {
+		rail_block_free(out);
+		return -1;
+	}
+	rail_block_free(out);
+	return status;
+}
+
+static int
+process(const char *name, FILE *f)
+{
+	rail_reader *r;
+	rail_block *in;
+	int rc, status = 0, s;
+
+	if ((r = rail_reader_new(f, name)) == NULL) {
+		cli_warn(name, "%s", rail_error());
+		return 1;
+	}
+	while ((rc = rail_reader_next(r, &in)) > 0) {
+		if ((s = one_block(name, in)) < 0) {
+			cli_warn(name, "record %s: %s", rail_block_record(in),
+			    rail_error());
+			status = 1;
+		} else if (s > 0)
+			status = 1;
+		rail_block_free(in);
+	}
+	if (rc < 0) {
+		fflush(stdout);
+		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
+		status = 1;
+	}
+	rail_reader_free(r);
+	return status;
+}
+
+enum {
+	OPT_MAX_SPACING = 256, OPT_MIN_ETA, OPT_NO_STORE, OPT_SET,
+	OPT_SPACING, OPT_SUMMARY, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE
+};
 
 int
 main(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
+	static const struct option longopts[] = {
+		{ "band", required_argument, NULL, 'b' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "max-spacing", required_argument, NULL, OPT_MAX_SPACING },
+		{ "min-eta", required_argument, NULL, OPT_MIN_ETA },
+		{ "no-store", no_argument, NULL, OPT_NO_STORE },
+		{ "set", required_argument, NULL, OPT_SET },
+		{ "spacing", required_argument, NULL, OPT_SPACING },
+		{ "speed", required_argument, NULL, 's' },
+		{ "store", required_argument, NULL, 'o' },
+		{ "summary", no_argument, NULL, OPT_SUMMARY },
+		{ "tolerance", required_argument, NULL, 't' },
+		{ "track", required_argument, NULL, OPT_TRACK },
+		{ "train", required_argument, NULL, OPT_TRAIN },
+		{ "vehicle", required_argument, NULL, OPT_VEHICLE },
+		{ "version", no_argument, NULL, 'V' },
+		{ NULL, 0, NULL, 0 }
+	};
+	const char *track = NULL, *vehicle = NULL;
+	char **sets = NULL;
+	size_t nsets = 0, i;
+	FILE *f;
+	int ch, status = 0;
+
 	cli_init("railmatch");
-	cli_warn(NULL, "not implemented yet");
-	return 1;
+	opt.min_eta = 0.3;
+	opt.max_spacing = 20;
+	if ((sets = rail_calloc((size_t)argc + 1, sizeof *sets)) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+	while ((ch = getopt_long(argc, argv, "b:ho:s:t:V", longopts, NULL)) !=
+	    -1) {
+		switch (ch) {
+		case 'b':
+			if (rail_band_parse(optarg, "Hz", &opt.band_lo,
+			    &opt.band_hi) < 0)
+				cli_usage_error("--band: %s", rail_error());
+			if (opt.band_lo < 0)
+				cli_usage_error("--band: %s: negative frequency",
+				    optarg);
+			break;
+		case 'h':
+			fputs(usage_text, stdout);
+			return cli_finish(CLI_EXIT_OK);
+		case 'o':
+			free(opt.store);
+			if ((opt.store = absolute(optarg)) == NULL) {
+				cli_warn(NULL, "%s", rail_error());
+				return CLI_EXIT_DATA;
+			}
+			break;
+		case 's':
+			opt.speed = cli_quantity("--speed", optarg, "m/s");
+			if (!(opt.speed > 0))
+				cli_usage_error("--speed: %s is not positive",
+				    optarg);
+			break;
+		case 't':
+			if (rail_tolerance_parse(optarg, &opt.tol) < 0)
+				cli_usage_error("--tolerance: %s", rail_error());
+			break;
+		case 'V':
+			cli_version();
+		case OPT_MAX_SPACING:
+			opt.max_spacing = cli_quantity("--max-spacing", optarg,
+			    "m");
+			if (!(opt.max_spacing > 0))
+				cli_usage_error("--max-spacing: %s is not "
+				    "positive", optarg);
+			break;
+		case OPT_MIN_ETA:
+			opt.min_eta = cli_quantity("--min-eta", optarg, "1");
+			if (!(opt.min_eta >= 0 && opt.min_eta < 1))
+				cli_usage_error("--min-eta: %s is not in [0, 1)",
+				    optarg);
+			break;
+		case OPT_NO_STORE:
+			opt.no_store = 1;
+			break;
+		case OPT_SET:
+			sets[nsets++] = optarg;
+			break;
+		case OPT_SPACING: {
+			double *v, *q;
+			size_t n, j;
+
+			if (rail_list_parse(optarg, "m", &v, &n) < 0)
+				cli_usage_error("--spacing: %s", rail_error());
+			for (j = 0; j < n; j++)
+				if (!(v[j] > 0))
+					cli_usage_error("--spacing: %s: spacings "
+					    "must be positive", optarg);
+			if ((q = rail_realloc(opt.spacing, (opt.nspacing + n) *
+			    sizeof *q)) == NULL) {
+				cli_warn(NULL, "%s", rail_error());
+				return CLI_EXIT_DATA;
+			}
+			opt.spacing = q;
+			memcpy(opt.spacing + opt.nspacing, v, n * sizeof *v);
+			opt.nspacing += n;
+			free(v);
+			break;
+		}
+		case OPT_SUMMARY:
+			opt.summary = 1;
+			break;
+		case OPT_TRACK:
+			track = optarg;
+			break;
+		case OPT_TRAIN:
+			opt.train = optarg;
+			break;
+		case OPT_VEHICLE:
+			vehicle = optarg;
+			break;
+		default:
+			fprintf(stderr, "Try '%s --help' for more information.\n",
+			    cli_progname);
+			return CLI_EXIT_USAGE;
+		}
+	}
+	argc -= optind;
+	argv += optind;
+	if (opt.no_store && opt.store != NULL)
+		cli_usage_error("--store and --no-store exclude each other");
+	if (opt.nspacing > 0 && opt.train != NULL)
+		cli_usage_error("--spacing and --train exclude each other");
+
+	/* The model: defaults, files, then the overrides. */
+	if (rail_params_default(&opt.params) < 0 ||
+	    (track != NULL && rail_params_load(&opt.params, track) < 0) ||
+	    (vehicle != NULL && rail_params_load(&opt.params, vehicle) < 0)) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+	for (i = 0; i < nsets; i++)
+		if (rail_params_set(&opt.params, sets[i]) < 0)
+			cli_usage_error("--set: %s", rail_error());
+	free(sets);
+	if (rail_params_check(&opt.params) < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+	if (opt.nspacing == 0) {
+		rail_layout l;
+
+		if (opt.train == NULL)
+			opt.train = "train-metro3";
+		if (rail_layout_load(&l, opt.train) < 0 ||
+		    rail_layout_spacings(&l, opt.max_spacing, &opt.spacing,
+		    &opt.nspacing) < 0) {
+			cli_warn(opt.train, "%s", rail_error());
+			rail_layout_free(&l);
+			return CLI_EXIT_DATA;
+		}
+		rail_layout_free(&l);
+		if (opt.nspacing == 0) {
+			cli_warn(opt.train, "no wheel spacing up to %g m",
+			    opt.max_spacing);
+			return CLI_EXIT_DATA;
+		}
+	}
+	if (opt.summary && (campaign = rail_campaign_new(&opt.tol)) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+
+	if (argc == 0)
+		status |= process("-", stdin);
+	for (i = 0; i < (size_t)argc; i++) {
+		if ((f = cli_open(argv[i])) == NULL) {
+			cli_warn(argv[i], "%s", rail_error());
+			status = 1;
+			continue;
+		}
+		status |= process(argv[i], f);
+		cli_close(f);
+	}
+	if (campaign != NULL) {
+		rail_block *s = rail_campaign_summary(campaign);
+
+		if (s == NULL) {
+			cli_warn(NULL, "summary: %s", rail_error());
+			status = 1;
+		} else {
+			if (opt.store != NULL)
+				rail_block_set(s, "store", opt.store);
+			write_block(s);
+			status |= put("summary", s, "summary");
+			rail_block_free(s);
+		}
+		rail_campaign_free(campaign);
+	}
+	free(cache.pred);
+	free(opt.spacing);
+	free(opt.store);
+	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
 }
