@@ -1,33 +1,2389 @@
-/* store.c: placeholder until the store issue lands (same signatures). */
+/*
+ * store.c: the HDF5 survey store (SPEC §6; the layout is in rail-store(5)).
+ *
+ * STORE is a small HDF5 index: its /records tree holds one external link
+ * per record, to the root group of a record file STORE.d/NAME.h5.  HDF5
+ * does not survive a crash in the middle of an in-place edit, so nothing
+ * that a reader can see is ever edited: a record file is written whole under
+ * a temporary name, flushed to disk and renamed over its final name; the
+ * index is copied, the copy edited, flushed and renamed, and only when the
+ * set of records changes.  rename(2) is atomic, so a reader (or the next
+ * writer after a SIGKILL) finds the old file or the new one, never a mix.
+ * Writers are serialised by flock(2) on STORE.d/.lock, which the kernel
+ * releases when its holder dies: no stale lock, and one lock, so no
+ * deadlock.  Readers take no lock.
+ */
 #include "store.h"
+
+#include <sys/file.h>
+#include <sys/stat.h>
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+
+#include "rail_config.h"
+#include "sha256.h"
+
+#define CONVENTIONS "rail-store 1"
+#define CHUNK_MIN 256		/* datasets this long are chunked + deflated */
+#define CHUNK_MAX 65536
+
+enum { ST_ABSENT, ST_INDEX, ST_PACKED };
+enum { NAME_FREE, NAME_RECORD, NAME_BLOCKED };
+
+struct spath {
+	const char *name;	/* as given, for messages */
+	char *abs;		/* absolute path of the index file */
+	char *top;		/* the folder that holds it */
+	char *base;		/* its file name */
+	char *dir;		/* abs + ".d": the record files */
+	char *tmp;		/* dir + "/.tmp": files being written */
+};
+
+struct strv {
+	char **v;
+	size_t n, cap;
+};
+
+/* A record in memory: its attributes and its tables. */
+struct rec {
+	rail_block *meta;	/* table "record", metadata only */
+	rail_block **tab;	/* each with the attributes of its own group */
+	size_t ntab;
+};
+
+struct wctx {
+	struct spath sp;
+	int lockfd;
+	hid_t fid;		/* the index, read-only */
+	unsigned long seq;	/* temporary names */
+	struct strv pending;	/* names given in this call, not yet indexed */
+	struct strv pendtarget;
+};
+
+/* Record-level attributes (SPEC §6), in the order they are written. */
+static const char *const reckeys[] = {
+	"source", "source_path", "source_sha256", "channel", "fs_hz",
+	"n_samples", "start_s", "end_s", "speed_mps", NULL
+};
+/* Always numbers (doubles), whatever the digits look like. */
+static const char *const dblkeys[] = {
+	"fs_hz", "start_s", "end_s", "scale", "enbw_hz", "dof", "confidence",
+	"speed_mps", "band_lo_hz", "band_hi_hz", "min_prominence_db",
+	"df_hz", "tolerance", NULL
+};
+/* Always strings (a file may be called "2024"). */
+static const char *const strkeys[] = {
+	"source", "source_path", "source_sha256", "unit", "window",
+	"detrend", "scaling", "average", "interpolation", "created", NULL
+};
+
+static int
+inlist(const char *const *l, const char *s)
+{
+	for (; *l != NULL; l++)
+		if (strcmp(*l, s) == 0)
+			return 1;
+	return 0;
+}
+
+static char *
+strfmt(const char *fmt, ...) RAIL_PRINTF(1, 2);
+
+static char *
+strfmt(const char *fmt, ...)
+{
+	va_list ap;
+	int n;
+	char *s;
+
+	va_start(ap, fmt);
+	n = vsnprintf(NULL, 0, fmt, ap);
+	va_end(ap);
+	if (n < 0 || (s = rail_malloc((size_t)n + 1)) == NULL)
+		return NULL;
+	va_start(ap, fmt);
+	vsnprintf(s, (size_t)n + 1, fmt, ap);
+	va_end(ap);
+	return s;
+}
+
+static int
+strv_add(struct strv *sv, const char *s)
+{
+	char **nv;
+
+	if (sv->n == sv->cap) {
+		size_t cap = sv->cap ? 2 * sv->cap : 16;
+
+		if ((nv = rail_realloc(sv->v, cap * sizeof *nv)) == NULL)
+			return -1;
+		sv->v = nv;
+		sv->cap = cap;
+	}
+	if ((sv->v[sv->n] = rail_strdup(s)) == NULL)
+		return -1;
+	sv->n++;
+	return 0;
+}
+
+static void
+strv_free(struct strv *sv)
+{
+	size_t i;
+
+	for (i = 0; i < sv->n; i++)
+		free(sv->v[i]);
+	free(sv->v);
+	memset(sv, 0, sizeof *sv);
+}
+
+static int
+strv_has(const struct strv *sv, const char *s)
+{
+	size_t i;
+
+	for (i = 0; i < sv->n; i++)
+		if (strcmp(sv->v[i], s) == 0)
+			return 1;
+	return 0;
+}
+
+static int
+cmpstr(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* HDF5 prints its error stack by default; the library never prints. */
+static void
+h5_quiet(void)
+{
+	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+/*
+ * File access: our own locking replaces HDF5's (which fails on file systems
+ * without flock and would not protect a rename-based design anyway); the
+ * v1.8 file format keeps the files readable by MATLAB and older tools.
+ */
+static hid_t
+fapl_new(int writing)
+{
+	hid_t p = H5Pcreate(H5P_FILE_ACCESS);
+
+	if (p < 0)
+		return -1;
+	H5Pset_fclose_degree(p, H5F_CLOSE_STRONG);
+	H5Pset_file_locking(p, 0, 1);
+	if (writing)
+		H5Pset_libver_bounds(p, H5F_LIBVER_V18, H5F_LIBVER_V18);
+	return p;
+}
+
+static hid_t
+h5open(const char *path, int rdwr)
+{
+	hid_t p = fapl_new(rdwr), f;
+
+	f = H5Fopen(path, rdwr ? H5F_ACC_RDWR : H5F_ACC_RDONLY, p);
+	H5Pclose(p);
+	return f;
+}
+
+/* Groups that remember the order of their links and attributes. */
+static hid_t
+gcpl_new(void)
+{
+	hid_t p = H5Pcreate(H5P_GROUP_CREATE);
+
+	H5Pset_link_creation_order(p, H5P_CRT_ORDER_TRACKED |
+	    H5P_CRT_ORDER_INDEXED);
+	H5Pset_attr_creation_order(p, H5P_CRT_ORDER_TRACKED |
+	    H5P_CRT_ORDER_INDEXED);
+	return p;
+}
+
+static hid_t
+h5create(const char *path)
+{
+	hid_t fc = H5Pcreate(H5P_FILE_CREATE), fa = fapl_new(1), f;
+
+	H5Pset_link_creation_order(fc, H5P_CRT_ORDER_TRACKED |
+	    H5P_CRT_ORDER_INDEXED);
+	H5Pset_attr_creation_order(fc, H5P_CRT_ORDER_TRACKED |
+	    H5P_CRT_ORDER_INDEXED);
+	f = H5Fcreate(path, H5F_ACC_TRUNC, fc, fa);
+	H5Pclose(fc);
+	H5Pclose(fa);
+	return f;
+}
+
+static hid_t
+lcpl_new(int intermediate)
+{
+	hid_t p = H5Pcreate(H5P_LINK_CREATE);
+
+	H5Pset_char_encoding(p, H5T_CSET_UTF8);
+	if (intermediate)
+		H5Pset_create_intermediate_group(p, 1);
+	return p;
+}
+
+/* ---------------------------------------------------------------- paths */
+
+static void
+sp_free(struct spath *sp)
+{
+	free(sp->abs);
+	free(sp->top);
+	free(sp->base);
+	free(sp->dir);
+	free(sp->tmp);
+	memset(sp, 0, sizeof *sp);
+}
+
+static int
+sp_init(struct spath *sp, const char *store)
+{
+	const char *slash;
+	char *d, *top;
+
+	memset(sp, 0, sizeof *sp);
+	sp->name = store;
+	if (store == NULL || *store == '\0')
+		return rail_fail("empty store name");
+	slash = strrchr(store, '/');
+	if (slash != NULL && slash[1] == '\0')
+		return rail_fail("%s: a store is a file, not a folder", store);
+	if (slash == NULL)
+		d = rail_strdup(".");
+	else if (slash == store)
+		d = rail_strdup("/");
+	else {
+		d = rail_malloc((size_t)(slash - store) + 1);
+		if (d != NULL) {
+			memcpy(d, store, (size_t)(slash - store));
+			d[slash - store] = '\0';
+		}
+	}
+	if (d == NULL)
+		return -1;
+	top = realpath(d, NULL);
+	if (top == NULL) {
+		rail_fail("%s: %s: %s", store, d, strerror(errno));
+		free(d);
+		return -1;
+	}
+	free(d);
+	sp->top = top;
+	sp->base = rail_strdup(slash ? slash + 1 : store);
+	if (sp->base == NULL)
+		goto fail;
+	if (strcmp(sp->base, ".") == 0 || strcmp(sp->base, "..") == 0) {
+		rail_fail("%s: a store is a file, not a folder", store);
+		goto fail;
+	}
+	sp->abs = strfmt("%s%s%s", top, strcmp(top, "/") ? "/" : "",
+	    sp->base);
+	if (sp->abs == NULL || (sp->dir = strfmt("%s.d", sp->abs)) == NULL ||
+	    (sp->tmp = strfmt("%s/.tmp", sp->dir)) == NULL)
+		goto fail;
+	return 0;
+fail:
+	sp_free(sp);
+	return -1;
+}
+
+/* Lexical clean-up of an absolute path: no ".", "..", or "//". */
+static char *
+path_clean(const char *in)
+{
+	char *out = rail_malloc(strlen(in) + 2);
+	size_t n = 0;
+	const char *p = in, *e;
+
+	if (out == NULL)
+		return NULL;
+	while (*p) {
+		while (*p == '/')
+			p++;
+		if (*p == '\0')
+			break;
+		e = strchr(p, '/');
+		if (e == NULL)
+			e = p + strlen(p);
+		if (e - p == 1 && p[0] == '.') {
+			/* nothing */
+		} else if (e - p == 2 && p[0] == '.' && p[1] == '.') {
+			while (n > 0 && out[n - 1] != '/')
+				n--;
+			if (n > 0)
+				n--;
+		} else {
+			out[n++] = '/';
+			memcpy(out + n, p, (size_t)(e - p));
+			n += (size_t)(e - p);
+		}
+		p = e;
+	}
+	if (n == 0)
+		out[n++] = '/';
+	out[n] = '\0';
+	return out;
+}
+
+/*
+ * The identity of a block's source: the canonical absolute path (realpath
+ * when the file exists, else the cleaned cwd-relative path), or "" when the
+ * block names no source.  A block may carry it as source_path already.
+ */
+static char *
+canonical_source(const rail_block *b)
+{
+	const char *s = rail_block_get(b, "source_path");
+	char *r, *j, cwd[PATH_MAX];
+
+	if (s != NULL && s[0] == '/')
+		return rail_strdup(s);
+	s = rail_block_get(b, "source");
+	if (s == NULL || *s == '\0')
+		return rail_strdup("");
+	if (strcmp(s, "-") == 0)
+		return rail_strdup("-");
+	if ((r = realpath(s, NULL)) != NULL) {
+		j = rail_strdup(r);
+		free(r);
+		return j;
+	}
+	if (s[0] == '/')
+		return path_clean(s);
+	if (getcwd(cwd, sizeof cwd) == NULL)
+		return rail_strdup(s);
+	if ((j = strfmt("%s/%s", cwd, s)) == NULL)
+		return NULL;
+	r = path_clean(j);
+	free(j);
+	return r;
+}
+
+/* Record names: components separated by '/', none empty, "." or "..". */
+static int
+valid_record(const char *name)
+{
+	const char *p = name, *e;
+
+	if (name == NULL || *name == '\0')
+		return 0;
+	for (;;) {
+		e = strchr(p, '/');
+		if (e == NULL)
+			e = p + strlen(p);
+		if (e == p || (e - p == 1 && p[0] == '.') ||
+		    (e - p == 2 && p[0] == '.' && p[1] == '.'))
+			return 0;
+		if (*e == '\0')
+			return 1;
+		p = e + 1;
+	}
+}
+
+/*
+ * The record file of a record, relative to STORE.d: one folder per leading
+ * component, bytes other than [A-Za-z0-9_+-] and inner dots escaped as %XX,
+ * so that any record name maps to one safe, distinct path.
+ */
+static char *
+record_relpath(const char *name)
+{
+	size_t n = strlen(name);
+	char *out = rail_malloc(3 * n + 4), *q = out;
+	const char *p;
+	int start = 1;
+
+	if (out == NULL)
+		return NULL;
+	for (p = name; *p; p++) {
+		unsigned char c = (unsigned char)*p;
+
+		if (c == '/') {
+			*q++ = '/';
+			start = 1;
+			continue;
+		}
+		if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+		    (c >= '0' && c <= '9') || c == '_' || c == '+' ||
+		    c == '-' || (c == '.' && !start))
+			*q++ = (char)c;
+		else {
+			sprintf(q, "%%%02X", c);
+			q += 3;
+		}
+		start = 0;
+	}
+	strcpy(q, ".h5");
+	return out;
+}
+
+static int
+mkdir_p(const char *path)
+{
+	char *p = rail_strdup(path), *s;
+
+	if (p == NULL)
+		return -1;
+	for (s = p + 1; ; s++) {
+		if (*s == '/' || *s == '\0') {
+			char c = *s;
+
+			*s = '\0';
+			if (mkdir(p, 0777) < 0 && errno != EEXIST) {
+				rail_fail("cannot create %s: %s", p,
+				    strerror(errno));
+				free(p);
+				return -1;
+			}
+			*s = c;
+			if (c == '\0')
+				break;
+		}
+	}
+	free(p);
+	return 0;
+}
+
+static int
+fsync_path(const char *path, int dir)
+{
+	int fd = open(path, O_RDONLY | (dir ? O_DIRECTORY : 0) | O_CLOEXEC);
+	int rc;
+
+	if (fd < 0)
+		return rail_fail("%s: %s", path, strerror(errno));
+	rc = fsync(fd);
+	/* Some file systems refuse fsync on folders; the rename still holds. */
+	if (rc < 0 && !(dir && (errno == EINVAL || errno == EBADF))) {
+		rail_fail("%s: fsync: %s", path, strerror(errno));
+		close(fd);
+		return -1;
+	}
+	close(fd);
+	return 0;
+}
+
+static char *
+dirname_of(const char *path)
+{
+	const char *s = strrchr(path, '/');
+	char *d;
+
+	if (s == NULL)
+		return rail_strdup(".");
+	if (s == path)
+		return rail_strdup("/");
+	if ((d = rail_malloc((size_t)(s - path) + 1)) == NULL)
+		return NULL;
+	memcpy(d, path, (size_t)(s - path));
+	d[s - path] = '\0';
+	return d;
+}
+
+/* Flush a finished temporary file and rename it over its final name. */
+static int
+commit_file(const char *tmp, const char *final)
+{
+	char *d;
+	int rc;
+
+	if (fsync_path(tmp, 0) < 0)
+		return -1;
+	if (rename(tmp, final) < 0)
+		return rail_fail("cannot rename %s to %s: %s", tmp, final,
+		    strerror(errno));
+	if ((d = dirname_of(final)) == NULL)
+		return -1;
+	rc = fsync_path(d, 1);
+	free(d);
+	return rc;
+}
+
+static int
+copy_file(const char *from, const char *to)
+{
+	char buf[1 << 16];
+	int in, out;
+	ssize_t n;
+
+	if ((in = open(from, O_RDONLY | O_CLOEXEC)) < 0)
+		return rail_fail("%s: %s", from, strerror(errno));
+	out = open(to, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+	if (out < 0) {
+		rail_fail("%s: %s", to, strerror(errno));
+		close(in);
+		return -1;
+	}
+	while ((n = read(in, buf, sizeof buf)) != 0) {
+		char *p = buf;
+
+		if (n < 0) {
+			if (errno == EINTR)
+				continue;
+			goto ioerr;
+		}
+		while (n > 0) {
+			ssize_t w = write(out, p, (size_t)n);
+
+			if (w < 0) {
+				if (errno == EINTR)
+					continue;
+				goto ioerr;
+			}
+			p += w;
+			n -= w;
+		}
+	}
+	close(in);
+	if (close(out) < 0)
+		return rail_fail("%s: %s", to, strerror(errno));
+	return 0;
+ioerr:
+	rail_fail("copying %s: %s", from, strerror(errno));
+	close(in);
+	close(out);
+	return -1;
+}
+
+static void
+utc_now(char buf[32])
+{
+	time_t t = time(NULL);
+	struct tm tm;
+
+	gmtime_r(&t, &tm);
+	strftime(buf, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+/* ----------------------------------------------------------- attributes */
+
+/* The shortest %g form that reads back to the same double. */
+static void
+fmt_shortest(char *buf, size_t size, double v)
+{
+	int prec;
+
+	if (!isfinite(v)) {
+		rail_format_double(buf, size, v);
+		return;
+	}
+	for (prec = 15; prec <= 17; prec++) {
+		snprintf(buf, size, "%.*g", prec, v);
+		if (strtod(buf, NULL) == v)
+			return;
+	}
+}
+
+enum { K_STR, K_INT, K_DBL };
+
+/*
+ * How a metadata value is stored: numbers as HDF5 numbers when nothing is
+ * lost (the value reads back as the same text, or the key is one that the
+ * vocabulary defines as a number), everything else as a string.
+ */
+static int
+value_kind(const char *key, const char *val, long long *ll, double *d)
+{
+	char buf[64];
+	const char *p = val;
+
+	if (inlist(strkeys, key))
+		return K_STR;
+	if (!inlist(dblkeys, key)) {
+		if (*p == '-')
+			p++;
+		if (*p != '\0' && strspn(p, "0123456789") == strlen(p) &&
+		    strlen(p) <= 18 && (p[0] != '0' || p[1] == '\0') &&
+		    strcmp(val, "-0") != 0) {
+			*ll = strtoll(val, NULL, 10);
+			return K_INT;
+		}
+	}
+	if (rail_parse_double(val, d) < 0)
+		return K_STR;
+	if (inlist(dblkeys, key))
+		return K_DBL;
+	fmt_shortest(buf, sizeof buf, *d);
+	if (strcmp(buf, val) == 0)
+		return K_DBL;
+	rail_format_double(buf, sizeof buf, *d);
+	if (strcmp(buf, val) == 0)
+		return K_DBL;
+	return K_STR;
+}
+
+static hid_t
+vlen_utf8(void)
+{
+	hid_t t = H5Tcopy(H5T_C_S1);
+
+	H5Tset_size(t, H5T_VARIABLE);
+	H5Tset_cset(t, H5T_CSET_UTF8);
+	return t;
+}
+
+/* A scalar, variable-length UTF-8 string attribute. */
+static int
+attr_put_string(hid_t loc, const char *key, const char *val)
+{
+	hid_t t = vlen_utf8(), s = H5Screate(H5S_SCALAR), a;
+	int rc = -1;
+
+	a = H5Acreate2(loc, key, t, s, H5P_DEFAULT, H5P_DEFAULT);
+	if (a >= 0) {
+		rc = H5Awrite(a, t, &val) < 0 ? -1 : 0;
+		H5Aclose(a);
+	}
+	H5Tclose(t);
+	H5Sclose(s);
+	if (rc < 0)
+		return rail_fail("cannot write attribute %s", key);
+	return 0;
+}
+
+static int
+attr_put(hid_t loc, const char *key, const char *val)
+{
+	long long ll;
+	double d;
+	hid_t s, a;
+	int rc = -1, k = value_kind(key, val, &ll, &d);
+
+	if (k == K_STR)
+		return attr_put_string(loc, key, val);
+	s = H5Screate(H5S_SCALAR);
+	if (k == K_INT) {
+		a = H5Acreate2(loc, key, H5T_STD_I64LE, s, H5P_DEFAULT,
+		    H5P_DEFAULT);
+		if (a >= 0)
+			rc = H5Awrite(a, H5T_NATIVE_LLONG, &ll);
+	} else {
+		a = H5Acreate2(loc, key, H5T_IEEE_F64LE, s, H5P_DEFAULT,
+		    H5P_DEFAULT);
+		if (a >= 0)
+			rc = H5Awrite(a, H5T_NATIVE_DOUBLE, &d);
+	}
+	if (a >= 0)
+		H5Aclose(a);
+	H5Sclose(s);
+	if (rc < 0)
+		return rail_fail("cannot write attribute %s", key);
+	return 0;
+}
+
+/* An attribute as text (strings, integers, floats); NULL if another type. */
+static char *
+attr_text(hid_t a)
+{
+	hid_t t = H5Aget_type(a), s = H5Aget_space(a), mt;
+	H5T_class_t c = H5Tget_class(t);
+	char *out = NULL, buf[64];
+
+	if (H5Sget_simple_extent_npoints(s) != 1)
+		goto done;
+	if (c == H5T_STRING && H5Tis_variable_str(t) > 0) {
+		char *p = NULL;
+
+		mt = vlen_utf8();
+		H5Tset_cset(mt, H5Tget_cset(t));
+		if (H5Aread(a, mt, &p) >= 0) {
+			out = rail_strdup(p ? p : "");
+			H5free_memory(p);
+		}
+		H5Tclose(mt);
+	} else if (c == H5T_STRING) {
+		size_t n = H5Tget_size(t);
+
+		if ((out = rail_calloc(1, n + 1)) != NULL &&
+		    H5Aread(a, t, out) < 0) {
+			free(out);
+			out = NULL;
+		}
+		if (out != NULL)
+			while (n > 0 && (out[n - 1] == ' ' ||
+			    out[n - 1] == '\0'))
+				out[--n] = '\0';
+	} else if (c == H5T_INTEGER) {
+		long long v;
+
+		if (H5Aread(a, H5T_NATIVE_LLONG, &v) >= 0) {
+			snprintf(buf, sizeof buf, "%lld", v);
+			out = rail_strdup(buf);
+		}
+	} else if (c == H5T_FLOAT) {
+		double v;
+
+		if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0) {
+			fmt_shortest(buf, sizeof buf, v);
+			out = rail_strdup(buf);
+		}
+	}
+done:
+	H5Tclose(t);
+	H5Sclose(s);
+	return out;
+}
+
+static char *
+attr_get(hid_t loc, const char *name)
+{
+	hid_t a;
+	char *s;
+
+	if (H5Aexists(loc, name) <= 0)
+		return NULL;
+	if ((a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
+		return NULL;
+	s = attr_text(a);
+	H5Aclose(a);
+	return s;
+}
+
+struct attrs_ctx {
+	rail_block *b;
+	int failed;
+};
+
+static herr_t
+attrs_cb(hid_t loc, const char *name, const H5A_info_t *info, void *data)
+{
+	struct attrs_ctx *c = data;
+	hid_t a;
+	char *v;
+
+	(void)info;
+	if ((a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
+		return 0;
+	v = attr_text(a);
+	H5Aclose(a);
+	/* Attributes that cannot be stream metadata are left out. */
+	if (v != NULL && rail_block_set(c->b, name, v) < 0)
+		rail_error_clear();
+	free(v);
+	return 0;
+}
+
+/* Every attribute of loc as metadata of b, in creation order if known. */
+static int
+attrs_read(hid_t loc, rail_block *b)
+{
+	struct attrs_ctx c = { b, 0 };
+	hsize_t idx = 0;
+
+	if (H5Aiterate2(loc, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, attrs_cb,
+	    &c) < 0) {
+		idx = 0;
+		if (H5Aiterate2(loc, H5_INDEX_NAME, H5_ITER_INC, &idx,
+		    attrs_cb, &c) < 0)
+			return rail_fail("cannot read the attributes");
+	}
+	return 0;
+}
+
+static int
+attrs_write(hid_t loc, const rail_block *b)
+{
+	size_t i;
+
+	for (i = 0; i < rail_block_nmeta(b); i++)
+		if (attr_put(loc, rail_block_meta_key(b, i),
+		    rail_block_meta_value(b, i)) < 0)
+			return -1;
+	return 0;
+}
+
+/* ------------------------------------------------------- links, groups */
+
+static herr_t
+names_cb(hid_t g, const char *name, const H5L_info_t *info, void *data)
+{
+	(void)g;
+	(void)info;
+	return strv_add(data, name) < 0 ? -1 : 0;
+}
+
+/* The link names of a group, in creation order when it is tracked. */
+static int
+link_names(hid_t g, struct strv *sv, int byname)
+{
+	hsize_t idx = 0;
+
+	if (!byname && H5Literate(g, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx,
+	    names_cb, sv) >= 0)
+		return 0;
+	strv_free(sv);
+	idx = 0;
+	if (H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, names_cb, sv) < 0)
+		return rail_fail("cannot list a group");
+	return 0;
+}
+
+/* H5I_GROUP, H5I_DATASET, ... of a hard link's object; -1 if none. */
+static int
+object_type(hid_t loc, const char *name)
+{
+	hid_t o = H5Oopen(loc, name, H5P_DEFAULT);
+	int t;
+
+	if (o < 0)
+		return -1;
+	t = (int)H5Iget_type(o);
+	H5Oclose(o);
+	return t;
+}
+
+/* ------------------------------------------------------------- records */
+
+static void
+rec_free(struct rec *r)
+{
+	size_t i;
+
+	if (r == NULL)
+		return;
+	rail_block_free(r->meta);
+	for (i = 0; i < r->ntab; i++)
+		rail_block_free(r->tab[i]);
+	free(r->tab);
+	free(r);
+}
+
+static long
+rec_find(const struct rec *r, const char *table)
+{
+	size_t i;
+
+	for (i = 0; i < r->ntab; i++)
+		if (strcmp(rail_block_table(r->tab[i]), table) == 0)
+			return (long)i;
+	return -1;
+}
+
+/* Take t into r, replacing a table of the same name. */
+static int
+rec_set_table(struct rec *r, rail_block *t)
+{
+	long i = rec_find(r, rail_block_table(t));
+	rail_block **nt;
+
+	if (i >= 0) {
+		rail_block_free(r->tab[i]);
+		r->tab[i] = t;
+		return 0;
+	}
+	if ((nt = rail_realloc(r->tab, (r->ntab + 1) * sizeof *nt)) == NULL) {
+		rail_block_free(t);
+		return -1;
+	}
+	r->tab = nt;
+	r->tab[r->ntab++] = t;
+	return 0;
+}
+
+static int
+copy_columns(rail_block *dst, const rail_block *src)
+{
+	size_t j, n = rail_block_nrows(src);
+
+	for (j = 0; j < rail_block_ncols(src); j++)
+		if (rail_block_add_column(dst, rail_block_column_name(src, j),
+		    rail_block_column_unit(src, j)) < 0)
+			return -1;
+	if (n == 0)
+		return 0;
+	for (j = 0; j < rail_block_ncols(src); j++)
+		if (rail_block_set_column(dst, j, rail_block_column(src, j),
+		    n) < 0)
+			return -1;
+	return 0;
+}
+
+/* A new record's attributes, from the metadata of its first block. */
+static struct rec *
+rec_from_block(const rail_block *b, const char *name, const char *canon)
+{
+	struct rec *r = rail_calloc(1, sizeof *r);
+	const char *v;
+	char now[32], hex[65];
+	size_t i;
+	struct stat st;
+
+	if (r == NULL || (r->meta = rail_block_new("record", name)) == NULL)
+		goto fail;
+	for (i = 0; reckeys[i] != NULL; i++) {
+		const char *k = reckeys[i];
+
+		if (strcmp(k, "source_path") == 0) {
+			if (*canon && rail_block_set(r->meta, k, canon) < 0)
+				goto fail;
+			continue;
+		}
+		v = rail_block_get(b, k);
+		if (v == NULL && strcmp(k, "source_sha256") == 0 &&
+		    canon[0] == '/' && stat(canon, &st) == 0 &&
+		    S_ISREG(st.st_mode) && rail_sha256_file(canon, hex) == 0)
+			v = hex;
+		if (v != NULL && rail_block_set(r->meta, k, v) < 0)
+			goto fail;
+	}
+	utc_now(now);
+	if (rail_block_set(r->meta, "created", now) < 0)
+		goto fail;
+	rail_error_clear();
+	return r;
+fail:
+	rec_free(r);
+	return NULL;
+}
+
+/*
+ * A block as a stored table: its metadata without what the record group
+ * already says (same key, same value), without "store" (where it was, not
+ * what it is) and "created" (the store's own).
+ */
+static rail_block *
+table_from_block(const rail_block *b, const rail_block *recmeta)
+{
+	rail_block *t = rail_block_new(rail_block_table(b),
+	    rail_block_record(recmeta));
+	size_t i;
+
+	if (t == NULL)
+		return NULL;
+	for (i = 0; i < rail_block_nmeta(b); i++) {
+		const char *k = rail_block_meta_key(b, i);
+		const char *v = rail_block_meta_value(b, i);
+		const char *rv = rail_block_get(recmeta, k);
+
+		if (strcmp(k, "store") == 0 || strcmp(k, "created") == 0)
+			continue;
+		if (rv != NULL && strcmp(rv, v) == 0)
+			continue;
+		if (rail_block_set(t, k, v) < 0)
+			goto fail;
+	}
+	if (copy_columns(t, b) < 0)
+		goto fail;
+	return t;
+fail:
+	rail_block_free(t);
+	return NULL;
+}
+
+static int
+valid_h5name(const char *s)
+{
+	return *s != '\0' && strchr(s, '/') == NULL && strcmp(s, ".") != 0;
+}
+
+static int
+write_table(hid_t loc, const rail_block *t)
+{
+	const char *tname = rail_block_table(t);
+	size_t j, nc = rail_block_ncols(t);
+	hsize_t n = rail_block_nrows(t);
+	hid_t gcpl = gcpl_new(), lcpl = lcpl_new(0), g, *ds;
+	long fj = -1;
+	int rc = -1;
+
+	if (!valid_h5name(tname)) {
+		H5Pclose(gcpl);
+		H5Pclose(lcpl);
+		return rail_fail("table name '%s' cannot be stored", tname);
+	}
+	g = H5Gcreate2(loc, tname, lcpl, gcpl, H5P_DEFAULT);
+	H5Pclose(gcpl);
+	if (g < 0) {
+		H5Pclose(lcpl);
+		return rail_fail("cannot create group %s", tname);
+	}
+	if ((ds = rail_calloc(nc ? nc : 1, sizeof *ds)) == NULL)
+		goto out;
+	for (j = 0; j < nc; j++)
+		ds[j] = -1;
+	if (attrs_write(g, t) < 0)
+		goto out;
+	for (j = 0; j < nc; j++) {
+		const char *cn = rail_block_column_name(t, j);
+		const char *u = rail_block_column_unit(t, j);
+		hid_t s, dcpl = H5Pcreate(H5P_DATASET_CREATE);
+
+		if (!valid_h5name(cn)) {
+			H5Pclose(dcpl);
+			rail_fail("column name '%s' cannot be stored", cn);
+			goto out;
+		}
+		if (n >= CHUNK_MIN) {
+			hsize_t ch = n < CHUNK_MAX ? n : CHUNK_MAX;
+
+			H5Pset_chunk(dcpl, 1, &ch);
+			H5Pset_shuffle(dcpl);
+			H5Pset_deflate(dcpl, 4);
+		}
+		s = H5Screate_simple(1, &n, NULL);
+		ds[j] = H5Dcreate2(g, cn, H5T_IEEE_F64LE, s, lcpl, dcpl,
+		    H5P_DEFAULT);
+		H5Sclose(s);
+		H5Pclose(dcpl);
+		if (ds[j] < 0) {
+			rail_fail("cannot create dataset %s/%s", tname, cn);
+			goto out;
+		}
+		if (n > 0 && H5Dwrite(ds[j], H5T_NATIVE_DOUBLE, H5S_ALL,
+		    H5S_ALL, H5P_DEFAULT, rail_block_column(t, j)) < 0) {
+			rail_fail("cannot write dataset %s/%s", tname, cn);
+			goto out;
+		}
+		if (attr_put_string(ds[j], "units",
+		    u != NULL && *u ? u : "1") < 0)
+			goto out;
+		if (strcmp(cn, "freq_hz") == 0 && fj < 0)
+			fj = (long)j;
+	}
+	/* The PSD's axis: freq_hz is a dimension scale of every column. */
+	if (strcmp(tname, "psd") == 0 && fj >= 0) {
+		if (H5DSset_scale(ds[fj], "freq_hz") < 0) {
+			rail_fail("cannot make %s/freq_hz a dimension scale",
+			    tname);
+			goto out;
+		}
+		for (j = 0; j < nc; j++)
+			if ((long)j != fj &&
+			    H5DSattach_scale(ds[j], ds[fj], 0) < 0) {
+				rail_fail("cannot attach freq_hz to %s/%s",
+				    tname, rail_block_column_name(t, j));
+				goto out;
+			}
+	}
+	rc = 0;
+out:
+	if (ds != NULL)
+		for (j = 0; j < nc; j++)
+			if (ds[j] >= 0)
+				H5Dclose(ds[j]);
+	free(ds);
+	H5Pclose(lcpl);
+	H5Gclose(g);
+	return rc;
+}
+
+static int
+write_rec(hid_t loc, const struct rec *r)
+{
+	size_t i;
+
+	if (attrs_write(loc, r->meta) < 0)
+		return -1;
+	for (i = 0; i < r->ntab; i++)
+		if (write_table(loc, r->tab[i]) < 0)
+			return -1;
+	return 0;
+}
+
+static int
+write_rec_file(const char *path, const struct rec *r)
+{
+	hid_t f = h5create(path);
+	int rc;
+
+	if (f < 0)
+		return rail_fail("cannot create %s", path);
+	rc = write_rec(f, r);
+	if (H5Fclose(f) < 0 && rc == 0)
+		rc = rail_fail("cannot write %s", path);
+	return rc;
+}
+
+static rail_block *
+read_table(hid_t g, const char *tname, const char *record)
+{
+	rail_block *b = NULL;
+	struct strv names = { 0 };
+	hid_t tg;
+	double **data = NULL;
+	char **units = NULL;
+	size_t *lens = NULL, i, nd = 0, n = 0;
+
+	if ((tg = H5Gopen2(g, tname, H5P_DEFAULT)) < 0) {
+		rail_fail("cannot open %s", tname);
+		return NULL;
+	}
+	if ((b = rail_block_new(tname, record)) == NULL ||
+	    attrs_read(tg, b) < 0 || link_names(tg, &names, 0) < 0)
+		goto fail;
+	data = rail_calloc(names.n + 1, sizeof *data);
+	units = rail_calloc(names.n + 1, sizeof *units);
+	lens = rail_calloc(names.n + 1, sizeof *lens);
+	if (data == NULL || units == NULL || lens == NULL)
+		goto fail;
+	for (i = 0; i < names.n; i++) {
+		hid_t d, s;
+		hssize_t np;
+
+		if (object_type(tg, names.v[i]) != H5I_DATASET)
+			continue;
+		if ((d = H5Dopen2(tg, names.v[i], H5P_DEFAULT)) < 0)
+			continue;
+		s = H5Dget_space(d);
+		np = H5Sget_simple_extent_npoints(s);
+		if (H5Sget_simple_extent_ndims(s) != 1 || np < 0) {
+			H5Sclose(s);
+			H5Dclose(d);
+			continue;
+		}
+		H5Sclose(s);
+		lens[i] = (size_t)np;
+		data[i] = rail_malloc(((size_t)np ? (size_t)np : 1) *
+		    sizeof(double));
+		if (data[i] == NULL || (np > 0 && H5Dread(d,
+		    H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+		    data[i]) < 0)) {
+			H5Dclose(d);
+			rail_fail("cannot read %s/%s", tname, names.v[i]);
+			goto fail;
+		}
+		units[i] = attr_get(d, "units");
+		H5Dclose(d);
+		if (nd > 0 && lens[i] != n) {
+			rail_fail("%s: columns of different lengths", tname);
+			goto fail;
+		}
+		n = lens[i];
+		nd++;
+		if (rail_block_add_column(b, names.v[i],
+		    units[i] ? units[i] : "") < 0)
+			goto fail;
+	}
+	if (n > 0) {
+		size_t j = 0;
+
+		for (i = 0; i < names.n; i++)
+			if (data[i] != NULL &&
+			    rail_block_set_column(b, j++, data[i], n) < 0)
+				goto fail;
+	}
+	goto done;
+fail:
+	rail_block_free(b);
+	b = NULL;
+done:
+	for (i = 0; i < names.n; i++) {
+		if (data)
+			free(data[i]);
+		if (units)
+			free(units[i]);
+	}
+	free(data);
+	free(units);
+	free(lens);
+	strv_free(&names);
+	H5Gclose(tg);
+	return b;
+}
+
+/* A record from the group that holds it (a record file's root, or packed). */
+static struct rec *
+read_rec(hid_t g, const char *record)
+{
+	struct rec *r = rail_calloc(1, sizeof *r);
+	struct strv names = { 0 };
+	size_t i;
+
+	if (r == NULL || (r->meta = rail_block_new("record", record)) == NULL)
+		goto fail;
+	if (attrs_read(g, r->meta) < 0 || link_names(g, &names, 0) < 0)
+		goto fail;
+	for (i = 0; i < names.n; i++) {
+		rail_block *t;
+
+		if (object_type(g, names.v[i]) != H5I_GROUP)
+			continue;
+		if ((t = read_table(g, names.v[i], record)) == NULL ||
+		    rec_set_table(r, t) < 0)
+			goto fail;
+	}
+	strv_free(&names);
+	return r;
+fail:
+	strv_free(&names);
+	rec_free(r);
+	return NULL;
+}
+
+/* ---------------------------------------------------------- the index */
+
+static int
+probe_file(const char *name, const char *path)
+{
+	hid_t f;
+	htri_t h;
+	char *conv, *layout;
+	int st;
+
+	h = H5Fis_hdf5(path);
+	if (h <= 0)
+		return rail_fail("%s: not an HDF5 file; refusing to use it as "
+		    "a store (left untouched)", name);
+	if ((f = h5open(path, 0)) < 0)
+		return rail_fail("%s: cannot open the HDF5 file", name);
+	conv = attr_get(f, "conventions");
+	layout = attr_get(f, "layout");
+	H5Fclose(f);
+	if (conv == NULL || strcmp(conv, CONVENTIONS) != 0) {
+		free(conv);
+		free(layout);
+		return rail_fail("%s: an HDF5 file but not a railtools store "
+		    "(no conventions = \"%s\"); left untouched", name,
+		    CONVENTIONS);
+	}
+	st = layout != NULL && strcmp(layout, "packed") == 0 ? ST_PACKED :
+	    ST_INDEX;
+	free(conv);
+	free(layout);
+	return st;
+}
+
+static int
+probe(const struct spath *sp)
+{
+	struct stat st;
+
+	if (stat(sp->abs, &st) < 0) {
+		if (errno == ENOENT)
+			return ST_ABSENT;
+		return rail_fail("%s: %s", sp->name, strerror(errno));
+	}
+	if (!S_ISREG(st.st_mode))
+		return rail_fail("%s: not a regular file", sp->name);
+	return probe_file(sp->name, sp->abs);
+}
+
+static int
+root_attrs(hid_t f, const char *layout)
+{
+	if (attr_put_string(f, "conventions", CONVENTIONS) < 0 ||
+	    attr_put_string(f, "software", "railtools") < 0 ||
+	    attr_put_string(f, "version", rail_version()) < 0 ||
+	    attr_put_string(f, "layout", layout) < 0)
+		return -1;
+	return 0;
+}
+
+static char *
+tmp_name(struct wctx *w)
+{
+	return strfmt("%s/%ld.%lu.h5", w->sp.tmp, (long)getpid(), ++w->seq);
+}
+
+static int
+index_create(struct wctx *w)
+{
+	char *tmp = tmp_name(w);
+	hid_t f, g, gcpl;
+	int rc = -1;
+
+	if (tmp == NULL)
+		return -1;
+	if ((f = h5create(tmp)) < 0) {
+		rail_fail("%s: cannot create %s", w->sp.name, tmp);
+		goto out;
+	}
+	gcpl = gcpl_new();
+	g = H5Gcreate2(f, "records", H5P_DEFAULT, gcpl, H5P_DEFAULT);
+	H5Pclose(gcpl);
+	if (g < 0 || root_attrs(f, "index") < 0) {
+		rail_error_prefix(w->sp.name);
+		H5Fclose(f);
+		goto out;
+	}
+	H5Gclose(g);
+	if (H5Fclose(f) < 0) {
+		rail_fail("%s: cannot write %s", w->sp.name, tmp);
+		goto out;
+	}
+	if (commit_file(tmp, w->sp.abs) < 0) {
+		rail_error_prefix(w->sp.name);
+		goto out;
+	}
+	rc = 0;
+out:
+	if (rc < 0)
+		unlink(tmp);
+	free(tmp);
+	return rc;
+}
+
+/*
+ * Where a name stands in the index: free, a record (an external link,
+ * whose target file is returned), or blocked (a prefix of another record,
+ * or has a record as its prefix).  Walks one component at a time so as
+ * never to follow an external link.
+ */
+static int
+name_state(hid_t f, const char *top, const char *name, char **target)
+{
+	char *path = strfmt("/records/%s", name), *p;
+	H5L_info_t li;
+	int st = NAME_FREE;
+
+	*target = NULL;
+	if (path == NULL)
+		return -1;
+	p = path + strlen("/records");
+	for (;;) {
+		char *e = strchr(p + 1, '/'), c = 0;
+		htri_t ex;
+
+		if (e != NULL) {
+			c = *e;
+			*e = '\0';
+		}
+		ex = H5Lexists(f, path, H5P_DEFAULT);
+		if (ex <= 0) {
+			st = NAME_FREE;
+			break;
+		}
+		if (H5Lget_info(f, path, &li, H5P_DEFAULT) < 0) {
+			st = NAME_BLOCKED;
+			break;
+		}
+		if (e == NULL) {
+			if (li.type == H5L_TYPE_EXTERNAL) {
+				char *buf = rail_malloc(li.u.val_size + 1);
+				const char *fn = NULL, *on = NULL;
+				unsigned fl;
+
+				st = NAME_RECORD;
+				if (buf != NULL && H5Lget_val(f, path, buf,
+				    li.u.val_size, H5P_DEFAULT) >= 0 &&
+				    H5Lunpack_elink_val(buf, li.u.val_size,
+				    &fl, &fn, &on) >= 0)
+					*target = fn[0] == '/' ?
+					    rail_strdup(fn) :
+					    strfmt("%s/%s", top, fn);
+				free(buf);
+				if (*target == NULL) {
+					free(path);
+					return rail_fail("cannot read the "
+					    "link of record %s", name);
+				}
+			} else
+				st = NAME_BLOCKED;
+			break;
+		}
+		if (li.type != H5L_TYPE_HARD ||
+		    object_type(f, path) != H5I_GROUP) {
+			st = NAME_BLOCKED;
+			break;
+		}
+		*e = c;
+		p = e;
+	}
+	free(path);
+	return st;
+}
+
+/* A record of a store, from its file (index layout) or its group. */
+static struct rec *
+load_record(const char *sname, hid_t f, const char *top, int layout,
+    const char *name)
+{
+	struct rec *r = NULL;
+	char *target = NULL, *path;
+	hid_t rf, g;
+	int st;
+
+	if (!valid_record(name)) {
+		rail_fail("%s: invalid record name '%s'", sname, name);
+		return NULL;
+	}
+	if (layout == ST_PACKED) {
+		if ((path = strfmt("/records/%s", name)) == NULL)
+			return NULL;
+		if (H5Lexists(f, "/records", H5P_DEFAULT) > 0 &&
+		    (g = H5Gopen2(f, path, H5P_DEFAULT)) >= 0) {
+			if (H5Aexists(g, "created") > 0)
+				r = read_rec(g, name);
+			else
+				rail_fail("not a record");
+			H5Gclose(g);
+		} else
+			rail_fail("no such record");
+		free(path);
+		if (r == NULL)
+			rail_fail("%s: %s: no such record", sname, name);
+		return r;
+	}
+	st = name_state(f, top, name, &target);
+	if (st < 0) {
+		rail_error_prefix(sname);
+		return NULL;
+	}
+	if (st != NAME_RECORD) {
+		rail_fail("%s: %s: no such record", sname, name);
+		return NULL;
+	}
+	if ((rf = h5open(target, 0)) < 0) {
+		rail_fail("%s: record %s: cannot open %s", sname, name, target);
+		free(target);
+		return NULL;
+	}
+	if ((r = read_rec(rf, name)) == NULL)
+		rail_error_prefix(target);
+	H5Fclose(rf);
+	free(target);
+	return r;
+}
+
+/* ------------------------------------------------------------- writing */
+
+static void
+end_write(struct wctx *w)
+{
+	if (w->fid >= 0)
+		H5Fclose(w->fid);
+	if (w->lockfd >= 0)
+		close(w->lockfd);	/* releases the flock */
+	strv_free(&w->pending);
+	strv_free(&w->pendtarget);
+	sp_free(&w->sp);
+}
+
+/* Files in .tmp are a dead writer's: every live writer holds the lock. */
+static void
+clean_tmp(const char *tmp)
+{
+	DIR *d = opendir(tmp);
+	struct dirent *e;
+	char *p;
+
+	if (d == NULL)
+		return;
+	while ((e = readdir(d)) != NULL) {
+		if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+			continue;
+		if ((p = strfmt("%s/%s", tmp, e->d_name)) != NULL) {
+			unlink(p);
+			free(p);
+		}
+	}
+	closedir(d);
+}
+
+static int
+begin_write(struct wctx *w, const char *store)
+{
+	struct stat st;
+	char *lock;
+	int s;
+
+	memset(w, 0, sizeof *w);
+	w->lockfd = -1;
+	w->fid = -1;
+	h5_quiet();
+	if (sp_init(&w->sp, store) < 0)
+		return -1;
+	/* Refuse a foreign file before creating anything next to it. */
+	if ((s = probe(&w->sp)) < 0)
+		goto fail;
+	if (s == ST_PACKED) {
+		rail_fail("%s: a packed store is read-only (merge it into a "
+		    "new store to add to it)", store);
+		goto fail;
+	}
+	if (mkdir(w->sp.dir, 0777) < 0 && errno != EEXIST) {
+		rail_fail("%s: cannot create %s: %s", store, w->sp.dir,
+		    strerror(errno));
+		goto fail;
+	}
+	if (stat(w->sp.dir, &st) < 0 || !S_ISDIR(st.st_mode)) {
+		rail_fail("%s: %s is not a folder", store, w->sp.dir);
+		goto fail;
+	}
+	if (mkdir(w->sp.tmp, 0777) < 0 && errno != EEXIST) {
+		rail_fail("%s: cannot create %s: %s", store, w->sp.tmp,
+		    strerror(errno));
+		goto fail;
+	}
+	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
+		goto fail;
+	w->lockfd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+	if (w->lockfd < 0) {
+		rail_fail("%s: %s: %s", store, lock, strerror(errno));
+		free(lock);
+		goto fail;
+	}
+	while (flock(w->lockfd, LOCK_EX) < 0) {
+		if (errno != EINTR) {
+			rail_fail("%s: cannot lock %s: %s", store, lock,
+			    strerror(errno));
+			free(lock);
+			goto fail;
+		}
+	}
+	free(lock);
+	clean_tmp(w->sp.tmp);
+	/* Another writer may have created or replaced it meanwhile. */
+	if ((s = probe(&w->sp)) < 0)
+		goto fail;
+	if (s == ST_PACKED) {
+		rail_fail("%s: a packed store is read-only", store);
+		goto fail;
+	}
+	if (s == ST_ABSENT && index_create(w) < 0)
+		goto fail;
+	if ((w->fid = h5open(w->sp.abs, 0)) < 0) {
+		rail_fail("%s: cannot open the index", store);
+		goto fail;
+	}
+	return 0;
+fail:
+	end_write(w);
+	return -1;
+}
+
+/* Add external links for the names in w->pending: copy, edit, rename. */
+static int
+index_commit(struct wctx *w)
+{
+	char *tmp, *lname;
+	hid_t f, lcpl;
+	size_t i;
+	int rc = -1;
+
+	if (w->pending.n == 0)
+		return 0;
+	if ((tmp = tmp_name(w)) == NULL)
+		return -1;
+	if (copy_file(w->sp.abs, tmp) < 0) {
+		rail_error_prefix(w->sp.name);
+		goto out;
+	}
+	if ((f = h5open(tmp, 1)) < 0) {
+		rail_fail("%s: cannot open a copy of the index", w->sp.name);
+		goto out;
+	}
+	lcpl = lcpl_new(1);
+	for (i = 0; i < w->pending.n; i++) {
+		if ((lname = strfmt("/records/%s", w->pending.v[i])) == NULL)
+			break;
+		if (H5Lcreate_external(w->pendtarget.v[i], "/", f, lname, lcpl,
+		    H5P_DEFAULT) < 0) {
+			rail_fail("%s: cannot link record %s", w->sp.name,
+			    w->pending.v[i]);
+			free(lname);
+			break;
+		}
+		free(lname);
+	}
+	H5Pclose(lcpl);
+	if (H5Fclose(f) < 0 && i == w->pending.n) {
+		rail_fail("%s: cannot write the index", w->sp.name);
+		goto out;
+	}
+	if (i < w->pending.n)
+		goto out;
+	H5Fclose(w->fid);
+	w->fid = -1;
+	if (commit_file(tmp, w->sp.abs) < 0) {
+		rail_error_prefix(w->sp.name);
+		goto out;
+	}
+	strv_free(&w->pending);
+	strv_free(&w->pendtarget);
+	if ((w->fid = h5open(w->sp.abs, 0)) < 0) {
+		rail_fail("%s: cannot open the index", w->sp.name);
+		goto out;
+	}
+	rc = 0;
+out:
+	if (rc < 0)
+		unlink(tmp);
+	free(tmp);
+	return rc;
+}
+
+/* Write a record's file (whole, then renamed) and note a new name. */
+static int
+store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
+{
+	char *rel = record_relpath(name), *final = NULL, *d = NULL, *tmp;
+	int rc = -1;
+
+	if (rel == NULL || (final = strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
+	    (d = dirname_of(final)) == NULL || (tmp = tmp_name(w)) == NULL)
+		goto out;
+	if (mkdir_p(d) < 0) {
+		rail_error_prefix(w->sp.name);
+		free(tmp);
+		goto out;
+	}
+	if (write_rec_file(tmp, r) < 0 || commit_file(tmp, final) < 0) {
+		rail_error_prefix(w->sp.name);
+		unlink(tmp);
+		free(tmp);
+		goto out;
+	}
+	free(tmp);
+	rc = 0;
+	if (isnew) {
+		char *target = strfmt("%s.d/%s", w->sp.base, rel);
+
+		if (target == NULL || strv_add(&w->pending, name) < 0 ||
+		    strv_add(&w->pendtarget, target) < 0)
+			rc = -1;
+		free(target);
+	}
+out:
+	free(rel);
+	free(final);
+	free(d);
+	return rc;
+}
+
+/* "run07/ch1" with the first component suffixed: "run07-1a2b3c4d/ch1". */
+static char *
+suffixed(const char *name, const char *hex, int len)
+{
+	const char *s = strchr(name, '/');
+	size_t n = s ? (size_t)(s - name) : strlen(name);
+
+	return strfmt("%.*s-%.*s%s", (int)n, name, len, hex, s ? s : "");
+}
+
+enum { OWN_PUT, OWN_TABLE, OWN_MERGE };
+
+static int
+same_owner(const struct rec *r, const char *canon, const rail_block *b,
+    const struct spath *sp, int mode)
+{
+	const char *rp = rail_block_get(r->meta, "source_path");
+	const char *st, *bs, *rs;
+
+	if (rp == NULL)
+		rp = "";
+	if (strcmp(rp, canon) == 0)
+		return 1;
+	if (mode != OWN_TABLE || b == NULL)
+		return 0;
+	/* The name was given by this very store (railwelch -o). */
+	st = rail_block_get(b, "store");
+	if (st == NULL || strcmp(st, sp->abs) != 0)
+		return 0;
+	bs = rail_block_get(b, "source_sha256");
+	rs = rail_block_get(r->meta, "source_sha256");
+	return bs == NULL || rs == NULL || strcmp(bs, rs) == 0;
+}
+
+/*
+ * The final name of a record: the proposed one when it is free or belongs
+ * to the same source; else the proposed one with a suffix from the SHA-256
+ * of the canonical source path (8, 16, then 64 hex digits).  *old gets the
+ * existing record of that name, if any.
+ */
+static int
+choose_name(struct wctx *w, const char *proposed, const char *canon,
+    const rail_block *b, int mode, char **final, struct rec **old)
+{
+	rail_sha256 c;
+	char hex[65], *cand, *target;
+	static const int lens[] = { 0, 8, 16, 64 };
+	size_t i;
+	int st;
+
+	*final = NULL;
+	*old = NULL;
+	rail_sha256_init(&c);
+	rail_sha256_update(&c, canon, strlen(canon));
+	rail_sha256_hex(&c, hex);
+	for (i = 0; i < sizeof lens / sizeof lens[0]; i++) {
+		cand = lens[i] ? suffixed(proposed, hex, lens[i]) :
+		    rail_strdup(proposed);
+		if (cand == NULL)
+			return -1;
+		if (strv_has(&w->pending, cand)) {
+			free(cand);
+			continue;
+		}
+		st = name_state(w->fid, w->sp.top, cand, &target);
+		if (st < 0) {
+			rail_error_prefix(w->sp.name);
+			free(cand);
+			return -1;
+		}
+		if (st == NAME_FREE) {
+			*final = cand;
+			return 0;
+		}
+		if (st == NAME_RECORD) {
+			struct rec *r;
+			hid_t rf = h5open(target, 0);
+
+			if (rf < 0) {
+				/* A record whose file is gone: take it. */
+				free(target);
+				*final = cand;
+				return 0;
+			}
+			r = read_rec(rf, cand);
+			H5Fclose(rf);
+			free(target);
+			if (r == NULL) {
+				rail_error_prefix(w->sp.name);
+				free(cand);
+				return -1;
+			}
+			if (same_owner(r, canon, b, &w->sp, mode)) {
+				*final = cand;
+				*old = r;
+				return 0;
+			}
+			rec_free(r);
+		}
+		free(cand);
+	}
+	return rail_fail("%s: no free name for record %s", w->sp.name,
+	    proposed);
+}
+
+static int
+put(const char *store, const rail_block *b, int istable, char *name,
+    size_t namesz)
+{
+	struct wctx w;
+	struct rec *r = NULL, *old = NULL;
+	rail_block *t;
+	char *canon = NULL, *final = NULL;
+	const char *proposed = rail_block_record(b);
+	int rc = -1, isnew;
+
+	if (!valid_record(proposed))
+		return rail_fail("%s: invalid record name '%s'", store,
+		    proposed);
+	if (begin_write(&w, store) < 0)
+		return -1;
+	if ((canon = canonical_source(b)) == NULL)
+		goto out;
+	if (choose_name(&w, proposed, canon, b, istable ? OWN_TABLE : OWN_PUT,
+	    &final, &old) < 0)
+		goto out;
+	isnew = old == NULL;
+	if (istable && old != NULL) {
+		r = old;
+		old = NULL;
+	} else if ((r = rec_from_block(b, final, canon)) == NULL)
+		goto out;
+	if ((t = table_from_block(b, r->meta)) == NULL ||
+	    rec_set_table(r, t) < 0) {
+		rail_error_prefix(store);
+		goto out;
+	}
+	if (store_rec(&w, final, r, isnew) < 0 || index_commit(&w) < 0)
+		goto out;
+	if (name != NULL && namesz > 0) {
+		if (strlen(final) >= namesz) {
+			rail_fail("%s: record name %s too long", store, final);
+			goto out;
+		}
+		strcpy(name, final);
+	}
+	rc = 0;
+out:
+	rec_free(r);
+	rec_free(old);
+	free(canon);
+	free(final);
+	end_write(&w);
+	return rc;
+}
 
 int
 rail_store_put_record(const char *store, const rail_block *psd, char *name,
     size_t namesz)
 {
-	(void)psd; (void)name; (void)namesz;
-	return rail_fail("%s: the store is not implemented yet", store);
+	return put(store, psd, 0, name, namesz);
 }
 
 int
 rail_store_put_table(const char *store, const rail_block *b)
 {
-	(void)b;
-	return rail_fail("%s: the store is not implemented yet", store);
+	return put(store, b, 1, NULL, 0);
+}
+
+/* ------------------------------------------------------------- reading */
+
+struct rctx {
+	struct spath sp;
+	hid_t fid;
+	int layout;
+};
+
+static void
+end_read(struct rctx *c)
+{
+	if (c->fid >= 0)
+		H5Fclose(c->fid);
+	sp_free(&c->sp);
+}
+
+static int
+begin_read(struct rctx *c, const char *store)
+{
+	memset(c, 0, sizeof *c);
+	c->fid = -1;
+	h5_quiet();
+	if (sp_init(&c->sp, store) < 0)
+		return -1;
+	if ((c->layout = probe(&c->sp)) < 0)
+		goto fail;
+	if (c->layout == ST_ABSENT) {
+		rail_fail("%s: %s", store, strerror(ENOENT));
+		goto fail;
+	}
+	if ((c->fid = h5open(c->sp.abs, 0)) < 0) {
+		rail_fail("%s: cannot open the store", store);
+		goto fail;
+	}
+	return 0;
+fail:
+	end_read(c);
+	return -1;
+}
+
+static int
+walk(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out)
+{
+	struct strv names = { 0 };
+	hid_t g;
+	size_t i;
+	int rc = 0;
+
+	if ((g = H5Gopen2(f, path, H5P_DEFAULT)) < 0)
+		return rail_fail("cannot open %s", path);
+	if (link_names(g, &names, 1) < 0) {
+		H5Gclose(g);
+		return -1;
+	}
+	for (i = 0; i < names.n && rc == 0; i++) {
+		H5L_info_t li;
+		char *rn, *sub;
+
+		if (H5Lget_info(g, names.v[i], &li, H5P_DEFAULT) < 0)
+			continue;
+		rn = *prefix ? strfmt("%s/%s", prefix, names.v[i]) :
+		    rail_strdup(names.v[i]);
+		if (rn == NULL) {
+			rc = -1;
+			break;
+		}
+		if (li.type == H5L_TYPE_EXTERNAL)
+			rc = strv_add(out, rn);
+		else if (li.type == H5L_TYPE_HARD &&
+		    object_type(g, names.v[i]) == H5I_GROUP) {
+			if (layout == ST_PACKED && H5Aexists_by_name(g,
+			    names.v[i], "created", H5P_DEFAULT) > 0)
+				rc = strv_add(out, rn);
+			else if ((sub = strfmt("%s/%s", path,
+			    names.v[i])) != NULL) {
+				rc = walk(f, sub, rn, layout, out);
+				free(sub);
+			} else
+				rc = -1;
+		}
+		free(rn);
+	}
+	strv_free(&names);
+	H5Gclose(g);
+	return rc;
+}
+
+static int
+list_records(struct rctx *c, struct strv *out)
+{
+	if (H5Lexists(c->fid, "/records", H5P_DEFAULT) <= 0)
+		return 0;
+	if (walk(c->fid, "/records", "", c->layout, out) < 0) {
+		rail_error_prefix(c->sp.name);
+		return -1;
+	}
+	if (out->n > 1)
+		qsort(out->v, out->n, sizeof *out->v, cmpstr);
+	return 0;
 }
 
 int
 rail_store_records(const char *store, char ***names, size_t *n)
 {
+	struct rctx c;
+	struct strv sv = { 0 };
+
 	*names = NULL;
 	*n = 0;
-	return rail_fail("%s: the store is not implemented yet", store);
+	if (begin_read(&c, store) < 0)
+		return -1;
+	if (list_records(&c, &sv) < 0) {
+		strv_free(&sv);
+		end_read(&c);
+		return -1;
+	}
+	end_read(&c);
+	*names = sv.v;
+	*n = sv.n;
+	return 0;
+}
+
+static struct rec *
+get_rec(const char *store, const char *record)
+{
+	struct rctx c;
+	struct rec *r;
+
+	if (begin_read(&c, store) < 0)
+		return NULL;
+	r = load_record(store, c.fid, c.sp.top, c.layout, record);
+	end_read(&c);
+	return r;
+}
+
+/* The block that a table exports: record metadata, then its own. */
+static rail_block *
+export_table(const struct rec *r, const rail_block *t, const char *record)
+{
+	rail_block *b = rail_block_new(t ? rail_block_table(t) : "record",
+	    record);
+
+	if (b == NULL)
+		return NULL;
+	if (rail_block_inherit(b, r->meta) < 0 ||
+	    (t != NULL && (rail_block_inherit(b, t) < 0 ||
+	    copy_columns(b, t) < 0))) {
+		rail_block_free(b);
+		return NULL;
+	}
+	return b;
 }
 
 rail_block *
 rail_store_get(const char *store, const char *record, const char *table)
 {
-	(void)record; (void)table;
-	rail_fail("%s: the store is not implemented yet", store);
+	struct rec *r = get_rec(store, record);
+	rail_block *b;
+	long i;
+
+	if (r == NULL)
+		return NULL;
+	if (table == NULL)
+		b = export_table(r, NULL, record);
+	else if ((i = rec_find(r, table)) < 0) {
+		rail_fail("%s: record %s has no table %s", store, record,
+		    table);
+		b = NULL;
+	} else
+		b = export_table(r, r->tab[i], record);
+	rec_free(r);
+	return b;
+}
+
+int
+rail_store_tables(const char *store, const char *record, char ***names,
+    size_t *n)
+{
+	struct rec *r = get_rec(store, record);
+	struct strv sv = { 0 };
+	size_t i;
+
+	*names = NULL;
+	*n = 0;
+	if (r == NULL)
+		return -1;
+	for (i = 0; i < r->ntab; i++)
+		if (strv_add(&sv, rail_block_table(r->tab[i])) < 0) {
+			strv_free(&sv);
+			rec_free(r);
+			return -1;
+		}
+	rec_free(r);
+	*names = sv.v;
+	*n = sv.n;
+	return 0;
+}
+
+/* -------------------------------------------------------- merge, pack */
+
+/* Metadata equal as sets of key = value, "created" aside. */
+static int
+meta_equal(const rail_block *a, const rail_block *b)
+{
+	size_t i, na = 0, nb = 0;
+
+	for (i = 0; i < rail_block_nmeta(a); i++) {
+		const char *k = rail_block_meta_key(a, i), *v;
+
+		if (strcmp(k, "created") == 0)
+			continue;
+		na++;
+		v = rail_block_get(b, k);
+		if (v == NULL || strcmp(v, rail_block_meta_value(a, i)) != 0)
+			return 0;
+	}
+	for (i = 0; i < rail_block_nmeta(b); i++)
+		if (strcmp(rail_block_meta_key(b, i), "created") != 0)
+			nb++;
+	return na == nb;
+}
+
+static int
+table_equal(const rail_block *a, const rail_block *b)
+{
+	size_t j, n = rail_block_nrows(a);
+
+	if (!meta_equal(a, b) || rail_block_ncols(a) != rail_block_ncols(b) ||
+	    n != rail_block_nrows(b))
+		return 0;
+	for (j = 0; j < rail_block_ncols(a); j++) {
+		if (strcmp(rail_block_column_name(a, j),
+		    rail_block_column_name(b, j)) != 0 ||
+		    strcmp(rail_block_column_unit(a, j),
+		    rail_block_column_unit(b, j)) != 0)
+			return 0;
+		if (n > 0 && memcmp(rail_block_column(a, j),
+		    rail_block_column(b, j), n * sizeof(double)) != 0)
+			return 0;
+	}
+	return 1;
+}
+
+/* NULL when equal, else why not. */
+static const char *
+rec_differs(const struct rec *a, const struct rec *b)
+{
+	const char *sa = rail_block_get(a->meta, "source_sha256");
+	const char *sb = rail_block_get(b->meta, "source_sha256");
+	size_t i;
+	long k;
+
+	if ((sa == NULL) != (sb == NULL) || (sa && strcmp(sa, sb) != 0))
+		return "different source_sha256 (the source file changed)";
+	if (!meta_equal(a->meta, b->meta) || a->ntab != b->ntab)
+		return "different content";
+	for (i = 0; i < a->ntab; i++) {
+		k = rec_find(b, rail_block_table(a->tab[i]));
+		if (k < 0 || !table_equal(a->tab[i], b->tab[k]))
+			return "different content";
+	}
 	return NULL;
+}
+
+int
+rail_store_merge(const char *out, const char *shard, size_t *added,
+    size_t *skipped)
+{
+	struct rctx c;
+	struct wctx w;
+	struct strv recs = { 0 }, dest = { 0 };
+	size_t i;
+	int rc = -1;
+
+	*added = *skipped = 0;
+	if (begin_read(&c, shard) < 0)
+		return -1;
+	if (list_records(&c, &recs) < 0) {
+		end_read(&c);
+		return -1;
+	}
+	if (begin_write(&w, out) < 0) {
+		strv_free(&recs);
+		end_read(&c);
+		return -1;
+	}
+	/*
+	 * First decide every record, so that a conflict leaves OUT as it was;
+	 * the lock holds the decisions true until the end.
+	 */
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r, *old = NULL;
+		const char *canon, *why;
+		char *final = NULL;
+
+		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
+		if (r == NULL)
+			goto done;
+		canon = rail_block_get(r->meta, "source_path");
+		if (choose_name(&w, recs.v[i], canon ? canon : "", NULL,
+		    OWN_MERGE, &final, &old) < 0) {
+			rec_free(r);
+			goto done;
+		}
+		if (old != NULL && (why = rec_differs(r, old)) != NULL) {
+			rail_fail("%s: record %s conflicts with record %s of "
+			    "%s: %s; nothing merged", shard, recs.v[i], final,
+			    out, why);
+			rec_free(r);
+			rec_free(old);
+			free(final);
+			goto done;
+		}
+		if (old == NULL) {
+			/* Reserve the name against the shard's next records. */
+			if (strv_add(&w.pending, final) < 0 ||
+			    strv_add(&w.pendtarget, "") < 0) {
+				rec_free(r);
+				free(final);
+				goto done;
+			}
+		}
+		if (strv_add(&dest, old ? "" : final) < 0) {
+			rec_free(r);
+			rec_free(old);
+			free(final);
+			goto done;
+		}
+		rec_free(r);
+		rec_free(old);
+		free(final);
+	}
+	strv_free(&w.pending);
+	strv_free(&w.pendtarget);
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r;
+
+		if (dest.v[i][0] == '\0') {
+			(*skipped)++;
+			continue;
+		}
+		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
+		if (r == NULL)
+			goto done;
+		/* The record keeps its creation time; only its name moves. */
+		if (rail_block_set_record(r->meta, dest.v[i]) < 0 ||
+		    store_rec(&w, dest.v[i], r, 1) < 0) {
+			rec_free(r);
+			goto done;
+		}
+		rec_free(r);
+		(*added)++;
+	}
+	if (index_commit(&w) < 0)
+		goto done;
+	rc = 0;
+done:
+	if (rc < 0)
+		*added = 0;
+	strv_free(&recs);
+	strv_free(&dest);
+	end_write(&w);
+	end_read(&c);
+	return rc;
+}
+
+int
+rail_store_pack(const char *store, const char *out)
+{
+	struct rctx c;
+	struct strv recs = { 0 };
+	char *tmp = NULL, *d = NULL;
+	hid_t f = -1, gcpl = -1, lcpl = -1, g;
+	size_t i;
+	int rc = -1;
+
+	if (begin_read(&c, store) < 0)
+		return -1;
+	if (list_records(&c, &recs) < 0)
+		goto done;
+	if (access(out, F_OK) == 0) {
+		rail_fail("%s: exists; pack writes a new file", out);
+		goto done;
+	}
+	if ((tmp = strfmt("%s.tmp-%ld", out, (long)getpid())) == NULL)
+		goto done;
+	if ((f = h5create(tmp)) < 0) {
+		rail_fail("%s: cannot create %s", out, tmp);
+		goto done;
+	}
+	gcpl = gcpl_new();
+	lcpl = lcpl_new(1);
+	if (root_attrs(f, "packed") < 0 || (g = H5Gcreate2(f, "records",
+	    H5P_DEFAULT, gcpl, H5P_DEFAULT)) < 0) {
+		rail_error_prefix(out);
+		goto done;
+	}
+	H5Gclose(g);
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r = load_record(store, c.fid, c.sp.top, c.layout,
+		    recs.v[i]);
+		char *p;
+
+		if (r == NULL)
+			goto done;
+		p = strfmt("/records/%s", recs.v[i]);
+		g = p ? H5Gcreate2(f, p, lcpl, gcpl, H5P_DEFAULT) : -1;
+		free(p);
+		if (g < 0 || write_rec(g, r) < 0) {
+			if (g < 0)
+				rail_fail("cannot create record %s", recs.v[i]);
+			rail_error_prefix(out);
+			if (g >= 0)
+				H5Gclose(g);
+			rec_free(r);
+			goto done;
+		}
+		H5Gclose(g);
+		rec_free(r);
+	}
+	if (H5Fclose(f) < 0) {
+		f = -1;
+		rail_fail("%s: cannot write %s", out, tmp);
+		goto done;
+	}
+	f = -1;
+	if (fsync_path(tmp, 0) < 0) {
+		rail_error_prefix(out);
+		goto done;
+	}
+	/* link(2) does not replace: a file made meanwhile is not lost. */
+	if (link(tmp, out) < 0) {
+		rail_fail("%s: %s", out, strerror(errno));
+		goto done;
+	}
+	if ((d = dirname_of(out)) != NULL)
+		fsync_path(d, 1);
+	rc = 0;
+done:
+	if (f >= 0)
+		H5Fclose(f);
+	if (gcpl >= 0)
+		H5Pclose(gcpl);
+	if (lcpl >= 0)
+		H5Pclose(lcpl);
+	if (tmp != NULL)
+		unlink(tmp);
+	free(tmp);
+	free(d);
+	strv_free(&recs);
+	end_read(&c);
+	return rc;
+}
+
+/* Files under STORE.d that no record names: left by an interrupted writer. */
+static int
+orphans(const char *dir, const char *rel, const struct strv *known,
+    void (*report)(void *, const char *, const char *, int), void *arg)
+{
+	char *path = *rel ? strfmt("%s/%s", dir, rel) : rail_strdup(dir);
+	DIR *d;
+	struct dirent *e;
+	int n = 0;
+
+	if (path == NULL || (d = opendir(path)) == NULL) {
+		free(path);
+		return 0;
+	}
+	while ((e = readdir(d)) != NULL) {
+		char *sub, *full;
+		struct stat st;
+
+		if (e->d_name[0] == '.')
+			continue;
+		sub = *rel ? strfmt("%s/%s", rel, e->d_name) :
+		    rail_strdup(e->d_name);
+		full = sub ? strfmt("%s/%s", dir, sub) : NULL;
+		if (full != NULL && lstat(full, &st) == 0) {
+			if (S_ISDIR(st.st_mode))
+				n += orphans(dir, sub, known, report, arg);
+			else if (!strv_has(known, sub)) {
+				report(arg, sub, "file not in the index "
+				    "(left by an interrupted writer; harmless)",
+				    0);
+				n++;
+			}
+		}
+		free(full);
+		free(sub);
+	}
+	closedir(d);
+	free(path);
+	return n;
+}
+
+int
+rail_store_check(const char *store,
+    void (*report)(void *arg, const char *record, const char *msg, int bad),
+    void *arg)
+{
+	struct rctx c;
+	struct strv recs = { 0 }, known = { 0 };
+	size_t i;
+	int bad = 0;
+
+	if (begin_read(&c, store) < 0)
+		return -1;
+	if (list_records(&c, &recs) < 0) {
+		end_read(&c);
+		return -1;
+	}
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r = load_record(store, c.fid, c.sp.top, c.layout,
+		    recs.v[i]);
+		char *rel;
+
+		if (r == NULL) {
+			report(arg, recs.v[i], rail_error(), 1);
+			bad++;
+			continue;
+		}
+		if (r->ntab == 0) {
+			report(arg, recs.v[i], "no tables", 1);
+			bad++;
+		}
+		rec_free(r);
+		if ((rel = record_relpath(recs.v[i])) != NULL) {
+			strv_add(&known, rel);
+			free(rel);
+		}
+	}
+	if (c.layout == ST_INDEX)
+		orphans(c.sp.dir, "", &known, report, arg);
+	strv_free(&recs);
+	strv_free(&known);
+	end_read(&c);
+	rail_error_clear();
+	return bad;
+}
+
+int
+rail_store_abspath(const char *store, char *buf, size_t size)
+{
+	struct spath sp;
+
+	if (sp_init(&sp, store) < 0)
+		return -1;
+	if (strlen(sp.abs) >= size) {
+		sp_free(&sp);
+		return rail_fail("%s: path too long", store);
+	}
+	strcpy(buf, sp.abs);
+	sp_free(&sp);
+	return 0;
 }

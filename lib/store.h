@@ -30,4 +30,34 @@ int rail_store_records(const char *store, char ***names, size_t *n);
 rail_block *rail_store_get(const char *store, const char *record,
     const char *table);
 
+/*
+ * Additions (railstore and tests).  The names of a record's tables, in the
+ * order they were stored; free each and the array.  rail_store_get with a
+ * NULL table gives the record's own metadata in a block of table "record".
+ */
+int rail_store_tables(const char *store, const char *record, char ***names,
+    size_t *n);
+/*
+ * Merge every record of the store shard into the store out (created when
+ * absent): a record already there with the same content is skipped, so a
+ * merge can be repeated; the same name with the same source but another
+ * source_sha256 or content is a conflict, refused with nothing merged; a
+ * record of another source gets a suffixed name as rail_store_put_record
+ * would give it.
+ */
+int rail_store_merge(const char *out, const char *shard, size_t *added,
+    size_t *skipped);
+/* Copy a store into one new self-contained file out (read-only store). */
+int rail_store_pack(const char *store, const char *out);
+/*
+ * Open every record; report(arg, record, message, bad) for each damaged
+ * record (bad 1) and each stray file (bad 0).  The number of damaged
+ * records, or -1.
+ */
+int rail_store_check(const char *store,
+    void (*report)(void *arg, const char *record, const char *msg, int bad),
+    void *arg);
+/* The absolute path the store is known by (the "store" metadata value). */
+int rail_store_abspath(const char *store, char *buf, size_t size);
+
 #endif
