@@ -24,4 +24,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 	} \
 } while (0)
 
+/* The input as a file (some parsers take a path): its path, rewritten
+ * for each input and removed at exit. */
+const char *fuzz_file(const uint8_t *data, size_t size);
+
 #endif

@@ -6,18 +6,24 @@
 core_src = files('../../lib/error.c', '../../lib/stream.c',
   '../../lib/quantity.c', '../../lib/sha256.c')
 
-# name : [library sources besides the core, dependencies for the replay]
+model_src = files('../../lib/params.c', '../../lib/receptance.c',
+  '../../lib/vehicle.c', '../../lib/coupling.c', '../../lib/interference.c',
+  '../../lib/match.c')
+
+# name : [library sources besides the core, dependencies of the replay,
+#         external dependencies of the libFuzzer program]
 fuzz_targets = {
-  'stream' : [[], [rail_core_dep]],
-  'roundtrip' : [[], [rail_core_dep]],
-  'quantity' : [[], [rail_core_dep]],
+  'stream' : [[], [rail_core_dep], []],
+  'roundtrip' : [[], [rail_core_dep], []],
+  'quantity' : [[], [rail_core_dep], []],
+  'params' : [model_src, [rail_model_dep], [lapacke_dep]],
 }
 
 fuzz_flags = ['-fsanitize=fuzzer,address,undefined',
   '-fno-sanitize-recover=all', '-fno-omit-frame-pointer', '-g']
 fuzz_exes = {}
 foreach name, spec : fuzz_targets
-  replay = executable('replay_' + name, ['replay.c', 'fuzz_' + name + '.c'],
+  replay = executable('replay_' + name, ['replay.c', 'fuzz_file.c', 'fuzz_' + name + '.c'],
     dependencies : spec[1])
   test('fuzz_' + name, replay,
     args : [meson.current_source_dir() / 'corpus' / name,
@@ -25,9 +31,9 @@ foreach name, spec : fuzz_targets
     protocol : 'tap', suite : ['unit', 'fuzz'])
   if get_option('fuzz')
     fuzz_exes += { name : executable('fuzz_' + name,
-      ['fuzz_' + name + '.c'] + core_src + spec[0],
+      ['fuzz_' + name + '.c', 'fuzz_file.c'] + core_src + spec[0],
       c_args : fuzz_flags, link_args : fuzz_flags,
       include_directories : [lib_inc, config_inc],
-      dependencies : [m_dep]) }
+      dependencies : [m_dep] + spec[2]) }
   endif
 endforeach
