@@ -48,7 +48,10 @@ rail_quartic(const rail_params *p, double f_hz, double speed,
 	b0 = t.GAk - t.rhoI * w * w;
 	c[4] = a2 * b2;
 	c[3] = a2 * b1 + a1 * b2;
-	c[2] = a2 * b0 + a1 * b1 + a0 * b2 - t.GAk * t.GAk;
+	/* a2 b0 - GAk^2 expanded, so that a stiff shear (GA -> infinity, the
+	 * Euler-Bernoulli limit) loses no digits to cancellation. */
+	c[2] = -t.GAk * (t.rhoA * V * V + t.rhoI * w * w) +
+	    t.rhoA * t.rhoI * V * V * w * w + a1 * b1 + a0 * b2;
 	c[1] = a1 * b0 + a0 * b1;
 	c[0] = a0 * b0;
 	m[2] = b2;
@@ -59,7 +62,8 @@ rail_quartic(const rail_params *p, double f_hz, double speed,
 /*
  * The lowest speed at which the undamped track has a real wavenumber for a
  * static load (omega = 0): there N(k) = 0 reads a e q^2 + (a GAk + s e -
- * GAk^2) q + s GAk = 0 in q = k^2, with a = GAk - rhoA V^2 and e = EI -
+ * GAk^2) q + s GAk = 0 in q = k^2 (the middle coefficient is s e - rhoA V^2
+ * GAk), with a = GAk - rhoA V^2 and e = EI -
  * rhoI V^2, which first has a positive root when its discriminant vanishes
  * with a negative middle coefficient.  Above this speed, or above the
  * shear or rotary wave speeds, the poles change half planes.
@@ -78,7 +82,7 @@ rail_critical_speed(const rail_params *p)
 	for (i = 0; i < 200 && hi - lo > 1e-12 * vmax; i++) {
 		double V = 0.5 * (lo + hi);
 		double a = G - p->rhoA * V * V, e = p->EI - p->rhoI * V * V;
-		double mid = a * G + p->s * e - G * G;
+		double mid = -p->rhoA * V * V * G + p->s * e;
 		double g = mid + 2 * sqrt(fmax(a * e * p->s * G, 0));
 
 		if (g > 0)

@@ -1,0 +1,12 @@
+test('test_model', executable('test_model', 'test_model.c',
+    dependencies : rail_model_dep),
+  protocol : 'tap', suite : ['unit', 'model'])
+test('receptance_quad', python, args : files('receptance_quad.py'),
+  depends : tools['railmodel'], env : test_env, protocol : 'tap',
+  suite : ['scipy', 'model'], timeout : 120)
+test('model_numpy', python, args : files('model_numpy.py'),
+  depends : tools['railmodel'], env : test_env, protocol : 'tap',
+  suite : ['scipy', 'model'], timeout : 120)
+test('railmodel_cli', python, args : files('railmodel_cli.py'),
+  depends : tools['railmodel'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'model'], timeout : 120)
