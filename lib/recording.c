@@ -58,6 +58,7 @@ struct rail_recording {
 	struct cstat *st;
 
 	int64_t g0, g1, pos;
+	int dirty;		/* frames were read since the open */
 	double *ibuf;
 	size_t icap;		/* frames */
 
@@ -439,6 +440,33 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 
 /* ---- sound files ---- */
 
+/*
+ * libsndfile shortens the data of a truncated file silently, but notes in
+ * its log "data : DECLARED (should be ACTUAL)".  Placeholder sizes of
+ * streamed writers (0 or all ones) are not truncation.
+ */
+static int
+truncated(rail_recording *r)
+{
+	char log[8192], *p;
+	long long declared, actual;
+
+	log[0] = '\0';
+	sf_command(r->sf, SFC_GET_LOG_INFO, log, sizeof log);
+	for (p = log; p != NULL && *p != '\0'; p = strchr(p, '\n'), p = p ? p + 1 : p) {
+		if (sscanf(p, "data : %lld (should be %lld)", &declared,
+		    &actual) != 2)
+			continue;
+		if (declared == 0 || declared == 0xffffffffLL ||
+		    declared == 0x7fffffffLL || declared == -1 ||
+		    actual >= declared)
+			continue;
+		return rail_fail("truncated: the header announces %lld bytes of "
+		    "data, the file holds %lld", declared, actual);
+	}
+	return 0;
+}
+
 static int
 sound_open(rail_recording *r)
 {
@@ -453,6 +481,8 @@ sound_open(rail_recording *r)
 		    "(libsndfile: %s)", sf_strerror(NULL));
 	}
 	r->fd = -1;
+	if (truncated(r) < 0)
+		return -1;
 	if (r->info.channels < 1 || r->info.samplerate < 1)
 		return rail_fail("%d channels at %d Hz", r->info.channels,
 		    r->info.samplerate);
@@ -647,9 +677,11 @@ fill_raw(rail_recording *r, size_t want)
 	int k;
 
 	if (r->kind == K_SOUND) {
+		r->dirty = 1;
 		got = sf_readf_double(r->sf, r->ibuf, (sf_count_t)want);
-		if (got < 0)
-			return rail_fail("read error: %s", sf_strerror(r->sf));
+		if (got < 0 || sf_error(r->sf) != SF_ERR_NO_ERROR)
+			return rail_fail("read error (damaged file?): %s",
+			    sf_strerror(r->sf));
 		if (got == 0 && r->frames >= 0 && r->pos < r->frames)
 			return rail_fail("truncated: the header announces %lld "
 			    "frames, the data end after %lld",
@@ -686,12 +718,16 @@ rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
 	if (r->kind == K_SOUND) {
 		if (r->frames >= 0 && first > r->frames)
 			first = r->frames;
+		if (first == r->pos && !r->dirty)
+			return 0;
+		r->dirty = 1;
 		if (sf_seek(r->sf, first, SEEK_SET) == first) {
 			r->pos = first;
 			return 0;
 		}
 		if (sf_seek(r->sf, 0, SEEK_SET) != 0)
-			return rail_fail("cannot seek: %s", sf_strerror(r->sf));
+			return rail_fail("cannot seek (damaged file?): %s",
+			    sf_strerror(r->sf));
 		r->pos = 0;
 	} else if (text_rewind(r) < 0)
 		return -1;

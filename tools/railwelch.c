@@ -342,8 +342,10 @@ process(const char *path, const char *name)
 			    st.clipped_runs, st.clipped_runs > 1 ? "s" : "",
 			    (double)st.first_clip / fs);
 		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0)
-			cli_warn(name, "channel %d: DC offset %.4g %s (%.3g "
-			    "standard deviations)", ch, st.mean, o.unit,
+			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
+			    "standard deviations)", ch, st.mean,
+			    strcmp(o.unit, "1") ? " " : "",
+			    strcmp(o.unit, "1") ? o.unit : "",
 			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
 	}
 	if (o.store != NULL) {

@@ -1,0 +1,14 @@
+welch_helper = executable('welch_helper', 'welch_helper.c',
+  dependencies : [rail_signal_dep])
+test('welch_unit', executable('test_welch', 'test_welch.c',
+    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'welch'])
+test('welch_recording', executable('test_recording', 'test_recording.c',
+    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'welch'])
+foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
+             ['welch_readers', 'cli'], ['welch_bad_input', 'cli']]
+  test(t[0], python, args : files(t[0] + '.py'),
+    depends : [welch_helper, tools['railwelch']], env : test_env,
+    protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
+endforeach
