@@ -1,0 +1,276 @@
+/*
+ * The pairing rule, the tolerance, the matches block and the campaign
+ * summary on hand-made predictions (no model involved).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "match.h"
+#include "../unit.h"
+
+static rail_prediction
+P(int order, double f, double L, double eta)
+{
+	rail_prediction p;
+
+	p.order = order;
+	p.freq_hz = f;
+	p.spacing_m = L;
+	p.eta_r_mag = eta;
+	p.amplification = 1 / (1 - eta);
+	return p;
+}
+
+static void
+tolerance(void)
+{
+	rail_tolerance t = { 0, 0 };
+	char buf[64];
+
+	CHECK_CLOSE(rail_tolerance_hz(&t, 5, 100), 10, 1e-15, 1,
+	    "default at 100 Hz, df 5: 2 bins");
+	CHECK_CLOSE(rail_tolerance_hz(&t, 5, 1000), 30, 1e-15, 1,
+	    "default at 1000 Hz, df 5: 3 %%");
+	CHECK_CLOSE(rail_tolerance_hz(&t, 0, 600), 18, 1e-15, 1,
+	    "default with unknown df: 3 %%");
+	rail_tolerance_format(&t, buf, sizeof buf);
+	CHECK(strcmp(buf, "max(2 bins, 3%)") == 0, "default described: %s", buf);
+	CHECK(rail_tolerance_parse("5Hz", &t) == 0 &&
+	    rail_tolerance_hz(&t, 100, 1000) == 5, "5Hz: fixed");
+	CHECK(rail_tolerance_parse("0.01kHz", &t) == 0 && t.abs_hz == 10,
+	    "0.01kHz: 10 Hz");
+	CHECK(rail_tolerance_parse("7", &t) == 0 && t.abs_hz == 7, "7: Hz");
+	CHECK(rail_tolerance_parse("2.5%", &t) == 0 &&
+	    fabs(rail_tolerance_hz(&t, 100, 800) - 20) < 1e-12,
+	    "2.5%%: relative, ignores df");
+	rail_tolerance_format(&t, buf, sizeof buf);
+	CHECK(strcmp(buf, "2.5%") == 0, "2.5%% described: %s", buf);
+	CHECK(rail_tolerance_parse("-1", &t) < 0, "negative refused");
+	CHECK(rail_tolerance_parse("0%", &t) < 0, "0%% refused");
+	CHECK(rail_tolerance_parse("100%", &t) < 0, "100%% refused");
+	CHECK(rail_tolerance_parse("abc", &t) < 0, "garbage refused");
+	CHECK(rail_tolerance_parse("3m", &t) < 0, "wrong unit refused");
+	CHECK(rail_tolerance_parse("", &t) < 0, "empty refused");
+}
+
+static void
+pairing(void)
+{
+	rail_tolerance t = { 10, 0 };
+	rail_prediction pr[5];
+	long m[8];
+
+	pr[0] = P(1, 500, 2.5, 0.5);	/* amplification 2 */
+	pr[1] = P(2, 506, 13.2, 0.2);	/* 1.25 */
+	pr[2] = P(3, 700, 2.5, 0.5);
+	pr[3] = P(4, 712, 6.0, 0.5);	/* equal amplification to pr[2] */
+	pr[4] = P(5, 900, 2.5, 0.8);
+	{
+		const double f[] = { 505, 708, 706, 889.9, 890, 600, NAN, 910 };
+
+		rail_match_pair(f, 8, pr, 5, &t, 1, m);
+		CHECK(m[0] == 0, "505 Hz: the stronger 500 beats the nearer 506");
+		CHECK(m[1] == 3, "708 Hz: equal amplification, the nearer 712");
+		CHECK(m[2] == 2, "706 Hz: equal amplification, the nearer 700");
+		CHECK(m[3] == -1, "889.9 Hz: just out of reach");
+		CHECK(m[4] == 4, "890 Hz: exactly at the tolerance is in reach");
+		CHECK(m[5] == -1, "600 Hz: nothing in reach");
+		CHECK(m[6] == -1, "nan: unmatched");
+		CHECK(m[7] == 4, "910 Hz: above the prediction");
+	}
+	/* Equal amplification and distance: the lower frequency. */
+	{
+		rail_prediction q[2] = { P(1, 110, 1, 0.5), P(2, 90, 2, 0.5) };
+		const double f[] = { 100 };
+
+		rail_match_pair(f, 1, q, 2, &t, 1, m);
+		CHECK(m[0] == 1, "a perfect tie goes to the lower prediction");
+	}
+	/* The default tolerance grows with frequency. */
+	{
+		rail_tolerance d = { 0, 0 };
+		rail_prediction q[2] = { P(1, 100, 1, 0.5), P(2, 1000, 2, 0.5) };
+		const double f[] = { 109, 111, 1029, 1031 };
+
+		rail_match_pair(f, 4, q, 2, &d, 5, m);
+		CHECK(m[0] == 0 && m[1] == -1 && m[2] == 1 && m[3] == -1,
+		    "default: 2 bins (10 Hz) at 100 Hz, 3 %% (30 Hz) at 1 kHz");
+	}
+	/* No predictions: everything unmatched. */
+	{
+		const double f[] = { 100, 200 };
+
+		rail_match_pair(f, 2, NULL, 0, &t, 1, m);
+		CHECK(m[0] == -1 && m[1] == -1, "no predictions");
+	}
+}
+
+static rail_block *
+peaks_block(const char *record, const double *f, const double *prom,
+    size_t n)
+{
+	rail_block *b = rail_block_new("peaks", record);
+	size_t i;
+
+	rail_block_set(b, "source", "runs/x.wav");
+	rail_block_set(b, "df_hz", "5");
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "prominence_db", "dB");
+	for (i = 0; i < n; i++) {
+		double row[2] = { f[i], prom[i] };
+
+		rail_block_append_row(b, row);
+	}
+	return b;
+}
+
+static double
+col(const rail_block *b, const char *name, size_t row)
+{
+	long j = rail_block_find_column(b, name);
+
+	return j < 0 ? -12345 : rail_block_value(b, row, (size_t)j);
+}
+
+static void
+block(void)
+{
+	rail_tolerance t = { 10, 0 };
+	rail_prediction pr[3] = { P(2, 500, 2.5, 0.5), P(3, 650, 2.5, 0.75),
+	    P(4, 950, 2.5, 0.6) };
+	const double f[] = { 503, 800, 648 }, pm[] = { 6, 4, 9 };
+	rail_block *pk = peaks_block("r1/ch1", f, pm, 3), *b;
+	long m[3];
+
+	b = rail_match_block(pk, 20, pr, 3, &t, 5, m);
+	CHECK(b != NULL, "matches block built");
+	if (b == NULL)
+		return;
+	CHECK(strcmp(rail_block_table(b), "matches") == 0 &&
+	    strcmp(rail_block_record(b), "r1/ch1") == 0, "table and record");
+	CHECK(strcmp(rail_block_get(b, "source"), "runs/x.wav") == 0,
+	    "metadata inherited");
+	CHECK(strcmp(rail_block_get(b, "speed_mps"), "20") == 0 &&
+	    strcmp(rail_block_get(b, "tolerance"), "10 Hz") == 0 &&
+	    strcmp(rail_block_get(b, "n_predictions"), "3") == 0 &&
+	    strcmp(rail_block_get(b, "n_matched"), "2") == 0,
+	    "speed, tolerance, counts");
+	CHECK(strcmp(rail_block_get(b, "prediction_1"), "freq_hz=500 order=2 "
+	    "spacing_m=2.5 eta_r_mag=0.5 amplification=2 observed=1") == 0,
+	    "prediction_1: %s", rail_block_get(b, "prediction_1"));
+	CHECK(strstr(rail_block_get(b, "prediction_3"), "observed=0") != NULL,
+	    "prediction_3 expected but not observed");
+	CHECK(rail_block_nrows(b) == 3 && m[0] == 0 && m[1] == -1 && m[2] == 1,
+	    "one row per peak, in the peaks' order");
+	CHECK(col(b, "pred_hz", 0) == 500 && col(b, "delta_hz", 0) == 3 &&
+	    col(b, "order", 0) == 2 && col(b, "spacing_m", 0) == 2.5 &&
+	    col(b, "eta_r_mag", 0) == 0.5 && col(b, "amplification", 0) == 2 &&
+	    col(b, "prominence_db", 0) == 6,
+	    "matched row: prediction, difference, prominence");
+	CHECK(isnan(col(b, "pred_hz", 1)) && isnan(col(b, "order", 1)) &&
+	    isnan(col(b, "delta_hz", 1)) && col(b, "freq_hz", 1) == 800 &&
+	    col(b, "prominence_db", 1) == 4, "unmatched row: nan");
+	CHECK_CLOSE(col(b, "wavelength_m", 1), 20.0 / 800, 1e-15, 1,
+	    "wavelength V/f");
+	CHECK(isnan(col(b, "level_db", 0)) && isnan(col(b, "significant", 0)),
+	    "columns missing upstream are nan");
+	rail_block_free(b);
+	rail_block_free(pk);
+}
+
+static void
+campaign(void)
+{
+	rail_tolerance t = { 10, 0 };
+	rail_prediction pr[2] = { P(3, 650, 2.5, 0.75), P(4, 950, 2.5, 0.6) };
+	rail_prediction pr2[2] = { P(3, 660, 2.5, 0.75), P(4, 960, 2.5, 0.6) };
+	const double f1[] = { 648, 800, 300 }, p1[] = { 9, 4, 5 };
+	const double f2[] = { 652, 806, 803, 955 }, p2[] = { 11, 3, 7, 5 };
+	const double f3[] = { 655, 500 }, p3[] = { 10, 6 };
+	rail_campaign *c = rail_campaign_new(&t);
+	rail_block *pk, *b, *s;
+	size_t i;
+
+	pk = peaks_block("r1/ch1", f1, p1, 3);
+	b = rail_match_block(pk, 20, pr, 2, &t, 5, NULL);
+	rail_block_set(b, "store", "/tmp/s.h5");
+	CHECK(rail_campaign_add(c, b, pr, 2, 5) == 0, "record 1 added");
+	rail_block_free(pk);
+	rail_block_free(b);
+	pk = peaks_block("r2/ch1", f2, p2, 4);
+	b = rail_match_block(pk, 20, pr, 2, &t, 5, NULL);
+	rail_campaign_add(c, b, pr, 2, 5);
+	rail_block_free(pk);
+	rail_block_free(b);
+	/* Another speed: the same (spacing, order), other frequencies. */
+	pk = peaks_block("r3/ch1", f3, p3, 2);
+	b = rail_match_block(pk, 21, pr2, 2, &t, 5, NULL);
+	rail_campaign_add(c, b, pr2, 2, 5);
+	rail_block_free(pk);
+	rail_block_free(b);
+	CHECK(rail_campaign_add(c, pk = peaks_block("x", f3, p3, 2), pr, 2, 5)
+	    < 0, "a peaks block is not a matches block");
+	rail_block_free(pk);
+
+	s = rail_campaign_summary(c);
+	CHECK(s != NULL && strcmp(rail_block_table(s), "summary") == 0 &&
+	    strcmp(rail_block_record(s), "campaign") == 0,
+	    "summary block, record campaign");
+	if (s == NULL)
+		return;
+	CHECK(strcmp(rail_block_get(s, "n_records"), "3") == 0 &&
+	    strcmp(rail_block_get(s, "n_unexplained"), "1") == 0 &&
+	    strcmp(rail_block_get(s, "store"), "/tmp/s.h5") == 0,
+	    "n_records 3, one recurring unexplained cluster, store carried");
+	CHECK(rail_block_nrows(s) == 3, "2 predictions + 1 cluster: %zu rows",
+	    rail_block_nrows(s));
+	/* Row 0: n=3 at 650/650/660 Hz, matched in all three records. */
+	CHECK(col(s, "kind", 0) == 0 && col(s, "order", 0) == 3 &&
+	    col(s, "spacing_m", 0) == 2.5 && col(s, "n_records", 0) == 3 &&
+	    col(s, "n_observed", 0) == 3, "n=3: predicted 3 times, seen 3");
+	CHECK_CLOSE(col(s, "pred_hz", 0), (650 + 650 + 660) / 3.0, 1e-14, 1,
+	    "n=3: mean predicted frequency");
+	CHECK_CLOSE(col(s, "freq_mean_hz", 0), (648 + 652 + 655) / 3.0, 1e-14,
+	    1, "n=3: mean measured frequency");
+	{
+		double m = (648 + 652 + 655) / 3.0, v;
+
+		v = ((648 - m) * (648 - m) + (652 - m) * (652 - m) +
+		    (655 - m) * (655 - m)) / 2;
+		CHECK_CLOSE(col(s, "freq_std_hz", 0), sqrt(v), 1e-12, 1,
+		    "n=3: sample std of the frequency");
+	}
+	CHECK_CLOSE(col(s, "prominence_mean_db", 0), 10, 1e-14, 1,
+	    "n=3: mean prominence");
+	CHECK_CLOSE(col(s, "prominence_std_db", 0), 1, 1e-14, 1,
+	    "n=3: prominence std");
+	/* Row 1: n=4, observed once (955 Hz in record 2). */
+	CHECK(col(s, "order", 1) == 4 && col(s, "n_observed", 1) == 1 &&
+	    col(s, "freq_mean_hz", 1) == 955 && isnan(col(s, "freq_std_hz", 1)),
+	    "n=4: seen once, std nan");
+	/* Row 2: 800 (r1) and 803/806 (r2, the more prominent 803 counts). */
+	CHECK(col(s, "kind", 2) == 1 && isnan(col(s, "order", 2)) &&
+	    isnan(col(s, "pred_hz", 2)) && col(s, "n_observed", 2) == 2 &&
+	    col(s, "n_records", 2) == 3, "cluster at 800 Hz in 2 of 3 records");
+	CHECK_CLOSE(col(s, "freq_mean_hz", 2), (800 + 803) / 2.0, 1e-14, 1,
+	    "cluster mean: one peak per record, the most prominent");
+	CHECK_CLOSE(col(s, "prominence_mean_db", 2), (4 + 7) / 2.0, 1e-14, 1,
+	    "cluster prominence");
+	for (i = 0; i < rail_block_nrows(s); i++)
+		CHECK(col(s, "freq_mean_hz", i) != 300 &&
+		    col(s, "freq_mean_hz", i) != 500,
+		    "row %zu: peaks seen in one record only are not listed", i);
+	rail_block_free(s);
+	rail_campaign_free(c);
+}
+
+int
+main(void)
+{
+	tolerance();
+	pairing();
+	block();
+	campaign();
+	return unit_done();
+}
