@@ -1,2 +1,974 @@
-/* plot.c: placeholder until its issue lands. */
-typedef int rail_placeholder_plot;
+/*
+ * railplot's pictures, drawn with PLplot.
+ *
+ * PLplot keeps global state: one figure is drawn at a time (plinit ...
+ * plend), and its fatal errors, which would call exit(), are turned into a
+ * -1 return by an exit handler that jumps back to rail_figure_render.
+ */
+#include "plot.h"
+
+#include <errno.h>
+#include <math.h>
+#include <plplot.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct rec {
+	char *name;
+	rail_block *psd, *peaks, *matches;
+};
+
+struct rail_figure {
+	rail_block **b;		/* every block, in input order (owned) */
+	size_t nb;
+	struct rec *r;
+	size_t nr;
+};
+
+/* Colour map 0 entries. */
+enum {
+	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID, COL_FAINT,
+	COL_CURVE0 = 2, NCURVE = 8, NCOL = 16
+};
+
+static const int curve_rgb[NCURVE][3] = {
+	{ 31, 119, 180 }, { 255, 127, 14 }, { 44, 160, 44 }, { 148, 103, 189 },
+	{ 140, 86, 75 }, { 23, 190, 207 }, { 127, 127, 127 }, { 188, 189, 34 }
+};
+
+void
+rail_plot_opts_init(rail_plot_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->xlo = o->xhi = o->ylo = o->yhi = NAN;
+	o->band_lo = o->band_hi = NAN;
+	o->width = 1000;
+	o->height = 650;
+}
+
+rail_figure *
+rail_figure_new(void)
+{
+	return rail_calloc(1, sizeof(rail_figure));
+}
+
+void
+rail_figure_free(rail_figure *f)
+{
+	size_t i;
+
+	if (f == NULL)
+		return;
+	for (i = 0; i < f->nb; i++)
+		rail_block_free(f->b[i]);
+	for (i = 0; i < f->nr; i++)
+		free(f->r[i].name);
+	free(f->b);
+	free(f->r);
+	free(f);
+}
+
+static struct rec *
+find_rec(rail_figure *f, const char *name)
+{
+	struct rec *r;
+	size_t i;
+
+	for (i = 0; i < f->nr; i++)
+		if (strcmp(f->r[i].name, name) == 0)
+			return &f->r[i];
+	if ((r = rail_realloc(f->r, (f->nr + 1) * sizeof *r)) == NULL)
+		return NULL;
+	f->r = r;
+	r = &f->r[f->nr];
+	memset(r, 0, sizeof *r);
+	if ((r->name = rail_strdup(name)) == NULL)
+		return NULL;
+	f->nr++;
+	return r;
+}
+
+int
+rail_figure_add(rail_figure *f, rail_block *b)
+{
+	const char *t = rail_block_table(b);
+	rail_block **nb;
+	struct rec *r;
+
+	if ((nb = rail_realloc(f->b, (f->nb + 1) * sizeof *nb)) == NULL) {
+		rail_block_free(b);
+		return -1;
+	}
+	f->b = nb;
+	f->b[f->nb++] = b;
+	if (strcmp(t, "psd") != 0 && strcmp(t, "peaks") != 0 &&
+	    strcmp(t, "matches") != 0)
+		return 0;
+	if ((r = find_rec(f, rail_block_record(b))) == NULL)
+		return -1;
+	if (strcmp(t, "psd") == 0)
+		r->psd = b;
+	else if (strcmp(t, "peaks") == 0)
+		r->peaks = b;
+	else
+		r->matches = b;
+	return 0;
+}
+
+size_t
+rail_figure_nrecords(const rail_figure *f)
+{
+	size_t i, n = 0;
+
+	for (i = 0; i < f->nr; i++)
+		n += f->r[i].psd != NULL;
+	return n;
+}
+
+size_t
+rail_figure_nblocks(const rail_figure *f)
+{
+	return f->nb;
+}
+
+const char *
+rail_plot_device(const char *path)
+{
+	const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+
+	if (dot != NULL && (slash == NULL || dot > slash)) {
+		if (strcasecmp(dot, ".png") == 0)
+			return "pngcairo";
+		if (strcasecmp(dot, ".svg") == 0)
+			return "svgcairo";
+		if (strcasecmp(dot, ".pdf") == 0)
+			return "pdfcairo";
+	}
+	rail_fail("%s: the file name must end in .png, .svg or .pdf", path);
+	return NULL;
+}
+
+/* PLplot's fatal errors. */
+static jmp_buf pl_jmp;
+static char pl_msg[256];
+
+static int
+pl_exit(const char *msg)
+{
+	snprintf(pl_msg, sizeof pl_msg, "%s", msg);
+	longjmp(pl_jmp, 1);
+}
+
+static void
+pl_abort(const char *msg)
+{
+	if (pl_msg[0] == '\0')
+		snprintf(pl_msg, sizeof pl_msg, "%s", msg);
+}
+
+/* The text of the picture, for SVG's <title> and <desc>. */
+struct desc {
+	char *s;
+	size_t len, cap;
+};
+
+static void
+desc_add(struct desc *d, const char *fmt, ...) RAIL_PRINTF(2, 3);
+
+static void
+desc_add(struct desc *d, const char *fmt, ...)
+{
+	va_list ap;
+	int n;
+
+	if (d->s == NULL && (d->s = malloc(d->cap = 256)) == NULL)
+		return;
+	for (;;) {
+		va_start(ap, fmt);
+		n = vsnprintf(d->s + d->len, d->cap - d->len, fmt, ap);
+		va_end(ap);
+		if (n < 0)
+			return;
+		if (d->len + (size_t)n < d->cap)
+			break;
+		char *p = realloc(d->s, d->cap = 2 * (d->len + (size_t)n) + 1);
+		if (p == NULL)
+			return;
+		d->s = p;
+	}
+	d->len += (size_t)n;
+}
+
+static double
+db(double v)
+{
+	return v > 0 ? 10 * log10(v) : NAN;
+}
+
+static double
+wx(int logx, double x)
+{
+	return logx ? (x > 0 ? log10(x) : NAN) : x;
+}
+
+/* Draw the finite runs of a curve. */
+static void
+line_runs(const double *x, const double *y, size_t n)
+{
+	size_t i = 0, j;
+
+	while (i < n) {
+		while (i < n && !(isfinite(x[i]) && isfinite(y[i])))
+			i++;
+		for (j = i; j < n && isfinite(x[j]) && isfinite(y[j]); j++)
+			;
+		if (j - i >= 2)
+			plline((PLINT)(j - i), (PLFLT *)&x[i], (PLFLT *)&y[i]);
+		i = j;
+	}
+}
+
+static void
+set_colours(void)
+{
+	int i;
+
+	plscmap0n(NCOL);
+	plscol0(COL_BG, 255, 255, 255);
+	plscol0(COL_FG, 0, 0, 0);
+	for (i = 0; i < NCURVE; i++)
+		plscol0(COL_CURVE0 + i, curve_rgb[i][0], curve_rgb[i][1],
+		    curve_rgb[i][2]);
+	plscol0(COL_BAND, 255, 244, 204);
+	plscol0(COL_CONF, 200, 214, 235);
+	plscol0(COL_PEAK, RAIL_PLOT_PEAK_RGB);
+	plscol0(COL_PRED, 90, 90, 90);
+	plscol0(COL_GRID, 225, 225, 225);
+	plscol0(COL_FAINT, 185, 185, 185);
+}
+
+static void
+record_title(const struct rec *r, char *buf, size_t size)
+{
+	const rail_block *b = r->psd;
+	const char *src = rail_block_get(b, "source");
+	double v;
+	size_t len;
+
+	snprintf(buf, size, "%s", r->name);
+	len = strlen(buf);
+	if (src != NULL)
+		len += (size_t)snprintf(buf + len, size > len ? size - len : 0,
+		    ", %s", src);
+	if (len < size && rail_block_get_double(b, "speed_mps", &v) == 0 &&
+	    isfinite(v))
+		len += (size_t)snprintf(buf + len, size - len, ", %.4g km/h",
+		    v * 3.6);
+	rail_error_clear();
+	if (len < size && rail_block_get_double(b, "fs_hz", &v) == 0)
+		snprintf(buf + len, size - len, ", fs %g Hz", v);
+	rail_error_clear();
+}
+
+/* Column j of b by name, or NULL. */
+static const double *
+col(const rail_block *b, const char *name)
+{
+	long j;
+
+	if (b == NULL || (j = rail_block_find_column(b, name)) < 0)
+		return NULL;
+	return rail_block_column(b, (size_t)j);
+}
+
+struct range {
+	double xlo, xhi, ylo, yhi;
+};
+
+/* The x and y ranges of the PSD panel of records r[0..n). */
+static void
+psd_range(const struct rec *const *r, size_t n, const rail_plot_opts *o,
+    struct range *g)
+{
+	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+	size_t i, k, m;
+
+	for (i = 0; i < n; i++) {
+		const double *f = col(r[i]->psd, "freq_hz");
+		const double *p = col(r[i]->psd, "psd");
+		const double *hi = col(r[i]->psd, "psd_hi");
+		const double *lo = col(r[i]->psd, "psd_lo");
+
+		m = rail_block_nrows(r[i]->psd);
+		for (k = 0; k < m; k++) {
+			if (!isfinite(f[k]) || (o->logx && f[k] <= 0))
+				continue;
+			if ((isfinite(o->xlo) && f[k] < o->xlo) ||
+			    (isfinite(o->xhi) && f[k] > o->xhi))
+				continue;
+			xlo = fmin(xlo, f[k]);
+			xhi = fmax(xhi, f[k]);
+			if (isfinite(db(p[k]))) {
+				ylo = fmin(ylo, db(p[k]));
+				yhi = fmax(yhi, db(p[k]));
+			}
+			if (hi != NULL && isfinite(db(hi[k])))
+				yhi = fmax(yhi, db(hi[k]));
+			if (lo != NULL && isfinite(db(lo[k])))
+				ylo = fmin(ylo, db(lo[k]));
+		}
+	}
+	if (!isfinite(xlo)) {
+		xlo = 1;
+		xhi = 10;
+	}
+	if (xhi <= xlo)
+		xhi = xlo + 1;
+	if (!isfinite(ylo)) {
+		ylo = -100;
+		yhi = 0;
+	}
+	/* Whole 10 dB, with room above for the markers and labels. */
+	ylo = 10 * floor((ylo - 3) / 10);
+	yhi = 10 * ceil((yhi + 3 + 0.12 * (yhi - ylo)) / 10);
+	g->xlo = isfinite(o->xlo) ? o->xlo : xlo;
+	g->xhi = isfinite(o->xhi) ? o->xhi : xhi;
+	g->ylo = isfinite(o->ylo) ? o->ylo : ylo;
+	g->yhi = isfinite(o->yhi) ? o->yhi : yhi;
+}
+
+static void
+band_of(const struct rec *const *r, size_t n, const rail_plot_opts *o,
+    double *lo, double *hi)
+{
+	size_t i;
+
+	*lo = o->band_lo;
+	*hi = o->band_hi;
+	if (isfinite(*lo))
+		return;
+	*lo = 400;
+	*hi = 1000;
+	for (i = 0; i < n; i++)
+		if (r[i]->peaks != NULL &&
+		    rail_block_get_double(r[i]->peaks, "band_lo_hz", lo) == 0 &&
+		    rail_block_get_double(r[i]->peaks, "band_hi_hz", hi) == 0)
+			break;
+	rail_error_clear();
+}
+
+struct pred {
+	double f, spacing;
+	int order;
+	int faint;	/* predicted but not matched: unlabelled */
+};
+
+static int
+pred_add(struct pred **p, size_t *n, double f, int order, double spacing)
+{
+	struct pred *q;
+	size_t i;
+
+	if (!isfinite(f))
+		return 0;
+	for (i = 0; i < *n; i++)
+		if (fabs((*p)[i].f - f) < 1e-9 * f && (*p)[i].order == order)
+			return 0;
+	if ((q = rail_realloc(*p, (*n + 1) * sizeof *q)) == NULL)
+		return -1;
+	*p = q;
+	q[*n].f = f;
+	q[*n].order = order;
+	q[*n].spacing = spacing;
+	q[*n].faint = 0;
+	(*n)++;
+	return 0;
+}
+
+/* Predicted frequencies: the matches of the records, and predict tables. */
+static int
+predictions(const rail_figure *f, const struct rec *const *r, size_t n,
+    struct pred **p, size_t *np)
+{
+	size_t i, k, m;
+
+	*p = NULL;
+	*np = 0;
+	for (i = 0; i < n; i++) {
+		const double *ph = col(r[i]->matches, "pred_hz");
+		const double *on = col(r[i]->matches, "order");
+		const double *sp = col(r[i]->matches, "spacing_m");
+
+		if (ph == NULL)
+			continue;
+		m = rail_block_nrows(r[i]->matches);
+		for (k = 0; k < m; k++)
+			if (pred_add(p, np, ph[k], on ? (int)on[k] : 0,
+			    sp ? sp[k] : NAN) < 0)
+				return -1;
+	}
+	/* railmatch lists every prediction of the band in its metadata as
+	 * "prediction_N: freq_hz=F order=N spacing_m=L ...". */
+	for (i = 0; i < n; i++) {
+		const rail_block *b = r[i]->matches;
+
+		for (k = 0; b != NULL && k < rail_block_nmeta(b); k++) {
+			const char *key = rail_block_meta_key(b, k);
+			const char *v = rail_block_meta_value(b, k);
+			double fr, sp;
+			int on;
+
+			if (strncmp(key, "prediction_", 11) != 0 ||
+			    sscanf(v, "freq_hz=%lf order=%d spacing_m=%lf",
+			    &fr, &on, &sp) != 3)
+				continue;
+			m = *np;
+			if (pred_add(p, np, fr, on, sp) < 0)
+				return -1;
+			if (*np > m)
+				(*p)[m].faint = 1;
+		}
+	}
+	for (i = 0; i < f->nb; i++) {
+		const rail_block *b = f->b[i];
+		const double *fr = col(b, "freq_hz");
+		const double *on = col(b, "order");
+		const double *sp = col(b, "spacing_m");
+
+		if (strcmp(rail_block_table(b), "predict") != 0 || fr == NULL)
+			continue;
+		m = rail_block_nrows(b);
+		for (k = 0; k < m; k++)
+			if (pred_add(p, np, fr[k], on ? (int)on[k] : 0,
+			    sp ? sp[k] : NAN) < 0)
+				return -1;
+	}
+	return 0;
+}
+
+static void
+marker(double x, double y, const struct range *g, int logx)
+{
+	PLFLT tx[3], ty[3];
+	double dx = (wx(logx, g->xhi) - wx(logx, g->xlo)) * 0.006;
+	double dy = (g->yhi - g->ylo) * 0.025;
+
+	x = wx(logx, x);
+	tx[0] = x - dx;
+	tx[1] = x + dx;
+	tx[2] = x;
+	ty[0] = ty[1] = y + 0.4 * dy + dy;
+	ty[2] = y + 0.4 * dy;
+	plfill(3, tx, ty);
+}
+
+/* One PSD panel with records r[0..n). */
+static int
+psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
+    const rail_plot_opts *o, struct desc *d, int *npeaks)
+{
+	struct range g;
+	struct pred *pr = NULL;
+	size_t i, k, m, npr = 0;
+	double blo, bhi, *xs = NULL, *ys = NULL, *ys2 = NULL;
+	char title[512], lab[64];
+	int logx = o->logx, rc = -1;
+	PLFLT bx[4], by[4];
+
+	psd_range(r, n, o, &g);
+	band_of(r, n, o, &blo, &bhi);
+	if (predictions(fig, r, n, &pr, &npr) < 0)
+		return -1;
+	plvsta();
+	plwind(wx(logx, g.xlo), wx(logx, g.xhi), g.ylo, g.yhi);
+	/* The band of interest, shaded, under everything. */
+	if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
+		plcol0(COL_BAND);
+		bx[0] = bx[3] = wx(logx, fmax(blo, g.xlo));
+		bx[1] = bx[2] = wx(logx, fmin(bhi, g.xhi));
+		by[0] = by[1] = g.ylo;
+		by[2] = by[3] = g.yhi;
+		plfill(4, bx, by);
+		desc_add(d, "band: %g-%g Hz; ", blo, bhi);
+	}
+	plcol0(COL_GRID);
+	plbox(logx ? "glh" : "g", 0, 0, "g", 0, 0);
+	for (i = 0; i < n; i++) {
+		const double *f = col(r[i]->psd, "freq_hz");
+		const double *p = col(r[i]->psd, "psd");
+		const double *lo = col(r[i]->psd, "psd_lo");
+		const double *hi = col(r[i]->psd, "psd_hi");
+
+		m = rail_block_nrows(r[i]->psd);
+		free(xs);
+		free(ys);
+		free(ys2);
+		xs = rail_calloc(2 * m + 1, sizeof *xs);
+		ys = rail_calloc(2 * m + 1, sizeof *ys);
+		ys2 = rail_calloc(m + 1, sizeof *ys2);
+		if (xs == NULL || ys == NULL || ys2 == NULL)
+			goto out;
+		/* Confidence band: psd_hi forward, psd_lo back, one polygon
+		 * per run of finite values within the x range. */
+		if (lo != NULL && hi != NULL && n == 1) {
+			size_t a = 0, b, c, q;
+
+			while (a < m) {
+				for (; a < m; a++)
+					if (isfinite(wx(logx, f[a])) &&
+					    f[a] >= g.xlo && f[a] <= g.xhi &&
+					    hi[a] > 0 && lo[a] > 0)
+						break;
+				for (b = a; b < m; b++)
+					if (!(isfinite(wx(logx, f[b])) &&
+					    f[b] >= g.xlo && f[b] <= g.xhi &&
+					    hi[b] > 0 && lo[b] > 0))
+						break;
+				if (b - a >= 2) {
+					for (q = 0, c = a; c < b; c++, q++) {
+						xs[q] = wx(logx, f[c]);
+						ys[q] = fmax(db(hi[c]), g.ylo);
+					}
+					for (c = b; c-- > a; q++) {
+						xs[q] = wx(logx, f[c]);
+						ys[q] = fmax(db(lo[c]), g.ylo);
+					}
+					plcol0(COL_CONF);
+					plfill((PLINT)q, xs, ys);
+				}
+				a = b;
+			}
+			desc_add(d, "confidence band; ");
+		}
+		for (k = 0; k < m; k++) {
+			int in = f[k] >= g.xlo && f[k] <= g.xhi;
+
+			xs[k] = in ? wx(logx, f[k]) : NAN;
+			ys[k] = in ? fmax(db(p[k]), g.ylo) : NAN;
+		}
+		plcol0(n == 1 ? COL_CURVE0 : COL_CURVE0 + (int)(i % NCURVE));
+		plwidth(1.2);
+		line_runs(xs, ys, m);
+		plwidth(1);
+		desc_add(d, "record: %s; ", r[i]->name);
+	}
+	/* Predicted interference frequencies: dashed lines, labelled. */
+	plschr(0, 0.7);
+	for (i = 0; i < npr; i++) {
+		PLFLT lx[2], ly[2];
+
+		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
+			continue;
+		lx[0] = lx[1] = wx(logx, pr[i].f);
+		ly[0] = g.ylo;
+		ly[1] = g.yhi;
+		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
+		pllsty(pr[i].faint ? 3 : 2);
+		plline(2, lx, ly);
+		pllsty(1);
+		if (pr[i].faint) {
+			desc_add(d, "predicted (not observed): %.6g Hz n=%d "
+			    "%.3g m; ", pr[i].f, pr[i].order, pr[i].spacing);
+			continue;
+		}
+		if (isfinite(pr[i].spacing))
+			snprintf(lab, sizeof lab, "n=%d  %.3g m", pr[i].order,
+			    pr[i].spacing);
+		else
+			snprintf(lab, sizeof lab, "n=%d", pr[i].order);
+		plptex(lx[0] - (wx(logx, g.xhi) - wx(logx, g.xlo)) * 0.004,
+		    g.yhi - (g.yhi - g.ylo) * 0.01, 0, 1, 1, lab);
+		desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
+	}
+	plschr(0, 1);
+	/* Peaks: filled triangles of a colour used for nothing else. */
+	plcol0(COL_PEAK);
+	for (i = 0; i < n; i++) {
+		const double *pf = col(r[i]->peaks, "freq_hz");
+		const double *pp = col(r[i]->peaks, "psd");
+		const double *pl = col(r[i]->peaks, "level_db");
+
+		if (pf == NULL || (pp == NULL && pl == NULL))
+			continue;
+		m = rail_block_nrows(r[i]->peaks);
+		for (k = 0; k < m; k++) {
+			double y = pl != NULL ? pl[k] : db(pp[k]);
+
+			if (!isfinite(y) || !(pf[k] >= g.xlo && pf[k] <= g.xhi))
+				continue;
+			if (logx && pf[k] <= 0)
+				continue;
+			marker(pf[k], y, &g, logx);
+			(*npeaks)++;
+			desc_add(d, "peak: %.6g Hz %.4g dB; ", pf[k], y);
+		}
+	}
+	plcol0(COL_FG);
+	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
+	if (o->title != NULL)
+		snprintf(title, sizeof title, "%s", o->title);
+	else if (n == 1)
+		record_title(r[0], title, sizeof title);
+	else
+		snprintf(title, sizeof title, "%zu records", n);
+	{
+		const char *u = rail_block_column_unit(r[0]->psd,
+		    (size_t)rail_block_find_column(r[0]->psd, "psd"));
+		char ylab[128];
+
+		snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)",
+		    u != NULL && *u ? u : "unit2 Hz-1");
+		pllab("Frequency (Hz)", ylab, title);
+		desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
+		    ylab);
+	}
+	if (n > 1) {
+		/* A legend of record names, in their colours. */
+		plschr(0, 0.6);
+		for (i = 0; i < n && i < 20; i++) {
+			plcol0(COL_CURVE0 + (int)(i % NCURVE));
+			plmtex("rv", -1, 0.97 - 0.045 * (double)i, 1,
+			    r[i]->name);
+		}
+		plschr(0, 1);
+	}
+	rc = 0;
+out:
+	free(xs);
+	free(ys);
+	free(ys2);
+	free(pr);
+	return rc;
+}
+
+/* x-y curves of columns of every block that has them. */
+static int
+xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
+{
+	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+	size_t i, j, k, m, ncurve = 0, nleg = 0;
+	double *xs = NULL, *ys = NULL, *vals = NULL;
+	const char *xunit = NULL, *yunit = NULL, *title = NULL;
+	char xl[128], yl[256], leg[128];
+	int pass, rc = -1;
+
+	for (pass = 0; pass < 2; pass++) {
+		ncurve = 0;
+		for (i = 0; i < fig->nb; i++) {
+			const rail_block *b = fig->b[i];
+			long jx = rail_block_find_column(b, o->xcol);
+			long jb = o->by ? rail_block_find_column(b, o->by) : -1;
+			const double *x, *bycol;
+			size_t nv = 0, v;
+
+			if (jx < 0 || (o->by != NULL && jb < 0))
+				continue;
+			x = rail_block_column(b, (size_t)jx);
+			bycol = jb >= 0 ? rail_block_column(b, (size_t)jb) : NULL;
+			m = rail_block_nrows(b);
+			free(vals);
+			if ((vals = rail_calloc(m + 1, sizeof *vals)) == NULL)
+				goto out;
+			/* The distinct values of the --by column, in order. */
+			if (bycol != NULL) {
+				for (k = 0; k < m; k++) {
+					for (v = 0; v < nv; v++)
+						if (vals[v] == bycol[k])
+							break;
+					if (v == nv)
+						vals[nv++] = bycol[k];
+				}
+			} else
+				nv = 1;
+			for (j = 0; j < o->nycols; j++) {
+				long jy = rail_block_find_column(b, o->ycols[j]);
+				const double *y;
+
+				if (jy < 0)
+					continue;
+				y = rail_block_column(b, (size_t)jy);
+				if (xunit == NULL) {
+					xunit = rail_block_column_unit(b,
+					    (size_t)jx);
+					yunit = rail_block_column_unit(b,
+					    (size_t)jy);
+					title = rail_block_table(b);
+				}
+				for (v = 0; v < nv; v++) {
+					size_t q = 0;
+
+					free(xs);
+					free(ys);
+					xs = rail_calloc(m + 1, sizeof *xs);
+					ys = rail_calloc(m + 1, sizeof *ys);
+					if (xs == NULL || ys == NULL)
+						goto out;
+					for (k = 0; k < m; k++) {
+						if (bycol != NULL &&
+						    bycol[k] != vals[v])
+							continue;
+						xs[q] = wx(o->logx, x[k]);
+						ys[q] = wx(o->logy, y[k]);
+						if (isfinite(o->xlo) &&
+						    x[k] < o->xlo)
+							xs[q] = NAN;
+						if (isfinite(o->xhi) &&
+						    x[k] > o->xhi)
+							xs[q] = NAN;
+						if (pass == 0 &&
+						    isfinite(xs[q]) &&
+						    isfinite(ys[q])) {
+							xlo = fmin(xlo, xs[q]);
+							xhi = fmax(xhi, xs[q]);
+							ylo = fmin(ylo, ys[q]);
+							yhi = fmax(yhi, ys[q]);
+						}
+						q++;
+					}
+					if (pass == 1) {
+						plcol0(COL_CURVE0 +
+						    (int)(ncurve % NCURVE));
+						line_runs(xs, ys, q);
+						if (bycol != NULL)
+							snprintf(leg, sizeof leg,
+							    "%s %s=%g",
+							    o->ycols[j], o->by,
+							    vals[v]);
+						else
+							snprintf(leg, sizeof leg,
+							    "%s %s",
+							    rail_block_record(b),
+							    o->ycols[j]);
+						if (nleg < 20) {
+							plschr(0, 0.6);
+							plmtex("rv", -1, 0.97 -
+							    0.045 *
+							    (double)nleg, 1,
+							    leg);
+							plschr(0, 1);
+							nleg++;
+						}
+						desc_add(d, "curve: %s; ", leg);
+					}
+					ncurve++;
+				}
+			}
+		}
+		if (pass == 0) {
+			if (ncurve == 0 || !isfinite(xlo)) {
+				rc = rail_fail("no table has the columns %s and "
+				    "%s%s%s", o->xcol, o->ycols[0],
+				    o->by ? " and " : "", o->by ? o->by : "");
+				goto out;
+			}
+			if (xhi <= xlo)
+				xhi = xlo + 1;
+			if (yhi <= ylo) {
+				yhi = ylo + 1;
+				ylo -= 1;
+			}
+			if (isfinite(o->ylo)) {
+				ylo = wx(o->logy, o->ylo);
+				yhi = wx(o->logy, o->yhi);
+			} else {
+				double pad = 0.05 * (yhi - ylo);
+
+				ylo -= pad;
+				yhi += pad;
+			}
+			if (isfinite(o->xlo)) {
+				xlo = wx(o->logx, o->xlo);
+				xhi = wx(o->logx, o->xhi);
+			}
+			plvsta();
+			plwind(xlo, xhi, ylo, yhi);
+			plcol0(COL_GRID);
+			plbox(o->logx ? "glh" : "g", 0, 0, o->logy ? "glh" :
+			    "g", 0, 0);
+		}
+	}
+	plcol0(COL_FG);
+	plbox(o->logx ? "bcnstl" : "bcnst", 0, 0,
+	    o->logy ? "bcnstvl" : "bcnstv", 0, 0);
+	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, xunit && *xunit ?
+	    xunit : "1");
+	if (o->nycols == 1)
+		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], yunit &&
+		    *yunit ? yunit : "1");
+	else
+		snprintf(yl, sizeof yl, "(%s)", yunit && *yunit ? yunit : "1");
+	if (o->title != NULL)
+		title = o->title;
+	pllab(xl, yl, title);
+	desc_add(d, "title: %s; x: %s; y: %s; ", title, xl, yl);
+	rc = 0;
+out:
+	free(xs);
+	free(ys);
+	free(vals);
+	return rc;
+}
+
+static void
+xml_escaped(FILE *f, const char *s)
+{
+	for (; *s; s++) {
+		if (*s == '<')
+			fputs("&lt;", f);
+		else if (*s == '>')
+			fputs("&gt;", f);
+		else if (*s == '&')
+			fputs("&amp;", f);
+		else
+			fputc(*s, f);
+	}
+}
+
+/* Put <title> and <desc> right after the <svg ...> tag. */
+static int
+svg_annotate(const char *path, const char *title, const char *desc)
+{
+	FILE *f;
+	char *buf, *p, tmp[4096];
+	long len;
+	int rc = -1;
+
+	if ((f = fopen(path, "rb")) == NULL)
+		return rail_fail("%s", strerror(errno));
+	fseek(f, 0, SEEK_END);
+	len = ftell(f);
+	rewind(f);
+	if (len <= 0 || (buf = rail_malloc((size_t)len + 1)) == NULL) {
+		fclose(f);
+		return len <= 0 ? rail_fail("the SVG file is empty") : -1;
+	}
+	if (fread(buf, 1, (size_t)len, f) != (size_t)len) {
+		fclose(f);
+		free(buf);
+		return rail_fail("cannot read back the SVG file");
+	}
+	fclose(f);
+	buf[len] = '\0';
+	if ((p = strstr(buf, "<svg")) == NULL || (p = strchr(p, '>')) == NULL) {
+		free(buf);
+		return rail_fail("the SVG file has no <svg> element");
+	}
+	p++;
+	snprintf(tmp, sizeof tmp, "%s.tmp", path);
+	if ((f = fopen(tmp, "wb")) == NULL) {
+		free(buf);
+		return rail_fail("%s", strerror(errno));
+	}
+	fwrite(buf, 1, (size_t)(p - buf), f);
+	fputs("\n<title>", f);
+	xml_escaped(f, title);
+	fputs("</title>\n<desc>", f);
+	xml_escaped(f, desc);
+	fputs("</desc>", f);
+	fputs(p, f);
+	if (fclose(f) != 0 || rename(tmp, path) != 0) {
+		rail_fail("%s", strerror(errno));
+		remove(tmp);
+	} else
+		rc = 0;
+	free(buf);
+	return rc;
+}
+
+int
+rail_figure_render(rail_figure *fig, const char *path,
+    const rail_plot_opts *o)
+{
+	const char *dev;
+	static struct desc d;
+	static const struct rec **recs;
+	size_t i, n = 0, nx, ny;
+	int npeaks = 0, rc = -1;
+	char title[512];
+	FILE *f;
+
+	/* Static: they must survive the longjmp of a PLplot failure. */
+	memset(&d, 0, sizeof d);
+	recs = NULL;
+	if ((dev = rail_plot_device(path)) == NULL)
+		return -1;
+	if (o->xcol == NULL) {
+		if ((recs = rail_calloc(fig->nr + 1, sizeof *recs)) == NULL)
+			return -1;
+		for (i = 0; i < fig->nr; i++)
+			if (fig->r[i].psd != NULL &&
+			    col(fig->r[i].psd, "freq_hz") != NULL &&
+			    col(fig->r[i].psd, "psd") != NULL)
+				recs[n++] = &fig->r[i];
+		if (n == 0) {
+			free(recs);
+			return rail_fail("no psd table with freq_hz and psd "
+			    "columns (use -x and -y for other tables)");
+		}
+	}
+	/* PLplot reports a file it cannot open by exiting: find out first. */
+	if ((f = fopen(path, "wb")) == NULL) {
+		free(recs);
+		return rail_fail("%s", strerror(errno));
+	}
+	fclose(f);
+	pl_msg[0] = '\0';
+	if (setjmp(pl_jmp) != 0) {
+		rail_fail("plotting failed: %s", pl_msg);
+		free(recs);
+		free(d.s);
+		return -1;
+	}
+	plsexit(pl_exit);
+	plsabort(pl_abort);
+	plsdev(dev);
+	plsfnam(path);
+	nx = ny = 1;
+	if (o->grid && n > 1) {
+		nx = (size_t)ceil(sqrt((double)n));
+		ny = (n + nx - 1) / nx;
+	}
+	plspage(0, 0, (PLINT)(o->width * (nx > 1 ? 0.7 * (double)nx + 0.3 : 1)),
+	    (PLINT)(o->height * (ny > 1 ? 0.7 * (double)ny + 0.3 : 1)), 0, 0);
+	set_colours();
+	plinit();
+	if (nx * ny > 1)
+		plssub((PLINT)nx, (PLINT)ny);
+	if (o->xcol != NULL) {
+		pladv(0);
+		rc = xy_panel(fig, o, &d);
+	} else if (o->grid) {
+		for (i = 0, rc = 0; i < n && rc == 0; i++) {
+			pladv(0);
+			plschr(0, nx > 1 ? 0.8 : 1);
+			rc = psd_panel(fig, &recs[i], 1, o, &d, &npeaks);
+		}
+	} else {
+		pladv(0);
+		rc = psd_panel(fig, recs, n, o, &d, &npeaks);
+	}
+	plend();
+	plsexit(NULL);
+	plsabort(NULL);
+	if (rc == 0 && pl_msg[0] != '\0')
+		rc = rail_fail("plotting failed: %s", pl_msg);
+	if (rc == 0 && strcmp(dev, "svgcairo") == 0) {
+		if (o->title != NULL)
+			snprintf(title, sizeof title, "%s", o->title);
+		else if (recs != NULL && n == 1)
+			record_title(recs[0], title, sizeof title);
+		else if (recs != NULL)
+			snprintf(title, sizeof title, "%zu records", n);
+		else
+			snprintf(title, sizeof title, "%s against %s",
+			    o->ycols[0], o->xcol);
+		desc_add(&d, "peaks: %d", npeaks);
+		rc = svg_annotate(path, title, d.s != NULL ? d.s : "");
+	}
+	free(recs);
+	free(d.s);
+	return rc;
+}

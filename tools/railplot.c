@@ -1,14 +1,291 @@
-/* railplot: placeholder until its issue lands. */
+/*
+ * railplot: pictures of a survey store or of rail stream tables.  The
+ * drawing is in lib/plot.c; this file parses options and gathers blocks.
+ */
+#include <getopt.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
+#include "plot.h"
+#include "quantity.h"
+#include "store.h"
+#include "stream.h"
+
+static void
+usage(void)
+{
+	printf(
+"usage: railplot [-hV] -o file [--band lo:hi|none] [--by column] [--grid]\n"
+"                [--height pixels] [--log] [--logy] [--title text]\n"
+"                [--width pixels] [-x column -y column[,column...]]\n"
+"                [--xrange lo:hi] [--yrange lo:hi] [file ...]\n"
+"       railplot [options] -o file store.h5 [record ...]\n"
+"\n"
+"  -o, --output FILE     picture to write: .png, .svg or .pdf\n"
+"  -x, --x COLUMN        x-y mode: the x column\n"
+"  -y, --y COLUMNS       x-y mode: the y columns, comma-separated\n"
+"      --band LO:HI      shaded band (default: the peaks' band, or 400:1000)\n"
+"      --by COLUMN       one curve per value of COLUMN (long format)\n"
+"      --grid            one panel per record (default: overlaid)\n"
+"      --height N        height in pixels (default 650)\n"
+"      --log             logarithmic x axis\n"
+"      --logy            logarithmic y axis (x-y mode)\n"
+"      --title TEXT      title (default: from the metadata)\n"
+"      --width N         width in pixels (default 1000)\n"
+"      --xrange LO:HI    x range\n"
+"      --yrange LO:HI    y range (dB for PSD pictures)\n"
+"  -h, --help            this help\n"
+"  -V, --version         version\n");
+	exit(cli_finish(CLI_EXIT_OK));
+}
+
+enum {
+	OPT_BAND = 256, OPT_BY, OPT_GRID, OPT_HEIGHT, OPT_LOG, OPT_LOGY,
+	OPT_TITLE, OPT_WIDTH, OPT_XRANGE, OPT_YRANGE
+};
+
+static const struct option longopts[] = {
+	{ "band", required_argument, NULL, OPT_BAND },
+	{ "by", required_argument, NULL, OPT_BY },
+	{ "grid", no_argument, NULL, OPT_GRID },
+	{ "height", required_argument, NULL, OPT_HEIGHT },
+	{ "help", no_argument, NULL, 'h' },
+	{ "log", no_argument, NULL, OPT_LOG },
+	{ "logy", no_argument, NULL, OPT_LOGY },
+	{ "output", required_argument, NULL, 'o' },
+	{ "title", required_argument, NULL, OPT_TITLE },
+	{ "version", no_argument, NULL, 'V' },
+	{ "width", required_argument, NULL, OPT_WIDTH },
+	{ "x", required_argument, NULL, 'x' },
+	{ "xrange", required_argument, NULL, OPT_XRANGE },
+	{ "y", required_argument, NULL, 'y' },
+	{ "yrange", required_argument, NULL, OPT_YRANGE },
+	{ NULL, 0, NULL, 0 }
+};
+
+/* An HDF5 file starts with this signature (at offset 0 for our stores). */
+static int
+is_store(const char *path)
+{
+	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
+	    0x1a, '\n' };
+	unsigned char buf[8];
+	FILE *f;
+	size_t n;
+
+	if (strcmp(path, "-") == 0 || (f = fopen(path, "rb")) == NULL)
+		return 0;
+	n = fread(buf, 1, sizeof buf, f);
+	fclose(f);
+	return n == sizeof buf && memcmp(buf, sig, sizeof sig) == 0;
+}
+
+static int
+read_stream(rail_figure *fig, const char *path)
+{
+	rail_reader *r;
+	rail_block *b;
+	FILE *f;
+	int st, rc = 0;
+
+	if ((f = cli_open(path)) == NULL) {
+		cli_warn(path, "%s", rail_error());
+		return -1;
+	}
+	if ((r = rail_reader_new(f, path)) == NULL) {
+		cli_warn(path, "%s", rail_error());
+		cli_close(f);
+		return -1;
+	}
+	while ((st = rail_reader_next(r, &b)) == 1)
+		if (rail_figure_add(fig, b) < 0) {
+			cli_warn(path, "%s", rail_error());
+			rc = -1;
+			break;
+		}
+	if (st < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		rc = -1;
+	}
+	rail_reader_free(r);
+	cli_close(f);
+	return rc;
+}
+
+static int
+read_store(rail_figure *fig, const char *store, char **names, size_t n)
+{
+	static const char *const tables[] = { "psd", "peaks", "matches" };
+	char **all = NULL;
+	size_t nall = 0, i, t;
+	rail_block *b;
+	int rc = 0;
+
+	if (n == 0) {
+		if (rail_store_records(store, &all, &nall) < 0) {
+			cli_warn(store, "%s", rail_error());
+			return -1;
+		}
+		if (nall == 0) {
+			cli_warn(store, "no records");
+			rc = -1;
+		}
+		names = all;
+		n = nall;
+	}
+	for (i = 0; i < n; i++) {
+		for (t = 0; t < 3; t++) {
+			if ((b = rail_store_get(store, names[i], tables[t]))
+			    == NULL) {
+				if (t == 0) {
+					cli_warn(store, "%s: %s", names[i],
+					    rail_error());
+					rc = -1;
+					break;
+				}
+				continue;
+			}
+			if (rail_figure_add(fig, b) < 0) {
+				cli_warn(store, "%s", rail_error());
+				rc = -1;
+			}
+		}
+	}
+	for (i = 0; i < nall; i++)
+		free(all[i]);
+	free(all);
+	return rc;
+}
+
+static void
+range(const char *opt, const char *arg, const char *unit, double *lo,
+    double *hi)
+{
+	if (rail_band_parse(arg, unit, lo, hi) < 0)
+		cli_usage_error("%s: %s", opt, rail_error());
+}
 
 int
 main(int argc, char **argv)
 {
-	(void)argc;
-	(void)argv;
+	rail_plot_opts o;
+	rail_figure *fig;
+	const char *out = NULL;
+	char *ylist = NULL, *p, **ycols = NULL;
+	size_t ny = 0;
+	int ch, i, status = CLI_EXIT_OK;
+
 	cli_init("railplot");
-	cli_warn(NULL, "not implemented yet");
-	return 1;
+	rail_plot_opts_init(&o);
+	while ((ch = getopt_long(argc, argv, "ho:Vx:y:", longopts, NULL)) !=
+	    -1) {
+		switch (ch) {
+		case 'h':
+			usage();
+			break;
+		case 'o':
+			out = optarg;
+			break;
+		case 'V':
+			cli_version();
+			break;
+		case 'x':
+			o.xcol = optarg;
+			break;
+		case 'y':
+			ylist = optarg;
+			break;
+		case OPT_BAND:
+			if (strcmp(optarg, "none") == 0)
+				o.band_lo = o.band_hi = 0;
+			else
+				range("--band", optarg, "Hz", &o.band_lo,
+				    &o.band_hi);
+			break;
+		case OPT_BY:
+			o.by = optarg;
+			break;
+		case OPT_GRID:
+			o.grid = 1;
+			break;
+		case OPT_HEIGHT:
+			o.height = (int)cli_long("--height", optarg, 100, 20000);
+			break;
+		case OPT_LOG:
+			o.logx = 1;
+			break;
+		case OPT_LOGY:
+			o.logy = 1;
+			break;
+		case OPT_TITLE:
+			o.title = optarg;
+			break;
+		case OPT_WIDTH:
+			o.width = (int)cli_long("--width", optarg, 100, 20000);
+			break;
+		case OPT_XRANGE:
+			range("--xrange", optarg, "", &o.xlo, &o.xhi);
+			break;
+		case OPT_YRANGE:
+			range("--yrange", optarg, "", &o.ylo, &o.yhi);
+			break;
+		default:
+			fprintf(stderr, "Try 'railplot --help' for more "
+			    "information.\n");
+			exit(CLI_EXIT_USAGE);
+		}
+	}
+	argc -= optind;
+	argv += optind;
+	if (out == NULL)
+		cli_usage_error("no output named (-o FILE.png|.svg|.pdf)");
+	if (rail_plot_device(out) == NULL)
+		cli_usage_error("-o: %s", rail_error());
+	if ((o.xcol == NULL) != (ylist == NULL))
+		cli_usage_error("-x and -y go together");
+	if (o.by != NULL && o.xcol == NULL)
+		cli_usage_error("--by needs -x and -y");
+	if (o.logx && isfinite(o.xlo) && o.xlo <= 0)
+		cli_usage_error("--xrange: a logarithmic axis needs LO > 0");
+	if (ylist != NULL) {
+		for (p = strtok(ylist, ","); p != NULL; p = strtok(NULL, ",")) {
+			if ((ycols = realloc(ycols, (ny + 1) * sizeof *ycols))
+			    == NULL)
+				cli_usage_error("out of memory");
+			ycols[ny++] = p;
+		}
+		if (ny == 0)
+			cli_usage_error("-y: no column named");
+		o.ycols = (const char *const *)ycols;
+		o.nycols = ny;
+	}
+
+	if ((fig = rail_figure_new()) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+	if (argc > 0 && is_store(argv[0])) {
+		if (read_store(fig, argv[0], argv + 1, (size_t)(argc - 1)) < 0)
+			status = CLI_EXIT_DATA;
+	} else if (argc == 0) {
+		if (read_stream(fig, "-") < 0)
+			status = CLI_EXIT_DATA;
+	} else {
+		for (i = 0; i < argc; i++)
+			if (read_stream(fig, argv[i]) < 0)
+				status = CLI_EXIT_DATA;
+	}
+	if (rail_figure_nblocks(fig) == 0) {
+		cli_warn(NULL, "no tables to plot");
+		status = CLI_EXIT_DATA;
+	} else if (rail_figure_render(fig, out, &o) < 0) {
+		cli_warn(out, "%s", rail_error());
+		status = CLI_EXIT_DATA;
+	}
+	rail_figure_free(fig);
+	free(ycols);
+	return cli_finish(status);
 }

@@ -1,0 +1,57 @@
+/*
+ * Pictures of rail streams (railplot): the PSD of a record in dB with its
+ * confidence band, detected peaks, predicted interference frequencies and
+ * the band of interest; or x-y curves of any columns.  Drawn with PLplot's
+ * cairo drivers; the format follows the output file's extension.
+ */
+#ifndef RAIL_PLOT_H
+#define RAIL_PLOT_H
+
+#include <stddef.h>
+
+#include "stream.h"
+
+typedef struct rail_figure rail_figure;
+
+typedef struct {
+	int logx, logy;		/* logarithmic axes */
+	int grid;		/* one panel per record (else overlaid) */
+	double xlo, xhi;	/* x range; NAN for automatic */
+	double ylo, yhi;	/* y range; NAN for automatic */
+	double band_lo, band_hi; /* shaded band (Hz); NAN: from the peaks
+				 * metadata, else 400-1000 Hz; 0 0: none */
+	const char *title;	/* NULL: from the metadata */
+	const char *xcol;	/* x-y mode when not NULL */
+	const char *const *ycols;
+	size_t nycols;
+	const char *by;		/* long format: one curve per value */
+	int width, height;	/* pixels (points for SVG and PDF) */
+} rail_plot_opts;
+
+void rail_plot_opts_init(rail_plot_opts *o);
+
+rail_figure *rail_figure_new(void);
+void rail_figure_free(rail_figure *f);
+/*
+ * Add a block; the figure takes it over (and frees it).  psd, peaks and
+ * matches blocks of the same record make one record; "predict" tables
+ * (railmodel predict) add predicted lines to every record.
+ */
+int rail_figure_add(rail_figure *f, rail_block *b);
+/* Number of records with a psd, and of blocks. */
+size_t rail_figure_nrecords(const rail_figure *f);
+size_t rail_figure_nblocks(const rail_figure *f);
+
+/* The PLplot device for a file name (by extension): "pngcairo",
+ * "svgcairo" or "pdfcairo"; NULL with a message when unknown. */
+const char *rail_plot_device(const char *path);
+/* Draw the figure into path.  SVG files also carry the title and axis
+ * labels in <title> and <desc> (cairo draws text as glyph outlines). */
+int rail_figure_render(rail_figure *f, const char *path,
+    const rail_plot_opts *o);
+
+/* The fill colour of the peak markers (R, G, B), drawn with nothing else,
+ * so that a picture's peaks can be counted. */
+#define RAIL_PLOT_PEAK_RGB 204, 0, 102
+
+#endif
