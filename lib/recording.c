@@ -69,6 +69,7 @@ struct rail_recording {
 	long lineno, data_lineno;
 	off_t data_off;
 	double dt, tprev;
+	int tdec;		/* decimals of the time cells */
 };
 
 static int
@@ -114,6 +115,11 @@ spool_stdin(rail_recording *r)
 		return rail_fail("temporary file: %s", strerror(errno));
 	}
 	fclose(tmp);
+	/* The descriptor shares the copy's offset, now at its end. */
+	if (lseek(fd, 0, SEEK_SET) != 0) {
+		close(fd);
+		return rail_fail("temporary file: %s", strerror(errno));
+	}
 	rail_sha256_hex(&c, r->sha);
 	r->has_sha = 1;
 	r->fd = fd;
@@ -243,6 +249,24 @@ time_name(const char *s)
 	return 0;
 }
 
+/* Track the resolution of the printed times: digits after the point. */
+static void
+decimals(rail_recording *r, const char *s)
+{
+	const char *dot = strchr(s, '.');
+	int d = 0;
+
+	if (strpbrk(s, "eE") != NULL) {
+		r->tdec = 17;
+		return;
+	}
+	if (dot != NULL)
+		while (isdigit((unsigned char)dot[1 + d]))
+			d++;
+	if (d > r->tdec)
+		r->tdec = d;
+}
+
 /*
  * Parse the data row in r->line: channel values into out[0..nch-1] and the
  * time into *t.  Every cell must be a finite number.
@@ -281,8 +305,10 @@ text_row(rail_recording *r, double *out, double *t)
 			free(big);
 			return -1;
 		}
-		if (j == r->tcol)
+		if (j == r->tcol) {
 			*t = v;
+			decimals(r, fp[j]);
+		}
 		else
 			out[c++] = v;
 	}
@@ -425,8 +451,20 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 	free(row);
 	if (o->rate > 0)
 		r->fs = o->rate;
-	else if (r->tcol >= 0)
+	else if (r->tcol >= 0) {
 		r->fs = 1 / r->dt;
+		/*
+		 * Times printed with d decimals give the span to +-10^-d: a
+		 * whole rate within that uncertainty is the rate.
+		 */
+		if (r->tdec < 17) {
+			double unc = r->fs * pow(10, -r->tdec) / (tl - t0);
+
+			if (fabs(r->fs - round(r->fs)) <= unc)
+				r->fs = round(r->fs);
+		}
+		r->dt = 1 / r->fs;
+	}
 	else
 		return rail_fail("no sample rate: give --rate, or a time column "
 		    "(named t or time, or --time-column)");
