@@ -320,7 +320,7 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	while ((ch = getopt_long(argc, argv, "b:ho:s:t:V", longopts, NULL)) !=
+	while ((ch = getopt_long(argc, argv, ":b:ho:s:t:V", longopts, NULL)) !=
 	    -1) {
 		switch (ch) {
 		case 'b':
@@ -405,10 +405,10 @@ main(int argc, char **argv)
 		case OPT_VEHICLE:
 			vehicle = optarg;
 			break;
+		case ':':
+			cli_usage_error("%s: missing argument", argv[optind - 1]);
 		default:
-			fprintf(stderr, "Try '%s --help' for more information.\n",
-			    cli_progname);
-			return CLI_EXIT_USAGE;
+			cli_usage_error("unknown option '%s'", argv[optind - 1]);
 		}
 	}
 	argc -= optind;

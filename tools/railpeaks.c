@@ -145,7 +145,7 @@ main(int argc, char **argv)
 
 	cli_init("railpeaks");
 	rail_peaks_opts_default(&o);
-	while ((ch = getopt_long(argc, argv, "b:d:hn:o:p:Vw:", longopts,
+	while ((ch = getopt_long(argc, argv, ":b:d:hn:o:p:Vw:", longopts,
 	    NULL)) != -1) {
 		switch (ch) {
 		case 'b':
@@ -193,10 +193,10 @@ main(int argc, char **argv)
 				cli_usage_error("--wlen: %s is not positive",
 				    optarg);
 			break;
+		case ':':
+			cli_usage_error("%s: missing argument", argv[optind - 1]);
 		default:
-			fprintf(stderr, "Try '%s --help' for more information.\n",
-			    cli_progname);
-			return CLI_EXIT_USAGE;
+			cli_usage_error("unknown option '%s'", argv[optind - 1]);
 		}
 	}
 	if (no_store && store_opt != NULL)

@@ -1,8 +1,10 @@
 test('test_match', executable('test_match', 'test_match.c',
     dependencies : rail_model_dep),
   protocol : 'tap', suite : ['unit', 'match'])
-foreach t : ['match_cli.py', 'pipeline.py']
-  test(t, python, args : files(t), env : test_env, protocol : 'tap',
-    depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch']],
-    suite : ['scipy', 'match'], timeout : 180)
-endforeach
+match_tools = [tools['railwelch'], tools['railpeaks'], tools['railmatch']]
+test('match_cli.py', python, args : files('match_cli.py'), env : test_env,
+  protocol : 'tap', depends : match_tools, suite : ['cli', 'match'],
+  timeout : 180)
+test('pipeline.py', python, args : files('pipeline.py'), env : test_env,
+  protocol : 'tap', depends : match_tools, suite : ['scipy', 'match'],
+  timeout : 180)

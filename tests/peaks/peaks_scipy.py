@@ -5,12 +5,15 @@ beyond the edges of the PSD, and the errors."""
 import math
 import os
 import tempfile
+import warnings
 
 import numpy as np
 import scipy.signal as ss
 
 from railtest import Tap, parse_stream, run
 
+# scipy warns about zero prominences and widths; they are expected here.
+warnings.filterwarnings("ignore", message="some peaks have")
 t = Tap()
 rng = np.random.default_rng(20240601)
 
@@ -318,9 +321,25 @@ with tempfile.TemporaryDirectory() as d:
     out = parse_stream(res.stdout)
     t.ok(len(out) == 1 and out[0].meta.get("store") == os.path.join(d, "s.h5"),
          "-o STORE: the stream names the store (absolute)", str(out[0].meta if out else ""))
-    if res.returncode != 0:
+    if res.returncode == 0:
+        import h5py
+        with h5py.File(os.path.join(d, "s.h5"), "r") as h:
+            g = h["records/st/ch1/peaks"]
+            t.ok(all(np.array_equal(g[c][()], out[0].col(c), equal_nan=True)
+                     for c in out[0].columns),
+                 "stored peaks table = the stream's columns")
+    else:
         t.ok("storing the peaks" in res.stderr.decode() and len(out) == 1,
              "store failure: message, exit 1, output kept", res.stderr.decode())
+    # A store that cannot be written: a clear error, stdout kept, exit 1.
+    bad = os.path.join(d, "not-a-store.h5")
+    with open(bad, "w") as fh:
+        fh.write("plain text, not HDF5\n")
+    res = run(["railpeaks"], input=psd_block("st/ch1", f, p, {"store": bad}))
+    t.ok(res.returncode == 1 and len(parse_stream(res.stdout)) == 1 and
+         res.stderr.decode().startswith("railpeaks: -: record st/ch1: storing the peaks: "),
+         "unwritable store: message, exit 1, the block still on stdout",
+         res.stderr.decode())
     res = run(["railpeaks", "--no-store"],
               input=psd_block("st/ch1", f, p, {"store": os.path.join(d, "t.h5")}))
     t.ok(res.returncode == 0 and not os.path.exists(os.path.join(d, "t.h5")),

@@ -1,0 +1,205 @@
+"""railmatch as a tool: where the speed comes from, the tolerance options,
+the prediction list, several records in one stream, storing, and the
+errors (no speed, garbage, reversed band, unknown options)."""
+
+import os
+import tempfile
+
+import numpy as np
+
+from railtest import Tap, parse_stream, run
+
+t = Tap()
+
+
+def peaks(record, freqs, meta=None, prom=None):
+    m = {"band_lo_hz": "400", "band_hi_hz": "1000", "df_hz": "5"}
+    m.update(meta or {})
+    lines = ["# rail-stream 1", "# table: peaks", "# record: " + record]
+    lines += ["# %s: %s" % kv for kv in m.items() if kv[1] is not None]
+    lines += ["# columns: freq_hz\tprominence_db\tlevel_db\tsignificant",
+              "# units: Hz\tdB\tdB\t1"]
+    for i, f in enumerate(freqs):
+        lines.append("%r\t%r\t-30\t1" % (float(f), float(prom[i] if prom else 6)))
+    return "\n".join(lines) + "\n"
+
+
+def preds(block):
+    out = []
+    for i in range(1, int(block.meta["n_predictions"]) + 1):
+        kv = dict(x.split("=") for x in block.meta["prediction_%d" % i].split())
+        out.append({k: float(v) for k, v in kv.items()})
+    return out
+
+
+# --- The speed: --speed, speed_mps, speed with units ----------------------
+base = ["railmatch", "--spacing", "2.5m"]
+r1 = run(base + ["--speed", "60km/h"], input=peaks("a/ch1", [660]), expect=0)
+r2 = run(base, input=peaks("a/ch1", [660], {"speed_mps": repr(60 / 3.6)}),
+         expect=0)
+r3 = run(base, input=peaks("a/ch1", [660], {"speed": "60km/h"}), expect=0)
+b1, b2, b3 = (parse_stream(r.stdout)[0] for r in (r1, r2, r3))
+t.ok(preds(b1) == preds(b2) == preds(b3) and len(preds(b1)) > 0,
+     "speed from --speed, speed_mps or speed (units): same predictions")
+r4 = run(base + ["--speed", "80km/h"],
+         input=peaks("a/ch1", [660], {"speed_mps": repr(60 / 3.6)}), expect=0)
+b4 = parse_stream(r4.stdout)[0]
+t.ok(float(b4.meta["speed_mps"]) == 80 / 3.6 and preds(b4) != preds(b1),
+     "--speed overrides the stream's speed")
+t.close(b1.col("wavelength_m"), [(60 / 3.6) / 660], 1e-15, "wavelength V/f")
+
+res = run(base, input=peaks("nospeed/ch1", [660]))
+err = res.stderr.decode()
+t.ok(res.returncode == 1 and err.startswith("railmatch: -: record nospeed/ch1: no speed")
+     and "--speed" in err, "no speed: clear error naming the record, exit 1", err)
+# One record without a speed does not stop the others.
+res = run(base, input=peaks("x/ch1", [660]) +
+          peaks("y/ch1", [660], {"speed": "16.6667"}))
+t.ok(res.returncode == 1 and [b.record for b in parse_stream(res.stdout)] == ["y/ch1"],
+     "the next record is still matched, exit 1", res.stderr.decode())
+res = run(base, input=peaks("z/ch1", [660], {"speed": "fast"}))
+t.ok(res.returncode == 1 and "speed" in res.stderr.decode(),
+     "unreadable speed: data error", res.stderr.decode())
+
+# --- The predictions in the metadata ----------------------------------------
+p = preds(b1)
+tol = lambda f: max(2 * 5, 0.03 * f)
+t.ok(all(400 - tol(400) <= q["freq_hz"] <= 1000 + tol(1000) for q in p) and
+     all(q["eta_r_mag"] >= 0.3 and q["spacing_m"] == 2.5 for q in p) and
+     all(abs(q["amplification"] - 1 / (1 - q["eta_r_mag"])) < 1e-12 for q in p) and
+     [q["freq_hz"] for q in p] == sorted(q["freq_hz"] for q in p),
+     "predictions: in the band widened by the tolerance, ascending, "
+     "amplification 1/(1-|eta_r|)", str(p))
+t.ok(b1.meta["n_predictions"] == str(len(p)) and b1.meta["tolerance"] ==
+     "max(2 bins, 3%)" and b1.meta["n_matched"] == "1",
+     "n_predictions, tolerance, n_matched")
+res = run(base + ["--speed", "60km/h", "--min-eta", "0"],
+          input=peaks("a/ch1", [660]), expect=0)
+t.ok(len(preds(parse_stream(res.stdout)[0])) >= len(p),
+     "--min-eta 0 lists at least as many predictions")
+res = run(base + ["--speed", "60km/h", "--band", "100:2000"],
+          input=peaks("a/ch1", [660]), expect=0)
+t.ok(len(preds(parse_stream(res.stdout)[0])) > len(p),
+     "--band widens the predictions beyond the peaks' band")
+nobad = peaks("nb/ch1", [660], {"band_lo_hz": None, "band_hi_hz": None})
+res = run(base + ["--speed", "60km/h"], input=nobad)
+t.ok(res.returncode == 1 and "band" in res.stderr.decode(),
+     "no band in the stream and no --band: data error", res.stderr.decode())
+
+# --- The tolerance ------------------------------------------------------------
+f0 = [q["freq_hz"] for q in p if 400 <= q["freq_hz"] <= 1000][0]
+for opt, off, matched in [("5Hz", 4.9, True), ("5Hz", 5.1, False),
+                          ("1%", 0.0099 * f0, True), ("1%", 0.0102 * f0, False),
+                          (None, 0.029 * f0, True), (None, 0.031 * f0, False)]:
+    args = base + ["--speed", "60km/h"] + (["--tolerance", opt] if opt else [])
+    res = run(args, input=peaks("t/ch1", [f0 + off]), expect=0)
+    b = parse_stream(res.stdout)[0]
+    # The reach is relative to the measured peak: 1 % of f0 + off.
+    t.ok((not np.isnan(b.col("pred_hz")[0])) == matched,
+         "tolerance %s: %.2f Hz off is %s" % (opt or "default", off,
+                                             "matched" if matched else "not matched"))
+# Two bins beat 3 % at low frequency: df 50 Hz, peak 60 Hz off at 660 Hz.
+res = run(base + ["--speed", "60km/h"],
+          input=peaks("t/ch1", [f0 + 60], {"df_hz": "50"}), expect=0)
+t.ok(not np.isnan(parse_stream(res.stdout)[0].col("pred_hz")[0]),
+     "default tolerance: 2 bins when they exceed 3 %")
+
+# --- Several records, columns carried ---------------------------------------
+text = "".join(peaks("r%d/ch1" % i, [f0 + i, 811, 900 + i], {"speed": "60km/h"},
+                     prom=[5 + i, 4, 3]) for i in range(4))
+res = run(base, input=text, expect=0)
+bl = parse_stream(res.stdout)
+t.ok(len(bl) == 4 and all(b.table == "matches" for b in bl) and
+     all(list(b.col("prominence_db")) == [5 + i, 4, 3] for i, b in enumerate(bl)) and
+     all(list(b.col("significant")) == [1, 1, 1] for b in bl) and
+     all(list(b.col("level_db")) == [-30] * 3 for b in bl),
+     "four records: one matches block each, prominence/level/significant carried")
+need = ["freq_hz", "pred_hz", "delta_hz", "order", "spacing_m", "eta_r_mag",
+        "amplification", "prominence_db", "wavelength_m"]
+t.ok(all(c in bl[0].columns for c in need), "columns: %s" % " ".join(bl[0].columns))
+
+# --- Summary over those four ------------------------------------------------
+res = run(base + ["--summary"], input=text, expect=0)
+bl = parse_stream(res.stdout)
+s = bl[-1]
+t.ok(len(bl) == 5 and s.table == "summary" and s.record == "campaign",
+     "--summary: one summary block after the records")
+k = s.col("kind")
+i0 = [i for i in range(len(k)) if k[i] == 0 and abs(s.col("pred_hz")[i] - f0) < 1e-9]
+t.ok(len(i0) == 1 and s.col("n_observed")[i0[0]] == 4 and
+     abs(s.col("freq_mean_hz")[i0[0]] - (f0 + 1.5)) < 1e-9 and
+     abs(s.col("freq_std_hz")[i0[0]] - np.std([0, 1, 2, 3], ddof=1)) < 1e-9 and
+     abs(s.col("prominence_mean_db")[i0[0]] - 6.5) < 1e-12,
+     "summary: the prediction at %.1f Hz seen 4 times, mean and std" % f0)
+un = [i for i in range(len(k)) if k[i] == 1]
+t.ok(any(abs(s.col("freq_mean_hz")[i] - 811) < 1e-9 and s.col("n_observed")[i] == 4
+         for i in un), "summary: 811 Hz unexplained in 4 records")
+t.ok(s.meta.get("kind_0") == "prediction" and s.meta.get("kind_1") == "unexplained",
+     "summary: kinds named in the metadata")
+
+# --- Errors -------------------------------------------------------------------
+for args, desc in [(["--band", "1000:400"], "reversed band"),
+                   (["--frobnicate"], "unknown option"),
+                   (["--tolerance", "-3"], "negative tolerance"),
+                   (["--tolerance", "3m"], "tolerance in metres"),
+                   (["--speed", "-1"], "negative speed"),
+                   (["--speed", "60kg"], "speed in kg"),
+                   (["--spacing", "0"], "zero spacing"),
+                   (["--set", "nosuch=1"], "unknown parameter"),
+                   (["--min-eta", "1.5"], "--min-eta out of range"),
+                   (["--spacing", "2.5", "--train", "train-metro3"], "--spacing with --train"),
+                   (["-o", "x.h5", "--no-store"], "--store with --no-store")]:
+    res = run(["railmatch"] + args, input="")
+    t.ok(res.returncode == 2 and res.stderr.decode().startswith("railmatch: "),
+         "%s: usage error, exit 2" % desc, res.stderr.decode())
+res = run(["railmatch", "--help"], expect=0)
+t.ok(b"usage: railmatch" in res.stdout, "--help: usage on stdout, exit 0")
+with tempfile.TemporaryDirectory() as d:
+    g = os.path.join(d, "junk")
+    with open(g, "w") as fh:
+        fh.write("# rail-stream 1\n# table: peaks\n# record: j\n# columns: freq_hz\n1 2\n")
+    res = run(["railmatch", "--speed", "10", g])
+    err = res.stderr.decode()
+    t.ok(res.returncode == 1 and err.startswith("railmatch: %s: line 5: " % g),
+         "garbage stream: 'railmatch: FILE: line 5: ...', exit 1", err)
+    res = run(["railmatch", "--speed", "10"], input="\x00\x01binary")
+    t.ok(res.returncode == 1 and "line 1" in res.stderr.decode(),
+         "binary input: exit 1", res.stderr.decode())
+    res = run(["railmatch", "--speed", "10", os.path.join(d, "missing")])
+    t.ok(res.returncode == 1, "missing file: exit 1")
+    psd = peaks("p/ch1", [660]).replace("table: peaks", "table: psd")
+    res = run(["railmatch", "--speed", "10"], input=psd)
+    t.ok(res.returncode == 1 and "not a peaks table" in res.stderr.decode(),
+         "a psd block is refused", res.stderr.decode())
+    res = run(["railmatch", "--speed", "10", "--track", os.path.join(d, "nope")],
+              input="")
+    t.ok(res.returncode == 1 and res.stderr.decode().startswith("railmatch: "),
+         "missing --track file: exit 1", res.stderr.decode())
+    res = run(["railmatch", "--speed", "10", "--train", "no-such-train"], input="")
+    t.ok(res.returncode == 1, "unknown train preset: exit 1", res.stderr.decode())
+    res = run(["railmatch", "--speed", "1000"], input=peaks("c/ch1", [660]))
+    t.ok(res.returncode == 1 and "record c/ch1" in res.stderr.decode(),
+         "speed above the critical speed: data error", res.stderr.decode())
+
+    # --- Storing ----------------------------------------------------------------
+    st = os.path.join(d, "s.h5")
+    res = run(base + ["--speed", "60km/h", "-o", st, "--summary"],
+              input=peaks("s/ch1", [660]))
+    bl = parse_stream(res.stdout)
+    t.ok(len(bl) == 2 and all(b.meta.get("store") == st for b in bl),
+         "-o STORE: matches and summary name the store")
+    if res.returncode == 0:
+        import h5py
+        with h5py.File(st, "r") as h:
+            t.ok("records/s/ch1/matches" in h and "records/campaign/summary" in h,
+                 "stored: matches under the record, summary under campaign")
+    else:
+        t.ok("storing the matches" in res.stderr.decode(),
+             "store failure: a clear message, exit 1, stdout kept",
+             res.stderr.decode())
+    res = run(base + ["--speed", "60km/h", "--no-store"],
+              input=peaks("s/ch1", [660], {"store": os.path.join(d, "u.h5")}))
+    t.ok(res.returncode == 0 and not os.path.exists(os.path.join(d, "u.h5")),
+         "--no-store: nothing stored")
+
+t.done()
