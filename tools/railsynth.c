@@ -414,6 +414,8 @@ main(int argc, char **argv)
 		fmt = RAIL_OUT_CSV;
 	else
 		fmt = format_parse(NULL, extension(out));
+	if (fmt == RAIL_OUT_FLAC && enc == RAIL_OUT_FLOAT)
+		cli_usage_error("FLAC has no floating-point samples");
 	if (fmt != RAIL_OUT_CSV && enc != RAIL_OUT_FLOAT && full_scale == 0)
 		cli_usage_error("PCM output needs --full-scale (the physical "
 		    "value of digital full scale)");

@@ -5,3 +5,6 @@ model_psd = executable('model_psd', 'model_psd.c', dependencies : rail_model_dep
 test('synth_scipy', python, args : files('synth_scipy.py'),
   depends : [tools['railsynth'], model_psd], env : test_env, protocol : 'tap',
   suite : ['scipy', 'synth'], timeout : 120)
+test('synth_cli', python, args : files('synth_cli.py'),
+  depends : tools['railsynth'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'synth'])
