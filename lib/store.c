@@ -100,6 +100,24 @@ inlist(const char *const *l, const char *s)
 	return 0;
 }
 
+/* Doubles by name: the vocabulary's numbers, SI-suffixed keys, parameters. */
+static int
+dblkey(const char *k)
+{
+	static const char *const suf[] = { "_hz", "_s", "_m", "_mps", "_db",
+	    NULL };
+	size_t i, n = strlen(k), m;
+
+	if (inlist(dblkeys, k) || strncmp(k, "param_", 6) == 0)
+		return 1;
+	for (i = 0; suf[i] != NULL; i++) {
+		m = strlen(suf[i]);
+		if (n > m && strcmp(k + n - m, suf[i]) == 0)
+			return 1;
+	}
+	return 0;
+}
+
 static char *
 strfmt(const char *fmt, ...) RAIL_PRINTF(1, 2);
 
@@ -610,7 +628,7 @@ value_kind(const char *key, const char *val, long long *ll, double *d)
 
 	if (inlist(strkeys, key))
 		return K_STR;
-	if (!inlist(dblkeys, key)) {
+	if (!dblkey(key)) {
 		if (*p == '-')
 			p++;
 		if (*p != '\0' && strspn(p, "0123456789") == strlen(p) &&
@@ -622,7 +640,7 @@ value_kind(const char *key, const char *val, long long *ll, double *d)
 	}
 	if (rail_parse_double(val, d) < 0)
 		return K_STR;
-	if (inlist(dblkeys, key))
+	if (dblkey(key))
 		return K_DBL;
 	fmt_shortest(buf, sizeof buf, *d);
 	if (strcmp(buf, val) == 0)

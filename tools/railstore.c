@@ -210,8 +210,9 @@ cmd_put(int argc, char **argv)
 				rc = rail_store_put_table(store, b);
 			if (rc == 0)
 				rc = rail_block_set(b, "store", abs);
+			/* Store messages begin with the store's name. */
 			if (rc < 0) {
-				cli_warn(path, "%s", rail_error());
+				cli_warn(NULL, "%s", rail_error());
 				status = CLI_EXIT_DATA;
 			} else if (rail_block_write(stdout, b) < 0) {
 				cli_warn(NULL, "%s", rail_error());

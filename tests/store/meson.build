@@ -1,0 +1,14 @@
+# The store: C unit tests on the library, h5py checks of the layout, the
+# concurrency and crash tests (slow), and the CLI through railwelch -o.
+test('test_store', executable('test_store', 'test_store.c',
+  dependencies : [rail_store_dep, hdf5_dep]),
+  protocol : 'tap', suite : ['unit', 'store'])
+foreach t : ['store_h5py', 'store_cli']
+  test(t, python, args : files(t + '.py'), env : test_env,
+    protocol : 'tap', suite : ['scipy', 'store'], timeout : 120,
+    depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],
+      tools['railmatch'], tools['railsynth']])
+endforeach
+test('store_crash', python, args : files('store_crash.py'), env : test_env,
+  protocol : 'tap', suite : ['slow', 'store'], timeout : 300,
+  depends : [tools['railstore']])

@@ -1,0 +1,432 @@
+/*
+ * The store through its C interface: blocks built in memory go in and come
+ * back bit for bit; names, replacement, refusals, merge, pack and check.
+ */
+#include <sys/stat.h>
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "sha256.h"
+#include "store.h"
+#include "../unit.h"
+
+static char tmpdir[] = "/tmp/test_store.XXXXXX";
+
+static char *
+path(const char *rel)
+{
+	static char buf[8][PATH_MAX];
+	static int k;
+
+	k = (k + 1) % 8;
+	snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, rel);
+	return buf[k];
+}
+
+static void
+touch(const char *p, const char *content)
+{
+	FILE *f = fopen(p, "w");
+
+	if (f != NULL) {
+		fputs(content, f);
+		fclose(f);
+	}
+}
+
+/* A psd block whose values are awkward doubles (subnormal, nan, -0, huge). */
+static rail_block *
+make_psd(const char *record, const char *source, size_t n, double seed)
+{
+	rail_block *b = rail_block_new("psd", record);
+	size_t i;
+
+	rail_block_set(b, "source", source);
+	rail_block_set(b, "channel", "1");
+	rail_block_set(b, "fs_hz", "10000");
+	rail_block_set(b, "n_samples", "300000");
+	rail_block_set(b, "start_s", "0.5");
+	rail_block_set(b, "end_s", "29.75");
+	rail_block_set(b, "unit", "m s-2");
+	rail_block_set(b, "window", "tukey:0.25");
+	rail_block_set(b, "nperseg", "2048");
+	rail_block_set(b, "noverlap", "1024");
+	rail_block_set(b, "nfft", "2048");
+	rail_block_set(b, "detrend", "constant");
+	rail_block_set(b, "average", "mean");
+	rail_block_set(b, "n_segments", "292");
+	rail_block_set_double(b, "enbw_hz", 7.32421875 * (1 + 1e-15));
+	rail_block_set_double(b, "dof", 0.1 * 5493);
+	rail_block_set(b, "speed", "60km/h");
+	rail_block_set(b, "note", "0.1");
+	rail_block_set(b, "label", "007");
+	rail_block_set(b, "comment", "Strecke Köln–Bonn");
+	rail_block_set_double(b, "speed_mps", 60 / 3.6);
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "psd", "m2 s-4 Hz-1");
+	rail_block_add_column(b, "psd_lo", "m2 s-4 Hz-1");
+	rail_block_add_column(b, "psd_hi", "m2 s-4 Hz-1");
+	for (i = 0; i < n; i++) {
+		double f = (double)i * 10000.0 / 2048.0, p = seed / (1 + f * f);
+		double row[4] = { f, p, p * 0.3, p * 3.1 };
+
+		if (i == 1)
+			row[1] = 4.9406564584124654e-324;
+		if (i == 2)
+			row[2] = NAN;
+		if (i == 3)
+			row[3] = -0.0;
+		if (i == 4)
+			row[3] = 1.7976931348623157e308;
+		rail_block_append_row(b, row);
+	}
+	return b;
+}
+
+static rail_block *
+make_peaks(const char *record, const char *source, size_t n)
+{
+	rail_block *b = rail_block_new("peaks", record);
+	size_t i;
+
+	rail_block_set(b, "source", source);
+	rail_block_set(b, "channel", "1");
+	rail_block_set(b, "band_lo_hz", "400");
+	rail_block_set(b, "n_peaks", "3");
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_add_column(b, "bin", "1");
+	rail_block_add_column(b, "level_db", "dB");
+	for (i = 0; i < n; i++) {
+		double row[3] = { 400 + 33.3 * (double)i, (double)(80 + i),
+		    -3.25 * (double)i };
+
+		rail_block_append_row(b, row);
+	}
+	return b;
+}
+
+static int
+same_bits(const rail_block *a, const rail_block *b)
+{
+	size_t j, n = rail_block_nrows(a);
+
+	if (rail_block_ncols(a) != rail_block_ncols(b) ||
+	    n != rail_block_nrows(b))
+		return 0;
+	for (j = 0; j < rail_block_ncols(a); j++) {
+		if (strcmp(rail_block_column_name(a, j),
+		    rail_block_column_name(b, j)) != 0 ||
+		    strcmp(rail_block_column_unit(a, j),
+		    rail_block_column_unit(b, j)) != 0)
+			return 0;
+		if (n && memcmp(rail_block_column(a, j),
+		    rail_block_column(b, j), n * sizeof(double)) != 0)
+			return 0;
+	}
+	return 1;
+}
+
+/* Every metadata entry of a is in b with the same text or the same double. */
+static int
+meta_kept(const rail_block *a, const rail_block *b, const char **bad)
+{
+	size_t i;
+
+	for (i = 0; i < rail_block_nmeta(a); i++) {
+		const char *k = rail_block_meta_key(a, i);
+		const char *va = rail_block_meta_value(a, i);
+		const char *vb = rail_block_get(b, k);
+		double x, y;
+
+		if (strcmp(k, "store") == 0)
+			continue;
+		*bad = k;
+		if (vb == NULL)
+			return 0;
+		if (strcmp(va, vb) == 0)
+			continue;
+		if (rail_parse_double(va, &x) < 0 ||
+		    rail_parse_double(vb, &y) < 0 || memcmp(&x, &y, sizeof x))
+			return 0;
+	}
+	return 1;
+}
+
+static size_t
+nrecords(const char *store)
+{
+	char **v;
+	size_t n, i;
+
+	if (rail_store_records(store, &v, &n) < 0)
+		return (size_t)-1;
+	for (i = 0; i < n; i++)
+		free(v[i]);
+	free(v);
+	return n;
+}
+
+static int
+has_table(const char *store, const char *rec, const char *table)
+{
+	char **v;
+	size_t n, i;
+	int has = 0;
+
+	if (rail_store_tables(store, rec, &v, &n) < 0)
+		return -1;
+	for (i = 0; i < n; i++) {
+		has |= strcmp(v[i], table) == 0;
+		free(v[i]);
+	}
+	free(v);
+	return has;
+}
+
+static void
+report_count(void *arg, const char *rec, const char *msg, int bad)
+{
+	(void)rec;
+	(void)msg;
+	if (bad)
+		(*(int *)arg)++;
+}
+
+static char *
+slurp(const char *p, size_t *n)
+{
+	FILE *f = fopen(p, "rb");
+	char *buf;
+
+	if (f == NULL)
+		return NULL;
+	fseek(f, 0, SEEK_END);
+	*n = (size_t)ftell(f);
+	rewind(f);
+	buf = malloc(*n + 1);
+	if (buf != NULL && fread(buf, 1, *n, f) != *n) {
+		free(buf);
+		buf = NULL;
+	}
+	fclose(f);
+	return buf;
+}
+
+int
+main(void)
+{
+	char name[256], name2[256], real[PATH_MAX], hex[65], want[256];
+	char *st, *before, *after, **names;
+	rail_block *psd, *got, *pk;
+	size_t n1, n2, added, skipped;
+	const char *bad = "";
+	int nbad;
+	rail_sha256 c;
+	struct stat sb;
+
+	if (mkdtemp(tmpdir) == NULL)
+		return 1;
+	mkdir(path("a"), 0777);
+	mkdir(path("b"), 0777);
+	touch(path("a/run07.wav"), "first recording");
+	touch(path("b/run07.wav"), "second recording");
+	st = strdup(path("s.h5"));
+
+	/* A record goes in and comes back bit for bit. */
+	psd = make_psd("run07/ch1", path("a/run07.wav"), 1025, 3.0);
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0,
+	    "put_record into a new store (%s)", rail_error());
+	CHECK(strcmp(name, "run07/ch1") == 0, "free name kept: %s", name);
+	got = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(got != NULL, "get psd (%s)", rail_error());
+	if (got != NULL) {
+		CHECK(same_bits(psd, got), "psd columns, units, bits equal");
+		CHECK(meta_kept(psd, got, &bad), "every metadata kept (%s)",
+		    bad);
+		CHECK(strcmp(rail_block_get(got, "label"), "007") == 0,
+		    "'007' stays text");
+		CHECK(rail_block_get(got, "created") != NULL &&
+		    strlen(rail_block_get(got, "created")) == 20,
+		    "created is UTC ISO 8601");
+		CHECK(rail_block_get(got, "source_sha256") != NULL,
+		    "source_sha256 computed from the file");
+		rail_sha256_file(path("a/run07.wav"), hex);
+		CHECK(strcmp(rail_block_get(got, "source_sha256"), hex) == 0,
+		    "source_sha256 is the file's");
+		CHECK(strcmp(rail_block_table(got), "psd") == 0 &&
+		    strcmp(rail_block_record(got), "run07/ch1") == 0,
+		    "table and record of the export");
+	}
+	rail_block_free(got);
+
+	/* A derived table joins the record; a re-run of psd drops it. */
+	pk = make_peaks("run07/ch1", path("a/run07.wav"), 3);
+	CHECK(rail_store_put_table(st, pk) == 0, "put_table peaks (%s)",
+	    rail_error());
+	got = rail_store_get(st, "run07/ch1", "peaks");
+	CHECK(got != NULL && same_bits(pk, got), "peaks back bit for bit");
+	CHECK(got != NULL && meta_kept(pk, got, &bad), "peaks metadata (%s)",
+	    bad);
+	rail_block_free(got);
+	CHECK(has_table(st, "run07/ch1", "psd") == 1, "psd kept by put_table");
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
+	    strcmp(name, "run07/ch1") == 0, "same source: same name");
+	CHECK(nrecords(st) == 1, "re-run replaces: one record");
+	CHECK(has_table(st, "run07/ch1", "peaks") == 0,
+	    "re-run drops the old derived tables");
+	rail_block_free(pk);
+
+	/* Same stem from another folder: a second, deterministic name. */
+	rail_block_free(psd);
+	psd = make_psd("run07/ch1", path("b/run07.wav"), 1025, 5.0);
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0,
+	    "put second source (%s)", rail_error());
+	realpath(path("b/run07.wav"), real);
+	rail_sha256_init(&c);
+	rail_sha256_update(&c, real, strlen(real));
+	rail_sha256_hex(&c, hex);
+	snprintf(want, sizeof want, "run07-%.8s/ch1", hex);
+	CHECK(strcmp(name, want) == 0, "suffix from the path's hash: %s", name);
+	CHECK(nrecords(st) == 2, "two records");
+	CHECK(rail_store_put_record(st, psd, name2, sizeof name2) == 0 &&
+	    strcmp(name, name2) == 0 && nrecords(st) == 2,
+	    "second source again: same suffixed name, replaced");
+	got = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(got != NULL && rail_block_value(got, 0, 1) == 3.0,
+	    "first source's record untouched");
+	rail_block_free(got);
+
+	/* A table whose record is absent creates it from its metadata. */
+	pk = make_peaks("lone/ch2", path("a/lone.wav"), 0);
+	rail_block_set(pk, "channel", "2");
+	CHECK(rail_store_put_table(st, pk) == 0, "put_table on a new record");
+	got = rail_store_get(st, "lone/ch2", NULL);
+	CHECK(got != NULL && strcmp(rail_block_get(got, "channel"), "2") == 0,
+	    "record made from the table's metadata");
+	rail_block_free(got);
+	got = rail_store_get(st, "lone/ch2", "peaks");
+	CHECK(got != NULL && rail_block_nrows(got) == 0 &&
+	    rail_block_ncols(got) == 3, "a table with no rows round trips");
+	rail_block_free(got);
+	rail_block_free(pk);
+
+	/* Bad names, missing things. */
+	rail_block_set_record(psd, "a//b");
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) < 0,
+	    "empty component refused: %s", rail_error());
+	rail_block_set_record(psd, "../x");
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) < 0,
+	    "'..' refused: %s", rail_error());
+	rail_block_set_record(psd, "run07/ch1");
+	CHECK(rail_store_get(st, "nope/ch1", "psd") == NULL &&
+	    strstr(rail_error(), "nope/ch1") != NULL, "missing record: %s",
+	    rail_error());
+	CHECK(rail_store_get(st, "run07/ch1", "matches") == NULL &&
+	    strstr(rail_error(), "matches") != NULL, "missing table: %s",
+	    rail_error());
+	/* A record name that is a prefix of another is not silently mixed. */
+	rail_block_set_record(psd, "run07");
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
+	    strcmp(name, "run07") != 0, "prefix of a record gets its own "
+	    "name: %s", name);
+	rail_block_set_record(psd, "run07/ch1");
+
+	/* Not a store: refused and left byte for byte. */
+	touch(path("notes.h5"), "not hdf5 at all\n");
+	before = slurp(path("notes.h5"), &n1);
+	CHECK(rail_store_put_record(path("notes.h5"), psd, name, sizeof name)
+	    < 0 && strstr(rail_error(), "notes.h5") != NULL,
+	    "non-HDF5 refused: %s", rail_error());
+	after = slurp(path("notes.h5"), &n2);
+	CHECK(before && after && n1 == n2 && memcmp(before, after, n1) == 0,
+	    "non-HDF5 file untouched");
+	CHECK(stat(path("notes.h5.d"), &sb) < 0 && errno == ENOENT,
+	    "nothing created next to it");
+	free(before);
+	free(after);
+	{
+		hid_t f;
+
+		H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+		f = H5Fcreate(path("other.h5"), H5F_ACC_TRUNC, H5P_DEFAULT,
+		    H5P_DEFAULT);
+		H5Fclose(f);
+	}
+	before = slurp(path("other.h5"), &n1);
+	CHECK(rail_store_put_table(path("other.h5"), psd) < 0 &&
+	    strstr(rail_error(), "not a railtools store") != NULL,
+	    "HDF5 without conventions refused: %s", rail_error());
+	after = slurp(path("other.h5"), &n2);
+	CHECK(before && after && n1 == n2 && memcmp(before, after, n1) == 0,
+	    "foreign HDF5 file untouched");
+	free(before);
+	free(after);
+	CHECK(rail_store_put_record(path("notes.h5/s.h5"), psd, name,
+	    sizeof name) < 0 && strstr(rail_error(), "notes.h5") != NULL,
+	    "unwritable path: %s", rail_error());
+	CHECK(rail_store_records(path("absent.h5"), &names, &n1) < 0 && strstr(rail_error(), "absent.h5") != NULL,
+	    "reading an absent store: %s", rail_error());
+
+	/* Merge: shards combine, a repeat adds nothing, conflicts refused. */
+	CHECK(rail_store_merge(path("all.h5"), st, &added, &skipped) == 0 &&
+	    added == 4 && skipped == 0, "merge into a new store (%s) %zu %zu",
+	    rail_error(), added, skipped);
+	CHECK(rail_store_merge(path("all.h5"), st, &added, &skipped) == 0 &&
+	    added == 0 && skipped == 4, "merge again: idempotent");
+	got = rail_store_get(path("all.h5"), "run07/ch1", "psd");
+	pk = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(got != NULL && pk != NULL && same_bits(pk, got) &&
+	    meta_kept(pk, got, &bad), "merged record equal to the shard's");
+	rail_block_free(got);
+	rail_block_free(pk);
+	rail_block_set(psd, "nperseg", "4096");
+	CHECK(rail_store_put_record(path("shard2.h5"), psd, name, sizeof name)
+	    == 0, "a shard with other parameters");
+	CHECK(rail_store_merge(path("all.h5"), path("shard2.h5"), &added,
+	    &skipped) < 0 && strstr(rail_error(), "conflict") != NULL,
+	    "conflicting record refused: %s", rail_error());
+	CHECK(nrecords(path("all.h5")) == 4, "refused merge changed nothing");
+
+	/* Pack: one self-contained file, readable, read-only. */
+	CHECK(rail_store_pack(st, path("packed.h5")) == 0, "pack (%s)",
+	    rail_error());
+	CHECK(nrecords(path("packed.h5")) == 4, "packed file lists 4 records");
+	got = rail_store_get(path("packed.h5"), "run07/ch1", "psd");
+	pk = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(got != NULL && pk != NULL && same_bits(pk, got) &&
+	    meta_kept(pk, got, &bad), "packed psd equal to the store's");
+	rail_block_free(got);
+	rail_block_free(pk);
+	CHECK(rail_store_put_record(path("packed.h5"), psd, name, sizeof name)
+	    < 0 && strstr(rail_error(), "read-only") != NULL,
+	    "packed store refuses writes: %s", rail_error());
+	CHECK(rail_store_pack(st, path("packed.h5")) < 0,
+	    "pack never overwrites");
+	CHECK(rail_store_merge(path("frompack.h5"), path("packed.h5"), &added,
+	    &skipped) == 0 && added == 4, "merge from a packed store");
+
+	/* Check: a good store is clean; a damaged record file is found. */
+	nbad = 0;
+	CHECK(rail_store_check(st, report_count, &nbad) == 0 && nbad == 0,
+	    "check: clean");
+	truncate(path("s.h5.d/lone/ch2.h5"), 100);
+	nbad = 0;
+	CHECK(rail_store_check(st, report_count, &nbad) == 1 && nbad == 1,
+	    "check finds the damaged record");
+	got = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(got != NULL, "the other records still readable");
+	rail_block_free(got);
+
+	rail_block_free(psd);
+	free(st);
+	return unit_done();
+}
