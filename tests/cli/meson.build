@@ -1,4 +1,8 @@
 # The EXAMPLES of every man page, run as tests (tests/cli/man_examples.py).
+man_example_deps = []
+foreach name, exe : tools
+  man_example_deps += exe
+endforeach
 test('man_examples', python, args : files('man_examples.py'),
-  depends : tools.values(), env : test_env, protocol : 'tap',
+  depends : man_example_deps, env : test_env, protocol : 'tap',
   suite : ['cli'], timeout : 600)
