@@ -19,11 +19,14 @@ rail_error(void)
 int
 rail_fail(const char *fmt, ...)
 {
+	char tmp[sizeof errbuf];
 	va_list ap;
 
+	/* Through a copy: callers may pass rail_error() as an argument. */
 	va_start(ap, fmt);
-	vsnprintf(errbuf, sizeof errbuf, fmt, ap);
+	vsnprintf(tmp, sizeof tmp, fmt, ap);
 	va_end(ap);
+	memcpy(errbuf, tmp, sizeof errbuf);
 	return -1;
 }
 
