@@ -1,5 +1,5 @@
 /*
- * Model parameters: the data files of data/ (rail-params(5)), overrides
+ * Model parameters: the data files of data/ (railmodel(1), FILES), overrides
  * "NAME=VALUE" with SPEC §5's names, and axle layouts of trains.
  *
  * A parameter file is a list of "NAME = VALUE [UNIT]" lines; "#" starts a

@@ -490,6 +490,7 @@ main(int argc, char **argv)
 		cli_warn(NULL, "out of memory");
 		return CLI_EXIT_DATA;
 	}
+	opterr = 0;
 	while ((ch = getopt_long(argc, argv, "hV", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'b':
@@ -540,8 +541,8 @@ main(int argc, char **argv)
 			o.xi = optarg;
 			break;
 		default:
-			usage(stderr);
-			return CLI_EXIT_USAGE;
+			cli_usage_error("unknown option or missing argument "
+			    "'%s'", argv[optind - 1]);
 		}
 	}
 	argc -= optind;
