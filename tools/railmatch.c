@@ -67,6 +67,7 @@ static struct {
 } cache;
 
 static rail_campaign *campaign;
+static char **sets;		/* the --set arguments, in order */
 
 static char *
 absolute(const char *path)
@@ -308,7 +309,6 @@ main(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *track = NULL, *vehicle = NULL;
-	char **sets = NULL;
 	size_t nsets = 0, i;
 	FILE *f;
 	int ch, status = 0;
