@@ -28,6 +28,9 @@ struct rail_figure {
 	size_t nr;
 };
 
+/* Character height of the panels (smaller in grids). */
+static double base_chr = 1;
+
 /* Colour map 0 entries. */
 enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID, COL_FAINT,
@@ -260,6 +263,8 @@ record_title(const struct rec *r, char *buf, size_t size)
 
 	snprintf(buf, size, "%s", r->name);
 	len = strlen(buf);
+	if (src != NULL && strrchr(src, '/') != NULL)
+		src = strrchr(src, '/') + 1;
 	if (src != NULL)
 		len += (size_t)snprintf(buf + len, size > len ? size - len : 0,
 		    ", %s", src);
@@ -556,7 +561,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		desc_add(d, "record: %s; ", r[i]->name);
 	}
 	/* Predicted interference frequencies: dashed lines, labelled. */
-	plschr(0, 0.7);
+	plschr(0, 0.7 * base_chr);
 	for (i = 0; i < npr; i++) {
 		PLFLT lx[2], ly[2];
 
@@ -583,7 +588,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		    g.yhi - (g.yhi - g.ylo) * 0.01, 0, 1, 1, lab);
 		desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
 	}
-	plschr(0, 1);
+	plschr(0, base_chr);
 	/* Peaks: filled triangles of a colour used for nothing else. */
 	plcol0(COL_PEAK);
 	for (i = 0; i < n; i++) {
@@ -627,13 +632,13 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	}
 	if (n > 1) {
 		/* A legend of record names, in their colours. */
-		plschr(0, 0.6);
+		plschr(0, 0.6 * base_chr);
 		for (i = 0; i < n && i < 20; i++) {
 			plcol0(COL_CURVE0 + (int)(i % NCURVE));
 			plmtex("rv", -1, 0.97 - 0.045 * (double)i, 1,
 			    r[i]->name);
 		}
-		plschr(0, 1);
+		plschr(0, base_chr);
 	}
 	rc = 0;
 out:
@@ -743,12 +748,12 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 							    rail_block_record(b),
 							    o->ycols[j]);
 						if (nleg < 20) {
-							plschr(0, 0.6);
+							plschr(0, 0.6 * base_chr);
 							plmtex("rv", -1, 0.97 -
 							    0.045 *
 							    (double)nleg, 1,
 							    leg);
-							plschr(0, 1);
+							plschr(0, base_chr);
 							nleg++;
 						}
 						desc_add(d, "curve: %s; ", leg);
@@ -935,15 +940,16 @@ rail_figure_render(rail_figure *fig, const char *path,
 	    (PLINT)(o->height * (ny > 1 ? 0.7 * (double)ny + 0.3 : 1)), 0, 0);
 	set_colours();
 	plinit();
+	base_chr = nx > 1 ? 0.8 : 1;
 	if (nx * ny > 1)
 		plssub((PLINT)nx, (PLINT)ny);
+	plschr(0, base_chr);
 	if (o->xcol != NULL) {
 		pladv(0);
 		rc = xy_panel(fig, o, &d);
 	} else if (o->grid) {
 		for (i = 0, rc = 0; i < n && rc == 0; i++) {
 			pladv(0);
-			plschr(0, nx > 1 ? 0.8 : 1);
 			rc = psd_panel(fig, &recs[i], 1, o, &d, &npeaks);
 		}
 	} else {

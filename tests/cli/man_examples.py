@@ -2,7 +2,7 @@
 blocks of the EXAMPLES section of every man/*.1 page runs, in a scratch
 directory holding runs/run01.wav, runs/run02.wav and runs/run03.wav (10 kHz,
 30 s, one channel, metro pass-bys made by railsynth), with the built tools
-first on PATH, and must exit 0.  One TAP line per example; the examples of
+first on PATH, under bash with pipefail, and must exit 0.  One TAP line per example; the examples of
 one page run in order in one directory, so that a later example may use the
 files of an earlier one."""
 
@@ -98,6 +98,11 @@ def main():
                 rc, detail = p.returncode, p.stderr.decode(errors="replace")[-2000:]
             except subprocess.TimeoutExpired:
                 rc, detail = -1, "timed out after 120 s"
+            # With pipefail, 128 + SIGPIPE means that the rightmost failing
+            # stage was killed because a later one (head) stopped reading,
+            # and every stage after it succeeded: a success, as in a shell.
+            if rc == 141:
+                rc = 0
             tap.ok(rc == 0, "%s: %s" % (name, cmd),
                    "exit %d\n%s" % (rc, detail))
     shutil.rmtree(work, ignore_errors=True)
