@@ -41,14 +41,15 @@ _available = {}
 
 
 def available(name):
-    """A tool is there when it is built and its --help works."""
+    """A tool is there when it is built and is not a placeholder (a tool
+    whose --help fails otherwise is tested, and fails its cases)."""
     if name not in _available:
         path = railtest.tool(name)
         ok = os.path.exists(path)
         if ok:
             p = subprocess.run([path, "--help"], stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE)
-            ok = p.returncode == 0 and b"not implemented" not in p.stderr
+            ok = b"not implemented" not in p.stdout + p.stderr
         _available[name] = ok
     return _available[name]
 
@@ -530,7 +531,9 @@ def every_tool_cases():
     for t in TOOLS:
         case("%s --bogus-option: usage error" % t, [t, "--bogus-option"],
              status=2)
-        case("%s -V" % t, [t, "-V"], status=0)
+        case("%s -V" % t, [t, "-V"], status=0, stdout_has=t)
+        case("%s --help" % t, [t, "--help"], status=0,
+             stdout_has=r"(?i)usage")
 
 
 # ------------------------------------------------ pipes and interruptions
