@@ -93,6 +93,26 @@ rail_critical_speed(const rail_params *p)
 	return lo;
 }
 
+/* The critical speed depends on six parameters only; remember the last. */
+static double
+critical_speed_cached(const rail_params *p)
+{
+	static _Thread_local double key[6], v = -1;
+	double k[6];
+
+	k[0] = p->GA;
+	k[1] = p->kappa;
+	k[2] = p->rhoA;
+	k[3] = p->rhoI;
+	k[4] = p->EI;
+	k[5] = p->s;
+	if (v < 0 || memcmp(k, key, sizeof k) != 0) {
+		v = rail_critical_speed(p);
+		memcpy(key, k, sizeof k);
+	}
+	return v;
+}
+
 static double complex
 horner(const double complex *c, int deg, double complex k)
 {
@@ -135,11 +155,103 @@ polish(const double complex *c, double complex *k)
 	}
 }
 
-/* Roots of the quartic: closed form when it is biquadratic (V = 0), else
- * the eigenvalues of its companion matrix (LAPACK zgeev). */
+/* The roots of the monic cubic z^3 + b z^2 + c z + d, by Cardano. */
+static void
+cubic_roots(double complex b, double complex c, double complex d,
+    double complex z[3])
+{
+	double complex P = c - b * b / 3;
+	double complex Q = 2 * b * b * b / 27 - b * c / 3 + d;
+	double complex sq = csqrt(Q * Q / 4 + P * P * P / 27), u, C;
+	double complex w = -0.5 + I * sqrt(3) / 2;
+	int i;
+
+	u = -Q / 2 + sq;
+	if (cabs(-Q / 2 - sq) > cabs(u))
+		u = -Q / 2 - sq;
+	C = cpow(u, 1.0 / 3);
+	for (i = 0; i < 3; i++) {
+		z[i] = C == 0 ? -b / 3 : C - P / (3 * C) - b / 3;
+		C *= w;
+	}
+}
+
+/*
+ * Ferrari: with k = y - a3/4 the monic quartic becomes y^4 + p y^2 + q y
+ * + r, which splits into y^2 -+ s y + p/2 + m +- q/(2s), s^2 = 2m, for a
+ * root m of the resolvent cubic m^3 + p m^2 + (p^2/4 - r) m - q^2/8.
+ * The result is only a starting point for Newton's method (see below).
+ */
+static void
+ferrari(const double complex *c, double complex r[4])
+{
+	double complex a3 = c[3] / c[4], a2 = c[2] / c[4], a1 = c[1] / c[4];
+	double complex a0 = c[0] / c[4], p, q, rr, m[3], mm, s, d1, d2;
+	double complex sh = a3 / 4;
+	int i;
+
+	p = a2 - 3 * a3 * a3 / 8;
+	q = a1 - a3 * a2 / 2 + a3 * a3 * a3 / 8;
+	rr = a0 - a3 * a1 / 4 + a3 * a3 * a2 / 16 -
+	    3 * a3 * a3 * a3 * a3 / 256;
+	cubic_roots(p, p * p / 4 - rr, -q * q / 8, m);
+	mm = m[0];
+	for (i = 1; i < 3; i++)
+		if (cabs(m[i]) > cabs(mm))
+			mm = m[i];
+	if (cabs(mm) == 0) {
+		/* q = 0 and r = p^2/4: y^2 = -p/2 twice. */
+		r[0] = r[1] = csqrt(-p / 2) - sh;
+		r[2] = r[3] = -csqrt(-p / 2) - sh;
+		return;
+	}
+	s = csqrt(2 * mm);
+	d1 = csqrt(s * s - 4 * (p / 2 + mm + q / (2 * s)));
+	d2 = csqrt(s * s - 4 * (p / 2 + mm - q / (2 * s)));
+	r[0] = (s + d1) / 2 - sh;
+	r[1] = (s - d1) / 2 - sh;
+	r[2] = (-s + d2) / 2 - sh;
+	r[3] = (-s - d2) / 2 - sh;
+}
+
+/* Polished roots that are distinct, are roots, and sum as Vieta says. */
+static int
+roots_good(const double complex *c, const double complex r[4])
+{
+	double big = 0, sum_err;
+	int i, j;
+
+	for (i = 0; i < 4; i++) {
+		double complex n = horner(c, 4, r[i]);
+		double a = cabs(r[i]), scale;
+
+		if (!isfinite(creal(r[i])) || !isfinite(cimag(r[i])))
+			return 0;
+		scale = cabs(c[0]) + cabs(c[1]) * a + cabs(c[2]) * a * a +
+		    cabs(c[3]) * a * a * a + cabs(c[4]) * a * a * a * a;
+		if (cabs(n) > 1e-11 * scale)
+			return 0;
+		if (a > big)
+			big = a;
+	}
+	for (i = 0; i < 4; i++)
+		for (j = i + 1; j < 4; j++)
+			if (cabs(r[i] - r[j]) <= 1e-6 * big)
+				return 0;
+	sum_err = cabs(r[0] + r[1] + r[2] + r[3] + c[3] / c[4]);
+	return sum_err <= 1e-9 * big;
+}
+
+/*
+ * Roots of the quartic: closed form when it is biquadratic (V = 0), else
+ * Ferrari's formula, each polished by Newton on N.  Should the polished
+ * roots fail the checks (a near-double root, cancellation), the
+ * eigenvalues of the companion matrix (LAPACK zgeev) are used instead.
+ */
 static int
 quartic_roots(const double complex *c, double complex r[4])
 {
+	lapack_complex_double a[16], wv[4], vl[1], vr[1];
 	int i;
 
 	if (c[4] == 0)
@@ -158,23 +270,25 @@ quartic_roots(const double complex *c, double complex r[4])
 		r[1] = -r[0];
 		r[2] = csqrt(q2);
 		r[3] = -r[2];
-	} else {
-		lapack_complex_double a[16], wv[4], vl[1], vr[1];
-
-		memset(a, 0, sizeof a);
-		/* Column-major companion matrix of the monic quartic. */
-		for (i = 0; i < 4; i++)
-			a[3 * 4 + i] = -c[i] / c[4];
-		for (i = 0; i < 3; i++)
-			a[i * 4 + i + 1] = 1;
-		if (LAPACKE_zgeev(LAPACK_COL_MAJOR, 'N', 'N', 4, a, 4, wv,
-		    vl, 1, vr, 1) != 0)
-			return rail_fail("zgeev failed on the quartic N(k)");
-		for (i = 0; i < 4; i++)
-			r[i] = wv[i];
-	}
+	} else
+		ferrari(c, r);
 	for (i = 0; i < 4; i++)
 		polish(c, &r[i]);
+	if (roots_good(c, r))
+		return 0;
+	memset(a, 0, sizeof a);
+	/* Column-major companion matrix of the monic quartic. */
+	for (i = 0; i < 4; i++)
+		a[3 * 4 + i] = -c[i] / c[4];
+	for (i = 0; i < 3; i++)
+		a[i * 4 + i + 1] = 1;
+	if (LAPACKE_zgeev(LAPACK_COL_MAJOR, 'N', 'N', 4, a, 4, wv, vl, 1, vr,
+	    1) != 0)
+		return rail_fail("zgeev failed on the quartic N(k)");
+	for (i = 0; i < 4; i++) {
+		r[i] = wv[i];
+		polish(c, &r[i]);
+	}
 	return 0;
 }
 
@@ -191,7 +305,7 @@ rail_poles_coef(const rail_params *p, double f_hz, double speed,
 		    f_hz);
 	if (!isfinite(speed))
 		return rail_fail("speed: not a finite number");
-	vcr = rail_critical_speed(p);
+	vcr = critical_speed_cached(p);
 	if (fabs(speed) >= vcr)
 		return rail_fail("speed %g m/s is at or beyond the critical "
 		    "speed of the track (%.6g m/s)", speed, vcr);

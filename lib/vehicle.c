@@ -67,6 +67,36 @@ rail_vehicle_matrices(const rail_params *p, double *m, double *c, double *k)
 	}
 }
 
+/* The matrices depend on the vehicle only; remember the last ones. */
+static void
+vehicle_cached(const rail_params *p, double *m, double *c, double *k)
+{
+	static _Thread_local double key[12], cm[N * N], cc[N * N], ck[N * N];
+	static _Thread_local int have;
+	double v[12];
+
+	v[0] = p->mb;
+	v[1] = p->Jb;
+	v[2] = p->mt;
+	v[3] = p->Jt;
+	v[4] = p->mw;
+	v[5] = p->a;
+	v[6] = p->b;
+	v[7] = p->k1;
+	v[8] = p->c1;
+	v[9] = p->k2;
+	v[10] = p->c2;
+	v[11] = p->kc;
+	if (!have || memcmp(v, key, sizeof v) != 0) {
+		rail_vehicle_matrices(p, cm, cc, ck);
+		memcpy(key, v, sizeof v);
+		have = 1;
+	}
+	memcpy(m, cm, sizeof cm);
+	memcpy(c, cc, sizeof cc);
+	memcpy(k, ck, sizeof ck);
+}
+
 int
 rail_vehicle_wheel_frf(const rail_params *p, double f_hz, double complex *Hw)
 {
@@ -78,7 +108,7 @@ rail_vehicle_wheel_frf(const rail_params *p, double f_hz, double complex *Hw)
 	if (!(f_hz > 0) || !isfinite(f_hz))
 		return rail_fail("vehicle FRF at %g Hz: the frequency must be "
 		    "positive (the vehicle is free at 0 Hz)", f_hz);
-	rail_vehicle_matrices(p, m, c, k);
+	vehicle_cached(p, m, c, k);
 	/* Column-major -m w^2 + i w c + k; the matrix is symmetric anyway. */
 	for (i = 0; i < N; i++)
 		for (j = 0; j < N; j++)

@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""railmodel forces --wheels vehicle on 20,000 frequencies against the
+vectorised numpy implementation of the same model (tests/model/npmodel.py),
+in the same run; prints times and ratios, and checks that both agree.
+
+usage: bench/model/bench_forces.py [BUILD_DIR]   (default: build)
+
+Times are the best of 5 runs, wall clock and CPU (user + system; the
+machine may be shared).  The railmodel time is the whole process: option
+parsing, the model, and writing 80,000 rows of 5 columns in %.17g.  The
+numpy time is the model alone, and again with the same table written by
+numpy.savetxt, after the interpreter and numpy are loaded.
+"""
+import io
+import os
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(SRC, "tests", "model"))
+sys.path.insert(0, os.path.join(SRC, "tests"))
+import npmodel  # noqa: E402
+from railtest import parse_stream  # noqa: E402
+
+RUNS = 5
+
+
+def run_c(exe, args):
+    best_wall = best_cpu = float("inf")
+    out = None
+    for _ in range(RUNS):
+        t0 = time.perf_counter()
+        p = subprocess.Popen([exe] + args, stdout=subprocess.PIPE)
+        data = p.stdout.read()
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t0
+        if status != 0:
+            sys.exit("railmodel failed")
+        best_wall = min(best_wall, wall)
+        best_cpu = min(best_cpu, ru.ru_utime + ru.ru_stime)
+        out = data
+    return best_wall, best_cpu, out
+
+
+def run_np(f, V, write):
+    best_wall = best_cpu = float("inf")
+    res = None
+    for _ in range(RUNS):
+        c0 = time.process_time()
+        t0 = time.perf_counter()
+        psd, upsd = npmodel.forces(f, V)
+        if write:
+            buf = io.StringIO()
+            n = psd.shape[1]
+            rows = np.column_stack([np.tile(f, n),
+                                    np.repeat(np.arange(1, n + 1), len(f)),
+                                    psd.T.ravel(), upsd.T.ravel(),
+                                    np.zeros(psd.size)])
+            np.savetxt(buf, rows, fmt="%.17g", delimiter="\t")
+        best_wall = min(best_wall, time.perf_counter() - t0)
+        best_cpu = min(best_cpu, time.process_time() - c0)
+        res = psd
+    return best_wall, best_cpu, res
+
+
+def main():
+    build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(SRC, "build")
+    exe = os.path.join(build, "tools", "railmodel")
+    V = 40.0
+    f = np.arange(1, 20001) * 0.05
+    args = ["forces", "--wheels", "vehicle", "--speed", "40",
+            "--freq", "0.05:1000:0.05"]
+    cw, cc, out = run_c(exe, args)
+    nw, nc, psd = run_np(f, V, False)
+    ow, oc, _ = run_np(f, V, True)
+    b = parse_stream(out)[0]
+    got = np.stack([b.col("psd")[b.col("wheel") == i + 1] for i in range(4)],
+                   axis=1)
+    rel = np.max(np.abs(got - psd) / psd)
+    print("railmodel forces --wheels vehicle, %d frequencies, best of %d"
+          % (len(f), RUNS))
+    print("  railmodel (whole process)   wall %8.4f s   cpu %8.4f s" % (cw, cc))
+    print("  numpy model only            wall %8.4f s   cpu %8.4f s" % (nw, nc))
+    print("  numpy model + savetxt       wall %8.4f s   cpu %8.4f s" % (ow, oc))
+    print("  ratio numpy/railmodel, model only:  wall %6.1fx  cpu %6.1fx"
+          % (nw / cw, nc / cc))
+    print("  ratio numpy/railmodel, with output: wall %6.1fx  cpu %6.1fx"
+          % (ow / cw, oc / cc))
+    print("  agreement: max relative difference of the force PSDs %.2g" % rel)
+
+
+if __name__ == "__main__":
+    main()
