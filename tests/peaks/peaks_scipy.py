@@ -102,8 +102,13 @@ for (args, kw), band in zip(option_sets, bands):
         f, p = random_psd(n, fs, quantise="dist_hz" not in kw)
         nfft = 2 * (n - 1)
         meta = {"fs_hz": fmt(fs), "nfft": nfft}
-        text.append(psd_block("c%d/ch1" % r, f, p, meta))
-        cases.append((f, p, fs / nfft))
+        lo = hi = None
+        if r % 2:
+            # Confidence bounds of a random width per bin.
+            lo = p / rng.uniform(1.2, 3.0, n)
+            hi = p * rng.uniform(1.2, 3.0, n)
+        text.append(psd_block("c%d/ch1" % r, f, p, meta, lo, hi))
+        cases.append((f, p, fs / nfft, lo, hi))
     res = run(["railpeaks", "--band", "%r:%r" % band] + args,
               input="".join(text))
     ok = res.returncode == 0
@@ -112,7 +117,7 @@ for (args, kw), band in zip(option_sets, bands):
     npk = 0
     if len(blocks) != len(cases):
         bad.append("%d blocks for %d records" % (len(blocks), len(cases)))
-    for (f, p, df), b in zip(cases, blocks):
+    for (f, p, df, lo, hi), b in zip(cases, blocks):
         pk, pr, y = reference(f, p, df, band, **kw)
         npk += len(pk)
         a = b.array()
@@ -134,8 +139,13 @@ for (args, kw), band in zip(option_sets, bands):
         for name, u, v in checks:
             if not np.allclose(u, v, rtol=1e-9, atol=1e-9, equal_nan=True):
                 bad.append("%s: %s %s vs %s" % (b.record, name, u, v))
-        if not np.all(np.isnan(c("significant"))):
-            bad.append("%s: significant without bounds" % b.record)
+        if lo is None:
+            if not np.all(np.isnan(c("significant"))):
+                bad.append("%s: significant without bounds" % b.record)
+        else:
+            top = np.maximum(hi[pr["left_bases"]], hi[pr["right_bases"]])
+            if not np.array_equal(c("significant"), (lo[pk] > top).astype(float)):
+                bad.append("%s: significant %s" % (b.record, c("significant")))
         if int(b.meta["n_peaks"]) != len(pk):
             bad.append("%s: n_peaks" % b.record)
     t.ok(ok and not bad, "railpeaks %s = find_peaks on 120 random curves "
