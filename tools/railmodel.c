@@ -511,6 +511,7 @@ main(int argc, char **argv)
 			break;
 		case 'h':
 			usage(stdout);
+			free(o.sets);
 			return cli_finish(CLI_EXIT_OK);
 		case 'L':
 			o.spacing = optarg;
