@@ -807,7 +807,8 @@ rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 	size_t want = max, i, j, nch = (size_t)r->nch;
 	long got;
 	const double *in;
-	double *out, k, v, d, s1, s2, sh, prev;
+	double *out, k, v, d, s1, s2, sh, prev, a1, a2, b1, b2, c1, c2;
+	double amax, bmax;
 	struct cstat *st;
 	int runlen;
 
@@ -827,14 +828,47 @@ rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 		if (st->n == 0)
 			st->shift = in[0] * k;
 		sh = st->shift;
-		s1 = s2 = 0;
-		for (i = 0; i < (size_t)got; i++) {
-			v = in[i * nch] * k;
-			out[i] = v;
+		/* Four running sums each, so that no add waits for the last. */
+		s1 = s2 = a1 = a2 = b1 = b2 = c1 = c2 = 0;
+		amax = bmax = 0;
+		for (i = 0; i + 4 <= (size_t)got; i += 4) {
+			double v0 = in[i * nch], v1 = in[(i + 1) * nch];
+			double v2 = in[(i + 2) * nch], v3 = in[(i + 3) * nch];
+			double d0, d1, d2, d3;
+
+			/* NaN shows in the sums, not here. */
+			amax = fabs(v0) > amax ? fabs(v0) : amax;
+			amax = fabs(v1) > amax ? fabs(v1) : amax;
+			bmax = fabs(v2) > bmax ? fabs(v2) : bmax;
+			bmax = fabs(v3) > bmax ? fabs(v3) : bmax;
+			out[i] = v0 *= k;
+			out[i + 1] = v1 *= k;
+			out[i + 2] = v2 *= k;
+			out[i + 3] = v3 *= k;
+			d0 = v0 - sh;
+			d1 = v1 - sh;
+			d2 = v2 - sh;
+			d3 = v3 - sh;
+			s1 += d0;
+			s2 += d0 * d0;
+			a1 += d1;
+			a2 += d1 * d1;
+			b1 += d2;
+			b2 += d2 * d2;
+			c1 += d3;
+			c2 += d3 * d3;
+		}
+		for (; i < (size_t)got; i++) {
+			v = in[i * nch];
+			amax = fabs(v) > amax ? fabs(v) : amax;
+			out[i] = v *= k;
 			d = v - sh;
 			s1 += d;
 			s2 += d * d;
 		}
+		s1 = (s1 + a1) + (b1 + c1);
+		s2 = (s2 + a2) + (b2 + c2);
+		amax = bmax > amax ? bmax : amax;
 		if (!isfinite(s1) || !isfinite(s2)) {
 			if (nonfinite(r, (size_t)got) < 0)
 				return -1;
@@ -842,9 +876,15 @@ rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 		st->s1 += s1;
 		st->s2 += s2;
 		st->n += got;
+		/* Clipping: runs of equal samples within 1 % of full scale;
+		 * only blocks that reach it are looked at sample by sample. */
 		if (!r->full_scale)
 			continue;
-		/* Clipping: runs of equal samples within 1 % of full scale. */
+		if (amax < 0.99) {
+			st->runlen = 0;
+			st->prev = 0;
+			continue;
+		}
 		prev = st->prev;
 		runlen = st->runlen;
 		for (i = 0; i < (size_t)got; i++) {

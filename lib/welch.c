@@ -20,8 +20,8 @@
 struct rail_welch {
 	size_t nperseg, noverlap, step, nfft, nbins;
 	double *win, sumw, sumw2;
-	double *seg;		/* current segment, fill samples so far */
-	size_t fill;
+	double *buf;		/* samples not yet consumed: [start, len) */
+	size_t cap, start, len;
 	double *in;		/* nfft, FFTW-aligned */
 	fftw_complex *out;	/* nbins */
 	fftw_plan plan;
@@ -71,11 +71,14 @@ rail_welch_new(const rail_welch_opts *o)
 	w->scaling = o->scaling;
 	w->average = o->average;
 	w->win = rail_malloc(w->nperseg * sizeof *w->win);
-	w->seg = rail_malloc(w->nperseg * sizeof *w->seg);
+	/* Room for many segments, so that moving the unconsumed tail to the
+	 * front happens once in a while instead of at every segment. */
+	w->cap = w->nperseg + (w->nperseg > 32768 ? w->nperseg : 32768);
+	w->buf = rail_malloc(w->cap * sizeof *w->buf);
 	w->acc = rail_calloc(w->nbins, sizeof *w->acc);
 	w->in = fftw_malloc(w->nfft * sizeof *w->in);
 	w->out = fftw_malloc(w->nbins * sizeof *w->out);
-	if (w->win == NULL || w->seg == NULL || w->acc == NULL ||
+	if (w->win == NULL || w->buf == NULL || w->acc == NULL ||
 	    w->in == NULL || w->out == NULL) {
 		rail_fail("out of memory for nfft %zu", w->nfft);
 		rail_welch_free(w);
@@ -108,25 +111,40 @@ rail_welch_free(rail_welch *w)
 	fftw_free(w->in);
 	fftw_free(w->out);
 	free(w->win);
-	free(w->seg);
+	free(w->buf);
 	free(w->acc);
 	free(w->keep);
 	free(w);
 }
 
-static int
-segment(rail_welch *w)
+/* Sum of x[0..n-1] in four running sums (no add-latency chain). */
+static double
+sum4(const double *x, size_t n)
 {
-	const double *x = w->seg, *win = w->win;
+	double a = 0, b = 0, c = 0, d = 0;
+	size_t i;
+
+	for (i = 0; i + 4 <= n; i += 4) {
+		a += x[i];
+		b += x[i + 1];
+		c += x[i + 2];
+		d += x[i + 3];
+	}
+	for (; i < n; i++)
+		a += x[i];
+	return (a + b) + (c + d);
+}
+
+static int
+segment(rail_welch *w, const double *x)
+{
+	const double *win = w->win;
 	double *in = w->in, *row;
 	size_t i, n = w->nperseg;
 	double mean = 0, slope = 0, c, sxy, sxx, re, im;
 
-	if (w->detrend != RAIL_DETREND_NONE) {
-		for (i = 0; i < n; i++)
-			mean += x[i];
-		mean /= (double)n;
-	}
+	if (w->detrend != RAIL_DETREND_NONE)
+		mean = sum4(x, n) / (double)n;
 	if (w->detrend == RAIL_DETREND_LINEAR) {
 		/* Least-squares line through the segment, in centred time. */
 		c = ((double)n - 1) / 2;
@@ -182,19 +200,24 @@ rail_welch_feed(rail_welch *w, const double *x, size_t n)
 	size_t take;
 
 	while (n > 0) {
-		take = w->nperseg - w->fill;
+		if (w->len == w->cap) {
+			/* Less than one segment is left: move it to the front. */
+			memmove(w->buf, w->buf + w->start,
+			    (w->len - w->start) * sizeof *w->buf);
+			w->len -= w->start;
+			w->start = 0;
+		}
+		take = w->cap - w->len;
 		if (take > n)
 			take = n;
-		memcpy(w->seg + w->fill, x, take * sizeof *x);
-		w->fill += take;
+		memcpy(w->buf + w->len, x, take * sizeof *x);
+		w->len += take;
 		x += take;
 		n -= take;
-		if (w->fill == w->nperseg) {
-			if (segment(w) < 0)
+		while (w->len - w->start >= w->nperseg) {
+			if (segment(w, w->buf + w->start) < 0)
 				return -1;
-			memmove(w->seg, w->seg + w->step,
-			    w->noverlap * sizeof *w->seg);
-			w->fill = w->noverlap;
+			w->start += w->step;
 		}
 	}
 	return 0;
