@@ -108,6 +108,52 @@ refine(const rail_params *p, double speed, double L, double fa, double ga,
 }
 
 int
+rail_eta_r_unwrapped(const rail_params *p, double speed, double L,
+    const double *f_hz, size_t n, double *phase)
+{
+	double complex er;
+	double f, h = 0.25, phi, prev;
+	size_t i = 0;
+
+	if (n == 0)
+		return 0;
+	for (i = 0; i < n; i++)
+		if (!(f_hz[i] > 0) || (i > 0 && !(f_hz[i] > f_hz[i - 1])))
+			return rail_fail("unwrapped phase: the frequencies must be "
+			    "positive and ascending");
+	f = f_hz[0] < 1 ? f_hz[0] : 1;
+	if (eta_r_at(p, f, speed, L, &er) < 0)
+		return -1;
+	phi = prev = carg(er);
+	i = 0;
+	while (i < n) {
+		double fn = fmin(f + h, f_hz[i]), a, d;
+
+		if (fn <= f) {
+			/* f is the grid point itself (the first one, at 1 Hz). */
+			phase[i++] = phi;
+			continue;
+		}
+		if (eta_r_at(p, fn, speed, L, &er) < 0)
+			return -1;
+		a = carg(er);
+		d = wrap(a - prev);
+		if (fabs(d) > M_PI / 4 && h > 1e-6) {
+			h *= 0.25;
+			continue;
+		}
+		phi += d;
+		prev = a;
+		f = fn;
+		if (fn == f_hz[i])
+			phase[i++] = phi;
+		if (fabs(d) < M_PI / 16 && h < 1)
+			h *= 1.5;
+	}
+	return 0;
+}
+
+int
 rail_predict(const rail_params *p, double speed, double spacing_m,
     double flo, double fhi, rail_prediction **out, size_t *n)
 {

@@ -91,6 +91,8 @@ const char *rail_params_entry(const rail_params *p, size_t i,
 /* Coefficients c[0..4] of N(k) and m[0..2] of M(k) (Eq. 4-5). */
 void rail_quartic(const rail_params *p, double f_hz, double speed,
     double complex c[5], double complex m[3]);
+/* The four roots of c[4] k^4 + ... + c[0] (c[4] != 0), polished. */
+int rail_quartic_roots(const double complex c[5], double complex r[4]);
 /* The critical speed (m/s) of the undamped track for a static load. */
 double rail_critical_speed(const rail_params *p);
 /* Poles and the coefficients they are roots of. */
@@ -150,5 +152,10 @@ int rail_forces(const rail_params *p, const rail_system *sys, double speed,
  * Eq. 27, and the denominator D^2 - H(L) H(-L) of Eq. 24-25. */
 int rail_eta(const rail_params *p, double f_hz, double speed, double L,
     double complex *eta_i, double complex *eta_r, double complex *denom);
+/* Arg(eta_r) unwrapped upwards from 1 Hz (as rail_predict does) at the n
+ * ascending positive frequencies f_hz; the order of a prediction is
+ * -phase / 2 pi there. */
+int rail_eta_r_unwrapped(const rail_params *p, double speed, double L,
+    const double *f_hz, size_t n, double *phase);
 
 #endif

@@ -248,8 +248,8 @@ roots_good(const double complex *c, const double complex r[4])
  * roots fail the checks (a near-double root, cancellation), the
  * eigenvalues of the companion matrix (LAPACK zgeev) are used instead.
  */
-static int
-quartic_roots(const double complex *c, double complex r[4])
+int
+rail_quartic_roots(const double complex c[5], double complex r[4])
 {
 	lapack_complex_double a[16], wv[4], vl[1], vr[1];
 	int i;
@@ -310,7 +310,7 @@ rail_poles_coef(const rail_params *p, double f_hz, double speed,
 		return rail_fail("speed %g m/s is at or beyond the critical "
 		    "speed of the track (%.6g m/s)", speed, vcr);
 	rail_quartic(p, f_hz, speed, c, m);
-	if (quartic_roots(c, r) < 0)
+	if (rail_quartic_roots(c, r) < 0)
 		return -1;
 	for (i = 0; i < 4; i++)
 		if (cabs(r[i]) > big)

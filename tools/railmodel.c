@@ -238,7 +238,7 @@ one_spacing(const struct opts *o, const rail_params *p)
 static void
 do_eta(const struct opts *o, const rail_params *p)
 {
-	double *f, L = one_spacing(o, p);
+	double *f, *uw, L = one_spacing(o, p);
 	size_t nf, i;
 	rail_block *b = new_block(o, p);
 
@@ -250,10 +250,22 @@ do_eta(const struct opts *o, const rail_params *p)
 	rail_block_add_column(b, "eta_r_mag", "1");
 	rail_block_add_column(b, "eta_r_arg", "rad");
 	rail_block_add_column(b, "denom_mag", "m2 N-2");
+	rail_block_add_column(b, "eta_r_phase", "rad");
 	rail_block_reserve(b, nf);
+	/* The unwrapped phase, tracked from 1 Hz, when the grid ascends. */
+	if ((uw = rail_calloc(nf, sizeof *uw)) == NULL)
+		die_model(NULL);
+	for (i = 1; i < nf && f[i] > f[i - 1]; i++)
+		;
+	if (i == nf && f[0] > 0) {
+		if (rail_eta_r_unwrapped(p, receptance_speed(o), L, f, nf, uw) < 0)
+			die_model("eta");
+	} else
+		for (i = 0; i < nf; i++)
+			uw[i] = NAN;
 	for (i = 0; i < nf; i++) {
 		double complex ei, er, dn;
-		double row[6];
+		double row[7];
 
 		if (rail_eta(p, f[i], receptance_speed(o), L, &ei, &er, &dn) < 0)
 			die_model("eta");
@@ -263,9 +275,11 @@ do_eta(const struct opts *o, const rail_params *p)
 		row[3] = cabs(er);
 		row[4] = carg(er);
 		row[5] = cabs(dn);
+		row[6] = uw[i];
 		rail_block_append_row(b, row);
 	}
 	emit(b);
+	free(uw);
 	free(f);
 }
 

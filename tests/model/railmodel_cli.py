@@ -6,7 +6,7 @@ import tempfile
 
 import numpy as np
 
-from railtest import Tap, parse_stream, run
+from railtest import SRC, Tap, parse_stream, run
 
 NAMES = ("EI GA kappa rhoA rhoI s eta_s eta_rail mb Jb mt Jt mw a b k1 c1 "
          "k2 c2 kc fra_class fra_k fra_Av fra_Oc").split()
@@ -68,6 +68,19 @@ def main():
         b = parse_stream(p.stdout)[0]
         t.close(float(b.meta["s"]), 10e6 / 0.6, 1e-15,
                 "a track file overrides s (unit quotient)")
+
+    # $RAILTOOLS_DATA comes first in the search for presets.
+    with tempfile.TemporaryDirectory() as d:
+        with open(os.path.join(SRC, "data", "track-viaduct.params")) as f:
+            text = f.read()
+        with open(os.path.join(d, "track-viaduct.params"), "w") as f:
+            f.write(text.replace("s        = 40 MN/m / 0.6 m",
+                                 "s        = 20 MN/m / 0.6 m"))
+        env = dict(os.environ, RAILTOOLS_DATA=d)
+        p = run(["railmodel", "poles", "--freq", "300"], env=env, expect=0)
+        b = parse_stream(p.stdout)[0]
+        t.close(float(b.meta["s"]), 20e6 / 0.6, 1e-15,
+                "$RAILTOOLS_DATA overrides the data folder")
 
     p = run(["railmodel", "--help"], expect=0)
     t.ok(p.stdout.startswith(b"usage: railmodel"), "--help on stdout")

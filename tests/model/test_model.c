@@ -594,6 +594,105 @@ test_predict(void)
 	}
 }
 
+/* Quartics of known roots, including a double root, which the closed form
+ * cannot resolve and the companion-matrix fallback must. */
+static void
+test_quartic(void)
+{
+	double complex r[4], got[4], c[5];
+	unsigned seed = 12345;
+	int t, i, j, ok = 1;
+	double worst = 0;
+
+	for (t = 0; t < 2000; t++) {
+		for (i = 0; i < 4; i++) {
+			double re, im;
+
+			seed = seed * 1103515245u + 12345u;
+			re = (double)(seed >> 8) / (1 << 24) * 20 - 10;
+			seed = seed * 1103515245u + 12345u;
+			im = (double)(seed >> 8) / (1 << 24) * 20 - 10;
+			r[i] = re + I * im;
+		}
+		if (t % 4 == 3)
+			r[1] = r[0] + 1e-3;	/* close roots */
+		/* c4 (k - r0)(k - r1)(k - r2)(k - r3) */
+		c[4] = 2.5 + I;
+		c[3] = -c[4] * (r[0] + r[1] + r[2] + r[3]);
+		c[2] = c[4] * (r[0] * r[1] + r[0] * r[2] + r[0] * r[3] +
+		    r[1] * r[2] + r[1] * r[3] + r[2] * r[3]);
+		c[1] = -c[4] * (r[0] * r[1] * r[2] + r[0] * r[1] * r[3] +
+		    r[0] * r[2] * r[3] + r[1] * r[2] * r[3]);
+		c[0] = c[4] * r[0] * r[1] * r[2] * r[3];
+		if (rail_quartic_roots(c, got) < 0) {
+			ok = 0;
+			continue;
+		}
+		for (i = 0; i < 4; i++) {
+			double best = INFINITY;
+
+			for (j = 0; j < 4; j++)
+				if (cabs(got[j] - r[i]) < best)
+					best = cabs(got[j] - r[i]);
+			if (best / (1 + cabs(r[i])) > worst)
+				worst = best / (1 + cabs(r[i]));
+		}
+	}
+	CHECK(ok && worst < 1e-9, "2000 random quartics: roots recovered, "
+	    "worst %.3g", worst);
+	/* (k - 1)^2 (k + 2)(k - 3i): a double root. */
+	c[4] = 1;
+	r[0] = r[1] = 1;
+	r[2] = -2;
+	r[3] = 3 * I;
+	c[3] = -(r[0] + r[1] + r[2] + r[3]);
+	c[2] = r[0] * r[1] + r[0] * r[2] + r[0] * r[3] + r[1] * r[2] +
+	    r[1] * r[3] + r[2] * r[3];
+	c[1] = -(r[0] * r[1] * r[2] + r[0] * r[1] * r[3] + r[0] * r[2] * r[3] +
+	    r[1] * r[2] * r[3]);
+	c[0] = r[0] * r[1] * r[2] * r[3];
+	CHECK(rail_quartic_roots(c, got) == 0, "double root solved");
+	{
+		int n1 = 0, n2 = 0, n3 = 0;
+
+		for (i = 0; i < 4; i++) {
+			n1 += cabs(got[i] - 1) < 1e-6;
+			n2 += cabs(got[i] + 2) < 1e-12;
+			n3 += cabs(got[i] - 3 * I) < 1e-12;
+		}
+		CHECK(n1 == 2 && n2 == 1 && n3 == 1, "double root: 1, 1, -2, 3i "
+		    "(to 1e-6 for the double root)");
+	}
+}
+
+/* The order of a prediction is the unwrapped phase over -2 pi there. */
+static void
+test_unwrapped(void)
+{
+	rail_prediction *pr;
+	size_t n, j;
+	double *f, *ph;
+	int ok = 1;
+
+	if (rail_predict(&P, 40, 3.55, 100, 1200, &pr, &n) < 0 || n == 0) {
+		CHECK(0, "predict: %s", rail_error());
+		return;
+	}
+	f = calloc(n, sizeof *f);
+	ph = calloc(n, sizeof *ph);
+	for (j = 0; j < n; j++)
+		f[j] = pr[j].freq_hz;
+	if (rail_eta_r_unwrapped(&P, 40, 3.55, f, n, ph) < 0)
+		ok = 0;
+	for (j = 0; ok && j < n; j++)
+		if (fabs(ph[j] + 2 * M_PI * pr[j].order) > 1e-6)
+			ok = 0;
+	CHECK(ok, "unwrapped Arg(eta_r) = -2 pi n at the %zu predictions", n);
+	free(f);
+	free(ph);
+	free(pr);
+}
+
 static void
 test_accel(void)
 {
@@ -640,5 +739,7 @@ main(void)
 	test_layout();
 	test_predict();
 	test_accel();
+	test_quartic();
+	test_unwrapped();
 	return unit_done();
 }
