@@ -137,6 +137,31 @@ test_symmetry(void)
 	CHECK(worst < 1e-12, "H(xi) = H(-xi) at V = 0: worst rel %.3g", worst);
 }
 
+/* M/N ~ 1/k^2: the four residues sum to zero, so H is continuous at the
+ * load, where the two contours of Eq. 7 meet. */
+static void
+test_continuity(void)
+{
+	double worst = 0, f;
+	int v;
+
+	for (v = 0; v <= 100; v += 25)
+		for (f = 1; f < 3000; f *= 1.3) {
+			double complex k[4], res[4], a, b;
+
+			if (rail_residues(&P, f, v, k, res) < 0) {
+				CHECK(0, "residues: %s", rail_error());
+				return;
+			}
+			a = rail_receptance_at(k, res, 0);
+			b = rail_receptance_at(k, res, -1e-300);
+			if (crel(b, a) > worst)
+				worst = crel(b, a);
+		}
+	CHECK(worst < 1e-10, "H(0+) = H(0-): the residues sum to zero "
+	    "(worst rel %.3g)", worst);
+}
+
 static void
 test_poles(void)
 {
@@ -728,6 +753,7 @@ main(void)
 	test_eb_limit();
 	test_static();
 	test_symmetry();
+	test_continuity();
 	test_poles();
 	test_errors();
 	test_passivity();
