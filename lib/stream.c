@@ -212,8 +212,15 @@ rail_format_double(char *buf, size_t size, double v)
 		snprintf(buf, size, "nan");
 	else if (isinf(v))
 		snprintf(buf, size, v > 0 ? "inf" : "-inf");
-	else
-		snprintf(buf, size, "%.17g", v);
+	else {
+		/* The shortest of %.15g, %.16g and %.17g that reads back to the
+		 * same double: 0.95 stays "0.95", not 0.94999999999999996. */
+		for (int prec = 15; prec <= 17; prec++) {
+			snprintf(buf, size, "%.*g", prec, v);
+			if (prec == 17 || strtod(buf, NULL) == v)
+				break;
+		}
+	}
 	return buf;
 }
 
@@ -566,7 +573,7 @@ read_line(rail_reader *r)
 	}
 	r->len = 0;
 	for (;;) {
-		c = getc(r->f);
+		c = getc_unlocked(r->f);
 		if (c == EOF) {
 			if (ferror(r->f))
 				return rail_fail("%s: read error: %s", r->name,

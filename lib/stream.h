@@ -1,7 +1,7 @@
 /*
  * The rail stream (SPEC §2): text blocks of "# key: value" metadata, a
  * "# columns:" line, an optional "# units:" line and tab-separated rows of
- * numbers written with %.17g so that they read back to the same double.
+ * numbers written in the shortest form that reads back to the same double.
  */
 #ifndef RAIL_STREAM_H
 #define RAIL_STREAM_H
@@ -33,7 +33,7 @@ int rail_block_set_record(rail_block *b, const char *record);
 int rail_block_set(rail_block *b, const char *key, const char *value);
 int rail_block_setf(rail_block *b, const char *key, const char *fmt, ...)
     RAIL_PRINTF(3, 4);
-/* The value with %.17g (exact round trip); non-finite as nan/inf/-inf. */
+/* The value in its shortest exact form; non-finite as nan/inf/-inf. */
 int rail_block_set_double(rail_block *b, const char *key, double v);
 const char *rail_block_get(const rail_block *b, const char *key);
 /* 0 and *v set, or -1 with a message when missing or not a number. */
