@@ -68,6 +68,24 @@ def run_np(f, V, write):
     return best_wall, best_cpu, res
 
 
+def run_lib(build):
+    """The library alone (no output), if a C compiler is at hand."""
+    exe = os.path.join(build, "bench-forces-lib")
+    cmd = ["cc", "-O2", "-I" + os.path.join(SRC, "lib"), "-I" + build,
+           os.path.join(HERE, "forces_lib.c"),
+           os.path.join(build, "lib", "librail_model.a"),
+           os.path.join(build, "lib", "librail_core.a"),
+           "-llapacke", "-lm", "-o", exe]
+    if subprocess.run(cmd).returncode != 0:
+        return None
+    best = float("inf")
+    for _ in range(RUNS):
+        out = subprocess.run([exe, "20000"], stdout=subprocess.PIPE,
+                             check=True).stdout.split()
+        best = min(best, float(out[0]))
+    return best
+
+
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(SRC, "build")
     exe = os.path.join(build, "tools", "railmodel")
@@ -78,6 +96,7 @@ def main():
     cw, cc, out = run_c(exe, args)
     nw, nc, psd = run_np(f, V, False)
     ow, oc, _ = run_np(f, V, True)
+    lib = run_lib(build)
     b = parse_stream(out)[0]
     got = np.stack([b.col("psd")[b.col("wheel") == i + 1] for i in range(4)],
                    axis=1)
@@ -91,6 +110,10 @@ def main():
           % (nw / cw, nc / cc))
     print("  ratio numpy/railmodel, with output: wall %6.1fx  cpu %6.1fx"
           % (ow / cw, oc / cc))
+    if lib is not None:
+        print("  librail rail_forces alone                   cpu %8.4f s"
+              % lib)
+        print("  ratio numpy/librail, model only (cpu): %6.1fx" % (nc / lib))
     print("  agreement: max relative difference of the force PSDs %.2g" % rel)
 
 
