@@ -224,6 +224,17 @@ rail_format_double(char *buf, size_t size, double v)
 	return buf;
 }
 
+/* Data rows: one %.17g (exact, and a third of the cost of the shortest
+ * form, which matters for tables of a million numbers). */
+static char *
+format_row_double(char *buf, size_t size, double v)
+{
+	if (!isfinite(v))
+		return rail_format_double(buf, size, v);
+	snprintf(buf, size, "%.17g", v);
+	return buf;
+}
+
 int
 rail_block_set_double(rail_block *b, const char *key, double v)
 {
@@ -496,7 +507,7 @@ rail_block_write(FILE *f, const rail_block *b)
 		for (j = 0; j < b->ncols; j++) {
 			if (j)
 				fputc('\t', f);
-			fputs(rail_format_double(buf, sizeof buf, b->cols[j][i]), f);
+			fputs(format_row_double(buf, sizeof buf, b->cols[j][i]), f);
 		}
 		if (fputc('\n', f) == EOF)
 			break;
