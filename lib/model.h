@@ -48,6 +48,10 @@ void rail_layout_free(rail_layout *l);
  * ascending, merged within 1 mm. */
 int rail_layout_spacings(const rail_layout *l, double max_m, double **sp,
     size_t *n);
+/* The same for neighbouring wheels only: the spacings across which a wave
+ * travels from one wheel to the next with no wheel in between. */
+int rail_layout_adjacent_spacings(const rail_layout *l, double max_m,
+    double **sp, size_t *n);
 
 /* Eq. 5: the four roots of N(k), labelled Im k1,k2 > 0 > Im k3,k4 and
  * k2,k4 the ones of larger |Re|.  -1 at or beyond the critical speed or

@@ -502,12 +502,35 @@ cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
+/* Sort, round to the micrometre (positions like 21.75 - 18.2 carry
+ * representation noise), and merge spacings within 1 mm of the first of
+ * their group. */
+static size_t
+merge_spacings(double *d, size_t m)
+{
+	size_t i, j, k;
+
+	for (i = 0; i < m; i++)
+		d[i] = round(d[i] * 1e6) / 1e6;
+	qsort(d, m, sizeof *d, cmp_double);
+	for (i = 0, k = 0; i < m; ) {
+		double first = d[i];
+
+		j = i;
+		while (j < m && d[j] - first <= 1e-3)
+			j++;
+		d[k++] = first;
+		i = j;
+	}
+	return k;
+}
+
 int
 rail_layout_spacings(const rail_layout *l, double max_m, double **sp,
     size_t *n)
 {
 	double *d;
-	size_t i, j, m = 0, k;
+	size_t i, j, m = 0;
 
 	*sp = NULL;
 	*n = 0;
@@ -522,19 +545,40 @@ rail_layout_spacings(const rail_layout *l, double max_m, double **sp,
 			if (s > 0 && s <= max_m)
 				d[m++] = s;
 		}
-	qsort(d, m, sizeof *d, cmp_double);
-	/* Merge spacings within 1 mm of the first of their group. */
-	for (i = 0, k = 0; i < m; ) {
-		double first = d[i];
-
-		j = i;
-		while (j < m && d[j] - first <= 1e-3)
-			j++;
-		d[k++] = first;
-		i = j;
-	}
 	*sp = d;
-	*n = k;
+	*n = merge_spacings(d, m);
+	return 0;
+}
+
+int
+rail_layout_adjacent_spacings(const rail_layout *l, double max_m,
+    double **sp, size_t *n)
+{
+	double *x, *d;
+	size_t i, m = 0;
+
+	*sp = NULL;
+	*n = 0;
+	if (l->n < 2)
+		return rail_fail("%s: fewer than two wheels", l->name);
+	x = rail_calloc(l->n, sizeof *x);
+	d = rail_calloc(l->n - 1, sizeof *d);
+	if (x == NULL || d == NULL) {
+		free(x);
+		free(d);
+		return -1;
+	}
+	memcpy(x, l->x, l->n * sizeof *x);
+	qsort(x, l->n, sizeof *x, cmp_double);
+	for (i = 1; i < l->n; i++) {
+		double s = x[i] - x[i - 1];
+
+		if (s > 0 && s <= max_m)
+			d[m++] = s;
+	}
+	free(x);
+	*sp = d;
+	*n = merge_spacings(d, m);
 	return 0;
 }
 

@@ -21,7 +21,7 @@
 
 static const char usage_text[] =
     "usage: railmatch [-hV] [-b lo:hi] [-o store] [-s speed] [-t tol]\n"
-    "                 [--max-spacing L] [--min-eta E] [--no-store]\n"
+    "                 [--all-spacings] [--max-spacing L] [--min-eta E] [--no-store]\n"
     "                 [--set name=value ...] [--spacing L ...] [--summary]\n"
     "                 [--track file] [--train file|preset] [--vehicle file]\n"
     "                 [file ...]\n"
@@ -30,8 +30,9 @@ static const char usage_text[] =
     "  -s, --speed V           train speed (default: the stream's speed_mps\n"
     "                          or speed)\n"
     "  -t, --tolerance T       HZ or PCT% (default: max(2 bins, 3%))\n"
+    "      --all-spacings      every wheel pair of the train, not only neighbours\n"
     "      --max-spacing L     longest spacing of the train used (default 20m)\n"
-    "      --min-eta E         smallest |eta_r| predicted (default 0.3)\n"
+    "      --min-eta E         smallest |eta_r| predicted (default 0.5)\n"
     "      --no-store          do not store, even when the stream names a store\n"
     "      --set NAME=VALUE    override a model parameter (repeatable)\n"
     "      --spacing L         a wheel spacing instead of a train (repeatable)\n"
@@ -283,7 +284,7 @@ process(const char *name, FILE *f)
 }
 
 enum {
-	OPT_MAX_SPACING = 256, OPT_MIN_ETA, OPT_NO_STORE, OPT_SET,
+	OPT_MAX_SPACING = 256, OPT_ALL_SPACINGS, OPT_MIN_ETA, OPT_NO_STORE, OPT_SET,
 	OPT_SPACING, OPT_SUMMARY, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE
 };
 
@@ -293,6 +294,7 @@ main(int argc, char **argv)
 	static const struct option longopts[] = {
 		{ "band", required_argument, NULL, 'b' },
 		{ "help", no_argument, NULL, 'h' },
+		{ "all-spacings", no_argument, NULL, OPT_ALL_SPACINGS },
 		{ "max-spacing", required_argument, NULL, OPT_MAX_SPACING },
 		{ "min-eta", required_argument, NULL, OPT_MIN_ETA },
 		{ "no-store", no_argument, NULL, OPT_NO_STORE },
@@ -311,10 +313,10 @@ main(int argc, char **argv)
 	const char *track = NULL, *vehicle = NULL;
 	size_t nsets = 0, i;
 	FILE *f;
-	int ch, status = 0;
+	int ch, status = 0, all_spacings = 0;
 
 	cli_init("railmatch");
-	opt.min_eta = 0.3;
+	opt.min_eta = 0.5;
 	opt.max_spacing = 20;
 	if ((sets = rail_calloc((size_t)argc + 1, sizeof *sets)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
@@ -353,6 +355,9 @@ main(int argc, char **argv)
 			break;
 		case 'V':
 			cli_version();
+		case OPT_ALL_SPACINGS:
+			all_spacings = 1;
+			break;
 		case OPT_MAX_SPACING:
 			opt.max_spacing = cli_quantity("--max-spacing", optarg,
 			    "m");
@@ -438,9 +443,12 @@ main(int argc, char **argv)
 
 		if (opt.train == NULL)
 			opt.train = "train-metro3";
+		/* Neighbouring wheels by default: between two wheels further
+		 * apart, the wheels in between reflect the wave first. */
 		if (rail_layout_load(&l, opt.train) < 0 ||
-		    rail_layout_spacings(&l, opt.max_spacing, &opt.spacing,
-		    &opt.nspacing) < 0) {
+		    (all_spacings ? rail_layout_spacings :
+		    rail_layout_adjacent_spacings)(&l, opt.max_spacing,
+		    &opt.spacing, &opt.nspacing) < 0) {
 			cli_warn(opt.train, "%s", rail_error());
 			rail_layout_free(&l);
 			return CLI_EXIT_DATA;

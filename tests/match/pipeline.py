@@ -169,8 +169,10 @@ with tempfile.TemporaryDirectory() as d:
     t.ok(all(np.isnan(s.col("order")[un])) and all(np.isnan(s.col("pred_hz")[un])),
          "summary: unexplained rows have no order or prediction")
 
-    # The default train (train-metro3): the wheelbase prediction, the
-    # strongest in reach, takes the planted peak next to it.
+    # The default train (train-metro3): neighbouring wheels only, so the
+    # spacings are the 2.5 m wheelbase, the 3.55 m between coupled cars and
+    # the 13.2 m between the bogies of a car; the wheelbase takes the
+    # planted peak next to it.
     codes, out, err = pipeline([])
     per = [b for b in parse_stream(out) if b.table == "matches"]
     t.ok(codes == (0, 0, 0) and len(per) == 3, "default train: exit 0", err)
@@ -181,12 +183,27 @@ with tempfile.TemporaryDirectory() as d:
              "default train: %.1f Hz is the 2.5 m wheelbase, n=%d (amplification %.2f)"
              % (f[i], inband[0]["order"], b.col("amplification")[i]))
         preds = predictions(b)
+        sp = sorted(float(x) for x in b.meta["spacings_m"].split(","))
+        t.ok(b.meta.get("train") == "train-metro3" and sp == [2.5, 3.55, 13.2] and
+             all(p["eta_r_mag"] >= 0.5 for p in preds),
+             "default train: neighbour spacings %s, |eta_r| >= 0.5" % sp)
+
+    # Every wheel pair and weaker interferences: several predictions are in
+    # reach of the planted peak, and the stronger wheelbase one wins.
+    codes, out, err = pipeline(["--all-spacings", "--min-eta", "0.3"])
+    per = [b for b in parse_stream(out) if b.table == "matches"]
+    t.ok(codes == (0, 0, 0) and len(per) == 3, "all spacings: exit 0", err)
+    for b in per[:1]:
+        f = b.col("freq_hz")
+        i = int(np.argmin(np.abs(f - near[0])))
+        preds = predictions(b)
         reach = [p for p in preds if abs(p["freq_hz"] - f[i]) <= max(2 * DF, 0.03 * f[i])]
-        t.ok(len(reach) >= 2 and max(reach, key=lambda p: p["amplification"])["spacing_m"] == 2.5,
-             "default train: %d predictions in reach, the wheelbase the strongest" % len(reach))
-        t.ok(b.meta.get("train") == "train-metro3" and
-             all(0 < float(x) <= 20 for x in b.meta["spacings_m"].split(",")) and
+        t.ok(len(reach) >= 2 and max(reach, key=lambda p: p["amplification"])["spacing_m"] == 2.5
+             and b.col("spacing_m")[i] == 2.5,
+             "all spacings: %d predictions in reach, the wheelbase the strongest and chosen" % len(reach))
+        t.ok(all(0 < float(x) <= 20 for x in b.meta["spacings_m"].split(",")) and
+             len(b.meta["spacings_m"].split(",")) > 3 and
              all(p["eta_r_mag"] >= 0.3 for p in preds),
-             "default train: spacings up to 20 m, |eta_r| >= 0.3")
+             "all spacings: every pair up to 20 m, |eta_r| >= 0.3")
 
 t.done()
