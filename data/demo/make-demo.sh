@@ -9,7 +9,10 @@
 # frequencies of the 2.5 m bogie wheelbase) plus one resonance per run at
 # another frequency the model predicts for a spacing of the train
 # (railmodel predict): 597.9 Hz (n = 4, 3.55 m), 749.8 Hz (n = 7, 6.05 m)
-# and 817.6 Hz (n = 5, 3.55 m).  16-bit FLAC, full scale 250 m s-2, so
+# and 817.6 Hz (n = 5, 3.55 m).  6.05 m separates wheels that are not
+# neighbours, which railmatch leaves out by default: the 749.8 Hz peak of
+# pass02 is the demo's "unexplained" one (railmatch --all-spacings explains
+# it).  16-bit FLAC, full scale 250 m s-2, so
 # railwelch needs --scale 250.
 #
 # Usage: sh data/demo/make-demo.sh [BUILD-DIR]   (default: build)
