@@ -6,6 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <getopt.h>
+#include <unistd.h>
+
 #include "quantity.h"
 
 const char *cli_progname = "rail";
@@ -14,6 +17,21 @@ void
 cli_init(const char *name)
 {
 	cli_progname = name;
+	opterr = 0;
+}
+
+noreturn void
+cli_bad_option(char **argv, int ch)
+{
+	const char *arg = argv[optind - 1];
+	char shortopt[3] = { '-', (char)optopt, '\0' };
+
+	/* A short option in a bundle ("-qZ") is named alone. */
+	if (optopt > 0 && optopt < 128 && strncmp(arg, "--", 2) != 0)
+		arg = shortopt;
+	if (ch == ':')
+		cli_usage_error("option '%s' needs an argument", arg);
+	cli_usage_error("unknown option '%s'", arg);
 }
 
 void

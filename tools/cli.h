@@ -22,6 +22,12 @@ void cli_init(const char *name);
 void cli_warn(const char *file, const char *fmt, ...) RAIL_PRINTF(2, 3);
 /* "prog: message\nTry 'prog --help' for more information." and exit 2. */
 noreturn void cli_usage_error(const char *fmt, ...) RAIL_PRINTF(1, 2);
+/*
+ * getopt_long's '?' or ':' (optstrings begin with ':'; cli_init turns
+ * getopt's own messages off): "prog: unknown option '-x'" or "prog: option
+ * '--freq' needs an argument", as a usage error.
+ */
+noreturn void cli_bad_option(char **argv, int ch);
 /* "prog (railtools) VERSION" on stdout, exit 0. */
 noreturn void cli_version(void);
 /* Option arguments, checked; a bad one is a usage error naming the option. */

@@ -410,10 +410,8 @@ main(int argc, char **argv)
 		case OPT_VEHICLE:
 			vehicle = optarg;
 			break;
-		case ':':
-			cli_usage_error("%s: missing argument", argv[optind - 1]);
 		default:
-			cli_usage_error("unknown option '%s'", argv[optind - 1]);
+			cli_bad_option(argv, ch);
 		}
 	}
 	argc -= optind;

@@ -505,7 +505,7 @@ main(int argc, char **argv)
 		return CLI_EXIT_DATA;
 	}
 	opterr = 0;
-	while ((ch = getopt_long(argc, argv, "hV", longopts, NULL)) != -1) {
+	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'b':
 			if (rail_band_parse(optarg, "Hz", &o.band_lo,
@@ -556,8 +556,7 @@ main(int argc, char **argv)
 			o.xi = optarg;
 			break;
 		default:
-			cli_usage_error("unknown option or missing argument "
-			    "'%s'", argv[optind - 1]);
+			cli_bad_option(argv, ch);
 		}
 	}
 	argc -= optind;

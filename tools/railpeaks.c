@@ -193,10 +193,8 @@ main(int argc, char **argv)
 				cli_usage_error("--wlen: %s is not positive",
 				    optarg);
 			break;
-		case ':':
-			cli_usage_error("%s: missing argument", argv[optind - 1]);
 		default:
-			cli_usage_error("unknown option '%s'", argv[optind - 1]);
+			cli_bad_option(argv, ch);
 		}
 	}
 	if (no_store && store_opt != NULL)

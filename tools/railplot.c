@@ -115,44 +115,83 @@ read_stream(rail_figure *fig, const char *path)
 	return rc;
 }
 
+/* The store's messages name the store; ours put it first already. */
+static const char *
+store_error(const char *store)
+{
+	const char *e = rail_error();
+	size_t n = strlen(store);
+
+	if (strncmp(e, store, n) == 0 && strncmp(e + n, ": ", 2) == 0)
+		return e + n + 2;
+	return e;
+}
+
+static int
+has_table(char **t, size_t n, const char *name)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		if (strcmp(t[i], name) == 0)
+			return 1;
+	return 0;
+}
+
+/*
+ * The psd, peaks and matches tables of the named records, or of every
+ * record that has a psd (records without one, such as railmatch's
+ * campaign summary, are not pictures and are passed over).
+ */
 static int
 read_store(rail_figure *fig, const char *store, char **names, size_t n)
 {
 	static const char *const tables[] = { "psd", "peaks", "matches" };
-	char **all = NULL;
-	size_t nall = 0, i, t;
+	char **all = NULL, **tabs;
+	size_t nall = 0, ntab, i, t, ndrawn = 0;
+	int named = n > 0, rc = 0;
 	rail_block *b;
-	int rc = 0;
 
-	if (n == 0) {
+	if (!named) {
 		if (rail_store_records(store, &all, &nall) < 0) {
-			cli_warn(store, "%s", rail_error());
+			cli_warn(store, "%s", store_error(store));
 			return -1;
-		}
-		if (nall == 0) {
-			cli_warn(store, "no records");
-			rc = -1;
 		}
 		names = all;
 		n = nall;
 	}
 	for (i = 0; i < n; i++) {
-		for (t = 0; t < 3; t++) {
-			if ((b = rail_store_get(store, names[i], tables[t]))
-			    == NULL) {
-				if (t == 0) {
-					cli_warn(store, "%s: %s", names[i],
-					    rail_error());
-					rc = -1;
-					break;
-				}
-				continue;
-			}
-			if (rail_figure_add(fig, b) < 0) {
-				cli_warn(store, "%s", rail_error());
+		if (rail_store_tables(store, names[i], &tabs, &ntab) < 0) {
+			cli_warn(store, "%s", store_error(store));
+			rc = -1;
+			continue;
+		}
+		if (!has_table(tabs, ntab, "psd")) {
+			if (named) {
+				cli_warn(store, "%s: no psd table", names[i]);
 				rc = -1;
 			}
+		} else {
+			for (t = 0; t < 3; t++) {
+				if (!has_table(tabs, ntab, tables[t]))
+					continue;
+				if ((b = rail_store_get(store, names[i],
+				    tables[t])) == NULL ||
+				    rail_figure_add(fig, b) < 0) {
+					cli_warn(store, "%s", store_error(store));
+					rc = -1;
+				}
+			}
+			ndrawn++;
 		}
+		for (t = 0; t < ntab; t++)
+			free(tabs[t]);
+		free(tabs);
+	}
+	if (!named && ndrawn == 0) {
+		cli_warn(store, nall == 0 ? "no records" :
+		    "no record has a psd table");
+		rc = -1;
 	}
 	for (i = 0; i < nall; i++)
 		free(all[i]);
@@ -180,7 +219,7 @@ main(int argc, char **argv)
 
 	cli_init("railplot");
 	rail_plot_opts_init(&o);
-	while ((ch = getopt_long(argc, argv, "ho:Vx:y:", longopts, NULL)) !=
+	while ((ch = getopt_long(argc, argv, ":ho:Vx:y:", longopts, NULL)) !=
 	    -1) {
 		switch (ch) {
 		case 'h':
@@ -233,9 +272,7 @@ main(int argc, char **argv)
 			range("--yrange", optarg, "", &o.ylo, &o.yhi);
 			break;
 		default:
-			fprintf(stderr, "Try 'railplot --help' for more "
-			    "information.\n");
-			exit(CLI_EXIT_USAGE);
+			cli_bad_option(argv, ch);
 		}
 	}
 	argc -= optind;
@@ -279,7 +316,8 @@ main(int argc, char **argv)
 				status = CLI_EXIT_DATA;
 	}
 	if (rail_figure_nblocks(fig) == 0) {
-		cli_warn(NULL, "no tables to plot");
+		if (status == CLI_EXIT_OK)
+			cli_warn(NULL, "no tables to plot");
 		status = CLI_EXIT_DATA;
 	} else if (rail_figure_render(fig, out, &o) < 0) {
 		cli_warn(out, "%s", rail_error());

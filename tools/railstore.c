@@ -124,11 +124,11 @@ cmd_export(int argc, char **argv)
 	const char *table;
 
 	optind = 0;
-	while ((c = getopt_long(argc, argv, "+a", longopts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "+:a", longopts, NULL)) != -1) {
 		if (c == 'a')
 			all = 1;
 		else
-			cli_usage_error("export: unknown option");
+			cli_bad_option(argv, c);
 	}
 	argc -= optind;
 	argv += optind;
@@ -240,11 +240,11 @@ output_opt(int *argc, char ***argv, const char *cmd)
 	int c;
 
 	optind = 0;
-	while ((c = getopt_long(*argc, *argv, "+o:", longopts, NULL)) != -1) {
+	while ((c = getopt_long(*argc, *argv, "+:o:", longopts, NULL)) != -1) {
 		if (c == 'o')
 			out = optarg;
 		else
-			cli_usage_error("%s: unknown option", cmd);
+			cli_bad_option(*argv, c);
 	}
 	if (out == NULL)
 		cli_usage_error("%s: -o OUT is required", cmd);
@@ -322,7 +322,7 @@ main(int argc, char **argv)
 	const char *cmd;
 
 	cli_init("railstore");
-	while ((c = getopt_long(argc, argv, "+hV", longopts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "+:hV", longopts, NULL)) != -1) {
 		switch (c) {
 		case 'h':
 			fputs(usage_text, stdout);
@@ -330,7 +330,7 @@ main(int argc, char **argv)
 		case 'V':
 			cli_version();
 		default:
-			cli_usage_error("unknown option");
+			cli_bad_option(argv, c);
 		}
 	}
 	argc -= optind;

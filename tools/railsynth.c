@@ -288,7 +288,7 @@ main(int argc, char **argv)
 	char comment[256], *end;
 
 	cli_init("railsynth");
-	while ((ch = getopt_long(argc, argv, "c:d:E:f:hr:s:V", longopts,
+	while ((ch = getopt_long(argc, argv, ":c:d:E:f:hr:s:V", longopts,
 	    NULL)) != -1) {
 		switch (ch) {
 		case 'c':
@@ -397,9 +397,7 @@ main(int argc, char **argv)
 			specs[nspecs++].arg = optarg;
 			break;
 		default:
-			fprintf(stderr, "Try 'railsynth --help' for more "
-			    "information.\n");
-			exit(CLI_EXIT_USAGE);
+			cli_bad_option(argv, ch);
 		}
 	}
 	argc -= optind;

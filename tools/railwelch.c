@@ -514,7 +514,7 @@ main(int argc, char **argv)
 	o.nperseg = 2048;
 	o.detrend = RAIL_DETREND_CONSTANT;
 	o.confidence = 0.95;
-	while ((c = getopt_long(argc, argv, "c:hqo:V", longopts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, ":c:hqo:V", longopts, NULL)) != -1) {
 		switch (c) {
 		case 'c':
 			free(o.chan);
@@ -603,7 +603,7 @@ main(int argc, char **argv)
 			window = optarg;
 			break;
 		default:
-			cli_usage_error("unknown option");
+			cli_bad_option(argv, c);
 		}
 	}
 	argc -= optind;

@@ -6,3 +6,6 @@ endforeach
 test('man_examples', python, args : files('man_examples.py'),
   depends : man_example_deps, env : test_env, protocol : 'tap',
   suite : ['cli'], timeout : 600)
+test('help_man', python, args : files('help_man.py'),
+  depends : man_example_deps, env : test_env, protocol : 'tap',
+  suite : ['cli'])
