@@ -7,7 +7,10 @@
  */
 #include "plot.h"
 
+#include <sys/stat.h>
+
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <setjmp.h>
@@ -15,6 +18,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <unistd.h>
 
 struct rec {
 	char *name;
@@ -34,7 +39,7 @@ static double base_chr = 1;
 /* Colour map 0 entries. */
 enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID, COL_FAINT,
-	COL_CURVE0 = 2, NCURVE = 8, NCOL = 16
+	COL_PEAK_KEY, COL_CURVE0 = 2, NCURVE = 8, NCOL = 17
 };
 
 static const int curve_rgb[NCURVE][3] = {
@@ -251,6 +256,9 @@ set_colours(void)
 	plscol0(COL_PRED, 90, 90, 90);
 	plscol0(COL_GRID, 225, 225, 225);
 	plscol0(COL_FAINT, 185, 185, 185);
+	/* The legend's sample of a peak: nearly the markers' colour, but not
+	 * it, so that the markers can still be counted. */
+	plscol0(COL_PEAK_KEY, 205, 0, 102);
 }
 
 static void
@@ -293,14 +301,26 @@ struct range {
 	double xlo, xhi, ylo, yhi;
 };
 
-/* The x and y ranges of the PSD panel of records r[0..n). */
+/*
+ * The x and y ranges of the PSD panel of records r[0..n), and the top of
+ * the data in dB (*ytop).  Without --xrange, a linear axis goes from the
+ * first frequency to the highest, or, when a record has peaks, to 1.5
+ * times the upper edge of the band they were searched in, so that the band
+ * is seen with what lies around it.
+ */
 static void
 psd_range(const struct rec *const *r, size_t n, const rail_plot_opts *o,
-    struct range *g)
+    struct range *g, double *ytop)
 {
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+	double cut = INFINITY, v;
 	size_t i, k, m;
 
+	for (i = 0; i < n && !isfinite(o->xhi); i++)
+		if (r[i]->peaks != NULL && rail_block_get_double(r[i]->peaks,
+		    "band_hi_hz", &v) == 0 && v > 0)
+			cut = isfinite(cut) ? fmax(cut, 1.5 * v) : 1.5 * v;
+	rail_error_clear();
 	for (i = 0; i < n; i++) {
 		const double *f = col(r[i]->psd, "freq_hz");
 		const double *p = col(r[i]->psd, "psd");
@@ -312,7 +332,7 @@ psd_range(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 			if (!isfinite(f[k]) || (o->logx && f[k] <= 0))
 				continue;
 			if ((isfinite(o->xlo) && f[k] < o->xlo) ||
-			    (isfinite(o->xhi) && f[k] > o->xhi))
+			    (isfinite(o->xhi) && f[k] > o->xhi) || f[k] > cut)
 				continue;
 			xlo = fmin(xlo, f[k]);
 			xhi = fmax(xhi, f[k]);
@@ -336,13 +356,17 @@ psd_range(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 		ylo = -100;
 		yhi = 0;
 	}
-	/* Whole 10 dB, with room above for the markers and labels. */
+	if (yhi <= ylo)
+		yhi = ylo + 1;
+	/* Whole 10 dB below; the top is set with the label rows. */
+	*ytop = yhi + 1;
 	ylo = 10 * floor((ylo - 3) / 10);
-	yhi = 10 * ceil((yhi + 3 + 0.12 * (yhi - ylo)) / 10);
 	g->xlo = isfinite(o->xlo) ? o->xlo : xlo;
 	g->xhi = isfinite(o->xhi) ? o->xhi : xhi;
 	g->ylo = isfinite(o->ylo) ? o->ylo : ylo;
-	g->yhi = isfinite(o->yhi) ? o->yhi : yhi;
+	g->yhi = isfinite(o->yhi) ? o->yhi : NAN;
+	if (isfinite(o->ylo) && *ytop <= g->ylo)
+		*ytop = g->ylo + 1;
 }
 
 static void
@@ -369,6 +393,8 @@ struct pred {
 	double f, spacing;
 	int order;
 	int faint;	/* predicted but not matched: unlabelled */
+	int row;	/* label row, -1: no label */
+	double lx;	/* label centre, mm from the box's left */
 };
 
 static int
@@ -389,6 +415,8 @@ pred_add(struct pred **p, size_t *n, double f, int order, double spacing)
 	q[*n].order = order;
 	q[*n].spacing = spacing;
 	q[*n].faint = 0;
+	q[*n].row = -1;
+	q[*n].lx = 0;
 	(*n)++;
 	return 0;
 }
@@ -470,6 +498,254 @@ marker(double x, double y, const struct range *g, int logx)
 	plfill(3, tx, ty);
 }
 
+/*
+ * The legend (pllegend), outside the plot box on its right, where it
+ * cannot hide a curve.  Its width is reserved before the box is set, from
+ * the length of its texts.
+ */
+#define NLEG 24
+
+struct legend {
+	int n;
+	size_t maxlen;
+	PLINT opt[NLEG], tcol[NLEG], bcol[NLEG], bpat[NLEG], lcol[NLEG];
+	PLINT lsty[NLEG], scol[NLEG], snum[NLEG];
+	PLFLT bscale[NLEG], bwidth[NLEG], lwidth[NLEG], sscale[NLEG];
+	const char *text[NLEG], *sym[NLEG];
+	char buf[NLEG][48];
+};
+
+static void
+leg_add(struct legend *l, PLINT opt, int colour, int style, const char *text)
+{
+	int i = l->n;
+
+	if (i >= NLEG)
+		return;
+	l->opt[i] = opt;
+	l->tcol[i] = COL_FG;
+	l->bcol[i] = l->lcol[i] = l->scol[i] = colour;
+	l->bpat[i] = 0;
+	l->bscale[i] = 0.8;
+	l->bwidth[i] = 1;
+	l->lsty[i] = style;
+	l->lwidth[i] = style == 1 ? 1.5 : 1;
+	l->snum[i] = 1;
+	l->sscale[i] = 1;
+	l->sym[i] = "\xe2\x96\xbc";	/* U+25BC, the peak marker's shape */
+	snprintf(l->buf[i], sizeof l->buf[i], "%s", text);
+	l->text[i] = l->buf[i];
+	if (strlen(l->buf[i]) > l->maxlen)
+		l->maxlen = strlen(l->buf[i]);
+	l->n++;
+}
+
+/* Character height (mm) at the current scale. */
+static double
+chr_mm(void)
+{
+	PLFLT def, ht;
+
+	plgchr(&def, &ht);
+	return ht;
+}
+
+/* Text extents, in character heights: along the text, per character, and
+ * across it (measured on PLplot's cairo fonts, with a margin). */
+#define CHR_W 0.8
+#define CHR_ACROSS 1.2
+
+#define LEG_SCALE 0.75	/* text of the legend, relative to base_chr */
+#define LEG_SAMPLE 3.5	/* width of a legend's sample, in character heights */
+
+/* The legend's width in mm (0 without one). */
+static double
+leg_width(const struct legend *l)
+{
+	double ht = chr_mm() * LEG_SCALE;
+
+	if (l->n == 0)
+		return 0;
+	return ht * (LEG_SAMPLE + 2.5 + CHR_W * (double)l->maxlen);
+}
+
+/*
+ * Set the plot box in the current subpage, with room for the tick labels
+ * and axis labels (in character heights) and for a legend of lw mm on the
+ * right; the box's size in mm.
+ */
+static void
+set_box(double lw, double *wmm, double *hmm)
+{
+	PLFLT sx0, sx1, sy0, sy1;
+	double ht = chr_mm(), w, h, l = 8.5 * ht, r = 2.5 * ht, b = 5.5 * ht,
+	    t = 4 * ht;
+
+	plgspa(&sx0, &sx1, &sy0, &sy1);
+	w = sx1 - sx0;
+	h = sy1 - sy0;
+	if (lw > 0)
+		r = fmin(lw + 1.5 * ht, 0.4 * w);
+	*wmm = fmax(w - l - r, 1);
+	*hmm = fmax(h - b - t, 1);
+	plsvpa(l, l + *wmm, b, b + *hmm);
+}
+
+static void
+leg_draw(struct legend *l, double boxw_mm)
+{
+	PLFLT lw, lh;
+	double ht = chr_mm() * LEG_SCALE;
+
+	if (l->n == 0)
+		return;
+	pllegend(&lw, &lh, PL_LEGEND_BOUNDING_BOX,
+	    PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_VIEWPORT,
+	    0.012, 0, LEG_SAMPLE * ht / boxw_mm,
+	    COL_BG, COL_FAINT, 1, 0, 0, l->n, l->opt, 1.0, LEG_SCALE, 2.0,
+	    0, l->tcol, l->text, l->bcol, l->bpat, l->bscale, l->bwidth,
+	    l->lcol, l->lsty, l->lwidth, l->scol, l->sscale, l->snum,
+	    l->sym);
+}
+
+/*
+ * Labels of the predicted lines: written upwards, beside their line (on
+ * its left, else on its right), in rows under the top of the box.  A label
+ * takes the first place where it meets neither another label nor a
+ * labelled line (those run the whole height); predictions without a label
+ * (unmatched ones, and any that find no room) stop under the rows.  Text
+ * extents are reckoned from the character height: about 0.8 of it per
+ * character along the text and 1.2 of it across.
+ */
+#define NROW 2
+
+struct slot {
+	double a, b;	/* mm from the box's left */
+};
+
+static int
+slot_free(const struct slot *s, size_t n, double a, double b)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		if (a < s[i].b && b > s[i].a)
+			return 0;
+	return 1;
+}
+
+static void
+pred_label(const struct pred *p, char *buf, size_t size)
+{
+	if (isfinite(p->spacing))
+		snprintf(buf, size, "n=%d  %.3g m", p->order, p->spacing);
+	else
+		snprintf(buf, size, "n=%d", p->order);
+}
+
+static int
+pred_cmp(const void *a, const void *b)
+{
+	const struct pred *p = a, *q = b;
+
+	return (p->f > q->f) - (p->f < q->f);
+}
+
+/*
+ * Place the labels of pr[0..n): their row and centre.  x0, x1: the x
+ * range (world); wmm: the box's width; ht: the labels' character height
+ * (mm); *len: the longest label (mm).  The number of rows used, or -1.
+ */
+static int
+place_labels(struct pred *pr, size_t n, int logx, double x0, double x1,
+    double wmm, double ht, double *len)
+{
+	struct slot *s[NROW];
+	size_t ns[NROW] = { 0 }, i;
+	double g = 0.1 * ht, gap = 0.25 * ht, w = CHR_ACROSS * ht, *xm;
+	int r, side, nrow = 0, ok = -1;
+	char lab[64];
+
+	*len = 0;
+	for (r = 0; r < NROW; r++)
+		s[r] = NULL;
+	if ((xm = rail_calloc(n + 1, sizeof *xm)) == NULL)
+		return -1;
+	for (r = 0; r < NROW; r++)
+		if ((s[r] = rail_calloc(2 * n + 1, sizeof *s[r])) == NULL)
+			goto out;
+	for (i = 0; i < n; i++) {
+		pr[i].row = -1;
+		xm[i] = (wx(logx, pr[i].f) - x0) / (x1 - x0) * wmm;
+		if (pr[i].faint || !(xm[i] >= 0 && xm[i] <= wmm)) {
+			xm[i] = NAN;
+			continue;
+		}
+		pred_label(&pr[i], lab, sizeof lab);
+		*len = fmax(*len, (CHR_W * (double)strlen(lab) + 0.5) * ht);
+		for (r = 0; r < NROW; r++) {
+			s[r][ns[r]].a = xm[i] - g;
+			s[r][ns[r]++].b = xm[i] + g;
+		}
+	}
+	for (i = 0; i < n; i++) {
+		if (isnan(xm[i]))
+			continue;
+		for (r = 0; r < NROW && pr[i].row < 0; r++)
+			for (side = -1; side <= 1 && pr[i].row < 0; side += 2) {
+				double a = side < 0 ? xm[i] - gap - w :
+				    xm[i] + gap;
+
+				if (a < 0 || a + w > wmm ||
+				    !slot_free(s[r], ns[r], a, a + w))
+					continue;
+				pr[i].row = r;
+				pr[i].lx = a + w / 2;
+				s[r][ns[r]].a = a;
+				s[r][ns[r]++].b = a + w;
+				if (r + 1 > nrow)
+					nrow = r + 1;
+			}
+	}
+	ok = nrow;
+out:
+	for (r = 0; r < NROW; r++)
+		free(s[r]);
+	free(xm);
+	return ok;
+}
+
+/* Units as PLplot text: "m2 s-4 Hz-1" with superscript exponents. */
+static void
+unit_text(const char *u, char *buf, size_t size)
+{
+	size_t len = 0;
+	const char *p;
+
+	buf[0] = '\0';
+	while (*u != '\0' && len + 16 < size) {
+		if (*u == ' ') {
+			buf[len++] = *u++;
+			continue;
+		}
+		for (p = u; *p != '\0' && *p != ' ' && !(*p == '-' ||
+		    (*p >= '0' && *p <= '9')); p++)
+			buf[len++] = *p;
+		if (p > u && (*p == '-' || (*p >= '0' && *p <= '9'))) {
+			len += (size_t)snprintf(buf + len, size - len, "#u");
+			for (; *p == '-' || (*p >= '0' && *p <= '9'); p++)
+				if (len + 8 < size)
+					buf[len++] = *p;
+			len += (size_t)snprintf(buf + len, size - len, "#d");
+		}
+		for (; *p != '\0' && *p != ' '; p++)
+			if (len + 8 < size)
+				buf[len++] = *p;
+		u = p;
+	}
+	buf[len] = '\0';
+}
+
 /* One PSD panel with records r[0..n). */
 static int
 psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
@@ -477,18 +753,89 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 {
 	struct range g;
 	struct pred *pr = NULL;
+	struct legend leg;
 	size_t i, k, m, npr = 0;
-	double blo, bhi, *xs = NULL, *ys = NULL, *ys2 = NULL;
-	char title[512], lab[64];
-	int logx = o->logx, rc = -1;
+	double blo, bhi, *xs = NULL, *ys = NULL, wmm, hmm, lht, rowh, top;
+	double ytop, x0, x1;
+	char title[512], lab[64], ylab[128], ytext[192];
+	const char *u;
+	int logx = o->logx, rc = -1, nrow, any_conf = 0, any_faint = 0;
+	int any_pred = 0, any_peak = 0;
 	PLFLT bx[4], by[4];
 
-	psd_range(r, n, o, &g);
+	memset(&leg, 0, sizeof leg);
 	band_of(r, n, o, &blo, &bhi);
+	psd_range(r, n, o, &g, &ytop);
 	if (predictions(fig, r, n, &pr, &npr) < 0)
 		return -1;
-	plvsta();
-	plwind(wx(logx, g.xlo), wx(logx, g.xhi), g.ylo, g.yhi);
+	qsort(pr, npr, sizeof *pr, pred_cmp);
+	for (i = 0; i < npr; i++) {
+		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
+			continue;
+		any_faint |= pr[i].faint;
+		any_pred |= !pr[i].faint;
+	}
+	for (i = 0; i < n; i++) {
+		any_conf |= col(r[i]->psd, "psd_lo") != NULL &&
+		    col(r[i]->psd, "psd_hi") != NULL;
+		any_peak |= r[i]->peaks != NULL &&
+		    rail_block_nrows(r[i]->peaks) > 0;
+	}
+	/* The legend, unless one panel of a grid. */
+	if (!o->grid) {
+		for (i = 0; i < n && n > 1 && i < 16; i++)
+			leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0 +
+			    (int)(i % NCURVE), 1, r[i]->name);
+		if (n == 1)
+			leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0, 1, "PSD");
+		if (any_conf && n == 1) {
+			const char *c = rail_block_get(r[0]->psd, "confidence");
+			double cv;
+
+			if (c != NULL && sscanf(c, "%lf", &cv) == 1 && cv > 0 &&
+			    cv < 1)
+				snprintf(lab, sizeof lab, "%g%% confidence",
+				    100 * cv);
+			else
+				snprintf(lab, sizeof lab, "confidence band");
+			leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1, lab);
+		}
+		if (any_peak)
+			leg_add(&leg, PL_LEGEND_SYMBOL, COL_PEAK_KEY, 1,
+			    "peak");
+		if (any_pred)
+			leg_add(&leg, PL_LEGEND_LINE, COL_PRED, 2, "predicted");
+		if (any_faint)
+			leg_add(&leg, PL_LEGEND_LINE, COL_FAINT, 3,
+			    "predicted, no peak");
+		if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
+			snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
+			leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_BAND, 1, lab);
+		}
+	}
+	set_box(leg_width(&leg), &wmm, &hmm);
+	x0 = wx(logx, g.xlo);
+	x1 = wx(logx, g.xhi);
+	plschr(0, 0.7 * base_chr);
+	lht = chr_mm();
+	plschr(0, base_chr);
+	if ((nrow = place_labels(pr, npr, logx, x0, x1, wmm, lht, &rowh)) < 0)
+		goto out;
+	rowh += 0.5 * lht;	/* the pitch of the rows */
+	/* Room above the data for the markers (4% of the box) and the label
+	 * rows, in whole 5 dB. */
+	if (!isfinite(o->yhi)) {
+		double used = hmm - nrow * rowh - 0.06 * hmm - 0.5 * lht;
+
+		if (used < 0.4 * hmm)
+			used = 0.4 * hmm;
+		g.yhi = g.ylo + (ytop - g.ylo) * hmm / used;
+		g.yhi = 5 * ceil(g.yhi / 5);
+	}
+	plwind(x0, x1, g.ylo, g.yhi);
+	desc_add(d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
+	/* The bottom of the label rows, in dB. */
+	top = g.yhi - (nrow * rowh + 0.3 * lht) / hmm * (g.yhi - g.ylo);
 	/* The band of interest, shaded, under everything. */
 	if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
 		plcol0(COL_BAND);
@@ -510,11 +857,9 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		m = rail_block_nrows(r[i]->psd);
 		free(xs);
 		free(ys);
-		free(ys2);
 		xs = rail_calloc(2 * m + 1, sizeof *xs);
 		ys = rail_calloc(2 * m + 1, sizeof *ys);
-		ys2 = rail_calloc(m + 1, sizeof *ys2);
-		if (xs == NULL || ys == NULL || ys2 == NULL)
+		if (xs == NULL || ys == NULL)
 			goto out;
 		/* Confidence band: psd_hi forward, psd_lo back, one polygon
 		 * per run of finite values within the x range. */
@@ -535,11 +880,13 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 				if (b - a >= 2) {
 					for (q = 0, c = a; c < b; c++, q++) {
 						xs[q] = wx(logx, f[c]);
-						ys[q] = fmax(db(hi[c]), g.ylo);
+						ys[q] = fmin(fmax(db(hi[c]),
+						    g.ylo), g.yhi);
 					}
 					for (c = b; c-- > a; q++) {
 						xs[q] = wx(logx, f[c]);
-						ys[q] = fmax(db(lo[c]), g.ylo);
+						ys[q] = fmin(fmax(db(lo[c]),
+						    g.ylo), g.yhi);
 					}
 					plcol0(COL_CONF);
 					plfill((PLINT)q, xs, ys);
@@ -552,7 +899,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 			int in = f[k] >= g.xlo && f[k] <= g.xhi;
 
 			xs[k] = in ? wx(logx, f[k]) : NAN;
-			ys[k] = in ? fmax(db(p[k]), g.ylo) : NAN;
+			ys[k] = in ? fmin(fmax(db(p[k]), g.ylo), g.yhi) : NAN;
 		}
 		plcol0(n == 1 ? COL_CURVE0 : COL_CURVE0 + (int)(i % NCURVE));
 		plwidth(1.2);
@@ -560,7 +907,9 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		plwidth(1);
 		desc_add(d, "record: %s; ", r[i]->name);
 	}
-	/* Predicted interference frequencies: dashed lines, labelled. */
+	/* Predicted interference frequencies: dashed lines up to their
+	 * label; dotted, unlabelled and under the labels when no peak
+	 * matched them. */
 	plschr(0, 0.7 * base_chr);
 	for (i = 0; i < npr; i++) {
 		PLFLT lx[2], ly[2];
@@ -569,7 +918,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 			continue;
 		lx[0] = lx[1] = wx(logx, pr[i].f);
 		ly[0] = g.ylo;
-		ly[1] = g.yhi;
+		ly[1] = pr[i].row >= 0 ? g.yhi : top;
 		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
 		pllsty(pr[i].faint ? 3 : 2);
 		plline(2, lx, ly);
@@ -579,13 +928,17 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 			    "%.3g m; ", pr[i].f, pr[i].order, pr[i].spacing);
 			continue;
 		}
-		if (isfinite(pr[i].spacing))
-			snprintf(lab, sizeof lab, "n=%d  %.3g m", pr[i].order,
-			    pr[i].spacing);
-		else
-			snprintf(lab, sizeof lab, "n=%d", pr[i].order);
-		plptex(lx[0] - (wx(logx, g.xhi) - wx(logx, g.xlo)) * 0.004,
-		    g.yhi - (g.yhi - g.ylo) * 0.01, 0, 1, 1, lab);
+		pred_label(&pr[i], lab, sizeof lab);
+		if (pr[i].row < 0) {
+			desc_add(d, "predicted: %.6g Hz %s (no room for the "
+			    "label); ", pr[i].f, lab);
+			continue;
+		}
+		/* Rotated text: the reference point is at the middle of its
+		 * height, at its end for justification 1. */
+		plptex(x0 + pr[i].lx / wmm * (x1 - x0),
+		    g.yhi - (pr[i].row * rowh + 0.3 * lht) / hmm *
+		    (g.yhi - g.ylo), 0, 1, 1, lab);
 		desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
 	}
 	plschr(0, base_chr);
@@ -619,32 +972,20 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		record_title(r[0], title, sizeof title);
 	else
 		snprintf(title, sizeof title, "%zu records", n);
-	{
-		const char *u = rail_block_column_unit(r[0]->psd,
-		    (size_t)rail_block_find_column(r[0]->psd, "psd"));
-		char ylab[128];
-
-		snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)",
-		    u != NULL && *u ? u : "unit2 Hz-1");
-		pllab("Frequency (Hz)", ylab, title);
-		desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
-		    ylab);
-	}
-	if (n > 1) {
-		/* A legend of record names, in their colours. */
-		plschr(0, 0.6 * base_chr);
-		for (i = 0; i < n && i < 20; i++) {
-			plcol0(COL_CURVE0 + (int)(i % NCURVE));
-			plmtex("rv", -1, 0.97 - 0.045 * (double)i, 1,
-			    r[i]->name);
-		}
-		plschr(0, base_chr);
-	}
+	u = rail_block_column_unit(r[0]->psd,
+	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
+	if (u == NULL || *u == '\0')
+		u = "unit2 Hz-1";
+	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
+	unit_text(u, lab, sizeof lab);
+	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
+	pllab("Frequency (Hz)", ytext, title);
+	desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title, ylab);
+	leg_draw(&leg, wmm);
 	rc = 0;
 out:
 	free(xs);
 	free(ys);
-	free(ys2);
 	free(pr);
 	return rc;
 }
@@ -654,12 +995,14 @@ static int
 xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 {
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	size_t i, j, k, m, ncurve = 0, nleg = 0;
-	double *xs = NULL, *ys = NULL, *vals = NULL;
+	size_t i, j, k, m, ncurve = 0;
+	double *xs = NULL, *ys = NULL, *vals = NULL, wmm, hmm;
+	struct legend lg;
 	const char *xunit = NULL, *yunit = NULL, *title = NULL;
 	char xl[128], yl[256], leg[128];
 	int pass, rc = -1;
 
+	memset(&lg, 0, sizeof lg);
 	for (pass = 0; pass < 2; pass++) {
 		ncurve = 0;
 		for (i = 0; i < fig->nb; i++) {
@@ -733,29 +1076,21 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 						}
 						q++;
 					}
+					if (bycol != NULL)
+						snprintf(leg, sizeof leg, "%s %s=%g",
+						    o->ycols[j], o->by, vals[v]);
+					else
+						snprintf(leg, sizeof leg, "%s %s",
+						    rail_block_record(b),
+						    o->ycols[j]);
+					if (pass == 0 && q > 0)
+						leg_add(&lg, PL_LEGEND_LINE,
+						    COL_CURVE0 +
+						    (int)(ncurve % NCURVE), 1, leg);
 					if (pass == 1) {
 						plcol0(COL_CURVE0 +
 						    (int)(ncurve % NCURVE));
 						line_runs(xs, ys, q);
-						if (bycol != NULL)
-							snprintf(leg, sizeof leg,
-							    "%s %s=%g",
-							    o->ycols[j], o->by,
-							    vals[v]);
-						else
-							snprintf(leg, sizeof leg,
-							    "%s %s",
-							    rail_block_record(b),
-							    o->ycols[j]);
-						if (nleg < 20) {
-							plschr(0, 0.6 * base_chr);
-							plmtex("rv", -1, 0.97 -
-							    0.045 *
-							    (double)nleg, 1,
-							    leg);
-							plschr(0, base_chr);
-							nleg++;
-						}
 						desc_add(d, "curve: %s; ", leg);
 					}
 					ncurve++;
@@ -788,7 +1123,9 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 				xlo = wx(o->logx, o->xlo);
 				xhi = wx(o->logx, o->xhi);
 			}
-			plvsta();
+			if (ncurve < 2)
+				lg.n = 0;
+			set_box(leg_width(&lg), &wmm, &hmm);
 			plwind(xlo, xhi, ylo, yhi);
 			plcol0(COL_GRID);
 			plbox(o->logx ? "glh" : "g", 0, 0, o->logy ? "glh" :
@@ -808,6 +1145,7 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	if (o->title != NULL)
 		title = o->title;
 	pllab(xl, yl, title);
+	leg_draw(&lg, wmm);
 	desc_add(d, "title: %s; x: %s; y: %s; ", title, xl, yl);
 	rc = 0;
 out:
@@ -832,23 +1170,25 @@ xml_escaped(FILE *f, const char *s)
 	}
 }
 
-/* Put <title> and <desc> right after the <svg ...> tag. */
+/* Put <title> and <desc> right after the <svg ...> tag (in place). */
 static int
 svg_annotate(const char *path, const char *title, const char *desc)
 {
 	FILE *f;
-	char *buf, *p, tmp[4096];
+	char *buf, *p;
 	long len;
-	int rc = -1;
+	int rc = 0;
 
 	if ((f = fopen(path, "rb")) == NULL)
 		return rail_fail("%s", strerror(errno));
-	fseek(f, 0, SEEK_END);
-	len = ftell(f);
-	rewind(f);
-	if (len <= 0 || (buf = rail_malloc((size_t)len + 1)) == NULL) {
+	if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
+	    fseek(f, 0, SEEK_SET) != 0) {
 		fclose(f);
-		return len <= 0 ? rail_fail("the SVG file is empty") : -1;
+		return rail_fail("cannot read back the SVG file");
+	}
+	if (len == 0 || (buf = rail_malloc((size_t)len + 1)) == NULL) {
+		fclose(f);
+		return len == 0 ? rail_fail("the SVG file is empty") : -1;
 	}
 	if (fread(buf, 1, (size_t)len, f) != (size_t)len) {
 		fclose(f);
@@ -862,8 +1202,7 @@ svg_annotate(const char *path, const char *title, const char *desc)
 		return rail_fail("the SVG file has no <svg> element");
 	}
 	p++;
-	snprintf(tmp, sizeof tmp, "%s.tmp", path);
-	if ((f = fopen(tmp, "wb")) == NULL) {
+	if ((f = fopen(path, "wb")) == NULL) {
 		free(buf);
 		return rail_fail("%s", strerror(errno));
 	}
@@ -874,30 +1213,142 @@ svg_annotate(const char *path, const char *title, const char *desc)
 	xml_escaped(f, desc);
 	fputs("</desc>", f);
 	fputs(p, f);
-	if (fclose(f) != 0 || rename(tmp, path) != 0) {
-		rail_fail("%s", strerror(errno));
-		remove(tmp);
-	} else
-		rc = 0;
+	if (ferror(f))
+		rc = rail_fail("%s", strerror(errno));
+	if (fclose(f) != 0 && rc == 0)
+		rc = rail_fail("%s", strerror(errno));
 	free(buf);
 	return rc;
+}
+
+/*
+ * PLplot prints warnings on stderr and, when it cannot go on, device menus
+ * and prompts on stdout, and may read an answer from stdin.  While it
+ * draws, fd 0 reads /dev/null, fd 1 writes to /dev/null and fd 2 to a
+ * scratch file, whose first line explains a failure.
+ */
+struct quiet {
+	int fd[3];	/* the saved descriptors; -2: was closed */
+	FILE *err;
+};
+
+static void
+quiet_off(struct quiet *q, char *first, size_t size)
+{
+	char line[256];
+	int i;
+
+	fflush(stdout);
+	fflush(stderr);
+	for (i = 0; i < 3; i++) {
+		if (q->fd[i] >= 0) {
+			dup2(q->fd[i], i);
+			close(q->fd[i]);
+		} else if (q->fd[i] == -2)
+			close(i);
+		q->fd[i] = -1;
+	}
+	if (first != NULL && size > 0)
+		first[0] = '\0';
+	if (q->err == NULL)
+		return;
+	rewind(q->err);
+	while (first != NULL && fgets(line, sizeof line, q->err) != NULL) {
+		line[strcspn(line, "\n")] = '\0';
+		if (line[0] != '\0' && line[0] != '*') {
+			snprintf(first, size, "%s", line);
+			break;
+		}
+	}
+	fclose(q->err);
+	q->err = NULL;
+}
+
+static int
+quiet_on(struct quiet *q)
+{
+	int i, nul;
+
+	q->fd[0] = q->fd[1] = q->fd[2] = -1;
+	fflush(stdout);
+	fflush(stderr);
+	if ((q->err = tmpfile()) == NULL)
+		return rail_fail("cannot make a scratch file: %s",
+		    strerror(errno));
+	if ((nul = open("/dev/null", O_RDWR)) < 0) {
+		fclose(q->err);
+		q->err = NULL;
+		return rail_fail("/dev/null: %s", strerror(errno));
+	}
+	for (i = 0; i < 3; i++)
+		if ((q->fd[i] = fcntl(i, F_DUPFD_CLOEXEC, 3)) < 0) {
+			if (errno != EBADF) {
+				rail_fail("cannot save fd %d: %s", i,
+				    strerror(errno));
+				close(nul);
+				quiet_off(q, NULL, 0);
+				return -1;
+			}
+			q->fd[i] = -2;
+		}
+	dup2(nul, 0);
+	dup2(nul, 1);
+	dup2(fileno(q->err), 2);
+	close(nul);
+	return 0;
+}
+
+/* A new empty file next to path (same folder, so that rename is atomic),
+ * with the mode a new file would get. */
+static int
+tmp_create(const char *path, char *tmp, size_t size)
+{
+	const char *slash = strrchr(path, '/');
+	mode_t um;
+	int fd, len;
+
+	if (slash != NULL)
+		len = snprintf(tmp, size, "%.*s/.%s.XXXXXX",
+		    (int)(slash - path), path, slash + 1);
+	else
+		len = snprintf(tmp, size, ".%s.XXXXXX", path);
+	if (len < 0 || (size_t)len >= size)
+		return rail_fail("file name too long");
+	if ((fd = mkstemp(tmp)) < 0)
+		return rail_fail("%s", strerror(errno));
+	um = umask(0);
+	umask(um);
+	if (fchmod(fd, 0666 & ~um) != 0 || close(fd) != 0) {
+		rail_fail("%s", strerror(errno));
+		unlink(tmp);
+		return -1;
+	}
+	return 0;
 }
 
 int
 rail_figure_render(rail_figure *fig, const char *path,
     const rail_plot_opts *o)
 {
-	const char *dev;
+	/* Static: they must survive the longjmp of a PLplot failure. */
+	static const char *dev;
 	static struct desc d;
 	static const struct rec **recs;
-	size_t i, n = 0, nx, ny;
-	int npeaks = 0, rc = -1;
+	static struct quiet q;
+	static char tmp[4096], why[256];
+	static size_t n;
+	static int npeaks, rc, ended;
+	static const char **menu, **names;
+	size_t i, nx, ny;
 	char title[512];
-	FILE *f;
 
-	/* Static: they must survive the longjmp of a PLplot failure. */
 	memset(&d, 0, sizeof d);
 	recs = NULL;
+	n = 0;
+	npeaks = 0;
+	rc = -1;
+	ended = 0;
+	menu = names = NULL;
 	if ((dev = rail_plot_device(path)) == NULL)
 		return -1;
 	if (o->xcol == NULL) {
@@ -914,23 +1365,66 @@ rail_figure_render(rail_figure *fig, const char *path,
 			    "columns (use -x and -y for other tables)");
 		}
 	}
-	/* PLplot reports a file it cannot open by exiting: find out first. */
-	if ((f = fopen(path, "wb")) == NULL) {
+	/* Draw into a new file beside path, renamed over it on success:
+	 * a failure never leaves a partial picture (nor PLplot a prompt
+	 * for another file name). */
+	if (tmp_create(path, tmp, sizeof tmp) < 0) {
 		free(recs);
-		return rail_fail("%s", strerror(errno));
+		return -1;
 	}
-	fclose(f);
+	if (quiet_on(&q) < 0) {
+		unlink(tmp);
+		free(recs);
+		return -1;
+	}
 	pl_msg[0] = '\0';
 	if (setjmp(pl_jmp) != 0) {
-		rail_fail("plotting failed: %s", pl_msg);
+		/* PLplot's exit handler came back here, its stream still
+		 * open: end it (once; a failure inside plend jumps here
+		 * again). */
+		if (!ended) {
+			ended = 1;
+			plend();
+		}
+		plsexit(NULL);
+		plsabort(NULL);
+		quiet_off(&q, why, sizeof why);
+		unlink(tmp);
+		rail_fail("plotting failed: %s", why[0] ? why : pl_msg);
+		free(menu);
+		free(names);
 		free(recs);
 		free(d.s);
 		return -1;
 	}
 	plsexit(pl_exit);
 	plsabort(pl_abort);
+	/* A device PLplot does not have would make plinit ask for another
+	 * on stdin. */
+	{
+		int nd = 64, k;
+
+		menu = rail_calloc((size_t)nd, sizeof *menu);
+		names = rail_calloc((size_t)nd, sizeof *names);
+		if (menu == NULL || names == NULL) {
+			snprintf(pl_msg, sizeof pl_msg, "%s", rail_error());
+			longjmp(pl_jmp, 1);
+		}
+		plgDevs(&menu, &names, &nd);
+		for (k = 0; k < nd; k++)
+			if (strcmp(names[k], dev) == 0)
+				break;
+		free(menu);
+		free(names);
+		menu = names = NULL;
+		if (k == nd) {
+			snprintf(pl_msg, sizeof pl_msg, "PLplot has no %s "
+			    "driver (package plplot-driver-cairo)", dev);
+			longjmp(pl_jmp, 1);
+		}
+	}
 	plsdev(dev);
-	plsfnam(path);
+	plsfnam(tmp);
 	nx = ny = 1;
 	if (o->grid && n > 1) {
 		nx = (size_t)ceil(sqrt((double)n));
@@ -956,9 +1450,11 @@ rail_figure_render(rail_figure *fig, const char *path,
 		pladv(0);
 		rc = psd_panel(fig, recs, n, o, &d, &npeaks);
 	}
+	ended = 1;
 	plend();
 	plsexit(NULL);
 	plsabort(NULL);
+	quiet_off(&q, why, sizeof why);
 	if (rc == 0 && pl_msg[0] != '\0')
 		rc = rail_fail("plotting failed: %s", pl_msg);
 	if (rc == 0 && strcmp(dev, "svgcairo") == 0) {
@@ -972,8 +1468,12 @@ rail_figure_render(rail_figure *fig, const char *path,
 			snprintf(title, sizeof title, "%s against %s",
 			    o->ycols[0], o->xcol);
 		desc_add(&d, "peaks: %d", npeaks);
-		rc = svg_annotate(path, title, d.s != NULL ? d.s : "");
+		rc = svg_annotate(tmp, title, d.s != NULL ? d.s : "");
 	}
+	if (rc == 0 && rename(tmp, path) != 0)
+		rc = rail_fail("%s", strerror(errno));
+	if (rc != 0)
+		unlink(tmp);
 	free(recs);
 	free(d.s);
 	return rc;

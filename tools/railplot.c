@@ -35,7 +35,7 @@ usage(void)
 "      --logy            logarithmic y axis (x-y mode)\n"
 "      --title TEXT      title (default: from the metadata)\n"
 "      --width N         width in pixels (default 1000)\n"
-"      --xrange LO:HI    x range\n"
+"      --xrange LO:HI    x range (default: the PSD, or to 1.5 x the peaks' band)\n"
 "      --yrange LO:HI    y range (dB for PSD pictures)\n"
 "  -h, --help            this help\n"
 "  -V, --version         version\n");

@@ -61,7 +61,8 @@ with open(p("all.txt"), "w") as fh:
 # PNG: signature, IHDR chunk and the size asked for.
 r = run(["railplot", "-o", p("a.png"), "--width", "800", "--height", "500",
          p("all.txt")])
-tap.ok(r.returncode == 0 and r.stdout == b"", "PNG written, nothing on stdout",
+tap.ok(r.returncode == 0 and r.stdout == b"" and r.stderr == b"",
+       "PNG written, nothing on stdout nor stderr (PLplot's warnings kept out)",
        r.stderr.decode())
 data = open(p("a.png"), "rb").read() if os.path.exists(p("a.png")) else b""
 tap.ok(data[:8] == b"\x89PNG\r\n\x1a\n", "PNG signature")
@@ -167,4 +168,110 @@ tap.ok(r.returncode == 0 and "r1/ch1" in root.find(ns + "title").text,
 r = run(["railplot", "-o", p("store2.png"), p("s.h5"), "nosuch/ch1"])
 tap.ok(r.returncode == 1 and b"nosuch/ch1" in r.stderr, "a record missing from the store: exit 1",
        r.stderr.decode())
+
+# A whole store holding a record without psd (railmatch --summary stores
+# "campaign" with only a summary table): every psd record drawn, the other
+# passed over; named explicitly, it is an error given once, the store named
+# once.
+w = run(["railwelch", "--meta", "speed=60km/h", "-o", p("s2.h5"), p("r1.wav")], expect=0)
+pk = run(["railpeaks"], input=w.stdout, expect=0)
+run(["railmatch", "--summary"], input=pk.stdout, expect=0)
+r = run(["railplot", "-o", p("whole.svg"), p("s2.h5")])
+root = ET.parse(p("whole.svg")).getroot() if r.returncode == 0 else None
+tap.ok(r.returncode == 0 and r.stderr == b"" and "r1/ch1" in root.find(ns + "title").text,
+       "whole store with a campaign record: exit 0, silent, the psd record drawn",
+       r.stderr.decode())
+r = run(["railplot", "-o", p("camp.png"), p("s2.h5"), "campaign"])
+tap.ok(r.returncode == 1 and r.stderr.decode() == "railplot: %s: campaign: no psd table\n" % p("s2.h5"),
+       "named record without psd: exit 1, 'railplot: STORE: campaign: no psd table'",
+       r.stderr.decode())
+r = run(["railplot", "-o", p("camp.png"), p("s2.h5"), "nosuch/ch1"])
+tap.ok(r.returncode == 1 and r.stderr.decode().count(p("s2.h5")) == 1
+       and r.stderr.decode().count("\n") == 1,
+       "missing record: one message, the store named once", r.stderr.decode())
+
+# No partial picture after a failure, no temporary file left, and an
+# existing file of that name untouched.
+tap.ok(not os.path.exists(p("camp.png")), "failed runs left no picture")
+with open(p("keep.png"), "w") as fh:
+    fh.write("keep")
+r = run(["railplot", "-o", p("keep.png"), "-x", "freq_hz", "-y", "nope", p("long.txt")])
+tap.ok(r.returncode == 1 and open(p("keep.png")).read() == "keep",
+       "a failed run leaves an existing file as it was")
+env = dict(os.environ, PLPLOT_DRV_DIR=os.path.join(tmp, "no-drivers"))
+r = run(["railplot", "-o", p("drv.png"), p("all.txt")], env=env)
+err = r.stderr.decode()
+tap.ok(r.returncode == 1 and r.stdout == b"" and err.count("\n") == 1
+       and err.startswith("railplot: %s: plotting failed: " % p("drv.png")),
+       "PLplot fatal error (no drivers): exit 1, one railplot message, nothing on stdout",
+       err + r.stdout.decode(errors="replace")[:300])
+tap.ok(not os.path.exists(p("drv.png")), "PLplot failure: no picture left")
+left = [n for n in os.listdir(tmp) if n.startswith(".")]
+tap.ok(left == [], "no temporary files left next to the pictures", left)
+
+# The default x range: the peaks' band widened (0 to 1.5 x 1000 Hz) when
+# there are peaks, the whole PSD without, --xrange when given.
+def desc_of(path):
+    return ET.parse(path).getroot().find(ns + "desc").text
+
+tap.ok("x range: 0-1500 Hz" in desc_of(p("a.svg")), "with peaks: x range 0-1500 Hz")
+tap.ok("x range: 650-1000 Hz" in desc_of(p("b.svg")), "--xrange 650:1000 kept")
+run(["railplot", "-o", p("psdonly.svg")], input=psd_txt, expect=0)
+tap.ok("x range: 0-5000 Hz" in desc_of(p("psdonly.svg")), "PSD alone: the whole range 0-5000 Hz")
+
+# Labels of close predicted lines never overlap.  Each label is one group
+# of glyphs filled with the predicted lines' grey (90 90 90); the text runs
+# upwards, so a label's glyphs share one x.  Boxes: 12 px across (the
+# labels' font is about 10 px), their glyphs' extent (+ one glyph) along.
+PRED_FILL = "fill:rgb(35.294118%,35.294118%,35.294118%)"
+
+
+def label_boxes(path):
+    boxes = []
+    for g in ET.parse(path).getroot().iter(ns + "g"):
+        if PRED_FILL not in (g.get("style") or ""):
+            continue
+        us = [(float(u.get("x")), float(u.get("y"))) for u in g.iter(ns + "use")]
+        if not us:
+            continue
+        xs = {round(x, 3) for x, _ in us}
+        ys = [y for _, y in us]
+        boxes.append((min(xs) - 9, max(xs) + 3, min(ys) - 10, max(ys) + 1, len(xs)))
+    return boxes
+
+
+def overlaps(b):
+    return [(i, j) for i in range(len(b)) for j in range(i)
+            if b[i][0] < b[j][1] and b[j][0] < b[i][1] and b[i][2] < b[j][3] and b[j][2] < b[i][3]]
+
+
+def crowd(preds, name):
+    rows = [(f0, f0 + 0.3, 0.3, n, L) for f0, n, L in preds]
+    pk = block("peaks", "run01/ch1", meta + [("band_lo_hz", "400"), ("band_hi_hz", "1000")],
+               ["freq_hz", "bin", "psd", "level_db", "prominence_db"],
+               ["Hz", "1", "m2 s-4 Hz-1", "dB", "dB"],
+               [(f0, f0 / 5, 1e-2, -20.0, 10) for f0, _, _ in preds])
+    mt = block("matches", "run01/ch1", meta,
+               ["freq_hz", "pred_hz", "delta_hz", "order", "spacing_m"],
+               ["Hz", "Hz", "Hz", "1", "m"], rows)
+    with open(p(name + ".txt"), "w") as fh:
+        fh.write(psd_txt + pk + mt)
+    r = run(["railplot", "-o", p(name + ".svg"), "--xrange", "0:5000", p(name + ".txt")])
+    return r, desc_of(p(name + ".svg")) if r.returncode == 0 else ""
+
+
+r, d = crowd([(597.9, 4, 3.55), (656.0, 3, 2.5), (657.0, 5, 3.1)], "close")
+b = label_boxes(p("close.svg")) if r.returncode == 0 else []
+tap.ok(r.returncode == 0 and d.count("predicted:") == 3 and "no room" not in d and len(b) == 3
+       and all(x[4] == 1 for x in b),
+       "597.9, 656.0 and 657 Hz on 0-5000 Hz: three labels, each one upright line of text",
+       "%s %s" % (b, d))
+tap.ok(len(b) == 3 and overlaps(b) == [], "... and no two labels overlap", b)
+r, d = crowd([(600.0 + 3 * k, 1 + k, 2.5) for k in range(16)], "crowd")
+b = label_boxes(p("crowd.svg")) if r.returncode == 0 else []
+nlab = d.count("predicted:") - d.count("no room")
+tap.ok(r.returncode == 0 and d.count("predicted:") == 16 and 0 < nlab < 16 and len(b) == nlab,
+       "16 lines within 45 Hz: the labels without room left out, said in <desc>",
+       "%d drawn, %d boxes" % (nlab, len(b)))
+tap.ok(overlaps(b) == [], "... the drawn ones do not overlap", overlaps(b))
 tap.done()
