@@ -31,6 +31,132 @@ rail_fra_psd_hz(const rail_params *p, double f_hz, double speed)
 	    (W * W * (W * W + oc2));
 }
 
+/* a b without the C99 infinity recovery (every value here is finite):
+ * the same rounding, a third of the instructions. */
+static inline double complex
+cmul(double complex a, double complex b)
+{
+	return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+	    creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+/* Re(conj(a) a) and conj(a) b. */
+static inline double
+norm2(double complex a)
+{
+	return creal(a) * creal(a) + cimag(a) * cimag(a);
+}
+
+static inline double complex
+cjmul(double complex a, double complex b)
+{
+	return CMPLX(creal(a) * creal(b) + cimag(a) * cimag(b),
+	    creal(a) * cimag(b) - cimag(a) * creal(b));
+}
+
+/* Up to this many wheels the work arrays live on the stack and the
+ * receptances of equal distances are shared; beyond, they are allocated. */
+#define SMALL 8
+
+/* H_t[i][j] = H(x_i - x_j), row-major, each distinct distance once. */
+static void
+track_frf(const rail_system *sys, const double complex k[4],
+    const double complex res[4], double complex *ht)
+{
+	double xi[SMALL * SMALL];
+	double complex h[SMALL * SMALL];
+	size_t n = sys->n, i, j, l, nd = 0;
+
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			double d = sys->x[i] - sys->x[j];
+
+			if (n > SMALL) {
+				ht[i * n + j] = rail_receptance_at(k, res, d);
+				continue;
+			}
+			for (l = 0; l < nd && xi[l] != d; l++)
+				;
+			if (l == nd) {
+				xi[nd] = d;
+				h[nd++] = rail_receptance_at(k, res, d);
+			}
+			ht[i * n + j] = h[l];
+		}
+}
+
+/*
+ * Eq. 19 for the half vehicle: K_d = (H_w + R)^-1 with R = H_t + H_c.
+ * With the condensed wheel stiffness S = H_w^-1 this is (I + S R)^-1 S,
+ * one 4x4 solve; the 10x10 route where S does not exist.  Column-major.
+ */
+static int
+vehicle_kd(const rail_params *p, double f_hz, const double complex *ht,
+    lapack_complex_double *kd)
+{
+	lapack_complex_double a[16], S[16];
+	double complex hw[16], r[16], hc = 1 / p->kc;
+	lapack_int ipiv[4];
+	int i, j, l, rc;
+
+	if ((rc = rail_vehicle_wheel_stiffness(p, f_hz, S)) < 0)
+		return -1;
+	if (rc == 0) {
+		for (i = 0; i < 16; i++)
+			r[i] = ht[i] + (i % 5 == 0 ? hc : 0);
+		for (i = 0; i < 4; i++)
+			for (j = 0; j < 4; j++) {
+				double complex v = i == j;
+
+				for (l = 0; l < 4; l++)
+					v += cmul(S[l * 4 + i], r[l * 4 + j]);
+				a[j * 4 + i] = v;
+				kd[j * 4 + i] = S[j * 4 + i];
+			}
+	} else {
+		if (rail_vehicle_wheel_frf(p, f_hz, hw) < 0)
+			return -1;
+		for (i = 0; i < 4; i++)
+			for (j = 0; j < 4; j++) {
+				a[j * 4 + i] = hw[i * 4 + j] + ht[i * 4 + j] +
+				    (i == j ? 1 / p->kc : 0);
+				kd[j * 4 + i] = i == j;
+			}
+	}
+	if (LAPACKE_zgetf2_work(LAPACK_COL_MAJOR, 4, 4, a, 4, ipiv) != 0)
+		return rail_fail("%g Hz: singular combined receptance", f_hz);
+	LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', 4, 4, a, 4, ipiv, kd, 4);
+	return 0;
+}
+
+/* Eq. 19 for free wheels (Appendix A): K_d = (H_t + H_w + H_c)^-1. */
+static int
+wheels_kd(const rail_params *p, double f_hz, size_t n,
+    const double complex *ht, lapack_complex_double *a,
+    lapack_complex_double *kd, lapack_int *ipiv)
+{
+	double complex diag = rail_free_wheel_frf(p, f_hz) + 1 / p->kc;
+	lapack_int ln = (lapack_int)n;
+	size_t i, j;
+
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			a[j * n + i] = ht[i * n + j] + (i == j ? diag : 0);
+			kd[j * n + i] = i == j;
+		}
+	if (n <= SMALL) {
+		if (LAPACKE_zgetf2_work(LAPACK_COL_MAJOR, ln, ln, a, ln,
+		    ipiv) != 0)
+			return rail_fail("%g Hz: singular combined receptance",
+			    f_hz);
+		LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ln, ln, a, ln, ipiv,
+		    kd, ln);
+	} else if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, ln, ln, a, ln, ipiv,
+	    kd, ln) != 0)
+		return rail_fail("%g Hz: singular combined receptance", f_hz);
+	return 0;
+}
+
 int
 rail_forces(const rail_params *p, const rail_system *sys, double speed,
     double f_hz, double complex *Kd_out, double *force_psd, double *rail_psd,
@@ -38,10 +164,13 @@ rail_forces(const rail_params *p, const rail_system *sys, double speed,
 {
 	size_t n = sys->n, i, j, l, q, ref;
 	double w = 2 * M_PI * f_hz, sr, vr;
-	double complex k[4], res[4], hw4[16];
-	double complex *ht, *kd, *g, *b;
-	lapack_complex_double *a, *x;
-	lapack_int *ipiv;
+	double complex k[4], res[4];
+	double complex s_ht[SMALL * SMALL], s_g[SMALL * SMALL];
+	lapack_complex_double s_a[SMALL * SMALL], s_kd[SMALL * SMALL];
+	lapack_int s_ipiv[SMALL];
+	double complex *ht = s_ht, *g = s_g, *kd, *bm = NULL;
+	lapack_complex_double *a = s_a, *kdc = s_kd;
+	lapack_int *ipiv = s_ipiv;
 	int rc = -1;
 
 	if (n == 0)
@@ -59,93 +188,84 @@ rail_forces(const rail_params *p, const rail_system *sys, double speed,
 	vr = sys->moving_irregularity ? 0 : speed;
 	if (rail_residues(p, f_hz, vr, k, res) < 0)
 		return -1;
-	if (sys->vehicle && rail_vehicle_wheel_frf(p, f_hz, hw4) < 0)
-		return -1;
-
-	ht = rail_calloc(4 * n * n, sizeof *ht);
-	a = rail_calloc(2 * n * n, sizeof *a);
-	ipiv = rail_calloc(n, sizeof *ipiv);
-	if (ht == NULL || a == NULL || ipiv == NULL)
-		goto out;
-	kd = ht + n * n;
-	g = kd + n * n;
-	b = g + n * n;
-	x = a + n * n;
-
-	/* Eq. 17 generalised, H_w (Eq. 14 or A1) and H_c (Eq. 15, A2). */
-	for (i = 0; i < n; i++)
-		for (j = 0; j < n; j++) {
-			double complex h = rail_receptance_at(k, res,
-			    sys->x[i] - sys->x[j]), v = h;
-
-			ht[i * n + j] = h;
-			if (sys->vehicle)
-				v += hw4[i * 4 + j];
-			else if (i == j)
-				v += rail_free_wheel_frf(p, f_hz);
-			if (i == j)
-				v += 1 / p->kc;
-			a[j * n + i] = v;
-			x[j * n + i] = i == j;
-		}
-	/* Eq. 19: K_d, the inverse of the combined receptance. */
-	if (LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, a,
-	    (lapack_int)n, ipiv, x, (lapack_int)n) != 0) {
-		rail_fail("%g Hz: singular combined receptance", f_hz);
-		goto out;
+	if (n > SMALL) {
+		ht = rail_calloc(2 * n * n, sizeof *ht);
+		a = rail_calloc(2 * n * n, sizeof *a);
+		ipiv = rail_calloc(n, sizeof *ipiv);
+		if (ht == NULL || a == NULL || ipiv == NULL)
+			goto out;
+		g = ht + n * n;
+		kdc = a + n * n;
 	}
+	if (sys->excitation == RAIL_EXC_CORRELATED &&
+	    (bm = rail_calloc(n * n, sizeof *bm)) == NULL)
+		goto out;
+
+	/* Eq. 17 generalised, then Eq. 19 with H_w (Eq. 14 or A1) and H_c. */
+	track_frf(sys, k, res, ht);
+	if (sys->vehicle) {
+		if (vehicle_kd(p, f_hz, ht, kdc) < 0)
+			goto out;
+	} else if (wheels_kd(p, f_hz, n, ht, a, kdc, ipiv) < 0)
+		goto out;
+	/* K_d row-major, in place of the factors, which are done with. */
+	kd = a;
 	for (i = 0; i < n; i++)
 		for (j = 0; j < n; j++)
-			kd[i * n + j] = x[j * n + i];
+			kd[i * n + j] = kdc[j * n + i];
 	/* U_t = H_t K_d R_w. */
 	for (i = 0; i < n; i++)
 		for (j = 0; j < n; j++) {
 			double complex s = 0;
 
 			for (l = 0; l < n; l++)
-				s += ht[i * n + l] * kd[l * n + j];
+				s += cmul(ht[i * n + l], kd[l * n + j]);
 			g[i * n + j] = s;
-		}
-	/* Eq. 22-23: the phase-lag matrix. */
-	for (i = 0; i < n; i++)
-		for (j = 0; j < n; j++) {
-			double complex v = 0;
-
-			switch (sys->excitation) {
-			case RAIL_EXC_UNCORRELATED:
-				v = i == j;
-				break;
-			case RAIL_EXC_CORRELATED:
-				v = cexp(I * w * (sys->x[j] - sys->x[i]) /
-				    speed);
-				break;
-			case RAIL_EXC_ACTIVE:
-				v = i == j && i == sys->active;
-				break;
-			}
-			b[i * n + j] = v;
 		}
 	sr = rail_fra_psd_hz(p, f_hz, speed);
 	ref = sys->excitation == RAIL_EXC_ACTIVE ? sys->active : 0;
-	/* Eq. 20-21: (K* B K^T)_ij = sum_lq conj(K_il) B_lq K_jq. */
-	for (i = 0; i < n; i++) {
-		double complex sf = 0, su = 0, cross = 0;
-
+	/* Eq. 22-23: the phase-lag matrix, e^{i w (x_q - x_l)/V}. */
+	if (bm != NULL)
 		for (l = 0; l < n; l++)
-			for (q = 0; q < n; q++) {
-				double complex bb = b[l * n + q];
+			for (q = 0; q < n; q++)
+				bm[l * n + q] = cexp(I * w *
+				    (sys->x[q] - sys->x[l]) / speed);
+	/* Eq. 20-21: (K* B K^T)_ii = sum_lq conj(K_il) B_lq K_iq. */
+	for (i = 0; i < n; i++) {
+		const double complex *ki = kd + i * n, *gi = g + i * n;
+		const double complex *kr = kd + ref * n;
+		double complex cross = 0;
+		double sf = 0, su = 0;
 
-				if (bb == 0)
-					continue;
-				sf += conj(kd[i * n + l]) * bb * kd[i * n + q];
-				su += conj(g[i * n + l]) * bb * g[i * n + q];
-				cross += conj(kd[ref * n + l]) * bb *
-				    kd[i * n + q];
+		switch (sys->excitation) {
+		case RAIL_EXC_UNCORRELATED:
+			for (l = 0; l < n; l++) {
+				sf += norm2(ki[l]);
+				su += norm2(gi[l]);
+				cross += cjmul(kr[l], ki[l]);
 			}
+			break;
+		case RAIL_EXC_ACTIVE:
+			l = sys->active;
+			sf = norm2(ki[l]);
+			su = norm2(gi[l]);
+			cross = cjmul(kr[l], ki[l]);
+			break;
+		case RAIL_EXC_CORRELATED:
+			for (l = 0; l < n; l++)
+				for (q = 0; q < n; q++) {
+					double complex bb = bm[l * n + q];
+
+					sf += creal(cmul(cjmul(ki[l], bb), ki[q]));
+					su += creal(cmul(cjmul(gi[l], bb), gi[q]));
+					cross += cmul(cjmul(kr[l], bb), ki[q]);
+				}
+			break;
+		}
 		if (force_psd)
-			force_psd[i] = creal(sf) * sr;
+			force_psd[i] = sf * sr;
 		if (rail_psd)
-			rail_psd[i] = creal(su) * sr;
+			rail_psd[i] = su * sr;
 		if (phase)
 			phase[i] = carg(cross);
 	}
@@ -153,9 +273,12 @@ rail_forces(const rail_params *p, const rail_system *sys, double speed,
 		memcpy(Kd_out, kd, n * n * sizeof *kd);
 	rc = 0;
 out:
-	free(ht);
-	free(a);
-	free(ipiv);
+	free(bm);
+	if (n > SMALL) {
+		free(ht);
+		free(a);
+		free(ipiv);
+	}
 	return rc;
 }
 

@@ -119,6 +119,10 @@ void rail_vehicle_matrices(const rail_params *p, double *m, double *c,
 /* Eq. 11-14: H_w = I_T H_v I_T^T, 4x4 row-major (m/N); f > 0. */
 int rail_vehicle_wheel_frf(const rail_params *p, double f_hz,
     double complex *Hw);
+/* The condensed wheel dynamic stiffness H_w^-1, 4x4 column-major; 1 where
+ * it does not exist (undamped, at a resonance with the wheels held). */
+int rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
+    double complex *S);
 /* Appendix A: a free wheel, -1/(mw omega^2). */
 double complex rail_free_wheel_frf(const rail_params *p, double f_hz);
 

@@ -218,17 +218,19 @@ ferrari(const double complex *c, double complex r[4])
 static int
 roots_good(const double complex *c, const double complex r[4])
 {
-	double big = 0, sum_err;
+	double big = 0, sum_err, ac[5];
 	int i, j;
 
+	for (i = 0; i < 5; i++)
+		ac[i] = cabs(c[i]);
 	for (i = 0; i < 4; i++) {
 		double complex n = horner(c, 4, r[i]);
 		double a = cabs(r[i]), scale;
 
 		if (!isfinite(creal(r[i])) || !isfinite(cimag(r[i])))
 			return 0;
-		scale = cabs(c[0]) + cabs(c[1]) * a + cabs(c[2]) * a * a +
-		    cabs(c[3]) * a * a * a + cabs(c[4]) * a * a * a * a;
+		scale = ac[0] + ac[1] * a + ac[2] * a * a +
+		    ac[3] * a * a * a + ac[4] * a * a * a * a;
 		if (cabs(n) > 1e-11 * scale)
 			return 0;
 		if (a > big)
@@ -374,16 +376,36 @@ rail_residues(const rail_params *p, double f_hz, double speed,
 	return 0;
 }
 
+/* r e^{-i k xi}: the exponential written out as cexp computes it for
+ * finite arguments (exp of the real part, sine and cosine of the
+ * imaginary), without its special cases; 1 at xi = 0. */
+static inline double complex
+wave(double complex r, double complex k, double xi)
+{
+	double e, cs, sn;
+
+	if (xi == 0)
+		return r;
+	e = exp(xi * cimag(k));
+	cs = e * cos(xi * creal(k));
+	sn = -e * sin(xi * creal(k));
+	return CMPLX(creal(r) * cs - cimag(r) * sn,
+	    creal(r) * sn + cimag(r) * cs);
+}
+
 double complex
 rail_receptance_at(const double complex k[4], const double complex res[4],
     double xi)
 {
+	double complex s;
+
 	/* Eq. 7: the lower poles for xi >= 0, the upper ones for xi < 0. */
-	if (xi >= 0)
-		return -I * (res[2] * cexp(-I * xi * k[2]) +
-		    res[3] * cexp(-I * xi * k[3]));
-	return I * (res[0] * cexp(-I * xi * k[0]) +
-	    res[1] * cexp(-I * xi * k[1]));
+	if (xi >= 0) {
+		s = wave(res[2], k[2], xi) + wave(res[3], k[3], xi);
+		return CMPLX(cimag(s), -creal(s));	/* -i s */
+	}
+	s = wave(res[0], k[0], xi) + wave(res[1], k[1], xi);
+	return CMPLX(-cimag(s), creal(s));	/* i s */
 }
 
 int

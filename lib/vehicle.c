@@ -67,9 +67,10 @@ rail_vehicle_matrices(const rail_params *p, double *m, double *c, double *k)
 	}
 }
 
-/* The matrices depend on the vehicle only; remember the last ones. */
+/* The matrices depend on the vehicle only: the last ones, kept. */
 static void
-vehicle_cached(const rail_params *p, double *m, double *c, double *k)
+vehicle_cached(const rail_params *p, const double **m, const double **c,
+    const double **k)
 {
 	static _Thread_local double key[12], cm[N * N], cc[N * N], ck[N * N];
 	static _Thread_local int have;
@@ -92,15 +93,16 @@ vehicle_cached(const rail_params *p, double *m, double *c, double *k)
 		memcpy(key, v, sizeof v);
 		have = 1;
 	}
-	memcpy(m, cm, sizeof cm);
-	memcpy(c, cc, sizeof cc);
-	memcpy(k, ck, sizeof ck);
+	*m = cm;
+	*c = cc;
+	*k = ck;
 }
 
 int
 rail_vehicle_wheel_frf(const rail_params *p, double f_hz, double complex *Hw)
 {
-	double m[N * N], c[N * N], k[N * N], w = 2 * M_PI * f_hz;
+	const double *m, *c, *k;
+	double w = 2 * M_PI * f_hz;
 	lapack_complex_double a[N * N], x[N * 4];
 	lapack_int ipiv[N];
 	int i, j;
@@ -108,7 +110,7 @@ rail_vehicle_wheel_frf(const rail_params *p, double f_hz, double complex *Hw)
 	if (!(f_hz > 0) || !isfinite(f_hz))
 		return rail_fail("vehicle FRF at %g Hz: the frequency must be "
 		    "positive (the vehicle is free at 0 Hz)", f_hz);
-	vehicle_cached(p, m, c, k);
+	vehicle_cached(p, &m, &c, &k);
 	/* Column-major -m w^2 + i w c + k; the matrix is symmetric anyway. */
 	for (i = 0; i < N; i++)
 		for (j = 0; j < N; j++)
@@ -125,6 +127,70 @@ rail_vehicle_wheel_frf(const rail_params *p, double f_hz, double complex *Hw)
 	for (i = 0; i < 4; i++)
 		for (j = 0; j < 4; j++)
 			Hw[i * 4 + j] = x[j * N + ZW1 + i];
+	return 0;
+}
+
+/* Entry ij of the dynamic stiffness -m w^2 + i w c + k, row-major. */
+static inline double complex
+dyn(const double *m, const double *c, const double *k, int ij, double w,
+    double w2)
+{
+	return CMPLX(k[ij] - m[ij] * w2, w * c[ij]);
+}
+
+/*
+ * The condensation of Eq. 11-14 written as the wheel dynamic stiffness
+ * S = H_w^-1 (4x4, column-major): with the sprung DOFs (body, bogies) a
+ * and the wheels w, D = -m w^2 + i w c + k, S = D_ww - D_wa D_aa^-1 D_aw.
+ * One 6x6 LU with four right-hand sides instead of the 10x10 system; the
+ * unblocked LAPACK factorisation, which suits matrices this small.
+ * Returns 1 (not an error) where D_aa is singular -- an undamped vehicle
+ * exactly at a resonance with its wheels held -- for the caller to take
+ * the 10x10 route.
+ */
+#define NA ZW1
+
+int
+rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
+    double complex *S)
+{
+	const double *m, *c, *k;
+	double w = 2 * M_PI * f_hz, w2 = w * w;
+	lapack_complex_double a[NA * NA], x[NA * 4];
+	double complex dwa[4 * NA];
+	lapack_int ipiv[NA];
+	int i, j, l;
+
+	if (!(f_hz > 0) || !isfinite(f_hz))
+		return rail_fail("vehicle FRF at %g Hz: the frequency must be "
+		    "positive (the vehicle is free at 0 Hz)", f_hz);
+	vehicle_cached(p, &m, &c, &k);
+	/* D_aa and D_aw column-major, D_wa row-major. */
+	for (i = 0; i < NA; i++) {
+		for (j = 0; j < NA; j++)
+			a[j * NA + i] = dyn(m, c, k, i * N + j, w, w2);
+		for (j = 0; j < 4; j++) {
+			x[j * NA + i] = dyn(m, c, k, i * N + ZW1 + j, w, w2);
+			dwa[j * NA + i] = dyn(m, c, k, (ZW1 + j) * N + i, w, w2);
+		}
+	}
+	if (LAPACKE_zgetf2_work(LAPACK_COL_MAJOR, NA, NA, a, NA, ipiv) != 0)
+		return 1;
+	LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', NA, 4, a, NA, ipiv, x, NA);
+	for (i = 0; i < 4; i++)
+		for (j = 0; j < 4; j++) {
+			double complex s = dyn(m, c, k, (ZW1 + i) * N + ZW1 + j,
+			    w, w2), d, xl;
+
+			for (l = 0; l < NA; l++) {
+				if ((d = dwa[i * NA + l]) == 0)
+					continue;
+				xl = x[j * NA + l];
+				s -= CMPLX(creal(d) * creal(xl) - cimag(d) * cimag(xl),
+				    creal(d) * cimag(xl) + cimag(d) * creal(xl));
+			}
+			S[j * 4 + i] = s;
+		}
 	return 0;
 }
 

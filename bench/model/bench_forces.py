@@ -7,8 +7,9 @@ usage: bench/model/bench_forces.py [BUILD_DIR]   (default: build)
 
 Times are the best of 5 runs, wall clock and CPU (user + system; the
 machine may be shared).  The railmodel time is the whole process: option
-parsing, the model, and writing 80,000 rows of 5 columns in %.17g.  The
-numpy time is the model alone, and again with the same table written by
+parsing, the model, and writing 80,000 rows of 5 columns in %.17g; the
+library alone and the output alone are timed by forces_lib.c.  The numpy
+time is the model alone, and again with the same table written by
 numpy.savetxt, after the interpreter and numpy are loaded.
 """
 import io
@@ -69,7 +70,8 @@ def run_np(f, V, write):
 
 
 def run_lib(build):
-    """The library alone (no output), if a C compiler is at hand."""
+    """The library alone, and the stream output alone, if a C compiler is
+    at hand: (rail_forces CPU s, output CPU s) or None."""
     exe = os.path.join(build, "bench-forces-lib")
     cmd = ["cc", "-O2", "-I" + os.path.join(SRC, "lib"), "-I" + build,
            os.path.join(HERE, "forces_lib.c"),
@@ -78,12 +80,37 @@ def run_lib(build):
            "-llapacke", "-lm", "-o", exe]
     if subprocess.run(cmd).returncode != 0:
         return None
-    best = float("inf")
+    model = output = float("inf")
     for _ in range(RUNS):
+        p = subprocess.run([exe, "20000", "out"], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, check=True)
+        output = min(output, float(p.stderr.split()[0]))
         out = subprocess.run([exe, "20000"], stdout=subprocess.PIPE,
                              check=True).stdout.split()
-        best = min(best, float(out[0]))
-    return best
+        model = min(model, float(out[0]))
+    return model, output
+
+
+# Why the 50x goal of issue 3 is not reached (figures of one run on the
+# shared 2-CPU machine, CPU times, 20,000 frequencies):
+#
+# - The whole railmodel process cannot be 50x faster than numpy: it writes
+#   80,000 rows of 5 numbers in %.17g (lib/stream.c), and that output alone
+#   costs about 0.12 s, about 300 ns per number in printf, while the numpy
+#   model alone takes about 0.26 s.  With a model that cost nothing the
+#   ratio would still be about 2x (about 3.5x against numpy + savetxt, which
+#   pays for the same %.17g formatting).  The output, not the model, bounds
+#   the whole-process ratio; a faster exact printer (shortest round-trip
+#   digits) in lib/stream.c would lower that floor.
+# - The model alone, rail_forces, is about 2.2 us per frequency (6x numpy).
+#   About a third of that is the reference LAPACK/BLAS call overhead of the
+#   two small solves (the 6x6 condensation of the vehicle to its wheels,
+#   Eq. 11-14, and the 4x4 of Eq. 19): some 11,000 instructions per
+#   frequency in zgetf2/zgetrs/ztrsm for a few hundred complex flops; a
+#   quarter is the quartic and its poles, the rest the receptances and the
+#   spectral sums.  50x numpy would need 0.25 us per frequency, below the
+#   LAPACK calls alone; the issue asks for LAPACKE rather than hand-written
+#   elimination, so the model stays at several times numpy, not 50x.
 
 
 def main():
@@ -104,17 +131,21 @@ def main():
     print("railmodel forces --wheels vehicle, %d frequencies, best of %d"
           % (len(f), RUNS))
     print("  railmodel (whole process)   wall %8.4f s   cpu %8.4f s" % (cw, cc))
-    print("  numpy model only            wall %8.4f s   cpu %8.4f s" % (nw, nc))
-    print("  numpy model + savetxt       wall %8.4f s   cpu %8.4f s" % (ow, oc))
-    print("  ratio numpy/railmodel, model only:  wall %6.1fx  cpu %6.1fx"
-          % (nw / cw, nc / cc))
-    print("  ratio numpy/railmodel, with output: wall %6.1fx  cpu %6.1fx"
-          % (ow / cw, oc / cc))
     if lib is not None:
-        print("  librail rail_forces alone                   cpu %8.4f s"
-              % lib)
-        print("  ratio numpy/librail, model only (cpu): %6.1fx" % (nc / lib))
-    print("  agreement: max relative difference of the force PSDs %.2g" % rel)
+        print("  rail_forces alone (librail)                 cpu %8.4f s"
+              "   (%.2f us per frequency)" % (lib[0], lib[0] / len(f) * 1e6))
+        print("  output alone (lib/stream.c, 80,000 rows)    cpu %8.4f s"
+              % lib[1])
+    print("  numpy model alone           wall %8.4f s   cpu %8.4f s" % (nw, nc))
+    print("  numpy model + savetxt       wall %8.4f s   cpu %8.4f s" % (ow, oc))
+    print("ratios (numpy / C, cpu):")
+    print("  numpy model / railmodel whole process    %6.1fx" % (nc / cc))
+    print("  numpy + savetxt / railmodel whole process %5.1fx" % (oc / cc))
+    if lib is not None:
+        print("  numpy model / rail_forces alone          %6.1fx" % (nc / lib[0]))
+        print("  numpy model / output alone               %6.1fx"
+              "   (ceiling of the whole-process ratio)" % (nc / lib[1]))
+    print("agreement: max relative difference of the force PSDs %.2g" % rel)
 
 
 if __name__ == "__main__":
