@@ -38,6 +38,9 @@ CRASH = re.compile(r"Sanitizer|runtime error|Segmentation|core dumped|"
 
 tap = railtest.Tap()
 _available = {}
+# The table's cases are independent: they are queued and run concurrently
+# (valgrind makes each run cost about a second), then reported in order.
+PENDING = []
 
 
 def available(name):
@@ -58,6 +61,23 @@ def skip(desc, reason):
     tap.n += 1
     print("ok %d - %s # SKIP %s" % (tap.n, desc, reason))
     sys.stdout.flush()
+
+
+def flush():
+    """Run the queued cases, JOBS at a time, and report them in order."""
+    from concurrent.futures import ThreadPoolExecutor
+    jobs = int(os.environ.get("RAIL_TEST_JOBS", os.cpu_count() or 1))
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        results = list(pool.map(lambda job: job(), PENDING))
+    del PENDING[:]
+    for r in results:
+        if r[0] == "skip":
+            skip(r[1], r[2])
+            continue
+        ok, desc, detail, secs = r
+        tap.ok(ok, desc, detail)
+        if secs > 5:
+            print("# %.1f s" % secs)
 
 
 def sha(path):
@@ -106,8 +126,16 @@ def case(desc, argv, status=1, msg=None, stdin=None, unchanged=(),
     tool = argv[0]
     for t in (tool,) + tuple(needs):
         if t in TOOLS and not available(t):
-            skip(desc, "%s is not built yet" % t)
+            PENDING.append(lambda: ("skip", desc, "%s is not built yet" % t))
             return
+    PENDING.append(lambda: run_case(desc, argv, status, msg, stdin,
+                                    unchanged, finite, stdout_has,
+                                    stderr_has))
+
+
+def run_case(desc, argv, status, msg, stdin, unchanged, finite, stdout_has,
+             stderr_has):
+    tool = argv[0]
     statuses = {status} if isinstance(status, int) else set(status)
     before = {f: sha(f) for f in unchanged if os.path.exists(f)}
     st, out, err, secs = execute(argv, stdin)
@@ -148,7 +176,7 @@ def case(desc, argv, status=1, msg=None, stdin=None, unchanged=(),
             problems.append("%s was changed" % f)
     detail = "$ %s\nstatus %s; stderr:\n%s" % (
         " ".join(argv), st, errtext[:2000]) + "\n".join(problems)
-    tap.ok(not problems, desc, detail if problems else None)
+    return not problems, desc, detail if problems else None, secs
 
 
 # ---------------------------------------------------------------- fixtures
@@ -587,6 +615,7 @@ def sigint_store_cases():
     """SIGINT at several moments of a store write: the store stays readable
     and every record stored before is intact."""
     desc = "SIGINT during railwelch -o leaves the store as it was"
+    # (under valgrind, every third moment only: each run is slow)
     if not (available("railwelch") and available("railstore")
             and os.path.exists("big.wav")):
         skip(desc, "railwelch, railstore or big.wav missing")
@@ -612,7 +641,8 @@ def sigint_store_cases():
     problems = []
     if not before:
         problems.append("no first.wav record in the fresh store")
-    for frac in (0.02, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.97):
+    fracs = (0.02, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.97)
+    for frac in fracs[1::3] if WRAPPED else fracs:
         delay = frac * span
         p = subprocess.Popen(railtest.command(
             ["railwelch", "-o", "sig.h5", "big.wav"]),
@@ -661,6 +691,7 @@ def main():
         store_cases()
         plot_cases()
         every_tool_cases()
+        flush()
         pipe_cases()
         sigint_store_cases()
     finally:
