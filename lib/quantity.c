@@ -182,11 +182,19 @@ rail_quantity_parse(const char *s, const char *unit, double *v)
 		s++;
 	if (*s == '\0')
 		return rail_fail("empty value");
+	/* Decimal numbers only: strtod would also take "0x10" as 16. */
+	{
+		const char *p = s + (*s == '-' || *s == '+');
+
+		if (p[0] == '0' && (p[1] == 'x' || p[1] == 'X'))
+			return rail_fail("'%s' is not a decimal number", s);
+	}
 	errno = 0;
 	x = strtod(s, &end);
 	if (end == s)
 		return rail_fail("'%s' is not a number", s);
-	if (errno == ERANGE && isinf(x))
+	/* Overflow, and underflow to zero or a subnormal ("1e-400"). */
+	if (errno == ERANGE)
 		return rail_fail("'%s' is out of range", s);
 	if (!isfinite(x))
 		return rail_fail("'%s' is not a finite number", s);

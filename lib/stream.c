@@ -256,7 +256,14 @@ rail_parse_double(const char *s, double *v)
 {
 	char *end;
 
+	const char *p;
+
 	if (s == NULL || *s == '\0' || isspace((unsigned char)*s))
+		return -1;
+	/* Decimal numbers, nan and inf only, as numpy.loadtxt reads them:
+	 * strtod's hexadecimal floats and "nan(...)" are not numbers here. */
+	p = s + (*s == '-' || *s == '+');
+	if ((p[0] == '0' && (p[1] == 'x' || p[1] == 'X')) || strchr(p, '(') != NULL)
 		return -1;
 	errno = 0;
 	*v = strtod(s, &end);
@@ -265,7 +272,6 @@ rail_parse_double(const char *s, double *v)
 	/* Overflow to inf is refused; underflow to a subnormal or zero is fine. */
 	if (errno == ERANGE && isinf(*v))
 		return -1;
-	/* strtod also takes hexadecimal floats and "infinity"; both are fine. */
 	return 0;
 }
 

@@ -53,6 +53,10 @@ main(void)
 	bad("1e999", "m", "out of range");
 	bad("nan", "m", "finite");
 	bad("5 m/", "m", "unknown unit");
+	bad("0x10", "m/s", "not a decimal number");
+	bad("-0X1p3", "m", "not a decimal number");
+	bad("1e-400", "m/s", "out of range");
+	bad("infinity", "m", "finite");
 
 	CHECK(rail_grid_parse("400:1000:100", "Hz", &v, &n) == 0 && n == 7 &&
 	    v[0] == 400 && v[6] == 1000, "inclusive grid");

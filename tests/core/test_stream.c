@@ -128,6 +128,10 @@ test_malformed(void)
 	    "line 6: more than 1", "long row");
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n1x\n",
 	    "line 6: '1x' is not a number", "bad cell");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n0x10\n",
+	    "line 5: '0x10' is not a number", "hexadecimal float");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\nnan(123)\n",
+	    "line 5: 'nan(123)' is not a number", "nan with a payload");
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n# k: v\n",
 	    "line 6: metadata after", "metadata after data");
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\tb\n# units: x\ty\tz\n",
@@ -146,6 +150,12 @@ test_malformed(void)
 	    "# a comment\r\n1\r\n\r\nnan\r\n", &rc);
 	CHECK(rc == 1 && b && rail_block_nrows(b) == 2 &&
 	    isnan(rail_block_value(b, 1, 0)), "CRLF, comments, blank lines, nan");
+	rail_block_free(b);
+	b = read_one("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n"
+	    "inf\n-Infinity\n+1.5e3\n-0\n", &rc);
+	CHECK(rc == 1 && b && rail_block_nrows(b) == 4 &&
+	    isinf(rail_block_value(b, 0, 0)) && rail_block_value(b, 1, 0) < 0 &&
+	    rail_block_value(b, 2, 0) == 1500, "inf, -Infinity and a plus sign, as numpy reads them");
 	rail_block_free(b);
 }
 
