@@ -445,18 +445,31 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 		plo = rail_block_column(psd, (size_t)jlo);
 		phi = rail_block_column(psd, (size_t)jhi);
 	}
+	/* A frequency or PSD that cannot be one is a data error: no peak
+	 * is reported from a block that has one.  A zero PSD is legal
+	 * (-inf dB); nan is refused rather than treated as a gap. */
+	for (i = 0; i < n; i++) {
+		if (!isfinite(f[i]) || f[i] < 0) {
+			rail_fail("freq_hz is %g at row %zu", f[i], i + 1);
+			return NULL;
+		}
+		if (i > 0 && !(f[i] > f[i - 1])) {
+			rail_fail("freq_hz does not increase at row %zu "
+			    "(%.17g Hz after %.17g Hz)", i + 1, f[i], f[i - 1]);
+			return NULL;
+		}
+		if (!(p[i] >= 0) || isinf(p[i])) {
+			rail_fail("psd at %.17g Hz is %g (row %zu)", f[i], p[i],
+			    i + 1);
+			return NULL;
+		}
+	}
 	if (psd_df(psd, f, n, &df) < 0)
 		return NULL;
 	if ((y = rail_calloc(n, sizeof *y)) == NULL)
 		return NULL;
-	for (i = 0; i < n; i++) {
-		if (!(p[i] >= 0)) {
-			rail_fail("psd is %g at %.17g Hz (row %zu)", p[i], f[i],
-			    i + 1);
-			goto fail;
-		}
+	for (i = 0; i < n; i++)
 		y[i] = 10 * log10(p[i]);
-	}
 	fo.min_prominence = o->min_prominence_db;
 	fo.wlen = o->wlen_hz > 0 ? o->wlen_hz / df : 0;
 	fo.distance = o->distance_hz > 0 ? o->distance_hz / df : 0;

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,7 +24,8 @@ static const char usage_text[] =
     "  -d, --distance HZ     minimal distance between peaks (higher first)\n"
     "  -n, --max N           keep the N most prominent peaks of the band\n"
     "  -o, --store STORE     store the peaks tables into STORE\n"
-    "  -p, --prominence DB   minimal prominence in dB (default 3)\n"
+    "      --output STORE    the same as --store\n"
+    "  -p, --prominence DB   minimal prominence in dB (default 3; 3 or 3dB)\n"
     "  -w, --wlen HZ         window of the prominence search (default: all)\n"
     "      --no-store        do not store, even when the stream names a store\n"
     "  -h, --help            this help\n"
@@ -32,19 +34,26 @@ static const char usage_text[] =
 static int no_store;
 static char *store_opt;		/* absolute path of -o */
 
-/* A number of decibels, "3" or "3dB". */
+/* A number of decibels, "3" or "3dB" (a blank before dB allowed). */
 static double
 decibels(const char *opt, const char *arg)
 {
 	char buf[64];
 	size_t len = strlen(arg);
+	double v;
 
 	if (len >= sizeof buf)
 		cli_usage_error("%s: '%s' is too long", opt, arg);
 	memcpy(buf, arg, len + 1);
-	if (len > 2 && strcmp(buf + len - 2, "dB") == 0)
+	if (len > 2 && strcmp(buf + len - 2, "dB") == 0) {
 		buf[len - 2] = '\0';
-	return cli_quantity(opt, buf, "1");
+		while (len > 2 && buf[len - 3] == ' ')
+			buf[--len - 2] = '\0';
+	}
+	if (rail_quantity_parse(buf, "1", &v) < 0)
+		cli_usage_error("%s: '%s': expected decibels, a number such as "
+		    "3 or 3dB", opt, arg);
+	return v;
 }
 
 /* The store path in the stream is absolute, so that a later tool run from
@@ -133,6 +142,7 @@ main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ "max", required_argument, NULL, 'n' },
 		{ "no-store", no_argument, NULL, 'N' },
+		{ "output", required_argument, NULL, 'o' },
 		{ "prominence", required_argument, NULL, 'p' },
 		{ "store", required_argument, NULL, 'o' },
 		{ "version", no_argument, NULL, 'V' },
@@ -181,8 +191,10 @@ main(int argc, char **argv)
 			break;
 		case 'p':
 			o.min_prominence_db = decibels("--prominence", optarg);
-			if (o.min_prominence_db < 0)
-				cli_usage_error("--prominence: %s is negative",
+			if (!(o.min_prominence_db >= 0) ||
+			    !isfinite(o.min_prominence_db))
+				cli_usage_error("--prominence: %s is not a "
+				    "non-negative number of dB",
 				    optarg);
 			break;
 		case 'V':
