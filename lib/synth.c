@@ -213,9 +213,12 @@ rail_synth_add_tone(rail_synth *s, double f, double amp, double phase)
 {
 	struct comp *c;
 
-	if (!(f >= 0) || !(f < s->fs / 2))
-		return rail_fail("tone frequency %g Hz is not in [0, %g) Hz",
-		    f, s->fs / 2);
+	if (!(f >= 0))
+		return rail_fail("tone frequency %g Hz is negative", f);
+	if (!(f < s->fs / 2))
+		return rail_fail("tone frequency %g Hz is at or above the "
+		    "Nyquist frequency %g Hz (half the sample rate)", f,
+		    s->fs / 2);
 	if (!isfinite(amp) || !isfinite(phase))
 		return rail_fail("tone amplitude and phase must be finite");
 	if ((c = add_comp(s, C_TONE, 1)) == NULL)
@@ -253,9 +256,12 @@ rail_synth_add_resonance(rail_synth *s, double f, double q, double rms)
 	struct comp *c;
 	double co[4], beta, b;
 
-	if (!(f > 0) || !(f < s->fs / 2))
-		return rail_fail("resonance frequency %g Hz is not in (0, %g) Hz",
-		    f, s->fs / 2);
+	if (!(f > 0))
+		return rail_fail("resonance frequency %g Hz is not positive", f);
+	if (!(f < s->fs / 2))
+		return rail_fail("resonance frequency %g Hz is at or above the "
+		    "Nyquist frequency %g Hz (half the sample rate)", f,
+		    s->fs / 2);
 	if (!(q >= 0.5) || !isfinite(q))
 		return rail_fail("resonance Q %g is below 0.5", q);
 	b = f / q;
@@ -369,8 +375,11 @@ rail_synth_add_hum(rail_synth *s, double amp, double f0, int n)
 {
 	struct comp *c;
 
-	if (!(f0 > 0) || !(f0 < s->fs / 2))
-		return rail_fail("hum frequency %g Hz is not in (0, %g) Hz", f0,
+	if (!(f0 > 0))
+		return rail_fail("hum frequency %g Hz is not positive", f0);
+	if (!(f0 < s->fs / 2))
+		return rail_fail("hum frequency %g Hz is at or above the "
+		    "Nyquist frequency %g Hz (half the sample rate)", f0,
 		    s->fs / 2);
 	if (n < 1 || n > 1000 || !isfinite(amp))
 		return rail_fail("hum: 1 to 1000 harmonics of a finite amplitude");

@@ -96,6 +96,26 @@ static const struct option longopts[] = {
 	{ NULL, 0, NULL, 0 }
 };
 
+/* The long option of a component, for messages. */
+static const char *
+spec_name(int opt)
+{
+	switch (opt) {
+	case OPT_DC:
+		return "--dc";
+	case OPT_HUM:
+		return "--hum";
+	case OPT_NOISE:
+		return "--noise";
+	case OPT_PSD:
+		return "--psd";
+	case OPT_RESONANCE:
+		return "--resonance";
+	default:
+		return "--tone";
+	}
+}
+
 /* A component as given, kept until the rate and channels are known. */
 struct spec {
 	int opt;
@@ -257,7 +277,9 @@ load_params(rail_params *p, const char *opt, const char *name)
 
 	if (rail_data_path(name, path, sizeof path) < 0 ||
 	    rail_params_load(p, path) < 0) {
-		cli_warn(name, "%s: %s", opt, rail_error());
+		/* The message names the file already. */
+		(void)opt;
+		cli_warn(NULL, "%s", rail_error());
 		return -1;
 	}
 	return 0;
@@ -279,6 +301,7 @@ main(int argc, char **argv)
 	size_t nsets = 0;
 	rail_noise_colour colour = RAIL_NOISE_WHITE;
 	rail_out_encoding enc = RAIL_OUT_PCM16;
+	int enc_given = 0;
 	rail_out_format fmt;
 	rail_synth *s = NULL;
 	rail_writer *w = NULL;
@@ -301,6 +324,7 @@ main(int argc, char **argv)
 				    "and at most 1e7 s");
 			break;
 		case 'E':
+			enc_given = 1;
 			if (strcmp(optarg, "pcm16") == 0)
 				enc = RAIL_OUT_PCM16;
 			else if (strcmp(optarg, "pcm24") == 0)
@@ -412,6 +436,9 @@ main(int argc, char **argv)
 		fmt = RAIL_OUT_CSV;
 	else
 		fmt = format_parse(NULL, extension(out));
+	if (fmt == RAIL_OUT_CSV && enc_given)
+		cli_usage_error("--encoding: applies to sound files (wav, flac) "
+		    "only, not to csv");
 	if (fmt == RAIL_OUT_FLAC && enc == RAIL_OUT_FLOAT)
 		cli_usage_error("FLAC has no floating-point samples");
 	if (fmt != RAIL_OUT_CSV && enc != RAIL_OUT_FLOAT && full_scale == 0)
@@ -478,7 +505,8 @@ main(int argc, char **argv)
 			break;
 		}
 		if (r < 0)
-			cli_usage_error("%s: %s", a, rail_error());
+			cli_usage_error("%s %s: %s", spec_name(specs[i].opt),
+			    specs[i].arg, rail_error());
 	}
 	if (model) {
 		rail_params p;

@@ -51,6 +51,31 @@ r = run(["railsynth", "--tone", "50:1", "-d", "1ms", "-"])
 tap.ok(r.returncode == 0 and r.stdout.startswith(b"t,accel\n0,0\n"), "CSV to stdout")
 r = run(["railsynth", "--tone", "50:1", "--full-scale", "2", "-f", "wav", "-"])
 tap.ok(r.returncode == 1, "WAV to stdout refused")
+# Messages name the option and its argument, or the file, once.
+r = run(["railsynth", "--tone", "6000:1", "--full-scale", "2", out])
+tap.ok(r.returncode == 2 and r.stderr.decode().startswith(
+    "railsynth: --tone 6000:1: tone frequency") and b"Nyquist" in r.stderr,
+    "--tone above Nyquist: 'railsynth: --tone 6000:1: ... Nyquist ...'",
+    r.stderr.decode())
+r = run(["railsynth", "--resonance", "6kHz:3:1", "--full-scale", "2", out])
+tap.ok(r.returncode == 2 and r.stderr.decode().startswith(
+    "railsynth: --resonance 6kHz:3:1: ") and b"Nyquist" in r.stderr,
+    "--resonance above Nyquist names the option", r.stderr.decode())
+for opt in ("--track", "--vehicle"):
+    r = run(["railsynth", "--model", "--speed", "10", opt, "nosuch-params",
+             "--full-scale", "2", out])
+    e = r.stderr.decode()
+    tap.ok(r.returncode == 1 and e.startswith("railsynth: nosuch-params: ")
+           and e.count("nosuch-params") == 1,
+           "%s nosuch: the file named once" % opt, e)
+for enc in ("pcm16", "pcm24", "float"):
+    r = run(["railsynth", "-f", "csv", "-E", enc, "--tone", "50:1", "-d",
+             "1ms", os.path.join(tmp, "x.csv")])
+    tap.ok(r.returncode == 2 and b"--encoding" in r.stderr and
+           not os.path.exists(os.path.join(tmp, "x.csv")),
+           "-f csv -E %s: usage error" % enc, r.stderr.decode())
+r = run(["railsynth", "-E", "float", "--tone", "50:1", "-d", "1ms", "-"])
+tap.ok(r.returncode == 2, "-E with CSV on stdout: usage error")
 r = run(["railsynth", "-V"])
 tap.ok(r.returncode == 0 and r.stdout.startswith(b"railsynth (railtools) "), "--version")
 tap.done()
