@@ -120,23 +120,44 @@ pred_cmp(const void *a, const void *b)
 }
 
 int
-rail_match_predictions(const rail_params *p, double speed,
-    const double *spacing, size_t nspacing, double lo, double hi,
-    const rail_tolerance *t, double df, double min_eta,
+rail_match_spacings(const char *train, int all, double max_m, double **sp,
+    size_t *n)
+{
+	rail_layout l;
+	int rc;
+
+	*sp = NULL;
+	*n = 0;
+	/* The layout's own messages name the file. */
+	if (rail_layout_load(&l, train) < 0)
+		return -1;
+	rc = (all ? rail_layout_spacings : rail_layout_adjacent_spacings)(&l,
+	    max_m, sp, n);
+	rail_layout_free(&l);
+	if (rc < 0) {
+		char msg[512];
+
+		snprintf(msg, sizeof msg, "%s", rail_error());
+		return rail_fail("%s: %s", train, msg);
+	}
+	if (*n == 0) {
+		free(*sp);
+		*sp = NULL;
+		return rail_fail("%s: no wheel spacing up to %g m", train, max_m);
+	}
+	return 0;
+}
+
+int
+rail_predictions(const rail_params *p, double speed, const double *spacing,
+    size_t nspacing, double flo, double fhi, double min_eta,
     rail_prediction **out, size_t *n)
 {
 	rail_prediction *all = NULL, *v, *q;
 	size_t nall = 0, nv, s, i;
-	double flo, fhi;
 
 	*out = NULL;
 	*n = 0;
-	if (!(lo < hi))
-		return rail_fail("band %g:%g Hz is empty", lo, hi);
-	flo = lo - rail_tolerance_hz(t, df, lo);
-	fhi = hi + rail_tolerance_hz(t, df, hi);
-	if (flo < 0)
-		flo = 0;
 	for (s = 0; s < nspacing; s++) {
 		if (rail_predict(p, speed, spacing[s], flo, fhi, &v, &nv) < 0) {
 			char msg[512];
@@ -167,6 +188,26 @@ rail_match_predictions(const rail_params *p, double speed,
 	*out = all;
 	*n = nall;
 	return 0;
+}
+
+int
+rail_match_predictions(const rail_params *p, double speed,
+    const double *spacing, size_t nspacing, double lo, double hi,
+    const rail_tolerance *t, double df, double min_eta,
+    rail_prediction **out, size_t *n)
+{
+	double flo, fhi;
+
+	*out = NULL;
+	*n = 0;
+	if (!(lo < hi))
+		return rail_fail("band %g:%g Hz is empty", lo, hi);
+	flo = lo - rail_tolerance_hz(t, df, lo);
+	fhi = hi + rail_tolerance_hz(t, df, hi);
+	if (flo < 0)
+		flo = 0;
+	return rail_predictions(p, speed, spacing, nspacing, flo, fhi,
+	    min_eta, out, n);
 }
 
 static const char *match_cols[][2] = {
@@ -206,6 +247,14 @@ rail_match_block(const rail_block *peaks, double speed,
 	lev = column_or_null(peaks, "level_db");
 	sig = column_or_null(peaks, "significant");
 	n = rail_block_nrows(peaks);
+	/* A peak is at a positive frequency: anything else is a data error,
+	 * not a row with a nan wavelength. */
+	for (i = 0; i < n; i++)
+		if (!(f[i] > 0) || !isfinite(f[i])) {
+			rail_fail("freq_hz is %g at row %zu: not a positive "
+			    "frequency", f[i], i + 1);
+			return NULL;
+		}
 	if (m == NULL && n > 0 && (m = rail_calloc(n, sizeof *m)) == NULL)
 		return NULL;
 	if (npred > 0 && (seen = rail_calloc(npred, 1)) == NULL)
@@ -256,7 +305,7 @@ rail_match_block(const rail_block *peaks, double speed,
 		row[6] = q ? q->amplification : NAN;
 		row[7] = prom ? prom[i] : NAN;
 		/* The rail wavelength such a peak wears in: V / f. */
-		row[8] = f[i] > 0 ? speed / f[i] : NAN;
+		row[8] = speed / f[i];
 		row[9] = lev ? lev[i] : NAN;
 		row[10] = sig ? sig[i] : NAN;
 		if (rail_block_append_row(b, row) < 0)

@@ -40,6 +40,25 @@ int rail_match_pair(const double *freq, size_t n, const rail_prediction *pred,
     size_t npred, const rail_tolerance *t, double df, long *match);
 
 /*
+ * The wheel spacings of the axle layout of train (a train or vehicle file,
+ * or a preset, as rail_layout_load): between neighbouring wheels only, or,
+ * with all, between any two wheels; up to max_m, ascending, merged within
+ * 1 mm.  railmatch and railmodel predict share it.  None is an error; the
+ * messages name the file.  *sp is allocated (free it).
+ */
+int rail_match_spacings(const char *train, int all, double max_m, double **sp,
+    size_t *n);
+
+/*
+ * The predictions of all spacings in [flo, fhi] with |eta_r| >= min_eta,
+ * ascending in frequency; equal frequencies by spacing, then order.  *out
+ * is allocated (free it).
+ */
+int rail_predictions(const rail_params *p, double speed, const double *spacing,
+    size_t nspacing, double flo, double fhi, double min_eta,
+    rail_prediction **out, size_t *n);
+
+/*
  * The predictions of all spacings in [lo - tol(lo), hi + tol(hi)] (lo
  * clamped at 0) with |eta_r| >= min_eta, ascending in frequency; equal
  * frequencies by spacing.  *out is allocated (free it).

@@ -91,12 +91,18 @@ rail_data_path(const char *name, char *buf, size_t size)
 
 	if (name == NULL || *name == '\0')
 		return rail_fail("empty data file name");
-	/* A path (or an existing file in the working folder) is taken as is. */
+	/* A path (or an existing file in the working folder) is taken as is;
+	 * it may be a device or a pipe (/dev/stdin), not a folder. */
 	if (strchr(name, '/') != NULL || is_file(name)) {
+		struct stat st;
+
 		if (snprintf(buf, size, "%s", name) >= (int)size)
 			return rail_fail("%s: path too long", name);
-		if (!is_file(buf))
-			return rail_fail("%s: no such file", name);
+		if (stat(buf, &st) < 0)
+			return rail_fail("%s: %s", name, strerror(errno));
+		if (S_ISDIR(st.st_mode))
+			return rail_fail("%s: is a folder, not a parameter file",
+			    name);
 		return 0;
 	}
 	dirs[0] = getenv("RAILTOOLS_DATA");
@@ -289,7 +295,7 @@ rail_params_load(rail_params *p, const char *path)
 {
 	char line[4096];
 	FILE *f;
-	int lineno = 0;
+	int lineno = 0, nset = 0;
 
 	if ((f = fopen(path, "r")) == NULL)
 		return rail_fail("%s: %s", path, strerror(errno));
@@ -321,6 +327,7 @@ rail_params_load(rail_params *p, const char *path)
 		}
 		if (is_aux_name(name))
 			continue;
+		nset++;
 		if (set_one(p, name, val) < 0) {
 			char msg[1024];
 
@@ -334,6 +341,11 @@ rail_params_load(rail_params *p, const char *path)
 		return rail_fail("%s: read error", path);
 	}
 	fclose(f);
+	/* A file named to set parameters that sets none (empty, comments
+	 * only, /dev/null, a layout alone) is the wrong file: refused rather
+	 * than quietly leaving the defaults under its name. */
+	if (nset == 0)
+		return rail_fail("%s: no parameters in this file", path);
 	return 0;
 }
 

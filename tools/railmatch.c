@@ -27,6 +27,7 @@ static const char usage_text[] =
     "                 [file ...]\n"
     "  -b, --band LO:HI        band of the predictions (default: the peaks')\n"
     "  -o, --store STORE       store the matches (and summary) into STORE\n"
+    "      --output STORE      the same as --store\n"
     "  -s, --speed V           train speed (default: the stream's speed_mps\n"
     "                          or speed)\n"
     "  -t, --tolerance T       HZ or PCT% (default: max(2 bins, 3%))\n"
@@ -82,6 +83,18 @@ absolute(const char *path)
 	if ((s = rail_malloc(n)) != NULL)
 		snprintf(s, n, "%s/%s", cwd, path);
 	return s;
+}
+
+/* A parameter file or preset (track-viaduct, vehicle-metro), as railmodel
+ * and railsynth take them. */
+static int
+load_params(const char *name)
+{
+	char path[4096];
+
+	if (rail_data_path(name, path, sizeof path) < 0)
+		return -1;
+	return rail_params_load(&opt.params, path);
 }
 
 static int
@@ -298,6 +311,7 @@ main(int argc, char **argv)
 		{ "max-spacing", required_argument, NULL, OPT_MAX_SPACING },
 		{ "min-eta", required_argument, NULL, OPT_MIN_ETA },
 		{ "no-store", no_argument, NULL, OPT_NO_STORE },
+		{ "output", required_argument, NULL, 'o' },
 		{ "set", required_argument, NULL, OPT_SET },
 		{ "spacing", required_argument, NULL, OPT_SPACING },
 		{ "speed", required_argument, NULL, 's' },
@@ -421,10 +435,11 @@ main(int argc, char **argv)
 	if (opt.nspacing > 0 && opt.train != NULL)
 		cli_usage_error("--spacing and --train exclude each other");
 
-	/* The model: defaults, files, then the overrides. */
+	/* The model: defaults, files, then the overrides.  The library's
+	 * messages name the file. */
 	if (rail_params_default(&opt.params) < 0 ||
-	    (track != NULL && rail_params_load(&opt.params, track) < 0) ||
-	    (vehicle != NULL && rail_params_load(&opt.params, vehicle) < 0)) {
+	    (track != NULL && load_params(track) < 0) ||
+	    (vehicle != NULL && load_params(vehicle) < 0)) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
@@ -437,24 +452,13 @@ main(int argc, char **argv)
 		return CLI_EXIT_DATA;
 	}
 	if (opt.nspacing == 0) {
-		rail_layout l;
-
 		if (opt.train == NULL)
 			opt.train = "train-metro3";
 		/* Neighbouring wheels by default: between two wheels further
 		 * apart, the wheels in between reflect the wave first. */
-		if (rail_layout_load(&l, opt.train) < 0 ||
-		    (all_spacings ? rail_layout_spacings :
-		    rail_layout_adjacent_spacings)(&l, opt.max_spacing,
-		    &opt.spacing, &opt.nspacing) < 0) {
-			cli_warn(opt.train, "%s", rail_error());
-			rail_layout_free(&l);
-			return CLI_EXIT_DATA;
-		}
-		rail_layout_free(&l);
-		if (opt.nspacing == 0) {
-			cli_warn(opt.train, "no wheel spacing up to %g m",
-			    opt.max_spacing);
+		if (rail_match_spacings(opt.train, all_spacings,
+		    opt.max_spacing, &opt.spacing, &opt.nspacing) < 0) {
+			cli_warn(NULL, "%s", rail_error());
 			return CLI_EXIT_DATA;
 		}
 	}

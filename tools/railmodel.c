@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "match.h"
 #include "model.h"
 #include "quantity.h"
 #include "stream.h"
@@ -22,11 +23,12 @@ static const char *cmdnames[] = { "receptance", "poles", "eta", "forces",
 struct opts {
 	enum cmd cmd;
 	const char *freq, *xi, *spacing, *positions, *track, *vehicle;
-	const char *wheels, *excitation;
+	const char *wheels, *excitation, *train;
 	char **sets;
 	size_t nsets;
 	double speed, band_lo, band_hi;
-	int moving_irregularity;
+	double min_eta, max_spacing;	/* predict, as railmatch */
+	int moving_irregularity, all_spacings;
 };
 
 static void
@@ -39,7 +41,9 @@ usage(FILE *f)
 "       railmodel forces [--excitation uncorrelated|correlated|active:N]\n"
 "                 [--positions LIST] [--spacing L] [--wheels 1|2|4|N|vehicle]\n"
 "                 [common options]\n"
-"       railmodel predict [--band LO:HI] [--spacing LIST] [common options]\n"
+"       railmodel predict [--all-spacings] [--band LO:HI] [--max-spacing L]\n"
+"                 [--min-eta E] [--spacing LIST] [--train FILE|PRESET]\n"
+"                 [common options]\n"
 "common options: [--freq LO:HI:STEP|LIST] [--moving-irregularity]\n"
 "                [--set NAME=VALUE] [--speed V] [--track FILE]\n"
 "                [--vehicle FILE]\n"
@@ -328,7 +332,7 @@ do_forces(const struct opts *o, const rail_params *p)
 			x[3] = -p->a - p->b;
 		} else {
 			for (i = 0; i < n; i++)
-				x[i] = -(double)i * L;
+				x[i] = i == 0 ? 0 : -(double)i * L;
 		}
 	}
 	sys.n = n;
@@ -371,9 +375,10 @@ do_forces(const struct opts *o, const rail_params *p)
 		size_t len = 0;
 		FILE *m = open_memstream(&s, &len);
 
+		/* x + 0 turns the -0 of the leading wheel into 0. */
 		for (i = 0; m && i < n; i++)
 			fprintf(m, "%s%s", i ? "," : "",
-			    rail_format_double(buf, sizeof buf, x[i]));
+			    rail_format_double(buf, sizeof buf, x[i] + 0.0));
 		if (m) {
 			fclose(m);
 			rail_block_set(b, "positions_m", s);
@@ -412,14 +417,27 @@ do_forces(const struct opts *o, const rail_params *p)
 	free(x);
 }
 
+/*
+ * The predictions of railmatch: the spacings of --spacing, or of the axle
+ * layout of --train (else --vehicle, else vehicle-metro) between
+ * neighbouring wheels (every pair with --all-spacings) up to --max-spacing,
+ * and |eta_r| >= --min-eta; in ascending frequency.
+ */
 static void
 do_predict(const struct opts *o, const rail_params *p)
 {
 	double *sp = NULL;
-	size_t nsp = 0, i, j;
+	size_t nsp = 0, i, np;
 	rail_block *b;
+	rail_prediction *pr;
 	double V = receptance_speed(o);
+	const char *layout = NULL;
+	char num[40], *list = NULL;
+	size_t len = 0;
+	FILE *m;
 
+	if (o->spacing && o->train)
+		cli_usage_error("--spacing and --train exclude each other");
 	if (o->spacing) {
 		if (rail_list_parse(o->spacing, "m", &sp, &nsp) < 0)
 			cli_usage_error("--spacing: %s", rail_error());
@@ -427,46 +445,57 @@ do_predict(const struct opts *o, const rail_params *p)
 			if (!(sp[i] > 0))
 				cli_usage_error("--spacing: must be positive");
 	} else {
-		rail_layout l;
-
-		/* Every spacing of the vehicle's (or train's) axle layout. */
-		if (rail_layout_load(&l, o->vehicle ? o->vehicle :
-		    "vehicle-metro") < 0)
+		layout = o->train ? o->train : o->vehicle ? o->vehicle :
+		    "vehicle-metro";
+		if (rail_match_spacings(layout, o->all_spacings,
+		    o->max_spacing, &sp, &nsp) < 0)
 			die_model(NULL);
-		if (rail_layout_spacings(&l, INFINITY, &sp, &nsp) < 0)
-			die_model(NULL);
-		rail_layout_free(&l);
 	}
+	if (rail_predictions(p, V, sp, nsp, o->band_lo, o->band_hi,
+	    o->min_eta, &pr, &np) < 0)
+		die_model("predict");
 	b = new_block(o, p);
 	rail_block_set_double(b, "band_lo_hz", o->band_lo);
 	rail_block_set_double(b, "band_hi_hz", o->band_hi);
+	rail_block_set(b, "train", layout ? layout : "spacings");
+	if ((m = open_memstream(&list, &len)) != NULL) {
+		for (i = 0; i < nsp; i++)
+			fprintf(m, "%s%s", i ? "," : "",
+			    rail_format_double(num, sizeof num, sp[i]));
+		fclose(m);
+		rail_block_set(b, "spacings_m", list);
+		free(list);
+	}
+	rail_block_set(b, "all_spacings", o->spacing ? "given" :
+	    o->all_spacings ? "yes" : "no");
+	rail_block_set_double(b, "max_spacing_m", o->max_spacing);
+	rail_block_set_double(b, "min_eta", o->min_eta);
+	/* The corrugation wavelength V/f has no meaning for a train at
+	 * rest: the column is left out rather than filled with nan. */
+	if (!(o->speed > 0))
+		rail_block_set(b, "wavelength", "none at speed 0 (V/f "
+		    "undefined)");
 	rail_block_add_column(b, "order", "1");
 	rail_block_add_column(b, "freq_hz", "Hz");
 	rail_block_add_column(b, "spacing_m", "m");
 	rail_block_add_column(b, "eta_r_mag", "1");
 	rail_block_add_column(b, "amplification", "1");
-	rail_block_add_column(b, "wavelength_m", "m");
-	for (i = 0; i < nsp; i++) {
-		rail_prediction *pr;
-		size_t np;
+	if (o->speed > 0)
+		rail_block_add_column(b, "wavelength_m", "m");
+	rail_block_reserve(b, np);
+	for (i = 0; i < np; i++) {
+		double row[6];
 
-		if (rail_predict(p, V, sp[i], o->band_lo, o->band_hi, &pr,
-		    &np) < 0)
-			die_model("predict");
-		for (j = 0; j < np; j++) {
-			double row[6];
-
-			row[0] = pr[j].order;
-			row[1] = pr[j].freq_hz;
-			row[2] = pr[j].spacing_m;
-			row[3] = pr[j].eta_r_mag;
-			row[4] = pr[j].amplification;
-			row[5] = o->speed > 0 ? o->speed / pr[j].freq_hz : NAN;
-			rail_block_append_row(b, row);
-		}
-		free(pr);
+		row[0] = pr[i].order;
+		row[1] = pr[i].freq_hz;
+		row[2] = pr[i].spacing_m;
+		row[3] = pr[i].eta_r_mag;
+		row[4] = pr[i].amplification;
+		row[5] = o->speed / pr[i].freq_hz;
+		rail_block_append_row(b, row);
 	}
 	emit(b);
+	free(pr);
 	free(sp);
 }
 
@@ -474,16 +503,20 @@ int
 main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
+		{ "all-spacings", no_argument, NULL, 'A' },
 		{ "band", required_argument, NULL, 'b' },
 		{ "excitation", required_argument, NULL, 'e' },
 		{ "freq", required_argument, NULL, 'f' },
 		{ "help", no_argument, NULL, 'h' },
+		{ "max-spacing", required_argument, NULL, 'M' },
+		{ "min-eta", required_argument, NULL, 'E' },
 		{ "moving-irregularity", no_argument, NULL, 'm' },
 		{ "positions", required_argument, NULL, 'p' },
 		{ "set", required_argument, NULL, 'S' },
 		{ "spacing", required_argument, NULL, 'L' },
 		{ "speed", required_argument, NULL, 'v' },
 		{ "track", required_argument, NULL, 't' },
+		{ "train", required_argument, NULL, 'T' },
 		{ "vehicle", required_argument, NULL, 'c' },
 		{ "version", no_argument, NULL, 'V' },
 		{ "wheels", required_argument, NULL, 'w' },
@@ -500,6 +533,8 @@ main(int argc, char **argv)
 	o.speed = 40;
 	o.band_lo = 400;
 	o.band_hi = 1000;
+	o.min_eta = 0.5;
+	o.max_spacing = 20;
 	if ((o.sets = calloc((size_t)argc, sizeof *o.sets)) == NULL) {
 		cli_warn(NULL, "out of memory");
 		return CLI_EXIT_DATA;
@@ -507,6 +542,25 @@ main(int argc, char **argv)
 	opterr = 0;
 	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1) {
 		switch (ch) {
+		case 'A':
+			o.all_spacings = 1;
+			break;
+		case 'E':
+			o.min_eta = cli_quantity("--min-eta", optarg, "1");
+			if (!(o.min_eta >= 0 && o.min_eta < 1))
+				cli_usage_error("--min-eta: %s is not in [0, 1)",
+				    optarg);
+			break;
+		case 'M':
+			o.max_spacing = cli_quantity("--max-spacing", optarg,
+			    "m");
+			if (!(o.max_spacing > 0))
+				cli_usage_error("--max-spacing: %s is not "
+				    "positive", optarg);
+			break;
+		case 'T':
+			o.train = optarg;
+			break;
 		case 'b':
 			if (rail_band_parse(optarg, "Hz", &o.band_lo,
 			    &o.band_hi) < 0)

@@ -181,6 +181,66 @@ with tempfile.TemporaryDirectory() as d:
     t.ok(res.returncode == 1 and "record c/ch1" in res.stderr.decode(),
          "speed above the critical speed: data error", res.stderr.decode())
 
+    # --- Peaks that are not at a positive frequency: a data error -------------
+    for bad in (-5, float("nan"), 0, float("inf")):
+        res = run(base + ["--speed", "60km/h"],
+                  input=peaks("bad/ch1", [660, bad]) + peaks("ok/ch1", [660]))
+        err = res.stderr.decode()
+        bl = parse_stream(res.stdout)
+        t.ok(res.returncode == 1 and err.startswith(
+            "railmatch: -: record bad/ch1: freq_hz is %g at row 2" % bad) and
+            [b.record for b in bl] == ["ok/ch1"] and
+            np.all(np.isfinite(bl[0].col("wavelength_m"))),
+            "a peak at %g Hz: 'railmatch: -: record R: freq_hz ...', the "
+            "block skipped, the next one matched, exit 1" % bad, err)
+
+    # --- Parameter and train files: named once; a file that sets nothing -----
+    for opt in ("--track", "--vehicle", "--train"):
+        res = run(["railmatch", "--speed", "10", opt, "nosuch"], input="")
+        err = res.stderr.decode()
+        t.ok(res.returncode == 1 and err.startswith("railmatch: nosuch: ") and
+             err.count("nosuch") == 1, "%s nosuch: the name once" % opt, err)
+    empty = os.path.join(d, "empty.params")
+    open(empty, "w").close()
+    comments = os.path.join(d, "comments.params")
+    with open(comments, "w") as fh:
+        fh.write("# nothing here\n\n   # still nothing\n")
+    for opt in ("--track", "--vehicle"):
+        for f in ("/dev/null", empty, comments):
+            res = run(["railmatch", "--speed", "60km/h", "--spacing", "2.5",
+                       opt, f], input=peaks("e/ch1", [660]))
+            err = res.stderr.decode()
+            t.ok(res.returncode == 1 and res.stdout == b"" and
+                 err == "railmatch: %s: no parameters in this file\n" % f,
+                 "%s %s: 'no parameters in this file', exit 1" % (opt, f), err)
+    res = run(base + ["--speed", "60km/h", "--track", "track-viaduct",
+                      "--vehicle", "vehicle-metro"], input=peaks("a/ch1", [660]),
+              expect=0)
+    t.ok(preds(parse_stream(res.stdout)[0]) == preds(b1),
+         "--track and --vehicle take presets, as railmodel does")
+
+    # --- The man page lists the columns in the order of the output -----------
+    page = open(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                             "..", "..", "man", "railmatch.1")).read()
+    sec = page.split("Its columns, one row per peak")[1].split(".El")[0]
+    listed = [c.strip() for line in sec.splitlines()
+              if line.startswith(".It Li ")
+              for c in line[len(".It Li "):].split(",")]
+    out = parse_stream(run(base + ["--speed", "60km/h"],
+                           input=peaks("a/ch1", [660]), expect=0).stdout)[0]
+    t.ok(listed == out.columns, "railmatch.1 lists the columns in the output's "
+         "order", "page %s\noutput %s" % (listed, out.columns))
+
+    # --- --output is --store ----------------------------------------------------
+    st2 = os.path.join(d, "o.h5")
+    res = run(base + ["--speed", "60km/h", "--output", st2],
+              input=peaks("s/ch1", [660]))
+    bl = parse_stream(res.stdout)
+    t.ok(len(bl) == 1 and bl[0].meta.get("store") == st2,
+         "--output STORE: the same as -o", res.stderr.decode())
+    res = run(["railmatch", "--output", st2, "--no-store"], input="")
+    t.ok(res.returncode == 2, "--output with --no-store: usage error")
+
     # --- Storing ----------------------------------------------------------------
     st = os.path.join(d, "s.h5")
     res = run(base + ["--speed", "60km/h", "-o", st, "--summary"],

@@ -8,5 +8,5 @@ test('model_numpy', python, args : files('model_numpy.py'),
   depends : tools['railmodel'], env : test_env, protocol : 'tap',
   suite : ['scipy', 'model'], timeout : 120)
 test('railmodel_cli', python, args : files('railmodel_cli.py'),
-  depends : tools['railmodel'], env : test_env, protocol : 'tap',
+  depends : [tools['railmodel'], tools['railmatch']], env : test_env, protocol : 'tap',
   suite : ['cli', 'model'], timeout : 120)

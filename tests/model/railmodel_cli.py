@@ -94,22 +94,126 @@ def main():
          "predict metadata names every parameter")
     t.close(float(b.meta["speed_mps"]), 60 / 3.6, 1e-15, "speed in m/s")
     t.close(float(b.meta["kc"]), 1.2e9, 1e-15, "--set with a unit")
-    sp = sorted(set(b.col("spacing_m")))
-    t.close(np.array(sp), np.array([2.5, 13.2, 15.7, 18.2]), 1e-12,
-            "predict without --spacing: every spacing of the vehicle")
+    sp = [float(v) for v in b.meta["spacings_m"].split(",")]
+    t.close(np.array(sp), np.array([2.5, 13.2]), 1e-12,
+            "predict without --spacing: the vehicle's neighbouring spacings")
+    t.ok(b.meta["all_spacings"] == "no" and b.meta["min_eta"] == "0.5" and
+         b.meta["max_spacing_m"] == "20" and b.meta["train"] == "vehicle-metro",
+         "predict: railmatch's defaults (neighbours, |eta_r| >= 0.5, 20 m)")
+    t.ok(len(b.rows) > 0 and np.all(b.col("eta_r_mag") >= 0.5),
+         "predict: only |eta_r| >= 0.5 by default")
     t.close(b.col("wavelength_m"), 60 / 3.6 / b.col("freq_hz"), 1e-15,
             "wavelength V/f")
-    p = run(["railmodel", "predict", "--vehicle", "train-metro3",
-             "--band", "400:1000"], expect=0)
-    b = parse_stream(p.stdout)[0]
+    b = parse_stream(run(["railmodel", "predict", "--all-spacings",
+                          "--min-eta", "0"], expect=0).stdout)[0]
+    t.close(np.unique(b.col("spacing_m")), np.array([2.5, 13.2, 15.7, 18.2]),
+            1e-12, "predict --all-spacings --min-eta 0: every spacing of "
+            "the vehicle")
+    t.ok(list(b.col("freq_hz")) == sorted(b.col("freq_hz")),
+         "predict: rows ascend in frequency")
     x = np.array([0, -2.5, -15.7, -18.2, -21.75, -24.25, -37.45, -39.95,
                   -43.5, -46, -59.2, -61.7])
     d = np.unique(np.round(np.abs(x[:, None] - x[None, :]), 9))
     d = d[d > 0]
+    for opt in ("--vehicle", "--train"):
+        p = run(["railmodel", "predict", opt, "train-metro3", "--band",
+                 "400:1000"], expect=0)
+        b = parse_stream(p.stdout)[0]
+        adj = np.unique(np.round(-np.diff(x), 9))
+        got = np.array([float(v) for v in b.meta["spacings_m"].split(",")])
+        t.ok(len(got) == len(adj) and np.allclose(got, adj, rtol=0, atol=1e-9)
+             and np.all(b.col("eta_r_mag") >= 0.5) and len(b.rows) > 0,
+             "predict %s train-metro3: the neighbouring spacings %s and "
+             "|eta_r| >= 0.5 only" % (opt, adj), "got %s, eta %s" % (
+                 got, b.col("eta_r_mag")))
+    # The same predictions railmatch pairs peaks with (the shared code).
+    pk = ("# rail-stream 1\n# table: peaks\n# record: a/ch1\n"
+          "# band_lo_hz: 400\n# band_hi_hz: 1000\n# df_hz: 1\n"
+          "# columns: freq_hz\n# units: Hz\n650\n")
+    m = parse_stream(run(["railmatch", "--speed", "40", "--train",
+                          "train-metro3"], input=pk, expect=0).stdout)[0]
+    mp = []
+    for i in range(1, int(m.meta["n_predictions"]) + 1):
+        kv = dict(v.split("=") for v in m.meta["prediction_%d" % i].split())
+        if 400 <= float(kv["freq_hz"]) <= 1000:
+            mp.append((int(kv["order"]), float(kv["freq_hz"]),
+                       float(kv["spacing_m"])))
+    mine = list(zip(b.col("order").astype(int), b.col("freq_hz"),
+                    b.col("spacing_m")))
+    t.ok(len(mp) == len(mine) and all(
+        a[0] == c[0] and abs(a[1] - c[1]) < 1e-9 and abs(a[2] - c[2]) < 1e-9
+        for a, c in zip(mp, mine)),
+        "predict --train train-metro3 lists railmatch's predictions in the "
+        "band (%d)" % len(mine), "railmatch %s\nrailmodel %s" % (mp, mine))
+    p = run(["railmodel", "predict", "--train", "train-metro3",
+             "--all-spacings", "--max-spacing", "100", "--min-eta", "0",
+             "--band", "400:1000"], expect=0)
+    b = parse_stream(p.stdout)[0]
     got = np.unique(b.col("spacing_m"))
     t.ok(len(got) == len(d) and np.allclose(got, d, rtol=0, atol=1e-9),
-         "a three-car train: predictions for all its %d spacings" % len(d),
-         "got %s" % got)
+         "a three-car train, --all-spacings --max-spacing 100 --min-eta 0: "
+         "predictions for all its %d spacings" % len(d), "got %s" % got)
+    p = run(["railmodel", "predict", "--train", "train-metro3",
+             "--max-spacing", "3"], expect=0)
+    t.ok(parse_stream(p.stdout)[0].meta["spacings_m"] == "2.5",
+         "--max-spacing 3: the wheelbase alone")
+    bad(t, ["predict", "--train", "train-metro3", "--spacing", "2.5"], 2,
+        "--train with --spacing", "exclude")
+    bad(t, ["predict", "--min-eta", "1"], 2, "--min-eta 1", "--min-eta")
+    bad(t, ["predict", "--max-spacing", "0"], 2, "--max-spacing 0",
+        "--max-spacing")
+    bad(t, ["predict", "--train", "train-metro3", "--max-spacing", "1"], 1,
+        "no spacing up to --max-spacing", "train-metro3: no wheel spacing")
+
+    # Speed 0: V/f is undefined, so no wavelength column (never nan).
+    p = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "0"],
+            expect=0)
+    b = parse_stream(p.stdout)[0]
+    t.ok("wavelength_m" not in b.columns and "speed 0" in
+         b.meta.get("wavelength", "") and len(b.rows) > 0 and
+         np.all(np.isfinite(b.array())) and p.stderr == b"",
+         "predict --speed 0: no wavelength_m column, the metadata says why, "
+         "no nan", "columns %s" % b.columns)
+    p = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40",
+             "--moving-irregularity"], expect=0)
+    b = parse_stream(p.stdout)[0]
+    t.close(b.col("wavelength_m"), 40 / b.col("freq_hz"), 1e-15,
+            "--moving-irregularity keeps V/f of the train's speed")
+
+    # -0 is printed 0.
+    for extra in ([], ["--positions", "-0,-2.5"]):
+        p = run(["railmodel", "forces", "--wheels", "2", "--freq", "100"] +
+                extra, expect=0)
+        t.ok(parse_stream(p.stdout)[0].meta["positions_m"] == "0,-2.5",
+             "forces --wheels 2 %s: positions_m 0,-2.5" % " ".join(extra))
+
+    # Files: named once; a file that sets nothing is an error.
+    for opt in ("--track", "--vehicle"):
+        p = run(["railmodel", "poles", opt, "nosuch"])
+        err = p.stderr.decode()
+        t.ok(p.returncode == 1 and err.startswith("railmodel: nosuch: ") and
+             err.count("nosuch") == 1, "%s nosuch: the name once" % opt, err)
+    p = run(["railmodel", "predict", "--train", "nosuch"])
+    err = p.stderr.decode()
+    t.ok(p.returncode == 1 and err.startswith("railmodel: nosuch: ") and
+         err.count("nosuch") == 1, "--train nosuch: the name once", err)
+    with tempfile.TemporaryDirectory() as tmp:
+        empty = os.path.join(tmp, "empty.params")
+        open(empty, "w").close()
+        comments = os.path.join(tmp, "comments.params")
+        with open(comments, "w") as fh:
+            fh.write("# nothing\n\n")
+        for opt in ("--track", "--vehicle"):
+            for f in ("/dev/null", empty, comments):
+                p = run(["railmodel", "poles", "--freq", "300", opt, f])
+                err = p.stderr.decode()
+                t.ok(p.returncode == 1 and p.stdout == b"" and
+                     err == "railmodel: %s: no parameters in this file\n" % f,
+                     "%s %s: 'no parameters in this file', exit 1" % (opt, f),
+                     err)
+        p = run(["railmodel", "poles", "--track", tmp])
+        t.ok(p.returncode == 1 and b"folder" in p.stderr,
+             "--track FOLDER: exit 1", p.stderr.decode())
 
     # Moving irregularity: V = 0 in the receptance, V kept in the excitation.
     a = parse_stream(run(["railmodel", "receptance", "--freq", "100:900:100",
@@ -157,7 +261,8 @@ def main():
                     ref.append((-m, fr[i] + u * (fr[i + 1] - fr[i])))
         ref = [r for r in ref if 100 <= r[1] <= 1000]
         p = parse_stream(run(["railmodel", "predict", "--spacing", repr(L),
-                              "--speed", repr(V), "--band", "100:1000"],
+                              "--speed", repr(V), "--band", "100:1000",
+                              "--min-eta", "0"],
                              expect=0).stdout)[0]
         got = list(zip(p.col("order").astype(int), p.col("freq_hz")))
         same = len(got) == len(ref) and all(
