@@ -63,6 +63,18 @@ def skip(desc, reason):
     sys.stdout.flush()
 
 
+def todo(ok, desc, reason, detail):
+    """A known bug, reported and not fixed yet: TAP TODO (meson counts a
+    failing TODO as an expected failure, a passing one as unexpected)."""
+    tap.n += 1
+    print("%s %d - %s # TODO %s" % ("ok" if ok else "not ok", tap.n, desc,
+                                    reason))
+    if not ok and detail:
+        for line in str(detail).splitlines():
+            print("#   " + line)
+    sys.stdout.flush()
+
+
 def flush():
     """Run the queued cases, JOBS at a time, and report them in order."""
     from concurrent.futures import ThreadPoolExecutor
@@ -74,8 +86,11 @@ def flush():
         if r[0] == "skip":
             skip(r[1], r[2])
             continue
-        ok, desc, detail, secs = r
-        tap.ok(ok, desc, detail)
+        ok, desc, detail, secs, known = r
+        if known:
+            todo(ok, desc, known, detail)
+        else:
+            tap.ok(ok, desc, detail)
         if secs > 5:
             print("# %.1f s" % secs)
 
@@ -119,10 +134,12 @@ def finite_columns(out, columns):
 
 
 def case(desc, argv, status=1, msg=None, stdin=None, unchanged=(),
-         finite=(), stdout_has=None, stderr_has=None, needs=()):
+         finite=(), stdout_has=None, stderr_has=None, needs=(), known=None,
+         timeout=None):
     """One row of the table.  status: int or set; msg: regex for the first
     stderr line (default by status); unchanged: files that must keep their
-    bytes; finite: columns that must be finite when the status is 0."""
+    bytes; finite: columns that must be finite when the status is 0;
+    known: why this case is a known, reported bug (TAP TODO)."""
     tool = argv[0]
     for t in (tool,) + tuple(needs):
         if t in TOOLS and not available(t):
@@ -130,15 +147,15 @@ def case(desc, argv, status=1, msg=None, stdin=None, unchanged=(),
             return
     PENDING.append(lambda: run_case(desc, argv, status, msg, stdin,
                                     unchanged, finite, stdout_has,
-                                    stderr_has))
+                                    stderr_has, known, timeout))
 
 
 def run_case(desc, argv, status, msg, stdin, unchanged, finite, stdout_has,
-             stderr_has):
+             stderr_has, known, timeout):
     tool = argv[0]
     statuses = {status} if isinstance(status, int) else set(status)
     before = {f: sha(f) for f in unchanged if os.path.exists(f)}
-    st, out, err, secs = execute(argv, stdin)
+    st, out, err, secs = execute(argv, stdin, timeout)
     errtext = err.decode(errors="replace")
     first = errtext.split("\n", 1)[0]
     problems = []
@@ -176,7 +193,7 @@ def run_case(desc, argv, status, msg, stdin, unchanged, finite, stdout_has,
             problems.append("%s was changed" % f)
     detail = "$ %s\nstatus %s; stderr:\n%s" % (
         " ".join(argv), st, errtext[:2000]) + "\n".join(problems)
-    return not problems, desc, detail if problems else None, secs
+    return not problems, desc, detail if problems else None, secs, known
 
 
 # ---------------------------------------------------------------- fixtures
@@ -197,6 +214,9 @@ def csv_rows(n, rate=1000.0, header="t,a"):
 def fixtures():
     rng = np.random.default_rng(7)
     write("garbage.bin", rng.integers(0, 256, 65536, dtype=np.uint8).tobytes())
+    # Junk starting with an MPEG frame sync: libsndfile takes it for MPEG.
+    write("mpeg-junk.bin", b"\xff\xfb\x90\x00" + rng.integers(
+        0, 256, 4000, dtype=np.uint8).tobytes())
     write("empty.wav", b"")
     write("empty.csv", b"")
     write("notes.txt", "not a store\n")
@@ -268,6 +288,18 @@ def welch_cases():
          msg=r"^railwelch: empty\.csv: .+")
     case("railwelch: garbage file", [W, "garbage.bin"],
          msg=r"^railwelch: garbage\.bin: .+")
+    case("railwelch: junk with an MPEG frame sync", [W, "mpeg-junk.bin"],
+         msg=r"^railwelch: mpeg-junk\.bin: .+",
+         known="libsndfile's MPEG decoder (libmpg123) prints its own "
+         "notes on stderr; lib/recording.c")
+    hang = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "fuzz",
+                        "known", "sound", "libsndfile-1118-hang")
+    if os.path.exists(hang):
+        shutil.copy(hang, "hang.wav")
+        case("railwelch: malformed WAV INFO chunk", [W, "hang.wav"],
+             msg=r"^railwelch: hang\.wav: .+", timeout=10,
+             known="libsndfile 1.2 loops in sf_open (libsndfile issue "
+             "#1118); found by tests/fuzz/fuzz_sound")
     case("railwelch: directory", [W, "."], msg=r"^railwelch: \.: .+")
     case("railwelch: WAV header only", [W, "header-only.wav"],
          msg=r"^railwelch: header-only\.wav: .+")
@@ -326,6 +358,14 @@ def welch_cases():
     case("railwelch --window tukey:2: accepted as scipy does, or refused",
          [W, "--window", "tukey:2", "ok.wav"], status={0, 2},
          finite=("psd",))
+    case("railwelch --window kaiser:1000: usage error naming the window",
+         [W, "--window", "kaiser:1000", "ok.wav"], status=2,
+         stderr_has=r"kaiser|window",
+         known="lib/window.c: I0(BETA) overflows for BETA > 713, the "
+         "window is NaN and railwelch says 'no degrees of freedom'")
+    for opt in (["-c", "1.5"], ["-c", "1e10"], ["-c", "2,1,2"]):
+        case("railwelch %s: refused" % " ".join(opt), [W] + opt + ["ok.wav"],
+             status={1, 2})
     case("railwelch: channel beyond the file's", [W, "-c", "5", "ok.wav"],
          status={1, 2}, msg=r"^railwelch: (ok\.wav: )?.+")
     case("railwelch: --scale count differs from channels",

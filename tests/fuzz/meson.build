@@ -17,13 +17,25 @@ fuzz_targets = {
   'roundtrip' : [[], [rail_core_dep], []],
   'quantity' : [[], [rail_core_dep], []],
   'params' : [model_src, [rail_model_dep], [lapacke_dep]],
+  'text' : [files('../../lib/recording.c'), [rail_signal_dep],
+    [sndfile_dep]],
+  'sound' : [files('../../lib/recording.c'), [rail_signal_dep],
+    [sndfile_dep]],
+  'window' : [files('../../lib/window.c'), [rail_signal_dep], []],
 }
 
 fuzz_flags = ['-fsanitize=fuzzer,address,undefined',
   '-fno-sanitize-recover=all', '-fno-omit-frame-pointer', '-g']
+# glibc's <complex.h> defines CMPLX only for GCC >= 4.7, not for clang,
+# which the model code needs here; clang has the builtin it stands for.
+if not cc.compiles('#include <complex.h>\ndouble complex z = CMPLX(1.0, 2.0);',
+    args : ['-std=c11'])
+  fuzz_flags += ['-DCMPLX(x,y)=__builtin_complex((double)(x),(double)(y))']
+endif
 fuzz_exes = {}
 foreach name, spec : fuzz_targets
-  replay = executable('replay_' + name, ['replay.c', 'fuzz_file.c', 'fuzz_' + name + '.c'],
+  replay = executable('replay_' + name,
+    ['replay.c', 'inputfile.c', 'fuzz_' + name + '.c'],
     dependencies : spec[1])
   test('fuzz_' + name, replay,
     args : [meson.current_source_dir() / 'corpus' / name,
@@ -31,7 +43,7 @@ foreach name, spec : fuzz_targets
     protocol : 'tap', suite : ['unit', 'fuzz'])
   if get_option('fuzz')
     fuzz_exes += { name : executable('fuzz_' + name,
-      ['fuzz_' + name + '.c', 'fuzz_file.c'] + core_src + spec[0],
+      ['fuzz_' + name + '.c', 'inputfile.c'] + core_src + spec[0],
       c_args : fuzz_flags, link_args : fuzz_flags,
       include_directories : [lib_inc, config_inc],
       dependencies : [m_dep] + spec[2]) }
