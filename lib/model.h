@@ -11,6 +11,11 @@
 #include <complex.h>
 #include <stddef.h>
 
+/* glibc's <complex.h> defines CMPLX for GCC only; clang has the builtin. */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 #include "rail.h"
 
 typedef struct {

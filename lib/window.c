@@ -138,6 +138,12 @@ found:
 		rail_fail("window 'gaussian': STD must be positive");
 		return NULL;
 	}
+	/* I0(BETA) overflows a double beyond about 713 (scipy's window is all
+	 * nan there too); such a window is a spike anyway. */
+	if (wdefs[i].kind == W_KAISER && !(fabs(*param) <= 700)) {
+		rail_fail("window 'kaiser': |BETA| must be at most 700");
+		return NULL;
+	}
 	return &wdefs[i];
 }
 
