@@ -1680,109 +1680,236 @@ out:
 	return rc;
 }
 
-/* "run07/ch1" with the first component suffixed: "run07-1a2b3c4d/ch1". */
-static char *
-suffixed(const char *name, const char *hex, int len)
-{
-	const char *s = strchr(name, '/');
-	size_t n = s ? (size_t)(s - name) : strlen(name);
+/* ---------------------------------------------------------------- names */
 
-	return strfmt("%.*s-%.*s%s", (int)n, name, len, hex, s ? s : "");
+/* "ch" and digits: the shape of a record's channel group. */
+static int
+chan_shaped(const char *s, size_t n)
+{
+	size_t i;
+
+	if (n < 3 || s[0] != 'c' || s[1] != 'h')
+		return 0;
+	for (i = 2; i < n; i++)
+		if (s[i] < '0' || s[i] > '9')
+			return 0;
+	return 1;
 }
 
-enum { OWN_PUT, OWN_TABLE, OWN_MERGE };
-
-static int
-same_owner(const struct rec *r, const char *canon, const rail_block *b,
-    const struct spath *sp, int mode)
+/* The channel of a block: its "channel", else its name's last component. */
+static long
+block_channel(const rail_block *b)
 {
-	const char *rp = rail_block_get(r->meta, "source_path");
-	const char *st, *bs, *rs;
+	const char *v = rail_block_get(b, "channel"), *r;
+	char *e;
+	long ch;
 
-	if (rp == NULL)
-		rp = "";
-	if (strcmp(rp, canon) == 0)
-		return 1;
-	if (mode != OWN_TABLE || b == NULL)
-		return 0;
-	/* The name was given by this very store (railwelch -o). */
-	st = rail_block_get(b, "store");
-	if (st == NULL || strcmp(st, sp->abs) != 0)
-		return 0;
-	bs = rail_block_get(b, "source_sha256");
-	rs = rail_block_get(r->meta, "source_sha256");
-	return bs == NULL || rs == NULL || strcmp(bs, rs) == 0;
+	if (v == NULL) {
+		r = strrchr(rail_block_record(b), '/');
+		r = r ? r + 1 : rail_block_record(b);
+		if (!chan_shaped(r, strlen(r)))
+			return -1;
+		v = r + 2;
+	}
+	errno = 0;
+	ch = strtol(v, &e, 10);
+	if (e == v || *e != '\0' || errno != 0 || ch < 1 || ch > INT_MAX)
+		return -1;
+	return ch;
 }
 
 /*
- * The final name of a record: the proposed one when it is free or belongs
- * to the same source; else the proposed one with a suffix from the SHA-256
- * of the canonical source path (8, 16, then 64 hex digits).  *old gets the
- * existing record of that name, if any.
+ * A relative path (no empty, "." or ".." component) as the first part of a
+ * record name: the extension of its last component dropped; control bytes,
+ * '%' and a leading space (which a stream's header line cannot keep)
+ * escaped as %XX; and a component shaped like a channel group ("ch7")
+ * escaped as "%63h7", so that no record's name begins with another's.
+ */
+static char *
+escape_path(const char *rel)
+{
+	const char *base = strrchr(rel, '/'), *end, *p, *e, *s;
+	char *out, *q;
+	size_t n;
+
+	base = base ? base + 1 : rel;
+	end = strrchr(base, '.');
+	n = end != NULL ? (size_t)(end - base) : 0;
+	if (end == NULL || n == 0 || (n == 1 && base[0] == '.') ||
+	    (n == 2 && base[0] == '.' && base[1] == '.'))
+		end = rel + strlen(rel);
+	if ((out = rail_malloc(3 * (size_t)(end - rel) + 4)) == NULL)
+		return NULL;
+	q = out;
+	for (p = rel;; p = e + 1) {
+		e = memchr(p, '/', (size_t)(end - p));
+		if (e == NULL)
+			e = end;
+		s = p;
+		if (chan_shaped(p, (size_t)(e - p))) {
+			q += sprintf(q, "%%%02X", (unsigned char)*s);
+			s++;
+		}
+		for (; s < e; s++) {
+			unsigned char c = (unsigned char)*s;
+
+			if (c < 0x20 || c == 0x7f || c == '%' ||
+			    (c == ' ' && s == rel))
+				q += sprintf(q, "%%%02X", c);
+			else
+				*q++ = (char)c;
+		}
+		if (e == end)
+			break;
+		*q++ = '/';
+	}
+	*q = '\0';
+	return out;
+}
+
+/*
+ * The name of a block's record, a function of its source alone given the
+ * store's folder (rail-store(5), Names): the canonical path relative to
+ * that folder, or absolute without its '/' when outside it, without the
+ * extension, then "/chN"; standard input is "stdin-" and the first 8 hex
+ * digits of its content's SHA-256.  A block without a source keeps its
+ * own name.
+ */
+static char *
+source_name(const struct spath *sp, const rail_block *b, const char *canon)
+{
+	const char *rel, *sha, *rec = rail_block_record(b);
+	size_t i, n = strlen(sp->top);
+	long ch;
+	char *p, *name;
+
+	if (*canon == '\0')
+		return rail_strdup(rec);
+	if ((ch = block_channel(b)) < 0) {
+		rail_fail("%s: record %s: no channel number", sp->name, rec);
+		return NULL;
+	}
+	if (strcmp(canon, "-") == 0) {
+		sha = rail_block_get(b, "source_sha256");
+		for (i = 0; sha != NULL && i < 8; i++)
+			if (!((sha[i] >= '0' && sha[i] <= '9') ||
+			    (sha[i] >= 'a' && sha[i] <= 'f')))
+				sha = NULL;
+		if (sha == NULL) {
+			rail_fail("%s: record %s: standard input without "
+			    "source_sha256 cannot be named", sp->name, rec);
+			return NULL;
+		}
+		return strfmt("stdin-%.8s/ch%ld", sha, ch);
+	}
+	if (canon[0] != '/') {
+		rail_fail("%s: %s: no absolute path", sp->name, canon);
+		return NULL;
+	}
+	if (strcmp(sp->top, "/") != 0 && strncmp(canon, sp->top, n) == 0 &&
+	    canon[n] == '/')
+		rel = canon + n + 1;
+	else
+		rel = canon + 1;
+	if (*rel == '\0') {
+		rail_fail("%s: %s: not a file", sp->name, canon);
+		return NULL;
+	}
+	if ((p = escape_path(rel)) == NULL)
+		return NULL;
+	name = strfmt("%s/ch%ld", p, ch);
+	free(p);
+	if (name != NULL && !valid_record(name)) {
+		rail_fail("%s: %s: cannot name its record", sp->name, canon);
+		free(name);
+		return NULL;
+	}
+	return name;
+}
+
+/*
+ * Whether the block of source canon is the source of the record r that
+ * has its name: the same canonical path; or the same content (the store
+ * moved or was copied with its sources); or r's source is gone.  Standard
+ * input is its content.
  */
 static int
-choose_name(struct wctx *w, const char *proposed, const char *canon,
-    const rail_block *b, int mode, char **final, struct rec **old)
+same_source(const struct rec *r, const char *canon, const rail_block *b)
 {
-	rail_sha256 c;
-	char hex[65], *cand, *target;
-	static const int lens[] = { 0, 8, 16, 64 };
-	size_t i;
+	const char *rp = rail_block_get(r->meta, "source_path");
+	const char *rs = rail_block_get(r->meta, "source_sha256");
+	const char *bs = rail_block_get(b, "source_sha256");
+	char hex[65];
+	struct stat st;
+
+	if (*canon == '\0')
+		return rp == NULL || *rp == '\0';
+	if (rp == NULL)
+		return 0;
+	if (strcmp(canon, "-") == 0 || strcmp(rp, "-") == 0)
+		return strcmp(rp, canon) == 0 && rs != NULL && bs != NULL &&
+		    strcmp(rs, bs) == 0;
+	if (strcmp(rp, canon) == 0)
+		return 1;
+	if (bs == NULL && stat(canon, &st) == 0 && S_ISREG(st.st_mode) &&
+	    rail_sha256_file(canon, hex) == 0)
+		bs = hex;
+	rail_error_clear();
+	if (rs != NULL && bs != NULL && strcmp(rs, bs) == 0)
+		return 1;
+	return rp[0] == '/' && stat(rp, &st) < 0 && errno == ENOENT;
+}
+
+/*
+ * Claim name for the block of source canon: *linked tells whether the
+ * index has the name, *old gets its record when it is the same source's.
+ * A name that is another source's record, or that lies inside a record or
+ * contains one, is refused: names never depend on what the store holds.
+ */
+static int
+claim_name(struct wctx *w, const char *name, const char *canon,
+    const rail_block *b, struct rec **old, int *linked)
+{
+	struct rec *r;
+	char *target;
+	const char *rp;
+	hid_t rf;
 	int st;
 
-	*final = NULL;
 	*old = NULL;
-	rail_sha256_init(&c);
-	rail_sha256_update(&c, canon, strlen(canon));
-	rail_sha256_hex(&c, hex);
-	for (i = 0; i < sizeof lens / sizeof lens[0]; i++) {
-		cand = lens[i] ? suffixed(proposed, hex, lens[i]) :
-		    rail_strdup(proposed);
-		if (cand == NULL)
-			return -1;
-		if (strv_has(&w->pending, cand)) {
-			free(cand);
-			continue;
-		}
-		st = name_state(w->fid, w->sp.top, cand, &target);
-		if (st < 0) {
-			rail_error_prefix(w->sp.name);
-			free(cand);
-			return -1;
-		}
-		if (st == NAME_FREE) {
-			*final = cand;
-			return 0;
-		}
-		if (st == NAME_RECORD) {
-			struct rec *r;
-			hid_t rf = h5open(target, 0);
-
-			if (rf < 0) {
-				/* A record whose file is gone: take it. */
-				free(target);
-				*final = cand;
-				return 0;
-			}
-			r = read_rec(rf, cand);
-			H5Fclose(rf);
-			free(target);
-			if (r == NULL) {
-				rail_error_prefix(w->sp.name);
-				free(cand);
-				return -1;
-			}
-			if (same_owner(r, canon, b, &w->sp, mode)) {
-				*final = cand;
-				*old = r;
-				return 0;
-			}
-			rec_free(r);
-		}
-		free(cand);
+	*linked = 0;
+	if ((st = name_state(w->fid, w->sp.top, name, &target)) < 0) {
+		rail_error_prefix(w->sp.name);
+		return -1;
 	}
-	return rail_fail("%s: no free name for record %s", w->sp.name,
-	    proposed);
+	if (st == NAME_FREE)
+		return 0;
+	if (st == NAME_BLOCKED)
+		return rail_fail("%s: record %s would lie inside another "
+		    "record or contain one (a folder named like a record); "
+		    "not stored", w->sp.name, name);
+	*linked = 1;
+	if ((rf = h5open(target, 0)) < 0) {
+		free(target);		/* its file is gone: take the name */
+		return 0;
+	}
+	r = read_rec(rf, name);
+	H5Fclose(rf);
+	free(target);
+	if (r == NULL) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	if (!same_source(r, canon, b)) {
+		rp = rail_block_get(r->meta, "source_path");
+		rail_fail("%s: record %s is the record of another source (%s);"
+		    " not overwritten", w->sp.name, name,
+		    rp != NULL ? rp : "no source file");
+		rec_free(r);
+		return -1;
+	}
+	*old = r;
+	return 0;
 }
 
 static int
@@ -1793,20 +1920,39 @@ put(const char *store, const rail_block *b, int istable, char *name,
 	struct rec *r = NULL, *old = NULL;
 	rail_block *t;
 	char *canon = NULL, *final = NULL;
-	const char *proposed = rail_block_record(b);
-	int rc = -1, isnew;
+	const char *proposed = rail_block_record(b), *bst;
+	int rc = -1, linked;
 
 	if (!valid_record(proposed))
 		return rail_fail("%s: invalid record name '%s'", store,
 		    proposed);
 	if (begin_write(&w, store) < 0)
 		return -1;
-	if ((canon = canonical_source(b)) == NULL)
+	if ((canon = canonical_source(b)) == NULL ||
+	    (final = source_name(&w.sp, b, canon)) == NULL)
 		goto out;
-	if (choose_name(&w, proposed, canon, b, istable ? OWN_TABLE : OWN_PUT,
-	    &final, &old) < 0)
+	/*
+	 * A table whose stream names this store carries the name the store
+	 * gave its record (railwelch -o): keep it when that record is its
+	 * source's, even if the source's path reads otherwise from here.
+	 */
+	bst = rail_block_get(b, "store");
+	if (istable && *canon && strcmp(final, proposed) != 0 &&
+	    bst != NULL && strcmp(bst, w.sp.abs) == 0) {
+		if (claim_name(&w, proposed, canon, b, &old, &linked) == 0 &&
+		    old != NULL) {
+			free(final);
+			if ((final = rail_strdup(proposed)) == NULL)
+				goto out;
+		} else {
+			rail_error_clear();
+			rec_free(old);
+			old = NULL;
+		}
+	}
+	if (old == NULL &&
+	    claim_name(&w, final, canon, b, &old, &linked) < 0)
 		goto out;
-	isnew = old == NULL;
 	if (istable && old != NULL) {
 		r = old;
 		old = NULL;
@@ -1817,15 +1963,14 @@ put(const char *store, const rail_block *b, int istable, char *name,
 		rail_error_prefix(store);
 		goto out;
 	}
-	if (store_rec(&w, final, r, isnew) < 0 || index_commit(&w) < 0)
+	if (name != NULL && namesz > 0 && strlen(final) >= namesz) {
+		rail_fail("%s: record name %s too long", store, final);
 		goto out;
-	if (name != NULL && namesz > 0) {
-		if (strlen(final) >= namesz) {
-			rail_fail("%s: record name %s too long", store, final);
-			goto out;
-		}
-		strcpy(name, final);
 	}
+	if (store_rec(&w, final, r, !linked) < 0 || index_commit(&w) < 0)
+		goto out;
+	if (name != NULL && namesz > 0)
+		strcpy(name, final);
 	rc = 0;
 out:
 	rec_free(r);
@@ -1847,6 +1992,13 @@ int
 rail_store_put_table(const char *store, const rail_block *b)
 {
 	return put(store, b, 1, NULL, 0);
+}
+
+int
+rail_store_put_table_named(const char *store, const rail_block *b,
+    char *name, size_t namesz)
+{
+	return put(store, b, 1, name, namesz);
 }
 
 /* ------------------------------------------------------------- reading */
@@ -2050,25 +2202,35 @@ rail_store_tables(const char *store, const char *record, char ***names,
 
 /* -------------------------------------------------------- merge, pack */
 
-/* Metadata equal as sets of key = value, "created" aside. */
+/*
+ * Metadata equal as sets of key = value, "created" aside, and where the
+ * source was ("source", "source_path") too when where is 0.
+ */
 static int
-meta_equal(const rail_block *a, const rail_block *b)
+meta_equal(const rail_block *a, const rail_block *b, int where)
 {
 	size_t i, na = 0, nb = 0;
 
 	for (i = 0; i < rail_block_nmeta(a); i++) {
 		const char *k = rail_block_meta_key(a, i), *v;
 
-		if (strcmp(k, "created") == 0)
+		if (strcmp(k, "created") == 0 || (!where &&
+		    (strcmp(k, "source") == 0 ||
+		    strcmp(k, "source_path") == 0)))
 			continue;
 		na++;
 		v = rail_block_get(b, k);
 		if (v == NULL || strcmp(v, rail_block_meta_value(a, i)) != 0)
 			return 0;
 	}
-	for (i = 0; i < rail_block_nmeta(b); i++)
-		if (strcmp(rail_block_meta_key(b, i), "created") != 0)
+	for (i = 0; i < rail_block_nmeta(b); i++) {
+		const char *k = rail_block_meta_key(b, i);
+
+		if (strcmp(k, "created") != 0 && (where ||
+		    (strcmp(k, "source") != 0 &&
+		    strcmp(k, "source_path") != 0)))
 			nb++;
+	}
 	return na == nb;
 }
 
@@ -2077,7 +2239,7 @@ table_equal(const rail_block *a, const rail_block *b)
 {
 	size_t j, n = rail_block_nrows(a);
 
-	if (!meta_equal(a, b) || rail_block_ncols(a) != rail_block_ncols(b) ||
+	if (!meta_equal(a, b, 1) || rail_block_ncols(a) != rail_block_ncols(b) ||
 	    n != rail_block_nrows(b))
 		return 0;
 	for (j = 0; j < rail_block_ncols(a); j++) {
@@ -2093,7 +2255,11 @@ table_equal(const rail_block *a, const rail_block *b)
 	return 1;
 }
 
-/* NULL when equal, else why not. */
+/*
+ * NULL when equal, else why not.  With the same source_sha256, where the
+ * source lay does not matter: shards of one campaign processed on two
+ * machines, in the same layout under different folders, are equal.
+ */
 static const char *
 rec_differs(const struct rec *a, const struct rec *b)
 {
@@ -2104,7 +2270,7 @@ rec_differs(const struct rec *a, const struct rec *b)
 
 	if ((sa == NULL) != (sb == NULL) || (sa && strcmp(sa, sb) != 0))
 		return "different source_sha256 (the source file changed)";
-	if (!meta_equal(a->meta, b->meta) || a->ntab != b->ntab)
+	if (!meta_equal(a->meta, b->meta, sa == NULL) || a->ntab != b->ntab)
 		return "different content";
 	for (i = 0; i < a->ntab; i++) {
 		k = rec_find(b, rail_block_table(a->tab[i]));
@@ -2114,14 +2280,49 @@ rec_differs(const struct rec *a, const struct rec *b)
 	return NULL;
 }
 
+/* The source_sha256 of each record of the index (NULL-free: "" if none). */
+static int
+index_shas(struct wctx *w, struct strv *names, struct strv *shas)
+{
+	size_t i;
+
+	if (H5Lexists(w->fid, "/records", H5P_DEFAULT) <= 0)
+		return 0;
+	if (walk(w->fid, "/records", "", ST_INDEX, names) < 0) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	for (i = 0; i < names->n; i++) {
+		char *target = NULL, *sha = NULL;
+		hid_t rf;
+
+		if (name_state(w->fid, w->sp.top, names->v[i], &target) ==
+		    NAME_RECORD && (rf = h5open(target, 0)) >= 0) {
+			sha = attr_get(rf, "source_sha256");
+			H5Fclose(rf);
+		}
+		free(target);
+		rail_error_clear();
+		if (strv_add(shas, sha ? sha : "") < 0) {
+			free(sha);
+			return -1;
+		}
+		free(sha);
+	}
+	return 0;
+}
+
 int
 rail_store_merge(const char *out, const char *shard, size_t *added,
-    size_t *skipped)
+    size_t *skipped, void (*warn)(void *arg, const char *record,
+    const char *msg), void *arg)
 {
 	struct rctx c;
 	struct wctx w;
-	struct strv recs = { 0 }, dest = { 0 };
-	size_t i;
+	struct strv recs = { 0 }, onames = { 0 }, oshas = { 0 };
+	struct strv warns = { 0 }, wrecs = { 0 };
+	char *todo = NULL;
+	size_t i, j;
 	int rc = -1;
 
 	*added = *skipped = 0;
@@ -2136,67 +2337,101 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		end_read(&c);
 		return -1;
 	}
+	if (index_shas(&w, &onames, &oshas) < 0 ||
+	    (todo = rail_calloc(recs.n + 1, 1)) == NULL)
+		goto done;
 	/*
-	 * First decide every record, so that a conflict leaves OUT as it was;
-	 * the lock holds the decisions true until the end.
+	 * A record is its name.  First decide every record, so that a
+	 * conflict leaves OUT as it was; the lock holds the decisions true
+	 * until the end.  todo: 0 already there, 1 new, 2 relink (its file
+	 * is gone).
 	 */
 	for (i = 0; i < recs.n; i++) {
 		struct rec *r, *old = NULL;
-		const char *canon, *why;
-		char *final = NULL;
+		const char *why, *sha;
+		char *target = NULL, *msg;
+		hid_t rf;
+		int st;
 
 		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
 		if (r == NULL)
 			goto done;
-		canon = rail_block_get(r->meta, "source_path");
-		if (choose_name(&w, recs.v[i], canon ? canon : "", NULL,
-		    OWN_MERGE, &final, &old) < 0) {
+		st = name_state(w.fid, w.sp.top, recs.v[i], &target);
+		if (st < 0) {
+			rail_error_prefix(out);
 			rec_free(r);
 			goto done;
 		}
-		if (old != NULL && (why = rec_differs(r, old)) != NULL) {
-			rail_fail("%s: record %s conflicts with record %s of "
-			    "%s: %s; nothing merged", shard, recs.v[i], final,
-			    out, why);
+		if (st == NAME_BLOCKED) {
+			rail_fail("%s: record %s would lie inside a record of "
+			    "%s or contain one; nothing merged", shard,
+			    recs.v[i], out);
 			rec_free(r);
-			rec_free(old);
-			free(final);
 			goto done;
 		}
-		if (old == NULL) {
-			/* Reserve the name against the shard's next records. */
-			if (strv_add(&w.pending, final) < 0 ||
-			    strv_add(&w.pendtarget, "") < 0) {
-				rec_free(r);
-				free(final);
-				goto done;
+		todo[i] = 1;
+		if (st == NAME_RECORD) {
+			todo[i] = 2;
+			if ((rf = h5open(target, 0)) >= 0) {
+				old = read_rec(rf, recs.v[i]);
+				H5Fclose(rf);
+				if (old == NULL) {
+					rail_error_prefix(target);
+					free(target);
+					rec_free(r);
+					goto done;
+				}
 			}
 		}
-		if (strv_add(&dest, old ? "" : final) < 0) {
-			rec_free(r);
+		free(target);
+		if (old != NULL) {
+			why = rec_differs(r, old);
 			rec_free(old);
-			free(final);
+			if (why != NULL) {
+				rail_fail("%s: record %s conflicts with record "
+				    "%s of %s: %s; nothing merged", shard,
+				    recs.v[i], recs.v[i], out, why);
+				rec_free(r);
+				goto done;
+			}
+			todo[i] = 0;
+		}
+		sha = rail_block_get(r->meta, "source_sha256");
+		for (j = 0; todo[i] && sha != NULL && j < onames.n; j++) {
+			if (strcmp(oshas.v[j], sha) != 0 ||
+			    strcmp(onames.v[j], recs.v[i]) == 0)
+				continue;
+			msg = strfmt("same source_sha256 as record %s (the "
+			    "same recording stored under two paths)",
+			    onames.v[j]);
+			if (msg == NULL || strv_add(&warns, msg) < 0 ||
+			    strv_add(&wrecs, recs.v[i]) < 0) {
+				free(msg);
+				rec_free(r);
+				goto done;
+			}
+			free(msg);
+			break;
+		}
+		if (todo[i] && (strv_add(&onames, recs.v[i]) < 0 ||
+		    strv_add(&oshas, sha ? sha : "") < 0)) {
+			rec_free(r);
 			goto done;
 		}
 		rec_free(r);
-		rec_free(old);
-		free(final);
 	}
-	strv_free(&w.pending);
-	strv_free(&w.pendtarget);
 	for (i = 0; i < recs.n; i++) {
 		struct rec *r;
 
-		if (dest.v[i][0] == '\0') {
+		if (!todo[i]) {
 			(*skipped)++;
 			continue;
 		}
 		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
 		if (r == NULL)
 			goto done;
-		/* The record keeps its creation time; only its name moves. */
-		if (rail_block_set_record(r->meta, dest.v[i]) < 0 ||
-		    store_rec(&w, dest.v[i], r, 1) < 0) {
+		/* The record keeps its name and its creation time. */
+		if (store_rec(&w, recs.v[i], r, todo[i] == 1) < 0) {
 			rec_free(r);
 			goto done;
 		}
@@ -2205,12 +2440,18 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 	}
 	if (index_commit(&w) < 0)
 		goto done;
+	for (i = 0; warn != NULL && i < warns.n; i++)
+		warn(arg, wrecs.v[i], warns.v[i]);
 	rc = 0;
 done:
 	if (rc < 0)
-		*added = 0;
+		*added = *skipped = 0;
+	free(todo);
 	strv_free(&recs);
-	strv_free(&dest);
+	strv_free(&onames);
+	strv_free(&oshas);
+	strv_free(&warns);
+	strv_free(&wrecs);
 	end_write(&w);
 	end_read(&c);
 	return rc;

@@ -12,17 +12,19 @@
 
 /*
  * Store a psd block as a record: a new record, or the replacement of the
- * record of the same source (its derived tables go with it).  The proposed
- * name is rail_block_record(psd); a different source that already owns that
- * name makes the store choose another, deterministic one.  The final name is
- * written to name (namesz bytes).  The store is created when absent; a file
- * that is not a railtools store is refused and left untouched.
+ * record of the same source (its derived tables go with it).  The name is
+ * a function of the source alone, given the store's folder (rail-store(5),
+ * Names); a name that another source's record holds is refused.  The final
+ * name is written to name (namesz bytes).  The store is created when
+ * absent; a file that is not a railtools store is refused and left
+ * untouched.
  */
 int rail_store_put_record(const char *store, const rail_block *psd,
     char *name, size_t namesz);
-/* Store a derived table (peaks, matches, summary) under its record,
- * replacing a table of the same name; the record is created from the
- * block's metadata when absent. */
+/* Store a derived table (peaks, matches, summary) under its record (named
+ * as above; a block without a source keeps its name), replacing a table of
+ * the same name; the record is created from the block's metadata when
+ * absent. */
 int rail_store_put_table(const char *store, const rail_block *b);
 /* Names of the records, sorted; free each and the array. */
 int rail_store_records(const char *store, char ***names, size_t *n);
@@ -37,16 +39,21 @@ rail_block *rail_store_get(const char *store, const char *record,
  */
 int rail_store_tables(const char *store, const char *record, char ***names,
     size_t *n);
+/* rail_store_put_table, and the final name of the record in name. */
+int rail_store_put_table_named(const char *store, const rail_block *b,
+    char *name, size_t namesz);
 /*
  * Merge every record of the store shard into the store out (created when
- * absent): a record already there with the same content is skipped, so a
- * merge can be repeated; the same name with the same source but another
- * source_sha256 or content is a conflict, refused with nothing merged; a
- * record of another source gets a suffixed name as rail_store_put_record
- * would give it.
+ * absent).  A record is its name: one that out has with the same content
+ * (and source_sha256) is skipped, so a merge can be repeated; the same
+ * name with another source_sha256 or content, or a name inside another
+ * record, is a conflict, refused with nothing merged.  A record added
+ * with the source_sha256 of another record under another name is merged,
+ * and warn(arg, record, message) says so (warn may be NULL).
  */
 int rail_store_merge(const char *out, const char *shard, size_t *added,
-    size_t *skipped);
+    size_t *skipped, void (*warn)(void *arg, const char *record,
+    const char *msg), void *arg);
 /* Copy a store into one new self-contained file out (read-only store). */
 int rail_store_pack(const char *store, const char *out);
 /*

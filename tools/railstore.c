@@ -206,8 +206,12 @@ cmd_put(int argc, char **argv)
 				    sizeof name);
 				if (rc == 0)
 					rc = rail_block_set_record(b, name);
-			} else
-				rc = rail_store_put_table(store, b);
+			} else {
+				rc = rail_store_put_table_named(store, b,
+				    name, sizeof name);
+				if (rc == 0)
+					rc = rail_block_set_record(b, name);
+			}
 			if (rc == 0)
 				rc = rail_block_set(b, "store", abs);
 			/* Store messages begin with the store's name. */
@@ -253,6 +257,12 @@ output_opt(int *argc, char ***argv, const char *cmd)
 	return out;
 }
 
+static void
+merge_warn(void *arg, const char *record, const char *msg)
+{
+	cli_warn((const char *)arg, "record %s: warning: %s", record, msg);
+}
+
 static int
 cmd_merge(int argc, char **argv)
 {
@@ -263,7 +273,8 @@ cmd_merge(int argc, char **argv)
 	if (argc < 1)
 		cli_usage_error("merge: at least one SHARD expected");
 	for (i = 0; i < argc; i++) {
-		if (rail_store_merge(out, argv[i], &added, &skipped) < 0) {
+		if (rail_store_merge(out, argv[i], &added, &skipped,
+		    merge_warn, argv[i]) < 0) {
 			cli_warn(NULL, "%s", rail_error());
 			status = CLI_EXIT_DATA;
 			continue;

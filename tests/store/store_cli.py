@@ -1,9 +1,13 @@
 """The store through the tools: railwelch -o | railpeaks | railmatch leaves
 PSDs, peaks and matches in the store, the stored PSD is the streamed one bit
-for bit, re-runs replace, same stems in two folders are two records, and
-three pipelines at once lose nothing."""
+for bit, re-runs replace, same stems in two folders are two records, names
+are the same whatever the order and the store, merges of shards count the
+right records, and three pipelines at once lose nothing."""
 
+import hashlib
 import os
+import re
+import shutil
 import subprocess
 import tempfile
 
@@ -35,12 +39,12 @@ t.ok(p.returncode == 0, "railwelch -o | railpeaks | railmatch",
 welch = parse_stream(open("w.txt").read())
 with h5py.File("s.h5", "r") as f:
     got = records(f)
-    t.ok(len(got) == 3 and "run01/ch1" in got and "run02/ch1" in got,
-         "one record per source channel", got)
+    t.ok(got == ["other/run01/ch1", "runs/run01/ch1", "runs/run02/ch1"],
+         "one record per source channel, named by its path", got)
     t.ok(all(list(f["records/" + n]) == ["psd", "peaks", "matches"]
              for n in got), "each with psd, peaks and matches")
-    t.ok([b.record for b in welch] == ["run01/ch1", "run02/ch1", got[0]]
-         and got[0].startswith("run01-"),
+    t.ok([b.record for b in welch] ==
+         ["runs/run01/ch1", "runs/run02/ch1", "other/run01/ch1"],
          "railwelch streams the store's names", [b.record for b in welch])
     ok = True
     for b in welch:
@@ -48,9 +52,9 @@ with h5py.File("s.h5", "r") as f:
         for c in b.columns:
             ok = ok and same_bits(g[c][()], b.col(c))
     t.ok(ok, "stored PSDs equal the streamed ones bit for bit")
-    t.ok(f["records/run02/ch1"].attrs["speed_mps"] == 60 / 3.6,
+    t.ok(f["records/runs/run02/ch1"].attrs["speed_mps"] == 60 / 3.6,
          "speed from --meta stored as speed_mps")
-    pk = f["records/run02/ch1/peaks"]
+    pk = f["records/runs/run02/ch1/peaks"]
     t.ok(abs(pk["freq_hz"][()] - 610).min() < 5, "peaks stored (610 Hz tone)")
 
 # Again: replaced, not added.
@@ -63,7 +67,7 @@ with h5py.File("s.h5", "r") as f:
 p = subprocess.run("%s -o t.h5 runs/run03.wav | %s --no-store > /dev/null" %
                    (W, P), shell=True, stderr=subprocess.PIPE)
 with h5py.File("t.h5", "r") as f:
-    t.ok(p.returncode == 0 and list(f["records/run03/ch1"]) == ["psd"],
+    t.ok(p.returncode == 0 and list(f["records/runs/run03/ch1"]) == ["psd"],
          "railpeaks --no-store does not store")
 
 # Three pipelines into one store at once.
@@ -79,6 +83,84 @@ with h5py.File("par.h5", "r") as f:
          "three concurrent pipelines: six records", errs.decode())
     t.ok(all(list(f["records/" + n]) == ["psd", "peaks", "matches"]
              for n in got), "no lost update: every record has all tables")
+
+# Names do not depend on the order nor on what the store holds (review).
+os.makedirs("a")
+os.makedirs("b")
+run(["railsynth", "-d", "2", "-s", "7", "--full-scale", "1", "--tone",
+     "600:0.1", "a/run.wav"], expect=0)
+run(["railsynth", "-d", "2", "-s", "8", "--full-scale", "1", "--tone",
+     "700:0.1", "b/run.wav"], expect=0)
+
+
+def names(args):
+    p = run(["railwelch", "-q"] + args, expect=0)
+    return [b.record for b in parse_stream(p.stdout.decode())]
+
+
+n1 = names(["-o", "o1.h5", "a/run.wav", "b/run.wav"])
+n2 = names(["-o", "o2.h5", "b/run.wav"])
+n3 = names(["-o", "st3.h5", "a/run.wav", "b/run.wav"])
+n4 = names(["-o", "st4.h5", "b/run.wav", "a/run.wav"])
+t.ok(n1 == ["a/run/ch1", "b/run/ch1"] and n2 == ["b/run/ch1"] and
+     n3 == n1 and n4 == ["b/run/ch1", "a/run/ch1"],
+     "same source, same name in every store and order", [n1, n2, n3, n4])
+p = run(["railstore", "merge", "-o", "merged.h5", "st3.h5", "st4.h5"])
+err = p.stderr.decode()
+with h5py.File("merged.h5", "r") as f:
+    got = records(f)
+    shas = [f["records/" + n].attrs["source_sha256"] for n in got]
+t.ok(p.returncode == 0 and got == ["a/run/ch1", "b/run/ch1"] and
+     len(set(shas)) == 2, "merge of the two orders: exactly two records",
+     [got, err])
+t.ok(err == "railstore: st3.h5: 2 records added, 0 already there\n"
+     "railstore: st4.h5: 0 records added, 2 already there\n",
+     "merge counts: 2 added, then 2 already there", err)
+# The same recording under another path: merged, with a warning.
+os.makedirs("c")
+shutil.copy("a/run.wav", "c/run.wav")
+names(["-o", "st5.h5", "c/run.wav"])
+p = run(["railstore", "merge", "-o", "merged.h5", "st5.h5"])
+err = p.stderr.decode()
+with h5py.File("merged.h5", "r") as f:
+    got = records(f)
+t.ok(p.returncode == 0 and len(got) == 3 and re.search(
+     r"^railstore: st5\.h5: record c/run/ch1: warning: same source_sha256 as "
+     r"record a/run/ch1 \(.*\)$", err, re.M) is not None and
+     "1 records added, 0 already there" in err,
+     "same sha256 under two names: a warning, not an error", err)
+# Same name, other content: a conflict, nothing merged.
+names(["-o", "st6.h5", "--nperseg", "512", "a/run.wav"])
+p = run(["railstore", "merge", "-o", "merged.h5", "st6.h5"])
+err = p.stderr.decode()
+t.ok(p.returncode == 1 and re.match(r"^railstore: st6\.h5: record a/run/ch1 "
+     r"conflicts with .*nothing merged", err) is not None,
+     "same name, other content: conflict", err)
+
+# A source outside the store's folder: its absolute path, never "..".
+os.makedirs("out")
+n = names(["-o", "out/s.h5", "runs/run01.wav"])
+absname = os.path.realpath("runs/run01.wav")[1:-len(".wav")] + "/ch1"
+t.ok(n == [absname] and ".." not in n[0], "-o out/s.h5 runs/run01.wav: "
+     "the absolute form", n)
+n = names(["-o", "runs/r.h5", "runs/run01.wav"])
+t.ok(n == ["run01/ch1"], "a source in the store's folder: its stem", n)
+n = names(["-o", "runs/r.h5", os.path.abspath("runs") + "/../runs/run01.wav"])
+with h5py.File("runs/r.h5", "r") as f:
+    got = records(f)
+t.ok(n == ["run01/ch1"] and got == ["run01/ch1"],
+     "the same file by another path: the same record", [n, got])
+
+# Standard input: stdin-<first 8 hex of the content's sha256>.
+data = open("a/run.wav", "rb").read()
+p = run(["railwelch", "-q", "-o", "in.h5", "-"], input=data, expect=0)
+b = parse_stream(p.stdout.decode())[0]
+h = hashlib.sha256(data).hexdigest()
+t.ok(b.record == "stdin-%s/ch1" % h[:8] and b.meta["source_sha256"] == h,
+     "stdin named by its content", b.record)
+p = run(["railwelch", "-q", "-o", "in.h5", "-"], input=data, expect=0)
+with h5py.File("in.h5", "r") as f:
+    t.ok(records(f) == [b.record], "stdin again: replaced", records(f))
 
 # The store is refused when it is not one, and railwelch says so.
 open("notes.txt", "w").write("hello\n")

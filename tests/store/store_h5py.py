@@ -34,10 +34,8 @@ p = run(["railstore", "put", "s.h5"], input=stream)
 t.ok(p.returncode == 0, "railstore put", p.stderr.decode())
 out = parse_stream(p.stdout)
 names = [b.record for b in out]
-canon_b = os.path.realpath("b/run01.wav")
-suffix = hashlib.sha256(canon_b.encode()).hexdigest()[:8]
-t.ok(names[:3] == ["run01/ch1", "run01-%s/ch1" % suffix, "run02/ch1"],
-     "names: free, suffixed by the path's SHA-256, free", names)
+t.ok(names == ["a/run01/ch1", "b/run01/ch1"] + ["runs/run02/ch1"] * 3,
+     "names: the path from the store's folder, for tables too", names)
 t.ok(all(b.meta.get("store") == os.path.join(os.path.realpath(tmp), "s.h5")
          for b in out), "the stream names the store by its absolute path")
 
@@ -73,7 +71,7 @@ for o in all_objects(f):
                 bad.append(o.name + "@" + k)
 t.ok(not bad, "every string attribute is scalar variable-length UTF-8", bad)
 
-r = f["records/run02/ch1"]
+r = f["records/runs/run02/ch1"]
 want = hashlib.sha256(b"three").hexdigest()
 t.ok(r.attrs["source"] == "runs/run02.wav", "record source as given")
 t.ok(r.attrs["source_sha256"] == want, "source_sha256 of the file")
@@ -130,9 +128,9 @@ f.close()
 os.chdir(tmp)
 
 # Export gives the blocks back, and railpeaks reads them.
-p = run(["railstore", "export", "s.h5", "run02/ch1", "psd"], expect=0)
+p = run(["railstore", "export", "s.h5", "runs/run02/ch1", "psd"], expect=0)
 e = parse_stream(p.stdout)
-t.ok(len(e) == 1 and e[0].table == "psd" and e[0].record == "run02/ch1",
+t.ok(len(e) == 1 and e[0].table == "psd" and e[0].record == "runs/run02/ch1",
      "export one table")
 src = parse_stream(psd_block("run02/ch1", "runs/run02.wav", 3))[0]
 t.ok(same_bits(e[0].array(), src.array()), "export bit for bit")
@@ -142,7 +140,7 @@ diff = [k for k, v in src.meta.items() if k not in ("table", "record")
         and not (e[0].meta.get(k) == str(v) or
                  (k in e[0].meta and float(e[0].meta[k]) == float(v)))]
 t.ok(not diff, "export keeps every metadata value", diff)
-p = run(["railstore", "export", "s.h5", "run02/ch1"], expect=0)
+p = run(["railstore", "export", "s.h5", "runs/run02/ch1"], expect=0)
 t.ok([b.table for b in parse_stream(p.stdout)] == ["psd", "peaks", "matches"],
      "export of a record: all its tables in order")
 p = run(["railstore", "export", "-a", "s.h5", "psd"], expect=0)
@@ -150,7 +148,7 @@ t.ok(len(parse_stream(p.stdout)) == 3, "export -a psd: every record")
 if os.path.exists(tool("railpeaks")):
     a = run(["railpeaks", "--no-store"], input=psd_block(
         "run02/ch1", "runs/run02.wav", 3), expect=0)
-    b = subprocess.run("%s export s.h5 run02/ch1 psd | %s --no-store" % (
+    b = subprocess.run("%s export s.h5 runs/run02/ch1 psd | %s --no-store" % (
         tool("railstore"), tool("railpeaks")), shell=True,
         stdout=subprocess.PIPE)
     pa, pb = parse_stream(a.stdout)[0], parse_stream(b.stdout)[0]
@@ -160,7 +158,7 @@ if os.path.exists(tool("railpeaks")):
 # ls
 p = run(["railstore", "ls", "s.h5"], expect=0)
 lines = p.stdout.decode().splitlines()
-t.ok(lines[-1] == "run02/ch1\truns/run02.wav\t1\tpsd,peaks,matches",
+t.ok(lines[-1] == "runs/run02/ch1\truns/run02.wav\t1\tpsd,peaks,matches",
      "ls: name, source, channel, tables", lines)
 
 # A re-run replaces the record and drops its derived tables.
@@ -168,7 +166,7 @@ p = run(["railstore", "put", "s.h5"], input=psd_block(
     "run02/ch1", "runs/run02.wav", 30), expect=0)
 with h5py.File("s.h5", "r") as f:
     t.ok(len(records(f)) == 3, "re-run: still three records")
-    g = f["records/run02/ch1"]
+    g = f["records/runs/run02/ch1"]
     t.ok(list(g) == ["psd"], "re-run: peaks and matches gone")
     t.ok(same_bits(g["psd/psd"][()], psd_data(30)[:, 1]), "re-run: new data")
 
@@ -273,7 +271,7 @@ with h5py.File("packed.h5", "r") as h:
         h.get(n, getlink=True), h5py.ExternalLink) else None)
     t.ok(not ext and records(h) == sorted(names[:3]),
          "packed: no external links, every record", ext)
-    t.ok(same_bits(h["records/run02/ch1/psd/psd"][()], psd_data(30)[:, 1]),
+    t.ok(same_bits(h["records/runs/run02/ch1/psd/psd"][()], psd_data(30)[:, 1]),
          "packed data bit for bit, without the record files")
     t.ok(h.attrs["layout"] == "packed", "packed layout attribute")
 os.rename("s.h5.d.away", "s.h5.d")

@@ -221,32 +221,64 @@ slurp(const char *p, size_t *n)
 	return buf;
 }
 
+static void
+warn_count(void *arg, const char *rec, const char *msg)
+{
+	(void)rec;
+	if (strstr(msg, "same source_sha256") != NULL)
+		(*(int *)arg)++;
+}
+
+/* put_record of a fresh block for source, or -1; the name in name. */
+static int
+put_src(const char *store, const char *source, const char *sha, char *name,
+    size_t namesz)
+{
+	rail_block *b = make_psd("x/ch1", source, 9, 1.0);
+	int rc;
+
+	if (sha != NULL)
+		rail_block_set(b, "source_sha256", sha);
+	rc = rail_store_put_record(store, b, name, namesz);
+	rail_block_free(b);
+	return rc;
+}
+
 int
 main(void)
 {
-	char name[256], name2[256], real[PATH_MAX], hex[65], want[256];
+	char name[256], name2[256], real[PATH_MAX], hex[65], want[PATH_MAX + 16];
 	char *st, *before, *after, **names;
 	rail_block *psd, *got, *pk;
 	size_t n1, n2, added, skipped;
 	const char *bad = "";
-	int nbad;
-	rail_sha256 c;
+	int nbad, nwarn;
 	struct stat sb;
 
 	if (mkdtemp(tmpdir) == NULL)
 		return 1;
 	mkdir(path("a"), 0777);
 	mkdir(path("b"), 0777);
+	mkdir(path("c"), 0777);
+	mkdir(path("sub"), 0777);
+	mkdir(path("a/run07"), 0777);
 	touch(path("a/run07.wav"), "first recording");
 	touch(path("b/run07.wav"), "second recording");
+	touch(path("c/run07.wav"), "first recording");	/* a copy of a's */
+	touch(path("a/run07.flac"), "third recording");
+	touch(path("a/run07/ch1.wav"), "fourth recording");
+	touch(path("a/ch3.wav"), "fifth recording");
+	touch(path("a/50%.x.wav"), "sixth recording");
 	st = strdup(path("s.h5"));
 
 	/* A record goes in and comes back bit for bit. */
 	psd = make_psd("run07/ch1", path("a/run07.wav"), 1025, 3.0);
 	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0,
 	    "put_record into a new store (%s)", rail_error());
-	CHECK(strcmp(name, "run07/ch1") == 0, "free name kept: %s", name);
-	got = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(strcmp(name, "a/run07/ch1") == 0,
+	    "name: path from the store's folder, no extension, channel: %s",
+	    name);
+	got = rail_store_get(st, "a/run07/ch1", "psd");
 	CHECK(got != NULL, "get psd (%s)", rail_error());
 	if (got != NULL) {
 		CHECK(same_bits(psd, got), "psd columns, units, bits equal");
@@ -263,57 +295,141 @@ main(void)
 		CHECK(strcmp(rail_block_get(got, "source_sha256"), hex) == 0,
 		    "source_sha256 is the file's");
 		CHECK(strcmp(rail_block_table(got), "psd") == 0 &&
-		    strcmp(rail_block_record(got), "run07/ch1") == 0,
+		    strcmp(rail_block_record(got), "a/run07/ch1") == 0,
 		    "table and record of the export");
 	}
 	rail_block_free(got);
 
-	/* A derived table joins the record; a re-run of psd drops it. */
+	/* A derived table joins the record (named by its source, not by the
+	 * name in its stream); a re-run of psd drops it. */
 	pk = make_peaks("run07/ch1", path("a/run07.wav"), 3);
 	CHECK(rail_store_put_table(st, pk) == 0, "put_table peaks (%s)",
 	    rail_error());
-	got = rail_store_get(st, "run07/ch1", "peaks");
+	got = rail_store_get(st, "a/run07/ch1", "peaks");
 	CHECK(got != NULL && same_bits(pk, got), "peaks back bit for bit");
 	CHECK(got != NULL && meta_kept(pk, got, &bad), "peaks metadata (%s)",
 	    bad);
 	rail_block_free(got);
-	CHECK(has_table(st, "run07/ch1", "psd") == 1, "psd kept by put_table");
+	CHECK(nrecords(st) == 1, "the table went to its source's record");
+	CHECK(has_table(st, "a/run07/ch1", "psd") == 1,
+	    "psd kept by put_table");
 	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
-	    strcmp(name, "run07/ch1") == 0, "same source: same name");
+	    strcmp(name, "a/run07/ch1") == 0, "same source: same name");
 	CHECK(nrecords(st) == 1, "re-run replaces: one record");
-	CHECK(has_table(st, "run07/ch1", "peaks") == 0,
+	CHECK(has_table(st, "a/run07/ch1", "peaks") == 0,
 	    "re-run drops the old derived tables");
 	rail_block_free(pk);
 
-	/* Same stem from another folder: a second, deterministic name. */
+	/* Same file name in another folder: another record, by construction;
+	 * names do not depend on the order nor on the store's contents. */
 	rail_block_free(psd);
 	psd = make_psd("run07/ch1", path("b/run07.wav"), 1025, 5.0);
-	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0,
-	    "put second source (%s)", rail_error());
-	realpath(path("b/run07.wav"), real);
-	rail_sha256_init(&c);
-	rail_sha256_update(&c, real, strlen(real));
-	rail_sha256_hex(&c, hex);
-	snprintf(want, sizeof want, "run07-%.8s/ch1", hex);
-	CHECK(strcmp(name, want) == 0, "suffix from the path's hash: %s", name);
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
+	    strcmp(name, "b/run07/ch1") == 0, "second source: %s (%s)", name,
+	    rail_error());
 	CHECK(nrecords(st) == 2, "two records");
 	CHECK(rail_store_put_record(st, psd, name2, sizeof name2) == 0 &&
 	    strcmp(name, name2) == 0 && nrecords(st) == 2,
-	    "second source again: same suffixed name, replaced");
-	got = rail_store_get(st, "run07/ch1", "psd");
+	    "second source again: same name, replaced");
+	got = rail_store_get(st, "a/run07/ch1", "psd");
 	CHECK(got != NULL && rail_block_value(got, 0, 1) == 3.0,
 	    "first source's record untouched");
 	rail_block_free(got);
+	CHECK(rail_store_put_record(path("s2.h5"), psd, name2, sizeof name2)
+	    == 0 && strcmp(name2, "b/run07/ch1") == 0,
+	    "b first into another store: the same name %s", name2);
+	CHECK(put_src(path("s2.h5"), path("a/run07.wav"), NULL, name2,
+	    sizeof name2) == 0 && strcmp(name2, "a/run07/ch1") == 0,
+	    "then a: the same name %s", name2);
+	CHECK(put_src(path("s3.h5"), path("b/../a/./run07.wav"), NULL, name2,
+	    sizeof name2) == 0 && strcmp(name2, "a/run07/ch1") == 0,
+	    "the canonical path decides: %s", name2);
+
+	/* Two sources whose names would be the same: refused, not mixed. */
+	CHECK(put_src(st, path("a/run07.flac"), NULL, name2, sizeof name2) < 0
+	    && strstr(rail_error(), "another source") != NULL &&
+	    strstr(rail_error(), "a/run07/ch1") != NULL,
+	    "another extension, same name: refused: %s", rail_error());
+	got = rail_store_get(st, "a/run07/ch1", "psd");
+	CHECK(got != NULL && rail_block_value(got, 0, 1) == 3.0,
+	    "and the record is untouched");
+	rail_block_free(got);
+	/* A folder or file named like a channel group is escaped, so that no
+	 * name begins with another record's. */
+	CHECK(put_src(st, path("a/run07/ch1.wav"), NULL, name2, sizeof name2)
+	    == 0 && strcmp(name2, "a/run07/%63h1/ch1") == 0,
+	    "a/run07/ch1.wav: %s (%s)", name2, rail_error());
+	CHECK(put_src(st, path("a/ch3.wav"), NULL, name2, sizeof name2) == 0
+	    && strcmp(name2, "a/%63h3/ch1") == 0, "a/ch3.wav: %s", name2);
+	CHECK(put_src(st, path("a/50%.x.wav"), NULL, name2, sizeof name2) == 0
+	    && strcmp(name2, "a/50%25.x/ch1") == 0, "a/50%%.x.wav: %s", name2);
+	CHECK(stat(path("s.h5.d/a/50%2525.x/ch1.h5"), &sb) == 0,
+	    "its file name escaped again");
+	nbad = 0;
+	CHECK(rail_store_check(st, report_count, &nbad) == 0 && nbad == 0,
+	    "the store is sound");
+	CHECK(nrecords(st) == 5, "five records");
+	/* A block without a source keeps its name; inside a record: refused. */
+	pk = make_peaks("a/run07", "", 1);
+	rail_block_set(pk, "source", "");
+	CHECK(rail_store_put_table(st, pk) < 0 &&
+	    strstr(rail_error(), "inside") != NULL,
+	    "a name holding records refused: %s", rail_error());
+	rail_block_set_record(pk, "campaign");
+	CHECK(rail_store_put_table(st, pk) == 0 &&
+	    has_table(st, "campaign", "peaks") == 1,
+	    "a sourceless block keeps its name (%s)", rail_error());
+	rail_block_free(pk);
+
+	/* A source outside the store's folder: its absolute path. */
+	realpath(path("a"), real);
+	snprintf(want, sizeof want, "%s/run07/ch1", real + 1);
+	CHECK(put_src(path("sub/t.h5"), path("a/run07.wav"), NULL, name2,
+	    sizeof name2) == 0 && strcmp(name2, want) == 0 &&
+	    strstr(name2, "..") == NULL, "outside the store's folder: %s",
+	    name2);
+	CHECK(put_src(path("sub/t.h5"), path("a/run07.wav"), NULL, name,
+	    sizeof name) == 0 && strcmp(name, name2) == 0 &&
+	    nrecords(path("sub/t.h5")) == 1, "and again: replaced");
+
+	/* A store moved with its recordings: the same names, replaced. */
+	mkdir(path("m"), 0777);
+	touch(path("m/x.wav"), "moved recording");
+	CHECK(put_src(path("m/s.h5"), path("m/x.wav"), NULL, name2,
+	    sizeof name2) == 0 && strcmp(name2, "x/ch1") == 0,
+	    "a source in the store's folder: %s", name2);
+	rename(path("m"), path("m2"));
+	touch(path("m2/x.wav"), "moved recording, changed");
+	CHECK(put_src(path("m2/s.h5"), path("m2/x.wav"), NULL, name2,
+	    sizeof name2) == 0 && strcmp(name2, "x/ch1") == 0 &&
+	    nrecords(path("m2/s.h5")) == 1, "after the move: replaced (%s)",
+	    rail_error());
+
+	/* Standard input: named by its content. */
+	CHECK(put_src(st, "-", NULL, name2, sizeof name2) < 0 &&
+	    strstr(rail_error(), "source_sha256") != NULL,
+	    "stdin without a hash refused: %s", rail_error());
+	CHECK(put_src(st, "-", "0123456789abcdef0123456789abcdef0123456789abc"
+	    "def0123456789abcdef", name2, sizeof name2) == 0 &&
+	    strcmp(name2, "stdin-01234567/ch1") == 0, "stdin: %s (%s)", name2,
+	    rail_error());
+	CHECK(put_src(st, "-", "0123456789abcdef0123456789abcdef0123456789abc"
+	    "def0123456789abcdef", name2, sizeof name2) == 0 &&
+	    nrecords(st) == 7, "the same content again: replaced");
+	CHECK(put_src(st, "-", "fedcba9876543210fedcba9876543210fedcba9876543"
+	    "210fedcba9876543210", name2, sizeof name2) == 0 &&
+	    strcmp(name2, "stdin-fedcba98/ch1") == 0 && nrecords(st) == 8,
+	    "other content: another record, %s", name2);
 
 	/* A table whose record is absent creates it from its metadata. */
 	pk = make_peaks("lone/ch2", path("a/lone.wav"), 0);
 	rail_block_set(pk, "channel", "2");
 	CHECK(rail_store_put_table(st, pk) == 0, "put_table on a new record");
-	got = rail_store_get(st, "lone/ch2", NULL);
+	got = rail_store_get(st, "a/lone/ch2", NULL);
 	CHECK(got != NULL && strcmp(rail_block_get(got, "channel"), "2") == 0,
 	    "record made from the table's metadata");
 	rail_block_free(got);
-	got = rail_store_get(st, "lone/ch2", "peaks");
+	got = rail_store_get(st, "a/lone/ch2", "peaks");
 	CHECK(got != NULL && rail_block_nrows(got) == 0 &&
 	    rail_block_ncols(got) == 3, "a table with no rows round trips");
 	rail_block_free(got);
@@ -330,15 +446,9 @@ main(void)
 	CHECK(rail_store_get(st, "nope/ch1", "psd") == NULL &&
 	    strstr(rail_error(), "nope/ch1") != NULL, "missing record: %s",
 	    rail_error());
-	CHECK(rail_store_get(st, "run07/ch1", "matches") == NULL &&
+	CHECK(rail_store_get(st, "a/run07/ch1", "matches") == NULL &&
 	    strstr(rail_error(), "matches") != NULL, "missing table: %s",
 	    rail_error());
-	/* A record name that is a prefix of another is not silently mixed. */
-	rail_block_set_record(psd, "run07");
-	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
-	    strcmp(name, "run07") != 0, "prefix of a record gets its own "
-	    "name: %s", name);
-	rail_block_set_record(psd, "run07/ch1");
 
 	/* Not a store: refused and left byte for byte. */
 	touch(path("notes.h5"), "not hdf5 at all\n");
@@ -377,13 +487,17 @@ main(void)
 	    "reading an absent store: %s", rail_error());
 
 	/* Merge: shards combine, a repeat adds nothing, conflicts refused. */
-	CHECK(rail_store_merge(path("all.h5"), st, &added, &skipped) == 0 &&
-	    added == 4 && skipped == 0, "merge into a new store (%s) %zu %zu",
-	    rail_error(), added, skipped);
-	CHECK(rail_store_merge(path("all.h5"), st, &added, &skipped) == 0 &&
-	    added == 0 && skipped == 4, "merge again: idempotent");
-	got = rail_store_get(path("all.h5"), "run07/ch1", "psd");
-	pk = rail_store_get(st, "run07/ch1", "psd");
+	n1 = nrecords(st);
+	CHECK(n1 == 9, "nine records in the store");
+	CHECK(rail_store_merge(path("all.h5"), st, &added, &skipped, NULL,
+	    NULL) == 0 && added == n1 && skipped == 0,
+	    "merge into a new store (%s) %zu %zu", rail_error(), added,
+	    skipped);
+	CHECK(rail_store_merge(path("all.h5"), st, &added, &skipped, NULL,
+	    NULL) == 0 && added == 0 && skipped == n1,
+	    "merge again: idempotent");
+	got = rail_store_get(path("all.h5"), "a/run07/ch1", "psd");
+	pk = rail_store_get(st, "a/run07/ch1", "psd");
 	CHECK(got != NULL && pk != NULL && same_bits(pk, got) &&
 	    meta_kept(pk, got, &bad), "merged record equal to the shard's");
 	rail_block_free(got);
@@ -392,16 +506,52 @@ main(void)
 	CHECK(rail_store_put_record(path("shard2.h5"), psd, name, sizeof name)
 	    == 0, "a shard with other parameters");
 	CHECK(rail_store_merge(path("all.h5"), path("shard2.h5"), &added,
-	    &skipped) < 0 && strstr(rail_error(), "conflict") != NULL,
+	    &skipped, NULL, NULL) < 0 &&
+	    strstr(rail_error(), "conflict") != NULL &&
+	    strstr(rail_error(), "b/run07/ch1") != NULL,
 	    "conflicting record refused: %s", rail_error());
-	CHECK(nrecords(path("all.h5")) == 4, "refused merge changed nothing");
+	CHECK(nrecords(path("all.h5")) == n1, "refused merge changed nothing");
+	rail_block_set(psd, "nperseg", "2048");
+	/* Two shards that stored a and b in opposite orders: two records. */
+	CHECK(put_src(path("o3.h5"), path("a/run07.wav"), NULL, name,
+	    sizeof name) == 0 && put_src(path("o3.h5"), path("b/run07.wav"),
+	    NULL, name, sizeof name) == 0 && put_src(path("o4.h5"),
+	    path("b/run07.wav"), NULL, name, sizeof name) == 0 &&
+	    put_src(path("o4.h5"), path("a/run07.wav"), NULL, name,
+	    sizeof name) == 0, "two shards, two orders");
+	nwarn = 0;
+	CHECK(rail_store_merge(path("m.h5"), path("o3.h5"), &added, &skipped,
+	    warn_count, &nwarn) == 0 && added == 2 && skipped == 0,
+	    "first shard: 2 added (%zu %zu)", added, skipped);
+	CHECK(rail_store_merge(path("m.h5"), path("o4.h5"), &added, &skipped,
+	    warn_count, &nwarn) == 0 && added == 0 && skipped == 2,
+	    "second shard: 2 already there (%zu %zu)", added, skipped);
+	CHECK(nrecords(path("m.h5")) == 2 && nwarn == 0,
+	    "exactly two records, no warning");
+	/* The same recording under two paths: merged, with a warning. */
+	CHECK(put_src(path("o5.h5"), path("c/run07.wav"), NULL, name,
+	    sizeof name) == 0 && strcmp(name, "c/run07/ch1") == 0,
+	    "a copy of a/run07.wav in c/");
+	CHECK(rail_store_merge(path("m.h5"), path("o5.h5"), &added, &skipped,
+	    warn_count, &nwarn) == 0 && added == 1 && nwarn == 1 &&
+	    nrecords(path("m.h5")) == 3, "merged, and one warning (%d)",
+	    nwarn);
+	/* A shard's name inside a record of the survey: refused. */
+	pk = make_peaks("a/run07/ch1/x", "", 1);
+	rail_block_set(pk, "source", "");
+	CHECK(rail_store_put_table(path("o6.h5"), pk) == 0 &&
+	    rail_store_merge(path("m.h5"), path("o6.h5"), &added, &skipped,
+	    NULL, NULL) < 0 && strstr(rail_error(), "inside") != NULL &&
+	    nrecords(path("m.h5")) == 3, "nested name refused: %s",
+	    rail_error());
+	rail_block_free(pk);
 
 	/* Pack: one self-contained file, readable, read-only. */
 	CHECK(rail_store_pack(st, path("packed.h5")) == 0, "pack (%s)",
 	    rail_error());
-	CHECK(nrecords(path("packed.h5")) == 4, "packed file lists 4 records");
-	got = rail_store_get(path("packed.h5"), "run07/ch1", "psd");
-	pk = rail_store_get(st, "run07/ch1", "psd");
+	CHECK(nrecords(path("packed.h5")) == n1, "packed file lists them all");
+	got = rail_store_get(path("packed.h5"), "a/run07/ch1", "psd");
+	pk = rail_store_get(st, "a/run07/ch1", "psd");
 	CHECK(got != NULL && pk != NULL && same_bits(pk, got) &&
 	    meta_kept(pk, got, &bad), "packed psd equal to the store's");
 	rail_block_free(got);
@@ -412,17 +562,18 @@ main(void)
 	CHECK(rail_store_pack(st, path("packed.h5")) < 0,
 	    "pack never overwrites");
 	CHECK(rail_store_merge(path("frompack.h5"), path("packed.h5"), &added,
-	    &skipped) == 0 && added == 4, "merge from a packed store");
+	    &skipped, NULL, NULL) == 0 && added == n1,
+	    "merge from a packed store");
 
 	/* Check: a good store is clean; a damaged record file is found. */
 	nbad = 0;
 	CHECK(rail_store_check(st, report_count, &nbad) == 0 && nbad == 0,
 	    "check: clean");
-	truncate(path("s.h5.d/lone/ch2.h5"), 100);
+	truncate(path("s.h5.d/a/lone/ch2.h5"), 100);
 	nbad = 0;
 	CHECK(rail_store_check(st, report_count, &nbad) == 1 && nbad == 1,
 	    "check finds the damaged record");
-	got = rail_store_get(st, "run07/ch1", "psd");
+	got = rail_store_get(st, "a/run07/ch1", "psd");
 	CHECK(got != NULL, "the other records still readable");
 	rail_block_free(got);
 
