@@ -360,9 +360,7 @@ def welch_cases():
          finite=("psd",))
     case("railwelch --window kaiser:1000: usage error naming the window",
          [W, "--window", "kaiser:1000", "ok.wav"], status=2,
-         stderr_has=r"kaiser|window",
-         known="lib/window.c: I0(BETA) overflows for BETA > 713, the "
-         "window is NaN and railwelch says 'no degrees of freedom'")
+         stderr_has=r"kaiser|window")
     for opt in (["-c", "1.5"], ["-c", "1e10"], ["-c", "2,1,2"]):
         case("railwelch %s: refused" % " ".join(opt), [W] + opt + ["ok.wav"],
              status={1, 2})
