@@ -17,6 +17,9 @@
 #include <unistd.h>
 
 #include <sndfile.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "rail.h"
 #include "sha256.h"
@@ -61,6 +64,7 @@ struct rail_recording {
 	int dirty;		/* frames were read since the open */
 	double *ibuf;
 	size_t icap;		/* frames */
+	float *fbuf;		/* icap frames of a float file, or NULL */
 
 	/* text */
 	char delim;		/* ',', ';', '\t', or ' ' for any blanks */
@@ -590,6 +594,16 @@ rail_recording_open(const char *path, const rail_recording_opts *o)
 	if ((r->ibuf = rail_malloc(r->icap * (size_t)r->nch *
 	    sizeof *r->ibuf)) == NULL)
 		goto fail;
+	/*
+	 * Float samples are read as they are stored and widened here: the
+	 * same values as sf_readf_double gives (float to double is exact),
+	 * without libsndfile's small bounce buffer.
+	 */
+	if (r->kind == K_SOUND &&
+	    (r->info.format & SF_FORMAT_SUBMASK) == SF_FORMAT_FLOAT &&
+	    (r->fbuf = rail_malloc(r->icap * (size_t)r->nch *
+	    sizeof *r->fbuf)) == NULL)
+		goto fail;
 	if (rail_recording_select(r, NULL, 0, NULL, 0) < 0)
 		goto fail;
 	return r;
@@ -611,6 +625,7 @@ rail_recording_close(rail_recording *r)
 		close(r->fd);
 	free(r->line);
 	free(r->ibuf);
+	free(r->fbuf);
 	free(r->sel);
 	free(r->scale);
 	free(r->st);
@@ -706,9 +721,27 @@ rail_recording_selected(const rail_recording *r, size_t j)
 	return r->sel[j];
 }
 
-/* Raw interleaved frames into r->ibuf: the count, 0 at the end, or -1. */
+/* d[i] = f[i], exactly. */
+static void
+widen(double *restrict d, const float *restrict f, size_t n)
+{
+	size_t i = 0;
+
+#ifdef __SSE2__
+	for (; i + 4 <= n; i += 4) {
+		__m128 v = _mm_loadu_ps(f + i);
+
+		_mm_storeu_pd(d + i, _mm_cvtps_pd(v));
+		_mm_storeu_pd(d + i + 2, _mm_cvtps_pd(_mm_movehl_ps(v, v)));
+	}
+#endif
+	for (; i < n; i++)
+		d[i] = f[i];
+}
+
+/* Raw interleaved frames into dst: the count, 0 at the end, or -1. */
 static long
-fill_raw(rail_recording *r, size_t want)
+fill_raw(rail_recording *r, double *dst, size_t want)
 {
 	sf_count_t got;
 	size_t i;
@@ -716,7 +749,12 @@ fill_raw(rail_recording *r, size_t want)
 
 	if (r->kind == K_SOUND) {
 		r->dirty = 1;
-		got = sf_readf_double(r->sf, r->ibuf, (sf_count_t)want);
+		if (r->fbuf != NULL) {
+			got = sf_readf_float(r->sf, r->fbuf, (sf_count_t)want);
+			if (got > 0)
+				widen(dst, r->fbuf, (size_t)got * (size_t)r->nch);
+		} else
+			got = sf_readf_double(r->sf, dst, (sf_count_t)want);
 		if (got < 0 || sf_error(r->sf) != SF_ERR_NO_ERROR)
 			return rail_fail("read error (damaged file?): %s",
 			    sf_strerror(r->sf));
@@ -727,7 +765,7 @@ fill_raw(rail_recording *r, size_t want)
 		return (long)got;
 	}
 	for (i = 0; i < want; i++) {
-		k = text_next(r, r->ibuf + i * (size_t)r->nch);
+		k = text_next(r, dst + i * (size_t)r->nch);
 		if (k < 0)
 			return -1;
 		if (k == 0)
@@ -773,7 +811,7 @@ rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
 		skip = first - r->pos;
 		if (skip > (int64_t)r->icap)
 			skip = (int64_t)r->icap;
-		if ((got = fill_raw(r, (size_t)skip)) < 0)
+		if ((got = fill_raw(r, r->ibuf, (size_t)skip)) < 0)
 			return -1;
 		if (got == 0)
 			break;
@@ -782,15 +820,16 @@ rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
 	return 0;
 }
 
+/* The first NaN or Inf among n raw interleaved frames at raw. */
 static int
-nonfinite(rail_recording *r, size_t n)
+nonfinite(rail_recording *r, const double *raw, size_t n)
 {
 	size_t i, j;
 	double v;
 
 	for (i = 0; i < n; i++)
 		for (j = 0; j < r->nsel; j++) {
-			v = r->ibuf[i * (size_t)r->nch + (size_t)(r->sel[j] - 1)];
+			v = raw[i * (size_t)r->nch + (size_t)(r->sel[j] - 1)];
 			if (!isfinite(v))
 				return rail_fail("channel %d: %s sample at frame "
 				    "%lld (t = %.6f s)", r->sel[j],
@@ -801,16 +840,177 @@ nonfinite(rail_recording *r, size_t n)
 	return 0;
 }
 
+/*
+ * The statistics of one channel's block: sums of d = v k - shift and of
+ * d^2 over the n raw samples v = in[i * stride], in four running sums each
+ * (so that no add waits for the last) combined as (0 + 1) + (2 + 3), and
+ * the largest |v| (NaN shows in the sums, not there).  The caller adds the
+ * block's sums to the channel's, so the block lengths matter to the last
+ * bit of the mean.
+ */
+struct bsums {
+	double s1, s2, amax;
+};
+
+/* Interleaved input: also writes the calibrated out[i] = v k. */
+static void
+sums_strided(const double *in, size_t stride, size_t n, double k,
+    double sh, double *out, struct bsums *bs)
+{
+	double s1, s2, a1, a2, b1, b2, c1, c2, amax, bmax, v, d;
+	size_t i;
+
+	s1 = s2 = a1 = a2 = b1 = b2 = c1 = c2 = 0;
+	amax = bmax = 0;
+	for (i = 0; i + 4 <= n; i += 4) {
+		double v0 = in[i * stride], v1 = in[(i + 1) * stride];
+		double v2 = in[(i + 2) * stride], v3 = in[(i + 3) * stride];
+		double d0, d1, d2, d3;
+
+		amax = fabs(v0) > amax ? fabs(v0) : amax;
+		amax = fabs(v1) > amax ? fabs(v1) : amax;
+		bmax = fabs(v2) > bmax ? fabs(v2) : bmax;
+		bmax = fabs(v3) > bmax ? fabs(v3) : bmax;
+		out[i] = v0 *= k;
+		out[i + 1] = v1 *= k;
+		out[i + 2] = v2 *= k;
+		out[i + 3] = v3 *= k;
+		d0 = v0 - sh;
+		d1 = v1 - sh;
+		d2 = v2 - sh;
+		d3 = v3 - sh;
+		s1 += d0;
+		s2 += d0 * d0;
+		a1 += d1;
+		a2 += d1 * d1;
+		b1 += d2;
+		b2 += d2 * d2;
+		c1 += d3;
+		c2 += d3 * d3;
+	}
+	for (; i < n; i++) {
+		v = in[i * stride];
+		amax = fabs(v) > amax ? fabs(v) : amax;
+		out[i] = v *= k;
+		d = v - sh;
+		s1 += d;
+		s2 += d * d;
+	}
+	bs->s1 = (s1 + a1) + (b1 + c1);
+	bs->s2 = (s2 + a2) + (b2 + c2);
+	bs->amax = bmax > amax ? bmax : amax;
+}
+
+/*
+ * Contiguous input, read only: the same sums lane for lane, and one
+ * maximum per lane (the largest of finite values does not depend on the
+ * order).  With SSE2 lanes 0-1 and 2-3 are each one register: the same
+ * operations on each lane, so the same bits, in half the instructions.
+ */
+static void
+sums_contig(const double *restrict in, size_t n, double k, double sh,
+    struct bsums *bs)
+{
+	double s[4] = { 0, 0, 0, 0 }, q[4] = { 0, 0, 0, 0 };
+	double m[4] = { 0, 0, 0, 0 }, d;
+	size_t i = 0;
+#ifdef __SSE2__
+	__m128d vk = _mm_set1_pd(k), vsh = _mm_set1_pd(sh);
+	__m128d sign = _mm_set1_pd(-0.0), z = _mm_setzero_pd();
+	__m128d s01 = z, s23 = z, q01 = z, q23 = z, m01 = z, m23 = z;
+	__m128d v01, v23, d01, d23;
+
+	for (; i + 4 <= n; i += 4) {
+		v01 = _mm_loadu_pd(in + i);
+		v23 = _mm_loadu_pd(in + i + 2);
+		/* m = |v| > m ? |v| : m */
+		m01 = _mm_max_pd(_mm_andnot_pd(sign, v01), m01);
+		m23 = _mm_max_pd(_mm_andnot_pd(sign, v23), m23);
+		d01 = _mm_sub_pd(_mm_mul_pd(v01, vk), vsh);
+		d23 = _mm_sub_pd(_mm_mul_pd(v23, vk), vsh);
+		s01 = _mm_add_pd(s01, d01);
+		s23 = _mm_add_pd(s23, d23);
+		q01 = _mm_add_pd(q01, _mm_mul_pd(d01, d01));
+		q23 = _mm_add_pd(q23, _mm_mul_pd(d23, d23));
+	}
+	_mm_storeu_pd(s, s01);
+	_mm_storeu_pd(s + 2, s23);
+	_mm_storeu_pd(q, q01);
+	_mm_storeu_pd(q + 2, q23);
+	_mm_storeu_pd(m, m01);
+	_mm_storeu_pd(m + 2, m23);
+#else
+	size_t l;
+
+	for (; i + 4 <= n; i += 4)
+		for (l = 0; l < 4; l++) {
+			m[l] = fabs(in[i + l]) > m[l] ? fabs(in[i + l]) : m[l];
+			d = in[i + l] * k - sh;
+			s[l] += d;
+			q[l] += d * d;
+		}
+#endif
+	for (; i < n; i++) {
+		m[0] = fabs(in[i]) > m[0] ? fabs(in[i]) : m[0];
+		d = in[i] * k - sh;
+		s[0] += d;
+		q[0] += d * d;
+	}
+	bs->s1 = (s[0] + s[1]) + (s[2] + s[3]);
+	bs->s2 = (q[0] + q[1]) + (q[2] + q[3]);
+	m[0] = m[1] > m[0] ? m[1] : m[0];
+	m[2] = m[3] > m[2] ? m[3] : m[2];
+	bs->amax = m[2] > m[0] ? m[2] : m[0];
+}
+
+/*
+ * Clipping: runs of equal samples within 1 % of full scale, over n raw
+ * samples in[i * stride]; only blocks that reach it are looked at sample
+ * by sample.
+ */
+static void
+clip_runs(rail_recording *r, struct cstat *st, const double *in,
+    size_t stride, size_t n, double amax)
+{
+	double prev, v;
+	int runlen;
+	size_t i;
+
+	if (!r->full_scale)
+		return;
+	if (amax < 0.99) {
+		st->runlen = 0;
+		st->prev = 0;
+		return;
+	}
+	prev = st->prev;
+	runlen = st->runlen;
+	for (i = 0; i < n; i++) {
+		v = in[i * stride];
+		if (fabs(v) >= 0.99 && fabs(v) <= 1.0) {
+			runlen = v == prev ? runlen + 1 : 1;
+			if (runlen == 3) {
+				if (st->runs++ == 0)
+					st->first = r->pos + (int64_t)i - 2;
+			}
+		} else
+			runlen = 0;
+		prev = v;
+	}
+	st->prev = prev;
+	st->runlen = runlen;
+}
+
 long
 rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 {
-	size_t want = max, i, j, nch = (size_t)r->nch;
+	size_t want = max, i, j, nch = (size_t)r->nch, n;
 	long got;
 	const double *in;
-	double *out, k, v, d, s1, s2, sh, prev, a1, a2, b1, b2, c1, c2;
-	double amax, bmax;
+	double *raw, *out, k;
 	struct cstat *st;
-	int runlen;
+	struct bsums bs;
+	int direct;
 
 	if (r->g1 >= 0 && r->pos >= r->g1)
 		return 0;
@@ -818,89 +1018,35 @@ rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 		want = r->icap;
 	if (r->g1 >= 0 && (int64_t)want > r->g1 - r->pos)
 		want = (size_t)(r->g1 - r->pos);
-	if ((got = fill_raw(r, want)) <= 0)
+	/* One channel of one: read straight into the caller's buffer. */
+	direct = nch == 1 && r->nsel == 1;
+	raw = direct ? chan[0] : r->ibuf;
+	if ((got = fill_raw(r, raw, want)) <= 0)
 		return got;
+	n = (size_t)got;
 	for (j = 0; j < r->nsel; j++) {
-		in = r->ibuf + (r->sel[j] - 1);
+		in = raw + (r->sel[j] - 1);
 		out = chan[j];
 		k = r->scale[j];
 		st = &r->st[j];
 		if (st->n == 0)
 			st->shift = in[0] * k;
-		sh = st->shift;
-		/* Four running sums each, so that no add waits for the last. */
-		s1 = s2 = a1 = a2 = b1 = b2 = c1 = c2 = 0;
-		amax = bmax = 0;
-		for (i = 0; i + 4 <= (size_t)got; i += 4) {
-			double v0 = in[i * nch], v1 = in[(i + 1) * nch];
-			double v2 = in[(i + 2) * nch], v3 = in[(i + 3) * nch];
-			double d0, d1, d2, d3;
-
-			/* NaN shows in the sums, not here. */
-			amax = fabs(v0) > amax ? fabs(v0) : amax;
-			amax = fabs(v1) > amax ? fabs(v1) : amax;
-			bmax = fabs(v2) > bmax ? fabs(v2) : bmax;
-			bmax = fabs(v3) > bmax ? fabs(v3) : bmax;
-			out[i] = v0 *= k;
-			out[i + 1] = v1 *= k;
-			out[i + 2] = v2 *= k;
-			out[i + 3] = v3 *= k;
-			d0 = v0 - sh;
-			d1 = v1 - sh;
-			d2 = v2 - sh;
-			d3 = v3 - sh;
-			s1 += d0;
-			s2 += d0 * d0;
-			a1 += d1;
-			a2 += d1 * d1;
-			b1 += d2;
-			b2 += d2 * d2;
-			c1 += d3;
-			c2 += d3 * d3;
-		}
-		for (; i < (size_t)got; i++) {
-			v = in[i * nch];
-			amax = fabs(v) > amax ? fabs(v) : amax;
-			out[i] = v *= k;
-			d = v - sh;
-			s1 += d;
-			s2 += d * d;
-		}
-		s1 = (s1 + a1) + (b1 + c1);
-		s2 = (s2 + a2) + (b2 + c2);
-		amax = bmax > amax ? bmax : amax;
-		if (!isfinite(s1) || !isfinite(s2)) {
-			if (nonfinite(r, (size_t)got) < 0)
+		if (direct)
+			sums_contig(in, n, k, st->shift, &bs);
+		else
+			sums_strided(in, nch, n, k, st->shift, out, &bs);
+		if (!isfinite(bs.s1) || !isfinite(bs.s2)) {
+			if (nonfinite(r, raw, n) < 0)
 				return -1;
 		}
-		st->s1 += s1;
-		st->s2 += s2;
+		st->s1 += bs.s1;
+		st->s2 += bs.s2;
 		st->n += got;
-		/* Clipping: runs of equal samples within 1 % of full scale;
-		 * only blocks that reach it are looked at sample by sample. */
-		if (!r->full_scale)
-			continue;
-		if (amax < 0.99) {
-			st->runlen = 0;
-			st->prev = 0;
-			continue;
-		}
-		prev = st->prev;
-		runlen = st->runlen;
-		for (i = 0; i < (size_t)got; i++) {
-			v = in[i * nch];
-			if (fabs(v) >= 0.99 && fabs(v) <= 1.0) {
-				runlen = v == prev ? runlen + 1 : 1;
-				if (runlen == 3) {
-					if (st->runs++ == 0)
-						st->first = r->pos + (int64_t)i - 2;
-				}
-			} else
-				runlen = 0;
-			prev = v;
-		}
-		st->prev = prev;
-		st->runlen = runlen;
+		clip_runs(r, st, in, nch, n, bs.amax);
+		/* In place, once the raw samples have been looked at. */
+		if (direct && k != 1)
+			for (i = 0; i < n; i++)
+				out[i] *= k;
 	}
 	r->pos += got;
 	return got;

@@ -135,16 +135,110 @@ sum4(const double *x, size_t n)
 	return (a + b) + (c + d);
 }
 
+/*
+ * sum4 of two segments at once: the same sums for each, but twice the
+ * independent adds in flight, since one sum4 waits on add latency.
+ */
+static void
+sum4x2(const double *x, const double *y, size_t n, double *sx, double *sy)
+{
+	double a = 0, b = 0, c = 0, d = 0, e = 0, f = 0, g = 0, h = 0;
+	size_t i;
+
+	for (i = 0; i + 4 <= n; i += 4) {
+		a += x[i];
+		b += x[i + 1];
+		c += x[i + 2];
+		d += x[i + 3];
+		e += y[i];
+		f += y[i + 1];
+		g += y[i + 2];
+		h += y[i + 3];
+	}
+	for (; i < n; i++) {
+		a += x[i];
+		e += y[i];
+	}
+	*sx = (a + b) + (c + d);
+	*sy = (e + f) + (g + h);
+}
+
+/*
+ * The loops below do four (or two) independent lanes per step and keep
+ * every lane's arithmetic exactly as the plain loop does it, so that a
+ * compiler at -O2 packs them into vector instructions without changing a
+ * bit of the result.
+ */
+
+/* out[i] = (x[i] - mean) * win[i] */
+static void
+taper(double *restrict out, const double *restrict x,
+    const double *restrict win, double mean, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i + 4 <= n; i += 4) {
+		out[i] = (x[i] - mean) * win[i];
+		out[i + 1] = (x[i + 1] - mean) * win[i + 1];
+		out[i + 2] = (x[i + 2] - mean) * win[i + 2];
+		out[i + 3] = (x[i + 3] - mean) * win[i + 3];
+	}
+	for (; i < n; i++)
+		out[i] = (x[i] - mean) * win[i];
+}
+
+/* out[i] = x[i] * win[i] */
+static void
+taper0(double *restrict out, const double *restrict x,
+    const double *restrict win, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i + 4 <= n; i += 4) {
+		out[i] = x[i] * win[i];
+		out[i + 1] = x[i + 1] * win[i + 1];
+		out[i + 2] = x[i + 2] * win[i + 2];
+		out[i + 3] = x[i + 3] * win[i + 3];
+	}
+	for (; i < n; i++)
+		out[i] = x[i] * win[i];
+}
+
+/* p[k] (add: p[k] +=) |X_k|^2 of n interleaved complex values. */
+static void
+power(double *restrict p, const double *restrict c, size_t n, int add)
+{
+	size_t k;
+
+	if (add) {
+		for (k = 0; k + 2 <= n; k += 2) {
+			p[k] += c[2 * k] * c[2 * k] +
+			    c[2 * k + 1] * c[2 * k + 1];
+			p[k + 1] += c[2 * k + 2] * c[2 * k + 2] +
+			    c[2 * k + 3] * c[2 * k + 3];
+		}
+		for (; k < n; k++)
+			p[k] += c[2 * k] * c[2 * k] + c[2 * k + 1] * c[2 * k + 1];
+	} else {
+		for (k = 0; k + 2 <= n; k += 2) {
+			p[k] = c[2 * k] * c[2 * k] + c[2 * k + 1] * c[2 * k + 1];
+			p[k + 1] = c[2 * k + 2] * c[2 * k + 2] +
+			    c[2 * k + 3] * c[2 * k + 3];
+		}
+		for (; k < n; k++)
+			p[k] = c[2 * k] * c[2 * k] + c[2 * k + 1] * c[2 * k + 1];
+	}
+}
+
+/* One segment x whose mean (when detrended) is mean. */
 static int
-segment(rail_welch *w, const double *x)
+segment(rail_welch *w, const double *x, double mean)
 {
 	const double *win = w->win;
 	double *in = w->in, *row;
 	size_t i, n = w->nperseg;
-	double mean = 0, slope = 0, c, sxy, sxx, re, im;
+	double slope = 0, c, sxy, sxx;
 
-	if (w->detrend != RAIL_DETREND_NONE)
-		mean = sum4(x, n) / (double)n;
 	if (w->detrend == RAIL_DETREND_LINEAR) {
 		/* Least-squares line through the segment, in centred time. */
 		c = ((double)n - 1) / 2;
@@ -156,13 +250,10 @@ segment(rail_welch *w, const double *x)
 		slope = sxx > 0 ? sxy / sxx : 0;
 		for (i = 0; i < n; i++)
 			in[i] = (x[i] - mean - slope * ((double)i - c)) * win[i];
-	} else if (w->detrend == RAIL_DETREND_CONSTANT) {
-		for (i = 0; i < n; i++)
-			in[i] = (x[i] - mean) * win[i];
-	} else {
-		for (i = 0; i < n; i++)
-			in[i] = x[i] * win[i];
-	}
+	} else if (w->detrend == RAIL_DETREND_CONSTANT)
+		taper(in, x, win, mean, n);
+	else
+		taper0(in, x, win, n);
 	fftw_execute(w->plan);
 	if (w->average == RAIL_AVERAGE_MEDIAN) {
 		if (w->nseg == w->keepcap) {
@@ -178,19 +269,64 @@ segment(rail_welch *w, const double *x)
 			w->keepcap = cap;
 		}
 		row = w->keep + w->nseg * w->nbins;
-		for (i = 0; i < w->nbins; i++) {
-			re = w->out[i][0];
-			im = w->out[i][1];
-			row[i] = re * re + im * im;
-		}
-	} else {
-		for (i = 0; i < w->nbins; i++) {
-			re = w->out[i][0];
-			im = w->out[i][1];
-			w->acc[i] += re * re + im * im;
-		}
-	}
+		power(row, (const double *)w->out, w->nbins, 0);
+	} else
+		power(w->acc, (const double *)w->out, w->nbins, 1);
 	w->nseg++;
+	return 0;
+}
+
+double *
+rail_welch_space(rail_welch *w, size_t want)
+{
+	size_t tail = w->len - w->start, cap;
+	double *b;
+
+	if (w->cap - w->len >= want)
+		return w->buf + w->len;
+	/* Less than one segment is left: move it to the front. */
+	memmove(w->buf, w->buf + w->start, tail * sizeof *w->buf);
+	w->len = tail;
+	w->start = 0;
+	if (w->cap - w->len < want) {
+		if (want > SIZE_MAX / sizeof *b - tail) {
+			rail_fail("block of %zu samples is too large", want);
+			return NULL;
+		}
+		cap = tail + want;
+		if ((b = rail_realloc(w->buf, cap * sizeof *b)) == NULL)
+			return NULL;
+		w->buf = b;
+		w->cap = cap;
+	}
+	return w->buf + w->len;
+}
+
+int
+rail_welch_commit(rail_welch *w, size_t n)
+{
+	const double *x;
+	double s[2] = { 0, 0 }, len = (double)w->nperseg;
+
+	w->len += n;
+	while (w->len - w->start >= w->nperseg) {
+		x = w->buf + w->start;
+		if (w->len - w->start >= w->nperseg + w->step) {
+			/* Two segments are here: their means together. */
+			if (w->detrend != RAIL_DETREND_NONE)
+				sum4x2(x, x + w->step, w->nperseg, &s[0], &s[1]);
+			if (segment(w, x, s[0] / len) < 0 ||
+			    segment(w, x + w->step, s[1] / len) < 0)
+				return -1;
+			w->start += 2 * w->step;
+			continue;
+		}
+		if (w->detrend != RAIL_DETREND_NONE)
+			s[0] = sum4(x, w->nperseg);
+		if (segment(w, x, s[0] / len) < 0)
+			return -1;
+		w->start += w->step;
+	}
 	return 0;
 }
 
@@ -198,27 +334,21 @@ int
 rail_welch_feed(rail_welch *w, const double *x, size_t n)
 {
 	size_t take;
+	double *to;
 
 	while (n > 0) {
-		if (w->len == w->cap) {
-			/* Less than one segment is left: move it to the front. */
-			memmove(w->buf, w->buf + w->start,
-			    (w->len - w->start) * sizeof *w->buf);
-			w->len -= w->start;
-			w->start = 0;
-		}
 		take = w->cap - w->len;
+		if (take == 0)
+			take = w->cap - (w->len - w->start);
 		if (take > n)
 			take = n;
-		memcpy(w->buf + w->len, x, take * sizeof *x);
-		w->len += take;
+		if ((to = rail_welch_space(w, take)) == NULL)
+			return -1;
+		memcpy(to, x, take * sizeof *x);
+		if (rail_welch_commit(w, take) < 0)
+			return -1;
 		x += take;
 		n -= take;
-		while (w->len - w->start >= w->nperseg) {
-			if (segment(w, w->buf + w->start) < 0)
-				return -1;
-			w->start += w->step;
-		}
 	}
 	return 0;
 }

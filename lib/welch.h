@@ -33,6 +33,15 @@ rail_welch *rail_welch_new(const rail_welch_opts *o);
 void rail_welch_free(rail_welch *w);
 /* Feed n more samples; 0, or -1 with a message (out of memory). */
 int rail_welch_feed(rail_welch *w, const double *x, size_t n);
+/*
+ * Feeding without a copy: rail_welch_space returns room for want samples
+ * inside the accumulator's own buffer (NULL with a message when out of
+ * memory); write n <= want samples there and call rail_welch_commit(w, n),
+ * which transforms every segment completed.  The pointer is good until
+ * the commit.  Same results as rail_welch_feed of the same samples.
+ */
+double *rail_welch_space(rail_welch *w, size_t want);
+int rail_welch_commit(rail_welch *w, size_t n);
 size_t rail_welch_nsegments(const rail_welch *w);
 /* Number of one-sided bins: nfft / 2 + 1. */
 size_t rail_welch_nbins(const rail_welch *w);

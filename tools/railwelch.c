@@ -258,7 +258,7 @@ process(const char *path, const char *name)
 	rail_welch **w = NULL;
 	rail_welch_opts wo;
 	rail_channel_stats st;
-	double *buf = NULL, **chan = NULL, fs, *freq = NULL, *psd = NULL;
+	double **chan = NULL, fs, *freq = NULL, *psd = NULL;
 	double *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
 	int64_t first, last, frames, nread = 0;
 	size_t nsel, j, k, nb;
@@ -295,23 +295,26 @@ process(const char *path, const char *name)
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
 	wo.average = o.average;
-	buf = malloc(nsel * BLOCK * sizeof *buf);
 	chan = calloc(nsel, sizeof *chan);
 	w = calloc(nsel, sizeof *w);
-	if (buf == NULL || chan == NULL || w == NULL) {
+	if (chan == NULL || w == NULL) {
 		rail_fail("out of memory");
 		goto out;
 	}
-	for (j = 0; j < nsel; j++) {
-		chan[j] = buf + j * BLOCK;
+	for (j = 0; j < nsel; j++)
 		if ((w[j] = rail_welch_new(&wo)) == NULL)
 			goto out;
-	}
 	progress = !o.quiet && isatty(STDERR_FILENO) &&
 	    (frames > (int64_t)1 << 22 || frames < 0);
-	while ((got = rail_recording_read(r, chan, BLOCK)) > 0) {
+	/* The samples go straight into each accumulator's segment buffer. */
+	for (;;) {
 		for (j = 0; j < nsel; j++)
-			if (rail_welch_feed(w[j], chan[j], (size_t)got) < 0)
+			if ((chan[j] = rail_welch_space(w[j], BLOCK)) == NULL)
+				goto out;
+		if ((got = rail_recording_read(r, chan, BLOCK)) <= 0)
+			break;
+		for (j = 0; j < nsel; j++)
+			if (rail_welch_commit(w[j], (size_t)got) < 0)
 				goto out;
 		nread += got;
 		if (progress && now() - t_last > 0.25 && now() - t0 > 1) {
@@ -444,7 +447,6 @@ out:
 		rail_welch_free(w[j]);
 	free(w);
 	free(chan);
-	free(buf);
 	free(freq);
 	free(psd);
 	free(lo);

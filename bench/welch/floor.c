@@ -2,9 +2,12 @@
  * The floors railwelch is held to: reading a sound file alone with
  * libsndfile in the same blocks, and the FFTs alone (the same number of
  * r2c transforms of the same length), with FFTW_ESTIMATE and FFTW_MEASURE
- * plans; CPU times.  Not part of the build; bench/welch/run.sh compiles it.
+ * plans; CPU times, from the start of main (no process start-up).  Not
+ * part of the build; bench/welch/run.sh compiles it.
  *
- *   floor read FILE
+ *   floor read FILE	sf_readf_double, 65536 values a call
+ *   floor readf FILE	sf_readf_float, the same (how railwelch reads a
+ *			float file)
  *   floor fft NFFT COUNT
  */
 #include <stdio.h>
@@ -48,6 +51,28 @@ main(int argc, char **argv)
 		free(buf);
 		return 0;
 	}
+	if (argc == 3 && strcmp(argv[1], "readf") == 0) {
+		SF_INFO info;
+		SNDFILE *sf;
+		float *buf;
+		double t0 = now(), sum = 0;
+		sf_count_t n, total = 0, i;
+
+		memset(&info, 0, sizeof info);
+		if ((sf = sf_open(argv[2], SFM_READ, &info)) == NULL)
+			return 1;
+		buf = malloc(65536 * sizeof *buf * (size_t)info.channels);
+		while ((n = sf_readf_float(sf, buf, 65536 / info.channels)) > 0) {
+			for (i = 0; i < n; i++)
+				sum += buf[i];
+			total += n;
+		}
+		sf_close(sf);
+		printf("readf %lld frames in %.3f s (checksum %g)\n",
+		    (long long)total, now() - t0, sum);
+		free(buf);
+		return 0;
+	}
 	if (argc == 4 && strcmp(argv[1], "fft") == 0) {
 		int nfft = atoi(argv[2]), k, flags[2] = { FFTW_ESTIMATE,
 		    FFTW_MEASURE };
@@ -72,6 +97,6 @@ main(int argc, char **argv)
 		}
 		return 0;
 	}
-	fprintf(stderr, "usage: floor read FILE | floor fft NFFT COUNT\n");
+	fprintf(stderr, "usage: floor read|readf FILE | floor fft NFFT COUNT\n");
 	return 2;
 }

@@ -48,16 +48,21 @@ cat "$big" "$small" > /dev/null
 m() { for i in 1 2 3; do $py "$src/bench/welch/measure.py" "$@"; done |
 	sort -k4 -n | head -1; }
 set -- $(m "$welch" -q "$big"); rw_w=$1; rw_rss=$2; rw_t=$4
+# Process start-up alone (the dynamic loader maps libsndfile, FFTW, HDF5
+# and what HDF5 pulls in); the floors below are timed inside main.
+set -- $(m "$welch" --help); su_t=$4
 set -- $(m "$welch" -q "$small"); rws_w=$1; rws_rss=$2; rws_t=$4
 set -- $(m $py "$work/scipy_welch.py" "$big"); sp_w=$1; sp_rss=$2; sp_t=$4
 frames=$((60 * 60 * 10000))
 nseg=$(( (frames - 1024) / 1024 ))
 # The floors, best of three like the contenders.
 read_out=$(for i in 1 2 3; do "$work/floor" read "$big"; done | sort -k5 -n | head -1)
+readf_out=$(for i in 1 2 3; do "$work/floor" readf "$big"; done | sort -k5 -n | head -1)
 fft_out=$(for i in 1 2 3; do "$work/floor" fft 2048 $nseg; done)
 fft_out=$(echo "$fft_out" | grep ESTIMATE | sort -k8 -n | head -1
 	echo "$fft_out" | grep MEASURE | sort -k8 -n | head -1)
 rd_t=$(echo "$read_out" | awk '{ print $5 }')
+rdf_t=$(echo "$readf_out" | awk '{ print $5 }')
 ffte_t=$(echo "$fft_out" | awk '/ESTIMATE/ { print $8 }')
 fftm_t=$(echo "$fft_out" | awk '/MEASURE/ { print $8 }')
 
@@ -66,10 +71,17 @@ printf '%-34s %9s %9s %12s\n' "" "CPU (s)" "wall (s)" "peak RSS (MiB)"
 printf '%-34s %9s %9s %12s\n' "railwelch, 1 hour" "$rw_t" "$rw_w" "$rw_rss"
 printf '%-34s %9s %9s %12s\n' "railwelch, 6 minutes" "$rws_t" "$rws_w" "$rws_rss"
 printf '%-34s %9s %9s %12s\n' "scipy wavfile.read + welch, 1 h" "$sp_t" "$sp_w" "$sp_rss"
-printf '%-34s %9s\n' "floor: libsndfile read alone" "$rd_t"
+printf '%-34s %9s\n' "railwelch --help (start-up alone)" "$su_t"
+printf '%-34s %9s\n' "floor: sf_readf_double alone" "$rd_t"
+printf '%-34s %9s\n' "floor: sf_readf_float alone" "$rdf_t"
 printf '%-34s %9s\n' "floor: $nseg FFTs, ESTIMATE plan" "$ffte_t"
 printf '%-34s %9s\n' "floor: $nseg FFTs, MEASURE plan" "$fftm_t"
-awk -v a="$sp_t" -v b="$rw_t" -v r="$rd_t" -v f="$ffte_t" 'BEGIN {
+awk -v a="$sp_t" -v b="$rw_t" -v r="$rd_t" -v q="$rdf_t" -v f="$ffte_t" \
+    -v n="$nseg" 'BEGIN {
+	printf "floor = sf_readf_double of the same file alone + the same %d\n", n
+	printf "        r2c FFTs of 2048 points alone (ESTIMATE plan, as railwelch)\n"
+	printf "        = %.3f s CPU\n", r + f
 	printf "scipy / railwelch CPU time:          %.1fx  (goal >= 10x)\n", a / b
-	printf "railwelch / (read + FFT floor) CPU:  %.2fx (goal <= 1.5x)\n", b / (r + f)
+	printf "railwelch / floor CPU:               %.2fx (goal <= 1.5x)\n", b / (r + f)
+	printf "railwelch / (float read + FFT) CPU:  %.2fx (stricter floor)\n", b / (q + f)
 }'

@@ -157,6 +157,38 @@ test_feeding(void)
 	CHECK(same, "block sizes do not change a bit of the result");
 	rail_welch_free(a);
 	rail_welch_free(b);
+
+	/* Without a copy: rooms asked for of every size, some larger than
+	 * the buffer, filled in part. */
+	a = mk(257, 100, 300 * 2 - 2, "hann", RAIL_DETREND_CONSTANT,
+	    RAIL_SCALING_DENSITY, RAIL_AVERAGE_MEAN, &w);
+	free(w);
+	b = mk(257, 100, 300 * 2 - 2, "hann", RAIL_DETREND_CONSTANT,
+	    RAIL_SCALING_DENSITY, RAIL_AVERAGE_MEAN, &w);
+	free(w);
+	rail_welch_feed(a, x, N);
+	for (at = 0, step = 1, same = 1; at < N; at += step,
+	    step = step * 7 % 1999 + 1) {
+		size_t want = step % 3 == 0 ? 40000 : step, n;
+		double *to = rail_welch_space(b, want);
+
+		n = step < N - at ? step : N - at;
+		same &= to != NULL;
+		if (to == NULL)
+			break;
+		memcpy(to, x + at, n * sizeof *x);
+		same &= rail_welch_commit(b, n) == 0;
+	}
+	CHECK(same && rail_welch_nsegments(a) == rail_welch_nsegments(b),
+	    "rail_welch_space/commit take every block (%zu segments)",
+	    rail_welch_nsegments(b));
+	rail_welch_result(a, 3.0, f1, p1);
+	rail_welch_result(b, 3.0, f2, p2);
+	for (i = 0, same = 1; i < rail_welch_nbins(a); i++)
+		same &= p1[i] == p2[i] && f1[i] == f2[i];
+	CHECK(same, "space/commit give the bits of rail_welch_feed");
+	rail_welch_free(a);
+	rail_welch_free(b);
 }
 
 static void
