@@ -768,7 +768,8 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	psd_range(r, n, o, &g, &ytop);
 	if (predictions(fig, r, n, &pr, &npr) < 0)
 		return -1;
-	qsort(pr, npr, sizeof *pr, pred_cmp);
+	if (npr > 0)
+		qsort(pr, npr, sizeof *pr, pred_cmp);
 	for (i = 0; i < npr; i++) {
 		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
 			continue;
