@@ -2634,15 +2634,28 @@ rail_store_check(const char *store,
 int
 rail_store_abspath(const char *store, char *buf, size_t size)
 {
-	struct spath sp;
+	char *abs = rail_store_abspath_dup(store);
 
-	if (sp_init(&sp, store) < 0)
+	if (abs == NULL)
 		return -1;
-	if (strlen(sp.abs) >= size) {
-		sp_free(&sp);
+	if (strlen(abs) >= size) {
+		free(abs);
 		return rail_fail("%s: path too long", store);
 	}
-	strcpy(buf, sp.abs);
-	sp_free(&sp);
+	strcpy(buf, abs);
+	free(abs);
 	return 0;
+}
+
+char *
+rail_store_abspath_dup(const char *store)
+{
+	struct spath sp;
+	char *abs;
+
+	if (sp_init(&sp, store) < 0)
+		return NULL;
+	abs = rail_strdup(sp.abs);
+	sp_free(&sp);
+	return abs;
 }

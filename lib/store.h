@@ -66,5 +66,7 @@ int rail_store_check(const char *store,
     void *arg);
 /* The absolute path the store is known by (the "store" metadata value). */
 int rail_store_abspath(const char *store, char *buf, size_t size);
+/* The same, allocated (free it); NULL with a message. */
+char *rail_store_abspath_dup(const char *store);
 
 #endif

@@ -71,20 +71,6 @@ static struct {
 static rail_campaign *campaign;
 static char **sets;		/* the --set arguments, in order */
 
-static char *
-absolute(const char *path)
-{
-	char cwd[PATH_MAX], *s;
-	size_t n;
-
-	if (path[0] == '/' || getcwd(cwd, sizeof cwd) == NULL)
-		return rail_strdup(path);
-	n = strlen(cwd) + strlen(path) + 2;
-	if ((s = rail_malloc(n)) != NULL)
-		snprintf(s, n, "%s/%s", cwd, path);
-	return s;
-}
-
 /* A parameter file or preset (track-viaduct, vehicle-metro), as railmodel
  * and railsynth take them. */
 static int
@@ -352,7 +338,8 @@ main(int argc, char **argv)
 			return cli_finish(CLI_EXIT_OK);
 		case 'o':
 			free(opt.store);
-			if ((opt.store = absolute(optarg)) == NULL) {
+			if ((opt.store = rail_store_abspath_dup(optarg)) ==
+			    NULL) {
 				cli_warn(NULL, "%s", rail_error());
 				return CLI_EXIT_DATA;
 			}

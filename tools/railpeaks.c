@@ -56,24 +56,6 @@ decibels(const char *opt, const char *arg)
 	return v;
 }
 
-/* The store path in the stream is absolute, so that a later tool run from
- * another folder finds the same file. */
-static char *
-absolute(const char *path)
-{
-	char cwd[PATH_MAX], *s;
-	size_t n;
-
-	if (path[0] == '/')
-		return rail_strdup(path);
-	if (getcwd(cwd, sizeof cwd) == NULL)
-		return rail_strdup(path);
-	n = strlen(cwd) + strlen(path) + 2;
-	if ((s = rail_malloc(n)) != NULL)
-		snprintf(s, n, "%s/%s", cwd, path);
-	return s;
-}
-
 static int
 process(const char *name, FILE *f, const rail_peaks_opts *o)
 {
@@ -184,7 +166,8 @@ main(int argc, char **argv)
 			break;
 		case 'o':
 			free(store_opt);
-			if ((store_opt = absolute(optarg)) == NULL) {
+			if ((store_opt = rail_store_abspath_dup(optarg)) ==
+			    NULL) {
 				cli_warn(NULL, "%s", rail_error());
 				return CLI_EXIT_DATA;
 			}
