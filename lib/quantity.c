@@ -341,3 +341,121 @@ rail_band_parse(const char *s, const char *unit, double *lo, double *hi)
 		return rail_fail("'%s': LO must be below HI", s);
 	return 0;
 }
+
+/* Symbols accepted for naming a unit only (no dimension in the parser). */
+static const char *naming_only[] = { "V", "A" };
+
+static int
+known_symbol(const char *s, size_t len)
+{
+	struct dim d;
+	size_t i, j, pl;
+
+	if (parse_symbol(s, len, &d) == 0)
+		return 1;
+	for (i = 0; i < sizeof naming_only / sizeof naming_only[0]; i++) {
+		if (strlen(naming_only[i]) == len &&
+		    strncmp(s, naming_only[i], len) == 0)
+			return 1;
+		for (j = 0; j < sizeof prefixes / sizeof prefixes[0]; j++) {
+			pl = strlen(prefixes[j].p);
+			if (len == pl + strlen(naming_only[i]) &&
+			    strncmp(s, prefixes[j].p, pl) == 0 &&
+			    strncmp(s + pl, naming_only[i], len - pl) == 0)
+				return 1;
+		}
+	}
+	return 0;
+}
+
+int
+rail_unit_square(const char *unit, char *out, size_t size)
+{
+	struct {
+		char sym[16];
+		long e;
+	} t[16];
+	size_t nt = 0, i, used = 0, len;
+	const char *p = unit, *start;
+	int div = 0, any = 0, w;
+	long ex;
+	char *end;
+
+	if (unit == NULL || *unit == '\0')
+		goto bad;
+	for (;;) {
+		while (*p == ' ' || *p == '*' || *p == '.')
+			p++;
+		if (*p == '\0')
+			break;
+		if (*p == '/') {
+			if (div || !any)
+				goto bad;
+			div = 1;
+			p++;
+			continue;
+		}
+		start = p;
+		if (*p == '1' && (p[1] == '\0' || p[1] == ' ' || p[1] == '/'))
+			p++;
+		else
+			while (*p && (isalpha((unsigned char)*p) ||
+			    (unsigned char)*p >= 0x80))
+				p++;
+		len = (size_t)(p - start);
+		if (len == 0 || len >= sizeof t[0].sym ||
+		    !known_symbol(start, len))
+			goto bad;
+		ex = 1;
+		if (*p == '^')
+			p++;
+		if (*p == '-' || *p == '+' || isdigit((unsigned char)*p)) {
+			errno = 0;
+			ex = strtol(p, &end, 10);
+			if (end == p || errno || ex < -8 || ex > 8 || ex == 0)
+				goto bad;
+			p = end;
+		} else if (p[-1] == '^')
+			goto bad;
+		if (div)
+			ex = -ex;
+		div = 0;
+		any = 1;
+		if (len == 1 && *start == '1')
+			continue;
+		for (i = 0; i < nt; i++)
+			if (strlen(t[i].sym) == len &&
+			    strncmp(t[i].sym, start, len) == 0)
+				break;
+		if (i == nt) {
+			if (nt == sizeof t / sizeof t[0])
+				goto bad;
+			memcpy(t[nt].sym, start, len);
+			t[nt].sym[len] = '\0';
+			t[nt++].e = 0;
+		}
+		t[i].e += ex;
+	}
+	if (div || !any)
+		goto bad;
+	out[0] = '\0';
+	for (i = 0; i < nt; i++) {
+		if (t[i].e == 0)
+			continue;
+		w = snprintf(out + used, size - used, "%s%s%ld", used ? " " : "",
+		    t[i].sym, 2 * t[i].e);
+		if (w < 0 || (size_t)w >= size - used)
+			return rail_fail("unit '%s': too long", unit);
+		used += (size_t)w;
+	}
+	if (used == 0) {
+		if (size < 2)
+			return rail_fail("unit '%s': too long", unit);
+		snprintf(out, size, "1");
+	}
+	return 0;
+bad:
+	return rail_fail("'%s' is not a unit: use symbols m g t s min h Hz N Pa "
+	    "J W rad V A, with a prefix G M k c m u n, powers m2 or m^2, "
+	    "products 'm s-2' and one '/' (m/s^2), or 1", unit ? unit : "");
+}

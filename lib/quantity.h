@@ -21,4 +21,12 @@ int rail_list_parse(const char *s, const char *unit, double **v, size_t *n);
 /* "LO:HI" with LO < HI. */
 int rail_band_parse(const char *s, const char *unit, double *lo, double *hi);
 
+/*
+ * The square of a unit, in UDUNITS symbols, into out: "m s-2" and "m/s^2"
+ * give "m2 s-4", "g" "g2", "1" "1".  The unit is checked with the grammar
+ * of rail_quantity_parse (its symbols, plus V and A for naming only);
+ * -1 with a message listing what is accepted.
+ */
+int rail_unit_square(const char *unit, char *out, size_t size);
+
 #endif

@@ -10,10 +10,14 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <sndfile.h>
@@ -31,13 +35,18 @@ enum { K_SOUND, K_TEXT };
 #define RAW_VALUES 65536u
 #define SNIFF 4096
 
+/*
+ * The statistics of one channel: sums for the mean and spread, and the two
+ * largest and two smallest distinct raw values with their counts (the
+ * clipping rule, see rail_recording_stats), and the first NaN/Inf.
+ */
 struct cstat {
 	int64_t n;
 	double shift, s1, s2;
-	size_t runs;
-	int64_t first;
-	double prev;
-	int runlen;
+	double hi1, hi2, lo1, lo2;
+	int64_t nhi1, nhi2, nlo1, nlo2, fhi, flo;
+	int64_t bad;
+	int badnan;
 };
 
 struct rail_recording {
@@ -61,6 +70,8 @@ struct rail_recording {
 	struct cstat *st;
 
 	int64_t g0, g1, pos;
+	double native_fs;	/* the file's own rate (0: none) */
+	int tolerant;		/* NaN/Inf delivered as 0, not an error */
 	int dirty;		/* frames were read since the open */
 	double *ibuf;
 	size_t icap;		/* frames */
@@ -75,6 +86,15 @@ struct rail_recording {
 	double dt, tprev;
 	int tdec;		/* decimals of the time cells */
 };
+
+static void
+cstat_reset(struct cstat *st)
+{
+	memset(st, 0, sizeof *st);
+	st->hi1 = st->hi2 = -INFINITY;
+	st->lo1 = st->lo2 = INFINITY;
+	st->fhi = st->flo = st->bad = -1;
+}
 
 static int
 is_text(const unsigned char *b, size_t n)
@@ -453,23 +473,30 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 		}
 	}
 	free(row);
-	if (o->rate > 0)
-		r->fs = o->rate;
-	else if (r->tcol >= 0) {
-		r->fs = 1 / r->dt;
+	if (r->tcol >= 0) {
+		r->native_fs = 1 / r->dt;
 		/*
 		 * Times printed with d decimals give the span to +-10^-d: a
 		 * whole rate within that uncertainty is the rate.
 		 */
 		if (r->tdec < 17) {
-			double unc = r->fs * pow(10, -r->tdec) / (tl - t0);
+			double unc = r->native_fs * pow(10, -r->tdec) / (tl - t0);
 
-			if (fabs(r->fs - round(r->fs)) <= unc)
-				r->fs = round(r->fs);
+			if (fabs(r->native_fs - round(r->native_fs)) <= unc)
+				r->native_fs = round(r->native_fs);
 		}
-		r->dt = 1 / r->fs;
 	}
-	else
+	if (o->rate > 0) {
+		/* A rate that contradicts the time column is a mistake. */
+		if (r->tcol >= 0 && fabs(o->rate - r->native_fs) >
+		    RAIL_RATE_TOLERANCE * r->native_fs)
+			return rail_fail("--rate %.9g Hz, but the time column "
+			    "gives %.9g Hz", o->rate, r->native_fs);
+		r->fs = o->rate;
+	} else if (r->tcol >= 0) {
+		r->fs = r->native_fs;
+		r->dt = 1 / r->fs;
+	} else
 		return rail_fail("no sample rate: give --rate, or a time column "
 		    "(named t or time, or --time-column)");
 	r->frames = -1;
@@ -509,12 +536,109 @@ truncated(rail_recording *r)
 	return 0;
 }
 
+/* What the probe child reports. */
+struct probe_msg {
+	int ok;
+	SF_INFO info;
+	char err[256];
+};
+
+/*
+ * libsndfile reads the header in a child first: some malformed headers
+ * make sf_open loop for ever (libsndfile issue #1118), and its MPEG
+ * decoder prints notes on stderr.  The child's stderr is /dev/null; it
+ * reports the format or libsndfile's error through a pipe and is killed
+ * after RAIL_PROBE_TIMEOUT_S.  The child shares the descriptor's offset,
+ * so the parent rewinds it afterwards.
+ */
+static int
+probe(rail_recording *r, struct probe_msg *m)
+{
+	struct pollfd pfd;
+	struct timespec t0, t1;
+	size_t got = 0;
+	ssize_t k;
+	int p[2], status, left, dn, timed_out = 0;
+	pid_t pid;
+
+	memset(m, 0, sizeof *m);
+	if (pipe(p) < 0)
+		return rail_fail("pipe: %s", strerror(errno));
+	if ((pid = fork()) < 0) {
+		close(p[0]);
+		close(p[1]);
+		return rail_fail("fork: %s", strerror(errno));
+	}
+	if (pid == 0) {
+		SNDFILE *sf;
+
+		close(p[0]);
+		if ((dn = open("/dev/null", O_WRONLY)) >= 0)
+			dup2(dn, STDERR_FILENO);
+		sf = sf_open_fd(r->fd, SFM_READ, &m->info, 0);
+		if (sf == NULL)
+			snprintf(m->err, sizeof m->err, "%s", sf_strerror(NULL));
+		else
+			m->ok = 1;
+		k = write(p[1], m, sizeof *m);
+		_exit(k == (ssize_t)sizeof *m ? 0 : 1);
+	}
+	close(p[1]);
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	pfd.fd = p[0];
+	pfd.events = POLLIN;
+	while (got < sizeof *m) {
+		clock_gettime(CLOCK_MONOTONIC, &t1);
+		left = (int)(1000 * RAIL_PROBE_TIMEOUT_S -
+		    1000 * (double)(t1.tv_sec - t0.tv_sec) -
+		    1e-6 * (double)(t1.tv_nsec - t0.tv_nsec));
+		if (left <= 0) {
+			timed_out = 1;
+			break;
+		}
+		if ((k = poll(&pfd, 1, left)) < 0 && errno != EINTR)
+			break;
+		if (k <= 0)
+			continue;
+		if ((k = read(p[0], (char *)m + got, sizeof *m - got)) < 0 &&
+		    errno == EINTR)
+			continue;
+		if (k <= 0)
+			break;
+		got += (size_t)k;
+	}
+	close(p[0]);
+	if (got < sizeof *m)
+		kill(pid, SIGKILL);
+	while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+		;
+	if (lseek(r->fd, 0, SEEK_SET) != 0)
+		return rail_fail("cannot rewind: %s", strerror(errno));
+	if (timed_out)
+		return rail_fail("libsndfile did not finish reading the header "
+		    "(malformed file?)");
+	if (got < sizeof *m)
+		return rail_fail("libsndfile failed reading the header "
+		    "(malformed file?)");
+	m->err[sizeof m->err - 1] = '\0';
+	return 0;
+}
+
 static int
 sound_open(rail_recording *r)
 {
 	SF_FORMAT_INFO fi;
+	struct probe_msg m;
 	char major[64] = "?", sub[64] = "?";
 
+	if (probe(r, &m) < 0)
+		return -1;
+	if (!m.ok)
+		return rail_fail("not a sound file or a text table "
+		    "(libsndfile: %s)", m.err);
+	if ((m.info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG)
+		return rail_fail("MPEG audio is lossy, not a measurement "
+		    "format: convert the recording to WAV or FLAC");
 	memset(&r->info, 0, sizeof r->info);
 	r->sf = sf_open_fd(r->fd, SFM_READ, &r->info, 1);
 	if (r->sf == NULL) {
@@ -529,7 +653,7 @@ sound_open(rail_recording *r)
 		return rail_fail("%d channels at %d Hz", r->info.channels,
 		    r->info.samplerate);
 	r->nch = r->info.channels;
-	r->fs = r->info.samplerate;
+	r->fs = r->native_fs = r->info.samplerate;
 	r->frames = r->info.frames;
 	r->full_scale = 1;
 	fi.format = r->info.format & SF_FORMAT_TYPEMASK;
@@ -697,7 +821,7 @@ rail_recording_select(rail_recording *r, const int *ch, size_t nch,
 	for (j = 0; j < n; j++) {
 		sel[j] = ch != NULL ? ch[j] : (int)j + 1;
 		sc[j] = nscale == 0 ? 1 : scale[nscale == 1 ? 0 : j];
-		st[j].first = -1;
+		cstat_reset(&st[j]);
 	}
 	free(r->sel);
 	free(r->scale);
@@ -785,10 +909,8 @@ rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
 
 	if (first < 0)
 		first = 0;
-	for (j = 0; j < r->nsel; j++) {
-		memset(&r->st[j], 0, sizeof r->st[j]);
-		r->st[j].first = -1;
-	}
+	for (j = 0; j < r->nsel; j++)
+		cstat_reset(&r->st[j]);
 	r->g0 = first;
 	r->g1 = last;
 	if (r->kind == K_SOUND) {
@@ -820,36 +942,16 @@ rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
 	return 0;
 }
 
-/* The first NaN or Inf among n raw interleaved frames at raw. */
-static int
-nonfinite(rail_recording *r, const double *raw, size_t n)
-{
-	size_t i, j;
-	double v;
-
-	for (i = 0; i < n; i++)
-		for (j = 0; j < r->nsel; j++) {
-			v = raw[i * (size_t)r->nch + (size_t)(r->sel[j] - 1)];
-			if (!isfinite(v))
-				return rail_fail("channel %d: %s sample at frame "
-				    "%lld (t = %.6f s)", r->sel[j],
-				    isnan(v) ? "NaN" : "infinite",
-				    (long long)(r->pos + (int64_t)i),
-				    (double)(r->pos + (int64_t)i) / r->fs);
-		}
-	return 0;
-}
-
 /*
  * The statistics of one channel's block: sums of d = v k - shift and of
  * d^2 over the n raw samples v = in[i * stride], in four running sums each
  * (so that no add waits for the last) combined as (0 + 1) + (2 + 3), and
- * the largest |v| (NaN shows in the sums, not there).  The caller adds the
+ * the largest and smallest v (NaN shows in the sums, not there).  The caller adds the
  * block's sums to the channel's, so the block lengths matter to the last
  * bit of the mean.
  */
 struct bsums {
-	double s1, s2, amax;
+	double s1, s2, vmax, vmin;
 };
 
 /* Interleaved input: also writes the calibrated out[i] = v k. */
@@ -857,20 +959,25 @@ static void
 sums_strided(const double *in, size_t stride, size_t n, double k,
     double sh, double *out, struct bsums *bs)
 {
-	double s1, s2, a1, a2, b1, b2, c1, c2, amax, bmax, v, d;
+	double s1, s2, a1, a2, b1, b2, c1, c2, amax, bmax, amin, bmin, v, d;
 	size_t i;
 
 	s1 = s2 = a1 = a2 = b1 = b2 = c1 = c2 = 0;
-	amax = bmax = 0;
+	amax = bmax = -INFINITY;
+	amin = bmin = INFINITY;
 	for (i = 0; i + 4 <= n; i += 4) {
 		double v0 = in[i * stride], v1 = in[(i + 1) * stride];
 		double v2 = in[(i + 2) * stride], v3 = in[(i + 3) * stride];
 		double d0, d1, d2, d3;
 
-		amax = fabs(v0) > amax ? fabs(v0) : amax;
-		amax = fabs(v1) > amax ? fabs(v1) : amax;
-		bmax = fabs(v2) > bmax ? fabs(v2) : bmax;
-		bmax = fabs(v3) > bmax ? fabs(v3) : bmax;
+		amax = v0 > amax ? v0 : amax;
+		amax = v1 > amax ? v1 : amax;
+		bmax = v2 > bmax ? v2 : bmax;
+		bmax = v3 > bmax ? v3 : bmax;
+		amin = v0 < amin ? v0 : amin;
+		amin = v1 < amin ? v1 : amin;
+		bmin = v2 < bmin ? v2 : bmin;
+		bmin = v3 < bmin ? v3 : bmin;
 		out[i] = v0 *= k;
 		out[i + 1] = v1 *= k;
 		out[i + 2] = v2 *= k;
@@ -890,7 +997,8 @@ sums_strided(const double *in, size_t stride, size_t n, double k,
 	}
 	for (; i < n; i++) {
 		v = in[i * stride];
-		amax = fabs(v) > amax ? fabs(v) : amax;
+		amax = v > amax ? v : amax;
+		amin = v < amin ? v : amin;
 		out[i] = v *= k;
 		d = v - sh;
 		s1 += d;
@@ -898,34 +1006,41 @@ sums_strided(const double *in, size_t stride, size_t n, double k,
 	}
 	bs->s1 = (s1 + a1) + (b1 + c1);
 	bs->s2 = (s2 + a2) + (b2 + c2);
-	bs->amax = bmax > amax ? bmax : amax;
+	bs->vmax = bmax > amax ? bmax : amax;
+	bs->vmin = bmin < amin ? bmin : amin;
 }
 
 /*
  * Contiguous input, read only: the same sums lane for lane, and one
- * maximum per lane (the largest of finite values does not depend on the
- * order).  With SSE2 lanes 0-1 and 2-3 are each one register: the same
- * operations on each lane, so the same bits, in half the instructions.
+ * maximum and minimum per lane (the extremes of finite values do not
+ * depend on the order).  With SSE2 lanes 0-1 and 2-3 are each one
+ * register: the same operations on each lane, so the same bits, in half
+ * the instructions.
  */
 static void
 sums_contig(const double *restrict in, size_t n, double k, double sh,
     struct bsums *bs)
 {
 	double s[4] = { 0, 0, 0, 0 }, q[4] = { 0, 0, 0, 0 };
-	double m[4] = { 0, 0, 0, 0 }, d;
+	double mx[4] = { -INFINITY, -INFINITY, -INFINITY, -INFINITY };
+	double mn[4] = { INFINITY, INFINITY, INFINITY, INFINITY }, d;
 	size_t i = 0;
 #ifdef __SSE2__
 	__m128d vk = _mm_set1_pd(k), vsh = _mm_set1_pd(sh);
-	__m128d sign = _mm_set1_pd(-0.0), z = _mm_setzero_pd();
-	__m128d s01 = z, s23 = z, q01 = z, q23 = z, m01 = z, m23 = z;
+	__m128d z = _mm_setzero_pd(), hi = _mm_set1_pd(-INFINITY);
+	__m128d lo = _mm_set1_pd(INFINITY);
+	__m128d s01 = z, s23 = z, q01 = z, q23 = z;
+	__m128d x01 = hi, x23 = hi, n01 = lo, n23 = lo;
 	__m128d v01, v23, d01, d23;
 
 	for (; i + 4 <= n; i += 4) {
 		v01 = _mm_loadu_pd(in + i);
 		v23 = _mm_loadu_pd(in + i + 2);
-		/* m = |v| > m ? |v| : m */
-		m01 = _mm_max_pd(_mm_andnot_pd(sign, v01), m01);
-		m23 = _mm_max_pd(_mm_andnot_pd(sign, v23), m23);
+		/* x = v > x ? v : x, n = v < n ? v : n */
+		x01 = _mm_max_pd(v01, x01);
+		x23 = _mm_max_pd(v23, x23);
+		n01 = _mm_min_pd(v01, n01);
+		n23 = _mm_min_pd(v23, n23);
 		d01 = _mm_sub_pd(_mm_mul_pd(v01, vk), vsh);
 		d23 = _mm_sub_pd(_mm_mul_pd(v23, vk), vsh);
 		s01 = _mm_add_pd(s01, d01);
@@ -937,68 +1052,122 @@ sums_contig(const double *restrict in, size_t n, double k, double sh,
 	_mm_storeu_pd(s + 2, s23);
 	_mm_storeu_pd(q, q01);
 	_mm_storeu_pd(q + 2, q23);
-	_mm_storeu_pd(m, m01);
-	_mm_storeu_pd(m + 2, m23);
+	_mm_storeu_pd(mx, x01);
+	_mm_storeu_pd(mx + 2, x23);
+	_mm_storeu_pd(mn, n01);
+	_mm_storeu_pd(mn + 2, n23);
 #else
 	size_t l;
 
 	for (; i + 4 <= n; i += 4)
 		for (l = 0; l < 4; l++) {
-			m[l] = fabs(in[i + l]) > m[l] ? fabs(in[i + l]) : m[l];
+			mx[l] = in[i + l] > mx[l] ? in[i + l] : mx[l];
+			mn[l] = in[i + l] < mn[l] ? in[i + l] : mn[l];
 			d = in[i + l] * k - sh;
 			s[l] += d;
 			q[l] += d * d;
 		}
 #endif
 	for (; i < n; i++) {
-		m[0] = fabs(in[i]) > m[0] ? fabs(in[i]) : m[0];
+		mx[0] = in[i] > mx[0] ? in[i] : mx[0];
+		mn[0] = in[i] < mn[0] ? in[i] : mn[0];
 		d = in[i] * k - sh;
 		s[0] += d;
 		q[0] += d * d;
 	}
 	bs->s1 = (s[0] + s[1]) + (s[2] + s[3]);
 	bs->s2 = (q[0] + q[1]) + (q[2] + q[3]);
-	m[0] = m[1] > m[0] ? m[1] : m[0];
-	m[2] = m[3] > m[2] ? m[3] : m[2];
-	bs->amax = m[2] > m[0] ? m[2] : m[0];
+	mx[0] = mx[1] > mx[0] ? mx[1] : mx[0];
+	mx[2] = mx[3] > mx[2] ? mx[3] : mx[2];
+	bs->vmax = mx[2] > mx[0] ? mx[2] : mx[0];
+	mn[0] = mn[1] < mn[0] ? mn[1] : mn[0];
+	mn[2] = mn[3] < mn[2] ? mn[3] : mn[2];
+	bs->vmin = mn[2] < mn[0] ? mn[2] : mn[0];
 }
 
 /*
- * Clipping: runs of equal samples within 1 % of full scale, over n raw
- * samples in[i * stride]; only blocks that reach it are looked at sample
- * by sample.
+ * The two largest and two smallest distinct raw values with their counts,
+ * over n samples in[i * stride] starting at frame pos.  The extremes are
+ * exact; the second values are levels: values within tol of the first one
+ * seen count as the same (rounding must not split a level of a periodic
+ * signal into many values seen once).  Called only for a block that
+ * reaches the second value on a side, which after the first blocks of a
+ * clean signal is rare.
  */
 static void
-clip_runs(rail_recording *r, struct cstat *st, const double *in,
-    size_t stride, size_t n, double amax)
+extremes(struct cstat *st, const double *in, size_t stride, size_t n,
+    int64_t pos, double tol)
 {
-	double prev, v;
-	int runlen;
+	double v;
 	size_t i;
 
-	if (!r->full_scale)
-		return;
-	if (amax < 0.99) {
-		st->runlen = 0;
-		st->prev = 0;
-		return;
-	}
-	prev = st->prev;
-	runlen = st->runlen;
 	for (i = 0; i < n; i++) {
 		v = in[i * stride];
-		if (fabs(v) >= 0.99 && fabs(v) <= 1.0) {
-			runlen = v == prev ? runlen + 1 : 1;
-			if (runlen == 3) {
-				if (st->runs++ == 0)
-					st->first = r->pos + (int64_t)i - 2;
-			}
-		} else
-			runlen = 0;
-		prev = v;
+		if (v >= st->hi2 - tol) {
+			if (v > st->hi1) {
+				st->hi2 = st->hi1;
+				st->nhi2 = st->nhi1;
+				st->hi1 = v;
+				st->nhi1 = 1;
+				st->fhi = pos + (int64_t)i;
+			} else if (v == st->hi1)
+				st->nhi1++;
+			else if (v > st->hi2 + tol) {
+				st->hi2 = v;
+				st->nhi2 = 1;
+			} else
+				st->nhi2++;
+		}
+		if (v <= st->lo2 + tol) {
+			if (v < st->lo1) {
+				st->lo2 = st->lo1;
+				st->nlo2 = st->nlo1;
+				st->lo1 = v;
+				st->nlo1 = 1;
+				st->flo = pos + (int64_t)i;
+			} else if (v == st->lo1)
+				st->nlo1++;
+			else if (v < st->lo2 - tol) {
+				st->lo2 = v;
+				st->nlo2 = 1;
+			} else
+				st->nlo2++;
+		}
 	}
-	st->prev = prev;
-	st->runlen = runlen;
+}
+
+/*
+ * A NaN or Inf among the n samples of selected channel j (raw values
+ * in[i * stride], delivered values out[i]): an error (-1), or when
+ * tolerant the first one is noted and the channel's non-finite values are
+ * delivered as 0 (1).  0: none (finite sums that overflowed).
+ */
+static int
+nonfinite(rail_recording *r, size_t j, const double *in, size_t stride,
+    double *out, size_t n)
+{
+	struct cstat *st = &r->st[j];
+	size_t i;
+	double v;
+	int found = 0;
+
+	for (i = 0; i < n; i++) {
+		v = in[i * stride];
+		if (isfinite(v))
+			continue;
+		if (!r->tolerant)
+			return rail_fail("channel %d: %s at sample %lld "
+			    "(t = %.6f s)", r->sel[j], isnan(v) ? "NaN" : "Inf",
+			    (long long)(r->pos + (int64_t)i),
+			    (double)(r->pos + (int64_t)i) / r->fs);
+		if (st->bad < 0) {
+			st->bad = r->pos + (int64_t)i;
+			st->badnan = isnan(v);
+		}
+		out[i] = 0;
+		found = 1;
+	}
+	return found;
 }
 
 long
@@ -1007,10 +1176,10 @@ rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 	size_t want = max, i, j, nch = (size_t)r->nch, n;
 	long got;
 	const double *in;
-	double *raw, *out, k;
+	double *raw, *out, k, tol;
 	struct cstat *st;
 	struct bsums bs;
-	int direct;
+	int direct, bad;
 
 	if (r->g1 >= 0 && r->pos >= r->g1)
 		return 0;
@@ -1035,14 +1204,16 @@ rail_recording_read(rail_recording *r, double *const *chan, size_t max)
 			sums_contig(in, n, k, st->shift, &bs);
 		else
 			sums_strided(in, nch, n, k, st->shift, out, &bs);
-		if (!isfinite(bs.s1) || !isfinite(bs.s2)) {
-			if (nonfinite(r, raw, n) < 0)
-				return -1;
-		}
-		st->s1 += bs.s1;
-		st->s2 += bs.s2;
+		if ((isfinite(bs.s1) && isfinite(bs.s2)) ||
+		    (bad = nonfinite(r, j, in, nch, out, n)) == 0) {
+			st->s1 += bs.s1;
+			st->s2 += bs.s2;
+		} else if (bad < 0)
+			return -1;
 		st->n += got;
-		clip_runs(r, st, in, nch, n, bs.amax);
+		tol = RAIL_CLIP_LEVEL_TOL * fmax(fabs(bs.vmax), fabs(bs.vmin));
+		if (bs.vmax >= st->hi2 - tol || bs.vmin <= st->lo2 + tol)
+			extremes(st, in, nch, n, r->pos, tol);
 		/* In place, once the raw samples have been looked at. */
 		if (direct && k != 1)
 			for (i = 0; i < n; i++)
@@ -1070,24 +1241,79 @@ rail_recording_progress(const rail_recording *r)
 	return -1;
 }
 
+/* One side of the clipping rule (recording.h), raw values. */
+static int
+clipped(const rail_recording *r, const struct cstat *st, double e,
+    int64_t ne, int64_t ninside, double k, double mean, double sd)
+{
+	double need = RAIL_CLIP_MIN_FRACTION * (double)st->n;
+
+	if (need < RAIL_CLIP_MIN_COUNT)
+		need = RAIL_CLIP_MIN_COUNT;
+	if ((double)ne < need || !(st->hi1 > st->lo1) ||
+	    !(fabs(e * k - mean) > RAIL_CLIP_MIN_STD * sd))
+		return 0;
+	return (double)ne > RAIL_CLIP_PILEUP * (double)ninside ||
+	    (r->full_scale && fabs(e) >= RAIL_CLIP_FULL_SCALE);
+}
+
 void
 rail_recording_stats(const rail_recording *r, size_t j,
     rail_channel_stats *out)
 {
 	const struct cstat *st = &r->st[j];
-	double m, var;
+	double m, var, k = r->scale[j];
+	int ch, cl;
 
+	memset(out, 0, sizeof *out);
 	out->n = st->n;
-	out->clipped_runs = st->runs;
-	out->first_clip = st->first;
+	out->first_clip = -1;
+	out->first_bad = st->bad;
+	out->bad_nan = st->badnan;
 	if (st->n == 0) {
-		out->mean = out->std = NAN;
+		out->mean = out->std = out->max = out->min = NAN;
 		return;
 	}
 	m = st->s1 / (double)st->n;
 	var = st->s2 / (double)st->n - m * m;
 	out->mean = st->shift + m;
 	out->std = var > 0 ? sqrt(var) : 0;
+	/* Calibrated: a negative factor swaps the extremes. */
+	ch = clipped(r, st, st->hi1, st->nhi1, st->nhi2, k, out->mean,
+	    out->std);
+	cl = clipped(r, st, st->lo1, st->nlo1, st->nlo2, k, out->mean,
+	    out->std);
+	if (k >= 0) {
+		out->max = st->hi1 * k;
+		out->n_max = st->nhi1;
+		out->clip_max = ch;
+		out->min = st->lo1 * k;
+		out->n_min = st->nlo1;
+		out->clip_min = cl;
+	} else {
+		out->max = st->lo1 * k;
+		out->n_max = st->nlo1;
+		out->clip_max = cl;
+		out->min = st->hi1 * k;
+		out->n_min = st->nhi1;
+		out->clip_min = ch;
+	}
+	if (ch)
+		out->first_clip = st->fhi;
+	if (cl && (out->first_clip < 0 || st->flo < out->first_clip))
+		out->first_clip = st->flo;
+}
+
+void
+rail_recording_tolerate_nonfinite(rail_recording *r, int on)
+{
+	r->tolerant = on;
+}
+
+double
+rail_recording_native_rate(const rail_recording *r)
+{
+	return r->native_fs;
 }
 
 static int

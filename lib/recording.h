@@ -25,7 +25,14 @@ typedef struct {
 	long time_column;	/* text: 1-based time column; 0: by name */
 } rail_recording_opts;
 
-/* Open path ("-" is stdin); NULL with a message (without the path). */
+/*
+ * Open path ("-" is stdin); NULL with a message (without the path).  A
+ * sound file's header is first read by libsndfile in a child process
+ * (stderr discarded, killed after RAIL_PROBE_TIMEOUT_S), so that a header
+ * libsndfile loops on is an error, not a hang; MPEG audio is refused.
+ * With o->rate on text with a time column, the two must agree (within
+ * RAIL_RATE_TOLERANCE); on a sound file o->rate replaces the header's.
+ */
 rail_recording *rail_recording_open(const char *path,
     const rail_recording_opts *o);
 void rail_recording_close(rail_recording *r);
@@ -68,12 +75,62 @@ double rail_recording_progress(const rail_recording *r);
 typedef struct {
 	int64_t n;		/* samples seen since the gate */
 	double mean, std;	/* calibrated */
-	size_t clipped_runs;	/* runs of >= 3 equal samples at full scale */
-	int64_t first_clip;	/* frame index of the first, or -1 */
+	double max, min;	/* calibrated extremes */
+	int64_t n_max, n_min;	/* samples equal to them */
+	int clip_max, clip_min;	/* the clipping rule holds at that extreme */
+	int64_t first_clip;	/* first frame at a clipped extreme, or -1 */
+	int64_t first_bad;	/* first NaN/Inf frame (when tolerated), or -1 */
+	int bad_nan;		/* it is a NaN (else an infinity) */
 } rail_channel_stats;
+
+/*
+ * The clipping rule, for each extreme e (largest, smallest raw value) of
+ * a channel of N samples: clipped when
+ *   - at least max(RAIL_CLIP_MIN_COUNT, RAIL_CLIP_MIN_FRACTION N) samples
+ *     equal e exactly,
+ *   - the channel is not constant and e lies more than RAIL_CLIP_MIN_STD
+ *     standard deviations from the mean (silence with a few events is
+ *     not clipping at its floor), and
+ *   - e piles up: it occurs more than RAIL_CLIP_PILEUP times as often as
+ *     the next level inside it (the next distinct value, with the values
+ *     within RAIL_CLIP_LEVEL_TOL of the largest magnitude of their block
+ *     counted as one level, so that rounding does not split a level): a
+ *     clean signal thins out towards its extremes, a flattened one stacks
+ *     there; or, for a sound file, |e| is within 1 % of full scale.
+ * A periodic signal with few samples per period repeats its extreme, but
+ * also the values next to it, so it does not pile up; a square wave does
+ * (it cannot be told from a clipped one).  Counted in constant memory:
+ * the two largest and two smallest distinct values and their counts,
+ * updated for the blocks that reach them.
+ */
+#define RAIL_CLIP_MIN_COUNT 5
+#define RAIL_CLIP_MIN_FRACTION 1e-4
+#define RAIL_CLIP_MIN_STD 0.5
+#define RAIL_CLIP_PILEUP 10.0
+#define RAIL_CLIP_FULL_SCALE 0.99
+#define RAIL_CLIP_LEVEL_TOL 1e-9
 
 void rail_recording_stats(const rail_recording *r, size_t j,
     rail_channel_stats *st);
+
+/*
+ * Off (the default): a NaN/Inf sample makes rail_recording_read fail,
+ * "channel N: NaN at sample I (t = T s)".  On: the read goes on, the
+ * channel's non-finite samples are delivered as 0 and the first is
+ * reported by rail_recording_stats (first_bad), so that the other
+ * channels can still be used.  Text cells are always checked as parsed.
+ */
+void rail_recording_tolerate_nonfinite(rail_recording *r, int on);
+
+/* The file's own rate (header, or time column), 0 when it has none. */
+double rail_recording_native_rate(const rail_recording *r);
+
+/* The header probe (see rail_recording_open): libsndfile must read a
+ * sound file's header within this many seconds. */
+#define RAIL_PROBE_TIMEOUT_S 5.0
+
+/* --rate on text with a time column must agree with it this closely. */
+#define RAIL_RATE_TOLERANCE 1e-3
 
 /* The pass-by rule (see rail_recording_passage and railwelch(1)). */
 #define RAIL_PASSAGE_FRAME_S 0.1

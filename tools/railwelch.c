@@ -47,6 +47,8 @@ static struct {
 	int has_speed;
 	const char *store;
 	char store_abs[PATH_MAX + 1];
+	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
+	char unit2[256];		/* the unit squared */
 	int quiet;
 	double *win;
 } o;
@@ -97,6 +99,7 @@ usage(void)
 "      --meta KEY=VALUE    add metadata (repeatable; speed=60km/h also sets\n"
 "                          speed_mps)\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
+"      --store STORE.h5    the same as --output\n"
 "  -q, --quiet             no warnings\n"
 "  -h, --help              this help\n"
 "  -V, --version           version\n");
@@ -153,7 +156,7 @@ static void
 parse_channels(const char *arg)
 {
 	double *v;
-	size_t n, i;
+	size_t n, i, j;
 
 	if (rail_list_parse(arg, "1", &v, &n) < 0)
 		cli_usage_error("--channel: %s", rail_error());
@@ -165,47 +168,13 @@ parse_channels(const char *arg)
 			cli_usage_error("--channel: %g is not a channel number",
 			    v[i]);
 		o.chan[i] = (int)v[i];
+		for (j = 0; j < i; j++)
+			if (o.chan[j] == o.chan[i])
+				cli_usage_error("--channel: channel %d is given "
+				    "twice", o.chan[i]);
 	}
 	o.nchan = n;
 	free(v);
-}
-
-/* The unit squared, in UDUNITS symbols: "m s-2" -> "m2 s-4". */
-static void
-unit_squared(const char *u, char *buf, size_t size)
-{
-	char tmp[256], *tok, *save, out[256] = "";
-	size_t len;
-	long e;
-	char *end;
-	int ok = 1;
-
-	snprintf(tmp, sizeof tmp, "%s", u);
-	for (tok = strtok_r(tmp, " ", &save); tok != NULL && ok;
-	    tok = strtok_r(NULL, " ", &save)) {
-		if (strcmp(tok, "1") == 0)
-			continue;
-		len = strcspn(tok, "-0123456789");
-		if (len == 0 || strcspn(tok, "/.^*()") < strlen(tok)) {
-			ok = 0;
-			break;
-		}
-		e = 1;
-		if (tok[len] != '\0') {
-			e = strtol(tok + len, &end, 10);
-			if (*end != '\0' || e == 0) {
-				ok = 0;
-				break;
-			}
-		}
-		len = strlen(out);
-		snprintf(out + len, sizeof out - len, "%s%.*s%ld",
-		    len ? " " : "", (int)strcspn(tok, "-0123456789"), tok, 2 * e);
-	}
-	if (!ok)
-		snprintf(buf, size, "(%s)2", u);
-	else
-		snprintf(buf, size, "%s", out[0] ? out : "1");
 }
 
 static void
@@ -250,7 +219,30 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 	return 0;
 }
 
-/* One recording: every selected channel, or -1 with a message. */
+/* The clipping warning of one channel (rule: rail_recording_stats). */
+static void
+warn_clipping(const char *name, int ch, const rail_channel_stats *st,
+    double fs)
+{
+	char a[128] = "", b[128] = "";
+	const char *sp = strcmp(o.unit, "1") ? " " : "";
+	const char *u = strcmp(o.unit, "1") ? o.unit : "";
+
+	if (st->clip_max)
+		snprintf(a, sizeof a, "%lld samples at the maximum %.6g%s%s",
+		    (long long)st->n_max, st->max, sp, u);
+	if (st->clip_min)
+		snprintf(b, sizeof b, "%s%lld %s the minimum %.6g%s%s",
+		    st->clip_max ? " and " : "", (long long)st->n_min,
+		    st->clip_max ? "at" : "samples at", st->min, sp, u);
+	cli_warn(name, "channel %d: clipped (%s%s; first at %.4f s)", ch, a,
+	    b, (double)st->first_clip / fs);
+}
+
+/*
+ * One recording: every selected channel; -1 with a message when nothing
+ * could be done, 1 when a failure was reported but some output written.
+ */
 static int
 process(const char *path, const char *name)
 {
@@ -263,26 +255,41 @@ process(const char *path, const char *name)
 	int64_t first, last, frames, nread = 0;
 	size_t nsel, j, k, nb;
 	long got;
-	int rc = -1, progress = 0, ch;
-	char stem[256], rec[300], sha[65], unit2[300], pu[320], fname[512];
+	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
+	char stem[256], rec[300], sha[65], pu[320], fname[PATH_MAX + 32];
+	char *bad = NULL;
 	const char *shap = NULL;
 	struct stat sb;
 	rail_block *b = NULL;
+	double native;
 
 	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
 		return -1;
+	/* A NaN in one channel does not cost the others their PSD. */
+	rail_recording_tolerate_nonfinite(r, 1);
 	fs = rail_recording_rate(r);
+	native = rail_recording_native_rate(r);
+	if (!o.quiet && o.ropts.rate > 0 && native > 0 && native != fs)
+		cli_warn(name, "--rate %.9g Hz replaces the file's own rate "
+		    "%.9g Hz", fs, native);
 	if (rail_recording_select(r, o.chan, o.nchan, o.scale, o.nscale) < 0)
 		goto out;
 	nsel = rail_recording_nselected(r);
 	frames = rail_recording_frames(r);
 	first = llround(o.start * fs);
 	last = o.has_end ? llround(o.end * fs) : -1;
+	if (frames == 0) {
+		rail_fail("no samples");
+		goto out;
+	}
 	if (frames >= 0 && first >= frames) {
 		rail_fail("--start %g s is beyond the end (%.6g s)", o.start,
 		    (double)frames / fs);
 		goto out;
 	}
+	if (!o.quiet && frames >= 0 && last > frames)
+		cli_warn(name, "--end %g s is beyond the end of the recording "
+		    "(%.6g s)", o.end, (double)frames / fs);
 	if (rail_recording_gate(r, first, last) < 0)
 		goto out;
 	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
@@ -330,6 +337,37 @@ process(const char *path, const char *name)
 		    strlen(name) + 10), "");
 	if (got < 0)
 		goto out;
+	if (nread == 0 && frames < 0) {
+		/* Text: its end is known now. */
+		if (first > 0)
+			rail_fail("--start %g s is beyond the end (%.6g s)",
+			    o.start, (double)rail_recording_position(r) / fs);
+		else
+			rail_fail("no samples");
+		goto out;
+	}
+	if (!o.quiet && frames < 0 && !o.passage && last > first + nread)
+		cli_warn(name, "--end %g s is beyond the end of the recording "
+		    "(%.6g s)", o.end, (double)(first + nread) / fs);
+	if ((bad = calloc(nsel, 1)) == NULL) {
+		rail_fail("out of memory");
+		goto out;
+	}
+	for (j = 0; j < nsel; j++) {
+		rail_recording_stats(r, j, &st);
+		if (st.first_bad < 0)
+			continue;
+		cli_warn(name, "channel %d: %s at sample %lld (t = %.6f s)",
+		    rail_recording_selected(r, j), st.bad_nan ? "NaN" : "Inf",
+		    (long long)st.first_bad, (double)st.first_bad / fs);
+		bad[j] = 1;
+		nbad++;
+		failed = 1;
+	}
+	if (nbad == (int)nsel) {
+		rc = 1;
+		goto out;
+	}
 	if (rail_welch_nsegments(w[0]) == 0) {
 		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
 		    (long long)nread, o.nperseg);
@@ -337,13 +375,12 @@ process(const char *path, const char *name)
 	}
 	/* Warnings once the whole input is known to be good. */
 	for (j = 0; j < nsel && !o.quiet; j++) {
+		if (bad[j])
+			continue;
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
-		if (st.clipped_runs > 0)
-			cli_warn(name, "channel %d: %zu clipped run%s (3 or more "
-			    "equal samples at full scale; first at %.4f s)", ch,
-			    st.clipped_runs, st.clipped_runs > 1 ? "s" : "",
-			    (double)st.first_clip / fs);
+		if (st.clip_max || st.clip_min)
+			warn_clipping(name, ch, &st, fs);
 		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0)
 			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
 			    "standard deviations)", ch, st.mean,
@@ -351,7 +388,12 @@ process(const char *path, const char *name)
 			    strcmp(o.unit, "1") ? o.unit : "",
 			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
 	}
-	if (o.store != NULL) {
+	storing = o.store != NULL && o.store_err[0] == '\0';
+	if (o.store != NULL && !storing) {
+		cli_warn(name, "store %s: %s", o.store, o.store_err);
+		failed = 1;
+	}
+	if (storing) {
 		if (strcmp(path, "-") == 0)
 			shap = rail_recording_sha256(r);
 		else if (stat(path, &sb) == 0 && S_ISREG(sb.st_mode)) {
@@ -369,14 +411,15 @@ process(const char *path, const char *name)
 		rail_fail("out of memory");
 		goto out;
 	}
-	unit_squared(o.unit, unit2, sizeof unit2);
 	if (o.scaling == RAIL_SCALING_DENSITY)
-		snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(unit2, "1") ? unit2 :
-		    "", strcmp(unit2, "1") ? " " : "");
+		snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(o.unit2, "1") ?
+		    o.unit2 : "", strcmp(o.unit2, "1") ? " " : "");
 	else
-		snprintf(pu, sizeof pu, "%s", unit2);
+		snprintf(pu, sizeof pu, "%s", o.unit2);
 	record_stem(path, stem, sizeof stem);
 	for (j = 0; j < nsel; j++) {
+		if (bad[j])
+			continue;
 		ch = rail_recording_selected(r, j);
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
@@ -402,8 +445,7 @@ process(const char *path, const char *name)
 			goto out;
 		if (shap != NULL && rail_block_set(b, "source_sha256", shap) < 0)
 			goto out;
-		if (o.store != NULL &&
-		    rail_block_set(b, "store", o.store_abs) < 0)
+		if (storing && rail_block_set(b, "store", o.store_abs) < 0)
 			goto out;
 		for (k = 0; k < o.nmeta; k++) {
 			char key[128];
@@ -426,22 +468,32 @@ process(const char *path, const char *name)
 		    rail_block_set_column(b, 2, lo, nb) < 0 ||
 		    rail_block_set_column(b, 3, hi, nb) < 0)
 			goto out;
-		if (o.store != NULL) {
+		/*
+		 * A store that fails costs only the storing: the block goes
+		 * out under its stem name, without the store key, and the
+		 * file's status is 1 (railpeaks does the same).
+		 */
+		if (storing) {
 			if (rail_store_put_record(o.store_abs, b, fname,
-			    sizeof fname) < 0) {
-				rail_error_prefix("store");
-				goto out;
+			    sizeof fname) == 0) {
+				if (rail_block_set_record(b, fname) < 0)
+					goto out;
+			} else {
+				cli_warn(name, "store %s: %s", o.store,
+				    rail_error());
+				rail_block_unset(b, "store");
+				storing = 0;
+				failed = 1;
 			}
-			if (rail_block_set_record(b, fname) < 0)
-				goto out;
 		}
 		if (rail_block_write(stdout, b) < 0)
 			goto out;
 		rail_block_free(b);
 		b = NULL;
 	}
-	rc = 0;
+	rc = failed;
 out:
+	free(bad);
 	rail_block_free(b);
 	for (j = 0; w != NULL && j < nsel; j++)
 		rail_welch_free(w[j]);
@@ -469,13 +521,16 @@ absolute_store(void)
 		    (int)(slash - o.store) : 1, o.store);
 		base = slash + 1;
 	}
+	/* A store that cannot be opened is a runtime error (exit 1): the
+	 * PSDs are still written, each file reports it. */
 	if (*base == '\0')
-		cli_usage_error("-o: '%s' names a directory", o.store);
-	if (realpath(dir, real) == NULL)
-		cli_usage_error("-o: %s: %s", dir, strerror(errno));
-	if (snprintf(o.store_abs, sizeof o.store_abs, "%s/%s",
+		snprintf(o.store_err, sizeof o.store_err, "names a directory");
+	else if (realpath(dir, real) == NULL)
+		snprintf(o.store_err, sizeof o.store_err, "%s: %s", dir,
+		    strerror(errno));
+	else if (snprintf(o.store_abs, sizeof o.store_abs, "%s/%s",
 	    strcmp(real, "/") ? real : "", base) >= (int)sizeof o.store_abs)
-		cli_usage_error("-o: path too long");
+		snprintf(o.store_err, sizeof o.store_err, "path too long");
 }
 
 int
@@ -502,6 +557,7 @@ main(int argc, char **argv)
 		{ "scale", required_argument, NULL, O_SCALE },
 		{ "scaling", required_argument, NULL, O_SCALING },
 		{ "start", required_argument, NULL, O_START },
+		{ "store", required_argument, NULL, 'o' },
 		{ "time-column", required_argument, NULL, O_TCOL },
 		{ "unit", required_argument, NULL, O_UNIT },
 		{ "version", no_argument, NULL, 'V' },
@@ -596,9 +652,9 @@ main(int argc, char **argv)
 			    4096);
 			break;
 		case O_UNIT:
-			if (*optarg == '\0' || strchr(optarg, '\n') ||
-			    strchr(optarg, '\t'))
-				cli_usage_error("--unit: bad unit '%s'", optarg);
+			if (rail_unit_square(optarg, o.unit2,
+			    sizeof o.unit2) < 0)
+				cli_usage_error("--unit: %s", rail_error());
 			o.unit = optarg;
 			break;
 		case O_WINDOW:
@@ -627,8 +683,11 @@ main(int argc, char **argv)
 	if (o.nchan > 0 && o.nscale > 1 && o.nscale != o.nchan)
 		cli_usage_error("--scale: %zu factors for %zu channels",
 		    o.nscale, o.nchan);
-	if (o.unit == NULL)
+	if (o.unit == NULL) {
 		o.unit = o.nscale > 0 ? "m s-2" : "1";
+		snprintf(o.unit2, sizeof o.unit2, "%s", o.nscale > 0 ?
+		    "m2 s-4" : "1");
+	}
 	if (o.store != NULL)
 		absolute_store();
 	if ((o.win = malloc(o.nperseg * sizeof *o.win)) == NULL ||
@@ -643,9 +702,13 @@ main(int argc, char **argv)
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
-		if (process(argv[i], name) < 0) {
+		switch (process(argv[i], name)) {
+		case -1:
 			cli_warn(name, "%s", rail_error());
+			/* FALLTHROUGH */
+		case 1:
 			status = CLI_EXIT_DATA;
+			break;
 		}
 		if (ferror(stdout))
 			break;

@@ -100,5 +100,31 @@ main(void)
 		CHECK(strcmp(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0") == 0,
 		    "sha256 of a million 'a'");
 	}
+	/* rail_unit_square: the UDUNITS form of a squared unit. */
+	{
+		static const char *cases[][2] = {
+			{ "m s-2", "m2 s-4" }, { "m/s^2", "m2 s-4" },
+			{ "m/s2", "m2 s-4" }, { "m/s/s", "m2 s-4" },
+			{ "g", "g2" }, { "V", "V2" }, { "mV", "mV2" },
+			{ "1", "1" }, { "m", "m2" }, { "um", "um2" },
+			{ "m*s^-2", "m2 s-4" }, { "N m-2", "N2 m-4" },
+			{ "m s-1 s-1", "m2 s-4" }, { "m m-1", "1" },
+		};
+		static const char *bad[] = { "m s-2 garbage!", "", "furlong",
+			"m/", "/s", "m^", "m s-0", "m s-99", "m//s", "m!" };
+		char u2[64];
+		size_t i;
+
+		for (i = 0; i < sizeof cases / sizeof cases[0]; i++)
+			CHECK(rail_unit_square(cases[i][0], u2, sizeof u2) == 0 &&
+			    strcmp(u2, cases[i][1]) == 0, "unit square '%s' -> "
+			    "'%s' (got '%s')", cases[i][0], cases[i][1], u2);
+		for (i = 0; i < sizeof bad / sizeof bad[0]; i++)
+			CHECK(rail_unit_square(bad[i], u2, sizeof u2) == -1 &&
+			    strstr(rail_error(), "not a unit") != NULL,
+			    "unit '%s' refused (%s)", bad[i], rail_error());
+		CHECK(rail_unit_square("m s-2", u2, 4) == -1,
+		    "a result too long for the buffer is refused");
+	}
 	return unit_done();
 }

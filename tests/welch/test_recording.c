@@ -55,7 +55,7 @@ main(void)
 		var += (a[i] - mean) * (a[i] - mean);
 	CHECK_CLOSE(st.mean, mean, 1e-12, 1, "mean of channel 1");
 	CHECK_CLOSE(st.std, sqrt(var / n), 1e-12, 0, "standard deviation");
-	CHECK(st.clipped_runs == 0 && !rail_recording_full_scale(r),
+	CHECK(!st.clip_max && !st.clip_min && !rail_recording_full_scale(r),
 	    "text has no full scale");
 	CHECK(rail_recording_select(r, &ch2, 1, NULL, 0) == 0 &&
 	    rail_recording_gate(r, 100, 110) == 0, "select channel 2, gate 100-110");

@@ -62,7 +62,7 @@ cases = [
     ("missing cell", ["--rate", "1000", path("cells.csv")], None, 1,
      "cells.csv: line 3: 1 cells, expected 2"),
     ("NaN in a float WAV", [path("nan.wav")], None, 1,
-     "nan.wav: channel 1: NaN sample at frame 1234 (t = 1.234000 s)"),
+     "nan.wav: channel 1: NaN at sample 1234 (t = 1.234000 s)"),
     ("irregular time column", [path("irregular.csv")], None, 1,
      "irregular.csv: line 2502: time column not evenly spaced"),
     ("no rate", [path("norate.csv")], None, 1, "norate.csv: no sample rate"),
@@ -109,7 +109,7 @@ t.ok(p.returncode == 1 and len(blocks) == 2 and
 y = np.clip(np.sin(np.arange(20000) * 0.3) * 1.5, -1, 1) + 0.0
 scipy.io.wavfile.write(path("clip.wav"), 1000, (y * 32767).astype(np.int16))
 p = run(["railwelch", path("clip.wav")], expect=0)
-t.ok(b"clipped run" in p.stderr, "clipping is warned about: %s" %
+t.ok(b"channel 1: clipped (" in p.stderr, "clipping is warned about: %s" %
      p.stderr.decode().strip())
 p = run(["railwelch", "-q", path("clip.wav")], expect=0)
 t.ok(p.stderr == b"", "-q silences warnings")
