@@ -290,16 +290,17 @@ def welch_cases():
          msg=r"^railwelch: garbage\.bin: .+")
     case("railwelch: junk with an MPEG frame sync", [W, "mpeg-junk.bin"],
          msg=r"^railwelch: mpeg-junk\.bin: .+",
-         known="libsndfile's MPEG decoder (libmpg123) prints its own "
-         "notes on stderr; lib/recording.c")
+         stderr_has=r"^railwelch: mpeg-junk\.bin: [^\n]+\n$")
+    # A fuzz replay input: an option byte, then the WAV file.
     hang = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "fuzz",
-                        "known", "sound", "libsndfile-1118-hang")
+                        "regress", "sound", "libsndfile-1118-hang")
     if os.path.exists(hang):
-        shutil.copy(hang, "hang.wav")
-        case("railwelch: malformed WAV INFO chunk", [W, "hang.wav"],
-             msg=r"^railwelch: hang\.wav: .+", timeout=10,
-             known="libsndfile 1.2 loops in sf_open (libsndfile issue "
-             "#1118); found by tests/fuzz/fuzz_sound")
+        with open(hang, "rb") as f:
+            write("hang.wav", f.read()[1:])
+        case("railwelch: malformed WAV INFO chunk (libsndfile issue #1118)",
+             [W, "hang.wav"], timeout=30,
+             msg=r"^railwelch: hang\.wav: libsndfile did not finish "
+             r"reading the header \(malformed file\?\)$")
     case("railwelch: directory", [W, "."], msg=r"^railwelch: \.: .+")
     case("railwelch: WAV header only", [W, "header-only.wav"],
          msg=r"^railwelch: header-only\.wav: .+")

@@ -193,11 +193,12 @@ st, out, err = welch(["mpeg-junk.bin"])
 t.ok(st == 1 and out == b"" and err.count("\n") == 1 and
      err.startswith("railwelch: mpeg-junk.bin: "),
      "MPEG-looking junk: one railwelch message, nothing from libmpg123", err)
-hang = os.path.join(os.environ.get("RAIL_SRC", "/nonexistent"), "tests",
-                    "fuzz", "regress", "sound", "libsndfile-1118-hang")
-if not os.path.exists(hang):
-    hang = hang.replace("/regress/", "/known/")
-if os.path.exists(hang):
+# The fuzz replay input: an option byte, then the WAV file.
+src = os.path.join(os.environ.get("RAIL_SRC", "/nonexistent"), "tests",
+                   "fuzz", "regress", "sound", "libsndfile-1118-hang")
+if os.path.exists(src):
+    hang = "hang.wav"
+    open(hang, "wb").write(open(src, "rb").read()[1:])
     st, out, err = welch([hang])
     t.ok(st == 1 and out == b"" and err == "railwelch: %s: libsndfile did "
          "not finish reading the header (malformed file?)\n" % hang,
@@ -205,6 +206,8 @@ if os.path.exists(hang):
     st, out, err = welch(["-"], stdin=open(hang, "rb").read())
     t.ok(st == 1 and err.startswith("railwelch: stdin: libsndfile did not"),
          "the same on stdin", err)
+else:
+    t.ok(False, "the hang fixture %s is missing" % src)
 
 # ---- 10. NaN in one channel of two ----
 x = (0.1 * rng.standard_normal((20000, 2))).astype(np.float32)
