@@ -578,8 +578,10 @@ probe(rail_recording *r, struct probe_msg *m)
 		sf = sf_open_fd(r->fd, SFM_READ, &m->info, 0);
 		if (sf == NULL)
 			snprintf(m->err, sizeof m->err, "%s", sf_strerror(NULL));
-		else
+		else {
 			m->ok = 1;
+			sf_close(sf);
+		}
 		k = write(p[1], m, sizeof *m);
 		_exit(k == (ssize_t)sizeof *m ? 0 : 1);
 	}
