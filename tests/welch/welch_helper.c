@@ -54,6 +54,7 @@ main(int argc, char **argv)
 		if ((w = malloc(n * sizeof *w)) == NULL ||
 		    rail_window_fill(argv[2], n, w) < 0) {
 			fprintf(stderr, "%s\n", rail_error());
+			free(w);
 			return 1;
 		}
 		for (i = 0; i < n; i++)
