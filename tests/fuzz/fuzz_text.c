@@ -3,8 +3,9 @@
  * (this file) maps control bytes to separators so that every input is
  * text (CSV, TSV, whitespace): railtools' own parser.  fuzz_sound (the
  * same code with FUZZ_SOUND) passes the bytes as they are, to whatever
- * libsndfile opens; libsndfile 1.2 hangs on some malformed WAV headers
- * (libsndfile issue #1118), so tests/fuzz/run leaves it out unless named.
+ * libsndfile opens; headers that make libsndfile 1.2 loop (issue #1118)
+ * cost the header probe's 5 s limit each, so tests/fuzz/run leaves it out
+ * unless named.
  * The first byte picks the options (--rate or not, a time column); the
  * rest is the file.  Opened
  * recordings must have a positive finite rate and channels; every sample
