@@ -59,7 +59,8 @@ static const char *average_names[] = { "mean", "median" };
 
 /* Keys railwelch writes itself; --meta may not set them. */
 static const char *own_keys[] = { "table", "record", "columns", "units",
-	"source", "channel", "fs_hz", "n_samples", "start_s", "end_s", "unit",
+	"source", "source_path", "channel", "fs_hz", "n_samples", "start_s",
+	"end_s", "unit",
 	"scale", "window", "nperseg", "noverlap", "nfft", "detrend", "scaling",
 	"average", "n_segments", "enbw_hz", "dof", "confidence",
 	"source_sha256", "store", "speed_mps", NULL };
@@ -206,7 +207,15 @@ static int
 put_common(rail_block *b, const char *path, int channel, double fs,
     long long n, double start_s, double end_s, double scale)
 {
-	if (rail_block_set(b, "source", path) < 0 ||
+	char *real = strcmp(path, "-") != 0 ? realpath(path, NULL) : NULL;
+	int rc;
+
+	/* The canonical path travels too, so that a later tool run from another
+	 * folder stores into the record of this source (rail-store(5)). */
+	rc = rail_block_set(b, "source", path) < 0 ||
+	    (real != NULL && rail_block_set(b, "source_path", real) < 0);
+	free(real);
+	if (rc ||
 	    rail_block_setf(b, "channel", "%d", channel) < 0 ||
 	    rail_block_set_double(b, "fs_hz", fs) < 0 ||
 	    rail_block_setf(b, "n_samples", "%lld", n) < 0 ||

@@ -162,6 +162,20 @@ p = run(["railwelch", "-q", "-o", "in.h5", "-"], input=data, expect=0)
 with h5py.File("in.h5", "r") as f:
     t.ok(records(f) == [b.record], "stdin again: replaced", records(f))
 
+# railpeaks -o run in another folder, on a stream that names no store: the
+# canonical source_path railwelch streams keeps peaks and matches (stored by
+# a railmatch run from here) in one record.
+os.makedirs("elsewhere", exist_ok=True)
+sh = "%s -q runs/run03.wav | (cd elsewhere && %s -o e.h5) | %s -o elsewhere/e.h5 " \
+     "--speed 60km/h > /dev/null" % (W, P, M)
+p = subprocess.run(sh, shell=True, stderr=subprocess.PIPE)
+with h5py.File("elsewhere/e.h5", "r") as f:
+    got = records(f)
+    t.ok(p.returncode == 0 and len(got) == 1 and
+         sorted(f["records/" + got[0]]) == ["matches", "peaks"],
+         "tools in two folders, one store: one record with peaks and matches",
+         "%s %s" % (got, p.stderr.decode()))
+
 # The store is refused when it is not one, and railwelch says so.
 open("notes.txt", "w").write("hello\n")
 p = run(["railwelch", "-o", "notes.txt", "runs/run01.wav"])
