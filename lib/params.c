@@ -176,13 +176,50 @@ parse_value(const char *s, const char *unit, double *v)
 	return 0;
 }
 
+/*
+ * The next "NAME = VALUE" line of a parameter, class-table or layout file,
+ * comments and blank lines skipped: 1 with name and val pointing into line,
+ * 0 at the end, or -1 with "PATH: line N: ..." for a line that is too long
+ * (it would be split silently), has no '=', or has no value.
+ */
+static int
+next_assignment(FILE *f, const char *path, int *lineno, char *line,
+    size_t size, char **name, char **val)
+{
+	char *h, *eq;
+
+	while (fgets(line, (int)size, f) != NULL) {
+		(*lineno)++;
+		if (strchr(line, '\n') == NULL && !feof(f))
+			return rail_fail("%s: line %d: line too long", path,
+			    *lineno);
+		if ((h = strchr(line, '#')) != NULL)
+			*h = '\0';
+		if (*trim(line) == '\0')
+			continue;
+		if ((eq = strchr(line, '=')) == NULL)
+			return rail_fail("%s: line %d: expected NAME = VALUE",
+			    path, *lineno);
+		*eq = '\0';
+		*name = trim(line);
+		*val = trim(eq + 1);
+		if (**val == '\0')
+			return rail_fail("%s: line %d: %s: empty value", path,
+			    *lineno, *name);
+		return 1;
+	}
+	if (ferror(f))
+		return rail_fail("%s: read error", path);
+	return 0;
+}
+
 /* Look the constants of FRA class cls up in the fra file. */
 static int
 fra_lookup(int cls, double *av, double *oc)
 {
-	char path[4096], line[1024], kav[32], koc[32];
+	char path[4096], line[1024], kav[32], koc[32], *name, *val;
 	FILE *f;
-	int lineno = 0, have = 0;
+	int lineno = 0, have = 0, rc;
 
 	if (rail_data_path("fra", path, sizeof path) < 0)
 		return -1;
@@ -190,17 +227,8 @@ fra_lookup(int cls, double *av, double *oc)
 		return rail_fail("%s: %s", path, strerror(errno));
 	snprintf(kav, sizeof kav, "fra_Av_%d", cls);
 	snprintf(koc, sizeof koc, "fra_Oc_%d", cls);
-	while (fgets(line, sizeof line, f) != NULL) {
-		char *h, *eq, *name, *val;
-
-		lineno++;
-		if ((h = strchr(line, '#')) != NULL)
-			*h = '\0';
-		if ((eq = strchr(line, '=')) == NULL)
-			continue;
-		*eq = '\0';
-		name = trim(line);
-		val = trim(eq + 1);
+	while ((rc = next_assignment(f, path, &lineno, line, sizeof line,
+	    &name, &val)) > 0) {
 		if (strcmp(name, kav) == 0) {
 			if (parse_value(val, "m", av) < 0)
 				goto bad;
@@ -212,6 +240,8 @@ fra_lookup(int cls, double *av, double *oc)
 		}
 	}
 	fclose(f);
+	if (rc < 0)
+		return -1;
 	if (have != 3)
 		return rail_fail("%s: no constants for FRA class %d", path, cls);
 	return 0;
@@ -293,38 +323,14 @@ rail_params_set(rail_params *p, const char *assignment)
 int
 rail_params_load(rail_params *p, const char *path)
 {
-	char line[4096];
+	char line[4096], *name, *val;
 	FILE *f;
-	int lineno = 0, nset = 0;
+	int lineno = 0, nset = 0, rc;
 
 	if ((f = fopen(path, "r")) == NULL)
 		return rail_fail("%s: %s", path, strerror(errno));
-	while (fgets(line, sizeof line, f) != NULL) {
-		char *h, *eq, *name, *val;
-
-		lineno++;
-		if (strchr(line, '\n') == NULL && !feof(f)) {
-			fclose(f);
-			return rail_fail("%s: line %d: line too long", path,
-			    lineno);
-		}
-		if ((h = strchr(line, '#')) != NULL)
-			*h = '\0';
-		if (*trim(line) == '\0')
-			continue;
-		if ((eq = strchr(line, '=')) == NULL) {
-			fclose(f);
-			return rail_fail("%s: line %d: expected NAME = VALUE",
-			    path, lineno);
-		}
-		*eq = '\0';
-		name = trim(line);
-		val = trim(eq + 1);
-		if (*val == '\0') {
-			fclose(f);
-			return rail_fail("%s: line %d: %s: empty value", path,
-			    lineno, name);
-		}
+	while ((rc = next_assignment(f, path, &lineno, line, sizeof line,
+	    &name, &val)) > 0) {
 		if (is_aux_name(name))
 			continue;
 		nset++;
@@ -336,11 +342,9 @@ rail_params_load(rail_params *p, const char *path)
 			return rail_fail("%s: line %d: %s", path, lineno, msg);
 		}
 	}
-	if (ferror(f)) {
-		fclose(f);
-		return rail_fail("%s: read error", path);
-	}
 	fclose(f);
+	if (rc < 0)
+		return -1;
 	/* A file named to set parameters that sets none (empty, comments
 	 * only, /dev/null, a layout alone) is the wrong file: refused rather
 	 * than quietly leaving the defaults under its name. */
@@ -401,10 +405,10 @@ rail_params_check(const rail_params *p)
 int
 rail_layout_load(rail_layout *l, const char *file_or_preset)
 {
-	char path[4096], line[8192], *wheels = NULL, *train = NULL;
+	char path[4096], line[8192], *wheels = NULL, *train = NULL, *name, *val;
 	rail_params p;
 	FILE *f;
-	int lineno = 0, wline = 0;
+	int lineno = 0, wline = 0, rc;
 	double *x = NULL;
 	size_t n = 0, i;
 
@@ -413,17 +417,8 @@ rail_layout_load(rail_layout *l, const char *file_or_preset)
 		return -1;
 	if ((f = fopen(path, "r")) == NULL)
 		return rail_fail("%s: %s", path, strerror(errno));
-	while (fgets(line, sizeof line, f) != NULL) {
-		char *h, *eq, *name, *val;
-
-		lineno++;
-		if ((h = strchr(line, '#')) != NULL)
-			*h = '\0';
-		if ((eq = strchr(line, '=')) == NULL)
-			continue;
-		*eq = '\0';
-		name = trim(line);
-		val = trim(eq + 1);
+	while ((rc = next_assignment(f, path, &lineno, line, sizeof line,
+	    &name, &val)) > 0) {
 		if (strcmp(name, "wheels") == 0) {
 			free(wheels);
 			wheels = rail_strdup(val);
@@ -434,6 +429,11 @@ rail_layout_load(rail_layout *l, const char *file_or_preset)
 		}
 	}
 	fclose(f);
+	if (rc < 0) {
+		free(wheels);
+		free(train);
+		return -1;
+	}
 	if (wheels != NULL) {
 		if (rail_list_parse(wheels, "m", &x, &n) < 0) {
 			char msg[1024];

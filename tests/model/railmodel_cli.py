@@ -60,6 +60,18 @@ def main():
             f.write("EI = 6.42 MN m2\nfoo = 1\n")
         bad(t, ["poles", "--track", path], 1, "unknown name in a file",
             path + ": line 2: unknown parameter 'foo'")
+        # Train files go through the same strict reader: a line without
+        # '=' and a line too long to read whole are errors, not skipped or
+        # split.
+        train = os.path.join(d, "t.params")
+        with open(train, "w") as f:
+            f.write("train = t\nwheels = 0, -2.5\nbogus line\n")
+        bad(t, ["predict", "--train", train], 1, "a train file line without '='",
+            train + ": line 3: expected NAME = VALUE")
+        with open(train, "w") as f:
+            f.write("wheels = " + ", ".join(str(-0.5 * i) for i in range(2000)) + "\n")
+        bad(t, ["predict", "--train", train], 1, "a train file line too long",
+            train + ": line 1: line too long")
         good = os.path.join(d, "soft.params")
         with open(good, "w") as f:
             f.write("s = 10 MN/m / 0.6 m   # soft pads\n")
