@@ -128,6 +128,12 @@ int rail_vehicle_wheel_frf(const rail_params *p, double f_hz,
  * it does not exist (undamped, at a resonance with the wheels held). */
 int rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
     double complex *S);
+/* The same by a chosen route, for tests: AUTO is the modal sum of the
+ * sprung part (one eigen-decomposition per vehicle) with the 6x6 LU where
+ * that cannot serve; MODAL returns 2 where it cannot; LU never tries it. */
+enum { RAIL_CONDENSE_AUTO, RAIL_CONDENSE_MODAL, RAIL_CONDENSE_LU };
+int rail_vehicle_wheel_stiffness_how(const rail_params *p, double f_hz,
+    double complex *S, int how);
 /* Appendix A: a free wheel, -1/(mw omega^2). */
 double complex rail_free_wheel_frf(const rail_params *p, double f_hz);
 

@@ -67,7 +67,10 @@ rail_vehicle_matrices(const rail_params *p, double *m, double *c, double *k)
 	}
 }
 
-/* The matrices depend on the vehicle only: the last ones, kept. */
+/* The matrices depend on the vehicle only: the last ones, kept, and a
+ * count of the rebuilds for what is derived from them. */
+static _Thread_local unsigned long vehicle_generation;
+
 static void
 vehicle_cached(const rail_params *p, const double **m, const double **c,
     const double **k)
@@ -92,6 +95,7 @@ vehicle_cached(const rail_params *p, const double **m, const double **c,
 		rail_vehicle_matrices(p, cm, cc, ck);
 		memcpy(key, v, sizeof v);
 		have = 1;
+		vehicle_generation++;
 	}
 	*m = cm;
 	*c = cc;
@@ -142,29 +146,207 @@ dyn(const double *m, const double *c, const double *k, int ij, double w,
  * The condensation of Eq. 11-14 written as the wheel dynamic stiffness
  * S = H_w^-1 (4x4, column-major): with the sprung DOFs (body, bogies) a
  * and the wheels w, D = -m w^2 + i w c + k, S = D_ww - D_wa D_aa^-1 D_aw.
- * One 6x6 LU with four right-hand sides instead of the 10x10 system; the
- * unblocked LAPACK factorisation, which suits matrices this small.
- * Returns 1 (not an error) where D_aa is singular -- an undamped vehicle
- * exactly at a resonance with its wheels held -- for the caller to take
- * the 10x10 route.
  */
 #define NA ZW1
+#define NS (2 * NA)
 
-int
-rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
+/*
+ * D_aa^-1 in modal form.  With lambda = i w, D_aa = K + lambda C +
+ * lambda^2 M (the sprung DOFs with the wheels held), and the first-order
+ * form A = [0 I; -M^-1 K  -M^-1 C] = V diag(lambda_r) V^-1 (12x12), the
+ * upper right block of (lambda - A)^-1 is D_aa^-1 M, so
+ *	D_aa^-1 = sum_r u_r v_r^T / (lambda - lambda_r),
+ *	u_r = V[0:6][r], v_r^T = (V^-1)[r][6:12] M^-1.
+ * D_wa = K_wa + lambda C_wa (no mass couples a wheel to a bogie), so each
+ * mode leaves four 4-vectors, and S costs a few hundred flops a frequency
+ * instead of a 6x6 factorisation: one eigen-decomposition (zgeev) and one
+ * inverse (zgetrf, zgecon, zgetri) per vehicle.
+ */
+struct modal {
+	int usable;		/* 0: V ill-conditioned, take the LU route */
+	double complex lam[NS];
+	double complex ka[NS][4], ca[NS][4], kv[NS][4], cv[NS][4];
+};
+
+static void
+modal_build(const double *m, const double *c, const double *k,
+    struct modal *md)
+{
+	lapack_complex_double a[NS * NS], vr[NS * NS], w[NS], vl[1];
+	lapack_complex_double work[NS * NS];
+	double anorm = 0, rcond = 0, rwork[2 * NS];
+	lapack_int ipiv[NS];
+	int i, j, r;
+
+	memset(md, 0, sizeof *md);
+	for (i = 0; i < NA; i++)
+		for (j = 0; j < NA; j++)
+			if (i != j && m[i * N + j] != 0)
+				return;		/* a full mass matrix: not here */
+	for (i = 0; i < NA; i++)
+		if (!(m[i * N + i] > 0))
+			return;
+	/* A, column-major. */
+	memset(a, 0, sizeof a);
+	for (i = 0; i < NA; i++) {
+		a[(NA + i) * NS + i] = 1;
+		for (j = 0; j < NA; j++) {
+			a[j * NS + NA + i] = -k[i * N + j] / m[i * N + i];
+			a[(NA + j) * NS + NA + i] = -c[i * N + j] / m[i * N + i];
+		}
+	}
+	if (LAPACKE_zgeev_work(LAPACK_COL_MAJOR, 'N', 'V', NS, a, NS, w, vl, 1,
+	    vr, NS, work, NS * NS, rwork) != 0)
+		return;
+	/* V^-1, and give up where V is nearly singular (a defective or
+	 * nearly defective pencil, such as a critically damped mode). */
+	memcpy(a, vr, sizeof a);
+	for (j = 0; j < NS; j++) {
+		double s = 0;
+
+		for (i = 0; i < NS; i++)
+			s += cabs(a[j * NS + i]);
+		if (s > anorm)
+			anorm = s;
+	}
+	if (LAPACKE_zgetrf_work(LAPACK_COL_MAJOR, NS, NS, a, NS, ipiv) != 0 ||
+	    LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', NS, a, NS, anorm,
+	    &rcond, work, rwork) != 0 || !(rcond > 1e-8) ||
+	    LAPACKE_zgetri_work(LAPACK_COL_MAJOR, NS, a, NS, ipiv, work,
+	    NS * NS) != 0)
+		return;
+	for (r = 0; r < NS; r++) {
+		double complex u[NA], v[NA];
+
+		md->lam[r] = w[r];
+		for (i = 0; i < NA; i++) {
+			u[i] = vr[r * NS + i];
+			v[i] = a[(NA + i) * NS + r] / m[i * N + i];
+		}
+		for (i = 0; i < 4; i++) {
+			const double *kr = k + (ZW1 + i) * N, *cr = c + (ZW1 + i) * N;
+
+			for (j = 0; j < NA; j++) {
+				md->ka[r][i] += kr[j] * u[j];
+				md->ca[r][i] += cr[j] * u[j];
+				md->kv[r][i] += kr[j] * v[j];
+				md->cv[r][i] += cr[j] * v[j];
+			}
+		}
+	}
+	md->usable = 1;
+}
+
+/* Built again whenever vehicle_cached has rebuilt the matrices. */
+static const struct modal *
+modal_cached(const double *m, const double *c, const double *k)
+{
+	static _Thread_local struct modal md;
+	static _Thread_local unsigned long gen;
+
+	if (gen != vehicle_generation) {
+		modal_build(m, c, k, &md);
+		gen = vehicle_generation;
+	}
+	return &md;
+}
+
+/* a b without the C99 infinity recovery (every value here is finite). */
+static inline double complex
+mul(double complex a, double complex b)
+{
+	return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+	    creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+/* |z| within a factor sqrt 2, for tolerances: no hypot. */
+static inline double
+mag1(double complex z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* S by the modal sum; 1 where it would not be as exact as the LU: lambda
+ * at a pole of D_aa^-1 (an undamped vehicle at a resonance with its
+ * wheels held), or a large cancellation.  Real and imaginary parts apart,
+ * which the compiler vectorises. */
+static int
+stiffness_modal(const struct modal *md, const double *m, const double *c,
+    const double *k, double w, double complex *S)
+{
+	double sr[16], si[16], pr[4], pi[4], qr[4], qi[4];
+	int i, j, r;
+
+	for (j = 0; j < 4; j++)
+		for (i = 0; i < 4; i++) {
+			int ij = (ZW1 + i) * N + ZW1 + j;
+
+			sr[j * 4 + i] = k[ij] - m[ij] * w * w;
+			si[j * 4 + i] = w * c[ij];
+		}
+	for (r = 0; r < NS; r++) {
+		double dr = -creal(md->lam[r]), di = w - cimag(md->lam[r]);
+		double dd = dr * dr + di * di, s2, ar, ai;
+
+		s2 = creal(md->lam[r]) * creal(md->lam[r]) +
+		    cimag(md->lam[r]) * cimag(md->lam[r]) + w * w;
+		if (!(dd > 1e-16 * s2))
+			return 1;
+		/* 1 / (lambda - lambda_r) */
+		ar = dr / dd;
+		ai = -di / dd;
+		for (i = 0; i < 4; i++) {
+			/* (K_wa + i w C_wa) u_r / (lambda - lambda_r) and
+			 * (K_wa + i w C_wa) v_r. */
+			double xr = creal(md->ka[r][i]) - w * cimag(md->ca[r][i]);
+			double xi = cimag(md->ka[r][i]) + w * creal(md->ca[r][i]);
+
+			pr[i] = ar * xr - ai * xi;
+			pi[i] = ar * xi + ai * xr;
+			qr[i] = creal(md->kv[r][i]) - w * cimag(md->cv[r][i]);
+			qi[i] = cimag(md->kv[r][i]) + w * creal(md->cv[r][i]);
+		}
+		/* The upper triangle: S is symmetric (reciprocity). */
+		for (j = 0; j < 4; j++)
+			for (i = 0; i <= j; i++) {
+				sr[j * 4 + i] -= pr[i] * qr[j] - pi[i] * qi[j];
+				si[j * 4 + i] -= pr[i] * qi[j] + pi[i] * qr[j];
+			}
+	}
+	for (j = 0; j < 4; j++)
+		for (i = j + 1; i < 4; i++) {
+			sr[j * 4 + i] = sr[i * 4 + j];
+			si[j * 4 + i] = si[i * 4 + j];
+		}
+	/* Near 0 Hz S is a small difference of the primary stiffness and
+	 * the sprung part behind it, which the modal sum resolves less well
+	 * than an LU (about 1e-14 of the parts, against 1e-16): leave it
+	 * to the LU when the parts are a hundred times S. */
+	for (i = 0; i < 4; i++) {
+		int ii = (ZW1 + i) * (N + 1);
+
+		if ((fabs(sr[i * 5]) + fabs(si[i * 5])) * 100 <
+		    fabs(k[ii] - m[ii] * w * w) + fabs(w * c[ii]))
+			return 1;
+	}
+	for (i = 0; i < 16; i++)
+		S[i] = CMPLX(sr[i], si[i]);
+	return 0;
+}
+
+/* S by one 6x6 LU with four right-hand sides, the unblocked LAPACK
+ * factorisation; 1 where D_aa is singular, for the caller to take the
+ * 10x10 route. */
+static int
+stiffness_lu(const double *m, const double *c, const double *k, double w,
     double complex *S)
 {
-	const double *m, *c, *k;
-	double w = 2 * M_PI * f_hz, w2 = w * w;
+	double w2 = w * w;
 	lapack_complex_double a[NA * NA], x[NA * 4];
 	double complex dwa[4 * NA];
 	lapack_int ipiv[NA];
 	int i, j, l;
 
-	if (!(f_hz > 0) || !isfinite(f_hz))
-		return rail_fail("vehicle FRF at %g Hz: the frequency must be "
-		    "positive (the vehicle is free at 0 Hz)", f_hz);
-	vehicle_cached(p, &m, &c, &k);
 	/* D_aa and D_aw column-major, D_wa row-major. */
 	for (i = 0; i < NA; i++) {
 		for (j = 0; j < NA; j++)
@@ -180,18 +362,45 @@ rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
 	for (i = 0; i < 4; i++)
 		for (j = 0; j < 4; j++) {
 			double complex s = dyn(m, c, k, (ZW1 + i) * N + ZW1 + j,
-			    w, w2), d, xl;
+			    w, w2), d;
 
 			for (l = 0; l < NA; l++) {
 				if ((d = dwa[i * NA + l]) == 0)
 					continue;
-				xl = x[j * NA + l];
-				s -= CMPLX(creal(d) * creal(xl) - cimag(d) * cimag(xl),
-				    creal(d) * cimag(xl) + cimag(d) * creal(xl));
+				s -= mul(d, x[j * NA + l]);
 			}
 			S[j * 4 + i] = s;
 		}
 	return 0;
+}
+
+int
+rail_vehicle_wheel_stiffness_how(const rail_params *p, double f_hz,
+    double complex *S, int how)
+{
+	const double *m, *c, *k;
+	const struct modal *md;
+	double w = 2 * M_PI * f_hz;
+
+	if (!(f_hz > 0) || !isfinite(f_hz))
+		return rail_fail("vehicle FRF at %g Hz: the frequency must be "
+		    "positive (the vehicle is free at 0 Hz)", f_hz);
+	vehicle_cached(p, &m, &c, &k);
+	if (how != RAIL_CONDENSE_LU) {
+		md = modal_cached(m, c, k);
+		if (md->usable && stiffness_modal(md, m, c, k, w, S) == 0)
+			return 0;
+		if (how == RAIL_CONDENSE_MODAL)
+			return 2;
+	}
+	return stiffness_lu(m, c, k, w, S);
+}
+
+int
+rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
+    double complex *S)
+{
+	return rail_vehicle_wheel_stiffness_how(p, f_hz, S, RAIL_CONDENSE_AUTO);
 }
 
 double complex

@@ -330,6 +330,107 @@ test_quarter_car(void)
 	}
 }
 
+/* The wheel dynamic stiffness S = H_w^-1 by the modal sum of the sprung
+ * part and by the 6x6 LU, each against the inverse of the 10x10 route
+ * (S H_w = I), 0.05 Hz - 20 kHz; an undamped vehicle at a resonance with
+ * its wheels held, where the modal sum must step aside; and a vehicle
+ * change, which must rebuild the modes. */
+static double
+identity_error(const double complex *S, const double complex *hw)
+{
+	double worst = 0;
+	int i, j, l;
+
+	/* S column-major, hw row-major: (S H_w)_ij = sum_l S[l*4+i] hw[l*4+j]. */
+	for (i = 0; i < 4; i++)
+		for (j = 0; j < 4; j++) {
+			double complex s = 0;
+
+			for (l = 0; l < 4; l++)
+				s += S[l * 4 + i] * hw[l * 4 + j];
+			s -= i == j;
+			if (cabs(s) > worst)
+				worst = cabs(s);
+		}
+	return worst;
+}
+
+static void
+test_condensation(void)
+{
+	rail_params q = P;
+	double complex S[16], L[16], hw[16];
+	double f, wm = 0, wl = 0, wd = 0, fres;
+	int v, modal_used = 1, ok = 1, rc;
+
+	for (v = 0; v < 3; v++) {
+		q = P;
+		if (v == 1) {		/* stiff, light, lightly damped */
+			q.k1 *= 10;
+			q.c1 /= 20;
+			q.mt /= 3;
+		} else if (v == 2) {	/* heavy damping */
+			q.c1 *= 30;
+			q.c2 *= 30;
+		}
+		for (f = 0.05; f <= 20000; f *= 1.07) {
+			if (rail_vehicle_wheel_frf(&q, f, hw) < 0 ||
+			    (rc = rail_vehicle_wheel_stiffness_how(&q, f, S,
+			    RAIL_CONDENSE_MODAL)) < 0 ||
+			    rail_vehicle_wheel_stiffness_how(&q, f, L,
+			    RAIL_CONDENSE_LU) != 0) {
+				ok = 0;
+				continue;
+			}
+			if (rc != 0) {
+				if (f > 1)
+					modal_used = 0;
+				continue;
+			}
+			if (identity_error(S, hw) > wm)
+				wm = identity_error(S, hw);
+			if (identity_error(L, hw) > wl)
+				wl = identity_error(L, hw);
+			for (rc = 0; rc < 16; rc++)
+				if (cabs(S[rc] - L[rc]) / cabs(L[0]) > wd)
+					wd = cabs(S[rc] - L[rc]) / cabs(L[0]);
+		}
+	}
+	CHECK(ok && modal_used, "vehicle condensation: every route computes "
+	    "at 0.05 Hz - 20 kHz for three vehicles, the modal one above 1 Hz");
+	CHECK(wm < 1e-11, "modal S H_w = I to %.3g", wm);
+	CHECK(wl < 1e-11, "6x6 LU S H_w = I to %.3g", wl);
+	CHECK(wd < 1e-11, "modal and LU S agree to %.3g of |S_11|", wd);
+
+	/* Undamped: the poles of D_aa^-1 lie on the frequency axis, and the
+	 * route that serves must still give H_w^-1 across them. */
+	q = P;
+	q.c1 = q.c2 = 0;
+	wm = 0;
+	fres = sqrt((2 * q.k1 + q.k2) / q.mt) / (2 * M_PI);
+	for (f = 0.5; f < 3 * fres; f += fres / 997) {
+		if (rail_vehicle_wheel_frf(&q, f, hw) < 0 ||
+		    rail_vehicle_wheel_stiffness(&q, f, S) != 0)
+			continue;
+		if (identity_error(S, hw) > wm)
+			wm = identity_error(S, hw);
+	}
+	CHECK(wm < 1e-9, "undamped vehicle, 0.5 Hz - 3x the bogie bounce: "
+	    "S H_w = I to %.3g", wm);
+	/* A second vehicle after the first: the modes follow the change. */
+	q = P;
+	q.k1 *= 2;
+	rail_vehicle_wheel_stiffness_how(&P, 30, L, RAIL_CONDENSE_LU);
+	rail_vehicle_wheel_stiffness_how(&q, 30, S, RAIL_CONDENSE_MODAL);
+	rail_vehicle_wheel_frf(&q, 30, hw);
+	CHECK(identity_error(S, hw) < 1e-10, "modes rebuilt for a changed "
+	    "vehicle: S H_w = I to %.3g", identity_error(S, hw));
+	rail_vehicle_wheel_stiffness_how(&P, 30, S, RAIL_CONDENSE_MODAL);
+	rail_vehicle_wheel_frf(&P, 30, hw);
+	CHECK(identity_error(S, hw) < 1e-10, "and back: %.3g",
+	    identity_error(S, hw));
+}
+
 /* Eq. 24-25: the two-wheel forces against the general matrix path. */
 static void
 test_two_wheels(void)
@@ -758,6 +859,7 @@ main(void)
 	test_errors();
 	test_passivity();
 	test_quarter_car();
+	test_condensation();
 	test_two_wheels();
 	test_excitations();
 	test_fra();
