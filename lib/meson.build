@@ -17,9 +17,13 @@ rail_signal = static_library('rail_signal',
 rail_signal_dep = declare_dependency(link_with : rail_signal,
   dependencies : [rail_core_dep, sndfile_dep, fftw_dep])
 
+# Complex arithmetic without C99's infinity recovery (every value in the
+# model is finite, and a non-finite result is caught where it matters):
+# inline products and quotients instead of calls to __muldc3/__divdc3.
 rail_model = static_library('rail_model',
   'params.c', 'receptance.c', 'vehicle.c', 'coupling.c', 'interference.c',
   'match.c',
+  c_args : cc.get_supported_arguments(['-fcx-fortran-rules']),
   include_directories : config_inc,
   dependencies : [rail_core_dep, lapacke_dep])
 rail_model_dep = declare_dependency(link_with : rail_model,

@@ -113,6 +113,24 @@ critical_speed_cached(const rail_params *p)
 	return v;
 }
 
+/* |z| within a factor sqrt 2 (the sum of the moduli of the parts), for
+ * tolerances and for choosing the larger of two numbers: no hypot. */
+static inline double
+mag1(double complex z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/* The principal cube root, as cpow(u, 1/3) gives it, without the complex
+ * logarithm and exponential. */
+static double complex
+cube_root(double complex u)
+{
+	double r = cbrt(cabs(u)), t = carg(u) / 3;
+
+	return CMPLX(r * cos(t), r * sin(t));
+}
+
 static double complex
 horner(const double complex *c, int deg, double complex k)
 {
@@ -150,7 +168,7 @@ polish(const double complex *c, double complex *k)
 		if (!isfinite(creal(step)) || !isfinite(cimag(step)))
 			return;
 		*k -= step;
-		if (cabs(step) <= 1e-15 * cabs(*k))
+		if (mag1(step) <= 1e-15 * mag1(*k))
 			return;
 	}
 }
@@ -167,9 +185,9 @@ cubic_roots(double complex b, double complex c, double complex d,
 	int i;
 
 	u = -Q / 2 + sq;
-	if (cabs(-Q / 2 - sq) > cabs(u))
+	if (mag1(-Q / 2 - sq) > mag1(u))
 		u = -Q / 2 - sq;
-	C = cpow(u, 1.0 / 3);
+	C = cube_root(u);
 	for (i = 0; i < 3; i++) {
 		z[i] = C == 0 ? -b / 3 : C - P / (3 * C) - b / 3;
 		C *= w;
@@ -197,9 +215,9 @@ ferrari(const double complex *c, double complex r[4])
 	cubic_roots(p, p * p / 4 - rr, -q * q / 8, m);
 	mm = m[0];
 	for (i = 1; i < 3; i++)
-		if (cabs(m[i]) > cabs(mm))
+		if (mag1(m[i]) > mag1(mm))
 			mm = m[i];
-	if (cabs(mm) == 0) {
+	if (mag1(mm) == 0) {
 		/* q = 0 and r = p^2/4: y^2 = -p/2 twice. */
 		r[0] = r[1] = csqrt(-p / 2) - sh;
 		r[2] = r[3] = -csqrt(-p / 2) - sh;
@@ -222,25 +240,25 @@ roots_good(const double complex *c, const double complex r[4])
 	int i, j;
 
 	for (i = 0; i < 5; i++)
-		ac[i] = cabs(c[i]);
+		ac[i] = mag1(c[i]);
 	for (i = 0; i < 4; i++) {
 		double complex n = horner(c, 4, r[i]);
-		double a = cabs(r[i]), scale;
+		double a = mag1(r[i]), scale;
 
 		if (!isfinite(creal(r[i])) || !isfinite(cimag(r[i])))
 			return 0;
 		scale = ac[0] + ac[1] * a + ac[2] * a * a +
 		    ac[3] * a * a * a + ac[4] * a * a * a * a;
-		if (cabs(n) > 1e-11 * scale)
+		if (mag1(n) > 1e-11 * scale)
 			return 0;
 		if (a > big)
 			big = a;
 	}
 	for (i = 0; i < 4; i++)
 		for (j = i + 1; j < 4; j++)
-			if (cabs(r[i] - r[j]) <= 1e-6 * big)
+			if (mag1(r[i] - r[j]) <= 1e-6 * big)
 				return 0;
-	sum_err = cabs(r[0] + r[1] + r[2] + r[3] + c[3] / c[4]);
+	sum_err = mag1(r[0] + r[1] + r[2] + r[3] + c[3] / c[4]);
 	return sum_err <= 1e-9 * big;
 }
 
@@ -315,8 +333,8 @@ rail_poles_coef(const rail_params *p, double f_hz, double speed,
 	if (rail_quartic_roots(c, r) < 0)
 		return -1;
 	for (i = 0; i < 4; i++)
-		if (cabs(r[i]) > big)
-			big = cabs(r[i]);
+		if (mag1(r[i]) > big)
+			big = mag1(r[i]);
 	for (i = 0; i < 4; i++) {
 		if (!isfinite(creal(r[i])) || !isfinite(cimag(r[i])))
 			return rail_fail("%g Hz: the roots of N(k) are not finite",
