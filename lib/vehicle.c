@@ -164,8 +164,10 @@ dyn(const double *m, const double *c, const double *k, int ij, double w,
  */
 struct modal {
 	int usable;		/* 0: V ill-conditioned, take the LU route */
-	double complex lam[NS];
-	double complex ka[NS][4], ca[NS][4], kv[NS][4], cv[NS][4];
+	double lr[NS], li[NS];		/* lambda_r */
+	/* K_wa u_r, C_wa u_r, K_wa v_r, C_wa v_r: real and imaginary parts */
+	double kar[NS][4], kai[NS][4], car[NS][4], cai[NS][4];
+	double kvr[NS][4], kvi[NS][4], cvr[NS][4], cvi[NS][4];
 };
 
 static void
@@ -218,20 +220,30 @@ modal_build(const double *m, const double *c, const double *k,
 	for (r = 0; r < NS; r++) {
 		double complex u[NA], v[NA];
 
-		md->lam[r] = w[r];
+		md->lr[r] = creal(w[r]);
+		md->li[r] = cimag(w[r]);
 		for (i = 0; i < NA; i++) {
 			u[i] = vr[r * NS + i];
 			v[i] = a[(NA + i) * NS + r] / m[i * N + i];
 		}
 		for (i = 0; i < 4; i++) {
 			const double *kr = k + (ZW1 + i) * N, *cr = c + (ZW1 + i) * N;
+			double complex ku = 0, cu = 0, kv = 0, cv = 0;
 
 			for (j = 0; j < NA; j++) {
-				md->ka[r][i] += kr[j] * u[j];
-				md->ca[r][i] += cr[j] * u[j];
-				md->kv[r][i] += kr[j] * v[j];
-				md->cv[r][i] += cr[j] * v[j];
+				ku += kr[j] * u[j];
+				cu += cr[j] * u[j];
+				kv += kr[j] * v[j];
+				cv += cr[j] * v[j];
 			}
+			md->kar[r][i] = creal(ku);
+			md->kai[r][i] = cimag(ku);
+			md->car[r][i] = creal(cu);
+			md->cai[r][i] = cimag(cu);
+			md->kvr[r][i] = creal(kv);
+			md->kvi[r][i] = cimag(kv);
+			md->cvr[r][i] = creal(cv);
+			md->cvi[r][i] = cimag(cv);
 		}
 	}
 	md->usable = 1;
@@ -285,11 +297,10 @@ stiffness_modal(const struct modal *md, const double *m, const double *c,
 			si[j * 4 + i] = w * c[ij];
 		}
 	for (r = 0; r < NS; r++) {
-		double dr = -creal(md->lam[r]), di = w - cimag(md->lam[r]);
+		double dr = -md->lr[r], di = w - md->li[r];
 		double dd = dr * dr + di * di, s2, ar, ai;
 
-		s2 = creal(md->lam[r]) * creal(md->lam[r]) +
-		    cimag(md->lam[r]) * cimag(md->lam[r]) + w * w;
+		s2 = md->lr[r] * md->lr[r] + md->li[r] * md->li[r] + w * w;
 		if (!(dd > 1e-16 * s2))
 			return 1;
 		/* 1 / (lambda - lambda_r) */
@@ -298,26 +309,20 @@ stiffness_modal(const struct modal *md, const double *m, const double *c,
 		for (i = 0; i < 4; i++) {
 			/* (K_wa + i w C_wa) u_r / (lambda - lambda_r) and
 			 * (K_wa + i w C_wa) v_r. */
-			double xr = creal(md->ka[r][i]) - w * cimag(md->ca[r][i]);
-			double xi = cimag(md->ka[r][i]) + w * creal(md->ca[r][i]);
+			double xr = md->kar[r][i] - w * md->cai[r][i];
+			double xi = md->kai[r][i] + w * md->car[r][i];
 
 			pr[i] = ar * xr - ai * xi;
 			pi[i] = ar * xi + ai * xr;
-			qr[i] = creal(md->kv[r][i]) - w * cimag(md->cv[r][i]);
-			qi[i] = cimag(md->kv[r][i]) + w * creal(md->cv[r][i]);
+			qr[i] = md->kvr[r][i] - w * md->cvi[r][i];
+			qi[i] = md->kvi[r][i] + w * md->cvr[r][i];
 		}
-		/* The upper triangle: S is symmetric (reciprocity). */
 		for (j = 0; j < 4; j++)
-			for (i = 0; i <= j; i++) {
+			for (i = 0; i < 4; i++) {
 				sr[j * 4 + i] -= pr[i] * qr[j] - pi[i] * qi[j];
 				si[j * 4 + i] -= pr[i] * qi[j] + pi[i] * qr[j];
 			}
 	}
-	for (j = 0; j < 4; j++)
-		for (i = j + 1; i < 4; i++) {
-			sr[j * 4 + i] = sr[i * 4 + j];
-			si[j * 4 + i] = si[i * 4 + j];
-		}
 	/* Near 0 Hz S is a small difference of the primary stiffness and
 	 * the sprung part behind it, which the modal sum resolves less well
 	 * than an LU (about 1e-14 of the parts, against 1e-16): leave it
