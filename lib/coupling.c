@@ -58,30 +58,82 @@ cjmul(double complex a, double complex b)
  * receptances of equal distances are shared; beyond, they are allocated. */
 #define SMALL 8
 
-/* H_t[i][j] = H(x_i - x_j), row-major, each distinct distance once. */
+/*
+ * H_t[i][j] = H(x_i - x_j), row-major.  Up to SMALL wheels, the waves of
+ * Eq. 7 over a distance are products of their values over the gaps between
+ * neighbouring wheels (e^{-ik(a+b)} = e^{-ika} e^{-ikb}), each gap of a
+ * length computed once: the half vehicle's 12 distances need the
+ * exponentials of 2 gap lengths, not of 8 distances.  Every factor decays
+ * (|e^{-ik g}| < 1 for the poles used), so the products stay in range.
+ */
 static void
 track_frf(const rail_system *sys, const double complex k[4],
     const double complex res[4], double complex *ht)
 {
-	double xi[SMALL * SMALL];
-	double complex h[SMALL * SMALL];
-	size_t n = sys->n, i, j, l, nd = 0;
+	double complex e[4][SMALL], lo[SMALL][SMALL][2], up[SMALL][SMALL][2];
+	double gap[SMALL];
+	size_t n = sys->n, ord[SMALL], rank[SMALL], i, j, t, s, m;
 
+	if (n > SMALL) {
+		for (i = 0; i < n; i++)
+			for (j = 0; j < n; j++)
+				ht[i * n + j] = rail_receptance_at(k, res,
+				    sys->x[i] - sys->x[j]);
+		return;
+	}
+	/* The wheels in order of position (insertion sort, n <= SMALL). */
+	for (i = 0; i < n; i++) {
+		for (j = i; j > 0 && sys->x[ord[j - 1]] > sys->x[i]; j--)
+			ord[j] = ord[j - 1];
+		ord[j] = i;
+	}
 	for (i = 0; i < n; i++)
-		for (j = 0; j < n; j++) {
-			double d = sys->x[i] - sys->x[j];
-
-			if (n > SMALL) {
-				ht[i * n + j] = rail_receptance_at(k, res, d);
+		rank[ord[i]] = i;
+	/* e[m][t]: the wave of pole m over gap t, decaying; a repeated gap
+	 * length takes the values already computed. */
+	for (t = 0; t + 1 < n; t++) {
+		gap[t] = sys->x[ord[t + 1]] - sys->x[ord[t]];
+		for (s = 0; s < t && gap[s] != gap[t]; s++)
+			;
+		for (m = 0; m < 4; m++) {
+			if (s < t) {
+				e[m][t] = e[m][s];
 				continue;
 			}
-			for (l = 0; l < nd && xi[l] != d; l++)
-				;
-			if (l == nd) {
-				xi[nd] = d;
-				h[nd++] = rail_receptance_at(k, res, d);
+			/* lower poles e^{-ik g}, upper ones e^{ik g} */
+			e[m][t] = m >= 2 ? cexp(-I * k[m] * gap[t]) :
+			    cexp(I * k[m] * gap[t]);
+		}
+	}
+	/* lo[a][b]: the two lower-pole waves from rank a to rank b >= a;
+	 * up[a][b] the upper-pole ones. */
+	for (s = 0; s < n; s++) {
+		lo[s][s][0] = res[2];
+		lo[s][s][1] = res[3];
+		up[s][s][0] = res[0];
+		up[s][s][1] = res[1];
+		for (t = s + 1; t < n; t++) {
+			lo[s][t][0] = lo[s][t - 1][0] * e[2][t - 1];
+			lo[s][t][1] = lo[s][t - 1][1] * e[3][t - 1];
+			up[s][t][0] = up[s][t - 1][0] * e[0][t - 1];
+			up[s][t][1] = up[s][t - 1][1] * e[1][t - 1];
+		}
+	}
+	/* Eq. 7: -i (lower waves) for xi >= 0, i (upper waves) for xi < 0. */
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++) {
+			size_t ri = rank[i], rj = rank[j];
+			size_t a = ri < rj ? ri : rj, b = ri < rj ? rj : ri;
+			double complex w;
+
+			/* (wheels at one place may be ranked either way) */
+			if (sys->x[i] >= sys->x[j]) {
+				w = lo[a][b][0] + lo[a][b][1];
+				ht[i * n + j] = CMPLX(cimag(w), -creal(w));
+			} else {
+				w = up[a][b][0] + up[a][b][1];
+				ht[i * n + j] = CMPLX(-cimag(w), creal(w));
 			}
-			ht[i * n + j] = h[l];
 		}
 }
 

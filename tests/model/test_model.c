@@ -431,6 +431,71 @@ test_condensation(void)
 	    identity_error(S, hw));
 }
 
+/* H_t from the gaps between neighbouring wheels: for layouts in any
+ * order, with wheels at one place, and beyond the stack limit (9 wheels),
+ * K_d from rail_forces inverts H_t + H_w + H_c built here from
+ * rail_receptance distance by distance. */
+static void
+test_layout_frf(void)
+{
+	static const double lay[][9] = {
+		{ 0, 2.5, 15.7, 18.2 },			/* sorted */
+		{ 9.1, -6.6, 6.6, -9.1 },		/* shuffled */
+		{ 3, 3, -1.5, 7.25, 0.4 },		/* two at one place */
+		{ 0, 1.8, 1.8, 20, 5.5, -3, 12.2, 8, 1 },	/* 9 wheels */
+	};
+	static const size_t nw[] = { 4, 4, 5, 9 };
+	double worst = 0;
+	size_t c, i, j, l;
+	int ok = 1;
+
+	for (c = 0; c < sizeof nw / sizeof nw[0]; c++) {
+		rail_system sys;
+		double f, V;
+		int mi;
+
+		memset(&sys, 0, sizeof sys);
+		sys.n = nw[c];
+		sys.x = lay[c];
+		/* moving load at 10 and 60 m/s; moving irregularity (V = 0 in
+		 * the receptance) at 60 m/s */
+		for (mi = 0; mi < 3; mi++)
+			for (f = 3; f < 2000; f *= 1.9) {
+				double complex kd[81], a[81], h;
+				double psd[9];
+
+				V = mi == 0 ? 10 : 60;
+				sys.moving_irregularity = mi == 2;
+				if (rail_forces(&P, &sys, V, f, kd, psd, NULL,
+				    NULL) < 0) {
+					ok = 0;
+					continue;
+				}
+				for (i = 0; i < sys.n; i++)
+					for (j = 0; j < sys.n; j++) {
+						double xi = sys.x[i] - sys.x[j];
+
+						rail_receptance(&P, f, mi == 2 ? 0 : V,
+						    &xi, 1, &h);
+						a[i * sys.n + j] = h + (i == j ?
+						    rail_free_wheel_frf(&P, f) + 1 / P.kc : 0);
+					}
+				for (i = 0; i < sys.n; i++)
+					for (j = 0; j < sys.n; j++) {
+						double complex s = 0;
+
+						for (l = 0; l < sys.n; l++)
+							s += a[i * sys.n + l] * kd[l * sys.n + j];
+						s -= i == j;
+						if (cabs(s) > worst)
+							worst = cabs(s);
+					}
+			}
+	}
+	CHECK(ok && worst < 1e-9, "H_t by gaps: K_d (H_t + H_w + H_c) = I for "
+	    "shuffled, coincident and 9-wheel layouts: worst %.3g", worst);
+}
+
 /* Eq. 24-25: the two-wheel forces against the general matrix path. */
 static void
 test_two_wheels(void)
@@ -860,6 +925,7 @@ main(void)
 	test_passivity();
 	test_quarter_car();
 	test_condensation();
+	test_layout_frf();
 	test_two_wheels();
 	test_excitations();
 	test_fra();
