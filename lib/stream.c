@@ -224,15 +224,267 @@ rail_format_double(char *buf, size_t size, double v)
 	return buf;
 }
 
-/* Data rows: one %.17g (exact, and a third of the cost of the shortest
- * form, which matters for tables of a million numbers). */
-static char *
-format_row_double(char *buf, size_t size, double v)
+/*
+ * rail_fmt17: the bytes of snprintf("%.17g"), made with exact integer
+ * arithmetic.  v = m 2^e; X = floor(log10 |v|); N = |v| 10^(16-X)
+ * rounded half to even (the exact binary value decides, as in glibc), so
+ * that N has 17 digits; then %g's layout.  Subnormals and magnitudes
+ * outside about [1e-25, 3.4e38] go to snprintf itself.
+ */
+#ifdef __SIZEOF_INT128__
+__extension__ typedef unsigned __int128 u128;
+
+#define E16	10000000000000000ULL
+#define E17	100000000000000000ULL
+
+static const uint64_t pow10_64[20] = {
+	1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+	10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
+	100000000000ULL, 1000000000000ULL, 10000000000000ULL,
+	100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
+	100000000000000000ULL, 1000000000000000000ULL,
+	10000000000000000000ULL
+};
+
+static const char digits2[] =
+	"0001020304050607080910111213141516171819"
+	"2021222324252627282930313233343536373839"
+	"4041424344454647484950515253545556575859"
+	"6061626364656667686970717273747576777879"
+	"8081828384858687888990919293949596979899";
+
+/* 10^k, k <= 38. */
+static u128
+pow10_128(int k)
 {
-	if (!isfinite(v))
-		return rail_format_double(buf, size, v);
-	snprintf(buf, size, "%.17g", v);
-	return buf;
+	if (k <= 19)
+		return pow10_64[k];
+	return (u128)pow10_64[19] * pow10_64[k - 19];
+}
+
+/* How the dropped fraction compares with one half. */
+enum { FR_ZERO, FR_BELOW, FR_HALF, FR_ABOVE };
+
+/* 8 digits of x < 10^8 at p. */
+static void
+put8(char *p, uint32_t x)
+{
+	uint32_t hi = x / 10000, lo = x % 10000;
+
+	memcpy(p, digits2 + 2 * (hi / 100), 2);
+	memcpy(p + 2, digits2 + 2 * (hi % 100), 2);
+	memcpy(p + 4, digits2 + 2 * (lo / 100), 2);
+	memcpy(p + 6, digits2 + 2 * (lo % 100), 2);
+}
+
+/*
+ * floor(m 2^e 10^j) and the class of the dropped fraction, for
+ * m < 2^53, 0 <= j <= 41; 0 when the quotient would not fit in 63 bits.
+ */
+static int
+scale_up(uint64_t m, int e, int j, uint64_t *q, int *frac)
+{
+	uint64_t p[5], w0, w1;
+	u128 p1, lo, hi, w;
+	int a, t, k, sh, sticky;
+
+	if (e >= 0) {
+		/* Here |v| >= 2^52, so j <= 1 and e is small: exact. */
+		if (j > 19 || e > 8)
+			return 0;
+		w = ((u128)m * pow10_64[j]) << e;
+		if (w >> 63)
+			return 0;
+		*q = (uint64_t)w;
+		*frac = FR_ZERO;
+		return 1;
+	}
+	/* P = m 10^j < 2^190 in three limbs: (m 10^a) 10^(j-a). */
+	a = j < 22 ? j : 22;
+	p1 = (u128)m * pow10_128(a);
+	lo = (u128)(uint64_t)p1 * pow10_64[j - a];
+	hi = (u128)(uint64_t)(p1 >> 64) * pow10_64[j - a];
+	hi += lo >> 64;
+	p[0] = (uint64_t)lo;
+	p[1] = (uint64_t)hi;
+	p[2] = (uint64_t)(hi >> 64);
+	p[3] = p[4] = 0;
+	/* W = P >> (s-1) holds the quotient and the half bit; the bits
+	 * below it are the sticky part. */
+	t = -e - 1;
+	if (t > 190)
+		return 0;
+	k = t >> 6;
+	sh = t & 63;
+	w0 = p[k];
+	w1 = p[k + 1];
+	if (p[k + 2] != 0)
+		return 0;
+	w = (((u128)w1 << 64) | w0) >> sh;
+	if (w >> 62)
+		return 0;
+	sticky = (w0 & ((1ULL << sh) - 1)) != 0 ||
+	    (k >= 1 && p[0] != 0) || (k >= 2 && p[1] != 0);
+	*q = (uint64_t)(w >> 1);
+	if (w & 1)
+		*frac = sticky ? FR_ABOVE : FR_HALF;
+	else
+		*frac = sticky ? FR_BELOW : FR_ZERO;
+	return 1;
+}
+
+/* floor(m 2^e / 10^k) for m 2^e < 2^128, 1 <= k <= 38. */
+static int
+scale_down(uint64_t m, int e, int k, uint64_t *q, int *frac)
+{
+	u128 x = (u128)m << e, d = pow10_128(k), qq, r;
+
+	qq = x / d;
+	r = x % d;
+	if (qq >> 63)
+		return 0;
+	*q = (uint64_t)qq;
+	if (r == 0)
+		*frac = FR_ZERO;
+	else if (r < d - r)
+		*frac = FR_BELOW;
+	else if (r == d - r)
+		*frac = FR_HALF;
+	else
+		*frac = FR_ABOVE;
+	return 1;
+}
+
+/* The finite, normal, nonzero case; 0 when v is outside the fast range. */
+static size_t
+fmt17_fast(char *buf, int neg, uint64_t m, int e)
+{
+	char dig[17], *p = buf;
+	uint64_t n, rest;
+	int x, a, frac, nd, r, i, ok;
+
+	/* floor((e + 52) log10 2) by 78913 / 2^18, exact for |e + 52| <=
+	 * 1650; X is this or one more. */
+	a = (e + 52) * 78913;
+	x = a >= 0 ? a / (1 << 18) : -((-a + (1 << 18) - 1) / (1 << 18));
+	if (x < -25 || e > 75)
+		return 0;
+	if (x <= 16)
+		ok = scale_up(m, e, 16 - x, &n, &frac);
+	else
+		ok = scale_down(m, e, x - 16, &n, &frac);
+	if (!ok)
+		return 0;
+	if (n >= E17) {
+		/* X was one more: drop a digit, folding it into the fraction. */
+		r = (int)(n % 10);
+		n /= 10;
+		x++;
+		if (r > 5 || (r == 5 && frac != FR_ZERO))
+			frac = FR_ABOVE;
+		else if (r == 5)
+			frac = FR_HALF;
+		else if (r > 0 || frac != FR_ZERO)
+			frac = FR_BELOW;
+	}
+	if (n < E16 || n >= E17)
+		return 0;	/* cannot happen; snprintf decides */
+	if (frac == FR_ABOVE || (frac == FR_HALF && (n & 1)))
+		n++;
+	if (n == E17) {
+		n = E16;
+		x++;
+	}
+
+	dig[0] = (char)('0' + n / E16);
+	rest = n % E16;
+	put8(dig + 1, (uint32_t)(rest / 100000000));
+	put8(dig + 9, (uint32_t)(rest % 100000000));
+	for (nd = 17; dig[nd - 1] == '0'; nd--)
+		;
+
+	if (neg)
+		*p++ = '-';
+	if (x < -4 || x >= 17) {
+		*p++ = dig[0];
+		if (nd > 1) {
+			*p++ = '.';
+			memcpy(p, dig + 1, (size_t)nd - 1);
+			p += nd - 1;
+		}
+		*p++ = 'e';
+		*p++ = x < 0 ? '-' : '+';
+		if (x < 0)
+			x = -x;
+		if (x >= 100) {
+			*p++ = (char)('0' + x / 100);
+			x %= 100;
+		}
+		memcpy(p, digits2 + 2 * x, 2);
+		p += 2;
+	} else if (x >= 0) {
+		memcpy(p, dig, (size_t)x + 1);
+		p += x + 1;
+		if (nd > x + 1) {
+			*p++ = '.';
+			memcpy(p, dig + x + 1, (size_t)(nd - x - 1));
+			p += nd - x - 1;
+		}
+	} else {
+		*p++ = '0';
+		*p++ = '.';
+		for (i = 0; i < -x - 1; i++)
+			*p++ = '0';
+		memcpy(p, dig, (size_t)nd);
+		p += nd;
+	}
+	*p = '\0';
+	return (size_t)(p - buf);
+}
+#endif
+
+size_t
+rail_fmt17(char *buf, double v)
+{
+	uint64_t bits, m;
+	int be, neg, n;
+
+	memcpy(&bits, &v, sizeof bits);
+	neg = (int)(bits >> 63);
+	be = (int)((bits >> 52) & 0x7ff);
+	m = bits & ((1ULL << 52) - 1);
+	if (be == 0x7ff) {
+		/* The stream's spelling: every NaN is "nan" (glibc says
+		 * "-nan" when the sign bit is set). */
+		if (m != 0) {
+			memcpy(buf, "nan", 4);
+			return 3;
+		}
+		if (neg) {
+			memcpy(buf, "-inf", 5);
+			return 4;
+		}
+		memcpy(buf, "inf", 4);
+		return 3;
+	}
+	if (be == 0 && m == 0) {
+		if (neg) {
+			memcpy(buf, "-0", 3);
+			return 2;
+		}
+		memcpy(buf, "0", 2);
+		return 1;
+	}
+#ifdef __SIZEOF_INT128__
+	if (be != 0) {
+		size_t len = fmt17_fast(buf, neg, m | (1ULL << 52), be - 1075);
+
+		if (len != 0)
+			return len;
+	}
+#endif
+	n = snprintf(buf, 32, "%.17g", v);
+	return n > 0 ? (size_t)n : 0;
 }
 
 int
@@ -493,8 +745,9 @@ rail_block_value(const rail_block *b, size_t row, size_t col)
 int
 rail_block_write(FILE *f, const rail_block *b)
 {
-	char buf[40];
-	size_t i, j;
+	char buf[8192];
+	size_t i, j, len = 0;
+	int werr = 0;
 
 	if (b->ncols == 0)
 		return rail_fail("block %s/%s has no columns", b->table, b->record);
@@ -509,16 +762,24 @@ rail_block_write(FILE *f, const rail_block *b)
 	for (j = 0; j < b->ncols; j++)
 		fprintf(f, "%c%s", j ? '\t' : ' ', b->units[j]);
 	fputc('\n', f);
-	for (i = 0; i < b->nrows; i++) {
+	/* Data rows: %.17g (exact, and a third of the cost of the shortest
+	 * form), gathered in buf and written a few rows at a time. */
+	for (i = 0; i < b->nrows && !werr; i++) {
 		for (j = 0; j < b->ncols; j++) {
-			if (j)
-				fputc('\t', f);
-			fputs(format_row_double(buf, sizeof buf, b->cols[j][i]), f);
+			if (len > sizeof buf - 32) {
+				if (fwrite(buf, 1, len, f) != len) {
+					werr = 1;
+					break;
+				}
+				len = 0;
+			}
+			len += rail_fmt17(buf + len, b->cols[j][i]);
+			buf[len++] = j + 1 < b->ncols ? '\t' : '\n';
 		}
-		if (fputc('\n', f) == EOF)
-			break;
 	}
-	if (fflush(f) == EOF || ferror(f))
+	if (!werr && len > 0 && fwrite(buf, 1, len, f) != len)
+		werr = 1;
+	if (werr || fflush(f) == EOF || ferror(f))
 		return rail_fail("write error: %s", strerror(errno));
 	return 0;
 }

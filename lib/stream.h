@@ -65,6 +65,12 @@ double rail_block_value(const rail_block *b, size_t row, size_t col);
 int rail_block_write(FILE *f, const rail_block *b);
 /* Format a double as the stream does (buffer of at least 32 bytes). */
 char *rail_format_double(char *buf, size_t size, double v);
+/*
+ * The %.17g form of data rows: the bytes of snprintf(buf, 32, "%.17g", v),
+ * made faster, except that every NaN is "nan".  buf holds at least 32
+ * bytes; returns the length.
+ */
+size_t rail_fmt17(char *buf, double v);
 /* Parse a whole field as a double (nan/inf accepted); 0 or -1, no message. */
 int rail_parse_double(const char *s, double *v);
 

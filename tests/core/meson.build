@@ -1,4 +1,4 @@
-foreach name : ['test_stream', 'test_quantity']
+foreach name : ['test_stream', 'test_quantity', 'test_fmt17']
   test(name, executable(name, name + '.c', dependencies : rail_core_dep),
     protocol : 'tap', suite : ['unit', 'core'])
 endforeach
