@@ -475,6 +475,28 @@ rail_fmt17(char *buf, double v)
 		memcpy(buf, "0", 2);
 		return 1;
 	}
+	/* Whole numbers below 2^53 (counts, indices, wheel numbers) are
+	 * their digits: %.17g uses fixed notation below 1e17. */
+	if (be >= 1023 && be < 1023 + 53) {
+		int sh = 1075 - be;
+		uint64_t mm = m | (1ULL << 52), iv = mm >> sh;
+
+		if ((iv << sh) == mm) {
+			char tmp[20], *p = tmp + sizeof tmp;
+			size_t len;
+
+			do {
+				*--p = (char)('0' + iv % 10);
+				iv /= 10;
+			} while (iv != 0);
+			if (neg)
+				*--p = '-';
+			len = (size_t)(tmp + sizeof tmp - p);
+			memcpy(buf, p, len);
+			buf[len] = '\0';
+			return len;
+		}
+	}
 #ifdef __SIZEOF_INT128__
 	if (be != 0) {
 		size_t len = fmt17_fast(buf, neg, m | (1ULL << 52), be - 1075);
