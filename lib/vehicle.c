@@ -153,21 +153,27 @@ dyn(const double *m, const double *c, const double *k, int ij, double w,
 /*
  * D_aa^-1 in modal form.  With lambda = i w, D_aa = K + lambda C +
  * lambda^2 M (the sprung DOFs with the wheels held), and the first-order
- * form A = [0 I; -M^-1 K  -M^-1 C] = V diag(lambda_r) V^-1 (12x12), the
+ * form A = [0 I; -M^-1 K  -M^-1 C] = V diag(mu_r) V^-1 (12x12), the
  * upper right block of (lambda - A)^-1 is D_aa^-1 M, so
- *	D_aa^-1 = sum_r u_r v_r^T / (lambda - lambda_r),
- *	u_r = V[0:6][r], v_r^T = (V^-1)[r][6:12] M^-1.
- * D_wa = K_wa + lambda C_wa (no mass couples a wheel to a bogie), so each
- * mode leaves four 4-vectors, and S costs a few hundred flops a frequency
- * instead of a 6x6 factorisation: one eigen-decomposition (zgeev) and one
- * inverse (zgetrf, zgecon, zgetri) per vehicle.
+ *	D_aa^-1 = sum_r u_r v_r^T / (lambda - mu_r),
+ *	u_r = V[0:6][r], v_r^T = (V^-1)[r][6:12] M^-1,
+ * and, from V V^-1 = I and A's upper right block I,
+ *	sum_r u_r v_r^T = 0,  sum_r mu_r u_r v_r^T = M^-1.
+ * D_wa = K_wa + lambda C_wa (no mass couples a wheel to a bogie); dividing
+ * the polynomial D_wa u_r v_r^T D_aw by lambda - mu_r and summing with
+ * those two identities leaves
+ *	D_wa D_aa^-1 D_aw = C_wa M^-1 C_aw + sum_r p_r q_r^T / (lambda - mu_r),
+ *	p_r = D_wa(mu_r) u_r,  q_r = D_wa(mu_r) v_r,
+ * a sum of rank-one residues that falls off at high frequency instead of
+ * a difference of growing terms.  S then costs about 200 complex products
+ * a frequency against a 6x6 factorisation: one eigen-decomposition
+ * (zgeev) and one inverse (zgetrf, zgecon, zgetri) per vehicle.
  */
 struct modal {
 	int usable;		/* 0: V ill-conditioned, take the LU route */
-	double lr[NS], li[NS];		/* lambda_r */
-	/* K_wa u_r, C_wa u_r, K_wa v_r, C_wa v_r: real and imaginary parts */
-	double kar[NS][4], kai[NS][4], car[NS][4], cai[NS][4];
-	double kvr[NS][4], kvi[NS][4], cvr[NS][4], cvi[NS][4];
+	double lr[NS], li[NS];		/* mu_r */
+	double pr[NS][4], pi[NS][4], qr[NS][4], qi[NS][4];	/* p_r, q_r */
+	double c0[16];		/* C_wa M^-1 C_aw, column-major */
 };
 
 static void
@@ -178,7 +184,7 @@ modal_build(const double *m, const double *c, const double *k,
 	lapack_complex_double work[NS * NS];
 	double anorm = 0, rcond = 0, rwork[2 * NS];
 	lapack_int ipiv[NS];
-	int i, j, r;
+	int i, j, l, r;
 
 	memset(md, 0, sizeof *md);
 	for (i = 0; i < NA; i++)
@@ -188,6 +194,10 @@ modal_build(const double *m, const double *c, const double *k,
 	for (i = 0; i < NA; i++)
 		if (!(m[i * N + i] > 0))
 			return;
+	for (i = 0; i < 4; i++)
+		for (j = 0; j < NA; j++)
+			if (m[(ZW1 + i) * N + j] != 0)
+				return;		/* mass coupling to a wheel */
 	/* A, column-major. */
 	memset(a, 0, sizeof a);
 	for (i = 0; i < NA; i++) {
@@ -218,34 +228,33 @@ modal_build(const double *m, const double *c, const double *k,
 	    NS * NS) != 0)
 		return;
 	for (r = 0; r < NS; r++) {
-		double complex u[NA], v[NA];
+		double complex u[NA], v[NA], mu = w[r];
 
-		md->lr[r] = creal(w[r]);
-		md->li[r] = cimag(w[r]);
+		md->lr[r] = creal(mu);
+		md->li[r] = cimag(mu);
 		for (i = 0; i < NA; i++) {
 			u[i] = vr[r * NS + i];
 			v[i] = a[(NA + i) * NS + r] / m[i * N + i];
 		}
 		for (i = 0; i < 4; i++) {
 			const double *kr = k + (ZW1 + i) * N, *cr = c + (ZW1 + i) * N;
-			double complex ku = 0, cu = 0, kv = 0, cv = 0;
+			double complex p = 0, q = 0;
 
 			for (j = 0; j < NA; j++) {
-				ku += kr[j] * u[j];
-				cu += cr[j] * u[j];
-				kv += kr[j] * v[j];
-				cv += cr[j] * v[j];
+				p += (kr[j] + mu * cr[j]) * u[j];
+				q += (kr[j] + mu * cr[j]) * v[j];
 			}
-			md->kar[r][i] = creal(ku);
-			md->kai[r][i] = cimag(ku);
-			md->car[r][i] = creal(cu);
-			md->cai[r][i] = cimag(cu);
-			md->kvr[r][i] = creal(kv);
-			md->kvi[r][i] = cimag(kv);
-			md->cvr[r][i] = creal(cv);
-			md->cvi[r][i] = cimag(cv);
+			md->pr[r][i] = creal(p);
+			md->pi[r][i] = cimag(p);
+			md->qr[r][i] = creal(q);
+			md->qi[r][i] = cimag(q);
 		}
 	}
+	for (i = 0; i < 4; i++)
+		for (j = 0; j < 4; j++)
+			for (l = 0; l < NA; l++)
+				md->c0[j * 4 + i] += c[(ZW1 + i) * N + l] *
+				    c[(ZW1 + j) * N + l] / m[l * N + l];
 	md->usable = 1;
 }
 
@@ -286,14 +295,14 @@ static int
 stiffness_modal(const struct modal *md, const double *m, const double *c,
     const double *k, double w, double complex *S)
 {
-	double sr[16], si[16], pr[4], pi[4], qr[4], qi[4];
+	double sr[16], si[16], xr[4], xi[4];
 	int i, j, r;
 
 	for (j = 0; j < 4; j++)
 		for (i = 0; i < 4; i++) {
 			int ij = (ZW1 + i) * N + ZW1 + j;
 
-			sr[j * 4 + i] = k[ij] - m[ij] * w * w;
+			sr[j * 4 + i] = k[ij] - m[ij] * w * w - md->c0[j * 4 + i];
 			si[j * 4 + i] = w * c[ij];
 		}
 	for (r = 0; r < NS; r++) {
@@ -303,35 +312,31 @@ stiffness_modal(const struct modal *md, const double *m, const double *c,
 		s2 = md->lr[r] * md->lr[r] + md->li[r] * md->li[r] + w * w;
 		if (!(dd > 1e-16 * s2))
 			return 1;
-		/* 1 / (lambda - lambda_r) */
+		/* 1 / (lambda - mu_r), times p_r */
 		ar = dr / dd;
 		ai = -di / dd;
 		for (i = 0; i < 4; i++) {
-			/* (K_wa + i w C_wa) u_r / (lambda - lambda_r) and
-			 * (K_wa + i w C_wa) v_r. */
-			double xr = md->kar[r][i] - w * md->cai[r][i];
-			double xi = md->kai[r][i] + w * md->car[r][i];
-
-			pr[i] = ar * xr - ai * xi;
-			pi[i] = ar * xi + ai * xr;
-			qr[i] = md->kvr[r][i] - w * md->cvi[r][i];
-			qi[i] = md->kvi[r][i] + w * md->cvr[r][i];
+			xr[i] = ar * md->pr[r][i] - ai * md->pi[r][i];
+			xi[i] = ar * md->pi[r][i] + ai * md->pr[r][i];
 		}
 		for (j = 0; j < 4; j++)
 			for (i = 0; i < 4; i++) {
-				sr[j * 4 + i] -= pr[i] * qr[j] - pi[i] * qi[j];
-				si[j * 4 + i] -= pr[i] * qi[j] + pi[i] * qr[j];
+				sr[j * 4 + i] -= xr[i] * md->qr[r][j] -
+				    xi[i] * md->qi[r][j];
+				si[j * 4 + i] -= xr[i] * md->qi[r][j] +
+				    xi[i] * md->qr[r][j];
 			}
 	}
-	/* Near 0 Hz S is a small difference of the primary stiffness and
-	 * the sprung part behind it, which the modal sum resolves less well
-	 * than an LU (about 1e-14 of the parts, against 1e-16): leave it
-	 * to the LU when the parts are a hundred times S. */
+	/* Near 0 Hz S is a small difference of the primary stiffness (and
+	 * C_wa M^-1 C_aw) and the sprung part behind it, which the modal sum
+	 * resolves less well than an LU (about 1e-14 of the parts, against
+	 * 1e-16): leave it to the LU when the parts are a hundred times S. */
 	for (i = 0; i < 4; i++) {
 		int ii = (ZW1 + i) * (N + 1);
 
 		if ((fabs(sr[i * 5]) + fabs(si[i * 5])) * 100 <
-		    fabs(k[ii] - m[ii] * w * w) + fabs(w * c[ii]))
+		    fabs(k[ii] - m[ii] * w * w) + fabs(w * c[ii]) +
+		    fabs(md->c0[i * 5]))
 			return 1;
 	}
 	for (i = 0; i < 16; i++)

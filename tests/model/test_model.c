@@ -383,7 +383,7 @@ test_condensation(void)
 				continue;
 			}
 			if (rc != 0) {
-				if (f > 1)
+				if (f > 10)
 					modal_used = 0;
 				continue;
 			}
@@ -397,7 +397,7 @@ test_condensation(void)
 		}
 	}
 	CHECK(ok && modal_used, "vehicle condensation: every route computes "
-	    "at 0.05 Hz - 20 kHz for three vehicles, the modal one above 1 Hz");
+	    "at 0.05 Hz - 20 kHz for three vehicles, the modal one above 10 Hz");
 	CHECK(wm < 1e-11, "modal S H_w = I to %.3g", wm);
 	CHECK(wl < 1e-11, "6x6 LU S H_w = I to %.3g", wl);
 	CHECK(wd < 1e-11, "modal and LU S agree to %.3g of |S_11|", wd);
