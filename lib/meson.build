@@ -20,10 +20,13 @@ rail_signal_dep = declare_dependency(link_with : rail_signal,
 # Complex arithmetic without C99's infinity recovery (every value in the
 # model is finite, and a non-finite result is caught where it matters):
 # inline products and quotients instead of calls to __muldc3/__divdc3.
+# In optimised builds -O3, which vectorises the small complex matrix
+# products (about 5 % of railmodel forces).
 rail_model = static_library('rail_model',
   'params.c', 'receptance.c', 'vehicle.c', 'coupling.c', 'interference.c',
   'match.c',
   c_args : cc.get_supported_arguments(['-fcx-fortran-rules']),
+  override_options : get_option('optimization') == '2' ? ['optimization=3'] : [],
   include_directories : config_inc,
   dependencies : [rail_core_dep, lapacke_dep])
 rail_model_dep = declare_dependency(link_with : rail_model,
