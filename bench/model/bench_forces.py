@@ -91,26 +91,22 @@ def run_lib(build):
     return model, output
 
 
-# Why the 50x goal of issue 3 is not reached (figures of one run on the
-# shared 2-CPU machine, CPU times, 20,000 frequencies):
+# Why the 50x goal of issue 3 is not reached (CPU times of one run on the
+# shared 2-CPU machine, 20,000 frequencies; see the closing notes):
 #
-# - The whole railmodel process cannot be 50x faster than numpy: it writes
-#   80,000 rows of 5 numbers in %.17g (lib/stream.c), and that output alone
-#   costs about 0.12 s, about 300 ns per number in printf, while the numpy
-#   model alone takes about 0.26 s.  With a model that cost nothing the
-#   ratio would still be about 2x (about 3.5x against numpy + savetxt, which
-#   pays for the same %.17g formatting).  The output, not the model, bounds
-#   the whole-process ratio; a faster exact printer (shortest round-trip
-#   digits) in lib/stream.c would lower that floor.
-# - The model alone, rail_forces, is about 2.2 us per frequency (6x numpy).
-#   About a third of that is the reference LAPACK/BLAS call overhead of the
-#   two small solves (the 6x6 condensation of the vehicle to its wheels,
-#   Eq. 11-14, and the 4x4 of Eq. 19): some 11,000 instructions per
-#   frequency in zgetf2/zgetrs/ztrsm for a few hundred complex flops; a
-#   quarter is the quartic and its poles, the rest the receptances and the
-#   spectral sums.  50x numpy would need 0.25 us per frequency, below the
-#   LAPACK calls alone; the issue asks for LAPACKE rather than hand-written
-#   elimination, so the model stays at several times numpy, not 50x.
+# - The whole process writes 80,000 rows of 5 numbers that read back to
+#   the same doubles (SPEC 2).  lib/stream.c makes the %.17g text with
+#   exact integer arithmetic at about 40 ns a number (glibc's printf takes
+#   about 350 ns), and the table still costs about 13 ms: a twentieth of
+#   the numpy model's 0.26 s.  With a model that cost nothing the ratio
+#   could not pass about 20x; 50x would need the output alone under 5 ms.
+# - The model, rail_forces, is about 1.3 us a frequency (10x numpy): a
+#   quartic and its poles (Ferrari, Newton polish), 8 complex exponentials
+#   for the 12 wheel distances, the vehicle's modal condensation, and one
+#   4x4 LU with four right-hand sides by LAPACK (zgetf2, zgetrs), which
+#   alone is about a quarter of the instructions.  50x numpy would need
+#   0.26 us a frequency.  The issue asks for LAPACKE rather than
+#   hand-written elimination, so the LU stays.
 
 
 def main():
