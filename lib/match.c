@@ -134,12 +134,8 @@ rail_match_spacings(const char *train, int all, double max_m, double **sp,
 	rc = (all ? rail_layout_spacings : rail_layout_adjacent_spacings)(&l,
 	    max_m, sp, n);
 	rail_layout_free(&l);
-	if (rc < 0) {
-		char msg[512];
-
-		snprintf(msg, sizeof msg, "%s", rail_error());
-		return rail_fail("%s: %s", train, msg);
-	}
+	if (rc < 0)
+		return rail_fail("%s: %s", train, rail_error());
 	if (*n == 0) {
 		free(*sp);
 		*sp = NULL;
@@ -160,11 +156,9 @@ rail_predictions(const rail_params *p, double speed, const double *spacing,
 	*n = 0;
 	for (s = 0; s < nspacing; s++) {
 		if (rail_predict(p, speed, spacing[s], flo, fhi, &v, &nv) < 0) {
-			char msg[512];
-
-			snprintf(msg, sizeof msg, "%s", rail_error());
 			free(all);
-			return rail_fail("spacing %g m: %s", spacing[s], msg);
+			return rail_fail("spacing %g m: %s", spacing[s],
+			    rail_error());
 		}
 		if (nv > 0 && (q = rail_realloc(all, (nall + nv) *
 		    sizeof *all)) == NULL) {

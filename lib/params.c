@@ -247,12 +247,7 @@ fra_lookup(int cls, double *av, double *oc)
 	return 0;
 bad:
 	fclose(f);
-	{
-		char msg[1024];
-
-		snprintf(msg, sizeof msg, "%s", rail_error());
-		return rail_fail("%s: line %d: %s", path, lineno, msg);
-	}
+	return rail_fail("%s: line %d: %s", path, lineno, rail_error());
 }
 
 /* Names that belong to the layout or the class table, not to rail_params. */
@@ -335,11 +330,9 @@ rail_params_load(rail_params *p, const char *path)
 			continue;
 		nset++;
 		if (set_one(p, name, val) < 0) {
-			char msg[1024];
-
-			snprintf(msg, sizeof msg, "%s", rail_error());
 			fclose(f);
-			return rail_fail("%s: line %d: %s", path, lineno, msg);
+			return rail_fail("%s: line %d: %s", path, lineno,
+			    rail_error());
 		}
 	}
 	fclose(f);
@@ -436,13 +429,10 @@ rail_layout_load(rail_layout *l, const char *file_or_preset)
 	}
 	if (wheels != NULL) {
 		if (rail_list_parse(wheels, "m", &x, &n) < 0) {
-			char msg[1024];
-
-			snprintf(msg, sizeof msg, "%s", rail_error());
 			free(wheels);
 			free(train);
 			return rail_fail("%s: line %d: wheels: %s", path, wline,
-			    msg);
+			    rail_error());
 		}
 		free(wheels);
 		for (i = 1; i < n; i++)
