@@ -272,21 +272,6 @@ modal_cached(const double *m, const double *c, const double *k)
 	return &md;
 }
 
-/* a b without the C99 infinity recovery (every value here is finite). */
-static inline double complex
-mul(double complex a, double complex b)
-{
-	return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
-	    creal(a) * cimag(b) + cimag(a) * creal(b));
-}
-
-/* |z| within a factor sqrt 2, for tolerances: no hypot. */
-static inline double
-mag1(double complex z)
-{
-	return fabs(creal(z)) + fabs(cimag(z));
-}
-
 /* S by the modal sum; 1 where it would not be as exact as the LU: lambda
  * at a pole of D_aa^-1 (an undamped vehicle at a resonance with its
  * wheels held), or a large cancellation.  Real and imaginary parts apart,
@@ -377,7 +362,7 @@ stiffness_lu(const double *m, const double *c, const double *k, double w,
 			for (l = 0; l < NA; l++) {
 				if ((d = dwa[i * NA + l]) == 0)
 					continue;
-				s -= mul(d, x[j * NA + l]);
+				s -= d * x[j * NA + l];
 			}
 			S[j * 4 + i] = s;
 		}
