@@ -130,3 +130,44 @@ cli_finish(int status)
 	}
 	return status;
 }
+
+int
+cli_each_block(const char *name, FILE *f,
+    int (*fn)(const char *name, const rail_block *in, void *arg), void *arg)
+{
+	rail_reader *r;
+	rail_block *in;
+	int rc, s, status = 0;
+
+	if ((r = rail_reader_new(f, name)) == NULL) {
+		cli_warn(name, "%s", rail_error());
+		return 1;
+	}
+	while ((rc = rail_reader_next(r, &in)) > 0) {
+		if ((s = fn(name, in, arg)) < 0) {
+			cli_warn(name, "record %s: %s", rail_block_record(in),
+			    rail_error());
+			status = 1;
+		} else if (s > 0)
+			status = 1;
+		rail_block_free(in);
+	}
+	if (rc < 0) {
+		/* The reader's message already names the input and line. */
+		fflush(stdout);
+		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
+		status = 1;
+	}
+	rail_reader_free(r);
+	return status;
+}
+
+void
+cli_write_block(const rail_block *b)
+{
+	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
+		if (errno != EPIPE)
+			cli_warn("stdout", "%s", rail_error());
+		exit(CLI_EXIT_DATA);
+	}
+}

@@ -10,6 +10,7 @@
 #include <stdnoreturn.h>
 
 #include "rail.h"
+#include "stream.h"
 
 #define CLI_EXIT_OK 0
 #define CLI_EXIT_DATA 1
@@ -38,5 +39,17 @@ FILE *cli_open(const char *path);
 void cli_close(FILE *f);
 /* Flush stdout; a write error (full disk) is reported and exits 1. */
 int cli_finish(int status);
+/*
+ * A stream filter's loop: each block of the input stream f (named name in
+ * messages) goes to fn, which returns 0, 1 (it failed and said so), or -1
+ * with a message in rail_error(), reported as "prog: name: record R: msg".
+ * A malformed stream ends the loop with the reader's message.  Returns 1
+ * when anything failed, else 0.
+ */
+int cli_each_block(const char *name, FILE *f,
+    int (*fn)(const char *name, const rail_block *in, void *arg), void *arg);
+/* Write a block to stdout and flush; on a write error exit 1, silently
+ * for a closed pipe (`| head`). */
+void cli_write_block(const rail_block *b);
 
 #endif

@@ -209,18 +209,8 @@ put(const char *name, rail_block *b, const char *what)
 	return 0;
 }
 
-static void
-write_block(rail_block *b)
-{
-	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
-		if (errno != EPIPE)
-			cli_warn("stdout", "%s", rail_error());
-		exit(CLI_EXIT_DATA);
-	}
-}
-
 static int
-one_block(const char *name, const rail_block *in)
+one_block(const char *name, const rail_block *in, void *arg)
 {
 	rail_block *out;
 	double speed, lo, hi, df;
@@ -242,7 +232,7 @@ one_block(const char *name, const rail_block *in)
 		rail_block_free(out);
 		return -1;
 	}
-	write_block(out);
+	cli_write_block(out);
 	status = put(name, out, "matches");
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
@@ -250,35 +240,6 @@ one_block(const char *name, const rail_block *in)
 		return -1;
 	}
 	rail_block_free(out);
-	return status;
-}
-
-static int
-process(const char *name, FILE *f)
-{
-	rail_reader *r;
-	rail_block *in;
-	int rc, status = 0, s;
-
-	if ((r = rail_reader_new(f, name)) == NULL) {
-		cli_warn(name, "%s", rail_error());
-		return 1;
-	}
-	while ((rc = rail_reader_next(r, &in)) > 0) {
-		if ((s = one_block(name, in)) < 0) {
-			cli_warn(name, "record %s: %s", rail_block_record(in),
-			    rail_error());
-			status = 1;
-		} else if (s > 0)
-			status = 1;
-		rail_block_free(in);
-	}
-	if (rc < 0) {
-		fflush(stdout);
-		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
-		status = 1;
-	}
-	rail_reader_free(r);
 	return status;
 }
 
@@ -455,14 +416,14 @@ main(int argc, char **argv)
 	}
 
 	if (argc == 0)
-		status |= process("-", stdin);
+		status |= cli_each_block("-", stdin, one_block, NULL);
 	for (i = 0; i < (size_t)argc; i++) {
 		if ((f = cli_open(argv[i])) == NULL) {
 			cli_warn(argv[i], "%s", rail_error());
 			status = 1;
 			continue;
 		}
-		status |= process(argv[i], f);
+		status |= cli_each_block(argv[i], f, one_block, NULL);
 		cli_close(f);
 	}
 	if (campaign != NULL) {
@@ -474,7 +435,7 @@ main(int argc, char **argv)
 		} else {
 			if (opt.store != NULL)
 				rail_block_set(s, "store", opt.store);
-			write_block(s);
+			cli_write_block(s);
 			status |= put("summary", s, "summary");
 			rail_block_free(s);
 		}

@@ -57,61 +57,31 @@ decibels(const char *opt, const char *arg)
 }
 
 static int
-process(const char *name, FILE *f, const rail_peaks_opts *o)
+one_block(const char *name, const rail_block *in, void *arg)
 {
-	rail_reader *r;
-	rail_block *in, *out;
+	const rail_peaks_opts *o = arg;
+	rail_block *out;
 	const char *store;
-	int rc, status = 0;
+	int status = 0;
 
-	if ((r = rail_reader_new(f, name)) == NULL) {
+	if (strcmp(rail_block_table(in), "psd") != 0)
+		return rail_fail("table '%s' is not a psd table",
+		    rail_block_table(in));
+	if ((out = rail_peaks_block(in, o)) == NULL)
+		return -1;
+	if (store_opt != NULL && rail_block_set(out, "store", store_opt) < 0) {
 		cli_warn(name, "%s", rail_error());
-		return 1;
-	}
-	while ((rc = rail_reader_next(r, &in)) > 0) {
-		if (strcmp(rail_block_table(in), "psd") != 0) {
-			cli_warn(name, "record %s: table '%s' is not a psd table",
-			    rail_block_record(in), rail_block_table(in));
-			status = 1;
-			rail_block_free(in);
-			continue;
-		}
-		if ((out = rail_peaks_block(in, o)) == NULL) {
-			cli_warn(name, "record %s: %s", rail_block_record(in),
-			    rail_error());
-			status = 1;
-			rail_block_free(in);
-			continue;
-		}
-		rail_block_free(in);
-		if (store_opt != NULL && rail_block_set(out, "store",
-		    store_opt) < 0) {
-			cli_warn(name, "%s", rail_error());
-			status = 1;
-		}
-		if (rail_block_write(stdout, out) < 0 || fflush(stdout) == EOF) {
-			if (errno != EPIPE)
-				cli_warn("stdout", "%s", rail_error());
-			rail_block_free(out);
-			rail_reader_free(r);
-			exit(CLI_EXIT_DATA);
-		}
-		store = rail_block_get(out, "store");
-		if (!no_store && store != NULL && *store != '\0' &&
-		    rail_store_put_table(store, out) < 0) {
-			cli_warn(name, "record %s: storing the peaks: %s",
-			    rail_block_record(out), rail_error());
-			status = 1;
-		}
-		rail_block_free(out);
-	}
-	if (rc < 0) {
-		/* The reader's message already names the input and line. */
-		fflush(stdout);
-		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
 		status = 1;
 	}
-	rail_reader_free(r);
+	cli_write_block(out);
+	store = rail_block_get(out, "store");
+	if (!no_store && store != NULL && *store != '\0' &&
+	    rail_store_put_table(store, out) < 0) {
+		cli_warn(name, "record %s: storing the peaks: %s",
+		    rail_block_record(out), rail_error());
+		status = 1;
+	}
+	rail_block_free(out);
 	return status;
 }
 
@@ -197,14 +167,14 @@ main(int argc, char **argv)
 	argc -= optind;
 	argv += optind;
 	if (argc == 0)
-		status |= process("-", stdin, &o);
+		status |= cli_each_block("-", stdin, one_block, &o);
 	for (i = 0; i < argc; i++) {
 		if ((f = cli_open(argv[i])) == NULL) {
 			cli_warn(argv[i], "%s", rail_error());
 			status = 1;
 			continue;
 		}
-		status |= process(argv[i], f, &o);
+		status |= cli_each_block(argv[i], f, one_block, &o);
 		cli_close(f);
 	}
 	free(store_opt);
