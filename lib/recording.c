@@ -1256,7 +1256,8 @@ clipped(const rail_recording *r, const struct cstat *st, double e,
 	    !(fabs(e * k - mean) > RAIL_CLIP_MIN_STD * sd))
 		return 0;
 	return (double)ne > RAIL_CLIP_PILEUP * (double)ninside ||
-	    (r->full_scale && fabs(e) >= RAIL_CLIP_FULL_SCALE);
+	    (r->full_scale && fabs(e) >= RAIL_CLIP_FULL_SCALE &&
+	    (double)ne > RAIL_CLIP_FS_PILEUP * (double)ninside);
 }
 
 void

@@ -96,10 +96,12 @@ typedef struct {
  *     within RAIL_CLIP_LEVEL_TOL of the largest magnitude of their block
  *     counted as one level, so that rounding does not split a level): a
  *     clean signal thins out towards its extremes, a flattened one stacks
- *     there; or, for a sound file, |e| is within 1 % of full scale.
+ *     there; or, for a sound file, |e| is within 1 % of full scale and
+ *     occurs more than RAIL_CLIP_FS_PILEUP times as often as that level.
  * A periodic signal with few samples per period repeats its extreme, but
- * also the values next to it, so it does not pile up; a square wave does
- * (it cannot be told from a clipped one).  Counted in constant memory:
+ * also the values next to it (at least as often), so it does not pile
+ * up, even at full scale; a square wave does (it cannot be told from a
+ * clipped one).  Counted in constant memory:
  * the two largest and two smallest distinct values and their counts,
  * updated for the blocks that reach them.
  */
@@ -108,6 +110,7 @@ typedef struct {
 #define RAIL_CLIP_MIN_STD 0.5
 #define RAIL_CLIP_PILEUP 10.0
 #define RAIL_CLIP_FULL_SCALE 0.99
+#define RAIL_CLIP_FS_PILEUP 2.0
 #define RAIL_CLIP_LEVEL_TOL 1e-9
 
 void rail_recording_stats(const rail_recording *r, size_t j,

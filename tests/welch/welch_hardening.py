@@ -50,6 +50,13 @@ for f, a, ph in ((1000, 0.5, 0), (1000, 0.5, 0.3), (2500, 0.5, 0),
     pcm16("sine%g-%g-%g.wav" % (f, a, ph), x)
     f32("sine%g-%g-%g.f32.wav" % (f, a, ph), x)
     clean += ["sine%g-%g-%g.wav" % (f, a, ph), "sine%g-%g-%g.f32.wav" % (f, a, ph)]
+# Calibrator-like tones at full scale whose period divides the rate: the
+# peak value recurs every period, but so do the values next to it.
+for f, a in ((1000, 0.995), (2500, 0.999), (500, 0.9999)):
+    x = a * np.cos(2 * np.pi * f * tt)
+    pcm16("tone%g-%g.wav" % (f, a), x)
+    f32("tone%g-%g.f32.wav" % (f, a), x)
+    clean += ["tone%g-%g.wav" % (f, a), "tone%g-%g.f32.wav" % (f, a)]
 with open("sine.csv", "w") as fh:
     fh.write("t,a\n")
     for i in range(20000):
