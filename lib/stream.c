@@ -880,7 +880,12 @@ read_line(rail_reader *r)
 				    strerror(errno));
 			if (r->len == 0)
 				return 0;
-			break;
+			/* Every line ends with LF: a stream cut short (a
+			 * copy interrupted, a full disk) must not pass for
+			 * a complete one with a shortened last number. */
+			r->lineno++;
+			return rfail(r, "the stream ends inside a line, without "
+			    "its newline (truncated?)");
 		}
 		if (c == '\n')
 			break;
@@ -997,6 +1002,10 @@ parse_header_line(rail_reader *r, rail_block *b, struct header *h)
 			h->columns_line = r->lineno;
 		return 0;
 	}
+	if (rail_block_nmeta(b) >= RAIL_STREAM_MAX_KEYS &&
+	    rail_block_get(b, key) == NULL)
+		return rfail(r, "more than %d metadata keys in one block",
+		    RAIL_STREAM_MAX_KEYS);
 	if (rail_block_set(b, key, value) < 0)
 		return rfail(r, "%s", rail_error());
 	return 0;
@@ -1023,6 +1032,11 @@ setup_columns(rail_reader *r, rail_block *b, struct header *h)
 		return rfail(r, "empty '# columns:' line");
 	if ((n = split_tabs(cols, &names)) == (size_t)-1)
 		return -1;
+	if (n > RAIL_STREAM_MAX_COLUMNS) {
+		free(names);
+		return rfail(r, "%zu columns; a block has at most %d", n,
+		    RAIL_STREAM_MAX_COLUMNS);
+	}
 	if (un != NULL) {
 		if (*un == ' ')
 			un++;

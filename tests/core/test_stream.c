@@ -141,6 +141,10 @@ test_malformed(void)
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\ta\n1\t2\n",
 	    "duplicate column", "duplicate column names");
 	expect_error("\x7f" "ELF\x01\x02\x00\x00", "line 1", "binary junk");
+	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n2.5",
+	    "line 6: the stream ends inside a line", "a stream cut inside its last row");
+	expect_error("# rail-stream 1\n# table: t\n# rec",
+	    "line 3: the stream ends inside a line", "a stream cut inside its header");
 	b = read_one("", &rc);
 	CHECK(rc == 0 && b == NULL, "empty input is an empty stream");
 	b = read_one("# rail-stream 1\n# table: peaks\n# record: r\n# columns: a\n", &rc);
@@ -178,6 +182,52 @@ test_long_line(void)
 	free(text);
 }
 
+/* Blocks of many keys or columns: refused past the limit, at once (the
+ * lookups are linear, so the limit bounds the work). */
+static void
+test_wide(void)
+{
+	size_t cap = 64 * (RAIL_STREAM_MAX_KEYS + 2) + 256, off;
+	char *text = malloc(cap);
+	int rc, i, k;
+	rail_block *b;
+
+	for (k = 0; k < 2; k++) {
+		int n = k ? RAIL_STREAM_MAX_KEYS + 1 : RAIL_STREAM_MAX_KEYS;
+
+		off = (size_t)sprintf(text, "# rail-stream 1\n# table: t\n# record: r\n");
+		for (i = 0; i < n; i++)
+			off += (size_t)sprintf(text + off, "# k%d: %d\n", i, i);
+		sprintf(text + off, "# columns: a\n1\n");
+		b = read_one(text, &rc);
+		if (k)
+			CHECK(rc == -1 && strstr(rail_error(), "more than 4096 metadata "
+			    "keys") != NULL, "4097 metadata keys refused (%s)",
+			    rail_error());
+		else
+			CHECK(rc == 1 && b != NULL && rail_block_nmeta(b) == 4096,
+			    "4096 metadata keys read");
+		rail_block_free(b);
+	}
+	for (k = 0; k < 2; k++) {
+		int n = k ? RAIL_STREAM_MAX_COLUMNS + 1 : RAIL_STREAM_MAX_COLUMNS;
+
+		off = (size_t)sprintf(text, "# rail-stream 1\n# table: t\n# record: r\n# columns: ");
+		for (i = 0; i < n; i++)
+			off += (size_t)sprintf(text + off, "%sc%d", i ? "\t" : "", i);
+		sprintf(text + off, "\n");
+		b = read_one(text, &rc);
+		if (k)
+			CHECK(rc == -1 && strstr(rail_error(), "4097 columns") != NULL,
+			    "4097 columns refused (%s)", rail_error());
+		else
+			CHECK(rc == 1 && b != NULL && rail_block_ncols(b) == 4096,
+			    "4096 columns read");
+		rail_block_free(b);
+	}
+	free(text);
+}
+
 int
 main(void)
 {
@@ -185,5 +235,6 @@ main(void)
 	test_meta();
 	test_malformed();
 	test_long_line();
+	test_wide();
 	return unit_done();
 }
