@@ -166,6 +166,9 @@ rail_predict(const rail_params *p, double speed, double spacing_m,
 	*n = 0;
 	if (!(flo >= 0) || !(fhi > flo) || !isfinite(fhi))
 		return rail_fail("band %g:%g Hz: need 0 <= LO < HI", flo, fhi);
+	if (fhi > RAIL_PREDICT_MAX_HZ)
+		return rail_fail("band %g:%g Hz: predictions go up to %g Hz",
+		    flo, fhi, RAIL_PREDICT_MAX_HZ);
 	if (!(spacing_m > 0) || !isfinite(spacing_m))
 		return rail_fail("spacing %g m: must be positive", spacing_m);
 	/* The phase is unwrapped from 1 Hz (or below the band), where the

@@ -196,10 +196,15 @@ rail_match_predictions(const rail_params *p, double speed,
 	*n = 0;
 	if (!(lo < hi))
 		return rail_fail("band %g:%g Hz is empty", lo, hi);
+	if (!(hi <= RAIL_PREDICT_MAX_HZ))
+		return rail_fail("band %g:%g Hz: predictions go up to %g Hz",
+		    lo, hi, RAIL_PREDICT_MAX_HZ);
 	flo = lo - rail_tolerance_hz(t, df, lo);
 	fhi = hi + rail_tolerance_hz(t, df, hi);
 	if (flo < 0)
 		flo = 0;
+	if (fhi > RAIL_PREDICT_MAX_HZ)
+		fhi = RAIL_PREDICT_MAX_HZ;
 	return rail_predictions(p, speed, spacing, nspacing, flo, fhi,
 	    min_eta, out, n);
 }

@@ -77,7 +77,10 @@ typedef struct {
 } rail_prediction;
 
 /* The frequencies in [flo, fhi] where Arg(eta_r) = 2 n pi for one spacing,
- * ascending; *out is allocated (free it). */
+ * ascending; *out is allocated (free it).  The search walks the band, so
+ * fhi is at most RAIL_PREDICT_MAX_HZ (the Nyquist frequency of a 96 kHz
+ * recording, far above where a beam model of the track holds). */
+#define RAIL_PREDICT_MAX_HZ 48000.0
 int rail_predict(const rail_params *p, double speed, double spacing_m,
     double flo, double fhi, rail_prediction **out, size_t *n);
 

@@ -125,20 +125,34 @@ block_df(const rail_block *b)
 	return 0;
 }
 
+/* The band of the predictions: --band, else the peaks block's; either
+ * ends at the Nyquist frequency when the block gives the rate, since no
+ * peak lies above it. */
 static int
 block_band(const rail_block *b, double *lo, double *hi)
 {
+	double fs;
+
 	if (opt.band_hi > 0) {
 		*lo = opt.band_lo;
 		*hi = opt.band_hi;
-		return 0;
+	} else {
+		if (rail_block_get_double(b, "band_lo_hz", lo) < 0 ||
+		    rail_block_get_double(b, "band_hi_hz", hi) < 0)
+			return rail_fail("%s; give --band", rail_error());
+		if (!(*lo < *hi) || !(*lo >= 0))
+			return rail_fail("band %g:%g Hz in the metadata is "
+			    "empty", *lo, *hi);
 	}
-	if (rail_block_get_double(b, "band_lo_hz", lo) < 0 ||
-	    rail_block_get_double(b, "band_hi_hz", hi) < 0)
-		return rail_fail("%s; give --band", rail_error());
-	if (!(*lo < *hi) || !(*lo >= 0))
-		return rail_fail("band %g:%g Hz in the metadata is empty", *lo,
-		    *hi);
+	if (rail_block_get(b, "fs_hz") != NULL) {
+		if (rail_block_get_double(b, "fs_hz", &fs) < 0 || !(fs > 0))
+			return rail_fail("fs_hz: not a positive rate");
+		if (*lo >= fs / 2)
+			return rail_fail("band %g:%g Hz lies above the Nyquist "
+			    "frequency (%g Hz)", *lo, *hi, fs / 2);
+		if (*hi > fs / 2)
+			*hi = fs / 2;
+	}
 	return 0;
 }
 

@@ -262,4 +262,33 @@ with tempfile.TemporaryDirectory() as d:
     t.ok(res.returncode == 0 and not os.path.exists(os.path.join(d, "u.h5")),
          "--no-store: nothing stored")
 
+# --- A band far beyond the data: ends at Nyquist, or is refused ----------------
+import subprocess  # noqa: E402
+try:
+    res = run(base + ["--speed", "60km/h"], timeout=60,
+              input=peaks("n/ch1", [660], {"fs_hz": "10000",
+                                           "band_hi_hz": "1e12"}))
+    bl = parse_stream(res.stdout)
+    t.ok(res.returncode == 0 and len(bl) == 1 and
+         all(p["freq_hz"] <= 5000 * 1.03 for p in preds(bl[0])),
+         "band_hi_hz 1e12 with fs_hz 10000: predictions end at Nyquist",
+         res.stderr.decode())
+except subprocess.TimeoutExpired:
+    t.ok(False, "band_hi_hz 1e12 with fs_hz 10000: did not finish in 60 s")
+try:
+    res = run(base + ["--speed", "60km/h", "--band", "400:1e9"], timeout=60,
+              input=peaks("n/ch1", [660]))
+    t.ok(res.returncode == 1 and b"predictions go up to 48000 Hz" in res.stderr,
+         "--band 400:1e9 without a rate: refused at once", res.stderr.decode())
+except subprocess.TimeoutExpired:
+    t.ok(False, "--band 400:1e9: did not finish in 60 s")
+res = run(base + ["--speed", "60km/h"], input=peaks("n/ch1", [660],
+          {"fs_hz": "1000", "band_lo_hz": "600", "band_hi_hz": "900"}))
+t.ok(res.returncode == 1 and b"above the Nyquist frequency" in res.stderr,
+     "a band above Nyquist: refused", res.stderr.decode())
+res = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40",
+           "--band", "100:1e6"], timeout=60)
+t.ok(res.returncode == 1 and b"predictions go up to 48000 Hz" in res.stderr,
+     "railmodel predict --band 100:1e6: refused at once", res.stderr.decode())
+
 t.done()
