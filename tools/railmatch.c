@@ -208,16 +208,24 @@ describe(rail_block *b)
 	return 0;
 }
 
+/* Store b when it names a store, and give it the record's name there,
+ * as railwelch -o does, so that the stream and the store agree. */
 static int
 put(const char *name, rail_block *b, const char *what)
 {
 	const char *store = rail_block_get(b, "store");
+	char final[4096];
 
 	if (opt.no_store || store == NULL || *store == '\0')
 		return 0;
-	if (rail_store_put_table(store, b) < 0) {
+	if (rail_store_put_table_named(store, b, final, sizeof final) < 0) {
 		cli_warn(name, "record %s: storing the %s: %s",
 		    rail_block_record(b), what, rail_error());
+		return 1;
+	}
+	if (strcmp(final, rail_block_record(b)) != 0 &&
+	    rail_block_set_record(b, final) < 0) {
+		cli_warn(name, "%s", rail_error());
 		return 1;
 	}
 	return 0;
@@ -246,8 +254,8 @@ one_block(const char *name, const rail_block *in, void *arg)
 		rail_block_free(out);
 		return -1;
 	}
-	cli_write_block(out);
 	status = put(name, out, "matches");
+	cli_write_block(out);
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
 		rail_block_free(out);
@@ -449,8 +457,8 @@ main(int argc, char **argv)
 		} else {
 			if (opt.store != NULL)
 				rail_block_set(s, "store", opt.store);
-			cli_write_block(s);
 			status |= put("summary", s, "summary");
+			cli_write_block(s);
 			rail_block_free(s);
 		}
 		rail_campaign_free(campaign);

@@ -262,6 +262,23 @@ with tempfile.TemporaryDirectory() as d:
     t.ok(res.returncode == 0 and not os.path.exists(os.path.join(d, "u.h5")),
          "--no-store: nothing stored")
 
+# --- railpeaks -o and railmatch -o name the blocks as the store does ----------
+with tempfile.TemporaryDirectory() as d2:
+    os.makedirs(os.path.join(d2, "runs"))
+    wav = os.path.join(d2, "runs", "r1.wav")
+    st = os.path.join(d2, "s.h5")
+    run(["railsynth", "-s", "1", "--full-scale", "1", "--noise", "0.1",
+         "-d", "2s", wav], expect=0)
+    psd = run(["railwelch", "-q", wav], expect=0).stdout
+    pk = run(["railpeaks", "-o", st], input=psd, expect=0).stdout
+    mt = run(["railmatch", "--speed", "60km/h"], input=pk, expect=0).stdout
+    ls = run(["railstore", "ls", st], expect=0).stdout.decode().split("\t")[0]
+    t.ok(parse_stream(psd)[0].record == "r1/ch1" and
+         parse_stream(pk)[0].record == ls == "runs/r1/ch1" and
+         parse_stream(mt)[0].record == ls,
+         "railpeaks -o renames the block to its record in the store, "
+         "and railmatch follows", "%s %s" % (parse_stream(pk)[0].record, ls))
+
 # --- A band far beyond the data: ends at Nyquist, or is refused ----------------
 import subprocess  # noqa: E402
 try:
