@@ -9,6 +9,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
@@ -83,8 +84,12 @@ struct rail_recording {
 	char *line;
 	long lineno, data_lineno;
 	off_t data_off;
-	double dt, tprev;
-	int tdec;		/* decimals of the time cells */
+	double dt, tprev;	/* the column's step (INFINITY: no check) */
+	int tres;		/* resolution of the cell read: 10^tres s */
+	int tres_prev;		/* of the previous time cell */
+	int tres_fine;		/* the finest seen */
+	int pow_k;		/* pow_v = 10^pow_k, the last one computed */
+	double pow_v;
 };
 
 static void
@@ -273,22 +278,44 @@ time_name(const char *s)
 	return 0;
 }
 
-/* Track the resolution of the printed times: digits after the point. */
-static void
-decimals(rail_recording *r, const char *s)
+/*
+ * The resolution of a printed number, one unit of its last digit, as a
+ * power of ten: "0.039062" -6, "3.90625e-05" -10, "12" 0.
+ */
+static int
+resolution(const char *s)
 {
-	const char *dot = strchr(s, '.');
+	const char *p = s;
+	long e = 0;
 	int d = 0;
+	char *end;
 
-	if (strpbrk(s, "eE") != NULL) {
-		r->tdec = 17;
-		return;
-	}
-	if (dot != NULL)
-		while (isdigit((unsigned char)dot[1 + d]))
+	while (*p == '+' || *p == '-')
+		p++;
+	while (isdigit((unsigned char)*p))
+		p++;
+	if (*p == '.')
+		for (p++; isdigit((unsigned char)*p); p++)
 			d++;
-	if (d > r->tdec)
-		r->tdec = d;
+	if (*p == 'e' || *p == 'E') {
+		e = strtol(p + 1, &end, 10);
+		if (e < -400)
+			e = -400;
+		if (e > 400)
+			e = 400;
+	}
+	return (int)e - d;
+}
+
+/* 10^k, remembering the last one (a column keeps its resolution). */
+static double
+tenpow(rail_recording *r, int k)
+{
+	if (k != r->pow_k) {
+		r->pow_k = k;
+		r->pow_v = pow(10, k);
+	}
+	return r->pow_v;
 }
 
 /*
@@ -331,7 +358,7 @@ text_row(rail_recording *r, double *out, double *t)
 		}
 		if (j == r->tcol) {
 			*t = v;
-			decimals(r, fp[j]);
+			r->tres = resolution(fp[j]);
 		}
 		else
 			out[c++] = v;
@@ -344,7 +371,7 @@ text_row(rail_recording *r, double *out, double *t)
 static int
 text_next(rail_recording *r, double *out)
 {
-	double t = 0, step;
+	double t = 0, step, dev, tol;
 	int k;
 
 	do {
@@ -354,14 +381,23 @@ text_next(rail_recording *r, double *out)
 	if (text_row(r, out, &t) < 0)
 		return -1;
 	if (r->tcol >= 0) {
-		if (r->pos > 0) {
+		if (r->pos > 0 && isfinite(r->dt)) {
+			/* The rule: see RAIL_TIME_STEP_TOL in recording.h. */
 			step = t - r->tprev;
-			if (fabs(step - r->dt) > 0.01 * r->dt)
+			dev = fabs(step - r->dt);
+			tol = tenpow(r, r->tres > r->tres_prev ? r->tres :
+			    r->tres_prev) + RAIL_TIME_STEP_TOL * r->dt;
+			if (tol > 0.5 * r->dt)
+				tol = 0.5 * r->dt;
+			if (!(dev <= tol) || !(dev < 0.5 * r->dt))
 				return rail_fail("line %ld: time column not evenly "
-				    "spaced (step %.9g s, expected %.9g s)",
-				    r->lineno, step, r->dt);
+				    "spaced (step %.9g s, expected %.9g s +- %.3g s)",
+				    r->lineno, step, r->dt, tol);
 		}
+		if (r->tres < r->tres_fine)
+			r->tres_fine = r->tres;
 		r->tprev = t;
+		r->tres_prev = r->tres;
 	}
 	return 1;
 }
@@ -376,13 +412,25 @@ text_rewind(rail_recording *r)
 	return 0;
 }
 
+/*
+ * The uncertainty (Hz) of the rate of rows time stamps spanning span s:
+ * the span is known to one unit of the finest resolution seen.
+ */
+static double
+rate_unc(rail_recording *r, long rows, double span)
+{
+	int k = r->tres_fine < 400 ? r->tres_fine : 400;
+
+	return (double)(rows - 1) * tenpow(r, k) / (span * span);
+}
+
 static int
 text_open(rail_recording *r, const rail_recording_opts *o)
 {
 	char *fld[4096];
 	off_t off;
 	int k, n, j, header = 0, found;
-	double v, t0 = 0, tl = 0, *row;
+	double v, t0 = 0, tl = 0, unc, *row;
 	long rows;
 	const char *dn;
 
@@ -443,10 +491,19 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 		free(row);
 		return -1;
 	}
-	/* The rate of a time column: its mean step over the first rows. */
+	/*
+	 * The rate of a time column: its mean step over the first rows, as
+	 * many as it takes to know the rate to RAIL_TIME_RATE_UNC (the span
+	 * of the printed times is known to one unit of their resolution).
+	 */
 	if (r->tcol >= 0) {
 		r->dt = INFINITY;	/* no spacing check during the scan */
-		for (rows = 0, found = 1; rows < 1001; rows++) {
+		r->tres_fine = INT_MAX;
+		r->pow_k = INT_MIN;
+		for (rows = 0, found = 1; rows < RAIL_TIME_SCAN_MAX; rows++) {
+			if (rows >= RAIL_TIME_SCAN_MIN && tl > t0 &&
+			    rate_unc(r, rows, tl - t0) < RAIL_TIME_RATE_UNC)
+				break;
 			if ((found = text_next(r, row)) < 0) {
 				free(row);
 				return -1;
@@ -466,37 +523,26 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 			free(row);
 			return rail_fail("the time column does not increase");
 		}
-		r->dt = (tl - t0) / (double)(rows - 1);
+		r->native_fs = (double)(rows - 1) / (tl - t0);
+		/* A whole rate within the uncertainty is the rate, when no
+		 * other whole rate is. */
+		unc = rate_unc(r, rows, tl - t0);
+		if (unc < 0.5 && fabs(r->native_fs - round(r->native_fs)) <= unc)
+			r->native_fs = round(r->native_fs);
+		r->dt = 1 / r->native_fs;
 		if (text_rewind(r) < 0) {
 			free(row);
 			return -1;
 		}
 	}
 	free(row);
-	if (r->tcol >= 0) {
-		r->native_fs = 1 / r->dt;
-		/*
-		 * Times printed with d decimals give the span to +-10^-d: a
-		 * whole rate within that uncertainty is the rate.
-		 */
-		if (r->tdec < 17) {
-			double unc = r->native_fs * pow(10, -r->tdec) / (tl - t0);
-
-			if (fabs(r->native_fs - round(r->native_fs)) <= unc)
-				r->native_fs = round(r->native_fs);
-		}
-	}
-	if (o->rate > 0) {
-		/* A rate that contradicts the time column is a mistake. */
-		if (r->tcol >= 0 && fabs(o->rate - r->native_fs) >
-		    RAIL_RATE_TOLERANCE * r->native_fs)
-			return rail_fail("--rate %.9g Hz, but the time column "
-			    "gives %.9g Hz", o->rate, r->native_fs);
+	/* --rate replaces the column's rate; the column is still checked
+	 * against its own step. */
+	if (o->rate > 0)
 		r->fs = o->rate;
-	} else if (r->tcol >= 0) {
+	else if (r->tcol >= 0)
 		r->fs = r->native_fs;
-		r->dt = 1 / r->fs;
-	} else
+	else
 		return rail_fail("no sample rate: give --rate, or a time column "
 		    "(named t or time, or --time-column)");
 	r->frames = -1;

@@ -30,8 +30,8 @@ typedef struct {
  * sound file's header is first read by libsndfile in a child process
  * (stderr discarded, killed after RAIL_PROBE_TIMEOUT_S), so that a header
  * libsndfile loops on is an error, not a hang; MPEG audio is refused.
- * With o->rate on text with a time column, the two must agree (within
- * RAIL_RATE_TOLERANCE); on a sound file o->rate replaces the header's.
+ * o->rate replaces the rate of a sound file's header or of a text time
+ * column (which is still checked for even spacing against its own step).
  */
 rail_recording *rail_recording_open(const char *path,
     const rail_recording_opts *o);
@@ -132,8 +132,23 @@ double rail_recording_native_rate(const rail_recording *r);
  * sound file's header within this many seconds. */
 #define RAIL_PROBE_TIMEOUT_S 5.0
 
-/* --rate on text with a time column must agree with it this closely. */
-#define RAIL_RATE_TOLERANCE 1e-3
+/*
+ * A text time column.  Its rate is the mean step over the first
+ * RAIL_TIME_SCAN_MIN rows, or over more (up to RAIL_TIME_SCAN_MAX) until
+ * the uncertainty of the rate is below RAIL_TIME_RATE_UNC Hz: the span
+ * of the rows is known to one unit u of the last printed digit (the
+ * finest seen), so the rate to (rows - 1) u / span^2.  A whole rate
+ * within that uncertainty, when it is below 0.5 Hz (no other whole rate
+ * is), is taken as exact.  Every step must then differ from 1 / rate by
+ * at most one unit of the last printed digit of its two times (the
+ * coarser) plus RAIL_TIME_STEP_TOL of the step, and by less than half a
+ * step (so that a missing sample or a repeated time is refused even
+ * when the times are printed to the step).
+ */
+#define RAIL_TIME_SCAN_MIN 1001
+#define RAIL_TIME_SCAN_MAX 1000001
+#define RAIL_TIME_RATE_UNC 0.25
+#define RAIL_TIME_STEP_TOL 0.01
 
 /* The pass-by rule (see rail_recording_passage and railwelch(1)). */
 #define RAIL_PASSAGE_FRAME_S 0.1

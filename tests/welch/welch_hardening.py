@@ -127,9 +127,11 @@ with open("tenk.csv", "w") as fh:
     for i in range(5000):
         fh.write("%.4f,%.6f\n" % (i / FS, rng.standard_normal()))
 st, out, err = welch(["--rate", "5000", "tenk.csv"])
-t.ok(st == 1 and out == b"" and re.fullmatch(
-    r"railwelch: tenk\.csv: --rate 5000 Hz, but the time column gives "
-    r"10000 Hz\n", err), "--rate contradicting a time column: an error", err)
+b = parse_stream(out)
+t.ok(st == 0 and len(b) == 1 and float(b[0].meta["fs_hz"]) == 5000 and
+     err == "railwelch: tenk.csv: --rate 5000 Hz replaces the file's own "
+     "rate 10000 Hz\n", "--rate different from a time column's rate: used, "
+     "with the sound file's warning", err)
 st, out, err = welch(["--rate", "10kHz", "tenk.csv"])
 t.ok(st == 0 and err == "", "--rate agreeing with the time column: fine", err)
 st, out, err = welch(["--rate", "5000", "five.wav"])
