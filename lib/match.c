@@ -73,12 +73,14 @@ better(const rail_prediction *a, const rail_prediction *b, double f)
 {
 	double da, db;
 
-	if (a->amplification != b->amplification)
-		return a->amplification > b->amplification;
+	/* SPEC 5: the nearest; at equal distance the stronger
+	 * amplification, then the lower frequency. */
 	da = fabs(a->freq_hz - f);
 	db = fabs(b->freq_hz - f);
 	if (da != db)
 		return da < db;
+	if (a->amplification != b->amplification)
+		return a->amplification > b->amplification;
 	return a->freq_hz < b->freq_hz;
 }
 
@@ -324,13 +326,23 @@ fail:
 
 /* ---- the campaign ---- */
 
-/* One prediction followed across records. */
+/*
+ * One prediction followed across records: a spacing and a frequency.  Not
+ * its order n: the unwrapped phase that counts n passes close to a zero of
+ * eta_r at low frequency (|eta_r| about 1e-3 near 140 Hz for the metro),
+ * on one side or the other with the speed, so that one interference can be
+ * n = 3 in one record and n = 4 in another.  Its frequency hardly moves
+ * with speed (0.3 % from 10 to 100 m/s); the summary gives the order most
+ * records gave it.
+ */
+#define NORD 4
 struct ctrack {
 	double spacing;
-	int order;
-	size_t npred, nobs;
+	size_t npred, nobs, last;	/* last: 1 + the last record */
 	double sum_pred, sum_eta, sum_amp;
 	double *freq, *prom;	/* nobs values */
+	int ord[NORD];		/* the orders seen, and how often */
+	size_t nord[NORD];
 };
 
 /* One unmatched peak. */
@@ -376,16 +388,31 @@ rail_campaign_free(rail_campaign *c)
 	free(c);
 }
 
+/* The track of a prediction of this record: the one of its spacing whose
+ * mean frequency is nearest and within the tolerance, and not yet fed by
+ * this record; else a new one. */
 static struct ctrack *
-find_track(rail_campaign *c, double spacing, int order)
+find_track(rail_campaign *c, const rail_prediction *p, double df)
 {
-	struct ctrack *t;
+	struct ctrack *t, *best = NULL;
+	double tol = rail_tolerance_hz(&c->tol, df, p->freq_hz), bd = INFINITY;
 	size_t i;
 
-	for (i = 0; i < c->ntr; i++)
-		if (c->tr[i].order == order &&
-		    fabs(c->tr[i].spacing - spacing) <= 1e-3)
-			return &c->tr[i];
+	for (i = 0; i < c->ntr; i++) {
+		double d;
+
+		t = &c->tr[i];
+		if (fabs(t->spacing - p->spacing_m) > 1e-3 ||
+		    t->last == c->nrecords + 1)
+			continue;
+		d = fabs(t->sum_pred / (double)t->npred - p->freq_hz);
+		if (d <= tol && d < bd) {
+			bd = d;
+			best = t;
+		}
+	}
+	if (best != NULL)
+		return best;
 	if (c->ntr == c->captr) {
 		size_t cap = c->captr ? 2 * c->captr : 16;
 
@@ -396,9 +423,43 @@ find_track(rail_campaign *c, double spacing, int order)
 	}
 	t = &c->tr[c->ntr++];
 	memset(t, 0, sizeof *t);
-	t->spacing = spacing;
-	t->order = order;
+	t->spacing = p->spacing_m;
 	return t;
+}
+
+static void
+track_order(struct ctrack *t, int order)
+{
+	size_t i, least = 0;
+
+	for (i = 0; i < NORD && t->nord[i] > 0; i++)
+		if (t->ord[i] == order) {
+			t->nord[i]++;
+			return;
+		}
+	if (i == NORD) {
+		/* More orders than slots (it does not happen): the rarest
+		 * gives way. */
+		for (i = 1; i < NORD; i++)
+			if (t->nord[i] < t->nord[least])
+				least = i;
+		i = least;
+	}
+	t->ord[i] = order;
+	t->nord[i] = 1;
+}
+
+/* The order most predictions of the track had; the lower on a tie. */
+static int
+track_mode(const struct ctrack *t)
+{
+	size_t i, b = 0;
+
+	for (i = 1; i < NORD && t->nord[i] > 0; i++)
+		if (t->nord[i] > t->nord[b] ||
+		    (t->nord[i] == t->nord[b] && t->ord[i] < t->ord[b]))
+			b = i;
+	return t->ord[b];
 }
 
 int
@@ -460,11 +521,12 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 			}
 	}
 	for (j = 0; j < npred; j++) {
-		struct ctrack *t = find_track(c, pred[j].spacing_m,
-		    pred[j].order);
+		struct ctrack *t = find_track(c, &pred[j], df);
 
 		if (t == NULL)
 			goto fail;
+		t->last = c->nrecords + 1;
+		track_order(t, pred[j].order);
 		t->npred++;
 		t->sum_pred += pred[j].freq_hz;
 		t->sum_eta += pred[j].eta_r_mag;
@@ -526,7 +588,7 @@ track_cmp(const void *a, const void *b)
 		return fx < fy ? -1 : 1;
 	if (x->spacing != y->spacing)
 		return x->spacing < y->spacing ? -1 : 1;
-	return (x->order > y->order) - (x->order < y->order);
+	return (track_mode(x) > track_mode(y)) - (track_mode(x) < track_mode(y));
 }
 
 static int
@@ -608,7 +670,7 @@ rail_campaign_summary(const rail_campaign *c)
 		double np = (double)t->npred;
 
 		row[0] = 0;
-		row[1] = t->order;
+		row[1] = track_mode(t);
 		row[2] = t->spacing;
 		row[3] = t->sum_pred / np;
 		row[4] = t->sum_eta / np;

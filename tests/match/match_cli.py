@@ -279,6 +279,27 @@ with tempfile.TemporaryDirectory() as d2:
          "railpeaks -o renames the block to its record in the store, "
          "and railmatch follows", "%s %s" % (parse_stream(pk)[0].record, ls))
 
+# --- The summary follows a prediction by its frequency, not its order ---------
+# At 30 m/s the 2.5 m interference near 656 Hz is n = 3, at 40 m/s n = 4
+# (the unwrapped phase passes a near-zero of eta_r at about 140 Hz on one
+# side or the other); it is one prediction across the campaign.
+txt = "".join(peaks("v%d/ch1" % v, [656], {"speed_mps": str(v),
+                                           "df_hz": "4.8828125"})
+              for v in (30, 40))
+res = run(["railmatch", "--spacing", "2.5m", "--summary"], input=txt, expect=0)
+bl = parse_stream(res.stdout)
+orders = [b.col("order")[0] for b in bl if b.table == "matches"]
+sm = [b for b in bl if b.table == "summary"][0]
+k, sp, ph = sm.col("kind"), sm.col("spacing_m"), sm.col("pred_hz")
+rows = [i for i in range(len(k)) if k[i] == 0 and sp[i] == 2.5]
+near = [i for i in rows if abs(ph[i] - 656) < 20]
+t.ok(sorted(orders) == [3, 4] and len(near) == 1 and
+     sm.col("n_records")[near[0]] == 2 and sm.col("n_observed")[near[0]] == 2
+     and all(not (700 < ph[i] < 900) for i in rows),
+     "summary: the 656 Hz interference is one row (n = 3 at 30 m/s, 4 at "
+     "40 m/s), observed twice; nothing averaged between it and 966 Hz",
+     "orders %s, rows %s" % (orders, [(ph[i], sm.col("order")[i]) for i in rows]))
+
 # --- A band far beyond the data: ends at Nyquist, or is refused ----------------
 import subprocess  # noqa: E402
 try:

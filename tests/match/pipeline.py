@@ -189,7 +189,7 @@ with tempfile.TemporaryDirectory() as d:
              "default train: neighbour spacings %s, |eta_r| >= 0.5" % sp)
 
     # Every wheel pair and weaker interferences: several predictions are in
-    # reach of the planted peak, and the stronger wheelbase one wins.
+    # reach of the planted peak, and the nearest wins (SPEC 5).
     codes, out, err = pipeline(["--all-spacings", "--min-eta", "0.3"])
     per = [b for b in parse_stream(out) if b.table == "matches"]
     t.ok(codes == (0, 0, 0) and len(per) == 3, "all spacings: exit 0", err)
@@ -198,9 +198,13 @@ with tempfile.TemporaryDirectory() as d:
         i = int(np.argmin(np.abs(f - near[0])))
         preds = predictions(b)
         reach = [p for p in preds if abs(p["freq_hz"] - f[i]) <= max(2 * DF, 0.03 * f[i])]
-        t.ok(len(reach) >= 2 and max(reach, key=lambda p: p["amplification"])["spacing_m"] == 2.5
-             and b.col("spacing_m")[i] == 2.5,
-             "all spacings: %d predictions in reach, the wheelbase the strongest and chosen" % len(reach))
+        nearest = min(reach, key=lambda p: (abs(p["freq_hz"] - f[i]),
+                                            -p["amplification"]))
+        t.ok(len(reach) >= 2 and b.col("spacing_m")[i] == nearest["spacing_m"]
+             and b.col("pred_hz")[i] == nearest["freq_hz"],
+             "all spacings: %d predictions in reach, the nearest (%g m, "
+             "%.2f Hz) chosen" % (len(reach), nearest["spacing_m"],
+                                 nearest["freq_hz"]))
         t.ok(all(0 < float(x) <= 20 for x in b.meta["spacings_m"].split(",")) and
              len(b.meta["spacings_m"].split(",")) > 3 and
              all(p["eta_r_mag"] >= 0.3 for p in preds),

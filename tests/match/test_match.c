@@ -64,28 +64,33 @@ pairing(void)
 	pr[0] = P(1, 500, 2.5, 0.5);	/* amplification 2 */
 	pr[1] = P(2, 506, 13.2, 0.2);	/* 1.25 */
 	pr[2] = P(3, 700, 2.5, 0.5);
-	pr[3] = P(4, 712, 6.0, 0.5);	/* equal amplification to pr[2] */
+	pr[3] = P(4, 712, 6.0, 0.8);	/* stronger than pr[2] */
 	pr[4] = P(5, 900, 2.5, 0.8);
 	{
-		const double f[] = { 505, 708, 706, 889.9, 890, 600, NAN, 910 };
+		const double f[] = { 505, 708, 705, 889.9, 890, 600, NAN, 910 };
 
 		rail_match_pair(f, 8, pr, 5, &t, 1, m);
-		CHECK(m[0] == 0, "505 Hz: the stronger 500 beats the nearer 506");
-		CHECK(m[1] == 3, "708 Hz: equal amplification, the nearer 712");
-		CHECK(m[2] == 2, "706 Hz: equal amplification, the nearer 700");
+		CHECK(m[0] == 1, "505 Hz: the nearest, 506, though 500 is stronger "
+		    "(SPEC 5)");
+		CHECK(m[1] == 3, "708 Hz: the nearer 712");
+		CHECK(m[2] == 2, "705 Hz: the nearer 700, though 712 is stronger");
 		CHECK(m[3] == -1, "889.9 Hz: just out of reach");
 		CHECK(m[4] == 4, "890 Hz: exactly at the tolerance is in reach");
 		CHECK(m[5] == -1, "600 Hz: nothing in reach");
 		CHECK(m[6] == -1, "nan: unmatched");
 		CHECK(m[7] == 4, "910 Hz: above the prediction");
 	}
-	/* Equal amplification and distance: the lower frequency. */
+	/* Equal amplification and distance: the lower frequency; equal
+	 * distance only: the stronger. */
 	{
 		rail_prediction q[2] = { P(1, 110, 1, 0.5), P(2, 90, 2, 0.5) };
 		const double f[] = { 100 };
 
 		rail_match_pair(f, 1, q, 2, &t, 1, m);
 		CHECK(m[0] == 1, "a perfect tie goes to the lower prediction");
+		q[0] = P(1, 110, 1, 0.7);
+		rail_match_pair(f, 1, q, 2, &t, 1, m);
+		CHECK(m[0] == 0, "at equal distance, the stronger amplification");
 	}
 	/* The default tolerance grows with frequency. */
 	{
