@@ -672,21 +672,60 @@ probe(rail_recording *r, struct probe_msg *m)
 	return 0;
 }
 
+/*
+ * The lossy encodings libsndfile decodes: perceptual coders, speech
+ * codecs, ADPCM and G.711 companding all change the spectrum (their error
+ * depends on the signal), so none is a measurement format.  NULL: not
+ * lossy.
+ */
+static const char *
+lossy(int format)
+{
+	static const struct { int sub; const char *name; } t[] = {
+		{ SF_FORMAT_VORBIS, "Vorbis" },
+		{ SF_FORMAT_OPUS, "Opus" },
+		{ SF_FORMAT_MPEG_LAYER_I, "MPEG Layer I" },
+		{ SF_FORMAT_MPEG_LAYER_II, "MPEG Layer II" },
+		{ SF_FORMAT_MPEG_LAYER_III, "MPEG Layer III (MP3)" },
+		{ SF_FORMAT_GSM610, "GSM 6.10" },
+		{ SF_FORMAT_IMA_ADPCM, "IMA ADPCM" },
+		{ SF_FORMAT_MS_ADPCM, "Microsoft ADPCM" },
+		{ SF_FORMAT_VOX_ADPCM, "OKI/Dialogic ADPCM" },
+		{ SF_FORMAT_NMS_ADPCM_16, "NMS ADPCM" },
+		{ SF_FORMAT_NMS_ADPCM_24, "NMS ADPCM" },
+		{ SF_FORMAT_NMS_ADPCM_32, "NMS ADPCM" },
+		{ SF_FORMAT_G721_32, "G.721 ADPCM" },
+		{ SF_FORMAT_G723_24, "G.723 ADPCM" },
+		{ SF_FORMAT_G723_40, "G.723 ADPCM" },
+		{ SF_FORMAT_ULAW, "u-law" },
+		{ SF_FORMAT_ALAW, "A-law" },
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof t / sizeof t[0]; i++)
+		if ((format & SF_FORMAT_SUBMASK) == t[i].sub)
+			return t[i].name;
+	if ((format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG)
+		return "MPEG";
+	return NULL;
+}
+
 static int
 sound_open(rail_recording *r)
 {
 	SF_FORMAT_INFO fi;
 	struct probe_msg m;
 	char major[64] = "?", sub[64] = "?";
+	const char *codec;
 
 	if (probe(r, &m) < 0)
 		return -1;
 	if (!m.ok)
 		return rail_fail("not a sound file or a text table "
 		    "(libsndfile: %s)", m.err);
-	if ((m.info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG)
-		return rail_fail("MPEG audio is lossy, not a measurement "
-		    "format: convert the recording to WAV or FLAC");
+	if ((codec = lossy(m.info.format)) != NULL)
+		return rail_fail("%s audio is lossy, not a measurement "
+		    "format: convert the recording to WAV or FLAC", codec);
 	memset(&r->info, 0, sizeof r->info);
 	r->sf = sf_open_fd(r->fd, SFM_READ, &r->info, 1);
 	if (r->sf == NULL) {

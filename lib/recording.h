@@ -29,7 +29,8 @@ typedef struct {
  * Open path ("-" is stdin); NULL with a message (without the path).  A
  * sound file's header is first read by libsndfile in a child process
  * (stderr discarded, killed after RAIL_PROBE_TIMEOUT_S), so that a header
- * libsndfile loops on is an error, not a hang; MPEG audio is refused.
+ * libsndfile loops on is an error, not a hang; lossy encodings (MPEG,
+ * Vorbis, Opus, GSM, ADPCM, u-law, A-law) are refused.
  * o->rate replaces the rate of a sound file's header or of a text time
  * column (which is still checked for even spacing against its own step).
  */
