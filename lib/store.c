@@ -1403,8 +1403,8 @@ name_state(hid_t f, const char *top, const char *name, char **target)
 				free(buf);
 				if (*target == NULL) {
 					free(path);
-					return rail_fail("cannot read the "
-					    "link of record %s", name);
+					return rail_fail("cannot read its "
+					    "link in the index");
 				}
 			} else
 				st = NAME_BLOCKED;
@@ -1422,18 +1422,21 @@ name_state(hid_t f, const char *top, const char *name, char **target)
 	return st;
 }
 
-/* A record of a store, from its file (index layout) or its group. */
+/*
+ * A record of a store, from its file (index layout) or its group; the
+ * message names neither the store nor the record (load_record does).
+ */
 static struct rec *
-load_record(const char *sname, hid_t f, const char *top, int layout,
-    const char *name)
+load_record_bare(hid_t f, const char *top, int layout, const char *name)
 {
 	struct rec *r = NULL;
 	char *target = NULL, *path;
+	struct stat st;
 	hid_t rf, g;
-	int st;
+	int s;
 
 	if (!valid_record(name)) {
-		rail_fail("%s: invalid record name '%s'", sname, name);
+		rail_fail("invalid record name");
 		return NULL;
 	}
 	if (layout == ST_PACKED) {
@@ -1444,26 +1447,26 @@ load_record(const char *sname, hid_t f, const char *top, int layout,
 			if (H5Aexists(g, "created") > 0)
 				r = read_rec(g, name);
 			else
-				rail_fail("not a record");
+				rail_fail("no such record");
 			H5Gclose(g);
 		} else
 			rail_fail("no such record");
 		free(path);
-		if (r == NULL)
-			rail_fail("%s: %s: no such record", sname, name);
 		return r;
 	}
-	st = name_state(f, top, name, &target);
-	if (st < 0) {
-		rail_error_prefix(sname);
+	if ((s = name_state(f, top, name, &target)) < 0)
 		return NULL;
-	}
-	if (st != NAME_RECORD) {
-		rail_fail("%s: %s: no such record", sname, name);
+	if (s != NAME_RECORD) {
+		rail_fail("no such record");
 		return NULL;
 	}
 	if ((rf = h5open(target, 0)) < 0) {
-		rail_fail("%s: record %s: cannot open %s", sname, name, target);
+		if (stat(target, &st) < 0)
+			rail_fail("cannot open %s: %s", target,
+			    strerror(errno));
+		else
+			rail_fail("cannot open %s: damaged, or not an HDF5 "
+			    "file", target);
 		free(target);
 		return NULL;
 	}
@@ -1471,6 +1474,17 @@ load_record(const char *sname, hid_t f, const char *top, int layout,
 		rail_error_prefix(target);
 	H5Fclose(rf);
 	free(target);
+	return r;
+}
+
+static struct rec *
+load_record(const char *sname, hid_t f, const char *top, int layout,
+    const char *name)
+{
+	struct rec *r = load_record_bare(f, top, layout, name);
+
+	if (r == NULL)
+		rail_fail("%s: record %s: %s", sname, name, rail_error());
 	return r;
 }
 
@@ -1878,10 +1892,9 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 
 	*old = NULL;
 	*linked = 0;
-	if ((st = name_state(w->fid, w->sp.top, name, &target)) < 0) {
-		rail_error_prefix(w->sp.name);
-		return -1;
-	}
+	if ((st = name_state(w->fid, w->sp.top, name, &target)) < 0)
+		return rail_fail("%s: record %s: %s", w->sp.name, name,
+		    rail_error());
 	if (st == NAME_FREE)
 		return 0;
 	if (st == NAME_BLOCKED)
@@ -2358,7 +2371,8 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			goto done;
 		st = name_state(w.fid, w.sp.top, recs.v[i], &target);
 		if (st < 0) {
-			rail_error_prefix(out);
+			rail_fail("%s: record %s: %s", out, recs.v[i],
+			    rail_error());
 			rec_free(r);
 			goto done;
 		}
@@ -2603,11 +2617,16 @@ rail_store_check(const char *store,
 		return -1;
 	}
 	for (i = 0; i < recs.n; i++) {
-		struct rec *r = load_record(store, c.fid, c.sp.top, c.layout,
-		    recs.v[i]);
+		struct rec *r;
 		char *rel;
 
-		if (r == NULL) {
+		/* The file a link names is never a stray, even damaged. */
+		if ((rel = record_relpath(recs.v[i])) != NULL) {
+			strv_add(&known, rel);
+			free(rel);
+		}
+		if ((r = load_record_bare(c.fid, c.sp.top, c.layout,
+		    recs.v[i])) == NULL) {
 			report(arg, recs.v[i], rail_error(), 1);
 			bad++;
 			continue;
@@ -2617,10 +2636,6 @@ rail_store_check(const char *store,
 			bad++;
 		}
 		rec_free(r);
-		if ((rel = record_relpath(recs.v[i])) != NULL) {
-			strv_add(&known, rel);
-			free(rel);
-		}
 	}
 	if (c.layout == ST_INDEX)
 		orphans(c.sp.dir, "", &known, report, arg);

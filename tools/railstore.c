@@ -149,9 +149,17 @@ cmd_export(int argc, char **argv)
 		size_t nt, j;
 		int has = table == NULL;
 
-		/* With -a, a record without that table is no error. */
-		if (table != NULL && rail_store_tables(argv[0], names[i],
-		    &tabs, &nt) == 0) {
+		/*
+		 * With -a, a record without that table is no error; one that
+		 * cannot be read is.
+		 */
+		if (table != NULL) {
+			if (rail_store_tables(argv[0], names[i], &tabs,
+			    &nt) < 0) {
+				cli_warn(NULL, "%s", rail_error());
+				status = CLI_EXIT_DATA;
+				continue;
+			}
 			for (j = 0; j < nt; j++)
 				has |= strcmp(tabs[j], table) == 0;
 			free_names(tabs, nt);
@@ -299,11 +307,14 @@ cmd_pack(int argc, char **argv)
 	return CLI_EXIT_OK;
 }
 
+/* A damaged record, or a file of STORE.d that no record names. */
 static void
 check_report(void *arg, const char *record, const char *msg, int bad)
 {
-	cli_warn((const char *)arg, "%s: %s%s", record, bad ? "" : "note: ",
-	    msg);
+	if (bad)
+		cli_warn((const char *)arg, "record %s: %s", record, msg);
+	else
+		cli_warn((const char *)arg, "%s: note: %s", record, msg);
 }
 
 static int

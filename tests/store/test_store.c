@@ -244,6 +244,73 @@ put_src(const char *store, const char *source, const char *sha, char *name,
 	return rc;
 }
 
+static void
+report_notes(void *arg, const char *rec, const char *msg, int bad)
+{
+	(void)rec;
+	(void)msg;
+	if (!bad)
+		(*(int *)arg)++;
+}
+
+/* The check's message for a damaged record: why, without the names. */
+static char check_msg[1024];
+
+static void
+report_msg(void *arg, const char *rec, const char *msg, int bad)
+{
+	(void)arg;
+	(void)rec;
+	if (bad)
+		snprintf(check_msg, sizeof check_msg, "%s", msg);
+}
+
+/* Findings of the acceptance review (store_review.py has the CLI side). */
+static void
+review(void)
+{
+	char name[256], *st = strdup(path("rv.h5")), *src;
+	rail_block *psd;
+	int n;
+
+	touch(path("rv.wav"), "review recording");
+	src = path("rv.wav");
+	psd = make_psd("x/ch1", src, 9, 1.0);
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0,
+	    "a record (%s)", rail_error());
+
+	/* Check: the file of a damaged record is never a stray. */
+	n = 0;
+	CHECK(rail_store_check(st, report_notes, &n) == 0 && n == 0,
+	    "check: sound, no notes");
+	truncate(path("rv.h5.d/rv/ch1.h5"), 100);
+	check_msg[0] = '\0';
+	CHECK(rail_store_check(st, report_notes, &n) == 1 && n == 0,
+	    "check of a truncated record file: damaged, no note (%d)", n);
+	rail_store_check(st, report_msg, NULL);
+	CHECK(strncmp(check_msg, "cannot open ", 12) == 0 &&
+	    strstr(check_msg, "damaged") != NULL &&
+	    strstr(check_msg, "record") == NULL,
+	    "its message, without store or record name: %s", check_msg);
+	unlink(path("rv.h5.d/rv/ch1.h5"));
+	n = 0;
+	CHECK(rail_store_check(st, report_notes, &n) == 1 && n == 0,
+	    "check of a missing record file: damaged, no note");
+	rail_store_check(st, report_msg, NULL);
+	CHECK(strstr(check_msg, strerror(ENOENT)) != NULL,
+	    "its message says why: %s", check_msg);
+	CHECK(rail_store_get(st, "rv/ch1", "psd") == NULL &&
+	    strncmp(rail_error(), st, strlen(st)) == 0 &&
+	    strstr(rail_error(), ": record rv/ch1: cannot open ") != NULL,
+	    "get names the store and the record once: %s", rail_error());
+	touch(path("rv.h5.d/stray.h5"), "x");
+	n = 0;
+	CHECK(rail_store_check(st, report_notes, &n) == 1 && n == 1,
+	    "a real stray is a note");
+	rail_block_free(psd);
+	free(st);
+}
+
 int
 main(void)
 {
@@ -579,5 +646,6 @@ main(void)
 
 	rail_block_free(psd);
 	free(st);
+	review();
 	return unit_done();
 }
