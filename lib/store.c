@@ -919,6 +919,42 @@ rec_set_table(struct rec *r, rail_block *t)
 	return 0;
 }
 
+/*
+ * Tables made from one another, in order: each from the one before it.
+ * Other tables depend on none of these.
+ */
+static const char *const derivation[] = { "psd", "peaks", "matches", NULL };
+
+static long
+derived_rank(const char *table)
+{
+	long i;
+
+	for (i = 0; derivation[i] != NULL; i++)
+		if (strcmp(derivation[i], table) == 0)
+			return i;
+	return -1;
+}
+
+/* Drop the tables that were made from the old version of table. */
+static void
+rec_drop_derived(struct rec *r, const char *table)
+{
+	long k = derived_rank(table), l;
+	size_t i, j = 0;
+
+	if (k < 0)
+		return;
+	for (i = 0; i < r->ntab; i++) {
+		l = derived_rank(rail_block_table(r->tab[i]));
+		if (l > k)
+			rail_block_free(r->tab[i]);
+		else
+			r->tab[j++] = r->tab[i];
+	}
+	r->ntab = j;
+}
+
 static int
 copy_columns(rail_block *dst, const rail_block *src)
 {
@@ -1967,8 +2003,11 @@ put(const char *store, const rail_block *b, int istable, char *name,
 	    claim_name(&w, final, canon, b, &old, &linked) < 0)
 		goto out;
 	if (istable && old != NULL) {
+		/* New peaks make the old matches stale (psd -> peaks ->
+		 * matches); a new psd makes a new record, below. */
 		r = old;
 		old = NULL;
+		rec_drop_derived(r, rail_block_table(b));
 	} else if ((r = rec_from_block(b, final, canon)) == NULL)
 		goto out;
 	if ((t = table_from_block(b, r->meta)) == NULL ||

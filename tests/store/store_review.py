@@ -13,6 +13,7 @@ import tempfile
 import h5py
 
 from railtest import Tap, parse_stream, run, tool
+from storegen import block, peaks_block, psd_block
 
 t = Tap()
 tmp = tempfile.mkdtemp(prefix="store_review.")
@@ -72,6 +73,48 @@ para = man.split(".It Cm export Fl a")[1].split(".It ")[0]
 t.ok("skipped" in para and "cannot be read" in para and "1" in para,
      "railstore(1) says what export -a does with a record without the "
      "table and with one that cannot be read", para)
+os.chdir(tmp)
+
+# 2. New peaks drop the record's matches (derived from the old peaks).
+os.makedirs("m")
+os.chdir("m")
+run(["railsynth", "--full-scale", "2", "--noise", "0.05", "--tone",
+     "600:0.5", "--tone", "1500:0.5", "-d", "5s", "a.wav"], expect=0)
+W, P, M, S = (tool(x) for x in ("railwelch", "railpeaks", "railmatch",
+                                "railstore"))
+p = sh("%s -q -o s.h5 --meta speed=60km/h a.wav | %s | %s > /dev/null" %
+       (W, P, M))
+with h5py.File("s.h5", "r") as f:
+    t.ok(p.returncode == 0 and list(f["records/a/ch1"]) ==
+         ["psd", "peaks", "matches"], "psd, peaks and matches stored",
+         p.stderr.decode())
+p = sh("%s export s.h5 a/ch1 psd | %s -b 1200:2000 -o s.h5 > /dev/null" %
+       (S, P))
+with h5py.File("s.h5", "r") as f:
+    r = f["records/a/ch1"]
+    t.ok(p.returncode == 0 and list(r) == ["psd", "peaks"] and
+         r["peaks"].attrs["band_lo_hz"] == 1200.0,
+         "new peaks: the old matches are gone", [list(r), p.stderr.decode()])
+    pk = r["peaks/freq_hz"][()]
+p = sh("%s export s.h5 a/ch1 peaks | %s -o s.h5 > /dev/null" % (S, M))
+with h5py.File("s.h5", "r") as f:
+    r = f["records/a/ch1"]
+    t.ok(p.returncode == 0 and list(r) == ["psd", "peaks", "matches"] and
+         (r["peaks/freq_hz"][()] == pk).all() and
+         abs(r["matches/freq_hz"][()] - 1500).min() < 5,
+         "matches of the new peaks stored, the peaks kept",
+         [list(r), p.stderr.decode()])
+# The same through railstore put, with blocks made here.
+run(["railstore", "put", "t.h5"], input=psd_block("x/ch1", "a.wav", 1) +
+    peaks_block("x/ch1", "a.wav", 2), expect=0)
+mt = block("matches", "a/ch1", {"source": "a.wav", "channel": 1},
+           ["freq_hz"], ["Hz"], [[600.0]])
+run(["railstore", "put", "t.h5"], input=mt, expect=0)
+run(["railstore", "put", "t.h5"], input=peaks_block("x/ch1", "a.wav", 3),
+    expect=0)
+with h5py.File("t.h5", "r") as f:
+    t.ok(list(f["records/a/ch1"]) == ["psd", "peaks"],
+         "railstore put peaks: matches dropped", list(f["records/a/ch1"]))
 os.chdir(tmp)
 
 # 4. check: the file of a damaged record is not a stray.

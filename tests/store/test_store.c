@@ -270,14 +270,50 @@ static void
 review(void)
 {
 	char name[256], *st = strdup(path("rv.h5")), *src;
-	rail_block *psd;
+	rail_block *psd, *pk, *mt, *b;
 	int n;
+	double row[1] = { 600 };
 
+	/* New peaks drop the matches made from the old ones. */
 	touch(path("rv.wav"), "review recording");
 	src = path("rv.wav");
 	psd = make_psd("x/ch1", src, 9, 1.0);
-	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0,
-	    "a record (%s)", rail_error());
+	pk = make_peaks("x/ch1", src, 3);
+	mt = rail_block_new("matches", "x/ch1");
+	rail_block_set(mt, "source", src);
+	rail_block_set(mt, "channel", "1");
+	rail_block_add_column(mt, "freq_hz", "Hz");
+	rail_block_append_row(mt, row);
+	b = rail_block_new("notes", "x/ch1");
+	rail_block_set(b, "source", src);
+	rail_block_set(b, "channel", "1");
+	rail_block_add_column(b, "x", "1");
+	rail_block_append_row(b, row);
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
+	    rail_store_put_table(st, pk) == 0 &&
+	    rail_store_put_table(st, mt) == 0 &&
+	    rail_store_put_table(st, b) == 0 &&
+	    has_table(st, "rv/ch1", "matches") == 1,
+	    "psd, peaks, matches and notes stored (%s)", rail_error());
+	CHECK(rail_store_put_table(st, pk) == 0 &&
+	    has_table(st, "rv/ch1", "matches") == 0 &&
+	    has_table(st, "rv/ch1", "peaks") == 1 &&
+	    has_table(st, "rv/ch1", "psd") == 1,
+	    "new peaks drop the matches, keep the psd");
+	CHECK(has_table(st, "rv/ch1", "notes") == 1,
+	    "a table outside psd -> peaks -> matches is kept");
+	CHECK(rail_store_put_table(st, mt) == 0 &&
+	    rail_store_put_table(st, mt) == 0 &&
+	    has_table(st, "rv/ch1", "peaks") == 1,
+	    "new matches keep the peaks");
+	rail_block_set_table(psd, "psd");
+	CHECK(rail_store_put_table(st, psd) == 0 &&
+	    has_table(st, "rv/ch1", "peaks") == 0 &&
+	    has_table(st, "rv/ch1", "matches") == 0,
+	    "a psd through put_table drops peaks and matches");
+	rail_block_free(pk);
+	rail_block_free(mt);
+	rail_block_free(b);
 
 	/* Check: the file of a damaged record is never a stray. */
 	n = 0;
