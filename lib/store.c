@@ -180,6 +180,64 @@ strv_has(const struct strv *sv, const char *s)
 	return 0;
 }
 
+/*
+ * The length of the UTF-8 sequence that begins at s (n bytes there), or 0
+ * when it is not one: overlong forms, surrogates and values above U+10FFFF
+ * are not UTF-8 either.
+ */
+static size_t
+utf8_seq(const unsigned char *s, size_t n)
+{
+	unsigned long v;
+	size_t k, i;
+
+	if (s[0] < 0x80)
+		return 1;
+	if (s[0] >= 0xc2 && s[0] <= 0xdf) {
+		k = 2;
+		v = s[0] & 0x1f;
+	} else if (s[0] >= 0xe0 && s[0] <= 0xef) {
+		k = 3;
+		v = s[0] & 0x0f;
+	} else if (s[0] >= 0xf0 && s[0] <= 0xf4) {
+		k = 4;
+		v = s[0] & 0x07;
+	} else
+		return 0;
+	if (n < k)
+		return 0;
+	for (i = 1; i < k; i++) {
+		if ((s[i] & 0xc0) != 0x80)
+			return 0;
+		v = v << 6 | (s[i] & 0x3f);
+	}
+	if ((k == 3 && v < 0x800) || (k == 4 && (v < 0x10000 ||
+	    v > 0x10ffff)) || (v >= 0xd800 && v <= 0xdfff))
+		return 0;
+	return k;
+}
+
+static int
+utf8_valid(const char *s)
+{
+	const unsigned char *p = (const unsigned char *)s;
+	size_t n = strlen(s), k;
+
+	for (; n > 0; p += k, n -= k)
+		if ((k = utf8_seq(p, n)) == 0)
+			return 0;
+	return 1;
+}
+
+static int
+has_control(const char *s)
+{
+	for (; *s; s++)
+		if ((unsigned char)*s < 0x20 || *s == 0x7f)
+			return 1;
+	return 0;
+}
+
 static int
 cmpstr(const void *a, const void *b)
 {
@@ -250,12 +308,14 @@ h5create(const char *path)
 	return f;
 }
 
+/* Links named by name: labelled UTF-8 when the name is, else ASCII. */
 static hid_t
-lcpl_new(int intermediate)
+lcpl_new(int intermediate, const char *name)
 {
 	hid_t p = H5Pcreate(H5P_LINK_CREATE);
 
-	H5Pset_char_encoding(p, H5T_CSET_UTF8);
+	H5Pset_char_encoding(p, utf8_valid(name) ? H5T_CSET_UTF8 :
+	    H5T_CSET_ASCII);
 	if (intermediate)
 		H5Pset_create_intermediate_group(p, 1);
 	return p;
@@ -652,20 +712,25 @@ value_kind(const char *key, const char *val, long long *ll, double *d)
 }
 
 static hid_t
-vlen_utf8(void)
+vlen_str(H5T_cset_t cset)
 {
 	hid_t t = H5Tcopy(H5T_C_S1);
 
 	H5Tset_size(t, H5T_VARIABLE);
-	H5Tset_cset(t, H5T_CSET_UTF8);
+	H5Tset_cset(t, cset);
 	return t;
 }
 
-/* A scalar, variable-length UTF-8 string attribute. */
+/*
+ * A scalar, variable-length string attribute: UTF-8, or, when the value
+ * is not UTF-8 (a file name in another encoding), its bytes labelled ASCII
+ * rather than mislabelled (rail-store(5), Layout).
+ */
 static int
 attr_put_string(hid_t loc, const char *key, const char *val)
 {
-	hid_t t = vlen_utf8(), s = H5Screate(H5S_SCALAR), a;
+	hid_t t = vlen_str(utf8_valid(val) ? H5T_CSET_UTF8 : H5T_CSET_ASCII);
+	hid_t s = H5Screate(H5S_SCALAR), a;
 	int rc = -1;
 
 	a = H5Acreate2(loc, key, t, s, H5P_DEFAULT, H5P_DEFAULT);
@@ -723,8 +788,7 @@ attr_text(hid_t a)
 	if (c == H5T_STRING && H5Tis_variable_str(t) > 0) {
 		char *p = NULL;
 
-		mt = vlen_utf8();
-		H5Tset_cset(mt, H5Tget_cset(t));
+		mt = vlen_str(H5Tget_cset(t));
 		if (H5Aread(a, mt, &p) >= 0) {
 			out = rail_strdup(p ? p : "");
 			H5free_memory(p);
@@ -1045,10 +1109,12 @@ fail:
 	return NULL;
 }
 
+/* A table or column name: one link name, UTF-8, no control character. */
 static int
 valid_h5name(const char *s)
 {
-	return *s != '\0' && strchr(s, '/') == NULL && strcmp(s, ".") != 0;
+	return *s != '\0' && strchr(s, '/') == NULL && strcmp(s, ".") != 0 &&
+	    utf8_valid(s) && !has_control(s);
 }
 
 static int
@@ -1057,7 +1123,7 @@ write_table(hid_t loc, const rail_block *t)
 	const char *tname = rail_block_table(t);
 	size_t j, nc = rail_block_ncols(t);
 	hsize_t n = rail_block_nrows(t);
-	hid_t gcpl = gcpl_new(), lcpl = lcpl_new(0), g, *ds;
+	hid_t gcpl = gcpl_new(), lcpl = lcpl_new(0, ""), g, *ds;
 	long fj = -1;
 	int rc = -1;
 
@@ -1652,20 +1718,21 @@ index_commit(struct wctx *w)
 		rail_fail("%s: cannot open a copy of the index", w->sp.name);
 		goto out;
 	}
-	lcpl = lcpl_new(1);
 	for (i = 0; i < w->pending.n; i++) {
 		if ((lname = strfmt("/records/%s", w->pending.v[i])) == NULL)
 			break;
+		lcpl = lcpl_new(1, w->pending.v[i]);
 		if (H5Lcreate_external(w->pendtarget.v[i], "/", f, lname, lcpl,
 		    H5P_DEFAULT) < 0) {
 			rail_fail("%s: cannot link record %s", w->sp.name,
 			    w->pending.v[i]);
+			H5Pclose(lcpl);
 			free(lname);
 			break;
 		}
+		H5Pclose(lcpl);
 		free(lname);
 	}
-	H5Pclose(lcpl);
 	if (H5Fclose(f) < 0 && i == w->pending.n) {
 		rail_fail("%s: cannot write the index", w->sp.name);
 		goto out;
@@ -1771,9 +1838,11 @@ block_channel(const rail_block *b)
 /*
  * A relative path (no empty, "." or ".." component) as the first part of a
  * record name: the extension of its last component dropped; control bytes,
- * '%' and a leading space (which a stream's header line cannot keep)
- * escaped as %XX; and a component shaped like a channel group ("ch7")
- * escaped as "%63h7", so that no record's name begins with another's.
+ * '%', a leading space (which a stream's header line cannot keep) and the
+ * bytes that are not part of UTF-8 sequences (a name in another encoding:
+ * HDF5 names are UTF-8) escaped as %XX; and a component shaped like a
+ * channel group ("ch7") escaped as "%63h7", so that no record's name
+ * begins with another's.
  */
 static char *
 escape_path(const char *rel)
@@ -1802,8 +1871,14 @@ escape_path(const char *rel)
 		}
 		for (; s < e; s++) {
 			unsigned char c = (unsigned char)*s;
+			size_t k;
 
-			if (c < 0x20 || c == 0x7f || c == '%' ||
+			if (c >= 0x80 && (k = utf8_seq((const unsigned char *)s,
+			    (size_t)(e - s))) > 0) {
+				memcpy(q, s, k);
+				q += k;
+				s += k - 1;
+			} else if (c < 0x20 || c >= 0x7f || c == '%' ||
 			    (c == ' ' && s == rel))
 				q += sprintf(q, "%%%02X", c);
 			else
@@ -1833,8 +1908,21 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 	long ch;
 	char *p, *name;
 
-	if (*canon == '\0')
+	if (*canon == '\0') {
+		/* Only the store's escaping makes other names safe. */
+		if (has_control(rec)) {
+			rail_fail("%s: the record name of a %s block has a "
+			    "control character; not stored", sp->name,
+			    rail_block_table(b));
+			return NULL;
+		}
+		if (!utf8_valid(rec)) {
+			rail_fail("%s: the record name of a %s block is not "
+			    "UTF-8; not stored", sp->name, rail_block_table(b));
+			return NULL;
+		}
 		return rail_strdup(rec);
+	}
 	if ((ch = block_channel(b)) < 0) {
 		rail_fail("%s: record %s: no channel number", sp->name, rec);
 		return NULL;
@@ -2535,7 +2623,6 @@ rail_store_pack(const char *store, const char *out)
 		goto done;
 	}
 	gcpl = gcpl_new();
-	lcpl = lcpl_new(1);
 	if (root_attrs(f, "packed") < 0 || (g = H5Gcreate2(f, "records",
 	    H5P_DEFAULT, gcpl, H5P_DEFAULT)) < 0) {
 		rail_error_prefix(out);
@@ -2550,7 +2637,10 @@ rail_store_pack(const char *store, const char *out)
 		if (r == NULL)
 			goto done;
 		p = strfmt("/records/%s", recs.v[i]);
+		lcpl = lcpl_new(1, recs.v[i]);
 		g = p ? H5Gcreate2(f, p, lcpl, gcpl, H5P_DEFAULT) : -1;
+		H5Pclose(lcpl);
+		lcpl = -1;
 		free(p);
 		if (g < 0 || write_rec(g, r) < 0) {
 			if (g < 0)
@@ -2712,4 +2802,32 @@ rail_store_abspath_dup(const char *store)
 	abs = rail_strdup(sp.abs);
 	sp_free(&sp);
 	return abs;
+}
+
+char *
+rail_store_field(const char *s, int isname)
+{
+	const unsigned char *p = (const unsigned char *)s;
+	size_t n = strlen(s), k;
+	char *out = rail_malloc(3 * n + 1), *q = out;
+
+	if (out == NULL)
+		return NULL;
+	while (n > 0) {
+		k = utf8_seq(p, n);
+		if (*p < 0x20 || *p == 0x7f || (!isname && (*p == '%' ||
+		    k == 0))) {
+			q += sprintf(q, "%%%02X", *p);
+			k = 1;
+		} else {
+			if (k == 0)
+				k = 1;
+			memcpy(q, p, k);
+			q += k;
+		}
+		p += k;
+		n -= k;
+	}
+	*q = '\0';
+	return out;
 }

@@ -64,6 +64,13 @@ int rail_store_pack(const char *store, const char *out);
 int rail_store_check(const char *store,
     void (*report)(void *arg, const char *record, const char *msg, int bad),
     void *arg);
+/*
+ * s as one tab-separated field of a listing (railstore ls): control bytes
+ * as %XX, so that no field holds a tab or a line break; unless s is a
+ * record name (escaped already), '%' and bytes that are not UTF-8 as %XX
+ * too, as in names (rail-store(5), Names).  Allocated; NULL with a message.
+ */
+char *rail_store_field(const char *s, int isname);
 /* The absolute path the store is known by (the "store" metadata value). */
 int rail_store_abspath(const char *store, char *buf, size_t size);
 /* The same, allocated (free it); NULL with a message. */

@@ -44,13 +44,26 @@ free_names(char **v, size_t n)
 	free(v);
 }
 
+/* One field of an ls line, escaped so that the line keeps its columns. */
+static int
+put_field(const char *sep, const char *s, int isname)
+{
+	char *e = rail_store_field(s, isname);
+
+	if (e == NULL)
+		return -1;
+	printf("%s%s", sep, e);
+	free(e);
+	return 0;
+}
+
 /* One line per record: name, source, channel, tables. */
 static int
 cmd_ls(int argc, char **argv)
 {
 	char **names, **tabs;
 	size_t n, nt, i, j;
-	int status = CLI_EXIT_OK;
+	int status = CLI_EXIT_OK, rc;
 
 	if (argc != 1)
 		cli_usage_error("ls: one store expected");
@@ -71,11 +84,17 @@ cmd_ls(int argc, char **argv)
 		}
 		src = rail_block_get(m, "source");
 		ch = rail_block_get(m, "channel");
-		printf("%s\t%s\t%s\t", names[i], src ? src : "-",
-		    ch ? ch : "-");
+		rc = put_field("", names[i], 1);
+		rc |= put_field("\t", src ? src : "-", 0);
+		rc |= put_field("\t", ch ? ch : "-", 0);
+		putchar('\t');
 		for (j = 0; j < nt; j++)
-			printf("%s%s", j ? "," : "", tabs[j]);
+			rc |= put_field(j ? "," : "", tabs[j], 0);
 		putchar('\n');
+		if (rc != 0) {
+			cli_warn(NULL, "%s", rail_error());
+			status = CLI_EXIT_DATA;
+		}
 		free_names(tabs, nt);
 		rail_block_free(m);
 	}

@@ -13,7 +13,7 @@ import tempfile
 import h5py
 
 from railtest import Tap, parse_stream, run, tool
-from storegen import block, peaks_block, psd_block
+from storegen import block, peaks_block, psd_block, records
 
 t = Tap()
 tmp = tempfile.mkdtemp(prefix="store_review.")
@@ -117,6 +117,66 @@ with h5py.File("t.h5", "r") as f:
          "railstore put peaks: matches dropped", list(f["records/a/ch1"]))
 os.chdir(tmp)
 
+# 3. Bytes that are not UTF-8: escaped in names, not labelled UTF-8.
+os.makedirs("u")
+os.chdir("u")
+bad = b"mesure_\xe9t\xe9.wav"
+good = "mesure_\u00e9t\u00e9.wav".encode()
+synth(os.fsdecode(bad))
+synth(os.fsdecode(good), "-s", "2")
+p = run(["railwelch", "-q", "-o", "s.h5", os.fsdecode(bad),
+         os.fsdecode(good)], expect=0)
+names = [b.record for b in parse_stream(p.stdout.decode("utf-8", "replace"))]
+t.ok(names == ["mesure_%E9t%E9/ch1", "mesure_\u00e9t\u00e9/ch1"],
+     "railwelch streams the escaped name and the UTF-8 one", names)
+
+
+def cset(obj, name):
+    return obj.attrs.get_id(name).get_type().get_cset()
+
+
+with h5py.File("s.h5", "r") as f:
+    keys = list(f["records"])
+    t.ok(set(keys) == {"mesure_%E9t%E9", "mesure_\u00e9t\u00e9"} and
+         all(isinstance(k, str) for k in keys),
+         "group names: %XX for bytes that are not UTF-8, UTF-8 kept as is",
+         [repr(k) for k in keys])
+    r = f["records/" + names[0]] if names[0] in f["records"] else \
+        f["records"][bad[:-4]]["ch1"]
+    # h5py reads every variable-length string attribute as str, decoding
+    # bytes that are not UTF-8 as surrogate escapes: encode them back.
+    src, sp = (r.attrs[k].encode("utf-8", "surrogateescape")
+               for k in ("source", "source_path"))
+    t.ok(src == bad and sp == os.fsencode(os.path.realpath(os.fsdecode(bad)))
+         and cset(r, "source") == h5py.h5t.CSET_ASCII and
+         cset(r, "source_path") == h5py.h5t.CSET_ASCII,
+         "a source that is not UTF-8: its bytes, with the ASCII charset",
+         [repr(src), repr(sp)])
+    t.ok(cset(r, "source_sha256") == h5py.h5t.CSET_UTF8 and
+         cset(r, "created") == h5py.h5t.CSET_UTF8,
+         "the record's other strings are still UTF-8")
+    g = f["records/mesure_\u00e9t\u00e9/ch1"]
+    t.ok(g.attrs["source"] == os.fsdecode(good) and
+         cset(g, "source") == h5py.h5t.CSET_UTF8,
+         "a UTF-8 source: a UTF-8 string", repr(g.attrs["source"]))
+    ok = []
+    f.visit(lambda n: ok.append(n) if not isinstance(n, str) else None)
+    t.ok(not ok, "every link name decodes as UTF-8", ok)
+p = run(["railstore", "export", "s.h5", "mesure_%E9t%E9/ch1", "psd"])
+t.ok(p.returncode == 0 and b"\n# source: " + bad + b"\n" in p.stdout,
+     "export gives the source's bytes back")
+p = run(["railwelch", "-q", "-o", "s.h5", os.fsdecode(bad)], expect=0)
+with h5py.File("s.h5", "r") as f:
+    t.ok(len(f["records"]) == 2, "the same source again: replaced")
+# A name kept from the stream (no source) must be UTF-8.
+p = run(["railstore", "put", "s.h5"], input=block(
+    "summary", "camp\xe9", {}, ["x"], ["1"], [[1.0]]).encode("latin-1"))
+t.ok(p.returncode == 1 and b"UTF-8" in p.stderr and
+     p.stderr.startswith(b"railstore: s.h5: "),
+     "a record name from the stream that is not UTF-8: refused",
+     p.stderr.decode(errors="replace"))
+os.chdir(tmp)
+
 # 4. check: the file of a damaged record is not a stray.
 os.makedirs("c")
 os.chdir("c")
@@ -147,4 +207,40 @@ t.ok(p.returncode == 0 and re.fullmatch(
      r"railstore: s\.h5: a/ch2\.h5: note: file not in the index [^\n]+\n",
      err), "a real stray is still a note, exit 0", err)
 os.chdir(tmp)
+
+# 5. ls keeps four tab-separated columns whatever the names and sources.
+os.makedirs("l")
+os.chdir("l")
+synth("a\tb.wav")
+synth("x%y.wav", "-s", "2")
+synth(os.fsdecode(bad), "-s", "3")
+run(["railwelch", "-q", "-o", "s.h5", "a\tb.wav", "x%y.wav",
+     os.fsdecode(bad)], expect=0)
+run(["railstore", "put", "s.h5"], input=psd_block(
+    "y/ch1", "a.wav\tsecond", 1), expect=0)
+p = run(["railstore", "ls", "s.h5"], expect=0)
+lines = p.stdout.split(b"\n")[:-1]
+t.ok(len(lines) == 4 and all(l.count(b"\t") == 3 for l in lines),
+     "ls: one line of four fields per record", lines)
+rows = sorted(l.split(b"\t") for l in lines)
+t.ok(rows == [[b"a%09b/ch1", b"a%09b.wav", b"1", b"psd"],
+              [b"a/ch1", b"a.wav%09second", b"1", b"psd"],
+              [b"mesure_%E9t%E9/ch1", b"mesure_%E9t%E9.wav", b"1", b"psd"],
+              [b"x%25y/ch1", b"x%25y.wav", b"1", b"psd"]],
+     "ls: names as they are; control bytes, % and bytes that are not UTF-8 "
+     "in sources as %XX", rows)
+for n in [r[0] for r in rows]:
+    p = run(["railstore", "export", "s.h5", os.fsdecode(n), "psd"])
+    t.ok(p.returncode == 0, "ls's name %s exports" % os.fsdecode(n),
+         p.stderr.decode())
+# Names never hold a tab: escaped from a source, refused from a stream.
+p = run(["railstore", "put", "s.h5"], input=block(
+    "summary", "camp\taign", {}, ["x"], ["1"], [[1.0]]))
+t.ok(p.returncode == 1 and b"control" in p.stderr,
+     "a record name with a tab (no source): refused", p.stderr.decode())
+p = run(["railstore", "put", "s.h5"], input=block(
+    "peaks\tx", "a/ch1", {"source": "a\tb.wav", "channel": 1}, ["x"], ["1"],
+    [[1.0]]))
+t.ok(p.returncode == 1 and b"table" in p.stderr,
+     "a table name with a tab: refused", p.stderr.decode())
 t.done()

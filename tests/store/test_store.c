@@ -265,12 +265,47 @@ report_msg(void *arg, const char *rec, const char *msg, int bad)
 		snprintf(check_msg, sizeof check_msg, "%s", msg);
 }
 
+/* The character set of a string attribute of a record's group, or -1. */
+static int
+attr_cset(const char *store, const char *record, const char *attr)
+{
+	char p[PATH_MAX];
+	hid_t f, a, t;
+	int cs = -1;
+
+	snprintf(p, sizeof p, "records/%s", record);
+	if ((f = H5Fopen(store, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0)
+		return -1;
+	if ((a = H5Aopen_by_name(f, p, attr, H5P_DEFAULT, H5P_DEFAULT)) >= 0) {
+		t = H5Aget_type(a);
+		if (H5Tget_class(t) == H5T_STRING)
+			cs = (int)H5Tget_cset(t);
+		H5Tclose(t);
+		H5Aclose(a);
+	}
+	H5Fclose(f);
+	return cs;
+}
+
+/* The name put_src gives the file rel (created), or "" on failure. */
+static const char *
+name_of(const char *store, const char *rel)
+{
+	static char name[512];
+
+	touch(path(rel), rel);
+	if (put_src(store, path(rel), NULL, name, sizeof name) < 0)
+		snprintf(name, sizeof name, "(%s)", rail_error());
+	return name;
+}
+
 /* Findings of the acceptance review (store_review.py has the CLI side). */
 static void
 review(void)
 {
 	char name[256], *st = strdup(path("rv.h5")), *src;
 	rail_block *psd, *pk, *mt, *b;
+	const char *v;
 	int n;
 	double row[1] = { 600 };
 
@@ -314,6 +349,72 @@ review(void)
 	rail_block_free(pk);
 	rail_block_free(mt);
 	rail_block_free(b);
+
+	/* Names: bytes that are not UTF-8 as %XX, UTF-8 kept as it is. */
+	v = name_of(st, "mesure_\xe9t\xe9.wav");
+	CHECK(strcmp(v, "mesure_%E9t%E9/ch1") == 0, "Latin-1 name: %s", v);
+	CHECK(attr_cset(st, "mesure_%E9t%E9/ch1", "source") ==
+	    H5T_CSET_ASCII && attr_cset(st, "mesure_%E9t%E9/ch1",
+	    "source_path") == H5T_CSET_ASCII,
+	    "its source and source_path: ASCII, not UTF-8");
+	CHECK(attr_cset(st, "mesure_%E9t%E9/ch1", "created") ==
+	    H5T_CSET_UTF8, "its created: UTF-8");
+	b = rail_store_get(st, "mesure_%E9t%E9/ch1", "psd");
+	v = b ? rail_block_get(b, "source") : NULL;
+	CHECK(v != NULL && strcmp(v, path("mesure_\xe9t\xe9.wav")) == 0,
+	    "the source's bytes come back");
+	rail_block_free(b);
+	v = name_of(st, "mesure_\xc3\xa9t\xc3\xa9.wav");
+	CHECK(strcmp(v, "mesure_\xc3\xa9t\xc3\xa9/ch1") == 0 &&
+	    attr_cset(st, v, "source") == H5T_CSET_UTF8,
+	    "UTF-8 name kept, source UTF-8: %s", v);
+	v = name_of(st, "train\xf0\x9f\x9a\x86.wav");
+	CHECK(strcmp(v, "train\xf0\x9f\x9a\x86/ch1") == 0,
+	    "4-byte UTF-8 kept: %s", v);
+	v = name_of(st, "over\xc0\xaf.wav");
+	CHECK(strcmp(v, "over%C0%AF/ch1") == 0, "overlong form: %s", v);
+	v = name_of(st, "sur\xed\xa0\x80.wav");
+	CHECK(strcmp(v, "sur%ED%A0%80/ch1") == 0, "surrogate: %s", v);
+	v = name_of(st, "cut\xe2\x82");
+	CHECK(strcmp(v, "cut%E2%82/ch1") == 0, "cut sequence: %s", v);
+	v = name_of(st, "big\xf4\x90\x80\x80.wav");
+	CHECK(strcmp(v, "big%F4%90%80%80/ch1") == 0, "above U+10FFFF: %s",
+	    v);
+	v = name_of(st, "tab\there.wav");
+	CHECK(strcmp(v, "tab%09here/ch1") == 0, "a tab: %s", v);
+	v = name_of(st, "del\x7f.wav");
+	CHECK(strcmp(v, "del%7F/ch1") == 0, "DEL: %s", v);
+
+	/* Names kept from a stream, and table names: UTF-8, no controls. */
+	b = rail_block_new("summary", "camp\taign");
+	rail_block_add_column(b, "x", "1");
+	rail_block_append_row(b, row);
+	CHECK(rail_store_put_table(st, b) < 0 &&
+	    strstr(rail_error(), "control") != NULL,
+	    "no-source name with a tab refused: %s", rail_error());
+	rail_block_set_record(b, "camp\xe9");
+	CHECK(rail_store_put_table(st, b) < 0 &&
+	    strstr(rail_error(), "UTF-8") != NULL,
+	    "no-source name not UTF-8 refused: %s", rail_error());
+	rail_block_set_record(b, "camp\xc3\xa9");
+	CHECK(rail_store_put_table(st, b) == 0 &&
+	    has_table(st, "camp\xc3\xa9", "summary") == 1,
+	    "no-source UTF-8 name stored (%s)", rail_error());
+	rail_block_set_table(b, "sum\xe9");
+	CHECK(rail_store_put_table(st, b) < 0 &&
+	    strstr(rail_error(), "table") != NULL,
+	    "table name not UTF-8 refused: %s", rail_error());
+	rail_block_free(b);
+
+	/* ls fields. */
+	src = rail_store_field("a\tb\n%\xe9\xc3\xa9", 0);
+	CHECK(src != NULL && strcmp(src, "a%09b%0A%25%E9\xc3\xa9") == 0,
+	    "field: %s", src);
+	free(src);
+	src = rail_store_field("a%25\tb\xc3\xa9", 1);
+	CHECK(src != NULL && strcmp(src, "a%25%09b\xc3\xa9") == 0,
+	    "name field: %s", src);
+	free(src);
 
 	/* Check: the file of a damaged record is never a stray. */
 	n = 0;
