@@ -2,6 +2,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <stdio.h>
@@ -200,8 +201,9 @@ rail_quantity_parse(const char *s, const char *unit, double *v)
 		return rail_fail("'%s' is not a finite number", s);
 	while (*end == ' ')
 		end++;
+	/* x + 0.0 turns "-0" into 0, which metadata then prints as 0. */
 	if (*end == '\0') {
-		*v = x;
+		*v = x + 0.0;
 		return 0;
 	}
 	if (parse_unit(end, &got) < 0)
@@ -214,7 +216,7 @@ rail_quantity_parse(const char *s, const char *unit, double *v)
 		return rail_fail("'%s': unit '%s' is %s, expected %s (%s)", s, end,
 		    a, unit, b);
 	}
-	*v = x * got.factor / want.factor;
+	*v = x * got.factor / want.factor + 0.0;
 	/* Overflow, and underflow of a non-zero value to 0, are refused. */
 	if (!isfinite(*v) || (*v == 0 && x != 0))
 		return rail_fail("'%s' is out of range", s);
@@ -285,14 +287,70 @@ split_colon(const char *s, char parts[3][128])
 	return k;
 }
 
+/*
+ * The exponent e of the last digit of the shortest decimal that reads back
+ * as x (0.3 gives -1, 1250 gives 1); INT_MAX for 0, which fixes no digit.
+ */
+static int
+last_digit_exponent(double x)
+{
+	char buf[40], *e, *p;
+	int prec, exp10, digits;
+
+	if (x == 0)
+		return INT_MAX;
+	for (prec = 0; prec < 17; prec++) {
+		snprintf(buf, sizeof buf, "%.*e", prec, x);
+		if (strtod(buf, NULL) == x)
+			break;
+	}
+	e = strchr(buf, 'e');
+	exp10 = atoi(e + 1);
+	/* Trailing zeros of the mantissa fix no digit. */
+	for (p = e - 1, digits = prec; digits > 0 && *p == '0'; p--)
+		digits--;
+	return exp10 - digits;
+}
+
+/*
+ * Point i of the grid: lo + i step, or the double nearest to the decimal
+ * it stands for when that decimal is unambiguous.  The decimal has its last
+ * digit where the shorter of lo and step has theirs (quantum 10^q), and is
+ * taken only when it has at most 15 significant digits (so that it names
+ * one double) and lies within a few ulps of lo + i step, the rounding of
+ * the sum and product.  0.3:0.9:0.3 thus gives 0.9, not 0.8999999999999999;
+ * a step of 0.1234567890123456 (16 digits) is left alone.
+ */
+static double
+ulp(double a)
+{
+	return nextafter(a, INFINITY) - a;
+}
+
+static double
+grid_point(double lo, double step, size_t i, int q)
+{
+	double ist = (double)i * step, x = lo + ist, big, y;
+	char buf[400];
+	int dec = q < 0 ? -q : 0;
+
+	big = fmax(fmax(fabs(lo), fabs(ist)), fabs(x));
+	/* Over 15 significant digits down to the quantum: ambiguous. */
+	if (!(fabs(x) < 1e15 * pow(10, -dec)))
+		return x + 0.0;
+	snprintf(buf, sizeof buf, "%.*f", dec, x);
+	y = strtod(buf, NULL) + 0.0;
+	return fabs(y - x) <= 4 * ulp(big) ? y : x + 0.0;
+}
+
 int
 rail_grid_parse(const char *s, const char *unit, double **out, size_t *n)
 {
 	char parts[3][128];
-	double lo, hi, step, span, count;
+	double lo, hi, step, span, tol;
 	double *v;
 	size_t i, cnt;
-	int k;
+	int k, q, qs;
 
 	*out = NULL;
 	*n = 0;
@@ -310,17 +368,28 @@ rail_grid_parse(const char *s, const char *unit, double **out, size_t *n)
 		return rail_fail("'%s': STEP must be positive", s);
 	if (hi < lo)
 		return rail_fail("'%s': HI is below LO", s);
-	span = (hi - lo) / step;
-	/* Inclusive of HI when it lies on the grid, up to rounding. */
-	count = floor(span * (1 + 1e-12) + 1e-9) + 1;
-	if (count > RAIL_LIST_MAX)
+	span = floor((hi - lo) / step);
+	if (span + 1 > RAIL_LIST_MAX)
 		return rail_fail("'%s': more than %u points", s, RAIL_LIST_MAX);
-	cnt = (size_t)count;
+	q = last_digit_exponent(lo);
+	qs = last_digit_exponent(step);
+	if (qs < q)
+		q = qs;
+	/* A few ulps of the end: rounding, not a point off the grid. */
+	tol = 4 * ulp(fmax(fabs(hi), fabs(lo)));
+	cnt = (size_t)span + 1;
+	/* The quotient may round either way: the last point is the largest
+	 * one not beyond HI by more than rounding. */
+	while (cnt > 1 && grid_point(lo, step, cnt - 1, q) > hi + tol)
+		cnt--;
+	while (cnt < RAIL_LIST_MAX && grid_point(lo, step, cnt, q) <= hi + tol)
+		cnt++;
 	if ((v = rail_calloc(cnt, sizeof *v)) == NULL)
 		return -1;
 	for (i = 0; i < cnt; i++)
-		v[i] = lo + (double)i * step;
-	if (cnt > 1 && v[cnt - 1] > hi)
+		v[i] = grid_point(lo, step, i, q);
+	/* HI itself when it lies on the grid within rounding. */
+	if (fabs(v[cnt - 1] - hi) <= tol)
 		v[cnt - 1] = hi;
 	*out = v;
 	*n = cnt;

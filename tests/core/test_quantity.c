@@ -28,6 +28,25 @@ bad(const char *s, const char *unit, const char *needle)
 	    "'%s' as %s refused (%s)", s, unit, rail_error());
 }
 
+/* The grid s is exactly want[0 .. n-1]. */
+static void
+grid_is(const char *s, const char *unit, size_t n, const double *want)
+{
+	double *v = NULL;
+	size_t got = 0, i;
+	int rc = rail_grid_parse(s, unit, &v, &got), same = rc == 0 && got == n;
+
+	for (i = 0; same && i < n; i++)
+		same = v[i] == want[i] && signbit(v[i]) == signbit(want[i]);
+	CHECK(same, "grid %s: %zu points exactly as strtod reads the decimals "
+	    "(%s)", s, n, rc ? rail_error() : "");
+	if (!same && rc == 0)
+		for (i = 0; i < got; i++)
+			printf("#   v[%zu] = %.17g%s\n", i, v[i],
+			    i < n ? "" : " (extra)");
+	free(v);
+}
+
 int
 main(void)
 {
@@ -64,6 +83,74 @@ main(void)
 	CHECK(rail_grid_parse("0:1:0.1", "Hz", &v, &n) == 0 && n == 11 &&
 	    fabs(v[10] - 1) < 1e-15, "inclusive grid with an inexact step");
 	free(v);
+	/* Grid points are the doubles nearest to the decimals meant, where
+	 * lo + i step lies within a few ulps of one. */
+	grid_is("0.3:0.9:0.3", "Hz", 3, (const double[]){ 0.3, 0.6, 0.9 });
+	grid_is("0:1:0.1", "Hz", 11, (const double[]){ 0, 0.1, 0.2, 0.3, 0.4,
+	    0.5, 0.6, 0.7, 0.8, 0.9, 1 });
+	grid_is("0.1:0.7:0.3", "Hz", 3, (const double[]){ 0.1, 0.4, 0.7 });
+	grid_is("0.001:0.005:0.001", "m", 5, (const double[]){ 0.001, 0.002,
+	    0.003, 0.004, 0.005 });
+	grid_is("1.1:1.5:0.1", "m", 5, (const double[]){ 1.1, 1.2, 1.3, 1.4,
+	    1.5 });
+	grid_is("100Hz:0.5kHz:0.1kHz", "Hz", 5, (const double[]){ 100, 200,
+	    300, 400, 500 });
+	grid_is("1:11:3", "Hz", 4, (const double[]){ 1, 4, 7, 10 });
+	grid_is("-0.3:0.3:0.1", "m", 7, (const double[]){ -0.3, -0.2, -0.1, 0,
+	    0.1, 0.2, 0.3 });
+	CHECK(rail_grid_parse("-1:1:0.1", "m", &v, &n) == 0 && n == 21 &&
+	    v[10] == 0 && !signbit(v[10]) && v[20] == 1,
+	    "-1:1:0.1: 0 (not -0, nor 1e-16) in the middle, 1 at the end");
+	free(v);
+	/* Steps with more digits than a double resolves are not touched. */
+	{
+		double st = strtod("0.1234567890123456", NULL);
+		size_t i;
+		int same = 1;
+
+		CHECK(rail_grid_parse("0:1:0.1234567890123456", "1", &v, &n) ==
+		    0 && n == 9, "0:1:0.1234567890123456: 9 points (got %zu)", n);
+		for (i = 0; i < n; i++)
+			same &= v[i] == (double)i * st;
+		CHECK(same, "0:1:0.1234567890123456: the points are i step, "
+		    "undistorted");
+		free(v);
+		st = 60 / 3.6 / 7;
+		CHECK(rail_grid_parse("0:60km/h:8.571428571428571km/h", "m/s",
+		    &v, &n) == 0 && n == 8, "a km/h grid: 8 points (got %zu)", n);
+		for (i = 0, same = 1; i + 1 < n; i++)
+			same &= fabs(v[i] - (double)i * st) <= 4e-16 * 60 / 3.6;
+		CHECK(same && n == 8 && v[7] == 60 / 3.6,
+		    "a km/h grid: points i step, the end exactly 60 km/h "
+		    "(%.17g)", n == 8 ? v[7] : NAN);
+		free(v);
+	}
+	/* The end is in the grid when it lies on it within rounding only. */
+	grid_is("0:0.9999999999999:1", "Hz", 1, (const double[]){ 0 });
+	grid_is("0:2.9999999999999996:1", "Hz", 4, (const double[]){ 0, 1, 2,
+	    2.9999999999999996 });
+	grid_is("0:3.0000000000000004:1", "Hz", 4, (const double[]){ 0, 1, 2,
+	    3.0000000000000004 });
+	grid_is("0:0.30000000000000004:0.1", "Hz", 4, (const double[]){ 0,
+	    0.1, 0.2, 0.30000000000000004 });
+	grid_is("0:0.29999999999999:0.1", "Hz", 3, (const double[]){ 0, 0.1,
+	    0.2 });
+	grid_is("5:5:1", "Hz", 1, (const double[]){ 5 });
+	/* Negative zero is 0. */
+	{
+		double z = 1;
+
+		CHECK(rail_quantity_parse("-0", "m/s", &z) == 0 && z == 0 &&
+		    !signbit(z), "-0 is 0, not -0");
+		z = 1;
+		CHECK(rail_quantity_parse("-0km/h", "m/s", &z) == 0 && z == 0 &&
+		    !signbit(z), "-0km/h is 0, not -0");
+		CHECK(rail_list_parse("-0,-0.0e3", "m", &v, &n) == 0 && n == 2 &&
+		    !signbit(v[0]) && !signbit(v[1]), "a list of -0 is of 0");
+		free(v);
+		CHECK(rail_band_parse("-0:10", "Hz", &lo, &hi) == 0 &&
+		    !signbit(lo), "a band from -0 starts at 0");
+	}
 	CHECK(rail_grid_parse("1kHz,2kHz", "Hz", &v, &n) == 0 && n == 2 &&
 	    v[1] == 2000, "comma list");
 	free(v);
