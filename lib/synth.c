@@ -16,11 +16,13 @@
 
 #include <errno.h>
 #include <fftw3.h>
+#include <float.h>
 #include <math.h>
 #include <sndfile.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 enum kind { C_TONE, C_RESONANCE, C_WHITE, C_HUM, C_DC, C_SPECTRAL };
 
@@ -623,6 +625,7 @@ struct rail_writer {
 	rail_out_format fmt;
 	double fs, full_scale;
 	int check;		/* refuse samples beyond full_scale */
+	int is_float;		/* 32-bit float samples */
 	size_t nch;
 	SNDFILE *sf;
 	FILE *f;
@@ -638,6 +641,7 @@ rail_writer_open(const char *path, rail_out_format fmt, rail_out_encoding enc,
 	rail_writer *w;
 	SF_INFO info;
 	size_t j;
+	int existed;
 
 	if (enc != RAIL_OUT_FLOAT && fmt != RAIL_OUT_CSV && !(full_scale > 0)) {
 		rail_fail("PCM output needs the physical value of full scale");
@@ -663,6 +667,7 @@ rail_writer_open(const char *path, rail_out_format fmt, rail_out_encoding enc,
 	w->nch = channels;
 	w->full_scale = full_scale;
 	w->check = full_scale > 0;
+	w->is_float = fmt != RAIL_OUT_CSV && enc == RAIL_OUT_FLOAT;
 	if (fmt == RAIL_OUT_CSV) {
 		w->f = strcmp(path, "-") == 0 ? stdout : fopen(path, "w");
 		if (w->f == NULL) {
@@ -693,10 +698,17 @@ rail_writer_open(const char *path, rail_out_format fmt, rail_out_encoding enc,
 		rail_fail("libsndfile cannot write this format");
 		goto fail;
 	}
+	existed = access(path, F_OK) == 0;
 	if ((w->sf = sf_open(path, SFM_WRITE, &info)) == NULL) {
 		rail_fail("%s", sf_strerror(NULL));
+		/* libsndfile may create the file before it refuses it. */
+		if (!existed)
+			remove(path);
 		goto fail;
 	}
+	/* The PEAK chunk of float WAV carries the time of writing: without
+	 * it the same options give the same file, byte for byte. */
+	sf_command(w->sf, SFC_SET_ADD_PEAK_CHUNK, NULL, SF_FALSE);
 	/* Values beyond full scale are refused before they get here; clipping
 	 * instead of wrapping is a second line of defence. */
 	sf_command(w->sf, SFC_SET_CLIPPING, NULL, SF_TRUE);
@@ -718,12 +730,23 @@ rail_writer_write(rail_writer *w, const double *buf, size_t nframes)
 	size_t m, j, nv = nframes * w->nch;
 	double fsc = w->full_scale;
 
-	if (w->check)
-		for (m = 0; m < nv; m++)
-			if (!(fabs(buf[m]) <= fsc))
-				return rail_fail("the signal reaches %.6g at "
-				    "%.6g s, beyond the full scale %g", buf[m],
-				    (double)(w->n + m / w->nch) / w->fs, fsc);
+	/* A sum that overflowed, or a value float samples cannot hold, is
+	 * refused rather than written as inf. */
+	for (m = 0; m < nv; m++) {
+		double t = (double)(w->n + m / w->nch) / w->fs;
+
+		if (!isfinite(buf[m]))
+			return rail_fail("the signal is not a finite number at "
+			    "%.6g s (amplitudes too large)", t);
+		if (w->check && !(fabs(buf[m]) <= fsc))
+			return rail_fail("the signal reaches %.6g at %.6g s, "
+			    "beyond the full scale %g", buf[m], t, fsc);
+		if (w->is_float && !(fabs(buf[m] / (fsc > 0 ? fsc : 1)) <=
+		    FLT_MAX))
+			return rail_fail("the signal reaches %.6g at %.6g s, "
+			    "beyond the range of 32-bit float samples", buf[m],
+			    t);
+	}
 	if (w->fmt == RAIL_OUT_CSV) {
 		for (m = 0; m < nframes; m++) {
 			fprintf(w->f, "%.17g", (double)(w->n + m) / w->fs);

@@ -21,6 +21,10 @@
 #define BLOCK 4096
 #define ACCEL "m/s2"
 #define MODEL_FMIN 20.0
+/* The limits of the FLAC format (a 20-bit rate in units of 10 Hz at most,
+ * 3 bits of channels). */
+#define FLAC_MAX_RATE 655350
+#define FLAC_MAX_CHANNELS 8
 
 static void
 usage(void)
@@ -270,6 +274,35 @@ out:
 	return st;
 }
 
+/* Is the --set argument a an FRA class? */
+static int
+is_class_set(const char *a)
+{
+	size_t n;
+
+	while (*a == ' ')
+		a++;
+	n = strcspn(a, "= ");
+	return n == 9 && strncmp(a, "fra_class", 9) == 0;
+}
+
+/*
+ * The --set options, FRA classes first: a class sets fra_Av and fra_Oc, and
+ * an explicit fra_Av or fra_Oc then holds whatever the order of the options.
+ */
+static void
+apply_sets(rail_params *p, const char **sets, size_t n)
+{
+	size_t i;
+	int pass;
+
+	for (pass = 0; pass < 2; pass++)
+		for (i = 0; i < n; i++)
+			if (is_class_set(sets[i]) == (pass == 0) &&
+			    rail_params_set(p, sets[i]) < 0)
+				cli_usage_error("--set: %s", rail_error());
+}
+
 static int
 load_params(rail_params *p, const char *opt, const char *name)
 {
@@ -403,9 +436,15 @@ main(int argc, char **argv)
 				    "negative");
 			break;
 		case OPT_TRACK:
+			if (track != NULL)
+				cli_usage_error("--track: given twice ('%s' and "
+				    "'%s'); name one file", track, optarg);
 			track = optarg;
 			break;
 		case OPT_VEHICLE:
+			if (vehicle != NULL)
+				cli_usage_error("--vehicle: given twice ('%s' and "
+				    "'%s'); name one file", vehicle, optarg);
 			vehicle = optarg;
 			break;
 		case OPT_DC:
@@ -446,6 +485,19 @@ main(int argc, char **argv)
 		    "value of digital full scale)");
 	if (model && isnan(speed))
 		cli_usage_error("--model needs --speed");
+	if (model && !(speed > 0))
+		cli_usage_error("--speed: %g m/s: the irregularity excitation of "
+		    "--model needs a positive speed", speed);
+	/* What sound files hold, checked before anything is written. */
+	if (fmt != RAIL_OUT_CSV && fs != floor(fs))
+		cli_usage_error("--rate: %.17g Hz: sound files need a whole "
+		    "number of samples per second", fs);
+	if (fmt == RAIL_OUT_FLAC && fs > FLAC_MAX_RATE)
+		cli_usage_error("--rate: %.17g Hz: FLAC holds rates up to %d Hz",
+		    fs, FLAC_MAX_RATE);
+	if (fmt == RAIL_OUT_FLAC && nch > FLAC_MAX_CHANNELS)
+		cli_usage_error("--channels: %zu: FLAC holds at most %d channels",
+		    nch, FLAC_MAX_CHANNELS);
 	if (!model && (track != NULL || vehicle != NULL || nsets > 0 ||
 	    !isnan(speed)))
 		cli_usage_error("--speed, --track, --vehicle and --set go with "
@@ -519,9 +571,7 @@ main(int argc, char **argv)
 		    (vehicle != NULL &&
 		    load_params(&p, "--vehicle", vehicle) < 0))
 			goto done;
-		for (i = 0; i < nsets; i++)
-			if (rail_params_set(&p, sets[i]) < 0)
-				cli_usage_error("--set: %s", rail_error());
+		apply_sets(&p, sets, nsets);
 		if (rail_params_check(&p) < 0)
 			cli_usage_error("--set: %s", rail_error());
 		if (add_model(s, &p, speed, fs) < 0)

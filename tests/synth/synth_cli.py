@@ -76,6 +76,88 @@ for enc in ("pcm16", "pcm24", "float"):
            "-f csv -E %s: usage error" % enc, r.stderr.decode())
 r = run(["railsynth", "-E", "float", "--tone", "50:1", "-d", "1ms", "-"])
 tap.ok(r.returncode == 2, "-E with CSV on stdout: usage error")
+# Byte for byte the same output for the same options, whenever it is made:
+# no timestamp (libsndfile's PEAK chunk of float WAV carries one).
+import time
+encodings = [("wav", "pcm16"), ("wav", "pcm24"), ("wav", "float"),
+             ("flac", "pcm16"), ("flac", "pcm24"), ("csv", None)]
+first = {}
+for fmt, enc in encodings:
+    args = ["--tone", "100:1", "--noise", "0.1", "-d", "1s", "-c", "2"]
+    if enc is not None:
+        args += ["-E", enc, "--full-scale", "4"]
+    path = os.path.join(tmp, "r1-%s-%s.%s" % (fmt, enc, fmt))
+    run(["railsynth"] + args + [path], expect=0)
+    first[(fmt, enc)] = (args, path)
+time.sleep(1.1)
+for (fmt, enc), (args, path) in first.items():
+    again = os.path.join(tmp, "r2-%s-%s.%s" % (fmt, enc, fmt))
+    run(["railsynth"] + args + [again], expect=0)
+    with open(path, "rb") as a, open(again, "rb") as b:
+        tap.ok(a.read() == b.read(), "%s %s: two runs 1.1 s apart are "
+               "identical, byte for byte" % (fmt, enc or ""))
+
+# Bad values on the command line are usage errors (2) before any file is
+# made; failures of the data or the model stay 1.
+def usage_error(args, needle, what):
+    target = args[-1]
+    r = run(["railsynth"] + args)
+    e = r.stderr.decode()
+    tap.ok(r.returncode == 2 and e.startswith("railsynth: " + needle) and
+           (target == "-" or not os.path.exists(target)) and r.stdout == b"",
+           "usage error 2: %s" % what, "exit %d, %r" % (r.returncode, e))
+
+usage_error(["-r", "10000.5", "--tone", "1:1", "--full-scale", "10", out],
+            "--rate: ", "a rate of 10000.5 Hz for WAV")
+usage_error(["-r", "10000.5", "--tone", "1:1", "--full-scale", "10",
+             os.path.join(tmp, "x.flac")], "--rate: ", "10000.5 Hz for FLAC")
+usage_error(["-r", "700kHz", "-d", "1ms", "--tone", "1:1", "--full-scale",
+             "10", os.path.join(tmp, "x.flac")], "--rate: ",
+            "a rate beyond FLAC's 655350 Hz")
+usage_error(["-c", "9", "-d", "1ms", "--tone", "1:1", "--full-scale", "10",
+             os.path.join(tmp, "x.flac")], "--channels: ",
+            "9 channels of FLAC")
+usage_error(["--model", "--speed", "0", "-d", "1s", "-f", "csv",
+             os.path.join(tmp, "x.csv")], "--speed: ", "--model --speed 0")
+usage_error(["--model", "--speed", "-0", "-d", "1s", "-f", "csv",
+             os.path.join(tmp, "x.csv")], "--speed: ", "--model --speed -0")
+for opt in ("--track", "--vehicle"):
+    usage_error(["--model", "--speed", "10", opt, "track-viaduct", opt,
+                 "vehicle-metro", "-f", "csv", os.path.join(tmp, "x.csv")],
+                opt + ": ", "%s given twice" % opt)
+r = run(["railsynth", "-r", "10000.5", "--tone", "1:1", "-d", "1ms", "-"])
+tap.ok(r.returncode == 0 and r.stdout.startswith(b"t,accel\n"),
+       "CSV takes any rate (10000.5 Hz)", r.stderr.decode())
+r = run(["railsynth", "-r", "655350", "-d", "1ms", "--tone", "1:1",
+         "--full-scale", "10", os.path.join(tmp, "ok.flac")])
+tap.ok(r.returncode == 0, "FLAC at 655350 Hz", r.stderr.decode())
+r = run(["railsynth", "-c", "8", "-d", "1ms", "--tone", "1:1",
+         "--full-scale", "10", os.path.join(tmp, "ok8.flac")])
+tap.ok(r.returncode == 0, "FLAC with 8 channels", r.stderr.decode())
+
+# A sum that overflows is not written as inf: an error (1), no file.
+for args, name in ((["--tone", "100:1e308", "--tone", "100:1e308"], "x.csv"),
+                   (["--tone", "100:1e300", "-E", "float"], "x.wav")):
+    path = os.path.join(tmp, name)
+    r = run(["railsynth"] + args + ["-d", "10ms", path])
+    e = r.stderr.decode()
+    tap.ok(r.returncode == 1 and e.startswith("railsynth: %s: " % path) and
+           not os.path.exists(path), "%s: a signal beyond %s is an error, "
+           "no file" % (" ".join(args), "double" if name.endswith("csv")
+                        else "32-bit float"), e)
+
+# --set: a class first, then the constants, in any order.
+def model_csv(sets):
+    r = run(["railsynth", "--model", "--speed", "20", "-d", "0.2s", "-r",
+             "2kHz"] + sum((["--set", x] for x in sets), []) + ["-"],
+            expect=0)
+    return r.stdout
+tap.ok(model_csv(["fra_Av=1e-6", "fra_class=4"]) ==
+       model_csv(["fra_class=4", "fra_Av=1e-6"]) !=
+       model_csv(["fra_class=4"]),
+       "--set fra_Av=1e-6 --set fra_class=4: the same signal in either "
+       "order, and not class 4's own")
+
 r = run(["railsynth", "-V"])
 tap.ok(r.returncode == 0 and r.stdout.startswith(b"railsynth (railtools) "), "--version")
 tap.done()
