@@ -28,7 +28,11 @@ struct rec {
 
 struct rail_figure {
 	rail_block **b;		/* every block, in input order (owned) */
+	char **src;		/* where each came from, or NULL (owned) */
 	size_t nb;
+	char **note;		/* what the last picture left out (owned) */
+	const char **note_src;	/* the note's block's source, or NULL */
+	size_t nnote;
 	struct rec *r;
 	size_t nr;
 };
@@ -53,8 +57,47 @@ rail_plot_opts_init(rail_plot_opts *o)
 	memset(o, 0, sizeof *o);
 	o->xlo = o->xhi = o->ylo = o->yhi = NAN;
 	o->band_lo = o->band_hi = NAN;
-	o->width = 1000;
-	o->height = 650;
+}
+
+/* The cells of a grid of n panels: nx columns, ny rows. */
+static void
+grid_shape(size_t n, size_t *nx, size_t *ny)
+{
+	*nx = *ny = 1;
+	if (n > 1) {
+		*nx = (size_t)ceil(sqrt((double)n));
+		*ny = (n + *nx - 1) / *nx;
+	}
+}
+
+static int
+grown(int asked, int unit, size_t cells)
+{
+	double v;
+
+	if (asked > 0)
+		return asked;
+	v = cells > 1 ? unit * (0.7 * (double)cells + 0.3) : unit;
+	return v < RAIL_PLOT_MAX ? (int)lround(v) : RAIL_PLOT_MAX;
+}
+
+int
+rail_plot_size(const rail_plot_opts *o, size_t ncells, int *width,
+    int *height)
+{
+	size_t nx, ny;
+
+	grid_shape(ncells, &nx, &ny);
+	*width = grown(o->width, RAIL_PLOT_WIDTH, nx);
+	*height = grown(o->height, RAIL_PLOT_HEIGHT, ny);
+	if ((double)*width / (double)nx < RAIL_PLOT_MIN_CELL_W ||
+	    (double)*height / (double)ny < RAIL_PLOT_MIN_CELL_H)
+		return rail_fail("%zu panels in a grid of %zu x %zu need a "
+		    "picture of at least %zu x %zu (panels of %d x %d), not "
+		    "%d x %d", ncells, nx, ny, nx * RAIL_PLOT_MIN_CELL_W,
+		    ny * RAIL_PLOT_MIN_CELL_H, RAIL_PLOT_MIN_CELL_W,
+		    RAIL_PLOT_MIN_CELL_H, *width, *height);
+	return 0;
 }
 
 rail_figure *
@@ -70,10 +113,17 @@ rail_figure_free(rail_figure *f)
 
 	if (f == NULL)
 		return;
-	for (i = 0; i < f->nb; i++)
+	for (i = 0; i < f->nb; i++) {
 		rail_block_free(f->b[i]);
+		free(f->src[i]);
+	}
 	for (i = 0; i < f->nr; i++)
 		free(f->r[i].name);
+	for (i = 0; i < f->nnote; i++)
+		free(f->note[i]);
+	free(f->note);
+	free(f->note_src);
+	free(f->src);
 	free(f->b);
 	free(f->r);
 	free(f);
@@ -102,15 +152,27 @@ find_rec(rail_figure *f, const char *name)
 int
 rail_figure_add(rail_figure *f, rail_block *b)
 {
+	return rail_figure_add_from(f, b, NULL);
+}
+
+int
+rail_figure_add_from(rail_figure *f, rail_block *b, const char *source)
+{
 	const char *t = rail_block_table(b);
 	rail_block **nb;
+	char **ns, *sc = NULL;
 	struct rec *r;
 
-	if ((nb = rail_realloc(f->b, (f->nb + 1) * sizeof *nb)) == NULL) {
+	if ((nb = rail_realloc(f->b, (f->nb + 1) * sizeof *nb)) != NULL)
+		f->b = nb;
+	if ((ns = rail_realloc(f->src, (f->nb + 1) * sizeof *ns)) != NULL)
+		f->src = ns;
+	if (nb == NULL || ns == NULL ||
+	    (source != NULL && (sc = rail_strdup(source)) == NULL)) {
 		rail_block_free(b);
 		return -1;
 	}
-	f->b = nb;
+	f->src[f->nb] = sc;
 	f->b[f->nb++] = b;
 	if (strcmp(t, "psd") != 0 && strcmp(t, "peaks") != 0 &&
 	    strcmp(t, "matches") != 0)
@@ -140,6 +202,63 @@ size_t
 rail_figure_nblocks(const rail_figure *f)
 {
 	return f->nb;
+}
+
+size_t
+rail_figure_nnotes(const rail_figure *f)
+{
+	return f->nnote;
+}
+
+const char *
+rail_figure_note(const rail_figure *f, size_t i, const char **source)
+{
+	if (i >= f->nnote) {
+		*source = NULL;
+		return NULL;
+	}
+	*source = f->note_src[i];
+	return f->note[i];
+}
+
+static void
+notes_clear(rail_figure *f)
+{
+	size_t i;
+
+	for (i = 0; i < f->nnote; i++)
+		free(f->note[i]);
+	free(f->note);
+	free(f->note_src);
+	f->note = NULL;
+	f->note_src = NULL;
+	f->nnote = 0;
+}
+
+/* A note about block i; -1 (out of memory) with a message. */
+static int
+note_add(rail_figure *f, size_t i, const char *fmt, ...) RAIL_PRINTF(3, 4);
+
+static int
+note_add(rail_figure *f, size_t i, const char *fmt, ...)
+{
+	va_list ap;
+	char buf[512], **n, *s;
+	const char **ns;
+
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	if ((n = rail_realloc(f->note, (f->nnote + 1) * sizeof *n)) != NULL)
+		f->note = n;
+	if ((ns = rail_realloc(f->note_src, (f->nnote + 1) * sizeof *ns)) !=
+	    NULL)
+		f->note_src = ns;
+	if (n == NULL || ns == NULL || (s = rail_strdup(buf)) == NULL)
+		return -1;
+	f->note[f->nnote] = s;
+	f->note_src[f->nnote++] = f->src[i];
+	return 0;
 }
 
 const char *
@@ -222,7 +341,7 @@ wx(int logx, double x)
 	return logx ? (x > 0 ? log10(x) : NAN) : x;
 }
 
-/* Draw the finite runs of a curve. */
+/* Draw the finite runs of a curve; a point alone, as a dot. */
 static void
 line_runs(const double *x, const double *y, size_t n)
 {
@@ -235,6 +354,8 @@ line_runs(const double *x, const double *y, size_t n)
 			;
 		if (j - i >= 2)
 			plline((PLINT)(j - i), (PLFLT *)&x[i], (PLFLT *)&y[i]);
+		else if (j - i == 1)
+			plpoin(1, (PLFLT *)&x[i], (PLFLT *)&y[i], 17);
 		i = j;
 	}
 }
@@ -606,6 +727,20 @@ leg_draw(struct legend *l, double boxw_mm)
 	    0, l->tcol, l->text, l->bcol, l->bpat, l->bscale, l->bwidth,
 	    l->lcol, l->lsty, l->lwidth, l->scol, l->sscale, l->snum,
 	    l->sym);
+}
+
+/* The legend's entries, for the SVG description. */
+static void
+leg_desc(const struct legend *l, struct desc *d)
+{
+	int i;
+
+	if (l->n == 0)
+		return;
+	desc_add(d, "legend: ");
+	for (i = 0; i < l->n; i++)
+		desc_add(d, "%s%s", i > 0 ? ", " : "", l->text[i]);
+	desc_add(d, "; ");
 }
 
 /*
@@ -983,6 +1118,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	pllab("Frequency (Hz)", ytext, title);
 	desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title, ylab);
 	leg_draw(&leg, wmm);
+	leg_desc(&leg, d);
 	rc = 0;
 out:
 	free(xs);
@@ -991,21 +1127,45 @@ out:
 	return rc;
 }
 
-/* x-y curves of columns of every block that has them. */
+/*
+ * Why curve b of block i cannot be drawn on the logarithmic axes, as a
+ * note: anypx tells whether any of its values had a positive x.
+ */
 static int
-xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
+note_undrawn(rail_figure *fig, size_t i, const rail_plot_opts *o,
+    const char *y, const char *what, int anypx)
+{
+	if (o->logx && !anypx)
+		return note_add(fig, i, "curve %s (%s): no positive x values, "
+		    "not drawn on a log x axis", y, what);
+	if (o->logx)
+		return note_add(fig, i, "curve %s (%s): no positive values "
+		    "where x is positive, not drawn on log axes", y, what);
+	return note_add(fig, i, "curve %s (%s): no positive values, not drawn "
+	    "on a log axis", y, what);
+}
+
+/*
+ * x-y curves of columns of every block that has them.  The data of a curve
+ * are its rows with finite x and y (within --xrange); the x range is the
+ * data's, the y range that of the values drawn.  On a logarithmic axis the
+ * values <= 0 are not drawn (a gap in the line); a curve with no value
+ * left is not drawn, not in the legend, and noted (rail_figure_note).
+ */
+static int
+xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 {
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	size_t i, j, k, m, ncurve = 0;
+	size_t i, j, k, m, ncurve = 0, nfound = 0, ndata = 0;
 	double *xs = NULL, *ys = NULL, *vals = NULL, wmm, hmm;
 	struct legend lg;
 	const char *xunit = NULL, *yunit = NULL, *title = NULL;
-	char xl[128], yl[256], leg[128];
+	char xl[128], yl[256], leg[128], what[128];
 	int pass, rc = -1;
 
 	memset(&lg, 0, sizeof lg);
 	for (pass = 0; pass < 2; pass++) {
-		ncurve = 0;
+		ncurve = nfound = ndata = 0;
 		for (i = 0; i < fig->nb; i++) {
 			const rail_block *b = fig->b[i];
 			long jx = rail_block_find_column(b, o->xcol);
@@ -1047,8 +1207,10 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 					title = rail_block_table(b);
 				}
 				for (v = 0; v < nv; v++) {
-					size_t q = 0;
+					size_t q = 0, nd = 0, ns = 0;
+					int anypx = 0;
 
+					nfound++;
 					free(xs);
 					free(ys);
 					xs = rail_calloc(m + 1, sizeof *xs);
@@ -1056,35 +1218,71 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 					if (xs == NULL || ys == NULL)
 						goto out;
 					for (k = 0; k < m; k++) {
+						int in;
+
 						if (bycol != NULL &&
 						    bycol[k] != vals[v])
 							continue;
-						xs[q] = wx(o->logx, x[k]);
-						ys[q] = wx(o->logy, y[k]);
-						if (isfinite(o->xlo) &&
-						    x[k] < o->xlo)
-							xs[q] = NAN;
-						if (isfinite(o->xhi) &&
-						    x[k] > o->xhi)
-							xs[q] = NAN;
-						if (pass == 0 &&
-						    isfinite(xs[q]) &&
+						in = isfinite(x[k]) &&
+						    isfinite(y[k]) &&
+						    !(isfinite(o->xlo) &&
+						    x[k] < o->xlo) &&
+						    !(isfinite(o->xhi) &&
+						    x[k] > o->xhi);
+						xs[q] = in ? wx(o->logx, x[k]) :
+						    NAN;
+						ys[q] = in ? wx(o->logy, y[k]) :
+						    NAN;
+						nd += in;
+						if (isfinite(xs[q])) {
+							anypx = 1;
+							if (pass == 0) {
+								xlo = fmin(xlo,
+								    xs[q]);
+								xhi = fmax(xhi,
+								    xs[q]);
+							}
+						}
+						if (isfinite(xs[q]) &&
 						    isfinite(ys[q])) {
-							xlo = fmin(xlo, xs[q]);
-							xhi = fmax(xhi, xs[q]);
-							ylo = fmin(ylo, ys[q]);
-							yhi = fmax(yhi, ys[q]);
+							ns++;
+							if (pass == 0) {
+								ylo = fmin(ylo,
+								    ys[q]);
+								yhi = fmax(yhi,
+								    ys[q]);
+							}
 						}
 						q++;
 					}
-					if (bycol != NULL)
+					if (bycol != NULL) {
 						snprintf(leg, sizeof leg, "%s %s=%g",
 						    o->ycols[j], o->by, vals[v]);
-					else
+						snprintf(what, sizeof what,
+						    "%s %g", o->by, vals[v]);
+					} else {
 						snprintf(leg, sizeof leg, "%s %s",
 						    rail_block_record(b),
 						    o->ycols[j]);
-					if (pass == 0 && q > 0)
+						snprintf(what, sizeof what, "%s",
+						    rail_block_record(b));
+					}
+					ndata += nd > 0;
+					if (ns == 0) {
+						if (nd == 0)
+							continue;
+						if (pass == 0 && note_undrawn(fig,
+						    i, o, o->ycols[j], what,
+						    anypx) < 0)
+							goto out;
+						if (pass == 1)
+							desc_add(d, "not drawn "
+							    "(no value for the "
+							    "log axis): %s; ",
+							    leg);
+						continue;
+					}
+					if (pass == 0)
 						leg_add(&lg, PL_LEGEND_LINE,
 						    COL_CURVE0 +
 						    (int)(ncurve % NCURVE), 1, leg);
@@ -1092,21 +1290,40 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 						plcol0(COL_CURVE0 +
 						    (int)(ncurve % NCURVE));
 						line_runs(xs, ys, q);
-						desc_add(d, "curve: %s; ", leg);
+						desc_add(d, "curve: %s", leg);
+						if (ns < nd)
+							desc_add(d, " (%zu of "
+							    "%zu values <= 0 not "
+							    "drawn)", nd - ns,
+							    nd);
+						desc_add(d, "; ");
 					}
 					ncurve++;
 				}
 			}
 		}
 		if (pass == 0) {
-			if (ncurve == 0 || !isfinite(xlo)) {
+			if (nfound == 0) {
 				rc = rail_fail("no table has the columns %s and "
 				    "%s%s%s", o->xcol, o->ycols[0],
 				    o->by ? " and " : "", o->by ? o->by : "");
 				goto out;
 			}
-			if (xhi <= xlo)
+			if (ndata == 0) {
+				rc = rail_fail("no finite values of %s and %s%s",
+				    o->xcol, o->ycols[0], isfinite(o->xlo) ?
+				    " within --xrange" : "");
+				goto out;
+			}
+			if (ncurve == 0) {
+				rc = rail_fail("no curve has a value that the "
+				    "logarithmic axis can show");
+				goto out;
+			}
+			if (xhi <= xlo) {
+				xlo -= 0.5;
 				xhi = xlo + 1;
+			}
 			if (yhi <= ylo) {
 				yhi = ylo + 1;
 				ylo -= 1;
@@ -1124,7 +1341,7 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 				xlo = wx(o->logx, o->xlo);
 				xhi = wx(o->logx, o->xhi);
 			}
-			if (ncurve < 2)
+			if (ndata < 2)
 				lg.n = 0;
 			set_box(leg_width(&lg), &wmm, &hmm);
 			plwind(xlo, xhi, ylo, yhi);
@@ -1147,7 +1364,10 @@ xy_panel(const rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 		title = o->title;
 	pllab(xl, yl, title);
 	leg_draw(&lg, wmm);
-	desc_add(d, "title: %s; x: %s; y: %s; ", title, xl, yl);
+	leg_desc(&lg, d);
+	desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; ",
+	    o->logx ? pow(10, xlo) : xlo, o->logx ? pow(10, xhi) : xhi, title,
+	    xl, yl);
 	rc = 0;
 out:
 	free(xs);
@@ -1341,6 +1561,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	static int npeaks, rc, ended;
 	static const char **menu, **names;
 	size_t i, nx, ny;
+	int width, height;
 	char title[512];
 
 	memset(&d, 0, sizeof d);
@@ -1350,6 +1571,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	rc = -1;
 	ended = 0;
 	menu = names = NULL;
+	notes_clear(fig);
 	if ((dev = rail_plot_device(path)) == NULL)
 		return -1;
 	if (o->xcol == NULL) {
@@ -1365,6 +1587,12 @@ rail_figure_render(rail_figure *fig, const char *path,
 			return rail_fail("no psd table with freq_hz and psd "
 			    "columns (use -x and -y for other tables)");
 		}
+	}
+	/* The whole picture is width x height; a grid's cells share it. */
+	grid_shape(o->grid ? n : 1, &nx, &ny);
+	if (rail_plot_size(o, o->grid ? n : 1, &width, &height) < 0) {
+		free(recs);
+		return -1;
 	}
 	/* Draw into a new file beside path, renamed over it on success:
 	 * a failure never leaves a partial picture (nor PLplot a prompt
@@ -1426,13 +1654,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	}
 	plsdev(dev);
 	plsfnam(tmp);
-	nx = ny = 1;
-	if (o->grid && n > 1) {
-		nx = (size_t)ceil(sqrt((double)n));
-		ny = (n + nx - 1) / nx;
-	}
-	plspage(0, 0, (PLINT)(o->width * (nx > 1 ? 0.7 * (double)nx + 0.3 : 1)),
-	    (PLINT)(o->height * (ny > 1 ? 0.7 * (double)ny + 0.3 : 1)), 0, 0);
+	plspage(0, 0, width, height, 0, 0);
 	set_colours();
 	plinit();
 	base_chr = nx > 1 ? 0.8 : 1;

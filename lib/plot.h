@@ -25,8 +25,17 @@ typedef struct {
 	const char *const *ycols;
 	size_t nycols;
 	const char *by;		/* long format: one curve per value */
-	int width, height;	/* pixels (points for SVG and PDF) */
+	int width, height;	/* pixels (points for SVG and PDF); 0: the
+				 * default (see rail_plot_size) */
 } rail_plot_opts;
+
+/* Picture sizes (pixels, or points for SVG and PDF). */
+#define RAIL_PLOT_WIDTH 1000	/* default width of one panel */
+#define RAIL_PLOT_HEIGHT 650	/* default height of one panel */
+#define RAIL_PLOT_MIN 100	/* smallest --width or --height */
+#define RAIL_PLOT_MAX 20000	/* largest, and the cap of a grown default */
+#define RAIL_PLOT_MIN_CELL_W 200 /* smallest cell of a grid */
+#define RAIL_PLOT_MIN_CELL_H 150
 
 void rail_plot_opts_init(rail_plot_opts *o);
 
@@ -38,6 +47,8 @@ void rail_figure_free(rail_figure *f);
  * (railmodel predict) add predicted lines to every record.
  */
 int rail_figure_add(rail_figure *f, rail_block *b);
+/* The same, naming where the block came from (a file name, for notes). */
+int rail_figure_add_from(rail_figure *f, rail_block *b, const char *source);
 /* Number of records with a psd, and of blocks. */
 size_t rail_figure_nrecords(const rail_figure *f);
 size_t rail_figure_nblocks(const rail_figure *f);
@@ -49,6 +60,25 @@ const char *rail_plot_device(const char *path);
  * labels in <title> and <desc> (cairo draws text as glyph outlines). */
 int rail_figure_render(rail_figure *f, const char *path,
     const rail_plot_opts *o);
+
+/*
+ * The size of the picture of a figure of ncells panels (1 unless a grid):
+ * each side as asked (> 0), else the default of one panel, grown in a
+ * grid of nx x ny cells to RAIL_PLOT_WIDTH (0.7 nx + 0.3) by
+ * RAIL_PLOT_HEIGHT (0.7 ny + 0.3), at most RAIL_PLOT_MAX.  Fails when a
+ * cell would be smaller than RAIL_PLOT_MIN_CELL_W x RAIL_PLOT_MIN_CELL_H.
+ */
+int rail_plot_size(const rail_plot_opts *o, size_t ncells, int *width,
+    int *height);
+
+/*
+ * What the last rail_figure_render left out and why (a curve without a
+ * value that its logarithmic axis can show): note i, and in *source the
+ * name given to rail_figure_add_from for the curve's block (NULL if none).
+ */
+size_t rail_figure_nnotes(const rail_figure *f);
+const char *rail_figure_note(const rail_figure *f, size_t i,
+    const char **source);
 
 /* The fill colour of the peak markers (R, G, B), drawn with nothing else,
  * so that a picture's peaks can be counted. */

@@ -30,11 +30,11 @@ usage(void)
 "      --band LO:HI      shaded band (default: the peaks' band, or 400:1000)\n"
 "      --by COLUMN       one curve per value of COLUMN (long format)\n"
 "      --grid            one panel per record (default: overlaid)\n"
-"      --height N        height in pixels (default 650)\n"
+"      --height N        height of the picture (default 650, more in a grid)\n"
 "      --log             logarithmic x axis\n"
 "      --logy            logarithmic y axis (x-y mode)\n"
 "      --title TEXT      title (default: from the metadata)\n"
-"      --width N         width in pixels (default 1000)\n"
+"      --width N         width of the picture (default 1000, more in a grid)\n"
 "      --xrange LO:HI    x range (default: the PSD, or to 1.5 x the peaks' band)\n"
 "      --yrange LO:HI    y range (dB for PSD pictures)\n"
 "  -h, --help            this help\n"
@@ -101,7 +101,7 @@ read_stream(rail_figure *fig, const char *path)
 		return -1;
 	}
 	while ((st = rail_reader_next(r, &b)) == 1)
-		if (rail_figure_add(fig, b) < 0) {
+		if (rail_figure_add_from(fig, b, path) < 0) {
 			cli_warn(path, "%s", rail_error());
 			rc = -1;
 			break;
@@ -177,7 +177,7 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n)
 					continue;
 				if ((b = rail_store_get(store, names[i],
 				    tables[t])) == NULL ||
-				    rail_figure_add(fig, b) < 0) {
+				    rail_figure_add_from(fig, b, store) < 0) {
 					cli_warn(store, "%s", store_error(store));
 					rc = -1;
 				}
@@ -212,10 +212,10 @@ main(int argc, char **argv)
 {
 	rail_plot_opts o;
 	rail_figure *fig;
-	const char *out = NULL;
+	const char *out = NULL, *note, *src;
 	char *ylist = NULL, *p, **ycols = NULL;
-	size_t ny = 0;
-	int ch, i, status = CLI_EXIT_OK;
+	size_t ny = 0, k;
+	int ch, i, rc, status = CLI_EXIT_OK;
 
 	cli_init("railplot");
 	rail_plot_opts_init(&o);
@@ -251,7 +251,8 @@ main(int argc, char **argv)
 			o.grid = 1;
 			break;
 		case OPT_HEIGHT:
-			o.height = (int)cli_long("--height", optarg, 100, 20000);
+			o.height = (int)cli_long("--height", optarg,
+			    RAIL_PLOT_MIN, RAIL_PLOT_MAX);
 			break;
 		case OPT_LOG:
 			o.logx = 1;
@@ -263,7 +264,8 @@ main(int argc, char **argv)
 			o.title = optarg;
 			break;
 		case OPT_WIDTH:
-			o.width = (int)cli_long("--width", optarg, 100, 20000);
+			o.width = (int)cli_long("--width", optarg,
+			    RAIL_PLOT_MIN, RAIL_PLOT_MAX);
 			break;
 		case OPT_XRANGE:
 			range("--xrange", optarg, "", &o.xlo, &o.xhi);
@@ -285,8 +287,13 @@ main(int argc, char **argv)
 		cli_usage_error("-x and -y go together");
 	if (o.by != NULL && o.xcol == NULL)
 		cli_usage_error("--by needs -x and -y");
+	if (o.logy && o.xcol == NULL)
+		cli_usage_error("--logy needs -x and -y (a PSD picture is in "
+		    "dB already)");
 	if (o.logx && isfinite(o.xlo) && o.xlo <= 0)
 		cli_usage_error("--xrange: a logarithmic axis needs LO > 0");
+	if (o.logy && isfinite(o.ylo) && o.ylo <= 0)
+		cli_usage_error("--yrange: a logarithmic axis needs LO > 0");
 	if (ylist != NULL) {
 		for (p = strtok(ylist, ","); p != NULL; p = strtok(NULL, ",")) {
 			if ((ycols = realloc(ycols, (ny + 1) * sizeof *ycols))
@@ -319,9 +326,16 @@ main(int argc, char **argv)
 		if (status == CLI_EXIT_OK)
 			cli_warn(NULL, "no tables to plot");
 		status = CLI_EXIT_DATA;
-	} else if (rail_figure_render(fig, out, &o) < 0) {
-		cli_warn(out, "%s", rail_error());
-		status = CLI_EXIT_DATA;
+	} else {
+		rc = rail_figure_render(fig, out, &o);
+		for (k = 0; k < rail_figure_nnotes(fig); k++) {
+			note = rail_figure_note(fig, k, &src);
+			cli_warn(src, "%s", note);
+		}
+		if (rc < 0) {
+			cli_warn(out, "%s", rail_error());
+			status = CLI_EXIT_DATA;
+		}
 	}
 	rail_figure_free(fig);
 	free(ycols);
