@@ -6,7 +6,8 @@
  * comment, blank lines are ignored.  VALUE may carry any unit of the right
  * dimension (lib/quantity.h), and a quotient "40MN/m / 0.6m" divides by a
  * length (a fastener stiffness over its spacing).  Setting fra_class looks
- * the class constants up in the fra file (keys fra_Av_N and fra_Oc_N).
+ * the class constants up in the fra file (keys fra_Av_N and fra_Oc_N); a
+ * file's own fra_Av and fra_Oc hold over its class, line order aside.
  * Layout keys (train, wheels) may appear in any parameter file.
  */
 #include "model.h"
@@ -320,7 +321,8 @@ rail_params_load(rail_params *p, const char *path)
 {
 	char line[4096], *name, *val;
 	FILE *f;
-	int lineno = 0, nset = 0, rc;
+	int lineno = 0, nset = 0, rc, have_av = 0, have_oc = 0;
+	double av = 0, oc = 0;
 
 	if ((f = fopen(path, "r")) == NULL)
 		return rail_fail("%s: %s", path, strerror(errno));
@@ -334,10 +336,23 @@ rail_params_load(rail_params *p, const char *path)
 			return rail_fail("%s: line %d: %s", path, lineno,
 			    rail_error());
 		}
+		if (strcmp(name, "fra_Av") == 0) {
+			have_av = 1;
+			av = p->fra_Av;
+		} else if (strcmp(name, "fra_Oc") == 0) {
+			have_oc = 1;
+			oc = p->fra_Oc;
+		}
 	}
 	fclose(f);
 	if (rc < 0)
 		return -1;
+	/* fra_class sets fra_Av and fra_Oc; the file's own constants hold
+	 * whatever the order of its lines, as with the --set options. */
+	if (have_av)
+		p->fra_Av = av;
+	if (have_oc)
+		p->fra_Oc = oc;
 	/* A file named to set parameters that sets none (empty, comments
 	 * only, /dev/null, a layout alone) is the wrong file: refused rather
 	 * than quietly leaving the defaults under its name. */

@@ -22,13 +22,41 @@ static const char *cmdnames[] = { "receptance", "poles", "eta", "forces",
 
 struct opts {
 	enum cmd cmd;
-	const char *freq, *xi, *spacing, *positions, *track, *vehicle;
+	const char *freq, *xi, *positions, *track, *vehicle;
 	const char *wheels, *excitation, *train;
 	char **sets;
 	size_t nsets;
+	double *spacing;		/* every --spacing, in order */
+	size_t nspacing;
 	double speed, band_lo, band_hi;
 	double min_eta, max_spacing;	/* predict, as railmatch */
+	rail_tolerance tol;
 	int moving_irregularity, all_spacings;
+	unsigned long given;		/* the options given, by option_bit */
+};
+
+/*
+ * The options each subcommand takes besides the common ones; any other is
+ * a usage error rather than silently ignored.
+ */
+enum {
+	O_ALL_SPACINGS, O_BAND, O_EXCITATION, O_FREQ, O_MAX_SPACING, O_MIN_ETA,
+	O_POSITIONS, O_SPACING, O_TOLERANCE, O_TRAIN, O_WHEELS, O_XI, O_COUNT
+};
+
+static const char *optnames[O_COUNT] = { "--all-spacings", "--band",
+    "--excitation", "--freq", "--max-spacing", "--min-eta", "--positions",
+    "--spacing", "--tolerance", "--train", "--wheels", "--xi" };
+
+#define B(o) (1UL << (o))
+static const unsigned long takes[] = {
+	[RECEPTANCE] = B(O_FREQ) | B(O_XI),
+	[POLES] = B(O_FREQ),
+	[ETA] = B(O_FREQ) | B(O_SPACING),
+	[FORCES] = B(O_FREQ) | B(O_EXCITATION) | B(O_POSITIONS) |
+	    B(O_SPACING) | B(O_WHEELS),
+	[PREDICT] = B(O_ALL_SPACINGS) | B(O_BAND) | B(O_MAX_SPACING) |
+	    B(O_MIN_ETA) | B(O_SPACING) | B(O_TOLERANCE) | B(O_TRAIN),
 };
 
 static void
@@ -42,11 +70,11 @@ usage(FILE *f)
 "                 [--positions LIST] [--spacing L] [--wheels 1|2|4|N|vehicle]\n"
 "                 [common options]\n"
 "       railmodel predict [--all-spacings] [--band LO:HI] [--max-spacing L]\n"
-"                 [--min-eta E] [--spacing LIST] [--train FILE|PRESET]\n"
-"                 [common options]\n"
-"common options: [--freq LO:HI:STEP|LIST] [--moving-irregularity]\n"
-"                [--set NAME=VALUE] [--speed V] [--track FILE]\n"
-"                [--vehicle FILE]\n"
+"                 [--min-eta E] [--spacing LIST ...] [--tolerance T]\n"
+"                 [--train FILE|PRESET] [common options]\n"
+"common options: [--freq LO:HI:STEP|LIST] (not for predict)\n"
+"                [--moving-irregularity] [--set NAME=VALUE ...] [--speed V]\n"
+"                [--track FILE] [--vehicle FILE]\n"
 "       railmodel -h | --help | -V | --version\n");
 }
 
@@ -58,12 +86,30 @@ die_model(const char *what)
 	exit(cli_finish(CLI_EXIT_DATA));
 }
 
-/* Defaults (Tables 1, 2, FRA 6), then --track, --vehicle, then --set. */
+/* Is the --set argument a an FRA class? */
+static int
+is_class_set(const char *a)
+{
+	size_t n;
+
+	while (*a == ' ')
+		a++;
+	n = strcspn(a, "= ");
+	return n == 9 && strncmp(a, "fra_class", 9) == 0;
+}
+
+/*
+ * Defaults (Tables 1, 2, FRA 6), then --track, --vehicle, then --set: the
+ * FRA classes first, then the others, so that an explicit fra_Av or fra_Oc
+ * holds whatever the order of the options.
+ */
 static void
 load_params(const struct opts *o, rail_params *p)
 {
 	char path[4096];
+	rail_params files;
 	size_t i;
+	int pass;
 
 	if (rail_params_default(p) < 0)
 		die_model(NULL);
@@ -77,11 +123,22 @@ load_params(const struct opts *o, rail_params *p)
 		    rail_params_load(p, path) < 0)
 			die_model(NULL);
 	}
-	for (i = 0; i < o->nsets; i++)
-		if (rail_params_set(p, o->sets[i]) < 0)
+	files = *p;
+	for (pass = 0; pass < 2; pass++)
+		for (i = 0; i < o->nsets; i++)
+			if (is_class_set(o->sets[i]) == (pass == 0) &&
+			    rail_params_set(p, o->sets[i]) < 0)
+				cli_usage_error("--set: %s", rail_error());
+	if (rail_params_check(p) < 0) {
+		/* Files that are wrong together (a <= b) are a data error;
+		 * what --set made wrong is a usage error. */
+		if (o->nsets == 0 || rail_params_check(&files) < 0) {
+			cli_warn(NULL, "parameters: %s", rail_error());
+			exit(cli_finish(CLI_EXIT_DATA));
+		}
+		if (rail_params_check(p) < 0)
 			cli_usage_error("--set: %s", rail_error());
-	if (rail_params_check(p) < 0)
-		cli_usage_error("parameters: %s", rail_error());
+	}
 }
 
 static void
@@ -139,6 +196,24 @@ grid(const char *opt, const char *s, const char *unit, double **v, size_t *n)
 		cli_usage_error("%s: %s", opt, rail_error());
 }
 
+/*
+ * The frequencies of --freq (default 1:1000:1 Hz), checked against what
+ * the subcommand takes: 0 and above, or above 0 where the model divides
+ * by the frequency (eta, forces).
+ */
+static void
+freq_grid(const struct opts *o, int positive, double **f, size_t *nf)
+{
+	size_t i;
+
+	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", f, nf);
+	for (i = 0; i < *nf; i++)
+		if (positive ? !((*f)[i] > 0) : !((*f)[i] >= 0))
+			cli_usage_error("--freq: %.17g Hz: %s takes frequencies "
+			    "%s", (*f)[i], cmdnames[o->cmd], positive ?
+			    "above 0" : "of 0 and above");
+}
+
 static double
 receptance_speed(const struct opts *o)
 {
@@ -151,10 +226,11 @@ do_receptance(const struct opts *o, const rail_params *p)
 	double *f, *xi;
 	size_t nf, nx, i, j;
 	double complex *H;
-	rail_block *b = new_block(o, p);
+	rail_block *b;
 
-	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	freq_grid(o, 0, &f, &nf);
 	grid("--xi", o->xi ? o->xi : "0", "m", &xi, &nx);
+	b = new_block(o, p);
 	if ((H = rail_calloc(nx * nf, sizeof *H)) == NULL)
 		die_model(NULL);
 	/* The poles depend on the frequency and speed only: once per row. */
@@ -194,11 +270,12 @@ do_poles(const struct opts *o, const rail_params *p)
 {
 	double *f;
 	size_t nf, i;
-	rail_block *b = new_block(o, p);
+	rail_block *b;
 	static const char *cols[] = { "k1_re", "k1_im", "k2_re", "k2_im",
 	    "k3_re", "k3_im", "k4_re", "k4_im" };
 
-	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	freq_grid(o, 0, &f, &nf);
+	b = new_block(o, p);
 	rail_block_add_column(b, "freq_hz", "Hz");
 	for (i = 0; i < 8; i++)
 		rail_block_add_column(b, cols[i], "rad m-1");
@@ -226,17 +303,16 @@ do_poles(const struct opts *o, const rail_params *p)
 	free(f);
 }
 
+/* The one spacing of eta and forces (default 2b). */
 static double
 one_spacing(const struct opts *o, const rail_params *p)
 {
-	double L;
-
-	if (o->spacing == NULL)
+	if (o->nspacing == 0)
 		return 2 * p->b;
-	L = cli_quantity("--spacing", o->spacing, "m");
-	if (!(L > 0))
-		cli_usage_error("--spacing: must be positive");
-	return L;
+	if (o->nspacing > 1)
+		cli_usage_error("--spacing: %s takes one spacing, not %zu",
+		    cmdnames[o->cmd], o->nspacing);
+	return o->spacing[0];
 }
 
 static void
@@ -244,9 +320,10 @@ do_eta(const struct opts *o, const rail_params *p)
 {
 	double *f, *uw, L = one_spacing(o, p);
 	size_t nf, i;
-	rail_block *b = new_block(o, p);
+	rail_block *b;
 
-	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
+	freq_grid(o, 1, &f, &nf);
+	b = new_block(o, p);
 	rail_block_set_double(b, "spacing_m", L);
 	rail_block_add_column(b, "freq_hz", "Hz");
 	rail_block_add_column(b, "eta_i_mag", "1");
@@ -303,6 +380,12 @@ do_forces(const struct opts *o, const rail_params *p)
 	} else {
 		n = (size_t)cli_long("--wheels", o->wheels, 1, 1000);
 	}
+	/* --spacing places 2 or N != 4 wheels; anything else would ignore it. */
+	if (o->nspacing > 0 && (o->positions || sys.vehicle || n == 1 || n == 4))
+		cli_usage_error("--spacing: %s", o->positions ? "excludes "
+		    "--positions" : sys.vehicle || n == 4 ? "the four wheels "
+		    "are at +-a +-b; use --positions or --set a=... b=..." :
+		    "one wheel has no spacing");
 	if (o->positions) {
 		size_t np;
 
@@ -352,11 +435,7 @@ do_forces(const struct opts *o, const rail_params *p)
 	if (!(o->speed > 0))
 		cli_usage_error("--speed: forces need a positive speed");
 
-	grid("--freq", o->freq ? o->freq : "1:1000:1", "Hz", &f, &nf);
-	for (i = 0; i < nf; i++)
-		if (!(f[i] > 0))
-			cli_usage_error("--freq: frequencies must be positive "
-			    "for forces");
+	freq_grid(o, 1, &f, &nf);
 	psd = rail_calloc(nf * n, sizeof *psd);
 	upsd = rail_calloc(nf * n, sizeof *upsd);
 	ph = rail_calloc(nf * n, sizeof *ph);
@@ -418,10 +497,14 @@ do_forces(const struct opts *o, const rail_params *p)
 }
 
 /*
- * The predictions of railmatch: the spacings of --spacing, or of the axle
- * layout of --train (else --vehicle, else vehicle-metro) between
- * neighbouring wheels (every pair with --all-spacings) up to --max-spacing,
- * and |eta_r| >= --min-eta; in ascending frequency.
+ * The predictions railmatch pairs the peaks of a band with, by its code and
+ * with its defaults: the spacings of --spacing, or of the axle layout of
+ * --train (train-metro3), between neighbouring wheels (every pair with
+ * --all-spacings) up to --max-spacing; their frequencies in the band
+ * widened by the tolerance at each end (as railmatch reaches a peak at the
+ * edge), with |eta_r| >= --min-eta; in ascending frequency.  No PSD is
+ * known here, so the default tolerance is railmatch's without a bin
+ * width: 3 %.
  */
 static void
 do_predict(const struct opts *o, const rail_params *p)
@@ -432,31 +515,32 @@ do_predict(const struct opts *o, const rail_params *p)
 	rail_prediction *pr;
 	double V = receptance_speed(o);
 	const char *layout = NULL;
-	char num[40], *list = NULL;
+	char num[40], tol[64], *list = NULL;
 	size_t len = 0;
 	FILE *m;
 
-	if (o->spacing && o->train)
+	if (o->nspacing > 0 && o->train)
 		cli_usage_error("--spacing and --train exclude each other");
-	if (o->spacing) {
-		if (rail_list_parse(o->spacing, "m", &sp, &nsp) < 0)
-			cli_usage_error("--spacing: %s", rail_error());
-		for (i = 0; i < nsp; i++)
-			if (!(sp[i] > 0))
-				cli_usage_error("--spacing: must be positive");
+	if (o->nspacing > 0) {
+		if ((sp = rail_calloc(o->nspacing, sizeof *sp)) == NULL)
+			die_model(NULL);
+		memcpy(sp, o->spacing, o->nspacing * sizeof *sp);
+		nsp = o->nspacing;
 	} else {
-		layout = o->train ? o->train : o->vehicle ? o->vehicle :
-		    "vehicle-metro";
+		layout = o->train ? o->train : "train-metro3";
 		if (rail_match_spacings(layout, o->all_spacings,
 		    o->max_spacing, &sp, &nsp) < 0)
 			die_model(NULL);
 	}
-	if (rail_predictions(p, V, sp, nsp, o->band_lo, o->band_hi,
-	    o->min_eta, &pr, &np) < 0)
+	if (rail_match_predictions(p, V, sp, nsp, o->band_lo, o->band_hi,
+	    &o->tol, 0, o->min_eta, &pr, &np) < 0)
 		die_model("predict");
 	b = new_block(o, p);
 	rail_block_set_double(b, "band_lo_hz", o->band_lo);
 	rail_block_set_double(b, "band_hi_hz", o->band_hi);
+	rail_tolerance_format(&o->tol, tol, sizeof tol);
+	rail_block_set(b, "tolerance", o->tol.abs_hz > 0 || o->tol.rel > 0 ?
+	    tol : "3% (no PSD bins)");
 	rail_block_set(b, "train", layout ? layout : "spacings");
 	if ((m = open_memstream(&list, &len)) != NULL) {
 		for (i = 0; i < nsp; i++)
@@ -466,7 +550,7 @@ do_predict(const struct opts *o, const rail_params *p)
 		rail_block_set(b, "spacings_m", list);
 		free(list);
 	}
-	rail_block_set(b, "all_spacings", o->spacing ? "given" :
+	rail_block_set(b, "all_spacings", o->nspacing > 0 ? "given" :
 	    o->all_spacings ? "yes" : "no");
 	rail_block_set_double(b, "max_spacing_m", o->max_spacing);
 	rail_block_set_double(b, "min_eta", o->min_eta);
@@ -499,6 +583,39 @@ do_predict(const struct opts *o, const rail_params *p)
 	free(sp);
 }
 
+/* A file option named once: a second would be silently ignored. */
+static const char *
+once(const char *opt, const char *prev, const char *arg)
+{
+	if (prev != NULL)
+		cli_usage_error("%s: given twice ('%s' and '%s'); name one file",
+		    opt, prev, arg);
+	return arg;
+}
+
+/* --spacing LIST, repeatable as in railmatch: the lists add up. */
+static void
+add_spacings(struct opts *o, const char *arg)
+{
+	double *v, *q;
+	size_t n, j;
+
+	if (rail_list_parse(arg, "m", &v, &n) < 0)
+		cli_usage_error("--spacing: %s", rail_error());
+	for (j = 0; j < n; j++)
+		if (!(v[j] > 0))
+			cli_usage_error("--spacing: %s: spacings must be positive",
+			    arg);
+	if ((q = realloc(o->spacing, (o->nspacing + n) * sizeof *q)) == NULL) {
+		cli_warn(NULL, "out of memory");
+		exit(CLI_EXIT_DATA);
+	}
+	o->spacing = q;
+	memcpy(o->spacing + o->nspacing, v, n * sizeof *v);
+	o->nspacing += n;
+	free(v);
+}
+
 int
 main(int argc, char **argv)
 {
@@ -515,6 +632,7 @@ main(int argc, char **argv)
 		{ "set", required_argument, NULL, 'S' },
 		{ "spacing", required_argument, NULL, 'L' },
 		{ "speed", required_argument, NULL, 'v' },
+		{ "tolerance", required_argument, NULL, 'o' },
 		{ "track", required_argument, NULL, 't' },
 		{ "train", required_argument, NULL, 'T' },
 		{ "vehicle", required_argument, NULL, 'c' },
@@ -543,15 +661,18 @@ main(int argc, char **argv)
 	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'A':
+			o.given |= B(O_ALL_SPACINGS);
 			o.all_spacings = 1;
 			break;
 		case 'E':
+			o.given |= B(O_MIN_ETA);
 			o.min_eta = cli_quantity("--min-eta", optarg, "1");
 			if (!(o.min_eta >= 0 && o.min_eta < 1))
 				cli_usage_error("--min-eta: %s is not in [0, 1)",
 				    optarg);
 			break;
 		case 'M':
+			o.given |= B(O_MAX_SPACING);
 			o.max_spacing = cli_quantity("--max-spacing", optarg,
 			    "m");
 			if (!(o.max_spacing > 0))
@@ -559,22 +680,29 @@ main(int argc, char **argv)
 				    "positive", optarg);
 			break;
 		case 'T':
-			o.train = optarg;
+			o.given |= B(O_TRAIN);
+			o.train = once("--train", o.train, optarg);
 			break;
 		case 'b':
+			o.given |= B(O_BAND);
 			if (rail_band_parse(optarg, "Hz", &o.band_lo,
 			    &o.band_hi) < 0)
 				cli_usage_error("--band: %s", rail_error());
 			if (o.band_lo < 0)
 				cli_usage_error("--band: LO must not be negative");
+			if (o.band_hi > RAIL_PREDICT_MAX_HZ)
+				cli_usage_error("--band: %s: predictions go up to "
+				    "%g Hz", optarg, RAIL_PREDICT_MAX_HZ);
 			break;
 		case 'c':
-			o.vehicle = optarg;
+			o.vehicle = once("--vehicle", o.vehicle, optarg);
 			break;
 		case 'e':
+			o.given |= B(O_EXCITATION);
 			o.excitation = optarg;
 			break;
 		case 'f':
+			o.given |= B(O_FREQ);
 			o.freq = optarg;
 			break;
 		case 'h':
@@ -582,19 +710,26 @@ main(int argc, char **argv)
 			free(o.sets);
 			return cli_finish(CLI_EXIT_OK);
 		case 'L':
-			o.spacing = optarg;
+			o.given |= B(O_SPACING);
+			add_spacings(&o, optarg);
 			break;
 		case 'm':
 			o.moving_irregularity = 1;
 			break;
+		case 'o':
+			o.given |= B(O_TOLERANCE);
+			if (rail_tolerance_parse(optarg, &o.tol) < 0)
+				cli_usage_error("--tolerance: %s", rail_error());
+			break;
 		case 'p':
+			o.given |= B(O_POSITIONS);
 			o.positions = optarg;
 			break;
 		case 'S':
 			o.sets[o.nsets++] = optarg;
 			break;
 		case 't':
-			o.track = optarg;
+			o.track = once("--track", o.track, optarg);
 			break;
 		case 'v':
 			o.speed = cli_quantity("--speed", optarg, "m/s");
@@ -604,9 +739,11 @@ main(int argc, char **argv)
 		case 'V':
 			cli_version();
 		case 'w':
+			o.given |= B(O_WHEELS);
 			o.wheels = optarg;
 			break;
 		case 'x':
+			o.given |= B(O_XI);
 			o.xi = optarg;
 			break;
 		default:
@@ -625,6 +762,10 @@ main(int argc, char **argv)
 	if (i == sizeof cmdnames / sizeof cmdnames[0])
 		cli_usage_error("unknown subcommand '%s'", argv[0]);
 	o.cmd = (enum cmd)i;
+	for (i = 0; i < O_COUNT; i++)
+		if ((o.given & B(i)) && !(takes[o.cmd] & B(i)))
+			cli_usage_error("%s: not an option of %s", optnames[i],
+			    cmdnames[o.cmd]);
 	load_params(&o, &p);
 	switch (o.cmd) {
 	case RECEPTANCE:
@@ -644,5 +785,6 @@ main(int argc, char **argv)
 		break;
 	}
 	free(o.sets);
+	free(o.spacing);
 	return cli_finish(CLI_EXIT_OK);
 }

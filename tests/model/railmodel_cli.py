@@ -2,6 +2,7 @@
 units on the command line, the moving-irregularity variant, and the
 predictions against an independent search on a dense eta grid."""
 import os
+import re
 import tempfile
 
 import numpy as np
@@ -107,17 +108,26 @@ def main():
     t.close(float(b.meta["speed_mps"]), 60 / 3.6, 1e-15, "speed in m/s")
     t.close(float(b.meta["kc"]), 1.2e9, 1e-15, "--set with a unit")
     sp = [float(v) for v in b.meta["spacings_m"].split(",")]
-    t.close(np.array(sp), np.array([2.5, 13.2]), 1e-12,
-            "predict without --spacing: the vehicle's neighbouring spacings")
+    t.close(np.array(sp), np.array([2.5, 3.55, 13.2]), 1e-12,
+            "predict without --spacing: railmatch's train-metro3, its "
+            "neighbouring spacings")
     t.ok(b.meta["all_spacings"] == "no" and b.meta["min_eta"] == "0.5" and
-         b.meta["max_spacing_m"] == "20" and b.meta["train"] == "vehicle-metro",
-         "predict: railmatch's defaults (neighbours, |eta_r| >= 0.5, 20 m)")
+         b.meta["max_spacing_m"] == "20" and b.meta["train"] == "train-metro3",
+         "predict: railmatch's defaults (train-metro3, neighbours, "
+         "|eta_r| >= 0.5, 20 m)")
     t.ok(len(b.rows) > 0 and np.all(b.col("eta_r_mag") >= 0.5),
          "predict: only |eta_r| >= 0.5 by default")
     t.close(b.col("wavelength_m"), 60 / 3.6 / b.col("freq_hz"), 1e-15,
             "wavelength V/f")
-    b = parse_stream(run(["railmodel", "predict", "--all-spacings",
-                          "--min-eta", "0"], expect=0).stdout)[0]
+    b = parse_stream(run(["railmodel", "predict", "--vehicle",
+                          "vehicle-metro"], expect=0).stdout)[0]
+    t.ok(b.meta["train"] == "train-metro3" and
+         b.meta["spacings_m"] == "2.5,3.55,13.2",
+         "predict --vehicle reads parameters only, as in railmatch: the "
+         "layout stays train-metro3", b.meta["spacings_m"])
+    b = parse_stream(run(["railmodel", "predict", "--train", "vehicle-metro",
+                          "--all-spacings", "--min-eta", "0"],
+                         expect=0).stdout)[0]
     t.close(np.unique(b.col("spacing_m")), np.array([2.5, 13.2, 15.7, 18.2]),
             1e-12, "predict --all-spacings --min-eta 0: every spacing of "
             "the vehicle")
@@ -127,7 +137,7 @@ def main():
                   -43.5, -46, -59.2, -61.7])
     d = np.unique(np.round(np.abs(x[:, None] - x[None, :]), 9))
     d = d[d > 0]
-    for opt in ("--vehicle", "--train"):
+    for opt in ("--train",):
         p = run(["railmodel", "predict", opt, "train-metro3", "--band",
                  "400:1000"], expect=0)
         b = parse_stream(p.stdout)[0]
@@ -138,25 +148,41 @@ def main():
              "predict %s train-metro3: the neighbouring spacings %s and "
              "|eta_r| >= 0.5 only" % (opt, adj), "got %s, eta %s" % (
                  got, b.col("eta_r_mag")))
-    # The same predictions railmatch pairs peaks with (the shared code).
-    pk = ("# rail-stream 1\n# table: peaks\n# record: a/ch1\n"
-          "# band_lo_hz: 400\n# band_hi_hz: 1000\n# df_hz: 1\n"
-          "# columns: freq_hz\n# units: Hz\n650\n")
-    m = parse_stream(run(["railmatch", "--speed", "40", "--train",
-                          "train-metro3"], input=pk, expect=0).stdout)[0]
-    mp = []
-    for i in range(1, int(m.meta["n_predictions"]) + 1):
-        kv = dict(v.split("=") for v in m.meta["prediction_%d" % i].split())
-        if 400 <= float(kv["freq_hz"]) <= 1000:
-            mp.append((int(kv["order"]), float(kv["freq_hz"]),
-                       float(kv["spacing_m"])))
-    mine = list(zip(b.col("order").astype(int), b.col("freq_hz"),
-                    b.col("spacing_m")))
-    t.ok(len(mp) == len(mine) and all(
-        a[0] == c[0] and abs(a[1] - c[1]) < 1e-9 and abs(a[2] - c[2]) < 1e-9
-        for a, c in zip(mp, mine)),
-        "predict --train train-metro3 lists railmatch's predictions in the "
-        "band (%d)" % len(mine), "railmatch %s\nrailmodel %s" % (mp, mine))
+    # The same predictions railmatch pairs peaks with, for the same
+    # options: the (spacing, frequency) sets are equal.
+    for opts in ([], ["--speed", "60km/h"],
+                 ["--speed", "40", "--band", "300:1200", "--all-spacings",
+                  "--max-spacing", "30", "--min-eta", "0.2"],
+                 ["--speed", "20", "--spacing", "2.5", "--spacing",
+                  "3.55,6.05", "--tolerance", "5Hz"],
+                 ["--speed", "30", "--train", "vehicle-metro", "--set",
+                  "kc=2GN/m", "--vehicle", "vehicle-metro", "--track",
+                  "track-viaduct"],
+                 ["--speed", "50", "--tolerance", "1%", "--min-eta", "0",
+                  "--set", "fra_class=3", "--set", "mw=700"]):
+        mine = parse_stream(run(["railmodel", "predict"] + opts,
+                                expect=0).stdout)[0]
+        mset = sorted(zip(mine.col("spacing_m"), mine.col("freq_hz")))
+        # railmatch reads the band from the peaks block, as railpeaks
+        # leaves it (400:1000 by default), and needs a positive speed.
+        mopts = opts if "--speed" in opts else opts + ["--speed", "40"]
+        pk = ("# rail-stream 1\n# table: peaks\n# record: a/ch1\n"
+              "# band_lo_hz: 400\n# band_hi_hz: 1000\n"
+              "# columns: freq_hz\n# units: Hz\n650\n")
+        m = parse_stream(run(["railmatch"] + mopts, input=pk,
+                             expect=0).stdout)[0]
+        rset = []
+        for i in range(1, int(m.meta["n_predictions"]) + 1):
+            kv = dict(v.split("=") for v in m.meta["prediction_%d" %
+                                                   i].split())
+            rset.append((float(kv["spacing_m"]), float(kv["freq_hz"])))
+        rset.sort()
+        t.ok(len(mset) > 0 and mset == rset and
+             mine.meta["spacings_m"] == m.meta["spacings_m"] and
+             mine.meta["train"] == m.meta["train"],
+             "predict %s: exactly railmatch's %d predictions, spacings and "
+             "train" % (" ".join(opts) or "(defaults)", len(rset)),
+             "railmatch %s\nrailmodel %s" % (rset, mset))
     p = run(["railmodel", "predict", "--train", "train-metro3",
              "--all-spacings", "--max-spacing", "100", "--min-eta", "0",
              "--band", "400:1000"], expect=0)
@@ -253,6 +279,112 @@ def main():
     rel40 = np.max(np.abs(fm40.col("psd") / fl40.col("psd") - 1))
     t.ok(rel40 < rel, "the Doppler effect on the forces grows with speed "
          "(%.2g at 10 m/s, %.2g at 300 m/s)" % (rel40, rel))
+
+    # Values given on the command line that the subcommand does not take
+    # are usage errors (2), found before any output; the model's own
+    # failures stay 1.
+    for args, needle in (
+            (["receptance", "--freq", "-5"], "--freq: -5 Hz"),
+            (["poles", "--freq", "10,-1"], "--freq: -1 Hz"),
+            (["eta", "--freq", "0"], "--freq: 0 Hz"),
+            (["eta", "--freq", "0:100:10"], "--freq: 0 Hz"),
+            (["forces", "--freq", "0"], "--freq: 0 Hz"),
+            (["predict", "--band", "1:60000"], "--band: "),
+            (["predict", "--band", "40000:48001"], "--band: "),
+            (["predict", "--tolerance", "0"], "--tolerance: "),
+            (["predict", "--tolerance", "150%"], "--tolerance: "),
+            (["predict", "--spacing", "2.5,-1"], "--spacing: "),
+            (["eta", "--spacing", "2.5", "--spacing", "5"], "--spacing: "),
+            (["eta", "--spacing", "2.5,5"], "--spacing: "),
+            (["forces", "--wheels", "4", "--spacing", "3"], "--spacing: "),
+            (["forces", "--wheels", "2", "--spacing", "3", "--positions",
+              "0,-3"], "--spacing: "),
+            (["forces", "--wheels", "2.5"], "--wheels: "),
+            (["poles", "--xi", "1"], "--xi: not an option of poles"),
+            (["predict", "--freq", "100"], "--freq: not an option"),
+            (["receptance", "--band", "1:2"], "--band: not an option"),
+            (["eta", "--train", "train-metro3"], "--train: not an option"),
+            (["poles", "--wheels", "2"], "--wheels: not an option"),
+            (["poles", "--set", "b=10"], "--set: "),
+            (["poles", "--set", "fra_class=2.5"], "--set: ")):
+        bad(t, args, 2, " ".join(args), "railmodel: " + needle)
+    bad(t, ["poles", "--freq", "300", "--speed", "900"], 1,
+        "beyond the critical speed: the model's failure, 1")
+    with tempfile.TemporaryDirectory() as d:
+        veh = os.path.join(d, "overlap.params")
+        with open(veh, "w") as f:
+            f.write("b = 9 m\n")
+        bad(t, ["poles", "--freq", "10", "--vehicle", veh], 1,
+            "a vehicle file with b > a: a data error, 1", "a = ")
+
+    # A file option named twice is a usage error, not the last one read.
+    for opt, a, b in (("--track", "track-viaduct", "track-viaduct"),
+                      ("--vehicle", "vehicle-metro", "train-metro3"),
+                      ("--train", "train-metro3", "vehicle-metro")):
+        sub = "predict" if opt == "--train" else "poles"
+        bad(t, [sub, opt, a, opt, b], 2, "%s given twice" % opt,
+            "railmodel: %s: given twice" % opt)
+
+    # The inclusive end of a grid is the decimal given, exactly.
+    b = parse_stream(run(["railmodel", "receptance", "--freq", "0.3:0.9:0.3"],
+                         expect=0).stdout)[0]
+    t.ok(list(b.col("freq_hz")) == [0.3, 0.6, 0.9],
+         "--freq 0.3:0.9:0.3: 0.3, 0.6 and 0.9 exactly", b.col("freq_hz"))
+    b = parse_stream(run(["railmodel", "receptance", "--freq", "100",
+                          "--xi", "-0.3:0.3:0.1"], expect=0).stdout)[0]
+    t.ok(list(b.col("xi_m")) == [-0.3, -0.2, -0.1, 0, 0.1, 0.2, 0.3],
+         "--xi -0.3:0.3:0.1: the decimals exactly, 0 in the middle",
+         b.col("xi_m"))
+
+    # -0 is 0 in the metadata.
+    for sub in (["poles", "--freq", "100"], ["predict", "--spacing", "2.5"]):
+        b = parse_stream(run(["railmodel"] + sub + ["--speed", "-0"],
+                             expect=0).stdout)[0]
+        t.ok(b.meta["speed_mps"] == "0", "%s --speed -0: speed_mps 0" %
+             sub[0], b.meta["speed_mps"])
+
+    # --set: the class first, then explicit constants, in any order.
+    def meta(sets):
+        args = ["railmodel", "poles", "--freq", "100"]
+        for x in sets:
+            args += ["--set", x]
+        return parse_stream(run(args, expect=0).stdout)[0].meta
+    a = meta(["fra_Av=1e-6", "fra_class=4"])
+    c = meta(["fra_class=4", "fra_Av=1e-6"])
+    k4 = meta(["fra_class=4"])
+    t.ok(float(a["fra_Av"]) == float(c["fra_Av"]) == 1e-6 and
+         a["fra_class"] == c["fra_class"] == "4" and
+         a["fra_Oc"] == c["fra_Oc"] == k4["fra_Oc"] and
+         k4["fra_Av"] != a["fra_Av"],
+         "--set fra_Av=1e-6 --set fra_class=4 = --set fra_class=4 --set "
+         "fra_Av=1e-6: Av 1e-6, Oc of class 4", "%s %s" % (a["fra_Av"],
+                                                          c["fra_Av"]))
+    a = meta(["fra_Oc=2", "fra_Av=3e-6", "fra_class=1"])
+    t.ok(float(a["fra_Oc"]) == 2 and float(a["fra_Av"]) == 3e-6 and
+         a["fra_class"] == "1", "--set fra_Oc, fra_Av, then fra_class: the "
+         "constants hold", "%s %s" % (a["fra_Oc"], a["fra_Av"]))
+    # In a parameter file too.
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "irr.params")
+        with open(path, "w") as f:
+            f.write("fra_Av = 2e-6 m\nfra_class = 2\n")
+        a = parse_stream(run(["railmodel", "poles", "--freq", "100",
+                              "--track", path], expect=0).stdout)[0].meta
+        t.ok(float(a["fra_Av"]) == 2e-6 and
+             a["fra_class"] == "2", "a file with fra_Av before fra_class: "
+             "the constant holds", a["fra_Av"])
+
+    # The man page renders each quote by itself: no nested quotes.
+    man = run(["mandoc", "-T", "utf8", os.path.join(SRC, "man",
+                                                    "railmodel.1")],
+              expect=0).stdout.decode()
+    man = re.sub(".\b", "", man)   # overstrike (bold, underline) off
+    t.ok("\u2019\u2019" not in man and "\u2018\u2018" not in man,
+         "railmodel(1) renders no nested quotes", [
+             l for l in man.split("\n") if "\u2019\u2019" in l])
+    t.ok("\u2018yes\u2019, \u2018no\u2019 or \u2018given\u2019" in
+         man.replace("\u00ad", ""), "railmodel(1): 'yes', 'no' or 'given' "
+         "quoted one by one")
 
     # Predictions against a dense grid of eta, unwrapped by numpy.
     for L, V in ((2.5, 40.0), (5.0, 0.0), (3.55, 100.0)):
