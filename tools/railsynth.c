@@ -334,7 +334,7 @@ main(int argc, char **argv)
 	size_t nsets = 0;
 	rail_noise_colour colour = RAIL_NOISE_WHITE;
 	rail_out_encoding enc = RAIL_OUT_PCM16;
-	int enc_given = 0;
+	int enc_given = 0, ramp_given = 0, colour_given = 0;
 	rail_out_format fmt;
 	rail_synth *s = NULL;
 	rail_writer *w = NULL;
@@ -399,6 +399,7 @@ main(int argc, char **argv)
 			break;
 		case OPT_COLOUR:
 			colour = colour_parse("--colour", optarg);
+			colour_given = 1;
 			break;
 		case OPT_FULL_SCALE:
 			full_scale = cli_quantity("--full-scale", optarg, ACCEL);
@@ -422,6 +423,7 @@ main(int argc, char **argv)
 			ramp = cli_quantity("--ramp", optarg, "s");
 			if (!(ramp >= 0))
 				cli_usage_error("--ramp: must not be negative");
+			ramp_given = 1;
 			break;
 		case OPT_SET:
 			if ((sets = realloc(sets, (nsets + 1) *
@@ -485,6 +487,18 @@ main(int argc, char **argv)
 		    "value of digital full scale)");
 	if (model && isnan(speed))
 		cli_usage_error("--model needs --speed");
+	/* Options that would otherwise be ignored. */
+	if (ramp_given && !passage)
+		cli_usage_error("--ramp: goes with --passage");
+	if (ramp_given && ramp > (t1 - t0) / 2)
+		cli_usage_error("--ramp: %g s is more than half the passage "
+		    "(%g s)", ramp, (t1 - t0) / 2);
+	if (colour_given) {
+		for (i = 0; i < nspecs && specs[i].opt != OPT_NOISE; i++)
+			;
+		if (i == nspecs)
+			cli_usage_error("--colour: goes with --noise");
+	}
 	if (model && !(speed > 0))
 		cli_usage_error("--speed: %g m/s: the irregularity excitation of "
 		    "--model needs a positive speed", speed);

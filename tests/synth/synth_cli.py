@@ -125,6 +125,17 @@ for opt in ("--track", "--vehicle"):
     usage_error(["--model", "--speed", "10", opt, "track-viaduct", opt,
                  "vehicle-metro", "-f", "csv", os.path.join(tmp, "x.csv")],
                 opt + ": ", "%s given twice" % opt)
+usage_error(["--ramp", "0.5", "--tone", "10:1", "-f", "csv",
+             os.path.join(tmp, "x.csv")], "--ramp: ", "--ramp without --passage")
+usage_error(["--ramp", "3", "--passage", "1:6", "--tone", "10:1", "-f", "csv",
+             os.path.join(tmp, "x.csv")], "--ramp: ",
+            "--ramp beyond half the passage")
+usage_error(["--colour", "pink", "--tone", "10:1", "-f", "csv",
+             os.path.join(tmp, "x.csv")], "--colour: ", "--colour without --noise")
+r = run(["railsynth", "--ramp", "2.5", "--passage", "1:6", "--colour", "pink",
+         "--noise", "0.1", "--tone", "10:1", "-d", "1ms", "-"])
+tap.ok(r.returncode == 0, "--ramp half the passage, --colour with --noise",
+       r.stderr.decode())
 r = run(["railsynth", "-r", "10000.5", "--tone", "1:1", "-d", "1ms", "-"])
 tap.ok(r.returncode == 0 and r.stdout.startswith(b"t,accel\n"),
        "CSV takes any rate (10000.5 Hz)", r.stderr.decode())
