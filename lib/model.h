@@ -37,6 +37,10 @@ int rail_params_default(rail_params *p);
 int rail_params_load(rail_params *p, const char *path);
 /* One override, "NAME=VALUE", with SPEC §5's names. */
 int rail_params_set(rail_params *p, const char *assignment);
+/* Several overrides, the FRA classes first: a class sets fra_Av and
+ * fra_Oc, and an explicit fra_Av or fra_Oc then holds whatever the order
+ * of the assignments. */
+int rail_params_set_all(rail_params *p, const char *const *sets, size_t n);
 /* Refuse impossible values (negative stiffness, class out of 1-6, ...). */
 int rail_params_check(const rail_params *p);
 

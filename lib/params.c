@@ -316,6 +316,32 @@ rail_params_set(rail_params *p, const char *assignment)
 	return set_one(p, name, val);
 }
 
+/* Is the assignment a an FRA class? */
+static int
+is_class_set(const char *a)
+{
+	size_t n;
+
+	while (*a == ' ' || *a == '\t')
+		a++;
+	n = strcspn(a, "= \t");
+	return n == 9 && strncmp(a, "fra_class", 9) == 0;
+}
+
+int
+rail_params_set_all(rail_params *p, const char *const *sets, size_t n)
+{
+	size_t i;
+	int pass;
+
+	for (pass = 0; pass < 2; pass++)
+		for (i = 0; i < n; i++)
+			if (is_class_set(sets[i]) == (pass == 0) &&
+			    rail_params_set(p, sets[i]) < 0)
+				return -1;
+	return 0;
+}
+
 int
 rail_params_load(rail_params *p, const char *path)
 {

@@ -294,6 +294,7 @@ main(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *track = NULL, *vehicle = NULL;
+	rail_params files;
 	size_t nsets = 0, i;
 	FILE *f;
 	int ch, status = 0, all_spacings = 0;
@@ -315,6 +316,9 @@ main(int argc, char **argv)
 			if (opt.band_lo < 0)
 				cli_usage_error("--band: %s: negative frequency",
 				    optarg);
+			if (opt.band_hi > RAIL_PREDICT_MAX_HZ)
+				cli_usage_error("--band: %s: predictions go up to "
+				    "%g Hz", optarg, RAIL_PREDICT_MAX_HZ);
 			break;
 		case 'h':
 			fputs(usage_text, stdout);
@@ -386,12 +390,18 @@ main(int argc, char **argv)
 			opt.summary = 1;
 			break;
 		case OPT_TRACK:
+			if (track != NULL)
+				cli_usage_error("--track given twice");
 			track = optarg;
 			break;
 		case OPT_TRAIN:
+			if (opt.train != NULL)
+				cli_usage_error("--train given twice");
 			opt.train = optarg;
 			break;
 		case OPT_VEHICLE:
+			if (vehicle != NULL)
+				cli_usage_error("--vehicle given twice");
 			vehicle = optarg;
 			break;
 		default:
@@ -413,13 +423,20 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	for (i = 0; i < nsets; i++)
-		if (rail_params_set(&opt.params, sets[i]) < 0)
-			cli_usage_error("--set: %s", rail_error());
+	files = opt.params;
+	if (rail_params_set_all(&opt.params, (const char *const *)sets,
+	    nsets) < 0)
+		cli_usage_error("--set: %s", rail_error());
 	free(sets);
 	if (rail_params_check(&opt.params) < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
+		/* Files that are wrong together are a data error; what --set
+		 * made wrong is a usage error, as in railmodel. */
+		if (nsets == 0 || rail_params_check(&files) < 0) {
+			cli_warn(NULL, "parameters: %s", rail_error());
+			return CLI_EXIT_DATA;
+		}
+		rail_params_check(&opt.params);
+		cli_usage_error("--set: %s", rail_error());
 	}
 	if (opt.nspacing == 0) {
 		if (opt.train == NULL)

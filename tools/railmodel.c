@@ -86,18 +86,6 @@ die_model(const char *what)
 	exit(cli_finish(CLI_EXIT_DATA));
 }
 
-/* Is the --set argument a an FRA class? */
-static int
-is_class_set(const char *a)
-{
-	size_t n;
-
-	while (*a == ' ')
-		a++;
-	n = strcspn(a, "= ");
-	return n == 9 && strncmp(a, "fra_class", 9) == 0;
-}
-
 /*
  * Defaults (Tables 1, 2, FRA 6), then --track, --vehicle, then --set: the
  * FRA classes first, then the others, so that an explicit fra_Av or fra_Oc
@@ -108,8 +96,6 @@ load_params(const struct opts *o, rail_params *p)
 {
 	char path[4096];
 	rail_params files;
-	size_t i;
-	int pass;
 
 	if (rail_params_default(p) < 0)
 		die_model(NULL);
@@ -124,11 +110,8 @@ load_params(const struct opts *o, rail_params *p)
 			die_model(NULL);
 	}
 	files = *p;
-	for (pass = 0; pass < 2; pass++)
-		for (i = 0; i < o->nsets; i++)
-			if (is_class_set(o->sets[i]) == (pass == 0) &&
-			    rail_params_set(p, o->sets[i]) < 0)
-				cli_usage_error("--set: %s", rail_error());
+	if (rail_params_set_all(p, (const char *const *)o->sets, o->nsets) < 0)
+		cli_usage_error("--set: %s", rail_error());
 	if (rail_params_check(p) < 0) {
 		/* Files that are wrong together (a <= b) are a data error;
 		 * what --set made wrong is a usage error. */

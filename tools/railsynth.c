@@ -274,33 +274,12 @@ out:
 	return st;
 }
 
-/* Is the --set argument a an FRA class? */
-static int
-is_class_set(const char *a)
-{
-	size_t n;
-
-	while (*a == ' ')
-		a++;
-	n = strcspn(a, "= ");
-	return n == 9 && strncmp(a, "fra_class", 9) == 0;
-}
-
-/*
- * The --set options, FRA classes first: a class sets fra_Av and fra_Oc, and
- * an explicit fra_Av or fra_Oc then holds whatever the order of the options.
- */
+/* The --set options, FRA classes first (rail_params_set_all). */
 static void
 apply_sets(rail_params *p, const char **sets, size_t n)
 {
-	size_t i;
-	int pass;
-
-	for (pass = 0; pass < 2; pass++)
-		for (i = 0; i < n; i++)
-			if (is_class_set(sets[i]) == (pass == 0) &&
-			    rail_params_set(p, sets[i]) < 0)
-				cli_usage_error("--set: %s", rail_error());
+	if (rail_params_set_all(p, sets, n) < 0)
+		cli_usage_error("--set: %s", rail_error());
 }
 
 static int

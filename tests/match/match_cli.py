@@ -316,8 +316,8 @@ except subprocess.TimeoutExpired:
 try:
     res = run(base + ["--speed", "60km/h", "--band", "400:1e9"], timeout=60,
               input=peaks("n/ch1", [660]))
-    t.ok(res.returncode == 1 and b"predictions go up to 48000 Hz" in res.stderr,
-         "--band 400:1e9 without a rate: refused at once", res.stderr.decode())
+    t.ok(res.returncode == 2 and b"predictions go up to 48000 Hz" in res.stderr,
+         "--band 400:1e9: refused at once, a usage error", res.stderr.decode())
 except subprocess.TimeoutExpired:
     t.ok(False, "--band 400:1e9: did not finish in 60 s")
 res = run(base + ["--speed", "60km/h"], input=peaks("n/ch1", [660],
@@ -326,7 +326,31 @@ t.ok(res.returncode == 1 and b"above the Nyquist frequency" in res.stderr,
      "a band above Nyquist: refused", res.stderr.decode())
 res = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40",
            "--band", "100:1e6"], timeout=60)
-t.ok(res.returncode == 1 and b"predictions go up to 48000 Hz" in res.stderr,
-     "railmodel predict --band 100:1e6: refused at once", res.stderr.decode())
+t.ok(res.returncode == 2 and b"predictions go up to 48000 Hz" in res.stderr,
+     "railmodel predict --band 100:1e6: a usage error", res.stderr.decode())
+
+# --- Bad command-line values are usage errors, as in railmodel ---------------
+for args, why in ((["--band", "400:1e9"], "predictions go up to 48000 Hz"),
+                  (["--track", "track-viaduct", "--track", "track-viaduct"],
+                   "--track given twice"),
+                  (["--vehicle", "vehicle-metro", "--vehicle", "vehicle-metro"],
+                   "--vehicle given twice"),
+                  (["--train", "train-metro3", "--train", "train-metro3"],
+                   "--train given twice"),
+                  (["--set", "s=-5"], "must be positive"),
+                  (["--set", "a=1", "--set", "b=2"], "--set")):
+    res = run(["railmatch", "--speed", "60km/h"] + args,
+              input=peaks("u/ch1", [660]))
+    t.ok(res.returncode == 2 and why.encode() in res.stderr and res.stdout == b"",
+         "railmatch %s: usage error (%s)" % (" ".join(args), why),
+         res.stderr.decode())
+# --set order: a class, then fra_Av, in either order, gives that fra_Av.
+for args in (["--set", "fra_Av=1e-6", "--set", "fra_class=3"],
+             ["--set", "fra_class=3", "--set", "fra_Av=1e-6"]):
+    res = run(["railmatch", "--speed", "60km/h"] + args,
+              input=peaks("u/ch1", [660]), expect=0)
+    m = parse_stream(res.stdout)[0].meta
+    t.ok(float(m["param_fra_Av"]) == 1e-6 and float(m["param_fra_class"]) == 3,
+         "railmatch %s: fra_Av 1e-6 holds" % " ".join(args))
 
 t.done()

@@ -644,6 +644,24 @@ test_params(void)
 	CHECK_CLOSE(P.Jb, 8.994e5, 1e-12, 0, "Jb");
 	CHECK(rail_params_set(&p, "s=10MN/m/0.6m") == 0 &&
 	    fabs(p.s - 10e6 / 0.6) < 1e-6, "--set s=10MN/m/0.6m");
+	{
+		const char *a[] = { "fra_Av=1e-6", " fra_class = 3", "EI=7e6" };
+		const char *b[] = { "fra_class=3", "EI=7e6", "fra_Av=1e-6" };
+		const char *bad[] = { "fra_class=3", "nope=1" };
+		rail_params pa = P, pb = P, pc = P, pd = P;
+
+		CHECK(rail_params_set_all(&pa, a, 3) == 0 &&
+		    rail_params_set_all(&pb, b, 3) == 0 && pa.fra_Av == 1e-6 &&
+		    pb.fra_Av == 1e-6 && pa.fra_class == 3 && pa.EI == 7e6 &&
+		    memcmp(&pa, &pb, sizeof pa) == 0,
+		    "set_all: classes first, so fra_Av holds in either order");
+		CHECK(rail_params_set(&pc, "fra_class=3") == 0 &&
+		    rail_params_set_all(&pd, b, 1) == 0 && pc.fra_Av == pd.fra_Av &&
+		    pc.fra_Av != P.fra_Av, "set_all: a class alone sets its Av");
+		CHECK(rail_params_set_all(&pd, bad, 2) < 0 &&
+		    strstr(rail_error(), "nope") != NULL,
+		    "set_all: an unknown name fails (%s)", rail_error());
+	}
 	CHECK(rail_params_set(&p, "kc = 1.2 GN/m") == 0 &&
 	    fabs(p.kc - 1.2e9) < 1e-3, "units in --set");
 	CHECK(rail_params_set(&p, "nope=1") < 0 &&
