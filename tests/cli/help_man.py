@@ -47,4 +47,15 @@ for page in ("rail-stream.5", "rail-store.5"):
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     t.ok(lint.returncode == 0 and not lint.stdout.strip(), "%s is mandoc -Tlint clean"
          % page, lint.stdout.decode())
+# Two quoting macros on one line (.Pq Ql a , Ql b) nest in the output,
+# "('a, 'b'')", which -Tlint does not report: look at the rendered text.
+for page in [n + ".1" for n in TOOLS] + ["rail-stream.5", "rail-store.5"]:
+    path = os.path.join(SRC, "man", page)
+    out = subprocess.run(["mandoc", "-T", "utf8", path], stdout=subprocess.PIPE,
+                         check=True).stdout.decode()
+    out = re.sub(r".\x08", "", out)
+    bad = [ln.strip() for ln in out.splitlines()
+           if re.search("\u2019\u2019|\u201d\u201d|\u2018\u2018|\u201c\u201c", ln)]
+    t.ok(not bad, "%s: no nested quotes in the rendered page" % page,
+         "\n".join(bad))
 t.done()
