@@ -526,5 +526,5 @@ rail_unit_square(const char *unit, char *out, size_t size)
 bad:
 	return rail_fail("'%s' is not a unit: use symbols m g t s min h Hz N Pa "
 	    "J W rad V A, with a prefix G M k c m u n, powers m2 or m^2, "
-	    "products 'm s-2' and one '/' (m/s^2), or 1", unit ? unit : "");
+	    "products 'm s-2' and '/' (m/s^2, m/s/s), or 1", unit ? unit : "");
 }
