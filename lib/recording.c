@@ -87,7 +87,6 @@ struct rail_recording {
 	double dt, tprev;	/* the column's step (INFINITY: no check) */
 	int tres;		/* resolution of the cell read: 10^tres s */
 	int tres_prev;		/* of the previous time cell */
-	int tres_fine;		/* the finest seen */
 	int pow_k;		/* pow_v = 10^pow_k, the last one computed */
 	double pow_v;
 };
@@ -394,8 +393,6 @@ text_next(rail_recording *r, double *out)
 				    "spaced (step %.9g s, expected %.9g s +- %.3g s)",
 				    r->lineno, step, r->dt, tol);
 		}
-		if (r->tres < r->tres_fine)
-			r->tres_fine = r->tres;
 		r->tprev = t;
 		r->tres_prev = r->tres;
 	}
@@ -412,16 +409,26 @@ text_rewind(rail_recording *r)
 	return 0;
 }
 
+/* One unit of the last printed digit of a time cell of value t and
+ * resolution 10^k; a printed 0 is exact. */
+static double
+cell_unit(int k, double t)
+{
+	if (t == 0)
+		return 0;
+	return pow(10, k < 400 ? k : 400);
+}
+
 /*
- * The uncertainty (Hz) of the rate of rows time stamps spanning span s:
- * the span is known to one unit of the finest resolution seen.
+ * The uncertainty (Hz) of the rate of rows time stamps spanning span s,
+ * whose end cells are known to u0 and ul: (rows - 1) (u0 + ul) / span^2.
+ * Not the finest resolution of the column: with %g times (awk's output)
+ * an early 2.26757e-05 has 1e-10, a later 0.0226757 only 1e-7.
  */
 static double
-rate_unc(rail_recording *r, long rows, double span)
+rate_unc(long rows, double span, double u0, double ul)
 {
-	int k = r->tres_fine < 400 ? r->tres_fine : 400;
-
-	return (double)(rows - 1) * tenpow(r, k) / (span * span);
+	return (double)(rows - 1) * (u0 + ul) / (span * span);
 }
 
 static int
@@ -430,7 +437,7 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 	char *fld[4096];
 	off_t off;
 	int k, n, j, header = 0, found;
-	double v, t0 = 0, tl = 0, unc, *row;
+	double v, t0 = 0, tl = 0, u0 = 0, ul = 0, unc, *row;
 	long rows;
 	const char *dn;
 
@@ -498,11 +505,10 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 	 */
 	if (r->tcol >= 0) {
 		r->dt = INFINITY;	/* no spacing check during the scan */
-		r->tres_fine = INT_MAX;
 		r->pow_k = INT_MIN;
 		for (rows = 0, found = 1; rows < RAIL_TIME_SCAN_MAX; rows++) {
 			if (rows >= RAIL_TIME_SCAN_MIN && tl > t0 &&
-			    rate_unc(r, rows, tl - t0) < RAIL_TIME_RATE_UNC)
+			    rate_unc(rows, tl - t0, u0, ul) < RAIL_TIME_RATE_UNC)
 				break;
 			if ((found = text_next(r, row)) < 0) {
 				free(row);
@@ -510,9 +516,12 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 			}
 			if (found == 0)
 				break;
-			if (rows == 0)
+			if (rows == 0) {
 				t0 = r->tprev;
+				u0 = cell_unit(r->tres, t0);
+			}
 			tl = r->tprev;
+			ul = cell_unit(r->tres, tl);
 			r->pos++;
 		}
 		if (rows < 2) {
@@ -526,7 +535,7 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 		r->native_fs = (double)(rows - 1) / (tl - t0);
 		/* A whole rate within the uncertainty is the rate, when no
 		 * other whole rate is. */
-		unc = rate_unc(r, rows, tl - t0);
+		unc = rate_unc(rows, tl - t0, u0, ul);
 		if (unc < 0.5 && fabs(r->native_fs - round(r->native_fs)) <= unc)
 			r->native_fs = round(r->native_fs);
 		r->dt = 1 / r->native_fs;

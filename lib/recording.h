@@ -137,8 +137,9 @@ double rail_recording_native_rate(const rail_recording *r);
  * A text time column.  Its rate is the mean step over the first
  * RAIL_TIME_SCAN_MIN rows, or over more (up to RAIL_TIME_SCAN_MAX) until
  * the uncertainty of the rate is below RAIL_TIME_RATE_UNC Hz: the span
- * of the rows is known to one unit u of the last printed digit (the
- * finest seen), so the rate to (rows - 1) u / span^2.  A whole rate
+ * of the rows is known to u, one unit of the last printed digit of each
+ * end (a printed 0 is exact), so the rate to (rows - 1) u / span^2.  A
+ * whole rate
  * within that uncertainty, when it is below 0.5 Hz (no other whole rate
  * is), is taken as exact.  Every step must then differ from 1 / rate by
  * at most one unit of the last printed digit of its two times (the

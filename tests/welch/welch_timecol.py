@@ -76,6 +76,18 @@ for fs, tfmt in cases:
             (desc, fs), err):
         against_scipy(out, name, fs, desc + ", --rate")
 
+# ---- 1b. times printed with %g (awk's default): the resolution of an end
+# of the span, not the finest of the column (2.26757e-05 has 1e-10, but
+# 0.0226757 only 1e-7), decides how well the rate is known ----
+for fs in (44100, 48000, 51200):
+    name = "awk%d.csv" % fs
+    write(name, np.arange(N) / fs, signal_for(fs), "%g")
+    desc = "%g Hz, times %%g" % fs
+    st, out, err = welch([name])
+    if t.ok(st == 0 and err == "", "%s: read, exit 0, no message" % desc,
+            err):
+        against_scipy(out, name, fs, desc)
+
 # ---- 2. real defects are still refused, the same way with --rate ----
 
 
