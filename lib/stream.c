@@ -18,6 +18,9 @@ struct rail_block {
 	char *record;
 	struct meta *meta;
 	size_t nmeta, capmeta;
+	/* Beyond HASH_MIN keys, an open-addressing index of meta: slots hold
+	 * 1 + the entry's index, 0 when empty; hashcap a power of two. */
+	size_t *hash, hashcap;
 	char **names;
 	char **units;
 	double **cols;
@@ -95,6 +98,7 @@ rail_block_free(rail_block *b)
 		free(b->cols[i]);
 	}
 	free(b->meta);
+	free(b->hash);
 	free(b->names);
 	free(b->units);
 	free(b->cols);
@@ -141,14 +145,65 @@ rail_block_set_record(rail_block *b, const char *record)
 	return set_string(&b->record, "record", record);
 }
 
+#define HASH_MIN 32
+
+/* FNV-1a. */
+static size_t
+key_hash(const char *k)
+{
+	uint64_t h = 14695981039346656037ULL;
+
+	for (; *k; k++)
+		h = (h ^ (unsigned char)*k) * 1099511628211ULL;
+	return (size_t)h;
+}
+
+static void
+hash_put(size_t *hash, size_t cap, const char *key, size_t i)
+{
+	size_t j = key_hash(key) & (cap - 1);
+
+	while (hash[j] != 0)
+		j = (j + 1) & (cap - 1);
+	hash[j] = i + 1;
+}
+
+/* (Re)build the index for the keys there are, at most half full; without
+ * memory, drop it: lookups fall back to the linear search. */
+static void
+hash_rebuild(rail_block *b)
+{
+	size_t cap = 2 * HASH_MIN, i;
+
+	free(b->hash);
+	b->hash = NULL;
+	b->hashcap = 0;
+	if (b->nmeta < HASH_MIN)
+		return;
+	while (cap < 2 * b->nmeta + 2)
+		cap *= 2;
+	if ((b->hash = calloc(cap, sizeof *b->hash)) == NULL)
+		return;
+	b->hashcap = cap;
+	for (i = 0; i < b->nmeta; i++)
+		hash_put(b->hash, cap, b->meta[i].key, i);
+}
+
 static struct meta *
 find_meta(const rail_block *b, const char *key)
 {
-	size_t i;
+	size_t i, j;
 
-	for (i = 0; i < b->nmeta; i++)
-		if (strcmp(b->meta[i].key, key) == 0)
-			return &b->meta[i];
+	if (b->hash == NULL) {
+		for (i = 0; i < b->nmeta; i++)
+			if (strcmp(b->meta[i].key, key) == 0)
+				return &b->meta[i];
+		return NULL;
+	}
+	for (j = key_hash(key) & (b->hashcap - 1); b->hash[j] != 0;
+	    j = (j + 1) & (b->hashcap - 1))
+		if (strcmp(b->meta[b->hash[j] - 1].key, key) == 0)
+			return &b->meta[b->hash[j] - 1];
 	return NULL;
 }
 
@@ -171,6 +226,12 @@ rail_block_set(rail_block *b, const char *key, const char *value)
 		m->value = v;
 		return 0;
 	}
+	/* No block a reader would refuse. */
+	if (b->nmeta >= RAIL_STREAM_MAX_KEYS) {
+		free(v);
+		return rail_fail("metadata %s: a block has at most %d keys", key,
+		    RAIL_STREAM_MAX_KEYS);
+	}
 	if (b->nmeta == b->capmeta) {
 		size_t cap = b->capmeta ? 2 * b->capmeta : 16;
 		struct meta *p = rail_realloc(b->meta, cap * sizeof *p);
@@ -187,6 +248,10 @@ rail_block_set(rail_block *b, const char *key, const char *value)
 		return -1;
 	}
 	b->meta[b->nmeta++].value = v;
+	if (b->hash != NULL && 2 * b->nmeta + 2 <= b->hashcap)
+		hash_put(b->hash, b->hashcap, key, b->nmeta - 1);
+	else if (b->nmeta >= HASH_MIN)
+		hash_rebuild(b);
 	return 0;
 }
 
@@ -575,6 +640,8 @@ rail_block_unset(rail_block *b, const char *key)
 	memmove(&b->meta[i], &b->meta[i + 1],
 	    (b->nmeta - i - 1) * sizeof *b->meta);
 	b->nmeta--;
+	if (b->hash != NULL)
+		hash_rebuild(b);
 }
 
 size_t
@@ -621,6 +688,9 @@ rail_block_add_column(rail_block *b, const char *name, const char *unit)
 		return rail_fail("column %s: invalid unit", name);
 	if (rail_block_find_column(b, name) >= 0)
 		return rail_fail("duplicate column '%s'", name);
+	if (b->ncols >= RAIL_STREAM_MAX_COLUMNS)
+		return rail_fail("column %s: a block has at most %d columns", name,
+		    RAIL_STREAM_MAX_COLUMNS);
 	if (b->ncols == b->capcols) {
 		size_t cap = b->capcols ? 2 * b->capcols : 8;
 		char **pn = rail_realloc(b->names, cap * sizeof *pn);

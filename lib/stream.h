@@ -13,9 +13,11 @@
 #define RAIL_STREAM_MAGIC "# rail-stream 1"
 /* A line longer than this is refused, so that garbage cannot exhaust memory. */
 #define RAIL_STREAM_MAX_LINE (16u << 20)
-/* At most this many metadata keys and columns in a block: the reader's
- * lookups are linear, and no table of the toolchain comes near. */
-#define RAIL_STREAM_MAX_KEYS 4096
+/* At most this many metadata keys and columns in a block, for writers
+ * and readers alike, so that garbage cannot make the reader crawl (column
+ * lookups are linear; keys are indexed).  A railmatch block carries a key
+ * per prediction: some thousands over a wide band with every spacing. */
+#define RAIL_STREAM_MAX_KEYS 65536
 #define RAIL_STREAM_MAX_COLUMNS 4096
 
 typedef struct rail_block rail_block;

@@ -182,14 +182,17 @@ test_long_line(void)
 	free(text);
 }
 
-/* Blocks of many keys or columns: refused past the limit, at once (the
- * lookups are linear, so the limit bounds the work). */
+/* Blocks of many keys or columns: read up to the limit, refused past it
+ * with the line number; writers are held to the same limits, so that no
+ * tool writes a block its readers refuse.  Keys are indexed: every key of
+ * a full block is found, a replaced value stays one key, and an unset key
+ * is gone while the others are still found. */
 static void
 test_wide(void)
 {
-	size_t cap = 64 * (RAIL_STREAM_MAX_KEYS + 2) + 256, off;
-	char *text = malloc(cap);
-	int rc, i, k;
+	size_t cap = 32 * ((size_t)RAIL_STREAM_MAX_KEYS + 2) + 256, off;
+	char *text = malloc(cap), key[32], want[64];
+	int rc, i, k, found;
 	rail_block *b;
 
 	for (k = 0; k < 2; k++) {
@@ -200,13 +203,40 @@ test_wide(void)
 			off += (size_t)sprintf(text + off, "# k%d: %d\n", i, i);
 		sprintf(text + off, "# columns: a\n1\n");
 		b = read_one(text, &rc);
+		snprintf(want, sizeof want, "line %d: more than %d metadata keys",
+		    RAIL_STREAM_MAX_KEYS + 4, RAIL_STREAM_MAX_KEYS);
 		if (k)
-			CHECK(rc == -1 && strstr(rail_error(), "more than 4096 metadata "
-			    "keys") != NULL, "4097 metadata keys refused (%s)",
+			CHECK(rc == -1 && strstr(rail_error(), want) != NULL,
+			    "%d metadata keys refused (%s)", n, rail_error());
+		else {
+			for (i = 0, found = 0; b != NULL && i < n; i++) {
+				const char *v;
+
+				snprintf(key, sizeof key, "k%d", i);
+				v = rail_block_get(b, key);
+				found += v != NULL && atoi(v) == i;
+			}
+			CHECK(rc == 1 && b != NULL && rail_block_nmeta(b) ==
+			    (size_t)n && found == n, "%d metadata keys read, "
+			    "each found", n);
+			CHECK(b != NULL && rail_block_set(b, "another", "1") < 0 &&
+			    strstr(rail_error(), "at most") != NULL,
+			    "a writer cannot add a key past the limit (%s)",
 			    rail_error());
-		else
-			CHECK(rc == 1 && b != NULL && rail_block_nmeta(b) == 4096,
-			    "4096 metadata keys read");
+			CHECK(b != NULL && rail_block_set(b, "k7", "seven") == 0 &&
+			    strcmp(rail_block_get(b, "k7"), "seven") == 0 &&
+			    rail_block_nmeta(b) == (size_t)n,
+			    "replacing a value keeps one key");
+			if (b != NULL)
+				rail_block_unset(b, "k100");
+			for (i = 0, found = 0; b != NULL && i < n; i++) {
+				snprintf(key, sizeof key, "k%d", i);
+				found += rail_block_get(b, key) != NULL;
+			}
+			CHECK(b != NULL && rail_block_get(b, "k100") == NULL &&
+			    found == n - 1 && strcmp(rail_block_get(b, "k101"),
+			    "101") == 0, "an unset key is gone, the others found");
+		}
 		rail_block_free(b);
 	}
 	for (k = 0; k < 2; k++) {
@@ -217,12 +247,16 @@ test_wide(void)
 			off += (size_t)sprintf(text + off, "%sc%d", i ? "\t" : "", i);
 		sprintf(text + off, "\n");
 		b = read_one(text, &rc);
+		snprintf(want, sizeof want, "%d columns", n);
 		if (k)
-			CHECK(rc == -1 && strstr(rail_error(), "4097 columns") != NULL,
-			    "4097 columns refused (%s)", rail_error());
-		else
-			CHECK(rc == 1 && b != NULL && rail_block_ncols(b) == 4096,
-			    "4096 columns read");
+			CHECK(rc == -1 && strstr(rail_error(), want) != NULL,
+			    "%d columns refused (%s)", n, rail_error());
+		else {
+			CHECK(rc == 1 && b != NULL && rail_block_ncols(b) ==
+			    (size_t)n, "%d columns read", n);
+			CHECK(b != NULL && rail_block_add_column(b, "more", "") < 0,
+			    "a writer cannot add a column past the limit");
+		}
 		rail_block_free(b);
 	}
 	free(text);
