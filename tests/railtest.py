@@ -70,6 +70,18 @@ class Block:
         return self.array()[:, self.columns.index(name)]
 
 
+def block_text(table, record, cols, units, rows, meta=()):
+    """One rail-stream block as text: metadata (key, value) pairs, then
+    the columns and rows in %.17g."""
+    s = "# rail-stream 1\n# table: %s\n# record: %s\n" % (table, record)
+    for k, v in meta:
+        s += "# %s: %s\n" % (k, v)
+    s += "# columns: %s\n# units: %s\n" % ("\t".join(cols), "\t".join(units))
+    for r in rows:
+        s += "\t".join("%.17g" % v for v in r) + "\n"
+    return s
+
+
 def parse_stream(text):
     """Parse rail-stream text with Python only (an independent reader)."""
     if isinstance(text, bytes):

@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from railtest import Tap, run
+from railtest import Tap, block_text, run
 
 tap = Tap()
 
@@ -29,13 +29,7 @@ def p(name):
 
 
 def block(table, record, meta, cols, units, rows):
-    s = "# rail-stream 1\n# table: %s\n# record: %s\n" % (table, record)
-    for k, v in meta:
-        s += "# %s: %s\n" % (k, v)
-    s += "# columns: %s\n# units: %s\n" % ("\t".join(cols), "\t".join(units))
-    for r in rows:
-        s += "\t".join("%.17g" % v for v in r) + "\n"
-    return s
+    return block_text(table, record, cols, units, rows, meta)
 
 
 f = np.arange(0, 5000.1, 5.0)

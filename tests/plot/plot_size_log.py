@@ -15,7 +15,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from railtest import Tap, run
+from railtest import Tap, block_text, run
 
 tap = Tap()
 _supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot", "lsan.supp")
@@ -31,13 +31,7 @@ def p(name):
 
 
 def block(table, record, cols, units, rows, meta=()):
-    s = "# rail-stream 1\n# table: %s\n# record: %s\n" % (table, record)
-    for k, v in meta:
-        s += "# %s: %s\n" % (k, v)
-    s += "# columns: %s\n# units: %s\n" % ("\t".join(cols), "\t".join(units))
-    for r in rows:
-        s += "\t".join("%.17g" % v for v in r) + "\n"
-    return s
+    return block_text(table, record, cols, units, rows, meta)
 
 
 def png_size(path):
