@@ -330,6 +330,9 @@ ulp(double a)
 static double
 grid_point(double lo, double step, size_t i, int q)
 {
+	static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
+	    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18,
+	    1e19, 1e20, 1e21, 1e22 };
 	double ist = (double)i * step, x = lo + ist, big, y;
 	char buf[400];
 	int dec = q < 0 ? -q : 0;
@@ -338,8 +341,17 @@ grid_point(double lo, double step, size_t i, int q)
 	/* Over 15 significant digits down to the quantum: ambiguous. */
 	if (!(fabs(x) < 1e15 * pow(10, -dec)))
 		return x + 0.0;
-	snprintf(buf, sizeof buf, "%.*f", dec, x);
-	y = strtod(buf, NULL) + 0.0;
+	if (dec < (int)(sizeof p10 / sizeof p10[0])) {
+		/* The decimal as an integer count of 10^-dec (below 1e15, so
+		 * exact) over an exact power of ten: IEEE division rounds it
+		 * as strtod would.  x 10^dec is off by at most 0.11, so the
+		 * count differs from the printed decimal's only where x is
+		 * half a quantum from the grid, and then neither is taken. */
+		y = nearbyint(x * p10[dec]) / p10[dec] + 0.0;
+	} else {
+		snprintf(buf, sizeof buf, "%.*f", dec, x);
+		y = strtod(buf, NULL) + 0.0;
+	}
 	return fabs(y - x) <= 4 * ulp(big) ? y : x + 0.0;
 }
 
