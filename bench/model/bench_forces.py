@@ -97,9 +97,9 @@ def run_lib(build):
 # - The whole process writes 80,000 rows of 5 numbers that read back to
 #   the same doubles (SPEC 2).  lib/stream.c makes the %.17g text with
 #   exact integer arithmetic at about 40 ns a number (glibc's printf takes
-#   about 350 ns), and the table still costs about 13 ms: a twentieth of
+#   about 350 ns), and the table still costs 13 to 16 ms: a sixteenth of
 #   the numpy model's 0.26 s.  With a model that cost nothing the ratio
-#   could not pass about 20x; 50x would need the output alone under 5 ms.
+#   could not pass about 16x; 50x would need the output alone under 5 ms.
 # - The model, rail_forces, is about 1.3 us a frequency (10x numpy): a
 #   quartic and its poles (Ferrari, Newton polish), 8 complex exponentials
 #   for the 12 wheel distances, the vehicle's modal condensation, and one
