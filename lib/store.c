@@ -2049,9 +2049,11 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 	return 0;
 }
 
+/* Store b (a record, or a table of one); its final name into name, and
+ * into the record of renamed when that is not NULL. */
 static int
 put(const char *store, const rail_block *b, int istable, char *name,
-    size_t namesz)
+    size_t namesz, rail_block *renamed)
 {
 	struct wctx w;
 	struct rec *r = NULL, *old = NULL;
@@ -2111,6 +2113,9 @@ put(const char *store, const rail_block *b, int istable, char *name,
 		goto out;
 	if (name != NULL && namesz > 0)
 		strcpy(name, final);
+	if (renamed != NULL && strcmp(final, rail_block_record(renamed)) != 0 &&
+	    rail_block_set_record(renamed, final) < 0)
+		goto out;
 	rc = 0;
 out:
 	rec_free(r);
@@ -2125,20 +2130,20 @@ int
 rail_store_put_record(const char *store, const rail_block *psd, char *name,
     size_t namesz)
 {
-	return put(store, psd, 0, name, namesz);
+	return put(store, psd, 0, name, namesz, NULL);
 }
 
 int
 rail_store_put_table(const char *store, const rail_block *b)
 {
-	return put(store, b, 1, NULL, 0);
+	return put(store, b, 1, NULL, 0, NULL);
 }
 
 int
-rail_store_put_table_named(const char *store, const rail_block *b,
-    char *name, size_t namesz)
+rail_store_put(const char *store, rail_block *b)
 {
-	return put(store, b, 1, name, namesz);
+	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, NULL, 0,
+	    b);
 }
 
 /* ------------------------------------------------------------- reading */

@@ -39,9 +39,12 @@ rail_block *rail_store_get(const char *store, const char *record,
  */
 int rail_store_tables(const char *store, const char *record, char ***names,
     size_t *n);
-/* rail_store_put_table, and the final name of the record in name. */
-int rail_store_put_table_named(const char *store, const rail_block *b,
-    char *name, size_t namesz);
+/*
+ * What the tools call: a psd block as a record (rail_store_put_record),
+ * any other as a table (rail_store_put_table), and b then takes the name of
+ * its record in the store, so that the stream and the store agree.
+ */
+int rail_store_put(const char *store, rail_block *b);
 /*
  * Merge every record of the store shard into the store out (created when
  * absent).  A record is its name: one that out has with the same content

@@ -214,18 +214,12 @@ static int
 put(const char *name, rail_block *b, const char *what)
 {
 	const char *store = rail_block_get(b, "store");
-	char final[4096];
 
 	if (opt.no_store || store == NULL || *store == '\0')
 		return 0;
-	if (rail_store_put_table_named(store, b, final, sizeof final) < 0) {
+	if (rail_store_put(store, b) < 0) {
 		cli_warn(name, "record %s: storing the %s: %s",
 		    rail_block_record(b), what, rail_error());
-		return 1;
-	}
-	if (strcmp(final, rail_block_record(b)) != 0 &&
-	    rail_block_set_record(b, final) < 0) {
-		cli_warn(name, "%s", rail_error());
 		return 1;
 	}
 	return 0;

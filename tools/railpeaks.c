@@ -62,7 +62,6 @@ one_block(const char *name, const rail_block *in, void *arg)
 	const rail_peaks_opts *o = arg;
 	rail_block *out;
 	const char *store;
-	char final[4096];
 	int status = 0;
 
 	if (strcmp(rail_block_table(in), "psd") != 0)
@@ -77,17 +76,11 @@ one_block(const char *name, const rail_block *in, void *arg)
 	/* Stored first, so that the stream gives the record's name in the
 	 * store, as railwelch -o does. */
 	store = rail_block_get(out, "store");
-	if (!no_store && store != NULL && *store != '\0') {
-		if (rail_store_put_table_named(store, out, final,
-		    sizeof final) < 0) {
-			cli_warn(name, "record %s: storing the peaks: %s",
-			    rail_block_record(out), rail_error());
-			status = 1;
-		} else if (strcmp(final, rail_block_record(out)) != 0 &&
-		    rail_block_set_record(out, final) < 0) {
-			cli_warn(name, "%s", rail_error());
-			status = 1;
-		}
+	if (!no_store && store != NULL && *store != '\0' &&
+	    rail_store_put(store, out) < 0) {
+		cli_warn(name, "record %s: storing the peaks: %s",
+		    rail_block_record(out), rail_error());
+		status = 1;
 	}
 	cli_write_block(out);
 	rail_block_free(out);

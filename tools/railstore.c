@@ -199,7 +199,7 @@ static int
 cmd_put(int argc, char **argv)
 {
 	const char *store;
-	char abs[4096], name[4096];
+	char abs[4096];
 	int i, status = CLI_EXIT_OK;
 
 	if (argc < 1)
@@ -228,17 +228,7 @@ cmd_put(int argc, char **argv)
 			continue;
 		}
 		while ((rc = rail_reader_next(r, &b)) == 1) {
-			if (strcmp(rail_block_table(b), "psd") == 0) {
-				rc = rail_store_put_record(store, b, name,
-				    sizeof name);
-				if (rc == 0)
-					rc = rail_block_set_record(b, name);
-			} else {
-				rc = rail_store_put_table_named(store, b,
-				    name, sizeof name);
-				if (rc == 0)
-					rc = rail_block_set_record(b, name);
-			}
+			rc = rail_store_put(store, b);
 			if (rc == 0)
 				rc = rail_block_set(b, "store", abs);
 			/* Store messages begin with the store's name. */

@@ -266,7 +266,7 @@ process(const char *path, const char *name)
 	size_t nsel, j, k, nb;
 	long got;
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65], pu[320], fname[PATH_MAX + 32];
+	char stem[256], rec[300], sha[65], pu[320];
 	char *bad = NULL;
 	const char *shap = NULL;
 	struct stat sb;
@@ -483,18 +483,11 @@ process(const char *path, const char *name)
 		 * out under its stem name, without the store key, and the
 		 * file's status is 1 (railpeaks does the same).
 		 */
-		if (storing) {
-			if (rail_store_put_record(o.store_abs, b, fname,
-			    sizeof fname) == 0) {
-				if (rail_block_set_record(b, fname) < 0)
-					goto out;
-			} else {
-				cli_warn(name, "store %s: %s", o.store,
-				    rail_error());
-				rail_block_unset(b, "store");
-				storing = 0;
-				failed = 1;
-			}
+		if (storing && rail_store_put(o.store_abs, b) < 0) {
+			cli_warn(name, "store %s: %s", o.store, rail_error());
+			rail_block_unset(b, "store");
+			storing = 0;
+			failed = 1;
 		}
 		if (rail_block_write(stdout, b) < 0)
 			goto out;
