@@ -86,66 +86,87 @@ found:
 	return 0;
 }
 
-/* A unit expression: terms like "km", "m2", "s-2", "m^2" joined by
- * "/", "*", "." or spaces; "/" divides by the next term only. */
+/*
+ * A unit expression: terms like "km", "m2", "s-2", "m^2" joined by "/",
+ * "*", "." or spaces; "/" divides by the next term only.  next_term gives
+ * the next term's symbol (sym, len) and power (negated after a '/'), and
+ * *bare when a '^' has no power after it: 1, or 0 at the end, or -1 when
+ * the expression is malformed (a '/' first, twice or last; no symbol; a
+ * power beyond +-8).
+ */
+struct uterms {
+	const char *p;
+	int div, any;
+};
+
+static int
+next_term(struct uterms *u, const char **sym, size_t *len, long *ex,
+    int *bare)
+{
+	const char *p = u->p;
+	char *end;
+
+	for (;;) {
+		while (*p == ' ' || *p == '*' || *p == '.')
+			p++;
+		if (*p != '/')
+			break;
+		if (u->div || !u->any)
+			return -1;
+		u->div = 1;
+		p++;
+	}
+	if (*p == '\0')
+		return u->div ? -1 : 0;
+	*sym = p;
+	if (*p == '1' && (p[1] == '\0' || p[1] == ' ' || p[1] == '/'))
+		p++;
+	else
+		while (*p && (isalpha((unsigned char)*p) ||
+		    (unsigned char)*p >= 0x80))
+			p++;
+	if ((*len = (size_t)(p - *sym)) == 0)
+		return -1;
+	*ex = 1;
+	*bare = 0;
+	if (*p == '^')
+		p++;
+	if (*p == '-' || *p == '+' || isdigit((unsigned char)*p)) {
+		errno = 0;
+		*ex = strtol(p, &end, 10);
+		if (end == p || errno || *ex < -8 || *ex > 8)
+			return -1;
+		p = end;
+	} else if (p[-1] == '^')
+		*bare = 1;
+	if (u->div)
+		*ex = -*ex;
+	u->div = 0;
+	u->any = 1;
+	u->p = p;
+	return 1;
+}
+
 static int
 parse_unit(const char *s, struct dim *out)
 {
-	const char *p = s;
-	int div = 0, any = 0;
+	struct uterms u = { s, 0, 0 };
+	struct dim d;
+	const char *sym;
+	size_t len;
+	long ex;
+	int bare, rc;
 
 	out->factor = 1;
 	out->e[0] = out->e[1] = out->e[2] = 0;
-	for (;;) {
-		struct dim d;
-		const char *start;
-		long ex = 1;
-
-		while (*p == ' ' || *p == '*' || *p == '.')
-			p++;
-		if (*p == '\0')
-			break;
-		if (*p == '/') {
-			if (div || !any)
-				return -1;
-			div = 1;
-			p++;
-			continue;
-		}
-		start = p;
-		if (*p == '1' && (p[1] == '\0' || p[1] == ' ' || p[1] == '/')) {
-			p++;
-		} else {
-			while (*p && (isalpha((unsigned char)*p) ||
-			    (unsigned char)*p >= 0x80))
-				p++;
-		}
-		if (p == start)
+	while ((rc = next_term(&u, &sym, &len, &ex, &bare)) > 0) {
+		if (parse_symbol(sym, len, &d) < 0)
 			return -1;
-		if (parse_symbol(start, (size_t)(p - start), &d) < 0)
-			return -1;
-		if (*p == '^')
-			p++;
-		if (*p == '-' || *p == '+' || isdigit((unsigned char)*p)) {
-			char *end;
-
-			errno = 0;
-			ex = strtol(p, &end, 10);
-			if (end == p || errno || ex < -8 || ex > 8)
-				return -1;
-			p = end;
-		}
-		if (div)
-			ex = -ex;
-		div = 0;
 		out->factor *= pow(d.factor, (double)ex);
 		for (int k = 0; k < 3; k++)
 			out->e[k] += d.e[k] * (int)ex;
-		any = 1;
 	}
-	if (div)
-		return -1;
-	return 0;
+	return rc;
 }
 
 static void
@@ -456,52 +477,19 @@ rail_unit_square(const char *unit, char *out, size_t size)
 		char sym[16];
 		long e;
 	} t[16];
+	struct uterms u = { unit, 0, 0 };
 	size_t nt = 0, i, used = 0, len;
-	const char *p = unit, *start;
-	int div = 0, any = 0, w;
+	const char *start;
 	long ex;
-	char *end;
+	int w, bare, rc;
 
 	if (unit == NULL || *unit == '\0')
 		goto bad;
-	for (;;) {
-		while (*p == ' ' || *p == '*' || *p == '.')
-			p++;
-		if (*p == '\0')
-			break;
-		if (*p == '/') {
-			if (div || !any)
-				goto bad;
-			div = 1;
-			p++;
-			continue;
-		}
-		start = p;
-		if (*p == '1' && (p[1] == '\0' || p[1] == ' ' || p[1] == '/'))
-			p++;
-		else
-			while (*p && (isalpha((unsigned char)*p) ||
-			    (unsigned char)*p >= 0x80))
-				p++;
-		len = (size_t)(p - start);
-		if (len == 0 || len >= sizeof t[0].sym ||
-		    !known_symbol(start, len))
+	while ((rc = next_term(&u, &start, &len, &ex, &bare)) > 0) {
+		/* Stricter than a quantity's unit: no m0, no bare '^'. */
+		if (len >= sizeof t[0].sym || !known_symbol(start, len) ||
+		    bare || ex == 0)
 			goto bad;
-		ex = 1;
-		if (*p == '^')
-			p++;
-		if (*p == '-' || *p == '+' || isdigit((unsigned char)*p)) {
-			errno = 0;
-			ex = strtol(p, &end, 10);
-			if (end == p || errno || ex < -8 || ex > 8 || ex == 0)
-				goto bad;
-			p = end;
-		} else if (p[-1] == '^')
-			goto bad;
-		if (div)
-			ex = -ex;
-		div = 0;
-		any = 1;
 		if (len == 1 && *start == '1')
 			continue;
 		for (i = 0; i < nt; i++)
@@ -517,7 +505,7 @@ rail_unit_square(const char *unit, char *out, size_t size)
 		}
 		t[i].e += ex;
 	}
-	if (div || !any)
+	if (rc < 0 || !u.any)
 		goto bad;
 	out[0] = '\0';
 	for (i = 0; i < nt; i++) {
