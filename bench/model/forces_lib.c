@@ -12,15 +12,7 @@
 
 #include "model.h"
 #include "stream.h"
-
-static double
-cpu_now(void)
-{
-	struct timespec t;
-
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "../cputime.h"
 
 int
 main(int argc, char **argv)

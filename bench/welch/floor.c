@@ -18,14 +18,7 @@
 #include <fftw3.h>
 #include <sndfile.h>
 
-static double
-now(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "../cputime.h"
 
 int
 main(int argc, char **argv)
@@ -33,7 +26,7 @@ main(int argc, char **argv)
 	if (argc == 3 && strcmp(argv[1], "read") == 0) {
 		SF_INFO info;
 		SNDFILE *sf;
-		double *buf, t0 = now(), sum = 0;
+		double *buf, t0 = cpu_now(), sum = 0;
 		sf_count_t n, total = 0, i;
 
 		memset(&info, 0, sizeof info);
@@ -47,7 +40,7 @@ main(int argc, char **argv)
 		}
 		sf_close(sf);
 		printf("read %lld frames in %.3f s (checksum %g)\n",
-		    (long long)total, now() - t0, sum);
+		    (long long)total, cpu_now() - t0, sum);
 		free(buf);
 		return 0;
 	}
@@ -55,7 +48,7 @@ main(int argc, char **argv)
 		SF_INFO info;
 		SNDFILE *sf;
 		float *buf;
-		double t0 = now(), sum = 0;
+		double t0 = cpu_now(), sum = 0;
 		sf_count_t n, total = 0, i;
 
 		memset(&info, 0, sizeof info);
@@ -69,7 +62,7 @@ main(int argc, char **argv)
 		}
 		sf_close(sf);
 		printf("readf %lld frames in %.3f s (checksum %g)\n",
-		    (long long)total, now() - t0, sum);
+		    (long long)total, cpu_now() - t0, sum);
 		free(buf);
 		return 0;
 	}
@@ -82,17 +75,17 @@ main(int argc, char **argv)
 		fftw_plan p;
 
 		for (k = 0; k < 2; k++) {
-			tp = now();
+			tp = cpu_now();
 			p = fftw_plan_dft_r2c_1d(nfft, in, out, (unsigned)flags[k]);
-			tp = now() - tp;
+			tp = cpu_now() - tp;
 			for (c = 0; c < nfft; c++)
 				in[c] = (double)(c % 17) - 8;
-			t0 = now();
+			t0 = cpu_now();
 			for (c = 0; c < count; c++)
 				fftw_execute(p);
 			printf("fft %s: %ld transforms of %d in %.3f s "
 			    "(planning %.3f s)\n", k ? "MEASURE" : "ESTIMATE",
-			    count, nfft, now() - t0, tp);
+			    count, nfft, cpu_now() - t0, tp);
 			fftw_destroy_plan(p);
 		}
 		return 0;
