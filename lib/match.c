@@ -324,6 +324,78 @@ fail:
 	return NULL;
 }
 
+static const char *pred_cols[][2] = {
+	{ "kind", "1" }, { "freq_hz", "Hz" }, { "order", "1" },
+	{ "spacing_m", "m" }, { "eta_r_mag", "1" }, { "amplification", "1" },
+	{ "observed", "1" },
+};
+#define NPREDCOLS (sizeof pred_cols / sizeof pred_cols[0])
+
+/* Was a peak of matches paired with q?  The matches rows carry the
+ * prediction's own numbers, so equality is exact. */
+static int
+observed(const rail_block *matches, const rail_prediction *q)
+{
+	const double *ph = column_or_null(matches, "pred_hz");
+	const double *sp = column_or_null(matches, "spacing_m");
+	const double *od = column_or_null(matches, "order");
+	size_t i, n = rail_block_nrows(matches);
+
+	if (ph == NULL)
+		return 0;
+	for (i = 0; i < n; i++)
+		if (ph[i] == q->freq_hz && (sp == NULL || sp[i] == q->spacing_m) &&
+		    (od == NULL || od[i] == q->order))
+			return 1;
+	return 0;
+}
+
+rail_block *
+rail_predictions_block(const rail_block *matches, const rail_prediction *pred,
+    size_t npred)
+{
+	rail_block *b;
+	double row[NPREDCOLS];
+	size_t i, j;
+
+	if ((b = rail_block_new("predictions", rail_block_record(matches))) ==
+	    NULL)
+		return NULL;
+	for (i = 0; i < rail_block_nmeta(matches); i++) {
+		const char *k = rail_block_meta_key(matches, i);
+
+		if (strncmp(k, "prediction_", 11) == 0 ||
+		    strcmp(k, "n_matched") == 0)
+			continue;
+		if (rail_block_set(b, k, rail_block_meta_value(matches, i)) < 0)
+			goto fail;
+	}
+	if (rail_block_setf(b, "n_predictions", "%zu", npred) < 0 ||
+	    rail_block_set(b, "kind_0", "interference") < 0)
+		goto fail;
+	for (j = 0; j < NPREDCOLS; j++)
+		if (rail_block_add_column(b, pred_cols[j][0],
+		    pred_cols[j][1]) < 0)
+			goto fail;
+	if (rail_block_reserve(b, npred) < 0)
+		goto fail;
+	for (i = 0; i < npred; i++) {
+		row[0] = RAIL_PRED_INTERFERENCE;
+		row[1] = pred[i].freq_hz;
+		row[2] = pred[i].order;
+		row[3] = pred[i].spacing_m;
+		row[4] = pred[i].eta_r_mag;
+		row[5] = pred[i].amplification;
+		row[6] = observed(matches, &pred[i]);
+		if (rail_block_append_row(b, row) < 0)
+			goto fail;
+	}
+	return b;
+fail:
+	rail_block_free(b);
+	return NULL;
+}
+
 /* ---- the campaign ---- */
 
 /*

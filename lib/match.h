@@ -81,6 +81,19 @@ rail_block *rail_match_block(const rail_block *peaks, double speed,
     double df, long *match);
 
 /*
+ * The predictions table of a matches block (SPEC §6): one row per
+ * prediction, with columns kind (RAIL_PRED_INTERFERENCE; the metadata
+ * kind_N names each code), freq_hz, order, spacing_m, eta_r_mag,
+ * amplification and observed (1 when a peak of matches was paired with
+ * it: same pred_hz, spacing_m and order), and every metadata entry of
+ * matches but the prediction_N strings.  Other kinds of prediction add
+ * their own codes.
+ */
+#define RAIL_PRED_INTERFERENCE 0
+rail_block *rail_predictions_block(const rail_block *matches,
+    const rail_prediction *pred, size_t npred);
+
+/*
  * The campaign summary.  Add the matches blocks one by one (with the
  * predictions they were paired with); the summary has one row per
  * prediction (kind 0; identified by spacing within 1 mm and order) with the

@@ -987,7 +987,8 @@ rec_set_table(struct rec *r, rail_block *t)
  * Tables made from one another, in order: each from the one before it.
  * Other tables depend on none of these.
  */
-static const char *const derivation[] = { "psd", "peaks", "matches", NULL };
+static const char *const derivation[] = { "psd", "peaks", "matches",
+    "predictions", NULL };
 
 static long
 derived_rank(const char *table)

@@ -225,6 +225,22 @@ put(const char *name, rail_block *b, const char *what)
 	return 0;
 }
 
+/* The predictions of the record as a table of their own, after its
+ * matches (whose record name the store may have given). */
+static int
+predictions_table(const char *name, const rail_block *matches)
+{
+	rail_block *p = rail_predictions_block(matches, cache.pred, cache.n);
+	int status;
+
+	if (p == NULL)
+		return -1;
+	status = put(name, p, "predictions");
+	cli_write_block(p);
+	rail_block_free(p);
+	return status;
+}
+
 static int
 one_block(const char *name, const rail_block *in, void *arg)
 {
@@ -250,6 +266,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 	}
 	status = put(name, out, "matches");
 	cli_write_block(out);
+	status |= predictions_table(name, out);
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
 		rail_block_free(out);

@@ -7,7 +7,14 @@ import tempfile
 
 import numpy as np
 
-from railtest import Tap, parse_stream, run
+import railtest
+from railtest import Tap, run
+
+
+def parse_stream(text):
+    """The blocks of railmatch's output but its predictions tables (tested
+    on their own at the end)."""
+    return [b for b in railtest.parse_stream(text) if b.table != "predictions"]
 
 t = Tap()
 
@@ -352,5 +359,59 @@ for args in (["--set", "fra_Av=1e-6", "--set", "fra_class=3"],
     m = parse_stream(res.stdout)[0].meta
     t.ok(float(m["param_fra_Av"]) == 1e-6 and float(m["param_fra_class"]) == 3,
          "railmatch %s: fra_Av 1e-6 holds" % " ".join(args))
+
+# --- The predictions table: one per record, after its matches ---------------
+# Peaks at 660 Hz (the 2.5 m interference near 656 Hz) and at 811 Hz (no
+# prediction near it) in each of two records.
+txt = peaks("p1/ch1", [660, 811]) + peaks("p2/ch1", [811])
+res = run(["railmatch", "--spacing", "2.5m", "--speed", "60km/h"], input=txt,
+          expect=0)
+allb = railtest.parse_stream(res.stdout)
+t.ok([(b.table, b.record) for b in allb] ==
+     [("matches", "p1/ch1"), ("predictions", "p1/ch1"),
+      ("matches", "p2/ch1"), ("predictions", "p2/ch1")],
+     "a predictions block follows each matches block, same record",
+     [(b.table, b.record) for b in allb])
+pm = allb[1]
+t.ok(pm.columns == ["kind", "freq_hz", "order", "spacing_m", "eta_r_mag",
+                    "amplification", "observed"] and
+     pm.meta.get("kind_0") == "interference" and
+     pm.meta.get("speed_mps") == allb[0].meta["speed_mps"] and
+     not any(k.startswith("prediction_") for k in pm.meta),
+     "predictions: columns, kind_0 interference, the matches' metadata "
+     "without the prediction_N strings", pm.columns)
+# The same predictions as railmodel predict over the band widened by the
+# tolerance (3 % at each end).
+mp = railtest.parse_stream(run(["railmodel", "predict", "--spacing", "2.5m",
+                                "--speed", "60km/h", "--band",
+                                "%r:%r" % (400 * 0.97, 1000 * 1.03)],
+                               expect=0).stdout)[0]
+keep = (mp.col("eta_r_mag") >= 0.5) & (mp.col("freq_hz") >= 400 * 0.97) & \
+    (mp.col("freq_hz") <= 1000 * 1.03)
+t.close(pm.col("freq_hz"), mp.col("freq_hz")[keep], 1e-12,
+        "predictions: the frequencies railmodel predict gives (|eta_r| >= 0.5)")
+t.ok(list(pm.col("order")) == list(mp.col("order")[keep]) and
+     all(pm.col("spacing_m") == 2.5) and all(pm.col("kind") == 0),
+     "predictions: orders, spacing, kind")
+t.close(pm.col("amplification"), 1 / (1 - pm.col("eta_r_mag")), 1e-12,
+        "predictions: amplification 1/(1 - |eta_r|) (Eq. 41)")
+near = np.abs(pm.col("freq_hz") - 660) <= 0.03 * 660
+t.ok(near.sum() == 1 and list(pm.col("observed")) == [float(x) for x in near]
+     and not any(allb[3].col("observed")),
+     "observed: 1 for the prediction the 660 Hz peak matched, 0 elsewhere "
+     "and in the record without it", list(pm.col("observed")))
+with tempfile.TemporaryDirectory() as d:
+    st = os.path.join(d, "p.h5")
+    run(["railmatch", "--spacing", "2.5m", "--speed", "60km/h", "-o", st],
+        input=peaks("p1/ch1", [660, 811]), expect=0)
+    import h5py
+    with h5py.File(st, "r") as h:
+        g = h["records/p1/ch1/predictions"]
+        t.ok(list(g) == pm.columns and
+             np.array_equal(g["freq_hz"][()], pm.col("freq_hz")) and
+             np.array_equal(g["observed"][()], pm.col("observed")) and
+             g["freq_hz"].attrs["units"] in ("Hz", b"Hz"),
+             "the store holds the predictions table, column for column",
+             list(g))
 
 t.done()

@@ -41,7 +41,7 @@ with h5py.File("s.h5", "r") as f:
     got = records(f)
     t.ok(got == ["other/run01/ch1", "runs/run01/ch1", "runs/run02/ch1"],
          "one record per source channel, named by its path", got)
-    t.ok(all(list(f["records/" + n]) == ["psd", "peaks", "matches"]
+    t.ok(all(list(f["records/" + n]) == ["psd", "peaks", "matches", "predictions"]
              for n in got), "each with psd, peaks and matches")
     t.ok([b.record for b in welch] ==
          ["runs/run01/ch1", "runs/run02/ch1", "other/run01/ch1"],
@@ -81,7 +81,7 @@ with h5py.File("par.h5", "r") as f:
     got = records(f)
     t.ok(all(pp.returncode == 0 for pp in procs) and len(got) == 6,
          "three concurrent pipelines: six records", errs.decode())
-    t.ok(all(list(f["records/" + n]) == ["psd", "peaks", "matches"]
+    t.ok(all(list(f["records/" + n]) == ["psd", "peaks", "matches", "predictions"]
              for n in got), "no lost update: every record has all tables")
 
 # Names do not depend on the order nor on what the store holds (review).
@@ -172,7 +172,7 @@ p = subprocess.run(sh, shell=True, stderr=subprocess.PIPE)
 with h5py.File("elsewhere/e.h5", "r") as f:
     got = records(f)
     t.ok(p.returncode == 0 and len(got) == 1 and
-         sorted(f["records/" + got[0]]) == ["matches", "peaks"],
+         sorted(f["records/" + got[0]]) == ["matches", "peaks", "predictions"],
          "tools in two folders, one store: one record with peaks and matches",
          "%s %s" % (got, p.stderr.decode()))
 

@@ -86,7 +86,7 @@ p = sh("%s -q -o s.h5 --meta speed=60km/h a.wav | %s | %s > /dev/null" %
        (W, P, M))
 with h5py.File("s.h5", "r") as f:
     t.ok(p.returncode == 0 and list(f["records/a/ch1"]) ==
-         ["psd", "peaks", "matches"], "psd, peaks and matches stored",
+         ["psd", "peaks", "matches", "predictions"], "psd, peaks and matches stored",
          p.stderr.decode())
 p = sh("%s export s.h5 a/ch1 psd | %s -b 1200:2000 -o s.h5 > /dev/null" %
        (S, P))
@@ -99,7 +99,7 @@ with h5py.File("s.h5", "r") as f:
 p = sh("%s export s.h5 a/ch1 peaks | %s -o s.h5 > /dev/null" % (S, M))
 with h5py.File("s.h5", "r") as f:
     r = f["records/a/ch1"]
-    t.ok(p.returncode == 0 and list(r) == ["psd", "peaks", "matches"] and
+    t.ok(p.returncode == 0 and list(r) == ["psd", "peaks", "matches", "predictions"] and
          (r["peaks/freq_hz"][()] == pk).all() and
          abs(r["matches/freq_hz"][()] - 1500).min() < 5,
          "matches of the new peaks stored, the peaks kept",
