@@ -16,18 +16,27 @@ static const char usage_text[] =
     "       railstore ls STORE\n"
     "       railstore export STORE RECORD [TABLE]\n"
     "       railstore export -a STORE [TABLE]\n"
+    "       railstore export --format csv|tsv|stream [--with KEY,...] STORE TABLE\n"
+    "                        [RECORD ...]\n"
     "       railstore put STORE [FILE ...]\n"
     "       railstore merge -o OUT SHARD ...\n"
     "       railstore pack -o OUT STORE\n"
     "       railstore check STORE\n"
     "\n"
     "  -a, --all          export: every record\n"
+    "      --format=F     export: one TABLE of the records as a tidy csv or tsv\n"
+    "                     table (the record on every row), or as a stream\n"
+    "      --with=KEYS    export --format csv|tsv: metadata columns (speed_mps,...)\n"
     "  -o, --output=FILE  merge, pack: the store or file to write\n"
     "  -h, --help         show this help and exit\n"
     "  -V, --version      show the version and exit\n";
 
+enum { OPT_FORMAT = 256, OPT_WITH };
+
 static const struct option longopts[] = {
 	{ "all", no_argument, NULL, 'a' },
+	{ "format", required_argument, NULL, OPT_FORMAT },
+	{ "with", required_argument, NULL, OPT_WITH },
 	{ "help", no_argument, NULL, 'h' },
 	{ "output", required_argument, NULL, 'o' },
 	{ "version", no_argument, NULL, 'V' },
@@ -134,23 +143,278 @@ export_one(const char *store, const char *record, const char *table)
 	return status;
 }
 
+/*
+ * export --format: one table of many records as one tidy table.  csv
+ * quotes a field as RFC 4180 says (in double quotes, a quote doubled) when
+ * it holds a comma, a quote or a line break; tsv cannot quote, so a field
+ * is written as railstore ls writes it (control bytes as %XX).  The header
+ * is record, the --with keys, then the columns of the first record's table;
+ * numbers in the stream's shortest exact form, nan as nan.
+ */
+enum { FMT_CSV, FMT_TSV, FMT_STREAM };
+
+struct tidy {
+	int fmt;
+	char **with;		/* the metadata keys */
+	size_t nwith;
+	char **cols;		/* the header's columns, from the first table */
+	size_t ncols;
+	long *map;		/* column of the current table for each, or -1 */
+};
+
+static void
+tidy_field(const struct tidy *t, const char *s)
+{
+	char *e;
+
+	if (t->fmt == FMT_TSV) {
+		if ((e = rail_store_field(s, 0)) != NULL) {
+			fputs(e, stdout);
+			free(e);
+		}
+		return;
+	}
+	if (strpbrk(s, ",\"\r\n") == NULL) {
+		fputs(s, stdout);
+		return;
+	}
+	putchar('"');
+	for (; *s != '\0'; s++) {
+		if (*s == '"')
+			putchar('"');
+		putchar(*s);
+	}
+	putchar('"');
+}
+
+/* Split "a,b,c" into t->with; every key non-empty. */
+static void
+tidy_with(struct tidy *t, const char *list)
+{
+	const char *p = list, *q;
+
+	if (list == NULL)
+		return;
+	if ((t->with = calloc(strlen(list) + 1, sizeof *t->with)) == NULL)
+		cli_usage_error("--with: out of memory");
+	for (;;) {
+		q = strchr(p, ',');
+		if (q == NULL)
+			q = p + strlen(p);
+		if (q == p)
+			cli_usage_error("--with: '%s': an empty key", list);
+		if ((t->with[t->nwith++] = strndup(p, (size_t)(q - p))) == NULL)
+			cli_usage_error("--with: out of memory");
+		if (*q == '\0')
+			break;
+		p = q + 1;
+	}
+}
+
+/* The header, from the first table written. */
+static int
+tidy_header(struct tidy *t, const rail_block *b)
+{
+	char sep = t->fmt == FMT_CSV ? ',' : '\t';
+	size_t j;
+
+	t->ncols = rail_block_ncols(b);
+	if ((t->cols = calloc(t->ncols + 1, sizeof *t->cols)) == NULL ||
+	    (t->map = calloc(t->ncols + 1, sizeof *t->map)) == NULL)
+		return rail_fail("out of memory");
+	for (j = 0; j < t->ncols; j++)
+		if ((t->cols[j] = strdup(rail_block_column_name(b, j))) ==
+		    NULL)
+			return rail_fail("out of memory");
+	tidy_field(t, "record");
+	for (j = 0; j < t->nwith; j++) {
+		putchar(sep);
+		tidy_field(t, t->with[j]);
+	}
+	for (j = 0; j < t->ncols; j++) {
+		putchar(sep);
+		tidy_field(t, t->cols[j]);
+	}
+	putchar('\n');
+	return 0;
+}
+
+/* The rows of one record's table; a column the header lacks is left out
+ * (said once per record), one it has and the table lacks is nan. */
+static int
+tidy_rows(struct tidy *t, const char *record, const rail_block *b)
+{
+	char sep = t->fmt == FMT_CSV ? ',' : '\t', num[40];
+	size_t i, j, n = rail_block_nrows(b), used = 0;
+	const char **val;
+
+	for (j = 0; j < t->ncols; j++) {
+		t->map[j] = rail_block_find_column(b, t->cols[j]);
+		used += t->map[j] >= 0;
+	}
+	if (used < rail_block_ncols(b))
+		cli_warn(NULL, "record %s: table %s has columns the first "
+		    "record's has not; left out", record, rail_block_table(b));
+	if ((val = calloc(t->nwith + 1, sizeof *val)) == NULL)
+		return rail_fail("out of memory");
+	for (j = 0; j < t->nwith; j++) {
+		val[j] = rail_block_get(b, t->with[j]);
+		if (val[j] == NULL)
+			val[j] = "";
+	}
+	for (i = 0; i < n; i++) {
+		tidy_field(t, record);
+		for (j = 0; j < t->nwith; j++) {
+			putchar(sep);
+			tidy_field(t, val[j]);
+		}
+		for (j = 0; j < t->ncols; j++) {
+			putchar(sep);
+			fputs(t->map[j] < 0 ? "nan" : rail_format_double(num,
+			    sizeof num, rail_block_value(b, i,
+			    (size_t)t->map[j])), stdout);
+		}
+		putchar('\n');
+	}
+	free(val);
+	return 0;
+}
+
+static void
+tidy_free(struct tidy *t)
+{
+	free_names(t->with, t->nwith);
+	free_names(t->cols, t->ncols);
+	free(t->map);
+}
+
+/* Does record have table?  -1 when the record cannot be read. */
+static int
+has_table(const char *store, const char *record, const char *table)
+{
+	char **tabs;
+	size_t nt, j;
+	int has = 0;
+
+	if (rail_store_tables(store, record, &tabs, &nt) < 0)
+		return -1;
+	for (j = 0; j < nt; j++)
+		has |= strcmp(tabs[j], table) == 0;
+	free_names(tabs, nt);
+	return has;
+}
+
+static int
+export_tidy(int argc, char **argv, int all, const char *format,
+    const char *with)
+{
+	struct tidy t;
+	const char *store, *table;
+	char **names = NULL, **recs;
+	size_t n = 0, i, nout = 0;
+	int status = CLI_EXIT_OK, given, has;
+
+	memset(&t, 0, sizeof t);
+	if (format == NULL)
+		cli_usage_error("export: --with needs --format csv or tsv");
+	if (strcmp(format, "csv") == 0)
+		t.fmt = FMT_CSV;
+	else if (strcmp(format, "tsv") == 0)
+		t.fmt = FMT_TSV;
+	else if (strcmp(format, "stream") == 0)
+		t.fmt = FMT_STREAM;
+	else
+		cli_usage_error("--format: '%s': csv, tsv or stream expected",
+		    format);
+	if (all)
+		cli_usage_error("export --format: -a is implied; name records "
+		    "after TABLE to choose them");
+	if (with != NULL && t.fmt == FMT_STREAM)
+		cli_usage_error("--with: a stream carries all metadata; it is "
+		    "for csv and tsv");
+	if (argc < 2)
+		cli_usage_error("export --format: STORE TABLE [RECORD ...] "
+		    "expected");
+	tidy_with(&t, with);
+	store = argv[0];
+	table = argv[1];
+	given = argc > 2;
+	if (given) {
+		recs = argv + 2;
+		n = (size_t)argc - 2;
+	} else {
+		if (rail_store_records(store, &names, &n) < 0) {
+			cli_warn(NULL, "%s", rail_error());
+			tidy_free(&t);
+			return CLI_EXIT_DATA;
+		}
+		recs = names;
+	}
+	for (i = 0; i < n; i++) {
+		rail_block *b;
+
+		/* Every record named must have the table; of all records,
+		 * those that have it. */
+		if (!given && (has = has_table(store, recs[i], table)) <= 0) {
+			if (has < 0) {
+				cli_warn(NULL, "%s", rail_error());
+				status = CLI_EXIT_DATA;
+			}
+			continue;
+		}
+		if ((b = rail_store_get(store, recs[i], table)) == NULL) {
+			cli_warn(NULL, "%s", rail_error());
+			status = CLI_EXIT_DATA;
+			continue;
+		}
+		if (t.fmt == FMT_STREAM) {
+			if (rail_block_write(stdout, b) < 0) {
+				cli_warn(NULL, "%s", rail_error());
+				status = CLI_EXIT_DATA;
+			}
+		} else if ((nout == 0 && tidy_header(&t, b) < 0) ||
+		    tidy_rows(&t, recs[i], b) < 0) {
+			cli_warn(NULL, "%s", rail_error());
+			rail_block_free(b);
+			status = CLI_EXIT_DATA;
+			break;
+		}
+		nout++;
+		rail_block_free(b);
+	}
+	if (nout == 0 && !given && status == CLI_EXIT_OK) {
+		cli_warn(store, "no record has a table %s", table);
+		status = CLI_EXIT_DATA;
+	}
+	if (names != NULL)
+		free_names(names, n);
+	tidy_free(&t);
+	return status;
+}
+
 static int
 cmd_export(int argc, char **argv)
 {
 	char **names;
 	size_t n, i;
 	int all = 0, c, status = CLI_EXIT_OK;
-	const char *table;
+	const char *table, *format = NULL, *with = NULL;
 
 	optind = 0;
 	while ((c = getopt_long(argc, argv, "+:a", longopts, NULL)) != -1) {
 		if (c == 'a')
 			all = 1;
+		else if (c == OPT_FORMAT)
+			format = optarg;
+		else if (c == OPT_WITH)
+			with = optarg;
 		else
 			cli_bad_option(argv, c);
 	}
 	argc -= optind;
 	argv += optind;
+	if (format != NULL || with != NULL)
+		return export_tidy(argc, argv, all, format, with);
 	if (!all) {
 		if (argc < 2 || argc > 3)
 			cli_usage_error("export: STORE RECORD [TABLE] expected");

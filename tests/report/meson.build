@@ -1,0 +1,8 @@
+# What people read: tidy exports, railreport, campaign pictures.  The
+# tests build a small campaign with known peaks (campaign.py).
+report_env = test_env
+report_env.append('PYTHONPATH', meson.current_source_dir())
+test('export_tidy', python, args : files('export_tidy.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
+  depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railsynth']])
