@@ -53,5 +53,12 @@ rail_plot = static_library('rail_plot',
 rail_plot_dep = declare_dependency(link_with : rail_plot,
   dependencies : [rail_core_dep, rail_store_dep, plplot_dep])
 
+rail_report = static_library('rail_report',
+  'report.c', 'report_html.c', 'svg.c',
+  include_directories : config_inc,
+  dependencies : [rail_model_dep])
+rail_report_dep = declare_dependency(link_with : rail_report,
+  dependencies : [rail_model_dep])
+
 librail_dep = declare_dependency(dependencies : [rail_core_dep, rail_signal_dep,
-  rail_model_dep, rail_store_dep, rail_synth_dep, rail_plot_dep])
+  rail_model_dep, rail_store_dep, rail_synth_dep, rail_plot_dep, rail_report_dep])

@@ -6,6 +6,7 @@ tool_deps = {
   'railsynth' : [rail_synth_dep],
   'railplot'  : [rail_plot_dep, rail_store_dep],
   'railstore' : [rail_store_dep],
+  'railreport' : [rail_report_dep, rail_store_dep],
 }
 tools = {}
 foreach name, deps : tool_deps

@@ -6,3 +6,7 @@ test('export_tidy', python, args : files('export_tidy.py'), env : report_env,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
   depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],
     tools['railmatch'], tools['railsynth']])
+test('report_text', python, args : files('report_text.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
+  depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth']])

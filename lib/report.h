@@ -1,0 +1,62 @@
+/*
+ * The campaign as an engineer reads it (railreport): for each record each
+ * measured peak and what explains it, then the campaign summary -- as text
+ * for a terminal, or as one self-contained HTML file with pictures.
+ */
+#ifndef RAIL_REPORT_H
+#define RAIL_REPORT_H
+
+#include <stdio.h>
+
+#include "stream.h"
+
+typedef struct rail_report rail_report;
+
+rail_report *rail_report_new(void);
+void rail_report_free(rail_report *r);
+
+/*
+ * Add a block; the report takes it over (and frees it).  The psd, peaks,
+ * matches and predictions tables of a record make one record of the
+ * report; other tables (summary, predict, ...) are ignored: the summary is
+ * computed from the records given, so that a selection of records has its
+ * own.  A later table of a record replaces an earlier one.
+ */
+int rail_report_add(rail_report *r, rail_block *b);
+
+/* Records with a matches table (the ones reported), and all records. */
+size_t rail_report_nmatched(const rail_report *r);
+size_t rail_report_nrecords(const rail_report *r);
+
+/*
+ * The order of record names in the report: like strcmp, except that runs
+ * of digits compare as numbers (pass2 before pass10).
+ */
+int rail_report_namecmp(const char *a, const char *b);
+
+/*
+ * The explanation of a peak paired with a prediction, as the report words
+ * it: "n=3 interference of the 2.50 m wheelbase, predicted 656.0 Hz, x5.8"
+ * (the wheelbase when the spacing is twice the vehicle's b, within 1 mm;
+ * else "the L m spacing").  half_wheelbase: b (m), or nan when unknown.
+ */
+void rail_report_explain(char *buf, size_t size, int order, double spacing_m,
+    double half_wheelbase, double pred_hz, double amplification);
+
+/*
+ * The report as text: lines of at most RAIL_REPORT_COLUMNS columns (a
+ * longer record name is broken over lines), numbers rounded for reading,
+ * records in rail_report_namecmp order.  -1 with a message when no record
+ * has a matches table, or on a write error.
+ */
+#define RAIL_REPORT_COLUMNS 100
+int rail_report_text(rail_report *r, FILE *out);
+
+/*
+ * The report as one HTML file: no script, no external resource; the
+ * pictures are inline SVG with their text as <text>; every name is
+ * escaped.  title: the page's title (NULL: "railreport").
+ */
+int rail_report_html(rail_report *r, FILE *out, const char *title);
+
+#endif

@@ -1,0 +1,980 @@
+/*
+ * railreport's HTML: one file that a browser shows as it is -- no script,
+ * no font, no image or style sheet fetched from anywhere -- with the
+ * campaign summary, the campaign pictures (the median PSD with its 10-90 %
+ * band, or each curve when there are a handful; peak frequency against
+ * speed with the predicted frequencies as lines; a waterfall of the
+ * records by speed) and, per record, its PSD with peaks, predictions and
+ * confidence band, and its table.  Pictures are inline SVG (svg.c); every
+ * name and value from the data goes through svg_escape.
+ */
+#include "report_int.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "svg.h"
+
+#define HANDFUL 5	/* up to this many curves are drawn one by one */
+#define PIC_W 960
+#define PIC_H 380
+#define LEG_W 200	/* the legend's column, right of the box */
+#define LABEL_ROOM 64	/* px at the top of a PSD box for the labels */
+
+static const char style[] =
+    "body{font-family:sans-serif;margin:1.5em auto;max-width:1000px;"
+    "color:#222;padding:0 1em}\n"
+    "h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;margin-top:1.6em}\n"
+    "table{border-collapse:collapse;margin:.6em 0}\n"
+    "th,td{padding:2px 10px;border-bottom:1px solid #e4e4e4;"
+    "text-align:right}\n"
+    "th{background:#f3f3f3}td.t,th.t{text-align:left}\n"
+    "tr.un td{color:#b03000}\n"
+    "section.record{margin-top:1.4em}\n"
+    "svg{display:block;margin:.5em 0}\n"
+    "svg .bg{fill:#fff}svg .grid{stroke:#e6e6e6}\n"
+    "svg .frame{fill:none;stroke:#444}\n"
+    "svg text{font-family:sans-serif;font-size:12px;fill:#222}\n"
+    "svg .title{font-size:14px;font-weight:bold}\n"
+    "svg .plab{font-size:11px;fill:#444}\n"
+    "svg .band{fill:#fff4cc}svg .conf{fill:#c8d6eb}\n"
+    "svg .q{fill:#c8d6eb}\n"
+    "svg .psd{fill:none;stroke:#1f77b4;stroke-width:1.3}\n"
+    "svg .median{fill:none;stroke:#1f3f8f;stroke-width:1.6}\n"
+    "svg .pred{stroke:#555;stroke-dasharray:6 4;fill:none}\n"
+    "svg .faint{stroke:#bbb;stroke-dasharray:2 3;fill:none}\n"
+    "svg .peak{fill:#cc0066;stroke:none}\n"
+    "svg .unexp{fill:none;stroke:#e05000;stroke-width:2}\n"
+    "svg .unexpl{stroke:#e05000;stroke-dasharray:2 3;fill:none}\n"
+    "svg .c0{fill:none;stroke:#1f77b4}svg .c1{fill:none;stroke:#ff7f0e}\n"
+    "svg .c2{fill:none;stroke:#2ca02c}svg .c3{fill:none;stroke:#9467bd}\n"
+    "svg .c4{fill:none;stroke:#8c564b}\n";
+
+static void
+esc(FILE *f, const char *s)
+{
+	svg_escape(f, s);
+}
+
+static int
+dcmp(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* The q-quantile of sorted v[0..n) by linear interpolation (numpy's
+ * default). */
+static double
+quantile(const double *v, size_t n, double q)
+{
+	double pos = q * (double)(n - 1), fr;
+	size_t i;
+
+	if (n == 0)
+		return NAN;
+	i = (size_t)floor(pos);
+	if (i + 1 >= n)
+		return v[n - 1];
+	fr = pos - (double)i;
+	return v[i] + fr * (v[i + 1] - v[i]);
+}
+
+static double
+db(double v)
+{
+	return v > 0 ? 10 * log10(v) : NAN;
+}
+
+/* The upper x of a PSD picture: 1.5 times the top of the band the peaks
+ * were searched in, else the highest frequency. */
+static double
+x_top(const struct rrec *q, double fmax)
+{
+	double hi = report_meta(q->peaks ? q->peaks : q->matches,
+	    "band_hi_hz");
+
+	return hi > 0 && 1.5 * hi < fmax ? 1.5 * hi : fmax;
+}
+
+static void
+band_of(const struct rrec *q, double *lo, double *hi)
+{
+	const rail_block *b = q->peaks ? q->peaks : q->matches;
+
+	*lo = report_meta(b, "band_lo_hz");
+	*hi = report_meta(b, "band_hi_hz");
+	if (!(*hi > *lo)) {
+		*lo = 400;
+		*hi = 1000;
+	}
+}
+
+/* y range in dB of values v within [x0, x1] with room above for labels. */
+static void
+y_range(double lo, double hi, double room_frac, double *y0, double *y1)
+{
+	if (!isfinite(lo)) {
+		lo = -100;
+		hi = 0;
+	}
+	if (!(hi > lo))
+		hi = lo + 1;
+	*y0 = 10 * floor((lo - 2) / 10);
+	*y1 = hi + 1 + (hi + 1 - *y0) * room_frac / (1 - room_frac);
+	*y1 = 5 * ceil(*y1 / 5);
+}
+
+struct plab {
+	double f;
+	char text[48];
+	int seen;
+};
+
+static int
+plab_cmp(const void *a, const void *b)
+{
+	return dcmp(&((const struct plab *)a)->f, &((const struct plab *)b)->f);
+}
+
+/*
+ * Prediction lines with their labels, each once: written upwards beside
+ * its line at the top of the box, in the first of two rows where it
+ * meets no other label; one that finds no room keeps its line and its
+ * <title>.  Unseen ones are dotted and unlabelled.
+ */
+static void
+pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
+{
+	double last[2] = { -1e9, -1e9 };
+	size_t i;
+
+	qsort(p, n, sizeof *p, plab_cmp);
+	for (i = 0; i < n; i++) {
+		double px = svg_x(c, p[i].f);
+		int r;
+
+		if (!(p[i].f >= c->x0 && p[i].f <= c->x1))
+			continue;
+		fprintf(c->f, "<g><title>predicted %.1f Hz, %s%s</title>",
+		    p[i].f, p[i].text, p[i].seen ? "" : " (no peak)");
+		svg_vline(c, p[i].f, NAN, p[i].seen ? "pred" : "faint");
+		fputs("</g>\n", c->f);
+		if (!p[i].seen)
+			continue;
+		for (r = 0; r < 2; r++)
+			if (px - last[r] >= 14)
+				break;
+		if (r == 2)
+			continue;
+		last[r] = px;
+		svg_text(c, px - 3 + 13 * r, c->top + 4, -90, "end", "plab",
+		    p[i].text);
+		(*nlab)++;
+	}
+}
+
+static void
+pred_text(char *buf, size_t size, int order, double spacing)
+{
+	snprintf(buf, size, "n=%d %.2f m", order, spacing);
+}
+
+/* One record's PSD: band, confidence band, curve, predictions, peaks. */
+static void
+record_svg(FILE *f, const struct rrec *q)
+{
+	const rail_block *p = q->psd;
+	const double *fr = report_col(p, "freq_hz"), *ps = report_col(p, "psd");
+	const double *lo = report_col(p, "psd_lo"), *hi = report_col(p, "psd_hi");
+	size_t n = rail_block_nrows(p), i, np = 0, nlab = 0;
+	double x0 = INFINITY, x1 = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+	double *y = NULL, *yl = NULL, *yh = NULL, blo, bhi, y0, y1, conf;
+	rail_prediction *pr = NULL;
+	struct plab *pl = NULL;
+	svg_chart c;
+	char lab[128];
+	int leg = 0, nl = 0;
+
+	if (fr == NULL || ps == NULL)
+		return;
+	for (i = 0; i < n; i++)
+		if (isfinite(fr[i])) {
+			x0 = fmin(x0, fr[i]);
+			x1 = fmax(x1, fr[i]);
+		}
+	if (!isfinite(x0))
+		return;
+	x1 = x_top(q, x1);
+	if ((y = calloc(n + 1, sizeof *y)) == NULL ||
+	    (yl = calloc(n + 1, sizeof *yl)) == NULL ||
+	    (yh = calloc(n + 1, sizeof *yh)) == NULL)
+		goto out;
+	for (i = 0; i < n; i++) {
+		y[i] = db(ps[i]);
+		yl[i] = lo ? db(lo[i]) : NAN;
+		yh[i] = hi ? db(hi[i]) : NAN;
+		if (!(fr[i] >= x0 && fr[i] <= x1))
+			continue;
+		if (isfinite(y[i])) {
+			ylo = fmin(ylo, y[i]);
+			yhi = fmax(yhi, y[i]);
+		}
+		if (isfinite(yl[i]))
+			ylo = fmin(ylo, yl[i]);
+		if (isfinite(yh[i]))
+			yhi = fmax(yhi, yh[i]);
+	}
+	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, q->name);
+	y_range(ylo, yhi, LABEL_ROOM / (PIC_H - 76.0), &y0, &y1);
+	snprintf(lab, sizeof lab, "PSD (dB re 1 %s)",
+	    rail_block_column_unit(p, (size_t)rail_block_find_column(p,
+	    "psd")));
+	band_of(q, &blo, &bhi);
+	svg_axes(&c, x0, x1, y0, y1, "Frequency (Hz)", lab, q->name);
+	svg_xspan(&c, fmax(blo, x0), fmin(bhi, x1), "band");
+	if (lo != NULL && hi != NULL)
+		svg_band(&c, fr, yl, yh, n, "conf");
+	svg_curve(&c, fr, y, n, "psd");
+	if (report_predictions(q, &pr, &np) < 0)
+		goto end;
+	if (np > 0 && (pl = calloc(np, sizeof *pl)) != NULL) {
+		const double *obs = report_col(q->pred, "observed");
+		int anyseen = 0, anyfaint = 0;
+
+		for (i = 0; i < np; i++) {
+			pl[i].f = pr[i].freq_hz;
+			pred_text(pl[i].text, sizeof pl[i].text, pr[i].order,
+			    pr[i].spacing_m);
+			/* Without a predictions table, a prediction is known
+			 * from the matches only when a peak met it. */
+			pl[i].seen = obs ? obs[i] != 0 : 1;
+			anyseen |= pl[i].seen;
+			anyfaint |= !pl[i].seen;
+		}
+		pred_lines(&c, pl, np, &nl);
+		nlab = (size_t)nl;
+		if (anyseen)
+			svg_legend(&c, leg++ + 4, "line", "pred", "predicted");
+		if (anyfaint)
+			svg_legend(&c, leg++ + 4, "line", "faint",
+			    "predicted, no peak");
+	}
+	/* Peaks: magenta when explained, orange crosses when not. */
+	if (q->matches != NULL) {
+		const rail_block *m = q->matches;
+		size_t k, nm = rail_block_nrows(m);
+
+		for (k = 0; k < nm; k++) {
+			double fk = report_val(m, "freq_hz", k);
+			double lv = report_val(m, "level_db", k);
+			int ex = isfinite(report_val(m, "pred_hz", k));
+			char tip[160];
+
+			if (!isfinite(lv) && q->peaks != NULL)
+				lv = report_val(q->peaks, "level_db", k);
+			snprintf(tip, sizeof tip, "peak %.1f Hz, %.1f dB%s",
+			    fk, lv, ex ? "" : ", unexplained");
+			svg_marker(&c, fk, lv, ex ? "tri" : "cross",
+			    ex ? "peak" : "unexp", tip);
+		}
+	}
+	svg_legend(&c, 0, "line", "psd", "PSD");
+	conf = report_meta(p, "confidence");
+	if (lo != NULL && hi != NULL) {
+		if (conf > 0 && conf < 1)
+			snprintf(lab, sizeof lab, "%g %% confidence", 100 * conf);
+		else
+			snprintf(lab, sizeof lab, "confidence band");
+		svg_legend(&c, 1, "band", "conf", lab);
+	}
+	svg_legend(&c, 2, "tri", "peak", "peak, explained");
+	svg_legend(&c, 3, "cross", "unexp", "peak, unexplained");
+	snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
+	svg_legend(&c, 4 + leg, "band", "band", lab);
+	(void)nlab;
+end:
+	svg_end(&c);
+out:
+	free(pl);
+	free(pr);
+	free(y);
+	free(yl);
+	free(yh);
+}
+
+/* The records with a PSD, each in dB on the first one's frequencies
+ * (linear interpolation where another's differ).  *db_out: nrec x nf. */
+static int
+psd_matrix(const rail_report *r, const struct rrec ***recs, size_t *nrec,
+    const double **freq, size_t *nf, double **m)
+{
+	const struct rrec **v;
+	size_t i, j, k, n = 0, nb;
+	const double *f0 = NULL;
+
+	*m = NULL;
+	*nrec = *nf = 0;
+	if ((v = calloc(r->n + 1, sizeof *v)) == NULL)
+		return rail_fail("out of memory");
+	for (i = 0; i < r->n; i++)
+		if (r->r[i].psd != NULL && r->r[i].matches != NULL &&
+		    report_col(r->r[i].psd, "freq_hz") != NULL &&
+		    report_col(r->r[i].psd, "psd") != NULL)
+			v[n++] = &r->r[i];
+	if (n == 0) {
+		free(v);
+		*recs = NULL;
+		return 0;
+	}
+	f0 = report_col(v[0]->psd, "freq_hz");
+	nb = rail_block_nrows(v[0]->psd);
+	if ((*m = calloc(n * nb + 1, sizeof **m)) == NULL) {
+		free(v);
+		return rail_fail("out of memory");
+	}
+	for (i = 0; i < n; i++) {
+		const double *f = report_col(v[i]->psd, "freq_hz");
+		const double *p = report_col(v[i]->psd, "psd");
+		size_t mi = rail_block_nrows(v[i]->psd);
+
+		for (j = 0, k = 0; j < nb; j++) {
+			double val = NAN;
+
+			while (k + 1 < mi && f[k + 1] < f0[j])
+				k++;
+			if (mi == nb && f[j] == f0[j])
+				val = db(p[j]);
+			else if (k + 1 < mi && f[k] <= f0[j] &&
+			    f[k + 1] >= f0[j] && f[k + 1] > f[k])
+				val = db(p[k]) + (db(p[k + 1]) - db(p[k])) *
+				    (f0[j] - f[k]) / (f[k + 1] - f[k]);
+			(*m)[i * nb + j] = val;
+		}
+	}
+	*recs = v;
+	*nrec = n;
+	*freq = f0;
+	*nf = nb;
+	return 0;
+}
+
+/* The campaign's predictions as labels: the summary's kind-0 rows. */
+static size_t
+summary_labels(const rail_report *r, struct plab **out)
+{
+	const rail_block *s = r->summary;
+	size_t i, n = rail_block_nrows(s), k = 0;
+	struct plab *p = calloc(n + 1, sizeof *p);
+
+	*out = p;
+	if (p == NULL)
+		return 0;
+	for (i = 0; i < n; i++) {
+		if (report_val(s, "kind", i) != 0)
+			continue;
+		p[k].f = report_val(s, "pred_hz", i);
+		pred_text(p[k].text, sizeof p[k].text,
+		    (int)report_val(s, "order", i), report_val(s, "spacing_m",
+		    i));
+		p[k].seen = report_val(s, "n_observed", i) > 0;
+		k++;
+	}
+	return k;
+}
+
+/* The median PSD of the campaign with its 10-90 % band; each curve when
+ * there are a handful. */
+static int
+campaign_psd_svg(FILE *f, const rail_report *r)
+{
+	const struct rrec **v;
+	const double *fr;
+	double *m, *med = NULL, *q10 = NULL, *q90 = NULL, *col = NULL;
+	double x0, x1, ylo = INFINITY, yhi = -INFINITY, y0, y1, blo, bhi;
+	size_t nrec, nf, i, j, k, nl, nleg = 0, maxleg;
+	struct plab *pl = NULL;
+	svg_chart c;
+	char lab[160];
+	int nlab = 0, rc = -1;
+
+	if (psd_matrix(r, &v, &nrec, &fr, &nf, &m) < 0)
+		return -1;
+	if (nrec == 0)
+		return 0;
+	if ((med = calloc(nf, sizeof *med)) == NULL ||
+	    (q10 = calloc(nf, sizeof *q10)) == NULL ||
+	    (q90 = calloc(nf, sizeof *q90)) == NULL ||
+	    (col = calloc(nrec, sizeof *col)) == NULL)
+		goto out;
+	x0 = fr[0];
+	x1 = x_top(v[0], fr[nf - 1]);
+	for (j = 0; j < nf; j++) {
+		for (i = k = 0; i < nrec; i++)
+			if (isfinite(m[i * nf + j]))
+				col[k++] = m[i * nf + j];
+		qsort(col, k, sizeof *col, dcmp);
+		med[j] = quantile(col, k, 0.5);
+		q10[j] = quantile(col, k, 0.1);
+		q90[j] = quantile(col, k, 0.9);
+		if (!(fr[j] >= x0 && fr[j] <= x1))
+			continue;
+		if (nrec <= HANDFUL && k > 0) {
+			ylo = fmin(ylo, col[0]);
+			yhi = fmax(yhi, col[k - 1]);
+		} else if (k > 0) {
+			ylo = fmin(ylo, q10[j]);
+			yhi = fmax(yhi, q90[j]);
+		}
+	}
+	if (nrec <= HANDFUL)
+		snprintf(lab, sizeof lab, "PSD of the %zu record%s", nrec,
+		    nrec == 1 ? "" : "s");
+	else
+		snprintf(lab, sizeof lab, "Median PSD of %zu records, 10-90 %% "
+		    "band", nrec);
+	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, lab);
+	y_range(ylo, yhi, LABEL_ROOM / (PIC_H - 76.0), &y0, &y1);
+	svg_axes(&c, x0, x1, y0, y1, "Frequency (Hz)", "PSD (dB)", lab);
+	band_of(v[0], &blo, &bhi);
+	svg_xspan(&c, fmax(blo, x0), fmin(bhi, x1), "band");
+	/* As many legend rows as fit under the box's top, the rest said. */
+	maxleg = (size_t)((c.h - 8) / 18);
+	if (nrec <= HANDFUL) {
+		for (i = 0; i < nrec; i++) {
+			char cls[8];
+
+			snprintf(cls, sizeof cls, "c%zu", i);
+			svg_curve(&c, fr, m + i * nf, nf, cls);
+			svg_legend(&c, (int)nleg++, "line", cls, v[i]->name);
+		}
+	} else {
+		svg_band(&c, fr, q10, q90, nf, "q");
+		svg_curve(&c, fr, med, nf, "median");
+		svg_legend(&c, (int)nleg++, "line", "median", "median");
+		svg_legend(&c, (int)nleg++, "band", "q", "10-90 % of records");
+	}
+	nl = summary_labels(r, &pl);
+	pred_lines(&c, pl, nl, &nlab);
+	if (nl > 0 && nleg + 1 < maxleg)
+		svg_legend(&c, (int)nleg++, "line", "pred", "predicted");
+	for (i = 0; i < rail_block_nrows(r->summary); i++) {
+		double fu = report_val(r->summary, "freq_mean_hz", i);
+
+		if (report_val(r->summary, "kind", i) != 1)
+			continue;
+		fprintf(f, "<g><title>recurring unexplained peak %.1f Hz"
+		    "</title>", fu);
+		svg_vline(&c, fu, NAN, "unexpl");
+		fputs("</g>\n", f);
+		if (nleg + 1 < maxleg) {
+			svg_legend(&c, (int)nleg++, "line", "unexpl",
+			    "recurring unexplained");
+			maxleg = nleg;	/* once */
+		}
+	}
+	if (nleg + 1 < (size_t)((c.h - 8) / 18)) {
+		snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
+		svg_legend(&c, (int)nleg++, "band", "band", lab);
+	}
+	svg_end(&c);
+	rc = 0;
+out:
+	if (rc < 0)
+		rail_fail("out of memory");
+	free(pl);
+	free(med);
+	free(q10);
+	free(q90);
+	free(col);
+	free(m);
+	free(v);
+	return rc;
+}
+
+/* Peak frequency against speed: every peak, the predictions as lines. */
+static int
+speed_svg(FILE *f, const rail_report *r)
+{
+	const rail_block *s = r->summary;
+	double v0 = INFINITY, v1 = -INFINITY, f0 = INFINITY, f1 = -INFINITY;
+	size_t i, k, ns = rail_block_nrows(s), nrows = 0;
+	svg_chart c;
+	double lastlab = -1e9;
+	int any_un = 0, any_ex = 0, leg = 0;
+
+	for (i = 0; i < r->n; i++) {
+		const rail_block *m = r->r[i].matches;
+		double v = report_meta(m, "speed_mps") * 3.6;
+
+		if (m == NULL || !isfinite(v))
+			continue;
+		v0 = fmin(v0, v);
+		v1 = fmax(v1, v);
+		for (k = 0; k < rail_block_nrows(m); k++) {
+			double fk = report_val(m, "freq_hz", k);
+
+			f0 = fmin(f0, fk);
+			f1 = fmax(f1, fk);
+			nrows++;
+		}
+		for (k = 0; r->r[i].pred && k < rail_block_nrows(r->r[i].pred);
+		    k++) {
+			double fk = report_val(r->r[i].pred, "freq_hz", k);
+
+			f0 = fmin(f0, fk);
+			f1 = fmax(f1, fk);
+		}
+	}
+	if (!isfinite(v0) || nrows == 0)
+		return 0;
+	if (v1 - v0 < 10) {
+		v0 -= 5;
+		v1 += 5;
+	} else {
+		double pad = 0.05 * (v1 - v0);
+
+		v0 -= pad;
+		v1 += pad;
+	}
+	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, "Peak frequency against speed");
+	/* The lines' labels at their right ends; the legend under them. */
+	c.leg_bottom = 1;
+	{
+		double pad = 0.05 * (f1 - f0 > 1 ? f1 - f0 : 100);
+
+		svg_axes(&c, v0, v1, f0 - pad, f1 + pad, "Speed (km/h)",
+		    "Frequency (Hz)", "Peak frequency against speed");
+	}
+	/* Each prediction of the summary as a line through the speeds of
+	 * the records that predicted it (its frequency at each speed). */
+	for (k = 0; k < ns; k++) {
+		double sp = report_val(s, "spacing_m", k);
+		double ph = report_val(s, "pred_hz", k), *xs, *ys, tmp;
+		size_t n = 0, a, b;
+		char lab[48];
+
+		if (report_val(s, "kind", k) != 0)
+			continue;
+		xs = calloc(r->n + 2, sizeof *xs);
+		ys = calloc(r->n + 2, sizeof *ys);
+		if (xs == NULL || ys == NULL) {
+			free(xs);
+			free(ys);
+			return rail_fail("out of memory");
+		}
+		for (i = 0; i < r->n; i++) {
+			rail_prediction *p;
+			size_t np, j, best = (size_t)-1;
+			double v = report_meta(r->r[i].matches, "speed_mps") *
+			    3.6;
+
+			if (r->r[i].matches == NULL || !isfinite(v) ||
+			    report_predictions(&r->r[i], &p, &np) < 0)
+				continue;
+			for (j = 0; j < np; j++)
+				if (fabs(p[j].spacing_m - sp) <= 1e-3 &&
+				    fabs(p[j].freq_hz - ph) <= 0.05 * ph &&
+				    (best == (size_t)-1 ||
+				    fabs(p[j].freq_hz - ph) <
+				    fabs(p[best].freq_hz - ph)))
+					best = j;
+			if (best != (size_t)-1) {
+				xs[n] = v;
+				ys[n++] = p[best].freq_hz;
+			}
+			free(p);
+		}
+		/* By speed (insertion sort: few records per speed). */
+		for (a = 1; a < n; a++)
+			for (b = a; b > 0 && xs[b - 1] > xs[b]; b--) {
+				tmp = xs[b];
+				xs[b] = xs[b - 1];
+				xs[b - 1] = tmp;
+				tmp = ys[b];
+				ys[b] = ys[b - 1];
+				ys[b - 1] = tmp;
+			}
+		if (n == 1) {
+			/* One speed: the frequency over the whole range
+			 * (it hardly moves with speed). */
+			xs[1] = v1;
+			ys[1] = ys[0];
+			xs[0] = v0;
+			n = 2;
+		}
+		fprintf(f, "<g><title>predicted: %.1f Hz, n=%d %.2f m</title>",
+		    ph, (int)report_val(s, "order", k), sp);
+		svg_curve(&c, xs, ys, n, report_val(s, "n_observed", k) > 0 ?
+		    "pred" : "faint");
+		fputs("</g>\n", f);
+		if (n > 0 && report_val(s, "n_observed", k) > 0 &&
+		    fabs(svg_y(&c, ys[n - 1]) - lastlab) >= 13) {
+			pred_text(lab, sizeof lab, (int)report_val(s, "order",
+			    k), sp);
+			lastlab = svg_y(&c, ys[n - 1]);
+			svg_text(&c, c.left + c.w + 6, lastlab + 4, 0, "start",
+			    "plab", lab);
+		}
+		free(xs);
+		free(ys);
+	}
+	for (i = 0; i < r->n; i++) {
+		const rail_block *m = r->r[i].matches;
+		double v = report_meta(m, "speed_mps") * 3.6;
+
+		if (m == NULL || !isfinite(v))
+			continue;
+		for (k = 0; k < rail_block_nrows(m); k++) {
+			double fk = report_val(m, "freq_hz", k);
+			int ex = isfinite(report_val(m, "pred_hz", k));
+			char tip[256];
+
+			snprintf(tip, sizeof tip, "%s: %.1f Hz at %.1f km/h%s",
+			    r->r[i].name, fk, v, ex ? "" : ", unexplained");
+			svg_marker(&c, v, fk, ex ? "dot" : "cross",
+			    ex ? "peak" : "unexp", tip);
+			any_ex |= ex;
+			any_un |= !ex;
+		}
+	}
+	svg_legend(&c, leg++, "line", "pred", "predicted");
+	if (any_un)
+		svg_legend(&c, leg++, "cross", "unexp", "peak, unexplained");
+	if (any_ex)
+		svg_legend(&c, leg++, "dot", "peak", "peak, explained");
+	svg_end(&c);
+	return 0;
+}
+
+/* A colour of the viridis-like ramp for t in [0, 1]. */
+static void
+ramp(double t, char *buf, size_t size)
+{
+	static const double st[5][3] = { { 68, 1, 84 }, { 59, 82, 139 },
+	    { 33, 145, 140 }, { 94, 201, 98 }, { 253, 231, 37 } };
+	double u;
+	int i;
+
+	t = fmin(fmax(isfinite(t) ? t : 0, 0), 1);
+	u = t * 4;
+	i = (int)floor(u);
+	if (i > 3)
+		i = 3;
+	u -= i;
+	snprintf(buf, size, "#%02x%02x%02x",
+	    (int)lround(st[i][0] + u * (st[i + 1][0] - st[i][0])),
+	    (int)lround(st[i][1] + u * (st[i + 1][1] - st[i][1])),
+	    (int)lround(st[i][2] + u * (st[i + 1][2] - st[i][2])));
+}
+
+struct wrow {
+	double speed;
+	size_t i;
+	const char *name;
+};
+
+static int
+wrow_cmp(const void *a, const void *b)
+{
+	const struct wrow *x = a, *y = b;
+
+	if (isfinite(x->speed) != isfinite(y->speed))
+		return isfinite(x->speed) ? -1 : 1;
+	if (x->speed != y->speed && isfinite(x->speed))
+		return x->speed < y->speed ? -1 : 1;
+	return rail_report_namecmp(x->name, y->name);
+}
+
+/* Records x frequency, dB as colour, the records ordered by speed. */
+static int
+waterfall_svg(FILE *f, const rail_report *r)
+{
+	const struct rrec **v;
+	const double *fr;
+	double *m, x0, x1, lo, hi, *all = NULL, rowh, cw;
+	size_t nrec, nf, i, j, k, na = 0, ncell, a, b;
+	struct wrow *rows = NULL;
+	svg_chart c;
+	char fill[16], lab[96];
+	int rc = -1;
+
+	if (psd_matrix(r, &v, &nrec, &fr, &nf, &m) < 0)
+		return -1;
+	if (nrec < 2) {
+		free(m);
+		free(v);
+		return 0;
+	}
+	x0 = fr[0];
+	x1 = x_top(v[0], fr[nf - 1]);
+	if ((rows = calloc(nrec, sizeof *rows)) == NULL ||
+	    (all = calloc(nrec * nf + 1, sizeof *all)) == NULL)
+		goto out;
+	for (i = 0; i < nrec; i++) {
+		rows[i].speed = report_meta(v[i]->matches, "speed_mps") * 3.6;
+		rows[i].i = i;
+		rows[i].name = v[i]->name;
+		for (j = 0; j < nf; j++)
+			if (fr[j] >= x0 && fr[j] <= x1 &&
+			    isfinite(m[i * nf + j]))
+				all[na++] = m[i * nf + j];
+	}
+	qsort(rows, nrec, sizeof *rows, wrow_cmp);
+	qsort(all, na, sizeof *all, dcmp);
+	/* The colours span the 2nd to the 99.5th percentile, so that a
+	 * few deep notches do not wash out the rest. */
+	lo = quantile(all, na, 0.02);
+	hi = quantile(all, na, 0.995);
+	if (!(hi > lo))
+		hi = lo + 1;
+	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, "Waterfall: records by speed");
+	c.no_yticks = 1;
+	svg_axes(&c, x0, x1, 0, (double)nrec, "Frequency (Hz)",
+	    "record (by speed)", "Waterfall: records by speed, PSD in dB");
+	ncell = (size_t)c.w / 3;
+	rowh = c.h / (double)nrec;
+	cw = c.w / (double)ncell;
+	for (i = 0; i < nrec; i++) {
+		const double *row = m + rows[i].i * nf;
+
+		for (k = 0; k < ncell; k++) {
+			double fa = x0 + (x1 - x0) * (double)k / (double)ncell;
+			double fb = x0 + (x1 - x0) * (double)(k + 1) /
+			    (double)ncell, s = 0;
+			size_t cnt = 0;
+
+			/* The mean dB of the bins in the cell; else the
+			 * nearest bin. */
+			for (a = 0; a < nf && fr[a] < fa; a++)
+				;
+			for (b = a; b < nf && fr[b] < fb; b++)
+				if (isfinite(row[b])) {
+					s += row[b];
+					cnt++;
+				}
+			if (cnt == 0 && a < nf && isfinite(row[a])) {
+				s = row[a];
+				cnt = 1;
+			}
+			if (cnt == 0)
+				continue;
+			ramp((s / (double)cnt - lo) / (hi - lo), fill,
+			    sizeof fill);
+			svg_rect_px(&c, c.left + cw * (double)k,
+			    c.top + c.h - rowh * (double)(i + 1), cw + 0.3,
+			    rowh + 0.3, fill);
+		}
+	}
+	fprintf(f, "<rect class=\"frame\" x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+	    "height=\"%.1f\"/>\n", c.left, c.top, c.w, c.h);
+	/* Speeds at the right of the rows, as many as fit. */
+	for (i = 0; i < nrec; i += (size_t)ceil(14 / rowh)) {
+		if (isfinite(rows[i].speed))
+			snprintf(lab, sizeof lab, "%.0f km/h", rows[i].speed);
+		else
+			snprintf(lab, sizeof lab, "no speed");
+		svg_text(&c, c.left + c.w + 6, c.top + c.h - rowh *
+		    ((double)i + 0.5) + 4, 0, "start", "tick", lab);
+	}
+	/* The colour scale. */
+	for (k = 0; k <= 4; k++) {
+		ramp((double)k / 4, fill, sizeof fill);
+		svg_rect_px(&c, c.left + c.w + 90, c.top + 8 + 20 * (double)(4 - k),
+		    16, 18, fill);
+		snprintf(lab, sizeof lab, "%.0f dB", lo + (hi - lo) *
+		    (double)k / 4);
+		svg_text(&c, c.left + c.w + 112, c.top + 21 + 20 *
+		    (double)(4 - k), 0, "start", "tick", lab);
+	}
+	svg_end(&c);
+	rc = 0;
+out:
+	if (rc < 0)
+		rail_fail("out of memory");
+	free(rows);
+	free(all);
+	free(m);
+	free(v);
+	return rc;
+}
+
+static void
+summary_tables(FILE *f, const rail_report *r)
+{
+	const rail_block *s = r->summary;
+	size_t i, n = rail_block_nrows(s), nun = 0;
+	double b = NAN;
+	char sp[64];
+
+	for (i = 0; i < r->n; i++)
+		if (r->r[i].matches != NULL) {
+			b = report_meta(r->r[i].matches, "param_b");
+			break;
+		}
+	fputs("<h2 id=\"summary\">Summary</h2>\n<table class=\"predictions\">"
+	    "<thead><tr><th>predicted (Hz)</th><th>n</th><th class=\"t\">"
+	    "spacing</th><th>seen</th><th>measured (Hz)</th><th>sd (Hz)</th>"
+	    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n", f);
+	for (i = 0; i < n; i++) {
+		double no = report_val(s, "n_observed", i);
+
+		if (report_val(s, "kind", i) != 0) {
+			nun++;
+			continue;
+		}
+		report_spacing_name(sp, sizeof sp, report_val(s, "spacing_m",
+		    i), b);
+		fprintf(f, "<tr><td>%.1f</td><td>%d</td><td class=\"t\">",
+		    report_val(s, "pred_hz", i), (int)report_val(s, "order", i));
+		esc(f, sp);
+		fprintf(f, "</td><td>%.0f of %.0f</td>", no,
+		    report_val(s, "n_records", i));
+		if (no > 0)
+			fprintf(f, "<td>%.1f</td>", report_val(s, "freq_mean_hz",
+			    i));
+		else
+			fputs("<td>-</td>", f);
+		if (isfinite(report_val(s, "freq_std_hz", i)))
+			fprintf(f, "<td>%.1f</td>", report_val(s, "freq_std_hz",
+			    i));
+		else
+			fputs("<td>-</td>", f);
+		if (no > 0)
+			fprintf(f, "<td>%.1f</td>", report_val(s,
+			    "prominence_mean_db", i));
+		else
+			fputs("<td>-</td>", f);
+		fputs("</tr>\n", f);
+	}
+	fputs("</tbody></table>\n", f);
+	fputs("<h3>Recurring unexplained peaks</h3>\n", f);
+	if (nun == 0) {
+		fputs("<p>None: no unexplained peak recurs in two records or "
+		    "more.</p>\n", f);
+		return;
+	}
+	fputs("<table class=\"unexplained\"><thead><tr><th>frequency (Hz)</th>"
+	    "<th>sd (Hz)</th><th>records</th><th>prominence (dB)</th></tr>"
+	    "</thead>\n<tbody>\n", f);
+	for (i = 0; i < n; i++) {
+		double sd = report_val(s, "freq_std_hz", i);
+
+		if (report_val(s, "kind", i) != 1)
+			continue;
+		fprintf(f, "<tr class=\"un\"><td>%.1f</td>",
+		    report_val(s, "freq_mean_hz", i));
+		if (isfinite(sd))
+			fprintf(f, "<td>%.1f</td>", sd);
+		else
+			fputs("<td>-</td>", f);
+		fprintf(f, "<td>%.0f of %.0f</td><td>%.1f</td></tr>\n",
+		    report_val(s, "n_observed", i), report_val(s, "n_records",
+		    i), report_val(s, "prominence_mean_db", i));
+	}
+	fputs("</tbody></table>\n", f);
+}
+
+static void
+record_table(FILE *f, const struct rrec *q)
+{
+	const rail_block *m = q->matches;
+	size_t i, n = rail_block_nrows(m);
+	double b = report_meta(m, "param_b");
+	char what[256];
+
+	if (n == 0) {
+		fputs("<p>No peak in the band.</p>\n", f);
+		return;
+	}
+	fputs("<table class=\"peaks\"><thead><tr><th>frequency (Hz)</th>"
+	    "<th>prominence (dB)</th><th>significant</th><th class=\"t\">"
+	    "explanation</th></tr></thead>\n<tbody>\n", f);
+	for (i = 0; i < n; i++) {
+		double ph = report_val(m, "pred_hz", i);
+		double pr = report_val(m, "prominence_db", i);
+		double sg = report_val(m, "significant", i);
+
+		if (isfinite(ph))
+			rail_report_explain(what, sizeof what,
+			    (int)report_val(m, "order", i),
+			    report_val(m, "spacing_m", i), b, ph,
+			    report_val(m, "amplification", i));
+		else
+			snprintf(what, sizeof what, "unexplained");
+		fprintf(f, "<tr%s><td>%.1f</td>", isfinite(ph) ? "" :
+		    " class=\"un\"", report_val(m, "freq_hz", i));
+		if (isfinite(pr))
+			fprintf(f, "<td>%.1f</td>", pr);
+		else
+			fputs("<td>-</td>", f);
+		fprintf(f, "<td>%s</td><td class=\"t\">", isnan(sg) ? "-" :
+		    sg != 0 ? "yes" : "no");
+		esc(f, what);
+		fputs("</td></tr>\n", f);
+	}
+	fputs("</tbody></table>\n", f);
+}
+
+int
+rail_report_html(rail_report *r, FILE *f, const char *title)
+{
+	size_t i, k, npk = 0, nexp = 0, nrec;
+	char head[1024];
+
+	if (report_prepare(r) < 0)
+		return -1;
+	if (title == NULL)
+		title = "railreport";
+	nrec = rail_report_nmatched(r);
+	for (i = 0; i < r->n; i++) {
+		const rail_block *m = r->r[i].matches;
+
+		for (k = 0; m != NULL && k < rail_block_nrows(m); k++) {
+			npk++;
+			nexp += isfinite(report_val(m, "pred_hz", k));
+		}
+	}
+	fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset="
+	    "\"utf-8\">\n<meta name=\"generator\" content=\"railreport\">\n"
+	    "<title>", f);
+	esc(f, title);
+	fprintf(f, "</title>\n<style>\n%s</style>\n</head>\n<body>\n<h1>",
+	    style);
+	esc(f, title);
+	fprintf(f, "</h1>\n<p class=\"counts\">%zu record%s, %zu peak%s, %zu "
+	    "explained by the predicted interference frequencies.</p>\n", nrec,
+	    nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp);
+	summary_tables(f, r);
+	fputs("<h2 id=\"campaign\">Campaign</h2>\n", f);
+	if (campaign_psd_svg(f, r) < 0 || speed_svg(f, r) < 0 ||
+	    waterfall_svg(f, r) < 0)
+		return -1;
+	fputs("<h2 id=\"records\">Records</h2>\n", f);
+	for (i = 0, k = 0; i < r->n; i++) {
+		const struct rrec *q = &r->r[i];
+
+		if (q->matches == NULL)
+			continue;
+		fprintf(f, "<section class=\"record\" id=\"record-%zu\">\n<h3>",
+		    ++k);
+		esc(f, q->name);
+		fputs("</h3>\n", f);
+		report_heading(q, head, sizeof head);
+		if (*head) {
+			fputs("<p class=\"meta\">", f);
+			esc(f, head);
+			fputs("</p>\n", f);
+		}
+		if (q->psd != NULL)
+			record_svg(f, q);
+		record_table(f, q);
+		fputs("</section>\n", f);
+	}
+	fputs("</body>\n</html>\n", f);
+	if (ferror(f))
+		return rail_fail("write error");
+	return 0;
+}

@@ -1,0 +1,268 @@
+/*
+ * railreport: the campaign as an engineer reads it -- each measured peak
+ * of each record and what explains it, then the campaign summary -- from a
+ * store or from rail streams, as text or as one HTML file (-o FILE.html).
+ */
+#include <errno.h>
+#include <fnmatch.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "report.h"
+#include "store.h"
+#include "stream.h"
+
+static const char usage_text[] =
+    "usage: railreport [-hV] [-o file] [-r glob ...] [-t title] [store | file ...]\n"
+    "  -o, --output FILE   write there: HTML when FILE ends in .html or .htm,\n"
+    "                      else text (default: text on standard output)\n"
+    "  -r, --record GLOB   only the records whose names match (repeatable)\n"
+    "  -t, --title TEXT    the title of the HTML page\n"
+    "  -h, --help          this help\n"
+    "  -V, --version       the version\n";
+
+static const char **globs;
+static size_t nglobs;
+
+static int
+selected(const char *record)
+{
+	size_t i;
+
+	if (nglobs == 0)
+		return 1;
+	for (i = 0; i < nglobs; i++)
+		if (fnmatch(globs[i], record, 0) == 0)
+			return 1;
+	return 0;
+}
+
+/* Does path start with the HDF5 signature (a store)? */
+static int
+is_store(const char *path)
+{
+	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
+	    0x1a, '\n' };
+	unsigned char buf[8];
+	FILE *f;
+	size_t n;
+
+	if (strcmp(path, "-") == 0 || (f = fopen(path, "rb")) == NULL)
+		return 0;
+	n = fread(buf, 1, sizeof buf, f);
+	fclose(f);
+	return n == sizeof buf && memcmp(buf, sig, sizeof sig) == 0;
+}
+
+static int
+add_block(rail_report *rp, rail_block *b, const char *name)
+{
+	if (!selected(rail_block_record(b))) {
+		rail_block_free(b);
+		return 0;
+	}
+	if (rail_report_add(rp, b) < 0) {
+		cli_warn(name, "%s", rail_error());
+		return 1;
+	}
+	return 0;
+}
+
+static int
+read_store(rail_report *rp, const char *store)
+{
+	static const char *const want[] = { "psd", "peaks", "matches",
+	    "predictions" };
+	char **names, **tabs;
+	size_t n, nt, i, j, k;
+	int status = 0;
+
+	if (rail_store_records(store, &names, &n) < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		return 1;
+	}
+	for (i = 0; i < n; i++) {
+		if (!selected(names[i]))
+			continue;
+		if (rail_store_tables(store, names[i], &tabs, &nt) < 0) {
+			cli_warn(NULL, "%s", rail_error());
+			status = 1;
+			continue;
+		}
+		for (j = 0; j < nt; j++)
+			for (k = 0; k < sizeof want / sizeof want[0]; k++) {
+				rail_block *b;
+
+				if (strcmp(tabs[j], want[k]) != 0)
+					continue;
+				if ((b = rail_store_get(store, names[i],
+				    tabs[j])) == NULL) {
+					cli_warn(NULL, "%s", rail_error());
+					status = 1;
+					continue;
+				}
+				status |= add_block(rp, b, store);
+			}
+		for (j = 0; j < nt; j++)
+			free(tabs[j]);
+		free(tabs);
+	}
+	for (i = 0; i < n; i++)
+		free(names[i]);
+	free(names);
+	return status;
+}
+
+static int
+read_stream(rail_report *rp, const char *name, FILE *f)
+{
+	rail_reader *r;
+	rail_block *b;
+	int rc, status = 0;
+
+	if ((r = rail_reader_new(f, name)) == NULL) {
+		cli_warn(name, "%s", rail_error());
+		return 1;
+	}
+	while ((rc = rail_reader_next(r, &b)) > 0)
+		status |= add_block(rp, b, name);
+	if (rc < 0) {
+		/* The reader's message names the input and the line. */
+		fflush(stdout);
+		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
+		status = 1;
+	}
+	rail_reader_free(r);
+	return status;
+}
+
+static int
+is_html(const char *path)
+{
+	const char *dot = strrchr(path, '.');
+
+	return dot != NULL && strchr(dot, '/') == NULL &&
+	    (strcasecmp(dot, ".html") == 0 || strcasecmp(dot, ".htm") == 0);
+}
+
+/* Write into a new file beside path, renamed over it when whole. */
+static int
+write_output(rail_report *rp, const char *path, const char *title)
+{
+	char tmp[4096];
+	FILE *f;
+	int rc, len;
+
+	len = snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+	if (len < 0 || (size_t)len >= sizeof tmp) {
+		cli_warn(path, "file name too long");
+		return 1;
+	}
+	if ((f = fopen(tmp, "w")) == NULL) {
+		cli_warn(path, "%s", strerror(errno));
+		return 1;
+	}
+	rc = is_html(path) ? rail_report_html(rp, f, title) :
+	    rail_report_text(rp, f);
+	if (fclose(f) != 0 && rc == 0)
+		rc = rail_fail("%s", strerror(errno));
+	if (rc == 0 && rename(tmp, path) != 0)
+		rc = rail_fail("%s", strerror(errno));
+	if (rc != 0) {
+		remove(tmp);
+		cli_warn(path, "%s", rail_error());
+		return 1;
+	}
+	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{ "help", no_argument, NULL, 'h' },
+		{ "output", required_argument, NULL, 'o' },
+		{ "record", required_argument, NULL, 'r' },
+		{ "title", required_argument, NULL, 't' },
+		{ "version", no_argument, NULL, 'V' },
+		{ NULL, 0, NULL, 0 }
+	};
+	const char *out = NULL, *title = NULL;
+	rail_report *rp;
+	int ch, i, status = 0;
+	FILE *f;
+
+	cli_init("railreport");
+	if ((globs = calloc((size_t)argc + 1, sizeof *globs)) == NULL) {
+		cli_warn(NULL, "%s", strerror(errno));
+		return CLI_EXIT_DATA;
+	}
+	while ((ch = getopt_long(argc, argv, ":ho:r:t:V", longopts, NULL)) !=
+	    -1) {
+		switch (ch) {
+		case 'h':
+			fputs(usage_text, stdout);
+			return cli_finish(CLI_EXIT_OK);
+		case 'o':
+			out = optarg;
+			break;
+		case 'r':
+			globs[nglobs++] = optarg;
+			break;
+		case 't':
+			title = optarg;
+			break;
+		case 'V':
+			cli_version();
+		default:
+			cli_bad_option(argv, ch);
+		}
+	}
+	argc -= optind;
+	argv += optind;
+	if (title != NULL && (out == NULL || !is_html(out)))
+		cli_usage_error("--title: for an HTML report (-o FILE.html)");
+	if ((rp = rail_report_new()) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+	if (argc == 0)
+		status |= read_stream(rp, "-", stdin);
+	for (i = 0; i < argc; i++) {
+		if (is_store(argv[i])) {
+			status |= read_store(rp, argv[i]);
+			continue;
+		}
+		if ((f = cli_open(argv[i])) == NULL) {
+			cli_warn(argv[i], "%s", rail_error());
+			status = 1;
+			continue;
+		}
+		status |= read_stream(rp, argv[i], f);
+		cli_close(f);
+	}
+	if (rail_report_nmatched(rp) == 0) {
+		if (nglobs > 0 && rail_report_nrecords(rp) == 0)
+			cli_warn(NULL, "no record matches --record");
+		else
+			cli_warn(NULL, "no matches table in the input (run "
+			    "railpeaks | railmatch first)");
+		rail_report_free(rp);
+		free(globs);
+		return cli_finish(CLI_EXIT_DATA);
+	}
+	if (out != NULL)
+		status |= write_output(rp, out, title);
+	else if (rail_report_text(rp, stdout) < 0) {
+		cli_warn("stdout", "%s", rail_error());
+		status = 1;
+	}
+	rail_report_free(rp);
+	free(globs);
+	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
+}
