@@ -297,6 +297,13 @@ svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
 	double x = c->left + c->w + 14, y = c->leg_bottom ?
 	    c->top + c->h - 8 - 18 * i : c->top + 8 + 18 * i;
 
+	char key[64], t[256];
+	size_t maxc, k;
+
+	/* The sample carries the class "key" too, so that a picture's
+	 * markers and lines can be counted apart from the legend's. */
+	snprintf(key, sizeof key, "%s key", cls);
+	cls = key;
 	fprintf(c->f, "<g class=\"legend\">");
 	if (strcmp(kind, "line") == 0)
 		fprintf(c->f, "<line class=\"%s\" x1=\"%.1f\" y1=\"%.1f\" "
@@ -309,7 +316,21 @@ svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
 		    cls);
 	fprintf(c->f, "<text class=\"tick\" x=\"%.1f\" y=\"%.1f\">", x + 28,
 	    y + 4);
-	svg_escape(c->f, text);
+	/* Never past the picture's right edge: a longer text ends in an
+	 * ellipsis (its whole in a <title>). */
+	maxc = (size_t)((c->width - x - 30) / CHAR_W);
+	if (strlen(text) > maxc && maxc > 4) {
+		snprintf(t, sizeof t, "%s", text);
+		k = maxc - 1 < sizeof t - 4 ? maxc - 1 : sizeof t - 4;
+		while (k > 0 && ((unsigned char)t[k] & 0xc0) == 0x80)
+			k--;
+		memcpy(t + k, "\xe2\x80\xa6", 4);
+		svg_escape(c->f, t);
+		fputs("<title>", c->f);
+		svg_escape(c->f, text);
+		fputs("</title>", c->f);
+	} else
+		svg_escape(c->f, text);
 	fputs("</text></g>\n", c->f);
 }
 

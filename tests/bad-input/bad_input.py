@@ -30,7 +30,7 @@ import numpy as np
 import railtest
 
 TOOLS = ["railwelch", "railpeaks", "railmatch", "railmodel", "railsynth",
-         "railstore", "railplot"]
+         "railstore", "railplot", "railreport"]
 WRAPPED = bool(os.environ.get("RAIL_TOOL_WRAPPER"))
 TIMEOUT = 60 * (20 if WRAPPED else 1)
 CRASH = re.compile(r"Sanitizer|runtime error|Segmentation|core dumped|"

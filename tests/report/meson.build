@@ -10,3 +10,7 @@ test('report_text', python, args : files('report_text.py'), env : report_env,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
   depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth']])
+test('report_html', python, args : files('report_html.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 600,
+  depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth']])
