@@ -597,12 +597,14 @@ speed_svg(FILE *f, const rail_report *r)
 				ys[b] = ys[b - 1];
 				ys[b - 1] = tmp;
 			}
-		if (n == 1) {
+		if (n > 0 && xs[n - 1] == xs[0]) {
 			/* One speed: the frequency over the whole range
 			 * (it hardly moves with speed). */
-			xs[1] = v1;
-			ys[1] = ys[0];
+			for (a = 1, tmp = ys[0]; a < n; a++)
+				tmp += ys[a];
+			ys[0] = ys[1] = tmp / (double)n;
 			xs[0] = v0;
+			xs[1] = v1;
 			n = 2;
 		}
 		fprintf(f, "<g><title>predicted: %.1f Hz, n=%d %.2f m</title>",
@@ -784,8 +786,9 @@ waterfall_svg(FILE *f, const rail_report *r)
 		ramp((double)k / 4, fill, sizeof fill);
 		svg_rect_px(&c, c.left + c.w + 90, c.top + 8 + 20 * (double)(4 - k),
 		    16, 18, fill);
-		snprintf(lab, sizeof lab, "%.0f dB", lo + (hi - lo) *
-		    (double)k / 4);
+		/* + 0.0: no "-0 dB". */
+		snprintf(lab, sizeof lab, "%.0f dB", round(lo + (hi - lo) *
+		    (double)k / 4) + 0.0);
 		svg_text(&c, c.left + c.w + 112, c.top + 21 + 20 *
 		    (double)(4 - k), 0, "start", "tick", lab);
 	}
