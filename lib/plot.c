@@ -23,7 +23,7 @@
 
 struct rec {
 	char *name;
-	rail_block *psd, *peaks, *matches;
+	rail_block *psd, *peaks, *matches, *pred;
 };
 
 struct rail_figure {
@@ -175,7 +175,7 @@ rail_figure_add_from(rail_figure *f, rail_block *b, const char *source)
 	f->src[f->nb] = sc;
 	f->b[f->nb++] = b;
 	if (strcmp(t, "psd") != 0 && strcmp(t, "peaks") != 0 &&
-	    strcmp(t, "matches") != 0)
+	    strcmp(t, "matches") != 0 && strcmp(t, "predictions") != 0)
 		return 0;
 	if ((r = find_rec(f, rail_block_record(b))) == NULL)
 		return -1;
@@ -183,8 +183,10 @@ rail_figure_add_from(rail_figure *f, rail_block *b, const char *source)
 		r->psd = b;
 	else if (strcmp(t, "peaks") == 0)
 		r->peaks = b;
-	else
+	else if (strcmp(t, "matches") == 0)
 		r->matches = b;
+	else
+		r->pred = b;
 	return 0;
 }
 
@@ -526,8 +528,13 @@ pred_add(struct pred **p, size_t *n, double f, int order, double spacing)
 
 	if (!isfinite(f))
 		return 0;
+	/* One line per prediction: the records of a campaign at several
+	 * speeds predict it a little apart (0.3 % from 10 to 100 m/s), and
+	 * two orders of one spacing lie far more than 1 % apart. */
 	for (i = 0; i < *n; i++)
-		if (fabs((*p)[i].f - f) < 1e-9 * f && (*p)[i].order == order)
+		if (fabs((*p)[i].f - f) < 0.01 * f && (*p)[i].order == order &&
+		    (fabs((*p)[i].spacing - spacing) <= 1e-3 ||
+		    (isnan((*p)[i].spacing) && isnan(spacing))))
 			return 0;
 	if ((q = rail_realloc(*p, (*n + 1) * sizeof *q)) == NULL)
 		return -1;
@@ -881,6 +888,174 @@ unit_text(const char *u, char *buf, size_t size)
 	buf[len] = '\0';
 }
 
+/*
+ * A campaign: more than a handful of records overlaid are drawn as their
+ * median PSD with the band where 10 to 90 % of them lie (dB, bin by bin,
+ * on the first record's frequencies; another's are interpolated linearly
+ * in dB), not as curves nobody can tell apart.
+ */
+#define HANDFUL 5
+
+struct mband {
+	const double *f;
+	size_t n;
+	double *med, *q10, *q90;
+};
+
+static void
+mband_free(struct mband *m)
+{
+	free(m->med);
+	free(m->q10);
+	free(m->q90);
+	memset(m, 0, sizeof *m);
+}
+
+static int
+dbl_cmp(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* The q-quantile of sorted v[0..n), interpolated (numpy's default). */
+static double
+quantile(const double *v, size_t n, double q)
+{
+	double pos = q * (double)(n - 1);
+	size_t i = (size_t)floor(pos);
+
+	if (n == 0)
+		return NAN;
+	if (i + 1 >= n)
+		return v[n - 1];
+	return v[i] + (pos - (double)i) * (v[i + 1] - v[i]);
+}
+
+static int
+mband_make(const struct rec *const *r, size_t n, struct mband *m)
+{
+	const double *f0 = col(r[0]->psd, "freq_hz");
+	size_t nb = rail_block_nrows(r[0]->psd), i, j, k, *at;
+	double *v;
+
+	memset(m, 0, sizeof *m);
+	m->f = f0;
+	m->n = nb;
+	m->med = rail_calloc(nb + 1, sizeof *m->med);
+	m->q10 = rail_calloc(nb + 1, sizeof *m->q10);
+	m->q90 = rail_calloc(nb + 1, sizeof *m->q90);
+	v = rail_calloc(n + 1, sizeof *v);
+	at = rail_calloc(n + 1, sizeof *at);
+	if (m->med == NULL || m->q10 == NULL || m->q90 == NULL || v == NULL ||
+	    at == NULL) {
+		free(v);
+		free(at);
+		mband_free(m);
+		return -1;
+	}
+	for (j = 0; j < nb; j++) {
+		size_t q = 0;
+
+		for (i = 0; i < n; i++) {
+			const double *f = col(r[i]->psd, "freq_hz");
+			const double *p = col(r[i]->psd, "psd");
+			size_t mi = rail_block_nrows(r[i]->psd);
+			double y = NAN;
+
+			k = at[i];
+			while (k + 1 < mi && f[k + 1] <= f0[j])
+				k++;
+			at[i] = k;
+			if (k < mi && f[k] == f0[j])
+				y = db(p[k]);
+			else if (k + 1 < mi && f[k] < f0[j] && f[k + 1] > f0[j])
+				y = db(p[k]) + (db(p[k + 1]) - db(p[k])) *
+				    (f0[j] - f[k]) / (f[k + 1] - f[k]);
+			if (isfinite(y))
+				v[q++] = y;
+		}
+		qsort(v, q, sizeof *v, dbl_cmp);
+		m->med[j] = quantile(v, q, 0.5);
+		m->q10[j] = quantile(v, q, 0.1);
+		m->q90[j] = quantile(v, q, 0.9);
+	}
+	free(v);
+	free(at);
+	return 0;
+}
+
+/*
+ * At most as many legend entries as the box's height holds (pllegend
+ * centres the legend on the box: one taller would lose its top); the
+ * last then says how many more there were.
+ */
+static void
+leg_fit(struct legend *l, double hmm)
+{
+	double pitch = 2.0 * chr_mm() * LEG_SCALE;
+	int max = (int)floor(hmm / pitch) - 1;
+
+	if (max < 1)
+		max = 1;
+	if (l->n <= max)
+		return;
+	snprintf(l->buf[max - 1], sizeof l->buf[max - 1], "+%d more",
+	    l->n - max + 1);
+	l->opt[max - 1] = PL_LEGEND_NONE;
+	l->n = max;
+}
+
+/* A title shortened with "..." to fit w mm at the current size. */
+static void
+fit_title(char *t, double wmm)
+{
+	size_t max = (size_t)(wmm / (CHR_W * chr_mm()));
+
+	if (strlen(t) <= max || max < 8)
+		return;
+	max -= 3;
+	/* Not inside a UTF-8 sequence. */
+	while (max > 0 && ((unsigned char)t[max] & 0xc0) == 0x80)
+		max--;
+	memcpy(t + max, "...", 4);
+}
+
+/* The lowest value drawn (dB) between world x a and b: the 10 % curve of
+ * a campaign, else each record's PSD and lower bound. */
+static double
+column_min(const struct rec *const *r, size_t n, const struct mband *mb,
+    double a, double b, int logx)
+{
+	double lo = INFINITY, x;
+	size_t i, k, m;
+
+	if (mb != NULL) {
+		for (k = 0; k < mb->n; k++)
+			if ((x = wx(logx, mb->f[k])) >= a && x <= b &&
+			    isfinite(mb->q10[k]))
+				lo = fmin(lo, mb->q10[k]);
+		return lo;
+	}
+	for (i = 0; i < n; i++) {
+		const double *f = col(r[i]->psd, "freq_hz");
+		const double *p = col(r[i]->psd, "psd");
+		const double *pl = col(r[i]->psd, "psd_lo");
+
+		m = rail_block_nrows(r[i]->psd);
+		for (k = 0; k < m; k++) {
+			if (!((x = wx(logx, f[k])) >= a && x <= b))
+				continue;
+			if (isfinite(db(p[k])))
+				lo = fmin(lo, db(p[k]));
+			if (pl != NULL && n == 1 && isfinite(db(pl[k])))
+				lo = fmin(lo, db(pl[k]));
+		}
+	}
+	return lo;
+}
+
 /* One PSD panel with records r[0..n). */
 static int
 psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
@@ -895,12 +1070,34 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	char title[512], lab[64], ylab[128], ytext[192];
 	const char *u;
 	int logx = o->logx, rc = -1, nrow, any_conf = 0, any_faint = 0;
-	int any_pred = 0, any_peak = 0;
+	int any_pred = 0, any_peak = 0, campaign;
+	struct mband mb;
 	PLFLT bx[4], by[4];
 
 	memset(&leg, 0, sizeof leg);
+	memset(&mb, 0, sizeof mb);
 	band_of(r, n, o, &blo, &bhi);
 	psd_range(r, n, o, &g, &ytop);
+	campaign = n > HANDFUL && !o->grid;
+	if (campaign) {
+		double lo = INFINITY, hi = -INFINITY;
+
+		if (mband_make(r, n, &mb) < 0)
+			return -1;
+		/* The y range of what is drawn: the band, not the deepest
+		 * notch or highest bound of any one record. */
+		for (k = 0; k < mb.n; k++)
+			if (mb.f[k] >= g.xlo && mb.f[k] <= g.xhi &&
+			    isfinite(mb.q10[k]) && isfinite(mb.q90[k])) {
+				lo = fmin(lo, mb.q10[k]);
+				hi = fmax(hi, mb.q90[k]);
+			}
+		if (isfinite(lo)) {
+			ytop = hi + 1;
+			if (!isfinite(o->ylo))
+				g.ylo = 10 * floor((lo - 3) / 10);
+		}
+	}
 	if (predictions(fig, r, n, &pr, &npr) < 0)
 		return -1;
 	if (npr > 0)
@@ -918,8 +1115,15 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		    rail_block_nrows(r[i]->peaks) > 0;
 	}
 	/* The legend, unless one panel of a grid. */
+	if (campaign) {
+		snprintf(lab, sizeof lab, "median of %zu records", n);
+		leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0, 1, lab);
+		leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1,
+		    "10-90 % of records");
+		any_peak = 0;
+	}
 	if (!o->grid) {
-		for (i = 0; i < n && n > 1 && i < 16; i++)
+		for (i = 0; i < n && n > 1 && !campaign; i++)
 			leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0 +
 			    (int)(i % NCURVE), 1, r[i]->name);
 		if (n == 1)
@@ -950,6 +1154,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		}
 	}
 	set_box(leg_width(&leg), &wmm, &hmm);
+	leg_fit(&leg, hmm);
 	x0 = wx(logx, g.xlo);
 	x1 = wx(logx, g.xhi);
 	plschr(0, 0.7 * base_chr);
@@ -958,20 +1163,43 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	if ((nrow = place_labels(pr, npr, logx, x0, x1, wmm, lht, &rowh)) < 0)
 		goto out;
 	rowh += 0.5 * lht;	/* the pitch of the rows */
-	/* Room above the data for the markers (4% of the box) and the label
-	 * rows, in whole 5 dB. */
+	/*
+	 * The y range is the data's: room above them for the peak markers
+	 * only, in whole 5 dB.  The labels stand at the foot of their lines,
+	 * where a predicted line's own column of data is low (a matched
+	 * line runs through its peak, so a label at the top would need room
+	 * above the highest peak); the bottom goes down only as far as the
+	 * lowest column under a label needs (lam: the rows' share of the
+	 * box's height).
+	 */
 	if (!isfinite(o->yhi)) {
-		double used = hmm - nrow * rowh - 0.06 * hmm - 0.5 * lht;
-
-		if (used < 0.4 * hmm)
-			used = 0.4 * hmm;
-		g.yhi = g.ylo + (ytop - g.ylo) * hmm / used;
+		g.yhi = ytop + 0.08 * (ytop - g.ylo);
 		g.yhi = 5 * ceil(g.yhi / 5);
+	}
+	if (!isfinite(o->ylo) && nrow > 0) {
+		double lam = (nrow * rowh + 0.6 * lht) / hmm, lo = g.ylo;
+
+		if (lam > 0.6)
+			lam = 0.6;
+		for (i = 0; i < npr; i++) {
+			double c, hw = 1.5 * CHR_ACROSS * lht / wmm * (x1 - x0);
+
+			if (pr[i].row < 0)
+				continue;
+			c = column_min(r, n, campaign ? &mb : NULL,
+			    wx(logx, pr[i].f) - hw, wx(logx, pr[i].f) + hw,
+			    logx);
+			if (isfinite(c))
+				lo = fmin(lo, (c - 1 - lam * g.yhi) /
+				    (1 - lam));
+		}
+		g.ylo = 10 * floor(lo / 10);
 	}
 	plwind(x0, x1, g.ylo, g.yhi);
 	desc_add(d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
-	/* The bottom of the label rows, in dB. */
-	top = g.yhi - (nrow * rowh + 0.3 * lht) / hmm * (g.yhi - g.ylo);
+	desc_add(d, "y range: %g-%g dB; ", g.ylo, g.yhi);
+	/* The top of the label rows, in dB. */
+	top = g.ylo + (nrow * rowh + 0.3 * lht) / hmm * (g.yhi - g.ylo);
 	/* The band of interest, shaded, under everything. */
 	if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
 		plcol0(COL_BAND);
@@ -984,7 +1212,52 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	}
 	plcol0(COL_GRID);
 	plbox(logx ? "glh" : "g", 0, 0, "g", 0, 0);
-	for (i = 0; i < n; i++) {
+	if (campaign && (xs = rail_calloc(2 * mb.n + 1, sizeof *xs)) != NULL &&
+	    (ys = rail_calloc(2 * mb.n + 1, sizeof *ys)) != NULL) {
+		size_t a = 0, b, c, q;
+
+		/* The 10-90 % band, one polygon per finite run, then the
+		 * median over it. */
+		while (a < mb.n) {
+			for (; a < mb.n; a++)
+				if (isfinite(wx(logx, mb.f[a])) &&
+				    mb.f[a] >= g.xlo && mb.f[a] <= g.xhi &&
+				    isfinite(mb.q10[a]) && isfinite(mb.q90[a]))
+					break;
+			for (b = a; b < mb.n; b++)
+				if (!(isfinite(wx(logx, mb.f[b])) &&
+				    mb.f[b] >= g.xlo && mb.f[b] <= g.xhi &&
+				    isfinite(mb.q10[b]) && isfinite(mb.q90[b])))
+					break;
+			if (b - a >= 2) {
+				for (q = 0, c = a; c < b; c++, q++) {
+					xs[q] = wx(logx, mb.f[c]);
+					ys[q] = fmin(fmax(mb.q90[c], g.ylo),
+					    g.yhi);
+				}
+				for (c = b; c-- > a; q++) {
+					xs[q] = wx(logx, mb.f[c]);
+					ys[q] = fmin(fmax(mb.q10[c], g.ylo),
+					    g.yhi);
+				}
+				plcol0(COL_CONF);
+				plfill((PLINT)q, xs, ys);
+			}
+			a = b;
+		}
+		for (k = 0; k < mb.n; k++) {
+			int in = mb.f[k] >= g.xlo && mb.f[k] <= g.xhi;
+
+			xs[k] = in ? wx(logx, mb.f[k]) : NAN;
+			ys[k] = in ? fmin(fmax(mb.med[k], g.ylo), g.yhi) : NAN;
+		}
+		plcol0(COL_CURVE0);
+		plwidth(1.6);
+		line_runs(xs, ys, mb.n);
+		plwidth(1);
+		desc_add(d, "median of %zu records; 10-90%% band; ", n);
+	}
+	for (i = 0; i < n && !campaign; i++) {
 		const double *f = col(r[i]->psd, "freq_hz");
 		const double *p = col(r[i]->psd, "psd");
 		const double *lo = col(r[i]->psd, "psd_lo");
@@ -1043,8 +1316,8 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		plwidth(1);
 		desc_add(d, "record: %s; ", r[i]->name);
 	}
-	/* Predicted interference frequencies: dashed lines up to their
-	 * label; dotted, unlabelled and under the labels when no peak
+	/* Predicted interference frequencies: dashed lines from their
+	 * label up; dotted, unlabelled and above the labels when no peak
 	 * matched them. */
 	plschr(0, 0.7 * base_chr);
 	for (i = 0; i < npr; i++) {
@@ -1053,8 +1326,8 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
 			continue;
 		lx[0] = lx[1] = wx(logx, pr[i].f);
-		ly[0] = g.ylo;
-		ly[1] = pr[i].row >= 0 ? g.yhi : top;
+		ly[0] = pr[i].row >= 0 ? g.ylo : top;
+		ly[1] = g.yhi;
 		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
 		pllsty(pr[i].faint ? 3 : 2);
 		plline(2, lx, ly);
@@ -1071,16 +1344,16 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 			continue;
 		}
 		/* Rotated text: the reference point is at the middle of its
-		 * height, at its end for justification 1. */
+		 * height, at its start for justification 0. */
 		plptex(x0 + pr[i].lx / wmm * (x1 - x0),
-		    g.yhi - (pr[i].row * rowh + 0.3 * lht) / hmm *
-		    (g.yhi - g.ylo), 0, 1, 1, lab);
+		    g.ylo + (pr[i].row * rowh + 0.3 * lht) / hmm *
+		    (g.yhi - g.ylo), 0, 1, 0, lab);
 		desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
 	}
 	plschr(0, base_chr);
 	/* Peaks: filled triangles of a colour used for nothing else. */
 	plcol0(COL_PEAK);
-	for (i = 0; i < n; i++) {
+	for (i = 0; i < n && !campaign; i++) {
 		const double *pf = col(r[i]->peaks, "freq_hz");
 		const double *pp = col(r[i]->peaks, "psd");
 		const double *pl = col(r[i]->peaks, "level_db");
@@ -1115,12 +1388,14 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
+	fit_title(title, wmm + 5 * chr_mm());
 	pllab("Frequency (Hz)", ytext, title);
 	desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title, ylab);
 	leg_draw(&leg, wmm);
 	leg_desc(&leg, d);
 	rc = 0;
 out:
+	mband_free(&mb);
 	free(xs);
 	free(ys);
 	free(pr);
@@ -1160,7 +1435,7 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	double *xs = NULL, *ys = NULL, *vals = NULL, wmm, hmm;
 	struct legend lg;
 	const char *xunit = NULL, *yunit = NULL, *title = NULL;
-	char xl[128], yl[256], leg[128], what[128];
+	char xl[128], yl[256], leg[128], what[128], tbuf[512];
 	int pass, rc = -1;
 
 	memset(&lg, 0, sizeof lg);
@@ -1344,6 +1619,7 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 			if (ndata < 2)
 				lg.n = 0;
 			set_box(leg_width(&lg), &wmm, &hmm);
+			leg_fit(&lg, hmm);
 			plwind(xlo, xhi, ylo, yhi);
 			plcol0(COL_GRID);
 			plbox(o->logx ? "glh" : "g", 0, 0, o->logy ? "glh" :
@@ -1362,7 +1638,9 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 		snprintf(yl, sizeof yl, "(%s)", yunit && *yunit ? yunit : "1");
 	if (o->title != NULL)
 		title = o->title;
-	pllab(xl, yl, title);
+	snprintf(tbuf, sizeof tbuf, "%s", title ? title : "");
+	fit_title(tbuf, wmm + 5 * chr_mm());
+	pllab(xl, yl, tbuf);
 	leg_draw(&lg, wmm);
 	leg_desc(&lg, d);
 	desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; ",

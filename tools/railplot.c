@@ -146,7 +146,8 @@ has_table(char **t, size_t n, const char *name)
 static int
 read_store(rail_figure *fig, const char *store, char **names, size_t n)
 {
-	static const char *const tables[] = { "psd", "peaks", "matches" };
+	static const char *const tables[] = { "psd", "peaks", "matches",
+	    "predictions" };
 	char **all = NULL, **tabs;
 	size_t nall = 0, ntab, i, t, ndrawn = 0;
 	int named = n > 0, rc = 0;
@@ -172,7 +173,7 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n)
 				rc = -1;
 			}
 		} else {
-			for (t = 0; t < 3; t++) {
+			for (t = 0; t < 4; t++) {
 				if (!has_table(tabs, ntab, tables[t]))
 					continue;
 				if ((b = rail_store_get(store, names[i],
