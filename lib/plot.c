@@ -43,12 +43,20 @@ static double base_chr = 1;
 /* Colour map 0 entries. */
 enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID, COL_FAINT,
-	COL_PEAK_KEY, COL_CURVE0 = 2, NCURVE = 8, NCOL = 17
+	COL_PEAK_KEY, COL_UNEXP, COL_UNEXP_KEY, COL_RAMP0, COL_CURVE0 = 2,
+	NCURVE = 8, NRAMP = 5, NCOL = 24
 };
 
 static const int curve_rgb[NCURVE][3] = {
 	{ 31, 119, 180 }, { 255, 127, 14 }, { 44, 160, 44 }, { 148, 103, 189 },
 	{ 140, 86, 75 }, { 23, 190, 207 }, { 127, 127, 127 }, { 188, 189, 34 }
+};
+
+/* The waterfall's colours, low to high (a perceptually even ramp from
+ * dark blue-violet through teal and green to yellow, as viridis). */
+static const int ramp_rgb[NRAMP][3] = {
+	{ 68, 1, 84 }, { 59, 82, 139 }, { 33, 145, 140 }, { 94, 201, 98 },
+	{ 253, 231, 37 }
 };
 
 void
@@ -382,6 +390,11 @@ set_colours(void)
 	/* The legend's sample of a peak: nearly the markers' colour, but not
 	 * it, so that the markers can still be counted. */
 	plscol0(COL_PEAK_KEY, 205, 0, 102);
+	plscol0(COL_UNEXP, RAIL_PLOT_UNEXP_RGB);
+	plscol0(COL_UNEXP_KEY, 225, 80, 0);
+	for (i = 0; i < NRAMP; i++)
+		plscol0(COL_RAMP0 + i, ramp_rgb[i][0], ramp_rgb[i][1],
+		    ramp_rgb[i][2]);
 }
 
 static void
@@ -1174,7 +1187,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	 */
 	if (!isfinite(o->yhi)) {
 		g.yhi = ytop + 0.08 * (ytop - g.ylo);
-		g.yhi = 5 * ceil(g.yhi / 5);
+		g.yhi = 5 * ceil(g.yhi / 5) + 0.0;	/* not -0 */
 	}
 	if (!isfinite(o->ylo) && nrow > 0) {
 		double lam = (nrow * rowh + 0.6 * lht) / hmm, lo = g.ylo;
@@ -1654,6 +1667,531 @@ out:
 	return rc;
 }
 
+/*
+ * Scatter against a metadata value: -x KEY names no column but a number
+ * every table of a record carries (speed_mps, start_s, ...); each row of
+ * the record's most derived table with the y column (matches, else peaks,
+ * else any but psd and predictions) is a point at that value.  With y
+ * freq_hz, the predictions of the records are lines over the x range: one
+ * per prediction (spacing within 1 mm and frequency within 3 % of the
+ * line's first), through its frequency at each record's x; explained
+ * peaks (a pred_hz) and unexplained ones are marked apart.
+ */
+static int
+meta_num(const rail_block *b, const char *key, double *v)
+{
+	const char *s = rail_block_get(b, key);
+
+	return s != NULL && rail_parse_double(s, v) == 0 && isfinite(*v);
+}
+
+int
+rail_plot_is_scatter(const rail_figure *fig, const rail_plot_opts *o)
+{
+	size_t i;
+	double v;
+	int meta = 0;
+
+	if (o->xcol == NULL || o->by != NULL || o->nycols != 1)
+		return 0;
+	for (i = 0; i < fig->nb; i++) {
+		if (rail_block_find_column(fig->b[i], o->xcol) >= 0)
+			return 0;
+		meta |= rail_block_find_column(fig->b[i], o->ycols[0]) >= 0 &&
+		    meta_num(fig->b[i], o->xcol, &v);
+	}
+	return meta;
+}
+
+/* The table of block b's record that gives the points, or NULL. */
+static int
+scatter_source(const rail_figure *fig, const rail_block *b, const char *y)
+{
+	const char *t = rail_block_table(b);
+	size_t i;
+
+	if (rail_block_find_column(b, y) < 0 || strcmp(t, "predictions") == 0)
+		return 0;
+	if (strcmp(t, "matches") == 0)
+		return 1;
+	for (i = 0; i < fig->nr; i++) {
+		const struct rec *r = &fig->r[i];
+
+		if (strcmp(r->name, rail_block_record(b)) != 0)
+			continue;
+		if (r->matches != NULL &&
+		    rail_block_find_column(r->matches, y) >= 0)
+			return 0;
+		if (strcmp(t, "psd") == 0 && r->peaks != NULL &&
+		    rail_block_find_column(r->peaks, y) >= 0)
+			return 0;
+	}
+	return strcmp(t, "psd") != 0;
+}
+
+struct sline {
+	double spacing, f0;
+	int order, seen;
+	double *x, *y;
+	size_t n;
+};
+
+static void
+sline_free(struct sline *l, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		free(l[i].x);
+		free(l[i].y);
+	}
+	free(l);
+}
+
+/* Add the prediction (x, f) to its line, or start one. */
+static int
+sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
+    int order, int seen)
+{
+	struct sline *q;
+	double *a, *b;
+	size_t i;
+
+	for (i = 0; i < *n; i++)
+		if (fabs((*l)[i].spacing - spacing) <= 1e-3 &&
+		    fabs((*l)[i].f0 - f) <= 0.03 * f)
+			break;
+	if (i == *n) {
+		if ((q = rail_realloc(*l, (*n + 1) * sizeof *q)) == NULL)
+			return -1;
+		*l = q;
+		memset(&q[i], 0, sizeof q[i]);
+		q[i].spacing = spacing;
+		q[i].f0 = f;
+		q[i].order = order;
+		(*n)++;
+	}
+	q = &(*l)[i];
+	if ((a = rail_realloc(q->x, (q->n + 1) * sizeof *a)) == NULL)
+		return -1;
+	q->x = a;
+	if ((b = rail_realloc(q->y, (q->n + 1) * sizeof *b)) == NULL)
+		return -1;
+	q->y = b;
+	q->x[q->n] = x;
+	q->y[q->n++] = f;
+	q->seen |= seen;
+	return 0;
+}
+
+/* A filled marker of radius rad mm: a circle (12-gon), or a diamond. */
+static void
+dot(double x, double y, double rx, double ry, int diamond)
+{
+	PLFLT px[12], py[12];
+	int k, m = diamond ? 4 : 12;
+
+	for (k = 0; k < m; k++) {
+		double a = 2 * M_PI * k / m;
+
+		px[k] = x + (diamond ? 1.3 : 1) * rx * cos(a);
+		py[k] = y + (diamond ? 1.3 : 1) * ry * sin(a);
+	}
+	plfill(m, px, py);
+}
+
+/* A unit for a metadata key from its suffix (SPEC: SI everywhere). */
+static const char *
+key_unit(const char *k)
+{
+	size_t n = strlen(k);
+
+	if (n > 4 && strcmp(k + n - 4, "_mps") == 0)
+		return "m/s";
+	if (n > 3 && strcmp(k + n - 3, "_hz") == 0)
+		return "Hz";
+	if (n > 2 && strcmp(k + n - 2, "_s") == 0)
+		return "s";
+	if (n > 2 && strcmp(k + n - 2, "_m") == 0)
+		return "m";
+	return "1";
+}
+
+static int
+scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
+    int *npoints)
+{
+	const char *y = o->ycols[0], *yunit = NULL;
+	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+	double wmm = 1, hmm = 1, rx = 0, ry = 0, v, lastlab = -INFINITY;
+	struct sline *ln = NULL;
+	struct legend lg;
+	size_t i, k, m, nln = 0, nex = 0, nun = 0;
+	char xl[160], yl[160], tbuf[512], lab[64];
+	int pass, rc = -1, freq = strcmp(y, "freq_hz") == 0;
+
+	memset(&lg, 0, sizeof lg);
+	for (i = 0; i < fig->nb; i++) {
+		const rail_block *b = fig->b[i];
+		const double *yc;
+
+		if (!meta_num(b, o->xcol, &v) || !scatter_source(fig, b, y))
+			continue;
+		yc = col(b, y);
+		if (yunit == NULL)
+			yunit = rail_block_column_unit(b,
+			    (size_t)rail_block_find_column(b, y));
+		m = rail_block_nrows(b);
+		for (k = 0; k < m; k++)
+			if (isfinite(yc[k])) {
+				xlo = fmin(xlo, v);
+				xhi = fmax(xhi, v);
+				ylo = fmin(ylo, yc[k]);
+				yhi = fmax(yhi, yc[k]);
+			}
+	}
+	if (!isfinite(xlo))
+		return rail_fail("no finite values of %s in the tables with a "
+		    "%s value", y, o->xcol);
+	/* The predicted lines, from the predictions tables (else the
+	 * predictions the matches name). */
+	for (i = 0; freq && i < fig->nr; i++) {
+		const struct rec *r = &fig->r[i];
+		const rail_block *pb = r->pred ? r->pred : r->matches;
+		const double *pf, *ps, *po, *ob;
+
+		if (pb == NULL || !meta_num(pb, o->xcol, &v))
+			continue;
+		pf = col(pb, r->pred ? "freq_hz" : "pred_hz");
+		ps = col(pb, "spacing_m");
+		po = col(pb, "order");
+		ob = r->pred ? col(pb, "observed") : NULL;
+		if (pf == NULL || ps == NULL)
+			continue;
+		m = rail_block_nrows(pb);
+		for (k = 0; k < m; k++) {
+			if (!isfinite(pf[k]) || (isfinite(o->ylo) &&
+			    (pf[k] < o->ylo || pf[k] > o->yhi)))
+				continue;
+			if (sline_add(&ln, &nln, v, pf[k], ps[k], po ?
+			    (int)po[k] : 0, ob ? ob[k] != 0 : 1) < 0)
+				goto out;
+			ylo = fmin(ylo, pf[k]);
+			yhi = fmax(yhi, pf[k]);
+		}
+	}
+	if (xhi - xlo < 1e-9 * fmax(fabs(xlo), 1)) {
+		double h = fmax(0.1 * fabs(xlo), 1);
+
+		xlo -= h;
+		xhi += h;
+	} else {
+		double pad = 0.05 * (xhi - xlo);
+
+		xlo -= pad;
+		/* Room on the right for the lines' labels, past the last
+		 * points. */
+		xhi += nln > 0 ? 4 * pad : pad;
+	}
+	if (!(yhi > ylo)) {
+		ylo -= 1;
+		yhi += 1;
+	} else {
+		double pad = 0.06 * (yhi - ylo);
+
+		ylo -= pad;
+		yhi += pad;
+	}
+	if (isfinite(o->xlo)) {
+		xlo = o->xlo;
+		xhi = o->xhi;
+	}
+	if (isfinite(o->ylo)) {
+		ylo = o->ylo;
+		yhi = o->yhi;
+	}
+	/* The legend: what was drawn. */
+	for (pass = 0; pass < 2; pass++) {
+		for (i = 0; i < fig->nb; i++) {
+			const rail_block *b = fig->b[i];
+			const double *yc = col(b, y), *ph = col(b, "pred_hz");
+
+			if (!meta_num(b, o->xcol, &v) ||
+			    !scatter_source(fig, b, y))
+				continue;
+			m = rail_block_nrows(b);
+			for (k = 0; k < m; k++) {
+				int un = ph != NULL && isnan(ph[k]);
+
+				if (!isfinite(yc[k]) || yc[k] < ylo ||
+				    yc[k] > yhi || v < xlo || v > xhi)
+					continue;
+				if (pass == 0) {
+					nun += un;
+					nex += !un;
+					continue;
+				}
+				plcol0(un ? COL_UNEXP : COL_PEAK);
+				dot(v, yc[k], rx, ry, un);
+				(*npoints)++;
+				desc_add(d, "%s: %g %g; ", un ? "unexplained" :
+				    "point", v, yc[k]);
+			}
+		}
+		if (pass == 1)
+			break;
+		if (nex > 0)
+			leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_PEAK_KEY, 1,
+			    nun > 0 || freq ? "peak, explained" : y);
+		if (nun > 0)
+			leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_UNEXP_KEY, 1,
+			    "peak, unexplained");
+		for (k = 0, v = 0; k < nln; k++)
+			v += ln[k].seen ? 1 : 0;
+		if (v > 0)
+			leg_add(&lg, PL_LEGEND_LINE, COL_PRED, 2, "predicted");
+		if (v < (double)nln)
+			leg_add(&lg, PL_LEGEND_LINE, COL_FAINT, 3,
+			    "predicted, no peak");
+		set_box(leg_width(&lg), &wmm, &hmm);
+		leg_fit(&lg, hmm);
+		plwind(xlo, xhi, ylo, yhi);
+		plcol0(COL_GRID);
+		plbox("g", 0, 0, "g", 0, 0);
+		rx = 0.9 * chr_mm() * 0.45 / wmm * (xhi - xlo);
+		ry = 0.9 * chr_mm() * 0.45 / hmm * (yhi - ylo);
+		/* The lines under the points, each labelled once at its
+		 * right end when there is room. */
+		plschr(0, 0.7 * base_chr);
+		for (k = 0; k < nln; k++) {
+			struct sline *q = &ln[k];
+			size_t a, b;
+			PLFLT lx[2], ly[2];
+			double t;
+
+			for (a = 1; a < q->n; a++)
+				for (b = a; b > 0 && q->x[b - 1] > q->x[b]; b--) {
+					t = q->x[b];
+					q->x[b] = q->x[b - 1];
+					q->x[b - 1] = t;
+					t = q->y[b];
+					q->y[b] = q->y[b - 1];
+					q->y[b - 1] = t;
+				}
+			plcol0(q->seen ? COL_PRED : COL_FAINT);
+			pllsty(q->seen ? 2 : 3);
+			if (q->x[q->n - 1] == q->x[0]) {
+				/* One x: its frequency across the range. */
+				for (a = 1, t = q->y[0]; a < q->n; a++)
+					t += q->y[a];
+				lx[0] = xlo;
+				lx[1] = xhi;
+				ly[0] = ly[1] = t / (double)q->n;
+				plline(2, lx, ly);
+			} else
+				line_runs(q->x, q->y, q->n);
+			pllsty(1);
+			pred_label(&(struct pred){ .order = q->order,
+			    .spacing = q->spacing }, lab, sizeof lab);
+			desc_add(d, "predicted%s: %s; ", q->seen ? "" :
+			    " (not observed)", lab);
+			t = (q->x[q->n - 1] == q->x[0] ? ly[0] : q->y[q->n - 1]);
+			if (q->seen && t > ylo && t < yhi &&
+			    fabs(t - lastlab) / (yhi - ylo) * hmm > 1.3 *
+			    chr_mm()) {
+				plcol0(COL_PRED);
+				plptex(xhi - 0.01 * (xhi - xlo), t + 0.012 *
+				    (yhi - ylo), 1, 0, 1, lab);
+				desc_add(d, "label: %s; ", lab);
+				lastlab = t;
+			}
+		}
+		plschr(0, base_chr);
+	}
+	plcol0(COL_FG);
+	plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, key_unit(o->xcol));
+	snprintf(yl, sizeof yl, "%s (%s)", y, yunit && *yunit ? yunit : "1");
+	snprintf(tbuf, sizeof tbuf, "%s", o->title ? o->title : freq ?
+	    "Peak frequency against speed" : "");
+	if (o->title == NULL && !freq)
+		snprintf(tbuf, sizeof tbuf, "%s against %s", y, o->xcol);
+	fit_title(tbuf, wmm + 5 * chr_mm());
+	pllab(xl, yl, tbuf);
+	leg_draw(&lg, wmm);
+	leg_desc(&lg, d);
+	desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; points: %zu "
+	    "explained, %zu unexplained; lines: %zu; ", xlo, xhi, tbuf, xl, yl,
+	    nex, nun, nln);
+	rc = 0;
+out:
+	sline_free(ln, nln);
+	return rc;
+}
+
+/*
+ * A waterfall: one row per record, ordered by a metadata value (speed, or
+ * time with --order start_s), the PSD in dB as colour over the x range,
+ * on the first record's frequencies (others interpolated, as the median).
+ * The colours span the 2nd to the 99.5th percentile of the values shown,
+ * so that a few deep notches do not wash out the rest.
+ */
+struct wrow {
+	double key;
+	const struct rec *r;
+};
+
+static int
+wrow_cmp(const void *a, const void *b)
+{
+	const struct wrow *x = a, *y = b;
+
+	if (isfinite(x->key) != isfinite(y->key))
+		return isfinite(x->key) ? -1 : 1;
+	if (isfinite(x->key) && x->key != y->key)
+		return x->key < y->key ? -1 : 1;
+	return strcmp(x->r->name, y->r->name);
+}
+
+static int
+waterfall_panel(const struct rec *const *r, size_t n,
+    const rail_plot_opts *o, struct desc *d)
+{
+	const char *key = o->order ? o->order : "speed_mps";
+	const double *f0 = col(r[0]->psd, "freq_hz");
+	size_t nb = rail_block_nrows(r[0]->psd), i, j, k, nx = 0, j0, nall = 0;
+	struct wrow *w = NULL;
+	struct range g;
+	double ytop, **z = NULL, *all = NULL, lo, hi, wmm, hmm, v;
+	struct legend lg;
+	char lab[64], tbuf[512];
+	int rc = -1, step;
+
+	memset(&lg, 0, sizeof lg);
+	psd_range(r, n, o, &g, &ytop);
+	for (j0 = 0; j0 < nb && !(f0[j0] >= g.xlo); j0++)
+		;
+	for (j = j0; j < nb && f0[j] <= g.xhi; j++)
+		nx++;
+	if (nx < 2)
+		return rail_fail("fewer than two frequencies in the x range");
+	if ((w = rail_calloc(n, sizeof *w)) == NULL ||
+	    (z = rail_calloc(nx, sizeof *z)) == NULL ||
+	    (all = rail_calloc(nx * n + 1, sizeof *all)) == NULL)
+		goto out;
+	for (i = 0; i < n; i++) {
+		w[i].r = r[i];
+		w[i].key = meta_num(r[i]->psd, key, &v) ? v : NAN;
+	}
+	qsort(w, n, sizeof *w, wrow_cmp);
+	for (j = 0; j < nx; j++)
+		if ((z[j] = rail_calloc(n, sizeof **z)) == NULL)
+			goto out;
+	for (i = 0; i < n; i++) {
+		const double *f = col(w[i].r->psd, "freq_hz");
+		const double *p = col(w[i].r->psd, "psd");
+		size_t m = rail_block_nrows(w[i].r->psd);
+
+		for (j = 0, k = 0; j < nx; j++) {
+			double x = f0[j0 + j], y = NAN;
+
+			while (k + 1 < m && f[k + 1] <= x)
+				k++;
+			if (k < m && f[k] == x)
+				y = db(p[k]);
+			else if (k + 1 < m && f[k] < x && f[k + 1] > x)
+				y = db(p[k]) + (db(p[k + 1]) - db(p[k])) *
+				    (x - f[k]) / (f[k + 1] - f[k]);
+			z[j][i] = y;
+			if (isfinite(y))
+				all[nall++] = y;
+		}
+	}
+	qsort(all, nall, sizeof *all, dbl_cmp);
+	lo = quantile(all, nall, 0.02);
+	hi = quantile(all, nall, 0.995);
+	if (!(hi > lo))
+		hi = lo + 1;
+	/* plimage leaves values outside [lo, hi] blank: clamp them. */
+	for (j = 0; j < nx; j++)
+		for (i = 0; i < n; i++)
+			z[j][i] = isfinite(z[j][i]) ? fmin(fmax(z[j][i], lo), hi) :
+			    lo;
+	for (k = 0; k < NRAMP; k++) {
+		snprintf(lab, sizeof lab, "%.0f dB", round(lo + (hi - lo) *
+		    (double)(NRAMP - 1 - k) / (NRAMP - 1)) + 0.0);
+		leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_RAMP0 + NRAMP - 1 -
+		    (int)k, 1, lab);
+	}
+	set_box(leg_width(&lg) + 8 * chr_mm(), &wmm, &hmm);
+	plwind(g.xlo, g.xhi, 0, (double)n);
+	{
+		PLFLT pos[NRAMP], rr[NRAMP], gg[NRAMP], bb[NRAMP];
+
+		for (k = 0; k < NRAMP; k++) {
+			pos[k] = (double)k / (NRAMP - 1);
+			rr[k] = ramp_rgb[k][0] / 255.0;
+			gg[k] = ramp_rgb[k][1] / 255.0;
+			bb[k] = ramp_rgb[k][2] / 255.0;
+		}
+		plscmap1l(1, NRAMP, pos, rr, gg, bb, NULL);
+	}
+	plimage((const PLFLT *const *)z, (PLINT)nx, (PLINT)n, f0[j0],
+	    f0[j0 + nx - 1], 0, (double)n, lo, hi, f0[j0], f0[j0 + nx - 1],
+	    0, (double)n);
+	plcol0(COL_FG);
+	plbox("bcnst", 0, 0, "bc", 0, 0);
+	/* The order's values beside the rows, as many as fit. */
+	plschr(0, 0.7 * base_chr);
+	step = (int)ceil(1.3 * chr_mm() / (hmm / (double)n));
+	if (step < 1)
+		step = 1;
+	for (i = 0; i < n; i += (size_t)step) {
+		if (!isfinite(w[i].key))
+			snprintf(lab, sizeof lab, "-");
+		else if (strcmp(key, "speed_mps") == 0)
+			snprintf(lab, sizeof lab, "%.0f km/h", 3.6 * w[i].key);
+		else
+			snprintf(lab, sizeof lab, "%.4g", w[i].key);
+		plmtex("rv", 0.6, ((double)i + 0.5) / (double)n, 0, lab);
+		desc_add(d, "row %zu: %s %s; ", i + 1, w[i].r->name, lab);
+	}
+	plschr(0, base_chr);
+	snprintf(tbuf, sizeof tbuf, "%s", o->title ? o->title : "");
+	if (o->title == NULL)
+		snprintf(tbuf, sizeof tbuf, "%zu records by %s, PSD in dB", n,
+		    strcmp(key, "speed_mps") == 0 ? "speed" : key);
+	fit_title(tbuf, wmm + 5 * chr_mm());
+	snprintf(lab, sizeof lab, "records by %s", strcmp(key, "speed_mps") ==
+	    0 ? "speed" : key);
+	pllab("Frequency (Hz)", lab, tbuf);
+	leg_fit(&lg, hmm);
+	{
+		/* The colour scale right of the row labels. */
+		PLFLT lw, lh;
+		double ht = chr_mm() * LEG_SCALE;
+
+		pllegend(&lw, &lh, PL_LEGEND_BOUNDING_BOX,
+		    PL_POSITION_OUTSIDE | PL_POSITION_RIGHT |
+		    PL_POSITION_VIEWPORT, 8 * chr_mm() / wmm, 0,
+		    LEG_SAMPLE * ht / wmm, COL_BG, COL_FAINT, 1, 0, 0, lg.n,
+		    lg.opt, 1.0, LEG_SCALE, 2.0, 0, lg.tcol, lg.text, lg.bcol,
+		    lg.bpat, lg.bscale, lg.bwidth, lg.lcol, lg.lsty, lg.lwidth,
+		    lg.scol, lg.sscale, lg.snum, lg.sym);
+	}
+	leg_desc(&lg, d);
+	desc_add(d, "waterfall: %zu records ordered by %s; x range: %g-%g Hz; "
+	    "title: %s; ", n, key, g.xlo, g.xhi, tbuf);
+	rc = 0;
+out:
+	for (j = 0; z != NULL && j < nx; j++)
+		free(z[j]);
+	free(z);
+	free(w);
+	free(all);
+	return rc;
+}
+
 static void
 xml_escaped(FILE *f, const char *s)
 {
@@ -1941,7 +2479,11 @@ rail_figure_render(rail_figure *fig, const char *path,
 	plschr(0, base_chr);
 	if (o->xcol != NULL) {
 		pladv(0);
-		rc = xy_panel(fig, o, &d);
+		rc = rail_plot_is_scatter(fig, o) ? scatter_panel(fig, o, &d,
+		    &npeaks) : xy_panel(fig, o, &d);
+	} else if (o->waterfall) {
+		pladv(0);
+		rc = waterfall_panel(recs, n, o, &d);
 	} else if (o->grid) {
 		for (i = 0, rc = 0; i < n && rc == 0; i++) {
 			pladv(0);

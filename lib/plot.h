@@ -27,6 +27,9 @@ typedef struct {
 	const char *by;		/* long format: one curve per value */
 	int width, height;	/* pixels (points for SVG and PDF); 0: the
 				 * default (see rail_plot_size) */
+	int waterfall;		/* records x frequency, dB as colour */
+	const char *order;	/* the waterfall's row order: a metadata
+				 * key (NULL: speed_mps); then by name */
 } rail_plot_opts;
 
 /* Picture sizes (pixels, or points for SVG and PDF). */
@@ -83,5 +86,12 @@ const char *rail_figure_note(const rail_figure *f, size_t i,
 /* The fill colour of the peak markers (R, G, B), drawn with nothing else,
  * so that a picture's peaks can be counted. */
 #define RAIL_PLOT_PEAK_RGB 204, 0, 102
+/* The fill colour of the unexplained peaks of a scatter (-x KEY where KEY
+ * is metadata), likewise. */
+#define RAIL_PLOT_UNEXP_RGB 224, 80, 0
+
+/* Is -x a metadata key rather than a column (a scatter of -y against
+ * it, one point per row, predictions as lines)? */
+int rail_plot_is_scatter(const rail_figure *f, const rail_plot_opts *o);
 
 #endif

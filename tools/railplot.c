@@ -19,8 +19,8 @@ usage(void)
 {
 	printf(
 "usage: railplot [-hV] -o file [--band lo:hi|none] [--by column] [--grid]\n"
-"                [--height pixels] [--log] [--logy] [--title text]\n"
-"                [--width pixels] [-x column -y column[,column...]]\n"
+"                [--height pixels] [--log] [--logy] [--order key] [--title text]\n"
+"                [--waterfall] [--width pixels] [-x column -y column[,column...]]\n"
 "                [--xrange lo:hi] [--yrange lo:hi] [file ...]\n"
 "       railplot [options] -o file store.h5 [record ...]\n"
 "\n"
@@ -33,7 +33,9 @@ usage(void)
 "      --height N        height of the picture (default 650, more in a grid)\n"
 "      --log             logarithmic x axis\n"
 "      --logy            logarithmic y axis (x-y mode)\n"
+"      --order KEY       waterfall rows by this metadata (default speed_mps)\n"
 "      --title TEXT      title (default: from the metadata)\n"
+"      --waterfall       one row per record, the PSD in dB as colour\n"
 "      --width N         width of the picture (default 1000, more in a grid)\n"
 "      --xrange LO:HI    x range (default: the PSD, or to 1.5 x the peaks' band)\n"
 "      --yrange LO:HI    y range (dB for PSD pictures)\n"
@@ -44,7 +46,7 @@ usage(void)
 
 enum {
 	OPT_BAND = 256, OPT_BY, OPT_GRID, OPT_HEIGHT, OPT_LOG, OPT_LOGY,
-	OPT_TITLE, OPT_WIDTH, OPT_XRANGE, OPT_YRANGE
+	OPT_ORDER, OPT_TITLE, OPT_WATERFALL, OPT_WIDTH, OPT_XRANGE, OPT_YRANGE
 };
 
 static const struct option longopts[] = {
@@ -55,9 +57,11 @@ static const struct option longopts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "log", no_argument, NULL, OPT_LOG },
 	{ "logy", no_argument, NULL, OPT_LOGY },
+	{ "order", required_argument, NULL, OPT_ORDER },
 	{ "output", required_argument, NULL, 'o' },
 	{ "title", required_argument, NULL, OPT_TITLE },
 	{ "version", no_argument, NULL, 'V' },
+	{ "waterfall", no_argument, NULL, OPT_WATERFALL },
 	{ "width", required_argument, NULL, OPT_WIDTH },
 	{ "x", required_argument, NULL, 'x' },
 	{ "xrange", required_argument, NULL, OPT_XRANGE },
@@ -261,8 +265,14 @@ main(int argc, char **argv)
 		case OPT_LOGY:
 			o.logy = 1;
 			break;
+		case OPT_ORDER:
+			o.order = optarg;
+			break;
 		case OPT_TITLE:
 			o.title = optarg;
+			break;
+		case OPT_WATERFALL:
+			o.waterfall = 1;
 			break;
 		case OPT_WIDTH:
 			o.width = (int)cli_long("--width", optarg,
@@ -291,6 +301,10 @@ main(int argc, char **argv)
 	if (o.logy && o.xcol == NULL)
 		cli_usage_error("--logy needs -x and -y (a PSD picture is in "
 		    "dB already)");
+	if (o.waterfall && (o.xcol != NULL || o.grid || o.logx))
+		cli_usage_error("--waterfall excludes -x, --grid and --log");
+	if (o.order != NULL && !o.waterfall)
+		cli_usage_error("--order needs --waterfall");
 	if (o.logx && isfinite(o.xlo) && o.xlo <= 0)
 		cli_usage_error("--xrange: a logarithmic axis needs LO > 0");
 	if (o.logy && isfinite(o.ylo) && o.ylo <= 0)

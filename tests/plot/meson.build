@@ -4,3 +4,7 @@ test('plot_files', python, args : files('plot_files.py'),
 test('plot_size_log', python, args : files('plot_size_log.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'], timeout : 120)
+test('plot_campaign', python, args : files('plot_campaign.py'),
+  depends : [tools['railplot'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railsynth']], env : test_env,
+  protocol : 'tap', suite : ['scipy', 'plot'], timeout : 300)

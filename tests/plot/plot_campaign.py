@@ -1,0 +1,175 @@
+"""railplot on a campaign (many records at several speeds, made by
+tests/report/campaign.py): the median PSD with its 10-90 % band beyond a
+handful of records, the legend never listing more than fits, one label per
+prediction, the y range from the data, titles that fit, peak frequency
+against speed (-x speed_mps -y freq_hz) and the waterfall (--waterfall,
+--order).  The pictures' structure is read from their SVG: the <desc>
+railplot writes (cairo draws text as outlines) and the fill colours of the
+markers; the reference numbers from the store read by h5py."""
+
+import os
+import re
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.environ.get("RAIL_SRC", "."), "tests",
+                                "report"))
+import campaign  # noqa: E402
+from railtest import Tap, run  # noqa: E402
+
+t = Tap()
+_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
+                     "lsan.supp")
+os.environ["LSAN_OPTIONS"] = ":".join(
+    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
+                os.path.abspath(_supp), "print_suppressions=0") if x)
+d = tempfile.mkdtemp(prefix="plot_campaign.", dir=os.environ.get("TMPDIR"))
+# 12 passes from 40 to 106 km/h: the wheelbase's n=3 in all, the car gap's
+# n=4 in every other, an unexplained 520 Hz in every third.
+PASSES = [("run%02d" % (i + 1), "%dkm/h" % (40 + 6 * i),
+           [656.0] + ([598.0] if i % 2 == 0 else []) +
+           ([520.0] if i % 3 == 0 else [])) for i in range(12)]
+store, _ = campaign.make(d, PASSES)
+NS = "{http://www.w3.org/2000/svg}"
+EXPLAINED_FILL = "fill:rgb(80%,0%,40%)"          # RAIL_PLOT_PEAK_RGB
+UNEXPLAINED_FILL = "fill:rgb(87.843137%,31.372549%,0%)"  # RAIL_PLOT_UNEXP_RGB
+
+
+def plot(name, args, expect=0):
+    out = os.path.join(d, name)
+    p = run(["railplot", "-o", out] + args, expect=expect)
+    if p.returncode != 0 or not name.endswith(".svg"):
+        return p, "", ""
+    svg = open(out, encoding="utf-8").read()
+    return p, ET.fromstring(svg).find(NS + "desc").text, svg
+
+
+def legend(desc):
+    m = re.search(r"legend: (.*?); ", desc)
+    return [] if m is None else m.group(1).split(", ")
+
+
+def h5(table):
+    with h5py.File(store, "r") as f:
+        out = {}
+        for r in ("runs/%s/ch1" % p[0] for p in PASSES):
+            g = f["records/" + r]
+            out[r] = ({k: g[table][k][()] for k in g[table]},
+                      dict(g.attrs))
+        return out
+
+
+# --- the median PSD --------------------------------------------------------
+p, desc, svg = plot("med.svg", [store])
+t.ok("median of 12 records; 10-90% band" in desc and "record: " not in desc
+     and "peaks: 0" in desc,
+     "12 records: the median PSD and its band, no curve per record", desc)
+leg = legend(desc)
+t.ok(leg == ["median of 12 records", "10-90 % of records", "predicted",
+             "predicted", "no peak", "band 400-1000 Hz"],
+     "its legend: median, band, predicted, not observed, the band of "
+     "interest; no record names", leg)
+labels = re.findall(r"predicted: [\d.]+ Hz (n=\d+  [\d.]+ m);", desc)
+t.ok(len(labels) == len(set(labels)) == 2 and
+     sorted(labels) == ["n=3  2.5 m", "n=4  3.55 m"],
+     "each prediction seen is labelled once (12 records predicted each)",
+     labels)
+# The y range from the data: numpy's percentiles of every record's PSD in
+# dB, over the x range drawn.
+psd = h5("psd")
+f0 = next(iter(psd.values()))[0]["freq_hz"]
+dbm = np.array([10 * np.log10(v[0]["psd"]) for v in psd.values()])
+xr = re.search(r"x range: ([\d.]+)-([\d.]+) Hz", desc)
+inx = (f0 >= float(xr.group(1))) & (f0 <= float(xr.group(2)))
+q10 = np.percentile(dbm, 10, axis=0)[inx]
+q90 = np.percentile(dbm, 90, axis=0)[inx]
+yr = re.search(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)
+y0, y1 = float(yr.group(1)), float(yr.group(2))
+# Above the data: 1 dB, 8 % of the range for the markers, then up to the
+# next 5 dB.
+room = 1 + 0.08 * (q90.max() + 1 - y0) + 5
+t.ok(y1 >= q90.max() and y1 - q90.max() <= room and y0 <= q10.min() and
+     q10.min() - y0 <= 20,
+     "y range %g to %g dB: at most %.1f dB above the band's top (%.1f) and "
+     "20 dB below its bottom (%.1f)" % (y0, y1, room, q90.max(), q10.min()))
+
+# --- a handful: one curve each, each named --------------------------------
+few = ["runs/run01/ch1", "runs/run02/ch1", "runs/run03/ch1"]
+p, desc, svg = plot("few.svg", [store] + few)
+mt = h5("matches")
+npk = sum(len(mt[r][0]["freq_hz"]) for r in few)
+t.ok([x for x in legend(desc) if x.startswith("runs/")] == few and
+     desc.count("record: ") == 3 and svg.count(EXPLAINED_FILL) == npk,
+     "3 records: three curves, three names in the legend, a marker per "
+     "peak (%d)" % npk, desc)
+
+# --- the legend never lists more than fits ---------------------------------
+p, desc, svg = plot("many.svg", ["-x", "freq_hz", "-y", "psd_lo", "--logy",
+                                 "--height", "300", store])
+leg = legend(desc)
+t.ok(desc.count("curve: ") == 12 and 0 < len(leg) < 12 and
+     re.fullmatch(r"\+\d+ more", leg[-1]) and
+     int(leg[-1][1:].split()[0]) + len(leg) - 1 == 12,
+     "12 curves in 300 px: the legend lists what fits and '+N more'", leg)
+# --- titles fit ------------------------------------------------------------
+long = "Viaduct survey " + "with a very long title " * 12
+p, desc, svg = plot("title.svg", ["--title", long, "--width", "600", store,
+                                  few[0]])
+title = re.search(r"title: (.*?); ", desc).group(1)
+t.ok(title.endswith("...") and long.startswith(title[:-3]) and
+     len(title) < len(long), "a title too long for 600 px is shortened "
+     "with ...", title)
+
+# --- peak frequency against speed -------------------------------------------
+p, desc, svg = plot("speed.svg", ["-x", "speed_mps", "-y", "freq_hz", store])
+nex = sum(int(np.isfinite(v[0]["pred_hz"]).sum()) for v in mt.values())
+nun = sum(int(np.isnan(v[0]["pred_hz"]).sum()) for v in mt.values())
+t.ok(svg.count(EXPLAINED_FILL) == nex and svg.count(UNEXPLAINED_FILL) == nun
+     and "points: %d explained, %d unexplained" % (nex, nun) in desc,
+     "a marker per peak: %d explained, %d unexplained (apart, by colour)" %
+     (nex, nun), (svg.count(EXPLAINED_FILL), svg.count(UNEXPLAINED_FILL)))
+pr = h5("predictions")
+groups = []
+for v in pr.values():
+    for fr, sp in zip(v[0]["freq_hz"], v[0]["spacing_m"]):
+        if not any(abs(g[1] - sp) < 1e-3 and abs(g[0] - fr) <= 0.03 * fr
+                   for g in groups):
+            groups.append((fr, sp))
+t.ok("lines: %d;" % len(groups) in desc and
+     desc.count("predicted (not observed)") == len(groups) - 2 and
+     sorted(re.findall(r"label: (n=\d+  [\d.]+ m);", desc)) ==
+     ["n=3  2.5 m", "n=4  3.55 m"],
+     "a line per prediction over the speeds (%d), the two seen labelled "
+     "once" % len(groups), desc[-600:])
+xs = [float(x) for x in re.findall(r"point: ([\d.]+) ", desc)]
+speeds = [v[1]["speed_mps"] for v in mt.values()]
+t.ok(np.allclose(sorted(set(np.round(xs, 3))),
+                 sorted(set(np.round(speeds, 3)))) and
+     "x: speed_mps (m/s)" in desc and "y: freq_hz (Hz)" in desc,
+     "points at the records' speed_mps (metadata as a column)")
+
+# --- the waterfall ------------------------------------------------------------
+p, desc, svg = plot("wf.svg", ["--waterfall", store])
+rows = re.findall(r"row \d+: (\S+) (\d+) km/h;", desc)
+t.ok("waterfall: 12 records ordered by speed_mps" in desc and
+     [int(v) for _, v in rows] == sorted(int(v) for _, v in rows) and
+     len(rows) >= 6, "waterfall: 12 rows ordered by speed", rows)
+p, desc, svg = plot("wft.svg", ["--waterfall", "--order", "start_s", store])
+t.ok("ordered by start_s" in desc, "--order start_s")
+for args, why in ((["--order", "speed_mps", store], "--order needs"),
+                  (["--waterfall", "-x", "a", "-y", "b", store],
+                   "--waterfall excludes")):
+    p = run(["railplot", "-o", os.path.join(d, "x.svg")] + args)
+    t.ok(p.returncode == 2 and why.encode() in p.stderr,
+         "railplot %s: usage error" % " ".join(args[:2]), p.stderr)
+# PNG at the default size too.
+p, _, _ = plot("wf.png", ["--waterfall", store])
+png = open(os.path.join(d, "wf.png"), "rb").read()
+t.ok(png[:8] == b"\x89PNG\r\n\x1a\n" and
+     int.from_bytes(png[16:20], "big") == 1000 and
+     int.from_bytes(png[20:24], "big") == 650, "waterfall PNG 1000 x 650")
+t.done()
