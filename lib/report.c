@@ -224,6 +224,29 @@ report_predictions(const struct rrec *rec, rail_prediction **out, size_t *n)
 	*n = 0;
 	if (b == NULL)
 		return 0;
+	/* Without a predictions table (railmatch before it wrote one), the
+	 * matches' prediction_N strings, else the predictions the peaks
+	 * met. */
+	for (i = 0; rec->pred == NULL && i < rail_block_nmeta(b); i++) {
+		const char *k = rail_block_meta_key(b, i);
+
+		if (strncmp(k, "prediction_", 11) != 0 ||
+		    sscanf(rail_block_meta_value(b, i), "freq_hz=%lf order=%d "
+		    "spacing_m=%lf eta_r_mag=%lf amplification=%lf",
+		    &q.freq_hz, &q.order, &q.spacing_m, &q.eta_r_mag,
+		    &q.amplification) != 5)
+			continue;
+		if (pred_push(&p, n, &cap, &q) < 0) {
+			free(p);
+			*n = 0;
+			return -1;
+		}
+	}
+	if (*n > 0) {
+		qsort(p, *n, sizeof *p, predcmp);
+		*out = p;
+		return 0;
+	}
 	m = rail_block_nrows(b);
 	for (i = 0; i < m; i++) {
 		double k = rec->pred != NULL ? report_val(b, "kind", i) : 0;

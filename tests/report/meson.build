@@ -14,3 +14,6 @@ test('report_html', python, args : files('report_html.py'), env : report_env,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 600,
   depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth']])
+test('test_report', executable('test_report', 'test_report.c',
+    dependencies : rail_report_dep),
+  protocol : 'tap', suite : ['unit', 'report'])

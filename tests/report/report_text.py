@@ -105,6 +105,21 @@ t.ok(run(["railreport", "-"], input=rev, expect=0).stdout.decode() == text,
 t.ok(run(["railreport"], input=stream, expect=0).stdout.decode() == text,
      "railmatch's stream alone: the same report")
 
+# A stream without predictions tables (railmatch before they existed):
+# the same records, and the summary of the predictions the peaks met.
+old = "".join("# rail-stream 1\n" + b for b in blocks
+              if "# table: predictions\n" not in b)
+p = run(["railreport"], input=old, expect=0)
+o2 = p.stdout.decode()
+t.ok(o2 == text, "without predictions tables (the prediction_N strings of "
+     "the matches): the same report", o2.split("Campaign:")[1])
+# Without those strings either: the predictions the peaks met.
+bare = re.sub(r"# (prediction_\d+|n_predictions): [^\n]*\n", "", old)
+o3 = run(["railreport"], input=bare, expect=0).stdout.decode()
+t.ok(o3.split("Campaign:")[0] == text.split("Campaign:")[0] and
+     re.search(r"656\.0 Hz +n=3 .* 4 of 4", o3) and "403.3" not in o3,
+     "with neither: the same records, the summary of the predictions met",
+     o3.split("Campaign:")[1])
 # --record GLOB: those records, and a summary of them alone.
 p = run(["railreport", "--record", "runs/pass0[12]/*", store], expect=0)
 s2 = p.stdout.decode()
