@@ -458,8 +458,13 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	}
 	nl = summary_labels(r, &pl);
 	pred_lines(&c, pl, nl, &nlab);
-	if (nl > 0 && nleg + 1 < maxleg)
+	for (i = k = 0; i < nl; i++)
+		k += pl[i].seen;
+	if (k > 0 && nleg + 1 < maxleg)
 		svg_legend(&c, (int)nleg++, "line", "pred", "predicted");
+	if (k < nl && nleg + 1 < maxleg)
+		svg_legend(&c, (int)nleg++, "line", "faint",
+		    "predicted, no peak");
 	for (i = 0; i < rail_block_nrows(r->summary); i++) {
 		double fu = report_val(r->summary, "freq_mean_hz", i);
 
@@ -643,6 +648,13 @@ speed_svg(FILE *f, const rail_report *r)
 		}
 	}
 	svg_legend(&c, leg++, "line", "pred", "predicted");
+	for (k = 0; k < ns; k++)
+		if (report_val(s, "kind", k) == 0 &&
+		    !(report_val(s, "n_observed", k) > 0)) {
+			svg_legend(&c, leg++, "line", "faint",
+			    "predicted, no peak");
+			break;
+		}
 	if (any_un)
 		svg_legend(&c, leg++, "cross", "unexp", "peak, unexplained");
 	if (any_ex)
