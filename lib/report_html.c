@@ -189,7 +189,7 @@ record_svg(FILE *f, const struct rrec *q)
 	const rail_block *p = q->psd;
 	const double *fr = report_col(p, "freq_hz"), *ps = report_col(p, "psd");
 	const double *lo = report_col(p, "psd_lo"), *hi = report_col(p, "psd_hi");
-	size_t n = rail_block_nrows(p), i, np = 0, nlab = 0;
+	size_t n = rail_block_nrows(p), i, np = 0;
 	double x0 = INFINITY, x1 = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
 	double *y = NULL, *yl = NULL, *yh = NULL, blo, bhi, y0, y1, conf;
 	rail_prediction *pr = NULL;
@@ -255,7 +255,6 @@ record_svg(FILE *f, const struct rrec *q)
 			anyfaint |= !pl[i].seen;
 		}
 		pred_lines(&c, pl, np, &nl);
-		nlab = (size_t)nl;
 		if (anyseen)
 			svg_legend(&c, leg++ + 4, "line", "pred", "predicted");
 		if (anyfaint)
@@ -294,7 +293,6 @@ record_svg(FILE *f, const struct rrec *q)
 	svg_legend(&c, 3, "cross", "unexp", "peak, unexplained");
 	snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
 	svg_legend(&c, 4 + leg, "band", "band", lab);
-	(void)nlab;
 end:
 	svg_end(&c);
 out:

@@ -187,26 +187,30 @@ tidy_field(const struct tidy *t, const char *s)
 	putchar('"');
 }
 
-/* Split "a,b,c" into t->with; every key non-empty. */
-static void
+/* Split "a,b,c" into t->with; an empty key is a usage error. */
+static int
 tidy_with(struct tidy *t, const char *list)
 {
 	const char *p = list, *q;
 
 	if (list == NULL)
-		return;
-	if ((t->with = calloc(strlen(list) + 1, sizeof *t->with)) == NULL)
-		cli_usage_error("--with: out of memory");
+		return 0;
+	if ((t->with = rail_calloc(strlen(list) + 1, sizeof *t->with)) ==
+	    NULL)
+		return -1;
 	for (;;) {
 		q = strchr(p, ',');
 		if (q == NULL)
 			q = p + strlen(p);
 		if (q == p)
 			cli_usage_error("--with: '%s': an empty key", list);
-		if ((t->with[t->nwith++] = strndup(p, (size_t)(q - p))) == NULL)
-			cli_usage_error("--with: out of memory");
+		if ((t->with[t->nwith] = rail_malloc((size_t)(q - p) + 1)) ==
+		    NULL)
+			return -1;
+		memcpy(t->with[t->nwith], p, (size_t)(q - p));
+		t->with[t->nwith++][q - p] = '\0';
 		if (*q == '\0')
-			break;
+			return 0;
 		p = q + 1;
 	}
 }
@@ -219,13 +223,13 @@ tidy_header(struct tidy *t, const rail_block *b)
 	size_t j;
 
 	t->ncols = rail_block_ncols(b);
-	if ((t->cols = calloc(t->ncols + 1, sizeof *t->cols)) == NULL ||
-	    (t->map = calloc(t->ncols + 1, sizeof *t->map)) == NULL)
-		return rail_fail("out of memory");
+	if ((t->cols = rail_calloc(t->ncols + 1, sizeof *t->cols)) == NULL ||
+	    (t->map = rail_calloc(t->ncols + 1, sizeof *t->map)) == NULL)
+		return -1;
 	for (j = 0; j < t->ncols; j++)
-		if ((t->cols[j] = strdup(rail_block_column_name(b, j))) ==
+		if ((t->cols[j] = rail_strdup(rail_block_column_name(b, j))) ==
 		    NULL)
-			return rail_fail("out of memory");
+			return -1;
 	tidy_field(t, "record");
 	for (j = 0; j < t->nwith; j++) {
 		putchar(sep);
@@ -255,8 +259,8 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 	if (used < rail_block_ncols(b))
 		cli_warn(NULL, "record %s: table %s has columns the first "
 		    "record's has not; left out", record, rail_block_table(b));
-	if ((val = calloc(t->nwith + 1, sizeof *val)) == NULL)
-		return rail_fail("out of memory");
+	if ((val = rail_calloc(t->nwith + 1, sizeof *val)) == NULL)
+		return -1;
 	for (j = 0; j < t->nwith; j++) {
 		val[j] = rail_block_get(b, t->with[j]);
 		if (val[j] == NULL)
@@ -335,7 +339,11 @@ export_tidy(int argc, char **argv, int all, const char *format,
 	if (argc < 2)
 		cli_usage_error("export --format: STORE TABLE [RECORD ...] "
 		    "expected");
-	tidy_with(&t, with);
+	if (tidy_with(&t, with) < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		tidy_free(&t);
+		return CLI_EXIT_DATA;
+	}
 	store = argv[0];
 	table = argv[1];
 	given = argc > 2;
