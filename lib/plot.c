@@ -1828,7 +1828,7 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 	struct legend lg;
 	size_t i, k, m, nln = 0, nex = 0, nun = 0;
 	char xl[160], yl[160], tbuf[512], lab[64];
-	int pass, rc = -1, freq = strcmp(y, "freq_hz") == 0;
+	int pass, rc = -1, freq = strcmp(y, "freq_hz") == 0, paired = 0;
 
 	memset(&lg, 0, sizeof lg);
 	for (i = 0; i < fig->nb; i++) {
@@ -1929,6 +1929,7 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 				if (pass == 0) {
 					nun += un;
 					nex += !un;
+					paired |= ph != NULL;
 					continue;
 				}
 				plcol0(un ? COL_UNEXP : COL_PEAK);
@@ -1942,7 +1943,7 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 			break;
 		if (nex > 0)
 			leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_PEAK_KEY, 1,
-			    nun > 0 || freq ? "peak, explained" : y);
+			    paired ? "peak, explained" : freq ? "peak" : y);
 		if (nun > 0)
 			leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_UNEXP_KEY, 1,
 			    "peak, unexplained");

@@ -151,6 +151,16 @@ t.ok(np.allclose(sorted(set(np.round(xs, 3))),
                  sorted(set(np.round(speeds, 3)))) and
      "x: speed_mps (m/s)" in desc and "y: freq_hz (Hz)" in desc,
      "points at the records' speed_mps (metadata as a column)")
+# Peaks alone (no matches): points, called peaks, no lines.
+pk = os.path.join(d, "peaks.txt")
+open(pk, "wb").write(run(["railstore", "export", "-a", store, "peaks"],
+                         expect=0).stdout)
+p, desc, svg = plot("speed-peaks.svg", ["-x", "speed_mps", "-y", "freq_hz",
+                                        pk])
+t.ok(legend(desc) == ["peak"] and "lines: 0;" in desc and
+     svg.count(EXPLAINED_FILL) == nex + nun,
+     "peaks without matches: every peak a point, no explanation claimed",
+     legend(desc))
 
 # --- the waterfall ------------------------------------------------------------
 p, desc, svg = plot("wf.svg", ["--waterfall", store])
