@@ -47,7 +47,7 @@ rail_synth_dep = declare_dependency(link_with : rail_synth,
   dependencies : [rail_model_dep, sndfile_dep, fftw_dep])
 
 rail_plot = static_library('rail_plot',
-  'plot.c',
+  'plot.c', 'plot_output.c',
   include_directories : config_inc,
   dependencies : [rail_core_dep, rail_store_dep, plplot_dep])
 rail_plot_dep = declare_dependency(link_with : rail_plot,

@@ -4,13 +4,16 @@
  * PLplot keeps global state: one figure is drawn at a time (plinit ...
  * plend), and its fatal errors, which would call exit(), are turned into a
  * -1 return by an exit handler that jumps back to rail_figure_render.
+ * Where the picture goes (a temporary file renamed into place, PLplot's
+ * own output kept off the standard streams, the SVG's <desc>) is in
+ * plot_output.c.
  */
 #include "plot.h"
+#include "plot_output.h"
 
 #include <sys/stat.h>
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <plplot.h>
 #include <setjmp.h>
@@ -2193,177 +2196,6 @@ out:
 	return rc;
 }
 
-static void
-xml_escaped(FILE *f, const char *s)
-{
-	for (; *s; s++) {
-		if (*s == '<')
-			fputs("&lt;", f);
-		else if (*s == '>')
-			fputs("&gt;", f);
-		else if (*s == '&')
-			fputs("&amp;", f);
-		else
-			fputc(*s, f);
-	}
-}
-
-/* Put <title> and <desc> right after the <svg ...> tag (in place). */
-static int
-svg_annotate(const char *path, const char *title, const char *desc)
-{
-	FILE *f;
-	char *buf, *p;
-	long len;
-	int rc = 0;
-
-	if ((f = fopen(path, "rb")) == NULL)
-		return rail_fail("%s", strerror(errno));
-	if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
-	    fseek(f, 0, SEEK_SET) != 0) {
-		fclose(f);
-		return rail_fail("cannot read back the SVG file");
-	}
-	if (len == 0 || (buf = rail_malloc((size_t)len + 1)) == NULL) {
-		fclose(f);
-		return len == 0 ? rail_fail("the SVG file is empty") : -1;
-	}
-	if (fread(buf, 1, (size_t)len, f) != (size_t)len) {
-		fclose(f);
-		free(buf);
-		return rail_fail("cannot read back the SVG file");
-	}
-	fclose(f);
-	buf[len] = '\0';
-	if ((p = strstr(buf, "<svg")) == NULL || (p = strchr(p, '>')) == NULL) {
-		free(buf);
-		return rail_fail("the SVG file has no <svg> element");
-	}
-	p++;
-	if ((f = fopen(path, "wb")) == NULL) {
-		free(buf);
-		return rail_fail("%s", strerror(errno));
-	}
-	fwrite(buf, 1, (size_t)(p - buf), f);
-	fputs("\n<title>", f);
-	xml_escaped(f, title);
-	fputs("</title>\n<desc>", f);
-	xml_escaped(f, desc);
-	fputs("</desc>", f);
-	fputs(p, f);
-	if (ferror(f))
-		rc = rail_fail("%s", strerror(errno));
-	if (fclose(f) != 0 && rc == 0)
-		rc = rail_fail("%s", strerror(errno));
-	free(buf);
-	return rc;
-}
-
-/*
- * PLplot prints warnings on stderr and, when it cannot go on, device menus
- * and prompts on stdout, and may read an answer from stdin.  While it
- * draws, fd 0 reads /dev/null, fd 1 writes to /dev/null and fd 2 to a
- * scratch file, whose first line explains a failure.
- */
-struct quiet {
-	int fd[3];	/* the saved descriptors; -2: was closed */
-	FILE *err;
-};
-
-static void
-quiet_off(struct quiet *q, char *first, size_t size)
-{
-	char line[256];
-	int i;
-
-	fflush(stdout);
-	fflush(stderr);
-	for (i = 0; i < 3; i++) {
-		if (q->fd[i] >= 0) {
-			dup2(q->fd[i], i);
-			close(q->fd[i]);
-		} else if (q->fd[i] == -2)
-			close(i);
-		q->fd[i] = -1;
-	}
-	if (first != NULL && size > 0)
-		first[0] = '\0';
-	if (q->err == NULL)
-		return;
-	rewind(q->err);
-	while (first != NULL && fgets(line, sizeof line, q->err) != NULL) {
-		line[strcspn(line, "\n")] = '\0';
-		if (line[0] != '\0' && line[0] != '*') {
-			snprintf(first, size, "%s", line);
-			break;
-		}
-	}
-	fclose(q->err);
-	q->err = NULL;
-}
-
-static int
-quiet_on(struct quiet *q)
-{
-	int i, nul;
-
-	q->fd[0] = q->fd[1] = q->fd[2] = -1;
-	fflush(stdout);
-	fflush(stderr);
-	if ((q->err = tmpfile()) == NULL)
-		return rail_fail("cannot make a scratch file: %s",
-		    strerror(errno));
-	if ((nul = open("/dev/null", O_RDWR)) < 0) {
-		fclose(q->err);
-		q->err = NULL;
-		return rail_fail("/dev/null: %s", strerror(errno));
-	}
-	for (i = 0; i < 3; i++)
-		if ((q->fd[i] = fcntl(i, F_DUPFD_CLOEXEC, 3)) < 0) {
-			if (errno != EBADF) {
-				rail_fail("cannot save fd %d: %s", i,
-				    strerror(errno));
-				close(nul);
-				quiet_off(q, NULL, 0);
-				return -1;
-			}
-			q->fd[i] = -2;
-		}
-	dup2(nul, 0);
-	dup2(nul, 1);
-	dup2(fileno(q->err), 2);
-	close(nul);
-	return 0;
-}
-
-/* A new empty file next to path (same folder, so that rename is atomic),
- * with the mode a new file would get. */
-static int
-tmp_create(const char *path, char *tmp, size_t size)
-{
-	const char *slash = strrchr(path, '/');
-	mode_t um;
-	int fd, len;
-
-	if (slash != NULL)
-		len = snprintf(tmp, size, "%.*s/.%s.XXXXXX",
-		    (int)(slash - path), path, slash + 1);
-	else
-		len = snprintf(tmp, size, ".%s.XXXXXX", path);
-	if (len < 0 || (size_t)len >= size)
-		return rail_fail("file name too long");
-	if ((fd = mkstemp(tmp)) < 0)
-		return rail_fail("%s", strerror(errno));
-	um = umask(0);
-	umask(um);
-	if (fchmod(fd, 0666 & ~um) != 0 || close(fd) != 0) {
-		rail_fail("%s", strerror(errno));
-		unlink(tmp);
-		return -1;
-	}
-	return 0;
-}
-
 int
 rail_figure_render(rail_figure *fig, const char *path,
     const rail_plot_opts *o)
@@ -2372,7 +2204,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	static const char *dev;
 	static struct desc d;
 	static const struct rec **recs;
-	static struct quiet q;
+	static struct rail_plot_quiet q;
 	static char tmp[4096], why[256];
 	static size_t n;
 	static int npeaks, rc, ended;
@@ -2414,11 +2246,11 @@ rail_figure_render(rail_figure *fig, const char *path,
 	/* Draw into a new file beside path, renamed over it on success:
 	 * a failure never leaves a partial picture (nor PLplot a prompt
 	 * for another file name). */
-	if (tmp_create(path, tmp, sizeof tmp) < 0) {
+	if (rail_plot_tmp_create(path, tmp, sizeof tmp) < 0) {
 		free(recs);
 		return -1;
 	}
-	if (quiet_on(&q) < 0) {
+	if (rail_plot_quiet_on(&q) < 0) {
 		unlink(tmp);
 		free(recs);
 		return -1;
@@ -2434,7 +2266,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 		}
 		plsexit(NULL);
 		plsabort(NULL);
-		quiet_off(&q, why, sizeof why);
+		rail_plot_quiet_off(&q, why, sizeof why);
 		unlink(tmp);
 		rail_fail("plotting failed: %s", why[0] ? why : pl_msg);
 		free(menu);
@@ -2498,7 +2330,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	plend();
 	plsexit(NULL);
 	plsabort(NULL);
-	quiet_off(&q, why, sizeof why);
+	rail_plot_quiet_off(&q, why, sizeof why);
 	if (rc == 0 && pl_msg[0] != '\0')
 		rc = rail_fail("plotting failed: %s", pl_msg);
 	if (rc == 0 && strcmp(dev, "svgcairo") == 0) {
@@ -2512,7 +2344,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 			snprintf(title, sizeof title, "%s against %s",
 			    o->ycols[0], o->xcol);
 		desc_add(&d, "peaks: %d", npeaks);
-		rc = svg_annotate(tmp, title, d.s != NULL ? d.s : "");
+		rc = rail_plot_svg_annotate(tmp, title, d.s != NULL ? d.s : "");
 	}
 	if (rc == 0 && rename(tmp, path) != 0)
 		rc = rail_fail("%s", strerror(errno));
