@@ -442,7 +442,7 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	maxleg = (size_t)((c.h - 8) / 18);
 	if (nrec <= HANDFUL) {
 		for (i = 0; i < nrec; i++) {
-			char cls[8];
+			char cls[24];
 
 			snprintf(cls, sizeof cls, "c%zu", i);
 			svg_curve(&c, fr, m + i * nf, nf, cls);
