@@ -29,6 +29,7 @@
 #include "rail.h"
 #include "sha256.h"
 #include "stream.h"
+#include "textread.h"
 
 enum { K_SOUND, K_TEXT };
 
@@ -55,7 +56,6 @@ struct rail_recording {
 	int fd;			/* sound: owned by sf; text: by f */
 	SNDFILE *sf;
 	SF_INFO info;
-	FILE *f;
 	char fmt[160];
 	int nch;
 	double fs;
@@ -78,17 +78,7 @@ struct rail_recording {
 	size_t icap;		/* frames */
 	float *fbuf;		/* icap frames of a float file, or NULL */
 
-	/* text */
-	char delim;		/* ',', ';', '\t', or ' ' for any blanks */
-	int ncols, tcol;
-	char *line;
-	long lineno, data_lineno;
-	off_t data_off;
-	double dt, tprev;	/* the column's step (INFINITY: no check) */
-	int tres;		/* resolution of the cell read: 10^tres s */
-	int tres_prev;		/* of the previous time cell */
-	int pow_k;		/* pow_v = 10^pow_k, the last one computed */
-	double pow_v;
+	rail_text *text;
 };
 
 static void
@@ -154,411 +144,30 @@ spool_stdin(rail_recording *r)
 	return 0;
 }
 
-/* ---- text ---- */
-
-/* Next line into r->line without its end of line: 1, 0 at EOF, or -1. */
-static int
-text_line(rail_recording *r)
-{
-	size_t n;
-
-	if (fgets(r->line, RAIL_TEXT_MAX_LINE + 2, r->f) == NULL) {
-		if (ferror(r->f))
-			return rail_fail("read error: %s", strerror(errno));
-		return 0;
-	}
-	r->lineno++;
-	n = strlen(r->line);
-	if (n > 0 && r->line[n - 1] == '\n')
-		r->line[--n] = '\0';
-	else if (!feof(r->f))
-		return rail_fail("line %ld: longer than %u bytes", r->lineno,
-		    RAIL_TEXT_MAX_LINE);
-	if (n > 0 && r->line[n - 1] == '\r')
-		r->line[--n] = '\0';
-	if (r->lineno == 1 && strncmp(r->line, "\xef\xbb\xbf", 3) == 0)
-		memmove(r->line, r->line + 3, n - 2);
-	return 1;
-}
-
-static int
-blank_or_comment(const char *s)
-{
-	while (*s == ' ' || *s == '\t')
-		s++;
-	return *s == '\0' || *s == '#';
-}
-
-/* Split s in place into at most max fields; the count, or -1 if more. */
-static int
-split(char *s, char delim, char **fld, int max)
-{
-	int n = 0;
-	char *p = s, *e;
-
-	if (delim == ' ') {
-		for (;;) {
-			while (*p == ' ' || *p == '\t')
-				p++;
-			if (*p == '\0')
-				return n;
-			if (n == max)
-				return -1;
-			fld[n++] = p;
-			while (*p != '\0' && *p != ' ' && *p != '\t')
-				p++;
-			if (*p != '\0')
-				*p++ = '\0';
-		}
-	}
-	for (;;) {
-		if (n == max)
-			return -1;
-		fld[n++] = p;
-		e = strchr(p, delim);
-		if (e != NULL)
-			*e = '\0';
-		/* Trim blanks around the cell. */
-		while (*fld[n - 1] == ' ' || *fld[n - 1] == '\t')
-			fld[n - 1]++;
-		p = fld[n - 1] + strlen(fld[n - 1]);
-		while (p > fld[n - 1] && (p[-1] == ' ' || p[-1] == '\t'))
-			*--p = '\0';
-		if (e == NULL)
-			return n;
-		p = e + 1;
-	}
-}
-
-static int
-count_fields(const char *line, char delim)
-{
-	int n = 0;
-	const char *p = line;
-
-	if (delim == ' ') {
-		for (;;) {
-			while (*p == ' ' || *p == '\t')
-				p++;
-			if (*p == '\0')
-				return n;
-			n++;
-			while (*p != '\0' && *p != ' ' && *p != '\t')
-				p++;
-		}
-	}
-	for (n = 1; *p != '\0'; p++)
-		if (*p == delim)
-			n++;
-	return n;
-}
-
-static int
-time_name(const char *s)
-{
-	char b[32];
-	size_t i, n;
-
-	while (*s == '"' || *s == '\'')
-		s++;
-	n = strcspn(s, "\"'");
-	if (n >= sizeof b)
-		return 0;
-	for (i = 0; i < n; i++)
-		b[i] = (char)tolower((unsigned char)s[i]);
-	b[n] = '\0';
-	if (strcmp(b, "t") == 0 || strcmp(b, "time") == 0)
-		return 1;
-	/* "time_s", "t [s]", "time(s)": the name and then a unit. */
-	if ((strncmp(b, "time", 4) == 0 && strchr(" _[(", b[4]) != NULL &&
-	    b[4] != '\0') ||
-	    (b[0] == 't' && b[1] != '\0' && strchr(" _[(", b[1]) != NULL))
-		return 1;
-	return 0;
-}
-
-/*
- * The resolution of a printed number, one unit of its last digit, as a
- * power of ten: "0.039062" -6, "3.90625e-05" -10, "12" 0.
- */
-static int
-resolution(const char *s)
-{
-	const char *p = s;
-	long e = 0;
-	int d = 0;
-	char *end;
-
-	while (*p == '+' || *p == '-')
-		p++;
-	while (isdigit((unsigned char)*p))
-		p++;
-	if (*p == '.')
-		for (p++; isdigit((unsigned char)*p); p++)
-			d++;
-	if (*p == 'e' || *p == 'E') {
-		e = strtol(p + 1, &end, 10);
-		if (e < -400)
-			e = -400;
-		if (e > 400)
-			e = 400;
-	}
-	return (int)e - d;
-}
-
-/* 10^k, remembering the last one (a column keeps its resolution). */
-static double
-tenpow(rail_recording *r, int k)
-{
-	if (k != r->pow_k) {
-		r->pow_k = k;
-		r->pow_v = pow(10, k);
-	}
-	return r->pow_v;
-}
-
-/*
- * Parse the data row in r->line: channel values into out[0..nch-1] and the
- * time into *t.  Every cell must be a finite number.
- */
-static int
-text_row(rail_recording *r, double *out, double *t)
-{
-	char *fld[4096], **fp = fld, **big = NULL;
-	int n, j, c;
-	double v;
-
-	if (r->ncols > 4096) {
-		if ((big = rail_malloc((size_t)r->ncols * sizeof *big)) == NULL)
-			return -1;
-		fp = big;
-	}
-	n = split(r->line, r->delim, fp, r->ncols);
-	if (n != r->ncols) {
-		free(big);
-		if (n < 0)
-			return rail_fail("line %ld: more than %d cells", r->lineno,
-			    r->ncols);
-		return rail_fail("line %ld: %d cells, expected %d", r->lineno,
-		    n, r->ncols);
-	}
-	for (j = 0, c = 0; j < n; j++) {
-		if (rail_parse_double(fp[j], &v) < 0) {
-			rail_fail("line %ld, column %d: '%.40s' is not a number",
-			    r->lineno, j + 1, fp[j]);
-			free(big);
-			return -1;
-		}
-		if (!isfinite(v)) {
-			rail_fail("line %ld, column %d: %s sample", r->lineno,
-			    j + 1, isnan(v) ? "NaN" : "infinite");
-			free(big);
-			return -1;
-		}
-		if (j == r->tcol) {
-			*t = v;
-			r->tres = resolution(fp[j]);
-		}
-		else
-			out[c++] = v;
-	}
-	free(big);
-	return 0;
-}
-
-/* The next data row (skipping blanks and comments): 1, 0 at EOF, -1. */
-static int
-text_next(rail_recording *r, double *out)
-{
-	double t = 0, step, dev, tol;
-	int k;
-
-	do {
-		if ((k = text_line(r)) <= 0)
-			return k;
-	} while (blank_or_comment(r->line));
-	if (text_row(r, out, &t) < 0)
-		return -1;
-	if (r->tcol >= 0) {
-		if (r->pos > 0 && isfinite(r->dt)) {
-			/* The rule: see RAIL_TIME_STEP_TOL in recording.h. */
-			step = t - r->tprev;
-			dev = fabs(step - r->dt);
-			tol = tenpow(r, r->tres > r->tres_prev ? r->tres :
-			    r->tres_prev) + RAIL_TIME_STEP_TOL * r->dt;
-			if (tol > 0.5 * r->dt)
-				tol = 0.5 * r->dt;
-			if (!(dev <= tol) || !(dev < 0.5 * r->dt))
-				return rail_fail("line %ld: time column not evenly "
-				    "spaced (step %.9g s, expected %.9g s +- %.3g s)",
-				    r->lineno, step, r->dt, tol);
-		}
-		r->tprev = t;
-		r->tres_prev = r->tres;
-	}
-	return 1;
-}
-
-static int
-text_rewind(rail_recording *r)
-{
-	if (fseeko(r->f, r->data_off, SEEK_SET) < 0)
-		return rail_fail("cannot rewind: %s", strerror(errno));
-	r->lineno = r->data_lineno;
-	r->pos = 0;
-	return 0;
-}
-
-/* One unit of the last printed digit of a time cell of value t and
- * resolution 10^k; a printed 0 is exact. */
-static double
-cell_unit(int k, double t)
-{
-	if (t == 0)
-		return 0;
-	return pow(10, k < 400 ? k : 400);
-}
-
-/*
- * The uncertainty (Hz) of the rate of rows time stamps spanning span s,
- * whose end cells are known to u0 and ul: (rows - 1) (u0 + ul) / span^2.
- * Not the finest resolution of the column: with %g times (awk's output)
- * an early 2.26757e-05 has 1e-10, a later 0.0226757 only 1e-7.
- */
-static double
-rate_unc(long rows, double span, double u0, double ul)
-{
-	return (double)(rows - 1) * (u0 + ul) / (span * span);
-}
+/* ---- text (lib/textread.c) ---- */
 
 static int
 text_open(rail_recording *r, const rail_recording_opts *o)
 {
-	char *fld[4096];
-	off_t off;
-	int k, n, j, header = 0, found;
-	double v, t0 = 0, tl = 0, u0 = 0, ul = 0, unc, *row;
-	long rows;
-	const char *dn;
+	FILE *f;
 
-	if ((r->f = fdopen(r->fd, "r")) == NULL)
+	if ((f = fdopen(r->fd, "r")) == NULL)
 		return rail_fail("%s", strerror(errno));
 	r->fd = -1;
-	if ((r->line = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL)
+	if ((r->text = rail_text_open(f, o)) == NULL)
 		return -1;
-	r->tcol = -1;
-	for (;;) {
-		off = ftello(r->f);
-		if ((k = text_line(r)) < 0)
-			return -1;
-		if (k == 0)
-			return rail_fail("no data rows");
-		if (!blank_or_comment(r->line))
-			break;
-	}
-	if (strchr(r->line, '\t') != NULL)
-		r->delim = '\t';
-	else if (strchr(r->line, ',') != NULL)
-		r->delim = ',';
-	else if (strchr(r->line, ';') != NULL)
-		r->delim = ';';
-	else
-		r->delim = ' ';
-	r->ncols = count_fields(r->line, r->delim);
-	if (r->ncols > 4096)
-		return rail_fail("line %ld: more than 4096 columns", r->lineno);
-	n = split(r->line, r->delim, fld, r->ncols);
-	for (j = 0; j < n; j++)
-		if (rail_parse_double(fld[j], &v) < 0)
-			header = 1;
-	if (header) {
-		for (j = 0; j < n && o->time_column == 0; j++)
-			if (time_name(fld[j])) {
-				r->tcol = j;
-				break;
-			}
-		r->data_off = ftello(r->f);
-		r->data_lineno = r->lineno;
-	} else {
-		r->data_off = off;
-		r->data_lineno = r->lineno - 1;
-	}
-	if (o->time_column > 0) {
-		if (o->time_column > r->ncols)
-			return rail_fail("--time-column %ld: the table has %d "
-			    "columns", o->time_column, r->ncols);
-		r->tcol = (int)o->time_column - 1;
-	}
-	r->nch = r->ncols - (r->tcol >= 0);
-	if (r->nch < 1)
-		return rail_fail("no data column besides the time column");
-	if ((row = rail_malloc((size_t)r->nch * sizeof *row)) == NULL)
-		return -1;
-	if (text_rewind(r) < 0) {
-		free(row);
-		return -1;
-	}
-	/*
-	 * The rate of a time column: its mean step over the first rows, as
-	 * many as it takes to know the rate to RAIL_TIME_RATE_UNC (the span
-	 * of the printed times is known to one unit of their resolution).
-	 */
-	if (r->tcol >= 0) {
-		r->dt = INFINITY;	/* no spacing check during the scan */
-		r->pow_k = INT_MIN;
-		for (rows = 0, found = 1; rows < RAIL_TIME_SCAN_MAX; rows++) {
-			if (rows >= RAIL_TIME_SCAN_MIN && tl > t0 &&
-			    rate_unc(rows, tl - t0, u0, ul) < RAIL_TIME_RATE_UNC)
-				break;
-			if ((found = text_next(r, row)) < 0) {
-				free(row);
-				return -1;
-			}
-			if (found == 0)
-				break;
-			if (rows == 0) {
-				t0 = r->tprev;
-				u0 = cell_unit(r->tres, t0);
-			}
-			tl = r->tprev;
-			ul = cell_unit(r->tres, tl);
-			r->pos++;
-		}
-		if (rows < 2) {
-			free(row);
-			return rail_fail("the time column needs two rows or more");
-		}
-		if (!(tl > t0)) {
-			free(row);
-			return rail_fail("the time column does not increase");
-		}
-		r->native_fs = (double)(rows - 1) / (tl - t0);
-		/* A whole rate within the uncertainty is the rate, when no
-		 * other whole rate is. */
-		unc = rate_unc(rows, tl - t0, u0, ul);
-		if (unc < 0.5 && fabs(r->native_fs - round(r->native_fs)) <= unc)
-			r->native_fs = round(r->native_fs);
-		r->dt = 1 / r->native_fs;
-		if (text_rewind(r) < 0) {
-			free(row);
-			return -1;
-		}
-	}
-	free(row);
-	/* --rate replaces the column's rate; the column is still checked
-	 * against its own step. */
+	r->nch = rail_text_channels(r->text);
+	r->native_fs = rail_text_rate(r->text);
 	if (o->rate > 0)
 		r->fs = o->rate;
-	else if (r->tcol >= 0)
+	else if (r->native_fs > 0)
 		r->fs = r->native_fs;
 	else
 		return rail_fail("no sample rate: give --rate, or a time column "
-		    "(named t or time, or --time-column)");
+		    "(named t or time, or --time-column), or a preamble line "
+		    "'Sample rate: 10 kHz'");
 	r->frames = -1;
-	dn = r->delim == '\t' ? "tab" : r->delim == ',' ? "comma" :
-	    r->delim == ';' ? "semicolon" : "blank";
-	snprintf(r->fmt, sizeof r->fmt, "text (%s-separated%s%s)", dn,
-	    header ? ", header" : "", r->tcol >= 0 ? ", time column" : "");
+	snprintf(r->fmt, sizeof r->fmt, "%s", rail_text_format(r->text));
 	return 0;
 }
 
@@ -839,11 +448,9 @@ rail_recording_close(rail_recording *r)
 		return;
 	if (r->sf != NULL)
 		sf_close(r->sf);
-	if (r->f != NULL)
-		fclose(r->f);
+	rail_text_close(r->text);
 	if (r->fd >= 0)
 		close(r->fd);
-	free(r->line);
 	free(r->ibuf);
 	free(r->fbuf);
 	free(r->sel);
@@ -985,7 +592,7 @@ fill_raw(rail_recording *r, double *dst, size_t want)
 		return (long)got;
 	}
 	for (i = 0; i < want; i++) {
-		k = text_next(r, dst + i * (size_t)r->nch);
+		k = rail_text_next(r->text, dst + i * (size_t)r->nch);
 		if (k < 0)
 			return -1;
 		if (k == 0)
@@ -1023,8 +630,10 @@ rail_recording_gate(rail_recording *r, int64_t first, int64_t last)
 			return rail_fail("cannot seek (damaged file?): %s",
 			    sf_strerror(r->sf));
 		r->pos = 0;
-	} else if (text_rewind(r) < 0)
+	} else if (rail_text_rewind(r->text, first) < 0)
 		return -1;
+	else
+		r->pos = 0;
 	while (r->pos < first) {
 		skip = first - r->pos;
 		if (skip > (int64_t)r->icap)
@@ -1251,6 +860,9 @@ nonfinite(rail_recording *r, size_t j, const double *in, size_t stride,
 		v = in[i * stride];
 		if (isfinite(v))
 			continue;
+		if (!r->tolerant && r->kind == K_TEXT &&
+		    rail_recording_bad_cell(r, j) != NULL)
+			return rail_fail("%s", rail_recording_bad_cell(r, j));
 		if (!r->tolerant)
 			return rail_fail("channel %d: %s at sample %lld "
 			    "(t = %.6f s)", r->sel[j], isnan(v) ? "NaN" : "Inf",
@@ -1332,7 +944,8 @@ rail_recording_progress(const rail_recording *r)
 
 	if (r->kind == K_SOUND && r->frames > 0)
 		return (double)r->pos / (double)r->frames;
-	if (r->kind == K_TEXT && r->fsize > 0 && (at = ftello(r->f)) >= 0)
+	if (r->kind == K_TEXT && r->fsize > 0 &&
+	    (at = rail_text_offset(r->text)) >= 0)
 		return (double)at / (double)r->fsize;
 	return -1;
 }
@@ -1531,4 +1144,38 @@ out:
 	free(env);
 	free(sorted);
 	return rc;
+}
+
+const char *
+rail_recording_channel_name(const rail_recording *r, int ch)
+{
+	return r->kind == K_TEXT ? rail_text_name(r->text, ch) : NULL;
+}
+
+const char *
+rail_recording_channel_unit(const rail_recording *r, int ch)
+{
+	return r->kind == K_TEXT ? rail_text_unit(r->text, ch) : NULL;
+}
+
+const char *
+rail_recording_note(const rail_recording *r)
+{
+	return r->kind == K_TEXT ? rail_text_note(r->text) : NULL;
+}
+
+const char *
+rail_recording_time_origin(const rail_recording *r)
+{
+	return r->kind == K_TEXT ? rail_text_origin(r->text) : NULL;
+}
+
+const char *
+rail_recording_bad_cell(const rail_recording *r, size_t j)
+{
+	int64_t row;
+
+	if (r->kind != K_TEXT || j >= r->nsel)
+		return NULL;
+	return rail_text_bad(r->text, r->sel[j], &row);
 }

@@ -22,7 +22,13 @@ typedef struct rail_recording rail_recording;
 
 typedef struct {
 	double rate;		/* Hz; 0: from the file or its time column */
-	long time_column;	/* text: 1-based time column; 0: by name */
+	long time_column;	/* text: 1-based time column; 0: detected;
+				 * -1: none */
+	const char *time_name;	/* text: the time column by its header name */
+	long skip;		/* text: lines before the header, if skip_set */
+	int skip_set;
+	char delimiter;		/* text: 0 detected; ' ' any blanks */
+	char decimal;		/* text: 0 detected; '.' or ',' */
 } rail_recording_opts;
 
 /*
@@ -126,8 +132,24 @@ void rail_recording_stats(const rail_recording *r, size_t j,
  */
 void rail_recording_tolerate_nonfinite(rail_recording *r, int on);
 
-/* The file's own rate (header, or time column), 0 when it has none. */
+/* The file's own rate (header, time column or a text preamble), 0 when
+ * it has none. */
 double rail_recording_native_rate(const rail_recording *r);
+
+/*
+ * Text tables (lib/textread.h): channel ch's (1-based) name and unit as
+ * the header or units row give them, or NULL; what was detected when the
+ * table is not plain, or NULL; the first ISO 8601 time stamp, or NULL.
+ * All NULL for a sound file.
+ */
+const char *rail_recording_channel_name(const rail_recording *r, int ch);
+const char *rail_recording_channel_unit(const rail_recording *r, int ch);
+const char *rail_recording_note(const rail_recording *r);
+const char *rail_recording_time_origin(const rail_recording *r);
+/* The bad cell behind selected channel j's first NaN (first_bad of
+ * rail_recording_stats) in a text table: "line 12, column 3: 'x' is not a
+ * number"; NULL for a sound file or a channel without one. */
+const char *rail_recording_bad_cell(const rail_recording *r, size_t j);
 
 /* The header probe (see rail_recording_open): libsndfile must read a
  * sound file's header within this many seconds. */

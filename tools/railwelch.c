@@ -2,6 +2,7 @@
  * railwelch: Welch power spectral densities of recordings, one psd block
  * per channel on stdout, optionally stored in an HDF5 survey store.
  */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
@@ -26,7 +27,8 @@
 #define BLOCK 32768
 
 static struct {
-	int *chan;
+	int *chan;		/* 0: by the name in chan_name */
+	char **chan_name;
 	size_t nchan;
 	double *scale;
 	size_t nscale;
@@ -50,6 +52,7 @@ static struct {
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
 	char unit2[256];		/* the unit squared */
 	int quiet;
+	int unit_given;		/* --unit or --scale: not from a header */
 	double *win;
 } o;
 
@@ -63,14 +66,20 @@ static const char *own_keys[] = { "table", "record", "columns", "units",
 	"end_s", "unit",
 	"scale", "window", "nperseg", "noverlap", "nfft", "detrend", "scaling",
 	"average", "n_segments", "enbw_hz", "dof", "confidence",
-	"source_sha256", "store", "speed_mps", NULL };
+	"source_sha256", "store", "speed_mps", "channel_name", "channel_unit",
+	"time_origin", NULL };
+
+static int clean_name(const char *name, char *out, size_t size);
+static int header_unit(const char *given, char *unit, size_t size, char *sq,
+    size_t sqsize);
 
 static void
 usage(void)
 {
 	printf(
-"usage: railwelch [-hqV] [-c N[,N...]] [--scale K[,K...]] [--unit UNIT]\n"
-"                 [--rate HZ] [--time-column N] [--start T] [--end T]\n"
+"usage: railwelch [-hqV] [-c CH[,CH...]] [--scale K[,K...]] [--unit UNIT]\n"
+"                 [--rate HZ] [--time-column NAME|N] [--skip N]\n"
+"                 [--delimiter C] [--decimal C] [--start T] [--end T]\n"
 "                 [--passage] [--window NAME] [--nperseg N] [--noverlap N]\n"
 "                 [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
@@ -78,13 +87,17 @@ usage(void)
 "                 [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
-"  -c, --channel N[,N...]  channels (1-based; default all)\n"
+"  -c, --channel CH[,CH...] channels by number (1-based) or by their name in\n"
+"                          a text header (default all)\n"
 "      --scale K[,K...]    physical units per file unit, one or per channel\n"
 "      --unit UNIT         unit of the scaled samples (default m s-2 with\n"
 "                          --scale, else 1)\n"
 "      --rate HZ           sample rate (needed for text without a time\n"
 "                          column; replaces the file's own)\n"
-"      --time-column N     text column N holds the time (default: t/time)\n"
+"      --time-column NAME|N  text: the time column (default: detected)\n"
+"      --skip N            text: N lines before the header (default: detected)\n"
+"      --delimiter C       text: cell delimiter , ; tab or space (detected)\n"
+"      --decimal C         text: decimal mark . or , (detected)\n"
 "      --start T, --end T  keep only this span (seconds from the start)\n"
 "      --passage           keep only the train pass-by (see railwelch(1))\n"
 "      --window NAME       hann (default), hamming, blackman, blackmanharris,\n"
@@ -105,6 +118,21 @@ usage(void)
 "  -q, --quiet             no warnings\n"
 "  -h, --help              this help\n"
 "  -V, --version           version\n");
+}
+
+/* --delimiter: one character, or tab/space by name. */
+static char
+delimiter(const char *arg)
+{
+	if (strcmp(arg, "tab") == 0 || strcmp(arg, "\\t") == 0 ||
+	    strcmp(arg, "\t") == 0)
+		return '\t';
+	if (strcmp(arg, "space") == 0 || strcmp(arg, " ") == 0)
+		return ' ';
+	if (strlen(arg) != 1 || strchr(",;|:", arg[0]) == NULL)
+		cli_usage_error("--delimiter: '%s' is not one of , ; | : tab "
+		    "space", arg);
+	return arg[0];
 }
 
 static int
@@ -154,29 +182,112 @@ add_meta(const char *arg)
 	o.meta[o.nmeta++] = (char *)arg;
 }
 
+/* "1,3", "MP2_vertikal,MP3": numbers, or names of a text header's
+ * columns (resolved per file by channel_numbers). */
 static void
 parse_channels(const char *arg)
 {
-	double *v;
-	size_t n, i, j;
+	char *copy, *tok, *save = NULL, *end;
+	size_t n = 1, i, j;
+	const char *p;
+	long v;
 
-	if (rail_list_parse(arg, "1", &v, &n) < 0)
-		cli_usage_error("--channel: %s", rail_error());
-	o.chan = malloc(n * sizeof *o.chan);
-	if (o.chan == NULL)
+	for (p = arg; *p != '\0'; p++)
+		n += *p == ',';
+	o.chan = calloc(n, sizeof *o.chan);
+	o.chan_name = calloc(n, sizeof *o.chan_name);
+	if (o.chan == NULL || o.chan_name == NULL || (copy = strdup(arg)) == NULL)
 		cli_usage_error("out of memory");
-	for (i = 0; i < n; i++) {
-		if (v[i] < 1 || v[i] > 65536 || v[i] != floor(v[i]))
-			cli_usage_error("--channel: %g is not a channel number",
-			    v[i]);
-		o.chan[i] = (int)v[i];
+	for (i = 0, tok = strtok_r(copy, ",", &save); tok != NULL;
+	    tok = strtok_r(NULL, ",", &save), i++) {
+		errno = 0;
+		v = strtol(tok, &end, 10);
+		if (*tok != '\0' && *end == '\0' && errno == 0) {
+			if (v < 1 || v > 65536)
+				cli_usage_error("--channel: %s is not a channel "
+				    "number", tok);
+			o.chan[i] = (int)v;
+		} else if (isdigit((unsigned char)*tok) || *tok == '-' ||
+		    *tok == '+')
+			cli_usage_error("--channel: %s is not a channel number",
+			    tok);
+		else if ((o.chan_name[i] = strdup(tok)) == NULL)
+			cli_usage_error("out of memory");
 		for (j = 0; j < i; j++)
-			if (o.chan[j] == o.chan[i])
-				cli_usage_error("--channel: channel %d is given "
-				    "twice", o.chan[i]);
+			if ((o.chan[i] && o.chan[j] == o.chan[i]) ||
+			    (o.chan_name[i] && o.chan_name[j] &&
+			    strcmp(o.chan_name[j], o.chan_name[i]) == 0))
+				cli_usage_error("--channel: channel %s is given "
+				    "twice", tok);
 	}
+	free(copy);
+	if (i != n || n == 0)
+		cli_usage_error("--channel: '%s' has an empty item", arg);
 	o.nchan = n;
-	free(v);
+}
+
+/* The channel numbers of -c for recording r (names looked up in its
+ * header); NULL with a message. */
+static int *
+channel_numbers(rail_recording *r)
+{
+	int *ch, k, nch = rail_recording_channels(r);
+	const char *nm;
+	size_t i, j;
+
+	if ((ch = malloc(o.nchan * sizeof *ch)) == NULL) {
+		rail_fail("out of memory");
+		return NULL;
+	}
+	for (i = 0; i < o.nchan; i++) {
+		ch[i] = o.chan[i];
+		if (o.chan_name[i] == NULL)
+			continue;
+		for (k = 1; k <= nch; k++)
+			if ((nm = rail_recording_channel_name(r, k)) != NULL &&
+			    strcmp(nm, o.chan_name[i]) == 0)
+				break;
+		if (k > nch) {
+			rail_fail("no channel named '%s'", o.chan_name[i]);
+			free(ch);
+			return NULL;
+		}
+		ch[i] = k;
+		for (j = 0; j < i; j++)
+			if (ch[j] == k) {
+				rail_fail("--channel: channel %d is given twice",
+				    k);
+				free(ch);
+				return NULL;
+			}
+	}
+	return ch;
+}
+
+/*
+ * The record name of channel ch: "stem/NAME" after a text header's name
+ * when every channel of the file has a distinct one made of letters,
+ * digits and _ . - + (others become _), else "stem/chN".
+ */
+static void
+record_name(rail_recording *r, const char *stem, int ch, char *buf,
+    size_t size)
+{
+	char a[64], b[64];
+	int k, nch = rail_recording_channels(r);
+
+	snprintf(buf, size, "%s/ch%d", stem, ch);
+	if (clean_name(rail_recording_channel_name(r, ch), a, sizeof a) < 0)
+		return;
+	for (k = 1; k <= nch; k++) {
+		if (k == ch)
+			continue;
+		if (clean_name(rail_recording_channel_name(r, k), b,
+		    sizeof b) < 0 || strcmp(a, b) == 0)
+			return;
+	}
+	if ((size_t)snprintf(buf, size, "%s/%s", stem, a) >= size)
+		snprintf(buf, size, "%s/ch%d", stem, ch);
 }
 
 static void
@@ -195,6 +306,62 @@ record_stem(const char *path, char *buf, size_t size)
 	snprintf(buf, size, "%.*s", (int)n, b);
 }
 
+/* A channel name as a record component, or -1: none, too long, or one
+ * shaped like another channel's "chN". */
+static int
+clean_name(const char *name, char *out, size_t size)
+{
+	size_t i, n;
+
+	if (name == NULL || *name == '\0' || (n = strlen(name)) >= size)
+		return -1;
+	for (i = 0; i < n; i++)
+		out[i] = isalnum((unsigned char)name[i]) ||
+		    strchr("_.-+", name[i]) != NULL ? name[i] : '_';
+	out[n] = '\0';
+	if (out[0] == '.' || (out[0] == 'c' && out[1] == 'h' &&
+	    strspn(out + 2, "0123456789") == n - 2))
+		return -1;
+	return 0;
+}
+
+/*
+ * The unit of a text channel's samples from its header ("m/s²", "g",
+ * "mV"): the given unit with ² ³ µ written as UDUNITS does (m/s^2, u),
+ * when rail_unit_square accepts it, and its square into sq; else -1.
+ * (A header's g is standard gravity, as rail_unit_square reads g in a
+ * signal's unit.)
+ */
+static int
+header_unit(const char *given, char *unit, size_t size, char *sq,
+    size_t sqsize)
+{
+	size_t n = 0;
+	const char *p;
+
+	if (given == NULL)
+		return -1;
+	for (p = given; *p != '\0' && n + 3 < size; p++) {
+		if (strncmp(p, "\xc2\xb2", 2) == 0 ||
+		    strncmp(p, "\xc2\xb3", 2) == 0) {
+			unit[n++] = '^';
+			unit[n++] = p[1] == '\xb2' ? '2' : '3';
+			p++;
+		} else if (strncmp(p, "\xc2\xb5", 2) == 0 ||
+		    strncmp(p, "\xce\xbc", 2) == 0) {
+			unit[n++] = 'u';
+			p++;
+		} else
+			unit[n++] = *p;
+	}
+	unit[n] = '\0';
+	if (*p != '\0' || rail_unit_square(unit, sq, sqsize) < 0) {
+		rail_error_clear();
+		return -1;
+	}
+	return 0;
+}
+
 static double
 now(void)
 {
@@ -206,7 +373,7 @@ now(void)
 
 static int
 put_common(rail_block *b, const char *path, int channel, double fs,
-    long long n, double start_s, double end_s, double scale)
+    long long n, double start_s, double end_s, double scale, const char *unit)
 {
 	char *real = strcmp(path, "-") != 0 ? realpath(path, NULL) : NULL;
 	int rc;
@@ -222,7 +389,7 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 	    rail_block_setf(b, "n_samples", "%lld", n) < 0 ||
 	    rail_block_set_double(b, "start_s", start_s) < 0 ||
 	    rail_block_set_double(b, "end_s", end_s) < 0 ||
-	    rail_block_set(b, "unit", o.unit) < 0 ||
+	    rail_block_set(b, "unit", unit) < 0 ||
 	    rail_block_set_double(b, "scale", scale) < 0 ||
 	    rail_block_set(b, "window", o.window) < 0)
 		return -1;
@@ -232,11 +399,11 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 /* The clipping warning of one channel (rule: rail_recording_stats). */
 static void
 warn_clipping(const char *name, int ch, const rail_channel_stats *st,
-    double fs)
+    double fs, const char *unit)
 {
-	char a[128] = "", b[128] = "";
-	const char *sp = strcmp(o.unit, "1") ? " " : "";
-	const char *u = strcmp(o.unit, "1") ? o.unit : "";
+	char a[400] = "", b[400] = "";
+	const char *sp = strcmp(unit, "1") ? " " : "";
+	const char *u = strcmp(unit, "1") ? unit : "";
 
 	if (st->clip_max)
 		snprintf(a, sizeof a, "%lld samples at the maximum %.6g%s%s",
@@ -247,6 +414,19 @@ warn_clipping(const char *name, int ch, const rail_channel_stats *st,
 		    st->clip_max ? "at" : "samples at", st->min, sp, u);
 	cli_warn(name, "channel %d: clipped (%s%s; first at %.4f s)", ch, a,
 	    b, (double)st->first_clip / fs);
+}
+
+/* The unit of channel ch's samples and its square: --unit (or the
+ * default), else the unit a text header gives it. */
+static void
+channel_unit(rail_recording *r, int ch, char *u, size_t usize, char *u2,
+    size_t u2size)
+{
+	if (o.unit_given || header_unit(rail_recording_channel_unit(r, ch), u,
+	    usize, u2, u2size) < 0) {
+		snprintf(u, usize, "%s", o.unit);
+		snprintf(u2, u2size, "%s", o.unit2);
+	}
 }
 
 /*
@@ -266,7 +446,9 @@ process(const char *path, const char *name)
 	size_t nsel, j, k, nb;
 	long got;
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65], pu[320];
+	char stem[256], rec[300], sha[65], pu[320], cu[256], cu2[256];
+	int *chn = NULL;
+	const char *cell, *cname;
 	char *bad = NULL;
 	const char *shap = NULL;
 	struct stat sb;
@@ -279,10 +461,14 @@ process(const char *path, const char *name)
 	rail_recording_tolerate_nonfinite(r, 1);
 	fs = rail_recording_rate(r);
 	native = rail_recording_native_rate(r);
+	if (!o.quiet && rail_recording_note(r) != NULL)
+		cli_warn(name, "read as %s", rail_recording_note(r));
 	if (!o.quiet && o.ropts.rate > 0 && native > 0 && native != fs)
 		cli_warn(name, "--rate %.9g Hz replaces the file's own rate "
 		    "%.9g Hz", fs, native);
-	if (rail_recording_select(r, o.chan, o.nchan, o.scale, o.nscale) < 0)
+	if (o.nchan > 0 && (chn = channel_numbers(r)) == NULL)
+		goto out;
+	if (rail_recording_select(r, chn, o.nchan, o.scale, o.nscale) < 0)
 		goto out;
 	nsel = rail_recording_nselected(r);
 	frames = rail_recording_frames(r);
@@ -367,9 +553,16 @@ process(const char *path, const char *name)
 		rail_recording_stats(r, j, &st);
 		if (st.first_bad < 0)
 			continue;
-		cli_warn(name, "channel %d: %s at sample %lld (t = %.6f s)",
-		    rail_recording_selected(r, j), st.bad_nan ? "NaN" : "Inf",
-		    (long long)st.first_bad, (double)st.first_bad / fs);
+		/* A text cell: its line and column, and the time. */
+		if ((cell = rail_recording_bad_cell(r, j)) != NULL)
+			cli_warn(name, "%s (channel %d, t = %.6f s)", cell,
+			    rail_recording_selected(r, j),
+			    (double)st.first_bad / fs);
+		else
+			cli_warn(name, "channel %d: %s at sample %lld (t = %.6f s)",
+			    rail_recording_selected(r, j), st.bad_nan ? "NaN" :
+			    "Inf", (long long)st.first_bad,
+			    (double)st.first_bad / fs);
 		bad[j] = 1;
 		nbad++;
 		failed = 1;
@@ -389,13 +582,14 @@ process(const char *path, const char *name)
 			continue;
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
+		channel_unit(r, ch, cu, sizeof cu, cu2, sizeof cu2);
 		if (st.clip_max || st.clip_min)
-			warn_clipping(name, ch, &st, fs);
+			warn_clipping(name, ch, &st, fs, cu);
 		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0)
 			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
 			    "standard deviations)", ch, st.mean,
-			    strcmp(o.unit, "1") ? " " : "",
-			    strcmp(o.unit, "1") ? o.unit : "",
+			    strcmp(cu, "1") ? " " : "",
+			    strcmp(cu, "1") ? cu : "",
 			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
 	}
 	storing = o.store != NULL && o.store_err[0] == '\0';
@@ -421,25 +615,26 @@ process(const char *path, const char *name)
 		rail_fail("out of memory");
 		goto out;
 	}
-	if (o.scaling == RAIL_SCALING_DENSITY)
-		snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(o.unit2, "1") ?
-		    o.unit2 : "", strcmp(o.unit2, "1") ? " " : "");
-	else
-		snprintf(pu, sizeof pu, "%s", o.unit2);
 	record_stem(path, stem, sizeof stem);
 	for (j = 0; j < nsel; j++) {
 		if (bad[j])
 			continue;
 		ch = rail_recording_selected(r, j);
+		channel_unit(r, ch, cu, sizeof cu, cu2, sizeof cu2);
+		if (o.scaling == RAIL_SCALING_DENSITY)
+			snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(cu2, "1") ?
+			    cu2 : "", strcmp(cu2, "1") ? " " : "");
+		else
+			snprintf(pu, sizeof pu, "%s", cu2);
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
 			goto out;
-		snprintf(rec, sizeof rec, "%s/ch%d", stem, ch);
+		record_name(r, stem, ch, rec, sizeof rec);
 		if ((b = rail_block_new("psd", rec)) == NULL)
 			goto out;
 		if (put_common(b, path, ch, fs, (long long)nread,
 		    (double)first / fs, (double)(first + nread) / fs,
-		    o.nscale == 0 ? 1 : o.scale[o.nscale == 1 ? 0 : j]) < 0 ||
+		    o.nscale == 0 ? 1 : o.scale[o.nscale == 1 ? 0 : j], cu) < 0 ||
 		    rail_block_setf(b, "nperseg", "%zu", o.nperseg) < 0 ||
 		    rail_block_setf(b, "noverlap", "%zu", o.noverlap) < 0 ||
 		    rail_block_setf(b, "nfft", "%zu", o.nfft) < 0 ||
@@ -454,6 +649,16 @@ process(const char *path, const char *name)
 		    rail_block_set_double(b, "confidence", o.confidence) < 0)
 			goto out;
 		if (shap != NULL && rail_block_set(b, "source_sha256", shap) < 0)
+			goto out;
+		/* A text header's name and unit of the channel, as given. */
+		if ((cname = rail_recording_channel_name(r, ch)) != NULL &&
+		    rail_block_set(b, "channel_name", cname) < 0)
+			goto out;
+		if ((cname = rail_recording_channel_unit(r, ch)) != NULL &&
+		    rail_block_set(b, "channel_unit", cname) < 0)
+			goto out;
+		if ((cname = rail_recording_time_origin(r)) != NULL &&
+		    rail_block_set(b, "time_origin", cname) < 0)
 			goto out;
 		if (storing && rail_block_set(b, "store", o.store_abs) < 0)
 			goto out;
@@ -496,6 +701,7 @@ process(const char *path, const char *name)
 	}
 	rc = failed;
 out:
+	free(chn);
 	free(bad);
 	rail_block_free(b);
 	for (j = 0; w != NULL && j < nsel; j++)
@@ -541,11 +747,13 @@ main(int argc, char **argv)
 {
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
-		O_SCALING, O_AVERAGE, O_CONF, O_META };
+		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
 		{ "confidence", required_argument, NULL, O_CONF },
+		{ "decimal", required_argument, NULL, O_DECIMAL },
+		{ "delimiter", required_argument, NULL, O_DELIM },
 		{ "detrend", required_argument, NULL, O_DETREND },
 		{ "end", required_argument, NULL, O_END },
 		{ "help", no_argument, NULL, 'h' },
@@ -559,6 +767,7 @@ main(int argc, char **argv)
 		{ "rate", required_argument, NULL, O_RATE },
 		{ "scale", required_argument, NULL, O_SCALE },
 		{ "scaling", required_argument, NULL, O_SCALING },
+		{ "skip", required_argument, NULL, O_SKIP },
 		{ "start", required_argument, NULL, O_START },
 		{ "store", required_argument, NULL, 'o' },
 		{ "time-column", required_argument, NULL, O_TCOL },
@@ -579,6 +788,9 @@ main(int argc, char **argv)
 		switch (c) {
 		case 'c':
 			free(o.chan);
+			for (j = 0; j < o.nchan; j++)
+				free(o.chan_name[j]);
+			free(o.chan_name);
 			parse_channels(optarg);
 			break;
 		case 'h':
@@ -600,6 +812,15 @@ main(int argc, char **argv)
 			if (!(o.confidence > 0 && o.confidence < 1))
 				cli_usage_error("--confidence: %s is not between "
 				    "0 and 1", optarg);
+			break;
+		case O_DECIMAL:
+			if (strcmp(optarg, ".") && strcmp(optarg, ","))
+				cli_usage_error("--decimal: '%s' is not . or ,",
+				    optarg);
+			o.ropts.decimal = optarg[0];
+			break;
+		case O_DELIM:
+			o.ropts.delimiter = delimiter(optarg);
 			break;
 		case O_DETREND:
 			o.detrend = pick("--detrend", optarg, detrend_names, 3);
@@ -645,20 +866,32 @@ main(int argc, char **argv)
 		case O_SCALING:
 			o.scaling = pick("--scaling", optarg, scaling_names, 2);
 			break;
+		case O_SKIP:
+			o.ropts.skip = cli_long("--skip", optarg, 0, 1000000);
+			o.ropts.skip_set = 1;
+			break;
 		case O_START:
 			o.start = cli_quantity("--start", optarg, "s");
 			if (o.start < 0)
 				cli_usage_error("--start: %s is negative", optarg);
 			break;
 		case O_TCOL:
-			o.ropts.time_column = cli_long("--time-column", optarg, 1,
-			    4096);
+			/* A number, or a header's name. */
+			if (strspn(optarg, "0123456789") == strlen(optarg)) {
+				o.ropts.time_column = cli_long("--time-column",
+				    optarg, 1, 4096);
+				o.ropts.time_name = NULL;
+			} else {
+				o.ropts.time_column = 0;
+				o.ropts.time_name = optarg;
+			}
 			break;
 		case O_UNIT:
 			if (rail_unit_square(optarg, o.unit2,
 			    sizeof o.unit2) < 0)
 				cli_usage_error("--unit: %s", rail_error());
 			o.unit = optarg;
+			o.unit_given = 1;
 			break;
 		case O_WINDOW:
 			window = optarg;
@@ -686,6 +919,8 @@ main(int argc, char **argv)
 	if (o.nchan > 0 && o.nscale > 1 && o.nscale != o.nchan)
 		cli_usage_error("--scale: %zu factors for %zu channels",
 		    o.nscale, o.nchan);
+	if (o.nscale > 0)
+		o.unit_given = 1;
 	if (o.unit == NULL) {
 		o.unit = o.nscale > 0 ? "m s-2" : "1";
 		snprintf(o.unit2, sizeof o.unit2, "%s", o.nscale > 0 ?
@@ -717,6 +952,9 @@ main(int argc, char **argv)
 			break;
 	}
 	free(o.win);
+	for (j = 0; j < o.nchan; j++)
+		free(o.chan_name[j]);
+	free(o.chan_name);
 	free(o.chan);
 	free(o.scale);
 	free(o.meta);

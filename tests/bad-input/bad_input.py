@@ -347,7 +347,7 @@ def welch_cases():
                 ["--scaling", "x"], ["--average", "mode"],
                 ["--confidence", "1.5"], ["--confidence", "0"],
                 ["--confidence", "nan"], ["-c", "0"], ["-c", "1,,2"],
-                ["-c", "x"], ["-c", "-1"], ["--scale", "nan"],
+                ["-c", "1x"], ["-c", "-1"], ["--scale", "nan"],
                 ["--scale", "1,,2"], ["--rate", "-1kHz"], ["--rate", "0"],
                 ["--rate", "10 m"], ["--start", "-1s"], ["--start", "abc"],
                 ["--start", "2", "--end", "1"], ["--meta", "novalue"],
@@ -355,6 +355,10 @@ def welch_cases():
                 ["--time-column", "0"], ["--bogus"]):
         case("railwelch %s: usage error" % " ".join(opt),
              [W] + opt + ["ok.wav"], status=2)
+    # -c takes a text header's channel name: a WAV has none (a data error
+    # of that file, like -c 9 for a file of two channels).
+    case("railwelch -c x of a WAV: no channel named x", [W, "-c", "x",
+         "ok.wav"], msg=r"^railwelch: ok\.wav: no channel named 'x'$")
     # scipy's tukey takes any alpha (>= 1 is hann, <= 0 boxcar).
     case("railwelch --window tukey:2: accepted as scipy does, or refused",
          [W, "--window", "tukey:2", "ok.wav"], status={0, 2},

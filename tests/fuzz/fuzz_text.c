@@ -70,7 +70,7 @@ int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	static double keep1[KEEP], keep2[KEEP];
-	rail_recording_opts o = { 0, 0 };
+	rail_recording_opts o = { 0 };
 	rail_recording *r;
 	const char *path;
 	size_t nch, n1, n2;

@@ -17,9 +17,9 @@ fuzz_targets = {
   'roundtrip' : [[], [rail_core_dep], []],
   'quantity' : [[], [rail_core_dep], []],
   'params' : [model_src, [rail_model_dep], [lapacke_dep]],
-  'text' : [files('../../lib/recording.c'), [rail_signal_dep],
+  'text' : [files('../../lib/recording.c', '../../lib/textread.c'), [rail_signal_dep],
     [sndfile_dep]],
-  'sound' : [files('../../lib/recording.c'), [rail_signal_dep],
+  'sound' : [files('../../lib/recording.c', '../../lib/textread.c'), [rail_signal_dep],
     [sndfile_dep]],
   'window' : [files('../../lib/window.c'), [rail_signal_dep], []],
 }

@@ -1,0 +1,1203 @@
+/*
+ * The text-table reader.  Detection looks at the first non-blank,
+ * non-comment lines (at most RAIL_TEXT_SNIFF_LINES) and decides, in this
+ * order:
+ *   - the delimiter and decimal mark: of tab, ';', ',' and blanks (each
+ *     with '.', and except ',' also with ',' as decimal mark), the one
+ *     under which most lines are data rows (every cell a number, an ISO
+ *     8601 time stamp or empty) of the most common width, two cells or
+ *     more; otherwise one column;
+ *   - the first data row: the first line that is such a row;
+ *   - the header: the line before it, when it has as many cells and is
+ *     not a preamble line ("Key:" first); a units row: the line before
+ *     it, when there is a header line before that one too and every cell
+ *     of the line looks like a unit (s, g, m/s², mV, ...);
+ *   - the preamble: every line before the header, searched for a rate
+ *     ("Abtastrate: 51200 Hz", "Sample rate;25,6;kHz");
+ *   - the time column: --time-column, else a header named t, time, zeit,
+ *     timestamp or datetime (with or without a unit), else a column of
+ *     ISO time stamps; its unit from the header ("Time [ms]", "time_ms")
+ *     or the units row; s, ms, us (µs) or ns, anything else refused.
+ * Data rows are then split in place and parsed cell by cell; a cell that
+ * is not a number reads as NaN and the first one of each channel is kept
+ * with its line, so that only its channel is lost.
+ */
+#include "textread.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rail.h"
+#include "stream.h"
+
+#define MAX_COLS 4096
+/* Bytes of sampled lines kept for detection at most. */
+#define SNIFF_BYTES (8u << 20)
+
+struct bad {
+	int64_t row;		/* -1: none */
+	char msg[120];
+};
+
+struct rail_text {
+	FILE *f;
+	char *line;
+	long lineno, data_lineno;
+	off_t data_off;
+	char delim, dec;
+	int ncols, nch, tcol, drop_last;
+	char **fld;
+	char **name, **unit;	/* per channel, or NULL */
+	struct bad *bad;
+
+	int tiso, texp;		/* ISO stamps; else time unit 10^texp s */
+	long day0;		/* origin of ISO stamps */
+	double sod0;
+	int have0;
+	char origin[40];
+
+	double dt, tprev;	/* the column's step (INFINITY: no check) */
+	int tres, tres_prev;	/* resolution of the time cells, 10^tres s */
+	int pow_k;
+	double pow_v;
+	int64_t row, watch;
+	double fs;
+	char fmt[160];
+	char note[400];
+};
+
+/* Next line into t->line without its end of line: 1, 0 at EOF, or -1. */
+static int
+read_line(rail_text *t)
+{
+	size_t n;
+
+	if (fgets(t->line, RAIL_TEXT_MAX_LINE + 2, t->f) == NULL) {
+		if (ferror(t->f))
+			return rail_fail("read error: %s", strerror(errno));
+		return 0;
+	}
+	t->lineno++;
+	n = strlen(t->line);
+	if (n > 0 && t->line[n - 1] == '\n')
+		t->line[--n] = '\0';
+	else if (!feof(t->f))
+		return rail_fail("line %ld: longer than %u bytes", t->lineno,
+		    RAIL_TEXT_MAX_LINE);
+	if (n > 0 && t->line[n - 1] == '\r')
+		t->line[--n] = '\0';
+	if (t->lineno == 1 && strncmp(t->line, "\xef\xbb\xbf", 3) == 0)
+		memmove(t->line, t->line + 3, n - 2);
+	return 1;
+}
+
+static int
+blank_or_comment(const char *s)
+{
+	while (*s == ' ' || *s == '\t')
+		s++;
+	return *s == '\0' || *s == '#';
+}
+
+/* Split s in place into at most max fields; the count, or -1 if more. */
+static int
+split(char *s, char delim, char **fld, int max)
+{
+	int n = 0;
+	char *p = s, *e;
+
+	if (delim == ' ') {
+		for (;;) {
+			while (*p == ' ' || *p == '\t')
+				p++;
+			if (*p == '\0')
+				return n;
+			if (n == max)
+				return -1;
+			fld[n++] = p;
+			while (*p != '\0' && *p != ' ' && *p != '\t')
+				p++;
+			if (*p != '\0')
+				*p++ = '\0';
+		}
+	}
+	for (;;) {
+		if (n == max)
+			return -1;
+		fld[n++] = p;
+		e = strchr(p, delim);
+		if (e != NULL)
+			*e = '\0';
+		/* Trim blanks around the cell. */
+		while (*fld[n - 1] == ' ' || *fld[n - 1] == '\t')
+			fld[n - 1]++;
+		p = fld[n - 1] + strlen(fld[n - 1]);
+		while (p > fld[n - 1] && (p[-1] == ' ' || p[-1] == '\t'))
+			*--p = '\0';
+		if (e == NULL)
+			return n;
+		p = e + 1;
+	}
+}
+
+/* A cell without the double quotes around it (in place). */
+static char *
+unquote(char *s)
+{
+	size_t n;
+
+	if (*s != '"')
+		return s;
+	n = strlen(s);
+	if (n >= 2 && s[n - 1] == '"')
+		s[n - 1] = '\0';
+	return s + 1;
+}
+
+/* A number cell (quoted or not, with the decimal mark dec): 0, or -1. */
+static int
+number(char *s, char dec, double *v)
+{
+	char *p;
+
+	s = unquote(s);
+	if (dec == ',') {
+		if (strchr(s, '.') != NULL)
+			return -1;
+		if ((p = strchr(s, ',')) != NULL)
+			*p = '.';
+	}
+	return rail_parse_double(s, v);
+}
+
+/* Days from 1970-01-01 to y-m-d of the proleptic Gregorian calendar: the
+ * count of days of the years of 400 (146097 days), 100, 4 and 1 years,
+ * with the year starting on 1 March so that leap days come last. */
+static long
+days_from_civil(long y, int m, int d)
+{
+	long era, yoe, doy, doe;
+
+	y -= m <= 2;
+	era = (y >= 0 ? y : y - 399) / 400;
+	yoe = y - era * 400;
+	doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+	doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+	return era * 146097 + doe - 719468;
+}
+
+static int
+digits(const char *s, int n, long *v)
+{
+	int i;
+
+	for (*v = 0, i = 0; i < n; i++) {
+		if (!isdigit((unsigned char)s[i]))
+			return -1;
+		*v = *v * 10 + (s[i] - '0');
+	}
+	return 0;
+}
+
+int
+rail_iso_time(const char *s, long *days, double *sod, int *decimals)
+{
+	static const int mdays[] = { 31, 29, 31, 30, 31, 30, 31, 31, 30, 31,
+		30, 31 };
+	long y, mo, d, h, mi, sec = 0, oh, om;
+	const char *fd = NULL;
+	double frac = 0;
+	int nd = 0, sign;
+
+	if (digits(s, 4, &y) < 0 || s[4] != '-' || digits(s + 5, 2, &mo) < 0 ||
+	    s[7] != '-' || digits(s + 8, 2, &d) < 0 ||
+	    (s[10] != 'T' && s[10] != ' ') || digits(s + 11, 2, &h) < 0 ||
+	    s[13] != ':' || digits(s + 14, 2, &mi) < 0)
+		return -1;
+	s += 16;
+	if (*s == ':') {
+		if (digits(s + 1, 2, &sec) < 0)
+			return -1;
+		s += 3;
+		if (*s == '.' || *s == ',') {
+			for (fd = ++s; isdigit((unsigned char)*s); s++)
+				nd++;
+			if (nd == 0 || nd > 15)
+				return -1;
+		}
+	}
+	if (mo < 1 || mo > 12 || d < 1 || d > mdays[mo - 1] || h > 24 ||
+	    mi > 59 || sec > 60)
+		return -1;
+	*days = days_from_civil(y, (int)mo, (int)d);
+	*sod = (double)(h * 3600 + mi * 60 + sec);
+	if (*s == 'Z')
+		s++;
+	else if (*s == '+' || *s == '-') {
+		sign = *s == '-' ? -1 : 1;
+		if (digits(s + 1, 2, &oh) < 0)
+			return -1;
+		s += 3;
+		if (*s == ':')
+			s++;
+		if (digits(s, 2, &om) < 0)
+			om = 0;
+		else
+			s += 2;
+		*sod -= sign * (double)(oh * 3600 + om * 60);
+	}
+	if (*s != '\0')
+		return -1;
+	/* The fraction, the double nearest the printed decimal. */
+	if (nd > 0) {
+		char buf[24];
+
+		snprintf(buf, sizeof buf, "0.%.*s", nd, fd);
+		frac = strtod(buf, NULL);
+	}
+	*sod += frac;
+	*decimals = nd;
+	return 0;
+}
+
+/* ISO time of a cell (quotes removed): 0, or -1. */
+static int
+iso_cell(char *s, long *days, double *sod, int *nd)
+{
+	return rail_iso_time(unquote(s), days, sod, nd);
+}
+
+/*
+ * The resolution of a printed number, one unit of its last digit, as a
+ * power of ten: "0.039062" -6, "3.90625e-05" -10, "12" 0.
+ */
+static int
+resolution(const char *s)
+{
+	const char *p = s;
+	long e = 0;
+	int d = 0;
+	char *end;
+
+	while (*p == '"' || *p == '+' || *p == '-')
+		p++;
+	while (isdigit((unsigned char)*p))
+		p++;
+	if (*p == '.' || *p == ',')
+		for (p++; isdigit((unsigned char)*p); p++)
+			d++;
+	if (*p == 'e' || *p == 'E') {
+		e = strtol(p + 1, &end, 10);
+		if (e < -400)
+			e = -400;
+		if (e > 400)
+			e = 400;
+	}
+	return (int)e - d;
+}
+
+static double
+tenpow(rail_text *t, int k)
+{
+	if (k != t->pow_k) {
+		t->pow_k = k;
+		t->pow_v = pow(10, k);
+	}
+	return t->pow_v;
+}
+
+/* ---- detection ---- */
+
+struct sline {
+	char *s;
+	off_t off;		/* of the line after it */
+	long lineno;
+};
+
+struct shape {
+	int n;			/* cells */
+	int data;		/* a data row */
+};
+
+/* The shape of line s under delim and dec (s is not changed). */
+static struct shape
+shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
+{
+	struct shape sh = { 0, 0 };
+	int j, full = 0;
+	long dd;
+	double v, sod;
+	int nd;
+
+	strcpy(scratch, s);
+	sh.n = split(scratch, delim, fld, MAX_COLS);
+	if (sh.n < 0) {
+		sh.n = MAX_COLS + 1;
+		return sh;
+	}
+	for (j = 0; j < sh.n; j++) {
+		char *c = fld[j];
+
+		if (*c == '\0' || strcmp(c, "\"\"") == 0)
+			continue;
+		if (number(c, dec, &v) < 0 && iso_cell(fld[j], &dd, &sod,
+		    &nd) < 0)
+			return sh;
+		full++;
+	}
+	sh.data = 2 * full >= sh.n && full > 0;
+	return sh;
+}
+
+/* A cell that looks like a unit: s, ms, g, m/s², m s-2, mV, Pa, µm/s. */
+static int
+unit_like(const char *c)
+{
+	const unsigned char *p = (const unsigned char *)c;
+	int letters = 0;
+
+	if (*p == '[' || *p == '(')
+		p++;
+	for (; *p != '\0' && *p != ']' && *p != ')'; p++) {
+		if (isalpha(*p) || *p >= 0x80)
+			letters++;
+		else if (!(isdigit(*p) || strchr("/^*-. %", *p) != NULL))
+			return 0;
+	}
+	return letters <= 8 && strlen(c) <= 16;
+}
+
+/* Split a header cell into name and unit: "Zeit [s]", "a (m/s2)". */
+static void
+name_unit(char *cell, char **name, char **unit)
+{
+	char *s = unquote(cell), *e, *b;
+	size_t n;
+
+	*unit = NULL;
+	n = strlen(s);
+	while (n > 0 && s[n - 1] == ' ')
+		s[--n] = '\0';
+	if (n > 1 && (s[n - 1] == ']' || s[n - 1] == ')')) {
+		b = strrchr(s, s[n - 1] == ']' ? '[' : '(');
+		if (b != NULL && b > s) {
+			s[n - 1] = '\0';
+			*unit = b + 1;
+			for (e = b; e > s && e[-1] == ' '; e--)
+				;
+			*e = '\0';
+		}
+	}
+	*name = s;
+}
+
+/* A preamble line: "Datei:";"...", Abtastrate: 51200 Hz, Key = value. */
+static int
+preamble_line(const char *s)
+{
+	const char *c = strchr(s, ':');
+
+	while (*s == '"' || *s == ' ')
+		s++;
+	return (c != NULL && (c[1] == '\0' || c[1] == '"' || c[1] == ' ' ||
+	    c[1] == ';' || c[1] == ',' || c[1] == '\t')) || strchr(s, '=') != NULL;
+}
+
+/* A rate stated in a preamble line, in Hz, or 0. */
+static double
+preamble_rate(const char *line)
+{
+	static const char *keys[] = { "abtastrate", "abtastfrequenz",
+		"sample rate", "sampling rate", "samplerate", "sample_rate",
+		"sampling frequency", "sample frequency", "samplingrate",
+		NULL };
+	char low[512], *p, *end;
+	size_t i, n;
+	double v;
+
+	for (i = 0, n = 0; line[i] != '\0' && n + 1 < sizeof low; i++)
+		if (line[i] != '"')
+			low[n++] = (char)tolower((unsigned char)line[i]);
+	low[n] = '\0';
+	for (i = 0; keys[i] != NULL; i++)
+		if ((p = strstr(low, keys[i])) != NULL)
+			break;
+	if (keys[i] == NULL)
+		return 0;
+	for (p += strlen(keys[i]); *p != '\0' && !isdigit((unsigned char)*p);
+	    p++)
+		if (isalpha((unsigned char)*p))
+			return 0;	/* "Sample rate divider: 4" */
+	if (*p == '\0')
+		return 0;
+	/* A decimal comma, unless the comma separates the cells. */
+	for (end = p; isdigit((unsigned char)*end) || *end == '.'; end++)
+		;
+	if (*end == ',' && isdigit((unsigned char)end[1]) &&
+	    strchr(p, '.') == NULL)
+		*end = '.';
+	errno = 0;
+	v = strtod(p, &end);
+	if (end == p || errno != 0 || !(v > 0) || !isfinite(v))
+		return 0;
+	while (*end == ' ' || *end == ';' || *end == ',' || *end == '\t')
+		end++;
+	if (*end == '\0' || strncmp(end, "hz", 2) == 0 ||
+	    strncmp(end, "s/s", 3) == 0 || strncmp(end, "sa/s", 4) == 0 ||
+	    strncmp(end, "samples/s", 9) == 0 || strncmp(end, "1/s", 3) == 0)
+		return v;
+	if (strncmp(end, "khz", 3) == 0 || strncmp(end, "ks/s", 4) == 0)
+		return v * 1e3;
+	return 0;
+}
+
+static int
+time_name(const char *name)
+{
+	static const char *names[] = { "t", "time", "zeit", "timestamp",
+		"time stamp", "datetime", "date/time", "date time", "abs time",
+		"rel. time", "relative time", NULL };
+	char b[32];
+	size_t i, n = strlen(name);
+
+	if (n >= sizeof b)
+		return 0;
+	for (i = 0; i <= n; i++)
+		b[i] = (char)tolower((unsigned char)name[i]);
+	for (i = 0; names[i] != NULL; i++)
+		if (strcmp(b, names[i]) == 0)
+			return 1;
+	/* "time_s", "t_ms", "zeit_us": the name and a unit. */
+	for (i = 0; names[i] != NULL && i < 3; i++) {
+		n = strlen(names[i]);
+		if (strncmp(b, names[i], n) == 0 && b[n] == '_' && b[n + 1])
+			return 1;
+	}
+	return 0;
+}
+
+/* The power of ten of a time unit: s 0, ms -3, us/µs/μs -6, ns -9. */
+static int
+time_unit(const char *u, int *e)
+{
+	if (u == NULL || *u == '\0' || strcmp(u, "s") == 0 ||
+	    strcmp(u, "sec") == 0)
+		*e = 0;
+	else if (strcmp(u, "ms") == 0)
+		*e = -3;
+	else if (strcmp(u, "us") == 0 || strcmp(u, "\xc2\xb5s") == 0 ||
+	    strcmp(u, "\xce\xbcs") == 0)
+		*e = -6;
+	else if (strcmp(u, "ns") == 0)
+		*e = -9;
+	else
+		return -1;
+	return 0;
+}
+
+static void
+free_sample(struct sline *sl, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		free(sl[i].s);
+	free(sl);
+}
+
+/* Whether s is UTF-8 (a header of Windows software is often Latin-1). */
+static int
+utf8(const unsigned char *s)
+{
+	int k;
+
+	for (; *s != '\0'; s++) {
+		if (*s < 0x80)
+			continue;
+		k = (*s & 0xe0) == 0xc0 ? 1 : (*s & 0xf0) == 0xe0 ? 2 :
+		    (*s & 0xf8) == 0xf0 ? 3 : -1;
+		if (k < 0 || *s == 0xc0 || *s == 0xc1)
+			return 0;
+		while (k-- > 0)
+			if ((*++s & 0xc0) != 0x80)
+				return 0;
+	}
+	return 1;
+}
+
+/* A copy in UTF-8: as it is, or read as Latin-1 ("m/s\xb2" is m/s²). */
+static char *
+strdup_or_null(const char *s)
+{
+	const unsigned char *p;
+	char *out, *q;
+
+	if (s == NULL || *s == '\0')
+		return NULL;
+	if (utf8((const unsigned char *)s))
+		return rail_strdup(s);
+	if ((out = rail_malloc(2 * strlen(s) + 1)) == NULL)
+		return NULL;
+	for (p = (const unsigned char *)s, q = out; *p != '\0'; p++)
+		if (*p < 0x80)
+			*q++ = (char)*p;
+		else {
+			*q++ = (char)(0xc0 | (*p >> 6));
+			*q++ = (char)(0x80 | (*p & 0x3f));
+		}
+	*q = '\0';
+	return out;
+}
+
+/* Append to the note, "; "-separated. */
+static void
+note(rail_text *t, const char *fmt, const char *a)
+{
+	size_t n = strlen(t->note);
+
+	snprintf(t->note + n, sizeof t->note - n, "%s", n ? ", " : "");
+	n = strlen(t->note);
+	snprintf(t->note + n, sizeof t->note - n, fmt, a);
+}
+
+/*
+ * The rate of the time column: its mean step over the first rows, as
+ * many as it takes to know the rate to RAIL_TIME_RATE_UNC (the span of
+ * the printed times is known to one unit of their resolution).
+ */
+static int
+measure_rate(rail_text *t, double *out, double *unc_out)
+{
+	double *row, t0 = 0, tl = 0, u0 = 0, ul = 0, unc;
+	long rows;
+	int found;
+
+	if ((row = rail_malloc((size_t)(t->nch > 0 ? t->nch : 1) *
+	    sizeof *row)) == NULL)
+		return -1;
+	t->dt = INFINITY;	/* no spacing check during the scan */
+	for (rows = 0; rows < RAIL_TIME_SCAN_MAX; rows++) {
+		if (rows >= RAIL_TIME_SCAN_MIN && tl > t0 &&
+		    (double)(rows - 1) * (u0 + ul) / ((tl - t0) * (tl - t0)) <
+		    RAIL_TIME_RATE_UNC)
+			break;
+		if ((found = rail_text_next(t, row)) < 0) {
+			free(row);
+			return -1;
+		}
+		if (found == 0)
+			break;
+		/* A step far from the mean step so far (a gap, a repeated
+		 * time) ends the scan: the rate is of the rows before it, and
+		 * the reading reports the step. */
+		if (rows >= 2 && (t->tprev - tl > 1.5 * (tl - t0) /
+		    (double)(rows - 1) || t->tprev - tl < 0.5 * (tl - t0) /
+		    (double)(rows - 1)))
+			break;
+		/* One unit of the last printed digit; a printed 0 is exact. */
+		if (rows == 0) {
+			t0 = t->tprev;
+			u0 = t0 == 0 ? 0 : tenpow(t, t->tres);
+		}
+		tl = t->tprev;
+		ul = tl == 0 ? 0 : tenpow(t, t->tres);
+	}
+	free(row);
+	if (rows < 2)
+		return rail_fail("the time column needs two rows or more");
+	if (!(tl > t0))
+		return rail_fail("the time column does not increase");
+	*out = (double)(rows - 1) / (tl - t0);
+	/* A whole rate within the uncertainty is the rate, when no other
+	 * whole rate is. */
+	unc = (double)(rows - 1) * (u0 + ul) / ((tl - t0) * (tl - t0));
+	if (unc < 0.5 && fabs(*out - round(*out)) <= unc)
+		*out = round(*out);
+	/* Times in ms or us are scaled to s inexactly: a rate whole to a few
+	 * units of rounding is whole. */
+	if (fabs(*out - round(*out)) <= 1e-12 * *out)
+		*out = round(*out);
+	*unc_out = unc;
+	t->dt = 1 / *out;
+	return 0;
+}
+
+rail_text *
+rail_text_open(FILE *f, const rail_recording_opts *o)
+{
+	static const char cands[] = { '\t', ';', ',', ' ' };
+	const char *cand = cands;
+	int ncand = 4;
+	rail_text *t;
+	struct sline *sl = NULL;
+	char *scratch = NULL, **fld = NULL, *nm, *un, *cell;
+	char **hdr = NULL, **uni = NULL;
+	size_t bytes = 0;
+	int ns = 0, i, j, c, k, best = -1, bestn = 0, width = 0, first = -1;
+	int hline = -1, uline = -1, nd, texp = 0, plain = 1;
+	char delim = 0, dec = '.';
+	long dd;
+	double sod, pre_fs = 0, v, unc = 0, col_fs = 0;
+	off_t off;
+	const char *dn;
+	char buf[128];
+
+	if ((t = rail_calloc(1, sizeof *t)) == NULL) {
+		fclose(f);
+		return NULL;
+	}
+	t->f = f;
+	t->tcol = -1;
+	t->pow_k = INT_MIN;
+	if ((t->line = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL ||
+	    (scratch = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL ||
+	    (fld = rail_malloc((MAX_COLS + 1) * sizeof *fld)) == NULL ||
+	    (sl = rail_calloc(RAIL_TEXT_SNIFF_LINES, sizeof *sl)) == NULL)
+		goto fail;
+	/* --skip N: lines before the header (or data), whatever they say. */
+	for (i = 0; o->skip_set && i < o->skip; i++) {
+		if ((k = read_line(t)) < 0)
+			goto fail;
+		if (k == 0) {
+			rail_fail("--skip %ld: the file has %ld lines", o->skip,
+			    t->lineno);
+			goto fail;
+		}
+	}
+	while (ns < RAIL_TEXT_SNIFF_LINES && bytes < SNIFF_BYTES) {
+		if ((k = read_line(t)) < 0)
+			goto fail;
+		if (k == 0)
+			break;
+		if (blank_or_comment(t->line))
+			continue;
+		if ((sl[ns].s = rail_strdup(t->line)) == NULL)
+			goto fail;
+		sl[ns].off = ftello(t->f);
+		sl[ns].lineno = t->lineno;
+		bytes += strlen(t->line);
+		ns++;
+	}
+	if (ns == 0) {
+		rail_fail("no data rows");
+		goto fail;
+	}
+	/*
+	 * Delimiter and decimal mark: the reading under which most lines are
+	 * data rows of one width (two cells or more).
+	 */
+	if (o->delimiter) {
+		cand = &o->delimiter;
+		ncand = 1;
+	}
+	for (c = 0; c < ncand * 2; c++) {
+		char d = cand[c / 2], m = c % 2 ? ',' : '.';
+		int count[8] = { 0 }, wid[8] = { 0 }, nw = 0, w, n;
+
+		if ((o->decimal && m != o->decimal) || (d == ',' && m == ','))
+			continue;
+		for (i = 0; i < ns; i++) {
+			struct shape sh = shape_of(sl[i].s, d, m, scratch, fld);
+
+			if (!sh.data)
+				continue;
+			for (w = 0; w < nw && wid[w] != sh.n; w++)
+				;
+			if (w == nw && nw < 8)
+				wid[nw++] = sh.n;
+			if (w < nw)
+				count[w]++;
+		}
+		for (w = 0, n = 0, k = 0; w < nw; w++)
+			if (count[w] > n) {
+				n = count[w];
+				k = wid[w];
+			}
+		if (n > 0 && (k >= 2 || o->delimiter) && n > bestn) {
+			best = c;
+			bestn = n;
+			width = k;
+		}
+	}
+	if (best >= 0) {
+		delim = cand[best / 2];
+		dec = best % 2 ? ',' : '.';
+	} else {
+		/* One column: any blanks separate (there are none). */
+		delim = o->delimiter ? o->delimiter : ' ';
+		dec = o->decimal ? o->decimal : '.';
+		for (i = 0; i < ns; i++)
+			if (shape_of(sl[i].s, delim, dec, scratch, fld).data)
+				break;
+		if (i < ns && dec == '.' && !o->decimal && strchr(sl[i].s, ',')
+		    != NULL && shape_of(sl[i].s, delim, ',', scratch, fld).data)
+			dec = ',';
+		width = 1;
+	}
+	t->delim = delim;
+	t->dec = dec;
+	for (i = 0; i < ns; i++) {
+		struct shape sh = shape_of(sl[i].s, delim, dec, scratch, fld);
+
+		if (sh.data && sh.n == width) {
+			first = i;
+			break;
+		}
+	}
+	if (first < 0) {
+		if (ns == RAIL_TEXT_SNIFF_LINES)
+			rail_fail("no data rows in the first %d lines (a longer "
+			    "preamble? give --skip)", RAIL_TEXT_SNIFF_LINES);
+		else
+			rail_fail("no data rows");
+		goto fail;
+	}
+	/* Header and units row. */
+	if (first >= 1 && shape_of(sl[first - 1].s, delim, dec, scratch,
+	    fld).n == width && !preamble_line(sl[first - 1].s)) {
+		hline = first - 1;
+		if (first >= 2 && shape_of(sl[first - 2].s, delim, dec,
+		    scratch, fld).n == width && !preamble_line(sl[first - 2].s)) {
+			strcpy(scratch, sl[first - 1].s);
+			split(scratch, delim, fld, MAX_COLS);
+			for (j = 0; j < width; j++)
+				if (!unit_like(unquote(fld[j])))
+					break;
+			if (j == width) {
+				uline = first - 1;
+				hline = first - 2;
+			}
+		}
+	}
+	for (i = 0; i < (hline >= 0 ? hline : first); i++)
+		if ((v = preamble_rate(sl[i].s)) > 0 && pre_fs == 0)
+			pre_fs = v;
+	t->ncols = width;
+	if ((t->fld = rail_malloc(((size_t)width + 1) * sizeof *t->fld)) == NULL ||
+	    (hdr = rail_calloc((size_t)width, sizeof *hdr)) == NULL ||
+	    (uni = rail_calloc((size_t)width, sizeof *uni)) == NULL)
+		goto fail;
+	if (hline >= 0) {
+		strcpy(scratch, sl[hline].s);
+		split(scratch, delim, fld, width);
+		for (j = 0; j < width; j++) {
+			name_unit(fld[j], &nm, &un);
+			if ((*nm && (hdr[j] = strdup_or_null(nm)) == NULL) ||
+			    (un && *un && (uni[j] = strdup_or_null(un)) == NULL))
+				goto fail;
+		}
+	}
+	if (uline >= 0) {
+		strcpy(scratch, sl[uline].s);
+		split(scratch, delim, fld, width);
+		for (j = 0; j < width; j++) {
+			cell = unquote(fld[j]);
+			if (*cell == '[' || *cell == '(') {
+				cell++;
+				if (*cell && strchr("])", cell[strlen(cell) - 1]))
+					cell[strlen(cell) - 1] = '\0';
+			}
+			if (*cell != '\0') {
+				free(uni[j]);
+				if ((uni[j] = strdup_or_null(cell)) == NULL)
+					goto fail;
+			}
+		}
+	}
+	/* A trailing delimiter on every line makes an empty last column. */
+	strcpy(scratch, sl[first].s);
+	split(scratch, delim, fld, width);
+	if (width > 1 && delim != ' ' && *fld[width - 1] == '\0' &&
+	    (hline < 0 || hdr[width - 1] == NULL))
+		t->drop_last = 1;
+	/* The time column. */
+	if (o->time_column > 0) {
+		if (o->time_column > width - t->drop_last) {
+			rail_fail("--time-column %ld: the table has %d columns",
+			    o->time_column, width - t->drop_last);
+			goto fail;
+		}
+		t->tcol = (int)o->time_column - 1;
+	} else if (o->time_name != NULL) {
+		for (j = 0; j < width; j++)
+			if (hdr[j] != NULL && strcmp(hdr[j], o->time_name) == 0)
+				break;
+		if (j == width) {
+			rail_fail("--time-column %s: no column of that name%s",
+			    o->time_name, hline < 0 ? " (no header)" : "");
+			goto fail;
+		}
+		t->tcol = j;
+	} else if (o->time_column == 0) {
+		for (j = 0; j < width && hline >= 0; j++)
+			if (hdr[j] != NULL && time_name(hdr[j])) {
+				t->tcol = j;
+				break;
+			}
+		if (t->tcol < 0)
+			for (j = 0; j < width; j++)
+				if (iso_cell(fld[j], &dd, &sod, &nd) == 0) {
+					t->tcol = j;
+					break;
+				}
+	}
+	if (t->tcol >= 0) {
+		const char *u = uni[t->tcol], *h = hdr[t->tcol];
+
+		strcpy(scratch, sl[first].s);
+		split(scratch, delim, fld, width);
+		t->tiso = iso_cell(fld[t->tcol], &dd, &sod, &nd) == 0;
+		if (u == NULL && h != NULL && (u = strrchr(h, '_')) != NULL &&
+		    time_name(h))
+			u++;
+		else if (u == NULL)
+			u = "";
+		if (!t->tiso && time_unit(u, &texp) < 0) {
+			rail_fail("time column '%s': unknown time unit '%s' (s, "
+			    "ms, us or ns)", h ? h : "", u);
+			goto fail;
+		}
+		t->texp = texp;
+		if (t->tiso) {
+			t->day0 = dd;
+			t->sod0 = sod;
+			t->have0 = 1;
+			snprintf(t->origin, sizeof t->origin, "%.39s",
+			    unquote(fld[t->tcol]));
+			if (t->origin[10] == ' ')
+				t->origin[10] = 'T';
+		}
+	}
+	t->nch = width - t->drop_last - (t->tcol >= 0);
+	if (t->nch < 1) {
+		rail_fail("no data column besides the time column");
+		goto fail;
+	}
+	if ((t->name = rail_calloc((size_t)t->nch, sizeof *t->name)) == NULL ||
+	    (t->unit = rail_calloc((size_t)t->nch, sizeof *t->unit)) == NULL ||
+	    (t->bad = rail_calloc((size_t)t->nch, sizeof *t->bad)) == NULL)
+		goto fail;
+	for (j = 0, k = 0; j < width - t->drop_last; j++) {
+		if (j == t->tcol)
+			continue;
+		if ((hdr[j] && (t->name[k] = strdup_or_null(hdr[j])) == NULL) ||
+		    (uni[j] && (t->unit[k] = strdup_or_null(uni[j])) == NULL))
+			goto fail;
+		k++;
+	}
+	/* Position at the first data row. */
+	off = first > 0 ? sl[first - 1].off : 0;
+	if (first == 0) {
+		/* The data begin with the first line kept: after --skip and
+		 * any blank or comment lines (read again, skipped again). */
+		t->data_lineno = 0;
+		off = 0;
+		if (o->skip_set) {
+			if (fseeko(t->f, 0, SEEK_SET) < 0)
+				goto seekfail;
+			t->lineno = 0;
+			for (i = 0; i < o->skip; i++)
+				if (read_line(t) <= 0)
+					goto fail;
+			off = ftello(t->f);
+			t->data_lineno = t->lineno;
+		}
+	} else
+		t->data_lineno = sl[first - 1].lineno;
+	t->data_off = off;
+	if (rail_text_rewind(t, 0) < 0)
+		goto fail;
+	if (t->tcol >= 0) {
+		if (measure_rate(t, &col_fs, &unc) < 0 || rail_text_rewind(t, 0) < 0)
+			goto fail;
+		if (pre_fs > 0 && fabs(pre_fs - col_fs) > unc + 1e-6 * col_fs) {
+			rail_fail("the preamble says %.9g Hz, the time column "
+			    "%.9g Hz", pre_fs, col_fs);
+			goto fail;
+		}
+		t->fs = col_fs;
+	} else
+		t->fs = pre_fs;
+	/* What was detected, said when it is not plain. */
+	if (hline > 0 || (hline < 0 && first > 0)) {
+		/* Lines of the file before the header (blank ones too). */
+		snprintf(buf, sizeof buf, "%ld", sl[hline >= 0 ? hline :
+		    first].lineno - 1 - (o->skip_set ? o->skip : 0));
+		note(t, "%s preamble lines", buf);
+		plain = 0;
+	}
+	dn = delim == '\t' ? "tab" : delim == ',' ? "comma" : delim == ';' ?
+	    "semicolon" : "blank";
+	if (delim == ';' || dec == ',') {
+		note(t, "%s-separated", dn);
+		plain = 0;
+	}
+	if (dec == ',') {
+		note(t, "%s", "decimal comma");
+	}
+	if (uline >= 0) {
+		note(t, "%s", "a units row");
+		plain = 0;
+	}
+	if (t->tcol >= 0 && (t->tiso || texp != 0 || (hdr[t->tcol] &&
+	    !time_name(hdr[t->tcol])))) {
+		if (t->tiso)
+			snprintf(buf, sizeof buf, "time column %d: ISO 8601 time "
+			    "stamps from %.39s", t->tcol + 1, t->origin);
+		else
+			snprintf(buf, sizeof buf, "time column %d in %s",
+			    t->tcol + 1, texp == -3 ? "ms" : texp == -6 ? "us" :
+			    texp == -9 ? "ns" : "s");
+		note(t, "%s", buf);
+		plain = 0;
+	}
+	if (t->tcol < 0 && pre_fs > 0) {
+		snprintf(buf, sizeof buf, "rate %.9g Hz from the preamble",
+		    pre_fs);
+		note(t, "%s", buf);
+		plain = 0;
+	}
+	if (t->drop_last) {
+		note(t, "%s", "an empty last column");
+		plain = 0;
+	}
+	if (plain)
+		t->note[0] = '\0';
+	snprintf(t->fmt, sizeof t->fmt, "text (%s-separated%s%s%s)", dn,
+	    dec == ',' ? ", decimal comma" : "", hline >= 0 ? ", header" : "",
+	    t->tcol >= 0 ? ", time column" : "");
+	free(scratch);
+	free(fld);
+	free_sample(sl, ns);
+	for (j = 0; j < width; j++) {
+		free(hdr[j]);
+		free(uni[j]);
+	}
+	free(hdr);
+	free(uni);
+	return t;
+seekfail:
+	rail_fail("cannot rewind: %s", strerror(errno));
+fail:
+	free(scratch);
+	free(fld);
+	if (sl != NULL)
+		free_sample(sl, ns);
+	for (j = 0; j < t->ncols && hdr != NULL; j++) {
+		free(hdr[j]);
+		free(uni[j]);
+	}
+	free(hdr);
+	free(uni);
+	rail_text_close(t);
+	return NULL;
+}
+
+void
+rail_text_close(rail_text *t)
+{
+	int j;
+
+	if (t == NULL)
+		return;
+	if (t->f != NULL)
+		fclose(t->f);
+	for (j = 0; j < t->nch; j++) {
+		if (t->name != NULL)
+			free(t->name[j]);
+		if (t->unit != NULL)
+			free(t->unit[j]);
+	}
+	free(t->name);
+	free(t->unit);
+	free(t->bad);
+	free(t->fld);
+	free(t->line);
+	free(t);
+}
+
+int
+rail_text_channels(const rail_text *t)
+{
+	return t->nch;
+}
+
+double
+rail_text_rate(const rail_text *t)
+{
+	return t->fs;
+}
+
+const char *
+rail_text_name(const rail_text *t, int ch)
+{
+	return ch >= 1 && ch <= t->nch ? t->name[ch - 1] : NULL;
+}
+
+const char *
+rail_text_unit(const rail_text *t, int ch)
+{
+	return ch >= 1 && ch <= t->nch ? t->unit[ch - 1] : NULL;
+}
+
+const char *
+rail_text_format(const rail_text *t)
+{
+	return t->fmt;
+}
+
+const char *
+rail_text_note(const rail_text *t)
+{
+	return t->note[0] ? t->note : NULL;
+}
+
+const char *
+rail_text_origin(const rail_text *t)
+{
+	return t->have0 ? t->origin : NULL;
+}
+
+off_t
+rail_text_offset(const rail_text *t)
+{
+	return ftello(t->f);
+}
+
+int
+rail_text_rewind(rail_text *t, int64_t from)
+{
+	int j;
+
+	if (fseeko(t->f, t->data_off, SEEK_SET) < 0)
+		return rail_fail("cannot rewind: %s", strerror(errno));
+	t->lineno = t->data_lineno;
+	t->row = 0;
+	t->watch = from;
+	for (j = 0; j < t->nch; j++)
+		t->bad[j].row = -1;
+	return 0;
+}
+
+const char *
+rail_text_bad(const rail_text *t, int ch, int64_t *row)
+{
+	if (ch < 1 || ch > t->nch || t->bad[ch - 1].row < 0)
+		return NULL;
+	*row = t->bad[ch - 1].row;
+	return t->bad[ch - 1].msg;
+}
+
+/* A channel's cell that is not a finite number: NaN, the first noted. */
+static double
+bad_cell(rail_text *t, int c, int col, const char *cell, double v)
+{
+	struct bad *b = &t->bad[c];
+
+	if (b->row < 0 && t->row >= t->watch) {
+		b->row = t->row;
+		if (*cell == '\0')
+			snprintf(b->msg, sizeof b->msg, "line %ld, column %d: "
+			    "empty cell", t->lineno, col + 1);
+		else if (isnan(v) || isinf(v))
+			snprintf(b->msg, sizeof b->msg, "line %ld, column %d: "
+			    "%s sample", t->lineno, col + 1, isnan(v) ? "NaN" :
+			    "infinite");
+		else
+			snprintf(b->msg, sizeof b->msg, "line %ld, column %d: "
+			    "'%.40s' is not a number", t->lineno, col + 1, cell);
+	}
+	return NAN;
+}
+
+/* The time of cell s in seconds (from the first stamp when ISO). */
+static int
+time_cell(rail_text *t, char *s, double *tv)
+{
+	long dd;
+	double sod, v;
+	int nd;
+
+	if (t->tiso) {
+		if (iso_cell(s, &dd, &sod, &nd) < 0)
+			return rail_fail("line %ld, column %d: '%.40s' is not an "
+			    "ISO 8601 time", t->lineno, t->tcol + 1, s);
+		*tv = (double)(dd - t->day0) * 86400 + (sod - t->sod0);
+		t->tres = -nd;
+		return 0;
+	}
+	if (number(s, t->dec, &v) < 0 || !isfinite(v))
+		return rail_fail("line %ld, column %d: time '%.40s' is not a "
+		    "number", t->lineno, t->tcol + 1, s);
+	t->tres = resolution(s) + t->texp;
+	*tv = t->texp == 0 ? v : v * tenpow(t, t->texp);
+	/* tenpow remembers one power: the resolution's is asked next. */
+	return 0;
+}
+
+int
+rail_text_next(rail_text *t, double *out)
+{
+	char **fld = t->fld;
+	double v, tv = 0, step, dev, tol;
+	int k, n, j, c;
+	long long miss;
+
+	do {
+		if ((k = read_line(t)) <= 0)
+			return k;
+	} while (blank_or_comment(t->line));
+	n = split(t->line, t->delim, fld, t->ncols);
+	if (n != t->ncols) {
+		if (n < 0)
+			return rail_fail("line %ld: more than %d cells", t->lineno,
+			    t->ncols);
+		return rail_fail("line %ld: %d cells, expected %d", t->lineno,
+		    n, t->ncols);
+	}
+	n -= t->drop_last;
+	for (j = 0, c = 0; j < n; j++) {
+		if (j == t->tcol) {
+			if (time_cell(t, fld[j], &tv) < 0)
+				return -1;
+			continue;
+		}
+		if (number(fld[j], t->dec, &v) < 0 || !isfinite(v))
+			v = bad_cell(t, c, j, unquote(fld[j]), v);
+		out[c++] = v;
+	}
+	if (t->tcol >= 0) {
+		if (t->row > 0 && isfinite(t->dt)) {
+			/* The rule: see RAIL_TIME_STEP_TOL in recording.h. */
+			step = tv - t->tprev;
+			dev = fabs(step - t->dt);
+			tol = tenpow(t, t->tres > t->tres_prev ? t->tres :
+			    t->tres_prev) + RAIL_TIME_STEP_TOL * t->dt;
+			if (tol > 0.5 * t->dt)
+				tol = 0.5 * t->dt;
+			if (!(dev <= tol) || !(dev < 0.5 * t->dt)) {
+				rail_fail("line %ld: time column not evenly spaced "
+				    "(step %.9g s, expected %.9g s +- %.3g s)",
+				    t->lineno, step, t->dt, tol);
+				miss = llround(step / t->dt) - 1;
+				if (miss >= 1 && fabs(step - (double)(miss + 1) *
+				    t->dt) <= tol * (double)(miss + 1))
+					rail_fail("line %ld: time column not evenly "
+					    "spaced (step %.9g s, expected %.9g s "
+					    "+- %.3g s): %lld sample%s missing "
+					    "after t = %.9g s", t->lineno, step,
+					    t->dt, tol, miss, miss > 1 ? "s" : "",
+					    t->tprev);
+				return -1;
+			}
+		}
+		t->tprev = tv;
+		t->tres_prev = t->tres;
+	}
+	t->row++;
+	return 1;
+}
