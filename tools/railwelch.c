@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "metafile.h"
 #include "quantity.h"
 #include "rail.h"
 #include "recording.h"
@@ -45,6 +46,8 @@ static struct {
 	double confidence;
 	char **meta;
 	size_t nmeta;
+	const char *meta_file;
+	rail_metafile *mf;
 	double speed;
 	int has_speed;
 	const char *store;
@@ -83,7 +86,8 @@ usage(void)
 "                 [--passage] [--window NAME] [--nperseg N] [--noverlap N]\n"
 "                 [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
-"                 [--confidence P] [--meta KEY=VALUE] [-o STORE.h5]\n"
+"                 [--confidence P] [--meta KEY=VALUE] [--meta-file FILE]\n"
+"                 [-o STORE.h5]\n"
 "                 [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
@@ -113,6 +117,8 @@ usage(void)
 "      --confidence P      probability of the psd_lo..psd_hi interval (0.95)\n"
 "      --meta KEY=VALUE    add metadata (repeatable; speed=60km/h also sets\n"
 "                          speed_mps)\n"
+"      --meta-file FILE    metadata per recording from a CSV/TSV table: a\n"
+"                          column file, optional start, other columns as keys\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
 "      --store STORE.h5    the same as --output\n"
 "  -q, --quiet             no warnings\n"
@@ -184,6 +190,51 @@ add_meta(const char *arg)
 
 /* "1,3", "MP2_vertikal,MP3": numbers, or names of a text header's
  * columns (resolved per file by channel_numbers). */
+/* Whether --meta gives key (it overrides the meta-file). */
+static int
+meta_given(const char *key)
+{
+	size_t i, n = strlen(key);
+
+	for (i = 0; i < o.nmeta; i++)
+		if (strncmp(o.meta[i], key, n) == 0 && o.meta[i][n] == '=')
+			return 1;
+	return 0;
+}
+
+/*
+ * --meta-file: its keys are checked as --meta's are, and no row may name
+ * two of the recordings (a usage error: the command line is ambiguous).
+ */
+static void
+load_meta_file(int argc, char **argv)
+{
+	size_t i, k;
+	int a, b;
+
+	if ((o.mf = rail_metafile_load(o.meta_file)) == NULL)
+		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
+	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
+		for (i = 0; own_keys[i] != NULL; i++)
+			if (strcmp(rail_metafile_key(o.mf, k), own_keys[i]) == 0)
+				cli_usage_error("--meta-file %s: column '%s' is "
+				    "written by railwelch", o.meta_file,
+				    own_keys[i]);
+	for (i = 0; i < rail_metafile_rows(o.mf); i++)
+		for (a = 0; a < argc; a++) {
+			if (!rail_metafile_names(o.mf, i, argv[a]))
+				continue;
+			for (b = a + 1; b < argc; b++)
+				if (strcmp(argv[a], argv[b]) != 0 &&
+				    rail_metafile_names(o.mf, i, argv[b]))
+					cli_usage_error("--meta-file %s: line %ld "
+					    "names both %s and %s", o.meta_file,
+					    rail_metafile_line(o.mf, i), argv[a],
+					    argv[b]);
+			break;
+		}
+}
+
 static void
 parse_channels(const char *arg)
 {
@@ -447,7 +498,8 @@ process(const char *path, const char *name)
 	long got;
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
 	char stem[256], rec[300], sha[65], pu[320], cu[256], cu2[256];
-	int *chn = NULL;
+	int *chn = NULL, has_row = 0;
+	size_t mrow = 0;
 	const char *cell, *cname;
 	char *bad = NULL;
 	const char *shap = NULL;
@@ -615,6 +667,16 @@ process(const char *path, const char *name)
 		rail_fail("out of memory");
 		goto out;
 	}
+	/* The meta-file's row of this record. */
+	if (o.mf != NULL) {
+		has_row = rail_metafile_match(o.mf, path, (double)first / fs,
+		    (double)(first + nread) / fs, rail_recording_time_origin(r),
+		    &mrow);
+		if (has_row < 0)
+			goto out;
+		if (has_row == 0 && !o.quiet)
+			cli_warn(name, "no row in the meta-file %s", o.meta_file);
+	}
 	record_stem(path, stem, sizeof stem);
 	for (j = 0; j < nsel; j++) {
 		if (bad[j])
@@ -662,6 +724,14 @@ process(const char *path, const char *name)
 			goto out;
 		if (storing && rail_block_set(b, "store", o.store_abs) < 0)
 			goto out;
+		for (k = 0; has_row && k < rail_metafile_nkeys(o.mf); k++) {
+			const char *mk = rail_metafile_key(o.mf, k);
+			const char *mv = rail_metafile_value(o.mf, mrow, k);
+
+			if (mv != NULL && !meta_given(mk) &&
+			    rail_block_set(b, mk, mv) < 0)
+				goto out;
+		}
 		for (k = 0; k < o.nmeta; k++) {
 			char key[128];
 			const char *eq = strchr(o.meta[k], '=');
@@ -673,6 +743,11 @@ process(const char *path, const char *name)
 		}
 		if (o.has_speed &&
 		    rail_block_set_double(b, "speed_mps", o.speed) < 0)
+			goto out;
+		if (!o.has_speed && has_row && !meta_given("speed") &&
+		    rail_metafile_speed(o.mf, mrow) > 0 &&
+		    rail_block_set_double(b, "speed_mps",
+		    rail_metafile_speed(o.mf, mrow)) < 0)
 			goto out;
 		if (rail_block_add_column(b, "freq_hz", "Hz") < 0 ||
 		    rail_block_add_column(b, "psd", pu) < 0 ||
@@ -747,7 +822,8 @@ main(int argc, char **argv)
 {
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
-		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL };
+		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
+		O_META_FILE };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -758,6 +834,7 @@ main(int argc, char **argv)
 		{ "end", required_argument, NULL, O_END },
 		{ "help", no_argument, NULL, 'h' },
 		{ "meta", required_argument, NULL, O_META },
+		{ "meta-file", required_argument, NULL, O_META_FILE },
 		{ "nfft", required_argument, NULL, O_NFFT },
 		{ "noverlap", required_argument, NULL, O_NOVERLAP },
 		{ "nperseg", required_argument, NULL, O_NPERSEG },
@@ -831,6 +908,9 @@ main(int argc, char **argv)
 			break;
 		case O_META:
 			add_meta(optarg);
+			break;
+		case O_META_FILE:
+			o.meta_file = optarg;
 			break;
 		case O_NFFT:
 			o.nfft = (size_t)cli_long("--nfft", optarg, 1, 1L << 30);
@@ -937,6 +1017,8 @@ main(int argc, char **argv)
 		argc = 1;
 		argv = (char **)&defpath;
 	}
+	if (o.meta_file != NULL)
+		load_meta_file(argc, argv);
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
@@ -958,5 +1040,6 @@ main(int argc, char **argv)
 	free(o.chan);
 	free(o.scale);
 	free(o.meta);
+	rail_metafile_free(o.mf);
 	return cli_finish(status);
 }

@@ -10,8 +10,13 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
              ['welch_hardening', 'cli'], ['welch_timecol', 'cli'],
              ['welch_lossy', 'cli'], ['welch_units', 'cli'],
-             ['welch_loggers', 'scipy']]
+             ['welch_loggers', 'scipy'], ['welch_metafile', 'cli']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
 endforeach
+# The campaign recipes of rail-store(5), with GNU parallel.
+test('welch_recipes', python, args : files('welch_recipes.py'),
+  depends : [tools['railwelch'], tools['railsynth'], tools['railpeaks'],
+    tools['railmatch'], tools['railstore']], env : test_env,
+  protocol : 'tap', suite : ['cli', 'welch'], timeout : 300)

@@ -1,0 +1,494 @@
+/*
+ * Meta-files (see metafile.h).  The table is small (a row per recording
+ * or train) and read whole.  Cells are split as RFC 4180 splits them
+ * (double quotes around a cell that holds the delimiter, "" for a quote);
+ * the delimiter is the header's tab, else ';', else ','.  In a table
+ * separated by tabs or ';', a number with a decimal comma ("16,7 m/s")
+ * is read with a point.
+ */
+#include "metafile.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "quantity.h"
+#include "rail.h"
+#include "textread.h"
+
+struct rail_metafile {
+	size_t ncols, nrows, nkeys;
+	int fcol, scol;		/* file and start columns (scol -1: none) */
+	int *keycol;		/* the column of each key */
+	char **key, **hunit;	/* per column: key and header unit */
+	char ***cell;		/* cell[row][col], NULL when empty */
+	long *line;
+	double *speed;
+};
+
+/* Split s in place; quotes removed.  The count, or -1 with an unclosed
+ * quote. */
+static int
+split_csv(char *s, char delim, char ***out, size_t *cap)
+{
+	size_t n = 0;
+	char *p = s, *q, **f;
+
+	for (;;) {
+		if (n == *cap) {
+			*cap = *cap ? 2 * *cap : 16;
+			if ((f = rail_realloc(*out, *cap * sizeof *f)) == NULL)
+				return -2;
+			*out = f;
+		}
+		while (*p == ' ')
+			p++;
+		if (*p == '"') {
+			(*out)[n++] = q = ++p;
+			for (;;) {
+				if (*p == '\0')
+					return -1;
+				if (*p == '"' && p[1] == '"') {
+					*q++ = '"';
+					p += 2;
+				} else if (*p == '"') {
+					p++;
+					break;
+				} else
+					*q++ = *p++;
+			}
+			while (*p == ' ')
+				p++;
+			if (*p != delim && *p != '\0')
+				return -1;
+			*q = '\0';
+			if (*p == '\0')
+				return (int)n;
+		} else {
+			(*out)[n++] = p;
+			while (*p != delim && *p != '\0')
+				p++;
+			for (q = p; q > (*out)[n - 1] && q[-1] == ' '; q--)
+				;
+			if (*p == '\0') {
+				*q = '\0';
+				return (int)n;
+			}
+			*q = '\0';
+		}
+		p++;
+	}
+}
+
+/* "speed [km/h]" into the name "speed" and the unit "km/h" (in place). */
+static char *
+header_unit(char *h, char **unit)
+{
+	size_t n = strlen(h);
+	char *b;
+
+	*unit = NULL;
+	if (n > 1 && (h[n - 1] == ']' || h[n - 1] == ')') &&
+	    (b = strrchr(h, h[n - 1] == ']' ? '[' : '(')) != NULL && b > h) {
+		h[n - 1] = '\0';
+		*unit = b + 1;
+		while (b > h && b[-1] == ' ')
+			b--;
+		*b = '\0';
+	}
+	return h;
+}
+
+/* A number followed by something: a quantity with its unit. */
+static int
+has_unit(const char *v)
+{
+	char *end;
+
+	strtod(v, &end);
+	while (*end == ' ')
+		end++;
+	return end != v && *end != '\0';
+}
+
+void
+rail_metafile_free(rail_metafile *m)
+{
+	size_t i, j;
+
+	if (m == NULL)
+		return;
+	for (i = 0; i < m->nrows; i++) {
+		for (j = 0; j < m->ncols; j++)
+			free(m->cell[i][j]);
+		free(m->cell[i]);
+	}
+	for (j = 0; j < m->ncols; j++) {
+		free(m->key[j]);
+		free(m->hunit[j]);
+	}
+	free(m->key);
+	free(m->hunit);
+	free(m->keycol);
+	free(m->cell);
+	free(m->line);
+	free(m->speed);
+	free(m);
+}
+
+/* A cell's value: a decimal comma read as a point (not in a ','
+ * table), the header's unit appended when the cell has none. */
+static char *
+value(const char *cell, const char *unit, char delim)
+{
+	char *v, *c;
+	size_t n;
+
+	if (*cell == '\0')
+		return NULL;
+	n = strlen(cell) + (unit ? strlen(unit) + 2 : 1);
+	if ((v = rail_malloc(n)) == NULL)
+		return NULL;
+	snprintf(v, n, "%s", cell);
+	if (delim != ',' && (c = strchr(v, ',')) != NULL && c > v &&
+	    isdigit((unsigned char)c[-1]) && isdigit((unsigned char)c[1]) &&
+	    strspn(v, "+-0123456789") == (size_t)(c - v))
+		*c = '.';
+	if (unit != NULL && !has_unit(v)) {
+		if (strlen(v) + strlen(unit) + 2 > n)
+			return v;
+		strcat(v, " ");
+		strcat(v, unit);
+	}
+	return v;
+}
+
+rail_metafile *
+rail_metafile_load(const char *path)
+{
+	FILE *f;
+	rail_metafile *m;
+	char *line = NULL, **fld = NULL, delim = ',', *name, *unit, *p;
+	size_t cap = 0, fcap = 0, i, j, rcap = 0;
+	ssize_t len;
+	long lineno = 0;
+	int n, header = 1;
+
+	if ((f = fopen(path, "r")) == NULL) {
+		rail_fail("%s", strerror(errno));
+		return NULL;
+	}
+	if ((m = rail_calloc(1, sizeof *m)) == NULL) {
+		fclose(f);
+		return NULL;
+	}
+	m->scol = -1;
+	while ((len = getline(&line, &cap, f)) >= 0) {
+		lineno++;
+		while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r'))
+			line[--len] = '\0';
+		p = line;
+		if (lineno == 1 && strncmp(p, "\xef\xbb\xbf", 3) == 0)
+			p += 3;
+		while (*p == ' ' || *p == '\t')
+			p++;
+		if (*p == '\0' || *p == '#')
+			continue;
+		if (header) {
+			delim = strchr(p, '\t') ? '\t' : strchr(p, ';') ? ';' :
+			    ',';
+			if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
+				goto badline;
+			m->ncols = (size_t)n;
+			m->key = rail_calloc(m->ncols, sizeof *m->key);
+			m->hunit = rail_calloc(m->ncols, sizeof *m->hunit);
+			m->keycol = rail_calloc(m->ncols, sizeof *m->keycol);
+			if (m->key == NULL || m->hunit == NULL || m->keycol == NULL)
+				goto fail;
+			m->fcol = 0;
+			for (j = 0; j < m->ncols; j++)
+				if (strcasecmp(fld[j], "file") == 0)
+					m->fcol = (int)j;
+			for (j = 0; j < m->ncols; j++) {
+				name = header_unit(fld[j], &unit);
+				for (p = name; *p; p++)
+					if (*p == ' ')
+						*p = '_';
+				if ((int)j == m->fcol)
+					continue;
+				if (strcasecmp(name, "start") == 0 && m->scol < 0) {
+					m->scol = (int)j;
+				} else if (*name == '\0' || strspn(name,
+				    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopq"
+				    "rstuvwxyz0123456789_.-") != strlen(name)) {
+					rail_fail("line %ld: column '%s' is not a "
+					    "metadata key (letters, digits, _ . -)",
+					    lineno, name);
+					goto fail;
+				} else
+					m->keycol[m->nkeys++] = (int)j;
+				if ((m->key[j] = rail_strdup(name)) == NULL ||
+				    (unit != NULL && *unit != '\0' &&
+				    (m->hunit[j] = rail_strdup(unit)) == NULL))
+					goto fail;
+				for (i = 0; i < j; i++)
+					if (m->key[i] != NULL &&
+					    strcmp(m->key[i], name) == 0) {
+						rail_fail("line %ld: column '%s' twice",
+						    lineno, name);
+						goto fail;
+					}
+			}
+			header = 0;
+			continue;
+		}
+		if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
+			goto badline;
+		if ((size_t)n > m->ncols) {
+			rail_fail("line %ld: %d cells, the header has %zu", lineno,
+			    n, m->ncols);
+			goto fail;
+		}
+		if (m->nrows == rcap) {
+			char ***c;
+			long *l;
+			double *s;
+
+			rcap = rcap ? 2 * rcap : 64;
+			if ((c = rail_realloc(m->cell, rcap * sizeof *c)) == NULL)
+				goto fail;
+			m->cell = c;
+			if ((l = rail_realloc(m->line, rcap * sizeof *l)) == NULL)
+				goto fail;
+			m->line = l;
+			if ((s = rail_realloc(m->speed, rcap * sizeof *s)) == NULL)
+				goto fail;
+			m->speed = s;
+		}
+		if ((m->cell[m->nrows] = rail_calloc(m->ncols,
+		    sizeof **m->cell)) == NULL)
+			goto fail;
+		m->line[m->nrows] = lineno;
+		m->speed[m->nrows] = 0;
+		m->nrows++;
+		for (j = 0; j < (size_t)n; j++) {
+			if (*fld[j] == '\0')
+				continue;
+			if ((m->cell[m->nrows - 1][j] = value(fld[j],
+			    (int)j == m->fcol ? NULL : m->hunit[j], delim)) == NULL)
+				goto fail;
+		}
+		if (m->cell[m->nrows - 1][m->fcol] == NULL) {
+			rail_fail("line %ld: no file named", lineno);
+			goto fail;
+		}
+		for (j = 0; j < m->ncols; j++) {
+			const char *v = m->cell[m->nrows - 1][j];
+			double sp;
+
+			if (v == NULL || m->key[j] == NULL)
+				continue;
+			if ((int)j == m->scol) {
+				long dd;
+				double sod;
+				int nd;
+
+				if (rail_iso_time(v, &dd, &sod, &nd) < 0 &&
+				    rail_quantity_parse(v, "s", &sp) < 0) {
+					rail_fail("line %ld: start '%s' is neither "
+					    "seconds nor an ISO 8601 time", lineno, v);
+					goto fail;
+				}
+			}
+			if (strcmp(m->key[j], "speed") != 0)
+				continue;
+			if (!has_unit(v)) {
+				rail_fail("line %ld: speed '%s' has no unit: give "
+				    "a unit: 60km/h or 16.7m/s (in the cell, or "
+				    "in the header: 'speed [km/h]')", lineno, v);
+				goto fail;
+			}
+			if (rail_quantity_parse(v, "m/s", &sp) < 0) {
+				char why[256];
+
+				snprintf(why, sizeof why, "%s", rail_error());
+				rail_fail("line %ld: speed: %s", lineno, why);
+				goto fail;
+			}
+			if (!(sp > 0)) {
+				rail_fail("line %ld: speed '%s' is not positive",
+				    lineno, v);
+				goto fail;
+			}
+			m->speed[m->nrows - 1] = sp;
+		}
+	}
+	if (ferror(f)) {
+		rail_fail("read error: %s", strerror(errno));
+		goto fail;
+	}
+	if (header) {
+		rail_fail("no header");
+		goto fail;
+	}
+	free(line);
+	free(fld);
+	fclose(f);
+	return m;
+badline:
+	rail_fail("line %ld: a quote is not closed", lineno);
+fail:
+	free(line);
+	free(fld);
+	fclose(f);
+	rail_metafile_free(m);
+	return NULL;
+}
+
+size_t
+rail_metafile_rows(const rail_metafile *m)
+{
+	return m->nrows;
+}
+
+size_t
+rail_metafile_nkeys(const rail_metafile *m)
+{
+	return m->nkeys;
+}
+
+const char *
+rail_metafile_key(const rail_metafile *m, size_t k)
+{
+	return m->key[m->keycol[k]];
+}
+
+const char *
+rail_metafile_value(const rail_metafile *m, size_t i, size_t k)
+{
+	return m->cell[i][m->keycol[k]];
+}
+
+double
+rail_metafile_speed(const rail_metafile *m, size_t i)
+{
+	return m->speed[i];
+}
+
+long
+rail_metafile_line(const rail_metafile *m, size_t i)
+{
+	return m->line[i];
+}
+
+/* Without a leading "./" (any number of them). */
+static const char *
+dotless(const char *p)
+{
+	while (p[0] == '.' && p[1] == '/')
+		for (p += 2; *p == '/'; p++)
+			;
+	return p;
+}
+
+int
+rail_metafile_names(const rail_metafile *m, size_t i, const char *path)
+{
+	const char *c = dotless(m->cell[i][m->fcol]), *p = dotless(path);
+	const char *base = strrchr(p, '/'), *dot;
+	char *rc, *rp, cwd[PATH_MAX];
+	size_t n;
+	int same;
+
+	base = base ? base + 1 : p;
+	if (strcmp(c, p) == 0)
+		return 1;
+	if (strchr(c, '/') == NULL) {
+		/* The base name, or the base name without its extension. */
+		if (strcmp(c, base) == 0)
+			return 1;
+		dot = strrchr(base, '.');
+		n = dot != NULL && dot != base ? (size_t)(dot - base) :
+		    strlen(base);
+		if (strlen(c) == n && strncmp(c, base, n) == 0)
+			return 1;
+	}
+	/* The same file by another path relative to the current folder
+	 * ("runs/../runs/a.wav"), or an absolute one. */
+	if ((rp = realpath(path, NULL)) == NULL)
+		return 0;
+	same = 0;
+	if ((rc = realpath(c, NULL)) != NULL) {
+		same = strcmp(rc, rp) == 0;
+		free(rc);
+	} else if (getcwd(cwd, sizeof cwd) != NULL &&
+	    strncmp(rp, cwd, strlen(cwd)) == 0 && rp[strlen(cwd)] == '/')
+		same = strcmp(rp + strlen(cwd) + 1, c) == 0;
+	free(rp);
+	return same;
+}
+
+/* Row i's start in seconds from the recording's start (origin: the ISO
+ * time of its first sample); 0 and *s, or -1 when it cannot be. */
+static int
+row_start(const rail_metafile *m, size_t i, const char *origin, double *s)
+{
+	const char *v = m->cell[i][m->scol];
+	long d, d0;
+	double sod, sod0;
+	int nd;
+
+	if (rail_iso_time(v, &d, &sod, &nd) == 0) {
+		if (origin == NULL || rail_iso_time(origin, &d0, &sod0, &nd) < 0)
+			return -1;
+		*s = (double)(d - d0) * 86400 + (sod - sod0);
+		return 0;
+	}
+	return rail_quantity_parse(v, "s", s);
+}
+
+int
+rail_metafile_match(const rail_metafile *m, const char *path,
+    double start_s, double end_s, const char *origin, size_t *row)
+{
+	size_t i, found = 0, plain = 0, fi = 0, pi = 0;
+	double s;
+
+	for (i = 0; i < m->nrows; i++) {
+		if (!rail_metafile_names(m, i, path))
+			continue;
+		if (m->scol >= 0 && m->cell[i][m->scol] != NULL) {
+			if (row_start(m, i, origin, &s) < 0) {
+				rail_error_clear();
+				continue;
+			}
+			if (!(s >= start_s && s <= end_s))
+				continue;
+			if (found++ == 0)
+				fi = i;
+			else
+				return rail_fail("lines %ld and %ld of the "
+				    "meta-file both start in %.6g..%.6g s",
+				    m->line[fi], m->line[i], start_s, end_s);
+		} else if (plain++ == 0)
+			pi = i;
+		else
+			return rail_fail("lines %ld and %ld of the meta-file both "
+			    "name it", m->line[pi], m->line[i]);
+	}
+	if (found) {
+		*row = fi;
+		return 1;
+	}
+	if (plain) {
+		*row = pi;
+		return 1;
+	}
+	return 0;
+}

@@ -1,0 +1,54 @@
+/*
+ * Meta-files: a campaign's log of its recordings, one row each (or one per
+ * train of a continuous recording), as a CSV/TSV table with a header:
+ *
+ *     file,start,speed [km/h],train
+ *     runs/run07.wav,,60,ICE 3
+ *     wayside.wav,2024-05-14T10:35:12,80,RE 7
+ *
+ * A column "file" (any case), else the first column, names the recording:
+ * its path as given, relative to the current folder, or its base name
+ * (with or without the extension).  An optional column "start" gives a
+ * pass-by's start, in seconds from the start of the recording (a unit in
+ * the header or the cell: "start [min]", "90 s") or as an ISO 8601 time;
+ * a row then matches the record whose span [start_s, end_s] contains it.
+ * Every other column is a metadata key (blanks become '_'), its cells the
+ * values, with the header's unit ("speed [km/h]") appended to a cell that
+ * has none; an empty cell sets nothing.  A speed must carry a unit, in
+ * the header or the cell.
+ */
+#ifndef RAIL_METAFILE_H
+#define RAIL_METAFILE_H
+
+#include <stddef.h>
+
+typedef struct rail_metafile rail_metafile;
+
+/* Read the table at path; NULL with a message ("line 3: ..."). */
+rail_metafile *rail_metafile_load(const char *path);
+void rail_metafile_free(rail_metafile *m);
+
+size_t rail_metafile_rows(const rail_metafile *m);
+/* The metadata keys (the columns besides file and start). */
+size_t rail_metafile_nkeys(const rail_metafile *m);
+const char *rail_metafile_key(const rail_metafile *m, size_t k);
+/* Row i's value of key k, with the header's unit; NULL when empty. */
+const char *rail_metafile_value(const rail_metafile *m, size_t i, size_t k);
+/* Row i's speed in m/s, 0 when it has none. */
+double rail_metafile_speed(const rail_metafile *m, size_t i);
+/* The line of row i in the file. */
+long rail_metafile_line(const rail_metafile *m, size_t i);
+/* Whether row i names the recording at path (see above). */
+int rail_metafile_names(const rail_metafile *m, size_t i, const char *path);
+
+/*
+ * The row for the record of recording path spanning [start_s, end_s] s
+ * (origin: the ISO time of the recording's first sample, or NULL): among
+ * the rows that name it, the one whose start lies in the span, else the
+ * one without a start.  1 and *row, 0 when there is none, -1 with a
+ * message when two rows do.
+ */
+int rail_metafile_match(const rail_metafile *m, const char *path,
+    double start_s, double end_s, const char *origin, size_t *row);
+
+#endif
