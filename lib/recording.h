@@ -174,22 +174,8 @@ const char *rail_recording_bad_cell(const rail_recording *r, size_t j);
 #define RAIL_TIME_RATE_UNC 0.25
 #define RAIL_TIME_STEP_TOL 0.01
 
-/* The pass-by rule (see rail_recording_passage and railwelch(1)). */
-#define RAIL_PASSAGE_FRAME_S 0.1
-#define RAIL_PASSAGE_FLOOR_QUANTILE 0.1
-#define RAIL_PASSAGE_MIN_RATIO 2.0
-#define RAIL_PASSAGE_BRIDGE_S 2.0
-#define RAIL_PASSAGE_MARGIN_S 0.5
-
-/*
- * Find the pass-by inside the current gate and gate to it: the RMS
- * envelope of the selected channels in frames of 0.1 s (mean removed per
- * frame); the noise floor is its 10th percentile; frames above the
- * geometric mean of floor and maximum (half-way in dB) that connect to the
- * loudest frame, across gaps shorter than 2 s, form the pass-by, widened
- * by 0.5 s on each side.  Fails when the maximum is less than twice the
- * floor (6 dB).  Sets [*first, *last).  Reads the gated input twice.
- */
-int rail_recording_passage(rail_recording *r, int64_t *first, int64_t *last);
+/* The current gate: [*first, *last) (last -1: to the end). */
+void rail_recording_span(const rail_recording *r, int64_t *first,
+    int64_t *last);
 
 #endif

@@ -1903,7 +1903,7 @@ escape_path(const char *rel)
 static char *
 source_name(const struct spath *sp, const rail_block *b, const char *canon)
 {
-	const char *rel, *sha, *rec = rail_block_record(b);
+	const char *rel, *sha, *rec = rail_block_record(b), *pas;
 	size_t i, n = strlen(sp->top);
 	long ch;
 	char *p, *name;
@@ -1927,6 +1927,15 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 		rail_fail("%s: record %s: no channel number", sp->name, rec);
 		return NULL;
 	}
+	/* A pass-by of railwelch --passages: one record per pass-by. */
+	if ((pas = rail_block_get(b, "passage")) != NULL &&
+	    (*pas == '\0' || *pas == '.' || strspn(pas,
+	    "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-")
+	    != strlen(pas) || chan_shaped(pas, strlen(pas)))) {
+		rail_fail("%s: record %s: passage '%s' cannot name a record",
+		    sp->name, rec, pas);
+		return NULL;
+	}
 	if (strcmp(canon, "-") == 0) {
 		sha = rail_block_get(b, "source_sha256");
 		for (i = 0; sha != NULL && i < 8; i++)
@@ -1938,6 +1947,8 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 			    "source_sha256 cannot be named", sp->name, rec);
 			return NULL;
 		}
+		if (pas != NULL)
+			return strfmt("stdin-%.8s/%s/ch%ld", sha, pas, ch);
 		return strfmt("stdin-%.8s/ch%ld", sha, ch);
 	}
 	if (canon[0] != '/') {
@@ -1955,7 +1966,10 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 	}
 	if ((p = escape_path(rel)) == NULL)
 		return NULL;
-	name = strfmt("%s/ch%ld", p, ch);
+	if (pas != NULL)
+		name = strfmt("%s/%s/ch%ld", p, pas, ch);
+	else
+		name = strfmt("%s/ch%ld", p, ch);
 	free(p);
 	if (name != NULL && !valid_record(name)) {
 		rail_fail("%s: %s: cannot name its record", sp->name, canon);

@@ -16,6 +16,7 @@
 
 #include "cli.h"
 #include "metafile.h"
+#include "passage.h"
 #include "quantity.h"
 #include "rail.h"
 #include "recording.h"
@@ -36,7 +37,7 @@ static struct {
 	const char *unit;
 	rail_recording_opts ropts;
 	double start, end;
-	int has_end, passage;
+	int has_end, passage, passages;
 	char window[80];
 	size_t nperseg, noverlap, nfft;
 	int noverlap_set, nfft_set;
@@ -70,11 +71,14 @@ static const char *own_keys[] = { "table", "record", "columns", "units",
 	"scale", "window", "nperseg", "noverlap", "nfft", "detrend", "scaling",
 	"average", "n_segments", "enbw_hz", "dof", "confidence",
 	"source_sha256", "store", "speed_mps", "channel_name", "channel_unit",
-	"time_origin", NULL };
+	"time_origin", "passage", NULL };
 
 static int clean_name(const char *name, char *out, size_t size);
 static int header_unit(const char *given, char *unit, size_t size, char *sq,
     size_t sqsize);
+
+static int analyse(rail_recording *r, const char *path, const char *name,
+    int64_t first, int64_t last, const char *label);
 
 static void
 usage(void)
@@ -83,12 +87,11 @@ usage(void)
 "usage: railwelch [-hqV] [-c CH[,CH...]] [--scale K[,K...]] [--unit UNIT]\n"
 "                 [--rate HZ] [--time-column NAME|N] [--skip N]\n"
 "                 [--delimiter C] [--decimal C] [--start T] [--end T]\n"
-"                 [--passage] [--window NAME] [--nperseg N] [--noverlap N]\n"
-"                 [--nfft N] [--detrend constant|linear|none]\n"
+"                 [--passage | --passages] [--window NAME] [--nperseg N]\n"
+"                 [--noverlap N] [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
 "                 [--confidence P] [--meta KEY=VALUE] [--meta-file FILE]\n"
-"                 [-o STORE.h5]\n"
-"                 [FILE ...]\n"
+"                 [-o STORE.h5] [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
 "  -c, --channel CH[,CH...] channels by number (1-based) or by their name in\n"
@@ -104,6 +107,7 @@ usage(void)
 "      --decimal C         text: decimal mark . or , (detected)\n"
 "      --start T, --end T  keep only this span (seconds from the start)\n"
 "      --passage           keep only the train pass-by (see railwelch(1))\n"
+"      --passages          one record per pass-by of a continuous recording\n"
 "      --window NAME       hann (default), hamming, blackman, blackmanharris,\n"
 "                          nuttall, flattop, boxcar, bartlett, triang, cosine,\n"
 "                          bohman, parzen, barthann, tukey:ALPHA, kaiser:BETA,\n"
@@ -488,24 +492,11 @@ static int
 process(const char *path, const char *name)
 {
 	rail_recording *r;
-	rail_welch **w = NULL;
-	rail_welch_opts wo;
-	rail_channel_stats st;
-	double **chan = NULL, fs, *freq = NULL, *psd = NULL;
-	double *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
-	int64_t first, last, frames, nread = 0;
-	size_t nsel, j, k, nb;
-	long got;
-	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65], pu[320], cu[256], cu2[256];
-	int *chn = NULL, has_row = 0;
-	size_t mrow = 0;
-	const char *cell, *cname;
-	char *bad = NULL;
-	const char *shap = NULL;
-	struct stat sb;
-	rail_block *b = NULL;
-	double native;
+	double fs, native;
+	int64_t first, last, frames, *pa = NULL, *pb = NULL;
+	size_t k, np = 0;
+	int rc = -1, *chn = NULL;
+	char label[32];
 
 	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
 		return -1;
@@ -522,7 +513,6 @@ process(const char *path, const char *name)
 		goto out;
 	if (rail_recording_select(r, chn, o.nchan, o.scale, o.nscale) < 0)
 		goto out;
-	nsel = rail_recording_nselected(r);
 	frames = rail_recording_frames(r);
 	first = llround(o.start * fs);
 	last = o.has_end ? llround(o.end * fs) : -1;
@@ -542,6 +532,61 @@ process(const char *path, const char *name)
 		goto out;
 	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
 		goto out;
+	if (!o.passages) {
+		rc = analyse(r, path, name, first, last, NULL);
+		goto out;
+	}
+	/* One record per pass-by, named by its start. */
+	if (rail_recording_passages(r, &pa, &pb, &np) < 0)
+		goto out;
+	for (rc = 0, k = 0; k < np; k++) {
+		snprintf(label, sizeof label, "t%07.1f", (double)pa[k] / fs);
+		if (rail_recording_gate(r, pa[k], pb[k]) < 0)
+			goto out;
+		switch (analyse(r, path, name, pa[k], pb[k], label)) {
+		case -1:
+			cli_warn(name, "%s: %s", label, rail_error());
+			/* FALLTHROUGH */
+		case 1:
+			rc = 1;
+		}
+	}
+out:
+	free(pa);
+	free(pb);
+	free(chn);
+	rail_recording_close(r);
+	return rc;
+}
+
+/*
+ * The PSDs of the gated span [first, last) of r, one block per selected
+ * channel; label names a pass-by of --passages (else NULL).  -1 with a
+ * message when nothing could be done, 1 when a failure was reported but
+ * some output written.
+ */
+static int
+analyse(rail_recording *r, const char *path, const char *name, int64_t first,
+    int64_t last, const char *label)
+{
+	rail_welch **w = NULL;
+	rail_welch_opts wo;
+	rail_channel_stats st;
+	double **chan = NULL, fs = rail_recording_rate(r), *freq = NULL;
+	double *psd = NULL, *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
+	int64_t frames = rail_recording_frames(r), nread = 0;
+	size_t nsel = rail_recording_nselected(r), j, k, nb;
+	long got;
+	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
+	char stem[256], rec[300], sha[65], pu[320], cu[256], cu2[256];
+	int has_row = 0;
+	size_t mrow = 0;
+	const char *cell, *cname;
+	char *bad = NULL;
+	const char *shap = NULL;
+	struct stat sb;
+	rail_block *b = NULL;
+
 	memset(&wo, 0, sizeof wo);
 	wo.nperseg = o.nperseg;
 	wo.noverlap = o.noverlap;
@@ -594,7 +639,8 @@ process(const char *path, const char *name)
 			rail_fail("no samples");
 		goto out;
 	}
-	if (!o.quiet && frames < 0 && !o.passage && last > first + nread)
+	if (!o.quiet && frames < 0 && !o.passage && !o.passages &&
+	    last > first + nread)
 		cli_warn(name, "--end %g s is beyond the end of the recording "
 		    "(%.6g s)", o.end, (double)(first + nread) / fs);
 	if ((bad = calloc(nsel, 1)) == NULL) {
@@ -678,6 +724,10 @@ process(const char *path, const char *name)
 			cli_warn(name, "no row in the meta-file %s", o.meta_file);
 	}
 	record_stem(path, stem, sizeof stem);
+	if (label != NULL && strlen(stem) + strlen(label) + 1 < sizeof stem) {
+		strcat(stem, "/");
+		strcat(stem, label);
+	}
 	for (j = 0; j < nsel; j++) {
 		if (bad[j])
 			continue;
@@ -711,6 +761,8 @@ process(const char *path, const char *name)
 		    rail_block_set_double(b, "confidence", o.confidence) < 0)
 			goto out;
 		if (shap != NULL && rail_block_set(b, "source_sha256", shap) < 0)
+			goto out;
+		if (label != NULL && rail_block_set(b, "passage", label) < 0)
 			goto out;
 		/* A text header's name and unit of the channel, as given. */
 		if ((cname = rail_recording_channel_name(r, ch)) != NULL &&
@@ -776,7 +828,6 @@ process(const char *path, const char *name)
 	}
 	rc = failed;
 out:
-	free(chn);
 	free(bad);
 	rail_block_free(b);
 	for (j = 0; w != NULL && j < nsel; j++)
@@ -787,7 +838,6 @@ out:
 	free(psd);
 	free(lo);
 	free(hi);
-	rail_recording_close(r);
 	return rc;
 }
 
@@ -823,7 +873,7 @@ main(int argc, char **argv)
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
 		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
-		O_META_FILE };
+		O_META_FILE, O_PASSAGES };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -840,6 +890,7 @@ main(int argc, char **argv)
 		{ "nperseg", required_argument, NULL, O_NPERSEG },
 		{ "output", required_argument, NULL, 'o' },
 		{ "passage", no_argument, NULL, O_PASSAGE },
+		{ "passages", no_argument, NULL, O_PASSAGES },
 		{ "quiet", no_argument, NULL, 'q' },
 		{ "rate", required_argument, NULL, O_RATE },
 		{ "scale", required_argument, NULL, O_SCALE },
@@ -928,6 +979,9 @@ main(int argc, char **argv)
 		case O_PASSAGE:
 			o.passage = 1;
 			break;
+		case O_PASSAGES:
+			o.passages = 1;
+			break;
 		case O_RATE:
 			o.ropts.rate = cli_quantity("--rate", optarg, "Hz");
 			if (!(o.ropts.rate > 0))
@@ -992,6 +1046,8 @@ main(int argc, char **argv)
 	if (o.nfft < o.nperseg)
 		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
 		    o.nfft, o.nperseg);
+	if (o.passage && o.passages)
+		cli_usage_error("--passage and --passages exclude each other");
 	if (o.has_end && o.end <= o.start)
 		cli_usage_error("--end must be after --start");
 	if (rail_window_canonical(window, o.window, sizeof o.window) < 0)

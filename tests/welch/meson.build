@@ -20,3 +20,7 @@ test('welch_recipes', python, args : files('welch_recipes.py'),
   depends : [tools['railwelch'], tools['railsynth'], tools['railpeaks'],
     tools['railmatch'], tools['railstore']], env : test_env,
   protocol : 'tap', suite : ['cli', 'welch'], timeout : 300)
+test('welch_passages', python, args : files('welch_passages.py'),
+  depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['scipy', 'welch'],
+  timeout : 300)
