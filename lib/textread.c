@@ -158,12 +158,48 @@ unquote(char *s)
 	return s + 1;
 }
 
+/*
+ * A plain decimal "-12.345" with at most 15 significant digits and at most
+ * 22 decimals, exactly: its digits m are an exact double (m < 10^15 <
+ * 2^53), and so is 10^k for k <= 22, so that m / 10^k, one correctly
+ * rounded division, is the double nearest the decimal (Clinger, "How to
+ * read floating point numbers accurately", PLDI 1990).  Anything else
+ * (an exponent, more digits, nan) is left to strtod: -1.
+ */
+static int
+fast_decimal(const char *s, char dec, double *v)
+{
+	static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
+		1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18,
+		1e19, 1e20, 1e21, 1e22 };
+	uint64_t m = 0;
+	int neg = 0, sig = 0, frac = 0, digits = 0;
+
+	if (*s == '-' || *s == '+')
+		neg = *s++ == '-';
+	for (; *s >= '0' && *s <= '9'; s++, digits++)
+		if ((m = m * 10 + (uint64_t)(*s - '0')) != 0)
+			sig++;
+	if (*s == dec)
+		for (s++; *s >= '0' && *s <= '9'; s++, digits++, frac++)
+			if ((m = m * 10 + (uint64_t)(*s - '0')) != 0)
+				sig++;
+	if (*s != '\0' || digits == 0 || sig > 15 || frac > 22)
+		return -1;
+	*v = (double)m / p10[frac];
+	if (neg)
+		*v = -*v;
+	return 0;
+}
+
 /* A number cell (quoted or not, with the decimal mark dec): 0, or -1. */
 static int
 number(char *s, char dec, double *v)
 {
 	char *p;
 
+	if (fast_decimal(s, dec, v) == 0)
+		return 0;
 	s = unquote(s);
 	if (dec == ',') {
 		if (strchr(s, '.') != NULL)

@@ -6,6 +6,9 @@ test('welch_unit', executable('test_welch', 'test_welch.c',
 test('welch_recording', executable('test_recording', 'test_recording.c',
     dependencies : [rail_signal_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
+test('welch_textread', executable('test_textread', 'test_textread.c',
+    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'welch'])
 foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
              ['welch_hardening', 'cli'], ['welch_timecol', 'cli'],
