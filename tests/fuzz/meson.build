@@ -22,6 +22,8 @@ fuzz_targets = {
   'sound' : [files('../../lib/recording.c', '../../lib/textread.c'), [rail_signal_dep],
     [sndfile_dep]],
   'window' : [files('../../lib/window.c'), [rail_signal_dep], []],
+  'metafile' : [files('../../lib/metafile.c', '../../lib/textread.c'),
+    [rail_signal_dep], []],
 }
 
 fuzz_flags = ['-fsanitize=fuzzer,address,undefined',
