@@ -1,7 +1,7 @@
 /*
  * Recordings: every format libsndfile opens (WAV, RF64, W64, FLAC, ...)
- * and CSV/TSV/whitespace text, from a file or from stdin ("-"), told apart
- * by their content.  A reader handle yields blocks of frames in constant
+ * and text tables as loggers export them (lib/textread.h), from a file or
+ * from stdin ("-"), told apart by their content.  A reader handle yields blocks of frames in constant
  * memory; it selects and calibrates channels, gates to a span of frames,
  * refuses NaN/Inf samples with their position and keeps the statistics
  * (mean, spread, clipped runs) that callers turn into warnings.

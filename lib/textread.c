@@ -453,7 +453,7 @@ preamble_rate(const char *line)
 		NULL };
 	char low[512], *p, *end;
 	size_t i, n;
-	double v;
+	double v, k = 1;
 
 	for (i = 0, n = 0; line[i] != '\0' && n + 1 < sizeof low; i++)
 		if (line[i] != '"')
@@ -465,9 +465,17 @@ preamble_rate(const char *line)
 	if (keys[i] == NULL)
 		return 0;
 	for (p += strlen(keys[i]); *p != '\0' && !isdigit((unsigned char)*p);
-	    p++)
+	    p++) {
+		/* "Sample rate [Hz]: 10000": the unit before the value. */
+		if ((*p == '[' || *p == '(') && (end = strpbrk(p, "])")) != NULL) {
+			if (strncmp(p + 1, "khz", 3) == 0)
+				k = 1e3;
+			p = end;
+			continue;
+		}
 		if (isalpha((unsigned char)*p))
 			return 0;	/* "Sample rate divider: 4" */
+	}
 	if (*p == '\0')
 		return 0;
 	/* A decimal comma, unless the comma separates the cells. */
@@ -485,7 +493,7 @@ preamble_rate(const char *line)
 	if (*end == '\0' || strncmp(end, "hz", 2) == 0 ||
 	    strncmp(end, "s/s", 3) == 0 || strncmp(end, "sa/s", 4) == 0 ||
 	    strncmp(end, "samples/s", 9) == 0 || strncmp(end, "1/s", 3) == 0)
-		return v;
+		return v * k;
 	if (strncmp(end, "khz", 3) == 0 || strncmp(end, "ks/s", 4) == 0)
 		return v * 1e3;
 	return 0;
@@ -589,7 +597,7 @@ strdup_or_null(const char *s)
 	return out;
 }
 
-/* Append to the note, "; "-separated. */
+/* Append to the note, ", "-separated. */
 static void
 note(rail_text *t, const char *fmt, const char *a)
 {
@@ -963,7 +971,8 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		/* Lines of the file before the header (blank ones too). */
 		snprintf(buf, sizeof buf, "%ld", sl[hline >= 0 ? hline :
 		    first].lineno - 1 - (o->skip_set ? o->skip : 0));
-		note(t, "%s preamble lines", buf);
+		note(t, strcmp(buf, "1") ? "%s preamble lines" :
+		    "%s preamble line", buf);
 		plain = 0;
 	}
 	dn = delim == '\t' ? "tab" : delim == ',' ? "comma" : delim == ';' ?

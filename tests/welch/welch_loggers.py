@@ -168,7 +168,8 @@ t.ok(st == 1 and b == [] and err == "railwelch: hours.csv: time column "
 # ---- A preamble that states the rate, no time column ----
 for name, pre, fs in [("abtast", "Abtastrate: 51200 Hz", 51200),
                       ("srate", "Sample rate: 25.6 kHz", 25600),
-                      ("srate_comma", "Sample rate;25,6;kHz", 25600)]:
+                      ("srate_comma", "Sample rate;25,6;kHz", 25600),
+                      ("srate_bracket", "Sample rate [kHz]: 25.6", 25600)]:
     n = 12000
     x = tones(n, fs, 2)
     sep = ";" if "comma" in name else "\t"
