@@ -420,7 +420,12 @@ rail_metafile_names(const rail_metafile *m, size_t i, const char *path)
 			return 1;
 	}
 	/* The same file by another path relative to the current folder
-	 * ("runs/../runs/a.wav"), or an absolute one. */
+	 * ("runs/../runs/a.wav"), or an absolute one; only for the same base
+	 * name, so that matching a log of N rows to N files costs no N^2
+	 * realpath calls. */
+	dot = strrchr(c, '/');
+	if (strcmp(dot != NULL ? dot + 1 : c, base) != 0)
+		return 0;
 	if ((rp = realpath(path, NULL)) == NULL)
 		return 0;
 	same = 0;
