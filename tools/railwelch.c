@@ -541,8 +541,10 @@ process(const char *path, const char *name)
 		goto out;
 	for (rc = 0, k = 0; k < np; k++) {
 		snprintf(label, sizeof label, "t%07.1f", (double)pa[k] / fs);
-		if (rail_recording_gate(r, pa[k], pb[k]) < 0)
+		if (rail_recording_gate(r, pa[k], pb[k]) < 0) {
+			rc = -1;
 			goto out;
+		}
 		switch (analyse(r, path, name, pa[k], pb[k], label)) {
 		case -1:
 			cli_warn(name, "%s: %s", label, rail_error());
