@@ -384,8 +384,8 @@ clean_name(const char *name, char *out, size_t size)
  * The unit of a text channel's samples from its header ("m/s²", "g",
  * "mV"): the given unit with ² ³ µ written as UDUNITS does (m/s^2, u),
  * when rail_unit_square accepts it, and its square into sq; else -1.
- * (A header's g is standard gravity, as rail_unit_square reads g in a
- * signal's unit.)
+ * A header's g is standard gravity: it is asked for as gn, which the
+ * unit parser may not know yet (then the unit stays 1, never gram).
  */
 static int
 header_unit(const char *given, char *unit, size_t size, char *sq,
@@ -396,6 +396,9 @@ header_unit(const char *given, char *unit, size_t size, char *sq,
 
 	if (given == NULL)
 		return -1;
+	/* An accelerometer's g is standard gravity, not the gram. */
+	if (strcmp(given, "g") == 0)
+		given = "gn";
 	for (p = given; *p != '\0' && n + 3 < size; p++) {
 		if (strncmp(p, "\xc2\xb2", 2) == 0 ||
 		    strncmp(p, "\xc2\xb3", 2) == 0) {

@@ -127,6 +127,9 @@ if len(b) == 2:
          b[1].meta.get("channel_name") == "AI 2" and
          b[1].record == "dewe/AI_2", "DEWESoft: time origin, units row, "
          "names (blank as _ in the record)", (b[1].record, b[1].meta))
+    t.ok(b[0].meta["unit"] in ("gn", "1") and not b[0].units[1].startswith(
+         "g2"), "DEWESoft: a units row's g is not read as the gram",
+         (b[0].meta["unit"], b[0].units))
 # ISO with 'T' and 'Z', at midnight: the stamps cross a day.
 fs, n = 5000, 6000
 x = tones(n, fs, 1)
