@@ -46,8 +46,12 @@ for kind in plain catman; do
 	set -- $(best $py "$work/pandas_read.py" "$f" $kind read); p=$1; ps="$4 $5"
 	set -- $(best cpu "$build/tools/railwelch" -q "$f"); w=$1
 	set -- $(best $py "$work/pandas_read.py" "$f" $kind welch); pw=$1
+	# Peak memory (MiB), one run each.
+	wm=$($py "$src/bench/welch/measure.py" "$build/tools/railwelch" -q "$f" | awk '{ print $2 }')
+	pm=$($py "$src/bench/welch/measure.py" $py "$work/pandas_read.py" "$f" $kind welch | awk '{ print $2 }')
 	echo "$kind: $rows rows, $(du -m "$f" | cut -f1) MB"
 	echo "  read:  railtools $c s   pandas.read_csv $p s   ratio pandas/railtools $(echo "$p $c" | awk '{ printf "%.2f", $1 / $2 }')"
 	echo "  sums:  railtools $cs   pandas $ps"
 	echo "  PSD:   railwelch $w s   read_csv + scipy welch $pw s   ratio $(echo "$pw $w" | awk '{ printf "%.2f", $1 / $2 }')"
+	echo "  peak memory: railwelch $wm MiB   read_csv + scipy welch $pm MiB"
 done
