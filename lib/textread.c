@@ -389,6 +389,24 @@ shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
 	return sh;
 }
 
+/* How many cells of line s are numbers or ISO times. */
+static int
+numeric_cells(const char *s, char delim, char dec, char *scratch, char **fld)
+{
+	int j, n, k = 0, nd;
+	long dd;
+	double v, sod;
+
+	strcpy(scratch, s);
+	if ((n = split(scratch, delim, fld, MAX_COLS)) < 0)
+		return 0;
+	for (j = 0; j < n; j++)
+		if (iso_cell(fld[j], &dd, &sod, &nd) == 0 ||
+		    number(fld[j], dec, &v) == 0)
+			k++;
+	return k;
+}
+
 /* A cell that looks like a unit: s, ms, g, m/s², m s-2, mV, Pa, µm/s. */
 static int
 unit_like(const char *c)
@@ -800,6 +818,16 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			rail_fail("no data rows");
 		goto fail;
 	}
+	/*
+	 * A line before it of the same width whose cells are mostly numbers
+	 * is a data row with bad cells ("0,003;ovl;1,25"), not a header: the
+	 * data begin there (its bad cells then cost their channels only).
+	 */
+	while (first >= 1 && width >= 3 &&
+	    shape_of(sl[first - 1].s, delim, dec, scratch, fld).n == width &&
+	    2 * numeric_cells(sl[first - 1].s, delim, dec, scratch, fld) >
+	    width)
+		first--;
 	/* Header and units row. */
 	if (first >= 1 && shape_of(sl[first - 1].s, delim, dec, scratch,
 	    fld).n == width && !preamble_line(sl[first - 1].s)) {

@@ -88,6 +88,18 @@ if len(b) == 2:
     t.ok(b[0].meta["unit"] == "m/s^2" and b[0].units[1] == "m2 s-4 Hz-1",
          "catman: the header's unit is the samples' unit: PSD in m2 s-4 Hz-1",
          (b[0].meta["unit"], b[0].units))
+# An overload in the first data row: still the data, not the header.
+rows_ovl = list(rows)
+rows_ovl[6] = rows_ovl[6].split(";")[0] + ";ovl;" + rows_ovl[6].split(";")[2]
+with open("catman_ovl.csv", "wb") as f:
+    f.write(("\r\n".join(rows_ovl) + "\r\n").encode("latin-1"))
+st, b, err = welch(["catman_ovl.csv"])
+t.ok(st == 1 and [y.record for y in b] == ["catman_ovl/MP3_lateral"] and
+     "railwelch: catman_ovl.csv: line 7, column 2: 'ovl' is not a number "
+     "(channel 1, t = 0.000000 s)\n" in err,
+     "catman, a bad cell in the first data row: the header still found, "
+     "only its channel lost", err)
+against_scipy(b, x[:, 1:], fs, "catman, bad first row: channel 2")
 # The same with a ';' after every cell, as some exporters write.
 with open("catman_trail.csv", "wb") as f:
     f.write(("\r\n".join(r + ";" if r else r for r in rows) +
