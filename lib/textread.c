@@ -7,7 +7,9 @@
  *     under which most lines are data rows (every cell a number, an ISO
  *     8601 time stamp or empty) of the most common width, two cells or
  *     more; otherwise one column;
- *   - the first data row: the first line that is such a row;
+ *   - the first data row: the first line that is such a row, or a line
+ *     before it of that width (three cells or more) whose cells are mostly
+ *     numbers (a row with an overload mark);
  *   - the header: the line before it, when it has as many cells and is
  *     not a preamble line ("Key:" first); a units row: the line before
  *     it, when there is a header line before that one too and every cell
