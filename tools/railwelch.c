@@ -2,6 +2,7 @@
  * railwelch: Welch power spectral densities of recordings, one psd block
  * per channel on stdout, optionally stored in an HDF5 survey store.
  */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
@@ -14,6 +15,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "metafile.h"
+#include "passage.h"
 #include "quantity.h"
 #include "rail.h"
 #include "recording.h"
@@ -26,14 +29,15 @@
 #define BLOCK 32768
 
 static struct {
-	int *chan;
+	int *chan;		/* 0: by the name in chan_name */
+	char **chan_name;
 	size_t nchan;
 	double *scale;
 	size_t nscale;
 	const char *unit;
 	rail_recording_opts ropts;
 	double start, end;
-	int has_end, passage;
+	int has_end, passage, passages;
 	char window[80];
 	size_t nperseg, noverlap, nfft;
 	int noverlap_set, nfft_set;
@@ -43,6 +47,8 @@ static struct {
 	double confidence;
 	char **meta;
 	size_t nmeta;
+	const char *meta_file;
+	rail_metafile *mf;
 	double speed;
 	int has_speed;
 	const char *store;
@@ -50,6 +56,7 @@ static struct {
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
 	char unit2[256];		/* the unit squared */
 	int quiet;
+	int unit_given;		/* --unit or --scale: not from a header */
 	double *win;
 } o;
 
@@ -63,30 +70,44 @@ static const char *own_keys[] = { "table", "record", "columns", "units",
 	"end_s", "unit",
 	"scale", "window", "nperseg", "noverlap", "nfft", "detrend", "scaling",
 	"average", "n_segments", "enbw_hz", "dof", "confidence",
-	"source_sha256", "store", "speed_mps", NULL };
+	"source_sha256", "store", "speed_mps", "channel_name", "channel_unit",
+	"time_origin", "passage", NULL };
+
+static int clean_name(const char *name, char *out, size_t size);
+static int header_unit(const char *given, char *unit, size_t size, char *sq,
+    size_t sqsize);
+
+static int analyse(rail_recording *r, const char *path, const char *name,
+    int64_t first, int64_t last, const char *label);
 
 static void
 usage(void)
 {
 	printf(
-"usage: railwelch [-hqV] [-c N[,N...]] [--scale K[,K...]] [--unit UNIT]\n"
-"                 [--rate HZ] [--time-column N] [--start T] [--end T]\n"
-"                 [--passage] [--window NAME] [--nperseg N] [--noverlap N]\n"
-"                 [--nfft N] [--detrend constant|linear|none]\n"
+"usage: railwelch [-hqV] [-c CH[,CH...]] [--scale K[,K...]] [--unit UNIT]\n"
+"                 [--rate HZ] [--time-column NAME|N] [--skip N]\n"
+"                 [--delimiter C] [--decimal C] [--start T] [--end T]\n"
+"                 [--passage | --passages] [--window NAME] [--nperseg N]\n"
+"                 [--noverlap N] [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
-"                 [--confidence P] [--meta KEY=VALUE] [-o STORE.h5]\n"
-"                 [FILE ...]\n"
+"                 [--confidence P] [--meta KEY=VALUE] [--meta-file FILE]\n"
+"                 [-o STORE.h5] [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
-"  -c, --channel N[,N...]  channels (1-based; default all)\n"
+"  -c, --channel CH[,CH...] channels by number (1-based) or by their name in\n"
+"                          a text header (default all)\n"
 "      --scale K[,K...]    physical units per file unit, one or per channel\n"
 "      --unit UNIT         unit of the scaled samples (default m s-2 with\n"
 "                          --scale, else 1)\n"
 "      --rate HZ           sample rate (needed for text without a time\n"
 "                          column; replaces the file's own)\n"
-"      --time-column N     text column N holds the time (default: t/time)\n"
+"      --time-column NAME|N  text: the time column (default: detected)\n"
+"      --skip N            text: N lines before the header (default: detected)\n"
+"      --delimiter C       text: cell delimiter , ; tab or space (detected)\n"
+"      --decimal C         text: decimal mark . or , (detected)\n"
 "      --start T, --end T  keep only this span (seconds from the start)\n"
 "      --passage           keep only the train pass-by (see railwelch(1))\n"
+"      --passages          one record per pass-by of a continuous recording\n"
 "      --window NAME       hann (default), hamming, blackman, blackmanharris,\n"
 "                          nuttall, flattop, boxcar, bartlett, triang, cosine,\n"
 "                          bohman, parzen, barthann, tukey:ALPHA, kaiser:BETA,\n"
@@ -100,11 +121,28 @@ usage(void)
 "      --confidence P      probability of the psd_lo..psd_hi interval (0.95)\n"
 "      --meta KEY=VALUE    add metadata (repeatable; speed=60km/h also sets\n"
 "                          speed_mps)\n"
+"      --meta-file FILE    metadata per recording from a CSV/TSV table: a\n"
+"                          column file, optional start, other columns as keys\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
 "      --store STORE.h5    the same as --output\n"
 "  -q, --quiet             no warnings\n"
 "  -h, --help              this help\n"
 "  -V, --version           version\n");
+}
+
+/* --delimiter: one character, or tab/space by name. */
+static char
+delimiter(const char *arg)
+{
+	if (strcmp(arg, "tab") == 0 || strcmp(arg, "\\t") == 0 ||
+	    strcmp(arg, "\t") == 0)
+		return '\t';
+	if (strcmp(arg, "space") == 0 || strcmp(arg, " ") == 0)
+		return ' ';
+	if (strlen(arg) != 1 || strchr(",;|:", arg[0]) == NULL)
+		cli_usage_error("--delimiter: '%s' is not one of , ; | : tab "
+		    "space", arg);
+	return arg[0];
 }
 
 static int
@@ -154,29 +192,157 @@ add_meta(const char *arg)
 	o.meta[o.nmeta++] = (char *)arg;
 }
 
+/* "1,3", "MP2_vertikal,MP3": numbers, or names of a text header's
+ * columns (resolved per file by channel_numbers). */
+/* Whether --meta gives key (it overrides the meta-file). */
+static int
+meta_given(const char *key)
+{
+	size_t i, n = strlen(key);
+
+	for (i = 0; i < o.nmeta; i++)
+		if (strncmp(o.meta[i], key, n) == 0 && o.meta[i][n] == '=')
+			return 1;
+	return 0;
+}
+
+/*
+ * --meta-file: its keys are checked as --meta's are, and no row may name
+ * two of the recordings (a usage error: the command line is ambiguous).
+ */
+static void
+load_meta_file(int argc, char **argv)
+{
+	size_t i, k;
+	int a, b;
+
+	if ((o.mf = rail_metafile_load(o.meta_file)) == NULL)
+		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
+	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
+		for (i = 0; own_keys[i] != NULL; i++)
+			if (strcmp(rail_metafile_key(o.mf, k), own_keys[i]) == 0)
+				cli_usage_error("--meta-file %s: column '%s' is "
+				    "written by railwelch", o.meta_file,
+				    own_keys[i]);
+	for (i = 0; i < rail_metafile_rows(o.mf); i++)
+		for (a = 0; a < argc; a++) {
+			if (!rail_metafile_names(o.mf, i, argv[a]))
+				continue;
+			for (b = a + 1; b < argc; b++)
+				if (strcmp(argv[a], argv[b]) != 0 &&
+				    rail_metafile_names(o.mf, i, argv[b]))
+					cli_usage_error("--meta-file %s: line %ld "
+					    "names both %s and %s", o.meta_file,
+					    rail_metafile_line(o.mf, i), argv[a],
+					    argv[b]);
+			break;
+		}
+}
+
 static void
 parse_channels(const char *arg)
 {
-	double *v;
-	size_t n, i, j;
+	char *copy, *tok, *save = NULL, *end;
+	size_t n = 1, i, j;
+	const char *p;
+	long v;
 
-	if (rail_list_parse(arg, "1", &v, &n) < 0)
-		cli_usage_error("--channel: %s", rail_error());
-	o.chan = malloc(n * sizeof *o.chan);
-	if (o.chan == NULL)
+	for (p = arg; *p != '\0'; p++)
+		n += *p == ',';
+	o.chan = calloc(n, sizeof *o.chan);
+	o.chan_name = calloc(n, sizeof *o.chan_name);
+	if (o.chan == NULL || o.chan_name == NULL || (copy = strdup(arg)) == NULL)
 		cli_usage_error("out of memory");
-	for (i = 0; i < n; i++) {
-		if (v[i] < 1 || v[i] > 65536 || v[i] != floor(v[i]))
-			cli_usage_error("--channel: %g is not a channel number",
-			    v[i]);
-		o.chan[i] = (int)v[i];
+	for (i = 0, tok = strtok_r(copy, ",", &save); tok != NULL;
+	    tok = strtok_r(NULL, ",", &save), i++) {
+		errno = 0;
+		v = strtol(tok, &end, 10);
+		if (*tok != '\0' && *end == '\0' && errno == 0) {
+			if (v < 1 || v > 65536)
+				cli_usage_error("--channel: %s is not a channel "
+				    "number", tok);
+			o.chan[i] = (int)v;
+		} else if (isdigit((unsigned char)*tok) || *tok == '-' ||
+		    *tok == '+')
+			cli_usage_error("--channel: %s is not a channel number",
+			    tok);
+		else if ((o.chan_name[i] = strdup(tok)) == NULL)
+			cli_usage_error("out of memory");
 		for (j = 0; j < i; j++)
-			if (o.chan[j] == o.chan[i])
-				cli_usage_error("--channel: channel %d is given "
-				    "twice", o.chan[i]);
+			if ((o.chan[i] && o.chan[j] == o.chan[i]) ||
+			    (o.chan_name[i] && o.chan_name[j] &&
+			    strcmp(o.chan_name[j], o.chan_name[i]) == 0))
+				cli_usage_error("--channel: channel %s is given "
+				    "twice", tok);
 	}
+	free(copy);
+	if (i != n || n == 0)
+		cli_usage_error("--channel: '%s' has an empty item", arg);
 	o.nchan = n;
-	free(v);
+}
+
+/* The channel numbers of -c for recording r (names looked up in its
+ * header); NULL with a message. */
+static int *
+channel_numbers(rail_recording *r)
+{
+	int *ch, k, nch = rail_recording_channels(r);
+	const char *nm;
+	size_t i, j;
+
+	if ((ch = malloc(o.nchan * sizeof *ch)) == NULL) {
+		rail_fail("out of memory");
+		return NULL;
+	}
+	for (i = 0; i < o.nchan; i++) {
+		ch[i] = o.chan[i];
+		if (o.chan_name[i] == NULL)
+			continue;
+		for (k = 1; k <= nch; k++)
+			if ((nm = rail_recording_channel_name(r, k)) != NULL &&
+			    strcmp(nm, o.chan_name[i]) == 0)
+				break;
+		if (k > nch) {
+			rail_fail("no channel named '%s'", o.chan_name[i]);
+			free(ch);
+			return NULL;
+		}
+		ch[i] = k;
+		for (j = 0; j < i; j++)
+			if (ch[j] == k) {
+				rail_fail("--channel: channel %d is given twice",
+				    k);
+				free(ch);
+				return NULL;
+			}
+	}
+	return ch;
+}
+
+/*
+ * The record name of channel ch: "stem/NAME" after a text header's name
+ * when every channel of the file has a distinct one made of letters,
+ * digits and _ . - + (others become _), else "stem/chN".
+ */
+static void
+record_name(rail_recording *r, const char *stem, int ch, char *buf,
+    size_t size)
+{
+	char a[64], b[64];
+	int k, nch = rail_recording_channels(r);
+
+	snprintf(buf, size, "%s/ch%d", stem, ch);
+	if (clean_name(rail_recording_channel_name(r, ch), a, sizeof a) < 0)
+		return;
+	for (k = 1; k <= nch; k++) {
+		if (k == ch)
+			continue;
+		if (clean_name(rail_recording_channel_name(r, k), b,
+		    sizeof b) < 0 || strcmp(a, b) == 0)
+			return;
+	}
+	if ((size_t)snprintf(buf, size, "%s/%s", stem, a) >= size)
+		snprintf(buf, size, "%s/ch%d", stem, ch);
 }
 
 static void
@@ -195,6 +361,65 @@ record_stem(const char *path, char *buf, size_t size)
 	snprintf(buf, size, "%.*s", (int)n, b);
 }
 
+/* A channel name as a record component, or -1: none, too long, or one
+ * shaped like another channel's "chN". */
+static int
+clean_name(const char *name, char *out, size_t size)
+{
+	size_t i, n;
+
+	if (name == NULL || *name == '\0' || (n = strlen(name)) >= size)
+		return -1;
+	for (i = 0; i < n; i++)
+		out[i] = isalnum((unsigned char)name[i]) ||
+		    strchr("_.-+", name[i]) != NULL ? name[i] : '_';
+	out[n] = '\0';
+	if (out[0] == '.' || (out[0] == 'c' && out[1] == 'h' &&
+	    strspn(out + 2, "0123456789") == n - 2))
+		return -1;
+	return 0;
+}
+
+/*
+ * The unit of a text channel's samples from its header ("m/s²", "g",
+ * "mV"): the given unit with ² ³ µ written as UDUNITS does (m/s^2, u),
+ * when rail_unit_square accepts it, and its square into sq; else -1.
+ * A header's g is standard gravity: it is asked for as gn, which the
+ * unit parser may not know yet (then the unit stays 1, never gram).
+ */
+static int
+header_unit(const char *given, char *unit, size_t size, char *sq,
+    size_t sqsize)
+{
+	size_t n = 0;
+	const char *p;
+
+	if (given == NULL)
+		return -1;
+	/* An accelerometer's g is standard gravity, not the gram. */
+	if (strcmp(given, "g") == 0)
+		given = "gn";
+	for (p = given; *p != '\0' && n + 3 < size; p++) {
+		if (strncmp(p, "\xc2\xb2", 2) == 0 ||
+		    strncmp(p, "\xc2\xb3", 2) == 0) {
+			unit[n++] = '^';
+			unit[n++] = p[1] == '\xb2' ? '2' : '3';
+			p++;
+		} else if (strncmp(p, "\xc2\xb5", 2) == 0 ||
+		    strncmp(p, "\xce\xbc", 2) == 0) {
+			unit[n++] = 'u';
+			p++;
+		} else
+			unit[n++] = *p;
+	}
+	unit[n] = '\0';
+	if (*p != '\0' || rail_unit_square(unit, sq, sqsize) < 0) {
+		rail_error_clear();
+		return -1;
+	}
+	return 0;
+}
+
 static double
 now(void)
 {
@@ -206,7 +431,7 @@ now(void)
 
 static int
 put_common(rail_block *b, const char *path, int channel, double fs,
-    long long n, double start_s, double end_s, double scale)
+    long long n, double start_s, double end_s, double scale, const char *unit)
 {
 	char *real = strcmp(path, "-") != 0 ? realpath(path, NULL) : NULL;
 	int rc;
@@ -222,7 +447,7 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 	    rail_block_setf(b, "n_samples", "%lld", n) < 0 ||
 	    rail_block_set_double(b, "start_s", start_s) < 0 ||
 	    rail_block_set_double(b, "end_s", end_s) < 0 ||
-	    rail_block_set(b, "unit", o.unit) < 0 ||
+	    rail_block_set(b, "unit", unit) < 0 ||
 	    rail_block_set_double(b, "scale", scale) < 0 ||
 	    rail_block_set(b, "window", o.window) < 0)
 		return -1;
@@ -232,11 +457,11 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 /* The clipping warning of one channel (rule: rail_recording_stats). */
 static void
 warn_clipping(const char *name, int ch, const rail_channel_stats *st,
-    double fs)
+    double fs, const char *unit)
 {
-	char a[128] = "", b[128] = "";
-	const char *sp = strcmp(o.unit, "1") ? " " : "";
-	const char *u = strcmp(o.unit, "1") ? o.unit : "";
+	char a[400] = "", b[400] = "";
+	const char *sp = strcmp(unit, "1") ? " " : "";
+	const char *u = strcmp(unit, "1") ? unit : "";
 
 	if (st->clip_max)
 		snprintf(a, sizeof a, "%lld samples at the maximum %.6g%s%s",
@@ -249,6 +474,19 @@ warn_clipping(const char *name, int ch, const rail_channel_stats *st,
 	    b, (double)st->first_clip / fs);
 }
 
+/* The unit of channel ch's samples and its square: --unit (or the
+ * default), else the unit a text header gives it. */
+static void
+channel_unit(rail_recording *r, int ch, char *u, size_t usize, char *u2,
+    size_t u2size)
+{
+	if (o.unit_given || header_unit(rail_recording_channel_unit(r, ch), u,
+	    usize, u2, u2size) < 0) {
+		snprintf(u, usize, "%s", o.unit);
+		snprintf(u2, u2size, "%s", o.unit2);
+	}
+}
+
 /*
  * One recording: every selected channel; -1 with a message when nothing
  * could be done, 1 when a failure was reported but some output written.
@@ -257,21 +495,11 @@ static int
 process(const char *path, const char *name)
 {
 	rail_recording *r;
-	rail_welch **w = NULL;
-	rail_welch_opts wo;
-	rail_channel_stats st;
-	double **chan = NULL, fs, *freq = NULL, *psd = NULL;
-	double *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
-	int64_t first, last, frames, nread = 0;
-	size_t nsel, j, k, nb;
-	long got;
-	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65], pu[320];
-	char *bad = NULL;
-	const char *shap = NULL;
-	struct stat sb;
-	rail_block *b = NULL;
-	double native;
+	double fs, native;
+	int64_t first, last, frames, *pa = NULL, *pb = NULL;
+	size_t k, np = 0;
+	int rc = -1, *chn = NULL;
+	char label[32];
 
 	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
 		return -1;
@@ -279,12 +507,15 @@ process(const char *path, const char *name)
 	rail_recording_tolerate_nonfinite(r, 1);
 	fs = rail_recording_rate(r);
 	native = rail_recording_native_rate(r);
+	if (!o.quiet && rail_recording_note(r) != NULL)
+		cli_warn(name, "read as %s", rail_recording_note(r));
 	if (!o.quiet && o.ropts.rate > 0 && native > 0 && native != fs)
 		cli_warn(name, "--rate %.9g Hz replaces the file's own rate "
 		    "%.9g Hz", fs, native);
-	if (rail_recording_select(r, o.chan, o.nchan, o.scale, o.nscale) < 0)
+	if (o.nchan > 0 && (chn = channel_numbers(r)) == NULL)
 		goto out;
-	nsel = rail_recording_nselected(r);
+	if (rail_recording_select(r, chn, o.nchan, o.scale, o.nscale) < 0)
+		goto out;
 	frames = rail_recording_frames(r);
 	first = llround(o.start * fs);
 	last = o.has_end ? llround(o.end * fs) : -1;
@@ -304,6 +535,63 @@ process(const char *path, const char *name)
 		goto out;
 	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
 		goto out;
+	if (!o.passages) {
+		rc = analyse(r, path, name, first, last, NULL);
+		goto out;
+	}
+	/* One record per pass-by, named by its start. */
+	if (rail_recording_passages(r, &pa, &pb, &np) < 0)
+		goto out;
+	for (rc = 0, k = 0; k < np; k++) {
+		snprintf(label, sizeof label, "t%07.1f", (double)pa[k] / fs);
+		if (rail_recording_gate(r, pa[k], pb[k]) < 0) {
+			rc = -1;
+			goto out;
+		}
+		switch (analyse(r, path, name, pa[k], pb[k], label)) {
+		case -1:
+			cli_warn(name, "%s: %s", label, rail_error());
+			/* FALLTHROUGH */
+		case 1:
+			rc = 1;
+		}
+	}
+out:
+	free(pa);
+	free(pb);
+	free(chn);
+	rail_recording_close(r);
+	return rc;
+}
+
+/*
+ * The PSDs of the gated span [first, last) of r, one block per selected
+ * channel; label names a pass-by of --passages (else NULL).  -1 with a
+ * message when nothing could be done, 1 when a failure was reported but
+ * some output written.
+ */
+static int
+analyse(rail_recording *r, const char *path, const char *name, int64_t first,
+    int64_t last, const char *label)
+{
+	rail_welch **w = NULL;
+	rail_welch_opts wo;
+	rail_channel_stats st;
+	double **chan = NULL, fs = rail_recording_rate(r), *freq = NULL;
+	double *psd = NULL, *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
+	int64_t frames = rail_recording_frames(r), nread = 0;
+	size_t nsel = rail_recording_nselected(r), j, k, nb;
+	long got;
+	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
+	char stem[256], rec[300], sha[65], pu[320], cu[256], cu2[256];
+	int has_row = 0;
+	size_t mrow = 0;
+	const char *cell, *cname;
+	char *bad = NULL;
+	const char *shap = NULL;
+	struct stat sb;
+	rail_block *b = NULL;
+
 	memset(&wo, 0, sizeof wo);
 	wo.nperseg = o.nperseg;
 	wo.noverlap = o.noverlap;
@@ -356,7 +644,8 @@ process(const char *path, const char *name)
 			rail_fail("no samples");
 		goto out;
 	}
-	if (!o.quiet && frames < 0 && !o.passage && last > first + nread)
+	if (!o.quiet && frames < 0 && !o.passage && !o.passages &&
+	    last > first + nread)
 		cli_warn(name, "--end %g s is beyond the end of the recording "
 		    "(%.6g s)", o.end, (double)(first + nread) / fs);
 	if ((bad = calloc(nsel, 1)) == NULL) {
@@ -367,9 +656,16 @@ process(const char *path, const char *name)
 		rail_recording_stats(r, j, &st);
 		if (st.first_bad < 0)
 			continue;
-		cli_warn(name, "channel %d: %s at sample %lld (t = %.6f s)",
-		    rail_recording_selected(r, j), st.bad_nan ? "NaN" : "Inf",
-		    (long long)st.first_bad, (double)st.first_bad / fs);
+		/* A text cell: its line and column, and the time. */
+		if ((cell = rail_recording_bad_cell(r, j)) != NULL)
+			cli_warn(name, "%s (channel %d, t = %.6f s)", cell,
+			    rail_recording_selected(r, j),
+			    (double)st.first_bad / fs);
+		else
+			cli_warn(name, "channel %d: %s at sample %lld (t = %.6f s)",
+			    rail_recording_selected(r, j), st.bad_nan ? "NaN" :
+			    "Inf", (long long)st.first_bad,
+			    (double)st.first_bad / fs);
 		bad[j] = 1;
 		nbad++;
 		failed = 1;
@@ -389,13 +685,14 @@ process(const char *path, const char *name)
 			continue;
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
+		channel_unit(r, ch, cu, sizeof cu, cu2, sizeof cu2);
 		if (st.clip_max || st.clip_min)
-			warn_clipping(name, ch, &st, fs);
+			warn_clipping(name, ch, &st, fs, cu);
 		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0)
 			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
 			    "standard deviations)", ch, st.mean,
-			    strcmp(o.unit, "1") ? " " : "",
-			    strcmp(o.unit, "1") ? o.unit : "",
+			    strcmp(cu, "1") ? " " : "",
+			    strcmp(cu, "1") ? cu : "",
 			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
 	}
 	storing = o.store != NULL && o.store_err[0] == '\0';
@@ -421,25 +718,40 @@ process(const char *path, const char *name)
 		rail_fail("out of memory");
 		goto out;
 	}
-	if (o.scaling == RAIL_SCALING_DENSITY)
-		snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(o.unit2, "1") ?
-		    o.unit2 : "", strcmp(o.unit2, "1") ? " " : "");
-	else
-		snprintf(pu, sizeof pu, "%s", o.unit2);
+	/* The meta-file's row of this record. */
+	if (o.mf != NULL) {
+		has_row = rail_metafile_match(o.mf, path, (double)first / fs,
+		    (double)(first + nread) / fs, rail_recording_time_origin(r),
+		    &mrow);
+		if (has_row < 0)
+			goto out;
+		if (has_row == 0 && !o.quiet)
+			cli_warn(name, "no row in the meta-file %s", o.meta_file);
+	}
 	record_stem(path, stem, sizeof stem);
+	if (label != NULL && strlen(stem) + strlen(label) + 1 < sizeof stem) {
+		strcat(stem, "/");
+		strcat(stem, label);
+	}
 	for (j = 0; j < nsel; j++) {
 		if (bad[j])
 			continue;
 		ch = rail_recording_selected(r, j);
+		channel_unit(r, ch, cu, sizeof cu, cu2, sizeof cu2);
+		if (o.scaling == RAIL_SCALING_DENSITY)
+			snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(cu2, "1") ?
+			    cu2 : "", strcmp(cu2, "1") ? " " : "");
+		else
+			snprintf(pu, sizeof pu, "%s", cu2);
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
 			goto out;
-		snprintf(rec, sizeof rec, "%s/ch%d", stem, ch);
+		record_name(r, stem, ch, rec, sizeof rec);
 		if ((b = rail_block_new("psd", rec)) == NULL)
 			goto out;
 		if (put_common(b, path, ch, fs, (long long)nread,
 		    (double)first / fs, (double)(first + nread) / fs,
-		    o.nscale == 0 ? 1 : o.scale[o.nscale == 1 ? 0 : j]) < 0 ||
+		    o.nscale == 0 ? 1 : o.scale[o.nscale == 1 ? 0 : j], cu) < 0 ||
 		    rail_block_setf(b, "nperseg", "%zu", o.nperseg) < 0 ||
 		    rail_block_setf(b, "noverlap", "%zu", o.noverlap) < 0 ||
 		    rail_block_setf(b, "nfft", "%zu", o.nfft) < 0 ||
@@ -455,8 +767,28 @@ process(const char *path, const char *name)
 			goto out;
 		if (shap != NULL && rail_block_set(b, "source_sha256", shap) < 0)
 			goto out;
+		if (label != NULL && rail_block_set(b, "passage", label) < 0)
+			goto out;
+		/* A text header's name and unit of the channel, as given. */
+		if ((cname = rail_recording_channel_name(r, ch)) != NULL &&
+		    rail_block_set(b, "channel_name", cname) < 0)
+			goto out;
+		if ((cname = rail_recording_channel_unit(r, ch)) != NULL &&
+		    rail_block_set(b, "channel_unit", cname) < 0)
+			goto out;
+		if ((cname = rail_recording_time_origin(r)) != NULL &&
+		    rail_block_set(b, "time_origin", cname) < 0)
+			goto out;
 		if (storing && rail_block_set(b, "store", o.store_abs) < 0)
 			goto out;
+		for (k = 0; has_row && k < rail_metafile_nkeys(o.mf); k++) {
+			const char *mk = rail_metafile_key(o.mf, k);
+			const char *mv = rail_metafile_value(o.mf, mrow, k);
+
+			if (mv != NULL && !meta_given(mk) &&
+			    rail_block_set(b, mk, mv) < 0)
+				goto out;
+		}
 		for (k = 0; k < o.nmeta; k++) {
 			char key[128];
 			const char *eq = strchr(o.meta[k], '=');
@@ -468,6 +800,11 @@ process(const char *path, const char *name)
 		}
 		if (o.has_speed &&
 		    rail_block_set_double(b, "speed_mps", o.speed) < 0)
+			goto out;
+		if (!o.has_speed && has_row && !meta_given("speed") &&
+		    rail_metafile_speed(o.mf, mrow) > 0 &&
+		    rail_block_set_double(b, "speed_mps",
+		    rail_metafile_speed(o.mf, mrow)) < 0)
 			goto out;
 		if (rail_block_add_column(b, "freq_hz", "Hz") < 0 ||
 		    rail_block_add_column(b, "psd", pu) < 0 ||
@@ -506,7 +843,6 @@ out:
 	free(psd);
 	free(lo);
 	free(hi);
-	rail_recording_close(r);
 	return rc;
 }
 
@@ -541,24 +877,30 @@ main(int argc, char **argv)
 {
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
-		O_SCALING, O_AVERAGE, O_CONF, O_META };
+		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
+		O_META_FILE, O_PASSAGES };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
 		{ "confidence", required_argument, NULL, O_CONF },
+		{ "decimal", required_argument, NULL, O_DECIMAL },
+		{ "delimiter", required_argument, NULL, O_DELIM },
 		{ "detrend", required_argument, NULL, O_DETREND },
 		{ "end", required_argument, NULL, O_END },
 		{ "help", no_argument, NULL, 'h' },
 		{ "meta", required_argument, NULL, O_META },
+		{ "meta-file", required_argument, NULL, O_META_FILE },
 		{ "nfft", required_argument, NULL, O_NFFT },
 		{ "noverlap", required_argument, NULL, O_NOVERLAP },
 		{ "nperseg", required_argument, NULL, O_NPERSEG },
 		{ "output", required_argument, NULL, 'o' },
 		{ "passage", no_argument, NULL, O_PASSAGE },
+		{ "passages", no_argument, NULL, O_PASSAGES },
 		{ "quiet", no_argument, NULL, 'q' },
 		{ "rate", required_argument, NULL, O_RATE },
 		{ "scale", required_argument, NULL, O_SCALE },
 		{ "scaling", required_argument, NULL, O_SCALING },
+		{ "skip", required_argument, NULL, O_SKIP },
 		{ "start", required_argument, NULL, O_START },
 		{ "store", required_argument, NULL, 'o' },
 		{ "time-column", required_argument, NULL, O_TCOL },
@@ -579,6 +921,9 @@ main(int argc, char **argv)
 		switch (c) {
 		case 'c':
 			free(o.chan);
+			for (j = 0; j < o.nchan; j++)
+				free(o.chan_name[j]);
+			free(o.chan_name);
 			parse_channels(optarg);
 			break;
 		case 'h':
@@ -601,6 +946,15 @@ main(int argc, char **argv)
 				cli_usage_error("--confidence: %s is not between "
 				    "0 and 1", optarg);
 			break;
+		case O_DECIMAL:
+			if (strcmp(optarg, ".") && strcmp(optarg, ","))
+				cli_usage_error("--decimal: '%s' is not . or ,",
+				    optarg);
+			o.ropts.decimal = optarg[0];
+			break;
+		case O_DELIM:
+			o.ropts.delimiter = delimiter(optarg);
+			break;
 		case O_DETREND:
 			o.detrend = pick("--detrend", optarg, detrend_names, 3);
 			break;
@@ -610,6 +964,9 @@ main(int argc, char **argv)
 			break;
 		case O_META:
 			add_meta(optarg);
+			break;
+		case O_META_FILE:
+			o.meta_file = optarg;
 			break;
 		case O_NFFT:
 			o.nfft = (size_t)cli_long("--nfft", optarg, 1, 1L << 30);
@@ -626,6 +983,9 @@ main(int argc, char **argv)
 			break;
 		case O_PASSAGE:
 			o.passage = 1;
+			break;
+		case O_PASSAGES:
+			o.passages = 1;
 			break;
 		case O_RATE:
 			o.ropts.rate = cli_quantity("--rate", optarg, "Hz");
@@ -645,20 +1005,32 @@ main(int argc, char **argv)
 		case O_SCALING:
 			o.scaling = pick("--scaling", optarg, scaling_names, 2);
 			break;
+		case O_SKIP:
+			o.ropts.skip = cli_long("--skip", optarg, 0, 1000000);
+			o.ropts.skip_set = 1;
+			break;
 		case O_START:
 			o.start = cli_quantity("--start", optarg, "s");
 			if (o.start < 0)
 				cli_usage_error("--start: %s is negative", optarg);
 			break;
 		case O_TCOL:
-			o.ropts.time_column = cli_long("--time-column", optarg, 1,
-			    4096);
+			/* A number, or a header's name. */
+			if (strspn(optarg, "0123456789") == strlen(optarg)) {
+				o.ropts.time_column = cli_long("--time-column",
+				    optarg, 1, 4096);
+				o.ropts.time_name = NULL;
+			} else {
+				o.ropts.time_column = 0;
+				o.ropts.time_name = optarg;
+			}
 			break;
 		case O_UNIT:
 			if (rail_unit_square(optarg, o.unit2,
 			    sizeof o.unit2) < 0)
 				cli_usage_error("--unit: %s", rail_error());
 			o.unit = optarg;
+			o.unit_given = 1;
 			break;
 		case O_WINDOW:
 			window = optarg;
@@ -679,6 +1051,8 @@ main(int argc, char **argv)
 	if (o.nfft < o.nperseg)
 		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
 		    o.nfft, o.nperseg);
+	if (o.passage && o.passages)
+		cli_usage_error("--passage and --passages exclude each other");
 	if (o.has_end && o.end <= o.start)
 		cli_usage_error("--end must be after --start");
 	if (rail_window_canonical(window, o.window, sizeof o.window) < 0)
@@ -686,6 +1060,8 @@ main(int argc, char **argv)
 	if (o.nchan > 0 && o.nscale > 1 && o.nscale != o.nchan)
 		cli_usage_error("--scale: %zu factors for %zu channels",
 		    o.nscale, o.nchan);
+	if (o.nscale > 0)
+		o.unit_given = 1;
 	if (o.unit == NULL) {
 		o.unit = o.nscale > 0 ? "m s-2" : "1";
 		snprintf(o.unit2, sizeof o.unit2, "%s", o.nscale > 0 ?
@@ -702,6 +1078,8 @@ main(int argc, char **argv)
 		argc = 1;
 		argv = (char **)&defpath;
 	}
+	if (o.meta_file != NULL)
+		load_meta_file(argc, argv);
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
@@ -717,8 +1095,12 @@ main(int argc, char **argv)
 			break;
 	}
 	free(o.win);
+	for (j = 0; j < o.nchan; j++)
+		free(o.chan_name[j]);
+	free(o.chan_name);
 	free(o.chan);
 	free(o.scale);
 	free(o.meta);
+	rail_metafile_free(o.mf);
 	return cli_finish(status);
 }

@@ -6,11 +6,24 @@ test('welch_unit', executable('test_welch', 'test_welch.c',
 test('welch_recording', executable('test_recording', 'test_recording.c',
     dependencies : [rail_signal_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
+test('welch_textread', executable('test_textread', 'test_textread.c',
+    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'welch'])
 foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
              ['welch_hardening', 'cli'], ['welch_timecol', 'cli'],
-             ['welch_lossy', 'cli'], ['welch_units', 'cli']]
+             ['welch_lossy', 'cli'], ['welch_units', 'cli'],
+             ['welch_loggers', 'scipy'], ['welch_metafile', 'cli']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
 endforeach
+# The campaign recipes of rail-store(5), with GNU parallel.
+test('welch_recipes', python, args : files('welch_recipes.py'),
+  depends : [tools['railwelch'], tools['railsynth'], tools['railpeaks'],
+    tools['railmatch'], tools['railstore']], env : test_env,
+  protocol : 'tap', suite : ['cli', 'welch'], timeout : 300)
+test('welch_passages', python, args : files('welch_passages.py'),
+  depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['scipy', 'welch'],
+  timeout : 300)
