@@ -213,98 +213,160 @@ rail_peak_widths(const double *x, size_t n, const size_t *peaks,
 }
 
 int
+rail_interval_holds(const rail_interval *r, double v)
+{
+	if (r->has_lo && !(r->lo <= v))
+		return 0;
+	if (r->has_hi && !(v <= r->hi))
+		return 0;
+	return 1;
+}
+
+static int
+interval_given(const rail_interval *r)
+{
+	return r->has_lo || r->has_hi;
+}
+
+/* The working set of rail_find_peaks: one entry per peak still kept. */
+struct cands {
+	size_t *mid, *left, *right, *lb, *rb;
+	double *prom, *w, *wh, *lip, *rip;
+	size_t m;
+};
+
+/* Keep the entries k with keep[k], in order, in every array allocated. */
+static void
+compact(struct cands *c, const unsigned char *keep)
+{
+	size_t i, k;
+
+	for (i = k = 0; i < c->m; i++) {
+		if (!keep[i])
+			continue;
+		c->mid[k] = c->mid[i];
+		c->left[k] = c->left[i];
+		c->right[k] = c->right[i];
+		if (c->prom != NULL) {
+			c->prom[k] = c->prom[i];
+			c->lb[k] = c->lb[i];
+			c->rb[k] = c->rb[i];
+		}
+		if (c->w != NULL) {
+			c->w[k] = c->w[i];
+			c->wh[k] = c->wh[i];
+			c->lip[k] = c->lip[i];
+			c->rip[k] = c->rip[i];
+		}
+		k++;
+	}
+	c->m = k;
+}
+
+int
 rail_find_peaks(const double *x, size_t n, const rail_find_opts *o,
     rail_peak **out, size_t *count)
 {
-	size_t *mid = NULL, *left = NULL, *right = NULL;
-	size_t *lb = NULL, *rb = NULL, m, i, k;
-	double *pri = NULL, *prom = NULL, *w = NULL, *wh = NULL, *lip = NULL;
-	double *rip = NULL;
+	struct cands c;
+	double *pri = NULL, lt, rt;
 	unsigned char *keep = NULL;
 	rail_peak *pk = NULL;
+	size_t m, i;
 	int rc = -1;
 
 	*out = NULL;
 	*count = 0;
-	if (rail_local_maxima(x, n, &mid, &left, &right, &m) < 0)
+	memset(&c, 0, sizeof c);
+	if (rail_local_maxima(x, n, &c.mid, &c.left, &c.right, &m) < 0)
 		return -1;
+	c.m = m;
 	if (m == 0) {
 		rc = 0;
 		goto out;
 	}
 	if ((pri = rail_calloc(m, sizeof *pri)) == NULL ||
 	    (keep = rail_calloc(m, 1)) == NULL ||
-	    (prom = rail_calloc(m, sizeof *prom)) == NULL ||
-	    (lb = rail_calloc(m, sizeof *lb)) == NULL ||
-	    (rb = rail_calloc(m, sizeof *rb)) == NULL)
+	    (c.prom = rail_calloc(m, sizeof *c.prom)) == NULL ||
+	    (c.lb = rail_calloc(m, sizeof *c.lb)) == NULL ||
+	    (c.rb = rail_calloc(m, sizeof *c.rb)) == NULL ||
+	    (c.w = rail_calloc(m, sizeof *c.w)) == NULL ||
+	    (c.wh = rail_calloc(m, sizeof *c.wh)) == NULL ||
+	    (c.lip = rail_calloc(m, sizeof *c.lip)) == NULL ||
+	    (c.rip = rail_calloc(m, sizeof *c.rip)) == NULL)
 		goto out;
-	for (i = 0; i < m; i++)
-		pri[i] = x[mid[i]];
-	if (rail_select_by_distance(mid, pri, m, o->distance, keep) < 0)
-		goto out;
-	for (i = k = 0; i < m; i++)
-		if (keep[i]) {
-			mid[k] = mid[i];
-			left[k] = left[i];
-			right[k] = right[i];
-			k++;
+	/* Plateau size, height and threshold: conditions on each peak by
+	 * itself.  The threshold is measured at the peak's (middle) sample,
+	 * so a plateau's is 0, as in scipy. */
+	for (i = 0; i < c.m; i++) {
+		size_t k = c.mid[i];
+
+		keep[i] = rail_interval_holds(&o->plateau,
+		    (double)(c.right[i] - c.left[i] + 1)) &&
+		    rail_interval_holds(&o->height, x[k]);
+		if (keep[i] && interval_given(&o->threshold)) {
+			lt = x[k] - x[k - 1];
+			rt = x[k] - x[k + 1];
+			if (o->threshold.has_lo &&
+			    !(o->threshold.lo <= fmin(lt, rt)))
+				keep[i] = 0;
+			if (o->threshold.has_hi &&
+			    !(fmax(lt, rt) <= o->threshold.hi))
+				keep[i] = 0;
 		}
-	m = k;
-	if (rail_peak_prominences(x, n, mid, m, o->wlen, prom, lb, rb) < 0)
+	}
+	compact(&c, keep);
+	for (i = 0; i < c.m; i++)
+		pri[i] = x[c.mid[i]];
+	if (rail_select_by_distance(c.mid, pri, c.m, o->distance, keep) < 0)
 		goto out;
-	for (i = k = 0; i < m; i++)
-		if (o->min_prominence <= prom[i]) {
-			mid[k] = mid[i];
-			left[k] = left[i];
-			right[k] = right[i];
-			prom[k] = prom[i];
-			lb[k] = lb[i];
-			rb[k] = rb[i];
-			k++;
-		}
-	m = k;
-	if (m == 0) {
+	compact(&c, keep);
+	if (rail_peak_prominences(x, n, c.mid, c.m, o->wlen, c.prom, c.lb,
+	    c.rb) < 0)
+		goto out;
+	for (i = 0; i < c.m; i++)
+		keep[i] = o->min_prominence <= c.prom[i];
+	compact(&c, keep);
+	if (rail_peak_widths(x, n, c.mid, c.m, o->rel_height, c.prom, c.lb,
+	    c.rb, c.w, c.wh, c.lip, c.rip) < 0)
+		goto out;
+	for (i = 0; i < c.m; i++)
+		keep[i] = (unsigned char)rail_interval_holds(&o->width, c.w[i]);
+	compact(&c, keep);
+	if (c.m == 0) {
 		rc = 0;
 		goto out;
 	}
-	if ((w = rail_calloc(m, sizeof *w)) == NULL ||
-	    (wh = rail_calloc(m, sizeof *wh)) == NULL ||
-	    (lip = rail_calloc(m, sizeof *lip)) == NULL ||
-	    (rip = rail_calloc(m, sizeof *rip)) == NULL ||
-	    (pk = rail_calloc(m, sizeof *pk)) == NULL)
+	if ((pk = rail_calloc(c.m, sizeof *pk)) == NULL)
 		goto out;
-	if (rail_peak_widths(x, n, mid, m, o->rel_height, prom, lb, rb, w, wh,
-	    lip, rip) < 0)
-		goto out;
-	for (i = 0; i < m; i++) {
-		pk[i].index = mid[i];
-		pk[i].left_edge = left[i];
-		pk[i].right_edge = right[i];
-		pk[i].prominence = prom[i];
-		pk[i].left_base = lb[i];
-		pk[i].right_base = rb[i];
-		pk[i].width = w[i];
-		pk[i].width_height = wh[i];
-		pk[i].left_ip = lip[i];
-		pk[i].right_ip = rip[i];
+	for (i = 0; i < c.m; i++) {
+		pk[i].index = c.mid[i];
+		pk[i].left_edge = c.left[i];
+		pk[i].right_edge = c.right[i];
+		pk[i].prominence = c.prom[i];
+		pk[i].left_base = c.lb[i];
+		pk[i].right_base = c.rb[i];
+		pk[i].width = c.w[i];
+		pk[i].width_height = c.wh[i];
+		pk[i].left_ip = c.lip[i];
+		pk[i].right_ip = c.rip[i];
 	}
 	*out = pk;
 	pk = NULL;
-	*count = m;
+	*count = c.m;
 	rc = 0;
 out:
-	free(mid);
-	free(left);
-	free(right);
+	free(c.mid);
+	free(c.left);
+	free(c.right);
+	free(c.lb);
+	free(c.rb);
+	free(c.prom);
+	free(c.w);
+	free(c.wh);
+	free(c.lip);
+	free(c.rip);
 	free(pri);
 	free(keep);
-	free(prom);
-	free(lb);
-	free(rb);
-	free(w);
-	free(wh);
-	free(lip);
-	free(rip);
 	free(pk);
 	return rc;
 }
@@ -339,6 +401,22 @@ rail_peaks_opts_default(rail_peaks_opts *o)
 	o->band_lo = 400;
 	o->band_hi = 1000;
 	o->min_prominence_db = 3;
+	o->rel_height = 0.5;
+}
+
+/* "LO:HI" with an empty side for a bound not given. */
+static int
+set_interval(rail_block *b, const char *key, const rail_interval *r)
+{
+	char lo[40] = "", hi[40] = "";
+
+	if (!interval_given(r))
+		return 0;
+	if (r->has_lo)
+		rail_format_double(lo, sizeof lo, r->lo);
+	if (r->has_hi)
+		rail_format_double(hi, sizeof hi, r->hi);
+	return rail_block_setf(b, key, "%s:%s", lo, hi);
 }
 
 struct cand {
@@ -407,6 +485,8 @@ add_columns(rail_block *b, const char *punit)
 		{ "level_db", "dB" }, { "prominence_db", "dB" },
 		{ "width_hz", "Hz" }, { "significant", "1" },
 		{ "left_base_hz", "Hz" }, { "right_base_hz", "Hz" },
+		{ "width_height_db", "dB" }, { "left_ips_hz", "Hz" },
+		{ "right_ips_hz", "Hz" },
 	};
 	size_t j;
 
@@ -422,7 +502,7 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 {
 	rail_block *b = NULL;
 	const double *f, *p, *plo = NULL, *phi = NULL;
-	double *y = NULL, df = 0, row[9], sig, bhi;
+	double *y = NULL, df = 0, row[12], sig, bhi;
 	long jf, jp, jlo, jhi;
 	size_t n, i, m = 0, nc = 0;
 	rail_peak *pk = NULL;
@@ -473,7 +553,14 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 	fo.min_prominence = o->min_prominence_db;
 	fo.wlen = o->wlen_hz > 0 ? o->wlen_hz / df : 0;
 	fo.distance = o->distance_hz > 0 ? o->distance_hz / df : 0;
-	fo.rel_height = 0.5;
+	fo.rel_height = o->rel_height;
+	fo.height = o->height_db;
+	fo.threshold = o->threshold_db;
+	fo.plateau = o->plateau_bins;
+	/* The width condition is on the width in bins, as scipy sees it. */
+	fo.width = o->width_hz;
+	fo.width.lo /= df;
+	fo.width.hi /= df;
 	if (fo.wlen != 0 && !(fo.wlen > 1)) {
 		rail_fail("--wlen %g Hz is not more than one bin (%.6g Hz)",
 		    o->wlen_hz, df);
@@ -505,6 +592,11 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 	    rail_block_set_double(b, "wlen_hz", o->wlen_hz) < 0 ||
 	    rail_block_set_double(b, "distance_hz", o->distance_hz) < 0 ||
 	    rail_block_setf(b, "max_peaks", "%zu", o->max_peaks) < 0 ||
+	    rail_block_set_double(b, "rel_height", o->rel_height) < 0 ||
+	    set_interval(b, "height_db", &o->height_db) < 0 ||
+	    set_interval(b, "threshold_db", &o->threshold_db) < 0 ||
+	    set_interval(b, "plateau_size", &o->plateau_bins) < 0 ||
+	    set_interval(b, "width_hz", &o->width_hz) < 0 ||
 	    rail_block_set_double(b, "df_hz", df) < 0 ||
 	    rail_block_set(b, "interpolation", "parabolic-db") < 0 ||
 	    rail_block_setf(b, "n_peaks", "%zu", nc) < 0 ||
@@ -532,6 +624,10 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 		row[6] = sig;
 		row[7] = f[q->left_base];
 		row[8] = f[q->right_base];
+		row[9] = q->width_height;
+		/* The interpolated positions, in Hz on the bin grid. */
+		row[10] = f[0] + q->left_ip * df;
+		row[11] = f[0] + q->right_ip * df;
 		if (rail_block_append_row(b, row) < 0)
 			goto fail;
 	}

@@ -51,11 +51,28 @@ int rail_peak_widths(const double *x, size_t n, const size_t *peaks,
     const size_t *left_base, const size_t *right_base, double *width,
     double *width_height, double *left_ip, double *right_ip);
 
+/*
+ * One of find_peaks' (min, max) conditions; a side not given is None in
+ * scipy's terms: it keeps everything, nan included.  All zero: no
+ * condition.
+ */
+typedef struct {
+	double lo, hi;
+	int has_lo, has_hi;
+} rail_interval;
+
+/* lo <= v (when given) and v <= hi (when given), scipy's comparisons. */
+int rail_interval_holds(const rail_interval *r, double v);
+
 typedef struct {
 	double min_prominence;	/* keep prominence >= this (-inf: all) */
 	double wlen;		/* samples; 0: no window */
 	double distance;	/* samples; < 1: no distance rule */
 	double rel_height;	/* for the widths; scipy's default is 0.5 */
+	rail_interval height;	/* x[peak] */
+	rail_interval threshold; /* vertical distance to both neighbours */
+	rail_interval plateau;	/* plateau size, samples */
+	rail_interval width;	/* width at rel_height, samples */
 } rail_find_opts;
 
 typedef struct {
@@ -66,9 +83,10 @@ typedef struct {
 } rail_peak;
 
 /*
- * find_peaks(x, distance=, prominence=(min, None), wlen=, width=(None,
- * None), rel_height=), in scipy's order: maxima, distance on the heights,
- * prominence, widths.  *out (ascending index) is allocated; free it.
+ * find_peaks(x, height=, threshold=, distance=, prominence=(min, None),
+ * width=, wlen=, rel_height=, plateau_size=), in scipy's order: maxima,
+ * plateau size, height, threshold, distance on the heights, prominence,
+ * width.  *out (ascending index) is allocated; free it.
  */
 int rail_find_peaks(const double *x, size_t n, const rail_find_opts *o,
     rail_peak **out, size_t *count);
@@ -87,6 +105,11 @@ typedef struct {
 	double wlen_hz;			/* 0: none */
 	double distance_hz;		/* 0: none */
 	size_t max_peaks;		/* 0: all; else the most prominent */
+	double rel_height;		/* of the widths; default 0.5 */
+	rail_interval height_db;	/* level of the peak */
+	rail_interval threshold_db;	/* above both neighbouring bins */
+	rail_interval plateau_bins;	/* bins of a flat top */
+	rail_interval width_hz;		/* width at rel_height */
 } rail_peaks_opts;
 
 void rail_peaks_opts_default(rail_peaks_opts *o);
@@ -94,8 +117,9 @@ void rail_peaks_opts_default(rail_peaks_opts *o);
 /*
  * The peaks block of a psd block (columns freq_hz and psd, optional psd_lo
  * and psd_hi): every metadata entry of psd, then band_lo_hz, band_hi_hz,
- * min_prominence_db, wlen_hz, distance_hz, max_peaks, df_hz,
- * interpolation, n_peaks.  NULL with a message on bad data (a non-uniform
+ * min_prominence_db, wlen_hz, distance_hz, max_peaks, rel_height, the
+ * conditions given (height_db, threshold_db, plateau_size, width_hz, as
+ * LO:HI with an empty side for None), df_hz, interpolation, n_peaks.  NULL with a message on bad data (a non-uniform
  * or too short frequency axis, a negative or nan psd, a window too short).
  */
 rail_block *rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o);

@@ -19,7 +19,9 @@
 
 static const char usage_text[] =
     "usage: railpeaks [-h] [-V] [-b lo:hi] [-d hz] [-n count] [-o store]\n"
-    "                 [-p db] [-w hz] [--no-store] [file ...]\n"
+    "                 [-p db] [-w hz] [--height min[:max]] [--no-store]\n"
+    "                 [--plateau-size min[:max]] [--rel-height r]\n"
+    "                 [--threshold min[:max]] [--width min[:max]] [file ...]\n"
     "  -b, --band LO:HI      search band (default 400:1000 Hz; units allowed)\n"
     "  -d, --distance HZ     minimal distance between peaks (higher first)\n"
     "  -n, --max N           keep the N most prominent peaks of the band\n"
@@ -27,7 +29,13 @@ static const char usage_text[] =
     "      --output STORE    the same as --store\n"
     "  -p, --prominence DB   minimal prominence in dB (default 3; 3 or 3dB)\n"
     "  -w, --wlen HZ         window of the prominence search (default: all)\n"
+    "      --height MIN[:MAX]       level of the peak in dB (either side may\n"
+    "                               be empty)\n"
     "      --no-store        do not store, even when the stream names a store\n"
+    "      --plateau-size MIN[:MAX] bins of a flat top\n"
+    "      --rel-height R    height of the width, in prominences (default 0.5)\n"
+    "      --threshold MIN[:MAX]    dB above both neighbouring bins\n"
+    "      --width MIN[:MAX] width at --rel-height, in Hz\n"
     "  -h, --help            this help\n"
     "  -V, --version         the version\n";
 
@@ -53,6 +61,66 @@ decibels(const char *opt, const char *arg)
 	if (rail_quantity_parse(buf, "1", &v) < 0)
 		cli_usage_error("%s: '%s': expected decibels, a number such as "
 		    "3 or 3dB", opt, arg);
+	return v;
+}
+
+/*
+ * A condition "MIN", "MIN:MAX", ":MAX" or "MIN:", each side parsed by
+ * value(); a side may be empty (scipy's None), not both.
+ */
+static void
+interval(const char *opt, const char *arg, rail_interval *r,
+    double (*value)(const char *, const char *, const char *),
+    const char *unit)
+{
+	char buf[128];
+	const char *colon = strchr(arg, ':');
+	size_t len = strlen(arg);
+
+	memset(r, 0, sizeof *r);
+	if (len >= sizeof buf)
+		cli_usage_error("%s: '%s' is too long", opt, arg);
+	memcpy(buf, arg, len + 1);
+	if (colon != NULL) {
+		buf[colon - arg] = '\0';
+		if (strchr(colon + 1, ':') != NULL)
+			cli_usage_error("%s: '%s': expected MIN[:MAX]", opt, arg);
+	}
+	if (buf[0] != '\0') {
+		r->lo = value(opt, buf, unit);
+		r->has_lo = 1;
+	}
+	if (colon != NULL && colon[1] != '\0') {
+		r->hi = value(opt, colon + 1, unit);
+		r->has_hi = 1;
+	}
+	if (!r->has_lo && !r->has_hi)
+		cli_usage_error("%s: '%s': give MIN, MIN:MAX or :MAX", opt, arg);
+	if (r->has_lo && r->has_hi && !(r->lo <= r->hi))
+		cli_usage_error("%s: '%s': MIN is above MAX", opt, arg);
+}
+
+static double
+db_value(const char *opt, const char *arg, const char *unit)
+{
+	double v = decibels(opt, arg);
+
+	(void)unit;
+	if (!isfinite(v))
+		cli_usage_error("%s: '%s' is not a finite number of dB", opt,
+		    arg);
+	return v;
+}
+
+/* A non-negative quantity: a width in Hz, a size in bins. */
+static double
+nonneg_value(const char *opt, const char *arg, const char *unit)
+{
+	double v = cli_quantity(opt, arg, unit);
+
+	if (!(v >= 0) || !isfinite(v))
+		cli_usage_error("%s: '%s' is not a non-negative number", opt,
+		    arg);
 	return v;
 }
 
@@ -93,13 +161,18 @@ main(int argc, char **argv)
 	static const struct option longopts[] = {
 		{ "band", required_argument, NULL, 'b' },
 		{ "distance", required_argument, NULL, 'd' },
+		{ "height", required_argument, NULL, 'H' },
 		{ "help", no_argument, NULL, 'h' },
 		{ "max", required_argument, NULL, 'n' },
 		{ "no-store", no_argument, NULL, 'N' },
 		{ "output", required_argument, NULL, 'o' },
+		{ "plateau-size", required_argument, NULL, 'P' },
 		{ "prominence", required_argument, NULL, 'p' },
+		{ "rel-height", required_argument, NULL, 'R' },
 		{ "store", required_argument, NULL, 'o' },
+		{ "threshold", required_argument, NULL, 'T' },
 		{ "version", no_argument, NULL, 'V' },
+		{ "width", required_argument, NULL, 'W' },
 		{ "wlen", required_argument, NULL, 'w' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -125,6 +198,32 @@ main(int argc, char **argv)
 			if (o.distance_hz < 0)
 				cli_usage_error("--distance: %s is negative",
 				    optarg);
+			break;
+		case 'H':
+			interval("--height", optarg, &o.height_db, db_value,
+			    NULL);
+			break;
+		case 'P':
+			interval("--plateau-size", optarg, &o.plateau_bins,
+			    nonneg_value, "1");
+			break;
+		case 'R':
+			o.rel_height = cli_quantity("--rel-height", optarg, "1");
+			if (!(o.rel_height >= 0) || !isfinite(o.rel_height))
+				cli_usage_error("--rel-height: %s is not a "
+				    "non-negative number", optarg);
+			break;
+		case 'T':
+			interval("--threshold", optarg, &o.threshold_db,
+			    db_value, NULL);
+			if ((o.threshold_db.has_lo && o.threshold_db.lo < 0) ||
+			    (o.threshold_db.has_hi && o.threshold_db.hi < 0))
+				cli_usage_error("--threshold: %s: a threshold is "
+				    "not negative", optarg);
+			break;
+		case 'W':
+			interval("--width", optarg, &o.width_hz, nonneg_value,
+			    "Hz");
 			break;
 		case 'h':
 			fputs(usage_text, stdout);

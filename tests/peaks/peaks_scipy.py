@@ -40,11 +40,14 @@ def db(p):
     return np.array([10 * math.log10(v) if v > 0 else -math.inf for v in p])
 
 
-def reference(f, p, df, band, prom=3.0, wlen_hz=0, dist_hz=0, nmax=0):
+def reference(f, p, df, band, prom=3.0, wlen_hz=0, dist_hz=0, nmax=0,
+              width_hz=(None, None), rel_height=0.5, **more):
     """scipy.signal.find_peaks on the whole dB curve, then the band, then
-    the nmax most prominent (ties: lower frequency first)."""
+    the nmax most prominent (ties: lower frequency first).  more: scipy's
+    own height, threshold, plateau_size, as given."""
     y = db(p)
-    kw = dict(prominence=prom, width=(None, None), rel_height=0.5)
+    width = tuple(None if w is None else w / df for w in width_hz)
+    kw = dict(prominence=prom, width=width, rel_height=rel_height, **more)
     if wlen_hz:
         kw["wlen"] = wlen_hz / df
     if dist_hz and dist_hz / df >= 1:
@@ -86,9 +89,28 @@ option_sets = [
     (["-p", "0", "--max", "4", "-w", "0.2kHz"], dict(prom=0.0, nmax=4, wlen_hz=200.0)),
     (["-p", "2", "-d", "13", "-w", "41", "-n", "3"],
      dict(prom=2.0, dist_hz=13.0, wlen_hz=41.0, nmax=3)),
+    # The rest of find_peaks: height, threshold, plateau size, width and
+    # rel_height, alone and together with the others.
+    (["-p", "0", "--height", "-45:-25dB"], dict(prom=0.0, height=(-45.0, -25.0))),
+    (["-p", "0", "--height", ":-30", "--threshold", "0.5dB"],
+     dict(prom=0.0, height=(None, -30.0), threshold=(0.5, None))),
+    (["-p", "0", "--threshold", ":2"], dict(prom=0.0, threshold=(None, 2.0))),
+    (["-p", "0", "--plateau-size", "2"], dict(prom=0.0, plateau_size=(2, None))),
+    (["-p", "0", "--plateau-size", "1:1", "--rel-height", "0.8"],
+     dict(prom=0.0, plateau_size=(1, 1), rel_height=0.8)),
+    (["-p", "1", "--width", "20Hz", "--rel-height", "0.25"],
+     dict(prom=1.0, width_hz=(20.0, None), rel_height=0.25)),
+    (["-p", "0", "--width", ":15Hz", "--rel-height", "1"],
+     dict(prom=0.0, width_hz=(None, 15.0), rel_height=1.0)),
+    (["-p", "0.5", "--width", "10:0.1kHz", "--threshold", "0.1:3", "-d", "30",
+      "--height", "-50:", "--rel-height", "2", "-w", "300"],
+     dict(prom=0.5, width_hz=(10.0, 100.0), threshold=(0.1, 3.0),
+          dist_hz=30.0, height=(-50.0, None), rel_height=2.0, wlen_hz=300.0)),
 ]
 bands = [(400.0, 1000.0), (0.0, 6400.0), (150.5, 2500.0), (400.0, 1000.0),
-         (0.0, 6400.0), (37.0, 777.0)]
+         (0.0, 6400.0), (37.0, 777.0), (0.0, 6400.0), (0.0, 6400.0),
+         (100.0, 5000.0), (0.0, 6400.0), (0.0, 6400.0), (0.0, 6400.0),
+         (0.0, 6400.0), (200.0, 4000.0)]
 for (args, kw), band in zip(option_sets, bands):
     text, cases = [], []
     for r in range(120):
@@ -131,6 +153,9 @@ for (args, kw), band in zip(option_sets, bands):
         checks = [
             ("prominence", c("prominence_db"), pr["prominences"]),
             ("width", c("width_hz") / df, pr["widths"]),
+            ("width height", c("width_height_db"), pr["width_heights"]),
+            ("left ips", c("left_ips_hz"), f[0] + pr["left_ips"] * df),
+            ("right ips", c("right_ips_hz"), f[0] + pr["right_ips"] * df),
             ("left base", c("left_base_hz"), f[pr["left_bases"]]),
             ("right base", c("right_base_hz"), f[pr["right_bases"]]),
             ("level", c("level_db"), y[pk]),
@@ -276,13 +301,101 @@ t.ok(b is not None and got.get(20) == 1 and got.get(40) == 0 and got.get(60) == 
      and np.isnan(got.get(80, 0)), "significant: 1, 0 (right base), 0 (left "
      "base), nan (no bound)", str(got) + res.stderr.decode())
 
+# --- scipy's own find_peaks tests, ported ----------------------------------
+# The cases of scipy.signal's TestFindPeaks that a PSD can carry: the curve
+# x becomes a PSD of 10**x on a 1 Hz grid, whose dB curve is exactly 10 x
+# (checked), so every level, threshold and height of the case is scaled by
+# 10 and widths in samples are widths in Hz.  (Exactly for the integers;
+# within an ulp or two elsewhere, where no case sits on a boundary.)  The expected values are
+# scipy's test's own, not railpeaks' output.
+def curve_block(record, x):
+    x = np.asarray(x, float)
+    p = 10.0 ** x
+    assert np.allclose(db(p), 10 * x, rtol=1e-14, atol=1e-13), record
+    return psd_block(record, np.arange(x.size) * 1.0, p)
+
+
+def ported(name, x, args, peaks, cols=None):
+    res = run(["railpeaks", "--band", "0:1e6", "-p", "0"] + args,
+              input=curve_block("case/ch1", x))
+    b = parse_stream(res.stdout) if res.returncode == 0 else []
+    ok = len(b) == 1
+    got = b[0].col("bin").astype(int) if ok and b[0].rows else np.array([], int)
+    ok = ok and np.array_equal(got, np.asarray(peaks, int))
+    for col, want in (cols or {}).items():
+        ok = ok and len(got) and np.allclose(b[0].col(col), want, rtol=1e-12)
+    t.ok(ok, "scipy %s: railpeaks %s finds %s" % (name, " ".join(args) or
+         "(all)", list(peaks)), "%s %s" % (got, res.stderr.decode()))
+
+
+ported("test_constant", np.ones(10), [], [])
+sizes = np.array([1, 2, 3, 4, 8, 20, 111])
+x = np.zeros(sizes.size * 2 + 1)
+x[1::2] = sizes
+rep = np.ones(x.size, dtype=int)
+rep[1::2] = x[1::2]
+x = np.repeat(x, rep)
+ported("test_plateau_size", x, [], [1, 3, 7, 11, 18, 33, 100])
+ported("test_plateau_size", x, ["--plateau-size", "4"], [11, 18, 33, 100])
+ported("test_plateau_size", x, ["--plateau-size", ":3.5"], [1, 3, 7])
+ported("test_plateau_size", x, ["--plateau-size", "5:50"], [18, 33])
+x = (0., 1/3, 0., 2.5, 0, 4., 0)
+ported("test_height_condition", x, [], [1, 3, 5],
+       {"level_db": [10 / 3, 25, 40]})
+ported("test_height_condition", x, ["--height", "5"], [3, 5])
+ported("test_height_condition", x, ["--height", ":30"], [1, 3])
+ported("test_height_condition", x, ["--height", "20:30"], [3])
+x = (0, 2, 1, 4, -1)
+ported("test_threshold_condition", x, ["--threshold", "20"], [3])
+ported("test_threshold_condition", x, ["--threshold", "35"], [])
+ported("test_threshold_condition", x, ["--threshold", ":50"], [1, 3])
+ported("test_threshold_condition", x, ["--threshold", ":40"], [1])
+ported("test_threshold_condition", x, ["--threshold", "20:40"], [])
+pk = np.arange(1, 21, 3)
+x = np.zeros(21)
+x[pk] += np.linspace(1, 2, pk.size)
+ported("test_distance_condition", x, ["--distance", "3"], pk)
+ported("test_distance_condition", x, ["--distance", "3.0001"], pk[::2])
+ported("test_distance_condition", [-2, 1, -1, 0, -3], ["--distance", "10"], [1])
+x = np.linspace(0, 10, 100)
+pk = np.arange(1, 99, 2)
+x[pk] += np.linspace(1, 10, pk.size)
+prom = 10 * (x[pk] - x[pk + 1])
+keep = prom >= 30
+assert not np.any(np.abs(prom - 30) < 1e-9)
+ported("test_prominence_condition (min only)", x, ["-p", "30"], pk[keep],
+       {"prominence_db": prom[keep], "left_base_hz": 0.0,
+        "right_base_hz": pk[keep] + 1.0})
+ported("test_width_condition", [1, 0, 1, 2, 1, 0, -1, 4, 0],
+       ["--width", ":2", "--rel-height", "0.75"], [7],
+       {"width_hz": 1.35, "width_height_db": 10.0, "left_ips_hz": 6.4,
+        "right_ips_hz": 7.75})
+ported("test_wlen_smaller_plateau", [0, 1, 1, 1, 0], ["--wlen", "2"], [2],
+       {"prominence_db": 0.0, "width_hz": 0.0, "width_height_db": 10.0,
+        "left_base_hz": 2.0, "right_base_hz": 2.0, "left_ips_hz": 2.0,
+        "right_ips_hz": 2.0})
+# The conditions are recorded in the metadata, SI and dB, None left empty.
+res = run(["railpeaks", "--band", "0:1e6", "--height", "-5:", "--width",
+           ":0.1kHz", "--plateau-size", "2:3", "--threshold", "1dB:2dB",
+           "--rel-height", "0.75"], input=curve_block("m/ch1", [0, 1, 0]))
+m = parse_stream(res.stdout)[0].meta if res.returncode == 0 else {}
+t.ok(m.get("height_db") == "-5:" and m.get("width_hz") == ":100" and
+     m.get("plateau_size") == "2:3" and m.get("threshold_db") == "1:2" and
+     float(m.get("rel_height", "nan")) == 0.75,
+     "conditions in the metadata: height_db, width_hz, plateau_size, "
+     "threshold_db, rel_height", str(m))
+
 # --- Errors --------------------------------------------------------------------
 res = run(["railpeaks", "--band", "1000:400"], input="")
 t.ok(res.returncode == 2 and res.stderr.decode().startswith("railpeaks: "),
      "reversed band: usage error, exit 2", res.stderr.decode())
 res = run(["railpeaks", "--frobnicate"], input="")
 t.ok(res.returncode == 2, "unknown option: exit 2", res.stderr.decode())
-for bad in ["-p", "-3"], ["--wlen", "0"], ["--max", "0"], ["--band", "a:b"]:
+for bad in (["-p", "-3"], ["--wlen", "0"], ["--max", "0"], ["--band", "a:b"],
+            ["--height", ":"], ["--height", "3:1"], ["--height", "1:2:3"],
+            ["--threshold", "-1"], ["--width", "-5Hz"], ["--width", "5s"],
+            ["--rel-height", "-0.5"], ["--rel-height", "nan"],
+            ["--plateau-size", "x"], ["--height", "inf"]):
     res = run(["railpeaks"] + bad, input="")
     t.ok(res.returncode == 2, "usage error for %s" % " ".join(bad), res.stderr.decode())
 with tempfile.TemporaryDirectory() as d:

@@ -269,7 +269,7 @@ widths(void)
 static void
 find(void)
 {
-	rail_find_opts o = { -INFINITY, 0, 0, 0.5 };
+	rail_find_opts o = { .min_prominence = -INFINITY, .rel_height = 0.5 };
 	rail_peak *pk;
 	size_t n, i;
 
