@@ -221,6 +221,7 @@ rail_predict(const rail_params *p, double speed, double spacing_m,
 			}
 			if (eta_r_at(p, root, speed, spacing_m, &er) < 0)
 				goto fail;
+			v[nv].kind = RAIL_PRED_INTERFERENCE;
 			v[nv].order = (int)-m;
 			v[nv].freq_hz = root;
 			v[nv].spacing_m = spacing_m;

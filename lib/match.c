@@ -146,6 +146,42 @@ rail_match_spacings(const char *train, int all, double max_m, double **sp,
 	return 0;
 }
 
+/*
+ * The pinned-pinned modes in [flo, fhi], appended to *all: a resonance of
+ * the rail over its fasteners, not an interference, so |eta_r| and the
+ * amplification are nan and --min-eta does not apply.  It does not move
+ * with speed.  Mode 1 is near 1 kHz for a 60 kg/m rail at 0.6 m; a beam
+ * model stops holding a few modes up, so at most 8.
+ */
+static int
+pinned_pinned(const rail_params *p, double flo, double fhi,
+    rail_prediction **all, size_t *nall)
+{
+	rail_prediction *q;
+	double f;
+	int m;
+
+	for (m = 1; m <= 8; m++) {
+		if (rail_pinned_pinned(p, p->d, m, &f) < 0)
+			return -1;
+		if (f > fhi)
+			break;
+		if (f < flo)
+			continue;
+		if ((q = rail_realloc(*all, (*nall + 1) * sizeof *q)) == NULL)
+			return -1;
+		*all = q;
+		q[*nall].kind = RAIL_PRED_PINNED_PINNED;
+		q[*nall].order = m;
+		q[*nall].freq_hz = f;
+		q[*nall].spacing_m = p->d;
+		q[*nall].eta_r_mag = NAN;
+		q[*nall].amplification = NAN;
+		(*nall)++;
+	}
+	return 0;
+}
+
 int
 rail_predictions(const rail_params *p, double speed, const double *spacing,
     size_t nspacing, double flo, double fhi, double min_eta,
@@ -174,6 +210,10 @@ rail_predictions(const rail_params *p, double speed, const double *spacing,
 			if (v[i].eta_r_mag >= min_eta)
 				all[nall++] = v[i];
 		free(v);
+	}
+	if (pinned_pinned(p, flo, fhi, &all, &nall) < 0) {
+		free(all);
+		return -1;
 	}
 	if (nall > 0)
 		qsort(all, nall, sizeof *all, pred_cmp);
@@ -216,6 +256,7 @@ static const char *match_cols[][2] = {
 	{ "order", "1" }, { "spacing_m", "m" }, { "eta_r_mag", "1" },
 	{ "amplification", "1" }, { "prominence_db", "dB" },
 	{ "wavelength_m", "m" }, { "level_db", "dB" }, { "significant", "1" },
+	{ "pred_kind", "1" },
 };
 #define NMATCHCOLS (sizeof match_cols / sizeof match_cols[0])
 
@@ -277,13 +318,13 @@ rail_match_block(const rail_block *peaks, double speed,
 	for (j = 0; j < npred; j++) {
 		snprintf(key, sizeof key, "prediction_%zu", j + 1);
 		if (rail_block_setf(b, key, "freq_hz=%s order=%d spacing_m=%s "
-		    "eta_r_mag=%s amplification=%s observed=%d",
+		    "eta_r_mag=%s amplification=%s observed=%d kind=%d",
 		    rail_format_double(a[0], sizeof a[0], pred[j].freq_hz),
 		    pred[j].order,
 		    rail_format_double(a[1], sizeof a[1], pred[j].spacing_m),
 		    rail_format_double(a[2], sizeof a[2], pred[j].eta_r_mag),
 		    rail_format_double(a[3], sizeof a[3], pred[j].amplification),
-		    seen[j]) < 0)
+		    seen[j], pred[j].kind) < 0)
 			goto fail;
 	}
 	if (rail_block_setf(b, "n_matched", "%zu", nmatched) < 0)
@@ -309,6 +350,7 @@ rail_match_block(const rail_block *peaks, double speed,
 		row[8] = speed / f[i];
 		row[9] = lev ? lev[i] : NAN;
 		row[10] = sig ? sig[i] : NAN;
+		row[11] = q ? q->kind : NAN;
 		if (rail_block_append_row(b, row) < 0)
 			goto fail;
 	}
@@ -337,6 +379,7 @@ fail:
  */
 #define NORD 4
 struct ctrack {
+	int kind;		/* RAIL_PRED_* */
 	double spacing;
 	size_t npred, nobs, last;	/* last: 1 + the last record */
 	double sum_pred, sum_eta, sum_amp;
@@ -402,7 +445,8 @@ find_track(rail_campaign *c, const rail_prediction *p, double df)
 		double d;
 
 		t = &c->tr[i];
-		if (fabs(t->spacing - p->spacing_m) > 1e-3 ||
+		if (t->kind != p->kind ||
+		    fabs(t->spacing - p->spacing_m) > 1e-3 ||
 		    t->last == c->nrecords + 1)
 			continue;
 		d = fabs(t->sum_pred / (double)t->npred - p->freq_hz);
@@ -423,6 +467,7 @@ find_track(rail_campaign *c, const rail_prediction *p, double df)
 	}
 	t = &c->tr[c->ntr++];
 	memset(t, 0, sizeof *t);
+	t->kind = p->kind;
 	t->spacing = p->spacing_m;
 	return t;
 }
@@ -653,6 +698,7 @@ rail_campaign_summary(const rail_campaign *c)
 	    rail_block_set(b, "min_recurrence", "2") < 0 ||
 	    rail_block_set(b, "kind_0", "prediction") < 0 ||
 	    rail_block_set(b, "kind_1", "unexplained") < 0 ||
+	    rail_block_set(b, "kind_3", "pinned-pinned") < 0 ||
 	    (c->store != NULL && rail_block_set(b, "store", c->store) < 0))
 		goto fail;
 	for (j = 0; j < NSUMCOLS; j++)
@@ -669,7 +715,7 @@ rail_campaign_summary(const rail_campaign *c)
 		const struct ctrack *t = &tr[i];
 		double np = (double)t->npred;
 
-		row[0] = 0;
+		row[0] = t->kind;
 		row[1] = track_mode(t);
 		row[2] = t->spacing;
 		row[3] = t->sum_pred / np;

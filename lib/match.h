@@ -73,7 +73,8 @@ int rail_match_predictions(const rail_params *p, double speed,
  * prominence_db, level_db, significant carried when present): every
  * metadata entry of peaks, then speed_mps, tolerance, n_predictions,
  * prediction_1 ... ("freq_hz=F order=N spacing_m=L eta_r_mag=E
- * amplification=A observed=0|1"), n_matched.  match[] (npeaks entries,
+ * amplification=A observed=0|1 kind=K", K a RAIL_PRED_*), n_matched;
+ * columns as railmatch(1), the last pred_kind.  match[] (npeaks entries,
  * may be NULL) receives the pairing.
  */
 rail_block *rail_match_block(const rail_block *peaks, double speed,
@@ -83,7 +84,8 @@ rail_block *rail_match_block(const rail_block *peaks, double speed,
 /*
  * The campaign summary.  Add the matches blocks one by one (with the
  * predictions they were paired with); the summary has one row per
- * prediction (kind 0; identified by spacing within 1 mm and order) with the
+ * prediction (kind 0, or 3 for a pinned-pinned mode; identified by kind,
+ * spacing within 1 mm and frequency) with the
  * number of records where it was predicted and where a peak matched it, and
  * the mean and sample standard deviation over those records of the
  * measured frequency and prominence (the most prominent matching peak of

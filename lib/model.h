@@ -21,6 +21,8 @@
 typedef struct {
 	/* Track, Table 1: an infinite Timoshenko beam on a damped foundation. */
 	double EI, GA, kappa, rhoA, rhoI, s, eta_s, eta_rail;
+	/* The fastener spacing, for the pinned-pinned resonance (pinned.c). */
+	double d;
 	/* Vehicle, Table 2: the 10-DOF half vehicle. */
 	double mb, Jb, mt, Jt, mw, a, b, k1, c1, k2, c2, kc;
 	/* Irregularity, Eq. 10 (FRA): class 1-6 sets the three constants. */
@@ -71,13 +73,21 @@ int rail_poles(const rail_params *p, double f_hz, double speed,
 int rail_receptance(const rail_params *p, double f_hz, double speed,
     const double *xi, size_t n, double complex *H);
 
-/* One predicted interference frequency, Eq. 38 and 41. */
+/* The kinds of prediction; the numbers are those of the kind column of
+ * railmatch's summary (1 and 2 are kinds of measured peak there). */
+enum { RAIL_PRED_INTERFERENCE = 0, RAIL_PRED_PINNED_PINNED = 3 };
+
+/* One predicted interference frequency, Eq. 38 and 41; or, of kind
+ * RAIL_PRED_PINNED_PINNED, the pinned-pinned resonance of mode `order`
+ * over the fastener spacing `spacing_m`, with nan for eta_r_mag and
+ * amplification. */
 typedef struct {
 	int order;
 	double freq_hz;
 	double spacing_m;
 	double eta_r_mag;
 	double amplification;	/* 1 / (1 - |eta_r|) */
+	int kind;		/* RAIL_PRED_* */
 } rail_prediction;
 
 /* The frequencies in [flo, fhi] where Arg(eta_r) = 2 n pi for one spacing,
@@ -87,6 +97,12 @@ typedef struct {
 #define RAIL_PREDICT_MAX_HZ 48000.0
 int rail_predict(const rail_params *p, double speed, double spacing_m,
     double flo, double fhi, rail_prediction **out, size_t *n);
+
+/* The pinned-pinned frequency (Hz) of mode >= 1 of the rail between
+ * fasteners span_m apart: the simply supported Timoshenko beam, undamped,
+ * without the foundation (pinned.c). */
+int rail_pinned_pinned(const rail_params *p, double span_m, int mode,
+    double *f_hz);
 
 /* PSD of the vertical rail acceleration at the first contact point
  * (m2 s-4 Hz-1) of the half vehicle at speed under uncorrelated FRA

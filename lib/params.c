@@ -40,6 +40,7 @@ static const struct pdef {
 	{ "s", offsetof(rail_params, s), "N/m2", POS },
 	{ "eta_s", offsetof(rail_params, eta_s), "1", NONNEG },
 	{ "eta_rail", offsetof(rail_params, eta_rail), "1", NONNEG },
+	{ "d", offsetof(rail_params, d), "m", POS },
 	{ "mb", offsetof(rail_params, mb), "kg", POS },
 	{ "Jb", offsetof(rail_params, Jb), "kg m2", POS },
 	{ "mt", offsetof(rail_params, mt), "kg", POS },
@@ -638,7 +639,7 @@ rail_params_entry(const rail_params *p, size_t i, const char **unit,
     double *value)
 {
 	static const char *udunits[NPDEF] = {
-		"N m2", "N", "1", "kg m-1", "kg m", "N m-2", "1", "1",
+		"N m2", "N", "1", "kg m-1", "kg m", "N m-2", "1", "1", "m",
 		"kg", "kg m2", "kg", "kg m2", "kg", "m", "m", "N m-1",
 		"N s m-1", "N m-1", "N s m-1", "N m-1", "1", "m", "rad m-1",
 	};

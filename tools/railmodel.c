@@ -542,6 +542,8 @@ do_predict(const struct opts *o, const rail_params *p)
 	if (!(o->speed > 0))
 		rail_block_set(b, "wavelength", "none at speed 0 (V/f "
 		    "undefined)");
+	rail_block_set(b, "kind_0", "interference");
+	rail_block_set(b, "kind_3", "pinned-pinned");
 	rail_block_add_column(b, "order", "1");
 	rail_block_add_column(b, "freq_hz", "Hz");
 	rail_block_add_column(b, "spacing_m", "m");
@@ -549,16 +551,20 @@ do_predict(const struct opts *o, const rail_params *p)
 	rail_block_add_column(b, "amplification", "1");
 	if (o->speed > 0)
 		rail_block_add_column(b, "wavelength_m", "m");
+	rail_block_add_column(b, "kind", "1");
 	rail_block_reserve(b, np);
 	for (i = 0; i < np; i++) {
-		double row[6];
+		double row[7];
+		size_t j = 5;
 
 		row[0] = pr[i].order;
 		row[1] = pr[i].freq_hz;
 		row[2] = pr[i].spacing_m;
 		row[3] = pr[i].eta_r_mag;
 		row[4] = pr[i].amplification;
-		row[5] = o->speed / pr[i].freq_hz;
+		if (o->speed > 0)
+			row[j++] = o->speed / pr[i].freq_hz;
+		row[j] = pr[i].kind;
 		rail_block_append_row(b, row);
 	}
 	emit(b);

@@ -19,6 +19,7 @@ P(int order, double f, double L, double eta)
 	p.spacing_m = L;
 	p.eta_r_mag = eta;
 	p.amplification = 1 / (1 - eta);
+	p.kind = RAIL_PRED_INTERFERENCE;
 	return p;
 }
 
@@ -162,7 +163,7 @@ block(void)
 	    strcmp(rail_block_get(b, "n_matched"), "2") == 0,
 	    "speed, tolerance, counts");
 	CHECK(strcmp(rail_block_get(b, "prediction_1"), "freq_hz=500 order=2 "
-	    "spacing_m=2.5 eta_r_mag=0.5 amplification=2 observed=1") == 0,
+	    "spacing_m=2.5 eta_r_mag=0.5 amplification=2 observed=1 kind=0") == 0,
 	    "prediction_1: %s", rail_block_get(b, "prediction_1"));
 	CHECK(strstr(rail_block_get(b, "prediction_3"), "observed=0") != NULL,
 	    "prediction_3 expected but not observed");
