@@ -384,13 +384,14 @@ struct ctrack {
 	size_t npred, nobs, last;	/* last: 1 + the last record */
 	double sum_pred, sum_eta, sum_amp;
 	double *freq, *prom;	/* nobs values */
+	double *pv, *pf;	/* npred speeds and predicted frequencies */
 	int ord[NORD];		/* the orders seen, and how often */
 	size_t nord[NORD];
 };
 
 /* One unmatched peak. */
 struct loose {
-	double freq, prom, df;
+	double freq, prom, df, speed;
 	size_t record;
 };
 
@@ -402,6 +403,8 @@ struct rail_campaign {
 	struct loose *lo;
 	size_t nlo, caplo;
 	char *store;
+	double wheel_d;		/* m; 0: no polygon order */
+	double vmin, vmax;	/* the speeds of the records */
 };
 
 rail_campaign *
@@ -409,9 +412,18 @@ rail_campaign_new(const rail_tolerance *t)
 {
 	rail_campaign *c = rail_calloc(1, sizeof *c);
 
-	if (c != NULL)
+	if (c != NULL) {
 		c->tol = *t;
+		c->vmin = INFINITY;
+		c->vmax = -INFINITY;
+	}
 	return c;
+}
+
+void
+rail_campaign_set_wheel_diameter(rail_campaign *c, double d)
+{
+	c->wheel_d = d > 0 ? d : 0;
 }
 
 void
@@ -424,6 +436,8 @@ rail_campaign_free(rail_campaign *c)
 	for (i = 0; i < c->ntr; i++) {
 		free(c->tr[i].freq);
 		free(c->tr[i].prom);
+		free(c->tr[i].pv);
+		free(c->tr[i].pf);
 	}
 	free(c->tr);
 	free(c->lo);
@@ -514,11 +528,16 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 	const double *f, *pr, *ph;
 	const char *store;
 	size_t n, i, j;
-	double *bestp = NULL, *bestf = NULL;
+	double *bestp = NULL, *bestf = NULL, V;
 
 	if ((f = column_or_null(matches, "freq_hz")) == NULL ||
 	    (ph = column_or_null(matches, "pred_hz")) == NULL)
 		return rail_fail("record %s: not a matches table",
+		    rail_block_record(matches));
+	/* The speed the predictions were made for (rail_match_block). */
+	if (rail_block_get_double(matches, "speed_mps", &V) < 0 ||
+	    !(V > 0) || !isfinite(V))
+		return rail_fail("record %s: no positive speed_mps",
 		    rail_block_record(matches));
 	pr = column_or_null(matches, "prominence_db");
 	n = rail_block_nrows(matches);
@@ -553,6 +572,7 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 			c->lo[c->nlo].freq = f[i];
 			c->lo[c->nlo].prom = p;
 			c->lo[c->nlo].df = df;
+			c->lo[c->nlo].speed = V;
 			c->lo[c->nlo].record = c->nrecords;
 			c->nlo++;
 			continue;
@@ -572,6 +592,20 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 			goto fail;
 		t->last = c->nrecords + 1;
 		track_order(t, pred[j].order);
+		{
+			double *a = rail_realloc(t->pv, (t->npred + 1) *
+			    sizeof *a), *b;
+
+			if (a == NULL)
+				goto fail;
+			t->pv = a;
+			if ((b = rail_realloc(t->pf, (t->npred + 1) *
+			    sizeof *b)) == NULL)
+				goto fail;
+			t->pf = b;
+			t->pv[t->npred] = V;
+			t->pf[t->npred] = pred[j].freq_hz;
+		}
 		t->npred++;
 		t->sum_pred += pred[j].freq_hz;
 		t->sum_eta += pred[j].eta_r_mag;
@@ -593,6 +627,8 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 		}
 	}
 	c->nrecords++;
+	c->vmin = fmin(c->vmin, V);
+	c->vmax = fmax(c->vmax, V);
 	free(bestp);
 	free(bestf);
 	return 0;
@@ -636,48 +672,182 @@ track_cmp(const void *a, const void *b)
 	return (track_mode(x) > track_mode(y)) - (track_mode(x) < track_mode(y));
 }
 
-static int
-loose_cmp(const void *a, const void *b)
-{
-	const struct loose *x = a, *y = b;
-
-	if (x->freq != y->freq)
-		return x->freq < y->freq ? -1 : 1;
-	return (x->record > y->record) - (x->record < y->record);
-}
-
 static const char *summary_cols[][2] = {
 	{ "kind", "1" }, { "order", "1" }, { "spacing_m", "m" },
 	{ "pred_hz", "Hz" }, { "eta_r_mag", "1" }, { "amplification", "1" },
 	{ "n_records", "1" }, { "n_observed", "1" }, { "freq_mean_hz", "Hz" },
 	{ "freq_std_hz", "Hz" }, { "prominence_mean_db", "dB" },
-	{ "prominence_std_db", "dB" },
+	{ "prominence_std_db", "dB" }, { "speed_slope", "1" },
+	{ "speed_slope_hw", "1" }, { "speed_test", "1" },
+	{ "wavelength_mean_m", "m" }, { "wavelength_std_m", "m" },
+	{ "polygon_order", "1" },
 };
 #define NSUMCOLS (sizeof summary_cols / sizeof summary_cols[0])
+#define C_SLOPE 12	/* the first of the speed columns */
 
-/* A cluster of loose peaks [i, j): one value per record, its most
- * prominent peak; returns the number of records.  slot has nrec entries. */
-static size_t
-cluster_stats(const struct loose *lo, size_t i, size_t j, size_t nrec,
-    double *f, double *p, size_t *slot)
+/* The peaks of one cluster, one per record (its most prominent). */
+struct per_record {
+	double *f, *p, *v, *df, *lam;
+	size_t *slot;	/* nrecords entries */
+	size_t m;
+};
+
+/* A cluster: the loose peaks lo[idx[i]], i in [i0, i1). */
+static void
+cluster_stats(const struct loose *lo, const size_t *idx, size_t i0,
+    size_t i1, size_t nrec, struct per_record *s)
 {
-	size_t k, r, m = 0;
+	size_t k, r, q;
 
 	for (r = 0; r < nrec; r++)
-		slot[r] = (size_t)-1;
-	for (k = i; k < j; k++) {
-		r = lo[k].record;
-		if (slot[r] == (size_t)-1) {
-			slot[r] = m;
-			f[m] = lo[k].freq;
-			p[m] = lo[k].prom;
-			m++;
-		} else if (lo[k].prom > p[slot[r]]) {
-			f[slot[r]] = lo[k].freq;
-			p[slot[r]] = lo[k].prom;
-		}
+		s->slot[r] = (size_t)-1;
+	s->m = 0;
+	for (k = i0; k < i1; k++) {
+		const struct loose *x = &lo[idx[k]];
+
+		r = x->record;
+		if (s->slot[r] == (size_t)-1)
+			s->slot[r] = s->m++;
+		else if (!(x->prom > s->p[s->slot[r]]))
+			continue;
+		q = s->slot[r];
+		s->f[q] = x->freq;
+		s->p[q] = x->prom;
+		s->v[q] = x->speed;
+		s->df[q] = x->df;
+		s->lam[q] = x->speed / x->freq;
 	}
-	return m;
+}
+
+/* The loose peaks idx[0..n) in the order of a key (the frequency or the
+ * wavelength), equal keys by record: sorted through a copy with the key,
+ * so that no comparison needs more than its two arguments. */
+struct skey {
+	double key;
+	size_t record, i;
+};
+
+static int
+skey_cmp(const void *a, const void *b)
+{
+	const struct skey *x = a, *y = b;
+
+	if (x->key != y->key)
+		return x->key < y->key ? -1 : 1;
+	return (x->record > y->record) - (x->record < y->record);
+}
+
+static int
+sort_loose(const struct loose *lo, size_t *idx, size_t n, int wavelength)
+{
+	struct skey *k;
+	size_t i;
+
+	if (n == 0)
+		return 0;
+	if ((k = rail_calloc(n, sizeof *k)) == NULL)
+		return -1;
+	for (i = 0; i < n; i++) {
+		const struct loose *x = &lo[idx[i]];
+
+		k[i].key = wavelength ? x->speed / x->freq : x->freq;
+		k[i].record = x->record;
+		k[i].i = idx[i];
+	}
+	qsort(k, n, sizeof *k, skey_cmp);
+	for (i = 0; i < n; i++)
+		idx[i] = k[i].i;
+	free(k);
+	return 0;
+}
+
+/*
+ * The drift of the model's interference frequencies with speed: the
+ * exponent of f ~ V^p of each prediction followed over records of
+ * different speeds, as [lo, hi] with 0 in it.
+ */
+static void
+model_drift(const rail_campaign *c, double *lo, double *hi)
+{
+	size_t i, j;
+
+	*lo = *hi = 0;
+	for (i = 0; i < c->ntr; i++) {
+		const struct ctrack *t = &c->tr[i];
+		double mx = 0, my = 0, sxx = 0, sxy = 0, x;
+
+		if (t->kind != RAIL_PRED_INTERFERENCE || t->npred < 2)
+			continue;
+		for (j = 0; j < t->npred; j++) {
+			mx += log(t->pv[j]);
+			my += log(t->pf[j]);
+		}
+		mx /= (double)t->npred;
+		my /= (double)t->npred;
+		for (j = 0; j < t->npred; j++) {
+			x = log(t->pv[j]) - mx;
+			sxx += x * x;
+			sxy += x * (log(t->pf[j]) - my);
+		}
+		if (!(sxx > 1e-12))
+			continue;
+		*lo = fmin(*lo, sxy / sxx);
+		*hi = fmax(*hi, sxy / sxx);
+	}
+}
+
+/* The row of a cluster of kind 1 or 2. */
+static void
+cluster_row(const rail_campaign *c, int kind, const struct per_record *s,
+    const rail_speed_fit *fit, double test, double *row)
+{
+	size_t j;
+
+	row[0] = kind;
+	for (j = 1; j < 6; j++)
+		row[j] = NAN;
+	row[6] = (double)c->nrecords;
+	row[7] = (double)s->m;
+	mean_std(s->f, s->m, &row[8], &row[9]);
+	mean_std(s->p, s->m, &row[10], &row[11]);
+	row[C_SLOPE] = fit->slope;
+	row[C_SLOPE + 1] = fit->halfwidth;
+	row[C_SLOPE + 2] = test;
+	row[C_SLOPE + 3] = row[C_SLOPE + 4] = row[C_SLOPE + 5] = NAN;
+	if (kind == 2) {
+		mean_std(s->lam, s->m, &row[C_SLOPE + 3], &row[C_SLOPE + 4]);
+		if (c->wheel_d > 0)
+			row[C_SLOPE + 5] = M_PI * c->wheel_d / row[C_SLOPE + 3];
+	}
+}
+
+/* The campaign's speeds in the metadata, and whether they can tell. */
+static int
+speed_meta(const rail_campaign *c, rail_block *b, double plo, double phi)
+{
+	char a[40], z[40];
+
+	if (c->nrecords == 0)
+		return rail_block_set(b, "speed_dependence", "no records");
+	if (rail_block_setf(b, "speed_range_mps", "%s:%s",
+	    rail_format_double(a, sizeof a, c->vmin),
+	    rail_format_double(z, sizeof z, c->vmax)) < 0 ||
+	    rail_block_set_double(b, "model_slope_lo", plo) < 0 ||
+	    rail_block_set_double(b, "model_slope_hi", phi) < 0 ||
+	    rail_block_setf(b, "speed_min_records", "%d",
+	    RAIL_SPEED_MIN_RECORDS) < 0 ||
+	    rail_block_set_double(b, "speed_min_ratio", RAIL_SPEED_MIN_RATIO) < 0)
+		return -1;
+	if (c->vmax == c->vmin)
+		return rail_block_setf(b, "speed_dependence", "cannot tell: one "
+		    "speed (%s m/s); a fixed frequency and a fixed wavelength "
+		    "look alike", a);
+	if (!(c->vmax >= RAIL_SPEED_MIN_RATIO * c->vmin))
+		return rail_block_setf(b, "speed_dependence", "cannot tell: the "
+		    "speeds %s to %s m/s span less than %g:1", a, z,
+		    RAIL_SPEED_MIN_RATIO);
+	return rail_block_setf(b, "speed_dependence", "tested: fixed "
+	    "frequency against fixed wavelength over %s to %s m/s", a, z);
 }
 
 rail_block *
@@ -685,20 +855,28 @@ rail_campaign_summary(const rail_campaign *c)
 {
 	rail_block *b;
 	struct ctrack *tr = NULL;
-	struct loose *lo = NULL;
-	double row[NSUMCOLS], *f = NULL, *p = NULL, tol;
-	size_t *slot = NULL, i, j, k, m, nclusters = 0;
+	double row[NSUMCOLS], tol, plo, phi, *rows2 = NULL;
+	size_t *idx = NULL, *rest = NULL, i, j, k, nrest, n1 = 0, n2 = 0;
+	unsigned char *taken = NULL;
+	struct per_record s;
+	rail_speed_fit fit;
 	char buf[64];
 
+	memset(&s, 0, sizeof s);
 	if ((b = rail_block_new("summary", "campaign")) == NULL)
 		return NULL;
+	model_drift(c, &plo, &phi);
 	rail_tolerance_format(&c->tol, buf, sizeof buf);
 	if (rail_block_setf(b, "n_records", "%zu", c->nrecords) < 0 ||
 	    rail_block_set(b, "tolerance", buf) < 0 ||
 	    rail_block_set(b, "min_recurrence", "2") < 0 ||
 	    rail_block_set(b, "kind_0", "prediction") < 0 ||
-	    rail_block_set(b, "kind_1", "unexplained") < 0 ||
+	    rail_block_set(b, "kind_1", "fixed frequency, unexplained") < 0 ||
+	    rail_block_set(b, "kind_2", "fixed wavelength") < 0 ||
 	    rail_block_set(b, "kind_3", "pinned-pinned") < 0 ||
+	    speed_meta(c, b, plo, phi) < 0 ||
+	    (c->wheel_d > 0 &&
+	    rail_block_set_double(b, "wheel_diameter_m", c->wheel_d) < 0) ||
 	    (c->store != NULL && rail_block_set(b, "store", c->store) < 0))
 		goto fail;
 	for (j = 0; j < NSUMCOLS; j++)
@@ -725,50 +903,120 @@ rail_campaign_summary(const rail_campaign *c)
 		row[7] = (double)t->nobs;
 		mean_std(t->freq, t->nobs, &row[8], &row[9]);
 		mean_std(t->prom, t->nobs, &row[10], &row[11]);
+		for (j = C_SLOPE; j < NSUMCOLS; j++)
+			row[j] = NAN;
 		if (rail_block_append_row(b, row) < 0)
 			goto fail;
 	}
 	if (c->nlo > 0) {
-		if ((lo = rail_calloc(c->nlo, sizeof *lo)) == NULL ||
-		    (f = rail_calloc(c->nlo, sizeof *f)) == NULL ||
-		    (p = rail_calloc(c->nlo, sizeof *p)) == NULL ||
-		    (slot = rail_calloc(c->nrecords, sizeof *slot)) == NULL)
+		size_t nr = c->nrecords;
+
+		if ((idx = rail_calloc(c->nlo, sizeof *idx)) == NULL ||
+		    (rest = rail_calloc(c->nlo, sizeof *rest)) == NULL ||
+		    (taken = rail_calloc(c->nlo, 1)) == NULL ||
+		    (rows2 = rail_calloc(c->nlo * NSUMCOLS,
+		    sizeof *rows2)) == NULL ||
+		    (s.f = rail_calloc(nr, sizeof *s.f)) == NULL ||
+		    (s.p = rail_calloc(nr, sizeof *s.p)) == NULL ||
+		    (s.v = rail_calloc(nr, sizeof *s.v)) == NULL ||
+		    (s.df = rail_calloc(nr, sizeof *s.df)) == NULL ||
+		    (s.lam = rail_calloc(nr, sizeof *s.lam)) == NULL ||
+		    (s.slot = rail_calloc(nr, sizeof *s.slot)) == NULL)
 			goto fail;
-		memcpy(lo, c->lo, c->nlo * sizeof *lo);
-		qsort(lo, c->nlo, sizeof *lo, loose_cmp);
 	}
+	for (i = 0; i < c->nlo; i++)
+		idx[i] = i;
+	/*
+	 * Fixed wavelengths first: the loose peaks sorted by V/f form
+	 * clusters, a cluster taking the peaks whose wavelength is within the
+	 * relative tolerance of its shortest one's; a cluster whose exponent
+	 * says fixed wavelength, not fixed frequency, is a kind 2 row and its
+	 * peaks are taken, so that they are not listed again below.
+	 */
+	if (sort_loose(c->lo, idx, c->nlo, 1) < 0)
+		goto fail;
 	for (i = 0; i < c->nlo; i = k) {
-		tol = rail_tolerance_hz(&c->tol, lo[i].df, lo[i].freq);
-		for (k = i + 1; k < c->nlo && lo[k].freq - lo[i].freq <= tol; k++)
-			;
-		m = cluster_stats(lo, i, k, c->nrecords, f, p, slot);
-		if (m < 2)
+		const struct loose *x = &c->lo[idx[i]];
+		double l0 = x->speed / x->freq;
+
+		tol = rail_tolerance_hz(&c->tol, x->df, x->freq) / x->freq;
+		for (k = i + 1; k < c->nlo; k++) {
+			const struct loose *y = &c->lo[idx[k]];
+
+			if (y->speed / y->freq - l0 > tol * l0)
+				break;
+		}
+		cluster_stats(c->lo, idx, i, k, c->nrecords, &s);
+		rail_speed_slope(s.v, s.f, s.df, s.m, &fit);
+		if (rail_speed_verdict(&fit, plo, phi) !=
+		    RAIL_SPEED_FIXED_WAVELENGTH)
 			continue;
-		row[0] = 1;
-		for (j = 1; j < 6; j++)
-			row[j] = NAN;
-		row[6] = (double)c->nrecords;
-		row[7] = (double)m;
-		mean_std(f, m, &row[8], &row[9]);
-		mean_std(p, m, &row[10], &row[11]);
+		cluster_row(c, 2, &s, &fit, 1, rows2 + n2 * NSUMCOLS);
+		n2++;
+		for (j = i; j < k; j++)
+			taken[idx[j]] = 1;
+	}
+	/*
+	 * Then fixed frequencies: the peaks left, sorted by frequency, form
+	 * clusters within the tolerance of their lowest peak; those seen in
+	 * two records or more are kind 1 rows, with speed_test 1 where the
+	 * exponent says fixed frequency, 0 where it rules that out, nan where
+	 * the records cannot tell.
+	 */
+	for (i = nrest = 0; i < c->nlo; i++)
+		if (!taken[i])
+			rest[nrest++] = i;
+	if (sort_loose(c->lo, rest, nrest, 0) < 0)
+		goto fail;
+	for (i = 0; i < nrest; i = k) {
+		const struct loose *x = &c->lo[rest[i]];
+		int v;
+
+		tol = rail_tolerance_hz(&c->tol, x->df, x->freq);
+		for (k = i + 1; k < nrest &&
+		    c->lo[rest[k]].freq - x->freq <= tol; k++)
+			;
+		cluster_stats(c->lo, rest, i, k, c->nrecords, &s);
+		if (s.m < 2)
+			continue;
+		rail_speed_slope(s.v, s.f, s.df, s.m, &fit);
+		v = rail_speed_verdict(&fit, plo, phi);
+		cluster_row(c, 1, &s, &fit, v == RAIL_SPEED_FIXED_FREQUENCY ? 1 :
+		    v == RAIL_SPEED_CANNOT_TELL ? NAN : 0, row);
 		if (rail_block_append_row(b, row) < 0)
 			goto fail;
-		nclusters++;
+		n1++;
 	}
-	if (rail_block_setf(b, "n_unexplained", "%zu", nclusters) < 0)
+	for (i = 0; i < n2; i++)
+		if (rail_block_append_row(b, rows2 + i * NSUMCOLS) < 0)
+			goto fail;
+	if (rail_block_setf(b, "n_unexplained", "%zu", n1) < 0 ||
+	    rail_block_setf(b, "n_fixed_wavelength", "%zu", n2) < 0)
 		goto fail;
 	free(tr);
-	free(lo);
-	free(f);
-	free(p);
-	free(slot);
+	free(idx);
+	free(rest);
+	free(taken);
+	free(rows2);
+	free(s.f);
+	free(s.p);
+	free(s.v);
+	free(s.df);
+	free(s.lam);
+	free(s.slot);
 	return b;
 fail:
 	free(tr);
-	free(lo);
-	free(f);
-	free(p);
-	free(slot);
+	free(idx);
+	free(rest);
+	free(taken);
+	free(rows2);
+	free(s.f);
+	free(s.p);
+	free(s.v);
+	free(s.df);
+	free(s.lam);
+	free(s.slot);
 	rail_block_free(b);
 	return NULL;
 }

@@ -96,9 +96,43 @@ rail_block *rail_match_block(const rail_block *peaks, double speed,
 typedef struct rail_campaign rail_campaign;
 
 rail_campaign *rail_campaign_new(const rail_tolerance *t);
+/* The wheel diameter (m) for the polygon order pi D / lambda of kind 2
+ * rows; 0 (the default): none. */
+void rail_campaign_set_wheel_diameter(rail_campaign *c, double d);
 void rail_campaign_free(rail_campaign *c);
 int rail_campaign_add(rail_campaign *c, const rail_block *matches,
     const rail_prediction *pred, size_t npred, double df);
 rail_block *rail_campaign_summary(const rail_campaign *c);
+
+/*
+ * Speed dependence (speedfit.c): the exponent p of f ~ V^p over n peaks
+ * (speeds V, frequencies f, bin spacings df or NULL), by least squares on
+ * the logarithms, with its 95 % half-width.  slope and halfwidth are nan
+ * unless n >= RAIL_SPEED_MIN_RECORDS and max V >= RAIL_SPEED_MIN_RATIO
+ * min V: the speeds must span a real range.
+ */
+#define RAIL_SPEED_MIN_RECORDS 3
+#define RAIL_SPEED_MIN_RATIO 1.2
+
+typedef struct {
+	size_t n;
+	double slope, halfwidth;
+	double vmin, vmax;
+} rail_speed_fit;
+
+void rail_speed_slope(const double *V, const double *f, const double *df,
+    size_t n, rail_speed_fit *fit);
+
+/* The verdict of a fit: fixed frequency when the interval meets [plo, phi]
+ * (the drift of the model's own predictions, which holds 0), fixed
+ * wavelength when it holds 1; when it does both, or the fit is nan, it
+ * cannot tell. */
+enum {
+	RAIL_SPEED_CANNOT_TELL = -1, RAIL_SPEED_NEITHER = 0,
+	RAIL_SPEED_FIXED_FREQUENCY = 1, RAIL_SPEED_FIXED_WAVELENGTH = 2
+};
+int rail_speed_verdict(const rail_speed_fit *fit, double plo, double phi);
+/* Student's t 97.5 % quantile for dof degrees of freedom (inf at 0). */
+double rail_t975(size_t dof);
 
 #endif

@@ -24,7 +24,7 @@ static const char usage_text[] =
     "                 [--all-spacings] [--max-spacing L] [--min-eta E] [--no-store]\n"
     "                 [--set name=value ...] [--spacing L ...] [--summary]\n"
     "                 [--track file] [--train file|preset] [--vehicle file]\n"
-    "                 [file ...]\n"
+    "                 [--wheel-diameter D] [file ...]\n"
     "  -b, --band LO:HI        band of the predictions (default: the peaks')\n"
     "  -o, --store STORE       store the matches (and summary) into STORE\n"
     "      --output STORE      the same as --store\n"
@@ -41,6 +41,7 @@ static const char usage_text[] =
     "      --track FILE        track parameters (default: Table 1)\n"
     "      --train FILE|PRESET axle layout (default: train-metro3)\n"
     "      --vehicle FILE      vehicle parameters (default: Table 2)\n"
+    "      --wheel-diameter D  polygon order pi D / wavelength in the summary\n"
     "  -h, --help              this help\n"
     "  -V, --version           the version\n";
 
@@ -54,6 +55,7 @@ static struct {
 	size_t nspacing;
 	const char *train;
 	int summary;
+	double wheel_d;			/* 0: none */
 	int no_store;
 	char *store;
 	rail_params params;
@@ -261,7 +263,8 @@ one_block(const char *name, const rail_block *in, void *arg)
 
 enum {
 	OPT_MAX_SPACING = 256, OPT_ALL_SPACINGS, OPT_MIN_ETA, OPT_NO_STORE, OPT_SET,
-	OPT_SPACING, OPT_SUMMARY, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE
+	OPT_SPACING, OPT_SUMMARY, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE,
+	OPT_WHEEL_DIAMETER
 };
 
 int
@@ -285,6 +288,7 @@ main(int argc, char **argv)
 		{ "train", required_argument, NULL, OPT_TRAIN },
 		{ "vehicle", required_argument, NULL, OPT_VEHICLE },
 		{ "version", no_argument, NULL, 'V' },
+		{ "wheel-diameter", required_argument, NULL, OPT_WHEEL_DIAMETER },
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *track = NULL, *vehicle = NULL;
@@ -398,6 +402,13 @@ main(int argc, char **argv)
 				cli_usage_error("--vehicle given twice");
 			vehicle = optarg;
 			break;
+		case OPT_WHEEL_DIAMETER:
+			opt.wheel_d = cli_quantity("--wheel-diameter", optarg,
+			    "m");
+			if (!(opt.wheel_d > 0) || !isfinite(opt.wheel_d))
+				cli_usage_error("--wheel-diameter: %s is not a "
+				    "positive length", optarg);
+			break;
 		default:
 			cli_bad_option(argv, ch);
 		}
@@ -443,10 +454,14 @@ main(int argc, char **argv)
 			return CLI_EXIT_DATA;
 		}
 	}
+	if (opt.wheel_d > 0 && !opt.summary)
+		cli_usage_error("--wheel-diameter: only with --summary");
 	if (opt.summary && (campaign = rail_campaign_new(&opt.tol)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
+	if (campaign != NULL)
+		rail_campaign_set_wheel_diameter(campaign, opt.wheel_d);
 
 	if (argc == 0)
 		status |= cli_each_block("-", stdin, one_block, NULL);

@@ -8,3 +8,7 @@ test('match_cli.py', python, args : files('match_cli.py'), env : test_env,
 test('pipeline.py', python, args : files('pipeline.py'), env : test_env,
   protocol : 'tap', depends : match_tools, suite : ['scipy', 'match'],
   timeout : 180)
+test('speed_summary.py', python, args : files('speed_summary.py'),
+  env : test_env, protocol : 'tap',
+  depends : match_tools + [tools['railsynth']], suite : ['scipy', 'match'],
+  timeout : 240)

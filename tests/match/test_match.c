@@ -271,6 +271,69 @@ campaign(void)
 	rail_campaign_free(c);
 }
 
+/* The exponent of f ~ V^p and its verdict, on hand-made cases whose
+ * answers are worked out here. */
+static void
+speed(void)
+{
+	const double V[5] = { 10, 12, 15, 20, 25 };
+	double f[5], df[5], sxx = 0, m = 0;
+	rail_speed_fit fit;
+	size_t i;
+
+	for (i = 0; i < 5; i++)
+		m += log(V[i]) / 5;
+	for (i = 0; i < 5; i++)
+		sxx += (log(V[i]) - m) * (log(V[i]) - m);
+	/* A fixed wavelength, exactly: p = 1, the interval from the bin
+	 * floor alone, t(3) sqrt(max (df/f)^2 / 12 / Sxx). */
+	for (i = 0; i < 5; i++) {
+		f[i] = V[i] / 0.025;
+		df[i] = 5;
+	}
+	rail_speed_slope(V, f, df, 5, &fit);
+	CHECK_CLOSE(fit.slope, 1, 1e-12, 1, "f = V/lambda: slope 1 (%.15g)",
+	    fit.slope);
+	CHECK_CLOSE(fit.halfwidth, 3.182 * sqrt(pow(5 / 400.0, 2) / 12 / sxx),
+	    1e-12, 1, "interval from the bin floor: %.6g", fit.halfwidth);
+	CHECK(fit.n == 5 && fit.vmin == 10 && fit.vmax == 25,
+	    "n and speed range");
+	CHECK(rail_speed_verdict(&fit, 0, 0.003) == RAIL_SPEED_FIXED_WAVELENGTH,
+	    "verdict: fixed wavelength");
+	/* A fixed frequency, a little drift of the model's size. */
+	for (i = 0; i < 5; i++)
+		f[i] = 800 * pow(V[i], 0.002);
+	rail_speed_slope(V, f, df, 5, &fit);
+	CHECK_CLOSE(fit.slope, 0.002, 1e-9, 1, "f ~ V^0.002: slope 0.002");
+	CHECK(rail_speed_verdict(&fit, 0, 0.003) == RAIL_SPEED_FIXED_FREQUENCY,
+	    "verdict: fixed frequency");
+	/* Neither: f ~ sqrt(V), tightly. */
+	for (i = 0; i < 5; i++)
+		f[i] = 200 * sqrt(V[i]);
+	rail_speed_slope(V, f, NULL, 5, &fit);
+	CHECK(rail_speed_verdict(&fit, 0, 0.003) == RAIL_SPEED_NEITHER &&
+	    fabs(fit.slope - 0.5) < 1e-12, "f ~ V^0.5: neither");
+	/* A scatter that allows both: cannot tell. */
+	f[0] = 500, f[1] = 900, f[2] = 400, f[3] = 1000, f[4] = 700;
+	rail_speed_slope(V, f, NULL, 5, &fit);
+	CHECK(rail_speed_verdict(&fit, 0, 0.003) == RAIL_SPEED_CANNOT_TELL &&
+	    fit.halfwidth > 1, "wild scatter: cannot tell (+-%.3g)",
+	    fit.halfwidth);
+	/* Too few records, too narrow a range: no fit. */
+	rail_speed_slope(V, f, NULL, 2, &fit);
+	CHECK(isnan(fit.slope) && rail_speed_verdict(&fit, 0, 0) ==
+	    RAIL_SPEED_CANNOT_TELL, "two records: cannot tell");
+	{
+		const double W[3] = { 20, 21, 23.9 };
+
+		rail_speed_slope(W, f, NULL, 3, &fit);
+		CHECK(isnan(fit.slope), "20 to 23.9 m/s (< 1.2:1): no fit");
+	}
+	CHECK(rail_t975(1) == 12.706 && rail_t975(30) == 2.042 &&
+	    fabs(rail_t975(1000) - 1.962) < 1e-3 && isinf(rail_t975(0)),
+	    "t quantiles");
+}
+
 int
 main(void)
 {
@@ -278,5 +341,6 @@ main(void)
 	pairing();
 	block();
 	campaign();
+	speed();
 	return unit_done();
 }
