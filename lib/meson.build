@@ -24,7 +24,7 @@ rail_signal_dep = declare_dependency(link_with : rail_signal,
 # products (about 5 % of railmodel forces).
 rail_model = static_library('rail_model',
   'params.c', 'receptance.c', 'vehicle.c', 'coupling.c', 'interference.c',
-  'match.c', 'pinned.c', 'speedfit.c',
+  'match.c', 'pinned.c', 'speedfit.c', 'fit.c',
   c_args : cc.get_supported_arguments(['-fcx-fortran-rules']),
   override_options : get_option('optimization') == '2' ? ['optimization=3'] : [],
   include_directories : config_inc,

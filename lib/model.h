@@ -117,6 +117,8 @@ int rail_model_rail_accel_psd(const rail_params *p, double speed,
 /* Parameter enumeration for metadata, params.c: entry i of count, its SI
  * unit (UDUNITS) and value; NULL past the end. */
 size_t rail_params_count(void);
+/* The parameter of that name in *p, or NULL (fra_class is not one). */
+double *rail_params_field(rail_params *p, const char *name);
 const char *rail_params_entry(const rail_params *p, size_t i,
     const char **unit, double *value);
 

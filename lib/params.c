@@ -626,6 +626,14 @@ rail_layout_adjacent_spacings(const rail_layout *l, double max_m,
 	return 0;
 }
 
+double *
+rail_params_field(rail_params *p, const char *name)
+{
+	const struct pdef *d = find_pdef(name);
+
+	return d != NULL ? field(p, d) : NULL;
+}
+
 size_t
 rail_params_count(void)
 {

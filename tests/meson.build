@@ -9,7 +9,7 @@ test_env.set('PYTHONDONTWRITEBYTECODE', '1')
 
 subdir('core')
 foreach d : ['welch', 'model', 'peaks', 'match', 'store', 'synth', 'plot',
-             'cli', 'bad-input', 'fuzz']
+             'cli', 'bad-input', 'fuzz', 'fit']
   if fs.exists(d / 'meson.build')
     subdir(d)
   endif

@@ -1,0 +1,45 @@
+/*
+ * Track parameters from the measured peaks of a campaign (railfit): the
+ * named parameters are moved until the predicted interference frequencies
+ * of every record, at its own speed, match the peaks paired with them.
+ */
+#ifndef RAIL_FIT_H
+#define RAIL_FIT_H
+
+#include <stddef.h>
+
+#include "match.h"
+#include "model.h"
+#include "stream.h"
+
+#define RAIL_FIT_MAX 8		/* parameters fitted at once */
+
+/* One record: its speed, PSD bin spacing, band and peaks. */
+typedef struct {
+	double speed;		/* m/s */
+	double df;		/* Hz; 0: unknown */
+	double band_lo, band_hi;	/* Hz */
+	size_t n;
+	const double *freq;	/* n peak frequencies (Hz) */
+	const double *sd;	/* n standard uncertainties (Hz), or NULL */
+} rail_fit_record;
+
+typedef struct {
+	const char *names[RAIL_FIT_MAX];	/* parameters to fit */
+	size_t nnames;
+	const double *spacing;	/* wheel spacings (m) */
+	size_t nspacing;
+	double min_eta;		/* of the predictions a peak may pair with */
+	rail_tolerance tol;	/* the reach of a prediction */
+} rail_fit_opts;
+
+/*
+ * Fit o->names of *p (which holds the start and every other parameter)
+ * to the records.  Returns the fit block (table fit, record campaign; see
+ * railfit(1)) or NULL with a message: no parameter, an unknown or fixed
+ * name, no peak paired at the start.
+ */
+rail_block *rail_fit(const rail_params *p, const rail_fit_opts *o,
+    const rail_fit_record *rec, size_t nrec);
+
+#endif

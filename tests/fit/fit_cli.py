@@ -1,0 +1,3 @@
+from railtest import Tap
+t = Tap()
+t.done()

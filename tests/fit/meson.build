@@ -1,0 +1,7 @@
+fit_tools = [tools['railfit'], tools['railmodel']]
+test('fit_coverage.py', python, args : files('fit_coverage.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools, suite : ['scipy', 'fit'],
+  timeout : 600)
+test('fit_cli.py', python, args : files('fit_cli.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools + [tools['railstore']],
+  suite : ['cli', 'fit'], timeout : 240)
