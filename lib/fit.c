@@ -557,7 +557,7 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	struct fit F;
 	struct state cur, tmp;
 	rail_block *b = NULL;
-	double *start_fp = NULL, A[P * P], bb[P], cov[P * P], x0[P];
+	double *start_fp = NULL, A[P * P], bb[P], cov[P * P], v0[P];
 	double vmin = INFINITY, vmax = -INFINITY, ssr = 0, t;
 	size_t r, i, j, k, npaired = 0, nused = 0, nact = 0;
 	int it1 = 0, it2 = 0, conv1 = 0, conv2 = 0;
@@ -592,8 +592,8 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 			    "start positive", o->names[j], *v);
 			return NULL;
 		}
-		x0[j] = log(*v);
-		cur.x[j] = x0[j];
+		v0[j] = *v;
+		cur.x[j] = log(*v);
 		F.active[j] = 1;
 	}
 	if ((F.first = rail_calloc(nrec + 1, sizeof *F.first)) == NULL)
@@ -761,7 +761,8 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	}
 	for (j = 0; j < F.np; j++) {
 		const char *n = o->names[j];
-		double v = exp(cur.x[j]), lo = 0, hi = INFINITY;
+		double v = F.active[j] ? exp(cur.x[j]) : v0[j], lo = 0;
+		double hi = INFINITY;
 		const char *status = "undetermined";
 
 		if (F.active[j] && isfinite(cov[j * P + j]) &&
@@ -784,7 +785,7 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 		if (rail_block_set_double(b, key, hi) < 0)
 			goto fail;
 		snprintf(key, sizeof key, "fit_%s_start", n);
-		if (rail_block_set_double(b, key, exp(x0[j])) < 0)
+		if (rail_block_set_double(b, key, v0[j]) < 0)
 			goto fail;
 		snprintf(key, sizeof key, "fit_%s_status", n);
 		if (rail_block_set(b, key, status) < 0)

@@ -9,7 +9,7 @@ import subprocess
 from railtest import SRC, Tap, run
 
 TOOLS = ["railwelch", "railpeaks", "railmatch", "railmodel", "railsynth",
-         "railplot", "railstore"]
+         "railplot", "railstore", "railfit"]
 t = Tap()
 version = None
 with open(os.path.join(SRC, "meson.build")) as f:

@@ -17,7 +17,7 @@ import tempfile
 from railtest import BUILD, SRC, Tap
 
 TOOLS = ["railwelch", "railpeaks", "railmatch", "railmodel", "railsynth",
-         "railplot", "railstore"]
+         "railplot", "railstore", "railfit"]
 
 # PLplot's fonts and drivers leak inside fontconfig and libltdl; under
 # LeakSanitizer those (and only those) are suppressed.
