@@ -83,15 +83,18 @@ rail_block *rail_match_block(const rail_block *peaks, double speed,
 
 /*
  * The campaign summary.  Add the matches blocks one by one (with the
- * predictions they were paired with); the summary has one row per
- * prediction (kind 0, or 3 for a pinned-pinned mode; identified by kind,
- * spacing within 1 mm and frequency) with the
- * number of records where it was predicted and where a peak matched it, and
- * the mean and sample standard deviation over those records of the
- * measured frequency and prominence (the most prominent matching peak of
- * each record); then one row per cluster of unmatched peaks seen in at
- * least two records (kind 1): peaks sorted by frequency join a cluster
- * while within the tolerance of its first (lowest) peak.
+ * predictions they were paired with; each block's speed_mps is its
+ * speed); the summary has one row per prediction (kind 0, or 3 for a
+ * pinned-pinned mode; identified by kind, spacing within 1 mm and
+ * frequency) with the number of records where it was predicted and where
+ * a peak matched it, and the mean and sample standard deviation over those
+ * records of the measured frequency and prominence (the most prominent
+ * matching peak of each record).  Then the unmatched peaks: clusters by
+ * wavelength V/f that rail_speed_verdict calls a fixed wavelength are
+ * rows of kind 2 and take their peaks; the peaks left, sorted by
+ * frequency, join a cluster while within the tolerance of its first
+ * (lowest) peak, and the clusters seen in at least two records are rows
+ * of kind 1, with the verdict of their speeds.  See railmatch(1).
  */
 typedef struct rail_campaign rail_campaign;
 
