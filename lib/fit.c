@@ -26,8 +26,8 @@
  * residuals' MAD scale), which an outlier cannot drag; phase 2 keeps the
  * peaks within 3.5 of those scales (no weight on the others) and solves the
  * weighted least squares, whose covariance s^2 (J^T W J)^-1, s^2 the
- * residual scatter per degree of freedom, gives the 95 % intervals with
- * Student's t.  Both phases take Levenberg-Marquardt steps (Marquardt,
+ * residual scatter per degree of freedom (or White's estimate where it is
+ * larger), gives the 95 % intervals with Student's t.  Both phases take Levenberg-Marquardt steps (Marquardt,
  * J. SIAM 11 (1963) 431-441): a step is kept only when the cost falls.
  * A parameter on which no paired prediction depends is not fitted and is
  * reported as undetermined, with the interval 0 to inf.
@@ -716,22 +716,59 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	for (j = 0; j < F.np; j++)
 		nact += F.active[j];
 	/* The covariance s^2 A^-1 of the active parameters, column by
-	 * column; s^2 the residual scatter per degree of freedom. */
+	 * column; s^2 the residual scatter per degree of freedom.  When the
+	 * uncertainties are not the peaks' own (df / sqrt 12 for all, while
+	 * some records scatter more than others) that form is too narrow, so
+	 * each variance is the larger of it and White's heteroscedasticity-
+	 * consistent A^-1 (sum J J^T r^2) A^-1 n / (n - p) (Econometrica 48
+	 * (1980) 817-838). */
 	for (j = 0; j < P * P; j++)
 		cov[j] = NAN;
 	if (nused > nact) {
-		double s2 = ssr / (double)(nused - nact);
+		double s2 = ssr / (double)(nused - nact), Ai[P * P];
+		double fac = (double)nused / (double)(nused - nact);
+		int ok = 1;
 
-		for (j = 0; j < F.np; j++) {
+		memset(Ai, 0, sizeof Ai);
+		for (j = 0; j < F.np && ok; j++) {
 			double e[P] = { 0 }, c[P];
 
 			if (!F.active[j])
 				continue;
 			e[j] = 1;
 			if (lm_step(&F, A, e, 0, c) < 0)
-				break;
-			for (k = 0; k < F.np; k++)
+				ok = 0;
+			for (k = 0; ok && k < F.np; k++) {
+				Ai[k * P + j] = c[k];
 				cov[k * P + j] = F.active[k] ? s2 * c[k] : NAN;
+			}
+		}
+		for (j = 0; ok && j < F.np; j++) {
+			double v = 0;
+
+			if (!F.active[j])
+				continue;
+			/* (A^-1 J_i)_j r_i, summed in squares. */
+			for (i = 0; i < F.npk; i++) {
+				double q = 0;
+
+				if (!(F.w[i] > 0))
+					continue;
+				for (k = 0; k < F.np; k++)
+					q += Ai[j * P + k] * F.J[i * P + k];
+				v += q * q * F.r[i] * F.r[i];
+			}
+			v *= fac;
+			if (v > cov[j * P + j]) {
+				/* Scale the row and column, so that the
+				 * correlations stay those of A^-1. */
+				double g = sqrt(v / cov[j * P + j]);
+
+				for (k = 0; k < F.np; k++) {
+					cov[j * P + k] *= g;
+					cov[k * P + j] *= g;	/* the diagonal twice */
+				}
+			}
 		}
 	}
 	t = nused > nact ? rail_t975(nused - nact) : INFINITY;
