@@ -117,8 +117,9 @@ text = "".join(peaks_block("r%d/ch1" % i, [f1 * (1 + 0.004 * (i - 1)), 777.0], v
                for i, v in enumerate((12.0, 20.0, 30.0)))
 res = run(["railmatch", "--summary"], input=text)
 blocks = parse_stream(res.stdout) if res.returncode == 0 else []
-ok = len(blocks) == 4
-for mb in blocks[:3]:
+matches = [b for b in blocks if b.table == "matches"]
+ok = len(matches) == 3 and sum(b.table == "summary" for b in blocks) == 1
+for mb in matches:
     kinds = mb.col("pred_kind")
     ok = ok and kinds[0] == 3 and np.isnan(kinds[1])
     ok = ok and any("kind=3" in v and "order=1" in v
