@@ -76,7 +76,7 @@ p = run(["railwelch", "-q", "--meta-file", "speeds.csv", "runs/r01.wav",
          "runs/r02.wav"])
 p2 = run(["railpeaks"], input=p.stdout)
 p3 = run(["railmatch"], input=p2.stdout)
-m = parse_stream(p3.stdout)
+m = [x for x in parse_stream(p3.stdout) if x.table == "matches"]
 t.ok(p3.returncode == 0 and [abs(float(x.meta["speed_mps"]) - v) < 1e-9
      for x, v in zip(m, [60 * KMH, 80 * KMH])] == [True, True],
      "railmatch uses each recording's speed", p3.stderr)

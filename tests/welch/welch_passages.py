@@ -90,7 +90,7 @@ p = run(["railwelch", "--passages", "--meta-file", "log.csv", "-o",
          "survey.h5", "wayside.wav"])
 p2 = run(["railpeaks"], input=p.stdout)
 p3 = run(["railmatch"], input=p2.stdout)
-m = parse_stream(p3.stdout)
+m = [x for x in parse_stream(p3.stdout) if x.table == "matches"]
 want = [60, 80, 100, 50]
 t.ok(p.returncode == 0 and p3.returncode == 0 and len(m) == 4 and
      [round(float(x.meta["speed_mps"]) / KMH, 9) for x in m] == want and
