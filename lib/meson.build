@@ -11,7 +11,7 @@ rail_core_dep = declare_dependency(link_with : rail_core,
   include_directories : [lib_inc, config_inc], dependencies : [m_dep])
 
 rail_signal = static_library('rail_signal',
-  'recording.c', 'window.c', 'welch.c', 'peaks.c',
+  'recording.c', 'sndio.c', 'spool.c', 'window.c', 'welch.c', 'peaks.c',
   include_directories : config_inc,
   dependencies : [rail_core_dep, sndfile_dep, fftw_dep])
 rail_signal_dep = declare_dependency(link_with : rail_signal,

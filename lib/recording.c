@@ -11,13 +11,10 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <math.h>
-#include <poll.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -27,7 +24,8 @@
 #endif
 
 #include "rail.h"
-#include "sha256.h"
+#include "sndio.h"
+#include "spool.h"
 #include "stream.h"
 
 enum { K_SOUND, K_TEXT };
@@ -55,6 +53,7 @@ struct rail_recording {
 	int fd;			/* sound: owned by sf; text: by f */
 	SNDFILE *sf;
 	SF_INFO info;
+	rail_sndio io;		/* libsndfile reads through it */
 	FILE *f;
 	char fmt[160];
 	int nch;
@@ -110,48 +109,6 @@ is_text(const unsigned char *b, size_t n)
 		    b[i] != '\r' && b[i] != '\f')
 			return 0;
 	return 1;
-}
-
-/* Copy stdin to an unlinked temporary file, hashing it on the way. */
-static int
-spool_stdin(rail_recording *r)
-{
-	FILE *tmp;
-	rail_sha256 c;
-	char buf[65536];
-	size_t n;
-	int fd;
-
-	if ((tmp = tmpfile()) == NULL)
-		return rail_fail("cannot make a temporary file for stdin: %s",
-		    strerror(errno));
-	rail_sha256_init(&c);
-	while ((n = fread(buf, 1, sizeof buf, stdin)) > 0) {
-		rail_sha256_update(&c, buf, n);
-		if (fwrite(buf, 1, n, tmp) != n) {
-			fclose(tmp);
-			return rail_fail("cannot copy stdin to a temporary "
-			    "file: %s", strerror(errno));
-		}
-	}
-	if (ferror(stdin)) {
-		fclose(tmp);
-		return rail_fail("read error: %s", strerror(errno));
-	}
-	if (fflush(tmp) == EOF || (fd = dup(fileno(tmp))) < 0) {
-		fclose(tmp);
-		return rail_fail("temporary file: %s", strerror(errno));
-	}
-	fclose(tmp);
-	/* The descriptor shares the copy's offset, now at its end. */
-	if (lseek(fd, 0, SEEK_SET) != 0) {
-		close(fd);
-		return rail_fail("temporary file: %s", strerror(errno));
-	}
-	rail_sha256_hex(&c, r->sha);
-	r->has_sha = 1;
-	r->fd = fd;
-	return 0;
 }
 
 /* ---- text ---- */
@@ -591,96 +548,6 @@ truncated(rail_recording *r)
 	return 0;
 }
 
-/* What the probe child reports. */
-struct probe_msg {
-	int ok;
-	SF_INFO info;
-	char err[256];
-};
-
-/*
- * libsndfile reads the header in a child first: some malformed headers
- * make sf_open loop for ever (libsndfile issue #1118), and its MPEG
- * decoder prints notes on stderr.  The child's stderr is /dev/null; it
- * reports the format or libsndfile's error through a pipe and is killed
- * after RAIL_PROBE_TIMEOUT_S.  The child shares the descriptor's offset,
- * so the parent rewinds it afterwards.
- */
-static int
-probe(rail_recording *r, struct probe_msg *m)
-{
-	struct pollfd pfd;
-	struct timespec t0, t1;
-	size_t got = 0;
-	ssize_t k;
-	int p[2], status, left, dn, timed_out = 0;
-	pid_t pid;
-
-	memset(m, 0, sizeof *m);
-	if (pipe(p) < 0)
-		return rail_fail("pipe: %s", strerror(errno));
-	if ((pid = fork()) < 0) {
-		close(p[0]);
-		close(p[1]);
-		return rail_fail("fork: %s", strerror(errno));
-	}
-	if (pid == 0) {
-		SNDFILE *sf;
-
-		close(p[0]);
-		if ((dn = open("/dev/null", O_WRONLY)) >= 0)
-			dup2(dn, STDERR_FILENO);
-		sf = sf_open_fd(r->fd, SFM_READ, &m->info, 0);
-		if (sf == NULL)
-			snprintf(m->err, sizeof m->err, "%s", sf_strerror(NULL));
-		else {
-			m->ok = 1;
-			sf_close(sf);
-		}
-		k = write(p[1], m, sizeof *m);
-		_exit(k == (ssize_t)sizeof *m ? 0 : 1);
-	}
-	close(p[1]);
-	clock_gettime(CLOCK_MONOTONIC, &t0);
-	pfd.fd = p[0];
-	pfd.events = POLLIN;
-	while (got < sizeof *m) {
-		clock_gettime(CLOCK_MONOTONIC, &t1);
-		left = (int)(1000 * RAIL_PROBE_TIMEOUT_S -
-		    1000 * (double)(t1.tv_sec - t0.tv_sec) -
-		    1e-6 * (double)(t1.tv_nsec - t0.tv_nsec));
-		if (left <= 0) {
-			timed_out = 1;
-			break;
-		}
-		if ((k = poll(&pfd, 1, left)) < 0 && errno != EINTR)
-			break;
-		if (k <= 0)
-			continue;
-		if ((k = read(p[0], (char *)m + got, sizeof *m - got)) < 0 &&
-		    errno == EINTR)
-			continue;
-		if (k <= 0)
-			break;
-		got += (size_t)k;
-	}
-	close(p[0]);
-	if (got < sizeof *m)
-		kill(pid, SIGKILL);
-	while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
-		;
-	if (lseek(r->fd, 0, SEEK_SET) != 0)
-		return rail_fail("cannot rewind: %s", strerror(errno));
-	if (timed_out)
-		return rail_fail("libsndfile did not finish reading the header "
-		    "(malformed file?)");
-	if (got < sizeof *m)
-		return rail_fail("libsndfile failed reading the header "
-		    "(malformed file?)");
-	m->err[sizeof m->err - 1] = '\0';
-	return 0;
-}
-
 /*
  * The lossy encodings libsndfile decodes: perceptual coders, speech
  * codecs, ADPCM and G.711 companding all change the spectrum (their error
@@ -719,30 +586,52 @@ lossy(int format)
 	return NULL;
 }
 
+/*
+ * The layer of an MPEG audio stream from its first frame header (ISO/IEC
+ * 11172-3, 2.4.1.3), after an ID3v2 tag (10 bytes, a 28-bit "syncsafe"
+ * size, and 10 more for a footer) when there is one.
+ */
+static const char *
+mpeg_name(const unsigned char *b, size_t n)
+{
+	static const char *layer[] = { "MPEG", "MPEG Layer III (MP3)",
+	    "MPEG Layer II", "MPEG Layer I" };
+	size_t at = 0;
+
+	if (n >= 10 && memcmp(b, "ID3", 3) == 0)
+		at = 10 + ((size_t)(b[6] & 0x7f) << 21 |
+		    (size_t)(b[7] & 0x7f) << 14 | (size_t)(b[8] & 0x7f) << 7 |
+		    (b[9] & 0x7f)) + (b[5] & 0x10 ? 10 : 0);
+	if (at + 2 > n || b[at] != 0xff || (b[at + 1] & 0xe0) != 0xe0)
+		return layer[0];
+	return layer[(b[at + 1] >> 1) & 3];
+}
+
 static int
-sound_open(rail_recording *r)
+sound_open(rail_recording *r, const unsigned char *head, size_t n)
 {
 	SF_FORMAT_INFO fi;
-	struct probe_msg m;
 	char major[64] = "?", sub[64] = "?";
-	const char *codec;
+	const char *codec, *name;
 
-	if (probe(r, &m) < 0)
-		return -1;
-	if (!m.ok)
-		return rail_fail("not a sound file or a text table "
-		    "(libsndfile: %s)", m.err);
-	if ((codec = lossy(m.info.format)) != NULL)
+	/*
+	 * MPEG is refused before libsndfile opens it: its decoder
+	 * (libmpg123) prints its notes on stderr.
+	 */
+	if (rail_spool_sound_magic(head, n, &name) && strcmp(name, "MPEG") == 0)
 		return rail_fail("%s audio is lossy, not a measurement "
-		    "format: convert the recording to WAV or FLAC", codec);
+		    "format: convert the recording to WAV or FLAC",
+		    mpeg_name(head, n));
+	if (rail_sndio_init(&r->io, r->fd, r->fsize) < 0)
+		return -1;
 	memset(&r->info, 0, sizeof r->info);
-	r->sf = sf_open_fd(r->fd, SFM_READ, &r->info, 1);
-	if (r->sf == NULL) {
-		r->fd = -1;	/* libsndfile closed it */
+	r->sf = sf_open_virtual(&rail_sndio_virtual, SFM_READ, &r->info, &r->io);
+	if (r->sf == NULL)
 		return rail_fail("not a sound file or a text table "
 		    "(libsndfile: %s)", sf_strerror(NULL));
-	}
-	r->fd = -1;
+	if ((codec = lossy(r->info.format)) != NULL)
+		return rail_fail("%s audio is lossy, not a measurement "
+		    "format: convert the recording to WAV or FLAC", codec);
 	if (truncated(r) < 0)
 		return -1;
 	if (r->info.channels < 1 || r->info.samplerate < 1)
@@ -764,6 +653,28 @@ sound_open(rail_recording *r)
 
 /* ---- common ---- */
 
+/* stdin, copied once its first bytes show a format the readers take. */
+static int
+open_stdin(rail_recording *r, const rail_recording_opts *o)
+{
+	rail_spool sp;
+	const char *name;
+
+	if (rail_spool_start(&sp, STDIN_FILENO) < 0)
+		return -1;
+	if (sp.nhead == 0)
+		return rail_fail("empty input");
+	if (!is_text(sp.head, sp.nhead) &&
+	    !rail_spool_sound_magic(sp.head, sp.nhead, &name))
+		return rail_fail("not a sound file or a text table (its first "
+		    "bytes are not those of a sound format; from stdin only "
+		    "formats with a signature are read)");
+	if (rail_spool_finish(&sp, o->stdin_max, &r->fd, r->sha) < 0)
+		return -1;
+	r->has_sha = 1;
+	return 0;
+}
+
 rail_recording *
 rail_recording_open(const char *path, const rail_recording_opts *o)
 {
@@ -777,7 +688,7 @@ rail_recording_open(const char *path, const rail_recording_opts *o)
 	r->fd = -1;
 	r->g1 = -1;
 	if (strcmp(path, "-") == 0) {
-		if (spool_stdin(r) < 0)
+		if (open_stdin(r, o) < 0)
 			goto fail;
 	} else if ((r->fd = open(path, O_RDONLY)) < 0) {
 		rail_fail("%s", strerror(errno));
@@ -803,7 +714,7 @@ rail_recording_open(const char *path, const rail_recording_opts *o)
 			goto fail;
 	} else {
 		r->kind = K_SOUND;
-		if (sound_open(r) < 0)
+		if (sound_open(r, head, (size_t)n) < 0)
 			goto fail;
 		if (o->rate > 0)
 			r->fs = o->rate;

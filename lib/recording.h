@@ -6,8 +6,11 @@
  * refuses NaN/Inf samples with their position and keeps the statistics
  * (mean, spread, clipped runs) that callers turn into warnings.
  *
- * stdin is copied to an unlinked temporary file while it is hashed, so
- * that a pipe can be rewound (format detection, --passage).
+ * stdin is copied to an unlinked temporary file in $TMPDIR while it is
+ * hashed, so that a pipe can be rewound (format detection, --passage),
+ * but only once its first bytes show a text table or a sound format with
+ * a signature, only as far as a WAV header announces, and only up to a
+ * bound (see spool.h).
  */
 #ifndef RAIL_RECORDING_H
 #define RAIL_RECORDING_H
@@ -23,13 +26,13 @@ typedef struct rail_recording rail_recording;
 typedef struct {
 	double rate;		/* Hz; 0: from the file or its time column */
 	long time_column;	/* text: 1-based time column; 0: by name */
+	int64_t stdin_max;	/* bytes of stdin copied at most; 0: 32 GiB */
 } rail_recording_opts;
 
 /*
- * Open path ("-" is stdin); NULL with a message (without the path).  A
- * sound file's header is first read by libsndfile in a child process
- * (stderr discarded, killed after RAIL_PROBE_TIMEOUT_S), so that a header
- * libsndfile loops on is an error, not a hang; lossy encodings (MPEG,
+ * Open path ("-" is stdin); NULL with a message (without the path).
+ * libsndfile reads sound files through sndio.h, which hides the malformed
+ * LIST chunks its header parser would loop on; lossy encodings (MPEG,
  * Vorbis, Opus, GSM, ADPCM, u-law, A-law) are refused.
  * o->rate replaces the rate of a sound file's header or of a text time
  * column (which is still checked for even spacing against its own step).
@@ -128,10 +131,6 @@ void rail_recording_tolerate_nonfinite(rail_recording *r, int on);
 
 /* The file's own rate (header, or time column), 0 when it has none. */
 double rail_recording_native_rate(const rail_recording *r);
-
-/* The header probe (see rail_recording_open): libsndfile must read a
- * sound file's header within this many seconds. */
-#define RAIL_PROBE_TIMEOUT_S 5.0
 
 /*
  * A text time column.  Its rate is the mean step over the first

@@ -74,7 +74,8 @@ usage(void)
 "                 [--passage] [--window NAME] [--nperseg N] [--noverlap N]\n"
 "                 [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
-"                 [--confidence P] [--meta KEY=VALUE] [-o STORE.h5]\n"
+"                 [--confidence P] [--meta KEY=VALUE] [--stdin-max SIZE]\n"
+"                 [-o STORE.h5]\n"
 "                 [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
@@ -100,6 +101,8 @@ usage(void)
 "      --confidence P      probability of the psd_lo..psd_hi interval (0.95)\n"
 "      --meta KEY=VALUE    add metadata (repeatable; speed=60km/h also sets\n"
 "                          speed_mps)\n"
+"      --stdin-max SIZE    copy at most SIZE bytes of stdin (k, M, G, T:\n"
+"                          powers of 1024; default 32G)\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
 "      --store STORE.h5    the same as --output\n"
 "  -q, --quiet             no warnings\n"
@@ -152,6 +155,32 @@ add_meta(const char *arg)
 		exit(CLI_EXIT_DATA);
 	}
 	o.meta[o.nmeta++] = (char *)arg;
+}
+
+/* A size in bytes: a whole number, then k, M, G or T (powers of 1024). */
+static int64_t
+parse_size(const char *opt, const char *arg)
+{
+	static const char suffix[] = "kMGT";
+	const char *p;
+	char *end;
+	double v;
+	int i;
+
+	errno = 0;
+	v = strtod(arg, &end);
+	if (end == arg || errno != 0 || !(v >= 1))
+		cli_usage_error("%s: '%s' is not a size in bytes", opt, arg);
+	if (*end != '\0') {
+		if ((p = strchr(suffix, *end)) == NULL || end[1] != '\0')
+			cli_usage_error("%s: '%s': a size is N, Nk, NM, NG or "
+			    "NT", opt, arg);
+		for (i = 0; i <= p - suffix; i++)
+			v *= 1024;
+	}
+	if (!(v <= 0x1p62))
+		cli_usage_error("%s: '%s' is too large", opt, arg);
+	return (int64_t)v;
 }
 
 static void
@@ -541,7 +570,7 @@ main(int argc, char **argv)
 {
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
-		O_SCALING, O_AVERAGE, O_CONF, O_META };
+		O_SCALING, O_AVERAGE, O_CONF, O_META, O_STDIN_MAX };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -560,6 +589,7 @@ main(int argc, char **argv)
 		{ "scale", required_argument, NULL, O_SCALE },
 		{ "scaling", required_argument, NULL, O_SCALING },
 		{ "start", required_argument, NULL, O_START },
+		{ "stdin-max", required_argument, NULL, O_STDIN_MAX },
 		{ "store", required_argument, NULL, 'o' },
 		{ "time-column", required_argument, NULL, O_TCOL },
 		{ "unit", required_argument, NULL, O_UNIT },
@@ -649,6 +679,9 @@ main(int argc, char **argv)
 			o.start = cli_quantity("--start", optarg, "s");
 			if (o.start < 0)
 				cli_usage_error("--start: %s is negative", optarg);
+			break;
+		case O_STDIN_MAX:
+			o.ropts.stdin_max = parse_size("--stdin-max", optarg);
 			break;
 		case O_TCOL:
 			o.ropts.time_column = cli_long("--time-column", optarg, 1,

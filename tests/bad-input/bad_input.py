@@ -298,9 +298,9 @@ def welch_cases():
         with open(hang, "rb") as f:
             write("hang.wav", f.read()[1:])
         case("railwelch: malformed WAV INFO chunk (libsndfile issue #1118)",
-             [W, "hang.wav"], timeout=30,
-             msg=r"^railwelch: hang\.wav: libsndfile did not finish "
-             r"reading the header \(malformed file\?\)$")
+             [W, "hang.wav"], timeout=10,
+             msg=r"^railwelch: hang\.wav: not a sound file or a text "
+             r"table \(libsndfile: .+\)$")
     case("railwelch: directory", [W, "."], msg=r"^railwelch: \.: .+")
     case("railwelch: WAV header only", [W, "header-only.wav"],
          msg=r"^railwelch: header-only\.wav: .+")

@@ -3,9 +3,9 @@
  * (this file) maps control bytes to separators so that every input is
  * text (CSV, TSV, whitespace): railtools' own parser.  fuzz_sound (the
  * same code with FUZZ_SOUND) passes the bytes as they are, to whatever
- * libsndfile opens; headers that make libsndfile 1.2 loop (issue #1118)
- * cost the header probe's 5 s limit each, so tests/fuzz/run leaves it out
- * unless named.
+ * libsndfile opens (through lib/sndio.c, which masks the LIST chunks
+ * libsndfile 1.2 loops on, its issue #1118); tests/fuzz/run leaves it
+ * out unless named.
  * The first byte picks the options (--rate or not, a time column); the
  * rest is the file.  Opened
  * recordings must have a positive finite rate and channels; every sample
@@ -70,7 +70,7 @@ int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	static double keep1[KEEP], keep2[KEEP];
-	rail_recording_opts o = { 0, 0 };
+	rail_recording_opts o = { 0 };
 	rail_recording *r;
 	const char *path;
 	size_t nch, n1, n2;

@@ -16,7 +16,7 @@ int
 main(void)
 {
 	char path[] = "/tmp/test_recordingXXXXXX";
-	rail_recording_opts o = { 0, 0 };
+	rail_recording_opts o = { 0 };
 	rail_recording *r;
 	rail_channel_stats st;
 	double a[1000], b[1000], buf[2][64], *chan[2] = { buf[0], buf[1] };

@@ -31,8 +31,8 @@ def f32(name, x, fs=FS):
     scipy.io.wavfile.write(name, fs, np.asarray(x, dtype=np.float32))
 
 
-def welch(args, stdin=None):
-    p = run(["railwelch"] + args, input=stdin, timeout=120)
+def welch(args, stdin=None, timeout=120):
+    p = run(["railwelch"] + args, input=stdin, timeout=timeout)
     return p.returncode, p.stdout, p.stderr.decode(errors="replace")
 
 
@@ -208,12 +208,14 @@ src = os.path.join(os.environ.get("RAIL_SRC", "/nonexistent"), "tests",
 if os.path.exists(src):
     hang = "hang.wav"
     open(hang, "wb").write(open(src, "rb").read()[1:])
-    st, out, err = welch([hang])
-    t.ok(st == 1 and out == b"" and err == "railwelch: %s: libsndfile did "
-         "not finish reading the header (malformed file?)\n" % hang,
-         "libsndfile's sf_open loop: an error after the probe's timeout", err)
-    st, out, err = welch(["-"], stdin=open(hang, "rb").read())
-    t.ok(st == 1 and err.startswith("railwelch: stdin: libsndfile did not"),
+    st, out, err = welch([hang], timeout=10)
+    t.ok(st == 1 and out == b"" and err == "railwelch: %s: not a sound file "
+         "or a text table (libsndfile: Error in WAV file. No 'data' chunk "
+         "marker.)\n" % hang,
+         "libsndfile's sf_open loop: its broken LIST chunk is skipped, "
+         "libsndfile's own error at once", err)
+    st, out, err = welch(["-"], stdin=open(hang, "rb").read(), timeout=10)
+    t.ok(st == 1 and err.startswith("railwelch: stdin: not a sound file"),
          "the same on stdin", err)
 else:
     t.ok(False, "the hang fixture %s is missing" % src)
