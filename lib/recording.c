@@ -1393,6 +1393,11 @@ rail_recording_passage(rail_recording *r, int64_t *first, int64_t *last)
 	if (got < 0)
 		goto out;
 	end = rail_recording_position(r);
+	if (end <= g0) {
+		rail_fail("--start %.6g s is beyond the end (%.6g s)",
+		    (double)g0 / r->fs, (double)end / r->fs);
+		goto out;
+	}
 	if (nenv < 3) {
 		rail_fail("--passage: too short to find a pass-by (%.3g s)",
 		    (double)(end - g0) / r->fs);

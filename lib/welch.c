@@ -16,6 +16,7 @@
 #include <fftw3.h>
 
 #include "rail.h"
+#include "window.h"
 
 struct rail_welch {
 	size_t nperseg, noverlap, step, nfft, nbins;
@@ -34,13 +35,18 @@ struct rail_welch {
 	enum rail_average average;
 	double fs;
 	int done;
+	int ready;		/* window, transform and sums are made */
+	char *window_name;	/* the window to make, or NULL (given) */
+	unsigned fftw_flags;
 };
+
+/* Samples held before the first segment, at first. */
+#define FIRST_CAP 65536
 
 rail_welch *
 rail_welch_new(const rail_welch_opts *o)
 {
 	rail_welch *w;
-	size_t i;
 
 	if (o->nperseg == 0) {
 		rail_fail("nperseg must be positive");
@@ -70,35 +76,69 @@ rail_welch_new(const rail_welch_opts *o)
 	w->detrend = o->detrend;
 	w->scaling = o->scaling;
 	w->average = o->average;
-	w->win = rail_malloc(w->nperseg * sizeof *w->win);
-	/* Room for many segments, so that moving the unconsumed tail to the
-	 * front happens once in a while instead of at every segment. */
+	w->fftw_flags = o->fftw_flags ? o->fftw_flags : FFTW_ESTIMATE;
+	if (o->window == NULL) {
+		if (o->window_name == NULL) {
+			rail_fail("no window");
+			rail_welch_free(w);
+			return NULL;
+		}
+		if ((w->window_name = rail_strdup(o->window_name)) == NULL) {
+			rail_welch_free(w);
+			return NULL;
+		}
+	} else {
+		if ((w->win = rail_malloc(w->nperseg * sizeof *w->win)) == NULL) {
+			rail_welch_free(w);
+			return NULL;
+		}
+		memcpy(w->win, o->window, w->nperseg * sizeof *w->win);
+	}
+	/* The segment buffer grows with the input up to its working size. */
 	w->cap = w->nperseg + (w->nperseg > 32768 ? w->nperseg : 32768);
-	w->buf = rail_malloc(w->cap * sizeof *w->buf);
-	w->acc = rail_calloc(w->nbins, sizeof *w->acc);
-	w->in = fftw_malloc(w->nfft * sizeof *w->in);
-	w->out = fftw_malloc(w->nbins * sizeof *w->out);
-	if (w->win == NULL || w->buf == NULL || w->acc == NULL ||
-	    w->in == NULL || w->out == NULL) {
-		rail_fail("out of memory for nfft %zu", w->nfft);
+	if (w->cap > FIRST_CAP)
+		w->cap = FIRST_CAP;
+	if ((w->buf = rail_malloc(w->cap * sizeof *w->buf)) == NULL) {
 		rail_welch_free(w);
 		return NULL;
 	}
-	memcpy(w->win, o->window, w->nperseg * sizeof *w->win);
+	return w;
+}
+
+/*
+ * What a segment needs, made when the first is complete: the window (when
+ * given by name), its sums, the transform's buffers and plan.
+ */
+static int
+make_ready(rail_welch *w)
+{
+	size_t i;
+
+	if (w->win == NULL) {
+		if ((w->win = rail_malloc(w->nperseg * sizeof *w->win)) == NULL)
+			return -1;
+		if (rail_window_fill(w->window_name, w->nperseg, w->win) < 0)
+			return -1;
+	}
+	w->acc = rail_calloc(w->nbins, sizeof *w->acc);
+	w->in = fftw_malloc(w->nfft * sizeof *w->in);
+	w->out = fftw_malloc(w->nbins * sizeof *w->out);
+	if (w->acc == NULL || w->in == NULL || w->out == NULL)
+		return rail_fail("out of memory for nfft %zu", w->nfft);
+	w->sumw = w->sumw2 = 0;
 	for (i = 0; i < w->nperseg; i++) {
 		w->sumw += w->win[i];
 		w->sumw2 += w->win[i] * w->win[i];
 	}
 	w->plan = fftw_plan_dft_r2c_1d((int)w->nfft, w->in, w->out,
-	    o->fftw_flags ? o->fftw_flags : FFTW_ESTIMATE);
-	if (w->plan == NULL) {
-		rail_fail("FFTW cannot plan a transform of %zu points", w->nfft);
-		rail_welch_free(w);
-		return NULL;
-	}
+	    w->fftw_flags);
+	if (w->plan == NULL)
+		return rail_fail("FFTW cannot plan a transform of %zu points",
+		    w->nfft);
 	/* The zero padding stays: an out-of-place r2c preserves its input. */
 	memset(w->in, 0, w->nfft * sizeof *w->in);
-	return w;
+	w->ready = 1;
+	return 0;
 }
 
 void
@@ -114,6 +154,7 @@ rail_welch_free(rail_welch *w)
 	free(w->buf);
 	free(w->acc);
 	free(w->keep);
+	free(w->window_name);
 	free(w);
 }
 
@@ -279,21 +320,27 @@ segment(rail_welch *w, const double *x, double mean)
 double *
 rail_welch_space(rail_welch *w, size_t want)
 {
-	size_t tail = w->len - w->start, cap;
+	size_t tail = w->len - w->start, cap, full;
 	double *b;
 
 	if (w->cap - w->len >= want)
 		return w->buf + w->len;
-	/* Less than one segment is left: move it to the front. */
-	memmove(w->buf, w->buf + w->start, tail * sizeof *w->buf);
-	w->len = tail;
-	w->start = 0;
+	/* Move what is left of the input (less than a segment) to the front. */
+	if (w->start > 0) {
+		memmove(w->buf, w->buf + w->start, tail * sizeof *w->buf);
+		w->len = tail;
+		w->start = 0;
+	}
 	if (w->cap - w->len < want) {
-		if (want > SIZE_MAX / sizeof *b - tail) {
+		if (want > SIZE_MAX / sizeof *b / 2 - tail) {
 			rail_fail("block of %zu samples is too large", want);
 			return NULL;
 		}
-		cap = tail + want;
+		/* Doubling, up to the working size (or what is asked). */
+		full = w->nperseg + (w->nperseg > 32768 ? w->nperseg : 32768);
+		cap = 2 * w->cap < full ? 2 * w->cap : full;
+		if (cap < tail + want)
+			cap = tail + want;
 		if ((b = rail_realloc(w->buf, cap * sizeof *b)) == NULL)
 			return NULL;
 		w->buf = b;
@@ -309,6 +356,8 @@ rail_welch_commit(rail_welch *w, size_t n)
 	double s[2] = { 0, 0 }, len = (double)w->nperseg;
 
 	w->len += n;
+	if (!w->ready && w->len - w->start >= w->nperseg && make_ready(w) < 0)
+		return -1;
 	while (w->len - w->start >= w->nperseg) {
 		x = w->buf + w->start;
 		if (w->len - w->start >= w->nperseg + w->step) {
@@ -478,9 +527,37 @@ rail_welch_result(rail_welch *w, double fs, double *freq, double *psd)
 	return 0;
 }
 
+int
+rail_welch_check(const double *psd, size_t n, double amplitude)
+{
+	size_t k;
+
+	if (amplitude > RAIL_WELCH_MAX_AMPLITUDE)
+		return rail_fail("samples of up to %.3g are too large: their "
+		    "squares overflow doubles; give them in a larger unit "
+		    "(--scale)", amplitude);
+	if (amplitude > 0 && amplitude < RAIL_WELCH_MIN_AMPLITUDE)
+		return rail_fail("samples of at most %.3g are too small: their "
+		    "squares underflow and the PSD would lose its digits; give "
+		    "them in a smaller unit (--scale)", amplitude);
+	for (k = 0; k < n; k++) {
+		if (!isfinite(psd[k]))
+			return rail_fail("the PSD is %s at bin %zu (samples of "
+			    "up to %.3g)", isnan(psd[k]) ? "NaN" : "infinite",
+			    k, amplitude);
+		if (psd[k] != 0 && fabs(psd[k]) < DBL_MIN)
+			return rail_fail("the PSD underflows at bin %zu (%.3g): "
+			    "samples of at most %.3g are too small; give them "
+			    "in a smaller unit (--scale)", k, psd[k], amplitude);
+	}
+	return 0;
+}
+
 double
 rail_welch_enbw(const rail_welch *w, double fs)
 {
+	if (!w->ready)
+		return NAN;
 	return fs * w->sumw2 / (w->sumw * w->sumw);
 }
 
@@ -514,7 +591,11 @@ rail_welch_edof(const double *win, size_t nperseg, size_t noverlap,
 double
 rail_welch_dof(const rail_welch *w)
 {
-	double nu = rail_welch_edof(w->win, w->nperseg, w->noverlap, w->nseg);
+	double nu;
+
+	if (!w->ready)
+		return NAN;
+	nu = rail_welch_edof(w->win, w->nperseg, w->noverlap, w->nseg);
 
 	/*
 	 * The median of K exponential periodograms has the variance of a

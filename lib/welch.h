@@ -4,7 +4,10 @@
  * nperseg - noverlap samples, each detrended, windowed, zero-padded to nfft
  * and transformed; the trailing partial segment is dropped.  The
  * accumulator is fed block by block and keeps O(nfft) memory (median
- * averaging keeps one value per segment and bin, as it must).
+ * averaging keeps one value per segment and bin, as it must); its memory
+ * follows the input until the first segment is complete (a window given
+ * by name, the transform and its buffers are made then), so that a
+ * segment longer than the input costs only the input.
  */
 #ifndef RAIL_WELCH_H
 #define RAIL_WELCH_H
@@ -20,7 +23,8 @@ typedef struct {
 	size_t nperseg;		/* > 0 */
 	size_t noverlap;	/* < nperseg */
 	size_t nfft;		/* >= nperseg */
-	const double *window;	/* nperseg values (copied) */
+	const double *window;	/* nperseg values (copied), or NULL: */
+	const char *window_name;	/* filled by rail_window_fill (copied) */
 	enum rail_detrend detrend;
 	enum rail_scaling scaling;
 	enum rail_average average;
@@ -65,6 +69,24 @@ double rail_welch_dof(const rail_welch *w);
  */
 int rail_welch_interval(const rail_welch *w, double p, const double *psd,
     double *lo, double *hi);
+
+/*
+ * The magnitudes of samples whose spectrum doubles can carry: below the
+ * first, squares come within 2^104 of the smallest normal double
+ * (2^-1022) and the deep parts of the spectrum underflow; above the
+ * second, squares summed over a segment of up to 2^30 samples and scaled
+ * come within 2^58 of overflow (2^1024).
+ */
+#define RAIL_WELCH_MIN_AMPLITUDE 0x1p-460
+#define RAIL_WELCH_MAX_AMPLITUDE 0x1p460
+
+/*
+ * Check an estimate (psd[] or its bounds, n values) of samples whose
+ * largest magnitude is amplitude: -1 with a message when amplitude is
+ * outside [RAIL_WELCH_MIN_AMPLITUDE, RAIL_WELCH_MAX_AMPLITUDE] (and not
+ * 0), or a value is not finite or is subnormal; else 0.
+ */
+int rail_welch_check(const double *psd, size_t n, double amplitude);
 
 /* The EDOF formula alone, for a window of nperseg points. */
 double rail_welch_edof(const double *win, size_t nperseg, size_t noverlap,

@@ -50,7 +50,6 @@ static struct {
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
 	char unit2[256];		/* the unit squared */
 	int quiet;
-	double *win;
 } o;
 
 static const char *detrend_names[] = { "none", "constant", "linear" };
@@ -224,6 +223,20 @@ record_stem(const char *path, char *buf, size_t size)
 	snprintf(buf, size, "%.*s", (int)n, b);
 }
 
+/*
+ * The frame at t >= 0 seconds.  Beyond 2^62 frames (no recording is that
+ * long) it saturates: llround of a value outside int64_t is undefined.
+ */
+static int64_t
+frame_at(double t, double fs)
+{
+	double f = t * fs;
+
+	if (!(f < 0x1p62))
+		return (int64_t)1 << 62;
+	return (int64_t)llround(f);
+}
+
 static double
 now(void)
 {
@@ -300,7 +313,7 @@ process(const char *path, const char *name)
 	const char *shap = NULL;
 	struct stat sb;
 	rail_block *b = NULL;
-	double native;
+	double native, amp;
 
 	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
 		return -1;
@@ -315,8 +328,8 @@ process(const char *path, const char *name)
 		goto out;
 	nsel = rail_recording_nselected(r);
 	frames = rail_recording_frames(r);
-	first = llround(o.start * fs);
-	last = o.has_end ? llround(o.end * fs) : -1;
+	first = frame_at(o.start, fs);
+	last = o.has_end ? frame_at(o.end, fs) : -1;
 	if (frames == 0) {
 		rail_fail("no samples");
 		goto out;
@@ -333,11 +346,19 @@ process(const char *path, const char *name)
 		goto out;
 	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
 		goto out;
+	/* Memory follows the recording: no segment longer than it is made. */
+	if (frames >= 0 && (last < 0 || last > frames ? frames : last) - first <
+	    (int64_t)o.nperseg) {
+		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
+		    (long long)((last < 0 || last > frames ? frames : last) -
+		    first), o.nperseg);
+		goto out;
+	}
 	memset(&wo, 0, sizeof wo);
 	wo.nperseg = o.nperseg;
 	wo.noverlap = o.noverlap;
 	wo.nfft = o.nfft;
-	wo.window = o.win;
+	wo.window_name = o.window;
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
 	wo.average = o.average;
@@ -420,7 +441,11 @@ process(const char *path, const char *name)
 		ch = rail_recording_selected(r, j);
 		if (st.clip_max || st.clip_min)
 			warn_clipping(name, ch, &st, fs);
-		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0)
+		/* (Samples out of the range of doubles' squares fail below.) */
+		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0 &&
+		    fmax(fabs(st.max), fabs(st.min)) >=
+		    RAIL_WELCH_MIN_AMPLITUDE && fmax(fabs(st.max),
+		    fabs(st.min)) <= RAIL_WELCH_MAX_AMPLITUDE)
 			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
 			    "standard deviations)", ch, st.mean,
 			    strcmp(o.unit, "1") ? " " : "",
@@ -463,6 +488,16 @@ process(const char *path, const char *name)
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
 			goto out;
+		/* Overflow or underflow costs this channel only. */
+		rail_recording_stats(r, j, &st);
+		amp = fmax(fabs(st.max), fabs(st.min));
+		if (rail_welch_check(psd, nb, amp) < 0 ||
+		    rail_welch_check(lo, nb, amp) < 0 ||
+		    rail_welch_check(hi, nb, amp) < 0) {
+			cli_warn(name, "channel %d: %s", ch, rail_error());
+			failed = 1;
+			continue;
+		}
 		snprintf(rec, sizeof rec, "%s/ch%d", stem, ch);
 		if ((b = rail_block_new("psd", rec)) == NULL)
 			goto out;
@@ -726,11 +761,6 @@ main(int argc, char **argv)
 	}
 	if (o.store != NULL)
 		absolute_store();
-	if ((o.win = malloc(o.nperseg * sizeof *o.win)) == NULL ||
-	    rail_window_fill(o.window, o.nperseg, o.win) < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
-	}
 	if (argc == 0) {
 		argc = 1;
 		argv = (char **)&defpath;
@@ -749,7 +779,6 @@ main(int argc, char **argv)
 		if (ferror(stdout))
 			break;
 	}
-	free(o.win);
 	free(o.chan);
 	free(o.scale);
 	free(o.meta);
