@@ -125,6 +125,8 @@ rail_eta_r_unwrapped(const rail_params *p, double speed, double L,
 	if (eta_r_at(p, f, speed, L, &er) < 0)
 		return -1;
 	phi = prev = carg(er);
+	if (!isfinite(phi))
+		return rail_fail("the reflection is not finite at %g Hz", f);
 	i = 0;
 	while (i < n) {
 		double fn = fmin(f + h, f_hz[i]), a, d;
@@ -137,6 +139,9 @@ rail_eta_r_unwrapped(const rail_params *p, double speed, double L,
 		if (eta_r_at(p, fn, speed, L, &er) < 0)
 			return -1;
 		a = carg(er);
+		if (!isfinite(a))
+			return rail_fail("the reflection is not finite at %g Hz",
+			    fn);
 		d = wrap(a - prev);
 		if (fabs(d) > M_PI / 4 && h > 1e-6) {
 			h *= 0.25;
@@ -169,15 +174,20 @@ rail_predict(const rail_params *p, double speed, double spacing_m,
 	if (fhi > RAIL_PREDICT_MAX_HZ)
 		return rail_fail("band %g:%g Hz: predictions go up to %g Hz",
 		    flo, fhi, RAIL_PREDICT_MAX_HZ);
+	if (fhi <= RAIL_PREDICT_MIN_HZ)
+		return rail_fail("band %g:%g Hz: predictions start at %g Hz",
+		    flo, fhi, RAIL_PREDICT_MIN_HZ);
 	if (!(spacing_m > 0) || !isfinite(spacing_m))
 		return rail_fail("spacing %g m: must be positive", spacing_m);
 	/* The phase is unwrapped from 1 Hz (or below the band), where the
 	 * reflection is a mere static interaction and its phase near 0. */
-	f0 = flo > 0 && flo < 1 ? flo : 1;
+	f0 = flo > RAIL_PREDICT_MIN_HZ && flo < 1 ? flo : 1;
 	if (f0 >= fhi)
-		f0 = fhi / 2;
+		f0 = fmax(fhi / 2, RAIL_PREDICT_MIN_HZ);
 	if (eta_r_at(p, f0, speed, spacing_m, &er) < 0)
 		return -1;
+	if (!isfinite(carg(er)))
+		return rail_fail("the reflection is not finite at %g Hz", f0);
 	f = f0;
 	prev = carg(er);
 	phi = prev;
@@ -188,6 +198,10 @@ rail_predict(const rail_params *p, double speed, double spacing_m,
 		if (eta_r_at(p, fn, speed, spacing_m, &er) < 0)
 			goto fail;
 		a = carg(er);
+		if (!isfinite(a)) {
+			rail_fail("the reflection is not finite at %g Hz", fn);
+			goto fail;
+		}
 		d = wrap(a - prev);
 		/* Keep the phase step small, so that no cycle is skipped. */
 		if (fabs(d) > M_PI / 4 && h > 1e-6) {
@@ -196,6 +210,12 @@ rail_predict(const rail_params *p, double speed, double spacing_m,
 		}
 		lo = fmin(phi, phi + d);
 		hi = fmax(phi, phi + d);
+		/* Finite, and far inside long: the phase grows by < pi/4 a step. */
+		if (!(fabs(lo) < 0x1p40 && fabs(hi) < 0x1p40)) {
+			rail_fail("the phase of the reflection is out of range "
+			    "at %g Hz", fn);
+			goto fail;
+		}
 		mlo = (long)ceil(lo / (2 * M_PI));
 		mhi = (long)floor(hi / (2 * M_PI));
 		for (m = mlo; m <= mhi && fn >= flo; m++) {

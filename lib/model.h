@@ -85,6 +85,9 @@ typedef struct {
  * fhi is at most RAIL_PREDICT_MAX_HZ (the Nyquist frequency of a 96 kHz
  * recording, far above where a beam model of the track holds). */
 #define RAIL_PREDICT_MAX_HZ 48000.0
+/* and above this floor (below it the reflection is a static interaction
+ * with no phase crossing; a band that ends below it is refused). */
+#define RAIL_PREDICT_MIN_HZ 0.1
 int rail_predict(const rail_params *p, double speed, double spacing_m,
     double flo, double fhi, rail_prediction **out, size_t *n);
 

@@ -70,6 +70,13 @@ grid_shape(size_t n, size_t *nx, size_t *ny)
 	}
 }
 
+/* A stream's "order" cell as an int (0 when absent or out of range). */
+static int
+order_of(const double *on, size_t k)
+{
+	return on != NULL && fabs(on[k]) < 1e6 ? (int)on[k] : 0;
+}
+
 static int
 grown(int asked, int unit, size_t cells)
 {
@@ -560,7 +567,7 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 			continue;
 		m = rail_block_nrows(r[i]->matches);
 		for (k = 0; k < m; k++)
-			if (pred_add(p, np, ph[k], on ? (int)on[k] : 0,
+			if (pred_add(p, np, ph[k], order_of(on, k),
 			    sp ? sp[k] : NAN) < 0)
 				return -1;
 	}
@@ -596,7 +603,7 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 			continue;
 		m = rail_block_nrows(b);
 		for (k = 0; k < m; k++)
-			if (pred_add(p, np, fr[k], on ? (int)on[k] : 0,
+			if (pred_add(p, np, fr[k], order_of(on, k),
 			    sp ? sp[k] : NAN) < 0)
 				return -1;
 	}

@@ -719,6 +719,12 @@ rail_recording_open(const char *path, const rail_recording_opts *o)
 		if (o->rate > 0)
 			r->fs = o->rate;
 	}
+	/* Frames and times stay exact int64_t/double products below this. */
+	if (!(r->fs > 0 && r->fs <= RAIL_RATE_MAX)) {
+		rail_fail("sample rate %g Hz: at most %g Hz", r->fs,
+		    RAIL_RATE_MAX);
+		goto fail;
+	}
 	r->icap = RAW_VALUES / (size_t)r->nch;
 	if (r->icap == 0)
 		r->icap = 1;

@@ -18,6 +18,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* A sample rate (given, in a header or from a time column) above this is
+ * refused. */
+#define RAIL_RATE_MAX 1e9
+
 /* A text line longer than this is refused. */
 #define RAIL_TEXT_MAX_LINE (1u << 20)
 

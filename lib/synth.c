@@ -17,6 +17,7 @@
 #include <errno.h>
 #include <fftw3.h>
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <sndfile.h>
 #include <stdio.h>
@@ -256,7 +257,7 @@ int
 rail_synth_add_resonance(rail_synth *s, double f, double q, double rms)
 {
 	struct comp *c;
-	double co[4], beta, b;
+	double co[4], beta, b, wu;
 
 	if (!(f > 0))
 		return rail_fail("resonance frequency %g Hz is not positive", f);
@@ -282,9 +283,10 @@ rail_synth_add_resonance(rail_synth *s, double f, double q, double rms)
 	c->p[3] = rms / sqrt((1 - beta) / 2);
 	/* The envelope of the impulse response falls as beta^(n/2); start
 	 * early enough that it has fallen by e^-20 at t = 0. */
-	c->warmup = (long)ceil(40 / -log(beta));
-	if (c->warmup > 100000000L)
+	wu = ceil(40 / -log(beta));
+	if (!(wu <= 1e8))	/* also beta = 1: no cast of an infinity */
 		return rail_fail("resonance Q %g is too high for %g Hz", q, f);
+	c->warmup = (long)wu;
 	return 0;
 }
 
@@ -684,6 +686,11 @@ rail_writer_open(const char *path, rail_out_format fmt, rail_out_encoding enc,
 		return w;
 	}
 	memset(&info, 0, sizeof info);
+	if (!(fs >= 1 && fs <= INT_MAX)) {
+		rail_fail("sample rate %g Hz: sound files hold 1 Hz to %d Hz",
+		    fs, INT_MAX);
+		goto fail;
+	}
 	info.samplerate = (int)lrint(fs);
 	if (fabs(info.samplerate - fs) > 1e-9 * fs || info.samplerate < 1) {
 		rail_fail("sound files need a whole number of samples per "

@@ -513,9 +513,10 @@ main(int argc, char **argv)
 			v[1] = 50;
 			v[2] = 5;
 			n = fields("--hum", a, 1, 3, u_hum, v);
-			if (n == 3 && (v[2] != floor(v[2]) || v[2] < 1))
+			if (n == 3 && (v[2] != floor(v[2]) || v[2] < 1 ||
+			    v[2] > 1000))
 				cli_usage_error("--hum: N must be a whole "
-				    "number");
+				    "number from 1 to 1000");
 			r = rail_synth_add_hum(s, v[0], v[1], (int)v[2]);
 			break;
 		case OPT_NOISE: {

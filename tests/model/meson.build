@@ -10,3 +10,6 @@ test('model_numpy', python, args : files('model_numpy.py'),
 test('railmodel_cli', python, args : files('railmodel_cli.py'),
   depends : [tools['railmodel'], tools['railmatch']], env : test_env, protocol : 'tap',
   suite : ['cli', 'model'], timeout : 120)
+test('predict_band', python, args : files('predict_band.py'),
+  depends : [tools['railmodel'], tools['railsynth']], env : test_env,
+  protocol : 'tap', suite : ['cli', 'model'], timeout : 120)
