@@ -245,6 +245,22 @@ rail_quantity_parse(const char *s, const char *unit, double *v)
 }
 
 int
+rail_speed_parse(const char *s, double *v)
+{
+	double x;
+
+	if (rail_quantity_parse(s, "1", &x) == 0) {
+		if (x == 0) {
+			*v = 0;
+			return 0;
+		}
+		return rail_fail("'%s' has no unit: give a unit: %gkm/h or "
+		    "%.3gm/s", s, x, x / 3.6);
+	}
+	return rail_quantity_parse(s, "m/s", v);
+}
+
+int
 rail_list_parse(const char *s, const char *unit, double **out, size_t *n)
 {
 	char *copy, *p, *q;

@@ -14,6 +14,13 @@
 /* Parse s as a quantity of the dimension of `unit` ("m/s", "Hz", "N/m",
  * "1" or "" for a pure number); 0 and *v in SI, or -1 with a message. */
 int rail_quantity_parse(const char *s, const char *unit, double *v);
+/*
+ * A speed, which must have a unit ("60km/h", "16.7m/s"): nothing tells
+ * 60 m/s from 60 km/h, and a bare number was once read as m/s (216 km/h).
+ * A bare 0 is accepted.  0 and *v in m/s, or -1: "'60' has no unit: give
+ * a unit: 60km/h or 16.7m/s".
+ */
+int rail_speed_parse(const char *s, double *v);
 /* "LO:HI:STEP" (inclusive; STEP > 0) or "A,B,C" or a single value. */
 int rail_grid_parse(const char *s, const char *unit, double **v, size_t *n);
 /* "A,B,C": a comma-separated list of at least one quantity. */

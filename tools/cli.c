@@ -81,6 +81,16 @@ cli_quantity(const char *opt, const char *arg, const char *unit)
 	return v;
 }
 
+double
+cli_speed(const char *opt, const char *arg)
+{
+	double v;
+
+	if (rail_speed_parse(arg, &v) < 0)
+		cli_usage_error("%s: %s", opt, rail_error());
+	return v;
+}
+
 long
 cli_long(const char *opt, const char *arg, long lo, long hi)
 {

@@ -33,6 +33,8 @@ noreturn void cli_bad_option(char **argv, int ch);
 noreturn void cli_version(void);
 /* Option arguments, checked; a bad one is a usage error naming the option. */
 double cli_quantity(const char *opt, const char *arg, const char *unit);
+/* A speed with its unit (rail_speed_parse). */
+double cli_speed(const char *opt, const char *arg);
 long cli_long(const char *opt, const char *arg, long lo, long hi);
 /* Open a named input ("-" is stdin); NULL with a message in rail_error(). */
 FILE *cli_open(const char *path);

@@ -715,7 +715,7 @@ main(int argc, char **argv)
 			o.track = once("--track", o.track, optarg);
 			break;
 		case 'v':
-			o.speed = cli_quantity("--speed", optarg, "m/s");
+			o.speed = cli_speed("--speed", optarg);
 			if (o.speed < 0)
 				cli_usage_error("--speed: must not be negative");
 			break;

@@ -411,7 +411,7 @@ main(int argc, char **argv)
 			sets[nsets++] = optarg;
 			break;
 		case OPT_SPEED:
-			speed = cli_quantity("--speed", optarg, "m/s");
+			speed = cli_speed("--speed", optarg);
 			if (!(speed >= 0))
 				cli_usage_error("--speed: must not be "
 				    "negative");

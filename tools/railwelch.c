@@ -145,7 +145,7 @@ add_meta(const char *arg)
 	if (strchr(eq + 1, '\n') != NULL)
 		cli_usage_error("--meta: the value of '%s' has a newline", key);
 	if (strcmp(key, "speed") == 0) {
-		o.speed = cli_quantity("--meta speed", eq + 1, "m/s");
+		o.speed = cli_speed("--meta speed", eq + 1);
 		o.has_speed = 1;
 	}
 	o.meta = realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);

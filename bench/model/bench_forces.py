@@ -114,7 +114,7 @@ def main():
     exe = os.path.join(build, "tools", "railmodel")
     V = 40.0
     f = np.arange(1, 20001) * 0.05
-    args = ["forces", "--wheels", "vehicle", "--speed", "40",
+    args = ["forces", "--wheels", "vehicle", "--speed", "40m/s",
             "--freq", "0.05:1000:0.05"]
     cw, cc, out = run_c(exe, args)
     nw, nc, psd = run_np(f, V, False)

@@ -434,7 +434,7 @@ def match_cases():
     case("railmatch: peaks without band metadata", [M, "--speed", "60km/h",
                                                     "peaks-nospeed.stream"],
          status={0, 1, 2})
-    case("railmatch: speed beyond critical", [M, "--speed", "3000",
+    case("railmatch: speed beyond critical", [M, "--speed", "3000m/s",
                                               "--band", "400:1000",
                                               "peaks-nospeed.stream"],
          status={1, 2}, stderr_has=r"(?i)critical")
@@ -458,7 +458,7 @@ def match_cases():
          [M, "--speed", "60km/h", "--set", "eta_s=0", "--set", "eta_rail=0",
           "peaks-nospeed.stream"], status={0, 1, 2},
          msg=r"^railmatch: .+", finite=("freq_hz",))
-    for opt in (["--speed", "x"], ["--speed", "-5"], ["--speed", "nan"],
+    for opt in (["--speed", "x"], ["--speed", "-5m/s"], ["--speed", "nan"],
                 ["--tolerance", "x"], ["--tolerance", "-1"],
                 ["--band", "1000:400"], ["--spacing", "-2"],
                 ["--spacing", "0"], ["--max-spacing", "-1"],
@@ -483,9 +483,9 @@ def model_cases():
                 ("frequency 1e-6 Hz", ["--freq", "1e-6"]),
                 ("frequency 1 MHz", ["--freq", "1e6"]),
                 ("speed 0", ["--speed", "0", "--freq", "500"]),
-                ("speed 0.999 of critical", ["--speed", "%.6g" % (
+                ("speed 0.999 of critical", ["--speed", "%.6gm/s" % (
                     0.999 * VCR), "--freq", "10:1000:10"]),
-                ("speed beyond critical", ["--speed", "%.6g" % (2 * VCR),
+                ("speed beyond critical", ["--speed", "%.6gm/s" % (2 * VCR),
                                            "--freq", "500"]),
                 ("very soft pads", ["--set", "s=1", "--freq", "1:1000:37"]),
                 ("very stiff pads", ["--set", "s=1e13",

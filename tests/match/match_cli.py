@@ -54,7 +54,7 @@ t.ok(res.returncode == 1 and err.startswith("railmatch: -: record nospeed/ch1: n
      and "--speed" in err, "no speed: clear error naming the record, exit 1", err)
 # One record without a speed does not stop the others.
 res = run(base, input=peaks("x/ch1", [660]) +
-          peaks("y/ch1", [660], {"speed": "16.6667"}))
+          peaks("y/ch1", [660], {"speed": "16.6667m/s"}))
 t.ok(res.returncode == 1 and [b.record for b in parse_stream(res.stdout)] == ["y/ch1"],
      "the next record is still matched, exit 1", res.stderr.decode())
 res = run(base, input=peaks("z/ch1", [660], {"speed": "fast"}))
@@ -142,7 +142,7 @@ for args, desc in [(["--band", "1000:400"], "reversed band"),
                    (["--frobnicate"], "unknown option"),
                    (["--tolerance", "-3"], "negative tolerance"),
                    (["--tolerance", "3m"], "tolerance in metres"),
-                   (["--speed", "-1"], "negative speed"),
+                   (["--speed", "-1m/s"], "negative speed"),
                    (["--speed", "60kg"], "speed in kg"),
                    (["--spacing", "0"], "zero spacing"),
                    (["--set", "nosuch=1"], "unknown parameter"),
@@ -158,26 +158,26 @@ with tempfile.TemporaryDirectory() as d:
     g = os.path.join(d, "junk")
     with open(g, "w") as fh:
         fh.write("# rail-stream 1\n# table: peaks\n# record: j\n# columns: freq_hz\n1 2\n")
-    res = run(["railmatch", "--speed", "10", g])
+    res = run(["railmatch", "--speed", "10m/s", g])
     err = res.stderr.decode()
     t.ok(res.returncode == 1 and err.startswith("railmatch: %s: line 5: " % g),
          "garbage stream: 'railmatch: FILE: line 5: ...', exit 1", err)
-    res = run(["railmatch", "--speed", "10"], input="\x00\x01binary")
+    res = run(["railmatch", "--speed", "10m/s"], input="\x00\x01binary")
     t.ok(res.returncode == 1 and "line 1" in res.stderr.decode(),
          "binary input: exit 1", res.stderr.decode())
-    res = run(["railmatch", "--speed", "10", os.path.join(d, "missing")])
+    res = run(["railmatch", "--speed", "10m/s", os.path.join(d, "missing")])
     t.ok(res.returncode == 1, "missing file: exit 1")
     psd = peaks("p/ch1", [660]).replace("table: peaks", "table: psd")
-    res = run(["railmatch", "--speed", "10"], input=psd)
+    res = run(["railmatch", "--speed", "10m/s"], input=psd)
     t.ok(res.returncode == 1 and "not a peaks table" in res.stderr.decode(),
          "a psd block is refused", res.stderr.decode())
-    res = run(["railmatch", "--speed", "10", "--track", os.path.join(d, "nope")],
+    res = run(["railmatch", "--speed", "10m/s", "--track", os.path.join(d, "nope")],
               input="")
     t.ok(res.returncode == 1 and res.stderr.decode().startswith("railmatch: "),
          "missing --track file: exit 1", res.stderr.decode())
-    res = run(["railmatch", "--speed", "10", "--train", "no-such-train"], input="")
+    res = run(["railmatch", "--speed", "10m/s", "--train", "no-such-train"], input="")
     t.ok(res.returncode == 1, "unknown train preset: exit 1", res.stderr.decode())
-    res = run(["railmatch", "--speed", "1000"], input=peaks("c/ch1", [660]))
+    res = run(["railmatch", "--speed", "1000m/s"], input=peaks("c/ch1", [660]))
     t.ok(res.returncode == 1 and "record c/ch1" in res.stderr.decode(),
          "speed above the critical speed: data error", res.stderr.decode())
 
@@ -196,7 +196,7 @@ with tempfile.TemporaryDirectory() as d:
 
     # --- Parameter and train files: named once; a file that sets nothing -----
     for opt in ("--track", "--vehicle", "--train"):
-        res = run(["railmatch", "--speed", "10", opt, "nosuch"], input="")
+        res = run(["railmatch", "--speed", "10m/s", opt, "nosuch"], input="")
         err = res.stderr.decode()
         t.ok(res.returncode == 1 and err.startswith("railmatch: nosuch: ") and
              err.count("nosuch") == 1, "%s nosuch: the name once" % opt, err)
@@ -324,7 +324,7 @@ res = run(base + ["--speed", "60km/h"], input=peaks("n/ch1", [660],
           {"fs_hz": "1000", "band_lo_hz": "600", "band_hi_hz": "900"}))
 t.ok(res.returncode == 1 and b"above the Nyquist frequency" in res.stderr,
      "a band above Nyquist: refused", res.stderr.decode())
-res = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40",
+res = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40m/s",
            "--band", "100:1e6"], timeout=60)
 t.ok(res.returncode == 2 and b"predictions go up to 48000 Hz" in res.stderr,
      "railmodel predict --band 100:1e6: a usage error", res.stderr.decode())

@@ -23,7 +23,7 @@ def main():
 
     for V in (0.0, 40.0, 150.0):
         b = parse_stream(run(["railmodel", "poles", "--freq", grid,
-                              "--speed", repr(V)], expect=0).stdout)[0]
+                              "--speed", repr(V) + "m/s"], expect=0).stdout)[0]
         k = npmodel.poles(b.col("freq_hz"), V)
         for n in range(4):
             kc = b.col("k%d_re" % (n + 1)) + 1j * b.col("k%d_im" % (n + 1))
@@ -62,7 +62,7 @@ def main():
     for V in (40.0, 100.0):
         for args, kw in cases:
             p = run(["railmodel", "forces", "--freq", grid, "--speed",
-                     repr(V)] + args, expect=0)
+                     repr(V) + "m/s"] + args, expect=0)
             b = parse_stream(p.stdout)[0]
             n = int(b.meta["n_wheels"])
             psd, upsd = npmodel.forces(f, V, **kw)

@@ -44,7 +44,7 @@ def main():
     bad(t, ["forces", "--wheels", "3", "--positions", "0,-1"], 2,
         "positions for the wrong number of wheels")
     bad(t, ["eta", "--spacing", "-2"], 2, "negative spacing")
-    bad(t, ["poles", "--freq", "300", "--speed", "900"], 1,
+    bad(t, ["poles", "--freq", "300", "--speed", "900m/s"], 1,
         "beyond the critical speed", "critical speed")
     bad(t, ["poles", "--freq", "300", "--set", "eta_s=0", "--set",
             "eta_rail=0"], 1, "no damping", "real axis")
@@ -151,21 +151,21 @@ def main():
     # The same predictions railmatch pairs peaks with, for the same
     # options: the (spacing, frequency) sets are equal.
     for opts in ([], ["--speed", "60km/h"],
-                 ["--speed", "40", "--band", "300:1200", "--all-spacings",
+                 ["--speed", "40m/s", "--band", "300:1200", "--all-spacings",
                   "--max-spacing", "30", "--min-eta", "0.2"],
-                 ["--speed", "20", "--spacing", "2.5", "--spacing",
+                 ["--speed", "20m/s", "--spacing", "2.5", "--spacing",
                   "3.55,6.05", "--tolerance", "5Hz"],
-                 ["--speed", "30", "--train", "vehicle-metro", "--set",
+                 ["--speed", "30m/s", "--train", "vehicle-metro", "--set",
                   "kc=2GN/m", "--vehicle", "vehicle-metro", "--track",
                   "track-viaduct"],
-                 ["--speed", "50", "--tolerance", "1%", "--min-eta", "0",
+                 ["--speed", "50m/s", "--tolerance", "1%", "--min-eta", "0",
                   "--set", "fra_class=3", "--set", "mw=700"]):
         mine = parse_stream(run(["railmodel", "predict"] + opts,
                                 expect=0).stdout)[0]
         mset = sorted(zip(mine.col("spacing_m"), mine.col("freq_hz")))
         # railmatch reads the band from the peaks block, as railpeaks
         # leaves it (400:1000 by default), and needs a positive speed.
-        mopts = opts if "--speed" in opts else opts + ["--speed", "40"]
+        mopts = opts if "--speed" in opts else opts + ["--speed", "40m/s"]
         pk = ("# rail-stream 1\n# table: peaks\n# record: a/ch1\n"
               "# band_lo_hz: 400\n# band_hi_hz: 1000\n"
               "# columns: freq_hz\n# units: Hz\n650\n")
@@ -212,7 +212,7 @@ def main():
          np.all(np.isfinite(b.array())) and p.stderr == b"",
          "predict --speed 0: no wavelength_m column, the metadata says why, "
          "no nan", "columns %s" % b.columns)
-    p = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40",
+    p = run(["railmodel", "predict", "--spacing", "2.5", "--speed", "40m/s",
              "--moving-irregularity"], expect=0)
     b = parse_stream(p.stdout)[0]
     t.close(b.col("wavelength_m"), 40 / b.col("freq_hz"), 1e-15,
@@ -255,7 +255,7 @@ def main():
 
     # Moving irregularity: V = 0 in the receptance, V kept in the excitation.
     a = parse_stream(run(["railmodel", "receptance", "--freq", "100:900:100",
-                          "--xi", "-2.5,0,2.5", "--speed", "100",
+                          "--xi", "-2.5,0,2.5", "--speed", "100m/s",
                           "--moving-irregularity"], expect=0).stdout)[0]
     z = parse_stream(run(["railmodel", "receptance", "--freq", "100:900:100",
                           "--xi", "-2.5,0,2.5", "--speed", "0"],
@@ -263,19 +263,19 @@ def main():
     t.ok(np.array_equal(a.array(), z.array()),
          "--moving-irregularity receptance is the V = 0 one")
     fm = parse_stream(run(["railmodel", "forces", "--freq", "100:900:100",
-                           "--speed", "300", "--moving-irregularity"],
+                           "--speed", "300m/s", "--moving-irregularity"],
                           expect=0).stdout)[0]
     fl = parse_stream(run(["railmodel", "forces", "--freq", "100:900:100",
-                           "--speed", "300"], expect=0).stdout)[0]
+                           "--speed", "300m/s"], expect=0).stdout)[0]
     t.ok(fm.meta["moving_irregularity"] == "yes" and
          not np.array_equal(fm.col("psd"), fl.col("psd")),
          "moving load and moving irregularity differ at 300 m/s")
     rel = np.max(np.abs(fm.col("psd") / fl.col("psd") - 1))
     fm40 = parse_stream(run(["railmodel", "forces", "--freq", "100:900:100",
-                             "--speed", "10", "--moving-irregularity"],
+                             "--speed", "10m/s", "--moving-irregularity"],
                             expect=0).stdout)[0]
     fl40 = parse_stream(run(["railmodel", "forces", "--freq", "100:900:100",
-                             "--speed", "10"], expect=0).stdout)[0]
+                             "--speed", "10m/s"], expect=0).stdout)[0]
     rel40 = np.max(np.abs(fm40.col("psd") / fl40.col("psd") - 1))
     t.ok(rel40 < rel, "the Doppler effect on the forces grows with speed "
          "(%.2g at 10 m/s, %.2g at 300 m/s)" % (rel40, rel))
@@ -308,7 +308,7 @@ def main():
             (["poles", "--set", "b=10"], "--set: "),
             (["poles", "--set", "fra_class=2.5"], "--set: ")):
         bad(t, args, 2, " ".join(args), "railmodel: " + needle)
-    bad(t, ["poles", "--freq", "300", "--speed", "900"], 1,
+    bad(t, ["poles", "--freq", "300", "--speed", "900m/s"], 1,
         "beyond the critical speed: the model's failure, 1")
     with tempfile.TemporaryDirectory() as d:
         veh = os.path.join(d, "overlap.params")
@@ -338,7 +338,7 @@ def main():
 
     # -0 is 0 in the metadata.
     for sub in (["poles", "--freq", "100"], ["predict", "--spacing", "2.5"]):
-        b = parse_stream(run(["railmodel"] + sub + ["--speed", "-0"],
+        b = parse_stream(run(["railmodel"] + sub + ["--speed", "-0m/s"],
                              expect=0).stdout)[0]
         t.ok(b.meta["speed_mps"] == "0", "%s --speed -0: speed_mps 0" %
              sub[0], b.meta["speed_mps"])
@@ -389,7 +389,7 @@ def main():
     # Predictions against a dense grid of eta, unwrapped by numpy.
     for L, V in ((2.5, 40.0), (5.0, 0.0), (3.55, 100.0)):
         e = parse_stream(run(["railmodel", "eta", "--spacing", repr(L),
-                              "--speed", repr(V), "--freq", "1:1000:0.01"],
+                              "--speed", repr(V) + "m/s", "--freq", "1:1000:0.01"],
                              expect=0).stdout)[0]
         ph = np.unwrap(e.col("eta_r_arg"))
         fr = e.col("freq_hz")
@@ -405,7 +405,7 @@ def main():
                     ref.append((-m, fr[i] + u * (fr[i + 1] - fr[i])))
         ref = [r for r in ref if 100 <= r[1] <= 1000]
         p = parse_stream(run(["railmodel", "predict", "--spacing", repr(L),
-                              "--speed", repr(V), "--band", "100:1000",
+                              "--speed", repr(V) + "m/s", "--band", "100:1000",
                               "--min-eta", "0"],
                              expect=0).stdout)[0]
         got = list(zip(p.col("order").astype(int), p.col("freq_hz")))

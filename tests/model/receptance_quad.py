@@ -101,7 +101,7 @@ def main():
     for V in (0.0, 40.0, 100.0):
         for f in (20.0, 150.0, 300.0, 700.0, 1200.0):
             p = run(["railmodel", "receptance", "--freq", repr(f),
-                     "--speed", repr(V), "--xi", ",".join(map(repr, xis))],
+                     "--speed", repr(V) + "m/s", "--xi", ",".join(map(repr, xis))],
                     expect=0)
             b = parse_stream(p.stdout)[0]
             H = b.col("re") + 1j * b.col("im")
@@ -116,7 +116,7 @@ def main():
                      "quadrature, rel %.2g" % (xi, f, V, err),
                      "residues %r, quadrature %r" % (h, q))
     # The comparison resolves the Doppler asymmetry: H(xi) is not H(-xi).
-    p = run(["railmodel", "receptance", "--freq", "300", "--speed", "100",
+    p = run(["railmodel", "receptance", "--freq", "300", "--speed", "100m/s",
              "--xi", "2.5"], expect=0)
     b = parse_stream(p.stdout)[0]
     h = b.col("re")[0] + 1j * b.col("im")[0]

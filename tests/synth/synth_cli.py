@@ -19,7 +19,7 @@ usage = [
     (["--rate", "fast", "--full-scale", "2", out], "bad rate"),
     (["--duration", "-1s", "--full-scale", "2", out], "negative duration"),
     (["--model", "--full-scale", "2", out], "--model without --speed"),
-    (["--speed", "10", "--full-scale", "2", out], "--speed without --model"),
+    (["--speed", "10m/s", "--full-scale", "2", out], "--speed without --model"),
     (["--full-scale", "2", os.path.join(tmp, "x.ogg")], "unknown extension"),
     (["--full-scale", "2", "-f", "mp3", out], "unknown --format"),
     (["-E", "float", "-f", "flac", out], "float FLAC"),
@@ -62,7 +62,7 @@ tap.ok(r.returncode == 2 and r.stderr.decode().startswith(
     "railsynth: --resonance 6kHz:3:1: ") and b"Nyquist" in r.stderr,
     "--resonance above Nyquist names the option", r.stderr.decode())
 for opt in ("--track", "--vehicle"):
-    r = run(["railsynth", "--model", "--speed", "10", opt, "nosuch-params",
+    r = run(["railsynth", "--model", "--speed", "10m/s", opt, "nosuch-params",
              "--full-scale", "2", out])
     e = r.stderr.decode()
     tap.ok(r.returncode == 1 and e.startswith("railsynth: nosuch-params: ")
@@ -119,10 +119,10 @@ usage_error(["-c", "9", "-d", "1ms", "--tone", "1:1", "--full-scale", "10",
             "9 channels of FLAC")
 usage_error(["--model", "--speed", "0", "-d", "1s", "-f", "csv",
              os.path.join(tmp, "x.csv")], "--speed: ", "--model --speed 0")
-usage_error(["--model", "--speed", "-0", "-d", "1s", "-f", "csv",
+usage_error(["--model", "--speed", "-0m/s", "-d", "1s", "-f", "csv",
              os.path.join(tmp, "x.csv")], "--speed: ", "--model --speed -0")
 for opt in ("--track", "--vehicle"):
-    usage_error(["--model", "--speed", "10", opt, "track-viaduct", opt,
+    usage_error(["--model", "--speed", "10m/s", opt, "track-viaduct", opt,
                  "vehicle-metro", "-f", "csv", os.path.join(tmp, "x.csv")],
                 opt + ": ", "%s given twice" % opt)
 usage_error(["--ramp", "0.5", "--tone", "10:1", "-f", "csv",
@@ -159,7 +159,7 @@ for args, name in ((["--tone", "100:1e308", "--tone", "100:1e308"], "x.csv"),
 
 # --set: a class first, then the constants, in any order.
 def model_csv(sets):
-    r = run(["railsynth", "--model", "--speed", "20", "-d", "0.2s", "-r",
+    r = run(["railsynth", "--model", "--speed", "20m/s", "-d", "0.2s", "-r",
              "2kHz"] + sum((["--set", x] for x in sets), []) + ["-"],
             expect=0)
     return r.stdout
