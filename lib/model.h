@@ -43,6 +43,15 @@ int rail_params_set(rail_params *p, const char *assignment);
 int rail_params_set_all(rail_params *p, const char *const *sets, size_t n);
 /* Refuse impossible values (negative stiffness, class out of 1-6, ...). */
 int rail_params_check(const rail_params *p);
+/*
+ * Possible but implausible values: the next parameter from *pos on that
+ * lies outside the range of real tracks and vehicles (railmodel(1),
+ * PLAUSIBLE VALUES), described in msg with the likely mistake ("s = 40
+ * N/m2 is 10^6 below any track: did you mean 40MN/m2?"); 1, or 0 when
+ * no parameter from *pos on is implausible.  Start with *pos = 0.
+ */
+int rail_params_implausible(const rail_params *p, size_t *pos, char *msg,
+    size_t size);
 
 /* Wheel positions along the train (m), from a train file or preset. */
 typedef struct {

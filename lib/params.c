@@ -434,6 +434,86 @@ rail_params_check(const rail_params *p)
 	return 0;
 }
 
+/*
+ * The plausible ranges (SI) of railmodel(1)'s table, with what they are
+ * the range of, and the SI-prefixed or other unit a value below (up) or
+ * above (down) the range was likely meant in: a stiffness of 40 N/m2 is
+ * 40 MN/m2 without its prefix, a bogie distance of 7850 m is 7850 mm.
+ */
+static const struct plaus {
+	const char *name, *of;
+	double lo, hi;
+	double up;		/* factor of the likely unit (0: none) */
+	const char *upunit;
+	double down;
+	const char *downunit;
+} plaus[] = {
+	{ "EI", "rail", 1e5, 1e8, 1e6, "MN m2", 0, NULL },
+	{ "GA", "rail", 1e7, 1e10, 1e6, "MN", 0, NULL },
+	{ "kappa", "rail section", 0.1, 1, 0, NULL, 0, NULL },
+	{ "rhoA", "track", 10, 1000, 0, NULL, 0, NULL },
+	{ "rhoI", "rail", 0.01, 10, 0, NULL, 0, NULL },
+	{ "s", "track", 1e6, 1e9, 1e6, "MN/m2", 0, NULL },
+	{ "eta_s", "track", 0, 2, 0, NULL, 0.01, "% (a loss factor is a "
+	    "fraction)" },
+	{ "eta_rail", "rail", 0, 1, 0, NULL, 0.01, "% (a loss factor is a "
+	    "fraction)" },
+	{ "mb", "vehicle", 1e3, 1e5, 1e3, "t", 0, NULL },
+	{ "Jb", "vehicle", 1e4, 1e7, 1e3, "t m2", 0, NULL },
+	{ "mt", "vehicle", 100, 2e4, 1e3, "t", 0, NULL },
+	{ "Jt", "vehicle", 100, 1e5, 1e3, "t m2", 0, NULL },
+	{ "mw", "vehicle", 100, 5000, 1e3, "t", 0, NULL },
+	{ "a", "vehicle", 1, 20, 0, NULL, 1e-3, "mm" },
+	{ "b", "vehicle", 0.5, 5, 0, NULL, 1e-3, "mm" },
+	{ "k1", "vehicle", 1e4, 1e8, 1e3, "kN/m", 0, NULL },
+	{ "c1", "vehicle", 0, 1e6, 0, NULL, 0, NULL },
+	{ "k2", "vehicle", 1e4, 1e8, 1e3, "kN/m", 0, NULL },
+	{ "c2", "vehicle", 0, 1e6, 0, NULL, 0, NULL },
+	{ "kc", "wheel-rail contact", 1e7, 1e11, 1e9, "GN/m", 0, NULL },
+	{ "fra_k", "track", 0.1, 10, 0, NULL, 0, NULL },
+	{ "fra_Av", "track", 1e-8, 1e-3, 0, NULL, 1e-6, "um" },
+	{ "fra_Oc", "track", 0.1, 2, 0, NULL, 0, NULL },
+};
+
+int
+rail_params_implausible(const rail_params *p, size_t *pos, char *msg,
+    size_t size)
+{
+	const struct plaus *q;
+	const struct pdef *d;
+	const char *sp, *u;
+	double v, e;
+
+	for (; *pos < sizeof plaus / sizeof plaus[0]; (*pos)++) {
+		q = &plaus[*pos];
+		if ((d = find_pdef(q->name)) == NULL)
+			continue;
+		v = *(const double *)(const void *)((const char *)p + d->off);
+		if (v >= q->lo && v <= q->hi)
+			continue;
+		u = strcmp(d->unit, "1") != 0 ? d->unit : "";
+		sp = *u != '\0' ? " " : "";
+		if (v < q->lo && q->up > 0 && v > 0 && v * q->up >= q->lo &&
+		    v * q->up <= q->hi) {
+			e = log10(q->up);
+			snprintf(msg, size, "%s = %g%s%s is 10^%.0f below any %s: "
+			    "did you mean %g%s?", q->name, v, sp, u, e, q->of,
+			    v, q->upunit);
+		} else if (v > q->hi && q->down > 0 && v * q->down >= q->lo &&
+		    v * q->down <= q->hi) {
+			snprintf(msg, size, "%s = %g%s%s is above any %s: did you "
+			    "mean %g%s?", q->name, v, sp, u, q->of, v,
+			    q->downunit);
+		} else
+			snprintf(msg, size, "%s = %g%s%s is outside the range of "
+			    "real %ss (%g to %g%s%s)", q->name, v, sp, u, q->of,
+			    q->lo, q->hi, sp, u);
+		(*pos)++;
+		return 1;
+	}
+	return 0;
+}
+
 /* Layouts: "wheels = x1, x2, ..." (m, leading wheel first) in a train file,
  * or the four wheels of a vehicle file's a and b. */
 int

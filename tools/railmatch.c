@@ -289,7 +289,8 @@ main(int argc, char **argv)
 	};
 	const char *track = NULL, *vehicle = NULL;
 	rail_params files;
-	size_t nsets = 0, i;
+	size_t nsets = 0, i, pos;
+	char msg[256];
 	FILE *f;
 	int ch, status = 0, all_spacings = 0;
 
@@ -432,6 +433,9 @@ main(int argc, char **argv)
 		rail_params_check(&opt.params);
 		cli_usage_error("--set: %s", rail_error());
 	}
+	for (pos = 0; rail_params_implausible(&opt.params, &pos, msg,
+	    sizeof msg); )
+		cli_warn(NULL, "%s", msg);
 	if (opt.nspacing == 0) {
 		if (opt.train == NULL)
 			opt.train = "train-metro3";

@@ -94,8 +94,9 @@ die_model(const char *what)
 static void
 load_params(const struct opts *o, rail_params *p)
 {
-	char path[4096];
+	char path[4096], msg[256];
 	rail_params files;
+	size_t pos;
 
 	if (rail_params_default(p) < 0)
 		die_model(NULL);
@@ -122,6 +123,8 @@ load_params(const struct opts *o, rail_params *p)
 		if (rail_params_check(p) < 0)
 			cli_usage_error("--set: %s", rail_error());
 	}
+	for (pos = 0; rail_params_implausible(p, &pos, msg, sizeof msg); )
+		cli_warn(NULL, "%s", msg);
 }
 
 static void

@@ -556,6 +556,8 @@ main(int argc, char **argv)
 	}
 	if (model) {
 		rail_params p;
+		char msg[256];
+		size_t pos;
 
 		if (rail_params_default(&p) < 0) {
 			cli_warn(NULL, "--model: %s", rail_error());
@@ -568,6 +570,9 @@ main(int argc, char **argv)
 		apply_sets(&p, sets, nsets);
 		if (rail_params_check(&p) < 0)
 			cli_usage_error("--set: %s", rail_error());
+		for (pos = 0; rail_params_implausible(&p, &pos, msg,
+		    sizeof msg); )
+			cli_warn(NULL, "%s", msg);
 		if (add_model(s, &p, speed, fs) < 0)
 			goto done;
 	}
