@@ -10,32 +10,42 @@
 
 #include "rail.h"
 
-/* Dimensions as exponents of metre, kilogram, second. */
+/*
+ * Dimensions as exponents of metre, kilogram, second, and of the volt and
+ * the ampere, taken as base units of their own: a sensitivity (mV/gn) or
+ * a full scale (5V) names them, nothing converts between them and the
+ * mechanical units.
+ */
+#define NDIM 5
 struct dim {
 	double factor;
-	int e[3];
+	int e[NDIM];
 };
 
 struct unit {
 	const char *name;
 	double factor;
-	int m, kg, s;
+	int m, kg, s, V, A;
 };
 
 static const struct unit units[] = {
-	{ "m", 1, 1, 0, 0 },
-	{ "g", 1e-3, 0, 1, 0 },
-	{ "t", 1e3, 0, 1, 0 },
-	{ "s", 1, 0, 0, 1 },
-	{ "min", 60, 0, 0, 1 },
-	{ "h", 3600, 0, 0, 1 },
-	{ "Hz", 1, 0, 0, -1 },
-	{ "N", 1, 1, 1, -2 },
-	{ "Pa", 1, -1, 1, -2 },
-	{ "J", 1, 2, 1, -2 },
-	{ "W", 1, 2, 1, -3 },
-	{ "rad", 1, 0, 0, 0 },
-	{ "1", 1, 0, 0, 0 },
+	{ "m", 1, 1, 0, 0, 0, 0 },
+	{ "g", 1e-3, 0, 1, 0, 0, 0 },
+	{ "t", 1e3, 0, 1, 0, 0, 0 },
+	{ "s", 1, 0, 0, 1, 0, 0 },
+	{ "min", 60, 0, 0, 1, 0, 0 },
+	{ "h", 3600, 0, 0, 1, 0, 0 },
+	{ "Hz", 1, 0, 0, -1, 0, 0 },
+	{ "N", 1, 1, 1, -2, 0, 0 },
+	{ "Pa", 1, -1, 1, -2, 0, 0 },
+	{ "J", 1, 2, 1, -2, 0, 0 },
+	{ "W", 1, 2, 1, -3, 0, 0 },
+	{ "rad", 1, 0, 0, 0, 0, 0 },
+	/* Standard gravity (CGPM 1901, 9.80665 m s-2 exactly). */
+	{ "gn", 9.80665, 1, 0, -2, 0, 0 },
+	{ "V", 1, 0, 0, 0, 1, 0 },
+	{ "A", 1, 0, 0, 0, 0, 1 },
+	{ "1", 1, 0, 0, 0, 0, 0 },
 };
 
 static const struct {
@@ -83,6 +93,8 @@ found:
 	d->e[0] = u->m;
 	d->e[1] = u->kg;
 	d->e[2] = u->s;
+	d->e[3] = u->V;
+	d->e[4] = u->A;
 	return 0;
 }
 
@@ -158,12 +170,12 @@ parse_unit(const char *s, struct dim *out)
 	int bare, rc;
 
 	out->factor = 1;
-	out->e[0] = out->e[1] = out->e[2] = 0;
+	memset(out->e, 0, sizeof out->e);
 	while ((rc = next_term(&u, &sym, &len, &ex, &bare)) > 0) {
 		if (parse_symbol(sym, len, &d) < 0)
 			return -1;
 		out->factor *= pow(d.factor, (double)ex);
-		for (int k = 0; k < 3; k++)
+		for (int k = 0; k < NDIM; k++)
 			out->e[k] += d.e[k] * (int)ex;
 	}
 	return rc;
@@ -172,12 +184,12 @@ parse_unit(const char *s, struct dim *out)
 static void
 dim_name(const struct dim *d, char *buf, size_t size)
 {
-	static const char *sym[3] = { "m", "kg", "s" };
+	static const char *sym[NDIM] = { "m", "kg", "s", "V", "A" };
 	size_t used = 0;
 	int k;
 
 	buf[0] = '\0';
-	for (k = 0; k < 3; k++) {
+	for (k = 0; k < NDIM; k++) {
 		if (d->e[k] == 0)
 			continue;
 		used += (size_t)snprintf(buf + used, size > used ? size - used : 0,
@@ -241,6 +253,150 @@ rail_quantity_parse(const char *s, const char *unit, double *v)
 	/* Overflow, and underflow of a non-zero value to 0, are refused. */
 	if (!isfinite(*v) || (*v == 0 && x != 0))
 		return rail_fail("'%s' is out of range", s);
+	return 0;
+}
+
+/* The SI name of a dimension: a named unit where one is usual. */
+static int
+si_name(const struct dim *d, char *out, size_t size)
+{
+	static const struct { int e[NDIM]; const char *name; } named[] = {
+		{ { 1, 0, -2, 0, 0 }, "m s-2" }, { { 1, 0, -1, 0, 0 }, "m s-1" },
+		{ { 1, 0, 0, 0, 0 }, "m" }, { { -1, 1, -2, 0, 0 }, "Pa" },
+		{ { 1, 1, -2, 0, 0 }, "N" }, { { 0, 0, 0, 1, 0 }, "V" },
+		{ { 0, 0, 0, 0, 1 }, "A" }, { { 0, 0, 0, 0, 0 }, "1" },
+	};
+	static const char *sym[NDIM] = { "kg", "m", "s", "V", "A" };
+	static const int order[NDIM] = { 1, 0, 2, 3, 4 };
+	size_t i, used = 0;
+	int k, w;
+
+	for (i = 0; i < sizeof named / sizeof named[0]; i++)
+		if (memcmp(named[i].e, d->e, sizeof d->e) == 0) {
+			if ((size_t)snprintf(out, size, "%s", named[i].name) >=
+			    size)
+				return rail_fail("unit name too long");
+			return 0;
+		}
+	out[0] = '\0';
+	for (i = 0; i < NDIM; i++) {
+		k = order[i];
+		if (d->e[k] == 0)
+			continue;
+		w = d->e[k] == 1 ? snprintf(out + used, size - used, "%s%s",
+		    used ? " " : "", sym[i]) : snprintf(out + used, size - used,
+		    "%s%s%d", used ? " " : "", sym[i], d->e[k]);
+		if (w < 0 || (size_t)w >= size - used)
+			return rail_fail("unit name too long");
+		used += (size_t)w;
+	}
+	return 0;
+}
+
+int
+rail_signal_unit(const char *s, double *factor, char *si, size_t size)
+{
+	char in[128], out[160];
+	struct uterms u;
+	struct dim d;
+	const char *sym;
+	size_t n, len, o = 0, i;
+	long ex;
+	int bare, rc;
+
+	while (*s == ' ')
+		s++;
+	n = strlen(s);
+	while (n > 0 && s[n - 1] == ' ')
+		n--;
+	if (n >= 2 && ((s[0] == '[' && s[n - 1] == ']') ||
+	    (s[0] == '(' && s[n - 1] == ')'))) {
+		s++;
+		n -= 2;
+	}
+	/* Superscript powers (U+00B2, U+00B3) as digits. */
+	for (i = 0, len = 0; i < n && len + 1 < sizeof in; i++) {
+		if ((unsigned char)s[i] == 0xc2 && i + 1 < n &&
+		    ((unsigned char)s[i + 1] == 0xb2 ||
+		    (unsigned char)s[i + 1] == 0xb3)) {
+			in[len++] = (unsigned char)s[i + 1] == 0xb2 ? '2' : '3';
+			i++;
+		} else
+			in[len++] = s[i];
+	}
+	if (i < n)
+		return rail_fail("unit '%.40s...': too long", s);
+	in[len] = '\0';
+	if (len == 0)
+		return rail_fail("empty unit");
+	/* The terms again, with g (not kg) as gn, then parsed as quantities'
+	 * units are. */
+	u.p = in;
+	u.div = u.any = 0;
+	while ((rc = next_term(&u, &sym, &len, &ex, &bare)) > 0) {
+		const char *gpos = NULL;
+
+		/* As rail_unit_square: no m0, no bare '^'. */
+		if (ex == 0 || bare) {
+			rc = -1;
+			break;
+		}
+		if (len >= 1 && sym[len - 1] == 'g' &&
+		    !(len == 2 && sym[0] == 'k') &&
+		    parse_symbol(sym, len, &d) == 0)
+			gpos = sym + len;
+		{
+			int w = snprintf(out + o, sizeof out - o, "%s%.*s%s",
+			    o ? " " : "", (int)(gpos ? (size_t)(gpos - sym) :
+			    len), sym, gpos ? "n" : "");
+
+			if (w < 0 || (size_t)w >= sizeof out - o)
+				return rail_fail("unit '%s': too long", in);
+			o += (size_t)w;
+		}
+		if (ex != 1 || bare) {
+			int w = snprintf(out + o, sizeof out - o, "%ld", ex);
+
+			if (w < 0 || (size_t)w >= sizeof out - o)
+				return rail_fail("unit '%s': too long", in);
+			o += (size_t)w;
+		}
+	}
+	if (rc < 0 || !u.any || parse_unit(out, &d) < 0)
+		return rail_fail("'%s' is not a unit (symbols m g gn t s min h "
+		    "Hz N Pa J W rad V A, prefixes G M k c m u n; g is "
+		    "standard gravity)", in);
+	*factor = d.factor;
+	return si_name(&d, si, size);
+}
+
+int
+rail_sensitivity_parse(const char *s, double *v, char *si, size_t size)
+{
+	char num[64];
+	const char *slash;
+	double volts, per;
+	size_t n;
+
+	if ((slash = strchr(s, '/')) == NULL)
+		return rail_fail("'%s' is not a sensitivity: give volts per "
+		    "unit, e.g. 100mV/gn or 10.2mV/(m/s2)", s);
+	n = (size_t)(slash - s);
+	if (n >= sizeof num)
+		return rail_fail("'%.40s...': too long", s);
+	memcpy(num, s, n);
+	num[n] = '\0';
+	if (rail_quantity_parse(num, "V", &volts) < 0)
+		return rail_fail("sensitivity '%s': %s (volts per unit, e.g. "
+		    "100mV/gn)", s, rail_error());
+	if (rail_signal_unit(slash + 1, &per, si, size) < 0)
+		return rail_fail("sensitivity '%s': %s", s, rail_error());
+	if (!(volts > 0))
+		return rail_fail("sensitivity '%s' must be positive", s);
+	/* volts / (1 unit) = volts / (per SI units) */
+	*v = volts / per;
+	if (!isfinite(*v) || *v == 0)
+		return rail_fail("sensitivity '%s' is out of range", s);
 	return 0;
 }
 

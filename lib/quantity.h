@@ -15,6 +15,26 @@
  * "1" or "" for a pure number); 0 and *v in SI, or -1 with a message. */
 int rail_quantity_parse(const char *s, const char *unit, double *v);
 /*
+ * A signal's unit, as a header, a units row or --unit writes it ("m/s2",
+ * "m/s\xc2\xb2", "[g]", "mg", "Pa", "mV", "1"): the factor that takes a
+ * value in it to SI, and the SI unit in UDUNITS form into si ("m s-2",
+ * "Pa", "V", "m s-1"; size bytes).  Here, unlike UDUNITS, the symbol g
+ * (with a prefix other than k) is standard gravity, 9.80665 m s-2, as
+ * accelerometer data sheets write it; gn is standard gravity everywhere.
+ * One pair of enclosing brackets or parentheses is dropped, and the
+ * superscripts \xc2\xb2 and \xc2\xb3 are read as powers.  0, or -1 with
+ * a message.
+ */
+int rail_signal_unit(const char *s, double *factor, char *si, size_t size);
+
+/*
+ * A sensitivity "100mV/gn", "10.2mV/(m/s2)", "50mV/Pa": volts per unit
+ * of a physical quantity, whose unit (read as rail_signal_unit reads it,
+ * after the first '/') gives si; *v in V per SI unit.  0, or -1.
+ */
+int rail_sensitivity_parse(const char *s, double *v, char *si, size_t size);
+
+/*
  * A speed, which must have a unit ("60km/h", "16.7m/s"): nothing tells
  * 60 m/s from 60 km/h, and a bare number was once read as m/s (216 km/h).
  * A bare 0 is accepted.  0 and *v in m/s, or -1: "'60' has no unit: give

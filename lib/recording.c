@@ -24,6 +24,7 @@
 #endif
 
 #include "rail.h"
+#include "quantity.h"
 #include "sndio.h"
 #include "spool.h"
 #include "stream.h"
@@ -797,6 +798,41 @@ int
 rail_recording_full_scale(const rail_recording *r)
 {
 	return r->full_scale;
+}
+
+int
+rail_recording_stated_full_scale(const rail_recording *r, double *v,
+    char *si, size_t size)
+{
+	const char *c, *p;
+	char buf[128], *end;
+	double x, f;
+	size_t n;
+
+	if (r->kind != K_SOUND || r->sf == NULL ||
+	    (c = sf_get_string(r->sf, SF_STR_COMMENT)) == NULL ||
+	    (p = strstr(c, "full_scale=")) == NULL)
+		return 0;
+	p += strlen("full_scale=");
+	n = strcspn(p, ",;\n");
+	if (n >= sizeof buf)
+		return 0;
+	memcpy(buf, p, n);
+	buf[n] = '\0';
+	x = strtod(buf, &end);
+	if (end == buf || !isfinite(x) || !(x > 0))
+		return 0;
+	while (*end == ' ')
+		end++;
+	if (*end == '\0') {
+		snprintf(si, size, "1");
+		f = 1;
+	} else if (rail_signal_unit(end, &f, si, size) < 0) {
+		rail_error_clear();
+		return 0;
+	}
+	*v = x * f;
+	return 1;
 }
 
 const char *

@@ -53,6 +53,14 @@ int64_t rail_recording_frames(const rail_recording *r);
 const char *rail_recording_format(const rail_recording *r);
 /* 1 when samples are relative to a digital full scale (sound files). */
 int rail_recording_full_scale(const rail_recording *r);
+/*
+ * The physical value of digital full scale that a sound file states in
+ * its comment as railsynth writes it ("full_scale=200 m s-2"): 1 with
+ * *v in SI and its SI unit in si (rail_signal_unit), 0 when it states
+ * none (or the statement does not parse).
+ */
+int rail_recording_stated_full_scale(const rail_recording *r, double *v,
+    char *si, size_t size);
 /* SHA-256 of the bytes read from stdin, or NULL for a named file. */
 const char *rail_recording_sha256(const rail_recording *r);
 

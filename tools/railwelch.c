@@ -25,12 +25,19 @@
 
 #define BLOCK 32768
 
+/* A value in SI with its SI unit: --unit, --sensitivity, --full-scale. */
+struct cal {
+	double v;
+	char si[48];
+};
+
 static struct {
 	int *chan;
 	size_t nchan;
 	double *scale;
 	size_t nscale;
-	const char *unit;
+	struct cal *units, *sens, *fsc;	/* --unit, --sensitivity, --full-scale */
+	size_t nunits, nsens, nfsc;
 	rail_recording_opts ropts;
 	double start, end;
 	int has_end, passage;
@@ -48,7 +55,6 @@ static struct {
 	const char *store;
 	char store_abs[PATH_MAX + 1];
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
-	char unit2[256];		/* the unit squared */
 	int quiet;
 } o;
 
@@ -68,7 +74,8 @@ static void
 usage(void)
 {
 	printf(
-"usage: railwelch [-hqV] [-c N[,N...]] [--scale K[,K...]] [--unit UNIT]\n"
+"usage: railwelch [-hqV] [-c N[,N...]] [--scale K[,K...]] [--unit U[,U...]]\n"
+"                 [--full-scale V[,V...]] [--sensitivity S[,S...]]\n"
 "                 [--rate HZ] [--time-column N] [--start T] [--end T]\n"
 "                 [--passage] [--window NAME] [--nperseg N] [--noverlap N]\n"
 "                 [--nfft N] [--detrend constant|linear|none]\n"
@@ -80,8 +87,12 @@ usage(void)
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
 "  -c, --channel N[,N...]  channels (1-based; default all)\n"
 "      --scale K[,K...]    physical units per file unit, one or per channel\n"
-"      --unit UNIT         unit of the scaled samples (default m s-2 with\n"
-"                          --scale, else 1)\n"
+"      --unit U[,U...]     unit of the scaled samples, one or per channel,\n"
+"                          converted to SI (g is standard gravity; default\n"
+"                          m s-2 with --scale, else 1)\n"
+"      --full-scale V[,V...] physical value of digital full scale (5V)\n"
+"      --sensitivity S[,S...] sensor sensitivity (100mV/gn, 10.2mV/(m/s2),\n"
+"                          50mV/Pa): the PSD is in its unit\n"
 "      --rate HZ           sample rate (needed for text without a time\n"
 "                          column; replaces the file's own)\n"
 "      --time-column N     text column N holds the time (default: t/time)\n"
@@ -248,7 +259,8 @@ now(void)
 
 static int
 put_common(rail_block *b, const char *path, int channel, double fs,
-    long long n, double start_s, double end_s, double scale)
+    long long n, double start_s, double end_s, double scale,
+    const char *unit)
 {
 	char *real = strcmp(path, "-") != 0 ? realpath(path, NULL) : NULL;
 	int rc;
@@ -264,7 +276,7 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 	    rail_block_setf(b, "n_samples", "%lld", n) < 0 ||
 	    rail_block_set_double(b, "start_s", start_s) < 0 ||
 	    rail_block_set_double(b, "end_s", end_s) < 0 ||
-	    rail_block_set(b, "unit", o.unit) < 0 ||
+	    rail_block_set(b, "unit", unit) < 0 ||
 	    rail_block_set_double(b, "scale", scale) < 0 ||
 	    rail_block_set(b, "window", o.window) < 0)
 		return -1;
@@ -274,11 +286,11 @@ put_common(rail_block *b, const char *path, int channel, double fs,
 /* The clipping warning of one channel (rule: rail_recording_stats). */
 static void
 warn_clipping(const char *name, int ch, const rail_channel_stats *st,
-    double fs)
+    double fs, const char *unit)
 {
 	char a[128] = "", b[128] = "";
-	const char *sp = strcmp(o.unit, "1") ? " " : "";
-	const char *u = strcmp(o.unit, "1") ? o.unit : "";
+	const char *sp = strcmp(unit, "1") ? " " : "";
+	const char *u = strcmp(unit, "1") ? unit : "";
 
 	if (st->clip_max)
 		snprintf(a, sizeof a, "%lld samples at the maximum %.6g%s%s",
@@ -289,6 +301,141 @@ warn_clipping(const char *name, int ch, const rail_channel_stats *st,
 		    st->clip_max ? "at" : "samples at", st->min, sp, u);
 	cli_warn(name, "channel %d: clipped (%s%s; first at %.4f s)", ch, a,
 	    b, (double)st->first_clip / fs);
+}
+
+/* The value of list l (n values) for channel j of nsel, or NULL. */
+static const struct cal *
+cal_of(const struct cal *l, size_t n, size_t j, size_t nsel, const char *opt)
+{
+	if (n == 0)
+		return NULL;
+	if (n != 1 && n != nsel) {
+		rail_fail("%s: %zu values for %zu channels", opt, n, nsel);
+		return NULL;
+	}
+	return &l[n == 1 ? 0 : j];
+}
+
+/*
+ * The factor and unit of each selected channel: from --scale (m s-2), or
+ * the physical value of full scale (--full-scale, or the one the file
+ * states), divided by a sensitivity in volts per unit, or a --unit.
+ * Samples of a sound file are relative to full scale; of a text table,
+ * as written (volts, for --sensitivity alone).
+ */
+static int
+calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
+{
+	const struct cal *c;
+	struct cal stated;
+	int has_stated = 0, sound = rail_recording_full_scale(r);
+	size_t j;
+
+	if (sound && o.nscale == 0 && o.nfsc == 0 && o.nunits == 0)
+		has_stated = rail_recording_stated_full_scale(r, &stated.v,
+		    stated.si, sizeof stated.si);
+	if (o.nscale > 1 && o.nscale != nsel)
+		return rail_fail("--scale: %zu factors for %zu channels",
+		    o.nscale, nsel);
+	for (j = 0; j < nsel; j++) {
+		scale[j] = o.nscale ? o.scale[o.nscale == 1 ? 0 : j] : 1;
+		snprintf(unit[j], sizeof unit[j], "%s", o.nscale ? "m s-2" :
+		    "1");
+		if (o.nfsc > 0) {
+			if (!sound)
+				return rail_fail("--full-scale: a text table's "
+				    "values are not relative to a full scale");
+			if ((c = cal_of(o.fsc, o.nfsc, j, nsel,
+			    "--full-scale")) == NULL)
+				return -1;
+			scale[j] = c->v;
+			snprintf(unit[j], sizeof unit[j], "%s", c->si);
+		} else if (has_stated) {
+			scale[j] = stated.v;
+			snprintf(unit[j], sizeof unit[j], "%s", stated.si);
+		}
+		if (o.nsens > 0) {
+			if (sound && o.nfsc == 0 && !has_stated)
+				return rail_fail("--sensitivity: a sound file's "
+				    "samples are relative to full scale: give "
+				    "--full-scale (e.g. 5V)");
+			if (strcmp(unit[j], "V") != 0 &&
+			    strcmp(unit[j], "1") != 0)
+				return rail_fail("--sensitivity: the samples are "
+				    "in %s, not volts", unit[j]);
+			if ((c = cal_of(o.sens, o.nsens, j, nsel,
+			    "--sensitivity")) == NULL)
+				return -1;
+			scale[j] /= c->v;
+			snprintf(unit[j], sizeof unit[j], "%s", c->si);
+		}
+		if (o.nunits > 0) {
+			if ((c = cal_of(o.units, o.nunits, j, nsel,
+			    "--unit")) == NULL)
+				return -1;
+			scale[j] *= c->v;
+			snprintf(unit[j], sizeof unit[j], "%s", c->si);
+		}
+	}
+	return 0;
+}
+
+/* A comma-separated list for a calibration option (a usage error if bad). */
+static void
+parse_cal(const char *opt, const char *arg, struct cal **out, size_t *n)
+{
+	char *copy, *p, *q;
+	struct cal *l = NULL;
+	size_t k = 0;
+	int rc, depth;
+
+	free(*out);
+	if ((copy = strdup(arg)) == NULL)
+		cli_usage_error("out of memory");
+	for (p = copy; ; p = q + 1) {
+		/* A comma inside parentheses belongs to the unit. */
+		for (q = p, depth = 0; *q != '\0' && (*q != ',' || depth > 0);
+		    q++)
+			depth += (*q == '(') - (*q == ')');
+		if ((l = realloc(l, (k + 1) * sizeof *l)) == NULL)
+			cli_usage_error("out of memory");
+		rc = 0;
+		if (*q == ',')
+			*q = '\0';
+		else
+			q = NULL;
+		if (strcmp(opt, "--unit") == 0)
+			rc = rail_signal_unit(p, &l[k].v, l[k].si, sizeof l[k].si);
+		else if (strcmp(opt, "--sensitivity") == 0)
+			rc = rail_sensitivity_parse(p, &l[k].v, l[k].si,
+			    sizeof l[k].si);
+		else {
+			/* --full-scale: volts, or a physical value (200m/s2). */
+			char *end;
+			double x;
+
+			x = strtod(p, &end);
+			if (end == p || !isfinite(x) || !(x > 0))
+				cli_usage_error("%s: '%s' is not a positive value",
+				    opt, p);
+			while (*end == ' ')
+				end++;
+			if (*end == '\0') {
+				l[k].v = x;
+				snprintf(l[k].si, sizeof l[k].si, "1");
+			} else if ((rc = rail_signal_unit(end, &l[k].v, l[k].si,
+			    sizeof l[k].si)) == 0)
+				l[k].v *= x;
+		}
+		if (rc < 0)
+			cli_usage_error("%s: %s", opt, rail_error());
+		k++;
+		if (q == NULL)
+			break;
+	}
+	free(copy);
+	*out = l;
+	*n = k;
 }
 
 /*
@@ -313,7 +460,8 @@ process(const char *path, const char *name)
 	const char *shap = NULL;
 	struct stat sb;
 	rail_block *b = NULL;
-	double native, amp;
+	double native, amp, *cal_scale = NULL;
+	char (*cal_unit)[48] = NULL, u2[128];
 
 	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
 		return -1;
@@ -324,9 +472,18 @@ process(const char *path, const char *name)
 	if (!o.quiet && o.ropts.rate > 0 && native > 0 && native != fs)
 		cli_warn(name, "--rate %.9g Hz replaces the file's own rate "
 		    "%.9g Hz", fs, native);
-	if (rail_recording_select(r, o.chan, o.nchan, o.scale, o.nscale) < 0)
+	if (rail_recording_select(r, o.chan, o.nchan, NULL, 0) < 0)
 		goto out;
 	nsel = rail_recording_nselected(r);
+	cal_scale = calloc(nsel, sizeof *cal_scale);
+	cal_unit = calloc(nsel, sizeof *cal_unit);
+	if (cal_scale == NULL || cal_unit == NULL) {
+		rail_fail("out of memory");
+		goto out;
+	}
+	if (calibrate(r, nsel, cal_scale, cal_unit) < 0 ||
+	    rail_recording_select(r, o.chan, o.nchan, cal_scale, nsel) < 0)
+		goto out;
 	frames = rail_recording_frames(r);
 	first = frame_at(o.start, fs);
 	last = o.has_end ? frame_at(o.end, fs) : -1;
@@ -440,7 +597,7 @@ process(const char *path, const char *name)
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
 		if (st.clip_max || st.clip_min)
-			warn_clipping(name, ch, &st, fs);
+			warn_clipping(name, ch, &st, fs, cal_unit[j]);
 		/* (Samples out of the range of doubles' squares fail below.) */
 		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0 &&
 		    fmax(fabs(st.max), fabs(st.min)) >=
@@ -448,8 +605,8 @@ process(const char *path, const char *name)
 		    fabs(st.min)) <= RAIL_WELCH_MAX_AMPLITUDE)
 			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
 			    "standard deviations)", ch, st.mean,
-			    strcmp(o.unit, "1") ? " " : "",
-			    strcmp(o.unit, "1") ? o.unit : "",
+			    strcmp(cal_unit[j], "1") ? " " : "",
+			    strcmp(cal_unit[j], "1") ? cal_unit[j] : "",
 			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
 	}
 	storing = o.store != NULL && o.store_err[0] == '\0';
@@ -475,16 +632,18 @@ process(const char *path, const char *name)
 		rail_fail("out of memory");
 		goto out;
 	}
-	if (o.scaling == RAIL_SCALING_DENSITY)
-		snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(o.unit2, "1") ?
-		    o.unit2 : "", strcmp(o.unit2, "1") ? " " : "");
-	else
-		snprintf(pu, sizeof pu, "%s", o.unit2);
 	record_stem(path, stem, sizeof stem);
 	for (j = 0; j < nsel; j++) {
 		if (bad[j])
 			continue;
 		ch = rail_recording_selected(r, j);
+		if (rail_unit_square(cal_unit[j], u2, sizeof u2) < 0)
+			goto out;
+		if (o.scaling == RAIL_SCALING_DENSITY)
+			snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(u2, "1") ?
+			    u2 : "", strcmp(u2, "1") ? " " : "");
+		else
+			snprintf(pu, sizeof pu, "%s", u2);
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
 			goto out;
@@ -503,7 +662,7 @@ process(const char *path, const char *name)
 			goto out;
 		if (put_common(b, path, ch, fs, (long long)nread,
 		    (double)first / fs, (double)(first + nread) / fs,
-		    o.nscale == 0 ? 1 : o.scale[o.nscale == 1 ? 0 : j]) < 0 ||
+		    cal_scale[j], cal_unit[j]) < 0 ||
 		    rail_block_setf(b, "nperseg", "%zu", o.nperseg) < 0 ||
 		    rail_block_setf(b, "noverlap", "%zu", o.noverlap) < 0 ||
 		    rail_block_setf(b, "nfft", "%zu", o.nfft) < 0 ||
@@ -560,6 +719,8 @@ process(const char *path, const char *name)
 	}
 	rc = failed;
 out:
+	free(cal_scale);
+	free(cal_unit);
 	free(bad);
 	rail_block_free(b);
 	for (j = 0; w != NULL && j < nsel; j++)
@@ -605,13 +766,15 @@ main(int argc, char **argv)
 {
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
-		O_SCALING, O_AVERAGE, O_CONF, O_META, O_STDIN_MAX };
+		O_SCALING, O_AVERAGE, O_CONF, O_META, O_STDIN_MAX, O_FULL_SCALE,
+		O_SENSITIVITY };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
 		{ "confidence", required_argument, NULL, O_CONF },
 		{ "detrend", required_argument, NULL, O_DETREND },
 		{ "end", required_argument, NULL, O_END },
+		{ "full-scale", required_argument, NULL, O_FULL_SCALE },
 		{ "help", no_argument, NULL, 'h' },
 		{ "meta", required_argument, NULL, O_META },
 		{ "nfft", required_argument, NULL, O_NFFT },
@@ -623,6 +786,7 @@ main(int argc, char **argv)
 		{ "rate", required_argument, NULL, O_RATE },
 		{ "scale", required_argument, NULL, O_SCALE },
 		{ "scaling", required_argument, NULL, O_SCALING },
+		{ "sensitivity", required_argument, NULL, O_SENSITIVITY },
 		{ "start", required_argument, NULL, O_START },
 		{ "stdin-max", required_argument, NULL, O_STDIN_MAX },
 		{ "store", required_argument, NULL, 'o' },
@@ -673,6 +837,9 @@ main(int argc, char **argv)
 			o.end = cli_quantity("--end", optarg, "s");
 			o.has_end = 1;
 			break;
+		case O_FULL_SCALE:
+			parse_cal("--full-scale", optarg, &o.fsc, &o.nfsc);
+			break;
 		case O_META:
 			add_meta(optarg);
 			break;
@@ -707,6 +874,9 @@ main(int argc, char **argv)
 				if (o.scale[j] == 0)
 					cli_usage_error("--scale: a factor is 0");
 			break;
+		case O_SENSITIVITY:
+			parse_cal("--sensitivity", optarg, &o.sens, &o.nsens);
+			break;
 		case O_SCALING:
 			o.scaling = pick("--scaling", optarg, scaling_names, 2);
 			break;
@@ -723,10 +893,7 @@ main(int argc, char **argv)
 			    4096);
 			break;
 		case O_UNIT:
-			if (rail_unit_square(optarg, o.unit2,
-			    sizeof o.unit2) < 0)
-				cli_usage_error("--unit: %s", rail_error());
-			o.unit = optarg;
+			parse_cal("--unit", optarg, &o.units, &o.nunits);
 			break;
 		case O_WINDOW:
 			window = optarg;
@@ -754,11 +921,14 @@ main(int argc, char **argv)
 	if (o.nchan > 0 && o.nscale > 1 && o.nscale != o.nchan)
 		cli_usage_error("--scale: %zu factors for %zu channels",
 		    o.nscale, o.nchan);
-	if (o.unit == NULL) {
-		o.unit = o.nscale > 0 ? "m s-2" : "1";
-		snprintf(o.unit2, sizeof o.unit2, "%s", o.nscale > 0 ?
-		    "m2 s-4" : "1");
-	}
+	if ((o.nfsc > 0 || o.nsens > 0) && (o.nscale > 0 || o.nunits > 0))
+		cli_usage_error("--full-scale and --sensitivity give the scale "
+		    "and the unit: not with --scale or --unit");
+	if (o.nchan > 0 && ((o.nunits > 1 && o.nunits != o.nchan) ||
+	    (o.nsens > 1 && o.nsens != o.nchan) ||
+	    (o.nfsc > 1 && o.nfsc != o.nchan)))
+		cli_usage_error("--unit, --sensitivity, --full-scale: one value "
+		    "or one per channel (%zu)", o.nchan);
 	if (o.store != NULL)
 		absolute_store();
 	if (argc == 0) {
@@ -780,6 +950,9 @@ main(int argc, char **argv)
 			break;
 	}
 	free(o.chan);
+	free(o.units);
+	free(o.sens);
+	free(o.fsc);
 	free(o.scale);
 	free(o.meta);
 	return cli_finish(status);

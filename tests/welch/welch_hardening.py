@@ -89,7 +89,8 @@ for f, sides in (("clipped.wav", 2), ("c.wav", 2), ("fullscale.wav", 2),
                  ("clip.csv", 2)):
     st, out, err = welch([f])
     m = re.search(r"^railwelch: %s: channel 1: clipped \((\d+) samples at "
-                  r"the (maximum|minimum) \S+( and \d+ at the minimum \S+)?;"
+                  r"the (maximum|minimum) [^;]+?( and \d+ at the minimum "
+                  r"[^;]+)?;"
                   r" first at [0-9.]+ s\)$" % re.escape(f), err, re.M)
     t.ok(st == 0 and m is not None and (m.group(3) is not None) == (sides == 2)
          and len(parse_stream(out)) == 1,
@@ -146,16 +147,17 @@ t.ok(st == 2 and out == b"" and "--channel: channel 1 is given twice" in err,
      "-c 1,1 is a usage error", err)
 
 # ---- 5. --unit ----
-for unit, scaling, want in (("m/s^2", "density", "m2 s-4 Hz-1"),
-                            ("m s-2", "density", "m2 s-4 Hz-1"),
-                            ("g", "density", "g2 Hz-1"),
-                            ("V", "spectrum", "V2"),
-                            ("1", "density", "Hz-1")):
+# The unit is converted to SI (g is standard gravity in a signal's unit).
+for unit, scaling, want, si in (("m/s^2", "density", "m2 s-4 Hz-1", "m s-2"),
+                                ("m s-2", "density", "m2 s-4 Hz-1", "m s-2"),
+                                ("g", "density", "m2 s-4 Hz-1", "m s-2"),
+                                ("V", "spectrum", "V2", "V"),
+                                ("1", "density", "Hz-1", "1")):
     st, out, err = welch(["--scale", "2", "--unit", unit, "--scaling",
                           scaling, "five.wav"])
     b = parse_stream(out)
     t.ok(st == 0 and len(b) == 1 and b[0].units[1] == want and
-         b[0].meta["unit"] == unit, "--unit %s: psd in %s (%s)" % (
+         b[0].meta["unit"] == si, "--unit %s: psd in %s (%s)" % (
              unit, want, b[0].units[1] if b else "-"), err)
 st, out, err = welch(["--unit", "m s-2 garbage!", "five.wav"])
 t.ok(st == 2 and out == b"" and "--unit: 'm s-2 garbage!' is not a unit" in err,

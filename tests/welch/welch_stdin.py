@@ -144,7 +144,7 @@ t.ok(p.returncode == 0, "the same on stdin", p.stderr)
 psd_ok(p.stdout, "a broken LIST chunk on stdin")
 # Sub-chunk names that are not names, before the data; a good LIST next
 # to them is read as it is.
-good = b"INFO" + isft + chunk(b"ICMT", b"full_scale=5 V\0")
+good = b"INFO" + isft + chunk(b"ICMT", b"site 12, up track\0")
 nul = b"INFO" + isft + b"\0PEA" + struct.pack("<I", 6219) + b"\0" * 32
 open("list2.wav", "wb").write(riff([fmt, chunk(b"LIST", good),
                                     chunk(b"LIST", nul), data,

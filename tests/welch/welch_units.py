@@ -44,7 +44,12 @@ t.ok(all(re.search("[\u2018']%s[\u2019']" % re.escape(u), text) for u in
 def documented(u):
     """The grammar railwelch(1) states: terms separated by blanks, '*' or
     '.', each a symbol after an optional prefix with an optional power
-    (with or without '^'), or '1' alone; a '/' divides by the next term."""
+    (with or without '^', or a superscript 2 or 3), or '1' alone; a '/'
+    divides by the next term; the whole may be in one pair of brackets or
+    parentheses."""
+    if len(u) >= 2 and (u[0], u[-1]) in (("[", "]"), ("(", ")")):
+        u = u[1:-1]
+    u = u.replace("\u00b2", "2").replace("\u00b3", "3")
     sym = "(?:%s)?(?:%s)" % ("|".join(map(re.escape, prefixes)),
                              "|".join(map(re.escape, symbols)))
     term = r"(?:(%s)(?:\^?([+-]?\d+))?|1)" % sym
@@ -69,7 +74,8 @@ candidates = list(symbols) + ["1", "m s-2", "m/s^2", "m/s/s", "m*s-2",
                               # refused
                               "", "ft", "lb", "dB", "Km", "MG", "m9", "m0",
                               "s-9", "m^", "m-", "/s", "m/", "m//s", "k1",
-                              "2", "(m)", "m,s", "M", "µ", "m²", "1^2",
+                              "2", "(m)", "[g]", "M", "µ", "m²", "1^2",
+                              "m/s²", "[m", "(m]",
                               "m^ 2", "cd", "K", "mol"]
 candidates += [p + s for p in prefixes for s in symbols]
 nd = 0
@@ -88,7 +94,8 @@ for u in candidates:
 t.ok(nd > 100, "most candidates are documented units (%d)" % nd)
 
 for u, psd in (("m/s^2", "m2 s-4 Hz-1"), ("m s-2", "m2 s-4 Hz-1"),
-               ("g", "g2 Hz-1"), ("kg", "kg2 Hz-1"), ("Pa", "Pa2 Hz-1"),
+               ("g", "m2 s-4 Hz-1"), ("kg", "kg2 Hz-1"),
+               ("Pa", "Pa2 Hz-1"), ("kPa", "Pa2 Hz-1"), ("mV", "V2 Hz-1"),
                ("m/s/s", "m2 s-4 Hz-1"), ("1", "Hz-1")):
     p = run(["railwelch", "-q", "--nperseg", "256", "--unit", u, wav],
             timeout=60)
