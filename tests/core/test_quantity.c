@@ -47,12 +47,85 @@ grid_is(const char *s, const char *unit, size_t n, const double *want)
 	free(v);
 }
 
+/* A signal's unit: its factor to SI and SI name. */
+static void
+sig(const char *s, double factor, const char *si)
+{
+	double f = NAN;
+	char name[64] = "";
+	int rc = rail_signal_unit(s, &f, name, sizeof name);
+
+	CHECK(rc == 0 && fabs(f - factor) <= 1e-15 * factor &&
+	    strcmp(name, si) == 0, "signal unit '%s' = %.17g %s (got %.17g "
+	    "%s, %s)", s, factor, si, f, name, rc ? rail_error() : "");
+}
+
+static void
+speeds(void)
+{
+	double v = NAN;
+
+	CHECK(rail_speed_parse("60km/h", &v) == 0 && v == 60 / 3.6,
+	    "speed 60km/h");
+	CHECK(rail_speed_parse("16.7m/s", &v) == 0 && v == 16.7,
+	    "speed 16.7m/s");
+	CHECK(rail_speed_parse("0", &v) == 0 && v == 0, "speed 0 needs no unit");
+	CHECK(rail_speed_parse("60", &v) < 0 && strcmp(rail_error(),
+	    "'60' has no unit: give a unit: 60km/h or 16.7m/s") == 0,
+	    "speed 60 without a unit refused (%s)", rail_error());
+	CHECK(rail_speed_parse("60kg", &v) < 0, "speed in kg refused");
+}
+
+static void
+signal_units(void)
+{
+	double v = NAN;
+	char si[64];
+
+	/* Standard gravity: CGPM 1901, exactly 9.80665 m s-2. */
+	q("1gn", "m/s2", 9.80665);
+	q("2mgn", "m s-2", 2 * 9.80665e-3);
+	q("3g", "kg", 3e-3);		/* g stays the gram in quantities */
+	q("5V", "V", 5);
+	q("250mV", "V", 0.25);
+	bad("5V", "m", "unit 'V' is");
+	sig("g", 9.80665, "m s-2");
+	sig("[g]", 9.80665, "m s-2");
+	sig("mg", 9.80665e-3, "m s-2");
+	sig("gn", 9.80665, "m s-2");
+	sig("m/s\xc2\xb2", 1, "m s-2");
+	sig("(m/s^2)", 1, "m s-2");
+	sig("mm/s", 1e-3, "m s-1");
+	sig("kPa", 1e3, "Pa");
+	sig("mV", 1e-3, "V");
+	sig("kg", 1, "kg");
+	sig("1", 1, "1");
+	sig("kN/m", 1e3, "kg s-2");
+	CHECK(rail_signal_unit("furlong", &v, si, sizeof si) < 0,
+	    "unknown signal unit refused");
+	CHECK(rail_signal_unit("m0", &v, si, sizeof si) < 0, "m0 refused");
+	CHECK(rail_sensitivity_parse("100mV/gn", &v, si, sizeof si) == 0 &&
+	    fabs(v - 0.1 / 9.80665) < 1e-17 && strcmp(si, "m s-2") == 0,
+	    "100mV/gn = %.17g V per m s-2", v);
+	CHECK(rail_sensitivity_parse("10.2mV/(m/s2)", &v, si, sizeof si) == 0 &&
+	    fabs(v - 0.0102) < 1e-17 && strcmp(si, "m s-2") == 0,
+	    "10.2mV/(m/s2) = %.17g V per m s-2", v);
+	CHECK(rail_sensitivity_parse("50mV/Pa", &v, si, sizeof si) == 0 &&
+	    fabs(v - 0.05) < 1e-17 && strcmp(si, "Pa") == 0, "50mV/Pa");
+	CHECK(rail_sensitivity_parse("100mV", &v, si, sizeof si) < 0,
+	    "a sensitivity needs a '/'");
+	CHECK(rail_sensitivity_parse("100m/gn", &v, si, sizeof si) < 0,
+	    "a sensitivity is in volts");
+}
+
 int
 main(void)
 {
 	double *v, lo, hi;
 	size_t n;
 
+	speeds();
+	signal_units();
 	q("60km/h", "m/s", 60.0 / 3.6);
 	q("16.667", "m/s", 16.667);
 	q("2.5m", "m", 2.5);

@@ -10,7 +10,8 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
              ['welch_hardening', 'cli'], ['welch_timecol', 'cli'],
              ['welch_lossy', 'cli'], ['welch_units', 'cli'],
-             ['welch_stdin', 'cli'], ['welch_extremes', 'scipy']]
+             ['welch_stdin', 'cli'], ['welch_extremes', 'scipy'],
+             ['welch_calibration', 'scipy']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
