@@ -162,7 +162,10 @@ if p is None:
     print("ok %d - # SKIP strace is not installed" % (t.n + 1))
     t.n += 1
 else:
-    calls = [l for l in open("trace.txt") if "clone" in l or "fork" in l]
+    # A new process: fork/vfork, or a clone without CLONE_VM (threads and
+    # the sanitizers' helper tasks share the address space).
+    calls = [l for l in open("trace.txt") if "fork(" in l or
+             (("clone(" in l or "clone3(" in l) and "CLONE_VM" not in l)]
     t.ok(p.returncode == 0 and calls == [],
          "railwelch opens two sound files without starting a process",
          "".join(calls))

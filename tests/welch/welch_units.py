@@ -24,7 +24,7 @@ page = subprocess.run(["mandoc", "-Tutf8", os.path.join(SRC, "man",
                                                         "railwelch.1")],
                       stdout=subprocess.PIPE, check=True).stdout.decode()
 page = " ".join(re.sub(".\b", "", page).split())
-m = re.search(r"--unit unit (.*?) --rate hz", page)
+m = re.search(r"--unit unit\[,unit \.\.\.\] (The unit .*?) --full-scale", page)
 text = m.group(1) if m else ""
 sm = re.search(r"a symbol, one of ((?:\S+ )+?)\(", text)
 pm = re.search(r"after a prefix, one of ((?:\S+ )+?)\(", text)
