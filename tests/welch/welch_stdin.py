@@ -155,9 +155,12 @@ t.ok(p.returncode == 0, "good and broken LIST chunks before and after the "
 psd_ok(p.stdout, "LIST chunks around the data")
 
 # ---- no child process per opened file
+# (LeakSanitizer cannot ptrace a process strace already traces.)
+env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") +
+           ":detect_leaks=0")
 p = run(["strace", "-f", "-e", "trace=clone,clone3,fork,vfork", "-o",
          "trace.txt", command(["railwelch"])[-1], "a.wav", "list.wav"],
-        timeout=60) if os.path.exists("/usr/bin/strace") else None
+        env=env, timeout=60) if os.path.exists("/usr/bin/strace") else None
 if p is None:
     print("ok %d - # SKIP strace is not installed" % (t.n + 1))
     t.n += 1
@@ -168,5 +171,5 @@ else:
              (("clone(" in l or "clone3(" in l) and "CLONE_VM" not in l)]
     t.ok(p.returncode == 0 and calls == [],
          "railwelch opens two sound files without starting a process",
-         "".join(calls))
+         "".join(calls) + p.stderr.decode(errors="replace"))
 t.done()
