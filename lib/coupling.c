@@ -314,6 +314,13 @@ rail_forces(const rail_params *p, const rail_system *sys, double speed,
 				}
 			break;
 		}
+		/* The irregularity PSD grows as f^-4: at a frequency near 0
+		 * the products overflow (1e-300 Hz gave NaN, exit 0). */
+		if (!isfinite(sf * sr) || !isfinite(su * sr)) {
+			rail_fail("%g Hz: the forces are not finite (the "
+			    "irregularity spectrum diverges at 0 Hz)", f_hz);
+			goto out;
+		}
 		if (force_psd)
 			force_psd[i] = sf * sr;
 		if (rail_psd)

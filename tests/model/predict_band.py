@@ -3,7 +3,8 @@ predict band below the floor RAIL_PREDICT_MIN_HZ (0.1 Hz) is refused
 instead of turning a NaN phase into an integer (undefined behaviour, an
 empty table with exit 0); a band that starts below the floor gives the
 same predictions as one starting at 0; a reflection that is not finite
-(eta at 1e-300 Hz) is an error, not a row of NaN; railsynth's harmonic
+(eta at 1e-300 Hz) and forces that overflow there are an error, not
+rows of NaN; railsynth's harmonic
 count is range-checked before it becomes an int."""
 import os
 import tempfile
@@ -41,6 +42,11 @@ st, out, err = rm(["railmodel", "eta", "--speed", "60km/h", "--spacing",
                    "2.5m", "--freq", "1e-300,1e-299"])
 t.ok(st == 1 and "the reflection is not finite at 1e-300 Hz" in err,
      "eta at 1e-300 Hz: an error, not rows of NaN", err)
+
+st, out, err = rm(["railmodel", "forces", "--speed", "60km/h", "--freq",
+                   "1e-300,1e-299"])
+t.ok(st == 1 and out == b"" and "1e-300 Hz: the forces are not finite" in err,
+     "forces at 1e-300 Hz: an error, not rows of NaN with exit 0", err)
 
 st, out, err = rm(["railsynth", "--hum", "0.1:50:1e300", "h.csv"])
 t.ok(st == 2 and err.startswith("railsynth: --hum: N must be a whole "
