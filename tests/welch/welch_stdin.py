@@ -74,15 +74,20 @@ if r is not None:
     t.ok(len(b) == 1 and b[0].meta.get("n_samples") == str(len(x)),
          "n_samples is the recording's, not the stream's")
 
-# ---- TMPDIR is honoured
-env = dict(os.environ, TMPDIR=os.path.join(tmp, "no-such-dir"))
-p = run(["railwelch", "-"], input=open("a.wav", "rb").read(), env=env,
-        timeout=60)
-err = p.stderr.decode(errors="replace")
-t.ok(p.returncode == 1 and p.stdout == b"" and
-     err.startswith("railwelch: stdin: cannot make a temporary file for "
-                    "stdin in %s (TMPDIR): " % env["TMPDIR"]),
-     "TMPDIR naming a missing folder: the copy is not made elsewhere", err)
+# ---- TMPDIR is honoured (valgrind, when it wraps the tool, cannot start
+# without a usable TMPDIR of its own)
+if os.environ.get("RAIL_TOOL_WRAPPER", "").startswith("valgrind"):
+    print("ok %d - # SKIP a missing TMPDIR under valgrind" % (t.n + 1))
+    t.n += 1
+else:
+    env = dict(os.environ, TMPDIR=os.path.join(tmp, "no-such-dir"))
+    p = run(["railwelch", "-"], input=open("a.wav", "rb").read(), env=env,
+            timeout=60)
+    err = p.stderr.decode(errors="replace")
+    t.ok(p.returncode == 1 and p.stdout == b"" and
+         err.startswith("railwelch: stdin: cannot make a temporary file for "
+                        "stdin in %s (TMPDIR): " % env["TMPDIR"]),
+         "TMPDIR naming a missing folder: the copy is not made elsewhere", err)
 os.mkdir("spool")
 env = dict(os.environ, TMPDIR=os.path.join(tmp, "spool"))
 p = run(["railwelch", "-"], input=open("a.wav", "rb").read(), env=env,
