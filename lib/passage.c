@@ -93,6 +93,11 @@ envelope(rail_recording *r, struct env *e, const char *what)
 	if (got < 0)
 		goto out;
 	e->end = rail_recording_position(r);
+	if (e->end <= e->g0) {
+		rail_fail("--start %.6g s is beyond the end (%.6g s)",
+		    (double)e->g0 / e->fs, (double)e->end / e->fs);
+		goto out;
+	}
 	if (e->n < 3) {
 		rail_fail("%s: too short to find a pass-by (%.3g s)", what,
 		    (double)(e->end - e->g0) / e->fs);

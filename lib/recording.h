@@ -6,14 +6,21 @@
  * refuses NaN/Inf samples with their position and keeps the statistics
  * (mean, spread, clipped runs) that callers turn into warnings.
  *
- * stdin is copied to an unlinked temporary file while it is hashed, so
- * that a pipe can be rewound (format detection, --passage).
+ * stdin is copied to an unlinked temporary file in $TMPDIR while it is
+ * hashed, so that a pipe can be rewound (format detection, --passage),
+ * but only once its first bytes show a text table or a sound format with
+ * a signature, only as far as a WAV header announces, and only up to a
+ * bound (see spool.h).
  */
 #ifndef RAIL_RECORDING_H
 #define RAIL_RECORDING_H
 
 #include <stddef.h>
 #include <stdint.h>
+
+/* A sample rate (given, in a header or from a time column) above this is
+ * refused. */
+#define RAIL_RATE_MAX 1e9
 
 /* A text line longer than this is refused. */
 #define RAIL_TEXT_MAX_LINE (1u << 20)
@@ -29,13 +36,13 @@ typedef struct {
 	int skip_set;
 	char delimiter;		/* text: 0 detected; ' ' any blanks */
 	char decimal;		/* text: 0 detected; '.' or ',' */
+	int64_t stdin_max;	/* bytes of stdin copied at most; 0: 32 GiB */
 } rail_recording_opts;
 
 /*
- * Open path ("-" is stdin); NULL with a message (without the path).  A
- * sound file's header is first read by libsndfile in a child process
- * (stderr discarded, killed after RAIL_PROBE_TIMEOUT_S), so that a header
- * libsndfile loops on is an error, not a hang; lossy encodings (MPEG,
+ * Open path ("-" is stdin); NULL with a message (without the path).
+ * libsndfile reads sound files through sndio.h, which hides the malformed
+ * LIST chunks its header parser would loop on; lossy encodings (MPEG,
  * Vorbis, Opus, GSM, ADPCM, u-law, A-law) are refused.
  * o->rate replaces the rate of a sound file's header or of a text time
  * column (which is still checked for even spacing against its own step).
@@ -52,6 +59,14 @@ int64_t rail_recording_frames(const rail_recording *r);
 const char *rail_recording_format(const rail_recording *r);
 /* 1 when samples are relative to a digital full scale (sound files). */
 int rail_recording_full_scale(const rail_recording *r);
+/*
+ * The physical value of digital full scale that a sound file states in
+ * its comment as railsynth writes it ("full_scale=200 m s-2"): 1 with
+ * *v in SI and its SI unit in si (rail_signal_unit), 0 when it states
+ * none (or the statement does not parse).
+ */
+int rail_recording_stated_full_scale(const rail_recording *r, double *v,
+    char *si, size_t size);
 /* SHA-256 of the bytes read from stdin, or NULL for a named file. */
 const char *rail_recording_sha256(const rail_recording *r);
 
@@ -150,10 +165,6 @@ const char *rail_recording_time_origin(const rail_recording *r);
  * rail_recording_stats) in a text table: "line 12, column 3: 'x' is not a
  * number"; NULL for a sound file or a channel without one. */
 const char *rail_recording_bad_cell(const rail_recording *r, size_t j);
-
-/* The header probe (see rail_recording_open): libsndfile must read a
- * sound file's header within this many seconds. */
-#define RAIL_PROBE_TIMEOUT_S 5.0
 
 /*
  * A text time column.  Its rate is the mean step over the first

@@ -101,7 +101,7 @@ block_speed(const rail_block *b, double *v)
 		return 0;
 	}
 	if ((s = rail_block_get(b, "speed")) != NULL) {
-		if (rail_quantity_parse(s, "m/s", v) < 0)
+		if (rail_speed_parse(s, v) < 0)
 			return rail_fail("speed: %s", rail_error());
 		if (!(*v > 0))
 			return rail_fail("speed '%s' is not positive", s);
@@ -310,7 +310,8 @@ main(int argc, char **argv)
 	};
 	const char *track = NULL, *vehicle = NULL;
 	rail_params files;
-	size_t nsets = 0, i;
+	size_t nsets = 0, i, pos;
+	char msg[256];
 	FILE *f;
 	int ch, status = 0, all_spacings = 0;
 
@@ -347,7 +348,7 @@ main(int argc, char **argv)
 			}
 			break;
 		case 's':
-			opt.speed = cli_quantity("--speed", optarg, "m/s");
+			opt.speed = cli_speed("--speed", optarg);
 			if (!(opt.speed > 0))
 				cli_usage_error("--speed: %s is not positive",
 				    optarg);
@@ -460,6 +461,9 @@ main(int argc, char **argv)
 		rail_params_check(&opt.params);
 		cli_usage_error("--set: %s", rail_error());
 	}
+	for (pos = 0; rail_params_implausible(&opt.params, &pos, msg,
+	    sizeof msg); )
+		cli_warn(NULL, "%s", msg);
 	if (opt.nspacing == 0) {
 		if (opt.train == NULL)
 			opt.train = "train-metro3";

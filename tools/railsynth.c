@@ -411,7 +411,7 @@ main(int argc, char **argv)
 			sets[nsets++] = optarg;
 			break;
 		case OPT_SPEED:
-			speed = cli_quantity("--speed", optarg, "m/s");
+			speed = cli_speed("--speed", optarg);
 			if (!(speed >= 0))
 				cli_usage_error("--speed: must not be "
 				    "negative");
@@ -513,9 +513,10 @@ main(int argc, char **argv)
 			v[1] = 50;
 			v[2] = 5;
 			n = fields("--hum", a, 1, 3, u_hum, v);
-			if (n == 3 && (v[2] != floor(v[2]) || v[2] < 1))
+			if (n == 3 && (v[2] != floor(v[2]) || v[2] < 1 ||
+			    v[2] > 1000))
 				cli_usage_error("--hum: N must be a whole "
-				    "number");
+				    "number from 1 to 1000");
 			r = rail_synth_add_hum(s, v[0], v[1], (int)v[2]);
 			break;
 		case OPT_NOISE: {
@@ -555,6 +556,8 @@ main(int argc, char **argv)
 	}
 	if (model) {
 		rail_params p;
+		char msg[256];
+		size_t pos;
 
 		if (rail_params_default(&p) < 0) {
 			cli_warn(NULL, "--model: %s", rail_error());
@@ -567,6 +570,9 @@ main(int argc, char **argv)
 		apply_sets(&p, sets, nsets);
 		if (rail_params_check(&p) < 0)
 			cli_usage_error("--set: %s", rail_error());
+		for (pos = 0; rail_params_implausible(&p, &pos, msg,
+		    sizeof msg); )
+			cli_warn(NULL, "%s", msg);
 		if (add_model(s, &p, speed, fs) < 0)
 			goto done;
 	}

@@ -28,13 +28,20 @@
 
 #define BLOCK 32768
 
+/* A value in SI with its SI unit: --unit, --sensitivity, --full-scale. */
+struct cal {
+	double v;
+	char si[48];
+};
+
 static struct {
 	int *chan;		/* 0: by the name in chan_name */
 	char **chan_name;
 	size_t nchan;
 	double *scale;
 	size_t nscale;
-	const char *unit;
+	struct cal *units, *sens, *fsc;	/* --unit, --sensitivity, --full-scale */
+	size_t nunits, nsens, nfsc;
 	rail_recording_opts ropts;
 	double start, end;
 	int has_end, passage, passages;
@@ -54,10 +61,7 @@ static struct {
 	const char *store;
 	char store_abs[PATH_MAX + 1];
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
-	char unit2[256];		/* the unit squared */
 	int quiet;
-	int unit_given;		/* --unit or --scale: not from a header */
-	double *win;
 } o;
 
 static const char *detrend_names[] = { "none", "constant", "linear" };
@@ -74,31 +78,35 @@ static const char *own_keys[] = { "table", "record", "columns", "units",
 	"time_origin", "passage", NULL };
 
 static int clean_name(const char *name, char *out, size_t size);
-static int header_unit(const char *given, char *unit, size_t size, char *sq,
-    size_t sqsize);
 
 static int analyse(rail_recording *r, const char *path, const char *name,
-    int64_t first, int64_t last, const char *label);
+    int64_t first, int64_t last, const char *label, const double *cal_scale,
+    char (*cal_unit)[48]);
 
 static void
 usage(void)
 {
 	printf(
-"usage: railwelch [-hqV] [-c CH[,CH...]] [--scale K[,K...]] [--unit UNIT]\n"
+"usage: railwelch [-hqV] [-c CH[,CH...]] [--scale K[,K...]] [--unit U[,U...]]\n"
+"                 [--full-scale V[,V...]] [--sensitivity S[,S...]]\n"
 "                 [--rate HZ] [--time-column NAME|N] [--skip N]\n"
 "                 [--delimiter C] [--decimal C] [--start T] [--end T]\n"
 "                 [--passage | --passages] [--window NAME] [--nperseg N]\n"
 "                 [--noverlap N] [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
 "                 [--confidence P] [--meta KEY=VALUE] [--meta-file FILE]\n"
-"                 [-o STORE.h5] [FILE ...]\n"
+"                 [--stdin-max SIZE] [-o STORE.h5] [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
 "  -c, --channel CH[,CH...] channels by number (1-based) or by their name in\n"
 "                          a text header (default all)\n"
 "      --scale K[,K...]    physical units per file unit, one or per channel\n"
-"      --unit UNIT         unit of the scaled samples (default m s-2 with\n"
-"                          --scale, else 1)\n"
+"      --unit U[,U...]     unit of the scaled samples, one or per channel,\n"
+"                          converted to SI (g is standard gravity; default\n"
+"                          m s-2 with --scale, else 1)\n"
+"      --full-scale V[,V...] physical value of digital full scale (5V)\n"
+"      --sensitivity S[,S...] sensor sensitivity (100mV/gn, 10.2mV/(m/s2),\n"
+"                          50mV/Pa): the PSD is in its unit\n"
 "      --rate HZ           sample rate (needed for text without a time\n"
 "                          column; replaces the file's own)\n"
 "      --time-column NAME|N  text: the time column (default: detected)\n"
@@ -123,6 +131,8 @@ usage(void)
 "                          speed_mps)\n"
 "      --meta-file FILE    metadata per recording from a CSV/TSV table: a\n"
 "                          column file, optional start, other columns as keys\n"
+"      --stdin-max SIZE    copy at most SIZE bytes of stdin (k, M, G, T:\n"
+"                          powers of 1024; default 32G)\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
 "      --store STORE.h5    the same as --output\n"
 "  -q, --quiet             no warnings\n"
@@ -181,7 +191,7 @@ add_meta(const char *arg)
 	if (strchr(eq + 1, '\n') != NULL)
 		cli_usage_error("--meta: the value of '%s' has a newline", key);
 	if (strcmp(key, "speed") == 0) {
-		o.speed = cli_quantity("--meta speed", eq + 1, "m/s");
+		o.speed = cli_speed("--meta speed", eq + 1);
 		o.has_speed = 1;
 	}
 	o.meta = realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);
@@ -237,6 +247,32 @@ load_meta_file(int argc, char **argv)
 					    argv[b]);
 			break;
 		}
+}
+
+/* A size in bytes: a whole number, then k, M, G or T (powers of 1024). */
+static int64_t
+parse_size(const char *opt, const char *arg)
+{
+	static const char suffix[] = "kMGT";
+	const char *p;
+	char *end;
+	double v;
+	int i;
+
+	errno = 0;
+	v = strtod(arg, &end);
+	if (end == arg || errno != 0 || !(v >= 1))
+		cli_usage_error("%s: '%s' is not a size in bytes", opt, arg);
+	if (*end != '\0') {
+		if ((p = strchr(suffix, *end)) == NULL || end[1] != '\0')
+			cli_usage_error("%s: '%s': a size is N, Nk, NM, NG or "
+			    "NT", opt, arg);
+		for (i = 0; i <= p - suffix; i++)
+			v *= 1024;
+	}
+	if (!(v <= 0x1p62))
+		cli_usage_error("%s: '%s' is too large", opt, arg);
+	return (int64_t)v;
 }
 
 static void
@@ -381,43 +417,17 @@ clean_name(const char *name, char *out, size_t size)
 }
 
 /*
- * The unit of a text channel's samples from its header ("m/s²", "g",
- * "mV"): the given unit with ² ³ µ written as UDUNITS does (m/s^2, u),
- * when rail_unit_square accepts it, and its square into sq; else -1.
- * A header's g is standard gravity: it is asked for as gn, which the
- * unit parser may not know yet (then the unit stays 1, never gram).
+ * The frame at t >= 0 seconds.  Beyond 2^62 frames (no recording is that
+ * long) it saturates: llround of a value outside int64_t is undefined.
  */
-static int
-header_unit(const char *given, char *unit, size_t size, char *sq,
-    size_t sqsize)
+static int64_t
+frame_at(double t, double fs)
 {
-	size_t n = 0;
-	const char *p;
+	double f = t * fs;
 
-	if (given == NULL)
-		return -1;
-	/* An accelerometer's g is standard gravity, not the gram. */
-	if (strcmp(given, "g") == 0)
-		given = "gn";
-	for (p = given; *p != '\0' && n + 3 < size; p++) {
-		if (strncmp(p, "\xc2\xb2", 2) == 0 ||
-		    strncmp(p, "\xc2\xb3", 2) == 0) {
-			unit[n++] = '^';
-			unit[n++] = p[1] == '\xb2' ? '2' : '3';
-			p++;
-		} else if (strncmp(p, "\xc2\xb5", 2) == 0 ||
-		    strncmp(p, "\xce\xbc", 2) == 0) {
-			unit[n++] = 'u';
-			p++;
-		} else
-			unit[n++] = *p;
-	}
-	unit[n] = '\0';
-	if (*p != '\0' || rail_unit_square(unit, sq, sqsize) < 0) {
-		rail_error_clear();
-		return -1;
-	}
-	return 0;
+	if (!(f < 0x1p62))
+		return (int64_t)1 << 62;
+	return (int64_t)llround(f);
 }
 
 static double
@@ -431,7 +441,8 @@ now(void)
 
 static int
 put_common(rail_block *b, const char *path, int channel, double fs,
-    long long n, double start_s, double end_s, double scale, const char *unit)
+    long long n, double start_s, double end_s, double scale,
+    const char *unit)
 {
 	char *real = strcmp(path, "-") != 0 ? realpath(path, NULL) : NULL;
 	int rc;
@@ -474,17 +485,165 @@ warn_clipping(const char *name, int ch, const rail_channel_stats *st,
 	    b, (double)st->first_clip / fs);
 }
 
-/* The unit of channel ch's samples and its square: --unit (or the
- * default), else the unit a text header gives it. */
-static void
-channel_unit(rail_recording *r, int ch, char *u, size_t usize, char *u2,
-    size_t u2size)
+/* The value of list l (n values) for channel j of nsel, or NULL. */
+static const struct cal *
+cal_of(const struct cal *l, size_t n, size_t j, size_t nsel, const char *opt)
 {
-	if (o.unit_given || header_unit(rail_recording_channel_unit(r, ch), u,
-	    usize, u2, u2size) < 0) {
-		snprintf(u, usize, "%s", o.unit);
-		snprintf(u2, u2size, "%s", o.unit2);
+	if (n == 0)
+		return NULL;
+	if (n != 1 && n != nsel) {
+		rail_fail("%s: %zu values for %zu channels", opt, n, nsel);
+		return NULL;
 	}
+	return &l[n == 1 ? 0 : j];
+}
+
+/*
+ * A text channel's unit from its header or units row ("m/s²", "[g]",
+ * "mV"), converted to SI as --unit is (a header's g is standard gravity);
+ * a unit the signal-unit parser does not know leaves the samples as they
+ * are, in unit 1.
+ */
+static void
+header_unit(rail_recording *r, size_t j, double *scale, char *unit,
+    size_t size)
+{
+	const char *given;
+	double f;
+	char si[48];
+
+	given = rail_recording_channel_unit(r, rail_recording_selected(r, j));
+	if (given == NULL)
+		return;
+	if (rail_signal_unit(given, &f, si, sizeof si) < 0) {
+		rail_error_clear();
+		return;
+	}
+	*scale *= f;
+	snprintf(unit, size, "%s", si);
+}
+
+/*
+ * The factor and unit of each selected channel: from --scale (m s-2), or
+ * the physical value of full scale (--full-scale, or the one the file
+ * states), divided by a sensitivity in volts per unit, or a --unit.
+ * Samples of a sound file are relative to full scale; of a text table,
+ * as written (volts, for --sensitivity alone).
+ */
+static int
+calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
+{
+	const struct cal *c;
+	struct cal stated;
+	int has_stated = 0, sound = rail_recording_full_scale(r);
+	size_t j;
+
+	if (sound && o.nscale == 0 && o.nfsc == 0 && o.nunits == 0)
+		has_stated = rail_recording_stated_full_scale(r, &stated.v,
+		    stated.si, sizeof stated.si);
+	if (o.nscale > 1 && o.nscale != nsel)
+		return rail_fail("--scale: %zu factors for %zu channels",
+		    o.nscale, nsel);
+	for (j = 0; j < nsel; j++) {
+		scale[j] = o.nscale ? o.scale[o.nscale == 1 ? 0 : j] : 1;
+		snprintf(unit[j], sizeof unit[j], "%s", o.nscale ? "m s-2" :
+		    "1");
+		if (o.nfsc > 0) {
+			if (!sound)
+				return rail_fail("--full-scale: a text table's "
+				    "values are not relative to a full scale");
+			if ((c = cal_of(o.fsc, o.nfsc, j, nsel,
+			    "--full-scale")) == NULL)
+				return -1;
+			scale[j] = c->v;
+			snprintf(unit[j], sizeof unit[j], "%s", c->si);
+		} else if (has_stated) {
+			scale[j] = stated.v;
+			snprintf(unit[j], sizeof unit[j], "%s", stated.si);
+		}
+		if (o.nsens > 0) {
+			if (sound && o.nfsc == 0 && !has_stated)
+				return rail_fail("--sensitivity: a sound file's "
+				    "samples are relative to full scale: give "
+				    "--full-scale (e.g. 5V)");
+			if (strcmp(unit[j], "V") != 0 &&
+			    strcmp(unit[j], "1") != 0)
+				return rail_fail("--sensitivity: the samples are "
+				    "in %s, not volts", unit[j]);
+			if ((c = cal_of(o.sens, o.nsens, j, nsel,
+			    "--sensitivity")) == NULL)
+				return -1;
+			scale[j] /= c->v;
+			snprintf(unit[j], sizeof unit[j], "%s", c->si);
+		}
+		if (o.nunits > 0) {
+			if ((c = cal_of(o.units, o.nunits, j, nsel,
+			    "--unit")) == NULL)
+				return -1;
+			scale[j] *= c->v;
+			snprintf(unit[j], sizeof unit[j], "%s", c->si);
+		} else if (!sound && o.nscale == 0 && o.nsens == 0)
+			header_unit(r, j, &scale[j], unit[j], sizeof unit[j]);
+	}
+	return 0;
+}
+
+/* A comma-separated list for a calibration option (a usage error if bad). */
+static void
+parse_cal(const char *opt, const char *arg, struct cal **out, size_t *n)
+{
+	char *copy, *p, *q;
+	struct cal *l = NULL;
+	size_t k = 0;
+	int rc, depth;
+
+	free(*out);
+	if ((copy = strdup(arg)) == NULL)
+		cli_usage_error("out of memory");
+	for (p = copy; ; p = q + 1) {
+		/* A comma inside parentheses belongs to the unit. */
+		for (q = p, depth = 0; *q != '\0' && (*q != ',' || depth > 0);
+		    q++)
+			depth += (*q == '(') - (*q == ')');
+		if ((l = realloc(l, (k + 1) * sizeof *l)) == NULL)
+			cli_usage_error("out of memory");
+		rc = 0;
+		if (*q == ',')
+			*q = '\0';
+		else
+			q = NULL;
+		if (strcmp(opt, "--unit") == 0)
+			rc = rail_signal_unit(p, &l[k].v, l[k].si, sizeof l[k].si);
+		else if (strcmp(opt, "--sensitivity") == 0)
+			rc = rail_sensitivity_parse(p, &l[k].v, l[k].si,
+			    sizeof l[k].si);
+		else {
+			/* --full-scale: volts, or a physical value (200m/s2). */
+			char *end;
+			double x;
+
+			x = strtod(p, &end);
+			if (end == p || !isfinite(x) || !(x > 0))
+				cli_usage_error("%s: '%s' is not a positive value",
+				    opt, p);
+			while (*end == ' ')
+				end++;
+			if (*end == '\0') {
+				l[k].v = x;
+				snprintf(l[k].si, sizeof l[k].si, "1");
+			} else if ((rc = rail_signal_unit(end, &l[k].v, l[k].si,
+			    sizeof l[k].si)) == 0)
+				l[k].v *= x;
+		}
+		if (rc < 0)
+			cli_usage_error("%s: %s", opt, rail_error());
+		k++;
+		if (q == NULL)
+			break;
+	}
+	free(copy);
+	*out = l;
+	*n = k;
 }
 
 /*
@@ -499,6 +658,9 @@ process(const char *path, const char *name)
 	int64_t first, last, frames, *pa = NULL, *pb = NULL;
 	size_t k, np = 0;
 	int rc = -1, *chn = NULL;
+	double *cal_scale = NULL;
+	char (*cal_unit)[48] = NULL;
+	size_t nsel;
 	char label[32];
 
 	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
@@ -514,11 +676,19 @@ process(const char *path, const char *name)
 		    "%.9g Hz", fs, native);
 	if (o.nchan > 0 && (chn = channel_numbers(r)) == NULL)
 		goto out;
-	if (rail_recording_select(r, chn, o.nchan, o.scale, o.nscale) < 0)
+	if (rail_recording_select(r, chn, o.nchan, NULL, 0) < 0)
+		goto out;
+	nsel = rail_recording_nselected(r);
+	cal_scale = rail_calloc(nsel, sizeof *cal_scale);
+	cal_unit = rail_calloc(nsel, sizeof *cal_unit);
+	if (cal_scale == NULL || cal_unit == NULL)
+		goto out;
+	if (calibrate(r, nsel, cal_scale, cal_unit) < 0 ||
+	    rail_recording_select(r, chn, o.nchan, cal_scale, nsel) < 0)
 		goto out;
 	frames = rail_recording_frames(r);
-	first = llround(o.start * fs);
-	last = o.has_end ? llround(o.end * fs) : -1;
+	first = frame_at(o.start, fs);
+	last = o.has_end ? frame_at(o.end, fs) : -1;
 	if (frames == 0) {
 		rail_fail("no samples");
 		goto out;
@@ -536,7 +706,7 @@ process(const char *path, const char *name)
 	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
 		goto out;
 	if (!o.passages) {
-		rc = analyse(r, path, name, first, last, NULL);
+		rc = analyse(r, path, name, first, last, NULL, cal_scale, cal_unit);
 		goto out;
 	}
 	/* One record per pass-by, named by its start. */
@@ -548,7 +718,8 @@ process(const char *path, const char *name)
 			rc = -1;
 			goto out;
 		}
-		switch (analyse(r, path, name, pa[k], pb[k], label)) {
+		switch (analyse(r, path, name, pa[k], pb[k], label, cal_scale,
+		    cal_unit)) {
 		case -1:
 			cli_warn(name, "%s: %s", label, rail_error());
 			/* FALLTHROUGH */
@@ -557,6 +728,8 @@ process(const char *path, const char *name)
 		}
 	}
 out:
+	free(cal_scale);
+	free(cal_unit);
 	free(pa);
 	free(pb);
 	free(chn);
@@ -572,18 +745,20 @@ out:
  */
 static int
 analyse(rail_recording *r, const char *path, const char *name, int64_t first,
-    int64_t last, const char *label)
+    int64_t last, const char *label, const double *cal_scale,
+    char (*cal_unit)[48])
 {
 	rail_welch **w = NULL;
 	rail_welch_opts wo;
 	rail_channel_stats st;
 	double **chan = NULL, fs = rail_recording_rate(r), *freq = NULL;
 	double *psd = NULL, *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
+	double amp;
 	int64_t frames = rail_recording_frames(r), nread = 0;
 	size_t nsel = rail_recording_nselected(r), j, k, nb;
 	long got;
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65], pu[320], cu[256], cu2[256];
+	char stem[256], rec[300], sha[65], pu[320], u2[128];
 	int has_row = 0;
 	size_t mrow = 0;
 	const char *cell, *cname;
@@ -592,11 +767,19 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	struct stat sb;
 	rail_block *b = NULL;
 
+	/* Memory follows the recording: no segment longer than it is made. */
+	if (frames >= 0 && (last < 0 || last > frames ? frames : last) - first <
+	    (int64_t)o.nperseg) {
+		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
+		    (long long)((last < 0 || last > frames ? frames : last) -
+		    first), o.nperseg);
+		goto out;
+	}
 	memset(&wo, 0, sizeof wo);
 	wo.nperseg = o.nperseg;
 	wo.noverlap = o.noverlap;
 	wo.nfft = o.nfft;
-	wo.window = o.win;
+	wo.window_name = o.window;
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
 	wo.average = o.average;
@@ -685,14 +868,17 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			continue;
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
-		channel_unit(r, ch, cu, sizeof cu, cu2, sizeof cu2);
 		if (st.clip_max || st.clip_min)
-			warn_clipping(name, ch, &st, fs, cu);
-		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0)
+			warn_clipping(name, ch, &st, fs, cal_unit[j]);
+		/* (Samples out of the range of doubles' squares fail below.) */
+		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0 &&
+		    fmax(fabs(st.max), fabs(st.min)) >=
+		    RAIL_WELCH_MIN_AMPLITUDE && fmax(fabs(st.max),
+		    fabs(st.min)) <= RAIL_WELCH_MAX_AMPLITUDE)
 			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
 			    "standard deviations)", ch, st.mean,
-			    strcmp(cu, "1") ? " " : "",
-			    strcmp(cu, "1") ? cu : "",
+			    strcmp(cal_unit[j], "1") ? " " : "",
+			    strcmp(cal_unit[j], "1") ? cal_unit[j] : "",
 			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
 	}
 	storing = o.store != NULL && o.store_err[0] == '\0';
@@ -737,21 +923,32 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		if (bad[j])
 			continue;
 		ch = rail_recording_selected(r, j);
-		channel_unit(r, ch, cu, sizeof cu, cu2, sizeof cu2);
+		if (rail_unit_square(cal_unit[j], u2, sizeof u2) < 0)
+			goto out;
 		if (o.scaling == RAIL_SCALING_DENSITY)
-			snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(cu2, "1") ?
-			    cu2 : "", strcmp(cu2, "1") ? " " : "");
+			snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(u2, "1") ?
+			    u2 : "", strcmp(u2, "1") ? " " : "");
 		else
-			snprintf(pu, sizeof pu, "%s", cu2);
+			snprintf(pu, sizeof pu, "%s", u2);
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
 			goto out;
+		/* Overflow or underflow costs this channel only. */
+		rail_recording_stats(r, j, &st);
+		amp = fmax(fabs(st.max), fabs(st.min));
+		if (rail_welch_check(psd, nb, amp) < 0 ||
+		    rail_welch_check(lo, nb, amp) < 0 ||
+		    rail_welch_check(hi, nb, amp) < 0) {
+			cli_warn(name, "channel %d: %s", ch, rail_error());
+			failed = 1;
+			continue;
+		}
 		record_name(r, stem, ch, rec, sizeof rec);
 		if ((b = rail_block_new("psd", rec)) == NULL)
 			goto out;
 		if (put_common(b, path, ch, fs, (long long)nread,
 		    (double)first / fs, (double)(first + nread) / fs,
-		    o.nscale == 0 ? 1 : o.scale[o.nscale == 1 ? 0 : j], cu) < 0 ||
+		    cal_scale[j], cal_unit[j]) < 0 ||
 		    rail_block_setf(b, "nperseg", "%zu", o.nperseg) < 0 ||
 		    rail_block_setf(b, "noverlap", "%zu", o.noverlap) < 0 ||
 		    rail_block_setf(b, "nfft", "%zu", o.nfft) < 0 ||
@@ -878,7 +1075,7 @@ main(int argc, char **argv)
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
 		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
-		O_META_FILE, O_PASSAGES };
+		O_META_FILE, O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -887,6 +1084,7 @@ main(int argc, char **argv)
 		{ "delimiter", required_argument, NULL, O_DELIM },
 		{ "detrend", required_argument, NULL, O_DETREND },
 		{ "end", required_argument, NULL, O_END },
+		{ "full-scale", required_argument, NULL, O_FULL_SCALE },
 		{ "help", no_argument, NULL, 'h' },
 		{ "meta", required_argument, NULL, O_META },
 		{ "meta-file", required_argument, NULL, O_META_FILE },
@@ -900,8 +1098,10 @@ main(int argc, char **argv)
 		{ "rate", required_argument, NULL, O_RATE },
 		{ "scale", required_argument, NULL, O_SCALE },
 		{ "scaling", required_argument, NULL, O_SCALING },
+		{ "sensitivity", required_argument, NULL, O_SENSITIVITY },
 		{ "skip", required_argument, NULL, O_SKIP },
 		{ "start", required_argument, NULL, O_START },
+		{ "stdin-max", required_argument, NULL, O_STDIN_MAX },
 		{ "store", required_argument, NULL, 'o' },
 		{ "time-column", required_argument, NULL, O_TCOL },
 		{ "unit", required_argument, NULL, O_UNIT },
@@ -962,6 +1162,9 @@ main(int argc, char **argv)
 			o.end = cli_quantity("--end", optarg, "s");
 			o.has_end = 1;
 			break;
+		case O_FULL_SCALE:
+			parse_cal("--full-scale", optarg, &o.fsc, &o.nfsc);
+			break;
 		case O_META:
 			add_meta(optarg);
 			break;
@@ -1002,6 +1205,9 @@ main(int argc, char **argv)
 				if (o.scale[j] == 0)
 					cli_usage_error("--scale: a factor is 0");
 			break;
+		case O_SENSITIVITY:
+			parse_cal("--sensitivity", optarg, &o.sens, &o.nsens);
+			break;
 		case O_SCALING:
 			o.scaling = pick("--scaling", optarg, scaling_names, 2);
 			break;
@@ -1013,6 +1219,9 @@ main(int argc, char **argv)
 			o.start = cli_quantity("--start", optarg, "s");
 			if (o.start < 0)
 				cli_usage_error("--start: %s is negative", optarg);
+			break;
+		case O_STDIN_MAX:
+			o.ropts.stdin_max = parse_size("--stdin-max", optarg);
 			break;
 		case O_TCOL:
 			/* A number, or a header's name. */
@@ -1026,11 +1235,7 @@ main(int argc, char **argv)
 			}
 			break;
 		case O_UNIT:
-			if (rail_unit_square(optarg, o.unit2,
-			    sizeof o.unit2) < 0)
-				cli_usage_error("--unit: %s", rail_error());
-			o.unit = optarg;
-			o.unit_given = 1;
+			parse_cal("--unit", optarg, &o.units, &o.nunits);
 			break;
 		case O_WINDOW:
 			window = optarg;
@@ -1060,20 +1265,16 @@ main(int argc, char **argv)
 	if (o.nchan > 0 && o.nscale > 1 && o.nscale != o.nchan)
 		cli_usage_error("--scale: %zu factors for %zu channels",
 		    o.nscale, o.nchan);
-	if (o.nscale > 0)
-		o.unit_given = 1;
-	if (o.unit == NULL) {
-		o.unit = o.nscale > 0 ? "m s-2" : "1";
-		snprintf(o.unit2, sizeof o.unit2, "%s", o.nscale > 0 ?
-		    "m2 s-4" : "1");
-	}
+	if ((o.nfsc > 0 || o.nsens > 0) && (o.nscale > 0 || o.nunits > 0))
+		cli_usage_error("--full-scale and --sensitivity give the scale "
+		    "and the unit: not with --scale or --unit");
+	if (o.nchan > 0 && ((o.nunits > 1 && o.nunits != o.nchan) ||
+	    (o.nsens > 1 && o.nsens != o.nchan) ||
+	    (o.nfsc > 1 && o.nfsc != o.nchan)))
+		cli_usage_error("--unit, --sensitivity, --full-scale: one value "
+		    "or one per channel (%zu)", o.nchan);
 	if (o.store != NULL)
 		absolute_store();
-	if ((o.win = malloc(o.nperseg * sizeof *o.win)) == NULL ||
-	    rail_window_fill(o.window, o.nperseg, o.win) < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
-	}
 	if (argc == 0) {
 		argc = 1;
 		argv = (char **)&defpath;
@@ -1094,11 +1295,13 @@ main(int argc, char **argv)
 		if (ferror(stdout))
 			break;
 	}
-	free(o.win);
 	for (j = 0; j < o.nchan; j++)
 		free(o.chan_name[j]);
 	free(o.chan_name);
 	free(o.chan);
+	free(o.units);
+	free(o.sens);
+	free(o.fsc);
 	free(o.scale);
 	free(o.meta);
 	rail_metafile_free(o.mf);

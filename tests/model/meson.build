@@ -13,3 +13,6 @@ test('railmodel_cli', python, args : files('railmodel_cli.py'),
 test('pinned_pinned', python, args : files('pinned_pinned.py'),
   depends : [tools['railmodel'], tools['railmatch']], env : test_env,
   protocol : 'tap', suite : ['scipy', 'model'], timeout : 120)
+test('predict_band', python, args : files('predict_band.py'),
+  depends : [tools['railmodel'], tools['railsynth']], env : test_env,
+  protocol : 'tap', suite : ['cli', 'model'], timeout : 120)

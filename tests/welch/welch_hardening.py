@@ -31,8 +31,8 @@ def f32(name, x, fs=FS):
     scipy.io.wavfile.write(name, fs, np.asarray(x, dtype=np.float32))
 
 
-def welch(args, stdin=None):
-    p = run(["railwelch"] + args, input=stdin, timeout=120)
+def welch(args, stdin=None, timeout=120):
+    p = run(["railwelch"] + args, input=stdin, timeout=timeout)
     return p.returncode, p.stdout, p.stderr.decode(errors="replace")
 
 
@@ -89,7 +89,8 @@ for f, sides in (("clipped.wav", 2), ("c.wav", 2), ("fullscale.wav", 2),
                  ("clip.csv", 2)):
     st, out, err = welch([f])
     m = re.search(r"^railwelch: %s: channel 1: clipped \((\d+) samples at "
-                  r"the (maximum|minimum) \S+( and \d+ at the minimum \S+)?;"
+                  r"the (maximum|minimum) [^;]+?( and \d+ at the minimum "
+                  r"[^;]+)?;"
                   r" first at [0-9.]+ s\)$" % re.escape(f), err, re.M)
     t.ok(st == 0 and m is not None and (m.group(3) is not None) == (sides == 2)
          and len(parse_stream(out)) == 1,
@@ -146,16 +147,17 @@ t.ok(st == 2 and out == b"" and "--channel: channel 1 is given twice" in err,
      "-c 1,1 is a usage error", err)
 
 # ---- 5. --unit ----
-for unit, scaling, want in (("m/s^2", "density", "m2 s-4 Hz-1"),
-                            ("m s-2", "density", "m2 s-4 Hz-1"),
-                            ("g", "density", "g2 Hz-1"),
-                            ("V", "spectrum", "V2"),
-                            ("1", "density", "Hz-1")):
+# The unit is converted to SI (g is standard gravity in a signal's unit).
+for unit, scaling, want, si in (("m/s^2", "density", "m2 s-4 Hz-1", "m s-2"),
+                                ("m s-2", "density", "m2 s-4 Hz-1", "m s-2"),
+                                ("g", "density", "m2 s-4 Hz-1", "m s-2"),
+                                ("V", "spectrum", "V2", "V"),
+                                ("1", "density", "Hz-1", "1")):
     st, out, err = welch(["--scale", "2", "--unit", unit, "--scaling",
                           scaling, "five.wav"])
     b = parse_stream(out)
     t.ok(st == 0 and len(b) == 1 and b[0].units[1] == want and
-         b[0].meta["unit"] == unit, "--unit %s: psd in %s (%s)" % (
+         b[0].meta["unit"] == si, "--unit %s: psd in %s (%s)" % (
              unit, want, b[0].units[1] if b else "-"), err)
 st, out, err = welch(["--unit", "m s-2 garbage!", "five.wav"])
 t.ok(st == 2 and out == b"" and "--unit: 'm s-2 garbage!' is not a unit" in err,
@@ -208,12 +210,14 @@ src = os.path.join(os.environ.get("RAIL_SRC", "/nonexistent"), "tests",
 if os.path.exists(src):
     hang = "hang.wav"
     open(hang, "wb").write(open(src, "rb").read()[1:])
-    st, out, err = welch([hang])
-    t.ok(st == 1 and out == b"" and err == "railwelch: %s: libsndfile did "
-         "not finish reading the header (malformed file?)\n" % hang,
-         "libsndfile's sf_open loop: an error after the probe's timeout", err)
-    st, out, err = welch(["-"], stdin=open(hang, "rb").read())
-    t.ok(st == 1 and err.startswith("railwelch: stdin: libsndfile did not"),
+    st, out, err = welch([hang], timeout=10)
+    t.ok(st == 1 and out == b"" and err == "railwelch: %s: not a sound file "
+         "or a text table (libsndfile: Error in WAV file. No 'data' chunk "
+         "marker.)\n" % hang,
+         "libsndfile's sf_open loop: its broken LIST chunk is skipped, "
+         "libsndfile's own error at once", err)
+    st, out, err = welch(["-"], stdin=open(hang, "rb").read(), timeout=10)
+    t.ok(st == 1 and err.startswith("railwelch: stdin: not a sound file"),
          "the same on stdin", err)
 else:
     t.ok(False, "the hang fixture %s is missing" % src)
