@@ -81,7 +81,7 @@ block_speed(const rail_block *b, double *v)
 		return 0;
 	}
 	if ((s = rail_block_get(b, "speed")) != NULL) {
-		if (rail_quantity_parse(s, "m/s", v) < 0)
+		if (rail_speed_parse(s, v) < 0)
 			return rail_fail("speed: %s", rail_error());
 		if (!(*v > 0))
 			return rail_fail("speed '%s' is not positive", s);
@@ -307,7 +307,7 @@ main(int argc, char **argv)
 			}
 			break;
 		case 's':
-			opt.speed = cli_quantity("--speed", optarg, "m/s");
+			opt.speed = cli_speed("--speed", optarg);
 			if (!(opt.speed > 0))
 				cli_usage_error("--speed: %s is not positive",
 				    optarg);

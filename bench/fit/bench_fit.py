@@ -46,7 +46,7 @@ DF = 10000 / 2048
 
 
 def truth(V):
-    args = [os.path.join(TOOLS, "railmodel"), "predict", "--speed", repr(V),
+    args = [os.path.join(TOOLS, "railmodel"), "predict", "--speed", repr(V) + "m/s",
             "--band", "400:1000"]
     for k, v in TRUE.items():
         args += ["--set", "%s=%r" % (k, v)]

@@ -14,7 +14,7 @@ DF = 10000 / 2048
 
 
 def truth(V, sets=("s=45e6",)):
-    args = ["railmodel", "predict", "--speed", repr(V), "--band", "400:1000"]
+    args = ["railmodel", "predict", "--speed", repr(V) + "m/s", "--band", "400:1000"]
     for s in sets:
         args += ["--set", s]
     b = parse_stream(run(args, expect=0).stdout)[0]

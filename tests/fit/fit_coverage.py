@@ -22,7 +22,7 @@ def truth(sets):
     """The true interference frequencies (kind 0) at each speed."""
     out = {}
     for V in SPEEDS:
-        args = ["railmodel", "predict", "--speed", repr(float(V)),
+        args = ["railmodel", "predict", "--speed", repr(float(V)) + "m/s",
                 "--band", "400:1000"]
         for s in sets:
             args += ["--set", s]

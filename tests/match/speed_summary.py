@@ -158,7 +158,7 @@ t.ok(s is not None and len(rows(s, 2)) == 0 and
 # --- Options -----------------------------------------------------------------
 for bad in (["--wheel-diameter", "0.84"], ["--summary", "--wheel-diameter", "0"],
             ["--summary", "--wheel-diameter", "84kg"]):
-    r = run(["railmatch", "--speed", "20"] + bad, input="")
+    r = run(["railmatch", "--speed", "20m/s"] + bad, input="")
     t.ok(r.returncode == 2, "railmatch %s: usage error" % " ".join(bad),
          r.stderr.decode())
 

@@ -15,7 +15,7 @@ t = Tap()
 
 
 def predict(args, band="400:1200"):
-    res = run(["railmodel", "predict", "--speed", "20", "--band", band] + args)
+    res = run(["railmodel", "predict", "--speed", "20m/s", "--band", band] + args)
     if res.returncode != 0:
         return None, res.stderr.decode()
     return parse_stream(res.stdout)[0], ""
@@ -100,7 +100,7 @@ t.ok(f1 < 0.8 * feb, "Timoshenko %.1f Hz well below Euler-Bernoulli %.1f Hz"
 # --- It does not move with the speed ----------------------------------------
 fs = []
 for v in ("5", "40", "90"):
-    res = run(["railmodel", "predict", "--speed", v, "--band", "400:1200"])
+    res = run(["railmodel", "predict", "--speed", v + "m/s", "--band", "400:1200"])
     bb = parse_stream(res.stdout)[0]
     fs.append(pp_rows(bb)[0][bb.columns.index("freq_hz")])
 t.ok(max(fs) == min(fs), "the same at 5, 40 and 90 m/s: %s" % fs)
@@ -141,7 +141,7 @@ else:
 
 # --- Bad spacing: a usage error ------------------------------------------
 for bad in ("d=0", "d=-0.6", "d=0.6kg"):
-    res = run(["railmodel", "predict", "--speed", "20", "--set", bad])
+    res = run(["railmodel", "predict", "--speed", "20m/s", "--set", bad])
     t.ok(res.returncode == 2 and res.stderr.decode().startswith("railmodel: "),
          "--set %s: usage error" % bad, res.stderr.decode())
 

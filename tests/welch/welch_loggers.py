@@ -40,12 +40,12 @@ def tones(n, fs, nch):
     return np.round(x, 6)
 
 
-def against_scipy(blocks, x, fs, desc):
+def against_scipy(blocks, x, fs, desc, factor=1.0):
     if not t.ok(len(blocks) == x.shape[1], "%s: %d blocks" % (desc, x.shape[1]),
                 [b.record for b in blocks]):
         return
     for c, b in enumerate(blocks):
-        f, p = signal.welch(x[:, c], fs=fs, nperseg=NPERSEG)
+        f, p = signal.welch(x[:, c] * factor, fs=fs, nperseg=NPERSEG)
         t.ok(float(b.meta["fs_hz"]) == fs, "%s: channel %d: fs_hz %g" %
              (desc, c + 1, fs), b.meta["fs_hz"])
         t.close(b.col("freq_hz"), f, 1e-12, "%s: channel %d: frequencies" %
@@ -85,7 +85,7 @@ if len(b) == 2:
          b[1].meta.get("channel_unit") == "m/s\u00b2",
          "catman: channel name and unit (Latin-1 read as such) in the "
          "metadata", b[1].meta)
-    t.ok(b[0].meta["unit"] == "m/s^2" and b[0].units[1] == "m2 s-4 Hz-1",
+    t.ok(b[0].meta["unit"] == "m s-2" and b[0].units[1] == "m2 s-4 Hz-1",
          "catman: the header's unit is the samples' unit: PSD in m2 s-4 Hz-1",
          (b[0].meta["unit"], b[0].units))
 # An overload in the first data row: still the data, not the header.
@@ -128,7 +128,8 @@ with open("dewe.csv", "w") as f:
             sec, us, x[i, 0], x[i, 1]))
 st, b, err = welch(["dewe.csv"])
 t.ok(st == 0, "DEWESoft: exit 0", err)
-against_scipy(b, x, fs, "DEWESoft")
+# A units row's g is standard gravity: the samples in m s-2.
+against_scipy(b, x, fs, "DEWESoft", factor=9.80665)
 w = warnings(err)
 t.ok(len(w) == 1 and w[0] == "railwelch: dewe.csv: read as a units row, "
      "time column 1: ISO 8601 time stamps from 2024-05-14T10:35:00.000100",
@@ -139,8 +140,8 @@ if len(b) == 2:
          b[1].meta.get("channel_name") == "AI 2" and
          b[1].record == "dewe/AI_2", "DEWESoft: time origin, units row, "
          "names (blank as _ in the record)", (b[1].record, b[1].meta))
-    t.ok(b[0].meta["unit"] in ("gn", "1") and not b[0].units[1].startswith(
-         "g2"), "DEWESoft: a units row's g is not read as the gram",
+    t.ok(b[0].meta["unit"] == "m s-2" and b[0].units[1] == "m2 s-4 Hz-1",
+         "DEWESoft: a units row's g is standard gravity, not the gram",
          (b[0].meta["unit"], b[0].units))
 # ISO with 'T' and 'Z', at midnight: the stamps cross a day.
 fs, n = 5000, 6000
