@@ -35,6 +35,7 @@
 #include <hdf5_hl.h>
 
 #include "rail_config.h"
+#include "digest.h"
 #include "sha256.h"
 
 #define CONVENTIONS "rail-store 1"
@@ -339,6 +340,7 @@ sp_init(struct spath *sp, const char *store)
 {
 	const char *slash;
 	char *d, *top;
+	struct stat st;
 
 	memset(sp, 0, sizeof *sp);
 	sp->name = store;
@@ -377,7 +379,35 @@ sp_init(struct spath *sp, const char *store)
 	}
 	sp->abs = strfmt("%s%s%s", top, strcmp(top, "/") ? "/" : "",
 	    sp->base);
-	if (sp->abs == NULL || (sp->dir = strfmt("%s.d", sp->abs)) == NULL ||
+	if (sp->abs == NULL)
+		goto fail;
+	/*
+	 * An index reached through a symbolic link is the file it points to:
+	 * its folder is the one HDF5 resolves the links against when the
+	 * real file is opened, and a writer renames over the real file, not
+	 * over the link (which would fork the store).
+	 */
+	if (lstat(sp->abs, &st) == 0 && S_ISLNK(st.st_mode)) {
+		char *real = realpath(sp->abs, NULL), *s2;
+
+		if (real == NULL) {
+			rail_fail("%s: a symbolic link to %s", store,
+			    errno == ENOENT ? "a missing file" :
+			    strerror(errno));
+			goto fail;
+		}
+		s2 = strrchr(real, '/');
+		free(sp->top);
+		free(sp->base);
+		free(sp->abs);
+		sp->top = s2 == real ? rail_strdup("/") :
+		    strndup(real, (size_t)(s2 - real));
+		sp->base = rail_strdup(s2 + 1);
+		sp->abs = real;
+		if (sp->top == NULL || sp->base == NULL)
+			goto fail;
+	}
+	if ((sp->dir = strfmt("%s.d", sp->abs)) == NULL ||
 	    (sp->tmp = strfmt("%s/.tmp", sp->dir)) == NULL)
 		goto fail;
 	return 0;
@@ -1455,13 +1485,57 @@ out:
 }
 
 /*
+ * The file an external link of the index names, as HDF5 finds it: an
+ * absolute name as it is, a relative one in the folder of the (real) index
+ * file.  Links name the record folder STORE.h5.d by the index's name; when
+ * that file is absent and the link's folder is another STORE.d (the store
+ * was renamed as a pair, mv a.h5 b.h5; mv a.h5.d b.h5.d), the same path in
+ * this store's folder is the record's.  The next writer rewrites such
+ * links (index_relink), so that HDF5 itself finds them again.
+ */
+static char *
+link_target(const struct spath *sp, const char *fn)
+{
+	const char *sl = strchr(fn, '/');
+	size_t n = strlen(sp->base);
+	struct stat st;
+	char *t;
+
+	if (fn[0] == '/')
+		return rail_strdup(fn);
+	if ((t = strfmt("%s/%s", sp->top, fn)) == NULL)
+		return NULL;
+	if (sl != NULL && sl - fn > 2 && sl[-1] == 'd' && sl[-2] == '.' &&
+	    !((size_t)(sl - fn) == n + 2 && strncmp(fn, sp->base, n) == 0) &&
+	    stat(t, &st) < 0 && errno == ENOENT) {
+		char *alt = strfmt("%s%s", sp->dir, sl);
+
+		if (alt != NULL && stat(alt, &st) == 0) {
+			free(t);
+			return alt;
+		}
+		free(alt);
+	}
+	return t;
+}
+
+/* Whether an external link's file name is in this store's own folder. */
+static int
+link_is_ours(const struct spath *sp, const char *fn)
+{
+	size_t n = strlen(sp->base);
+
+	return strncmp(fn, sp->base, n) == 0 && strncmp(fn + n, ".d/", 3) == 0;
+}
+
+/*
  * Where a name stands in the index: free, a record (an external link,
  * whose target file is returned), or blocked (a prefix of another record,
  * or has a record as its prefix).  Walks one component at a time so as
  * never to follow an external link.
  */
 static int
-name_state(hid_t f, const char *top, const char *name, char **target)
+name_state(hid_t f, const struct spath *sp, const char *name, char **target)
 {
 	char *path = strfmt("/records/%s", name), *p;
 	H5L_info_t li;
@@ -1499,9 +1573,7 @@ name_state(hid_t f, const char *top, const char *name, char **target)
 				    li.u.val_size, H5P_DEFAULT) >= 0 &&
 				    H5Lunpack_elink_val(buf, li.u.val_size,
 				    &fl, &fn, &on) >= 0)
-					*target = fn[0] == '/' ?
-					    rail_strdup(fn) :
-					    strfmt("%s/%s", top, fn);
+					*target = link_target(sp, fn);
 				free(buf);
 				if (*target == NULL) {
 					free(path);
@@ -1529,7 +1601,7 @@ name_state(hid_t f, const char *top, const char *name, char **target)
  * message names neither the store nor the record (load_record does).
  */
 static struct rec *
-load_record_bare(hid_t f, const char *top, int layout, const char *name)
+load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
 {
 	struct rec *r = NULL;
 	char *target = NULL, *path;
@@ -1556,7 +1628,7 @@ load_record_bare(hid_t f, const char *top, int layout, const char *name)
 		free(path);
 		return r;
 	}
-	if ((s = name_state(f, top, name, &target)) < 0)
+	if ((s = name_state(f, sp, name, &target)) < 0)
 		return NULL;
 	if (s != NAME_RECORD) {
 		rail_fail("no such record");
@@ -1580,10 +1652,10 @@ load_record_bare(hid_t f, const char *top, int layout, const char *name)
 }
 
 static struct rec *
-load_record(const char *sname, hid_t f, const char *top, int layout,
+load_record(const char *sname, hid_t f, const struct spath *sp, int layout,
     const char *name)
 {
-	struct rec *r = load_record_bare(f, top, layout, name);
+	struct rec *r = load_record_bare(f, sp, layout, name);
 
 	if (r == NULL)
 		rail_fail("%s: record %s: %s", sname, name, rail_error());
@@ -1591,6 +1663,8 @@ load_record(const char *sname, hid_t f, const char *top, int layout,
 }
 
 /* ------------------------------------------------------------- writing */
+
+static int index_relink(struct wctx *w);
 
 static void
 end_write(struct wctx *w)
@@ -1604,32 +1678,79 @@ end_write(struct wctx *w)
 	sp_free(&w->sp);
 }
 
-/* Files in .tmp are a dead writer's: every live writer holds the lock. */
+/*
+ * Files in .tmp are a dead writer's: every live writer holds the lock.
+ * The folder is opened without following a link and only its own entries
+ * are removed (a link among them is removed, not followed; a folder is left
+ * alone), so that clean-up never reaches outside the store.
+ */
 static void
-clean_tmp(const char *tmp)
+clean_tmp(const char *dir)
 {
-	DIR *d = opendir(tmp);
+	int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+	int fd;
+	DIR *d;
 	struct dirent *e;
-	char *p;
+	struct stat st;
 
-	if (d == NULL)
+	if (dfd < 0)
 		return;
+	fd = openat(dfd, ".tmp", O_RDONLY | O_DIRECTORY | O_NOFOLLOW |
+	    O_CLOEXEC);
+	close(dfd);
+	if (fd < 0)
+		return;
+	if ((d = fdopendir(fd)) == NULL) {
+		close(fd);
+		return;
+	}
 	while ((e = readdir(d)) != NULL) {
 		if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
 			continue;
-		if ((p = strfmt("%s/%s", tmp, e->d_name)) != NULL) {
-			unlink(p);
-			free(p);
-		}
+		if (fstatat(fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 &&
+		    !S_ISDIR(st.st_mode))
+			unlinkat(fd, e->d_name, 0);
 	}
 	closedir(d);
 }
 
+/*
+ * A private folder of the store (STORE.d, STORE.d/.tmp), created when
+ * absent: it must be a plain folder, not a symbolic link, owned by the
+ * user who writes or by owner (the owner of the store's index), or it is
+ * refused; clean-up removes files in it.
+ */
 static int
-begin_write(struct wctx *w, const char *store)
+private_dir(const char *store, const char *path, uid_t owner, uid_t *uid)
+{
+	struct stat st;
+
+	if (mkdir(path, 0777) < 0 && errno != EEXIST)
+		return rail_fail("%s: cannot create %s: %s", store, path,
+		    strerror(errno));
+	if (lstat(path, &st) < 0)
+		return rail_fail("%s: %s: %s", store, path, strerror(errno));
+	if (S_ISLNK(st.st_mode))
+		return rail_fail("%s: %s is a symbolic link; a store's "
+		    "private folders must be plain folders (refused, nothing "
+		    "written)", store, path);
+	if (!S_ISDIR(st.st_mode))
+		return rail_fail("%s: %s is not a folder", store, path);
+	if (st.st_uid != geteuid() && st.st_uid != owner)
+		return rail_fail("%s: %s belongs to user %ld, neither you nor "
+		    "the owner of the store (refused, nothing written)", store,
+		    path, (long)st.st_uid);
+	if (uid != NULL)
+		*uid = st.st_uid;
+	return 0;
+}
+
+static int
+begin_write(struct wctx *w, const char *store, int create)
 {
 	struct stat st;
 	char *lock;
+	uid_t owner;
 	int s;
 
 	memset(w, 0, sizeof *w);
@@ -1646,23 +1767,20 @@ begin_write(struct wctx *w, const char *store)
 		    "new store to add to it)", store);
 		goto fail;
 	}
-	if (mkdir(w->sp.dir, 0777) < 0 && errno != EEXIST) {
-		rail_fail("%s: cannot create %s: %s", store, w->sp.dir,
-		    strerror(errno));
+	if (s == ST_ABSENT && !create) {
+		rail_fail("%s: no such store; a stream adds only to a store "
+		    "that exists (give -o to create one)", store);
 		goto fail;
 	}
-	if (stat(w->sp.dir, &st) < 0 || !S_ISDIR(st.st_mode)) {
-		rail_fail("%s: %s is not a folder", store, w->sp.dir);
+	owner = s == ST_ABSENT || stat(w->sp.abs, &st) < 0 ? geteuid() :
+	    st.st_uid;
+	if (private_dir(store, w->sp.dir, owner, &owner) < 0 ||
+	    private_dir(store, w->sp.tmp, owner, NULL) < 0)
 		goto fail;
-	}
-	if (mkdir(w->sp.tmp, 0777) < 0 && errno != EEXIST) {
-		rail_fail("%s: cannot create %s: %s", store, w->sp.tmp,
-		    strerror(errno));
-		goto fail;
-	}
 	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
-	w->lockfd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+	w->lockfd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC,
+	    0666);
 	if (w->lockfd < 0) {
 		rail_fail("%s: %s: %s", store, lock, strerror(errno));
 		free(lock);
@@ -1677,12 +1795,17 @@ begin_write(struct wctx *w, const char *store)
 		}
 	}
 	free(lock);
-	clean_tmp(w->sp.tmp);
+	clean_tmp(w->sp.dir);
 	/* Another writer may have created or replaced it meanwhile. */
 	if ((s = probe(&w->sp)) < 0)
 		goto fail;
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only", store);
+		goto fail;
+	}
+	if (s == ST_ABSENT && !create) {
+		rail_fail("%s: no such store; a stream adds only to a store "
+		    "that exists (give -o to create one)", store);
 		goto fail;
 	}
 	if (s == ST_ABSENT && index_create(w) < 0)
@@ -1691,10 +1814,133 @@ begin_write(struct wctx *w, const char *store)
 		rail_fail("%s: cannot open the index", store);
 		goto fail;
 	}
+	if (index_relink(w) < 0)
+		goto fail;
 	return 0;
 fail:
 	end_write(w);
 	return -1;
+}
+
+/* The file name of the external link at path, allocated; NULL if none. */
+static char *
+elink_file(hid_t f, const char *path)
+{
+	H5L_info_t li;
+	const char *fn = NULL, *on = NULL;
+	unsigned fl;
+	char *buf, *out = NULL;
+
+	if (H5Lget_info(f, path, &li, H5P_DEFAULT) < 0 ||
+	    li.type != H5L_TYPE_EXTERNAL)
+		return NULL;
+	if ((buf = rail_malloc(li.u.val_size + 1)) == NULL)
+		return NULL;
+	if (H5Lget_val(f, path, buf, li.u.val_size, H5P_DEFAULT) >= 0 &&
+	    H5Lunpack_elink_val(buf, li.u.val_size, &fl, &fn, &on) >= 0)
+		out = rail_strdup(fn);
+	free(buf);
+	return out;
+}
+
+static herr_t
+first_cb(hid_t g, const char *name, const H5L_info_t *info, void *data)
+{
+	(void)g;
+	(void)info;
+	*(char **)data = rail_strdup(name);
+	return 1;
+}
+
+/*
+ * Whether the index's links name another STORE.d than this store's (the
+ * store was renamed): looks at the first record only, as one writer makes
+ * all the links of a store alike.
+ */
+static int
+index_renamed(const struct wctx *w)
+{
+	char *path = rail_strdup("/records"), *name, *fn;
+	int r = 0;
+
+	while (path != NULL) {
+		H5L_info_t li;
+		hid_t g = H5Gopen2(w->fid, path, H5P_DEFAULT);
+		hsize_t idx = 0;
+		char *sub;
+
+		name = NULL;
+		if (g < 0)
+			break;
+		H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, first_cb,
+		    &name);
+		H5Gclose(g);
+		if (name == NULL)
+			break;
+		sub = strfmt("%s/%s", path, name);
+		free(name);
+		free(path);
+		path = sub;
+		if (path == NULL || H5Lget_info(w->fid, path, &li,
+		    H5P_DEFAULT) < 0)
+			break;
+		if (li.type == H5L_TYPE_EXTERNAL) {
+			fn = elink_file(w->fid, path);
+			r = fn != NULL && fn[0] != '/' && !link_is_ours(&w->sp,
+			    fn);
+			free(fn);
+			break;
+		}
+		if (li.type != H5L_TYPE_HARD ||
+		    object_type(w->fid, path) != H5I_GROUP)
+			break;
+	}
+	free(path);
+	rail_error_clear();
+	return r;
+}
+
+static int walk(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out);
+
+/*
+ * A renamed store: every relative link that names another STORE.d is
+ * queued to name this one (the rest of its path kept), so that the next
+ * index commit makes HDF5 find the records again.
+ */
+static int
+index_relink(struct wctx *w)
+{
+	struct strv names = { 0 };
+	size_t i;
+	int rc = 0;
+
+	if (!index_renamed(w))
+		return 0;
+	if (walk(w->fid, "/records", "", ST_INDEX, &names) < 0) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	for (i = 0; i < names.n && rc == 0; i++) {
+		char *p = strfmt("/records/%s", names.v[i]), *fn, *nt;
+		const char *sl;
+
+		fn = p != NULL ? elink_file(w->fid, p) : NULL;
+		free(p);
+		if (fn == NULL || fn[0] == '/' || link_is_ours(&w->sp, fn) ||
+		    (sl = strchr(fn, '/')) == NULL) {
+			free(fn);
+			continue;
+		}
+		nt = strfmt("%s.d%s", w->sp.base, sl);
+		if (nt == NULL || strv_add(&w->pending, names.v[i]) < 0 ||
+		    strv_add(&w->pendtarget, nt) < 0)
+			rc = -1;
+		free(nt);
+		free(fn);
+	}
+	strv_free(&names);
+	return rc;
 }
 
 /* Add external links for the names in w->pending: copy, edit, rename. */
@@ -1722,6 +1968,9 @@ index_commit(struct wctx *w)
 		if ((lname = strfmt("/records/%s", w->pending.v[i])) == NULL)
 			break;
 		lcpl = lcpl_new(1, w->pending.v[i]);
+		/* A relinked record's old link goes first. */
+		if (H5Lexists(f, lname, H5P_DEFAULT) > 0)
+			H5Ldelete(f, lname, H5P_DEFAULT);
 		if (H5Lcreate_external(w->pendtarget.v[i], "/", f, lname, lcpl,
 		    H5P_DEFAULT) < 0) {
 			rail_fail("%s: cannot link record %s", w->sp.name,
@@ -2016,7 +2265,7 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 
 	*old = NULL;
 	*linked = 0;
-	if ((st = name_state(w->fid, w->sp.top, name, &target)) < 0)
+	if ((st = name_state(w->fid, &w->sp, name, &target)) < 0)
 		return rail_fail("%s: record %s: %s", w->sp.name, name,
 		    rail_error());
 	if (st == NAME_FREE)
@@ -2049,11 +2298,110 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 	return 0;
 }
 
+/*
+ * A derived table belongs to the version of its parent table that it was
+ * made from: the block carries the parent's digest (psd_sha256 in a peaks
+ * block, peaks_sha256 in matches), which must be the stored parent's.
+ * Stale peaks (made from a psd that has been replaced since) are refused.
+ * strict (a store named by the stream, not by -o): the record and its
+ * parent must exist and the digest must be there, so that a stream can
+ * only add to a record it came from; a table without a source (the
+ * campaign summary) is the stream's own record.
+ */
+static int
+check_parent(const struct wctx *w, const rail_block *b,
+    const struct rec *old, const char *name, const char *canon, int strict)
+{
+	const char *table = rail_block_table(b), *given;
+	char key[64], hex[65];
+	long rank = derived_rank(table), k;
+
+	if (strict && old == NULL && *canon != '\0')
+		return rail_fail("%s: no record %s; a stream adds only to the "
+		    "records it came from (give -o to store it); not stored",
+		    w->sp.name, name);
+	if (rank < 1)
+		return 0;
+	snprintf(key, sizeof key, "%s_sha256", derivation[rank - 1]);
+	given = rail_block_get(b, key);
+	k = old != NULL ? rec_find(old, derivation[rank - 1]) : -1;
+	if (k >= 0 && given != NULL) {
+		rail_table_digest(old->tab[k], hex);
+		if (strcmp(hex, given) != 0)
+			return rail_fail("%s: record %s: the stored %s is not "
+			    "the one these %s were made from (it was replaced "
+			    "since, or the stream is another's); not stored",
+			    w->sp.name, name, derivation[rank - 1], table);
+		return 0;
+	}
+	if (strict)
+		return rail_fail("%s: record %s: %s", w->sp.name, name, k < 0 ?
+		    "has no table to derive these from; not stored" :
+		    "the block does not say which table it was made from "
+		    "(no digest); not stored");
+	return 0;
+}
+
+/*
+ * A write reports success only for a record that reads back: the index's
+ * link, followed by HDF5 itself as any reader follows it, reaches the file
+ * just written (same inode).
+ */
+static int
+verify_record(const struct wctx *w, const char *name)
+{
+	char *rel = record_relpath(name), *final = NULL, *path = NULL;
+	char *got = NULL;
+	struct stat a, b;
+	hid_t o = -1;
+	ssize_t n;
+	int ok = 0;
+
+	if (rel == NULL || (final = strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
+	    (path = strfmt("/records/%s", name)) == NULL)
+		goto out;
+	if ((o = H5Oopen(w->fid, path, H5P_DEFAULT)) >= 0 &&
+	    (n = H5Fget_name(o, NULL, 0)) > 0 &&
+	    (got = rail_malloc((size_t)n + 1)) != NULL &&
+	    H5Fget_name(o, got, (size_t)n + 1) > 0 && stat(got, &a) == 0 &&
+	    stat(final, &b) == 0)
+		ok = a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+	if (!ok)
+		rail_fail("%s: record %s was written to %s, but the index does "
+		    "not lead there; not stored", w->sp.name, name, final);
+out:
+	if (o >= 0)
+		H5Oclose(o);
+	free(got);
+	free(path);
+	free(final);
+	free(rel);
+	return ok ? 0 : -1;
+}
+
+/* Whether the store path s (a stream's "store") is the store of sp. */
+static int
+same_store(const char *s, const struct spath *sp)
+{
+	struct spath o;
+	int r;
+
+	if (strcmp(s, sp->abs) == 0)
+		return 1;
+	if (sp_init(&o, s) < 0) {
+		rail_error_clear();
+		return 0;
+	}
+	r = strcmp(o.abs, sp->abs) == 0;
+	sp_free(&o);
+	return r;
+}
+
 /* Store b (a record, or a table of one); its final name into name, and
  * into the record of renamed when that is not NULL. */
 static int
-put(const char *store, const rail_block *b, int istable, char *name,
-    size_t namesz, rail_block *renamed)
+put(const char *store, const rail_block *b, int istable, int strict,
+    char *name, size_t namesz, rail_block *renamed)
 {
 	struct wctx w;
 	struct rec *r = NULL, *old = NULL;
@@ -2065,7 +2413,7 @@ put(const char *store, const rail_block *b, int istable, char *name,
 	if (!valid_record(proposed))
 		return rail_fail("%s: invalid record name '%s'", store,
 		    proposed);
-	if (begin_write(&w, store) < 0)
+	if (begin_write(&w, store, !strict) < 0)
 		return -1;
 	if ((canon = canonical_source(b)) == NULL ||
 	    (final = source_name(&w.sp, b, canon)) == NULL)
@@ -2077,7 +2425,7 @@ put(const char *store, const rail_block *b, int istable, char *name,
 	 */
 	bst = rail_block_get(b, "store");
 	if (istable && *canon && strcmp(final, proposed) != 0 &&
-	    bst != NULL && strcmp(bst, w.sp.abs) == 0) {
+	    bst != NULL && same_store(bst, &w.sp)) {
 		if (claim_name(&w, proposed, canon, b, &old, &linked) == 0 &&
 		    old != NULL) {
 			free(final);
@@ -2091,6 +2439,8 @@ put(const char *store, const rail_block *b, int istable, char *name,
 	}
 	if (old == NULL &&
 	    claim_name(&w, final, canon, b, &old, &linked) < 0)
+		goto out;
+	if (istable && check_parent(&w, b, old, final, canon, strict) < 0)
 		goto out;
 	if (istable && old != NULL) {
 		/* New peaks make the old matches stale (psd -> peaks ->
@@ -2109,7 +2459,8 @@ put(const char *store, const rail_block *b, int istable, char *name,
 		rail_fail("%s: record name %s too long", store, final);
 		goto out;
 	}
-	if (store_rec(&w, final, r, !linked) < 0 || index_commit(&w) < 0)
+	if (store_rec(&w, final, r, !linked) < 0 || index_commit(&w) < 0 ||
+	    verify_record(&w, final) < 0)
 		goto out;
 	if (name != NULL && namesz > 0)
 		strcpy(name, final);
@@ -2130,20 +2481,29 @@ int
 rail_store_put_record(const char *store, const rail_block *psd, char *name,
     size_t namesz)
 {
-	return put(store, psd, 0, name, namesz, NULL);
+	return put(store, psd, 0, 0, name, namesz, NULL);
 }
 
 int
 rail_store_put_table(const char *store, const rail_block *b)
 {
-	return put(store, b, 1, NULL, 0, NULL);
+	return put(store, b, 1, 0, NULL, 0, NULL);
 }
 
 int
 rail_store_put(const char *store, rail_block *b)
 {
-	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, NULL, 0,
-	    b);
+	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, 0, NULL,
+	    0, b);
+}
+
+int
+rail_store_add(const char *store, rail_block *b)
+{
+	if (strcmp(rail_block_table(b), "psd") == 0)
+		return rail_fail("%s: a stream stores no psd table into the "
+		    "store it names (give -o to store it)", store);
+	return put(store, b, 1, 1, NULL, 0, b);
 }
 
 /* ------------------------------------------------------------- reading */
@@ -2277,7 +2637,7 @@ get_rec(const char *store, const char *record)
 
 	if (begin_read(&c, store) < 0)
 		return NULL;
-	r = load_record(store, c.fid, c.sp.top, c.layout, record);
+	r = load_record(store, c.fid, &c.sp, c.layout, record);
 	end_read(&c);
 	return r;
 }
@@ -2441,7 +2801,7 @@ index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 		char *target = NULL, *sha = NULL;
 		hid_t rf;
 
-		if (name_state(w->fid, w->sp.top, names->v[i], &target) ==
+		if (name_state(w->fid, &w->sp, names->v[i], &target) ==
 		    NAME_RECORD && (rf = h5open(target, 0)) >= 0) {
 			sha = attr_get(rf, "source_sha256");
 			H5Fclose(rf);
@@ -2477,7 +2837,7 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		end_read(&c);
 		return -1;
 	}
-	if (begin_write(&w, out) < 0) {
+	if (begin_write(&w, out, 1) < 0) {
 		strv_free(&recs);
 		end_read(&c);
 		return -1;
@@ -2498,10 +2858,10 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		hid_t rf;
 		int st;
 
-		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
+		r = load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
 		if (r == NULL)
 			goto done;
-		st = name_state(w.fid, w.sp.top, recs.v[i], &target);
+		st = name_state(w.fid, &w.sp, recs.v[i], &target);
 		if (st < 0) {
 			rail_fail("%s: record %s: %s", out, recs.v[i],
 			    rail_error());
@@ -2573,7 +2933,7 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			(*skipped)++;
 			continue;
 		}
-		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
+		r = load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
 		if (r == NULL)
 			goto done;
 		/* The record keeps its name and its creation time. */
@@ -2635,7 +2995,7 @@ rail_store_pack(const char *store, const char *out)
 	}
 	H5Gclose(g);
 	for (i = 0; i < recs.n; i++) {
-		struct rec *r = load_record(store, c.fid, c.sp.top, c.layout,
+		struct rec *r = load_record(store, c.fid, &c.sp, c.layout,
 		    recs.v[i]);
 		char *p;
 
@@ -2759,7 +3119,7 @@ rail_store_check(const char *store,
 			strv_add(&known, rel);
 			free(rel);
 		}
-		if ((r = load_record_bare(c.fid, c.sp.top, c.layout,
+		if ((r = load_record_bare(c.fid, &c.sp, c.layout,
 		    recs.v[i])) == NULL) {
 			report(arg, recs.v[i], rail_error(), 1);
 			bad++;

@@ -46,6 +46,16 @@ int rail_store_tables(const char *store, const char *record, char ***names,
  */
 int rail_store_put(const char *store, rail_block *b);
 /*
+ * The same for a store that the stream names (its "store" metadata) rather
+ * than the user: never a psd, only into a store that exists, only to a
+ * record that exists, and a derived table (peaks, matches) only when the
+ * record's stored parent table is the one b was made from (b carries its
+ * digest, psd_sha256 or peaks_sha256: rail_table_digest).  A block without
+ * a source (the campaign summary) may make its own record.  A stream can
+ * thus never create a store or change a record it did not come from.
+ */
+int rail_store_add(const char *store, rail_block *b);
+/*
  * Merge every record of the store shard into the store out (created when
  * absent).  A record is its name: one that out has with the same content
  * (and source_sha256) is skipped, so a merge can be repeated; the same

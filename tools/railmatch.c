@@ -16,6 +16,7 @@
 #include "match.h"
 #include "model.h"
 #include "quantity.h"
+#include "digest.h"
 #include "store.h"
 #include "stream.h"
 
@@ -217,7 +218,10 @@ put(const char *name, rail_block *b, const char *what)
 
 	if (opt.no_store || store == NULL || *store == '\0')
 		return 0;
-	if (rail_store_put(store, b) < 0) {
+	/* A store that only the stream names takes only what it can show
+	 * to be the record's (rail_store_add). */
+	if ((opt.store != NULL ? rail_store_put(store, b) :
+	    rail_store_add(store, b)) < 0) {
 		cli_warn(name, "record %s: storing the %s: %s",
 		    rail_block_record(b), what, rail_error());
 		return 1;
@@ -247,6 +251,17 @@ one_block(const char *name, const rail_block *in, void *arg)
 	    (opt.store != NULL && rail_block_set(out, "store", opt.store) < 0)) {
 		rail_block_free(out);
 		return -1;
+	}
+	{
+		char hex[65];
+
+		/* The peaks these matches come from (rail-store(5)). */
+		rail_table_digest(in, hex);
+		if (!opt.no_store && rail_block_get(out, "store") != NULL &&
+		    rail_block_set(out, "peaks_sha256", hex) < 0) {
+			rail_block_free(out);
+			return -1;
+		}
 	}
 	status = put(name, out, "matches");
 	cli_write_block(out);

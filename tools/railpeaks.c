@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "peaks.h"
 #include "quantity.h"
+#include "digest.h"
 #include "store.h"
 #include "stream.h"
 
@@ -76,11 +77,19 @@ one_block(const char *name, const rail_block *in, void *arg)
 	/* Stored first, so that the stream gives the record's name in the
 	 * store, as railwelch -o does. */
 	store = rail_block_get(out, "store");
-	if (!no_store && store != NULL && *store != '\0' &&
-	    rail_store_put(store, out) < 0) {
-		cli_warn(name, "record %s: storing the peaks: %s",
-		    rail_block_record(out), rail_error());
-		status = 1;
+	if (!no_store && store != NULL && *store != '\0') {
+		char hex[65];
+
+		/* The psd these peaks come from, which the store checks
+		 * against the one it holds (rail-store(5)). */
+		rail_table_digest(in, hex);
+		if (rail_block_set(out, "psd_sha256", hex) < 0 ||
+		    (store_opt != NULL ? rail_store_put(store, out) :
+		    rail_store_add(store, out)) < 0) {
+			cli_warn(name, "record %s: storing the peaks: %s",
+			    rail_block_record(out), rail_error());
+			status = 1;
+		}
 	}
 	cli_write_block(out);
 	rail_block_free(out);

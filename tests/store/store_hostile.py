@@ -1,0 +1,209 @@
+"""Issue 12's hostile and faulty conditions around the store, each with the
+property it broke: clean-up never reaches outside the store (1); a store
+moved, renamed or reached through a symlink keeps working and a write never
+reports a record that cannot be read back (2); a stream's "store" line can
+only add to an existing store and to a record whose stored parent table the
+block came from (3, 14)."""
+
+import os
+import shutil
+import subprocess
+import tempfile
+
+import h5py
+
+from railtest import Tap, parse_stream, run, tool
+from storegen import records
+
+t = Tap()
+tmp = tempfile.mkdtemp(prefix="store_hostile.")
+os.chdir(tmp)
+
+
+def synth(path, seed):
+    run(["railsynth", "--full-scale", "1", "--noise", "0.1", "-d", "2s",
+         "-s", str(seed), path], expect=0)
+
+
+def skip(desc):
+    t.n += 1
+    print("ok %d - # SKIP %s" % (t.n, desc))
+
+
+def sh(cmd):
+    return subprocess.run(cmd, shell=True, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE)
+
+
+def readable(store):
+    """Every record of store, with h5py following the index's links: the
+    record name -> length of its psd (None when it cannot be read)."""
+    out = {}
+    with h5py.File(store, "r") as f:
+        for n in records(f):
+            try:
+                out[n] = len(f["records/" + n + "/psd/psd"])
+            except (KeyError, OSError):
+                out[n] = None
+    return out
+
+
+for i in (1, 2, 3):
+    synth("r%d.wav" % i, i)
+
+# 1. A symlinked .tmp: the clean-up must not delete the files it points to.
+os.makedirs("victim")
+for k in range(3):
+    with open("victim/precious%d.txt" % k, "w") as fh:
+        fh.write("keep me\n")
+run(["railwelch", "-q", "-o", "a.h5", "r1.wav"], expect=0)
+shutil.rmtree("a.h5.d/.tmp")
+os.symlink(os.path.abspath("victim"), "a.h5.d/.tmp")
+p = run(["railwelch", "-q", "-o", "a.h5", "r2.wav"])
+t.ok(sorted(os.listdir("victim")) ==
+     ["precious0.txt", "precious1.txt", "precious2.txt"],
+     "1: a symlinked STORE.d/.tmp: nothing outside the store is deleted",
+     os.listdir("victim"))
+t.ok(p.returncode == 1 and b"symbolic link" in p.stderr,
+     "1: the store is refused with a message, exit 1",
+     [p.returncode, p.stderr.decode()])
+t.ok(list(readable("a.h5")) == ["r1/ch1"],
+     "1: the refused store is as it was")
+# The same for STORE.d itself, and for a folder of someone else's.
+os.remove("a.h5.d/.tmp")
+os.makedirs("a.h5.d/.tmp")
+os.rename("a.h5.d", "elsewhere.d")
+os.symlink("elsewhere.d", "a.h5.d")
+p = run(["railwelch", "-q", "-o", "a.h5", "r2.wav"])
+t.ok(p.returncode == 1 and b"symbolic link" in p.stderr,
+     "1: a symlinked STORE.d is refused", [p.returncode, p.stderr.decode()])
+os.remove("a.h5.d")
+os.rename("elsewhere.d", "a.h5.d")
+if os.geteuid() == 0:
+    os.chown("a.h5.d/.tmp", 12345, 12345)
+    p = run(["railwelch", "-q", "-o", "a.h5", "r2.wav"])
+    t.ok(p.returncode == 1 and b"belongs to user 12345" in p.stderr,
+         "1: a .tmp owned by another user is refused",
+         [p.returncode, p.stderr.decode()])
+    os.chown("a.h5.d/.tmp", 0, 0)
+else:
+    skip("1: a .tmp owned by another user (needs root to chown)")
+p = run(["railwelch", "-q", "-o", "a.h5", "r2.wav"])
+t.ok(p.returncode == 0 and sorted(readable("a.h5")) == ["r1/ch1", "r2/ch1"],
+     "1: with plain private folders the store works again",
+     p.stderr.decode())
+
+# 2. A store renamed as a pair.
+run(["railwelch", "-q", "-o", "s.h5", "r1.wav", "r2.wav"], expect=0)
+os.makedirs("moved")
+for f in ("r1.wav", "r2.wav", "r3.wav"):
+    shutil.copy(f, "moved/" + f)
+os.rename("s.h5", "moved/c.h5")
+os.rename("s.h5.d", "moved/c.h5.d")
+os.chdir("moved")
+p = run(["railstore", "ls", "c.h5"])
+t.ok(p.returncode == 0 and p.stdout.count(b"\n") == 2 and p.stderr == b"",
+     "2: railstore ls on a renamed store", [p.returncode, p.stderr.decode()])
+p = run(["railstore", "export", "c.h5", "r1/ch1", "psd"])
+t.ok(p.returncode == 0 and len(parse_stream(p.stdout.decode())[0].rows)
+     > 100, "2: railstore export on a renamed store",
+     [p.returncode, p.stderr.decode()])
+p = run(["railwelch", "-q", "-o", "c.h5", "r1.wav", "r3.wav"])
+t.ok(p.returncode == 0, "2: railwelch -o into the renamed store",
+     p.stderr.decode())
+got = readable("c.h5")
+t.ok(sorted(got) == ["r1/ch1", "r2/ch1", "r3/ch1"] and
+     None not in got.values(),
+     "2: after a write, h5py reads every record of the renamed store "
+     "(links name c.h5.d)", got)
+with h5py.File("c.h5", "r") as f:
+    fns = sorted(f["records/" + n.rsplit("/", 1)[0]].get(
+        "ch1", getlink=True).filename for n in records(f))
+t.ok(all(fn.startswith("c.h5.d/") for fn in fns),
+     "2: every link is relative to the index's folder, by its new name", fns)
+p = run(["railstore", "check", "c.h5"])
+t.ok(p.returncode == 0, "2: railstore check: nothing damaged",
+     p.stdout.decode() + p.stderr.decode())
+# Reached through a symlink (and a symlinked pair elsewhere).
+os.chdir(tmp)
+os.makedirs("links")
+os.symlink(os.path.abspath("moved/c.h5"), "links/l.h5")
+p = run(["railwelch", "-q", "-o", "links/l.h5", "moved/r2.wav"])
+t.ok(p.returncode == 0 and os.path.islink("links/l.h5") and
+     not os.path.exists("links/l.h5.d"),
+     "2: a write through a symlinked index keeps the link and forks no "
+     "store", [p.returncode, p.stderr.decode(), os.listdir("links")])
+p = run(["railstore", "ls", "links/l.h5"])
+t.ok(p.returncode == 0 and p.stdout.count(b"\n") == 3,
+     "2: railstore ls through the symlink", p.stderr.decode())
+got = readable("moved/c.h5")
+t.ok(sorted(got) == ["r1/ch1", "r2/ch1", "r3/ch1"] and
+     None not in got.values(), "2: the real store has every record", got)
+os.symlink(os.path.abspath("moved/c.h5.d"), "links/c.h5.d")
+os.symlink(os.path.abspath("moved/c.h5"), "links/c.h5")
+got = readable("links/c.h5")
+t.ok(None not in got.values() and len(got) == 3,
+     "2: h5py reads a store linked as a pair", got)
+os.symlink("missing.h5", "links/dangling.h5")
+p = run(["railwelch", "-q", "-o", "links/dangling.h5", "r1.wav"])
+t.ok(p.returncode == 1 and not os.path.exists("links/missing.h5") and
+     os.path.islink("links/dangling.h5"),
+     "2: a dangling symlink as the store is refused, not replaced",
+     [p.returncode, p.stderr.decode()])
+
+# 3 and 14. The stream chooses the store.
+os.makedirs("p")
+os.chdir("p")
+for i in (1, 2):
+    shutil.copy(os.path.join(tmp, "r%d.wav" % i), "r%d.wav" % i)
+p = sh("%s -q --meta speed=30m/s -o s.h5 r1.wav r2.wav | %s | %s > out.txt"
+       % (tool("railwelch"), tool("railpeaks"), tool("railmatch")))
+with h5py.File("s.h5", "r") as f:
+    tabs = {n: sorted(f["records/" + n]) for n in records(f)}
+t.ok(p.returncode == 0 and tabs == {
+    "r1/ch1": ["matches", "peaks", "psd"],
+    "r2/ch1": ["matches", "peaks", "psd"]},
+    "3: railwelch -o s.h5 | railpeaks | railmatch stores all three tables",
+    [p.returncode, p.stderr.decode(), tabs])
+psd = run(["railwelch", "-q", "r1.wav"]).stdout.decode()
+other = os.path.abspath("other.h5")
+hostile = psd.replace("# record:", "# store: %s\n# record:" % other, 1)
+p = run(["railpeaks"], input=hostile)
+t.ok(p.returncode == 1 and not os.path.exists(other) and
+     not os.path.exists(other + ".d") and b"no such store" in p.stderr,
+     "3: a stream naming a store that does not exist creates nothing, "
+     "exit 1", [p.returncode, p.stderr.decode()])
+# A stream naming another store: its records are not the stream's.
+os.makedirs("q")
+synth("q/r1.wav", 9)
+run(["railwelch", "-q", "-o", "q/t.h5", "q/r1.wav"], expect=0)
+sh("%s export q/t.h5 r1/ch1 psd | %s -o q/t.h5 >/dev/null" %
+   (tool("railstore"), tool("railpeaks")))
+p = sh("%s -q --meta speed=30m/s q/r1.wav | %s --no-store | %s --speed 30 "
+       "-o q/t.h5 > /dev/null" % (tool("railwelch"), tool("railpeaks"),
+                                  tool("railmatch")))
+with h5py.File("q/t.h5", "r") as f:
+    before = sorted(f["records/r1/ch1"])
+theirs = os.path.abspath("q/t.h5")
+forged = sh("%s -q --nperseg 512 q/r1.wav" % tool("railwelch")).stdout
+forged = forged.decode().replace("# record:", "# store: %s\n# record:" %
+                                 theirs, 1)
+p = run(["railpeaks"], input=forged)
+with h5py.File("q/t.h5", "r") as f:
+    after = sorted(f["records/r1/ch1"])
+    nps = f["records/r1/ch1/psd"].attrs["nperseg"]
+    npk = f["records/r1/ch1/peaks"].attrs.get("nperseg", nps)
+t.ok(p.returncode == 1 and after == before and b"not the one" in p.stderr,
+     "3/14: peaks of another psd are not stored over the record's peaks "
+     "and its matches stay", [p.returncode, p.stderr.decode(), before,
+                              after])
+t.ok(nps == npk, "14: the stored peaks come from the stored psd (nperseg "
+     "%s, %s)" % (nps, npk))
+# The same psd again (an export of the store's own) gives peaks.
+p = run(["railstore", "export", "q/t.h5", "r1/ch1", "psd"])
+text = p.stdout.decode().replace("# record:", "# store: %s\n# record:" %
+                                 theirs, 1)
+p = run(["railpeaks", "-o", "q/t.h5"], input=text)
+t.ok(p.returncode == 0, "14: replaying the stored psd with -o stores its "
+     "peaks (the same psd)", p.stderr.decode())
+t.done()
