@@ -13,6 +13,7 @@
  * releases when its holder dies: no stale lock, and one lock, so no
  * deadlock.  Readers take no lock.
  */
+#define _GNU_SOURCE		/* syncfs(2) */
 #include "store.h"
 
 #include <sys/file.h>
@@ -38,8 +39,14 @@
 #include "digest.h"
 #include "sha256.h"
 
+
 #define CONVENTIONS "rail-store 1"
-#define CHUNK_MIN 256		/* datasets this long are chunked + deflated */
+/*
+ * Datasets this long are chunked and deflated.  A PSD's columns (a few
+ * thousand doubles of noise) hardly compress and deflating them cost more
+ * than the rest of a record's writing; long tables still compress.
+ */
+#define CHUNK_MIN 65536
 #define CHUNK_MAX 65536
 
 enum { ST_ABSENT, ST_INDEX, ST_PACKED };
@@ -266,8 +273,15 @@ fapl_new(int writing)
 		return -1;
 	H5Pset_fclose_degree(p, H5F_CLOSE_STRONG);
 	H5Pset_file_locking(p, 0, 1);
-	if (writing)
+	/*
+	 * A file being written is private (a temporary name) and small: it
+	 * is made in memory and written in one piece when it is closed,
+	 * instead of in HDF5's hundreds of small writes and reads.
+	 */
+	if (writing) {
 		H5Pset_libver_bounds(p, H5F_LIBVER_V18, H5F_LIBVER_V18);
+		H5Pset_fapl_core(p, 1 << 16, 1);
+	}
 	return p;
 }
 
@@ -281,6 +295,14 @@ h5open(const char *path, int rdwr)
 	return f;
 }
 
+/*
+ * Attributes stay in the object's header (compact storage) up to this many
+ * rather than the default 8: a table has 20 to 40, and HDF5's dense
+ * storage (a fractal heap and two B-trees per object) costs more to make
+ * than the table's data.
+ */
+#define ATTR_COMPACT 64
+
 /* Groups that remember the order of their links and attributes. */
 static hid_t
 gcpl_new(void)
@@ -291,6 +313,7 @@ gcpl_new(void)
 	    H5P_CRT_ORDER_INDEXED);
 	H5Pset_attr_creation_order(p, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
+	H5Pset_attr_phase_change(p, ATTR_COMPACT, ATTR_COMPACT - 16);
 	return p;
 }
 
@@ -303,6 +326,7 @@ h5create(const char *path)
 	    H5P_CRT_ORDER_INDEXED);
 	H5Pset_attr_creation_order(fc, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
+	H5Pset_attr_phase_change(fc, ATTR_COMPACT, ATTR_COMPACT - 16);
 	f = H5Fcreate(path, H5F_ACC_TRUNC, fc, fa);
 	H5Pclose(fc);
 	H5Pclose(fa);
@@ -549,9 +573,13 @@ record_relpath(const char *name)
 static int
 mkdir_p(const char *path)
 {
-	char *p = rail_strdup(path), *s;
+	char *p, *s;
+	struct stat st;
 
-	if (p == NULL)
+	/* Usually there already (the folder of the last record). */
+	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+		return 0;
+	if ((p = rail_strdup(path)) == NULL)
 		return -1;
 	for (s = p + 1; ; s++) {
 		if (*s == '/' || *s == '\0') {
@@ -609,23 +637,79 @@ dirname_of(const char *path)
 	return d;
 }
 
-/* Flush a finished temporary file and rename it over its final name. */
+/*
+ * The group commit.  A kill (even -9) cannot undo a rename(2): the page
+ * cache belongs to the kernel, so a record renamed into place survives its
+ * writer at once.  Only a power cut or a crash of the system needs the
+ * data on the disk, and an fsync costs milliseconds (a journal commit and
+ * a cache flush) where writing a record costs a fraction of one.  So the
+ * files of one process's stores are flushed together, by one syncfs(2) per
+ * file system: at rail_store_sync (the tools call it before they exit) and
+ * whenever the oldest unflushed write is RAIL_STORE_COMMIT_S old.
+ */
+#define RAIL_STORE_COMMIT_S 1.0
+
+static struct strv dirty;	/* store folders with unflushed writes */
+static double dirty_since;
+
+static double
+mono_now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void
+mark_dirty(const char *dir)
+{
+	if (dirty.n == 0)
+		dirty_since = mono_now();
+	if (!strv_has(&dirty, dir) && strv_add(&dirty, dir) < 0)
+		rail_error_clear();	/* synced by sync() below instead */
+}
+
+int
+rail_store_sync(void)
+{
+	size_t i;
+	int rc = 0, fd;
+
+	for (i = 0; i < dirty.n; i++) {
+		fd = open(dirty.v[i], O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+		if (fd < 0 && errno == ENOENT)
+			continue;	/* removed since: nothing to keep */
+		if (fd < 0 || syncfs(fd) < 0) {
+			if (rc == 0)
+				rc = rail_fail("%s: cannot flush to disk: %s",
+				    dirty.v[i], strerror(errno));
+		}
+		if (fd >= 0)
+			close(fd);
+	}
+	strv_free(&dirty);
+	return rc;
+}
+
+/* After a write: flush when the group's oldest write is old enough. */
+static int
+sync_due(void)
+{
+	if (dirty.n > 0 && mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
+		return rail_store_sync();
+	return 0;
+}
+
+/* Rename a finished temporary file over its final name (flushed with the
+ * group, above). */
 static int
 commit_file(const char *tmp, const char *final)
 {
-	char *d;
-	int rc;
-
-	if (fsync_path(tmp, 0) < 0)
-		return -1;
 	if (rename(tmp, final) < 0)
 		return rail_fail("cannot rename %s to %s: %s", tmp, final,
 		    strerror(errno));
-	if ((d = dirname_of(final)) == NULL)
-		return -1;
-	rc = fsync_path(d, 1);
-	free(d);
-	return rc;
+	return 0;
 }
 
 static int
@@ -1189,7 +1273,9 @@ write_table(hid_t loc, const rail_block *t)
 
 			H5Pset_chunk(dcpl, 1, &ch);
 			H5Pset_shuffle(dcpl);
-			H5Pset_deflate(dcpl, 4);
+			/* Level 1: after the shuffle, doubles compress
+			 * about as well as at 4, in half the time. */
+			H5Pset_deflate(dcpl, 1);
 		}
 		s = H5Screate_simple(1, &n, NULL);
 		ds[j] = H5Dcreate2(g, cn, H5T_IEEE_F64LE, s, lcpl, dcpl,
@@ -1352,9 +1438,13 @@ done:
 	return b;
 }
 
-/* A record from the group that holds it (a record file's root, or packed). */
+/*
+ * A record from the group that holds it (a record file's root, or packed);
+ * with only, the columns of that table alone (the others by name only,
+ * empty), for a writer that needs no more.
+ */
 static struct rec *
-read_rec(hid_t g, const char *record)
+read_rec_only(hid_t g, const char *record, const char *only)
 {
 	struct rec *r = rail_calloc(1, sizeof *r);
 	struct strv names = { 0 };
@@ -1369,8 +1459,11 @@ read_rec(hid_t g, const char *record)
 
 		if (object_type(g, names.v[i]) != H5I_GROUP)
 			continue;
-		if ((t = read_table(g, names.v[i], record)) == NULL ||
-		    rec_set_table(r, t) < 0)
+		if (only != NULL && strcmp(only, names.v[i]) != 0)
+			t = rail_block_new(names.v[i], record);
+		else
+			t = read_table(g, names.v[i], record);
+		if (t == NULL || rec_set_table(r, t) < 0)
 			goto fail;
 	}
 	strv_free(&names);
@@ -1381,10 +1474,17 @@ fail:
 	return NULL;
 }
 
+static struct rec *
+read_rec(hid_t g, const char *record)
+{
+	return read_rec_only(g, record, NULL);
+}
+
 /* ---------------------------------------------------------- the index */
 
+/* The kind of store path is; with keep, its open handle into *keep. */
 static int
-probe_file(const char *name, const char *path)
+probe_file(const char *name, const char *path, hid_t *keep)
 {
 	hid_t f;
 	htri_t h;
@@ -1399,7 +1499,10 @@ probe_file(const char *name, const char *path)
 		return rail_fail("%s: cannot open the HDF5 file", name);
 	conv = attr_get(f, "conventions");
 	layout = attr_get(f, "layout");
-	H5Fclose(f);
+	if (keep != NULL && conv != NULL && strcmp(conv, CONVENTIONS) == 0)
+		*keep = f;
+	else
+		H5Fclose(f);
 	if (conv == NULL || strcmp(conv, CONVENTIONS) != 0) {
 		free(conv);
 		free(layout);
@@ -1415,7 +1518,7 @@ probe_file(const char *name, const char *path)
 }
 
 static int
-probe(const struct spath *sp)
+probe_keep(const struct spath *sp, hid_t *keep)
 {
 	struct stat st;
 
@@ -1426,7 +1529,13 @@ probe(const struct spath *sp)
 	}
 	if (!S_ISREG(st.st_mode))
 		return rail_fail("%s: not a regular file", sp->name);
-	return probe_file(sp->name, sp->abs);
+	return probe_file(sp->name, sp->abs, keep);
+}
+
+static int
+probe(const struct spath *sp)
+{
+	return probe_keep(sp, NULL);
 }
 
 static int
@@ -1665,6 +1774,7 @@ load_record(const char *sname, hid_t f, const struct spath *sp, int layout,
 /* ------------------------------------------------------------- writing */
 
 static int index_relink(struct wctx *w);
+static int verify_link(const struct wctx *w, hid_t f, const char *name);
 
 static void
 end_write(struct wctx *w)
@@ -1759,9 +1869,20 @@ begin_write(struct wctx *w, const char *store, int create)
 	h5_quiet();
 	if (sp_init(&w->sp, store) < 0)
 		return -1;
-	/* Refuse a foreign file before creating anything next to it. */
-	if ((s = probe(&w->sp)) < 0)
+	/*
+	 * Refuse a foreign file before creating anything next to it; a store
+	 * in use (its lock file exists) is probed once, under the lock.
+	 */
+	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
+	if (lstat(lock, &st) == 0 && S_ISREG(st.st_mode) &&
+	    stat(w->sp.abs, &st) == 0)
+		s = ST_INDEX;
+	else if ((s = probe(&w->sp)) < 0) {
+		free(lock);
+		goto fail;
+	}
+	free(lock);
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only (merge it into a "
 		    "new store to add to it)", store);
@@ -1797,7 +1918,7 @@ begin_write(struct wctx *w, const char *store, int create)
 	free(lock);
 	clean_tmp(w->sp.dir);
 	/* Another writer may have created or replaced it meanwhile. */
-	if ((s = probe(&w->sp)) < 0)
+	if ((s = probe_keep(&w->sp, &w->fid)) < 0)
 		goto fail;
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only", store);
@@ -1810,7 +1931,7 @@ begin_write(struct wctx *w, const char *store, int create)
 	}
 	if (s == ST_ABSENT && index_create(w) < 0)
 		goto fail;
-	if ((w->fid = h5open(w->sp.abs, 0)) < 0) {
+	if (w->fid < 0 && (w->fid = h5open(w->sp.abs, 0)) < 0) {
 		rail_fail("%s: cannot open the index", store);
 		goto fail;
 	}
@@ -1912,11 +2033,18 @@ static int
 index_relink(struct wctx *w)
 {
 	struct strv names = { 0 };
+	static struct strv checked;	/* stores found in place */
 	size_t i;
 	int rc = 0;
 
-	if (!index_renamed(w))
+	/* A store is renamed between runs: one look per process. */
+	if (strv_has(&checked, w->sp.abs))
 		return 0;
+	if (!index_renamed(w)) {
+		if (strv_add(&checked, w->sp.abs) < 0)
+			rail_error_clear();
+		return 0;
+	}
 	if (walk(w->fid, "/records", "", ST_INDEX, &names) < 0) {
 		rail_error_prefix(w->sp.name);
 		return -1;
@@ -1949,7 +2077,7 @@ index_commit(struct wctx *w)
 {
 	char *tmp, *lname;
 	hid_t f, lcpl;
-	size_t i;
+	size_t i, j;
 	int rc = -1;
 
 	if (w->pending.n == 0)
@@ -1982,6 +2110,10 @@ index_commit(struct wctx *w)
 		H5Pclose(lcpl);
 		free(lname);
 	}
+	/* Each new link leads to its record file, or nothing is renamed. */
+	for (j = 0; i == w->pending.n && j < w->pending.n; j++)
+		if (verify_link(w, f, w->pending.v[j]) < 0)
+			i = 0;
 	if (H5Fclose(f) < 0 && i == w->pending.n) {
 		rail_fail("%s: cannot write the index", w->sp.name);
 		goto out;
@@ -1996,10 +2128,6 @@ index_commit(struct wctx *w)
 	}
 	strv_free(&w->pending);
 	strv_free(&w->pendtarget);
-	if ((w->fid = h5open(w->sp.abs, 0)) < 0) {
-		rail_fail("%s: cannot open the index", w->sp.name);
-		goto out;
-	}
 	rc = 0;
 out:
 	if (rc < 0)
@@ -2255,7 +2383,8 @@ same_source(const struct rec *r, const char *canon, const rail_block *b)
  */
 static int
 claim_name(struct wctx *w, const char *name, const char *canon,
-    const rail_block *b, struct rec **old, int *linked)
+    const rail_block *b, const char *only, struct rec **old, int *linked,
+    char **file)
 {
 	struct rec *r;
 	char *target;
@@ -2279,10 +2408,10 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		free(target);		/* its file is gone: take the name */
 		return 0;
 	}
-	r = read_rec(rf, name);
+	r = read_rec_only(rf, name, only);
 	H5Fclose(rf);
-	free(target);
 	if (r == NULL) {
+		free(target);
 		rail_error_prefix(w->sp.name);
 		return -1;
 	}
@@ -2292,9 +2421,12 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		    " not overwritten", w->sp.name, name,
 		    rp != NULL ? rp : "no source file");
 		rec_free(r);
+		free(target);
 		return -1;
 	}
 	*old = r;
+	free(*file);
+	*file = target;
 	return 0;
 }
 
@@ -2344,39 +2476,100 @@ check_parent(const struct wctx *w, const rail_block *b,
 
 /*
  * A write reports success only for a record that reads back: the index's
- * link, followed by HDF5 itself as any reader follows it, reaches the file
- * just written (same inode).
+ * link (in f, the index or its new copy), resolved as HDF5 resolves it
+ * (an absolute name, or relative to the folder of the index file), leads
+ * to the file just written (the same inode).
  */
 static int
-verify_record(const struct wctx *w, const char *name)
+verify_link(const struct wctx *w, hid_t f, const char *name)
 {
 	char *rel = record_relpath(name), *final = NULL, *path = NULL;
-	char *got = NULL;
+	char *fn = NULL, *got = NULL;
 	struct stat a, b;
-	hid_t o = -1;
-	ssize_t n;
 	int ok = 0;
 
 	if (rel == NULL || (final = strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
 	    (path = strfmt("/records/%s", name)) == NULL)
 		goto out;
-	if ((o = H5Oopen(w->fid, path, H5P_DEFAULT)) >= 0 &&
-	    (n = H5Fget_name(o, NULL, 0)) > 0 &&
-	    (got = rail_malloc((size_t)n + 1)) != NULL &&
-	    H5Fget_name(o, got, (size_t)n + 1) > 0 && stat(got, &a) == 0 &&
-	    stat(final, &b) == 0)
+	if ((fn = elink_file(f, path)) != NULL &&
+	    (got = fn[0] == '/' ? rail_strdup(fn) : strfmt("%s/%s", w->sp.top,
+	    fn)) != NULL && stat(got, &a) == 0 && stat(final, &b) == 0)
 		ok = a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 	if (!ok)
 		rail_fail("%s: record %s was written to %s, but the index does "
 		    "not lead there; not stored", w->sp.name, name, final);
 out:
-	if (o >= 0)
-		H5Oclose(o);
 	free(got);
+	free(fn);
 	free(path);
 	free(final);
 	free(rel);
 	return ok ? 0 : -1;
+}
+
+static int
+verify_record(const struct wctx *w, const char *name)
+{
+	return verify_link(w, w->fid, name);
+}
+
+/*
+ * Whether storing table into r only adds it: r has no table of that name
+ * and none made from it (which it would drop).
+ */
+static int
+appends(const struct rec *r, const char *table)
+{
+	long k = derived_rank(table);
+	size_t i;
+
+	if (rec_find(r, table) >= 0)
+		return 0;
+	for (i = 0; k >= 0 && i < r->ntab; i++)
+		if (derived_rank(rail_block_table(r->tab[i])) > k)
+			return 0;
+	return 1;
+}
+
+/*
+ * A table added to a record: a copy of its file gets the new group (an
+ * edit of a private copy, which no reader sees until the rename) and is
+ * renamed over the record's file, as a whole record would be.
+ */
+static int
+store_append(struct wctx *w, const char *name, const char *file,
+    const rail_block *t)
+{
+	char *rel = record_relpath(name), *final = NULL, *tmp = NULL;
+	hid_t f;
+	int rc = -1;
+
+	if (rel == NULL || (final = strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
+	    (tmp = tmp_name(w)) == NULL)
+		goto out;
+	if (copy_file(file, tmp) < 0) {
+		rail_error_prefix(w->sp.name);
+		goto out;
+	}
+	if ((f = h5open(tmp, 1)) < 0) {
+		rail_fail("%s: record %s: cannot open a copy of %s", w->sp.name,
+		    name, file);
+		goto out;
+	}
+	rc = write_table(f, t);
+	if (H5Fclose(f) < 0 && rc == 0)
+		rc = rail_fail("cannot write %s", tmp);
+	if (rc == 0)
+		rc = commit_file(tmp, final);
+	if (rc < 0)
+		rail_error_prefix(w->sp.name);
+out:
+	if (rc < 0 && tmp != NULL)
+		unlink(tmp);
+	free(tmp);
+	free(final);
+	free(rel);
+	return rc;
 }
 
 /* Whether the store path s (a stream's "store") is the store of sp. */
@@ -2407,12 +2600,18 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	struct rec *r = NULL, *old = NULL;
 	rail_block *t;
 	char *canon = NULL, *final = NULL;
-	const char *proposed = rail_block_record(b), *bst;
+	const char *proposed = rail_block_record(b), *bst, *only = "";
+	char *oldfile = NULL;
+	long rank = derived_rank(rail_block_table(b));
 	int rc = -1, linked;
 
 	if (!valid_record(proposed))
 		return rail_fail("%s: invalid record name '%s'", store,
 		    proposed);
+	/* What a writer reads of the old record: the parent table alone
+	 * (check_parent), or nothing but its attributes and table names. */
+	if (istable && rank >= 1)
+		only = derivation[rank - 1];
 	if (begin_write(&w, store, !strict) < 0)
 		return -1;
 	if ((canon = canonical_source(b)) == NULL ||
@@ -2426,7 +2625,8 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	bst = rail_block_get(b, "store");
 	if (istable && *canon && strcmp(final, proposed) != 0 &&
 	    bst != NULL && same_store(bst, &w.sp)) {
-		if (claim_name(&w, proposed, canon, b, &old, &linked) == 0 &&
+		if (claim_name(&w, proposed, canon, b, only, &old, &linked,
+		    &oldfile) == 0 &&
 		    old != NULL) {
 			free(final);
 			if ((final = rail_strdup(proposed)) == NULL)
@@ -2438,15 +2638,50 @@ put(const char *store, const rail_block *b, int istable, int strict,
 		}
 	}
 	if (old == NULL &&
-	    claim_name(&w, final, canon, b, &old, &linked) < 0)
+	    claim_name(&w, final, canon, b, only, &old, &linked,
+	    &oldfile) < 0)
 		goto out;
 	if (istable && check_parent(&w, b, old, final, canon, strict) < 0)
 		goto out;
+	if (istable && old != NULL && appends(old, rail_block_table(b))) {
+		/* The common case, a new table of the record (railpeaks after
+		 * railwelch -o): the record file as it is, and the table. */
+		if ((t = table_from_block(b, old->meta)) == NULL) {
+			rail_error_prefix(store);
+			goto out;
+		}
+		rc = store_append(&w, final, oldfile, t);
+		rail_block_free(t);
+		/* (index_commit: the links of a renamed store, if any) */
+		if (rc < 0 || index_commit(&w) < 0 ||
+		    (w.fid < 0 && (w.fid = h5open(w.sp.abs, 0)) < 0) ||
+		    verify_record(&w, final) < 0) {
+			if (w.fid < 0)
+				rail_fail("%s: cannot open the index", store);
+			rc = -1;
+			goto out;
+		}
+		goto stored;
+	}
 	if (istable && old != NULL) {
 		/* New peaks make the old matches stale (psd -> peaks ->
-		 * matches); a new psd makes a new record, below. */
-		r = old;
+		 * matches); a new psd makes a new record, below.  The whole
+		 * record is rewritten: read it all. */
+		hid_t rf = h5open(oldfile, 0);
+
+		rec_free(old);
 		old = NULL;
+		if (rf < 0) {
+			rail_fail("%s: record %s: cannot open %s", store, final,
+			    oldfile);
+			goto out;
+		}
+		r = read_rec(rf, final);
+		H5Fclose(rf);
+		if (r == NULL) {
+			rail_error_prefix(store);
+			goto out;
+		}
 		rec_drop_derived(r, rail_block_table(b));
 	} else if ((r = rec_from_block(b, final, canon)) == NULL)
 		goto out;
@@ -2459,9 +2694,16 @@ put(const char *store, const rail_block *b, int istable, int strict,
 		rail_fail("%s: record name %s too long", store, final);
 		goto out;
 	}
-	if (store_rec(&w, final, r, !linked) < 0 || index_commit(&w) < 0 ||
-	    verify_record(&w, final) < 0)
+	/* index_commit verifies the new links; an old one is here. */
+	if (store_rec(&w, final, r, !linked) < 0 || index_commit(&w) < 0)
 		goto out;
+	if (linked && w.fid < 0 && (w.fid = h5open(w.sp.abs, 0)) < 0) {
+		rail_fail("%s: cannot open the index", store);
+		goto out;
+	}
+	if (linked && verify_record(&w, final) < 0)
+		goto out;
+stored:
 	if (name != NULL && namesz > 0)
 		strcpy(name, final);
 	if (renamed != NULL && strcmp(final, rail_block_record(renamed)) != 0 &&
@@ -2469,11 +2711,16 @@ put(const char *store, const rail_block *b, int istable, int strict,
 		goto out;
 	rc = 0;
 out:
+	if (rc == 0)
+		mark_dirty(w.sp.dir);
 	rec_free(r);
 	rec_free(old);
 	free(canon);
 	free(final);
+	free(oldfile);
 	end_write(&w);
+	if (rc == 0 && sync_due() < 0)
+		rc = -1;
 	return rc;
 }
 
@@ -2945,6 +3192,9 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		(*added)++;
 	}
 	if (index_commit(&w) < 0)
+		goto done;
+	mark_dirty(w.sp.dir);
+	if (rail_store_sync() < 0)
 		goto done;
 	for (i = 0; warn != NULL && i < warns.n; i++)
 		warn(arg, wrecs.v[i], warns.v[i]);

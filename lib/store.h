@@ -56,6 +56,15 @@ int rail_store_put(const char *store, rail_block *b);
  */
 int rail_store_add(const char *store, rail_block *b);
 /*
+ * The group commit: every store call makes its records visible at once and
+ * safe from a kill of the writer (rename(2)); this flushes to disk what the
+ * process has stored since the last call, so that it also survives a power
+ * cut.  The store functions call it by themselves when the oldest unflushed
+ * write is a second old; a writer calls it before it exits.  0, or -1 with
+ * a message.
+ */
+int rail_store_sync(void);
+/*
  * Merge every record of the store shard into the store out (created when
  * absent).  A record is its name: one that out has with the same content
  * (and source_sha256) is skipped, so a merge can be repeated; the same

@@ -492,5 +492,9 @@ main(int argc, char **argv)
 	free(cache.pred);
 	free(opt.spacing);
 	free(opt.store);
+	if (rail_store_sync() < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		status = 1;
+	}
 	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
 }

@@ -720,5 +720,10 @@ main(int argc, char **argv)
 	free(o.chan);
 	free(o.scale);
 	free(o.meta);
+	/* The group commit of what was stored (rail_store_sync). */
+	if (rail_store_sync() < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		status = CLI_EXIT_DATA;
+	}
 	return cli_finish(status);
 }

@@ -106,8 +106,21 @@ data = psd_data(3)
 t.ok(all(same_bits(g[c][()], data[:, j]) for j, c in
          enumerate(["freq_hz", "psd", "psd_lo", "psd_hi"])),
      "stored PSD equals the streamed one bit for bit")
-t.ok(g["psd"].compression == "gzip" and g["psd"].shuffle and
-     g["psd"].chunks is not None, "large datasets chunked, deflate+shuffle")
+t.ok(g["psd"].compression is None and g["psd"].chunks is None,
+     "a PSD of 1025 bins is stored contiguous, not compressed")
+# A long table (65536 values or more) is chunked and compressed.
+os.chdir(tmp)
+touch("long.wav", b"long")
+p = run(["railstore", "put", "long.h5"],
+        input=psd_block("long/ch1", "long.wav", 6, n=70000))
+with h5py.File("long.h5", "r") as lf:
+    d = lf["records/long/ch1/psd/psd"]
+    t.ok(p.returncode == 0 and d.compression == "gzip" and d.shuffle and
+         d.chunks is not None and
+         same_bits(d[()], psd_data(6, 70000)[:, 1]),
+         "a table of 70000 rows: chunked, deflate+shuffle, exact",
+         p.stderr.decode())
+os.chdir("/")
 t.ok([g[c].attrs["units"] for c in ["freq_hz", "psd"]] ==
      ["Hz", "m2 s-4 Hz-1"], "units of the psd datasets")
 
