@@ -1351,6 +1351,38 @@ write_rec_file(const char *path, const struct rec *r)
 	return rc;
 }
 
+/*
+ * Whether a dataset can hold the np doubles it declares, before they are
+ * allocated: a hostile or damaged file of a few kilobytes may claim 2^28.
+ * Its stored bytes must be in the file, and must be np doubles, or, when
+ * compressed, at least what deflate's largest ratio (1032:1) makes of
+ * them.
+ */
+static int
+declared_ok(hid_t d, hssize_t np)
+{
+	hid_t fid = H5Iget_file_id(d), dcpl = H5Dget_create_plist(d);
+	hsize_t fsize = 0, stored = H5Dget_storage_size(d);
+	int nf = dcpl >= 0 ? H5Pget_nfilters(dcpl) : -1;
+	double need = (double)np * sizeof(double);
+
+	if (fid >= 0) {
+		H5Fget_filesize(fid, &fsize);
+		H5Fclose(fid);
+	}
+	if (dcpl >= 0)
+		H5Pclose(dcpl);
+	if (np == 0)
+		return 0;
+	if (nf < 0 || (double)stored > (double)fsize ||
+	    (nf == 0 && (double)stored < need) ||
+	    (nf > 0 && 1032.0 * (double)stored < need))
+		return rail_fail("declares %lld values, but the file holds "
+		    "%llu bytes of them (damaged, or not written by "
+		    "railtools)", (long long)np, (unsigned long long)stored);
+	return 0;
+}
+
 static rail_block *
 read_table(hid_t g, const char *tname, const char *record)
 {
@@ -1389,6 +1421,11 @@ read_table(hid_t g, const char *tname, const char *record)
 			continue;
 		}
 		H5Sclose(s);
+		if (declared_ok(d, np) < 0) {
+			H5Dclose(d);
+			rail_fail("%s/%s: %s", tname, names.v[i], rail_error());
+			goto fail;
+		}
 		lens[i] = (size_t)np;
 		data[i] = rail_malloc(((size_t)np ? (size_t)np : 1) *
 		    sizeof(double));
@@ -1710,7 +1747,8 @@ name_state(hid_t f, const struct spath *sp, const char *name, char **target)
  * message names neither the store nor the record (load_record does).
  */
 static struct rec *
-load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
+load_record_only(hid_t f, const struct spath *sp, int layout,
+    const char *name, const char *only)
 {
 	struct rec *r = NULL;
 	char *target = NULL, *path;
@@ -1728,7 +1766,7 @@ load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
 		if (H5Lexists(f, "/records", H5P_DEFAULT) > 0 &&
 		    (g = H5Gopen2(f, path, H5P_DEFAULT)) >= 0) {
 			if (H5Aexists(g, "created") > 0)
-				r = read_rec(g, name);
+				r = read_rec_only(g, name, only);
 			else
 				rail_fail("no such record");
 			H5Gclose(g);
@@ -1753,11 +1791,17 @@ load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
 		free(target);
 		return NULL;
 	}
-	if ((r = read_rec(rf, name)) == NULL)
+	if ((r = read_rec_only(rf, name, only)) == NULL)
 		rail_error_prefix(target);
 	H5Fclose(rf);
 	free(target);
 	return r;
+}
+
+static struct rec *
+load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
+{
+	return load_record_only(f, sp, layout, name, NULL);
 }
 
 static struct rec *
@@ -1982,9 +2026,10 @@ static int
 index_renamed(const struct wctx *w)
 {
 	char *path = rail_strdup("/records"), *name, *fn;
-	int r = 0;
+	int r = 0, depth;
 
-	while (path != NULL) {
+	/* Bounded: a hostile index's groups may link back to an ancestor. */
+	for (depth = 0; path != NULL && depth < 256; depth++) {
 		H5L_info_t li;
 		hid_t g = H5Gopen2(w->fid, path, H5P_DEFAULT);
 		hsize_t idx = 0;
@@ -2793,11 +2838,95 @@ fail:
 	return -1;
 }
 
+/*
+ * The groups a walk has entered, by their object's address (token), so
+ * that each is entered once: an index whose groups hard-link to an
+ * ancestor (a cycle) or to one another ends, as in h5dump.
+ */
+struct okey {
+	unsigned char k[sizeof(haddr_t) > 16 ? sizeof(haddr_t) : 16];
+	unsigned long fileno;
+};
+
+struct oset {
+	struct okey *v;
+	unsigned char *used;
+	size_t n, cap;
+};
+
 static int
-walk(hid_t f, const char *path, const char *prefix, int layout,
-    struct strv *out)
+okey_of(hid_t loc, const char *name, struct okey *key)
+{
+	memset(key, 0, sizeof *key);
+#if H5_VERSION_GE(1, 12, 0)
+	H5O_info2_t oi;
+
+	if (H5Oget_info_by_name3(loc, name, &oi, H5O_INFO_BASIC,
+	    H5P_DEFAULT) < 0)
+		return -1;
+	memcpy(key->k, &oi.token, sizeof oi.token);
+#else
+	H5O_info_t oi;
+
+	if (H5Oget_info_by_name2(loc, name, &oi, H5O_INFO_BASIC,
+	    H5P_DEFAULT) < 0)
+		return -1;
+	memcpy(key->k, &oi.addr, sizeof oi.addr);
+#endif
+	key->fileno = (unsigned long)oi.fileno;
+	return 0;
+}
+
+static size_t
+okey_hash(const struct okey *key)
+{
+	const unsigned char *p = (const unsigned char *)key;
+	uint64_t h = 14695981039346656037u;	/* FNV-1a */
+	size_t i;
+
+	for (i = 0; i < sizeof *key; i++)
+		h = (h ^ p[i]) * 1099511628211u;
+	return (size_t)h;
+}
+
+/* Add key; 1 if it was new, 0 if there already, -1 without memory. */
+static int
+oset_add(struct oset *s, const struct okey *key)
+{
+	size_t i;
+
+	if (2 * (s->n + 1) > s->cap) {
+		struct oset t = { NULL, NULL, 0, s->cap ? 2 * s->cap : 64 };
+
+		t.v = rail_calloc(t.cap, sizeof *t.v);
+		t.used = rail_calloc(t.cap, 1);
+		if (t.v == NULL || t.used == NULL) {
+			free(t.v);
+			free(t.used);
+			return -1;
+		}
+		for (i = 0; i < s->cap; i++)
+			if (s->used[i])
+				oset_add(&t, &s->v[i]);
+		free(s->v);
+		free(s->used);
+		*s = t;
+	}
+	for (i = okey_hash(key) % s->cap; s->used[i]; i = (i + 1) % s->cap)
+		if (memcmp(&s->v[i], key, sizeof *key) == 0)
+			return 0;
+	s->v[i] = *key;
+	s->used[i] = 1;
+	s->n++;
+	return 1;
+}
+
+static int
+walk_r(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out, struct oset *seen)
 {
 	struct strv names = { 0 };
+	struct okey key;
 	hid_t g;
 	size_t i;
 	int rc = 0;
@@ -2829,7 +2958,12 @@ walk(hid_t f, const char *path, const char *prefix, int layout,
 				rc = strv_add(out, rn);
 			else if ((sub = strfmt("%s/%s", path,
 			    names.v[i])) != NULL) {
-				rc = walk(f, sub, rn, layout, out);
+				/* Each group once (a cycle, or two links). */
+				if (okey_of(f, sub, &key) < 0)
+					rc = 0;		/* unreadable */
+				else if ((rc = oset_add(seen, &key)) == 1)
+					rc = walk_r(f, sub, rn, layout, out,
+					    seen);
 				free(sub);
 			} else
 				rc = -1;
@@ -2838,6 +2972,22 @@ walk(hid_t f, const char *path, const char *prefix, int layout,
 	}
 	strv_free(&names);
 	H5Gclose(g);
+	return rc;
+}
+
+static int
+walk(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out)
+{
+	struct oset seen = { 0 };
+	struct okey key;
+	int rc;
+
+	if (okey_of(f, path, &key) == 0 && oset_add(&seen, &key) < 0)
+		return -1;
+	rc = walk_r(f, path, prefix, layout, out, &seen);
+	free(seen.v);
+	free(seen.used);
 	return rc;
 }
 
@@ -2876,15 +3026,18 @@ rail_store_records(const char *store, char ***names, size_t *n)
 	return 0;
 }
 
+/* A record; with only, the columns of that table alone ("" none). */
 static struct rec *
-get_rec(const char *store, const char *record)
+get_rec(const char *store, const char *record, const char *only)
 {
 	struct rctx c;
 	struct rec *r;
 
 	if (begin_read(&c, store) < 0)
 		return NULL;
-	r = load_record(store, c.fid, &c.sp, c.layout, record);
+	r = load_record_only(c.fid, &c.sp, c.layout, record, only);
+	if (r == NULL)
+		rail_fail("%s: record %s: %s", store, record, rail_error());
 	end_read(&c);
 	return r;
 }
@@ -2910,7 +3063,8 @@ export_table(const struct rec *r, const rail_block *t, const char *record)
 rail_block *
 rail_store_get(const char *store, const char *record, const char *table)
 {
-	struct rec *r = get_rec(store, record);
+	/* The record's metadata alone reads no column (railstore ls). */
+	struct rec *r = get_rec(store, record, table ? table : "");
 	rail_block *b;
 	long i;
 
@@ -2929,10 +3083,40 @@ rail_store_get(const char *store, const char *record, const char *table)
 }
 
 int
+rail_store_get_record(const char *store, const char *record,
+    rail_block ***tables, size_t *n)
+{
+	struct rec *r = get_rec(store, record, NULL);
+	rail_block **v;
+	size_t i;
+
+	*tables = NULL;
+	*n = 0;
+	if (r == NULL)
+		return -1;
+	if ((v = rail_calloc(r->ntab + 1, sizeof *v)) == NULL) {
+		rec_free(r);
+		return -1;
+	}
+	for (i = 0; i < r->ntab; i++)
+		if ((v[i] = export_table(r, r->tab[i], record)) == NULL) {
+			while (i > 0)
+				rail_block_free(v[--i]);
+			free(v);
+			rec_free(r);
+			return -1;
+		}
+	*tables = v;
+	*n = r->ntab;
+	rec_free(r);
+	return 0;
+}
+
+int
 rail_store_tables(const char *store, const char *record, char ***names,
     size_t *n)
 {
-	struct rec *r = get_rec(store, record);
+	struct rec *r = get_rec(store, record, "");
 	struct strv sv = { 0 };
 	size_t i;
 

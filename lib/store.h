@@ -40,6 +40,13 @@ rail_block *rail_store_get(const char *store, const char *record,
 int rail_store_tables(const char *store, const char *record, char ***names,
     size_t *n);
 /*
+ * Every table of a record, as rail_store_get gives each, read from one
+ * open file, so that a writer replacing the record meanwhile cannot mix
+ * two versions or hide a table; free each and the array.
+ */
+int rail_store_get_record(const char *store, const char *record,
+    rail_block ***tables, size_t *n);
+/*
  * What the tools call: a psd block as a record (rail_store_put_record),
  * any other as a table (rail_store_put_table), and b then takes the name of
  * its record in the store, so that the stream and the store agree.

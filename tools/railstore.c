@@ -102,35 +102,46 @@ cmd_ls(int argc, char **argv)
 	return status;
 }
 
+/* export_one's result when standard output fails: nothing more to do. */
+#define EXPORT_WRITE_FAILED (-1)
+
+/*
+ * The tables of one record (or the one named table), all read from one
+ * open file (rail_store_get_record), so that a writer replacing the record
+ * meanwhile cannot mix two versions.  With skip_missing (export -a TABLE),
+ * a record without the table is no error.
+ */
 static int
-export_one(const char *store, const char *record, const char *table)
+export_one(const char *store, const char *record, const char *table,
+    int skip_missing)
 {
-	char **tabs;
+	rail_block **tabs;
 	size_t nt, j;
-	int status = CLI_EXIT_OK;
+	int status = CLI_EXIT_OK, found = 0;
 
-	if (table != NULL) {
-		rail_block *b = rail_store_get(store, record, table);
-
-		if (b == NULL) {
-			cli_warn(NULL, "%s", rail_error());
-			return CLI_EXIT_DATA;
-		}
-		if (rail_block_write(stdout, b) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		}
-		rail_block_free(b);
-		return status;
-	}
-	if (rail_store_tables(store, record, &tabs, &nt) < 0) {
+	if (rail_store_get_record(store, record, &tabs, &nt) < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
+	for (j = 0; j < nt; j++) {
+		if (table != NULL && strcmp(rail_block_table(tabs[j]),
+		    table) != 0)
+			continue;
+		found = 1;
+		if (status != EXPORT_WRITE_FAILED &&
+		    rail_block_write(stdout, tabs[j]) < 0) {
+			cli_warn(NULL, "%s", rail_error());
+			status = EXPORT_WRITE_FAILED;
+		}
+	}
 	for (j = 0; j < nt; j++)
-		if (export_one(store, record, tabs[j]) != CLI_EXIT_OK)
-			status = CLI_EXIT_DATA;
-	free_names(tabs, nt);
+		rail_block_free(tabs[j]);
+	free(tabs);
+	if (table != NULL && !found && !skip_missing) {
+		cli_warn(NULL, "%s: record %s has no table %s", store, record,
+		    table);
+		return CLI_EXIT_DATA;
+	}
 	return status;
 }
 
@@ -139,7 +150,7 @@ cmd_export(int argc, char **argv)
 {
 	char **names;
 	size_t n, i;
-	int all = 0, c, status = CLI_EXIT_OK;
+	int all = 0, c, status = CLI_EXIT_OK, rc;
 	const char *table;
 
 	optind = 0;
@@ -154,7 +165,9 @@ cmd_export(int argc, char **argv)
 	if (!all) {
 		if (argc < 2 || argc > 3)
 			cli_usage_error("export: STORE RECORD [TABLE] expected");
-		return export_one(argv[0], argv[1], argc == 3 ? argv[2] : NULL);
+		rc = export_one(argv[0], argv[1], argc == 3 ? argv[2] : NULL,
+		    0);
+		return rc == EXPORT_WRITE_FAILED ? CLI_EXIT_DATA : rc;
 	}
 	if (argc < 1 || argc > 2)
 		cli_usage_error("export -a: STORE [TABLE] expected");
@@ -163,27 +176,18 @@ cmd_export(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
+	/*
+	 * With -a, a record without that table is no error; one that cannot
+	 * be read is.  A failed write (a full disk) stops everything, as in
+	 * the other tools.
+	 */
 	for (i = 0; i < n; i++) {
-		char **tabs;
-		size_t nt, j;
-		int has = table == NULL;
-
-		/*
-		 * With -a, a record without that table is no error; one that
-		 * cannot be read is.
-		 */
-		if (table != NULL) {
-			if (rail_store_tables(argv[0], names[i], &tabs,
-			    &nt) < 0) {
-				cli_warn(NULL, "%s", rail_error());
-				status = CLI_EXIT_DATA;
-				continue;
-			}
-			for (j = 0; j < nt; j++)
-				has |= strcmp(tabs[j], table) == 0;
-			free_names(tabs, nt);
+		rc = export_one(argv[0], names[i], table, 1);
+		if (rc == EXPORT_WRITE_FAILED) {
+			status = CLI_EXIT_DATA;
+			break;
 		}
-		if (has && export_one(argv[0], names[i], table) != CLI_EXIT_OK)
+		if (rc != CLI_EXIT_OK)
 			status = CLI_EXIT_DATA;
 	}
 	free_names(names, n);

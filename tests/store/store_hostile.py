@@ -3,17 +3,23 @@ property it broke: clean-up never reaches outside the store (1); a store
 moved, renamed or reached through a symlink keeps working and a write never
 reports a record that cannot be read back (2); a stream's "store" line can
 only add to an existing store and to a record whose stored parent table the
-block came from (3, 14)."""
+block came from (3, 14); a cycle in the index ends (7); ls reads no column
+and a dataset that claims more than its file holds is refused before it is
+allocated (8); export reads a record from one open file while a writer
+replaces it (12); export -a to a full device stops at the first failed
+write (17)."""
 
 import os
 import shutil
 import subprocess
 import tempfile
+import threading
+import time
 
 import h5py
 
 from railtest import Tap, parse_stream, run, tool
-from storegen import records
+from storegen import peaks_block, psd_block, records, touch
 
 t = Tap()
 tmp = tempfile.mkdtemp(prefix="store_hostile.")
@@ -206,4 +212,116 @@ text = p.stdout.decode().replace("# record:", "# store: %s\n# record:" %
 p = run(["railpeaks", "-o", "q/t.h5"], input=text)
 t.ok(p.returncode == 0, "14: replaying the stored psd with -o stores its "
      "peaks (the same psd)", p.stderr.decode())
+os.chdir(tmp)
+
+# 7. A cycle in the index: a hard link of a group to an ancestor.
+os.makedirs("cyc")
+os.chdir("cyc")
+shutil.copy(os.path.join(tmp, "r1.wav"), "r1.wav")
+run(["railwelch", "-q", "-o", "s.h5", "r1.wav"], expect=0)
+with h5py.File("s.h5", "r+") as f:
+    g = f.require_group("records/loop")
+    g["back"] = f["records"]
+    g["root"] = f["/"]
+for args in (["ls"], ["check"], ["export", "-a"]):
+    try:
+        p = run(["railstore"] + args + ["s.h5"], timeout=20)
+        res = (p.returncode, p.stdout.count(b"\n"), p.stderr.decode())
+    except subprocess.TimeoutExpired:
+        res = "no end in 20 s"
+    ok = res != "no end in 20 s" and res[0] == 0
+    if args == ["ls"]:
+        ok = ok and res[1] == 1
+    t.ok(ok, "7: railstore %s on an index with a cycle ends, each record "
+         "once" % " ".join(args), res)
+try:
+    p = run(["railstore", "merge", "-o", "m.h5", "s.h5"], timeout=20)
+    res = (p.returncode, p.stderr.decode())
+except subprocess.TimeoutExpired:
+    res = "no end in 20 s"
+t.ok(res != "no end in 20 s" and res[0] == 0 and
+     list(readable("m.h5")) == ["r1/ch1"],
+     "7: merge of an index with a cycle ends", res)
+os.chdir(tmp)
+
+# 8. A small record file whose dataset claims 2^28 doubles.
+os.makedirs("big")
+os.chdir("big")
+shutil.copy(os.path.join(tmp, "r1.wav"), "r1.wav")
+run(["railwelch", "-q", "-o", "s.h5", "r1.wav"], expect=0)
+with h5py.File("s.h5.d/r1/ch1.h5", "r+") as f:
+    del f["psd/psd_hi"]
+    f["psd"].create_dataset("psd_hi", shape=(2 ** 28,), dtype="f8")
+size = os.path.getsize("s.h5.d/r1/ch1.h5")
+t0 = time.monotonic()
+p = run(["railstore", "ls", "s.h5"], timeout=60)
+dt = time.monotonic() - t0
+t.ok(p.returncode == 0 and p.stdout.startswith(b"r1/ch1\t") and dt < 5,
+     "8: ls of a %d-byte record claiming 2^28 doubles: attributes only "
+     "(%.1f s)" % (size, dt), [p.returncode, p.stderr.decode()])
+t0 = time.monotonic()
+p = run(["railstore", "export", "s.h5", "r1/ch1", "psd"], timeout=60)
+dt = time.monotonic() - t0
+t.ok(p.returncode == 1 and b"declares 268435456 values" in p.stderr and
+     dt < 5, "8: export refuses it before allocating (%.1f s)" % dt,
+     [p.returncode, p.stderr.decode()])
+os.chdir(tmp)
+
+# 12. export S REC while a writer replaces the record: one version, whole.
+os.makedirs("race")
+os.chdir("race")
+touch("r.wav", b"race")
+
+
+def version_blocks(k):
+    return (psd_block("r/ch1", "r.wav", k, n=257, extra={"version": k}) +
+            peaks_block("r/ch1", "r.wav", k).replace(
+                "# columns:", "# version: %d\n# columns:" % k, 1))
+
+
+run(["railstore", "put", "s.h5"], input=version_blocks(1), expect=0)
+stop = threading.Event()
+
+
+def writer():
+    k = 2
+    while not stop.is_set():
+        run(["railstore", "put", "s.h5"], input=version_blocks(k))
+        k += 1
+
+
+th = threading.Thread(target=writer)
+th.start()
+bad = []
+n = 0
+t_end = time.monotonic() + 6
+while time.monotonic() < t_end and len(bad) < 3:
+    p = run(["railstore", "export", "s.h5", "r/ch1"])
+    n += 1
+    if p.returncode != 0:
+        bad.append(p.stderr.decode())
+        continue
+    vs = {b.table: b.meta.get("version") for b in
+          parse_stream(p.stdout.decode())}
+    if "psd" not in vs or len(set(vs.values())) != 1:
+        bad.append(vs)
+stop.set()
+th.join()
+t.ok(not bad, "12: %d exports during replacements: each whole, of one "
+     "version" % n, bad)
+os.chdir(tmp)
+
+# 17. export -a to a full device: one message, not one per table.
+if os.path.exists("/dev/full"):
+    with open("/dev/full", "wb") as full:
+        p = subprocess.run([tool("railstore"), "export", "-a",
+                            "moved/c.h5"], stdout=full,
+                           stderr=subprocess.PIPE)
+    lines = p.stderr.decode().splitlines()
+    t.ok(p.returncode == 1 and 1 <= len(lines) <= 2 and
+         all("No space left" in x for x in lines),
+         "17: export -a > /dev/full stops at the first failed write",
+         [p.returncode, lines])
+else:
+    skip("17: no /dev/full")
 t.done()
