@@ -47,6 +47,9 @@
  * than the rest of a record's writing; long tables still compress.
  */
 #define CHUNK_MIN 65536
+/* Each table group's digest of its columns (rail_table_digest), so that a
+ * derived table's parent is checked without reading the parent. */
+#define DIGEST_ATTR "table_sha256"
 #define CHUNK_MAX 65536
 
 enum { ST_ABSENT, ST_INDEX, ST_PACKED };
@@ -296,10 +299,11 @@ h5open(const char *path, int rdwr)
 }
 
 /*
- * Attributes stay in the object's header (compact storage) up to this many
- * rather than the default 8: a table has 20 to 40, and HDF5's dense
- * storage (a fractal heap and two B-trees per object) costs more to make
- * than the table's data.
+ * Attributes (and a group's links) stay in the object's header (compact
+ * storage) up to this many rather than the default 8: a table has 20 to
+ * 40 attributes and up to a dozen columns, and HDF5's dense storage (a
+ * fractal heap and two B-trees per object) costs more to make than the
+ * table's data.
  */
 #define ATTR_COMPACT 64
 
@@ -314,6 +318,9 @@ gcpl_new(void)
 	H5Pset_attr_creation_order(p, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
 	H5Pset_attr_phase_change(p, ATTR_COMPACT, ATTR_COMPACT - 16);
+	/* Likewise a table's columns: a group of more than 8 links would
+	 * move them to dense storage, condensing its header at each. */
+	H5Pset_link_phase_change(p, ATTR_COMPACT, ATTR_COMPACT - 16);
 	return p;
 }
 
@@ -969,6 +976,9 @@ attrs_cb(hid_t loc, const char *name, const H5A_info_t *info, void *data)
 	char *v;
 
 	(void)info;
+	/* The store's own digest of a table is not the stream's metadata. */
+	if (strcmp(name, DIGEST_ATTR) == 0)
+		return 0;
 	if ((a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
 		return 0;
 	v = attr_text(a);
@@ -1258,6 +1268,13 @@ write_table(hid_t loc, const rail_block *t)
 		ds[j] = -1;
 	if (attrs_write(g, t) < 0)
 		goto out;
+	{
+		char hex[65];
+
+		rail_table_digest(t, hex);
+		if (attr_put_string(g, DIGEST_ATTR, hex) < 0)
+			goto out;
+	}
 	for (j = 0; j < nc; j++) {
 		const char *cn = rail_block_column_name(t, j);
 		const char *u = rail_block_column_unit(t, j);
@@ -1478,13 +1495,34 @@ done:
 /*
  * A record from the group that holds it (a record file's root, or packed);
  * with only, the columns of that table alone (the others by name only,
- * empty), for a writer that needs no more.
+ * empty), for a writer that needs no more; with digest, not even those
+ * when the table's stored digest (DIGEST_ATTR) stands for them.
  */
+/* The digest attribute of table group name under g, or NULL. */
+static char *
+table_digest_attr(hid_t g, const char *name)
+{
+	hid_t tg = H5Gopen2(g, name, H5P_DEFAULT);
+	char *v;
+
+	if (tg < 0)
+		return NULL;
+	v = attr_get(tg, DIGEST_ATTR);
+	H5Gclose(tg);
+	if (v != NULL && (strlen(v) != 64 || strspn(v, "0123456789abcdef") !=
+	    64)) {
+		free(v);
+		v = NULL;
+	}
+	return v;
+}
+
 static struct rec *
-read_rec_only(hid_t g, const char *record, const char *only)
+read_rec_only(hid_t g, const char *record, const char *only, int digest)
 {
 	struct rec *r = rail_calloc(1, sizeof *r);
 	struct strv names = { 0 };
+	char *dg;
 	size_t i;
 
 	if (r == NULL || (r->meta = rail_block_new("record", record)) == NULL)
@@ -1498,7 +1536,16 @@ read_rec_only(hid_t g, const char *record, const char *only)
 			continue;
 		if (only != NULL && strcmp(only, names.v[i]) != 0)
 			t = rail_block_new(names.v[i], record);
-		else
+		else if (digest && (dg = table_digest_attr(g,
+		    names.v[i])) != NULL) {
+			/* The parent's digest, as stored: no column read. */
+			t = rail_block_new(names.v[i], record);
+			if (t != NULL && rail_block_set(t, DIGEST_ATTR, dg) < 0) {
+				rail_block_free(t);
+				t = NULL;
+			}
+			free(dg);
+		} else
 			t = read_table(g, names.v[i], record);
 		if (t == NULL || rec_set_table(r, t) < 0)
 			goto fail;
@@ -1514,7 +1561,7 @@ fail:
 static struct rec *
 read_rec(hid_t g, const char *record)
 {
-	return read_rec_only(g, record, NULL);
+	return read_rec_only(g, record, NULL, 0);
 }
 
 /* ---------------------------------------------------------- the index */
@@ -1766,7 +1813,7 @@ load_record_only(hid_t f, const struct spath *sp, int layout,
 		if (H5Lexists(f, "/records", H5P_DEFAULT) > 0 &&
 		    (g = H5Gopen2(f, path, H5P_DEFAULT)) >= 0) {
 			if (H5Aexists(g, "created") > 0)
-				r = read_rec_only(g, name, only);
+				r = read_rec_only(g, name, only, 0);
 			else
 				rail_fail("no such record");
 			H5Gclose(g);
@@ -1791,7 +1838,7 @@ load_record_only(hid_t f, const struct spath *sp, int layout,
 		free(target);
 		return NULL;
 	}
-	if ((r = read_rec_only(rf, name, only)) == NULL)
+	if ((r = read_rec_only(rf, name, only, 0)) == NULL)
 		rail_error_prefix(target);
 	H5Fclose(rf);
 	free(target);
@@ -2453,7 +2500,7 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		free(target);		/* its file is gone: take the name */
 		return 0;
 	}
-	r = read_rec_only(rf, name, only);
+	r = read_rec_only(rf, name, only, 1);
 	H5Fclose(rf);
 	if (r == NULL) {
 		free(target);
@@ -2503,7 +2550,12 @@ check_parent(const struct wctx *w, const rail_block *b,
 	given = rail_block_get(b, key);
 	k = old != NULL ? rec_find(old, derivation[rank - 1]) : -1;
 	if (k >= 0 && given != NULL) {
-		rail_table_digest(old->tab[k], hex);
+		const char *stored = rail_block_get(old->tab[k], DIGEST_ATTR);
+
+		if (stored != NULL)
+			snprintf(hex, sizeof hex, "%s", stored);
+		else
+			rail_table_digest(old->tab[k], hex);
 		if (strcmp(hex, given) != 0)
 			return rail_fail("%s: record %s: the stored %s is not "
 			    "the one these %s were made from (it was replaced "
