@@ -268,7 +268,7 @@ h5_quiet(void)
  * v1.8 file format keeps the files readable by MATLAB and older tools.
  */
 static hid_t
-fapl_new(int writing)
+fapl_drv(int writing, int core)
 {
 	hid_t p = H5Pcreate(H5P_FILE_ACCESS);
 
@@ -283,9 +283,16 @@ fapl_new(int writing)
 	 */
 	if (writing) {
 		H5Pset_libver_bounds(p, H5F_LIBVER_V18, H5F_LIBVER_V18);
-		H5Pset_fapl_core(p, 1 << 16, 1);
+		if (core)
+			H5Pset_fapl_core(p, 1 << 16, 1);
 	}
 	return p;
+}
+
+static hid_t
+fapl_new(int writing)
+{
+	return fapl_drv(writing, 1);
 }
 
 static hid_t
@@ -324,10 +331,12 @@ gcpl_new(void)
 	return p;
 }
 
+/* A new file; core: made in memory (a record, an index), else on disk (a
+ * packed store, which may be large). */
 static hid_t
-h5create(const char *path)
+h5create_drv(const char *path, int core)
 {
-	hid_t fc = H5Pcreate(H5P_FILE_CREATE), fa = fapl_new(1), f;
+	hid_t fc = H5Pcreate(H5P_FILE_CREATE), fa = fapl_drv(1, core), f;
 
 	H5Pset_link_creation_order(fc, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
@@ -338,6 +347,12 @@ h5create(const char *path)
 	H5Pclose(fc);
 	H5Pclose(fa);
 	return f;
+}
+
+static hid_t
+h5create(const char *path)
+{
+	return h5create_drv(path, 1);
 }
 
 /* Links named by name: labelled UTF-8 when the name is, else ASCII. */
@@ -3449,6 +3464,52 @@ done:
 	return rc;
 }
 
+/*
+ * The temporary files OUT.tmp-PID of packs that died (killed): each live
+ * pack holds a lock on its own, so a file that can be locked is a dead
+ * pack's.
+ */
+static void
+pack_clean(const char *out)
+{
+	char *dir = dirname_of(out);
+	const char *base = strrchr(out, '/');
+	size_t n;
+	DIR *d;
+	int dfd;
+	struct dirent *e;
+
+	base = base ? base + 1 : out;
+	n = strlen(base);
+	if (dir == NULL || (dfd = open(dir, O_RDONLY | O_DIRECTORY |
+	    O_CLOEXEC)) < 0) {
+		free(dir);
+		rail_error_clear();
+		return;
+	}
+	free(dir);
+	if ((d = fdopendir(dfd)) == NULL) {
+		close(dfd);
+		return;
+	}
+	while ((e = readdir(d)) != NULL) {
+		const char *p = e->d_name + n + 5;
+		int fd;
+
+		if (strncmp(e->d_name, base, n) != 0 ||
+		    strncmp(e->d_name + n, ".tmp-", 5) != 0 || *p == '\0' ||
+		    strspn(p, "0123456789") != strlen(p))
+			continue;
+		fd = openat(dfd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+		if (fd < 0)
+			continue;
+		if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+			unlinkat(dfd, e->d_name, 0);
+		close(fd);
+	}
+	closedir(d);
+}
+
 int
 rail_store_pack(const char *store, const char *out)
 {
@@ -3457,7 +3518,7 @@ rail_store_pack(const char *store, const char *out)
 	char *tmp = NULL, *d = NULL;
 	hid_t f = -1, gcpl = -1, lcpl = -1, g;
 	size_t i;
-	int rc = -1;
+	int rc = -1, tfd = -1;
 
 	if (begin_read(&c, store) < 0)
 		return -1;
@@ -3467,9 +3528,21 @@ rail_store_pack(const char *store, const char *out)
 		rail_fail("%s: exists; pack writes a new file", out);
 		goto done;
 	}
+	pack_clean(out);
 	if ((tmp = strfmt("%s.tmp-%ld", out, (long)getpid())) == NULL)
 		goto done;
-	if ((f = h5create(tmp)) < 0) {
+	/* Locked while it is written: only a dead pack's file is removed. */
+	if ((tfd = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW |
+	    O_CLOEXEC, 0666)) < 0 || flock(tfd, LOCK_EX) < 0) {
+		rail_fail("%s: cannot create %s: %s", out, tmp,
+		    strerror(errno));
+		if (tfd >= 0)
+			unlink(tmp);
+		free(tmp);
+		tmp = NULL;
+		goto done;
+	}
+	if ((f = h5create_drv(tmp, 0)) < 0) {
 		rail_fail("%s: cannot create %s", out, tmp);
 		goto done;
 	}
@@ -3532,6 +3605,8 @@ done:
 		H5Pclose(lcpl);
 	if (tmp != NULL)
 		unlink(tmp);
+	if (tfd >= 0)
+		close(tfd);
 	free(tmp);
 	free(d);
 	strv_free(&recs);

@@ -7,10 +7,13 @@ block came from (3, 14); a cycle in the index ends (7); ls reads no column
 and a dataset that claims more than its file holds is refused before it is
 allocated (8); export reads a record from one open file while a writer
 replaces it (12); export -a to a full device stops at the first failed
-write (17)."""
+write (17); a killed pack -o OUT leaves no OUT.tmp-PID for ever (13)."""
 
+import fcntl
+import glob
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import threading
@@ -324,4 +327,39 @@ if os.path.exists("/dev/full"):
          [p.returncode, lines])
 else:
     skip("17: no /dev/full")
+
+# 13. A killed railstore pack -o OUT: its OUT.tmp-PID goes at the next pack.
+os.makedirs("pk")
+os.chdir("pk")
+text = "".join(psd_block("p%03d/ch1" % i, "p%03d.wav" % i, i, n=257)
+               for i in range(300))
+run(["railstore", "put", "s.h5"], input=text, expect=0)
+killed = None
+for attempt in range(5):
+    p = subprocess.Popen([tool("railstore"), "pack", "-o", "o.h5", "s.h5"],
+                         stderr=subprocess.DEVNULL)
+    tmpname = "o.h5.tmp-%d" % p.pid
+    t_end = time.monotonic() + 10
+    while not os.path.exists(tmpname) and p.poll() is None and \
+            time.monotonic() < t_end:
+        time.sleep(0.001)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    if os.path.exists(tmpname) and not os.path.exists("o.h5"):
+        killed = tmpname
+        break
+    rm = [f for f in ("o.h5",) + tuple(glob.glob("o.h5.tmp-*"))]
+    for f in rm:
+        os.remove(f)
+# A live pack's file (locked) must stay; a dead one's (unlocked) goes.
+with open("o.h5.tmp-1", "w") as live:
+    fcntl.flock(live, fcntl.LOCK_EX)
+    p = run(["railstore", "pack", "-o", "o.h5", "s.h5"])
+    left = sorted(glob.glob("o.h5.tmp-*"))
+    t.ok(p.returncode == 0 and left == ["o.h5.tmp-1"],
+         "13: pack -o OUT removes a dead pack's OUT.tmp-PID (%s) and keeps "
+         "a live one's" % (killed or "killed too late: none left"),
+         [p.returncode, p.stderr.decode(), left])
+with h5py.File("o.h5", "r") as f:
+    t.ok(len(records(f)) == 300, "13: the packed store is whole")
 t.done()
