@@ -7,7 +7,8 @@ block came from (3, 14); a cycle in the index ends (7); ls reads no column
 and a dataset that claims more than its file holds is refused before it is
 allocated (8); export reads a record from one open file while a writer
 replaces it (12); export -a to a full device stops at the first failed
-write (17); a killed pack -o OUT leaves no OUT.tmp-PID for ever (13)."""
+write (17); a killed pack -o OUT leaves no OUT.tmp-PID for ever (13); a
+full disk inside a record file is exit status 1, not a crash (4)."""
 
 import fcntl
 import glob
@@ -362,4 +363,40 @@ with open("o.h5.tmp-1", "w") as live:
          [p.returncode, p.stderr.decode(), left])
 with h5py.File("o.h5", "r") as f:
     t.ok(len(records(f)) == 300, "13: the packed store is whole")
+os.chdir(tmp)
+
+# 4. A disk that fills up while a record file is written: a small tmpfs,
+# filled to leave less room than a record needs, at several margins.
+os.makedirs("full")
+m = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=512k", "tmpfs",
+                    "full"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+if m.returncode != 0:
+    skip("4: cannot mount a small tmpfs (%s); needs root" %
+         m.stderr.decode().strip())
+    skip("4: (store still whole)")
+else:
+    try:
+        run(["railwelch", "-q", "-o", "full/s.h5", "r1.wav"], expect=0)
+        codes = []
+        for free in (4, 12, 20, 28, 36, 44, 60):
+            st = os.statvfs("full")
+            fill = st.f_bavail * st.f_frsize - free * 1024
+            with open("full/fill", "wb") as fh:
+                if fill > 0:
+                    fh.write(b"\0" * fill)
+            p = run(["railwelch", "-q", "-o", "full/s.h5", "r2.wav"])
+            codes.append((free, p.returncode, p.stderr.decode()[-200:]))
+            q = sh("%s -q -o full/s.h5 r1.wav | %s > /dev/null" %
+                   (tool("railwelch"), tool("railpeaks")))
+            codes.append((free, q.returncode, q.stderr.decode()[-200:]))
+            os.remove("full/fill")
+        t.ok(all(c in (0, 1) for _, c, _ in codes) and
+             any(c == 1 for _, c, _ in codes),
+             "4: a full disk while storing: exit 1 with a message, never "
+             "a crash", codes)
+        p = run(["railstore", "check", "full/s.h5"])
+        t.ok(p.returncode == 0, "4: the store is whole afterwards",
+             p.stdout.decode() + p.stderr.decode())
+    finally:
+        subprocess.run(["umount", "full"])
 t.done()
