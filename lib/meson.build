@@ -33,7 +33,7 @@ rail_model_dep = declare_dependency(link_with : rail_model,
   dependencies : [rail_core_dep, lapacke_dep])
 
 rail_store = static_library('rail_store',
-  'store.c',
+  'store.c', 'recname.c',
   include_directories : config_inc,
   dependencies : [rail_core_dep, hdf5_dep])
 rail_store_dep = declare_dependency(link_with : rail_store,

@@ -37,6 +37,7 @@
 
 #include "rail_config.h"
 #include "digest.h"
+#include "recname.h"
 #include "sha256.h"
 
 
@@ -199,33 +200,7 @@ strv_has(const struct strv *sv, const char *s)
 static size_t
 utf8_seq(const unsigned char *s, size_t n)
 {
-	unsigned long v;
-	size_t k, i;
-
-	if (s[0] < 0x80)
-		return 1;
-	if (s[0] >= 0xc2 && s[0] <= 0xdf) {
-		k = 2;
-		v = s[0] & 0x1f;
-	} else if (s[0] >= 0xe0 && s[0] <= 0xef) {
-		k = 3;
-		v = s[0] & 0x0f;
-	} else if (s[0] >= 0xf0 && s[0] <= 0xf4) {
-		k = 4;
-		v = s[0] & 0x07;
-	} else
-		return 0;
-	if (n < k)
-		return 0;
-	for (i = 1; i < k; i++) {
-		if ((s[i] & 0xc0) != 0x80)
-			return 0;
-		v = v << 6 | (s[i] & 0x3f);
-	}
-	if ((k == 3 && v < 0x800) || (k == 4 && (v < 0x10000 ||
-	    v > 0x10ffff)) || (v >= 0xd800 && v <= 0xdfff))
-		return 0;
-	return k;
+	return rail_utf8_seq(s, n);
 }
 
 static int
@@ -555,41 +530,11 @@ valid_record(const char *name)
 	}
 }
 
-/*
- * The record file of a record, relative to STORE.d: one folder per leading
- * component, bytes other than [A-Za-z0-9_+-] and inner dots escaped as %XX,
- * so that any record name maps to one safe, distinct path.
- */
+/* The record file of a record, relative to STORE.d (recname.c). */
 static char *
 record_relpath(const char *name)
 {
-	size_t n = strlen(name);
-	char *out = rail_malloc(3 * n + 4), *q = out;
-	const char *p;
-	int start = 1;
-
-	if (out == NULL)
-		return NULL;
-	for (p = name; *p; p++) {
-		unsigned char c = (unsigned char)*p;
-
-		if (c == '/') {
-			*q++ = '/';
-			start = 1;
-			continue;
-		}
-		if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
-		    (c >= '0' && c <= '9') || c == '_' || c == '+' ||
-		    c == '-' || (c == '.' && !start))
-			*q++ = (char)c;
-		else {
-			sprintf(q, "%%%02X", c);
-			q += 3;
-		}
-		start = 0;
-	}
-	strcpy(q, ".h5");
-	return out;
+	return rail_record_file(name);
 }
 
 static int
@@ -2684,6 +2629,42 @@ out:
 	return rc;
 }
 
+/*
+ * A record whose link names another file than its name gives now (written
+ * by an older version, which escaped every byte of a non-ASCII name): the
+ * link is queued to name the new file, and *stale gets the old file, to
+ * be removed once the index no longer names it.
+ */
+static int
+link_moved(struct wctx *w, const char *name, char **stale)
+{
+	char *rel = record_relpath(name), *p = NULL, *fn = NULL, *want = NULL;
+	const char *sl;
+	int rc = -1;
+
+	*stale = NULL;
+	if (rel == NULL || (p = strfmt("/records/%s", name)) == NULL ||
+	    (want = strfmt("%s.d/%s", w->sp.base, rel)) == NULL)
+		goto out;
+	rc = 0;
+	fn = elink_file(w->fid, p);
+	/* (the rest of the path: a renamed store's links are relinked
+	 * anyway, index_relink) */
+	if (fn != NULL && fn[0] != '/' && (sl = strchr(fn, '/')) != NULL &&
+	    strcmp(sl + 1, rel) != 0) {
+		if (strv_add(&w->pending, name) < 0 ||
+		    strv_add(&w->pendtarget, want) < 0 ||
+		    (*stale = link_target(&w->sp, fn)) == NULL)
+			rc = -1;
+	}
+out:
+	free(rel);
+	free(p);
+	free(fn);
+	free(want);
+	return rc;
+}
+
 /* Whether the store path s (a stream's "store") is the store of sp. */
 static int
 same_store(const char *s, const struct spath *sp)
@@ -2713,7 +2694,7 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	rail_block *t;
 	char *canon = NULL, *final = NULL;
 	const char *proposed = rail_block_record(b), *bst, *only = "";
-	char *oldfile = NULL;
+	char *oldfile = NULL, *stale = NULL;
 	long rank = derived_rank(rail_block_table(b));
 	int rc = -1, linked;
 
@@ -2754,6 +2735,8 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	    &oldfile) < 0)
 		goto out;
 	if (istable && check_parent(&w, b, old, final, canon, strict) < 0)
+		goto out;
+	if (linked && link_moved(&w, final, &stale) < 0)
 		goto out;
 	if (istable && old != NULL && appends(old, rail_block_table(b))) {
 		/* The common case, a new table of the record (railpeaks after
@@ -2825,6 +2808,15 @@ stored:
 out:
 	if (rc == 0)
 		mark_dirty(w.sp.dir);
+	/* The file the old link named, now named by none. */
+	if (rc == 0 && stale != NULL && unlink(stale) == 0) {
+		char *sd = dirname_of(stale);
+
+		if (sd != NULL && strcmp(sd, w.sp.dir) != 0)
+			rmdir(sd);	/* if now empty */
+		free(sd);
+	}
+	free(stale);
 	rec_free(r);
 	rec_free(old);
 	free(canon);

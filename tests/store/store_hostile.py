@@ -8,7 +8,8 @@ and a dataset that claims more than its file holds is refused before it is
 allocated (8); export reads a record from one open file while a writer
 replaces it (12); export -a to a full device stops at the first failed
 write (17); a killed pack -o OUT leaves no OUT.tmp-PID for ever (13); a
-full disk inside a record file is exit status 1, not a crash (4)."""
+full disk inside a record file is exit status 1, not a crash (4); long
+non-ASCII names can be stored (15)."""
 
 import fcntl
 import glob
@@ -363,6 +364,28 @@ with open("o.h5.tmp-1", "w") as live:
          [p.returncode, p.stderr.decode(), left])
 with h5py.File("o.h5", "r") as f:
     t.ok(len(records(f)) == 300, "13: the packed store is whole")
+os.chdir(tmp)
+
+# 15. Long non-ASCII names: 30 and 80 CJK characters (90 and 240 bytes).
+os.makedirs("cjk")
+os.chdir("cjk")
+for k in (30, 80):
+    name = "\u6e2c" * k
+    shutil.copy(os.path.join(tmp, "r1.wav"), name + ".wav")
+    p = sh("%s -q -o s.h5 %s.wav | %s > /dev/null" % (
+        tool("railwelch"), name, tool("railpeaks")))
+    with h5py.File("s.h5", "r") as f:
+        ok = name + "/ch1" in records(f) and \
+            sorted(f["records/%s/ch1" % name]) == ["peaks", "psd"]
+    files = [os.path.join(d, x) for d, _, fs in os.walk("s.h5.d")
+             for x in fs]
+    t.ok(p.returncode == 0 and ok and
+         all(len(os.path.basename(x).encode()) <= 200 for x in files),
+         "15: a source named by %d CJK characters (%d bytes) is stored, "
+         "its record file within 200 bytes" % (k, 3 * k),
+         [p.returncode, p.stderr.decode(), files])
+t.ok(any("\u6e2c" * 30 in x for x in os.listdir("s.h5.d")),
+     "15: valid UTF-8 stays as it is on disk", os.listdir("s.h5.d"))
 os.chdir(tmp)
 
 # 4. A disk that fills up while a record file is written: a small tmpfs,

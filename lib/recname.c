@@ -1,0 +1,128 @@
+/* recname.c: record names on disk (recname.h). */
+#include "recname.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rail.h"
+#include "sha256.h"
+
+size_t
+rail_utf8_seq(const unsigned char *s, size_t n)
+{
+	unsigned long v;
+	size_t k, i;
+
+	if (s[0] < 0x80)
+		return 1;
+	if (s[0] >= 0xc2 && s[0] <= 0xdf) {
+		k = 2;
+		v = s[0] & 0x1f;
+	} else if (s[0] >= 0xe0 && s[0] <= 0xef) {
+		k = 3;
+		v = s[0] & 0x0f;
+	} else if (s[0] >= 0xf0 && s[0] <= 0xf4) {
+		k = 4;
+		v = s[0] & 0x07;
+	} else
+		return 0;
+	if (n < k)
+		return 0;
+	for (i = 1; i < k; i++) {
+		if ((s[i] & 0xc0) != 0x80)
+			return 0;
+		v = v << 6 | (s[i] & 0x3f);
+	}
+	if ((k == 3 && v < 0x800) || (k == 4 && (v < 0x10000 ||
+	    v > 0x10ffff)) || (v >= 0xd800 && v <= 0xdfff))
+		return 0;
+	return k;
+}
+
+/* One component (n bytes at p) escaped into q; the bytes written. */
+static size_t
+escape_component(const char *p, size_t n, char *q)
+{
+	size_t i, k, m = 0;
+
+	for (i = 0; i < n; i += k) {
+		unsigned char c = (unsigned char)p[i];
+
+		k = 1;
+		if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+		    (c >= '0' && c <= '9') || c == '_' || c == '+' ||
+		    c == '-' || (c == '.' && i > 0))
+			q[m++] = (char)c;
+		else if (c >= 0x80 && (k = rail_utf8_seq((const unsigned char *)
+		    p + i, n - i)) > 0) {
+			memcpy(q + m, p + i, k);
+			m += k;
+		} else {
+			k = 1;
+			m += (size_t)sprintf(q + m, "%%%02X", c);
+		}
+	}
+	return m;
+}
+
+/*
+ * A component of m bytes at q (escaped) cut to fit max bytes with the
+ * suffix "~" and 16 hex digits of its digest; the new length.  The cut
+ * falls before a character or an escape, never inside one.
+ */
+static size_t
+shorten(char *q, size_t m, size_t max)
+{
+	rail_sha256 c;
+	char hex[65];
+	size_t keep = max - 17, i = 0, k;
+
+	rail_sha256_init(&c);
+	rail_sha256_update(&c, q, m);
+	rail_sha256_hex(&c, hex);
+	while (i < m) {
+		unsigned char b = (unsigned char)q[i];
+
+		k = b == '%' ? 3 : b >= 0x80 ?
+		    rail_utf8_seq((const unsigned char *)q + i, m - i) : 1;
+		if (k == 0)
+			k = 1;
+		if (i + k > keep)
+			break;
+		i += k;
+	}
+	q[i] = '~';
+	memcpy(q + i + 1, hex, 16);
+	return i + 17;
+}
+
+char *
+rail_record_file(const char *name)
+{
+	size_t n = strlen(name), m;
+	char *out = rail_malloc(3 * n + 24), *q = out;
+	const char *p = name, *e;
+
+	if (out == NULL)
+		return NULL;
+	for (;;) {
+		int last;
+
+		e = strchr(p, '/');
+		last = e == NULL;
+		if (last)
+			e = p + strlen(p);
+		m = escape_component(p, (size_t)(e - p), q);
+		if (m + (last ? 3 : 0) > RAIL_RECNAME_COMPONENT_MAX)
+			m = shorten(q, m, RAIL_RECNAME_COMPONENT_MAX -
+			    (last ? 3 : 0));
+		q += m;
+		if (last)
+			break;
+		*q++ = '/';
+		p = e + 1;
+	}
+	strcpy(q, ".h5");
+	return out;
+}
