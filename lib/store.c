@@ -2881,13 +2881,14 @@ begin_read(struct rctx *c, const char *store)
 	h5_quiet();
 	if (sp_init(&c->sp, store) < 0)
 		return -1;
-	if ((c->layout = probe(&c->sp)) < 0)
+	/* The probe's handle is the one read (one open of the index). */
+	if ((c->layout = probe_keep(&c->sp, &c->fid)) < 0)
 		goto fail;
 	if (c->layout == ST_ABSENT) {
 		rail_fail("%s: %s", store, strerror(ENOENT));
 		goto fail;
 	}
-	if ((c->fid = h5open(c->sp.abs, 0)) < 0) {
+	if (c->fid < 0 && (c->fid = h5open(c->sp.abs, 0)) < 0) {
 		rail_fail("%s: cannot open the store", store);
 		goto fail;
 	}
@@ -3086,6 +3087,51 @@ rail_store_records(const char *store, char ***names, size_t *n)
 }
 
 /* A record; with only, the columns of that table alone ("" none). */
+int
+rail_store_list(const char *store, int (*fn)(void *arg, const char *record,
+    const rail_block *meta, const char *const *tables, size_t ntables),
+    void *arg)
+{
+	struct rctx c;
+	struct strv recs = { 0 };
+	size_t i, j;
+	int rc = 0;
+
+	if (begin_read(&c, store) < 0)
+		return -1;
+	if (list_records(&c, &recs) < 0) {
+		end_read(&c);
+		return -1;
+	}
+	for (i = 0; i < recs.n && rc >= 0; i++) {
+		/* Attributes and table names: no column is read. */
+		struct rec *r = load_record_only(c.fid, &c.sp, c.layout,
+		    recs.v[i], "");
+		const char **tabs;
+
+		if (r == NULL) {
+			rail_fail("%s: record %s: %s", store, recs.v[i],
+			    rail_error());
+			rc = fn(arg, recs.v[i], NULL, NULL, 0) < 0 ? -1 : 1;
+			continue;
+		}
+		if ((tabs = rail_calloc(r->ntab + 1, sizeof *tabs)) == NULL) {
+			rec_free(r);
+			rc = -1;
+			break;
+		}
+		for (j = 0; j < r->ntab; j++)
+			tabs[j] = rail_block_table(r->tab[j]);
+		if (fn(arg, recs.v[i], r->meta, tabs, r->ntab) < 0)
+			rc = -1;
+		free(tabs);
+		rec_free(r);
+	}
+	strv_free(&recs);
+	end_read(&c);
+	return rc < 0 ? -1 : 0;
+}
+
 static struct rec *
 get_rec(const char *store, const char *record, const char *only)
 {

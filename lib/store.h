@@ -26,6 +26,16 @@ int rail_store_put_record(const char *store, const rail_block *psd,
  * the same name; the record is created from the block's metadata when
  * absent. */
 int rail_store_put_table(const char *store, const rail_block *b);
+/*
+ * Every record in name order, from one open index, with its attributes
+ * and the names of its tables only (no column is read): fn(arg, record,
+ * meta, tables, ntables), or fn(arg, record, NULL, NULL, 0) for a record
+ * that cannot be read (the message in rail_error()).  fn returns 0, or -1
+ * to stop.  0, or -1 with a message.
+ */
+int rail_store_list(const char *store, int (*fn)(void *arg,
+    const char *record, const rail_block *meta, const char *const *tables,
+    size_t ntables), void *arg);
 /* Names of the records, sorted; free each and the array. */
 int rail_store_records(const char *store, char ***names, size_t *n);
 /* A stored table as a block (with the record's metadata), or NULL. */

@@ -57,49 +57,55 @@ put_field(const char *sep, const char *s, int isname)
 	return 0;
 }
 
+struct ls_state {
+	int status;
+};
+
 /* One line per record: name, source, channel, tables. */
+static int
+ls_one(void *arg, const char *record, const rail_block *m,
+    const char *const *tabs, size_t nt)
+{
+	struct ls_state *st = arg;
+	const char *src, *ch;
+	size_t j;
+	int rc;
+
+	if (m == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		st->status = CLI_EXIT_DATA;
+		return 0;
+	}
+	src = rail_block_get(m, "source");
+	ch = rail_block_get(m, "channel");
+	rc = put_field("", record, 1);
+	rc |= put_field("\t", src ? src : "-", 0);
+	rc |= put_field("\t", ch ? ch : "-", 0);
+	putchar('\t');
+	for (j = 0; j < nt; j++)
+		rc |= put_field(j ? "," : "", tabs[j], 0);
+	putchar('\n');
+	if (rc != 0) {
+		cli_warn(NULL, "%s", rail_error());
+		st->status = CLI_EXIT_DATA;
+	}
+	/* A failed write (a full disk) ends the listing. */
+	return ferror(stdout) ? -1 : 0;
+}
+
 static int
 cmd_ls(int argc, char **argv)
 {
-	char **names, **tabs;
-	size_t n, nt, i, j;
-	int status = CLI_EXIT_OK, rc;
+	struct ls_state st = { CLI_EXIT_OK };
 
 	if (argc != 1)
 		cli_usage_error("ls: one store expected");
-	if (rail_store_records(argv[0], &names, &n) < 0) {
-		cli_warn(NULL, "%s", rail_error());
+	if (rail_store_list(argv[0], ls_one, &st) < 0) {
+		if (!ferror(stdout))
+			cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	for (i = 0; i < n; i++) {
-		rail_block *m = rail_store_get(argv[0], names[i], NULL);
-		const char *src, *ch;
-
-		if (m == NULL || rail_store_tables(argv[0], names[i], &tabs,
-		    &nt) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			rail_block_free(m);
-			status = CLI_EXIT_DATA;
-			continue;
-		}
-		src = rail_block_get(m, "source");
-		ch = rail_block_get(m, "channel");
-		rc = put_field("", names[i], 1);
-		rc |= put_field("\t", src ? src : "-", 0);
-		rc |= put_field("\t", ch ? ch : "-", 0);
-		putchar('\t');
-		for (j = 0; j < nt; j++)
-			rc |= put_field(j ? "," : "", tabs[j], 0);
-		putchar('\n');
-		if (rc != 0) {
-			cli_warn(NULL, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		}
-		free_names(tabs, nt);
-		rail_block_free(m);
-	}
-	free_names(names, n);
-	return status;
+	return st.status;
 }
 
 /* export_one's result when standard output fails: nothing more to do. */
