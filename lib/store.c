@@ -84,6 +84,8 @@ struct wctx {
 	unsigned long seq;	/* temporary names */
 	struct strv pending;	/* names given in this call, not yet indexed */
 	struct strv pendtarget;
+	int tmpfd;		/* STORE.d/.tmp, flock shared while writing */
+	char *pre;		/* a record file written before the lock */
 };
 
 /* Record-level attributes (SPEC §6), in the order they are written. */
@@ -1834,6 +1836,11 @@ end_write(struct wctx *w)
 		H5Fclose(w->fid);
 	if (w->lockfd >= 0)
 		close(w->lockfd);	/* releases the flock */
+	if (w->pre != NULL)
+		unlink(w->pre);		/* written, not stored */
+	free(w->pre);
+	if (w->tmpfd >= 0)
+		close(w->tmpfd);
 	strv_free(&w->pending);
 	strv_free(&w->pendtarget);
 	sp_free(&w->sp);
@@ -1906,8 +1913,16 @@ private_dir(const char *store, const char *path, uid_t owner, uid_t *uid)
 	return 0;
 }
 
+/*
+ * Open a store for writing.  Every writer holds a shared flock on .tmp
+ * while it works, so that clean-up (which needs it exclusive) removes only
+ * files of writers that died.  pre(w, arg), when given, runs before the
+ * store's lock is taken: work that does not depend on the store's state
+ * (writing a new record's file) is not serialised with other writers.
+ */
 static int
-begin_write(struct wctx *w, const char *store, int create)
+begin_write(struct wctx *w, const char *store, int create,
+    int (*pre)(struct wctx *, void *), void *arg)
 {
 	struct stat st;
 	char *lock;
@@ -1917,6 +1932,7 @@ begin_write(struct wctx *w, const char *store, int create)
 	memset(w, 0, sizeof *w);
 	w->lockfd = -1;
 	w->fid = -1;
+	w->tmpfd = -1;
 	h5_quiet();
 	if (sp_init(&w->sp, store) < 0)
 		return -1;
@@ -1949,6 +1965,23 @@ begin_write(struct wctx *w, const char *store, int create)
 	if (private_dir(store, w->sp.dir, owner, &owner) < 0 ||
 	    private_dir(store, w->sp.tmp, owner, NULL) < 0)
 		goto fail;
+	if ((w->tmpfd = open(w->sp.tmp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW |
+	    O_CLOEXEC)) < 0) {
+		rail_fail("%s: %s: %s", store, w->sp.tmp, strerror(errno));
+		goto fail;
+	}
+	/* No writer at work (none holds .tmp): what is there is a dead
+	 * writer's. */
+	if (flock(w->tmpfd, LOCK_EX | LOCK_NB) == 0)
+		clean_tmp(w->sp.dir);
+	while (flock(w->tmpfd, LOCK_SH) < 0)
+		if (errno != EINTR) {
+			rail_fail("%s: cannot lock %s: %s", store, w->sp.tmp,
+			    strerror(errno));
+			goto fail;
+		}
+	if (pre != NULL && pre(w, arg) < 0)
+		goto fail;
 	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
 	w->lockfd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC,
@@ -1967,7 +2000,6 @@ begin_write(struct wctx *w, const char *store, int create)
 		}
 	}
 	free(lock);
-	clean_tmp(w->sp.dir);
 	/* Another writer may have created or replaced it meanwhile. */
 	if ((s = probe_keep(&w->sp, &w->fid)) < 0)
 		goto fail;
@@ -2203,7 +2235,18 @@ store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
 		free(tmp);
 		goto out;
 	}
-	if (write_rec_file(tmp, r) < 0 || commit_file(tmp, final) < 0) {
+	/* A file written before the lock (pre_psd) is this record's. */
+	if (w->pre != NULL) {
+		free(tmp);
+		tmp = w->pre;
+		w->pre = NULL;
+	} else if (write_rec_file(tmp, r) < 0) {
+		rail_error_prefix(w->sp.name);
+		unlink(tmp);
+		free(tmp);
+		goto out;
+	}
+	if (commit_file(tmp, final) < 0) {
 		rail_error_prefix(w->sp.name);
 		unlink(tmp);
 		free(tmp);
@@ -2683,6 +2726,43 @@ same_store(const char *s, const struct spath *sp)
 	return r;
 }
 
+/*
+ * A psd block makes a new record from the block alone (a replacement
+ * drops the old record's tables), so its file is written before the lock:
+ * the name, the record and its file depend on the block, not on the
+ * store.  The checks of the name against the store come under the lock.
+ */
+struct prepsd {
+	const rail_block *b;
+	char *canon, *final;
+	struct rec *r;
+};
+
+static int
+pre_psd(struct wctx *w, void *arg)
+{
+	struct prepsd *c = arg;
+	rail_block *t;
+
+	if ((c->canon = canonical_source(c->b)) == NULL ||
+	    (c->final = source_name(&w->sp, c->b, c->canon)) == NULL ||
+	    (c->r = rec_from_block(c->b, c->final, c->canon)) == NULL)
+		return -1;
+	if ((t = table_from_block(c->b, c->r->meta)) == NULL ||
+	    rec_set_table(c->r, t) < 0 || (w->pre = tmp_name(w)) == NULL) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	if (write_rec_file(w->pre, c->r) < 0) {
+		rail_error_prefix(w->sp.name);
+		unlink(w->pre);
+		free(w->pre);
+		w->pre = NULL;
+		return -1;
+	}
+	return 0;
+}
+
 /* Store b (a record, or a table of one); its final name into name, and
  * into the record of renamed when that is not NULL. */
 static int
@@ -2695,6 +2775,7 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	char *canon = NULL, *final = NULL;
 	const char *proposed = rail_block_record(b), *bst, *only = "";
 	char *oldfile = NULL, *stale = NULL;
+	struct prepsd pc = { NULL, NULL, NULL, NULL };
 	long rank = derived_rank(rail_block_table(b));
 	int rc = -1, linked;
 
@@ -2705,10 +2786,18 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	 * (check_parent), or nothing but its attributes and table names. */
 	if (istable && rank >= 1)
 		only = derivation[rank - 1];
-	if (begin_write(&w, store, !strict) < 0)
+	pc.b = b;
+	if (begin_write(&w, store, !strict, istable ? NULL : pre_psd,
+	    &pc) < 0) {
+		rec_free(pc.r);
+		free(pc.canon);
+		free(pc.final);
 		return -1;
-	if ((canon = canonical_source(b)) == NULL ||
-	    (final = source_name(&w.sp, b, canon)) == NULL)
+	}
+	canon = pc.canon;
+	final = pc.final;
+	if ((canon == NULL && (canon = canonical_source(b)) == NULL) ||
+	    (final == NULL && (final = source_name(&w.sp, b, canon)) == NULL))
 		goto out;
 	/*
 	 * A table whose stream names this store carries the name the store
@@ -2778,10 +2867,13 @@ put(const char *store, const rail_block *b, int istable, int strict,
 			goto out;
 		}
 		rec_drop_derived(r, rail_block_table(b));
+	} else if (pc.r != NULL) {
+		r = pc.r;		/* written already, by pre_psd */
+		pc.r = NULL;
 	} else if ((r = rec_from_block(b, final, canon)) == NULL)
 		goto out;
-	if ((t = table_from_block(b, r->meta)) == NULL ||
-	    rec_set_table(r, t) < 0) {
+	if (w.pre == NULL && ((t = table_from_block(b, r->meta)) == NULL ||
+	    rec_set_table(r, t) < 0)) {
 		rail_error_prefix(store);
 		goto out;
 	}
@@ -3373,7 +3465,7 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		end_read(&c);
 		return -1;
 	}
-	if (begin_write(&w, out, 1) < 0) {
+	if (begin_write(&w, out, 1, NULL, NULL) < 0) {
 		strv_free(&recs);
 		end_read(&c);
 		return -1;
