@@ -2910,6 +2910,7 @@ out:
 	}
 	free(stale);
 	rec_free(r);
+	rec_free(pc.r);
 	rec_free(old);
 	free(canon);
 	free(final);
