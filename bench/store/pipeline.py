@@ -1,0 +1,156 @@
+#!/usr/bin/python3
+"""The store's cost in the pipeline (issue 16), measured side by side in one
+run: railwelch | railpeaks | railmatch on 200 pass-bys (10 s, 24-bit,
+10 kHz, one channel) without a store, into a store, and as two writers
+under xargs -P 2 against one; then reading a store of 10,000 records
+(railstore ls, railstore export -a, h5py).  Wall time and CPU time (user +
+system of the children) are printed; the machine may be shared, so the CPU
+time is the steadier figure.  Give a reference build (e.g. of the previous
+commit) to print its figures beside these for the same inputs.
+
+    /usr/bin/python3 bench/store/pipeline.py [BUILD] [REF_BUILD] [-n 200]
+        [--records 10000] [--repeat 3]
+"""
+
+import argparse
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+ap = argparse.ArgumentParser()
+ap.add_argument("build", nargs="?", default="build")
+ap.add_argument("ref", nargs="?")
+ap.add_argument("-n", type=int, default=200, help="pass-bys")
+ap.add_argument("--records", type=int, default=10000)
+ap.add_argument("--repeat", type=int, default=3)
+ap.add_argument("--keep", help="work folder to keep (and reuse)")
+a = ap.parse_args()
+builds = [os.path.abspath(a.build)] + ([os.path.abspath(a.ref)] if a.ref
+                                         else [])
+work = a.keep or tempfile.mkdtemp(prefix="bench_store.")
+os.makedirs(work, exist_ok=True)
+os.chdir(work)
+
+
+def label(b):
+    """A build's name in the tables: its folder and the one above."""
+    return "/".join(b.rstrip("/").split("/")[-2:])[-21:]
+
+
+def t(b, name):
+    return os.path.join(b, "tools", name)
+
+
+def clock(cmd):
+    """(wall s, cpu s) of a shell command."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    w0 = time.monotonic()
+    p = subprocess.run(cmd, shell=True, stderr=subprocess.PIPE)
+    w1 = time.monotonic()
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        sys.exit("bench: %s: exit %d\n%s" % (cmd, p.returncode,
+                                             p.stderr.decode()[-2000:]))
+    return w1 - w0, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+
+
+def best(cmd, before=None):
+    """The fastest of a.repeat runs (wall, cpu), before() each time."""
+    out = []
+    for _ in range(a.repeat):
+        if before:
+            before()
+        out.append(clock(cmd))
+    return min(out, key=lambda x: x[0]), min(out, key=lambda x: x[1])
+
+
+def rm(*paths):
+    for p in paths:
+        shutil.rmtree(p, ignore_errors=True)
+        if os.path.exists(p):
+            os.remove(p)
+
+
+os.makedirs("runs", exist_ok=True)
+for i in range(1, a.n + 1):
+    f = "runs/p%03d.wav" % i
+    if not os.path.exists(f):
+        subprocess.run([t(builds[0], "railsynth"), "-E", "pcm24",
+                        "--full-scale", "10", "-d", "10s", "-r", "10kHz",
+                        "-s", str(i), "--noise", "0.1", "--tone", "120:1",
+                        "--hum", "0.05", "--dc", "0.01", f], check=True)
+half = (a.n + 1) // 2
+print("pipeline, %d pass-bys (best of %d; wall s / cpu s)" % (a.n, a.repeat))
+print("%-34s" % "" + "".join("%22s" % label(b) for b in builds))
+rows = {}
+for b in builds:
+    pipe = ("%s -q --meta speed=30m/s {O} {F} | %s | %s > /dev/null" %
+            (t(b, "railwelch"), t(b, "railpeaks"), t(b, "railmatch")))
+    r = {}
+    r["no store"] = best(pipe.format(O="", F="runs/*.wav"))
+    r["store"] = best(pipe.format(O="-o s.h5", F="runs/*.wav"),
+                      lambda: rm("s.h5", "s.h5.d"))
+    xargs = ("ls runs/*.wav | xargs -P {P} -n %d sh -c '%s' sh" %
+             (half, pipe.format(O="-o x.h5", F='"$@"')))
+    r["store, 1 writer (xargs -P 1)"] = best(xargs.format(P=1),
+                                             lambda: rm("x.h5", "x.h5.d"))
+    r["store, 2 writers (xargs -P 2)"] = best(xargs.format(P=2),
+                                              lambda: rm("x.h5", "x.h5.d"))
+    rows[b] = r
+for k in rows[builds[0]]:
+    print("%-34s" % k + "".join("%11.2f /%8.2f" % (rows[b][k][0][0],
+                                                   rows[b][k][1][1])
+                                for b in builds))
+for b in builds:
+    r = rows[b]
+    print("%s: store / no store %.2f (wall) %.2f (cpu); 1 writer / 2 "
+          "writers %.2f (wall)" % (
+              label(b), r["store"][0][0] / r["no store"][0][0],
+              r["store"][1][1] / r["no store"][1][1],
+              r["store, 1 writer (xargs -P 1)"][0][0] /
+              r["store, 2 writers (xargs -P 2)"][0][0]))
+
+# Reading a store of a.records records, made by each build from one stream
+# of psd blocks (the sources need not exist: names are lexical), so that
+# each is read in the layout it writes.
+one = subprocess.run([t(builds[0], "railwelch"), "-q", "runs/p001.wav"],
+                     stdout=subprocess.PIPE, check=True).stdout.decode()
+if not os.path.exists("big.txt"):
+    with open("big.txt", "w") as fh:
+        for i in range(a.records):
+            fh.write(one.replace("runs/p001.wav", "big/r%05d.wav" % i)
+                     .replace("runs/p001/ch1", "big/r%05d/ch1" % i))
+made = []
+for i, b in enumerate(builds):
+    s = "big%d.h5" % i
+    if not os.path.exists(s):
+        made.append(clock("%s put %s big.txt > /dev/null" %
+                          (t(b, "railstore"), s)))
+    else:
+        made.append((float("nan"), float("nan")))
+walk = ("/usr/bin/python3 -c \"import h5py\n"
+        "def w(g):\n"
+        "    for k in g:\n"
+        "        x = g[k]\n"
+        "        if 'created' in x.attrs: x['psd/psd'][()]\n"
+        "        else: w(x)\n"
+        "w(h5py.File('%s', 'r')['records'])\"")
+print("\nreading a store of %d records (best of %d; wall s / cpu s)" %
+      (a.records, a.repeat))
+print("%-34s" % "" + "".join("%22s" % label(b) for b in builds))
+print("%-34s" % "(writing it: railstore put)" +
+      "".join("%11.2f /%8.2f" % m for m in made))
+for name, cmd in [("railstore ls", "%s ls %s > /dev/null"),
+                  ("railstore export -a", "%s export -a %s > /dev/null"),
+                  ("h5py: every record's psd", None)]:
+    res = [best(cmd % (t(b, "railstore"), "big%d.h5" % i)) if cmd else
+           best(walk % ("big%d.h5" % i)) for i, b in enumerate(builds)]
+    print("%-34s" % name + "".join("%11.2f /%8.2f" % (w[0], c[1])
+                                   for w, c in res))
+if not a.keep:
+    os.chdir("/")
+    shutil.rmtree(work)
