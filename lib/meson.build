@@ -4,7 +4,7 @@
 lib_inc = include_directories('.')
 
 rail_core = static_library('rail_core',
-  'error.c', 'stream.c', 'quantity.c', 'sha256.c',
+  'error.c', 'stream.c', 'quantity.c', 'sha256.c', 'digest.c',
   include_directories : config_inc,
   dependencies : [m_dep])
 rail_core_dep = declare_dependency(link_with : rail_core,
@@ -34,7 +34,7 @@ rail_model_dep = declare_dependency(link_with : rail_model,
   dependencies : [rail_core_dep, lapacke_dep])
 
 rail_store = static_library('rail_store',
-  'store.c',
+  'store.c', 'recname.c',
   include_directories : config_inc,
   dependencies : [rail_core_dep, hdf5_dep])
 rail_store_dep = declare_dependency(link_with : rail_store,

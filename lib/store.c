@@ -13,6 +13,7 @@
  * releases when its holder dies: no stale lock, and one lock, so no
  * deadlock.  Readers take no lock.
  */
+#define _GNU_SOURCE		/* syncfs(2) */
 #include "store.h"
 
 #include <sys/file.h>
@@ -35,10 +36,21 @@
 #include <hdf5_hl.h>
 
 #include "rail_config.h"
+#include "digest.h"
+#include "recname.h"
 #include "sha256.h"
 
+
 #define CONVENTIONS "rail-store 1"
-#define CHUNK_MIN 256		/* datasets this long are chunked + deflated */
+/*
+ * Datasets this long are chunked and deflated.  A PSD's columns (a few
+ * thousand doubles of noise) hardly compress and deflating them cost more
+ * than the rest of a record's writing; long tables still compress.
+ */
+#define CHUNK_MIN 65536
+/* Each table group's digest of its columns (rail_table_digest), so that a
+ * derived table's parent is checked without reading the parent. */
+#define DIGEST_ATTR "table_sha256"
 #define CHUNK_MAX 65536
 
 enum { ST_ABSENT, ST_INDEX, ST_PACKED };
@@ -72,6 +84,8 @@ struct wctx {
 	unsigned long seq;	/* temporary names */
 	struct strv pending;	/* names given in this call, not yet indexed */
 	struct strv pendtarget;
+	int tmpfd;		/* STORE.d/.tmp, flock shared while writing */
+	char *pre;		/* a record file written before the lock */
 };
 
 /* Record-level attributes (SPEC §6), in the order they are written. */
@@ -188,33 +202,7 @@ strv_has(const struct strv *sv, const char *s)
 static size_t
 utf8_seq(const unsigned char *s, size_t n)
 {
-	unsigned long v;
-	size_t k, i;
-
-	if (s[0] < 0x80)
-		return 1;
-	if (s[0] >= 0xc2 && s[0] <= 0xdf) {
-		k = 2;
-		v = s[0] & 0x1f;
-	} else if (s[0] >= 0xe0 && s[0] <= 0xef) {
-		k = 3;
-		v = s[0] & 0x0f;
-	} else if (s[0] >= 0xf0 && s[0] <= 0xf4) {
-		k = 4;
-		v = s[0] & 0x07;
-	} else
-		return 0;
-	if (n < k)
-		return 0;
-	for (i = 1; i < k; i++) {
-		if ((s[i] & 0xc0) != 0x80)
-			return 0;
-		v = v << 6 | (s[i] & 0x3f);
-	}
-	if ((k == 3 && v < 0x800) || (k == 4 && (v < 0x10000 ||
-	    v > 0x10ffff)) || (v >= 0xd800 && v <= 0xdfff))
-		return 0;
-	return k;
+	return rail_utf8_seq(s, n);
 }
 
 static int
@@ -257,7 +245,7 @@ h5_quiet(void)
  * v1.8 file format keeps the files readable by MATLAB and older tools.
  */
 static hid_t
-fapl_new(int writing)
+fapl_drv(int writing, int core)
 {
 	hid_t p = H5Pcreate(H5P_FILE_ACCESS);
 
@@ -265,9 +253,23 @@ fapl_new(int writing)
 		return -1;
 	H5Pset_fclose_degree(p, H5F_CLOSE_STRONG);
 	H5Pset_file_locking(p, 0, 1);
-	if (writing)
+	/*
+	 * A file being written is private (a temporary name) and small: it
+	 * is made in memory and written in one piece when it is closed,
+	 * instead of in HDF5's hundreds of small writes and reads.
+	 */
+	if (writing) {
 		H5Pset_libver_bounds(p, H5F_LIBVER_V18, H5F_LIBVER_V18);
+		if (core)
+			H5Pset_fapl_core(p, 1 << 16, 1);
+	}
 	return p;
+}
+
+static hid_t
+fapl_new(int writing)
+{
+	return fapl_drv(writing, 1);
 }
 
 static hid_t
@@ -280,6 +282,15 @@ h5open(const char *path, int rdwr)
 	return f;
 }
 
+/*
+ * Attributes (and a group's links) stay in the object's header (compact
+ * storage) up to this many rather than the default 8: a table has 20 to
+ * 40 attributes and up to a dozen columns, and HDF5's dense storage (a
+ * fractal heap and two B-trees per object) costs more to make than the
+ * table's data.
+ */
+#define ATTR_COMPACT 64
+
 /* Groups that remember the order of their links and attributes. */
 static hid_t
 gcpl_new(void)
@@ -290,22 +301,35 @@ gcpl_new(void)
 	    H5P_CRT_ORDER_INDEXED);
 	H5Pset_attr_creation_order(p, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
+	H5Pset_attr_phase_change(p, ATTR_COMPACT, ATTR_COMPACT - 16);
+	/* Likewise a table's columns: a group of more than 8 links would
+	 * move them to dense storage, condensing its header at each. */
+	H5Pset_link_phase_change(p, ATTR_COMPACT, ATTR_COMPACT - 16);
 	return p;
 }
 
+/* A new file; core: made in memory (a record, an index), else on disk (a
+ * packed store, which may be large). */
 static hid_t
-h5create(const char *path)
+h5create_drv(const char *path, int core)
 {
-	hid_t fc = H5Pcreate(H5P_FILE_CREATE), fa = fapl_new(1), f;
+	hid_t fc = H5Pcreate(H5P_FILE_CREATE), fa = fapl_drv(1, core), f;
 
 	H5Pset_link_creation_order(fc, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
 	H5Pset_attr_creation_order(fc, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
+	H5Pset_attr_phase_change(fc, ATTR_COMPACT, ATTR_COMPACT - 16);
 	f = H5Fcreate(path, H5F_ACC_TRUNC, fc, fa);
 	H5Pclose(fc);
 	H5Pclose(fa);
 	return f;
+}
+
+static hid_t
+h5create(const char *path)
+{
+	return h5create_drv(path, 1);
 }
 
 /* Links named by name: labelled UTF-8 when the name is, else ASCII. */
@@ -339,6 +363,7 @@ sp_init(struct spath *sp, const char *store)
 {
 	const char *slash;
 	char *d, *top;
+	struct stat st;
 
 	memset(sp, 0, sizeof *sp);
 	sp->name = store;
@@ -377,7 +402,35 @@ sp_init(struct spath *sp, const char *store)
 	}
 	sp->abs = strfmt("%s%s%s", top, strcmp(top, "/") ? "/" : "",
 	    sp->base);
-	if (sp->abs == NULL || (sp->dir = strfmt("%s.d", sp->abs)) == NULL ||
+	if (sp->abs == NULL)
+		goto fail;
+	/*
+	 * An index reached through a symbolic link is the file it points to:
+	 * its folder is the one HDF5 resolves the links against when the
+	 * real file is opened, and a writer renames over the real file, not
+	 * over the link (which would fork the store).
+	 */
+	if (lstat(sp->abs, &st) == 0 && S_ISLNK(st.st_mode)) {
+		char *real = realpath(sp->abs, NULL), *s2;
+
+		if (real == NULL) {
+			rail_fail("%s: a symbolic link to %s", store,
+			    errno == ENOENT ? "a missing file" :
+			    strerror(errno));
+			goto fail;
+		}
+		s2 = strrchr(real, '/');
+		free(sp->top);
+		free(sp->base);
+		free(sp->abs);
+		sp->top = s2 == real ? rail_strdup("/") :
+		    strndup(real, (size_t)(s2 - real));
+		sp->base = rail_strdup(s2 + 1);
+		sp->abs = real;
+		if (sp->top == NULL || sp->base == NULL)
+			goto fail;
+	}
+	if ((sp->dir = strfmt("%s.d", sp->abs)) == NULL ||
 	    (sp->tmp = strfmt("%s/.tmp", sp->dir)) == NULL)
 		goto fail;
 	return 0;
@@ -479,49 +532,23 @@ valid_record(const char *name)
 	}
 }
 
-/*
- * The record file of a record, relative to STORE.d: one folder per leading
- * component, bytes other than [A-Za-z0-9_+-] and inner dots escaped as %XX,
- * so that any record name maps to one safe, distinct path.
- */
+/* The record file of a record, relative to STORE.d (recname.c). */
 static char *
 record_relpath(const char *name)
 {
-	size_t n = strlen(name);
-	char *out = rail_malloc(3 * n + 4), *q = out;
-	const char *p;
-	int start = 1;
-
-	if (out == NULL)
-		return NULL;
-	for (p = name; *p; p++) {
-		unsigned char c = (unsigned char)*p;
-
-		if (c == '/') {
-			*q++ = '/';
-			start = 1;
-			continue;
-		}
-		if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
-		    (c >= '0' && c <= '9') || c == '_' || c == '+' ||
-		    c == '-' || (c == '.' && !start))
-			*q++ = (char)c;
-		else {
-			sprintf(q, "%%%02X", c);
-			q += 3;
-		}
-		start = 0;
-	}
-	strcpy(q, ".h5");
-	return out;
+	return rail_record_file(name);
 }
 
 static int
 mkdir_p(const char *path)
 {
-	char *p = rail_strdup(path), *s;
+	char *p, *s;
+	struct stat st;
 
-	if (p == NULL)
+	/* Usually there already (the folder of the last record). */
+	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+		return 0;
+	if ((p = rail_strdup(path)) == NULL)
 		return -1;
 	for (s = p + 1; ; s++) {
 		if (*s == '/' || *s == '\0') {
@@ -579,23 +606,79 @@ dirname_of(const char *path)
 	return d;
 }
 
-/* Flush a finished temporary file and rename it over its final name. */
+/*
+ * The group commit.  A kill (even -9) cannot undo a rename(2): the page
+ * cache belongs to the kernel, so a record renamed into place survives its
+ * writer at once.  Only a power cut or a crash of the system needs the
+ * data on the disk, and an fsync costs milliseconds (a journal commit and
+ * a cache flush) where writing a record costs a fraction of one.  So the
+ * files of one process's stores are flushed together, by one syncfs(2) per
+ * file system: at rail_store_sync (the tools call it before they exit) and
+ * whenever the oldest unflushed write is RAIL_STORE_COMMIT_S old.
+ */
+#define RAIL_STORE_COMMIT_S 1.0
+
+static struct strv dirty;	/* store folders with unflushed writes */
+static double dirty_since;
+
+static double
+mono_now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void
+mark_dirty(const char *dir)
+{
+	if (dirty.n == 0)
+		dirty_since = mono_now();
+	if (!strv_has(&dirty, dir) && strv_add(&dirty, dir) < 0)
+		rail_error_clear();	/* synced by sync() below instead */
+}
+
+int
+rail_store_sync(void)
+{
+	size_t i;
+	int rc = 0, fd;
+
+	for (i = 0; i < dirty.n; i++) {
+		fd = open(dirty.v[i], O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+		if (fd < 0 && errno == ENOENT)
+			continue;	/* removed since: nothing to keep */
+		if (fd < 0 || syncfs(fd) < 0) {
+			if (rc == 0)
+				rc = rail_fail("%s: cannot flush to disk: %s",
+				    dirty.v[i], strerror(errno));
+		}
+		if (fd >= 0)
+			close(fd);
+	}
+	strv_free(&dirty);
+	return rc;
+}
+
+/* After a write: flush when the group's oldest write is old enough. */
+static int
+sync_due(void)
+{
+	if (dirty.n > 0 && mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
+		return rail_store_sync();
+	return 0;
+}
+
+/* Rename a finished temporary file over its final name (flushed with the
+ * group, above). */
 static int
 commit_file(const char *tmp, const char *final)
 {
-	char *d;
-	int rc;
-
-	if (fsync_path(tmp, 0) < 0)
-		return -1;
 	if (rename(tmp, final) < 0)
 		return rail_fail("cannot rename %s to %s: %s", tmp, final,
 		    strerror(errno));
-	if ((d = dirname_of(final)) == NULL)
-		return -1;
-	rc = fsync_path(d, 1);
-	free(d);
-	return rc;
+	return 0;
 }
 
 static int
@@ -855,6 +938,9 @@ attrs_cb(hid_t loc, const char *name, const H5A_info_t *info, void *data)
 	char *v;
 
 	(void)info;
+	/* The store's own digest of a table is not the stream's metadata. */
+	if (strcmp(name, DIGEST_ATTR) == 0)
+		return 0;
 	if ((a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
 		return 0;
 	v = attr_text(a);
@@ -1145,6 +1231,13 @@ write_table(hid_t loc, const rail_block *t)
 		ds[j] = -1;
 	if (attrs_write(g, t) < 0)
 		goto out;
+	{
+		char hex[65];
+
+		rail_table_digest(t, hex);
+		if (attr_put_string(g, DIGEST_ATTR, hex) < 0)
+			goto out;
+	}
 	for (j = 0; j < nc; j++) {
 		const char *cn = rail_block_column_name(t, j);
 		const char *u = rail_block_column_unit(t, j);
@@ -1160,7 +1253,9 @@ write_table(hid_t loc, const rail_block *t)
 
 			H5Pset_chunk(dcpl, 1, &ch);
 			H5Pset_shuffle(dcpl);
-			H5Pset_deflate(dcpl, 4);
+			/* Level 1: after the shuffle, doubles compress
+			 * about as well as at 4, in half the time. */
+			H5Pset_deflate(dcpl, 1);
 		}
 		s = H5Screate_simple(1, &n, NULL);
 		ds[j] = H5Dcreate2(g, cn, H5T_IEEE_F64LE, s, lcpl, dcpl,
@@ -1236,6 +1331,38 @@ write_rec_file(const char *path, const struct rec *r)
 	return rc;
 }
 
+/*
+ * Whether a dataset can hold the np doubles it declares, before they are
+ * allocated: a hostile or damaged file of a few kilobytes may claim 2^28.
+ * Its stored bytes must be in the file, and must be np doubles, or, when
+ * compressed, at least what deflate's largest ratio (1032:1) makes of
+ * them.
+ */
+static int
+declared_ok(hid_t d, hssize_t np)
+{
+	hid_t fid = H5Iget_file_id(d), dcpl = H5Dget_create_plist(d);
+	hsize_t fsize = 0, stored = H5Dget_storage_size(d);
+	int nf = dcpl >= 0 ? H5Pget_nfilters(dcpl) : -1;
+	double need = (double)np * sizeof(double);
+
+	if (fid >= 0) {
+		H5Fget_filesize(fid, &fsize);
+		H5Fclose(fid);
+	}
+	if (dcpl >= 0)
+		H5Pclose(dcpl);
+	if (np == 0)
+		return 0;
+	if (nf < 0 || (double)stored > (double)fsize ||
+	    (nf == 0 && (double)stored < need) ||
+	    (nf > 0 && 1032.0 * (double)stored < need))
+		return rail_fail("declares %lld values, but the file holds "
+		    "%llu bytes of them (damaged, or not written by "
+		    "railtools)", (long long)np, (unsigned long long)stored);
+	return 0;
+}
+
 static rail_block *
 read_table(hid_t g, const char *tname, const char *record)
 {
@@ -1274,6 +1401,11 @@ read_table(hid_t g, const char *tname, const char *record)
 			continue;
 		}
 		H5Sclose(s);
+		if (declared_ok(d, np) < 0) {
+			H5Dclose(d);
+			rail_fail("%s/%s: %s", tname, names.v[i], rail_error());
+			goto fail;
+		}
 		lens[i] = (size_t)np;
 		data[i] = rail_malloc(((size_t)np ? (size_t)np : 1) *
 		    sizeof(double));
@@ -1323,12 +1455,37 @@ done:
 	return b;
 }
 
-/* A record from the group that holds it (a record file's root, or packed). */
+/*
+ * A record from the group that holds it (a record file's root, or packed);
+ * with only, the columns of that table alone (the others by name only,
+ * empty), for a writer that needs no more; with digest, not even those
+ * when the table's stored digest (DIGEST_ATTR) stands for them.
+ */
+/* The digest attribute of table group name under g, or NULL. */
+static char *
+table_digest_attr(hid_t g, const char *name)
+{
+	hid_t tg = H5Gopen2(g, name, H5P_DEFAULT);
+	char *v;
+
+	if (tg < 0)
+		return NULL;
+	v = attr_get(tg, DIGEST_ATTR);
+	H5Gclose(tg);
+	if (v != NULL && (strlen(v) != 64 || strspn(v, "0123456789abcdef") !=
+	    64)) {
+		free(v);
+		v = NULL;
+	}
+	return v;
+}
+
 static struct rec *
-read_rec(hid_t g, const char *record)
+read_rec_only(hid_t g, const char *record, const char *only, int digest)
 {
 	struct rec *r = rail_calloc(1, sizeof *r);
 	struct strv names = { 0 };
+	char *dg;
 	size_t i;
 
 	if (r == NULL || (r->meta = rail_block_new("record", record)) == NULL)
@@ -1340,8 +1497,20 @@ read_rec(hid_t g, const char *record)
 
 		if (object_type(g, names.v[i]) != H5I_GROUP)
 			continue;
-		if ((t = read_table(g, names.v[i], record)) == NULL ||
-		    rec_set_table(r, t) < 0)
+		if (only != NULL && strcmp(only, names.v[i]) != 0)
+			t = rail_block_new(names.v[i], record);
+		else if (digest && (dg = table_digest_attr(g,
+		    names.v[i])) != NULL) {
+			/* The parent's digest, as stored: no column read. */
+			t = rail_block_new(names.v[i], record);
+			if (t != NULL && rail_block_set(t, DIGEST_ATTR, dg) < 0) {
+				rail_block_free(t);
+				t = NULL;
+			}
+			free(dg);
+		} else
+			t = read_table(g, names.v[i], record);
+		if (t == NULL || rec_set_table(r, t) < 0)
 			goto fail;
 	}
 	strv_free(&names);
@@ -1352,10 +1521,17 @@ fail:
 	return NULL;
 }
 
+static struct rec *
+read_rec(hid_t g, const char *record)
+{
+	return read_rec_only(g, record, NULL, 0);
+}
+
 /* ---------------------------------------------------------- the index */
 
+/* The kind of store path is; with keep, its open handle into *keep. */
 static int
-probe_file(const char *name, const char *path)
+probe_file(const char *name, const char *path, hid_t *keep)
 {
 	hid_t f;
 	htri_t h;
@@ -1370,7 +1546,10 @@ probe_file(const char *name, const char *path)
 		return rail_fail("%s: cannot open the HDF5 file", name);
 	conv = attr_get(f, "conventions");
 	layout = attr_get(f, "layout");
-	H5Fclose(f);
+	if (keep != NULL && conv != NULL && strcmp(conv, CONVENTIONS) == 0)
+		*keep = f;
+	else
+		H5Fclose(f);
 	if (conv == NULL || strcmp(conv, CONVENTIONS) != 0) {
 		free(conv);
 		free(layout);
@@ -1386,7 +1565,7 @@ probe_file(const char *name, const char *path)
 }
 
 static int
-probe(const struct spath *sp)
+probe_keep(const struct spath *sp, hid_t *keep)
 {
 	struct stat st;
 
@@ -1397,7 +1576,13 @@ probe(const struct spath *sp)
 	}
 	if (!S_ISREG(st.st_mode))
 		return rail_fail("%s: not a regular file", sp->name);
-	return probe_file(sp->name, sp->abs);
+	return probe_file(sp->name, sp->abs, keep);
+}
+
+static int
+probe(const struct spath *sp)
+{
+	return probe_keep(sp, NULL);
 }
 
 static int
@@ -1456,13 +1641,57 @@ out:
 }
 
 /*
+ * The file an external link of the index names, as HDF5 finds it: an
+ * absolute name as it is, a relative one in the folder of the (real) index
+ * file.  Links name the record folder STORE.h5.d by the index's name; when
+ * that file is absent and the link's folder is another STORE.d (the store
+ * was renamed as a pair, mv a.h5 b.h5; mv a.h5.d b.h5.d), the same path in
+ * this store's folder is the record's.  The next writer rewrites such
+ * links (index_relink), so that HDF5 itself finds them again.
+ */
+static char *
+link_target(const struct spath *sp, const char *fn)
+{
+	const char *sl = strchr(fn, '/');
+	size_t n = strlen(sp->base);
+	struct stat st;
+	char *t;
+
+	if (fn[0] == '/')
+		return rail_strdup(fn);
+	if ((t = strfmt("%s/%s", sp->top, fn)) == NULL)
+		return NULL;
+	if (sl != NULL && sl - fn > 2 && sl[-1] == 'd' && sl[-2] == '.' &&
+	    !((size_t)(sl - fn) == n + 2 && strncmp(fn, sp->base, n) == 0) &&
+	    stat(t, &st) < 0 && errno == ENOENT) {
+		char *alt = strfmt("%s%s", sp->dir, sl);
+
+		if (alt != NULL && stat(alt, &st) == 0) {
+			free(t);
+			return alt;
+		}
+		free(alt);
+	}
+	return t;
+}
+
+/* Whether an external link's file name is in this store's own folder. */
+static int
+link_is_ours(const struct spath *sp, const char *fn)
+{
+	size_t n = strlen(sp->base);
+
+	return strncmp(fn, sp->base, n) == 0 && strncmp(fn + n, ".d/", 3) == 0;
+}
+
+/*
  * Where a name stands in the index: free, a record (an external link,
  * whose target file is returned), or blocked (a prefix of another record,
  * or has a record as its prefix).  Walks one component at a time so as
  * never to follow an external link.
  */
 static int
-name_state(hid_t f, const char *top, const char *name, char **target)
+name_state(hid_t f, const struct spath *sp, const char *name, char **target)
 {
 	char *path = strfmt("/records/%s", name), *p;
 	H5L_info_t li;
@@ -1500,9 +1729,7 @@ name_state(hid_t f, const char *top, const char *name, char **target)
 				    li.u.val_size, H5P_DEFAULT) >= 0 &&
 				    H5Lunpack_elink_val(buf, li.u.val_size,
 				    &fl, &fn, &on) >= 0)
-					*target = fn[0] == '/' ?
-					    rail_strdup(fn) :
-					    strfmt("%s/%s", top, fn);
+					*target = link_target(sp, fn);
 				free(buf);
 				if (*target == NULL) {
 					free(path);
@@ -1530,7 +1757,8 @@ name_state(hid_t f, const char *top, const char *name, char **target)
  * message names neither the store nor the record (load_record does).
  */
 static struct rec *
-load_record_bare(hid_t f, const char *top, int layout, const char *name)
+load_record_only(hid_t f, const struct spath *sp, int layout,
+    const char *name, const char *only)
 {
 	struct rec *r = NULL;
 	char *target = NULL, *path;
@@ -1548,7 +1776,7 @@ load_record_bare(hid_t f, const char *top, int layout, const char *name)
 		if (H5Lexists(f, "/records", H5P_DEFAULT) > 0 &&
 		    (g = H5Gopen2(f, path, H5P_DEFAULT)) >= 0) {
 			if (H5Aexists(g, "created") > 0)
-				r = read_rec(g, name);
+				r = read_rec_only(g, name, only, 0);
 			else
 				rail_fail("no such record");
 			H5Gclose(g);
@@ -1557,7 +1785,7 @@ load_record_bare(hid_t f, const char *top, int layout, const char *name)
 		free(path);
 		return r;
 	}
-	if ((s = name_state(f, top, name, &target)) < 0)
+	if ((s = name_state(f, sp, name, &target)) < 0)
 		return NULL;
 	if (s != NAME_RECORD) {
 		rail_fail("no such record");
@@ -1573,7 +1801,7 @@ load_record_bare(hid_t f, const char *top, int layout, const char *name)
 		free(target);
 		return NULL;
 	}
-	if ((r = read_rec(rf, name)) == NULL)
+	if ((r = read_rec_only(rf, name, only, 0)) == NULL)
 		rail_error_prefix(target);
 	H5Fclose(rf);
 	free(target);
@@ -1581,10 +1809,16 @@ load_record_bare(hid_t f, const char *top, int layout, const char *name)
 }
 
 static struct rec *
-load_record(const char *sname, hid_t f, const char *top, int layout,
+load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
+{
+	return load_record_only(f, sp, layout, name, NULL);
+}
+
+static struct rec *
+load_record(const char *sname, hid_t f, const struct spath *sp, int layout,
     const char *name)
 {
-	struct rec *r = load_record_bare(f, top, layout, name);
+	struct rec *r = load_record_bare(f, sp, layout, name);
 
 	if (r == NULL)
 		rail_fail("%s: record %s: %s", sname, name, rail_error());
@@ -1593,6 +1827,9 @@ load_record(const char *sname, hid_t f, const char *top, int layout,
 
 /* ------------------------------------------------------------- writing */
 
+static int index_relink(struct wctx *w);
+static int verify_link(const struct wctx *w, hid_t f, const char *name);
+
 static void
 end_write(struct wctx *w)
 {
@@ -1600,70 +1837,156 @@ end_write(struct wctx *w)
 		H5Fclose(w->fid);
 	if (w->lockfd >= 0)
 		close(w->lockfd);	/* releases the flock */
+	if (w->pre != NULL)
+		unlink(w->pre);		/* written, not stored */
+	free(w->pre);
+	if (w->tmpfd >= 0)
+		close(w->tmpfd);
 	strv_free(&w->pending);
 	strv_free(&w->pendtarget);
 	sp_free(&w->sp);
 }
 
-/* Files in .tmp are a dead writer's: every live writer holds the lock. */
+/*
+ * Files in .tmp are a dead writer's: every live writer holds the lock.
+ * The folder is opened without following a link and only its own entries
+ * are removed (a link among them is removed, not followed; a folder is left
+ * alone), so that clean-up never reaches outside the store.
+ */
 static void
-clean_tmp(const char *tmp)
+clean_tmp(const char *dir)
 {
-	DIR *d = opendir(tmp);
+	int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+	int fd;
+	DIR *d;
 	struct dirent *e;
-	char *p;
+	struct stat st;
 
-	if (d == NULL)
+	if (dfd < 0)
 		return;
+	fd = openat(dfd, ".tmp", O_RDONLY | O_DIRECTORY | O_NOFOLLOW |
+	    O_CLOEXEC);
+	close(dfd);
+	if (fd < 0)
+		return;
+	if ((d = fdopendir(fd)) == NULL) {
+		close(fd);
+		return;
+	}
 	while ((e = readdir(d)) != NULL) {
 		if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
 			continue;
-		if ((p = strfmt("%s/%s", tmp, e->d_name)) != NULL) {
-			unlink(p);
-			free(p);
-		}
+		if (fstatat(fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 &&
+		    !S_ISDIR(st.st_mode))
+			unlinkat(fd, e->d_name, 0);
 	}
 	closedir(d);
 }
 
+/*
+ * A private folder of the store (STORE.d, STORE.d/.tmp), created when
+ * absent: it must be a plain folder, not a symbolic link, owned by the
+ * user who writes or by owner (the owner of the store's index), or it is
+ * refused; clean-up removes files in it.
+ */
 static int
-begin_write(struct wctx *w, const char *store)
+private_dir(const char *store, const char *path, uid_t owner, uid_t *uid)
+{
+	struct stat st;
+
+	if (mkdir(path, 0777) < 0 && errno != EEXIST)
+		return rail_fail("%s: cannot create %s: %s", store, path,
+		    strerror(errno));
+	if (lstat(path, &st) < 0)
+		return rail_fail("%s: %s: %s", store, path, strerror(errno));
+	if (S_ISLNK(st.st_mode))
+		return rail_fail("%s: %s is a symbolic link; a store's "
+		    "private folders must be plain folders (refused, nothing "
+		    "written)", store, path);
+	if (!S_ISDIR(st.st_mode))
+		return rail_fail("%s: %s is not a folder", store, path);
+	if (st.st_uid != geteuid() && st.st_uid != owner)
+		return rail_fail("%s: %s belongs to user %ld, neither you nor "
+		    "the owner of the store (refused, nothing written)", store,
+		    path, (long)st.st_uid);
+	if (uid != NULL)
+		*uid = st.st_uid;
+	return 0;
+}
+
+/*
+ * Open a store for writing.  Every writer holds a shared flock on .tmp
+ * while it works, so that clean-up (which needs it exclusive) removes only
+ * files of writers that died.  pre(w, arg), when given, runs before the
+ * store's lock is taken: work that does not depend on the store's state
+ * (writing a new record's file) is not serialised with other writers.
+ */
+static int
+begin_write(struct wctx *w, const char *store, int create,
+    int (*pre)(struct wctx *, void *), void *arg)
 {
 	struct stat st;
 	char *lock;
+	uid_t owner;
 	int s;
 
 	memset(w, 0, sizeof *w);
 	w->lockfd = -1;
 	w->fid = -1;
+	w->tmpfd = -1;
 	h5_quiet();
 	if (sp_init(&w->sp, store) < 0)
 		return -1;
-	/* Refuse a foreign file before creating anything next to it. */
-	if ((s = probe(&w->sp)) < 0)
+	/*
+	 * Refuse a foreign file before creating anything next to it; a store
+	 * in use (its lock file exists) is probed once, under the lock.
+	 */
+	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
+	if (lstat(lock, &st) == 0 && S_ISREG(st.st_mode) &&
+	    stat(w->sp.abs, &st) == 0)
+		s = ST_INDEX;
+	else if ((s = probe(&w->sp)) < 0) {
+		free(lock);
+		goto fail;
+	}
+	free(lock);
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only (merge it into a "
 		    "new store to add to it)", store);
 		goto fail;
 	}
-	if (mkdir(w->sp.dir, 0777) < 0 && errno != EEXIST) {
-		rail_fail("%s: cannot create %s: %s", store, w->sp.dir,
-		    strerror(errno));
+	if (s == ST_ABSENT && !create) {
+		rail_fail("%s: no such store; a stream adds only to a store "
+		    "that exists (give -o to create one)", store);
 		goto fail;
 	}
-	if (stat(w->sp.dir, &st) < 0 || !S_ISDIR(st.st_mode)) {
-		rail_fail("%s: %s is not a folder", store, w->sp.dir);
+	owner = s == ST_ABSENT || stat(w->sp.abs, &st) < 0 ? geteuid() :
+	    st.st_uid;
+	if (private_dir(store, w->sp.dir, owner, &owner) < 0 ||
+	    private_dir(store, w->sp.tmp, owner, NULL) < 0)
+		goto fail;
+	if ((w->tmpfd = open(w->sp.tmp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW |
+	    O_CLOEXEC)) < 0) {
+		rail_fail("%s: %s: %s", store, w->sp.tmp, strerror(errno));
 		goto fail;
 	}
-	if (mkdir(w->sp.tmp, 0777) < 0 && errno != EEXIST) {
-		rail_fail("%s: cannot create %s: %s", store, w->sp.tmp,
-		    strerror(errno));
+	/* No writer at work (none holds .tmp): what is there is a dead
+	 * writer's. */
+	if (flock(w->tmpfd, LOCK_EX | LOCK_NB) == 0)
+		clean_tmp(w->sp.dir);
+	while (flock(w->tmpfd, LOCK_SH) < 0)
+		if (errno != EINTR) {
+			rail_fail("%s: cannot lock %s: %s", store, w->sp.tmp,
+			    strerror(errno));
+			goto fail;
+		}
+	if (pre != NULL && pre(w, arg) < 0)
 		goto fail;
-	}
 	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
-	w->lockfd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+	w->lockfd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC,
+	    0666);
 	if (w->lockfd < 0) {
 		rail_fail("%s: %s: %s", store, lock, strerror(errno));
 		free(lock);
@@ -1678,24 +2001,159 @@ begin_write(struct wctx *w, const char *store)
 		}
 	}
 	free(lock);
-	clean_tmp(w->sp.tmp);
 	/* Another writer may have created or replaced it meanwhile. */
-	if ((s = probe(&w->sp)) < 0)
+	if ((s = probe_keep(&w->sp, &w->fid)) < 0)
 		goto fail;
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only", store);
 		goto fail;
 	}
+	if (s == ST_ABSENT && !create) {
+		rail_fail("%s: no such store; a stream adds only to a store "
+		    "that exists (give -o to create one)", store);
+		goto fail;
+	}
 	if (s == ST_ABSENT && index_create(w) < 0)
 		goto fail;
-	if ((w->fid = h5open(w->sp.abs, 0)) < 0) {
+	if (w->fid < 0 && (w->fid = h5open(w->sp.abs, 0)) < 0) {
 		rail_fail("%s: cannot open the index", store);
 		goto fail;
 	}
+	if (index_relink(w) < 0)
+		goto fail;
 	return 0;
 fail:
 	end_write(w);
 	return -1;
+}
+
+/* The file name of the external link at path, allocated; NULL if none. */
+static char *
+elink_file(hid_t f, const char *path)
+{
+	H5L_info_t li;
+	const char *fn = NULL, *on = NULL;
+	unsigned fl;
+	char *buf, *out = NULL;
+
+	if (H5Lget_info(f, path, &li, H5P_DEFAULT) < 0 ||
+	    li.type != H5L_TYPE_EXTERNAL)
+		return NULL;
+	if ((buf = rail_malloc(li.u.val_size + 1)) == NULL)
+		return NULL;
+	if (H5Lget_val(f, path, buf, li.u.val_size, H5P_DEFAULT) >= 0 &&
+	    H5Lunpack_elink_val(buf, li.u.val_size, &fl, &fn, &on) >= 0)
+		out = rail_strdup(fn);
+	free(buf);
+	return out;
+}
+
+static herr_t
+first_cb(hid_t g, const char *name, const H5L_info_t *info, void *data)
+{
+	(void)g;
+	(void)info;
+	*(char **)data = rail_strdup(name);
+	return 1;
+}
+
+/*
+ * Whether the index's links name another STORE.d than this store's (the
+ * store was renamed): looks at the first record only, as one writer makes
+ * all the links of a store alike.
+ */
+static int
+index_renamed(const struct wctx *w)
+{
+	char *path = rail_strdup("/records"), *name, *fn;
+	int r = 0, depth;
+
+	/* Bounded: a hostile index's groups may link back to an ancestor. */
+	for (depth = 0; path != NULL && depth < 256; depth++) {
+		H5L_info_t li;
+		hid_t g = H5Gopen2(w->fid, path, H5P_DEFAULT);
+		hsize_t idx = 0;
+		char *sub;
+
+		name = NULL;
+		if (g < 0)
+			break;
+		H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, first_cb,
+		    &name);
+		H5Gclose(g);
+		if (name == NULL)
+			break;
+		sub = strfmt("%s/%s", path, name);
+		free(name);
+		free(path);
+		path = sub;
+		if (path == NULL || H5Lget_info(w->fid, path, &li,
+		    H5P_DEFAULT) < 0)
+			break;
+		if (li.type == H5L_TYPE_EXTERNAL) {
+			fn = elink_file(w->fid, path);
+			r = fn != NULL && fn[0] != '/' && !link_is_ours(&w->sp,
+			    fn);
+			free(fn);
+			break;
+		}
+		if (li.type != H5L_TYPE_HARD ||
+		    object_type(w->fid, path) != H5I_GROUP)
+			break;
+	}
+	free(path);
+	rail_error_clear();
+	return r;
+}
+
+static int walk(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out);
+
+/*
+ * A renamed store: every relative link that names another STORE.d is
+ * queued to name this one (the rest of its path kept), so that the next
+ * index commit makes HDF5 find the records again.
+ */
+static int
+index_relink(struct wctx *w)
+{
+	struct strv names = { 0 };
+	static struct strv checked;	/* stores found in place */
+	size_t i;
+	int rc = 0;
+
+	/* A store is renamed between runs: one look per process. */
+	if (strv_has(&checked, w->sp.abs))
+		return 0;
+	if (!index_renamed(w)) {
+		if (strv_add(&checked, w->sp.abs) < 0)
+			rail_error_clear();
+		return 0;
+	}
+	if (walk(w->fid, "/records", "", ST_INDEX, &names) < 0) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	for (i = 0; i < names.n && rc == 0; i++) {
+		char *p = strfmt("/records/%s", names.v[i]), *fn, *nt;
+		const char *sl;
+
+		fn = p != NULL ? elink_file(w->fid, p) : NULL;
+		free(p);
+		if (fn == NULL || fn[0] == '/' || link_is_ours(&w->sp, fn) ||
+		    (sl = strchr(fn, '/')) == NULL) {
+			free(fn);
+			continue;
+		}
+		nt = strfmt("%s.d%s", w->sp.base, sl);
+		if (nt == NULL || strv_add(&w->pending, names.v[i]) < 0 ||
+		    strv_add(&w->pendtarget, nt) < 0)
+			rc = -1;
+		free(nt);
+		free(fn);
+	}
+	strv_free(&names);
+	return rc;
 }
 
 /* Add external links for the names in w->pending: copy, edit, rename. */
@@ -1704,7 +2162,7 @@ index_commit(struct wctx *w)
 {
 	char *tmp, *lname;
 	hid_t f, lcpl;
-	size_t i;
+	size_t i, j;
 	int rc = -1;
 
 	if (w->pending.n == 0)
@@ -1723,6 +2181,9 @@ index_commit(struct wctx *w)
 		if ((lname = strfmt("/records/%s", w->pending.v[i])) == NULL)
 			break;
 		lcpl = lcpl_new(1, w->pending.v[i]);
+		/* A relinked record's old link goes first. */
+		if (H5Lexists(f, lname, H5P_DEFAULT) > 0)
+			H5Ldelete(f, lname, H5P_DEFAULT);
 		if (H5Lcreate_external(w->pendtarget.v[i], "/", f, lname, lcpl,
 		    H5P_DEFAULT) < 0) {
 			rail_fail("%s: cannot link record %s", w->sp.name,
@@ -1734,6 +2195,10 @@ index_commit(struct wctx *w)
 		H5Pclose(lcpl);
 		free(lname);
 	}
+	/* Each new link leads to its record file, or nothing is renamed. */
+	for (j = 0; i == w->pending.n && j < w->pending.n; j++)
+		if (verify_link(w, f, w->pending.v[j]) < 0)
+			i = 0;
 	if (H5Fclose(f) < 0 && i == w->pending.n) {
 		rail_fail("%s: cannot write the index", w->sp.name);
 		goto out;
@@ -1748,10 +2213,6 @@ index_commit(struct wctx *w)
 	}
 	strv_free(&w->pending);
 	strv_free(&w->pendtarget);
-	if ((w->fid = h5open(w->sp.abs, 0)) < 0) {
-		rail_fail("%s: cannot open the index", w->sp.name);
-		goto out;
-	}
 	rc = 0;
 out:
 	if (rc < 0)
@@ -1775,7 +2236,18 @@ store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
 		free(tmp);
 		goto out;
 	}
-	if (write_rec_file(tmp, r) < 0 || commit_file(tmp, final) < 0) {
+	/* A file written before the lock (pre_psd) is this record's. */
+	if (w->pre != NULL) {
+		free(tmp);
+		tmp = w->pre;
+		w->pre = NULL;
+	} else if (write_rec_file(tmp, r) < 0) {
+		rail_error_prefix(w->sp.name);
+		unlink(tmp);
+		free(tmp);
+		goto out;
+	}
+	if (commit_file(tmp, final) < 0) {
 		rail_error_prefix(w->sp.name);
 		unlink(tmp);
 		free(tmp);
@@ -2021,7 +2493,8 @@ same_source(const struct rec *r, const char *canon, const rail_block *b)
  */
 static int
 claim_name(struct wctx *w, const char *name, const char *canon,
-    const rail_block *b, struct rec **old, int *linked)
+    const rail_block *b, const char *only, struct rec **old, int *linked,
+    char **file)
 {
 	struct rec *r;
 	char *target;
@@ -2031,7 +2504,7 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 
 	*old = NULL;
 	*linked = 0;
-	if ((st = name_state(w->fid, w->sp.top, name, &target)) < 0)
+	if ((st = name_state(w->fid, &w->sp, name, &target)) < 0)
 		return rail_fail("%s: record %s: %s", w->sp.name, name,
 		    rail_error());
 	if (st == NAME_FREE)
@@ -2045,10 +2518,10 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		free(target);		/* its file is gone: take the name */
 		return 0;
 	}
-	r = read_rec(rf, name);
+	r = read_rec_only(rf, name, only, 1);
 	H5Fclose(rf);
-	free(target);
 	if (r == NULL) {
+		free(target);
 		rail_error_prefix(w->sp.name);
 		return -1;
 	}
@@ -2058,32 +2531,288 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		    " not overwritten", w->sp.name, name,
 		    rp != NULL ? rp : "no source file");
 		rec_free(r);
+		free(target);
 		return -1;
 	}
 	*old = r;
+	free(*file);
+	*file = target;
+	return 0;
+}
+
+/*
+ * A derived table belongs to the version of its parent table that it was
+ * made from: the block carries the parent's digest (psd_sha256 in a peaks
+ * block, peaks_sha256 in matches), which must be the stored parent's.
+ * Stale peaks (made from a psd that has been replaced since) are refused.
+ * strict (a store named by the stream, not by -o): the record and its
+ * parent must exist and the digest must be there, so that a stream can
+ * only add to a record it came from; a table without a source (the
+ * campaign summary) is the stream's own record.
+ */
+static int
+check_parent(const struct wctx *w, const rail_block *b,
+    const struct rec *old, const char *name, const char *canon, int strict)
+{
+	const char *table = rail_block_table(b), *given;
+	char key[64], hex[65];
+	long rank = derived_rank(table), k;
+
+	if (strict && old == NULL && *canon != '\0')
+		return rail_fail("%s: no record %s; a stream adds only to the "
+		    "records it came from (give -o to store it); not stored",
+		    w->sp.name, name);
+	if (rank < 1)
+		return 0;
+	snprintf(key, sizeof key, "%s_sha256", derivation[rank - 1]);
+	given = rail_block_get(b, key);
+	k = old != NULL ? rec_find(old, derivation[rank - 1]) : -1;
+	if (k >= 0 && given != NULL) {
+		const char *stored = rail_block_get(old->tab[k], DIGEST_ATTR);
+
+		if (stored != NULL)
+			snprintf(hex, sizeof hex, "%s", stored);
+		else
+			rail_table_digest(old->tab[k], hex);
+		if (strcmp(hex, given) != 0)
+			return rail_fail("%s: record %s: the stored %s is not "
+			    "the one these %s were made from (it was replaced "
+			    "since, or the stream is another's); not stored",
+			    w->sp.name, name, derivation[rank - 1], table);
+		return 0;
+	}
+	if (strict)
+		return rail_fail("%s: record %s: %s", w->sp.name, name, k < 0 ?
+		    "has no table to derive these from; not stored" :
+		    "the block does not say which table it was made from "
+		    "(no digest); not stored");
+	return 0;
+}
+
+/*
+ * A write reports success only for a record that reads back: the index's
+ * link (in f, the index or its new copy), resolved as HDF5 resolves it
+ * (an absolute name, or relative to the folder of the index file), leads
+ * to the file just written (the same inode).
+ */
+static int
+verify_link(const struct wctx *w, hid_t f, const char *name)
+{
+	char *rel = record_relpath(name), *final = NULL, *path = NULL;
+	char *fn = NULL, *got = NULL;
+	struct stat a, b;
+	int ok = 0;
+
+	if (rel == NULL || (final = strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
+	    (path = strfmt("/records/%s", name)) == NULL)
+		goto out;
+	if ((fn = elink_file(f, path)) != NULL &&
+	    (got = fn[0] == '/' ? rail_strdup(fn) : strfmt("%s/%s", w->sp.top,
+	    fn)) != NULL && stat(got, &a) == 0 && stat(final, &b) == 0)
+		ok = a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+	if (!ok)
+		rail_fail("%s: record %s was written to %s, but the index does "
+		    "not lead there; not stored", w->sp.name, name, final);
+out:
+	free(got);
+	free(fn);
+	free(path);
+	free(final);
+	free(rel);
+	return ok ? 0 : -1;
+}
+
+static int
+verify_record(const struct wctx *w, const char *name)
+{
+	return verify_link(w, w->fid, name);
+}
+
+/*
+ * Whether storing table into r only adds it: r has no table of that name
+ * and none made from it (which it would drop).
+ */
+static int
+appends(const struct rec *r, const char *table)
+{
+	long k = derived_rank(table);
+	size_t i;
+
+	if (rec_find(r, table) >= 0)
+		return 0;
+	for (i = 0; k >= 0 && i < r->ntab; i++)
+		if (derived_rank(rail_block_table(r->tab[i])) > k)
+			return 0;
+	return 1;
+}
+
+/*
+ * A table added to a record: a copy of its file gets the new group (an
+ * edit of a private copy, which no reader sees until the rename) and is
+ * renamed over the record's file, as a whole record would be.
+ */
+static int
+store_append(struct wctx *w, const char *name, const char *file,
+    const rail_block *t)
+{
+	char *rel = record_relpath(name), *final = NULL, *tmp = NULL;
+	hid_t f;
+	int rc = -1;
+
+	if (rel == NULL || (final = strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
+	    (tmp = tmp_name(w)) == NULL)
+		goto out;
+	if (copy_file(file, tmp) < 0) {
+		rail_error_prefix(w->sp.name);
+		goto out;
+	}
+	if ((f = h5open(tmp, 1)) < 0) {
+		rail_fail("%s: record %s: cannot open a copy of %s", w->sp.name,
+		    name, file);
+		goto out;
+	}
+	rc = write_table(f, t);
+	if (H5Fclose(f) < 0 && rc == 0)
+		rc = rail_fail("cannot write %s", tmp);
+	if (rc == 0)
+		rc = commit_file(tmp, final);
+	if (rc < 0)
+		rail_error_prefix(w->sp.name);
+out:
+	if (rc < 0 && tmp != NULL)
+		unlink(tmp);
+	free(tmp);
+	free(final);
+	free(rel);
+	return rc;
+}
+
+/*
+ * A record whose link names another file than its name gives now (written
+ * by an older version, which escaped every byte of a non-ASCII name): the
+ * link is queued to name the new file, and *stale gets the old file, to
+ * be removed once the index no longer names it.
+ */
+static int
+link_moved(struct wctx *w, const char *name, char **stale)
+{
+	char *rel = record_relpath(name), *p = NULL, *fn = NULL, *want = NULL;
+	const char *sl;
+	int rc = -1;
+
+	*stale = NULL;
+	if (rel == NULL || (p = strfmt("/records/%s", name)) == NULL ||
+	    (want = strfmt("%s.d/%s", w->sp.base, rel)) == NULL)
+		goto out;
+	rc = 0;
+	fn = elink_file(w->fid, p);
+	/* (the rest of the path: a renamed store's links are relinked
+	 * anyway, index_relink) */
+	if (fn != NULL && fn[0] != '/' && (sl = strchr(fn, '/')) != NULL &&
+	    strcmp(sl + 1, rel) != 0) {
+		if (strv_add(&w->pending, name) < 0 ||
+		    strv_add(&w->pendtarget, want) < 0 ||
+		    (*stale = link_target(&w->sp, fn)) == NULL)
+			rc = -1;
+	}
+out:
+	free(rel);
+	free(p);
+	free(fn);
+	free(want);
+	return rc;
+}
+
+/* Whether the store path s (a stream's "store") is the store of sp. */
+static int
+same_store(const char *s, const struct spath *sp)
+{
+	struct spath o;
+	int r;
+
+	if (strcmp(s, sp->abs) == 0)
+		return 1;
+	if (sp_init(&o, s) < 0) {
+		rail_error_clear();
+		return 0;
+	}
+	r = strcmp(o.abs, sp->abs) == 0;
+	sp_free(&o);
+	return r;
+}
+
+/*
+ * A psd block makes a new record from the block alone (a replacement
+ * drops the old record's tables), so its file is written before the lock:
+ * the name, the record and its file depend on the block, not on the
+ * store.  The checks of the name against the store come under the lock.
+ */
+struct prepsd {
+	const rail_block *b;
+	char *canon, *final;
+	struct rec *r;
+};
+
+static int
+pre_psd(struct wctx *w, void *arg)
+{
+	struct prepsd *c = arg;
+	rail_block *t;
+
+	if ((c->canon = canonical_source(c->b)) == NULL ||
+	    (c->final = source_name(&w->sp, c->b, c->canon)) == NULL ||
+	    (c->r = rec_from_block(c->b, c->final, c->canon)) == NULL)
+		return -1;
+	if ((t = table_from_block(c->b, c->r->meta)) == NULL ||
+	    rec_set_table(c->r, t) < 0 || (w->pre = tmp_name(w)) == NULL) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	if (write_rec_file(w->pre, c->r) < 0) {
+		rail_error_prefix(w->sp.name);
+		unlink(w->pre);
+		free(w->pre);
+		w->pre = NULL;
+		return -1;
+	}
 	return 0;
 }
 
 /* Store b (a record, or a table of one); its final name into name, and
  * into the record of renamed when that is not NULL. */
 static int
-put(const char *store, const rail_block *b, int istable, char *name,
-    size_t namesz, rail_block *renamed)
+put(const char *store, const rail_block *b, int istable, int strict,
+    char *name, size_t namesz, rail_block *renamed)
 {
 	struct wctx w;
 	struct rec *r = NULL, *old = NULL;
 	rail_block *t;
 	char *canon = NULL, *final = NULL;
-	const char *proposed = rail_block_record(b), *bst;
+	const char *proposed = rail_block_record(b), *bst, *only = "";
+	char *oldfile = NULL, *stale = NULL;
+	struct prepsd pc = { NULL, NULL, NULL, NULL };
+	long rank = derived_rank(rail_block_table(b));
 	int rc = -1, linked;
 
 	if (!valid_record(proposed))
 		return rail_fail("%s: invalid record name '%s'", store,
 		    proposed);
-	if (begin_write(&w, store) < 0)
+	/* What a writer reads of the old record: the parent table alone
+	 * (check_parent), or nothing but its attributes and table names. */
+	if (istable && rank >= 1)
+		only = derivation[rank - 1];
+	pc.b = b;
+	if (begin_write(&w, store, !strict, istable ? NULL : pre_psd,
+	    &pc) < 0) {
+		rec_free(pc.r);
+		free(pc.canon);
+		free(pc.final);
 		return -1;
-	if ((canon = canonical_source(b)) == NULL ||
-	    (final = source_name(&w.sp, b, canon)) == NULL)
+	}
+	canon = pc.canon;
+	final = pc.final;
+	if ((canon == NULL && (canon = canonical_source(b)) == NULL) ||
+	    (final == NULL && (final = source_name(&w.sp, b, canon)) == NULL))
 		goto out;
 	/*
 	 * A table whose stream names this store carries the name the store
@@ -2092,8 +2821,9 @@ put(const char *store, const rail_block *b, int istable, char *name,
 	 */
 	bst = rail_block_get(b, "store");
 	if (istable && *canon && strcmp(final, proposed) != 0 &&
-	    bst != NULL && strcmp(bst, w.sp.abs) == 0) {
-		if (claim_name(&w, proposed, canon, b, &old, &linked) == 0 &&
+	    bst != NULL && same_store(bst, &w.sp)) {
+		if (claim_name(&w, proposed, canon, b, only, &old, &linked,
+		    &oldfile) == 0 &&
 		    old != NULL) {
 			free(final);
 			if ((final = rail_strdup(proposed)) == NULL)
@@ -2105,18 +2835,60 @@ put(const char *store, const rail_block *b, int istable, char *name,
 		}
 	}
 	if (old == NULL &&
-	    claim_name(&w, final, canon, b, &old, &linked) < 0)
+	    claim_name(&w, final, canon, b, only, &old, &linked,
+	    &oldfile) < 0)
 		goto out;
+	if (istable && check_parent(&w, b, old, final, canon, strict) < 0)
+		goto out;
+	if (linked && link_moved(&w, final, &stale) < 0)
+		goto out;
+	if (istable && old != NULL && appends(old, rail_block_table(b))) {
+		/* The common case, a new table of the record (railpeaks after
+		 * railwelch -o): the record file as it is, and the table. */
+		if ((t = table_from_block(b, old->meta)) == NULL) {
+			rail_error_prefix(store);
+			goto out;
+		}
+		rc = store_append(&w, final, oldfile, t);
+		rail_block_free(t);
+		/* (index_commit: the links of a renamed store, if any) */
+		if (rc < 0 || index_commit(&w) < 0 ||
+		    (w.fid < 0 && (w.fid = h5open(w.sp.abs, 0)) < 0) ||
+		    verify_record(&w, final) < 0) {
+			if (w.fid < 0)
+				rail_fail("%s: cannot open the index", store);
+			rc = -1;
+			goto out;
+		}
+		goto stored;
+	}
 	if (istable && old != NULL) {
 		/* New peaks make the old matches stale (psd -> peaks ->
-		 * matches); a new psd makes a new record, below. */
-		r = old;
+		 * matches); a new psd makes a new record, below.  The whole
+		 * record is rewritten: read it all. */
+		hid_t rf = h5open(oldfile, 0);
+
+		rec_free(old);
 		old = NULL;
+		if (rf < 0) {
+			rail_fail("%s: record %s: cannot open %s", store, final,
+			    oldfile);
+			goto out;
+		}
+		r = read_rec(rf, final);
+		H5Fclose(rf);
+		if (r == NULL) {
+			rail_error_prefix(store);
+			goto out;
+		}
 		rec_drop_derived(r, rail_block_table(b));
+	} else if (pc.r != NULL) {
+		r = pc.r;		/* written already, by pre_psd */
+		pc.r = NULL;
 	} else if ((r = rec_from_block(b, final, canon)) == NULL)
 		goto out;
-	if ((t = table_from_block(b, r->meta)) == NULL ||
-	    rec_set_table(r, t) < 0) {
+	if (w.pre == NULL && ((t = table_from_block(b, r->meta)) == NULL ||
+	    rec_set_table(r, t) < 0)) {
 		rail_error_prefix(store);
 		goto out;
 	}
@@ -2124,8 +2896,16 @@ put(const char *store, const rail_block *b, int istable, char *name,
 		rail_fail("%s: record name %s too long", store, final);
 		goto out;
 	}
+	/* index_commit verifies the new links; an old one is here. */
 	if (store_rec(&w, final, r, !linked) < 0 || index_commit(&w) < 0)
 		goto out;
+	if (linked && w.fid < 0 && (w.fid = h5open(w.sp.abs, 0)) < 0) {
+		rail_fail("%s: cannot open the index", store);
+		goto out;
+	}
+	if (linked && verify_record(&w, final) < 0)
+		goto out;
+stored:
 	if (name != NULL && namesz > 0)
 		strcpy(name, final);
 	if (renamed != NULL && strcmp(final, rail_block_record(renamed)) != 0 &&
@@ -2133,11 +2913,26 @@ put(const char *store, const rail_block *b, int istable, char *name,
 		goto out;
 	rc = 0;
 out:
+	if (rc == 0)
+		mark_dirty(w.sp.dir);
+	/* The file the old link named, now named by none. */
+	if (rc == 0 && stale != NULL && unlink(stale) == 0) {
+		char *sd = dirname_of(stale);
+
+		if (sd != NULL && strcmp(sd, w.sp.dir) != 0)
+			rmdir(sd);	/* if now empty */
+		free(sd);
+	}
+	free(stale);
 	rec_free(r);
+	rec_free(pc.r);
 	rec_free(old);
 	free(canon);
 	free(final);
+	free(oldfile);
 	end_write(&w);
+	if (rc == 0 && sync_due() < 0)
+		rc = -1;
 	return rc;
 }
 
@@ -2145,20 +2940,29 @@ int
 rail_store_put_record(const char *store, const rail_block *psd, char *name,
     size_t namesz)
 {
-	return put(store, psd, 0, name, namesz, NULL);
+	return put(store, psd, 0, 0, name, namesz, NULL);
 }
 
 int
 rail_store_put_table(const char *store, const rail_block *b)
 {
-	return put(store, b, 1, NULL, 0, NULL);
+	return put(store, b, 1, 0, NULL, 0, NULL);
 }
 
 int
 rail_store_put(const char *store, rail_block *b)
 {
-	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, NULL, 0,
-	    b);
+	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, 0, NULL,
+	    0, b);
+}
+
+int
+rail_store_add(const char *store, rail_block *b)
+{
+	if (strcmp(rail_block_table(b), "psd") == 0)
+		return rail_fail("%s: a stream stores no psd table into the "
+		    "store it names (give -o to store it)", store);
+	return put(store, b, 1, 1, NULL, 0, b);
 }
 
 /* ------------------------------------------------------------- reading */
@@ -2185,13 +2989,14 @@ begin_read(struct rctx *c, const char *store)
 	h5_quiet();
 	if (sp_init(&c->sp, store) < 0)
 		return -1;
-	if ((c->layout = probe(&c->sp)) < 0)
+	/* The probe's handle is the one read (one open of the index). */
+	if ((c->layout = probe_keep(&c->sp, &c->fid)) < 0)
 		goto fail;
 	if (c->layout == ST_ABSENT) {
 		rail_fail("%s: %s", store, strerror(ENOENT));
 		goto fail;
 	}
-	if ((c->fid = h5open(c->sp.abs, 0)) < 0) {
+	if (c->fid < 0 && (c->fid = h5open(c->sp.abs, 0)) < 0) {
 		rail_fail("%s: cannot open the store", store);
 		goto fail;
 	}
@@ -2201,11 +3006,95 @@ fail:
 	return -1;
 }
 
+/*
+ * The groups a walk has entered, by their object's address (token), so
+ * that each is entered once: an index whose groups hard-link to an
+ * ancestor (a cycle) or to one another ends, as in h5dump.
+ */
+struct okey {
+	unsigned char k[sizeof(haddr_t) > 16 ? sizeof(haddr_t) : 16];
+	unsigned long fileno;
+};
+
+struct oset {
+	struct okey *v;
+	unsigned char *used;
+	size_t n, cap;
+};
+
 static int
-walk(hid_t f, const char *path, const char *prefix, int layout,
-    struct strv *out)
+okey_of(hid_t loc, const char *name, struct okey *key)
+{
+	memset(key, 0, sizeof *key);
+#if H5_VERSION_GE(1, 12, 0)
+	H5O_info2_t oi;
+
+	if (H5Oget_info_by_name3(loc, name, &oi, H5O_INFO_BASIC,
+	    H5P_DEFAULT) < 0)
+		return -1;
+	memcpy(key->k, &oi.token, sizeof oi.token);
+#else
+	H5O_info_t oi;
+
+	if (H5Oget_info_by_name2(loc, name, &oi, H5O_INFO_BASIC,
+	    H5P_DEFAULT) < 0)
+		return -1;
+	memcpy(key->k, &oi.addr, sizeof oi.addr);
+#endif
+	key->fileno = (unsigned long)oi.fileno;
+	return 0;
+}
+
+static size_t
+okey_hash(const struct okey *key)
+{
+	const unsigned char *p = (const unsigned char *)key;
+	uint64_t h = 14695981039346656037u;	/* FNV-1a */
+	size_t i;
+
+	for (i = 0; i < sizeof *key; i++)
+		h = (h ^ p[i]) * 1099511628211u;
+	return (size_t)h;
+}
+
+/* Add key; 1 if it was new, 0 if there already, -1 without memory. */
+static int
+oset_add(struct oset *s, const struct okey *key)
+{
+	size_t i;
+
+	if (2 * (s->n + 1) > s->cap) {
+		struct oset t = { NULL, NULL, 0, s->cap ? 2 * s->cap : 64 };
+
+		t.v = rail_calloc(t.cap, sizeof *t.v);
+		t.used = rail_calloc(t.cap, 1);
+		if (t.v == NULL || t.used == NULL) {
+			free(t.v);
+			free(t.used);
+			return -1;
+		}
+		for (i = 0; i < s->cap; i++)
+			if (s->used[i])
+				oset_add(&t, &s->v[i]);
+		free(s->v);
+		free(s->used);
+		*s = t;
+	}
+	for (i = okey_hash(key) % s->cap; s->used[i]; i = (i + 1) % s->cap)
+		if (memcmp(&s->v[i], key, sizeof *key) == 0)
+			return 0;
+	s->v[i] = *key;
+	s->used[i] = 1;
+	s->n++;
+	return 1;
+}
+
+static int
+walk_r(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out, struct oset *seen)
 {
 	struct strv names = { 0 };
+	struct okey key;
 	hid_t g;
 	size_t i;
 	int rc = 0;
@@ -2237,7 +3126,12 @@ walk(hid_t f, const char *path, const char *prefix, int layout,
 				rc = strv_add(out, rn);
 			else if ((sub = strfmt("%s/%s", path,
 			    names.v[i])) != NULL) {
-				rc = walk(f, sub, rn, layout, out);
+				/* Each group once (a cycle, or two links). */
+				if (okey_of(f, sub, &key) < 0)
+					rc = 0;		/* unreadable */
+				else if ((rc = oset_add(seen, &key)) == 1)
+					rc = walk_r(f, sub, rn, layout, out,
+					    seen);
 				free(sub);
 			} else
 				rc = -1;
@@ -2246,6 +3140,22 @@ walk(hid_t f, const char *path, const char *prefix, int layout,
 	}
 	strv_free(&names);
 	H5Gclose(g);
+	return rc;
+}
+
+static int
+walk(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out)
+{
+	struct oset seen = { 0 };
+	struct okey key;
+	int rc;
+
+	if (okey_of(f, path, &key) == 0 && oset_add(&seen, &key) < 0)
+		return -1;
+	rc = walk_r(f, path, prefix, layout, out, &seen);
+	free(seen.v);
+	free(seen.used);
 	return rc;
 }
 
@@ -2284,15 +3194,63 @@ rail_store_records(const char *store, char ***names, size_t *n)
 	return 0;
 }
 
+/* A record; with only, the columns of that table alone ("" none). */
+int
+rail_store_list(const char *store, int (*fn)(void *arg, const char *record,
+    const rail_block *meta, const char *const *tables, size_t ntables),
+    void *arg)
+{
+	struct rctx c;
+	struct strv recs = { 0 };
+	size_t i, j;
+	int rc = 0;
+
+	if (begin_read(&c, store) < 0)
+		return -1;
+	if (list_records(&c, &recs) < 0) {
+		end_read(&c);
+		return -1;
+	}
+	for (i = 0; i < recs.n && rc >= 0; i++) {
+		/* Attributes and table names: no column is read. */
+		struct rec *r = load_record_only(c.fid, &c.sp, c.layout,
+		    recs.v[i], "");
+		const char **tabs;
+
+		if (r == NULL) {
+			rail_fail("%s: record %s: %s", store, recs.v[i],
+			    rail_error());
+			rc = fn(arg, recs.v[i], NULL, NULL, 0) < 0 ? -1 : 1;
+			continue;
+		}
+		if ((tabs = rail_calloc(r->ntab + 1, sizeof *tabs)) == NULL) {
+			rec_free(r);
+			rc = -1;
+			break;
+		}
+		for (j = 0; j < r->ntab; j++)
+			tabs[j] = rail_block_table(r->tab[j]);
+		if (fn(arg, recs.v[i], r->meta, tabs, r->ntab) < 0)
+			rc = -1;
+		free(tabs);
+		rec_free(r);
+	}
+	strv_free(&recs);
+	end_read(&c);
+	return rc < 0 ? -1 : 0;
+}
+
 static struct rec *
-get_rec(const char *store, const char *record)
+get_rec(const char *store, const char *record, const char *only)
 {
 	struct rctx c;
 	struct rec *r;
 
 	if (begin_read(&c, store) < 0)
 		return NULL;
-	r = load_record(store, c.fid, c.sp.top, c.layout, record);
+	r = load_record_only(c.fid, &c.sp, c.layout, record, only);
+	if (r == NULL)
+		rail_fail("%s: record %s: %s", store, record, rail_error());
 	end_read(&c);
 	return r;
 }
@@ -2318,7 +3276,8 @@ export_table(const struct rec *r, const rail_block *t, const char *record)
 rail_block *
 rail_store_get(const char *store, const char *record, const char *table)
 {
-	struct rec *r = get_rec(store, record);
+	/* The record's metadata alone reads no column (railstore ls). */
+	struct rec *r = get_rec(store, record, table ? table : "");
 	rail_block *b;
 	long i;
 
@@ -2337,10 +3296,40 @@ rail_store_get(const char *store, const char *record, const char *table)
 }
 
 int
+rail_store_get_record(const char *store, const char *record,
+    rail_block ***tables, size_t *n)
+{
+	struct rec *r = get_rec(store, record, NULL);
+	rail_block **v;
+	size_t i;
+
+	*tables = NULL;
+	*n = 0;
+	if (r == NULL)
+		return -1;
+	if ((v = rail_calloc(r->ntab + 1, sizeof *v)) == NULL) {
+		rec_free(r);
+		return -1;
+	}
+	for (i = 0; i < r->ntab; i++)
+		if ((v[i] = export_table(r, r->tab[i], record)) == NULL) {
+			while (i > 0)
+				rail_block_free(v[--i]);
+			free(v);
+			rec_free(r);
+			return -1;
+		}
+	*tables = v;
+	*n = r->ntab;
+	rec_free(r);
+	return 0;
+}
+
+int
 rail_store_tables(const char *store, const char *record, char ***names,
     size_t *n)
 {
-	struct rec *r = get_rec(store, record);
+	struct rec *r = get_rec(store, record, "");
 	struct strv sv = { 0 };
 	size_t i;
 
@@ -2456,7 +3445,7 @@ index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 		char *target = NULL, *sha = NULL;
 		hid_t rf;
 
-		if (name_state(w->fid, w->sp.top, names->v[i], &target) ==
+		if (name_state(w->fid, &w->sp, names->v[i], &target) ==
 		    NAME_RECORD && (rf = h5open(target, 0)) >= 0) {
 			sha = attr_get(rf, "source_sha256");
 			H5Fclose(rf);
@@ -2492,7 +3481,7 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		end_read(&c);
 		return -1;
 	}
-	if (begin_write(&w, out) < 0) {
+	if (begin_write(&w, out, 1, NULL, NULL) < 0) {
 		strv_free(&recs);
 		end_read(&c);
 		return -1;
@@ -2513,10 +3502,10 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		hid_t rf;
 		int st;
 
-		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
+		r = load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
 		if (r == NULL)
 			goto done;
-		st = name_state(w.fid, w.sp.top, recs.v[i], &target);
+		st = name_state(w.fid, &w.sp, recs.v[i], &target);
 		if (st < 0) {
 			rail_fail("%s: record %s: %s", out, recs.v[i],
 			    rail_error());
@@ -2588,7 +3577,7 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			(*skipped)++;
 			continue;
 		}
-		r = load_record(shard, c.fid, c.sp.top, c.layout, recs.v[i]);
+		r = load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
 		if (r == NULL)
 			goto done;
 		/* The record keeps its name and its creation time. */
@@ -2600,6 +3589,9 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		(*added)++;
 	}
 	if (index_commit(&w) < 0)
+		goto done;
+	mark_dirty(w.sp.dir);
+	if (rail_store_sync() < 0)
 		goto done;
 	for (i = 0; warn != NULL && i < warns.n; i++)
 		warn(arg, wrecs.v[i], warns.v[i]);
@@ -2618,6 +3610,52 @@ done:
 	return rc;
 }
 
+/*
+ * The temporary files OUT.tmp-PID of packs that died (killed): each live
+ * pack holds a lock on its own, so a file that can be locked is a dead
+ * pack's.
+ */
+static void
+pack_clean(const char *out)
+{
+	char *dir = dirname_of(out);
+	const char *base = strrchr(out, '/');
+	size_t n;
+	DIR *d;
+	int dfd;
+	struct dirent *e;
+
+	base = base ? base + 1 : out;
+	n = strlen(base);
+	if (dir == NULL || (dfd = open(dir, O_RDONLY | O_DIRECTORY |
+	    O_CLOEXEC)) < 0) {
+		free(dir);
+		rail_error_clear();
+		return;
+	}
+	free(dir);
+	if ((d = fdopendir(dfd)) == NULL) {
+		close(dfd);
+		return;
+	}
+	while ((e = readdir(d)) != NULL) {
+		const char *p = e->d_name + n + 5;
+		int fd;
+
+		if (strncmp(e->d_name, base, n) != 0 ||
+		    strncmp(e->d_name + n, ".tmp-", 5) != 0 || *p == '\0' ||
+		    strspn(p, "0123456789") != strlen(p))
+			continue;
+		fd = openat(dfd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+		if (fd < 0)
+			continue;
+		if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+			unlinkat(dfd, e->d_name, 0);
+		close(fd);
+	}
+	closedir(d);
+}
+
 int
 rail_store_pack(const char *store, const char *out)
 {
@@ -2626,7 +3664,7 @@ rail_store_pack(const char *store, const char *out)
 	char *tmp = NULL, *d = NULL;
 	hid_t f = -1, gcpl = -1, lcpl = -1, g;
 	size_t i;
-	int rc = -1;
+	int rc = -1, tfd = -1;
 
 	if (begin_read(&c, store) < 0)
 		return -1;
@@ -2636,9 +3674,21 @@ rail_store_pack(const char *store, const char *out)
 		rail_fail("%s: exists; pack writes a new file", out);
 		goto done;
 	}
+	pack_clean(out);
 	if ((tmp = strfmt("%s.tmp-%ld", out, (long)getpid())) == NULL)
 		goto done;
-	if ((f = h5create(tmp)) < 0) {
+	/* Locked while it is written: only a dead pack's file is removed. */
+	if ((tfd = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW |
+	    O_CLOEXEC, 0666)) < 0 || flock(tfd, LOCK_EX) < 0) {
+		rail_fail("%s: cannot create %s: %s", out, tmp,
+		    strerror(errno));
+		if (tfd >= 0)
+			unlink(tmp);
+		free(tmp);
+		tmp = NULL;
+		goto done;
+	}
+	if ((f = h5create_drv(tmp, 0)) < 0) {
 		rail_fail("%s: cannot create %s", out, tmp);
 		goto done;
 	}
@@ -2650,7 +3700,7 @@ rail_store_pack(const char *store, const char *out)
 	}
 	H5Gclose(g);
 	for (i = 0; i < recs.n; i++) {
-		struct rec *r = load_record(store, c.fid, c.sp.top, c.layout,
+		struct rec *r = load_record(store, c.fid, &c.sp, c.layout,
 		    recs.v[i]);
 		char *p;
 
@@ -2701,6 +3751,8 @@ done:
 		H5Pclose(lcpl);
 	if (tmp != NULL)
 		unlink(tmp);
+	if (tfd >= 0)
+		close(tfd);
 	free(tmp);
 	free(d);
 	strv_free(&recs);
@@ -2774,7 +3826,7 @@ rail_store_check(const char *store,
 			strv_add(&known, rel);
 			free(rel);
 		}
-		if ((r = load_record_bare(c.fid, c.sp.top, c.layout,
+		if ((r = load_record_bare(c.fid, &c.sp, c.layout,
 		    recs.v[i])) == NULL) {
 			report(arg, recs.v[i], rail_error(), 1);
 			bad++;

@@ -26,6 +26,16 @@ int rail_store_put_record(const char *store, const rail_block *psd,
  * the same name; the record is created from the block's metadata when
  * absent. */
 int rail_store_put_table(const char *store, const rail_block *b);
+/*
+ * Every record in name order, from one open index, with its attributes
+ * and the names of its tables only (no column is read): fn(arg, record,
+ * meta, tables, ntables), or fn(arg, record, NULL, NULL, 0) for a record
+ * that cannot be read (the message in rail_error()).  fn returns 0, or -1
+ * to stop.  0, or -1 with a message.
+ */
+int rail_store_list(const char *store, int (*fn)(void *arg,
+    const char *record, const rail_block *meta, const char *const *tables,
+    size_t ntables), void *arg);
 /* Names of the records, sorted; free each and the array. */
 int rail_store_records(const char *store, char ***names, size_t *n);
 /* A stored table as a block (with the record's metadata), or NULL. */
@@ -40,11 +50,37 @@ rail_block *rail_store_get(const char *store, const char *record,
 int rail_store_tables(const char *store, const char *record, char ***names,
     size_t *n);
 /*
+ * Every table of a record, as rail_store_get gives each, read from one
+ * open file, so that a writer replacing the record meanwhile cannot mix
+ * two versions or hide a table; free each and the array.
+ */
+int rail_store_get_record(const char *store, const char *record,
+    rail_block ***tables, size_t *n);
+/*
  * What the tools call: a psd block as a record (rail_store_put_record),
  * any other as a table (rail_store_put_table), and b then takes the name of
  * its record in the store, so that the stream and the store agree.
  */
 int rail_store_put(const char *store, rail_block *b);
+/*
+ * The same for a store that the stream names (its "store" metadata) rather
+ * than the user: never a psd, only into a store that exists, only to a
+ * record that exists, and a derived table (peaks, matches) only when the
+ * record's stored parent table is the one b was made from (b carries its
+ * digest, psd_sha256 or peaks_sha256: rail_table_digest).  A block without
+ * a source (the campaign summary) may make its own record.  A stream can
+ * thus never create a store or change a record it did not come from.
+ */
+int rail_store_add(const char *store, rail_block *b);
+/*
+ * The group commit: every store call makes its records visible at once and
+ * safe from a kill of the writer (rename(2)); this flushes to disk what the
+ * process has stored since the last call, so that it also survives a power
+ * cut.  The store functions call it by themselves when the oldest unflushed
+ * write is a second old; a writer calls it before it exits.  0, or -1 with
+ * a message.
+ */
+int rail_store_sync(void);
 /*
  * Merge every record of the store shard into the store out (created when
  * absent).  A record is its name: one that out has with the same content

@@ -66,80 +66,97 @@ put_field(const char *sep, const char *s, int isname)
 	return 0;
 }
 
+struct ls_state {
+	int status;
+};
+
 /* One line per record: name, source, channel, tables. */
 static int
-cmd_ls(int argc, char **argv)
+ls_one(void *arg, const char *record, const rail_block *m,
+    const char *const *tabs, size_t nt)
 {
-	char **names, **tabs;
-	size_t n, nt, i, j;
-	int status = CLI_EXIT_OK, rc;
+	struct ls_state *st = arg;
+	const char *src, *ch;
+	size_t j;
+	int rc;
 
-	if (argc != 1)
-		cli_usage_error("ls: one store expected");
-	if (rail_store_records(argv[0], &names, &n) < 0) {
+	if (m == NULL) {
 		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
+		st->status = CLI_EXIT_DATA;
+		return 0;
 	}
-	for (i = 0; i < n; i++) {
-		rail_block *m = rail_store_get(argv[0], names[i], NULL);
-		const char *src, *ch;
-
-		if (m == NULL || rail_store_tables(argv[0], names[i], &tabs,
-		    &nt) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			rail_block_free(m);
-			status = CLI_EXIT_DATA;
-			continue;
-		}
-		src = rail_block_get(m, "source");
-		ch = rail_block_get(m, "channel");
-		rc = put_field("", names[i], 1);
-		rc |= put_field("\t", src ? src : "-", 0);
-		rc |= put_field("\t", ch ? ch : "-", 0);
-		putchar('\t');
-		for (j = 0; j < nt; j++)
-			rc |= put_field(j ? "," : "", tabs[j], 0);
-		putchar('\n');
-		if (rc != 0) {
-			cli_warn(NULL, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		}
-		free_names(tabs, nt);
-		rail_block_free(m);
+	src = rail_block_get(m, "source");
+	ch = rail_block_get(m, "channel");
+	rc = put_field("", record, 1);
+	rc |= put_field("\t", src ? src : "-", 0);
+	rc |= put_field("\t", ch ? ch : "-", 0);
+	putchar('\t');
+	for (j = 0; j < nt; j++)
+		rc |= put_field(j ? "," : "", tabs[j], 0);
+	putchar('\n');
+	if (rc != 0) {
+		cli_warn(NULL, "%s", rail_error());
+		st->status = CLI_EXIT_DATA;
 	}
-	free_names(names, n);
-	return status;
+	/* A failed write (a full disk) ends the listing. */
+	return ferror(stdout) ? -1 : 0;
 }
 
 static int
-export_one(const char *store, const char *record, const char *table)
+cmd_ls(int argc, char **argv)
 {
-	char **tabs;
-	size_t nt, j;
-	int status = CLI_EXIT_OK;
+	struct ls_state st = { CLI_EXIT_OK };
 
-	if (table != NULL) {
-		rail_block *b = rail_store_get(store, record, table);
-
-		if (b == NULL) {
+	if (argc != 1)
+		cli_usage_error("ls: one store expected");
+	if (rail_store_list(argv[0], ls_one, &st) < 0) {
+		if (!ferror(stdout))
 			cli_warn(NULL, "%s", rail_error());
-			return CLI_EXIT_DATA;
-		}
-		if (rail_block_write(stdout, b) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		}
-		rail_block_free(b);
-		return status;
+		return CLI_EXIT_DATA;
 	}
-	if (rail_store_tables(store, record, &tabs, &nt) < 0) {
+	return st.status;
+}
+
+/* export_one's result when standard output fails: nothing more to do. */
+#define EXPORT_WRITE_FAILED (-1)
+
+/*
+ * The tables of one record (or the one named table), all read from one
+ * open file (rail_store_get_record), so that a writer replacing the record
+ * meanwhile cannot mix two versions.  With skip_missing (export -a TABLE),
+ * a record without the table is no error.
+ */
+static int
+export_one(const char *store, const char *record, const char *table,
+    int skip_missing)
+{
+	rail_block **tabs;
+	size_t nt, j;
+	int status = CLI_EXIT_OK, found = 0;
+
+	if (rail_store_get_record(store, record, &tabs, &nt) < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
+	for (j = 0; j < nt; j++) {
+		if (table != NULL && strcmp(rail_block_table(tabs[j]),
+		    table) != 0)
+			continue;
+		found = 1;
+		if (status != EXPORT_WRITE_FAILED &&
+		    rail_block_write(stdout, tabs[j]) < 0) {
+			cli_warn(NULL, "%s", rail_error());
+			status = EXPORT_WRITE_FAILED;
+		}
+	}
 	for (j = 0; j < nt; j++)
-		if (export_one(store, record, tabs[j]) != CLI_EXIT_OK)
-			status = CLI_EXIT_DATA;
-	free_names(tabs, nt);
+		rail_block_free(tabs[j]);
+	free(tabs);
+	if (table != NULL && !found && !skip_missing) {
+		cli_warn(NULL, "%s: record %s has no table %s", store, record,
+		    table);
+		return CLI_EXIT_DATA;
+	}
 	return status;
 }
 
@@ -405,7 +422,7 @@ cmd_export(int argc, char **argv)
 {
 	char **names;
 	size_t n, i;
-	int all = 0, c, status = CLI_EXIT_OK;
+	int all = 0, c, status = CLI_EXIT_OK, rc;
 	const char *table, *format = NULL, *with = NULL;
 
 	optind = 0;
@@ -426,7 +443,9 @@ cmd_export(int argc, char **argv)
 	if (!all) {
 		if (argc < 2 || argc > 3)
 			cli_usage_error("export: STORE RECORD [TABLE] expected");
-		return export_one(argv[0], argv[1], argc == 3 ? argv[2] : NULL);
+		rc = export_one(argv[0], argv[1], argc == 3 ? argv[2] : NULL,
+		    0);
+		return rc == EXPORT_WRITE_FAILED ? CLI_EXIT_DATA : rc;
 	}
 	if (argc < 1 || argc > 2)
 		cli_usage_error("export -a: STORE [TABLE] expected");
@@ -435,27 +454,18 @@ cmd_export(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
+	/*
+	 * With -a, a record without that table is no error; one that cannot
+	 * be read is.  A failed write (a full disk) stops everything, as in
+	 * the other tools.
+	 */
 	for (i = 0; i < n; i++) {
-		char **tabs;
-		size_t nt, j;
-		int has = table == NULL;
-
-		/*
-		 * With -a, a record without that table is no error; one that
-		 * cannot be read is.
-		 */
-		if (table != NULL) {
-			if (rail_store_tables(argv[0], names[i], &tabs,
-			    &nt) < 0) {
-				cli_warn(NULL, "%s", rail_error());
-				status = CLI_EXIT_DATA;
-				continue;
-			}
-			for (j = 0; j < nt; j++)
-				has |= strcmp(tabs[j], table) == 0;
-			free_names(tabs, nt);
+		rc = export_one(argv[0], names[i], table, 1);
+		if (rc == EXPORT_WRITE_FAILED) {
+			status = CLI_EXIT_DATA;
+			break;
 		}
-		if (has && export_one(argv[0], names[i], table) != CLI_EXIT_OK)
+		if (rc != CLI_EXIT_OK)
 			status = CLI_EXIT_DATA;
 	}
 	free_names(names, n);
@@ -522,6 +532,10 @@ cmd_put(int argc, char **argv)
 		}
 		rail_reader_free(r);
 		cli_close(f);
+	}
+	if (rail_store_sync() < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		status = CLI_EXIT_DATA;
 	}
 	return status;
 }

@@ -1304,6 +1304,11 @@ main(int argc, char **argv)
 	free(o.fsc);
 	free(o.scale);
 	free(o.meta);
+	/* The group commit of what was stored (rail_store_sync). */
+	if (rail_store_sync() < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		status = CLI_EXIT_DATA;
+	}
 	rail_metafile_free(o.mf);
 	return cli_finish(status);
 }
