@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "quantity.h"
+#include "stream.h"
 
 double
 rail_tolerance_hz(const rail_tolerance *t, double df, double f)
@@ -58,10 +59,14 @@ rail_tolerance_parse(const char *s, rail_tolerance *t)
 void
 rail_tolerance_format(const rail_tolerance *t, char *buf, size_t size)
 {
+	char num[RAIL_DTOA_SIZE];
+
 	if (t->abs_hz > 0)
-		snprintf(buf, size, "%.17g Hz", t->abs_hz);
+		snprintf(buf, size, "%s Hz",
+		    rail_format_double(num, sizeof num, t->abs_hz));
 	else if (t->rel > 0)
-		snprintf(buf, size, "%.17g%%", 100 * t->rel);
+		snprintf(buf, size, "%s%%",
+		    rail_format_double(num, sizeof num, 100 * t->rel));
 	else
 		snprintf(buf, size, "max(%g bins, %g%%)", RAIL_TOL_BINS,
 		    100 * RAIL_TOL_REL);

@@ -69,14 +69,18 @@ double rail_block_value(const rail_block *b, size_t row, size_t col);
 
 /* Write one block; -1 with a message (e.g. broken pipe) on I/O failure. */
 int rail_block_write(FILE *f, const rail_block *b);
-/* Format a double as the stream does (buffer of at least 32 bytes). */
-char *rail_format_double(char *buf, size_t size, double v);
 /*
- * The %.17g form of data rows: the bytes of snprintf(buf, 32, "%.17g", v),
- * made faster, except that every NaN is "nan".  buf holds at least 32
- * bytes; returns the length.
+ * A double as the stream writes it (rows and metadata alike): the
+ * shortest decimal that reads back to the same double (lib/dtoa.c), fixed
+ * notation for decimal exponents -4..15 and d.ddde+XX beyond, "nan",
+ * "inf", "-inf", "-0" (rail-stream(5)).  rail_dtoa needs RAIL_DTOA_SIZE
+ * bytes at buf (the text is at most 25 with the '\0'; the rest is
+ * scratch) and returns the length; rail_format_double fits the text in
+ * size bytes and returns buf.
  */
-size_t rail_fmt17(char *buf, double v);
+#define RAIL_DTOA_SIZE 40
+size_t rail_dtoa(char *buf, double v);
+char *rail_format_double(char *buf, size_t size, double v);
 /* Parse a whole field as a double (nan/inf accepted); 0 or -1, no message. */
 int rail_parse_double(const char *s, double *v);
 

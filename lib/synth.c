@@ -24,6 +24,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "stream.h"
+
 enum kind { C_TONE, C_RESONANCE, C_WHITE, C_HUM, C_DC, C_SPECTRAL };
 
 struct chan_state {
@@ -749,9 +751,15 @@ rail_writer_write(rail_writer *w, const double *buf, size_t nframes)
 	}
 	if (w->fmt == RAIL_OUT_CSV) {
 		for (m = 0; m < nframes; m++) {
-			fprintf(w->f, "%.17g", (double)(w->n + m) / w->fs);
-			for (j = 0; j < w->nch; j++)
-				fprintf(w->f, ",%.17g", buf[m * w->nch + j]);
+			char num[RAIL_DTOA_SIZE];
+
+			rail_dtoa(num, (double)(w->n + m) / w->fs);
+			fputs(num, w->f);
+			for (j = 0; j < w->nch; j++) {
+				rail_dtoa(num, buf[m * w->nch + j]);
+				fputc(',', w->f);
+				fputs(num, w->f);
+			}
 			fputc('\n', w->f);
 		}
 		w->n += nframes;

@@ -94,7 +94,8 @@ typedef struct rail_writer rail_writer;
  * Open path ("-" is stdout, CSV only).  Sound files hold value/full_scale
  * (PCM needs full_scale > 0; float uses 1 when full_scale is 0); CSV holds
  * the physical values, a header "t,accel" (or "t,accel1,accel2,...") and
- * rows of %.17g.  comment is stored in sound files when not NULL.
+ * rows of numbers in the stream's shortest exact form (rail_dtoa).
+ * comment is stored in sound files when not NULL.
  */
 rail_writer *rail_writer_open(const char *path, rail_out_format fmt,
     rail_out_encoding enc, double fs, size_t channels, double full_scale,

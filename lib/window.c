@@ -4,6 +4,7 @@
  * points and the last point is not kept (get_window's fftbins=True).
  */
 #include "window.h"
+#include "stream.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -152,6 +153,7 @@ rail_window_canonical(const char *spec, char *canon, size_t canonsz)
 {
 	const struct wdef *d;
 	double param;
+	char num[RAIL_DTOA_SIZE];
 	int n;
 
 	if ((d = lookup(spec, &param)) == NULL)
@@ -159,7 +161,8 @@ rail_window_canonical(const char *spec, char *canon, size_t canonsz)
 	if (d->param == 0)
 		n = snprintf(canon, canonsz, "%s", d->name);
 	else
-		n = snprintf(canon, canonsz, "%s:%.17g", d->name, param);
+		n = snprintf(canon, canonsz, "%s:%s", d->name,
+		    rail_format_double(num, sizeof num, param));
 	if (n < 0 || (size_t)n >= canonsz)
 		return rail_fail("window name too long");
 	return 0;

@@ -320,7 +320,7 @@ main(int argc, char **argv)
 	uint64_t seed = 1;
 	unsigned long long total, done;
 	int ch, model = 0, passage = 0, status = CLI_EXIT_DATA, n;
-	char comment[256], *end;
+	char comment[256], num[RAIL_DTOA_SIZE], *end;
 
 	cli_init("railsynth");
 	while ((ch = getopt_long(argc, argv, ":c:d:E:f:hr:s:V", longopts,
@@ -579,8 +579,9 @@ main(int argc, char **argv)
 		rail_synth_set_clip(s, clip);
 	}
 
-	snprintf(comment, sizeof comment, "railsynth: full_scale=%.17g m s-2, "
-	    "seed=%" PRIu64, full_scale > 0 ? full_scale : 1.0, seed);
+	snprintf(comment, sizeof comment, "railsynth: full_scale=%s m s-2, "
+	    "seed=%" PRIu64, rail_format_double(num, sizeof num,
+	    full_scale > 0 ? full_scale : 1.0), seed);
 	if ((w = rail_writer_open(out, fmt, enc, fs, nch, full_scale,
 	    comment)) == NULL) {
 		cli_warn(out, "%s", rail_error());

@@ -7,8 +7,9 @@ usage: bench/model/bench_forces.py [BUILD_DIR]   (default: build)
 
 Times are the best of 5 runs, wall clock and CPU (user + system; the
 machine may be shared).  The railmodel time is the whole process: option
-parsing, the model, and writing 80,000 rows of 5 columns in %.17g; the
-library alone and the output alone are timed by forces_lib.c.  The numpy
+parsing, the model, and writing 80,000 rows of 5 columns (shortest exact
+numbers, lib/dtoa.c); the library alone and the output alone are timed by
+forces_lib.c.  The numpy
 time is the model alone, and again with the same table written by
 numpy.savetxt, after the interpreter and numpy are loaded.
 """
@@ -95,9 +96,9 @@ def run_lib(build):
 # shared 2-CPU machine, 20,000 frequencies; see the closing notes):
 #
 # - The whole process writes 80,000 rows of 5 numbers that read back to
-#   the same doubles (SPEC 2).  lib/stream.c makes the %.17g text with
-#   exact integer arithmetic at about 40 ns a number (glibc's printf takes
-#   about 350 ns), and the table still costs 13 to 16 ms: a sixteenth of
+#   the same doubles (rail-stream(5)).  lib/dtoa.c makes the shortest
+#   such text (Schubfach) at about 45 ns a number (glibc's %.17g takes
+#   about 500 ns; bench/fmt), and the table still costs 13 to 16 ms: a sixteenth of
 #   the numpy model's 0.26 s.  With a model that cost nothing the ratio
 #   could not pass about 16x; 50x would need the output alone under 5 ms.
 # - The model, rail_forces, is about 1.3 us a frequency (10x numpy): a

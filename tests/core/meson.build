@@ -1,11 +1,15 @@
-# test_fmt17 compares tens of millions of numbers with glibc: about 11 s,
-# several times that under the sanitizers on a busy machine.
-foreach name : ['test_stream', 'test_quantity', 'test_fmt17']
+# test_dtoa checks tens of millions of numbers with glibc's strtod and
+# printf: about 20 s, several times that under the sanitizers on a busy
+# machine.
+foreach name : ['test_stream', 'test_quantity', 'test_dtoa']
   test(name, executable(name, name + '.c', dependencies : rail_core_dep),
     protocol : 'tap', suite : ['unit', 'core'],
-    timeout : name == 'test_fmt17' ? 180 : 30)
+    timeout : name == 'test_dtoa' ? 300 : 30)
 endforeach
 streamcat = executable('streamcat', 'streamcat.c', dependencies : rail_core_dep)
 test('stream_numpy', python, args : files('stream_numpy.py'),
   depends : streamcat, env : test_env, protocol : 'tap',
   suite : ['scipy', 'core'])
+test('dtoa_python', python, args : files('dtoa_python.py'),
+  depends : streamcat, env : test_env, protocol : 'tap',
+  suite : ['scipy', 'core'], timeout : 120)
