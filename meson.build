@@ -19,9 +19,17 @@ lapacke_dep = dependency('lapacke')
 plplot_dep = dependency('plplot')
 threads_dep = dependency('threads')
 
-# One interpreter for every Python-based test: Debian's, where python3-scipy,
-# python3-numpy and python3-h5py live (a pyenv python3 earlier on PATH lacks them).
-python = find_program('/usr/bin/python3', 'python3')
+# One interpreter for every Python-based test: the first python3 that has
+# the modules the tests import (a pyenv python3 earlier on PATH may lack
+# them; Debian's python3-numpy, -scipy and -h5py are in /usr/bin's).
+pymod = import('python')
+python_test_modules = ['numpy', 'scipy', 'h5py']
+python = pymod.find_installation('python3', modules : python_test_modules,
+  required : false)
+if not python.found()
+  python = pymod.find_installation('/usr/bin/python3',
+    modules : python_test_modules)
+endif
 
 conf = configuration_data()
 conf.set_quoted('RAIL_VERSION', meson.project_version())

@@ -1,57 +1,70 @@
-# librail is built from one static library per concept, so that a module (and
-# its tests) builds even while another module is being worked on, and so that
-# each tool links only what it uses.
+# librail: one library, shared and static (rail-stream(5), rail-store(5)
+# and the tools' man pages are its contract).  The tools and tests link
+# the static one; the shared one exports the rail_ names only (rail.map)
+# and, with the public headers under include/rail/ and rail.pc, is what a
+# program outside the tree builds against (tests/lib/install.py).
 lib_inc = include_directories('.')
 
-rail_core = static_library('rail_core',
-  'error.c', 'stream.c', 'dtoa.c', 'quantity.c', 'sha256.c',
-  include_directories : config_inc,
-  dependencies : [m_dep])
-rail_core_dep = declare_dependency(link_with : rail_core,
-  include_directories : [lib_inc, config_inc], dependencies : [m_dep])
+# The sources by concept.  A new file goes in its concept's list.
+rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
+  'sha256.c')
+rail_signal_src = files('recording.c', 'window.c', 'welch.c', 'peaks.c')
+rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
+  'interference.c', 'match.c')
+rail_store_src = files('store.c')
+rail_synth_src = files('synth.c')
+rail_plot_src = files('plot.c')
 
-rail_signal = static_library('rail_signal',
-  'recording.c', 'window.c', 'welch.c', 'peaks.c',
-  include_directories : config_inc,
-  dependencies : [rail_core_dep, sndfile_dep, fftw_dep])
-rail_signal_dep = declare_dependency(link_with : rail_signal,
-  dependencies : [rail_core_dep, sndfile_dep, fftw_dep])
+# The headers a program outside the tree includes (as <rail/NAME.h>); the
+# *_private.h ones (test hooks, internals shared between files) are not
+# installed.
+rail_public_headers = files('rail.h', 'stream.h', 'quantity.h', 'sha256.h',
+  'recording.h', 'window.h', 'welch.h', 'peaks.h', 'model.h', 'match.h',
+  'store.h', 'synth.h', 'plot.h')
+
+rail_ext_deps = [m_dep, sndfile_dep, fftw_dep, lapacke_dep, hdf5_dep,
+  plplot_dep]
 
 # Complex arithmetic without C99's infinity recovery (every value in the
 # model is finite, and a non-finite result is caught where it matters):
 # inline products and quotients instead of calls to __muldc3/__divdc3.
 # In optimised builds -O3, which vectorises the small complex matrix
-# products (about 5 % of railmodel forces).
-rail_model = static_library('rail_model',
-  'params.c', 'receptance.c', 'vehicle.c', 'coupling.c', 'interference.c',
-  'match.c',
+# products (about 5 % of railmodel forces).  Compiled apart for these
+# options, and linked whole into librail.
+rail_model_part = static_library('rail_model_part', rail_model_src,
   c_args : cc.get_supported_arguments(['-fcx-fortran-rules']),
   override_options : get_option('optimization') == '2' ? ['optimization=3'] : [],
   include_directories : config_inc,
-  dependencies : [rail_core_dep, lapacke_dep])
-rail_model_dep = declare_dependency(link_with : rail_model,
-  dependencies : [rail_core_dep, lapacke_dep])
+  dependencies : [m_dep, lapacke_dep],
+  pic : true)
 
-rail_store = static_library('rail_store',
-  'store.c',
+rail_map = files('rail.map')
+rail_lib = both_libraries('rail',
+  rail_core_src, rail_signal_src, rail_store_src, rail_synth_src,
+  rail_plot_src,
+  link_whole : rail_model_part,
   include_directories : config_inc,
-  dependencies : [rail_core_dep, hdf5_dep])
-rail_store_dep = declare_dependency(link_with : rail_store,
-  dependencies : [rail_core_dep, hdf5_dep])
+  dependencies : rail_ext_deps,
+  link_args : cc.get_supported_link_arguments(
+    ['-Wl,--version-script=' + (meson.current_source_dir() / 'rail.map')]),
+  link_depends : rail_map,
+  version : meson.project_version(),
+  soversion : '0',
+  install : true)
+install_headers(rail_public_headers, subdir : 'rail')
 
-rail_synth = static_library('rail_synth',
-  'synth.c',
-  include_directories : config_inc,
-  dependencies : [rail_model_dep, sndfile_dep, fftw_dep])
-rail_synth_dep = declare_dependency(link_with : rail_synth,
-  dependencies : [rail_model_dep, sndfile_dep, fftw_dep])
+pkg = import('pkgconfig')
+pkg.generate(rail_lib,
+  name : 'rail',
+  description : 'railtools library: rail streams, Welch PSDs, peaks, the '
+    + 'track/vehicle model, the HDF5 survey store')
 
-rail_plot = static_library('rail_plot',
-  'plot.c',
-  include_directories : config_inc,
-  dependencies : [rail_core_dep, rail_store_dep, plplot_dep])
-rail_plot_dep = declare_dependency(link_with : rail_plot,
-  dependencies : [rail_core_dep, rail_store_dep, plplot_dep])
-
-librail_dep = declare_dependency(dependencies : [rail_core_dep, rail_signal_dep,
-  rail_model_dep, rail_store_dep, rail_synth_dep, rail_plot_dep])
+librail_dep = declare_dependency(link_with : rail_lib.get_static_lib(),
+  include_directories : [lib_inc, config_inc], dependencies : rail_ext_deps)
+# The names the tests and tools used when librail was six libraries.
+rail_core_dep = librail_dep
+rail_signal_dep = librail_dep
+rail_model_dep = librail_dep
+rail_store_dep = librail_dep
+rail_synth_dep = librail_dep
+rail_plot_dep = librail_dep

@@ -95,8 +95,9 @@ int rail_model_rail_accel_psd(const rail_params *p, double speed,
     const double *f_hz, size_t n, double *psd);
 
 /*
- * Additions by the model module (not used across modules unless named in
- * their own headers).  Track, receptance.c:
+ * More of the model, for the tools and for programs that use librail
+ * (what only its own files and tests use is in model_private.h).  Track,
+ * receptance.c:
  */
 /* Parameter enumeration for metadata, params.c: entry i of count, its SI
  * unit (UDUNITS) and value; NULL past the end. */
@@ -104,16 +105,8 @@ size_t rail_params_count(void);
 const char *rail_params_entry(const rail_params *p, size_t i,
     const char **unit, double *value);
 
-/* Coefficients c[0..4] of N(k) and m[0..2] of M(k) (Eq. 4-5). */
-void rail_quartic(const rail_params *p, double f_hz, double speed,
-    double complex c[5], double complex m[3]);
-/* The four roots of c[4] k^4 + ... + c[0] (c[4] != 0), polished. */
-int rail_quartic_roots(const double complex c[5], double complex r[4]);
 /* The critical speed (m/s) of the undamped track for a static load. */
 double rail_critical_speed(const rail_params *p);
-/* Poles and the coefficients they are roots of. */
-int rail_poles_coef(const rail_params *p, double f_hz, double speed,
-    double complex k[4], double complex c[5], double complex m[3]);
 /* Poles and the wave amplitudes M(k_n)/N'(k_n) for rail_receptance_at. */
 int rail_residues(const rail_params *p, double f_hz, double speed,
     double complex k[4], double complex res[4]);
@@ -122,12 +115,8 @@ double complex rail_receptance_at(const double complex k[4],
 /* Decay rate (dB/m) of the wave of pole k: 20 log10(e) |Im k|. */
 double rail_decay_db_m(double complex k);
 
-/* Vehicle, vehicle.c: the 10-DOF half vehicle of Eq. 8 (DOFs: body bounce,
- * body pitch, bogie 1 bounce and pitch, bogie 2 bounce and pitch, wheels
- * 1-4, leading first; displacements positive downwards).  Row-major 10x10. */
-#define RAIL_VEHICLE_NDOF 10
-void rail_vehicle_matrices(const rail_params *p, double *m, double *c,
-    double *k);
+/* Vehicle, vehicle.c: the 10-DOF half vehicle of Eq. 8 (its matrices in
+ * model_private.h). */
 /* Eq. 11-14: H_w = I_T H_v I_T^T, 4x4 row-major (m/N); f > 0. */
 int rail_vehicle_wheel_frf(const rail_params *p, double f_hz,
     double complex *Hw);
@@ -135,12 +124,6 @@ int rail_vehicle_wheel_frf(const rail_params *p, double f_hz,
  * it does not exist (undamped, at a resonance with the wheels held). */
 int rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
     double complex *S);
-/* The same by a chosen route, for tests: AUTO is the modal sum of the
- * sprung part (one eigen-decomposition per vehicle) with the 6x6 LU where
- * that cannot serve; MODAL returns 2 where it cannot; LU never tries it. */
-enum { RAIL_CONDENSE_AUTO, RAIL_CONDENSE_MODAL, RAIL_CONDENSE_LU };
-int rail_vehicle_wheel_stiffness_how(const rail_params *p, double f_hz,
-    double complex *S, int how);
 /* Appendix A: a free wheel, -1/(mw omega^2). */
 double complex rail_free_wheel_frf(const rail_params *p, double f_hz);
 

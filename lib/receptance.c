@@ -5,7 +5,7 @@
  * receptance is the inverse Fourier integral of M(k)/N(k) (Eq. 6), done by
  * residues at the four roots of the quartic N(k) (Eq. 5 and 7).
  */
-#include "model.h"
+#include "model_private.h"
 
 #include <lapacke.h>
 #include <math.h>

@@ -12,7 +12,7 @@
  * w(n)^2 + w(n + L/2)^2 = 1 and the blocks are independent, the mean power,
  * and hence the PSD (smoothed over about two bins), is kept.
  */
-#include "synth.h"
+#include "synth_private.h"
 
 #include <errno.h>
 #include <fftw3.h>

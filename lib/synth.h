@@ -55,25 +55,8 @@ int rail_synth_set_passage(rail_synth *s, double t0, double t1, double ramp);
 /* Limit every sample to [-level, level] (level > 0). */
 int rail_synth_set_clip(rail_synth *s, double level);
 
-/* The envelope of rail_synth_set_passage at time t (1 without passage). */
-double rail_synth_envelope(const rail_synth *s, double t);
-
 /* The next nframes frames, interleaved (nframes * channels values). */
 int rail_synth_generate(rail_synth *s, double *buf, size_t nframes);
-
-/* The resonator's coefficients b0, b2 (b1 = 0), a1, a2 (a0 = 1). */
-void rail_synth_resonator(double fs, double f, double q, double c[4]);
-
-/* The generator's raw streams, for tests: uniform [0, 1) and N(0, 1). */
-typedef struct {
-	uint64_t s[4];
-	int have;
-	double spare;
-} rail_rng;
-
-void rail_rng_seed(rail_rng *r, uint64_t seed);
-double rail_rng_uniform(rail_rng *r);
-double rail_rng_normal(rail_rng *r);
 
 /* Output files. */
 typedef enum {

@@ -5,7 +5,7 @@
  * Displacements are positive downwards like the rail's; a pitch theta
  * moves the point at x (positive towards the front) by x theta.
  */
-#include "model.h"
+#include "model_private.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -371,7 +371,7 @@ stiffness_lu(const double *m, const double *c, const double *k, double w,
 
 int
 rail_vehicle_wheel_stiffness_how(const rail_params *p, double f_hz,
-    double complex *S, int how)
+    double complex *S, rail_condense how)
 {
 	const double *m, *c, *k;
 	const struct modal *md;

@@ -8,7 +8,7 @@ test_env.set('PYTHONDONTWRITEBYTECODE', '1')
 # Debian's scipy wants a sane OpenBLAS; leave the machine's settings alone.
 
 subdir('core')
-foreach d : ['welch', 'model', 'peaks', 'match', 'store', 'synth', 'plot',
+foreach d : ['welch', 'model', 'peaks', 'match', 'store', 'synth', 'plot', 'lib',
              'cli', 'bad-input', 'fuzz']
   if fs.exists(d / 'meson.build')
     subdir(d)

@@ -74,11 +74,14 @@ def run_lib(build):
     """The library alone, and the stream output alone, if a C compiler is
     at hand: (rail_forces CPU s, output CPU s) or None."""
     exe = os.path.join(build, "bench-forces-lib")
+    lib = os.path.join(build, "lib")
+    # librail.a (one library since issue 11), or the two parts before it.
+    archives = ["librail.a"] if os.path.exists(os.path.join(lib, "librail.a")) \
+        else ["librail_model.a", "librail_core.a"]
     cmd = ["cc", "-O2", "-I" + os.path.join(SRC, "lib"), "-I" + build,
-           os.path.join(HERE, "forces_lib.c"),
-           os.path.join(build, "lib", "librail_model.a"),
-           os.path.join(build, "lib", "librail_core.a"),
-           "-llapacke", "-lm", "-o", exe]
+           os.path.join(HERE, "forces_lib.c")] + \
+        [os.path.join(lib, a) for a in archives] + \
+        ["-llapacke", "-lm", "-o", exe]
     if subprocess.run(cmd).returncode != 0:
         return None
     model = output = float("inf")

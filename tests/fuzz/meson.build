@@ -3,7 +3,7 @@
 # With -Dfuzz=true (CC=clang) the targets are also built as libFuzzer
 # programs, the parsers compiled into them with coverage; tests/fuzz/run
 # runs them for a bounded time.
-core_src = files('../../lib/error.c', '../../lib/stream.c',
+core_src = files('../../lib/error.c', '../../lib/stream.c', '../../lib/dtoa.c',
   '../../lib/quantity.c', '../../lib/sha256.c')
 
 model_src = files('../../lib/params.c', '../../lib/receptance.c',

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model.h"
+#include "model_private.h"
 #include "../unit.h"
 
 static rail_params P;

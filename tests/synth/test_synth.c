@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "synth.h"
+#include "synth_private.h"
 #include "unit.h"
 
 static double complex

@@ -1,0 +1,11 @@
+# librail as others see it: installed (meson install into a temporary
+# DESTDIR), built against with pkg-config, exporting rail_ names only.
+lib_env = test_env
+lib_env.set('RAIL_MESON', find_program('meson').full_path())
+lib_env.set('RAIL_PKG_CONFIG', find_program('pkg-config', 'pkgconf').full_path())
+lib_env.set('RAIL_CC', cc.cmd_array()[0])
+lib_env.set('RAIL_SANITIZE', get_option('b_sanitize'))
+test('lib_install', python, args : files('install.py'),
+  depends : [rail_lib.get_shared_lib(), rail_lib.get_static_lib()],
+  env : lib_env, protocol : 'tap', suite : ['cli', 'lib'], timeout : 300,
+  is_parallel : false)
