@@ -78,7 +78,7 @@ better(const rail_prediction *a, const rail_prediction *b, double f)
 {
 	double da, db;
 
-	/* SPEC 5: the nearest; at equal distance the stronger
+	/* railmatch(1): the nearest; at equal distance the stronger
 	 * amplification, then the lower frequency. */
 	da = fabs(a->freq_hz - f);
 	db = fabs(b->freq_hz - f);

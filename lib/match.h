@@ -1,6 +1,6 @@
 /*
  * Pairing measured peaks with the interference frequencies the model
- * predicts (SPEC §5), and the campaign summary of railmatch --summary.
+ * predicts (railmatch(1)), and the campaign summary of railmatch --summary.
  * The pairing functions are pure: peaks and predictions in, pairs out.
  */
 #ifndef RAIL_MATCH_H
@@ -33,8 +33,8 @@ void rail_tolerance_format(const rail_tolerance *t, char *buf, size_t size);
 /*
  * For each peak frequency freq[i], the prediction it is paired with, or -1:
  * among the predictions within rail_tolerance_hz(t, df, freq[i]) of it,
- * the one of the largest amplification; between equal amplifications the
- * nearest; then the lower frequency.  A prediction may take several peaks.
+ * the nearest; at equal distance the one of the larger amplification, then
+ * the lower frequency (railmatch(1)).  A prediction may take several peaks.
  */
 int rail_match_pair(const double *freq, size_t n, const rail_prediction *pred,
     size_t npred, const rail_tolerance *t, double df, long *match);

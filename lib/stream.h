@@ -1,7 +1,8 @@
 /*
- * The rail stream (SPEC §2): text blocks of "# key: value" metadata, a
- * "# columns:" line, an optional "# units:" line and tab-separated rows of
- * numbers written in the shortest form that reads back to the same double.
+ * The rail stream (rail-stream(5)): text blocks of "# key: value" metadata,
+ * a "# columns:" line, an optional "# units:" line and tab-separated rows of
+ * numbers, every number (rows and metadata) written in the shortest form
+ * that reads back to the same double (rail_dtoa, lib/dtoa.c).
  */
 #ifndef RAIL_STREAM_H
 #define RAIL_STREAM_H
