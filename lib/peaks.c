@@ -333,7 +333,15 @@ rail_peak_parabolic(const double *y, size_t n, size_t k)
 }
 
 void
-rail_peaks_opts_default(rail_peaks_opts *o)
+rail_find_opts_init(rail_find_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->min_prominence = -INFINITY;
+	o->rel_height = 0.5;
+}
+
+void
+rail_peaks_opts_init(rail_peaks_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->band_lo = 400;
@@ -470,10 +478,10 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 		return NULL;
 	for (i = 0; i < n; i++)
 		y[i] = 10 * log10(p[i]);
+	rail_find_opts_init(&fo);
 	fo.min_prominence = o->min_prominence_db;
 	fo.wlen = o->wlen_hz > 0 ? o->wlen_hz / df : 0;
 	fo.distance = o->distance_hz > 0 ? o->distance_hz / df : 0;
-	fo.rel_height = 0.5;
 	if (fo.wlen != 0 && !(fo.wlen > 1)) {
 		rail_fail("--wlen %g Hz is not more than one bin (%.6g Hz)",
 		    o->wlen_hz, df);

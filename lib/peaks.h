@@ -58,6 +58,10 @@ typedef struct {
 	double rel_height;	/* for the widths; scipy's default is 0.5 */
 } rail_find_opts;
 
+/* scipy.signal.find_peaks's defaults: every prominence, no window, no
+ * distance rule, widths at half the prominence. */
+void rail_find_opts_init(rail_find_opts *o);
+
 typedef struct {
 	size_t index, left_edge, right_edge;
 	double prominence;
@@ -89,7 +93,9 @@ typedef struct {
 	size_t max_peaks;		/* 0: all; else the most prominent */
 } rail_peaks_opts;
 
-void rail_peaks_opts_default(rail_peaks_opts *o);
+/* railpeaks(1)'s defaults: 400-1000 Hz, 3 dB, no window, distance or
+ * limit. */
+void rail_peaks_opts_init(rail_peaks_opts *o);
 
 /*
  * The peaks block of a psd block (columns freq_hz and psd, optional psd_lo

@@ -764,6 +764,12 @@ sound_open(rail_recording *r)
 
 /* ---- common ---- */
 
+void
+rail_recording_opts_init(rail_recording_opts *o)
+{
+	memset(o, 0, sizeof *o);
+}
+
 rail_recording *
 rail_recording_open(const char *path, const rail_recording_opts *o)
 {

@@ -25,6 +25,9 @@ typedef struct {
 	long time_column;	/* text: 1-based time column; 0: by name */
 } rail_recording_opts;
 
+/* The rate and the time column from the file. */
+void rail_recording_opts_init(rail_recording_opts *o);
+
 /*
  * Open path ("-" is stdin); NULL with a message (without the path).  A
  * sound file's header is first read by libsndfile in a child process

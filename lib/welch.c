@@ -29,12 +29,21 @@ struct rail_welch {
 	double *keep;		/* nbins per segment (median) */
 	size_t keepcap;		/* segments */
 	size_t nseg;
-	enum rail_detrend detrend;
-	enum rail_scaling scaling;
-	enum rail_average average;
+	rail_detrend detrend;
+	rail_scaling scaling;
+	rail_average average;
 	double fs;
 	int done;
 };
+
+void
+rail_welch_opts_init(rail_welch_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->detrend = RAIL_DETREND_CONSTANT;
+	o->scaling = RAIL_SCALING_DENSITY;
+	o->average = RAIL_AVERAGE_MEAN;
+}
 
 rail_welch *
 rail_welch_new(const rail_welch_opts *o)

@@ -11,21 +11,35 @@
 
 #include <stddef.h>
 
-enum rail_detrend { RAIL_DETREND_NONE, RAIL_DETREND_CONSTANT,
-	RAIL_DETREND_LINEAR };
-enum rail_scaling { RAIL_SCALING_DENSITY, RAIL_SCALING_SPECTRUM };
-enum rail_average { RAIL_AVERAGE_MEAN, RAIL_AVERAGE_MEDIAN };
+/* (The tags stay, for code that says "enum rail_detrend".) */
+typedef enum rail_detrend {
+	RAIL_DETREND_NONE,
+	RAIL_DETREND_CONSTANT,
+	RAIL_DETREND_LINEAR
+} rail_detrend;
+typedef enum rail_scaling {
+	RAIL_SCALING_DENSITY,
+	RAIL_SCALING_SPECTRUM
+} rail_scaling;
+typedef enum rail_average {
+	RAIL_AVERAGE_MEAN,
+	RAIL_AVERAGE_MEDIAN
+} rail_average;
 
 typedef struct {
 	size_t nperseg;		/* > 0 */
 	size_t noverlap;	/* < nperseg */
 	size_t nfft;		/* >= nperseg */
 	const double *window;	/* nperseg values (copied) */
-	enum rail_detrend detrend;
-	enum rail_scaling scaling;
-	enum rail_average average;
+	rail_detrend detrend;
+	rail_scaling scaling;
+	rail_average average;
 	unsigned fftw_flags;	/* 0: FFTW_ESTIMATE */
 } rail_welch_opts;
+
+/* scipy.signal.welch's defaults where there is one (constant detrend,
+ * density, mean); nperseg and window are the caller's to set. */
+void rail_welch_opts_init(rail_welch_opts *o);
 
 typedef struct rail_welch rail_welch;
 

@@ -108,7 +108,7 @@ main(int argc, char **argv)
 	int ch, i, status = 0;
 
 	cli_init("railpeaks");
-	rail_peaks_opts_default(&o);
+	rail_peaks_opts_init(&o);
 	while ((ch = getopt_long(argc, argv, ":b:d:hn:o:p:Vw:", longopts,
 	    NULL)) != -1) {
 		switch (ch) {

@@ -37,9 +37,9 @@ static struct {
 	char window[80];
 	size_t nperseg, noverlap, nfft;
 	int noverlap_set, nfft_set;
-	enum rail_detrend detrend;
-	enum rail_scaling scaling;
-	enum rail_average average;
+	rail_detrend detrend;
+	rail_scaling scaling;
+	rail_average average;
 	double confidence;
 	char **meta;
 	size_t nmeta;
@@ -304,7 +304,7 @@ process(const char *path, const char *name)
 		goto out;
 	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
 		goto out;
-	memset(&wo, 0, sizeof wo);
+	rail_welch_opts_init(&wo);
 	wo.nperseg = o.nperseg;
 	wo.noverlap = o.noverlap;
 	wo.nfft = o.nfft;
@@ -572,6 +572,7 @@ main(int argc, char **argv)
 	size_t j;
 
 	cli_init("railwelch");
+	rail_recording_opts_init(&o.ropts);
 	o.nperseg = 2048;
 	o.detrend = RAIL_DETREND_CONSTANT;
 	o.confidence = 0.95;

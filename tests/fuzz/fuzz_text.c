@@ -70,7 +70,7 @@ int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	static double keep1[KEEP], keep2[KEEP];
-	rail_recording_opts o = { 0, 0 };
+	rail_recording_opts o;
 	rail_recording *r;
 	const char *path;
 	size_t nch, n1, n2;
@@ -79,6 +79,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (size < 1 || size > (1 << 20))
 		return 0;
+	rail_recording_opts_init(&o);
 	if (data[0] & 1)
 		o.rate = 1000;
 	if (data[0] & 2)

@@ -269,10 +269,11 @@ widths(void)
 static void
 find(void)
 {
-	rail_find_opts o = { -INFINITY, 0, 0, 0.5 };
+	rail_find_opts o;
 	rail_peak *pk;
 	size_t n, i;
 
+	rail_find_opts_init(&o);
 	/* A constant curve has no peaks. */
 	{
 		double x[10];

@@ -16,7 +16,7 @@ int
 main(void)
 {
 	char path[] = "/tmp/test_recordingXXXXXX";
-	rail_recording_opts o = { 0, 0 };
+	rail_recording_opts o;
 	rail_recording *r;
 	rail_channel_stats st;
 	double a[1000], b[1000], buf[2][64], *chan[2] = { buf[0], buf[1] };
@@ -25,6 +25,7 @@ main(void)
 	long got, at;
 	FILE *f;
 
+	rail_recording_opts_init(&o);
 	if ((fd = mkstemp(path)) < 0 || (f = fdopen(fd, "w")) == NULL)
 		return 1;
 	fprintf(f, "# made by test_recording\nTime [s]; a; b\n");

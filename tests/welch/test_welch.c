@@ -37,7 +37,7 @@ gauss(void)
 
 static rail_welch *
 mk(size_t nperseg, size_t noverlap, size_t nfft, const char *win,
-    enum rail_detrend d, enum rail_scaling s, enum rail_average a, double **w)
+    rail_detrend d, rail_scaling s, rail_average a, double **w)
 {
 	rail_welch_opts o;
 	rail_welch *r;
@@ -45,7 +45,7 @@ mk(size_t nperseg, size_t noverlap, size_t nfft, const char *win,
 	*w = malloc(nperseg * sizeof **w);
 	if (rail_window_fill(win, nperseg, *w) < 0)
 		return NULL;
-	memset(&o, 0, sizeof o);
+	rail_welch_opts_init(&o);
 	o.nperseg = nperseg;
 	o.noverlap = noverlap;
 	o.nfft = nfft;
@@ -291,7 +291,7 @@ test_median(void)
  * covers is binomial(n, P), and we allow 3.5 standard deviations.
  */
 static void
-coverage(const char *win, size_t M, size_t nov, enum rail_average avg,
+coverage(const char *win, size_t M, size_t nov, rail_average avg,
     double P, int reps)
 {
 	enum { N = 16384 };
