@@ -44,6 +44,28 @@ int rail_params_set_all(rail_params *p, const char *const *sets, size_t n);
 /* Refuse impossible values (negative stiffness, class out of 1-6, ...). */
 int rail_params_check(const rail_params *p);
 
+/* What made rail_params_build fail: the data (the defaults or a file:
+ * missing, unreadable, malformed, or values impossible together), or the
+ * assignments (malformed, or the values they make impossible). */
+typedef enum {
+	RAIL_PARAMS_OK,
+	RAIL_PARAMS_BAD_DATA,
+	RAIL_PARAMS_BAD_SET
+} rail_params_fault;
+
+/*
+ * The one loading sequence of every tool that takes --track, --vehicle and
+ * --set: the defaults (Tables 1, 2, FRA class 6), then the track file,
+ * then the vehicle file (each a path or a preset, NULL for none), then the
+ * n assignments (rail_params_set_all: FRA classes first), then
+ * rail_params_check.  0, or -1 with a message and *fault: the messages of
+ * files name them, "parameters: ..." when the files' values are impossible
+ * together (and the assignments do not mend them); those of assignments
+ * are rail_params_set_all's and rail_params_check's.
+ */
+int rail_params_build(rail_params *p, const char *track, const char *vehicle,
+    const char *const *sets, size_t n, rail_params_fault *fault);
+
 /* Wheel positions along the train (m), from a train file or preset. */
 typedef struct {
 	char *name;

@@ -434,6 +434,36 @@ rail_params_check(const rail_params *p)
 	return 0;
 }
 
+int
+rail_params_build(rail_params *p, const char *track, const char *vehicle,
+    const char *const *sets, size_t n, rail_params_fault *fault)
+{
+	rail_params files;
+
+	*fault = RAIL_PARAMS_BAD_DATA;
+	if (rail_params_default(p) < 0 ||
+	    (track != NULL && load_named(p, track) < 0) ||
+	    (vehicle != NULL && load_named(p, vehicle) < 0))
+		return -1;
+	files = *p;
+	*fault = RAIL_PARAMS_BAD_SET;
+	if (rail_params_set_all(p, sets, n) < 0)
+		return -1;
+	if (rail_params_check(p) < 0) {
+		/* Files that are wrong together (a <= b) and that the
+		 * assignments do not mend are the data's fault; what the
+		 * assignments made wrong is theirs. */
+		if (n == 0 || rail_params_check(&files) < 0) {
+			*fault = RAIL_PARAMS_BAD_DATA;
+			rail_error_prefix("parameters");
+		} else
+			rail_params_check(p);
+		return -1;
+	}
+	*fault = RAIL_PARAMS_OK;
+	return 0;
+}
+
 /* Layouts: "wheels = x1, x2, ..." (m, leading wheel first) in a train file,
  * or the four wheels of a vehicle file's a and b. */
 int

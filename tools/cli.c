@@ -171,3 +171,17 @@ cli_write_block(const rail_block *b)
 		exit(CLI_EXIT_DATA);
 	}
 }
+
+int
+cli_params(rail_params *p, const char *track, const char *vehicle,
+    const char *const *sets, size_t n)
+{
+	rail_params_fault fault;
+
+	if (rail_params_build(p, track, vehicle, sets, n, &fault) == 0)
+		return 0;
+	if (fault == RAIL_PARAMS_BAD_SET)
+		cli_usage_error("--set: %s", rail_error());
+	cli_warn(NULL, "%s", rail_error());
+	return -1;
+}

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdnoreturn.h>
 
+#include "model.h"
 #include "rail.h"
 #include "stream.h"
 
@@ -52,4 +53,13 @@ int cli_each_block(const char *name, FILE *f,
  * for a closed pipe (`| head`). */
 void cli_write_block(const rail_block *b);
 
+/*
+ * The model's parameters from --track, --vehicle and the --set arguments
+ * (rail_params_build), with one exit status per cause in every tool: an
+ * assignment's fault is a usage error ("--set: message", exit 2); the
+ * data's (a file, or files impossible together) is reported and -1
+ * returned, for exit 1.
+ */
+int cli_params(rail_params *p, const char *track, const char *vehicle,
+    const char *const *sets, size_t n);
 #endif

@@ -71,18 +71,6 @@ static struct {
 static rail_campaign *campaign;
 static char **sets;		/* the --set arguments, in order */
 
-/* A parameter file or preset (track-viaduct, vehicle-metro), as railmodel
- * and railsynth take them. */
-static int
-load_params(const char *name)
-{
-	char path[4096];
-
-	if (rail_data_path(name, path, sizeof path) < 0)
-		return -1;
-	return rail_params_load(&opt.params, path);
-}
-
 static int
 block_speed(const rail_block *b, double *v)
 {
@@ -288,7 +276,6 @@ main(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *track = NULL, *vehicle = NULL;
-	rail_params files;
 	size_t nsets = 0, i;
 	FILE *f;
 	int ch, status = 0, all_spacings = 0;
@@ -409,29 +396,11 @@ main(int argc, char **argv)
 	if (opt.nspacing > 0 && opt.train != NULL)
 		cli_usage_error("--spacing and --train exclude each other");
 
-	/* The model: defaults, files, then the overrides.  The library's
-	 * messages name the file. */
-	if (rail_params_default(&opt.params) < 0 ||
-	    (track != NULL && load_params(track) < 0) ||
-	    (vehicle != NULL && load_params(vehicle) < 0)) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
-	}
-	files = opt.params;
-	if (rail_params_set_all(&opt.params, (const char *const *)sets,
+	/* The model: defaults, files, then the overrides (cli_params). */
+	if (cli_params(&opt.params, track, vehicle, (const char *const *)sets,
 	    nsets) < 0)
-		cli_usage_error("--set: %s", rail_error());
+		return CLI_EXIT_DATA;
 	free(sets);
-	if (rail_params_check(&opt.params) < 0) {
-		/* Files that are wrong together are a data error; what --set
-		 * made wrong is a usage error, as in railmodel. */
-		if (nsets == 0 || rail_params_check(&files) < 0) {
-			cli_warn(NULL, "parameters: %s", rail_error());
-			return CLI_EXIT_DATA;
-		}
-		rail_params_check(&opt.params);
-		cli_usage_error("--set: %s", rail_error());
-	}
 	if (opt.nspacing == 0) {
 		if (opt.train == NULL)
 			opt.train = "train-metro3";

@@ -86,42 +86,14 @@ die_model(const char *what)
 	exit(cli_finish(CLI_EXIT_DATA));
 }
 
-/*
- * Defaults (Tables 1, 2, FRA 6), then --track, --vehicle, then --set: the
- * FRA classes first, then the others, so that an explicit fra_Av or fra_Oc
- * holds whatever the order of the options.
- */
+/* The parameters (cli_params: one sequence and one exit status per cause
+ * for every tool). */
 static void
 load_params(const struct opts *o, rail_params *p)
 {
-	char path[4096];
-	rail_params files;
-
-	if (rail_params_default(p) < 0)
-		die_model(NULL);
-	if (o->track) {
-		if (rail_data_path(o->track, path, sizeof path) < 0 ||
-		    rail_params_load(p, path) < 0)
-			die_model(NULL);
-	}
-	if (o->vehicle) {
-		if (rail_data_path(o->vehicle, path, sizeof path) < 0 ||
-		    rail_params_load(p, path) < 0)
-			die_model(NULL);
-	}
-	files = *p;
-	if (rail_params_set_all(p, (const char *const *)o->sets, o->nsets) < 0)
-		cli_usage_error("--set: %s", rail_error());
-	if (rail_params_check(p) < 0) {
-		/* Files that are wrong together (a <= b) are a data error;
-		 * what --set made wrong is a usage error. */
-		if (o->nsets == 0 || rail_params_check(&files) < 0) {
-			cli_warn(NULL, "parameters: %s", rail_error());
-			exit(cli_finish(CLI_EXIT_DATA));
-		}
-		if (rail_params_check(p) < 0)
-			cli_usage_error("--set: %s", rail_error());
-	}
+	if (cli_params(p, o->track, o->vehicle, (const char *const *)o->sets,
+	    o->nsets) < 0)
+		exit(cli_finish(CLI_EXIT_DATA));
 }
 
 static void

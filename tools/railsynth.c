@@ -274,29 +274,6 @@ out:
 	return st;
 }
 
-/* The --set options, FRA classes first (rail_params_set_all). */
-static void
-apply_sets(rail_params *p, const char **sets, size_t n)
-{
-	if (rail_params_set_all(p, sets, n) < 0)
-		cli_usage_error("--set: %s", rail_error());
-}
-
-static int
-load_params(rail_params *p, const char *opt, const char *name)
-{
-	char path[4096];
-
-	if (rail_data_path(name, path, sizeof path) < 0 ||
-	    rail_params_load(p, path) < 0) {
-		/* The message names the file already. */
-		(void)opt;
-		cli_warn(NULL, "%s", rail_error());
-		return -1;
-	}
-	return 0;
-}
-
 int
 main(int argc, char **argv)
 {
@@ -556,17 +533,8 @@ main(int argc, char **argv)
 	if (model) {
 		rail_params p;
 
-		if (rail_params_default(&p) < 0) {
-			cli_warn(NULL, "--model: %s", rail_error());
+		if (cli_params(&p, track, vehicle, sets, nsets) < 0)
 			goto done;
-		}
-		if ((track != NULL && load_params(&p, "--track", track) < 0) ||
-		    (vehicle != NULL &&
-		    load_params(&p, "--vehicle", vehicle) < 0))
-			goto done;
-		apply_sets(&p, sets, nsets);
-		if (rail_params_check(&p) < 0)
-			cli_usage_error("--set: %s", rail_error());
 		if (add_model(s, &p, speed, fs) < 0)
 			goto done;
 	}

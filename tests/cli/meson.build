@@ -9,3 +9,6 @@ test('man_examples', python, args : files('man_examples.py'),
 test('help_man', python, args : files('help_man.py'),
   depends : man_example_deps, env : test_env, protocol : 'tap',
   suite : ['cli'])
+test('params_cli', python, args : files('params_cli.py'),
+  depends : man_example_deps, env : test_env, protocol : 'tap',
+  suite : ['cli'])
