@@ -26,7 +26,22 @@ struct rail_block {
 	double **cols;
 	size_t ncols, capcols;
 	size_t nrows, caprows;
+	/* The first failure of a step on the block, as ferror(3) remembers
+	 * one for a stream: rail_block_write then refuses the block. */
+	int failed;
+	char failure[256];
 };
+
+/* rc of a step on b; the first failure's message is kept. */
+static int
+remember(rail_block *b, int rc)
+{
+	if (rc < 0 && !b->failed) {
+		b->failed = 1;
+		snprintf(b->failure, sizeof b->failure, "%s", rail_error());
+	}
+	return rc;
+}
 
 static int
 valid_key(const char *k)
@@ -133,16 +148,28 @@ set_string(char **dst, const char *what, const char *s)
 	return 0;
 }
 
-int
-rail_block_set_table(rail_block *b, const char *table)
+static int
+block_set_table(rail_block *b, const char *table)
 {
 	return set_string(&b->table, "table", table);
 }
 
 int
-rail_block_set_record(rail_block *b, const char *record)
+rail_block_set_table(rail_block *b, const char *table)
+{
+	return remember(b, block_set_table(b, table));
+}
+
+static int
+block_set_record(rail_block *b, const char *record)
 {
 	return set_string(&b->record, "record", record);
+}
+
+int
+rail_block_set_record(rail_block *b, const char *record)
+{
+	return remember(b, block_set_record(b, record));
 }
 
 #define HASH_MIN 32
@@ -182,7 +209,7 @@ hash_rebuild(rail_block *b)
 		return;
 	while (cap < 2 * b->nmeta + 2)
 		cap *= 2;
-	if ((b->hash = calloc(cap, sizeof *b->hash)) == NULL)
+	if ((b->hash = rail_calloc(cap, sizeof *b->hash)) == NULL)
 		return;
 	b->hashcap = cap;
 	for (i = 0; i < b->nmeta; i++)
@@ -207,8 +234,8 @@ find_meta(const rail_block *b, const char *key)
 	return NULL;
 }
 
-int
-rail_block_set(rail_block *b, const char *key, const char *value)
+static int
+block_set(rail_block *b, const char *key, const char *value)
 {
 	struct meta *m;
 	char *v;
@@ -256,6 +283,12 @@ rail_block_set(rail_block *b, const char *key, const char *value)
 }
 
 int
+rail_block_set(rail_block *b, const char *key, const char *value)
+{
+	return remember(b, block_set(b, key, value));
+}
+
+int
 rail_block_setf(rail_block *b, const char *key, const char *fmt, ...)
 {
 	char buf[4096];
@@ -266,7 +299,8 @@ rail_block_setf(rail_block *b, const char *key, const char *fmt, ...)
 	n = vsnprintf(buf, sizeof buf, fmt, ap);
 	va_end(ap);
 	if (n < 0 || (size_t)n >= sizeof buf)
-		return rail_fail("metadata %s: value too long", key);
+		return remember(b, rail_fail("metadata %s: value too long",
+		    key));
 	return rail_block_set(b, key, buf);
 }
 
@@ -280,12 +314,18 @@ rail_format_double(char *buf, size_t size, double v)
 	return buf;
 }
 
-int
-rail_block_set_double(rail_block *b, const char *key, double v)
+static int
+block_set_double(rail_block *b, const char *key, double v)
 {
 	char buf[40];
 
 	return rail_block_set(b, key, rail_format_double(buf, sizeof buf, v));
+}
+
+int
+rail_block_set_double(rail_block *b, const char *key, double v)
+{
+	return remember(b, block_set_double(b, key, v));
 }
 
 const char *
@@ -379,8 +419,8 @@ rail_block_inherit(rail_block *dst, const rail_block *src)
 	return 0;
 }
 
-int
-rail_block_add_column(rail_block *b, const char *name, const char *unit)
+static int
+block_add_column(rail_block *b, const char *name, const char *unit)
 {
 	char *n, *u;
 	double *col;
@@ -432,6 +472,12 @@ rail_block_add_column(rail_block *b, const char *name, const char *unit)
 	return 0;
 }
 
+int
+rail_block_add_column(rail_block *b, const char *name, const char *unit)
+{
+	return remember(b, block_add_column(b, name, unit));
+}
+
 size_t
 rail_block_ncols(const rail_block *b)
 {
@@ -467,8 +513,8 @@ rail_block_nrows(const rail_block *b)
 	return b->nrows;
 }
 
-int
-rail_block_reserve(rail_block *b, size_t nrows)
+static int
+block_reserve(rail_block *b, size_t nrows)
 {
 	size_t j;
 
@@ -488,7 +534,13 @@ rail_block_reserve(rail_block *b, size_t nrows)
 }
 
 int
-rail_block_append_row(rail_block *b, const double *row)
+rail_block_reserve(rail_block *b, size_t nrows)
+{
+	return remember(b, block_reserve(b, nrows));
+}
+
+static int
+block_append_row(rail_block *b, const double *row)
 {
 	size_t j;
 
@@ -504,7 +556,13 @@ rail_block_append_row(rail_block *b, const double *row)
 }
 
 int
-rail_block_set_column(rail_block *b, size_t j, const double *v, size_t n)
+rail_block_append_row(rail_block *b, const double *row)
+{
+	return remember(b, block_append_row(b, row));
+}
+
+static int
+block_set_column(rail_block *b, size_t j, const double *v, size_t n)
 {
 	size_t k;
 
@@ -526,6 +584,12 @@ rail_block_set_column(rail_block *b, size_t j, const double *v, size_t n)
 	return 0;
 }
 
+int
+rail_block_set_column(rail_block *b, size_t j, const double *v, size_t n)
+{
+	return remember(b, block_set_column(b, j, v, n));
+}
+
 const double *
 rail_block_column(const rail_block *b, size_t j)
 {
@@ -541,12 +605,21 @@ rail_block_value(const rail_block *b, size_t row, size_t col)
 }
 
 int
+rail_block_failed(const rail_block *b)
+{
+	return b->failed;
+}
+
+int
 rail_block_write(FILE *f, const rail_block *b)
 {
 	char buf[8192];
 	size_t i, j, len = 0;
 	int werr = 0;
 
+	if (b->failed)
+		return rail_fail("block %s/%s not written: an earlier step "
+		    "failed: %s", b->table, b->record, b->failure);
 	if (b->ncols == 0)
 		return rail_fail("block %s/%s has no columns", b->table, b->record);
 	fprintf(f, "%s\n# table: %s\n# record: %s\n", RAIL_STREAM_MAGIC,

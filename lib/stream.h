@@ -68,7 +68,16 @@ int rail_block_set_column(rail_block *b, size_t j, const double *v, size_t n);
 const double *rail_block_column(const rail_block *b, size_t j);
 double rail_block_value(const rail_block *b, size_t row, size_t col);
 
-/* Write one block; -1 with a message (e.g. broken pipe) on I/O failure. */
+/*
+ * A block remembers the first failure of any step on it (the setters,
+ * columns, rows), as ferror(3) does for a stream: 1 when one failed.
+ * rail_block_write then refuses to write the block ("... not written: an
+ * earlier step failed: <its message>"), so that a block that misses a
+ * key, a column or rows is never taken for a whole one.
+ */
+int rail_block_failed(const rail_block *b);
+/* Write one block; -1 with a message (e.g. broken pipe) on I/O failure,
+ * or when a step on the block failed before. */
 int rail_block_write(FILE *f, const rail_block *b);
 /*
  * A double as the stream writes it (rows and metadata alike): the

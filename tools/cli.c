@@ -165,11 +165,27 @@ cli_each_block(const char *name, FILE *f,
 void
 cli_write_block(const rail_block *b)
 {
+	errno = 0;
+	if (rail_block_failed(b)) {
+		rail_block_write(stdout, b);
+		cli_warn(NULL, "%s", rail_error());
+		exit(cli_finish(CLI_EXIT_DATA));
+	}
 	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
 		if (errno != EPIPE)
 			cli_warn("stdout", "%s", rail_error());
 		exit(CLI_EXIT_DATA);
 	}
+}
+
+noreturn void
+cli_out_of_memory(void)
+{
+	const char *m = rail_error();
+
+	cli_warn(NULL, "%s", strncmp(m, "out of memory", 13) == 0 ? m :
+	    "out of memory");
+	exit(cli_finish(CLI_EXIT_DATA));
 }
 
 int

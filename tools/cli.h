@@ -49,9 +49,16 @@ int cli_finish(int status);
  */
 int cli_each_block(const char *name, FILE *f,
     int (*fn)(const char *name, const rail_block *in, void *arg), void *arg);
-/* Write a block to stdout and flush; on a write error exit 1, silently
- * for a closed pipe (`| head`). */
+/*
+ * The one output path of every tool: write a block to stdout and flush.
+ * On failure exit 1: silently for a closed pipe (`| head`), else with the
+ * message (a write error, or an earlier step that failed on the block,
+ * which rail_block_write remembers).
+ */
 void cli_write_block(const rail_block *b);
+/* "prog: out of memory" (or rail_error()'s message when it says so) and
+ * exit 1, in every tool and wherever it happens. */
+noreturn void cli_out_of_memory(void);
 
 /*
  * The model's parameters from --track, --vehicle and the --set arguments

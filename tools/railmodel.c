@@ -123,11 +123,7 @@ put_meta(rail_block *b, const struct opts *o, const rail_params *p)
 static void
 emit(rail_block *b)
 {
-	if (rail_block_write(stdout, b) < 0) {
-		cli_warn("stdout", "%s", rail_error());
-		rail_block_free(b);
-		exit(CLI_EXIT_DATA);
-	}
+	cli_write_block(b);
 	rail_block_free(b);
 }
 
@@ -561,10 +557,9 @@ add_spacings(struct opts *o, const char *arg)
 		if (!(v[j] > 0))
 			cli_usage_error("--spacing: %s: spacings must be positive",
 			    arg);
-	if ((q = realloc(o->spacing, (o->nspacing + n) * sizeof *q)) == NULL) {
-		cli_warn(NULL, "out of memory");
-		exit(CLI_EXIT_DATA);
-	}
+	if ((q = rail_realloc(o->spacing, (o->nspacing + n) * sizeof *q)) ==
+	    NULL)
+		cli_out_of_memory();
 	o->spacing = q;
 	memcpy(o->spacing + o->nspacing, v, n * sizeof *v);
 	o->nspacing += n;
@@ -608,10 +603,8 @@ main(int argc, char **argv)
 	o.band_hi = 1000;
 	o.min_eta = 0.5;
 	o.max_spacing = 20;
-	if ((o.sets = calloc((size_t)argc, sizeof *o.sets)) == NULL) {
-		cli_warn(NULL, "out of memory");
-		return CLI_EXIT_DATA;
-	}
+	if ((o.sets = rail_calloc((size_t)argc, sizeof *o.sets)) == NULL)
+		cli_out_of_memory();
 	opterr = 0;
 	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1) {
 		switch (ch) {

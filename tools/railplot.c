@@ -296,9 +296,9 @@ main(int argc, char **argv)
 		cli_usage_error("--yrange: a logarithmic axis needs LO > 0");
 	if (ylist != NULL) {
 		for (p = strtok(ylist, ","); p != NULL; p = strtok(NULL, ",")) {
-			if ((ycols = realloc(ycols, (ny + 1) * sizeof *ycols))
-			    == NULL)
-				cli_usage_error("out of memory");
+			if ((ycols = rail_realloc(ycols, (ny + 1) *
+			    sizeof *ycols)) == NULL)
+				cli_out_of_memory();
 			ycols[ny++] = p;
 		}
 		if (ny == 0)

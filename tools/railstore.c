@@ -116,10 +116,7 @@ export_one(const char *store, const char *record, const char *table)
 			cli_warn(NULL, "%s", rail_error());
 			return CLI_EXIT_DATA;
 		}
-		if (rail_block_write(stdout, b) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		}
+		cli_write_block(b);
 		rail_block_free(b);
 		return status;
 	}
@@ -235,13 +232,8 @@ cmd_put(int argc, char **argv)
 			if (rc < 0) {
 				cli_warn(NULL, "%s", rail_error());
 				status = CLI_EXIT_DATA;
-			} else if (rail_block_write(stdout, b) < 0) {
-				cli_warn(NULL, "%s", rail_error());
-				rail_block_free(b);
-				rail_reader_free(r);
-				cli_close(f);
-				return CLI_EXIT_DATA;
-			}
+			} else
+				cli_write_block(b);
 			rail_block_free(b);
 		}
 		if (rc < 0) {

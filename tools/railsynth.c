@@ -382,9 +382,9 @@ main(int argc, char **argv)
 			ramp_given = 1;
 			break;
 		case OPT_SET:
-			if ((sets = realloc(sets, (nsets + 1) *
+			if ((sets = rail_realloc(sets, (nsets + 1) *
 			    sizeof *sets)) == NULL)
-				cli_usage_error("out of memory");
+				cli_out_of_memory();
 			sets[nsets++] = optarg;
 			break;
 		case OPT_SPEED:
@@ -411,9 +411,9 @@ main(int argc, char **argv)
 		case OPT_PSD:
 		case OPT_RESONANCE:
 		case OPT_TONE:
-			if ((specs = realloc(specs, (nspecs + 1) *
+			if ((specs = rail_realloc(specs, (nspecs + 1) *
 			    sizeof *specs)) == NULL)
-				cli_usage_error("out of memory");
+				cli_out_of_memory();
 			specs[nspecs].opt = ch;
 			specs[nspecs++].arg = optarg;
 			break;
@@ -555,8 +555,8 @@ main(int argc, char **argv)
 		cli_warn(out, "%s", rail_error());
 		goto done;
 	}
-	if ((buf = malloc(BLOCK * nch * sizeof *buf)) == NULL) {
-		cli_warn(NULL, "out of memory");
+	if ((buf = rail_calloc(BLOCK * nch, sizeof *buf)) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
 		goto done;
 	}
 	for (done = 0; done < total; done += (unsigned long long)n) {

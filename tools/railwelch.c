@@ -146,11 +146,9 @@ add_meta(const char *arg)
 		o.speed = cli_quantity("--meta speed", eq + 1, "m/s");
 		o.has_speed = 1;
 	}
-	o.meta = realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);
-	if (o.meta == NULL) {
-		cli_warn(NULL, "out of memory");
-		exit(CLI_EXIT_DATA);
-	}
+	o.meta = rail_realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);
+	if (o.meta == NULL)
+		cli_out_of_memory();
 	o.meta[o.nmeta++] = (char *)arg;
 }
 
@@ -162,9 +160,9 @@ parse_channels(const char *arg)
 
 	if (rail_list_parse(arg, "1", &v, &n) < 0)
 		cli_usage_error("--channel: %s", rail_error());
-	o.chan = malloc(n * sizeof *o.chan);
+	o.chan = rail_calloc(n, sizeof *o.chan);
 	if (o.chan == NULL)
-		cli_usage_error("out of memory");
+		cli_out_of_memory();
 	for (i = 0; i < n; i++) {
 		if (v[i] < 1 || v[i] > 65536 || v[i] != floor(v[i]))
 			cli_usage_error("--channel: %g is not a channel number",
@@ -312,12 +310,10 @@ process(const char *path, const char *name)
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
 	wo.average = o.average;
-	chan = calloc(nsel, sizeof *chan);
-	w = calloc(nsel, sizeof *w);
-	if (chan == NULL || w == NULL) {
-		rail_fail("out of memory");
+	chan = rail_calloc(nsel, sizeof *chan);
+	w = rail_calloc(nsel, sizeof *w);
+	if (chan == NULL || w == NULL)
 		goto out;
-	}
 	for (j = 0; j < nsel; j++)
 		if ((w[j] = rail_welch_new(&wo)) == NULL)
 			goto out;
@@ -359,10 +355,8 @@ process(const char *path, const char *name)
 	if (!o.quiet && frames < 0 && !o.passage && last > first + nread)
 		cli_warn(name, "--end %g s is beyond the end of the recording "
 		    "(%.6g s)", o.end, (double)(first + nread) / fs);
-	if ((bad = calloc(nsel, 1)) == NULL) {
-		rail_fail("out of memory");
+	if ((bad = rail_calloc(nsel, 1)) == NULL)
 		goto out;
-	}
 	for (j = 0; j < nsel; j++) {
 		rail_recording_stats(r, j, &st);
 		if (st.first_bad < 0)
@@ -413,14 +407,12 @@ process(const char *path, const char *name)
 		}
 	}
 	nb = rail_welch_nbins(w[0]);
-	freq = malloc(nb * sizeof *freq);
-	psd = malloc(nb * sizeof *psd);
-	lo = malloc(nb * sizeof *lo);
-	hi = malloc(nb * sizeof *hi);
-	if (freq == NULL || psd == NULL || lo == NULL || hi == NULL) {
-		rail_fail("out of memory");
+	freq = rail_calloc(nb, sizeof *freq);
+	psd = rail_calloc(nb, sizeof *psd);
+	lo = rail_calloc(nb, sizeof *lo);
+	hi = rail_calloc(nb, sizeof *hi);
+	if (freq == NULL || psd == NULL || lo == NULL || hi == NULL)
 		goto out;
-	}
 	if (o.scaling == RAIL_SCALING_DENSITY)
 		snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(o.unit2, "1") ?
 		    o.unit2 : "", strcmp(o.unit2, "1") ? " " : "");
@@ -489,8 +481,7 @@ process(const char *path, const char *name)
 			storing = 0;
 			failed = 1;
 		}
-		if (rail_block_write(stdout, b) < 0)
-			goto out;
+		cli_write_block(b);
 		rail_block_free(b);
 		b = NULL;
 	}
@@ -694,7 +685,7 @@ main(int argc, char **argv)
 	}
 	if (o.store != NULL)
 		absolute_store();
-	if ((o.win = malloc(o.nperseg * sizeof *o.win)) == NULL ||
+	if ((o.win = rail_calloc(o.nperseg, sizeof *o.win)) == NULL ||
 	    rail_window_fill(o.window, o.nperseg, o.win) < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;

@@ -262,9 +262,97 @@ test_wide(void)
 	free(text);
 }
 
+/* Writing to a memory stream: the return of rail_block_write and the
+ * bytes written (freed by the caller). */
+static int
+write_mem(const rail_block *b, char **out, size_t *len)
+{
+	FILE *f = open_memstream(out, len);
+	int rc = rail_block_write(f, b);
+
+	fclose(f);
+	return rc;
+}
+
+/*
+ * A block remembers its first failure, as ferror does for a stream: a
+ * setter refused (a bad key), a row without columns, a column of the
+ * wrong length; later steps that succeed do not clear it, and the block
+ * is not written, with the first message.
+ */
+static void
+test_first_failure(void)
+{
+	static const struct {
+		const char *what, *msg;
+		int step;
+	} cases[] = {
+		{ "a key with a space", "bad key", 0 },
+		{ "a row in a block without columns", "without columns", 1 },
+		{ "a column of the wrong length", "2 values for 3 rows", 2 },
+		{ "a value with a line break", "value", 3 },
+	};
+	double row[2] = { 1, 2 }, col[2] = { 5, 6 };
+
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		rail_block *b = rail_block_new("psd", "a/ch1");
+		char *out = NULL;
+		size_t len = 0;
+		int failed, rc;
+
+		switch (cases[i].step) {
+		case 0:
+			rc = rail_block_set(b, "bad key", "1");
+			break;
+		case 1:
+			rc = rail_block_append_row(b, row);
+			break;
+		case 2:
+			rail_block_add_column(b, "x", "");
+			rail_block_add_column(b, "y", "");
+			for (int k = 0; k < 3; k++)
+				rail_block_append_row(b, row);
+			rc = rail_block_set_column(b, 1, col, 2);
+			break;
+		default:
+			rc = rail_block_set(b, "note", "two\nlines");
+		}
+		failed = rail_block_failed(b);
+		/* Everything after succeeds. */
+		if (rail_block_ncols(b) == 0) {
+			rail_block_add_column(b, "x", "");
+			rail_block_add_column(b, "y", "");
+		}
+		rail_block_append_row(b, row);
+		rail_block_set(b, "good_key", "ok");
+		rc = rc < 0 && failed && rail_block_failed(b) &&
+		    write_mem(b, &out, &len) < 0;
+		CHECK(rc && len == 0 && strstr(rail_error(), "not written: an "
+		    "earlier step failed") != NULL && strstr(rail_error(),
+		    cases[i].msg) != NULL, "%s: remembered, the block is not "
+		    "written (%s)", cases[i].what, rail_error());
+		free(out);
+		rail_block_free(b);
+	}
+	{
+		rail_block *b = rail_block_new("psd", "a/ch1");
+		char *out = NULL;
+		size_t len = 0;
+
+		rail_block_add_column(b, "x", "");
+		rail_block_append_row(b, row);
+		CHECK(!rail_block_failed(b) && write_mem(b, &out, &len) == 0 &&
+		    strstr(out, "\n1\n") != NULL, "a block without failures "
+		    "is written");
+		free(out);
+		rail_block_free(b);
+	}
+}
+
 int
 main(void)
 {
+	test_first_failure();
 	test_round_trip();
 	test_meta();
 	test_malformed();
