@@ -148,28 +148,16 @@ set_string(char **dst, const char *what, const char *s)
 	return 0;
 }
 
-static int
-block_set_table(rail_block *b, const char *table)
-{
-	return set_string(&b->table, "table", table);
-}
-
 int
 rail_block_set_table(rail_block *b, const char *table)
 {
-	return remember(b, block_set_table(b, table));
-}
-
-static int
-block_set_record(rail_block *b, const char *record)
-{
-	return set_string(&b->record, "record", record);
+	return remember(b, set_string(&b->table, "table", table));
 }
 
 int
 rail_block_set_record(rail_block *b, const char *record)
 {
-	return remember(b, block_set_record(b, record));
+	return remember(b, set_string(&b->record, "record", record));
 }
 
 #define HASH_MIN 32
@@ -314,18 +302,13 @@ rail_format_double(char *buf, size_t size, double v)
 	return buf;
 }
 
-static int
-block_set_double(rail_block *b, const char *key, double v)
-{
-	char buf[40];
-
-	return rail_block_set(b, key, rail_format_double(buf, sizeof buf, v));
-}
-
 int
 rail_block_set_double(rail_block *b, const char *key, double v)
 {
-	return remember(b, block_set_double(b, key, v));
+	char buf[RAIL_DTOA_SIZE];
+
+	/* rail_block_set remembers a failure. */
+	return rail_block_set(b, key, rail_format_double(buf, sizeof buf, v));
 }
 
 const char *
