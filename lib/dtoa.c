@@ -133,7 +133,7 @@ shortest(uint64_t c, int q, int *kout)
 }
 
 /* 8 digits of x < 10^8 at p, leading zeros included. */
-static void
+static inline void
 put8(char *p, uint32_t x)
 {
 	uint32_t hi = x / 10000, lo = x % 10000;
@@ -155,6 +155,7 @@ layout(char *buf, int neg, uint64_t f, int k)
 	char d[48], *p = buf;
 	const char *dig = d;
 	uint64_t hi = f / 100000000;
+	uint32_t lo = (uint32_t)(f % 100000000);
 	int n = 17, x;
 
 	/* f < 10^17 in 17 places, '0' after them; then the leading zeros go
@@ -164,10 +165,22 @@ layout(char *buf, int neg, uint64_t f, int k)
 	memset(d, '0', sizeof d);
 	d[0] = (char)('0' + hi / 100000000);
 	put8(d + 1, (uint32_t)(hi % 100000000));
-	put8(d + 9, (uint32_t)(f % 100000000));
-	while (*dig == '0') {
+	put8(d + 9, lo);
+	if (f >= 10000000000000000ULL)
+		;	/* 17 digits */
+	else if (f >= 1000000000000000ULL) {
 		dig++;
 		n--;
+	} else
+		while (*dig == '0') {
+			dig++;
+			n--;
+		}
+	if (lo == 0) {
+		/* Eight zeros at once (3.55 is 3550000000000000e-15): f >=
+		 * 10^8 here, so a nonzero digit stays. */
+		n -= 8;
+		k += 8;
 	}
 	while (dig[n - 1] == '0') {
 		n--;
@@ -246,8 +259,21 @@ rail_dtoa(char *buf, double v)
 		int sh = 1075 - be;
 		uint64_t f = c >> sh;
 
-		if (f << sh == c)
+		if (f << sh == c) {
+			if (f < 100) {
+				/* Wheel numbers, orders, channels. */
+				char *p = buf;
+
+				*p = '-';
+				p += neg;
+				if (f >= 10)
+					*p++ = (char)('0' + f / 10);
+				*p++ = (char)('0' + f % 10);
+				*p = '\0';
+				return (size_t)(p - buf);
+			}
 			return layout(buf, neg, f, 0);
+		}
 	}
 	c = shortest(c, be - 1075, &k);
 	return layout(buf, neg, c, k);
