@@ -35,7 +35,7 @@ int rail_data_path(const char *name, char *buf, size_t size);
 int rail_params_default(rail_params *p);
 /* Read "NAME = VALUE" lines (units allowed) of a parameter file into p. */
 int rail_params_load(rail_params *p, const char *path);
-/* One override, "NAME=VALUE", with SPEC §5's names. */
+/* One override, "NAME=VALUE", with the names of railmodel(1). */
 int rail_params_set(rail_params *p, const char *assignment);
 /* Several overrides, the FRA classes first: a class sets fra_Av and
  * fra_Oc, and an explicit fra_Av or fra_Oc then holds whatever the order

@@ -1,6 +1,6 @@
 /*
  * Model parameters: the data files of data/ (railmodel(1), FILES), overrides
- * "NAME=VALUE" with SPEC §5's names, and axle layouts of trains.
+ * "NAME=VALUE" with the names of railmodel(1), and axle layouts of trains.
  *
  * A parameter file is a list of "NAME = VALUE [UNIT]" lines; "#" starts a
  * comment, blank lines are ignored.  VALUE may carry any unit of the right

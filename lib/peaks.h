@@ -2,7 +2,7 @@
  * Peaks of a sampled curve with the semantics of scipy.signal.find_peaks
  * (local maxima with plateaus, distance, prominence with an optional
  * window, widths by linear interpolation), and the peaks of a psd block on
- * its dB curve (SPEC §4).  Indices are 0-based sample numbers.
+ * its dB curve (railpeaks(1)).  Indices are 0-based sample numbers.
  */
 #ifndef RAIL_PEAKS_H
 #define RAIL_PEAKS_H

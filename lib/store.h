@@ -1,5 +1,5 @@
 /*
- * The HDF5 survey store (SPEC §6).  The tools call only these functions;
+ * The HDF5 survey store (rail-store(5)).  The tools call only these functions;
  * every call opens, locks, writes and releases the store, so that several
  * processes can share one store and a killed writer never damages it.
  */
