@@ -15,6 +15,7 @@
 #include <plplot.h>
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1520,31 +1521,41 @@ quiet_on(struct quiet *q)
 }
 
 /* A new empty file next to path (same folder, so that rename is atomic),
- * with the mode a new file would get. */
+ * with the mode a new file would get: created 0666, the kernel applies the
+ * process's umask (which the library neither reads nor changes). */
 static int
 tmp_create(const char *path, char *tmp, size_t size)
 {
+	static atomic_ulong seq;
 	const char *slash = strrchr(path, '/');
-	mode_t um;
-	int fd, len;
+	int fd, len, tries;
 
-	if (slash != NULL)
-		len = snprintf(tmp, size, "%.*s/.%s.XXXXXX",
-		    (int)(slash - path), path, slash + 1);
-	else
-		len = snprintf(tmp, size, ".%s.XXXXXX", path);
-	if (len < 0 || (size_t)len >= size)
-		return rail_fail("file name too long");
-	if ((fd = mkstemp(tmp)) < 0)
-		return rail_fail("%s", strerror(errno));
-	um = umask(0);
-	umask(um);
-	if (fchmod(fd, 0666 & ~um) != 0 || close(fd) != 0) {
-		rail_fail("%s", strerror(errno));
-		unlink(tmp);
-		return -1;
+	for (tries = 0; tries < 100; tries++) {
+		unsigned long tag = (unsigned long)getpid() * 1000003UL ^
+		    (atomic_fetch_add(&seq, 1) + 1) * 2654435761UL ^
+		    (unsigned long)tries;
+
+		if (slash != NULL)
+			len = snprintf(tmp, size, "%.*s/.%s.%06lx",
+			    (int)(slash - path), path, slash + 1, tag & 0xffffff);
+		else
+			len = snprintf(tmp, size, ".%s.%06lx", path,
+			    tag & 0xffffff);
+		if (len < 0 || (size_t)len >= size)
+			return rail_fail("file name too long");
+		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+		if (fd >= 0) {
+			if (close(fd) != 0) {
+				rail_fail("%s", strerror(errno));
+				unlink(tmp);
+				return -1;
+			}
+			return 0;
+		}
+		if (errno != EEXIST)
+			return rail_fail("%s", strerror(errno));
 	}
-	return 0;
+	return rail_fail("cannot make a temporary file next to it");
 }
 
 int

@@ -4,3 +4,6 @@ test('plot_files', python, args : files('plot_files.py'),
 test('plot_size_log', python, args : files('plot_size_log.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'], timeout : 120)
+test('plot_mode', python, args : files('plot_mode.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'])
