@@ -5,11 +5,11 @@ set -e
 src=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-build}
 n=${2:-2000}
-ninja -C "$build" lib/librail_store.a lib/librail_core.a >/dev/null
+ninja -C "$build" lib/librail.a >/dev/null
 work=$(mktemp -d /tmp/bench_store.XXXXXX)
 cc -O2 -o "$work/bench_store" "$src/bench/store/bench_store.c" \
     -I"$src/lib" -I"$build" $(pkg-config --cflags hdf5) \
-    "$build/lib/librail_store.a" "$build/lib/librail_core.a" \
+    "$build/lib/librail.a" \
     $(pkg-config --libs hdf5) -lhdf5_hl -lm
 "$work/bench_store" "$work" "$n"
 du -sh "$work/big.h5" "$work/big.h5.d" | sed 's/^/size: /'
