@@ -301,6 +301,7 @@ pl_abort(const char *msg)
 struct desc {
 	char *s;
 	size_t len, cap;
+	int failed;	/* out of memory: the figure fails */
 };
 
 static void
@@ -312,8 +313,15 @@ desc_add(struct desc *d, const char *fmt, ...)
 	va_list ap;
 	int n;
 
-	if (d->s == NULL && (d->s = malloc(d->cap = 256)) == NULL)
+	if (d->failed)
 		return;
+	if (d->s == NULL) {
+		if ((d->s = rail_malloc(256)) == NULL) {
+			d->failed = 1;
+			return;
+		}
+		d->cap = 256;
+	}
 	for (;;) {
 		va_start(ap, fmt);
 		n = vsnprintf(d->s + d->len, d->cap - d->len, fmt, ap);
@@ -322,10 +330,15 @@ desc_add(struct desc *d, const char *fmt, ...)
 			return;
 		if (d->len + (size_t)n < d->cap)
 			break;
-		char *p = realloc(d->s, d->cap = 2 * (d->len + (size_t)n) + 1);
-		if (p == NULL)
+		/* The capacity changes with the buffer only. */
+		size_t cap = 2 * (d->len + (size_t)n) + 1;
+		char *p = rail_realloc(d->s, cap);
+		if (p == NULL) {
+			d->failed = 1;
 			return;
+		}
 		d->s = p;
+		d->cap = cap;
 	}
 	d->len += (size_t)n;
 }
@@ -1702,7 +1715,8 @@ rail_figure_render(rail_figure *fig, const char *path,
 			snprintf(title, sizeof title, "%s against %s",
 			    o->ycols[0], o->xcol);
 		desc_add(&d, "peaks: %d", npeaks);
-		rc = svg_annotate(tmp, title, d.s != NULL ? d.s : "");
+		rc = d.failed ? rail_fail("out of memory") :
+		    svg_annotate(tmp, title, d.s != NULL ? d.s : "");
 	}
 	if (rc == 0 && rename(tmp, path) != 0)
 		rc = rail_fail("%s", strerror(errno));
