@@ -2,7 +2,7 @@
  * Peaks of a sampled curve with the semantics of scipy.signal.find_peaks
  * (local maxima with plateaus, distance, prominence with an optional
  * window, widths by linear interpolation), and the peaks of a psd block on
- * its dB curve (SPEC §4).  Indices are 0-based sample numbers.
+ * its dB curve (railpeaks(1)).  Indices are 0-based sample numbers.
  */
 #ifndef RAIL_PEAKS_H
 #define RAIL_PEAKS_H
@@ -75,6 +75,10 @@ typedef struct {
 	rail_interval width;	/* width at rel_height, samples */
 } rail_find_opts;
 
+/* scipy.signal.find_peaks's defaults: every prominence, no window, no
+ * distance rule, widths at half the prominence. */
+void rail_find_opts_init(rail_find_opts *o);
+
 typedef struct {
 	size_t index, left_edge, right_edge;
 	double prominence;
@@ -112,7 +116,9 @@ typedef struct {
 	rail_interval width_hz;		/* width at rel_height */
 } rail_peaks_opts;
 
-void rail_peaks_opts_default(rail_peaks_opts *o);
+/* railpeaks(1)'s defaults: 400-1000 Hz, 3 dB, no window, distance or
+ * limit. */
+void rail_peaks_opts_init(rail_peaks_opts *o);
 
 /*
  * The peaks block of a psd block (columns freq_hz and psd, optional psd_lo

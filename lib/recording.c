@@ -285,6 +285,12 @@ open_stdin(rail_recording *r, const rail_recording_opts *o)
 	return 0;
 }
 
+void
+rail_recording_opts_init(rail_recording_opts *o)
+{
+	memset(o, 0, sizeof *o);
+}
+
 rail_recording *
 rail_recording_open(const char *path, const rail_recording_opts *o)
 {

@@ -39,6 +39,9 @@ typedef struct {
 	int64_t stdin_max;	/* bytes of stdin copied at most; 0: 32 GiB */
 } rail_recording_opts;
 
+/* The rate and the time column from the file. */
+void rail_recording_opts_init(rail_recording_opts *o);
+
 /*
  * Open path ("-" is stdin); NULL with a message (without the path).
  * libsndfile reads sound files through sndio.h, which hides the malformed

@@ -1,7 +1,8 @@
 /*
- * The rail stream (SPEC §2): text blocks of "# key: value" metadata, a
- * "# columns:" line, an optional "# units:" line and tab-separated rows of
- * numbers written in the shortest form that reads back to the same double.
+ * The rail stream (rail-stream(5)): text blocks of "# key: value" metadata,
+ * a "# columns:" line, an optional "# units:" line and tab-separated rows of
+ * numbers, every number (rows and metadata) written in the shortest form
+ * that reads back to the same double (rail_dtoa, lib/dtoa.c).
  */
 #ifndef RAIL_STREAM_H
 #define RAIL_STREAM_H
@@ -67,16 +68,29 @@ int rail_block_set_column(rail_block *b, size_t j, const double *v, size_t n);
 const double *rail_block_column(const rail_block *b, size_t j);
 double rail_block_value(const rail_block *b, size_t row, size_t col);
 
-/* Write one block; -1 with a message (e.g. broken pipe) on I/O failure. */
-int rail_block_write(FILE *f, const rail_block *b);
-/* Format a double as the stream does (buffer of at least 32 bytes). */
-char *rail_format_double(char *buf, size_t size, double v);
 /*
- * The %.17g form of data rows: the bytes of snprintf(buf, 32, "%.17g", v),
- * made faster, except that every NaN is "nan".  buf holds at least 32
- * bytes; returns the length.
+ * A block remembers the first failure of any step on it (the setters,
+ * columns, rows), as ferror(3) does for a stream: 1 when one failed.
+ * rail_block_write then refuses to write the block ("... not written: an
+ * earlier step failed: <its message>"), so that a block that misses a
+ * key, a column or rows is never taken for a whole one.
  */
-size_t rail_fmt17(char *buf, double v);
+int rail_block_failed(const rail_block *b);
+/* Write one block; -1 with a message (e.g. broken pipe) on I/O failure,
+ * or when a step on the block failed before. */
+int rail_block_write(FILE *f, const rail_block *b);
+/*
+ * A double as the stream writes it (rows and metadata alike): the
+ * shortest decimal that reads back to the same double (lib/dtoa.c), fixed
+ * notation for decimal exponents -4..15 and d.ddde+XX beyond, "nan",
+ * "inf", "-inf", "-0" (rail-stream(5)).  rail_dtoa needs RAIL_DTOA_SIZE
+ * bytes at buf (the text is at most 25 with the '\0'; the rest is
+ * scratch) and returns the length; rail_format_double fits the text in
+ * size bytes and returns buf.
+ */
+#define RAIL_DTOA_SIZE 40
+size_t rail_dtoa(char *buf, double v);
+char *rail_format_double(char *buf, size_t size, double v);
 /* Parse a whole field as a double (nan/inf accepted); 0 or -1, no message. */
 int rail_parse_double(const char *s, double *v);
 

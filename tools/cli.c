@@ -175,9 +175,46 @@ cli_each_block(const char *name, FILE *f,
 void
 cli_write_block(const rail_block *b)
 {
+	errno = 0;
+	if (rail_block_failed(b)) {
+		rail_block_write(stdout, b);
+		cli_warn(NULL, "%s", rail_error());
+		exit(cli_finish(CLI_EXIT_DATA));
+	}
 	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
 		if (errno != EPIPE)
 			cli_warn("stdout", "%s", rail_error());
 		exit(CLI_EXIT_DATA);
 	}
+}
+
+noreturn void
+cli_out_of_memory(void)
+{
+	const char *m = rail_error();
+
+	cli_warn(NULL, "%s", strncmp(m, "out of memory", 13) == 0 ? m :
+	    "out of memory");
+	exit(cli_finish(CLI_EXIT_DATA));
+}
+
+int
+cli_params(rail_params *p, const char *track, const char *vehicle,
+    const char *const *sets, size_t n)
+{
+	rail_params_fault fault;
+	char msg[256];
+	size_t pos;
+
+	if (rail_params_build(p, track, vehicle, sets, n, &fault) == 0) {
+		/* Values no real track or vehicle has: likely a unit left off. */
+		for (pos = 0; rail_params_implausible(p, &pos, msg,
+		    sizeof msg); )
+			cli_warn(NULL, "%s", msg);
+		return 0;
+	}
+	if (fault == RAIL_PARAMS_BAD_SET)
+		cli_usage_error("--set: %s", rail_error());
+	cli_warn(NULL, "%s", rail_error());
+	return -1;
 }

@@ -56,16 +56,6 @@ static rail_fit_record *recs;
 static size_t nrecs, caprecs;
 
 static int
-load_params(const char *name)
-{
-	char path[4096];
-
-	if (rail_data_path(name, path, sizeof path) < 0)
-		return -1;
-	return rail_params_load(&opt.params, path);
-}
-
-static int
 block_speed(const rail_block *b, double *v)
 {
 	const char *s;
@@ -262,7 +252,6 @@ main(int argc, char **argv)
 	size_t nsets = 0, nsp = 0, i;
 	double *sp = NULL, max_spacing = 20;
 	rail_fit_opts fo;
-	rail_params files;
 	rail_block *b;
 	const char *store;
 	FILE *f;
@@ -405,26 +394,11 @@ main(int argc, char **argv)
 	if (fo.nnames == 0)
 		cli_usage_error("--fit: no parameter named");
 
-	/* The model, as railmatch loads it: defaults, files, overrides. */
-	if (rail_params_default(&opt.params) < 0 ||
-	    (track != NULL && load_params(track) < 0) ||
-	    (vehicle != NULL && load_params(vehicle) < 0)) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
-	}
-	files = opt.params;
-	if (rail_params_set_all(&opt.params, (const char *const *)sets,
+	/* The model, as every tool loads it (cli_params). */
+	if (cli_params(&opt.params, track, vehicle, (const char *const *)sets,
 	    nsets) < 0)
-		cli_usage_error("--set: %s", rail_error());
+		return CLI_EXIT_DATA;
 	free(sets);
-	if (rail_params_check(&opt.params) < 0) {
-		if (nsets == 0 || rail_params_check(&files) < 0) {
-			cli_warn(NULL, "parameters: %s", rail_error());
-			return CLI_EXIT_DATA;
-		}
-		rail_params_check(&opt.params);
-		cli_usage_error("--set: %s", rail_error());
-	}
 	if (nsp == 0) {
 		if (train == NULL)
 			train = "train-metro3";

@@ -86,45 +86,14 @@ die_model(const char *what)
 	exit(cli_finish(CLI_EXIT_DATA));
 }
 
-/*
- * Defaults (Tables 1, 2, FRA 6), then --track, --vehicle, then --set: the
- * FRA classes first, then the others, so that an explicit fra_Av or fra_Oc
- * holds whatever the order of the options.
- */
+/* The parameters (cli_params: one sequence and one exit status per cause
+ * for every tool). */
 static void
 load_params(const struct opts *o, rail_params *p)
 {
-	char path[4096], msg[256];
-	rail_params files;
-	size_t pos;
-
-	if (rail_params_default(p) < 0)
-		die_model(NULL);
-	if (o->track) {
-		if (rail_data_path(o->track, path, sizeof path) < 0 ||
-		    rail_params_load(p, path) < 0)
-			die_model(NULL);
-	}
-	if (o->vehicle) {
-		if (rail_data_path(o->vehicle, path, sizeof path) < 0 ||
-		    rail_params_load(p, path) < 0)
-			die_model(NULL);
-	}
-	files = *p;
-	if (rail_params_set_all(p, (const char *const *)o->sets, o->nsets) < 0)
-		cli_usage_error("--set: %s", rail_error());
-	if (rail_params_check(p) < 0) {
-		/* Files that are wrong together (a <= b) are a data error;
-		 * what --set made wrong is a usage error. */
-		if (o->nsets == 0 || rail_params_check(&files) < 0) {
-			cli_warn(NULL, "parameters: %s", rail_error());
-			exit(cli_finish(CLI_EXIT_DATA));
-		}
-		if (rail_params_check(p) < 0)
-			cli_usage_error("--set: %s", rail_error());
-	}
-	for (pos = 0; rail_params_implausible(p, &pos, msg, sizeof msg); )
-		cli_warn(NULL, "%s", msg);
+	if (cli_params(p, o->track, o->vehicle, (const char *const *)o->sets,
+	    o->nsets) < 0)
+		exit(cli_finish(CLI_EXIT_DATA));
 }
 
 static void
@@ -154,11 +123,7 @@ put_meta(rail_block *b, const struct opts *o, const rail_params *p)
 static void
 emit(rail_block *b)
 {
-	if (rail_block_write(stdout, b) < 0) {
-		cli_warn("stdout", "%s", rail_error());
-		rail_block_free(b);
-		exit(CLI_EXIT_DATA);
-	}
+	cli_write_block(b);
 	rail_block_free(b);
 }
 
@@ -598,10 +563,9 @@ add_spacings(struct opts *o, const char *arg)
 		if (!(v[j] > 0))
 			cli_usage_error("--spacing: %s: spacings must be positive",
 			    arg);
-	if ((q = realloc(o->spacing, (o->nspacing + n) * sizeof *q)) == NULL) {
-		cli_warn(NULL, "out of memory");
-		exit(CLI_EXIT_DATA);
-	}
+	if ((q = rail_realloc(o->spacing, (o->nspacing + n) * sizeof *q)) ==
+	    NULL)
+		cli_out_of_memory();
 	o->spacing = q;
 	memcpy(o->spacing + o->nspacing, v, n * sizeof *v);
 	o->nspacing += n;
@@ -645,10 +609,8 @@ main(int argc, char **argv)
 	o.band_hi = 1000;
 	o.min_eta = 0.5;
 	o.max_spacing = 20;
-	if ((o.sets = calloc((size_t)argc, sizeof *o.sets)) == NULL) {
-		cli_warn(NULL, "out of memory");
-		return CLI_EXIT_DATA;
-	}
+	if ((o.sets = rail_calloc((size_t)argc, sizeof *o.sets)) == NULL)
+		cli_out_of_memory();
 	opterr = 0;
 	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1) {
 		switch (ch) {

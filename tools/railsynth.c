@@ -274,29 +274,6 @@ out:
 	return st;
 }
 
-/* The --set options, FRA classes first (rail_params_set_all). */
-static void
-apply_sets(rail_params *p, const char **sets, size_t n)
-{
-	if (rail_params_set_all(p, sets, n) < 0)
-		cli_usage_error("--set: %s", rail_error());
-}
-
-static int
-load_params(rail_params *p, const char *opt, const char *name)
-{
-	char path[4096];
-
-	if (rail_data_path(name, path, sizeof path) < 0 ||
-	    rail_params_load(p, path) < 0) {
-		/* The message names the file already. */
-		(void)opt;
-		cli_warn(NULL, "%s", rail_error());
-		return -1;
-	}
-	return 0;
-}
-
 int
 main(int argc, char **argv)
 {
@@ -320,7 +297,7 @@ main(int argc, char **argv)
 	uint64_t seed = 1;
 	unsigned long long total, done;
 	int ch, model = 0, passage = 0, status = CLI_EXIT_DATA, n;
-	char comment[256], *end;
+	char comment[256], num[RAIL_DTOA_SIZE], *end;
 
 	cli_init("railsynth");
 	while ((ch = getopt_long(argc, argv, ":c:d:E:f:hr:s:V", longopts,
@@ -405,9 +382,9 @@ main(int argc, char **argv)
 			ramp_given = 1;
 			break;
 		case OPT_SET:
-			if ((sets = realloc(sets, (nsets + 1) *
+			if ((sets = rail_realloc(sets, (nsets + 1) *
 			    sizeof *sets)) == NULL)
-				cli_usage_error("out of memory");
+				cli_out_of_memory();
 			sets[nsets++] = optarg;
 			break;
 		case OPT_SPEED:
@@ -434,9 +411,9 @@ main(int argc, char **argv)
 		case OPT_PSD:
 		case OPT_RESONANCE:
 		case OPT_TONE:
-			if ((specs = realloc(specs, (nspecs + 1) *
+			if ((specs = rail_realloc(specs, (nspecs + 1) *
 			    sizeof *specs)) == NULL)
-				cli_usage_error("out of memory");
+				cli_out_of_memory();
 			specs[nspecs].opt = ch;
 			specs[nspecs++].arg = optarg;
 			break;
@@ -556,23 +533,9 @@ main(int argc, char **argv)
 	}
 	if (model) {
 		rail_params p;
-		char msg[256];
-		size_t pos;
 
-		if (rail_params_default(&p) < 0) {
-			cli_warn(NULL, "--model: %s", rail_error());
+		if (cli_params(&p, track, vehicle, sets, nsets) < 0)
 			goto done;
-		}
-		if ((track != NULL && load_params(&p, "--track", track) < 0) ||
-		    (vehicle != NULL &&
-		    load_params(&p, "--vehicle", vehicle) < 0))
-			goto done;
-		apply_sets(&p, sets, nsets);
-		if (rail_params_check(&p) < 0)
-			cli_usage_error("--set: %s", rail_error());
-		for (pos = 0; rail_params_implausible(&p, &pos, msg,
-		    sizeof msg); )
-			cli_warn(NULL, "%s", msg);
 		if (add_model(s, &p, speed, fs) < 0)
 			goto done;
 	}
@@ -585,15 +548,16 @@ main(int argc, char **argv)
 		rail_synth_set_clip(s, clip);
 	}
 
-	snprintf(comment, sizeof comment, "railsynth: full_scale=%.17g m s-2, "
-	    "seed=%" PRIu64, full_scale > 0 ? full_scale : 1.0, seed);
+	snprintf(comment, sizeof comment, "railsynth: full_scale=%s m s-2, "
+	    "seed=%" PRIu64, rail_format_double(num, sizeof num,
+	    full_scale > 0 ? full_scale : 1.0), seed);
 	if ((w = rail_writer_open(out, fmt, enc, fs, nch, full_scale,
 	    comment)) == NULL) {
 		cli_warn(out, "%s", rail_error());
 		goto done;
 	}
-	if ((buf = malloc(BLOCK * nch * sizeof *buf)) == NULL) {
-		cli_warn(NULL, "out of memory");
+	if ((buf = rail_calloc(BLOCK * nch, sizeof *buf)) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
 		goto done;
 	}
 	for (done = 0; done < total; done += (unsigned long long)n) {

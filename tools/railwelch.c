@@ -48,9 +48,9 @@ static struct {
 	char window[80];
 	size_t nperseg, noverlap, nfft;
 	int noverlap_set, nfft_set;
-	enum rail_detrend detrend;
-	enum rail_scaling scaling;
-	enum rail_average average;
+	rail_detrend detrend;
+	rail_scaling scaling;
+	rail_average average;
 	double confidence;
 	char **meta;
 	size_t nmeta;
@@ -194,11 +194,9 @@ add_meta(const char *arg)
 		o.speed = cli_speed("--meta speed", eq + 1);
 		o.has_speed = 1;
 	}
-	o.meta = realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);
-	if (o.meta == NULL) {
-		cli_warn(NULL, "out of memory");
-		exit(CLI_EXIT_DATA);
-	}
+	o.meta = rail_realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);
+	if (o.meta == NULL)
+		cli_out_of_memory();
 	o.meta[o.nmeta++] = (char *)arg;
 }
 
@@ -285,10 +283,10 @@ parse_channels(const char *arg)
 
 	for (p = arg; *p != '\0'; p++)
 		n += *p == ',';
-	o.chan = calloc(n, sizeof *o.chan);
-	o.chan_name = calloc(n, sizeof *o.chan_name);
-	if (o.chan == NULL || o.chan_name == NULL || (copy = strdup(arg)) == NULL)
-		cli_usage_error("out of memory");
+	o.chan = rail_calloc(n, sizeof *o.chan);
+	o.chan_name = rail_calloc(n, sizeof *o.chan_name);
+	if (o.chan == NULL || o.chan_name == NULL || (copy = rail_strdup(arg)) == NULL)
+		cli_out_of_memory();
 	for (i = 0, tok = strtok_r(copy, ",", &save); tok != NULL;
 	    tok = strtok_r(NULL, ",", &save), i++) {
 		errno = 0;
@@ -302,8 +300,8 @@ parse_channels(const char *arg)
 		    *tok == '+')
 			cli_usage_error("--channel: %s is not a channel number",
 			    tok);
-		else if ((o.chan_name[i] = strdup(tok)) == NULL)
-			cli_usage_error("out of memory");
+		else if ((o.chan_name[i] = rail_strdup(tok)) == NULL)
+			cli_out_of_memory();
 		for (j = 0; j < i; j++)
 			if ((o.chan[i] && o.chan[j] == o.chan[i]) ||
 			    (o.chan_name[i] && o.chan_name[j] &&
@@ -326,7 +324,7 @@ channel_numbers(rail_recording *r)
 	const char *nm;
 	size_t i, j;
 
-	if ((ch = malloc(o.nchan * sizeof *ch)) == NULL) {
+	if ((ch = rail_malloc(o.nchan * sizeof *ch)) == NULL) {
 		rail_fail("out of memory");
 		return NULL;
 	}
@@ -598,15 +596,15 @@ parse_cal(const char *opt, const char *arg, struct cal **out, size_t *n)
 	int rc, depth;
 
 	free(*out);
-	if ((copy = strdup(arg)) == NULL)
-		cli_usage_error("out of memory");
+	if ((copy = rail_strdup(arg)) == NULL)
+		cli_out_of_memory();
 	for (p = copy; ; p = q + 1) {
 		/* A comma inside parentheses belongs to the unit. */
 		for (q = p, depth = 0; *q != '\0' && (*q != ',' || depth > 0);
 		    q++)
 			depth += (*q == '(') - (*q == ')');
-		if ((l = realloc(l, (k + 1) * sizeof *l)) == NULL)
-			cli_usage_error("out of memory");
+		if ((l = rail_realloc(l, (k + 1) * sizeof *l)) == NULL)
+			cli_out_of_memory();
 		rc = 0;
 		if (*q == ',')
 			*q = '\0';
@@ -775,7 +773,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		    first), o.nperseg);
 		goto out;
 	}
-	memset(&wo, 0, sizeof wo);
+	rail_welch_opts_init(&wo);
 	wo.nperseg = o.nperseg;
 	wo.noverlap = o.noverlap;
 	wo.nfft = o.nfft;
@@ -783,12 +781,10 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
 	wo.average = o.average;
-	chan = calloc(nsel, sizeof *chan);
-	w = calloc(nsel, sizeof *w);
-	if (chan == NULL || w == NULL) {
-		rail_fail("out of memory");
+	chan = rail_calloc(nsel, sizeof *chan);
+	w = rail_calloc(nsel, sizeof *w);
+	if (chan == NULL || w == NULL)
 		goto out;
-	}
 	for (j = 0; j < nsel; j++)
 		if ((w[j] = rail_welch_new(&wo)) == NULL)
 			goto out;
@@ -831,10 +827,8 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	    last > first + nread)
 		cli_warn(name, "--end %g s is beyond the end of the recording "
 		    "(%.6g s)", o.end, (double)(first + nread) / fs);
-	if ((bad = calloc(nsel, 1)) == NULL) {
-		rail_fail("out of memory");
+	if ((bad = rail_calloc(nsel, 1)) == NULL)
 		goto out;
-	}
 	for (j = 0; j < nsel; j++) {
 		rail_recording_stats(r, j, &st);
 		if (st.first_bad < 0)
@@ -896,12 +890,11 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		}
 	}
 	nb = rail_welch_nbins(w[0]);
-	freq = malloc(nb * sizeof *freq);
-	psd = malloc(nb * sizeof *psd);
-	lo = malloc(nb * sizeof *lo);
-	hi = malloc(nb * sizeof *hi);
-	if (freq == NULL || psd == NULL || lo == NULL || hi == NULL) {
-		rail_fail("out of memory");
+	freq = rail_calloc(nb, sizeof *freq);
+	psd = rail_calloc(nb, sizeof *psd);
+	lo = rail_calloc(nb, sizeof *lo);
+	hi = rail_calloc(nb, sizeof *hi);
+	if (freq == NULL || psd == NULL || lo == NULL || hi == NULL)
 		goto out;
 	}
 	/* The meta-file's row of this record. */
@@ -1023,8 +1016,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			storing = 0;
 			failed = 1;
 		}
-		if (rail_block_write(stdout, b) < 0)
-			goto out;
+		cli_write_block(b);
 		rail_block_free(b);
 		b = NULL;
 	}
@@ -1114,6 +1106,7 @@ main(int argc, char **argv)
 	size_t j;
 
 	cli_init("railwelch");
+	rail_recording_opts_init(&o.ropts);
 	o.nperseg = 2048;
 	o.detrend = RAIL_DETREND_CONSTANT;
 	o.confidence = 0.95;

@@ -12,3 +12,6 @@ test('help_man', python, args : files('help_man.py'),
 test('units_cli', python, args : files('units_cli.py'),
   depends : man_example_deps, env : test_env, protocol : 'tap',
   suite : ['cli'])
+test('params_cli', python, args : files('params_cli.py'),
+  depends : man_example_deps, env : test_env, protocol : 'tap',
+  suite : ['cli'])

@@ -8,3 +8,6 @@ test('plot_campaign', python, args : files('plot_campaign.py'),
   depends : [tools['railplot'], tools['railwelch'], tools['railpeaks'],
     tools['railmatch'], tools['railsynth']], env : test_env,
   protocol : 'tap', suite : ['scipy', 'plot'], timeout : 300)
+test('plot_mode', python, args : files('plot_mode.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'])
