@@ -237,10 +237,18 @@ static int
 predictions_table(const char *name, const rail_block *matches)
 {
 	rail_block *p = rail_predictions_block(matches, cache.pred, cache.n);
+	char hex[65];
 	int status;
 
 	if (p == NULL)
 		return -1;
+	/* The matches these predictions belong to (rail-store(5)). */
+	rail_table_digest(matches, hex);
+	if (!opt.no_store && rail_block_get(p, "store") != NULL &&
+	    rail_block_set(p, "matches_sha256", hex) < 0) {
+		rail_block_free(p);
+		return -1;
+	}
 	status = put(name, p, "predictions");
 	cli_write_block(p);
 	rail_block_free(p);

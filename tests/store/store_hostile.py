@@ -172,9 +172,9 @@ p = sh("%s -q --meta speed=30m/s -o s.h5 r1.wav r2.wav | %s | %s > out.txt"
 with h5py.File("s.h5", "r") as f:
     tabs = {n: sorted(f["records/" + n]) for n in records(f)}
 t.ok(p.returncode == 0 and tabs == {
-    "r1/ch1": ["matches", "peaks", "psd"],
-    "r2/ch1": ["matches", "peaks", "psd"]},
-    "3: railwelch -o s.h5 | railpeaks | railmatch stores all three tables",
+    "r1/ch1": ["matches", "peaks", "predictions", "psd"],
+    "r2/ch1": ["matches", "peaks", "predictions", "psd"]},
+    "3: railwelch -o s.h5 | railpeaks | railmatch stores all four tables",
     [p.returncode, p.stderr.decode(), tabs])
 psd = run(["railwelch", "-q", "r1.wav"]).stdout.decode()
 other = os.path.abspath("other.h5")
