@@ -23,8 +23,8 @@ wav = os.path.join(tmp, "out.wav")
 # How each tool is asked for a model, so that only the parameters decide.
 TOOLS = {
     "railmodel": (["railmodel", "forces", "--freq", "10"], ""),
-    "railmatch": (["railmatch", "--speed", "20", "--no-store"], ""),
-    "railsynth": (["railsynth", "--model", "--speed", "20", "-d", "0.1",
+    "railmatch": (["railmatch", "--speed", "20m/s", "--no-store"], ""),
+    "railsynth": (["railsynth", "--model", "--speed", "20m/s", "-d", "0.1",
                    "-E", "float", wav], None),
 }
 CASES = [
