@@ -109,8 +109,8 @@ rail_match_pair(const double *freq, size_t n, const rail_prediction *pred,
 	return 0;
 }
 
-static int
-pred_cmp(const void *a, const void *b)
+int
+rail_prediction_cmp(const void *a, const void *b)
 {
 	const rail_prediction *x = a, *y = b;
 
@@ -216,7 +216,7 @@ rail_predictions(const rail_params *p, double speed, const double *spacing,
 		return -1;
 	}
 	if (nall > 0)
-		qsort(all, nall, sizeof *all, pred_cmp);
+		qsort(all, nall, sizeof *all, rail_prediction_cmp);
 	else {
 		free(all);
 		all = NULL;
@@ -373,6 +373,23 @@ static const char *pred_cols[][2] = {
 };
 #define NPREDCOLS (sizeof pred_cols / sizeof pred_cols[0])
 
+const char *
+rail_kind_name(int kind)
+{
+	switch (kind) {
+	case RAIL_PRED_INTERFERENCE:
+		return "interference";
+	case 1:
+		return "fixed frequency, unexplained";
+	case 2:
+		return "fixed wavelength";
+	case RAIL_PRED_PINNED_PINNED:
+		return "pinned-pinned";
+	default:
+		return "unknown";
+	}
+}
+
 /* Was a peak of matches paired with q?  The matches rows carry the
  * prediction's own numbers, so equality is exact. */
 static int
@@ -381,13 +398,30 @@ observed(const rail_block *matches, const rail_prediction *q)
 	const double *ph = column_or_null(matches, "pred_hz");
 	const double *sp = column_or_null(matches, "spacing_m");
 	const double *od = column_or_null(matches, "order");
+	const double *kd = column_or_null(matches, "pred_kind");
 	size_t i, n = rail_block_nrows(matches);
 
 	if (ph == NULL)
 		return 0;
 	for (i = 0; i < n; i++)
 		if (ph[i] == q->freq_hz && (sp == NULL || sp[i] == q->spacing_m) &&
-		    (od == NULL || od[i] == q->order))
+		    (od == NULL || od[i] == q->order) &&
+		    (kd == NULL || isnan(kd[i]) || kd[i] == q->kind))
+			return 1;
+	return 0;
+}
+
+/* Is pred[i] one of pred[0..i) again (a spacing given twice)? */
+static int
+repeated(const rail_prediction *pred, size_t i)
+{
+	size_t j;
+
+	for (j = 0; j < i; j++)
+		if (pred[j].kind == pred[i].kind &&
+		    pred[j].order == pred[i].order &&
+		    pred[j].freq_hz == pred[i].freq_hz &&
+		    fabs(pred[j].spacing_m - pred[i].spacing_m) <= 1e-9)
 			return 1;
 	return 0;
 }
@@ -412,8 +446,11 @@ rail_predictions_block(const rail_block *matches, const rail_prediction *pred,
 		if (rail_block_set(b, k, rail_block_meta_value(matches, i)) < 0)
 			goto fail;
 	}
-	if (rail_block_setf(b, "n_predictions", "%zu", npred) < 0 ||
-	    rail_block_set(b, "kind_0", "interference") < 0)
+	for (i = j = 0; i < npred; i++)
+		j += !repeated(pred, i);
+	if (rail_block_setf(b, "n_predictions", "%zu", j) < 0 ||
+	    rail_block_set(b, "kind_0", rail_kind_name(0)) < 0 ||
+	    rail_block_set(b, "kind_3", rail_kind_name(3)) < 0)
 		goto fail;
 	for (j = 0; j < NPREDCOLS; j++)
 		if (rail_block_add_column(b, pred_cols[j][0],
@@ -422,7 +459,9 @@ rail_predictions_block(const rail_block *matches, const rail_prediction *pred,
 	if (rail_block_reserve(b, npred) < 0)
 		goto fail;
 	for (i = 0; i < npred; i++) {
-		row[0] = RAIL_PRED_INTERFERENCE;
+		if (repeated(pred, i))
+			continue;
+		row[0] = pred[i].kind;
 		row[1] = pred[i].freq_hz;
 		row[2] = pred[i].order;
 		row[3] = pred[i].spacing_m;
@@ -942,10 +981,10 @@ rail_campaign_summary(const rail_campaign *c)
 	if (rail_block_setf(b, "n_records", "%zu", c->nrecords) < 0 ||
 	    rail_block_set(b, "tolerance", buf) < 0 ||
 	    rail_block_set(b, "min_recurrence", "2") < 0 ||
-	    rail_block_set(b, "kind_0", "prediction") < 0 ||
-	    rail_block_set(b, "kind_1", "fixed frequency, unexplained") < 0 ||
-	    rail_block_set(b, "kind_2", "fixed wavelength") < 0 ||
-	    rail_block_set(b, "kind_3", "pinned-pinned") < 0 ||
+	    rail_block_set(b, "kind_0", rail_kind_name(0)) < 0 ||
+	    rail_block_set(b, "kind_1", rail_kind_name(1)) < 0 ||
+	    rail_block_set(b, "kind_2", rail_kind_name(2)) < 0 ||
+	    rail_block_set(b, "kind_3", rail_kind_name(3)) < 0 ||
 	    speed_meta(c, b, plo, phi) < 0 ||
 	    (c->wheel_d > 0 &&
 	    rail_block_set_double(b, "wheel_diameter_m", c->wheel_d) < 0) ||

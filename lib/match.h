@@ -68,6 +68,9 @@ int rail_match_predictions(const rail_params *p, double speed,
     const rail_tolerance *t, double df, double min_eta,
     rail_prediction **out, size_t *n);
 
+/* qsort order of predictions: by frequency, then spacing, then order. */
+int rail_prediction_cmp(const void *a, const void *b);
+
 /*
  * The matches block of a peaks block (column freq_hz required;
  * prominence_db, level_db, significant carried when present): every
@@ -82,15 +85,23 @@ rail_block *rail_match_block(const rail_block *peaks, double speed,
     double df, long *match);
 
 /*
- * The predictions table of a matches block (SPEC §6): one row per
- * prediction, with columns kind (RAIL_PRED_INTERFERENCE; the metadata
- * kind_N names each code), freq_hz, order, spacing_m, eta_r_mag,
- * amplification and observed (1 when a peak of matches was paired with
- * it: same pred_hz, spacing_m and order), and every metadata entry of
- * matches but the prediction_N strings.  Other kinds of prediction add
- * their own codes.
+ * The kind codes, one numbering wherever a table has a kind column (the
+ * predictions table, the matches' pred_kind, the summary): 0 interference,
+ * 1 fixed frequency, unexplained (summary only), 2 fixed wavelength
+ * (summary only), 3 pinned-pinned.  The name of a code, as the kind_N
+ * metadata write it ("unknown" for another).
  */
-#define RAIL_PRED_INTERFERENCE 0
+const char *rail_kind_name(int kind);
+
+/*
+ * The predictions table of a matches block (SPEC §6): one row per
+ * prediction (a prediction repeated, as from a spacing given twice, once),
+ * with columns kind (its RAIL_PRED_*; the metadata kind_0 and kind_3 name
+ * the codes), freq_hz, order, spacing_m, eta_r_mag, amplification and
+ * observed (1 when a peak of matches was paired with it: same pred_hz,
+ * spacing_m, order and pred_kind), and every metadata entry of matches but
+ * the prediction_N strings.
+ */
 rail_block *rail_predictions_block(const rail_block *matches,
     const rail_prediction *pred, size_t npred);
 

@@ -9,6 +9,8 @@
  * plot_output.c.
  */
 #include "plot.h"
+#include "files.h"
+#include "utf8.h"
 #include "plot_output.h"
 
 #include <sys/stat.h>
@@ -648,6 +650,7 @@ marker(double x, double y, const struct range *g, int logx)
  * the length of its texts.
  */
 #define NLEG 24
+#define LEG_MAXC 40	/* code points of a legend's text */
 
 struct legend {
 	int n;
@@ -656,7 +659,7 @@ struct legend {
 	PLINT lsty[NLEG], scol[NLEG], snum[NLEG];
 	PLFLT bscale[NLEG], bwidth[NLEG], lwidth[NLEG], sscale[NLEG];
 	const char *text[NLEG], *sym[NLEG];
-	char buf[NLEG][48];
+	char buf[NLEG][4 * LEG_MAXC + 1];
 };
 
 static void
@@ -677,10 +680,12 @@ leg_add(struct legend *l, PLINT opt, int colour, int style, const char *text)
 	l->snum[i] = 1;
 	l->sscale[i] = 1;
 	l->sym[i] = "\xe2\x96\xbc";	/* U+25BC, the peak marker's shape */
-	snprintf(l->buf[i], sizeof l->buf[i], "%s", text);
+	/* A long name keeps its start and its end (what tells names of
+	 * one campaign apart), in whole characters. */
+	rail_utf8_abbrev(l->buf[i], sizeof l->buf[i], text, LEG_MAXC, "~");
 	l->text[i] = l->buf[i];
-	if (strlen(l->buf[i]) > l->maxlen)
-		l->maxlen = strlen(l->buf[i]);
+	if (rail_utf8_len(l->buf[i]) > l->maxlen)
+		l->maxlen = rail_utf8_len(l->buf[i]);
 	l->n++;
 }
 
@@ -1029,13 +1034,10 @@ fit_title(char *t, double wmm)
 {
 	size_t max = (size_t)(wmm / (CHR_W * chr_mm()));
 
-	if (strlen(t) <= max || max < 8)
+	if (rail_utf8_len(t) <= max || max < 8)
 		return;
-	max -= 3;
-	/* Not inside a UTF-8 sequence. */
-	while (max > 0 && ((unsigned char)t[max] & 0xc0) == 0x80)
-		max--;
-	memcpy(t + max, "...", 4);
+	/* In whole characters, with "..." (three of them) at the end. */
+	memcpy(t + rail_utf8_prefix(t, max - 3), "...", 4);
 }
 
 /* The lowest value drawn (dB) between world x a and b: the 10 % curve of
@@ -2246,7 +2248,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	/* Draw into a new file beside path, renamed over it on success:
 	 * a failure never leaves a partial picture (nor PLplot a prompt
 	 * for another file name). */
-	if (rail_plot_tmp_create(path, tmp, sizeof tmp) < 0) {
+	if (rail_tmp_create(path, tmp, sizeof tmp) < 0) {
 		free(recs);
 		return -1;
 	}

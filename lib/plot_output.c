@@ -148,29 +148,3 @@ rail_plot_quiet_on(struct rail_plot_quiet *q)
 	close(nul);
 	return 0;
 }
-
-int
-rail_plot_tmp_create(const char *path, char *tmp, size_t size)
-{
-	const char *slash = strrchr(path, '/');
-	mode_t um;
-	int fd, len;
-
-	if (slash != NULL)
-		len = snprintf(tmp, size, "%.*s/.%s.XXXXXX",
-		    (int)(slash - path), path, slash + 1);
-	else
-		len = snprintf(tmp, size, ".%s.XXXXXX", path);
-	if (len < 0 || (size_t)len >= size)
-		return rail_fail("file name too long");
-	if ((fd = mkstemp(tmp)) < 0)
-		return rail_fail("%s", strerror(errno));
-	um = umask(0);
-	umask(um);
-	if (fchmod(fd, 0666 & ~um) != 0 || close(fd) != 0) {
-		rail_fail("%s", strerror(errno));
-		unlink(tmp);
-		return -1;
-	}
-	return 0;
-}

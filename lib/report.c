@@ -7,6 +7,7 @@
  * same numbers come out of a store and of a stream.
  */
 #include "report_int.h"
+#include "utf8.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -40,6 +41,7 @@ rail_report_free(rail_report *r)
 		rrec_clear(&r->r[i]);
 	free(r->r);
 	rail_block_free(r->summary);
+	rail_block_free(r->fit);
 	free(r);
 }
 
@@ -71,6 +73,19 @@ rail_report_add(rail_report *r, rail_block *b)
 	rail_block **slot;
 	struct rrec *c;
 
+	if (strcmp(t, "fit") == 0) {
+		rail_block_free(r->fit);
+		r->fit = b;
+		return 0;
+	}
+	if (strcmp(t, "summary") == 0) {
+		double d = report_meta(b, "wheel_diameter_m");
+
+		if (d > 0)
+			r->wheel_d = d;
+		rail_block_free(b);
+		return 0;
+	}
 	if (strcmp(t, "psd") != 0 && strcmp(t, "peaks") != 0 &&
 	    strcmp(t, "matches") != 0 && strcmp(t, "predictions") != 0) {
 		rail_block_free(b);
@@ -183,100 +198,164 @@ report_meta(const rail_block *b, const char *key)
 	return v;
 }
 
+struct spred {
+	rail_prediction p;
+	int seen;
+};
+
 static int
-pred_push(rail_prediction **p, size_t *n, size_t *cap,
-    const rail_prediction *q)
+spred_cmp(const void *x, const void *y)
 {
+	const struct spred *a = x, *b = y;
+	int c = rail_prediction_cmp(&a->p, &b->p);
+
+	return c != 0 ? c : (a->p.kind > b->p.kind) - (a->p.kind < b->p.kind);
+}
+
+/* Add q unless it is there (same kind, frequency, spacing and order):
+ * then it is seen when either is. */
+static int
+pred_push(struct spred **p, size_t *n, size_t *cap, const rail_prediction *q,
+    int seen)
+{
+	size_t j;
+
+	for (j = 0; j < *n; j++)
+		if ((*p)[j].p.kind == q->kind &&
+		    (*p)[j].p.freq_hz == q->freq_hz &&
+		    (*p)[j].p.spacing_m == q->spacing_m &&
+		    (*p)[j].p.order == q->order) {
+			(*p)[j].seen |= seen;
+			return 0;
+		}
 	if (*n == *cap) {
 		size_t c = *cap ? 2 * *cap : 16;
-		rail_prediction *v = rail_realloc(*p, c * sizeof *v);
+		struct spred *v = rail_realloc(*p, c * sizeof *v);
 
 		if (v == NULL)
 			return -1;
 		*p = v;
 		*cap = c;
 	}
-	(*p)[(*n)++] = *q;
+	(*p)[*n].p = *q;
+	(*p)[(*n)++].seen = seen;
 	return 0;
 }
 
+/* Was a peak of matches paired with q?  The matches rows carry the
+ * prediction's own numbers, so equality is exact. */
 static int
-predcmp(const void *x, const void *y)
+met(const rail_block *m, const rail_prediction *q)
 {
-	const rail_prediction *a = x, *b = y;
+	size_t i, n = rail_block_nrows(m);
 
-	if (a->freq_hz != b->freq_hz)
-		return a->freq_hz < b->freq_hz ? -1 : 1;
-	if (a->spacing_m != b->spacing_m)
-		return a->spacing_m < b->spacing_m ? -1 : 1;
-	return (a->order > b->order) - (a->order < b->order);
+	for (i = 0; i < n; i++) {
+		double k = report_val(m, "pred_kind", i);
+
+		if (report_val(m, "pred_hz", i) == q->freq_hz &&
+		    report_val(m, "spacing_m", i) == q->spacing_m &&
+		    report_val(m, "order", i) == q->order &&
+		    (isnan(k) ? q->kind == RAIL_PRED_INTERFERENCE :
+		    k == q->kind))
+			return 1;
+	}
+	return 0;
+}
+
+/* A kind code of a table: nan (an older table) is the interference. */
+static int
+kind_of(double k)
+{
+	return isfinite(k) && k >= 0 && k <= 1000 ? (int)k :
+	    RAIL_PRED_INTERFERENCE;
 }
 
 int
-report_predictions(const struct rrec *rec, rail_prediction **out, size_t *n)
+report_predictions(const struct rrec *rec, rail_prediction **out, int **seen,
+    size_t *n)
 {
 	const rail_block *b = rec->pred != NULL ? rec->pred : rec->matches;
-	const char *fcol = rec->pred != NULL ? "freq_hz" : "pred_hz";
-	rail_prediction q, *p = NULL;
-	size_t i, j, m, cap = 0;
+	const double *obs = report_col(rec->pred, "observed");
+	rail_prediction q;
+	struct spred *p = NULL;
+	size_t i, m, cap = 0;
 
 	*out = NULL;
+	if (seen != NULL)
+		*seen = NULL;
 	*n = 0;
 	if (b == NULL)
 		return 0;
 	/* Without a predictions table (railmatch before it wrote one), the
 	 * matches' prediction_N strings, else the predictions the peaks
-	 * met. */
+	 * met; what was seen, from the matches rows. */
 	for (i = 0; rec->pred == NULL && i < rail_block_nmeta(b); i++) {
-		const char *k = rail_block_meta_key(b, i);
+		const char *k = rail_block_meta_key(b, i), *v, *kk;
 
 		if (strncmp(k, "prediction_", 11) != 0 ||
-		    sscanf(rail_block_meta_value(b, i), "freq_hz=%lf order=%d "
-		    "spacing_m=%lf eta_r_mag=%lf amplification=%lf",
-		    &q.freq_hz, &q.order, &q.spacing_m, &q.eta_r_mag,
-		    &q.amplification) != 5)
+		    sscanf(v = rail_block_meta_value(b, i), "freq_hz=%lf "
+		    "order=%d spacing_m=%lf", &q.freq_hz, &q.order,
+		    &q.spacing_m) != 3 || !isfinite(q.freq_hz))
 			continue;
-		if (pred_push(&p, n, &cap, &q) < 0) {
-			free(p);
-			*n = 0;
-			return -1;
-		}
+		q.eta_r_mag = q.amplification = NAN;
+		if ((kk = strstr(v, "eta_r_mag=")) != NULL)
+			q.eta_r_mag = strtod(kk + 10, NULL);
+		if ((kk = strstr(v, "amplification=")) != NULL)
+			q.amplification = strtod(kk + 14, NULL);
+		q.kind = (kk = strstr(v, " kind=")) != NULL ?
+		    kind_of(strtod(kk + 6, NULL)) : RAIL_PRED_INTERFERENCE;
+		if (pred_push(&p, n, &cap, &q, met(b, &q)) < 0)
+			goto fail;
 	}
-	if (*n > 0) {
-		qsort(p, *n, sizeof *p, predcmp);
-		*out = p;
-		return 0;
-	}
-	m = rail_block_nrows(b);
+	m = *n > 0 ? 0 : rail_block_nrows(b);
 	for (i = 0; i < m; i++) {
-		double k = rec->pred != NULL ? report_val(b, "kind", i) : 0;
+		double ov;
 
-		q.freq_hz = report_val(b, fcol, i);
-		q.order = (int)report_val(b, "order", i);
+		q.freq_hz = report_val(b, rec->pred != NULL ? "freq_hz" :
+		    "pred_hz", i);
+		ov = report_val(b, "order", i);
+		q.order = isfinite(ov) && fabs(ov) < 1e6 ? (int)ov : 0;
 		q.spacing_m = report_val(b, "spacing_m", i);
 		q.eta_r_mag = report_val(b, "eta_r_mag", i);
 		q.amplification = report_val(b, "amplification", i);
-		/* Kinds other than the interference have no place in the
-		 * campaign's tracks of Eq. 38. */
-		if (!isfinite(q.freq_hz) || (isfinite(k) && k != 0))
+		q.kind = kind_of(report_val(b, rec->pred != NULL ? "kind" :
+		    "pred_kind", i));
+		if (!isfinite(q.freq_hz))
 			continue;
-		for (j = 0; j < *n; j++)
-			if (p[j].freq_hz == q.freq_hz &&
-			    p[j].spacing_m == q.spacing_m &&
-			    p[j].order == q.order)
-				break;
-		if (j < *n)
-			continue;
-		if (pred_push(&p, n, &cap, &q) < 0) {
-			free(p);
-			*n = 0;
-			return -1;
-		}
+		if (pred_push(&p, n, &cap, &q, rec->pred == NULL ? 1 :
+		    obs != NULL ? obs[i] != 0 : rec->matches != NULL &&
+		    met(rec->matches, &q)) < 0)
+			goto fail;
 	}
 	if (*n > 1)
-		qsort(p, *n, sizeof *p, predcmp);
-	*out = p;
+		qsort(p, *n, sizeof *p, spred_cmp);
+	if (*n > 0) {
+		if ((*out = rail_calloc(*n, sizeof **out)) == NULL ||
+		    (seen != NULL && (*seen = rail_calloc(*n,
+		    sizeof **seen)) == NULL))
+			goto fail;
+		for (i = 0; i < *n; i++) {
+			(*out)[i] = p[i].p;
+			if (seen != NULL)
+				(*seen)[i] = p[i].seen;
+		}
+	}
+	free(p);
 	return 0;
+fail:
+	free(p);
+	free(*out);
+	*out = NULL;
+	*n = 0;
+	return -1;
+}
+
+int
+report_same_track(const rail_prediction *p, int kind, double spacing_m,
+    double freq_hz)
+{
+	return p->kind == kind && fabs(p->spacing_m - spacing_m) <= 1e-3 &&
+	    fabs(p->freq_hz - freq_hz) <= 0.05 * fabs(freq_hz);
 }
 
 /* The tolerance railmatch wrote ("max(2 bins, 3%)", "5 Hz", "2%"). */
@@ -340,9 +419,12 @@ report_prepare(rail_report *r)
 			block_tolerance(q->matches, &tol);
 			if ((c = rail_campaign_new(&tol)) == NULL)
 				return -1;
+			if (r->wheel_d > 0)
+				rail_campaign_set_wheel_diameter(c,
+				    r->wheel_d);
 			first = 0;
 		}
-		if (report_predictions(q, &p, &np) < 0) {
+		if (report_predictions(q, &p, NULL, &np) < 0) {
 			rail_campaign_free(c);
 			return -1;
 		}
@@ -382,6 +464,103 @@ rail_report_explain(char *buf, size_t size, int order, double spacing_m,
 }
 
 void
+rail_report_explain_pinned(char *buf, size_t size, double span_m,
+    double pred_hz)
+{
+	snprintf(buf, size, "pinned-pinned resonance, d = %.2f m, predicted "
+	    "%.1f Hz", span_m, pred_hz);
+}
+
+int
+report_int(double v)
+{
+	return isfinite(v) && fabs(v) < 1e6 ? (int)v : 0;
+}
+
+void
+report_peak_explanation(char *buf, size_t size, const rail_block *m,
+    size_t i, double half_wheelbase)
+{
+	double ph = report_val(m, "pred_hz", i);
+
+	if (!isfinite(ph))
+		snprintf(buf, size, "unexplained");
+	else if (report_val(m, "pred_kind", i) == RAIL_PRED_PINNED_PINNED)
+		rail_report_explain_pinned(buf, size, report_val(m,
+		    "spacing_m", i), ph);
+	else
+		rail_report_explain(buf, size, report_int(report_val(m,
+		    "order", i)), report_val(m, "spacing_m", i),
+		    half_wheelbase, ph, report_val(m, "amplification", i));
+}
+
+void
+report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
+    double half_wheelbase)
+{
+	if (report_val(s, "kind", i) == RAIL_PRED_PINNED_PINNED)
+		snprintf(buf, size, "pinned-pinned %.2f m",
+		    report_val(s, "spacing_m", i));
+	else
+		report_spacing_name(buf, size, report_val(s, "spacing_m", i),
+		    half_wheelbase);
+}
+
+double
+report_campaign_b(const rail_report *r)
+{
+	size_t i;
+
+	for (i = 0; i < r->n; i++)
+		if (r->r[i].matches != NULL)
+			return report_meta(r->r[i].matches, "param_b");
+	return NAN;
+}
+
+void
+report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
+    size_t *nexplained)
+{
+	size_t i, k;
+
+	*nrec = *npeaks = *nexplained = 0;
+	for (i = 0; i < r->n; i++) {
+		const rail_block *m = r->r[i].matches;
+
+		if (m == NULL)
+			continue;
+		(*nrec)++;
+		*npeaks += rail_block_nrows(m);
+		for (k = 0; k < rail_block_nrows(m); k++)
+			*nexplained += isfinite(report_val(m, "pred_hz", k));
+	}
+}
+
+const char *
+report_fit_param(const rail_block *fit, size_t *i)
+{
+	static const char *const tail[] = { "_lo", "_hi", "_start",
+	    "_status" };
+	size_t n = rail_block_nmeta(fit), j;
+
+	for (; fit != NULL && *i < n; (*i)++) {
+		const char *k = rail_block_meta_key(fit, *i);
+		size_t len = strlen(k);
+		int other = 0;
+
+		if (strncmp(k, "fit_", 4) != 0 || len == 4)
+			continue;
+		for (j = 0; j < sizeof tail / sizeof tail[0]; j++)
+			if (len > strlen(tail[j]) && strcmp(k + len -
+			    strlen(tail[j]), tail[j]) == 0)
+				other = 1;
+		if (!other)
+			return rail_block_meta_key(fit, (*i)++) + 4;
+	}
+	return NULL;
+}
+
+void
 report_heading(const struct rrec *rec, char *buf, size_t size)
 {
 	const rail_block *b = rec->matches ? rec->matches : rec->psd;
@@ -408,12 +587,13 @@ report_heading(const struct rrec *rec, char *buf, size_t size)
 static void
 put_wrapped(FILE *out, const char *s, int ind)
 {
-	size_t len = strlen(s), w = RAIL_REPORT_COLUMNS, first = 1;
+	size_t w = RAIL_REPORT_COLUMNS, first = 1, b;
 
-	while (len > w) {
-		fprintf(out, "%.*s\n%*s", (int)w, s, ind, "");
-		s += w;
-		len -= w;
+	/* Columns are code points: never a line cut inside a character. */
+	while (rail_utf8_len(s) > w) {
+		b = rail_utf8_prefix(s, w);
+		fprintf(out, "%.*s\n%*s", (int)b, s, ind, "");
+		s += b;
 		if (first) {
 			w -= (size_t)ind;
 			first = 0;
@@ -450,17 +630,10 @@ text_record(FILE *out, const struct rrec *q)
 	fprintf(out, "  %10s  %7s  %4s  %s\n", "freq (Hz)", "prom dB",
 	    "sig", "explanation");
 	for (i = 0; i < n; i++) {
-		double ph = report_val(m, "pred_hz", i);
 		double pr = report_val(m, "prominence_db", i);
 		char prom[32];
 
-		if (isfinite(ph))
-			rail_report_explain(what, sizeof what,
-			    (int)report_val(m, "order", i),
-			    report_val(m, "spacing_m", i), b, ph,
-			    report_val(m, "amplification", i));
-		else
-			snprintf(what, sizeof what, "unexplained");
+		report_peak_explanation(what, sizeof what, m, i, b);
 		if (isfinite(pr))
 			snprintf(prom, sizeof prom, "%.1f", pr);
 		else
@@ -473,40 +646,81 @@ text_record(FILE *out, const struct rrec *q)
 	fputc('\n', out);
 }
 
-/* The half wheelbase of the campaign's vehicle, from the first record. */
-static double
-campaign_b(const rail_report *r)
+/* The summary's rows of kind 2: peaks of a fixed wavelength V/f. */
+static void
+text_wavelengths(FILE *out, const rail_block *s)
 {
-	size_t i;
+	size_t i, n = rail_block_nrows(s), k = 0;
+	char sd[48], po[48], line[512];
 
-	for (i = 0; i < r->n; i++)
-		if (r->r[i].matches != NULL)
-			return report_meta(r->r[i].matches, "param_b");
-	return NAN;
+	for (i = 0; i < n; i++) {
+		double lsd = report_val(s, "wavelength_std_m", i);
+		double ord = report_val(s, "polygon_order", i);
+
+		if (report_val(s, "kind", i) != 2)
+			continue;
+		if (k++ == 0)
+			fprintf(out, "Fixed wavelengths (f = V / lambda: "
+			    "corrugation, wheel polygons):\n");
+		snprintf(sd, sizeof sd, ", sd %.4f m", lsd);
+		snprintf(po, sizeof po, ", polygon order %.1f", ord);
+		snprintf(line, sizeof line, "  lambda %.4f m%s%s in %.0f of "
+		    "%.0f records, %.1f Hz mean, prominence %.1f dB",
+		    report_val(s, "wavelength_mean_m", i), isfinite(lsd) ?
+		    sd : "", isfinite(ord) ? po : "",
+		    report_val(s, "n_observed", i),
+		    report_val(s, "n_records", i),
+		    report_val(s, "freq_mean_hz", i),
+		    report_val(s, "prominence_mean_db", i));
+		put_wrapped(out, line, 4);
+	}
+	if (k > 0)
+		fputc('\n', out);
+}
+
+/* railfit's fit: each parameter with its interval, the residuals. */
+static void
+text_fit(FILE *out, const rail_block *fit)
+{
+	const char *name, *st;
+	size_t i = 0;
+	char key[160], line[512];
+	double v, lo, hi;
+
+	if (fit == NULL)
+		return;
+	fprintf(out, "\nFit (railfit), %.0f peaks used of %.0f paired, "
+	    "%.0f outliers; residual rms %.2f Hz:\n",
+	    report_meta(fit, "n_used"), report_meta(fit, "n_paired"),
+	    report_meta(fit, "n_outliers"),
+	    report_meta(fit, "residual_rms_hz"));
+	while ((name = report_fit_param(fit, &i)) != NULL) {
+		snprintf(key, sizeof key, "fit_%s", name);
+		v = report_meta(fit, key);
+		snprintf(key, sizeof key, "fit_%s_lo", name);
+		lo = report_meta(fit, key);
+		snprintf(key, sizeof key, "fit_%s_hi", name);
+		hi = report_meta(fit, key);
+		snprintf(key, sizeof key, "fit_%s_status", name);
+		st = rail_block_get(fit, key);
+		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
+		    name, v, lo, hi, st ? ", " : "", st ? st : "");
+		put_wrapped(out, line, 4);
+	}
 }
 
 static void
 text_summary(FILE *out, const rail_report *r)
 {
 	const rail_block *s = r->summary;
-	size_t i, n = rail_block_nrows(s), nun = 0, nrec, npk = 0, nexp = 0;
-	double b = campaign_b(r);
+	size_t i, n = rail_block_nrows(s), nun = 0, nrec, npk, nexp;
+	double b = report_campaign_b(r);
 	char sp[64], meas[96], line[512];
 
-	nrec = rail_report_nmatched(r);
-	for (i = 0; i < r->n; i++) {
-		const rail_block *m = r->r[i].matches;
-		size_t k;
-
-		if (m == NULL)
-			continue;
-		npk += rail_block_nrows(m);
-		for (k = 0; k < rail_block_nrows(m); k++)
-			nexp += isfinite(report_val(m, "pred_hz", k));
-	}
+	report_counts(r, &nrec, &npk, &nexp);
 	fprintf(out, "Campaign: %zu record%s, %zu peak%s, %zu explained\n",
 	    nrec, nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp);
-	fprintf(out, "  %11s  %-4s %-18s %8s   %s\n", "predicted", "n",
+	fprintf(out, "  %11s  %-4s %-20s %8s   %s\n", "predicted", "n",
 	    "spacing", "seen", "measured: mean, sd; prominence");
 	for (i = 0; i < n; i++) {
 		double nr = report_val(s, "n_records", i);
@@ -514,13 +728,13 @@ text_summary(FILE *out, const rail_report *r)
 		double fm = report_val(s, "freq_mean_hz", i);
 		double fsd = report_val(s, "freq_std_hz", i);
 		double pm = report_val(s, "prominence_mean_db", i);
+		double kind = report_val(s, "kind", i);
 
-		if (report_val(s, "kind", i) != 0) {
-			nun++;
+		nun += kind == 1;
+		if (kind != RAIL_PRED_INTERFERENCE &&
+		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
-		}
-		report_spacing_name(sp, sizeof sp, report_val(s, "spacing_m",
-		    i), b);
+		report_row_name(sp, sizeof sp, s, i, b);
 		if (no > 0 && isfinite(fsd))
 			snprintf(meas, sizeof meas, "%.1f Hz, sd %.1f Hz; %.1f dB",
 			    fm, fsd, pm);
@@ -528,18 +742,18 @@ text_summary(FILE *out, const rail_report *r)
 			snprintf(meas, sizeof meas, "%.1f Hz; %.1f dB", fm, pm);
 		else
 			snprintf(meas, sizeof meas, "not seen");
-		snprintf(line, sizeof line, "  %8.1f Hz  n=%-2d %-18s %3.0f of "
+		snprintf(line, sizeof line, "  %8.1f Hz  n=%-2d %-20s %3.0f of "
 		    "%-3.0f  %s", report_val(s, "pred_hz", i),
-		    (int)report_val(s, "order", i), sp, no, nr, meas);
+		    report_int(report_val(s, "order", i)), sp, no, nr, meas);
 		put_wrapped(out, line, 4);
 	}
 	fputc('\n', out);
-	if (nun == 0) {
+	text_wavelengths(out, s);
+	if (nun == 0)
 		fprintf(out, "Recurring unexplained peaks: none (a peak at the "
 		    "same frequency in two records or more)\n");
-		return;
-	}
-	fprintf(out, "Recurring unexplained peaks:\n");
+	else
+		fprintf(out, "Recurring unexplained peaks:\n");
 	for (i = 0; i < n; i++) {
 		double fsd = report_val(s, "freq_std_hz", i);
 
@@ -554,6 +768,7 @@ text_summary(FILE *out, const rail_report *r)
 		    report_val(s, "prominence_mean_db", i));
 		put_wrapped(out, line, 4);
 	}
+	text_fit(out, r->fit);
 }
 
 int

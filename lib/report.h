@@ -18,9 +18,11 @@ void rail_report_free(rail_report *r);
 /*
  * Add a block; the report takes it over (and frees it).  The psd, peaks,
  * matches and predictions tables of a record make one record of the
- * report; other tables (summary, predict, ...) are ignored: the summary is
+ * report; a fit table (railfit) is the campaign's fit (a later one replaces
+ * it); of a summary table only its wheel_diameter_m is kept: the summary is
  * computed from the records given, so that a selection of records has its
- * own.  A later table of a record replaces an earlier one.
+ * own.  Other tables are ignored.  A later table of a record replaces an
+ * earlier one.
  */
 int rail_report_add(rail_report *r, rail_block *b);
 
@@ -42,6 +44,14 @@ int rail_report_namecmp(const char *a, const char *b);
  */
 void rail_report_explain(char *buf, size_t size, int order, double spacing_m,
     double half_wheelbase, double pred_hz, double amplification);
+
+/*
+ * The explanation of a peak paired with a pinned-pinned prediction:
+ * "pinned-pinned resonance, d = 0.60 m, predicted 1070.1 Hz" (d the
+ * fastener spacing).
+ */
+void rail_report_explain_pinned(char *buf, size_t size, double span_m,
+    double pred_hz);
 
 /*
  * The report as text: lines of at most RAIL_REPORT_COLUMNS columns (a

@@ -44,12 +44,16 @@ static const char style[] =
     "svg .median{fill:none;stroke:#1f3f8f;stroke-width:1.6}\n"
     "svg .pred{stroke:#555;stroke-dasharray:6 4;fill:none}\n"
     "svg .faint{stroke:#bbb;stroke-dasharray:2 3;fill:none}\n"
+    "svg .wl{stroke:#2ca02c;stroke-dasharray:8 3 2 3;fill:none}\n"
     "svg .peak{fill:#cc0066;stroke:none}\n"
     "svg .unexp{fill:none;stroke:#e05000;stroke-width:2}\n"
     "svg .unexpl{stroke:#e05000;stroke-dasharray:2 3;fill:none}\n"
     "svg .c0{fill:none;stroke:#1f77b4}svg .c1{fill:none;stroke:#ff7f0e}\n"
     "svg .c2{fill:none;stroke:#2ca02c}svg .c3{fill:none;stroke:#9467bd}\n"
     "svg .c4{fill:none;stroke:#8c564b}\n";
+
+/* Points of a fixed-wavelength line over the speed range. */
+#define SPEED_STEPS 48
 
 static void
 esc(FILE *f, const char *s)
@@ -177,13 +181,18 @@ pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
 }
 
 static void
-pred_text(char *buf, size_t size, int order, double spacing)
+pred_text(char *buf, size_t size, int kind, int order, double spacing)
 {
-	snprintf(buf, size, "n=%d %.2f m", order, spacing);
+	if (kind == RAIL_PRED_PINNED_PINNED)
+		snprintf(buf, size, "pinned-pinned %.2f m", spacing);
+	else
+		snprintf(buf, size, "n=%d %.2f m", order, spacing);
 }
 
-/* One record's PSD: band, confidence band, curve, predictions, peaks. */
-static void
+
+/* One record's PSD: band, confidence band, curve, predictions, peaks.
+ * -1 (out of memory) with a message. */
+static int
 record_svg(FILE *f, const struct rrec *q)
 {
 	const rail_block *p = q->psd;
@@ -196,21 +205,21 @@ record_svg(FILE *f, const struct rrec *q)
 	struct plab *pl = NULL;
 	svg_chart c;
 	char lab[128];
-	int leg = 0, nl = 0;
+	int leg = 0, nl = 0, rc = -1, *seen = NULL;
 
 	if (fr == NULL || ps == NULL)
-		return;
+		return 0;
 	for (i = 0; i < n; i++)
 		if (isfinite(fr[i])) {
 			x0 = fmin(x0, fr[i]);
 			x1 = fmax(x1, fr[i]);
 		}
 	if (!isfinite(x0))
-		return;
+		return 0;
 	x1 = x_top(q, x1);
-	if ((y = calloc(n + 1, sizeof *y)) == NULL ||
-	    (yl = calloc(n + 1, sizeof *yl)) == NULL ||
-	    (yh = calloc(n + 1, sizeof *yh)) == NULL)
+	if ((y = rail_calloc(n + 1, sizeof *y)) == NULL ||
+	    (yl = rail_calloc(n + 1, sizeof *yl)) == NULL ||
+	    (yh = rail_calloc(n + 1, sizeof *yh)) == NULL)
 		goto out;
 	for (i = 0; i < n; i++) {
 		y[i] = db(ps[i]);
@@ -238,19 +247,20 @@ record_svg(FILE *f, const struct rrec *q)
 	if (lo != NULL && hi != NULL)
 		svg_band(&c, fr, yl, yh, n, "conf");
 	svg_curve(&c, fr, y, n, "psd");
-	if (report_predictions(q, &pr, &np) < 0)
-		goto end;
-	if (np > 0 && (pl = calloc(np, sizeof *pl)) != NULL) {
-		const double *obs = report_col(q->pred, "observed");
+	if (report_predictions(q, &pr, &seen, &np) < 0 ||
+	    (np > 0 && (pl = rail_calloc(np, sizeof *pl)) == NULL)) {
+		svg_end(&c);
+		goto out;
+	}
+	if (np > 0) {
 		int anyseen = 0, anyfaint = 0;
 
 		for (i = 0; i < np; i++) {
 			pl[i].f = pr[i].freq_hz;
-			pred_text(pl[i].text, sizeof pl[i].text, pr[i].order,
+			pred_text(pl[i].text, sizeof pl[i].text, pr[i].kind,
+			    pr[i].order,
 			    pr[i].spacing_m);
-			/* Without a predictions table, a prediction is known
-			 * from the matches only when a peak met it. */
-			pl[i].seen = obs ? obs[i] != 0 : 1;
+			pl[i].seen = seen[i];
 			anyseen |= pl[i].seen;
 			anyfaint |= !pl[i].seen;
 		}
@@ -293,14 +303,16 @@ record_svg(FILE *f, const struct rrec *q)
 	svg_legend(&c, 3, "cross", "unexp", "peak, unexplained");
 	snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
 	svg_legend(&c, 4 + leg, "band", "band", lab);
-end:
 	svg_end(&c);
+	rc = 0;
 out:
 	free(pl);
 	free(pr);
+	free(seen);
 	free(y);
 	free(yl);
 	free(yh);
+	return rc;
 }
 
 /* The records with a PSD, each in dB on the first one's frequencies
@@ -315,7 +327,7 @@ psd_matrix(const rail_report *r, const struct rrec ***recs, size_t *nrec,
 
 	*m = NULL;
 	*nrec = *nf = 0;
-	if ((v = calloc(r->n + 1, sizeof *v)) == NULL)
+	if ((v = rail_calloc(r->n + 1, sizeof *v)) == NULL)
 		return rail_fail("out of memory");
 	for (i = 0; i < r->n; i++)
 		if (r->r[i].psd != NULL && r->r[i].matches != NULL &&
@@ -329,7 +341,7 @@ psd_matrix(const rail_report *r, const struct rrec ***recs, size_t *nrec,
 	}
 	f0 = report_col(v[0]->psd, "freq_hz");
 	nb = rail_block_nrows(v[0]->psd);
-	if ((*m = calloc(n * nb + 1, sizeof **m)) == NULL) {
+	if ((*m = rail_calloc(n * nb + 1, sizeof **m)) == NULL) {
 		free(v);
 		return rail_fail("out of memory");
 	}
@@ -359,28 +371,32 @@ psd_matrix(const rail_report *r, const struct rrec ***recs, size_t *nrec,
 	return 0;
 }
 
-/* The campaign's predictions as labels: the summary's kind-0 rows. */
-static size_t
+/* The campaign's predictions as labels: the summary's rows of kind 0
+ * and 3.  The number of labels, or -1 (out of memory). */
+static long
 summary_labels(const rail_report *r, struct plab **out)
 {
 	const rail_block *s = r->summary;
 	size_t i, n = rail_block_nrows(s), k = 0;
-	struct plab *p = calloc(n + 1, sizeof *p);
+	struct plab *p = rail_calloc(n + 1, sizeof *p);
 
 	*out = p;
 	if (p == NULL)
-		return 0;
+		return -1;
 	for (i = 0; i < n; i++) {
-		if (report_val(s, "kind", i) != 0)
+		int kind = report_int(report_val(s, "kind", i));
+
+		if (kind != RAIL_PRED_INTERFERENCE &&
+		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
 		p[k].f = report_val(s, "pred_hz", i);
-		pred_text(p[k].text, sizeof p[k].text,
-		    (int)report_val(s, "order", i), report_val(s, "spacing_m",
+		pred_text(p[k].text, sizeof p[k].text, kind,
+		    report_int(report_val(s, "order", i)), report_val(s, "spacing_m",
 		    i));
 		p[k].seen = report_val(s, "n_observed", i) > 0;
 		k++;
 	}
-	return k;
+	return (long)k;
 }
 
 /* The median PSD of the campaign with its 10-90 % band; each curve when
@@ -402,10 +418,10 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 		return -1;
 	if (nrec == 0)
 		return 0;
-	if ((med = calloc(nf, sizeof *med)) == NULL ||
-	    (q10 = calloc(nf, sizeof *q10)) == NULL ||
-	    (q90 = calloc(nf, sizeof *q90)) == NULL ||
-	    (col = calloc(nrec, sizeof *col)) == NULL)
+	if ((med = rail_calloc(nf, sizeof *med)) == NULL ||
+	    (q10 = rail_calloc(nf, sizeof *q10)) == NULL ||
+	    (q90 = rail_calloc(nf, sizeof *q90)) == NULL ||
+	    (col = rail_calloc(nrec, sizeof *col)) == NULL)
 		goto out;
 	x0 = fr[0];
 	x1 = x_top(v[0], fr[nf - 1]);
@@ -454,7 +470,11 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 		svg_legend(&c, (int)nleg++, "line", "median", "median");
 		svg_legend(&c, (int)nleg++, "band", "q", "10-90 % of records");
 	}
-	nl = summary_labels(r, &pl);
+	if ((nlab = (int)summary_labels(r, &pl)) < 0) {
+		svg_end(&c);
+		goto out;
+	}
+	nl = (size_t)nlab;
 	pred_lines(&c, pl, nl, &nlab);
 	for (i = k = 0; i < nl; i++)
 		k += pl[i].seen;
@@ -497,16 +517,20 @@ out:
 	return rc;
 }
 
-/* Peak frequency against speed: every peak, the predictions as lines. */
+/* Peak frequency against speed: every peak, the predictions as lines
+ * (interference and pinned-pinned: each record's own frequency), the fixed
+ * wavelengths of the summary's kind 2 rows as the lines f = V / lambda.
+ * Only finite values set the ranges (a table of nan draws nothing). */
 static int
 speed_svg(FILE *f, const rail_report *r)
 {
 	const rail_block *s = r->summary;
 	double v0 = INFINITY, v1 = -INFINITY, f0 = INFINITY, f1 = -INFINITY;
-	size_t i, k, ns = rail_block_nrows(s), nrows = 0;
+	double *xs = NULL, *ys = NULL, lastlab = -1e9, tmp, y0, y1;
+	size_t i, k, ns = rail_block_nrows(s), npts = 0;
 	svg_chart c;
-	double lastlab = -1e9;
-	int any_un = 0, any_ex = 0, leg = 0;
+	int any_un = 0, any_ex = 0, any_faint = 0, any_wl = 0, leg = 0;
+	int rc = -1;
 
 	for (i = 0; i < r->n; i++) {
 		const rail_block *m = r->r[i].matches;
@@ -514,24 +538,28 @@ speed_svg(FILE *f, const rail_report *r)
 
 		if (m == NULL || !isfinite(v))
 			continue;
-		v0 = fmin(v0, v);
-		v1 = fmax(v1, v);
 		for (k = 0; k < rail_block_nrows(m); k++) {
 			double fk = report_val(m, "freq_hz", k);
 
+			if (!isfinite(fk))
+				continue;
 			f0 = fmin(f0, fk);
 			f1 = fmax(f1, fk);
-			nrows++;
+			v0 = fmin(v0, v);
+			v1 = fmax(v1, v);
+			npts++;
 		}
 		for (k = 0; r->r[i].pred && k < rail_block_nrows(r->r[i].pred);
 		    k++) {
 			double fk = report_val(r->r[i].pred, "freq_hz", k);
 
+			if (!isfinite(fk))
+				continue;
 			f0 = fmin(f0, fk);
 			f1 = fmax(f1, fk);
 		}
 	}
-	if (!isfinite(v0) || nrows == 0)
+	if (npts == 0)
 		return 0;
 	if (v1 - v0 < 10) {
 		v0 -= 5;
@@ -542,44 +570,61 @@ speed_svg(FILE *f, const rail_report *r)
 		v0 -= pad;
 		v1 += pad;
 	}
+	y0 = f0 - 0.05 * (f1 - f0 > 1 ? f1 - f0 : 100);
+	y1 = f1 + 0.05 * (f1 - f0 > 1 ? f1 - f0 : 100);
+	if ((xs = rail_calloc(r->n + SPEED_STEPS + 2, sizeof *xs)) == NULL ||
+	    (ys = rail_calloc(r->n + SPEED_STEPS + 2, sizeof *ys)) == NULL)
+		goto out;
 	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, "Peak frequency against speed");
 	/* The lines' labels at their right ends; the legend under them. */
 	c.leg_bottom = 1;
-	{
-		double pad = 0.05 * (f1 - f0 > 1 ? f1 - f0 : 100);
-
-		svg_axes(&c, v0, v1, f0 - pad, f1 + pad, "Speed (km/h)",
-		    "Frequency (Hz)", "Peak frequency against speed");
-	}
+	svg_axes(&c, v0, v1, y0, y1, "Speed (km/h)", "Frequency (Hz)",
+	    "Peak frequency against speed");
 	/* Each prediction of the summary as a line through the speeds of
 	 * the records that predicted it (its frequency at each speed). */
 	for (k = 0; k < ns; k++) {
 		double sp = report_val(s, "spacing_m", k);
-		double ph = report_val(s, "pred_hz", k), *xs, *ys, tmp;
+		double ph = report_val(s, "pred_hz", k);
+		int kind = report_int(report_val(s, "kind", k)), seen;
 		size_t n = 0, a, b;
-		char lab[48];
+		char lab[64];
 
-		if (report_val(s, "kind", k) != 0)
+		if (kind == 2) {
+			double lam = report_val(s, "wavelength_mean_m", k);
+
+			if (!(lam > 0))
+				continue;
+			/* f = V / lambda, V in m/s, drawn where it is in
+			 * the picture. */
+			for (a = 0; a <= SPEED_STEPS; a++) {
+				xs[a] = v0 + (v1 - v0) * (double)a / SPEED_STEPS;
+				ys[a] = xs[a] / 3.6 / lam;
+				if (!(ys[a] >= y0 && ys[a] <= y1))
+					ys[a] = NAN;
+			}
+			fprintf(f, "<g class=\"wavelength\"><title>fixed "
+			    "wavelength %.4g m: f = V / %.4g m</title>", lam,
+			    lam);
+			svg_curve(&c, xs, ys, SPEED_STEPS + 1, "wl");
+			fputs("</g>\n", f);
+			any_wl = 1;
 			continue;
-		xs = calloc(r->n + 2, sizeof *xs);
-		ys = calloc(r->n + 2, sizeof *ys);
-		if (xs == NULL || ys == NULL) {
-			free(xs);
-			free(ys);
-			return rail_fail("out of memory");
 		}
+		if (kind != RAIL_PRED_INTERFERENCE &&
+		    kind != RAIL_PRED_PINNED_PINNED)
+			continue;
 		for (i = 0; i < r->n; i++) {
 			rail_prediction *p;
 			size_t np, j, best = (size_t)-1;
 			double v = report_meta(r->r[i].matches, "speed_mps") *
 			    3.6;
 
-			if (r->r[i].matches == NULL || !isfinite(v) ||
-			    report_predictions(&r->r[i], &p, &np) < 0)
+			if (r->r[i].matches == NULL || !isfinite(v))
 				continue;
+			if (report_predictions(&r->r[i], &p, NULL, &np) < 0)
+				goto out;
 			for (j = 0; j < np; j++)
-				if (fabs(p[j].spacing_m - sp) <= 1e-3 &&
-				    fabs(p[j].freq_hz - ph) <= 0.05 * ph &&
+				if (report_same_track(&p[j], kind, sp, ph) &&
 				    (best == (size_t)-1 ||
 				    fabs(p[j].freq_hz - ph) <
 				    fabs(p[best].freq_hz - ph)))
@@ -610,21 +655,18 @@ speed_svg(FILE *f, const rail_report *r)
 			xs[1] = v1;
 			n = 2;
 		}
-		fprintf(f, "<g><title>predicted: %.1f Hz, n=%d %.2f m</title>",
-		    ph, (int)report_val(s, "order", k), sp);
-		svg_curve(&c, xs, ys, n, report_val(s, "n_observed", k) > 0 ?
-		    "pred" : "faint");
+		seen = report_val(s, "n_observed", k) > 0;
+		any_faint |= !seen;
+		pred_text(lab, sizeof lab, kind, report_int(report_val(s, "order", k)),
+		    sp);
+		fprintf(f, "<g><title>predicted: %.1f Hz, %s</title>", ph, lab);
+		svg_curve(&c, xs, ys, n, seen ? "pred" : "faint");
 		fputs("</g>\n", f);
-		if (n > 0 && report_val(s, "n_observed", k) > 0 &&
-		    fabs(svg_y(&c, ys[n - 1]) - lastlab) >= 13) {
-			pred_text(lab, sizeof lab, (int)report_val(s, "order",
-			    k), sp);
+		if (n > 0 && seen && fabs(svg_y(&c, ys[n - 1]) - lastlab) >= 13) {
 			lastlab = svg_y(&c, ys[n - 1]);
 			svg_text(&c, c.left + c.w + 6, lastlab + 4, 0, "start",
 			    "plab", lab);
 		}
-		free(xs);
-		free(ys);
 	}
 	for (i = 0; i < r->n; i++) {
 		const rail_block *m = r->r[i].matches;
@@ -637,6 +679,8 @@ speed_svg(FILE *f, const rail_report *r)
 			int ex = isfinite(report_val(m, "pred_hz", k));
 			char tip[256];
 
+			if (!isfinite(fk))
+				continue;
 			snprintf(tip, sizeof tip, "%s: %.1f Hz at %.1f km/h%s",
 			    r->r[i].name, fk, v, ex ? "" : ", unexplained");
 			svg_marker(&c, v, fk, ex ? "dot" : "cross",
@@ -646,19 +690,20 @@ speed_svg(FILE *f, const rail_report *r)
 		}
 	}
 	svg_legend(&c, leg++, "line", "pred", "predicted");
-	for (k = 0; k < ns; k++)
-		if (report_val(s, "kind", k) == 0 &&
-		    !(report_val(s, "n_observed", k) > 0)) {
-			svg_legend(&c, leg++, "line", "faint",
-			    "predicted, no peak");
-			break;
-		}
+	if (any_faint)
+		svg_legend(&c, leg++, "line", "faint", "predicted, no peak");
+	if (any_wl)
+		svg_legend(&c, leg++, "line", "wl", "fixed wavelength");
 	if (any_un)
 		svg_legend(&c, leg++, "cross", "unexp", "peak, unexplained");
 	if (any_ex)
 		svg_legend(&c, leg++, "dot", "peak", "peak, explained");
 	svg_end(&c);
-	return 0;
+	rc = 0;
+out:
+	free(xs);
+	free(ys);
+	return rc;
 }
 
 /* A colour of the viridis-like ramp for t in [0, 1]. */
@@ -722,8 +767,8 @@ waterfall_svg(FILE *f, const rail_report *r)
 	}
 	x0 = fr[0];
 	x1 = x_top(v[0], fr[nf - 1]);
-	if ((rows = calloc(nrec, sizeof *rows)) == NULL ||
-	    (all = calloc(nrec * nf + 1, sizeof *all)) == NULL)
+	if ((rows = rail_calloc(nrec, sizeof *rows)) == NULL ||
+	    (all = rail_calloc(nrec * nf + 1, sizeof *all)) == NULL)
 		goto out;
 	for (i = 0; i < nrec; i++) {
 		rows[i].speed = report_meta(v[i]->matches, "speed_mps") * 3.6;
@@ -814,80 +859,146 @@ out:
 	return rc;
 }
 
+/* A number cell, "-" when it is not finite. */
+static void
+num_cell(FILE *f, const char *fmt, double v)
+{
+	fputs("<td>", f);
+	if (isfinite(v))
+		fprintf(f, fmt, v);
+	else
+		fputc('-', f);
+	fputs("</td>", f);
+}
+
+/* The summary's rows of kind 2: peaks of a fixed wavelength. */
+static void
+wavelength_table(FILE *f, const rail_block *s)
+{
+	size_t i, n = rail_block_nrows(s), k = 0;
+
+	for (i = 0; i < n; i++) {
+		if (report_val(s, "kind", i) != 2)
+			continue;
+		if (k++ == 0)
+			fputs("<h3>Fixed wavelengths</h3>\n<p>Peaks whose "
+			    "frequency follows the speed, f = V / &#955; "
+			    "(corrugation, wheel polygons).</p>\n"
+			    "<table class=\"wavelengths\"><thead><tr>"
+			    "<th>wavelength (m)</th><th>sd (m)</th>"
+			    "<th>polygon order</th><th>records</th>"
+			    "<th>frequency, mean (Hz)</th>"
+			    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n",
+			    f);
+		fputs("<tr>", f);
+		num_cell(f, "%.4f", report_val(s, "wavelength_mean_m", i));
+		num_cell(f, "%.4f", report_val(s, "wavelength_std_m", i));
+		num_cell(f, "%.1f", report_val(s, "polygon_order", i));
+		fprintf(f, "<td>%.0f of %.0f</td>", report_val(s,
+		    "n_observed", i), report_val(s, "n_records", i));
+		num_cell(f, "%.1f", report_val(s, "freq_mean_hz", i));
+		num_cell(f, "%.1f", report_val(s, "prominence_mean_db", i));
+		fputs("</tr>\n", f);
+	}
+	if (k > 0)
+		fputs("</tbody></table>\n", f);
+}
+
+/* railfit's fit: the parameters with their intervals, the residuals. */
+static void
+fit_table(FILE *f, const rail_block *fit)
+{
+	const char *name, *st;
+	size_t i = 0;
+	char key[160];
+
+	if (fit == NULL)
+		return;
+	fputs("<h3>Fit</h3>\n<p class=\"fit\">", f);
+	fprintf(f, "railfit: %.0f peaks used of %.0f paired, %.0f outliers; "
+	    "residual rms %.2f Hz.</p>\n", report_meta(fit, "n_used"),
+	    report_meta(fit, "n_paired"), report_meta(fit, "n_outliers"),
+	    report_meta(fit, "residual_rms_hz"));
+	fputs("<table class=\"fit\"><thead><tr><th class=\"t\">parameter</th>"
+	    "<th>fitted</th><th>95 % from</th><th>to</th><th class=\"t\">"
+	    "status</th></tr></thead>\n<tbody>\n", f);
+	while ((name = report_fit_param(fit, &i)) != NULL) {
+		fputs("<tr><td class=\"t\">", f);
+		esc(f, name);
+		fputs("</td>", f);
+		snprintf(key, sizeof key, "fit_%s", name);
+		num_cell(f, "%.4g", report_meta(fit, key));
+		snprintf(key, sizeof key, "fit_%s_lo", name);
+		num_cell(f, "%.4g", report_meta(fit, key));
+		snprintf(key, sizeof key, "fit_%s_hi", name);
+		num_cell(f, "%.4g", report_meta(fit, key));
+		snprintf(key, sizeof key, "fit_%s_status", name);
+		st = rail_block_get(fit, key);
+		fputs("<td class=\"t\">", f);
+		esc(f, st != NULL ? st : "-");
+		fputs("</td></tr>\n", f);
+	}
+	fputs("</tbody></table>\n", f);
+}
+
 static void
 summary_tables(FILE *f, const rail_report *r)
 {
 	const rail_block *s = r->summary;
 	size_t i, n = rail_block_nrows(s), nun = 0;
-	double b = NAN;
+	double b = report_campaign_b(r);
 	char sp[64];
 
-	for (i = 0; i < r->n; i++)
-		if (r->r[i].matches != NULL) {
-			b = report_meta(r->r[i].matches, "param_b");
-			break;
-		}
 	fputs("<h2 id=\"summary\">Summary</h2>\n<table class=\"predictions\">"
 	    "<thead><tr><th>predicted (Hz)</th><th>n</th><th class=\"t\">"
 	    "spacing</th><th>seen</th><th>measured (Hz)</th><th>sd (Hz)</th>"
 	    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n", f);
 	for (i = 0; i < n; i++) {
 		double no = report_val(s, "n_observed", i);
+		double kind = report_val(s, "kind", i);
 
-		if (report_val(s, "kind", i) != 0) {
-			nun++;
+		nun += kind == 1;
+		if (kind != RAIL_PRED_INTERFERENCE &&
+		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
-		}
-		report_spacing_name(sp, sizeof sp, report_val(s, "spacing_m",
-		    i), b);
-		fprintf(f, "<tr><td>%.1f</td><td>%d</td><td class=\"t\">",
-		    report_val(s, "pred_hz", i), (int)report_val(s, "order", i));
+		report_row_name(sp, sizeof sp, s, i, b);
+		fprintf(f, "<tr class=\"kind%d\"><td>%.1f</td><td>%d</td>"
+		    "<td class=\"t\">", report_int(kind), report_val(s,
+		    "pred_hz", i), report_int(report_val(s, "order", i)));
 		esc(f, sp);
 		fprintf(f, "</td><td>%.0f of %.0f</td>", no,
 		    report_val(s, "n_records", i));
-		if (no > 0)
-			fprintf(f, "<td>%.1f</td>", report_val(s, "freq_mean_hz",
-			    i));
-		else
-			fputs("<td>-</td>", f);
-		if (isfinite(report_val(s, "freq_std_hz", i)))
-			fprintf(f, "<td>%.1f</td>", report_val(s, "freq_std_hz",
-			    i));
-		else
-			fputs("<td>-</td>", f);
-		if (no > 0)
-			fprintf(f, "<td>%.1f</td>", report_val(s,
-			    "prominence_mean_db", i));
-		else
-			fputs("<td>-</td>", f);
+		num_cell(f, "%.1f", no > 0 ? report_val(s, "freq_mean_hz", i) :
+		    NAN);
+		num_cell(f, "%.1f", report_val(s, "freq_std_hz", i));
+		num_cell(f, "%.1f", no > 0 ? report_val(s,
+		    "prominence_mean_db", i) : NAN);
 		fputs("</tr>\n", f);
 	}
 	fputs("</tbody></table>\n", f);
+	wavelength_table(f, s);
 	fputs("<h3>Recurring unexplained peaks</h3>\n", f);
-	if (nun == 0) {
+	if (nun == 0)
 		fputs("<p>None: no unexplained peak recurs in two records or "
 		    "more.</p>\n", f);
-		return;
+	else {
+		fputs("<table class=\"unexplained\"><thead><tr>"
+		    "<th>frequency (Hz)</th><th>sd (Hz)</th><th>records</th>"
+		    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n", f);
+		for (i = 0; i < n; i++) {
+			if (report_val(s, "kind", i) != 1)
+				continue;
+			fprintf(f, "<tr class=\"un\"><td>%.1f</td>",
+			    report_val(s, "freq_mean_hz", i));
+			num_cell(f, "%.1f", report_val(s, "freq_std_hz", i));
+			fprintf(f, "<td>%.0f of %.0f</td><td>%.1f</td></tr>\n",
+			    report_val(s, "n_observed", i), report_val(s,
+			    "n_records", i), report_val(s,
+			    "prominence_mean_db", i));
+		}
+		fputs("</tbody></table>\n", f);
 	}
-	fputs("<table class=\"unexplained\"><thead><tr><th>frequency (Hz)</th>"
-	    "<th>sd (Hz)</th><th>records</th><th>prominence (dB)</th></tr>"
-	    "</thead>\n<tbody>\n", f);
-	for (i = 0; i < n; i++) {
-		double sd = report_val(s, "freq_std_hz", i);
-
-		if (report_val(s, "kind", i) != 1)
-			continue;
-		fprintf(f, "<tr class=\"un\"><td>%.1f</td>",
-		    report_val(s, "freq_mean_hz", i));
-		if (isfinite(sd))
-			fprintf(f, "<td>%.1f</td>", sd);
-		else
-			fputs("<td>-</td>", f);
-		fprintf(f, "<td>%.0f of %.0f</td><td>%.1f</td></tr>\n",
-		    report_val(s, "n_observed", i), report_val(s, "n_records",
-		    i), report_val(s, "prominence_mean_db", i));
-	}
-	fputs("</tbody></table>\n", f);
+	fit_table(f, r->fit);
 }
 
 static void
@@ -907,22 +1018,12 @@ record_table(FILE *f, const struct rrec *q)
 	    "explanation</th></tr></thead>\n<tbody>\n", f);
 	for (i = 0; i < n; i++) {
 		double ph = report_val(m, "pred_hz", i);
-		double pr = report_val(m, "prominence_db", i);
 		double sg = report_val(m, "significant", i);
 
-		if (isfinite(ph))
-			rail_report_explain(what, sizeof what,
-			    (int)report_val(m, "order", i),
-			    report_val(m, "spacing_m", i), b, ph,
-			    report_val(m, "amplification", i));
-		else
-			snprintf(what, sizeof what, "unexplained");
+		report_peak_explanation(what, sizeof what, m, i, b);
 		fprintf(f, "<tr%s><td>%.1f</td>", isfinite(ph) ? "" :
 		    " class=\"un\"", report_val(m, "freq_hz", i));
-		if (isfinite(pr))
-			fprintf(f, "<td>%.1f</td>", pr);
-		else
-			fputs("<td>-</td>", f);
+		num_cell(f, "%.1f", report_val(m, "prominence_db", i));
 		fprintf(f, "<td>%s</td><td class=\"t\">", isnan(sg) ? "-" :
 		    sg != 0 ? "yes" : "no");
 		esc(f, what);
@@ -934,22 +1035,14 @@ record_table(FILE *f, const struct rrec *q)
 int
 rail_report_html(rail_report *r, FILE *f, const char *title)
 {
-	size_t i, k, npk = 0, nexp = 0, nrec;
+	size_t i, k, npk, nexp, nrec;
 	char head[1024];
 
 	if (report_prepare(r) < 0)
 		return -1;
 	if (title == NULL)
 		title = "railreport";
-	nrec = rail_report_nmatched(r);
-	for (i = 0; i < r->n; i++) {
-		const rail_block *m = r->r[i].matches;
-
-		for (k = 0; m != NULL && k < rail_block_nrows(m); k++) {
-			npk++;
-			nexp += isfinite(report_val(m, "pred_hz", k));
-		}
-	}
+	report_counts(r, &nrec, &npk, &nexp);
 	fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset="
 	    "\"utf-8\">\n<meta name=\"generator\" content=\"railreport\">\n"
 	    "<title>", f);
@@ -981,8 +1074,8 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 			esc(f, head);
 			fputs("</p>\n", f);
 		}
-		if (q->psd != NULL)
-			record_svg(f, q);
+		if (q->psd != NULL && record_svg(f, q) < 0)
+			return -1;
 		record_table(f, q);
 		fputs("</section>\n", f);
 	}

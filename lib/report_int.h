@@ -18,6 +18,8 @@ struct rail_report {
 	size_t n;
 	int sorted;
 	rail_block *summary;	/* computed by report_prepare */
+	rail_block *fit;	/* railfit's fit block, or NULL */
+	double wheel_d;		/* a stored summary's wheel_diameter_m, or 0 */
 };
 
 /*
@@ -33,10 +35,47 @@ double report_val(const rail_block *b, const char *name, size_t i);
 /* A metadata number, or nan. */
 double report_meta(const rail_block *b, const char *key);
 
-/* The predictions of a record: its predictions table, else the distinct
- * predictions its matches rows name.  *out allocated (free it). */
+/* The distinct predictions of a record (any kind, RAIL_PRED_*), by
+ * rail_prediction_cmp: its predictions table, else its matches'
+ * prediction_N strings, else the predictions its matches rows name.
+ * *out, and *seen (may be NULL: 1 where a peak of the record was paired
+ * with the prediction) allocated, free them. */
 int report_predictions(const struct rrec *rec, rail_prediction **out,
-    size_t *n);
+    int **seen, size_t *n);
+
+/* Is p (a record's prediction) on the track of a summary row of this kind,
+ * spacing (within 1 mm) and mean predicted frequency?  The order is not
+ * compared: one interference can be n = 3 at one speed and n = 4 at
+ * another (match.c); the frequency within 5 %, which it never leaves
+ * between 10 and 100 m/s. */
+int report_same_track(const rail_prediction *p, int kind, double spacing_m,
+    double freq_hz);
+
+/* The explanation of peak i of a matches block, by its pred_kind: "n=3
+ * interference of the 2.50 m wheelbase, ...", "pinned-pinned resonance,
+ * d = 0.60 m, predicted 1070.1 Hz" or "unexplained". */
+void report_peak_explanation(char *buf, size_t size, const rail_block *m,
+    size_t i, double half_wheelbase);
+
+/* What a summary row of kind 0 or 3 is: "2.50 m wheelbase", "pinned-pinned
+ * 0.60 m" (the fastener spacing). */
+void report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
+    double half_wheelbase);
+
+/* The half wheelbase of the campaign's vehicle (the first record's
+ * param_b), or nan. */
+double report_campaign_b(const rail_report *r);
+
+/* The records with matches, their peaks and the peaks explained. */
+void report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
+    size_t *nexplained);
+
+/* A table's integer (order, kind): 0 when it is not a number. */
+int report_int(double v);
+
+/* The parameters of the fit block: the names N of its fit_N entries, in
+ * order, through *name (NULL when no more); i from 0. */
+const char *report_fit_param(const rail_block *fit, size_t *i);
 
 /* "12.3 km/h" etc. of a record: source and speed, for its heading. */
 void report_heading(const struct rrec *rec, char *buf, size_t size);

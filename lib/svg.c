@@ -7,6 +7,7 @@
  * legends inside the picture.
  */
 #include "svg.h"
+#include "utf8.h"
 
 #include <math.h>
 #include <string.h>
@@ -133,20 +134,28 @@ void
 svg_axes(svg_chart *c, double x0, double x1, double y0, double y1,
     const char *xlabel, const char *ylabel, const char *title)
 {
-	double s, v, px;
+	double s, v, px, k0;
 	char buf[64], t[512];
 	size_t maxc;
+	int kt;
 
-	if (!(x1 > x0))
-		x1 = x0 + 1;
-	if (!(y1 > y0))
-		y1 = y0 + 1;
+	/* A range of nan or infinities (a table of nan) is [0, 1]; an empty
+	 * one or one too narrow for its own magnitude gets a width. */
+	if (!isfinite(x0) || !isfinite(x1))
+		x0 = 0, x1 = 1;
+	if (!isfinite(y0) || !isfinite(y1))
+		y0 = 0, y1 = 1;
+	if (!(x1 - x0 > 1e-9 * fmax(fabs(x0), fabs(x1))))
+		x1 = x0 + fmax(1, 1e-6 * fabs(x0));
+	if (!(y1 - y0 > 1e-9 * fmax(fabs(y0), fabs(y1))))
+		y1 = y0 + fmax(1, 1e-6 * fabs(y0));
 	c->x0 = x0;
 	c->x1 = x1;
 	c->y0 = y0;
 	c->y1 = y1;
 	s = svg_tick_step(x0, x1, (int)(c->w / 90) + 1);
-	for (v = ceil(x0 / s) * s; v <= x1 + 1e-9 * s; v += s) {
+	for (kt = 0, k0 = ceil(x0 / s); kt < SVG_MAX_TICKS &&
+	    (v = (k0 + kt) * s) <= x1 + 1e-9 * s; kt++) {
 		px = svg_x(c, v);
 		fprintf(c->f, "<line class=\"grid\" x1=\"%.1f\" y1=\"%.1f\" "
 		    "x2=\"%.1f\" y2=\"%.1f\"/>\n", px, c->top, px, c->top + c->h);
@@ -154,7 +163,8 @@ svg_axes(svg_chart *c, double x0, double x1, double y0, double y1,
 		svg_text(c, px, c->top + c->h + 16, 0, "middle", "tick", buf);
 	}
 	s = svg_tick_step(y0, y1, (int)(c->h / 50) + 1);
-	for (v = ceil(y0 / s) * s; v <= y1 + 1e-9 * s; v += s) {
+	for (kt = 0, k0 = ceil(y0 / s); kt < SVG_MAX_TICKS &&
+	    (v = (k0 + kt) * s) <= y1 + 1e-9 * s; kt++) {
 		px = svg_y(c, v);
 		fprintf(c->f, "<line class=\"grid\" x1=\"%.1f\" y1=\"%.1f\" "
 		    "x2=\"%.1f\" y2=\"%.1f\"/>\n", c->left, px, c->left + c->w,
@@ -171,14 +181,9 @@ svg_axes(svg_chart *c, double x0, double x1, double y0, double y1,
 	/* The title fits the picture's width, or ends in an ellipsis. */
 	maxc = (size_t)((c->width - 8) / (CHAR_W * 1.1));
 	snprintf(t, sizeof t, "%s", title);
-	if (strlen(t) > maxc && maxc > 4) {
-		size_t k = maxc - 1;
-
-		/* Not inside a UTF-8 sequence. */
-		while (k > 0 && ((unsigned char)t[k] & 0xc0) == 0x80)
-			k--;
-		memcpy(t + k, "\xe2\x80\xa6", 4);
-	}
+	if (rail_utf8_len(t) > maxc && maxc > 4)
+		/* In whole characters. */
+		memcpy(t + rail_utf8_prefix(t, maxc - 1), "\xe2\x80\xa6", 4);
 	svg_text(c, c->width / 2.0, 19, 0, "middle", "title", t);
 }
 
@@ -298,7 +303,7 @@ svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
 	    c->top + c->h - 8 - 18 * i : c->top + 8 + 18 * i;
 
 	char key[64], t[256];
-	size_t maxc, k;
+	size_t maxc;
 
 	/* The sample carries the class "key" too, so that a picture's
 	 * markers and lines can be counted apart from the legend's. */
@@ -319,12 +324,10 @@ svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
 	/* Never past the picture's right edge: a longer text ends in an
 	 * ellipsis (its whole in a <title>). */
 	maxc = (size_t)((c->width - x - 30) / CHAR_W);
-	if (strlen(text) > maxc && maxc > 4) {
-		snprintf(t, sizeof t, "%s", text);
-		k = maxc - 1 < sizeof t - 4 ? maxc - 1 : sizeof t - 4;
-		while (k > 0 && ((unsigned char)t[k] & 0xc0) == 0x80)
-			k--;
-		memcpy(t + k, "\xe2\x80\xa6", 4);
+	if (rail_utf8_len(text) > maxc && maxc > 4) {
+		/* Its start and its end: names of a campaign differ at
+		 * their ends (pass10/ch2, pass10/ch3). */
+		rail_utf8_abbrev(t, sizeof t, text, maxc, "\xe2\x80\xa6");
 		svg_escape(c->f, t);
 		fputs("<title>", c->f);
 		svg_escape(c->f, text);

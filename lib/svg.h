@@ -32,6 +32,8 @@ void svg_end(svg_chart *c);
 
 /* Round ticks: the step of about n ticks over [lo, hi]. */
 double svg_tick_step(double lo, double hi, int n);
+/* No axis draws more ticks than this, whatever its range. */
+#define SVG_MAX_TICKS 100
 
 /* World to px. */
 double svg_x(const svg_chart *c, double x);

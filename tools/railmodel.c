@@ -542,8 +542,8 @@ do_predict(const struct opts *o, const rail_params *p)
 	if (!(o->speed > 0))
 		rail_block_set(b, "wavelength", "none at speed 0 (V/f "
 		    "undefined)");
-	rail_block_set(b, "kind_0", "interference");
-	rail_block_set(b, "kind_3", "pinned-pinned");
+	rail_block_set(b, "kind_0", rail_kind_name(RAIL_PRED_INTERFERENCE));
+	rail_block_set(b, "kind_3", rail_kind_name(RAIL_PRED_PINNED_PINNED));
 	rail_block_add_column(b, "order", "1");
 	rail_block_add_column(b, "freq_hz", "Hz");
 	rail_block_add_column(b, "spacing_m", "m");

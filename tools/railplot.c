@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "files.h"
 #include "plot.h"
 #include "quantity.h"
 #include "store.h"
@@ -69,23 +70,6 @@ static const struct option longopts[] = {
 	{ "yrange", required_argument, NULL, OPT_YRANGE },
 	{ NULL, 0, NULL, 0 }
 };
-
-/* An HDF5 file starts with this signature (at offset 0 for our stores). */
-static int
-is_store(const char *path)
-{
-	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
-	    0x1a, '\n' };
-	unsigned char buf[8];
-	FILE *f;
-	size_t n;
-
-	if (strcmp(path, "-") == 0 || (f = fopen(path, "rb")) == NULL)
-		return 0;
-	n = fread(buf, 1, sizeof buf, f);
-	fclose(f);
-	return n == sizeof buf && memcmp(buf, sig, sizeof sig) == 0;
-}
 
 static int
 read_stream(rail_figure *fig, const char *path)
@@ -326,7 +310,7 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	if (argc > 0 && is_store(argv[0])) {
+	if (argc > 0 && rail_is_store(argv[0])) {
 		if (read_store(fig, argv[0], argv + 1, (size_t)(argc - 1)) < 0)
 			status = CLI_EXIT_DATA;
 	} else if (argc == 0) {

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "files.h"
 #include "report.h"
 #include "store.h"
 #include "stream.h"
@@ -42,27 +43,13 @@ selected(const char *record)
 	return 0;
 }
 
-/* Does path start with the HDF5 signature (a store)? */
-static int
-is_store(const char *path)
-{
-	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
-	    0x1a, '\n' };
-	unsigned char buf[8];
-	FILE *f;
-	size_t n;
-
-	if (strcmp(path, "-") == 0 || (f = fopen(path, "rb")) == NULL)
-		return 0;
-	n = fread(buf, 1, sizeof buf, f);
-	fclose(f);
-	return n == sizeof buf && memcmp(buf, sig, sizeof sig) == 0;
-}
-
 static int
 add_block(rail_report *rp, rail_block *b, const char *name)
 {
-	if (!selected(rail_block_record(b))) {
+	const char *t = rail_block_table(b);
+
+	if (!selected(rail_block_record(b)) && strcmp(t, "fit") != 0 &&
+	    strcmp(t, "summary") != 0) {
 		rail_block_free(b);
 		return 0;
 	}
@@ -77,20 +64,21 @@ static int
 read_store(rail_report *rp, const char *store)
 {
 	static const char *const want[] = { "psd", "peaks", "matches",
-	    "predictions" };
+	    "predictions", "fit", "summary" };
 	char **names, **tabs;
 	size_t n, nt, i, j, k;
 	int status = 0;
 
 	if (rail_store_records(store, &names, &n) < 0) {
-		cli_warn(NULL, "%s", rail_error());
+		cli_warn(store, "%s", rail_error());
 		return 1;
 	}
 	for (i = 0; i < n; i++) {
-		if (!selected(names[i]))
+		/* The campaign's fit and summary whatever --record says. */
+		if (!selected(names[i]) && strcmp(names[i], "campaign") != 0)
 			continue;
 		if (rail_store_tables(store, names[i], &tabs, &nt) < 0) {
-			cli_warn(NULL, "%s", rail_error());
+			cli_warn(store, "%s", rail_error());
 			status = 1;
 			continue;
 		}
@@ -102,7 +90,7 @@ read_store(rail_report *rp, const char *store)
 					continue;
 				if ((b = rail_store_get(store, names[i],
 				    tabs[j])) == NULL) {
-					cli_warn(NULL, "%s", rail_error());
+					cli_warn(store, "%s", rail_error());
 					status = 1;
 					continue;
 				}
@@ -156,15 +144,15 @@ write_output(rail_report *rp, const char *path, const char *title)
 {
 	char tmp[4096];
 	FILE *f;
-	int rc, len;
+	int rc;
 
-	len = snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
-	if (len < 0 || (size_t)len >= sizeof tmp) {
-		cli_warn(path, "file name too long");
+	if (rail_tmp_create(path, tmp, sizeof tmp) < 0) {
+		cli_warn(path, "%s", rail_error());
 		return 1;
 	}
 	if ((f = fopen(tmp, "w")) == NULL) {
 		cli_warn(path, "%s", strerror(errno));
+		remove(tmp);
 		return 1;
 	}
 	rc = is_html(path) ? rail_report_html(rp, f, title) :
@@ -234,7 +222,7 @@ main(int argc, char **argv)
 	if (argc == 0)
 		status |= read_stream(rp, "-", stdin);
 	for (i = 0; i < argc; i++) {
-		if (is_store(argv[i])) {
+		if (rail_is_store(argv[i])) {
 			status |= read_store(rp, argv[i]);
 			continue;
 		}

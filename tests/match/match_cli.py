@@ -141,7 +141,7 @@ t.ok(len(i0) == 1 and s.col("n_observed")[i0[0]] == 4 and
 un = [i for i in range(len(k)) if k[i] == 1]
 t.ok(any(abs(s.col("freq_mean_hz")[i] - 811) < 1e-9 and s.col("n_observed")[i] == 4
          for i in un), "summary: 811 Hz unexplained in 4 records")
-t.ok(s.meta.get("kind_0") == "prediction" and s.meta.get("kind_1") == "fixed frequency, unexplained",
+t.ok(s.meta.get("kind_0") == "interference" and s.meta.get("kind_1") == "fixed frequency, unexplained",
      "summary: kinds named in the metadata")
 
 # --- Errors -------------------------------------------------------------------

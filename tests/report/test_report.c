@@ -64,6 +64,7 @@ P(int order, double f, double L, double eta)
 	p.spacing_m = L;
 	p.eta_r_mag = eta;
 	p.amplification = 1 / (1 - eta);
+	p.kind = RAIL_PRED_INTERFERENCE;
 	return p;
 }
 
@@ -158,16 +159,17 @@ report(void)
 	out = open_memstream(&buf, &len);
 	CHECK(rail_report_text(r, out) == 0, "text written");
 	fclose(out);
-	CHECK(buf != NULL && strstr(buf, "pass9/ch1") < strstr(buf,
-	    "pass10/ch1"), "pass9 before pass10");
+	CHECK(buf != NULL && strstr(buf, "pass9/ch1") != NULL &&
+	    strstr(buf, "pass10/ch1") != NULL && strstr(buf, "pass9/ch1") <
+	    strstr(buf, "pass10/ch1"), "pass9 before pass10");
 	CHECK(buf != NULL && strstr(buf, "Campaign: 2 records, 5 peaks, 3 "
 	    "explained") != NULL, "summary counts");
 	CHECK(buf != NULL && strstr(buf, "  650.0 Hz  n=3  2.50 m wheelbase "
-	    "    2 of 2    650.0 Hz, sd 2.8 Hz; 7.0 dB") != NULL,
+	    "      2 of 2    650.0 Hz, sd 2.8 Hz; 7.0 dB") != NULL,
 	    "the 650 Hz prediction: 2 of 2, mean (652 + 648) / 2, sd sqrt(8), "
 	    "prominence 7 (the second peak of each record)");
 	CHECK(buf != NULL && strstr(buf, "  950.0 Hz  n=4  2.50 m wheelbase "
-	    "    1 of 2    951.0 Hz; 8.0 dB") != NULL,
+	    "      1 of 2    951.0 Hz; 8.0 dB") != NULL,
 	    "the 950 Hz prediction: 1 of 2, no sd of one value");
 	CHECK(buf != NULL && strstr(buf, "  521.5 Hz, sd 2.1 in 2 of 2 "
 	    "records, prominence 6.0 dB") != NULL,

@@ -1,0 +1,26 @@
+/*
+ * Text measured as a reader sees it: in code points of UTF-8, never cut
+ * inside a character.  Not installed.
+ */
+#ifndef RAIL_UTF8_H
+#define RAIL_UTF8_H
+
+#include <stddef.h>
+
+/* The number of code points of s (a byte that does not continue a
+ * sequence starts one). */
+size_t rail_utf8_len(const char *s);
+
+/* The bytes of the first ncp code points of s (all of s when shorter). */
+size_t rail_utf8_prefix(const char *s, size_t ncp);
+
+/*
+ * s in at most maxcp code points: s itself when it fits, else its start
+ * and its end with ell (one code point, e.g. "\u2026" or "~") between
+ * them, so that names differing only inside stay apart when they differ
+ * at their ends.  out: size bytes, always terminated.  1 when shortened.
+ */
+int rail_utf8_abbrev(char *out, size_t size, const char *s, size_t maxcp,
+    const char *ell);
+
+#endif
