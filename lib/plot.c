@@ -49,7 +49,7 @@ static double base_chr = 1;
 enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID, COL_FAINT,
 	COL_PEAK_KEY, COL_UNEXP, COL_UNEXP_KEY, COL_RAMP0, COL_CURVE0 = 2,
-	NCURVE = 8, NRAMP = 5, NCOL = 24
+	NCURVE = 8, NRAMP = 5, COL_WL = 24, NCOL = 25
 };
 
 static const int curve_rgb[NCURVE][3] = {
@@ -392,6 +392,7 @@ set_colours(void)
 	plscol0(COL_PRED, 90, 90, 90);
 	plscol0(COL_GRID, 225, 225, 225);
 	plscol0(COL_FAINT, 185, 185, 185);
+	plscol0(COL_WL, 44, 160, 44);	/* fixed wavelengths, as in HTML */
 	/* The legend's sample of a peak: nearly the markers' colour, but not
 	 * it, so that the markers can still be counted. */
 	plscol0(COL_PEAK_KEY, 205, 0, 102);
@@ -1822,6 +1823,38 @@ key_unit(const char *k)
 	return "1";
 }
 
+/*
+ * The wavelengths (m) of the kind 2 rows ("fixed wavelength") of the
+ * summary tables among the figure's blocks, into lam (at most max); the
+ * number of them.  Only against a speed in m/s (x = speed_mps), where the
+ * line f = V / lambda means something.
+ */
+static size_t
+wavelengths(const rail_figure *fig, const rail_plot_opts *o, double *lam,
+    size_t max)
+{
+	size_t i, k, n = 0;
+
+	if (strcmp(o->xcol, "speed_mps") != 0)
+		return 0;
+	for (i = 0; i < fig->nb; i++) {
+		const rail_block *b = fig->b[i];
+		const double *kd = col(b, "kind"), *wl = col(b,
+		    "wavelength_mean_m");
+
+		if (strcmp(rail_block_table(b), "summary") != 0 || kd == NULL ||
+		    wl == NULL)
+			continue;
+		for (k = 0; k < rail_block_nrows(b); k++)
+			if (kd[k] == 2 && wl[k] > 0 && isfinite(wl[k])) {
+				if (lam != NULL && n < max)
+					lam[n] = wl[k];
+				n++;
+			}
+	}
+	return lam != NULL && n > max ? max : n;
+}
+
 static int
 scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
     int *npoints)
@@ -1959,6 +1992,9 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 		if (v < (double)nln)
 			leg_add(&lg, PL_LEGEND_LINE, COL_FAINT, 3,
 			    "predicted, no peak");
+		if (wavelengths(fig, o, NULL, 0) > 0)
+			leg_add(&lg, PL_LEGEND_LINE, COL_WL, 4,
+			    "fixed wavelength");
 		set_box(leg_width(&lg), &wmm, &hmm);
 		leg_fit(&lg, hmm);
 		plwind(xlo, xhi, ylo, yhi);
@@ -2013,6 +2049,27 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 			}
 		}
 		plschr(0, base_chr);
+		/* The summary's fixed wavelengths: f = V / lambda. */
+		{
+			double lam[NLEG];
+			size_t nw = wavelengths(fig, o, lam, NLEG), j;
+			PLFLT lx[2], ly[2];
+
+			plcol0(COL_WL);
+			pllsty(4);
+			for (j = 0; j < nw; j++) {
+				/* The part of the line inside the box. */
+				lx[0] = fmax(xlo, ylo * lam[j]);
+				lx[1] = fmin(xhi, yhi * lam[j]);
+				if (!(lx[1] > lx[0]))
+					continue;
+				ly[0] = lx[0] / lam[j];
+				ly[1] = lx[1] / lam[j];
+				plline(2, lx, ly);
+				desc_add(d, "fixed wavelength: %g m; ", lam[j]);
+			}
+			pllsty(1);
+		}
 	}
 	plcol0(COL_FG);
 	plbox("bcnst", 0, 0, "bcnstv", 0, 0);

@@ -132,7 +132,8 @@ has_table(char **t, size_t n, const char *name)
  * campaign summary, are not pictures and are passed over).
  */
 static int
-read_store(rail_figure *fig, const char *store, char **names, size_t n)
+read_store(rail_figure *fig, const char *store, char **names, size_t n,
+    int summary)
 {
 	static const char *const tables[] = { "psd", "peaks", "matches",
 	    "predictions" };
@@ -155,7 +156,16 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n)
 			rc = -1;
 			continue;
 		}
-		if (!has_table(tabs, ntab, "psd")) {
+		if (summary && has_table(tabs, ntab, "summary") &&
+		    !has_table(tabs, ntab, "psd")) {
+			/* The campaign's fixed wavelengths, for the lines of
+			 * a speed scatter. */
+			if ((b = rail_store_get(store, names[i], "summary")) ==
+			    NULL || rail_figure_add_from(fig, b, store) < 0) {
+				cli_warn(store, "%s", store_error(store));
+				rc = -1;
+			}
+		} else if (!has_table(tabs, ntab, "psd")) {
 			if (named) {
 				cli_warn(store, "%s: no psd table", names[i]);
 				rc = -1;
@@ -311,7 +321,8 @@ main(int argc, char **argv)
 		return CLI_EXIT_DATA;
 	}
 	if (argc > 0 && rail_is_store(argv[0])) {
-		if (read_store(fig, argv[0], argv + 1, (size_t)(argc - 1)) < 0)
+		if (read_store(fig, argv[0], argv + 1, (size_t)(argc - 1),
+		    o.xcol != NULL) < 0)
 			status = CLI_EXIT_DATA;
 	} else if (argc == 0) {
 		if (read_stream(fig, "-") < 0)

@@ -27,9 +27,9 @@ def sh_words(args):
     return " ".join(shlex.quote(str(a)) for a in command(args))
 
 
-def make(d, passes=PASSES):
+def make(d, passes=PASSES, peaks_args=()):
     """Build the campaign in folder d; returns the store's path and the
-    railmatch stream (bytes)."""
+    railmatch stream (bytes).  peaks_args: more options of railpeaks."""
     os.makedirs(os.path.join(d, "runs"), exist_ok=True)
     store = os.path.join(d, "survey.h5")
     out = b""
@@ -44,7 +44,7 @@ def make(d, passes=PASSES):
         sh = " | ".join([
             sh_words(["railwelch", "-q", "--scale", "50", "--meta",
                       "speed=" + speed, "-o", store, wav]),
-            sh_words(["railpeaks", "--prominence", "6"]),
+            sh_words(["railpeaks", "--prominence", "6"] + list(peaks_args)),
             sh_words(["railmatch"])])
         p = subprocess.run(sh, shell=True, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, check=True)

@@ -17,3 +17,12 @@ test('report_html', python, args : files('report_html.py'), env : report_env,
 test('test_report', executable('test_report', 'test_report.c',
     dependencies : rail_report_dep),
   protocol : 'tap', suite : ['unit', 'report'])
+test('report_kinds', python, args : files('report_kinds.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 300,
+  depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth'],
+    tools['railfit'], tools['railplot']])
+test('report_edges', python, args : files('report_edges.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 300,
+  depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railsynth'], tools['railplot']])

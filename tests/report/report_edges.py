@@ -1,0 +1,203 @@
+"""railreport at its edges: a matches table of nan (the pictures' axes
+must end), the lines of a record's PSD marked seen from its own
+predictions table whatever its row order, and from the matches rows of a
+stream older than the predictions tables; record names of many-byte
+characters wrapped at 100 code points, never inside a character; long
+names in the legends kept apart by their ends; the output written whole or
+not at all."""
+
+import html.parser
+import os
+import re
+import stat
+import subprocess
+import tempfile
+
+import campaign
+from railtest import Tap, block_text, parse_stream, run
+
+t = Tap()
+d = tempfile.mkdtemp(prefix="report_edges.", dir=os.environ.get("TMPDIR"))
+
+
+def report_html(inp, out, timeout=60):
+    """railreport -o out on stdin; None when it did not end in time."""
+    try:
+        return run(["railreport", "-o", out], input=inp, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None
+
+
+# --- A matches table whose frequencies are all nan ---------------------------
+COLS = ["freq_hz", "pred_hz", "delta_hz", "order", "spacing_m", "eta_r_mag",
+        "amplification", "prominence_db", "level_db", "significant",
+        "pred_kind"]
+nan = float("nan")
+meta = [("speed_mps", "16.7"), ("df_hz", "5"), ("tolerance", "5 Hz"),
+        ("param_b", "1.25")]
+inp = block_text("matches", "r1/ch1", COLS, ["1"] * len(COLS),
+                 [[nan] * len(COLS)] * 3, meta)
+out = os.path.join(d, "nan.html")
+p = report_html(inp, out)
+size = os.path.getsize(out) if os.path.exists(out) else 0
+t.ok(p is not None and p.returncode in (0, 1) and size < 1 << 20,
+     "a matches table of nan: railreport -o x.html ends (exit %s, %d bytes)"
+     % (p and p.returncode, size))
+if p is not None and p.returncode == 0:
+    pg = open(out, encoding="utf-8").read()
+    t.ok(pg.rstrip().endswith("</html>") and pg.count("<svg") ==
+         pg.count("</svg>"), "the page is whole, every picture closed")
+# The same through railplot's scatter (PLplot's axes).
+try:
+    q = run(["railplot", "-x", "speed_mps", "-y", "freq_hz", "-o",
+             os.path.join(d, "nan.svg")], input=inp, timeout=60)
+except subprocess.TimeoutExpired:
+    q = None
+t.ok(q is not None and q.returncode == 1 and b"no finite values" in q.stderr,
+     "railplot: a scatter of nan is a data error, not a hang",
+     q and q.stderr)
+
+# --- Which predictions a record's PSD marks as seen --------------------------
+wav = os.path.join(d, "a.wav")
+run(["railsynth", "-s", "5", "-d", "8s", "--full-scale", "50", "--noise",
+     "0.02:pink", "--resonance", "656:80:1.5", "--passage", "1:7", wav],
+    expect=0)
+psd = run(["railwelch", "-q", "--scale", "50", "--meta", "speed=60km/h",
+           wav], expect=0).stdout
+m = run(["railmatch"], input=run(["railpeaks", "--prominence", "6"],
+                                 input=psd, expect=0).stdout,
+        expect=0).stdout.decode()
+mb, pb = m.split("# rail-stream 1\n")[1:3]
+pb_head, pb_rows = pb.rsplit("# units:", 1)
+units, rows = pb_rows.split("\n", 1)
+rows = [r for r in rows.split("\n") if r]
+truth = parse_stream("# rail-stream 1\n" + pb)[0]
+seen_f = sorted(round(f, 1) for f, o in zip(truth.col("freq_hz"),
+                                            truth.col("observed")) if o == 1)
+
+
+class Titles(html.parser.HTMLParser):
+    """The <title> of every <g> in the record's PSD picture."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack, self.svg, self.out = [], None, []
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "svg":
+            self.svg = dict(attrs).get("aria-label")
+        if tag not in ("meta", "line", "rect", "polyline", "polygon",
+                       "path", "circle"):
+            self.stack.append(tag)
+
+    def handle_startendtag(self, tag, attrs):
+        pass
+
+    def handle_endtag(self, tag):
+        if self.stack and self.stack[-1] == tag:
+            self.stack.pop()
+
+    def handle_data(self, data):
+        if self.svg == "a/ch1" and self.stack[-2:] == ["g", "title"]:
+            self.out.append(data)
+
+
+def marked(stream_text):
+    out = os.path.join(d, "marks.html")
+    run(["railreport", "-o", out], input=stream_text, expect=0)
+    h = Titles()
+    h.feed(open(out, encoding="utf-8").read())
+    got = [x for x in h.out if x.startswith("predicted ")]
+    seen = sorted(float(re.match(r"predicted ([0-9.]+) Hz", x).group(1))
+                  for x in got if not x.endswith("(no peak)"))
+    return seen, len(got)
+
+
+# The rows rotated by one: no row keeps its place.
+rev = "# rail-stream 1\n" + pb_head + "# units:" + units + "\n" + \
+    "\n".join(rows[1:] + rows[:1]) + "\n"
+seen, n = marked(psd.decode() + "# rail-stream 1\n" + mb + rev)
+t.ok(len(seen_f) == 1 and seen == seen_f and n == len(rows),
+     "predictions table in another order: only %s Hz marked seen" % seen_f,
+     (seen, n))
+# A spacing given twice: its predictions once.
+dup = "# rail-stream 1\n" + pb_head + "# units:" + units + "\n" + \
+    "\n".join(rows + rows) + "\n"
+seen, n = marked(psd.decode() + "# rail-stream 1\n" + mb + dup)
+t.ok(seen == seen_f and n == len(rows),
+     "a predictions table with every row twice: each line once", (seen, n))
+# A stream from before the predictions tables: the prediction_N strings,
+# seen where a matches row names the prediction.
+seen, n = marked(psd.decode() + "# rail-stream 1\n" + mb)
+t.ok(seen == seen_f and n == len(rows),
+     "no predictions table: seen from the matches rows (%s Hz), the others "
+     "faint" % seen_f, (seen, n))
+# railmatch with a spacing given twice writes each prediction once.
+m2 = run(["railmatch", "--spacing", "2.5", "--spacing", "2.5"],
+         input=run(["railpeaks", "--prominence", "6"], input=psd,
+                   expect=0).stdout, expect=0).stdout
+pt = [b for b in parse_stream(m2) if b.table == "predictions"][0]
+keys = [(k, f, o) for k, f, o in zip(pt.col("kind"), pt.col("freq_hz"),
+                                     pt.col("order"))]
+t.ok(len(keys) == len(set(keys)) and
+     int(pt.meta["n_predictions"]) == len(keys),
+     "railmatch --spacing 2.5 --spacing 2.5: each prediction once", keys)
+
+# --- Names of many-byte characters -------------------------------------------
+name = "\u00e9t\u00e9-" * 40 + "\u6e2c\u5b9a/ch1"     # 162 code points
+inp = block_text("matches", name, COLS, ["1"] * len(COLS),
+                 [[656.2, 656.0, 0.2, 3, 2.5, 0.8, 5, 12, -10, 1, 0]], meta)
+p = run(["railreport"], input=inp, expect=0)
+try:
+    text = p.stdout.decode("utf-8")
+    valid = True
+except UnicodeDecodeError:
+    text, valid = p.stdout.decode("utf-8", "replace"), False
+lines = text.split("\n")
+first = lines.index(name[:100]) if name[:100] in lines else -1
+t.ok(valid and all(len(x) <= 100 for x in lines) and first >= 0 and
+     lines[first + 1].strip() == name[100:],
+     "a name of 162 code points: valid UTF-8, broken after its 100th "
+     "character, no line past 100", lines[:3])
+
+# --- Long names in the legends: kept apart by their ends ---------------------
+recs = ""
+for ch in ("ch2", "ch3"):
+    r = "campaign-2026-viaduct-north-track-1-" + "x" * 30 + "/pass10/" + ch
+    recs += psd.decode().replace("a/ch1", r)
+out = os.path.join(d, "legend.svg")
+run(["railplot", "-o", out], input=recs, expect=0)
+svg = open(out, encoding="utf-8").read()
+leg = re.search(r"legend: ([^;]*);", svg)
+ent = leg.group(1).split(", ") if leg else []
+t.ok(len(ent) >= 2 and ent[0].endswith("pass10/ch2") and
+     ent[1].endswith("pass10/ch3") and ent[0].startswith("campaign-2026"),
+     "railplot: two long names differing at their end stay apart in the "
+     "legend (their start and their end)", ent)
+
+# --- The output: whole or not at all, no file left beside it -----------------
+od = os.path.join(d, "out")
+os.makedirs(od)
+inp = block_text("matches", "r/ch1", COLS, ["1"] * len(COLS),
+                 [[656.2, 656.0, 0.2, 3, 2.5, 0.8, 5, 12, -10, 1, 0]], meta)
+old = os.umask(0o027)
+run(["railreport", "-o", os.path.join(od, "r.html")], input=inp, expect=0)
+os.umask(old)
+mode = stat.S_IMODE(os.stat(os.path.join(od, "r.html")).st_mode)
+t.ok(os.listdir(od) == ["r.html"] and mode == 0o640,
+     "-o: one file, nothing left beside it, the mode of a new file (%o)"
+     % mode, os.listdir(od))
+if os.geteuid() == 0:
+    # A folder's mode does not stop root: TAP's skip, saying why.
+    print("ok %d - -o into a folder it cannot write # SKIP run as root"
+          % (t.n + 1))
+    t.n += 1
+else:
+    os.chmod(od, 0o500)
+    p = run(["railreport", "-o", os.path.join(od, "s.html")], input=inp)
+    os.chmod(od, 0o700)
+    t.ok(p.returncode == 1 and p.stderr.startswith(
+        b"railreport: " + od.encode()) and os.listdir(od) == ["r.html"],
+         "-o into a folder it cannot write: 'railreport: file: message', "
+         "exit 1", p.stderr)
+t.done()
