@@ -147,7 +147,9 @@ export_one(const char *store, const char *record, const char *table)
  * export --format: one table of many records as one tidy table.  csv
  * quotes a field as RFC 4180 says (in double quotes, a quote doubled) when
  * it holds a comma, a quote or a line break; tsv cannot quote, so a field
- * is written as railstore ls writes it (control bytes as %XX).  The header
+ * is written as railstore ls writes it (control bytes as %XX; '%' and bytes
+ * not UTF-8 as %XX but in record names, which are escaped already) and
+ * '#' as %23.  The header
  * is record, the --with keys, then the columns of the first record's table;
  * numbers in the stream's shortest exact form, nan as nan.
  */
@@ -160,16 +162,25 @@ struct tidy {
 	char **cols;		/* the header's columns, from the first table */
 	size_t ncols;
 	long *map;		/* column of the current table for each, or -1 */
+	const char *store;	/* for the messages */
 };
 
 static void
-tidy_field(const struct tidy *t, const char *s)
+tidy_field(const struct tidy *t, const char *s, int isname)
 {
 	char *e;
 
 	if (t->fmt == FMT_TSV) {
-		if ((e = rail_store_field(s, 0)) != NULL) {
-			fputs(e, stdout);
+		/* A record name is escaped already (rail-store(5)): not
+		 * again. */
+		if ((e = rail_store_field(s, isname)) != NULL) {
+			/* '#' as %23 too, so that no field starts a comment
+			 * for numpy.genfromtxt ('%' is an escape already). */
+			for (s = e; *s != '\0'; s++)
+				if (*s == '#')
+					fputs("%23", stdout);
+				else
+					putchar(*s);
 			free(e);
 		}
 		return;
@@ -230,14 +241,14 @@ tidy_header(struct tidy *t, const rail_block *b)
 		if ((t->cols[j] = rail_strdup(rail_block_column_name(b, j))) ==
 		    NULL)
 			return -1;
-	tidy_field(t, "record");
+	tidy_field(t, "record", 0);
 	for (j = 0; j < t->nwith; j++) {
 		putchar(sep);
-		tidy_field(t, t->with[j]);
+		tidy_field(t, t->with[j], 0);
 	}
 	for (j = 0; j < t->ncols; j++) {
 		putchar(sep);
-		tidy_field(t, t->cols[j]);
+		tidy_field(t, t->cols[j], 0);
 	}
 	putchar('\n');
 	return 0;
@@ -257,7 +268,7 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 		used += t->map[j] >= 0;
 	}
 	if (used < rail_block_ncols(b))
-		cli_warn(NULL, "record %s: table %s has columns the first "
+		cli_warn(t->store, "record %s: table %s has columns the first "
 		    "record's has not; left out", record, rail_block_table(b));
 	if ((val = rail_calloc(t->nwith + 1, sizeof *val)) == NULL)
 		return -1;
@@ -267,10 +278,10 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 			val[j] = "";
 	}
 	for (i = 0; i < n; i++) {
-		tidy_field(t, record);
+		tidy_field(t, record, 1);
 		for (j = 0; j < t->nwith; j++) {
 			putchar(sep);
-			tidy_field(t, val[j]);
+			tidy_field(t, val[j], 0);
 		}
 		for (j = 0; j < t->ncols; j++) {
 			putchar(sep);
@@ -345,6 +356,7 @@ export_tidy(int argc, char **argv, int all, const char *format,
 		return CLI_EXIT_DATA;
 	}
 	store = argv[0];
+	t.store = store;
 	table = argv[1];
 	given = argc > 2;
 	if (given) {
@@ -377,7 +389,7 @@ export_tidy(int argc, char **argv, int all, const char *format,
 		}
 		if (t.fmt == FMT_STREAM) {
 			if (rail_block_write(stdout, b) < 0) {
-				cli_warn(NULL, "%s", rail_error());
+				cli_warn("stdout", "%s", rail_error());
 				status = CLI_EXIT_DATA;
 			}
 		} else if ((nout == 0 && tidy_header(&t, b) < 0) ||

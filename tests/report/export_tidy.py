@@ -129,6 +129,7 @@ for args, why in ((["--format", "xml", store, "psd"], "csv, tsv or stream"),
 # Names that CSV must quote: a comma and a double quote in file names.
 d2 = tempfile.mkdtemp(prefix="export_odd.", dir=os.environ.get("TMPDIR"))
 st2, _ = campaign.make(d2, [('a,b "x"', "60km/h", [656.0]),
+                            ("c%d #7", "60km/h", [656.0]),
                             ("plain", "60km/h", [656.0])])
 csv = run(S + ["--format", "csv", "--with", "source", st2, "peaks"],
           expect=0).stdout.decode()
@@ -137,9 +138,32 @@ t.ok(sorted(df["record"].unique()) == sorted(h5_tables("peaks", st2)[0]) and
      any('a,b "x"' in r for r in df["record"]),
      "csv: a record name with a comma and quotes reads back whole",
      list(df["record"].unique()))
-t.ok(all(s.endswith(('a,b "x".wav', "plain.wav")) for s in df["source"]),
+t.ok(all(s.endswith(('a,b "x".wav', "c%d #7.wav", "plain.wav"))
+         for s in df["source"]),
      "csv: the source with a comma and quotes reads back whole",
      list(df["source"].unique()))
+# tsv: the record names as railstore ls writes them (a '%' of a name is
+# an escape already: not escaped again), '#' as %23; numpy.genfromtxt reads
+# it as it is, one record per name.
+ls2 = [x.split("\t")[0] for x in run(["railstore", "ls", st2], expect=0)
+       .stdout.decode().splitlines()]
+tsv = run(S + ["--format", "tsv", st2, "peaks"], expect=0).stdout.decode()
+trec = [x.split("\t")[0] for x in tsv.splitlines()[1:]]
+want = sorted(set(n.replace("#", "%23") for n in ls2
+                  if n in h5_tables("peaks", st2)[0]))
+t.ok(sorted(set(trec)) == want and any("%25" in n and "%2525" not in n
+                                       for n in trec),
+     "tsv: record names as ls writes them, escaped once, '#' as %23",
+     (sorted(set(trec)), want))
+g = np.genfromtxt(io.StringIO(tsv), names=True, delimiter="\t", dtype=None,
+                  encoding="utf-8")
+pk2 = h5_tables("peaks", st2)[0]
+t.ok(len(g) == sum(len(v["freq_hz"]) for v in pk2.values()) and
+     sorted(set(g["record"])) == want and
+     np.allclose(np.sort(g["freq_hz"]), np.sort(np.concatenate(
+         [v["freq_hz"] for v in pk2.values()])), rtol=0, atol=0),
+     "tsv of odd names: numpy.genfromtxt(names=True) reads every row, the "
+     "names whole", sorted(set(g["record"])) if len(g) else g)
 # rail-store(5)'s three lines, run as they are written (the tool and the
 # store put in place of their names).
 page = open(os.path.join(os.environ.get("RAIL_SRC", "."), "man",

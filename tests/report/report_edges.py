@@ -20,7 +20,7 @@ t = Tap()
 d = tempfile.mkdtemp(prefix="report_edges.", dir=os.environ.get("TMPDIR"))
 
 
-def report_html(inp, out, timeout=60):
+def report_html(inp, out, timeout=20):
     """railreport -o out on stdin; None when it did not end in time."""
     try:
         return run(["railreport", "-o", out], input=inp, timeout=timeout)
