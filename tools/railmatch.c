@@ -228,16 +228,18 @@ put(const char *name, rail_block *b, const char *what)
 }
 
 /* The predictions of the record as a table of their own, after its
- * matches (whose record name the store may have given). */
+ * matches (whose record name the store may have given); stored only when
+ * the matches were (store: 1), never beside matches that are not there. */
 static int
-predictions_table(const char *name, const rail_block *matches)
+predictions_table(const char *name, const rail_block *matches, int store)
 {
 	rail_block *p = rail_predictions_block(matches, cache.pred, cache.n);
-	int status;
+	int status = 0;
 
 	if (p == NULL)
 		return -1;
-	status = put(name, p, "predictions");
+	if (store)
+		status = put(name, p, "predictions");
 	cli_write_block(p);
 	rail_block_free(p);
 	return status;
@@ -268,7 +270,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 	}
 	status = put(name, out, "matches");
 	cli_write_block(out);
-	status |= predictions_table(name, out);
+	status |= predictions_table(name, out, status == 0);
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
 		rail_block_free(out);

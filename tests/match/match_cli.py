@@ -3,6 +3,7 @@ the prediction list, several records in one stream, storing, and the
 errors (no speed, garbage, reversed band, unknown options)."""
 
 import os
+import re
 import tempfile
 
 import numpy as np
@@ -268,6 +269,19 @@ with tempfile.TemporaryDirectory() as d:
               input=peaks("s/ch1", [660], {"store": os.path.join(d, "u.h5")}))
     t.ok(res.returncode == 0 and not os.path.exists(os.path.join(d, "u.h5")),
          "--no-store: nothing stored")
+    # A store that cannot take the matches takes no predictions either.
+    bad = os.path.join(d, "bad.h5")
+    with open(bad, "w") as f:
+        f.write("not a store\n")
+    res = run(base + ["--speed", "60km/h", "-o", bad],
+              input=peaks("s/ch1", [660]))
+    err = res.stderr.decode()
+    t.ok(res.returncode == 1 and err.count("storing the matches") == 1 and
+         "storing the predictions" not in err and
+         re.findall(r"^# table: (\w+)$", res.stdout.decode(), re.M) ==
+         ["matches", "predictions"],
+         "matches not stored: the predictions not stored either (one "
+         "message), both still written", err)
 
 # --- railpeaks -o and railmatch -o name the blocks as the store does ----------
 with tempfile.TemporaryDirectory() as d2:
