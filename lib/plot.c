@@ -10,6 +10,7 @@
  */
 #include "plot.h"
 #include "files.h"
+#include "names.h"
 #include "utf8.h"
 #include "plot_output.h"
 
@@ -2113,7 +2114,7 @@ wrow_cmp(const void *a, const void *b)
 		return isfinite(x->key) ? -1 : 1;
 	if (isfinite(x->key) && x->key != y->key)
 		return x->key < y->key ? -1 : 1;
-	return strcmp(x->r->name, y->r->name);
+	return rail_namecmp(x->r->name, y->r->name);
 }
 
 static int

@@ -6,5 +6,6 @@ test('plot_size_log', python, args : files('plot_size_log.py'),
   suite : ['cli', 'plot'], timeout : 120)
 test('plot_campaign', python, args : files('plot_campaign.py'),
   depends : [tools['railplot'], tools['railwelch'], tools['railpeaks'],
-    tools['railmatch'], tools['railsynth']], env : test_env,
+    tools['railmatch'], tools['railsynth'], tools['railstore']],
+  env : test_env,
   protocol : 'tap', suite : ['scipy', 'plot'], timeout : 300)

@@ -133,12 +133,24 @@ t.ok(svg.count(EXPLAINED_FILL) == nex and svg.count(UNEXPLAINED_FILL) == nun
      "a marker per peak: %d explained, %d unexplained (apart, by colour)" %
      (nex, nun), (svg.count(EXPLAINED_FILL), svg.count(UNEXPLAINED_FILL)))
 pr = h5("predictions")
+# The lines expected: per spacing, the predicted frequencies of all records
+# fall in clusters (one interference moves by a fraction of a percent over
+# the speeds, two of one spacing lie tens of percent apart); split where a
+# gap passes 5 %, and check that the choice is unambiguous (every cluster
+# narrower than 1 %).
 groups = []
-for v in pr.values():
-    for fr, sp in zip(v[0]["freq_hz"], v[0]["spacing_m"]):
-        if not any(abs(g[1] - sp) < 1e-3 and abs(g[0] - fr) <= 0.03 * fr
-                   for g in groups):
-            groups.append((fr, sp))
+allp = sorted((sp, fr) for v in pr.values()
+              for fr, sp in zip(v[0]["freq_hz"], v[0]["spacing_m"]))
+for sp in sorted(set(round(x[0], 6) for x in allp)):
+    fs = sorted(fr for s_, fr in allp if abs(s_ - sp) < 1e-9)
+    cl = [[fs[0]]]
+    for a, b in zip(fs, fs[1:]):
+        if b > 1.05 * a:
+            cl.append([])
+        cl[-1].append(b)
+    groups += [(c[0], sp) for c in cl]
+    t.ok(all(c[-1] <= 1.01 * c[0] for c in cl),
+         "the %.2f m predictions fall in clusters narrower than 1 %%" % sp)
 t.ok("lines: %d;" % len(groups) in desc and
      desc.count("predicted (not observed)") == len(groups) - 2 and
      sorted(re.findall(r"label: (n=\d+  [\d.]+ m);", desc)) ==
@@ -169,7 +181,24 @@ t.ok("waterfall: 12 records ordered by speed_mps" in desc and
      [int(v) for _, v in rows] == sorted(int(v) for _, v in rows) and
      len(rows) >= 6, "waterfall: 12 rows ordered by speed", rows)
 p, desc, svg = plot("wft.svg", ["--waterfall", "--order", "start_s", store])
-t.ok("ordered by start_s" in desc, "--order start_s")
+rows = re.findall(r"row \d+: (\S+) ", desc)
+ps = h5("psd")
+key = sorted(ps, key=lambda r: (float(ps[r][1]["start_s"]), r))
+t.ok("ordered by start_s" in desc and rows == key[:len(rows)] and
+     len(rows) >= 6,
+     "--order start_s: the rows by start_s, then by name", (rows, key))
+# Records of the same speed: by name as railreport orders them (pass2
+# before pass10), not by bytes.
+one = run(["railstore", "export", store, "runs/run01/ch1", "psd"],
+          expect=0).stdout.decode()
+three = "".join(one.replace("runs/run01/ch1", n)
+                for n in ("pass10/ch1", "pass2/ch1", "pass9/ch1"))
+tie = os.path.join(d, "tie.txt")
+open(tie, "w").write(three)
+p, desc, svg = plot("wf-tie.svg", ["--waterfall", tie])
+t.ok(re.findall(r"row \d+: (\S+) ", desc) ==
+     ["pass2/ch1", "pass9/ch1", "pass10/ch1"],
+     "waterfall: equal speeds by name, digits as numbers", desc)
 for args, why in ((["--order", "speed_mps", store], "--order needs"),
                   (["--waterfall", "-x", "a", "-y", "b", store],
                    "--waterfall excludes")):
