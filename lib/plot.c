@@ -2148,8 +2148,11 @@ waterfall_panel(const struct rec *const *r, size_t n,
 		w[i].key = meta_num(r[i]->psd, key, &v) ? v : NAN;
 	}
 	qsort(w, n, sizeof *w, wrow_cmp);
+	/* n + 1 values a column: plimage colours the cell between two
+	 * samples by the first, so that n rows need n + 1 samples (the last
+	 * repeats the top row). */
 	for (j = 0; j < nx; j++)
-		if ((z[j] = rail_calloc(n, sizeof **z)) == NULL)
+		if ((z[j] = rail_calloc(n + 1, sizeof **z)) == NULL)
 			goto out;
 	for (i = 0; i < n; i++) {
 		const double *f = col(w[i].r->psd, "freq_hz");
@@ -2177,10 +2180,12 @@ waterfall_panel(const struct rec *const *r, size_t n,
 	if (!(hi > lo))
 		hi = lo + 1;
 	/* plimage leaves values outside [lo, hi] blank: clamp them. */
-	for (j = 0; j < nx; j++)
+	for (j = 0; j < nx; j++) {
 		for (i = 0; i < n; i++)
 			z[j][i] = isfinite(z[j][i]) ? fmin(fmax(z[j][i], lo), hi) :
 			    lo;
+		z[j][n] = z[j][n - 1];
+	}
 	for (k = 0; k < NRAMP; k++) {
 		snprintf(lab, sizeof lab, "%.0f dB", round(lo + (hi - lo) *
 		    (double)(NRAMP - 1 - k) / (NRAMP - 1)) + 0.0);
@@ -2200,7 +2205,7 @@ waterfall_panel(const struct rec *const *r, size_t n,
 		}
 		plscmap1l(1, NRAMP, pos, rr, gg, bb, NULL);
 	}
-	plimage((const PLFLT *const *)z, (PLINT)nx, (PLINT)n, f0[j0],
+	plimage((const PLFLT *const *)z, (PLINT)nx, (PLINT)n + 1, f0[j0],
 	    f0[j0 + nx - 1], 0, (double)n, lo, hi, f0[j0], f0[j0 + nx - 1],
 	    0, (double)n);
 	plcol0(COL_FG);

@@ -9,6 +9,7 @@ markers; the reference numbers from the store read by h5py."""
 
 import os
 import re
+import subprocess
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
@@ -19,7 +20,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.environ.get("RAIL_SRC", "."), "tests",
                                 "report"))
 import campaign  # noqa: E402
-from railtest import Tap, run  # noqa: E402
+from railtest import Tap, block_text, parse_stream, run  # noqa: E402
 
 t = Tap()
 _supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
@@ -205,6 +206,42 @@ for args, why in ((["--order", "speed_mps", store], "--order needs"),
     p = run(["railplot", "-o", os.path.join(d, "x.svg")] + args)
     t.ok(p.returncode == 2 and why.encode() in p.stderr,
          "railplot %s: usage error" % " ".join(args[:2]), p.stderr)
+# Every record a row of its own: three records 20 dB apart make three
+# bands of colour down a column of the picture (read back through
+# ImageMagick's convert as plain PPM).
+blk = parse_stream(one)[0]
+ci = blk.columns.index("psd")
+lv = ""
+for n, g in (("lv1/ch1", 1.0), ("lv2/ch1", 1e2), ("lv3/ch1", 1e4)):
+    rows_ = [list(r) for r in blk.rows]
+    for r in rows_:
+        r[ci] *= g
+    lv += block_text("psd", n, blk.columns, blk.units, rows_,
+                     [(k, v) for k, v in blk.meta.items()
+                      if k not in ("table", "record", "speed_mps")] +
+                     [("speed_mps", str(10 * g ** 0.25))])
+lvf = os.path.join(d, "lv.txt")
+open(lvf, "w").write(lv)
+plot("wf-rows.png", ["--waterfall", lvf])
+ppm = subprocess.run(["convert", os.path.join(d, "wf-rows.png"), "-crop",
+                      "1x650+500+0", "-compress", "none", "ppm:-"],
+                     stdout=subprocess.PIPE, check=True).stdout.split()
+px = np.array(ppm[4:], dtype=int).reshape(-1, 3)
+grey = (px.max(axis=1) - px.min(axis=1)) < 16
+bands, prev, length = [], None, 0
+for c, gr in zip(map(tuple, px), grey):
+    if gr:
+        c = None
+    if c == prev:
+        length += 1
+        continue
+    if prev is not None and length >= 20:
+        bands.append(prev)
+    prev, length = c, 1
+if prev is not None and length >= 20:
+    bands.append(prev)
+t.ok(len(bands) == 3 and len(set(bands)) == 3,
+     "waterfall PNG: three records, three rows of colour", bands)
 # PNG at the default size too.
 p, _, _ = plot("wf.png", ["--waterfall", store])
 png = open(os.path.join(d, "wf.png"), "rb").read()
