@@ -32,7 +32,7 @@ static const char style[] =
     "th{background:#f3f3f3}td.t,th.t{text-align:left}\n"
     "tr.un td{color:#b03000}\n"
     "section.record{margin-top:1.4em}\n"
-    "svg{display:block;margin:.5em 0}\n"
+    "svg{display:block;margin:.5em 0;max-width:100%;height:auto}\n"
     "svg .bg{fill:#fff}svg .grid{stroke:#e6e6e6}\n"
     "svg .frame{fill:none;stroke:#444}\n"
     "svg text{font-family:sans-serif;font-size:12px;fill:#222}\n"

@@ -3,6 +3,7 @@
  * (rail-store(5)).  Everything is done by the store functions of librail.
  */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -163,6 +164,8 @@ struct tidy {
 	size_t ncols;
 	long *map;		/* column of the current table for each, or -1 */
 	const char *store;	/* for the messages */
+	long kind;		/* the header's column kind, or -1 */
+	size_t *found;		/* records with each --with key */
 };
 
 static void
@@ -246,9 +249,17 @@ tidy_header(struct tidy *t, const rail_block *b)
 		putchar(sep);
 		tidy_field(t, t->with[j], 0);
 	}
+	t->kind = -1;
 	for (j = 0; j < t->ncols; j++) {
 		putchar(sep);
 		tidy_field(t, t->cols[j], 0);
+		if (strcmp(t->cols[j], "kind") == 0)
+			t->kind = (long)j;
+	}
+	/* A kind code's name (the table's kind_N metadata) in words. */
+	if (t->kind >= 0) {
+		putchar(sep);
+		tidy_field(t, "kind_name", 0);
 	}
 	putchar('\n');
 	return 0;
@@ -276,6 +287,8 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 		val[j] = rail_block_get(b, t->with[j]);
 		if (val[j] == NULL)
 			val[j] = "";
+		else
+			t->found[j]++;
 	}
 	for (i = 0; i < n; i++) {
 		tidy_field(t, record, 1);
@@ -289,6 +302,19 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 			    sizeof num, rail_block_value(b, i,
 			    (size_t)t->map[j])), stdout);
 		}
+		if (t->kind >= 0) {
+			double k = t->map[t->kind] < 0 ? NAN :
+			    rail_block_value(b, i, (size_t)t->map[t->kind]);
+			const char *name = NULL;
+			char key[40];
+
+			if (isfinite(k) && fabs(k) < 1e9) {
+				snprintf(key, sizeof key, "kind_%.0f", k);
+				name = rail_block_get(b, key);
+			}
+			putchar(sep);
+			tidy_field(t, name != NULL ? name : "", 0);
+		}
 		putchar('\n');
 	}
 	free(val);
@@ -301,6 +327,7 @@ tidy_free(struct tidy *t)
 	free_names(t->with, t->nwith);
 	free_names(t->cols, t->ncols);
 	free(t->map);
+	free(t->found);
 }
 
 /* Does record have table?  -1 when the record cannot be read. */
@@ -350,7 +377,8 @@ export_tidy(int argc, char **argv, int all, const char *format,
 	if (argc < 2)
 		cli_usage_error("export --format: STORE TABLE [RECORD ...] "
 		    "expected");
-	if (tidy_with(&t, with) < 0) {
+	if (tidy_with(&t, with) < 0 || (t.found = rail_calloc(t.nwith + 1,
+	    sizeof *t.found)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		tidy_free(&t);
 		return CLI_EXIT_DATA;
@@ -406,6 +434,11 @@ export_tidy(int argc, char **argv, int all, const char *format,
 		cli_warn(store, "no record has a table %s", table);
 		status = CLI_EXIT_DATA;
 	}
+	/* A misspelt key is an empty column: say so. */
+	for (i = 0; nout > 0 && t.fmt != FMT_STREAM && i < t.nwith; i++)
+		if (t.found[i] == 0)
+			cli_warn(store, "--with %s: no %s table exported has this "
+			    "metadata (an empty column)", t.with[i], table);
 	if (names != NULL)
 		free_names(names, n);
 	tidy_free(&t);

@@ -54,8 +54,12 @@ for table in ("matches", "predictions", "peaks", "psd"):
     df = pd.read_csv(io.StringIO(csv), float_precision="round_trip")
     ref, meta = h5_tables(table)
     cols = list(next(iter(ref.values())).keys())
-    t.ok(list(df.columns) == ["record", "speed_mps", "source", "start_s"] +
-         [c for c in df.columns[4:]] and sorted(df.columns[4:]) == sorted(cols),
+    # A table with a kind column ends with kind_name (checked below).
+    extra = ["kind_name"] if "kind" in cols else []
+    t.ok(list(df.columns[:4]) == ["record", "speed_mps", "source", "start_s"]
+         and sorted(df.columns[4:len(df.columns) - len(extra)]) ==
+         sorted(cols) and list(df.columns[len(df.columns) - len(extra):]) ==
+         extra,
          "%s csv: record, the --with keys, then the table's columns" % table,
          list(df.columns))
     t.ok(sorted(df["record"].unique()) == sorted(ref) and
@@ -142,6 +146,25 @@ t.ok(all(s.endswith(('a,b "x".wav', "c%d #7.wav", "plain.wav"))
          for s in df["source"]),
      "csv: the source with a comma and quotes reads back whole",
      list(df["source"].unique()))
+# A kind code in words beside it, from each table's kind_N metadata.
+pc = pd.read_csv(io.StringIO(run(S + ["--format", "csv", store,
+                                      "predictions"], expect=0).stdout.decode()))
+with h5py.File(store, "r") as f:
+    names = {}
+    for r in h5_tables("predictions")[0]:
+        a = f["records/" + r + "/predictions"].attrs
+        names.update({int(k[5:]): (v.decode() if isinstance(v, bytes) else v)
+                      for k, v in a.items() if k.startswith("kind_")})
+t.ok(list(pc.columns)[-1] == "kind_name" and names.get(0) == "interference"
+     and all(pc["kind_name"] == [names[int(k)] for k in pc["kind"]]),
+     "csv: kind_name, the stored name of each row's kind", names)
+p = run(S + ["--format", "csv", "--with", "speed_mps,nokey", store,
+             "matches"])
+t.ok(p.returncode == 0 and b"--with nokey" in p.stderr and
+     b"speed_mps" not in p.stderr and p.stderr.startswith(
+         b"railstore: " + store.encode() + b": "),
+     "--with a key no record has: a warning naming the store and the key",
+     p.stderr)
 # tsv: the record names as railstore ls writes them (a '%' of a name is
 # an escape already: not escaped again), '#' as %23; numpy.genfromtxt reads
 # it as it is, one record per name.
