@@ -16,21 +16,7 @@
 #include <unistd.h>
 
 #include "rail.h"
-
-static void
-xml_escaped(FILE *f, const char *s)
-{
-	for (; *s; s++) {
-		if (*s == '<')
-			fputs("&lt;", f);
-		else if (*s == '>')
-			fputs("&gt;", f);
-		else if (*s == '&')
-			fputs("&amp;", f);
-		else
-			fputc(*s, f);
-	}
-}
+#include "xml.h"
 
 int
 rail_plot_svg_annotate(const char *path, const char *title, const char *desc)
@@ -69,9 +55,9 @@ rail_plot_svg_annotate(const char *path, const char *title, const char *desc)
 	}
 	fwrite(buf, 1, (size_t)(p - buf), f);
 	fputs("\n<title>", f);
-	xml_escaped(f, title);
+	rail_xml_escape(f, title);
 	fputs("</title>\n<desc>", f);
-	xml_escaped(f, desc);
+	rail_xml_escape(f, desc);
 	fputs("</desc>", f);
 	fputs(p, f);
 	if (ferror(f))

@@ -12,6 +12,7 @@ import re
 import stat
 import subprocess
 import tempfile
+import xml.etree.ElementTree as ET
 
 import campaign
 from railtest import Tap, block_text, parse_stream, run
@@ -174,6 +175,21 @@ t.ok(len(ent) >= 2 and ent[0].endswith("pass10/ch2") and
      ent[1].endswith("pass10/ch3") and ent[0].startswith("campaign-2026"),
      "railplot: two long names differing at their end stay apart in the "
      "legend (their start and their end)", ent)
+
+# A control character in a name: railplot's SVG (its <title> and <desc>)
+# is still XML, the character as U+FFFD, as in railreport's pages.
+out = os.path.join(d, "ctl.svg")
+run(["railplot", "-o", out], input=psd.decode().replace("a/ch1",
+                                                        "c\x01t/ch1"),
+    expect=0)
+try:
+    root = ET.parse(out).getroot()
+    desc = root.find("{http://www.w3.org/2000/svg}desc").text
+except ET.ParseError as e:
+    root, desc = None, str(e)
+t.ok(root is not None and "c\ufffdt/ch1" in desc,
+     "railplot: a name with a control character, the SVG well-formed",
+     desc[:200])
 
 # --- The output: whole or not at all, no file left beside it -----------------
 od = os.path.join(d, "out")

@@ -1,0 +1,14 @@
+/*
+ * Text from the data inside XML and HTML (the SVG of railreport, the
+ * <title> and <desc> railplot writes into its SVG): & < > " ' as entities,
+ * control characters, which XML 1.0 cannot hold, as U+FFFD.  Not
+ * installed.
+ */
+#ifndef RAIL_XML_H
+#define RAIL_XML_H
+
+#include <stdio.h>
+
+void rail_xml_escape(FILE *f, const char *s);
+
+#endif
