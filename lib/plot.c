@@ -11,6 +11,7 @@
 #include "plot.h"
 #include "files.h"
 #include "names.h"
+#include "quantile.h"
 #include "utf8.h"
 #include "plot_output.h"
 
@@ -935,28 +936,6 @@ mband_free(struct mband *m)
 }
 
 static int
-dbl_cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
-/* The q-quantile of sorted v[0..n), interpolated (numpy's default). */
-static double
-quantile(const double *v, size_t n, double q)
-{
-	double pos = q * (double)(n - 1);
-	size_t i = (size_t)floor(pos);
-
-	if (n == 0)
-		return NAN;
-	if (i + 1 >= n)
-		return v[n - 1];
-	return v[i] + (pos - (double)i) * (v[i + 1] - v[i]);
-}
-
-static int
 mband_make(const struct rec *const *r, size_t n, struct mband *m)
 {
 	const double *f0 = col(r[0]->psd, "freq_hz");
@@ -999,10 +978,10 @@ mband_make(const struct rec *const *r, size_t n, struct mband *m)
 			if (isfinite(y))
 				v[q++] = y;
 		}
-		qsort(v, q, sizeof *v, dbl_cmp);
-		m->med[j] = quantile(v, q, 0.5);
-		m->q10[j] = quantile(v, q, 0.1);
-		m->q90[j] = quantile(v, q, 0.9);
+		qsort(v, q, sizeof *v, rail_dbl_cmp);
+		m->med[j] = rail_quantile(v, q, 0.5);
+		m->q10[j] = rail_quantile(v, q, 0.1);
+		m->q90[j] = rail_quantile(v, q, 0.9);
 	}
 	free(v);
 	free(at);
@@ -2174,9 +2153,9 @@ waterfall_panel(const struct rec *const *r, size_t n,
 				all[nall++] = y;
 		}
 	}
-	qsort(all, nall, sizeof *all, dbl_cmp);
-	lo = quantile(all, nall, 0.02);
-	hi = quantile(all, nall, 0.995);
+	qsort(all, nall, sizeof *all, rail_dbl_cmp);
+	lo = rail_quantile(all, nall, 0.02);
+	hi = rail_quantile(all, nall, 0.995);
 	if (!(hi > lo))
 		hi = lo + 1;
 	/* plimage leaves values outside [lo, hi] blank: clamp them. */

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "quantile.h"
 #include "svg.h"
 
 #define HANDFUL 5	/* up to this many curves are drawn one by one */
@@ -59,31 +60,6 @@ static void
 esc(FILE *f, const char *s)
 {
 	svg_escape(f, s);
-}
-
-static int
-dcmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
-/* The q-quantile of sorted v[0..n) by linear interpolation (numpy's
- * default). */
-static double
-quantile(const double *v, size_t n, double q)
-{
-	double pos = q * (double)(n - 1), fr;
-	size_t i;
-
-	if (n == 0)
-		return NAN;
-	i = (size_t)floor(pos);
-	if (i + 1 >= n)
-		return v[n - 1];
-	fr = pos - (double)i;
-	return v[i] + fr * (v[i + 1] - v[i]);
 }
 
 static double
@@ -140,7 +116,7 @@ struct plab {
 static int
 plab_cmp(const void *a, const void *b)
 {
-	return dcmp(&((const struct plab *)a)->f, &((const struct plab *)b)->f);
+	return rail_dbl_cmp(&((const struct plab *)a)->f, &((const struct plab *)b)->f);
 }
 
 /*
@@ -429,10 +405,10 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 		for (i = k = 0; i < nrec; i++)
 			if (isfinite(m[i * nf + j]))
 				col[k++] = m[i * nf + j];
-		qsort(col, k, sizeof *col, dcmp);
-		med[j] = quantile(col, k, 0.5);
-		q10[j] = quantile(col, k, 0.1);
-		q90[j] = quantile(col, k, 0.9);
+		qsort(col, k, sizeof *col, rail_dbl_cmp);
+		med[j] = rail_quantile(col, k, 0.5);
+		q10[j] = rail_quantile(col, k, 0.1);
+		q90[j] = rail_quantile(col, k, 0.9);
 		if (!(fr[j] >= x0 && fr[j] <= x1))
 			continue;
 		if (nrec <= HANDFUL && k > 0) {
@@ -780,11 +756,11 @@ waterfall_svg(FILE *f, const rail_report *r)
 				all[na++] = m[i * nf + j];
 	}
 	qsort(rows, nrec, sizeof *rows, wrow_cmp);
-	qsort(all, na, sizeof *all, dcmp);
+	qsort(all, na, sizeof *all, rail_dbl_cmp);
 	/* The colours span the 2nd to the 99.5th percentile, so that a
 	 * few deep notches do not wash out the rest. */
-	lo = quantile(all, na, 0.02);
-	hi = quantile(all, na, 0.995);
+	lo = rail_quantile(all, na, 0.02);
+	hi = rail_quantile(all, na, 0.995);
 	if (!(hi > lo))
 		hi = lo + 1;
 	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, "Waterfall: records by speed");

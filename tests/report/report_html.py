@@ -162,10 +162,88 @@ t.ok(cls(med, "polyline", "median") >= 1 and cls(med, "polygon", "q") >= 1 and
      cls(med, "polyline", "c0") == 0,
      "more than a handful of records: the median and its band, no curve "
      "per record")
-legend = [a for tg, a in med["els"] if tg == "g" and a.get("class") == "legend"]
-t.ok(0 < len(legend) <= (380 - 76 - 8) // 18,
-     "the legend lists no more entries than fit the box's height",
-     len(legend))
+
+
+class Svg(html.parser.HTMLParser):
+    """Each <svg>: its elements with their attributes, and each <text>
+    with its attributes and its text."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.pics, self.cur, self.intext, self.g = [], None, None, None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "svg":
+            self.cur = {"els": [], "texts": []}
+            self.pics.append(self.cur)
+        elif self.cur is not None:
+            if tag == "g":
+                self.g = a.get("class")
+            a["_g"] = self.g
+            self.cur["els"].append((tag, a))
+            if tag == "text":
+                self.intext = [a, ""]
+                self.cur["texts"].append(self.intext)
+
+    def handle_endtag(self, tag):
+        if tag == "svg":
+            self.cur = None
+        if tag == "text":
+            self.intext = None
+        if tag == "g":
+            self.g = None
+
+    def handle_data(self, data):
+        if self.intext is not None:
+            self.intext[1] += data
+
+
+sv = Svg()
+sv.feed(page)
+m0 = sv.pics[0]
+frame = [a for tg, a in m0["els"] if tg == "rect" and a.get("class") ==
+         "frame"][0]
+top, bot = float(frame["y"]), float(frame["y"]) + float(frame["height"])
+legy = [float(a["y"]) for a, _ in m0["texts"] if a.get("_g") == "legend"]
+t.ok(len(legy) > 0 and all(top <= y <= bot + 4 for y in legy),
+     "the legend's entries all lie within the height of the box (%d)" %
+     len(legy), (top, bot, legy))
+# The median and the 10-90 % band against numpy.percentile of the records'
+# PSDs in dB (h5py), the SVG's points mapped back through its tick labels.
+xt = [(float(a["x"]), float(x)) for a, x in m0["texts"]
+      if a.get("class") == "tick" and a.get("text-anchor") == "middle"]
+yt = [(float(a["y"]) - 4, float(x)) for a, x in m0["texts"]
+      if a.get("class") == "tick" and a.get("text-anchor") == "end"]
+ax = np.polyfit([p for p, _ in xt], [v for _, v in xt], 1)
+ay = np.polyfit([p for p, _ in yt], [v for _, v in yt], 1)
+with h5py.File(store, "r") as f:
+    recs = [r for r in stored]
+    P = np.array([10 * np.log10(f["records/" + r + "/psd"]["psd"][()])
+                  for r in recs])
+    F = f["records/" + recs[0] + "/psd"]["freq_hz"][()]
+want = {"median": np.percentile(P, 50, axis=0)}
+q10, q90 = np.percentile(P, 10, axis=0), np.percentile(P, 90, axis=0)
+err, npts = 0.0, 0
+for tg, a in m0["els"]:
+    if tg == "polyline" and a.get("class") == "median":
+        for q in a["points"].split():
+            px, py = map(float, q.split(","))
+            j = int(np.argmin(abs(F - np.polyval(ax, px))))
+            err = max(err, abs(np.polyval(ay, py) - want["median"][j]))
+            npts += 1
+bp = [tuple(map(float, q.split(","))) for tg, a in m0["els"]
+      if tg == "polygon" and a.get("class") == "q" for q in a["points"].split()]
+half = len(bp) // 2
+for i, (px, py) in enumerate(bp):
+    j = int(np.argmin(abs(F - np.polyval(ax, px))))
+    ref = q90[j] if i < half else q10[j]
+    err = max(err, abs(np.polyval(ay, py) - ref))
+dbpx = abs(ay[0])       # dB per pixel: the points are written to 0.1 px
+t.ok(npts > 100 and len(bp) > 100 and err <= 0.06 * dbpx + 1e-6,
+     "median and 10-90 %% band = numpy.percentile of the records' dB "
+     "(%d + %d points, worst %.3f dB, %.3f dB a pixel)" % (npts, len(bp), err,
+                                                          dbpx))
 sp = pics[1]
 nun = sum(1 for x in ex[1:] if x.split(",")[2] == "nan")
 t.ok(cls(sp, "circle", "peak") == npk - nun and cls(sp, "path", "unexp") ==
