@@ -731,7 +731,7 @@ waterfall_svg(FILE *f, const rail_report *r)
 	size_t nrec, nf, i, j, k, na = 0, ncell, a, b;
 	struct wrow *rows = NULL;
 	svg_chart c;
-	char fill[16], lab[96];
+	char fill[16], runfill[16] = "", lab[96];
 	int rc = -1;
 
 	if (psd_matrix(r, &v, &nrec, &fr, &nf, &m) < 0)
@@ -772,6 +772,7 @@ waterfall_svg(FILE *f, const rail_report *r)
 	cw = c.w / (double)ncell;
 	for (i = 0; i < nrec; i++) {
 		const double *row = m + rows[i].i * nf;
+		size_t k0 = (size_t)-1;
 
 		for (k = 0; k < ncell; k++) {
 			double fa = x0 + (x1 - x0) * (double)k / (double)ncell;
@@ -792,14 +793,27 @@ waterfall_svg(FILE *f, const rail_report *r)
 				s = row[a];
 				cnt = 1;
 			}
-			if (cnt == 0)
-				continue;
-			ramp((s / (double)cnt - lo) / (hi - lo), fill,
-			    sizeof fill);
-			svg_rect_px(&c, c.left + cw * (double)k,
-			    c.top + c.h - rowh * (double)(i + 1), cw + 0.3,
-			    rowh + 0.3, fill);
+			if (cnt > 0)
+				ramp((s / (double)cnt - lo) / (hi - lo), fill,
+				    sizeof fill);
+			/* One <rect> per run of cells of one colour. */
+			if (k0 != (size_t)-1 && (cnt == 0 ||
+			    strcmp(fill, runfill) != 0)) {
+				svg_rect_px(&c, c.left + cw * (double)k0,
+				    c.top + c.h - rowh * (double)(i + 1),
+				    cw * (double)(k - k0) + 0.3, rowh + 0.3,
+				    runfill);
+				k0 = (size_t)-1;
+			}
+			if (cnt > 0 && k0 == (size_t)-1) {
+				k0 = k;
+				snprintf(runfill, sizeof runfill, "%s", fill);
+			}
 		}
+		if (k0 != (size_t)-1)
+			svg_rect_px(&c, c.left + cw * (double)k0,
+			    c.top + c.h - rowh * (double)(i + 1),
+			    cw * (double)(ncell - k0) + 0.3, rowh + 0.3, runfill);
 	}
 	fprintf(f, "<rect class=\"frame\" x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
 	    "height=\"%.1f\"/>\n", c.left, c.top, c.w, c.h);

@@ -254,9 +254,25 @@ t.ok(cls(sp, "polyline", "pred") == 2 and cls(sp, "polyline", "faint") == 3,
      "speed picture: the 2 predictions seen and the 3 not seen as lines "
      "over the speeds")
 wf = pics[2]
-nrect = sum(1 for tg, a in wf["els"] if tg == "rect" and "fill" in a)
-t.ok(nrect >= len(passes) * 100, "waterfall: cells for every record (%d)"
-     % nrect)
+cells = [(float(a["y"]), float(a["x"]), float(a["width"]), a["fill"])
+         for tg, a in wf["els"] if tg == "rect" and "fill" in a]
+wfr = [a for tg, a in wf["els"] if tg == "rect" and a.get("class") == "frame"]
+# The cells inside the frame (the colour scale's boxes lie right of it).
+cells = [c for c in cells if wfr and c[1] < float(wfr[0]["x"]) +
+         float(wfr[0]["width"])]
+rowsy = sorted(set(round(c[0], 1) for c in cells))
+ok, why = len(wfr) >= 1, []  # the box first, then the scale's frame
+for y in rowsy[:len(passes)]:
+    r = sorted(c for c in cells if round(c[0], 1) == y)
+    span = sum(c[2] for c in r) - 0.3 * (len(r) - 1)
+    # Across the box to within one cell (3 px; the last may lack data).
+    ok &= abs(span - (float(wfr[0]["width"]) + 0.3)) < 4 and \
+        all(a[3] != b[3] for a, b in zip(r, r[1:])) and \
+        all(abs(a[1] + a[2] - 0.3 - b[1]) < 0.2 for a, b in zip(r, r[1:]))
+    why.append((y, len(r), span))
+t.ok(ok and len(rowsy) >= len(passes),
+     "waterfall: each record a row across the box, one <rect> per run of "
+     "one colour (%d rects)" % len(cells), why[:3])
 # A record's PSD: markers per peak, a line per prediction, each label once.
 ok, why = True, []
 with h5py.File(store, "r") as f:
