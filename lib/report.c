@@ -547,17 +547,37 @@ report_heading(const struct rrec *rec, char *buf, size_t size)
 
 /* ---- text ---- */
 
+/* Where to break the first w code points of s (b bytes): after the last
+ * "; " past the middle, else the last space, else the last '/' (a record
+ * name's folders); else at w.  The bytes of the first line. */
+static size_t
+break_at(const char *s, size_t b)
+{
+	static const char seps[] = { ';', ' ', '/' };
+	size_t i, k;
+
+	for (i = 0; i < sizeof seps; i++)
+		for (k = b; k > b / 2; k--)
+			if (s[k - 1] == seps[i] && (seps[i] != ';' ||
+			    s[k] == ' '))
+				return seps[i] == ';' ? k + 1 : k;
+	return b;
+}
+
 /* A line, broken where it would pass the column limit (names only are
- * that long): the rest follows on lines indented by ind. */
+ * that long), between words or folders where it can: the rest follows
+ * on lines indented by ind. */
 static void
 put_wrapped(FILE *out, const char *s, int ind)
 {
-	size_t w = RAIL_REPORT_COLUMNS, first = 1, b;
+	size_t w = RAIL_REPORT_COLUMNS, first = 1, b, e;
 
 	/* Columns are code points: never a line cut inside a character. */
 	while (rail_utf8_len(s) > w) {
-		b = rail_utf8_prefix(s, w);
-		fprintf(out, "%.*s\n%*s", (int)b, s, ind, "");
+		b = break_at(s, rail_utf8_prefix(s, w));
+		for (e = b; e > 0 && s[e - 1] == ' '; e--)
+			;
+		fprintf(out, "%.*s\n%*s", (int)e, s, ind, "");
 		s += b;
 		if (first) {
 			w -= (size_t)ind;
@@ -724,7 +744,7 @@ text_summary(FILE *out, const rail_report *r)
 
 		if (report_val(s, "kind", i) != 1)
 			continue;
-		snprintf(meas, sizeof meas, ", sd %.1f", fsd);
+		snprintf(meas, sizeof meas, ", sd %.1f Hz", fsd);
 		snprintf(line, sizeof line, "  %7.1f Hz%s in %.0f of %.0f "
 		    "records, prominence %.1f dB",
 		    report_val(s, "freq_mean_hz", i), isfinite(fsd) ? meas : "",

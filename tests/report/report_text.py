@@ -85,7 +85,7 @@ t.ok(seen(656) == (n656, 4) and seen(597) == (n598, 4),
      "of 4", "%s %s" % (seen(656), seen(597)))
 t.ok(seen(403) == (0, 4) and seen(966) == (0, 4) and "not seen" in summ,
      "summary: predictions never seen are listed, 0 of 4")
-un = re.findall(r"^ +(\d+\.\d) Hz, sd \d+\.\d in (\d+) of (\d+) records", summ,
+un = re.findall(r"^ +(\d+\.\d) Hz, sd \d+\.\d Hz in (\d+) of (\d+) records", summ,
                 re.M)
 t.ok(len(un) == 1 and abs(float(un[0][0]) - 520) < 3 and
      un[0][1:] == (str(n520), "4"),
@@ -148,6 +148,25 @@ t.ok(all(len(x) <= 100 for x in out) and
      "\n".join(out[:4]))
 t.ok(any(x.rstrip().endswith("no  unexplained") and "712.3" in x
          for x in out), "a peak that is not significant: 'no'")
+# A heading longer than a line breaks between its parts, not inside one;
+# a long name of folders breaks after a '/'.
+src = "/data/messkampagne-2026/viadukt-nord/gleis-1/" + \
+    "zugdurchfahrt_001_mikrofon_links.flac"
+deep = "/".join(["campaign-2026-viaduct-north"] * 4) + "/pass001/ch1"
+pk2 = pk.replace("# record: " + long, "# record: " + deep).replace(
+    "# band_lo_hz", "# source: %s\n# channel: 1\n# band_lo_hz" % src)
+out = run(["railreport"], input=run(["railmatch"], input=pk2,
+                                    expect=0).stdout,
+          expect=0).stdout.decode().split("\n")
+head = out[:out.index("") if "" in out else 6]
+t.ok(all(len(x) <= 100 for x in head) and
+     not any(x.lstrip().startswith((",", ";")) for x in head) and
+     any("2 peaks, 1 explained" in x for x in head) and
+     head[0].endswith("/") and "".join(x.strip() for x in head).startswith(
+         deep) and any(x.strip() == src + ", channel 1, 59.8 km/h;" or
+                       x.strip().startswith(src) for x in head),
+     "a long heading breaks between its parts, a long name after a '/'",
+     "\n".join(head))
 
 # Errors.
 psd_only = run(["railstore", "export", store, names[0], "psd"],

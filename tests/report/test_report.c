@@ -171,7 +171,7 @@ report(void)
 	CHECK(buf != NULL && strstr(buf, "  950.0 Hz  n=4  2.50 m wheelbase "
 	    "      1 of 2    951.0 Hz; 8.0 dB") != NULL,
 	    "the 950 Hz prediction: 1 of 2, no sd of one value");
-	CHECK(buf != NULL && strstr(buf, "  521.5 Hz, sd 2.1 in 2 of 2 "
+	CHECK(buf != NULL && strstr(buf, "  521.5 Hz, sd 2.1 Hz in 2 of 2 "
 	    "records, prominence 6.0 dB") != NULL,
 	    "520 and 523 Hz: one recurring unexplained peak");
 	free(buf);
