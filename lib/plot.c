@@ -1578,9 +1578,16 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 		}
 		if (pass == 0) {
 			if (nfound == 0) {
+				/* x may be a metadata key (speed_mps) that
+				 * the tables lack: say that too. */
 				rc = rail_fail("no table has the columns %s and "
-				    "%s%s%s", o->xcol, o->ycols[0],
-				    o->by ? " and " : "", o->by ? o->by : "");
+				    "%s%s%s%s%s%s", o->xcol, o->ycols[0],
+				    o->by ? " and " : "", o->by ? o->by : "",
+				    o->by ? "" : ", nor a metadata entry ",
+				    o->by ? "" : o->xcol, o->by ? "" :
+				    strcmp(o->xcol, "speed_mps") == 0 ?
+				    " (no speed: railwelch --meta speed=...)" :
+				    "");
 				goto out;
 			}
 			if (ndata == 0) {

@@ -235,8 +235,17 @@ main(int argc, char **argv)
 		cli_close(f);
 	}
 	if (rail_report_nmatched(rp) == 0) {
-		if (nglobs > 0 && rail_report_nrecords(rp) == 0)
-			cli_warn(NULL, "no record matches --record");
+		if (nglobs > 0 && rail_report_nrecords(rp) == 0) {
+			/* The inputs and the patterns, to see the typo. */
+			for (i = 0; i < argc; i++)
+				cli_warn(argv[i], "no record matches --record "
+				    "'%s'%s", globs[0], nglobs > 1 ? " (nor the "
+				    "other patterns)" : "");
+			if (argc == 0)
+				cli_warn("-", "no record matches --record "
+				    "'%s'%s", globs[0], nglobs > 1 ? " (nor the "
+				    "other patterns)" : "");
+		}
 		else
 			cli_warn(NULL, "no matches table in the input (run "
 			    "railpeaks | railmatch first)");

@@ -58,6 +58,16 @@ t.ok(q is not None and q.returncode == 1 and b"no finite values" in q.stderr,
      "railplot: a scatter of nan is a data error, not a hang",
      q and q.stderr)
 
+# Peaks without a speed against the speed: say that the speed is missing.
+nospeed = block_text("peaks", "r1/ch1", ["freq_hz", "prominence_db"],
+                     ["Hz", "dB"], [[656.0, 10.0]], [("df_hz", "5")])
+q = run(["railplot", "-x", "speed_mps", "-y", "freq_hz", "-o",
+         os.path.join(d, "ns.svg")], input=nospeed)
+t.ok(q.returncode == 1 and b"nor a metadata entry speed_mps" in q.stderr and
+     b"no speed" in q.stderr,
+     "railplot: peaks without a speed: the message says the speed is missing",
+     q.stderr)
+
 # --- Which predictions a record's PSD marks as seen --------------------------
 wav = os.path.join(d, "a.wav")
 run(["railsynth", "-s", "5", "-d", "8s", "--full-scale", "50", "--noise",
