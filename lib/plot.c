@@ -663,6 +663,7 @@ struct legend {
 	PLFLT bscale[NLEG], bwidth[NLEG], lwidth[NLEG], sscale[NLEG];
 	const char *text[NLEG], *sym[NLEG];
 	char buf[NLEG][4 * LEG_MAXC + 1];
+	char full[NLEG][256];	/* the texts whole, to shorten again */
 };
 
 static void
@@ -685,6 +686,7 @@ leg_add(struct legend *l, PLINT opt, int colour, int style, const char *text)
 	l->sym[i] = "\xe2\x96\xbc";	/* U+25BC, the peak marker's shape */
 	/* A long name keeps its start and its end (what tells names of
 	 * one campaign apart), in whole characters. */
+	snprintf(l->full[i], sizeof l->full[i], "%s", text);
 	rail_utf8_abbrev(l->buf[i], sizeof l->buf[i], text, LEG_MAXC, "~");
 	l->text[i] = l->buf[i];
 	if (rail_utf8_len(l->buf[i]) > l->maxlen)
@@ -726,6 +728,10 @@ leg_width(const struct legend *l)
  * and axis labels (in character heights) and for a legend of lw mm on the
  * right; the box's size in mm.
  */
+/* The narrower of the margins left and right of the last box set (mm):
+ * a title centred on the box may reach that far past it either side. */
+static double box_margin;
+
 static void
 set_box(double lw, double *wmm, double *hmm)
 {
@@ -738,6 +744,7 @@ set_box(double lw, double *wmm, double *hmm)
 	h = sy1 - sy0;
 	if (lw > 0)
 		r = fmin(lw + 1.5 * ht, 0.4 * w);
+	box_margin = fmin(l, r);
 	*wmm = fmax(w - l - r, 1);
 	*hmm = fmax(h - b - t, 1);
 	plsvpa(l, l + *wmm, b, b + *hmm);
@@ -1009,16 +1016,49 @@ leg_fit(struct legend *l, double hmm)
 	l->n = max;
 }
 
-/* A title shortened with "..." to fit w mm at the current size. */
+/* A title shortened with "..." to fit w mm at the current size: in its
+ * middle, so that its end (the pass, the speed, the rate) stays.  t holds
+ * 512 bytes. */
 static void
 fit_title(char *t, double wmm)
 {
 	size_t max = (size_t)(wmm / (CHR_W * chr_mm()));
+	char s[512];
 
 	if (rail_utf8_len(t) <= max || max < 8)
 		return;
-	/* In whole characters, with "..." (three of them) at the end. */
-	memcpy(t + rail_utf8_prefix(t, max - 3), "...", 4);
+	snprintf(s, sizeof s, "%s", t);
+	/* "..." is three characters where the abbreviation reckons one. */
+	rail_utf8_abbrev(t, 512, s, max - 2, "...");
+}
+
+/*
+ * The legend's width (mm), its texts shortened (start and end kept) until
+ * the legend and extra mm take at most the 40 % of the subpage's width
+ * that set_box gives them: a legend never runs off the picture.
+ */
+static double
+leg_room(struct legend *l, double extra)
+{
+	PLFLT sx0, sx1, sy0, sy1;
+	double cap, ht = chr_mm();
+	int i;
+
+	plgspa(&sx0, &sx1, &sy0, &sy1);
+	cap = 0.4 * (sx1 - sx0) - 1.5 * ht - extra;
+	while (l->n > 0 && leg_width(l) > cap && l->maxlen > 8) {
+		size_t m = l->maxlen - 1;
+
+		l->maxlen = 0;
+		for (i = 0; i < l->n; i++) {
+			if (rail_utf8_len(l->buf[i]) > m)
+				rail_utf8_abbrev(l->buf[i], sizeof l->buf[i],
+				    l->full[i], m, "~");
+			if (rail_utf8_len(l->buf[i]) > l->maxlen)
+				l->maxlen = rail_utf8_len(l->buf[i]);
+		}
+	}
+	return leg_width(l) + extra;
 }
 
 /* The lowest value drawn (dB) between world x a and b: the 10 % curve of
@@ -1152,7 +1192,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 			leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_BAND, 1, lab);
 		}
 	}
-	set_box(leg_width(&leg), &wmm, &hmm);
+	set_box(leg_room(&leg, 0), &wmm, &hmm);
 	leg_fit(&leg, hmm);
 	x0 = wx(logx, g.xlo);
 	x1 = wx(logx, g.xhi);
@@ -1387,7 +1427,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	fit_title(title, wmm + 5 * chr_mm());
+	fit_title(title, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	pllab("Frequency (Hz)", ytext, title);
 	desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title, ylab);
 	leg_draw(&leg, wmm);
@@ -1624,7 +1664,7 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 			}
 			if (ndata < 2)
 				lg.n = 0;
-			set_box(leg_width(&lg), &wmm, &hmm);
+			set_box(leg_room(&lg, 0), &wmm, &hmm);
 			leg_fit(&lg, hmm);
 			plwind(xlo, xhi, ylo, yhi);
 			plcol0(COL_GRID);
@@ -1645,7 +1685,7 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	if (o->title != NULL)
 		title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", title ? title : "");
-	fit_title(tbuf, wmm + 5 * chr_mm());
+	fit_title(tbuf, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	pllab(xl, yl, tbuf);
 	leg_draw(&lg, wmm);
 	leg_desc(&lg, d);
@@ -1982,7 +2022,7 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 		if (wavelengths(fig, o, NULL, 0) > 0)
 			leg_add(&lg, PL_LEGEND_LINE, COL_WL, 4,
 			    "fixed wavelength");
-		set_box(leg_width(&lg), &wmm, &hmm);
+		set_box(leg_room(&lg, 0), &wmm, &hmm);
 		leg_fit(&lg, hmm);
 		plwind(xlo, xhi, ylo, yhi);
 		plcol0(COL_GRID);
@@ -2066,7 +2106,7 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 	    "Peak frequency against speed" : "");
 	if (o->title == NULL && !freq)
 		snprintf(tbuf, sizeof tbuf, "%s against %s", y, o->xcol);
-	fit_title(tbuf, wmm + 5 * chr_mm());
+	fit_title(tbuf, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	pllab(xl, yl, tbuf);
 	leg_draw(&lg, wmm);
 	leg_desc(&lg, d);
@@ -2178,7 +2218,7 @@ waterfall_panel(const struct rec *const *r, size_t n,
 		leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_RAMP0 + NRAMP - 1 -
 		    (int)k, 1, lab);
 	}
-	set_box(leg_width(&lg) + 8 * chr_mm(), &wmm, &hmm);
+	set_box(leg_room(&lg, 8 * chr_mm()), &wmm, &hmm);
 	plwind(g.xlo, g.xhi, 0, (double)n);
 	{
 		PLFLT pos[NRAMP], rr[NRAMP], gg[NRAMP], bb[NRAMP];
@@ -2216,7 +2256,7 @@ waterfall_panel(const struct rec *const *r, size_t n,
 	if (o->title == NULL)
 		snprintf(tbuf, sizeof tbuf, "%zu records by %s, PSD in dB", n,
 		    strcmp(key, "speed_mps") == 0 ? "speed" : key);
-	fit_title(tbuf, wmm + 5 * chr_mm());
+	fit_title(tbuf, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	snprintf(lab, sizeof lab, "records by %s", strcmp(key, "speed_mps") ==
 	    0 ? "speed" : key);
 	pllab("Frequency (Hz)", lab, tbuf);

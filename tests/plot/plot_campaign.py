@@ -121,9 +121,11 @@ long = "Viaduct survey " + "with a very long title " * 12
 p, desc, svg = plot("title.svg", ["--title", long, "--width", "600", store,
                                   few[0]])
 title = re.search(r"title: (.*?); ", desc).group(1)
-t.ok(title.endswith("...") and long.startswith(title[:-3]) and
-     len(title) < len(long), "a title too long for 600 px is shortened "
-     "with ...", title)
+head_, _, tail_ = title.partition("...")
+t.ok("..." in title and long.startswith(head_) and long.endswith(tail_) and
+     len(tail_) >= len(head_) > 0 and len(title) < len(long),
+     "a title too long for 600 px is shortened with ... in its middle "
+     "(its end, the pass and the speed, kept)", title)
 
 # --- peak frequency against speed -------------------------------------------
 p, desc, svg = plot("speed.svg", ["-x", "speed_mps", "-y", "freq_hz", store])
