@@ -2409,9 +2409,21 @@ rail_figure_render(rail_figure *fig, const char *path,
 		pladv(0);
 		rc = waterfall_panel(recs, n, o, &d);
 	} else if (o->grid) {
+		/* One y range for every panel, so that levels compare at a
+		 * glance: that of all records, with room above for the
+		 * labels. */
+		rail_plot_opts og = *o;
+		struct range gr;
+		double top;
+
+		if (!isfinite(o->ylo)) {
+			psd_range(recs, n, o, &gr, &top);
+			og.ylo = gr.ylo;
+			og.yhi = 5 * ceil((top + 0.25 * (top - gr.ylo)) / 5);
+		}
 		for (i = 0, rc = 0; i < n && rc == 0; i++) {
 			pladv(0);
-			rc = psd_panel(fig, &recs[i], 1, o, &d, &npeaks);
+			rc = psd_panel(fig, &recs[i], 1, &og, &d, &npeaks);
 		}
 	} else {
 		pladv(0);

@@ -244,6 +244,13 @@ if prev is not None and length >= 20:
     bands.append(prev)
 t.ok(len(bands) == 3 and len(set(bands)) == 3,
      "waterfall PNG: three records, three rows of colour", bands)
+# A grid of the three records 20 dB apart: one y range for every panel,
+# holding the loudest.
+p, desc, svg = plot("grid-lv.svg", ["--grid", lvf])
+yr = re.findall(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)
+top = max(10 * np.log10(max(r[ci] for r in blk.rows)) + 40, 0)
+t.ok(len(yr) == 3 and len(set(yr)) == 1 and float(yr[0][1]) >= top,
+     "--grid: the panels share one y range, up to the loudest record", yr)
 # PNG at the default size too.
 p, _, _ = plot("wf.png", ["--waterfall", store])
 png = open(os.path.join(d, "wf.png"), "rb").read()
