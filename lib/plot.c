@@ -2406,8 +2406,19 @@ rail_figure_render(rail_figure *fig, const char *path,
 		rc = rail_plot_is_scatter(fig, o) ? scatter_panel(fig, o, &d,
 		    &npeaks) : xy_panel(fig, o, &d);
 	} else if (o->waterfall) {
+		const char *key = o->order ? o->order : "speed_mps";
+		size_t nk = 0;
+		double kv;
+
+		/* A misspelt or text key orders nothing: say so. */
+		for (i = 0; i < n; i++)
+			nk += meta_num(recs[i]->psd, key, &kv);
 		pladv(0);
-		rc = waterfall_panel(recs, n, o, &d);
+		if (nk == 0 && n > 1 && note_add(fig, 0, "--order %s: no record "
+		    "has a number for this key; the rows are by name", key) < 0)
+			rc = -1;
+		else
+			rc = waterfall_panel(recs, n, o, &d);
 	} else if (o->grid) {
 		/* One y range for every panel, so that levels compare at a
 		 * glance: that of all records, with room above for the

@@ -244,6 +244,12 @@ if prev is not None and length >= 20:
     bands.append(prev)
 t.ok(len(bands) == 3 and len(set(bands)) == 3,
      "waterfall PNG: three records, three rows of colour", bands)
+# An --order key that no record has as a number: said, rows by name.
+for key in ("nokey", "source"):
+    p = run(["railplot", "-o", os.path.join(d, "wf-nokey.svg"), "--waterfall",
+             "--order", key, tie], expect=0)
+    t.ok(("--order %s: no record has a number" % key).encode() in p.stderr,
+         "--order %s: a warning that it orders nothing" % key, p.stderr)
 # A grid of the three records 20 dB apart: one y range for every panel,
 # holding the loudest.
 p, desc, svg = plot("grid-lv.svg", ["--grid", lvf])
