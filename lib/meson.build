@@ -4,7 +4,7 @@
 lib_inc = include_directories('.')
 
 rail_core = static_library('rail_core',
-  'error.c', 'stream.c', 'quantity.c', 'sha256.c', 'utf8.c', 'files.c', 'names.c', 'xml.c', 'quantile.c',
+  'error.c', 'stream.c', 'quantity.c', 'sha256.c', 'utf8.c', 'files.c', 'names.c', 'xml.c', 'quantile.c', 'track.c',
   include_directories : config_inc,
   dependencies : [m_dep])
 rail_core_dep = declare_dependency(link_with : rail_core,

@@ -12,6 +12,7 @@
 #include "files.h"
 #include "names.h"
 #include "quantile.h"
+#include "track.h"
 #include "utf8.h"
 #include "plot_output.h"
 
@@ -535,33 +536,33 @@ band_of(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 
 struct pred {
 	double f, spacing;
-	int order;
+	int order, kind;
 	int faint;	/* predicted but not matched: unlabelled */
 	int row;	/* label row, -1: no label */
 	double lx;	/* label centre, mm from the box's left */
 };
 
 static int
-pred_add(struct pred **p, size_t *n, double f, int order, double spacing)
+pred_add(struct pred **p, size_t *n, double f, int order, double spacing,
+    int kind)
 {
 	struct pred *q;
 	size_t i;
 
 	if (!isfinite(f))
 		return 0;
-	/* One line per prediction: the records of a campaign at several
-	 * speeds predict it a little apart (0.3 % from 10 to 100 m/s), and
-	 * two orders of one spacing lie far more than 1 % apart. */
+	/* One line per prediction (track.h); of one order too, since the
+	 * lines of a PSD picture are labelled with it. */
 	for (i = 0; i < *n; i++)
-		if (fabs((*p)[i].f - f) < 0.01 * f && (*p)[i].order == order &&
-		    (fabs((*p)[i].spacing - spacing) <= 1e-3 ||
-		    (isnan((*p)[i].spacing) && isnan(spacing))))
+		if ((*p)[i].order == order && rail_same_track((*p)[i].kind,
+		    (*p)[i].spacing, (*p)[i].f, kind, spacing, f))
 			return 0;
 	if ((q = rail_realloc(*p, (*n + 1) * sizeof *q)) == NULL)
 		return -1;
 	*p = q;
 	q[*n].f = f;
 	q[*n].order = order;
+	q[*n].kind = kind;
 	q[*n].spacing = spacing;
 	q[*n].faint = 0;
 	q[*n].row = -1;
@@ -583,13 +584,14 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 		const double *ph = col(r[i]->matches, "pred_hz");
 		const double *on = col(r[i]->matches, "order");
 		const double *sp = col(r[i]->matches, "spacing_m");
+		const double *kd = col(r[i]->matches, "pred_kind");
 
 		if (ph == NULL)
 			continue;
 		m = rail_block_nrows(r[i]->matches);
 		for (k = 0; k < m; k++)
-			if (pred_add(p, np, ph[k], on ? (int)on[k] : 0,
-			    sp ? sp[k] : NAN) < 0)
+			if (pred_add(p, np, ph[k], on ? rail_int_of(on[k]) : 0,
+			    sp ? sp[k] : NAN, kd ? rail_int_of(kd[k]) : 0) < 0)
 				return -1;
 	}
 	/* railmatch lists every prediction of the band in its metadata as
@@ -599,7 +601,7 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 
 		for (k = 0; b != NULL && k < rail_block_nmeta(b); k++) {
 			const char *key = rail_block_meta_key(b, k);
-			const char *v = rail_block_meta_value(b, k);
+			const char *v = rail_block_meta_value(b, k), *kk;
 			double fr, sp;
 			int on;
 
@@ -608,7 +610,9 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 			    &fr, &on, &sp) != 3)
 				continue;
 			m = *np;
-			if (pred_add(p, np, fr, on, sp) < 0)
+			kk = strstr(v, " kind=");
+			if (pred_add(p, np, fr, on, sp, kk ?
+			    rail_int_of(strtod(kk + 6, NULL)) : 0) < 0)
 				return -1;
 			if (*np > m)
 				(*p)[m].faint = 1;
@@ -619,13 +623,14 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 		const double *fr = col(b, "freq_hz");
 		const double *on = col(b, "order");
 		const double *sp = col(b, "spacing_m");
+		const double *kd = col(b, "kind");
 
 		if (strcmp(rail_block_table(b), "predict") != 0 || fr == NULL)
 			continue;
 		m = rail_block_nrows(b);
 		for (k = 0; k < m; k++)
-			if (pred_add(p, np, fr[k], on ? (int)on[k] : 0,
-			    sp ? sp[k] : NAN) < 0)
+			if (pred_add(p, np, fr[k], on ? rail_int_of(on[k]) : 0,
+			    sp ? sp[k] : NAN, kd ? rail_int_of(kd[k]) : 0) < 0)
 				return -1;
 	}
 	return 0;
@@ -810,7 +815,9 @@ slot_free(const struct slot *s, size_t n, double a, double b)
 static void
 pred_label(const struct pred *p, char *buf, size_t size)
 {
-	if (isfinite(p->spacing))
+	if (p->kind == 3)	/* RAIL_PRED_PINNED_PINNED: d, the fasteners' */
+		snprintf(buf, size, "pinned-pinned  %.3g m", p->spacing);
+	else if (isfinite(p->spacing))
 		snprintf(buf, size, "n=%d  %.3g m", p->order, p->spacing);
 	else
 		snprintf(buf, size, "n=%d", p->order);
@@ -1764,7 +1771,7 @@ scatter_source(const rail_figure *fig, const rail_block *b, const char *y)
 
 struct sline {
 	double spacing, f0;
-	int order, seen;
+	int order, seen, kind;
 	double *x, *y;
 	size_t n;
 };
@@ -1784,15 +1791,15 @@ sline_free(struct sline *l, size_t n)
 /* Add the prediction (x, f) to its line, or start one. */
 static int
 sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
-    int order, int seen)
+    int order, int seen, int kind)
 {
 	struct sline *q;
 	double *a, *b;
 	size_t i;
 
 	for (i = 0; i < *n; i++)
-		if (fabs((*l)[i].spacing - spacing) <= 1e-3 &&
-		    fabs((*l)[i].f0 - f) <= 0.03 * f)
+		if (rail_same_track((*l)[i].kind, (*l)[i].spacing, (*l)[i].f0,
+		    kind, spacing, f))
 			break;
 	if (i == *n) {
 		if ((q = rail_realloc(*l, (*n + 1) * sizeof *q)) == NULL)
@@ -1802,6 +1809,7 @@ sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
 		q[i].spacing = spacing;
 		q[i].f0 = f;
 		q[i].order = order;
+		q[i].kind = kind;
 		(*n)++;
 	}
 	q = &(*l)[i];
@@ -1923,10 +1931,11 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 	for (i = 0; freq && i < fig->nr; i++) {
 		const struct rec *r = &fig->r[i];
 		const rail_block *pb = r->pred ? r->pred : r->matches;
-		const double *pf, *ps, *po, *ob;
+		const double *pf, *ps, *po, *ob, *kd;
 
 		if (pb == NULL || !meta_num(pb, o->xcol, &v))
 			continue;
+		kd = col(pb, r->pred ? "kind" : "pred_kind");
 		pf = col(pb, r->pred ? "freq_hz" : "pred_hz");
 		ps = col(pb, "spacing_m");
 		po = col(pb, "order");
@@ -1939,7 +1948,8 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 			    (pf[k] < o->ylo || pf[k] > o->yhi)))
 				continue;
 			if (sline_add(&ln, &nln, v, pf[k], ps[k], po ?
-			    (int)po[k] : 0, ob ? ob[k] != 0 : 1) < 0)
+			    rail_int_of(po[k]) : 0, ob ? ob[k] != 0 : 1, kd ?
+			    rail_int_of(kd[k]) : 0) < 0)
 				goto out;
 			ylo = fmin(ylo, pf[k]);
 			yhi = fmax(yhi, pf[k]);
@@ -2061,7 +2071,8 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 				line_runs(q->x, q->y, q->n);
 			pllsty(1);
 			pred_label(&(struct pred){ .order = q->order,
-			    .spacing = q->spacing }, lab, sizeof lab);
+			    .spacing = q->spacing, .kind = q->kind }, lab,
+			    sizeof lab);
 			desc_add(d, "predicted%s: %s; ", q->seen ? "" :
 			    " (not observed)", lab);
 			t = (q->x[q->n - 1] == q->x[0] ? ly[0] : q->y[q->n - 1]);

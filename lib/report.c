@@ -8,6 +8,7 @@
  */
 #include "report_int.h"
 #include "names.h"
+#include "track.h"
 #include "utf8.h"
 
 #include <ctype.h>
@@ -319,8 +320,8 @@ int
 report_same_track(const rail_prediction *p, int kind, double spacing_m,
     double freq_hz)
 {
-	return p->kind == kind && fabs(p->spacing_m - spacing_m) <= 1e-3 &&
-	    fabs(p->freq_hz - freq_hz) <= 0.05 * fabs(freq_hz);
+	return rail_same_track(p->kind, p->spacing_m, p->freq_hz, kind,
+	    spacing_m, freq_hz);
 }
 
 /* The tolerance railmatch wrote ("max(2 bins, 3%)", "5 Hz", "2%"). */
@@ -439,7 +440,7 @@ rail_report_explain_pinned(char *buf, size_t size, double span_m,
 int
 report_int(double v)
 {
-	return isfinite(v) && fabs(v) < 1e6 ? (int)v : 0;
+	return rail_int_of(v);
 }
 
 void

@@ -44,10 +44,7 @@ int report_predictions(const struct rrec *rec, rail_prediction **out,
     int **seen, size_t *n);
 
 /* Is p (a record's prediction) on the track of a summary row of this kind,
- * spacing (within 1 mm) and mean predicted frequency?  The order is not
- * compared: one interference can be n = 3 at one speed and n = 4 at
- * another (match.c); the frequency within 5 %, which it never leaves
- * between 10 and 100 m/s. */
+ * spacing and mean predicted frequency (rail_same_track, track.h)? */
 int report_same_track(const rail_prediction *p, int kind, double spacing_m,
     double freq_hz);
 
