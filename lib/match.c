@@ -109,6 +109,23 @@ rail_match_pair(const double *freq, size_t n, const rail_prediction *pred,
 	return 0;
 }
 
+double
+rail_block_df(const rail_block *b)
+{
+	double df, fs, nfft;
+
+	if (rail_block_get(b, "df_hz") != NULL &&
+	    rail_block_get_double(b, "df_hz", &df) == 0 && df > 0)
+		return df;
+	if (rail_block_get(b, "fs_hz") != NULL &&
+	    rail_block_get(b, "nfft") != NULL &&
+	    rail_block_get_double(b, "fs_hz", &fs) == 0 &&
+	    rail_block_get_double(b, "nfft", &nfft) == 0 && fs > 0 && nfft > 0)
+		return fs / nfft;
+	rail_error_clear();
+	return 0;
+}
+
 int
 rail_prediction_cmp(const void *a, const void *b)
 {

@@ -68,6 +68,11 @@ int rail_match_predictions(const rail_params *p, double speed,
     const rail_tolerance *t, double df, double min_eta,
     rail_prediction **out, size_t *n);
 
+/* The bin spacing (Hz) of the PSD a block's peaks came from: its df_hz,
+ * else fs_hz / nfft; 0 when unknown (the default tolerance is then 3 %
+ * alone). */
+double rail_block_df(const rail_block *b);
+
 /* qsort order of predictions: by frequency, then spacing, then order. */
 int rail_prediction_cmp(const void *a, const void *b);
 

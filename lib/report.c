@@ -345,18 +345,6 @@ block_tolerance(const rail_block *b, rail_tolerance *t)
 	}
 }
 
-static double
-block_df(const rail_block *b)
-{
-	double df = report_meta(b, "df_hz"), fs, nfft;
-
-	if (df > 0)
-		return df;
-	fs = report_meta(b, "fs_hz");
-	nfft = report_meta(b, "nfft");
-	return fs > 0 && nfft > 0 ? fs / nfft : 0;
-}
-
 int
 report_prepare(rail_report *r)
 {
@@ -395,7 +383,7 @@ report_prepare(rail_report *r)
 			return -1;
 		}
 		rc = rail_campaign_add(c, q->matches, p, np,
-		    block_df(q->matches));
+		    rail_block_df(q->matches));
 		free(p);
 		if (rc < 0) {
 			rail_campaign_free(c);

@@ -91,20 +91,6 @@ block_speed(const rail_block *b, double *v)
 	    "(railwelch --meta speed=60km/h)");
 }
 
-static double
-block_df(const rail_block *b)
-{
-	double df, fs, nfft;
-
-	if (rail_block_get_double(b, "df_hz", &df) == 0 && df > 0)
-		return df;
-	if (rail_block_get_double(b, "fs_hz", &fs) == 0 &&
-	    rail_block_get_double(b, "nfft", &nfft) == 0 && fs > 0 && nfft > 0)
-		return fs / nfft;
-	rail_error_clear();
-	return 0;
-}
-
 static int
 block_band(const rail_block *b, double *lo, double *hi)
 {
@@ -151,7 +137,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 	if (block_speed(in, &R.speed) < 0 ||
 	    block_band(in, &R.band_lo, &R.band_hi) < 0)
 		return -1;
-	R.df = block_df(in);
+	R.df = rail_block_df(in);
 	if ((jf = rail_block_find_column(in, "freq_hz")) < 0)
 		return rail_fail("no freq_hz column");
 	js = rail_block_find_column(in, "freq_sd_hz");

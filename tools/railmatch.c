@@ -111,22 +111,6 @@ block_speed(const rail_block *b, double *v)
 	    "(railwelch --meta speed=60km/h)");
 }
 
-/* The bin spacing of the PSD the peaks came from; 0 when unknown (the
- * default tolerance is then 3 % alone). */
-static double
-block_df(const rail_block *b)
-{
-	double df, fs, nfft;
-
-	if (rail_block_get_double(b, "df_hz", &df) == 0 && df > 0)
-		return df;
-	if (rail_block_get_double(b, "fs_hz", &fs) == 0 &&
-	    rail_block_get_double(b, "nfft", &nfft) == 0 && fs > 0 && nfft > 0)
-		return fs / nfft;
-	rail_error_clear();
-	return 0;
-}
-
 /* The band of the predictions: --band, else the peaks block's; either
  * ends at the Nyquist frequency when the block gives the rate, since no
  * peak lies above it. */
@@ -257,7 +241,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 		    rail_block_table(in));
 	if (block_speed(in, &speed) < 0 || block_band(in, &lo, &hi) < 0)
 		return -1;
-	df = block_df(in);
+	df = rail_block_df(in);
 	if (predictions(speed, lo, hi, df) < 0)
 		return -1;
 	if ((out = rail_match_block(in, speed, cache.pred, cache.n, &opt.tol,
