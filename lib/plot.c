@@ -9,6 +9,11 @@
  * plot_output.c.
  */
 #include "plot.h"
+#include "files.h"
+#include "names.h"
+#include "quantile.h"
+#include "track.h"
+#include "utf8.h"
 #include "plot_output.h"
 
 #include <sys/stat.h>
@@ -48,7 +53,7 @@ static double base_chr = 1;
 enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID, COL_FAINT,
 	COL_PEAK_KEY, COL_UNEXP, COL_UNEXP_KEY, COL_RAMP0, COL_CURVE0 = 2,
-	NCURVE = 8, NRAMP = 5, NCOL = 24
+	NCURVE = 8, NRAMP = 5, COL_WL = 24, NCOL = 25
 };
 
 static const int curve_rgb[NCURVE][3] = {
@@ -80,13 +85,6 @@ grid_shape(size_t n, size_t *nx, size_t *ny)
 		*nx = (size_t)ceil(sqrt((double)n));
 		*ny = (n + *nx - 1) / *nx;
 	}
-}
-
-/* A stream's "order" cell as an int (0 when absent or out of range). */
-static int
-order_of(const double *on, size_t k)
-{
-	return on != NULL && fabs(on[k]) < 1e6 ? (int)on[k] : 0;
 }
 
 static int
@@ -411,6 +409,7 @@ set_colours(void)
 	plscol0(COL_PRED, 90, 90, 90);
 	plscol0(COL_GRID, 225, 225, 225);
 	plscol0(COL_FAINT, 185, 185, 185);
+	plscol0(COL_WL, 44, 160, 44);	/* fixed wavelengths, as in HTML */
 	/* The legend's sample of a peak: nearly the markers' colour, but not
 	 * it, so that the markers can still be counted. */
 	plscol0(COL_PEAK_KEY, 205, 0, 102);
@@ -551,33 +550,33 @@ band_of(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 
 struct pred {
 	double f, spacing;
-	int order;
+	int order, kind;
 	int faint;	/* predicted but not matched: unlabelled */
 	int row;	/* label row, -1: no label */
 	double lx;	/* label centre, mm from the box's left */
 };
 
 static int
-pred_add(struct pred **p, size_t *n, double f, int order, double spacing)
+pred_add(struct pred **p, size_t *n, double f, int order, double spacing,
+    int kind)
 {
 	struct pred *q;
 	size_t i;
 
 	if (!isfinite(f))
 		return 0;
-	/* One line per prediction: the records of a campaign at several
-	 * speeds predict it a little apart (0.3 % from 10 to 100 m/s), and
-	 * two orders of one spacing lie far more than 1 % apart. */
+	/* One line per prediction (track.h); of one order too, since the
+	 * lines of a PSD picture are labelled with it. */
 	for (i = 0; i < *n; i++)
-		if (fabs((*p)[i].f - f) < 0.01 * f && (*p)[i].order == order &&
-		    (fabs((*p)[i].spacing - spacing) <= 1e-3 ||
-		    (isnan((*p)[i].spacing) && isnan(spacing))))
+		if ((*p)[i].order == order && rail_same_track((*p)[i].kind,
+		    (*p)[i].spacing, (*p)[i].f, kind, spacing, f))
 			return 0;
 	if ((q = rail_realloc(*p, (*n + 1) * sizeof *q)) == NULL)
 		return -1;
 	*p = q;
 	q[*n].f = f;
 	q[*n].order = order;
+	q[*n].kind = kind;
 	q[*n].spacing = spacing;
 	q[*n].faint = 0;
 	q[*n].row = -1;
@@ -599,13 +598,14 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 		const double *ph = col(r[i]->matches, "pred_hz");
 		const double *on = col(r[i]->matches, "order");
 		const double *sp = col(r[i]->matches, "spacing_m");
+		const double *kd = col(r[i]->matches, "pred_kind");
 
 		if (ph == NULL)
 			continue;
 		m = rail_block_nrows(r[i]->matches);
 		for (k = 0; k < m; k++)
-			if (pred_add(p, np, ph[k], order_of(on, k),
-			    sp ? sp[k] : NAN) < 0)
+			if (pred_add(p, np, ph[k], on ? rail_int_of(on[k]) : 0,
+			    sp ? sp[k] : NAN, kd ? rail_int_of(kd[k]) : 0) < 0)
 				return -1;
 	}
 	/* railmatch lists every prediction of the band in its metadata as
@@ -615,7 +615,7 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 
 		for (k = 0; b != NULL && k < rail_block_nmeta(b); k++) {
 			const char *key = rail_block_meta_key(b, k);
-			const char *v = rail_block_meta_value(b, k);
+			const char *v = rail_block_meta_value(b, k), *kk;
 			double fr, sp;
 			int on;
 
@@ -624,7 +624,9 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 			    &fr, &on, &sp) != 3)
 				continue;
 			m = *np;
-			if (pred_add(p, np, fr, on, sp) < 0)
+			kk = strstr(v, " kind=");
+			if (pred_add(p, np, fr, on, sp, kk ?
+			    rail_int_of(strtod(kk + 6, NULL)) : 0) < 0)
 				return -1;
 			if (*np > m)
 				(*p)[m].faint = 1;
@@ -635,13 +637,14 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 		const double *fr = col(b, "freq_hz");
 		const double *on = col(b, "order");
 		const double *sp = col(b, "spacing_m");
+		const double *kd = col(b, "kind");
 
 		if (strcmp(rail_block_table(b), "predict") != 0 || fr == NULL)
 			continue;
 		m = rail_block_nrows(b);
 		for (k = 0; k < m; k++)
-			if (pred_add(p, np, fr[k], order_of(on, k),
-			    sp ? sp[k] : NAN) < 0)
+			if (pred_add(p, np, fr[k], on ? rail_int_of(on[k]) : 0,
+			    sp ? sp[k] : NAN, kd ? rail_int_of(kd[k]) : 0) < 0)
 				return -1;
 	}
 	return 0;
@@ -669,6 +672,7 @@ marker(double x, double y, const struct range *g, int logx)
  * the length of its texts.
  */
 #define NLEG 24
+#define LEG_MAXC 40	/* code points of a legend's text */
 
 struct legend {
 	int n;
@@ -677,7 +681,8 @@ struct legend {
 	PLINT lsty[NLEG], scol[NLEG], snum[NLEG];
 	PLFLT bscale[NLEG], bwidth[NLEG], lwidth[NLEG], sscale[NLEG];
 	const char *text[NLEG], *sym[NLEG];
-	char buf[NLEG][48];
+	char buf[NLEG][4 * LEG_MAXC + 1];
+	char full[NLEG][256];	/* the texts whole, to shorten again */
 };
 
 static void
@@ -698,10 +703,13 @@ leg_add(struct legend *l, PLINT opt, int colour, int style, const char *text)
 	l->snum[i] = 1;
 	l->sscale[i] = 1;
 	l->sym[i] = "\xe2\x96\xbc";	/* U+25BC, the peak marker's shape */
-	snprintf(l->buf[i], sizeof l->buf[i], "%s", text);
+	/* A long name keeps its start and its end (what tells names of
+	 * one campaign apart), in whole characters. */
+	snprintf(l->full[i], sizeof l->full[i], "%s", text);
+	rail_utf8_abbrev(l->buf[i], sizeof l->buf[i], text, LEG_MAXC, "~");
 	l->text[i] = l->buf[i];
-	if (strlen(l->buf[i]) > l->maxlen)
-		l->maxlen = strlen(l->buf[i]);
+	if (rail_utf8_len(l->buf[i]) > l->maxlen)
+		l->maxlen = rail_utf8_len(l->buf[i]);
 	l->n++;
 }
 
@@ -739,6 +747,10 @@ leg_width(const struct legend *l)
  * and axis labels (in character heights) and for a legend of lw mm on the
  * right; the box's size in mm.
  */
+/* The narrower of the margins left and right of the last box set (mm):
+ * a title centred on the box may reach that far past it either side. */
+static double box_margin;
+
 static void
 set_box(double lw, double *wmm, double *hmm)
 {
@@ -751,6 +763,7 @@ set_box(double lw, double *wmm, double *hmm)
 	h = sy1 - sy0;
 	if (lw > 0)
 		r = fmin(lw + 1.5 * ht, 0.4 * w);
+	box_margin = fmin(l, r);
 	*wmm = fmax(w - l - r, 1);
 	*hmm = fmax(h - b - t, 1);
 	plsvpa(l, l + *wmm, b, b + *hmm);
@@ -816,7 +829,9 @@ slot_free(const struct slot *s, size_t n, double a, double b)
 static void
 pred_label(const struct pred *p, char *buf, size_t size)
 {
-	if (isfinite(p->spacing))
+	if (p->kind == 3)	/* RAIL_PRED_PINNED_PINNED: d, the fasteners' */
+		snprintf(buf, size, "pinned-pinned  %.3g m", p->spacing);
+	else if (isfinite(p->spacing))
 		snprintf(buf, size, "n=%d  %.3g m", p->order, p->spacing);
 	else
 		snprintf(buf, size, "n=%d", p->order);
@@ -949,28 +964,6 @@ mband_free(struct mband *m)
 }
 
 static int
-dbl_cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
-/* The q-quantile of sorted v[0..n), interpolated (numpy's default). */
-static double
-quantile(const double *v, size_t n, double q)
-{
-	double pos = q * (double)(n - 1);
-	size_t i = (size_t)floor(pos);
-
-	if (n == 0)
-		return NAN;
-	if (i + 1 >= n)
-		return v[n - 1];
-	return v[i] + (pos - (double)i) * (v[i + 1] - v[i]);
-}
-
-static int
 mband_make(const struct rec *const *r, size_t n, struct mband *m)
 {
 	const double *f0 = col(r[0]->psd, "freq_hz");
@@ -1013,10 +1006,10 @@ mband_make(const struct rec *const *r, size_t n, struct mband *m)
 			if (isfinite(y))
 				v[q++] = y;
 		}
-		qsort(v, q, sizeof *v, dbl_cmp);
-		m->med[j] = quantile(v, q, 0.5);
-		m->q10[j] = quantile(v, q, 0.1);
-		m->q90[j] = quantile(v, q, 0.9);
+		qsort(v, q, sizeof *v, rail_dbl_cmp);
+		m->med[j] = rail_quantile(v, q, 0.5);
+		m->q10[j] = rail_quantile(v, q, 0.1);
+		m->q90[j] = rail_quantile(v, q, 0.9);
 	}
 	free(v);
 	free(at);
@@ -1044,19 +1037,49 @@ leg_fit(struct legend *l, double hmm)
 	l->n = max;
 }
 
-/* A title shortened with "..." to fit w mm at the current size. */
+/* A title shortened with "..." to fit w mm at the current size: in its
+ * middle, so that its end (the pass, the speed, the rate) stays.  t holds
+ * 512 bytes. */
 static void
 fit_title(char *t, double wmm)
 {
 	size_t max = (size_t)(wmm / (CHR_W * chr_mm()));
+	char s[512];
 
-	if (strlen(t) <= max || max < 8)
+	if (rail_utf8_len(t) <= max || max < 8)
 		return;
-	max -= 3;
-	/* Not inside a UTF-8 sequence. */
-	while (max > 0 && ((unsigned char)t[max] & 0xc0) == 0x80)
-		max--;
-	memcpy(t + max, "...", 4);
+	snprintf(s, sizeof s, "%s", t);
+	/* "..." is three characters where the abbreviation reckons one. */
+	rail_utf8_abbrev(t, 512, s, max - 2, "...");
+}
+
+/*
+ * The legend's width (mm), its texts shortened (start and end kept) until
+ * the legend and extra mm take at most the 40 % of the subpage's width
+ * that set_box gives them: a legend never runs off the picture.
+ */
+static double
+leg_room(struct legend *l, double extra)
+{
+	PLFLT sx0, sx1, sy0, sy1;
+	double cap, ht = chr_mm();
+	int i;
+
+	plgspa(&sx0, &sx1, &sy0, &sy1);
+	cap = 0.4 * (sx1 - sx0) - 1.5 * ht - extra;
+	while (l->n > 0 && leg_width(l) > cap && l->maxlen > 8) {
+		size_t m = l->maxlen - 1;
+
+		l->maxlen = 0;
+		for (i = 0; i < l->n; i++) {
+			if (rail_utf8_len(l->buf[i]) > m)
+				rail_utf8_abbrev(l->buf[i], sizeof l->buf[i],
+				    l->full[i], m, "~");
+			if (rail_utf8_len(l->buf[i]) > l->maxlen)
+				l->maxlen = rail_utf8_len(l->buf[i]);
+		}
+	}
+	return leg_width(l) + extra;
 }
 
 /* The lowest value drawn (dB) between world x a and b: the 10 % curve of
@@ -1190,7 +1213,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 			leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_BAND, 1, lab);
 		}
 	}
-	set_box(leg_width(&leg), &wmm, &hmm);
+	set_box(leg_room(&leg, 0), &wmm, &hmm);
 	leg_fit(&leg, hmm);
 	x0 = wx(logx, g.xlo);
 	x1 = wx(logx, g.xhi);
@@ -1425,7 +1448,7 @@ psd_panel(const rail_figure *fig, const struct rec *const *r, size_t n,
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	fit_title(title, wmm + 5 * chr_mm());
+	fit_title(title, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	pllab("Frequency (Hz)", ytext, title);
 	desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title, ylab);
 	leg_draw(&leg, wmm);
@@ -1616,9 +1639,16 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 		}
 		if (pass == 0) {
 			if (nfound == 0) {
+				/* x may be a metadata key (speed_mps) that
+				 * the tables lack: say that too. */
 				rc = rail_fail("no table has the columns %s and "
-				    "%s%s%s", o->xcol, o->ycols[0],
-				    o->by ? " and " : "", o->by ? o->by : "");
+				    "%s%s%s%s%s%s", o->xcol, o->ycols[0],
+				    o->by ? " and " : "", o->by ? o->by : "",
+				    o->by ? "" : ", nor a metadata entry ",
+				    o->by ? "" : o->xcol, o->by ? "" :
+				    strcmp(o->xcol, "speed_mps") == 0 ?
+				    " (no speed: railwelch --meta speed=...)" :
+				    "");
 				goto out;
 			}
 			if (ndata == 0) {
@@ -1655,7 +1685,7 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 			}
 			if (ndata < 2)
 				lg.n = 0;
-			set_box(leg_width(&lg), &wmm, &hmm);
+			set_box(leg_room(&lg, 0), &wmm, &hmm);
 			leg_fit(&lg, hmm);
 			plwind(xlo, xhi, ylo, yhi);
 			plcol0(COL_GRID);
@@ -1676,7 +1706,7 @@ xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	if (o->title != NULL)
 		title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", title ? title : "");
-	fit_title(tbuf, wmm + 5 * chr_mm());
+	fit_title(tbuf, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	pllab(xl, yl, tbuf);
 	leg_draw(&lg, wmm);
 	leg_desc(&lg, d);
@@ -1755,7 +1785,7 @@ scatter_source(const rail_figure *fig, const rail_block *b, const char *y)
 
 struct sline {
 	double spacing, f0;
-	int order, seen;
+	int order, seen, kind;
 	double *x, *y;
 	size_t n;
 };
@@ -1775,15 +1805,15 @@ sline_free(struct sline *l, size_t n)
 /* Add the prediction (x, f) to its line, or start one. */
 static int
 sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
-    int order, int seen)
+    int order, int seen, int kind)
 {
 	struct sline *q;
 	double *a, *b;
 	size_t i;
 
 	for (i = 0; i < *n; i++)
-		if (fabs((*l)[i].spacing - spacing) <= 1e-3 &&
-		    fabs((*l)[i].f0 - f) <= 0.03 * f)
+		if (rail_same_track((*l)[i].kind, (*l)[i].spacing, (*l)[i].f0,
+		    kind, spacing, f))
 			break;
 	if (i == *n) {
 		if ((q = rail_realloc(*l, (*n + 1) * sizeof *q)) == NULL)
@@ -1793,6 +1823,7 @@ sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
 		q[i].spacing = spacing;
 		q[i].f0 = f;
 		q[i].order = order;
+		q[i].kind = kind;
 		(*n)++;
 	}
 	q = &(*l)[i];
@@ -1841,6 +1872,38 @@ key_unit(const char *k)
 	return "1";
 }
 
+/*
+ * The wavelengths (m) of the kind 2 rows ("fixed wavelength") of the
+ * summary tables among the figure's blocks, into lam (at most max); the
+ * number of them.  Only against a speed in m/s (x = speed_mps), where the
+ * line f = V / lambda means something.
+ */
+static size_t
+wavelengths(const rail_figure *fig, const rail_plot_opts *o, double *lam,
+    size_t max)
+{
+	size_t i, k, n = 0;
+
+	if (strcmp(o->xcol, "speed_mps") != 0)
+		return 0;
+	for (i = 0; i < fig->nb; i++) {
+		const rail_block *b = fig->b[i];
+		const double *kd = col(b, "kind"), *wl = col(b,
+		    "wavelength_mean_m");
+
+		if (strcmp(rail_block_table(b), "summary") != 0 || kd == NULL ||
+		    wl == NULL)
+			continue;
+		for (k = 0; k < rail_block_nrows(b); k++)
+			if (kd[k] == 2 && wl[k] > 0 && isfinite(wl[k])) {
+				if (lam != NULL && n < max)
+					lam[n] = wl[k];
+				n++;
+			}
+	}
+	return lam != NULL && n > max ? max : n;
+}
+
 static int
 scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
     int *npoints)
@@ -1882,10 +1945,11 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 	for (i = 0; freq && i < fig->nr; i++) {
 		const struct rec *r = &fig->r[i];
 		const rail_block *pb = r->pred ? r->pred : r->matches;
-		const double *pf, *ps, *po, *ob;
+		const double *pf, *ps, *po, *ob, *kd;
 
 		if (pb == NULL || !meta_num(pb, o->xcol, &v))
 			continue;
+		kd = col(pb, r->pred ? "kind" : "pred_kind");
 		pf = col(pb, r->pred ? "freq_hz" : "pred_hz");
 		ps = col(pb, "spacing_m");
 		po = col(pb, "order");
@@ -1898,7 +1962,8 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 			    (pf[k] < o->ylo || pf[k] > o->yhi)))
 				continue;
 			if (sline_add(&ln, &nln, v, pf[k], ps[k], po ?
-			    (int)po[k] : 0, ob ? ob[k] != 0 : 1) < 0)
+			    rail_int_of(po[k]) : 0, ob ? ob[k] != 0 : 1, kd ?
+			    rail_int_of(kd[k]) : 0) < 0)
 				goto out;
 			ylo = fmin(ylo, pf[k]);
 			yhi = fmax(yhi, pf[k]);
@@ -1978,7 +2043,10 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 		if (v < (double)nln)
 			leg_add(&lg, PL_LEGEND_LINE, COL_FAINT, 3,
 			    "predicted, no peak");
-		set_box(leg_width(&lg), &wmm, &hmm);
+		if (wavelengths(fig, o, NULL, 0) > 0)
+			leg_add(&lg, PL_LEGEND_LINE, COL_WL, 4,
+			    "fixed wavelength");
+		set_box(leg_room(&lg, 0), &wmm, &hmm);
 		leg_fit(&lg, hmm);
 		plwind(xlo, xhi, ylo, yhi);
 		plcol0(COL_GRID);
@@ -2017,7 +2085,8 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 				line_runs(q->x, q->y, q->n);
 			pllsty(1);
 			pred_label(&(struct pred){ .order = q->order,
-			    .spacing = q->spacing }, lab, sizeof lab);
+			    .spacing = q->spacing, .kind = q->kind }, lab,
+			    sizeof lab);
 			desc_add(d, "predicted%s: %s; ", q->seen ? "" :
 			    " (not observed)", lab);
 			t = (q->x[q->n - 1] == q->x[0] ? ly[0] : q->y[q->n - 1]);
@@ -2032,6 +2101,27 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 			}
 		}
 		plschr(0, base_chr);
+		/* The summary's fixed wavelengths: f = V / lambda. */
+		{
+			double lam[NLEG];
+			size_t nw = wavelengths(fig, o, lam, NLEG), j;
+			PLFLT lx[2], ly[2];
+
+			plcol0(COL_WL);
+			pllsty(4);
+			for (j = 0; j < nw; j++) {
+				/* The part of the line inside the box. */
+				lx[0] = fmax(xlo, ylo * lam[j]);
+				lx[1] = fmin(xhi, yhi * lam[j]);
+				if (!(lx[1] > lx[0]))
+					continue;
+				ly[0] = lx[0] / lam[j];
+				ly[1] = lx[1] / lam[j];
+				plline(2, lx, ly);
+				desc_add(d, "fixed wavelength: %g m; ", lam[j]);
+			}
+			pllsty(1);
+		}
 	}
 	plcol0(COL_FG);
 	plbox("bcnst", 0, 0, "bcnstv", 0, 0);
@@ -2041,7 +2131,7 @@ scatter_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d,
 	    "Peak frequency against speed" : "");
 	if (o->title == NULL && !freq)
 		snprintf(tbuf, sizeof tbuf, "%s against %s", y, o->xcol);
-	fit_title(tbuf, wmm + 5 * chr_mm());
+	fit_title(tbuf, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	pllab(xl, yl, tbuf);
 	leg_draw(&lg, wmm);
 	leg_desc(&lg, d);
@@ -2075,7 +2165,7 @@ wrow_cmp(const void *a, const void *b)
 		return isfinite(x->key) ? -1 : 1;
 	if (isfinite(x->key) && x->key != y->key)
 		return x->key < y->key ? -1 : 1;
-	return strcmp(x->r->name, y->r->name);
+	return rail_namecmp(x->r->name, y->r->name);
 }
 
 static int
@@ -2109,8 +2199,11 @@ waterfall_panel(const struct rec *const *r, size_t n,
 		w[i].key = meta_num(r[i]->psd, key, &v) ? v : NAN;
 	}
 	qsort(w, n, sizeof *w, wrow_cmp);
+	/* n + 1 values a column: plimage colours the cell between two
+	 * samples by the first, so that n rows need n + 1 samples (the last
+	 * repeats the top row). */
 	for (j = 0; j < nx; j++)
-		if ((z[j] = rail_calloc(n, sizeof **z)) == NULL)
+		if ((z[j] = rail_calloc(n + 1, sizeof **z)) == NULL)
 			goto out;
 	for (i = 0; i < n; i++) {
 		const double *f = col(w[i].r->psd, "freq_hz");
@@ -2132,23 +2225,25 @@ waterfall_panel(const struct rec *const *r, size_t n,
 				all[nall++] = y;
 		}
 	}
-	qsort(all, nall, sizeof *all, dbl_cmp);
-	lo = quantile(all, nall, 0.02);
-	hi = quantile(all, nall, 0.995);
+	qsort(all, nall, sizeof *all, rail_dbl_cmp);
+	lo = rail_quantile(all, nall, 0.02);
+	hi = rail_quantile(all, nall, 0.995);
 	if (!(hi > lo))
 		hi = lo + 1;
 	/* plimage leaves values outside [lo, hi] blank: clamp them. */
-	for (j = 0; j < nx; j++)
+	for (j = 0; j < nx; j++) {
 		for (i = 0; i < n; i++)
 			z[j][i] = isfinite(z[j][i]) ? fmin(fmax(z[j][i], lo), hi) :
 			    lo;
+		z[j][n] = z[j][n - 1];
+	}
 	for (k = 0; k < NRAMP; k++) {
 		snprintf(lab, sizeof lab, "%.0f dB", round(lo + (hi - lo) *
 		    (double)(NRAMP - 1 - k) / (NRAMP - 1)) + 0.0);
 		leg_add(&lg, PL_LEGEND_COLOR_BOX, COL_RAMP0 + NRAMP - 1 -
 		    (int)k, 1, lab);
 	}
-	set_box(leg_width(&lg) + 8 * chr_mm(), &wmm, &hmm);
+	set_box(leg_room(&lg, 8 * chr_mm()), &wmm, &hmm);
 	plwind(g.xlo, g.xhi, 0, (double)n);
 	{
 		PLFLT pos[NRAMP], rr[NRAMP], gg[NRAMP], bb[NRAMP];
@@ -2161,7 +2256,7 @@ waterfall_panel(const struct rec *const *r, size_t n,
 		}
 		plscmap1l(1, NRAMP, pos, rr, gg, bb, NULL);
 	}
-	plimage((const PLFLT *const *)z, (PLINT)nx, (PLINT)n, f0[j0],
+	plimage((const PLFLT *const *)z, (PLINT)nx, (PLINT)n + 1, f0[j0],
 	    f0[j0 + nx - 1], 0, (double)n, lo, hi, f0[j0], f0[j0 + nx - 1],
 	    0, (double)n);
 	plcol0(COL_FG);
@@ -2186,7 +2281,7 @@ waterfall_panel(const struct rec *const *r, size_t n,
 	if (o->title == NULL)
 		snprintf(tbuf, sizeof tbuf, "%zu records by %s, PSD in dB", n,
 		    strcmp(key, "speed_mps") == 0 ? "speed" : key);
-	fit_title(tbuf, wmm + 5 * chr_mm());
+	fit_title(tbuf, wmm + 2 * fmax(box_margin - chr_mm(), 0));
 	snprintf(lab, sizeof lab, "records by %s", strcmp(key, "speed_mps") ==
 	    0 ? "speed" : key);
 	pllab("Frequency (Hz)", lab, tbuf);
@@ -2267,7 +2362,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	/* Draw into a new file beside path, renamed over it on success:
 	 * a failure never leaves a partial picture (nor PLplot a prompt
 	 * for another file name). */
-	if (rail_plot_tmp_create(path, tmp, sizeof tmp) < 0) {
+	if (rail_tmp_create(path, tmp, sizeof tmp) < 0) {
 		free(recs);
 		return -1;
 	}
@@ -2336,12 +2431,35 @@ rail_figure_render(rail_figure *fig, const char *path,
 		rc = rail_plot_is_scatter(fig, o) ? scatter_panel(fig, o, &d,
 		    &npeaks) : xy_panel(fig, o, &d);
 	} else if (o->waterfall) {
+		const char *key = o->order ? o->order : "speed_mps";
+		size_t nk = 0;
+		double kv;
+
+		/* A misspelt or text key orders nothing: say so. */
+		for (i = 0; i < n; i++)
+			nk += meta_num(recs[i]->psd, key, &kv);
 		pladv(0);
-		rc = waterfall_panel(recs, n, o, &d);
+		if (nk == 0 && n > 1 && note_add(fig, 0, "--order %s: no record "
+		    "has a number for this key; the rows are by name", key) < 0)
+			rc = -1;
+		else
+			rc = waterfall_panel(recs, n, o, &d);
 	} else if (o->grid) {
+		/* One y range for every panel, so that levels compare at a
+		 * glance: that of all records, with room above for the
+		 * labels. */
+		rail_plot_opts og = *o;
+		struct range gr;
+		double top;
+
+		if (!isfinite(o->ylo)) {
+			psd_range(recs, n, o, &gr, &top);
+			og.ylo = gr.ylo;
+			og.yhi = 5 * ceil((top + 0.25 * (top - gr.ylo)) / 5);
+		}
 		for (i = 0, rc = 0; i < n && rc == 0; i++) {
 			pladv(0);
-			rc = psd_panel(fig, &recs[i], 1, o, &d, &npeaks);
+			rc = psd_panel(fig, &recs[i], 1, &og, &d, &npeaks);
 		}
 	} else {
 		pladv(0);

@@ -100,22 +100,6 @@ block_speed(const rail_block *b, double *v)
 	    "(railwelch --meta speed=60km/h)");
 }
 
-/* The bin spacing of the PSD the peaks came from; 0 when unknown (the
- * default tolerance is then 3 % alone). */
-static double
-block_df(const rail_block *b)
-{
-	double df, fs, nfft;
-
-	if (rail_block_get_double(b, "df_hz", &df) == 0 && df > 0)
-		return df;
-	if (rail_block_get_double(b, "fs_hz", &fs) == 0 &&
-	    rail_block_get_double(b, "nfft", &nfft) == 0 && fs > 0 && nfft > 0)
-		return fs / nfft;
-	rail_error_clear();
-	return 0;
-}
-
 /* The band of the predictions: --band, else the peaks block's; either
  * ends at the Nyquist frequency when the block gives the rate, since no
  * peak lies above it. */
@@ -220,13 +204,14 @@ put(const char *name, rail_block *b, const char *what)
 }
 
 /* The predictions of the record as a table of their own, after its
- * matches (whose record name the store may have given). */
+ * matches (whose record name the store may have given); stored only when
+ * the matches were (store: 1), never beside matches that are not there. */
 static int
-predictions_table(const char *name, const rail_block *matches)
+predictions_table(const char *name, const rail_block *matches, int store)
 {
 	rail_block *p = rail_predictions_block(matches, cache.pred, cache.n);
 	char hex[65];
-	int status;
+	int status = 0;
 
 	if (p == NULL)
 		return -1;
@@ -237,7 +222,8 @@ predictions_table(const char *name, const rail_block *matches)
 		rail_block_free(p);
 		return -1;
 	}
-	status = put(name, p, "predictions");
+	if (store)
+		status = put(name, p, "predictions");
 	cli_write_block(p);
 	rail_block_free(p);
 	return status;
@@ -255,7 +241,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 		    rail_block_table(in));
 	if (block_speed(in, &speed) < 0 || block_band(in, &lo, &hi) < 0)
 		return -1;
-	df = block_df(in);
+	df = rail_block_df(in);
 	if (predictions(speed, lo, hi, df) < 0)
 		return -1;
 	if ((out = rail_match_block(in, speed, cache.pred, cache.n, &opt.tol,
@@ -279,7 +265,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 	}
 	status = put(name, out, "matches");
 	cli_write_block(out);
-	status |= predictions_table(name, out);
+	status |= predictions_table(name, out, status == 0);
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
 		rail_block_free(out);

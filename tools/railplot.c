@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "files.h"
 #include "plot.h"
 #include "quantity.h"
 #include "store.h"
@@ -69,23 +70,6 @@ static const struct option longopts[] = {
 	{ "yrange", required_argument, NULL, OPT_YRANGE },
 	{ NULL, 0, NULL, 0 }
 };
-
-/* An HDF5 file starts with this signature (at offset 0 for our stores). */
-static int
-is_store(const char *path)
-{
-	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
-	    0x1a, '\n' };
-	unsigned char buf[8];
-	FILE *f;
-	size_t n;
-
-	if (strcmp(path, "-") == 0 || (f = fopen(path, "rb")) == NULL)
-		return 0;
-	n = fread(buf, 1, sizeof buf, f);
-	fclose(f);
-	return n == sizeof buf && memcmp(buf, sig, sizeof sig) == 0;
-}
 
 static int
 read_stream(rail_figure *fig, const char *path)
@@ -148,7 +132,8 @@ has_table(char **t, size_t n, const char *name)
  * campaign summary, are not pictures and are passed over).
  */
 static int
-read_store(rail_figure *fig, const char *store, char **names, size_t n)
+read_store(rail_figure *fig, const char *store, char **names, size_t n,
+    int summary)
 {
 	static const char *const tables[] = { "psd", "peaks", "matches",
 	    "predictions" };
@@ -171,7 +156,16 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n)
 			rc = -1;
 			continue;
 		}
-		if (!has_table(tabs, ntab, "psd")) {
+		if (summary && has_table(tabs, ntab, "summary") &&
+		    !has_table(tabs, ntab, "psd")) {
+			/* The campaign's fixed wavelengths, for the lines of
+			 * a speed scatter. */
+			if ((b = rail_store_get(store, names[i], "summary")) ==
+			    NULL || rail_figure_add_from(fig, b, store) < 0) {
+				cli_warn(store, "%s", store_error(store));
+				rc = -1;
+			}
+		} else if (!has_table(tabs, ntab, "psd")) {
 			if (named) {
 				cli_warn(store, "%s: no psd table", names[i]);
 				rc = -1;
@@ -326,8 +320,9 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	if (argc > 0 && is_store(argv[0])) {
-		if (read_store(fig, argv[0], argv + 1, (size_t)(argc - 1)) < 0)
+	if (argc > 0 && rail_is_store(argv[0])) {
+		if (read_store(fig, argv[0], argv + 1, (size_t)(argc - 1),
+		    o.xcol != NULL) < 0)
 			status = CLI_EXIT_DATA;
 	} else if (argc == 0) {
 		if (read_stream(fig, "-") < 0)

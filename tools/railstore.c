@@ -3,6 +3,7 @@
  * (rail-store(5)).  Everything is done by the store functions of librail.
  */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -164,7 +165,9 @@ export_one(const char *store, const char *record, const char *table,
  * export --format: one table of many records as one tidy table.  csv
  * quotes a field as RFC 4180 says (in double quotes, a quote doubled) when
  * it holds a comma, a quote or a line break; tsv cannot quote, so a field
- * is written as railstore ls writes it (control bytes as %XX).  The header
+ * is written as railstore ls writes it (control bytes as %XX; '%' and bytes
+ * not UTF-8 as %XX but in record names, which are escaped already) and
+ * '#' as %23.  The header
  * is record, the --with keys, then the columns of the first record's table;
  * numbers in the stream's shortest exact form, nan as nan.
  */
@@ -177,16 +180,27 @@ struct tidy {
 	char **cols;		/* the header's columns, from the first table */
 	size_t ncols;
 	long *map;		/* column of the current table for each, or -1 */
+	const char *store;	/* for the messages */
+	long kind;		/* the header's column kind, or -1 */
+	size_t *found;		/* records with each --with key */
 };
 
 static void
-tidy_field(const struct tidy *t, const char *s)
+tidy_field(const struct tidy *t, const char *s, int isname)
 {
 	char *e;
 
 	if (t->fmt == FMT_TSV) {
-		if ((e = rail_store_field(s, 0)) != NULL) {
-			fputs(e, stdout);
+		/* A record name is escaped already (rail-store(5)): not
+		 * again. */
+		if ((e = rail_store_field(s, isname)) != NULL) {
+			/* '#' as %23 too, so that no field starts a comment
+			 * for numpy.genfromtxt ('%' is an escape already). */
+			for (s = e; *s != '\0'; s++)
+				if (*s == '#')
+					fputs("%23", stdout);
+				else
+					putchar(*s);
 			free(e);
 		}
 		return;
@@ -247,14 +261,22 @@ tidy_header(struct tidy *t, const rail_block *b)
 		if ((t->cols[j] = rail_strdup(rail_block_column_name(b, j))) ==
 		    NULL)
 			return -1;
-	tidy_field(t, "record");
+	tidy_field(t, "record", 0);
 	for (j = 0; j < t->nwith; j++) {
 		putchar(sep);
-		tidy_field(t, t->with[j]);
+		tidy_field(t, t->with[j], 0);
 	}
+	t->kind = -1;
 	for (j = 0; j < t->ncols; j++) {
 		putchar(sep);
-		tidy_field(t, t->cols[j]);
+		tidy_field(t, t->cols[j], 0);
+		if (strcmp(t->cols[j], "kind") == 0)
+			t->kind = (long)j;
+	}
+	/* A kind code's name (the table's kind_N metadata) in words. */
+	if (t->kind >= 0) {
+		putchar(sep);
+		tidy_field(t, "kind_name", 0);
 	}
 	putchar('\n');
 	return 0;
@@ -274,7 +296,7 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 		used += t->map[j] >= 0;
 	}
 	if (used < rail_block_ncols(b))
-		cli_warn(NULL, "record %s: table %s has columns the first "
+		cli_warn(t->store, "record %s: table %s has columns the first "
 		    "record's has not; left out", record, rail_block_table(b));
 	if ((val = rail_calloc(t->nwith + 1, sizeof *val)) == NULL)
 		return -1;
@@ -282,18 +304,33 @@ tidy_rows(struct tidy *t, const char *record, const rail_block *b)
 		val[j] = rail_block_get(b, t->with[j]);
 		if (val[j] == NULL)
 			val[j] = "";
+		else
+			t->found[j]++;
 	}
 	for (i = 0; i < n; i++) {
-		tidy_field(t, record);
+		tidy_field(t, record, 1);
 		for (j = 0; j < t->nwith; j++) {
 			putchar(sep);
-			tidy_field(t, val[j]);
+			tidy_field(t, val[j], 0);
 		}
 		for (j = 0; j < t->ncols; j++) {
 			putchar(sep);
 			fputs(t->map[j] < 0 ? "nan" : rail_format_double(num,
 			    sizeof num, rail_block_value(b, i,
 			    (size_t)t->map[j])), stdout);
+		}
+		if (t->kind >= 0) {
+			double k = t->map[t->kind] < 0 ? NAN :
+			    rail_block_value(b, i, (size_t)t->map[t->kind]);
+			const char *name = NULL;
+			char key[40];
+
+			if (isfinite(k) && fabs(k) < 1e9) {
+				snprintf(key, sizeof key, "kind_%.0f", k);
+				name = rail_block_get(b, key);
+			}
+			putchar(sep);
+			tidy_field(t, name != NULL ? name : "", 0);
 		}
 		putchar('\n');
 	}
@@ -307,6 +344,7 @@ tidy_free(struct tidy *t)
 	free_names(t->with, t->nwith);
 	free_names(t->cols, t->ncols);
 	free(t->map);
+	free(t->found);
 }
 
 /* Does record have table?  -1 when the record cannot be read. */
@@ -356,12 +394,14 @@ export_tidy(int argc, char **argv, int all, const char *format,
 	if (argc < 2)
 		cli_usage_error("export --format: STORE TABLE [RECORD ...] "
 		    "expected");
-	if (tidy_with(&t, with) < 0) {
+	if (tidy_with(&t, with) < 0 || (t.found = rail_calloc(t.nwith + 1,
+	    sizeof *t.found)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		tidy_free(&t);
 		return CLI_EXIT_DATA;
 	}
 	store = argv[0];
+	t.store = store;
 	table = argv[1];
 	given = argc > 2;
 	if (given) {
@@ -394,7 +434,7 @@ export_tidy(int argc, char **argv, int all, const char *format,
 		}
 		if (t.fmt == FMT_STREAM) {
 			if (rail_block_write(stdout, b) < 0) {
-				cli_warn(NULL, "%s", rail_error());
+				cli_warn("stdout", "%s", rail_error());
 				status = CLI_EXIT_DATA;
 			}
 		} else if ((nout == 0 && tidy_header(&t, b) < 0) ||
@@ -411,6 +451,11 @@ export_tidy(int argc, char **argv, int all, const char *format,
 		cli_warn(store, "no record has a table %s", table);
 		status = CLI_EXIT_DATA;
 	}
+	/* A misspelt key is an empty column: say so. */
+	for (i = 0; nout > 0 && t.fmt != FMT_STREAM && i < t.nwith; i++)
+		if (t.found[i] == 0)
+			cli_warn(store, "--with %s: no %s table exported has this "
+			    "metadata (an empty column)", t.with[i], table);
 	if (names != NULL)
 		free_names(names, n);
 	tidy_free(&t);

@@ -6,7 +6,8 @@ test('plot_size_log', python, args : files('plot_size_log.py'),
   suite : ['cli', 'plot'], timeout : 120)
 test('plot_campaign', python, args : files('plot_campaign.py'),
   depends : [tools['railplot'], tools['railwelch'], tools['railpeaks'],
-    tools['railmatch'], tools['railsynth']], env : test_env,
+    tools['railmatch'], tools['railsynth'], tools['railstore']],
+  env : test_env,
   protocol : 'tap', suite : ['scipy', 'plot'], timeout : 300)
 test('plot_mode', python, args : files('plot_mode.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',

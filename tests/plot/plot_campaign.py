@@ -9,6 +9,7 @@ markers; the reference numbers from the store read by h5py."""
 
 import os
 import re
+import subprocess
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
@@ -19,7 +20,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.environ.get("RAIL_SRC", "."), "tests",
                                 "report"))
 import campaign  # noqa: E402
-from railtest import Tap, run  # noqa: E402
+from railtest import Tap, block_text, parse_stream, run  # noqa: E402
 
 t = Tap()
 _supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
@@ -120,9 +121,11 @@ long = "Viaduct survey " + "with a very long title " * 12
 p, desc, svg = plot("title.svg", ["--title", long, "--width", "600", store,
                                   few[0]])
 title = re.search(r"title: (.*?); ", desc).group(1)
-t.ok(title.endswith("...") and long.startswith(title[:-3]) and
-     len(title) < len(long), "a title too long for 600 px is shortened "
-     "with ...", title)
+head_, _, tail_ = title.partition("...")
+t.ok("..." in title and long.startswith(head_) and long.endswith(tail_) and
+     len(tail_) >= len(head_) > 0 and len(title) < len(long),
+     "a title too long for 600 px is shortened with ... in its middle "
+     "(its end, the pass and the speed, kept)", title)
 
 # --- peak frequency against speed -------------------------------------------
 p, desc, svg = plot("speed.svg", ["-x", "speed_mps", "-y", "freq_hz", store])
@@ -133,12 +136,24 @@ t.ok(svg.count(EXPLAINED_FILL) == nex and svg.count(UNEXPLAINED_FILL) == nun
      "a marker per peak: %d explained, %d unexplained (apart, by colour)" %
      (nex, nun), (svg.count(EXPLAINED_FILL), svg.count(UNEXPLAINED_FILL)))
 pr = h5("predictions")
+# The lines expected: per spacing, the predicted frequencies of all records
+# fall in clusters (one interference moves by a fraction of a percent over
+# the speeds, two of one spacing lie tens of percent apart); split where a
+# gap passes 5 %, and check that the choice is unambiguous (every cluster
+# narrower than 1 %).
 groups = []
-for v in pr.values():
-    for fr, sp in zip(v[0]["freq_hz"], v[0]["spacing_m"]):
-        if not any(abs(g[1] - sp) < 1e-3 and abs(g[0] - fr) <= 0.03 * fr
-                   for g in groups):
-            groups.append((fr, sp))
+allp = sorted((sp, fr) for v in pr.values()
+              for fr, sp in zip(v[0]["freq_hz"], v[0]["spacing_m"]))
+for sp in sorted(set(round(x[0], 6) for x in allp)):
+    fs = sorted(fr for s_, fr in allp if abs(s_ - sp) < 1e-9)
+    cl = [[fs[0]]]
+    for a, b in zip(fs, fs[1:]):
+        if b > 1.05 * a:
+            cl.append([])
+        cl[-1].append(b)
+    groups += [(c[0], sp) for c in cl]
+    t.ok(all(c[-1] <= 1.01 * c[0] for c in cl),
+         "the %.2f m predictions fall in clusters narrower than 1 %%" % sp)
 t.ok("lines: %d;" % len(groups) in desc and
      desc.count("predicted (not observed)") == len(groups) - 2 and
      sorted(re.findall(r"label: (n=\d+  [\d.]+ m);", desc)) ==
@@ -169,13 +184,79 @@ t.ok("waterfall: 12 records ordered by speed_mps" in desc and
      [int(v) for _, v in rows] == sorted(int(v) for _, v in rows) and
      len(rows) >= 6, "waterfall: 12 rows ordered by speed", rows)
 p, desc, svg = plot("wft.svg", ["--waterfall", "--order", "start_s", store])
-t.ok("ordered by start_s" in desc, "--order start_s")
+rows = re.findall(r"row \d+: (\S+) ", desc)
+ps = h5("psd")
+key = sorted(ps, key=lambda r: (float(ps[r][1]["start_s"]), r))
+t.ok("ordered by start_s" in desc and rows == key[:len(rows)] and
+     len(rows) >= 6,
+     "--order start_s: the rows by start_s, then by name", (rows, key))
+# Records of the same speed: by name as railreport orders them (pass2
+# before pass10), not by bytes.
+one = run(["railstore", "export", store, "runs/run01/ch1", "psd"],
+          expect=0).stdout.decode()
+three = "".join(one.replace("runs/run01/ch1", n)
+                for n in ("pass10/ch1", "pass2/ch1", "pass9/ch1"))
+tie = os.path.join(d, "tie.txt")
+open(tie, "w").write(three)
+p, desc, svg = plot("wf-tie.svg", ["--waterfall", tie])
+t.ok(re.findall(r"row \d+: (\S+) ", desc) ==
+     ["pass2/ch1", "pass9/ch1", "pass10/ch1"],
+     "waterfall: equal speeds by name, digits as numbers", desc)
 for args, why in ((["--order", "speed_mps", store], "--order needs"),
                   (["--waterfall", "-x", "a", "-y", "b", store],
                    "--waterfall excludes")):
     p = run(["railplot", "-o", os.path.join(d, "x.svg")] + args)
     t.ok(p.returncode == 2 and why.encode() in p.stderr,
          "railplot %s: usage error" % " ".join(args[:2]), p.stderr)
+# Every record a row of its own: three records 20 dB apart make three
+# bands of colour down a column of the picture (read back through
+# ImageMagick's convert as plain PPM).
+blk = parse_stream(one)[0]
+ci = blk.columns.index("psd")
+lv = ""
+for n, g in (("lv1/ch1", 1.0), ("lv2/ch1", 1e2), ("lv3/ch1", 1e4)):
+    rows_ = [list(r) for r in blk.rows]
+    for r in rows_:
+        r[ci] *= g
+    lv += block_text("psd", n, blk.columns, blk.units, rows_,
+                     [(k, v) for k, v in blk.meta.items()
+                      if k not in ("table", "record", "speed_mps")] +
+                     [("speed_mps", str(10 * g ** 0.25))])
+lvf = os.path.join(d, "lv.txt")
+open(lvf, "w").write(lv)
+plot("wf-rows.png", ["--waterfall", lvf])
+ppm = subprocess.run(["convert", os.path.join(d, "wf-rows.png"), "-crop",
+                      "1x650+500+0", "-compress", "none", "ppm:-"],
+                     stdout=subprocess.PIPE, check=True).stdout.split()
+px = np.array(ppm[4:], dtype=int).reshape(-1, 3)
+grey = (px.max(axis=1) - px.min(axis=1)) < 16
+bands, prev, length = [], None, 0
+for c, gr in zip(map(tuple, px), grey):
+    if gr:
+        c = None
+    if c == prev:
+        length += 1
+        continue
+    if prev is not None and length >= 20:
+        bands.append(prev)
+    prev, length = c, 1
+if prev is not None and length >= 20:
+    bands.append(prev)
+t.ok(len(bands) == 3 and len(set(bands)) == 3,
+     "waterfall PNG: three records, three rows of colour", bands)
+# An --order key that no record has as a number: said, rows by name.
+for key in ("nokey", "source"):
+    p = run(["railplot", "-o", os.path.join(d, "wf-nokey.svg"), "--waterfall",
+             "--order", key, tie], expect=0)
+    t.ok(("--order %s: no record has a number" % key).encode() in p.stderr,
+         "--order %s: a warning that it orders nothing" % key, p.stderr)
+# A grid of the three records 20 dB apart: one y range for every panel,
+# holding the loudest.
+p, desc, svg = plot("grid-lv.svg", ["--grid", lvf])
+yr = re.findall(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)
+top = max(10 * np.log10(max(r[ci] for r in blk.rows)) + 40, 0)
+t.ok(len(yr) == 3 and len(set(yr)) == 1 and float(yr[0][1]) >= top,
+     "--grid: the panels share one y range, up to the loudest record", yr)
 # PNG at the default size too.
 p, _, _ = plot("wf.png", ["--waterfall", store])
 png = open(os.path.join(d, "wf.png"), "rb").read()
