@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "escape.h"
 #include "rail.h"
 #include "sha256.h"
 
@@ -44,26 +45,7 @@ rail_utf8_seq(const unsigned char *s, size_t n)
 static size_t
 escape_component(const char *p, size_t n, char *q)
 {
-	size_t i, k, m = 0;
-
-	for (i = 0; i < n; i += k) {
-		unsigned char c = (unsigned char)p[i];
-
-		k = 1;
-		if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
-		    (c >= '0' && c <= '9') || c == '_' || c == '+' ||
-		    c == '-' || (c == '.' && i > 0))
-			q[m++] = (char)c;
-		else if (c >= 0x80 && (k = rail_utf8_seq((const unsigned char *)
-		    p + i, n - i)) > 0) {
-			memcpy(q + m, p + i, k);
-			m += k;
-		} else {
-			k = 1;
-			m += (size_t)sprintf(q + m, "%%%02X", c);
-		}
-	}
-	return m;
+	return rail_escape_n(p, n, RAIL_ESC_DISK, q);
 }
 
 /*

@@ -37,6 +37,7 @@
 
 #include "rail_config.h"
 #include "digest.h"
+#include "escape.h"
 #include "recname.h"
 #include "sha256.h"
 
@@ -2342,21 +2343,8 @@ escape_path(const char *rel)
 			q += sprintf(q, "%%%02X", (unsigned char)*s);
 			s++;
 		}
-		for (; s < e; s++) {
-			unsigned char c = (unsigned char)*s;
-			size_t k;
-
-			if (c >= 0x80 && (k = utf8_seq((const unsigned char *)s,
-			    (size_t)(e - s))) > 0) {
-				memcpy(q, s, k);
-				q += k;
-				s += k - 1;
-			} else if (c < 0x20 || c >= 0x7f || c == '%' ||
-			    (c == ' ' && s == rel))
-				q += sprintf(q, "%%%02X", c);
-			else
-				*q++ = (char)c;
-		}
+		q += rail_escape_n(s, (size_t)(e - s), RAIL_ESC_PERCENT |
+		    RAIL_ESC_NOT_UTF8 | (s == rel ? RAIL_ESC_LEAD : 0), q);
 		if (e == end)
 			break;
 		*q++ = '/';
@@ -3879,27 +3867,5 @@ rail_store_abspath_dup(const char *store)
 char *
 rail_store_field(const char *s, int isname)
 {
-	const unsigned char *p = (const unsigned char *)s;
-	size_t n = strlen(s), k;
-	char *out = rail_malloc(3 * n + 1), *q = out;
-
-	if (out == NULL)
-		return NULL;
-	while (n > 0) {
-		k = utf8_seq(p, n);
-		if (*p < 0x20 || *p == 0x7f || (!isname && (*p == '%' ||
-		    k == 0))) {
-			q += sprintf(q, "%%%02X", *p);
-			k = 1;
-		} else {
-			if (k == 0)
-				k = 1;
-			memcpy(q, p, k);
-			q += k;
-		}
-		p += k;
-		n -= k;
-	}
-	*q = '\0';
-	return out;
+	return rail_escape(s, isname ? 0 : RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8);
 }
