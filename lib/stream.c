@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "escape.h"
+
 struct meta {
 	char *key;
 	char *value;
@@ -232,8 +234,9 @@ block_set(rail_block *b, const char *key, const char *value)
 		return rail_fail("invalid metadata key '%s'", key ? key : "");
 	if (reserved_key(key))
 		return rail_fail("'%s' is not a metadata key", key);
-	if (value == NULL || !valid_value(value))
-		return rail_fail("metadata %s: value must be one line", key);
+	/* Any text: the writer escapes what would break its line. */
+	if (value == NULL)
+		return rail_fail("metadata %s: no value", key);
 	if ((v = rail_strdup(value)) == NULL)
 		return -1;
 	if ((m = find_meta(b, key)) != NULL) {
@@ -593,6 +596,26 @@ rail_block_failed(const rail_block *b)
 	return b->failed;
 }
 
+/*
+ * A metadata line: the value with control characters, '%' and a space at
+ * either end as %XX (rail-stream(5)), so that any text keeps one line and
+ * reads back as it was.
+ */
+static int
+put_value(FILE *f, const char *key, const char *v)
+{
+	char buf[1024], *e = buf;
+	size_t n = strlen(v);
+
+	if (3 * n + 1 > sizeof buf && (e = rail_malloc(3 * n + 1)) == NULL)
+		return -1;
+	e[rail_escape_n(v, n, RAIL_ESC_PERCENT | RAIL_ESC_EDGE, e)] = '\0';
+	fprintf(f, "# %s: %s\n", key, e);
+	if (e != buf)
+		free(e);
+	return 0;
+}
+
 int
 rail_block_write(FILE *f, const rail_block *b)
 {
@@ -608,7 +631,8 @@ rail_block_write(FILE *f, const rail_block *b)
 	fprintf(f, "%s\n# table: %s\n# record: %s\n", RAIL_STREAM_MAGIC,
 	    b->table, b->record);
 	for (i = 0; i < b->nmeta; i++)
-		fprintf(f, "# %s: %s\n", b->meta[i].key, b->meta[i].value);
+		if (put_value(f, b->meta[i].key, b->meta[i].value) < 0)
+			return -1;
 	fputs("# columns:", f);
 	for (j = 0; j < b->ncols; j++)
 		fprintf(f, "%c%s", j ? '\t' : ' ', b->names[j]);
@@ -838,6 +862,8 @@ parse_header_line(rail_reader *r, rail_block *b, struct header *h)
 	    rail_block_get(b, key) == NULL)
 		return rfail(r, "more than %d metadata keys in one block",
 		    RAIL_STREAM_MAX_KEYS);
+	/* Values are %XX-escaped (rail-stream(5)). */
+	rail_unescape(value);
 	if (rail_block_set(b, key, value) < 0)
 		return rfail(r, "%s", rail_error());
 	return 0;

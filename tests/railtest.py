@@ -6,6 +6,7 @@ import os
 import shlex
 import subprocess
 import sys
+from urllib.parse import unquote_to_bytes
 
 import numpy as np
 
@@ -106,8 +107,12 @@ def parse_stream(text):
                 cur.columns = [c.strip() for c in value[1:].split("\t")]
             elif key == "units":
                 cur.units = [u.strip() for u in value[1:].split("\t")]
-            else:
+            elif key in ("table", "record"):
                 cur.meta[key] = value.strip()
+            else:
+                # Values are %XX-escaped, names are not (rail-stream(5)).
+                cur.meta[key] = unquote_to_bytes(value.strip()).decode(
+                    "utf-8", "surrogateescape")
             continue
         cur.rows.append([float(x) for x in line.split("\t")])
     return blocks

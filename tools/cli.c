@@ -9,6 +9,7 @@
 #include <getopt.h>
 #include <unistd.h>
 
+#include "escape.h"
 #include "quantity.h"
 
 const char *cli_progname = "rail";
@@ -38,15 +39,37 @@ void
 cli_warn(const char *file, const char *fmt, ...)
 {
 	va_list ap;
+	char buf[1024], *msg = buf, *e = NULL;
+	int n;
 
 	fflush(stdout);
+	/* One line whatever a name in the message holds: its control
+	 * characters as %XX (rail-stream(5)).  The message is formatted
+	 * first: an argument may be rail_error(), which escaping resets. */
+	va_start(ap, fmt);
+	n = vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	if (n >= (int)sizeof buf && (msg = rail_malloc((size_t)n + 1)) != NULL) {
+		va_start(ap, fmt);
+		vsnprintf(msg, (size_t)n + 1, fmt, ap);
+		va_end(ap);
+	}
+	if (msg == NULL)
+		msg = buf;
+	if (file != NULL && (e = rail_escape(file, 0)) != NULL)
+		file = e;
 	if (file != NULL)
 		fprintf(stderr, "%s: %s: ", cli_progname, file);
 	else
 		fprintf(stderr, "%s: ", cli_progname);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
+	free(e);
+	if (n >= 0 && (e = rail_escape(msg, 0)) != NULL) {
+		fputs(e, stderr);
+		free(e);
+	} else
+		fputs(msg, stderr);
+	if (msg != buf)
+		free(msg);
 	fputc('\n', stderr);
 }
 

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "escape.h"
 #include "metafile.h"
 #include "passage.h"
 #include "quantity.h"
@@ -383,6 +384,7 @@ static void
 record_stem(const char *path, char *buf, size_t size)
 {
 	const char *b = strrchr(path, '/'), *dot;
+	char *e;
 	size_t n;
 
 	if (strcmp(path, "-") == 0) {
@@ -392,7 +394,20 @@ record_stem(const char *path, char *buf, size_t size)
 	b = b ? b + 1 : path;
 	dot = strrchr(b, '.');
 	n = dot != NULL && dot != b ? (size_t)(dot - b) : strlen(b);
-	snprintf(buf, size, "%.*s", (int)n, b);
+	/* Escaped as the store escapes names (rail-store(5), Names), and cut
+	 * to fit before an escape, never inside one. */
+	if ((e = rail_malloc(3 * n + 1)) == NULL)
+		cli_out_of_memory();
+	n = rail_escape_n(b, n, RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8 |
+	    RAIL_ESC_LEAD, e);
+	if (n >= size)
+		n = size - 1;
+	if (n >= 1 && e[n - 1] == '%')
+		n -= 1;
+	else if (n >= 2 && e[n - 2] == '%')
+		n -= 2;
+	snprintf(buf, size, "%.*s", (int)n, e);
+	free(e);
 }
 
 /* A channel name as a record component, or -1: none, too long, or one

@@ -31,6 +31,51 @@ expect_error(const char *text, const char *needle, const char *what)
 	rail_block_free(b);
 }
 
+/*
+ * Metadata values are %XX-escaped on their line (rail-stream(5)): any text
+ * reads back as it was, and the written line is the documented one.
+ */
+static void
+test_escaped_values(void)
+{
+	static const struct {
+		const char *value, *line;
+	} cases[] = {
+		{ "a\nb.wav", "# source: a%0Ab.wav\n" },
+		{ "x\r\n\ty", "# source: x%0D%0A%09y\n" },
+		{ "50%", "# source: 50%25\n" },
+		{ "%0A", "# source: %250A\n" },
+		{ " edges ", "# source: %20edges%20\n" },
+		{ "mesure_\xc3\xa9t\xc3\xa9 \xe9", "# source: mesure_\xc3\xa9t\xc3\xa9 \xe9\n" },
+		{ "\x7f", "# source: %7F\n" },
+		{ "", "# source: \n" },
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		rail_block *b = rail_block_new("psd", "r/ch1"), *c;
+		char *buf = NULL;
+		size_t len = 0;
+		FILE *f = open_memstream(&buf, &len);
+		int rc;
+
+		rail_block_set(b, "source", cases[i].value);
+		rail_block_add_column(b, "x", "1");
+		CHECK(rail_block_write(f, b) == 0, "value %zu written", i);
+		fclose(f);
+		CHECK(strstr(buf, cases[i].line) != NULL,
+		    "value %zu: its line is '%.*s'", i,
+		    (int)strlen(cases[i].line) - 1, cases[i].line);
+		c = read_one(buf, &rc);
+		CHECK(rc == 1 && rail_block_get(c, "source") != NULL &&
+		    strcmp(rail_block_get(c, "source"), cases[i].value) == 0,
+		    "value %zu reads back as it was", i);
+		rail_block_free(b);
+		rail_block_free(c);
+		free(buf);
+	}
+}
+
 static void
 test_round_trip(void)
 {
@@ -100,7 +145,8 @@ test_meta(void)
 	    "numeric metadata");
 	CHECK(rail_block_get_double(b, "nothere", &v) == -1, "missing key");
 	CHECK(rail_block_set(b, "bad key", "x") == -1, "key with a space refused");
-	CHECK(rail_block_set(b, "k", "two\nlines") == -1, "multi-line value refused");
+	CHECK(rail_block_set_record(b, "two\nlines") == -1,
+	    "multi-line record name refused");
 	CHECK(rail_block_set(b, "columns", "x") == -1, "reserved key refused");
 	rail_block_unset(b, "store");
 	CHECK(rail_block_get(b, "store") == NULL, "unset");
@@ -290,7 +336,7 @@ test_first_failure(void)
 		{ "a key with a space", "bad key", 0 },
 		{ "a row in a block without columns", "without columns", 1 },
 		{ "a column of the wrong length", "2 values for 3 rows", 2 },
-		{ "a value with a line break", "value", 3 },
+		{ "a record name with a line break", "invalid record name", 3 },
 	};
 	double row[2] = { 1, 2 }, col[2] = { 5, 6 };
 
@@ -315,7 +361,7 @@ test_first_failure(void)
 			rc = rail_block_set_column(b, 1, col, 2);
 			break;
 		default:
-			rc = rail_block_set(b, "note", "two\nlines");
+			rc = rail_block_set_record(b, "two\nlines");
 		}
 		failed = rail_block_failed(b);
 		/* Everything after succeeds. */
@@ -354,6 +400,7 @@ main(void)
 {
 	test_first_failure();
 	test_round_trip();
+	test_escaped_values();
 	test_meta();
 	test_malformed();
 	test_long_line();
