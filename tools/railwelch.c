@@ -896,7 +896,6 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	hi = rail_calloc(nb, sizeof *hi);
 	if (freq == NULL || psd == NULL || lo == NULL || hi == NULL)
 		goto out;
-	}
 	/* The meta-file's row of this record. */
 	if (o.mf != NULL) {
 		has_row = rail_metafile_match(o.mf, path, (double)first / fs,
