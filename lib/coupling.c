@@ -349,10 +349,7 @@ rail_model_rail_accel_psd(const rail_params *p, double speed,
 	rail_system sys;
 	size_t i;
 
-	x[0] = p->a + p->b;
-	x[1] = p->a - p->b;
-	x[2] = -p->a + p->b;
-	x[3] = -p->a - p->b;
+	rail_vehicle_wheels(p, x);
 	memset(&sys, 0, sizeof sys);
 	sys.n = 4;
 	sys.x = x;

@@ -178,6 +178,10 @@ int rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
     double complex *S);
 /* Appendix A: a free wheel, -1/(mw omega^2). */
 double complex rail_free_wheel_frf(const rail_params *p, double f_hz);
+/* The vehicle's four wheel positions (m, positive towards the front),
+ * leading first: bogie centres at +-a, wheels at +-b about them (§4.1),
+ * x = {a + b, a - b, -a + b, -a - b}. */
+void rail_vehicle_wheels(const rail_params *p, double x[4]);
 
 /* Coupling, coupling.c: wheels on the rail (Eq. 15-23). */
 typedef enum {

@@ -611,10 +611,7 @@ rail_layout_load(rail_layout *l, const char *file_or_preset)
 			free(train);
 			return -1;
 		}
-		x[0] = p.a + p.b;
-		x[1] = p.a - p.b;
-		x[2] = -p.a + p.b;
-		x[3] = -p.a - p.b;
+		rail_vehicle_wheels(&p, x);
 		n = 4;
 	}
 	if (train == NULL) {

@@ -28,6 +28,15 @@ add_spring(double *a, const double *g, double v)
 }
 
 void
+rail_vehicle_wheels(const rail_params *p, double x[4])
+{
+	x[0] = p->a + p->b;
+	x[1] = p->a - p->b;
+	x[2] = -p->a + p->b;
+	x[3] = -p->a - p->b;
+}
+
+void
 rail_vehicle_matrices(const rail_params *p, double *m, double *c, double *k)
 {
 	double g[N];

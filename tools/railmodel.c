@@ -349,21 +349,24 @@ do_forces(const struct opts *o, const rail_params *p)
 			if (!(x[i] < x[i - 1]))
 				cli_usage_error("--positions: must decrease from "
 				    "the leading wheel");
-		if (sys.vehicle && (fabs(x[0] - x[1] - 2 * p->b) > 1e-9 ||
-		    fabs(x[2] - x[3] - 2 * p->b) > 1e-9 ||
-		    fabs(x[0] - x[2] - 2 * p->a) > 1e-9))
-			cli_usage_error("--positions: the vehicle's wheels are "
-			    "at +-a +-b; use --set a=... b=...");
+		if (sys.vehicle) {
+			double w[4];
+
+			/* The vehicle's layout, shifted anywhere. */
+			rail_vehicle_wheels(p, w);
+			for (i = 1; i < 4; i++)
+				if (fabs(x[0] - x[i] - (w[0] - w[i])) > 1e-9)
+					cli_usage_error("--positions: the "
+					    "vehicle's wheels are at +-a +-b; "
+					    "use --set a=... b=...");
+		}
 	} else {
 		double L = one_spacing(o, p);
 
 		if ((x = rail_calloc(n, sizeof *x)) == NULL)
 			die_model(NULL);
 		if (n == 4) {
-			x[0] = p->a + p->b;
-			x[1] = p->a - p->b;
-			x[2] = -p->a + p->b;
-			x[3] = -p->a - p->b;
+			rail_vehicle_wheels(p, x);
 		} else {
 			for (i = 0; i < n; i++)
 				x[i] = i == 0 ? 0 : -(double)i * L;

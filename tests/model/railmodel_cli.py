@@ -43,6 +43,16 @@ def main():
     bad(t, ["forces", "--excitation", "active:5"], 2, "active wheel 5 of 4")
     bad(t, ["forces", "--wheels", "3", "--positions", "0,-1"], 2,
         "positions for the wrong number of wheels")
+    # The vehicle's wheels are at +-a +-b (rail_vehicle_wheels), anywhere.
+    veh = ["forces", "--freq", "50", "--set", "a=8", "--set", "b=1.5"]
+    bad(t, veh + ["--positions", "9.5,6.5,-6.5,-9.6"], 2,
+        "vehicle positions off its +-a +-b", "+-a +-b")
+    bad(t, veh + ["--positions", "9.5,6.4,-6.5,-9.5"], 2,
+        "vehicle positions with a wrong wheelbase", "+-a +-b")
+    p = run(["railmodel"] + veh + ["--positions", "19.5,16.5,3.5,0.5"])
+    t.ok(p.returncode == 0 and len(parse_stream(p.stdout)) == 1,
+         "vehicle positions +-a +-b shifted by 10 m: accepted",
+         p.stderr.decode())
     bad(t, ["eta", "--spacing", "-2"], 2, "negative spacing")
     bad(t, ["poles", "--freq", "300", "--speed", "900m/s"], 1,
         "beyond the critical speed", "critical speed")

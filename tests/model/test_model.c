@@ -927,6 +927,27 @@ test_accel(void)
 	CHECK(psd[1] > 0 && psd[2] > 0, "positive");
 }
 
+/* The wheel layout: bogie centres at +-a, wheels at +-b about each. */
+static void
+test_wheels(void)
+{
+	rail_params p = P;
+	double x[4];
+
+	/* Exact in binary: the sums are too. */
+	p.a = 8.75;
+	p.b = 1.25;
+	rail_vehicle_wheels(&p, x);
+	CHECK(x[0] == 10 && x[1] == 7.5 && x[2] == -7.5 && x[3] == -10,
+	    "a = 8.75, b = 1.25: wheels at 10 7.5 -7.5 -10 m, leading first "
+	    "(got %g %g %g %g)", x[0], x[1], x[2], x[3]);
+	p.a = 8.7;
+	rail_vehicle_wheels(&p, x);
+	CHECK_CLOSE((x[0] + x[1]) / 2, p.a, 1e-15, 0, "front bogie at +a");
+	CHECK_CLOSE((x[2] + x[3]) / 2, -p.a, 1e-15, 0, "rear bogie at -a");
+	CHECK_CLOSE(x[0] - x[1], 2 * p.b, 1e-15, 0, "wheelbase 2b");
+}
+
 int
 main(void)
 {
@@ -951,6 +972,7 @@ main(void)
 	test_layout();
 	test_predict();
 	test_accel();
+	test_wheels();
 	test_quartic();
 	test_unwrapped();
 	return unit_done();
