@@ -59,7 +59,7 @@ static struct {
 	double speed;
 	int has_speed;
 	const char *store;
-	char store_abs[PATH_MAX + 1];
+	char *store_abs;		/* the absolute path (allocated) */
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
 	int quiet;
 } o;
@@ -877,7 +877,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	}
 	storing = o.store != NULL && o.store_err[0] == '\0';
 	if (o.store != NULL && !storing) {
-		cli_warn(name, "store %s: %s", o.store, o.store_err);
+		cli_warn(name, "store %s", o.store_err);
 		failed = 1;
 	}
 	if (storing) {
@@ -1034,30 +1034,14 @@ out:
 	return rc;
 }
 
+/* The store as every record names it (rail_store_abspath_dup); one that
+ * cannot be opened is a runtime error (exit 1): the PSDs are still
+ * written, each file reports it. */
 static void
 absolute_store(void)
 {
-	char dir[PATH_MAX], real[PATH_MAX];
-	const char *slash = strrchr(o.store, '/'), *base;
-
-	if (slash == NULL) {
-		snprintf(dir, sizeof dir, ".");
-		base = o.store;
-	} else {
-		snprintf(dir, sizeof dir, "%.*s", (int)(slash - o.store) > 0 ?
-		    (int)(slash - o.store) : 1, o.store);
-		base = slash + 1;
-	}
-	/* A store that cannot be opened is a runtime error (exit 1): the
-	 * PSDs are still written, each file reports it. */
-	if (*base == '\0')
-		snprintf(o.store_err, sizeof o.store_err, "names a directory");
-	else if (realpath(dir, real) == NULL)
-		snprintf(o.store_err, sizeof o.store_err, "%s: %s", dir,
-		    strerror(errno));
-	else if (snprintf(o.store_abs, sizeof o.store_abs, "%s/%s",
-	    strcmp(real, "/") ? real : "", base) >= (int)sizeof o.store_abs)
-		snprintf(o.store_err, sizeof o.store_err, "path too long");
+	if ((o.store_abs = rail_store_abspath_dup(o.store)) == NULL)
+		snprintf(o.store_err, sizeof o.store_err, "%s", rail_error());
 }
 
 int
@@ -1296,6 +1280,7 @@ main(int argc, char **argv)
 	free(o.fsc);
 	free(o.scale);
 	free(o.meta);
+	free(o.store_abs);
 	/* The group commit of what was stored (rail_store_sync). */
 	if (rail_store_sync() < 0) {
 		cli_warn(NULL, "%s", rail_error());

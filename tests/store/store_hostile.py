@@ -144,6 +144,16 @@ t.ok(p.returncode == 0 and os.path.islink("links/l.h5") and
      not os.path.exists("links/l.h5.d"),
      "2: a write through a symlinked index keeps the link and forks no "
      "store", [p.returncode, p.stderr.decode(), os.listdir("links")])
+# The store key names the store as every tool does (rail_store_abspath):
+# the real index, not the link.
+blocks = parse_stream(p.stdout.decode())
+pk = run(["railpeaks", "-o", "links/l.h5"], input=p.stdout)
+real = os.path.realpath("moved/c.h5")
+t.ok(len(blocks) == 1 and blocks[0].meta.get("store") == real and
+     [b.meta.get("store") for b in parse_stream(pk.stdout.decode())] ==
+     [real], "2: railwelch's and railpeaks' store key through the symlink: "
+     "the real index", [[b.meta.get("store") for b in blocks],
+                        pk.stderr.decode()])
 p = run(["railstore", "ls", "links/l.h5"])
 t.ok(p.returncode == 0 and p.stdout.count(b"\n") == 3,
      "2: railstore ls through the symlink", p.stderr.decode())
