@@ -9,7 +9,8 @@ lib_inc = include_directories('.')
 rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
   'sha256.c', 'digest.c')
 rail_signal_src = files('recording.c', 'sndio.c', 'spool.c', 'textread.c',
-  'metafile.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c')
+  'metafile.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c',
+  'psdblock.c')
 rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
   'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c')
 rail_store_src = files('store.c', 'recname.c')
@@ -23,7 +24,7 @@ rail_report_src = files('report.c', 'report_html.c', 'svg.c')
 rail_public_headers = files('rail.h', 'stream.h', 'quantity.h', 'sha256.h',
   'digest.h', 'recording.h', 'metafile.h', 'passage.h', 'window.h',
   'welch.h', 'peaks.h', 'model.h', 'match.h', 'fit.h', 'store.h', 'synth.h',
-  'plot.h', 'report.h')
+  'plot.h', 'report.h', 'psdblock.h')
 
 rail_ext_deps = [m_dep, sndfile_dep, fftw_dep, lapacke_dep, hdf5_dep,
   plplot_dep]

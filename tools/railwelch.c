@@ -17,6 +17,7 @@
 #include "cli.h"
 #include "metafile.h"
 #include "passage.h"
+#include "psdblock.h"
 #include "quantity.h"
 #include "rail.h"
 #include "recording.h"
@@ -437,32 +438,6 @@ now(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static int
-put_common(rail_block *b, const char *path, int channel, double fs,
-    long long n, double start_s, double end_s, double scale,
-    const char *unit)
-{
-	char *real = strcmp(path, "-") != 0 ? realpath(path, NULL) : NULL;
-	int rc;
-
-	/* The canonical path travels too, so that a later tool run from another
-	 * folder stores into the record of this source (rail-store(5)). */
-	rc = rail_block_set(b, "source", path) < 0 ||
-	    (real != NULL && rail_block_set(b, "source_path", real) < 0);
-	free(real);
-	if (rc ||
-	    rail_block_setf(b, "channel", "%d", channel) < 0 ||
-	    rail_block_set_double(b, "fs_hz", fs) < 0 ||
-	    rail_block_setf(b, "n_samples", "%lld", n) < 0 ||
-	    rail_block_set_double(b, "start_s", start_s) < 0 ||
-	    rail_block_set_double(b, "end_s", end_s) < 0 ||
-	    rail_block_set(b, "unit", unit) < 0 ||
-	    rail_block_set_double(b, "scale", scale) < 0 ||
-	    rail_block_set(b, "window", o.window) < 0)
-		return -1;
-	return 0;
-}
-
 /* The clipping warning of one channel (rule: rail_recording_stats). */
 static void
 warn_clipping(const char *name, int ch, const rail_channel_stats *st,
@@ -756,10 +731,11 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	size_t nsel = rail_recording_nselected(r), j, k, nb;
 	long got;
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65], pu[320], u2[128];
+	char stem[256], rec[300], sha[65];
 	int has_row = 0;
 	size_t mrow = 0;
-	const char *cell, *cname;
+	const char *cell;
+	rail_psd_opts po;
 	char *bad = NULL;
 	const char *shap = NULL;
 	struct stat sb;
@@ -915,13 +891,6 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		if (bad[j])
 			continue;
 		ch = rail_recording_selected(r, j);
-		if (rail_unit_square(cal_unit[j], u2, sizeof u2) < 0)
-			goto out;
-		if (o.scaling == RAIL_SCALING_DENSITY)
-			snprintf(pu, sizeof pu, "%s%sHz-1", strcmp(u2, "1") ?
-			    u2 : "", strcmp(u2, "1") ? " " : "");
-		else
-			snprintf(pu, sizeof pu, "%s", u2);
 		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
 		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
 			goto out;
@@ -936,39 +905,25 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			continue;
 		}
 		record_name(r, stem, ch, rec, sizeof rec);
-		if ((b = rail_block_new("psd", rec)) == NULL)
-			goto out;
-		if (put_common(b, path, ch, fs, (long long)nread,
-		    (double)first / fs, (double)(first + nread) / fs,
-		    cal_scale[j], cal_unit[j]) < 0 ||
-		    rail_block_setf(b, "nperseg", "%zu", o.nperseg) < 0 ||
-		    rail_block_setf(b, "noverlap", "%zu", o.noverlap) < 0 ||
-		    rail_block_setf(b, "nfft", "%zu", o.nfft) < 0 ||
-		    rail_block_set(b, "detrend", detrend_names[o.detrend]) < 0 ||
-		    rail_block_set(b, "scaling", scaling_names[o.scaling]) < 0 ||
-		    rail_block_set(b, "average", average_names[o.average]) < 0 ||
-		    rail_block_setf(b, "n_segments", "%zu",
-		    rail_welch_nsegments(w[j])) < 0 ||
-		    rail_block_set_double(b, "enbw_hz",
-		    rail_welch_enbw(w[j], fs)) < 0 ||
-		    rail_block_set_double(b, "dof", rail_welch_dof(w[j])) < 0 ||
-		    rail_block_set_double(b, "confidence", o.confidence) < 0)
-			goto out;
-		if (shap != NULL && rail_block_set(b, "source_sha256", shap) < 0)
-			goto out;
-		if (label != NULL && rail_block_set(b, "passage", label) < 0)
-			goto out;
+		rail_psd_opts_init(&po);
+		po.source = path;
+		po.channel = ch;
+		po.fs_hz = fs;
+		po.n_samples = (long long)nread;
+		po.start_s = (double)first / fs;
+		po.end_s = (double)(first + nread) / fs;
+		po.unit = cal_unit[j];
+		po.scale = cal_scale[j];
+		po.confidence = o.confidence;
+		po.source_sha256 = shap;
+		po.passage = label;
 		/* A text header's name and unit of the channel, as given. */
-		if ((cname = rail_recording_channel_name(r, ch)) != NULL &&
-		    rail_block_set(b, "channel_name", cname) < 0)
-			goto out;
-		if ((cname = rail_recording_channel_unit(r, ch)) != NULL &&
-		    rail_block_set(b, "channel_unit", cname) < 0)
-			goto out;
-		if ((cname = rail_recording_time_origin(r)) != NULL &&
-		    rail_block_set(b, "time_origin", cname) < 0)
-			goto out;
-		if (storing && rail_block_set(b, "store", o.store_abs) < 0)
+		po.channel_name = rail_recording_channel_name(r, ch);
+		po.channel_unit = rail_recording_channel_unit(r, ch);
+		po.time_origin = rail_recording_time_origin(r);
+		po.store = storing ? o.store_abs : NULL;
+		if ((b = rail_psd_block(rec, &po, &wo, w[j], freq, psd, lo, hi,
+		    nb)) == NULL)
 			goto out;
 		for (k = 0; has_row && k < rail_metafile_nkeys(o.mf); k++) {
 			const char *mk = rail_metafile_key(o.mf, k);
@@ -994,15 +949,6 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		    rail_metafile_speed(o.mf, mrow) > 0 &&
 		    rail_block_set_double(b, "speed_mps",
 		    rail_metafile_speed(o.mf, mrow)) < 0)
-			goto out;
-		if (rail_block_add_column(b, "freq_hz", "Hz") < 0 ||
-		    rail_block_add_column(b, "psd", pu) < 0 ||
-		    rail_block_add_column(b, "psd_lo", pu) < 0 ||
-		    rail_block_add_column(b, "psd_hi", pu) < 0 ||
-		    rail_block_set_column(b, 0, freq, nb) < 0 ||
-		    rail_block_set_column(b, 1, psd, nb) < 0 ||
-		    rail_block_set_column(b, 2, lo, nb) < 0 ||
-		    rail_block_set_column(b, 3, hi, nb) < 0)
 			goto out;
 		/*
 		 * A store that fails costs only the storing: the block goes

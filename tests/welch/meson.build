@@ -9,6 +9,9 @@ test('welch_recording', executable('test_recording', 'test_recording.c',
 test('welch_textread', executable('test_textread', 'test_textread.c',
     dependencies : [rail_signal_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
+test('welch_psdblock', executable('test_psdblock', 'test_psdblock.c',
+    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'welch'])
 foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
              ['welch_hardening', 'cli'], ['welch_timecol', 'cli'],

@@ -1,0 +1,48 @@
+/*
+ * The psd block of one channel (rail-stream(5), the psd table): its
+ * metadata (the recording, the calibration, the Welch parameters and the
+ * estimate's statistics) and its columns freq_hz, psd, psd_lo, psd_hi with
+ * their units, built here as peaks and matches blocks are (rail_peaks_block,
+ * rail_match_block), so that every program makes the same block.
+ */
+#ifndef RAIL_PSDBLOCK_H
+#define RAIL_PSDBLOCK_H
+
+#include <stddef.h>
+
+#include "stream.h"
+#include "welch.h"
+
+typedef struct {
+	const char *source;	/* the recording as named; "-" for stdin */
+	int channel;		/* 1-based */
+	double fs_hz;
+	long long n_samples;	/* analysed */
+	double start_s, end_s;	/* the analysed span */
+	const char *unit;	/* of the calibrated samples; "1": none */
+	double scale;		/* the calibration applied to the samples */
+	double confidence;	/* of psd_lo, psd_hi (rail_welch_interval) */
+	/* Each NULL (the default) when not known. */
+	const char *source_sha256;
+	const char *passage;
+	const char *channel_name, *channel_unit;	/* a text header's */
+	const char *time_origin;
+	const char *store;	/* the absolute store path */
+} rail_psd_opts;
+
+/* Channel 1, unit "1", scale 1, confidence 0.95, the rest 0 or NULL. */
+void rail_psd_opts_init(rail_psd_opts *o);
+
+/*
+ * The block of record name record for the estimate of w (made with the
+ * options wo; wo->window_name names the window) at o->fs_hz: nb rows of
+ * freq[] (Hz), psd[] and the interval lo[], hi[] in the unit of psd
+ * (the square of o->unit, per Hz under density scaling).  A source other
+ * than "-" carries its canonical path too (source_path).  NULL with a
+ * message.
+ */
+rail_block *rail_psd_block(const char *record, const rail_psd_opts *o,
+    const rail_welch_opts *wo, const rail_welch *w, const double *freq,
+    const double *psd, const double *lo, const double *hi, size_t nb);
+
+#endif
