@@ -299,7 +299,7 @@ name_of(const char *store, const char *rel)
 	return name;
 }
 
-/* Findings of the acceptance review (store_review.py has the CLI side). */
+/* Findings of the acceptance review (store_integrity.py has the CLI side). */
 static void
 review(void)
 {

@@ -14,7 +14,7 @@ test('welch_psdblock', executable('test_psdblock', 'test_psdblock.c',
   protocol : 'tap', suite : ['unit', 'welch'])
 foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
-             ['welch_hardening', 'cli'], ['welch_timecol', 'cli'],
+             ['welch_edge_cases', 'cli'], ['welch_timecol', 'cli'],
              ['welch_lossy', 'cli'], ['welch_units', 'cli'],
              ['welch_loggers', 'scipy'], ['welch_metafile', 'cli'],
              ['welch_stdin', 'cli'], ['welch_extremes', 'scipy'],

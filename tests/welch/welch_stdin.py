@@ -122,7 +122,7 @@ for bad in ("0", "12x", "-5", "1e30"):
 
 # ---- LIST chunks that are not well formed
 # The hang of libsndfile issue #1118 (tests/fuzz/regress/sound, checked in
-# welch_hardening) is a 'data' sub-chunk inside a LIST whose size overruns
+# welch_edge_cases) is a 'data' sub-chunk inside a LIST whose size overruns
 # the list: libsndfile backs out of the list and takes it for the data.
 # After the samples, the same chunk makes libsndfile 1.2 refuse a good
 # recording ("SF_INFO struct incomplete"); shown as padding, it is read.

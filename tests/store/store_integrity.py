@@ -1,8 +1,9 @@
-"""Findings of the acceptance review of the store, each with the property it
-broke: export -a TABLE reports a damaged record (not a silent skip); new
-peaks drop the record's stale matches; names and string attributes never
-hold bytes that are not UTF-8 under a UTF-8 label; check does not call the
-file of a damaged record a stray; ls keeps its tab-separated columns."""
+"""The store keeps its records whole and its names and listings sound
+(the findings of its acceptance review, each with the property it broke):
+export -a TABLE reports a damaged record (not a silent skip); new peaks
+drop the record's stale matches; names and string attributes never hold
+bytes that are not UTF-8 under a UTF-8 label; check does not call the file
+of a damaged record a stray; ls keeps its tab-separated columns."""
 
 import os
 import re
@@ -16,7 +17,7 @@ from railtest import Tap, parse_stream, run, tool
 from storegen import block, peaks_block, psd_block, records
 
 t = Tap()
-tmp = tempfile.mkdtemp(prefix="store_review.")
+tmp = tempfile.mkdtemp(prefix="store_integrity.")
 os.chdir(tmp)
 
 

@@ -1,9 +1,10 @@
-"""railwelch hardening: the clipping rule (no false alarms on clean
-signals, alarms on flattened ones), empty recordings and gates beyond the
-end, --rate against the file's own rate, duplicate channels, --unit,
---store, a store that cannot be used, long stored names, libsndfile's
-hang and MPEG notes, and NaN in one channel of several.  Each case checks
-the exit status, the message form 'railwelch: FILE: message' and stdout."""
+"""railwelch at the edges of its input: the clipping rule (no false alarms
+on clean signals, alarms on flattened ones), empty recordings and gates
+beyond the end, --rate against the file's own rate, duplicate channels,
+--unit, --store, a store that cannot be used, long stored names,
+libsndfile's hang and MPEG notes, and NaN in one channel of several.  Each
+case checks the exit status, the message form 'railwelch: FILE: message'
+and stdout."""
 import os
 import re
 import tempfile
@@ -15,7 +16,7 @@ import scipy.io.wavfile
 from railtest import Tap, parse_stream, run
 
 t = Tap()
-tmp = tempfile.mkdtemp(prefix="welch-hard-")
+tmp = tempfile.mkdtemp(prefix="welch-edge-")
 os.chdir(tmp)
 rng = np.random.default_rng(11)
 FS = 10000
