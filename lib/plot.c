@@ -10,6 +10,7 @@
  */
 #include "plot.h"
 #include "plot_output.h"
+#include "atomicfile.h"
 
 #include <sys/stat.h>
 
@@ -2267,7 +2268,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 	/* Draw into a new file beside path, renamed over it on success:
 	 * a failure never leaves a partial picture (nor PLplot a prompt
 	 * for another file name). */
-	if (rail_plot_tmp_create(path, tmp, sizeof tmp) < 0) {
+	if (rail_file_tmp_beside(path, tmp, sizeof tmp) < 0) {
 		free(recs);
 		return -1;
 	}
@@ -2368,8 +2369,8 @@ rail_figure_render(rail_figure *fig, const char *path,
 		rc = d.failed ? rail_fail("out of memory") :
 		    rail_plot_svg_annotate(tmp, title, d.s != NULL ? d.s : "");
 	}
-	if (rc == 0 && rename(tmp, path) != 0)
-		rc = rail_fail("%s", strerror(errno));
+	if (rc == 0)
+		rc = rail_file_commit(tmp, path, RAIL_FILE_SYNC);
 	if (rc != 0)
 		unlink(tmp);
 	free(recs);

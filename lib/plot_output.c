@@ -1,6 +1,6 @@
 /*
- * Where railplot's pictures go: a new file beside the picture, renamed
- * over it when whole; PLplot kept off the standard streams while it draws;
+ * Where railplot's pictures go (the new file beside the picture, renamed
+ * over it when whole, is atomicfile.c's): PLplot kept off the standard streams while it draws;
  * the SVG's text written back into it as <title> and <desc> (cairo draws
  * text as outlines, which nothing can search).
  */
@@ -148,43 +148,4 @@ rail_plot_quiet_on(struct rail_plot_quiet *q)
 	dup2(fileno(q->err), 2);
 	close(nul);
 	return 0;
-}
-
-/* A new empty file next to path (same folder, so that rename is atomic),
- * with the mode a new file would get: created 0666 with O_EXCL, the kernel
- * applies the process's umask (which the library neither reads nor
- * changes). */
-int
-rail_plot_tmp_create(const char *path, char *tmp, size_t size)
-{
-	static atomic_ulong seq;
-	const char *slash = strrchr(path, '/');
-	int fd, len, tries;
-
-	for (tries = 0; tries < 100; tries++) {
-		unsigned long tag = (unsigned long)getpid() * 1000003UL ^
-		    (atomic_fetch_add(&seq, 1) + 1) * 2654435761UL ^
-		    (unsigned long)tries;
-
-		if (slash != NULL)
-			len = snprintf(tmp, size, "%.*s/.%s.%06lx",
-			    (int)(slash - path), path, slash + 1, tag & 0xffffff);
-		else
-			len = snprintf(tmp, size, ".%s.%06lx", path,
-			    tag & 0xffffff);
-		if (len < 0 || (size_t)len >= size)
-			return rail_fail("file name too long");
-		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-		if (fd >= 0) {
-			if (close(fd) != 0) {
-				rail_fail("%s", strerror(errno));
-				unlink(tmp);
-				return -1;
-			}
-			return 0;
-		}
-		if (errno != EEXIST)
-			return rail_fail("%s", strerror(errno));
-	}
-	return rail_fail("cannot make a temporary file next to it");
 }

@@ -27,8 +27,4 @@ int rail_plot_quiet_on(struct rail_plot_quiet *q);
 void rail_plot_quiet_off(struct rail_plot_quiet *q, char *first,
     size_t size);
 
-/* A new empty file next to path (same folder, so that rename is atomic),
- * with the mode a new file would get; its name into tmp. */
-int rail_plot_tmp_create(const char *path, char *tmp, size_t size);
-
 #endif

@@ -36,6 +36,7 @@
 #include <hdf5_hl.h>
 
 #include "rail_config.h"
+#include "atomicfile.h"
 #include "digest.h"
 #include "recname.h"
 #include "sha256.h"
@@ -570,25 +571,6 @@ mkdir_p(const char *path)
 	return 0;
 }
 
-static int
-fsync_path(const char *path, int dir)
-{
-	int fd = open(path, O_RDONLY | (dir ? O_DIRECTORY : 0) | O_CLOEXEC);
-	int rc;
-
-	if (fd < 0)
-		return rail_fail("%s: %s", path, strerror(errno));
-	rc = fsync(fd);
-	/* Some file systems refuse fsync on folders; the rename still holds. */
-	if (rc < 0 && !(dir && (errno == EINVAL || errno == EBADF))) {
-		rail_fail("%s: fsync: %s", path, strerror(errno));
-		close(fd);
-		return -1;
-	}
-	close(fd);
-	return 0;
-}
-
 static char *
 dirname_of(const char *path)
 {
@@ -675,9 +657,14 @@ sync_due(void)
 static int
 commit_file(const char *tmp, const char *final)
 {
-	if (rename(tmp, final) < 0)
-		return rail_fail("cannot rename %s to %s: %s", tmp, final,
-		    strerror(errno));
+	char what[PATH_MAX * 2 + 32];
+
+	if (rail_file_commit(tmp, final, 0) < 0) {
+		snprintf(what, sizeof what, "cannot rename %s to %s", tmp,
+		    final);
+		rail_error_prefix(what);
+		return -1;
+	}
 	return 0;
 }
 
@@ -3730,7 +3717,7 @@ rail_store_pack(const char *store, const char *out)
 		goto done;
 	}
 	f = -1;
-	if (fsync_path(tmp, 0) < 0) {
+	if (rail_file_fsync(tmp, 0) < 0) {
 		rail_error_prefix(out);
 		goto done;
 	}
@@ -3740,7 +3727,7 @@ rail_store_pack(const char *store, const char *out)
 		goto done;
 	}
 	if ((d = dirname_of(out)) != NULL)
-		fsync_path(d, 1);
+		rail_file_fsync(d, 1);
 	rc = 0;
 done:
 	if (f >= 0)

@@ -12,6 +12,7 @@
 #include <strings.h>
 #include <unistd.h>
 
+#include "atomicfile.h"
 #include "cli.h"
 #include "report.h"
 #include "store.h"
@@ -156,23 +157,23 @@ write_output(rail_report *rp, const char *path, const char *title)
 {
 	char tmp[4096];
 	FILE *f;
-	int rc, len;
+	int rc;
 
-	len = snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
-	if (len < 0 || (size_t)len >= sizeof tmp) {
-		cli_warn(path, "file name too long");
+	if (rail_file_tmp_beside(path, tmp, sizeof tmp) < 0) {
+		cli_warn(path, "%s", rail_error());
 		return 1;
 	}
 	if ((f = fopen(tmp, "w")) == NULL) {
 		cli_warn(path, "%s", strerror(errno));
+		remove(tmp);
 		return 1;
 	}
 	rc = is_html(path) ? rail_report_html(rp, f, title) :
 	    rail_report_text(rp, f);
 	if (fclose(f) != 0 && rc == 0)
 		rc = rail_fail("%s", strerror(errno));
-	if (rc == 0 && rename(tmp, path) != 0)
-		rc = rail_fail("%s", strerror(errno));
+	if (rc == 0)
+		rc = rail_file_commit(tmp, path, RAIL_FILE_SYNC);
 	if (rc != 0) {
 		remove(tmp);
 		cli_warn(path, "%s", rail_error());

@@ -6,6 +6,9 @@ foreach name : ['test_stream', 'test_quantity', 'test_dtoa']
     protocol : 'tap', suite : ['unit', 'core'],
     timeout : name == 'test_dtoa' ? 300 : 30)
 endforeach
+test('test_atomicfile', executable('test_atomicfile', 'test_atomicfile.c',
+    dependencies : rail_core_dep, include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'core'])
 streamcat = executable('streamcat', 'streamcat.c', dependencies : rail_core_dep)
 test('stream_numpy', python, args : files('stream_numpy.py'),
   depends : streamcat, env : test_env, protocol : 'tap',
