@@ -1,6 +1,6 @@
 /*
- * Where railplot's pictures go: a new file beside the picture, renamed
- * over it when whole; PLplot kept off the standard streams while it draws;
+ * Where railplot's pictures go (the new file beside the picture, renamed
+ * over it when whole, is atomicfile.c's): PLplot kept off the standard streams while it draws;
  * the SVG's text written back into it as <title> and <desc> (cairo draws
  * text as outlines, which nothing can search).
  */

@@ -12,6 +12,7 @@
 #include <strings.h>
 #include <unistd.h>
 
+#include "atomicfile.h"
 #include "cli.h"
 #include "files.h"
 #include "report.h"
@@ -146,7 +147,7 @@ write_output(rail_report *rp, const char *path, const char *title)
 	FILE *f;
 	int rc;
 
-	if (rail_tmp_create(path, tmp, sizeof tmp) < 0) {
+	if (rail_file_tmp_beside(path, tmp, sizeof tmp) < 0) {
 		cli_warn(path, "%s", rail_error());
 		return 1;
 	}
@@ -159,8 +160,8 @@ write_output(rail_report *rp, const char *path, const char *title)
 	    rail_report_text(rp, f);
 	if (fclose(f) != 0 && rc == 0)
 		rc = rail_fail("%s", strerror(errno));
-	if (rc == 0 && rename(tmp, path) != 0)
-		rc = rail_fail("%s", strerror(errno));
+	if (rc == 0)
+		rc = rail_file_commit(tmp, path, RAIL_FILE_SYNC);
 	if (rc != 0) {
 		remove(tmp);
 		cli_warn(path, "%s", rail_error());
