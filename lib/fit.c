@@ -30,7 +30,11 @@
  * larger), gives the 95 % intervals with Student's t.  Both phases take Levenberg-Marquardt steps (Marquardt,
  * J. SIAM 11 (1963) 431-441): a step is kept only when the cost falls.
  * A parameter on which no paired prediction depends is not fitted and is
- * reported as undetermined, with the interval 0 to inf.
+ * reported as undetermined, at its start value, with the interval 0 to
+ * inf; a fit with fewer paired peaks than parameters + 1 is refused.
+ * Only the peaks inside each record's band are paired, and not one that
+ * a pinned-pinned mode (rail_pinned_pinned, as railmatch predicts it)
+ * lies nearer to than any interference.
  */
 #include "fit.h"
 
@@ -300,9 +304,19 @@ dbl_cmp(const void *a, const void *b)
 static int
 evaluate(struct fit *F, struct state *s, int rescale)
 {
-	size_t r, i, t, j;
-	double cost = 0;
+	size_t r, i, t, j, npp = 0;
+	double cost = 0, pp[8], fpp;
+	int mode;
 
+	/* The pinned-pinned modes at s, as railmatch predicts them: a peak
+	 * they explain better is not an interference peak (railfit(1)). */
+	for (mode = 1; mode <= 8; mode++) {
+		if (rail_pinned_pinned(&s->p, s->p.d, mode, &fpp) < 0)
+			return -1;
+		if (fpp > F->fhi)
+			break;
+		pp[npp++] = fpp;
+	}
 	for (r = 0; r < F->nrec; r++) {
 		const rail_fit_record *R = &F->rec[r];
 
@@ -312,7 +326,9 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			long bt = -1;
 
 			tol = rail_tolerance_hz(&F->o->tol, R->df, fi);
-			for (t = 0; t < s->ntr; t++) {
+			/* A peak outside the band is never paired. */
+			for (t = 0; fi >= R->band_lo && fi <= R->band_hi &&
+			    t < s->ntr; t++) {
 				const struct ftrack *x = &s->tr[t];
 				double ft = interp(F, x->f, 1, R->speed), dd;
 
@@ -325,6 +341,10 @@ evaluate(struct fit *F, struct state *s, int rescale)
 				bt = (long)t;
 				F->fp[q] = ft;
 			}
+			for (t = 0; bt >= 0 && t < npp; t++)
+				if (fabs(pp[t] - fi) <= tol &&
+				    fabs(pp[t] - fi) < best)
+					bt = -1;
 			F->pair[q] = bt;
 			if (bt < 0) {
 				F->r[q] = NAN;
@@ -617,9 +637,11 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 		rail_fail("no peaks to fit");
 		goto fail;
 	}
-	/* A margin of 15 %, so that a prediction near the band's edge is
-	 * followed at every speed node, and one that enters the band as the
-	 * fit moves is followed already. */
+	/* The predictions are followed over the band, the tolerance and a
+	 * margin of 15 %, so that one near the band's edge is followed at
+	 * every speed node, and one that enters the reach of the band as the
+	 * fit moves is followed already; the peaks paired are the band's
+	 * own (evaluate), as in railmatch. */
 	F.flo = fmax(0, F.flo * 0.85);
 	F.fhi = fmin(RAIL_PREDICT_MAX_HZ, F.fhi * 1.15);
 	/* The speed nodes: the campaign's distinct speeds when few, else
@@ -693,6 +715,18 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 			if (!(A[j * P + j] > 1e-16 * amax) || amax == 0)
 				F.active[j] = 0;
 	}
+	/* With no more paired peaks than parameters, the peaks fix the
+	 * parameters exactly or not at all, and nothing says how well. */
+	for (j = 0; j < F.np; j++)
+		nact += F.active[j];
+	if (npaired < nact + 1) {
+		rail_fail("%zu peak%s paired with a prediction at the start: a "
+		    "fit of %zu parameter%s needs at least %zu", npaired,
+		    npaired == 1 ? "" : "s", nact, nact == 1 ? "" : "s",
+		    nact + 1);
+		goto fail;
+	}
+	nact = 0;
 	if ((it1 = minimise(&F, &cur, &tmp, &conv1)) < 0)
 		goto fail;
 	/* Phase 2: least squares on the peaks within KEEP_C robust scales
@@ -798,12 +832,13 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	}
 	for (j = 0; j < F.np; j++) {
 		const char *n = o->names[j];
-		double v = F.active[j] ? exp(cur.x[j]) : v0[j], lo = 0;
-		double hi = INFINITY;
+		double v = v0[j], lo = 0, hi = INFINITY;
 		const char *status = "undetermined";
 
+		/* An undetermined parameter keeps its start value. */
 		if (F.active[j] && isfinite(cov[j * P + j]) &&
 		    cov[j * P + j] >= 0 && isfinite(t)) {
+			v = exp(cur.x[j]);
 			double hw = t * sqrt(cov[j * P + j]);
 
 			lo = exp(cur.x[j] - hw);

@@ -247,9 +247,9 @@ main(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *track = NULL, *vehicle = NULL, *train = NULL;
-	char *fitlist = NULL, *tok, *save;
+	char *fitlist = NULL, *tok, *save, *input;
 	char **sets;
-	size_t nsets = 0, nsp = 0, i;
+	size_t nsets = 0, nsp = 0, i, len;
 	double *sp = NULL, max_spacing = 20;
 	rail_fit_opts fo;
 	rail_block *b;
@@ -422,11 +422,25 @@ main(int argc, char **argv)
 		status |= cli_each_block(argv[i], f, one_block, NULL);
 		cli_close(f);
 	}
+	/* The fit is of the whole input: its messages name it ("-", or
+	 * the files, as given). */
+	for (i = 0, len = 0; i < (size_t)argc; i++)
+		len += strlen(argv[i]) + 1;
+	if ((input = rail_calloc(len + 2, 1)) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
+	strcpy(input, argc == 0 ? "-" : "");
+	for (i = 0; i < (size_t)argc; i++) {
+		if (i > 0)
+			strcat(input, " ");
+		strcat(input, argv[i]);
+	}
 	if (nrecs == 0) {
-		cli_warn(NULL, "no peaks blocks to fit");
+		cli_warn(input, "no peaks blocks to fit");
 		status = 1;
 	} else if ((b = rail_fit(&opt.params, &fo, recs, nrecs)) == NULL) {
-		cli_warn(NULL, "fit: %s", rail_error());
+		cli_warn(input, "%s", rail_error());
 		status = 1;
 	} else {
 		if (describe(b, nsp > 0 && train == NULL ? NULL : train, sp,
@@ -453,6 +467,7 @@ main(int argc, char **argv)
 	free(recs);
 	free(sp);
 	free(fitlist);
+	free(input);
 	free(opt.store);
 	free(opt.stream_store);
 	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);

@@ -5,3 +5,5 @@ test('fit_coverage.py', python, args : files('fit_coverage.py'), env : test_env,
 test('fit_cli.py', python, args : files('fit_cli.py'), env : test_env,
   protocol : 'tap', depends : fit_tools + [tools['railstore']],
   suite : ['cli', 'fit'], timeout : 240)
+test('fit_pairing.py', python, args : files('fit_pairing.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 120)
