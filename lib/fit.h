@@ -37,7 +37,10 @@ typedef struct {
  * Fit o->names of *p (which holds the start and every other parameter)
  * to the records.  Returns the fit block (table fit, record campaign; see
  * railfit(1)) or NULL with a message: no parameter, an unknown or fixed
- * name, no peak paired at the start.
+ * name, no peak paired at the start or fewer than the parameters + 1.
+ * Only the peaks within each record's band are paired, and none that a
+ * pinned-pinned mode explains better; an undetermined parameter keeps its
+ * start value.
  */
 rail_block *rail_fit(const rail_params *p, const rail_fit_opts *o,
     const rail_fit_record *rec, size_t nrec);
