@@ -105,6 +105,36 @@ header_unit(char *h, char **unit)
 	return h;
 }
 
+/*
+ * The speed column however written: "Speed", "SPEED" (its unit in () or
+ * [] already split off), "speed_kmh", "speed_mps" become the key "speed"
+ * (in place), the suffix its unit when the header gives none.
+ */
+static void
+speed_key(char *name, char **unit)
+{
+	static const struct {
+		const char *suffix, *unit;
+	} sfx[] = { { "_kmh", "km/h" }, { "_km/h", "km/h" }, { "_mps", "m/s" },
+		{ "_ms", "m/s" }, { "_m/s", "m/s" } };
+	size_t k;
+
+	if (strncasecmp(name, "speed", 5) != 0)
+		return;
+	if (name[5] == '\0') {
+		strcpy(name, "speed");
+		return;
+	}
+	for (k = 0; k < sizeof sfx / sizeof sfx[0]; k++)
+		if (strcasecmp(name + 5, sfx[k].suffix) == 0 && (*unit == NULL ||
+		    **unit == '\0')) {
+			name[5] = '\0';
+			memcpy(name, "speed", 5);
+			*unit = (char *)sfx[k].unit;
+			return;
+		}
+}
+
 /* A number followed by something: a quantity with its unit. */
 static int
 has_unit(const char *v)
@@ -220,6 +250,7 @@ rail_metafile_load(const char *path)
 				for (p = name; *p; p++)
 					if (*p == ' ')
 						*p = '_';
+				speed_key(name, &unit);
 				if ((int)j == m->fcol)
 					continue;
 				if (strcasecmp(name, "start") == 0 && m->scol < 0) {
@@ -290,6 +321,7 @@ rail_metafile_load(const char *path)
 		}
 		for (j = 0; j < m->ncols; j++) {
 			const char *v = m->cell[m->nrows - 1][j];
+			char *end;
 			double sp;
 
 			if (v == NULL || m->key[j] == NULL)
@@ -308,6 +340,12 @@ rail_metafile_load(const char *path)
 			}
 			if (strcmp(m->key[j], "speed") != 0)
 				continue;
+			strtod(v, &end);
+			if (end == v) {
+				rail_fail("line %ld: speed '%s' is not a number",
+				    lineno, fld[j]);
+				goto fail;
+			}
 			if (!has_unit(v)) {
 				rail_fail("line %ld: speed '%s' has no unit: give "
 				    "a unit: 60km/h or 16.7m/s (in the cell, or "

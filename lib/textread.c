@@ -391,6 +391,37 @@ shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
 	return sh;
 }
 
+/*
+ * Whether the comma reading of width w of the sample is better read as one
+ * column with decimal commas: every data row of that reading is one
+ * decimal-comma number, and the line before the first one (its header)
+ * has another number of cells, or a line before it contains ';'.
+ */
+static int
+comma_is_decimal(struct sline *sl, int ns, int w, char *scratch, char **fld)
+{
+	int i, first = -1, semi = 0;
+	struct shape sh;
+
+	for (i = 0; i < ns; i++) {
+		sh = shape_of(sl[i].s, ',', '.', scratch, fld);
+		if (!sh.data || sh.n != w)
+			continue;
+		if (first < 0)
+			first = i;
+		sh = shape_of(sl[i].s, ';', ',', scratch, fld);
+		if (!sh.data || sh.n != 1)
+			return 0;
+	}
+	if (first < 0)
+		return 0;
+	for (i = 0; i < first; i++)
+		if (strchr(sl[i].s, ';') != NULL)
+			semi = 1;
+	return semi || (first >= 1 && shape_of(sl[first - 1].s, ',', '.',
+	    scratch, fld).n != w);
+}
+
 /* How many cells of line s are numbers or ISO times. */
 static int
 numeric_cells(const char *s, char delim, char dec, char *scratch, char **fld)
@@ -787,15 +818,30 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			width = k;
 		}
 	}
+	/*
+	 * A comma reading of decimal-comma numbers in one column ("0,25" as
+	 * two cells 0 and 25) loses to the one-column decimal-comma reading
+	 * when its header line has another number of cells than its data
+	 * rows, or when a line before the data is ';'-separated (catman).
+	 */
+	if (best >= 0 && cand[best / 2] == ',' && best % 2 == 0 &&
+	    !o->delimiter && !o->decimal && comma_is_decimal(sl, ns, width,
+	    scratch, fld))
+		best = -1;
 	if (best >= 0) {
 		delim = cand[best / 2];
 		dec = best % 2 ? ',' : '.';
 	} else {
-		/* One column: any blanks separate (there are none). */
-		delim = o->delimiter ? o->delimiter : ' ';
+		/*
+		 * One column: the whole line is the cell (';' occurs in no
+		 * data row), so that a header "a [m/s2]" is one cell too.
+		 */
+		delim = o->delimiter ? o->delimiter : ';';
 		dec = o->decimal ? o->decimal : '.';
 		for (i = 0; i < ns; i++)
-			if (shape_of(sl[i].s, delim, dec, scratch, fld).data)
+			if (shape_of(sl[i].s, delim, dec, scratch, fld).data ||
+			    (!o->decimal && shape_of(sl[i].s, delim, ',',
+			    scratch, fld).data))
 				break;
 		if (i < ns && dec == '.' && !o->decimal && strchr(sl[i].s, ',')
 		    != NULL && shape_of(sl[i].s, delim, ',', scratch, fld).data)
@@ -1005,14 +1051,15 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		    "%s preamble line", buf);
 		plain = 0;
 	}
-	dn = delim == '\t' ? "tab" : delim == ',' ? "comma" : delim == ';' ?
-	    "semicolon" : "blank";
-	if (delim == ';' || dec == ',') {
+	dn = width == 1 ? "blank" : delim == '\t' ? "tab" : delim == ',' ?
+	    "comma" : delim == ';' ? "semicolon" : "blank";
+	if (width > 1 && (delim == ';' || dec == ',')) {
 		note(t, "%s-separated", dn);
 		plain = 0;
 	}
 	if (dec == ',') {
 		note(t, "%s", "decimal comma");
+		plain = 0;
 	}
 	if (uline >= 0) {
 		note(t, "%s", "a units row");

@@ -232,6 +232,12 @@ load_meta_file(int argc, char **argv)
 				cli_usage_error("--meta-file %s: column '%s' is "
 				    "written by railwelch", o.meta_file,
 				    own_keys[i]);
+	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
+		if (strcmp(rail_metafile_key(o.mf, k), "speed") == 0)
+			break;
+	if (k == rail_metafile_nkeys(o.mf))
+		cli_warn(o.meta_file, "no speed column (speed [km/h], Speed "
+		    "(m/s), speed_kmh): the records get no speed_mps");
 	for (i = 0; i < rail_metafile_rows(o.mf); i++)
 		for (a = 0; a < argc; a++) {
 			if (!rail_metafile_names(o.mf, i, argv[a]))
@@ -560,6 +566,10 @@ calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
 			snprintf(unit[j], sizeof unit[j], "%s", stated.si);
 		}
 		if (o.nsens > 0) {
+			/* A header's unit says what the values are. */
+			if (!sound && o.nscale == 0)
+				header_unit(r, j, &scale[j], unit[j],
+				    sizeof unit[j]);
 			if (sound && o.nfsc == 0 && !has_stated)
 				return rail_fail("--sensitivity: a sound file's "
 				    "samples are relative to full scale: give "

@@ -142,4 +142,25 @@ for args, status, msg in (
     err = p.stderr.decode(errors="replace")
     t.ok(p.returncode == status and err.startswith(msg) and p.stdout == b"",
          "%s: exit %d, '%s'" % (" ".join(args), status, msg[:50]), err)
+# ---- --sensitivity on a text table whose header gives a physical unit
+with open("header_ms2.csv", "w") as f:
+    f.write("time [s];a [m/s\u00b2];b [g]\n")
+    for i in range(2000):
+        f.write(("%.6f;%.6f;%.6f\n" % (i / FS, volts[i, 0], volts[i, 1]))
+                .replace(".", ","))
+st, b, err = welch(["-q", "--sensitivity", "100mV/gn", "header_ms2.csv"])
+t.ok(st == 1 and b == [] and "header_ms2.csv: --sensitivity: the samples "
+     "are in m s-2, not volts" in err,
+     "--sensitivity on a table in m/s2: that file's error", (st, err))
+# A header in mV: the values are millivolts.
+with open("header_mv.csv", "w") as f:
+    f.write("time [s],a [mV]\n")
+    for i in range(n):
+        f.write("%.6f,%.3f\n" % (i / FS, 1000 * volts[i, 0]))
+mv = np.round(1000 * volts[:, 0], 3)
+st, b, err = welch(["-q", "--sensitivity", "100mV/gn", "header_mv.csv"])
+t.ok(st == 0 and len(b) == 1, "--sensitivity on a table in mV: exit 0", err)
+if len(b) == 1:
+    same_psd(b[0], mv / 1000 / 0.1 * GN, "a table in mV at 100 mV/gn",
+             "m s-2")
 t.done()

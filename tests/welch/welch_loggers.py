@@ -291,4 +291,35 @@ with open("plain.csv", "w") as f:
 st, b, err = welch(["plain.csv"])
 t.ok(st == 0 and err == "", "plain CSV: no warning", err)
 against_scipy(b, x, fs, "plain CSV")
+# ---- one channel with decimal commas and no time column (catman) ----
+# Read as ',' with '.' these are two channels (whole part, decimals); the
+# header's one cell and the ';'-separated preamble say one channel.
+x1 = np.round(rng.uniform(-0.5, 0.5, (20000, 1)), 6)
+for name, pre in (("one_catman.csv", '"Abtastrate:";"10000 Hz"\r\n'),
+                  ("one_comma.csv", "")):
+    with open(name, "w", newline="") as f:
+        f.write(pre + '"MP1 [g]"\r\n')
+        for v in x1[:, 0]:
+            f.write(("%.6f\r\n" % v).replace(".", ","))
+    args = ["-q", name] if pre else ["-q", "--rate", "10kHz", name]
+    st, b, err = welch(args)
+    t.ok(st == 0 and [q.record for q in b] == [name[:-4] + "/MP1"] and
+         b[0].meta.get("unit") == "m s-2", "%s: one channel MP1 in m s-2"
+         % name, (st, [q.record for q in b], err))
+    if len(b) == 1:
+        against_scipy(b, x1, 10000, name, factor=9.80665)
+
+# ---- a one-column header with a blank: the name and unit, not a preamble
+for hdr, name, factor in (("a [m/s2]", "a", 1.0), ('"MP1 [g]"', "MP1",
+                                                     9.80665)):
+    with open("blank_hdr.csv", "w") as f:
+        f.write(hdr + "\n")
+        for v in x1[:, 0]:
+            f.write("%.6f\n" % v)
+    st, b, err = welch(["--rate", "10kHz", "blank_hdr.csv"])
+    t.ok(st == 0 and err == "" and [q.record for q in b] ==
+         ["blank_hdr/" + name], "one-column header %s: the record %s, no "
+         "preamble" % (hdr, name), (st, [q.record for q in b], err))
+    if len(b) == 1:
+        against_scipy(b, x1, 10000, "one-column header " + hdr, factor)
 t.done()

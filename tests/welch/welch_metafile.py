@@ -152,4 +152,31 @@ t.ok(p.returncode == 1 and [x.meta["source"] for x in b] ==
      ["runs/r02.wav"] and p.stderr.decode() == "railwelch: runs/r01.wav: "
      "lines 2 and 4 of the meta-file both name it\n",
      "two rows for one recording: its error, the other processed", p.stderr)
+# ---- the speed column however written; none at all is warned about ----
+for hdr, cell, mps in (("Speed (km/h)", "72", 20.0), ("SPEED [km/h]", "72",
+                                                       20.0),
+                       ("speed_kmh", "72", 20.0), ("speed_mps", "20", 20.0),
+                       ("Speed", "36 km/h", 10.0)):
+    with open("case.csv", "w") as f:
+        f.write("File,%s\nr01.wav,%s\n" % (hdr, cell))
+    st, b, err = welch(["--meta-file", "case.csv", "runs/r01.wav"])
+    t.ok(st == 0 and err == "" and len(b) == 1 and
+         abs(float(b[0].meta.get("speed_mps", "nan")) - mps) < 1e-9 and
+         not any(k.lower().startswith("speed_k") or k == "Speed" or
+                 k == "SPEED" for k in b[0].meta),
+         "speed column '%s': speed_mps %g" % (hdr, mps),
+         (st, err, b[0].meta if b else None))
+with open("nospeed.csv", "w") as f:
+    f.write("file,train\nr01.wav,ICE 3\n")
+st, b, err = welch(["--meta-file", "nospeed.csv", "runs/r01.wav"])
+t.ok(st == 0 and len(b) == 1 and err.startswith(
+     "railwelch: nospeed.csv: no speed column") and
+     "speed_mps" not in b[0].meta, "a meta-file without a speed column: "
+     "a warning", err)
+with open("abc.csv", "w") as f:
+    f.write("file,speed [m/s]\nr01.wav,abc\n")
+p = run(["railwelch", "--meta-file", "abc.csv", "runs/r01.wav"])
+t.ok(p.returncode == 2 and p.stderr.decode().startswith(
+     "railwelch: --meta-file abc.csv: line 2: speed 'abc' is not a number"),
+     "a speed cell that is not a number says so", p.stderr)
 t.done()
