@@ -30,6 +30,7 @@ struct rail_metafile {
 	char ***cell;		/* cell[row][col], NULL when empty */
 	long *line;
 	double *speed;
+	unsigned char *seen;	/* per row: 1 its file was read, 2 it matched */
 };
 
 /* Split s in place; quotes removed.  The count, or -1 with an unclosed
@@ -169,6 +170,7 @@ rail_metafile_free(rail_metafile *m)
 	free(m->cell);
 	free(m->line);
 	free(m->speed);
+	free(m->seen);
 	free(m);
 }
 
@@ -205,6 +207,7 @@ rail_metafile_load(const char *path)
 	FILE *f;
 	rail_metafile *m;
 	char *line = NULL, **fld = NULL, delim = ',', *name, *unit, *p;
+	char *u8 = NULL;
 	size_t cap = 0, fcap = 0, i, j, rcap = 0;
 	ssize_t len;
 	long lineno = 0;
@@ -223,7 +226,11 @@ rail_metafile_load(const char *path)
 		lineno++;
 		while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r'))
 			line[--len] = '\0';
-		p = line;
+		/* Latin-1 (Excel on Windows) into UTF-8, as the data reader. */
+		free(u8);
+		if ((u8 = rail_text_to_utf8(line)) == NULL)
+			goto fail;
+		p = u8;
 		if (lineno == 1 && strncmp(p, "\xef\xbb\xbf", 3) == 0)
 			p += 3;
 		while (*p == ' ' || *p == '\t')
@@ -376,6 +383,7 @@ rail_metafile_load(const char *path)
 		goto fail;
 	}
 	free(line);
+	free(u8);
 	free(fld);
 	fclose(f);
 	return m;
@@ -383,6 +391,7 @@ badline:
 	rail_fail("line %ld: a quote is not closed", lineno);
 fail:
 	free(line);
+	free(u8);
 	free(fld);
 	fclose(f);
 	rail_metafile_free(m);
@@ -497,15 +506,20 @@ row_start(const rail_metafile *m, size_t i, const char *origin, double *s)
 }
 
 int
-rail_metafile_match(const rail_metafile *m, const char *path,
+rail_metafile_match(rail_metafile *m, const char *path,
     double start_s, double end_s, const char *origin, size_t *row)
 {
 	size_t i, found = 0, plain = 0, fi = 0, pi = 0;
 	double s;
 
+	/* Without memory the rows are not tracked: only a warning is lost. */
+	if (m->seen == NULL && m->nrows > 0)
+		m->seen = calloc(m->nrows, 1);
 	for (i = 0; i < m->nrows; i++) {
 		if (!rail_metafile_names(m, i, path))
 			continue;
+		if (m->seen != NULL && m->seen[i] == 0)
+			m->seen[i] = 1;
 		if (m->scol >= 0 && m->cell[i][m->scol] != NULL) {
 			if (row_start(m, i, origin, &s) < 0) {
 				rail_error_clear();
@@ -527,6 +541,8 @@ rail_metafile_match(const rail_metafile *m, const char *path,
 	}
 	if (found) {
 		*row = fi;
+		if (m->seen != NULL)
+			m->seen[fi] = 2;
 		return 1;
 	}
 	if (plain) {
@@ -534,4 +550,11 @@ rail_metafile_match(const rail_metafile *m, const char *path,
 		return 1;
 	}
 	return 0;
+}
+
+int
+rail_metafile_missed(const rail_metafile *m, size_t i)
+{
+	return m->seen != NULL && m->seen[i] == 1 && m->scol >= 0 &&
+	    m->cell[i][m->scol] != NULL;
 }

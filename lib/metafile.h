@@ -48,7 +48,12 @@ int rail_metafile_names(const rail_metafile *m, size_t i, const char *path);
  * one without a start.  1 and *row, 0 when there is none, -1 with a
  * message when two rows do.
  */
-int rail_metafile_match(const rail_metafile *m, const char *path,
+int rail_metafile_match(rail_metafile *m, const char *path,
     double start_s, double end_s, const char *origin, size_t *row);
+/*
+ * Whether row i has a start and names a recording matched since (by
+ * rail_metafile_match) but never matched a record: a pass-by not found.
+ */
+int rail_metafile_missed(const rail_metafile *m, size_t i);
 
 #endif

@@ -648,6 +648,12 @@ strdup_or_null(const char *s)
 	return out;
 }
 
+char *
+rail_text_to_utf8(const char *s)
+{
+	return *s == '\0' ? rail_strdup("") : strdup_or_null(s);
+}
+
 /* Append to the note, ", "-separated. */
 static void
 note(rail_text *t, const char *fmt, const char *a)

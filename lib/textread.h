@@ -68,6 +68,10 @@ const char *rail_text_bad(const rail_text *t, int ch, int64_t *row);
 /* Bytes consumed (for progress), or -1. */
 off_t rail_text_offset(const rail_text *t);
 
+/* A copy of s in UTF-8: as it is, or read as Latin-1 when it is not UTF-8
+ * (NULL when out of memory). */
+char *rail_text_to_utf8(const char *s);
+
 /*
  * An ISO 8601 date and time "YYYY-MM-DD[T ]hh:mm[:ss[.frac]]" with an
  * optional "Z" or "+hh:mm"/"-hh:mm" (then converted to UTC): the days

@@ -328,6 +328,7 @@ channel_numbers(rail_recording *r)
 {
 	int *ch, k, nch = rail_recording_channels(r);
 	const char *nm;
+	char cl[64];
 	size_t i, j;
 
 	if ((ch = rail_malloc(o.nchan * sizeof *ch)) == NULL) {
@@ -340,7 +341,9 @@ channel_numbers(rail_recording *r)
 			continue;
 		for (k = 1; k <= nch; k++)
 			if ((nm = rail_recording_channel_name(r, k)) != NULL &&
-			    strcmp(nm, o.chan_name[i]) == 0)
+			    (strcmp(nm, o.chan_name[i]) == 0 || (clean_name(nm,
+			    cl, sizeof cl) == 0 && strcmp(cl, o.chan_name[i]) ==
+			    0)))
 				break;
 		if (k > nch) {
 			rail_fail("no channel named '%s'", o.chan_name[i]);
@@ -496,7 +499,8 @@ cal_of(const struct cal *l, size_t n, size_t j, size_t nsel, const char *opt)
 	if (n == 0)
 		return NULL;
 	if (n != 1 && n != nsel) {
-		rail_fail("%s: %zu values for %zu channels", opt, n, nsel);
+		rail_fail("%s: %zu values for %zu channel%s", opt, n, nsel,
+		    nsel == 1 ? "" : "s");
 		return NULL;
 	}
 	return &l[n == 1 ? 0 : j];
@@ -546,8 +550,8 @@ calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
 		has_stated = rail_recording_stated_full_scale(r, &stated.v,
 		    stated.si, sizeof stated.si);
 	if (o.nscale > 1 && o.nscale != nsel)
-		return rail_fail("--scale: %zu factors for %zu channels",
-		    o.nscale, nsel);
+		return rail_fail("--scale: %zu factors for %zu channel%s",
+		    o.nscale, nsel, nsel == 1 ? "" : "s");
 	for (j = 0; j < nsel; j++) {
 		scale[j] = o.nscale ? o.scale[o.nscale == 1 ? 0 : j] : 1;
 		snprintf(unit[j], sizeof unit[j], "%s", o.nscale ? "m s-2" :
@@ -1311,6 +1315,12 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		status = CLI_EXIT_DATA;
 	}
+	for (size_t mi = 0; o.mf != NULL && !o.quiet &&
+	    mi < rail_metafile_rows(o.mf); mi++)
+		if (rail_metafile_missed(o.mf, mi))
+			cli_warn(o.meta_file, "line %ld: its start matches no "
+			    "pass-by of its recording",
+			    rail_metafile_line(o.mf, mi));
 	rail_metafile_free(o.mf);
 	return cli_finish(status);
 }

@@ -163,4 +163,9 @@ t.ok(st == 0 and len(b) == 1, "--sensitivity on a table in mV: exit 0", err)
 if len(b) == 1:
     same_psd(b[0], mv / 1000 / 0.1 * GN, "a table in mV at 100 mV/gn",
              "m s-2")
+# ---- two sensitivities for one channel: the grammar of the message ----
+st, b, err = welch(["-q", "--sensitivity", "100mV/gn,50mV/gn",
+                    "header_mv.csv"])
+t.ok(st == 1 and "--sensitivity: 2 values for 1 channel\n" in err,
+     "2 sensitivities for 1 channel: '1 channel'", err)
 t.done()

@@ -322,4 +322,15 @@ for hdr, name, factor in (("a [m/s2]", "a", 1.0), ('"MP1 [g]"', "MP1",
          "preamble" % (hdr, name), (st, [q.record for q in b], err))
     if len(b) == 1:
         against_scipy(b, x1, 10000, "one-column header " + hdr, factor)
+# ---- -c takes a header name with blanks in its record-name form ----
+with open("ai.csv", "w") as f:
+    f.write("time,AI 2,AI 3\n")
+    for i in range(n):
+        f.write("%.6f,%.6f,%.6f\n" % (i / fs, x[i, 0], x[i, 1]))
+for sel in ("AI 3", "AI_3"):
+    st, b, err = welch(["-q", "-c", sel, "ai.csv"])
+    t.ok(st == 0 and [q.record for q in b] == ["ai/AI_3"], "-c '%s': the "
+         "channel 'AI 3'" % sel, (st, [q.record for q in b], err))
+    if len(b) == 1:
+        against_scipy(b, x[:, 1:2], fs, "-c '%s'" % sel)
 t.done()

@@ -179,4 +179,13 @@ p = run(["railwelch", "--meta-file", "abc.csv", "runs/r01.wav"])
 t.ok(p.returncode == 2 and p.stderr.decode().startswith(
      "railwelch: --meta-file abc.csv: line 2: speed 'abc' is not a number"),
      "a speed cell that is not a number says so", p.stderr)
+# ---- a Latin-1 meta-file (Excel on Windows) is read as UTF-8 ----
+with open("latin1.csv", "wb") as f:
+    f.write("file;speed [km/h];site\nr01.wav;72;Br\u00fccke 7\n".encode(
+        "latin-1"))
+st, b, err = welch(["--meta-file", "latin1.csv", "runs/r01.wav"])
+t.ok(st == 0 and err == "" and len(b) == 1 and
+     b[0].meta.get("site") == "Br\u00fccke 7",
+     "a Latin-1 meta-file: its values in UTF-8",
+     (st, err, b[0].meta.get("site") if b else None))
 t.done()

@@ -114,6 +114,14 @@ b = parse_stream(p.stdout)
 t.ok(p.returncode == 1 and len(b) == 3 and p.stderr.decode() ==
      "railwelch: wayside.wav: t00009.8: lines 2 and 3 of the meta-file both "
      "start in 9.8..18.2 s\n", "two rows in one pass-by: its error", p.stderr)
+# A row whose start lies in no pass-by: warned about, not lost silently.
+with open("log3.csv", "w") as f:
+    f.write("file,start,speed\nwayside.wav,12,60km/h\nwayside.wav,25,70km/h\n")
+p = run(["railwelch", "--passages", "--meta-file", "log3.csv",
+         "wayside.wav"])
+t.ok(p.returncode == 0 and p.stderr.decode().endswith(
+     "railwelch: log3.csv: line 3: its start matches no pass-by of its "
+     "recording\n"), "a start in no pass-by: a warning", p.stderr)
 
 # ---- a logger CSV with ISO time stamps, a log with ISO start times ----
 fs2 = 2000
