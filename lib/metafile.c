@@ -513,8 +513,9 @@ rail_metafile_match(rail_metafile *m, const char *path,
 	double s;
 
 	/* Without memory the rows are not tracked: only a warning is lost. */
-	if (m->seen == NULL && m->nrows > 0)
-		m->seen = calloc(m->nrows, 1);
+	if (m->seen == NULL && m->nrows > 0 &&
+	    (m->seen = rail_calloc(m->nrows, 1)) == NULL)
+		rail_error_clear();
 	for (i = 0; i < m->nrows; i++) {
 		if (!rail_metafile_names(m, i, path))
 			continue;
