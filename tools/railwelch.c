@@ -234,6 +234,12 @@ load_meta_file(int argc, char **argv)
 				cli_usage_error("--meta-file %s: column '%s' is "
 				    "written by railwelch", o.meta_file,
 				    own_keys[i]);
+	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
+		if (strcmp(rail_metafile_key(o.mf, k), "speed") == 0)
+			break;
+	if (k == rail_metafile_nkeys(o.mf))
+		cli_warn(o.meta_file, "no speed column (speed [km/h], Speed "
+		    "(m/s), speed_kmh): the records get no speed_mps");
 	for (i = 0; i < rail_metafile_rows(o.mf); i++)
 		for (a = 0; a < argc; a++) {
 			if (!rail_metafile_names(o.mf, i, argv[a]))
@@ -324,6 +330,7 @@ channel_numbers(rail_recording *r)
 {
 	int *ch, k, nch = rail_recording_channels(r);
 	const char *nm;
+	char cl[64];
 	size_t i, j;
 
 	if ((ch = rail_malloc(o.nchan * sizeof *ch)) == NULL) {
@@ -336,7 +343,9 @@ channel_numbers(rail_recording *r)
 			continue;
 		for (k = 1; k <= nch; k++)
 			if ((nm = rail_recording_channel_name(r, k)) != NULL &&
-			    strcmp(nm, o.chan_name[i]) == 0)
+			    (strcmp(nm, o.chan_name[i]) == 0 || (clean_name(nm,
+			    cl, sizeof cl) == 0 && strcmp(cl, o.chan_name[i]) ==
+			    0)))
 				break;
 		if (k > nch) {
 			rail_fail("no channel named '%s'", o.chan_name[i]);
@@ -480,7 +489,8 @@ cal_of(const struct cal *l, size_t n, size_t j, size_t nsel, const char *opt)
 	if (n == 0)
 		return NULL;
 	if (n != 1 && n != nsel) {
-		rail_fail("%s: %zu values for %zu channels", opt, n, nsel);
+		rail_fail("%s: %zu values for %zu channel%s", opt, n, nsel,
+		    nsel == 1 ? "" : "s");
 		return NULL;
 	}
 	return &l[n == 1 ? 0 : j];
@@ -530,8 +540,8 @@ calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
 		has_stated = rail_recording_stated_full_scale(r, &stated.v,
 		    stated.si, sizeof stated.si);
 	if (o.nscale > 1 && o.nscale != nsel)
-		return rail_fail("--scale: %zu factors for %zu channels",
-		    o.nscale, nsel);
+		return rail_fail("--scale: %zu factors for %zu channel%s",
+		    o.nscale, nsel, nsel == 1 ? "" : "s");
 	for (j = 0; j < nsel; j++) {
 		scale[j] = o.nscale ? o.scale[o.nscale == 1 ? 0 : j] : 1;
 		snprintf(unit[j], sizeof unit[j], "%s", o.nscale ? "m s-2" :
@@ -550,6 +560,10 @@ calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
 			snprintf(unit[j], sizeof unit[j], "%s", stated.si);
 		}
 		if (o.nsens > 0) {
+			/* A header's unit says what the values are. */
+			if (!sound && o.nscale == 0)
+				header_unit(r, j, &scale[j], unit[j],
+				    sizeof unit[j]);
 			if (sound && o.nfsc == 0 && !has_stated)
 				return rail_fail("--sensitivity: a sound file's "
 				    "samples are relative to full scale: give "
@@ -1247,6 +1261,12 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		status = CLI_EXIT_DATA;
 	}
+	for (size_t mi = 0; o.mf != NULL && !o.quiet &&
+	    mi < rail_metafile_rows(o.mf); mi++)
+		if (rail_metafile_missed(o.mf, mi))
+			cli_warn(o.meta_file, "line %ld: its start matches no "
+			    "pass-by of its recording",
+			    rail_metafile_line(o.mf, mi));
 	rail_metafile_free(o.mf);
 	return cli_finish(status);
 }
