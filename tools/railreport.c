@@ -187,10 +187,8 @@ main(int argc, char **argv)
 	FILE *f;
 
 	cli_init("railreport");
-	if ((globs = calloc((size_t)argc + 1, sizeof *globs)) == NULL) {
-		cli_warn(NULL, "%s", strerror(errno));
-		return CLI_EXIT_DATA;
-	}
+	if ((globs = rail_calloc((size_t)argc + 1, sizeof *globs)) == NULL)
+		cli_out_of_memory();
 	while ((ch = getopt_long(argc, argv, ":ho:r:t:V", longopts, NULL)) !=
 	    -1) {
 		switch (ch) {
