@@ -41,9 +41,9 @@ def skip(desc):
     print("ok %d - # SKIP %s" % (t.n, desc))
 
 
-def sh(cmd):
+def sh(cmd, env=None):
     return subprocess.run(cmd, shell=True, stdout=subprocess.PIPE,
-                          stderr=subprocess.PIPE)
+                          stderr=subprocess.PIPE, env=env)
 
 
 def readable(store):
@@ -408,6 +408,13 @@ if m.returncode != 0:
          m.stderr.decode().strip())
     skip("4: (store still whole)")
 else:
+    # HDF5 (1.10) keeps the in-memory image of a file whose write at close
+    # failed, and nothing can free it: under LeakSanitizer only these
+    # runs, on a full disk, are spared the leak check (the error paths of
+    # railtools' own code are checked by the other cases).
+    full_env = dict(os.environ)
+    if "ASAN_OPTIONS" in full_env:
+        full_env["ASAN_OPTIONS"] += ":detect_leaks=0"
     try:
         run(["railwelch", "-q", "-o", "full/s.h5", "r1.wav"], expect=0)
         codes = []
@@ -417,10 +424,11 @@ else:
             with open("full/fill", "wb") as fh:
                 if fill > 0:
                     fh.write(b"\0" * fill)
-            p = run(["railwelch", "-q", "-o", "full/s.h5", "r2.wav"])
+            p = run(["railwelch", "-q", "-o", "full/s.h5", "r2.wav"],
+                    env=full_env)
             codes.append((free, p.returncode, p.stderr.decode()[-200:]))
             q = sh("%s -q -o full/s.h5 r1.wav | %s > /dev/null" %
-                   (tool("railwelch"), tool("railpeaks")))
+                   (tool("railwelch"), tool("railpeaks")), env=full_env)
             codes.append((free, q.returncode, q.stderr.decode()[-200:]))
             os.remove("full/fill")
         t.ok(all(c in (0, 1) for _, c, _ in codes) and
