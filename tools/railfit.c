@@ -209,6 +209,9 @@ enum {
 	OPT_SET, OPT_SPACING, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE
 };
 
+/* The --set arguments, in order (reachable until exit, as in railmatch). */
+static char **sets;
+
 int
 main(int argc, char **argv)
 {
@@ -234,7 +237,6 @@ main(int argc, char **argv)
 	};
 	const char *track = NULL, *vehicle = NULL, *train = NULL;
 	char *fitlist = NULL, *tok, *save, *input;
-	char **sets;
 	size_t nsets = 0, nsp = 0, i, len;
 	double *sp = NULL, max_spacing = 20;
 	rail_fit_opts fo;
