@@ -114,6 +114,61 @@ rail_match_pair(const double *freq, size_t n, const rail_prediction *pred,
 	return 0;
 }
 
+int
+rail_block_speed(const rail_block *b, double given, double *v)
+{
+	const char *s;
+
+	if (given > 0) {
+		*v = given;
+		return 0;
+	}
+	if ((s = rail_block_get(b, "speed_mps")) != NULL) {
+		if (rail_parse_double(s, v) < 0 || !(*v > 0) || !isfinite(*v))
+			return rail_fail("speed_mps '%s' is not a positive number",
+			    s);
+		return 0;
+	}
+	if ((s = rail_block_get(b, "speed")) != NULL) {
+		if (rail_speed_parse(s, v) < 0)
+			return rail_fail("speed: %s", rail_error());
+		if (!(*v > 0))
+			return rail_fail("speed '%s' is not positive", s);
+		return 0;
+	}
+	return rail_fail("no speed: give --speed, or set it upstream "
+	    "(railwelch --meta speed=60km/h)");
+}
+
+int
+rail_block_band(const rail_block *b, double lo_given, double hi_given,
+    double *lo, double *hi)
+{
+	double fs;
+
+	if (hi_given > 0) {
+		*lo = lo_given;
+		*hi = hi_given;
+	} else {
+		if (rail_block_get_double(b, "band_lo_hz", lo) < 0 ||
+		    rail_block_get_double(b, "band_hi_hz", hi) < 0)
+			return rail_fail("%s; give --band", rail_error());
+		if (!(*lo < *hi) || !(*lo >= 0))
+			return rail_fail("band %g:%g Hz in the metadata is "
+			    "empty", *lo, *hi);
+	}
+	if (rail_block_get(b, "fs_hz") != NULL) {
+		if (rail_block_get_double(b, "fs_hz", &fs) < 0 || !(fs > 0))
+			return rail_fail("fs_hz: not a positive rate");
+		if (*lo >= fs / 2)
+			return rail_fail("band %g:%g Hz lies above the Nyquist "
+			    "frequency (%g Hz)", *lo, *hi, fs / 2);
+		if (*hi > fs / 2)
+			*hi = fs / 2;
+	}
+	return 0;
+}
+
 double
 rail_block_df(const rail_block *b)
 {

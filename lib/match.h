@@ -73,6 +73,17 @@ int rail_match_predictions(const rail_params *p, double speed,
  * alone). */
 double rail_block_df(const rail_block *b);
 
+/* A peaks block's train speed (m/s): given when > 0 (--speed), else its
+ * speed_mps, else its speed with a unit; 0, or -1 with a message. */
+int rail_block_speed(const rail_block *b, double given, double *v);
+
+/* The band of the predictions: [lo_given, hi_given] when hi_given > 0
+ * (--band), else the block's band_lo_hz/band_hi_hz; either ends at the
+ * Nyquist frequency when the block gives the rate, since no peak lies
+ * above it.  0, or -1 with a message. */
+int rail_block_band(const rail_block *b, double lo_given, double hi_given,
+    double *lo, double *hi);
+
 /* qsort order of predictions: by frequency, then spacing, then order. */
 int rail_prediction_cmp(const void *a, const void *b);
 

@@ -55,54 +55,13 @@ static struct {
 static rail_fit_record *recs;
 static size_t nrecs, caprecs;
 
-static int
-block_speed(const rail_block *b, double *v)
-{
-	const char *s;
-
-	if (opt.speed > 0) {
-		*v = opt.speed;
-		return 0;
-	}
-	if ((s = rail_block_get(b, "speed_mps")) != NULL) {
-		if (rail_parse_double(s, v) < 0 || !(*v > 0) || !isfinite(*v))
-			return rail_fail("speed_mps '%s' is not a positive number",
-			    s);
-		return 0;
-	}
-	if ((s = rail_block_get(b, "speed")) != NULL) {
-		if (rail_speed_parse(s, v) < 0)
-			return rail_fail("speed: %s", rail_error());
-		if (!(*v > 0))
-			return rail_fail("speed '%s' is not positive", s);
-		return 0;
-	}
-	return rail_fail("no speed: give --speed, or set it upstream "
-	    "(railwelch --meta speed=60km/h)");
-}
-
+/* The band as railmatch takes it (rail_block_band), within the range of
+ * the predictions. */
 static int
 block_band(const rail_block *b, double *lo, double *hi)
 {
-	double fs;
-
-	if (opt.band_hi > 0) {
-		*lo = opt.band_lo;
-		*hi = opt.band_hi;
-	} else {
-		if (rail_block_get_double(b, "band_lo_hz", lo) < 0 ||
-		    rail_block_get_double(b, "band_hi_hz", hi) < 0)
-			return rail_fail("%s; give --band", rail_error());
-		if (!(*lo < *hi) || !(*lo >= 0))
-			return rail_fail("band %g:%g Hz in the metadata is "
-			    "empty", *lo, *hi);
-	}
-	if (rail_block_get(b, "fs_hz") != NULL) {
-		if (rail_block_get_double(b, "fs_hz", &fs) < 0 || !(fs > 0))
-			return rail_fail("fs_hz: not a positive rate");
-		if (*hi > fs / 2)
-			*hi = fs / 2;
-	}
+	if (rail_block_band(b, opt.band_lo, opt.band_hi, lo, hi) < 0)
+		return -1;
 	if (!(*hi <= RAIL_PREDICT_MAX_HZ))
 		return rail_fail("band %g:%g Hz: predictions go up to %g Hz",
 		    *lo, *hi, RAIL_PREDICT_MAX_HZ);
@@ -124,7 +83,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
 	memset(&R, 0, sizeof R);
-	if (block_speed(in, &R.speed) < 0 ||
+	if (rail_block_speed(in, opt.speed, &R.speed) < 0 ||
 	    block_band(in, &R.band_lo, &R.band_hi) < 0)
 		return -1;
 	R.df = rail_block_df(in);
