@@ -2274,29 +2274,6 @@ chan_shaped(const char *s, size_t n)
 	return 1;
 }
 
-/*
- * The last component of a channel's record, as railwelch names it: the
- * channel's name from a text table's header (railwelch(1): a block with
- * channel_name whose record ends in a clean name, as in run07/MP2_vertikal),
- * else chN.  The name is the source's own, so the record stays a function
- * of the source.
- */
-static char *
-channel_component(const rail_block *b, const char *rec, long ch)
-{
-	const char *c = strrchr(rec, '/');
-	static const char ok[] = "abcdefghijklmnopqrstuvwxyz"
-	    "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.+-";
-	size_t n;
-
-	c = c != NULL ? c + 1 : rec;
-	n = strlen(c);
-	if (rail_block_get(b, "channel_name") != NULL && n > 0 && n < 64 &&
-	    c[0] != '.' && strspn(c, ok) == n && !chan_shaped(c, n))
-		return rail_strdup(c);
-	return strfmt("ch%ld", ch);
-}
-
 /* The channel of a block: its "channel", else its name's last component. */
 static long
 block_channel(const rail_block *b)
@@ -2377,7 +2354,7 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 	const char *rel, *sha, *rec = rail_block_record(b), *pas;
 	size_t i, n = strlen(sp->top);
 	long ch;
-	char *p, *name, *cc;
+	char *p, *name;
 
 	if (*canon == '\0') {
 		/* Only the store's escaping makes other names safe. */
@@ -2418,14 +2395,9 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 			    "source_sha256 cannot be named", sp->name, rec);
 			return NULL;
 		}
-		if ((cc = channel_component(b, rec, ch)) == NULL)
-			return NULL;
 		if (pas != NULL)
-			name = strfmt("stdin-%.8s/%s/%s", sha, pas, cc);
-		else
-			name = strfmt("stdin-%.8s/%s", sha, cc);
-		free(cc);
-		return name;
+			return strfmt("stdin-%.8s/%s/ch%ld", sha, pas, ch);
+		return strfmt("stdin-%.8s/ch%ld", sha, ch);
 	}
 	if (canon[0] != '/') {
 		rail_fail("%s: %s: no absolute path", sp->name, canon);
@@ -2442,15 +2414,10 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 	}
 	if ((p = escape_path(rel)) == NULL)
 		return NULL;
-	if ((cc = channel_component(b, rec, ch)) == NULL) {
-		free(p);
-		return NULL;
-	}
 	if (pas != NULL)
-		name = strfmt("%s/%s/%s", p, pas, cc);
+		name = strfmt("%s/%s/ch%ld", p, pas, ch);
 	else
-		name = strfmt("%s/%s", p, cc);
-	free(cc);
+		name = strfmt("%s/ch%ld", p, ch);
 	free(p);
 	if (name != NULL && !valid_record(name)) {
 		rail_fail("%s: %s: cannot name its record", sp->name, canon);

@@ -13,7 +13,6 @@ import os
 import re
 import tempfile
 
-import h5py
 import numpy as np
 from scipy import signal
 
@@ -89,14 +88,6 @@ if len(b) == 2:
     t.ok(b[0].meta["unit"] == "m s-2" and b[0].units[1] == "m2 s-4 Hz-1",
          "catman: the header's unit is the samples' unit: PSD in m2 s-4 Hz-1",
          (b[0].meta["unit"], b[0].units))
-# Into a store: the same names (rail-store(5), Names), read with h5py.
-st, bs, err = welch(["-o", "survey.h5", "catman.csv"])
-with h5py.File("survey.h5", "r") as f:
-    stored = sorted(f["records/catman"])
-t.ok(st == 0 and [x.record for x in bs] == ["catman/MP2_vertikal",
-     "catman/MP3_lateral"] and stored == ["MP2_vertikal", "MP3_lateral"],
-     "catman -o: the store's records are named after the header too",
-     (err, [x.record for x in bs], stored))
 # An overload in the first data row: still the data, not the header.
 rows_ovl = list(rows)
 rows_ovl[6] = rows_ovl[6].split(";")[0] + ";ovl;" + rows_ovl[6].split(";")[2]
