@@ -346,6 +346,7 @@ main(int argc, char **argv)
 	    nsets) < 0)
 		return CLI_EXIT_DATA;
 	free(sets);
+	sets = NULL;
 	if (nsp == 0) {
 		if (train == NULL)
 			train = "train-metro3";

@@ -382,6 +382,7 @@ main(int argc, char **argv)
 	    nsets) < 0)
 		return CLI_EXIT_DATA;
 	free(sets);
+	sets = NULL;
 	if (opt.nspacing == 0) {
 		if (opt.train == NULL)
 			opt.train = "train-metro3";

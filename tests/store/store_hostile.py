@@ -413,8 +413,8 @@ else:
     # runs, on a full disk, are spared the leak check (the error paths of
     # railtools' own code are checked by the other cases).
     full_env = dict(os.environ)
-    if "ASAN_OPTIONS" in full_env:
-        full_env["ASAN_OPTIONS"] += ":detect_leaks=0"
+    full_env["ASAN_OPTIONS"] = ":".join(
+        o for o in (full_env.get("ASAN_OPTIONS"), "detect_leaks=0") if o)
     try:
         run(["railwelch", "-q", "-o", "full/s.h5", "r1.wav"], expect=0)
         codes = []

@@ -13,6 +13,7 @@ import os
 import re
 import tempfile
 
+import h5py
 import numpy as np
 from scipy import signal
 
@@ -88,6 +89,19 @@ if len(b) == 2:
     t.ok(b[0].meta["unit"] == "m s-2" and b[0].units[1] == "m2 s-4 Hz-1",
          "catman: the header's unit is the samples' unit: PSD in m2 s-4 Hz-1",
          (b[0].meta["unit"], b[0].units))
+# Into a store: names by channel number (rail-store(5), Names), the
+# header's name kept as channel_name; read with h5py.
+st, bs, err = welch(["-o", "survey.h5", "catman.csv"])
+with h5py.File("survey.h5", "r") as f:
+    stored = {k: f["records/catman/" + k].attrs.get(
+        "channel_name", f["records/catman/" + k + "/psd"].attrs.get(
+            "channel_name")) for k in f["records/catman"]}
+stored = {k: (v.decode() if isinstance(v, bytes) else v)
+          for k, v in stored.items()}
+t.ok(st == 0 and [x.record for x in bs] == ["catman/ch1", "catman/ch2"] and
+     stored == {"ch1": "MP2_vertikal", "ch2": "MP3_lateral"},
+     "catman -o: the store's records by channel number, the header's names "
+     "as channel_name", (err, [x.record for x in bs], stored))
 # An overload in the first data row: still the data, not the header.
 rows_ovl = list(rows)
 rows_ovl[6] = rows_ovl[6].split(";")[0] + ";ovl;" + rows_ovl[6].split(";")[2]
