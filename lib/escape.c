@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "rail.h"
-#include "recname.h"
+#include "utf8.h"
 
 static const char hexdig[] = "0123456789ABCDEF";
 

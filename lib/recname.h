@@ -12,13 +12,6 @@
 #define RAIL_RECNAME_COMPONENT_MAX 200
 
 /*
- * The length of the UTF-8 sequence that begins at s (n bytes there), or 0
- * when it is not one: overlong forms, surrogates and values above U+10FFFF
- * are not UTF-8 either.
- */
-size_t rail_utf8_seq(const unsigned char *s, size_t n);
-
-/*
  * The file of record name, relative to STORE.d: one folder per leading
  * component, then the last component and ".h5".  Letters, digits, '_',
  * '+', '-', inner dots and UTF-8 characters other than ASCII stay as they

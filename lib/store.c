@@ -41,6 +41,7 @@
 #include "escape.h"
 #include "recname.h"
 #include "sha256.h"
+#include "utf8.h"
 
 
 #define CONVENTIONS "rail-store 1"
@@ -196,17 +197,6 @@ strv_has(const struct strv *sv, const char *s)
 	return 0;
 }
 
-/*
- * The length of the UTF-8 sequence that begins at s (n bytes there), or 0
- * when it is not one: overlong forms, surrogates and values above U+10FFFF
- * are not UTF-8 either.
- */
-static size_t
-utf8_seq(const unsigned char *s, size_t n)
-{
-	return rail_utf8_seq(s, n);
-}
-
 static int
 utf8_valid(const char *s)
 {
@@ -214,7 +204,7 @@ utf8_valid(const char *s)
 	size_t n = strlen(s), k;
 
 	for (; n > 0; p += k, n -= k)
-		if ((k = utf8_seq(p, n)) == 0)
+		if ((k = rail_utf8_seq(p, n)) == 0)
 			return 0;
 	return 1;
 }

@@ -7,6 +7,13 @@
 
 #include <stddef.h>
 
+/*
+ * The length of the UTF-8 sequence that begins at s (n bytes there), or 0
+ * when it is not one: overlong forms, surrogates and values above U+10FFFF
+ * are not UTF-8 either.
+ */
+size_t rail_utf8_seq(const unsigned char *s, size_t n);
+
 /* The number of code points of s (a byte that does not continue a
  * sequence starts one). */
 size_t rail_utf8_len(const char *s);

@@ -3,12 +3,11 @@
 # With -Dfuzz=true (CC=clang) the targets are also built as libFuzzer
 # programs, the parsers compiled into them with coverage; tests/fuzz/run
 # runs them for a bounded time.
-core_src = files('../../lib/error.c', '../../lib/stream.c', '../../lib/dtoa.c',
-  '../../lib/quantity.c', '../../lib/sha256.c')
-
-model_src = files('../../lib/params.c', '../../lib/receptance.c',
-  '../../lib/vehicle.c', '../../lib/coupling.c', '../../lib/interference.c',
-  '../../lib/match.c')
+# The libFuzzer programs compile librail's sources themselves (with the
+# fuzzer's coverage flags), taken from lib/meson.build's lists so that a
+# file added to a concept is never missing here.
+core_src = rail_core_src
+model_src = rail_model_src
 
 # name : [library sources besides the core, dependencies of the replay,
 #         external dependencies of the libFuzzer program]
@@ -17,13 +16,10 @@ fuzz_targets = {
   'roundtrip' : [[], [rail_core_dep], []],
   'quantity' : [[], [rail_core_dep], []],
   'params' : [model_src, [rail_model_dep], [lapacke_dep]],
-  'text' : [files('../../lib/recording.c', '../../lib/textread.c'), [rail_signal_dep],
-    [sndfile_dep]],
-  'sound' : [files('../../lib/recording.c', '../../lib/textread.c'), [rail_signal_dep],
-    [sndfile_dep]],
-  'window' : [files('../../lib/window.c'), [rail_signal_dep], []],
-  'metafile' : [files('../../lib/metafile.c', '../../lib/textread.c'),
-    [rail_signal_dep], []],
+  'text' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
+  'sound' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
+  'window' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
+  'metafile' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
 }
 
 fuzz_flags = ['-fsanitize=fuzzer,address,undefined',
