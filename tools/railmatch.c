@@ -146,6 +146,22 @@ put(const char *name, rail_block *b, const char *what)
 	return 0;
 }
 
+/*
+ * The digest of b's parent table as b's metadata key, which a store checks
+ * against the parent it holds: only when b goes to a store (the digest of
+ * a long table costs time for nothing otherwise).
+ */
+static int
+parent_digest(rail_block *b, const rail_block *parent, const char *key)
+{
+	char hex[65];
+
+	if (opt.no_store || rail_block_get(b, "store") == NULL)
+		return 0;
+	rail_table_digest(parent, hex);
+	return rail_block_set(b, key, hex);
+}
+
 /* The predictions of the record as a table of their own, after its
  * matches (whose record name the store may have given); stored only when
  * the matches were (store: 1), never beside matches that are not there. */
@@ -153,15 +169,12 @@ static int
 predictions_table(const char *name, const rail_block *matches, int store)
 {
 	rail_block *p = rail_predictions_block(matches, cache.pred, cache.n);
-	char hex[65];
 	int status = 0;
 
 	if (p == NULL)
 		return -1;
 	/* The matches these predictions belong to (rail-store(5)). */
-	rail_table_digest(matches, hex);
-	if (!opt.no_store && rail_block_get(p, "store") != NULL &&
-	    rail_block_set(p, "matches_sha256", hex) < 0) {
+	if (parent_digest(p, matches, "matches_sha256") < 0) {
 		rail_block_free(p);
 		return -1;
 	}
@@ -196,16 +209,10 @@ one_block(const char *name, const rail_block *in, void *arg)
 		rail_block_free(out);
 		return -1;
 	}
-	{
-		char hex[65];
-
-		/* The peaks these matches come from (rail-store(5)). */
-		rail_table_digest(in, hex);
-		if (!opt.no_store && rail_block_get(out, "store") != NULL &&
-		    rail_block_set(out, "peaks_sha256", hex) < 0) {
-			rail_block_free(out);
-			return -1;
-		}
+	/* The peaks these matches come from (rail-store(5)). */
+	if (parent_digest(out, in, "peaks_sha256") < 0) {
+		rail_block_free(out);
+		return -1;
 	}
 	status = put(name, out, "matches");
 	cli_write_block(out);
