@@ -194,6 +194,10 @@ add_meta(const char *arg)
 		cli_usage_error("--meta: the value of '%s' has a newline", key);
 	if (strcmp(key, "speed") == 0) {
 		o.speed = cli_speed("--meta speed", eq + 1);
+		/* A pass-by's speed, which railmatch would refuse later. */
+		if (!(o.speed > 0))
+			cli_usage_error("--meta speed: %s is not positive",
+			    eq + 1);
 		o.has_speed = 1;
 	}
 	o.meta = rail_realloc(o.meta, (o.nmeta + 1) * sizeof *o.meta);

@@ -44,6 +44,11 @@ for args, opt in ((["railmatch", "--speed", "60"], "--speed"),
 st, out, err = tool(["railwelch", "--meta", "speed=60km/h", "a.wav"])
 t.ok(st == 0 and b"# speed_mps: 16.66666666666666" in out,
      "railwelch --meta speed=60km/h sets speed_mps", err)
+for v in ("0km/h", "0", "-3m/s"):
+    st, out, err = tool(["railwelch", "--meta", "speed=" + v, "a.wav"])
+    t.ok(st == 2 and out == b"" and err.startswith(
+        "railwelch: --meta speed: %s is not positive\n" % v),
+        "railwelch --meta speed=%s: a usage error, as railmatch's" % v, err)
 st, out, err = tool(["railmodel", "poles", "--freq", "300", "--speed", "0"])
 t.ok(st == 0, "railmodel --speed 0 needs no unit", err)
 st, out, err = tool(["railmatch"], stdin=PEAKS % "# speed: 60\n")
