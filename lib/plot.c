@@ -2,11 +2,10 @@
  * railplot's pictures, drawn with PLplot.
  *
  * PLplot keeps global state: one figure is drawn at a time (plinit ...
- * plend), and its fatal errors, which would call exit(), are turned into a
- * -1 return by an exit handler that jumps back to rail_figure_render.
- * Where the picture goes (a temporary file renamed into place, PLplot's
- * own output kept off the standard streams, the SVG's <desc>) is in
- * plot_output.c.
+ * plend), under the guard of plot_guard.c, which keeps PLplot off the
+ * standard streams and turns its fatal errors into a -1 return.  Where
+ * the picture goes (a temporary file renamed into place, the SVG's
+ * <desc>) is in plot_output.c and atomicfile.c.
  */
 #include "plot.h"
 #include "files.h"
@@ -15,6 +14,7 @@
 #include "track.h"
 #include "utf8.h"
 #include "plot_output.h"
+#include "plot_guard.h"
 #include "atomicfile.h"
 
 #include <sys/stat.h>
@@ -22,7 +22,6 @@
 #include <errno.h>
 #include <math.h>
 #include <plplot.h>
-#include <setjmp.h>
 #include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -296,24 +295,6 @@ rail_plot_device(const char *path)
 	}
 	rail_fail("%s: the file name must end in .png, .svg or .pdf", path);
 	return NULL;
-}
-
-/* PLplot's fatal errors. */
-static jmp_buf pl_jmp;
-static char pl_msg[256];
-
-static int
-pl_exit(const char *msg)
-{
-	snprintf(pl_msg, sizeof pl_msg, "%s", msg);
-	longjmp(pl_jmp, 1);
-}
-
-static void
-pl_abort(const char *msg)
-{
-	if (pl_msg[0] == '\0')
-		snprintf(pl_msg, sizeof pl_msg, "%s", msg);
 }
 
 /* The text of the picture, for SVG's <title> and <desc>. */
@@ -2313,114 +2294,52 @@ out:
 	return rc;
 }
 
-int
-rail_figure_render(rail_figure *fig, const char *path,
-    const rail_plot_opts *o)
-{
-	/* Static: they must survive the longjmp of a PLplot failure. */
-	static const char *dev;
-	static struct desc d;
-	static const struct rec **recs;
-	static struct rail_plot_quiet q;
-	static char tmp[4096], why[256];
-	static size_t n;
-	static int npeaks, rc, ended;
-	static const char **menu, **names;
-	size_t i, nx, ny;
-	int width, height;
-	char title[512];
+/* What rail_figure_render draws, for draw_figure under PLplot's guard;
+ * what it allocates is here, so that a PLplot failure leaks nothing. */
+struct job {
+	rail_figure *fig;
+	const rail_plot_opts *o;
+	const char *dev, *tmp;
+	const struct rec **recs;
+	size_t n, nx, ny;
+	int width, height, npeaks;
+	struct desc d;
+	const char **menu, **names;
+};
 
-	memset(&d, 0, sizeof d);
-	recs = NULL;
-	n = 0;
-	npeaks = 0;
-	rc = -1;
-	ended = 0;
-	menu = names = NULL;
-	notes_clear(fig);
-	if ((dev = rail_plot_device(path)) == NULL)
-		return -1;
-	if (o->xcol == NULL) {
-		if ((recs = rail_calloc(fig->nr + 1, sizeof *recs)) == NULL)
-			return -1;
-		for (i = 0; i < fig->nr; i++)
-			if (fig->r[i].psd != NULL &&
-			    col(fig->r[i].psd, "freq_hz") != NULL &&
-			    col(fig->r[i].psd, "psd") != NULL)
-				recs[n++] = &fig->r[i];
-		if (n == 0) {
-			free(recs);
-			return rail_fail("no psd table with freq_hz and psd "
-			    "columns (use -x and -y for other tables)");
-		}
-	}
-	/* The whole picture is width x height; a grid's cells share it. */
-	grid_shape(o->grid ? n : 1, &nx, &ny);
-	if (rail_plot_size(o, o->grid ? n : 1, &width, &height) < 0) {
-		free(recs);
-		return -1;
-	}
-	/* Draw into a new file beside path, renamed over it on success:
-	 * a failure never leaves a partial picture (nor PLplot a prompt
-	 * for another file name). */
-	if (rail_file_tmp_beside(path, tmp, sizeof tmp) < 0) {
-		free(recs);
-		return -1;
-	}
-	if (rail_plot_quiet_on(&q) < 0) {
-		unlink(tmp);
-		free(recs);
-		return -1;
-	}
-	pl_msg[0] = '\0';
-	if (setjmp(pl_jmp) != 0) {
-		/* PLplot's exit handler came back here, its stream still
-		 * open: end it (once; a failure inside plend jumps here
-		 * again). */
-		if (!ended) {
-			ended = 1;
-			plend();
-		}
-		plsexit(NULL);
-		plsabort(NULL);
-		rail_plot_quiet_off(&q, why, sizeof why);
-		unlink(tmp);
-		rail_fail("plotting failed: %s", why[0] ? why : pl_msg);
-		free(menu);
-		free(names);
-		free(recs);
-		free(d.s);
-		return -1;
-	}
-	plsexit(pl_exit);
-	plsabort(pl_abort);
+static int
+draw_figure(void *arg)
+{
+	struct job *j = arg;
+	rail_figure *fig = j->fig;
+	const rail_plot_opts *o = j->o;
+	const struct rec **recs = j->recs;
+	size_t i, n = j->n, nx = j->nx, ny = j->ny;
+	int rc;
+
 	/* A device PLplot does not have would make plinit ask for another
 	 * on stdin. */
 	{
 		int nd = 64, k;
 
-		menu = rail_calloc((size_t)nd, sizeof *menu);
-		names = rail_calloc((size_t)nd, sizeof *names);
-		if (menu == NULL || names == NULL) {
-			snprintf(pl_msg, sizeof pl_msg, "%s", rail_error());
-			longjmp(pl_jmp, 1);
-		}
-		plgDevs(&menu, &names, &nd);
+		j->menu = rail_calloc((size_t)nd, sizeof *j->menu);
+		j->names = rail_calloc((size_t)nd, sizeof *j->names);
+		if (j->menu == NULL || j->names == NULL)
+			rail_plot_guard_fail("%s", rail_error());
+		plgDevs(&j->menu, &j->names, &nd);
 		for (k = 0; k < nd; k++)
-			if (strcmp(names[k], dev) == 0)
+			if (strcmp(j->names[k], j->dev) == 0)
 				break;
-		free(menu);
-		free(names);
-		menu = names = NULL;
-		if (k == nd) {
-			snprintf(pl_msg, sizeof pl_msg, "PLplot has no %s "
-			    "driver (package plplot-driver-cairo)", dev);
-			longjmp(pl_jmp, 1);
-		}
+		free(j->menu);
+		free(j->names);
+		j->menu = j->names = NULL;
+		if (k == nd)
+			rail_plot_guard_fail("PLplot has no %s driver (package "
+			    "plplot-driver-cairo)", j->dev);
 	}
-	plsdev(dev);
-	plsfnam(tmp);
-	plspage(0, 0, width, height, 0, 0);
+	plsdev(j->dev);
+	plsfnam(j->tmp);
+	plspage(0, 0, j->width, j->height, 0, 0);
 	set_colours();
 	plinit();
 	base_chr = nx > 1 ? 0.8 : 1;
@@ -2429,8 +2348,8 @@ rail_figure_render(rail_figure *fig, const char *path,
 	plschr(0, base_chr);
 	if (o->xcol != NULL) {
 		pladv(0);
-		rc = rail_plot_is_scatter(fig, o) ? scatter_panel(fig, o, &d,
-		    &npeaks) : xy_panel(fig, o, &d);
+		rc = rail_plot_is_scatter(fig, o) ? scatter_panel(fig, o, &j->d,
+		    &j->npeaks) : xy_panel(fig, o, &j->d);
 	} else if (o->waterfall) {
 		const char *key = o->order ? o->order : "speed_mps";
 		size_t nk = 0;
@@ -2444,7 +2363,7 @@ rail_figure_render(rail_figure *fig, const char *path,
 		    "has a number for this key; the rows are by name", key) < 0)
 			rc = -1;
 		else
-			rc = waterfall_panel(recs, n, o, &d);
+			rc = waterfall_panel(recs, n, o, &j->d);
 	} else if (o->grid) {
 		/* One y range for every panel, so that levels compare at a
 		 * glance: that of all records, with room above for the
@@ -2460,38 +2379,80 @@ rail_figure_render(rail_figure *fig, const char *path,
 		}
 		for (i = 0, rc = 0; i < n && rc == 0; i++) {
 			pladv(0);
-			rc = psd_panel(fig, &recs[i], 1, &og, &d, &npeaks);
+			rc = psd_panel(fig, &recs[i], 1, &og, &j->d, &j->npeaks);
 		}
 	} else {
 		pladv(0);
-		rc = psd_panel(fig, recs, n, o, &d, &npeaks);
+		rc = psd_panel(fig, recs, n, o, &j->d, &j->npeaks);
 	}
-	ended = 1;
-	plend();
-	plsexit(NULL);
-	plsabort(NULL);
-	rail_plot_quiet_off(&q, why, sizeof why);
-	if (rc == 0 && pl_msg[0] != '\0')
-		rc = rail_fail("plotting failed: %s", pl_msg);
-	if (rc == 0 && strcmp(dev, "svgcairo") == 0) {
+	return rc;
+}
+
+int
+rail_figure_render(rail_figure *fig, const char *path,
+    const rail_plot_opts *o)
+{
+	struct job j;
+	char tmp[4096], title[512];
+	size_t i;
+	int rc;
+
+	memset(&j, 0, sizeof j);
+	j.fig = fig;
+	j.o = o;
+	j.tmp = tmp;
+	notes_clear(fig);
+	if ((j.dev = rail_plot_device(path)) == NULL)
+		return -1;
+	if (o->xcol == NULL) {
+		if ((j.recs = rail_calloc(fig->nr + 1, sizeof *j.recs)) == NULL)
+			return -1;
+		for (i = 0; i < fig->nr; i++)
+			if (fig->r[i].psd != NULL &&
+			    col(fig->r[i].psd, "freq_hz") != NULL &&
+			    col(fig->r[i].psd, "psd") != NULL)
+				j.recs[j.n++] = &fig->r[i];
+		if (j.n == 0) {
+			free(j.recs);
+			return rail_fail("no psd table with freq_hz and psd "
+			    "columns (use -x and -y for other tables)");
+		}
+	}
+	/* The whole picture is width x height; a grid's cells share it. */
+	grid_shape(o->grid ? j.n : 1, &j.nx, &j.ny);
+	if (rail_plot_size(o, o->grid ? j.n : 1, &j.width, &j.height) < 0) {
+		free(j.recs);
+		return -1;
+	}
+	/* Draw into a new file beside path, renamed over it on success:
+	 * a failure never leaves a partial picture (nor PLplot a prompt
+	 * for another file name). */
+	if (rail_file_tmp_beside(path, tmp, sizeof tmp) < 0) {
+		free(j.recs);
+		return -1;
+	}
+	rc = rail_plot_guarded(draw_figure, &j);
+	free(j.menu);
+	free(j.names);
+	if (rc == 0 && strcmp(j.dev, "svgcairo") == 0) {
 		if (o->title != NULL)
 			snprintf(title, sizeof title, "%s", o->title);
-		else if (recs != NULL && n == 1)
-			record_title(recs[0], title, sizeof title);
-		else if (recs != NULL)
-			snprintf(title, sizeof title, "%zu records", n);
+		else if (j.recs != NULL && j.n == 1)
+			record_title(j.recs[0], title, sizeof title);
+		else if (j.recs != NULL)
+			snprintf(title, sizeof title, "%zu records", j.n);
 		else
 			snprintf(title, sizeof title, "%s against %s",
 			    o->ycols[0], o->xcol);
-		desc_add(&d, "peaks: %d", npeaks);
-		rc = d.failed ? rail_fail("out of memory") :
-		    rail_plot_svg_annotate(tmp, title, d.s != NULL ? d.s : "");
+		desc_add(&j.d, "peaks: %d", j.npeaks);
+		rc = j.d.failed ? rail_fail("out of memory") :
+		    rail_plot_svg_annotate(tmp, title, j.d.s != NULL ? j.d.s : "");
 	}
 	if (rc == 0)
 		rc = rail_file_commit(tmp, path, RAIL_FILE_SYNC);
 	if (rc != 0)
 		unlink(tmp);
-	free(recs);
-	free(d.s);
+	free(j.recs);
+	free(j.d.s);
 	return rc;
 }

@@ -1,19 +1,15 @@
 /*
  * Where railplot's pictures go (the new file beside the picture, renamed
- * over it when whole, is atomicfile.c's): PLplot kept off the standard streams while it draws;
- * the SVG's text written back into it as <title> and <desc> (cairo draws
- * text as outlines, which nothing can search).
+ * over it when whole, is atomicfile.c's): the SVG's text written back into
+ * it as <title> and <desc> (cairo draws text as outlines, which nothing
+ * can search).  PLplot is kept off the standard streams by plot_guard.c.
  */
 #include "plot_output.h"
 
-#include <sys/stat.h>
-
 #include <errno.h>
-#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "rail.h"
 #include "xml.h"
@@ -66,71 +62,4 @@ rail_plot_svg_annotate(const char *path, const char *title, const char *desc)
 		rc = rail_fail("%s", strerror(errno));
 	free(buf);
 	return rc;
-}
-
-/* The descriptors back, and the first line PLplot wrote into first. */
-void
-rail_plot_quiet_off(struct rail_plot_quiet *q, char *first, size_t size)
-{
-	char line[256];
-	int i;
-
-	fflush(stdout);
-	fflush(stderr);
-	for (i = 0; i < 3; i++) {
-		if (q->fd[i] >= 0) {
-			dup2(q->fd[i], i);
-			close(q->fd[i]);
-		} else if (q->fd[i] == -2)
-			close(i);
-		q->fd[i] = -1;
-	}
-	if (first != NULL && size > 0)
-		first[0] = '\0';
-	if (q->err == NULL)
-		return;
-	rewind(q->err);
-	while (first != NULL && fgets(line, sizeof line, q->err) != NULL) {
-		line[strcspn(line, "\n")] = '\0';
-		if (line[0] != '\0' && line[0] != '*') {
-			snprintf(first, size, "%s", line);
-			break;
-		}
-	}
-	fclose(q->err);
-	q->err = NULL;
-}
-
-int
-rail_plot_quiet_on(struct rail_plot_quiet *q)
-{
-	int i, nul;
-
-	q->fd[0] = q->fd[1] = q->fd[2] = -1;
-	fflush(stdout);
-	fflush(stderr);
-	if ((q->err = tmpfile()) == NULL)
-		return rail_fail("cannot make a scratch file: %s",
-		    strerror(errno));
-	if ((nul = open("/dev/null", O_RDWR)) < 0) {
-		fclose(q->err);
-		q->err = NULL;
-		return rail_fail("/dev/null: %s", strerror(errno));
-	}
-	for (i = 0; i < 3; i++)
-		if ((q->fd[i] = fcntl(i, F_DUPFD_CLOEXEC, 3)) < 0) {
-			if (errno != EBADF) {
-				rail_fail("cannot save fd %d: %s", i,
-				    strerror(errno));
-				close(nul);
-				rail_plot_quiet_off(q, NULL, 0);
-				return -1;
-			}
-			q->fd[i] = -2;
-		}
-	dup2(nul, 0);
-	dup2(nul, 1);
-	dup2(fileno(q->err), 2);
-	close(nul);
-	return 0;
 }

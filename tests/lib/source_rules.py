@@ -2,8 +2,9 @@
 allocated through rail_malloc, rail_calloc, rail_realloc and rail_strdup
 (which fail with a message, so that out of memory is reported and exit 1
 everywhere), never with a plain malloc family call beside them (lib/error.c
-implements them; FFTW's own fftw_malloc is needed for its alignment); and
-the library never changes the umask."""
+implements them; FFTW's own fftw_malloc is needed for its alignment); the
+library never changes the umask; and only lib/plot_guard.c, PLplot's guard,
+moves descriptors or keeps state for a longjmp."""
 import glob
 import os
 import re
@@ -38,4 +39,14 @@ t.ok(len(files) > 20 and not bad, "no plain malloc, calloc, realloc or strdup "
 bad = ["%s: umask" % os.path.relpath(f, SRC) for f in files
        if f.startswith(os.path.join(SRC, "lib")) and umask.search(code(f))]
 t.ok(not bad, "the library never calls umask", "\n".join(bad))
+process = re.compile(r"(?<![A-Za-z0-9_])(dup|dup2|dup3|freopen|fork|setjmp|"
+                     r"longjmp|sigsetjmp|siglongjmp|jmp_buf|plsexit|plsabort)"
+                     r"(?![A-Za-z0-9_])|F_DUPFD")
+bad = ["%s:%d: %s" % (os.path.relpath(f, SRC), i, line.strip())
+       for f in files if f.startswith(os.path.join(SRC, "lib")) and
+       os.path.basename(f) != "plot_guard.c"
+       for i, line in enumerate(code(f).splitlines(), 1)
+       if process.search(line)]
+t.ok(not bad, "only lib/plot_guard.c moves descriptors, forks or keeps "
+     "a jmp_buf (PLplot's guard)", "\n".join(bad))
 t.done()

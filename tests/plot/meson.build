@@ -12,3 +12,7 @@ test('plot_campaign', python, args : files('plot_campaign.py'),
 test('plot_mode', python, args : files('plot_mode.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'])
+test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
+    dependencies : [rail_plot_dep, plplot_dep],
+    include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'plot'])
