@@ -16,7 +16,9 @@ rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
   'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c')
 rail_store_src = files('store.c', 'recname.c')
 rail_synth_src = files('synth.c')
-rail_plot_src = files('plot.c', 'plot_output.c', 'plot_guard.c')
+rail_plot_src = files('plot.c', 'plot_draw.c', 'plot_legend.c',
+  'plot_labels.c', 'plot_median.c', 'plot_psd.c', 'plot_xy.c', 'plot_scatter.c',
+  'plot_waterfall.c', 'plot_output.c', 'plot_guard.c')
 rail_report_src = files('report.c', 'report_html.c', 'svg.c')
 
 # The headers a program outside the tree includes (as <rail/NAME.h>); the

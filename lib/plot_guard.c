@@ -76,7 +76,7 @@ rail_plot_guard_fail(const char *fmt, ...)
 
 /* The caller's descriptors 0-2, and the guard's own. */
 struct saved {
-	int fd[3];	/* a copy of descriptor i (>= 3), or -1: i was closed */
+	int fd[3];	/* a copy of descriptor i (>= 3); -1: i was closed */
 	int fdflags[3];	/* its descriptor flags, which dup2 clears */
 	int nul, scratch;
 	int in_eof, in_err;
@@ -158,7 +158,8 @@ std_away(struct saved *s)
 	}
 	if (dup2(s->nul, 0) < 0 || dup2(s->nul, 1) < 0 ||
 	    dup2(s->scratch, 2) < 0) {
-		rail_fail("cannot redirect PLplot's output: %s", strerror(errno));
+		rail_fail("cannot redirect PLplot's output: %s",
+		    strerror(errno));
 		goto fail;
 	}
 	return 0;

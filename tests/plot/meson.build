@@ -16,3 +16,6 @@ test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
     dependencies : [rail_plot_dep, plplot_dep],
     include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])
+test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
+    dependencies : rail_plot_dep, include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'plot'])

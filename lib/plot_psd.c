@@ -1,0 +1,637 @@
+/*
+ * The PSD panel of railplot: one or several records' PSDs in dB (a
+ * campaign's median and 10-90 % band beyond a handful, plot_median.c),
+ * the confidence band, the band of interest, the peaks, and the predicted
+ * lines with their labels (placed by plot_labels.c); its x and y ranges.
+ */
+#include "plot_private.h"
+#include "plot_labels.h"
+#include "plot_legend.h"
+#include "plot_median.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "track.h"
+
+/*
+ * The x and y ranges of the PSD panel of records r[0..n), and the top of
+ * the data in dB (*ytop).  Without --xrange, a linear axis goes from the
+ * first frequency to the highest, or, when a record has peaks, to 1.5
+ * times the upper edge of the band they were searched in, so that the band
+ * is seen with what lies around it.
+ */
+void
+rail_plot_psd_range(const struct rec *const *r, size_t n,
+    const rail_plot_opts *o, struct range *g, double *ytop)
+{
+	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+	double cut = INFINITY, v;
+	size_t i, k, m;
+
+	for (i = 0; i < n && !isfinite(o->xhi); i++)
+		if (r[i]->peaks != NULL && rail_block_get_double(r[i]->peaks,
+		    "band_hi_hz", &v) == 0 && v > 0)
+			cut = isfinite(cut) ? fmax(cut, 1.5 * v) : 1.5 * v;
+	rail_error_clear();
+	for (i = 0; i < n; i++) {
+		const double *f = col(r[i]->psd, "freq_hz");
+		const double *p = col(r[i]->psd, "psd");
+		const double *hi = col(r[i]->psd, "psd_hi");
+		const double *lo = col(r[i]->psd, "psd_lo");
+
+		m = rail_block_nrows(r[i]->psd);
+		for (k = 0; k < m; k++) {
+			if (!isfinite(f[k]) || (o->logx && f[k] <= 0))
+				continue;
+			if ((isfinite(o->xlo) && f[k] < o->xlo) ||
+			    (isfinite(o->xhi) && f[k] > o->xhi) || f[k] > cut)
+				continue;
+			xlo = fmin(xlo, f[k]);
+			xhi = fmax(xhi, f[k]);
+			if (isfinite(db(p[k]))) {
+				ylo = fmin(ylo, db(p[k]));
+				yhi = fmax(yhi, db(p[k]));
+			}
+			if (hi != NULL && isfinite(db(hi[k])))
+				yhi = fmax(yhi, db(hi[k]));
+			if (lo != NULL && isfinite(db(lo[k])))
+				ylo = fmin(ylo, db(lo[k]));
+		}
+	}
+	if (!isfinite(xlo)) {
+		xlo = 1;
+		xhi = 10;
+	}
+	if (xhi <= xlo)
+		xhi = xlo + 1;
+	if (!isfinite(ylo)) {
+		ylo = -100;
+		yhi = 0;
+	}
+	if (yhi <= ylo)
+		yhi = ylo + 1;
+	/* Whole 10 dB below; the top is set with the label rows. */
+	*ytop = yhi + 1;
+	ylo = 10 * floor((ylo - 3) / 10);
+	g->xlo = isfinite(o->xlo) ? o->xlo : xlo;
+	g->xhi = isfinite(o->xhi) ? o->xhi : xhi;
+	g->ylo = isfinite(o->ylo) ? o->ylo : ylo;
+	g->yhi = isfinite(o->yhi) ? o->yhi : NAN;
+	if (isfinite(o->ylo) && *ytop <= g->ylo)
+		*ytop = g->ylo + 1;
+}
+
+static void
+band_of(const struct rec *const *r, size_t n, const rail_plot_opts *o,
+    double *lo, double *hi)
+{
+	size_t i;
+
+	*lo = o->band_lo;
+	*hi = o->band_hi;
+	if (isfinite(*lo))
+		return;
+	*lo = 400;
+	*hi = 1000;
+	for (i = 0; i < n; i++)
+		if (r[i]->peaks != NULL &&
+		    rail_block_get_double(r[i]->peaks, "band_lo_hz", lo) == 0 &&
+		    rail_block_get_double(r[i]->peaks, "band_hi_hz", hi) == 0)
+			break;
+	rail_error_clear();
+}
+
+static int
+pred_add(struct pred **p, size_t *n, double f, int order, double spacing,
+    int kind)
+{
+	struct pred *q;
+	size_t i;
+
+	if (!isfinite(f))
+		return 0;
+	/* One line per prediction (track.h); of one order too, since the
+	 * lines of a PSD picture are labelled with it. */
+	for (i = 0; i < *n; i++)
+		if ((*p)[i].order == order && rail_same_track((*p)[i].kind,
+		    (*p)[i].spacing, (*p)[i].f, kind, spacing, f))
+			return 0;
+	if ((q = rail_realloc(*p, (*n + 1) * sizeof *q)) == NULL)
+		return -1;
+	*p = q;
+	q[*n].f = f;
+	q[*n].order = order;
+	q[*n].kind = kind;
+	q[*n].spacing = spacing;
+	q[*n].faint = 0;
+	q[*n].row = -1;
+	q[*n].lx = 0;
+	(*n)++;
+	return 0;
+}
+
+/* Predicted frequencies: the matches of the records, and predict tables. */
+static int
+predictions(const rail_figure *f, const struct rec *const *r, size_t n,
+    struct pred **p, size_t *np)
+{
+	size_t i, k, m;
+
+	*p = NULL;
+	*np = 0;
+	for (i = 0; i < n; i++) {
+		const double *ph = col(r[i]->matches, "pred_hz");
+		const double *on = col(r[i]->matches, "order");
+		const double *sp = col(r[i]->matches, "spacing_m");
+		const double *kd = col(r[i]->matches, "pred_kind");
+
+		if (ph == NULL)
+			continue;
+		m = rail_block_nrows(r[i]->matches);
+		for (k = 0; k < m; k++)
+			if (pred_add(p, np, ph[k], on ? rail_int_of(on[k]) : 0,
+			    sp ? sp[k] : NAN, kd ? rail_int_of(kd[k]) : 0) < 0)
+				return -1;
+	}
+	/* railmatch lists every prediction of the band in its metadata as
+	 * "prediction_N: freq_hz=F order=N spacing_m=L ...". */
+	for (i = 0; i < n; i++) {
+		const rail_block *b = r[i]->matches;
+
+		for (k = 0; b != NULL && k < rail_block_nmeta(b); k++) {
+			const char *key = rail_block_meta_key(b, k);
+			const char *v = rail_block_meta_value(b, k), *kk;
+			double fr, sp;
+			int on;
+
+			if (strncmp(key, "prediction_", 11) != 0 ||
+			    sscanf(v, "freq_hz=%lf order=%d spacing_m=%lf",
+			    &fr, &on, &sp) != 3)
+				continue;
+			m = *np;
+			kk = strstr(v, " kind=");
+			if (pred_add(p, np, fr, on, sp, kk ?
+			    rail_int_of(strtod(kk + 6, NULL)) : 0) < 0)
+				return -1;
+			if (*np > m)
+				(*p)[m].faint = 1;
+		}
+	}
+	for (i = 0; i < f->nb; i++) {
+		const rail_block *b = f->b[i];
+		const double *fr = col(b, "freq_hz");
+		const double *on = col(b, "order");
+		const double *sp = col(b, "spacing_m");
+		const double *kd = col(b, "kind");
+
+		if (strcmp(rail_block_table(b), "predict") != 0 || fr == NULL)
+			continue;
+		m = rail_block_nrows(b);
+		for (k = 0; k < m; k++)
+			if (pred_add(p, np, fr[k], on ? rail_int_of(on[k]) : 0,
+			    sp ? sp[k] : NAN, kd ? rail_int_of(kd[k]) : 0) < 0)
+				return -1;
+	}
+	return 0;
+}
+
+static void
+marker(double x, double y, const struct range *g, int logx)
+{
+	PLFLT tx[3], ty[3];
+	double dx = (wx(logx, g->xhi) - wx(logx, g->xlo)) * 0.006;
+	double dy = (g->yhi - g->ylo) * 0.025;
+
+	x = wx(logx, x);
+	tx[0] = x - dx;
+	tx[1] = x + dx;
+	tx[2] = x;
+	ty[0] = ty[1] = y + 0.4 * dy + dy;
+	ty[2] = y + 0.4 * dy;
+	plfill(3, tx, ty);
+}
+
+/* Units as PLplot text: "m2 s-4 Hz-1" with superscript exponents. */
+static void
+unit_text(const char *u, char *buf, size_t size)
+{
+	size_t len = 0;
+	const char *p;
+
+	buf[0] = '\0';
+	while (*u != '\0' && len + 16 < size) {
+		if (*u == ' ') {
+			buf[len++] = *u++;
+			continue;
+		}
+		for (p = u; *p != '\0' && *p != ' ' && !(*p == '-' ||
+		    (*p >= '0' && *p <= '9')); p++)
+			buf[len++] = *p;
+		if (p > u && (*p == '-' || (*p >= '0' && *p <= '9'))) {
+			len += (size_t)snprintf(buf + len, size - len, "#u");
+			for (; *p == '-' || (*p >= '0' && *p <= '9'); p++)
+				if (len + 8 < size)
+					buf[len++] = *p;
+			len += (size_t)snprintf(buf + len, size - len, "#d");
+		}
+		for (; *p != '\0' && *p != ' '; p++)
+			if (len + 8 < size)
+				buf[len++] = *p;
+		u = p;
+	}
+	buf[len] = '\0';
+}
+
+/* The lowest value drawn (dB) between world x a and b: the 10 % curve of
+ * a campaign, else each record's PSD and lower bound. */
+static double
+column_min(const struct rec *const *r, size_t n, const struct mband *mb,
+    double a, double b, int logx)
+{
+	double lo = INFINITY, x;
+	size_t i, k, m;
+
+	if (mb != NULL) {
+		for (k = 0; k < mb->n; k++)
+			if ((x = wx(logx, mb->f[k])) >= a && x <= b &&
+			    isfinite(mb->q10[k]))
+				lo = fmin(lo, mb->q10[k]);
+		return lo;
+	}
+	for (i = 0; i < n; i++) {
+		const double *f = col(r[i]->psd, "freq_hz");
+		const double *p = col(r[i]->psd, "psd");
+		const double *pl = col(r[i]->psd, "psd_lo");
+
+		m = rail_block_nrows(r[i]->psd);
+		for (k = 0; k < m; k++) {
+			if (!((x = wx(logx, f[k])) >= a && x <= b))
+				continue;
+			if (isfinite(db(p[k])))
+				lo = fmin(lo, db(p[k]));
+			if (pl != NULL && n == 1 && isfinite(db(pl[k])))
+				lo = fmin(lo, db(pl[k]));
+		}
+	}
+	return lo;
+}
+
+/* One PSD panel with records r[0..n). */
+int
+rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
+    size_t n, const rail_plot_opts *o, struct desc *d, int *npeaks)
+{
+	struct range g;
+	struct pred *pr = NULL;
+	struct legend leg;
+	size_t i, k, m, npr = 0;
+	double blo, bhi, *xs = NULL, *ys = NULL, wmm, hmm, lht, rowh, top;
+	double ytop, x0, x1;
+	char title[512], lab[64], ylab[128], ytext[192];
+	const char *u;
+	int logx = o->logx, rc = -1, nrow, any_conf = 0, any_faint = 0;
+	int any_pred = 0, any_peak = 0, campaign;
+	struct mband mb;
+	PLFLT bx[4], by[4];
+
+	memset(&leg, 0, sizeof leg);
+	memset(&mb, 0, sizeof mb);
+	band_of(r, n, o, &blo, &bhi);
+	rail_plot_psd_range(r, n, o, &g, &ytop);
+	campaign = n > HANDFUL && !o->grid;
+	if (campaign) {
+		double lo = INFINITY, hi = -INFINITY;
+
+		if (rail_plot_mband_make(r, n, &mb) < 0)
+			return -1;
+		/* The y range of what is drawn: the band, not the deepest
+		 * notch or highest bound of any one record. */
+		for (k = 0; k < mb.n; k++)
+			if (mb.f[k] >= g.xlo && mb.f[k] <= g.xhi &&
+			    isfinite(mb.q10[k]) && isfinite(mb.q90[k])) {
+				lo = fmin(lo, mb.q10[k]);
+				hi = fmax(hi, mb.q90[k]);
+			}
+		if (isfinite(lo)) {
+			ytop = hi + 1;
+			if (!isfinite(o->ylo))
+				g.ylo = 10 * floor((lo - 3) / 10);
+		}
+	}
+	if (predictions(fig, r, n, &pr, &npr) < 0)
+		return -1;
+	if (npr > 0)
+		qsort(pr, npr, sizeof *pr, rail_plot_pred_cmp);
+	for (i = 0; i < npr; i++) {
+		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
+			continue;
+		any_faint |= pr[i].faint;
+		any_pred |= !pr[i].faint;
+	}
+	for (i = 0; i < n; i++) {
+		any_conf |= col(r[i]->psd, "psd_lo") != NULL &&
+		    col(r[i]->psd, "psd_hi") != NULL;
+		any_peak |= r[i]->peaks != NULL &&
+		    rail_block_nrows(r[i]->peaks) > 0;
+	}
+	/* The legend, unless one panel of a grid. */
+	if (campaign) {
+		snprintf(lab, sizeof lab, "median of %zu records", n);
+		rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0, 1, lab);
+		rail_plot_leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1,
+		    "10-90 % of records");
+		any_peak = 0;
+	}
+	if (!o->grid) {
+		for (i = 0; i < n && n > 1 && !campaign; i++)
+			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0 +
+			    (int)(i % NCURVE), 1, r[i]->name);
+		if (n == 1)
+			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0, 1,
+			    "PSD");
+		if (any_conf && n == 1) {
+			const char *c = rail_block_get(r[0]->psd, "confidence");
+			double cv;
+
+			if (c != NULL && sscanf(c, "%lf", &cv) == 1 && cv > 0 &&
+			    cv < 1)
+				snprintf(lab, sizeof lab, "%g%% confidence",
+				    100 * cv);
+			else
+				snprintf(lab, sizeof lab, "confidence band");
+			rail_plot_leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_CONF,
+			    1, lab);
+		}
+		if (any_peak)
+			rail_plot_leg_add(&leg, PL_LEGEND_SYMBOL, COL_PEAK_KEY,
+			    1,
+			    "peak");
+		if (any_pred)
+			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_PRED, 2,
+			    "predicted");
+		if (any_faint)
+			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_FAINT, 3,
+			    "predicted, no peak");
+		if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
+			snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
+			rail_plot_leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_BAND,
+			    1, lab);
+		}
+	}
+	rail_plot_set_box(rail_plot_leg_room(&leg, 0), &wmm, &hmm);
+	rail_plot_leg_fit(&leg, hmm);
+	x0 = wx(logx, g.xlo);
+	x1 = wx(logx, g.xhi);
+	plschr(0, 0.7 * rail_plot_base_chr);
+	lht = chr_mm();
+	plschr(0, rail_plot_base_chr);
+	if ((nrow = rail_plot_place_labels(pr, npr, logx, x0, x1, wmm, lht,
+	    &rowh)) < 0)
+		goto out;
+	rowh += 0.5 * lht;	/* the pitch of the rows */
+	/*
+	 * The y range is the data's: room above them for the peak markers
+	 * only, in whole 5 dB.  The labels stand at the foot of their lines,
+	 * where a predicted line's own column of data is low (a matched
+	 * line runs through its peak, so a label at the top would need room
+	 * above the highest peak); the bottom goes down only as far as the
+	 * lowest column under a label needs (lam: the rows' share of the
+	 * box's height).
+	 */
+	if (!isfinite(o->yhi)) {
+		g.yhi = ytop + 0.08 * (ytop - g.ylo);
+		g.yhi = 5 * ceil(g.yhi / 5) + 0.0;	/* not -0 */
+	}
+	if (!isfinite(o->ylo) && nrow > 0) {
+		double lam = (nrow * rowh + 0.6 * lht) / hmm, lo = g.ylo;
+
+		if (lam > 0.6)
+			lam = 0.6;
+		for (i = 0; i < npr; i++) {
+			double c, hw = 1.5 * CHR_ACROSS * lht / wmm * (x1 - x0);
+
+			if (pr[i].row < 0)
+				continue;
+			c = column_min(r, n, campaign ? &mb : NULL,
+			    wx(logx, pr[i].f) - hw, wx(logx, pr[i].f) + hw,
+			    logx);
+			if (isfinite(c))
+				lo = fmin(lo, (c - 1 - lam * g.yhi) /
+				    (1 - lam));
+		}
+		g.ylo = 10 * floor(lo / 10);
+	}
+	plwind(x0, x1, g.ylo, g.yhi);
+	rail_plot_desc_add(d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
+	rail_plot_desc_add(d, "y range: %g-%g dB; ", g.ylo, g.yhi);
+	/* The top of the label rows, in dB. */
+	top = g.ylo + (nrow * rowh + 0.3 * lht) / hmm * (g.yhi - g.ylo);
+	/* The band of interest, shaded, under everything. */
+	if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
+		plcol0(COL_BAND);
+		bx[0] = bx[3] = wx(logx, fmax(blo, g.xlo));
+		bx[1] = bx[2] = wx(logx, fmin(bhi, g.xhi));
+		by[0] = by[1] = g.ylo;
+		by[2] = by[3] = g.yhi;
+		plfill(4, bx, by);
+		rail_plot_desc_add(d, "band: %g-%g Hz; ", blo, bhi);
+	}
+	plcol0(COL_GRID);
+	plbox(logx ? "glh" : "g", 0, 0, "g", 0, 0);
+	if (campaign && (xs = rail_calloc(2 * mb.n + 1, sizeof *xs)) != NULL &&
+	    (ys = rail_calloc(2 * mb.n + 1, sizeof *ys)) != NULL) {
+		size_t a = 0, b, c, q;
+
+		/* The 10-90 % band, one polygon per finite run, then the
+		 * median over it. */
+		while (a < mb.n) {
+			for (; a < mb.n; a++)
+				if (isfinite(wx(logx, mb.f[a])) &&
+				    mb.f[a] >= g.xlo && mb.f[a] <= g.xhi &&
+				    isfinite(mb.q10[a]) && isfinite(mb.q90[a]))
+					break;
+			for (b = a; b < mb.n; b++)
+				if (!(isfinite(wx(logx, mb.f[b])) &&
+				    mb.f[b] >= g.xlo && mb.f[b] <= g.xhi &&
+				    isfinite(mb.q10[b]) && isfinite(mb.q90[b])))
+					break;
+			if (b - a >= 2) {
+				for (q = 0, c = a; c < b; c++, q++) {
+					xs[q] = wx(logx, mb.f[c]);
+					ys[q] = fmin(fmax(mb.q90[c], g.ylo),
+					    g.yhi);
+				}
+				for (c = b; c-- > a; q++) {
+					xs[q] = wx(logx, mb.f[c]);
+					ys[q] = fmin(fmax(mb.q10[c], g.ylo),
+					    g.yhi);
+				}
+				plcol0(COL_CONF);
+				plfill((PLINT)q, xs, ys);
+			}
+			a = b;
+		}
+		for (k = 0; k < mb.n; k++) {
+			int in = mb.f[k] >= g.xlo && mb.f[k] <= g.xhi;
+
+			xs[k] = in ? wx(logx, mb.f[k]) : NAN;
+			ys[k] = in ? fmin(fmax(mb.med[k], g.ylo), g.yhi) : NAN;
+		}
+		plcol0(COL_CURVE0);
+		plwidth(1.6);
+		rail_plot_line_runs(xs, ys, mb.n);
+		plwidth(1);
+		rail_plot_desc_add(d, "median of %zu records; 10-90%% band; ",
+		    n);
+	}
+	for (i = 0; i < n && !campaign; i++) {
+		const double *f = col(r[i]->psd, "freq_hz");
+		const double *p = col(r[i]->psd, "psd");
+		const double *lo = col(r[i]->psd, "psd_lo");
+		const double *hi = col(r[i]->psd, "psd_hi");
+
+		m = rail_block_nrows(r[i]->psd);
+		free(xs);
+		free(ys);
+		xs = rail_calloc(2 * m + 1, sizeof *xs);
+		ys = rail_calloc(2 * m + 1, sizeof *ys);
+		if (xs == NULL || ys == NULL)
+			goto out;
+		/* Confidence band: psd_hi forward, psd_lo back, one polygon
+		 * per run of finite values within the x range. */
+		if (lo != NULL && hi != NULL && n == 1) {
+			size_t a = 0, b, c, q;
+
+			while (a < m) {
+				for (; a < m; a++)
+					if (isfinite(wx(logx, f[a])) &&
+					    f[a] >= g.xlo && f[a] <= g.xhi &&
+					    hi[a] > 0 && lo[a] > 0)
+						break;
+				for (b = a; b < m; b++)
+					if (!(isfinite(wx(logx, f[b])) &&
+					    f[b] >= g.xlo && f[b] <= g.xhi &&
+					    hi[b] > 0 && lo[b] > 0))
+						break;
+				if (b - a >= 2) {
+					for (q = 0, c = a; c < b; c++, q++) {
+						xs[q] = wx(logx, f[c]);
+						ys[q] = fmin(fmax(db(hi[c]),
+						    g.ylo), g.yhi);
+					}
+					for (c = b; c-- > a; q++) {
+						xs[q] = wx(logx, f[c]);
+						ys[q] = fmin(fmax(db(lo[c]),
+						    g.ylo), g.yhi);
+					}
+					plcol0(COL_CONF);
+					plfill((PLINT)q, xs, ys);
+				}
+				a = b;
+			}
+			rail_plot_desc_add(d, "confidence band; ");
+		}
+		for (k = 0; k < m; k++) {
+			int in = f[k] >= g.xlo && f[k] <= g.xhi;
+
+			xs[k] = in ? wx(logx, f[k]) : NAN;
+			ys[k] = in ? fmin(fmax(db(p[k]), g.ylo), g.yhi) : NAN;
+		}
+		plcol0(n == 1 ? COL_CURVE0 : COL_CURVE0 + (int)(i % NCURVE));
+		plwidth(1.2);
+		rail_plot_line_runs(xs, ys, m);
+		plwidth(1);
+		rail_plot_desc_add(d, "record: %s; ", r[i]->name);
+	}
+	/* Predicted interference frequencies: dashed lines from their
+	 * label up; dotted, unlabelled and above the labels when no peak
+	 * matched them. */
+	plschr(0, 0.7 * rail_plot_base_chr);
+	for (i = 0; i < npr; i++) {
+		PLFLT lx[2], ly[2];
+
+		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
+			continue;
+		lx[0] = lx[1] = wx(logx, pr[i].f);
+		ly[0] = pr[i].row >= 0 ? g.ylo : top;
+		ly[1] = g.yhi;
+		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
+		pllsty(pr[i].faint ? 3 : 2);
+		plline(2, lx, ly);
+		pllsty(1);
+		if (pr[i].faint) {
+			rail_plot_desc_add(d,
+			    "predicted (not observed): %.6g Hz n=%d "
+			    "%.3g m; ", pr[i].f, pr[i].order, pr[i].spacing);
+			continue;
+		}
+		rail_plot_pred_label(&pr[i], lab, sizeof lab);
+		if (pr[i].row < 0) {
+			rail_plot_desc_add(d,
+			    "predicted: %.6g Hz %s (no room for the "
+			    "label); ", pr[i].f, lab);
+			continue;
+		}
+		/* Rotated text: the reference point is at the middle of its
+		 * height, at its start for justification 0. */
+		plptex(x0 + pr[i].lx / wmm * (x1 - x0),
+		    g.ylo + (pr[i].row * rowh + 0.3 * lht) / hmm *
+		    (g.yhi - g.ylo), 0, 1, 0, lab);
+		rail_plot_desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
+	}
+	plschr(0, rail_plot_base_chr);
+	/* Peaks: filled triangles of a colour used for nothing else. */
+	plcol0(COL_PEAK);
+	for (i = 0; i < n && !campaign; i++) {
+		const double *pf = col(r[i]->peaks, "freq_hz");
+		const double *pp = col(r[i]->peaks, "psd");
+		const double *pl = col(r[i]->peaks, "level_db");
+
+		if (pf == NULL || (pp == NULL && pl == NULL))
+			continue;
+		m = rail_block_nrows(r[i]->peaks);
+		for (k = 0; k < m; k++) {
+			double y = pl != NULL ? pl[k] : db(pp[k]);
+
+			if (!isfinite(y) || !(pf[k] >= g.xlo && pf[k] <= g.xhi))
+				continue;
+			if (logx && pf[k] <= 0)
+				continue;
+			marker(pf[k], y, &g, logx);
+			(*npeaks)++;
+			rail_plot_desc_add(d, "peak: %.6g Hz %.4g dB; ", pf[k],
+			    y);
+		}
+	}
+	plcol0(COL_FG);
+	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
+	if (o->title != NULL)
+		snprintf(title, sizeof title, "%s", o->title);
+	else if (n == 1)
+		rail_plot_record_title(r[0], title, sizeof title);
+	else
+		snprintf(title, sizeof title, "%zu records", n);
+	u = rail_block_column_unit(r[0]->psd,
+	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
+	if (u == NULL || *u == '\0')
+		u = "unit2 Hz-1";
+	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
+	unit_text(u, lab, sizeof lab);
+	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
+	rail_plot_fit_title(title,
+	    wmm + 2 * fmax(rail_plot_box_margin - chr_mm(), 0));
+	pllab("Frequency (Hz)", ytext, title);
+	rail_plot_desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
+	    ylab);
+	rail_plot_leg_draw(&leg, wmm);
+	rail_plot_leg_desc(&leg, d);
+	rc = 0;
+out:
+	rail_plot_mband_free(&mb);
+	free(xs);
+	free(ys);
+	free(pr);
+	return rc;
+}
