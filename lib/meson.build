@@ -9,7 +9,7 @@ lib_inc = include_directories('.')
 rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
   'sha256.c', 'digest.c', 'escape.c', 'atomicfile.c', 'utf8.c', 'files.c',
   'names.c', 'xml.c', 'quantile.c', 'track.c')
-rail_signal_src = files('recording.c', 'sndio.c', 'spool.c', 'textread.c',
+rail_signal_src = files('recording.c', 'chanstat.c', 'sndio.c', 'spool.c', 'textread.c',
   'metafile.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c',
   'psdblock.c')
 rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
