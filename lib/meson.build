@@ -1,8 +1,9 @@
 # librail: one library, shared and static (rail-stream(5), rail-store(5)
 # and the tools' man pages are its contract).  The tools and tests link
-# the static one; the shared one exports the rail_ names only (rail.map)
-# and, with the public headers under include/rail/ and rail.pc, is what a
-# program outside the tree builds against (tests/lib/install.py).
+# the static one; the shared one exports the functions of the public
+# headers only (rail.map, written by exports.py) and, with those headers
+# under include/rail/ and rail.pc, is what a program outside the tree
+# builds against (tests/lib/install.py, tests/lib/exports.py).
 lib_inc = include_directories('.')
 
 # The sources by concept.  A new file goes in its concept's list.
@@ -21,9 +22,12 @@ rail_plot_src = files('plot.c', 'plot_draw.c', 'plot_legend.c',
   'plot_waterfall.c', 'plot_output.c', 'plot_guard.c')
 rail_report_src = files('report.c', 'report_html.c', 'svg.c')
 
-# The headers a program outside the tree includes (as <rail/NAME.h>); the
-# *_private.h ones (test hooks, internals shared between files) are not
-# installed.
+# The headers a program outside the tree includes (as <rail/NAME.h>):
+# these and no other.  The rest of lib/*.h -- the *_private.h ones (test
+# hooks, internals shared by a module's files) and the headers of internal
+# modules (atomicfile.h, escape.h, sndio.h, textread.h, chanstat.h,
+# plot_guard.h, ...) -- is not installed, and what it declares is not
+# exported.
 rail_public_headers = files('rail.h', 'stream.h', 'quantity.h', 'sha256.h',
   'digest.h', 'recording.h', 'metafile.h', 'passage.h', 'window.h',
   'welch.h', 'peaks.h', 'model.h', 'match.h', 'fit.h', 'store.h', 'synth.h',
@@ -45,15 +49,19 @@ rail_model_part = static_library('rail_model_part', rail_model_src,
   dependencies : [m_dep, lapacke_dep],
   pic : true)
 
-rail_map = files('rail.map')
+# The shared library exports the functions of the public headers only
+# (lib/exports.py writes the version script from them).
+rail_map = custom_target('rail.map', input : rail_public_headers,
+  output : 'rail.map', command : [python, files('exports.py'), '@OUTPUT@',
+    '@INPUT@'])
 rail_lib = both_libraries('rail',
   rail_core_src, rail_signal_src, rail_store_src, rail_synth_src,
   rail_plot_src, rail_report_src,
   link_whole : rail_model_part,
   include_directories : config_inc,
   dependencies : rail_ext_deps,
-  link_args : cc.get_supported_link_arguments(
-    ['-Wl,--version-script=' + (meson.current_source_dir() / 'rail.map')]),
+  link_args : cc.get_linker_id().startswith('ld.') ?
+    ['-Wl,--version-script=' + rail_map.full_path()] : [],
   link_depends : rail_map,
   version : meson.project_version(),
   soversion : '0',

@@ -11,3 +11,6 @@ test('lib_install', python, args : files('install.py'),
   is_parallel : false)
 test('source_rules', python, args : files('source_rules.py'),
   env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
+test('lib_exports', python, args : [files('exports.py'),
+    rail_lib.get_shared_lib(), rail_lib.get_static_lib(), rail_public_headers],
+  env : lib_env, protocol : 'tap', suite : ['cli', 'lib'])
