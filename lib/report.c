@@ -471,11 +471,27 @@ report_campaign_b(const rail_report *r)
 	return NAN;
 }
 
+int
+report_explained(const rail_block *m, size_t i)
+{
+	return isfinite(report_val(m, "pred_hz", i));
+}
+
+size_t
+report_nexplained(const rail_block *m)
+{
+	size_t i, n = 0;
+
+	for (i = 0; m != NULL && i < rail_block_nrows(m); i++)
+		n += (size_t)report_explained(m, i);
+	return n;
+}
+
 void
 report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
     size_t *nexplained)
 {
-	size_t i, k;
+	size_t i;
 
 	*nrec = *npeaks = *nexplained = 0;
 	for (i = 0; i < r->n; i++) {
@@ -485,9 +501,24 @@ report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
 			continue;
 		(*nrec)++;
 		*npeaks += rail_block_nrows(m);
-		for (k = 0; k < rail_block_nrows(m); k++)
-			*nexplained += isfinite(report_val(m, "pred_hz", k));
+		*nexplained += report_nexplained(m);
 	}
+}
+
+void
+report_fit_entry(const rail_block *fit, const char *name, double *v,
+    double *lo, double *hi, const char **status)
+{
+	char key[160];
+
+	snprintf(key, sizeof key, "fit_%s", name);
+	*v = report_meta(fit, key);
+	snprintf(key, sizeof key, "fit_%s_lo", name);
+	*lo = report_meta(fit, key);
+	snprintf(key, sizeof key, "fit_%s_hi", name);
+	*hi = report_meta(fit, key);
+	snprintf(key, sizeof key, "fit_%s_status", name);
+	*status = rail_block_get(fit, key);
 }
 
 const char *
@@ -586,12 +617,10 @@ static void
 text_record(FILE *out, const struct rrec *q)
 {
 	const rail_block *m = q->matches;
-	size_t i, n = rail_block_nrows(m), nexp = 0;
+	size_t i, n = rail_block_nrows(m), nexp = report_nexplained(m);
 	double b = report_meta(m, "param_b");
 	char head[1024], what[256], line[1200];
 
-	for (i = 0; i < n; i++)
-		nexp += isfinite(report_val(m, "pred_hz", i));
 	report_heading(q, head, sizeof head);
 	put_wrapped(out, q->name, 2);
 	snprintf(line, sizeof line, "  %s%s%zu peak%s, %zu explained", head,
@@ -658,7 +687,7 @@ text_fit(FILE *out, const rail_block *fit)
 {
 	const char *name, *st;
 	size_t i = 0;
-	char key[160], line[512];
+	char line[512];
 	double v, lo, hi;
 
 	if (fit == NULL)
@@ -669,14 +698,7 @@ text_fit(FILE *out, const rail_block *fit)
 	    report_meta(fit, "n_outliers"),
 	    report_meta(fit, "residual_rms_hz"));
 	while ((name = report_fit_param(fit, &i)) != NULL) {
-		snprintf(key, sizeof key, "fit_%s", name);
-		v = report_meta(fit, key);
-		snprintf(key, sizeof key, "fit_%s_lo", name);
-		lo = report_meta(fit, key);
-		snprintf(key, sizeof key, "fit_%s_hi", name);
-		hi = report_meta(fit, key);
-		snprintf(key, sizeof key, "fit_%s_status", name);
-		st = rail_block_get(fit, key);
+		report_fit_entry(fit, name, &v, &lo, &hi, &st);
 		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
 		    name, v, lo, hi, st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);

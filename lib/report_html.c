@@ -107,6 +107,25 @@ y_range(double lo, double hi, double room_frac, double *y0, double *y1)
 	*y1 = 5 * ceil(*y1 / 5);
 }
 
+/*
+ * The frame of a PSD chart titled title: frequency x0..x1 against dB
+ * (ylab), the data's ylo..yhi with room above for the labels, and the band
+ * of interest of record q shaded; the band's edges in *blo, *bhi.
+ */
+static void
+psd_frame(svg_chart *c, FILE *f, const struct rrec *q, const char *title,
+    const char *ylab, double x0, double x1, double ylo, double yhi,
+    double *blo, double *bhi)
+{
+	double y0, y1;
+
+	svg_begin(c, f, PIC_W, PIC_H, LEG_W, title);
+	y_range(ylo, yhi, LABEL_ROOM / (PIC_H - 76.0), &y0, &y1);
+	svg_axes(c, x0, x1, y0, y1, "Frequency (Hz)", ylab, title);
+	band_of(q, blo, bhi);
+	svg_xspan(c, fmax(*blo, x0), fmin(*bhi, x1), "band");
+}
+
 struct plab {
 	double f;
 	char text[48];
@@ -176,7 +195,7 @@ record_svg(FILE *f, const struct rrec *q)
 	const double *lo = report_col(p, "psd_lo"), *hi = report_col(p, "psd_hi");
 	size_t n = rail_block_nrows(p), i, np = 0;
 	double x0 = INFINITY, x1 = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	double *y = NULL, *yl = NULL, *yh = NULL, blo, bhi, y0, y1, conf;
+	double *y = NULL, *yl = NULL, *yh = NULL, blo, bhi, conf;
 	rail_prediction *pr = NULL;
 	struct plab *pl = NULL;
 	svg_chart c;
@@ -212,14 +231,10 @@ record_svg(FILE *f, const struct rrec *q)
 		if (isfinite(yh[i]))
 			yhi = fmax(yhi, yh[i]);
 	}
-	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, q->name);
-	y_range(ylo, yhi, LABEL_ROOM / (PIC_H - 76.0), &y0, &y1);
 	snprintf(lab, sizeof lab, "PSD (dB re 1 %s)",
 	    rail_block_column_unit(p, (size_t)rail_block_find_column(p,
 	    "psd")));
-	band_of(q, &blo, &bhi);
-	svg_axes(&c, x0, x1, y0, y1, "Frequency (Hz)", lab, q->name);
-	svg_xspan(&c, fmax(blo, x0), fmin(bhi, x1), "band");
+	psd_frame(&c, f, q, q->name, lab, x0, x1, ylo, yhi, &blo, &bhi);
 	if (lo != NULL && hi != NULL)
 		svg_band(&c, fr, yl, yh, n, "conf");
 	svg_curve(&c, fr, y, n, "psd");
@@ -255,7 +270,7 @@ record_svg(FILE *f, const struct rrec *q)
 		for (k = 0; k < nm; k++) {
 			double fk = report_val(m, "freq_hz", k);
 			double lv = report_val(m, "level_db", k);
-			int ex = isfinite(report_val(m, "pred_hz", k));
+			int ex = report_explained(m, k);
 			char tip[160];
 
 			if (!isfinite(lv) && q->peaks != NULL)
@@ -383,7 +398,7 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	const struct rrec **v;
 	const double *fr;
 	double *m, *med = NULL, *q10 = NULL, *q90 = NULL, *col = NULL;
-	double x0, x1, ylo = INFINITY, yhi = -INFINITY, y0, y1, blo, bhi;
+	double x0, x1, ylo = INFINITY, yhi = -INFINITY, blo, bhi;
 	size_t nrec, nf, i, j, k, nl, nleg = 0, maxleg;
 	struct plab *pl = NULL;
 	svg_chart c;
@@ -425,11 +440,7 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	else
 		snprintf(lab, sizeof lab, "Median PSD of %zu records, 10-90 %% "
 		    "band", nrec);
-	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, lab);
-	y_range(ylo, yhi, LABEL_ROOM / (PIC_H - 76.0), &y0, &y1);
-	svg_axes(&c, x0, x1, y0, y1, "Frequency (Hz)", "PSD (dB)", lab);
-	band_of(v[0], &blo, &bhi);
-	svg_xspan(&c, fmax(blo, x0), fmin(bhi, x1), "band");
+	psd_frame(&c, f, v[0], lab, "PSD (dB)", x0, x1, ylo, yhi, &blo, &bhi);
 	/* As many legend rows as fit under the box's top, the rest said. */
 	maxleg = (size_t)((c.h - 8) / 18);
 	if (nrec <= HANDFUL) {
@@ -497,6 +508,34 @@ out:
  * (interference and pinned-pinned: each record's own frequency), the fixed
  * wavelengths of the summary's kind 2 rows as the lines f = V / lambda.
  * Only finite values set the ranges (a table of nan draws nothing). */
+/* A peak of the speed chart: row k of record i's matches, at speed v
+ * (km/h) and frequency fq, both finite. */
+struct point {
+	size_t i, k;
+	double v, fq;
+	int started;
+};
+
+/* The next point after p (all zero: the first); 0 when none is left. */
+static int
+next_point(const rail_report *r, struct point *p)
+{
+	if (p->started)
+		p->k++;
+	p->started = 1;
+	for (; p->i < r->n; p->i++, p->k = 0) {
+		const rail_block *m = r->r[p->i].matches;
+
+		p->v = report_meta(m, "speed_mps") * 3.6;
+		if (m == NULL || !isfinite(p->v))
+			continue;
+		for (; p->k < rail_block_nrows(m); p->k++)
+			if (isfinite(p->fq = report_val(m, "freq_hz", p->k)))
+				return 1;
+	}
+	return 0;
+}
+
 static int
 speed_svg(FILE *f, const rail_report *r)
 {
@@ -505,26 +544,21 @@ speed_svg(FILE *f, const rail_report *r)
 	double *xs = NULL, *ys = NULL, lastlab = -1e9, tmp, y0, y1;
 	size_t i, k, ns = rail_block_nrows(s), npts = 0;
 	svg_chart c;
+	struct point pt;
 	int any_un = 0, any_ex = 0, any_faint = 0, any_wl = 0, leg = 0;
 	int rc = -1;
 
+	for (memset(&pt, 0, sizeof pt); next_point(r, &pt); npts++) {
+		f0 = fmin(f0, pt.fq);
+		f1 = fmax(f1, pt.fq);
+		v0 = fmin(v0, pt.v);
+		v1 = fmax(v1, pt.v);
+	}
+	/* The predictions of the records on the chart. */
 	for (i = 0; i < r->n; i++) {
-		const rail_block *m = r->r[i].matches;
-		double v = report_meta(m, "speed_mps") * 3.6;
-
-		if (m == NULL || !isfinite(v))
+		if (r->r[i].matches == NULL || !isfinite(report_meta(
+		    r->r[i].matches, "speed_mps") * 3.6))
 			continue;
-		for (k = 0; k < rail_block_nrows(m); k++) {
-			double fk = report_val(m, "freq_hz", k);
-
-			if (!isfinite(fk))
-				continue;
-			f0 = fmin(f0, fk);
-			f1 = fmax(f1, fk);
-			v0 = fmin(v0, v);
-			v1 = fmax(v1, v);
-			npts++;
-		}
 		for (k = 0; r->r[i].pred && k < rail_block_nrows(r->r[i].pred);
 		    k++) {
 			double fk = report_val(r->r[i].pred, "freq_hz", k);
@@ -644,26 +678,16 @@ speed_svg(FILE *f, const rail_report *r)
 			    "plab", lab);
 		}
 	}
-	for (i = 0; i < r->n; i++) {
-		const rail_block *m = r->r[i].matches;
-		double v = report_meta(m, "speed_mps") * 3.6;
+	for (memset(&pt, 0, sizeof pt); next_point(r, &pt); ) {
+		int ex = report_explained(r->r[pt.i].matches, pt.k);
+		char tip[256];
 
-		if (m == NULL || !isfinite(v))
-			continue;
-		for (k = 0; k < rail_block_nrows(m); k++) {
-			double fk = report_val(m, "freq_hz", k);
-			int ex = isfinite(report_val(m, "pred_hz", k));
-			char tip[256];
-
-			if (!isfinite(fk))
-				continue;
-			snprintf(tip, sizeof tip, "%s: %.1f Hz at %.1f km/h%s",
-			    r->r[i].name, fk, v, ex ? "" : ", unexplained");
-			svg_marker(&c, v, fk, ex ? "dot" : "cross",
-			    ex ? "peak" : "unexp", tip);
-			any_ex |= ex;
-			any_un |= !ex;
-		}
+		snprintf(tip, sizeof tip, "%s: %.1f Hz at %.1f km/h%s",
+		    r->r[pt.i].name, pt.fq, pt.v, ex ? "" : ", unexplained");
+		svg_marker(&c, pt.v, pt.fq, ex ? "dot" : "cross",
+		    ex ? "peak" : "unexp", tip);
+		any_ex |= ex;
+		any_un |= !ex;
 	}
 	svg_legend(&c, leg++, "line", "pred", "predicted");
 	if (any_faint)
@@ -900,7 +924,7 @@ fit_table(FILE *f, const rail_block *fit)
 {
 	const char *name, *st;
 	size_t i = 0;
-	char key[160];
+	double v, lo, hi;
 
 	if (fit == NULL)
 		return;
@@ -916,14 +940,10 @@ fit_table(FILE *f, const rail_block *fit)
 		fputs("<tr><td class=\"t\">", f);
 		esc(f, name);
 		fputs("</td>", f);
-		snprintf(key, sizeof key, "fit_%s", name);
-		num_cell(f, "%.4g", report_meta(fit, key));
-		snprintf(key, sizeof key, "fit_%s_lo", name);
-		num_cell(f, "%.4g", report_meta(fit, key));
-		snprintf(key, sizeof key, "fit_%s_hi", name);
-		num_cell(f, "%.4g", report_meta(fit, key));
-		snprintf(key, sizeof key, "fit_%s_status", name);
-		st = rail_block_get(fit, key);
+		report_fit_entry(fit, name, &v, &lo, &hi, &st);
+		num_cell(f, "%.4g", v);
+		num_cell(f, "%.4g", lo);
+		num_cell(f, "%.4g", hi);
 		fputs("<td class=\"t\">", f);
 		esc(f, st != NULL ? st : "-");
 		fputs("</td></tr>\n", f);

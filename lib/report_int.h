@@ -63,6 +63,11 @@ void report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
  * param_b), or nan. */
 double report_campaign_b(const rail_report *r);
 
+/* Is peak i of a matches block explained (paired with a prediction)?  The
+ * number of its explained peaks. */
+int report_explained(const rail_block *m, size_t i);
+size_t report_nexplained(const rail_block *m);
+
 /* The records with matches, their peaks and the peaks explained. */
 void report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
     size_t *nexplained);
@@ -73,6 +78,10 @@ int report_int(double v);
 /* The parameters of the fit block: the names N of its fit_N entries, in
  * order, through *name (NULL when no more); i from 0. */
 const char *report_fit_param(const rail_block *fit, size_t *i);
+
+/* Fit parameter name's value, its 95 % interval and status (NULL: none). */
+void report_fit_entry(const rail_block *fit, const char *name, double *v,
+    double *lo, double *hi, const char **status);
 
 /* "12.3 km/h" etc. of a record: source and speed, for its heading. */
 void report_heading(const struct rrec *rec, char *buf, size_t size);

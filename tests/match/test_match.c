@@ -7,21 +7,8 @@
 #include <string.h>
 
 #include "match.h"
+#include "../blocks.h"
 #include "../unit.h"
-
-static rail_prediction
-P(int order, double f, double L, double eta)
-{
-	rail_prediction p;
-
-	p.order = order;
-	p.freq_hz = f;
-	p.spacing_m = L;
-	p.eta_r_mag = eta;
-	p.amplification = 1 / (1 - eta);
-	p.kind = RAIL_PRED_INTERFERENCE;
-	return p;
-}
 
 static void
 tolerance(void)
@@ -116,27 +103,10 @@ static rail_block *
 peaks_block(const char *record, const double *f, const double *prom,
     size_t n)
 {
-	rail_block *b = rail_block_new("peaks", record);
-	size_t i;
+	rail_block *b = peaks_table(record, f, prom, n);
 
 	rail_block_set(b, "source", "runs/x.wav");
-	rail_block_set(b, "df_hz", "5");
-	rail_block_add_column(b, "freq_hz", "Hz");
-	rail_block_add_column(b, "prominence_db", "dB");
-	for (i = 0; i < n; i++) {
-		double row[2] = { f[i], prom[i] };
-
-		rail_block_append_row(b, row);
-	}
 	return b;
-}
-
-static double
-col(const rail_block *b, const char *name, size_t row)
-{
-	long j = rail_block_find_column(b, name);
-
-	return j < 0 ? -12345 : rail_block_value(b, row, (size_t)j);
 }
 
 static void
@@ -169,17 +139,17 @@ block(void)
 	    "prediction_3 expected but not observed");
 	CHECK(rail_block_nrows(b) == 3 && m[0] == 0 && m[1] == -1 && m[2] == 1,
 	    "one row per peak, in the peaks' order");
-	CHECK(col(b, "pred_hz", 0) == 500 && col(b, "delta_hz", 0) == 3 &&
-	    col(b, "order", 0) == 2 && col(b, "spacing_m", 0) == 2.5 &&
-	    col(b, "eta_r_mag", 0) == 0.5 && col(b, "amplification", 0) == 2 &&
-	    col(b, "prominence_db", 0) == 6,
+	CHECK(cell(b, "pred_hz", 0) == 500 && cell(b, "delta_hz", 0) == 3 &&
+	    cell(b, "order", 0) == 2 && cell(b, "spacing_m", 0) == 2.5 &&
+	    cell(b, "eta_r_mag", 0) == 0.5 && cell(b, "amplification", 0) == 2 &&
+	    cell(b, "prominence_db", 0) == 6,
 	    "matched row: prediction, difference, prominence");
-	CHECK(isnan(col(b, "pred_hz", 1)) && isnan(col(b, "order", 1)) &&
-	    isnan(col(b, "delta_hz", 1)) && col(b, "freq_hz", 1) == 800 &&
-	    col(b, "prominence_db", 1) == 4, "unmatched row: nan");
-	CHECK_CLOSE(col(b, "wavelength_m", 1), 20.0 / 800, 1e-15, 1,
+	CHECK(isnan(cell(b, "pred_hz", 1)) && isnan(cell(b, "order", 1)) &&
+	    isnan(cell(b, "delta_hz", 1)) && cell(b, "freq_hz", 1) == 800 &&
+	    cell(b, "prominence_db", 1) == 4, "unmatched row: nan");
+	CHECK_CLOSE(cell(b, "wavelength_m", 1), 20.0 / 800, 1e-15, 1,
 	    "wavelength V/f");
-	CHECK(isnan(col(b, "level_db", 0)) && isnan(col(b, "significant", 0)),
+	CHECK(isnan(cell(b, "level_db", 0)) && isnan(cell(b, "significant", 0)),
 	    "columns missing upstream are nan");
 	rail_block_free(b);
 	rail_block_free(pk);
@@ -232,40 +202,40 @@ campaign(void)
 	CHECK(rail_block_nrows(s) == 3, "2 predictions + 1 cluster: %zu rows",
 	    rail_block_nrows(s));
 	/* Row 0: n=3 at 650/650/660 Hz, matched in all three records. */
-	CHECK(col(s, "kind", 0) == 0 && col(s, "order", 0) == 3 &&
-	    col(s, "spacing_m", 0) == 2.5 && col(s, "n_records", 0) == 3 &&
-	    col(s, "n_observed", 0) == 3, "n=3: predicted 3 times, seen 3");
-	CHECK_CLOSE(col(s, "pred_hz", 0), (650 + 650 + 660) / 3.0, 1e-14, 1,
+	CHECK(cell(s, "kind", 0) == 0 && cell(s, "order", 0) == 3 &&
+	    cell(s, "spacing_m", 0) == 2.5 && cell(s, "n_records", 0) == 3 &&
+	    cell(s, "n_observed", 0) == 3, "n=3: predicted 3 times, seen 3");
+	CHECK_CLOSE(cell(s, "pred_hz", 0), (650 + 650 + 660) / 3.0, 1e-14, 1,
 	    "n=3: mean predicted frequency");
-	CHECK_CLOSE(col(s, "freq_mean_hz", 0), (648 + 652 + 655) / 3.0, 1e-14,
+	CHECK_CLOSE(cell(s, "freq_mean_hz", 0), (648 + 652 + 655) / 3.0, 1e-14,
 	    1, "n=3: mean measured frequency");
 	{
 		double m = (648 + 652 + 655) / 3.0, v;
 
 		v = ((648 - m) * (648 - m) + (652 - m) * (652 - m) +
 		    (655 - m) * (655 - m)) / 2;
-		CHECK_CLOSE(col(s, "freq_std_hz", 0), sqrt(v), 1e-12, 1,
+		CHECK_CLOSE(cell(s, "freq_std_hz", 0), sqrt(v), 1e-12, 1,
 		    "n=3: sample std of the frequency");
 	}
-	CHECK_CLOSE(col(s, "prominence_mean_db", 0), 10, 1e-14, 1,
+	CHECK_CLOSE(cell(s, "prominence_mean_db", 0), 10, 1e-14, 1,
 	    "n=3: mean prominence");
-	CHECK_CLOSE(col(s, "prominence_std_db", 0), 1, 1e-14, 1,
+	CHECK_CLOSE(cell(s, "prominence_std_db", 0), 1, 1e-14, 1,
 	    "n=3: prominence std");
 	/* Row 1: n=4, observed once (955 Hz in record 2). */
-	CHECK(col(s, "order", 1) == 4 && col(s, "n_observed", 1) == 1 &&
-	    col(s, "freq_mean_hz", 1) == 955 && isnan(col(s, "freq_std_hz", 1)),
+	CHECK(cell(s, "order", 1) == 4 && cell(s, "n_observed", 1) == 1 &&
+	    cell(s, "freq_mean_hz", 1) == 955 && isnan(cell(s, "freq_std_hz", 1)),
 	    "n=4: seen once, std nan");
 	/* Row 2: 800 (r1) and 803/806 (r2, the more prominent 803 counts). */
-	CHECK(col(s, "kind", 2) == 1 && isnan(col(s, "order", 2)) &&
-	    isnan(col(s, "pred_hz", 2)) && col(s, "n_observed", 2) == 2 &&
-	    col(s, "n_records", 2) == 3, "cluster at 800 Hz in 2 of 3 records");
-	CHECK_CLOSE(col(s, "freq_mean_hz", 2), (800 + 803) / 2.0, 1e-14, 1,
+	CHECK(cell(s, "kind", 2) == 1 && isnan(cell(s, "order", 2)) &&
+	    isnan(cell(s, "pred_hz", 2)) && cell(s, "n_observed", 2) == 2 &&
+	    cell(s, "n_records", 2) == 3, "cluster at 800 Hz in 2 of 3 records");
+	CHECK_CLOSE(cell(s, "freq_mean_hz", 2), (800 + 803) / 2.0, 1e-14, 1,
 	    "cluster mean: one peak per record, the most prominent");
-	CHECK_CLOSE(col(s, "prominence_mean_db", 2), (4 + 7) / 2.0, 1e-14, 1,
+	CHECK_CLOSE(cell(s, "prominence_mean_db", 2), (4 + 7) / 2.0, 1e-14, 1,
 	    "cluster prominence");
 	for (i = 0; i < rail_block_nrows(s); i++)
-		CHECK(col(s, "freq_mean_hz", i) != 300 &&
-		    col(s, "freq_mean_hz", i) != 500,
+		CHECK(cell(s, "freq_mean_hz", i) != 300 &&
+		    cell(s, "freq_mean_hz", i) != 500,
 		    "row %zu: peaks seen in one record only are not listed", i);
 	rail_block_free(s);
 	rail_campaign_free(c);

@@ -10,6 +10,7 @@
 
 #include "match.h"
 #include "report.h"
+#include "../blocks.h"
 #include "../unit.h"
 
 static void
@@ -54,45 +55,14 @@ explain(void)
 	    "no vehicle b known: a spacing: %s", buf);
 }
 
-static rail_prediction
-P(int order, double f, double L, double eta)
-{
-	rail_prediction p;
-
-	p.order = order;
-	p.freq_hz = f;
-	p.spacing_m = L;
-	p.eta_r_mag = eta;
-	p.amplification = 1 / (1 - eta);
-	p.kind = RAIL_PRED_INTERFERENCE;
-	return p;
-}
-
 static rail_block *
 peaks(const char *rec, const double *f, size_t n, double speed)
 {
-	rail_block *b = rail_block_new("peaks", rec);
-	size_t i;
+	rail_block *b = peaks_table(rec, f, NULL, n);
 
-	rail_block_set(b, "df_hz", "5");
 	rail_block_set_double(b, "speed_mps", speed);
 	rail_block_set(b, "param_b", "1.25");
-	rail_block_add_column(b, "freq_hz", "Hz");
-	rail_block_add_column(b, "prominence_db", "dB");
-	for (i = 0; i < n; i++) {
-		double row[2] = { f[i], 6 + (double)i };
-
-		rail_block_append_row(b, row);
-	}
 	return b;
-}
-
-static double
-cell(const rail_block *b, const char *c, size_t i)
-{
-	long j = rail_block_find_column(b, c);
-
-	return j < 0 ? -999 : rail_block_value(b, i, (size_t)j);
 }
 
 static void
