@@ -278,6 +278,270 @@ column_min(const struct rec *const *r, size_t n, const struct mband *mb,
 	return lo;
 }
 
+/*
+ * The band between up and dn (values at frequencies f[0..n), in dB, or
+ * power when power is set), one polygon per run of finite values within
+ * the x range; xs and ys hold 2 n.
+ */
+static void
+fill_between(const double *f, const double *up, const double *dn, size_t n,
+    int power, const struct range *g, int logx, double *xs, double *ys)
+{
+	size_t a = 0, b, c, q;
+
+#define IN(k) (isfinite(wx(logx, f[k])) && f[k] >= g->xlo && f[k] <= g->xhi && \
+	(power ? up[k] > 0 && dn[k] > 0 : isfinite(dn[k]) && isfinite(up[k])))
+#define DB(v) (power ? db(v) : (v))
+	while (a < n) {
+		for (; a < n; a++)
+			if (IN(a))
+				break;
+		for (b = a; b < n; b++)
+			if (!IN(b))
+				break;
+		if (b - a >= 2) {
+			for (q = 0, c = a; c < b; c++, q++) {
+				xs[q] = wx(logx, f[c]);
+				ys[q] = fmin(fmax(DB(up[c]), g->ylo), g->yhi);
+			}
+			for (c = b; c-- > a; q++) {
+				xs[q] = wx(logx, f[c]);
+				ys[q] = fmin(fmax(DB(dn[c]), g->ylo), g->yhi);
+			}
+			plcol0(COL_CONF);
+			plfill((PLINT)q, xs, ys);
+		}
+		a = b;
+	}
+#undef IN
+#undef DB
+}
+
+/* The curve v (dB, or power when power is set) at f[0..n) within the x
+ * range, clipped to the y range; xs and ys hold n. */
+static void
+draw_curve(const double *f, const double *v, size_t n, int power,
+    const struct range *g, int logx, double *xs, double *ys)
+{
+	size_t k;
+
+	for (k = 0; k < n; k++) {
+		int in = f[k] >= g->xlo && f[k] <= g->xhi;
+
+		xs[k] = in ? wx(logx, f[k]) : NAN;
+		ys[k] = in ? fmin(fmax(power ? db(v[k]) : v[k], g->ylo),
+		    g->yhi) : NAN;
+	}
+	rail_plot_line_runs(xs, ys, n);
+}
+
+/* The legend of a PSD panel (none for one panel of a grid). */
+static void
+psd_legend(struct legend *leg, const struct rec *const *r, size_t n,
+    const rail_plot_opts *o, int campaign, int any_conf, int any_peak,
+    int any_pred, int any_faint, double blo, double bhi,
+    const struct range *g)
+{
+	char lab[64];
+	size_t i;
+
+	if (campaign) {
+		snprintf(lab, sizeof lab, "median of %zu records", n);
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_CURVE0, 1, lab);
+		rail_plot_leg_add(leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1,
+		    "10-90 % of records");
+		any_peak = 0;
+	}
+	if (o->grid)
+		return;
+	for (i = 0; i < n && n > 1 && !campaign; i++)
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_CURVE0 +
+		    (int)(i % NCURVE), 1, r[i]->name);
+	if (n == 1)
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_CURVE0, 1, "PSD");
+	if (any_conf && n == 1) {
+		const char *c = rail_block_get(r[0]->psd, "confidence");
+		double cv;
+
+		if (c != NULL && sscanf(c, "%lf", &cv) == 1 && cv > 0 && cv < 1)
+			snprintf(lab, sizeof lab, "%g%% confidence", 100 * cv);
+		else
+			snprintf(lab, sizeof lab, "confidence band");
+		rail_plot_leg_add(leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1, lab);
+	}
+	if (any_peak)
+		rail_plot_leg_add(leg, PL_LEGEND_SYMBOL, COL_PEAK_KEY, 1,
+		    "peak");
+	if (any_pred)
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_PRED, 2,
+		    "predicted");
+	if (any_faint)
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_FAINT, 3,
+		    "predicted, no peak");
+	if (bhi > blo && bhi > g->xlo && blo < g->xhi) {
+		snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
+		rail_plot_leg_add(leg, PL_LEGEND_COLOR_BOX, COL_BAND, 1, lab);
+	}
+}
+
+/* Where the labels of the predicted lines go in the box: wmm x hmm mm,
+ * nrow rows of pitch rowh mm in characters lht mm high. */
+struct rows {
+	double wmm, hmm, lht, rowh, x0, x1;
+	int nrow;
+};
+
+/*
+ * The y range is the data's: room above them for the peak markers only,
+ * in whole 5 dB.  The labels stand at the foot of their lines, where a
+ * predicted line's own column of data is low (a matched line runs through
+ * its peak, so a label at the top would need room above the highest
+ * peak); the bottom goes down only as far as the lowest column under a
+ * label needs (lam: the rows' share of the box's height).
+ */
+static void
+psd_yrange(struct range *g, double ytop, const rail_plot_opts *o,
+    const struct rows *w, const struct pred *pr, size_t npr,
+    const struct rec *const *r, size_t n, const struct mband *mb, int logx)
+{
+	size_t i;
+
+	if (!isfinite(o->yhi)) {
+		g->yhi = ytop + 0.08 * (ytop - g->ylo);
+		g->yhi = 5 * ceil(g->yhi / 5) + 0.0;	/* not -0 */
+	}
+	if (!isfinite(o->ylo) && w->nrow > 0) {
+		double lam = (w->nrow * w->rowh + 0.6 * w->lht) / w->hmm;
+		double lo = g->ylo;
+
+		if (lam > 0.6)
+			lam = 0.6;
+		for (i = 0; i < npr; i++) {
+			double c, hw = 1.5 * CHR_ACROSS * w->lht / w->wmm *
+			    (w->x1 - w->x0);
+
+			if (pr[i].row < 0)
+				continue;
+			c = column_min(r, n, mb, wx(logx, pr[i].f) - hw,
+			    wx(logx, pr[i].f) + hw, logx);
+			if (isfinite(c))
+				lo = fmin(lo, (c - 1 - lam * g->yhi) /
+				    (1 - lam));
+		}
+		g->ylo = 10 * floor(lo / 10);
+	}
+}
+
+/*
+ * Predicted interference frequencies: dashed lines from their label up;
+ * dotted, unlabelled and above the labels (from top) when no peak matched
+ * them.
+ */
+static void
+draw_predictions(const struct pred *pr, size_t npr, const struct range *g,
+    const struct rows *w, double top, int logx, struct desc *d)
+{
+	char lab[64];
+	size_t i;
+
+	plschr(0, 0.7 * rail_plot_base_chr);
+	for (i = 0; i < npr; i++) {
+		PLFLT lx[2], ly[2];
+
+		if (pr[i].f < g->xlo || pr[i].f > g->xhi)
+			continue;
+		lx[0] = lx[1] = wx(logx, pr[i].f);
+		ly[0] = pr[i].row >= 0 ? g->ylo : top;
+		ly[1] = g->yhi;
+		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
+		pllsty(pr[i].faint ? 3 : 2);
+		plline(2, lx, ly);
+		pllsty(1);
+		if (pr[i].faint) {
+			rail_plot_desc_add(d,
+			    "predicted (not observed): %.6g Hz "
+			    "n=%d %.3g m; ", pr[i].f, pr[i].order,
+			    pr[i].spacing);
+			continue;
+		}
+		rail_plot_pred_label(&pr[i], lab, sizeof lab);
+		if (pr[i].row < 0) {
+			rail_plot_desc_add(d, "predicted: %.6g Hz %s (no room "
+			    "for the label); ", pr[i].f, lab);
+			continue;
+		}
+		/* Rotated text: the reference point is at the middle of its
+		 * height, at its start for justification 0. */
+		plptex(w->x0 + pr[i].lx / w->wmm * (w->x1 - w->x0),
+		    g->ylo + (pr[i].row * w->rowh + 0.3 * w->lht) / w->hmm *
+		    (g->yhi - g->ylo), 0, 1, 0, lab);
+		rail_plot_desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
+	}
+	plschr(0, rail_plot_base_chr);
+}
+
+/* Peaks: filled triangles of a colour used for nothing else. */
+static void
+draw_peaks(const struct rec *const *r, size_t n, const struct range *g,
+    int logx, struct desc *d, int *npeaks)
+{
+	size_t i, k, m;
+
+	plcol0(COL_PEAK);
+	for (i = 0; i < n; i++) {
+		const double *pf = col(r[i]->peaks, "freq_hz");
+		const double *pp = col(r[i]->peaks, "psd");
+		const double *pl = col(r[i]->peaks, "level_db");
+
+		if (pf == NULL || (pp == NULL && pl == NULL))
+			continue;
+		m = rail_block_nrows(r[i]->peaks);
+		for (k = 0; k < m; k++) {
+			double y = pl != NULL ? pl[k] : db(pp[k]);
+
+			if (!isfinite(y) || !(pf[k] >= g->xlo &&
+			    pf[k] <= g->xhi))
+				continue;
+			if (logx && pf[k] <= 0)
+				continue;
+			marker(pf[k], y, g, logx);
+			(*npeaks)++;
+			rail_plot_desc_add(d, "peak: %.6g Hz %.4g dB; ", pf[k],
+			    y);
+		}
+	}
+}
+
+/* The frame, the axis labels and the title (shortened to fit). */
+static void
+psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
+    double wmm, int logx, struct desc *d)
+{
+	char title[512], lab[64], ylab[128], ytext[192];
+	const char *u;
+
+	plcol0(COL_FG);
+	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
+	if (o->title != NULL)
+		snprintf(title, sizeof title, "%s", o->title);
+	else if (n == 1)
+		rail_plot_record_title(r[0], title, sizeof title);
+	else
+		snprintf(title, sizeof title, "%zu records", n);
+	u = rail_block_column_unit(r[0]->psd,
+	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
+	if (u == NULL || *u == '\0')
+		u = "unit2 Hz-1";
+	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
+	unit_text(u, lab, sizeof lab);
+	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
+	rail_plot_fit_title(title, wmm + 2 * fmax(rail_plot_box_margin -
+	    chr_mm(), 0));
+	pllab("Frequency (Hz)", ytext, title);
+	rail_plot_desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
+	    ylab);
+}
+
 /* One PSD panel with records r[0..n). */
 int
 rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
@@ -286,12 +550,10 @@ rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
 	struct range g;
 	struct pred *pr = NULL;
 	struct legend leg;
+	struct rows w;
 	size_t i, k, m, npr = 0;
-	double blo, bhi, *xs = NULL, *ys = NULL, wmm, hmm, lht, rowh, top;
-	double ytop, x0, x1;
-	char title[512], lab[64], ylab[128], ytext[192];
-	const char *u;
-	int logx = o->logx, rc = -1, nrow, any_conf = 0, any_faint = 0;
+	double blo, bhi, *xs = NULL, *ys = NULL, top, ytop;
+	int logx = o->logx, rc = -1, any_conf = 0, any_faint = 0;
 	int any_pred = 0, any_peak = 0, campaign;
 	struct mband mb;
 	PLFLT bx[4], by[4];
@@ -336,98 +598,26 @@ rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
 		any_peak |= r[i]->peaks != NULL &&
 		    rail_block_nrows(r[i]->peaks) > 0;
 	}
-	/* The legend, unless one panel of a grid. */
-	if (campaign) {
-		snprintf(lab, sizeof lab, "median of %zu records", n);
-		rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0, 1, lab);
-		rail_plot_leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1,
-		    "10-90 % of records");
-		any_peak = 0;
-	}
-	if (!o->grid) {
-		for (i = 0; i < n && n > 1 && !campaign; i++)
-			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0 +
-			    (int)(i % NCURVE), 1, r[i]->name);
-		if (n == 1)
-			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_CURVE0, 1,
-			    "PSD");
-		if (any_conf && n == 1) {
-			const char *c = rail_block_get(r[0]->psd, "confidence");
-			double cv;
-
-			if (c != NULL && sscanf(c, "%lf", &cv) == 1 && cv > 0 &&
-			    cv < 1)
-				snprintf(lab, sizeof lab, "%g%% confidence",
-				    100 * cv);
-			else
-				snprintf(lab, sizeof lab, "confidence band");
-			rail_plot_leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_CONF,
-			    1, lab);
-		}
-		if (any_peak)
-			rail_plot_leg_add(&leg, PL_LEGEND_SYMBOL, COL_PEAK_KEY,
-			    1,
-			    "peak");
-		if (any_pred)
-			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_PRED, 2,
-			    "predicted");
-		if (any_faint)
-			rail_plot_leg_add(&leg, PL_LEGEND_LINE, COL_FAINT, 3,
-			    "predicted, no peak");
-		if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
-			snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
-			rail_plot_leg_add(&leg, PL_LEGEND_COLOR_BOX, COL_BAND,
-			    1, lab);
-		}
-	}
-	rail_plot_set_box(rail_plot_leg_room(&leg, 0), &wmm, &hmm);
-	rail_plot_leg_fit(&leg, hmm);
-	x0 = wx(logx, g.xlo);
-	x1 = wx(logx, g.xhi);
+	psd_legend(&leg, r, n, o, campaign, any_conf, any_peak, any_pred,
+	    any_faint, blo, bhi, &g);
+	rail_plot_set_box(rail_plot_leg_room(&leg, 0), &w.wmm, &w.hmm);
+	rail_plot_leg_fit(&leg, w.hmm);
+	w.x0 = wx(logx, g.xlo);
+	w.x1 = wx(logx, g.xhi);
 	plschr(0, 0.7 * rail_plot_base_chr);
-	lht = chr_mm();
+	w.lht = chr_mm();
 	plschr(0, rail_plot_base_chr);
-	if ((nrow = rail_plot_place_labels(pr, npr, logx, x0, x1, wmm, lht,
-	    &rowh)) < 0)
+	if ((w.nrow = rail_plot_place_labels(pr, npr, logx, w.x0, w.x1, w.wmm,
+	    w.lht, &w.rowh)) < 0)
 		goto out;
-	rowh += 0.5 * lht;	/* the pitch of the rows */
-	/*
-	 * The y range is the data's: room above them for the peak markers
-	 * only, in whole 5 dB.  The labels stand at the foot of their lines,
-	 * where a predicted line's own column of data is low (a matched
-	 * line runs through its peak, so a label at the top would need room
-	 * above the highest peak); the bottom goes down only as far as the
-	 * lowest column under a label needs (lam: the rows' share of the
-	 * box's height).
-	 */
-	if (!isfinite(o->yhi)) {
-		g.yhi = ytop + 0.08 * (ytop - g.ylo);
-		g.yhi = 5 * ceil(g.yhi / 5) + 0.0;	/* not -0 */
-	}
-	if (!isfinite(o->ylo) && nrow > 0) {
-		double lam = (nrow * rowh + 0.6 * lht) / hmm, lo = g.ylo;
-
-		if (lam > 0.6)
-			lam = 0.6;
-		for (i = 0; i < npr; i++) {
-			double c, hw = 1.5 * CHR_ACROSS * lht / wmm * (x1 - x0);
-
-			if (pr[i].row < 0)
-				continue;
-			c = column_min(r, n, campaign ? &mb : NULL,
-			    wx(logx, pr[i].f) - hw, wx(logx, pr[i].f) + hw,
-			    logx);
-			if (isfinite(c))
-				lo = fmin(lo, (c - 1 - lam * g.yhi) /
-				    (1 - lam));
-		}
-		g.ylo = 10 * floor(lo / 10);
-	}
-	plwind(x0, x1, g.ylo, g.yhi);
+	w.rowh += 0.5 * w.lht;	/* the pitch of the rows */
+	psd_yrange(&g, ytop, o, &w, pr, npr, r, n, campaign ? &mb : NULL,
+	    logx);
+	plwind(w.x0, w.x1, g.ylo, g.yhi);
 	rail_plot_desc_add(d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
 	rail_plot_desc_add(d, "y range: %g-%g dB; ", g.ylo, g.yhi);
 	/* The top of the label rows, in dB. */
-	top = g.ylo + (nrow * rowh + 0.3 * lht) / hmm * (g.yhi - g.ylo);
+	top = g.ylo + (w.nrow * w.rowh + 0.3 * w.lht) / w.hmm * (g.yhi - g.ylo);
 	/* The band of interest, shaded, under everything. */
 	if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
 		plcol0(COL_BAND);
@@ -442,46 +632,11 @@ rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
 	plbox(logx ? "glh" : "g", 0, 0, "g", 0, 0);
 	if (campaign && (xs = rail_calloc(2 * mb.n + 1, sizeof *xs)) != NULL &&
 	    (ys = rail_calloc(2 * mb.n + 1, sizeof *ys)) != NULL) {
-		size_t a = 0, b, c, q;
-
-		/* The 10-90 % band, one polygon per finite run, then the
-		 * median over it. */
-		while (a < mb.n) {
-			for (; a < mb.n; a++)
-				if (isfinite(wx(logx, mb.f[a])) &&
-				    mb.f[a] >= g.xlo && mb.f[a] <= g.xhi &&
-				    isfinite(mb.q10[a]) && isfinite(mb.q90[a]))
-					break;
-			for (b = a; b < mb.n; b++)
-				if (!(isfinite(wx(logx, mb.f[b])) &&
-				    mb.f[b] >= g.xlo && mb.f[b] <= g.xhi &&
-				    isfinite(mb.q10[b]) && isfinite(mb.q90[b])))
-					break;
-			if (b - a >= 2) {
-				for (q = 0, c = a; c < b; c++, q++) {
-					xs[q] = wx(logx, mb.f[c]);
-					ys[q] = fmin(fmax(mb.q90[c], g.ylo),
-					    g.yhi);
-				}
-				for (c = b; c-- > a; q++) {
-					xs[q] = wx(logx, mb.f[c]);
-					ys[q] = fmin(fmax(mb.q10[c], g.ylo),
-					    g.yhi);
-				}
-				plcol0(COL_CONF);
-				plfill((PLINT)q, xs, ys);
-			}
-			a = b;
-		}
-		for (k = 0; k < mb.n; k++) {
-			int in = mb.f[k] >= g.xlo && mb.f[k] <= g.xhi;
-
-			xs[k] = in ? wx(logx, mb.f[k]) : NAN;
-			ys[k] = in ? fmin(fmax(mb.med[k], g.ylo), g.yhi) : NAN;
-		}
+		/* The 10-90 % band, then the median over it. */
+		fill_between(mb.f, mb.q90, mb.q10, mb.n, 0, &g, logx, xs, ys);
 		plcol0(COL_CURVE0);
 		plwidth(1.6);
-		rail_plot_line_runs(xs, ys, mb.n);
+		draw_curve(mb.f, mb.med, mb.n, 0, &g, logx, xs, ys);
 		plwidth(1);
 		rail_plot_desc_add(d, "median of %zu records; 10-90%% band; ",
 		    n);
@@ -499,133 +654,22 @@ rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
 		ys = rail_calloc(2 * m + 1, sizeof *ys);
 		if (xs == NULL || ys == NULL)
 			goto out;
-		/* Confidence band: psd_hi forward, psd_lo back, one polygon
-		 * per run of finite values within the x range. */
+		/* Confidence band: psd_hi forward, psd_lo back. */
 		if (lo != NULL && hi != NULL && n == 1) {
-			size_t a = 0, b, c, q;
-
-			while (a < m) {
-				for (; a < m; a++)
-					if (isfinite(wx(logx, f[a])) &&
-					    f[a] >= g.xlo && f[a] <= g.xhi &&
-					    hi[a] > 0 && lo[a] > 0)
-						break;
-				for (b = a; b < m; b++)
-					if (!(isfinite(wx(logx, f[b])) &&
-					    f[b] >= g.xlo && f[b] <= g.xhi &&
-					    hi[b] > 0 && lo[b] > 0))
-						break;
-				if (b - a >= 2) {
-					for (q = 0, c = a; c < b; c++, q++) {
-						xs[q] = wx(logx, f[c]);
-						ys[q] = fmin(fmax(db(hi[c]),
-						    g.ylo), g.yhi);
-					}
-					for (c = b; c-- > a; q++) {
-						xs[q] = wx(logx, f[c]);
-						ys[q] = fmin(fmax(db(lo[c]),
-						    g.ylo), g.yhi);
-					}
-					plcol0(COL_CONF);
-					plfill((PLINT)q, xs, ys);
-				}
-				a = b;
-			}
+			fill_between(f, hi, lo, m, 1, &g, logx, xs, ys);
 			rail_plot_desc_add(d, "confidence band; ");
-		}
-		for (k = 0; k < m; k++) {
-			int in = f[k] >= g.xlo && f[k] <= g.xhi;
-
-			xs[k] = in ? wx(logx, f[k]) : NAN;
-			ys[k] = in ? fmin(fmax(db(p[k]), g.ylo), g.yhi) : NAN;
 		}
 		plcol0(n == 1 ? COL_CURVE0 : COL_CURVE0 + (int)(i % NCURVE));
 		plwidth(1.2);
-		rail_plot_line_runs(xs, ys, m);
+		draw_curve(f, p, m, 1, &g, logx, xs, ys);
 		plwidth(1);
 		rail_plot_desc_add(d, "record: %s; ", r[i]->name);
 	}
-	/* Predicted interference frequencies: dashed lines from their
-	 * label up; dotted, unlabelled and above the labels when no peak
-	 * matched them. */
-	plschr(0, 0.7 * rail_plot_base_chr);
-	for (i = 0; i < npr; i++) {
-		PLFLT lx[2], ly[2];
-
-		if (pr[i].f < g.xlo || pr[i].f > g.xhi)
-			continue;
-		lx[0] = lx[1] = wx(logx, pr[i].f);
-		ly[0] = pr[i].row >= 0 ? g.ylo : top;
-		ly[1] = g.yhi;
-		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
-		pllsty(pr[i].faint ? 3 : 2);
-		plline(2, lx, ly);
-		pllsty(1);
-		if (pr[i].faint) {
-			rail_plot_desc_add(d,
-			    "predicted (not observed): %.6g Hz n=%d "
-			    "%.3g m; ", pr[i].f, pr[i].order, pr[i].spacing);
-			continue;
-		}
-		rail_plot_pred_label(&pr[i], lab, sizeof lab);
-		if (pr[i].row < 0) {
-			rail_plot_desc_add(d,
-			    "predicted: %.6g Hz %s (no room for the "
-			    "label); ", pr[i].f, lab);
-			continue;
-		}
-		/* Rotated text: the reference point is at the middle of its
-		 * height, at its start for justification 0. */
-		plptex(x0 + pr[i].lx / wmm * (x1 - x0),
-		    g.ylo + (pr[i].row * rowh + 0.3 * lht) / hmm *
-		    (g.yhi - g.ylo), 0, 1, 0, lab);
-		rail_plot_desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
-	}
-	plschr(0, rail_plot_base_chr);
-	/* Peaks: filled triangles of a colour used for nothing else. */
-	plcol0(COL_PEAK);
-	for (i = 0; i < n && !campaign; i++) {
-		const double *pf = col(r[i]->peaks, "freq_hz");
-		const double *pp = col(r[i]->peaks, "psd");
-		const double *pl = col(r[i]->peaks, "level_db");
-
-		if (pf == NULL || (pp == NULL && pl == NULL))
-			continue;
-		m = rail_block_nrows(r[i]->peaks);
-		for (k = 0; k < m; k++) {
-			double y = pl != NULL ? pl[k] : db(pp[k]);
-
-			if (!isfinite(y) || !(pf[k] >= g.xlo && pf[k] <= g.xhi))
-				continue;
-			if (logx && pf[k] <= 0)
-				continue;
-			marker(pf[k], y, &g, logx);
-			(*npeaks)++;
-			rail_plot_desc_add(d, "peak: %.6g Hz %.4g dB; ", pf[k],
-			    y);
-		}
-	}
-	plcol0(COL_FG);
-	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
-	if (o->title != NULL)
-		snprintf(title, sizeof title, "%s", o->title);
-	else if (n == 1)
-		rail_plot_record_title(r[0], title, sizeof title);
-	else
-		snprintf(title, sizeof title, "%zu records", n);
-	u = rail_block_column_unit(r[0]->psd,
-	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
-	if (u == NULL || *u == '\0')
-		u = "unit2 Hz-1";
-	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
-	unit_text(u, lab, sizeof lab);
-	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	rail_plot_fit_title(title,
-	    wmm + 2 * fmax(rail_plot_box_margin - chr_mm(), 0));
-	pllab("Frequency (Hz)", ytext, title);
-	rail_plot_desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
-	    ylab);
-	rail_plot_leg_draw(&leg, wmm);
+	draw_predictions(pr, npr, &g, &w, top, logx, d);
+	if (!campaign)
+		draw_peaks(r, n, &g, logx, d, npeaks);
+	psd_titles(r, n, o, w.wmm, logx, d);
+	rail_plot_leg_draw(&leg, w.wmm);
 	rail_plot_leg_desc(&leg, d);
 	rc = 0;
 out:
