@@ -15,6 +15,8 @@ test('plot_mode', python, args : files('plot_mode.py'),
 test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
     dependencies : [rail_plot_dep, plplot_dep],
     include_directories : include_directories('..')),
+  env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
+    + meson.current_source_dir() / 'lsan.supp'],
   protocol : 'tap', suite : ['unit', 'plot'])
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : rail_plot_dep, include_directories : include_directories('..')),

@@ -359,5 +359,7 @@ main(void)
 	snprintf(path, sizeof path, "rm -rf %s", dir);
 	if (system(path) != 0)
 		CHECK(0, "clean up %s", dir);
-	return unit_done();
+	rc = unit_done();
+	fflush(stdout);		/* before LeakSanitizer's check at exit */
+	return rc;
 }
