@@ -30,6 +30,219 @@ note_undrawn(rail_figure *fig, size_t i, const rail_plot_opts *o,
 	    "not drawn on a log axis", y, what);
 }
 
+/* What the two passes over the curves (0: ranges and legend; 1: drawing)
+ * gather. */
+struct xy {
+	rail_figure *fig;
+	const rail_plot_opts *o;
+	struct desc *d;
+	int pass;
+	double xlo, xhi, ylo, yhi;	/* the data's, on the axes' scales */
+	size_t ncurve, nfound, ndata;
+	struct legend lg;
+	const char *xunit, *yunit, *title;
+	double *xs, *ys;		/* the curve being drawn */
+};
+
+/* The distinct values of the --by column c[0..m), in order, into vals;
+ * their number. */
+static size_t
+by_values(const double *c, size_t m, double *vals)
+{
+	size_t k, v, nv = 0;
+
+	for (k = 0; k < m; k++) {
+		for (v = 0; v < nv; v++)
+			if (vals[v] == c[k])
+				break;
+		if (v == nv)
+			vals[nv++] = c[k];
+	}
+	return nv;
+}
+
+/*
+ * One curve: column y against x of block i (the rows where the --by
+ * column bycol is val, when there is one), named leg, what in notes.
+ */
+static int
+xy_curve(struct xy *s, size_t i, const double *x, const double *y,
+    const double *bycol, double val, size_t m, const char *ycol,
+    const char *leg, const char *what)
+{
+	const rail_plot_opts *o = s->o;
+	size_t k, q = 0, nd = 0, ns = 0;
+	int anypx = 0;
+
+	s->nfound++;
+	free(s->xs);
+	free(s->ys);
+	s->xs = rail_calloc(m + 1, sizeof *s->xs);
+	s->ys = rail_calloc(m + 1, sizeof *s->ys);
+	if (s->xs == NULL || s->ys == NULL)
+		return -1;
+	for (k = 0; k < m; k++) {
+		int in;
+
+		if (bycol != NULL && bycol[k] != val)
+			continue;
+		in = isfinite(x[k]) && isfinite(y[k]) &&
+		    !(isfinite(o->xlo) && x[k] < o->xlo) &&
+		    !(isfinite(o->xhi) && x[k] > o->xhi);
+		s->xs[q] = in ? wx(o->logx, x[k]) : NAN;
+		s->ys[q] = in ? wx(o->logy, y[k]) : NAN;
+		nd += in;
+		if (isfinite(s->xs[q])) {
+			anypx = 1;
+			if (s->pass == 0) {
+				s->xlo = fmin(s->xlo, s->xs[q]);
+				s->xhi = fmax(s->xhi, s->xs[q]);
+			}
+		}
+		if (isfinite(s->xs[q]) && isfinite(s->ys[q])) {
+			ns++;
+			if (s->pass == 0) {
+				s->ylo = fmin(s->ylo, s->ys[q]);
+				s->yhi = fmax(s->yhi, s->ys[q]);
+			}
+		}
+		q++;
+	}
+	s->ndata += nd > 0;
+	if (ns == 0) {
+		if (nd == 0)
+			return 0;
+		if (s->pass == 0 && note_undrawn(s->fig, i, o, ycol, what,
+		    anypx) < 0)
+			return -1;
+		if (s->pass == 1)
+			rail_plot_desc_add(s->d, "not drawn (no value for the "
+			    "log axis): %s; ", leg);
+		return 0;
+	}
+	if (s->pass == 0)
+		rail_plot_leg_add(&s->lg, PL_LEGEND_LINE, COL_CURVE0 +
+		    (int)(s->ncurve % NCURVE), 1, leg);
+	if (s->pass == 1) {
+		plcol0(COL_CURVE0 + (int)(s->ncurve % NCURVE));
+		rail_plot_line_runs(s->xs, s->ys, q);
+		rail_plot_desc_add(s->d, "curve: %s", leg);
+		if (ns < nd)
+			rail_plot_desc_add(s->d, " (%zu of %zu values <= 0 not "
+			    "drawn)", nd - ns, nd);
+		rail_plot_desc_add(s->d, "; ");
+	}
+	s->ncurve++;
+	return 0;
+}
+
+/* The curves of block i: each y column, for each --by value. */
+static int
+xy_block(struct xy *s, size_t i, double **vals)
+{
+	const rail_plot_opts *o = s->o;
+	const rail_block *b = s->fig->b[i];
+	long jx = rail_block_find_column(b, o->xcol);
+	long jb = o->by ? rail_block_find_column(b, o->by) : -1;
+	const double *x, *bycol;
+	char leg[128], what[128];
+	size_t j, v, nv = 1, m;
+
+	if (jx < 0 || (o->by != NULL && jb < 0))
+		return 0;
+	x = rail_block_column(b, (size_t)jx);
+	bycol = jb >= 0 ? rail_block_column(b, (size_t)jb) : NULL;
+	m = rail_block_nrows(b);
+	free(*vals);
+	if ((*vals = rail_calloc(m + 1, sizeof **vals)) == NULL)
+		return -1;
+	if (bycol != NULL)
+		nv = by_values(bycol, m, *vals);
+	for (j = 0; j < o->nycols; j++) {
+		long jy = rail_block_find_column(b, o->ycols[j]);
+
+		if (jy < 0)
+			continue;
+		if (s->xunit == NULL) {
+			s->xunit = rail_block_column_unit(b, (size_t)jx);
+			s->yunit = rail_block_column_unit(b, (size_t)jy);
+			s->title = rail_block_table(b);
+		}
+		for (v = 0; v < nv; v++) {
+			if (bycol != NULL) {
+				snprintf(leg, sizeof leg, "%s %s=%g",
+				    o->ycols[j], o->by, (*vals)[v]);
+				snprintf(what, sizeof what, "%s %g", o->by,
+				    (*vals)[v]);
+			} else {
+				snprintf(leg, sizeof leg, "%s %s",
+				    rail_block_record(b), o->ycols[j]);
+				snprintf(what, sizeof what, "%s",
+				    rail_block_record(b));
+			}
+			if (xy_curve(s, i, x, rail_block_column(b, (size_t)jy),
+			    bycol, bycol ? (*vals)[v] : 0, m, o->ycols[j], leg,
+			    what) < 0)
+				return -1;
+		}
+	}
+	return 0;
+}
+
+/* After the first pass: what is missing as a message, or the ranges set
+ * (padded, or --xrange and --yrange), the box, the grid. */
+static int
+xy_frame(struct xy *s, double *wmm, double *hmm)
+{
+	const rail_plot_opts *o = s->o;
+
+	if (s->nfound == 0)
+		/* x may be a metadata key (speed_mps) that the tables
+		 * lack: say that too. */
+		return rail_fail("no table has the columns %s and "
+		    "%s%s%s%s%s%s", o->xcol, o->ycols[0],
+		    o->by ? " and " : "", o->by ? o->by : "",
+		    o->by ? "" : ", nor a metadata entry ",
+		    o->by ? "" : o->xcol, o->by ? "" :
+		    strcmp(o->xcol, "speed_mps") == 0 ?
+		    " (no speed: railwelch --meta speed=...)" : "");
+	if (s->ndata == 0)
+		return rail_fail("no finite values of %s and %s%s", o->xcol,
+		    o->ycols[0], isfinite(o->xlo) ? " within --xrange" : "");
+	if (s->ncurve == 0)
+		return rail_fail("no curve has a value that the logarithmic "
+		    "axis can show");
+	if (s->xhi <= s->xlo) {
+		s->xlo -= 0.5;
+		s->xhi = s->xlo + 1;
+	}
+	if (s->yhi <= s->ylo) {
+		s->yhi = s->ylo + 1;
+		s->ylo -= 1;
+	}
+	if (isfinite(o->ylo)) {
+		s->ylo = wx(o->logy, o->ylo);
+		s->yhi = wx(o->logy, o->yhi);
+	} else {
+		double pad = 0.05 * (s->yhi - s->ylo);
+
+		s->ylo -= pad;
+		s->yhi += pad;
+	}
+	if (isfinite(o->xlo)) {
+		s->xlo = wx(o->logx, o->xlo);
+		s->xhi = wx(o->logx, o->xhi);
+	}
+	if (s->ndata < 2)
+		s->lg.n = 0;
+	rail_plot_set_box(rail_plot_leg_room(&s->lg, 0), wmm, hmm);
+	rail_plot_leg_fit(&s->lg, *hmm);
+	plwind(s->xlo, s->xhi, s->ylo, s->yhi);
+	plcol0(COL_GRID);
+	plbox(o->logx ? "glh" : "g", 0, 0, o->logy ? "glh" : "g", 0, 0);
+	return 0;
+}
+
 /*
  * x-y curves of columns of every block that has them.  The data of a curve
  * are its rows with finite x and y (within --xrange); the x range is the
@@ -40,247 +253,52 @@ note_undrawn(rail_figure *fig, size_t i, const rail_plot_opts *o,
 int
 rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 {
-	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	size_t i, j, k, m, ncurve = 0, nfound = 0, ndata = 0;
-	double *xs = NULL, *ys = NULL, *vals = NULL, wmm, hmm;
-	struct legend lg;
-	const char *xunit = NULL, *yunit = NULL, *title = NULL;
-	char xl[128], yl[256], leg[128], what[128], tbuf[512];
-	int pass, rc = -1;
+	struct xy s;
+	double *vals = NULL, wmm = 1, hmm = 1;
+	char xl[128], yl[256], tbuf[512];
+	size_t i;
+	int rc = -1;
 
-	memset(&lg, 0, sizeof lg);
-	for (pass = 0; pass < 2; pass++) {
-		ncurve = nfound = ndata = 0;
-		for (i = 0; i < fig->nb; i++) {
-			const rail_block *b = fig->b[i];
-			long jx = rail_block_find_column(b, o->xcol);
-			long jb = o->by ? rail_block_find_column(b, o->by) : -1;
-			const double *x, *bycol;
-			size_t nv = 0, v;
-
-			if (jx < 0 || (o->by != NULL && jb < 0))
-				continue;
-			x = rail_block_column(b, (size_t)jx);
-			bycol = jb >= 0 ? rail_block_column(b, (size_t)jb) :
-			    NULL;
-			m = rail_block_nrows(b);
-			free(vals);
-			if ((vals = rail_calloc(m + 1, sizeof *vals)) == NULL)
+	memset(&s, 0, sizeof s);
+	s.fig = fig;
+	s.o = o;
+	s.d = d;
+	s.xlo = s.ylo = INFINITY;
+	s.xhi = s.yhi = -INFINITY;
+	for (s.pass = 0; s.pass < 2; s.pass++) {
+		s.ncurve = s.nfound = s.ndata = 0;
+		for (i = 0; i < fig->nb; i++)
+			if (xy_block(&s, i, &vals) < 0)
 				goto out;
-			/* The distinct values of the --by column, in order. */
-			if (bycol != NULL) {
-				for (k = 0; k < m; k++) {
-					for (v = 0; v < nv; v++)
-						if (vals[v] == bycol[k])
-							break;
-					if (v == nv)
-						vals[nv++] = bycol[k];
-				}
-			} else
-				nv = 1;
-			for (j = 0; j < o->nycols; j++) {
-				long jy = rail_block_find_column(b,
-				    o->ycols[j]);
-				const double *y;
-
-				if (jy < 0)
-					continue;
-				y = rail_block_column(b, (size_t)jy);
-				if (xunit == NULL) {
-					xunit = rail_block_column_unit(b,
-					    (size_t)jx);
-					yunit = rail_block_column_unit(b,
-					    (size_t)jy);
-					title = rail_block_table(b);
-				}
-				for (v = 0; v < nv; v++) {
-					size_t q = 0, nd = 0, ns = 0;
-					int anypx = 0;
-
-					nfound++;
-					free(xs);
-					free(ys);
-					xs = rail_calloc(m + 1, sizeof *xs);
-					ys = rail_calloc(m + 1, sizeof *ys);
-					if (xs == NULL || ys == NULL)
-						goto out;
-					for (k = 0; k < m; k++) {
-						int in;
-
-						if (bycol != NULL &&
-						    bycol[k] != vals[v])
-							continue;
-						in = isfinite(x[k]) &&
-						    isfinite(y[k]) &&
-						    !(isfinite(o->xlo) &&
-						    x[k] < o->xlo) &&
-						    !(isfinite(o->xhi) &&
-						    x[k] > o->xhi);
-						xs[q] = in ? wx(o->logx, x[k]) :
-						    NAN;
-						ys[q] = in ? wx(o->logy, y[k]) :
-						    NAN;
-						nd += in;
-						if (isfinite(xs[q])) {
-							anypx = 1;
-							if (pass == 0) {
-								xlo = fmin(xlo,
-								    xs[q]);
-								xhi = fmax(xhi,
-								    xs[q]);
-							}
-						}
-						if (isfinite(xs[q]) &&
-						    isfinite(ys[q])) {
-							ns++;
-							if (pass == 0) {
-								ylo = fmin(ylo,
-								    ys[q]);
-								yhi = fmax(yhi,
-								    ys[q]);
-							}
-						}
-						q++;
-					}
-					if (bycol != NULL) {
-						snprintf(leg, sizeof leg,
-						    "%s %s=%g",
-						    o->ycols[j], o->by,
-						    vals[v]);
-						snprintf(what, sizeof what,
-						    "%s %g", o->by, vals[v]);
-					} else {
-						snprintf(leg, sizeof leg,
-						    "%s %s",
-						    rail_block_record(b),
-						    o->ycols[j]);
-						snprintf(what, sizeof what,
-						    "%s",
-						    rail_block_record(b));
-					}
-					ndata += nd > 0;
-					if (ns == 0) {
-						if (nd == 0)
-							continue;
-						if (pass == 0 &&
-						    note_undrawn(fig,
-						    i, o, o->ycols[j], what,
-						    anypx) < 0)
-							goto out;
-						if (pass == 1)
-							rail_plot_desc_add(d,
-							    "not drawn "
-							    "(no value for the "
-							    "log axis): %s; ",
-							    leg);
-						continue;
-					}
-					if (pass == 0)
-						rail_plot_leg_add(&lg,
-						    PL_LEGEND_LINE,
-						    COL_CURVE0 +
-						    (int)(ncurve % NCURVE), 1,
-						    leg);
-					if (pass == 1) {
-						plcol0(COL_CURVE0 +
-						    (int)(ncurve % NCURVE));
-						rail_plot_line_runs(xs, ys, q);
-						rail_plot_desc_add(d,
-						    "curve: %s", leg);
-						if (ns < nd)
-							rail_plot_desc_add(d,
-							    " (%zu of "
-							    "%zu values <= 0 not "
-							    "drawn)", nd - ns,
-							    nd);
-						rail_plot_desc_add(d, "; ");
-					}
-					ncurve++;
-				}
-			}
-		}
-		if (pass == 0) {
-			if (nfound == 0) {
-				/* x may be a metadata key (speed_mps) that
-				 * the tables lack: say that too. */
-				rc = rail_fail("no table has the columns %s and "
-				    "%s%s%s%s%s%s", o->xcol, o->ycols[0],
-				    o->by ? " and " : "", o->by ? o->by : "",
-				    o->by ? "" : ", nor a metadata entry ",
-				    o->by ? "" : o->xcol, o->by ? "" :
-				    strcmp(o->xcol, "speed_mps") == 0 ?
-				    " (no speed: railwelch --meta speed=...)" :
-				    "");
-				goto out;
-			}
-			if (ndata == 0) {
-				rc = rail_fail("no finite values of %s and %s%s",
-				    o->xcol, o->ycols[0], isfinite(o->xlo) ?
-				    " within --xrange" : "");
-				goto out;
-			}
-			if (ncurve == 0) {
-				rc = rail_fail("no curve has a value that the "
-				    "logarithmic axis can show");
-				goto out;
-			}
-			if (xhi <= xlo) {
-				xlo -= 0.5;
-				xhi = xlo + 1;
-			}
-			if (yhi <= ylo) {
-				yhi = ylo + 1;
-				ylo -= 1;
-			}
-			if (isfinite(o->ylo)) {
-				ylo = wx(o->logy, o->ylo);
-				yhi = wx(o->logy, o->yhi);
-			} else {
-				double pad = 0.05 * (yhi - ylo);
-
-				ylo -= pad;
-				yhi += pad;
-			}
-			if (isfinite(o->xlo)) {
-				xlo = wx(o->logx, o->xlo);
-				xhi = wx(o->logx, o->xhi);
-			}
-			if (ndata < 2)
-				lg.n = 0;
-			rail_plot_set_box(rail_plot_leg_room(&lg, 0), &wmm,
-			    &hmm);
-			rail_plot_leg_fit(&lg, hmm);
-			plwind(xlo, xhi, ylo, yhi);
-			plcol0(COL_GRID);
-			plbox(o->logx ? "glh" : "g", 0, 0, o->logy ? "glh" :
-			    "g", 0, 0);
-		}
+		if (s.pass == 0 && xy_frame(&s, &wmm, &hmm) < 0)
+			goto out;
 	}
 	plcol0(COL_FG);
 	plbox(o->logx ? "bcnstl" : "bcnst", 0, 0,
 	    o->logy ? "bcnstvl" : "bcnstv", 0, 0);
-	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, xunit && *xunit ?
-	    xunit : "1");
+	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, s.xunit && *s.xunit ?
+	    s.xunit : "1");
 	if (o->nycols == 1)
-		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], yunit &&
-		    *yunit ? yunit : "1");
+		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], s.yunit &&
+		    *s.yunit ? s.yunit : "1");
 	else
-		snprintf(yl, sizeof yl, "(%s)", yunit && *yunit ? yunit : "1");
+		snprintf(yl, sizeof yl, "(%s)", s.yunit && *s.yunit ?
+		    s.yunit : "1");
 	if (o->title != NULL)
-		title = o->title;
-	snprintf(tbuf, sizeof tbuf, "%s", title ? title : "");
+		s.title = o->title;
+	snprintf(tbuf, sizeof tbuf, "%s", s.title ? s.title : "");
 	rail_plot_fit_title(tbuf,
 	    wmm + 2 * fmax(rail_plot_box_margin - chr_mm(), 0));
 	pllab(xl, yl, tbuf);
-	rail_plot_leg_draw(&lg, wmm);
-	rail_plot_leg_desc(&lg, d);
+	rail_plot_leg_draw(&s.lg, wmm);
+	rail_plot_leg_desc(&s.lg, d);
 	rail_plot_desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; ",
-	    o->logx ? pow(10, xlo) : xlo, o->logx ? pow(10, xhi) : xhi, title,
-	    xl, yl);
+	    o->logx ? pow(10, s.xlo) : s.xlo, o->logx ? pow(10, s.xhi) :
+	    s.xhi, s.title, xl, yl);
 	rc = 0;
 out:
-	free(xs);
-	free(ys);
+	free(s.xs);
+	free(s.ys);
 	free(vals);
 	return rc;
 }
