@@ -183,17 +183,143 @@ wavelengths(const rail_figure *fig, const rail_plot_opts *o, double *lam,
 	return lam != NULL && n > max ? max : n;
 }
 
+/* The predicted lines, from the predictions tables (else the predictions
+ * the matches name), within --yrange; *ylo and *yhi widened to them. */
+static int
+scatter_lines(const rail_figure *fig, const rail_plot_opts *o,
+    struct sline **ln, size_t *nln, double *ylo, double *yhi)
+{
+	size_t i, k, m;
+	double v;
+
+	for (i = 0; i < fig->nr; i++) {
+		const struct rec *r = &fig->r[i];
+		const rail_block *pb = r->pred ? r->pred : r->matches;
+		const double *pf, *ps, *po, *ob, *kd;
+
+		if (pb == NULL || !rail_plot_meta_num(pb, o->xcol, &v))
+			continue;
+		kd = col(pb, r->pred ? "kind" : "pred_kind");
+		pf = col(pb, r->pred ? "freq_hz" : "pred_hz");
+		ps = col(pb, "spacing_m");
+		po = col(pb, "order");
+		ob = r->pred ? col(pb, "observed") : NULL;
+		if (pf == NULL || ps == NULL)
+			continue;
+		m = rail_block_nrows(pb);
+		for (k = 0; k < m; k++) {
+			if (!isfinite(pf[k]) || (isfinite(o->ylo) &&
+			    (pf[k] < o->ylo || pf[k] > o->yhi)))
+				continue;
+			if (sline_add(ln, nln, v, pf[k], ps[k], po ?
+			    rail_int_of(po[k]) : 0, ob ? ob[k] != 0 : 1, kd ?
+			    rail_int_of(kd[k]) : 0) < 0)
+				return -1;
+			*ylo = fmin(*ylo, pf[k]);
+			*yhi = fmax(*yhi, pf[k]);
+		}
+	}
+	return 0;
+}
+
+/* The predicted lines under the points, each labelled once at its right
+ * end when there is room; hmm: the box's height (mm). */
+static void
+draw_slines(struct sline *ln, size_t nln, const struct range *g, double hmm,
+    struct desc *d)
+{
+	double lastlab = -INFINITY;
+	char lab[64];
+	size_t k;
+
+	plschr(0, 0.7 * rail_plot_base_chr);
+	for (k = 0; k < nln; k++) {
+		struct sline *q = &ln[k];
+		size_t a, b;
+		PLFLT lx[2], ly[2];
+		double t;
+
+		for (a = 1; a < q->n; a++)
+			for (b = a; b > 0 &&
+			    q->x[b - 1] > q->x[b]; b--) {
+				t = q->x[b];
+				q->x[b] = q->x[b - 1];
+				q->x[b - 1] = t;
+				t = q->y[b];
+				q->y[b] = q->y[b - 1];
+				q->y[b - 1] = t;
+			}
+		plcol0(q->seen ? COL_PRED : COL_FAINT);
+		pllsty(q->seen ? 2 : 3);
+		if (q->x[q->n - 1] == q->x[0]) {
+			/* One x: its frequency across the range. */
+			for (a = 1, t = q->y[0]; a < q->n; a++)
+				t += q->y[a];
+			lx[0] = g->xlo;
+			lx[1] = g->xhi;
+			ly[0] = ly[1] = t / (double)q->n;
+			plline(2, lx, ly);
+		} else
+			rail_plot_line_runs(q->x, q->y, q->n);
+		pllsty(1);
+		rail_plot_pred_label(&(struct pred){ .order = q->order,
+		    .spacing = q->spacing, .kind = q->kind }, lab,
+		    sizeof lab);
+		rail_plot_desc_add(d, "predicted%s: %s; ", q->seen ?
+		    "" :
+		    " (not observed)", lab);
+		t = (q->x[q->n - 1] == q->x[0] ? ly[0] :
+		    q->y[q->n - 1]);
+		if (q->seen && t > g->ylo && t < g->yhi &&
+		    fabs(t - lastlab) / (g->yhi - g->ylo) * hmm > 1.3 *
+		    chr_mm()) {
+			plcol0(COL_PRED);
+			plptex(g->xhi - 0.01 * (g->xhi - g->xlo), t + 0.012 *
+			    (g->yhi - g->ylo), 1, 0, 1, lab);
+			rail_plot_desc_add(d, "label: %s; ", lab);
+			lastlab = t;
+		}
+	}
+	plschr(0, rail_plot_base_chr);
+}
+
+/* The summary's fixed wavelengths: f = V / lambda, the part inside the
+ * box. */
+static void
+draw_wavelengths(const rail_figure *fig, const rail_plot_opts *o,
+    const struct range *g, struct desc *d)
+{
+	double lam[NLEG];
+	size_t nw = wavelengths(fig, o, lam, NLEG), j;
+	PLFLT lx[2], ly[2];
+
+	plcol0(COL_WL);
+	pllsty(4);
+	for (j = 0; j < nw; j++) {
+		lx[0] = fmax(g->xlo, g->ylo * lam[j]);
+		lx[1] = fmin(g->xhi, g->yhi * lam[j]);
+		if (!(lx[1] > lx[0]))
+			continue;
+		ly[0] = lx[0] / lam[j];
+		ly[1] = lx[1] / lam[j];
+		plline(2, lx, ly);
+		rail_plot_desc_add(d,
+		    "fixed wavelength: %g m; ", lam[j]);
+	}
+	pllsty(1);
+}
+
 int
 rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
     struct desc *d, int *npoints)
 {
 	const char *y = o->ycols[0], *yunit = NULL;
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	double wmm = 1, hmm = 1, rx = 0, ry = 0, v, lastlab = -INFINITY;
+	double wmm = 1, hmm = 1, rx = 0, ry = 0, v;
 	struct sline *ln = NULL;
 	struct legend lg;
 	size_t i, k, m, nln = 0, nex = 0, nun = 0;
-	char xl[160], yl[160], tbuf[512], lab[64];
+	char xl[160], yl[160], tbuf[512];
 	int pass, rc = -1, freq = strcmp(y, "freq_hz") == 0, paired = 0;
 
 	memset(&lg, 0, sizeof lg);
@@ -220,35 +346,8 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 	if (!isfinite(xlo))
 		return rail_fail("no finite values of %s in the tables with a "
 		    "%s value", y, o->xcol);
-	/* The predicted lines, from the predictions tables (else the
-	 * predictions the matches name). */
-	for (i = 0; freq && i < fig->nr; i++) {
-		const struct rec *r = &fig->r[i];
-		const rail_block *pb = r->pred ? r->pred : r->matches;
-		const double *pf, *ps, *po, *ob, *kd;
-
-		if (pb == NULL || !rail_plot_meta_num(pb, o->xcol, &v))
-			continue;
-		kd = col(pb, r->pred ? "kind" : "pred_kind");
-		pf = col(pb, r->pred ? "freq_hz" : "pred_hz");
-		ps = col(pb, "spacing_m");
-		po = col(pb, "order");
-		ob = r->pred ? col(pb, "observed") : NULL;
-		if (pf == NULL || ps == NULL)
-			continue;
-		m = rail_block_nrows(pb);
-		for (k = 0; k < m; k++) {
-			if (!isfinite(pf[k]) || (isfinite(o->ylo) &&
-			    (pf[k] < o->ylo || pf[k] > o->yhi)))
-				continue;
-			if (sline_add(&ln, &nln, v, pf[k], ps[k], po ?
-			    rail_int_of(po[k]) : 0, ob ? ob[k] != 0 : 1, kd ?
-			    rail_int_of(kd[k]) : 0) < 0)
-				goto out;
-			ylo = fmin(ylo, pf[k]);
-			yhi = fmax(yhi, pf[k]);
-		}
-	}
+	if (freq && scatter_lines(fig, o, &ln, &nln, &ylo, &yhi) < 0)
+		goto out;
 	if (xhi - xlo < 1e-9 * fmax(fabs(xlo), 1)) {
 		double h = fmax(0.1 * fabs(xlo), 1);
 
@@ -337,78 +436,15 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 		plbox("g", 0, 0, "g", 0, 0);
 		rx = 0.9 * chr_mm() * 0.45 / wmm * (xhi - xlo);
 		ry = 0.9 * chr_mm() * 0.45 / hmm * (yhi - ylo);
-		/* The lines under the points, each labelled once at its
-		 * right end when there is room. */
-		plschr(0, 0.7 * rail_plot_base_chr);
-		for (k = 0; k < nln; k++) {
-			struct sline *q = &ln[k];
-			size_t a, b;
-			PLFLT lx[2], ly[2];
-			double t;
-
-			for (a = 1; a < q->n; a++)
-				for (b = a; b > 0 &&
-				    q->x[b - 1] > q->x[b]; b--) {
-					t = q->x[b];
-					q->x[b] = q->x[b - 1];
-					q->x[b - 1] = t;
-					t = q->y[b];
-					q->y[b] = q->y[b - 1];
-					q->y[b - 1] = t;
-				}
-			plcol0(q->seen ? COL_PRED : COL_FAINT);
-			pllsty(q->seen ? 2 : 3);
-			if (q->x[q->n - 1] == q->x[0]) {
-				/* One x: its frequency across the range. */
-				for (a = 1, t = q->y[0]; a < q->n; a++)
-					t += q->y[a];
-				lx[0] = xlo;
-				lx[1] = xhi;
-				ly[0] = ly[1] = t / (double)q->n;
-				plline(2, lx, ly);
-			} else
-				rail_plot_line_runs(q->x, q->y, q->n);
-			pllsty(1);
-			rail_plot_pred_label(&(struct pred){ .order = q->order,
-			    .spacing = q->spacing, .kind = q->kind }, lab,
-			    sizeof lab);
-			rail_plot_desc_add(d, "predicted%s: %s; ", q->seen ?
-			    "" :
-			    " (not observed)", lab);
-			t = (q->x[q->n - 1] == q->x[0] ? ly[0] :
-			    q->y[q->n - 1]);
-			if (q->seen && t > ylo && t < yhi &&
-			    fabs(t - lastlab) / (yhi - ylo) * hmm > 1.3 *
-			    chr_mm()) {
-				plcol0(COL_PRED);
-				plptex(xhi - 0.01 * (xhi - xlo), t + 0.012 *
-				    (yhi - ylo), 1, 0, 1, lab);
-				rail_plot_desc_add(d, "label: %s; ", lab);
-				lastlab = t;
-			}
-		}
-		plschr(0, rail_plot_base_chr);
-		/* The summary's fixed wavelengths: f = V / lambda. */
 		{
-			double lam[NLEG];
-			size_t nw = wavelengths(fig, o, lam, NLEG), j;
-			PLFLT lx[2], ly[2];
+			struct range g = { xlo, xhi, ylo, yhi };
 
-			plcol0(COL_WL);
-			pllsty(4);
-			for (j = 0; j < nw; j++) {
-				/* The part of the line inside the box. */
-				lx[0] = fmax(xlo, ylo * lam[j]);
-				lx[1] = fmin(xhi, yhi * lam[j]);
-				if (!(lx[1] > lx[0]))
-					continue;
-				ly[0] = lx[0] / lam[j];
-				ly[1] = lx[1] / lam[j];
-				plline(2, lx, ly);
-				rail_plot_desc_add(d,
-				    "fixed wavelength: %g m; ", lam[j]);
-			}
-			pllsty(1);
+			draw_slines(ln, nln, &g, hmm, d);
+		}
+		{
+			struct range g = { xlo, xhi, ylo, yhi };
+
+			draw_wavelengths(fig, o, &g, d);
 		}
 	}
 	plcol0(COL_FG);
