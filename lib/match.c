@@ -713,7 +713,7 @@ int
 rail_campaign_add(rail_campaign *c, const rail_block *matches,
     const rail_prediction *pred, size_t npred, double df)
 {
-	const double *f, *pr, *ph;
+	const double *f, *pr, *ph, *sig;
 	const char *store;
 	size_t n, i, j;
 	double *bestp = NULL, *bestf = NULL, V;
@@ -728,6 +728,7 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 		return rail_fail("record %s: no positive speed_mps",
 		    rail_block_record(matches));
 	pr = column_or_null(matches, "prominence_db");
+	sig = column_or_null(matches, "significant");
 	n = rail_block_nrows(matches);
 	if (c->store == NULL && (store = rail_block_get(matches, "store")) &&
 	    *store && (c->store = rail_strdup(store)) == NULL)
@@ -742,11 +743,15 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 		bestf[j] = NAN;
 	}
 	/* The most prominent peak of this record on each prediction; the
-	 * unmatched peaks join the loose ones. */
+	 * unmatched peaks join the loose ones, but for those that the
+	 * PSD's confidence bounds call not significant (0; nan, without
+	 * bounds, cannot tell and stays): noise must not recur. */
 	for (i = 0; i < n; i++) {
 		double p = pr ? pr[i] : 0;
 
 		if (isnan(ph[i])) {
+			if (sig != NULL && sig[i] == 0)
+				continue;
 			if (c->nlo == c->caplo) {
 				size_t cap = c->caplo ? 2 * c->caplo : 64;
 				struct loose *q = rail_realloc(c->lo,

@@ -145,6 +145,22 @@ t.ok(any(abs(s.col("freq_mean_hz")[i] - 811) < 1e-9 and s.col("n_observed")[i] =
 t.ok(s.meta.get("kind_0") == "interference" and s.meta.get("kind_1") == "fixed frequency, unexplained",
      "summary: kinds named in the metadata")
 
+# --- Peaks that are not significant do not recur ----------------------------
+# Unmatched peaks at 811 Hz in four records: with significant 0 (below the
+# PSD's confidence bounds) they are noise and make no row; with nan (no
+# bounds: cannot tell) or 1 they do.
+for sg, rows in (("0", 0), ("nan", 1), ("1", 1)):
+    txt = "".join(peaks("s%d/ch1" % i, [811], {"speed_mps": "16.7"})
+                  .replace("-30\t1\n", "-30\t%s\n" % sg) for i in range(4))
+    res = run(base + ["--summary"], input=txt, expect=0)
+    sm = [b for b in parse_stream(res.stdout) if b.table == "summary"][0]
+    n811 = sum(1 for i in range(sm.nrows if hasattr(sm, "nrows") else
+                                len(sm.col("kind")))
+               if abs(sm.col("freq_mean_hz")[i] - 811) < 1 and
+               sm.col("kind")[i] in (1, 2))
+    t.ok(n811 == rows, "summary: unmatched peaks with significant %s make "
+         "%d row(s) (%d)" % (sg, rows, n811))
+
 # --- Errors -------------------------------------------------------------------
 for args, desc in [(["--band", "1000:400"], "reversed band"),
                    (["--frobnicate"], "unknown option"),
