@@ -650,6 +650,9 @@ main(int argc, char **argv)
 			if (o.band_hi > RAIL_PREDICT_MAX_HZ)
 				cli_usage_error("--band: %s: predictions go up to "
 				    "%g Hz", optarg, RAIL_PREDICT_MAX_HZ);
+			if (o.band_hi <= RAIL_PREDICT_MIN_HZ)
+				cli_usage_error("--band: %s: predictions start at "
+				    "%g Hz", optarg, RAIL_PREDICT_MIN_HZ);
 			break;
 		case 'c':
 			o.vehicle = once("--vehicle", o.vehicle, optarg);

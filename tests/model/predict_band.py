@@ -23,9 +23,10 @@ def rm(args):
 
 for band in ("1e-300:1e-299", "0:0.09", "0.01:0.05"):
     st, out, err = rm(BASE + ["--band", band])
-    t.ok(st == 1 and out == b"" and err.count("\n") == 1 and
-         "predictions start at 0.1 Hz" in err,
-         "--band %s: refused below the floor, exit 1" % band, err)
+    t.ok(st == 2 and out == b"" and err.startswith(
+        "railmodel: --band: %s: predictions start at 0.1 Hz\n" % band),
+         "--band %s: a usage error below the floor, the band as given, "
+         "exit 2 as above the ceiling" % band, err)
 
 st0, out0, err0 = rm(BASE + ["--band", "0:1000"])
 st1, out1, err1 = rm(BASE + ["--band", "1e-300:1000"])
