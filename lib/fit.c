@@ -11,12 +11,19 @@
  * few, else Chebyshev nodes over its range, and every prediction followed
  * over the nodes is interpolated to each record's speed by the barycentric
  * Lagrange formula (Berrut and Trefethen, SIAM Review 46 (2004) 501-517).
- * The derivative of a predicted frequency f with respect to x_j comes from
- * the implicit function theorem on g = Arg(eta_r(f, x)) = 0 mod 2 pi:
- * df/dx_j = -(dg/dx_j) / (dg/df), both by finite differences at the root.
- * The band is walked at the start of each phase; at the other steps each
- * root is moved to the new parameters from its first-order guess and
- * polished by Newton steps, the walk standing in when that fails.
+ * The derivative of a root f with respect to x_j comes from the implicit
+ * function theorem on g = Arg(eta_r(f, x)) = 0 mod 2 pi: df/dx_j =
+ * -(dg/dx_j) / (dg/df), both by finite differences at the root.  The band
+ * is walked at the start of each phase; at the other steps each root is
+ * moved to the new parameters from its first-order guess and polished by
+ * Newton steps, the walk standing in when that fails.
+ *
+ * What is paired and fitted, though, is not the root but the maximum of
+ * the model's rail PSD near it (peak_nodes: a measured peak is a maximum
+ * of the response, 0.2 to 0.5 % below the root), located at every node and
+ * every evaluation, with its own derivatives by the implicit function
+ * theorem on d ln S / df = 0; so the Jacobian is that of the maxima, and
+ * nothing is held fixed between iterations.
  *
  * The pairing is railmatch's (the nearest prediction within the tolerance,
  * of |eta_r| >= min_eta) and is made again at every step, so that a peak
@@ -29,7 +36,8 @@
  * residual scatter per degree of freedom (or White's estimate where it is
  * larger), gives the 95 % intervals with Student's t.  Both phases take Levenberg-Marquardt steps (Marquardt,
  * J. SIAM 11 (1963) 431-441): a step is kept only when the cost falls.
- * A parameter on which no paired prediction depends is not fitted and is
+ * A parameter on which the paired predictions hardly depend (doubling it
+ * moves them by less than one uncertainty in all) is not fitted and is
  * reported as undetermined, at its start value, with the interval 0 to
  * inf; a fit with fewer paired peaks than parameters + 1 is refused.
  * Only the peaks inside each record's band are paired, and not one that
@@ -49,11 +57,16 @@
 
 #define P RAIL_FIT_MAX
 
-/* A prediction followed over the speed nodes. */
+/* A prediction followed over the speed nodes: the root of the phase
+ * condition and, when the model's rail PSD has one near it at every node
+ * (peak), that PSD's maximum, which is what is paired and fitted. */
 struct ftrack {
 	double L;
 	double f[RAIL_FIT_NODES], eta[RAIL_FIT_NODES];
 	double d[RAIL_FIT_NODES][P];	/* df/dx_j */
+	int peak;
+	double m[RAIL_FIT_NODES];	/* the maximum (f where !peak) */
+	double dm[RAIL_FIT_NODES][P];	/* dm/dx_j */
 };
 
 /* The state at one x: the parameters, the tracks, the residuals. */
@@ -137,6 +150,251 @@ root_derivatives(struct fit *F, const struct state *s, double f, double V,
 	return 0;
 }
 
+/*
+ * A measured interference peak is a maximum of the rail's response, the
+ * wheel forces times the receptance, and the slope of the receptance puts
+ * that maximum 0.2 to 0.5 % below the root of the phase condition: at
+ * s = 100 MN/m2, where the predictions move by about 1.5 % for a factor e
+ * in s, enough to bias s by tens of percent.  So what is paired and fitted
+ * is the maximum of the model's rail PSD near each root: ln S(f), S the
+ * rail acceleration PSD at the half vehicle's first contact point under
+ * uncorrelated irregularity (rail_model_rail_accel_psd, what railsynth
+ * --model synthesises).
+ */
+static int
+ln_psd(const rail_params *p, double V, double f, double *u)
+{
+	double S;
+
+	if (rail_model_rail_accel_psd(p, V, &f, 1, &S) < 0)
+		return -1;
+	if (!(S > 0) || !isfinite(S))
+		return rail_fail("%g Hz: the model's rail PSD is %g", f, S);
+	*u = log(S);
+	return 0;
+}
+
+#define GOLD 1.6180339887498949		/* (1 + sqrt 5) / 2 */
+#define CGOLD 0.3819660112501051	/* (3 - sqrt 5) / 2 */
+#define PEAK_REACH 0.02			/* of the root, either way */
+#define PEAK_H 5e-5			/* relative step of the differences */
+
+/*
+ * The maximum of ln S within [lo, hi] nearest the seed: a bracket a < b < c
+ * with u(b) >= u(a), u(c), walked uphill from the seed by steps growing by
+ * the golden ratio, then Brent's parabolic interpolation with golden-
+ * section steps as a safeguard (R. P. Brent, Algorithms for Minimization
+ * without Derivatives, Prentice-Hall 1973, ch. 5), to 1e-6 of the
+ * frequency.  1 and *fm, 0 when the walk reaches lo or hi (the PSD has no
+ * maximum there), -1 on error.
+ */
+static int
+psd_max(const rail_params *p, double V, double seed, double lo, double hi,
+    double *fm)
+{
+	double a, b, c, ua = 0, ub = 0, uc = 0, x, w, v, fx, fw, fv, d = 0, e = 0;
+	int it;
+
+	if (!(seed > lo && seed < hi))
+		return 0;
+	b = seed;
+	a = fmax(lo, b - 1e-3 * b);
+	c = fmin(hi, b + 1e-3 * b);
+	if (ln_psd(p, V, a, &ua) < 0 || ln_psd(p, V, b, &ub) < 0 ||
+	    ln_psd(p, V, c, &uc) < 0)
+		return -1;
+	while (!(ub >= ua && ub >= uc)) {
+		if (ua >= uc) {
+			if (a <= lo)
+				return 0;
+			c = b;
+			uc = ub;
+			b = a;
+			ub = ua;
+			a = fmax(lo, b - GOLD * (c - b));
+			if (ln_psd(p, V, a, &ua) < 0)
+				return -1;
+		} else {
+			if (c >= hi)
+				return 0;
+			a = b;
+			ua = ub;
+			b = c;
+			ub = uc;
+			c = fmin(hi, b + GOLD * (b - a));
+			if (ln_psd(p, V, c, &uc) < 0)
+				return -1;
+		}
+	}
+	/* Brent's localmin of -u on [a, c] from x = b: x the best point so
+	 * far, w the second best, v the previous w. */
+	x = w = v = b;
+	fx = fw = fv = -ub;
+	for (it = 0; it < 100; it++) {
+		double m = 0.5 * (a + c), tol = 1e-6 * x, t2 = 2 * tol;
+		double q, r, pp, u, fu = 0;
+
+		if (fabs(x - m) <= t2 - 0.5 * (c - a))
+			break;
+		if (fabs(e) > tol) {
+			/* The parabola through (x, w, v). */
+			r = (x - w) * (fx - fv);
+			q = (x - v) * (fx - fw);
+			pp = (x - v) * q - (x - w) * r;
+			q = 2 * (q - r);
+			if (q > 0)
+				pp = -pp;
+			else
+				q = -q;
+			r = e;
+			e = d;
+			if (fabs(pp) < fabs(0.5 * q * r) && pp > q * (a - x) &&
+			    pp < q * (c - x)) {
+				d = pp / q;
+				u = x + d;
+				if (u - a < t2 || c - u < t2)
+					d = x < m ? tol : -tol;
+			} else {
+				e = (x < m ? c : a) - x;
+				d = CGOLD * e;
+			}
+		} else {
+			e = (x < m ? c : a) - x;
+			d = CGOLD * e;
+		}
+		u = x + (fabs(d) >= tol ? d : d > 0 ? tol : -tol);
+		if (ln_psd(p, V, u, &fu) < 0)
+			return -1;
+		fu = -fu;
+		if (fu <= fx) {
+			if (u < x)
+				c = x;
+			else
+				a = x;
+			v = w;
+			fv = fw;
+			w = x;
+			fw = fx;
+			x = u;
+			fx = fu;
+		} else {
+			if (u < x)
+				a = u;
+			else
+				c = u;
+			if (fu <= fw || w == x) {
+				v = w;
+				fv = fw;
+				w = u;
+				fw = fu;
+			} else if (fu <= fv || v == x || v == w) {
+				v = u;
+				fv = fu;
+			}
+		}
+	}
+	*fm = x;
+	return 1;
+}
+
+/*
+ * The maximum m near x (to 1e-6 of it) polished, and dm/dx_j, from the
+ * implicit function theorem on g = d ln S / df = 0: dm/dx_j = -(dg/dx_j) /
+ * (dg/df), g and dg/df by central differences of step PEAK_H m, dg/dx_j
+ * by a forward difference in x_j.  Two Newton steps on g take m from
+ * Brent's 1e-6 to the rounding of the differences.  1, 0 when the
+ * curvature there is not that of a maximum, or -1 on error.
+ */
+static int
+peak_derivatives(const struct fit *F, const rail_params *p, double V,
+    double *m, double *dm)
+{
+	rail_params q = *p;
+	double f = *m, h = 0, u0 = 0, up = 0, un = 0, g = 0, gf = -1, e = 1e-5;
+	size_t j;
+	int it;
+
+	for (it = 0; it < 2; it++) {
+		h = PEAK_H * f;
+		if (ln_psd(p, V, f - h, &un) < 0 || ln_psd(p, V, f, &u0) < 0 ||
+		    ln_psd(p, V, f + h, &up) < 0)
+			return -1;
+		g = (up - un) / (2 * h);
+		gf = (up - 2 * u0 + un) / (h * h);
+		if (!(gf < 0))
+			return 0;
+		if (it == 0 && fabs(g / gf) < 1e-3 * f)
+			f -= g / gf;
+	}
+	for (j = 0; j < F->np; j++) {
+		double *v = xfield(&q, F->o->names[j]), v0 = *v, gj;
+
+		dm[j] = 0;
+		if (!F->active[j])
+			continue;
+		*v = v0 * exp(e);
+		if (ln_psd(&q, V, f - h, &un) < 0 ||
+		    ln_psd(&q, V, f + h, &up) < 0)
+			return -1;
+		*v = v0;
+		gj = (up - un) / (2 * h);
+		dm[j] = -(gj - g) / e / gf;
+	}
+	/* The last Newton step, at the derivatives' point. */
+	*m = fabs(g / gf) < 1e-3 * f ? f - g / gf : f;
+	return 1;
+}
+
+/*
+ * The maxima of every track of s at every node: searched within
+ * PEAK_REACH of the root from the seed, the root itself or (from, when
+ * the track was followed from another state) the maximum there moved by
+ * its derivatives.  A track the pairing cannot use (|eta_r| below
+ * min_eta at every node), or near whose root the PSD has no maximum at
+ * some node (a spacing the half vehicle lacks: the gap between cars),
+ * keeps the roots (peak 0).
+ */
+static int
+peak_nodes(const struct fit *F, struct state *s, const struct state *from,
+    const double *dx)
+{
+	size_t i, k, j;
+
+	for (i = 0; i < s->ntr; i++) {
+		struct ftrack *x = &s->tr[i];
+		const struct ftrack *a = from != NULL ? &from->tr[i] : NULL;
+		double emax = 0;
+		int rc;
+
+		for (k = 0; k < F->nodes; k++)
+			emax = fmax(emax, x->eta[k]);
+		x->peak = emax >= F->o->min_eta;
+		for (k = 0; k < F->nodes && x->peak; k++) {
+			double seed = x->f[k];
+
+			if (a != NULL && a->peak) {
+				seed = a->m[k];
+				for (j = 0; j < F->np; j++)
+					seed += a->dm[k][j] * dx[j];
+			}
+			rc = psd_max(&s->p, F->V[k], seed,
+			    x->f[k] * (1 - PEAK_REACH),
+			    x->f[k] * (1 + PEAK_REACH), &x->m[k]);
+			if (rc == 1)
+				rc = peak_derivatives(F, &s->p, F->V[k],
+				    &x->m[k], x->dm[k]);
+			if (rc < 0)
+				return -1;
+			x->peak = rc == 1;
+		}
+		if (!x->peak) {
+			memcpy(x->m, x->f, sizeof x->m);
+			memcpy(x->dm, x->d, sizeof x->dm);
+		}
+	}
+	return 0;
+}
+
 /* The predictions at every node, followed over the nodes, at s. */
 static int
 predict_nodes(struct fit *F, struct state *s)
@@ -192,7 +450,7 @@ predict_nodes(struct fit *F, struct state *s)
 	s->tr = tr;
 	s->ntr = nt;
 	tr = NULL;
-	rc = 0;
+	rc = peak_nodes(F, s, NULL, NULL);
 out:
 	for (k = 0; k < F->nodes; k++)
 		free(pr[k]);
@@ -212,6 +470,7 @@ static int
 track_nodes(struct fit *F, const struct state *s, struct state *t)
 {
 	struct ftrack *tr = NULL;
+	double dx[P];
 	size_t i, k, j;
 	int it;
 
@@ -255,7 +514,9 @@ track_nodes(struct fit *F, const struct state *s, struct state *t)
 	free(t->tr);
 	t->tr = tr;
 	t->ntr = s->ntr;
-	return 0;
+	for (j = 0; j < F->np; j++)
+		dx[j] = t->x[j] - s->x[j];
+	return peak_nodes(F, t, s, dx) < 0 ? -2 : 0;
 fail:
 	free(tr);
 	rail_error_clear();
@@ -330,7 +591,7 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			for (t = 0; fi >= R->band_lo && fi <= R->band_hi &&
 			    t < s->ntr; t++) {
 				const struct ftrack *x = &s->tr[t];
-				double ft = interp(F, x->f, 1, R->speed), dd;
+				double ft = interp(F, x->m, 1, R->speed), dd;
 
 				dd = fabs(ft - fi);
 				if (!(dd <= tol) || !(dd < best) ||
@@ -354,7 +615,7 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			F->r[q] = (fi - F->fp[q]) / F->sd[q];
 			for (j = 0; j < F->np; j++)
 				F->J[q * P + j] = interp(F,
-				    &s->tr[bt].d[0][j], P, R->speed) / F->sd[q];
+				    &s->tr[bt].dm[0][j], P, R->speed) / F->sd[q];
 		}
 	}
 	if (rescale) {
@@ -704,17 +965,15 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 		    "at the start: nothing to fit");
 		goto fail;
 	}
-	/* A parameter no paired prediction depends on cannot be fitted. */
+	/* A parameter the paired predictions hardly depend on cannot be
+	 * fitted: one whose doubling moves them by less than one uncertainty
+	 * in all (sqrt(A_jj) ln 2 < 1, the cost's rise by less than 1).  The
+	 * maxima depend a little on every vehicle parameter, the car body's
+	 * mass too, where the phase condition does not depend at all. */
 	normal(&F, A, bb);
-	{
-		double amax = 0;
-
-		for (j = 0; j < F.np; j++)
-			amax = fmax(amax, A[j * P + j]);
-		for (j = 0; j < F.np; j++)
-			if (!(A[j * P + j] > 1e-16 * amax) || amax == 0)
-				F.active[j] = 0;
-	}
+	for (j = 0; j < F.np; j++)
+		if (!(sqrt(A[j * P + j]) * M_LN2 >= 1))
+			F.active[j] = 0;
 	/* With no more paired peaks than parameters, the peaks fix the
 	 * parameters exactly or not at all, and nothing says how well. */
 	for (j = 0; j < F.np; j++)

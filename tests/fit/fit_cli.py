@@ -7,6 +7,7 @@ import tempfile
 
 import numpy as np
 
+from fitmodel import maxima
 from railtest import Tap, parse_stream, run
 
 t = Tap()
@@ -14,12 +15,7 @@ DF = 10000 / 2048
 
 
 def truth(V, sets=("s=45e6",)):
-    args = ["railmodel", "predict", "--speed", repr(V) + "m/s", "--band", "400:1000"]
-    for s in sets:
-        args += ["--set", s]
-    b = parse_stream(run(args, expect=0).stdout)[0]
-    a = b.array()
-    return a[a[:, b.columns.index("kind")] == 0][:, b.columns.index("freq_hz")]
+    return maxima(V, sets)
 
 
 def peaks(record, V, freqs, meta=None):

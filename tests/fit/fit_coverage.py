@@ -1,7 +1,8 @@
 """railfit by coverage, not by one case: campaigns synthesised from a track
 the fit does not start from (pads softer and stiffer than Table 1), the
-true interference frequencies of railmodel predict at each record's speed,
-Gaussian scatter of a known size (given to railfit as freq_sd_hz in half
+true peak frequencies at each record's speed (the maxima of the rail PSD
+near railmodel predict's interference frequencies, from numpy's model:
+fitmodel.py), Gaussian scatter of a known size (given to railfit as freq_sd_hz in half
 of the campaigns, left to df/sqrt(12) and the residual scatter in the
 other half), peaks missing at random and outliers.  Over many seeds the
 true value must lie in the 95 % interval in about 95 % of the fits; a
@@ -11,6 +12,7 @@ import math
 
 import numpy as np
 
+from fitmodel import maxima
 from railtest import Tap, parse_stream, run
 
 t = Tap()
@@ -19,17 +21,8 @@ DF = 10000 / 2048
 
 
 def truth(sets):
-    """The true interference frequencies (kind 0) at each speed."""
-    out = {}
-    for V in SPEEDS:
-        args = ["railmodel", "predict", "--speed", repr(float(V)) + "m/s",
-                "--band", "400:1000"]
-        for s in sets:
-            args += ["--set", s]
-        b = parse_stream(run(args, expect=0).stdout)[0]
-        a = b.array()
-        out[V] = a[a[:, b.columns.index("kind")] == 0][:, b.columns.index("freq_hz")]
-    return out
+    """The true peak frequencies at each speed."""
+    return {V: maxima(V, sets) for V in SPEEDS}
 
 
 def campaign(rng, tru, nrec, give_sd):
@@ -111,7 +104,7 @@ t.ok(b is not None and b.meta["fit_mb_status"] == "undetermined" and
      float(b.meta["fit_mb"]) == float(b.meta["fit_mb_start"]) and
      b.meta["fit_s_status"] == "determined" and
      float(b.meta["fit_s_lo"]) <= 40e6 <= float(b.meta["fit_s_hi"]),
-     "the car body mass (no part in eta_r): undetermined, 0 to inf, s still "
+     "the car body mass (it hardly moves the maxima): undetermined, 0 to inf, s still "
      "fitted", err)
 # eta_s moves the interference frequencies very little: a wide interval.
 b, err = fit(campaign(rng, tru, 4, give_sd=True), "eta_s")

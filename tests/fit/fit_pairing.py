@@ -8,6 +8,7 @@ import tempfile
 
 import numpy as np
 
+from fitmodel import maxima
 from railtest import Tap, parse_stream, run
 
 t = Tap()
@@ -16,13 +17,15 @@ S = 45e6
 
 
 def predict(V, band="400:1100"):
+    """The interference peaks railfit fits (fitmodel.py) and the
+    pinned-pinned predictions."""
     b = parse_stream(run(["railmodel", "predict", "--speed", repr(V) + "m/s",
                           "--band", band, "--set", "s=%r" % S],
                          expect=0).stdout)[0]
     a = b.array()
     k = a[:, b.columns.index("kind")]
     f = a[:, b.columns.index("freq_hz")]
-    return f[k == 0], f[k == 3]
+    return maxima(V, ["s=%r" % S], band), f[k == 3]
 
 
 def peaks(record, V, freqs, band=("400", "1100")):
