@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """railfit --fit s,kc on a campaign of 300 records at 300 different speeds
 against scipy.optimize.least_squares driving a vectorised numpy model of
-the same predictions (tests/model/npmodel.py's receptance, written
-independently of lib/), in the same run; prints times and ratios and
-checks that both land on the same values.
+the same predictions (tests/model/npmodel.py's half vehicle on the track,
+written independently of lib/), in the same run; prints times and ratios
+and checks that both land on the same values.
 
 usage: bench/fit/bench_fit.py [BUILD_DIR]   (default: build)
 
-The campaign: the true interference frequencies of railmodel predict
-(s = 50 MN/m2, kc = 1.8 GN/m, Table 1 and 2 otherwise) at speeds drawn
+The campaign: the peaks railfit fits, the maxima of the rail PSD near the
+interference frequencies of railmodel predict (tests/fit/fitmodel.py;
+s = 50 MN/m2, kc = 1.8 GN/m, Table 1 and 2 otherwise) at speeds drawn
 from 10 to 30 m/s, with 0.4 Hz of Gaussian scatter, 15 % of the peaks
 missing and 0.4 spurious peaks per record; the fit starts from Table 1.
 
@@ -16,10 +17,14 @@ railfit's time is the whole process (reading 300 blocks, pairing, the
 fit, its output), best of 5, wall clock and CPU (user + system; the
 machine may be shared).  The reference is given railfit's own final
 pairing and inlier set, which spares it the pairing and the robust
-phase; it solves each paired prediction's root Arg(eta_r) = 0 by
-vectorised Newton steps from the last roots at every evaluation, and
-least_squares (trf, 2-point Jacobian) starts from the same Table 1
-values.  Its time is the fit alone, after numpy and scipy are loaded.
+phase.  At every evaluation it moves each paired prediction as railfit
+does: the root of Arg(eta_r) = 0 by vectorised Newton steps from the last
+roots, and, where the prediction is a maximum of the PSD (railfit's start
+prediction is not the root), that maximum by vectorised Newton steps on
+the central differences of ln S from the last maxima, all peaks at once
+at their own speeds.  least_squares (trf, 2-point Jacobian) starts from
+the same Table 1 values.  Its time is the fit alone, after numpy and scipy
+are loaded.
 """
 import os
 import resource
@@ -33,12 +38,16 @@ from scipy.optimize import least_squares
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(SRC, "tests", "model"))
+sys.path.insert(0, os.path.join(SRC, "tests", "fit"))
 sys.path.insert(0, os.path.join(SRC, "tests"))
-import npmodel  # noqa: E402
-from railtest import parse_stream  # noqa: E402
-
 BUILD = sys.argv[1] if len(sys.argv) > 1 else "build"
 TOOLS = os.path.join(BUILD, "tools")
+os.environ["RAIL_BUILD"] = BUILD
+os.environ["RAIL_SRC"] = SRC
+import npmodel  # noqa: E402
+import fitmodel  # noqa: E402
+from railtest import parse_stream  # noqa: E402
+
 RUNS = 5
 NREC = 300
 TRUE = {"s": 50e6, "kc": 1.8e9}
@@ -46,14 +55,7 @@ DF = 10000 / 2048
 
 
 def truth(V):
-    args = [os.path.join(TOOLS, "railmodel"), "predict", "--speed", repr(V) + "m/s",
-            "--band", "400:1000"]
-    for k, v in TRUE.items():
-        args += ["--set", "%s=%r" % (k, v)]
-    b = parse_stream(subprocess.run(args, check=True,
-                                    capture_output=True).stdout)[0]
-    a = b.array()
-    return a[a[:, b.columns.index("kind")] == 0][:, b.columns.index("freq_hz")]
+    return fitmodel.maxima(V, ["%s=%r" % kv for kv in TRUE.items()])
 
 
 def campaign(rng):
@@ -108,9 +110,17 @@ def eta_r(f, V, L, s, kc):
     return H(L) * H(-L) / (d * d)
 
 
+def ln_psd(f, V, s, kc):
+    _, su = npmodel.forces(f, V, t=dict(npmodel.TRACK, s=s),
+                           v=dict(npmodel.VEHICLE, kc=kc))
+    return np.log(su[:, 0] * (2 * np.pi * f) ** 4)
+
+
 class Model:
-    def __init__(self, V, L, f0):
+    def __init__(self, V, L, f0, m0):
         self.V, self.L, self.f = V, L, f0.copy()
+        self.m = m0.copy()
+        self.peak = np.abs(m0 - f0) > 1e-6 * f0
 
     def roots(self, x):
         s, kc = np.exp(x)
@@ -121,6 +131,24 @@ class Model:
             f = f - g * f * 1e-7 / (g1 - g)
         self.f = f
         return f
+
+    def predict(self, x):
+        s, kc = np.exp(x)
+        f0 = self.f[self.peak]
+        out = self.roots(x).copy()
+        # Each maximum from the last one, moved as its root moved; Newton
+        # steps of at most 0.5 %.
+        m = self.m[self.peak] + out[self.peak] - f0
+        V = self.V[self.peak]
+        for _ in range(5):
+            h = 5e-5 * m
+            u = ln_psd(np.concatenate([m - h, m, m + h]), np.tile(V, 3),
+                       s, kc).reshape(3, -1)
+            step = -0.5 * h * (u[2] - u[0]) / (u[2] - 2 * u[1] + u[0])
+            m = m + np.clip(step, -5e-3 * m, 5e-3 * m)
+        self.m[self.peak] = m
+        out[self.peak] = m
+        return out
 
 
 def main():
@@ -137,11 +165,15 @@ def main():
 
     best = float("inf")
     for _ in range(3):
-        m = Model(V, L, col["pred_start_hz"][use])
-        bad = np.isnan(m.f)
-        m.f[bad] = fm[bad]
+        p0 = col["pred_start_hz"][use].copy()
+        bad = np.isnan(p0)
+        p0[bad] = fm[bad]
+        # The roots at the start, from which railfit's start predictions
+        # tell the maxima (they differ) from the roots kept.
+        r0 = Model(V, L, p0, p0).roots(x0)
+        m = Model(V, L, r0, p0)
         c1 = time.process_time()
-        res = least_squares(lambda x: (fm - m.roots(x)) / sd, x0,
+        res = least_squares(lambda x: (fm - m.predict(x)) / sd, x0,
                             method="trf", x_scale=1.0)
         best = min(best, time.process_time() - c1)
     ref = np.exp(res.x)
