@@ -45,12 +45,14 @@
  * lies nearer to than any interference.
  */
 #include "fit.h"
+#include "window.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define RAIL_FIT_NODES 7
+#define NLOC 7			/* points of the local curve at a maximum */
 #define TUKEY_C 4.685
 #define KEEP_C 3.5
 #define MAX_ITER 60
@@ -67,6 +69,8 @@ struct ftrack {
 	int peak;
 	double m[RAIL_FIT_NODES];	/* the maximum (f where !peak) */
 	double dm[RAIL_FIT_NODES][P];	/* dm/dx_j */
+	/* ln S - ln S(m) at m + (j - NLOC / 2) delta (measured) */
+	double u[RAIL_FIT_NODES][NLOC];
 };
 
 /* The state at one x: the parameters, the tracks, the residuals. */
@@ -92,6 +96,7 @@ struct fit {
 	double *r, *J, *w, *sd, *fp;
 	double scale;			/* robust scale of the residuals */
 	int phase;
+	double delta;			/* of the local curve (0: none needed) */
 };
 
 static double *
@@ -307,7 +312,7 @@ psd_max(const rail_params *p, double V, double seed, double lo, double hi,
  */
 static int
 peak_derivatives(const struct fit *F, const rail_params *p, double V,
-    double *m, double *dm)
+    double *m, double *dm, double *loc)
 {
 	rail_params q = *p;
 	double f = *m, h = 0, u0 = 0, up = 0, un = 0, g = 0, gf = -1, e = 1e-5;
@@ -342,6 +347,18 @@ peak_derivatives(const struct fit *F, const rail_params *p, double V,
 	}
 	/* The last Newton step, at the derivatives' point. */
 	*m = fabs(g / gf) < 1e-3 * f ? f - g / gf : f;
+	/* The curve around it, for the estimate of a measured peak. */
+	for (j = 0; F->delta > 0 && j < NLOC; j++) {
+		double t = ((double)j - NLOC / 2) * F->delta;
+
+		if (ln_psd(p, V, *m + t, &loc[j]) < 0)
+			return -1;
+	}
+	for (j = 0; F->delta > 0 && j < NLOC; j++)
+		if (j != NLOC / 2)
+			loc[j] -= loc[NLOC / 2];
+	if (F->delta > 0)
+		loc[NLOC / 2] = 0;
 	return 1;
 }
 
@@ -382,7 +399,7 @@ peak_nodes(const struct fit *F, struct state *s, const struct state *from,
 			    x->f[k] * (1 + PEAK_REACH), &x->m[k]);
 			if (rc == 1)
 				rc = peak_derivatives(F, &s->p, F->V[k],
-				    &x->m[k], x->dm[k]);
+				    &x->m[k], x->dm[k], x->u[k]);
 			if (rc < 0)
 				return -1;
 			x->peak = rc == 1;
@@ -542,6 +559,81 @@ interp(const struct fit *F, const double *v, size_t stride, double V)
 	return num / den;
 }
 
+/*
+ * What railpeaks makes of the model's PSD near a maximum m (Hz) at a
+ * record's speed: the peak of a Welch estimate is that of its
+ * expectation, the PSD smoothed by the segments' spectral window |W|^2,
+ * here to second order by the three-point rule (S(f - h) + 4 S(f) +
+ * S(f + h)) / 6 with h = sqrt(3) sigma, which has the kernel's variance
+ * sigma^2; and railpeaks locates it by the parabola through the dB values
+ * of the highest bin k df and its neighbours.  Both pull the estimate
+ * below the maximum (by about 0.4 Hz at 680 Hz for the Hann window of
+ * 2048 samples at 10 kHz, where s moves 42 Hz per unit of ln s), a bias of
+ * 1 to 3 % in s if it were not modelled.  ln S comes from the local curve
+ * of the nodes (loc_u), interpolated to the speed; the Jacobian keeps the
+ * maximum's (the estimate's bias changes far more slowly than the
+ * maximum moves).  m itself when the record does not say how its peaks
+ * were measured.
+ */
+static double
+loc_u(const double *u, double delta, double t)
+{
+	/* The barycentric weights of NLOC equispaced points: (-1)^j C(6, j). */
+	static const double bw[NLOC] = { 1, -6, 15, -20, 15, -6, 1 };
+	double num = 0, den = 0, x = t / delta + NLOC / 2;
+	size_t j;
+
+	for (j = 0; j < NLOC; j++) {
+		double d = x - (double)j;
+
+		if (d == 0)
+			return u[j];
+		num += bw[j] / d * u[j];
+		den += bw[j] / d;
+	}
+	return num / den;
+}
+
+static double
+smoothed(const double *u, double delta, double t, double h)
+{
+	if (h == 0)
+		return loc_u(u, delta, t);
+	return log((exp(loc_u(u, delta, t - h)) + 4 * exp(loc_u(u, delta, t)) +
+	    exp(loc_u(u, delta, t + h))) / 6);
+}
+
+static double
+measured_peak(const struct fit *F, const struct ftrack *x,
+    const rail_fit_record *R, double m)
+{
+	double h = sqrt(3.0) * R->kernel_sd, df = R->df, u[NLOC], y[3], d;
+	long k;
+	size_t j;
+	int shift;
+
+	if (!x->peak || !R->parabolic || !(df > 0) || F->delta == 0 ||
+	    2.5 * df + h > (NLOC / 2) * F->delta)
+		return m;
+	for (j = 0; j < NLOC; j++)
+		u[j] = interp(F, &x->u[0][j], NLOC, R->speed);
+	k = lround(m / df);
+	for (shift = 0;; shift++) {
+		for (j = 0; j < 3; j++)
+			y[j] = smoothed(u, F->delta,
+			    (double)(k - 1 + (long)j) * df - m, h);
+		if (y[1] >= y[0] && y[1] >= y[2])
+			break;
+		if (shift == 1)
+			return m;
+		k += y[2] > y[0] ? 1 : -1;
+	}
+	d = y[0] - 2 * y[1] + y[2];
+	if (!(d < 0))
+		return m;
+	return ((double)k + 0.5 * (y[0] - y[2]) / d) * df;
+}
+
 static double
 tukey_rho(double u)
 {
@@ -591,7 +683,8 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			for (t = 0; fi >= R->band_lo && fi <= R->band_hi &&
 			    t < s->ntr; t++) {
 				const struct ftrack *x = &s->tr[t];
-				double ft = interp(F, x->m, 1, R->speed), dd;
+				double ft = measured_peak(F, x, R,
+				    interp(F, x->m, 1, R->speed)), dd;
 
 				dd = fabs(ft - fi);
 				if (!(dd <= tol) || !(dd < best) ||
@@ -894,6 +987,11 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 		    rail_tolerance_hz(&o->tol, R->df, R->band_hi));
 	}
 	F.first[nrec] = F.npk;
+	/* The local curves reach the bins an estimate may use (measured_peak). */
+	for (r = 0; r < nrec; r++)
+		if (rec[r].parabolic && rec[r].df > 0 && rec[r].kernel_sd >= 0)
+			F.delta = fmax(F.delta, (2.5 * rec[r].df + sqrt(3.0) *
+			    rec[r].kernel_sd) / (NLOC / 2));
 	if (F.npk == 0) {
 		rail_fail("no peaks to fit");
 		goto fail;
@@ -1154,6 +1252,11 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 			if (rail_block_append_row(b, row) < 0)
 				goto fail;
 		}
+	goto out;
+fail:
+	rail_block_free(b);
+	b = NULL;
+out:
 	state_free(&cur);
 	state_free(&tmp);
 	free(F.first);
@@ -1165,17 +1268,48 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	free(F.fp);
 	free(start_fp);
 	return b;
-fail:
-	rail_block_free(b);
-	state_free(&cur);
-	state_free(&tmp);
-	free(F.first);
-	free(F.pair);
-	free(F.r);
-	free(F.J);
-	free(F.w);
-	free(F.sd);
-	free(F.fp);
-	free(start_fp);
-	return NULL;
+}
+
+int
+rail_fit_record_welch(rail_fit_record *R, const rail_block *b)
+{
+	const char *interp = rail_block_get(b, "interpolation");
+	const char *win = rail_block_get(b, "window");
+	double fs, nseg, d2 = 0, w2 = 0, *w;
+	size_t n, i;
+
+	R->parabolic = interp != NULL && strcmp(interp, "parabolic-db") == 0;
+	R->kernel_sd = 0;
+	if (win == NULL || rail_block_get_double(b, "nperseg", &nseg) < 0 ||
+	    rail_block_get_double(b, "fs_hz", &fs) < 0) {
+		rail_error_clear();
+		return 0;
+	}
+	if (!(nseg >= 2 && nseg <= 16777216) || nseg != floor(nseg) ||
+	    !(fs > 0) || !isfinite(fs))
+		return rail_fail("nperseg %g at fs_hz %g: not a Welch segment",
+		    nseg, fs);
+	n = (size_t)nseg;
+	if ((w = rail_calloc(n, sizeof *w)) == NULL)
+		return -1;
+	if (rail_window_fill(win, n, w) < 0) {
+		free(w);
+		return -1;
+	}
+	/* sigma^2 = int theta^2 |W|^2 / int |W|^2 (theta in rad/sample) is,
+	 * by Parseval, the energy of the window's derivative over its own;
+	 * the periodic first difference stands for the derivative, as
+	 * |1 - e^{-i theta}|^2 = theta^2 (1 + O(theta^2)) and the kernel lies
+	 * at theta ~ 2 pi / n.  Hann: sigma = fs / (sqrt 3 n).  A boxcar's
+	 * kernel has no finite variance; its 0 leaves the PSD unsmoothed. */
+	for (i = 0; i < n; i++) {
+		double dw = w[(i + 1) % n] - w[i];
+
+		d2 += dw * dw;
+		w2 += w[i] * w[i];
+	}
+	free(w);
+	if (w2 > 0)
+		R->kernel_sd = fs / (2 * M_PI) * sqrt(d2 / w2);
+	return 0;
 }

@@ -22,7 +22,23 @@ typedef struct {
 	size_t n;
 	const double *freq;	/* n peak frequencies (Hz) */
 	const double *sd;	/* n standard uncertainties (Hz), or NULL */
+	/* How the peaks were measured, when known (rail_fit_record_welch):
+	 * located by parabolic interpolation of the dB curve on the bins
+	 * k df of a Welch PSD whose spectral window has this standard
+	 * deviation (Hz, 0: unknown).  The fit then predicts what that
+	 * estimate makes of the model's PSD, not its maximum. */
+	int parabolic;
+	double kernel_sd;
 } rail_fit_record;
+
+/*
+ * From a peaks block's metadata (interpolation, window, nperseg, fs_hz):
+ * R->parabolic when railpeaks interpolated parabolically on the dB curve,
+ * R->kernel_sd the standard deviation of the spectral window |W(f)|^2 of
+ * its PSD's segments (0 when the window is not named).  0, or -1 with a
+ * message for a window or length that cannot be.
+ */
+int rail_fit_record_welch(rail_fit_record *R, const rail_block *b);
 
 typedef struct {
 	const char *names[RAIL_FIT_MAX];	/* parameters to fit */

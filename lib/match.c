@@ -633,6 +633,23 @@ rail_campaign_free(rail_campaign *c)
 	free(c);
 }
 
+/* Append (x, y) to the n-long arrays *a and *b, grown by one each. */
+static int
+push_pair(double **a, double **b, size_t n, double x, double y)
+{
+	double *p;
+
+	if ((p = rail_realloc(*a, (n + 1) * sizeof *p)) == NULL)
+		return -1;
+	*a = p;
+	if ((p = rail_realloc(*b, (n + 1) * sizeof *p)) == NULL)
+		return -1;
+	*b = p;
+	(*a)[n] = x;
+	(*b)[n] = y;
+	return 0;
+}
+
 /* The track of a prediction of this record: the one of its spacing whose
  * mean frequency is nearest and within the tolerance, and not yet fed by
  * this record; else a new one. */
@@ -780,37 +797,16 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 			goto fail;
 		t->last = c->nrecords + 1;
 		track_order(t, pred[j].order);
-		{
-			double *a = rail_realloc(t->pv, (t->npred + 1) *
-			    sizeof *a), *b;
-
-			if (a == NULL)
-				goto fail;
-			t->pv = a;
-			if ((b = rail_realloc(t->pf, (t->npred + 1) *
-			    sizeof *b)) == NULL)
-				goto fail;
-			t->pf = b;
-			t->pv[t->npred] = V;
-			t->pf[t->npred] = pred[j].freq_hz;
-		}
+		if (push_pair(&t->pv, &t->pf, t->npred, V, pred[j].freq_hz) < 0)
+			goto fail;
 		t->npred++;
 		t->sum_pred += pred[j].freq_hz;
 		t->sum_eta += pred[j].eta_r_mag;
 		t->sum_amp += pred[j].amplification;
 		if (!isnan(bestf[j])) {
-			double *a = rail_realloc(t->freq, (t->nobs + 1) *
-			    sizeof *a), *b;
-
-			if (a == NULL)
+			if (push_pair(&t->freq, &t->prom, t->nobs, bestf[j],
+			    bestp[j]) < 0)
 				goto fail;
-			t->freq = a;
-			if ((b = rail_realloc(t->prom, (t->nobs + 1) *
-			    sizeof *b)) == NULL)
-				goto fail;
-			t->prom = b;
-			t->freq[t->nobs] = bestf[j];
-			t->prom[t->nobs] = bestp[j];
 			t->nobs++;
 		}
 	}

@@ -87,6 +87,8 @@ one_block(const char *name, const rail_block *in, void *arg)
 	    block_band(in, &R.band_lo, &R.band_hi) < 0)
 		return -1;
 	R.df = rail_block_df(in);
+	if (rail_fit_record_welch(&R, in) < 0)
+		return -1;
 	if ((jf = rail_block_find_column(in, "freq_hz")) < 0)
 		return rail_fail("no freq_hz column");
 	js = rail_block_find_column(in, "freq_sd_hz");

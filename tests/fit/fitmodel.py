@@ -65,3 +65,27 @@ def maxima(V, sets=(), band="400:1000"):
         m = maximum(f0, V, t, v)
         out.append(f0 if m is None else m)
     return np.sort(np.array(out))
+
+
+def welch_estimate(m, V, sets=(), fs=10000.0, nperseg=2048):
+    """What railpeaks finds of the maximum m in the expectation of a Welch
+    PSD (periodic Hann segments of nperseg at fs, bins k fs/nperseg): the
+    model's PSD convolved with the segments' spectral window |W|^2 (by the
+    DTFT of the window on a grid of 0.02 Hz over +-40 Hz), its highest bin
+    and the parabola through the dB values there."""
+    t, v = params(sets)
+    n = np.arange(nperseg)
+    w = 0.5 - 0.5 * np.cos(2 * np.pi * n / nperseg)
+    nu = np.arange(-40, 40.00001, 0.02)
+    K = np.abs(np.exp(-2j * np.pi * np.outer(nu, n) / fs) @ w) ** 2
+    K /= K.sum()
+    df = fs / nperseg
+    k0 = int(round(m / df))
+    ks = np.arange(k0 - 3, k0 + 4)
+    fine = np.arange(ks[0] * df - 41, ks[-1] * df + 41, 0.02)
+    S = rail_psd(fine, V, t, v)
+    E = np.array([np.sum(K * np.interp(k * df - nu, fine, S)) for k in ks])
+    y = 10 * np.log10(E)
+    i = int(np.argmax(y[1:-1])) + 1
+    d = 0.5 * (y[i - 1] - y[i + 1]) / (y[i - 1] - 2 * y[i] + y[i + 1])
+    return float((ks[i] + d) * df)

@@ -7,3 +7,8 @@ test('fit_cli.py', python, args : files('fit_cli.py'), env : test_env,
   suite : ['cli', 'fit'], timeout : 240)
 test('fit_pairing.py', python, args : files('fit_pairing.py'), env : test_env,
   protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 120)
+test('fit_measured.py', python, args : files('fit_measured.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 240)
+test('fit_synth.py', python, args : files('fit_synth.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
+  tools['railpeaks']], suite : ['slow', 'fit'], timeout : 1800)
