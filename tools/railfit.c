@@ -43,9 +43,7 @@ static const char usage_text[] =
     "  -V, --version           the version\n";
 
 static struct {
-	double speed;
-	double band_lo, band_hi;
-	rail_params params;
+	cli_model_opts m;	/* the model, train and tolerance */
 	char *store;		/* -o, absolute */
 	char *stream_store;	/* the first block's store */
 	int no_store;
@@ -60,7 +58,7 @@ static size_t nrecs, caprecs;
 static int
 block_band(const rail_block *b, double *lo, double *hi)
 {
-	if (rail_block_band(b, opt.band_lo, opt.band_hi, lo, hi) < 0)
+	if (rail_block_band(b, opt.m.band_lo, opt.m.band_hi, lo, hi) < 0)
 		return -1;
 	if (!(*hi <= RAIL_PREDICT_MAX_HZ))
 		return rail_fail("band %g:%g Hz: predictions go up to %g Hz",
@@ -83,7 +81,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
 	memset(&R, 0, sizeof R);
-	if (rail_block_speed(in, opt.speed, &R.speed) < 0 ||
+	if (rail_block_speed(in, opt.m.speed, &R.speed) < 0 ||
 	    block_band(in, &R.band_lo, &R.band_hi) < 0)
 		return -1;
 	R.df = rail_block_df(in);
@@ -154,7 +152,7 @@ describe(rail_block *b, const char *train, const double *sp, size_t nsp,
 	    rail_block_set_double(b, "min_eta", min_eta) < 0 ||
 	    rail_block_set(b, "tolerance", t) < 0)
 		return -1;
-	for (i = 0; (name = rail_params_entry(&opt.params, i, &unit, &v)) !=
+	for (i = 0; (name = rail_params_entry(&opt.m.params, i, &unit, &v)) !=
 	    NULL; i++) {
 		char key[64];
 
@@ -165,65 +163,37 @@ describe(rail_block *b, const char *train, const double *sp, size_t nsp,
 	return 0;
 }
 
-enum {
-	OPT_ALL_SPACINGS = 256, OPT_MAX_SPACING, OPT_MIN_ETA, OPT_NO_STORE,
-	OPT_SET, OPT_SPACING, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE
-};
-
-/* The --set arguments, in order (reachable until exit, as in railmatch). */
-static char **sets;
+enum { OPT_NO_STORE = 256 };
 
 int
 main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
-		{ "all-spacings", no_argument, NULL, OPT_ALL_SPACINGS },
-		{ "band", required_argument, NULL, 'b' },
+		CLI_MODEL_LONGOPTS,
 		{ "fit", required_argument, NULL, 'f' },
 		{ "help", no_argument, NULL, 'h' },
-		{ "max-spacing", required_argument, NULL, OPT_MAX_SPACING },
-		{ "min-eta", required_argument, NULL, OPT_MIN_ETA },
 		{ "no-store", no_argument, NULL, OPT_NO_STORE },
 		{ "output", required_argument, NULL, 'o' },
-		{ "set", required_argument, NULL, OPT_SET },
-		{ "spacing", required_argument, NULL, OPT_SPACING },
-		{ "speed", required_argument, NULL, 's' },
 		{ "store", required_argument, NULL, 'o' },
-		{ "tolerance", required_argument, NULL, 't' },
-		{ "track", required_argument, NULL, OPT_TRACK },
-		{ "train", required_argument, NULL, OPT_TRAIN },
-		{ "vehicle", required_argument, NULL, OPT_VEHICLE },
 		{ "version", no_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 }
 	};
-	const char *track = NULL, *vehicle = NULL, *train = NULL;
 	char *fitlist = NULL, *tok, *save, *input;
-	size_t nsets = 0, nsp = 0, i, len;
-	double *sp = NULL, max_spacing = 20;
+	size_t i, len;
 	rail_fit_opts fo;
 	rail_block *b;
 	const char *store;
 	FILE *f;
-	int ch, status = 0, all_spacings = 0;
+	int ch, status = 0;
 
 	cli_init("railfit");
 	memset(&fo, 0, sizeof fo);
-	fo.min_eta = 0.5;
-	if ((sets = rail_calloc((size_t)argc + 1, sizeof *sets)) == NULL) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
-	}
-	while ((ch = getopt_long(argc, argv, ":b:f:ho:s:t:V", longopts,
-	    NULL)) != -1) {
+	cli_model_init(&opt.m, argc);
+	while ((ch = getopt_long(argc, argv, ":" CLI_MODEL_OPTSTRING "f:ho:V",
+	    longopts, NULL)) != -1) {
+		if (cli_model_opt(&opt.m, ch, optarg))
+			continue;
 		switch (ch) {
-		case 'b':
-			if (rail_band_parse(optarg, "Hz", &opt.band_lo,
-			    &opt.band_hi) < 0)
-				cli_usage_error("--band: %s", rail_error());
-			if (opt.band_lo < 0 || opt.band_hi > RAIL_PREDICT_MAX_HZ)
-				cli_usage_error("--band: %s: from 0 to %g Hz",
-				    optarg, RAIL_PREDICT_MAX_HZ);
-			break;
 		case 'f':
 			if (fitlist != NULL)
 				cli_usage_error("--fit given twice; name the "
@@ -244,74 +214,10 @@ main(int argc, char **argv)
 				return CLI_EXIT_DATA;
 			}
 			break;
-		case 's':
-			opt.speed = cli_speed("--speed", optarg);
-			if (!(opt.speed > 0))
-				cli_usage_error("--speed: %s is not positive",
-				    optarg);
-			break;
-		case 't':
-			if (rail_tolerance_parse(optarg, &fo.tol) < 0)
-				cli_usage_error("--tolerance: %s", rail_error());
-			break;
 		case 'V':
 			cli_version();
-		case OPT_ALL_SPACINGS:
-			all_spacings = 1;
-			break;
-		case OPT_MAX_SPACING:
-			max_spacing = cli_quantity("--max-spacing", optarg, "m");
-			if (!(max_spacing > 0))
-				cli_usage_error("--max-spacing: %s is not "
-				    "positive", optarg);
-			break;
-		case OPT_MIN_ETA:
-			fo.min_eta = cli_quantity("--min-eta", optarg, "1");
-			if (!(fo.min_eta >= 0 && fo.min_eta < 1))
-				cli_usage_error("--min-eta: %s is not in [0, 1)",
-				    optarg);
-			break;
 		case OPT_NO_STORE:
 			opt.no_store = 1;
-			break;
-		case OPT_SET:
-			sets[nsets++] = optarg;
-			break;
-		case OPT_SPACING: {
-			double *v, *q;
-			size_t n, j;
-
-			if (rail_list_parse(optarg, "m", &v, &n) < 0)
-				cli_usage_error("--spacing: %s", rail_error());
-			for (j = 0; j < n; j++)
-				if (!(v[j] > 0))
-					cli_usage_error("--spacing: %s: spacings "
-					    "must be positive", optarg);
-			if ((q = rail_realloc(sp, (nsp + n) * sizeof *q)) ==
-			    NULL) {
-				cli_warn(NULL, "%s", rail_error());
-				return CLI_EXIT_DATA;
-			}
-			sp = q;
-			memcpy(sp + nsp, v, n * sizeof *v);
-			nsp += n;
-			free(v);
-			break;
-		}
-		case OPT_TRACK:
-			if (track != NULL)
-				cli_usage_error("--track given twice");
-			track = optarg;
-			break;
-		case OPT_TRAIN:
-			if (train != NULL)
-				cli_usage_error("--train given twice");
-			train = optarg;
-			break;
-		case OPT_VEHICLE:
-			if (vehicle != NULL)
-				cli_usage_error("--vehicle given twice");
-			vehicle = optarg;
 			break;
 		default:
 			cli_bad_option(argv, ch);
@@ -323,8 +229,6 @@ main(int argc, char **argv)
 		cli_usage_error("--fit: name the parameters to fit (--fit s,kc)");
 	if (opt.no_store && opt.store != NULL)
 		cli_usage_error("--store and --no-store exclude each other");
-	if (nsp > 0 && train != NULL)
-		cli_usage_error("--spacing and --train exclude each other");
 	for (tok = strtok_r(fitlist, ",", &save); tok != NULL;
 	    tok = strtok_r(NULL, ",", &save)) {
 		rail_params probe;
@@ -343,23 +247,13 @@ main(int argc, char **argv)
 	if (fo.nnames == 0)
 		cli_usage_error("--fit: no parameter named");
 
-	/* The model, as every tool loads it (cli_params). */
-	if (cli_params(&opt.params, track, vehicle, (const char *const *)sets,
-	    nsets) < 0)
+	/* The model, as every tool loads it (cli_params), and the spacings. */
+	if (cli_model_finish(&opt.m) < 0)
 		return CLI_EXIT_DATA;
-	free(sets);
-	sets = NULL;
-	if (nsp == 0) {
-		if (train == NULL)
-			train = "train-metro3";
-		if (rail_match_spacings(train, all_spacings, max_spacing, &sp,
-		    &nsp) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			return CLI_EXIT_DATA;
-		}
-	}
-	fo.spacing = sp;
-	fo.nspacing = nsp;
+	fo.min_eta = opt.m.min_eta;
+	fo.tol = opt.m.tol;
+	fo.spacing = opt.m.spacing;
+	fo.nspacing = opt.m.nspacing;
 
 	if (argc == 0)
 		status |= cli_each_block("-", stdin, one_block, NULL);
@@ -389,12 +283,12 @@ main(int argc, char **argv)
 	if (nrecs == 0) {
 		cli_warn(input, "no peaks blocks to fit");
 		status = 1;
-	} else if ((b = rail_fit(&opt.params, &fo, recs, nrecs)) == NULL) {
+	} else if ((b = rail_fit(&opt.m.params, &fo, recs, nrecs)) == NULL) {
 		cli_warn(input, "%s", rail_error());
 		status = 1;
 	} else {
-		if (describe(b, nsp > 0 && train == NULL ? NULL : train, sp,
-		    nsp, max_spacing, fo.min_eta, &fo.tol) < 0) {
+		if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,
+		    opt.m.max_spacing, fo.min_eta, &fo.tol) < 0) {
 			cli_warn(NULL, "%s", rail_error());
 			status = 1;
 		}
@@ -415,7 +309,7 @@ main(int argc, char **argv)
 		free((void *)recs[i].sd);
 	}
 	free(recs);
-	free(sp);
+	cli_model_free(&opt.m);
 	free(fitlist);
 	free(input);
 	free(opt.store);

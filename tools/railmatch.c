@@ -47,14 +47,7 @@ static const char usage_text[] =
     "  -V, --version           the version\n";
 
 static struct {
-	double speed;			/* 0: from the stream */
-	double band_lo, band_hi;	/* both 0: from the stream */
-	rail_tolerance tol;
-	double min_eta;
-	double max_spacing;
-	double *spacing;
-	size_t nspacing;
-	const char *train;
+	cli_model_opts m;		/* the model, train and tolerance */
 	int summary;
 	double wheel_d;			/* 0: none */
 	int no_store;
@@ -72,7 +65,6 @@ static struct {
 } cache;
 
 static rail_campaign *campaign;
-static char **sets;		/* the --set arguments, in order */
 
 static int
 predictions(double speed, double lo, double hi, double df)
@@ -83,8 +75,8 @@ predictions(double speed, double lo, double hi, double df)
 	free(cache.pred);
 	cache.pred = NULL;
 	cache.valid = 0;
-	if (rail_match_predictions(&opt.params, speed, opt.spacing,
-	    opt.nspacing, lo, hi, &opt.tol, df, opt.min_eta, &cache.pred,
+	if (rail_match_predictions(&opt.m.params, speed, opt.m.spacing,
+	    opt.m.nspacing, lo, hi, &opt.m.tol, df, opt.m.min_eta, &cache.pred,
 	    &cache.n) < 0)
 		return -1;
 	cache.speed = speed;
@@ -106,16 +98,16 @@ describe(rail_block *b)
 	double v;
 
 	buf[0] = '\0';
-	for (i = 0; i < opt.nspacing && len + 48 < sizeof buf; i++)
+	for (i = 0; i < opt.m.nspacing && len + 48 < sizeof buf; i++)
 		len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%s",
 		    i ? "," : "", rail_format_double(num, sizeof num,
-		    opt.spacing[i]));
-	if (rail_block_set(b, "train", opt.train ? opt.train : "spacings") < 0 ||
+		    opt.m.spacing[i]));
+	if (rail_block_set(b, "train", opt.m.train ? opt.m.train : "spacings") < 0 ||
 	    rail_block_set(b, "spacings_m", buf) < 0 ||
-	    rail_block_set_double(b, "max_spacing_m", opt.max_spacing) < 0 ||
-	    rail_block_set_double(b, "min_eta", opt.min_eta) < 0)
+	    rail_block_set_double(b, "max_spacing_m", opt.m.max_spacing) < 0 ||
+	    rail_block_set_double(b, "min_eta", opt.m.min_eta) < 0)
 		return -1;
-	for (i = 0; (name = rail_params_entry(&opt.params, i, &unit, &v)) !=
+	for (i = 0; (name = rail_params_entry(&opt.m.params, i, &unit, &v)) !=
 	    NULL; i++) {
 		char key[64];
 
@@ -182,13 +174,13 @@ one_block(const char *name, const rail_block *in, void *arg)
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
-	if (rail_block_speed(in, opt.speed, &speed) < 0 ||
-	    rail_block_band(in, opt.band_lo, opt.band_hi, &lo, &hi) < 0)
+	if (rail_block_speed(in, opt.m.speed, &speed) < 0 ||
+	    rail_block_band(in, opt.m.band_lo, opt.m.band_hi, &lo, &hi) < 0)
 		return -1;
 	df = rail_block_df(in);
 	if (predictions(speed, lo, hi, df) < 0)
 		return -1;
-	if ((out = rail_match_block(in, speed, cache.pred, cache.n, &opt.tol,
+	if ((out = rail_match_block(in, speed, cache.pred, cache.n, &opt.m.tol,
 	    df, NULL)) == NULL)
 		return -1;
 	if (describe(out) < 0 ||
@@ -220,61 +212,34 @@ one_block(const char *name, const rail_block *in, void *arg)
 }
 
 enum {
-	OPT_MAX_SPACING = 256, OPT_ALL_SPACINGS, OPT_MIN_ETA, OPT_NO_STORE, OPT_SET,
-	OPT_SPACING, OPT_SUMMARY, OPT_TRACK, OPT_TRAIN, OPT_VEHICLE,
-	OPT_WHEEL_DIAMETER
+	OPT_NO_STORE = 256, OPT_SUMMARY, OPT_WHEEL_DIAMETER
 };
 
 int
 main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
-		{ "band", required_argument, NULL, 'b' },
+		CLI_MODEL_LONGOPTS,
 		{ "help", no_argument, NULL, 'h' },
-		{ "all-spacings", no_argument, NULL, OPT_ALL_SPACINGS },
-		{ "max-spacing", required_argument, NULL, OPT_MAX_SPACING },
-		{ "min-eta", required_argument, NULL, OPT_MIN_ETA },
 		{ "no-store", no_argument, NULL, OPT_NO_STORE },
 		{ "output", required_argument, NULL, 'o' },
-		{ "set", required_argument, NULL, OPT_SET },
-		{ "spacing", required_argument, NULL, OPT_SPACING },
-		{ "speed", required_argument, NULL, 's' },
 		{ "store", required_argument, NULL, 'o' },
 		{ "summary", no_argument, NULL, OPT_SUMMARY },
-		{ "tolerance", required_argument, NULL, 't' },
-		{ "track", required_argument, NULL, OPT_TRACK },
-		{ "train", required_argument, NULL, OPT_TRAIN },
-		{ "vehicle", required_argument, NULL, OPT_VEHICLE },
 		{ "version", no_argument, NULL, 'V' },
 		{ "wheel-diameter", required_argument, NULL, OPT_WHEEL_DIAMETER },
 		{ NULL, 0, NULL, 0 }
 	};
-	const char *track = NULL, *vehicle = NULL;
-	size_t nsets = 0, i;
+	size_t i;
 	FILE *f;
-	int ch, status = 0, all_spacings = 0;
+	int ch, status = 0;
 
 	cli_init("railmatch");
-	opt.min_eta = 0.5;
-	opt.max_spacing = 20;
-	if ((sets = rail_calloc((size_t)argc + 1, sizeof *sets)) == NULL) {
-		cli_warn(NULL, "%s", rail_error());
-		return CLI_EXIT_DATA;
-	}
-	while ((ch = getopt_long(argc, argv, ":b:ho:s:t:V", longopts, NULL)) !=
-	    -1) {
+	cli_model_init(&opt.m, argc);
+	while ((ch = getopt_long(argc, argv, ":" CLI_MODEL_OPTSTRING "ho:V",
+	    longopts, NULL)) != -1) {
+		if (cli_model_opt(&opt.m, ch, optarg))
+			continue;
 		switch (ch) {
-		case 'b':
-			if (rail_band_parse(optarg, "Hz", &opt.band_lo,
-			    &opt.band_hi) < 0)
-				cli_usage_error("--band: %s", rail_error());
-			if (opt.band_lo < 0)
-				cli_usage_error("--band: %s: negative frequency",
-				    optarg);
-			if (opt.band_hi > RAIL_PREDICT_MAX_HZ)
-				cli_usage_error("--band: %s: predictions go up to "
-				    "%g Hz", optarg, RAIL_PREDICT_MAX_HZ);
-			break;
 		case 'h':
 			fputs(usage_text, stdout);
 			return cli_finish(CLI_EXIT_OK);
@@ -286,78 +251,13 @@ main(int argc, char **argv)
 				return CLI_EXIT_DATA;
 			}
 			break;
-		case 's':
-			opt.speed = cli_speed("--speed", optarg);
-			if (!(opt.speed > 0))
-				cli_usage_error("--speed: %s is not positive",
-				    optarg);
-			break;
-		case 't':
-			if (rail_tolerance_parse(optarg, &opt.tol) < 0)
-				cli_usage_error("--tolerance: %s", rail_error());
-			break;
 		case 'V':
 			cli_version();
-		case OPT_ALL_SPACINGS:
-			all_spacings = 1;
-			break;
-		case OPT_MAX_SPACING:
-			opt.max_spacing = cli_quantity("--max-spacing", optarg,
-			    "m");
-			if (!(opt.max_spacing > 0))
-				cli_usage_error("--max-spacing: %s is not "
-				    "positive", optarg);
-			break;
-		case OPT_MIN_ETA:
-			opt.min_eta = cli_quantity("--min-eta", optarg, "1");
-			if (!(opt.min_eta >= 0 && opt.min_eta < 1))
-				cli_usage_error("--min-eta: %s is not in [0, 1)",
-				    optarg);
-			break;
 		case OPT_NO_STORE:
 			opt.no_store = 1;
 			break;
-		case OPT_SET:
-			sets[nsets++] = optarg;
-			break;
-		case OPT_SPACING: {
-			double *v, *q;
-			size_t n, j;
-
-			if (rail_list_parse(optarg, "m", &v, &n) < 0)
-				cli_usage_error("--spacing: %s", rail_error());
-			for (j = 0; j < n; j++)
-				if (!(v[j] > 0))
-					cli_usage_error("--spacing: %s: spacings "
-					    "must be positive", optarg);
-			if ((q = rail_realloc(opt.spacing, (opt.nspacing + n) *
-			    sizeof *q)) == NULL) {
-				cli_warn(NULL, "%s", rail_error());
-				return CLI_EXIT_DATA;
-			}
-			opt.spacing = q;
-			memcpy(opt.spacing + opt.nspacing, v, n * sizeof *v);
-			opt.nspacing += n;
-			free(v);
-			break;
-		}
 		case OPT_SUMMARY:
 			opt.summary = 1;
-			break;
-		case OPT_TRACK:
-			if (track != NULL)
-				cli_usage_error("--track given twice");
-			track = optarg;
-			break;
-		case OPT_TRAIN:
-			if (opt.train != NULL)
-				cli_usage_error("--train given twice");
-			opt.train = optarg;
-			break;
-		case OPT_VEHICLE:
-			if (vehicle != NULL)
-				cli_usage_error("--vehicle given twice");
-			vehicle = optarg;
 			break;
 		case OPT_WHEEL_DIAMETER:
 			opt.wheel_d = cli_quantity("--wheel-diameter", optarg,
@@ -374,29 +274,12 @@ main(int argc, char **argv)
 	argv += optind;
 	if (opt.no_store && opt.store != NULL)
 		cli_usage_error("--store and --no-store exclude each other");
-	if (opt.nspacing > 0 && opt.train != NULL)
-		cli_usage_error("--spacing and --train exclude each other");
-
-	/* The model: defaults, files, then the overrides (cli_params). */
-	if (cli_params(&opt.params, track, vehicle, (const char *const *)sets,
-	    nsets) < 0)
+	/* The model: defaults, files, the overrides, then the spacings. */
+	if (cli_model_finish(&opt.m) < 0)
 		return CLI_EXIT_DATA;
-	free(sets);
-	sets = NULL;
-	if (opt.nspacing == 0) {
-		if (opt.train == NULL)
-			opt.train = "train-metro3";
-		/* Neighbouring wheels by default: between two wheels further
-		 * apart, the wheels in between reflect the wave first. */
-		if (rail_match_spacings(opt.train, all_spacings,
-		    opt.max_spacing, &opt.spacing, &opt.nspacing) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			return CLI_EXIT_DATA;
-		}
-	}
 	if (opt.wheel_d > 0 && !opt.summary)
 		cli_usage_error("--wheel-diameter: only with --summary");
-	if (opt.summary && (campaign = rail_campaign_new(&opt.tol)) == NULL) {
+	if (opt.summary && (campaign = rail_campaign_new(&opt.m.tol)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
@@ -430,7 +313,7 @@ main(int argc, char **argv)
 		rail_campaign_free(campaign);
 	}
 	free(cache.pred);
-	free(opt.spacing);
+	cli_model_free(&opt.m);
 	free(opt.store);
 	if (rail_store_sync() < 0) {
 		cli_warn(NULL, "%s", rail_error());
