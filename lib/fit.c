@@ -30,7 +30,8 @@
  * may change partner as the fit moves.  Residuals are (f - f_pred) / sd,
  * sd the peak's frequency uncertainty (its own, or df / sqrt(12), a bin).
  * Phase 1 is an M-estimate with Tukey's biweight (c = 4.685 times the
- * residuals' MAD scale), which an outlier cannot drag; phase 2 keeps the
+ * residuals' MAD scale, or their uncertainty where that is larger), which
+ * an outlier cannot drag; phase 2 keeps the
  * peaks within 3.5 of those scales (no weight on the others) and solves the
  * weighted least squares, whose covariance s^2 (J^T W J)^-1, s^2 the
  * residual scatter per degree of freedom (or White's estimate where it is
@@ -727,8 +728,12 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			    0.5 * (a[m / 2 - 1] + a[m / 2]));
 		}
 		free(a);
-		if (!(F->scale > 1e-6))
-			F->scale = 1e-6;
+		/* Never below the peaks' own uncertainty: with few peaks the
+		 * MAD of residuals that happen to agree can be a tenth of it,
+		 * and the peaks 3.5 of those tenths off, no outliers at all,
+		 * would be dropped and the interval made as narrow. */
+		if (!(F->scale > 1))
+			F->scale = 1;
 	}
 	for (i = 0; i < F->npk; i++) {
 		double u;
