@@ -8,12 +8,13 @@ campaigns each of 5 records of 20 s at speeds drawn from 10 to 30 m/s.
 
 The count of campaigns whose 95 % interval holds the true s is tested
 against the binomial law of a true coverage of 95 %: it must not fall
-below the count that Binomial(N, 0.95) undershoots with probability
-below 1 % (so a coverage of 88 % fails more often than not), nor may the
-intervals be so wide that a coverage of 99.5 % is likelier than 95 %
-(the ratio of the standardised errors' spread to 1, by the same token,
-reported).  The fitted values' bias is reported and bounded by 3 of its
-standard errors."""
+below the 1 % quantile of Binomial(N, 0.95) (108 of 120: a coverage of
+88 % fails more often than not); every one of N inside, which a 95 %
+coverage gives with probability 0.95^N (0.2 % for 120), fails too, as
+intervals too wide.  The mean of ln(fitted/true) must lie within 3 of its
+standard errors (and 0.1 %) of 0; the spread of the errors in units of
+their standard errors is reported.  With the default 40 campaigns per
+value (RAIL_FIT_SYNTH_CAMPAIGNS) this takes some minutes."""
 
 import math
 import os
@@ -24,7 +25,7 @@ import numpy as np
 from railtest import Tap, parse_stream, run
 
 t = Tap()
-NCAMP = int(os.environ.get("RAIL_FIT_SYNTH_CAMPAIGNS", "30"))
+NCAMP = int(os.environ.get("RAIL_FIT_SYNTH_CAMPAIGNS", "40"))
 TRUE = (45e6, 100e6, 150e6)
 
 
