@@ -252,6 +252,16 @@ cli_model_init(cli_model_opts *m, int argc)
 		cli_out_of_memory();
 }
 
+/* A file option given at most once. */
+static int
+model_file(const char **slot, const char *opt, const char *arg)
+{
+	if (*slot != NULL)
+		cli_usage_error("%s given twice", opt);
+	*slot = arg;
+	return 1;
+}
+
 int
 cli_model_opt(cli_model_opts *m, int ch, const char *arg)
 {
@@ -309,20 +319,11 @@ cli_model_opt(cli_model_opts *m, int ch, const char *arg)
 		free(v);
 		return 1;
 	case CLI_OPT_TRACK:
-		if (m->track != NULL)
-			cli_usage_error("--track given twice");
-		m->track = arg;
-		return 1;
+		return model_file(&m->track, "--track", arg);
 	case CLI_OPT_TRAIN:
-		if (m->train != NULL)
-			cli_usage_error("--train given twice");
-		m->train = arg;
-		return 1;
+		return model_file(&m->train, "--train", arg);
 	case CLI_OPT_VEHICLE:
-		if (m->vehicle != NULL)
-			cli_usage_error("--vehicle given twice");
-		m->vehicle = arg;
-		return 1;
+		return model_file(&m->vehicle, "--vehicle", arg);
 	}
 	return 0;
 }
