@@ -13,7 +13,8 @@ rail_signal_src = files('recording.c', 'sndio.c', 'spool.c', 'textread.c',
   'metafile.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c',
   'psdblock.c')
 rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
-  'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c')
+  'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c',
+  'peakloc.c')
 rail_store_src = files('store.c', 'recname.c')
 rail_synth_src = files('synth.c')
 rail_plot_src = files('plot.c', 'plot_output.c')
