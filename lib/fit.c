@@ -11,25 +11,36 @@
  * few, else Chebyshev nodes over its range, and every prediction followed
  * over the nodes is interpolated to each record's speed by the barycentric
  * Lagrange formula (Berrut and Trefethen, SIAM Review 46 (2004) 501-517).
- * The derivative of a predicted frequency f with respect to x_j comes from
- * the implicit function theorem on g = Arg(eta_r(f, x)) = 0 mod 2 pi:
- * df/dx_j = -(dg/dx_j) / (dg/df), both by finite differences at the root.
- * The band is walked at the start of each phase; at the other steps each
- * root is moved to the new parameters from its first-order guess and
- * polished by Newton steps, the walk standing in when that fails.
+ * The derivative of a root f with respect to x_j comes from the implicit
+ * function theorem on g = Arg(eta_r(f, x)) = 0 mod 2 pi: df/dx_j =
+ * -(dg/dx_j) / (dg/df), both by finite differences at the root.  The band
+ * is walked at the start of each phase; at the other steps each root is
+ * moved to the new parameters from its first-order guess and polished by
+ * Newton steps, the walk standing in when that fails.
+ *
+ * What is paired and fitted, though, is not the root but the maximum of
+ * the model's rail PSD near it (peak_nodes, peakloc.c: a measured peak is
+ * a maximum of the response, 0.2 to 0.5 % below the root), or where
+ * railpeaks would see that maximum when a record says how its peaks were
+ * found (measured_peak), located at every node and every evaluation, with
+ * its own derivatives by the implicit function theorem on d ln S / df = 0;
+ * so the Jacobian is that of the maxima, and nothing is held fixed between
+ * iterations.
  *
  * The pairing is railmatch's (the nearest prediction within the tolerance,
  * of |eta_r| >= min_eta) and is made again at every step, so that a peak
  * may change partner as the fit moves.  Residuals are (f - f_pred) / sd,
  * sd the peak's frequency uncertainty (its own, or df / sqrt(12), a bin).
  * Phase 1 is an M-estimate with Tukey's biweight (c = 4.685 times the
- * residuals' MAD scale), which an outlier cannot drag; phase 2 keeps the
+ * residuals' MAD scale, or their uncertainty where that is larger), which
+ * an outlier cannot drag; phase 2 keeps the
  * peaks within 3.5 of those scales (no weight on the others) and solves the
  * weighted least squares, whose covariance s^2 (J^T W J)^-1, s^2 the
  * residual scatter per degree of freedom (or White's estimate where it is
  * larger), gives the 95 % intervals with Student's t.  Both phases take Levenberg-Marquardt steps (Marquardt,
  * J. SIAM 11 (1963) 431-441): a step is kept only when the cost falls.
- * A parameter on which no paired prediction depends is not fitted and is
+ * A parameter on which the paired predictions hardly depend (doubling it
+ * moves them by less than one uncertainty in all) is not fitted and is
  * reported as undetermined, at its start value, with the interval 0 to
  * inf; a fit with fewer paired peaks than parameters + 1 is refused.
  * Only the peaks inside each record's band are paired, and not one that
@@ -37,23 +48,32 @@
  * lies nearer to than any interference.
  */
 #include "fit.h"
+#include "peakloc.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define RAIL_FIT_NODES 7
+#define NLOC RAIL_PEAKLOC_NLOC
 #define TUKEY_C 4.685
 #define KEEP_C 3.5
 #define MAX_ITER 60
 
 #define P RAIL_FIT_MAX
 
-/* A prediction followed over the speed nodes. */
+/* A prediction followed over the speed nodes: the root of the phase
+ * condition and, when the model's rail PSD has one near it at every node
+ * (peak), that PSD's maximum, which is what is paired and fitted. */
 struct ftrack {
 	double L;
 	double f[RAIL_FIT_NODES], eta[RAIL_FIT_NODES];
 	double d[RAIL_FIT_NODES][P];	/* df/dx_j */
+	int peak;
+	double m[RAIL_FIT_NODES];	/* the maximum (f where !peak) */
+	double dm[RAIL_FIT_NODES][P];	/* dm/dx_j */
+	/* ln S - ln S(m) at m + (j - NLOC / 2) delta (measured) */
+	double u[RAIL_FIT_NODES][NLOC];
 };
 
 /* The state at one x: the parameters, the tracks, the residuals. */
@@ -79,6 +99,7 @@ struct fit {
 	double *r, *J, *w, *sd, *fp;
 	double scale;			/* robust scale of the residuals */
 	int phase;
+	double delta;			/* of the local curve (0: none needed) */
 };
 
 static double *
@@ -133,6 +154,59 @@ root_derivatives(struct fit *F, const struct state *s, double f, double V,
 			return -1;
 		*v = v0;
 		d[j] = gf != 0 ? -(g1 - g0) / h / gf : 0;
+	}
+	return 0;
+}
+
+#define PEAK_REACH 0.02			/* of the root, either way */
+
+/*
+ * The maxima of every track of s at every node: searched within
+ * PEAK_REACH of the root from the seed, the root itself or (from, when
+ * the track was followed from another state) the maximum there moved by
+ * its derivatives.  A track the pairing cannot use (|eta_r| below
+ * min_eta at every node), or near whose root the PSD has no maximum at
+ * some node (a spacing the half vehicle lacks: the gap between cars),
+ * keeps the roots (peak 0).
+ */
+static int
+peak_nodes(const struct fit *F, struct state *s, const struct state *from,
+    const double *dx)
+{
+	size_t i, k, j;
+
+	for (i = 0; i < s->ntr; i++) {
+		struct ftrack *x = &s->tr[i];
+		const struct ftrack *a = from != NULL ? &from->tr[i] : NULL;
+		double emax = 0;
+		int rc;
+
+		for (k = 0; k < F->nodes; k++)
+			emax = fmax(emax, x->eta[k]);
+		x->peak = emax >= F->o->min_eta;
+		for (k = 0; k < F->nodes && x->peak; k++) {
+			double seed = x->f[k];
+
+			if (a != NULL && a->peak) {
+				seed = a->m[k];
+				for (j = 0; j < F->np; j++)
+					seed += a->dm[k][j] * dx[j];
+			}
+			rc = rail_peakloc_max(&s->p, F->V[k], seed,
+			    x->f[k] * (1 - PEAK_REACH),
+			    x->f[k] * (1 + PEAK_REACH), &x->m[k]);
+			if (rc == 1)
+				rc = rail_peakloc_polish(&s->p, F->V[k],
+				    F->o->names, F->active, F->np, F->delta,
+				    &x->m[k], x->dm[k], x->u[k]);
+			if (rc < 0)
+				return -1;
+			x->peak = rc == 1;
+		}
+		if (!x->peak) {
+			memcpy(x->m, x->f, sizeof x->m);
+			memcpy(x->dm, x->d, sizeof x->dm);
+		}
 	}
 	return 0;
 }
@@ -192,7 +266,7 @@ predict_nodes(struct fit *F, struct state *s)
 	s->tr = tr;
 	s->ntr = nt;
 	tr = NULL;
-	rc = 0;
+	rc = peak_nodes(F, s, NULL, NULL);
 out:
 	for (k = 0; k < F->nodes; k++)
 		free(pr[k]);
@@ -212,6 +286,7 @@ static int
 track_nodes(struct fit *F, const struct state *s, struct state *t)
 {
 	struct ftrack *tr = NULL;
+	double dx[P];
 	size_t i, k, j;
 	int it;
 
@@ -255,7 +330,9 @@ track_nodes(struct fit *F, const struct state *s, struct state *t)
 	free(t->tr);
 	t->tr = tr;
 	t->ntr = s->ntr;
-	return 0;
+	for (j = 0; j < F->np; j++)
+		dx[j] = t->x[j] - s->x[j];
+	return peak_nodes(F, t, s, dx) < 0 ? -2 : 0;
 fail:
 	free(tr);
 	rail_error_clear();
@@ -279,6 +356,21 @@ interp(const struct fit *F, const double *v, size_t stride, double V)
 		den += q;
 	}
 	return num / den;
+}
+
+/* What railpeaks makes of track x's peak in record R (peakloc.c). */
+static double
+measured_peak(const struct fit *F, const struct ftrack *x,
+    const rail_fit_record *R, double m)
+{
+	double u[NLOC];
+	size_t j;
+
+	if (!x->peak || !R->parabolic)
+		return m;
+	for (j = 0; j < NLOC; j++)
+		u[j] = interp(F, &x->u[0][j], NLOC, R->speed);
+	return rail_peakloc_measured(u, F->delta, R->df, R->kernel_sd, m);
 }
 
 static double
@@ -330,7 +422,8 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			for (t = 0; fi >= R->band_lo && fi <= R->band_hi &&
 			    t < s->ntr; t++) {
 				const struct ftrack *x = &s->tr[t];
-				double ft = interp(F, x->f, 1, R->speed), dd;
+				double ft = measured_peak(F, x, R,
+				    interp(F, x->m, 1, R->speed)), dd;
 
 				dd = fabs(ft - fi);
 				if (!(dd <= tol) || !(dd < best) ||
@@ -354,7 +447,7 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			F->r[q] = (fi - F->fp[q]) / F->sd[q];
 			for (j = 0; j < F->np; j++)
 				F->J[q * P + j] = interp(F,
-				    &s->tr[bt].d[0][j], P, R->speed) / F->sd[q];
+				    &s->tr[bt].dm[0][j], P, R->speed) / F->sd[q];
 		}
 	}
 	if (rescale) {
@@ -373,8 +466,12 @@ evaluate(struct fit *F, struct state *s, int rescale)
 			    0.5 * (a[m / 2 - 1] + a[m / 2]));
 		}
 		free(a);
-		if (!(F->scale > 1e-6))
-			F->scale = 1e-6;
+		/* Never below the peaks' own uncertainty: with few peaks the
+		 * MAD of residuals that happen to agree can be a tenth of it,
+		 * and the peaks 3.5 of those tenths off, no outliers at all,
+		 * would be dropped and the interval made as narrow. */
+		if (!(F->scale > 1))
+			F->scale = 1;
 	}
 	for (i = 0; i < F->npk; i++) {
 		double u;
@@ -633,6 +730,11 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 		    rail_tolerance_hz(&o->tol, R->df, R->band_hi));
 	}
 	F.first[nrec] = F.npk;
+	/* The local curves reach the bins an estimate may use (measured_peak). */
+	for (r = 0; r < nrec; r++)
+		if (rec[r].parabolic && rec[r].df > 0 && rec[r].kernel_sd >= 0)
+			F.delta = fmax(F.delta, (2.5 * rec[r].df + sqrt(3.0) *
+			    rec[r].kernel_sd) / (NLOC / 2));
 	if (F.npk == 0) {
 		rail_fail("no peaks to fit");
 		goto fail;
@@ -704,17 +806,15 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 		    "at the start: nothing to fit");
 		goto fail;
 	}
-	/* A parameter no paired prediction depends on cannot be fitted. */
+	/* A parameter the paired predictions hardly depend on cannot be
+	 * fitted: one whose doubling moves them by less than one uncertainty
+	 * in all (sqrt(A_jj) ln 2 < 1, the cost's rise by less than 1).  The
+	 * maxima depend a little on every vehicle parameter, the car body's
+	 * mass too, where the phase condition does not depend at all. */
 	normal(&F, A, bb);
-	{
-		double amax = 0;
-
-		for (j = 0; j < F.np; j++)
-			amax = fmax(amax, A[j * P + j]);
-		for (j = 0; j < F.np; j++)
-			if (!(A[j * P + j] > 1e-16 * amax) || amax == 0)
-				F.active[j] = 0;
-	}
+	for (j = 0; j < F.np; j++)
+		if (!(sqrt(A[j * P + j]) * M_LN2 >= 1))
+			F.active[j] = 0;
 	/* With no more paired peaks than parameters, the peaks fix the
 	 * parameters exactly or not at all, and nothing says how well. */
 	for (j = 0; j < F.np; j++)
@@ -895,6 +995,11 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 			if (rail_block_append_row(b, row) < 0)
 				goto fail;
 		}
+	goto out;
+fail:
+	rail_block_free(b);
+	b = NULL;
+out:
 	state_free(&cur);
 	state_free(&tmp);
 	free(F.first);
@@ -906,17 +1011,27 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	free(F.fp);
 	free(start_fp);
 	return b;
-fail:
-	rail_block_free(b);
-	state_free(&cur);
-	state_free(&tmp);
-	free(F.first);
-	free(F.pair);
-	free(F.r);
-	free(F.J);
-	free(F.w);
-	free(F.sd);
-	free(F.fp);
-	free(start_fp);
-	return NULL;
+}
+
+int
+rail_fit_record_welch(rail_fit_record *R, const rail_block *b)
+{
+	const char *interp = rail_block_get(b, "interpolation");
+	const char *win = rail_block_get(b, "window");
+	double fs, nseg;
+
+	R->parabolic = interp != NULL && strcmp(interp, "parabolic-db") == 0;
+	R->kernel_sd = 0;
+	if (win == NULL || rail_block_get_double(b, "nperseg", &nseg) < 0 ||
+	    rail_block_get_double(b, "fs_hz", &fs) < 0) {
+		rail_error_clear();
+		return 0;
+	}
+	if (!(nseg >= 2 && nseg <= 16777216) || nseg != floor(nseg) ||
+	    !(fs > 0) || !isfinite(fs))
+		return rail_fail("nperseg %g at fs_hz %g: not a Welch segment",
+		    nseg, fs);
+	if (rail_peakloc_kernel_sd(win, (size_t)nseg, fs, &R->kernel_sd) < 0)
+		return -1;
+	return 0;
 }
