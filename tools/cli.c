@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include <getopt.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "escape.h"
@@ -19,6 +20,18 @@ cli_init(const char *name)
 {
 	cli_progname = name;
 	opterr = 0;
+#ifdef M_MMAP_THRESHOLD
+	/*
+	 * HDF5 allocates (and clears) over half a megabyte for each file it
+	 * opens, its metadata cache, and frees it at close.  glibc serves
+	 * that from fresh pages of its own mapping, so that a store write
+	 * (several files opened) cost some 200 page faults: a third of
+	 * railpeaks' time with a store.  Blocks under 2 MiB come from the
+	 * heap, and up to 16 MiB of freed heap is kept for the next file.
+	 */
+	mallopt(M_MMAP_THRESHOLD, 2 << 20);
+	mallopt(M_TRIM_THRESHOLD, 16 << 20);
+#endif
 }
 
 noreturn void
