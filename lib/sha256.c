@@ -1,10 +1,30 @@
+/*
+ * sha256.c: SHA-256 (FIPS 180-4), for the provenance of stored records.
+ *
+ * Every source a store records is hashed whole, so the hash runs at the
+ * speed of the store.  Where the CPU has the SHA extensions (x86 SHA-NI:
+ * sha256rnds2, sha256msg1, sha256msg2; Intel, "Intel SHA Extensions", Gulley
+ * et al. 2013, describes their use) the blocks go through them, about nine
+ * times faster than the portable compression function below, which stays
+ * the reference and the fallback; both are tested against Python's hashlib
+ * (tests/core/sha256_hashlib.py).
+ */
 #include "sha256.h"
 
 #include <errno.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "rail.h"
+#include "sha256_private.h"
+
+#if (defined(__x86_64__) || defined(__i386__)) && \
+    (defined(__GNUC__) || defined(__clang__))
+#define HAVE_SHANI 1
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
 
 static const uint32_t K[64] = {
 	0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1,
@@ -23,7 +43,7 @@ static const uint32_t K[64] = {
 #define ROR(x, n) (((x) >> (n)) | ((x) << (32 - (n))))
 
 static void
-block(rail_sha256 *c, const unsigned char *p)
+block(uint32_t *hs, const unsigned char *p)
 {
 	uint32_t w[64], a, b, d, e, f, g, h, cc, t1, t2;
 	int i;
@@ -36,8 +56,8 @@ block(rail_sha256 *c, const unsigned char *p)
 		uint32_t s1 = ROR(w[i - 2], 17) ^ ROR(w[i - 2], 19) ^ (w[i - 2] >> 10);
 		w[i] = w[i - 16] + s0 + w[i - 7] + s1;
 	}
-	a = c->h[0]; b = c->h[1]; cc = c->h[2]; d = c->h[3];
-	e = c->h[4]; f = c->h[5]; g = c->h[6]; h = c->h[7];
+	a = hs[0]; b = hs[1]; cc = hs[2]; d = hs[3];
+	e = hs[4]; f = hs[5]; g = hs[6]; h = hs[7];
 	for (i = 0; i < 64; i++) {
 		t1 = h + (ROR(e, 6) ^ ROR(e, 11) ^ ROR(e, 25)) +
 		    ((e & f) ^ (~e & g)) + K[i] + w[i];
@@ -46,8 +66,122 @@ block(rail_sha256 *c, const unsigned char *p)
 		h = g; g = f; f = e; e = d + t1;
 		d = cc; cc = b; b = a; a = t1 + t2;
 	}
-	c->h[0] += a; c->h[1] += b; c->h[2] += cc; c->h[3] += d;
-	c->h[4] += e; c->h[5] += f; c->h[6] += g; c->h[7] += h;
+	hs[0] += a; hs[1] += b; hs[2] += cc; hs[3] += d;
+	hs[4] += e; hs[5] += f; hs[6] += g; hs[7] += h;
+}
+
+static void
+blocks_portable(uint32_t h[8], const unsigned char *p, size_t n)
+{
+	for (; n > 0; n--, p += 64)
+		block(h, p);
+}
+
+#ifdef HAVE_SHANI
+/*
+ * The same compression with the SHA extensions.  sha256rnds2 does two
+ * rounds on the state held as the words (A, B, E, F) and (C, D, G, H);
+ * after two rounds the old A, B, E, F are the new C, D, G, H, so the two
+ * registers swap roles at each call.  sha256msg1 and sha256msg2 compute the
+ * message schedule four words at a time: W[t..t+3] from W[t-16..t-13] and
+ * W[t-15..t-12] (sigma0), W[t-7..t-4] (the words between, by alignr), and
+ * W[t-2..t-1] (sigma1).
+ */
+__attribute__((target("sha,sse4.1,ssse3")))
+static void
+blocks_shani(uint32_t h[8], const unsigned char *p, size_t n)
+{
+	const __m128i be = _mm_set_epi64x(0x0c0d0e0f08090a0bLL,
+	    0x0405060700010203LL);
+	__m128i st0, st1, t, m[4], w, save0, save1;
+	int i;
+
+	/* h[0..3] = A B C D, h[4..7] = E F G H (lane 0 first). */
+	t = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)(const void *)
+	    &h[0]), 0xB1);			/* C D A B -> lanes B A D C */
+	st1 = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)(const void *)
+	    &h[4]), 0x1B);			/* H G F E */
+	st0 = _mm_alignr_epi8(t, st1, 8);	/* F E B A: ABEF */
+	st1 = _mm_blend_epi16(st1, t, 0xF0);	/* H G D C: CDGH */
+	for (; n > 0; n--, p += 64) {
+		save0 = st0;
+		save1 = st1;
+		for (i = 0; i < 4; i++)
+			m[i] = _mm_shuffle_epi8(_mm_loadu_si128(
+			    (const __m128i *)(const void *)(p + 16 * i)), be);
+#pragma GCC unroll 16
+		for (i = 0; i < 16; i++) {
+			if (i >= 4)
+				m[i & 3] = _mm_sha256msg2_epu32(_mm_add_epi32(
+				    _mm_sha256msg1_epu32(m[i & 3],
+				    m[(i + 1) & 3]), _mm_alignr_epi8(
+				    m[(i + 3) & 3], m[(i + 2) & 3], 4)),
+				    m[(i + 3) & 3]);
+			w = _mm_add_epi32(m[i & 3], _mm_loadu_si128(
+			    (const __m128i *)(const void *)&K[4 * i]));
+			st1 = _mm_sha256rnds2_epu32(st1, st0, w);
+			st0 = _mm_sha256rnds2_epu32(st0, st1,
+			    _mm_shuffle_epi32(w, 0x0E));
+		}
+		st0 = _mm_add_epi32(st0, save0);
+		st1 = _mm_add_epi32(st1, save1);
+	}
+	t = _mm_shuffle_epi32(st0, 0x1B);	/* A B E F -> lanes F E B A */
+	st1 = _mm_shuffle_epi32(st1, 0xB1);	/* D C H G */
+	st0 = _mm_blend_epi16(t, st1, 0xF0);	/* D C B A */
+	st1 = _mm_alignr_epi8(st1, t, 8);	/* H G F E */
+	_mm_storeu_si128((__m128i *)(void *)&h[0], st0);
+	_mm_storeu_si128((__m128i *)(void *)&h[4], st1);
+}
+
+static int
+cpu_has_shani(void)
+{
+	unsigned a, b, c, d;
+
+	if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & (1u << 9)) ||
+	    !(c & (1u << 19)))
+		return 0;		/* SSSE3, SSE4.1 */
+	if (__get_cpuid_max(0, NULL) < 7)
+		return 0;
+	__cpuid_count(7, 0, a, b, c, d);
+	return (b & (1u << 29)) != 0;	/* SHA */
+}
+#endif
+
+/* 0 not chosen yet, else 1 + RAIL_SHA256_PORTABLE or RAIL_SHA256_SHANI. */
+static atomic_int chosen;
+
+int
+rail_sha256_select(int impl)
+{
+	int have = 0;
+
+#ifdef HAVE_SHANI
+	have = cpu_has_shani();
+#endif
+	if (impl == RAIL_SHA256_AUTO)
+		impl = have ? RAIL_SHA256_SHANI : RAIL_SHA256_PORTABLE;
+	if (impl == RAIL_SHA256_SHANI && !have)
+		return -1;
+	atomic_store_explicit(&chosen, 1 + impl, memory_order_relaxed);
+	return impl;
+}
+
+static void
+blocks(uint32_t h[8], const unsigned char *p, size_t n)
+{
+	int c = atomic_load_explicit(&chosen, memory_order_relaxed);
+
+	if (c == 0)
+		c = 1 + rail_sha256_select(RAIL_SHA256_AUTO);
+#ifdef HAVE_SHANI
+	if (c == 1 + RAIL_SHA256_SHANI) {
+		blocks_shani(h, p, n);
+		return;
+	}
+#endif
+	blocks_portable(h, p, n);
 }
 
 void
@@ -78,11 +212,14 @@ rail_sha256_update(rail_sha256 *c, const void *data, size_t n)
 		n -= k;
 		if (c->nbuf < 64)
 			return;
-		block(c, c->buf);
+		blocks(c->h, c->buf, 1);
 		c->nbuf = 0;
 	}
-	for (; n >= 64; p += 64, n -= 64)
-		block(c, p);
+	if (n >= 64) {
+		blocks(c->h, p, n / 64);
+		p += n / 64 * 64;
+		n %= 64;
+	}
 	memcpy(c->buf, p, n);
 	c->nbuf = n;
 }

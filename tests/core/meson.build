@@ -16,3 +16,7 @@ test('stream_numpy', python, args : files('stream_numpy.py'),
 test('dtoa_python', python, args : files('dtoa_python.py'),
   depends : streamcat, env : test_env, protocol : 'tap',
   suite : ['scipy', 'core'], timeout : 120)
+sha256sum = executable('sha256sum', 'sha256sum.c', dependencies : rail_core_dep,
+  include_directories : include_directories('../../lib'))
+test('sha256_hashlib', python, args : files('sha256_hashlib.py'),
+  depends : sha256sum, env : test_env, protocol : 'tap', suite : ['unit', 'core'])
