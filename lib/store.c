@@ -2618,7 +2618,7 @@ appends(const struct rec *r, const char *table)
  */
 static int
 store_append(struct wctx *w, const char *name, const char *file,
-    const rail_block *t)
+    const rail_block *t, const rail_block *t2)
 {
 	char *rel = record_relpath(name), *final = NULL, *tmp = NULL;
 	hid_t f;
@@ -2637,6 +2637,8 @@ store_append(struct wctx *w, const char *name, const char *file,
 		goto out;
 	}
 	rc = write_table(f, t);
+	if (rc == 0 && t2 != NULL)
+		rc = write_table(f, t2);
 	if (H5Fclose(f) < 0 && rc == 0)
 		rc = rail_fail("cannot write %s", tmp);
 	if (rc == 0)
@@ -2743,15 +2745,43 @@ pre_psd(struct wctx *w, void *arg)
 	return 0;
 }
 
-/* Store b (a record, or a table of one); its final name into name, and
- * into the record of renamed when that is not NULL. */
+/*
+ * also, a table made from b (b's digest under the key "TABLE_sha256"), as
+ * the next table of the derivation, goes with b under its record, so that
+ * both are stored in one step or neither is.
+ */
+static int
+check_also(const struct wctx *w, const rail_block *b, const rail_block *also,
+    const char *name)
+{
+	const char *table = rail_block_table(b), *given;
+	long rank = derived_rank(table);
+	char key[64], hex[65];
+
+	if (rank < 0 || derived_rank(rail_block_table(also)) != rank + 1)
+		return rail_fail("%s: record %s: a %s table is not made from "
+		    "%s; not stored", w->sp.name, name, rail_block_table(also),
+		    table);
+	snprintf(key, sizeof key, "%s_sha256", table);
+	rail_table_digest(b, hex);
+	if ((given = rail_block_get(also, key)) == NULL ||
+	    strcmp(given, hex) != 0)
+		return rail_fail("%s: record %s: the %s are not made from "
+		    "these %s; not stored", w->sp.name, name,
+		    rail_block_table(also), table);
+	return 0;
+}
+
+/* Store b (a record, or a table of one), and also (a table made from it)
+ * when not NULL; its final name into name, and into the record of renamed
+ * (and of also) when that is not NULL. */
 static int
 put(const char *store, const rail_block *b, int istable, int strict,
-    char *name, size_t namesz, rail_block *renamed)
+    char *name, size_t namesz, rail_block *renamed, rail_block *also)
 {
 	struct wctx w;
 	struct rec *r = NULL, *old = NULL;
-	rail_block *t;
+	rail_block *t, *t2 = NULL;
 	char *canon = NULL, *final = NULL;
 	const char *proposed = rail_block_record(b), *bst, *only = "";
 	char *oldfile = NULL, *stale = NULL;
@@ -2805,17 +2835,26 @@ put(const char *store, const rail_block *b, int istable, int strict,
 		goto out;
 	if (istable && check_parent(&w, b, old, final, canon, strict) < 0)
 		goto out;
+	if (also != NULL && (!istable || check_also(&w, b, also, final) < 0)) {
+		if (!istable)
+			rail_fail("%s: a psd is stored alone", store);
+		goto out;
+	}
 	if (linked && link_moved(&w, final, &stale) < 0)
 		goto out;
 	if (istable && old != NULL && appends(old, rail_block_table(b))) {
 		/* The common case, a new table of the record (railpeaks after
 		 * railwelch -o): the record file as it is, and the table. */
-		if ((t = table_from_block(b, old->meta)) == NULL) {
+		if ((t = table_from_block(b, old->meta)) == NULL ||
+		    (also != NULL &&
+		    (t2 = table_from_block(also, old->meta)) == NULL)) {
+			rail_block_free(t);
 			rail_error_prefix(store);
 			goto out;
 		}
-		rc = store_append(&w, final, oldfile, t);
+		rc = store_append(&w, final, oldfile, t, t2);
 		rail_block_free(t);
+		rail_block_free(t2);
 		/* (index_commit: the links of a renamed store, if any) */
 		if (rc < 0 || index_commit(&w) < 0 ||
 		    (w.fid < 0 && (w.fid = h5open(w.sp.abs, 0)) < 0) ||
@@ -2853,7 +2892,9 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	} else if ((r = rec_from_block(b, final, canon)) == NULL)
 		goto out;
 	if (w.pre == NULL && ((t = table_from_block(b, r->meta)) == NULL ||
-	    rec_set_table(r, t) < 0)) {
+	    rec_set_table(r, t) < 0 || (also != NULL &&
+	    ((t2 = table_from_block(also, r->meta)) == NULL ||
+	    rec_set_table(r, t2) < 0)))) {
 		rail_error_prefix(store);
 		goto out;
 	}
@@ -2875,6 +2916,10 @@ stored:
 		strcpy(name, final);
 	if (renamed != NULL && strcmp(final, rail_block_record(renamed)) != 0 &&
 	    rail_block_set_record(renamed, final) < 0)
+		goto out;
+	if (renamed != NULL && also != NULL &&
+	    strcmp(final, rail_block_record(also)) != 0 &&
+	    rail_block_set_record(also, final) < 0)
 		goto out;
 	rc = 0;
 out:
@@ -2905,20 +2950,27 @@ int
 rail_store_put_record(const char *store, const rail_block *psd, char *name,
     size_t namesz)
 {
-	return put(store, psd, 0, 0, name, namesz, NULL);
+	return put(store, psd, 0, 0, name, namesz, NULL, NULL);
 }
 
 int
 rail_store_put_table(const char *store, const rail_block *b)
 {
-	return put(store, b, 1, 0, NULL, 0, NULL);
+	return put(store, b, 1, 0, NULL, 0, NULL, NULL);
 }
 
 int
 rail_store_put(const char *store, rail_block *b)
 {
 	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, 0, NULL,
-	    0, b);
+	    0, b, NULL);
+}
+
+int
+rail_store_put_pair(const char *store, rail_block *b, rail_block *also)
+{
+	return put(store, b, strcmp(rail_block_table(b), "psd") != 0, 0, NULL,
+	    0, b, also);
 }
 
 int
@@ -2927,7 +2979,16 @@ rail_store_add(const char *store, rail_block *b)
 	if (strcmp(rail_block_table(b), "psd") == 0)
 		return rail_fail("%s: a stream stores no psd table into the "
 		    "store it names (give -o to store it)", store);
-	return put(store, b, 1, 1, NULL, 0, b);
+	return put(store, b, 1, 1, NULL, 0, b, NULL);
+}
+
+int
+rail_store_add_pair(const char *store, rail_block *b, rail_block *also)
+{
+	if (strcmp(rail_block_table(b), "psd") == 0)
+		return rail_fail("%s: a stream stores no psd table into the "
+		    "store it names (give -o to store it)", store);
+	return put(store, b, 1, 1, NULL, 0, b, also);
 }
 
 /* ------------------------------------------------------------- reading */

@@ -73,6 +73,15 @@ int rail_store_put(const char *store, rail_block *b);
  */
 int rail_store_add(const char *store, rail_block *b);
 /*
+ * rail_store_put and rail_store_add for b and a table made from it, as the
+ * next table of the derivation (railmatch's predictions from its matches),
+ * in one step, so that both are stored or neither: also must carry b's
+ * digest (rail_table_digest) under the key TABLE_sha256 of b's table
+ * (matches_sha256), and takes b's record name in the store.
+ */
+int rail_store_put_pair(const char *store, rail_block *b, rail_block *also);
+int rail_store_add_pair(const char *store, rail_block *b, rail_block *also);
+/*
  * The group commit: every store call makes its records visible at once and
  * safe from a kill of the writer (rename(2)); this flushes to disk what the
  * process has stored since the last call, so that it also survives a power

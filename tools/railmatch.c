@@ -126,10 +126,13 @@ describe(rail_block *b)
 	return 0;
 }
 
-/* Store b when it names a store, and give it the record's name there,
- * as railwelch -o does, so that the stream and the store agree. */
+/*
+ * Store b when it names a store, with p (its predictions, when b is the
+ * matches) in one step, both or neither, and give both the record's name
+ * there, as railwelch -o does, so that the stream and the store agree.
+ */
 static int
-put(const char *name, rail_block *b, const char *what)
+put(const char *name, rail_block *b, rail_block *p, const char *what)
 {
 	const char *store = rail_block_get(b, "store");
 
@@ -137,8 +140,9 @@ put(const char *name, rail_block *b, const char *what)
 		return 0;
 	/* A store that only the stream names takes only what it can show
 	 * to be the record's (rail_store_add). */
-	if ((opt.store != NULL ? rail_store_put(store, b) :
-	    rail_store_add(store, b)) < 0) {
+	if ((p != NULL ? (opt.store != NULL ? rail_store_put_pair(store, b,
+	    p) : rail_store_add_pair(store, b, p)) : (opt.store != NULL ?
+	    rail_store_put(store, b) : rail_store_add(store, b))) < 0) {
 		cli_warn(name, "record %s: storing the %s: %s",
 		    rail_block_record(b), what, rail_error());
 		return 1;
@@ -146,36 +150,29 @@ put(const char *name, rail_block *b, const char *what)
 	return 0;
 }
 
-/* The predictions of the record as a table of their own, after its
- * matches (whose record name the store may have given); stored only when
- * the matches were (store: 1), never beside matches that are not there. */
-static int
-predictions_table(const char *name, const rail_block *matches, int store)
+/* The predictions of the record as a table of their own, with the digest
+ * of the matches they belong to (rail-store(5)). */
+static rail_block *
+predictions_table(const rail_block *matches)
 {
 	rail_block *p = rail_predictions_block(matches, cache.pred, cache.n);
 	char hex[65];
-	int status = 0;
 
 	if (p == NULL)
-		return -1;
-	/* The matches these predictions belong to (rail-store(5)). */
+		return NULL;
 	rail_table_digest(matches, hex);
 	if (!opt.no_store && rail_block_get(p, "store") != NULL &&
 	    rail_block_set(p, "matches_sha256", hex) < 0) {
 		rail_block_free(p);
-		return -1;
+		return NULL;
 	}
-	if (store)
-		status = put(name, p, "predictions");
-	cli_write_block(p);
-	rail_block_free(p);
-	return status;
+	return p;
 }
 
 static int
 one_block(const char *name, const rail_block *in, void *arg)
 {
-	rail_block *out;
+	rail_block *out, *pred;
 	double speed, lo, hi, df;
 	int status = 0;
 
@@ -207,9 +204,14 @@ one_block(const char *name, const rail_block *in, void *arg)
 			return -1;
 		}
 	}
-	status = put(name, out, "matches");
+	if ((pred = predictions_table(out)) == NULL) {
+		rail_block_free(out);
+		return -1;
+	}
+	status = put(name, out, pred, "matches");
 	cli_write_block(out);
-	status |= predictions_table(name, out, status == 0);
+	cli_write_block(pred);
+	rail_block_free(pred);
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
 		rail_block_free(out);
@@ -423,7 +425,7 @@ main(int argc, char **argv)
 		} else {
 			if (opt.store != NULL)
 				rail_block_set(s, "store", opt.store);
-			status |= put("summary", s, "summary");
+			status |= put("summary", s, NULL, "summary");
 			cli_write_block(s);
 			rail_block_free(s);
 		}

@@ -15,6 +15,7 @@
 
 #include <hdf5.h>
 
+#include "digest.h"
 #include "sha256.h"
 #include "store.h"
 #include "../unit.h"
@@ -448,6 +449,106 @@ review(void)
 	free(st);
 }
 
+/* A small table of one column, for a record made from source. */
+static rail_block *
+small_table(const char *table, const char *record, const char *source,
+    double v)
+{
+	rail_block *b = rail_block_new(table, record);
+	double row[1];
+
+	row[0] = v;
+	rail_block_set(b, "source", source);
+	rail_block_set(b, "channel", "1");
+	rail_block_add_column(b, "freq_hz", "Hz");
+	rail_block_append_row(b, row);
+	return b;
+}
+
+/* The digest stored with a table (its table_sha256 attribute). */
+static int
+stored_digest(const char *store, const char *rec, const char *table,
+    char hex[65])
+{
+	rail_block *b = rail_store_get(store, rec, table);
+
+	if (b == NULL)
+		return -1;
+	rail_table_digest(b, hex);
+	rail_block_free(b);
+	return 0;
+}
+
+/* Matches and their predictions stored in one step (railmatch): both or
+ * neither. */
+static void
+pairs(void)
+{
+	char name[256], hex[65], got[65], *st = strdup(path("pair.h5"));
+	rail_block *psd, *pk, *mt, *pr, *b;
+	const char *src = path("pair.wav");
+
+	touch(src, "pair recording");
+	psd = make_psd("p/ch1", src, 9, 2.0);
+	pk = make_peaks("p/ch1", src, 3);
+	mt = small_table("matches", "p/ch1", src, 661.5);
+	pr = small_table("predictions", "p/ch1", src, 666.25);
+	CHECK(rail_store_put_record(st, psd, name, sizeof name) == 0 &&
+	    rail_store_put_table(st, pk) == 0, "psd and peaks stored (%s)",
+	    rail_error());
+	rail_table_digest(mt, hex);
+	rail_block_set(pr, "matches_sha256", "0123");
+	CHECK(rail_store_put_pair(st, mt, pr) < 0 &&
+	    strstr(rail_error(), "not made from these matches") != NULL,
+	    "predictions of other matches refused: %s", rail_error());
+	CHECK(has_table(st, "pair/ch1", "matches") == 0 &&
+	    has_table(st, "pair/ch1", "predictions") == 0,
+	    "and neither table stored");
+	CHECK(rail_store_put_pair(st, pk, pr) < 0 &&
+	    has_table(st, "pair/ch1", "predictions") == 0,
+	    "predictions are not made from peaks: refused (%s)", rail_error());
+	rail_block_set(pr, "matches_sha256", hex);
+	CHECK(rail_store_put_pair(st, mt, pr) == 0,
+	    "matches and predictions in one step (%s)", rail_error());
+	CHECK(strcmp(rail_block_record(mt), "pair/ch1") == 0 &&
+	    strcmp(rail_block_record(pr), "pair/ch1") == 0,
+	    "both take the record's name in the store: %s, %s",
+	    rail_block_record(mt), rail_block_record(pr));
+	b = rail_store_get(st, "pair/ch1", "predictions");
+	CHECK(b != NULL && same_bits(pr, b) && rail_block_get(b,
+	    "matches_sha256") != NULL && stored_digest(st, "pair/ch1",
+	    "matches", got) == 0 && strcmp(got, rail_block_get(b,
+	    "matches_sha256")) == 0,
+	    "the predictions come back, naming the stored matches' digest");
+	rail_block_free(b);
+	CHECK(has_table(st, "pair/ch1", "peaks") == 1 &&
+	    has_table(st, "pair/ch1", "psd") == 1, "psd and peaks kept");
+	/* Again, replacing both (the record is rewritten, not appended). */
+	rail_block_free(mt);
+	rail_block_free(pr);
+	mt = small_table("matches", "p/ch1", src, 700.0);
+	pr = small_table("predictions", "p/ch1", src, 705.0);
+	rail_table_digest(mt, hex);
+	rail_block_set(pr, "matches_sha256", hex);
+	CHECK(rail_store_put_pair(st, mt, pr) == 0 &&
+	    stored_digest(st, "pair/ch1", "matches", got) == 0 &&
+	    strcmp(got, hex) == 0, "a second pair replaces the matches (%s)",
+	    rail_error());
+	b = rail_store_get(st, "pair/ch1", "predictions");
+	CHECK(b != NULL && same_bits(pr, b), "and the predictions");
+	rail_block_free(b);
+	/* From a stream that names the store: the matches' parent checked. */
+	rail_block_set(mt, "peaks_sha256", "fedc");
+	CHECK(rail_store_add_pair(st, mt, pr) < 0 &&
+	    strstr(rail_error(), "not the one these matches were made from") !=
+	    NULL, "add_pair checks the matches' peaks: %s", rail_error());
+	rail_block_free(psd);
+	rail_block_free(pk);
+	rail_block_free(mt);
+	rail_block_free(pr);
+	free(st);
+}
+
 int
 main(void)
 {
@@ -461,6 +562,7 @@ main(void)
 
 	if (mkdtemp(tmpdir) == NULL)
 		return 1;
+	pairs();
 	mkdir(path("a"), 0777);
 	mkdir(path("b"), 0777);
 	mkdir(path("c"), 0777);
