@@ -9,9 +9,11 @@
  * index is copied, the copy edited, flushed and renamed, and only when the
  * set of records changes.  rename(2) is atomic, so a reader (or the next
  * writer after a SIGKILL) finds the old file or the new one, never a mix.
- * Writers are serialised by flock(2) on STORE.d/.lock, which the kernel
- * releases when its holder dies: no stale lock, and one lock, so no
- * deadlock.  Readers take no lock.
+ * Writers of the index are serialised by flock(2) on STORE.d/.lock, and
+ * writers of one record's file by a byte of the same file (record_lock);
+ * the kernel releases both when their holder dies: no stale lock, and one
+ * order (the store's before a record's), so no deadlock.  Readers take no
+ * lock.
  */
 #define _GNU_SOURCE		/* syncfs(2) */
 #include "store.h"
@@ -82,7 +84,9 @@ struct rec {
 
 struct wctx {
 	struct spath sp;
-	int lockfd;
+	int lockfd;		/* the store's lock; -1 on the fast path */
+	int fast;		/* adding a table under its record's lock only */
+	int reclock;		/* the record file, flock'ed (record_lock) */
 	hid_t fid;		/* the index, read-only */
 	unsigned long seq;	/* temporary names */
 	struct strv pending;	/* names given in this call, not yet indexed */
@@ -1813,6 +1817,8 @@ end_write(struct wctx *w)
 {
 	if (w->fid >= 0)
 		H5Fclose(w->fid);
+	if (w->reclock >= 0)
+		close(w->reclock);	/* releases the record's flock */
 	if (w->lockfd >= 0)
 		close(w->lockfd);	/* releases the flock */
 	if (w->pre != NULL)
@@ -1900,8 +1906,8 @@ private_dir(const char *store, const char *path, uid_t owner, uid_t *uid)
  * (writing a new record's file) is not serialised with other writers.
  */
 static int
-begin_write(struct wctx *w, const char *store, int create,
-    int (*pre)(struct wctx *, void *), void *arg)
+begin_write_mode(struct wctx *w, const char *store, int create,
+    int (*pre)(struct wctx *, void *), void *arg, int fast)
 {
 	struct stat st;
 	char *lock;
@@ -1910,8 +1916,10 @@ begin_write(struct wctx *w, const char *store, int create,
 
 	memset(w, 0, sizeof *w);
 	w->lockfd = -1;
+	w->reclock = -1;
 	w->fid = -1;
 	w->tmpfd = -1;
+	w->fast = fast;
 	h5_quiet();
 	if (sp_init(&w->sp, store) < 0)
 		return -1;
@@ -1961,6 +1969,21 @@ begin_write(struct wctx *w, const char *store, int create,
 		}
 	if (pre != NULL && pre(w, arg) < 0)
 		goto fail;
+	if (fast) {
+		/*
+		 * A table added to a record changes no link of the index:
+		 * the index is read as a reader reads it, and the record is
+		 * locked by itself (record_lock).  Anything else takes the
+		 * store's lock (1: not for the fast path).
+		 */
+		if ((s = probe_keep(&w->sp, &w->fid)) != ST_INDEX ||
+		    index_relink(w) < 0 || w->pending.n > 0) {
+			end_write(w);
+			rail_error_clear();
+			return 1;
+		}
+		return 0;
+	}
 	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
 	w->lockfd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC,
@@ -2003,6 +2026,73 @@ begin_write(struct wctx *w, const char *store, int create,
 fail:
 	end_write(w);
 	return -1;
+}
+
+static int
+begin_write(struct wctx *w, const char *store, int create,
+    int (*pre)(struct wctx *, void *), void *arg)
+{
+	return begin_write_mode(w, store, create, pre, arg, 0);
+}
+
+/*
+ * A record file is rewritten only by a writer that holds its record's lock:
+ * one byte of STORE.d/.lock, at an offset hashed from the record's name
+ * (FNV-1a), locked with an open file description lock (F_OFD_SETLKW),
+ * which the kernel releases when its holder dies, as it does the store's
+ * flock on the same file; on Linux the two kinds do not interact, and no
+ * reader takes either (HDF5's own flock of the files it opens is not
+ * disturbed).  Writers that add a table hold this lock alone; writers that
+ * replace a record hold the store's lock first, so no two wait for each
+ * other in the other order.  Two names on one byte only wait for each
+ * other.  0 with w->reclock, 1 when the system has no such locks (then the
+ * store's lock alone serialises writers), or -1.
+ */
+static int
+record_lock(struct wctx *w, const char *name)
+{
+	uint64_t h = 0xcbf29ce484222325u;
+	const unsigned char *p;
+	struct flock fl;
+	char *lock;
+	int fd;
+
+	if (w->reclock >= 0)
+		close(w->reclock);
+	w->reclock = -1;
+	for (p = (const unsigned char *)name; *p; p++)
+		h = (h ^ *p) * 0x100000001b3u;
+	if ((lock = strfmt("%s/.lock", w->sp.dir)) == NULL)
+		return -1;
+	fd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+	if (fd < 0) {
+		rail_fail("%s: %s", lock, strerror(errno));
+		free(lock);
+		return -1;
+	}
+	free(lock);
+#ifdef F_OFD_SETLKW
+	memset(&fl, 0, sizeof fl);
+	fl.l_type = F_WRLCK;
+	fl.l_whence = SEEK_SET;
+	fl.l_start = (off_t)(h >> 2);	/* below 2^62 */
+	fl.l_len = 1;
+	while (fcntl(fd, F_OFD_SETLKW, &fl) < 0) {
+		if (errno == EINTR)
+			continue;
+		close(fd);
+		if (errno == EINVAL)
+			return 1;
+		return rail_fail("cannot lock record %s: %s", name,
+		    strerror(errno));
+	}
+	w->reclock = fd;
+	return 0;
+#else
+	(void)fl;
+	close(fd);
+	return 1;
+#endif
 }
 
 /* The file name of the external link at path, allocated; NULL if none. */
@@ -2479,6 +2569,13 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		    "record or contain one (a folder named like a record); "
 		    "not stored", w->sp.name, name);
 	*linked = 1;
+	if ((st = record_lock(w, name)) < 0 || (st == 1 && w->fast)) {
+		free(target);
+		if (st == 1)
+			rail_fail("%s: record %s: its file cannot be locked",
+			    w->sp.name, name);
+		return -1;
+	}
 	if ((rf = h5open(target, 0)) < 0) {
 		free(target);		/* its file is gone: take the name */
 		return 0;
@@ -2772,12 +2869,20 @@ check_also(const struct wctx *w, const rail_block *b, const rail_block *also,
 	return 0;
 }
 
-/* Store b (a record, or a table of one), and also (a table made from it)
+/*
+ * Store b (a record, or a table of one), and also (a table made from it)
  * when not NULL; its final name into name, and into the record of renamed
- * (and of also) when that is not NULL. */
+ * (and of also) when that is not NULL.  fast: only a table added to a
+ * record that has none of its name (the common case, railpeaks after
+ * railwelch -o), under the record's lock alone, so that writers of other
+ * records go on meanwhile; 1 for anything else, which the caller then
+ * stores with the store's lock (all of it again: nothing is kept of a
+ * failed fast attempt).
+ */
 static int
-put(const char *store, const rail_block *b, int istable, int strict,
-    char *name, size_t namesz, rail_block *renamed, rail_block *also)
+put_mode(const char *store, const rail_block *b, int istable, int strict,
+    char *name, size_t namesz, rail_block *renamed, rail_block *also,
+    int fast)
 {
 	struct wctx w;
 	struct rec *r = NULL, *old = NULL;
@@ -2797,13 +2902,14 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	if (istable && rank >= 1)
 		only = derivation[rank - 1];
 	pc.b = b;
-	if (begin_write(&w, store, !strict, istable ? NULL : pre_psd,
-	    &pc) < 0) {
+	if ((rc = begin_write_mode(&w, store, !strict, istable ? NULL :
+	    pre_psd, &pc, fast)) != 0) {
 		rec_free(pc.r);
 		free(pc.canon);
 		free(pc.final);
-		return -1;
+		return rc > 0 ? 1 : -1;
 	}
+	rc = -1;
 	canon = pc.canon;
 	final = pc.final;
 	if ((canon == NULL && (canon = canonical_source(b)) == NULL) ||
@@ -2842,6 +2948,11 @@ put(const char *store, const rail_block *b, int istable, int strict,
 	}
 	if (linked && link_moved(&w, final, &stale) < 0)
 		goto out;
+	if (w.fast && (old == NULL || w.pending.n > 0 ||
+	    !appends(old, rail_block_table(b)))) {
+		rc = 1;			/* not an addition: under the lock */
+		goto out;
+	}
 	if (istable && old != NULL && appends(old, rail_block_table(b))) {
 		/* The common case, a new table of the record (railpeaks after
 		 * railwelch -o): the record file as it is, and the table. */
@@ -2923,6 +3034,10 @@ stored:
 		goto out;
 	rc = 0;
 out:
+	if (w.fast && rc < 0) {
+		rc = 1;			/* again, under the lock */
+		rail_error_clear();
+	}
 	if (rc == 0)
 		mark_dirty(w.sp.dir);
 	/* The file the old link named, now named by none. */
@@ -2943,6 +3058,21 @@ out:
 	end_write(&w);
 	if (rc == 0 && sync_due() < 0)
 		rc = -1;
+	return rc;
+}
+
+static int
+put(const char *store, const rail_block *b, int istable, int strict,
+    char *name, size_t namesz, rail_block *renamed, rail_block *also)
+{
+	int rc = 1;
+
+	if (istable)
+		rc = put_mode(store, b, istable, strict, name, namesz, renamed,
+		    also, 1);
+	if (rc == 1)
+		rc = put_mode(store, b, istable, strict, name, namesz, renamed,
+		    also, 0);
 	return rc;
 }
 

@@ -16,3 +16,6 @@ endforeach
 test('store_crash', python, args : files('store_crash.py'), env : test_env,
   protocol : 'tap', suite : ['slow', 'store'], timeout : 300,
   depends : [tools['railstore']])
+test('store_parallel', python, args : files('store_parallel.py'),
+  env : test_env, protocol : 'tap', suite : ['slow', 'store'], timeout : 300,
+  depends : [tools['railstore']])
