@@ -14,7 +14,8 @@ rail_signal_src = files('recording.c', 'sndio.c', 'spool.c', 'textread.c',
   'psdblock.c')
 rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
   'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c')
-rail_store_src = files('store.c', 'recname.c')
+rail_store_src = files('store.c', 'store_base.c', 'store_attr.c', 'store_rec.c',
+  'store_index.c', 'store_read.c', 'store_merge.c', 'recname.c')
 rail_synth_src = files('synth.c')
 rail_plot_src = files('plot.c', 'plot_output.c')
 rail_report_src = files('report.c', 'report_html.c', 'svg.c')

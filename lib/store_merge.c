@@ -1,0 +1,557 @@
+/*
+ * store_merge.c: whole-store operations: merging a shard into a store (a
+ * record is its name; equal records skipped, conflicts refused with nothing
+ * merged), packing a store into one self-contained file, checking every
+ * record and finding stray files; and the store's paths and listing fields
+ * for the tools.
+ */
+#include "store.h"
+#include "store_int.h"
+
+#include <sys/file.h>
+#include <sys/stat.h>
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "atomicfile.h"
+#include "escape.h"
+
+/* -------------------------------------------------------- merge, pack */
+
+/*
+ * Metadata equal as sets of key = value, "created" aside, and where the
+ * source was ("source", "source_path") too when where is 0.
+ */
+static int
+meta_equal(const rail_block *a, const rail_block *b, int where)
+{
+	size_t i, na = 0, nb = 0;
+
+	for (i = 0; i < rail_block_nmeta(a); i++) {
+		const char *k = rail_block_meta_key(a, i), *v;
+
+		if (strcmp(k, "created") == 0 || (!where &&
+		    (strcmp(k, "source") == 0 ||
+		    strcmp(k, "source_path") == 0)))
+			continue;
+		na++;
+		v = rail_block_get(b, k);
+		if (v == NULL || strcmp(v, rail_block_meta_value(a, i)) != 0)
+			return 0;
+	}
+	for (i = 0; i < rail_block_nmeta(b); i++) {
+		const char *k = rail_block_meta_key(b, i);
+
+		if (strcmp(k, "created") != 0 && (where ||
+		    (strcmp(k, "source") != 0 &&
+		    strcmp(k, "source_path") != 0)))
+			nb++;
+	}
+	return na == nb;
+}
+
+static int
+table_equal(const rail_block *a, const rail_block *b)
+{
+	size_t j, n = rail_block_nrows(a);
+
+	if (!meta_equal(a, b, 1) || rail_block_ncols(a) != rail_block_ncols(b) ||
+	    n != rail_block_nrows(b))
+		return 0;
+	for (j = 0; j < rail_block_ncols(a); j++) {
+		if (strcmp(rail_block_column_name(a, j),
+		    rail_block_column_name(b, j)) != 0 ||
+		    strcmp(rail_block_column_unit(a, j),
+		    rail_block_column_unit(b, j)) != 0)
+			return 0;
+		if (n > 0 && memcmp(rail_block_column(a, j),
+		    rail_block_column(b, j), n * sizeof(double)) != 0)
+			return 0;
+	}
+	return 1;
+}
+
+/*
+ * NULL when equal, else why not.  With the same source_sha256, where the
+ * source lay does not matter: shards of one campaign processed on two
+ * machines, in the same layout under different folders, are equal.
+ */
+static const char *
+rec_differs(const struct rec *a, const struct rec *b)
+{
+	const char *sa = rail_block_get(a->meta, "source_sha256");
+	const char *sb = rail_block_get(b->meta, "source_sha256");
+	size_t i;
+	long k;
+
+	if ((sa == NULL) != (sb == NULL) || (sa && strcmp(sa, sb) != 0))
+		return "different source_sha256 (the source file changed)";
+	if (!meta_equal(a->meta, b->meta, sa == NULL) || a->ntab != b->ntab)
+		return "different content";
+	for (i = 0; i < a->ntab; i++) {
+		k = store_rec_find(b, rail_block_table(a->tab[i]));
+		if (k < 0 || !table_equal(a->tab[i], b->tab[k]))
+			return "different content";
+	}
+	return NULL;
+}
+
+/* The source_sha256 of each record of the index (NULL-free: "" if none). */
+static int
+index_shas(struct wctx *w, struct strv *names, struct strv *shas)
+{
+	size_t i;
+
+	if (H5Lexists(w->fid, "/records", H5P_DEFAULT) <= 0)
+		return 0;
+	if (store_walk(w->fid, "/records", "", ST_INDEX, names) < 0) {
+		rail_error_prefix(w->sp.name);
+		return -1;
+	}
+	for (i = 0; i < names->n; i++) {
+		char *target = NULL, *sha = NULL;
+		hid_t rf;
+
+		if (store_name_state(w->fid, &w->sp, names->v[i], &target) ==
+		    NAME_RECORD && (rf = store_h5open(target, 0)) >= 0) {
+			sha = store_attr_get(rf, "source_sha256");
+			H5Fclose(rf);
+		}
+		free(target);
+		rail_error_clear();
+		if (store_strv_add(shas, sha ? sha : "") < 0) {
+			free(sha);
+			return -1;
+		}
+		free(sha);
+	}
+	return 0;
+}
+
+int
+rail_store_merge(const char *out, const char *shard, size_t *added,
+    size_t *skipped, void (*warn)(void *arg, const char *record,
+    const char *msg), void *arg)
+{
+	struct rctx c;
+	struct wctx w;
+	struct strv recs = { 0 }, onames = { 0 }, oshas = { 0 };
+	struct strv warns = { 0 }, wrecs = { 0 };
+	char *todo = NULL;
+	size_t i, j;
+	int rc = -1;
+
+	*added = *skipped = 0;
+	if (store_begin_read(&c, shard) < 0)
+		return -1;
+	if (store_list_records(&c, &recs) < 0) {
+		store_end_read(&c);
+		return -1;
+	}
+	if (store_begin_write(&w, out, 1, NULL, NULL) < 0) {
+		store_strv_free(&recs);
+		store_end_read(&c);
+		return -1;
+	}
+	if (index_shas(&w, &onames, &oshas) < 0 ||
+	    (todo = rail_calloc(recs.n + 1, 1)) == NULL)
+		goto done;
+	/*
+	 * A record is its name.  First decide every record, so that a
+	 * conflict leaves OUT as it was; the lock holds the decisions true
+	 * until the end.  todo: 0 already there, 1 new, 2 relink (its file
+	 * is gone).
+	 */
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r, *old = NULL;
+		const char *why, *sha;
+		char *target = NULL, *msg;
+		hid_t rf;
+		int st;
+
+		r = store_load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
+		if (r == NULL)
+			goto done;
+		st = store_name_state(w.fid, &w.sp, recs.v[i], &target);
+		if (st < 0) {
+			rail_fail("%s: record %s: %s", out, recs.v[i],
+			    rail_error());
+			store_rec_free(r);
+			goto done;
+		}
+		if (st == NAME_BLOCKED) {
+			rail_fail("%s: record %s would lie inside a record of "
+			    "%s or contain one; nothing merged", shard,
+			    recs.v[i], out);
+			store_rec_free(r);
+			goto done;
+		}
+		todo[i] = 1;
+		if (st == NAME_RECORD) {
+			todo[i] = 2;
+			if ((rf = store_h5open(target, 0)) >= 0) {
+				old = store_read_rec(rf, recs.v[i]);
+				H5Fclose(rf);
+				if (old == NULL) {
+					rail_error_prefix(target);
+					free(target);
+					store_rec_free(r);
+					goto done;
+				}
+			}
+		}
+		free(target);
+		if (old != NULL) {
+			why = rec_differs(r, old);
+			store_rec_free(old);
+			if (why != NULL) {
+				rail_fail("%s: record %s conflicts with record "
+				    "%s of %s: %s; nothing merged", shard,
+				    recs.v[i], recs.v[i], out, why);
+				store_rec_free(r);
+				goto done;
+			}
+			todo[i] = 0;
+		}
+		sha = rail_block_get(r->meta, "source_sha256");
+		for (j = 0; todo[i] && sha != NULL && j < onames.n; j++) {
+			if (strcmp(oshas.v[j], sha) != 0 ||
+			    strcmp(onames.v[j], recs.v[i]) == 0)
+				continue;
+			msg = store_strfmt("same source_sha256 as record %s (the "
+			    "same recording stored under two paths)",
+			    onames.v[j]);
+			if (msg == NULL || store_strv_add(&warns, msg) < 0 ||
+			    store_strv_add(&wrecs, recs.v[i]) < 0) {
+				free(msg);
+				store_rec_free(r);
+				goto done;
+			}
+			free(msg);
+			break;
+		}
+		if (todo[i] && (store_strv_add(&onames, recs.v[i]) < 0 ||
+		    store_strv_add(&oshas, sha ? sha : "") < 0)) {
+			store_rec_free(r);
+			goto done;
+		}
+		store_rec_free(r);
+	}
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r;
+
+		if (!todo[i]) {
+			(*skipped)++;
+			continue;
+		}
+		r = store_load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
+		if (r == NULL)
+			goto done;
+		/* The record keeps its name and its creation time. */
+		if (store_rec(&w, recs.v[i], r, todo[i] == 1) < 0) {
+			store_rec_free(r);
+			goto done;
+		}
+		store_rec_free(r);
+		(*added)++;
+	}
+	if (store_index_commit(&w) < 0)
+		goto done;
+	store_mark_dirty(w.sp.dir);
+	if (rail_store_sync() < 0)
+		goto done;
+	for (i = 0; warn != NULL && i < warns.n; i++)
+		warn(arg, wrecs.v[i], warns.v[i]);
+	rc = 0;
+done:
+	if (rc < 0)
+		*added = *skipped = 0;
+	free(todo);
+	store_strv_free(&recs);
+	store_strv_free(&onames);
+	store_strv_free(&oshas);
+	store_strv_free(&warns);
+	store_strv_free(&wrecs);
+	store_end_write(&w);
+	store_end_read(&c);
+	return rc;
+}
+
+/*
+ * The temporary files OUT.tmp-PID of packs that died (killed): each live
+ * pack holds a lock on its own, so a file that can be locked is a dead
+ * pack's.
+ */
+static void
+pack_clean(const char *out)
+{
+	char *dir = store_dirname_of(out);
+	const char *base = strrchr(out, '/');
+	size_t n;
+	DIR *d;
+	int dfd;
+	struct dirent *e;
+
+	base = base ? base + 1 : out;
+	n = strlen(base);
+	if (dir == NULL || (dfd = open(dir, O_RDONLY | O_DIRECTORY |
+	    O_CLOEXEC)) < 0) {
+		free(dir);
+		rail_error_clear();
+		return;
+	}
+	free(dir);
+	if ((d = fdopendir(dfd)) == NULL) {
+		close(dfd);
+		return;
+	}
+	while ((e = readdir(d)) != NULL) {
+		const char *p = e->d_name + n + 5;
+		int fd;
+
+		if (strncmp(e->d_name, base, n) != 0 ||
+		    strncmp(e->d_name + n, ".tmp-", 5) != 0 || *p == '\0' ||
+		    strspn(p, "0123456789") != strlen(p))
+			continue;
+		fd = openat(dfd, e->d_name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+		if (fd < 0)
+			continue;
+		if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+			unlinkat(dfd, e->d_name, 0);
+		close(fd);
+	}
+	closedir(d);
+}
+
+int
+rail_store_pack(const char *store, const char *out)
+{
+	struct rctx c;
+	struct strv recs = { 0 };
+	char *tmp = NULL, *d = NULL;
+	hid_t f = -1, gcpl = -1, lcpl = -1, g;
+	size_t i;
+	int rc = -1, tfd = -1;
+
+	if (store_begin_read(&c, store) < 0)
+		return -1;
+	if (store_list_records(&c, &recs) < 0)
+		goto done;
+	if (access(out, F_OK) == 0) {
+		rail_fail("%s: exists; pack writes a new file", out);
+		goto done;
+	}
+	pack_clean(out);
+	if ((tmp = store_strfmt("%s.tmp-%ld", out, (long)getpid())) == NULL)
+		goto done;
+	/* Locked while it is written: only a dead pack's file is removed. */
+	if ((tfd = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW |
+	    O_CLOEXEC, 0666)) < 0 || flock(tfd, LOCK_EX) < 0) {
+		rail_fail("%s: cannot create %s: %s", out, tmp,
+		    strerror(errno));
+		if (tfd >= 0)
+			unlink(tmp);
+		free(tmp);
+		tmp = NULL;
+		goto done;
+	}
+	if ((f = store_h5create_drv(tmp, 0)) < 0) {
+		rail_fail("%s: cannot create %s", out, tmp);
+		goto done;
+	}
+	gcpl = store_gcpl_new();
+	if (store_root_attrs(f, "packed") < 0 || (g = H5Gcreate2(f, "records",
+	    H5P_DEFAULT, gcpl, H5P_DEFAULT)) < 0) {
+		rail_error_prefix(out);
+		goto done;
+	}
+	H5Gclose(g);
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r = store_load_record(store, c.fid, &c.sp, c.layout,
+		    recs.v[i]);
+		char *p;
+
+		if (r == NULL)
+			goto done;
+		p = store_strfmt("/records/%s", recs.v[i]);
+		lcpl = store_lcpl_new(1, recs.v[i]);
+		g = p ? H5Gcreate2(f, p, lcpl, gcpl, H5P_DEFAULT) : -1;
+		H5Pclose(lcpl);
+		lcpl = -1;
+		free(p);
+		if (g < 0 || store_write_rec(g, r) < 0) {
+			if (g < 0)
+				rail_fail("cannot create record %s", recs.v[i]);
+			rail_error_prefix(out);
+			if (g >= 0)
+				H5Gclose(g);
+			store_rec_free(r);
+			goto done;
+		}
+		H5Gclose(g);
+		store_rec_free(r);
+	}
+	if (H5Fclose(f) < 0) {
+		f = -1;
+		rail_fail("%s: cannot write %s", out, tmp);
+		goto done;
+	}
+	f = -1;
+	if (rail_file_fsync(tmp, 0) < 0) {
+		rail_error_prefix(out);
+		goto done;
+	}
+	/* link(2) does not replace: a file made meanwhile is not lost. */
+	if (link(tmp, out) < 0) {
+		rail_fail("%s: %s", out, strerror(errno));
+		goto done;
+	}
+	if ((d = store_dirname_of(out)) != NULL)
+		rail_file_fsync(d, 1);
+	rc = 0;
+done:
+	if (f >= 0)
+		H5Fclose(f);
+	if (gcpl >= 0)
+		H5Pclose(gcpl);
+	if (lcpl >= 0)
+		H5Pclose(lcpl);
+	if (tmp != NULL)
+		unlink(tmp);
+	if (tfd >= 0)
+		close(tfd);
+	free(tmp);
+	free(d);
+	store_strv_free(&recs);
+	store_end_read(&c);
+	return rc;
+}
+
+/* Files under STORE.d that no record names: left by an interrupted writer. */
+static int
+orphans(const char *dir, const char *rel, const struct strv *known,
+    void (*report)(void *, const char *, const char *, int), void *arg)
+{
+	char *path = *rel ? store_strfmt("%s/%s", dir, rel) : rail_strdup(dir);
+	DIR *d;
+	struct dirent *e;
+	int n = 0;
+
+	if (path == NULL || (d = opendir(path)) == NULL) {
+		free(path);
+		return 0;
+	}
+	while ((e = readdir(d)) != NULL) {
+		char *sub, *full;
+		struct stat st;
+
+		if (e->d_name[0] == '.')
+			continue;
+		sub = *rel ? store_strfmt("%s/%s", rel, e->d_name) :
+		    rail_strdup(e->d_name);
+		full = sub ? store_strfmt("%s/%s", dir, sub) : NULL;
+		if (full != NULL && lstat(full, &st) == 0) {
+			if (S_ISDIR(st.st_mode))
+				n += orphans(dir, sub, known, report, arg);
+			else if (!store_strv_has(known, sub)) {
+				report(arg, sub, "file not in the index "
+				    "(left by an interrupted writer; harmless)",
+				    0);
+				n++;
+			}
+		}
+		free(full);
+		free(sub);
+	}
+	closedir(d);
+	free(path);
+	return n;
+}
+
+int
+rail_store_check(const char *store,
+    void (*report)(void *arg, const char *record, const char *msg, int bad),
+    void *arg)
+{
+	struct rctx c;
+	struct strv recs = { 0 }, known = { 0 };
+	size_t i;
+	int bad = 0;
+
+	if (store_begin_read(&c, store) < 0)
+		return -1;
+	if (store_list_records(&c, &recs) < 0) {
+		store_end_read(&c);
+		return -1;
+	}
+	for (i = 0; i < recs.n; i++) {
+		struct rec *r;
+		char *rel;
+
+		/* The file a link names is never a stray, even damaged. */
+		if ((rel = store_record_relpath(recs.v[i])) != NULL) {
+			store_strv_add(&known, rel);
+			free(rel);
+		}
+		if ((r = store_load_record_bare(c.fid, &c.sp, c.layout,
+		    recs.v[i])) == NULL) {
+			report(arg, recs.v[i], rail_error(), 1);
+			bad++;
+			continue;
+		}
+		if (r->ntab == 0) {
+			report(arg, recs.v[i], "no tables", 1);
+			bad++;
+		}
+		store_rec_free(r);
+	}
+	if (c.layout == ST_INDEX)
+		orphans(c.sp.dir, "", &known, report, arg);
+	store_strv_free(&recs);
+	store_strv_free(&known);
+	store_end_read(&c);
+	rail_error_clear();
+	return bad;
+}
+
+int
+rail_store_abspath(const char *store, char *buf, size_t size)
+{
+	char *abs = rail_store_abspath_dup(store);
+
+	if (abs == NULL)
+		return -1;
+	if (strlen(abs) >= size) {
+		free(abs);
+		return rail_fail("%s: path too long", store);
+	}
+	strcpy(buf, abs);
+	free(abs);
+	return 0;
+}
+
+char *
+rail_store_abspath_dup(const char *store)
+{
+	struct spath sp;
+	char *abs;
+
+	if (store_sp_init(&sp, store) < 0)
+		return NULL;
+	abs = rail_strdup(sp.abs);
+	store_sp_free(&sp);
+	return abs;
+}
+
+char *
+rail_store_field(const char *s, int isname)
+{
+	return rail_escape(s, isname ? 0 : RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8);
+}
