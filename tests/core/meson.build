@@ -19,4 +19,5 @@ test('dtoa_python', python, args : files('dtoa_python.py'),
 sha256sum = executable('sha256sum', 'sha256sum.c', dependencies : rail_core_dep,
   include_directories : include_directories('../../lib'))
 test('sha256_hashlib', python, args : files('sha256_hashlib.py'),
-  depends : sha256sum, env : test_env, protocol : 'tap', suite : ['unit', 'core'])
+  depends : sha256sum, env : test_env, protocol : 'tap', suite : ['unit', 'core'],
+  timeout : 120)

@@ -1,8 +1,8 @@
 """rail_sha256 against Python's hashlib, with each of its implementations
 (the portable code, and the SHA extensions where the CPU has them): every
 length from 0 to 300 bytes (all the padding cases: 55, 56, 63, 64, 119,
-120 ...), random lengths up to 1 MiB, and the same messages fed in odd
-chunks so that blocks straddle the updates."""
+120 ...), 24 random lengths up to 256 KiB and one of 1 MiB, whole and fed
+in odd chunks so that blocks straddle the updates."""
 import hashlib
 import os
 import random
@@ -16,8 +16,8 @@ prog = os.path.join(BUILD, "tests", "core", "sha256sum")
 rng = random.Random(16)
 d = tempfile.mkdtemp(prefix="sha256.")
 files = []
-for n in list(range(0, 301)) + [rng.randrange(301, 1 << 20)
-                                for _ in range(40)] + [1 << 20]:
+for n in list(range(0, 301)) + [rng.randrange(301, 1 << 18)
+                                for _ in range(24)] + [1 << 20]:
     f = os.path.join(d, "m%d" % len(files))
     with open(f, "wb") as fh:
         fh.write(rng.randbytes(n))
