@@ -436,8 +436,10 @@ store_append(struct wctx *w, const char *name, const char *file,
 	rc = store_write_table(f, t);
 	if (rc == 0 && t2 != NULL)
 		rc = store_write_table(f, t2);
-	if (H5Fclose(f) < 0 && rc == 0)
-		rc = rail_fail("cannot write %s", tmp);
+	if (rc < 0)
+		H5Fclose(f);
+	else
+		rc = store_h5close_write(f, tmp);
 	if (rc == 0)
 		rc = store_commit_file(tmp, final);
 	if (rc < 0)

@@ -13,6 +13,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -134,13 +135,16 @@ fapl_drv(int writing, int core)
 	H5Pset_file_locking(p, 0, 1);
 	/*
 	 * A file being written is private (a temporary name) and small: it
-	 * is made in memory and written in one piece when it is closed,
-	 * instead of in HDF5's hundreds of small writes and reads.
+	 * is made in memory and written in one piece by store_h5close_write,
+	 * instead of in HDF5's hundreds of small writes and reads.  Not by
+	 * HDF5 at close (a backing store): when that write fails (a full
+	 * disk), HDF5 1.10 keeps the file half closed and crashes closing it
+	 * again at exit.
 	 */
 	if (writing) {
 		H5Pset_libver_bounds(p, H5F_LIBVER_V18, H5F_LIBVER_V18);
 		if (core)
-			H5Pset_fapl_core(p, 1 << 16, 1);
+			H5Pset_fapl_core(p, 1 << 16, 0);
 	}
 	return p;
 }
@@ -185,6 +189,135 @@ store_gcpl_new(void)
 	 * move them to dense storage, condensing its header at each. */
 	H5Pset_link_phase_change(p, ATTR_COMPACT, ATTR_COMPACT - 16);
 	return p;
+}
+
+/* All n bytes of p to fd; 0, or -1 with errno set. */
+static int
+write_all(int fd, const char *p, size_t n)
+{
+	while (n > 0) {
+		ssize_t w = write(fd, p, n);
+
+		if (w < 0) {
+			if (errno == EINTR)
+				continue;
+			return -1;
+		}
+		p += w;
+		n -= (size_t)w;
+	}
+	return 0;
+}
+
+static uint32_t
+rot32(uint32_t x, int k)
+{
+	return x << k | x >> (32 - k);
+}
+
+static uint32_t
+le32(const unsigned char *p)
+{
+	return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+	    (uint32_t)p[3] << 24;
+}
+
+/*
+ * The lookup3 hash of B. Jenkins (2006, "hashlittle" on bytes, initial
+ * value 0), with which HDF5 checksums its metadata (the file format
+ * specification, section II.A).
+ */
+static uint32_t
+lookup3(const unsigned char *k, size_t n)
+{
+	unsigned char tail[12] = { 0 };
+	uint32_t a, b, c;
+
+	a = b = c = 0xdeadbeefu + (uint32_t)n;
+	for (; n > 12; n -= 12, k += 12) {
+		a += le32(k);
+		b += le32(k + 4);
+		c += le32(k + 8);
+		a -= c; a ^= rot32(c, 4); c += b;
+		b -= a; b ^= rot32(a, 6); a += c;
+		c -= b; c ^= rot32(b, 8); b += a;
+		a -= c; a ^= rot32(c, 16); c += b;
+		b -= a; b ^= rot32(a, 19); a += c;
+		c -= b; c ^= rot32(b, 4); b += a;
+	}
+	if (n == 0)
+		return c;
+	memcpy(tail, k, n);
+	a += le32(tail);
+	b += le32(tail + 4);
+	c += le32(tail + 8);
+	c ^= b; c -= rot32(b, 14);
+	a ^= c; a -= rot32(c, 11);
+	b ^= a; b -= rot32(a, 25);
+	c ^= b; c -= rot32(b, 16);
+	a ^= c; a -= rot32(c, 4);
+	b ^= a; b -= rot32(a, 14);
+	c ^= b; c -= rot32(b, 24);
+	return c;
+}
+
+/*
+ * The image of a file still open for writing has a version 2 or 3
+ * superblock whose consistency flags HDF5 1.10 clears for the image
+ * without summing it again, so that HDF5 itself refuses to open what it
+ * gave ("incorrect metadata checksum").  The sum of its first 44 bytes
+ * (8-byte addresses) is written again, as HDF5 writes it at close.
+ */
+static void
+superblock_sum(unsigned char *img, size_t n)
+{
+	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
+	    0x1a, '\n' };
+	uint32_t sum;
+	int i;
+
+	if (n < 48 || memcmp(img, sig, 8) != 0 || (img[8] != 2 &&
+	    img[8] != 3) || img[9] != 8 || img[10] != 8)
+		return;
+	sum = lookup3(img, 44);
+	for (i = 0; i < 4; i++)
+		img[44 + i] = (unsigned char)(sum >> 8 * i);
+}
+
+int
+store_h5close_write(hid_t f, const char *path)
+{
+	ssize_t n;
+	char *img = NULL;
+	int fd = -1, rc = -1, e = 0;
+
+	if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0 ||
+	    (n = H5Fget_file_image(f, NULL, 0)) <= 0) {
+		H5Fclose(f);
+		return rail_fail("cannot write %s: no file image", path);
+	}
+	if ((img = rail_malloc((size_t)n)) == NULL ||
+	    H5Fget_file_image(f, img, (size_t)n) != n) {
+		H5Fclose(f);
+		free(img);
+		return img == NULL ? -1 :
+		    rail_fail("cannot write %s: no file image", path);
+	}
+	/* In memory only: nothing of this close can fail on the disk. */
+	H5Fclose(f);
+	superblock_sum((unsigned char *)img, (size_t)n);
+	fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
+	    0666);
+	if (fd < 0 || write_all(fd, img, (size_t)n) < 0)
+		e = errno;
+	if (fd >= 0 && close(fd) < 0 && e == 0)
+		e = errno;
+	if (e != 0)
+		rail_fail("cannot write %s: %s", path, strerror(e));
+	else
+		rc = 0;
+	free(img);
+	return rc;
 }
 
 /* A new file; core: made in memory (a record, an index), else on disk (a

@@ -186,8 +186,8 @@ index_create(struct wctx *w)
 		goto out;
 	}
 	H5Gclose(g);
-	if (H5Fclose(f) < 0) {
-		rail_fail("%s: cannot write %s", w->sp.name, tmp);
+	if (store_h5close_write(f, tmp) < 0) {
+		rail_error_prefix(w->sp.name);
 		goto out;
 	}
 	if (store_commit_file(tmp, w->sp.abs) < 0) {
@@ -843,12 +843,14 @@ store_index_commit(struct wctx *w)
 	for (j = 0; i == w->pending.n && j < w->pending.n; j++)
 		if (store_verify_link(w, f, w->pending.v[j]) < 0)
 			i = 0;
-	if (H5Fclose(f) < 0 && i == w->pending.n) {
-		rail_fail("%s: cannot write the index", w->sp.name);
+	if (i < w->pending.n) {
+		H5Fclose(f);
 		goto out;
 	}
-	if (i < w->pending.n)
+	if (store_h5close_write(f, tmp) < 0) {
+		rail_error_prefix(w->sp.name);
 		goto out;
+	}
 	H5Fclose(w->fid);
 	w->fid = -1;
 	if (store_commit_file(tmp, w->sp.abs) < 0) {

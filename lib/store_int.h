@@ -94,6 +94,13 @@ hid_t store_h5open(const char *path, int rdwr);
 hid_t store_gcpl_new(void);
 hid_t store_h5create_drv(const char *path, int core);
 hid_t store_h5create(const char *path);
+/*
+ * Close f, a file made or opened for writing in memory (store_h5create,
+ * store_h5open(path, 1)), and write its image to path in one piece; f is
+ * closed whatever happens.  0, or -1 with a message naming path and the
+ * system's reason ("No space left on device").
+ */
+int store_h5close_write(hid_t f, const char *path);
 hid_t store_lcpl_new(int intermediate, const char *name);
 void store_sp_free(struct spath *sp);
 int store_sp_init(struct spath *sp, const char *store);

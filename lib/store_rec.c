@@ -324,9 +324,10 @@ store_write_rec_file(const char *path, const struct rec *r)
 
 	if (f < 0)
 		return rail_fail("cannot create %s", path);
-	rc = store_write_rec(f, r);
-	if (H5Fclose(f) < 0 && rc == 0)
-		rc = rail_fail("cannot write %s", path);
+	if ((rc = store_write_rec(f, r)) < 0)
+		H5Fclose(f);
+	else
+		rc = store_h5close_write(f, path);
 	return rc;
 }
 

@@ -408,36 +408,49 @@ if m.returncode != 0:
          m.stderr.decode().strip())
     skip("4: (store still whole)")
 else:
-    # HDF5 (1.10) keeps the in-memory image of a file whose write at close
-    # failed, and nothing can free it: under LeakSanitizer only these
-    # runs, on a full disk, are spared the leak check (the error paths of
-    # railtools' own code are checked by the other cases).
-    full_env = dict(os.environ)
-    full_env["ASAN_OPTIONS"] = ":".join(
-        o for o in (full_env.get("ASAN_OPTIONS"), "detect_leaks=0") if o)
+    # Under the sanitizers a full disk is checked for leaks too: HDF5
+    # never writes at close (store_h5close_write), so no failed close
+    # leaves it holding a file.
     try:
         run(["railwelch", "-q", "-o", "full/s.h5", "r1.wav"], expect=0)
         codes = []
-        for free in (4, 12, 20, 28, 36, 44, 60):
+        for free in (4, 12, 20, 28, 36, 44, 60, 80, 96, 128):
             st = os.statvfs("full")
             fill = st.f_bavail * st.f_frsize - free * 1024
             with open("full/fill", "wb") as fh:
                 if fill > 0:
                     fh.write(b"\0" * fill)
-            p = run(["railwelch", "-q", "-o", "full/s.h5", "r2.wav"],
-                    env=full_env)
+            p = run(["railwelch", "-q", "-o", "full/s.h5", "r2.wav"])
             codes.append((free, p.returncode, p.stderr.decode()[-200:]))
             q = sh("%s -q -o full/s.h5 r1.wav | %s > /dev/null" %
-                   (tool("railwelch"), tool("railpeaks")), env=full_env)
+                   (tool("railwelch"), tool("railpeaks")))
             codes.append((free, q.returncode, q.stderr.decode()[-200:]))
+            # A new store: its index is made on the full disk too (this
+            # crashed with SIGSEGV at exit, HDF5 closing it a second time).
+            shutil.rmtree("full/n.h5.d", ignore_errors=True)
+            if os.path.exists("full/n.h5"):
+                os.remove("full/n.h5")
+            p = run(["railwelch", "-q", "--nperseg", "8192", "-o",
+                     "full/n.h5", "r1.wav"])
+            codes.append((free, p.returncode, p.stderr.decode()[-200:]))
             os.remove("full/fill")
         t.ok(all(c in (0, 1) for _, c, _ in codes) and
              any(c == 1 for _, c, _ in codes),
              "4: a full disk while storing: exit 1 with a message, never "
              "a crash", codes)
-        p = run(["railstore", "check", "full/s.h5"])
-        t.ok(p.returncode == 0, "4: the store is whole afterwards",
-             p.stdout.decode() + p.stderr.decode())
+        t.ok(all("No space left on device" in e for _, c, e in codes
+                 if c == 1),
+             "4: the message gives the system's reason", codes)
+        for s_ in ("full/s.h5", "full/n.h5"):
+            if os.path.exists(s_):
+                p = run(["railstore", "check", s_])
+                t.ok(p.returncode == 0, "4: %s is whole afterwards" % s_,
+                     p.stdout.decode() + p.stderr.decode())
+            else:
+                t.ok(True, "4: %s was never made (no room)" % s_)
+        p = run(["railwelch", "-q", "-o", "full/n.h5", "r1.wav"])
+        t.ok(p.returncode == 0, "4: with room again, the new store is "
+             "written", p.stderr.decode())
     finally:
         subprocess.run(["umount", "full"])
 t.done()
