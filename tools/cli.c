@@ -166,12 +166,22 @@ cli_close(FILE *f)
 		fclose(f);
 }
 
+/* Whether a failed write to stdout was reported (one message a run). */
+static int stdout_reported;
+
+void
+cli_warn_stdout(const char *msg)
+{
+	if (!stdout_reported && errno != EPIPE)
+		cli_warn("stdout", "%s", msg);
+	stdout_reported = 1;
+}
+
 int
 cli_finish(int status)
 {
 	if (fflush(stdout) == EOF || ferror(stdout)) {
-		if (errno != EPIPE)
-			cli_warn("stdout", "%s", strerror(errno));
+		cli_warn_stdout(strerror(errno));
 		return CLI_EXIT_DATA;
 	}
 	return status;
@@ -218,8 +228,7 @@ cli_write_block(const rail_block *b)
 		exit(cli_finish(CLI_EXIT_DATA));
 	}
 	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
-		if (errno != EPIPE)
-			cli_warn("stdout", "%s", rail_error());
+		cli_warn_stdout(rail_error());
 		exit(CLI_EXIT_DATA);
 	}
 }

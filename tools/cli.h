@@ -43,6 +43,9 @@ FILE *cli_open(const char *path);
 void cli_close(FILE *f);
 /* Flush stdout; a write error (full disk) is reported and exits 1. */
 int cli_finish(int status);
+/* "tool: stdout: msg" for a failed write to stdout, once a run (nothing
+ * for EPIPE: the reader left); cli_finish then says no more. */
+void cli_warn_stdout(const char *msg);
 /*
  * A stream filter's loop: each block of the input stream f (named name in
  * messages) goes to fn, which returns 0, 1 (it failed and said so), or -1

@@ -146,7 +146,7 @@ export_one(const char *store, const char *record, const char *table,
 		found = 1;
 		if (status != EXPORT_WRITE_FAILED &&
 		    rail_block_write(stdout, tabs[j]) < 0) {
-			cli_warn(NULL, "%s", rail_error());
+			cli_warn_stdout(rail_error());
 			status = EXPORT_WRITE_FAILED;
 		}
 	}
@@ -434,7 +434,7 @@ export_tidy(int argc, char **argv, int all, const char *format,
 		}
 		if (t.fmt == FMT_STREAM) {
 			if (rail_block_write(stdout, b) < 0) {
-				cli_warn("stdout", "%s", rail_error());
+				cli_warn_stdout(rail_error());
 				status = CLI_EXIT_DATA;
 			}
 		} else if ((nout == 0 && tidy_header(&t, b) < 0) ||

@@ -333,10 +333,11 @@ if os.path.exists("/dev/full"):
                             "moved/c.h5"], stdout=full,
                            stderr=subprocess.PIPE)
     lines = p.stderr.decode().splitlines()
-    t.ok(p.returncode == 1 and 1 <= len(lines) <= 2 and
-         all("No space left" in x for x in lines),
-         "17: export -a > /dev/full stops at the first failed write",
-         [p.returncode, lines])
+    t.ok(p.returncode == 1 and len(lines) == 1 and
+         lines[0].startswith("railstore: stdout: ") and
+         "No space left on device" in lines[0],
+         "17: export -a > /dev/full stops at the first failed write, "
+         "with one message", [p.returncode, lines])
 else:
     skip("17: no /dev/full")
 
