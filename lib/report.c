@@ -7,6 +7,7 @@
  * same numbers come out of a store and of a stream.
  */
 #include "report_int.h"
+#include "escape.h"
 #include "names.h"
 #include "track.h"
 #include "utf8.h"
@@ -545,6 +546,33 @@ report_fit_param(const rail_block *fit, size_t *i)
 	return NULL;
 }
 
+/*
+ * s at buf + len, %XX-escaped as railstore ls shows it (control
+ * characters, bytes not UTF-8, and for a value '%' too: a name or a
+ * source never moves the terminal's cursor or splits a line), cut to
+ * the room left: the new length.
+ */
+size_t
+report_put_escaped(char *buf, size_t size, size_t len, const char *s,
+    unsigned how)
+{
+	char tmp[3 * 512];
+	size_t n = strlen(s), m;
+
+	if (len >= size)
+		return len;
+	if (n > 512)
+		for (n = 512; n > 0 && ((unsigned char)s[n] & 0xc0) == 0x80;
+		    n--)
+			;
+	m = rail_escape_n(s, n, how | RAIL_ESC_NOT_UTF8, tmp);
+	if (m > size - len - 1)
+		m = size - len - 1;
+	memcpy(buf + len, tmp, m);
+	buf[len + m] = '\0';
+	return len + m;
+}
+
 void
 report_heading(const struct rrec *rec, char *buf, size_t size)
 {
@@ -556,10 +584,13 @@ report_heading(const struct rrec *rec, char *buf, size_t size)
 
 	buf[0] = '\0';
 	if (src != NULL)
-		len += (size_t)snprintf(buf + len, size - len, "%s", src);
-	if (ch != NULL && len < size)
-		len += (size_t)snprintf(buf + len, size - len, "%schannel %s",
-		    len ? ", " : "", ch);
+		len = report_put_escaped(buf, size, len, src,
+		    RAIL_ESC_PERCENT);
+	if (ch != NULL && len < size) {
+		len += (size_t)snprintf(buf + len, size - len, "%schannel ",
+		    len ? ", " : "");
+		len = report_put_escaped(buf, size, len, ch, RAIL_ESC_PERCENT);
+	}
 	if (isfinite(v) && len < size)
 		snprintf(buf + len, size - len, "%s%.1f km/h", len ? ", " : "",
 		    v * 3.6);
@@ -619,10 +650,11 @@ text_record(FILE *out, const struct rrec *q)
 	const rail_block *m = q->matches;
 	size_t i, n = rail_block_nrows(m), nexp = report_nexplained(m);
 	double b = report_meta(m, "param_b");
-	char head[1024], what[256], line[1200];
+	char head[1024], nm[1024], what[256], line[1200];
 
 	report_heading(q, head, sizeof head);
-	put_wrapped(out, q->name, 2);
+	report_put_escaped(nm, sizeof nm, 0, q->name, 0);
+	put_wrapped(out, nm, 2);
 	snprintf(line, sizeof line, "  %s%s%zu peak%s, %zu explained", head,
 	    *head ? "; " : "", n, n == 1 ? "" : "s", nexp);
 	put_wrapped(out, line, 4);
@@ -687,7 +719,7 @@ text_fit(FILE *out, const rail_block *fit)
 {
 	const char *name, *st;
 	size_t i = 0;
-	char line[512];
+	char line[512], nm[128];
 	double v, lo, hi;
 
 	if (fit == NULL)
@@ -699,8 +731,9 @@ text_fit(FILE *out, const rail_block *fit)
 	    report_meta(fit, "residual_rms_hz"));
 	while ((name = report_fit_param(fit, &i)) != NULL) {
 		report_fit_entry(fit, name, &v, &lo, &hi, &st);
+		report_put_escaped(nm, sizeof nm, 0, name, 0);
 		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
-		    name, v, lo, hi, st ? ", " : "", st ? st : "");
+		    nm, v, lo, hi, st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);
 	}
 }

@@ -83,7 +83,13 @@ const char *report_fit_param(const rail_block *fit, size_t *i);
 void report_fit_entry(const rail_block *fit, const char *name, double *v,
     double *lo, double *hi, const char **status);
 
-/* "12.3 km/h" etc. of a record: source and speed, for its heading. */
+/* s %XX-escaped (escape.h's how, and bytes not UTF-8) at buf + len,
+ * cut to the room left: the new length. */
+size_t report_put_escaped(char *buf, size_t size, size_t len, const char *s,
+    unsigned how);
+
+/* "12.3 km/h" etc. of a record: source (escaped) and speed, for its
+ * heading. */
 void report_heading(const struct rrec *rec, char *buf, size_t size);
 
 /* The name of a spacing: "2.50 m wheelbase" or "3.55 m spacing". */

@@ -26,3 +26,6 @@ test('report_edges', python, args : files('report_edges.py'), env : report_env,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 300,
   depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
     tools['railmatch'], tools['railsynth'], tools['railplot']])
+test('report_names', python, args : files('report_names.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 120, depends : [tools['railreport']])
