@@ -21,7 +21,6 @@
 #define PIC_W 960
 #define PIC_H 380
 #define LEG_W 200	/* the legend's column, right of the box */
-#define LABEL_ROOM 64	/* px at the top of a PSD box for the labels */
 
 static const char style[] =
     "body{font-family:sans-serif;margin:1.5em auto;max-width:1000px;"
@@ -92,45 +91,27 @@ band_of(const struct rrec *q, double *lo, double *hi)
 	}
 }
 
-/* y range in dB of values v within [x0, x1] with room above for labels. */
-static void
-y_range(double lo, double hi, double room_frac, double *y0, double *y1)
-{
-	if (!isfinite(lo)) {
-		lo = -100;
-		hi = 0;
-	}
-	if (!(hi > lo))
-		hi = lo + 1;
-	*y0 = 10 * floor((lo - 2) / 10);
-	*y1 = hi + 1 + (hi + 1 - *y0) * room_frac / (1 - room_frac);
-	*y1 = 5 * ceil(*y1 / 5);
-}
-
-/*
- * The frame of a PSD chart titled title: frequency x0..x1 against dB
- * (ylab), the data's ylo..yhi with room above for the labels, and the band
- * of interest of record q shaded; the band's edges in *blo, *bhi.
- */
-static void
-psd_frame(svg_chart *c, FILE *f, const struct rrec *q, const char *title,
-    const char *ylab, double x0, double x1, double ylo, double yhi,
-    double *blo, double *bhi)
-{
-	double y0, y1;
-
-	svg_begin(c, f, PIC_W, PIC_H, LEG_W, title);
-	y_range(ylo, yhi, LABEL_ROOM / (PIC_H - 76.0), &y0, &y1);
-	svg_axes(c, x0, x1, y0, y1, "Frequency (Hz)", ylab, title);
-	band_of(q, blo, bhi);
-	svg_xspan(c, fmax(*blo, x0), fmin(*bhi, x1), "band");
-}
-
 struct plab {
 	double f;
 	char text[48];
 	int seen;
+	int row;	/* the label's row (0, 1), -1 unlabelled */
+	int bottom;	/* the label at the box's bottom, not its top */
 };
+
+/* A label's length in px (11 px sans-serif: ~6.2 px a character). */
+static double
+label_len(const char *s)
+{
+	return 4 + 6.2 * (double)strlen(s);
+}
+
+/* x of a prediction's line in px from the box's left, w px wide. */
+static double
+label_px(const struct plab *p, double x0, double x1, double w)
+{
+	return (p->f - x0) / (x1 - x0) * w;
+}
 
 static int
 plab_cmp(const void *a, const void *b)
@@ -139,29 +120,24 @@ plab_cmp(const void *a, const void *b)
 }
 
 /*
- * Prediction lines with their labels, each once: written upwards beside
- * its line at the top of the box, in the first of two rows where it
- * meets no other label; one that finds no room keeps its line and its
- * <title>.  Unseen ones are dotted and unlabelled.
+ * Where each prediction's label goes: written upwards beside its line at
+ * the top of the box, in the first of two rows where it meets no other
+ * label; one that finds no room (or is unseen, or outside x0..x1) keeps
+ * its line and its <title> only (row -1).  Sorts p by frequency.
  */
 static void
-pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
+label_rows(struct plab *p, size_t n, double x0, double x1, double w)
 {
 	double last[2] = { -1e9, -1e9 };
 	size_t i;
+	int r;
 
 	qsort(p, n, sizeof *p, plab_cmp);
 	for (i = 0; i < n; i++) {
-		double px = svg_x(c, p[i].f);
-		int r;
+		double px = label_px(&p[i], x0, x1, w);
 
-		if (!(p[i].f >= c->x0 && p[i].f <= c->x1))
-			continue;
-		fprintf(c->f, "<g><title>predicted %.1f Hz, %s%s</title>",
-		    p[i].f, p[i].text, p[i].seen ? "" : " (no peak)");
-		svg_vline(c, p[i].f, NAN, p[i].seen ? "pred" : "faint");
-		fputs("</g>\n", c->f);
-		if (!p[i].seen)
+		p[i].row = -1;
+		if (!(p[i].f >= x0 && p[i].f <= x1) || !p[i].seen)
 			continue;
 		for (r = 0; r < 2; r++)
 			if (px - last[r] >= 14)
@@ -169,10 +145,126 @@ pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
 		if (r == 2)
 			continue;
 		last[r] = px;
-		svg_text(c, px - 3 + 13 * r, c->top + 4, -90, "end", "plab",
-		    p[i].text);
+		p[i].row = r;
+	}
+}
+
+/* Prediction lines with their labels (label_rows), each once.  Unseen
+ * ones are dotted and unlabelled. */
+static void
+pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		double px = svg_x(c, p[i].f);
+
+		if (!(p[i].f >= c->x0 && p[i].f <= c->x1))
+			continue;
+		fprintf(c->f, "<g><title>predicted %.1f Hz, %s%s</title>",
+		    p[i].f, p[i].text, p[i].seen ? "" : " (no peak)");
+		svg_vline(c, p[i].f, NAN, p[i].seen ? "pred" : "faint");
+		fputs("</g>\n", c->f);
+		if (p[i].row < 0)
+			continue;
+		if (p[i].bottom)
+			svg_text(c, px - 3 + 13 * p[i].row, c->top + c->h - 4,
+			    -90, "start", "plab", p[i].text);
+		else
+			svg_text(c, px - 3 + 13 * p[i].row, c->top + 4, -90,
+			    "end", "plab", p[i].text);
 		(*nlab)++;
 	}
+}
+
+/* The highest (hi) or lowest curve value in label p's column: its glyphs
+ * left of the line's px - 3 + 13 row. */
+static double
+label_column(const struct plab *p, double x0, double x1, double w,
+    const double *fr, const double *top, const double *top2, size_t n,
+    int hi)
+{
+	double px = label_px(p, x0, x1, w), v = hi ? -INFINITY : INFINITY;
+	size_t j;
+
+	for (j = 0; j < n; j++) {
+		double xj = (fr[j] - x0) / (x1 - x0) * w;
+
+		if (!(xj >= px - 16 && xj <= px + 13 * p->row + 4))
+			continue;
+		if (top != NULL && isfinite(top[j]))
+			v = hi ? fmax(v, top[j]) : fmin(v, top[j]);
+		if (top2 != NULL && isfinite(top2[j]))
+			v = hi ? fmax(v, top2[j]) : fmin(v, top2[j]);
+	}
+	return v;
+}
+
+/*
+ * The frame of a PSD chart titled title: frequency x0..x1 against dB
+ * (ylab), the data's ylo..yhi, and the band of interest of record q
+ * shaded; the band's edges in *blo, *bhi.  The y range is the data's with
+ * a small margin; each prediction's label (pl, np: placed by label_rows)
+ * goes at the top of the box or at its bottom, where the curves in its
+ * column (the largest of top, top2 at the n frequencies fr; the lowest of
+ * bot) leave it room, and the range grows only when neither end does, by
+ * the least that clears it.
+ */
+static void
+psd_frame(svg_chart *c, FILE *f, const struct rrec *q, const char *title,
+    const char *ylab, double x0, double x1, double ylo, double yhi,
+    const double *fr, const double *top, const double *top2,
+    const double *bot, size_t n, struct plab *pl, size_t np, double *blo,
+    double *bhi)
+{
+	double y0, y1;
+	size_t i;
+	int pass;
+
+	svg_begin(c, f, PIC_W, PIC_H, LEG_W, title);
+	if (!isfinite(ylo) || !isfinite(yhi)) {
+		ylo = -100;
+		yhi = 0;
+	}
+	if (!(yhi > ylo))
+		yhi = ylo + 1;
+	y0 = ylo - fmax(1.5, 0.05 * (yhi - ylo));
+	y1 = yhi + fmax(1.5, 0.05 * (yhi - ylo));
+	/* Thrice: a range grown for one label makes every label longer in
+	 * dB. */
+	for (pass = 0; pass < 3 && x1 > x0; pass++)
+		for (i = 0; i < np; i++) {
+			double need, vh, vl, t1, t0;
+
+			if (pl[i].row < 0)
+				continue;
+			/* The label's length and 8 px, as part of the box. */
+			need = (label_len(pl[i].text) + 8) / c->h;
+			vh = label_column(&pl[i], x0, x1, c->w, fr, top, top2,
+			    n, 1);
+			vl = label_column(&pl[i], x0, x1, c->w, fr, bot, NULL,
+			    n, 0);
+			if (need >= 0.9)
+				continue;
+			if (!(vh > y1 - need * (y1 - y0))) {
+				pl[i].bottom = 0;
+				continue;
+			}
+			if (!(vl < y0 + need * (y1 - y0))) {
+				pl[i].bottom = 1;
+				continue;
+			}
+			t1 = (vh - need * y0) / (1 - need) - y1;
+			t0 = y0 - (vl - need * y1) / (1 - need);
+			pl[i].bottom = t0 < t1;
+			if (t0 < t1)
+				y0 -= t0;
+			else
+				y1 += t1;
+		}
+	svg_axes(c, x0, x1, y0, y1, "Frequency (Hz)", ylab, title);
+	band_of(q, blo, bhi);
+	svg_xspan(c, fmax(*blo, x0), fmin(*bhi, x1), "band");
 }
 
 static void
@@ -234,24 +326,25 @@ record_svg(FILE *f, const struct rrec *q)
 	snprintf(lab, sizeof lab, "PSD (dB re 1 %s)",
 	    rail_block_column_unit(p, (size_t)rail_block_find_column(p,
 	    "psd")));
-	psd_frame(&c, f, q, q->name, lab, x0, x1, ylo, yhi, &blo, &bhi);
+	if (report_predictions(q, &pr, &seen, &np) < 0 ||
+	    (np > 0 && (pl = rail_calloc(np, sizeof *pl)) == NULL))
+		goto out;
+	for (i = 0; i < np; i++) {
+		pl[i].f = pr[i].freq_hz;
+		pred_text(pl[i].text, sizeof pl[i].text, pr[i].kind,
+		    pr[i].order, pr[i].spacing_m);
+		pl[i].seen = seen[i];
+	}
+	label_rows(pl, np, x0, x1, PIC_W - 64 - 16 - LEG_W);
+	psd_frame(&c, f, q, q->name, lab, x0, x1, ylo, yhi, fr, y, yh,
+	    lo != NULL ? yl : y, n, pl, np, &blo, &bhi);
 	if (lo != NULL && hi != NULL)
 		svg_band(&c, fr, yl, yh, n, "conf");
 	svg_curve(&c, fr, y, n, "psd");
-	if (report_predictions(q, &pr, &seen, &np) < 0 ||
-	    (np > 0 && (pl = rail_calloc(np, sizeof *pl)) == NULL)) {
-		svg_end(&c);
-		goto out;
-	}
 	if (np > 0) {
 		int anyseen = 0, anyfaint = 0;
 
 		for (i = 0; i < np; i++) {
-			pl[i].f = pr[i].freq_hz;
-			pred_text(pl[i].text, sizeof pl[i].text, pr[i].kind,
-			    pr[i].order,
-			    pr[i].spacing_m);
-			pl[i].seen = seen[i];
 			anyseen |= pl[i].seen;
 			anyfaint |= !pl[i].seen;
 		}
@@ -398,6 +491,7 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	const struct rrec **v;
 	const double *fr;
 	double *m, *med = NULL, *q10 = NULL, *q90 = NULL, *col = NULL;
+	double *top = NULL, *bot = NULL;
 	double x0, x1, ylo = INFINITY, yhi = -INFINITY, blo, bhi;
 	size_t nrec, nf, i, j, k, nl, nleg = 0, maxleg;
 	struct plab *pl = NULL;
@@ -412,7 +506,9 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	if ((med = rail_calloc(nf, sizeof *med)) == NULL ||
 	    (q10 = rail_calloc(nf, sizeof *q10)) == NULL ||
 	    (q90 = rail_calloc(nf, sizeof *q90)) == NULL ||
-	    (col = rail_calloc(nrec, sizeof *col)) == NULL)
+	    (col = rail_calloc(nrec, sizeof *col)) == NULL ||
+	    (top = rail_calloc(nf, sizeof *top)) == NULL ||
+	    (bot = rail_calloc(nf, sizeof *bot)) == NULL)
 		goto out;
 	x0 = fr[0];
 	x1 = x_top(v[0], fr[nf - 1]);
@@ -424,6 +520,8 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 		med[j] = rail_quantile(col, k, 0.5);
 		q10[j] = rail_quantile(col, k, 0.1);
 		q90[j] = rail_quantile(col, k, 0.9);
+		top[j] = k == 0 ? NAN : nrec <= HANDFUL ? col[k - 1] : q90[j];
+		bot[j] = k == 0 ? NAN : nrec <= HANDFUL ? col[0] : q10[j];
 		if (!(fr[j] >= x0 && fr[j] <= x1))
 			continue;
 		if (nrec <= HANDFUL && k > 0) {
@@ -440,7 +538,13 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	else
 		snprintf(lab, sizeof lab, "Median PSD of %zu records, 10-90 %% "
 		    "band", nrec);
-	psd_frame(&c, f, v[0], lab, "PSD (dB)", x0, x1, ylo, yhi, &blo, &bhi);
+	if ((nlab = (int)summary_labels(r, &pl)) < 0)
+		goto out;
+	nl = (size_t)nlab;
+	nlab = 0;
+	label_rows(pl, nl, x0, x1, PIC_W - 64 - 16 - LEG_W);
+	psd_frame(&c, f, v[0], lab, "PSD (dB)", x0, x1, ylo, yhi, fr, top,
+	    NULL, bot, nf, pl, nl, &blo, &bhi);
 	/* As many legend rows as fit under the box's top, the rest said. */
 	maxleg = (size_t)((c.h - 8) / 18);
 	if (nrec <= HANDFUL) {
@@ -457,11 +561,6 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 		svg_legend(&c, (int)nleg++, "line", "median", "median");
 		svg_legend(&c, (int)nleg++, "band", "q", "10-90 % of records");
 	}
-	if ((nlab = (int)summary_labels(r, &pl)) < 0) {
-		svg_end(&c);
-		goto out;
-	}
-	nl = (size_t)nlab;
 	pred_lines(&c, pl, nl, &nlab);
 	for (i = k = 0; i < nl; i++)
 		k += pl[i].seen;
@@ -499,6 +598,8 @@ out:
 	free(q10);
 	free(q90);
 	free(col);
+	free(top);
+	free(bot);
 	free(m);
 	free(v);
 	return rc;

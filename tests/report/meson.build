@@ -29,3 +29,6 @@ test('report_edges', python, args : files('report_edges.py'), env : report_env,
 test('report_names', python, args : files('report_names.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 120, depends : [tools['railreport']])
+test('report_yrange', python, args : files('report_yrange.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 120, depends : [tools['railreport']])

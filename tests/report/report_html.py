@@ -239,8 +239,10 @@ for i, (px, py) in enumerate(bp):
     j = int(np.argmin(abs(F - np.polyval(ax, px))))
     ref = q90[j] if i < half else q10[j]
     err = max(err, abs(np.polyval(ay, py) - ref))
-dbpx = abs(ay[0])       # dB per pixel: the points are written to 0.1 px
-t.ok(npts > 100 and len(bp) > 100 and err <= 0.06 * dbpx + 1e-6,
+# dB per pixel: the points and the tick labels are written to 0.1 px, each
+# off by up to 0.05 px (the y range, from the data, need not end on a tick).
+dbpx = abs(ay[0])
+t.ok(npts > 100 and len(bp) > 100 and err <= 0.1 * dbpx + 1e-6,
      "median and 10-90 %% band = numpy.percentile of the records' dB "
      "(%d + %d points, worst %.3f dB, %.3f dB a pixel)" % (npts, len(bp), err,
                                                           dbpx))

@@ -1,0 +1,126 @@
+"""The y range of railreport's PSD pictures comes from the data: its top
+no more than a tenth of the data's span above the highest curve value (no
+room reserved across the whole box for the prediction labels), and yet no
+label over a curve (each goes at the top or the bottom of the box, where
+the curves in its column leave it room).  Records made in the test: a
+floor with two peaks at predicted frequencies, 6 records (the median
+picture) and one alone (its PSD)."""
+
+import html.parser
+import os
+import tempfile
+
+import numpy as np
+
+from railtest import Tap, block_text, run
+
+t = Tap()
+d = tempfile.mkdtemp(prefix="report_yrange.", dir=os.environ.get("TMPDIR"))
+F = np.arange(0, 1500.1, 5.0)
+MCOLS = ["freq_hz", "pred_hz", "delta_hz", "order", "spacing_m", "eta_r_mag",
+         "amplification", "prominence_db", "level_db", "significant",
+         "pred_kind"]
+nan = float("nan")
+
+
+def record(name, k):
+    """A PSD (floor about -12 dB, peaks at 656 and 966 Hz near +3 dB, a
+    low-frequency dip to -26 dB) and its matches."""
+    rng = np.random.default_rng(k)
+    db = -12 + rng.normal(0, 0.7, F.size)
+    for f0 in (656.0, 966.0):
+        db += 15 * np.exp(-0.5 * ((F - f0) / 8.0) ** 2)
+    db[F < 30] = -26
+    p = 10 ** (db / 10)
+    meta = [("speed_mps", "%.6f" % (15 + k)), ("confidence", "0.95"),
+            ("band_lo_hz", "400"), ("band_hi_hz", "1000"),
+            ("param_b", "1.25")]
+    psd = block_text("psd", name, ["freq_hz", "psd", "psd_lo", "psd_hi"],
+                     ["Hz"] + ["m2 s-4 Hz-1"] * 3,
+                     np.column_stack([F, p, p / 1.25, p * 1.25]), meta)
+    rows = [[656.0, 656.0, 0, 3, 2.5, 1e-3, 5, 15, 3, 1, 0],
+            [966.0, 965.9, 0.1, 4, 2.5, 1e-3, 3, 15, 3, 1, 0]]
+    return psd + block_text("matches", name, MCOLS, ["1"] * len(MCOLS),
+                            rows, meta), db
+
+
+class Svg(html.parser.HTMLParser):
+    """Each <svg>: its elements (tag, attributes) and texts."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.pics, self.cur, self.text = [], None, None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "svg":
+            self.cur = {"label": a.get("aria-label"), "els": [],
+                        "texts": []}
+            self.pics.append(self.cur)
+        elif self.cur is not None:
+            self.cur["els"].append((tag, a))
+            if tag == "text":
+                self.text = [a, ""]
+                self.cur["texts"].append(self.text)
+
+    def handle_endtag(self, tag):
+        if tag == "svg":
+            self.cur = None
+        if tag == "text":
+            self.text = None
+
+    def handle_data(self, data):
+        if self.text is not None:
+            self.text[1] += data
+
+
+def check(pic, dbmax, dbmin, what):
+    fr = [a for tg, a in pic["els"] if tg == "rect" and
+          a.get("class") == "frame"][0]
+    top, h = float(fr["y"]), float(fr["height"])
+    yt = [(float(a["y"]) - 4, float(x)) for a, x in pic["texts"]
+          if a.get("class") == "tick" and a.get("text-anchor") == "end"]
+    ay = np.polyfit([p for p, _ in yt], [v for _, v in yt], 1)
+    y1, y0 = np.polyval(ay, top), np.polyval(ay, top + h)
+    span = dbmax - dbmin
+    t.ok(dbmax < y1 <= dbmax + 0.1 * span and
+         dbmin - 0.1 * span <= y0 < dbmin,
+         "%s: y range %.1f to %.1f dB, the data %.1f to %.1f dB (within a "
+         "tenth of the span)" % (what, y0, y1, dbmin, dbmax))
+    # The curves' points (polylines and bands) against each label's box:
+    # rotated upright text, 0.6 em (6.6 px) a character along y, its
+    # glyphs from 9 px left of its x to 3 px right.
+    pts = [tuple(map(float, q.split(","))) for tg, a in pic["els"]
+           if tg in ("polyline", "polygon") for q in a["points"].split()]
+    labs = [(a, x) for a, x in pic["texts"] if a.get("class") == "plab"]
+    hits = []
+    for a, x in labs:
+        lx, ly, n = float(a["x"]), float(a["y"]), len(x) * 6.6
+        ya, yb = (ly, ly + n) if a["text-anchor"] == "end" else (ly - n, ly)
+        hits += [(x, p) for p in pts if lx - 9 <= p[0] <= lx + 3 and
+                 ya <= p[1] <= yb]
+    t.ok(len(labs) == 2 and not hits, "%s: the %d prediction labels clear "
+         "of every curve" % (what, len(labs)), hits[:5])
+
+
+inp, dbs = "", []
+for k in range(6):
+    s, db = record("r%d/ch1" % k, k)
+    inp += s
+    dbs.append(db)
+out = os.path.join(d, "six.html")
+run(["railreport", "-o", out], input=inp, expect=0)
+sv = Svg()
+sv.feed(open(out, encoding="utf-8").read())
+P = np.array(dbs)
+q10, q90 = np.percentile(P, 10, axis=0), np.percentile(P, 90, axis=0)
+check(sv.pics[0], q90.max(), q10.min(), "median of 6 records")
+one, db = record("solo/ch1", 9)
+out = os.path.join(d, "one.html")
+run(["railreport", "-o", out], input=one, expect=0)
+sv = Svg()
+sv.feed(open(out, encoding="utf-8").read())
+rec = [p for p in sv.pics if p["label"] == "solo/ch1"][0]
+check(rec, db.max() + 10 * np.log10(1.25), db.min() - 10 * np.log10(1.25),
+      "one record's PSD and its confidence band")
+t.done()
