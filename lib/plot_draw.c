@@ -104,13 +104,13 @@ rail_plot_set_colours(void)
 		    ramp_rgb[i][2]);
 }
 
-void
+size_t
 rail_plot_record_title(const struct rec *r, char *buf, size_t size)
 {
 	const rail_block *b = r->psd;
 	const char *src = rail_block_get(b, "source");
 	double v;
-	size_t len;
+	size_t len, head;
 
 	snprintf(buf, size, "%s", r->name);
 	len = strlen(buf);
@@ -119,6 +119,7 @@ rail_plot_record_title(const struct rec *r, char *buf, size_t size)
 	if (src != NULL)
 		len += (size_t)snprintf(buf + len, size > len ? size - len : 0,
 		    ", %s", src);
+	head = len < size ? len : strlen(buf);
 	if (len < size && rail_block_get_double(b, "speed_mps", &v) == 0 &&
 	    isfinite(v))
 		len += (size_t)snprintf(buf + len, size - len, ", %.4g km/h",
@@ -127,6 +128,42 @@ rail_plot_record_title(const struct rec *r, char *buf, size_t size)
 	if (len < size && rail_block_get_double(b, "fs_hz", &v) == 0)
 		snprintf(buf + len, size - len, ", fs %g Hz", v);
 	rail_error_clear();
+	return head;
+}
+
+/*
+ * The length of s along the text, in character heights, glyph by glyph
+ * (advance widths of a sans-serif font such as DejaVu Sans, the cairo
+ * driver's, in em: narrow punctuation and i, l, f, t about 0.33, m, w,
+ * M, W, @, % about 0.9, capitals 0.72, the rest 0.62, East Asian wide
+ * characters 1; an em measured as 1.3 character heights of PLplot).
+ */
+double
+rail_plot_text_w(const char *s)
+{
+	static const char narrow[] = " .,:;'|!ijlI/()[]ft";
+	double em = 0;
+	size_t k;
+
+	while (*s != '\0') {
+		unsigned long c = rail_utf8_cp(s, &k);
+		int cols = rail_cp_columns(c);
+
+		if (cols == 2)
+			em += 1.0;
+		else if (cols == 0)
+			;
+		else if (c < 0x80 && strchr(narrow, (int)c) != NULL)
+			em += 0.33;
+		else if (c < 0x80 && strchr("mwMW@%", (int)c) != NULL)
+			em += 0.9;
+		else if (c >= 'A' && c <= 'Z')
+			em += 0.72;
+		else
+			em += 0.62;
+		s += k;
+	}
+	return 1.3 * em;
 }
 
 /* The narrower of the margins left and right of the last box set (mm):
@@ -156,20 +193,56 @@ rail_plot_set_box(double lw, double *wmm, double *hmm)
 	plsvpa(l, l + *wmm, b, b + *hmm);
 }
 
-/* A title shortened with "..." to fit w mm at the current size: in its
- * middle, so that its end (the pass, the speed, the rate) stays.  t holds
- * 512 bytes. */
+/* The width a title centred on the box of wmm mm may take: to half a
+ * character height from the nearer edge of the subpage. */
+double
+rail_plot_title_room(double wmm)
+{
+	return wmm + 2 * fmax(rail_plot_box_margin - 0.5 * chr_mm(), 0);
+}
+
+/*
+ * A title shortened with "..." to fit w mm at the current size (measured
+ * by rail_plot_text_w).  Only its first head bytes (a record's name and
+ * file) are shortened, in their middle, when the rest (its speed and
+ * rate) fits beside a few characters of them; else the whole, in its
+ * middle, so that its end stays.  t holds 512 bytes.
+ */
+void
+rail_plot_fit_title_keep(char *t, double wmm, size_t head)
+{
+	double ht = chr_mm();
+	size_t n, m;
+	char s[512], h[512], o[512];
+
+	if (rail_plot_text_w(t) * ht <= wmm)
+		return;
+	snprintf(s, sizeof s, "%s", t);
+	if (head > strlen(s))
+		head = strlen(s);
+	if (head < strlen(s) && (rail_plot_text_w(s + head) + 4) * ht < wmm) {
+		memcpy(h, s, head);
+		h[head] = '\0';
+		for (m = rail_utf8_len(h); m-- > 4;) {
+			/* "..." is three characters where the abbreviation
+			 * reckons one. */
+			rail_utf8_abbrev(o, sizeof o, h, m, "...");
+			snprintf(t, 512, "%s%s", o, s + head);
+			if (rail_plot_text_w(t) * ht <= wmm)
+				return;
+		}
+	}
+	for (n = rail_utf8_len(s); n-- > 8;) {
+		rail_utf8_abbrev(t, 512, s, n, "...");
+		if (rail_plot_text_w(t) * ht <= wmm)
+			return;
+	}
+}
+
 void
 rail_plot_fit_title(char *t, double wmm)
 {
-	size_t max = (size_t)(wmm / (CHR_W * chr_mm()));
-	char s[512];
-
-	if (rail_utf8_len(t) <= max || max < 8)
-		return;
-	snprintf(s, sizeof s, "%s", t);
-	/* "..." is three characters where the abbreviation reckons one. */
-	rail_utf8_abbrev(t, 512, s, max - 2, "...");
+	rail_plot_fit_title_keep(t, wmm, strlen(t));
 }
 
 int

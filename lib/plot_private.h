@@ -107,9 +107,12 @@ extern double rail_plot_box_margin;
 /* plot_draw.c */
 void rail_plot_set_colours(void);
 void rail_plot_line_runs(const double *x, const double *y, size_t n);
-void rail_plot_record_title(const struct rec *r, char *buf, size_t size);
+size_t rail_plot_record_title(const struct rec *r, char *buf, size_t size);
 void rail_plot_set_box(double lw, double *wmm, double *hmm);
 void rail_plot_fit_title(char *t, double wmm);
+void rail_plot_fit_title_keep(char *t, double wmm, size_t head);
+double rail_plot_title_room(double wmm);
+double rail_plot_text_w(const char *s);
 int rail_plot_meta_num(const rail_block *b, const char *key, double *v);
 
 /* plot.c: a note about block i of the figure (rail_figure_note). */

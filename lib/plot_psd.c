@@ -519,15 +519,18 @@ psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 {
 	char title[512], lab[64], ylab[128], ytext[192];
 	const char *u;
+	size_t head = 0;
 
 	plcol0(COL_FG);
 	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
 	if (o->title != NULL)
 		snprintf(title, sizeof title, "%s", o->title);
 	else if (n == 1)
-		rail_plot_record_title(r[0], title, sizeof title);
+		head = rail_plot_record_title(r[0], title, sizeof title);
 	else
 		snprintf(title, sizeof title, "%zu records", n);
+	if (o->title != NULL || n != 1)
+		head = strlen(title);
 	u = rail_block_column_unit(r[0]->psd,
 	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
 	if (u == NULL || *u == '\0')
@@ -535,8 +538,7 @@ psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	rail_plot_fit_title(title, wmm + 2 * fmax(rail_plot_box_margin -
-	    chr_mm(), 0));
+	rail_plot_fit_title_keep(title, rail_plot_title_room(wmm), head);
 	pllab("Frequency (Hz)", ytext, title);
 	rail_plot_desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
 	    ylab);

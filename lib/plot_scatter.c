@@ -455,8 +455,7 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 	    "Peak frequency against speed" : "");
 	if (o->title == NULL && !freq)
 		snprintf(tbuf, sizeof tbuf, "%s against %s", y, o->xcol);
-	rail_plot_fit_title(tbuf,
-	    wmm + 2 * fmax(rail_plot_box_margin - chr_mm(), 0));
+	rail_plot_fit_title(tbuf, rail_plot_title_room(wmm));
 	pllab(xl, yl, tbuf);
 	rail_plot_leg_draw(&lg, wmm);
 	rail_plot_leg_desc(&lg, d);

@@ -149,8 +149,7 @@ rail_plot_waterfall_panel(const struct rec *const *r, size_t n,
 	if (o->title == NULL)
 		snprintf(tbuf, sizeof tbuf, "%zu records by %s, PSD in dB", n,
 		    strcmp(key, "speed_mps") == 0 ? "speed" : key);
-	rail_plot_fit_title(tbuf,
-	    wmm + 2 * fmax(rail_plot_box_margin - chr_mm(), 0));
+	rail_plot_fit_title(tbuf, rail_plot_title_room(wmm));
 	snprintf(lab, sizeof lab, "records by %s", strcmp(key, "speed_mps") ==
 	    0 ? "speed" : key);
 	pllab("Frequency (Hz)", lab, tbuf);

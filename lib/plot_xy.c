@@ -287,8 +287,7 @@ rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	if (o->title != NULL)
 		s.title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", s.title ? s.title : "");
-	rail_plot_fit_title(tbuf,
-	    wmm + 2 * fmax(rail_plot_box_margin - chr_mm(), 0));
+	rail_plot_fit_title(tbuf, rail_plot_title_room(wmm));
 	pllab(xl, yl, tbuf);
 	rail_plot_leg_draw(&s.lg, wmm);
 	rail_plot_leg_desc(&s.lg, d);

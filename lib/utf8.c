@@ -110,3 +110,104 @@ rail_utf8_abbrev(char *out, size_t size, const char *s, size_t maxcp,
 	memcpy(out + hb + eb, t, tb + 1);
 	return 1;
 }
+
+unsigned long
+rail_utf8_cp(const char *s, size_t *len)
+{
+	const unsigned char *p = (const unsigned char *)s;
+	size_t k = rail_utf8_seq(p, strnlen(s, 4)), i;
+	unsigned long v;
+
+	if (k <= 1) {
+		*len = 1;
+		return p[0];
+	}
+	v = p[0] & (k == 2 ? 0x1f : k == 3 ? 0x0f : 0x07);
+	for (i = 1; i < k; i++)
+		v = v << 6 | (p[i] & 0x3f);
+	*len = k;
+	return v;
+}
+
+/* East Asian Wide (W) and Fullwidth (F) ranges of UAX #11, by block. */
+static const unsigned long wide[][2] = {
+	{ 0x1100, 0x115f },	/* Hangul Jamo initials */
+	{ 0x231a, 0x231b }, { 0x2329, 0x232a }, { 0x23e9, 0x23ec },
+	{ 0x23f0, 0x23f0 }, { 0x23f3, 0x23f3 }, { 0x25fd, 0x25fe },
+	{ 0x2614, 0x2615 }, { 0x2648, 0x2653 }, { 0x267f, 0x267f },
+	{ 0x2693, 0x2693 }, { 0x26a1, 0x26a1 }, { 0x26aa, 0x26ab },
+	{ 0x26bd, 0x26be }, { 0x26c4, 0x26c5 }, { 0x26ce, 0x26ce },
+	{ 0x26d4, 0x26d4 }, { 0x26ea, 0x26ea }, { 0x26f2, 0x26f3 },
+	{ 0x26f5, 0x26f5 }, { 0x26fa, 0x26fa }, { 0x26fd, 0x26fd },
+	{ 0x2705, 0x2705 }, { 0x270a, 0x270b }, { 0x2728, 0x2728 },
+	{ 0x274c, 0x274c }, { 0x274e, 0x274e }, { 0x2753, 0x2755 },
+	{ 0x2757, 0x2757 }, { 0x2795, 0x2797 }, { 0x27b0, 0x27b0 },
+	{ 0x27bf, 0x27bf }, { 0x2b1b, 0x2b1c }, { 0x2b50, 0x2b50 },
+	{ 0x2b55, 0x2b55 },
+	{ 0x2e80, 0x303e },	/* CJK radicals .. CJK symbols */
+	{ 0x3041, 0x33ff },	/* kana, Bopomofo, compatibility */
+	{ 0x3400, 0x4dbf },	/* CJK extension A */
+	{ 0x4e00, 0x9fff },	/* CJK unified ideographs */
+	{ 0xa000, 0xa4cf },	/* Yi */
+	{ 0xa960, 0xa97f },	/* Hangul Jamo extended A */
+	{ 0xac00, 0xd7a3 },	/* Hangul syllables */
+	{ 0xf900, 0xfaff },	/* CJK compatibility ideographs */
+	{ 0xfe10, 0xfe19 }, { 0xfe30, 0xfe6f },	/* vertical, small forms */
+	{ 0xff00, 0xff60 }, { 0xffe0, 0xffe6 },	/* fullwidth forms */
+	{ 0x16fe0, 0x18cff },	/* Tangut, Khitan */
+	{ 0x1b000, 0x1b2ff },	/* kana supplement, Nushu */
+	{ 0x1f004, 0x1f004 }, { 0x1f0cf, 0x1f0cf }, { 0x1f18e, 0x1f18e },
+	{ 0x1f191, 0x1f19a }, { 0x1f200, 0x1f251 },
+	{ 0x1f300, 0x1f64f },	/* pictographs, emoticons (most wide) */
+	{ 0x1f680, 0x1f6ff }, { 0x1f900, 0x1f9ff }, { 0x1fa70, 0x1faff },
+	{ 0x20000, 0x2fffd }, { 0x30000, 0x3fffd },	/* CJK ext. B .. */
+};
+
+int
+rail_cp_columns(unsigned long c)
+{
+	size_t lo = 0, hi = sizeof wide / sizeof wide[0];
+
+	if ((c >= 0x300 && c <= 0x36f) || (c >= 0x200b && c <= 0x200f) ||
+	    (c >= 0x1ab0 && c <= 0x1aff) || (c >= 0x1dc0 && c <= 0x1dff) ||
+	    (c >= 0x20d0 && c <= 0x20ff) || (c >= 0xfe00 && c <= 0xfe0f) ||
+	    (c >= 0xfe20 && c <= 0xfe2f) || c == 0xfeff)
+		return 0;
+	while (lo < hi) {
+		size_t m = (lo + hi) / 2;
+
+		if (c < wide[m][0])
+			hi = m;
+		else if (c > wide[m][1])
+			lo = m + 1;
+		else
+			return 2;
+	}
+	return 1;
+}
+
+size_t
+rail_utf8_columns(const char *s)
+{
+	size_t n = 0, k;
+
+	for (; *s != '\0'; s += k)
+		n += (size_t)rail_cp_columns(rail_utf8_cp(s, &k));
+	return n;
+}
+
+size_t
+rail_utf8_columns_prefix(const char *s, size_t cols)
+{
+	size_t i = 0, n = 0, k;
+	int w;
+
+	while (s[i] != '\0') {
+		w = rail_cp_columns(rail_utf8_cp(s + i, &k));
+		if (n + (size_t)w > cols)
+			break;
+		n += (size_t)w;
+		i += k;
+	}
+	return i;
+}

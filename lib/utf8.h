@@ -30,4 +30,25 @@ size_t rail_utf8_prefix(const char *s, size_t ncp);
 int rail_utf8_abbrev(char *out, size_t size, const char *s, size_t maxcp,
     const char *ell);
 
+/*
+ * The code point that begins at s and its bytes in *len (a byte that is
+ * not UTF-8: itself, one byte).
+ */
+unsigned long rail_utf8_cp(const char *s, size_t *len);
+
+/*
+ * Terminal columns of code point c: 2 for East Asian Wide and Fullwidth
+ * characters (Unicode UAX #11: the Hangul, CJK, kana and fullwidth forms
+ * blocks, the wide emoji), 0 for combining marks and zero-width
+ * characters, else 1.
+ */
+int rail_cp_columns(unsigned long c);
+
+/* The terminal columns of s. */
+size_t rail_utf8_columns(const char *s);
+
+/* The bytes of the longest start of s in at most cols columns, whole
+ * characters only. */
+size_t rail_utf8_columns_prefix(const char *s, size_t cols);
+
 #endif

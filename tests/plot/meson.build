@@ -21,3 +21,6 @@ test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : rail_plot_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])
+test('plot_titles', python, args : files('plot_titles.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'], timeout : 120)

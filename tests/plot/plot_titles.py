@@ -1,0 +1,64 @@
+"""railplot's record titles fit their panel: whole when the panel has room
+(a 3-column grid 2400 px wide: 800 px a panel for 44 characters), and
+when it has not (1200 px: 400 a panel) shortened in the name part only,
+the speed and the sampling rate kept whole.  The titles are read from the
+SVG's <desc>, their extent from the glyphs cairo places (<use x= y=>)."""
+
+import os
+import re
+import tempfile
+
+from railtest import Tap, block_text, run
+
+t = Tap()
+d = tempfile.mkdtemp(prefix="plot_titles.", dir=os.environ.get("TMPDIR"))
+SPEEDS = [77, 73, 69, 65, 61, 57]
+
+
+def psd(k, v):
+    f = [5.0 * i for i in range(301)]
+    p = [1e-2 * (1 + 30 * (abs(x - 656) < 8)) for x in f]
+    return block_text("psd", "pass%d/ch1" % k, ["freq_hz", "psd"],
+                      ["Hz", "m2 s-4 Hz-1"], list(zip(f, p)),
+                      [("source", "/data/pass%d.flac" % k),
+                       ("speed_mps", repr(v / 3.6)), ("fs_hz", "10000")])
+
+
+src = os.path.join(d, "six.stream")
+with open(src, "w") as f:
+    f.write("".join(psd(k + 1, v) for k, v in enumerate(SPEEDS)))
+WANT = ["pass%d/ch1, pass%d.flac, %d km/h, fs 10000 Hz" % (k + 1, k + 1, v)
+        for k, v in enumerate(SPEEDS)]
+
+
+def titles(width):
+    out = os.path.join(d, "g%d.svg" % width)
+    run(["railplot", "--grid", "--width", str(width), "-o", out, src],
+        expect=0)
+    s = open(out, encoding="utf-8").read()
+    desc = re.search(r"<desc>(.*?)</desc>", s, re.S).group(1)
+    tl = re.findall(r"title: (.*?); x: ", desc)
+    glyphs = [(float(x), float(y)) for x, y in re.findall(
+        r'<use xlink:href="#glyph[^"]*" x="([-\d.]+)" y="([-\d.]+)"', s)]
+    return tl, glyphs
+
+
+tl, _ = titles(2400)
+t.ok(tl == WANT, "800 px panels: each title whole (%s)" % tl[:1], tl)
+tl, gl = titles(1200)
+tails = [", %d km/h, fs 10000 Hz" % v for v in SPEEDS]
+ok = len(tl) == 6 and all(
+    x.endswith(tail) and x.startswith("pass") and "..." in x and
+    len(x) < len(w) for x, tail, w in zip(tl, tails, WANT))
+t.ok(ok, "400 px panels: each title shortened in its name, its speed and "
+     "rate whole (%s)" % tl[:1], tl)
+# The title row: the glyphs highest in the picture, 3 titles a row.
+top = min(y for _, y in gl)
+row = [x for x, y in gl if abs(y - top) < 1]
+cols = [[x for x in row if 400 * k <= x < 400 * (k + 1)] for k in range(3)]
+# A glyph's x is where it begins: the last one needs about 10 px more.
+t.ok(all(c and max(c) + 10 <= 400 * (k + 1) and min(c) >= 400 * k
+         for k, c in enumerate(cols)) and sum(map(len, cols)) == len(row),
+     "each shortened title within its own panel (%s)" %
+     ["%.0f-%.0f" % (min(c), max(c)) for c in cols if c])
+t.done()
