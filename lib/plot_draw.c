@@ -136,7 +136,7 @@ rail_plot_record_title(const struct rec *r, char *buf, size_t size)
  * (advance widths of a sans-serif font such as DejaVu Sans, the cairo
  * driver's, in em: narrow punctuation and i, l, f, t about 0.33, m, w,
  * M, W, @, % about 0.9, capitals 0.72, the rest 0.62, East Asian wide
- * characters 1; an em measured as 1.3 character heights of PLplot).
+ * characters 1.1 (their boxes when no font has them); an em measured as 1.3 character heights of PLplot).
  */
 double
 rail_plot_text_w(const char *s)
@@ -150,7 +150,7 @@ rail_plot_text_w(const char *s)
 		int cols = rail_cp_columns(c);
 
 		if (cols == 2)
-			em += 1.0;
+			em += 1.1;
 		else if (cols == 0)
 			;
 		else if (c < 0x80 && strchr(narrow, (int)c) != NULL)

@@ -38,6 +38,7 @@ rail_plot_leg_add(struct legend *l, PLINT opt, int colour, int style,
 	l->text[i] = l->buf[i];
 	if (rail_utf8_len(l->buf[i]) > l->maxlen)
 		l->maxlen = rail_utf8_len(l->buf[i]);
+	l->maxw = fmax(l->maxw, rail_plot_text_w(l->buf[i]));
 	l->n++;
 }
 
@@ -49,7 +50,10 @@ leg_width(const struct legend *l)
 
 	if (l->n == 0)
 		return 0;
-	return ht * (LEG_SAMPLE + 2.5 + CHR_W * (double)l->maxlen);
+	/* Measured glyph by glyph (a wide, CJK, character about twice a
+	 * Latin one), and a tenth more: pllegend's box, from its own
+	 * measure, is up to that much wider than the text cairo draws. */
+	return ht * (LEG_SAMPLE + 2.5 + 1.1 * l->maxw);
 }
 
 void
@@ -122,12 +126,14 @@ rail_plot_leg_room(struct legend *l, double extra)
 		size_t m = l->maxlen - 1;
 
 		l->maxlen = 0;
+		l->maxw = 0;
 		for (i = 0; i < l->n; i++) {
 			if (rail_utf8_len(l->buf[i]) > m)
 				rail_utf8_abbrev(l->buf[i], sizeof l->buf[i],
 				    l->full[i], m, "~");
 			if (rail_utf8_len(l->buf[i]) > l->maxlen)
 				l->maxlen = rail_utf8_len(l->buf[i]);
+			l->maxw = fmax(l->maxw, rail_plot_text_w(l->buf[i]));
 		}
 	}
 	return leg_width(l) + extra;

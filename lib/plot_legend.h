@@ -17,6 +17,7 @@
 struct legend {
 	int n;
 	size_t maxlen;
+	double maxw;	/* the widest text, in character heights */
 	PLINT opt[NLEG], tcol[NLEG], bcol[NLEG], bpat[NLEG], lcol[NLEG];
 	PLINT lsty[NLEG], scol[NLEG], snum[NLEG];
 	PLFLT bscale[NLEG], bwidth[NLEG], lwidth[NLEG], sscale[NLEG];

@@ -598,7 +598,7 @@ report_heading(const struct rrec *rec, char *buf, size_t size)
 
 /* ---- text ---- */
 
-/* Where to break the first w code points of s (b bytes): after the last
+/* Where to break the first w columns of s (b bytes): after the last
  * "; " past the middle, else the last space, else the last '/' (a record
  * name's folders); else at w.  The bytes of the first line. */
 static size_t
@@ -623,9 +623,10 @@ put_wrapped(FILE *out, const char *s, int ind)
 {
 	size_t w = RAIL_REPORT_COLUMNS, first = 1, b, e;
 
-	/* Columns are code points: never a line cut inside a character. */
-	while (rail_utf8_len(s) > w) {
-		b = break_at(s, rail_utf8_prefix(s, w));
+	/* Terminal columns (East Asian wide characters take two): never a
+	 * line cut inside a character. */
+	while (rail_utf8_columns(s) > w) {
+		b = break_at(s, rail_utf8_columns_prefix(s, w));
 		for (e = b; e > 0 && s[e - 1] == ' '; e--)
 			;
 		fprintf(out, "%.*s\n%*s", (int)e, s, ind, "");

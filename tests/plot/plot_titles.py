@@ -2,7 +2,9 @@
 (a 3-column grid 2400 px wide: 800 px a panel for 44 characters), and
 when it has not (1200 px: 400 a panel) shortened in the name part only,
 the speed and the sampling rate kept whole.  The titles are read from the
-SVG's <desc>, their extent from the glyphs cairo places (<use x= y=>)."""
+SVG's <desc>, their extent from the glyphs cairo places (<use x= y=>).
+The legend of records named in CJK characters (twice as wide as most
+Latin ones) stays inside the picture."""
 
 import os
 import re
@@ -61,4 +63,27 @@ t.ok(all(c and max(c) + 10 <= 400 * (k + 1) and min(c) >= 400 * k
          for k, c in enumerate(cols)) and sum(map(len, cols)) == len(row),
      "each shortened title within its own panel (%s)" %
      ["%.0f-%.0f" % (min(c), max(c)) for c in cols if c])
+
+
+# --- A legend of wide characters ---------------------------------------------
+CJK = "鉄道振動測定"
+src = os.path.join(d, "cjk.stream")
+with open(src, "w", encoding="utf-8") as f:
+    for k in range(3):
+        f.write(psd(k + 1, 60).replace(
+            "pass%d/ch1" % (k + 1), CJK * 6 + "%d/ch1" % (k + 1)))
+out = os.path.join(d, "cjk.svg")
+run(["railplot", "-o", out, src], expect=0)
+s = open(out, encoding="utf-8").read()
+W = float(re.search(r'viewBox="0 0 ([\d.]+) ', s).group(1))
+xs = [float(x) for x in re.findall(
+    r'<use xlink:href="#glyph[^"]*" x="([-\d.]+)"', s)]
+leg = re.search(r"legend: (.*?);", s).group(1)
+# The legend's frame among the paths (absolute coordinates, x first).
+px = [float(n[0]) for dd in re.findall(r'<path[^>]* d="([^"]*)"', s)
+      for n in re.findall(r"([-\d.]+)[ ,]([-\d.]+)", dd)]
+t.ok(xs and max(xs) + 12 <= W and max(px) < W - 2 and "~" in leg,
+     "a legend of CJK names shortened to stay inside the picture (last "
+     "glyph at %.0f, the frame to %.0f of %.0f px): %s" %
+     (max(xs), max(px), W, leg[:40]))
 t.done()

@@ -1,7 +1,11 @@
 """railreport's text shows names as a terminal can take them: the control
 characters of a record's source or channel %XX-escaped as railstore ls
 shows them (an ESC never reaches the terminal, a newline never splits a
-heading)."""
+heading); and its lines at most 100 terminal columns where names are of
+East Asian wide characters (two columns each, as unicodedata counts
+them), broken between whole characters."""
+
+import unicodedata
 
 from railtest import Tap, block_text, run
 
@@ -38,4 +42,27 @@ t.ok("  p%1B[31mRED.wav, channel 1%0A2%7F, 60.0 km/h; 2 peaks, 1 explained"
 t.ok("  pass%0D%0A01 50%25.wav, 60.0 km/h; 2 peaks, 1 explained" in lines,
      "a CR LF in a source shown as %0D%0A and its '%' as %25, as "
      "railstore ls shows a value")
+
+
+# --- Wide characters: columns, not code points ------------------------------
+def columns(line):
+    return sum(2 if unicodedata.east_asian_width(c) in "WF" else
+               0 if unicodedata.combining(c) else 1 for c in line)
+
+
+CJK = "鉄道振動測定" * 12
+inp = (matches("cjk/" + CJK[:30] + "/ch1",
+               [("source", "cjk/" + CJK[:30] + ".wav")]) +
+       matches("cjk/" + CJK + "/ch1", [("source", CJK + ".wav")]))
+p = run(["railreport"], input=inp)
+text = p.stdout.decode("utf-8")
+lines = text.split("\n")
+wide = [(columns(x), x[:20]) for x in lines if columns(x) > 100]
+t.ok(p.returncode == 0 and not wide, "names of CJK characters: every line "
+     "at most 100 columns (widest %d)" % max(map(columns, lines)), wide)
+# The long name comes back whole from its lines (a character is never cut:
+# the output is UTF-8 and the name's characters all there, in order).
+joined = "".join(x.strip() for x in lines)
+t.ok(("cjk/" + CJK + "/ch1") in joined and (CJK + ".wav") in joined,
+     "the long name and its source whole across their lines")
 t.done()
