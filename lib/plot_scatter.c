@@ -222,22 +222,77 @@ scatter_lines(const rail_figure *fig, const rail_plot_opts *o,
 	return 0;
 }
 
-/* The predicted lines under the points, each labelled once at its right
- * end when there is room; hmm: the box's height (mm). */
-static void
-draw_slines(struct sline *ln, size_t nln, const struct range *g, double hmm,
-    struct desc *d)
+/* The markers (world coordinates) a label must not cover. */
+struct pts {
+	double *x, *y;
+	size_t n;
+	double rx, ry;	/* a marker's half size */
+};
+
+/* y of line q at x: linear between its points, its ends beyond them. */
+static double
+sline_at(const struct sline *q, double x)
 {
-	double lastlab = -INFINITY;
+	size_t a;
+
+	if (x <= q->x[0] || q->x[q->n - 1] == q->x[0])
+		return q->y[0];
+	for (a = 1; a < q->n; a++)
+		if (x <= q->x[a])
+			return q->x[a] == q->x[a - 1] ? q->y[a] : q->y[a - 1] +
+			    (q->y[a] - q->y[a - 1]) * (x - q->x[a - 1]) /
+			    (q->x[a] - q->x[a - 1]);
+	return q->y[q->n - 1];
+}
+
+/* Whether box b (x0, x1, y0, y1) is clear of every marker and of the
+ * boxes placed before (nb of them) and inside the frame g. */
+static int
+box_clear(const double *b, const struct pts *p, const double (*done)[4],
+    size_t nb, const struct range *g)
+{
+	size_t i;
+
+	if (b[0] < g->xlo || b[1] > g->xhi || b[2] < g->ylo || b[3] > g->yhi)
+		return 0;
+	for (i = 0; i < p->n; i++)
+		if (p->x[i] + 1.3 * p->rx > b[0] &&
+		    p->x[i] - 1.3 * p->rx < b[1] &&
+		    p->y[i] + 1.3 * p->ry > b[2] &&
+		    p->y[i] - 1.3 * p->ry < b[3])
+			return 0;
+	for (i = 0; i < nb; i++)
+		if (done[i][0] < b[1] && done[i][1] > b[0] &&
+		    done[i][2] < b[3] && done[i][3] > b[2])
+			return 0;
+	return 1;
+}
+
+/*
+ * The predicted lines under the points, each labelled once: right-aligned
+ * just above or below its line (else above or below the markers on it),
+ * at the right end of the box or, when a marker or another label is
+ * there, at the first place leftwards where none is (steps of half a
+ * label); a label that finds no such place in the frame is left out (its
+ * line and the legend remain).  wmm x hmm: the
+ * box (mm); p: the markers.
+ */
+static void
+draw_slines(struct sline *ln, size_t nln, const struct range *g, double wmm,
+    double hmm, const struct pts *p, struct desc *d)
+{
+	double (*done)[4] = rail_calloc(nln + 1, sizeof *done);
+	double dx = g->xhi - g->xlo, dy = g->yhi - g->ylo;
 	char lab[64];
-	size_t k;
+	size_t k, nb = 0;
 
 	plschr(0, 0.7 * rail_plot_base_chr);
 	for (k = 0; k < nln; k++) {
 		struct sline *q = &ln[k];
 		size_t a, b;
 		PLFLT lx[2], ly[2];
-		double t;
+		double t, lw, lh, gap, xr;
+		int side, placed = 0;
 
 		for (a = 1; a < q->n; a++)
 			for (b = a; b > 0 &&
@@ -259,6 +314,8 @@ draw_slines(struct sline *ln, size_t nln, const struct range *g, double hmm,
 			lx[1] = g->xhi;
 			ly[0] = ly[1] = t / (double)q->n;
 			plline(2, lx, ly);
+			for (a = 0; a < q->n; a++)
+				q->y[a] = ly[0];
 		} else
 			rail_plot_line_runs(q->x, q->y, q->n);
 		pllsty(1);
@@ -268,18 +325,39 @@ draw_slines(struct sline *ln, size_t nln, const struct range *g, double hmm,
 		rail_plot_desc_add(d, "predicted%s: %s; ", q->seen ?
 		    "" :
 		    " (not observed)", lab);
-		t = (q->x[q->n - 1] == q->x[0] ? ly[0] :
-		    q->y[q->n - 1]);
-		if (q->seen && t > g->ylo && t < g->yhi &&
-		    fabs(t - lastlab) / (g->yhi - g->ylo) * hmm > 1.3 *
-		    chr_mm()) {
-			plcol0(COL_PRED);
-			plptex(g->xhi - 0.01 * (g->xhi - g->xlo), t + 0.012 *
-			    (g->yhi - g->ylo), 1, 0, 1, lab);
-			rail_plot_desc_add(d, "label: %s; ", lab);
-			lastlab = t;
-		}
+		if (!q->seen || done == NULL)
+			continue;
+		/* The label's box in world units: its text measured, a line
+		 * and a half of height; a quarter line off the line. */
+		lw = rail_plot_text_w(lab) * chr_mm() / wmm * dx;
+		lh = 1.5 * chr_mm() / hmm * dy;
+		gap = 0.25 * chr_mm() / hmm * dy;
+		for (xr = g->xhi - 0.01 * dx; !placed && xr - lw >= g->xlo;
+		    xr -= 0.5 * lw)
+			for (side = 0; side < 4 && !placed; side++) {
+				double yl = sline_at(q, xr - 0.5 * lw), bx[4];
+				/* Just off the line, else past the markers on
+				 * it. */
+				double off = side < 2 ? gap : 1.3 * p->ry + gap;
+
+				bx[0] = xr - lw;
+				bx[1] = xr;
+				bx[2] = side % 2 == 0 ? yl + off : yl - off - lh;
+				bx[3] = bx[2] + lh;
+				if (!box_clear(bx, p, (const double (*)[4])done,
+				    nb, g))
+					continue;
+				memcpy(done[nb++], bx, sizeof bx);
+				plcol0(COL_PRED);
+				/* plptex's point: the text's right end, half
+				 * way up its height. */
+				plptex(xr, 0.5 * (bx[2] + bx[3]), 1, 0, 1,
+				    lab);
+				rail_plot_desc_add(d, "label: %s; ", lab);
+				placed = 1;
+			}
 	}
+	free(done);
 	plschr(0, rail_plot_base_chr);
 }
 
@@ -317,6 +395,7 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
 	double wmm = 1, hmm = 1, rx = 0, ry = 0, v;
 	struct sline *ln = NULL;
+	struct pts pt = { NULL, NULL, 0, 0, 0 };
 	struct legend lg;
 	size_t i, k, m, nln = 0, nex = 0, nun = 0;
 	char xl[160], yl[160], tbuf[512];
@@ -378,6 +457,12 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 		ylo = o->ylo;
 		yhi = o->yhi;
 	}
+	/* The markers, for the labels to keep clear of. */
+	for (i = 0, m = 0; i < fig->nb; i++)
+		m += rail_block_nrows(fig->b[i]);
+	if ((pt.x = rail_calloc(m + 1, sizeof *pt.x)) == NULL ||
+	    (pt.y = rail_calloc(m + 1, sizeof *pt.y)) == NULL)
+		goto out;
 	/* The legend: what was drawn. */
 	for (pass = 0; pass < 2; pass++) {
 		for (i = 0; i < fig->nb; i++) {
@@ -395,6 +480,10 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 				    yc[k] > yhi || v < xlo || v > xhi)
 					continue;
 				if (pass == 0) {
+					if (pt.x != NULL) {
+						pt.x[pt.n] = v;
+						pt.y[pt.n++] = yc[k];
+					}
 					nun += un;
 					nex += !un;
 					paired |= ph != NULL;
@@ -439,7 +528,9 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 		{
 			struct range g = { xlo, xhi, ylo, yhi };
 
-			draw_slines(ln, nln, &g, hmm, d);
+			pt.rx = rx;
+			pt.ry = ry;
+			draw_slines(ln, nln, &g, wmm, hmm, &pt, d);
 		}
 		{
 			struct range g = { xlo, xhi, ylo, yhi };
@@ -465,6 +556,8 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 	    nex, nun, nln);
 	rc = 0;
 out:
+	free(pt.x);
+	free(pt.y);
 	sline_free(ln, nln);
 	return rc;
 }

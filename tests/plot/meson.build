@@ -24,3 +24,8 @@ test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
 test('plot_titles', python, args : files('plot_titles.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'], timeout : 120)
+test('plot_speed_labels', python, args : files('plot_speed_labels.py'),
+  depends : [tools['railplot'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railsynth'], tools['railstore']],
+  env : test_env, protocol : 'tap', suite : ['scipy', 'plot'],
+  timeout : 300)
