@@ -398,7 +398,14 @@ rail_figure_render(rail_figure *fig, const char *path,
 	if (rc == 0 && strcmp(j.dev, "svgcairo") == 0) {
 		if (o->title != NULL)
 			snprintf(title, sizeof title, "%s", o->title);
-		else if (j.recs != NULL && j.n == 1)
+		else if (j.recs != NULL && o->waterfall) {
+			const char *key = o->order ? o->order : "speed_mps";
+
+			/* The title drawn (plot_waterfall.c). */
+			snprintf(title, sizeof title, "%zu records by %s, PSD "
+			    "in dB", j.n, strcmp(key, "speed_mps") == 0 ?
+			    "speed" : key);
+		} else if (j.recs != NULL && j.n == 1)
 			rail_plot_record_title(j.recs[0], title, sizeof title);
 		else if (j.recs != NULL)
 			snprintf(title, sizeof title, "%zu records", j.n);

@@ -193,6 +193,15 @@ rail_plot_set_box(double lw, double *wmm, double *hmm)
 	plsvpa(l, l + *wmm, b, b + *hmm);
 }
 
+void
+rail_plot_dotted(void)
+{
+	/* Dots of 0.5 mm every 3 mm (plstyl: micrometres). */
+	PLINT mark = 500, space = 2500;
+
+	plstyl(1, &mark, &space);
+}
+
 /* The width a title centred on the box of wmm mm may take: to half a
  * character height from the nearer edge of the subpage. */
 double

@@ -40,9 +40,9 @@ void
 rail_plot_pred_label(const struct pred *p, char *buf, size_t size)
 {
 	if (p->kind == 3)	/* RAIL_PRED_PINNED_PINNED: d, the fasteners' */
-		snprintf(buf, size, "pinned-pinned  %.3g m", p->spacing);
+		snprintf(buf, size, "pinned-pinned %.2f m", p->spacing);
 	else if (isfinite(p->spacing))
-		snprintf(buf, size, "n=%d  %.3g m", p->order, p->spacing);
+		snprintf(buf, size, "n=%d %.2f m", p->order, p->spacing);
 	else
 		snprintf(buf, size, "n=%d", p->order);
 }

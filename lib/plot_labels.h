@@ -17,7 +17,7 @@ struct pred {
 	double lx;	/* label centre, mm from the box's left */
 };
 
-/* The label's text ("n=3  2.5 m"). */
+/* The label's text ("n=3 2.50 m", as railreport writes a spacing). */
 void rail_plot_pred_label(const struct pred *p, char *buf, size_t size);
 /* By frequency, for qsort. */
 int rail_plot_pred_cmp(const void *a, const void *b);

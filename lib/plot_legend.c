@@ -31,6 +31,14 @@ rail_plot_leg_add(struct legend *l, PLINT opt, int colour, int style,
 	l->snum[i] = 1;
 	l->sscale[i] = 1;
 	l->sym[i] = "\xe2\x96\xbc";	/* U+25BC, the peak marker's shape */
+	if (style == LSTY_DOTTED) {
+		/* Dots across the sample, as the dotted line is drawn. */
+		l->opt[i] = PL_LEGEND_SYMBOL;
+		l->lsty[i] = 1;
+		l->sym[i] = "\xc2\xb7";	/* U+00B7 middle dot */
+		l->snum[i] = 6;
+		l->sscale[i] = 1.4;
+	}
 	/* A long name keeps its start and its end (what tells names of
 	 * one campaign apart), in whole characters. */
 	snprintf(l->full[i], sizeof l->full[i], "%s", text);

@@ -12,6 +12,9 @@
  * the length of its texts.
  */
 #define NLEG 24
+/* A legend line's style for a dotted line (rail_plot_dotted): its sample
+ * drawn as a row of dots, pllegend knowing only pllsty's dashes. */
+#define LSTY_DOTTED (-3)
 #define LEG_MAXC 40	/* code points of a legend's text */
 
 struct legend {

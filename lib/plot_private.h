@@ -113,6 +113,9 @@ void rail_plot_fit_title(char *t, double wmm);
 void rail_plot_fit_title_keep(char *t, double wmm, size_t head);
 double rail_plot_title_room(double wmm);
 double rail_plot_text_w(const char *s);
+/* The line style of a dotted line (railplot(1): predicted, no peak);
+ * pllsty(1) ends it. */
+void rail_plot_dotted(void);
 int rail_plot_meta_num(const rail_block *b, const char *key, double *v);
 
 /* plot.c: a note about block i of the figure (rail_figure_note). */

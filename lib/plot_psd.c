@@ -376,7 +376,7 @@ psd_legend(struct legend *leg, const struct rec *const *r, size_t n,
 		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_PRED, 2,
 		    "predicted");
 	if (any_faint)
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_FAINT, 3,
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_FAINT, LSTY_DOTTED,
 		    "predicted, no peak");
 	if (bhi > blo && bhi > g->xlo && blo < g->xhi) {
 		snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
@@ -454,7 +454,10 @@ draw_predictions(const struct pred *pr, size_t npr, const struct range *g,
 		ly[0] = pr[i].row >= 0 ? g->ylo : top;
 		ly[1] = g->yhi;
 		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
-		pllsty(pr[i].faint ? 3 : 2);
+		if (pr[i].faint)
+			rail_plot_dotted();
+		else
+			pllsty(2);
 		plline(2, lx, ly);
 		pllsty(1);
 		if (pr[i].faint) {

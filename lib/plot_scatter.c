@@ -134,6 +134,26 @@ dot(double x, double y, double rx, double ry, int diamond)
 	plfill(m, px, py);
 }
 
+/* An axis's word for a column or metadata key, as the HTML report's
+ * pictures say it ("Speed (m/s)", "Frequency (Hz)"); other keys as they
+ * are. */
+static const char *
+key_word(const char *k)
+{
+	static const char *const w[][2] = {
+		{ "speed_mps", "Speed" }, { "freq_hz", "Frequency" },
+		{ "pred_hz", "Predicted frequency" },
+		{ "prominence_db", "Prominence" }, { "level_db", "Level" },
+		{ "start_s", "Start" },
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof w / sizeof w[0]; i++)
+		if (strcmp(k, w[i][0]) == 0)
+			return w[i][1];
+	return k;
+}
+
 /* A unit for a metadata key from its suffix (SPEC: SI everywhere). */
 static const char *
 key_unit(const char *k)
@@ -305,7 +325,10 @@ draw_slines(struct sline *ln, size_t nln, const struct range *g, double wmm,
 				q->y[b - 1] = t;
 			}
 		plcol0(q->seen ? COL_PRED : COL_FAINT);
-		pllsty(q->seen ? 2 : 3);
+		if (q->seen)
+			pllsty(2);
+		else
+			rail_plot_dotted();
 		if (q->x[q->n - 1] == q->x[0]) {
 			/* One x: its frequency across the range. */
 			for (a = 1, t = q->y[0]; a < q->n; a++)
@@ -513,7 +536,8 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_PRED, 2,
 			    "predicted");
 		if (v < (double)nln)
-			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_FAINT, 3,
+			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_FAINT,
+			    LSTY_DOTTED,
 			    "predicted, no peak");
 		if (wavelengths(fig, o, NULL, 0) > 0)
 			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_WL, 4,
@@ -540,8 +564,10 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 	}
 	plcol0(COL_FG);
 	plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, key_unit(o->xcol));
-	snprintf(yl, sizeof yl, "%s (%s)", y, yunit && *yunit ? yunit : "1");
+	snprintf(xl, sizeof xl, "%s (%s)", key_word(o->xcol),
+	    key_unit(o->xcol));
+	snprintf(yl, sizeof yl, "%s (%s)", key_word(y), yunit && *yunit ?
+	    yunit : "1");
 	snprintf(tbuf, sizeof tbuf, "%s", o->title ? o->title : freq ?
 	    "Peak frequency against speed" : "");
 	if (o->title == NULL && !freq)

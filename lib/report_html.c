@@ -532,9 +532,10 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 			yhi = fmax(yhi, q90[j]);
 		}
 	}
-	if (nrec <= HANDFUL)
-		snprintf(lab, sizeof lab, "PSD of the %zu record%s", nrec,
-		    nrec == 1 ? "" : "s");
+	if (nrec == 1)
+		snprintf(lab, sizeof lab, "PSD of the record");
+	else if (nrec <= HANDFUL)
+		snprintf(lab, sizeof lab, "PSD of the %zu records", nrec);
 	else
 		snprintf(lab, sizeof lab, "Median PSD of %zu records, 10-90 %% "
 		    "band", nrec);

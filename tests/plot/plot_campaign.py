@@ -74,9 +74,9 @@ t.ok(leg == ["median of 12 records", "10-90 % of records", "predicted",
              "predicted", "no peak", "band 400-1000 Hz"],
      "its legend: median, band, predicted, not observed, the band of "
      "interest; no record names", leg)
-labels = re.findall(r"predicted: [\d.]+ Hz (n=\d+  [\d.]+ m);", desc)
+labels = re.findall(r"predicted: [\d.]+ Hz (n=\d+ [\d.]+ m);", desc)
 t.ok(len(labels) == len(set(labels)) == 2 and
-     sorted(labels) == ["n=3  2.5 m", "n=4  3.55 m"],
+     sorted(labels) == ["n=3 2.50 m", "n=4 3.55 m"],
      "each prediction seen is labelled once (12 records predicted each)",
      labels)
 # The y range from the data: numpy's percentiles of every record's PSD in
@@ -156,16 +156,17 @@ for sp in sorted(set(round(x[0], 6) for x in allp)):
          "the %.2f m predictions fall in clusters narrower than 1 %%" % sp)
 t.ok("lines: %d;" % len(groups) in desc and
      desc.count("predicted (not observed)") == len(groups) - 2 and
-     sorted(re.findall(r"label: (n=\d+  [\d.]+ m);", desc)) ==
-     ["n=3  2.5 m", "n=4  3.55 m"],
+     sorted(re.findall(r"label: (n=\d+ [\d.]+ m);", desc)) ==
+     ["n=3 2.50 m", "n=4 3.55 m"],
      "a line per prediction over the speeds (%d), the two seen labelled "
      "once" % len(groups), desc[-600:])
 xs = [float(x) for x in re.findall(r"point: ([\d.]+) ", desc)]
 speeds = [v[1]["speed_mps"] for v in mt.values()]
 t.ok(np.allclose(sorted(set(np.round(xs, 3))),
                  sorted(set(np.round(speeds, 3)))) and
-     "x: speed_mps (m/s)" in desc and "y: freq_hz (Hz)" in desc,
-     "points at the records' speed_mps (metadata as a column)")
+     "x: Speed (m/s)" in desc and "y: Frequency (Hz)" in desc,
+     "points at the records' speed_mps (metadata as a column), the axes "
+     "titled in words as the HTML report's: Speed (m/s), Frequency (Hz)")
 # Peaks alone (no matches): points, called peaks, no lines.
 pk = os.path.join(d, "peaks.txt")
 open(pk, "wb").write(run(["railstore", "export", "-a", store, "peaks"],

@@ -79,7 +79,7 @@ tap.ok(desc is not None and "Frequency (Hz)" in desc.text and "PSD (dB re 1 m2 s
        "SVG carries the axis labels", desc.text if desc is not None else None)
 nmark = sum(1 for e in root.iter(ns + "path") if PEAK_FILL in (e.get("style") or ""))
 tap.ok(nmark == 3, "one marker per peak (3 filled triangles)", "found %d" % nmark)
-tap.ok("n=3  2.5 m" in desc.text and "n=4  2.5 m" in desc.text and desc.text.count("predicted:") == 2,
+tap.ok("n=3 2.50 m" in desc.text and "n=4 2.50 m" in desc.text and desc.text.count("predicted:") == 2,
        "two labelled predicted lines (the NaN prediction skipped)", desc.text)
 tap.ok("band: 400-1000 Hz" in desc.text and "confidence band" in desc.text,
        "band shaded, confidence band drawn")

@@ -2,10 +2,15 @@
 lines lie on no marker (the labels' glyphs, read from the SVG cairo
 writes, against the markers' outlines), one per prediction seen.  The
 campaign of tests/report/campaign.py: its fastest pass has peaks on the
-lines' right ends, where the labels used to go."""
+lines' right ends, where the labels used to go.  And, as railplot(1)
+says, the predicted lines matched by a peak are dashed, those without
+dotted (dashes about as long as their gaps; dots much shorter than
+theirs), in the speed picture and in a record's PSD; the axes titled in
+words."""
 
 import os
 import re
+import statistics
 import sys
 import tempfile
 
@@ -50,4 +55,46 @@ t.ok(len(labels) == 2 and len(glyphs) >= 12 and len(boxes) >= 8,
 hit = [(gx, gy, b) for gx, gy in glyphs for b in boxes
        if gx < b[1] and gx + 9 > b[0] and gy - 11 < b[3] and gy + 2 > b[2]]
 t.ok(not hit, "no label glyph over a marker", hit[:3])
+t.ok("x: Speed (m/s)" in s and "y: Frequency (Hz)" in s,
+     "the axes titled Speed (m/s) and Frequency (Hz)")
+FAINT = "stroke:rgb(72.54902%,72.54902%,72.54902%)"    # COL_FAINT
+PRED = "stroke:rgb(35.294118%,35.294118%,35.294118%)"  # COL_PRED
+
+
+def dash_ratio(svg, colour):
+    """Median dash length over median gap of the straight lines PLplot
+    drew dashed in colour (each dash a two-point path)."""
+    runs = {}
+    for st, x0, y0, x1, y1 in re.findall(
+            r'<path style="([^"]*)" d="M ([-\d.]+) ([-\d.]+) L ([-\d.]+) '
+            r'([-\d.]+) "', svg):
+        if colour + ";" not in st:
+            continue
+        x0, y0, x1, y1 = map(float, (x0, y0, x1, y1))
+        if abs(x0 - x1) < 0.01:
+            runs.setdefault(("v", round(x0, 1)), []).append(
+                tuple(sorted((y0, y1))))
+        elif abs(y0 - y1) < 0.01:
+            runs.setdefault(("h", round(y0, 1)), []).append(
+                tuple(sorted((x0, x1))))
+    segs, gaps = [], []
+    for r in runs.values():
+        r.sort()
+        segs += [b - a for a, b in r]
+        gaps += [c[0] - p[1] for p, c in zip(r, r[1:]) if c[0] > p[1]]
+    if len(segs) < 10 or len(gaps) < 10:
+        return None
+    return statistics.median(segs) / statistics.median(gaps)
+
+
+names = run(["railstore", "ls", store], expect=0).stdout.decode().split()
+one = os.path.join(d, "one.svg")
+run(["railplot", "-o", one, store, [n for n in names if "/" in n][0]],
+    expect=0)
+for what, svg in (("speed picture", s),
+                  ("a record's PSD", open(one, encoding="utf-8").read())):
+    rp, rf = dash_ratio(svg, PRED), dash_ratio(svg, FAINT)
+    t.ok(rp is not None and rf is not None and 0.5 <= rp <= 2 and rf < 0.4,
+         "%s: matched predictions dashed (dash/gap %s), the others dotted "
+         "(%s)" % (what, rp and "%.2f" % rp, rf and "%.2f" % rf))
 t.done()

@@ -64,6 +64,15 @@ t.ok(all(c and max(c) + 10 <= 400 * (k + 1) and min(c) >= 400 * k
      "each shortened title within its own panel (%s)" %
      ["%.0f-%.0f" % (min(c), max(c)) for c in cols if c])
 
+# The waterfall's <title> is the title drawn.
+wf = os.path.join(d, "wf.svg")
+run(["railplot", "--waterfall", "-o", wf, src], expect=0)
+s = open(wf, encoding="utf-8").read()
+tt = re.search(r"<title>(.*?)</title>", s).group(1)
+drawn = re.search(r"title: (.*?); ", s).group(1)
+t.ok(tt == drawn == "6 records by speed, PSD in dB", "the waterfall's "
+     "<title> is the title drawn (%r, %r)" % (tt, drawn))
+
 
 # --- A legend of wide characters ---------------------------------------------
 CJK = "鉄道振動測定"

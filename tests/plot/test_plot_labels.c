@@ -132,14 +132,15 @@ main(void)
 	/* Text. */
 	p[0] = P(600, 3, 2.5, 0);
 	rail_plot_pred_label(&p[0], lab, sizeof lab);
-	CHECK(strcmp(lab, "n=3  2.5 m") == 0, "label of n=3, 2.5 m: %s", lab);
+	CHECK(strcmp(lab, "n=3 2.50 m") == 0, "label of n=3, 2.5 m as the "
+	    "report writes it: %s", lab);
 	p[0] = P(600, 2, NAN, 0);
 	rail_plot_pred_label(&p[0], lab, sizeof lab);
 	CHECK(strcmp(lab, "n=2") == 0, "label without a spacing: %s", lab);
 	p[0] = P(1070, 1, 0.6, 0);
 	p[0].kind = 3;
 	rail_plot_pred_label(&p[0], lab, sizeof lab);
-	CHECK(strcmp(lab, "pinned-pinned  0.6 m") == 0,
+	CHECK(strcmp(lab, "pinned-pinned 0.60 m") == 0,
 	    "label of a pinned-pinned line: %s", lab);
 
 	/* By hand: box 100 mm for 0-100 Hz, ht 3 mm (a label 3.6 mm across,
@@ -155,8 +156,9 @@ main(void)
 	    "50, 51, 52 Hz: rows 0, none, 0 at 47.45 and 54.55 mm (got %d: "
 	    "%d %d %d; %.17g %.17g)", nrow, p[0].row, p[1].row, p[2].row,
 	    p[0].lx, p[2].lx);
-	CHECK(fabs(len - (0.8 * 11 + 0.5) * 3) < 1e-12,
-	    "longest label: 11 characters, %g mm", len);
+	/* "n=4 3.55 m": 10 characters. */
+	CHECK(fabs(len - (0.8 * 10 + 0.5) * 3) < 1e-12,
+	    "longest label: 10 characters, %g mm", len);
 	/* 50, 54.3, 66, then 60 Hz: 54.3's left meets line 50, so it goes
 	 * right [55.05, 58.65]; 66 left [61.65, 65.25]; 60 then meets those
 	 * two labels in row 0 and takes row 1, left [55.65, 59.25]. */

@@ -121,6 +121,8 @@ run(["railreport", "-o", out], input=one, expect=0)
 sv = Svg()
 sv.feed(open(out, encoding="utf-8").read())
 rec = [p for p in sv.pics if p["label"] == "solo/ch1"][0]
+t.ok(sv.pics[0]["label"] == "PSD of the record", "one record: its campaign "
+     "picture titled %r" % sv.pics[0]["label"])
 check(rec, db.max() + 10 * np.log10(1.25), db.min() - 10 * np.log10(1.25),
       "one record's PSD and its confidence band")
 t.done()
