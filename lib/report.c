@@ -556,18 +556,26 @@ size_t
 report_put_escaped(char *buf, size_t size, size_t len, const char *s,
     unsigned how)
 {
-	char tmp[3 * 512];
+	char tmp[3 * 1024];
 	size_t n = strlen(s), m;
 
 	if (len >= size)
 		return len;
-	if (n > 512)
-		for (n = 512; n > 0 && ((unsigned char)s[n] & 0xc0) == 0x80;
+	if (n > 1024)
+		for (n = 1024; n > 0 && ((unsigned char)s[n] & 0xc0) == 0x80;
 		    n--)
 			;
 	m = rail_escape_n(s, n, how | RAIL_ESC_NOT_UTF8, tmp);
-	if (m > size - len - 1)
+	if (m > size - len - 1) {
+		/* Cut between whole characters and whole %XX. */
 		m = size - len - 1;
+		while (m > 0 && ((unsigned char)tmp[m] & 0xc0) == 0x80)
+			m--;
+		if (m >= 1 && tmp[m - 1] == '%')
+			m -= 1;
+		else if (m >= 2 && tmp[m - 2] == '%')
+			m -= 2;
+	}
 	memcpy(buf + len, tmp, m);
 	buf[len + m] = '\0';
 	return len + m;
