@@ -31,6 +31,14 @@ rail_plot_leg_add(struct legend *l, PLINT opt, int colour, int style,
 	l->snum[i] = 1;
 	l->sscale[i] = 1;
 	l->sym[i] = "\xe2\x96\xbc";	/* U+25BC, the peak marker's shape */
+	if (style == LSTY_DOTTED) {
+		/* Dots across the sample, as the dotted line is drawn. */
+		l->opt[i] = PL_LEGEND_SYMBOL;
+		l->lsty[i] = 1;
+		l->sym[i] = "\xc2\xb7";	/* U+00B7 middle dot */
+		l->snum[i] = 6;
+		l->sscale[i] = 1.4;
+	}
 	/* A long name keeps its start and its end (what tells names of
 	 * one campaign apart), in whole characters. */
 	snprintf(l->full[i], sizeof l->full[i], "%s", text);
@@ -38,6 +46,7 @@ rail_plot_leg_add(struct legend *l, PLINT opt, int colour, int style,
 	l->text[i] = l->buf[i];
 	if (rail_utf8_len(l->buf[i]) > l->maxlen)
 		l->maxlen = rail_utf8_len(l->buf[i]);
+	l->maxw = fmax(l->maxw, rail_plot_text_w(l->buf[i]));
 	l->n++;
 }
 
@@ -49,7 +58,10 @@ leg_width(const struct legend *l)
 
 	if (l->n == 0)
 		return 0;
-	return ht * (LEG_SAMPLE + 2.5 + CHR_W * (double)l->maxlen);
+	/* Measured glyph by glyph (a wide, CJK, character about twice a
+	 * Latin one), and a tenth more: pllegend's box, from its own
+	 * measure, is up to that much wider than the text cairo draws. */
+	return ht * (LEG_SAMPLE + 2.5 + 1.1 * l->maxw);
 }
 
 void
@@ -122,12 +134,14 @@ rail_plot_leg_room(struct legend *l, double extra)
 		size_t m = l->maxlen - 1;
 
 		l->maxlen = 0;
+		l->maxw = 0;
 		for (i = 0; i < l->n; i++) {
 			if (rail_utf8_len(l->buf[i]) > m)
 				rail_utf8_abbrev(l->buf[i], sizeof l->buf[i],
 				    l->full[i], m, "~");
 			if (rail_utf8_len(l->buf[i]) > l->maxlen)
 				l->maxlen = rail_utf8_len(l->buf[i]);
+			l->maxw = fmax(l->maxw, rail_plot_text_w(l->buf[i]));
 		}
 	}
 	return leg_width(l) + extra;

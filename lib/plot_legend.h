@@ -12,11 +12,15 @@
  * the length of its texts.
  */
 #define NLEG 24
+/* A legend line's style for a dotted line (rail_plot_dotted): its sample
+ * drawn as a row of dots, pllegend knowing only pllsty's dashes. */
+#define LSTY_DOTTED (-3)
 #define LEG_MAXC 40	/* code points of a legend's text */
 
 struct legend {
 	int n;
 	size_t maxlen;
+	double maxw;	/* the widest text, in character heights */
 	PLINT opt[NLEG], tcol[NLEG], bcol[NLEG], bpat[NLEG], lcol[NLEG];
 	PLINT lsty[NLEG], scol[NLEG], snum[NLEG];
 	PLFLT bscale[NLEG], bwidth[NLEG], lwidth[NLEG], sscale[NLEG];

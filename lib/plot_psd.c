@@ -376,7 +376,7 @@ psd_legend(struct legend *leg, const struct rec *const *r, size_t n,
 		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_PRED, 2,
 		    "predicted");
 	if (any_faint)
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_FAINT, 3,
+		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_FAINT, LSTY_DOTTED,
 		    "predicted, no peak");
 	if (bhi > blo && bhi > g->xlo && blo < g->xhi) {
 		snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
@@ -454,7 +454,10 @@ draw_predictions(const struct pred *pr, size_t npr, const struct range *g,
 		ly[0] = pr[i].row >= 0 ? g->ylo : top;
 		ly[1] = g->yhi;
 		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
-		pllsty(pr[i].faint ? 3 : 2);
+		if (pr[i].faint)
+			rail_plot_dotted();
+		else
+			pllsty(2);
 		plline(2, lx, ly);
 		pllsty(1);
 		if (pr[i].faint) {
@@ -519,15 +522,18 @@ psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 {
 	char title[512], lab[64], ylab[128], ytext[192];
 	const char *u;
+	size_t head = 0;
 
 	plcol0(COL_FG);
 	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
 	if (o->title != NULL)
 		snprintf(title, sizeof title, "%s", o->title);
 	else if (n == 1)
-		rail_plot_record_title(r[0], title, sizeof title);
+		head = rail_plot_record_title(r[0], title, sizeof title);
 	else
 		snprintf(title, sizeof title, "%zu records", n);
+	if (o->title != NULL || n != 1)
+		head = strlen(title);
 	u = rail_block_column_unit(r[0]->psd,
 	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
 	if (u == NULL || *u == '\0')
@@ -535,8 +541,7 @@ psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	rail_plot_fit_title(title, wmm + 2 * fmax(rail_plot_box_margin -
-	    chr_mm(), 0));
+	rail_plot_fit_title_keep(title, rail_plot_title_room(wmm), head);
 	pllab("Frequency (Hz)", ytext, title);
 	rail_plot_desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
 	    ylab);
