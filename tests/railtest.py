@@ -154,3 +154,13 @@ class Tap:
     def done(self):
         print("1..%d" % self.n)
         sys.exit(1 if self.failed else 0)
+
+
+def plot_suppressions():
+    """Under LeakSanitizer, suppress what PLplot's fonts and drivers leak
+    inside fontconfig and libltdl, and only that (tests/plot/lsan.supp),
+    for the tools this test runs."""
+    supp = os.path.join(SRC, "tests", "plot", "lsan.supp")
+    os.environ["LSAN_OPTIONS"] = ":".join(
+        x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
+                    os.path.abspath(supp), "print_suppressions=0") if x)

@@ -14,16 +14,13 @@ import subprocess
 import sys
 import tempfile
 
+import railtest
 from railtest import BUILD, SRC, Tap
 
 TOOLS = ["railwelch", "railpeaks", "railmatch", "railmodel", "railsynth",
          "railplot", "railstore", "railreport", "railfit"]
 
-# PLplot's fonts and drivers leak inside fontconfig and libltdl; under
-# LeakSanitizer those (and only those) are suppressed.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot", "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" + os.path.abspath(_supp)) if x)
+railtest.plot_suppressions()
 
 # mdoc escapes that may appear in a literal display.
 ESCAPES = [("\\-", "-"), ("\\e", "\\"), ("\\&", ""), ("\\(ba", "|"),

@@ -20,14 +20,11 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.environ.get("RAIL_SRC", "."), "tests",
                                 "report"))
 import campaign  # noqa: E402
+import railtest  # noqa: E402
 from railtest import Tap, block_text, parse_stream, run  # noqa: E402
 
 t = Tap()
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
-                     "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
-                os.path.abspath(_supp), "print_suppressions=0") if x)
+railtest.plot_suppressions()
 d = tempfile.mkdtemp(prefix="plot_campaign.", dir=os.environ.get("TMPDIR"))
 # 12 passes from 40 to 106 km/h: the wheelbase's n=3 in all, the car gap's
 # n=4 in every other, an unexplained 520 Hz in every third.

@@ -10,16 +10,12 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+import railtest
 from railtest import Tap, block_text, run
 
 tap = Tap()
 
-# PLplot's fonts and drivers leak inside fontconfig and libltdl; under
-# LeakSanitizer those (and only those) are suppressed.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot", "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" + os.path.abspath(_supp),
-                "print_suppressions=0") if x)
+railtest.plot_suppressions()
 tmp = tempfile.mkdtemp(prefix="plot-")
 PEAK_FILL = "fill:rgb(80%,0%,40%)"     # RAIL_PLOT_PEAK_RGB, 204 0 102
 

@@ -5,14 +5,10 @@ import os
 import stat
 import tempfile
 
+import railtest
 from railtest import Tap, block_text, run
 
-# PLplot's fonts and drivers leak inside fontconfig and libltdl; under
-# LeakSanitizer those (and only those) are suppressed, as in plot_files.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot", "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" + os.path.abspath(_supp),
-                "print_suppressions=0") if x)
+railtest.plot_suppressions()
 t = Tap()
 psd = block_text("psd", "site/r1", ["freq_hz", "psd"], ["Hz", "m2 s-4 Hz-1"],
                  [[f, 1e-6 * (1 + (f == 500))] for f in range(100, 1001, 50)])

@@ -15,13 +15,11 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+import railtest
 from railtest import Tap, block_text, run
 
 tap = Tap()
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot", "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" + os.path.abspath(_supp),
-                "print_suppressions=0") if x)
+railtest.plot_suppressions()
 tmp = tempfile.mkdtemp(prefix="plot-size-")
 NS = "{http://www.w3.org/2000/svg}"
 

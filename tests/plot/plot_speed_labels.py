@@ -17,15 +17,11 @@ import tempfile
 sys.path.insert(0, os.path.join(os.environ.get("RAIL_SRC", "."), "tests",
                                 "report"))
 import campaign  # noqa: E402
+import railtest  # noqa: E402
 from railtest import Tap, run  # noqa: E402
 
 t = Tap()
-# railplot's third-party leaks (fonts, drivers): plot's suppressions.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
-                     "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
-                os.path.abspath(_supp), "print_suppressions=0") if x)
+railtest.plot_suppressions()
 d = tempfile.mkdtemp(prefix="plot_speed_labels.",
                      dir=os.environ.get("TMPDIR"))
 store, _ = campaign.make(d)

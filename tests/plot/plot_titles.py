@@ -10,15 +10,11 @@ import os
 import re
 import tempfile
 
+import railtest
 from railtest import Tap, block_text, run
 
 t = Tap()
-# railplot's third-party leaks (fonts, drivers): plot's suppressions.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
-                     "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
-                os.path.abspath(_supp), "print_suppressions=0") if x)
+railtest.plot_suppressions()
 d = tempfile.mkdtemp(prefix="plot_titles.", dir=os.environ.get("TMPDIR"))
 SPEEDS = [77, 73, 69, 65, 61, 57]
 

@@ -15,15 +15,11 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 import campaign
+import railtest
 from railtest import Tap, block_text, parse_stream, run
 
 t = Tap()
-# railplot's third-party leaks (fonts, drivers): plot's suppressions.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
-                     "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
-                os.path.abspath(_supp), "print_suppressions=0") if x)
+railtest.plot_suppressions()
 d = tempfile.mkdtemp(prefix="report_edges.", dir=os.environ.get("TMPDIR"))
 
 

@@ -17,15 +17,11 @@ import h5py
 import numpy as np
 
 import campaign
+import railtest
 from railtest import Tap, parse_stream, run
 
 t = Tap()
-# railplot's third-party leaks (fonts, drivers): plot's suppressions.
-_supp = os.path.join(os.environ.get("RAIL_SRC", "."), "tests", "plot",
-                     "lsan.supp")
-os.environ["LSAN_OPTIONS"] = ":".join(
-    x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
-                os.path.abspath(_supp), "print_suppressions=0") if x)
+railtest.plot_suppressions()
 d = tempfile.mkdtemp(prefix="report_kinds.", dir=os.environ.get("TMPDIR"))
 LAMBDA = 0.03
 SPEEDS = [45, 55, 75, 85]          # km/h: V/lambda 417, 509, 694, 787 Hz
