@@ -6,7 +6,6 @@ legend with a warning naming its file; the x axis covers the data, not only
 the drawable points; --logy without -x is a usage error).  The inputs are
 rail streams written here, so what can be drawn is known independently."""
 
-import math
 import os
 import re
 import struct
