@@ -185,16 +185,23 @@ peak_nodes(const struct fit *F, struct state *s, const struct state *from,
 			emax = fmax(emax, x->eta[k]);
 		x->peak = emax >= F->o->min_eta;
 		for (k = 0; k < F->nodes && x->peak; k++) {
-			double seed = x->f[k];
+			double seed = x->f[k], lo = x->f[k] * (1 - PEAK_REACH),
+			    hi = x->f[k] * (1 + PEAK_REACH);
 
 			if (a != NULL && a->peak) {
 				seed = a->m[k];
 				for (j = 0; j < F->np; j++)
 					seed += a->dm[k][j] * dx[j];
+				/* A long step may carry the moved maximum out
+				 * of the reach of the new root: seed from the
+				 * root then, rather than lose the track's
+				 * maximum (its prediction would jump back to
+				 * the root). */
+				if (!(seed > lo && seed < hi))
+					seed = x->f[k];
 			}
-			rc = rail_peakloc_max(&s->p, F->V[k], seed,
-			    x->f[k] * (1 - PEAK_REACH),
-			    x->f[k] * (1 + PEAK_REACH), &x->m[k]);
+			rc = rail_peakloc_max(&s->p, F->V[k], seed, lo, hi,
+			    &x->m[k]);
 			if (rc == 1)
 				rc = rail_peakloc_polish(&s->p, F->V[k],
 				    F->o->names, F->active, F->np, F->delta,

@@ -71,8 +71,12 @@ rail_lib = both_libraries('rail',
 install_headers(rail_public_headers, subdir : 'rail')
 
 pkg = import('pkgconfig')
+# HDF5's high-level library (dimension scales) has no .pc of its own on
+# Debian, so meson's hdf5 dependency cannot name it in Requires.private:
+# a static link needs it said.
 pkg.generate(rail_lib,
   name : 'rail',
+  libraries_private : ['-lhdf5_hl'],
   description : 'railtools library: rail streams, Welch PSDs, peaks, the '
     + 'track/vehicle model, the HDF5 survey store')
 

@@ -227,8 +227,8 @@ le32(const unsigned char *p)
  * value 0), with which HDF5 checksums its metadata (the file format
  * specification, section II.A).
  */
-static uint32_t
-lookup3(const unsigned char *k, size_t n)
+uint32_t
+store_lookup3(const unsigned char *k, size_t n)
 {
 	unsigned char tail[12] = { 0 };
 	uint32_t a, b, c;
@@ -265,23 +265,35 @@ lookup3(const unsigned char *k, size_t n)
  * The image of a file still open for writing has a version 2 or 3
  * superblock whose consistency flags HDF5 1.10 clears for the image
  * without summing it again, so that HDF5 itself refuses to open what it
- * gave ("incorrect metadata checksum").  The sum of its first 44 bytes
- * (8-byte addresses) is written again, as HDF5 writes it at close.
+ * gave ("incorrect metadata checksum").  The sum of the superblock's
+ * fields -- 12 bytes, then four addresses of img[9] bytes each -- is
+ * written again after them, as HDF5 writes it at close (the format
+ * specification, II.A, version 2).  Versions 0 and 1 carry no sum.  0, or
+ * -1 for an image this does not know, which is then not written.
  */
-static void
+static int
 superblock_sum(unsigned char *img, size_t n)
 {
 	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
 	    0x1a, '\n' };
+	size_t len;
 	uint32_t sum;
 	int i;
 
-	if (n < 48 || memcmp(img, sig, 8) != 0 || (img[8] != 2 &&
-	    img[8] != 3) || img[9] != 8 || img[10] != 8)
-		return;
-	sum = lookup3(img, 44);
+	if (n < 12 || memcmp(img, sig, 8) != 0)
+		return -1;
+	if (img[8] == 0 || img[8] == 1)
+		return 0;
+	if ((img[8] != 2 && img[8] != 3) || (img[9] != 2 && img[9] != 4 &&
+	    img[9] != 8))
+		return -1;
+	len = 12 + 4 * (size_t)img[9];
+	if (n < len + 4)
+		return -1;
+	sum = store_lookup3(img, len);
 	for (i = 0; i < 4; i++)
-		img[44 + i] = (unsigned char)(sum >> 8 * i);
+		img[len + (size_t)i] = (unsigned char)(sum >> 8 * i);
+	return 0;
 }
 
 int
@@ -305,7 +317,11 @@ store_h5close_write(hid_t f, const char *path)
 	}
 	/* In memory only: nothing of this close can fail on the disk. */
 	H5Fclose(f);
-	superblock_sum((unsigned char *)img, (size_t)n);
+	if (superblock_sum((unsigned char *)img, (size_t)n) < 0) {
+		free(img);
+		return rail_fail("cannot write %s: HDF5 gave a file image of "
+		    "an unknown layout", path);
+	}
 	fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
 	    0666);
 	if (fd < 0 || write_all(fd, img, (size_t)n) < 0)
@@ -624,7 +640,8 @@ store_copy_file(const char *from, const char *to)
 
 	if ((in = open(from, O_RDONLY | O_CLOEXEC)) < 0)
 		return rail_fail("%s: %s", from, strerror(errno));
-	out = open(to, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+	out = open(to, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+	    0666);
 	if (out < 0) {
 		rail_fail("%s: %s", to, strerror(errno));
 		close(in);

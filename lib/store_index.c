@@ -12,6 +12,7 @@
 #include "store_int.h"
 
 #include <sys/file.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 
 #include <dirent.h>
@@ -39,6 +40,7 @@
 
 static struct strv dirty;	/* store folders with unflushed writes */
 static double dirty_since;
+static int dirty_unlisted;	/* a folder that could not be listed */
 
 static double
 mono_now(void)
@@ -54,8 +56,10 @@ store_mark_dirty(const char *dir)
 {
 	if (dirty.n == 0)
 		dirty_since = mono_now();
-	if (!store_strv_has(&dirty, dir) && store_strv_add(&dirty, dir) < 0)
-		rail_error_clear();	/* synced by sync() below instead */
+	if (!store_strv_has(&dirty, dir) && store_strv_add(&dirty, dir) < 0) {
+		rail_error_clear();
+		dirty_unlisted = 1;	/* rail_store_sync syncs all instead */
+	}
 }
 
 int
@@ -77,6 +81,10 @@ rail_store_sync(void)
 			close(fd);
 	}
 	store_strv_free(&dirty);
+	if (dirty_unlisted) {
+		sync();
+		dirty_unlisted = 0;
+	}
 	return rc;
 }
 
@@ -84,7 +92,8 @@ rail_store_sync(void)
 int
 store_sync_due(void)
 {
-	if (dirty.n > 0 && mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
+	if ((dirty.n > 0 || dirty_unlisted) &&
+	    mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
 		return rail_store_sync();
 	return 0;
 }
@@ -158,10 +167,22 @@ store_root_attrs(hid_t f, const char *layout)
 	return 0;
 }
 
+/*
+ * A temporary name no other writer makes: the pid and a count, and a
+ * random token drawn once a process, for writers on other machines (or in
+ * other pid namespaces) that share the store and may have the same pid.
+ */
 char *
 store_tmp_name(struct wctx *w)
 {
-	return store_strfmt("%s/%ld.%lu.h5", w->sp.tmp, (long)getpid(), ++w->seq);
+	static unsigned long long token;
+
+	if (token == 0 && getrandom(&token, sizeof token, GRND_NONBLOCK) !=
+	    (ssize_t)sizeof token)
+		token = (unsigned long long)mono_now() * 1000003u ^
+		    (unsigned long long)getpid() << 32;
+	return store_strfmt("%s/%ld.%lu.%016llx.h5", w->sp.tmp, (long)getpid(),
+	    ++w->seq, token);
 }
 
 static int
@@ -397,7 +418,7 @@ store_end_write(struct wctx *w)
 	if (w->fid >= 0)
 		H5Fclose(w->fid);
 	if (w->reclock >= 0)
-		close(w->reclock);	/* releases the record's flock */
+		close(w->reclock);	/* releases the record's OFD lock */
 	if (w->lockfd >= 0)
 		close(w->lockfd);	/* releases the flock */
 	if (w->pre != NULL)
@@ -616,12 +637,13 @@ store_begin_write(struct wctx *w, const char *store, int create,
 
 /*
  * A record file is rewritten only by a writer that holds its record's lock:
- * one byte of STORE.d/.lock, at an offset hashed from the record's name
- * (FNV-1a), locked with an open file description lock (F_OFD_SETLKW),
- * which the kernel releases when its holder dies, as it does the store's
- * flock on the same file; on Linux the two kinds do not interact, and no
- * reader takes either (HDF5's own flock of the files it opens is not
- * disturbed).  Writers that add a table hold this lock alone; writers that
+ * one byte of STORE.d/.reclock, at an offset hashed from the record's name
+ * (FNV-1a, modulo 65521), locked with an open file description lock
+ * (F_OFD_SETLKW), which the kernel releases when its holder dies, as it
+ * does the store's flock.  A file of its own: NFS and SMB emulate flock(2)
+ * as a byte-range lock of the whole file, which would meet these on
+ * .lock.  No reader takes either (HDF5's own flock of the files it opens
+ * is not disturbed).  Writers that add a table hold this lock alone; writers that
  * replace a record hold the store's lock first, so no two wait for each
  * other in the other order.  Two names on one byte only wait for each
  * other.  0 with w->reclock, 1 when the system has no such locks (then the
@@ -641,7 +663,7 @@ store_record_lock(struct wctx *w, const char *name)
 	w->reclock = -1;
 	for (p = (const unsigned char *)name; *p; p++)
 		h = (h ^ *p) * 0x100000001b3u;
-	if ((lock = store_strfmt("%s/.lock", w->sp.dir)) == NULL)
+	if ((lock = store_strfmt("%s/.reclock", w->sp.dir)) == NULL)
 		return -1;
 	fd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
 	if (fd < 0) {
@@ -654,16 +676,20 @@ store_record_lock(struct wctx *w, const char *name)
 	memset(&fl, 0, sizeof fl);
 	fl.l_type = F_WRLCK;
 	fl.l_whence = SEEK_SET;
-	fl.l_start = (off_t)(h >> 2);	/* below 2^62 */
+	fl.l_start = (off_t)(h % 65521);	/* small: NLM may be 32-bit */
 	fl.l_len = 1;
 	while (fcntl(fd, F_OFD_SETLKW, &fl) < 0) {
-		if (errno == EINTR)
+		int e = errno;
+
+		if (e == EINTR)
 			continue;
 		close(fd);
-		if (errno == EINVAL)
+		/* No such locks here (or not so many): the store's lock. */
+		if (e == EINVAL || e == EOVERFLOW || e == ENOLCK ||
+		    e == EOPNOTSUPP)
 			return 1;
 		return rail_fail("cannot lock record %s: %s", name,
-		    strerror(errno));
+		    strerror(e));
 	}
 	w->reclock = fd;
 	return 0;

@@ -15,6 +15,7 @@
 #include <sys/types.h>
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include <hdf5.h>
 
@@ -101,6 +102,9 @@ hid_t store_h5create(const char *path);
  * system's reason ("No space left on device").
  */
 int store_h5close_write(hid_t f, const char *path);
+/* The lookup3 hash (B. Jenkins 2006, "hashlittle", initial value 0) with
+ * which HDF5 sums its metadata. */
+uint32_t store_lookup3(const unsigned char *k, size_t n);
 hid_t store_lcpl_new(int intermediate, const char *name);
 void store_sp_free(struct spath *sp);
 int store_sp_init(struct spath *sp, const char *store);

@@ -5,6 +5,7 @@
  * record and finding stray files; and the store's paths and listing fields
  * for the tools.
  */
+#define _GNU_SOURCE		/* fallocate(2), nftw(3) */
 #include "store.h"
 #include "store_int.h"
 
@@ -14,6 +15,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <ftw.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -330,6 +332,48 @@ pack_clean(const char *out)
 	closedir(d);
 }
 
+/* The bytes of the plain files under dir (nftw(3) keeps no state of
+ * ours: a static sum, as pack runs one at a time in a process). */
+static unsigned long long du_sum;
+
+static int
+du_one(const char *path, const struct stat *st, int type, struct FTW *ftw)
+{
+	(void)path;
+	(void)ftw;
+	if (type == FTW_F && S_ISREG(st->st_mode))
+		du_sum += (unsigned long long)st->st_size;
+	return 0;
+}
+
+/*
+ * Room for the packed file, taken before HDF5 writes it (fallocate(2),
+ * keeping the size): a write of HDF5's own that fails for want of room
+ * leaves HDF5 1.10 with a file it cannot close, and it crashes at exit.
+ * The packed file holds what the record files and the index hold, with
+ * less overhead; a quarter and 64 KiB more are kept.  0; -1 with the
+ * system's reason when the disk has not that room.  A file system that
+ * cannot reserve (EOPNOTSUPP) is written without.
+ */
+static int
+pack_reserve(int fd, const struct spath *sp, off_t *len)
+{
+	struct stat st;
+
+	du_sum = 0;
+	if (nftw(sp->dir, du_one, 16, FTW_PHYS) != 0)
+		du_sum = 0;
+	if (stat(sp->abs, &st) == 0)
+		du_sum += (unsigned long long)st.st_size;
+	*len = (off_t)(du_sum + du_sum / 4 + (64u << 10));
+	if (fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, *len) == 0)
+		return 0;
+	*len = 0;
+	if (errno == EOPNOTSUPP || errno == ENOSYS)
+		return 0;
+	return -1;
+}
+
 int
 rail_store_pack(const char *store, const char *out)
 {
@@ -339,6 +383,8 @@ rail_store_pack(const char *store, const char *out)
 	hid_t f = -1, gcpl = -1, lcpl = -1, g;
 	size_t i;
 	int rc = -1, tfd = -1;
+	off_t reserved = 0;
+	struct stat st;
 
 	if (store_begin_read(&c, store) < 0)
 		return -1;
@@ -362,8 +408,17 @@ rail_store_pack(const char *store, const char *out)
 		tmp = NULL;
 		goto done;
 	}
+	errno = 0;
 	if ((f = store_h5create_drv(tmp, 0)) < 0) {
-		rail_fail("%s: cannot create %s", out, tmp);
+		/* HDF5 says no why; the system call that failed left errno. */
+		int e = errno;
+
+		rail_fail("%s: cannot create %s%s%s", out, tmp, e ? ": " : "",
+		    e ? strerror(e) : "");
+		goto done;
+	}
+	if (pack_reserve(tfd, &c.sp, &reserved) < 0) {
+		rail_fail("%s: cannot write %s: %s", out, tmp, strerror(errno));
 		goto done;
 	}
 	gcpl = store_gcpl_new();
@@ -404,6 +459,10 @@ rail_store_pack(const char *store, const char *out)
 		goto done;
 	}
 	f = -1;
+	/* The room reserved beyond the end goes back to the disk. */
+	if (reserved > 0 && fstat(tfd, &st) == 0 && st.st_size < reserved)
+		fallocate(tfd, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE,
+		    st.st_size, reserved - st.st_size);
 	if (rail_file_fsync(tmp, 0) < 0) {
 		rail_error_prefix(out);
 		goto done;

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "escape.h"
+#include "store.h"
 #include "quantity.h"
 
 const char *cli_progname = "rail";
@@ -180,6 +181,13 @@ cli_warn_stdout(const char *msg)
 int
 cli_finish(int status)
 {
+	/* The group commit of what this run stored (rail-store(5)), here so
+	 * that no tool that stores can forget it. */
+	if (rail_store_sync() < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		if (status == CLI_EXIT_OK)
+			status = CLI_EXIT_DATA;
+	}
 	if (fflush(stdout) == EOF || ferror(stdout)) {
 		cli_warn_stdout(strerror(errno));
 		return CLI_EXIT_DATA;

@@ -324,9 +324,5 @@ main(int argc, char **argv)
 	free(cache.pred);
 	cli_model_free(&opt.m);
 	free(opt.store);
-	if (rail_store_sync() < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		status = 1;
-	}
 	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
 }

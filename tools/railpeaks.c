@@ -288,9 +288,5 @@ main(int argc, char **argv)
 		cli_close(f);
 	}
 	free(store_opt);
-	if (rail_store_sync() < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		status = 1;
-	}
 	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
 }

@@ -573,10 +573,6 @@ cmd_put(int argc, char **argv)
 		rail_reader_free(r);
 		cli_close(f);
 	}
-	if (rail_store_sync() < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		status = CLI_EXIT_DATA;
-	}
 	return status;
 }
 

@@ -1260,11 +1260,6 @@ main(int argc, char **argv)
 	free(o.scale);
 	free(o.meta);
 	free(o.store_abs);
-	/* The group commit of what was stored (rail_store_sync). */
-	if (rail_store_sync() < 0) {
-		cli_warn(NULL, "%s", rail_error());
-		status = CLI_EXIT_DATA;
-	}
 	for (size_t mi = 0; o.mf != NULL && !o.quiet &&
 	    mi < rail_metafile_rows(o.mf); mi++)
 		if (rail_metafile_missed(o.mf, mi))

@@ -47,6 +47,11 @@ main(void)
 	}
 	rail_dtoa(num, rail_critical_speed(&p));
 	printf("version %%s\ncritical %%s\n", rail_version(), num);
+	/* The store, whose record files need HDF5's high-level library
+	 * (dimension scales): linked statically, rail.pc must say so. */
+	if (rail_store_get("/nonexistent/s.h5", "r/ch1", "psd") != NULL)
+		return 1;
+	printf("store: %%s\n", rail_error());
 	return 0;
 }
 '''

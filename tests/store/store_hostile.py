@@ -434,6 +434,12 @@ else:
             p = run(["railwelch", "-q", "--nperseg", "8192", "-o",
                      "full/n.h5", "r1.wav"])
             codes.append((free, p.returncode, p.stderr.decode()[-200:]))
+            # A packed copy (HDF5 writes it on disk itself: its room is
+            # reserved first; this crashed with SIGSEGV too).
+            p = run(["railstore", "pack", "-o", "full/p.h5", "full/s.h5"])
+            codes.append((free, p.returncode, p.stderr.decode()[-200:]))
+            if os.path.exists("full/p.h5"):
+                os.remove("full/p.h5")
             os.remove("full/fill")
         t.ok(all(c in (0, 1) for _, c, _ in codes) and
              any(c == 1 for _, c, _ in codes),

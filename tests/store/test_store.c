@@ -18,6 +18,7 @@
 #include "digest.h"
 #include "sha256.h"
 #include "store.h"
+#include "store_int.h"
 #include "../unit.h"
 
 static char tmpdir[] = "/tmp/test_store.XXXXXX";
@@ -562,6 +563,12 @@ main(void)
 
 	if (mkdtemp(tmpdir) == NULL)
 		return 1;
+	/* The superblock's sum (store_h5close_write): lookup3's published
+	 * answers (B. Jenkins, lookup3.c, 2006). */
+	CHECK(store_lookup3((const unsigned char *)"", 0) == 0xdeadbeefu &&
+	    store_lookup3((const unsigned char *)
+	    "Four score and seven years ago", 30) == 0x17770551u,
+	    "lookup3: the published answers");
 	pairs();
 	mkdir(path("a"), 0777);
 	mkdir(path("b"), 0777);
