@@ -165,10 +165,26 @@ root_derivatives(struct fit *F, const struct state *s, double f, double V,
  * PEAK_REACH of the root from the seed, the root itself or (from, when
  * the track was followed from another state) the maximum there moved by
  * its derivatives.  A track the pairing cannot use (|eta_r| below
- * min_eta at every node), or near whose root the PSD has no maximum at
- * some node (a spacing the half vehicle lacks: the gap between cars),
- * keeps the roots (peak 0).
+ * min_eta at every node), a spacing the half vehicle lacks (the gap
+ * between cars: its PSD has no such interference), or near whose root
+ * the PSD has no maximum at some node, keeps the roots (peak 0).
  */
+/* Whether two wheels of the half vehicle are L apart: the PSD at its first
+ * contact point has that interference, and no other spacing's. */
+static int
+vehicle_spacing(const rail_params *p, double L)
+{
+	double w[4];
+	int i, j;
+
+	rail_vehicle_wheels(p, w);
+	for (i = 0; i < 4; i++)
+		for (j = i + 1; j < 4; j++)
+			if (fabs(fabs(w[i] - w[j]) - L) <= 1e-6 * L)
+				return 1;
+	return 0;
+}
+
 static int
 peak_nodes(const struct fit *F, struct state *s, const struct state *from,
     const double *dx)
@@ -183,7 +199,9 @@ peak_nodes(const struct fit *F, struct state *s, const struct state *from,
 
 		for (k = 0; k < F->nodes; k++)
 			emax = fmax(emax, x->eta[k]);
-		x->peak = emax >= F->o->min_eta;
+		/* A spacing the half vehicle lacks has no maximum of its
+		 * own nearby; one of another series might lie within reach. */
+		x->peak = emax >= F->o->min_eta && vehicle_spacing(&s->p, x->L);
 		for (k = 0; k < F->nodes && x->peak; k++) {
 			double seed = x->f[k], lo = x->f[k] * (1 - PEAK_REACH),
 			    hi = x->f[k] * (1 + PEAK_REACH);

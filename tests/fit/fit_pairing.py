@@ -73,6 +73,23 @@ if b is not None:
 else:
     t.ok(False, "fit_s interval holds the truth")
 
+# --- 1b. ... also where the half vehicle lacks the spacing --------------------
+# An acceptance tester's campaign: at 12 m/s a peak at 1065.5 Hz, 4.6 Hz
+# below the pinned-pinned mode (1070.1 Hz) and 6.6 Hz above the 3.55 m
+# root (1058.9 Hz), which railmatch explains as pinned-pinned.  The half
+# vehicle has no 3.55 m spacing (the gap between cars), so that prediction
+# stays its root; a maximum of another series within 2 % of it had been
+# taken for it (1064.99 Hz) and the peak paired.
+txt = ("# rail-stream 1\n# table: peaks\n# record: r1/ch1\n# speed_mps: 12\n"
+       "# band_lo_hz: 400\n# band_hi_hz: 1200\n# columns: freq_hz\n"
+       "# units: Hz\n655\n962\n1065.5\n")
+res = run(["railfit", "--no-store", "--fit", "s"], input=txt)
+b = parse_stream(res.stdout)[0] if res.returncode == 0 else None
+fr = b.array()[:, b.columns.index("freq_hz")] if b is not None else []
+t.ok(b is not None and 1065.5 not in list(fr) and len(fr) == 2,
+     "a peak nearer pinned-pinned than the 3.55 m root is not paired "
+     "(paired: %s)" % list(fr), res.stderr.decode())
+
 # --- 2. -b is railmatch's band -----------------------------------------------
 stream = "".join(peaks("b%d/ch1" % i, V, predict(V)[0] + rng.normal(0, 0.3, 1))
                  for i, V in enumerate(speeds))

@@ -4,7 +4,8 @@ railsynth --model synthesises) near each interference frequency of
 railmodel predict, from numpy's model (tests/model/npmodel.py): the
 largest of ln S on a grid over 2 % either side of the prediction, refined
 by Newton steps on its central differences; a prediction with no
-maximum inside that reach (a spacing the half vehicle lacks) is kept."""
+maximum inside that reach, or of a spacing no two wheels of the half
+vehicle have (the gap between cars), is kept."""
 
 import os
 import sys
@@ -32,15 +33,25 @@ def rail_psd(f, V, t, v):
     return su[:, 0] * (2 * np.pi * f) ** 4
 
 
-def roots(V, sets=(), band="400:1000"):
-    """railmodel predict's interference frequencies (kind 0) at V."""
+def roots(V, sets=(), band="400:1000", spacings=False):
+    """railmodel predict's interference frequencies (kind 0) at V (and
+    their spacings)."""
     args = ["railmodel", "predict", "--speed", repr(float(V)) + "m/s",
             "--band", band]
     for s in sets:
         args += ["--set", s]
     b = parse_stream(run(args, expect=0).stdout)[0]
     a = b.array()
-    return a[a[:, b.columns.index("kind")] == 0][:, b.columns.index("freq_hz")]
+    a = a[a[:, b.columns.index("kind")] == 0]
+    f = a[:, b.columns.index("freq_hz")]
+    return (f, a[:, b.columns.index("spacing_m")]) if spacings else f
+
+
+def half_vehicle(L, v):
+    """Whether two wheels of the half vehicle (at +-a +-b) are L apart."""
+    w = [v["a"] + v["b"], v["a"] - v["b"], v["b"] - v["a"], -v["a"] - v["b"]]
+    return any(abs(abs(x - y) - L) <= 1e-6 * L for i, x in enumerate(w)
+               for y in w[i + 1:])
 
 
 def maximum(f0, V, t, v, reach=0.02):
@@ -61,8 +72,8 @@ def maxima(V, sets=(), band="400:1000"):
     """The frequencies railfit pairs and fits at V, ascending."""
     t, v = params(sets)
     out = []
-    for f0 in roots(V, sets, band):
-        m = maximum(f0, V, t, v)
+    for f0, L in zip(*roots(V, sets, band, spacings=True)):
+        m = maximum(f0, V, t, v) if half_vehicle(L, v) else None
         out.append(f0 if m is None else m)
     return np.sort(np.array(out))
 
