@@ -626,6 +626,20 @@ state_free(struct state *s)
 
 /* Levenberg-Marquardt on the current phase from *cur; returns the
  * iterations taken, -1 on error. */
+/* How many parameters of p lie outside the range of real tracks and
+ * vehicles (rail_params_implausible). */
+static int
+n_implausible(const rail_params *p)
+{
+	size_t pos = 0;
+	char msg[160];
+	int n = 0;
+
+	while (rail_params_implausible(p, &pos, msg, sizeof msg) == 1)
+		n++;
+	return n;
+}
+
 static int
 minimise(struct fit *F, struct state *cur, struct state *tmp, int *converged)
 {
@@ -657,6 +671,17 @@ minimise(struct fit *F, struct state *cur, struct state *tmp, int *converged)
 			}
 			tmp->p = cur->p;
 			set_x(F, tmp, x);
+			/*
+			 * A step out of the range of real tracks and vehicles
+			 * is refused as one that costs more: a wrong pairing
+			 * would otherwise run a parameter down by orders of
+			 * magnitude, into a model that breaks (a critical
+			 * speed below the train's).
+			 */
+			if (n_implausible(&tmp->p) > n_implausible(&cur->p)) {
+				lambda *= 4;
+				continue;
+			}
 			if ((rc = track_nodes(F, cur, tmp)) == -2 ||
 			    (rc == -1 && predict_nodes(F, tmp) < 0) ||
 			    evaluate(F, tmp, 0) < 0)

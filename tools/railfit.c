@@ -287,6 +287,14 @@ main(int argc, char **argv)
 		cli_warn(input, "%s", rail_error());
 		status = 1;
 	} else {
+		const char *conv = rail_block_get(b, "converged");
+
+		/* Written, but not as an estimate. */
+		if (conv != NULL && strcmp(conv, "yes") != 0) {
+			cli_warn(input, "the fit did not converge: its values "
+			    "are not estimates");
+			status = 1;
+		}
 		if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,
 		    opt.m.max_spacing, fo.min_eta, &fo.tol) < 0) {
 			cli_warn(NULL, "%s", rail_error());

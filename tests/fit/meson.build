@@ -9,6 +9,9 @@ test('fit_pairing.py', python, args : files('fit_pairing.py'), env : test_env,
   protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 120)
 test('fit_measured.py', python, args : files('fit_measured.py'), env : test_env,
   protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 240)
+test('fit_runaway.py', python, args : files('fit_runaway.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
+  tools['railpeaks']], suite : ['cli', 'fit'], timeout : 240)
 test('fit_synth.py', python, args : files('fit_synth.py'), env : test_env,
   protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
   tools['railpeaks']], suite : ['slow', 'fit'], timeout : 1800)
