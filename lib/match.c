@@ -1031,6 +1031,10 @@ speed_meta(const rail_campaign *c, rail_block *b, double plo, double phi)
 		return rail_block_setf(b, "speed_dependence", "cannot tell: one "
 		    "speed (%s m/s); a fixed frequency and a fixed wavelength "
 		    "look alike", a);
+	if (c->nrecords < RAIL_SPEED_MIN_RECORDS)
+		return rail_block_setf(b, "speed_dependence", "cannot tell: "
+		    "%zu records, fewer than %d", c->nrecords,
+		    RAIL_SPEED_MIN_RECORDS);
 	if (!(c->vmax >= RAIL_SPEED_MIN_RATIO * c->vmin))
 		return rail_block_setf(b, "speed_dependence", "cannot tell: the "
 		    "speeds %s to %s m/s span less than %g:1", a, z,

@@ -268,13 +268,22 @@ main(int argc, char **argv)
 		case OPT_SUMMARY:
 			opt.summary = 1;
 			break;
-		case OPT_WHEEL_DIAMETER:
+		case OPT_WHEEL_DIAMETER: {
+			double bare;
+
+			/* A bare 840 is more likely mm than m: a unit, as
+			 * for speeds. */
+			if (rail_quantity_parse(optarg, "1", &bare) == 0)
+				cli_usage_error("--wheel-diameter: '%s' has no "
+				    "unit: give a unit: %gmm or %gm", optarg,
+				    bare, bare);
 			opt.wheel_d = cli_quantity("--wheel-diameter", optarg,
 			    "m");
 			if (!(opt.wheel_d > 0) || !isfinite(opt.wheel_d))
 				cli_usage_error("--wheel-diameter: %s is not a "
 				    "positive length", optarg);
 			break;
+		}
 		default:
 			cli_bad_option(argv, ch);
 		}

@@ -147,6 +147,15 @@ t.ok(s is not None and len(rows(s, 2)) == 0 and
      "one speed: no kind 2, the polygon a kind 1 row, every speed_test nan, "
      "metadata says it cannot tell", s.meta.get("speed_dependence") if s else "")
 
+# --- Two records: fewer than the rule needs ---------------------------------
+res, bl = campaign([12, 16])
+s = bl[-1] if bl else None
+t.ok(s is not None and len(rows(s, 2)) == 0 and
+     s.meta.get("speed_dependence", "").startswith("cannot tell: 2 records") and
+     all(np.isnan(col(s, r, "speed_test")) for r in rows(s, 1)),
+     "two records at 12 and 16 m/s: the metadata says it cannot tell",
+     s.meta.get("speed_dependence") if s else "")
+
 # --- A narrow speed range: cannot tell either ---------------------------------
 res, bl = campaign([16, 17, 18.5])
 s = bl[-1] if bl else None
@@ -157,9 +166,16 @@ t.ok(s is not None and len(rows(s, 2)) == 0 and
 
 # --- Options -----------------------------------------------------------------
 for bad in (["--wheel-diameter", "0.84"], ["--summary", "--wheel-diameter", "0"],
-            ["--summary", "--wheel-diameter", "84kg"]):
+            ["--summary", "--wheel-diameter", "84kg"],
+            ["--summary", "--wheel-diameter", "0mm"]):
     r = run(["railmatch", "--speed", "20m/s"] + bad, input="")
     t.ok(r.returncode == 2, "railmatch %s: usage error" % " ".join(bad),
          r.stderr.decode())
 
+# A bare number is more likely mm than m: a unit is asked for, as for speeds.
+r = run(["railmatch", "--speed", "20m/s", "--summary", "--wheel-diameter",
+         "840"], input="")
+t.ok(r.returncode == 2 and b"'840' has no unit: give a unit: 840mm or 840m"
+     in r.stderr, "--wheel-diameter 840: a usage error asking for a unit",
+     r.stderr.decode())
 t.done()
