@@ -1271,7 +1271,7 @@ int
 rail_text_next(rail_text *t, double *out)
 {
 	char **fld = t->fld;
-	double v, tv = 0, step, dev, tol;
+	double v, tv = 0, step, dev, tol, q;
 	int k, n, j, c;
 	long long miss;
 
@@ -1311,7 +1311,10 @@ rail_text_next(rail_text *t, double *out)
 				rail_fail("line %ld: time column not evenly spaced "
 				    "(step %.9g s, expected %.9g s +- %.3g s)",
 				    t->lineno, step, t->dt, tol);
-				miss = llround(step / t->dt) - 1;
+				/* Whole steps missing: a count that fits
+				 * (a step of 1e300 s, or nan, is none). */
+				q = step / t->dt;
+				miss = q >= 1.5 && q < 0x1p62 ? llround(q) - 1 : 0;
 				if (miss >= 1 && fabs(step - (double)(miss + 1) *
 				    t->dt) <= tol * (double)(miss + 1))
 					rail_fail("line %ld: time column not evenly "
