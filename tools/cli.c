@@ -11,8 +11,8 @@
 #include <unistd.h>
 
 #include "escape.h"
-#include "store.h"
 #include "quantity.h"
+#include "store.h"
 
 const char *cli_progname = "rail";
 
