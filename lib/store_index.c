@@ -643,11 +643,11 @@ store_begin_write(struct wctx *w, const char *store, int create,
  * does the store's flock.  A file of its own: NFS and SMB emulate flock(2)
  * as a byte-range lock of the whole file, which would meet these on
  * .lock.  No reader takes either (HDF5's own flock of the files it opens
- * is not disturbed).  Writers that add a table hold this lock alone; writers that
- * replace a record hold the store's lock first, so no two wait for each
- * other in the other order.  Two names on one byte only wait for each
- * other.  0 with w->reclock, 1 when the system has no such locks (then the
- * store's lock alone serialises writers), or -1.
+ * is not disturbed).  Writers that add a table hold this lock alone;
+ * writers that replace a record hold the store's lock first, so no two
+ * wait for each other in the other order.  Two names on one byte only wait
+ * for each other.  0 with w->reclock, 1 when the system has no such locks
+ * (then the store's lock alone serialises writers), or -1.
  */
 int
 store_record_lock(struct wctx *w, const char *name)
