@@ -717,6 +717,13 @@ static const char *fit_cols[][2] = {
 };
 #define NFITCOLS (sizeof fit_cols / sizeof fit_cols[0])
 
+void
+rail_fit_opts_init(rail_fit_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->min_eta = 0.5;
+}
+
 rail_block *
 rail_fit(const rail_params *p, const rail_fit_opts *o,
     const rail_fit_record *rec, size_t nrec)

@@ -49,6 +49,10 @@ typedef struct {
 	rail_tolerance tol;	/* the reach of a prediction */
 } rail_fit_opts;
 
+/* No parameter, no spacing, min_eta 0.5 and the default tolerance (those
+ * of railmatch(1)). */
+void rail_fit_opts_init(rail_fit_opts *o);
+
 /*
  * Fit o->names of *p (which holds the start and every other parameter)
  * to the records.  Returns the fit block (table fit, record campaign; see

@@ -170,10 +170,10 @@ void rail_speed_slope(const double *V, const double *f, const double *df,
  * (the drift of the model's own predictions, which holds 0), fixed
  * wavelength when it holds 1; when it does both, or the fit is nan, it
  * cannot tell. */
-enum {
+typedef enum {
 	RAIL_SPEED_CANNOT_TELL = -1, RAIL_SPEED_NEITHER = 0,
 	RAIL_SPEED_FIXED_FREQUENCY = 1, RAIL_SPEED_FIXED_WAVELENGTH = 2
-};
+} rail_speed_kind;
 int rail_speed_verdict(const rail_speed_fit *fit, double plo, double phi);
 /* Student's t 97.5 % quantile for dof degrees of freedom (inf at 0). */
 double rail_t975(size_t dof);

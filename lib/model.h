@@ -106,7 +106,10 @@ int rail_receptance(const rail_params *p, double f_hz, double speed,
 
 /* The kinds of prediction; the numbers are those of the kind column of
  * railmatch's summary (1 and 2 are kinds of measured peak there). */
-enum { RAIL_PRED_INTERFERENCE = 0, RAIL_PRED_PINNED_PINNED = 3 };
+typedef enum {
+	RAIL_PRED_INTERFERENCE = 0,
+	RAIL_PRED_PINNED_PINNED = 3
+} rail_pred_kind;
 
 /* One predicted interference frequency, Eq. 38 and 41; or, of kind
  * RAIL_PRED_PINNED_PINNED, the pinned-pinned resonance of mode `order`

@@ -187,7 +187,7 @@ main(int argc, char **argv)
 	int ch, status = 0;
 
 	cli_init("railfit");
-	memset(&fo, 0, sizeof fo);
+	rail_fit_opts_init(&fo);
 	cli_model_init(&opt.m, argc);
 	while ((ch = getopt_long(argc, argv, ":" CLI_MODEL_OPTSTRING "f:ho:V",
 	    longopts, NULL)) != -1) {
