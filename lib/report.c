@@ -82,7 +82,7 @@ rail_report_add(rail_report *r, rail_block *b)
 		return 0;
 	}
 	if (strcmp(t, "summary") == 0) {
-		double d = report_meta(b, "wheel_diameter_m");
+		double d = rail_report_meta(b, "wheel_diameter_m");
 
 		if (d > 0)
 			r->wheel_d = d;
@@ -135,7 +135,7 @@ rec_cmp(const void *x, const void *y)
 }
 
 const double *
-report_col(const rail_block *b, const char *name)
+rail_report_col(const rail_block *b, const char *name)
 {
 	long j;
 
@@ -145,15 +145,15 @@ report_col(const rail_block *b, const char *name)
 }
 
 double
-report_val(const rail_block *b, const char *name, size_t i)
+rail_report_val(const rail_block *b, const char *name, size_t i)
 {
-	const double *c = report_col(b, name);
+	const double *c = rail_report_col(b, name);
 
 	return c != NULL && i < rail_block_nrows(b) ? c[i] : NAN;
 }
 
 double
-report_meta(const rail_block *b, const char *key)
+rail_report_meta(const rail_block *b, const char *key)
 {
 	double v;
 
@@ -217,11 +217,11 @@ met(const rail_block *m, const rail_prediction *q)
 	size_t i, n = rail_block_nrows(m);
 
 	for (i = 0; i < n; i++) {
-		double k = report_val(m, "pred_kind", i);
+		double k = rail_report_val(m, "pred_kind", i);
 
-		if (report_val(m, "pred_hz", i) == q->freq_hz &&
-		    report_val(m, "spacing_m", i) == q->spacing_m &&
-		    report_val(m, "order", i) == q->order &&
+		if (rail_report_val(m, "pred_hz", i) == q->freq_hz &&
+		    rail_report_val(m, "spacing_m", i) == q->spacing_m &&
+		    rail_report_val(m, "order", i) == q->order &&
 		    (isnan(k) ? q->kind == RAIL_PRED_INTERFERENCE :
 		    k == q->kind))
 			return 1;
@@ -238,11 +238,12 @@ kind_of(double k)
 }
 
 int
-report_predictions(const struct rrec *rec, rail_prediction **out, int **seen,
+rail_report_predictions(const struct rrec *rec, rail_prediction **out,
+    int **seen,
     size_t *n)
 {
 	const rail_block *b = rec->pred != NULL ? rec->pred : rec->matches;
-	const double *obs = report_col(rec->pred, "observed");
+	const double *obs = rail_report_col(rec->pred, "observed");
 	rail_prediction q;
 	struct spred *p = NULL;
 	size_t i, m, cap = 0;
@@ -278,14 +279,14 @@ report_predictions(const struct rrec *rec, rail_prediction **out, int **seen,
 	for (i = 0; i < m; i++) {
 		double ov;
 
-		q.freq_hz = report_val(b, rec->pred != NULL ? "freq_hz" :
+		q.freq_hz = rail_report_val(b, rec->pred != NULL ? "freq_hz" :
 		    "pred_hz", i);
-		ov = report_val(b, "order", i);
+		ov = rail_report_val(b, "order", i);
 		q.order = isfinite(ov) && fabs(ov) < 1e6 ? (int)ov : 0;
-		q.spacing_m = report_val(b, "spacing_m", i);
-		q.eta_r_mag = report_val(b, "eta_r_mag", i);
-		q.amplification = report_val(b, "amplification", i);
-		q.kind = kind_of(report_val(b, rec->pred != NULL ? "kind" :
+		q.spacing_m = rail_report_val(b, "spacing_m", i);
+		q.eta_r_mag = rail_report_val(b, "eta_r_mag", i);
+		q.amplification = rail_report_val(b, "amplification", i);
+		q.kind = kind_of(rail_report_val(b, rec->pred != NULL ? "kind" :
 		    "pred_kind", i));
 		if (!isfinite(q.freq_hz))
 			continue;
@@ -318,7 +319,7 @@ fail:
 }
 
 int
-report_same_track(const rail_prediction *p, int kind, double spacing_m,
+rail_report_same_track(const rail_prediction *p, int kind, double spacing_m,
     double freq_hz)
 {
 	return rail_same_track(p->kind, p->spacing_m, p->freq_hz, kind,
@@ -347,7 +348,7 @@ block_tolerance(const rail_block *b, rail_tolerance *t)
 }
 
 int
-report_prepare(rail_report *r)
+rail_report_prepare(rail_report *r)
 {
 	rail_campaign *c = NULL;
 	rail_tolerance tol;
@@ -379,7 +380,7 @@ report_prepare(rail_report *r)
 				    r->wheel_d);
 			first = 0;
 		}
-		if (report_predictions(q, &p, NULL, &np) < 0) {
+		if (rail_report_predictions(q, &p, NULL, &np) < 0) {
 			rail_campaign_free(c);
 			return -1;
 		}
@@ -397,7 +398,7 @@ report_prepare(rail_report *r)
 }
 
 void
-report_spacing_name(char *buf, size_t size, double spacing_m,
+rail_report_spacing_name(char *buf, size_t size, double spacing_m,
     double half_wheelbase)
 {
 	if (isfinite(half_wheelbase) &&
@@ -413,7 +414,7 @@ rail_report_explain(char *buf, size_t size, int order, double spacing_m,
 {
 	char sp[64];
 
-	report_spacing_name(sp, sizeof sp, spacing_m, half_wheelbase);
+	rail_report_spacing_name(sp, sizeof sp, spacing_m, half_wheelbase);
 	snprintf(buf, size, "n=%d interference of the %s, predicted %.1f Hz, "
 	    "x%.1f", order, sp, pred_hz, amplification);
 }
@@ -427,69 +428,71 @@ rail_report_explain_pinned(char *buf, size_t size, double span_m,
 }
 
 int
-report_int(double v)
+rail_report_int(double v)
 {
 	return rail_int_of(v);
 }
 
 void
-report_peak_explanation(char *buf, size_t size, const rail_block *m,
+rail_report_peak_explanation(char *buf, size_t size, const rail_block *m,
     size_t i, double half_wheelbase)
 {
-	double ph = report_val(m, "pred_hz", i);
+	double ph = rail_report_val(m, "pred_hz", i);
 
 	if (!isfinite(ph))
 		snprintf(buf, size, "unexplained");
-	else if (report_val(m, "pred_kind", i) == RAIL_PRED_PINNED_PINNED)
-		rail_report_explain_pinned(buf, size, report_val(m,
+	else if (rail_report_val(m, "pred_kind", i) == RAIL_PRED_PINNED_PINNED)
+		rail_report_explain_pinned(buf, size, rail_report_val(m,
 		    "spacing_m", i), ph);
 	else
-		rail_report_explain(buf, size, report_int(report_val(m,
-		    "order", i)), report_val(m, "spacing_m", i),
-		    half_wheelbase, ph, report_val(m, "amplification", i));
+		rail_report_explain(buf, size,
+		    rail_report_int(rail_report_val(m,
+		    "order", i)), rail_report_val(m, "spacing_m", i),
+		    half_wheelbase, ph, rail_report_val(m, "amplification", i));
 }
 
 void
-report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
+rail_report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
     double half_wheelbase)
 {
-	if (report_val(s, "kind", i) == RAIL_PRED_PINNED_PINNED)
+	if (rail_report_val(s, "kind", i) == RAIL_PRED_PINNED_PINNED)
 		snprintf(buf, size, "pinned-pinned %.2f m",
-		    report_val(s, "spacing_m", i));
+		    rail_report_val(s, "spacing_m", i));
 	else
-		report_spacing_name(buf, size, report_val(s, "spacing_m", i),
+		rail_report_spacing_name(buf, size, rail_report_val(s,
+		    "spacing_m", i),
 		    half_wheelbase);
 }
 
 double
-report_campaign_b(const rail_report *r)
+rail_report_campaign_b(const rail_report *r)
 {
 	size_t i;
 
 	for (i = 0; i < r->n; i++)
 		if (r->r[i].matches != NULL)
-			return report_meta(r->r[i].matches, "param_b");
+			return rail_report_meta(r->r[i].matches, "param_b");
 	return NAN;
 }
 
 int
-report_explained(const rail_block *m, size_t i)
+rail_report_explained(const rail_block *m, size_t i)
 {
-	return isfinite(report_val(m, "pred_hz", i));
+	return isfinite(rail_report_val(m, "pred_hz", i));
 }
 
 size_t
-report_nexplained(const rail_block *m)
+rail_report_nexplained(const rail_block *m)
 {
 	size_t i, n = 0;
 
 	for (i = 0; m != NULL && i < rail_block_nrows(m); i++)
-		n += (size_t)report_explained(m, i);
+		n += (size_t)rail_report_explained(m, i);
 	return n;
 }
 
 void
-report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
+rail_report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
     size_t *nexplained)
 {
 	size_t i;
@@ -502,28 +505,28 @@ report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
 			continue;
 		(*nrec)++;
 		*npeaks += rail_block_nrows(m);
-		*nexplained += report_nexplained(m);
+		*nexplained += rail_report_nexplained(m);
 	}
 }
 
 void
-report_fit_entry(const rail_block *fit, const char *name, double *v,
+rail_report_fit_entry(const rail_block *fit, const char *name, double *v,
     double *lo, double *hi, const char **status)
 {
 	char key[160];
 
 	snprintf(key, sizeof key, "fit_%s", name);
-	*v = report_meta(fit, key);
+	*v = rail_report_meta(fit, key);
 	snprintf(key, sizeof key, "fit_%s_lo", name);
-	*lo = report_meta(fit, key);
+	*lo = rail_report_meta(fit, key);
 	snprintf(key, sizeof key, "fit_%s_hi", name);
-	*hi = report_meta(fit, key);
+	*hi = rail_report_meta(fit, key);
 	snprintf(key, sizeof key, "fit_%s_status", name);
 	*status = rail_block_get(fit, key);
 }
 
 const char *
-report_fit_param(const rail_block *fit, size_t *i)
+rail_report_fit_param(const rail_block *fit, size_t *i)
 {
 	static const char *const tail[] = { "_lo", "_hi", "_start",
 	    "_status" };
@@ -553,7 +556,7 @@ report_fit_param(const rail_block *fit, size_t *i)
  * the room left: the new length.
  */
 size_t
-report_put_escaped(char *buf, size_t size, size_t len, const char *s,
+rail_report_put_escaped(char *buf, size_t size, size_t len, const char *s,
     unsigned how)
 {
 	char tmp[3 * 1024];
@@ -582,22 +585,23 @@ report_put_escaped(char *buf, size_t size, size_t len, const char *s,
 }
 
 void
-report_heading(const struct rrec *rec, char *buf, size_t size)
+rail_report_heading(const struct rrec *rec, char *buf, size_t size)
 {
 	const rail_block *b = rec->matches ? rec->matches : rec->psd;
 	const char *src = b ? rail_block_get(b, "source") : NULL;
 	const char *ch = b ? rail_block_get(b, "channel") : NULL;
-	double v = report_meta(b, "speed_mps");
+	double v = rail_report_meta(b, "speed_mps");
 	size_t len = 0;
 
 	buf[0] = '\0';
 	if (src != NULL)
-		len = report_put_escaped(buf, size, len, src,
+		len = rail_report_put_escaped(buf, size, len, src,
 		    RAIL_ESC_PERCENT);
 	if (ch != NULL && len < size) {
 		len += (size_t)snprintf(buf + len, size - len, "%schannel ",
 		    len ? ", " : "");
-		len = report_put_escaped(buf, size, len, ch, RAIL_ESC_PERCENT);
+		len = rail_report_put_escaped(buf, size, len, ch,
+		    RAIL_ESC_PERCENT);
 	}
 	if (isfinite(v) && len < size)
 		snprintf(buf + len, size - len, "%s%.1f km/h", len ? ", " : "",
@@ -657,12 +661,12 @@ static void
 text_record(FILE *out, const struct rrec *q)
 {
 	const rail_block *m = q->matches;
-	size_t i, n = rail_block_nrows(m), nexp = report_nexplained(m);
-	double b = report_meta(m, "param_b");
+	size_t i, n = rail_block_nrows(m), nexp = rail_report_nexplained(m);
+	double b = rail_report_meta(m, "param_b");
 	char head[1024], nm[1024], what[256], line[1200];
 
-	report_heading(q, head, sizeof head);
-	report_put_escaped(nm, sizeof nm, 0, q->name, 0);
+	rail_report_heading(q, head, sizeof head);
+	rail_report_put_escaped(nm, sizeof nm, 0, q->name, 0);
 	put_wrapped(out, nm, 2);
 	snprintf(line, sizeof line, "  %s%s%zu peak%s, %zu explained", head,
 	    *head ? "; " : "", n, n == 1 ? "" : "s", nexp);
@@ -674,17 +678,17 @@ text_record(FILE *out, const struct rrec *q)
 	fprintf(out, "  %10s  %7s  %4s  %s\n", "freq (Hz)", "prom dB",
 	    "sig", "explanation");
 	for (i = 0; i < n; i++) {
-		double pr = report_val(m, "prominence_db", i);
+		double pr = rail_report_val(m, "prominence_db", i);
 		char prom[32];
 
-		report_peak_explanation(what, sizeof what, m, i, b);
+		rail_report_peak_explanation(what, sizeof what, m, i, b);
 		if (isfinite(pr))
 			snprintf(prom, sizeof prom, "%.1f", pr);
 		else
 			snprintf(prom, sizeof prom, "-");
 		snprintf(line, sizeof line, "  %10.1f  %7s  %4s  %s",
-		    report_val(m, "freq_hz", i), prom,
-		    sig_word(report_val(m, "significant", i)), what);
+		    rail_report_val(m, "freq_hz", i), prom,
+		    sig_word(rail_report_val(m, "significant", i)), what);
 		put_wrapped(out, line, 24);
 	}
 	fputc('\n', out);
@@ -698,10 +702,10 @@ text_wavelengths(FILE *out, const rail_block *s)
 	char sd[48], po[48], line[512];
 
 	for (i = 0; i < n; i++) {
-		double lsd = report_val(s, "wavelength_std_m", i);
-		double ord = report_val(s, "polygon_order", i);
+		double lsd = rail_report_val(s, "wavelength_std_m", i);
+		double ord = rail_report_val(s, "polygon_order", i);
 
-		if (report_val(s, "kind", i) != 2)
+		if (rail_report_val(s, "kind", i) != 2)
 			continue;
 		if (k++ == 0)
 			fprintf(out, "Fixed wavelengths (f = V / lambda: "
@@ -710,12 +714,12 @@ text_wavelengths(FILE *out, const rail_block *s)
 		snprintf(po, sizeof po, ", polygon order %.1f", ord);
 		snprintf(line, sizeof line, "  lambda %.4f m%s%s in %.0f of "
 		    "%.0f records, %.1f Hz mean, prominence %.1f dB",
-		    report_val(s, "wavelength_mean_m", i), isfinite(lsd) ?
+		    rail_report_val(s, "wavelength_mean_m", i), isfinite(lsd) ?
 		    sd : "", isfinite(ord) ? po : "",
-		    report_val(s, "n_observed", i),
-		    report_val(s, "n_records", i),
-		    report_val(s, "freq_mean_hz", i),
-		    report_val(s, "prominence_mean_db", i));
+		    rail_report_val(s, "n_observed", i),
+		    rail_report_val(s, "n_records", i),
+		    rail_report_val(s, "freq_mean_hz", i),
+		    rail_report_val(s, "prominence_mean_db", i));
 		put_wrapped(out, line, 4);
 	}
 	if (k > 0)
@@ -735,12 +739,12 @@ text_fit(FILE *out, const rail_block *fit)
 		return;
 	fprintf(out, "\nFit (railfit), %.0f peaks used of %.0f paired, "
 	    "%.0f outliers; residual rms %.2f Hz:\n",
-	    report_meta(fit, "n_used"), report_meta(fit, "n_paired"),
-	    report_meta(fit, "n_outliers"),
-	    report_meta(fit, "residual_rms_hz"));
-	while ((name = report_fit_param(fit, &i)) != NULL) {
-		report_fit_entry(fit, name, &v, &lo, &hi, &st);
-		report_put_escaped(nm, sizeof nm, 0, name, 0);
+	    rail_report_meta(fit, "n_used"), rail_report_meta(fit, "n_paired"),
+	    rail_report_meta(fit, "n_outliers"),
+	    rail_report_meta(fit, "residual_rms_hz"));
+	while ((name = rail_report_fit_param(fit, &i)) != NULL) {
+		rail_report_fit_entry(fit, name, &v, &lo, &hi, &st);
+		rail_report_put_escaped(nm, sizeof nm, 0, name, 0);
 		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
 		    nm, v, lo, hi, st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);
@@ -752,27 +756,27 @@ text_summary(FILE *out, const rail_report *r)
 {
 	const rail_block *s = r->summary;
 	size_t i, n = rail_block_nrows(s), nun = 0, nrec, npk, nexp;
-	double b = report_campaign_b(r);
+	double b = rail_report_campaign_b(r);
 	char sp[64], meas[96], line[512];
 
-	report_counts(r, &nrec, &npk, &nexp);
+	rail_report_counts(r, &nrec, &npk, &nexp);
 	fprintf(out, "Campaign: %zu record%s, %zu peak%s, %zu explained\n",
 	    nrec, nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp);
 	fprintf(out, "  %11s  %-4s %-20s %8s   %s\n", "predicted", "n",
 	    "spacing", "seen", "measured: mean, sd; prominence");
 	for (i = 0; i < n; i++) {
-		double nr = report_val(s, "n_records", i);
-		double no = report_val(s, "n_observed", i);
-		double fm = report_val(s, "freq_mean_hz", i);
-		double fsd = report_val(s, "freq_std_hz", i);
-		double pm = report_val(s, "prominence_mean_db", i);
-		double kind = report_val(s, "kind", i);
+		double nr = rail_report_val(s, "n_records", i);
+		double no = rail_report_val(s, "n_observed", i);
+		double fm = rail_report_val(s, "freq_mean_hz", i);
+		double fsd = rail_report_val(s, "freq_std_hz", i);
+		double pm = rail_report_val(s, "prominence_mean_db", i);
+		double kind = rail_report_val(s, "kind", i);
 
 		nun += kind == 1;
 		if (kind != RAIL_PRED_INTERFERENCE &&
 		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
-		report_row_name(sp, sizeof sp, s, i, b);
+		rail_report_row_name(sp, sizeof sp, s, i, b);
 		if (no > 0 && isfinite(fsd))
 			snprintf(meas, sizeof meas, "%.1f Hz, sd %.1f Hz; %.1f dB",
 			    fm, fsd, pm);
@@ -781,8 +785,9 @@ text_summary(FILE *out, const rail_report *r)
 		else
 			snprintf(meas, sizeof meas, "not seen");
 		snprintf(line, sizeof line, "  %8.1f Hz  n=%-2d %-20s %3.0f of "
-		    "%-3.0f  %s", report_val(s, "pred_hz", i),
-		    report_int(report_val(s, "order", i)), sp, no, nr, meas);
+		    "%-3.0f  %s", rail_report_val(s, "pred_hz", i),
+		    rail_report_int(rail_report_val(s, "order", i)), sp, no, nr,
+		    meas);
 		put_wrapped(out, line, 4);
 	}
 	fputc('\n', out);
@@ -793,17 +798,18 @@ text_summary(FILE *out, const rail_report *r)
 	else
 		fprintf(out, "Recurring unexplained peaks:\n");
 	for (i = 0; i < n; i++) {
-		double fsd = report_val(s, "freq_std_hz", i);
+		double fsd = rail_report_val(s, "freq_std_hz", i);
 
-		if (report_val(s, "kind", i) != 1)
+		if (rail_report_val(s, "kind", i) != 1)
 			continue;
 		snprintf(meas, sizeof meas, ", sd %.1f Hz", fsd);
 		snprintf(line, sizeof line, "  %7.1f Hz%s in %.0f of %.0f "
 		    "records, prominence %.1f dB",
-		    report_val(s, "freq_mean_hz", i), isfinite(fsd) ? meas : "",
-		    report_val(s, "n_observed", i),
-		    report_val(s, "n_records", i),
-		    report_val(s, "prominence_mean_db", i));
+		    rail_report_val(s, "freq_mean_hz", i),
+		    isfinite(fsd) ? meas : "",
+		    rail_report_val(s, "n_observed", i),
+		    rail_report_val(s, "n_records", i),
+		    rail_report_val(s, "prominence_mean_db", i));
 		put_wrapped(out, line, 4);
 	}
 	text_fit(out, r->fit);
@@ -814,7 +820,7 @@ rail_report_text(rail_report *r, FILE *out)
 {
 	size_t i;
 
-	if (report_prepare(r) < 0)
+	if (rail_report_prepare(r) < 0)
 		return -1;
 	for (i = 0; i < r->n; i++)
 		if (r->r[i].matches != NULL)

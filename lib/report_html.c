@@ -6,7 +6,7 @@
  * speed with the predicted frequencies as lines; a waterfall of the
  * records by speed) and, per record, its PSD with peaks, predictions and
  * confidence band, and its table.  Pictures are inline SVG (svg.c); every
- * name and value from the data goes through svg_escape.
+ * name and value from the data goes through rail_svg_escape.
  */
 #include "report_int.h"
 
@@ -58,7 +58,7 @@ static const char style[] =
 static void
 esc(FILE *f, const char *s)
 {
-	svg_escape(f, s);
+	rail_svg_escape(f, s);
 }
 
 static double
@@ -72,7 +72,7 @@ db(double v)
 static double
 x_top(const struct rrec *q, double fmax)
 {
-	double hi = report_meta(q->peaks ? q->peaks : q->matches,
+	double hi = rail_report_meta(q->peaks ? q->peaks : q->matches,
 	    "band_hi_hz");
 
 	return hi > 0 && 1.5 * hi < fmax ? 1.5 * hi : fmax;
@@ -83,8 +83,8 @@ band_of(const struct rrec *q, double *lo, double *hi)
 {
 	const rail_block *b = q->peaks ? q->peaks : q->matches;
 
-	*lo = report_meta(b, "band_lo_hz");
-	*hi = report_meta(b, "band_hi_hz");
+	*lo = rail_report_meta(b, "band_lo_hz");
+	*hi = rail_report_meta(b, "band_hi_hz");
 	if (!(*hi > *lo)) {
 		*lo = 400;
 		*hi = 1000;
@@ -116,7 +116,8 @@ label_px(const struct plab *p, double x0, double x1, double w)
 static int
 plab_cmp(const void *a, const void *b)
 {
-	return rail_dbl_cmp(&((const struct plab *)a)->f, &((const struct plab *)b)->f);
+	return rail_dbl_cmp(&((const struct plab *)a)->f,
+	    &((const struct plab *)b)->f);
 }
 
 /*
@@ -157,21 +158,23 @@ pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
 	size_t i;
 
 	for (i = 0; i < n; i++) {
-		double px = svg_x(c, p[i].f);
+		double px = rail_svg_x(c, p[i].f);
 
 		if (!(p[i].f >= c->x0 && p[i].f <= c->x1))
 			continue;
 		fprintf(c->f, "<g><title>predicted %.1f Hz, %s%s</title>",
 		    p[i].f, p[i].text, p[i].seen ? "" : " (no peak)");
-		svg_vline(c, p[i].f, NAN, p[i].seen ? "pred" : "faint");
+		rail_svg_vline(c, p[i].f, NAN, p[i].seen ? "pred" : "faint");
 		fputs("</g>\n", c->f);
 		if (p[i].row < 0)
 			continue;
 		if (p[i].bottom)
-			svg_text(c, px - 3 + 13 * p[i].row, c->top + c->h - 4,
+			rail_svg_text(c, px - 3 + 13 * p[i].row,
+			    c->top + c->h - 4,
 			    -90, "start", "plab", p[i].text);
 		else
-			svg_text(c, px - 3 + 13 * p[i].row, c->top + 4, -90,
+			rail_svg_text(c, px - 3 + 13 * p[i].row, c->top + 4,
+			    -90,
 			    "end", "plab", p[i].text);
 		(*nlab)++;
 	}
@@ -221,7 +224,7 @@ psd_frame(svg_chart *c, FILE *f, const struct rrec *q, const char *title,
 	size_t i;
 	int pass;
 
-	svg_begin(c, f, PIC_W, PIC_H, LEG_W, title);
+	rail_svg_begin(c, f, PIC_W, PIC_H, LEG_W, title);
 	if (!isfinite(ylo) || !isfinite(yhi)) {
 		ylo = -100;
 		yhi = 0;
@@ -262,9 +265,9 @@ psd_frame(svg_chart *c, FILE *f, const struct rrec *q, const char *title,
 			else
 				y1 += t1;
 		}
-	svg_axes(c, x0, x1, y0, y1, "Frequency (Hz)", ylab, title);
+	rail_svg_axes(c, x0, x1, y0, y1, "Frequency (Hz)", ylab, title);
 	band_of(q, blo, bhi);
-	svg_xspan(c, fmax(*blo, x0), fmin(*bhi, x1), "band");
+	rail_svg_xspan(c, fmax(*blo, x0), fmin(*bhi, x1), "band");
 }
 
 static void
@@ -283,8 +286,10 @@ static int
 record_svg(FILE *f, const struct rrec *q)
 {
 	const rail_block *p = q->psd;
-	const double *fr = report_col(p, "freq_hz"), *ps = report_col(p, "psd");
-	const double *lo = report_col(p, "psd_lo"), *hi = report_col(p, "psd_hi");
+	const double *fr = rail_report_col(p, "freq_hz"),
+	    *ps = rail_report_col(p, "psd");
+	const double *lo = rail_report_col(p, "psd_lo"),
+	    *hi = rail_report_col(p, "psd_hi");
 	size_t n = rail_block_nrows(p), i, np = 0;
 	double x0 = INFINITY, x1 = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
 	double *y = NULL, *yl = NULL, *yh = NULL, blo, bhi, conf;
@@ -326,7 +331,7 @@ record_svg(FILE *f, const struct rrec *q)
 	snprintf(lab, sizeof lab, "PSD (dB re 1 %s)",
 	    rail_block_column_unit(p, (size_t)rail_block_find_column(p,
 	    "psd")));
-	if (report_predictions(q, &pr, &seen, &np) < 0 ||
+	if (rail_report_predictions(q, &pr, &seen, &np) < 0 ||
 	    (np > 0 && (pl = rail_calloc(np, sizeof *pl)) == NULL))
 		goto out;
 	for (i = 0; i < np; i++) {
@@ -339,8 +344,8 @@ record_svg(FILE *f, const struct rrec *q)
 	psd_frame(&c, f, q, q->name, lab, x0, x1, ylo, yhi, fr, y, yh,
 	    lo != NULL ? yl : y, n, pl, np, &blo, &bhi);
 	if (lo != NULL && hi != NULL)
-		svg_band(&c, fr, yl, yh, n, "conf");
-	svg_curve(&c, fr, y, n, "psd");
+		rail_svg_band(&c, fr, yl, yh, n, "conf");
+	rail_svg_curve(&c, fr, y, n, "psd");
 	if (np > 0) {
 		int anyseen = 0, anyfaint = 0;
 
@@ -350,9 +355,10 @@ record_svg(FILE *f, const struct rrec *q)
 		}
 		pred_lines(&c, pl, np, &nl);
 		if (anyseen)
-			svg_legend(&c, leg++ + 4, "line", "pred", "predicted");
+			rail_svg_legend(&c, leg++ + 4, "line", "pred",
+			    "predicted");
 		if (anyfaint)
-			svg_legend(&c, leg++ + 4, "line", "faint",
+			rail_svg_legend(&c, leg++ + 4, "line", "faint",
 			    "predicted, no peak");
 	}
 	/* Peaks: magenta when explained, orange crosses when not. */
@@ -361,33 +367,33 @@ record_svg(FILE *f, const struct rrec *q)
 		size_t k, nm = rail_block_nrows(m);
 
 		for (k = 0; k < nm; k++) {
-			double fk = report_val(m, "freq_hz", k);
-			double lv = report_val(m, "level_db", k);
-			int ex = report_explained(m, k);
+			double fk = rail_report_val(m, "freq_hz", k);
+			double lv = rail_report_val(m, "level_db", k);
+			int ex = rail_report_explained(m, k);
 			char tip[160];
 
 			if (!isfinite(lv) && q->peaks != NULL)
-				lv = report_val(q->peaks, "level_db", k);
+				lv = rail_report_val(q->peaks, "level_db", k);
 			snprintf(tip, sizeof tip, "peak %.1f Hz, %.1f dB%s",
 			    fk, lv, ex ? "" : ", unexplained");
-			svg_marker(&c, fk, lv, ex ? "tri" : "cross",
+			rail_svg_marker(&c, fk, lv, ex ? "tri" : "cross",
 			    ex ? "peak" : "unexp", tip);
 		}
 	}
-	svg_legend(&c, 0, "line", "psd", "PSD");
-	conf = report_meta(p, "confidence");
+	rail_svg_legend(&c, 0, "line", "psd", "PSD");
+	conf = rail_report_meta(p, "confidence");
 	if (lo != NULL && hi != NULL) {
 		if (conf > 0 && conf < 1)
 			snprintf(lab, sizeof lab, "%g %% confidence", 100 * conf);
 		else
 			snprintf(lab, sizeof lab, "confidence band");
-		svg_legend(&c, 1, "band", "conf", lab);
+		rail_svg_legend(&c, 1, "band", "conf", lab);
 	}
-	svg_legend(&c, 2, "tri", "peak", "peak, explained");
-	svg_legend(&c, 3, "cross", "unexp", "peak, unexplained");
+	rail_svg_legend(&c, 2, "tri", "peak", "peak, explained");
+	rail_svg_legend(&c, 3, "cross", "unexp", "peak, unexplained");
 	snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
-	svg_legend(&c, 4 + leg, "band", "band", lab);
-	svg_end(&c);
+	rail_svg_legend(&c, 4 + leg, "band", "band", lab);
+	rail_svg_end(&c);
 	rc = 0;
 out:
 	free(pl);
@@ -415,23 +421,23 @@ psd_matrix(const rail_report *r, const struct rrec ***recs, size_t *nrec,
 		return rail_fail("out of memory");
 	for (i = 0; i < r->n; i++)
 		if (r->r[i].psd != NULL && r->r[i].matches != NULL &&
-		    report_col(r->r[i].psd, "freq_hz") != NULL &&
-		    report_col(r->r[i].psd, "psd") != NULL)
+		    rail_report_col(r->r[i].psd, "freq_hz") != NULL &&
+		    rail_report_col(r->r[i].psd, "psd") != NULL)
 			v[n++] = &r->r[i];
 	if (n == 0) {
 		free(v);
 		*recs = NULL;
 		return 0;
 	}
-	f0 = report_col(v[0]->psd, "freq_hz");
+	f0 = rail_report_col(v[0]->psd, "freq_hz");
 	nb = rail_block_nrows(v[0]->psd);
 	if ((*m = rail_calloc(n * nb + 1, sizeof **m)) == NULL) {
 		free(v);
 		return rail_fail("out of memory");
 	}
 	for (i = 0; i < n; i++) {
-		const double *f = report_col(v[i]->psd, "freq_hz");
-		const double *p = report_col(v[i]->psd, "psd");
+		const double *f = rail_report_col(v[i]->psd, "freq_hz");
+		const double *p = rail_report_col(v[i]->psd, "psd");
 		size_t mi = rail_block_nrows(v[i]->psd);
 
 		for (j = 0, k = 0; j < nb; j++) {
@@ -468,16 +474,17 @@ summary_labels(const rail_report *r, struct plab **out)
 	if (p == NULL)
 		return -1;
 	for (i = 0; i < n; i++) {
-		int kind = report_int(report_val(s, "kind", i));
+		int kind = rail_report_int(rail_report_val(s, "kind", i));
 
 		if (kind != RAIL_PRED_INTERFERENCE &&
 		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
-		p[k].f = report_val(s, "pred_hz", i);
+		p[k].f = rail_report_val(s, "pred_hz", i);
 		pred_text(p[k].text, sizeof p[k].text, kind,
-		    report_int(report_val(s, "order", i)), report_val(s, "spacing_m",
+		    rail_report_int(rail_report_val(s, "order", i)),
+		    rail_report_val(s, "spacing_m",
 		    i));
-		p[k].seen = report_val(s, "n_observed", i) > 0;
+		p[k].seen = rail_report_val(s, "n_observed", i) > 0;
 		k++;
 	}
 	return (long)k;
@@ -553,43 +560,45 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 			char cls[24];
 
 			snprintf(cls, sizeof cls, "c%zu", i);
-			svg_curve(&c, fr, m + i * nf, nf, cls);
-			svg_legend(&c, (int)nleg++, "line", cls, v[i]->name);
+			rail_svg_curve(&c, fr, m + i * nf, nf, cls);
+			rail_svg_legend(&c, (int)nleg++, "line", cls,
+			    v[i]->name);
 		}
 	} else {
-		svg_band(&c, fr, q10, q90, nf, "q");
-		svg_curve(&c, fr, med, nf, "median");
-		svg_legend(&c, (int)nleg++, "line", "median", "median");
-		svg_legend(&c, (int)nleg++, "band", "q", "10-90 % of records");
+		rail_svg_band(&c, fr, q10, q90, nf, "q");
+		rail_svg_curve(&c, fr, med, nf, "median");
+		rail_svg_legend(&c, (int)nleg++, "line", "median", "median");
+		rail_svg_legend(&c, (int)nleg++, "band", "q",
+		    "10-90 % of records");
 	}
 	pred_lines(&c, pl, nl, &nlab);
 	for (i = k = 0; i < nl; i++)
 		k += pl[i].seen;
 	if (k > 0 && nleg + 1 < maxleg)
-		svg_legend(&c, (int)nleg++, "line", "pred", "predicted");
+		rail_svg_legend(&c, (int)nleg++, "line", "pred", "predicted");
 	if (k < nl && nleg + 1 < maxleg)
-		svg_legend(&c, (int)nleg++, "line", "faint",
+		rail_svg_legend(&c, (int)nleg++, "line", "faint",
 		    "predicted, no peak");
 	for (i = 0; i < rail_block_nrows(r->summary); i++) {
-		double fu = report_val(r->summary, "freq_mean_hz", i);
+		double fu = rail_report_val(r->summary, "freq_mean_hz", i);
 
-		if (report_val(r->summary, "kind", i) != 1)
+		if (rail_report_val(r->summary, "kind", i) != 1)
 			continue;
 		fprintf(f, "<g><title>recurring unexplained peak %.1f Hz"
 		    "</title>", fu);
-		svg_vline(&c, fu, NAN, "unexpl");
+		rail_svg_vline(&c, fu, NAN, "unexpl");
 		fputs("</g>\n", f);
 		if (nleg + 1 < maxleg) {
-			svg_legend(&c, (int)nleg++, "line", "unexpl",
+			rail_svg_legend(&c, (int)nleg++, "line", "unexpl",
 			    "recurring unexplained");
 			maxleg = nleg;	/* once */
 		}
 	}
 	if (nleg + 1 < (size_t)((c.h - 8) / 18)) {
 		snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
-		svg_legend(&c, (int)nleg++, "band", "band", lab);
+		rail_svg_legend(&c, (int)nleg++, "band", "band", lab);
 	}
-	svg_end(&c);
+	rail_svg_end(&c);
 	rc = 0;
 out:
 	if (rc < 0)
@@ -628,11 +637,12 @@ next_point(const rail_report *r, struct point *p)
 	for (; p->i < r->n; p->i++, p->k = 0) {
 		const rail_block *m = r->r[p->i].matches;
 
-		p->v = report_meta(m, "speed_mps") * 3.6;
+		p->v = rail_report_meta(m, "speed_mps") * 3.6;
 		if (m == NULL || !isfinite(p->v))
 			continue;
 		for (; p->k < rail_block_nrows(m); p->k++)
-			if (isfinite(p->fq = report_val(m, "freq_hz", p->k)))
+			if (isfinite(p->fq = rail_report_val(m, "freq_hz",
+			    p->k)))
 				return 1;
 	}
 	return 0;
@@ -658,12 +668,12 @@ speed_svg(FILE *f, const rail_report *r)
 	}
 	/* The predictions of the records on the chart. */
 	for (i = 0; i < r->n; i++) {
-		if (r->r[i].matches == NULL || !isfinite(report_meta(
+		if (r->r[i].matches == NULL || !isfinite(rail_report_meta(
 		    r->r[i].matches, "speed_mps") * 3.6))
 			continue;
 		for (k = 0; r->r[i].pred && k < rail_block_nrows(r->r[i].pred);
 		    k++) {
-			double fk = report_val(r->r[i].pred, "freq_hz", k);
+			double fk = rail_report_val(r->r[i].pred, "freq_hz", k);
 
 			if (!isfinite(fk))
 				continue;
@@ -687,22 +697,23 @@ speed_svg(FILE *f, const rail_report *r)
 	if ((xs = rail_calloc(r->n + SPEED_STEPS + 2, sizeof *xs)) == NULL ||
 	    (ys = rail_calloc(r->n + SPEED_STEPS + 2, sizeof *ys)) == NULL)
 		goto out;
-	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, "Peak frequency against speed");
+	rail_svg_begin(&c, f, PIC_W, PIC_H, LEG_W,
+	    "Peak frequency against speed");
 	/* The lines' labels at their right ends; the legend under them. */
 	c.leg_bottom = 1;
-	svg_axes(&c, v0, v1, y0, y1, "Speed (km/h)", "Frequency (Hz)",
+	rail_svg_axes(&c, v0, v1, y0, y1, "Speed (km/h)", "Frequency (Hz)",
 	    "Peak frequency against speed");
 	/* Each prediction of the summary as a line through the speeds of
 	 * the records that predicted it (its frequency at each speed). */
 	for (k = 0; k < ns; k++) {
-		double sp = report_val(s, "spacing_m", k);
-		double ph = report_val(s, "pred_hz", k);
-		int kind = report_int(report_val(s, "kind", k)), seen;
+		double sp = rail_report_val(s, "spacing_m", k);
+		double ph = rail_report_val(s, "pred_hz", k);
+		int kind = rail_report_int(rail_report_val(s, "kind", k)), seen;
 		size_t n = 0, a, b;
 		char lab[64];
 
 		if (kind == 2) {
-			double lam = report_val(s, "wavelength_mean_m", k);
+			double lam = rail_report_val(s, "wavelength_mean_m", k);
 
 			if (!(lam > 0))
 				continue;
@@ -717,7 +728,7 @@ speed_svg(FILE *f, const rail_report *r)
 			fprintf(f, "<g class=\"wavelength\"><title>fixed "
 			    "wavelength %.4g m: f = V / %.4g m</title>", lam,
 			    lam);
-			svg_curve(&c, xs, ys, SPEED_STEPS + 1, "wl");
+			rail_svg_curve(&c, xs, ys, SPEED_STEPS + 1, "wl");
 			fputs("</g>\n", f);
 			any_wl = 1;
 			continue;
@@ -728,15 +739,18 @@ speed_svg(FILE *f, const rail_report *r)
 		for (i = 0; i < r->n; i++) {
 			rail_prediction *p;
 			size_t np, j, best = (size_t)-1;
-			double v = report_meta(r->r[i].matches, "speed_mps") *
+			double v = rail_report_meta(r->r[i].matches,
+			    "speed_mps") *
 			    3.6;
 
 			if (r->r[i].matches == NULL || !isfinite(v))
 				continue;
-			if (report_predictions(&r->r[i], &p, NULL, &np) < 0)
+			if (rail_report_predictions(&r->r[i], &p, NULL,
+			    &np) < 0)
 				goto out;
 			for (j = 0; j < np; j++)
-				if (report_same_track(&p[j], kind, sp, ph) &&
+				if (rail_report_same_track(&p[j], kind, sp, ph)
+				    &&
 				    (best == (size_t)-1 ||
 				    fabs(p[j].freq_hz - ph) <
 				    fabs(p[best].freq_hz - ph)))
@@ -767,40 +781,45 @@ speed_svg(FILE *f, const rail_report *r)
 			xs[1] = v1;
 			n = 2;
 		}
-		seen = report_val(s, "n_observed", k) > 0;
+		seen = rail_report_val(s, "n_observed", k) > 0;
 		any_faint |= !seen;
-		pred_text(lab, sizeof lab, kind, report_int(report_val(s, "order", k)),
+		pred_text(lab, sizeof lab, kind,
+		    rail_report_int(rail_report_val(s, "order", k)),
 		    sp);
 		fprintf(f, "<g><title>predicted: %.1f Hz, %s</title>", ph, lab);
-		svg_curve(&c, xs, ys, n, seen ? "pred" : "faint");
+		rail_svg_curve(&c, xs, ys, n, seen ? "pred" : "faint");
 		fputs("</g>\n", f);
-		if (n > 0 && seen && fabs(svg_y(&c, ys[n - 1]) - lastlab) >= 13) {
-			lastlab = svg_y(&c, ys[n - 1]);
-			svg_text(&c, c.left + c.w + 6, lastlab + 4, 0, "start",
+		if (n > 0 && seen && fabs(rail_svg_y(&c,
+		    ys[n - 1]) - lastlab) >= 13) {
+			lastlab = rail_svg_y(&c, ys[n - 1]);
+			rail_svg_text(&c, c.left + c.w + 6, lastlab + 4, 0,
+			    "start",
 			    "plab", lab);
 		}
 	}
 	for (memset(&pt, 0, sizeof pt); next_point(r, &pt); ) {
-		int ex = report_explained(r->r[pt.i].matches, pt.k);
+		int ex = rail_report_explained(r->r[pt.i].matches, pt.k);
 		char tip[256];
 
 		snprintf(tip, sizeof tip, "%s: %.1f Hz at %.1f km/h%s",
 		    r->r[pt.i].name, pt.fq, pt.v, ex ? "" : ", unexplained");
-		svg_marker(&c, pt.v, pt.fq, ex ? "dot" : "cross",
+		rail_svg_marker(&c, pt.v, pt.fq, ex ? "dot" : "cross",
 		    ex ? "peak" : "unexp", tip);
 		any_ex |= ex;
 		any_un |= !ex;
 	}
-	svg_legend(&c, leg++, "line", "pred", "predicted");
+	rail_svg_legend(&c, leg++, "line", "pred", "predicted");
 	if (any_faint)
-		svg_legend(&c, leg++, "line", "faint", "predicted, no peak");
+		rail_svg_legend(&c, leg++, "line", "faint",
+		    "predicted, no peak");
 	if (any_wl)
-		svg_legend(&c, leg++, "line", "wl", "fixed wavelength");
+		rail_svg_legend(&c, leg++, "line", "wl", "fixed wavelength");
 	if (any_un)
-		svg_legend(&c, leg++, "cross", "unexp", "peak, unexplained");
+		rail_svg_legend(&c, leg++, "cross", "unexp",
+		    "peak, unexplained");
 	if (any_ex)
-		svg_legend(&c, leg++, "dot", "peak", "peak, explained");
-	svg_end(&c);
+		rail_svg_legend(&c, leg++, "dot", "peak", "peak, explained");
+	rail_svg_end(&c);
 	rc = 0;
 out:
 	free(xs);
@@ -873,7 +892,8 @@ waterfall_svg(FILE *f, const rail_report *r)
 	    (all = rail_calloc(nrec * nf + 1, sizeof *all)) == NULL)
 		goto out;
 	for (i = 0; i < nrec; i++) {
-		rows[i].speed = report_meta(v[i]->matches, "speed_mps") * 3.6;
+		rows[i].speed = rail_report_meta(v[i]->matches,
+		    "speed_mps") * 3.6;
 		rows[i].i = i;
 		rows[i].name = v[i]->name;
 		for (j = 0; j < nf; j++)
@@ -889,9 +909,10 @@ waterfall_svg(FILE *f, const rail_report *r)
 	hi = rail_quantile(all, na, 0.995);
 	if (!(hi > lo))
 		hi = lo + 1;
-	svg_begin(&c, f, PIC_W, PIC_H, LEG_W, "Waterfall: records by speed");
+	rail_svg_begin(&c, f, PIC_W, PIC_H, LEG_W,
+	    "Waterfall: records by speed");
 	c.no_yticks = 1;
-	svg_axes(&c, x0, x1, 0, (double)nrec, "Frequency (Hz)",
+	rail_svg_axes(&c, x0, x1, 0, (double)nrec, "Frequency (Hz)",
 	    "record (by speed)", "Waterfall: records by speed, PSD in dB");
 	ncell = (size_t)c.w / 3;
 	rowh = c.h / (double)nrec;
@@ -925,7 +946,7 @@ waterfall_svg(FILE *f, const rail_report *r)
 			/* One <rect> per run of cells of one colour. */
 			if (k0 != (size_t)-1 && (cnt == 0 ||
 			    strcmp(fill, runfill) != 0)) {
-				svg_rect_px(&c, c.left + cw * (double)k0,
+				rail_svg_rect_px(&c, c.left + cw * (double)k0,
 				    c.top + c.h - rowh * (double)(i + 1),
 				    cw * (double)(k - k0) + 0.3, rowh + 0.3,
 				    runfill);
@@ -937,7 +958,7 @@ waterfall_svg(FILE *f, const rail_report *r)
 			}
 		}
 		if (k0 != (size_t)-1)
-			svg_rect_px(&c, c.left + cw * (double)k0,
+			rail_svg_rect_px(&c, c.left + cw * (double)k0,
 			    c.top + c.h - rowh * (double)(i + 1),
 			    cw * (double)(ncell - k0) + 0.3, rowh + 0.3, runfill);
 	}
@@ -949,21 +970,22 @@ waterfall_svg(FILE *f, const rail_report *r)
 			snprintf(lab, sizeof lab, "%.0f km/h", rows[i].speed);
 		else
 			snprintf(lab, sizeof lab, "no speed");
-		svg_text(&c, c.left + c.w + 6, c.top + c.h - rowh *
+		rail_svg_text(&c, c.left + c.w + 6, c.top + c.h - rowh *
 		    ((double)i + 0.5) + 4, 0, "start", "tick", lab);
 	}
 	/* The colour scale. */
 	for (k = 0; k <= 4; k++) {
 		ramp((double)k / 4, fill, sizeof fill);
-		svg_rect_px(&c, c.left + c.w + 90, c.top + 8 + 20 * (double)(4 - k),
+		rail_svg_rect_px(&c, c.left + c.w + 90,
+		    c.top + 8 + 20 * (double)(4 - k),
 		    16, 18, fill);
 		/* + 0.0: no "-0 dB". */
 		snprintf(lab, sizeof lab, "%.0f dB", round(lo + (hi - lo) *
 		    (double)k / 4) + 0.0);
-		svg_text(&c, c.left + c.w + 112, c.top + 21 + 20 *
+		rail_svg_text(&c, c.left + c.w + 112, c.top + 21 + 20 *
 		    (double)(4 - k), 0, "start", "tick", lab);
 	}
-	svg_end(&c);
+	rail_svg_end(&c);
 	rc = 0;
 out:
 	if (rc < 0)
@@ -994,7 +1016,7 @@ wavelength_table(FILE *f, const rail_block *s)
 	size_t i, n = rail_block_nrows(s), k = 0;
 
 	for (i = 0; i < n; i++) {
-		if (report_val(s, "kind", i) != 2)
+		if (rail_report_val(s, "kind", i) != 2)
 			continue;
 		if (k++ == 0)
 			fputs("<h3>Fixed wavelengths</h3>\n<p>Peaks whose "
@@ -1007,13 +1029,14 @@ wavelength_table(FILE *f, const rail_block *s)
 			    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n",
 			    f);
 		fputs("<tr>", f);
-		num_cell(f, "%.4f", report_val(s, "wavelength_mean_m", i));
-		num_cell(f, "%.4f", report_val(s, "wavelength_std_m", i));
-		num_cell(f, "%.1f", report_val(s, "polygon_order", i));
-		fprintf(f, "<td>%.0f of %.0f</td>", report_val(s,
-		    "n_observed", i), report_val(s, "n_records", i));
-		num_cell(f, "%.1f", report_val(s, "freq_mean_hz", i));
-		num_cell(f, "%.1f", report_val(s, "prominence_mean_db", i));
+		num_cell(f, "%.4f", rail_report_val(s, "wavelength_mean_m", i));
+		num_cell(f, "%.4f", rail_report_val(s, "wavelength_std_m", i));
+		num_cell(f, "%.1f", rail_report_val(s, "polygon_order", i));
+		fprintf(f, "<td>%.0f of %.0f</td>", rail_report_val(s,
+		    "n_observed", i), rail_report_val(s, "n_records", i));
+		num_cell(f, "%.1f", rail_report_val(s, "freq_mean_hz", i));
+		num_cell(f, "%.1f", rail_report_val(s, "prominence_mean_db",
+		    i));
 		fputs("</tr>\n", f);
 	}
 	if (k > 0)
@@ -1032,17 +1055,18 @@ fit_table(FILE *f, const rail_block *fit)
 		return;
 	fputs("<h3>Fit</h3>\n<p class=\"fit\">", f);
 	fprintf(f, "railfit: %.0f peaks used of %.0f paired, %.0f outliers; "
-	    "residual rms %.2f Hz.</p>\n", report_meta(fit, "n_used"),
-	    report_meta(fit, "n_paired"), report_meta(fit, "n_outliers"),
-	    report_meta(fit, "residual_rms_hz"));
+	    "residual rms %.2f Hz.</p>\n", rail_report_meta(fit, "n_used"),
+	    rail_report_meta(fit, "n_paired"), rail_report_meta(fit,
+	    "n_outliers"),
+	    rail_report_meta(fit, "residual_rms_hz"));
 	fputs("<table class=\"fit\"><thead><tr><th class=\"t\">parameter</th>"
 	    "<th>fitted</th><th>95 % from</th><th>to</th><th class=\"t\">"
 	    "status</th></tr></thead>\n<tbody>\n", f);
-	while ((name = report_fit_param(fit, &i)) != NULL) {
+	while ((name = rail_report_fit_param(fit, &i)) != NULL) {
 		fputs("<tr><td class=\"t\">", f);
 		esc(f, name);
 		fputs("</td>", f);
-		report_fit_entry(fit, name, &v, &lo, &hi, &st);
+		rail_report_fit_entry(fit, name, &v, &lo, &hi, &st);
 		num_cell(f, "%.4g", v);
 		num_cell(f, "%.4g", lo);
 		num_cell(f, "%.4g", hi);
@@ -1058,7 +1082,7 @@ summary_tables(FILE *f, const rail_report *r)
 {
 	const rail_block *s = r->summary;
 	size_t i, n = rail_block_nrows(s), nun = 0;
-	double b = report_campaign_b(r);
+	double b = rail_report_campaign_b(r);
 	char sp[64];
 
 	fputs("<h2 id=\"summary\">Summary</h2>\n<table class=\"predictions\">"
@@ -1066,24 +1090,27 @@ summary_tables(FILE *f, const rail_report *r)
 	    "spacing</th><th>seen</th><th>measured (Hz)</th><th>sd (Hz)</th>"
 	    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n", f);
 	for (i = 0; i < n; i++) {
-		double no = report_val(s, "n_observed", i);
-		double kind = report_val(s, "kind", i);
+		double no = rail_report_val(s, "n_observed", i);
+		double kind = rail_report_val(s, "kind", i);
 
 		nun += kind == 1;
 		if (kind != RAIL_PRED_INTERFERENCE &&
 		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
-		report_row_name(sp, sizeof sp, s, i, b);
+		rail_report_row_name(sp, sizeof sp, s, i, b);
 		fprintf(f, "<tr class=\"kind%d\"><td>%.1f</td><td>%d</td>"
-		    "<td class=\"t\">", report_int(kind), report_val(s,
-		    "pred_hz", i), report_int(report_val(s, "order", i)));
+		    "<td class=\"t\">", rail_report_int(kind),
+		    rail_report_val(s,
+		    "pred_hz", i), rail_report_int(rail_report_val(s, "order",
+		    i)));
 		esc(f, sp);
 		fprintf(f, "</td><td>%.0f of %.0f</td>", no,
-		    report_val(s, "n_records", i));
-		num_cell(f, "%.1f", no > 0 ? report_val(s, "freq_mean_hz", i) :
+		    rail_report_val(s, "n_records", i));
+		num_cell(f, "%.1f", no > 0 ? rail_report_val(s, "freq_mean_hz",
+		    i) :
 		    NAN);
-		num_cell(f, "%.1f", report_val(s, "freq_std_hz", i));
-		num_cell(f, "%.1f", no > 0 ? report_val(s,
+		num_cell(f, "%.1f", rail_report_val(s, "freq_std_hz", i));
+		num_cell(f, "%.1f", no > 0 ? rail_report_val(s,
 		    "prominence_mean_db", i) : NAN);
 		fputs("</tr>\n", f);
 	}
@@ -1098,14 +1125,16 @@ summary_tables(FILE *f, const rail_report *r)
 		    "<th>frequency (Hz)</th><th>sd (Hz)</th><th>records</th>"
 		    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n", f);
 		for (i = 0; i < n; i++) {
-			if (report_val(s, "kind", i) != 1)
+			if (rail_report_val(s, "kind", i) != 1)
 				continue;
 			fprintf(f, "<tr class=\"un\"><td>%.1f</td>",
-			    report_val(s, "freq_mean_hz", i));
-			num_cell(f, "%.1f", report_val(s, "freq_std_hz", i));
+			    rail_report_val(s, "freq_mean_hz", i));
+			num_cell(f, "%.1f", rail_report_val(s, "freq_std_hz",
+			    i));
 			fprintf(f, "<td>%.0f of %.0f</td><td>%.1f</td></tr>\n",
-			    report_val(s, "n_observed", i), report_val(s,
-			    "n_records", i), report_val(s,
+			    rail_report_val(s, "n_observed", i),
+			    rail_report_val(s,
+			    "n_records", i), rail_report_val(s,
 			    "prominence_mean_db", i));
 		}
 		fputs("</tbody></table>\n", f);
@@ -1118,7 +1147,7 @@ record_table(FILE *f, const struct rrec *q)
 {
 	const rail_block *m = q->matches;
 	size_t i, n = rail_block_nrows(m);
-	double b = report_meta(m, "param_b");
+	double b = rail_report_meta(m, "param_b");
 	char what[256];
 
 	if (n == 0) {
@@ -1129,13 +1158,13 @@ record_table(FILE *f, const struct rrec *q)
 	    "<th>prominence (dB)</th><th>significant</th><th class=\"t\">"
 	    "explanation</th></tr></thead>\n<tbody>\n", f);
 	for (i = 0; i < n; i++) {
-		double ph = report_val(m, "pred_hz", i);
-		double sg = report_val(m, "significant", i);
+		double ph = rail_report_val(m, "pred_hz", i);
+		double sg = rail_report_val(m, "significant", i);
 
-		report_peak_explanation(what, sizeof what, m, i, b);
+		rail_report_peak_explanation(what, sizeof what, m, i, b);
 		fprintf(f, "<tr%s><td>%.1f</td>", isfinite(ph) ? "" :
-		    " class=\"un\"", report_val(m, "freq_hz", i));
-		num_cell(f, "%.1f", report_val(m, "prominence_db", i));
+		    " class=\"un\"", rail_report_val(m, "freq_hz", i));
+		num_cell(f, "%.1f", rail_report_val(m, "prominence_db", i));
 		fprintf(f, "<td>%s</td><td class=\"t\">", isnan(sg) ? "-" :
 		    sg != 0 ? "yes" : "no");
 		esc(f, what);
@@ -1150,11 +1179,11 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 	size_t i, k, npk, nexp, nrec;
 	char head[1024];
 
-	if (report_prepare(r) < 0)
+	if (rail_report_prepare(r) < 0)
 		return -1;
 	if (title == NULL)
 		title = "railreport";
-	report_counts(r, &nrec, &npk, &nexp);
+	rail_report_counts(r, &nrec, &npk, &nexp);
 	fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset="
 	    "\"utf-8\">\n<meta name=\"generator\" content=\"railreport\">\n"
 	    "<title>", f);
@@ -1180,7 +1209,7 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 		    ++k);
 		esc(f, q->name);
 		fputs("</h3>\n", f);
-		report_heading(q, head, sizeof head);
+		rail_report_heading(q, head, sizeof head);
 		if (*head) {
 			fputs("<p class=\"meta\">", f);
 			esc(f, head);

@@ -17,7 +17,7 @@ struct rail_report {
 	struct rrec *r;
 	size_t n;
 	int sorted;
-	rail_block *summary;	/* computed by report_prepare */
+	rail_block *summary;	/* computed by rail_report_prepare */
 	rail_block *fit;	/* railfit's fit block, or NULL */
 	double wheel_d;		/* a stored summary's wheel_diameter_m, or 0 */
 };
@@ -27,73 +27,74 @@ struct rail_report {
  * (rail_campaign over their matches and predictions).  0, or -1 with a
  * message (none has matches).
  */
-int report_prepare(rail_report *r);
+int rail_report_prepare(rail_report *r);
 
 /* Column name of b, or NULL; its value at row i (nan when absent). */
-const double *report_col(const rail_block *b, const char *name);
-double report_val(const rail_block *b, const char *name, size_t i);
+const double *rail_report_col(const rail_block *b, const char *name);
+double rail_report_val(const rail_block *b, const char *name, size_t i);
 /* A metadata number, or nan. */
-double report_meta(const rail_block *b, const char *key);
+double rail_report_meta(const rail_block *b, const char *key);
 
 /* The distinct predictions of a record (any kind, RAIL_PRED_*), by
  * rail_prediction_cmp: its predictions table, else its matches'
  * prediction_N strings, else the predictions its matches rows name.
  * *out, and *seen (may be NULL: 1 where a peak of the record was paired
  * with the prediction) allocated, free them. */
-int report_predictions(const struct rrec *rec, rail_prediction **out,
+int rail_report_predictions(const struct rrec *rec, rail_prediction **out,
     int **seen, size_t *n);
 
 /* Is p (a record's prediction) on the track of a summary row of this kind,
  * spacing and mean predicted frequency (rail_same_track, track.h)? */
-int report_same_track(const rail_prediction *p, int kind, double spacing_m,
+int rail_report_same_track(const rail_prediction *p, int kind, double spacing_m,
     double freq_hz);
 
 /* The explanation of peak i of a matches block, by its pred_kind: "n=3
  * interference of the 2.50 m wheelbase, ...", "pinned-pinned resonance,
  * d = 0.60 m, predicted 1070.1 Hz" or "unexplained". */
-void report_peak_explanation(char *buf, size_t size, const rail_block *m,
+void rail_report_peak_explanation(char *buf, size_t size, const rail_block *m,
     size_t i, double half_wheelbase);
 
 /* What a summary row of kind 0 or 3 is: "2.50 m wheelbase", "pinned-pinned
  * 0.60 m" (the fastener spacing). */
-void report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
+void rail_report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
     double half_wheelbase);
 
 /* The half wheelbase of the campaign's vehicle (the first record's
  * param_b), or nan. */
-double report_campaign_b(const rail_report *r);
+double rail_report_campaign_b(const rail_report *r);
 
 /* Is peak i of a matches block explained (paired with a prediction)?  The
  * number of its explained peaks. */
-int report_explained(const rail_block *m, size_t i);
-size_t report_nexplained(const rail_block *m);
+int rail_report_explained(const rail_block *m, size_t i);
+size_t rail_report_nexplained(const rail_block *m);
 
 /* The records with matches, their peaks and the peaks explained. */
-void report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
+void rail_report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
     size_t *nexplained);
 
 /* A table's integer (order, kind): 0 when it is not a number. */
-int report_int(double v);
+int rail_report_int(double v);
 
 /* The parameters of the fit block: the names N of its fit_N entries, in
  * order, through *name (NULL when no more); i from 0. */
-const char *report_fit_param(const rail_block *fit, size_t *i);
+const char *rail_report_fit_param(const rail_block *fit, size_t *i);
 
 /* Fit parameter name's value, its 95 % interval and status (NULL: none). */
-void report_fit_entry(const rail_block *fit, const char *name, double *v,
+void rail_report_fit_entry(const rail_block *fit, const char *name, double *v,
     double *lo, double *hi, const char **status);
 
 /* s %XX-escaped (escape.h's how, and bytes not UTF-8) at buf + len,
  * cut to the room left: the new length. */
-size_t report_put_escaped(char *buf, size_t size, size_t len, const char *s,
+size_t rail_report_put_escaped(char *buf, size_t size, size_t len,
+    const char *s,
     unsigned how);
 
 /* "12.3 km/h" etc. of a record: source (escaped) and speed, for its
  * heading. */
-void report_heading(const struct rrec *rec, char *buf, size_t size);
+void rail_report_heading(const struct rrec *rec, char *buf, size_t size);
 
 /* The name of a spacing: "2.50 m wheelbase" or "3.55 m spacing". */
-void report_spacing_name(char *buf, size_t size, double spacing_m,
+void rail_report_spacing_name(char *buf, size_t size, double spacing_m,
     double half_wheelbase);
 
 #endif

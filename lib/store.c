@@ -11,7 +11,7 @@
  * writer after a SIGKILL) finds the old file or the new one, never a mix.
  * Writers of the index are serialised by flock(2) on STORE.d/.lock, and
  * writers of one record's file by a byte of the same file
- * (store_record_lock); the kernel releases both when their holder dies: no
+ * (rail_store_record_lock); the kernel releases both when their holder dies: no
  * stale lock, and one order (the store's before a record's), so no
  * deadlock.  Readers take no lock.
  *
@@ -138,13 +138,13 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 
 	if (*canon == '\0') {
 		/* Only the store's escaping makes other names safe. */
-		if (store_has_control(rec)) {
+		if (rail_store_has_control(rec)) {
 			rail_fail("%s: the record name of a %s block has a "
 			    "control character; not stored", sp->name,
 			    rail_block_table(b));
 			return NULL;
 		}
-		if (!store_utf8_valid(rec)) {
+		if (!rail_store_utf8_valid(rec)) {
 			rail_fail("%s: the record name of a %s block is not "
 			    "UTF-8; not stored", sp->name, rail_block_table(b));
 			return NULL;
@@ -176,8 +176,9 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 			return NULL;
 		}
 		if (pas != NULL)
-			return store_strfmt("stdin-%.8s/%s/ch%ld", sha, pas, ch);
-		return store_strfmt("stdin-%.8s/ch%ld", sha, ch);
+			return rail_store_strfmt("stdin-%.8s/%s/ch%ld", sha,
+			    pas, ch);
+		return rail_store_strfmt("stdin-%.8s/ch%ld", sha, ch);
 	}
 	if (canon[0] != '/') {
 		rail_fail("%s: %s: no absolute path", sp->name, canon);
@@ -195,11 +196,11 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 	if ((p = escape_path(rel)) == NULL)
 		return NULL;
 	if (pas != NULL)
-		name = store_strfmt("%s/%s/ch%ld", p, pas, ch);
+		name = rail_store_strfmt("%s/%s/ch%ld", p, pas, ch);
 	else
-		name = store_strfmt("%s/ch%ld", p, ch);
+		name = rail_store_strfmt("%s/ch%ld", p, ch);
 	free(p);
-	if (name != NULL && !store_valid_record(name)) {
+	if (name != NULL && !rail_store_valid_record(name)) {
 		rail_fail("%s: %s: cannot name its record", sp->name, canon);
 		free(name);
 		return NULL;
@@ -259,7 +260,7 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 
 	*old = NULL;
 	*linked = 0;
-	if ((st = store_name_state(w->fid, &w->sp, name, &target)) < 0)
+	if ((st = rail_store_name_state(w->fid, &w->sp, name, &target)) < 0)
 		return rail_fail("%s: record %s: %s", w->sp.name, name,
 		    rail_error());
 	if (st == NAME_FREE)
@@ -269,18 +270,19 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		    "record or contain one (a folder named like a record); "
 		    "not stored", w->sp.name, name);
 	*linked = 1;
-	if ((st = store_record_lock(w, name)) < 0 || (st == 1 && w->fast)) {
+	if ((st = rail_store_record_lock(w, name)) < 0 || (st == 1
+	    && w->fast)) {
 		free(target);
 		if (st == 1)
 			rail_fail("%s: record %s: its file cannot be locked",
 			    w->sp.name, name);
 		return -1;
 	}
-	if ((rf = store_h5open(target, 0)) < 0) {
+	if ((rf = rail_store_h5open(target, 0)) < 0) {
 		free(target);		/* its file is gone: take the name */
 		return 0;
 	}
-	r = store_read_rec_only(rf, name, only, 1);
+	r = rail_store_read_rec_only(rf, name, only, 1);
 	H5Fclose(rf);
 	if (r == NULL) {
 		free(target);
@@ -292,7 +294,7 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		rail_fail("%s: record %s is the record of another source (%s);"
 		    " not overwritten", w->sp.name, name,
 		    rp != NULL ? rp : "no source file");
-		store_rec_free(r);
+		rail_store_rec_free(r);
 		free(target);
 		return -1;
 	}
@@ -318,7 +320,7 @@ check_parent(const struct wctx *w, const rail_block *b,
 {
 	const char *table = rail_block_table(b), *given;
 	char key[64], hex[65];
-	long rank = store_derived_rank(table), k;
+	long rank = rail_store_derived_rank(table), k;
 
 	if (strict && old == NULL && *canon != '\0')
 		return rail_fail("%s: no record %s; a stream adds only to the "
@@ -326,9 +328,10 @@ check_parent(const struct wctx *w, const rail_block *b,
 		    w->sp.name, name);
 	if (rank < 1)
 		return 0;
-	snprintf(key, sizeof key, "%s_sha256", store_derivation[rank - 1]);
+	snprintf(key, sizeof key, "%s_sha256", rail_store_derivation[rank - 1]);
 	given = rail_block_get(b, key);
-	k = old != NULL ? store_rec_find(old, store_derivation[rank - 1]) : -1;
+	k = old != NULL ? rail_store_rec_find(old,
+	    rail_store_derivation[rank - 1]) : -1;
 	if (k >= 0 && given != NULL) {
 		const char *stored = rail_block_get(old->tab[k], DIGEST_ATTR);
 
@@ -340,7 +343,8 @@ check_parent(const struct wctx *w, const rail_block *b,
 			return rail_fail("%s: record %s: the stored %s is not "
 			    "the one these %s were made from (it was replaced "
 			    "since, or the stream is another's); not stored",
-			    w->sp.name, name, store_derivation[rank - 1], table);
+			    w->sp.name, name, rail_store_derivation[rank - 1],
+			    table);
 		return 0;
 	}
 	if (strict)
@@ -358,18 +362,21 @@ check_parent(const struct wctx *w, const rail_block *b,
  * to the file just written (the same inode).
  */
 int
-store_verify_link(const struct wctx *w, hid_t f, const char *name)
+rail_store_verify_link(const struct wctx *w, hid_t f, const char *name)
 {
-	char *rel = store_record_relpath(name), *final = NULL, *path = NULL;
+	char *rel = rail_store_record_relpath(name), *final = NULL,
+	    *path = NULL;
 	char *fn = NULL, *got = NULL;
 	struct stat a, b;
 	int ok = 0;
 
-	if (rel == NULL || (final = store_strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
-	    (path = store_strfmt("/records/%s", name)) == NULL)
+	if (rel == NULL || (final = rail_store_strfmt("%s/%s", w->sp.dir,
+	    rel)) == NULL ||
+	    (path = rail_store_strfmt("/records/%s", name)) == NULL)
 		goto out;
-	if ((fn = store_elink_file(f, path)) != NULL &&
-	    (got = fn[0] == '/' ? rail_strdup(fn) : store_strfmt("%s/%s", w->sp.top,
+	if ((fn = rail_store_elink_file(f, path)) != NULL &&
+	    (got = fn[0] == '/' ? rail_strdup(fn) : rail_store_strfmt("%s/%s",
+	    w->sp.top,
 	    fn)) != NULL && stat(got, &a) == 0 && stat(final, &b) == 0)
 		ok = a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 	if (!ok)
@@ -387,7 +394,7 @@ out:
 static int
 verify_record(const struct wctx *w, const char *name)
 {
-	return store_verify_link(w, w->fid, name);
+	return rail_store_verify_link(w, w->fid, name);
 }
 
 /*
@@ -397,13 +404,13 @@ verify_record(const struct wctx *w, const char *name)
 static int
 appends(const struct rec *r, const char *table)
 {
-	long k = store_derived_rank(table);
+	long k = rail_store_derived_rank(table);
 	size_t i;
 
-	if (store_rec_find(r, table) >= 0)
+	if (rail_store_rec_find(r, table) >= 0)
 		return 0;
 	for (i = 0; k >= 0 && i < r->ntab; i++)
-		if (store_derived_rank(rail_block_table(r->tab[i])) > k)
+		if (rail_store_derived_rank(rail_block_table(r->tab[i])) > k)
 			return 0;
 	return 1;
 }
@@ -417,31 +424,32 @@ static int
 store_append(struct wctx *w, const char *name, const char *file,
     const rail_block *t, const rail_block *t2)
 {
-	char *rel = store_record_relpath(name), *final = NULL, *tmp = NULL;
+	char *rel = rail_store_record_relpath(name), *final = NULL, *tmp = NULL;
 	hid_t f;
 	int rc = -1;
 
-	if (rel == NULL || (final = store_strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
-	    (tmp = store_tmp_name(w)) == NULL)
+	if (rel == NULL || (final = rail_store_strfmt("%s/%s", w->sp.dir,
+	    rel)) == NULL ||
+	    (tmp = rail_store_tmp_name(w)) == NULL)
 		goto out;
-	if (store_copy_file(file, tmp) < 0) {
+	if (rail_store_copy_file(file, tmp) < 0) {
 		rail_error_prefix(w->sp.name);
 		goto out;
 	}
-	if ((f = store_h5open(tmp, 1)) < 0) {
+	if ((f = rail_store_h5open(tmp, 1)) < 0) {
 		rail_fail("%s: record %s: cannot open a copy of %s", w->sp.name,
 		    name, file);
 		goto out;
 	}
-	rc = store_write_table(f, t);
+	rc = rail_store_write_table(f, t);
 	if (rc == 0 && t2 != NULL)
-		rc = store_write_table(f, t2);
+		rc = rail_store_write_table(f, t2);
 	if (rc < 0)
 		H5Fclose(f);
 	else
-		rc = store_h5close_write(f, tmp);
+		rc = rail_store_h5close_write(f, tmp);
 	if (rc == 0)
-		rc = store_commit_file(tmp, final);
+		rc = rail_store_commit_file(tmp, final);
 	if (rc < 0)
 		rail_error_prefix(w->sp.name);
 out:
@@ -462,23 +470,25 @@ out:
 static int
 link_moved(struct wctx *w, const char *name, char **stale)
 {
-	char *rel = store_record_relpath(name), *p = NULL, *fn = NULL, *want = NULL;
+	char *rel = rail_store_record_relpath(name), *p = NULL, *fn = NULL,
+	    *want = NULL;
 	const char *sl;
 	int rc = -1;
 
 	*stale = NULL;
-	if (rel == NULL || (p = store_strfmt("/records/%s", name)) == NULL ||
-	    (want = store_strfmt("%s.d/%s", w->sp.base, rel)) == NULL)
+	if (rel == NULL || (p = rail_store_strfmt("/records/%s", name)) == NULL
+	    ||
+	    (want = rail_store_strfmt("%s.d/%s", w->sp.base, rel)) == NULL)
 		goto out;
 	rc = 0;
-	fn = store_elink_file(w->fid, p);
+	fn = rail_store_elink_file(w->fid, p);
 	/* (the rest of the path: a renamed store's links are relinked
 	 * anyway, index_relink) */
 	if (fn != NULL && fn[0] != '/' && (sl = strchr(fn, '/')) != NULL &&
 	    strcmp(sl + 1, rel) != 0) {
-		if (store_strv_add(&w->pending, name) < 0 ||
-		    store_strv_add(&w->pendtarget, want) < 0 ||
-		    (*stale = store_link_target(&w->sp, fn)) == NULL)
+		if (rail_store_strv_add(&w->pending, name) < 0 ||
+		    rail_store_strv_add(&w->pendtarget, want) < 0 ||
+		    (*stale = rail_store_link_target(&w->sp, fn)) == NULL)
 			rc = -1;
 	}
 out:
@@ -498,12 +508,12 @@ same_store(const char *s, const struct spath *sp)
 
 	if (strcmp(s, sp->abs) == 0)
 		return 1;
-	if (store_sp_init(&o, s) < 0) {
+	if (rail_store_sp_init(&o, s) < 0) {
 		rail_error_clear();
 		return 0;
 	}
 	r = strcmp(o.abs, sp->abs) == 0;
-	store_sp_free(&o);
+	rail_store_sp_free(&o);
 	return r;
 }
 
@@ -525,16 +535,18 @@ pre_psd(struct wctx *w, void *arg)
 	struct prepsd *c = arg;
 	rail_block *t;
 
-	if ((c->canon = store_canonical_source(c->b)) == NULL ||
+	if ((c->canon = rail_store_canonical_source(c->b)) == NULL ||
 	    (c->final = source_name(&w->sp, c->b, c->canon)) == NULL ||
-	    (c->r = store_rec_from_block(c->b, c->final, c->canon)) == NULL)
+	    (c->r = rail_store_rec_from_block(c->b, c->final,
+	    c->canon)) == NULL)
 		return -1;
-	if ((t = store_table_from_block(c->b, c->r->meta)) == NULL ||
-	    store_rec_set_table(c->r, t) < 0 || (w->pre = store_tmp_name(w)) == NULL) {
+	if ((t = rail_store_table_from_block(c->b, c->r->meta)) == NULL ||
+	    rail_store_rec_set_table(c->r, t) < 0
+	    || (w->pre = rail_store_tmp_name(w)) == NULL) {
 		rail_error_prefix(w->sp.name);
 		return -1;
 	}
-	if (store_write_rec_file(w->pre, c->r) < 0) {
+	if (rail_store_write_rec_file(w->pre, c->r) < 0) {
 		rail_error_prefix(w->sp.name);
 		unlink(w->pre);
 		free(w->pre);
@@ -554,10 +566,11 @@ check_also(const struct wctx *w, const rail_block *b, const rail_block *also,
     const char *name)
 {
 	const char *table = rail_block_table(b), *given;
-	long rank = store_derived_rank(table);
+	long rank = rail_store_derived_rank(table);
 	char key[64], hex[65];
 
-	if (rank < 0 || store_derived_rank(rail_block_table(also)) != rank + 1)
+	if (rank < 0
+	    || rail_store_derived_rank(rail_block_table(also)) != rank + 1)
 		return rail_fail("%s: record %s: a %s table is not made from "
 		    "%s; not stored", w->sp.name, name, rail_block_table(also),
 		    table);
@@ -593,20 +606,21 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 	const char *proposed = rail_block_record(b), *bst, *only = "";
 	char *oldfile = NULL, *stale = NULL;
 	struct prepsd pc = { NULL, NULL, NULL, NULL };
-	long rank = store_derived_rank(rail_block_table(b));
+	long rank = rail_store_derived_rank(rail_block_table(b));
 	int rc = -1, linked;
 
-	if (!store_valid_record(proposed))
+	if (!rail_store_valid_record(proposed))
 		return rail_fail("%s: invalid record name '%s'", store,
 		    proposed);
 	/* What a writer reads of the old record: the parent table alone
 	 * (check_parent), or nothing but its attributes and table names. */
 	if (istable && rank >= 1)
-		only = store_derivation[rank - 1];
+		only = rail_store_derivation[rank - 1];
 	pc.b = b;
-	if ((rc = store_begin_write_mode(&w, store, !strict, istable ? NULL :
+	if ((rc = rail_store_begin_write_mode(&w, store, !strict,
+	    istable ? NULL :
 	    pre_psd, &pc, fast)) != 0) {
-		store_rec_free(pc.r);
+		rail_store_rec_free(pc.r);
 		free(pc.canon);
 		free(pc.final);
 		return rc > 0 ? 1 : -1;
@@ -614,7 +628,8 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 	rc = -1;
 	canon = pc.canon;
 	final = pc.final;
-	if ((canon == NULL && (canon = store_canonical_source(b)) == NULL) ||
+	if ((canon == NULL && (canon = rail_store_canonical_source(b)) == NULL)
+	    ||
 	    (final == NULL && (final = source_name(&w.sp, b, canon)) == NULL))
 		goto out;
 	/*
@@ -633,7 +648,7 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 				goto out;
 		} else {
 			rail_error_clear();
-			store_rec_free(old);
+			rail_store_rec_free(old);
 			old = NULL;
 		}
 	}
@@ -658,9 +673,10 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 	if (istable && old != NULL && appends(old, rail_block_table(b))) {
 		/* The common case, a new table of the record (railpeaks after
 		 * railwelch -o): the record file as it is, and the table. */
-		if ((t = store_table_from_block(b, old->meta)) == NULL ||
+		if ((t = rail_store_table_from_block(b, old->meta)) == NULL ||
 		    (also != NULL &&
-		    (t2 = store_table_from_block(also, old->meta)) == NULL)) {
+		    (t2 = rail_store_table_from_block(also,
+		    old->meta)) == NULL)) {
 			rail_block_free(t);
 			rail_error_prefix(store);
 			goto out;
@@ -668,9 +684,11 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 		rc = store_append(&w, final, oldfile, t, t2);
 		rail_block_free(t);
 		rail_block_free(t2);
-		/* (store_index_commit: the links of a renamed store, if any) */
-		if (rc < 0 || store_index_commit(&w) < 0 ||
-		    (w.fid < 0 && (w.fid = store_h5open(w.sp.abs, 0)) < 0) ||
+		/* (rail_store_index_commit: the links of a renamed store, if
+		 * any) */
+		if (rc < 0 || rail_store_index_commit(&w) < 0 ||
+		    (w.fid < 0 && (w.fid = rail_store_h5open(w.sp.abs, 0)) < 0)
+		    ||
 		    verify_record(&w, final) < 0) {
 			if (w.fid < 0)
 				rail_fail("%s: cannot open the index", store);
@@ -683,31 +701,32 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 		/* New peaks make the old matches stale (psd -> peaks ->
 		 * matches); a new psd makes a new record, below.  The whole
 		 * record is rewritten: read it all. */
-		hid_t rf = store_h5open(oldfile, 0);
+		hid_t rf = rail_store_h5open(oldfile, 0);
 
-		store_rec_free(old);
+		rail_store_rec_free(old);
 		old = NULL;
 		if (rf < 0) {
 			rail_fail("%s: record %s: cannot open %s", store, final,
 			    oldfile);
 			goto out;
 		}
-		r = store_read_rec(rf, final);
+		r = rail_store_read_rec(rf, final);
 		H5Fclose(rf);
 		if (r == NULL) {
 			rail_error_prefix(store);
 			goto out;
 		}
-		store_rec_drop_derived(r, rail_block_table(b));
+		rail_store_rec_drop_derived(r, rail_block_table(b));
 	} else if (pc.r != NULL) {
 		r = pc.r;		/* written already, by pre_psd */
 		pc.r = NULL;
-	} else if ((r = store_rec_from_block(b, final, canon)) == NULL)
+	} else if ((r = rail_store_rec_from_block(b, final, canon)) == NULL)
 		goto out;
-	if (w.pre == NULL && ((t = store_table_from_block(b, r->meta)) == NULL ||
-	    store_rec_set_table(r, t) < 0 || (also != NULL &&
-	    ((t2 = store_table_from_block(also, r->meta)) == NULL ||
-	    store_rec_set_table(r, t2) < 0)))) {
+	if (w.pre == NULL && ((t = rail_store_table_from_block(b,
+	    r->meta)) == NULL ||
+	    rail_store_rec_set_table(r, t) < 0 || (also != NULL &&
+	    ((t2 = rail_store_table_from_block(also, r->meta)) == NULL ||
+	    rail_store_rec_set_table(r, t2) < 0)))) {
 		rail_error_prefix(store);
 		goto out;
 	}
@@ -715,10 +734,13 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 		rail_fail("%s: record name %s too long", store, final);
 		goto out;
 	}
-	/* store_index_commit verifies the new links; an old one is here. */
-	if (store_rec(&w, final, r, !linked) < 0 || store_index_commit(&w) < 0)
+	/* rail_store_index_commit verifies the new links; an old one is
+	 * here. */
+	if (rail_store_rec(&w, final, r, !linked) < 0
+	    || rail_store_index_commit(&w) < 0)
 		goto out;
-	if (linked && w.fid < 0 && (w.fid = store_h5open(w.sp.abs, 0)) < 0) {
+	if (linked && w.fid < 0 && (w.fid = rail_store_h5open(w.sp.abs,
+	    0)) < 0) {
 		rail_fail("%s: cannot open the index", store);
 		goto out;
 	}
@@ -741,24 +763,24 @@ out:
 		rail_error_clear();
 	}
 	if (rc == 0)
-		store_mark_dirty(w.sp.dir);
+		rail_store_mark_dirty(w.sp.dir);
 	/* The file the old link named, now named by none. */
 	if (rc == 0 && stale != NULL && unlink(stale) == 0) {
-		char *sd = store_dirname_of(stale);
+		char *sd = rail_store_dirname_of(stale);
 
 		if (sd != NULL && strcmp(sd, w.sp.dir) != 0)
 			rmdir(sd);	/* if now empty */
 		free(sd);
 	}
 	free(stale);
-	store_rec_free(r);
-	store_rec_free(pc.r);
-	store_rec_free(old);
+	rail_store_rec_free(r);
+	rail_store_rec_free(pc.r);
+	rail_store_rec_free(old);
 	free(canon);
 	free(final);
 	free(oldfile);
-	store_end_write(&w);
-	if (rc == 0 && store_sync_due() < 0)
+	rail_store_end_write(&w);
+	if (rc == 0 && rail_store_sync_due() < 0)
 		rc = -1;
 	return rc;
 }

@@ -16,7 +16,7 @@
 #include <hdf5.h>
 
 /* Record-level attributes (SPEC §6), in the order they are written. */
-const char *const store_reckeys[] = {
+const char *const rail_store_reckeys[] = {
 	"source", "source_path", "source_sha256", "channel", "fs_hz",
 	"n_samples", "start_s", "end_s", "speed_mps", NULL
 };
@@ -132,9 +132,10 @@ vlen_str(H5T_cset_t cset)
  * rather than mislabelled (rail-store(5), Layout).
  */
 int
-store_attr_put_string(hid_t loc, const char *key, const char *val)
+rail_store_attr_put_string(hid_t loc, const char *key, const char *val)
 {
-	hid_t t = vlen_str(store_utf8_valid(val) ? H5T_CSET_UTF8 : H5T_CSET_ASCII);
+	hid_t t = vlen_str(rail_store_utf8_valid(val) ? H5T_CSET_UTF8 :
+	    H5T_CSET_ASCII);
 	hid_t s = H5Screate(H5S_SCALAR), a;
 	int rc = -1;
 
@@ -159,7 +160,7 @@ attr_put(hid_t loc, const char *key, const char *val)
 	int rc = -1, k = value_kind(key, val, &ll, &d);
 
 	if (k == K_STR)
-		return store_attr_put_string(loc, key, val);
+		return rail_store_attr_put_string(loc, key, val);
 	s = H5Screate(H5S_SCALAR);
 	if (k == K_INT) {
 		a = H5Acreate2(loc, key, H5T_STD_I64LE, s, H5P_DEFAULT,
@@ -233,7 +234,7 @@ done:
 }
 
 char *
-store_attr_get(hid_t loc, const char *name)
+rail_store_attr_get(hid_t loc, const char *name)
 {
 	hid_t a;
 	char *s;
@@ -276,7 +277,7 @@ attrs_cb(hid_t loc, const char *name, const H5A_info_t *info, void *data)
 
 /* Every attribute of loc as metadata of b, in creation order if known. */
 int
-store_attrs_read(hid_t loc, rail_block *b)
+rail_store_attrs_read(hid_t loc, rail_block *b)
 {
 	struct attrs_ctx c = { b, 0 };
 	hsize_t idx = 0;
@@ -292,7 +293,7 @@ store_attrs_read(hid_t loc, rail_block *b)
 }
 
 int
-store_attrs_write(hid_t loc, const rail_block *b)
+rail_store_attrs_write(hid_t loc, const rail_block *b)
 {
 	size_t i;
 

@@ -27,7 +27,7 @@
 #include "utf8.h"
 
 char *
-store_strfmt(const char *fmt, ...)
+rail_store_strfmt(const char *fmt, ...)
 {
 	va_list ap;
 	int n;
@@ -45,7 +45,7 @@ store_strfmt(const char *fmt, ...)
 }
 
 int
-store_strv_add(struct strv *sv, const char *s)
+rail_store_strv_add(struct strv *sv, const char *s)
 {
 	char **nv;
 
@@ -64,7 +64,7 @@ store_strv_add(struct strv *sv, const char *s)
 }
 
 void
-store_strv_free(struct strv *sv)
+rail_store_strv_free(struct strv *sv)
 {
 	size_t i;
 
@@ -75,7 +75,7 @@ store_strv_free(struct strv *sv)
 }
 
 int
-store_strv_has(const struct strv *sv, const char *s)
+rail_store_strv_has(const struct strv *sv, const char *s)
 {
 	size_t i;
 
@@ -86,7 +86,7 @@ store_strv_has(const struct strv *sv, const char *s)
 }
 
 int
-store_utf8_valid(const char *s)
+rail_store_utf8_valid(const char *s)
 {
 	const unsigned char *p = (const unsigned char *)s;
 	size_t n = strlen(s), k;
@@ -98,7 +98,7 @@ store_utf8_valid(const char *s)
 }
 
 int
-store_has_control(const char *s)
+rail_store_has_control(const char *s)
 {
 	for (; *s; s++)
 		if ((unsigned char)*s < 0x20 || *s == 0x7f)
@@ -107,14 +107,14 @@ store_has_control(const char *s)
 }
 
 int
-store_cmpstr(const void *a, const void *b)
+rail_store_cmpstr(const void *a, const void *b)
 {
 	return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
 /* HDF5 prints its error stack by default; the library never prints. */
 void
-store_h5_quiet(void)
+rail_store_h5_quiet(void)
 {
 	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
@@ -135,8 +135,9 @@ fapl_drv(int writing, int core)
 	H5Pset_file_locking(p, 0, 1);
 	/*
 	 * A file being written is private (a temporary name) and small: it
-	 * is made in memory and written in one piece by store_h5close_write,
-	 * instead of in HDF5's hundreds of small writes and reads.  Not by
+	 * is made in memory and written in one piece by
+	 * rail_store_h5close_write, instead of in HDF5's hundreds of small
+	 * writes and reads.  Not by
 	 * HDF5 at close (a backing store): when that write fails (a full
 	 * disk), HDF5 1.10 keeps the file half closed and crashes closing it
 	 * again at exit.
@@ -156,7 +157,7 @@ fapl_new(int writing)
 }
 
 hid_t
-store_h5open(const char *path, int rdwr)
+rail_store_h5open(const char *path, int rdwr)
 {
 	hid_t p = fapl_new(rdwr), f;
 
@@ -176,7 +177,7 @@ store_h5open(const char *path, int rdwr)
 
 /* Groups that remember the order of their links and attributes. */
 hid_t
-store_gcpl_new(void)
+rail_store_gcpl_new(void)
 {
 	hid_t p = H5Pcreate(H5P_GROUP_CREATE);
 
@@ -228,7 +229,7 @@ le32(const unsigned char *p)
  * specification, section II.A).
  */
 uint32_t
-store_lookup3(const unsigned char *k, size_t n)
+rail_store_lookup3(const unsigned char *k, size_t n)
 {
 	unsigned char tail[12] = { 0 };
 	uint32_t a, b, c;
@@ -290,14 +291,14 @@ superblock_sum(unsigned char *img, size_t n)
 	len = 12 + 4 * (size_t)img[9];
 	if (n < len + 4)
 		return -1;
-	sum = store_lookup3(img, len);
+	sum = rail_store_lookup3(img, len);
 	for (i = 0; i < 4; i++)
 		img[len + (size_t)i] = (unsigned char)(sum >> 8 * i);
 	return 0;
 }
 
 int
-store_h5close_write(hid_t f, const char *path)
+rail_store_h5close_write(hid_t f, const char *path)
 {
 	ssize_t n;
 	char *img = NULL;
@@ -339,7 +340,7 @@ store_h5close_write(hid_t f, const char *path)
 /* A new file; core: made in memory (a record, an index), else on disk (a
  * packed store, which may be large). */
 hid_t
-store_h5create_drv(const char *path, int core)
+rail_store_h5create_drv(const char *path, int core)
 {
 	hid_t fc = H5Pcreate(H5P_FILE_CREATE), fa = fapl_drv(1, core), f;
 
@@ -355,18 +356,18 @@ store_h5create_drv(const char *path, int core)
 }
 
 hid_t
-store_h5create(const char *path)
+rail_store_h5create(const char *path)
 {
-	return store_h5create_drv(path, 1);
+	return rail_store_h5create_drv(path, 1);
 }
 
 /* Links named by name: labelled UTF-8 when the name is, else ASCII. */
 hid_t
-store_lcpl_new(int intermediate, const char *name)
+rail_store_lcpl_new(int intermediate, const char *name)
 {
 	hid_t p = H5Pcreate(H5P_LINK_CREATE);
 
-	H5Pset_char_encoding(p, store_utf8_valid(name) ? H5T_CSET_UTF8 :
+	H5Pset_char_encoding(p, rail_store_utf8_valid(name) ? H5T_CSET_UTF8 :
 	    H5T_CSET_ASCII);
 	if (intermediate)
 		H5Pset_create_intermediate_group(p, 1);
@@ -376,7 +377,7 @@ store_lcpl_new(int intermediate, const char *name)
 /* ---------------------------------------------------------------- paths */
 
 void
-store_sp_free(struct spath *sp)
+rail_store_sp_free(struct spath *sp)
 {
 	free(sp->abs);
 	free(sp->top);
@@ -387,7 +388,7 @@ store_sp_free(struct spath *sp)
 }
 
 int
-store_sp_init(struct spath *sp, const char *store)
+rail_store_sp_init(struct spath *sp, const char *store)
 {
 	const char *slash;
 	char *d, *top;
@@ -428,7 +429,7 @@ store_sp_init(struct spath *sp, const char *store)
 		rail_fail("%s: a store is a file, not a folder", store);
 		goto fail;
 	}
-	sp->abs = store_strfmt("%s%s%s", top, strcmp(top, "/") ? "/" : "",
+	sp->abs = rail_store_strfmt("%s%s%s", top, strcmp(top, "/") ? "/" : "",
 	    sp->base);
 	if (sp->abs == NULL)
 		goto fail;
@@ -458,12 +459,12 @@ store_sp_init(struct spath *sp, const char *store)
 		if (sp->top == NULL || sp->base == NULL)
 			goto fail;
 	}
-	if ((sp->dir = store_strfmt("%s.d", sp->abs)) == NULL ||
-	    (sp->tmp = store_strfmt("%s/.tmp", sp->dir)) == NULL)
+	if ((sp->dir = rail_store_strfmt("%s.d", sp->abs)) == NULL ||
+	    (sp->tmp = rail_store_strfmt("%s/.tmp", sp->dir)) == NULL)
 		goto fail;
 	return 0;
 fail:
-	store_sp_free(sp);
+	rail_store_sp_free(sp);
 	return -1;
 }
 
@@ -511,7 +512,7 @@ path_clean(const char *in)
  * block names no source.  A block may carry it as source_path already.
  */
 char *
-store_canonical_source(const rail_block *b)
+rail_store_canonical_source(const rail_block *b)
 {
 	const char *s = rail_block_get(b, "source_path");
 	char *r, *j, cwd[PATH_MAX];
@@ -532,7 +533,7 @@ store_canonical_source(const rail_block *b)
 		return path_clean(s);
 	if (getcwd(cwd, sizeof cwd) == NULL)
 		return rail_strdup(s);
-	if ((j = store_strfmt("%s/%s", cwd, s)) == NULL)
+	if ((j = rail_store_strfmt("%s/%s", cwd, s)) == NULL)
 		return NULL;
 	r = path_clean(j);
 	free(j);
@@ -541,7 +542,7 @@ store_canonical_source(const rail_block *b)
 
 /* Record names: components separated by '/', none empty, "." or "..". */
 int
-store_valid_record(const char *name)
+rail_store_valid_record(const char *name)
 {
 	const char *p = name, *e;
 
@@ -562,13 +563,13 @@ store_valid_record(const char *name)
 
 /* The record file of a record, relative to STORE.d (recname.c). */
 char *
-store_record_relpath(const char *name)
+rail_store_record_relpath(const char *name)
 {
 	return rail_record_file(name);
 }
 
 int
-store_mkdir_p(const char *path)
+rail_store_mkdir_p(const char *path)
 {
 	char *p, *s;
 	struct stat st;
@@ -599,7 +600,7 @@ store_mkdir_p(const char *path)
 }
 
 char *
-store_dirname_of(const char *path)
+rail_store_dirname_of(const char *path)
 {
 	const char *s = strrchr(path, '/');
 	char *d;
@@ -618,7 +619,7 @@ store_dirname_of(const char *path)
 /* Rename a finished temporary file over its final name (flushed with the
  * group, above). */
 int
-store_commit_file(const char *tmp, const char *final)
+rail_store_commit_file(const char *tmp, const char *final)
 {
 	char what[PATH_MAX * 2 + 32];
 
@@ -632,7 +633,7 @@ store_commit_file(const char *tmp, const char *final)
 }
 
 int
-store_copy_file(const char *from, const char *to)
+rail_store_copy_file(const char *from, const char *to)
 {
 	char buf[1 << 16];
 	int in, out;
@@ -679,7 +680,7 @@ ioerr:
 }
 
 void
-store_utc_now(char buf[32])
+rail_store_utc_now(char buf[32])
 {
 	time_t t = time(NULL);
 	struct tm tm;
@@ -695,19 +696,19 @@ names_cb(hid_t g, const char *name, const H5L_info_t *info, void *data)
 {
 	(void)g;
 	(void)info;
-	return store_strv_add(data, name) < 0 ? -1 : 0;
+	return rail_store_strv_add(data, name) < 0 ? -1 : 0;
 }
 
 /* The link names of a group, in creation order when it is tracked. */
 int
-store_link_names(hid_t g, struct strv *sv, int byname)
+rail_store_link_names(hid_t g, struct strv *sv, int byname)
 {
 	hsize_t idx = 0;
 
 	if (!byname && H5Literate(g, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx,
 	    names_cb, sv) >= 0)
 		return 0;
-	store_strv_free(sv);
+	rail_store_strv_free(sv);
 	idx = 0;
 	if (H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, names_cb, sv) < 0)
 		return rail_fail("cannot list a group");
@@ -716,7 +717,7 @@ store_link_names(hid_t g, struct strv *sv, int byname)
 
 /* H5I_GROUP, H5I_DATASET, ... of a hard link's object; -1 if none. */
 int
-store_object_type(hid_t loc, const char *name)
+rail_store_object_type(hid_t loc, const char *name)
 {
 	hid_t o = H5Oopen(loc, name, H5P_DEFAULT);
 	int t;

@@ -52,13 +52,14 @@ mono_now(void)
 }
 
 void
-store_mark_dirty(const char *dir)
+rail_store_mark_dirty(const char *dir)
 {
 	if (dirty.n == 0)
 		dirty_since = mono_now();
-	if (!store_strv_has(&dirty, dir) && store_strv_add(&dirty, dir) < 0) {
+	if (!rail_store_strv_has(&dirty, dir) && rail_store_strv_add(&dirty,
+	    dir) < 0) {
 		rail_error_clear();
-		dirty_unlisted = 1;	/* rail_store_sync syncs all instead */
+		dirty_unlisted = 1;	/* rail_store_sync syncs all */
 	}
 }
 
@@ -80,7 +81,7 @@ rail_store_sync(void)
 		if (fd >= 0)
 			close(fd);
 	}
-	store_strv_free(&dirty);
+	rail_store_strv_free(&dirty);
 	if (dirty_unlisted) {
 		sync();
 		dirty_unlisted = 0;
@@ -90,7 +91,7 @@ rail_store_sync(void)
 
 /* After a write: flush when the group's oldest write is old enough. */
 int
-store_sync_due(void)
+rail_store_sync_due(void)
 {
 	if ((dirty.n > 0 || dirty_unlisted) &&
 	    mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
@@ -113,10 +114,10 @@ probe_file(const char *name, const char *path, hid_t *keep)
 	if (h <= 0)
 		return rail_fail("%s: not an HDF5 file; refusing to use it as "
 		    "a store (left untouched)", name);
-	if ((f = store_h5open(path, 0)) < 0)
+	if ((f = rail_store_h5open(path, 0)) < 0)
 		return rail_fail("%s: cannot open the HDF5 file", name);
-	conv = store_attr_get(f, "conventions");
-	layout = store_attr_get(f, "layout");
+	conv = rail_store_attr_get(f, "conventions");
+	layout = rail_store_attr_get(f, "layout");
 	if (keep != NULL && conv != NULL && strcmp(conv, CONVENTIONS) == 0)
 		*keep = f;
 	else
@@ -136,7 +137,7 @@ probe_file(const char *name, const char *path, hid_t *keep)
 }
 
 int
-store_probe_keep(const struct spath *sp, hid_t *keep)
+rail_store_probe_keep(const struct spath *sp, hid_t *keep)
 {
 	struct stat st;
 
@@ -153,16 +154,16 @@ store_probe_keep(const struct spath *sp, hid_t *keep)
 static int
 probe(const struct spath *sp)
 {
-	return store_probe_keep(sp, NULL);
+	return rail_store_probe_keep(sp, NULL);
 }
 
 int
-store_root_attrs(hid_t f, const char *layout)
+rail_store_root_attrs(hid_t f, const char *layout)
 {
-	if (store_attr_put_string(f, "conventions", CONVENTIONS) < 0 ||
-	    store_attr_put_string(f, "software", "railtools") < 0 ||
-	    store_attr_put_string(f, "version", rail_version()) < 0 ||
-	    store_attr_put_string(f, "layout", layout) < 0)
+	if (rail_store_attr_put_string(f, "conventions", CONVENTIONS) < 0 ||
+	    rail_store_attr_put_string(f, "software", "railtools") < 0 ||
+	    rail_store_attr_put_string(f, "version", rail_version()) < 0 ||
+	    rail_store_attr_put_string(f, "layout", layout) < 0)
 		return -1;
 	return 0;
 }
@@ -173,7 +174,7 @@ store_root_attrs(hid_t f, const char *layout)
  * other pid namespaces) that share the store and may have the same pid.
  */
 char *
-store_tmp_name(struct wctx *w)
+rail_store_tmp_name(struct wctx *w)
 {
 	static unsigned long long token;
 
@@ -181,37 +182,38 @@ store_tmp_name(struct wctx *w)
 	    (ssize_t)sizeof token)
 		token = (unsigned long long)mono_now() * 1000003u ^
 		    (unsigned long long)getpid() << 32;
-	return store_strfmt("%s/%ld.%lu.%016llx.h5", w->sp.tmp, (long)getpid(),
+	return rail_store_strfmt("%s/%ld.%lu.%016llx.h5", w->sp.tmp,
+	    (long)getpid(),
 	    ++w->seq, token);
 }
 
 static int
 index_create(struct wctx *w)
 {
-	char *tmp = store_tmp_name(w);
+	char *tmp = rail_store_tmp_name(w);
 	hid_t f, g, gcpl;
 	int rc = -1;
 
 	if (tmp == NULL)
 		return -1;
-	if ((f = store_h5create(tmp)) < 0) {
+	if ((f = rail_store_h5create(tmp)) < 0) {
 		rail_fail("%s: cannot create %s", w->sp.name, tmp);
 		goto out;
 	}
-	gcpl = store_gcpl_new();
+	gcpl = rail_store_gcpl_new();
 	g = H5Gcreate2(f, "records", H5P_DEFAULT, gcpl, H5P_DEFAULT);
 	H5Pclose(gcpl);
-	if (g < 0 || store_root_attrs(f, "index") < 0) {
+	if (g < 0 || rail_store_root_attrs(f, "index") < 0) {
 		rail_error_prefix(w->sp.name);
 		H5Fclose(f);
 		goto out;
 	}
 	H5Gclose(g);
-	if (store_h5close_write(f, tmp) < 0) {
+	if (rail_store_h5close_write(f, tmp) < 0) {
 		rail_error_prefix(w->sp.name);
 		goto out;
 	}
-	if (store_commit_file(tmp, w->sp.abs) < 0) {
+	if (rail_store_commit_file(tmp, w->sp.abs) < 0) {
 		rail_error_prefix(w->sp.name);
 		goto out;
 	}
@@ -233,7 +235,7 @@ out:
  * links (index_relink), so that HDF5 itself finds them again.
  */
 char *
-store_link_target(const struct spath *sp, const char *fn)
+rail_store_link_target(const struct spath *sp, const char *fn)
 {
 	const char *sl = strchr(fn, '/');
 	size_t n = strlen(sp->base);
@@ -242,12 +244,12 @@ store_link_target(const struct spath *sp, const char *fn)
 
 	if (fn[0] == '/')
 		return rail_strdup(fn);
-	if ((t = store_strfmt("%s/%s", sp->top, fn)) == NULL)
+	if ((t = rail_store_strfmt("%s/%s", sp->top, fn)) == NULL)
 		return NULL;
 	if (sl != NULL && sl - fn > 2 && sl[-1] == 'd' && sl[-2] == '.' &&
 	    !((size_t)(sl - fn) == n + 2 && strncmp(fn, sp->base, n) == 0) &&
 	    stat(t, &st) < 0 && errno == ENOENT) {
-		char *alt = store_strfmt("%s%s", sp->dir, sl);
+		char *alt = rail_store_strfmt("%s%s", sp->dir, sl);
 
 		if (alt != NULL && stat(alt, &st) == 0) {
 			free(t);
@@ -274,9 +276,10 @@ link_is_ours(const struct spath *sp, const char *fn)
  * never to follow an external link.
  */
 int
-store_name_state(hid_t f, const struct spath *sp, const char *name, char **target)
+rail_store_name_state(hid_t f, const struct spath *sp, const char *name,
+    char **target)
 {
-	char *path = store_strfmt("/records/%s", name), *p;
+	char *path = rail_store_strfmt("/records/%s", name), *p;
 	H5L_info_t li;
 	int st = NAME_FREE;
 
@@ -312,7 +315,8 @@ store_name_state(hid_t f, const struct spath *sp, const char *name, char **targe
 				    li.u.val_size, H5P_DEFAULT) >= 0 &&
 				    H5Lunpack_elink_val(buf, li.u.val_size,
 				    &fl, &fn, &on) >= 0)
-					*target = store_link_target(sp, fn);
+					*target = rail_store_link_target(sp,
+					    fn);
 				free(buf);
 				if (*target == NULL) {
 					free(path);
@@ -324,7 +328,7 @@ store_name_state(hid_t f, const struct spath *sp, const char *name, char **targe
 			break;
 		}
 		if (li.type != H5L_TYPE_HARD ||
-		    store_object_type(f, path) != H5I_GROUP) {
+		    rail_store_object_type(f, path) != H5I_GROUP) {
 			st = NAME_BLOCKED;
 			break;
 		}
@@ -337,10 +341,10 @@ store_name_state(hid_t f, const struct spath *sp, const char *name, char **targe
 
 /*
  * A record of a store, from its file (index layout) or its group; the
- * message names neither the store nor the record (store_load_record does).
+ * message names neither the store nor the record (rail_store_load_record does).
  */
 struct rec *
-store_load_record_only(hid_t f, const struct spath *sp, int layout,
+rail_store_load_record_only(hid_t f, const struct spath *sp, int layout,
     const char *name, const char *only)
 {
 	struct rec *r = NULL;
@@ -349,17 +353,17 @@ store_load_record_only(hid_t f, const struct spath *sp, int layout,
 	hid_t rf, g;
 	int s;
 
-	if (!store_valid_record(name)) {
+	if (!rail_store_valid_record(name)) {
 		rail_fail("invalid record name");
 		return NULL;
 	}
 	if (layout == ST_PACKED) {
-		if ((path = store_strfmt("/records/%s", name)) == NULL)
+		if ((path = rail_store_strfmt("/records/%s", name)) == NULL)
 			return NULL;
 		if (H5Lexists(f, "/records", H5P_DEFAULT) > 0 &&
 		    (g = H5Gopen2(f, path, H5P_DEFAULT)) >= 0) {
 			if (H5Aexists(g, "created") > 0)
-				r = store_read_rec_only(g, name, only, 0);
+				r = rail_store_read_rec_only(g, name, only, 0);
 			else
 				rail_fail("no such record");
 			H5Gclose(g);
@@ -368,13 +372,13 @@ store_load_record_only(hid_t f, const struct spath *sp, int layout,
 		free(path);
 		return r;
 	}
-	if ((s = store_name_state(f, sp, name, &target)) < 0)
+	if ((s = rail_store_name_state(f, sp, name, &target)) < 0)
 		return NULL;
 	if (s != NAME_RECORD) {
 		rail_fail("no such record");
 		return NULL;
 	}
-	if ((rf = store_h5open(target, 0)) < 0) {
+	if ((rf = rail_store_h5open(target, 0)) < 0) {
 		if (stat(target, &st) < 0)
 			rail_fail("cannot open %s: %s", target,
 			    strerror(errno));
@@ -384,7 +388,7 @@ store_load_record_only(hid_t f, const struct spath *sp, int layout,
 		free(target);
 		return NULL;
 	}
-	if ((r = store_read_rec_only(rf, name, only, 0)) == NULL)
+	if ((r = rail_store_read_rec_only(rf, name, only, 0)) == NULL)
 		rail_error_prefix(target);
 	H5Fclose(rf);
 	free(target);
@@ -392,16 +396,18 @@ store_load_record_only(hid_t f, const struct spath *sp, int layout,
 }
 
 struct rec *
-store_load_record_bare(hid_t f, const struct spath *sp, int layout, const char *name)
+rail_store_load_record_bare(hid_t f, const struct spath *sp, int layout,
+    const char *name)
 {
-	return store_load_record_only(f, sp, layout, name, NULL);
+	return rail_store_load_record_only(f, sp, layout, name, NULL);
 }
 
 struct rec *
-store_load_record(const char *sname, hid_t f, const struct spath *sp, int layout,
+rail_store_load_record(const char *sname, hid_t f, const struct spath *sp,
+    int layout,
     const char *name)
 {
-	struct rec *r = store_load_record_bare(f, sp, layout, name);
+	struct rec *r = rail_store_load_record_bare(f, sp, layout, name);
 
 	if (r == NULL)
 		rail_fail("%s: record %s: %s", sname, name, rail_error());
@@ -413,7 +419,7 @@ store_load_record(const char *sname, hid_t f, const struct spath *sp, int layout
 static int index_relink(struct wctx *w);
 
 void
-store_end_write(struct wctx *w)
+rail_store_end_write(struct wctx *w)
 {
 	if (w->fid >= 0)
 		H5Fclose(w->fid);
@@ -426,9 +432,9 @@ store_end_write(struct wctx *w)
 	free(w->pre);
 	if (w->tmpfd >= 0)
 		close(w->tmpfd);
-	store_strv_free(&w->pending);
-	store_strv_free(&w->pendtarget);
-	store_sp_free(&w->sp);
+	rail_store_strv_free(&w->pending);
+	rail_store_strv_free(&w->pendtarget);
+	rail_store_sp_free(&w->sp);
 }
 
 /*
@@ -506,7 +512,7 @@ private_dir(const char *store, const char *path, uid_t owner, uid_t *uid)
  * (writing a new record's file) is not serialised with other writers.
  */
 int
-store_begin_write_mode(struct wctx *w, const char *store, int create,
+rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
     int (*pre)(struct wctx *, void *), void *arg, int fast)
 {
 	struct stat st;
@@ -520,14 +526,14 @@ store_begin_write_mode(struct wctx *w, const char *store, int create,
 	w->fid = -1;
 	w->tmpfd = -1;
 	w->fast = fast;
-	store_h5_quiet();
-	if (store_sp_init(&w->sp, store) < 0)
+	rail_store_h5_quiet();
+	if (rail_store_sp_init(&w->sp, store) < 0)
 		return -1;
 	/*
 	 * Refuse a foreign file before creating anything next to it; a store
 	 * in use (its lock file exists) is probed once, under the lock.
 	 */
-	if ((lock = store_strfmt("%s/.lock", w->sp.dir)) == NULL)
+	if ((lock = rail_store_strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
 	if (lstat(lock, &st) == 0 && S_ISREG(st.st_mode) &&
 	    stat(w->sp.abs, &st) == 0)
@@ -573,18 +579,18 @@ store_begin_write_mode(struct wctx *w, const char *store, int create,
 		/*
 		 * A table added to a record changes no link of the index:
 		 * the index is read as a reader reads it, and the record is
-		 * locked by itself (store_record_lock).  Anything else takes the
-		 * store's lock (1: not for the fast path).
+		 * locked by itself (rail_store_record_lock).  Anything else
+		 * takes the store's lock (1: not for the fast path).
 		 */
-		if ((s = store_probe_keep(&w->sp, &w->fid)) != ST_INDEX ||
+		if ((s = rail_store_probe_keep(&w->sp, &w->fid)) != ST_INDEX ||
 		    index_relink(w) < 0 || w->pending.n > 0) {
-			store_end_write(w);
+			rail_store_end_write(w);
 			rail_error_clear();
 			return 1;
 		}
 		return 0;
 	}
-	if ((lock = store_strfmt("%s/.lock", w->sp.dir)) == NULL)
+	if ((lock = rail_store_strfmt("%s/.lock", w->sp.dir)) == NULL)
 		goto fail;
 	w->lockfd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC,
 	    0666);
@@ -603,7 +609,7 @@ store_begin_write_mode(struct wctx *w, const char *store, int create,
 	}
 	free(lock);
 	/* Another writer may have created or replaced it meanwhile. */
-	if ((s = store_probe_keep(&w->sp, &w->fid)) < 0)
+	if ((s = rail_store_probe_keep(&w->sp, &w->fid)) < 0)
 		goto fail;
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only", store);
@@ -616,7 +622,7 @@ store_begin_write_mode(struct wctx *w, const char *store, int create,
 	}
 	if (s == ST_ABSENT && index_create(w) < 0)
 		goto fail;
-	if (w->fid < 0 && (w->fid = store_h5open(w->sp.abs, 0)) < 0) {
+	if (w->fid < 0 && (w->fid = rail_store_h5open(w->sp.abs, 0)) < 0) {
 		rail_fail("%s: cannot open the index", store);
 		goto fail;
 	}
@@ -624,15 +630,15 @@ store_begin_write_mode(struct wctx *w, const char *store, int create,
 		goto fail;
 	return 0;
 fail:
-	store_end_write(w);
+	rail_store_end_write(w);
 	return -1;
 }
 
 int
-store_begin_write(struct wctx *w, const char *store, int create,
+rail_store_begin_write(struct wctx *w, const char *store, int create,
     int (*pre)(struct wctx *, void *), void *arg)
 {
-	return store_begin_write_mode(w, store, create, pre, arg, 0);
+	return rail_store_begin_write_mode(w, store, create, pre, arg, 0);
 }
 
 /*
@@ -650,7 +656,7 @@ store_begin_write(struct wctx *w, const char *store, int create,
  * (then the store's lock alone serialises writers), or -1.
  */
 int
-store_record_lock(struct wctx *w, const char *name)
+rail_store_record_lock(struct wctx *w, const char *name)
 {
 	uint64_t h = 0xcbf29ce484222325u;
 	const unsigned char *p;
@@ -663,7 +669,7 @@ store_record_lock(struct wctx *w, const char *name)
 	w->reclock = -1;
 	for (p = (const unsigned char *)name; *p; p++)
 		h = (h ^ *p) * 0x100000001b3u;
-	if ((lock = store_strfmt("%s/.reclock", w->sp.dir)) == NULL)
+	if ((lock = rail_store_strfmt("%s/.reclock", w->sp.dir)) == NULL)
 		return -1;
 	fd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
 	if (fd < 0) {
@@ -702,7 +708,7 @@ store_record_lock(struct wctx *w, const char *name)
 
 /* The file name of the external link at path, allocated; NULL if none. */
 char *
-store_elink_file(hid_t f, const char *path)
+rail_store_elink_file(hid_t f, const char *path)
 {
 	H5L_info_t li;
 	const char *fn = NULL, *on = NULL;
@@ -756,7 +762,7 @@ index_renamed(const struct wctx *w)
 		H5Gclose(g);
 		if (name == NULL)
 			break;
-		sub = store_strfmt("%s/%s", path, name);
+		sub = rail_store_strfmt("%s/%s", path, name);
 		free(name);
 		free(path);
 		path = sub;
@@ -764,14 +770,14 @@ index_renamed(const struct wctx *w)
 		    H5P_DEFAULT) < 0)
 			break;
 		if (li.type == H5L_TYPE_EXTERNAL) {
-			fn = store_elink_file(w->fid, path);
+			fn = rail_store_elink_file(w->fid, path);
 			r = fn != NULL && fn[0] != '/' && !link_is_ours(&w->sp,
 			    fn);
 			free(fn);
 			break;
 		}
 		if (li.type != H5L_TYPE_HARD ||
-		    store_object_type(w->fid, path) != H5I_GROUP)
+		    rail_store_object_type(w->fid, path) != H5I_GROUP)
 			break;
 	}
 	free(path);
@@ -793,42 +799,44 @@ index_relink(struct wctx *w)
 	int rc = 0;
 
 	/* A store is renamed between runs: one look per process. */
-	if (store_strv_has(&checked, w->sp.abs))
+	if (rail_store_strv_has(&checked, w->sp.abs))
 		return 0;
 	if (!index_renamed(w)) {
-		if (store_strv_add(&checked, w->sp.abs) < 0)
+		if (rail_store_strv_add(&checked, w->sp.abs) < 0)
 			rail_error_clear();
 		return 0;
 	}
-	if (store_walk(w->fid, "/records", "", ST_INDEX, &names) < 0) {
+	if (rail_store_walk(w->fid, "/records", "", ST_INDEX, &names) < 0) {
 		rail_error_prefix(w->sp.name);
 		return -1;
 	}
 	for (i = 0; i < names.n && rc == 0; i++) {
-		char *p = store_strfmt("/records/%s", names.v[i]), *fn, *nt;
+		char *p = rail_store_strfmt("/records/%s", names.v[i]), *fn,
+		    *nt;
 		const char *sl;
 
-		fn = p != NULL ? store_elink_file(w->fid, p) : NULL;
+		fn = p != NULL ? rail_store_elink_file(w->fid, p) : NULL;
 		free(p);
 		if (fn == NULL || fn[0] == '/' || link_is_ours(&w->sp, fn) ||
 		    (sl = strchr(fn, '/')) == NULL) {
 			free(fn);
 			continue;
 		}
-		nt = store_strfmt("%s.d%s", w->sp.base, sl);
-		if (nt == NULL || store_strv_add(&w->pending, names.v[i]) < 0 ||
-		    store_strv_add(&w->pendtarget, nt) < 0)
+		nt = rail_store_strfmt("%s.d%s", w->sp.base, sl);
+		if (nt == NULL || rail_store_strv_add(&w->pending,
+		    names.v[i]) < 0 ||
+		    rail_store_strv_add(&w->pendtarget, nt) < 0)
 			rc = -1;
 		free(nt);
 		free(fn);
 	}
-	store_strv_free(&names);
+	rail_store_strv_free(&names);
 	return rc;
 }
 
 /* Add external links for the names in w->pending: copy, edit, rename. */
 int
-store_index_commit(struct wctx *w)
+rail_store_index_commit(struct wctx *w)
 {
 	char *tmp, *lname;
 	hid_t f, lcpl;
@@ -837,20 +845,21 @@ store_index_commit(struct wctx *w)
 
 	if (w->pending.n == 0)
 		return 0;
-	if ((tmp = store_tmp_name(w)) == NULL)
+	if ((tmp = rail_store_tmp_name(w)) == NULL)
 		return -1;
-	if (store_copy_file(w->sp.abs, tmp) < 0) {
+	if (rail_store_copy_file(w->sp.abs, tmp) < 0) {
 		rail_error_prefix(w->sp.name);
 		goto out;
 	}
-	if ((f = store_h5open(tmp, 1)) < 0) {
+	if ((f = rail_store_h5open(tmp, 1)) < 0) {
 		rail_fail("%s: cannot open a copy of the index", w->sp.name);
 		goto out;
 	}
 	for (i = 0; i < w->pending.n; i++) {
-		if ((lname = store_strfmt("/records/%s", w->pending.v[i])) == NULL)
+		if ((lname = rail_store_strfmt("/records/%s",
+		    w->pending.v[i])) == NULL)
 			break;
-		lcpl = store_lcpl_new(1, w->pending.v[i]);
+		lcpl = rail_store_lcpl_new(1, w->pending.v[i]);
 		/* A relinked record's old link goes first. */
 		if (H5Lexists(f, lname, H5P_DEFAULT) > 0)
 			H5Ldelete(f, lname, H5P_DEFAULT);
@@ -867,24 +876,24 @@ store_index_commit(struct wctx *w)
 	}
 	/* Each new link leads to its record file, or nothing is renamed. */
 	for (j = 0; i == w->pending.n && j < w->pending.n; j++)
-		if (store_verify_link(w, f, w->pending.v[j]) < 0)
+		if (rail_store_verify_link(w, f, w->pending.v[j]) < 0)
 			i = 0;
 	if (i < w->pending.n) {
 		H5Fclose(f);
 		goto out;
 	}
-	if (store_h5close_write(f, tmp) < 0) {
+	if (rail_store_h5close_write(f, tmp) < 0) {
 		rail_error_prefix(w->sp.name);
 		goto out;
 	}
 	H5Fclose(w->fid);
 	w->fid = -1;
-	if (store_commit_file(tmp, w->sp.abs) < 0) {
+	if (rail_store_commit_file(tmp, w->sp.abs) < 0) {
 		rail_error_prefix(w->sp.name);
 		goto out;
 	}
-	store_strv_free(&w->pending);
-	store_strv_free(&w->pendtarget);
+	rail_store_strv_free(&w->pending);
+	rail_store_strv_free(&w->pendtarget);
 	rc = 0;
 out:
 	if (rc < 0)
@@ -895,15 +904,18 @@ out:
 
 /* Write a record's file (whole, then renamed) and note a new name. */
 int
-store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
+rail_store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
 {
-	char *rel = store_record_relpath(name), *final = NULL, *d = NULL, *tmp;
+	char *rel = rail_store_record_relpath(name), *final = NULL, *d = NULL,
+	    *tmp;
 	int rc = -1;
 
-	if (rel == NULL || (final = store_strfmt("%s/%s", w->sp.dir, rel)) == NULL ||
-	    (d = store_dirname_of(final)) == NULL || (tmp = store_tmp_name(w)) == NULL)
+	if (rel == NULL || (final = rail_store_strfmt("%s/%s", w->sp.dir,
+	    rel)) == NULL ||
+	    (d = rail_store_dirname_of(final)) == NULL
+	    || (tmp = rail_store_tmp_name(w)) == NULL)
 		goto out;
-	if (store_mkdir_p(d) < 0) {
+	if (rail_store_mkdir_p(d) < 0) {
 		rail_error_prefix(w->sp.name);
 		free(tmp);
 		goto out;
@@ -913,13 +925,13 @@ store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
 		free(tmp);
 		tmp = w->pre;
 		w->pre = NULL;
-	} else if (store_write_rec_file(tmp, r) < 0) {
+	} else if (rail_store_write_rec_file(tmp, r) < 0) {
 		rail_error_prefix(w->sp.name);
 		unlink(tmp);
 		free(tmp);
 		goto out;
 	}
-	if (store_commit_file(tmp, final) < 0) {
+	if (rail_store_commit_file(tmp, final) < 0) {
 		rail_error_prefix(w->sp.name);
 		unlink(tmp);
 		free(tmp);
@@ -928,10 +940,11 @@ store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
 	free(tmp);
 	rc = 0;
 	if (isnew) {
-		char *target = store_strfmt("%s.d/%s", w->sp.base, rel);
+		char *target = rail_store_strfmt("%s.d/%s", w->sp.base, rel);
 
-		if (target == NULL || store_strv_add(&w->pending, name) < 0 ||
-		    store_strv_add(&w->pendtarget, target) < 0)
+		if (target == NULL || rail_store_strv_add(&w->pending, name) < 0
+		    ||
+		    rail_store_strv_add(&w->pendtarget, target) < 0)
 			rc = -1;
 		free(target);
 	}

@@ -62,7 +62,7 @@ struct wctx {
 	struct spath sp;
 	int lockfd;		/* the store's lock; -1 on the fast path */
 	int fast;		/* adding a table under its record's lock only */
-	int reclock;		/* the record's lock (store_record_lock) */
+	int reclock;		/* rail_store_record_lock's fd */
 	hid_t fid;		/* the index, read-only */
 	unsigned long seq;	/* temporary names */
 	struct strv pending;	/* names given in this call, not yet indexed */
@@ -78,105 +78,112 @@ struct rctx {
 };
 
 /* Record-level attributes (SPEC §6), in the order they are written. */
-extern const char *const store_reckeys[];
+extern const char *const rail_store_reckeys[];
 /* Tables made from one another, in order: each from the one before it. */
-extern const char *const store_derivation[];
+extern const char *const rail_store_derivation[];
 
 /* store_base.c */
-char *store_strfmt(const char *fmt, ...) RAIL_PRINTF(1, 2);
-int store_strv_add(struct strv *sv, const char *s);
-void store_strv_free(struct strv *sv);
-int store_strv_has(const struct strv *sv, const char *s);
-int store_utf8_valid(const char *s);
-int store_has_control(const char *s);
-int store_cmpstr(const void *a, const void *b);
-void store_h5_quiet(void);
-hid_t store_h5open(const char *path, int rdwr);
-hid_t store_gcpl_new(void);
-hid_t store_h5create_drv(const char *path, int core);
-hid_t store_h5create(const char *path);
+char *rail_store_strfmt(const char *fmt, ...) RAIL_PRINTF(1, 2);
+int rail_store_strv_add(struct strv *sv, const char *s);
+void rail_store_strv_free(struct strv *sv);
+int rail_store_strv_has(const struct strv *sv, const char *s);
+int rail_store_utf8_valid(const char *s);
+int rail_store_has_control(const char *s);
+int rail_store_cmpstr(const void *a, const void *b);
+void rail_store_h5_quiet(void);
+hid_t rail_store_h5open(const char *path, int rdwr);
+hid_t rail_store_gcpl_new(void);
+hid_t rail_store_h5create_drv(const char *path, int core);
+hid_t rail_store_h5create(const char *path);
 /*
- * Close f, a file made or opened for writing in memory (store_h5create,
- * store_h5open(path, 1)), and write its image to path in one piece; f is
+ * Close f, a file made or opened for writing in memory (rail_store_h5create,
+ * rail_store_h5open(path, 1)), and write its image to path in one piece; f is
  * closed whatever happens.  0, or -1 with a message naming path and the
  * system's reason ("No space left on device").
  */
-int store_h5close_write(hid_t f, const char *path);
+int rail_store_h5close_write(hid_t f, const char *path);
 /* The lookup3 hash (B. Jenkins 2006, "hashlittle", initial value 0) with
  * which HDF5 sums its metadata. */
-uint32_t store_lookup3(const unsigned char *k, size_t n);
-hid_t store_lcpl_new(int intermediate, const char *name);
-void store_sp_free(struct spath *sp);
-int store_sp_init(struct spath *sp, const char *store);
-char *store_canonical_source(const rail_block *b);
-int store_valid_record(const char *name);
-char *store_record_relpath(const char *name);
-int store_mkdir_p(const char *path);
-char *store_dirname_of(const char *path);
-int store_commit_file(const char *tmp, const char *final);
-int store_copy_file(const char *from, const char *to);
-void store_utc_now(char buf[32]);
-int store_link_names(hid_t g, struct strv *sv, int byname);
-int store_object_type(hid_t loc, const char *name);
+uint32_t rail_store_lookup3(const unsigned char *k, size_t n);
+hid_t rail_store_lcpl_new(int intermediate, const char *name);
+void rail_store_sp_free(struct spath *sp);
+int rail_store_sp_init(struct spath *sp, const char *store);
+char *rail_store_canonical_source(const rail_block *b);
+int rail_store_valid_record(const char *name);
+char *rail_store_record_relpath(const char *name);
+int rail_store_mkdir_p(const char *path);
+char *rail_store_dirname_of(const char *path);
+int rail_store_commit_file(const char *tmp, const char *final);
+int rail_store_copy_file(const char *from, const char *to);
+void rail_store_utc_now(char buf[32]);
+int rail_store_link_names(hid_t g, struct strv *sv, int byname);
+int rail_store_object_type(hid_t loc, const char *name);
 
 /* store_attr.c */
-int store_attr_put_string(hid_t loc, const char *key, const char *val);
-char *store_attr_get(hid_t loc, const char *name);
-int store_attrs_read(hid_t loc, rail_block *b);
-int store_attrs_write(hid_t loc, const rail_block *b);
+int rail_store_attr_put_string(hid_t loc, const char *key, const char *val);
+char *rail_store_attr_get(hid_t loc, const char *name);
+int rail_store_attrs_read(hid_t loc, rail_block *b);
+int rail_store_attrs_write(hid_t loc, const rail_block *b);
 
 /* store_rec.c */
-void store_rec_free(struct rec *r);
-long store_rec_find(const struct rec *r, const char *table);
-int store_rec_set_table(struct rec *r, rail_block *t);
-long store_derived_rank(const char *table);
-void store_rec_drop_derived(struct rec *r, const char *table);
-int store_copy_columns(rail_block *dst, const rail_block *src);
-struct rec *store_rec_from_block(const rail_block *b, const char *name, const
+void rail_store_rec_free(struct rec *r);
+long rail_store_rec_find(const struct rec *r, const char *table);
+int rail_store_rec_set_table(struct rec *r, rail_block *t);
+long rail_store_derived_rank(const char *table);
+void rail_store_rec_drop_derived(struct rec *r, const char *table);
+int rail_store_copy_columns(rail_block *dst, const rail_block *src);
+struct rec *rail_store_rec_from_block(const rail_block *b, const char *name,
+    const
     char *canon);
-rail_block *store_table_from_block(const rail_block *b, const rail_block
+rail_block *rail_store_table_from_block(const rail_block *b, const rail_block
     *recmeta);
-int store_write_table(hid_t loc, const rail_block *t);
-int store_write_rec(hid_t loc, const struct rec *r);
-int store_write_rec_file(const char *path, const struct rec *r);
-struct rec *store_read_rec_only(hid_t g, const char *record, const char *only,
+int rail_store_write_table(hid_t loc, const rail_block *t);
+int rail_store_write_rec(hid_t loc, const struct rec *r);
+int rail_store_write_rec_file(const char *path, const struct rec *r);
+struct rec *rail_store_read_rec_only(hid_t g, const char *record,
+    const char *only,
     int digest);
-struct rec *store_read_rec(hid_t g, const char *record);
+struct rec *rail_store_read_rec(hid_t g, const char *record);
 
 /* store_index.c */
-void store_mark_dirty(const char *dir);
-int store_sync_due(void);
-int store_probe_keep(const struct spath *sp, hid_t *keep);
-int store_root_attrs(hid_t f, const char *layout);
-char *store_tmp_name(struct wctx *w);
-char *store_link_target(const struct spath *sp, const char *fn);
-int store_name_state(hid_t f, const struct spath *sp, const char *name, char
+void rail_store_mark_dirty(const char *dir);
+int rail_store_sync_due(void);
+int rail_store_probe_keep(const struct spath *sp, hid_t *keep);
+int rail_store_root_attrs(hid_t f, const char *layout);
+char *rail_store_tmp_name(struct wctx *w);
+char *rail_store_link_target(const struct spath *sp, const char *fn);
+int rail_store_name_state(hid_t f, const struct spath *sp, const char *name,
+    char
     **target);
-struct rec *store_load_record_only(hid_t f, const struct spath *sp, int layout,
+struct rec *rail_store_load_record_only(hid_t f, const struct spath *sp,
+    int layout,
     const char *name, const char *only);
-struct rec *store_load_record_bare(hid_t f, const struct spath *sp, int layout,
+struct rec *rail_store_load_record_bare(hid_t f, const struct spath *sp,
+    int layout,
     const char *name);
-struct rec *store_load_record(const char *sname, hid_t f, const struct spath
+struct rec *rail_store_load_record(const char *sname, hid_t f,
+    const struct spath
     *sp, int layout, const char *name);
-void store_end_write(struct wctx *w);
-int store_begin_write_mode(struct wctx *w, const char *store, int create, int
+void rail_store_end_write(struct wctx *w);
+int rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
+    int
     (*pre)(struct wctx *, void *), void *arg, int fast);
-int store_begin_write(struct wctx *w, const char *store, int create, int
+int rail_store_begin_write(struct wctx *w, const char *store, int create, int
     (*pre)(struct wctx *, void *), void *arg);
-int store_record_lock(struct wctx *w, const char *name);
-char *store_elink_file(hid_t f, const char *path);
-int store_index_commit(struct wctx *w);
-int store_rec(struct wctx *w, const char *name, const struct rec *r, int
+int rail_store_record_lock(struct wctx *w, const char *name);
+char *rail_store_elink_file(hid_t f, const char *path);
+int rail_store_index_commit(struct wctx *w);
+int rail_store_rec(struct wctx *w, const char *name, const struct rec *r, int
     isnew);
 
 /* store_read.c */
-void store_end_read(struct rctx *c);
-int store_begin_read(struct rctx *c, const char *store);
-int store_walk(hid_t f, const char *path, const char *prefix, int layout,
+void rail_store_end_read(struct rctx *c);
+int rail_store_begin_read(struct rctx *c, const char *store);
+int rail_store_walk(hid_t f, const char *path, const char *prefix, int layout,
     struct strv *out);
-int store_list_records(struct rctx *c, struct strv *out);
+int rail_store_list_records(struct rctx *c, struct strv *out);
 
 /* store.c */
-int store_verify_link(const struct wctx *w, hid_t f, const char *name);
+int rail_store_verify_link(const struct wctx *w, hid_t f, const char *name);
 
 #endif

@@ -64,7 +64,8 @@ table_equal(const rail_block *a, const rail_block *b)
 {
 	size_t j, n = rail_block_nrows(a);
 
-	if (!meta_equal(a, b, 1) || rail_block_ncols(a) != rail_block_ncols(b) ||
+	if (!meta_equal(a, b, 1) || rail_block_ncols(a) != rail_block_ncols(b)
+	    ||
 	    n != rail_block_nrows(b))
 		return 0;
 	for (j = 0; j < rail_block_ncols(a); j++) {
@@ -98,7 +99,7 @@ rec_differs(const struct rec *a, const struct rec *b)
 	if (!meta_equal(a->meta, b->meta, sa == NULL) || a->ntab != b->ntab)
 		return "different content";
 	for (i = 0; i < a->ntab; i++) {
-		k = store_rec_find(b, rail_block_table(a->tab[i]));
+		k = rail_store_rec_find(b, rail_block_table(a->tab[i]));
 		if (k < 0 || !table_equal(a->tab[i], b->tab[k]))
 			return "different content";
 	}
@@ -113,7 +114,7 @@ index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 
 	if (H5Lexists(w->fid, "/records", H5P_DEFAULT) <= 0)
 		return 0;
-	if (store_walk(w->fid, "/records", "", ST_INDEX, names) < 0) {
+	if (rail_store_walk(w->fid, "/records", "", ST_INDEX, names) < 0) {
 		rail_error_prefix(w->sp.name);
 		return -1;
 	}
@@ -121,14 +122,15 @@ index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 		char *target = NULL, *sha = NULL;
 		hid_t rf;
 
-		if (store_name_state(w->fid, &w->sp, names->v[i], &target) ==
-		    NAME_RECORD && (rf = store_h5open(target, 0)) >= 0) {
-			sha = store_attr_get(rf, "source_sha256");
+		if (rail_store_name_state(w->fid, &w->sp, names->v[i],
+		    &target) ==
+		    NAME_RECORD && (rf = rail_store_h5open(target, 0)) >= 0) {
+			sha = rail_store_attr_get(rf, "source_sha256");
 			H5Fclose(rf);
 		}
 		free(target);
 		rail_error_clear();
-		if (store_strv_add(shas, sha ? sha : "") < 0) {
+		if (rail_store_strv_add(shas, sha ? sha : "") < 0) {
 			free(sha);
 			return -1;
 		}
@@ -151,15 +153,15 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 	int rc = -1;
 
 	*added = *skipped = 0;
-	if (store_begin_read(&c, shard) < 0)
+	if (rail_store_begin_read(&c, shard) < 0)
 		return -1;
-	if (store_list_records(&c, &recs) < 0) {
-		store_end_read(&c);
+	if (rail_store_list_records(&c, &recs) < 0) {
+		rail_store_end_read(&c);
 		return -1;
 	}
-	if (store_begin_write(&w, out, 1, NULL, NULL) < 0) {
-		store_strv_free(&recs);
-		store_end_read(&c);
+	if (rail_store_begin_write(&w, out, 1, NULL, NULL) < 0) {
+		rail_store_strv_free(&recs);
+		rail_store_end_read(&c);
 		return -1;
 	}
 	if (index_shas(&w, &onames, &oshas) < 0 ||
@@ -178,33 +180,34 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		hid_t rf;
 		int st;
 
-		r = store_load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
+		r = rail_store_load_record(shard, c.fid, &c.sp, c.layout,
+		    recs.v[i]);
 		if (r == NULL)
 			goto done;
-		st = store_name_state(w.fid, &w.sp, recs.v[i], &target);
+		st = rail_store_name_state(w.fid, &w.sp, recs.v[i], &target);
 		if (st < 0) {
 			rail_fail("%s: record %s: %s", out, recs.v[i],
 			    rail_error());
-			store_rec_free(r);
+			rail_store_rec_free(r);
 			goto done;
 		}
 		if (st == NAME_BLOCKED) {
 			rail_fail("%s: record %s would lie inside a record of "
 			    "%s or contain one; nothing merged", shard,
 			    recs.v[i], out);
-			store_rec_free(r);
+			rail_store_rec_free(r);
 			goto done;
 		}
 		todo[i] = 1;
 		if (st == NAME_RECORD) {
 			todo[i] = 2;
-			if ((rf = store_h5open(target, 0)) >= 0) {
-				old = store_read_rec(rf, recs.v[i]);
+			if ((rf = rail_store_h5open(target, 0)) >= 0) {
+				old = rail_store_read_rec(rf, recs.v[i]);
 				H5Fclose(rf);
 				if (old == NULL) {
 					rail_error_prefix(target);
 					free(target);
-					store_rec_free(r);
+					rail_store_rec_free(r);
 					goto done;
 				}
 			}
@@ -212,12 +215,12 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		free(target);
 		if (old != NULL) {
 			why = rec_differs(r, old);
-			store_rec_free(old);
+			rail_store_rec_free(old);
 			if (why != NULL) {
 				rail_fail("%s: record %s conflicts with record "
 				    "%s of %s: %s; nothing merged", shard,
 				    recs.v[i], recs.v[i], out, why);
-				store_rec_free(r);
+				rail_store_rec_free(r);
 				goto done;
 			}
 			todo[i] = 0;
@@ -227,24 +230,25 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			if (strcmp(oshas.v[j], sha) != 0 ||
 			    strcmp(onames.v[j], recs.v[i]) == 0)
 				continue;
-			msg = store_strfmt("same source_sha256 as record %s (the "
-			    "same recording stored under two paths)",
+			msg = rail_store_strfmt("same source_sha256 as record "
+			    "%s (the same recording stored under two paths)",
 			    onames.v[j]);
-			if (msg == NULL || store_strv_add(&warns, msg) < 0 ||
-			    store_strv_add(&wrecs, recs.v[i]) < 0) {
+			if (msg == NULL || rail_store_strv_add(&warns, msg) < 0
+			    ||
+			    rail_store_strv_add(&wrecs, recs.v[i]) < 0) {
 				free(msg);
-				store_rec_free(r);
+				rail_store_rec_free(r);
 				goto done;
 			}
 			free(msg);
 			break;
 		}
-		if (todo[i] && (store_strv_add(&onames, recs.v[i]) < 0 ||
-		    store_strv_add(&oshas, sha ? sha : "") < 0)) {
-			store_rec_free(r);
+		if (todo[i] && (rail_store_strv_add(&onames, recs.v[i]) < 0 ||
+		    rail_store_strv_add(&oshas, sha ? sha : "") < 0)) {
+			rail_store_rec_free(r);
 			goto done;
 		}
-		store_rec_free(r);
+		rail_store_rec_free(r);
 	}
 	for (i = 0; i < recs.n; i++) {
 		struct rec *r;
@@ -253,20 +257,21 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			(*skipped)++;
 			continue;
 		}
-		r = store_load_record(shard, c.fid, &c.sp, c.layout, recs.v[i]);
+		r = rail_store_load_record(shard, c.fid, &c.sp, c.layout,
+		    recs.v[i]);
 		if (r == NULL)
 			goto done;
 		/* The record keeps its name and its creation time. */
-		if (store_rec(&w, recs.v[i], r, todo[i] == 1) < 0) {
-			store_rec_free(r);
+		if (rail_store_rec(&w, recs.v[i], r, todo[i] == 1) < 0) {
+			rail_store_rec_free(r);
 			goto done;
 		}
-		store_rec_free(r);
+		rail_store_rec_free(r);
 		(*added)++;
 	}
-	if (store_index_commit(&w) < 0)
+	if (rail_store_index_commit(&w) < 0)
 		goto done;
-	store_mark_dirty(w.sp.dir);
+	rail_store_mark_dirty(w.sp.dir);
 	if (rail_store_sync() < 0)
 		goto done;
 	for (i = 0; warn != NULL && i < warns.n; i++)
@@ -276,13 +281,13 @@ done:
 	if (rc < 0)
 		*added = *skipped = 0;
 	free(todo);
-	store_strv_free(&recs);
-	store_strv_free(&onames);
-	store_strv_free(&oshas);
-	store_strv_free(&warns);
-	store_strv_free(&wrecs);
-	store_end_write(&w);
-	store_end_read(&c);
+	rail_store_strv_free(&recs);
+	rail_store_strv_free(&onames);
+	rail_store_strv_free(&oshas);
+	rail_store_strv_free(&warns);
+	rail_store_strv_free(&wrecs);
+	rail_store_end_write(&w);
+	rail_store_end_read(&c);
 	return rc;
 }
 
@@ -294,7 +299,7 @@ done:
 static void
 pack_clean(const char *out)
 {
-	char *dir = store_dirname_of(out);
+	char *dir = rail_store_dirname_of(out);
 	const char *base = strrchr(out, '/');
 	size_t n;
 	DIR *d;
@@ -386,16 +391,17 @@ rail_store_pack(const char *store, const char *out)
 	off_t reserved = 0;
 	struct stat st;
 
-	if (store_begin_read(&c, store) < 0)
+	if (rail_store_begin_read(&c, store) < 0)
 		return -1;
-	if (store_list_records(&c, &recs) < 0)
+	if (rail_store_list_records(&c, &recs) < 0)
 		goto done;
 	if (access(out, F_OK) == 0) {
 		rail_fail("%s: exists; pack writes a new file", out);
 		goto done;
 	}
 	pack_clean(out);
-	if ((tmp = store_strfmt("%s.tmp-%ld", out, (long)getpid())) == NULL)
+	if ((tmp = rail_store_strfmt("%s.tmp-%ld", out,
+	    (long)getpid())) == NULL)
 		goto done;
 	/* Locked while it is written: only a dead pack's file is removed. */
 	if ((tfd = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW |
@@ -409,7 +415,7 @@ rail_store_pack(const char *store, const char *out)
 		goto done;
 	}
 	errno = 0;
-	if ((f = store_h5create_drv(tmp, 0)) < 0) {
+	if ((f = rail_store_h5create_drv(tmp, 0)) < 0) {
 		/* HDF5 says no why; the system call that failed left errno. */
 		int e = errno;
 
@@ -421,37 +427,39 @@ rail_store_pack(const char *store, const char *out)
 		rail_fail("%s: cannot write %s: %s", out, tmp, strerror(errno));
 		goto done;
 	}
-	gcpl = store_gcpl_new();
-	if (store_root_attrs(f, "packed") < 0 || (g = H5Gcreate2(f, "records",
+	gcpl = rail_store_gcpl_new();
+	if (rail_store_root_attrs(f, "packed") < 0 || (g = H5Gcreate2(f,
+	    "records",
 	    H5P_DEFAULT, gcpl, H5P_DEFAULT)) < 0) {
 		rail_error_prefix(out);
 		goto done;
 	}
 	H5Gclose(g);
 	for (i = 0; i < recs.n; i++) {
-		struct rec *r = store_load_record(store, c.fid, &c.sp, c.layout,
+		struct rec *r = rail_store_load_record(store, c.fid, &c.sp,
+		    c.layout,
 		    recs.v[i]);
 		char *p;
 
 		if (r == NULL)
 			goto done;
-		p = store_strfmt("/records/%s", recs.v[i]);
-		lcpl = store_lcpl_new(1, recs.v[i]);
+		p = rail_store_strfmt("/records/%s", recs.v[i]);
+		lcpl = rail_store_lcpl_new(1, recs.v[i]);
 		g = p ? H5Gcreate2(f, p, lcpl, gcpl, H5P_DEFAULT) : -1;
 		H5Pclose(lcpl);
 		lcpl = -1;
 		free(p);
-		if (g < 0 || store_write_rec(g, r) < 0) {
+		if (g < 0 || rail_store_write_rec(g, r) < 0) {
 			if (g < 0)
 				rail_fail("cannot create record %s", recs.v[i]);
 			rail_error_prefix(out);
 			if (g >= 0)
 				H5Gclose(g);
-			store_rec_free(r);
+			rail_store_rec_free(r);
 			goto done;
 		}
 		H5Gclose(g);
-		store_rec_free(r);
+		rail_store_rec_free(r);
 	}
 	if (H5Fclose(f) < 0) {
 		f = -1;
@@ -472,7 +480,7 @@ rail_store_pack(const char *store, const char *out)
 		rail_fail("%s: %s", out, strerror(errno));
 		goto done;
 	}
-	if ((d = store_dirname_of(out)) != NULL)
+	if ((d = rail_store_dirname_of(out)) != NULL)
 		rail_file_fsync(d, 1);
 	rc = 0;
 done:
@@ -488,8 +496,8 @@ done:
 		close(tfd);
 	free(tmp);
 	free(d);
-	store_strv_free(&recs);
-	store_end_read(&c);
+	rail_store_strv_free(&recs);
+	rail_store_end_read(&c);
 	return rc;
 }
 
@@ -498,7 +506,8 @@ static int
 orphans(const char *dir, const char *rel, const struct strv *known,
     void (*report)(void *, const char *, const char *, int), void *arg)
 {
-	char *path = *rel ? store_strfmt("%s/%s", dir, rel) : rail_strdup(dir);
+	char *path = *rel ? rail_store_strfmt("%s/%s", dir,
+	    rel) : rail_strdup(dir);
 	DIR *d;
 	struct dirent *e;
 	int n = 0;
@@ -513,13 +522,13 @@ orphans(const char *dir, const char *rel, const struct strv *known,
 
 		if (e->d_name[0] == '.')
 			continue;
-		sub = *rel ? store_strfmt("%s/%s", rel, e->d_name) :
+		sub = *rel ? rail_store_strfmt("%s/%s", rel, e->d_name) :
 		    rail_strdup(e->d_name);
-		full = sub ? store_strfmt("%s/%s", dir, sub) : NULL;
+		full = sub ? rail_store_strfmt("%s/%s", dir, sub) : NULL;
 		if (full != NULL && lstat(full, &st) == 0) {
 			if (S_ISDIR(st.st_mode))
 				n += orphans(dir, sub, known, report, arg);
-			else if (!store_strv_has(known, sub)) {
+			else if (!rail_store_strv_has(known, sub)) {
 				report(arg, sub, "file not in the index "
 				    "(left by an interrupted writer; harmless)",
 				    0);
@@ -544,10 +553,10 @@ rail_store_check(const char *store,
 	size_t i;
 	int bad = 0;
 
-	if (store_begin_read(&c, store) < 0)
+	if (rail_store_begin_read(&c, store) < 0)
 		return -1;
-	if (store_list_records(&c, &recs) < 0) {
-		store_end_read(&c);
+	if (rail_store_list_records(&c, &recs) < 0) {
+		rail_store_end_read(&c);
 		return -1;
 	}
 	for (i = 0; i < recs.n; i++) {
@@ -555,11 +564,11 @@ rail_store_check(const char *store,
 		char *rel;
 
 		/* The file a link names is never a stray, even damaged. */
-		if ((rel = store_record_relpath(recs.v[i])) != NULL) {
-			store_strv_add(&known, rel);
+		if ((rel = rail_store_record_relpath(recs.v[i])) != NULL) {
+			rail_store_strv_add(&known, rel);
 			free(rel);
 		}
-		if ((r = store_load_record_bare(c.fid, &c.sp, c.layout,
+		if ((r = rail_store_load_record_bare(c.fid, &c.sp, c.layout,
 		    recs.v[i])) == NULL) {
 			report(arg, recs.v[i], rail_error(), 1);
 			bad++;
@@ -569,13 +578,13 @@ rail_store_check(const char *store,
 			report(arg, recs.v[i], "no tables", 1);
 			bad++;
 		}
-		store_rec_free(r);
+		rail_store_rec_free(r);
 	}
 	if (c.layout == ST_INDEX)
 		orphans(c.sp.dir, "", &known, report, arg);
-	store_strv_free(&recs);
-	store_strv_free(&known);
-	store_end_read(&c);
+	rail_store_strv_free(&recs);
+	rail_store_strv_free(&known);
+	rail_store_end_read(&c);
 	rail_error_clear();
 	return bad;
 }
@@ -602,15 +611,16 @@ rail_store_abspath_dup(const char *store)
 	struct spath sp;
 	char *abs;
 
-	if (store_sp_init(&sp, store) < 0)
+	if (rail_store_sp_init(&sp, store) < 0)
 		return NULL;
 	abs = rail_strdup(sp.abs);
-	store_sp_free(&sp);
+	rail_store_sp_free(&sp);
 	return abs;
 }
 
 char *
 rail_store_field(const char *s, int isname)
 {
-	return rail_escape(s, isname ? 0 : RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8);
+	return rail_escape(s,
+	    isname ? 0 : RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8);
 }

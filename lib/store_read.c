@@ -16,35 +16,35 @@
 /* ------------------------------------------------------------- reading */
 
 void
-store_end_read(struct rctx *c)
+rail_store_end_read(struct rctx *c)
 {
 	if (c->fid >= 0)
 		H5Fclose(c->fid);
-	store_sp_free(&c->sp);
+	rail_store_sp_free(&c->sp);
 }
 
 int
-store_begin_read(struct rctx *c, const char *store)
+rail_store_begin_read(struct rctx *c, const char *store)
 {
 	memset(c, 0, sizeof *c);
 	c->fid = -1;
-	store_h5_quiet();
-	if (store_sp_init(&c->sp, store) < 0)
+	rail_store_h5_quiet();
+	if (rail_store_sp_init(&c->sp, store) < 0)
 		return -1;
 	/* The probe's handle is the one read (one open of the index). */
-	if ((c->layout = store_probe_keep(&c->sp, &c->fid)) < 0)
+	if ((c->layout = rail_store_probe_keep(&c->sp, &c->fid)) < 0)
 		goto fail;
 	if (c->layout == ST_ABSENT) {
 		rail_fail("%s: %s", store, strerror(ENOENT));
 		goto fail;
 	}
-	if (c->fid < 0 && (c->fid = store_h5open(c->sp.abs, 0)) < 0) {
+	if (c->fid < 0 && (c->fid = rail_store_h5open(c->sp.abs, 0)) < 0) {
 		rail_fail("%s: cannot open the store", store);
 		goto fail;
 	}
 	return 0;
 fail:
-	store_end_read(c);
+	rail_store_end_read(c);
 	return -1;
 }
 
@@ -143,7 +143,7 @@ walk_r(hid_t f, const char *path, const char *prefix, int layout,
 
 	if ((g = H5Gopen2(f, path, H5P_DEFAULT)) < 0)
 		return rail_fail("cannot open %s", path);
-	if (store_link_names(g, &names, 1) < 0) {
+	if (rail_store_link_names(g, &names, 1) < 0) {
 		H5Gclose(g);
 		return -1;
 	}
@@ -153,20 +153,20 @@ walk_r(hid_t f, const char *path, const char *prefix, int layout,
 
 		if (H5Lget_info(g, names.v[i], &li, H5P_DEFAULT) < 0)
 			continue;
-		rn = *prefix ? store_strfmt("%s/%s", prefix, names.v[i]) :
+		rn = *prefix ? rail_store_strfmt("%s/%s", prefix, names.v[i]) :
 		    rail_strdup(names.v[i]);
 		if (rn == NULL) {
 			rc = -1;
 			break;
 		}
 		if (li.type == H5L_TYPE_EXTERNAL)
-			rc = store_strv_add(out, rn);
+			rc = rail_store_strv_add(out, rn);
 		else if (li.type == H5L_TYPE_HARD &&
-		    store_object_type(g, names.v[i]) == H5I_GROUP) {
+		    rail_store_object_type(g, names.v[i]) == H5I_GROUP) {
 			if (layout == ST_PACKED && H5Aexists_by_name(g,
 			    names.v[i], "created", H5P_DEFAULT) > 0)
-				rc = store_strv_add(out, rn);
-			else if ((sub = store_strfmt("%s/%s", path,
+				rc = rail_store_strv_add(out, rn);
+			else if ((sub = rail_store_strfmt("%s/%s", path,
 			    names.v[i])) != NULL) {
 				/* Each group once (a cycle, or two links). */
 				if (okey_of(f, sub, &key) < 0)
@@ -180,13 +180,13 @@ walk_r(hid_t f, const char *path, const char *prefix, int layout,
 		}
 		free(rn);
 	}
-	store_strv_free(&names);
+	rail_store_strv_free(&names);
 	H5Gclose(g);
 	return rc;
 }
 
 int
-store_walk(hid_t f, const char *path, const char *prefix, int layout,
+rail_store_walk(hid_t f, const char *path, const char *prefix, int layout,
     struct strv *out)
 {
 	struct oset seen = { 0 };
@@ -202,16 +202,16 @@ store_walk(hid_t f, const char *path, const char *prefix, int layout,
 }
 
 int
-store_list_records(struct rctx *c, struct strv *out)
+rail_store_list_records(struct rctx *c, struct strv *out)
 {
 	if (H5Lexists(c->fid, "/records", H5P_DEFAULT) <= 0)
 		return 0;
-	if (store_walk(c->fid, "/records", "", c->layout, out) < 0) {
+	if (rail_store_walk(c->fid, "/records", "", c->layout, out) < 0) {
 		rail_error_prefix(c->sp.name);
 		return -1;
 	}
 	if (out->n > 1)
-		qsort(out->v, out->n, sizeof *out->v, store_cmpstr);
+		qsort(out->v, out->n, sizeof *out->v, rail_store_cmpstr);
 	return 0;
 }
 
@@ -223,14 +223,14 @@ rail_store_records(const char *store, char ***names, size_t *n)
 
 	*names = NULL;
 	*n = 0;
-	if (store_begin_read(&c, store) < 0)
+	if (rail_store_begin_read(&c, store) < 0)
 		return -1;
-	if (store_list_records(&c, &sv) < 0) {
-		store_strv_free(&sv);
-		store_end_read(&c);
+	if (rail_store_list_records(&c, &sv) < 0) {
+		rail_store_strv_free(&sv);
+		rail_store_end_read(&c);
 		return -1;
 	}
-	store_end_read(&c);
+	rail_store_end_read(&c);
 	*names = sv.v;
 	*n = sv.n;
 	return 0;
@@ -247,15 +247,16 @@ rail_store_list(const char *store, int (*fn)(void *arg, const char *record,
 	size_t i, j;
 	int rc = 0;
 
-	if (store_begin_read(&c, store) < 0)
+	if (rail_store_begin_read(&c, store) < 0)
 		return -1;
-	if (store_list_records(&c, &recs) < 0) {
-		store_end_read(&c);
+	if (rail_store_list_records(&c, &recs) < 0) {
+		rail_store_end_read(&c);
 		return -1;
 	}
 	for (i = 0; i < recs.n && rc >= 0; i++) {
 		/* Attributes and table names: no column is read. */
-		struct rec *r = store_load_record_only(c.fid, &c.sp, c.layout,
+		struct rec *r = rail_store_load_record_only(c.fid, &c.sp,
+		    c.layout,
 		    recs.v[i], "");
 		const char **tabs;
 
@@ -266,7 +267,7 @@ rail_store_list(const char *store, int (*fn)(void *arg, const char *record,
 			continue;
 		}
 		if ((tabs = rail_calloc(r->ntab + 1, sizeof *tabs)) == NULL) {
-			store_rec_free(r);
+			rail_store_rec_free(r);
 			rc = -1;
 			break;
 		}
@@ -275,10 +276,10 @@ rail_store_list(const char *store, int (*fn)(void *arg, const char *record,
 		if (fn(arg, recs.v[i], r->meta, tabs, r->ntab) < 0)
 			rc = -1;
 		free(tabs);
-		store_rec_free(r);
+		rail_store_rec_free(r);
 	}
-	store_strv_free(&recs);
-	store_end_read(&c);
+	rail_store_strv_free(&recs);
+	rail_store_end_read(&c);
 	return rc < 0 ? -1 : 0;
 }
 
@@ -288,12 +289,12 @@ get_rec(const char *store, const char *record, const char *only)
 	struct rctx c;
 	struct rec *r;
 
-	if (store_begin_read(&c, store) < 0)
+	if (rail_store_begin_read(&c, store) < 0)
 		return NULL;
-	r = store_load_record_only(c.fid, &c.sp, c.layout, record, only);
+	r = rail_store_load_record_only(c.fid, &c.sp, c.layout, record, only);
 	if (r == NULL)
 		rail_fail("%s: record %s: %s", store, record, rail_error());
-	store_end_read(&c);
+	rail_store_end_read(&c);
 	return r;
 }
 
@@ -308,7 +309,7 @@ export_table(const struct rec *r, const rail_block *t, const char *record)
 		return NULL;
 	if (rail_block_inherit(b, r->meta) < 0 ||
 	    (t != NULL && (rail_block_inherit(b, t) < 0 ||
-	    store_copy_columns(b, t) < 0))) {
+	    rail_store_copy_columns(b, t) < 0))) {
 		rail_block_free(b);
 		return NULL;
 	}
@@ -327,13 +328,13 @@ rail_store_get(const char *store, const char *record, const char *table)
 		return NULL;
 	if (table == NULL)
 		b = export_table(r, NULL, record);
-	else if ((i = store_rec_find(r, table)) < 0) {
+	else if ((i = rail_store_rec_find(r, table)) < 0) {
 		rail_fail("%s: record %s has no table %s", store, record,
 		    table);
 		b = NULL;
 	} else
 		b = export_table(r, r->tab[i], record);
-	store_rec_free(r);
+	rail_store_rec_free(r);
 	return b;
 }
 
@@ -350,7 +351,7 @@ rail_store_get_record(const char *store, const char *record,
 	if (r == NULL)
 		return -1;
 	if ((v = rail_calloc(r->ntab + 1, sizeof *v)) == NULL) {
-		store_rec_free(r);
+		rail_store_rec_free(r);
 		return -1;
 	}
 	for (i = 0; i < r->ntab; i++)
@@ -358,12 +359,12 @@ rail_store_get_record(const char *store, const char *record,
 			while (i > 0)
 				rail_block_free(v[--i]);
 			free(v);
-			store_rec_free(r);
+			rail_store_rec_free(r);
 			return -1;
 		}
 	*tables = v;
 	*n = r->ntab;
-	store_rec_free(r);
+	rail_store_rec_free(r);
 	return 0;
 }
 
@@ -380,12 +381,12 @@ rail_store_tables(const char *store, const char *record, char ***names,
 	if (r == NULL)
 		return -1;
 	for (i = 0; i < r->ntab; i++)
-		if (store_strv_add(&sv, rail_block_table(r->tab[i])) < 0) {
-			store_strv_free(&sv);
-			store_rec_free(r);
+		if (rail_store_strv_add(&sv, rail_block_table(r->tab[i])) < 0) {
+			rail_store_strv_free(&sv);
+			rail_store_rec_free(r);
 			return -1;
 		}
-	store_rec_free(r);
+	rail_store_rec_free(r);
 	*names = sv.v;
 	*n = sv.n;
 	return 0;

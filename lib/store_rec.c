@@ -23,7 +23,7 @@
 /* ------------------------------------------------------------- records */
 
 void
-store_rec_free(struct rec *r)
+rail_store_rec_free(struct rec *r)
 {
 	size_t i;
 
@@ -37,7 +37,7 @@ store_rec_free(struct rec *r)
 }
 
 long
-store_rec_find(const struct rec *r, const char *table)
+rail_store_rec_find(const struct rec *r, const char *table)
 {
 	size_t i;
 
@@ -49,9 +49,9 @@ store_rec_find(const struct rec *r, const char *table)
 
 /* Take t into r, replacing a table of the same name. */
 int
-store_rec_set_table(struct rec *r, rail_block *t)
+rail_store_rec_set_table(struct rec *r, rail_block *t)
 {
-	long i = store_rec_find(r, rail_block_table(t));
+	long i = rail_store_rec_find(r, rail_block_table(t));
 	rail_block **nt;
 
 	if (i >= 0) {
@@ -72,31 +72,31 @@ store_rec_set_table(struct rec *r, rail_block *t)
  * Tables made from one another, in order: each from the one before it.
  * Other tables depend on none of these.
  */
-const char *const store_derivation[] = { "psd", "peaks", "matches",
+const char *const rail_store_derivation[] = { "psd", "peaks", "matches",
     "predictions", NULL };
 
 long
-store_derived_rank(const char *table)
+rail_store_derived_rank(const char *table)
 {
 	long i;
 
-	for (i = 0; store_derivation[i] != NULL; i++)
-		if (strcmp(store_derivation[i], table) == 0)
+	for (i = 0; rail_store_derivation[i] != NULL; i++)
+		if (strcmp(rail_store_derivation[i], table) == 0)
 			return i;
 	return -1;
 }
 
 /* Drop the tables that were made from the old version of table. */
 void
-store_rec_drop_derived(struct rec *r, const char *table)
+rail_store_rec_drop_derived(struct rec *r, const char *table)
 {
-	long k = store_derived_rank(table), l;
+	long k = rail_store_derived_rank(table), l;
 	size_t i, j = 0;
 
 	if (k < 0)
 		return;
 	for (i = 0; i < r->ntab; i++) {
-		l = store_derived_rank(rail_block_table(r->tab[i]));
+		l = rail_store_derived_rank(rail_block_table(r->tab[i]));
 		if (l > k)
 			rail_block_free(r->tab[i]);
 		else
@@ -106,7 +106,7 @@ store_rec_drop_derived(struct rec *r, const char *table)
 }
 
 int
-store_copy_columns(rail_block *dst, const rail_block *src)
+rail_store_copy_columns(rail_block *dst, const rail_block *src)
 {
 	size_t j, n = rail_block_nrows(src);
 
@@ -125,7 +125,8 @@ store_copy_columns(rail_block *dst, const rail_block *src)
 
 /* A new record's attributes, from the metadata of its first block. */
 struct rec *
-store_rec_from_block(const rail_block *b, const char *name, const char *canon)
+rail_store_rec_from_block(const rail_block *b, const char *name,
+    const char *canon)
 {
 	struct rec *r = rail_calloc(1, sizeof *r);
 	const char *v;
@@ -135,8 +136,8 @@ store_rec_from_block(const rail_block *b, const char *name, const char *canon)
 
 	if (r == NULL || (r->meta = rail_block_new("record", name)) == NULL)
 		goto fail;
-	for (i = 0; store_reckeys[i] != NULL; i++) {
-		const char *k = store_reckeys[i];
+	for (i = 0; rail_store_reckeys[i] != NULL; i++) {
+		const char *k = rail_store_reckeys[i];
 
 		if (strcmp(k, "source_path") == 0) {
 			if (*canon && rail_block_set(r->meta, k, canon) < 0)
@@ -151,13 +152,13 @@ store_rec_from_block(const rail_block *b, const char *name, const char *canon)
 		if (v != NULL && rail_block_set(r->meta, k, v) < 0)
 			goto fail;
 	}
-	store_utc_now(now);
+	rail_store_utc_now(now);
 	if (rail_block_set(r->meta, "created", now) < 0)
 		goto fail;
 	rail_error_clear();
 	return r;
 fail:
-	store_rec_free(r);
+	rail_store_rec_free(r);
 	return NULL;
 }
 
@@ -167,7 +168,7 @@ fail:
  * what it is) and "created" (the store's own).
  */
 rail_block *
-store_table_from_block(const rail_block *b, const rail_block *recmeta)
+rail_store_table_from_block(const rail_block *b, const rail_block *recmeta)
 {
 	rail_block *t = rail_block_new(rail_block_table(b),
 	    rail_block_record(recmeta));
@@ -187,7 +188,7 @@ store_table_from_block(const rail_block *b, const rail_block *recmeta)
 		if (rail_block_set(t, k, v) < 0)
 			goto fail;
 	}
-	if (store_copy_columns(t, b) < 0)
+	if (rail_store_copy_columns(t, b) < 0)
 		goto fail;
 	return t;
 fail:
@@ -200,16 +201,17 @@ static int
 valid_h5name(const char *s)
 {
 	return *s != '\0' && strchr(s, '/') == NULL && strcmp(s, ".") != 0 &&
-	    store_utf8_valid(s) && !store_has_control(s);
+	    rail_store_utf8_valid(s) && !rail_store_has_control(s);
 }
 
 int
-store_write_table(hid_t loc, const rail_block *t)
+rail_store_write_table(hid_t loc, const rail_block *t)
 {
 	const char *tname = rail_block_table(t);
 	size_t j, nc = rail_block_ncols(t);
 	hsize_t n = rail_block_nrows(t);
-	hid_t gcpl = store_gcpl_new(), lcpl = store_lcpl_new(0, ""), g, *ds;
+	hid_t gcpl = rail_store_gcpl_new(), lcpl = rail_store_lcpl_new(0, ""),
+	    g, *ds;
 	long fj = -1;
 	int rc = -1;
 
@@ -228,13 +230,13 @@ store_write_table(hid_t loc, const rail_block *t)
 		goto out;
 	for (j = 0; j < nc; j++)
 		ds[j] = -1;
-	if (store_attrs_write(g, t) < 0)
+	if (rail_store_attrs_write(g, t) < 0)
 		goto out;
 	{
 		char hex[65];
 
 		rail_table_digest(t, hex);
-		if (store_attr_put_string(g, DIGEST_ATTR, hex) < 0)
+		if (rail_store_attr_put_string(g, DIGEST_ATTR, hex) < 0)
 			goto out;
 	}
 	for (j = 0; j < nc; j++) {
@@ -270,7 +272,7 @@ store_write_table(hid_t loc, const rail_block *t)
 			rail_fail("cannot write dataset %s/%s", tname, cn);
 			goto out;
 		}
-		if (store_attr_put_string(ds[j], "units",
+		if (rail_store_attr_put_string(ds[j], "units",
 		    u != NULL && *u ? u : "1") < 0)
 			goto out;
 		if (strcmp(cn, "freq_hz") == 0 && fj < 0)
@@ -304,30 +306,30 @@ out:
 }
 
 int
-store_write_rec(hid_t loc, const struct rec *r)
+rail_store_write_rec(hid_t loc, const struct rec *r)
 {
 	size_t i;
 
-	if (store_attrs_write(loc, r->meta) < 0)
+	if (rail_store_attrs_write(loc, r->meta) < 0)
 		return -1;
 	for (i = 0; i < r->ntab; i++)
-		if (store_write_table(loc, r->tab[i]) < 0)
+		if (rail_store_write_table(loc, r->tab[i]) < 0)
 			return -1;
 	return 0;
 }
 
 int
-store_write_rec_file(const char *path, const struct rec *r)
+rail_store_write_rec_file(const char *path, const struct rec *r)
 {
-	hid_t f = store_h5create(path);
+	hid_t f = rail_store_h5create(path);
 	int rc;
 
 	if (f < 0)
 		return rail_fail("cannot create %s", path);
-	if ((rc = store_write_rec(f, r)) < 0)
+	if ((rc = rail_store_write_rec(f, r)) < 0)
 		H5Fclose(f);
 	else
-		rc = store_h5close_write(f, path);
+		rc = rail_store_h5close_write(f, path);
 	return rc;
 }
 
@@ -378,7 +380,8 @@ read_table(hid_t g, const char *tname, const char *record)
 		return NULL;
 	}
 	if ((b = rail_block_new(tname, record)) == NULL ||
-	    store_attrs_read(tg, b) < 0 || store_link_names(tg, &names, 0) < 0)
+	    rail_store_attrs_read(tg, b) < 0 || rail_store_link_names(tg,
+	    &names, 0) < 0)
 		goto fail;
 	data = rail_calloc(names.n + 1, sizeof *data);
 	units = rail_calloc(names.n + 1, sizeof *units);
@@ -389,7 +392,7 @@ read_table(hid_t g, const char *tname, const char *record)
 		hid_t d, s;
 		hssize_t np;
 
-		if (store_object_type(tg, names.v[i]) != H5I_DATASET)
+		if (rail_store_object_type(tg, names.v[i]) != H5I_DATASET)
 			continue;
 		if ((d = H5Dopen2(tg, names.v[i], H5P_DEFAULT)) < 0)
 			continue;
@@ -416,7 +419,7 @@ read_table(hid_t g, const char *tname, const char *record)
 			rail_fail("cannot read %s/%s", tname, names.v[i]);
 			goto fail;
 		}
-		units[i] = store_attr_get(d, "units");
+		units[i] = rail_store_attr_get(d, "units");
 		H5Dclose(d);
 		if (nd > 0 && lens[i] != n) {
 			rail_fail("%s: columns of different lengths", tname);
@@ -450,7 +453,7 @@ done:
 	free(data);
 	free(units);
 	free(lens);
-	store_strv_free(&names);
+	rail_store_strv_free(&names);
 	H5Gclose(tg);
 	return b;
 }
@@ -470,7 +473,7 @@ table_digest_attr(hid_t g, const char *name)
 
 	if (tg < 0)
 		return NULL;
-	v = store_attr_get(tg, DIGEST_ATTR);
+	v = rail_store_attr_get(tg, DIGEST_ATTR);
 	H5Gclose(tg);
 	if (v != NULL && (strlen(v) != 64 || strspn(v, "0123456789abcdef") !=
 	    64)) {
@@ -481,7 +484,8 @@ table_digest_attr(hid_t g, const char *name)
 }
 
 struct rec *
-store_read_rec_only(hid_t g, const char *record, const char *only, int digest)
+rail_store_read_rec_only(hid_t g, const char *record, const char *only,
+    int digest)
 {
 	struct rec *r = rail_calloc(1, sizeof *r);
 	struct strv names = { 0 };
@@ -490,12 +494,13 @@ store_read_rec_only(hid_t g, const char *record, const char *only, int digest)
 
 	if (r == NULL || (r->meta = rail_block_new("record", record)) == NULL)
 		goto fail;
-	if (store_attrs_read(g, r->meta) < 0 || store_link_names(g, &names, 0) < 0)
+	if (rail_store_attrs_read(g, r->meta) < 0 || rail_store_link_names(g,
+	    &names, 0) < 0)
 		goto fail;
 	for (i = 0; i < names.n; i++) {
 		rail_block *t;
 
-		if (store_object_type(g, names.v[i]) != H5I_GROUP)
+		if (rail_store_object_type(g, names.v[i]) != H5I_GROUP)
 			continue;
 		if (only != NULL && strcmp(only, names.v[i]) != 0)
 			t = rail_block_new(names.v[i], record);
@@ -503,26 +508,27 @@ store_read_rec_only(hid_t g, const char *record, const char *only, int digest)
 		    names.v[i])) != NULL) {
 			/* The parent's digest, as stored: no column read. */
 			t = rail_block_new(names.v[i], record);
-			if (t != NULL && rail_block_set(t, DIGEST_ATTR, dg) < 0) {
+			if (t != NULL && rail_block_set(t, DIGEST_ATTR,
+			    dg) < 0) {
 				rail_block_free(t);
 				t = NULL;
 			}
 			free(dg);
 		} else
 			t = read_table(g, names.v[i], record);
-		if (t == NULL || store_rec_set_table(r, t) < 0)
+		if (t == NULL || rail_store_rec_set_table(r, t) < 0)
 			goto fail;
 	}
-	store_strv_free(&names);
+	rail_store_strv_free(&names);
 	return r;
 fail:
-	store_strv_free(&names);
-	store_rec_free(r);
+	rail_store_strv_free(&names);
+	rail_store_rec_free(r);
 	return NULL;
 }
 
 struct rec *
-store_read_rec(hid_t g, const char *record)
+rail_store_read_rec(hid_t g, const char *record)
 {
-	return store_read_rec_only(g, record, NULL, 0);
+	return rail_store_read_rec_only(g, record, NULL, 0);
 }

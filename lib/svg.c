@@ -17,13 +17,13 @@
 #define CHAR_W (0.6 * FONT)	/* the width reckoned per character */
 
 void
-svg_escape(FILE *f, const char *s)
+rail_svg_escape(FILE *f, const char *s)
 {
 	rail_xml_escape(f, s);
 }
 
 void
-svg_begin(svg_chart *c, FILE *f, int width, int height, int right,
+rail_svg_begin(svg_chart *c, FILE *f, int width, int height, int right,
     const char *label)
 {
 	memset(c, 0, sizeof *c);
@@ -41,22 +41,22 @@ svg_begin(svg_chart *c, FILE *f, int width, int height, int right,
 	fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
 	    "height=\"%d\" viewBox=\"0 0 %d %d\" role=\"img\" aria-label=\"",
 	    width, height, width, height);
-	svg_escape(f, label);
+	rail_svg_escape(f, label);
 	fputs("\"><title>", f);
-	svg_escape(f, label);
+	rail_svg_escape(f, label);
 	fputs("</title>\n", f);
 	fprintf(f, "<rect class=\"bg\" x=\"0\" y=\"0\" width=\"%d\" "
 	    "height=\"%d\"/>\n", width, height);
 }
 
 void
-svg_end(svg_chart *c)
+rail_svg_end(svg_chart *c)
 {
 	fputs("</svg>\n", c->f);
 }
 
 double
-svg_tick_step(double lo, double hi, int n)
+rail_svg_tick_step(double lo, double hi, int n)
 {
 	double r = (hi - lo) / (n > 0 ? n : 1), p, m;
 
@@ -68,7 +68,7 @@ svg_tick_step(double lo, double hi, int n)
 }
 
 double
-svg_x(const svg_chart *c, double x)
+rail_svg_x(const svg_chart *c, double x)
 {
 	double v = c->left + (x - c->x0) / (c->x1 - c->x0) * c->w;
 
@@ -76,7 +76,7 @@ svg_x(const svg_chart *c, double x)
 }
 
 double
-svg_y(const svg_chart *c, double y)
+rail_svg_y(const svg_chart *c, double y)
 {
 	double v = c->top + (c->y1 - y) / (c->y1 - c->y0) * c->h;
 
@@ -84,7 +84,7 @@ svg_y(const svg_chart *c, double y)
 }
 
 void
-svg_text(svg_chart *c, double x, double y, double rot, const char *anchor,
+rail_svg_text(svg_chart *c, double x, double y, double rot, const char *anchor,
     const char *cls, const char *s)
 {
 	fprintf(c->f, "<text class=\"%s\" x=\"%.1f\" y=\"%.1f\" "
@@ -92,7 +92,7 @@ svg_text(svg_chart *c, double x, double y, double rot, const char *anchor,
 	if (rot != 0)
 		fprintf(c->f, " transform=\"rotate(%g %.1f %.1f)\"", rot, x, y);
 	fputc('>', c->f);
-	svg_escape(c->f, s);
+	rail_svg_escape(c->f, s);
 	fputs("</text>\n", c->f);
 }
 
@@ -108,7 +108,7 @@ tick_label(char *buf, size_t size, double v, double step)
 }
 
 void
-svg_axes(svg_chart *c, double x0, double x1, double y0, double y1,
+rail_svg_axes(svg_chart *c, double x0, double x1, double y0, double y1,
     const char *xlabel, const char *ylabel, const char *title)
 {
 	double s, v, px, k0;
@@ -130,42 +130,44 @@ svg_axes(svg_chart *c, double x0, double x1, double y0, double y1,
 	c->x1 = x1;
 	c->y0 = y0;
 	c->y1 = y1;
-	s = svg_tick_step(x0, x1, (int)(c->w / 90) + 1);
+	s = rail_svg_tick_step(x0, x1, (int)(c->w / 90) + 1);
 	for (kt = 0, k0 = ceil(x0 / s); kt < SVG_MAX_TICKS &&
 	    (v = (k0 + kt) * s) <= x1 + 1e-9 * s; kt++) {
-		px = svg_x(c, v);
+		px = rail_svg_x(c, v);
 		fprintf(c->f, "<line class=\"grid\" x1=\"%.1f\" y1=\"%.1f\" "
 		    "x2=\"%.1f\" y2=\"%.1f\"/>\n", px, c->top, px, c->top + c->h);
 		tick_label(buf, sizeof buf, v, s);
-		svg_text(c, px, c->top + c->h + 16, 0, "middle", "tick", buf);
+		rail_svg_text(c, px, c->top + c->h + 16, 0, "middle", "tick",
+		    buf);
 	}
-	s = svg_tick_step(y0, y1, (int)(c->h / 50) + 1);
+	s = rail_svg_tick_step(y0, y1, (int)(c->h / 50) + 1);
 	for (kt = 0, k0 = ceil(y0 / s); kt < SVG_MAX_TICKS &&
 	    (v = (k0 + kt) * s) <= y1 + 1e-9 * s; kt++) {
-		px = svg_y(c, v);
+		px = rail_svg_y(c, v);
 		fprintf(c->f, "<line class=\"grid\" x1=\"%.1f\" y1=\"%.1f\" "
 		    "x2=\"%.1f\" y2=\"%.1f\"/>\n", c->left, px, c->left + c->w,
 		    px);
 		tick_label(buf, sizeof buf, v, s);
 		if (!c->no_yticks)
-			svg_text(c, c->left - 6, px + 4, 0, "end", "tick", buf);
+			rail_svg_text(c, c->left - 6, px + 4, 0, "end", "tick",
+			    buf);
 	}
 	fprintf(c->f, "<rect class=\"frame\" x=\"%.1f\" y=\"%.1f\" "
 	    "width=\"%.1f\" height=\"%.1f\"/>\n", c->left, c->top, c->w, c->h);
-	svg_text(c, c->left + c->w / 2, c->top + c->h + 36, 0, "middle",
+	rail_svg_text(c, c->left + c->w / 2, c->top + c->h + 36, 0, "middle",
 	    "label", xlabel);
-	svg_text(c, 16, c->top + c->h / 2, -90, "middle", "label", ylabel);
+	rail_svg_text(c, 16, c->top + c->h / 2, -90, "middle", "label", ylabel);
 	/* The title fits the picture's width, or ends in an ellipsis. */
 	maxc = (size_t)((c->width - 8) / (CHAR_W * 1.1));
 	snprintf(t, sizeof t, "%s", title);
 	if (rail_utf8_len(t) > maxc && maxc > 4)
 		/* In whole characters. */
 		memcpy(t + rail_utf8_prefix(t, maxc - 1), "\xe2\x80\xa6", 4);
-	svg_text(c, c->width / 2.0, 19, 0, "middle", "title", t);
+	rail_svg_text(c, c->width / 2.0, 19, 0, "middle", "title", t);
 }
 
 void
-svg_curve(svg_chart *c, const double *x, const double *y, size_t n,
+rail_svg_curve(svg_chart *c, const double *x, const double *y, size_t n,
     const char *cls)
 {
 	size_t i;
@@ -181,8 +183,9 @@ svg_curve(svg_chart *c, const double *x, const double *y, size_t n,
 		}
 		if (!open)
 			fprintf(c->f, "<polyline class=\"%s\" points=\"", cls);
-		fprintf(c->f, "%s%.1f,%.1f", open ? " " : "", svg_x(c, x[i]),
-		    svg_y(c, y[i]));
+		fprintf(c->f, "%s%.1f,%.1f", open ? " " : "", rail_svg_x(c,
+		    x[i]),
+		    rail_svg_y(c, y[i]));
 		open = 1;
 	}
 	if (open)
@@ -190,7 +193,7 @@ svg_curve(svg_chart *c, const double *x, const double *y, size_t n,
 }
 
 void
-svg_band(svg_chart *c, const double *x, const double *lo, const double *hi,
+rail_svg_band(svg_chart *c, const double *x, const double *lo, const double *hi,
     size_t n, const char *cls)
 {
 	size_t a = 0, b, k;
@@ -205,11 +208,12 @@ svg_band(svg_chart *c, const double *x, const double *lo, const double *hi,
 		if (b - a >= 2) {
 			fprintf(c->f, "<polygon class=\"%s\" points=\"", cls);
 			for (k = a; k < b; k++)
-				fprintf(c->f, "%.1f,%.1f ", svg_x(c, x[k]),
-				    svg_y(c, hi[k]));
+				fprintf(c->f, "%.1f,%.1f ", rail_svg_x(c, x[k]),
+				    rail_svg_y(c, hi[k]));
 			for (k = b; k-- > a;)
-				fprintf(c->f, "%.1f,%.1f%s", svg_x(c, x[k]),
-				    svg_y(c, lo[k]), k > a ? " " : "");
+				fprintf(c->f, "%.1f,%.1f%s", rail_svg_x(c,
+				    x[k]),
+				    rail_svg_y(c, lo[k]), k > a ? " " : "");
 			fputs("\"/>\n", c->f);
 		}
 		a = b;
@@ -218,9 +222,9 @@ svg_band(svg_chart *c, const double *x, const double *lo, const double *hi,
 }
 
 void
-svg_xspan(svg_chart *c, double x0, double x1, const char *cls)
+rail_svg_xspan(svg_chart *c, double x0, double x1, const char *cls)
 {
-	double a = svg_x(c, x0), b = svg_x(c, x1);
+	double a = rail_svg_x(c, x0), b = rail_svg_x(c, x1);
 
 	if (b > a)
 		fprintf(c->f, "<rect class=\"%s\" x=\"%.1f\" y=\"%.1f\" "
@@ -229,13 +233,13 @@ svg_xspan(svg_chart *c, double x0, double x1, const char *cls)
 }
 
 void
-svg_vline(svg_chart *c, double x, double ytop_px, const char *cls)
+rail_svg_vline(svg_chart *c, double x, double ytop_px, const char *cls)
 {
 	double px;
 
 	if (!(x >= c->x0 && x <= c->x1))
 		return;
-	px = svg_x(c, x);
+	px = rail_svg_x(c, x);
 	fprintf(c->f, "<line class=\"%s\" x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" "
 	    "y2=\"%.1f\"/>\n", cls, px, c->top + c->h, px,
 	    isfinite(ytop_px) ? ytop_px : c->top);
@@ -256,7 +260,7 @@ shape(FILE *f, double px, double py, const char *kind, const char *cls)
 }
 
 void
-svg_marker(svg_chart *c, double x, double y, const char *kind,
+rail_svg_marker(svg_chart *c, double x, double y, const char *kind,
     const char *cls, const char *tip)
 {
 	if (!isfinite(x) || !isfinite(y) || x < c->x0 || x > c->x1 ||
@@ -265,15 +269,15 @@ svg_marker(svg_chart *c, double x, double y, const char *kind,
 	fputs("<g>", c->f);
 	if (tip != NULL) {
 		fputs("<title>", c->f);
-		svg_escape(c->f, tip);
+		rail_svg_escape(c->f, tip);
 		fputs("</title>", c->f);
 	}
-	shape(c->f, svg_x(c, x), svg_y(c, y), kind, cls);
+	shape(c->f, rail_svg_x(c, x), rail_svg_y(c, y), kind, cls);
 	fputs("</g>\n", c->f);
 }
 
 void
-svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
+rail_svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
     const char *text)
 {
 	double x = c->left + c->w + 14, y = c->leg_bottom ?
@@ -305,17 +309,17 @@ svg_legend(svg_chart *c, int i, const char *kind, const char *cls,
 		/* Its start and its end: names of a campaign differ at
 		 * their ends (pass10/ch2, pass10/ch3). */
 		rail_utf8_abbrev(t, sizeof t, text, maxc, "\xe2\x80\xa6");
-		svg_escape(c->f, t);
+		rail_svg_escape(c->f, t);
 		fputs("<title>", c->f);
-		svg_escape(c->f, text);
+		rail_svg_escape(c->f, text);
 		fputs("</title>", c->f);
 	} else
-		svg_escape(c->f, text);
+		rail_svg_escape(c->f, text);
 	fputs("</text></g>\n", c->f);
 }
 
 void
-svg_rect_px(svg_chart *c, double x, double y, double w, double h,
+rail_svg_rect_px(svg_chart *c, double x, double y, double w, double h,
     const char *fill)
 {
 	fprintf(c->f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "

@@ -72,4 +72,11 @@ t.ok(rc2 == 0 and len(internal) > 50 and not internal & set(exported),
          n for n in ("rail_plot_guarded", "rail_chanstat_get",
                      "rail_sndio_virtual") if n in internal)),
      err2 + " ".join(sorted(internal & set(exported))))
+# A program linked with librail.a meets every global name of it: none but
+# rail_ ones, so that its own store_mkdir_p or svg_text cannot clash.
+foreign = sorted(n for n, k in static.items() if k in "TDBRC" and
+                 not n.startswith("rail_"))
+t.ok(rc2 == 0 and not foreign, "every global name of librail.a is rail_ "
+     "(%d names)" % len([n for n, k in static.items() if k in "TDBRC"]),
+     " ".join(foreign[:20]))
 t.done()

@@ -410,7 +410,7 @@ if m.returncode != 0:
     skip("4: (store still whole)")
 else:
     # Under the sanitizers a full disk is checked for leaks too: HDF5
-    # never writes at close (store_h5close_write), so no failed close
+    # never writes at close (rail_store_h5close_write), so no failed close
     # leaves it holding a file.
     try:
         run(["railwelch", "-q", "-o", "full/s.h5", "r1.wav"], expect=0)

@@ -563,10 +563,10 @@ main(void)
 
 	if (mkdtemp(tmpdir) == NULL)
 		return 1;
-	/* The superblock's sum (store_h5close_write): lookup3's published
+	/* The superblock's sum (rail_store_h5close_write): lookup3's published
 	 * answers (B. Jenkins, lookup3.c, 2006). */
-	CHECK(store_lookup3((const unsigned char *)"", 0) == 0xdeadbeefu &&
-	    store_lookup3((const unsigned char *)
+	CHECK(rail_store_lookup3((const unsigned char *)"", 0) == 0xdeadbeefu &&
+	    rail_store_lookup3((const unsigned char *)
 	    "Four score and seven years ago", 30) == 0x17770551u,
 	    "lookup3: the published answers");
 	pairs();
@@ -796,7 +796,8 @@ main(void)
 	CHECK(rail_store_put_record(path("notes.h5/s.h5"), psd, name,
 	    sizeof name) < 0 && strstr(rail_error(), "notes.h5") != NULL,
 	    "unwritable path: %s", rail_error());
-	CHECK(rail_store_records(path("absent.h5"), &names, &n1) < 0 && strstr(rail_error(), "absent.h5") != NULL,
+	CHECK(rail_store_records(path("absent.h5"), &names, &n1) < 0
+	    && strstr(rail_error(), "absent.h5") != NULL,
 	    "reading an absent store: %s", rail_error());
 
 	/* Merge: shards combine, a repeat adds nothing, conflicts refused. */
