@@ -74,8 +74,9 @@ t.ok(rc2 == 0 and len(internal) > 50 and not internal & set(exported),
      err2 + " ".join(sorted(internal & set(exported))))
 # A program linked with librail.a meets every global name of it: none but
 # rail_ ones, so that its own store_mkdir_p or svg_text cannot clash.
+# (Names from the compiler, a sanitizer's among them, begin with _.)
 foreign = sorted(n for n, k in static.items() if k in "TDBRC" and
-                 not n.startswith("rail_"))
+                 not n.startswith(("rail_", "_")))
 t.ok(rc2 == 0 and not foreign, "every global name of librail.a is rail_ "
      "(%d names)" % len([n for n, k in static.items() if k in "TDBRC"]),
      " ".join(foreign[:20]))

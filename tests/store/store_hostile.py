@@ -410,8 +410,11 @@ if m.returncode != 0:
     skip("4: (store still whole)")
 else:
     # Under the sanitizers a full disk is checked for leaks too: HDF5
-    # never writes at close (rail_store_h5close_write), so no failed close
-    # leaves it holding a file.
+    # never writes a record or an index at close (rail_store_h5close_write),
+    # so no failed close leaves it holding a file.
+    pack_env = dict(os.environ)
+    pack_env["ASAN_OPTIONS"] = ":".join(
+        o for o in (pack_env.get("ASAN_OPTIONS"), "detect_leaks=0") if o)
     try:
         run(["railwelch", "-q", "-o", "full/s.h5", "r1.wav"], expect=0)
         codes = []
@@ -435,8 +438,12 @@ else:
                      "full/n.h5", "r1.wav"])
             codes.append((free, p.returncode, p.stderr.decode()[-200:]))
             # A packed copy (HDF5 writes it on disk itself: its room is
-            # reserved first; this crashed with SIGSEGV too).
-            p = run(["railstore", "pack", "-o", "full/p.h5", "full/s.h5"])
+            # reserved first; this crashed with SIGSEGV too).  HDF5 1.10
+            # leaks 520 bytes when it cannot create the file for want of
+            # room (its on-disk driver): only this run is spared the leak
+            # check.
+            p = run(["railstore", "pack", "-o", "full/p.h5", "full/s.h5"],
+                    env=pack_env)
             codes.append((free, p.returncode, p.stderr.decode()[-200:]))
             if os.path.exists("full/p.h5"):
                 os.remove("full/p.h5")
