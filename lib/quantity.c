@@ -596,6 +596,15 @@ rail_grid_parse(const char *s, const char *unit, double **out, size_t *n)
 	/* HI itself when it lies on the grid within rounding. */
 	if (fabs(v[cnt - 1] - hi) <= tol)
 		v[cnt - 1] = hi;
+	/* A step below the resolution of the doubles there (30 at 4e21)
+	 * would repeat a point. */
+	for (i = 1; i < cnt; i++)
+		if (!(v[i] > v[i - 1])) {
+			rail_fail("'%s': STEP is below the resolution of "
+			    "numbers near %g", s, v[i]);
+			free(v);
+			return -1;
+		}
 	*out = v;
 	*n = cnt;
 	return 0;
