@@ -170,12 +170,10 @@ pred_lines(svg_chart *c, struct plab *p, size_t n, int *nlab)
 			continue;
 		if (p[i].bottom)
 			rail_svg_text(c, px - 3 + 13 * p[i].row,
-			    c->top + c->h - 4,
-			    -90, "start", "plab", p[i].text);
+			    c->top + c->h - 4, -90, "start", "plab", p[i].text);
 		else
 			rail_svg_text(c, px - 3 + 13 * p[i].row, c->top + 4,
-			    -90,
-			    "end", "plab", p[i].text);
+			    -90, "end", "plab", p[i].text);
 		(*nlab)++;
 	}
 }
@@ -749,9 +747,8 @@ speed_svg(FILE *f, const rail_report *r)
 			    &np) < 0)
 				goto out;
 			for (j = 0; j < np; j++)
-				if (rail_report_same_track(&p[j], kind, sp, ph)
-				    &&
-				    (best == (size_t)-1 ||
+				if (rail_report_same_track(&p[j], kind, sp,
+				    ph) && (best == (size_t)-1 ||
 				    fabs(p[j].freq_hz - ph) <
 				    fabs(p[best].freq_hz - ph)))
 					best = j;

@@ -476,8 +476,8 @@ link_moved(struct wctx *w, const char *name, char **stale)
 	int rc = -1;
 
 	*stale = NULL;
-	if (rel == NULL || (p = rail_store_strfmt("/records/%s", name)) == NULL
-	    ||
+	if (rel == NULL ||
+	    (p = rail_store_strfmt("/records/%s", name)) == NULL ||
 	    (want = rail_store_strfmt("%s.d/%s", w->sp.base, rel)) == NULL)
 		goto out;
 	rc = 0;
@@ -628,8 +628,8 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 	rc = -1;
 	canon = pc.canon;
 	final = pc.final;
-	if ((canon == NULL && (canon = rail_store_canonical_source(b)) == NULL)
-	    ||
+	if ((canon == NULL &&
+	    (canon = rail_store_canonical_source(b)) == NULL) ||
 	    (final == NULL && (final = source_name(&w.sp, b, canon)) == NULL))
 		goto out;
 	/*
@@ -687,8 +687,8 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 		/* (rail_store_index_commit: the links of a renamed store, if
 		 * any) */
 		if (rc < 0 || rail_store_index_commit(&w) < 0 ||
-		    (w.fid < 0 && (w.fid = rail_store_h5open(w.sp.abs, 0)) < 0)
-		    ||
+		    (w.fid < 0 &&
+		    (w.fid = rail_store_h5open(w.sp.abs, 0)) < 0) ||
 		    verify_record(&w, final) < 0) {
 			if (w.fid < 0)
 				rail_fail("%s: cannot open the index", store);

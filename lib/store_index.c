@@ -942,8 +942,8 @@ rail_store_rec(struct wctx *w, const char *name, const struct rec *r, int isnew)
 	if (isnew) {
 		char *target = rail_store_strfmt("%s.d/%s", w->sp.base, rel);
 
-		if (target == NULL || rail_store_strv_add(&w->pending, name) < 0
-		    ||
+		if (target == NULL ||
+		    rail_store_strv_add(&w->pending, name) < 0 ||
 		    rail_store_strv_add(&w->pendtarget, target) < 0)
 			rc = -1;
 		free(target);

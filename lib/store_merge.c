@@ -64,8 +64,8 @@ table_equal(const rail_block *a, const rail_block *b)
 {
 	size_t j, n = rail_block_nrows(a);
 
-	if (!meta_equal(a, b, 1) || rail_block_ncols(a) != rail_block_ncols(b)
-	    ||
+	if (!meta_equal(a, b, 1) ||
+	    rail_block_ncols(a) != rail_block_ncols(b) ||
 	    n != rail_block_nrows(b))
 		return 0;
 	for (j = 0; j < rail_block_ncols(a); j++) {
@@ -233,8 +233,8 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			msg = rail_store_strfmt("same source_sha256 as record "
 			    "%s (the same recording stored under two paths)",
 			    onames.v[j]);
-			if (msg == NULL || rail_store_strv_add(&warns, msg) < 0
-			    ||
+			if (msg == NULL ||
+			    rail_store_strv_add(&warns, msg) < 0 ||
 			    rail_store_strv_add(&wrecs, recs.v[i]) < 0) {
 				free(msg);
 				rail_store_rec_free(r);
