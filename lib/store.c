@@ -432,13 +432,9 @@ store_append(struct wctx *w, const char *name, const char *file,
 	    rel)) == NULL ||
 	    (tmp = rail_store_tmp_name(w)) == NULL)
 		goto out;
-	if (rail_store_copy_file(file, tmp) < 0) {
-		rail_error_prefix(w->sp.name);
-		goto out;
-	}
-	if ((f = rail_store_h5open(tmp, 1)) < 0) {
-		rail_fail("%s: record %s: cannot open a copy of %s", w->sp.name,
-		    name, file);
+	if ((f = rail_store_h5open_copy(file, tmp)) < 0) {
+		rail_fail("%s: record %s: cannot open a copy of %s: %s",
+		    w->sp.name, name, file, rail_error());
 		goto out;
 	}
 	rc = rail_store_write_table(f, t);
@@ -523,14 +519,9 @@ same_store(const char *s, const struct spath *sp)
  * the name, the record and its file depend on the block, not on the
  * store.  The checks of the name against the store come under the lock.
  */
-struct prepsd {
-	const rail_block *b;
-	char *canon, *final;
-	struct rec *r;
-};
 
-static int
-pre_psd(struct wctx *w, void *arg)
+int
+rail_store_pre_psd(struct wctx *w, void *arg)
 {
 	struct prepsd *c = arg;
 	rail_block *t;
@@ -584,53 +575,37 @@ check_also(const struct wctx *w, const rail_block *b, const rail_block *also,
 	return 0;
 }
 
+
 /*
- * Store b (a record, or a table of one), and also (a table made from it)
- * when not NULL; its final name into name, and into the record of renamed
- * (and of also) when that is not NULL.  fast: only a table added to a
- * record that has none of its name (the common case, railpeaks after
- * railwelch -o), under the record's lock alone, so that writers of other
- * records go on meanwhile; 1 for anything else, which the caller then
- * stores with the store's lock (all of it again: nothing is kept of a
- * failed fast attempt).
+ * The part of a put under the store's lock (or, fast, its record's): the
+ * claim of the name, the parent's check and the record's file.  Unless
+ * defer, the index is written too; deferred (a group of records,
+ * rail_store_put_queued), the caller writes it once for the group and
+ * verifies the links of the records that had one (op->verify).  0, 1 (the
+ * fast path cannot take it) or -1.
  */
-static int
-put_mode(const char *store, const rail_block *b, int istable, int strict,
-    char *name, size_t namesz, rail_block *renamed, rail_block *also,
-    int fast)
+int
+rail_store_put_one(struct wctx *w, const char *store, struct putop *op,
+    int defer)
 {
-	struct wctx w;
+	const rail_block *b = op->b;
 	struct rec *r = NULL, *old = NULL;
 	rail_block *t, *t2 = NULL;
-	char *canon = NULL, *final = NULL;
+	char *canon, *final, *oldfile = NULL;
 	const char *proposed = rail_block_record(b), *bst, *only = "";
-	char *oldfile = NULL, *stale = NULL;
-	struct prepsd pc = { NULL, NULL, NULL, NULL };
 	long rank = rail_store_derived_rank(rail_block_table(b));
-	int rc = -1, linked;
+	int rc = -1, linked, istable = op->istable;
 
-	if (!rail_store_valid_record(proposed))
-		return rail_fail("%s: invalid record name '%s'", store,
-		    proposed);
 	/* What a writer reads of the old record: the parent table alone
 	 * (check_parent), or nothing but its attributes and table names. */
 	if (istable && rank >= 1)
 		only = rail_store_derivation[rank - 1];
-	pc.b = b;
-	if ((rc = rail_store_begin_write_mode(&w, store, !strict,
-	    istable ? NULL :
-	    pre_psd, &pc, fast)) != 0) {
-		rail_store_rec_free(pc.r);
-		free(pc.canon);
-		free(pc.final);
-		return rc > 0 ? 1 : -1;
-	}
-	rc = -1;
-	canon = pc.canon;
-	final = pc.final;
+	canon = op->pc.canon;
+	final = op->pc.final;
+	op->pc.canon = op->pc.final = NULL;
 	if ((canon == NULL &&
 	    (canon = rail_store_canonical_source(b)) == NULL) ||
-	    (final == NULL && (final = source_name(&w.sp, b, canon)) == NULL))
+	    (final == NULL && (final = source_name(&w->sp, b, canon)) == NULL))
 		goto out;
 	/*
 	 * A table whose stream names this store carries the name the store
@@ -639,8 +614,8 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 	 */
 	bst = rail_block_get(b, "store");
 	if (istable && *canon && strcmp(final, proposed) != 0 &&
-	    bst != NULL && same_store(bst, &w.sp)) {
-		if (claim_name(&w, proposed, canon, b, only, &old, &linked,
+	    bst != NULL && same_store(bst, &w->sp)) {
+		if (claim_name(w, proposed, canon, b, only, &old, &linked,
 		    &oldfile) == 0 &&
 		    old != NULL) {
 			free(final);
@@ -653,19 +628,20 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 		}
 	}
 	if (old == NULL &&
-	    claim_name(&w, final, canon, b, only, &old, &linked,
+	    claim_name(w, final, canon, b, only, &old, &linked,
 	    &oldfile) < 0)
 		goto out;
-	if (istable && check_parent(&w, b, old, final, canon, strict) < 0)
+	if (istable && check_parent(w, b, old, final, canon, op->strict) < 0)
 		goto out;
-	if (also != NULL && (!istable || check_also(&w, b, also, final) < 0)) {
+	if (op->also != NULL && (!istable || check_also(w, b, op->also,
+	    final) < 0)) {
 		if (!istable)
 			rail_fail("%s: a psd is stored alone", store);
 		goto out;
 	}
-	if (linked && link_moved(&w, final, &stale) < 0)
+	if (linked && link_moved(w, final, &op->stale) < 0)
 		goto out;
-	if (w.fast && (old == NULL || w.pending.n > 0 ||
+	if (w->fast && (old == NULL || w->pending.n > 0 ||
 	    !appends(old, rail_block_table(b)))) {
 		rc = 1;			/* not an addition: under the lock */
 		goto out;
@@ -674,23 +650,23 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 		/* The common case, a new table of the record (railpeaks after
 		 * railwelch -o): the record file as it is, and the table. */
 		if ((t = rail_store_table_from_block(b, old->meta)) == NULL ||
-		    (also != NULL &&
-		    (t2 = rail_store_table_from_block(also,
+		    (op->also != NULL &&
+		    (t2 = rail_store_table_from_block(op->also,
 		    old->meta)) == NULL)) {
 			rail_block_free(t);
 			rail_error_prefix(store);
 			goto out;
 		}
-		rc = store_append(&w, final, oldfile, t, t2);
+		rc = store_append(w, final, oldfile, t, t2);
 		rail_block_free(t);
 		rail_block_free(t2);
 		/* (rail_store_index_commit: the links of a renamed store, if
 		 * any) */
-		if (rc < 0 || rail_store_index_commit(&w) < 0 ||
-		    (w.fid < 0 &&
-		    (w.fid = rail_store_h5open(w.sp.abs, 0)) < 0) ||
-		    verify_record(&w, final) < 0) {
-			if (w.fid < 0)
+		if (rc < 0 || rail_store_index_commit(w) < 0 ||
+		    (w->fid < 0 &&
+		    (w->fid = rail_store_h5open(w->sp.abs, 0)) < 0) ||
+		    verify_record(w, final) < 0) {
+			if (w->fid < 0)
 				rail_fail("%s: cannot open the index", store);
 			rc = -1;
 			goto out;
@@ -717,68 +693,126 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 			goto out;
 		}
 		rail_store_rec_drop_derived(r, rail_block_table(b));
-	} else if (pc.r != NULL) {
-		r = pc.r;		/* written already, by pre_psd */
-		pc.r = NULL;
+	} else if (op->pc.r != NULL) {
+		r = op->pc.r;		/* written already, by pre_psd */
+		op->pc.r = NULL;
 	} else if ((r = rail_store_rec_from_block(b, final, canon)) == NULL)
 		goto out;
-	if (w.pre == NULL && ((t = rail_store_table_from_block(b,
+	if (w->pre == NULL && ((t = rail_store_table_from_block(b,
 	    r->meta)) == NULL ||
-	    rail_store_rec_set_table(r, t) < 0 || (also != NULL &&
-	    ((t2 = rail_store_table_from_block(also, r->meta)) == NULL ||
+	    rail_store_rec_set_table(r, t) < 0 || (op->also != NULL &&
+	    ((t2 = rail_store_table_from_block(op->also, r->meta)) == NULL ||
 	    rail_store_rec_set_table(r, t2) < 0)))) {
 		rail_error_prefix(store);
 		goto out;
 	}
-	if (name != NULL && namesz > 0 && strlen(final) >= namesz) {
+	if (op->name != NULL && op->namesz > 0 &&
+	    strlen(final) >= op->namesz) {
 		rail_fail("%s: record name %s too long", store, final);
 		goto out;
 	}
 	/* rail_store_index_commit verifies the new links; an old one is
-	 * here. */
-	if (rail_store_rec(&w, final, r, !linked) < 0
-	    || rail_store_index_commit(&w) < 0)
+	 * verified after it. */
+	if (rail_store_rec(w, final, r, !linked) < 0)
 		goto out;
-	if (linked && w.fid < 0 && (w.fid = rail_store_h5open(w.sp.abs,
+	if (defer) {
+		op->verify = linked;
+		goto stored;
+	}
+	if (rail_store_index_commit(w) < 0)
+		goto out;
+	if (linked && w->fid < 0 && (w->fid = rail_store_h5open(w->sp.abs,
 	    0)) < 0) {
 		rail_fail("%s: cannot open the index", store);
 		goto out;
 	}
-	if (linked && verify_record(&w, final) < 0)
+	if (linked && verify_record(w, final) < 0)
 		goto out;
 stored:
-	if (name != NULL && namesz > 0)
-		strcpy(name, final);
-	if (renamed != NULL && strcmp(final, rail_block_record(renamed)) != 0 &&
-	    rail_block_set_record(renamed, final) < 0)
+	if (op->name != NULL && op->namesz > 0)
+		strcpy(op->name, final);
+	if (op->renamed != NULL &&
+	    strcmp(final, rail_block_record(op->renamed)) != 0 &&
+	    rail_block_set_record(op->renamed, final) < 0)
 		goto out;
-	if (renamed != NULL && also != NULL &&
-	    strcmp(final, rail_block_record(also)) != 0 &&
-	    rail_block_set_record(also, final) < 0)
+	if (op->renamed != NULL && op->also != NULL &&
+	    strcmp(final, rail_block_record(op->also)) != 0 &&
+	    rail_block_set_record(op->also, final) < 0)
 		goto out;
 	rc = 0;
 out:
+	rail_store_rec_free(r);
+	rail_store_rec_free(old);
+	free(canon);
+	free(oldfile);
+	op->final = final;
+	return rc;
+}
+
+/* After a put that succeeded, or failed: the file the old link named,
+ * now named by none; what is left of op. */
+void
+rail_store_put_done(const struct wctx *w, struct putop *op, int ok)
+{
+	if (ok)
+		rail_store_mark_dirty(w->sp.dir);
+	if (ok && op->stale != NULL && unlink(op->stale) == 0) {
+		char *sd = rail_store_dirname_of(op->stale);
+
+		if (sd != NULL && strcmp(sd, w->sp.dir) != 0)
+			rmdir(sd);	/* if now empty */
+		free(sd);
+	}
+	free(op->stale);
+	free(op->final);
+	rail_store_rec_free(op->pc.r);
+	free(op->pc.canon);
+	free(op->pc.final);
+	op->stale = op->final = op->pc.canon = op->pc.final = NULL;
+	op->pc.r = NULL;
+}
+
+/*
+ * Store b (a record, or a table of one), and also (a table made from it)
+ * when not NULL; its final name into name, and into the record of renamed
+ * (and of also) when that is not NULL.  fast: only a table added to a
+ * record that has none of its name (the common case, railpeaks after
+ * railwelch -o), under the record's lock alone, so that writers of other
+ * records go on meanwhile; 1 for anything else, which the caller then
+ * stores with the store's lock (all of it again: nothing is kept of a
+ * failed fast attempt).
+ */
+static int
+put_mode(const char *store, const rail_block *b, int istable, int strict,
+    char *name, size_t namesz, rail_block *renamed, rail_block *also,
+    int fast)
+{
+	struct wctx w;
+	struct putop op;
+	int rc;
+
+	if (!rail_store_valid_record(rail_block_record(b)))
+		return rail_fail("%s: invalid record name '%s'", store,
+		    rail_block_record(b));
+	memset(&op, 0, sizeof op);
+	op.b = op.pc.b = b;
+	op.istable = istable;
+	op.strict = strict;
+	op.name = name;
+	op.namesz = namesz;
+	op.renamed = renamed;
+	op.also = also;
+	if ((rc = rail_store_begin_write_mode(&w, store, !strict,
+	    istable ? NULL : rail_store_pre_psd, &op.pc, fast)) != 0) {
+		rail_store_put_done(&w, &op, 0);
+		return rc > 0 ? 1 : -1;
+	}
+	rc = rail_store_put_one(&w, store, &op, 0);
 	if (w.fast && rc < 0) {
 		rc = 1;			/* again, under the lock */
 		rail_error_clear();
 	}
-	if (rc == 0)
-		rail_store_mark_dirty(w.sp.dir);
-	/* The file the old link named, now named by none. */
-	if (rc == 0 && stale != NULL && unlink(stale) == 0) {
-		char *sd = rail_store_dirname_of(stale);
-
-		if (sd != NULL && strcmp(sd, w.sp.dir) != 0)
-			rmdir(sd);	/* if now empty */
-		free(sd);
-	}
-	free(stale);
-	rail_store_rec_free(r);
-	rail_store_rec_free(pc.r);
-	rail_store_rec_free(old);
-	free(canon);
-	free(final);
-	free(oldfile);
+	rail_store_put_done(&w, &op, rc == 0);
 	rail_store_end_write(&w);
 	if (rc == 0 && rail_store_sync_due() < 0)
 		rc = -1;

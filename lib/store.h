@@ -82,12 +82,31 @@ int rail_store_add(const char *store, rail_block *b);
 int rail_store_put_pair(const char *store, rail_block *b, rail_block *also);
 int rail_store_add_pair(const char *store, rail_block *b, rail_block *also);
 /*
+ * A psd block stored as one of a group (a writer of many records: railwelch
+ * -o, railstore put): its record file is written now, and the group is
+ * stored together, with one update of the index, when it has 64 records,
+ * when its first is a quarter of a second old (rail_store_flush_due, also
+ * called here), at rail_store_flush, or before anything else is stored
+ * through this function.  Until then the record is not in the store.
+ * done(arg, b, rc) is then called, in the order of the calls, with rc 0
+ * and b named as in the store (rail_store_put), or with rc -1 and the
+ * reason in rail_error(); it takes b.  Any other block is stored at once
+ * (after the group), and done called as well.  0, or -1 when a block
+ * stored by this call failed (as told to done).
+ */
+int rail_store_put_queued(const char *store, rail_block *b,
+    void (*done)(void *arg, rail_block *b, int rc), void *arg);
+/* Store the queued group now; 0, or -1 when a record failed. */
+int rail_store_flush(void);
+/* The same when the group is due; 0 when nothing is. */
+int rail_store_flush_due(void);
+/*
  * The group commit: every store call makes its records visible at once and
  * safe from a kill of the writer (rename(2)); this flushes to disk what the
  * process has stored since the last call, so that it also survives a power
  * cut.  The store functions call it by themselves when the oldest unflushed
  * write is a second old; a writer calls it before it exits.  0, or -1 with
- * a message.
+ * a message.  A queued group is stored first.
  */
 int rail_store_sync(void);
 /*

@@ -167,6 +167,60 @@ rail_store_h5open(const char *path, int rdwr)
 }
 
 /*
+ * A copy of the file from, to be edited in memory and written to tmp (a
+ * name that does not exist yet) by rail_store_h5close_write: from is read
+ * once, in one piece, and given to HDF5 as a file image, instead of copied
+ * on disk and read back (an index of 10,000 records is 2.6 MB).  -1 with a
+ * message naming from.
+ */
+hid_t
+rail_store_h5open_copy(const char *from, const char *tmp)
+{
+	struct stat st;
+	char *buf = NULL;
+	size_t got = 0;
+	hid_t p = -1, f = -1;
+	int fd;
+
+	if ((fd = open(from, O_RDONLY | O_CLOEXEC)) < 0) {
+		rail_fail("%s: %s", from, strerror(errno));
+		return -1;
+	}
+	if (fstat(fd, &st) < 0) {
+		rail_fail("%s: %s", from, strerror(errno));
+		goto out;
+	}
+	if (!S_ISREG(st.st_mode) || st.st_size <= 0) {
+		rail_fail("%s: not an HDF5 file (%s)", from,
+		    S_ISREG(st.st_mode) ? "empty" : "not a regular file");
+		goto out;
+	}
+	if ((buf = rail_malloc((size_t)st.st_size)) == NULL)
+		goto out;
+	while (got < (size_t)st.st_size) {
+		ssize_t n = read(fd, buf + got, (size_t)st.st_size - got);
+
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n <= 0) {
+			rail_fail("%s: %s", from, n < 0 ? strerror(errno) :
+			    "shorter than it was");
+			goto out;
+		}
+		got += (size_t)n;
+	}
+	if ((p = fapl_new(1)) < 0 || H5Pset_file_image(p, buf, got) < 0 ||
+	    (f = H5Fopen(tmp, H5F_ACC_RDWR, p)) < 0)
+		rail_fail("%s: cannot open it as an HDF5 file", from);
+out:
+	if (p >= 0)
+		H5Pclose(p);
+	free(buf);		/* HDF5 keeps a copy of its own */
+	close(fd);
+	return f;
+}
+
+/*
  * Attributes (and a group's links) stay in the object's header (compact
  * storage) up to this many rather than the default 8: a table has 20 to
  * 40 attributes and up to a dozen columns, and HDF5's dense storage (a
@@ -323,7 +377,7 @@ rail_store_h5close_write(hid_t f, const char *path)
 		return rail_fail("cannot write %s: HDF5 gave a file image of "
 		    "an unknown layout", path);
 	}
-	fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
+	fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
 	    0666);
 	if (fd < 0 || write_all(fd, img, (size_t)n) < 0)
 		e = errno;
@@ -630,53 +684,6 @@ rail_store_commit_file(const char *tmp, const char *final)
 		return -1;
 	}
 	return 0;
-}
-
-int
-rail_store_copy_file(const char *from, const char *to)
-{
-	char buf[1 << 16];
-	int in, out;
-	ssize_t n;
-
-	if ((in = open(from, O_RDONLY | O_CLOEXEC)) < 0)
-		return rail_fail("%s: %s", from, strerror(errno));
-	out = open(to, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
-	    0666);
-	if (out < 0) {
-		rail_fail("%s: %s", to, strerror(errno));
-		close(in);
-		return -1;
-	}
-	while ((n = read(in, buf, sizeof buf)) != 0) {
-		char *p = buf;
-
-		if (n < 0) {
-			if (errno == EINTR)
-				continue;
-			goto ioerr;
-		}
-		while (n > 0) {
-			ssize_t w = write(out, p, (size_t)n);
-
-			if (w < 0) {
-				if (errno == EINTR)
-					continue;
-				goto ioerr;
-			}
-			p += w;
-			n -= w;
-		}
-	}
-	close(in);
-	if (close(out) < 0)
-		return rail_fail("%s: %s", to, strerror(errno));
-	return 0;
-ioerr:
-	rail_fail("copying %s: %s", from, strerror(errno));
-	close(in);
-	close(out);
-	return -1;
 }
 
 void

@@ -42,8 +42,8 @@ static struct strv dirty;	/* store folders with unflushed writes */
 static double dirty_since;
 static int dirty_unlisted;	/* a folder that could not be listed */
 
-static double
-mono_now(void)
+double
+rail_store_mono_now(void)
 {
 	struct timespec ts;
 
@@ -55,7 +55,7 @@ void
 rail_store_mark_dirty(const char *dir)
 {
 	if (dirty.n == 0)
-		dirty_since = mono_now();
+		dirty_since = rail_store_mono_now();
 	if (!rail_store_strv_has(&dirty, dir) && rail_store_strv_add(&dirty,
 	    dir) < 0) {
 		rail_error_clear();
@@ -69,6 +69,9 @@ rail_store_sync(void)
 	size_t i;
 	int rc = 0, fd;
 
+	/* A queued group first (its failures went to their done). */
+	if (rail_store_flush() < 0)
+		rail_error_clear();
 	for (i = 0; i < dirty.n; i++) {
 		fd = open(dirty.v[i], O_RDONLY | O_DIRECTORY | O_CLOEXEC);
 		if (fd < 0 && errno == ENOENT)
@@ -94,7 +97,7 @@ int
 rail_store_sync_due(void)
 {
 	if ((dirty.n > 0 || dirty_unlisted) &&
-	    mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
+	    rail_store_mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
 		return rail_store_sync();
 	return 0;
 }
@@ -136,10 +139,37 @@ probe_file(const char *name, const char *path, hid_t *keep)
 	return st;
 }
 
+/*
+ * The index this process opened last, kept open while it is the file at
+ * its path: an index is never edited, only replaced (renamed over), so the
+ * same file (device, inode, size, modification and change times) is the
+ * same index, and a writer of many tables (railpeaks, railmatch) opens it
+ * once, not once a table.  Held open, its inode is not reused.
+ */
+static struct {
+	dev_t dev;
+	ino_t ino;
+	off_t size;
+	struct timespec mtim, ctim;
+	hid_t f;
+} kept = { 0, 0, 0, { 0, 0 }, { 0, 0 }, -1 };
+
+static int
+same_file(const struct stat *st)
+{
+	return kept.f >= 0 && st->st_dev == kept.dev && st->st_ino ==
+	    kept.ino && st->st_size == kept.size &&
+	    st->st_mtim.tv_sec == kept.mtim.tv_sec &&
+	    st->st_mtim.tv_nsec == kept.mtim.tv_nsec &&
+	    st->st_ctim.tv_sec == kept.ctim.tv_sec &&
+	    st->st_ctim.tv_nsec == kept.ctim.tv_nsec;
+}
+
 int
 rail_store_probe_keep(const struct spath *sp, hid_t *keep)
 {
 	struct stat st;
+	int s;
 
 	if (stat(sp->abs, &st) < 0) {
 		if (errno == ENOENT)
@@ -148,7 +178,24 @@ rail_store_probe_keep(const struct spath *sp, hid_t *keep)
 	}
 	if (!S_ISREG(st.st_mode))
 		return rail_fail("%s: not a regular file", sp->name);
-	return probe_file(sp->name, sp->abs, keep);
+	/* Each holder of the handle closes it: one reference each. */
+	if (keep != NULL && same_file(&st) && H5Iinc_ref(kept.f) >= 0) {
+		*keep = kept.f;
+		return ST_INDEX;
+	}
+	s = probe_file(sp->name, sp->abs, keep);
+	if (keep != NULL && s == ST_INDEX && *keep >= 0 &&
+	    H5Iinc_ref(*keep) >= 0) {
+		if (kept.f >= 0)
+			H5Fclose(kept.f);
+		kept.f = *keep;
+		kept.dev = st.st_dev;
+		kept.ino = st.st_ino;
+		kept.size = st.st_size;
+		kept.mtim = st.st_mtim;
+		kept.ctim = st.st_ctim;
+	}
+	return s;
 }
 
 static int
@@ -169,7 +216,8 @@ rail_store_root_attrs(hid_t f, const char *layout)
 }
 
 /*
- * A temporary name no other writer makes: the pid and a count, and a
+ * A temporary name no other writer makes: the pid and a count (of the
+ * process: a queued group's files wait in .tmp while others are made), and a
  * random token drawn once a process, for writers on other machines (or in
  * other pid namespaces) that share the store and may have the same pid.
  */
@@ -177,14 +225,14 @@ char *
 rail_store_tmp_name(struct wctx *w)
 {
 	static unsigned long long token;
+	static unsigned long seq;	/* a process's writes may overlap */
 
 	if (token == 0 && getrandom(&token, sizeof token, GRND_NONBLOCK) !=
 	    (ssize_t)sizeof token)
-		token = (unsigned long long)mono_now() * 1000003u ^
+		token = (unsigned long long)rail_store_mono_now() * 1000003u ^
 		    (unsigned long long)getpid() << 32;
 	return rail_store_strfmt("%s/%ld.%lu.%016llx.h5", w->sp.tmp,
-	    (long)getpid(),
-	    ++w->seq, token);
+	    (long)getpid(), ++seq, token);
 }
 
 static int
@@ -510,6 +558,9 @@ private_dir(const char *store, const char *path, uid_t owner, uid_t *uid)
  * files of writers that died.  pre(w, arg), when given, runs before the
  * store's lock is taken: work that does not depend on the store's state
  * (writing a new record's file) is not serialised with other writers.
+ * fast 1: the fast path (below); 2: no more than that, no lock and no
+ * index (the queue of a group of records, store_queue.c, which takes the
+ * lock later, once for the group).
  */
 int
 rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
@@ -525,7 +576,7 @@ rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
 	w->reclock = -1;
 	w->fid = -1;
 	w->tmpfd = -1;
-	w->fast = fast;
+	w->fast = fast == 1;
 	rail_store_h5_quiet();
 	if (rail_store_sp_init(&w->sp, store) < 0)
 		return -1;
@@ -575,6 +626,8 @@ rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
 		}
 	if (pre != NULL && pre(w, arg) < 0)
 		goto fail;
+	if (fast == 2)
+		return 0;	/* prepared: the files are ours, no lock */
 	if (fast) {
 		/*
 		 * A table added to a record changes no link of the index:
@@ -834,7 +887,8 @@ index_relink(struct wctx *w)
 	return rc;
 }
 
-/* Add external links for the names in w->pending: copy, edit, rename. */
+/* Add external links for the names in w->pending: a copy (in memory),
+ * edited, written, renamed. */
 int
 rail_store_index_commit(struct wctx *w)
 {
@@ -847,12 +901,8 @@ rail_store_index_commit(struct wctx *w)
 		return 0;
 	if ((tmp = rail_store_tmp_name(w)) == NULL)
 		return -1;
-	if (rail_store_copy_file(w->sp.abs, tmp) < 0) {
+	if ((f = rail_store_h5open_copy(w->sp.abs, tmp)) < 0) {
 		rail_error_prefix(w->sp.name);
-		goto out;
-	}
-	if ((f = rail_store_h5open(tmp, 1)) < 0) {
-		rail_fail("%s: cannot open a copy of the index", w->sp.name);
 		goto out;
 	}
 	for (i = 0; i < w->pending.n; i++) {

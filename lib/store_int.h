@@ -8,6 +8,7 @@
  *   store_index.c  index transactions, locks, the group commit
  *   store_read.c   reading: walking the index, listing, export
  *   store_merge.c  merge, pack, check
+ *   store_queue.c  a group of new records stored together
  */
 #ifndef RAIL_STORE_INT_H
 #define RAIL_STORE_INT_H
@@ -64,7 +65,6 @@ struct wctx {
 	int fast;		/* adding a table under its record's lock only */
 	int reclock;		/* rail_store_record_lock's fd */
 	hid_t fid;		/* the index, read-only */
-	unsigned long seq;	/* temporary names */
 	struct strv pending;	/* names given in this call, not yet indexed */
 	struct strv pendtarget;
 	int tmpfd;		/* STORE.d/.tmp, flock shared while writing */
@@ -76,6 +76,27 @@ struct rctx {
 	hid_t fid;
 	int layout;
 };
+
+/* A psd's record and file, made before the store's lock (store.c). */
+struct prepsd {
+	const rail_block *b;
+	char *canon, *final;
+	struct rec *r;
+};
+
+/* One put between its steps: what it was given, and what it leaves. */
+struct putop {
+	const rail_block *b;
+	int istable, strict;
+	char *name;		/* the final name, namesz bytes, or NULL */
+	size_t namesz;
+	rail_block *renamed, *also;
+	struct prepsd pc;	/* a psd's file, written before the lock */
+	char *final;		/* its record's name in the store */
+	char *stale;		/* a file to remove once the index is written */
+	int verify;		/* a link that existed, to verify after that */
+};
+
 
 /* Record-level attributes (SPEC §6), in the order they are written. */
 extern const char *const rail_store_reckeys[];
@@ -92,6 +113,7 @@ int rail_store_has_control(const char *s);
 int rail_store_cmpstr(const void *a, const void *b);
 void rail_store_h5_quiet(void);
 hid_t rail_store_h5open(const char *path, int rdwr);
+hid_t rail_store_h5open_copy(const char *from, const char *tmp);
 hid_t rail_store_gcpl_new(void);
 hid_t rail_store_h5create_drv(const char *path, int core);
 hid_t rail_store_h5create(const char *path);
@@ -114,7 +136,6 @@ char *rail_store_record_relpath(const char *name);
 int rail_store_mkdir_p(const char *path);
 char *rail_store_dirname_of(const char *path);
 int rail_store_commit_file(const char *tmp, const char *final);
-int rail_store_copy_file(const char *from, const char *to);
 void rail_store_utc_now(char buf[32]);
 int rail_store_link_names(hid_t g, struct strv *sv, int byname);
 int rail_store_object_type(hid_t loc, const char *name);
@@ -146,6 +167,7 @@ struct rec *rail_store_read_rec_only(hid_t g, const char *record,
 struct rec *rail_store_read_rec(hid_t g, const char *record);
 
 /* store_index.c */
+double rail_store_mono_now(void);
 void rail_store_mark_dirty(const char *dir);
 int rail_store_sync_due(void);
 int rail_store_probe_keep(const struct spath *sp, hid_t *keep);
@@ -185,5 +207,11 @@ int rail_store_list_records(struct rctx *c, struct strv *out);
 
 /* store.c */
 int rail_store_verify_link(const struct wctx *w, hid_t f, const char *name);
+/* pre for rail_store_begin_write_mode: writes a psd's record file (arg: a
+ * struct prepsd) into w->pre. */
+int rail_store_pre_psd(struct wctx *w, void *arg);
+int rail_store_put_one(struct wctx *w, const char *store, struct putop *op,
+    int defer);
+void rail_store_put_done(const struct wctx *w, struct putop *op, int ok);
 
 #endif

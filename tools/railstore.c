@@ -517,6 +517,25 @@ cmd_export(int argc, char **argv)
 	return status;
 }
 
+static char put_abs[4096];
+static int put_status = CLI_EXIT_OK;
+
+/* A block whose storing ended (rail_store_put_queued): passed on, or the
+ * reason told (store messages begin with the store's name). */
+static void
+put_done(void *arg, rail_block *b, int rc)
+{
+	(void)arg;
+	if (rc == 0 && rail_block_set(b, "store", put_abs) < 0)
+		rc = -1;
+	if (rc < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		put_status = CLI_EXIT_DATA;
+	} else
+		cli_write_block(b);
+	rail_block_free(b);
+}
+
 /*
  * Store the blocks of rail streams (psd blocks as records, other tables
  * under their record) and pass them on with the store's record names and
@@ -526,13 +545,13 @@ static int
 cmd_put(int argc, char **argv)
 {
 	const char *store;
-	char abs[4096];
+	char *abs = put_abs;
 	int i, status = CLI_EXIT_OK;
 
 	if (argc < 1)
 		cli_usage_error("put: STORE expected");
 	store = argv[0];
-	if (rail_store_abspath(store, abs, sizeof abs) < 0) {
+	if (rail_store_abspath(store, abs, sizeof put_abs) < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
@@ -554,26 +573,23 @@ cmd_put(int argc, char **argv)
 			status = CLI_EXIT_DATA;
 			continue;
 		}
-		while ((rc = rail_reader_next(r, &b)) == 1) {
-			rc = rail_store_put(store, b);
-			if (rc == 0)
-				rc = rail_block_set(b, "store", abs);
-			/* Store messages begin with the store's name. */
-			if (rc < 0) {
-				cli_warn(NULL, "%s", rail_error());
-				status = CLI_EXIT_DATA;
-			} else
-				cli_write_block(b);
-			rail_block_free(b);
-		}
+		/* psd blocks are stored in groups (one index update for
+		 * many records), the rest at once, all passed on in order. */
+		while ((rc = rail_reader_next(r, &b)) == 1)
+			rail_store_put_queued(store, b, put_done, NULL);
 		if (rc < 0) {
-			cli_warn(NULL, "%s", rail_error());
+			char *why = rail_strdup(rail_error());
+
+			rail_store_flush();
+			cli_warn(NULL, "%s", why != NULL ? why : rail_error());
+			free(why);
 			status = CLI_EXIT_DATA;
 		}
 		rail_reader_free(r);
 		cli_close(f);
 	}
-	return status;
+	rail_store_flush();
+	return put_status != CLI_EXIT_OK ? put_status : status;
 }
 
 static const char *

@@ -652,6 +652,29 @@ parse_cal(const char *opt, const char *arg, struct cal **out, size_t *n)
 	*n = k;
 }
 
+/* Whether a block could not be stored (the run's status is then 1). */
+static int store_failed;
+
+/*
+ * A block whose storing ended (rail_store_put_queued): a store that failed
+ * costs only the storing; the block goes out under its stem name, without
+ * the store key (railpeaks does the same).  arg: the recording's name.
+ */
+static void
+stored(void *arg, rail_block *b, int rc)
+{
+	char *name = arg;
+
+	if (rc < 0) {
+		cli_warn(name, "store %s: %s", o.store, rail_error());
+		rail_block_unset(b, "store");
+		store_failed = 1;
+	}
+	cli_write_block(b);
+	rail_block_free(b);
+	free(name);
+}
+
 /*
  * One recording: every selected channel; -1 with a message when nothing
  * could be done, 1 when a failure was reported but some output written.
@@ -983,16 +1006,16 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		    rail_block_set_double(b, "speed_mps",
 		    rail_metafile_speed(o.mf, mrow)) < 0)
 			goto out;
-		/*
-		 * A store that fails costs only the storing: the block goes
-		 * out under its stem name, without the store key, and the
-		 * file's status is 1 (railpeaks does the same).
-		 */
-		if (storing && rail_store_put(o.store_abs, b) < 0) {
-			cli_warn(name, "store %s: %s", o.store, rail_error());
-			rail_block_unset(b, "store");
-			storing = 0;
-			failed = 1;
+		/* Stored with a group of records: out when it is stored
+		 * (stored, below). */
+		if (storing) {
+			char *nm = rail_strdup(name);
+
+			if (nm == NULL)
+				goto out;
+			rail_store_put_queued(o.store_abs, b, stored, nm);
+			b = NULL;
+			continue;
 		}
 		cli_write_block(b);
 		rail_block_free(b);
@@ -1239,6 +1262,9 @@ main(int argc, char **argv)
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
+		/* What a slow recording would hold back (a wayside
+		 * monitor's hours) goes out before it. */
+		rail_store_flush_due();
 		switch (process(argv[i], name)) {
 		case -1:
 			cli_warn(name, "%s", rail_error());
@@ -1267,5 +1293,8 @@ main(int argc, char **argv)
 			    "pass-by of its recording",
 			    rail_metafile_line(o.mf, mi));
 	rail_metafile_free(o.mf);
+	rail_store_flush();
+	if (store_failed)
+		status = CLI_EXIT_DATA;
 	return cli_finish(status);
 }
