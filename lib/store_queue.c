@@ -2,7 +2,7 @@
  * store_queue.c: the records of a writer of many (railwelch -o, railstore
  * put) stored as a group.  A new record's index update copies the index,
  * which grows with the store: in a store of 10,000 records that copy was
- * most of what a record cost (rail-store(5), Performance).  So a queued
+ * most of what a record cost (rail-store(5), Crash safety).  So a queued
  * psd's file is written at once, outside the store's lock, into .tmp
  * (where no other writer's clean-up removes it: the queue holds .tmp's
  * shared flock), and the group is stored together: under one lock, each

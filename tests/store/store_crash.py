@@ -1,6 +1,7 @@
 """kill -9 at random moments never damages the store: every record stored
-before a kill is intact, h5py opens the file, and a record is complete or
-absent.  Writers add new records (index rewrites) and replace old ones."""
+before a kill is intact, every record the writer passed on is stored, h5py
+opens the file, and a record is complete or absent.  Writers add new
+records (index rewrites) and replace old ones."""
 
 import os
 import random
@@ -21,6 +22,7 @@ rng = random.Random(7)
 seed_of = {}          # record -> the seed of its psd data
 known = {}            # record -> seed, verified present and intact
 damaged = []
+reported = 0          # records passed on by a writer before its kill
 iterations = 30
 
 for it in range(iterations):
@@ -35,14 +37,27 @@ for it in range(iterations):
         text.append(peaks_block(n, stem + ".wav", seed_of[n]))
     with open("in.txt", "w") as fh:
         fh.write("".join(text))
-    p = subprocess.Popen([tool("railstore"), "put", "s.h5", "in.txt"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    time.sleep(rng.uniform(0.0, 0.4))
-    p.send_signal(signal.SIGKILL)
-    p.wait()
+    # A block is passed on only once its record is stored (psd records
+    # are stored in groups): whatever the writer printed before the kill
+    # must be in the store.
+    with open("out.txt", "wb") as out:
+        p = subprocess.Popen([tool("railstore"), "put", "s.h5", "in.txt"],
+                             stdout=out, stderr=subprocess.PIPE)
+        time.sleep(rng.uniform(0.0, 0.4))
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+    with open("out.txt", "rb") as fh:
+        printed = set(ln[len(b"# record: "):].decode() for ln in
+                      fh.read().split(b"\n")
+                      if ln.startswith(b"# record: "))
+    reported += len(printed)
     try:
         with h5py.File("s.h5", "r") as f:
             present = records(f)
+            unstored = sorted(printed - set(present))
+            if unstored:
+                damaged.append((it, "passed on, not stored: " +
+                                ",".join(unstored)))
             for n in present:
                 g = f["records/" + n]
                 data = g["psd/psd"][()]
@@ -68,6 +83,8 @@ t.ok(not damaged, "%d kills: no record damaged or lost, store always opens" %
      iterations, damaged[:5])
 t.ok(len(known) > 0, "records were stored between the kills (%d)" %
      len(known))
+t.ok(reported > 0, "writers passed records on before their kills (%d)" %
+     reported)
 p = subprocess.run([tool("railstore"), "check", "s.h5"],
                    stdout=subprocess.PIPE, stderr=subprocess.PIPE)
 t.ok(p.returncode == 0, "railstore check finds no damaged record",
