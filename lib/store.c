@@ -278,12 +278,32 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 			    w->sp.name, name);
 		return -1;
 	}
-	if ((rf = rail_store_h5open(target, 0)) < 0) {
+	/*
+	 * A table to add is added to a copy of the record's file, read here
+	 * once: the copy, in memory, is kept for store_append (w->recf), and
+	 * the record's lock keeps its file as it is meanwhile.
+	 */
+	if (w->recf >= 0)
+		H5Fclose(w->recf);
+	free(w->rectmp);
+	w->recf = -1;
+	w->rectmp = NULL;
+	if (*only != '\0' && (w->rectmp = rail_store_tmp_name(w)) == NULL) {
+		free(target);
+		return -1;
+	}
+	rf = w->rectmp != NULL ? rail_store_h5open_copy(target, w->rectmp) :
+	    rail_store_h5open(target, 0);
+	if (rf < 0) {
+		rail_error_clear();
 		free(target);		/* its file is gone: take the name */
 		return 0;
 	}
 	r = rail_store_read_rec_only(rf, name, only, 1);
-	H5Fclose(rf);
+	if (w->rectmp != NULL && r != NULL)
+		w->recf = rf;
+	else
+		H5Fclose(rf);
 	if (r == NULL) {
 		free(target);
 		rail_error_prefix(w->sp.name);
@@ -432,7 +452,13 @@ store_append(struct wctx *w, const char *name, const char *file,
 	    rel)) == NULL ||
 	    (tmp = rail_store_tmp_name(w)) == NULL)
 		goto out;
-	if ((f = rail_store_h5open_copy(file, tmp)) < 0) {
+	if (w->recf >= 0 && w->rectmp != NULL) {
+		f = w->recf;		/* read by claim_name */
+		free(tmp);
+		tmp = w->rectmp;
+		w->recf = -1;
+		w->rectmp = NULL;
+	} else if ((f = rail_store_h5open_copy(file, tmp)) < 0) {
 		rail_fail("%s: record %s: cannot open a copy of %s: %s",
 		    w->sp.name, name, file, rail_error());
 		goto out;

@@ -471,6 +471,9 @@ rail_store_end_write(struct wctx *w)
 {
 	if (w->fid >= 0)
 		H5Fclose(w->fid);
+	if (w->recf >= 0)
+		H5Fclose(w->recf);	/* a copy in memory: nothing on disk */
+	free(w->rectmp);
 	if (w->reclock >= 0)
 		close(w->reclock);	/* releases the record's OFD lock */
 	if (w->lockfd >= 0)
@@ -575,6 +578,7 @@ rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
 	w->lockfd = -1;
 	w->reclock = -1;
 	w->fid = -1;
+	w->recf = -1;
 	w->tmpfd = -1;
 	w->fast = fast == 1;
 	rail_store_h5_quiet();

@@ -69,6 +69,8 @@ struct wctx {
 	struct strv pendtarget;
 	int tmpfd;		/* STORE.d/.tmp, flock shared while writing */
 	char *pre;		/* a record file written before the lock */
+	hid_t recf;		/* a copy of a record's file, in memory */
+	char *rectmp;		/* the name it will be written under */
 };
 
 struct rctx {

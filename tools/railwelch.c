@@ -833,6 +833,9 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			if (rail_welch_commit(w[j], (size_t)got) < 0)
 				goto out;
 		nread += got;
+		/* Records of earlier files or passages are not held back by a
+		 * long recording. */
+		rail_store_flush_due();
 		if (progress && now() - t_last > 0.25 && now() - t0 > 1) {
 			t_last = now();
 			p = rail_recording_progress(r);
@@ -1262,9 +1265,6 @@ main(int argc, char **argv)
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
-		/* What a slow recording would hold back (a wayside
-		 * monitor's hours) goes out before it. */
-		rail_store_flush_due();
 		switch (process(argv[i], name)) {
 		case -1:
 			cli_warn(name, "%s", rail_error());

@@ -2,10 +2,11 @@
 """The store's cost in the pipeline (issue 16), measured side by side in one
 run: railwelch | railpeaks | railmatch on 200 pass-bys (10 s, 24-bit,
 10 kHz, one channel) without a store, into a store, and as two writers
-under xargs -P 2 against one; then reading a store of 10,000 records
-(railstore ls, railstore export -a, h5py).  Wall time and CPU time (user +
-system of the children) are printed; the machine may be shared, so the CPU
-time is the steadier figure.  Give a reference build (e.g. of the previous
+under xargs -P 2 against one; then a store of 10,000 records: 200 more
+stored into it against into a new store, and reading it (railstore ls,
+railstore export -a, h5py).  Wall time and CPU time (user + system of the
+children) are printed; the machine may be shared, so the CPU time is the
+steadier figure.  Give a reference build (e.g. of the previous
 commit) to print its figures beside these for the same inputs.
 
     /usr/bin/python3 bench/store/pipeline.py [BUILD] [REF_BUILD] [-n 200]
@@ -132,6 +133,26 @@ for i, b in enumerate(builds):
                           (t(b, "railstore"), s)))
     else:
         made.append((float("nan"), float("nan")))
+# SPEC 6: a record costs about as much in a store of a.records records as
+# in an empty one.  200 new records (fresh names each run) by one
+# railstore put, into a new store and into the big one.
+add = {}
+for i, b in enumerate(builds):
+    for where, s in (("new", "small%d.h5" % i), ("big", "big%d.h5" % i)):
+        runs = []
+        for k in range(a.repeat):
+            fn = "add%d_%s_%d.txt" % (i, where, k)
+            with open(fn, "w") as fh:
+                for j in range(200):
+                    fh.write(one.replace("runs/p001.wav",
+                                         "add%d/a%03d.wav" % (k, j))
+                             .replace("runs/p001/ch1",
+                                      "add%d/a%03d/ch1" % (k, j)))
+            if where == "new":
+                rm(s, s + ".d")
+            runs.append(clock("%s put %s %s > /dev/null" %
+                              (t(b, "railstore"), s, fn)))
+        add[(b, where)] = (min(r[0] for r in runs), min(r[1] for r in runs))
 walk = ("/usr/bin/python3 -c \"import h5py\n"
         "def w(g):\n"
         "    for k in g:\n"
@@ -144,6 +165,10 @@ print("\nreading a store of %d records (best of %d; wall s / cpu s)" %
 print("%-34s" % "" + "".join("%22s" % label(b) for b in builds))
 print("%-34s" % "(writing it: railstore put)" +
       "".join("%11.2f /%8.2f" % m for m in made))
+print("%-34s" % "200 more, into a new store" +
+      "".join("%11.2f /%8.2f" % add[(b, "new")] for b in builds))
+print("%-34s" % ("200 more, into this store") +
+      "".join("%11.2f /%8.2f" % add[(b, "big")] for b in builds))
 for name, cmd in [("railstore ls", "%s ls %s > /dev/null"),
                   ("railstore export -a", "%s export -a %s > /dev/null"),
                   ("h5py: every record's psd", None)]:
@@ -151,6 +176,9 @@ for name, cmd in [("railstore ls", "%s ls %s > /dev/null"),
            best(walk % ("big%d.h5" % i)) for i, b in enumerate(builds)]
     print("%-34s" % name + "".join("%11.2f /%8.2f" % (w[0], c[1])
                                    for w, c in res))
+for b in builds:
+    print("%s: 200 records into %d / into a new store %.2f (cpu)" % (
+        label(b), a.records, add[(b, "big")][1] / add[(b, "new")][1]))
 if not a.keep:
     os.chdir("/")
     shutil.rmtree(work)
