@@ -295,9 +295,24 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 	rf = w->rectmp != NULL ? rail_store_h5open_copy(target, w->rectmp) :
 	    rail_store_h5open(target, 0);
 	if (rf < 0) {
-		rail_error_clear();
-		free(target);		/* its file is gone: take the name */
-		return 0;
+		struct stat sb;
+
+		/*
+		 * Its file is gone, or for a psd damaged (stored again to
+		 * repair it, rail-store(5)): take the name.  Not for a table
+		 * when the file cannot be read (no memory, an I/O error):
+		 * the record would lose its psd.
+		 */
+		if (*only == '\0' || (lstat(target, &sb) < 0 &&
+		    errno == ENOENT)) {
+			rail_error_clear();
+			free(target);
+			return 0;
+		}
+		rail_fail("%s: record %s: cannot read %s%s%s", w->sp.name,
+		    name, target, *rail_error() ? ": " : "", rail_error());
+		free(target);
+		return -1;
 	}
 	r = rail_store_read_rec_only(rf, name, only, 1);
 	if (w->rectmp != NULL && r != NULL)

@@ -165,8 +165,19 @@ same_file(const struct stat *st)
 	    st->st_ctim.tv_nsec == kept.ctim.tv_nsec;
 }
 
-int
-rail_store_probe_keep(const struct spath *sp, hid_t *keep)
+/* The file behind an open handle (sec2: a descriptor), into *st. */
+static int
+handle_stat(hid_t f, struct stat *st)
+{
+	void *h = NULL;
+
+	if (H5Fget_vfd_handle(f, H5P_DEFAULT, &h) < 0 || h == NULL)
+		return -1;
+	return fstat(*(int *)h, st);
+}
+
+static int
+probe_mode(const struct spath *sp, hid_t *keep, int reuse)
 {
 	struct stat st;
 	int s;
@@ -179,13 +190,15 @@ rail_store_probe_keep(const struct spath *sp, hid_t *keep)
 	if (!S_ISREG(st.st_mode))
 		return rail_fail("%s: not a regular file", sp->name);
 	/* Each holder of the handle closes it: one reference each. */
-	if (keep != NULL && same_file(&st) && H5Iinc_ref(kept.f) >= 0) {
+	if (reuse && keep != NULL && same_file(&st) &&
+	    H5Iinc_ref(kept.f) >= 0) {
 		*keep = kept.f;
 		return ST_INDEX;
 	}
 	s = probe_file(sp->name, sp->abs, keep);
+	/* (the file opened, which may be newer than the one stat saw) */
 	if (keep != NULL && s == ST_INDEX && *keep >= 0 &&
-	    H5Iinc_ref(*keep) >= 0) {
+	    handle_stat(*keep, &st) == 0 && H5Iinc_ref(*keep) >= 0) {
 		if (kept.f >= 0)
 			H5Fclose(kept.f);
 		kept.f = *keep;
@@ -196,6 +209,24 @@ rail_store_probe_keep(const struct spath *sp, hid_t *keep)
 		kept.ctim = st.st_ctim;
 	}
 	return s;
+}
+
+int
+rail_store_probe_keep(const struct spath *sp, hid_t *keep)
+{
+	return probe_mode(sp, keep, 1);
+}
+
+/*
+ * Under the store's lock the index is opened afresh: on NFS a stat(2) may
+ * be answered from the client's cache of attributes, where an open gets
+ * the file as the server has it now (close-to-open), and a writer must see
+ * what another host's writer has just committed.
+ */
+static int
+probe_fresh(const struct spath *sp, hid_t *keep)
+{
+	return probe_mode(sp, keep, 0);
 }
 
 static int
@@ -666,7 +697,7 @@ rail_store_begin_write_mode(struct wctx *w, const char *store, int create,
 	}
 	free(lock);
 	/* Another writer may have created or replaced it meanwhile. */
-	if ((s = rail_store_probe_keep(&w->sp, &w->fid)) < 0)
+	if ((s = probe_fresh(&w->sp, &w->fid)) < 0)
 		goto fail;
 	if (s == ST_PACKED) {
 		rail_fail("%s: a packed store is read-only", store);

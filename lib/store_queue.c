@@ -28,7 +28,9 @@ struct qitem {
 	rail_block *b;
 	char *pre;		/* its file in .tmp, NULL when it failed */
 	char *canon;		/* its source, for names alike in the group */
-	char *msg;		/* a failure, reported in order */
+	char *given;		/* its record name in the stream */
+	int failed;
+	char *msg;		/* why, reported in order (NULL: no memory) */
 	void (*done)(void *arg, rail_block *b, int rc);
 	void *arg;
 };
@@ -45,25 +47,77 @@ static struct {
 static void
 item_fail(struct qitem *it)
 {
-	if (it->msg == NULL)
+	if (!it->failed)
 		it->msg = rail_strdup(rail_error());
-	if (it->msg == NULL)
-		rail_error_clear();
+	it->failed = 1;
+	rail_error_clear();
 }
 
-/* An earlier record of the group with k's name and another source. */
-static const struct qitem *
-name_taken(size_t k)
+/* Whether two blocks of the group are of one source (as same_source in
+ * store.c): one path, and for standard input one content. */
+static int
+one_source(const struct qitem *a, const struct qitem *b)
 {
-	const struct qitem *it = &q.v[k];
+	const char *sa = rail_block_get(a->b, "source_sha256");
+	const char *sb = rail_block_get(b->b, "source_sha256");
+
+	if (strcmp(a->canon, b->canon) != 0)
+		return 0;
+	if (strcmp(a->canon, "-") == 0)
+		return sa != NULL && sb != NULL && strcmp(sa, sb) == 0;
+	return 1;
+}
+
+/* Whether record name a lies inside record b, or b inside a. */
+static int
+nested(const char *a, const char *b)
+{
+	size_t na = strlen(a), nb = strlen(b), n = na < nb ? na : nb;
+
+	return na != nb && strncmp(a, b, n) == 0 &&
+	    (na > nb ? a : b)[n] == '/';
+}
+
+/*
+ * A name that the index cannot tell of yet: an earlier record of the
+ * group with k's name and another source, or one inside or around it.
+ * 0, or -1 with the message rail_store_put gives.
+ */
+static int
+name_in_group(const struct wctx *w, size_t k)
+{
+	const struct qitem *it = &q.v[k], *o;
+	const char *name = it->op.pc.final;
 	size_t i;
 
-	for (i = 0; i < k; i++)
-		if (q.v[i].msg == NULL && q.v[i].op.final != NULL &&
-		    strcmp(q.v[i].op.final, it->op.pc.final) == 0 &&
-		    strcmp(q.v[i].canon, it->canon) != 0)
-			return &q.v[i];
-	return NULL;
+	for (i = 0; i < k; i++) {
+		o = &q.v[i];
+		if (o->failed || o->op.final == NULL)
+			continue;
+		if (strcmp(o->op.final, name) == 0 && !one_source(o, it))
+			return rail_fail("%s: record %s is the record of "
+			    "another source (%s); not overwritten",
+			    w->sp.name, name, o->canon);
+		if (nested(o->op.final, name))
+			return rail_fail("%s: record %s would lie inside "
+			    "another record or contain one (a folder named "
+			    "like a record); not stored", w->sp.name, name);
+	}
+	return 0;
+}
+
+/* Back to what w was given before an item that failed. */
+static void
+pending_cut(struct wctx *w, size_t n)
+{
+	while (w->pending.n > n) {
+		free(w->pending.v[--w->pending.n]);
+		w->pending.v[w->pending.n] = NULL;
+	}
+	while (w->pendtarget.n > n) {
+		free(w->pendtarget.v[--w->pendtarget.n]);
+		w->pendtarget.v[w->pendtarget.n] = NULL;
+	}
 }
 
 /* Under the store's lock: each record, then the index once. */
@@ -81,21 +135,22 @@ store_group(void)
 	}
 	for (i = 0; i < q.n; i++) {
 		struct qitem *it = &q.v[i];
-		const struct qitem *o;
+		size_t np = w.pending.n < w.pendtarget.n ? w.pending.n :
+		    w.pendtarget.n;
 
-		if (it->msg != NULL)
+		if (it->failed)
 			continue;
-		if ((o = name_taken(i)) != NULL) {
-			rail_fail("%s: record %s is the record of another "
-			    "source (%s); not overwritten", w.sp.name,
-			    o->op.final, o->canon);
+		if (name_in_group(&w, i) < 0) {
 			item_fail(it);
 			continue;
 		}
 		w.pre = it->pre;
 		it->pre = NULL;
-		if (rail_store_put_one(&w, q.store, &it->op, 1) != 0)
+		if (rail_store_put_one(&w, q.store, &it->op, 1) != 0) {
 			item_fail(it);
+			/* none of its links: the others' commit is theirs */
+			pending_cut(&w, np);
+		}
 		if (w.pre != NULL) {	/* not taken: not stored */
 			unlink(w.pre);
 			free(w.pre);
@@ -116,7 +171,7 @@ store_group(void)
 		for (i = 0; i < q.n; i++) {
 			struct qitem *it = &q.v[i];
 
-			if (it->msg != NULL)
+			if (it->failed)
 				continue;
 			if (commit < 0 && !it->op.verify) {
 				rail_fail("%s", why != NULL ? why :
@@ -130,8 +185,19 @@ store_group(void)
 		free(why);
 	}
 	for (i = 0; i < q.n; i++)
-		rail_store_put_done(&w, &q.v[i].op, q.v[i].msg == NULL);
+		rail_store_put_done(&w, &q.v[i].op, !q.v[i].failed);
 	rail_store_end_write(&w);
+	/* The group commit to disk, if due: its failure is each record's. */
+	if (rail_store_sync_due() < 0)
+		for (i = 0; i < q.n; i++)
+			if (!q.v[i].failed) {
+				char *why = rail_strdup(rail_error());
+
+				rail_fail("%s", why != NULL ? why :
+				    "cannot flush to disk");
+				free(why);
+				item_fail(&q.v[i]);
+			}
 }
 
 int
@@ -166,18 +232,24 @@ rail_store_flush(void)
 				unlink(it->pre);
 				free(it->pre);
 			}
-			if (it->msg != NULL) {
-				rail_fail("%s", it->msg);
+			if (it->failed) {
+				/* not stored: the stream's own name */
+				if (it->given != NULL && strcmp(it->given,
+				    rail_block_record(it->b)) != 0 &&
+				    rail_block_set_record(it->b,
+				    it->given) < 0)
+					rail_error_clear();
+				rail_fail("%s", it->msg != NULL ? it->msg :
+				    "out of memory");
 				rc = -1;
 			}
-			it->done(it->arg, it->b, it->msg != NULL ? -1 : 0);
+			it->done(it->arg, it->b, it->failed ? -1 : 0);
 			free(it->msg);
 			free(it->canon);
+			free(it->given);
 		}
 		free(v);
 	}
-	if (rail_store_sync_due() < 0)
-		rc = -1;
 	return rc;
 }
 
@@ -232,7 +304,9 @@ rail_store_put_queued(const char *store, rail_block *b,
 	it->arg = arg;
 	it->op.b = it->op.pc.b = b;
 	it->op.renamed = b;
-	if (!rail_store_valid_record(rail_block_record(b))) {
+	if ((it->given = rail_strdup(rail_block_record(b))) == NULL)
+		item_fail(it);
+	else if (!rail_store_valid_record(rail_block_record(b))) {
 		rail_fail("%s: invalid record name '%s'", store,
 		    rail_block_record(b));
 		item_fail(it);
