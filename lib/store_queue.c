@@ -203,16 +203,19 @@ store_group(void)
 int
 rail_store_flush(void)
 {
+	static int busy;	/* the group's own sync calls back here */
 	size_t i, n = q.n;
 	int rc = 0;
 
-	if (n == 0)
+	if (n == 0 || busy)
 		return 0;
+	busy = 1;
 	if (q.open)
 		store_group();
 	else
 		for (i = 0; i < n; i++)
 			item_fail(&q.v[i]);
+	busy = 0;
 	if (q.open)
 		rail_store_end_write(&q.w);
 	q.open = 0;

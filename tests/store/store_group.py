@@ -73,4 +73,16 @@ t.ok(not [n for n in os.listdir("u.h5.d/y/ch1")] if
 rc2, out2, err2 = put("u.h5", psd_block("y/ch1/w/ch1", "", 3, n=65))
 t.ok(rc2 == 1 and "inside another record" in err2,
      "against the index: the same refusal", err2)
+
+# A writer of many groups, for more than a second: the group commit to
+# disk (a second after the first unflushed write) comes due while a group
+# is being stored (it once called back into the group it was storing).
+text = "".join(psd_block("many/r%04d/ch1" % i, "many/r%04d.wav" % i, i, n=65)
+               for i in range(700))
+rc, out, err = put("v.h5", text)
+with h5py.File("v.h5", "r") as f:
+    got = records(f)
+t.ok(rc == 0 and len(got) == 700 and len(parse_stream(out)) == 700,
+     "700 records in one run: all stored and passed on", (rc, err[-500:],
+                                                          len(got)))
 t.done()
