@@ -301,16 +301,17 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 		 * Its file is gone, or for a psd damaged (stored again to
 		 * repair it, rail-store(5)): take the name.  Not for a table
 		 * when the file cannot be read (no memory, an I/O error):
-		 * the record would lose its psd.
+		 * the record would lose its other tables.
 		 */
-		if (*only == '\0' || (lstat(target, &sb) < 0 &&
-		    errno == ENOENT)) {
+		if (strcmp(rail_block_table(b), "psd") == 0 ||
+		    (lstat(target, &sb) < 0 && errno == ENOENT)) {
 			rail_error_clear();
 			free(target);
 			return 0;
 		}
-		rail_fail("%s: record %s: cannot read %s%s%s", w->sp.name,
-		    name, target, *rail_error() ? ": " : "", rail_error());
+		rail_fail("%s: record %s: its file cannot be read (%s); store "
+		    "its psd again to repair it; not stored", w->sp.name, name,
+		    rail_error());
 		free(target);
 		return -1;
 	}

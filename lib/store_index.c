@@ -63,6 +63,17 @@ rail_store_mark_dirty(const char *dir)
 	}
 }
 
+/* A failed flush to disk that no caller could report (a group whose
+ * every record failed otherwise): the next rail_store_sync returns it. */
+static char *sync_kept;
+
+void
+rail_store_sync_keep(const char *msg)
+{
+	if (sync_kept == NULL && (sync_kept = rail_strdup(msg)) == NULL)
+		rail_error_clear();
+}
+
 int
 rail_store_sync(void)
 {
@@ -89,6 +100,10 @@ rail_store_sync(void)
 		sync();
 		dirty_unlisted = 0;
 	}
+	if (rc == 0 && sync_kept != NULL)
+		rc = rail_fail("%s", sync_kept);
+	free(sync_kept);
+	sync_kept = NULL;
 	return rc;
 }
 

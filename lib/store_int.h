@@ -170,6 +170,8 @@ struct rec *rail_store_read_rec(hid_t g, const char *record);
 
 /* store_index.c */
 double rail_store_mono_now(void);
+/* A flush failure for the next rail_store_sync to return. */
+void rail_store_sync_keep(const char *msg);
 void rail_store_mark_dirty(const char *dir);
 int rail_store_sync_due(void);
 int rail_store_probe_keep(const struct spath *sp, hid_t *keep);

@@ -187,17 +187,24 @@ store_group(void)
 	for (i = 0; i < q.n; i++)
 		rail_store_put_done(&w, &q.v[i].op, !q.v[i].failed);
 	rail_store_end_write(&w);
-	/* The group commit to disk, if due: its failure is each record's. */
-	if (rail_store_sync_due() < 0)
+	/* The group commit to disk, if due: its failure is each stored
+	 * record's, or, when none was, the writer's (rail_store_sync). */
+	if (rail_store_sync_due() < 0) {
+		char *why = rail_strdup(rail_error());
+		int told = 0;
+
 		for (i = 0; i < q.n; i++)
 			if (!q.v[i].failed) {
-				char *why = rail_strdup(rail_error());
-
 				rail_fail("%s", why != NULL ? why :
 				    "cannot flush to disk");
-				free(why);
 				item_fail(&q.v[i]);
+				told = 1;
 			}
+		if (!told)
+			rail_store_sync_keep(why != NULL ? why :
+			    "cannot flush to disk");
+		free(why);
+	}
 }
 
 int

@@ -7,11 +7,12 @@ trusted as a whole."""
 import os
 import subprocess
 import tempfile
+import time
 
 import h5py
 
 from railtest import Tap, parse_stream, tool
-from storegen import psd_block, psd_data, records, same_bits
+from storegen import peaks_block, psd_block, psd_data, records, same_bits
 
 t = Tap()
 tmp = tempfile.mkdtemp(prefix="store_group.")
@@ -74,15 +75,43 @@ rc2, out2, err2 = put("u.h5", psd_block("y/ch1/w/ch1", "", 3, n=65))
 t.ok(rc2 == 1 and "inside another record" in err2,
      "against the index: the same refusal", err2)
 
-# A writer of many groups, for more than a second: the group commit to
-# disk (a second after the first unflushed write) comes due while a group
-# is being stored (it once called back into the group it was storing).
-text = "".join(psd_block("many/r%04d/ch1" % i, "many/r%04d.wav" % i, i, n=65)
-               for i in range(700))
-rc, out, err = put("v.h5", text)
+# A writer whose records come slowly: groups are stored as time passes,
+# and the group commit to disk (a second after the first unflushed write)
+# comes due while a group is being stored (it once called back into the
+# group it was storing, and crashed).
+p = subprocess.Popen([tool("railstore"), "put", "v.h5"], stdin=subprocess.PIPE,
+                     stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+for i in range(12):
+    p.stdin.write(psd_block("slow/r%02d/ch1" % i, "slow/r%02d.wav" % i, i,
+                            n=65).encode())
+    p.stdin.flush()
+    time.sleep(0.18)
+out, err = p.communicate()
 with h5py.File("v.h5", "r") as f:
     got = records(f)
-t.ok(rc == 0 and len(got) == 700 and len(parse_stream(out)) == 700,
-     "700 records in one run: all stored and passed on", (rc, err[-500:],
-                                                          len(got)))
+t.ok(p.returncode == 0 and len(got) == 12 and
+     len(parse_stream(out.decode())) == 12,
+     "12 records over 2 s: all stored and passed on",
+     (p.returncode, err.decode()[-500:], len(got)))
+
+# A record whose file is damaged (a power cut; railstore check names it):
+# a table is not added to it (that would make a record of the table
+# alone), and storing its psd again repairs it.
+rc, out, err = put("d.h5", psd_block("dmg/ch1", "dmg.wav", 1, n=65))
+path = "d.h5.d/dmg/ch1.h5"
+size = os.path.getsize(path)
+with open(path, "r+b") as fh:
+    fh.write(b"\xff" * size)
+rc, out, err = put("d.h5", peaks_block("dmg/ch1", "dmg.wav", 1))
+with open(path, "rb") as fh:
+    same = fh.read() == b"\xff" * size
+t.ok(rc == 1 and "cannot be read" in err and "psd again" in err and same,
+     "peaks for a damaged record: refused, its file left as it is",
+     (rc, err))
+rc, out, err = put("d.h5", psd_block("dmg/ch1", "dmg.wav", 1, n=65) +
+                   peaks_block("dmg/ch1", "dmg.wav", 1))
+with h5py.File("d.h5", "r") as f:
+    tabs = sorted(f["records/dmg/ch1"])
+t.ok(rc == 0 and tabs == ["peaks", "psd"],
+     "its psd stored again, then its peaks: repaired", (rc, err, tabs))
 t.done()
