@@ -158,8 +158,10 @@ probe_file(const char *name, const char *path, hid_t *keep)
  * The index this process opened last, kept open while it is the file at
  * its path: an index is never edited, only replaced (renamed over), so the
  * same file (device, inode, size, modification and change times) is the
- * same index, and a writer of many tables (railpeaks, railmatch) opens it
- * once, not once a table.  Held open, its inode is not reused.
+ * same index, and a writer of many tables (railpeaks, railmatch) or a
+ * reader of many records (railstore export -a) opens it once, not once a
+ * table.  Held open, its inode is not reused.  Not under the store's lock
+ * (probe_fresh).
  */
 static struct {
 	dev_t dev;
@@ -180,13 +182,18 @@ same_file(const struct stat *st)
 	    st->st_ctim.tv_nsec == kept.ctim.tv_nsec;
 }
 
-/* The file behind an open handle (sec2: a descriptor), into *st. */
+/* The file behind an open handle of the sec2 driver (a descriptor), into
+ * *st; -1 for another driver. */
 static int
 handle_stat(hid_t f, struct stat *st)
 {
+	hid_t p = H5Fget_access_plist(f);
 	void *h = NULL;
+	int sec2 = p >= 0 && H5Pget_driver(p) == H5FD_SEC2;
 
-	if (H5Fget_vfd_handle(f, H5P_DEFAULT, &h) < 0 || h == NULL)
+	if (p >= 0)
+		H5Pclose(p);
+	if (!sec2 || H5Fget_vfd_handle(f, H5P_DEFAULT, &h) < 0 || h == NULL)
 		return -1;
 	return fstat(*(int *)h, st);
 }

@@ -8,8 +8,10 @@
  * shared flock), and the group is stored together: under one lock, each
  * record's claim and rename as rail_store_put makes them, then one index
  * update for all.  A record is stored, and reported so (done), only then:
- * a writer killed before has stored nothing of the group, and leaves only
- * files in .tmp, which the next writer removes.
+ * a writer killed before has stored nothing of the group, and leaves files
+ * in .tmp, which the next writer removes, or record files renamed into
+ * place that the index does not name yet (railstore check mentions them;
+ * the record's next store replaces its file).
  */
 #include "store.h"
 #include "store_int.h"
@@ -18,8 +20,9 @@
 #include <string.h>
 #include <unistd.h>
 
-/* A group is stored when it has this many records or its first is this
- * old: a reader of the writer's stream waits no longer for a record. */
+/* A group is stored when it has this many records, or when its first is
+ * this old at the writer's next record (or, railwelch, next read): a
+ * reader of the writer's stream waits about no longer for a record. */
 #define QUEUE_MAX 64
 #define QUEUE_S 0.25
 
@@ -161,8 +164,8 @@ store_group(void)
 	{
 		char *why = commit < 0 ? rail_strdup(rail_error()) : NULL;
 
-		if (w.fid < 0 && (w.fid = rail_store_h5open(w.sp.abs, 0)) < 0)
-			rail_fail("%s: cannot open the index", q.store);
+		if (w.fid < 0)
+			w.fid = rail_store_h5open(w.sp.abs, 0);
 		/*
 		 * Stored is what the index leads to: a new record's link was
 		 * checked by the commit, a replaced record's is checked here
@@ -177,8 +180,11 @@ store_group(void)
 				rail_fail("%s", why != NULL ? why :
 				    "the index could not be written");
 				item_fail(it);
-			} else if (w.fid < 0 ||
-			    rail_store_verify_link(&w, w.fid,
+			} else if (w.fid < 0) {
+				rail_fail("%s: cannot open the index",
+				    q.store);
+				item_fail(it);
+			} else if (rail_store_verify_link(&w, w.fid,
 			    it->op.final) < 0)
 				item_fail(it);
 		}
