@@ -719,7 +719,9 @@ rail_store_put_one(struct wctx *w, const char *store, struct putop *op,
 		/* New peaks make the old matches stale (psd -> peaks ->
 		 * matches); a new psd makes a new record, below.  The whole
 		 * record is rewritten: read it all. */
-		hid_t rf = rail_store_h5open(oldfile, 0);
+		/* (from the copy claim_name read, when it kept one) */
+		hid_t rf = w->recf >= 0 ? w->recf : rail_store_h5open(oldfile,
+		    0);
 
 		rail_store_rec_free(old);
 		old = NULL;
@@ -729,7 +731,8 @@ rail_store_put_one(struct wctx *w, const char *store, struct putop *op,
 			goto out;
 		}
 		r = rail_store_read_rec(rf, final);
-		H5Fclose(rf);
+		if (rf != w->recf)
+			H5Fclose(rf);
 		if (r == NULL) {
 			rail_error_prefix(store);
 			goto out;
