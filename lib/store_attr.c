@@ -127,55 +127,93 @@ vlen_str(H5T_cset_t cset)
 }
 
 /*
+ * What writing attributes needs, made once for a table rather than for each
+ * of its attributes: the scalar dataspace and the two string types.
+ */
+int
+rail_store_attrw_open(struct attrw *aw)
+{
+	aw->space = H5Screate(H5S_SCALAR);
+	aw->utf8 = vlen_str(H5T_CSET_UTF8);
+	aw->ascii = vlen_str(H5T_CSET_ASCII);
+	if (aw->space < 0 || aw->utf8 < 0 || aw->ascii < 0) {
+		rail_store_attrw_close(aw);
+		return rail_fail("cannot make the attributes' types");
+	}
+	return 0;
+}
+
+void
+rail_store_attrw_close(struct attrw *aw)
+{
+	if (aw->space >= 0)
+		H5Sclose(aw->space);
+	if (aw->utf8 >= 0)
+		H5Tclose(aw->utf8);
+	if (aw->ascii >= 0)
+		H5Tclose(aw->ascii);
+	aw->space = aw->utf8 = aw->ascii = -1;
+}
+
+/*
  * A scalar, variable-length string attribute: UTF-8, or, when the value
  * is not UTF-8 (a file name in another encoding), its bytes labelled ASCII
  * rather than mislabelled (rail-store(5), Layout).
  */
 int
-rail_store_attr_put_string(hid_t loc, const char *key, const char *val)
+rail_store_attrw_string(const struct attrw *aw, hid_t loc, const char *key,
+    const char *val)
 {
-	hid_t t = vlen_str(rail_store_utf8_valid(val) ? H5T_CSET_UTF8 :
-	    H5T_CSET_ASCII);
-	hid_t s = H5Screate(H5S_SCALAR), a;
+	hid_t t = rail_store_utf8_valid(val) ? aw->utf8 : aw->ascii, a;
 	int rc = -1;
 
-	a = H5Acreate2(loc, key, t, s, H5P_DEFAULT, H5P_DEFAULT);
+	a = H5Acreate2(loc, key, t, aw->space, H5P_DEFAULT, H5P_DEFAULT);
 	if (a >= 0) {
 		rc = H5Awrite(a, t, &val) < 0 ? -1 : 0;
 		H5Aclose(a);
 	}
-	H5Tclose(t);
-	H5Sclose(s);
 	if (rc < 0)
 		return rail_fail("cannot write attribute %s", key);
 	return 0;
 }
 
+int
+rail_store_attr_put_string(hid_t loc, const char *key, const char *val)
+{
+	struct attrw aw;
+	int rc;
+
+	if (rail_store_attrw_open(&aw) < 0)
+		return -1;
+	rc = rail_store_attrw_string(&aw, loc, key, val);
+	rail_store_attrw_close(&aw);
+	return rc;
+}
+
 static int
-attr_put(hid_t loc, const char *key, const char *val)
+attr_put(const struct attrw *aw, hid_t loc, const char *key,
+    const char *val)
 {
 	long long ll;
 	double d;
-	hid_t s, a;
+	hid_t a;
 	int rc = -1, k = value_kind(key, val, &ll, &d);
 
 	if (k == K_STR)
-		return rail_store_attr_put_string(loc, key, val);
-	s = H5Screate(H5S_SCALAR);
+		return rail_store_attrw_string(aw, loc, key, val);
 	if (k == K_INT) {
-		a = H5Acreate2(loc, key, H5T_STD_I64LE, s, H5P_DEFAULT,
+		a = H5Acreate2(loc, key, H5T_STD_I64LE, aw->space, H5P_DEFAULT,
 		    H5P_DEFAULT);
 		if (a >= 0)
 			rc = H5Awrite(a, H5T_NATIVE_LLONG, &ll);
 	} else {
-		a = H5Acreate2(loc, key, H5T_IEEE_F64LE, s, H5P_DEFAULT,
-		    H5P_DEFAULT);
+		a = H5Acreate2(loc, key, H5T_IEEE_F64LE, aw->space,
+		    H5P_DEFAULT, H5P_DEFAULT);
 		if (a >= 0)
 			rc = H5Awrite(a, H5T_NATIVE_DOUBLE, &d);
 	}
 	if (a >= 0)
 		H5Aclose(a);
-	H5Sclose(s);
 	if (rc < 0)
 		return rail_fail("cannot write attribute %s", key);
 	return 0;
@@ -293,13 +331,27 @@ rail_store_attrs_read(hid_t loc, rail_block *b)
 }
 
 int
-rail_store_attrs_write(hid_t loc, const rail_block *b)
+rail_store_attrw_block(const struct attrw *aw, hid_t loc,
+    const rail_block *b)
 {
 	size_t i;
 
 	for (i = 0; i < rail_block_nmeta(b); i++)
-		if (attr_put(loc, rail_block_meta_key(b, i),
+		if (attr_put(aw, loc, rail_block_meta_key(b, i),
 		    rail_block_meta_value(b, i)) < 0)
 			return -1;
 	return 0;
+}
+
+int
+rail_store_attrs_write(hid_t loc, const rail_block *b)
+{
+	struct attrw aw;
+	int rc;
+
+	if (rail_store_attrw_open(&aw) < 0)
+		return -1;
+	rc = rail_store_attrw_block(&aw, loc, b);
+	rail_store_attrw_close(&aw);
+	return rc;
 }

@@ -246,6 +246,23 @@ rail_store_gcpl_new(void)
 	return p;
 }
 
+/*
+ * A group's header made, at once, large enough for its nattrs attributes
+ * and nlinks links.  HDF5 otherwise grows it a message at a time, and each
+ * growth searches the whole header: for a table of 60 attributes and a
+ * dozen columns that search was a quarter of the cost of storing it
+ * (bench/store).  The size is HDF5's estimate for links (H5Pset_est_link_info);
+ * an attribute of ours takes about the room of one and a half links of a
+ * 24-byte name.
+ */
+void
+rail_store_gcpl_size(hid_t gcpl, size_t nattrs, size_t nlinks)
+{
+	size_t est = nlinks + nattrs + nattrs / 2 + 2;
+
+	H5Pset_est_link_info(gcpl, (unsigned)(est < 400 ? est : 400), 24);
+}
+
 /* All n bytes of p to fd; 0, or -1 with errno set. */
 static int
 write_all(int fd, const char *p, size_t n)
@@ -326,8 +343,8 @@ rail_store_lookup3(const unsigned char *k, size_t n)
  * specification, II.A, version 2).  Versions 0 and 1 carry no sum.  0, or
  * -1 for an image this does not know, which is then not written.
  */
-static int
-superblock_sum(unsigned char *img, size_t n)
+int
+rail_store_superblock_sum(unsigned char *img, size_t n)
 {
 	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
 	    0x1a, '\n' };
@@ -372,7 +389,7 @@ rail_store_h5close_write(hid_t f, const char *path)
 	}
 	/* In memory only: nothing of this close can fail on the disk. */
 	H5Fclose(f);
-	if (superblock_sum((unsigned char *)img, (size_t)n) < 0) {
+	if (rail_store_superblock_sum((unsigned char *)img, (size_t)n) < 0) {
 		free(img);
 		return rail_fail("cannot write %s: HDF5 gave a file image of "
 		    "an unknown layout", path);
@@ -403,6 +420,8 @@ rail_store_h5create_drv(const char *path, int core)
 	H5Pset_attr_creation_order(fc, H5P_CRT_ORDER_TRACKED |
 	    H5P_CRT_ORDER_INDEXED);
 	H5Pset_attr_phase_change(fc, ATTR_COMPACT, ATTR_COMPACT - 16);
+	/* The root of a record: its dozen attributes and four tables. */
+	rail_store_gcpl_size(fc, 12, 4);
 	f = H5Fcreate(path, H5F_ACC_TRUNC, fc, fa);
 	H5Pclose(fc);
 	H5Pclose(fa);

@@ -117,6 +117,7 @@ void rail_store_h5_quiet(void);
 hid_t rail_store_h5open(const char *path, int rdwr);
 hid_t rail_store_h5open_copy(const char *from, const char *tmp);
 hid_t rail_store_gcpl_new(void);
+void rail_store_gcpl_size(hid_t gcpl, size_t nattrs, size_t nlinks);
 hid_t rail_store_h5create_drv(const char *path, int core);
 hid_t rail_store_h5create(const char *path);
 /*
@@ -125,6 +126,9 @@ hid_t rail_store_h5create(const char *path);
  * closed whatever happens.  0, or -1 with a message naming path and the
  * system's reason ("No space left on device").
  */
+/* The superblock of an image of a file open for writing summed again, as
+ * HDF5 sums it at close; -1 for an image of unknown layout. */
+int rail_store_superblock_sum(unsigned char *img, size_t n);
 int rail_store_h5close_write(hid_t f, const char *path);
 /* The lookup3 hash (B. Jenkins 2006, "hashlittle", initial value 0) with
  * which HDF5 sums its metadata. */
@@ -143,6 +147,16 @@ int rail_store_link_names(hid_t g, struct strv *sv, int byname);
 int rail_store_object_type(hid_t loc, const char *name);
 
 /* store_attr.c */
+/* Made once for many attributes (a table's): their dataspace and types. */
+struct attrw {
+	hid_t space, utf8, ascii;
+};
+int rail_store_attrw_open(struct attrw *aw);
+void rail_store_attrw_close(struct attrw *aw);
+int rail_store_attrw_string(const struct attrw *aw, hid_t loc,
+    const char *key, const char *val);
+int rail_store_attrw_block(const struct attrw *aw, hid_t loc,
+    const rail_block *b);
 int rail_store_attr_put_string(hid_t loc, const char *key, const char *val);
 char *rail_store_attr_get(hid_t loc, const char *name);
 int rail_store_attrs_read(hid_t loc, rail_block *b);

@@ -211,7 +211,8 @@ rail_store_write_table(hid_t loc, const rail_block *t)
 	size_t j, nc = rail_block_ncols(t);
 	hsize_t n = rail_block_nrows(t);
 	hid_t gcpl = rail_store_gcpl_new(), lcpl = rail_store_lcpl_new(0, ""),
-	    g, *ds;
+	    g, *ds = NULL;
+	struct attrw aw = { -1, -1, -1 };
 	long fj = -1;
 	int rc = -1;
 
@@ -220,6 +221,7 @@ rail_store_write_table(hid_t loc, const rail_block *t)
 		H5Pclose(lcpl);
 		return rail_fail("table name '%s' cannot be stored", tname);
 	}
+	rail_store_gcpl_size(gcpl, rail_block_nmeta(t) + 1, nc);
 	g = H5Gcreate2(loc, tname, lcpl, gcpl, H5P_DEFAULT);
 	H5Pclose(gcpl);
 	if (g < 0) {
@@ -230,13 +232,14 @@ rail_store_write_table(hid_t loc, const rail_block *t)
 		goto out;
 	for (j = 0; j < nc; j++)
 		ds[j] = -1;
-	if (rail_store_attrs_write(g, t) < 0)
+	if (rail_store_attrw_open(&aw) < 0 ||
+	    rail_store_attrw_block(&aw, g, t) < 0)
 		goto out;
 	{
 		char hex[65];
 
 		rail_table_digest(t, hex);
-		if (rail_store_attr_put_string(g, DIGEST_ATTR, hex) < 0)
+		if (rail_store_attrw_string(&aw, g, DIGEST_ATTR, hex) < 0)
 			goto out;
 	}
 	for (j = 0; j < nc; j++) {
@@ -272,7 +275,7 @@ rail_store_write_table(hid_t loc, const rail_block *t)
 			rail_fail("cannot write dataset %s/%s", tname, cn);
 			goto out;
 		}
-		if (rail_store_attr_put_string(ds[j], "units",
+		if (rail_store_attrw_string(&aw, ds[j], "units",
 		    u != NULL && *u ? u : "1") < 0)
 			goto out;
 		if (strcmp(cn, "freq_hz") == 0 && fj < 0)
@@ -300,6 +303,7 @@ out:
 			if (ds[j] >= 0)
 				H5Dclose(ds[j]);
 	free(ds);
+	rail_store_attrw_close(&aw);
 	H5Pclose(lcpl);
 	H5Gclose(g);
 	return rc;
