@@ -101,6 +101,14 @@ int rail_store_flush(void);
 /* The same when the group is due; 0 when nothing is. */
 int rail_store_flush_due(void);
 /*
+ * The same for a writer whose reader has nothing left to read (railwelch
+ * -o into a pipe that is empty): the group is due sooner, once it has
+ * waited four times what storing the last group took, so that the next
+ * tool starts at once and gets records steadily, while the index update
+ * (longer in a larger store) stays a small part of the time.
+ */
+int rail_store_flush_idle(void);
+/*
  * The group commit: every store call makes its records visible at once and
  * safe from a kill of the writer (rename(2)); this flushes to disk what the
  * process has stored since the last call, so that it also survives a power

@@ -25,6 +25,10 @@
  * reader of the writer's stream waits about no longer for a record. */
 #define QUEUE_MAX 64
 #define QUEUE_S 0.25
+/* A group whose records a reader waits for (rail_store_flush_idle) is
+ * stored once it has waited this many times what storing the last group
+ * took: the index update then costs at most about a quarter of the time. */
+#define IDLE_RATIO 16
 
 struct qitem {
 	struct putop op;
@@ -45,6 +49,7 @@ static struct {
 	struct qitem *v;
 	size_t n, cap;
 	double since;
+	double cost;		/* how long the last group took to store */
 } q;
 
 static void
@@ -223,8 +228,12 @@ rail_store_flush(void)
 	if (n == 0 || busy)
 		return 0;
 	busy = 1;
-	if (q.open)
+	if (q.open) {
+		double t0 = rail_store_mono_now();
+
 		store_group();
+		q.cost = rail_store_mono_now() - t0;
+	}
 	else
 		for (i = 0; i < n; i++)
 			item_fail(&q.v[i]);
@@ -276,6 +285,14 @@ rail_store_flush_due(void)
 	    rail_store_mono_now() - q.since >= QUEUE_S))
 		return rail_store_flush();
 	return 0;
+}
+
+int
+rail_store_flush_idle(void)
+{
+	if (q.n > 0 && rail_store_mono_now() - q.since >= IDLE_RATIO * q.cost)
+		return rail_store_flush();
+	return rail_store_flush_due();
 }
 
 int

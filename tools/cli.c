@@ -8,6 +8,9 @@
 
 #include <getopt.h>
 #include <malloc.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "escape.h"
@@ -178,6 +181,148 @@ cli_warn_stdout(const char *msg)
 	stdout_reported = 1;
 }
 
+/*
+ * The spool (cli_spool): blocks formatted and waiting for the reader of
+ * stdout, oldest first.
+ */
+struct chunk {
+	char *p;
+	size_t n, off;
+	struct chunk *next;
+};
+static struct chunk *spool_head, *spool_tail;
+static size_t spool_bytes;
+static int spool_on, spool_fifo;
+
+/* Past this much output held, the writer waits for its reader. */
+#define SPOOL_MAX ((size_t)64 << 20)
+
+/*
+ * Write what is spooled: all of it (wait), or only what the pipe takes
+ * now.  A pipe that polls writable has a free page, so that a write of
+ * PIPE_BUF (4096 on Linux) does not block.  -1 with errno on a write error.
+ */
+static int
+spool_write(int wait)
+{
+	while (spool_head != NULL) {
+		struct chunk *c = spool_head;
+		size_t k = c->n - c->off;
+		ssize_t w;
+
+		if (!wait) {
+			struct pollfd pf = { STDOUT_FILENO, POLLOUT, 0 };
+			int r = poll(&pf, 1, 0);
+
+			if (r < 0 && errno == EINTR)
+				continue;
+			if (r <= 0)
+				return 0;
+			if (k > 4096)
+				k = 4096;
+		}
+		if ((w = write(STDOUT_FILENO, c->p + c->off, k)) < 0) {
+			if (errno == EINTR)
+				continue;
+			return -1;
+		}
+		c->off += (size_t)w;
+		spool_bytes -= (size_t)w;
+		if (c->off == c->n) {
+			spool_head = c->next;
+			if (spool_head == NULL)
+				spool_tail = NULL;
+			free(c->p);
+			free(c);
+		}
+	}
+	return 0;
+}
+
+static void
+spool_fail(void)
+{
+	cli_warn_stdout(strerror(errno));
+	spool_on = 0;
+	exit(CLI_EXIT_DATA);
+}
+
+/* Nothing spooled is lost on a path that exits without cli_finish. */
+static void
+spool_atexit(void)
+{
+	if (spool_on && spool_write(1) < 0)
+		cli_warn_stdout(strerror(errno));
+	spool_on = 0;
+}
+
+void
+cli_spool(void)
+{
+	struct stat st;
+
+	if (spool_on || fstat(STDOUT_FILENO, &st) < 0 ||
+	    !(S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode)))
+		return;
+	if (fflush(stdout) == EOF || atexit(spool_atexit) != 0)
+		return;
+	spool_on = 1;
+	spool_fifo = S_ISFIFO(st.st_mode);
+}
+
+void
+cli_spool_drain(void)
+{
+	if (spool_on && spool_write(0) < 0)
+		spool_fail();
+}
+
+int
+cli_reader_waiting(void)
+{
+	int n;
+
+	/* (FIONREAD tells a pipe's unread bytes from either end; on a
+	 * socket it would tell this end's.) */
+	return spool_on && spool_fifo && spool_head == NULL &&
+	    ioctl(STDOUT_FILENO, FIONREAD, &n) == 0 && n == 0;
+}
+
+/* b, formatted, at the end of the spool. */
+static void
+spool_block(const rail_block *b)
+{
+	struct chunk *c = rail_calloc(1, sizeof *c);
+	FILE *m;
+	int rc;
+
+	if (c == NULL || (m = open_memstream(&c->p, &c->n)) == NULL)
+		cli_out_of_memory();
+	rc = rail_block_write(m, b);
+	if (fclose(m) != 0 || rc < 0) {
+		free(c->p);
+		free(c);
+		if (rc < 0) {
+			cli_warn_stdout(rail_error());
+			exit(CLI_EXIT_DATA);
+		}
+		cli_out_of_memory();
+	}
+	if (c->n == 0) {
+		free(c->p);
+		free(c);
+		return;
+	}
+	if (spool_tail != NULL)
+		spool_tail->next = c;
+	else
+		spool_head = c;
+	spool_tail = c;
+	spool_bytes += c->n;
+	if (spool_write(spool_bytes > SPOOL_MAX) < 0)
+		spool_fail();
+}
+
 int
 cli_finish(int status)
 {
@@ -187,6 +332,11 @@ cli_finish(int status)
 		cli_warn(NULL, "%s", rail_error());
 		if (status == CLI_EXIT_OK)
 			status = CLI_EXIT_DATA;
+	}
+	if (spool_on && spool_write(1) < 0) {
+		cli_warn_stdout(strerror(errno));
+		spool_on = 0;
+		return CLI_EXIT_DATA;
 	}
 	if (fflush(stdout) == EOF || ferror(stdout)) {
 		cli_warn_stdout(strerror(errno));
@@ -234,6 +384,10 @@ cli_write_block(const rail_block *b)
 		rail_block_write(stdout, b);
 		cli_warn(NULL, "%s", rail_error());
 		exit(cli_finish(CLI_EXIT_DATA));
+	}
+	if (spool_on) {
+		spool_block(b);
+		return;
 	}
 	if (rail_block_write(stdout, b) < 0 || fflush(stdout) == EOF) {
 		cli_warn_stdout(rail_error());

@@ -63,6 +63,18 @@ int cli_each_block(const char *name, FILE *f,
  * which rail_block_write remembers).
  */
 void cli_write_block(const rail_block *b);
+/*
+ * From now on, when stdout is a pipe, cli_write_block keeps what the pipe
+ * does not take at once in memory (up to 64 MiB, then it waits) instead of
+ * waiting for the reader: railwelch -o passes on a group of records at
+ * once, when the group is stored, and would otherwise stop its analysis
+ * until the next tool has read them all.  cli_spool_drain writes what the
+ * pipe takes now; cli_finish, or exit, writes the rest.
+ */
+void cli_spool(void);
+void cli_spool_drain(void);
+/* Whether the reader of the spooled stdout has read everything written. */
+int cli_reader_waiting(void);
 /* "prog: out of memory" (or rail_error()'s message when it says so) and
  * exit 1, in every tool and wherever it happens. */
 noreturn void cli_out_of_memory(void);

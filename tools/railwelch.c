@@ -835,7 +835,11 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		nread += got;
 		/* Records of earlier files or passages are not held back by a
 		 * long recording. */
-		rail_store_flush_due();
+		cli_spool_drain();
+		if (cli_reader_waiting())
+			rail_store_flush_idle();
+		else
+			rail_store_flush_due();
 		if (progress && now() - t_last > 0.25 && now() - t0 > 1) {
 			t_last = now();
 			p = rail_recording_progress(r);
@@ -1017,6 +1021,8 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			if (nm == NULL)
 				goto out;
 			rail_store_put_queued(o.store_abs, b, stored, nm);
+			if (cli_reader_waiting())
+				rail_store_flush_idle();
 			b = NULL;
 			continue;
 		}
@@ -1254,8 +1260,13 @@ main(int argc, char **argv)
 	    (o.nfsc > 1 && o.nfsc != o.nchan)))
 		cli_usage_error("--unit, --sensitivity, --full-scale: one value "
 		    "or one per channel (%zu)", o.nchan);
-	if (o.store != NULL)
+	if (o.store != NULL) {
 		absolute_store();
+		/* Records are passed on a group at a time (rail_store_put_queued):
+		 * what the next tool has not read yet waits in memory, not this
+		 * run's analysis. */
+		cli_spool();
+	}
 	if (argc == 0) {
 		argc = 1;
 		argv = (char **)&defpath;
