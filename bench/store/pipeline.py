@@ -6,7 +6,9 @@ under xargs -P 2 against one; then a store of 10,000 records: 200 more
 stored into it against into a new store, and reading it (railstore ls,
 railstore export -a, h5py).  Wall time and CPU time (user + system of the
 children) are printed; the machine may be shared, so the CPU time is the
-steadier figure.  Give a reference build (e.g. of the previous
+steadier figure.  Then what HDF5 alone costs a record of the store's
+layout (bench/store/floor.c, built here against each build's librail.a),
+beside the analysis.  Give a reference build (e.g. of the previous
 commit) to print its figures beside these for the same inputs.
 
     /usr/bin/python3 bench/store/pipeline.py [BUILD] [REF_BUILD] [-n 200]
@@ -88,9 +90,15 @@ half = (a.n + 1) // 2
 print("pipeline, %d pass-bys (best of %d; wall s / cpu s)" % (a.n, a.repeat))
 print("%-34s" % "" + "".join("%22s" % label(b) for b in builds))
 rows = {}
-for b in builds:
-    pipe = ("%s -q --meta speed=30m/s {O} {F} | %s | %s > /dev/null" %
+
+
+def pipe_of(b):
+    return ("%s -q --meta speed=30m/s {O} {F} | %s | %s > /dev/null" %
             (t(b, "railwelch"), t(b, "railpeaks"), t(b, "railmatch")))
+
+
+for b in builds:
+    pipe = pipe_of(b)
     r = {}
     r["no store"] = best(pipe.format(O="", F="runs/*.wav"))
     r["store"] = best(pipe.format(O="-o s.h5", F="runs/*.wav"),
@@ -106,6 +114,56 @@ for k in rows[builds[0]]:
     print("%-34s" % k + "".join("%11.2f /%8.2f" % (rows[b][k][0][0],
                                                    rows[b][k][1][1])
                                 for b in builds))
+# What HDF5 alone costs a record of this layout (bench/store/floor.c): the
+# tables of each record of the no-store pipeline's output, made in files
+# that stay in memory, once and staged as the pipeline stores them; beside
+# the no-store pipeline's CPU time a record, measured again now.
+floor = {}
+src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(
+    __file__))))
+for b in builds:
+    exe = os.path.join(work, "floor_%d" % builds.index(b))
+    fsrc = os.path.join(src, "bench", "store", "floor.c")
+    if not os.path.exists(os.path.join(b, "lib", "librail.a")) or \
+            not os.path.exists(fsrc):
+        continue
+    hdf = subprocess.run(["pkg-config", "--cflags", "--libs", "hdf5"],
+                         stdout=subprocess.PIPE, check=True).stdout.split()
+    cc = subprocess.run(["cc", "-O2", "-o", exe, fsrc,
+                         "-I" + os.path.join(src, "lib"), "-I" + b,
+                         os.path.join(b, "lib", "librail.a")] +
+                        [x.decode() for x in hdf] + ["-lhdf5_hl", "-lm"],
+                        stderr=subprocess.PIPE)
+    if cc.returncode != 0:
+        print("bench: floor.c does not build against %s:\n%s" %
+              (b, cc.stderr.decode()[-1000:]))
+        continue
+    pipe = ("%s -q --meta speed=30m/s runs/*.wav | tee fl_w.txt | %s | "
+            "tee fl_p.txt | %s > fl_m.txt" % (t(b, "railwelch"),
+                                               t(b, "railpeaks"),
+                                               t(b, "railmatch")))
+    subprocess.run(pipe, shell=True, check=True)
+    subprocess.run("cat fl_w.txt fl_p.txt fl_m.txt > fl_all.txt",
+                   shell=True, check=True)
+    out = subprocess.run([exe, "fl_all.txt", str(max(a.repeat, 3))],
+                         stdout=subprocess.PIPE, check=True).stdout.decode()
+    nostore = best(pipe_of(b).format(O="", F="runs/*.wav"))[1][1] / a.n
+    once = float(out.split("once ")[1].split(",")[0]) / 1e3
+    staged = float(out.split("staged ")[1].split()[0]) / 1e3
+    floor[b] = (once, staged, nostore)
+print("\nHDF5 alone (floor.c), cpu ms a record, beside the pipeline's "
+      "analysis")
+print("%-34s" % "" + "".join("%22s" % label(b) for b in builds))
+for i, name in enumerate(("the records' tables, one file each",
+                          "the same staged, as stored",
+                          "analysis (pipeline, no store)")):
+    print("%-34s" % name + "".join(
+        "%22s" % ("%.2f" % (1e3 * floor[b][i]) if b in floor else "-")
+        for b in builds))
+for b in builds:
+    if b in floor:
+        print("%s: HDF5 alone / analysis %.2f (once) %.2f (staged)" % (
+            label(b), floor[b][0] / floor[b][2], floor[b][1] / floor[b][2]))
 for b in builds:
     r = rows[b]
     print("%s: store / no store %.2f (wall) %.2f (cpu); 1 writer / 2 "
