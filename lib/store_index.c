@@ -330,10 +330,13 @@ out:
  * The file an external link of the index names, as HDF5 finds it: an
  * absolute name as it is, a relative one in the folder of the (real) index
  * file.  Links name the record folder STORE.h5.d by the index's name; when
- * that file is absent and the link's folder is another STORE.d (the store
- * was renamed as a pair, mv a.h5 b.h5; mv a.h5.d b.h5.d), the same path in
- * this store's folder is the record's.  The next writer rewrites such
- * links (index_relink), so that HDF5 itself finds them again.
+ * the link's folder is another STORE.d (the store was renamed as a pair,
+ * mv a.h5 b.h5; mv a.h5.d b.h5.d, or copied, cp a.h5 b.h5; cp -r a.h5.d
+ * b.h5.d) and this store's folder has the same path, that is the record's:
+ * a copy is read from its own folder, not from its original's (which HDF5
+ * follows, silently, while the original is there).  The next writer
+ * rewrites such links (index_relink), so that HDF5 itself finds the
+ * records again.
  */
 char *
 rail_store_link_target(const struct spath *sp, const char *fn)
@@ -348,8 +351,7 @@ rail_store_link_target(const struct spath *sp, const char *fn)
 	if ((t = rail_store_strfmt("%s/%s", sp->top, fn)) == NULL)
 		return NULL;
 	if (sl != NULL && sl - fn > 2 && sl[-1] == 'd' && sl[-2] == '.' &&
-	    !((size_t)(sl - fn) == n + 2 && strncmp(fn, sp->base, n) == 0) &&
-	    stat(t, &st) < 0 && errno == ENOENT) {
+	    !((size_t)(sl - fn) == n + 2 && strncmp(fn, sp->base, n) == 0)) {
 		char *alt = rail_store_strfmt("%s%s", sp->dir, sl);
 
 		if (alt != NULL && stat(alt, &st) == 0) {

@@ -135,6 +135,35 @@ t.ok(all(fn.startswith("c.h5.d/") for fn in fns),
 p = run(["railstore", "check", "c.h5"])
 t.ok(p.returncode == 0, "2: railstore check: nothing damaged",
      p.stdout.decode() + p.stderr.decode())
+# A copy of the pair beside its original, which then changes: the copy is
+# read from its own folder (its links still name the original's, which
+# HDF5 follows while it is there), until a write relinks it.
+run(["railwelch", "-q", "-o", "o.h5", "r1.wav", "r2.wav"], expect=0)
+shutil.copy("o.h5", "k.h5")
+shutil.copytree("o.h5.d", "k.h5.d")
+run(["railwelch", "-q", "--nperseg", "512", "-o", "o.h5", "r1.wav",
+     "r2.wav"], expect=0)
+p = run(["railstore", "export", "k.h5", "r1/ch1", "psd"])
+b = parse_stream(p.stdout.decode())
+t.ok(p.returncode == 0 and b and b[0].meta.get("nperseg") == "2048",
+     "2: a copied pair is read from its own folder, not the original's",
+     [p.returncode, b[0].meta.get("nperseg") if b else None])
+with open("k.h5.d/r2/ch1.h5", "r+b") as fh:
+    fh.truncate(2000)
+p = run(["railstore", "check", "k.h5"])
+t.ok(p.returncode == 1 and b"1 damaged" in p.stdout + p.stderr,
+     "2: railstore check of the copy checks the copy's files",
+     (p.stdout + p.stderr).decode())
+p = run(["railwelch", "-q", "-o", "k.h5", "r2.wav"])
+with h5py.File("k.h5", "r") as f:
+    fns = sorted(f["records/" + n.rsplit("/", 1)[0]].get(
+        "ch1", getlink=True).filename for n in records(f))
+    nps = [f["records/" + n + "/psd"].attrs["nperseg"] for n in records(f)]
+t.ok(p.returncode == 0 and all(fn.startswith("k.h5.d/") for fn in fns) and
+     nps == [2048, 2048] and
+     run(["railstore", "check", "k.h5"]).returncode == 0,
+     "2: a write into the copy relinks it: h5py then reads the copy too",
+     (p.returncode, p.stderr.decode(), fns, nps))
 # Reached through a symlink (and a symlinked pair elsewhere).
 os.chdir(tmp)
 os.makedirs("links")
