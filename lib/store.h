@@ -103,9 +103,10 @@ int rail_store_flush_due(void);
 /*
  * The same for a writer whose reader has nothing left to read (railwelch
  * -o into a pipe that is empty): the group is due sooner, once it has
- * waited four times what storing the last group took, so that the next
- * tool starts at once and gets records steadily, while the index update
- * (longer in a larger store) stays a small part of the time.
+ * waited 16 times what storing the last group took (the first group at
+ * once), so that the next tool starts at once and gets records steadily,
+ * while the index update (longer in a larger store) stays a small part of
+ * the time.
  */
 int rail_store_flush_idle(void);
 /*

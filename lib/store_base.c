@@ -258,7 +258,14 @@ rail_store_gcpl_new(void)
 void
 rail_store_gcpl_size(hid_t gcpl, size_t nattrs, size_t nlinks)
 {
-	size_t est = nlinks + nattrs + nattrs / 2 + 2;
+	size_t est;
+
+	/* More than ATTR_COMPACT go to dense storage, out of the header. */
+	if (nattrs > ATTR_COMPACT)
+		nattrs = 0;
+	if (nlinks > ATTR_COMPACT)
+		nlinks = 0;
+	est = nlinks + nattrs + nattrs / 2 + 2;
 
 	H5Pset_est_link_info(gcpl, (unsigned)(est < 400 ? est : 400), 24);
 }

@@ -126,10 +126,10 @@ hid_t rail_store_h5create(const char *path);
  * closed whatever happens.  0, or -1 with a message naming path and the
  * system's reason ("No space left on device").
  */
+int rail_store_h5close_write(hid_t f, const char *path);
 /* The superblock of an image of a file open for writing summed again, as
  * HDF5 sums it at close; -1 for an image of unknown layout. */
 int rail_store_superblock_sum(unsigned char *img, size_t n);
-int rail_store_h5close_write(hid_t f, const char *path);
 /* The lookup3 hash (B. Jenkins 2006, "hashlittle", initial value 0) with
  * which HDF5 sums its metadata. */
 uint32_t rail_store_lookup3(const unsigned char *k, size_t n);

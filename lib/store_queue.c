@@ -27,7 +27,8 @@
 #define QUEUE_S 0.25
 /* A group whose records a reader waits for (rail_store_flush_idle) is
  * stored once it has waited this many times what storing the last group
- * took: the index update then costs at most about a quarter of the time. */
+ * took (the first at once): storing then takes at most about a
+ * seventeenth of the time. */
 #define IDLE_RATIO 16
 
 struct qitem {

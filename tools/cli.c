@@ -19,6 +19,8 @@
 
 const char *cli_progname = "rail";
 
+static void spool_whole(void);
+
 void
 cli_init(const char *name)
 {
@@ -60,6 +62,7 @@ cli_warn(const char *file, const char *fmt, ...)
 	int n;
 
 	fflush(stdout);
+	spool_whole();
 	/* One line whatever a name in the message holds: its control
 	 * characters as %XX (rail-stream(5)).  The message is formatted
 	 * first: an argument may be rail_error(), which escaping resets. */
@@ -192,39 +195,51 @@ struct chunk {
 };
 static struct chunk *spool_head, *spool_tail;
 static size_t spool_bytes;
-static int spool_on, spool_fifo;
+static int spool_on, spool_fifo, spool_shared;
 
-/* Past this much output held, the writer waits for its reader. */
+/* Past this much output held, the writer waits until all is written. */
 #define SPOOL_MAX ((size_t)64 << 20)
 
+enum { SPOOL_NOW, SPOOL_ALL, SPOOL_BLOCK };
+
 /*
- * Write what is spooled: all of it (wait), or only what the pipe takes
- * now.  A pipe that polls writable has a free page, so that a write of
- * PIPE_BUF (4096 on Linux) does not block.  -1 with errno on a write error.
+ * Write what is spooled: what the pipe takes now (SPOOL_NOW), all of it
+ * (SPOOL_ALL), or the rest of a block begun (SPOOL_BLOCK).  A pipe that
+ * polls writable has a free page, so that a write of PIPE_BUF does not
+ * block.  A stdout left non-blocking (EAGAIN) is waited for by poll.  -1
+ * with errno on a write error.
  */
 static int
-spool_write(int wait)
+spool_write(int how)
 {
 	while (spool_head != NULL) {
 		struct chunk *c = spool_head;
 		size_t k = c->n - c->off;
+		struct pollfd pf = { STDOUT_FILENO, POLLOUT, 0 };
 		ssize_t w;
 
-		if (!wait) {
-			struct pollfd pf = { STDOUT_FILENO, POLLOUT, 0 };
+		if (how == SPOOL_BLOCK && c->off == 0)
+			return 0;
+		if (how == SPOOL_NOW) {
 			int r = poll(&pf, 1, 0);
 
 			if (r < 0 && errno == EINTR)
 				continue;
 			if (r <= 0)
 				return 0;
-			if (k > 4096)
-				k = 4096;
+			if (k > PIPE_BUF)
+				k = PIPE_BUF;
 		}
 		if ((w = write(STDOUT_FILENO, c->p + c->off, k)) < 0) {
 			if (errno == EINTR)
 				continue;
-			return -1;
+			if (errno != EAGAIN && errno != EWOULDBLOCK)
+				return -1;
+			if (how == SPOOL_NOW)
+				return 0;
+			if (poll(&pf, 1, -1) < 0 && errno != EINTR)
+				return -1;
+			continue;
 		}
 		c->off += (size_t)w;
 		spool_bytes -= (size_t)w;
@@ -234,6 +249,8 @@ spool_write(int wait)
 				spool_tail = NULL;
 			free(c->p);
 			free(c);
+			if (how == SPOOL_BLOCK)
+				return 0;
 		}
 	}
 	return 0;
@@ -242,24 +259,37 @@ spool_write(int wait)
 static void
 spool_fail(void)
 {
-	cli_warn_stdout(strerror(errno));
 	spool_on = 0;
+	cli_warn_stdout(strerror(errno));
 	exit(CLI_EXIT_DATA);
+}
+
+/*
+ * A message to a stderr that is stdout's pipe (2>&1) lands between whole
+ * blocks: the block begun is written first.
+ */
+static void
+spool_whole(void)
+{
+	if (spool_on && spool_shared && spool_write(SPOOL_BLOCK) < 0)
+		spool_fail();
 }
 
 /* Nothing spooled is lost on a path that exits without cli_finish. */
 static void
 spool_atexit(void)
 {
-	if (spool_on && spool_write(1) < 0)
+	if (spool_on && spool_write(SPOOL_ALL) < 0) {
+		spool_on = 0;
 		cli_warn_stdout(strerror(errno));
+	}
 	spool_on = 0;
 }
 
 void
 cli_spool(void)
 {
-	struct stat st;
+	struct stat st, es;
 
 	if (spool_on || fstat(STDOUT_FILENO, &st) < 0 ||
 	    !(S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode)))
@@ -268,12 +298,14 @@ cli_spool(void)
 		return;
 	spool_on = 1;
 	spool_fifo = S_ISFIFO(st.st_mode);
+	spool_shared = fstat(STDERR_FILENO, &es) == 0 &&
+	    es.st_dev == st.st_dev && es.st_ino == st.st_ino;
 }
 
 void
 cli_spool_drain(void)
 {
-	if (spool_on && spool_write(0) < 0)
+	if (spool_on && spool_write(SPOOL_NOW) < 0)
 		spool_fail();
 }
 
@@ -296,8 +328,12 @@ spool_block(const rail_block *b)
 	FILE *m;
 	int rc;
 
-	if (c == NULL || (m = open_memstream(&c->p, &c->n)) == NULL)
+	if (c == NULL)
 		cli_out_of_memory();
+	if ((m = open_memstream(&c->p, &c->n)) == NULL) {
+		free(c);
+		cli_out_of_memory();
+	}
 	rc = rail_block_write(m, b);
 	if (fclose(m) != 0 || rc < 0) {
 		free(c->p);
@@ -319,13 +355,22 @@ spool_block(const rail_block *b)
 		spool_head = c;
 	spool_tail = c;
 	spool_bytes += c->n;
-	if (spool_write(spool_bytes > SPOOL_MAX) < 0)
+	if (spool_write(spool_bytes > SPOOL_MAX ? SPOOL_ALL : SPOOL_NOW) < 0)
 		spool_fail();
 }
 
 int
 cli_finish(int status)
 {
+	int lost = 0;
+
+	/* What the next tool waits for first, then the disk. */
+	if (spool_on && spool_write(SPOOL_ALL) < 0) {
+		spool_on = 0;
+		cli_warn_stdout(strerror(errno));
+		lost = 1;
+	}
+	spool_on = 0;
 	/* The group commit of what this run stored (rail-store(5)), here so
 	 * that no tool that stores can forget it. */
 	if (rail_store_sync() < 0) {
@@ -333,11 +378,8 @@ cli_finish(int status)
 		if (status == CLI_EXIT_OK)
 			status = CLI_EXIT_DATA;
 	}
-	if (spool_on && spool_write(1) < 0) {
-		cli_warn_stdout(strerror(errno));
-		spool_on = 0;
+	if (lost)
 		return CLI_EXIT_DATA;
-	}
 	if (fflush(stdout) == EOF || ferror(stdout)) {
 		cli_warn_stdout(strerror(errno));
 		return CLI_EXIT_DATA;
@@ -369,6 +411,7 @@ cli_each_block(const char *name, FILE *f,
 	if (rc < 0) {
 		/* The reader's message already names the input and line. */
 		fflush(stdout);
+		spool_whole();
 		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
 		status = 1;
 	}

@@ -1,11 +1,14 @@
 """railwelch -o into a pipe (issue 16).  Its records are passed on a group
 at a time, once stored; the output the next tool has not read yet waits in
 memory, not the analysis, and the next tool is not kept waiting for a
-whole group when it has nothing to read.  Each check fails on a railwelch
-that blocks on its output (a reader busy elsewhere then stops the store at
-the first group) or that stores its first group only when it is full."""
+group when it has nothing to read.  Check 1 fails on a railwelch that
+waits for its reader (the store then stops at the first group), check 4 on
+one that stores its first group only when it is full or old; the others
+check that nothing is lost, cut or reordered, and the exits."""
 
 import os
+import select
+import shutil
 import signal
 import subprocess
 import tempfile
@@ -79,39 +82,95 @@ same = len(got) == len(want) == N and all(
 t.ok(same, "every block passed on, whole and in order",
      "%d blocks, want %d" % (len(got), len(want)))
 
-# 2. A reader that waits for its first block: it gets it long before a
-# group of 64 is full (the group is stored at once when the reader has
-# nothing to read, the first time, and afterwards once it has waited 16
-# times what the last group took).
-p = subprocess.Popen(command(["railwelch", "-q", "-o", "c.h5"] + files),
-                     stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-first = p.stdout.readline()
+# 2. A reader that waits for its first block, while railwelch waits for
+# its second input (standard input, still silent): the first record is
+# stored and passed on at once, not when a group is full or a quarter of
+# a second old (railwelch checks that only as it reads).
+with open(files[1], "rb") as fh:
+    wav = fh.read()
+p = subprocess.Popen(command(["railwelch", "-q", "-o", "c.h5", files[0],
+                              "-"]),
+                     stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                     stderr=subprocess.PIPE)
+ready, _, _ = select.select([p.stdout], [], [], 600 if slow else 20)
+first = p.stdout.readline() if ready else b""
 atfirst = nrecords("c.h5")
-rest, err = p.communicate()
-t.ok(first == b"# rail-stream 1\n" and 1 <= atfirst < 40,
-     "a waiting reader gets its first record while the store holds few",
-     "stored when it came: %d of %d" % (atfirst, N))
-t.ok(p.returncode == 0 and nrecords("c.h5") == N and
-     len(parse_stream(first + rest)) == N,
-     "and every record after it", (p.returncode, err[-300:]))
+rest, err = p.communicate(input=wav, timeout=600 if slow else 60)
+t.ok(first == b"# rail-stream 1\n" and atfirst == 1,
+     "a waiting reader gets the first record at once",
+     "first line %r, records stored then %d" % (first, atfirst))
+t.ok(p.returncode == 0 and nrecords("c.h5") == 2 and
+     len(parse_stream(first + rest)) == 2,
+     "and the record after it", (p.returncode, err[-300:]))
 
-# 3. A reader that leaves after one line, with SIGPIPE ignored: railwelch
-# stops promptly (status 1, no message for a closed pipe) and the store
-# stays whole: every record it holds reads back.
-p = subprocess.Popen(command(["railwelch", "-q", "-o", "d.h5"] + files),
-                     stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                     preexec_fn=lambda: signal.signal(signal.SIGPIPE,
-                                                      signal.SIG_IGN))
-p.stdout.readline()
-p.stdout.close()
-try:
-    err = p.stderr.read()
-    st = p.wait(timeout=600 if slow else 60)
-except subprocess.TimeoutExpired:
-    p.kill()
-    st, err = None, b"still running"
-chk = run(["railstore", "check", "d.h5"])
-t.ok(st in (0, 1) and err == b"" and chk.returncode == 0,
-     "a reader that leaves: railwelch ends quietly, the store checks",
-     (st, err[-300:], chk.stdout[-300:], chk.stderr[-300:]))
+# 3. Warnings on a standard error that is the same pipe (2>&1) come
+# between whole blocks, with a reader too slow to keep the spool empty.
+p = subprocess.Popen(command(["railwelch", "-o", "e.h5"] + files[:30] +
+                             ["missing.wav"] + files[30:60]),
+                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+time.sleep(0.5 if not slow else 5)
+both, _ = p.communicate(timeout=600 if slow else 60)
+lines = both.decode(errors="replace").split("\n")
+
+
+def whole(x):
+    """A data line of the psd: its four columns, each a number."""
+    try:
+        return len([float(v) for v in x.split("\t")]) == 4
+    except ValueError:
+        return False
+
+
+warn = [x for x in lines if x.startswith("railwelch: ")]
+cut = [x for x in lines if x and not x.startswith("#") and
+       not x.startswith("railwelch: ") and not whole(x)]
+nblocks = sum(1 for x in lines if x == "# rail-stream 1")
+t.ok(p.returncode == 1 and any("missing.wav" in x for x in warn) and
+     not cut and nblocks == 60,
+     "2>&1: the messages come between whole blocks",
+     "status %s, %d blocks, cut lines %r" % (p.returncode, nblocks, cut[:3]))
+
+# A standard output left non-blocking (O_NONBLOCK on the pipe) by whoever
+# made it: railwelch waits for the pipe, as for a blocking one, rather
+# than failing with EAGAIN.
+r, w = os.pipe()
+os.set_blocking(w, False)
+p = subprocess.Popen(command(["railwelch", "-q", "-o", "n.h5"] + files[:40]),
+                     stdout=w, stderr=subprocess.PIPE)
+os.close(w)
+time.sleep(0.5 if not slow else 5)
+with os.fdopen(r, "rb") as fh:
+    got = fh.read()
+err = p.communicate(timeout=600 if slow else 60)[1]
+t.ok(p.returncode == 0 and err == b"" and len(parse_stream(got)) == 40,
+     "a non-blocking standard output: waited for, nothing lost",
+     (p.returncode, err[-300:]))
+
+# 4. A reader that leaves after one line: railwelch ends quietly, killed
+# by SIGPIPE, or with SIGPIPE ignored with status 1 and no message; the
+# store stays whole: every record it holds reads back.
+for ignore in (False, True):
+    shutil.rmtree("d.h5.d", ignore_errors=True)
+    if os.path.exists("d.h5"):
+        os.remove("d.h5")
+    p = subprocess.Popen(command(["railwelch", "-q", "-o", "d.h5"] + files),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         preexec_fn=lambda: signal.signal(
+                             signal.SIGPIPE, signal.SIG_IGN if ignore
+                             else signal.SIG_DFL))
+    p.stdout.readline()
+    p.stdout.close()
+    try:
+        _, err = p.communicate(timeout=600 if slow else 60)
+        st = p.returncode
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        st, err = None, b"still running"
+    chk = run(["railstore", "check", "d.h5"])
+    t.ok(st == (1 if ignore else -signal.SIGPIPE) and err == b"" and
+         chk.returncode == 0,
+         "a reader that leaves%s: railwelch ends quietly, the store checks"
+         % (" (SIGPIPE ignored)" if ignore else ""),
+         (st, err[-300:], chk.stdout[-300:], chk.stderr[-300:]))
 t.done()
