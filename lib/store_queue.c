@@ -234,8 +234,7 @@ rail_store_flush(void)
 
 		store_group();
 		q.cost = rail_store_mono_now() - t0;
-	}
-	else
+	} else
 		for (i = 0; i < n; i++)
 			item_fail(&q.v[i]);
 	busy = 0;
