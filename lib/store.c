@@ -242,6 +242,26 @@ same_source(const struct rec *r, const char *canon, const rail_block *b)
 }
 
 /*
+ * The refusals of a name, the same whether the index or a group not yet
+ * indexed (store_queue.c) holds the other record: -1 with the message.
+ */
+int
+rail_store_refuse_other(const struct wctx *w, const char *name,
+    const char *src)
+{
+	return rail_fail("%s: record %s is the record of another source (%s); "
+	    "not overwritten", w->sp.name, name, src);
+}
+
+int
+rail_store_refuse_nested(const struct wctx *w, const char *name)
+{
+	return rail_fail("%s: record %s would lie inside another record or "
+	    "contain one (a folder named like a record); not stored",
+	    w->sp.name, name);
+}
+
+/*
  * Claim name for the block of source canon: *linked tells whether the
  * index has the name, *old gets its record when it is the same source's.
  * A name that is another source's record, or that lies inside a record or
@@ -266,9 +286,7 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 	if (st == NAME_FREE)
 		return 0;
 	if (st == NAME_BLOCKED)
-		return rail_fail("%s: record %s would lie inside another "
-		    "record or contain one (a folder named like a record); "
-		    "not stored", w->sp.name, name);
+		return rail_store_refuse_nested(w, name);
 	*linked = 1;
 	if ((st = rail_store_record_lock(w, name)) < 0 || (st == 1
 	    && w->fast)) {
@@ -327,9 +345,8 @@ claim_name(struct wctx *w, const char *name, const char *canon,
 	}
 	if (!same_source(r, canon, b)) {
 		rp = rail_block_get(r->meta, "source_path");
-		rail_fail("%s: record %s is the record of another source (%s);"
-		    " not overwritten", w->sp.name, name,
-		    rp != NULL ? rp : "no source file");
+		rail_store_refuse_other(w, name, rp != NULL ? rp :
+		    "no source file");
 		rail_store_rec_free(r);
 		free(target);
 		return -1;
@@ -561,7 +578,6 @@ same_store(const char *s, const struct spath *sp)
  * the name, the record and its file depend on the block, not on the
  * store.  The checks of the name against the store come under the lock.
  */
-
 int
 rail_store_pre_psd(struct wctx *w, void *arg)
 {
@@ -616,7 +632,6 @@ check_also(const struct wctx *w, const rail_block *b, const rail_block *also,
 		    rail_block_table(also), table);
 	return 0;
 }
-
 
 /*
  * The part of a put under the store's lock (or, fast, its record's): the

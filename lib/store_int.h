@@ -99,7 +99,6 @@ struct putop {
 	int verify;		/* a link that existed, to verify after that */
 };
 
-
 /* Record-level attributes (SPEC §6), in the order they are written. */
 extern const char *const rail_store_reckeys[];
 /* Tables made from one another, in order: each from the one before it. */
@@ -225,6 +224,9 @@ int rail_store_list_records(struct rctx *c, struct strv *out);
 
 /* store.c */
 int rail_store_verify_link(const struct wctx *w, hid_t f, const char *name);
+int rail_store_refuse_other(const struct wctx *w, const char *name,
+    const char *src);
+int rail_store_refuse_nested(const struct wctx *w, const char *name);
 /* pre for rail_store_begin_write_mode: writes a psd's record file (arg: a
  * struct prepsd) into w->pre. */
 int rail_store_pre_psd(struct wctx *w, void *arg);

@@ -104,13 +104,9 @@ name_in_group(const struct wctx *w, size_t k)
 		if (o->failed || o->op.final == NULL)
 			continue;
 		if (strcmp(o->op.final, name) == 0 && !one_source(o, it))
-			return rail_fail("%s: record %s is the record of "
-			    "another source (%s); not overwritten",
-			    w->sp.name, name, o->canon);
+			return rail_store_refuse_other(w, name, o->canon);
 		if (nested(o->op.final, name))
-			return rail_fail("%s: record %s would lie inside "
-			    "another record or contain one (a folder named "
-			    "like a record); not stored", w->sp.name, name);
+			return rail_store_refuse_nested(w, name);
 	}
 	return 0;
 }
