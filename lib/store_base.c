@@ -179,7 +179,7 @@ rail_store_h5open_copy(const char *from, const char *tmp)
 	struct stat st;
 	char *buf = NULL;
 	size_t got = 0;
-	hid_t p = -1, f = -1;
+	hid_t f = -1;
 	int fd;
 
 	if ((fd = open(from, O_RDONLY | O_CLOEXEC)) < 0) {
@@ -209,14 +209,23 @@ rail_store_h5open_copy(const char *from, const char *tmp)
 		}
 		got += (size_t)n;
 	}
-	if ((p = fapl_new(1)) < 0 || H5Pset_file_image(p, buf, got) < 0 ||
-	    (f = H5Fopen(tmp, H5F_ACC_RDWR, p)) < 0)
+	if ((f = rail_store_h5open_image(buf, got, tmp)) < 0)
 		rail_fail("%s: cannot open it as an HDF5 file", from);
 out:
-	if (p >= 0)
-		H5Pclose(p);
 	free(buf);		/* HDF5 keeps a copy of its own */
 	close(fd);
+	return f;
+}
+
+hid_t
+rail_store_h5open_image(const void *img, size_t n, const char *name)
+{
+	hid_t p = fapl_new(1), f = -1;
+
+	if (p >= 0 && H5Pset_file_image(p, (void *)img, n) >= 0)
+		f = H5Fopen(name, H5F_ACC_RDWR, p);
+	if (p >= 0)
+		H5Pclose(p);
 	return f;
 }
 
@@ -350,8 +359,8 @@ rail_store_lookup3(const unsigned char *k, size_t n)
  * specification, II.A, version 2).  Versions 0 and 1 carry no sum.  0, or
  * -1 for an image this does not know, which is then not written.
  */
-int
-rail_store_superblock_sum(unsigned char *img, size_t n)
+static int
+superblock_sum(unsigned char *img, size_t n)
 {
 	static const unsigned char sig[8] = { 0x89, 'H', 'D', 'F', '\r', '\n',
 	    0x1a, '\n' };
@@ -375,35 +384,51 @@ rail_store_superblock_sum(unsigned char *img, size_t n)
 	return 0;
 }
 
-int
-rail_store_h5close_write(hid_t f, const char *path)
+void *
+rail_store_h5image(hid_t f, size_t *size)
 {
 	ssize_t n;
 	char *img = NULL;
-	int fd = -1, rc = -1, e = 0;
 
 	if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0 ||
 	    (n = H5Fget_file_image(f, NULL, 0)) <= 0) {
 		H5Fclose(f);
-		return rail_fail("cannot write %s: no file image", path);
+		rail_fail("no file image");
+		return NULL;
 	}
-	if ((img = rail_malloc((size_t)n)) == NULL ||
-	    H5Fget_file_image(f, img, (size_t)n) != n) {
+	if ((img = rail_malloc((size_t)n)) == NULL) {
+		H5Fclose(f);
+		return NULL;
+	}
+	if (H5Fget_file_image(f, img, (size_t)n) != n) {
 		H5Fclose(f);
 		free(img);
-		return img == NULL ? -1 :
-		    rail_fail("cannot write %s: no file image", path);
+		rail_fail("no file image");
+		return NULL;
 	}
 	/* In memory only: nothing of this close can fail on the disk. */
 	H5Fclose(f);
-	if (rail_store_superblock_sum((unsigned char *)img, (size_t)n) < 0) {
+	if (superblock_sum((unsigned char *)img, (size_t)n) < 0) {
 		free(img);
-		return rail_fail("cannot write %s: HDF5 gave a file image of "
-		    "an unknown layout", path);
+		rail_fail("HDF5 gave a file image of an unknown layout");
+		return NULL;
 	}
+	*size = (size_t)n;
+	return img;
+}
+
+int
+rail_store_h5close_write(hid_t f, const char *path)
+{
+	size_t n;
+	char *img;
+	int fd = -1, rc = -1, e = 0;
+
+	if ((img = rail_store_h5image(f, &n)) == NULL)
+		return rail_fail("cannot write %s: %s", path, rail_error());
 	fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
 	    0666);
-	if (fd < 0 || write_all(fd, img, (size_t)n) < 0)
+	if (fd < 0 || write_all(fd, img, n) < 0)
 		e = errno;
 	if (fd >= 0 && close(fd) < 0 && e == 0)
 		e = errno;

@@ -115,6 +115,9 @@ int rail_store_cmpstr(const void *a, const void *b);
 void rail_store_h5_quiet(void);
 hid_t rail_store_h5open(const char *path, int rdwr);
 hid_t rail_store_h5open_copy(const char *from, const char *tmp);
+/* The n bytes of img opened as a file in memory, for writing under name
+ * (rail_store_h5close_write); HDF5 keeps a copy of img.  -1 on failure. */
+hid_t rail_store_h5open_image(const void *img, size_t n, const char *name);
 hid_t rail_store_gcpl_new(void);
 void rail_store_gcpl_size(hid_t gcpl, size_t nattrs, size_t nlinks);
 hid_t rail_store_h5create_drv(const char *path, int core);
@@ -126,9 +129,13 @@ hid_t rail_store_h5create(const char *path);
  * system's reason ("No space left on device").
  */
 int rail_store_h5close_write(hid_t f, const char *path);
-/* The superblock of an image of a file open for writing summed again, as
- * HDF5 sums it at close; -1 for an image of unknown layout. */
-int rail_store_superblock_sum(unsigned char *img, size_t n);
+/*
+ * The image of f, a file in memory open for writing, as HDF5 would write it
+ * at close (HDF5 1.10 leaves the superblock's sum of such an image stale:
+ * it is summed again), into *size; f is closed.  Allocated; NULL with a
+ * message.
+ */
+void *rail_store_h5image(hid_t f, size_t *size);
 /* The lookup3 hash (B. Jenkins 2006, "hashlittle", initial value 0) with
  * which HDF5 sums its metadata. */
 uint32_t rail_store_lookup3(const unsigned char *k, size_t n);

@@ -51,40 +51,26 @@ cmp_dbl(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/* The image of f, closed; its size in *n. */
+/* The image of f, closed (as the store writes it); its size in *n. */
 static void *
 image(hid_t f, size_t *n)
 {
-	ssize_t k;
-	void *p;
+	void *p = rail_store_h5image(f, n);
 
-	H5Fflush(f, H5F_SCOPE_GLOBAL);
-	if ((k = H5Fget_file_image(f, NULL, 0)) <= 0 ||
-	    (p = malloc((size_t)k)) == NULL ||
-	    H5Fget_file_image(f, p, (size_t)k) != k) {
-		fprintf(stderr, "floor: no file image\n");
+	if (p == NULL) {
+		fprintf(stderr, "floor: %s\n", rail_error());
 		exit(1);
 	}
-	H5Fclose(f);
-	if (rail_store_superblock_sum(p, (size_t)k) < 0) {
-		fprintf(stderr, "floor: an image of unknown layout\n");
-		exit(1);
-	}
-	*n = (size_t)k;
 	return p;
 }
 
-/* A file opened from an image, in memory, for writing. */
+/* A file opened from an image, in memory, for writing (as the store opens
+ * a copy of a record's file). */
 static hid_t
 reopen(void *img, size_t n)
 {
-	hid_t p = H5Pcreate(H5P_FILE_ACCESS), f;
+	hid_t f = rail_store_h5open_image(img, n, "floor.h5");
 
-	H5Pset_libver_bounds(p, H5F_LIBVER_V18, H5F_LIBVER_V18);
-	H5Pset_fapl_core(p, 1 << 16, 0);
-	H5Pset_file_image(p, img, n);
-	f = H5Fopen("floor.h5", H5F_ACC_RDWR, p);
-	H5Pclose(p);
 	free(img);
 	if (f < 0) {
 		fprintf(stderr, "floor: cannot open an image\n");
