@@ -545,13 +545,12 @@ static int
 cmd_put(int argc, char **argv)
 {
 	const char *store;
-	char *abs = put_abs;
 	int i, status = CLI_EXIT_OK;
 
 	if (argc < 1)
 		cli_usage_error("put: STORE expected");
 	store = argv[0];
-	if (rail_store_abspath(store, abs, sizeof put_abs) < 0) {
+	if (rail_store_abspath(store, put_abs, sizeof put_abs) < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}

@@ -676,6 +676,21 @@ stored(void *arg, rail_block *b, int rc)
 }
 
 /*
+ * Between reads and after each record: spooled output to the next tool as
+ * it takes it, and the queued group stored when due, sooner when the next
+ * tool has nothing to read.
+ */
+static void
+pass_on(void)
+{
+	cli_spool_drain();
+	if (cli_reader_waiting())
+		rail_store_flush_idle();
+	else
+		rail_store_flush_due();
+}
+
+/*
  * One recording: every selected channel; -1 with a message when nothing
  * could be done, 1 when a failure was reported but some output written.
  */
@@ -835,11 +850,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		nread += got;
 		/* Records of earlier files or passages are not held back by a
 		 * long recording. */
-		cli_spool_drain();
-		if (cli_reader_waiting())
-			rail_store_flush_idle();
-		else
-			rail_store_flush_due();
+		pass_on();
 		if (progress && now() - t_last > 0.25 && now() - t0 > 1) {
 			t_last = now();
 			p = rail_recording_progress(r);
@@ -1021,8 +1032,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			if (nm == NULL)
 				goto out;
 			rail_store_put_queued(o.store_abs, b, stored, nm);
-			if (cli_reader_waiting())
-				rail_store_flush_idle();
+			pass_on();
 			b = NULL;
 			continue;
 		}
