@@ -4,8 +4,11 @@ that meson counts."""
 
 import os
 import shlex
+import shutil
+import struct
 import subprocess
 import sys
+import zlib
 from urllib.parse import unquote_to_bytes
 
 import numpy as np
@@ -19,12 +22,54 @@ def tool(name):
     return os.path.join(BUILD, "tools", name)
 
 
+# Every program outside the build tree that a test, a bench or a .ci script
+# calls, and the Debian package that brings it.  tests/lib/programs.py
+# checks that the suites call no other and that each package is in
+# .ci/packages (or is part of every Debian system), so that a program
+# installed by hand on one machine cannot hide a missing install step.
+PROGRAMS = {
+    "apt-get": "apt", "awk": "mawk", "cc": "build-essential",
+    "chromium": "chromium", "clang": "clang", "convert": "imagemagick",
+    "dpkg-query": "dpkg",
+    "groff": "groff-base", "mandoc": "mandoc",
+    "meson": "meson", "mount": "mount", "nm": "binutils",
+    "ninja": "ninja-build", "parallel": "parallel",
+    "pkg-config": "pkg-config", "readelf": "binutils", "sh": "dash",
+    "strace": "strace", "umount": "mount", "valgrind": "valgrind",
+}
+
+
+# Where Debian's packages put programs.  /usr/local, ~/.local and the like
+# hold what was installed by hand (a stand-in for ImageMagick's convert
+# among them on the machines this was written on), so they are not looked in.
+SYSTEM_PATH = "/usr/sbin:/usr/bin:/sbin:/bin"
+
+
+def program(name):
+    """The path of an outside program the tests need.  A missing one ends
+    the test with one line naming the Debian package to add (a failure, not
+    a traceback or a silent skip)."""
+    path = shutil.which(name, path=SYSTEM_PATH)
+    if path is None:
+        pkg = PROGRAMS.get(name)
+        hint = ("install Debian package %s (and list it in .ci/packages)" % pkg
+                if pkg else "add it and its Debian package to PROGRAMS in "
+                "tests/railtest.py and to .ci/packages")
+        print("Bail out! program %s not found: %s" % (name, hint))
+        sys.stdout.flush()
+        sys.stderr.write("tests: program %s not found: %s\n" % (name, hint))
+        sys.exit(1)
+    return path
+
+
 def command(args):
     """args with a tool name resolved to the build tree and, for a built
     tool, prefixed by $RAIL_TOOL_WRAPPER (e.g. valgrind; tests/run)."""
     args = list(args)
     if not os.path.sep in str(args[0]) and os.path.exists(tool(args[0])):
         args[0] = tool(args[0])
+    elif not os.path.sep in str(args[0]):
+        args[0] = program(args[0])
     wrapper = os.environ.get("RAIL_TOOL_WRAPPER")
     if wrapper and os.path.dirname(os.path.abspath(str(args[0]))) == \
             os.path.abspath(tool("")).rstrip(os.path.sep):
@@ -164,3 +209,55 @@ def plot_suppressions():
     os.environ["LSAN_OPTIONS"] = ":".join(
         x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +
                     os.path.abspath(supp), "print_suppressions=0") if x)
+
+
+def read_png(path):
+    """A PNG file's pixels as a uint8 array (rows, columns, channels),
+    decoded here with zlib (PNG 1.2: 8-bit grey, grey+alpha, RGB, RGBA or
+    palette, not interlaced), so that the pixel checks need no image tool."""
+    data = open(path, "rb").read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        raise ValueError("%s: not a PNG file" % path)
+    pos, idat, plte = 8, [], None
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype, _, _, inter = struct.unpack(">IIBBBBB", body)
+        elif kind == b"PLTE":
+            plte = np.frombuffer(body, np.uint8).reshape(-1, 3)
+        elif kind == b"IDAT":
+            idat.append(body)
+        pos += 12 + n
+    chans = {0: 1, 2: 3, 3: 1, 4: 2, 6: 4}[ctype]
+    if depth != 8 or inter:
+        raise ValueError("%s: %d-bit or interlaced PNG" % (path, depth))
+    raw = zlib.decompress(b"".join(idat))
+    stride, rows, prev = w * chans, [], bytes(w * chans)
+    for y in range(h):
+        f = raw[y * (stride + 1)]
+        line = raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)]
+        if f == 0:
+            cur = line
+        elif f == 2:  # Up
+            cur = bytes((a + b) & 255 for a, b in zip(line, prev))
+        elif f == 1:  # Sub: a running sum of each channel
+            v = np.frombuffer(line, np.uint8).reshape(w, chans)
+            cur = (np.cumsum(v, axis=0, dtype=np.int64) & 255).astype(np.uint8).tobytes()
+        else:  # Average (3) and Paeth (4) depend on the byte to the left
+            cur = bytearray(stride)
+            for i in range(stride):
+                a = cur[i - chans] if i >= chans else 0
+                b = prev[i]
+                if f == 3:
+                    cur[i] = (line[i] + ((a + b) >> 1)) & 255
+                    continue
+                c = prev[i - chans] if i >= chans else 0
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                pred = a if pa <= pb and pa <= pc else b if pb <= pc else c
+                cur[i] = (line[i] + pred) & 255
+            cur = bytes(cur)
+        rows.append(cur)
+        prev = cur
+    px = np.frombuffer(b"".join(rows), np.uint8).reshape(h, w, chans)
+    return plte[px[:, :, 0]] if ctype == 3 else px

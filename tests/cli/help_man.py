@@ -1,12 +1,16 @@
 """Every tool: --help goes to stdout with exit 0, -V names the version,
 every long option that --help lists is documented in the tool's man page,
-the page is mandoc -Tlint clean and has EXIT STATUS, EXAMPLES and SEE ALSO,
-and an unknown option is a usage error (exit 2, a hint on stderr)."""
+the page has EXIT STATUS, EXAMPLES and SEE ALSO, and an unknown option is a
+usage error (exit 2, a hint on stderr).  Every page renders without a
+warning both under mandoc -Tlint and as Debian's man(1) renders it, with
+groff's mdoc macros (the two differ: groff stopped railfit(1) at a
+reference that mandoc takes)."""
+import glob
 import os
 import re
 import subprocess
 
-from railtest import SRC, Tap, run
+from railtest import SRC, Tap, program, run
 
 TOOLS = ["railwelch", "railpeaks", "railmatch", "railmodel", "railsynth",
          "railplot", "railstore", "railreport", "railfit"]
@@ -34,22 +38,28 @@ for name in TOOLS:
     missing = [o for o in opts if o not in text]
     t.ok(opts and not missing, "%s: all %d long options of --help are in the man page"
          % (name, len(opts)), "missing: %s" % missing)
-    lint = subprocess.run(["mandoc", "-Tlint", "-W", "warning", page],
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    t.ok(lint.returncode == 0 and not lint.stdout.strip(),
-         "%s.1 is mandoc -Tlint clean" % name, lint.stdout.decode())
     src = open(page).read()
     t.ok(all(".Sh " + s in src for s in ("EXIT STATUS", "EXAMPLES", "SEE ALSO")),
          "%s.1 has EXIT STATUS, EXAMPLES and SEE ALSO" % name)
-for page in ("rail-stream.5", "rail-store.5"):
+PAGES = sorted(os.path.basename(p) for p in glob.glob(os.path.join(SRC, "man", "*.[1-9]")))
+t.ok(len(PAGES) >= len(TOOLS) + 2, "%d man pages found" % len(PAGES))
+mandoc, groff = program("mandoc"), program("groff")
+for page in PAGES:
     path = os.path.join(SRC, "man", page)
-    lint = subprocess.run(["mandoc", "-Tlint", "-W", "warning", path],
+    lint = subprocess.run([mandoc, "-Tlint", "-W", "warning", path],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     t.ok(lint.returncode == 0 and not lint.stdout.strip(), "%s is mandoc -Tlint clean"
          % page, lint.stdout.decode())
+    # What man(1) runs: groff with the mdoc macros, all warnings (-ww),
+    # output discarded (-z).  It must say nothing.
+    g = subprocess.run([groff, "-mandoc", "-Tutf8", "-ww", "-z", path],
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    t.ok(g.returncode == 0 and not g.stdout.strip(),
+         "%s renders under groff -mandoc -ww without a warning" % page,
+         g.stdout.decode(errors="replace"))
 # Two quoting macros on one line (.Pq Ql a , Ql b) nest in the output,
 # "('a, 'b'')", which -Tlint does not report: look at the rendered text.
-for page in [n + ".1" for n in TOOLS] + ["rail-stream.5", "rail-store.5"]:
+for page in PAGES:
     path = os.path.join(SRC, "man", page)
     out = subprocess.run(["mandoc", "-T", "utf8", path], stdout=subprocess.PIPE,
                          check=True).stdout.decode()

@@ -14,3 +14,5 @@ test('source_rules', python, args : files('source_rules.py'),
 test('lib_exports', python, args : [files('exports.py'),
     rail_lib.get_shared_lib(), rail_lib.get_static_lib(), rail_public_headers],
   env : lib_env, protocol : 'tap', suite : ['cli', 'lib'])
+test('programs', python, args : files('programs.py'),
+  env : test_env, protocol : 'tap', suite : ['cli', 'lib'])

@@ -21,7 +21,7 @@ sys.path.insert(0, os.path.join(os.environ.get("RAIL_SRC", "."), "tests",
                                 "report"))
 import campaign  # noqa: E402
 import railtest  # noqa: E402
-from railtest import Tap, block_text, parse_stream, run  # noqa: E402
+from railtest import Tap, block_text, parse_stream, read_png, run  # noqa: E402
 
 t = Tap()
 railtest.plot_suppressions()
@@ -207,8 +207,7 @@ for args, why in ((["--order", "speed_mps", store], "--order needs"),
     t.ok(p.returncode == 2 and why.encode() in p.stderr,
          "railplot %s: usage error" % " ".join(args[:2]), p.stderr)
 # Every record a row of its own: three records 20 dB apart make three
-# bands of colour down a column of the picture (read back through
-# ImageMagick's convert as plain PPM).
+# bands of colour down a column of the picture (read back by read_png).
 blk = parse_stream(one)[0]
 ci = blk.columns.index("psd")
 lv = ""
@@ -223,10 +222,17 @@ for n, g in (("lv1/ch1", 1.0), ("lv2/ch1", 1e2), ("lv3/ch1", 1e4)):
 lvf = os.path.join(d, "lv.txt")
 open(lvf, "w").write(lv)
 plot("wf-rows.png", ["--waterfall", lvf])
-ppm = subprocess.run(["convert", os.path.join(d, "wf-rows.png"), "-crop",
-                      "1x650+500+0", "-compress", "none", "ppm:-"],
+img = read_png(os.path.join(d, "wf-rows.png"))
+# read_png is the tests' own decoder: ImageMagick, an independent one,
+# must see the same pixels.
+ppm = subprocess.run([railtest.program("convert"), os.path.join(d, "wf-rows.png"),
+                      "-depth", "8", "-compress", "none", "ppm:-"],
                      stdout=subprocess.PIPE, check=True).stdout.split()
-px = np.array(ppm[4:], dtype=int).reshape(-1, 3)
+t.ok(ppm[:4] == [b"P3", b"%d" % img.shape[1], b"%d" % img.shape[0], b"255"]
+     and (np.array(ppm[4:], dtype=int).reshape(img.shape[0], img.shape[1], 3)
+          == img[:, :, :3]).all(),
+     "read_png and ImageMagick's convert decode the waterfall alike", ppm[:4])
+px = img[:650, 500, :3].astype(int)
 grey = (px.max(axis=1) - px.min(axis=1)) < 16
 bands, prev, length = [], None, 0
 for c, gr in zip(map(tuple, px), grey):

@@ -16,7 +16,7 @@ import h5py
 import numpy as np
 
 import campaign
-from railtest import Tap, run
+from railtest import Tap, program, run
 
 t = Tap()
 d = tempfile.mkdtemp(prefix="report_html.", dir=os.environ.get("TMPDIR"))
@@ -383,35 +383,32 @@ def chromium(url_path, shot):
     return console, p.returncode
 
 
-exe = shutil.which("chromium") or shutil.which("chromium-browser")
-if exe is None:
-    print("ok %d - # SKIP chromium is not installed (Debian package "
-          "chromium, in .ci/packages)" % (t.n + 1))
-    t.n += 1
-else:
-    # The console check can fail: a page that logs is caught.
-    neg = os.path.join(d, "neg.html")
-    open(neg, "w").write("<!DOCTYPE html><title>x</title><p>x<script>"
-                         "console.error('boom')</script>\n")
-    console, _ = chromium(neg, os.path.join(d, "neg.png"))
-    t.ok(any("boom" in x for x in console),
-         "chromium: a console message is seen (the check can fail)", console)
-    shot = os.path.join(d, "report.png")
-    console, rc = chromium(out, shot)
-    t.ok(rc == 0 and os.path.exists(shot) and not console,
-         "chromium renders the report, no console message", console)
-    if os.path.exists(shot):
-        w, h, bpp, px = png_pixels(shot)
-        arr = np.frombuffer(b"".join(px), dtype=np.uint8).reshape(h, w, bpp)
-        rgb = arr[:, :, :3].astype(int)
-        white = np.all(rgb >= 250, axis=2).mean()
-        colours = len(np.unique(rgb.reshape(-1, 3) // 16, axis=0))
-        # The pictures' colours on screen: the band's yellow, the curves'
-        # blue, the peaks' magenta.
-        yellow = np.all(np.abs(rgb - [255, 244, 204]) <= 3, axis=2).mean()
-        t.ok(w == 1100 and h == 1600 and 0.3 < white < 0.995 and
-             colours > 20 and yellow > 0.005,
-             "the screenshot is not blank: %.1f %% white, %d colours, the "
-             "band's yellow on %.1f %%" % (100 * white, colours,
-                                           100 * yellow))
+# The page is checked in a real browser: without chromium this fails
+# (railtest.program names the package) rather than skip.
+exe = program("chromium")
+# The console check can fail: a page that logs is caught.
+neg = os.path.join(d, "neg.html")
+open(neg, "w").write("<!DOCTYPE html><title>x</title><p>x<script>"
+                     "console.error('boom')</script>\n")
+console, _ = chromium(neg, os.path.join(d, "neg.png"))
+t.ok(any("boom" in x for x in console),
+     "chromium: a console message is seen (the check can fail)", console)
+shot = os.path.join(d, "report.png")
+console, rc = chromium(out, shot)
+t.ok(rc == 0 and os.path.exists(shot) and not console,
+     "chromium renders the report, no console message", console)
+if os.path.exists(shot):
+    w, h, bpp, px = png_pixels(shot)
+    arr = np.frombuffer(b"".join(px), dtype=np.uint8).reshape(h, w, bpp)
+    rgb = arr[:, :, :3].astype(int)
+    white = np.all(rgb >= 250, axis=2).mean()
+    colours = len(np.unique(rgb.reshape(-1, 3) // 16, axis=0))
+    # The pictures' colours on screen: the band's yellow, the curves'
+    # blue, the peaks' magenta.
+    yellow = np.all(np.abs(rgb - [255, 244, 204]) <= 3, axis=2).mean()
+    t.ok(w == 1100 and h == 1600 and 0.3 < white < 0.995 and
+         colours > 20 and yellow > 0.005,
+         "the screenshot is not blank: %.1f %% white, %d colours, the "
+         "band's yellow on %.1f %%" % (100 * white, colours,
+                                       100 * yellow))
 t.done()

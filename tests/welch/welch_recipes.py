@@ -12,7 +12,7 @@ import tempfile
 
 import h5py
 
-from railtest import SRC, Tap, parse_stream, run, tool
+from railtest import SRC, Tap, parse_stream, program, run, tool
 
 t = Tap()
 page = open(os.path.join(SRC, "man", "rail-store.5"), encoding="utf-8").read()
@@ -76,6 +76,7 @@ def check_matches(text, desc):
 
 
 # ---- GNU parallel, as written ----
+program("parallel")  # the recipe calls it: missing, it fails with its package
 d = campaign("parallel")
 p = subprocess.run(["sh", "-c", par], cwd=d, env=env, stdout=subprocess.PIPE,
                    stderr=subprocess.PIPE, timeout=300)
