@@ -1,6 +1,6 @@
 /*
  * railplot: pictures of a survey store or of rail stream tables.  The
- * drawing is in lib/plot.c; this file parses options and gathers blocks.
+ * drawing is in lib/plot/plot.c; this file parses options and gathers blocks.
  */
 #include <getopt.h>
 #include <math.h>

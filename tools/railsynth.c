@@ -1,6 +1,6 @@
 /*
  * railsynth: synthetic rail vibration recordings (WAV, FLAC or CSV) for
- * fixtures and demos.  The signal model is in lib/synth.c; this file parses
+ * fixtures and demos.  The signal model is in lib/synth/synth.c; this file parses
  * options, builds the components and writes the file block by block.
  */
 #include <errno.h>

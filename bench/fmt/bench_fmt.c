@@ -1,5 +1,5 @@
 /*
- * rail_dtoa (the stream's shortest exact form, lib/dtoa.c) against glibc
+ * rail_dtoa (the stream's shortest exact form, lib/core/dtoa.c) against glibc
  * on the same numbers in the same run: snprintf("%.17g"), what the rows
  * cost before (exact but long), and the shortest found with glibc alone
  * (%.{p}g for p = 1, 2, ... until strtod reads it back).  N doubles

@@ -8,6 +8,6 @@ build=${1:-build}
 work=$(mktemp -d /tmp/bench_fmt.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 cc -O2 -D_DEFAULT_SOURCE -o "$work/bench_fmt" "$src/bench/fmt/bench_fmt.c" \
-    "$src/lib/dtoa.c" "$src/lib/stream.c" "$src/lib/error.c" -I"$src/lib" \
+    "$src/lib/core/dtoa.c" "$src/lib/core/stream.c" "$src/lib/core/error.c" -I"$src/lib/core" \
     -I"$build" -lm
 "$work/bench_fmt" "${2:-1000000}"

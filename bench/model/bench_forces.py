@@ -8,11 +8,12 @@ usage: bench/model/bench_forces.py [BUILD_DIR]   (default: build)
 Times are the best of 5 runs, wall clock and CPU (user + system; the
 machine may be shared).  The railmodel time is the whole process: option
 parsing, the model, and writing 80,000 rows of 5 columns (shortest exact
-numbers, lib/dtoa.c); the library alone and the output alone are timed by
+numbers, lib/core/dtoa.c); the library alone and the output alone are timed by
 forces_lib.c.  The numpy
 time is the model alone, and again with the same table written by
 numpy.savetxt, after the interpreter and numpy are loaded.
 """
+import glob
 import io
 import os
 import resource
@@ -78,7 +79,9 @@ def run_lib(build):
     # librail.a (one library since issue 11), or the two parts before it.
     archives = ["librail.a"] if os.path.exists(os.path.join(lib, "librail.a")) \
         else ["librail_model.a", "librail_core.a"]
-    cmd = ["cc", "-O2", "-I" + os.path.join(SRC, "lib"), "-I" + build,
+    # lib/ holds the headers of an older tree, lib/*/ those of the layers.
+    cmd = ["cc", "-O2"] + ["-I" + d for d in [os.path.join(SRC, "lib")] +
+                           glob.glob(os.path.join(SRC, "lib", "*", ""))] + ["-I" + build,
            os.path.join(HERE, "forces_lib.c")] + \
         [os.path.join(lib, a) for a in archives] + \
         ["-llapacke", "-lm", "-o", exe]
@@ -99,7 +102,7 @@ def run_lib(build):
 # shared 2-CPU machine, 20,000 frequencies; see the closing notes):
 #
 # - The whole process writes 80,000 rows of 5 numbers that read back to
-#   the same doubles (rail-stream(5)).  lib/dtoa.c makes the shortest
+#   the same doubles (rail-stream(5)).  lib/core/dtoa.c makes the shortest
 #   such text (Schubfach) at about 45 ns a number (glibc's %.17g takes
 #   about 500 ns; bench/fmt), and the table still costs 13 to 16 ms: a sixteenth of
 #   the numpy model's 0.26 s.  With a model that cost nothing the ratio
@@ -134,7 +137,7 @@ def main():
     if lib is not None:
         print("  rail_forces alone (librail)                 cpu %8.4f s"
               "   (%.2f us per frequency)" % (lib[0], lib[0] / len(f) * 1e6))
-        print("  output alone (lib/stream.c, 80,000 rows)    cpu %8.4f s"
+        print("  output alone (lib/core/stream.c, 80,000 rows)    cpu %8.4f s"
               % lib[1])
     print("  numpy model alone           wall %8.4f s   cpu %8.4f s" % (nw, nc))
     print("  numpy model + savetxt       wall %8.4f s   cpu %8.4f s" % (ow, oc))

@@ -2,7 +2,7 @@
  * The model alone: rail_forces for the half vehicle on N frequencies,
  * CPU time on stdout.  With a second argument "out", also the output
  * alone: the same table railmodel forces writes (4 N rows of 5 columns
- * in %.17g through lib/stream.c) to stdout, its CPU time on stderr.
+ * in %.17g through lib/core/stream.c) to stdout, its CPU time on stderr.
  * Built and run by bench_forces.py.
  */
 #include <stdio.h>

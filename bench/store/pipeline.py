@@ -16,6 +16,7 @@ commit) to print its figures beside these for the same inputs.
 """
 
 import argparse
+import glob
 import os
 import resource
 import shutil
@@ -129,9 +130,11 @@ for b in builds:
         continue
     hdf = subprocess.run(["pkg-config", "--cflags", "--libs", "hdf5"],
                          stdout=subprocess.PIPE, check=True).stdout.split()
-    cc = subprocess.run(["cc", "-O2", "-o", exe, fsrc,
-                         "-I" + os.path.join(src, "lib"), "-I" + b,
-                         os.path.join(b, "lib", "librail.a")] +
+    # lib/ holds the headers of an older tree, lib/*/ those of the layers.
+    inc = ["-I" + d for d in [os.path.join(src, "lib")] +
+           glob.glob(os.path.join(src, "lib", "*", ""))]
+    cc = subprocess.run(["cc", "-O2", "-o", exe, fsrc] + inc +
+                        ["-I" + b, os.path.join(b, "lib", "librail.a")] +
                         [x.decode() for x in hdf] + ["-lhdf5_hl", "-lm"],
                         stderr=subprocess.PIPE)
     if cc.returncode != 0:

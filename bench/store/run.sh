@@ -8,7 +8,7 @@ n=${2:-2000}
 ninja -C "$build" lib/librail.a >/dev/null
 work=$(mktemp -d /tmp/bench_store.XXXXXX)
 cc -O2 -o "$work/bench_store" "$src/bench/store/bench_store.c" \
-    -I"$src/lib" -I"$build" $(pkg-config --cflags hdf5) \
+    $(for d in "$src"/lib/*/; do printf -- "-I%s " "$d"; done) -I"$build" $(pkg-config --cflags hdf5) \
     "$build/lib/librail.a" \
     $(pkg-config --libs hdf5) -lhdf5_hl -lm
 "$work/bench_store" "$work" "$n"

@@ -1,5 +1,5 @@
 /*
- * The text reader alone (lib/textread.c through rail_recording_read):
+ * The text reader alone (lib/signal/textread.c through rail_recording_read):
  *     bench_text read FILE      CPU seconds, rows, channels, column sums
  *     bench_text gen FILE N plain|catman   an export of N rows, 2 channels
  * The sums let run.sh check that pandas read the same numbers.

@@ -13,9 +13,9 @@ rows=${2:-10000000}
 py=/usr/bin/python3
 work=${TMPDIR:-/tmp}/railtext-bench
 mkdir -p "$work"
-ninja -C "$build" lib/librail_signal.a lib/librail_core.a tools/railwelch >/dev/null
-cc -O2 -o "$work/bench_text" "$src/bench/text/bench_text.c" -I"$src/lib" \
-    -I"$build" "$build/lib/librail_signal.a" "$build/lib/librail_core.a" \
+ninja -C "$build" lib/signal/librail_signal.a lib/core/librail_core.a tools/railwelch >/dev/null
+cc -O2 -o "$work/bench_text" "$src/bench/text/bench_text.c" -I"$src/lib/signal" \
+    -I"$src/lib/core" -I"$build" "$build/lib/signal/librail_signal.a" "$build/lib/core/librail_core.a" \
     $(pkg-config --libs sndfile fftw3) -lm
 cat > "$work/pandas_read.py" <<'PY'
 import sys

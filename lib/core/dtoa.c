@@ -7,8 +7,8 @@
  * digits, and of those the one closest to v (an even last digit on a tie).
  * In the paper's terms: v = c 2^q; k = floor(log10 2^q) (of (3/4) 2^q at
  * the binade's lower end, where the interval is asymmetric); with a 126-bit
- * g ~ 10^-k 2^(125 - floor(log2 10^-k)) (lib/dtoa_table.h, made by
- * lib/dtoa_table.py) the products g 4c, g (4c - 2 or 4c - 1) and g (4c + 2),
+ * g ~ 10^-k 2^(125 - floor(log2 10^-k)) (lib/core/dtoa_table.h, made by
+ * lib/core/dtoa_table.py) the products g 4c, g (4c - 2 or 4c - 1) and g (4c + 2),
  * rounded to odd, are 4 v 10^-k and the interval's ends scaled alike, exact
  * enough that comparing them decides which of s 10^k, (s + 1) 10^k (and of
  * one digit less, s' 10^(k+1), (s' + 1) 10^(k+1)) lie in the interval

@@ -640,7 +640,7 @@ rail_block_write(FILE *f, const rail_block *b)
 	for (j = 0; j < b->ncols; j++)
 		fprintf(f, "%c%s", j ? '\t' : ' ', b->units[j]);
 	fputc('\n', f);
-	/* Data rows: the shortest exact form (lib/dtoa.c), gathered in buf
+	/* Data rows: the shortest exact form (lib/core/dtoa.c), gathered in buf
 	 * and written a few rows at a time. */
 	for (i = 0; i < b->nrows && !werr; i++) {
 		for (j = 0; j < b->ncols; j++) {

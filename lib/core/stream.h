@@ -2,7 +2,7 @@
  * The rail stream (rail-stream(5)): text blocks of "# key: value" metadata,
  * a "# columns:" line, an optional "# units:" line and tab-separated rows of
  * numbers, every number (rows and metadata) written in the shortest form
- * that reads back to the same double (rail_dtoa, lib/dtoa.c).
+ * that reads back to the same double (rail_dtoa, lib/core/dtoa.c).
  */
 #ifndef RAIL_STREAM_H
 #define RAIL_STREAM_H
@@ -81,7 +81,7 @@ int rail_block_failed(const rail_block *b);
 int rail_block_write(FILE *f, const rail_block *b);
 /*
  * A double as the stream writes it (rows and metadata alike): the
- * shortest decimal that reads back to the same double (lib/dtoa.c), fixed
+ * shortest decimal that reads back to the same double (lib/core/dtoa.c), fixed
  * notation for decimal exponents -4..15 and d.ddde+XX beyond, "nan",
  * "inf", "-inf", "-0" (rail-stream(5)).  rail_dtoa needs RAIL_DTOA_SIZE
  * bytes at buf (the text is at most 25 with the '\0'; the rest is

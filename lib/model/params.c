@@ -4,7 +4,7 @@
  *
  * A parameter file is a list of "NAME = VALUE [UNIT]" lines; "#" starts a
  * comment, blank lines are ignored.  VALUE may carry any unit of the right
- * dimension (lib/quantity.h), and a quotient "40MN/m / 0.6m" divides by a
+ * dimension (lib/core/quantity.h), and a quotient "40MN/m / 0.6m" divides by a
  * length (a fastener stiffness over its spacing).  Setting fra_class looks
  * the class constants up in the fra file (keys fra_Av_N and fra_Oc_N); a
  * file's own fra_Av and fra_Oc hold over its class, line order aside.

@@ -80,7 +80,7 @@ is_text(const unsigned char *b, size_t n)
 	return 1;
 }
 
-/* ---- text (lib/textread.c) ---- */
+/* ---- text (lib/signal/textread.c) ---- */
 
 static int
 text_open(rail_recording *r, const rail_recording_opts *o)

@@ -1,6 +1,6 @@
 /*
  * Recordings: every format libsndfile opens (WAV, RF64, W64, FLAC, ...)
- * and text tables as loggers export them (lib/textread.h), from a file or
+ * and text tables as loggers export them (lib/signal/textread.h), from a file or
  * from stdin ("-"), told apart by their content.  A reader handle yields blocks of frames in constant
  * memory; it selects and calibrates channels, gates to a span of frames,
  * refuses NaN/Inf samples with their position and keeps the statistics
@@ -155,7 +155,7 @@ void rail_recording_tolerate_nonfinite(rail_recording *r, int on);
 double rail_recording_native_rate(const rail_recording *r);
 
 /*
- * Text tables (lib/textread.h): channel ch's (1-based) name and unit as
+ * Text tables (lib/signal/textread.h): channel ch's (1-based) name and unit as
  * the header or units row give them, or NULL; what was detected when the
  * table is not plain, or NULL; the first ISO 8601 time stamp, or NULL.
  * All NULL for a sound file.

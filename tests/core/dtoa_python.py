@@ -3,8 +3,8 @@ text that reads back to the same double (David Gay's dtoa, mode 0): on a
 sample of a million doubles of every kind, streamcat (the C reader and
 writer) must print the very digits repr does, laid out as repr lays them
 out (exponent form below 1e-4 and from 1e16), except that a whole number
-has no ".0" and -0.0 is "-0".  Also: lib/dtoa_table.h is what
-lib/dtoa_table.py computes with Python's exact integers."""
+has no ".0" and -0.0 is "-0".  Also: lib/core/dtoa_table.h is what
+lib/core/dtoa_table.py computes with Python's exact integers."""
 import os
 import subprocess
 import sys
@@ -68,11 +68,11 @@ sample = subprocess.run([cat], input=("# rail-stream 1\n# table: t\n# record: r\
 t.ok(sample == list(ex.values()), "3.55, 0.1 and 9.974192767631532e-09 as the "
      "issue spells them, from their %.17g text", sample)
 
-gen = subprocess.run([sys.executable, os.path.join(SRC, "lib", "dtoa_table.py")],
+gen = subprocess.run([sys.executable, os.path.join(SRC, "lib", "core", "dtoa_table.py")],
                      stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-with open(os.path.join(SRC, "lib", "dtoa_table.h")) as f:
+with open(os.path.join(SRC, "lib", "core", "dtoa_table.h")) as f:
     have = f.read()
 t.ok(gen.returncode == 0 and gen.stdout.decode() == have,
-     "lib/dtoa_table.h is what lib/dtoa_table.py computes (and its checks "
+     "lib/core/dtoa_table.h is what lib/core/dtoa_table.py computes (and its checks "
      "of the log formulas pass)", gen.stderr.decode())
 t.done()

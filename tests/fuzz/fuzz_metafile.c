@@ -1,5 +1,5 @@
 /*
- * Meta-files (lib/metafile.c) on arbitrary bytes.  A table that loads must
+ * Meta-files (lib/signal/metafile.c) on arbitrary bytes.  A table that loads must
  * answer every question about every row without failing silently: each
  * value is NULL or a non-empty string, each speed is 0 or positive and
  * finite, and matching a few paths (and spans) gives 0, 1 with a row that

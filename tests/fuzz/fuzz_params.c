@@ -1,5 +1,5 @@
 /*
- * Parameter files, --set assignments and train layouts (lib/params.c) on
+ * Parameter files, --set assignments and train layouts (lib/model/params.c) on
  * arbitrary text, over the defaults of data/.  A file that loads and
  * passes rail_params_check must give finite parameters, and the model must
  * then give finite poles and receptances or a message (never NaN

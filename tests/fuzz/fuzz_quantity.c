@@ -1,5 +1,5 @@
 /*
- * Quantities, lists, grids and bands (lib/quantity.c) on arbitrary text.
+ * Quantities, lists, grids and bands (lib/core/quantity.c) on arbitrary text.
  * The first byte picks the expected unit among those the tools use; the
  * rest is the argument.  Accepted values must be finite, lists must have
  * one value per comma-separated item, grids must be increasing inside

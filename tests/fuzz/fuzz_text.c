@@ -1,9 +1,9 @@
 /*
- * The recording reader (lib/recording.c) on arbitrary files.  fuzz_text
+ * The recording reader (lib/signal/recording.c) on arbitrary files.  fuzz_text
  * (this file) maps control bytes to separators so that every input is
  * text (CSV, TSV, whitespace): railtools' own parser.  fuzz_sound (the
  * same code with FUZZ_SOUND) passes the bytes as they are, to whatever
- * libsndfile opens (through lib/sndio.c, which masks the LIST chunks
+ * libsndfile opens (through lib/signal/sndio.c, which masks the LIST chunks
  * libsndfile 1.2 loops on, its issue #1118); tests/fuzz/run leaves it
  * out unless named.
  * The first byte picks the options (--rate or not, a time column); the

@@ -1,5 +1,5 @@
 /*
- * Window specifications (lib/window.c: "hann", "tukey:0.25", "kaiser:8",
+ * Window specifications (lib/signal/window.c: "hann", "tukey:0.25", "kaiser:8",
  * ...) on arbitrary text.  The first byte picks the length.  A spec is
  * accepted by rail_window_canonical exactly when rail_window_fill takes
  * it; the canonical name is a fixed point and gives the same window to the

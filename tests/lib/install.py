@@ -85,7 +85,7 @@ with tempfile.TemporaryDirectory(prefix="rail-install.") as tmp:
     headers = sorted(os.path.basename(h) for h in
                      glob.glob(os.path.join(incdir, "*.h")))
     srcheaders = sorted(os.path.basename(h) for h in
-                        glob.glob(os.path.join(SRC, "lib", "*.h")))
+                        glob.glob(os.path.join(SRC, "lib", "*", "*.h")))
     private = [h for h in srcheaders if h not in headers]
     t.ok("rail.h" in headers and "stream.h" in headers and
          not any(h.endswith("_private.h") for h in headers),

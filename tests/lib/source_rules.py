@@ -1,10 +1,12 @@
 """Rules of librail's sources that a compiler does not check: memory is
 allocated through rail_malloc, rail_calloc, rail_realloc and rail_strdup
 (which fail with a message, so that out of memory is reported and exit 1
-everywhere), never with a plain malloc family call beside them (lib/error.c
+everywhere), never with a plain malloc family call beside them (lib/core/error.c
 implements them; FFTW's own fftw_malloc is needed for its alignment); the
-library never changes the umask; and only lib/plot_guard.c, PLplot's guard,
-moves descriptors or keeps state for a longjmp."""
+library never changes the umask; and only lib/plot/plot_guard.c, PLplot's guard,
+moves descriptors or keeps state for a longjmp.  The layers of lib/
+include only their own and lower layers' headers, and a layer's private
+headers stay within it and its tests."""
 import glob
 import os
 import re
@@ -24,7 +26,7 @@ def code(path):
     return s
 
 
-files = sorted(glob.glob(os.path.join(SRC, "lib", "*.c")) +
+files = sorted(glob.glob(os.path.join(SRC, "lib", "*", "*.c")) +
                glob.glob(os.path.join(SRC, "tools", "*.c")))
 bad = []
 for f in files:
@@ -34,7 +36,7 @@ for f in files:
         if plain.search(line):
             bad.append("%s:%d: %s" % (os.path.relpath(f, SRC), i, line.strip()))
 t.ok(len(files) > 20 and not bad, "no plain malloc, calloc, realloc or strdup "
-     "in lib/ and tools/ (%d files) beside lib/error.c" % len(files),
+     "in lib/ and tools/ (%d files) beside lib/core/error.c" % len(files),
      "\n".join(bad))
 bad = ["%s: umask" % os.path.relpath(f, SRC) for f in files
        if f.startswith(os.path.join(SRC, "lib")) and umask.search(code(f))]
@@ -47,6 +49,51 @@ bad = ["%s:%d: %s" % (os.path.relpath(f, SRC), i, line.strip())
        os.path.basename(f) != "plot_guard.c"
        for i, line in enumerate(code(f).splitlines(), 1)
        if process.search(line)]
-t.ok(not bad, "only lib/plot_guard.c moves descriptors, forks or keeps "
+t.ok(not bad, "only lib/plot/plot_guard.c moves descriptors, forks or keeps "
      "a jmp_buf (PLplot's guard)", "\n".join(bad))
+
+# The layers (lib/meson.build): a folder's sources include headers of its
+# own folder and of the layers its meson.build lets it see, and no other
+# (the build refuses an upward #include; this names the breach plainly).
+layers = sorted(os.path.basename(os.path.dirname(m))
+                for m in glob.glob(os.path.join(SRC, "lib", "*", "meson.build")))
+home = {os.path.basename(h): os.path.basename(os.path.dirname(h))
+        for h in glob.glob(os.path.join(SRC, "lib", "*", "*.h"))}
+sees = {}
+for layer in layers:
+    mb = open(os.path.join(SRC, "lib", layer, "meson.build"), encoding="utf-8").read()
+    sees[layer] = set(re.findall(r"rail_layer_inc\['(\w+)'\]", mb)) | {layer}
+include = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+bad = []
+for f in sorted(glob.glob(os.path.join(SRC, "lib", "*", "*.[ch]"))):
+    layer = os.path.basename(os.path.dirname(f))
+    for inc in include.findall(open(f, encoding="utf-8").read()):
+        h = os.path.basename(inc)
+        if h in home and home[h] not in sees[layer]:
+            bad.append("%s includes %s of lib/%s/, which %s does not see"
+                       % (os.path.relpath(f, SRC), inc, home[h], layer))
+t.ok(len(layers) >= 7 and len(home) > 40 and not bad,
+     "lib/'s %d layers include only their own and lower layers' headers"
+     % len(layers), "\n".join(bad))
+
+# A layer's private headers (*_private.h, *_int.h: internals shared by a
+# module's files, test hooks) are included only from that folder, its tests
+# (tests/LAYER/) and its benchmarks (bench/LAYER/).
+private = {h: l for h, l in home.items() if re.search(r"_(private|int)\.h$", h)}
+users = (glob.glob(os.path.join(SRC, "lib", "*", "*.[ch]")) +
+         glob.glob(os.path.join(SRC, "tools", "*.[ch]")) +
+         glob.glob(os.path.join(SRC, "tests", "**", "*.[ch]"), recursive=True) +
+         glob.glob(os.path.join(SRC, "bench", "**", "*.[ch]"), recursive=True))
+bad = []
+for f in sorted(users):
+    rel = os.path.relpath(f, SRC).split(os.sep)
+    for inc in include.findall(open(f, encoding="utf-8").read()):
+        h = os.path.basename(inc)
+        if h in private and not (rel[0] in ("lib", "tests", "bench")
+                                 and rel[1] == private[h]):
+            bad.append("%s includes %s, private to lib/%s/"
+                       % ("/".join(rel), inc, private[h]))
+t.ok(len(private) >= 5 and not bad, "the %d private headers (%s) are included "
+     "only from their own layer, its tests and benchmarks"
+     % (len(private), " ".join(sorted(private))), "\n".join(bad))
 t.done()

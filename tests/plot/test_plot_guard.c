@@ -1,5 +1,5 @@
 /*
- * PLplot's guard (lib/plot_guard.c): after a picture, on success and on
+ * PLplot's guard (lib/plot/plot_guard.c): after a picture, on success and on
  * every failure (draw's own, a PLplot fatal error through its exit
  * handler, an aborted operation, rail_plot_guard_fail), the caller's
  * descriptors 0-2 are the same open files at the same offsets with the

@@ -1,5 +1,5 @@
 /*
- * Record names on disk (lib/recname.c), without HDF5: which bytes stay,
+ * Record names on disk (lib/store/recname.c), without HDF5: which bytes stay,
  * which are escaped, that the mapping tells names apart, and that a long
  * name is cut to a component every file system takes (issue 12, 15).
  */

@@ -1,4 +1,4 @@
-/* Unit tests of lib/synth.c against closed forms. */
+/* Unit tests of lib/synth/synth.c against closed forms. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
