@@ -34,7 +34,10 @@ endif
 conf = configuration_data()
 conf.set_quoted('RAIL_VERSION', meson.project_version())
 conf.set_quoted('RAIL_DATADIR', get_option('prefix') / get_option('datadir') / 'railtools')
+# For the tools run from the build folder only (tools/cli.c), never the
+# installed library.
 conf.set_quoted('RAIL_SRCDATADIR', meson.project_source_root() / 'data')
+conf.set_quoted('RAIL_BUILD_TOOLDIR', meson.project_build_root() / 'tools')
 configure_file(output : 'rail_config.h', configuration : conf)
 config_inc = include_directories('.')
 

@@ -28,7 +28,8 @@ def tool(name):
 # .ci/packages (or is part of every Debian system), so that a program
 # installed by hand on one machine cannot hide a missing install step.
 PROGRAMS = {
-    "apt-get": "apt", "awk": "mawk", "cc": "build-essential",
+    "apt-get": "apt", "awk": "mawk", "c++": "build-essential",
+    "cc": "build-essential",
     "chromium": "chromium", "clang": "clang", "convert": "imagemagick",
     "dpkg-query": "dpkg",
     "groff": "groff-base", "mandoc": "mandoc",

@@ -15,17 +15,52 @@
 
 #include "escape.h"
 #include "quantity.h"
+#include "rail_config.h"
 #include "store.h"
 
 const char *cli_progname = "rail";
 
 static void spool_whole(void);
 
+/*
+ * A tool run from its build folder, not installed, reads the source tree's
+ * parameter files (data/) after those of $RAILTOOLS_DATA: the library itself
+ * looks only there and in the installed folder.
+ */
+static void
+build_tree_data(void)
+{
+	char exe[PATH_MAX], dir[PATH_MAX], *slash, *list;
+	const char *old = getenv("RAILTOOLS_DATA");
+	ssize_t n;
+
+	n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	if (n <= 0)
+		return;
+	exe[n] = '\0';
+	if ((slash = strrchr(exe, '/')) == NULL)
+		return;
+	*slash = '\0';
+	if (realpath(RAIL_BUILD_TOOLDIR, dir) == NULL || strcmp(dir, exe) != 0)
+		return;
+	if (old == NULL || *old == '\0') {
+		setenv("RAILTOOLS_DATA", RAIL_SRCDATADIR, 1);
+		return;
+	}
+	list = rail_malloc(strlen(old) + strlen(RAIL_SRCDATADIR) + 2);
+	if (list == NULL)
+		return;
+	sprintf(list, "%s:%s", old, RAIL_SRCDATADIR);
+	setenv("RAILTOOLS_DATA", list, 1);
+	free(list);
+}
+
 void
 cli_init(const char *name)
 {
 	cli_progname = name;
 	opterr = 0;
+	build_tree_data();
 #ifdef M_MMAP_THRESHOLD
 	/*
 	 * HDF5 allocates (and clears) over half a megabyte for each file it

@@ -7,6 +7,10 @@
 
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * SHA-256 of a table's columns: their number, the number of rows, each
  * column's name and its values as IEEE 754 binary64 little-endian bytes
@@ -15,5 +19,9 @@
  * or from a store give the same digest.  64 hex digits and a NUL.
  */
 void rail_table_digest(const rail_block *b, char hex[65]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

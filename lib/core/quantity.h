@@ -8,6 +8,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Largest list or grid the parsers build, so a typo cannot ask for 1e12. */
 #define RAIL_LIST_MAX 10000000u
 
@@ -55,5 +59,9 @@ int rail_band_parse(const char *s, const char *unit, double *lo, double *hi);
  * -1 with a message listing what is accepted.
  */
 int rail_unit_square(const char *unit, char *out, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -10,6 +10,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #if defined(__GNUC__)
 #define RAIL_PRINTF(a, b) __attribute__((format(printf, a, b)))
 #else
@@ -31,5 +35,9 @@ void *rail_realloc(void *p, size_t n);
 char *rail_strdup(const char *s);
 
 const char *rail_version(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

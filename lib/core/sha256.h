@@ -5,6 +5,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
 	uint32_t h[8];
 	uint64_t len;
@@ -18,5 +22,9 @@ void rail_sha256_update(rail_sha256 *c, const void *data, size_t n);
 void rail_sha256_hex(rail_sha256 *c, char hex[65]);
 /* Hash a whole file; 0, or -1 with a message. */
 int rail_sha256_file(const char *path, char hex[65]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 
 #include "rail.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RAIL_STREAM_MAGIC "# rail-stream 1"
 /* A line longer than this is refused, so that garbage cannot exhaust memory. */
 #define RAIL_STREAM_MAX_LINE (16u << 20)
@@ -104,5 +108,9 @@ void rail_reader_free(rail_reader *r);
  * stream, -1 with a message "NAME: line N: what" on malformed input.
  */
 int rail_reader_next(rail_reader *r, rail_block **out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

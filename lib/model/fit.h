@@ -12,6 +12,10 @@
 #include "model.h"
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RAIL_FIT_MAX 8		/* parameters fitted at once */
 
 /* One record: its speed, PSD bin spacing, band and peaks. */
@@ -64,5 +68,9 @@ void rail_fit_opts_init(rail_fit_opts *o);
  */
 rail_block *rail_fit(const rail_params *p, const rail_fit_opts *o,
     const rail_fit_record *rec, size_t nrec);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 #include "model.h"
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * The reach of a prediction around a measured peak at f.  abs_hz > 0: that
  * many Hz; else rel > 0: rel * f; else the default, the larger of 2 bins
@@ -177,5 +181,9 @@ typedef enum {
 int rail_speed_verdict(const rail_speed_fit *fit, double plo, double phi);
 /* Student's t 97.5 % quantile for dof degrees of freedom (inf at 0). */
 double rail_t975(size_t dof);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,15 +8,28 @@
 #ifndef RAIL_MODEL_H
 #define RAIL_MODEL_H
 
-#include <complex.h>
 #include <stddef.h>
 
+/* A complex double: C99's double complex, and in C++ std::complex<double>,
+ * which has its layout (C++11 26.4), so that a C++ program calls the model
+ * with its own complex numbers. */
+#ifdef __cplusplus
+#include <complex>
+typedef std::complex<double> rail_complex;
+#else
+#include <complex.h>
+typedef double complex rail_complex;
 /* glibc's <complex.h> defines CMPLX for GCC only; clang has the builtin. */
 #ifndef CMPLX
 #define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
 #endif
+#endif
 
 #include "rail.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct {
 	/* Track, Table 1: an infinite Timoshenko beam on a damped foundation. */
@@ -99,10 +112,10 @@ int rail_layout_adjacent_spacings(const rail_layout *l, double max_m,
  * k2,k4 the ones of larger |Re|.  -1 at or beyond the critical speed or
  * where a root reaches the real axis (no damping). */
 int rail_poles(const rail_params *p, double f_hz, double speed,
-    double complex k[4]);
+    rail_complex k[4]);
 /* Eq. 7: H(xi, omega) (m/N) at n distances, by residues. */
 int rail_receptance(const rail_params *p, double f_hz, double speed,
-    const double *xi, size_t n, double complex *H);
+    const double *xi, size_t n, rail_complex *H);
 
 /* The kinds of prediction; the numbers are those of the kind column of
  * railmatch's summary (1 and 2 are kinds of measured peak there). */
@@ -164,23 +177,23 @@ const char *rail_params_entry(const rail_params *p, size_t i,
 double rail_critical_speed(const rail_params *p);
 /* Poles and the wave amplitudes M(k_n)/N'(k_n) for rail_receptance_at. */
 int rail_residues(const rail_params *p, double f_hz, double speed,
-    double complex k[4], double complex res[4]);
-double complex rail_receptance_at(const double complex k[4],
-    const double complex res[4], double xi);
+    rail_complex k[4], rail_complex res[4]);
+rail_complex rail_receptance_at(const rail_complex k[4],
+    const rail_complex res[4], double xi);
 /* Decay rate (dB/m) of the wave of pole k: 20 log10(e) |Im k|. */
-double rail_decay_db_m(double complex k);
+double rail_decay_db_m(rail_complex k);
 
 /* Vehicle, vehicle.c: the 10-DOF half vehicle of Eq. 8 (its matrices in
  * model_private.h). */
 /* Eq. 11-14: H_w = I_T H_v I_T^T, 4x4 row-major (m/N); f > 0. */
 int rail_vehicle_wheel_frf(const rail_params *p, double f_hz,
-    double complex *Hw);
+    rail_complex *Hw);
 /* The condensed wheel dynamic stiffness H_w^-1, 4x4 column-major; 1 where
  * it does not exist (undamped, at a resonance with the wheels held). */
 int rail_vehicle_wheel_stiffness(const rail_params *p, double f_hz,
-    double complex *S);
+    rail_complex *S);
 /* Appendix A: a free wheel, -1/(mw omega^2). */
-double complex rail_free_wheel_frf(const rail_params *p, double f_hz);
+rail_complex rail_free_wheel_frf(const rail_params *p, double f_hz);
 /* The vehicle's four wheel positions (m, positive towards the front),
  * leading first: bogie centres at +-a, wheels at +-b about them (§4.1),
  * x = {a + b, a - b, -a + b, -a - b}. */
@@ -212,18 +225,22 @@ double rail_fra_psd_hz(const rail_params *p, double f_hz, double speed);
  * reference wheel (the active one, else wheel 1) -- any of them NULL.
  */
 int rail_forces(const rail_params *p, const rail_system *sys, double speed,
-    double f_hz, double complex *Kd, double *force_psd, double *rail_psd,
+    double f_hz, rail_complex *Kd, double *force_psd, double *rail_psd,
     double *phase);
 
 /* Interference, interference.c, for a spacing L (Eq. 27, 32, 36, 24):
  * eta_i = H(-L) K_d, eta_r = H(L) H(-L) K_d^2 with the single-wheel K_d of
  * Eq. 27, and the denominator D^2 - H(L) H(-L) of Eq. 24-25. */
 int rail_eta(const rail_params *p, double f_hz, double speed, double L,
-    double complex *eta_i, double complex *eta_r, double complex *denom);
+    rail_complex *eta_i, rail_complex *eta_r, rail_complex *denom);
 /* Arg(eta_r) unwrapped upwards from 1 Hz (as rail_predict does) at the n
  * ascending positive frequencies f_hz; the order of a prediction is
  * -phase / 2 pi there. */
 int rail_eta_r_unwrapped(const rail_params *p, double speed, double L,
     const double *f_hz, size_t n, double *phase);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

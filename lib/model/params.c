@@ -84,12 +84,27 @@ is_file(const char *path)
 	return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
+/* name or name.params in the folder dir (len bytes of it) into buf. */
+static int
+in_folder(const char *dir, size_t len, const char *name, char *buf,
+    size_t size)
+{
+	int k;
+
+	for (k = 0; k < 2; k++) {
+		if (len == 0 || snprintf(buf, size, "%.*s/%s%s", (int)len, dir,
+		    name, k ? ".params" : "") >= (int)size)
+			continue;
+		if (is_file(buf))
+			return 1;
+	}
+	return 0;
+}
+
 int
 rail_data_path(const char *name, char *buf, size_t size)
 {
-	const char *dirs[3];
-	size_t i;
-	int k;
+	const char *env, *dir;
 
 	if (name == NULL || *name == '\0')
 		return rail_fail("empty data file name");
@@ -107,22 +122,22 @@ rail_data_path(const char *name, char *buf, size_t size)
 			    name);
 		return 0;
 	}
-	dirs[0] = getenv("RAILTOOLS_DATA");
-	dirs[1] = RAIL_DATADIR;
-	dirs[2] = RAIL_SRCDATADIR;
-	for (i = 0; i < 3; i++) {
-		if (dirs[i] == NULL || *dirs[i] == '\0')
-			continue;
-		for (k = 0; k < 2; k++) {
-			if (snprintf(buf, size, "%s/%s%s", dirs[i], name,
-			    k ? ".params" : "") >= (int)size)
-				continue;
-			if (is_file(buf))
+	/* $RAILTOOLS_DATA, a list of folders separated by ':' as PATH is,
+	 * then the installed folder.  The library knows no other: a tool run
+	 * from its build folder appends the source tree's data/ to the list
+	 * (tools/cli.c). */
+	if ((env = getenv("RAILTOOLS_DATA")) != NULL) {
+		for (dir = env; ; dir += strcspn(dir, ":") + 1) {
+			if (in_folder(dir, strcspn(dir, ":"), name, buf, size))
 				return 0;
+			if (dir[strcspn(dir, ":")] == '\0')
+				break;
 		}
 	}
+	if (in_folder(RAIL_DATADIR, strlen(RAIL_DATADIR), name, buf, size))
+		return 0;
 	return rail_fail("%s: no such parameter file or preset (looked in "
-	    "$RAILTOOLS_DATA, %s and %s)", name, RAIL_DATADIR, RAIL_SRCDATADIR);
+	    "$RAILTOOLS_DATA and %s)", name, RAIL_DATADIR);
 }
 
 /* Trim leading and trailing blanks in place. */

@@ -11,6 +11,10 @@
 
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct rail_figure rail_figure;
 
 typedef struct {
@@ -93,5 +97,9 @@ const char *rail_figure_note(const rail_figure *f, size_t i,
 /* Is -x a metadata key rather than a column (a scatter of -y against
  * it, one point per row, predictions as lines)? */
 int rail_plot_is_scatter(const rail_figure *f, const rail_plot_opts *o);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -10,6 +10,10 @@
 
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct rail_report rail_report;
 
 rail_report *rail_report_new(void);
@@ -68,5 +72,9 @@ int rail_report_text(rail_report *r, FILE *out);
  * escaped.  title: the page's title (NULL: "railreport").
  */
 int rail_report_html(rail_report *r, FILE *out, const char *title);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

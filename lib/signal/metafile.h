@@ -22,6 +22,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct rail_metafile rail_metafile;
 
 /* Read the table at path; NULL with a message ("line 3: ..."). */
@@ -55,5 +59,9 @@ int rail_metafile_match(rail_metafile *m, const char *path,
  * rail_metafile_match) but never matched a record: a pass-by not found.
  */
 int rail_metafile_missed(const rail_metafile *m, size_t i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 
 #include "recording.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The pass-by rule (see rail_recording_passage and railwelch(1)). */
 #define RAIL_PASSAGE_FRAME_S 0.1
 #define RAIL_PASSAGE_FLOOR_QUANTILE 0.1
@@ -43,5 +47,9 @@ int rail_recording_passage(rail_recording *r, int64_t *first, int64_t *last);
  */
 int rail_recording_passages(rail_recording *r, int64_t **first,
     int64_t **last, size_t *n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

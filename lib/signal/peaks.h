@@ -12,6 +12,10 @@
 #include "rail.h"
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * Local maxima, plateaus included: x[i-1] < x[i] = ... = x[j] > x[j+1].
  * mid[k] is (i + j) / 2 rounded down, left[k] = i, right[k] = j.  The first
@@ -129,5 +133,9 @@ void rail_peaks_opts_init(rail_peaks_opts *o);
  * or too short frequency axis, a negative or nan psd, a window too short).
  */
 rail_block *rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -13,6 +13,10 @@
 #include "stream.h"
 #include "welch.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
 	const char *source;	/* the recording as named; "-" for stdin */
 	int channel;		/* 1-based */
@@ -44,5 +48,9 @@ void rail_psd_opts_init(rail_psd_opts *o);
 rail_block *rail_psd_block(const char *record, const rail_psd_opts *o,
     const rail_welch_opts *wo, const rail_welch *w, const double *freq,
     const double *psd, const double *lo, const double *hi, size_t nb);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -18,6 +18,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* A sample rate (given, in a header or from a time column) above this is
  * refused. */
 #define RAIL_RATE_MAX 1e9
@@ -191,5 +195,9 @@ const char *rail_recording_bad_cell(const rail_recording *r, size_t j);
 /* The current gate: [*first, *last) (last -1: to the end). */
 void rail_recording_span(const rail_recording *r, int64_t *first,
     int64_t *last);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

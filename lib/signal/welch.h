@@ -14,6 +14,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* (The tags stay, for code that says "enum rail_detrend".) */
 typedef enum rail_detrend {
 	RAIL_DETREND_NONE,
@@ -112,5 +116,9 @@ double rail_median_bias(size_t n);
 double rail_gamma_p(double a, double x);
 /* Quantile of the chi-square distribution with nu > 0 degrees of freedom. */
 double rail_chi2_quantile(double p, double nu);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

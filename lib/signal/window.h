@@ -8,6 +8,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * Fill w[0..n-1] with the window named by spec: "hann", "hamming",
  * "blackman", "blackmanharris", "nuttall", "flattop", "boxcar", "bartlett",
@@ -23,5 +27,9 @@ int rail_window_canonical(const char *spec, char *canon, size_t canonsz);
 const char *rail_window_names(void);
 /* Modified Bessel function of the first kind, order 0. */
 double rail_bessel_i0(double x);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -10,6 +10,10 @@
 
 #include "stream.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * Store a psd block as a record: a new record, or the replacement of the
  * record of the same source (its derived tables go with it).  The name is
@@ -151,5 +155,9 @@ char *rail_store_field(const char *s, int isname);
 int rail_store_abspath(const char *store, char *buf, size_t size);
 /* The same, allocated (free it); NULL with a message. */
 char *rail_store_abspath_dup(const char *store);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -13,6 +13,10 @@
 
 #include "rail.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct rail_synth rail_synth;
 
 typedef enum {
@@ -86,5 +90,9 @@ rail_writer *rail_writer_open(const char *path, rail_out_format fmt,
 int rail_writer_write(rail_writer *w, const double *buf, size_t nframes);
 /* Close; with discard, remove the file (after a failure). */
 int rail_writer_close(rail_writer *w, int discard);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -39,6 +39,7 @@ foreach name, spec : fuzz_targets
   test('fuzz_' + name, replay,
     args : [meson.current_source_dir() / 'corpus' / name,
       meson.current_source_dir() / 'regress' / name],
+    env : ['RAILTOOLS_DATA=' + meson.project_source_root() / 'data'],
     protocol : 'tap', suite : ['unit', 'fuzz'])
   if get_option('fuzz')
     fuzz_exes += { name : executable('fuzz_' + name,

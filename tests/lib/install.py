@@ -3,19 +3,22 @@ DESTDIR, then a program that includes every installed header under
 include/rail/ is built with `cc $(pkg-config --cflags --libs rail)
 -Wall -Wextra -Werror` and run (the shared library), and again against
 librail.a with the libraries of rail.pc's Requires.private; the shared library exports only
-rail_-prefixed names (nm -D), and no private header is installed."""
+rail_-prefixed names (nm -D), and no private header is installed.  A C++
+program includes every header too and calls the model with
+std::complex<double>, which has C's double complex layout."""
 import glob
 import os
 import re
 import subprocess
 import tempfile
 
-from railtest import BUILD, SRC, Tap
+from railtest import BUILD, SRC, Tap, program
 
 t = Tap()
 MESON = os.environ.get("RAIL_MESON", "meson")
 PKG = os.environ.get("RAIL_PKG_CONFIG", "pkg-config")
 CC = os.environ.get("RAIL_CC", "cc")
+CXX = os.environ.get("RAIL_CXX") or program("c++")
 SAN = os.environ.get("RAIL_SANITIZE", "none")
 san_flags = [] if SAN in ("", "none") else ["-fsanitize=" + SAN]
 
@@ -52,6 +55,27 @@ main(void)
 	if (rail_store_get("/nonexistent/s.h5", "r/ch1", "psd") != NULL)
 		return 1;
 	printf("store: %%s\n", rail_error());
+	return 0;
+}
+'''
+
+CXXPROG = r'''
+%(includes)s
+#include <complex>
+#include <cstdio>
+
+int
+main()
+{
+	rail_params p;
+	rail_complex k[4];
+
+	if (rail_params_default(&p) < 0 || rail_poles(&p, 600.0, 0.0, k) < 0) {
+		std::fprintf(stderr, "prog: %%s\n", rail_error());
+		return 1;
+	}
+	std::complex<double> z = k[0];
+	std::printf("k1 %%.17g %%.17g\n", z.real(), z.imag());
 	return 0;
 }
 '''
@@ -150,7 +174,33 @@ with tempfile.TemporaryDirectory(prefix="rail-install.") as tmp:
              "the static program prints the same, without librail.so",
              q.stderr.decode())
 
+    # C++: every header behind extern "C", complex numbers as std::complex.
+    cxx = os.path.join(tmp, "prog.cc")
+    with open(cxx, "w") as f:
+        f.write(CXXPROG % {"includes": "\n".join(
+            "#include <rail/%s>" % h for h in headers)})
+    xexe = os.path.join(tmp, "prog_cxx")
+    p = run([CXX, "-std=c++11", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+             "-o", xexe, cxx] + flags.stdout.decode().split() + san_flags, env=env)
+    t.ok(p.returncode == 0, "a C++ program including every installed header "
+         "builds with -Wall -Wextra -Wpedantic -Werror", p.stderr.decode())
+    if p.returncode == 0:
+        q = run([xexe], env=renv)
+        k1 = [float(v) for v in q.stdout.decode().split()[1:3]] \
+            if q.stdout.startswith(b"k1 ") else None
+        # At V = 0 the poles are +-k, +-ik' of the beam: Im k1 > 0 (SPEC 5).
+        t.ok(q.returncode == 0 and k1 is not None and k1[1] > 0,
+             "and runs: the model's poles through std::complex (k1 = %s)" % k1,
+             q.stderr.decode())
+
     so = os.path.realpath(os.path.join(libdir, "librail.so"))
+    # The installed library knows no path of the source tree (its data/
+    # was a fallback for parameter files once).
+    blob = open(so, "rb").read() + open(glob.glob(os.path.join(
+        root, "**", "librail.a"), recursive=True)[0], "rb").read()
+    t.ok(os.path.join(SRC, "data").encode() not in blob and
+         os.path.realpath(SRC).encode() + b"/data" not in blob,
+         "librail.so and librail.a do not name the source tree's data/")
     nm = run(["nm", "-D", "--defined-only", so])
     syms = [line.split()[-1] for line in nm.stdout.decode().splitlines()
             if line.strip()]

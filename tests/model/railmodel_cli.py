@@ -104,6 +104,20 @@ def main():
         b = parse_stream(p.stdout)[0]
         t.close(float(b.meta["s"]), 20e6 / 0.6, 1e-15,
                 "$RAILTOOLS_DATA overrides the data folder")
+        # A list, as PATH is: the first folder that has the file wins.
+        with tempfile.TemporaryDirectory() as e:
+            with open(os.path.join(e, "track-viaduct.params"), "w") as f:
+                f.write(text.replace("s        = 40 MN/m / 0.6 m",
+                                     "s        = 30 MN/m / 0.6 m"))
+            for dirs, want in (([d, e], 20e6), ([e, d], 30e6),
+                               (["", "/nonexistent", e], 30e6)):
+                env = dict(os.environ, RAILTOOLS_DATA=":".join(dirs))
+                p = run(["railmodel", "poles", "--freq", "300"], env=env,
+                        expect=0)
+                b = parse_stream(p.stdout)[0]
+                t.close(float(b.meta["s"]), want / 0.6, 1e-15,
+                        "RAILTOOLS_DATA=%s: the first folder with the file"
+                        % ":".join(os.path.basename(x) for x in dirs))
 
     p = run(["railmodel", "--help"], expect=0)
     t.ok(p.stdout.startswith(b"usage: railmodel"), "--help on stdout")
