@@ -1,0 +1,72 @@
+"""The longest functions of lib/ and tools/: their lines from the line that
+names them to their closing brace, longest first.
+
+    python3 tests/lib/longest.py [N] [--over LINES]
+
+Prints the N longest (default 15); with --over, exits 1 when one is longer
+than LINES.  The functions are found in the code as written here (OpenBSD
+style(9): the return type on a line of its own, the name at the start of the
+next, the body's braces in column 1)."""
+import glob
+import os
+import re
+import sys
+
+SRC = os.environ.get("RAIL_SRC", os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def functions(path):
+    """(name, first line, length) of each function definition in path."""
+    lines = open(path, encoding="utf-8").read().split("\n")
+    out = []
+    i = 0
+    while i < len(lines):
+        m = re.match(r"^([A-Za-z_]\w*)\(", lines[i])
+        if m and i > 0 and lines[i - 1] and not lines[i - 1].startswith(("#", " ", "\t")):
+            j = i
+            while j < len(lines) and lines[j] != "{":
+                if lines[j].rstrip().endswith(";"):
+                    break  # a prototype
+                j += 1
+            if j < len(lines) and lines[j] == "{":
+                k = j
+                while k < len(lines) and lines[k] != "}":
+                    k += 1
+                out.append((m.group(1), i + 1, k - i + 1))
+                i = k
+        i += 1
+    return out
+
+
+def longest():
+    rows = []
+    for f in sorted(glob.glob(os.path.join(SRC, "lib", "*", "*.c")) +
+                    glob.glob(os.path.join(SRC, "tools", "*.c"))):
+        for name, line, n in functions(f):
+            rows.append((n, "%s:%d" % (os.path.relpath(f, SRC), line), name))
+    rows.sort(reverse=True)
+    return rows
+
+
+def main(argv):
+    n, over = 15, None
+    args = list(argv)
+    if "--over" in args:
+        k = args.index("--over")
+        over = int(args[k + 1])
+        del args[k:k + 2]
+    if args:
+        n = int(args[0])
+    rows = longest()
+    for length, where, name in rows[:n]:
+        print("%5d  %-40s %s" % (length, where, name))
+    if over is not None:
+        bad = [r for r in rows if r[0] > over]
+        if bad:
+            print("%d function(s) over %d lines" % (len(bad), over))
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
