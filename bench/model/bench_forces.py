@@ -25,6 +25,8 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.path.dirname(os.path.dirname(HERE))
+# A program linked to librail finds the presets through $RAILTOOLS_DATA.
+DATA_ENV = dict(os.environ, RAILTOOLS_DATA=os.path.join(SRC, "data"))
 sys.path.insert(0, os.path.join(SRC, "tests", "model"))
 sys.path.insert(0, os.path.join(SRC, "tests"))
 import npmodel  # noqa: E402
@@ -89,10 +91,10 @@ def run_lib(build):
         return None
     model = output = float("inf")
     for _ in range(RUNS):
-        p = subprocess.run([exe, "20000", "out"], stdout=subprocess.PIPE,
+        p = subprocess.run([exe, "20000", "out"], env=DATA_ENV, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, check=True)
         output = min(output, float(p.stderr.split()[0]))
-        out = subprocess.run([exe, "20000"], stdout=subprocess.PIPE,
+        out = subprocess.run([exe, "20000"], env=DATA_ENV, stdout=subprocess.PIPE,
                              check=True).stdout.split()
         model = min(model, float(out[0]))
     return model, output

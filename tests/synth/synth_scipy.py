@@ -11,7 +11,7 @@ import numpy as np
 import scipy.io.wavfile as wavfile
 import scipy.signal as sig
 
-from railtest import BUILD, Tap, parse_stream, run
+from railtest import BUILD, SRC, Tap, parse_stream, run
 
 warnings.simplefilter("ignore", wavfile.WavFileWarning)
 tap = Tap()
@@ -194,7 +194,9 @@ else:
     fine = np.arange(50.0, 4000.0, 0.5)
     out = subprocess.run([os.path.join(BUILD, "tests", "synth", "model_psd"),
                           repr(speed)] + ["%.17g" % v for v in fine],
-                         stdout=subprocess.PIPE, check=True).stdout.decode()
+                         stdout=subprocess.PIPE, check=True,
+                         env=dict(os.environ, RAILTOOLS_DATA=os.path.join(SRC, "data"))
+                         ).stdout.decode()
     ref = np.array([[float(v) for v in l.split()] for l in out.splitlines()])
     edges = np.arange(100, 4000, 50)
     worst = 0
