@@ -32,7 +32,8 @@ usage(void)
 	printf(
 "usage: railsynth [-hV] [-c channels] [-d duration] [-E encoding] [-f format]\n"
 "                 [-r rate] [-s seed] [--clip level] [--colour colour]\n"
-"                 [--dc value] [--full-scale value] [--hum amp[:f0[:n]]]\n"
+"                 [--corrugation wavelength:amp] [--dc value]\n"
+"                 [--full-scale value] [--hum amp[:f0[:n]]]\n"
 "                 [--model] [--noise rms[:colour]] [--passage t0:t1]\n"
 "                 [--psd file] [--ramp time] [--resonance f:q:rms]\n"
 "                 [--set name=value] [--speed speed] [--tone f:amp[:phase]]\n"
@@ -46,6 +47,8 @@ usage(void)
 "  -s, --seed N          seed of the random components (default 1)\n"
 "      --clip LEVEL      limit the signal to +-LEVEL\n"
 "      --colour C        white (default), pink or brown, for --noise\n"
+"      --corrugation L:A the model's rail response to a corrugation of\n"
+"                        wavelength L and amplitude A (needs --speed)\n"
 "      --dc VALUE        constant offset\n"
 "      --full-scale V    physical value of digital full scale\n"
 "      --hum AMP[:F0[:N]] mains hum: N harmonics of F0 (50Hz, 5), AMP/k\n"
@@ -56,7 +59,7 @@ usage(void)
 "      --ramp T          envelope ramps (default 1s)\n"
 "      --resonance F:Q:RMS  white noise through a resonator\n"
 "      --set NAME=VALUE  model parameter\n"
-"      --speed V         train speed for --model\n"
+"      --speed V         train speed for --model and --corrugation\n"
 "      --tone F:AMP[:PHASE] AMP sin(2 pi F t + PHASE)\n"
 "      --track FILE      track parameters for --model\n"
 "      --vehicle FILE    vehicle parameters for --model\n"
@@ -66,7 +69,8 @@ usage(void)
 }
 
 enum {
-	OPT_CLIP = 256, OPT_COLOUR, OPT_DC, OPT_FULL_SCALE, OPT_HUM, OPT_MODEL,
+	OPT_CLIP = 256, OPT_COLOUR, OPT_CORRUGATION, OPT_DC, OPT_FULL_SCALE,
+	OPT_HUM, OPT_MODEL,
 	OPT_NOISE, OPT_PASSAGE, OPT_PSD, OPT_RAMP, OPT_RESONANCE, OPT_SET,
 	OPT_SPEED, OPT_TONE, OPT_TRACK, OPT_VEHICLE
 };
@@ -76,6 +80,7 @@ static const struct option longopts[] = {
 	{ "clip", required_argument, NULL, OPT_CLIP },
 	{ "colour", required_argument, NULL, OPT_COLOUR },
 	{ "color", required_argument, NULL, OPT_COLOUR },
+	{ "corrugation", required_argument, NULL, OPT_CORRUGATION },
 	{ "dc", required_argument, NULL, OPT_DC },
 	{ "duration", required_argument, NULL, 'd' },
 	{ "encoding", required_argument, NULL, 'E' },
@@ -274,136 +279,159 @@ out:
 	return st;
 }
 
-int
-main(int argc, char **argv)
-{
-	static const char *const u_tone[] = { "Hz", ACCEL, "rad" };
-	static const char *const u_res[] = { "Hz", "1", ACCEL };
-	static const char *const u_hum[] = { ACCEL, "Hz", "1" };
-	static const char *const u_pass[] = { "s", "s" };
-	struct spec *specs = NULL;
-	size_t nspecs = 0, i, nch = 1;
-	double fs = 10000, duration = 10, full_scale = 0, clip = 0, ramp = 1;
-	double speed = NAN, v[3], *buf = NULL, t0 = 0, t1 = 0;
-	const char *track = NULL, *vehicle = NULL, *out, *fmtarg = NULL;
-	const char **sets = NULL;
-	size_t nsets = 0;
-	rail_noise_colour colour = RAIL_NOISE_WHITE;
-	rail_out_encoding enc = RAIL_OUT_PCM16;
-	int enc_given = 0, ramp_given = 0, colour_given = 0;
+/* What the command line asks for. */
+struct opts {
+	struct spec *specs;	/* the components, in the order given */
+	size_t nspecs, nch;
+	double fs, duration, full_scale, clip, ramp, speed, t0, t1;
+	double corr_wavelength, corr_amp;
+	const char *track, *vehicle, *out, *fmtarg;
+	const char **sets;
+	size_t nsets;
+	rail_noise_colour colour;
+	rail_out_encoding enc;
 	rail_out_format fmt;
-	rail_synth *s = NULL;
-	rail_writer *w = NULL;
-	uint64_t seed = 1;
-	unsigned long long total, done;
-	int ch, model = 0, passage = 0, status = CLI_EXIT_DATA, n;
-	char comment[256], num[RAIL_DTOA_SIZE], *end;
+	int enc_given, ramp_given, colour_given, model, passage, corrugation;
+	uint64_t seed;
+};
 
-	cli_init("railsynth");
+static void
+add_spec(struct opts *o, int ch, const char *arg)
+{
+	if ((o->specs = rail_realloc(o->specs, (o->nspecs + 1) *
+	    sizeof *o->specs)) == NULL)
+		cli_out_of_memory();
+	o->specs[o->nspecs].opt = ch;
+	o->specs[o->nspecs++].arg = arg;
+}
+
+/* The options that take a number, a unit or a name of their own. */
+static void
+value_option(struct opts *o, int ch, const char *arg)
+{
+	static const char *const u_pass[] = { "s", "s" };
+	static const char *const u_corr[] = { "m", "m" };
+	double v[2];
+	char *end;
+
+	switch (ch) {
+	case 'c':
+		o->nch = (size_t)cli_long("--channels", arg, 1, 256);
+		break;
+	case 'd':
+		o->duration = cli_quantity("--duration", arg, "s");
+		if (!(o->duration > 0) || o->duration > 1e7)
+			cli_usage_error("--duration: must be positive and at "
+			    "most 1e7 s");
+		break;
+	case 'E':
+		o->enc_given = 1;
+		if (strcmp(arg, "pcm16") == 0)
+			o->enc = RAIL_OUT_PCM16;
+		else if (strcmp(arg, "pcm24") == 0)
+			o->enc = RAIL_OUT_PCM24;
+		else if (strcmp(arg, "float") == 0)
+			o->enc = RAIL_OUT_FLOAT;
+		else
+			cli_usage_error("--encoding: '%s' is not pcm16, pcm24 "
+			    "or float", arg);
+		break;
+	case 'r':
+		o->fs = cli_quantity("--rate", arg, "Hz");
+		if (!(o->fs > 0) || o->fs > 1e7)
+			cli_usage_error("--rate: must be positive and at most "
+			    "10MHz");
+		break;
+	case 's':
+		errno = 0;
+		o->seed = strtoull(arg, &end, 0);
+		if (end == arg || *end != '\0' || errno != 0 || arg[0] == '-')
+			cli_usage_error("--seed: '%s' is not a whole number",
+			    arg);
+		break;
+	case OPT_CLIP:
+		o->clip = cli_quantity("--clip", arg, ACCEL);
+		if (!(o->clip > 0))
+			cli_usage_error("--clip: must be positive");
+		break;
+	case OPT_CORRUGATION:
+		fields("--corrugation", arg, 2, 2, u_corr, v);
+		if (!(v[0] > 0) || !(v[1] > 0))
+			cli_usage_error("--corrugation: the wavelength and the "
+			    "amplitude must be positive");
+		o->corr_wavelength = v[0];
+		o->corr_amp = v[1];
+		o->corrugation = 1;
+		break;
+	case OPT_FULL_SCALE:
+		o->full_scale = cli_quantity("--full-scale", arg, ACCEL);
+		if (!(o->full_scale > 0))
+			cli_usage_error("--full-scale: must be positive");
+		break;
+	case OPT_PASSAGE:
+		fields("--passage", arg, 2, 2, u_pass, v);
+		o->t0 = v[0];
+		o->t1 = v[1];
+		if (!(o->t1 > o->t0))
+			cli_usage_error("--passage: T0 must come before T1");
+		o->passage = 1;
+		break;
+	case OPT_RAMP:
+		o->ramp = cli_quantity("--ramp", arg, "s");
+		if (!(o->ramp >= 0))
+			cli_usage_error("--ramp: must not be negative");
+		o->ramp_given = 1;
+		break;
+	case OPT_SPEED:
+		o->speed = cli_speed("--speed", arg);
+		if (!(o->speed >= 0))
+			cli_usage_error("--speed: must not be negative");
+		break;
+	}
+}
+
+static void
+parse_options(struct opts *o, int argc, char **argv)
+{
+	int ch;
+
 	while ((ch = getopt_long(argc, argv, ":c:d:E:f:hr:s:V", longopts,
 	    NULL)) != -1) {
 		switch (ch) {
-		case 'c':
-			nch = (size_t)cli_long("--channels", optarg, 1, 256);
-			break;
-		case 'd':
-			duration = cli_quantity("--duration", optarg, "s");
-			if (!(duration > 0) || duration > 1e7)
-				cli_usage_error("--duration: must be positive "
-				    "and at most 1e7 s");
-			break;
-		case 'E':
-			enc_given = 1;
-			if (strcmp(optarg, "pcm16") == 0)
-				enc = RAIL_OUT_PCM16;
-			else if (strcmp(optarg, "pcm24") == 0)
-				enc = RAIL_OUT_PCM24;
-			else if (strcmp(optarg, "float") == 0)
-				enc = RAIL_OUT_FLOAT;
-			else
-				cli_usage_error("--encoding: '%s' is not "
-				    "pcm16, pcm24 or float", optarg);
-			break;
 		case 'f':
-			fmtarg = optarg;
+			o->fmtarg = optarg;
 			(void)format_parse("--format", optarg);
 			break;
 		case 'h':
 			usage();
 			break;
-		case 'r':
-			fs = cli_quantity("--rate", optarg, "Hz");
-			if (!(fs > 0) || fs > 1e7)
-				cli_usage_error("--rate: must be positive and "
-				    "at most 10MHz");
-			break;
-		case 's':
-			errno = 0;
-			seed = strtoull(optarg, &end, 0);
-			if (end == optarg || *end != '\0' || errno != 0 ||
-			    optarg[0] == '-')
-				cli_usage_error("--seed: '%s' is not a whole "
-				    "number", optarg);
-			break;
 		case 'V':
 			cli_version();
 			break;
-		case OPT_CLIP:
-			clip = cli_quantity("--clip", optarg, ACCEL);
-			if (!(clip > 0))
-				cli_usage_error("--clip: must be positive");
-			break;
 		case OPT_COLOUR:
-			colour = colour_parse("--colour", optarg);
-			colour_given = 1;
-			break;
-		case OPT_FULL_SCALE:
-			full_scale = cli_quantity("--full-scale", optarg, ACCEL);
-			if (!(full_scale > 0))
-				cli_usage_error("--full-scale: must be "
-				    "positive");
+			o->colour = colour_parse("--colour", optarg);
+			o->colour_given = 1;
 			break;
 		case OPT_MODEL:
-			model = 1;
-			break;
-		case OPT_PASSAGE:
-			fields("--passage", optarg, 2, 2, u_pass, v);
-			t0 = v[0];
-			t1 = v[1];
-			if (!(t1 > t0))
-				cli_usage_error("--passage: T0 must come "
-				    "before T1");
-			passage = 1;
-			break;
-		case OPT_RAMP:
-			ramp = cli_quantity("--ramp", optarg, "s");
-			if (!(ramp >= 0))
-				cli_usage_error("--ramp: must not be negative");
-			ramp_given = 1;
+			o->model = 1;
 			break;
 		case OPT_SET:
-			if ((sets = rail_realloc(sets, (nsets + 1) *
-			    sizeof *sets)) == NULL)
+			if ((o->sets = rail_realloc(o->sets, (o->nsets + 1) *
+			    sizeof *o->sets)) == NULL)
 				cli_out_of_memory();
-			sets[nsets++] = optarg;
-			break;
-		case OPT_SPEED:
-			speed = cli_speed("--speed", optarg);
-			if (!(speed >= 0))
-				cli_usage_error("--speed: must not be "
-				    "negative");
+			o->sets[o->nsets++] = optarg;
 			break;
 		case OPT_TRACK:
-			if (track != NULL)
+			if (o->track != NULL)
 				cli_usage_error("--track: given twice ('%s' and "
-				    "'%s'); name one file", track, optarg);
-			track = optarg;
+				    "'%s'); name one file", o->track, optarg);
+			o->track = optarg;
 			break;
 		case OPT_VEHICLE:
-			if (vehicle != NULL)
+			if (o->vehicle != NULL)
 				cli_usage_error("--vehicle: given twice ('%s' and "
-				    "'%s'); name one file", vehicle, optarg);
-			vehicle = optarg;
+				    "'%s'); name one file", o->vehicle, optarg);
+			o->vehicle = optarg;
 			break;
 		case OPT_DC:
 		case OPT_HUM:
@@ -411,152 +439,197 @@ main(int argc, char **argv)
 		case OPT_PSD:
 		case OPT_RESONANCE:
 		case OPT_TONE:
-			if ((specs = rail_realloc(specs, (nspecs + 1) *
-			    sizeof *specs)) == NULL)
-				cli_out_of_memory();
-			specs[nspecs].opt = ch;
-			specs[nspecs++].arg = optarg;
+			add_spec(o, ch, optarg);
+			break;
+		case 'c': case 'd': case 'E': case 'r': case 's':
+		case OPT_CLIP: case OPT_CORRUGATION: case OPT_FULL_SCALE:
+		case OPT_PASSAGE: case OPT_RAMP: case OPT_SPEED:
+			value_option(o, ch, optarg);
 			break;
 		default:
 			cli_bad_option(argv, ch);
 		}
 	}
-	argc -= optind;
-	argv += optind;
-	if (argc != 1)
-		cli_usage_error(argc == 0 ? "no output file named" :
+	if (argc - optind != 1)
+		cli_usage_error(argc == optind ? "no output file named" :
 		    "one output file only");
-	out = argv[0];
-	if (fmtarg != NULL)
-		fmt = format_parse("--format", fmtarg);
-	else if (strcmp(out, "-") == 0)
-		fmt = RAIL_OUT_CSV;
+	o->out = argv[optind];
+}
+
+/* Options that contradict each other or the format, or would be ignored:
+ * usage errors, before anything is written. */
+static void
+check_options(struct opts *o)
+{
+	size_t i;
+	int physics = o->model || o->corrugation;
+
+	if (o->fmtarg != NULL)
+		o->fmt = format_parse("--format", o->fmtarg);
+	else if (strcmp(o->out, "-") == 0)
+		o->fmt = RAIL_OUT_CSV;
 	else
-		fmt = format_parse(NULL, extension(out));
-	if (fmt == RAIL_OUT_CSV && enc_given)
+		o->fmt = format_parse(NULL, extension(o->out));
+	if (o->fmt == RAIL_OUT_CSV && o->enc_given)
 		cli_usage_error("--encoding: applies to sound files (wav, flac) "
 		    "only, not to csv");
-	if (fmt == RAIL_OUT_FLAC && enc == RAIL_OUT_FLOAT)
+	if (o->fmt == RAIL_OUT_FLAC && o->enc == RAIL_OUT_FLOAT)
 		cli_usage_error("FLAC has no floating-point samples");
-	if (fmt != RAIL_OUT_CSV && enc != RAIL_OUT_FLOAT && full_scale == 0)
+	if (o->fmt != RAIL_OUT_CSV && o->enc != RAIL_OUT_FLOAT &&
+	    o->full_scale == 0)
 		cli_usage_error("PCM output needs --full-scale (the physical "
 		    "value of digital full scale)");
-	if (model && isnan(speed))
+	if (o->model && isnan(o->speed))
 		cli_usage_error("--model needs --speed");
-	/* Options that would otherwise be ignored. */
-	if (ramp_given && !passage)
+	if (o->corrugation && isnan(o->speed))
+		cli_usage_error("--corrugation needs --speed");
+	if (o->ramp_given && !o->passage)
 		cli_usage_error("--ramp: goes with --passage");
-	if (ramp_given && ramp > (t1 - t0) / 2)
+	if (o->ramp_given && o->ramp > (o->t1 - o->t0) / 2)
 		cli_usage_error("--ramp: %g s is more than half the passage "
-		    "(%g s)", ramp, (t1 - t0) / 2);
-	if (colour_given) {
-		for (i = 0; i < nspecs && specs[i].opt != OPT_NOISE; i++)
+		    "(%g s)", o->ramp, (o->t1 - o->t0) / 2);
+	if (o->colour_given) {
+		for (i = 0; i < o->nspecs && o->specs[i].opt != OPT_NOISE; i++)
 			;
-		if (i == nspecs)
+		if (i == o->nspecs)
 			cli_usage_error("--colour: goes with --noise");
 	}
-	if (model && !(speed > 0))
-		cli_usage_error("--speed: %g m/s: the irregularity excitation of "
-		    "--model needs a positive speed", speed);
-	/* What sound files hold, checked before anything is written. */
-	if (fmt != RAIL_OUT_CSV && fs != floor(fs))
+	if (physics && !(o->speed > 0))
+		cli_usage_error("--speed: %g m/s: the excitation of %s needs a "
+		    "positive speed", o->speed, o->model ? "--model" :
+		    "--corrugation");
+	/* What sound files hold. */
+	if (o->fmt != RAIL_OUT_CSV && o->fs != floor(o->fs))
 		cli_usage_error("--rate: %.17g Hz: sound files need a whole "
-		    "number of samples per second", fs);
-	if (fmt == RAIL_OUT_FLAC && fs > FLAC_MAX_RATE)
+		    "number of samples per second", o->fs);
+	if (o->fmt == RAIL_OUT_FLAC && o->fs > FLAC_MAX_RATE)
 		cli_usage_error("--rate: %.17g Hz: FLAC holds rates up to %d Hz",
-		    fs, FLAC_MAX_RATE);
-	if (fmt == RAIL_OUT_FLAC && nch > FLAC_MAX_CHANNELS)
+		    o->fs, FLAC_MAX_RATE);
+	if (o->fmt == RAIL_OUT_FLAC && o->nch > FLAC_MAX_CHANNELS)
 		cli_usage_error("--channels: %zu: FLAC holds at most %d channels",
-		    nch, FLAC_MAX_CHANNELS);
-	if (!model && (track != NULL || vehicle != NULL || nsets > 0 ||
-	    !isnan(speed)))
+		    o->nch, FLAC_MAX_CHANNELS);
+	if (!physics && (o->track != NULL || o->vehicle != NULL ||
+	    o->nsets > 0 || !isnan(o->speed)))
 		cli_usage_error("--speed, --track, --vehicle and --set go with "
-		    "--model");
-	total = (unsigned long long)llround(duration * fs);
-	if (total == 0)
+		    "--model or --corrugation");
+	if (llround(o->duration * o->fs) == 0)
 		cli_usage_error("--duration: shorter than one sample");
+}
 
-	if ((s = rail_synth_new(fs, nch, seed)) == NULL)
-		cli_usage_error("%s", rail_error());
-	for (i = 0; i < nspecs; i++) {
-		const char *a = specs[i].arg;
-		int r = 0;
+/* One component of the command line into s; -1 on a data error. */
+static int
+add_component(rail_synth *s, const struct opts *o, const struct spec *sp)
+{
+	static const char *const u_tone[] = { "Hz", ACCEL, "rad" };
+	static const char *const u_res[] = { "Hz", "1", ACCEL };
+	static const char *const u_hum[] = { ACCEL, "Hz", "1" };
+	const char *a = sp->arg;
+	double v[3];
+	int r = 0;
 
-		switch (specs[i].opt) {
-		case OPT_DC:
-			r = rail_synth_add_dc(s, cli_quantity("--dc", a, ACCEL));
-			break;
-		case OPT_HUM:
-			v[1] = 50;
-			v[2] = 5;
-			n = fields("--hum", a, 1, 3, u_hum, v);
-			if (n == 3 && (v[2] != floor(v[2]) || v[2] < 1 ||
-			    v[2] > 1000))
-				cli_usage_error("--hum: N must be a whole "
-				    "number from 1 to 1000");
-			r = rail_synth_add_hum(s, v[0], v[1], (int)v[2]);
-			break;
-		case OPT_NOISE: {
-			char buf2[128];
-			const char *colon = strchr(a, ':');
-			rail_noise_colour c = colour;
+	switch (sp->opt) {
+	case OPT_DC:
+		r = rail_synth_add_dc(s, cli_quantity("--dc", a, ACCEL));
+		break;
+	case OPT_HUM:
+		v[1] = 50;
+		v[2] = 5;
+		if (fields("--hum", a, 1, 3, u_hum, v) == 3 && (v[2] !=
+		    floor(v[2]) || v[2] < 1 || v[2] > 1000))
+			cli_usage_error("--hum: N must be a whole number from "
+			    "1 to 1000");
+		r = rail_synth_add_hum(s, v[0], v[1], (int)v[2]);
+		break;
+	case OPT_NOISE: {
+		char buf2[128];
+		const char *colon = strchr(a, ':');
+		rail_noise_colour c = o->colour;
 
-			if (colon != NULL) {
-				if ((size_t)(colon - a) >= sizeof buf2)
-					cli_usage_error("--noise: too long");
-				memcpy(buf2, a, (size_t)(colon - a));
-				buf2[colon - a] = '\0';
-				c = colour_parse("--noise", colon + 1);
-				a = buf2;
-			}
-			r = rail_synth_add_noise(s,
-			    cli_quantity("--noise", a, ACCEL), c);
-			break;
+		if (colon != NULL) {
+			if ((size_t)(colon - a) >= sizeof buf2)
+				cli_usage_error("--noise: too long");
+			memcpy(buf2, a, (size_t)(colon - a));
+			buf2[colon - a] = '\0';
+			c = colour_parse("--noise", colon + 1);
+			a = buf2;
 		}
-		case OPT_PSD:
-			if (add_psd_file(s, a) < 0)
-				goto done;
-			break;
-		case OPT_RESONANCE:
-			fields("--resonance", a, 3, 3, u_res, v);
-			r = rail_synth_add_resonance(s, v[0], v[1], v[2]);
-			break;
-		case OPT_TONE:
-			v[2] = 0;
-			fields("--tone", a, 2, 3, u_tone, v);
-			r = rail_synth_add_tone(s, v[0], v[1], v[2]);
-			break;
-		}
-		if (r < 0)
-			cli_usage_error("%s %s: %s", spec_name(specs[i].opt),
-			    specs[i].arg, rail_error());
+		r = rail_synth_add_noise(s, cli_quantity("--noise", a, ACCEL),
+		    c);
+		break;
 	}
-	if (model) {
-		rail_params p;
+	case OPT_PSD:
+		return add_psd_file(s, a);
+	case OPT_RESONANCE:
+		fields("--resonance", a, 3, 3, u_res, v);
+		r = rail_synth_add_resonance(s, v[0], v[1], v[2]);
+		break;
+	case OPT_TONE:
+		v[2] = 0;
+		fields("--tone", a, 2, 3, u_tone, v);
+		r = rail_synth_add_tone(s, v[0], v[1], v[2]);
+		break;
+	}
+	if (r < 0)
+		cli_usage_error("%s %s: %s", spec_name(sp->opt), sp->arg,
+		    rail_error());
+	return 0;
+}
 
-		if (cli_params(&p, track, vehicle, sets, nsets) < 0)
-			goto done;
-		if (add_model(s, &p, speed, fs) < 0)
-			goto done;
+/* The components, the model's response and the envelope; -1 on a data
+ * error (told). */
+static int
+build(rail_synth *s, const struct opts *o)
+{
+	rail_params p;
+	double f, amp;
+	size_t i;
+
+	for (i = 0; i < o->nspecs; i++)
+		if (add_component(s, o, &o->specs[i]) < 0)
+			return -1;
+	if (o->model || o->corrugation) {
+		if (cli_params(&p, o->track, o->vehicle, o->sets, o->nsets) < 0)
+			return -1;
+		if (o->model && add_model(s, &p, o->speed, o->fs) < 0)
+			return -1;
+		if (o->corrugation && (rail_model_corrugation_accel(&p,
+		    o->speed, o->corr_wavelength, o->corr_amp, &f, &amp) < 0 ||
+		    rail_synth_add_tone(s, f, amp, 0) < 0)) {
+			cli_warn(NULL, "--corrugation: %s", rail_error());
+			return -1;
+		}
 	}
-	if (passage && rail_synth_set_passage(s, t0, t1, ramp) < 0)
+	if (o->passage && rail_synth_set_passage(s, o->t0, o->t1, o->ramp) < 0)
 		cli_usage_error("--passage: %s", rail_error());
-	if (clip > 0) {
-		if (full_scale > 0 && clip > full_scale)
+	if (o->clip > 0) {
+		if (o->full_scale > 0 && o->clip > o->full_scale)
 			cli_usage_error("--clip %g is beyond --full-scale %g",
-			    clip, full_scale);
-		rail_synth_set_clip(s, clip);
+			    o->clip, o->full_scale);
+		rail_synth_set_clip(s, o->clip);
 	}
+	return 0;
+}
+
+/* The file, block by block; -1 on an error (told). */
+static int
+write_file(rail_synth *s, const struct opts *o)
+{
+	unsigned long long total = (unsigned long long)llround(o->duration *
+	    o->fs), done;
+	char comment[256], num[RAIL_DTOA_SIZE];
+	rail_writer *w;
+	double *buf;
+	int n, st = -1;
 
 	snprintf(comment, sizeof comment, "railsynth: full_scale=%s m s-2, "
 	    "seed=%" PRIu64, rail_format_double(num, sizeof num,
-	    full_scale > 0 ? full_scale : 1.0), seed);
-	if ((w = rail_writer_open(out, fmt, enc, fs, nch, full_scale,
-	    comment)) == NULL) {
-		cli_warn(out, "%s", rail_error());
-		goto done;
+	    o->full_scale > 0 ? o->full_scale : 1.0), o->seed);
+	if ((w = rail_writer_open(o->out, o->fmt, o->enc, o->fs, o->nch,
+	    o->full_scale, comment)) == NULL) {
+		cli_warn(o->out, "%s", rail_error());
+		return -1;
 	}
-	if ((buf = rail_calloc(BLOCK * nch, sizeof *buf)) == NULL) {
+	if ((buf = rail_calloc(BLOCK * o->nch, sizeof *buf)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		goto done;
 	}
@@ -567,22 +640,47 @@ main(int argc, char **argv)
 			goto done;
 		}
 		if (rail_writer_write(w, buf, (size_t)n) < 0) {
-			cli_warn(out, "%s%s", rail_error(),
+			cli_warn(o->out, "%s%s", rail_error(),
 			    strstr(rail_error(), "full scale") != NULL ?
 			    " (raise --full-scale, or limit with --clip)" : "");
 			goto done;
 		}
 	}
-	status = CLI_EXIT_OK;
+	st = 0;
 done:
-	if (w != NULL && rail_writer_close(w, status != CLI_EXIT_OK) < 0 &&
-	    status == CLI_EXIT_OK) {
-		cli_warn(out, "%s", rail_error());
-		status = CLI_EXIT_DATA;
+	if (rail_writer_close(w, st < 0) < 0 && st == 0) {
+		cli_warn(o->out, "%s", rail_error());
+		st = -1;
 	}
-	rail_synth_free(s);
 	free(buf);
-	free(specs);
-	free(sets);
+	return st;
+}
+
+int
+main(int argc, char **argv)
+{
+	struct opts o;
+	rail_synth *s;
+	int status = CLI_EXIT_DATA;
+
+	cli_init("railsynth");
+	memset(&o, 0, sizeof o);
+	o.nch = 1;
+	o.fs = 10000;
+	o.duration = 10;
+	o.ramp = 1;
+	o.speed = NAN;
+	o.colour = RAIL_NOISE_WHITE;
+	o.enc = RAIL_OUT_PCM16;
+	o.seed = 1;
+	parse_options(&o, argc, argv);
+	check_options(&o);
+	if ((s = rail_synth_new(o.fs, o.nch, o.seed)) == NULL)
+		cli_usage_error("%s", rail_error());
+	if (build(s, &o) == 0 && write_file(s, &o) == 0)
+		status = CLI_EXIT_OK;
+	rail_synth_free(s);
+	free(o.specs);
+	free(o.sets);
 	return cli_finish(status);
 }

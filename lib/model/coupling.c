@@ -341,6 +341,19 @@ out:
 	return rc;
 }
 
+/* The half vehicle's four wheels on the rail (x: their positions). */
+static void
+half_vehicle(const rail_params *p, double x[4], rail_excitation exc,
+    rail_system *sys)
+{
+	rail_vehicle_wheels(p, x);
+	memset(sys, 0, sizeof *sys);
+	sys->n = 4;
+	sys->x = x;
+	sys->vehicle = 1;
+	sys->excitation = exc;
+}
+
 int
 rail_model_rail_accel_psd(const rail_params *p, double speed,
     const double *f_hz, size_t n, double *psd)
@@ -349,12 +362,7 @@ rail_model_rail_accel_psd(const rail_params *p, double speed,
 	rail_system sys;
 	size_t i;
 
-	rail_vehicle_wheels(p, x);
-	memset(&sys, 0, sizeof sys);
-	sys.n = 4;
-	sys.x = x;
-	sys.vehicle = 1;
-	sys.excitation = RAIL_EXC_UNCORRELATED;
+	half_vehicle(p, x, RAIL_EXC_UNCORRELATED, &sys);
 	if (rail_params_check(p) < 0)
 		return -1;
 	for (i = 0; i < n; i++) {
@@ -370,5 +378,35 @@ rail_model_rail_accel_psd(const rail_params *p, double speed,
 			return -1;
 		psd[i] = u[0] * w * w * w * w;
 	}
+	return 0;
+}
+
+/*
+ * One spectral line of the profile: the same sinusoid under each wheel,
+ * lagged by x_q / V (Eq. 23, correlated).  Eq. 21 is linear in S_r, so
+ * S_Ut,1 / S_r at f = V / wavelength is |G_1(f)|^2, the squared transfer
+ * from the profile to the rail displacement at the first contact, and the
+ * acceleration there has the amplitude omega^2 |G_1| amplitude.
+ */
+int
+rail_model_corrugation_accel(const rail_params *p, double speed,
+    double wavelength, double amplitude, double *f_hz, double *accel)
+{
+	double x[4], u[4], f, w;
+	rail_system sys;
+
+	if (!(speed > 0) || !(wavelength > 0) || !isfinite(speed / wavelength))
+		return rail_fail("a corrugation needs a positive speed and "
+		    "wavelength");
+	if (rail_params_check(p) < 0)
+		return -1;
+	f = speed / wavelength;
+	w = 2 * M_PI * f;
+	half_vehicle(p, x, RAIL_EXC_CORRELATED, &sys);
+	if (rail_forces(p, &sys, speed, f, NULL, NULL, u, NULL) < 0)
+		return -1;
+	*f_hz = f;
+	*accel = w * w * fabs(amplitude) * sqrt(u[0] / rail_fra_psd_hz(p, f,
+	    speed));
 	return 0;
 }

@@ -159,6 +159,12 @@ int rail_pinned_pinned(const rail_params *p, double span_m, int mode,
  * excitation (Eq. 21 times omega^4), for railsynth --model. */
 int rail_model_rail_accel_psd(const rail_params *p, double speed,
     const double *f_hz, size_t n, double *psd);
+/* A corrugation, the profile amplitude sin(2 pi x / wavelength) under every
+ * wheel of the half vehicle at speed: its frequency V / wavelength (Hz) and
+ * the amplitude of the vertical rail acceleration it makes at the first
+ * contact point (m s-2), for railsynth --corrugation. */
+int rail_model_corrugation_accel(const rail_params *p, double speed,
+    double wavelength, double amplitude, double *f_hz, double *accel);
 
 /*
  * More of the model, for the tools and for programs that use librail
