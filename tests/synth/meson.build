@@ -8,3 +8,6 @@ test('synth_scipy', python, args : files('synth_scipy.py'),
 test('synth_cli', python, args : files('synth_cli.py'),
   depends : tools['railsynth'], env : test_env, protocol : 'tap',
   suite : ['cli', 'synth'])
+test('synth_corrugation', python, args : files('synth_corrugation.py'),
+  depends : tools['railsynth'], env : test_env, protocol : 'tap',
+  suite : ['scipy', 'synth'])
