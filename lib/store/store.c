@@ -408,42 +408,6 @@ check_parent(const struct wctx *w, const rail_block *b,
 	return 0;
 }
 
-/*
- * A write reports success only for a record that reads back: the index's
- * link (in f, the index or its new copy), resolved as HDF5 resolves it
- * (an absolute name, or relative to the folder of the index file), leads
- * to the file just written (the same inode).
- */
-int
-rail_store_verify_link(const struct wctx *w, hid_t f, const char *name)
-{
-	char *rel = rail_store_record_relpath(name), *final = NULL,
-	    *path = NULL;
-	char *fn = NULL, *got = NULL;
-	struct stat a, b;
-	int ok = 0;
-
-	if (rel == NULL || (final = rail_store_strfmt("%s/%s", w->sp.dir,
-	    rel)) == NULL ||
-	    (path = rail_store_strfmt("/records/%s", name)) == NULL)
-		goto out;
-	if ((fn = rail_store_elink_file(f, path)) != NULL &&
-	    (got = fn[0] == '/' ? rail_strdup(fn) : rail_store_strfmt("%s/%s",
-	    w->sp.top,
-	    fn)) != NULL && stat(got, &a) == 0 && stat(final, &b) == 0)
-		ok = a.st_dev == b.st_dev && a.st_ino == b.st_ino;
-	if (!ok)
-		rail_fail("%s: record %s was written to %s, but the index does "
-		    "not lead there; not stored", w->sp.name, name, final);
-out:
-	free(got);
-	free(fn);
-	free(path);
-	free(final);
-	free(rel);
-	return ok ? 0 : -1;
-}
-
 static int
 verify_record(const struct wctx *w, const char *name)
 {
@@ -874,7 +838,7 @@ put_mode(const char *store, const rail_block *b, int istable, int strict,
 	}
 	rail_store_put_done(&w, &op, rc == 0);
 	rail_store_end_write(&w);
-	if (rc == 0 && rail_store_sync_due() < 0)
+	if (rc == 0 && rail_store_disk_sync_due() < 0)
 		rc = -1;
 	return rc;
 }

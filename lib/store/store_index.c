@@ -4,10 +4,11 @@
  * without following external links, and loading a record through it;
  * opening a store for writing (its private folders, clean-up of dead
  * writers' files, the store's flock and a record's lock); relinking a
- * renamed store; the index update (copied, edited, verified, renamed) and
- * writing a record's file into place; and the group commit (syncfs).
+ * renamed store; the index update (copied, edited, its links verified,
+ * renamed) and writing a record's file into place.  The walk of /records
+ * is store_walk.c's, the disk commit store_sync.c's, both below this.
  */
-#define _GNU_SOURCE		/* syncfs(2), F_OFD_SETLKW */
+#define _GNU_SOURCE		/* F_OFD_SETLKW */
 #include "store.h"
 #include "store_int.h"
 
@@ -25,97 +26,6 @@
 #include <unistd.h>
 
 #include <hdf5.h>
-
-/*
- * The group commit.  A kill (even -9) cannot undo a rename(2): the page
- * cache belongs to the kernel, so a record renamed into place survives its
- * writer at once.  Only a power cut or a crash of the system needs the
- * data on the disk, and an fsync costs milliseconds (a journal commit and
- * a cache flush) where writing a record costs a fraction of one.  So the
- * files of one process's stores are flushed together, by one syncfs(2) per
- * file system: at rail_store_sync (the tools call it before they exit) and
- * whenever the oldest unflushed write is RAIL_STORE_COMMIT_S old.
- */
-#define RAIL_STORE_COMMIT_S 1.0
-
-static struct strv dirty;	/* store folders with unflushed writes */
-static double dirty_since;
-static int dirty_unlisted;	/* a folder that could not be listed */
-
-double
-rail_store_mono_now(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-void
-rail_store_mark_dirty(const char *dir)
-{
-	if (dirty.n == 0)
-		dirty_since = rail_store_mono_now();
-	if (!rail_store_strv_has(&dirty, dir) && rail_store_strv_add(&dirty,
-	    dir) < 0) {
-		rail_error_clear();
-		dirty_unlisted = 1;	/* rail_store_sync syncs all */
-	}
-}
-
-/* A failed flush to disk that no caller could report (a group whose
- * every record failed otherwise): the next rail_store_sync returns it. */
-static char *sync_kept;
-
-void
-rail_store_sync_keep(const char *msg)
-{
-	if (sync_kept == NULL && (sync_kept = rail_strdup(msg)) == NULL)
-		rail_error_clear();
-}
-
-int
-rail_store_sync(void)
-{
-	size_t i;
-	int rc = 0, fd;
-
-	/* A queued group first (its failures went to their done). */
-	if (rail_store_flush() < 0)
-		rail_error_clear();
-	for (i = 0; i < dirty.n; i++) {
-		fd = open(dirty.v[i], O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-		if (fd < 0 && errno == ENOENT)
-			continue;	/* removed since: nothing to keep */
-		if (fd < 0 || syncfs(fd) < 0) {
-			if (rc == 0)
-				rc = rail_fail("%s: cannot flush to disk: %s",
-				    dirty.v[i], strerror(errno));
-		}
-		if (fd >= 0)
-			close(fd);
-	}
-	rail_store_strv_free(&dirty);
-	if (dirty_unlisted) {
-		sync();
-		dirty_unlisted = 0;
-	}
-	if (rc == 0 && sync_kept != NULL)
-		rc = rail_fail("%s", sync_kept);
-	free(sync_kept);
-	sync_kept = NULL;
-	return rc;
-}
-
-/* After a write: flush when the group's oldest write is old enough. */
-int
-rail_store_sync_due(void)
-{
-	if ((dirty.n > 0 || dirty_unlisted) &&
-	    rail_store_mono_now() - dirty_since >= RAIL_STORE_COMMIT_S)
-		return rail_store_sync();
-	return 0;
-}
 
 /* ---------------------------------------------------------- the index */
 
@@ -837,6 +747,42 @@ rail_store_elink_file(hid_t f, const char *path)
 		out = rail_strdup(fn);
 	free(buf);
 	return out;
+}
+
+/*
+ * A write reports success only for a record that reads back: the index's
+ * link (in f, the index or its new copy), resolved as HDF5 resolves it
+ * (an absolute name, or relative to the folder of the index file), leads
+ * to the file just written (the same inode).
+ */
+int
+rail_store_verify_link(const struct wctx *w, hid_t f, const char *name)
+{
+	char *rel = rail_store_record_relpath(name), *final = NULL,
+	    *path = NULL;
+	char *fn = NULL, *got = NULL;
+	struct stat a, b;
+	int ok = 0;
+
+	if (rel == NULL || (final = rail_store_strfmt("%s/%s", w->sp.dir,
+	    rel)) == NULL ||
+	    (path = rail_store_strfmt("/records/%s", name)) == NULL)
+		goto out;
+	if ((fn = rail_store_elink_file(f, path)) != NULL &&
+	    (got = fn[0] == '/' ? rail_strdup(fn) : rail_store_strfmt("%s/%s",
+	    w->sp.top,
+	    fn)) != NULL && stat(got, &a) == 0 && stat(final, &b) == 0)
+		ok = a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+	if (!ok)
+		rail_fail("%s: record %s was written to %s, but the index does "
+		    "not lead there; not stored", w->sp.name, name, final);
+out:
+	free(got);
+	free(fn);
+	free(path);
+	free(final);
+	free(rel);
+	return ok ? 0 : -1;
 }
 
 static herr_t

@@ -1,12 +1,15 @@
 /*
  * Inside the store (rail-store(5)): the types and functions that its rooms
- * share.  Not installed; the names are store_ (librail exports rail_ only).
+ * share.  Not installed; the names are rail_store_ as store.h's are, but
+ * librail.so exports only what the public headers declare.
  *   store.c        storing a block: names, claims, parents, the put paths
  *   store_base.c   strings, HDF5 files, paths, renames, links
  *   store_attr.c   attribute typing
  *   store_rec.c    a record file's content, read and written
- *   store_index.c  index transactions, locks, the group commit
- *   store_read.c   reading: walking the index, listing, export
+ *   store_sync.c   the disk commit (syncfs), below all the others
+ *   store_walk.c   the records of an index: walking /records
+ *   store_index.c  index transactions, locks, link checks
+ *   store_read.c   reading: listing, export
  *   store_merge.c  merge, pack, check
  *   store_queue.c  a group of new records stored together
  */
@@ -188,12 +191,17 @@ struct rec *rail_store_read_rec_only(hid_t g, const char *record,
     int digest);
 struct rec *rail_store_read_rec(hid_t g, const char *record);
 
-/* store_index.c */
+/* store_sync.c: the disk commit */
 double rail_store_mono_now(void);
-/* A flush failure for the next rail_store_sync to return. */
+/* A flush failure for the next rail_store_disk_sync to return. */
 void rail_store_sync_keep(const char *msg);
 void rail_store_mark_dirty(const char *dir);
-int rail_store_sync_due(void);
+/* syncfs(2) of every folder marked: 0, or -1 with the first failure. */
+int rail_store_disk_sync(void);
+/* The same when the oldest unflushed write is due. */
+int rail_store_disk_sync_due(void);
+
+/* store_index.c */
 int rail_store_probe_keep(const struct spath *sp, hid_t *keep);
 int rail_store_root_attrs(hid_t f, const char *layout);
 char *rail_store_tmp_name(struct wctx *w);
@@ -219,18 +227,22 @@ int rail_store_begin_write(struct wctx *w, const char *store, int create, int
 int rail_store_record_lock(struct wctx *w, const char *name);
 char *rail_store_elink_file(hid_t f, const char *path);
 int rail_store_index_commit(struct wctx *w);
+/* The index's link of record name (in f) leads to the file just written:
+ * 0, or -1 with a message. */
+int rail_store_verify_link(const struct wctx *w, hid_t f, const char *name);
 int rail_store_rec(struct wctx *w, const char *name, const struct rec *r, int
     isnew);
+
+/* store_walk.c */
+int rail_store_walk(hid_t f, const char *path, const char *prefix, int layout,
+    struct strv *out);
 
 /* store_read.c */
 void rail_store_end_read(struct rctx *c);
 int rail_store_begin_read(struct rctx *c, const char *store);
-int rail_store_walk(hid_t f, const char *path, const char *prefix, int layout,
-    struct strv *out);
 int rail_store_list_records(struct rctx *c, struct strv *out);
 
 /* store.c */
-int rail_store_verify_link(const struct wctx *w, hid_t f, const char *name);
 int rail_store_refuse_other(const struct wctx *w, const char *name,
     const char *src);
 int rail_store_refuse_nested(const struct wctx *w, const char *name);

@@ -197,7 +197,7 @@ store_group(void)
 	rail_store_end_write(&w);
 	/* The group commit to disk, if due: its failure is each stored
 	 * record's, or, when none was, the writer's (rail_store_sync). */
-	if (rail_store_sync_due() < 0) {
+	if (rail_store_disk_sync_due() < 0) {
 		char *why = rail_strdup(rail_error());
 		int told = 0;
 
@@ -218,13 +218,11 @@ store_group(void)
 int
 rail_store_flush(void)
 {
-	static int busy;	/* the group's own sync calls back here */
 	size_t i, n = q.n;
 	int rc = 0;
 
-	if (n == 0 || busy)
+	if (n == 0)
 		return 0;
-	busy = 1;
 	if (q.open) {
 		double t0 = rail_store_mono_now();
 
@@ -233,7 +231,6 @@ rail_store_flush(void)
 	} else
 		for (i = 0; i < n; i++)
 			item_fail(&q.v[i]);
-	busy = 0;
 	if (q.open)
 		rail_store_end_write(&q.w);
 	q.open = 0;
@@ -272,6 +269,16 @@ rail_store_flush(void)
 		free(v);
 	}
 	return rc;
+}
+
+int
+rail_store_sync(void)
+{
+	/* A queued group first (its failures went to their done), then the
+	 * disk commit of everything written. */
+	if (rail_store_flush() < 0)
+		rail_error_clear();
+	return rail_store_disk_sync();
 }
 
 int

@@ -96,4 +96,29 @@ for f in sorted(users):
 t.ok(len(private) >= 5 and not bad, "the %d private headers (%s) are included "
      "only from their own layer, its tests and benchmarks"
      % (len(private), " ".join(sorted(private))), "\n".join(bad))
+# The store's lowest rooms call nothing above them: the disk commit
+# (store_sync.c) and the walk of /records (store_walk.c) use only their own
+# functions and store_base.c's (strings, files), so that the queue, the
+# index and the readers stand on them without a call back (the index
+# commit once called up into store.c and store_read.c, and the group's
+# disk sync back into the queue, held off by a static flag).
+sdir = os.path.join(SRC, "lib", "store")
+defined = {}
+for f in glob.glob(os.path.join(sdir, "*.c")):
+    for name in re.findall(r"^(rail_store_\w+)\(", open(f, encoding="utf-8").read(), re.M):
+        defined[name] = os.path.basename(f)
+bad = []
+for room in ("store_sync.c", "store_walk.c"):
+    path = os.path.join(sdir, room)
+    if not os.path.exists(path):
+        bad.append("lib/store/%s is missing" % room)
+        continue
+    for name in sorted(set(re.findall(r"\b(rail_store_\w+)\s*\(", code(path)))):
+        if defined.get(name, room) not in (room, "store_base.c"):
+            bad.append("lib/store/%s calls %s of %s" % (room, name, defined[name]))
+t.ok(len(defined) > 50 and not bad, "lib/store/store_sync.c and store_walk.c "
+     "call only themselves and store_base.c", "\n".join(bad))
+busy = [os.path.relpath(f, SRC) for f in glob.glob(os.path.join(sdir, "*.c"))
+        if re.search(r"static int busy", code(f))]
+t.ok(not busy, "no re-entry guard in the store", " ".join(busy))
 t.done()
