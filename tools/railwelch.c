@@ -66,9 +66,6 @@ static struct {
 	int quiet;
 } o;
 
-static const char *detrend_names[] = { "none", "constant", "linear" };
-static const char *scaling_names[] = { "density", "spectrum" };
-static const char *average_names[] = { "mean", "median" };
 
 /* Keys railwelch writes itself; --meta may not set them. */
 static const char *own_keys[] = { "table", "record", "columns", "units",
@@ -157,12 +154,16 @@ delimiter(const char *arg)
 	return arg[0];
 }
 
+/* The index of arg among the names that list(&n) gives. */
 static int
-pick(const char *opt, const char *arg, const char **names, int n)
+pick(const char *opt, const char *arg,
+    const char *const *(*list)(size_t *))
 {
+	size_t n;
+	const char *const *names = list(&n);
 	int i;
 
-	for (i = 0; i < n; i++)
+	for (i = 0; i < (int)n; i++)
 		if (strcmp(arg, names[i]) == 0)
 			return i;
 	cli_usage_error("%s: '%s' is not one of %s%s%s%s%s", opt, arg,
@@ -1135,7 +1136,7 @@ main(int argc, char **argv)
 		case 'V':
 			cli_version();
 		case O_AVERAGE:
-			o.average = pick("--average", optarg, average_names, 2);
+			o.average = pick("--average", optarg, rail_average_names);
 			break;
 		case O_CONF:
 			o.confidence = cli_quantity("--confidence", optarg, "1");
@@ -1153,7 +1154,7 @@ main(int argc, char **argv)
 			o.ropts.delimiter = delimiter(optarg);
 			break;
 		case O_DETREND:
-			o.detrend = pick("--detrend", optarg, detrend_names, 3);
+			o.detrend = pick("--detrend", optarg, rail_detrend_names);
 			break;
 		case O_END:
 			o.end = cli_quantity("--end", optarg, "s");
@@ -1206,7 +1207,7 @@ main(int argc, char **argv)
 			parse_cal("--sensitivity", optarg, &o.sens, &o.nsens);
 			break;
 		case O_SCALING:
-			o.scaling = pick("--scaling", optarg, scaling_names, 2);
+			o.scaling = pick("--scaling", optarg, rail_scaling_names);
 			break;
 		case O_SKIP:
 			o.ropts.skip = cli_long("--skip", optarg, 0, 1000000);

@@ -12,9 +12,6 @@
 #include "quantity.h"
 #include "rail.h"
 
-static const char *detrend_names[] = { "none", "constant", "linear" };
-static const char *scaling_names[] = { "density", "spectrum" };
-static const char *average_names[] = { "mean", "median" };
 
 void
 rail_psd_opts_init(rail_psd_opts *o)
@@ -60,9 +57,12 @@ put_welch(rail_block *b, const rail_psd_opts *o, const rail_welch_opts *wo,
 	if (rail_block_setf(b, "nperseg", "%zu", wo->nperseg) < 0 ||
 	    rail_block_setf(b, "noverlap", "%zu", wo->noverlap) < 0 ||
 	    rail_block_setf(b, "nfft", "%zu", wo->nfft) < 0 ||
-	    rail_block_set(b, "detrend", detrend_names[wo->detrend]) < 0 ||
-	    rail_block_set(b, "scaling", scaling_names[wo->scaling]) < 0 ||
-	    rail_block_set(b, "average", average_names[wo->average]) < 0 ||
+	    rail_block_set(b, "detrend",
+	    rail_detrend_names(NULL)[wo->detrend]) < 0 ||
+	    rail_block_set(b, "scaling",
+	    rail_scaling_names(NULL)[wo->scaling]) < 0 ||
+	    rail_block_set(b, "average",
+	    rail_average_names(NULL)[wo->average]) < 0 ||
 	    rail_block_setf(b, "n_segments", "%zu",
 	    rail_welch_nsegments(w)) < 0 ||
 	    rail_block_set_double(b, "enbw_hz",

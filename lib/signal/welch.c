@@ -18,6 +18,22 @@
 #include "rail.h"
 #include "window.h"
 
+static const char *const detrend_names[] = { "none", "constant", "linear" };
+static const char *const scaling_names[] = { "density", "spectrum" };
+static const char *const average_names[] = { "mean", "median" };
+
+#define NAMES(fn, v) \
+const char *const * \
+fn(size_t *n) \
+{ \
+	if (n != NULL) \
+		*n = sizeof v / sizeof v[0]; \
+	return v; \
+}
+NAMES(rail_detrend_names, detrend_names)
+NAMES(rail_scaling_names, scaling_names)
+NAMES(rail_average_names, average_names)
+
 struct rail_welch {
 	size_t nperseg, noverlap, step, nfft, nbins;
 	double *win, sumw, sumw2;

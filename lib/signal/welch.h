@@ -32,6 +32,13 @@ typedef enum rail_average {
 	RAIL_AVERAGE_MEAN,
 	RAIL_AVERAGE_MEDIAN
 } rail_average;
+/* Their names, as scipy and the stream spell them, indexed by the enum
+ * ("none", "constant", "linear"; "density", "spectrum"; "mean", "median"),
+ * with their count in *n (n may be NULL): one list for the options and the
+ * blocks' metadata. */
+const char *const *rail_detrend_names(size_t *n);
+const char *const *rail_scaling_names(size_t *n);
+const char *const *rail_average_names(size_t *n);
 
 typedef struct {
 	size_t nperseg;		/* > 0 */
