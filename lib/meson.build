@@ -18,7 +18,7 @@ rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
   'peakloc.c')
 rail_store_src = files('store.c', 'store_base.c', 'store_attr.c', 'store_rec.c',
   'store_index.c', 'store_read.c', 'store_merge.c', 'store_queue.c',
-  'recname.c')
+  'store_check.c', 'recname.c')
 rail_synth_src = files('synth.c')
 rail_plot_src = files('plot.c', 'plot_draw.c', 'plot_legend.c',
   'plot_labels.c', 'plot_median.c', 'plot_psd.c', 'plot_xy.c', 'plot_scatter.c',

@@ -140,6 +140,31 @@ int rail_store_pack(const char *store, const char *out);
 int rail_store_check(const char *store,
     void (*report)(void *arg, const char *record, const char *msg, int bad),
     void *arg);
+/* What rail_store_check_complete reports: the kind, then what (a record
+ * name, a file relative to STORE.d, or an input as given). */
+enum {
+	RAIL_CHECK_STRAY,	/* a file no record names, its writer dead */
+	RAIL_CHECK_DAMAGED,	/* a record that cannot be read whole */
+	RAIL_CHECK_INCOMPLETE,	/* a psd without peaks or matches, or a
+				 * record a dead writer left in .tmp */
+	RAIL_CHECK_INPUT,	/* an input without a complete record */
+	RAIL_CHECK_BUSY		/* a writer at work (what it left uncounted) */
+};
+struct rail_check_counts {
+	size_t records, damaged, incomplete, inputs_incomplete;
+	int busy;
+};
+/*
+ * rail_store_check, and also: records that have a psd but not its peaks
+ * and matches, and records in .tmp of a writer that died (incomplete);
+ * and each of the n inputs (recordings as given to railwelch -o, relative
+ * to the current folder) that has no record of its source, or a record
+ * without psd, peaks or matches.  A file is judged left by a dead writer
+ * only under the writers' locks (store_check.c).  0, or -1 with a message.
+ */
+int rail_store_check_complete(const char *store, const char *const *inputs,
+    size_t ninputs, void (*report)(void *arg, int kind, const char *what,
+    const char *msg), void *arg, struct rail_check_counts *counts);
 /*
  * s as one tab-separated field of a listing (railstore ls): control bytes
  * as %XX, so that no field holds a tab or a line break; unless s is a

@@ -7,7 +7,8 @@
  *   store_rec.c    a record file's content, read and written
  *   store_index.c  index transactions, locks, the group commit
  *   store_read.c   reading: walking the index, listing, export
- *   store_merge.c  merge, pack, check
+ *   store_merge.c  merge, pack
+ *   store_check.c  check: damaged, incomplete, what writers left
  *   store_queue.c  a group of new records stored together
  */
 #ifndef RAIL_STORE_INT_H

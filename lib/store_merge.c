@@ -1,9 +1,9 @@
 /*
  * store_merge.c: whole-store operations: merging a shard into a store (a
  * record is its name; equal records skipped, conflicts refused with nothing
- * merged), packing a store into one self-contained file, checking every
- * record and finding stray files; and the store's paths and listing fields
- * for the tools.
+ * merged), packing a store into one self-contained file; and the
+ * store's paths and listing fields for the tools (checking a store is
+ * store_check.c).
  */
 #define _GNU_SOURCE		/* fallocate(2), nftw(3) */
 #include "store.h"
@@ -499,94 +499,6 @@ done:
 	rail_store_strv_free(&recs);
 	rail_store_end_read(&c);
 	return rc;
-}
-
-/* Files under STORE.d that no record names: left by an interrupted writer. */
-static int
-orphans(const char *dir, const char *rel, const struct strv *known,
-    void (*report)(void *, const char *, const char *, int), void *arg)
-{
-	char *path = *rel ? rail_store_strfmt("%s/%s", dir,
-	    rel) : rail_strdup(dir);
-	DIR *d;
-	struct dirent *e;
-	int n = 0;
-
-	if (path == NULL || (d = opendir(path)) == NULL) {
-		free(path);
-		return 0;
-	}
-	while ((e = readdir(d)) != NULL) {
-		char *sub, *full;
-		struct stat st;
-
-		if (e->d_name[0] == '.')
-			continue;
-		sub = *rel ? rail_store_strfmt("%s/%s", rel, e->d_name) :
-		    rail_strdup(e->d_name);
-		full = sub ? rail_store_strfmt("%s/%s", dir, sub) : NULL;
-		if (full != NULL && lstat(full, &st) == 0) {
-			if (S_ISDIR(st.st_mode))
-				n += orphans(dir, sub, known, report, arg);
-			else if (!rail_store_strv_has(known, sub)) {
-				report(arg, sub, "file not in the index "
-				    "(left by an interrupted writer; harmless)",
-				    0);
-				n++;
-			}
-		}
-		free(full);
-		free(sub);
-	}
-	closedir(d);
-	free(path);
-	return n;
-}
-
-int
-rail_store_check(const char *store,
-    void (*report)(void *arg, const char *record, const char *msg, int bad),
-    void *arg)
-{
-	struct rctx c;
-	struct strv recs = { 0 }, known = { 0 };
-	size_t i;
-	int bad = 0;
-
-	if (rail_store_begin_read(&c, store) < 0)
-		return -1;
-	if (rail_store_list_records(&c, &recs) < 0) {
-		rail_store_end_read(&c);
-		return -1;
-	}
-	for (i = 0; i < recs.n; i++) {
-		struct rec *r;
-		char *rel;
-
-		/* The file a link names is never a stray, even damaged. */
-		if ((rel = rail_store_record_relpath(recs.v[i])) != NULL) {
-			rail_store_strv_add(&known, rel);
-			free(rel);
-		}
-		if ((r = rail_store_load_record_bare(c.fid, &c.sp, c.layout,
-		    recs.v[i])) == NULL) {
-			report(arg, recs.v[i], rail_error(), 1);
-			bad++;
-			continue;
-		}
-		if (r->ntab == 0) {
-			report(arg, recs.v[i], "no tables", 1);
-			bad++;
-		}
-		rail_store_rec_free(r);
-	}
-	if (c.layout == ST_INDEX)
-		orphans(c.sp.dir, "", &known, report, arg);
-	rail_store_strv_free(&recs);
-	rail_store_strv_free(&known);
-	rail_store_end_read(&c);
-	rail_error_clear();
-	return bad;
 }
 
 int

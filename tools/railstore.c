@@ -2,6 +2,7 @@
  * railstore: list, export, fill, merge, pack and check HDF5 survey stores
  * (rail-store(5)).  Everything is done by the store functions of librail.
  */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -22,23 +23,29 @@ static const char usage_text[] =
     "       railstore put STORE [FILE ...]\n"
     "       railstore merge -o OUT SHARD ...\n"
     "       railstore pack -o OUT STORE\n"
-    "       railstore check STORE\n"
+    "       railstore check [--inputs LIST | --inputs0 LIST] STORE\n"
     "\n"
     "  -a, --all          export: every record\n"
     "      --format=F     export: one TABLE of the records as a tidy csv or tsv\n"
     "                     table (the record on every row), or as a stream\n"
     "      --with=KEYS    export --format csv|tsv: metadata columns (speed_mps,...)\n"
+    "      --inputs=LIST  check: each recording named in LIST (a line each, - for\n"
+    "                     stdin) has a record with psd, peaks and matches; those\n"
+    "                     that have not are written to stdout\n"
+    "      --inputs0=LIST check --inputs with names ended by NUL bytes\n"
     "  -o, --output=FILE  merge, pack: the store or file to write\n"
     "  -h, --help         show this help and exit\n"
     "  -V, --version      show the version and exit\n";
 
-enum { OPT_FORMAT = 256, OPT_WITH };
+enum { OPT_FORMAT = 256, OPT_WITH, OPT_INPUTS, OPT_INPUTS0 };
 
 static const struct option longopts[] = {
 	{ "all", no_argument, NULL, 'a' },
 	{ "format", required_argument, NULL, OPT_FORMAT },
 	{ "with", required_argument, NULL, OPT_WITH },
 	{ "help", no_argument, NULL, 'h' },
+	{ "inputs", required_argument, NULL, OPT_INPUTS },
+	{ "inputs0", required_argument, NULL, OPT_INPUTS0 },
 	{ "output", required_argument, NULL, 'o' },
 	{ "version", no_argument, NULL, 'V' },
 	{ NULL, 0, NULL, 0 }
@@ -653,34 +660,141 @@ cmd_pack(int argc, char **argv)
 	return CLI_EXIT_OK;
 }
 
-/* A damaged record, or a file of STORE.d that no record names. */
+struct check_state {
+	const char *store;
+	char sep;		/* what ends a name of the inputs' list */
+};
+
+/* One finding; an input without a complete record is also written, as
+ * given, to standard output (a list to run again). */
 static void
-check_report(void *arg, const char *record, const char *msg, int bad)
+check_report(void *arg, int kind, const char *what, const char *msg)
 {
-	if (bad)
-		cli_warn((const char *)arg, "record %s: %s", record, msg);
-	else
-		cli_warn((const char *)arg, "%s: note: %s", record, msg);
+	const struct check_state *st = arg;
+
+	switch (kind) {
+	case RAIL_CHECK_DAMAGED:
+	case RAIL_CHECK_INCOMPLETE:
+		cli_warn(st->store, "%s%s: %s", what[0] == '.' ? "" :
+		    "record ", what, msg);
+		break;
+	case RAIL_CHECK_INPUT:
+		cli_warn(st->store, "input %s: %s", what, msg);
+		fputs(what, stdout);
+		putchar(st->sep);
+		break;
+	case RAIL_CHECK_BUSY:
+		cli_warn(st->store, "note: %s", msg);
+		break;
+	default:
+		cli_warn(st->store, "%s: note: %s", what, msg);
+	}
+}
+
+/*
+ * The names of the inputs' list: one a line (a carriage return before
+ * the line feed dropped, empty lines skipped), or with sep '\0' ended by
+ * NUL bytes; '-' is standard input.
+ */
+static char **
+read_inputs(const char *list, char sep, size_t *n)
+{
+	FILE *f = cli_open(list);
+	char *buf = NULL, **v = NULL, **nv;
+	size_t cap = 0, len, nv_cap = 0;
+	ssize_t got;
+
+	*n = 0;
+	if (f == NULL) {
+		cli_warn(list, "%s", rail_error());
+		return NULL;
+	}
+	while ((got = getdelim(&buf, &cap, sep, f)) > 0) {
+		len = (size_t)got;
+		if (len > 0 && buf[len - 1] == sep)
+			buf[--len] = '\0';
+		if (sep == '\n' && len > 0 && buf[len - 1] == '\r')
+			buf[--len] = '\0';
+		if (len == 0)
+			continue;
+		if (strlen(buf) != len) {
+			cli_warn(list, "a NUL byte in a name (give --inputs0 "
+			    "for a list of NUL-terminated names)");
+			break;
+		}
+		if (*n + 1 >= nv_cap) {
+			nv_cap = nv_cap ? 2 * nv_cap : 64;
+			if ((nv = rail_realloc(v, nv_cap * sizeof *v)) == NULL) {
+				cli_warn(list, "%s", rail_error());
+				break;
+			}
+			v = nv;
+		}
+		if ((v[*n] = rail_strdup(buf)) == NULL) {
+			cli_warn(list, "%s", rail_error());
+			break;
+		}
+		v[++*n] = NULL;
+	}
+	if (ferror(f) || !feof(f)) {
+		if (ferror(f))
+			cli_warn(list, "%s", strerror(errno));
+		free_names(v, *n);
+		v = NULL;
+	} else if (v == NULL)
+		v = rail_calloc(1, sizeof *v);
+	free(buf);
+	cli_close(f);
+	return v;
 }
 
 static int
 cmd_check(int argc, char **argv)
 {
-	char **names;
-	size_t n;
-	int bad;
+	struct rail_check_counts n;
+	struct check_state st = { NULL, '\n' };
+	const char *list = NULL;
+	char **inputs = NULL;
+	size_t ni = 0;
+	int c, rc;
 
+	optind = 0;
+	while ((c = getopt_long(argc, argv, "+:", longopts, NULL)) != -1) {
+		if (c == OPT_INPUTS || c == OPT_INPUTS0) {
+			list = optarg;
+			st.sep = c == OPT_INPUTS0 ? '\0' : '\n';
+		} else
+			cli_bad_option(argv, c);
+	}
+	argc -= optind;
+	argv += optind;
 	if (argc != 1)
 		cli_usage_error("check: one STORE expected");
-	if ((bad = rail_store_check(argv[0], check_report, argv[0])) < 0) {
+	st.store = argv[0];
+	if (list != NULL && (inputs = read_inputs(list, st.sep, &ni)) == NULL)
+		return CLI_EXIT_DATA;
+	rc = rail_store_check_complete(argv[0], (const char *const *)inputs,
+	    ni, check_report, &st, &n);
+	free_names(inputs, ni);
+	if (rc < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	if (rail_store_records(argv[0], &names, &n) == 0) {
-		printf("%s: %zu records, %d damaged\n", argv[0], n, bad);
-		free_names(names, n);
+	/* With a list, standard output is the inputs to run again alone. */
+	if (list != NULL)
+		fprintf(stderr, "railstore: %s: %zu records, %zu damaged, %zu "
+		    "incomplete; %zu of %zu inputs without a complete record\n",
+		    argv[0], n.records, n.damaged, n.incomplete,
+		    n.inputs_incomplete, ni);
+	else
+		printf("%s: %zu records, %zu damaged, %zu incomplete\n",
+		    argv[0], n.records, n.damaged, n.incomplete);
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		cli_warn_stdout(strerror(errno));
+		return CLI_EXIT_DATA;
 	}
-	return bad ? CLI_EXIT_DATA : CLI_EXIT_OK;
+	return n.damaged > 0 || n.inputs_incomplete > 0 ? CLI_EXIT_DATA :
+	    CLI_EXIT_OK;
 }
 
 int
@@ -718,6 +832,6 @@ main(int argc, char **argv)
 	if (strcmp(cmd, "pack") == 0)
 		return cli_finish(cmd_pack(argc, argv));
 	if (strcmp(cmd, "check") == 0)
-		return cli_finish(cmd_check(argc - 1, argv + 1));
+		return cli_finish(cmd_check(argc, argv));
 	cli_usage_error("unknown command '%s'", cmd);
 }

@@ -7,7 +7,8 @@ test('test_recname', executable('test_recname', 'test_recname.c',
   dependencies : [rail_store_dep]),
   protocol : 'tap', suite : ['unit', 'store'])
 foreach t : ['store_h5py', 'store_cli', 'store_integrity', 'store_hostile',
-    'store_names', 'store_group', 'store_flushfail', 'store_spool']
+    'store_names', 'store_group', 'store_flushfail', 'store_spool',
+    'store_check']
   test(t, python, args : files(t + '.py'), env : test_env,
     protocol : 'tap', suite : ['scipy', 'store'], timeout : 120,
     depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],

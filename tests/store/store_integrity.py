@@ -186,9 +186,15 @@ synth("b.wav", "-s", "2")
 run(["railwelch", "-q", "-o", "s.h5", "a.wav", "b.wav"], expect=0)
 with open("s.h5.d/a/ch1.h5", "r+b") as fh:
     fh.truncate(3000)
+# The records have a psd alone (railwelch -o): each readable one is also
+# named incomplete, on a line of its own.
+PSD_ONLY = ("railstore: s.h5: record b/ch1: incomplete: a psd without "
+            "peaks or matches (its pipeline was interrupted: run it again on "
+            "the record's source)\n")
 p = run(["railstore", "check", "s.h5"])
-err = p.stderr.decode()
-t.ok(p.returncode == 1 and
+full = p.stderr.decode()
+err = full.replace(PSD_ONLY, "")
+t.ok(p.returncode == 1 and full.count(PSD_ONLY) == 1 and
      re.fullmatch(r"railstore: s\.h5: record a/ch1: [^\n]+\n", err) and
      err.count("s.h5") == 1 + err.count("s.h5.d") and
      b"2 records, 1 damaged" in p.stdout,
@@ -197,16 +203,18 @@ t.ok(p.returncode == 1 and
 os.remove("s.h5.d/a/ch1.h5")
 p = run(["railstore", "check", "s.h5"])
 err = p.stderr.decode()
-t.ok(p.returncode == 1 and
-     re.fullmatch(r"railstore: s\.h5: record a/ch1: [^\n]+\n", err),
+t.ok(p.returncode == 1 and PSD_ONLY in err and
+     re.fullmatch(r"railstore: s\.h5: record a/ch1: [^\n]+\n",
+                  err.replace(PSD_ONLY, "")),
      "check of a missing record file: one message", err)
 run(["railwelch", "-q", "-o", "s.h5", "a.wav"], expect=0)
 shutil.copy("s.h5.d/a/ch1.h5", "s.h5.d/a/ch2.h5")
 p = run(["railstore", "check", "s.h5"])
 err = p.stderr.decode()
-t.ok(p.returncode == 0 and re.fullmatch(
+t.ok(p.returncode == 0 and PSD_ONLY in err and re.fullmatch(
      r"railstore: s\.h5: a/ch2\.h5: note: file not in the index [^\n]+\n",
-     err), "a real stray is still a note, exit 0", err)
+     err.replace(PSD_ONLY, "").replace(PSD_ONLY.replace("b/", "a/"), "")),
+     "a real stray is still a note, exit 0", err)
 os.chdir(tmp)
 
 # 5. ls keeps four tab-separated columns whatever the names and sources.

@@ -1,0 +1,193 @@
+"""railstore check: what a campaign lacks, and what writers left, judged
+by their locks (issues 22, 23 item 11, 26 item 16).
+
+1. --inputs LIST names every recording without a complete record (psd,
+   peaks and matches): one whose pipeline stopped after railwelch -o, one
+   never processed, and not one with a space and quotes in its name that
+   is complete; from a file, from standard input, NUL-separated.
+2. A file that the index does not name, seen while a writer holds the
+   store's lock (rail-store(5): a writer renames a record into place and
+   links it under that lock), is the writer's and is not blamed on an
+   interrupted one; the same file with no writer is.
+3. A writer at work (railwelch -o blocked on a FIFO) has its record's file
+   in .tmp: check says a writer is at work; once it is killed (kill -9),
+   check names that record as written but never stored.
+The expected sets come from how the campaign was made, the store's state
+from h5py and the folder itself."""
+
+import fcntl
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+
+import h5py
+
+from railtest import Tap, command, run
+
+t = Tap()
+tmp = tempfile.mkdtemp(prefix="store_check.", dir=os.environ.get("TMPDIR"))
+os.chdir(tmp)
+os.mkdir("runs")
+slow = 20 if os.environ.get("RAIL_TOOL_WRAPPER") else 1
+
+
+def synth(name, seed):
+    run(["railsynth", "-s", str(seed), "-d", "3s", "--full-scale", "50",
+         "--resonance", "656:80:1.5", "--noise", "0.02", name], expect=0)
+
+
+def pipeline(store, wavs, stages=("railpeaks", "railmatch")):
+    """railwelch -o STORE WAVS | stages..., as a shell pipeline would."""
+    procs = [subprocess.Popen(
+        command(["railwelch", "-q", "--scale", "50", "--meta",
+                 "speed=60km/h", "-o", store] + list(wavs)),
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE)]
+    for s in stages:
+        procs.append(subprocess.Popen(command([s]), stdin=procs[-1].stdout,
+                                      stdout=subprocess.PIPE,
+                                      stderr=subprocess.PIPE))
+        procs[-2].stdout.close()
+    procs[-1].communicate()
+    for p in procs[:-1]:
+        p.wait()
+    return [p.returncode for p in procs]
+
+
+def tables(store):
+    """{source: set of tables} of every record, read with h5py."""
+    out = {}
+    with h5py.File(store, "r") as f:
+        stack = [f["records"]]
+        while stack:
+            g = stack.pop()
+            for k in g:
+                obj = g[k]      # follows the external links
+                if "source" in obj.attrs:
+                    src = obj.attrs["source"]
+                    src = src.decode() if isinstance(src, bytes) else src
+                    out.setdefault(src, set()).update(obj.keys())
+                elif isinstance(obj, h5py.Group):
+                    stack.append(obj)
+    return out
+
+
+# --- 1. completeness of a campaign ------------------------------------
+ODD = "runs/with space 'q\".wav"
+NL = "runs/new\nline.wav"
+DONE, CUT, NEVER = "runs/a.wav", "runs/cut.wav", "runs/never.wav"
+for i, w in enumerate([DONE, ODD, NL, CUT, NEVER]):
+    synth(w, i + 1)
+t.ok(pipeline("c.h5", [DONE, ODD, NL]) == [0, 0, 0],
+     "three recordings through the whole pipeline")
+# The pipeline of CUT stopped after railwelch -o (its next tool gone).
+t.ok(pipeline("c.h5", [CUT], stages=()) == [0], "one through railwelch -o")
+tab = tables("c.h5")
+full = {"psd", "peaks", "matches"}
+t.ok(all(full <= tab.get(w, set()) for w in (DONE, ODD, NL)) and
+     tab.get(CUT) == {"psd"} and NEVER not in tab,
+     "h5py: three complete, one psd only, one absent", tab)
+
+LIST = [DONE, ODD, CUT, NEVER, "runs/nowhere.wav"]
+with open("list.txt", "w") as f:
+    f.write("".join(x + "\r\n" if x == CUT else x + "\n" for x in LIST))
+    f.write("\n")
+p = run(["railstore", "check", "--inputs", "list.txt", "c.h5"])
+out, err = p.stdout.decode(), p.stderr.decode()
+t.ok(p.returncode == 1 and out.split("\n") ==
+     [CUT, NEVER, "runs/nowhere.wav", ""],
+     "--inputs: exit 1; stdout is exactly the inputs to run again, as "
+     "given (a CRLF line too)", (p.returncode, out, err))
+t.ok("input %s: incomplete: record runs/cut/ch1 has no peaks or matches"
+     % CUT in err and "input %s: no record" % NEVER in err and
+     "no such file" in err and "with space" not in err and
+     "runs/a.wav" not in err and
+     "5 of 5 inputs" not in err and "3 of 5 inputs without a complete "
+     "record" in err, "--inputs: why, on stderr, for those alone", err)
+p = run(["railstore", "check", "--inputs", "-", "c.h5"],
+        input="%s\n%s\n" % (ODD, DONE))
+t.ok(p.returncode == 0 and p.stdout == b"",
+     "--inputs - (standard input): the complete ones, exit 0, nothing out",
+     (p.returncode, p.stdout, p.stderr))
+p = run(["railstore", "check", "--inputs0", "-", "c.h5"],
+        input="\0".join([NL, CUT, DONE]) + "\0")
+t.ok(p.returncode == 1 and p.stdout == (CUT + "\0").encode(),
+     "--inputs0: a name with a line break; the list NUL-terminated",
+     (p.returncode, p.stdout, p.stderr))
+p = run(["railstore", "check", "c.h5"])
+t.ok(p.returncode == 0 and b"4 records, 0 damaged, 1 incomplete" in
+     p.stdout and b"record runs/cut/ch1: incomplete: a psd without peaks "
+     b"or matches" in p.stderr,
+     "check without a list: the psd-only record is incomplete, exit 0",
+     (p.stdout, p.stderr))
+p = run(["railstore", "check", "--inputs", "absent.txt", "c.h5"])
+t.ok(p.returncode == 1 and b"absent.txt" in p.stderr and p.stdout == b"",
+     "a list that cannot be read: exit 1, said", p.stderr)
+# The documented recovery: run the pipeline again on what check named.
+t.ok(pipeline("c.h5", [CUT, NEVER]) == [0, 0, 0], "the rerun")
+p = run(["railstore", "check", "--inputs", "-", "c.h5"],
+        input="%s\n%s\n%s\n%s\n" % (DONE, ODD, CUT, NEVER))
+t.ok(p.returncode == 0 and p.stdout == b"" and
+     b"0 of 4 inputs" in p.stderr, "after the rerun: complete, exit 0",
+     (p.stdout, p.stderr))
+
+# --- 2. a file not in the index, while a writer holds the lock ---------
+shutil.copy("c.h5.d/runs/a/ch1.h5", "c.h5.d/runs/z.h5")
+lk = os.open("c.h5.d/.lock", os.O_RDWR)
+fcntl.flock(lk, fcntl.LOCK_EX)
+chk = subprocess.Popen(command(["railstore", "check", "c.h5"]),
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+time.sleep(0.5 * slow)
+# The writer links the file it renamed into place: a new index, renamed
+# over the old one (as every writer writes it), then the lock released.
+shutil.copy("c.h5", "c.h5.new")
+with h5py.File("c.h5.new", "r+") as f:
+    f["records/runs/z"] = h5py.ExternalLink("c.h5.d/runs/z.h5", "/")
+os.rename("c.h5.new", "c.h5")
+fcntl.flock(lk, fcntl.LOCK_UN)
+out, err = chk.communicate(timeout=60 * slow)
+t.ok(chk.returncode == 0 and b"interrupted" not in err and
+     b"z.h5" not in err,
+     "a file the writer at work links: not blamed on an interrupted writer",
+     err)
+shutil.copy("c.h5.d/runs/a/ch1.h5", "c.h5.d/runs/y.h5")
+p = run(["railstore", "check", "c.h5"])
+t.ok(p.returncode == 0 and b"runs/y.h5: note: file not in the index "
+     b"(left by an interrupted writer; harmless)" in p.stderr and
+     b"z.h5" not in p.stderr,
+     "the same with no writer: left by an interrupted writer", p.stderr)
+os.remove("c.h5.d/runs/y.h5")
+os.close(lk)
+
+# --- 3. a writer at work, then killed ---------------------------------
+os.mkfifo("runs/fifo.wav")
+synth("runs/b.wav", 9)
+w = subprocess.Popen(command(["railwelch", "-q", "--scale", "50", "-o",
+                              "c.h5", "runs/b.wav", "runs/fifo.wav"]),
+                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+deadline = time.time() + 60 * slow
+while not os.listdir("c.h5.d/.tmp") and time.time() < deadline:
+    time.sleep(0.05)
+left = os.listdir("c.h5.d/.tmp")
+p = run(["railstore", "check", "c.h5"])
+t.ok(len(left) == 1 and w.poll() is None and p.returncode == 0 and
+     b"a writer is at work" in p.stderr and b"incomplete" not in p.stderr
+     and b"interrupted" not in p.stderr,
+     "railwelch -o blocked on a FIFO, its record in .tmp: a writer at work",
+     (left, p.stderr))
+w.send_signal(signal.SIGKILL)
+w.wait()
+p = run(["railstore", "check", "c.h5"])
+t.ok(p.returncode == 0 and os.listdir("c.h5.d/.tmp") == left and
+     (".tmp/%s: incomplete: a record of runs/b.wav, channel 1, written but "
+      "never stored" % left[0]).encode() in p.stderr and
+     b"0 damaged, 1 incomplete" in p.stdout,
+     "killed (kill -9): its record in .tmp is named, incomplete, exit 0",
+     (p.stdout, p.stderr))
+p = run(["railstore", "check", "--inputs", "-", "c.h5"],
+        input="runs/b.wav\n")
+t.ok(p.returncode == 1 and p.stdout == b"runs/b.wav\n",
+     "--inputs: that recording has no record", p.stderr)
+t.done()
