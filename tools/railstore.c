@@ -174,7 +174,8 @@ export_one(const char *store, const char *record, const char *table,
  * it holds a comma, a quote or a line break; tsv cannot quote, so a field
  * is written as railstore ls writes it (control bytes as %XX; '%' and bytes
  * not UTF-8 as %XX but in record names, which are escaped already) and
- * '#' as %23.  The header
+ * '#' as %23.  In both, a text cell a spreadsheet would run as a formula
+ * is neutralised (formula_like).  The header
  * is record, the --with keys, then the columns of the first record's table;
  * numbers in the stream's shortest exact form, nan as nan.
  */
@@ -192,6 +193,24 @@ struct tidy {
 	size_t *found;		/* records with each --with key */
 };
 
+/*
+ * A text cell that a spreadsheet would take for a formula (OWASP, "CSV
+ * Injection": one that begins with '=', '+', '-', '@', a tab or a
+ * carriage return) gets a '\'' before it, and so does one that begins
+ * with '\'' already, so that removing one leading '\'' from every text
+ * cell that has one gives the text back exactly.  A cell that reads
+ * whole as a decimal number (rail_parse_double: "-3.5", "+1e3", "-inf")
+ * is a number, and stays one.
+ */
+static int
+formula_like(const char *s)
+{
+	double v;
+
+	return *s != '\0' && strchr("=+-@\t\r'", *s) != NULL &&
+	    rail_parse_double(s, &v) < 0;
+}
+
 static void
 tidy_field(const struct tidy *t, const char *s, int isname)
 {
@@ -201,6 +220,8 @@ tidy_field(const struct tidy *t, const char *s, int isname)
 		/* A record name is escaped already (rail-store(5)): not
 		 * again. */
 		if ((e = rail_store_field(s, isname)) != NULL) {
+			if (formula_like(e))
+				putchar('\'');
 			/* '#' as %23 too, so that no field starts a comment
 			 * for numpy.genfromtxt ('%' is an escape already). */
 			for (s = e; *s != '\0'; s++)
@@ -213,10 +234,14 @@ tidy_field(const struct tidy *t, const char *s, int isname)
 		return;
 	}
 	if (strpbrk(s, ",\"\r\n") == NULL) {
+		if (formula_like(s))
+			putchar('\'');
 		fputs(s, stdout);
 		return;
 	}
 	putchar('"');
+	if (formula_like(s))
+		putchar('\'');
 	for (; *s != '\0'; s++) {
 		if (*s == '"')
 			putchar('"');

@@ -32,3 +32,7 @@ test('report_names', python, args : files('report_names.py'),
 test('report_yrange', python, args : files('report_yrange.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 120, depends : [tools['railreport']])
+test('export_injection', python, args : files('export_injection.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 120, depends : [tools['railstore'], tools['railwelch'],
+    tools['railsynth']])
