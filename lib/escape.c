@@ -33,6 +33,11 @@ rail_escape_n(const char *s, size_t n, unsigned how, char *out)
 			    RAIL_ESC_DISK));
 			if (k == 0)
 				k = 1;
+			/* A C1 control or a bidirectional override: every
+			 * byte of it (a record's file keeps its name's). */
+			else if (!(how & RAIL_ESC_DISK) &&
+			    rail_cp_unsafe(rail_utf8_value(p + i, k)))
+				esc = 1;
 		} else if (how & RAIL_ESC_DISK)
 			esc = !disk_safe(c, i);
 		else
@@ -42,9 +47,13 @@ rail_escape_n(const char *s, size_t n, unsigned how, char *out)
 			    (how & (RAIL_ESC_LEAD | RAIL_ESC_EDGE))) ||
 			    (c == ' ' && i + 1 == n && (how & RAIL_ESC_EDGE));
 		if (esc) {
-			out[m++] = '%';
-			out[m++] = hexdig[c >> 4];
-			out[m++] = hexdig[c & 15];
+			size_t j;
+
+			for (j = 0; j < k; j++) {
+				out[m++] = '%';
+				out[m++] = hexdig[p[i + j] >> 4];
+				out[m++] = hexdig[p[i + j] & 15];
+			}
 		} else {
 			memcpy(out + m, p + i, k);
 			m += k;

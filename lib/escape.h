@@ -10,7 +10,10 @@
 
 /*
  * What is escaped besides control characters (bytes below 0x20) and DEL,
- * which always are.
+ * which always are, and, but with RAIL_ESC_DISK, every byte of a C1
+ * control or a bidirectional formatting character (rail_cp_unsafe in
+ * utf8.h: U+202E as %E2%80%AE), which would reorder or control what is
+ * shown after it.
  */
 #define RAIL_ESC_PERCENT   0x01	/* '%' itself */
 #define RAIL_ESC_NOT_UTF8  0x02	/* a byte that is not part of UTF-8 */

@@ -585,14 +585,24 @@ rail_report_put_escaped(char *buf, size_t size, size_t len, const char *s,
 }
 
 void
-rail_report_heading(const struct rrec *rec, char *buf, size_t size)
+rail_report_heading_parts(const struct rrec *rec, const char **src,
+    const char **ch, double *speed_mps)
 {
 	const rail_block *b = rec->matches ? rec->matches : rec->psd;
-	const char *src = b ? rail_block_get(b, "source") : NULL;
-	const char *ch = b ? rail_block_get(b, "channel") : NULL;
-	double v = rail_report_meta(b, "speed_mps");
+
+	*src = b ? rail_block_get(b, "source") : NULL;
+	*ch = b ? rail_block_get(b, "channel") : NULL;
+	*speed_mps = rail_report_meta(b, "speed_mps");
+}
+
+void
+rail_report_heading(const struct rrec *rec, char *buf, size_t size)
+{
+	const char *src, *ch;
+	double v;
 	size_t len = 0;
 
+	rail_report_heading_parts(rec, &src, &ch, &v);
 	buf[0] = '\0';
 	if (src != NULL)
 		len = rail_report_put_escaped(buf, size, len, src,

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "escape.h"
 #include "quantile.h"
 #include "svg.h"
 
@@ -1170,6 +1171,47 @@ record_table(FILE *f, const struct rrec *q)
 	fputs("</tbody></table>\n", f);
 }
 
+/* Text from the data in a <bdi>: its own direction, whatever its letters,
+ * never that of the page's text around it (HTML, "The bdi element"). */
+static void
+isolated(FILE *f, const char *s)
+{
+	fputs("<bdi>", f);
+	esc(f, s);
+	fputs("</bdi>", f);
+}
+
+/* A record's source, channel and speed, as its heading in the text report
+ * (rail_report_heading), each name isolated. */
+static void
+record_meta(FILE *f, const struct rrec *q)
+{
+	const char *src, *ch, *sep = "";
+	char buf[3 * 1024 + 1];
+	double v;
+
+	rail_report_heading_parts(q, &src, &ch, &v);
+	if (src == NULL && ch == NULL && !isfinite(v))
+		return;
+	fputs("<p class=\"meta\">", f);
+	if (src != NULL) {
+		rail_report_put_escaped(buf, sizeof buf, 0, src,
+		    RAIL_ESC_PERCENT);
+		isolated(f, buf);
+		sep = ", ";
+	}
+	if (ch != NULL) {
+		fprintf(f, "%schannel ", sep);
+		rail_report_put_escaped(buf, sizeof buf, 0, ch,
+		    RAIL_ESC_PERCENT);
+		isolated(f, buf);
+		sep = ", ";
+	}
+	if (isfinite(v))
+		fprintf(f, "%s%.1f km/h", sep, v * 3.6);
+	fputs("</p>\n", f);
+}
+
 int
 rail_report_html(rail_report *r, FILE *f, const char *title)
 {
@@ -1187,7 +1229,7 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 	esc(f, title);
 	fprintf(f, "</title>\n<style>\n%s</style>\n</head>\n<body>\n<h1>",
 	    style);
-	esc(f, title);
+	isolated(f, title);
 	fprintf(f, "</h1>\n<p class=\"counts\">%zu record%s, %zu peak%s, %zu "
 	    "explained by the predicted interference frequencies.</p>\n", nrec,
 	    nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp);
@@ -1204,14 +1246,10 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 			continue;
 		fprintf(f, "<section class=\"record\" id=\"record-%zu\">\n<h3>",
 		    ++k);
-		esc(f, q->name);
+		rail_report_put_escaped(head, sizeof head, 0, q->name, 0);
+		isolated(f, head);
 		fputs("</h3>\n", f);
-		rail_report_heading(q, head, sizeof head);
-		if (*head) {
-			fputs("<p class=\"meta\">", f);
-			esc(f, head);
-			fputs("</p>\n", f);
-		}
+		record_meta(f, q);
 		if (q->psd != NULL && record_svg(f, q) < 0)
 			return -1;
 		record_table(f, q);

@@ -92,6 +92,10 @@ size_t rail_report_put_escaped(char *buf, size_t size, size_t len,
 /* "12.3 km/h" etc. of a record: source (escaped) and speed, for its
  * heading. */
 void rail_report_heading(const struct rrec *rec, char *buf, size_t size);
+/* What that heading is made of: source and channel as stored (NULL when
+ * absent), the speed in m/s (nan). */
+void rail_report_heading_parts(const struct rrec *rec, const char **src,
+    const char **ch, double *speed_mps);
 
 /* The name of a spacing: "2.50 m wheelbase" or "3.55 m spacing". */
 void rail_report_spacing_name(char *buf, size_t size, double spacing_m,

@@ -140,8 +140,8 @@ source_name(const struct spath *sp, const rail_block *b, const char *canon)
 		/* Only the store's escaping makes other names safe. */
 		if (rail_store_has_control(rec)) {
 			rail_fail("%s: the record name of a %s block has a "
-			    "control character; not stored", sp->name,
-			    rail_block_table(b));
+			    "control character (or a bidirectional override); "
+			    "not stored", sp->name, rail_block_table(b));
 			return NULL;
 		}
 		if (!rail_store_utf8_valid(rec)) {

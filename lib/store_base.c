@@ -97,12 +97,23 @@ rail_store_utf8_valid(const char *s)
 	return 1;
 }
 
+/* A control character, C0 or C1, DEL, or a bidirectional override
+ * (rail_cp_unsafe): what a name made by the store's escaping never has. */
 int
 rail_store_has_control(const char *s)
 {
-	for (; *s; s++)
-		if ((unsigned char)*s < 0x20 || *s == 0x7f)
+	const unsigned char *p = (const unsigned char *)s;
+	size_t k;
+
+	for (; *p; p += k) {
+		k = *p >= 0x80 ? rail_utf8_seq(p, strnlen((const char *)p,
+		    4)) : 1;
+		if (*p < 0x20 || *p == 0x7f || (k >= 2 &&
+		    rail_cp_unsafe(rail_utf8_value(p, k))))
 			return 1;
+		if (k == 0)
+			k = 1;
+	}
 	return 0;
 }
 

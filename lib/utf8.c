@@ -112,21 +112,27 @@ rail_utf8_abbrev(char *out, size_t size, const char *s, size_t maxcp,
 }
 
 unsigned long
+rail_utf8_value(const unsigned char *s, size_t k)
+{
+	unsigned long v;
+	size_t i;
+
+	if (k <= 1)
+		return s[0];
+	v = s[0] & (k == 2 ? 0x1f : k == 3 ? 0x0f : 0x07);
+	for (i = 1; i < k; i++)
+		v = v << 6 | (s[i] & 0x3f);
+	return v;
+}
+
+unsigned long
 rail_utf8_cp(const char *s, size_t *len)
 {
 	const unsigned char *p = (const unsigned char *)s;
-	size_t k = rail_utf8_seq(p, strnlen(s, 4)), i;
-	unsigned long v;
+	size_t k = rail_utf8_seq(p, strnlen(s, 4));
 
-	if (k <= 1) {
-		*len = 1;
-		return p[0];
-	}
-	v = p[0] & (k == 2 ? 0x1f : k == 3 ? 0x0f : 0x07);
-	for (i = 1; i < k; i++)
-		v = v << 6 | (p[i] & 0x3f);
-	*len = k;
-	return v;
+	*len = k <= 1 ? 1 : k;
+	return rail_utf8_value(p, k);
 }
 
 /* East Asian Wide (W) and Fullwidth (F) ranges of UAX #11, by block. */
@@ -184,6 +190,14 @@ rail_cp_columns(unsigned long c)
 			return 2;
 	}
 	return 1;
+}
+
+int
+rail_cp_unsafe(unsigned long c)
+{
+	return (c >= 0x80 && c <= 0x9f) || c == 0x61c || c == 0x200e ||
+	    c == 0x200f || (c >= 0x2028 && c <= 0x2029) ||
+	    (c >= 0x202a && c <= 0x202e) || (c >= 0x2066 && c <= 0x2069);
 }
 
 size_t

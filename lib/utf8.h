@@ -30,6 +30,10 @@ size_t rail_utf8_prefix(const char *s, size_t ncp);
 int rail_utf8_abbrev(char *out, size_t size, const char *s, size_t maxcp,
     const char *ell);
 
+/* The code point of the k bytes at s, a sequence rail_utf8_seq found
+ * (k 0 or 1: the byte itself). */
+unsigned long rail_utf8_value(const unsigned char *s, size_t k);
+
 /*
  * The code point that begins at s and its bytes in *len (a byte that is
  * not UTF-8: itself, one byte).
@@ -43,6 +47,17 @@ unsigned long rail_utf8_cp(const char *s, size_t *len);
  * characters, else 1.
  */
 int rail_cp_columns(unsigned long c);
+
+/*
+ * Whether code point c is one that changes how the text around it is
+ * shown without being seen itself: the C1 controls (U+0080..U+009F, which
+ * terminals obey as control sequences: U+009B is CSI), the bidirectional
+ * formatting characters (Unicode's Bidi_Control property, UAX #9: U+061C,
+ * U+200E, U+200F, U+202A..U+202E, U+2066..U+2069, which reorder the text
+ * that follows them) and the line and paragraph separators U+2028,
+ * U+2029.  The joiners U+200C, U+200D stay: scripts and emoji need them.
+ */
+int rail_cp_unsafe(unsigned long c);
 
 /* The terminal columns of s. */
 size_t rail_utf8_columns(const char *s);

@@ -36,3 +36,8 @@ test('export_injection', python, args : files('export_injection.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 120, depends : [tools['railstore'], tools['railwelch'],
     tools['railsynth']])
+test('report_bidi', python, args : files('report_bidi.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 300, depends : [tools['railreport'], tools['railstore'],
+    tools['railwelch'], tools['railpeaks'], tools['railmatch'],
+    tools['railsynth']])

@@ -90,14 +90,16 @@ t.ok(names.count("html") == names.count("head") == names.count("body") == 1
      pp.external[:5])
 titles = [x for p, x in pp.text if p[-1:] == ["title"] and "svg" not in p]
 t.ok(titles == ["Survey <2026> & co"] and
-     [x for p, x in pp.text if p[-1:] == ["h1"]] == ["Survey <2026> & co"],
+     [x for p, x in pp.text if p[-2:] == ["h1", "bdi"]] ==
+     ["Survey <2026> & co"],
      "the title, escaped, in <title> and <h1>", titles)
 
 # The records as the store names them, through railstore ls.
 ls = run(["railstore", "ls", store], expect=0).stdout.decode().splitlines()
 stored = [x.split("\t")[0] for x in ls]
 odd = [r for r in stored if "amp" in r]
-h3 = [x for p, x in pp.text if p[-1:] == ["h3"] and "section" in p]
+# Each name in a <bdi> of its own (report_bidi.py).
+h3 = [x for p, x in pp.text if p[-2:] == ["h3", "bdi"] and "section" in p]
 t.ok(len(odd) == 1 and odd[0] in h3 and len(h3) == len(passes),
      "one section per record, the odd name read back whole", (h3, odd))
 t.ok(not any(tg == "i" for tg, _, _ in pp.tags) and ODD in page.replace(

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "escape.h"
 #include "recname.h"
 #include "../unit.h"
 
@@ -106,5 +107,26 @@ main(void)
 	    "long folders that differ at the end differ on disk");
 	free(fa);
 	free(fb);
+
+	/* What would reorder or control what is shown (issue 26.12): every
+	 * byte of a C1 control, a bidirectional formatting character or a
+	 * line separator, in names and values alike; a joiner stays. */
+	fa = rail_escape("a\xe2\x80\xae" "b\xc2\x9b" "c\xe2\x81\xa9"
+	    "d\xd8\x9c" "e\xe2\x80\xa8" "f\xe2\x80\x8d" "g\xc2\xa0", 0);
+	CHECK(fa != NULL && strcmp(fa, "a%E2%80%AE" "b%C2%9B" "c%E2%81%A9"
+	    "d%D8%9C" "e%E2%80%A8" "f\xe2\x80\x8d" "g\xc2\xa0") == 0,
+	    "U+202E, U+009B, U+2069, U+061C, U+2028 escaped, U+200D and "
+	    "U+00A0 kept: %s", fa ? fa : "NULL");
+	if (fa != NULL) {
+		rail_unescape(fa);
+		CHECK(strcmp(fa, "a\xe2\x80\xae" "b\xc2\x9b" "c\xe2\x81\xa9"
+		    "d\xd8\x9c" "e\xe2\x80\xa8" "f\xe2\x80\x8d"
+		    "g\xc2\xa0") == 0, "and unescaped back exactly");
+	}
+	free(fa);
+	/* A record file keeps its name's bytes, so that an older store's
+	 * record of such a name is still found. */
+	CHECK(is("a\xe2\x80\xae" "b/ch1", "a\xe2\x80\xae" "b/ch1.h5"),
+	    "on disk, as before");
 	return unit_done();
 }
