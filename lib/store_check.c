@@ -161,8 +161,8 @@ strays(const struct chk *k, const struct spath *sp, struct strv *cand)
 		say(k, RAIL_CHECK_STRAY, now.v[i], locked ?
 		    "file not in the index (left by an interrupted writer; "
 		    "harmless)" : "file not in the index (left by an "
-		    "interrupted writer, or a writer's at work: the store's "
-		    "lock could not be taken; harmless)");
+		    "interrupted writer, or one at work: the store's lock "
+		    "could not be taken; harmless)");
 	rail_store_strv_free(&known);
 	rail_store_strv_free(&now);
 	rail_error_clear();

@@ -98,12 +98,16 @@ cli_usage_error(const char *fmt, ...)
 {
 	va_list ap;
 
-	fprintf(stderr, "%s: ", cli_progname);
+	char buf[1024], *e;
+
+	/* An argument quoted back is escaped as in every message. */
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
+	vsnprintf(buf, sizeof buf, fmt, ap);
 	va_end(ap);
-	fprintf(stderr, "\nTry '%s --help' for more information.\n",
-	    cli_progname);
+	e = rail_escape(buf, 0);
+	fprintf(stderr, "%s: %s\nTry '%s --help' for more information.\n",
+	    cli_progname, e != NULL ? e : buf, cli_progname);
+	free(e);
 	exit(CLI_EXIT_USAGE);
 }
 
@@ -409,10 +413,9 @@ cli_each_block(const char *name, FILE *f,
 		rail_block_free(in);
 	}
 	if (rc < 0) {
-		/* The reader's message already names the input and line. */
-		fflush(stdout);
-		spool_whole();
-		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
+		/* The reader's message already names the input and line
+		 * (and may quote it: escaped as every message is). */
+		cli_warn(NULL, "%s", rail_error());
 		status = 1;
 	}
 	rail_reader_free(r);

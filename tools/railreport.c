@@ -122,8 +122,7 @@ read_stream(rail_report *rp, const char *name, FILE *f)
 		status |= add_block(rp, b, name);
 	if (rc < 0) {
 		/* The reader's message names the input and the line. */
-		fflush(stdout);
-		fprintf(stderr, "%s: %s\n", cli_progname, rail_error());
+		cli_warn(NULL, "%s", rail_error());
 		status = 1;
 	}
 	rail_reader_free(r);

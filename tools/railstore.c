@@ -807,10 +807,9 @@ cmd_check(int argc, char **argv)
 	}
 	/* With a list, standard output is the inputs to run again alone. */
 	if (list != NULL)
-		fprintf(stderr, "railstore: %s: %zu records, %zu damaged, %zu "
-		    "incomplete; %zu of %zu inputs without a complete record\n",
-		    argv[0], n.records, n.damaged, n.incomplete,
-		    n.inputs_incomplete, ni);
+		cli_warn(argv[0], "%zu records, %zu damaged, %zu incomplete; "
+		    "%zu of %zu inputs without a complete record", n.records,
+		    n.damaged, n.incomplete, n.inputs_incomplete, ni);
 	else
 		printf("%s: %zu records, %zu damaged, %zu incomplete\n",
 		    argv[0], n.records, n.damaged, n.incomplete);

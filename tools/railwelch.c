@@ -787,6 +787,22 @@ out:
  * message when nothing could be done, 1 when a failure was reported but
  * some output written.
  */
+/* "railwelch: NAME: 42% " on a terminal, the name escaped as in every
+ * message; p < 0 clears it. */
+static void
+show_progress(const char *name, double p)
+{
+	char *e = rail_escape(name, 0);
+	const char *s = e != NULL ? e : name;
+
+	if (p >= 0)
+		fprintf(stderr, "\r%s: %s: %3.0f%% ", cli_progname, s, 100 * p);
+	else
+		fprintf(stderr, "\r%*s\r", (int)(strlen(cli_progname) +
+		    strlen(s) + 10), "");
+	free(e);
+}
+
 static int
 analyse(rail_recording *r, const char *path, const char *name, int64_t first,
     int64_t last, const char *label, const double *cal_scale,
@@ -855,13 +871,11 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			t_last = now();
 			p = rail_recording_progress(r);
 			if (p >= 0)
-				fprintf(stderr, "\r%s: %s: %3.0f%% ", cli_progname,
-				    name, 100 * p);
+				show_progress(name, p);
 		}
 	}
 	if (progress && t_last > 0)
-		fprintf(stderr, "\r%*s\r", (int)(strlen(cli_progname) +
-		    strlen(name) + 10), "");
+		show_progress(name, -1);
 	if (got < 0)
 		goto out;
 	if (nread == 0 && frames < 0) {

@@ -97,6 +97,18 @@ err = p.stderr.decode()
 t.ok(p.returncode == 1 and not unsafe_in(err) and
      "no%C2%9B[2Jsuch%E2%80%AE.wav" in err,
      "stderr: a file name's C1 control and override as %XX", err)
+BAD = ("# rail-stream 1\n# table: psd\n# record: a/ch1\n# columns: "
+       "freq_hz\tpsd\n# units: Hz\t1\n1\tx\u202ey\u009b\n")
+for tool in ("railpeaks", "railreport"):
+    p = run([tool], input=BAD)
+    err = p.stderr.decode()
+    t.ok(p.returncode == 1 and not unsafe_in(err) and
+         "'x%E2%80%AEy%C2%9B' is not a number" in err,
+         "%s: a stream's bad cell quoted back escaped" % tool, err)
+p = run(["railstore", "export", "--format", "c\u202esv", store, "psd"])
+t.ok(p.returncode == 2 and not unsafe_in(p.stderr.decode()) and
+     b"'c%E2%80%AEsv'" in p.stderr, "a usage error's argument escaped",
+     p.stderr)
 p = run(["railstore", "put", store], input="# rail-stream 1\n# table: "
         "summary\n# record: camp\u202eaign\n# columns: x\n# units: 1\n1\n")
 t.ok(p.returncode == 1 and b"bidirectional override" in p.stderr and
