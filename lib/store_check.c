@@ -26,6 +26,7 @@
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <hdf5.h>
@@ -119,6 +120,29 @@ known_files(const char *store, struct strv *known)
 }
 
 /*
+ * The store's lock, shared, waited for as long as a writer's update of
+ * the index takes (milliseconds), but no longer than LOCK_WAIT_S: a
+ * writer stopped (SIGSTOP) or stuck on a dead file server must not hang
+ * the check.  1 when taken.
+ */
+#define LOCK_WAIT_S 10
+static int
+lock_shared(int fd)
+{
+	struct timespec ts = { 0, 20 * 1000 * 1000 };
+	int i;
+
+	for (i = 0; i < LOCK_WAIT_S * 50; i++) {
+		if (flock(fd, LOCK_SH | LOCK_NB) == 0)
+			return 1;
+		if (errno != EWOULDBLOCK && errno != EINTR)
+			return 0;
+		nanosleep(&ts, NULL);
+	}
+	return 0;
+}
+
+/*
  * The candidates (files no record named when the records were read)
  * looked at again under the store's lock, shared: a writer links what it
  * renames into place before it lets the lock go, so what the index still
@@ -135,10 +159,7 @@ strays(const struct chk *k, const struct spath *sp, struct strv *cand)
 	size_t i;
 
 	free(lock);
-	if (fd >= 0) {
-		while (!(locked = flock(fd, LOCK_SH) == 0) && errno == EINTR)
-			;
-	}
+	locked = fd >= 0 && lock_shared(fd);
 	if (locked && known_files(sp->name, &known) == 0) {
 		/* Still there, and still not linked. */
 		for (i = 0; i < cand->n; i++) {
@@ -162,7 +183,7 @@ strays(const struct chk *k, const struct spath *sp, struct strv *cand)
 		    "file not in the index (left by an interrupted writer; "
 		    "harmless)" : "file not in the index (left by an "
 		    "interrupted writer, or one at work: the store's lock "
-		    "could not be taken; harmless)");
+		    "could not be taken within 10 s; harmless)");
 	rail_store_strv_free(&known);
 	rail_store_strv_free(&now);
 	rail_error_clear();

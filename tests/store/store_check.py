@@ -139,7 +139,7 @@ lk = os.open("c.h5.d/.lock", os.O_RDWR)
 fcntl.flock(lk, fcntl.LOCK_EX)
 chk = subprocess.Popen(command(["railstore", "check", "c.h5"]),
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-time.sleep(0.5 * slow)
+time.sleep(min(0.5 * slow, 3))     # check waits (at most 10 s)
 # The writer links the file it renamed into place: a new index, renamed
 # over the old one (as every writer writes it), then the lock released.
 shutil.copy("c.h5", "c.h5.new")
@@ -158,6 +158,19 @@ t.ok(p.returncode == 0 and b"runs/y.h5: note: file not in the index "
      b"(left by an interrupted writer; harmless)" in p.stderr and
      b"z.h5" not in p.stderr,
      "the same with no writer: left by an interrupted writer", p.stderr)
+# A writer that keeps the lock (stopped, or on a dead file server) does
+# not hang the check: after 10 s it says what it could not tell.
+fcntl.flock(lk, fcntl.LOCK_EX)
+t0 = time.time()
+p = run(["railstore", "check", "c.h5"], timeout=60)
+took = time.time() - t0
+fcntl.flock(lk, fcntl.LOCK_UN)
+t.ok(p.returncode == 0 and 9 < took < 30 * slow and
+     b"runs/y.h5: note: file not in the index (left by an interrupted "
+     b"writer, or one at work: the store's lock could not be taken within "
+     b"10 s; harmless)" in p.stderr,
+     "the lock held for good: the check ends after %.1f s, saying so" % took,
+     p.stderr)
 os.remove("c.h5.d/runs/y.h5")
 os.close(lk)
 
