@@ -800,11 +800,20 @@ cmd_check(int argc, char **argv)
 		return CLI_EXIT_DATA;
 	rc = rail_store_check_complete(argv[0], (const char *const *)inputs,
 	    ni, check_report, &st, &n);
-	free_names(inputs, ni);
 	if (rc < 0) {
+		size_t i;
+
+		/* A store that cannot be read (not made yet: every task
+		 * failed) has no complete record of any input. */
 		cli_warn(NULL, "%s", rail_error());
+		for (i = 0; i < ni; i++) {
+			fputs(inputs[i], stdout);
+			putchar(st.sep);
+		}
+		free_names(inputs, ni);
 		return CLI_EXIT_DATA;
 	}
+	free_names(inputs, ni);
 	/* With a list, standard output is the inputs to run again alone. */
 	if (list != NULL)
 		cli_warn(argv[0], "%zu records, %zu damaged, %zu incomplete; "

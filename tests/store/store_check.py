@@ -122,6 +122,12 @@ t.ok(p.returncode == 0 and b"4 records, 0 damaged, 1 incomplete" in
      b"or matches" in p.stderr,
      "check without a list: the psd-only record is incomplete, exit 0",
      (p.stdout, p.stderr))
+p = run(["railstore", "check", "--inputs", "-", "none.h5"],
+        input="%s\n%s\n" % (DONE, ODD))
+t.ok(p.returncode == 1 and p.stdout.decode() == "%s\n%s\n" % (DONE, ODD)
+     and b"none.h5" in p.stderr,
+     "a store that does not exist: every input is to run again, exit 1",
+     (p.stdout, p.stderr))
 p = run(["railstore", "check", "--inputs", "absent.txt", "c.h5"])
 t.ok(p.returncode == 1 and b"absent.txt" in p.stderr and p.stdout == b"",
      "a list that cannot be read: exit 1, said", p.stderr)
