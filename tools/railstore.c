@@ -788,8 +788,11 @@ cmd_check(int argc, char **argv)
 		if (c == OPT_INPUTS || c == OPT_INPUTS0) {
 			list = optarg;
 			st.sep = c == OPT_INPUTS0 ? '\0' : '\n';
-		} else
+		} else if (c == '?' || c == ':')
 			cli_bad_option(argv, c);
+		else	/* another command's option */
+			cli_usage_error("check: its options are --inputs and "
+			    "--inputs0");
 	}
 	argc -= optind;
 	argv += optind;

@@ -128,6 +128,12 @@ t.ok(p.returncode == 1 and p.stdout.decode() == "%s\n%s\n" % (DONE, ODD)
      and b"none.h5" in p.stderr,
      "a store that does not exist: every input is to run again, exit 1",
      (p.stdout, p.stderr))
+p = run(["railstore", "check", "--format", "csv", "c.h5"])
+q = run(["railstore", "check", "--inputs"])
+t.ok(p.returncode == 2 and b"check: its options are --inputs and --inputs0"
+     in p.stderr and q.returncode == 2 and b"needs an argument" in q.stderr,
+     "usage errors: another command's option, a missing list: exit 2",
+     (p.stderr, q.stderr))
 p = run(["railstore", "check", "--inputs", "absent.txt", "c.h5"])
 t.ok(p.returncode == 1 and b"absent.txt" in p.stderr and p.stdout == b"",
      "a list that cannot be read: exit 1, said", p.stderr)
