@@ -78,6 +78,14 @@ t.ok(srcs == {os.path.join(d, "runs", n + ".wav") for n in NAMES},
      "stream: a source read back (%-decoded by Python) is the file's "
      "name exactly", sorted(srcs))
 
+wav = os.path.join(d, "runs", RLO)
+p = run(["railwelch", "-q", "--scale", "50", wav], expect=0)
+recs = re.findall(r"^# record: (.*)$", p.stdout.decode(), re.M)
+t.ok(recs == ["evil%E2%80%AEval/ch1"] and not unsafe_in(p.stdout.decode())
+     and parse_stream(p.stdout)[0].meta["source"] == wav,
+     "stream without a store: the record line escaped, the source exact",
+     recs)
+
 # --- railstore ls ----------------------------------------------------------
 ls = run(["railstore", "ls", store], expect=0).stdout.decode()
 t.ok(not unsafe_in(ls) and
