@@ -10,7 +10,8 @@
  *   store_walk.c   the records of an index: walking /records
  *   store_index.c  index transactions, locks, link checks
  *   store_read.c   reading: listing, export
- *   store_merge.c  merge, pack, check
+ *   store_merge.c  merge, pack
+ *   store_check.c  check: damaged, incomplete, what writers left
  *   store_queue.c  a group of new records stored together
  */
 #ifndef RAIL_STORE_INT_H
