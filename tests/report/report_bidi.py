@@ -22,7 +22,7 @@ import unicodedata
 from urllib.parse import unquote_to_bytes
 
 import campaign
-from railtest import Tap, parse_stream, run
+from railtest import Tap, parse_stream, program, run
 
 t = Tap()
 d = tempfile.mkdtemp(prefix="report_bidi.", dir=os.environ.get("TMPDIR"))
@@ -174,36 +174,32 @@ pre.id = 'probe';
 pre.textContent = JSON.stringify(res);
 document.body.appendChild(pre);
 </script>"""
-exe = shutil.which("chromium") or shutil.which("chromium-browser")
-if exe is None:
-    print("ok %d - # SKIP chromium is not installed (Debian package "
-          "chromium, in .ci/packages)" % (t.n + 1))
-    t.n += 1
-else:
-    probe = os.path.join(d, "probe.html")
-    with open(probe, "w", encoding="utf-8") as f:
-        f.write(page.replace("</body>", PROBE + "</body>"))
-    prof = tempfile.mkdtemp(prefix="chromium.", dir=d)
-    p = subprocess.run(
-        [exe, "--headless", "--no-sandbox", "--disable-gpu",
-         "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update",
-         "--disable-sync", "--user-data-dir=" + prof,
-         "--window-size=1100,1600", "--dump-dom", "file://" + probe],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=240)
-    shutil.rmtree(prof, ignore_errors=True)
-    m = re.search(r'<pre id="probe">(.*?)</pre>', p.stdout.decode())
-    res = json.loads(html.unescape(m.group(1))) if m else []
+# In a real browser: without chromium this fails with its package, not skips.
+exe = program("chromium")
+probe = os.path.join(d, "probe.html")
+with open(probe, "w", encoding="utf-8") as f:
+    f.write(page.replace("</body>", PROBE + "</body>"))
+prof = tempfile.mkdtemp(prefix="chromium.", dir=d)
+p = subprocess.run(
+    [exe, "--headless", "--no-sandbox", "--disable-gpu",
+     "--disable-quic", "--no-first-run",
+     "--disable-background-networking", "--disable-component-update",
+     "--disable-sync", "--user-data-dir=" + prof,
+     "--window-size=1100,1600", "--dump-dom", "file://" + probe],
+    stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=240)
+shutil.rmtree(prof, ignore_errors=True)
+m = re.search(r'<pre id="probe">(.*?)</pre>', p.stdout.decode())
+res = json.loads(html.unescape(m.group(1))) if m else []
 
-    def ltr(runs):
-        return runs and all(len(x) > 1 and
-                            all(a < b for a, b in zip(x, x[1:]))
-                            for x in runs)
+def ltr(runs):
+    return runs and all(len(x) > 1 and
+                        all(a < b for a, b in zip(x, x[1:]))
+                        for x in runs)
 
-    t.ok(len(res) == len(NAMES) and
-         all(ltr(r["channel"]) and ltr(r["kmh"]) and
-             (r["name_left"] is None or r["channel"][0][0] > r["name_left"])
-             for r in res),
-         "chromium: 'channel' and 'km/h' after every name drawn left to "
-         "right, right of the name", res if res else p.stderr[-500:])
+t.ok(len(res) == len(NAMES) and
+     all(ltr(r["channel"]) and ltr(r["kmh"]) and
+         (r["name_left"] is None or r["channel"][0][0] > r["name_left"])
+         for r in res),
+     "chromium: 'channel' and 'km/h' after every name drawn left to "
+     "right, right of the name", res if res else p.stderr[-500:])
 t.done()
