@@ -7,6 +7,7 @@
  * same numbers come out of a store and of a stream.
  */
 #include "report_int.h"
+#include "blockset.h"
 #include "escape.h"
 #include "names.h"
 #include "track.h"
@@ -14,13 +15,20 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 rail_report *
 rail_report_new(void)
 {
-	return rail_calloc(1, sizeof(rail_report));
+	rail_report *r = rail_calloc(1, sizeof(rail_report));
+
+	if (r != NULL && (r->seen = rail_blockset_new()) == NULL) {
+		free(r);
+		return NULL;
+	}
+	return r;
 }
 
 static void
@@ -45,6 +53,7 @@ rail_report_free(rail_report *r)
 	free(r->r);
 	rail_block_free(r->summary);
 	rail_block_free(r->fit);
+	rail_blockset_free(r->seen);
 	free(r);
 }
 
@@ -75,6 +84,7 @@ rail_report_add(rail_report *r, rail_block *b)
 	const char *t = rail_block_table(b);
 	rail_block **slot;
 	struct rrec *c;
+	int dup;
 
 	if (strcmp(t, "fit") == 0) {
 		rail_block_free(r->fit);
@@ -93,6 +103,23 @@ rail_report_add(rail_report *r, rail_block *b)
 	    strcmp(t, "matches") != 0 && strcmp(t, "predictions") != 0) {
 		rail_block_free(b);
 		return 0;
+	}
+	/* A block given twice counts once; another of the same name is
+	 * not taken for it. */
+	if ((dup = rail_blockset_add(r->seen, b)) != 0 ||
+	    ((strcmp(t, "peaks") == 0 || strcmp(t, "matches") == 0) &&
+	    rail_block_rows_distinct(b, "freq_hz") < 0)) {
+		if (dup == 2)
+			r->nconflicts++;
+		else if (dup == 0) {
+			char pre[512];
+
+			snprintf(pre, sizeof pre, "record %s",
+			    rail_block_record(b));
+			rail_error_prefix(pre);
+		}
+		rail_block_free(b);
+		return dup == 1 ? 1 : -1;
 	}
 	if ((c = find_rec(r, rail_block_record(b))) == NULL) {
 		rail_block_free(b);
@@ -119,6 +146,12 @@ size_t
 rail_report_nrecords(const rail_report *r)
 {
 	return r->n;
+}
+
+size_t
+rail_report_nconflicts(const rail_report *r)
+{
+	return r->nconflicts;
 }
 
 int

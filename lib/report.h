@@ -21,10 +21,17 @@ void rail_report_free(rail_report *r);
  * report; a fit table (railfit) is the campaign's fit (a later one replaces
  * it); of a summary table only its wheel_diameter_m is kept: the summary is
  * computed from the records given, so that a selection of records has its
- * own.  Other tables are ignored.  A later table of a record replaces an
- * earlier one.
+ * own.  Other tables are ignored.  A block given again (the same table of
+ * the same record, the same numbers and source: rail_blockset_add) is
+ * dropped and 1 returned; another block of a record's table already given
+ * is refused (-1 with a message naming both sources, and counted by
+ * rail_report_nconflicts: the report of such an input is not to be
+ * written), as is a peaks or matches block with two rows of one freq_hz.
  */
 int rail_report_add(rail_report *r, rail_block *b);
+
+/* The blocks refused by rail_report_add as another of a name given. */
+size_t rail_report_nconflicts(const rail_report *r);
 
 /* Records with a matches table (the ones reported), and all records. */
 size_t rail_report_nmatched(const rail_report *r);

@@ -20,6 +20,8 @@ struct rail_report {
 	rail_block *summary;	/* computed by rail_report_prepare */
 	rail_block *fit;	/* railfit's fit block, or NULL */
 	double wheel_d;		/* a stored summary's wheel_diameter_m, or 0 */
+	struct rail_blockset *seen;	/* the blocks added (blockset.h) */
+	size_t nconflicts;	/* two different blocks of one name */
 };
 
 /*

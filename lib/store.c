@@ -120,6 +120,12 @@ escape_path(const char *rel)
 	return out;
 }
 
+char *
+rail_store_path_name(const char *rel)
+{
+	return escape_path(rel);
+}
+
 /*
  * The name of a block's record, a function of its source alone given the
  * store's folder (rail-store(5), Names): the canonical path relative to

@@ -147,6 +147,15 @@ int rail_store_check(const char *store,
  * too, as in names (rail-store(5), Names).  Allocated; NULL with a message.
  */
 char *rail_store_field(const char *s, int isname);
+/*
+ * The part of a record name before the channel that the store gives the
+ * source at rel, a path relative to the store's folder (rail-store(5),
+ * Names): its extension dropped, escaped, a component shaped like a
+ * channel group escaped.  railwelch names a stream's records by it, from
+ * the current directory, when two sources have one stem.  Allocated;
+ * NULL with a message.
+ */
+char *rail_store_path_name(const char *rel);
 /* The absolute path the store is known by (the "store" metadata value). */
 int rail_store_abspath(const char *store, char *buf, size_t size);
 /* The same, allocated (free it); NULL with a message. */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "blockset.h"
 #include "cli.h"
 #include "fit.h"
 #include "match.h"
@@ -49,9 +50,12 @@ static struct {
 	int no_store;
 } opt;
 
-/* The records read, with copies of their peaks. */
+/* The records read, with copies of their peaks; the blocks read, and how
+ * many were another block of a name read before (then no fit). */
 static rail_fit_record *recs;
 static size_t nrecs, caprecs;
+static rail_blockset *seen;
+static size_t nconflicts;
 
 /* The band as railmatch takes it (rail_block_band), within the range of
  * the predictions. */
@@ -75,11 +79,24 @@ one_block(const char *name, const rail_block *in, void *arg)
 	long jf, js;
 	size_t n, i;
 
-	(void)name;
 	(void)arg;
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
+	/* A record is fitted once, and is one block. */
+	switch (rail_blockset_add(seen, in)) {
+	case 1:
+		cli_warn(name, "record %s: its peaks block is given twice: "
+		    "counted once", rail_block_record(in));
+		return 0;
+	case 2:
+		nconflicts++;
+		return -1;
+	case -1:
+		return -1;
+	}
+	if (rail_block_rows_distinct(in, "freq_hz") < 0)
+		return -1;
 	memset(&R, 0, sizeof R);
 	if (rail_block_speed(in, opt.m.speed, &R.speed) < 0 ||
 	    block_band(in, &R.band_lo, &R.band_hi) < 0)
@@ -97,6 +114,12 @@ one_block(const char *name, const rail_block *in, void *arg)
 		if (!(v > 0) || !isfinite(v))
 			return rail_fail("freq_hz is %g at row %zu: not a "
 			    "positive frequency", v, i + 1);
+		/* An uncertainty of the peaks' own is used as given: one
+		 * that cannot be is refused, not replaced. */
+		v = js >= 0 ? rail_block_column(in, (size_t)js)[i] : 1;
+		if (!(v > 0) || !isfinite(v))
+			return rail_fail("freq_sd_hz is %g at row %zu: not a "
+			    "positive, finite uncertainty", v, i + 1);
 	}
 	if (n > 0 && ((f = rail_calloc(n, sizeof *f)) == NULL ||
 	    (js >= 0 && (sd = rail_calloc(n, sizeof *sd)) == NULL))) {
@@ -255,6 +278,10 @@ main(int argc, char **argv)
 	fo.spacing = opt.m.spacing;
 	fo.nspacing = opt.m.nspacing;
 
+	if ((seen = rail_blockset_new()) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
 	if (argc == 0)
 		status |= cli_each_block("-", stdin, one_block, NULL);
 	for (i = 0; i < (size_t)argc; i++) {
@@ -280,7 +307,13 @@ main(int argc, char **argv)
 			strcat(input, " ");
 		strcat(input, argv[i]);
 	}
-	if (nrecs == 0) {
+	if (nconflicts > 0) {
+		/* Which of two blocks is the record, the fit cannot tell. */
+		cli_warn(input, "no fit: %zu peaks block%s of a record name "
+		    "read before, with other content", nconflicts,
+		    nconflicts == 1 ? "" : "s");
+		status = 1;
+	} else if (nrecs == 0) {
 		cli_warn(input, "no peaks blocks to fit");
 		status = 1;
 	} else if ((b = rail_fit(&opt.m.params, &fo, recs, nrecs)) == NULL) {
@@ -317,6 +350,7 @@ main(int argc, char **argv)
 		free((void *)recs[i].sd);
 	}
 	free(recs);
+	rail_blockset_free(seen);
 	cli_model_free(&opt.m);
 	free(fitlist);
 	free(input);

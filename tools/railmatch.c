@@ -17,6 +17,7 @@
 #include "model.h"
 #include "quantity.h"
 #include "digest.h"
+#include "blockset.h"
 #include "store.h"
 #include "stream.h"
 
@@ -65,6 +66,10 @@ static struct {
 } cache;
 
 static rail_campaign *campaign;
+/* With --summary, the peaks blocks read, and how many were another block
+ * of a name read before (then the summary is not written). */
+static rail_blockset *seen;
+static size_t nconflicts;
 
 static int
 predictions(double speed, double lo, double hi, double df)
@@ -184,6 +189,22 @@ one_block(const char *name, const rail_block *in, void *arg)
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
+	/* A record counts once in the campaign, and is one block. */
+	if (seen != NULL) {
+		switch (rail_blockset_add(seen, in)) {
+		case 1:
+			cli_warn(name, "record %s: its peaks block is given "
+			    "twice: counted once", rail_block_record(in));
+			return 0;
+		case 2:
+			nconflicts++;
+			return -1;
+		case -1:
+			return -1;
+		}
+		if (rail_block_rows_distinct(in, "freq_hz") < 0)
+			return -1;
+	}
 	if (rail_block_speed(in, opt.m.speed, &speed) < 0 ||
 	    rail_block_band(in, opt.m.band_lo, opt.m.band_hi, &lo, &hi) < 0)
 		return -1;
@@ -303,6 +324,10 @@ main(int argc, char **argv)
 	}
 	if (campaign != NULL)
 		rail_campaign_set_wheel_diameter(campaign, opt.wheel_d);
+	if (campaign != NULL && (seen = rail_blockset_new()) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
 
 	if (argc == 0)
 		status |= cli_each_block("-", stdin, one_block, NULL);
@@ -315,7 +340,13 @@ main(int argc, char **argv)
 		status |= cli_each_block(argv[i], f, one_block, NULL);
 		cli_close(f);
 	}
-	if (campaign != NULL) {
+	if (campaign != NULL && nconflicts > 0) {
+		/* Which of two blocks is the record, the summary cannot tell. */
+		cli_warn(NULL, "summary: not written: %zu peaks block%s of a "
+		    "record name read before, with other content", nconflicts,
+		    nconflicts == 1 ? "" : "s");
+		status = 1;
+	} else if (campaign != NULL) {
 		rail_block *s = rail_campaign_summary(campaign);
 
 		if (s == NULL) {
@@ -328,8 +359,9 @@ main(int argc, char **argv)
 			cli_write_block(s);
 			rail_block_free(s);
 		}
-		rail_campaign_free(campaign);
 	}
+	rail_campaign_free(campaign);
+	rail_blockset_free(seen);
 	free(cache.pred);
 	cli_model_free(&opt.m);
 	free(opt.store);

@@ -47,17 +47,28 @@ selected(const char *record)
 static int
 add_block(rail_report *rp, rail_block *b, const char *name)
 {
-	const char *t = rail_block_table(b);
+	char t[64];
 
+	snprintf(t, sizeof t, "%s", rail_block_table(b));
 	if (!selected(rail_block_record(b)) && strcmp(t, "fit") != 0 &&
 	    strcmp(t, "summary") != 0) {
 		rail_block_free(b);
 		return 0;
 	}
-	if (rail_report_add(rp, b) < 0) {
+	char *rec = rail_strdup(rail_block_record(b));
+	int rc;
+
+	if (rec == NULL)
+		cli_out_of_memory();
+	if ((rc = rail_report_add(rp, b)) < 0) {
 		cli_warn(name, "%s", rail_error());
+		free(rec);
 		return 1;
 	}
+	if (rc == 1)
+		cli_warn(name, "record %s: its %s block is given twice: counted "
+		    "once", rec, t);
+	free(rec);
 	return 0;
 }
 
@@ -232,6 +243,15 @@ main(int argc, char **argv)
 		}
 		status |= read_stream(rp, argv[i], f);
 		cli_close(f);
+	}
+	if (rail_report_nconflicts(rp) > 0) {
+		/* Which of two blocks is the record, the report cannot tell. */
+		cli_warn(NULL, "no report: %zu block%s of a record name given "
+		    "before, with other content", rail_report_nconflicts(rp),
+		    rail_report_nconflicts(rp) == 1 ? "" : "s");
+		rail_report_free(rp);
+		free(globs);
+		return cli_finish(CLI_EXIT_DATA);
 	}
 	if (rail_report_nmatched(rp) == 0) {
 		if (nglobs > 0 && rail_report_nrecords(rp) == 0) {

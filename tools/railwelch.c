@@ -64,6 +64,7 @@ static struct {
 	char *store_abs;		/* the absolute path (allocated) */
 	char store_err[PATH_MAX + 64];	/* why the store cannot be used */
 	int quiet;
+	const char *stem;	/* the record name's stem of the source read */
 } o;
 
 static const char *detrend_names[] = { "none", "constant", "linear" };
@@ -422,6 +423,129 @@ record_stem(const char *path, char *buf, size_t size)
 		n -= 2;
 	snprintf(buf, size, "%.*s", (int)n, e);
 	free(e);
+}
+
+/*
+ * The stem of a source given as path, by the store's rule from the
+ * current directory (rail-store(5), Names): its canonical path relative
+ * to the current directory, or absolute without its '/', without the
+ * extension.  Allocated.
+ */
+static char *
+path_stem(const char *path, const char *canon)
+{
+	char cwd[PATH_MAX], *s;
+	const char *rel = canon + 1;
+	size_t n;
+
+	if (getcwd(cwd, sizeof cwd) != NULL && strcmp(cwd, "/") != 0 &&
+	    strncmp(canon, cwd, (n = strlen(cwd))) == 0 && canon[n] == '/')
+		rel = canon + n + 1;
+	if (*rel == '\0' || (s = rail_store_path_name(rel)) == NULL) {
+		/* No file: its stem, as before. */
+		if ((s = rail_malloc(PATH_MAX)) == NULL)
+			cli_out_of_memory();
+		record_stem(path, s, PATH_MAX);
+	}
+	return s;
+}
+
+struct src {
+	size_t i;		/* in argv */
+	char *canon;		/* realpath, or the path as given */
+};
+
+static char **src_stem;		/* the stems, by argv index */
+
+static int
+src_cmp(const void *x, const void *y)
+{
+	const struct src *a = x, *b = y;
+	int c = strcmp(src_stem[a->i], src_stem[b->i]);
+
+	return c != 0 ? c : (a->i > b->i) - (a->i < b->i);
+}
+
+/*
+ * The stem of each source's record names (SPEC §6: a stream's record
+ * names are unique per source): the file's name without its extension,
+ * unless another source of this run has that stem; then both are named by
+ * their path (path_stem), "a/run" and "b/run".  A source whose stem is
+ * still another's (run.wav and run.flac side by side) gets NULL, and in
+ * *why the source that has it, unless a store is named: with -o, the store
+ * names the records and refuses such a pair itself.
+ */
+static char **
+source_stems(int argc, char **argv, char ***why)
+{
+	struct src *v;
+	char **out, **msg, *rp;
+	size_t i, j, k, n = (size_t)argc;
+
+	out = rail_calloc(n, sizeof *out);
+	msg = rail_calloc(n, sizeof *msg);
+	v = rail_calloc(n, sizeof *v);
+	if (out == NULL || msg == NULL || v == NULL)
+		cli_out_of_memory();
+	for (i = 0; i < n; i++) {
+		if ((out[i] = rail_malloc(PATH_MAX)) == NULL)
+			cli_out_of_memory();
+		record_stem(argv[i], out[i], PATH_MAX);
+		v[i].i = i;
+		v[i].canon = NULL;
+	}
+	src_stem = out;
+	qsort(v, n, sizeof *v, src_cmp);
+	for (i = 0; i < n; i = j) {
+		int distinct = 0;
+
+		for (j = i + 1; j < n && strcmp(out[v[j].i], out[v[i].i]) == 0;
+		    j++)
+			;
+		if (j - i < 2)
+			continue;
+		for (k = i; k < j; k++) {
+			const char *a = argv[v[k].i];
+
+			rp = strcmp(a, "-") == 0 ? NULL : realpath(a, NULL);
+			v[k].canon = rail_strdup(rp != NULL ? rp : a);
+			free(rp);
+			if (v[k].canon == NULL)
+				cli_out_of_memory();
+			if (strcmp(v[k].canon, v[i].canon) != 0)
+				distinct = 1;
+		}
+		for (k = i; distinct && k < j; k++) {
+			if (strcmp(argv[v[k].i], "-") == 0 ||
+			    v[k].canon[0] != '/')
+				continue;
+			free(out[v[k].i]);
+			out[v[k].i] = path_stem(argv[v[k].i], v[k].canon);
+		}
+	}
+	/* Names still shared by different sources: the later refused. */
+	qsort(v, n, sizeof *v, src_cmp);
+	for (i = 0; i < n; i = j) {
+		for (j = i + 1; j < n && strcmp(out[v[j].i], out[v[i].i]) == 0;
+		    j++)
+			if ((v[j].canon == NULL || v[i].canon == NULL ||
+			    strcmp(v[j].canon, v[i].canon) != 0) &&
+			    (msg[v[j].i] = rail_strdup(argv[v[i].i])) == NULL)
+				cli_out_of_memory();
+	}
+	for (i = 0; i < n; i++) {
+		free(v[i].canon);
+		if (msg[i] != NULL && o.store != NULL) {
+			free(msg[i]);
+			msg[i] = NULL;
+		} else if (msg[i] != NULL) {
+			free(out[i]);
+			out[i] = NULL;
+		}
+	}
+	free(v);
+	*why = msg;
+	return out;
 }
 
 /* A channel name as a record component, or -1: none, too long, or one
@@ -802,7 +926,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	size_t nsel = rail_recording_nselected(r), j, k, nb;
 	long got;
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[256], rec[300], sha[65];
+	char stem[PATH_MAX], rec[PATH_MAX + 64], sha[65];
 	int has_row = 0;
 	size_t mrow = 0;
 	const char *cell;
@@ -956,7 +1080,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		if (has_row == 0 && !o.quiet)
 			cli_warn(name, "no row in the meta-file %s", o.meta_file);
 	}
-	record_stem(path, stem, sizeof stem);
+	snprintf(stem, sizeof stem, "%s", o.stem);
 	if (label != NULL && strlen(stem) + strlen(label) + 1 < sizeof stem) {
 		strcat(stem, "/");
 		strcat(stem, label);
@@ -1108,6 +1232,7 @@ main(int argc, char **argv)
 	const char *window = "hann", *defpath = "-";
 	int c, i, status = CLI_EXIT_OK;
 	size_t j;
+	char **stems, **stem_why;
 
 	cli_init("railwelch");
 	rail_recording_opts_init(&o.ropts);
@@ -1283,9 +1408,19 @@ main(int argc, char **argv)
 	}
 	if (o.meta_file != NULL)
 		load_meta_file(argc, argv);
+	stems = source_stems(argc, argv, &stem_why);
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
+		if ((o.stem = stems[i]) == NULL) {
+			/* Two blocks of one name would be one record
+			 * downstream: one of them lost. */
+			cli_warn(name, "its records would be named like those "
+			    "of %s: not read (give them to separate runs, or "
+			    "store them with -o)", stem_why[i]);
+			status = CLI_EXIT_DATA;
+			continue;
+		}
 		switch (process(argv[i], name)) {
 		case -1:
 			cli_warn(name, "%s", rail_error());
@@ -1297,6 +1432,12 @@ main(int argc, char **argv)
 		if (ferror(stdout))
 			break;
 	}
+	for (i = 0; i < argc; i++) {
+		free(stems[i]);
+		free(stem_why[i]);
+	}
+	free(stems);
+	free(stem_why);
 	for (j = 0; j < o.nchan; j++)
 		free(o.chan_name[j]);
 	free(o.chan_name);
