@@ -15,3 +15,5 @@ test('fit_runaway.py', python, args : files('fit_runaway.py'), env : test_env,
 test('fit_synth.py', python, args : files('fit_synth.py'), env : test_env,
   protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
   tools['railpeaks']], suite : ['slow', 'fit'], timeout : 1800)
+test('fit_input.py', python, args : files('fit_input.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 240)

@@ -32,3 +32,8 @@ test('report_names', python, args : files('report_names.py'),
 test('report_yrange', python, args : files('report_yrange.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 120, depends : [tools['railreport']])
+test('report_dupes', python, args : files('report_dupes.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 180, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth'],
+    tools['railfit']])

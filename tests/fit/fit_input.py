@@ -1,0 +1,113 @@
+"""What railfit takes from its input (issue 26, items 3 and 11): a record
+given twice counts once -- the fit and its interval are those of the
+record given once, not narrowed by the copy -- and two different blocks
+of one name are refused; a block with a peak given twice within it, or
+with a freq_sd_hz that is no uncertainty (negative, zero, nan, inf), is
+refused with the row named, never silently replaced by df/sqrt(12)."""
+
+import numpy as np
+
+from fitmodel import maxima
+from railtest import Tap, parse_stream, run
+
+t = Tap()
+DF = 10000 / 2048
+
+
+def peaks(record, V, freqs, sd=None, meta=None):
+    m = {"source": record.split("/")[0] + ".wav", "speed_mps": repr(V),
+         "band_lo_hz": "400", "band_hi_hz": "1000", "df_hz": repr(DF)}
+    m.update(meta or {})
+    s = "# rail-stream 1\n# table: peaks\n# record: %s\n" % record
+    s += "".join("# %s: %s\n" % kv for kv in m.items())
+    if sd is None:
+        s += "# columns: freq_hz\n# units: Hz\n"
+        return s + "".join("%r\n" % float(f) for f in freqs)
+    s += "# columns: freq_hz\tfreq_sd_hz\n# units: Hz\tHz\n"
+    return s + "".join("%r\t%s\n" % (float(f), e) for f, e in zip(freqs, sd))
+
+
+def fit(text, *extra):
+    r = run(["railfit", "--fit", "s"] + list(extra), input=text)
+    bl = parse_stream(r.stdout) if r.returncode == 0 else []
+    return r, (bl[0] if bl else None)
+
+
+def interval(b):
+    return tuple(float(b.meta[k]) for k in ("fit_s", "fit_s_lo", "fit_s_hi"))
+
+
+rng = np.random.default_rng(26)
+speeds = [11.0, 14.5, 19.0, 24.0, 28.0]
+true = {V: maxima(V, ("s=45e6",)) for V in speeds}
+noisy = {V: true[V] + rng.normal(0, 0.4, len(true[V])) for V in speeds}
+blocks = [peaks("p%d/ch1" % i, V, noisy[V]) for i, V in enumerate(speeds)]
+once = "".join(blocks)
+
+# --- A record given twice ----------------------------------------------------
+r1, b1 = fit(once)
+t.ok(b1 is not None and int(b1.meta["n_records"]) == 5,
+     "the campaign once: a fit of 5 records", r1.stderr.decode())
+for copies in (2, 5):
+    r, b = fit(once * copies)
+    err = r.stderr.decode()
+    t.ok(b is not None and b1 is not None and r.returncode == 0 and
+         interval(b) == interval(b1) and int(b.meta["n_records"]) == 5 and
+         int(b.meta["n_paired"]) == int(b1.meta["n_paired"]),
+         "the campaign given %d times: the same fit %s and 95 %% interval as "
+         "once (%s), 5 records" % (copies, interval(b) if b else None,
+                                    interval(b1) if b1 else None), err)
+    t.ok(err.count("is given twice: counted once") == 5 * (copies - 1) and
+         "record p0/ch1: its peaks block is given twice" in err,
+         "each copy said on stderr, by record", err)
+
+# The same record name with other numbers: which is the record, railfit
+# cannot tell; nothing is fitted.
+other = peaks("p0/ch1", speeds[0], noisy[speeds[0]] + 2.0)
+r, b = fit(once + other)
+err = r.stderr.decode()
+t.ok(r.returncode == 1 and r.stdout == b"" and
+     "two different peaks blocks named p0/ch1" in err and "no fit" in err,
+     "another peaks block of a name read before: exit 1, no fit, the record "
+     "named", err)
+other = peaks("p0/ch1", speeds[0], noisy[speeds[0]], meta={"source": "b.wav"})
+r, b = fit(once + other)
+err = r.stderr.decode()
+t.ok(r.returncode == 1 and "of p0.wav and of b.wav" in err,
+     "the same numbers from another source: refused, both sources named", err)
+other = peaks("p0/ch1", 12.5, noisy[speeds[0]])
+r, b = fit(once + other)
+t.ok(r.returncode == 1 and r.stdout == b"",
+     "the same peaks at another speed: refused", r.stderr.decode())
+
+# --- A peak given twice within a block ---------------------------------------
+f = list(noisy[speeds[2]])
+dup = peaks("p2/ch1", speeds[2], f[:2] + [f[1]] + f[2:])
+r, b = fit("".join(blocks[:2]) + dup + "".join(blocks[3:]))
+err = r.stderr.decode()
+t.ok(r.returncode == 1 and "record p2/ch1: rows 2 and 3 have the same "
+     "freq_hz %r" % f[1] in err and
+     (b is None or int(b.meta["n_records"]) == 4),
+     "a row given twice in a block: the block refused, rows named", err)
+
+# --- freq_sd_hz that is no uncertainty ---------------------------------------
+for bad in ("-0.5", "0", "nan", "inf"):
+    sd = ["0.4"] * len(noisy[speeds[1]])
+    sd[1] = bad
+    blk = peaks("p1/ch1", speeds[1], noisy[speeds[1]], sd=sd)
+    r, b = fit(blocks[0] + blk + "".join(blocks[2:]))
+    err = r.stderr.decode()
+    t.ok(r.returncode == 1 and "record p1/ch1: freq_sd_hz is " in err and
+         "at row 2: not a positive, finite uncertainty" in err and
+         (b is None or int(b.meta["n_records"]) == 4),
+         "freq_sd_hz %s: the block refused with its row, exit 1" % bad, err)
+# A good uncertainty is used as given: sd 0.4 Hz on every peak.
+sd = [["0.4"] * len(noisy[V]) for V in speeds]
+r, b = fit("".join(peaks("p%d/ch1" % i, V, noisy[V], sd=sd[i])
+                   for i, V in enumerate(speeds)))
+t.ok(r.returncode == 0 and b is not None and len(b.rows) > 0 and
+     np.all(b.col("freq_sd_hz") == 0.4),
+     "positive freq_sd_hz: fitted with it as given, exit 0",
+     r.stderr.decode())
+
+t.done()
