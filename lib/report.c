@@ -84,7 +84,7 @@ rail_report_add(rail_report *r, rail_block *b)
 	const char *t = rail_block_table(b);
 	rail_block **slot;
 	struct rrec *c;
-	int dup;
+	int again;
 
 	if (strcmp(t, "fit") == 0) {
 		rail_block_free(r->fit);
@@ -106,12 +106,12 @@ rail_report_add(rail_report *r, rail_block *b)
 	}
 	/* A block given twice counts once; another of the same name is
 	 * not taken for it. */
-	if ((dup = rail_blockset_add(r->seen, b)) != 0 ||
+	if ((again = rail_blockset_add(r->seen, b)) != 0 ||
 	    ((strcmp(t, "peaks") == 0 || strcmp(t, "matches") == 0) &&
 	    rail_block_rows_distinct(b, "freq_hz") < 0)) {
-		if (dup == 2)
+		if (again == 2)
 			r->nconflicts++;
-		else if (dup == 0) {
+		else if (again == 0) {
 			char pre[512];
 
 			snprintf(pre, sizeof pre, "record %s",
@@ -119,7 +119,7 @@ rail_report_add(rail_report *r, rail_block *b)
 			rail_error_prefix(pre);
 		}
 		rail_block_free(b);
-		return dup == 1 ? 1 : -1;
+		return again == 1 ? 1 : -1;
 	}
 	if ((c = find_rec(r, rail_block_record(b))) == NULL) {
 		rail_block_free(b);
