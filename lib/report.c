@@ -132,6 +132,69 @@ rail_report_add(rail_report *r, rail_block *b)
 	return 0;
 }
 
+char *
+rail_report_db(char *buf, size_t size, double v)
+{
+	if (isnan(v))
+		snprintf(buf, size, "-");
+	else if (isinf(v))
+		snprintf(buf, size, "%sinf", v < 0 ? "-" : "");
+	else
+		snprintf(buf, size, "%.1f", v);
+	return buf;
+}
+
+/* The units railmodel(1) and the paper read the parameters in. */
+static const struct {
+	const char *name, *unit;
+	double factor;
+} param_units[] = {
+	{ "EI", "MN m²", 1e6 }, { "GA", "MN", 1e6 }, { "kappa", "", 1 },
+	{ "rhoA", "kg/m", 1 }, { "rhoI", "kg m", 1 }, { "s", "MN/m²", 1e6 },
+	{ "eta_s", "", 1 }, { "eta_rail", "", 1 }, { "mb", "kg", 1 },
+	{ "Jb", "kg m²", 1 }, { "mt", "kg", 1 }, { "Jt", "kg m²", 1 },
+	{ "mw", "kg", 1 }, { "a", "m", 1 }, { "b", "m", 1 },
+	{ "k1", "MN/m", 1e6 }, { "c1", "kN s/m", 1e3 }, { "k2", "MN/m", 1e6 },
+	{ "c2", "kN s/m", 1e3 }, { "kc", "GN/m", 1e9 }, { "fra_k", "", 1 },
+	{ "fra_Av", "µm", 1e-6 }, { "fra_Oc", "rad/m", 1 },
+};
+
+const char *
+rail_report_param_unit(const char *name, double *factor)
+{
+	rail_params probe;
+	const char *n, *unit;
+	double v;
+	size_t i;
+
+	*factor = 1;
+	for (i = 0; i < sizeof param_units / sizeof param_units[0]; i++)
+		if (strcmp(param_units[i].name, name) == 0) {
+			*factor = param_units[i].factor;
+			return param_units[i].unit;
+		}
+	/* Another parameter: its SI unit, as railmodel(1) lists it. */
+	memset(&probe, 0, sizeof probe);
+	for (i = 0; (n = rail_params_entry(&probe, i, &unit, &v)) != NULL; i++)
+		if (strcmp(n, name) == 0)
+			return strcmp(unit, "1") == 0 ? "" : unit;
+	return "";
+}
+
+char *
+rail_report_length_sd(char *buf, size_t size, double sd_m)
+{
+	if (!(sd_m >= 0))
+		snprintf(buf, size, "-");
+	else if (sd_m < 5e-5)
+		snprintf(buf, size, "< 0.1 mm");
+	else if (sd_m < 0.1)
+		snprintf(buf, size, "%.1f mm", 1e3 * sd_m);
+	else
+		snprintf(buf, size, "%.3f m", sd_m);
+	return buf;
+}
+
 size_t
 rail_report_nmatched(const rail_report *r)
 {
@@ -406,6 +469,7 @@ rail_report_prepare(rail_report *r)
 			continue;
 		if (first) {
 			block_tolerance(q->matches, &tol);
+			r->tol = tol;
 			if ((c = rail_campaign_new(&tol)) == NULL)
 				return -1;
 			if (r->wheel_d > 0)
@@ -482,6 +546,110 @@ rail_report_peak_explanation(char *buf, size_t size, const rail_block *m,
 		    rail_report_int(rail_report_val(m,
 		    "order", i)), rail_report_val(m, "spacing_m", i),
 		    half_wheelbase, ph, rail_report_val(m, "amplification", i));
+}
+
+/* The summary's fixed wavelength row (kind 2) that a peak at f Hz of a
+ * record at V m/s (bins df) lies on, the nearest, or -1. */
+static long
+wavelength_row(const rail_report *r, double V, double f, double df)
+{
+	const rail_block *s = r->summary;
+	size_t j, n = rail_block_nrows(s);
+	double lam = V / f, tol, best = INFINITY;
+	long k = -1;
+
+	if (!(lam > 0) || !isfinite(lam))
+		return -1;
+	tol = rail_tolerance_hz(&r->tol, df, f) / f;
+	for (j = 0; j < n; j++) {
+		double l = rail_report_val(s, "wavelength_mean_m", j);
+		double d = fabs(lam - l) / l;
+
+		if (rail_report_val(s, "kind", j) == 2 && d <= tol && d < best) {
+			best = d;
+			k = (long)j;
+		}
+	}
+	return k;
+}
+
+/* The share of the campaign's records that saw the interference track of
+ * peak i of matches m (its summary row), or nan. */
+static double
+track_share(const rail_report *r, const rail_block *m, size_t i)
+{
+	const rail_block *s = r->summary;
+	size_t j, n = rail_block_nrows(s);
+	double ph = rail_report_val(m, "pred_hz", i), sp = rail_report_val(m,
+	    "spacing_m", i), best = INFINITY, share = NAN;
+	int kind = rail_report_int(rail_report_val(m, "pred_kind", i));
+
+	for (j = 0; j < n; j++) {
+		double rp = rail_report_val(s, "pred_hz", j);
+		int rk = rail_report_int(rail_report_val(s, "kind", j));
+
+		if ((rk != RAIL_PRED_INTERFERENCE &&
+		    rk != RAIL_PRED_PINNED_PINNED) ||
+		    !rail_same_track(kind, sp, ph, rk, rail_report_val(s,
+		    "spacing_m", j), rp) || !(fabs(rp - ph) < best))
+			continue;
+		best = fabs(rp - ph);
+		share = rail_report_val(s, "n_observed", j) /
+		    rail_report_val(s, "n_records", j);
+	}
+	return share;
+}
+
+void
+rail_report_record_explanation(const rail_report *r, const struct rrec *q,
+    size_t i, char *buf, size_t size, int *wl)
+{
+	const rail_block *m = q->matches, *s = r->summary;
+	double V = rail_report_meta(m, "speed_mps");
+	double f = rail_report_val(m, "freq_hz", i), ord, share;
+	char own[256], lam[160], po[48];
+	long k;
+
+	rail_report_peak_explanation(own, sizeof own, m, i,
+	    rail_report_meta(m, "param_b"));
+	*wl = 0;
+	if (s == NULL || (k = wavelength_row(r, V, f, rail_block_df(m))) < 0) {
+		snprintf(buf, size, "%s", own);
+		return;
+	}
+	*wl = 1;
+	ord = rail_report_val(s, "polygon_order", (size_t)k);
+	snprintf(po, sizeof po, ", polygon order %.1f", ord);
+	snprintf(lam, sizeof lam, "fixed wavelength %.4f m, in %.0f of %.0f "
+	    "records%s", rail_report_val(s, "wavelength_mean_m", (size_t)k),
+	    rail_report_val(s, "n_observed", (size_t)k),
+	    rail_report_val(s, "n_records", (size_t)k), isfinite(ord) ? po :
+	    "");
+	if (!isfinite(rail_report_val(m, "pred_hz", i))) {
+		snprintf(buf, size, "%s", lam);
+		return;
+	}
+	/* Both: the campaign's evidence first. */
+	share = track_share(r, m, i);
+	if (rail_report_val(s, "n_observed", (size_t)k) /
+	    rail_report_val(s, "n_records", (size_t)k) > share)
+		snprintf(buf, size, "%s; or %s", lam, own);
+	else
+		snprintf(buf, size, "%s; or %s", own, lam);
+}
+
+size_t
+rail_report_nwavelength(const rail_report *r, const struct rrec *q)
+{
+	size_t i, n = rail_block_nrows(q->matches), k = 0;
+	char buf[8];
+	int on;
+
+	for (i = 0; r->summary != NULL && i < n; i++) {
+		rail_report_record_explanation(r, q, i, buf, sizeof buf, &on);
+		k += on;
+	}
+	return k;
 }
 
 void
@@ -691,18 +859,21 @@ sig_word(double v)
 }
 
 static void
-text_record(FILE *out, const struct rrec *q)
+text_record(FILE *out, const rail_report *r, const struct rrec *q)
 {
 	const rail_block *m = q->matches;
 	size_t i, n = rail_block_nrows(m), nexp = rail_report_nexplained(m);
-	double b = rail_report_meta(m, "param_b");
-	char head[1024], nm[1024], what[256], line[1200];
+	size_t nwl = rail_report_nwavelength(r, q);
+	char head[1024], nm[1024], what[512], line[1200], wl[64] = "";
+	int on;
 
 	rail_report_heading(q, head, sizeof head);
 	rail_report_put_escaped(nm, sizeof nm, 0, q->name, 0);
 	put_wrapped(out, nm, 2);
-	snprintf(line, sizeof line, "  %s%s%zu peak%s, %zu explained", head,
-	    *head ? "; " : "", n, n == 1 ? "" : "s", nexp);
+	if (nwl > 0)
+		snprintf(wl, sizeof wl, ", %zu on a fixed wavelength", nwl);
+	snprintf(line, sizeof line, "  %s%s%zu peak%s, %zu explained%s", head,
+	    *head ? "; " : "", n, n == 1 ? "" : "s", nexp, wl);
 	put_wrapped(out, line, 4);
 	if (n == 0) {
 		fputc('\n', out);
@@ -714,11 +885,8 @@ text_record(FILE *out, const struct rrec *q)
 		double pr = rail_report_val(m, "prominence_db", i);
 		char prom[32];
 
-		rail_report_peak_explanation(what, sizeof what, m, i, b);
-		if (isfinite(pr))
-			snprintf(prom, sizeof prom, "%.1f", pr);
-		else
-			snprintf(prom, sizeof prom, "-");
+		rail_report_record_explanation(r, q, i, what, sizeof what, &on);
+		rail_report_db(prom, sizeof prom, pr);
 		snprintf(line, sizeof line, "  %10.1f  %7s  %4s  %s",
 		    rail_report_val(m, "freq_hz", i), prom,
 		    sig_word(rail_report_val(m, "significant", i)), what);
@@ -732,7 +900,7 @@ static void
 text_wavelengths(FILE *out, const rail_block *s)
 {
 	size_t i, n = rail_block_nrows(s), k = 0;
-	char sd[48], po[48], line[512];
+	char sd[48], po[48], line[512], db[32];
 
 	for (i = 0; i < n; i++) {
 		double lsd = rail_report_val(s, "wavelength_std_m", i);
@@ -743,16 +911,17 @@ text_wavelengths(FILE *out, const rail_block *s)
 		if (k++ == 0)
 			fprintf(out, "Fixed wavelengths (f = V / lambda: "
 			    "corrugation, wheel polygons):\n");
-		snprintf(sd, sizeof sd, ", sd %.4f m", lsd);
+		snprintf(sd, sizeof sd, ", sd ");
+		rail_report_length_sd(sd + 5, sizeof sd - 5, lsd);
 		snprintf(po, sizeof po, ", polygon order %.1f", ord);
 		snprintf(line, sizeof line, "  lambda %.4f m%s%s in %.0f of "
-		    "%.0f records, %.1f Hz mean, prominence %.1f dB",
+		    "%.0f records, %.1f Hz mean, prominence %s dB",
 		    rail_report_val(s, "wavelength_mean_m", i), isfinite(lsd) ?
 		    sd : "", isfinite(ord) ? po : "",
 		    rail_report_val(s, "n_observed", i),
 		    rail_report_val(s, "n_records", i),
-		    rail_report_val(s, "freq_mean_hz", i),
-		    rail_report_val(s, "prominence_mean_db", i));
+		    rail_report_val(s, "freq_mean_hz", i), rail_report_db(db,
+		    sizeof db, rail_report_val(s, "prominence_mean_db", i)));
 		put_wrapped(out, line, 4);
 	}
 	if (k > 0)
@@ -766,20 +935,25 @@ text_fit(FILE *out, const rail_block *fit)
 	const char *name, *st;
 	size_t i = 0;
 	char line[512], nm[128];
-	double v, lo, hi;
+	double v, lo, hi, k, nout;
 
 	if (fit == NULL)
 		return;
+	nout = rail_report_meta(fit, "n_outliers");
 	fprintf(out, "\nFit (railfit), %.0f peaks used of %.0f paired, "
-	    "%.0f outliers; residual rms %.2f Hz:\n",
+	    "%.0f outlier%s; residual rms %.2f Hz:\n",
 	    rail_report_meta(fit, "n_used"), rail_report_meta(fit, "n_paired"),
-	    rail_report_meta(fit, "n_outliers"),
-	    rail_report_meta(fit, "residual_rms_hz"));
+	    nout, nout == 1 ? "" : "s", rail_report_meta(fit,
+	    "residual_rms_hz"));
 	while ((name = rail_report_fit_param(fit, &i)) != NULL) {
+		const char *u = rail_report_param_unit(name, &k);
+		const char *sp = *u ? " " : "";
+
 		rail_report_fit_entry(fit, name, &v, &lo, &hi, &st);
 		rail_report_put_escaped(nm, sizeof nm, 0, name, 0);
-		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
-		    nm, v, lo, hi, st ? ", " : "", st ? st : "");
+		snprintf(line, sizeof line, "  %s = %.4g%s%s (95 %%: %.4g to "
+		    "%.4g%s%s)%s%s", nm, v / k, sp, u, lo / k, hi / k, sp, u,
+		    st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);
 	}
 }
@@ -790,7 +964,7 @@ text_summary(FILE *out, const rail_report *r)
 	const rail_block *s = r->summary;
 	size_t i, n = rail_block_nrows(s), nun = 0, nrec, npk, nexp;
 	double b = rail_report_campaign_b(r);
-	char sp[64], meas[96], line[512];
+	char sp[64], meas[96], line[512], db[32];
 
 	rail_report_counts(r, &nrec, &npk, &nexp);
 	fprintf(out, "Campaign: %zu record%s, %zu peak%s, %zu explained\n",
@@ -810,11 +984,12 @@ text_summary(FILE *out, const rail_report *r)
 		    kind != RAIL_PRED_PINNED_PINNED)
 			continue;
 		rail_report_row_name(sp, sizeof sp, s, i, b);
+		rail_report_db(db, sizeof db, pm);
 		if (no > 0 && isfinite(fsd))
-			snprintf(meas, sizeof meas, "%.1f Hz, sd %.1f Hz; %.1f dB",
-			    fm, fsd, pm);
+			snprintf(meas, sizeof meas, "%.1f Hz, sd %.1f Hz; %s dB",
+			    fm, fsd, db);
 		else if (no > 0)
-			snprintf(meas, sizeof meas, "%.1f Hz; %.1f dB", fm, pm);
+			snprintf(meas, sizeof meas, "%.1f Hz; %s dB", fm, db);
 		else
 			snprintf(meas, sizeof meas, "not seen");
 		snprintf(line, sizeof line, "  %8.1f Hz  n=%-2d %-20s %3.0f of "
@@ -837,12 +1012,12 @@ text_summary(FILE *out, const rail_report *r)
 			continue;
 		snprintf(meas, sizeof meas, ", sd %.1f Hz", fsd);
 		snprintf(line, sizeof line, "  %7.1f Hz%s in %.0f of %.0f "
-		    "records, prominence %.1f dB",
+		    "records, prominence %s dB",
 		    rail_report_val(s, "freq_mean_hz", i),
 		    isfinite(fsd) ? meas : "",
 		    rail_report_val(s, "n_observed", i),
-		    rail_report_val(s, "n_records", i),
-		    rail_report_val(s, "prominence_mean_db", i));
+		    rail_report_val(s, "n_records", i), rail_report_db(db,
+		    sizeof db, rail_report_val(s, "prominence_mean_db", i)));
 		put_wrapped(out, line, 4);
 	}
 	text_fit(out, r->fit);
@@ -857,7 +1032,7 @@ rail_report_text(rail_report *r, FILE *out)
 		return -1;
 	for (i = 0; i < r->n; i++)
 		if (r->r[i].matches != NULL)
-			text_record(out, &r->r[i]);
+			text_record(out, r, &r->r[i]);
 	text_summary(out, r);
 	if (ferror(out))
 		return rail_fail("write error");

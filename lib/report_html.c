@@ -1006,11 +1006,21 @@ num_cell(FILE *f, const char *fmt, double v)
 	fputs("</td>", f);
 }
 
+/* A prominence cell, as the text shows it (rail_report_db). */
+static void
+db_cell(FILE *f, double v)
+{
+	char db[32];
+
+	fprintf(f, "<td>%s</td>", rail_report_db(db, sizeof db, v));
+}
+
 /* The summary's rows of kind 2: peaks of a fixed wavelength. */
 static void
 wavelength_table(FILE *f, const rail_block *s)
 {
 	size_t i, n = rail_block_nrows(s), k = 0;
+	char sd[32];
 
 	for (i = 0; i < n; i++) {
 		if (rail_report_val(s, "kind", i) != 2)
@@ -1020,19 +1030,22 @@ wavelength_table(FILE *f, const rail_block *s)
 			    "frequency follows the speed, f = V / &#955; "
 			    "(corrugation, wheel polygons).</p>\n"
 			    "<table class=\"wavelengths\"><thead><tr>"
-			    "<th>wavelength (m)</th><th>sd (m)</th>"
+			    "<th>wavelength (m)</th><th>sd</th>"
 			    "<th>polygon order</th><th>records</th>"
 			    "<th>frequency, mean (Hz)</th>"
 			    "<th>prominence (dB)</th></tr></thead>\n<tbody>\n",
 			    f);
 		fputs("<tr>", f);
 		num_cell(f, "%.4f", rail_report_val(s, "wavelength_mean_m", i));
-		num_cell(f, "%.4f", rail_report_val(s, "wavelength_std_m", i));
+		fputs("<td>", f);
+		esc(f, rail_report_length_sd(sd, sizeof sd,
+		    rail_report_val(s, "wavelength_std_m", i)));
+		fputs("</td>", f);
 		num_cell(f, "%.1f", rail_report_val(s, "polygon_order", i));
 		fprintf(f, "<td>%.0f of %.0f</td>", rail_report_val(s,
 		    "n_observed", i), rail_report_val(s, "n_records", i));
 		num_cell(f, "%.1f", rail_report_val(s, "freq_mean_hz", i));
-		num_cell(f, "%.1f", rail_report_val(s, "prominence_mean_db",
+		db_cell(f, rail_report_val(s, "prominence_mean_db",
 		    i));
 		fputs("</tr>\n", f);
 	}
@@ -1046,27 +1059,33 @@ fit_table(FILE *f, const rail_block *fit)
 {
 	const char *name, *st;
 	size_t i = 0;
-	double v, lo, hi;
+	double v, lo, hi, k, nout;
 
 	if (fit == NULL)
 		return;
 	fputs("<h3>Fit</h3>\n<p class=\"fit\">", f);
-	fprintf(f, "railfit: %.0f peaks used of %.0f paired, %.0f outliers; "
+	nout = rail_report_meta(fit, "n_outliers");
+	fprintf(f, "railfit: %.0f peaks used of %.0f paired, %.0f outlier%s; "
 	    "residual rms %.2f Hz.</p>\n", rail_report_meta(fit, "n_used"),
-	    rail_report_meta(fit, "n_paired"), rail_report_meta(fit,
-	    "n_outliers"),
+	    rail_report_meta(fit, "n_paired"), nout, nout == 1 ? "" : "s",
 	    rail_report_meta(fit, "residual_rms_hz"));
 	fputs("<table class=\"fit\"><thead><tr><th class=\"t\">parameter</th>"
 	    "<th>fitted</th><th>95 % from</th><th>to</th><th class=\"t\">"
-	    "status</th></tr></thead>\n<tbody>\n", f);
+	    "unit</th><th class=\"t\">status</th></tr></thead>\n<tbody>\n",
+	    f);
 	while ((name = rail_report_fit_param(fit, &i)) != NULL) {
+		const char *u = rail_report_param_unit(name, &k);
+
 		fputs("<tr><td class=\"t\">", f);
 		esc(f, name);
 		fputs("</td>", f);
 		rail_report_fit_entry(fit, name, &v, &lo, &hi, &st);
-		num_cell(f, "%.4g", v);
-		num_cell(f, "%.4g", lo);
-		num_cell(f, "%.4g", hi);
+		num_cell(f, "%.4g", v / k);
+		num_cell(f, "%.4g", lo / k);
+		num_cell(f, "%.4g", hi / k);
+		fputs("<td class=\"t\">", f);
+		esc(f, *u ? u : "-");
+		fputs("</td>", f);
 		fputs("<td class=\"t\">", f);
 		esc(f, st != NULL ? st : "-");
 		fputs("</td></tr>\n", f);
@@ -1107,8 +1126,8 @@ summary_tables(FILE *f, const rail_report *r)
 		    i) :
 		    NAN);
 		num_cell(f, "%.1f", rail_report_val(s, "freq_std_hz", i));
-		num_cell(f, "%.1f", no > 0 ? rail_report_val(s,
-		    "prominence_mean_db", i) : NAN);
+		db_cell(f, no > 0 ? rail_report_val(s, "prominence_mean_db", i) :
+		    NAN);
 		fputs("</tr>\n", f);
 	}
 	fputs("</tbody></table>\n", f);
@@ -1128,11 +1147,11 @@ summary_tables(FILE *f, const rail_report *r)
 			    rail_report_val(s, "freq_mean_hz", i));
 			num_cell(f, "%.1f", rail_report_val(s, "freq_std_hz",
 			    i));
-			fprintf(f, "<td>%.0f of %.0f</td><td>%.1f</td></tr>\n",
+			fprintf(f, "<td>%.0f of %.0f</td>",
 			    rail_report_val(s, "n_observed", i),
-			    rail_report_val(s,
-			    "n_records", i), rail_report_val(s,
-			    "prominence_mean_db", i));
+			    rail_report_val(s, "n_records", i));
+			db_cell(f, rail_report_val(s, "prominence_mean_db", i));
+			fputs("</tr>\n", f);
 		}
 		fputs("</tbody></table>\n", f);
 	}
@@ -1140,12 +1159,12 @@ summary_tables(FILE *f, const rail_report *r)
 }
 
 static void
-record_table(FILE *f, const struct rrec *q)
+record_table(FILE *f, const rail_report *r, const struct rrec *q)
 {
 	const rail_block *m = q->matches;
 	size_t i, n = rail_block_nrows(m);
-	double b = rail_report_meta(m, "param_b");
-	char what[256];
+	char what[512];
+	int on;
 
 	if (n == 0) {
 		fputs("<p>No peak in the band.</p>\n", f);
@@ -1158,10 +1177,10 @@ record_table(FILE *f, const struct rrec *q)
 		double ph = rail_report_val(m, "pred_hz", i);
 		double sg = rail_report_val(m, "significant", i);
 
-		rail_report_peak_explanation(what, sizeof what, m, i, b);
-		fprintf(f, "<tr%s><td>%.1f</td>", isfinite(ph) ? "" :
+		rail_report_record_explanation(r, q, i, what, sizeof what, &on);
+		fprintf(f, "<tr%s><td>%.1f</td>", isfinite(ph) || on ? "" :
 		    " class=\"un\"", rail_report_val(m, "freq_hz", i));
-		num_cell(f, "%.1f", rail_report_val(m, "prominence_db", i));
+		db_cell(f, rail_report_val(m, "prominence_db", i));
 		fprintf(f, "<td>%s</td><td class=\"t\">", isnan(sg) ? "-" :
 		    sg != 0 ? "yes" : "no");
 		esc(f, what);
@@ -1214,7 +1233,7 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 		}
 		if (q->psd != NULL && record_svg(f, q) < 0)
 			return -1;
-		record_table(f, q);
+		record_table(f, r, q);
 		fputs("</section>\n", f);
 	}
 	fputs("</body>\n</html>\n", f);

@@ -20,6 +20,7 @@ struct rail_report {
 	rail_block *summary;	/* computed by rail_report_prepare */
 	rail_block *fit;	/* railfit's fit block, or NULL */
 	double wheel_d;		/* a stored summary's wheel_diameter_m, or 0 */
+	rail_tolerance tol;	/* the campaign's (rail_report_prepare) */
 	struct rail_blockset *seen;	/* the blocks added (blockset.h) */
 	size_t nconflicts;	/* two different blocks of one name */
 };
@@ -56,6 +57,23 @@ int rail_report_same_track(const rail_prediction *p, int kind, double spacing_m,
 void rail_report_peak_explanation(char *buf, size_t size, const rail_block *m,
     size_t i, double half_wheelbase);
 
+/*
+ * The explanation of peak i of record q as the campaign gives it: its
+ * own (rail_report_peak_explanation) and, when it lies on a fixed
+ * wavelength of the summary (V/f within the campaign's tolerance of the
+ * row's mean wavelength), "fixed wavelength 0.0500 m, in 16 of 22
+ * records" and the polygon order with a wheel diameter; a peak that
+ * both an interference prediction and a fixed wavelength explain gets
+ * both, the one seen in the larger share of the campaign's records first
+ * (the interference on a tie).  *wl: 1 when on a fixed wavelength.
+ * After rail_report_prepare.
+ */
+void rail_report_record_explanation(const rail_report *r,
+    const struct rrec *q, size_t i, char *buf, size_t size, int *wl);
+
+/* The peaks of record q on a fixed wavelength of the campaign. */
+size_t rail_report_nwavelength(const rail_report *r, const struct rrec *q);
+
 /* What a summary row of kind 0 or 3 is: "2.50 m wheelbase", "pinned-pinned
  * 0.60 m" (the fastener spacing). */
 void rail_report_row_name(char *buf, size_t size, const rail_block *s, size_t i,
@@ -73,6 +91,20 @@ size_t rail_report_nexplained(const rail_block *m);
 /* The records with matches, their peaks and the peaks explained. */
 void rail_report_counts(const rail_report *r, size_t *nrec, size_t *npeaks,
     size_t *nexplained);
+
+/* A prominence (dB) as the text and the page show it, to 0.1 dB: "inf"
+ * for a peak over a PSD of zero (no finite floor), "-" when unknown
+ * (nan), so that a record's line and the campaign agree.  buf. */
+char *rail_report_db(char *buf, size_t size, double v);
+
+/* The unit a fitted parameter is read in (railmodel(1)'s names): "MN/m²"
+ * for s, "GN/m" for kc, ...; *factor the SI value of one of it.  The SI
+ * unit (factor 1) for a name without one, "" for a pure number. */
+const char *rail_report_param_unit(const char *name, double *factor);
+
+/* A wavelength's standard deviation (m) for reading: "0.8 mm", "< 0.1
+ * mm" below 0.05 mm, "0.120 m" from 0.1 m on. */
+char *rail_report_length_sd(char *buf, size_t size, double sd_m);
 
 /* A table's integer (order, kind): 0 when it is not a number. */
 int rail_report_int(double v);

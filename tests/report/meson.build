@@ -37,3 +37,8 @@ test('report_dupes', python, args : files('report_dupes.py'),
   timeout : 180, depends : [tools['railreport'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth'],
     tools['railfit']])
+test('report_words', python, args : files('report_words.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 180, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth'],
+    tools['railstore']])

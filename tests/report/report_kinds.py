@@ -107,12 +107,13 @@ fs, flo, fhi = (float(fitb.meta[k]) for k in ("fit_s", "fit_s_lo",
 rms = float(fitb.meta["residual_rms_hz"])
 head = [x for x in lines if x.startswith("Fit (railfit)")]
 t.ok(len(fl) == 1 and len(vals) >= 4 and
-     np.allclose(vals[:1] + vals[2:4], [fs, flo, fhi], rtol=5e-4) and
+     np.allclose(vals[:1] + vals[2:4], [fs / 1e6, flo / 1e6, fhi / 1e6],
+                 rtol=5e-4) and fl[0].count("MN/m²") == 2 and
      fitb.meta["fit_s_status"] in fl[0] and head and
      abs(float(re.search(r"rms ([0-9.]+) Hz", head[0]).group(1)) - rms)
      <= 0.005 + 1e-9,
-     "text: the fit of s, its 95 %% interval and the residual rms as "
-     "railfit stored them (s = %.4g, %.4g to %.4g)" % (fs, flo, fhi),
+     "text: the fit of s in MN/m², its 95 %% interval and the residual rms "
+     "as railfit stored them (s = %.4g, %.4g to %.4g N/m²)" % (fs, flo, fhi),
      (fl, head))
 
 # --- HTML -------------------------------------------------------------------
@@ -185,9 +186,10 @@ t.ok(len(wrows) == 1 and abs(float(wrows[0][0]) -
      "HTML: the fixed wavelength in a table of its own", wrows)
 frows = [r for _, r in tab.get("fit", [])][1:]
 t.ok(len(frows) == 1 and frows[0][0] == "s" and
-     np.allclose([float(x) for x in frows[0][1:4]], [fs, flo, fhi],
-                 rtol=5e-4) and frows[0][4] == fitb.meta["fit_s_status"],
-     "HTML: the fit table, s with its interval and status", frows)
+     np.allclose([1e6 * float(x) for x in frows[0][1:4]], [fs, flo, fhi],
+                 rtol=5e-4) and frows[0][4] == "MN/m²" and
+     frows[0][5] == fitb.meta["fit_s_status"],
+     "HTML: the fit table, s with its interval in MN/m² and status", frows)
 sp = [s for s in h.svgs if s["label"] == "Peak frequency against speed"]
 wl_lines = [e for e in sp[0]["els"] if e[0] == "polyline" and
             e[1].get("class") == "wl"] if sp else []
