@@ -27,6 +27,7 @@ static const char usage_text[] =
     "  -b, --band LO:HI        band of the predictions (default: the peaks')\n"
     "  -f, --fit NAMES         the parameters to fit, comma-separated (s,kc)\n"
     "  -o, --store STORE       store the fit into STORE as record campaign\n"
+    "                          (only then: a stream's store is not written)\n"
     "      --output STORE      the same as --store\n"
     "  -s, --speed V           train speed (default: each block's speed_mps\n"
     "                          or speed)\n"
@@ -34,7 +35,7 @@ static const char usage_text[] =
     "      --all-spacings      every wheel pair of the train, not only neighbours\n"
     "      --max-spacing L     longest spacing of the train used (default 20m)\n"
     "      --min-eta E         smallest |eta_r| paired (default 0.5)\n"
-    "      --no-store          do not store, even when the stream names a store\n"
+    "      --no-store          no word of storing when the stream names a store\n"
     "      --set NAME=VALUE    a model parameter (repeatable; the start)\n"
     "      --spacing L         a wheel spacing instead of a train (repeatable)\n"
     "      --track FILE        track parameters (default: Table 1)\n"
@@ -336,12 +337,15 @@ main(int argc, char **argv)
 		store = opt.store != NULL ? opt.store : opt.stream_store;
 		if (store != NULL && rail_block_set(b, "store", store) < 0)
 			status = 1;
-		if (!opt.no_store && store != NULL &&
-		    rail_store_put(store, b) < 0) {
+		/* Only -o stores: a trial fit does not replace the fit a
+		 * store holds because its stream names the store. */
+		if (opt.store != NULL && rail_store_put(opt.store, b) < 0) {
 			cli_warn(NULL, "record campaign: storing the fit: %s",
 			    rail_error());
 			status = 1;
-		}
+		} else if (opt.store == NULL && store != NULL && !opt.no_store)
+			cli_warn(input, "the fit is not stored (to keep it as "
+			    "the campaign's fit: -o %s)", store);
 		cli_write_block(b);
 		rail_block_free(b);
 	}

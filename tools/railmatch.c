@@ -70,6 +70,9 @@ static rail_campaign *campaign;
  * of a name read before (then the summary is not written). */
 static rail_blockset *seen;
 static size_t nconflicts;
+/* The names of the records the summary covers, as the store knows them. */
+static char **covered;
+static size_t ncovered, capcovered;
 
 static int
 predictions(double speed, double lo, double hi, double df)
@@ -180,6 +183,66 @@ predictions_table(const rail_block *matches)
 }
 
 static int
+cover(const char *record)
+{
+	if (ncovered == capcovered) {
+		size_t cap = capcovered ? 2 * capcovered : 64;
+		char **q = rail_realloc(covered, cap * sizeof *q);
+
+		if (q == NULL)
+			return -1;
+		covered = q;
+		capcovered = cap;
+	}
+	if ((covered[ncovered] = rail_strdup(record)) == NULL)
+		return -1;
+	ncovered++;
+	return 0;
+}
+
+static int
+name_cmp(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/*
+ * Does the summary cover every record of store (but its own, campaign)?
+ * The stored summary is the campaign's, which h5py and pandas read: a
+ * summary of one batch of several (xargs -P) must not replace it.  0 when
+ * it does, 1 with a message when not, -1 when the store cannot be read.
+ */
+static int
+covers_store(const char *store)
+{
+	char **names;
+	size_t n, i, nmiss = 0, nrec = 0;
+	const char *miss = NULL;
+
+	if (rail_store_records(store, &names, &n) < 0)
+		return -1;
+	qsort(covered, ncovered, sizeof *covered, name_cmp);
+	for (i = 0; i < n; i++) {
+		if (strcmp(names[i], "campaign") == 0)
+			continue;
+		nrec++;
+		if (bsearch(&names[i], covered, ncovered, sizeof *covered,
+		    name_cmp) == NULL && nmiss++ == 0)
+			miss = names[i];
+	}
+	if (nmiss > 0)
+		rail_fail("it covers %zu of the %zu records of %s (not %s%s); "
+		    "summarise the whole store once its records are in: "
+		    "railstore export -a STORE peaks | railmatch --summary -o "
+		    "STORE", nrec - nmiss, nrec, store, miss, nmiss > 1 ?
+		    ", ..." : "");
+	for (i = 0; i < n; i++)
+		free(names[i]);
+	free(names);
+	return nmiss > 0;
+}
+
+static int
 one_block(const char *name, const rail_block *in, void *arg)
 {
 	rail_block *out, *pred;
@@ -234,6 +297,10 @@ one_block(const char *name, const rail_block *in, void *arg)
 	rail_block_free(pred);
 	if (campaign != NULL && rail_campaign_add(campaign, out, cache.pred,
 	    cache.n, df) < 0) {
+		rail_block_free(out);
+		return -1;
+	}
+	if (campaign != NULL && cover(rail_block_record(out)) < 0) {
 		rail_block_free(out);
 		return -1;
 	}
@@ -353,15 +420,27 @@ main(int argc, char **argv)
 			cli_warn(NULL, "summary: %s", rail_error());
 			status = 1;
 		} else {
+			const char *st;
+
 			if (opt.store != NULL)
 				rail_block_set(s, "store", opt.store);
-			status |= put("summary", s, NULL, "summary");
+			st = rail_block_get(s, "store");
+			if (!opt.no_store && st != NULL && *st != '\0' &&
+			    covers_store(st) != 0) {
+				cli_warn(NULL, "summary: not stored: %s",
+				    rail_error());
+				status = 1;
+			} else
+				status |= put("summary", s, NULL, "summary");
 			cli_write_block(s);
 			rail_block_free(s);
 		}
 	}
 	rail_campaign_free(campaign);
 	rail_blockset_free(seen);
+	for (i = 0; i < ncovered; i++)
+		free(covered[i]);
+	free(covered);
 	free(cache.pred);
 	cli_model_free(&opt.m);
 	free(opt.store);

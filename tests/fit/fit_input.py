@@ -5,6 +5,10 @@ of one name are refused; a block with a peak given twice within it, or
 with a freq_sd_hz that is no uncertainty (negative, zero, nan, inf), is
 refused with the row named, never silently replaced by df/sqrt(12)."""
 
+import os
+import tempfile
+
+import h5py
 import numpy as np
 
 from fitmodel import maxima
@@ -109,5 +113,33 @@ t.ok(r.returncode == 0 and b is not None and len(b.rows) > 0 and
      np.all(b.col("freq_sd_hz") == 0.4),
      "positive freq_sd_hz: fitted with it as given, exit 0",
      r.stderr.decode())
+
+# --- Storing is a choice (issue 23 item 10) -----------------------------------
+# A stream that names a store (railwelch -o upstream) does not make every
+# trial fit replace the stored one: only -o stores.
+with tempfile.TemporaryDirectory() as d:
+    st = os.path.join(d, "survey.h5")
+    r = run(["railfit", "--fit", "s", "-o", st], input=once)
+    with h5py.File(st, "r") as f:
+        kept = dict(f["records/campaign/fit"].attrs)
+    named = once.replace("# speed_mps", "# store: %s\n# speed_mps" % st)
+    r2 = run(["railfit", "--fit", "s,EI"], input=named)
+    with h5py.File(st, "r") as f:
+        now = dict(f["records/campaign/fit"].attrs)
+    t.ok(r.returncode == 0 and r2.returncode == 0 and
+         "fit_EI" not in now and now.get("fit_s") == kept.get("fit_s") and
+         "the fit is not stored (to keep it as the campaign's fit: -o" in
+         r2.stderr.decode() and parse_stream(r2.stdout)[0].meta.get("store")
+         == st,
+         "a trial fit of s,EI on a stream naming the store: the stored fit "
+         "of s kept (h5py), and said", r2.stderr.decode())
+    r3 = run(["railfit", "--fit", "s,EI", "--no-store"], input=named)
+    t.ok(r3.returncode == 0 and r3.stderr == b"",
+         "--no-store: not a word", r3.stderr.decode())
+    r4 = run(["railfit", "--fit", "s,EI", "-o", st], input=named)
+    with h5py.File(st, "r") as f:
+        now = dict(f["records/campaign/fit"].attrs)
+    t.ok(r4.returncode == 0 and "fit_EI" in now,
+         "-o STORE: that fit becomes the stored one", r4.stderr.decode())
 
 t.done()
