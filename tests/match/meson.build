@@ -12,3 +12,7 @@ test('speed_summary.py', python, args : files('speed_summary.py'),
   env : test_env, protocol : 'tap',
   depends : match_tools + [tools['railsynth']], suite : ['scipy', 'match'],
   timeout : 240)
+test('summary_store.py', python, args : files('summary_store.py'),
+  env : test_env, protocol : 'tap',
+  depends : match_tools + [tools['railsynth'], tools['railstore']],
+  suite : ['scipy', 'match'], timeout : 240)
