@@ -581,6 +581,8 @@ struct ctrack {
 struct loose {
 	double freq, prom, df, speed;
 	size_t record;
+	int paired;		/* paired with a prediction: a candidate of a
+				 * fixed wavelength only */
 };
 
 struct rail_campaign {
@@ -760,15 +762,15 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 		bestf[j] = NAN;
 	}
 	/* The most prominent peak of this record on each prediction; the
-	 * unmatched peaks join the loose ones, but for those that the
-	 * PSD's confidence bounds call not significant (0; nan, without
-	 * bounds, cannot tell and stays): noise must not recur. */
+	 * peaks join the loose ones, but for those that the PSD's
+	 * confidence bounds call not significant (0; nan, without bounds,
+	 * cannot tell and stays): noise must not recur.  A paired peak is
+	 * a loose one only as a candidate of a fixed wavelength (a
+	 * corrugation that meets an interference line at one speed). */
 	for (i = 0; i < n; i++) {
 		double p = pr ? pr[i] : 0;
 
-		if (isnan(ph[i])) {
-			if (sig != NULL && sig[i] == 0)
-				continue;
+		if (!(sig != NULL && sig[i] == 0)) {
 			if (c->nlo == c->caplo) {
 				size_t cap = c->caplo ? 2 * c->caplo : 64;
 				struct loose *q = rail_realloc(c->lo,
@@ -784,9 +786,11 @@ rail_campaign_add(rail_campaign *c, const rail_block *matches,
 			c->lo[c->nlo].df = df;
 			c->lo[c->nlo].speed = V;
 			c->lo[c->nlo].record = c->nrecords;
+			c->lo[c->nlo].paired = !isnan(ph[i]);
 			c->nlo++;
-			continue;
 		}
+		if (isnan(ph[i]))
+			continue;
 		for (j = 0; j < npred; j++)
 			if (pred[j].freq_hz == ph[i] && (isnan(bestf[j]) ||
 			    p > bestp[j])) {
@@ -1139,6 +1143,10 @@ rail_campaign_summary(const rail_campaign *c)
 			if (y->speed / y->freq - l0 > tol * l0)
 				break;
 		}
+		for (j = i; j < k && c->lo[idx[j]].paired; j++)
+			;
+		if (j == k)
+			continue;	/* every peak explained already */
 		cluster_stats(c->lo, idx, i, k, c->nrecords, &s);
 		rail_speed_slope(s.v, s.f, s.df, s.m, &fit);
 		if (rail_speed_verdict(&fit, plo, phi) !=
@@ -1157,7 +1165,7 @@ rail_campaign_summary(const rail_campaign *c)
 	 * the records cannot tell.
 	 */
 	for (i = nrest = 0; i < c->nlo; i++)
-		if (!taken[i])
+		if (!taken[i] && !c->lo[i].paired)
 			rest[nrest++] = i;
 	if (sort_loose(c->lo, rest, nrest, 0) < 0)
 		goto fail;

@@ -55,17 +55,21 @@ def col(s, r, name):
 
 
 def lam_peaks(blocks):
-    """Per record, the unmatched peak at the polygon's wavelength: V, f, df."""
+    """Per record, the most prominent significant peak at the polygon's
+    wavelength, paired with a prediction or not (a polygon that meets an
+    interference line at one speed is still the polygon): V, f, df."""
     out = []
     for b in blocks:
         if b.table != "matches":
             continue
         V = float(b.meta["speed_mps"])
         f = b.col("freq_hz")
-        un = np.isnan(b.col("pred_hz"))
-        hit = [x for x in f[un] if abs(V / x - LAM) <= 0.03 * LAM]
+        pr = b.col("prominence_db")
+        ok = b.col("significant") != 0
+        hit = [(p, x) for x, p, k in zip(f, pr, ok)
+               if k and abs(V / x - LAM) <= 0.03 * LAM]
         if hit:
-            out.append((V, hit[0], float(b.meta["df_hz"])))
+            out.append((V, max(hit)[1], float(b.meta["df_hz"])))
     return np.array(out)
 
 

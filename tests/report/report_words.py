@@ -77,8 +77,14 @@ with tempfile.TemporaryDirectory() as d:
             ph = g["matches/pred_hz"][()]
             lam[v] = V / fr
             paired[v] = ~np.isnan(ph)
-    loose = np.concatenate([lam[v][~paired[v]] for v in SPEEDS])
     on_line = {v: np.abs(lam[v] - LAM) / LAM < 0.03 for v in SPEEDS}
+    # The campaign's wavelength: every record's peak on it, paired with
+    # an interference prediction or not.
+    loose = np.concatenate([lam[v][on_line[v]] for v in SPEEDS])
+    with h5py.File(store, "r") as f:
+        g = f["records/campaign/summary"]
+        k2 = np.nonzero(g["kind"][()] == 2)[0]
+        n_obs = g["n_observed"][()][k2]
 
     p = run(["railreport", store])
     text = p.stdout.decode()
@@ -94,20 +100,24 @@ with tempfile.TemporaryDirectory() as d:
              order in lines[v][0] and "unexplained" not in lines[v][0]
              for v in SPEEDS),
          "every record's corrugation peak: '%s', '%s' (numpy: mean of V/f "
-         "of the peaks no prediction explains; pi D / lambda)" % (want, order),
+         "of the peaks on it; pi D / lambda)" % (want, order),
          "\n".join(sum(lines.values(), [])))
     both = [v for v in SPEEDS if paired[v].any()]
-    n_seen = len(set(v for v in SPEEDS if (~paired[v]).any()))
     t.ok(70 in both and all(
         re.search(r"fixed wavelength [^;]*; or n=\d interference", lines[v][0])
-        for v in both) and n_seen > 1,
+        for v in both),
          "peaks on the corrugation and an interference line (%s km/h): "
          "both said, the wavelength (seen in %d of 5 records) before the "
-         "interference (1 of 5)" % (both, n_seen),
+         "interference (1 of 5)" % (both, 5),
          "\n".join(lines[v][0] for v in both if lines[v]))
     t.ok(all(re.search(r"1 peak, %d explained, 1 on a fixed wavelength" %
                        int(paired[v].sum()), text) for v in SPEEDS),
          "each heading counts its peak on a fixed wavelength")
+    t.ok(len(k2) == 1 and n_obs[0] == 5 and
+         re.search(r"lambda %.4f m, [^\n]* in 5 of 5 records" % loose.mean(),
+                   text),
+         "the stored summary (h5py) and the report: the wavelength in 5 of "
+         "5 records, the two paired with a prediction too", text)
     sd = np.std(loose, ddof=1)
     sd_text = "< 0.1 mm" if sd < 5e-5 else "%.1f mm" % (1e3 * sd)
     t.ok("lambda %.4f m, sd %s" % (loose.mean(), sd_text) in text and
