@@ -97,7 +97,7 @@ rng = np.random.default_rng(33)
 text = ""
 with tempfile.TemporaryDirectory() as tmp:
     for i, V in enumerate(speeds):
-        wav = os.path.join(tmp, "r.wav")
+        wav = os.path.join(tmp, "r%d.wav" % i)
         run(["railsynth", "-d", "20s", "-s", str(int(rng.integers(1, 2 ** 31))),
              "-E", "float", "--model", "--set", "s=%r" % S, "--speed",
              "%rm/s" % V, "--noise", "5:pink", wav], expect=0)
