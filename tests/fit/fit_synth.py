@@ -31,8 +31,10 @@ TRUE = (45e6, 100e6, 150e6)
 
 def campaign(tmp, s_true, speeds, seeds):
     text = ""
-    for V, seed in zip(speeds, seeds):
-        wav = os.path.join(tmp, "r.wav")
+    for i, (V, seed) in enumerate(zip(speeds, seeds)):
+        # One file per pass-by: one name of different recordings is
+        # refused (rail-stream(5)).
+        wav = os.path.join(tmp, "r%d.wav" % i)
         run(["railsynth", "-d", "20s", "-s", str(seed), "-E", "float",
              "--model", "--set", "s=%r" % s_true, "--speed", "%rm/s" % V,
              "--noise", "5:pink", wav], expect=0)
