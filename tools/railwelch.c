@@ -442,10 +442,13 @@ path_stem(const char *path, const char *canon)
 	    strncmp(canon, cwd, (n = strlen(cwd))) == 0 && canon[n] == '/')
 		rel = canon + n + 1;
 	if (*rel == '\0' || (s = rail_store_path_name(rel)) == NULL) {
-		/* No file: its stem, as before. */
-		if ((s = rail_malloc(PATH_MAX)) == NULL)
+		char stem[PATH_MAX];
+
+		/* No name of its path: its stem, as before. */
+		rail_error_clear();
+		record_stem(path, stem, sizeof stem);
+		if ((s = rail_strdup(stem)) == NULL)
 			cli_out_of_memory();
-		record_stem(path, s, PATH_MAX);
 	}
 	return s;
 }
@@ -488,9 +491,11 @@ source_stems(int argc, char **argv, char ***why)
 	if (out == NULL || msg == NULL || v == NULL)
 		cli_out_of_memory();
 	for (i = 0; i < n; i++) {
-		if ((out[i] = rail_malloc(PATH_MAX)) == NULL)
+		char stem[PATH_MAX];
+
+		record_stem(argv[i], stem, sizeof stem);
+		if ((out[i] = rail_strdup(stem)) == NULL)
 			cli_out_of_memory();
-		record_stem(argv[i], out[i], PATH_MAX);
 		v[i].i = i;
 		v[i].canon = NULL;
 	}
