@@ -12,6 +12,9 @@
 #include <string.h>
 
 #include "digest.h"
+#include "escape.h"
+
+#define ESC (RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8)
 
 /* The metadata compared, besides the source: where the numbers come
  * from in the recording and the speed they are read at. */
@@ -202,15 +205,26 @@ rail_blockset_add(rail_blockset *s, const rail_block *b)
 		return 0;
 	}
 	rc = same_block(old, e) ? 1 : 2;
-	if (rc == 2 && strcmp(source_of(old), source_of(e)) != 0)
-		rail_fail("two different %s blocks named %s, of %s and of %s: "
-		    "record names must be unique (railwelch -o names records "
-		    "by their path)", table, record, source_of(old),
-		    source_of(e));
-	else if (rc == 2)
-		rail_fail("two different %s blocks named %s, both of %s (made "
-		    "with other options, or at another speed?)", table, record,
-		    source_of(e));
+	if (rc == 2) {
+		/* The sources as railstore ls shows them: no control
+		 * character reaches a terminal. */
+		char *a = rail_escape(source_of(old), ESC);
+		char *z = rail_escape(source_of(e), ESC);
+
+		if (a == NULL || z == NULL)
+			rc = -1;
+		else if (strcmp(a, z) != 0)
+			rail_fail("two different %s blocks named %s, of %s and "
+			    "of %s: record names must be unique (railwelch -o "
+			    "names records by their path)", table, record, a,
+			    z);
+		else
+			rail_fail("two different %s blocks named %s, both of %s "
+			    "(made with other options, or at another speed?)",
+			    table, record, z);
+		free(a);
+		free(z);
+	}
 	entry_free(e);
 	return rc;
 }
