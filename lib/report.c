@@ -962,13 +962,19 @@ static void
 text_summary(FILE *out, const rail_report *r)
 {
 	const rail_block *s = r->summary;
-	size_t i, n = rail_block_nrows(s), nun = 0, nrec, npk, nexp;
+	size_t i, n = rail_block_nrows(s), nun = 0, nrec, npk, nexp, nwl;
 	double b = rail_report_campaign_b(r);
 	char sp[64], meas[96], line[512], db[32];
 
 	rail_report_counts(r, &nrec, &npk, &nexp);
-	fprintf(out, "Campaign: %zu record%s, %zu peak%s, %zu explained\n",
-	    nrec, nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp);
+	for (i = 0, nwl = 0; i < r->n; i++)
+		if (r->r[i].matches != NULL)
+			nwl += rail_report_nwavelength(r, &r->r[i]);
+	if (nwl > 0)
+		snprintf(meas, sizeof meas, ", %zu on a fixed wavelength", nwl);
+	fprintf(out, "Campaign: %zu record%s, %zu peak%s, %zu explained%s\n",
+	    nrec, nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp,
+	    nwl > 0 ? meas : "");
 	fprintf(out, "  %11s  %-4s %-20s %8s   %s\n", "predicted", "n",
 	    "spacing", "seen", "measured: mean, sd; prominence");
 	for (i = 0; i < n; i++) {

@@ -110,9 +110,13 @@ with tempfile.TemporaryDirectory() as d:
          "both said, the wavelength (seen in %d of 5 records) before the "
          "interference (1 of 5)" % (both, 5),
          "\n".join(lines[v][0] for v in both if lines[v]))
+    npaired = sum(int(paired[v].sum()) for v in SPEEDS)
     t.ok(all(re.search(r"1 peak, %d explained, 1 on a fixed wavelength" %
-                       int(paired[v].sum()), text) for v in SPEEDS),
-         "each heading counts its peak on a fixed wavelength")
+                       int(paired[v].sum()), text) for v in SPEEDS) and
+         "Campaign: 5 records, 5 peaks, %d explained, 5 on a fixed "
+         "wavelength" % npaired in text,
+         "each heading and the campaign count the peaks on a fixed "
+         "wavelength")
     t.ok(len(k2) == 1 and n_obs[0] == 5 and
          re.search(r"lambda %.4f m, [^\n]* in 5 of 5 records" % loose.mean(),
                    text),
