@@ -66,8 +66,8 @@ static struct {
 } cache;
 
 static rail_campaign *campaign;
-/* With --summary, the peaks blocks read, and how many were another block
- * of a name read before (then the summary is not written). */
+/* The peaks blocks read, and how many were another block of a name read
+ * before (then no summary is written). */
 static rail_blockset *seen;
 static size_t nconflicts;
 /* The names of the records the summary covers, as the store knows them. */
@@ -252,22 +252,27 @@ one_block(const char *name, const rail_block *in, void *arg)
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
-	/* A record counts once in the campaign, and is one block. */
-	if (seen != NULL) {
-		switch (rail_blockset_add(seen, in)) {
-		case 1:
-			cli_warn(name, "record %s: its peaks block is given "
-			    "twice: counted once", rail_block_record(in));
-			return 0;
-		case 2:
-			nconflicts++;
+	/* A record counts once in the campaign, and is one block; without
+	 * --summary another block of a name is matched too (nothing is
+	 * lost) and said. */
+	switch (rail_blockset_add(seen, in)) {
+	case 1:
+		cli_warn(name, "record %s: its peaks block is given twice: "
+		    "counted once", rail_block_record(in));
+		return 0;
+	case 2:
+		nconflicts++;
+		if (campaign != NULL)
 			return -1;
-		case -1:
-			return -1;
-		}
-		if (rail_block_rows_distinct(in, "freq_hz") < 0)
-			return -1;
+		cli_warn(name, "record %s: %s", rail_block_record(in),
+		    rail_error());
+		status = 1;
+		break;
+	case -1:
+		return -1;
 	}
+	if (rail_block_rows_distinct(in, "freq_hz") < 0)
+		return -1;
 	if (rail_block_speed(in, opt.m.speed, &speed) < 0 ||
 	    rail_block_band(in, opt.m.band_lo, opt.m.band_hi, &lo, &hi) < 0)
 		return -1;
@@ -291,7 +296,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 		rail_block_free(out);
 		return -1;
 	}
-	status = put(name, out, pred, "matches");
+	status |= put(name, out, pred, "matches");
 	cli_write_block(out);
 	cli_write_block(pred);
 	rail_block_free(pred);
@@ -391,7 +396,7 @@ main(int argc, char **argv)
 	}
 	if (campaign != NULL)
 		rail_campaign_set_wheel_diameter(campaign, opt.wheel_d);
-	if (campaign != NULL && (seen = rail_blockset_new()) == NULL) {
+	if ((seen = rail_blockset_new()) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}

@@ -138,6 +138,20 @@ with tempfile.TemporaryDirectory() as d:
          not [b for b in parse_stream(p.stdout) if b.table == "summary"] and
          "two different peaks blocks named run/ch1" in err,
          "railmatch --summary: no summary, exit 1, the record named", err)
+    p = run(["railmatch"], input=old_p)
+    err = p.stderr.decode()
+    ms = [b for b in parse_stream(p.stdout) if b.table == "matches"]
+    t.ok(p.returncode == 1 and len(ms) == 2 and
+         [b.meta["source"] for b in ms] == ["a/run.wav", "b/run.wav"] and
+         "record run/ch1: two different peaks blocks named run/ch1" in err,
+         "railmatch without --summary: both matched (nothing lost), said, "
+         "exit 1", err)
+    p = run(["railmatch"], input=peaks_ab + peaks_ab)
+    ms = [b for b in parse_stream(p.stdout) if b.table == "matches"]
+    t.ok(p.returncode == 0 and [b.record for b in ms] ==
+         ["a/run/ch1", "b/run/ch1"],
+         "railmatch of the peaks twice: each record's matches once",
+         p.stderr.decode())
     p = run(["railfit", "--fit", "s"], input=old_p)
     t.ok(p.returncode == 1 and p.stdout == b"" and
          "two different peaks blocks named run/ch1" in p.stderr.decode(),
