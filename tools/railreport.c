@@ -44,10 +44,16 @@ selected(const char *record)
 	return 0;
 }
 
+/* The blocks of the input being read that were given before (counted
+ * once), and the first of them, for one line per input. */
+static size_t ndup;
+static char dup_first[576];
+
 static int
 add_block(rail_report *rp, rail_block *b, const char *name)
 {
-	char t[64];
+	char t[64], rec[448];
+	int rc;
 
 	snprintf(t, sizeof t, "%s", rail_block_table(b));
 	if (!selected(rail_block_record(b)) && strcmp(t, "fit") != 0 &&
@@ -55,21 +61,27 @@ add_block(rail_report *rp, rail_block *b, const char *name)
 		rail_block_free(b);
 		return 0;
 	}
-	char *rec = rail_strdup(rail_block_record(b));
-	int rc;
-
-	if (rec == NULL)
-		cli_out_of_memory();
+	snprintf(rec, sizeof rec, "%s", rail_block_record(b));
 	if ((rc = rail_report_add(rp, b)) < 0) {
 		cli_warn(name, "%s", rail_error());
-		free(rec);
 		return 1;
 	}
-	if (rc == 1)
-		cli_warn(name, "record %s: its %s block is given twice: counted "
-		    "once", rec, t);
-	free(rec);
+	if (rc == 1 && ndup++ == 0)
+		snprintf(dup_first, sizeof dup_first, "record %s: its %s block",
+		    rec, t);
 	return 0;
+}
+
+/* One line for the blocks of input name given before. */
+static void
+dup_note(const char *name)
+{
+	if (ndup == 1)
+		cli_warn(name, "%s is given twice: counted once", dup_first);
+	else if (ndup > 1)
+		cli_warn(name, "%s and %zu more are given twice: each counted "
+		    "once", dup_first, ndup - 1);
+	ndup = 0;
 }
 
 static int
@@ -112,6 +124,7 @@ read_store(rail_report *rp, const char *store)
 			free(tabs[j]);
 		free(tabs);
 	}
+	dup_note(store);
 	for (i = 0; i < n; i++)
 		free(names[i]);
 	free(names);
@@ -131,6 +144,7 @@ read_stream(rail_report *rp, const char *name, FILE *f)
 	}
 	while ((rc = rail_reader_next(r, &b)) > 0)
 		status |= add_block(rp, b, name);
+	dup_note(name);
 	if (rc < 0) {
 		/* The reader's message names the input and the line. */
 		fflush(stdout);

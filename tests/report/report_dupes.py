@@ -179,10 +179,17 @@ with tempfile.TemporaryDirectory() as d:
     twice = run(["railreport"], input=per + per)
     err = twice.stderr.decode()
     t.ok(once.returncode == 0 and twice.returncode == 0 and
-         twice.stdout == once.stdout and
-         err.count("is given twice: counted once") == 4,
-         "railreport of the stream twice: the report of once, each "
-         "block's copy said (%d)" % err.count("counted once"), err)
+         twice.stdout == once.stdout and err.count("\n") == 1 and
+         "railreport: -: record a/run/ch1: its matches block and 3 more are "
+         "given twice: each counted once" in err,
+         "railreport of the stream twice: the report of once, the copies "
+         "said in one line", err)
+    one = raw_blocks(per)[0]
+    p = run(["railreport"], input=per + one)
+    t.ok(p.returncode == 0 and p.stdout == once.stdout and
+         p.stderr.decode() == "railreport: -: record a/run/ch1: its matches "
+         "block is given twice: counted once\n",
+         "one block twice: that block named", p.stderr.decode())
     s1 = [x for x in raw_blocks(full) if raw_table(x) == b"summary"]
     p = run(["railmatch", "--summary"], input=peaks_ab * 3)
     s3 = [x for x in raw_blocks(p.stdout) if raw_table(x) == b"summary"]
