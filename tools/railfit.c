@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "blockset.h"
 #include "cli.h"
 #include "fit.h"
 #include "match.h"
@@ -26,6 +27,7 @@ static const char usage_text[] =
     "  -b, --band LO:HI        band of the predictions (default: the peaks')\n"
     "  -f, --fit NAMES         the parameters to fit, comma-separated (s,kc)\n"
     "  -o, --store STORE       store the fit into STORE as record campaign\n"
+    "                          (only then: a stream's store is not written)\n"
     "      --output STORE      the same as --store\n"
     "  -s, --speed V           train speed (default: each block's speed_mps\n"
     "                          or speed)\n"
@@ -33,7 +35,7 @@ static const char usage_text[] =
     "      --all-spacings      every wheel pair of the train, not only neighbours\n"
     "      --max-spacing L     longest spacing of the train used (default 20m)\n"
     "      --min-eta E         smallest |eta_r| paired (default 0.5)\n"
-    "      --no-store          do not store, even when the stream names a store\n"
+    "      --no-store          no word of storing when the stream names a store\n"
     "      --set NAME=VALUE    a model parameter (repeatable; the start)\n"
     "      --spacing L         a wheel spacing instead of a train (repeatable)\n"
     "      --track FILE        track parameters (default: Table 1)\n"
@@ -49,9 +51,12 @@ static struct {
 	int no_store;
 } opt;
 
-/* The records read, with copies of their peaks. */
+/* The records read, with copies of their peaks; the blocks read, and how
+ * many were another block of a name read before (then no fit). */
 static rail_fit_record *recs;
 static size_t nrecs, caprecs;
+static rail_blockset *seen;
+static size_t nconflicts;
 
 /* The band as railmatch takes it (rail_block_band), within the range of
  * the predictions. */
@@ -75,11 +80,24 @@ one_block(const char *name, const rail_block *in, void *arg)
 	long jf, js;
 	size_t n, i;
 
-	(void)name;
 	(void)arg;
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
+	/* A record is fitted once, and is one block. */
+	switch (rail_blockset_add(seen, in)) {
+	case 1:
+		cli_warn(name, "record %s: its peaks block is given twice: "
+		    "counted once", rail_block_record(in));
+		return 0;
+	case 2:
+		nconflicts++;
+		return -1;
+	case -1:
+		return -1;
+	}
+	if (rail_block_rows_distinct(in, "freq_hz") < 0)
+		return -1;
 	memset(&R, 0, sizeof R);
 	if (rail_block_speed(in, opt.m.speed, &R.speed) < 0 ||
 	    block_band(in, &R.band_lo, &R.band_hi) < 0)
@@ -97,6 +115,12 @@ one_block(const char *name, const rail_block *in, void *arg)
 		if (!(v > 0) || !isfinite(v))
 			return rail_fail("freq_hz is %g at row %zu: not a "
 			    "positive frequency", v, i + 1);
+		/* An uncertainty of the peaks' own is used as given: one
+		 * that cannot be is refused, not replaced. */
+		v = js >= 0 ? rail_block_column(in, (size_t)js)[i] : 1;
+		if (!(v > 0) || !isfinite(v))
+			return rail_fail("freq_sd_hz is %g at row %zu: not a "
+			    "positive, finite uncertainty", v, i + 1);
 	}
 	if (n > 0 && ((f = rail_calloc(n, sizeof *f)) == NULL ||
 	    (js >= 0 && (sd = rail_calloc(n, sizeof *sd)) == NULL))) {
@@ -255,6 +279,10 @@ main(int argc, char **argv)
 	fo.spacing = opt.m.spacing;
 	fo.nspacing = opt.m.nspacing;
 
+	if ((seen = rail_blockset_new()) == NULL) {
+		cli_warn(NULL, "%s", rail_error());
+		return CLI_EXIT_DATA;
+	}
 	if (argc == 0)
 		status |= cli_each_block("-", stdin, one_block, NULL);
 	for (i = 0; i < (size_t)argc; i++) {
@@ -280,7 +308,13 @@ main(int argc, char **argv)
 			strcat(input, " ");
 		strcat(input, argv[i]);
 	}
-	if (nrecs == 0) {
+	if (nconflicts > 0) {
+		/* Which of two blocks is the record, the fit cannot tell. */
+		cli_warn(input, "no fit: %zu peaks block%s of a record name "
+		    "read before, with other content", nconflicts,
+		    nconflicts == 1 ? "" : "s");
+		status = 1;
+	} else if (nrecs == 0) {
 		cli_warn(input, "no peaks blocks to fit");
 		status = 1;
 	} else if ((b = rail_fit(&opt.m.params, &fo, recs, nrecs)) == NULL) {
@@ -303,12 +337,15 @@ main(int argc, char **argv)
 		store = opt.store != NULL ? opt.store : opt.stream_store;
 		if (store != NULL && rail_block_set(b, "store", store) < 0)
 			status = 1;
-		if (!opt.no_store && store != NULL &&
-		    rail_store_put(store, b) < 0) {
+		/* Only -o stores: a trial fit does not replace the fit a
+		 * store holds because its stream names the store. */
+		if (opt.store != NULL && rail_store_put(opt.store, b) < 0) {
 			cli_warn(NULL, "record campaign: storing the fit: %s",
 			    rail_error());
 			status = 1;
-		}
+		} else if (opt.store == NULL && store != NULL && !opt.no_store)
+			cli_warn(input, "the fit is not stored (to keep it as "
+			    "the campaign's fit: -o %s)", store);
 		cli_write_block(b);
 		rail_block_free(b);
 	}
@@ -317,6 +354,7 @@ main(int argc, char **argv)
 		free((void *)recs[i].sd);
 	}
 	free(recs);
+	rail_blockset_free(seen);
 	cli_model_free(&opt.m);
 	free(fitlist);
 	free(input);
