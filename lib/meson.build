@@ -9,7 +9,7 @@ lib_inc = include_directories('.')
 # The sources by concept.  A new file goes in its concept's list.
 rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
   'sha256.c', 'digest.c', 'escape.c', 'atomicfile.c', 'utf8.c', 'files.c',
-  'names.c', 'xml.c', 'quantile.c', 'track.c')
+  'names.c', 'xml.c', 'quantile.c', 'track.c', 'ownkeys.c')
 rail_signal_src = files('recording.c', 'chanstat.c', 'sndio.c', 'spool.c', 'textread.c',
   'metafile.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c',
   'psdblock.c')

@@ -20,6 +20,7 @@
 
 #include "quantity.h"
 #include "rail.h"
+#include "stream.h"
 #include "textread.h"
 
 struct rail_metafile {
@@ -106,34 +107,177 @@ header_unit(char *h, char **unit)
 	return h;
 }
 
+/* Whether unit is one of speed ("km/h", "m/s"). */
+static int
+is_speed_unit(const char *unit)
+{
+	char q[64];
+	double v;
+	int ok;
+
+	snprintf(q, sizeof q, "1 %s", unit);
+	ok = rail_quantity_parse(q, "m/s", &v) == 0;
+	rail_error_clear();
+	return ok;
+}
+
 /*
- * The speed column however written: "Speed", "SPEED" (its unit in () or
- * [] already split off), "speed_kmh", "speed_mps" become the key "speed"
- * (in place), the suffix its unit when the header gives none.
+ * The speed column however written: "Speed", "SPEED", "Geschwindigkeit",
+ * "vitesse" (its unit in () or [] already split off), "v"
+ * with a unit, "speed_kmh", "v_mps" become the key "speed" (in place),
+ * the suffix its unit when the header gives none.  1 when it is one.
  */
-static void
+static int
 speed_key(char *name, char **unit)
 {
+	static const char *const names[] = { "speed", "train_speed", "geschwindigkeit", "geschw.", "geschw",
+		"zuggeschwindigkeit", "vitesse", "vitesse_du_train", "v", NULL };
 	static const struct {
 		const char *suffix, *unit;
 	} sfx[] = { { "_kmh", "km/h" }, { "_km/h", "km/h" }, { "_mps", "m/s" },
 		{ "_ms", "m/s" }, { "_m/s", "m/s" } };
-	size_t k;
+	size_t i, k, n;
+	int bare = *unit == NULL || **unit == '\0';
 
-	if (strncasecmp(name, "speed", 5) != 0)
-		return;
-	if (name[5] == '\0') {
-		strcpy(name, "speed");
-		return;
-	}
-	for (k = 0; k < sizeof sfx / sizeof sfx[0]; k++)
-		if (strcasecmp(name + 5, sfx[k].suffix) == 0 && (*unit == NULL ||
-		    **unit == '\0')) {
-			name[5] = '\0';
-			memcpy(name, "speed", 5);
-			*unit = (char *)sfx[k].unit;
-			return;
+	for (i = 0; names[i] != NULL; i++) {
+		n = strlen(names[i]);
+		if (strncasecmp(name, names[i], n) != 0)
+			continue;
+		/* "v" alone says nothing without a speed's unit. */
+		if (name[n] == '\0' && (n > 1 || (!bare && is_speed_unit(*unit)))) {
+			strcpy(name, "speed");
+			return 1;
 		}
+		for (k = 0; k < sizeof sfx / sizeof sfx[0]; k++)
+			if (strcasecmp(name + n, sfx[k].suffix) == 0 && bare) {
+				strcpy(name, "speed");
+				*unit = (char *)sfx[k].unit;
+				return 1;
+			}
+	}
+	return 0;
+}
+
+static int
+cmp_key(const void *a, const void *b)
+{
+	const char *const *x = a, *const *y = b;
+
+	return strcmp(*x, *y);
+}
+
+/* Two columns of one key: sorted, O(n log n) for a header of any width. */
+static int
+check_twice(const rail_metafile *m, long lineno)
+{
+	const char **k;
+	size_t i, n = 0;
+
+	if ((k = rail_calloc(m->ncols + 1, sizeof *k)) == NULL)
+		return -1;
+	for (i = 0; i < m->ncols; i++)
+		if (m->key[i] != NULL)
+			k[n++] = m->key[i];
+	qsort(k, n, sizeof *k, cmp_key);
+	for (i = 1; i < n; i++)
+		if (strcmp(k[i - 1], k[i]) == 0) {
+			rail_fail("line %ld: column '%s' twice", lineno, k[i]);
+			free(k);
+			return -1;
+		}
+	free(k);
+	return 0;
+}
+
+/*
+ * The header's n cells: the file, start and speed columns, the keys with
+ * their units.  speed_col: the speed column's name (without its unit,
+ * any case), or NULL to recognise it by its name.
+ */
+static int
+parse_header(rail_metafile *m, char **fld, size_t n, long lineno,
+    const char *speed_col)
+{
+	char *name, *unit, *p, *given;
+	const char *own;
+	size_t j;
+	int speed = -1, is_speed;
+
+	if (n > RAIL_METAFILE_MAX_COLUMNS)
+		return rail_fail("line %ld: %zu columns; a meta-file has at most "
+		    "%d", lineno, n, RAIL_METAFILE_MAX_COLUMNS);
+	m->ncols = n;
+	m->key = rail_calloc(m->ncols, sizeof *m->key);
+	m->hunit = rail_calloc(m->ncols, sizeof *m->hunit);
+	m->keycol = rail_calloc(m->ncols, sizeof *m->keycol);
+	if (m->key == NULL || m->hunit == NULL || m->keycol == NULL)
+		return -1;
+	m->fcol = 0;
+	for (j = 0; j < m->ncols; j++)
+		if (strcasecmp(fld[j], "file") == 0)
+			m->fcol = (int)j;
+	for (j = 0; j < m->ncols; j++) {
+		if ((given = rail_strdup(fld[j])) == NULL)
+			return -1;
+		name = header_unit(fld[j], &unit);
+		for (p = name; *p; p++)
+			if (*p == ' ')
+				*p = '_';
+		if (speed_col != NULL) {
+			is_speed = strcasecmp(name, speed_col) == 0 ||
+			    strcasecmp(given, speed_col) == 0;
+			if (is_speed)
+				strcpy(name, "speed");
+			else if (strcasecmp(name, "speed") == 0) {
+				rail_fail("line %ld: column '%s' is not the "
+				    "speed --meta-speed-column names: give it "
+				    "another name", lineno, given);
+				free(given);
+				return -1;
+			}
+		} else
+			is_speed = speed_key(name, &unit);
+		if (is_speed && (int)j != m->fcol) {
+			if (speed >= 0) {
+				rail_fail("line %ld: columns %d and %d ('%s') "
+				    "both give the speed; name the one with "
+				    "--meta-speed-column", lineno, speed + 1,
+				    (int)j + 1, given);
+				free(given);
+				return -1;
+			}
+			speed = (int)j;
+		}
+		if ((int)j == m->fcol) {
+			free(given);
+			continue;
+		}
+		if (strcasecmp(name, "start") == 0 && m->scol < 0) {
+			m->scol = (int)j;
+		} else if (*name == '\0' || strspn(name,
+		    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopq"
+		    "rstuvwxyz0123456789_.-") != strlen(name)) {
+			rail_fail("line %ld: column '%s' is not a metadata key "
+			    "(letters, digits, _ . -)", lineno, name);
+			free(given);
+			return -1;
+		} else if ((own = rail_stream_own_key(name)) != NULL) {
+			rail_fail("line %ld: column '%s' is a key written by %s: "
+			    "give the column another name", lineno, given, own);
+			free(given);
+			return -1;
+		} else
+			m->keycol[m->nkeys++] = (int)j;
+		free(given);
+		if ((m->key[j] = rail_strdup(name)) == NULL ||
+		    (unit != NULL && *unit != '\0' &&
+		    (m->hunit[j] = rail_strdup(unit)) == NULL))
+			return -1;
+	}
+	if (speed_col != NULL && speed < 0)
+		return rail_fail("line %ld: no column '%s' (--meta-speed-column)",
+		    lineno, speed_col);
+	return check_twice(m, lineno);
 }
 
 /* A number followed by something: a quantity with its unit. */
@@ -204,11 +348,17 @@ value(const char *cell, const char *unit, char delim)
 rail_metafile *
 rail_metafile_load(const char *path)
 {
+	return rail_metafile_open(path, NULL);
+}
+
+rail_metafile *
+rail_metafile_open(const char *path, const char *speed_col)
+{
 	FILE *f;
 	rail_metafile *m;
-	char *line = NULL, **fld = NULL, delim = ',', *name, *unit, *p;
+	char *line = NULL, **fld = NULL, delim = ',', *p;
 	char *u8 = NULL;
-	size_t cap = 0, fcap = 0, i, j, rcap = 0;
+	size_t cap = 0, fcap = 0, j, rcap = 0;
 	ssize_t len;
 	long lineno = 0;
 	int n, header = 1;
@@ -242,47 +392,8 @@ rail_metafile_load(const char *path)
 			    ',';
 			if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
 				goto badline;
-			m->ncols = (size_t)n;
-			m->key = rail_calloc(m->ncols, sizeof *m->key);
-			m->hunit = rail_calloc(m->ncols, sizeof *m->hunit);
-			m->keycol = rail_calloc(m->ncols, sizeof *m->keycol);
-			if (m->key == NULL || m->hunit == NULL || m->keycol == NULL)
+			if (parse_header(m, fld, (size_t)n, lineno, speed_col) < 0)
 				goto fail;
-			m->fcol = 0;
-			for (j = 0; j < m->ncols; j++)
-				if (strcasecmp(fld[j], "file") == 0)
-					m->fcol = (int)j;
-			for (j = 0; j < m->ncols; j++) {
-				name = header_unit(fld[j], &unit);
-				for (p = name; *p; p++)
-					if (*p == ' ')
-						*p = '_';
-				speed_key(name, &unit);
-				if ((int)j == m->fcol)
-					continue;
-				if (strcasecmp(name, "start") == 0 && m->scol < 0) {
-					m->scol = (int)j;
-				} else if (*name == '\0' || strspn(name,
-				    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopq"
-				    "rstuvwxyz0123456789_.-") != strlen(name)) {
-					rail_fail("line %ld: column '%s' is not a "
-					    "metadata key (letters, digits, _ . -)",
-					    lineno, name);
-					goto fail;
-				} else
-					m->keycol[m->nkeys++] = (int)j;
-				if ((m->key[j] = rail_strdup(name)) == NULL ||
-				    (unit != NULL && *unit != '\0' &&
-				    (m->hunit[j] = rail_strdup(unit)) == NULL))
-					goto fail;
-				for (i = 0; i < j; i++)
-					if (m->key[i] != NULL &&
-					    strcmp(m->key[i], name) == 0) {
-						rail_fail("line %ld: column '%s' twice",
-						    lineno, name);
-						goto fail;
-					}
-			}
 			header = 0;
 			continue;
 		}
@@ -321,6 +432,17 @@ rail_metafile_load(const char *path)
 			if ((m->cell[m->nrows - 1][j] = value(fld[j],
 			    (int)j == m->fcol ? NULL : m->hunit[j], delim)) == NULL)
 				goto fail;
+			/* No value the stream cannot carry (rail-stream(5)). */
+			if (m->key[j] != NULL && (int)j != m->scol &&
+			    rail_stream_meta_line(m->key[j],
+			    m->cell[m->nrows - 1][j]) > RAIL_STREAM_MAX_LINE) {
+				rail_fail("line %ld, column '%s': a value of %zu "
+				    "bytes, longer than a stream line holds (%u "
+				    "bytes)", lineno, m->key[j],
+				    strlen(m->cell[m->nrows - 1][j]),
+				    RAIL_STREAM_MAX_LINE);
+				goto fail;
+			}
 		}
 		if (m->cell[m->nrows - 1][m->fcol] == NULL) {
 			rail_fail("line %ld: no file named", lineno);

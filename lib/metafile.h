@@ -14,8 +14,12 @@
  * a row then matches the record whose span [start_s, end_s] contains it.
  * Every other column is a metadata key (blanks become '_'), its cells the
  * values, with the header's unit ("speed [km/h]") appended to a cell that
- * has none; an empty cell sets nothing.  A speed must carry a unit, in
- * the header or the cell.
+ * has none; an empty cell sets nothing.  The speed column ("speed",
+ * "Geschwindigkeit", "vitesse", "v [km/h]", "speed_kmh", ...) becomes
+ * the key "speed"; a speed must carry a unit, in the header or the cell.
+ * A column may not be a key the tools write themselves
+ * (rail_stream_own_key), and no value may make a stream line longer than
+ * RAIL_STREAM_MAX_LINE; at most RAIL_METAFILE_MAX_COLUMNS columns.
  */
 #ifndef RAIL_METAFILE_H
 #define RAIL_METAFILE_H
@@ -24,8 +28,14 @@
 
 typedef struct rail_metafile rail_metafile;
 
+/* As many columns as a text table may have. */
+#define RAIL_METAFILE_MAX_COLUMNS 4096
+
 /* Read the table at path; NULL with a message ("line 3: ..."). */
 rail_metafile *rail_metafile_load(const char *path);
+/* The same, the speed in the column named speed_col (its header without
+ * the unit, any case) when not NULL, rather than the one recognised. */
+rail_metafile *rail_metafile_open(const char *path, const char *speed_col);
 void rail_metafile_free(rail_metafile *m);
 
 size_t rail_metafile_rows(const rail_metafile *m);

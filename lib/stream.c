@@ -224,6 +224,19 @@ find_meta(const rail_block *b, const char *key)
 	return NULL;
 }
 
+size_t
+rail_stream_meta_line(const char *key, const char *value)
+{
+	const unsigned char *p = (const unsigned char *)value;
+	size_t n = strlen(key) + 4, i, len = strlen(value);
+
+	/* As put_value escapes: control bytes, '%', a space at either end. */
+	for (i = 0; i < len; i++)
+		n += p[i] < 0x20 || p[i] == 0x7f || p[i] == '%' ||
+		    (p[i] == ' ' && (i == 0 || i + 1 == len)) ? 3 : 1;
+	return n;
+}
+
 static int
 block_set(rail_block *b, const char *key, const char *value)
 {
@@ -237,6 +250,11 @@ block_set(rail_block *b, const char *key, const char *value)
 	/* Any text: the writer escapes what would break its line. */
 	if (value == NULL)
 		return rail_fail("metadata %s: no value", key);
+	/* No line a reader would refuse. */
+	if (rail_stream_meta_line(key, value) > RAIL_STREAM_MAX_LINE)
+		return rail_fail("metadata %s: a value of %zu bytes makes a "
+		    "stream line longer than %u bytes", key, strlen(value),
+		    RAIL_STREAM_MAX_LINE);
 	if ((v = rail_strdup(value)) == NULL)
 		return -1;
 	if ((m = find_meta(b, key)) != NULL) {

@@ -51,6 +51,16 @@ const char *rail_block_meta_key(const rail_block *b, size_t i);
 const char *rail_block_meta_value(const rail_block *b, size_t i);
 /* Copy every metadata entry of src into dst (replacing equal keys). */
 int rail_block_inherit(rail_block *dst, const rail_block *src);
+/*
+ * Whether key is one the tools write themselves (lib/ownkeys.c): its
+ * writer ("railmatch", "the store", "the tools (a digest)"), else NULL.  A user's key
+ * (--meta, a meta-file's column) that is one is refused, so that no tool
+ * replaces it downstream (SPEC §6).
+ */
+const char *rail_stream_own_key(const char *key);
+/* The bytes of the line "# key: value" as the writer escapes it, without
+ * its newline; rail_block_set refuses one beyond RAIL_STREAM_MAX_LINE. */
+size_t rail_stream_meta_line(const char *key, const char *value);
 
 /* Columns; their data are stored column by column (contiguous). */
 int rail_block_add_column(rail_block *b, const char *name, const char *unit);

@@ -56,7 +56,7 @@ static struct {
 	double confidence;
 	char **meta;
 	size_t nmeta;
-	const char *meta_file;
+	const char *meta_file, *meta_speed_col;
 	rail_metafile *mf;
 	double speed;
 	int has_speed;
@@ -69,15 +69,6 @@ static struct {
 static const char *detrend_names[] = { "none", "constant", "linear" };
 static const char *scaling_names[] = { "density", "spectrum" };
 static const char *average_names[] = { "mean", "median" };
-
-/* Keys railwelch writes itself; --meta may not set them. */
-static const char *own_keys[] = { "table", "record", "columns", "units",
-	"source", "source_path", "channel", "fs_hz", "n_samples", "start_s",
-	"end_s", "unit",
-	"scale", "window", "nperseg", "noverlap", "nfft", "detrend", "scaling",
-	"average", "n_segments", "enbw_hz", "dof", "confidence",
-	"source_sha256", "store", "speed_mps", "channel_name", "channel_unit",
-	"time_origin", "passage", NULL };
 
 static int clean_name(const char *name, char *out, size_t size);
 
@@ -97,6 +88,7 @@ usage(void)
 "                 [--noverlap N] [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
 "                 [--confidence P] [--meta KEY=VALUE] [--meta-file FILE]\n"
+"                 [--meta-speed-column NAME]\n"
 "                 [--stdin-max SIZE] [-o STORE.h5] [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
@@ -133,6 +125,8 @@ usage(void)
 "                          speed_mps)\n"
 "      --meta-file FILE    metadata per recording from a CSV/TSV table: a\n"
 "                          column file, optional start, other columns as keys\n"
+"      --meta-speed-column NAME  the meta-file's speed column (default: the\n"
+"                          one named speed, Geschwindigkeit, vitesse, ...)\n"
 "      --stdin-max SIZE    copy at most SIZE bytes of stdin (k, M, G, T:\n"
 "                          powers of 1024; default 32G)\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
@@ -173,8 +167,8 @@ pick(const char *opt, const char *arg, const char **names, int n)
 static void
 add_meta(const char *arg)
 {
-	const char *eq = strchr(arg, '=');
-	size_t k, i;
+	const char *eq = strchr(arg, '='), *own;
+	size_t k;
 	char key[128];
 
 	if (eq == NULL || eq == arg || (size_t)(eq - arg) >= sizeof key)
@@ -187,9 +181,9 @@ add_meta(const char *arg)
 	    "abcdefghijklmnopqrstuvwxyz0123456789_.-") != k)
 		cli_usage_error("--meta: bad key '%s' (letters, digits, _ . -)",
 		    key);
-	for (i = 0; own_keys[i] != NULL; i++)
-		if (strcmp(key, own_keys[i]) == 0)
-			cli_usage_error("--meta: '%s' is written by railwelch", key);
+	if ((own = rail_stream_own_key(key)) != NULL)
+		cli_usage_error("--meta: '%s' is a key written by %s: give it "
+		    "another name", key, own);
 	if (strchr(eq + 1, '\n') != NULL)
 		cli_usage_error("--meta: the value of '%s' has a newline", key);
 	if (strcmp(key, "speed") == 0) {
@@ -230,14 +224,8 @@ load_meta_file(int argc, char **argv)
 	size_t i, k;
 	int a, b;
 
-	if ((o.mf = rail_metafile_load(o.meta_file)) == NULL)
+	if ((o.mf = rail_metafile_open(o.meta_file, o.meta_speed_col)) == NULL)
 		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
-	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
-		for (i = 0; own_keys[i] != NULL; i++)
-			if (strcmp(rail_metafile_key(o.mf, k), own_keys[i]) == 0)
-				cli_usage_error("--meta-file %s: column '%s' is "
-				    "written by railwelch", o.meta_file,
-				    own_keys[i]);
 	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
 		if (strcmp(rail_metafile_key(o.mf, k), "speed") == 0)
 			break;
@@ -1071,7 +1059,8 @@ main(int argc, char **argv)
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
 		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
-		O_META_FILE, O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY };
+		O_META_FILE, O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY,
+		O_META_SPEED };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -1084,6 +1073,7 @@ main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ "meta", required_argument, NULL, O_META },
 		{ "meta-file", required_argument, NULL, O_META_FILE },
+		{ "meta-speed-column", required_argument, NULL, O_META_SPEED },
 		{ "nfft", required_argument, NULL, O_NFFT },
 		{ "noverlap", required_argument, NULL, O_NOVERLAP },
 		{ "nperseg", required_argument, NULL, O_NPERSEG },
@@ -1167,6 +1157,12 @@ main(int argc, char **argv)
 			break;
 		case O_META_FILE:
 			o.meta_file = optarg;
+			break;
+		case O_META_SPEED:
+			if (*optarg == '\0')
+				cli_usage_error("--meta-speed-column: an empty "
+				    "name");
+			o.meta_speed_col = optarg;
 			break;
 		case O_NFFT:
 			o.nfft = (size_t)cli_long("--nfft", optarg, 1, 1L << 30);
@@ -1281,6 +1277,8 @@ main(int argc, char **argv)
 		argc = 1;
 		argv = (char **)&defpath;
 	}
+	if (o.meta_speed_col != NULL && o.meta_file == NULL)
+		cli_usage_error("--meta-speed-column needs --meta-file");
 	if (o.meta_file != NULL)
 		load_meta_file(argc, argv);
 	for (i = 0; i < argc; i++) {

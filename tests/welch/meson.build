@@ -18,7 +18,8 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_lossy', 'cli'], ['welch_units', 'cli'],
              ['welch_loggers', 'scipy'], ['welch_metafile', 'cli'],
              ['welch_stdin', 'cli'], ['welch_extremes', 'scipy'],
-             ['welch_calibration', 'scipy']]
+             ['welch_calibration', 'scipy'],
+             ['welch_metafile_limits', 'cli']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
@@ -28,6 +29,12 @@ test('welch_recipes', python, args : files('welch_recipes.py'),
   depends : [tools['railwelch'], tools['railsynth'], tools['railpeaks'],
     tools['railmatch'], tools['railstore']], env : test_env,
   protocol : 'tap', suite : ['cli', 'welch'], timeout : 300)
+# Keys a user brings never collide with the tools' own (issue 26.2).
+test('welch_ownkeys', python, args : files('welch_ownkeys.py'),
+  depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch'],
+    tools['railfit'], tools['railstore'], tools['railsynth']],
+  env : test_env,
+  protocol : 'tap', suite : ['scipy', 'welch'], timeout : 300)
 test('welch_passages', python, args : files('welch_passages.py'),
   depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch']],
   env : test_env, protocol : 'tap', suite : ['scipy', 'welch'],

@@ -84,7 +84,7 @@ cases = [
     ("bad confidence", ["--confidence", "1.5", good], None, 2, "--confidence"),
     ("bad quantity", ["--rate", "10kg", good], None, 2, "--rate"),
     ("--meta without =", ["--meta", "speed", good], None, 2, "--meta"),
-    ("--meta of an own key", ["--meta", "fs_hz=3", good], None, 2, "written by railwelch"),
+    ("--meta of an own key", ["--meta", "fs_hz=3", good], None, 2, "a key written by railwelch"),
     ("--meta speed not a speed", ["--meta", "speed=3kg", good], None, 2, "speed"),
     ("scale count", ["-c", "1", "--scale", "1,2", good], None, 2, "--scale"),
 ]

@@ -49,7 +49,7 @@ def by_source(blocks):
 # ---- rows in any order, named four ways, units in header or cell ----
 with open("speeds.csv", "w") as f:
     f.write("# campaign Br\u00fccke 7, 14 May 2024\n")
-    f.write("file,speed [km/h],train,axles\n")
+    f.write("file,speed [km/h],train_name,axles\n")
     f.write("r05.csv,100,S-Bahn 423,16\n")           # base name
     f.write("r03,72 m/s,\"IC, Wagen 5\",\n")         # stem; unit in the cell
     f.write("./runs/r01.wav,60,ICE 3,32\n")          # relative, with ./
@@ -65,10 +65,10 @@ for src, v in want.items():
     got = float(s[src].meta.get("speed_mps", "nan")) if src in s else None
     t.ok(got is not None and abs(got - v) <= 1e-12 * v,
          "%s: speed_mps %.6g" % (src, v), got)
-t.ok(s["runs/r03.wav"].meta.get("train") == "IC, Wagen 5" and
+t.ok(s["runs/r03.wav"].meta.get("train_name") == "IC, Wagen 5" and
      "axles" not in s["runs/r03.wav"].meta and
      s["runs/r01.wav"].meta.get("axles") == "32" and
-     s["runs/r05.csv"].meta.get("train") == "S-Bahn 423",
+     s["runs/r05.csv"].meta.get("train_name") == "S-Bahn 423",
      "other columns as metadata; quoted cell with a comma; empty cell sets "
      "nothing", [x.meta for x in b])
 # Downstream: railpeaks and railmatch see each speed.
@@ -96,12 +96,12 @@ t.ok(st == 0 and len(b) == 1 and float(b[0].meta["speed_mps"]) == 16.5,
 
 # ---- --meta overrides the file ----
 p = run(["railwelch", "--nperseg", "1024", "--meta-file", "speeds.csv",
-         "--meta", "speed=90km/h", "--meta", "train=X", "runs/r01.wav"])
+         "--meta", "speed=90km/h", "--meta", "train_name=X", "runs/r01.wav"])
 b = parse_stream(p.stdout)
 t.ok(p.returncode == 0 and len(b) == 1 and
      abs(float(b[0].meta["speed_mps"]) - 25) < 1e-12 and
-     b[0].meta["train"] == "X" and b[0].meta["speed"] == "90km/h" and
-     b[0].meta["axles"] == "32", "--meta speed and train override the row, "
+     b[0].meta["train_name"] == "X" and b[0].meta["speed"] == "90km/h" and
+     b[0].meta["axles"] == "32", "--meta speed and train_name override the row, "
      "the other columns stay", b[0].meta if b else p.stderr)
 
 # ---- a recording without a row: a warning ----
@@ -118,7 +118,8 @@ cases = [
     ("file,speed\nr01.wav,60\n", "line 2: speed '60' has no unit: give a "
      "unit: 60km/h or 16.7m/s"),
     ("file,speed [kg]\nr01.wav,60\n", "line 2: speed:"),
-    ("file,fs_hz\nr01.wav,3\n", "column 'fs_hz' is written by railwelch"),
+    ("file,fs_hz\nr01.wav,3\n", "column 'fs_hz' is a key written by "
+     "railwelch: give the column another name"),
     ("file,sp/eed\nr01.wav,3\n", "column 'sp/eed' is not a metadata key"),
     ("file,speed\n\"r01.wav,60 km/h\n", "line 2: a quote is not closed"),
     ("file,a\nr01.wav,1,2\n", "line 2: 3 cells, the header has 2"),
@@ -167,7 +168,7 @@ for hdr, cell, mps in (("Speed (km/h)", "72", 20.0), ("SPEED [km/h]", "72",
          "speed column '%s': speed_mps %g" % (hdr, mps),
          (st, err, b[0].meta if b else None))
 with open("nospeed.csv", "w") as f:
-    f.write("file,train\nr01.wav,ICE 3\n")
+    f.write("file,train_name\nr01.wav,ICE 3\n")
 st, b, err = welch(["--meta-file", "nospeed.csv", "runs/r01.wav"])
 t.ok(st == 0 and len(b) == 1 and err.startswith(
      "railwelch: nospeed.csv: no speed column") and

@@ -175,12 +175,12 @@ t.ok(b"no pass-by" in pr.stderr, "--passage in a span of noise only: %s" %
      pr.stderr.decode().strip())
 
 # Metadata, in the order of the vocabulary, and --meta.
-blocks, _ = tool(["--meta", "speed=60km/h", "--meta", "train=B7"], path)
+blocks, _ = tool(["--meta", "speed=60km/h", "--meta", "train_name=B7"], path)
 m = blocks[0].meta
 order = ["table", "record", "source", "source_path", "channel", "fs_hz", "n_samples",
          "start_s", "end_s", "unit", "scale", "window", "nperseg", "noverlap",
          "nfft", "detrend", "scaling", "average", "n_segments", "enbw_hz",
-         "dof", "confidence", "speed", "train", "speed_mps"]
+         "dof", "confidence", "speed", "train_name", "speed_mps"]
 t.ok(list(m.keys()) == order, "metadata keys in order", list(m.keys()))
 t.ok(m.get("source_path") == os.path.realpath(path),
      "source_path is the canonical path of the source", m.get("source_path"))
