@@ -370,6 +370,33 @@ rail_signal_unit(const char *s, double *factor, char *si, size_t size)
 	return si_name(&d, si, size);
 }
 
+const char *
+rail_unit_quantity(const char *si)
+{
+	static const char *const q[][2] = {
+		{ "m s-2", "acceleration" }, { "m s-1", "velocity" },
+		{ "m", "displacement" }, { "N", "force" }, { "Pa", "pressure" },
+		{ "1", "strain" }, { "V", "voltage" },
+	};
+	size_t i;
+
+	for (i = 0; i < sizeof q / sizeof q[0]; i++)
+		if (strcmp(si, q[i][0]) == 0)
+			return q[i][1];
+	return NULL;
+}
+
+/* "ms-2" and "ms^-1" read as milliseconds: per metre and second was
+ * meant, as Bruel & Kjaer data sheets write "mV/ms-2". */
+static int
+reads_milliseconds(const char *per)
+{
+	while (*per == ' ' || *per == '(' || *per == '[')
+		per++;
+	return strncmp(per, "ms", 2) == 0 && (per[2] == '-' ||
+	    (per[2] == '^' && per[3] == '-'));
+}
+
 int
 rail_sensitivity_parse(const char *s, double *v, char *si, size_t size)
 {
@@ -391,6 +418,20 @@ rail_sensitivity_parse(const char *s, double *v, char *si, size_t size)
 		    "100mV/gn)", s, rail_error());
 	if (rail_signal_unit(slash + 1, &per, si, size) < 0)
 		return rail_fail("sensitivity '%s': %s", s, rail_error());
+	/* Volts per a quantity a rail sensor measures, or it is a typo that
+	 * scales the PSD by powers of ten ("mV/ms-2" is per ms^-2). */
+	if (rail_unit_quantity(si) == NULL) {
+		if (reads_milliseconds(slash + 1))
+			return rail_fail("sensitivity '%s': per '%s' reads as "
+			    "%s ('ms' is milliseconds), which is no quantity a "
+			    "rail sensor measures: for metres per second "
+			    "squared write %s/(m s-2) or %s/(m/s2)", s,
+			    slash + 1, si, num, num);
+		return rail_fail("sensitivity '%s': per '%s' reads as %s, which "
+		    "is no quantity a rail sensor measures (acceleration m s-2, "
+		    "velocity m s-1, displacement m, force N, pressure Pa, "
+		    "strain 1, voltage V)", s, slash + 1, si);
+	}
 	if (!(volts > 0))
 		return rail_fail("sensitivity '%s' must be positive", s);
 	/* volts / (1 unit) = volts / (per SI units) */

@@ -33,6 +33,14 @@ int rail_signal_unit(const char *s, double *factor, char *si, size_t size);
  * after the first '/') gives si; *v in V per SI unit.  0, or -1.
  */
 int rail_sensitivity_parse(const char *s, double *v, char *si, size_t size);
+/*
+ * The quantity a rail sensor measures in the SI unit si (as
+ * rail_signal_unit writes it): "acceleration" (m s-2), "velocity",
+ * "displacement", "force", "pressure", "strain" (1), "voltage"; NULL for
+ * any other unit ("s-2": a typo such as "ms-2" for "m s-2").  A
+ * sensitivity must be per one of them.
+ */
+const char *rail_unit_quantity(const char *si);
 
 /*
  * A speed, which must have a unit ("60km/h", "16.7m/s"): nothing tells

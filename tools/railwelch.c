@@ -900,6 +900,14 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			continue;
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
+		if (rail_unit_quantity(cal_unit[j]) == NULL)
+			cli_warn(name, "channel %d: the samples are in %s, no "
+			    "quantity a rail sensor measures (acceleration m "
+			    "s-2, velocity m s-1, displacement m, force N, "
+			    "pressure Pa, strain 1, voltage V)%s", ch,
+			    cal_unit[j], strncmp(cal_unit[j], "s-", 2) == 0 ?
+			    "; 'ms' is milliseconds: for metres per second "
+			    "write 'm s-2', 'm/s2'" : "");
 		if (st.clip_max || st.clip_min)
 			warn_clipping(name, ch, &st, fs, cal_unit[j]);
 		/* (Samples out of the range of doubles' squares fail below.) */

@@ -168,4 +168,54 @@ st, b, err = welch(["-q", "--sensitivity", "100mV/gn,50mV/gn",
                     "header_mv.csv"])
 t.ok(st == 1 and "--sensitivity: 2 values for 1 channel\n" in err,
      "2 sensitivities for 1 channel: '1 channel'", err)
+
+# ---- per a quantity no rail sensor measures (issue 23.3) ----
+# Bruel & Kjaer data sheets write "10.2 mV/ms-2"; read as units, ms-2 is
+# per millisecond squared (s-2, a PSD 10^12 too high), so it is refused,
+# saying the reading and what to write.
+for sens, reading, hint in (
+        ("10.2mV/ms-2", "s-2", "('ms' is milliseconds), which is no "
+         "quantity a rail sensor measures: for metres per second squared "
+         "write 10.2mV/(m s-2) or 10.2mV/(m/s2)"),
+        ("10.2mV/ms^-2", "s-2", "('ms' is milliseconds)"),
+        ("1V/s", "s", "which is no quantity a rail sensor measures "
+         "(acceleration m s-2, velocity m s-1, displacement m, force N, "
+         "pressure Pa, strain 1, voltage V)"),
+        ("1V/Hz", "s-1", "which is no quantity")):
+    p = run(["railwelch", "--full-scale", "5V", "--sensitivity", sens,
+             "logger.wav"], timeout=60)
+    err = p.stderr.decode()
+    t.ok(p.returncode == 2 and p.stdout == b"" and err.startswith(
+         "railwelch: --sensitivity: sensitivity '%s': per '%s' reads as %s" %
+         (sens, sens.split("/", 1)[1], reading)) and hint in err,
+         "--sensitivity %s: refused, read as %s" % (sens, reading), err)
+# What it means, written as units: the PSD in m s-2, scipy's of volts over
+# 10.2 mV per m s-2; a velocity sensor's mV/(mm/s) in m s-1; no warning.
+for sens, k, unit in (("10.2mV/(m s-2)", 0.0102, "m s-2"),
+                      ("10.2mV/(m/s2)", 0.0102, "m s-2"),
+                      ("20mV/(mm/s)", 20.0, "m s-1")):
+    st, b, err = welch(["--full-scale", "5V", "--sensitivity", sens,
+                        "-c", "1", "logger.wav"])
+    if t.ok(st == 0 and len(b) == 1 and err == "" and
+            b[0].meta["unit"] == unit, "--sensitivity %s: %s, no warning" %
+            (sens, unit), (st, err)):
+        f, pw = signal.welch(v_read[:, 0] / k, fs=FS, nperseg=2048)
+        t.close(b[0].col("psd"), pw, 1e-9, "--sensitivity %s: scipy's PSD "
+                "of volts / %g" % (sens, k), atol=1e-12 * pw.max())
+# A signal whose unit is none of those quantities is warned about.
+with open("header_ms.csv", "w") as f:
+    f.write("time [s],a [ms-2]\n")
+    for i in range(n):
+        f.write("%.6f,%.6f\n" % (i / FS, volts[i, 0]))
+st, b, err = welch(["header_ms.csv"])
+t.ok(st == 0 and len(b) == 1 and b[0].meta["unit"] == "s-2" and err ==
+     "railwelch: header_ms.csv: channel 1: the samples are in s-2, no "
+     "quantity a rail sensor measures (acceleration m s-2, velocity m s-1, "
+     "displacement m, force N, pressure Pa, strain 1, voltage V); 'ms' is "
+     "milliseconds: for metres per second write 'm s-2', 'm/s2'\n",
+     "a header unit ms-2 (s-2): warned", err)
+st, b, err = welch(["--scale", "2", "--unit", "Hz", "logger.wav"])
+t.ok(st == 0 and len(b) == 2 and err.count("the samples are in s-1, no "
+     "quantity a rail sensor measures") == 2,
+     "--unit Hz: each channel warned", err)
 t.done()
