@@ -49,7 +49,7 @@ static struct {
 	int has_end, passage, passages;
 	char window[80];
 	size_t nperseg, noverlap, nfft;
-	int noverlap_set, nfft_set;
+	int nperseg_set, noverlap_set, nfft_set;
 	rail_detrend detrend;
 	rail_scaling scaling;
 	rail_average average;
@@ -114,7 +114,8 @@ usage(void)
 "                          nuttall, flattop, boxcar, bartlett, triang, cosine,\n"
 "                          bohman, parzen, barthann, tukey:ALPHA, kaiser:BETA,\n"
 "                          gaussian:STD\n"
-"      --nperseg N         samples per segment (default 2048)\n"
+"      --nperseg N         samples per segment (default: bins of about 5 Hz,\n"
+"                          2048 at 10 kHz, 8192 at 51.2 kHz)\n"
 "      --noverlap N        overlap (default nperseg/2)\n"
 "      --nfft N            FFT length, zero padding (default nperseg)\n"
 "      --detrend D         constant (default), linear or none\n"
@@ -770,6 +771,53 @@ out:
 }
 
 /*
+ * The segment at sample rate fs: --nperseg, or by default the power of
+ * two nearest fs / 5 Hz but at least 2048 (2048 from 7.2 to 14.5 kHz, as
+ * at 10 kHz; 8192 at 44.1 to 51.2 kHz), so that bins are about 5 Hz wide
+ * at any rate and no narrow resonance is smeared into 25 Hz bins.
+ * --noverlap (default half the segment) and --nfft (default the segment)
+ * as given.  Bins wider than 10 Hz are warned about.
+ */
+static int
+segment(double fs, rail_welch_opts *wo)
+{
+	size_t n = 2048;
+
+	if (o.nperseg_set)
+		n = o.nperseg;
+	else
+		while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
+			n *= 2;
+	wo->nperseg = n;
+	wo->noverlap = o.noverlap_set ? o.noverlap : n / 2;
+	wo->nfft = o.nfft_set ? o.nfft : n;
+	if (wo->noverlap >= n)
+		return rail_fail("--noverlap %zu must be less than nperseg %zu "
+		    "(the default at %g Hz)", wo->noverlap, n, fs);
+	if (wo->nfft < n)
+		return rail_fail("--nfft %zu must be at least nperseg %zu (the "
+		    "default at %g Hz)", wo->nfft, n, fs);
+	return 0;
+}
+
+/* Bins wider than 10 Hz (a --nperseg short for the rate), once a file. */
+static void
+coarse_bins(const char *name, double fs, size_t nperseg)
+{
+	static const char *said;
+	size_t n = 2048;
+
+	if (o.quiet || said == name || !(fs / (double)nperseg > 10))
+		return;
+	said = name;
+	while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
+		n *= 2;
+	cli_warn(name, "bins of %.3g Hz (nperseg %zu at %g Hz): a resonance a "
+	    "few bins wide loses its prominence; --nperseg %zu gives about "
+	    "5 Hz", fs / (double)nperseg, nperseg, fs, n);
+}
+
+/*
  * The PSDs of the gated span [first, last) of r, one block per selected
  * channel; label names a pass-by of --passages (else NULL).  -1 with a
  * message when nothing could be done, 1 when a failure was reported but
@@ -800,18 +848,17 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	struct stat sb;
 	rail_block *b = NULL;
 
+	rail_welch_opts_init(&wo);
+	if (segment(fs, &wo) < 0)
+		goto out;
 	/* Memory follows the recording: no segment longer than it is made. */
 	if (frames >= 0 && (last < 0 || last > frames ? frames : last) - first <
-	    (int64_t)o.nperseg) {
+	    (int64_t)wo.nperseg) {
 		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
 		    (long long)((last < 0 || last > frames ? frames : last) -
-		    first), o.nperseg);
+		    first), wo.nperseg);
 		goto out;
 	}
-	rail_welch_opts_init(&wo);
-	wo.nperseg = o.nperseg;
-	wo.noverlap = o.noverlap;
-	wo.nfft = o.nfft;
 	wo.window_name = o.window;
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
@@ -891,10 +938,11 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	}
 	if (rail_welch_nsegments(w[0]) == 0) {
 		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
-		    (long long)nread, o.nperseg);
+		    (long long)nread, wo.nperseg);
 		goto out;
 	}
 	/* Warnings once the whole input is known to be good. */
+	coarse_bins(name, fs, wo.nperseg);
 	for (j = 0; j < nsel && !o.quiet; j++) {
 		if (bad[j])
 			continue;
@@ -1182,6 +1230,7 @@ main(int argc, char **argv)
 			o.noverlap_set = 1;
 			break;
 		case O_NPERSEG:
+			o.nperseg_set = 1;
 			o.nperseg = (size_t)cli_long("--nperseg", optarg, 1,
 			    1L << 30);
 			break;
@@ -1247,14 +1296,16 @@ main(int argc, char **argv)
 	}
 	argc -= optind;
 	argv += optind;
+	/* Without --nperseg the segment follows each file's rate (segment):
+	 * at least 2048. */
 	if (!o.noverlap_set)
 		o.noverlap = o.nperseg / 2;
-	if (o.noverlap >= o.nperseg)
+	if (o.noverlap >= o.nperseg && o.nperseg_set)
 		cli_usage_error("--noverlap %zu must be less than --nperseg %zu",
 		    o.noverlap, o.nperseg);
 	if (!o.nfft_set)
 		o.nfft = o.nperseg;
-	if (o.nfft < o.nperseg)
+	if (o.nfft < o.nperseg && o.nperseg_set)
 		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
 		    o.nfft, o.nperseg);
 	if (o.passage && o.passages)

@@ -35,7 +35,7 @@ def write(fmt, name):
 
 
 def welch(args, stdin=None):
-    p = run(["railwelch", "--nperseg", "1024"] + args, input=stdin,
+    p = run(["railwelch", "--nperseg", "8192"] + args, input=stdin,
             timeout=60)
     return p.returncode, p.stdout, p.stderr.decode(errors="replace")
 
@@ -78,7 +78,7 @@ for fmt, name, codec in LOSSY:
 # The lossless codecs are read sample for sample: 16-bit values k are
 # written exactly, read as k / 32768.
 k16 = np.round(x * 32767)
-ref = signal.welch(k16 / 32768, fs=FS, nperseg=1024)[1]
+ref = signal.welch(k16 / 32768, fs=FS, nperseg=8192)[1]
 for fmt, name in (("flac16", "l.flac"), ("alac16", "l.caf"),
                   ("dwvw16", "l.aiff")):
     p = subprocess.run([helper, "write", fmt, name, str(FS), "1"],

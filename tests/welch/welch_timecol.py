@@ -23,7 +23,6 @@ tmp = tempfile.mkdtemp(prefix="welch-timecol-")
 os.chdir(tmp)
 rng = np.random.default_rng(17)
 N = 30000
-NPERSEG = 2048
 MSG = re.compile(r"railwelch: (\S+): line (\d+): time column not evenly "
                  r"spaced \(step (\S+) s, expected (\S+) s")
 
@@ -35,8 +34,17 @@ def write(name, times, values, tfmt):
             f.write((tfmt + ",%.6f\n") % (ti, v))
 
 
+def nperseg(fs):
+    """railwelch's default segment (railwelch(1)): the power of two
+    nearest fs / 5 Hz, at least 2048."""
+    n = 2048
+    while n * np.sqrt(2) <= fs / 5:
+        n *= 2
+    return n
+
+
 def welch(args):
-    p = run(["railwelch", "--nperseg", str(NPERSEG)] + args, timeout=120)
+    p = run(["railwelch"] + args, timeout=120)
     return p.returncode, p.stdout, p.stderr.decode(errors="replace")
 
 
@@ -53,7 +61,7 @@ def against_scipy(out, name, fs, desc):
     t.ok(float(b[0].meta["fs_hz"]) == fs,
          "%s: fs_hz is exactly %g" % (desc, fs), b[0].meta["fs_hz"])
     x = np.loadtxt(name, delimiter=",", skiprows=1)[:, 1]
-    f, p = signal.welch(x, fs=fs, nperseg=NPERSEG)
+    f, p = signal.welch(x, fs=fs, nperseg=nperseg(fs))
     t.close(b[0].col("freq_hz"), f, 1e-12, "%s: frequencies as scipy's "
             "at fs=%g" % (desc, fs))
     t.close(b[0].col("psd"), p, 1e-9, "%s: PSD as scipy's" % desc,
