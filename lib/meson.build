@@ -9,9 +9,10 @@ lib_inc = include_directories('.')
 # The sources by concept.  A new file goes in its concept's list.
 rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
   'sha256.c', 'digest.c', 'escape.c', 'atomicfile.c', 'utf8.c', 'files.c',
-  'names.c', 'xml.c', 'quantile.c', 'track.c', 'ownkeys.c')
+  'names.c', 'xml.c', 'quantile.c', 'track.c', 'ownkeys.c',
+  'nfc.c')
 rail_signal_src = files('recording.c', 'chanstat.c', 'sndio.c', 'spool.c', 'textread.c',
-  'metafile.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c',
+  'metafile.c', 'metafile_match.c', 'passage.c', 'window.c', 'welch.c', 'peaks.c',
   'psdblock.c')
 rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
   'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c',

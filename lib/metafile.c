@@ -22,17 +22,8 @@
 #include "rail.h"
 #include "stream.h"
 #include "textread.h"
+#include "metafile_int.h"
 
-struct rail_metafile {
-	size_t ncols, nrows, nkeys;
-	int fcol, scol;		/* file and start columns (scol -1: none) */
-	int *keycol;		/* the column of each key */
-	char **key, **hunit;	/* per column: key and header unit */
-	char ***cell;		/* cell[row][col], NULL when empty */
-	long *line;
-	double *speed;
-	unsigned char *seen;	/* per row: 1 its file was read, 2 it matched */
-};
 
 /* Split s in place; quotes removed.  The count, or -1 with an unclosed
  * quote. */
@@ -124,12 +115,14 @@ is_speed_unit(const char *unit)
 /*
  * The speed column however written: "Speed", "SPEED", "Geschwindigkeit",
  * "vitesse" (its unit in () or [] already split off), "v"
- * with a unit, "speed_kmh", "v_mps" become the key "speed" (in place),
- * the suffix its unit when the header gives none.  1 when it is one.
+ * with a unit, "speed_kmh", "v_mps" become the key "speed" (*namep then
+ * points to a constant), the suffix its unit when the header gives none.
+ * 1 when it is one.
  */
 static int
-speed_key(char *name, char **unit)
+speed_key(char **namep, char **unit)
 {
+	char *name = *namep;
 	static const char *const names[] = { "speed", "train_speed", "geschwindigkeit", "geschw.", "geschw",
 		"zuggeschwindigkeit", "vitesse", "vitesse_du_train", "v", NULL };
 	static const struct {
@@ -145,12 +138,12 @@ speed_key(char *name, char **unit)
 			continue;
 		/* "v" alone says nothing without a speed's unit. */
 		if (name[n] == '\0' && (n > 1 || (!bare && is_speed_unit(*unit)))) {
-			strcpy(name, "speed");
+			*namep = (char *)"speed";
 			return 1;
 		}
 		for (k = 0; k < sizeof sfx / sizeof sfx[0]; k++)
 			if (strcasecmp(name + n, sfx[k].suffix) == 0 && bare) {
-				strcpy(name, "speed");
+				*namep = (char *)"speed";
 				*unit = (char *)sfx[k].unit;
 				return 1;
 			}
@@ -227,7 +220,7 @@ parse_header(rail_metafile *m, char **fld, size_t n, long lineno,
 			is_speed = strcasecmp(name, speed_col) == 0 ||
 			    strcasecmp(given, speed_col) == 0;
 			if (is_speed)
-				strcpy(name, "speed");
+				name = (char *)"speed";
 			else if (strcasecmp(name, "speed") == 0) {
 				rail_fail("line %ld: column '%s' is not the "
 				    "speed --meta-speed-column names: give it "
@@ -236,7 +229,7 @@ parse_header(rail_metafile *m, char **fld, size_t n, long lineno,
 				return -1;
 			}
 		} else
-			is_speed = speed_key(name, &unit);
+			is_speed = speed_key(&name, &unit);
 		if (is_speed && (int)j != m->fcol) {
 			if (speed >= 0) {
 				rail_fail("line %ld: columns %d and %d ('%s') "
@@ -315,6 +308,7 @@ rail_metafile_free(rail_metafile *m)
 	free(m->line);
 	free(m->speed);
 	free(m->seen);
+	rail_metafile_unindex(m);
 	free(m);
 }
 
@@ -504,6 +498,8 @@ rail_metafile_open(const char *path, const char *speed_col)
 		rail_fail("no header");
 		goto fail;
 	}
+	if (rail_metafile_index(m) < 0)
+		goto fail;
 	free(line);
 	free(u8);
 	free(fld);
@@ -550,134 +546,15 @@ rail_metafile_speed(const rail_metafile *m, size_t i)
 	return m->speed[i];
 }
 
+const char *
+rail_metafile_file(const rail_metafile *m, size_t i)
+{
+	return m->cell[i][m->fcol];
+}
+
 long
 rail_metafile_line(const rail_metafile *m, size_t i)
 {
 	return m->line[i];
 }
 
-/* Without a leading "./" (any number of them). */
-static const char *
-dotless(const char *p)
-{
-	while (p[0] == '.' && p[1] == '/')
-		for (p += 2; *p == '/'; p++)
-			;
-	return p;
-}
-
-int
-rail_metafile_names(const rail_metafile *m, size_t i, const char *path)
-{
-	const char *c = dotless(m->cell[i][m->fcol]), *p = dotless(path);
-	const char *base = strrchr(p, '/'), *dot;
-	char *rc, *rp, cwd[PATH_MAX];
-	size_t n;
-	int same;
-
-	base = base ? base + 1 : p;
-	if (strcmp(c, p) == 0)
-		return 1;
-	if (strchr(c, '/') == NULL) {
-		/* The base name, or the base name without its extension. */
-		if (strcmp(c, base) == 0)
-			return 1;
-		dot = strrchr(base, '.');
-		n = dot != NULL && dot != base ? (size_t)(dot - base) :
-		    strlen(base);
-		if (strlen(c) == n && strncmp(c, base, n) == 0)
-			return 1;
-	}
-	/* The same file by another path relative to the current folder
-	 * ("runs/../runs/a.wav"), or an absolute one; only for the same base
-	 * name, so that matching a log of N rows to N files costs no N^2
-	 * realpath calls. */
-	dot = strrchr(c, '/');
-	if (strcmp(dot != NULL ? dot + 1 : c, base) != 0)
-		return 0;
-	if ((rp = realpath(path, NULL)) == NULL)
-		return 0;
-	same = 0;
-	if ((rc = realpath(c, NULL)) != NULL) {
-		same = strcmp(rc, rp) == 0;
-		free(rc);
-	} else if (getcwd(cwd, sizeof cwd) != NULL &&
-	    strncmp(rp, cwd, strlen(cwd)) == 0 && rp[strlen(cwd)] == '/')
-		same = strcmp(rp + strlen(cwd) + 1, c) == 0;
-	free(rp);
-	return same;
-}
-
-/* Row i's start in seconds from the recording's start (origin: the ISO
- * time of its first sample); 0 and *s, or -1 when it cannot be. */
-static int
-row_start(const rail_metafile *m, size_t i, const char *origin, double *s)
-{
-	const char *v = m->cell[i][m->scol];
-	long d, d0;
-	double sod, sod0;
-	int nd;
-
-	if (rail_iso_time(v, &d, &sod, &nd) == 0) {
-		if (origin == NULL || rail_iso_time(origin, &d0, &sod0, &nd) < 0)
-			return -1;
-		*s = (double)(d - d0) * 86400 + (sod - sod0);
-		return 0;
-	}
-	return rail_quantity_parse(v, "s", s);
-}
-
-int
-rail_metafile_match(rail_metafile *m, const char *path,
-    double start_s, double end_s, const char *origin, size_t *row)
-{
-	size_t i, found = 0, plain = 0, fi = 0, pi = 0;
-	double s;
-
-	/* Without memory the rows are not tracked: only a warning is lost. */
-	if (m->seen == NULL && m->nrows > 0 &&
-	    (m->seen = rail_calloc(m->nrows, 1)) == NULL)
-		rail_error_clear();
-	for (i = 0; i < m->nrows; i++) {
-		if (!rail_metafile_names(m, i, path))
-			continue;
-		if (m->seen != NULL && m->seen[i] == 0)
-			m->seen[i] = 1;
-		if (m->scol >= 0 && m->cell[i][m->scol] != NULL) {
-			if (row_start(m, i, origin, &s) < 0) {
-				rail_error_clear();
-				continue;
-			}
-			if (!(s >= start_s && s <= end_s))
-				continue;
-			if (found++ == 0)
-				fi = i;
-			else
-				return rail_fail("lines %ld and %ld of the "
-				    "meta-file both start in %.6g..%.6g s",
-				    m->line[fi], m->line[i], start_s, end_s);
-		} else if (plain++ == 0)
-			pi = i;
-		else
-			return rail_fail("lines %ld and %ld of the meta-file both "
-			    "name it", m->line[pi], m->line[i]);
-	}
-	if (found) {
-		*row = fi;
-		if (m->seen != NULL)
-			m->seen[fi] = 2;
-		return 1;
-	}
-	if (plain) {
-		*row = pi;
-		return 1;
-	}
-	return 0;
-}
-
-int
-rail_metafile_missed(const rail_metafile *m, size_t i)
-{
-	return m->seen != NULL && m->seen[i] == 1 && m->scol >= 0 &&
-	    m->cell[i][m->scol] != NULL;
-}

@@ -46,10 +46,25 @@ const char *rail_metafile_key(const rail_metafile *m, size_t k);
 const char *rail_metafile_value(const rail_metafile *m, size_t i, size_t k);
 /* Row i's speed in m/s, 0 when it has none. */
 double rail_metafile_speed(const rail_metafile *m, size_t i);
+/* Row i's file cell, as written. */
+const char *rail_metafile_file(const rail_metafile *m, size_t i);
 /* The line of row i in the file. */
 long rail_metafile_line(const rail_metafile *m, size_t i);
-/* Whether row i names the recording at path (see above). */
+/*
+ * Whether row i names the recording at path (see above).  Names are
+ * compared composed (Unicode NFC, rail_utf8_nfc): a row typed "Brücke"
+ * names a file whose name macOS wrote decomposed.
+ */
 int rail_metafile_names(const rail_metafile *m, size_t i, const char *path);
+/*
+ * The recordings of a run (n paths): -1 with a message when a row names
+ * two of them ("line 3 names both a/run.wav and b/run.wav"), else 0; then
+ * rail_metafile_given tells whether row i names one of them.  Each path
+ * and each row is resolved once (realpath), and a path is compared with
+ * the rows of its base name only.
+ */
+int rail_metafile_bind(rail_metafile *m, char *const *paths, size_t n);
+int rail_metafile_given(const rail_metafile *m, size_t i);
 
 /*
  * The row for the record of recording path spanning [start_s, end_s] s

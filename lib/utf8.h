@@ -51,4 +51,14 @@ size_t rail_utf8_columns(const char *s);
  * characters only. */
 size_t rail_utf8_columns_prefix(const char *s, size_t cols);
 
+/*
+ * s with its characters canonically composed, allocated (NULL with a
+ * message): the composition of Unicode normalisation form C (lib/nfc.c,
+ * tables from lib/nfc_table.py), so that "Bru\xcc\x88cke" (u and a
+ * combining diaeresis, as macOS writes file names) becomes "Br\xc3\xbccke"
+ * as typed.  Marks are composed in the order given, which is canonical in
+ * decomposed (NFD) text; s itself, copied, when it is not UTF-8.
+ */
+char *rail_utf8_nfc(const char *s);
+
 #endif

@@ -222,8 +222,7 @@ meta_given(const char *key)
 static void
 load_meta_file(int argc, char **argv)
 {
-	size_t i, k;
-	int a, b;
+	size_t i, k, named, unnamed, shown;
 
 	if ((o.mf = rail_metafile_open(o.meta_file, o.meta_speed_col)) == NULL)
 		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
@@ -232,20 +231,27 @@ load_meta_file(int argc, char **argv)
 			break;
 	if (k == rail_metafile_nkeys(o.mf))
 		cli_warn(o.meta_file, "no speed column (speed [km/h], Speed "
-		    "(m/s), speed_kmh): the records get no speed_mps");
-	for (i = 0; i < rail_metafile_rows(o.mf); i++)
-		for (a = 0; a < argc; a++) {
-			if (!rail_metafile_names(o.mf, i, argv[a]))
-				continue;
-			for (b = a + 1; b < argc; b++)
-				if (strcmp(argv[a], argv[b]) != 0 &&
-				    rail_metafile_names(o.mf, i, argv[b]))
-					cli_usage_error("--meta-file %s: line %ld "
-					    "names both %s and %s", o.meta_file,
-					    rail_metafile_line(o.mf, i), argv[a],
-					    argv[b]);
-			break;
-		}
+		    "(m/s), speed_kmh, Geschwindigkeit [km/h], vitesse [km/h], "
+		    "or --meta-speed-column NAME): the records get no "
+		    "speed_mps");
+	if (rail_metafile_bind(o.mf, argv, (size_t)argc) < 0)
+		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
+	/* Rows that name none of the recordings: said when most rows name
+	 * one (a typo, a file left out), not in a run over a part of the
+	 * campaign (one job of GNU parallel), where most rows name none. */
+	for (i = named = 0; i < rail_metafile_rows(o.mf); i++)
+		named += rail_metafile_given(o.mf, i);
+	unnamed = rail_metafile_rows(o.mf) - named;
+	if (o.quiet || unnamed == 0 || unnamed > named)
+		return;
+	for (i = shown = 0; i < rail_metafile_rows(o.mf); i++)
+		if (!rail_metafile_given(o.mf, i) && shown++ < 10)
+			cli_warn(o.meta_file, "line %ld: '%s' names none of the "
+			    "recordings given", rail_metafile_line(o.mf, i),
+			    rail_metafile_file(o.mf, i));
+	if (shown > 10)
+		cli_warn(o.meta_file, "%zu more rows name none of the "
+		    "recordings given", shown - 10);
 }
 
 /* A size in bytes: a whole number, then k, M, G or T (powers of 1024). */

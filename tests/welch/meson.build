@@ -20,7 +20,8 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_stdin', 'cli'], ['welch_extremes', 'scipy'],
              ['welch_calibration', 'scipy'],
              ['welch_metafile_limits', 'cli'],
-             ['welch_default_segment', 'scipy']]
+             ['welch_default_segment', 'scipy'],
+             ['welch_metafile_match', 'cli']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)

@@ -9,6 +9,7 @@ stream line holds (16 MiB, rail-stream(5)) used to make a stream that
 railpeaks refuses, with exit 0; it is refused naming the log, the line
 and the column, while the longest value that fits goes through."""
 import os
+import subprocess
 import tempfile
 
 import numpy as np
@@ -26,9 +27,18 @@ scipy.io.wavfile.write("r01.wav", fs,
 MAX_LINE = 16 << 20
 
 
+class TimedOut:
+    returncode = None
+    stdout = b""
+    stderr = b"timed out"
+
+
 def welch(*args, timeout=60):
-    return run(["railwelch", "--nperseg", "1024"] + list(args),
-               timeout=timeout)
+    try:
+        return run(["railwelch", "--nperseg", "1024"] + list(args),
+                   timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return TimedOut()
 
 
 # ---- wide headers fail at once ----
