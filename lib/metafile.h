@@ -60,8 +60,8 @@ int rail_metafile_names(const rail_metafile *m, size_t i, const char *path);
  * The recordings of a run (n paths): -1 with a message when a row names
  * two of them ("line 3 names both a/run.wav and b/run.wav"), else 0; then
  * rail_metafile_given tells whether row i names one of them.  Each path
- * and each row is resolved once (realpath), and a path is compared with
- * the rows of its base name only.
+ * and each row is resolved once (realpath), and a path is compared only
+ * with the rows its name, base name, stem or realpath finds.
  */
 int rail_metafile_bind(rail_metafile *m, char *const *paths, size_t n);
 int rail_metafile_given(const rail_metafile *m, size_t i);

@@ -23,11 +23,19 @@ struct mf_path {
 	char *path;		/* as given */
 	char *name;		/* composed, without "./" */
 	const char *base;	/* its last component, in name */
-	size_t stem;		/* the bytes of base without its extension */
+	char *stem;		/* base without its extension */
 	char *real, *real_nfc;	/* its realpath, and that composed */
 	int resolved;
 	char *cwd;		/* the current folder, once asked */
 	int cwd_done;
+};
+
+/* The rows in the order of their names, and of their realpaths (those
+ * that have one, made when first needed). */
+struct mf_index {
+	size_t *byname, nbyname;
+	size_t *byreal, nbyreal;
+	int real_done;
 };
 
 struct rail_metafile {
@@ -39,10 +47,10 @@ struct rail_metafile {
 	long *line;
 	double *speed;
 	unsigned char *seen;	/* per row: 1 its file was read, 2 it matched */
-	/* Matching (metafile_match.c). */
+	/* Matching (metafile_match.c); written through a const table too. */
 	struct mf_rowname *rn;
-	size_t *bybase;		/* the rows in the order of their base names */
-	struct mf_path *last;	/* (written through a const table too) */
+	struct mf_index *ix;
+	struct mf_path *last;
 	unsigned char *given;	/* per row: names a recording bound */
 };
 

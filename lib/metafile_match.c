@@ -4,11 +4,11 @@
  * or without the extension; names are compared composed (NFC), so that a
  * log typed on one machine names the decomposed file names macOS writes.
  *
- * The rows are indexed by their base names, so that a recording is
- * compared with the rows of its base name only, and every realpath is
- * asked once: once per row and once per recording.  The usual layout
- * runs/pNNN/run.wav, where every row has the same base name, used to cost
- * a realpath of both for every (row, recording) pair.
+ * The rows are found by exact lookups in the rows sorted by their names
+ * and by their realpaths, and every realpath is asked once: once per row
+ * and once per recording.  The usual layout runs/pNNN/run.wav, where
+ * every row has the same base name, used to cost a realpath of both for
+ * every (row, recording) pair.
  */
 #include <limits.h>
 #include <stdlib.h>
@@ -39,50 +39,98 @@ base_of(const char *p)
 	return b ? b + 1 : p;
 }
 
-/* The base names' order (the row's number second: a total order). */
+/* An order of names (the row's number second: a total order). */
 struct byname {
-	const char *base;
+	const char *name;
 	size_t row;
 };
 
 static int
-cmp_base(const void *a, const void *b)
+cmp_name(const void *a, const void *b)
 {
 	const struct byname *x = a, *y = b;
-	int c = strcmp(x->base, y->base);
+	int c = strcmp(x->name, y->name);
 
 	return c ? c : (x->row > y->row) - (x->row < y->row);
+}
+
+/* The rows sorted by key(row) (those with one), into *out, their number
+ * in *n; -1 without memory. */
+static int
+sort_rows(const rail_metafile *m, const char *(*key)(const rail_metafile *,
+    size_t), size_t **out, size_t *n)
+{
+	struct byname *v;
+	size_t i;
+
+	*n = 0;
+	if ((v = rail_calloc(m->nrows + 1, sizeof *v)) == NULL ||
+	    (*out = rail_calloc(m->nrows + 1, sizeof **out)) == NULL) {
+		free(v);
+		return -1;
+	}
+	for (i = 0; i < m->nrows; i++)
+		if ((v[*n].name = key(m, i)) != NULL)
+			v[(*n)++].row = i;
+	qsort(v, *n, sizeof *v, cmp_name);
+	for (i = 0; i < *n; i++)
+		(*out)[i] = v[i].row;
+	free(v);
+	return 0;
+}
+
+static const char *
+key_name(const rail_metafile *m, size_t i)
+{
+	return m->rn[i].name;
+}
+
+static const char *
+key_real(const rail_metafile *m, size_t i)
+{
+	return m->rn[i].real;
 }
 
 int
 rail_metafile_index(rail_metafile *m)
 {
-	struct byname *v;
 	size_t i;
 
 	if (m->nrows == 0)
 		return 0;
 	if ((m->rn = rail_calloc(m->nrows, sizeof *m->rn)) == NULL ||
-	    (m->bybase = rail_calloc(m->nrows, sizeof *m->bybase)) == NULL ||
+	    (m->ix = rail_calloc(1, sizeof *m->ix)) == NULL ||
 	    (m->last = rail_calloc(1, sizeof *m->last)) == NULL ||
-	    (m->given = rail_calloc(m->nrows, 1)) == NULL ||
-	    (v = rail_calloc(m->nrows, sizeof *v)) == NULL)
+	    (m->given = rail_calloc(m->nrows, 1)) == NULL)
 		return -1;
 	for (i = 0; i < m->nrows; i++) {
 		if ((m->rn[i].name = rail_utf8_nfc(dotless(
-		    m->cell[i][m->fcol]))) == NULL) {
-			free(v);
+		    m->cell[i][m->fcol]))) == NULL)
 			return -1;
-		}
 		m->rn[i].base = base_of(m->rn[i].name);
-		v[i].base = m->rn[i].base;
-		v[i].row = i;
 	}
-	qsort(v, m->nrows, sizeof *v, cmp_base);
-	for (i = 0; i < m->nrows; i++)
-		m->bybase[i] = v[i].row;
-	free(v);
-	return 0;
+	return sort_rows(m, key_name, &m->ix->byname, &m->ix->nbyname);
+}
+
+/* The rows by their realpath, once: each row's resolved once. */
+static int
+index_real(const rail_metafile *m)
+{
+	struct mf_index *x = m->ix;
+	size_t i;
+
+	if (x->real_done)
+		return 0;
+	x->real_done = 1;
+	for (i = 0; i < m->nrows; i++) {
+		struct mf_rowname *r = &m->rn[i];
+
+		if (strchr(r->name, '/') != NULL && !r->resolved) {
+			r->resolved = 1;
+			r->real = realpath(dotless(m->cell[i][m->fcol]), NULL);
+		}
+	}
+	return sort_rows(m, key_real, &x->byreal, &x->nbyreal);
 }
 
 static void
@@ -92,7 +140,8 @@ path_clear(struct mf_path *p)
 	free(p->name);
 	free(p->real);
 	free(p->real_nfc);
-	p->path = p->name = p->real = p->real_nfc = NULL;
+	free(p->stem);
+	p->path = p->name = p->real = p->real_nfc = p->stem = NULL;
 	p->resolved = 0;
 }
 
@@ -106,7 +155,11 @@ rail_metafile_unindex(rail_metafile *m)
 		free(m->rn[i].real);
 	}
 	free(m->rn);
-	free(m->bybase);
+	if (m->ix != NULL) {
+		free(m->ix->byname);
+		free(m->ix->byreal);
+	}
+	free(m->ix);
 	if (m->last != NULL) {
 		path_clear(m->last);
 		free(m->last->cwd);
@@ -132,8 +185,12 @@ path_info(const rail_metafile *m, const char *path)
 	}
 	p->base = base_of(p->name);
 	dot = strrchr(p->base, '.');
-	p->stem = dot != NULL && dot != p->base ? (size_t)(dot - p->base) :
-	    strlen(p->base);
+	if ((p->stem = rail_strdup(p->base)) == NULL) {
+		path_clear(p);
+		return NULL;
+	}
+	if (dot != NULL && dot != p->base)
+		p->stem[dot - p->base] = '\0';
 	return p;
 }
 
@@ -152,18 +209,38 @@ path_real(struct mf_path *p)
 	return p->real;
 }
 
+/* The recording's composed realpath relative to the current folder, or
+ * NULL when it lies outside (path_real first). */
+static const char *
+relative(struct mf_path *p)
+{
+	size_t n;
+
+	if (!p->cwd_done) {
+		char cwd[PATH_MAX];
+
+		p->cwd_done = 1;
+		if (getcwd(cwd, sizeof cwd) != NULL)
+			p->cwd = rail_utf8_nfc(cwd);
+	}
+	if (p->cwd == NULL || p->real_nfc == NULL)
+		return NULL;
+	n = strlen(p->cwd);
+	return strncmp(p->real_nfc, p->cwd, n) == 0 && p->real_nfc[n] == '/' ?
+	    p->real_nfc + n + 1 : NULL;
+}
+
 /* Whether row i names the recording p (see metafile.h). */
 static int
 row_names(const rail_metafile *m, size_t i, struct mf_path *p)
 {
 	struct mf_rowname *r = &m->rn[i];
-	const char *c = r->name, *rp;
-	size_t n;
+	const char *c = r->name, *rp, *rel;
 
 	if (strcmp(c, p->name) == 0)
 		return 1;
 	if (strchr(c, '/') == NULL && (strcmp(c, p->base) == 0 ||
-	    (strlen(c) == p->stem && strncmp(c, p->base, p->stem) == 0)))
+	    strcmp(c, p->stem) == 0))
 		return 1;
 	/* The same file by another path relative to the current folder
 	 * ("runs/../runs/a.wav"), or an absolute one. */
@@ -179,38 +256,46 @@ row_names(const rail_metafile *m, size_t i, struct mf_path *p)
 	 * (a decomposed folder name on disk), against the recording's. */
 	if (*c == '/')
 		return strcmp(c, p->real_nfc) == 0;
-	if (!p->cwd_done) {
-		char cwd[PATH_MAX];
-
-		p->cwd_done = 1;
-		if (getcwd(cwd, sizeof cwd) != NULL)
-			p->cwd = rail_utf8_nfc(cwd);
-	}
-	if (p->cwd == NULL)
-		return 0;
-	n = strlen(p->cwd);
-	return strncmp(p->real_nfc, p->cwd, n) == 0 && p->real_nfc[n] == '/' &&
-	    strcmp(p->real_nfc + n + 1, c) == 0;
+	return (rel = relative(p)) != NULL && strcmp(rel, c) == 0;
 }
 
-/* The first row (in bybase) whose base name is base. */
-static size_t
-first_of(const rail_metafile *m, const char *base, size_t len)
-{
-	size_t lo = 0, hi = m->nrows, mid;
-	int c;
+struct rows {
+	size_t *v, n, cap;
+};
 
+/*
+ * Add to *out the rows of idx (n of them, sorted by key) whose key is s
+ * and that name p; -1 without memory.
+ */
+static int
+add_rows(const rail_metafile *m, const size_t *idx, size_t n,
+    const char *(*key)(const rail_metafile *, size_t), const char *s,
+    struct mf_path *p, struct rows *out)
+{
+	size_t lo = 0, hi = n, mid, *q;
+
+	if (s == NULL)
+		return 0;
 	while (lo < hi) {
 		mid = (lo + hi) / 2;
-		c = strncmp(m->rn[m->bybase[mid]].base, base, len);
-		if (c == 0 && m->rn[m->bybase[mid]].base[len] != '\0')
-			c = 1;
-		if (c < 0)
+		if (strcmp(key(m, idx[mid]), s) < 0)
 			lo = mid + 1;
 		else
 			hi = mid;
 	}
-	return lo;
+	for (; lo < n && strcmp(key(m, idx[lo]), s) == 0; lo++) {
+		if (!row_names(m, idx[lo], p))
+			continue;
+		if (out->n == out->cap) {
+			out->cap = out->cap ? 2 * out->cap : 8;
+			if ((q = rail_realloc(out->v, out->cap * sizeof *q)) ==
+			    NULL)
+				return -1;
+			out->v = q;
+		}
+		out->v[out->n++] = idx[lo];
+	}
+	return 0;
 }
 
 static int
@@ -223,41 +308,47 @@ cmp_size(const void *a, const void *b)
 
 /*
  * The rows that name the recording p, in the table's order, into *out
- * (allocated; caller frees): those of its base name and, without a '/',
- * of its stem.  Their number, or -1 without memory.
+ * (allocated; caller frees), found by exact lookups: its name, base name
+ * and stem among the rows' names, its realpath among theirs, and (for a
+ * cell that names no file as written) its composed realpath, absolute or
+ * relative to the current folder.  Their number, or -1 without memory.
  */
 static long
 naming_rows(const rail_metafile *m, struct mf_path *p, size_t **out)
 {
-	size_t k, n = 0, cap = 0, *v = NULL, *q, pass, len;
-	const char *key;
+	const struct mf_index *x = m->ix;
+	struct rows r = { NULL, 0, 0 };
+	size_t i, k;
+	int rc;
 
-	*out = NULL;
-	for (pass = 0; pass < 2; pass++) {
-		len = pass == 0 ? strlen(p->base) : p->stem;
-		if (pass == 1 && len == strlen(p->base))
-			break;
-		key = p->base;
-		for (k = first_of(m, key, len); k < m->nrows &&
-		    strncmp(m->rn[m->bybase[k]].base, key, len) == 0 &&
-		    m->rn[m->bybase[k]].base[len] == '\0'; k++) {
-			if (!row_names(m, m->bybase[k], p))
-				continue;
-			if (n == cap) {
-				cap = cap ? 2 * cap : 8;
-				if ((q = rail_realloc(v, cap * sizeof *v)) ==
-				    NULL) {
-					free(v);
-					return -1;
-				}
-				v = q;
-			}
-			v[n++] = m->bybase[k];
-		}
+	rc = add_rows(m, x->byname, x->nbyname, key_name, p->name, p, &r);
+	if (rc == 0 && strcmp(p->base, p->name) != 0)
+		rc = add_rows(m, x->byname, x->nbyname, key_name, p->base, p,
+		    &r);
+	if (rc == 0 && strcmp(p->stem, p->base) != 0)
+		rc = add_rows(m, x->byname, x->nbyname, key_name, p->stem, p,
+		    &r);
+	if (rc == 0 && path_real(p) != NULL) {
+		if ((rc = index_real(m)) == 0)
+			rc = add_rows(m, x->byreal, x->nbyreal, key_real,
+			    p->real, p, &r);
+		if (rc == 0)
+			rc = add_rows(m, x->byname, x->nbyname, key_name,
+			    p->real_nfc, p, &r);
+		if (rc == 0)
+			rc = add_rows(m, x->byname, x->nbyname, key_name,
+			    relative(p), p, &r);
 	}
-	qsort(v, n, sizeof *v, cmp_size);
-	*out = v;
-	return (long)n;
+	if (rc < 0) {
+		free(r.v);
+		return -1;
+	}
+	qsort(r.v, r.n, sizeof *r.v, cmp_size);
+	for (i = k = 0; i < r.n; i++)
+		if (k == 0 || r.v[k - 1] != r.v[i])
+			r.v[k++] = r.v[i];
+	*out = r.v;
+	return (long)k;
 }
 
 int
