@@ -343,7 +343,8 @@ naming_rows(const rail_metafile *m, struct mf_path *p, size_t **out)
 		free(r.v);
 		return -1;
 	}
-	qsort(r.v, r.n, sizeof *r.v, cmp_size);
+	if (r.n > 1)
+		qsort(r.v, r.n, sizeof *r.v, cmp_size);
 	for (i = k = 0; i < r.n; i++)
 		if (k == 0 || r.v[k - 1] != r.v[i])
 			r.v[k++] = r.v[i];

@@ -21,7 +21,7 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_calibration', 'scipy'],
              ['welch_metafile_limits', 'cli'],
              ['welch_default_segment', 'scipy'],
-             ['welch_metafile_match', 'cli']]
+             ['welch_metafile_match', 'cli'], ['welch_nfc', 'cli']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)

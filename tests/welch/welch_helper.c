@@ -13,6 +13,8 @@
  *       FORMAT: wav16 wav24 wav32 wavf wavd flac16 flac24 rf64f w64f
  *       alac16 dwvw16; lossy: vorbis opus mp3 ulaw alaw ima-adpcm
  *       ms-adpcm gsm610 g721 g723-24 g723-40
+ *   welch_helper nfc < lines            each line canonically composed
+ *       (rail_utf8_nfc, as meta-file names are compared)
  *   exit 3: libsndfile cannot write FORMAT here (not built with it).
  */
 #include <stdio.h>
@@ -22,6 +24,7 @@
 #include <sndfile.h>
 
 #include "rail.h"
+#include "utf8.h"
 #include "welch.h"
 #include "window.h"
 
@@ -75,6 +78,18 @@ main(int argc, char **argv)
 	size_t n, i;
 	int k, norm = 0;
 
+	if (argc == 2 && strcmp(argv[1], "nfc") == 0) {
+		char line[4096], *c;
+
+		while (fgets(line, sizeof line, stdin) != NULL) {
+			line[strcspn(line, "\n")] = '\0';
+			if ((c = rail_utf8_nfc(line)) == NULL)
+				return 1;
+			printf("%s\n", c);
+			free(c);
+		}
+		return 0;
+	}
 	if (argc == 4 && strcmp(argv[1], "window") == 0) {
 		n = strtoul(argv[3], NULL, 10);
 		if ((w = malloc(n * sizeof *w)) == NULL ||
