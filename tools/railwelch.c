@@ -236,13 +236,13 @@ load_meta_file(int argc, char **argv)
 		    "speed_mps");
 	if (rail_metafile_bind(o.mf, argv, (size_t)argc) < 0)
 		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
-	/* Rows that name none of the recordings: said when most rows name
-	 * one (a typo, a file left out), not in a run over a part of the
-	 * campaign (one job of GNU parallel), where most rows name none. */
+	/* Rows that name none of the recordings: said when fewer rows name
+	 * none than one (a typo, a file left out), not in a run over a part
+	 * of the campaign (a job of GNU parallel), where most name none. */
 	for (i = named = 0; i < rail_metafile_rows(o.mf); i++)
 		named += rail_metafile_given(o.mf, i);
 	unnamed = rail_metafile_rows(o.mf) - named;
-	if (o.quiet || unnamed == 0 || unnamed > named)
+	if (o.quiet || unnamed == 0 || unnamed >= named)
 		return;
 	for (i = shown = 0; i < rail_metafile_rows(o.mf); i++)
 		if (!rail_metafile_given(o.mf, i) && shown++ < 10)
