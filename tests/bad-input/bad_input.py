@@ -338,7 +338,7 @@ def welch_cases():
          [W, "ok.wav", "missing.wav", "ok.csv"],
          msg=r"^railwelch: missing\.wav: .+", stdout_has=r"record: ok/ch1")
     for opt in (["--nperseg", "0"], ["--nperseg", "-5"],
-                ["--nperseg", "abc"], ["--noverlap", "2048"],
+                ["--nperseg", "abc"],
                 ["--nperseg", "256", "--noverlap", "300"],
                 ["--nperseg", "256", "--nfft", "128"],
                 ["--window", "nosuch"], ["--window", "tukey:abc"],
@@ -355,6 +355,13 @@ def welch_cases():
                 ["--time-column", "0"], ["--bogus"]):
         case("railwelch %s: usage error" % " ".join(opt),
              [W] + opt + ["ok.wav"], status=2)
+    # Without --nperseg the segment follows each file's rate (2048 at
+    # 10 kHz, 8192 at 51.2 kHz): a --noverlap too long for it is an error
+    # of that file.
+    case("railwelch --noverlap 2048 of a 10 kHz file: its error",
+         [W, "--noverlap", "2048", "ok.wav"], status=1,
+         msg=r"^railwelch: ok\.wav: --noverlap 2048 must be less than "
+         r"nperseg 2048 \(the default at 10000 Hz\)$")
     # -c takes a text header's channel name: a WAV has none (a data error
     # of that file, like -c 9 for a file of two channels).
     case("railwelch -c x of a WAV: no channel named x", [W, "-c", "x",
