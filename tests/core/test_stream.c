@@ -395,6 +395,66 @@ test_first_failure(void)
 	}
 }
 
+/*
+ * No metadata line beyond what a reader takes (issue 26.10): a value that
+ * makes "# key: value" longer than RAIL_STREAM_MAX_LINE, escapes counted,
+ * is refused by the setter, and the longest that fits is written and read
+ * back whole.
+ */
+static void
+test_long_value(void)
+{
+	size_t fits = RAIL_STREAM_MAX_LINE - strlen("# note: ");
+	char *v = malloc(fits + 2), *buf = NULL;
+	size_t size = 0;
+	rail_block *b, *got = NULL;
+	rail_reader *r;
+	FILE *f;
+	double row[1] = { 1 };
+
+	if (v == NULL)
+		return;
+	memset(v, 'x', fits + 1);
+	v[fits + 1] = '\0';
+	b = rail_block_new("psd", "r/ch1");
+	CHECK(rail_block_set(b, "note", v) < 0 &&
+	    strstr(rail_error(), "longer than 16777216 bytes") != NULL,
+	    "a value one byte too long: refused (%s)", rail_error());
+	/* Escapes count: a '%' is written %25; fits / 3 of them fit. */
+	memset(v, '%', fits / 3 + 1);
+	v[fits / 3] = '\0';
+	CHECK(rail_block_set(b, "note", v) == 0,
+	    "%zu bytes of '%%' (three times as many written): set", fits / 3);
+	v[fits / 3] = '%';
+	v[fits / 3 + 1] = '\0';
+	CHECK(rail_block_set(b, "note", v) < 0,
+	    "%zu bytes of '%%': refused", fits / 3 + 1);
+	rail_block_free(b);
+	memset(v, 'x', fits);
+	v[fits] = '\0';
+	b = rail_block_new("psd", "r/ch1");
+	CHECK(rail_block_set(b, "note", v) == 0 &&
+	    rail_block_add_column(b, "freq_hz", "Hz") == 0 &&
+	    rail_block_append_row(b, row) == 0, "the longest value that fits");
+	f = open_memstream(&buf, &size);
+	CHECK(f != NULL && rail_block_write(f, b) == 0 && fflush(f) == 0,
+	    "written");
+	if (f != NULL) {
+		fclose(f);
+		f = fmemopen(buf, size, "r");
+		r = rail_reader_new(f, "mem");
+		CHECK(r != NULL && rail_reader_next(r, &got) == 1 &&
+		    strlen(rail_block_get(got, "note")) == fits,
+		    "read back whole, %zu bytes", fits);
+		rail_block_free(got);
+		rail_reader_free(r);
+		fclose(f);
+	}
+	free(buf);
+	rail_block_free(b);
+	free(v);
+}
+
 int
 main(void)
 {
@@ -405,5 +465,6 @@ main(void)
 	test_malformed();
 	test_long_line();
 	test_wide();
+	test_long_value();
 	return unit_done();
 }
