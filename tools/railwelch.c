@@ -49,14 +49,14 @@ static struct {
 	int has_end, passage, passages;
 	char window[80];
 	size_t nperseg, noverlap, nfft;
-	int noverlap_set, nfft_set;
+	int nperseg_set, noverlap_set, nfft_set;
 	rail_detrend detrend;
 	rail_scaling scaling;
 	rail_average average;
 	double confidence;
 	char **meta;
 	size_t nmeta;
-	const char *meta_file;
+	const char *meta_file, *meta_speed_col;
 	rail_metafile *mf;
 	double speed;
 	int has_speed;
@@ -67,15 +67,6 @@ static struct {
 	const char *stem;	/* the record name's stem of the source read */
 } o;
 
-
-/* Keys railwelch writes itself; --meta may not set them. */
-static const char *own_keys[] = { "table", "record", "columns", "units",
-	"source", "source_path", "channel", "fs_hz", "n_samples", "start_s",
-	"end_s", "unit",
-	"scale", "window", "nperseg", "noverlap", "nfft", "detrend", "scaling",
-	"average", "n_segments", "enbw_hz", "dof", "confidence",
-	"source_sha256", "store", "speed_mps", "channel_name", "channel_unit",
-	"time_origin", "passage", NULL };
 
 static int clean_name(const char *name, char *out, size_t size);
 
@@ -95,6 +86,7 @@ usage(void)
 "                 [--noverlap N] [--nfft N] [--detrend constant|linear|none]\n"
 "                 [--scaling density|spectrum] [--average mean|median]\n"
 "                 [--confidence P] [--meta KEY=VALUE] [--meta-file FILE]\n"
+"                 [--meta-speed-column NAME]\n"
 "                 [--stdin-max SIZE] [-o STORE.h5] [FILE ...]\n"
 "Welch power spectral density of each channel of each recording (any\n"
 "format libsndfile reads, or CSV/TSV text; stdin when no FILE or '-').\n"
@@ -120,7 +112,8 @@ usage(void)
 "                          nuttall, flattop, boxcar, bartlett, triang, cosine,\n"
 "                          bohman, parzen, barthann, tukey:ALPHA, kaiser:BETA,\n"
 "                          gaussian:STD\n"
-"      --nperseg N         samples per segment (default 2048)\n"
+"      --nperseg N         samples per segment (default: bins of about 5 Hz,\n"
+"                          2048 at 10 kHz, 8192 at 51.2 kHz)\n"
 "      --noverlap N        overlap (default nperseg/2)\n"
 "      --nfft N            FFT length, zero padding (default nperseg)\n"
 "      --detrend D         constant (default), linear or none\n"
@@ -131,6 +124,8 @@ usage(void)
 "                          speed_mps)\n"
 "      --meta-file FILE    metadata per recording from a CSV/TSV table: a\n"
 "                          column file, optional start, other columns as keys\n"
+"      --meta-speed-column NAME  the meta-file's speed column (default: the\n"
+"                          one named speed, Geschwindigkeit, vitesse, ...)\n"
 "      --stdin-max SIZE    copy at most SIZE bytes of stdin (k, M, G, T:\n"
 "                          powers of 1024; default 32G)\n"
 "  -o, --output STORE.h5   store every PSD in this HDF5 store\n"
@@ -175,8 +170,8 @@ pick(const char *opt, const char *arg,
 static void
 add_meta(const char *arg)
 {
-	const char *eq = strchr(arg, '=');
-	size_t k, i;
+	const char *eq = strchr(arg, '='), *own;
+	size_t k;
 	char key[128];
 
 	if (eq == NULL || eq == arg || (size_t)(eq - arg) >= sizeof key)
@@ -189,9 +184,9 @@ add_meta(const char *arg)
 	    "abcdefghijklmnopqrstuvwxyz0123456789_.-") != k)
 		cli_usage_error("--meta: bad key '%s' (letters, digits, _ . -)",
 		    key);
-	for (i = 0; own_keys[i] != NULL; i++)
-		if (strcmp(key, own_keys[i]) == 0)
-			cli_usage_error("--meta: '%s' is written by railwelch", key);
+	if ((own = rail_stream_own_key(key)) != NULL)
+		cli_usage_error("--meta: '%s' is a key written by %s: give it "
+		    "another name", key, own);
 	if (strchr(eq + 1, '\n') != NULL)
 		cli_usage_error("--meta: the value of '%s' has a newline", key);
 	if (strcmp(key, "speed") == 0) {
@@ -229,36 +224,36 @@ meta_given(const char *key)
 static void
 load_meta_file(int argc, char **argv)
 {
-	size_t i, k;
-	int a, b;
+	size_t i, k, named, unnamed, shown;
 
-	if ((o.mf = rail_metafile_load(o.meta_file)) == NULL)
+	if ((o.mf = rail_metafile_open(o.meta_file, o.meta_speed_col)) == NULL)
 		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
-	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
-		for (i = 0; own_keys[i] != NULL; i++)
-			if (strcmp(rail_metafile_key(o.mf, k), own_keys[i]) == 0)
-				cli_usage_error("--meta-file %s: column '%s' is "
-				    "written by railwelch", o.meta_file,
-				    own_keys[i]);
 	for (k = 0; k < rail_metafile_nkeys(o.mf); k++)
 		if (strcmp(rail_metafile_key(o.mf, k), "speed") == 0)
 			break;
 	if (k == rail_metafile_nkeys(o.mf))
 		cli_warn(o.meta_file, "no speed column (speed [km/h], Speed "
-		    "(m/s), speed_kmh): the records get no speed_mps");
-	for (i = 0; i < rail_metafile_rows(o.mf); i++)
-		for (a = 0; a < argc; a++) {
-			if (!rail_metafile_names(o.mf, i, argv[a]))
-				continue;
-			for (b = a + 1; b < argc; b++)
-				if (strcmp(argv[a], argv[b]) != 0 &&
-				    rail_metafile_names(o.mf, i, argv[b]))
-					cli_usage_error("--meta-file %s: line %ld "
-					    "names both %s and %s", o.meta_file,
-					    rail_metafile_line(o.mf, i), argv[a],
-					    argv[b]);
-			break;
-		}
+		    "(m/s), speed_kmh, Geschwindigkeit [km/h], vitesse [km/h], "
+		    "or --meta-speed-column NAME): the records get no "
+		    "speed_mps");
+	if (rail_metafile_bind(o.mf, argv, (size_t)argc) < 0)
+		cli_usage_error("--meta-file %s: %s", o.meta_file, rail_error());
+	/* Rows that name none of the recordings: said when fewer rows name
+	 * none than one (a typo, a file left out), not in a run over a part
+	 * of the campaign (a job of GNU parallel), where most name none. */
+	for (i = named = 0; i < rail_metafile_rows(o.mf); i++)
+		named += rail_metafile_given(o.mf, i);
+	unnamed = rail_metafile_rows(o.mf) - named;
+	if (o.quiet || unnamed == 0 || unnamed >= named)
+		return;
+	for (i = shown = 0; i < rail_metafile_rows(o.mf); i++)
+		if (!rail_metafile_given(o.mf, i) && shown++ < 10)
+			cli_warn(o.meta_file, "line %ld: '%s' names none of the "
+			    "recordings given", rail_metafile_line(o.mf, i),
+			    rail_metafile_file(o.mf, i));
+	if (shown > 10)
+		cli_warn(o.meta_file, "%zu more rows name none of the "
+		    "recordings given", shown - 10);
 }
 
 /* A size in bytes: a whole number, then k, M, G or T (powers of 1024). */
@@ -912,6 +907,53 @@ out:
 }
 
 /*
+ * The segment at sample rate fs: --nperseg, or by default the power of
+ * two nearest fs / 5 Hz but at least 2048 (2048 from 7.2 to 14.5 kHz, as
+ * at 10 kHz; 8192 at 44.1 to 51.2 kHz), so that bins are about 5 Hz wide
+ * at any rate and no narrow resonance is smeared into 25 Hz bins.
+ * --noverlap (default half the segment) and --nfft (default the segment)
+ * as given.  Bins wider than 10 Hz are warned about.
+ */
+static int
+segment(double fs, rail_welch_opts *wo)
+{
+	size_t n = 2048;
+
+	if (o.nperseg_set)
+		n = o.nperseg;
+	else
+		while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
+			n *= 2;
+	wo->nperseg = n;
+	wo->noverlap = o.noverlap_set ? o.noverlap : n / 2;
+	wo->nfft = o.nfft_set ? o.nfft : n;
+	if (wo->noverlap >= n)
+		return rail_fail("--noverlap %zu must be less than nperseg %zu "
+		    "(the default at %g Hz)", wo->noverlap, n, fs);
+	if (wo->nfft < n)
+		return rail_fail("--nfft %zu must be at least nperseg %zu (the "
+		    "default at %g Hz)", wo->nfft, n, fs);
+	return 0;
+}
+
+/* Bins wider than 10 Hz (a --nperseg short for the rate), once a file. */
+static void
+coarse_bins(const char *name, double fs, size_t nperseg)
+{
+	static const char *said;
+	size_t n = 2048;
+
+	if (o.quiet || said == name || !(fs / (double)nperseg > 10))
+		return;
+	said = name;
+	while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
+		n *= 2;
+	cli_warn(name, "bins of %.3g Hz (nperseg %zu at %g Hz): a resonance a "
+	    "few bins wide loses its prominence; --nperseg %zu gives about "
+	    "5 Hz", fs / (double)nperseg, nperseg, fs, n);
+}
+
+/*
  * The PSDs of the gated span [first, last) of r, one block per selected
  * channel; label names a pass-by of --passages (else NULL).  -1 with a
  * message when nothing could be done, 1 when a failure was reported but
@@ -958,18 +1000,17 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	struct stat sb;
 	rail_block *b = NULL;
 
+	rail_welch_opts_init(&wo);
+	if (segment(fs, &wo) < 0)
+		goto out;
 	/* Memory follows the recording: no segment longer than it is made. */
 	if (frames >= 0 && (last < 0 || last > frames ? frames : last) - first <
-	    (int64_t)o.nperseg) {
+	    (int64_t)wo.nperseg) {
 		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
 		    (long long)((last < 0 || last > frames ? frames : last) -
-		    first), o.nperseg);
+		    first), wo.nperseg);
 		goto out;
 	}
-	rail_welch_opts_init(&wo);
-	wo.nperseg = o.nperseg;
-	wo.noverlap = o.noverlap;
-	wo.nfft = o.nfft;
 	wo.window_name = o.window;
 	wo.detrend = o.detrend;
 	wo.scaling = o.scaling;
@@ -1047,15 +1088,24 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	}
 	if (rail_welch_nsegments(w[0]) == 0) {
 		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
-		    (long long)nread, o.nperseg);
+		    (long long)nread, wo.nperseg);
 		goto out;
 	}
 	/* Warnings once the whole input is known to be good. */
+	coarse_bins(name, fs, wo.nperseg);
 	for (j = 0; j < nsel && !o.quiet; j++) {
 		if (bad[j])
 			continue;
 		rail_recording_stats(r, j, &st);
 		ch = rail_recording_selected(r, j);
+		if (rail_unit_quantity(cal_unit[j]) == NULL)
+			cli_warn(name, "channel %d: the samples are in %s, no "
+			    "quantity a rail sensor measures (acceleration m "
+			    "s-2, velocity m s-1, displacement m, force N, "
+			    "pressure Pa, strain 1, voltage V)%s", ch,
+			    cal_unit[j], strncmp(cal_unit[j], "s-", 2) == 0 ?
+			    "; 'ms' is milliseconds: for metres per second "
+			    "write 'm s-2', 'm/s2'" : "");
 		if (st.clip_max || st.clip_min)
 			warn_clipping(name, ch, &st, fs, cal_unit[j]);
 		/* (Samples out of the range of doubles' squares fail below.) */
@@ -1215,7 +1265,8 @@ main(int argc, char **argv)
 	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
 		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
 		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
-		O_META_FILE, O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY };
+		O_META_FILE, O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY,
+		O_META_SPEED };
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -1228,6 +1279,7 @@ main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ "meta", required_argument, NULL, O_META },
 		{ "meta-file", required_argument, NULL, O_META_FILE },
+		{ "meta-speed-column", required_argument, NULL, O_META_SPEED },
 		{ "nfft", required_argument, NULL, O_NFFT },
 		{ "noverlap", required_argument, NULL, O_NOVERLAP },
 		{ "nperseg", required_argument, NULL, O_NPERSEG },
@@ -1313,6 +1365,12 @@ main(int argc, char **argv)
 		case O_META_FILE:
 			o.meta_file = optarg;
 			break;
+		case O_META_SPEED:
+			if (*optarg == '\0')
+				cli_usage_error("--meta-speed-column: an empty "
+				    "name");
+			o.meta_speed_col = optarg;
+			break;
 		case O_NFFT:
 			o.nfft = (size_t)cli_long("--nfft", optarg, 1, 1L << 30);
 			o.nfft_set = 1;
@@ -1323,6 +1381,7 @@ main(int argc, char **argv)
 			o.noverlap_set = 1;
 			break;
 		case O_NPERSEG:
+			o.nperseg_set = 1;
 			o.nperseg = (size_t)cli_long("--nperseg", optarg, 1,
 			    1L << 30);
 			break;
@@ -1388,14 +1447,16 @@ main(int argc, char **argv)
 	}
 	argc -= optind;
 	argv += optind;
+	/* Without --nperseg the segment follows each file's rate (segment):
+	 * at least 2048. */
 	if (!o.noverlap_set)
 		o.noverlap = o.nperseg / 2;
-	if (o.noverlap >= o.nperseg)
+	if (o.noverlap >= o.nperseg && o.nperseg_set)
 		cli_usage_error("--noverlap %zu must be less than --nperseg %zu",
 		    o.noverlap, o.nperseg);
 	if (!o.nfft_set)
 		o.nfft = o.nperseg;
-	if (o.nfft < o.nperseg)
+	if (o.nfft < o.nperseg && o.nperseg_set)
 		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
 		    o.nfft, o.nperseg);
 	if (o.passage && o.passages)
@@ -1426,6 +1487,8 @@ main(int argc, char **argv)
 		argc = 1;
 		argv = (char **)&defpath;
 	}
+	if (o.meta_speed_col != NULL && o.meta_file == NULL)
+		cli_usage_error("--meta-speed-column needs --meta-file");
 	if (o.meta_file != NULL)
 		load_meta_file(argc, argv);
 	stems = source_stems(argc, argv, &stem_why);

@@ -14,8 +14,12 @@
  * a row then matches the record whose span [start_s, end_s] contains it.
  * Every other column is a metadata key (blanks become '_'), its cells the
  * values, with the header's unit ("speed [km/h]") appended to a cell that
- * has none; an empty cell sets nothing.  A speed must carry a unit, in
- * the header or the cell.
+ * has none; an empty cell sets nothing.  The speed column ("speed",
+ * "Geschwindigkeit", "vitesse", "v [km/h]", "speed_kmh", ...) becomes
+ * the key "speed"; a speed must carry a unit, in the header or the cell.
+ * A column may not be a key the tools write themselves
+ * (rail_stream_own_key), and no value may make a stream line longer than
+ * RAIL_STREAM_MAX_LINE; at most RAIL_METAFILE_MAX_COLUMNS columns.
  */
 #ifndef RAIL_METAFILE_H
 #define RAIL_METAFILE_H
@@ -28,8 +32,14 @@ extern "C" {
 
 typedef struct rail_metafile rail_metafile;
 
+/* As many columns as a text table may have. */
+#define RAIL_METAFILE_MAX_COLUMNS 4096
+
 /* Read the table at path; NULL with a message ("line 3: ..."). */
 rail_metafile *rail_metafile_load(const char *path);
+/* The same, the speed in the column named speed_col (its header without
+ * the unit, any case) when not NULL, rather than the one recognised. */
+rail_metafile *rail_metafile_open(const char *path, const char *speed_col);
 void rail_metafile_free(rail_metafile *m);
 
 size_t rail_metafile_rows(const rail_metafile *m);
@@ -40,10 +50,25 @@ const char *rail_metafile_key(const rail_metafile *m, size_t k);
 const char *rail_metafile_value(const rail_metafile *m, size_t i, size_t k);
 /* Row i's speed in m/s, 0 when it has none. */
 double rail_metafile_speed(const rail_metafile *m, size_t i);
+/* Row i's file cell, as written. */
+const char *rail_metafile_file(const rail_metafile *m, size_t i);
 /* The line of row i in the file. */
 long rail_metafile_line(const rail_metafile *m, size_t i);
-/* Whether row i names the recording at path (see above). */
+/*
+ * Whether row i names the recording at path (see above).  Names are
+ * compared composed (Unicode NFC, rail_utf8_nfc): a row typed "Brücke"
+ * names a file whose name macOS wrote decomposed.
+ */
 int rail_metafile_names(const rail_metafile *m, size_t i, const char *path);
+/*
+ * The recordings of a run (n paths): -1 with a message when a row names
+ * two of them ("line 3 names both a/run.wav and b/run.wav"), else 0; then
+ * rail_metafile_given tells whether row i names one of them.  Each path
+ * and each row is resolved once (realpath), and a path is compared only
+ * with the rows its name, base name, stem or realpath finds.
+ */
+int rail_metafile_bind(rail_metafile *m, char *const *paths, size_t n);
+int rail_metafile_given(const rail_metafile *m, size_t i);
 
 /*
  * The row for the record of recording path spanning [start_s, end_s] s
