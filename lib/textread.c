@@ -64,10 +64,19 @@ struct rail_text {
 
 	double dt, tprev;	/* the column's step (INFINITY: no check) */
 	int tres, tres_prev;	/* resolution of the time cells, 10^tres s */
+	int tzero;		/* the last time cell printed a zero */
+	int torg_set;		/* numeric times: the first row's value */
+	int64_t torg_int;	/* its integer part (with its sign) */
+	double torg_frac;	/* its fraction (with its sign) */
+	double torg;		/* the whole of it, in seconds, for messages */
 	int pow_k;
 	double pow_v;
 	int64_t row, watch;
 	double fs;
+	double pre_fs, pre_unc;	/* the preamble's rate (0: none) */
+	char pre_amb[64];	/* its number when it reads two ways */
+	char **pu;		/* the preamble's units (npu cells) */
+	int npu;
 	char fmt[160];
 	char note[400];
 };
@@ -392,15 +401,34 @@ shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
 }
 
 /*
+ * Whether the two cells of a comma reading of "0,0213" show a decimal
+ * comma: a fraction with a leading zero ("0213": no writer pads a whole
+ * number so) or a whole part "-0" (no whole number is written so).
+ */
+static int
+fraction_cells(const char *s, char *scratch, char **fld)
+{
+	strcpy(scratch, s);
+	if (split(scratch, ',', fld, 2) != 2)
+		return 0;
+	fld[0] = unquote(fld[0]);
+	return (fld[1][0] == '0' && isdigit((unsigned char)fld[1][1])) ||
+	    strcmp(fld[0], "-0") == 0 || strcmp(fld[0], "+0") == 0;
+}
+
+/*
  * Whether the comma reading of width w of the sample is better read as one
  * column with decimal commas: every data row of that reading is one
  * decimal-comma number, and the line before the first one (its header)
- * has another number of cells, or a line before it contains ';'.
+ * has another number of cells, or a line before it contains ';', or,
+ * with no line before the data, a row shows a decimal comma
+ * (fraction_cells).  1, 0, or -1 with a message when the rows read as
+ * well either way (header-less "1,5" lines: one number, or two).
  */
 static int
 comma_is_decimal(struct sline *sl, int ns, int w, char *scratch, char **fld)
 {
-	int i, first = -1, semi = 0;
+	int i, first = -1, semi = 0, frac = 0;
 	struct shape sh;
 
 	for (i = 0; i < ns; i++) {
@@ -412,14 +440,24 @@ comma_is_decimal(struct sline *sl, int ns, int w, char *scratch, char **fld)
 		sh = shape_of(sl[i].s, ';', ',', scratch, fld);
 		if (!sh.data || sh.n != 1)
 			return 0;
+		if (!frac && w == 2)
+			frac = fraction_cells(sl[i].s, scratch, fld);
 	}
 	if (first < 0)
 		return 0;
 	for (i = 0; i < first; i++)
 		if (strchr(sl[i].s, ';') != NULL)
 			semi = 1;
-	return semi || (first >= 1 && shape_of(sl[first - 1].s, ',', '.',
-	    scratch, fld).n != w);
+	if (semi || (first >= 1 && shape_of(sl[first - 1].s, ',', '.',
+	    scratch, fld).n != w))
+		return 1;
+	if (first >= 1)
+		return 0;
+	if (frac)
+		return 1;
+	return rail_fail("line %ld: every row reads as one number with a "
+	    "decimal comma or as two whole numbers: give --decimal , (one "
+	    "column) or --delimiter , (two)", sl[first].lineno);
 }
 
 /* How many cells of line s are numbers or ISO times. */
@@ -492,62 +530,6 @@ preamble_line(const char *s)
 		s++;
 	return (c != NULL && (c[1] == '\0' || c[1] == '"' || c[1] == ' ' ||
 	    c[1] == ';' || c[1] == ',' || c[1] == '\t')) || strchr(s, '=') != NULL;
-}
-
-/* A rate stated in a preamble line, in Hz, or 0. */
-static double
-preamble_rate(const char *line)
-{
-	static const char *keys[] = { "abtastrate", "abtastfrequenz",
-		"sample rate", "sampling rate", "samplerate", "sample_rate",
-		"sampling frequency", "sample frequency", "samplingrate",
-		NULL };
-	char low[512], *p, *end;
-	size_t i, n;
-	double v, k = 1;
-
-	for (i = 0, n = 0; line[i] != '\0' && n + 1 < sizeof low; i++)
-		if (line[i] != '"')
-			low[n++] = (char)tolower((unsigned char)line[i]);
-	low[n] = '\0';
-	for (i = 0; keys[i] != NULL; i++)
-		if ((p = strstr(low, keys[i])) != NULL)
-			break;
-	if (keys[i] == NULL)
-		return 0;
-	for (p += strlen(keys[i]); *p != '\0' && !isdigit((unsigned char)*p);
-	    p++) {
-		/* "Sample rate [Hz]: 10000": the unit before the value. */
-		if ((*p == '[' || *p == '(') && (end = strpbrk(p, "])")) != NULL) {
-			if (strncmp(p + 1, "khz", 3) == 0)
-				k = 1e3;
-			p = end;
-			continue;
-		}
-		if (isalpha((unsigned char)*p))
-			return 0;	/* "Sample rate divider: 4" */
-	}
-	if (*p == '\0')
-		return 0;
-	/* A decimal comma, unless the comma separates the cells. */
-	for (end = p; isdigit((unsigned char)*end) || *end == '.'; end++)
-		;
-	if (*end == ',' && isdigit((unsigned char)end[1]) &&
-	    strchr(p, '.') == NULL)
-		*end = '.';
-	errno = 0;
-	v = strtod(p, &end);
-	if (end == p || errno != 0 || !(v > 0) || !isfinite(v))
-		return 0;
-	while (*end == ' ' || *end == ';' || *end == ',' || *end == '\t')
-		end++;
-	if (*end == '\0' || strncmp(end, "hz", 2) == 0 ||
-	    strncmp(end, "s/s", 3) == 0 || strncmp(end, "sa/s", 4) == 0 ||
-	    strncmp(end, "samples/s", 9) == 0 || strncmp(end, "1/s", 3) == 0)
-		return v * k;
-	if (strncmp(end, "khz", 3) == 0 || strncmp(end, "ks/s", 4) == 0)
-		return v * 1e3;
-	return 0;
 }
 
 static int
@@ -654,6 +636,363 @@ rail_text_to_utf8(const char *s)
 	return *s == '\0' ? rail_strdup("") : strdup_or_null(s);
 }
 
+/* Exactly three digits at p. */
+static int
+group3(const char *p)
+{
+	return isdigit((unsigned char)p[0]) && isdigit((unsigned char)p[1]) &&
+	    isdigit((unsigned char)p[2]) && !isdigit((unsigned char)p[3]);
+}
+
+/*
+ * The number at p in a preamble line, as the table's notation reads it:
+ * in a decimal-comma table '.' groups thousands ("10.000 Hz" is ten
+ * thousand, "1.200,5" 1200.5); in a decimal-point table ',' does when a
+ * '.' follows ("10,000.5"), is a decimal comma when it is not followed by
+ * a group of three digits ("25,6 kHz"), and "10,000" alone reads both
+ * ways.  In a ','-separated line a ',' ends the number unless a group of
+ * three digits follows it.  1
+ * with *v and *end, 0 when p holds no number, -1 when it reads two ways
+ * (the number's text in amb).
+ */
+static int
+pre_number(const char *p, char dec, char delim, double *v, const char **end,
+    int *res, char *amb, size_t size)
+{
+	char tok[64], *e;
+	const char *q = p;
+	char grp = dec == ',' ? '.' : ',';
+	int n = 0, ngrp = 0, ndec = 0, valid = 1, run = 0, lead = 0;
+
+	if (*q == '-' || *q == '+')
+		q++;
+	for (; isdigit((unsigned char)*q) || *q == '.' || (*q == ',' &&
+	    (delim != ',' || group3(q + 1))); q++) {
+		if (isdigit((unsigned char)*q)) {
+			run++;
+			continue;
+		}
+		if (*q == grp && ndec == 0) {
+			if (ngrp++ == 0)
+				lead = run;
+			else if (run != 3)
+				valid = 0;
+		} else if (*q == dec) {
+			if (ngrp > 0 && run != 3)
+				valid = 0;
+			ndec++;
+		} else
+			break;		/* a second kind of mark after dec */
+		run = 0;
+	}
+	while (q > p && (q[-1] == '.' || q[-1] == ','))
+		q--;		/* "10000." at the end of a sentence */
+	if (q == p || (q - p) >= (long)sizeof tok - 8)
+		return 0;
+	if (ngrp > 0 && ndec == 0 && run != 3)
+		valid = 0;
+	if (ngrp > 0 && (lead < 1 || lead > 3))
+		valid = 0;
+	if (ngrp > 0 && dec == '.' && ndec == 0 && valid) {
+		snprintf(amb, size, "%.*s", (int)(q - p), p);
+		return -1;
+	}
+	if (ngrp > 0 && !valid && !(ngrp == 1 && ndec == 0))
+		return 0;
+	for (; p < q; p++) {
+		if (*p == grp && valid && ngrp > 0)
+			continue;	/* thousands */
+		tok[n++] = *p == grp || *p == dec ? '.' : *p;
+	}
+	/* An exponent: "1.000000E-4". */
+	if ((*q == 'e' || *q == 'E') && (isdigit((unsigned char)q[1]) ||
+	    ((q[1] == '-' || q[1] == '+') && isdigit((unsigned char)q[2]))))
+		for (tok[n++] = *q++, tok[n++] = *q++; isdigit((unsigned char)*q) &&
+		    n < (int)sizeof tok - 1; q++)
+			tok[n++] = *q;
+	tok[n] = '\0';
+	errno = 0;
+	*v = strtod(tok, &e);
+	if (*e != '\0' || errno != 0 || !isfinite(*v))
+		return 0;
+	*end = q;
+	*res = resolution(tok);
+	return 1;
+}
+
+/* A copy of a preamble line in UTF-8 without quotes, the typographic
+ * apostrophe as ', and in lower case (ASCII) when low: NULL when out of
+ * memory.  Both copies have the same layout. */
+static char *
+pre_copy(const char *line, int low)
+{
+	char *u, *p, *q;
+
+	if ((u = strdup_or_null(line)) == NULL)
+		return *line == '\0' ? rail_strdup("") : NULL;
+	for (p = q = u; *p != '\0'; p++) {
+		if (*p == '"')
+			continue;
+		if (strncmp(p, "\xe2\x80\x99", 3) == 0) {
+			*q++ = '\'';
+			p += 2;
+			continue;
+		}
+		*q++ = low ? (char)tolower((unsigned char)*p) : *p;
+	}
+	*q = '\0';
+	return u;
+}
+
+/* The text after one of keys at the start of low (after blanks), when
+ * the key ends there (a blank, ':', '=', '[', '(', the delimiter or the
+ * end follows), else NULL. */
+static const char *
+pre_key(const char *low, const char *const *keys, char delim)
+{
+	const char *p;
+	size_t i, n;
+
+	while (*low == ' ' || *low == '\t')
+		low++;
+	for (i = 0; keys[i] != NULL; i++) {
+		n = strlen(keys[i]);
+		p = low + n;
+		if (strncmp(low, keys[i], n) == 0 && (*p == '\0' || *p == ' ' ||
+		    *p == ':' || *p == '=' || *p == '[' || *p == '(' ||
+		    *p == '\t' || *p == delim))
+			return p;
+	}
+	return NULL;
+}
+
+/*
+ * From p (after a key) to the value: separators skipped, a unit in
+ * brackets before it ("Sample rate [kHz]: 25.6") copied into unit (else
+ * unit is ""); NULL when a word comes first ("Sample rate divider: 4").
+ */
+static const char *
+pre_value(const char *p, char *unit, size_t size)
+{
+	const char *e;
+
+	*unit = '\0';
+	for (; *p != '\0'; p++) {
+		if ((*p == '[' || *p == '(') && (e = strpbrk(p, "])")) != NULL) {
+			snprintf(unit, size, "%.*s", (int)(e - p - 1), p + 1);
+			p = e;
+			continue;
+		}
+		if (isdigit((unsigned char)*p) || ((*p == '-' || *p == '+' ||
+		    *p == '.') && isdigit((unsigned char)p[1])))
+			return p;
+		if (isalpha((unsigned char)*p) || (unsigned char)*p >= 0x80)
+			return NULL;
+	}
+	return NULL;
+}
+
+/* The unit word at p (after blanks and separators) into u. */
+static void
+pre_unit_after(const char *p, char *u, size_t size)
+{
+	size_t n = 0;
+
+	while (*p == ' ' || *p == ';' || *p == ',' || *p == '\t')
+		p++;
+	while (p[n] != '\0' && p[n] != ' ' && p[n] != ';' && p[n] != ',' &&
+	    p[n] != '\t' && n + 1 < size)
+		n++;
+	snprintf(u, size, "%.*s", (int)n, p);
+}
+
+/*
+ * A rate stated in a preamble line (low: pre_copy), in Hz: 1 with *fs
+ * and the rate's uncertainty *unc (from an interval, half a unit of its
+ * last digit), 0 when it states none, -1 when its number reads two ways
+ * (pre_number; the text in amb).  A rate: "Abtastrate: 51200 Hz",
+ * "Sample rate;25,6;kHz", "Fréquence d'échantillonnage : 10 kHz"; an
+ * interval: "Abtastzeit: 0,1 ms", "Sampling interval: 1e-4 s",
+ * "Période d'échantillonnage : 0,1 ms", "Delta_X\t1.000000E-4" (LabVIEW).
+ */
+static int
+pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
+    char *amb, size_t size)
+{
+	static const char *rates[] = { "abtastrate", "abtastfrequenz",
+		"sample rate", "sampling rate", "samplerate", "sample_rate",
+		"sampling frequency", "sample frequency", "samplingrate",
+		"fr\xc3\xa9quence d'\xc3\xa9" "chantillonnage",
+		"frequence d'echantillonnage",
+		"taux d'\xc3\xa9" "chantillonnage", NULL };
+	static const char *intervals[] = { "abtastzeit", "abtastintervall",
+		"abtastperiode", "sample interval", "sampling interval",
+		"sample period", "sampling period", "delta_x", "delta t",
+		"delta-t", "p\xc3\xa9riode d'\xc3\xa9" "chantillonnage",
+		"periode d'echantillonnage",
+		"intervalle d'\xc3\xa9" "chantillonnage",
+		"pas d'\xc3\xa9" "chantillonnage", NULL };
+	const char *p = NULL, *end;
+	char bu[16], u[16];
+	double v, k = 1;
+	size_t i;
+	int r, ival = 0, e, res;
+
+	for (i = 0; rates[i] != NULL && p == NULL; i++)
+		if ((p = strstr(low, rates[i])) != NULL)
+			p += strlen(rates[i]);
+	if (p == NULL && (p = pre_key(low, intervals, delim)) != NULL)
+		ival = 1;
+	if (p == NULL || (p = pre_value(p, bu, sizeof bu)) == NULL)
+		return 0;
+	if ((r = pre_number(p, dec, delim, &v, &end, &res, amb, size)) <= 0)
+		return r;
+	if (!(v > 0))
+		return 0;
+	pre_unit_after(end, u, sizeof u);
+	if (*u == '\0' || strcmp(u, ".") == 0)
+		snprintf(u, sizeof u, "%s", bu);
+	if (ival) {
+		if (time_unit(u, &e) < 0)
+			return 0;
+		v *= pow(10, e);
+		/* Half a unit of the interval's last printed digit. */
+		*unc = 0.5 * pow(10, res + e) / (v * v);
+		*fs = 1 / v;
+		if (fabs(*fs - round(*fs)) <= *unc)
+			*fs = round(*fs);
+		return 1;
+	}
+	if (*u == '\0' || strcmp(u, "hz") == 0 || strcmp(u, "s/s") == 0 ||
+	    strcmp(u, "sa/s") == 0 || strcmp(u, "samples/s") == 0 ||
+	    strcmp(u, "1/s") == 0)
+		k = 1;
+	else if (strcmp(u, "khz") == 0 || strcmp(u, "ks/s") == 0)
+		k = 1e3;
+	else
+		return 0;
+	*fs = v * k;
+	*unc = 0;
+	return 1;
+}
+
+/*
+ * A unit stated in a preamble line ("Einheit: m/s²", "Unit: g",
+ * "Unité : m/s²", LabVIEW's "Y_Unit_Label\tVolts\tVolts"), from low and
+ * orig (pre_copy of the line, lowered and not): the cells of its value
+ * (split by delim, in orig, brackets removed) into fld[], their count, or
+ * 0 when the line states none.
+ */
+static int
+pre_units(char *orig, const char *low, char delim, char **fld, int max)
+{
+	static const char *keys[] = { "einheit", "einheiten", "unit", "units",
+		"unit\xc3\xa9", "unite", "y_unit_label", "y-einheit", "y unit",
+		"y-unit", NULL };
+	const char *p;
+	char *v;
+	int n, j;
+
+	if ((p = pre_key(low, keys, delim)) == NULL)
+		return 0;
+	for (v = orig + (p - low); *v == ' ' || *v == ':' || *v == '=' ||
+	    *v == '\t' || (delim != ' ' && *v == delim); v++)
+		;
+	if (*v == '\0')
+		return 0;
+	if ((n = split(v, delim == ' ' ? '\t' : delim, fld, max)) < 0)
+		return 0;
+	while (n > 0 && *fld[n - 1] == '\0')
+		n--;
+	for (j = 0; j < n; j++) {
+		if (*fld[j] == '[' || *fld[j] == '(') {
+			fld[j]++;
+			if (*fld[j] && strchr("])", fld[j][strlen(fld[j]) - 1]))
+				fld[j][strlen(fld[j]) - 1] = '\0';
+		}
+	}
+	return n;
+}
+
+/*
+ * The preamble's lines sl[0..n-1]: the first rate or interval stated
+ * (pre_rate) into t->pre_fs, t->pre_unc (or its number into t->pre_amb
+ * when it reads two ways), the first unit stated (pre_units) into t->pu.
+ * 0, or -1 when out of memory.
+ */
+static int
+read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
+{
+	char *low, *orig;
+	double fs, unc;
+	int i, j, r, k;
+
+	for (i = 0; i < n; i++) {
+		if ((low = pre_copy(sl[i].s, 1)) == NULL ||
+		    (orig = pre_copy(sl[i].s, 0)) == NULL) {
+			free(low);
+			return -1;
+		}
+		if (t->pre_fs == 0 && t->pre_amb[0] == '\0') {
+			r = pre_rate(low, t->dec, t->delim, &fs, &unc,
+			    t->pre_amb, sizeof t->pre_amb);
+			if (r > 0) {
+				t->pre_fs = fs;
+				t->pre_unc = unc;
+			}
+		}
+		if (t->pu == NULL && (k = pre_units(orig, low, t->delim, fld,
+		    MAX_COLS)) > 0) {
+			if ((t->pu = rail_calloc((size_t)k, sizeof *t->pu)) ==
+			    NULL) {
+				free(low);
+				free(orig);
+				return -1;
+			}
+			t->npu = k;
+			for (j = 0; j < k; j++)
+				if (*fld[j] != '\0' && (t->pu[j] =
+				    rail_strdup(fld[j])) == NULL) {
+					free(low);
+					free(orig);
+					return -1;
+				}
+		}
+		free(low);
+		free(orig);
+	}
+	return 0;
+}
+
+/*
+ * The preamble's units given to the channels without one of their own:
+ * one unit for all, one per column of the table, or one per channel.
+ */
+static int
+apply_pre_units(rail_text *t, int width)
+{
+	int j, k, c;
+	const char *u;
+
+	for (j = 0, k = 0; j < width - t->drop_last && t->npu > 0; j++) {
+		if (j == t->tcol)
+			continue;
+		c = k++;
+		if (t->npu == 1)
+			u = t->pu[0];
+		else if (t->npu == width - t->drop_last)
+			u = t->pu[j];
+		else if (t->npu == t->nch)
+			u = t->pu[c];
+		else
+			return 0;
+		if (t->unit[c] == NULL && u != NULL &&
+		    (t->unit[c] = rail_strdup(u)) == NULL)
+			return -1;
+	}
+	return 0;
+}
+
 /* Append to the note, ", "-separated. */
 static void
 note(rail_text *t, const char *fmt, const char *a)
@@ -702,10 +1041,10 @@ measure_rate(rail_text *t, double *out, double *unc_out)
 		/* One unit of the last printed digit; a printed 0 is exact. */
 		if (rows == 0) {
 			t0 = t->tprev;
-			u0 = t0 == 0 ? 0 : tenpow(t, t->tres);
+			u0 = t->tzero ? 0 : tenpow(t, t->tres);
 		}
 		tl = t->tprev;
-		ul = tl == 0 ? 0 : tenpow(t, t->tres);
+		ul = t->tzero ? 0 : tenpow(t, t->tres);
 	}
 	free(row);
 	if (rows < 2)
@@ -727,6 +1066,63 @@ measure_rate(rail_text *t, double *out, double *unc_out)
 	return 0;
 }
 
+/*
+ * Whether the row s (of the table's width) is a header though it reads
+ * as a data row: its first cell names a time column ("Time,1,2,3": the
+ * channels numbered), or, at the start of the table (start), its first
+ * cell is not a number (nor a time stamp, nor empty).
+ */
+static int
+header_row(const char *s, char delim, char dec, int start, char *scratch,
+    char **fld)
+{
+	char *nm, *un;
+	double v, sod;
+	long dd;
+	int nd;
+
+	strcpy(scratch, s);
+	if (split(scratch, delim, fld, MAX_COLS) < 1)
+		return 0;
+	if (start && *unquote(fld[0]) != '\0' && number(fld[0], dec, &v) < 0 &&
+	    iso_cell(fld[0], &dd, &sod, &nd) < 0)
+		return 1;
+	strcpy(scratch, s);
+	split(scratch, delim, fld, MAX_COLS);
+	name_unit(fld[0], &nm, &un);
+	return time_name(nm);
+}
+
+/*
+ * The first data row of the sample (of width w): in the last run of lines
+ * of w cells, the one that reaches the end of the sample (a table's lines
+ * all have w cells; a preamble line that reads as a row, LabVIEW's
+ * "Samples\t10000\t10000", stands apart from them), else anywhere.  -1
+ * if none.
+ */
+static int
+first_data_row(struct sline *sl, int ns, char delim, char dec, int w,
+    char *scratch, char **fld)
+{
+	int i, run = ns;
+	struct shape sh;
+
+	while (run > 0 && shape_of(sl[run - 1].s, delim, dec, scratch,
+	    fld).n == w)
+		run--;
+	for (i = run < ns ? run : 0; i < ns; i++) {
+		sh = shape_of(sl[i].s, delim, dec, scratch, fld);
+		if (sh.data && sh.n == w)
+			return i;
+	}
+	for (i = 0; i < ns; i++) {
+		sh = shape_of(sl[i].s, delim, dec, scratch, fld);
+		if (sh.data && sh.n == w)
+			return i;
+	}
+	return -1;
+}
+
 rail_text *
 rail_text_open(FILE *f, const rail_recording_opts *o)
 {
@@ -742,7 +1138,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	int hline = -1, uline = -1, nd, texp = 0, plain = 1;
 	char delim = 0, dec = '.';
 	long dd;
-	double sod, pre_fs = 0, v, unc = 0, col_fs = 0;
+	double sod, pre_fs = 0, unc = 0, col_fs = 0;
 	off_t off;
 	const char *dn;
 	char buf[128];
@@ -831,9 +1227,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	 * rows, or when a line before the data is ';'-separated (catman).
 	 */
 	if (best >= 0 && cand[best / 2] == ',' && best % 2 == 0 &&
-	    !o->delimiter && !o->decimal && comma_is_decimal(sl, ns, width,
-	    scratch, fld))
-		best = -1;
+	    !o->delimiter && !o->decimal) {
+		if ((k = comma_is_decimal(sl, ns, width, scratch, fld)) < 0)
+			goto fail;
+		if (k)
+			best = -1;
+	}
 	if (best >= 0) {
 		delim = cand[best / 2];
 		dec = best % 2 ? ',' : '.';
@@ -856,14 +1255,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	}
 	t->delim = delim;
 	t->dec = dec;
-	for (i = 0; i < ns; i++) {
-		struct shape sh = shape_of(sl[i].s, delim, dec, scratch, fld);
-
-		if (sh.data && sh.n == width) {
-			first = i;
-			break;
-		}
-	}
+	first = first_data_row(sl, ns, delim, dec, width, scratch, fld);
 	if (first < 0) {
 		if (ns == RAIL_TEXT_SNIFF_LINES)
 			rail_fail("no data rows in the first %d lines (a longer "
@@ -875,12 +1267,15 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	/*
 	 * A line before it of the same width whose cells are mostly numbers
 	 * is a data row with bad cells ("0,003;ovl;1,25"), not a header: the
-	 * data begin there (its bad cells then cost their channels only).
+	 * data begin there (its bad cells then cost their channels only);
+	 * unless it is a header_row ("Time,1,2,3").
 	 */
 	while (first >= 1 && width >= 3 &&
 	    shape_of(sl[first - 1].s, delim, dec, scratch, fld).n == width &&
 	    2 * numeric_cells(sl[first - 1].s, delim, dec, scratch, fld) >
-	    width)
+	    width && !header_row(sl[first - 1].s, delim, dec, first == 1 ||
+	    shape_of(sl[first - 2].s, delim, dec, scratch, fld).n != width,
+	    scratch, fld))
 		first--;
 	/* Header and units row. */
 	if (first >= 1 && shape_of(sl[first - 1].s, delim, dec, scratch,
@@ -899,9 +1294,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			}
 		}
 	}
-	for (i = 0; i < (hline >= 0 ? hline : first); i++)
-		if ((v = preamble_rate(sl[i].s)) > 0 && pre_fs == 0)
-			pre_fs = v;
+	if (read_preamble(t, sl, hline >= 0 ? hline : first, fld) < 0)
+		goto fail;
+	pre_fs = t->pre_fs;
 	t->ncols = width;
 	if ((t->fld = rail_malloc(((size_t)width + 1) * sizeof *t->fld)) == NULL ||
 	    (hdr = rail_calloc((size_t)width, sizeof *hdr)) == NULL ||
@@ -1015,6 +1410,8 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			goto fail;
 		k++;
 	}
+	if (apply_pre_units(t, width) < 0)
+		goto fail;
 	/* Position at the first data row. */
 	off = first > 0 ? sl[first - 1].off : 0;
 	if (first == 0) {
@@ -1040,12 +1437,18 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	if (t->tcol >= 0) {
 		if (measure_rate(t, &col_fs, &unc) < 0 || rail_text_rewind(t, 0) < 0)
 			goto fail;
-		if (pre_fs > 0 && fabs(pre_fs - col_fs) > unc + 1e-6 * col_fs) {
+		if (pre_fs > 0 && fabs(pre_fs - col_fs) > unc + t->pre_unc +
+		    1e-6 * col_fs) {
 			rail_fail("the preamble says %.9g Hz, the time column "
 			    "%.9g Hz", pre_fs, col_fs);
 			goto fail;
 		}
 		t->fs = col_fs;
+	} else if (t->pre_amb[0] != '\0' && !(o->rate > 0)) {
+		rail_fail("the preamble's rate '%s' reads two ways (',' as a "
+		    "decimal comma or as a thousands separator): give --rate",
+		    t->pre_amb);
+		goto fail;
 	} else
 		t->fs = pre_fs;
 	/* What was detected, said when it is not plain. */
@@ -1142,6 +1545,9 @@ rail_text_close(rail_text *t)
 	}
 	free(t->name);
 	free(t->unit);
+	for (j = 0; j < t->npu; j++)
+		free(t->pu[j]);
+	free(t->pu);
 	free(t->bad);
 	free(t->fld);
 	free(t->line);
@@ -1242,13 +1648,66 @@ bad_cell(rail_text *t, int c, int col, const char *cell, double v)
 	return NAN;
 }
 
-/* The time of cell s in seconds (from the first stamp when ISO). */
+/*
+ * A plain decimal time "[-]digits[.digits]" (the table's decimal mark) as
+ * its integer part, exactly (up to 19 digits), and its fraction, both with
+ * the sign: 0, or -1 (an exponent, a longer integer part, not a number).
+ * Epoch times in ns (1715678100000000000) or in s with 9 decimals have
+ * more digits than a double holds; their origin is subtracted from these
+ * parts, exactly, before anything is rounded.
+ */
+static int
+split_time(const char *s, char dec, int64_t *ip, double *frac)
+{
+	char buf[48];
+	int neg = 0, n = 0;
+	int64_t m = 0;
+	double f = 0;
+
+	if (*s == '"')
+		s++;
+	if (*s == '-' || *s == '+')
+		neg = *s++ == '-';
+	if (!isdigit((unsigned char)*s) && !(*s == dec &&
+	    isdigit((unsigned char)s[1])))
+		return -1;
+	for (; isdigit((unsigned char)*s); s++) {
+		if (m > (INT64_MAX - 9) / 10)
+			return -1;
+		m = m * 10 + (*s - '0');
+	}
+	if (*s == dec) {
+		buf[n++] = '0';
+		buf[n++] = '.';
+		for (s++; isdigit((unsigned char)*s); s++)
+			if (n < (int)sizeof buf - 1)
+				buf[n++] = *s;
+		buf[n] = '\0';
+		if (n > 2 && fast_decimal(buf, '.', &f) < 0 &&
+		    rail_parse_double(buf, &f) < 0)
+			return -1;
+	}
+	if (*s == '"')
+		s++;
+	if (*s != '\0')
+		return -1;
+	*ip = neg ? -m : m;
+	*frac = neg ? -f : f;
+	return 0;
+}
+
+/*
+ * The time of cell s in seconds from the first row's (from the first
+ * stamp when ISO): the difference of the printed decimals, exact to the
+ * rounding of the fractions (see split_time), when both are plain.
+ */
 static int
 time_cell(rail_text *t, char *s, double *tv)
 {
 	long dd;
-	double sod, v;
-	int nd;
+	double sod, v, rel;
+	int64_t ip;
+	int nd, exact;
 
 	if (t->tiso) {
 		if (iso_cell(s, &dd, &sod, &nd) < 0)
@@ -1256,15 +1715,38 @@ time_cell(rail_text *t, char *s, double *tv)
 			    "ISO 8601 time", t->lineno, t->tcol + 1, s);
 		*tv = (double)(dd - t->day0) * 86400 + (sod - t->sod0);
 		t->tres = -nd;
+		t->tzero = *tv == 0;
 		return 0;
 	}
-	if (number(s, t->dec, &v) < 0 || !isfinite(v))
+	exact = split_time(s, t->dec, &ip, &v) == 0;
+	if (number(s, t->dec, &sod) < 0 || !isfinite(sod))
 		return rail_fail("line %ld, column %d: time '%.40s' is not a "
 		    "number", t->lineno, t->tcol + 1, s);
+	if (!t->torg_set) {
+		t->torg_set = exact ? 1 : 2;
+		t->torg_int = exact ? ip : 0;
+		t->torg_frac = exact ? v : 0;
+		t->torg = sod;
+	}
+	/* Both integer parts of one sign: their difference fits. */
+	if (exact && t->torg_set == 1 && (ip >= 0) == (t->torg_int >= 0))
+		rel = (double)(ip - t->torg_int) + (v - t->torg_frac);
+	else
+		rel = sod - t->torg;
+	t->tzero = sod == 0;
 	t->tres = resolution(s) + t->texp;
-	*tv = t->texp == 0 ? v : v * tenpow(t, t->texp);
+	*tv = t->texp == 0 ? rel : rel * tenpow(t, t->texp);
 	/* tenpow remembers one power: the resolution's is asked next. */
 	return 0;
+}
+
+/* A time from the column's origin as the file prints it, for messages. */
+static double
+file_time(rail_text *t, double tv)
+{
+	if (t->tiso || !t->torg_set)
+		return tv;
+	return tv + (t->texp == 0 ? t->torg : t->torg * pow(10, t->texp));
 }
 
 int
@@ -1322,7 +1804,7 @@ rail_text_next(rail_text *t, double *out)
 					    "+- %.3g s): %lld sample%s missing "
 					    "after t = %.9g s", t->lineno, step,
 					    t->dt, tol, miss, miss > 1 ? "s" : "",
-					    t->tprev);
+					    file_time(t, t->tprev));
 				return -1;
 			}
 		}

@@ -34,7 +34,9 @@ with open(path("badcell.csv"), "w") as f:
 with open(path("nan.csv"), "w") as f:
     f.write("a\n1\n2\n3\nnan\n")
 with open(path("cells.csv"), "w") as f:
-    f.write("1,2\n3,4\n5\n")
+    # (With a header: header-less "1,2" rows also read as decimal commas,
+    # which is refused as ambiguous; see welch_text_exact.py.)
+    f.write("a,b\n1,2\n3,4\n5\n")
 with open(path("irregular.csv"), "w") as f:
     f.write("time,a\n")
     for i in range(3000):
@@ -60,7 +62,7 @@ cases = [
     ("NaN in text", ["--rate", "1000", path("nan.csv")], None, 1,
      "nan.csv: line 5, column 1: NaN sample"),
     ("missing cell", ["--rate", "1000", path("cells.csv")], None, 1,
-     "cells.csv: line 3: 1 cells, expected 2"),
+     "cells.csv: line 4: 1 cells, expected 2"),
     ("NaN in a float WAV", [path("nan.wav")], None, 1,
      "nan.wav: channel 1: NaN at sample 1234 (t = 1.234000 s)"),
     ("irregular time column", [path("irregular.csv")], None, 1,
