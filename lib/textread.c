@@ -36,7 +36,7 @@
 #include "rail.h"
 #include "stream.h"
 
-#define MAX_COLS 4096
+#define MAX_COLS RAIL_TEXT_MAX_COLS
 /* Bytes of sampled lines kept for detection at most. */
 #define SNIFF_BYTES (8u << 20)
 
@@ -56,6 +56,7 @@ struct rail_text {
 	char **name, **unit;	/* per channel, or NULL */
 	struct bad *bad;
 
+	int cr;			/* lines end in CR alone */
 	int tiso, texp;		/* ISO stamps; else time unit 10^texp s */
 	long day0;		/* origin of ISO stamps */
 	double sod0;
@@ -81,12 +82,76 @@ struct rail_text {
 	char note[400];
 };
 
-/* Next line into t->line without its end of line: 1, 0 at EOF, or -1. */
+/* Line end of the line just read into t->line (n bytes): the BOM of the
+ * first line removed. */
+static int
+line_read(rail_text *t, size_t n)
+{
+	t->line[n] = '\0';
+	if (t->lineno == 1 && strncmp(t->line, "\xef\xbb\xbf", 3) == 0)
+		memmove(t->line, t->line + 3, n - 2);
+	return 1;
+}
+
+/* read_line for CR line ends alone (t->cr), byte by byte. */
+static int
+read_line_cr(rail_text *t)
+{
+	size_t n = 0;
+	int c;
+
+	while ((c = getc_unlocked(t->f)) != EOF && c != '\r') {
+		if (n == RAIL_TEXT_MAX_LINE)
+			return rail_fail("line %ld: longer than %u bytes",
+			    t->lineno + 1, RAIL_TEXT_MAX_LINE);
+		if (c == '\0')
+			return rail_fail("line %ld: a NUL byte (not a text "
+			    "table)", t->lineno + 1);
+		t->line[n++] = (char)c;
+	}
+	if (c == EOF) {
+		if (ferror(t->f))
+			return rail_fail("read error: %s", strerror(errno));
+		if (n == 0)
+			return 0;
+	}
+	t->lineno++;
+	return line_read(t, n);
+}
+
+/*
+ * Whether the last line of the file, just read without a '\n' (n bytes
+ * before a NUL, if any), held a NUL byte: the byte before those n is then
+ * not the previous line's '\n'.
+ */
+static int
+last_line_nul(rail_text *t, size_t n)
+{
+	off_t end = ftello(t->f);
+	int c = '\n';
+
+	if (end > (off_t)n && fseeko(t->f, end - (off_t)n - 1, SEEK_SET) == 0)
+		c = getc(t->f);
+	if (fseeko(t->f, end, SEEK_SET) < 0)
+		return 0;
+	return c != '\n' && c != EOF;
+}
+
+/*
+ * Next line into t->line without its end of line (LF, CRLF, or, when
+ * t->cr, CR alone as old Mac software ends lines): 1, 0 at EOF, or -1 (a
+ * read error, a line longer than RAIL_TEXT_MAX_LINE, a NUL byte: not
+ * text).  fgets ends a line at a NUL for strlen: the last byte of the
+ * buffer, set before, tells a short line with a NUL from a long one.
+ */
 static int
 read_line(rail_text *t)
 {
 	size_t n;
 
+	if (t->cr)
+		return read_line_cr(t);
+	t->line[RAIL_TEXT_MAX_LINE + 1] = '\1';
 	if (fgets(t->line, RAIL_TEXT_MAX_LINE + 2, t->f) == NULL) {
 		if (ferror(t->f))
 			return rail_fail("read error: %s", strerror(errno));
@@ -96,14 +161,31 @@ read_line(rail_text *t)
 	n = strlen(t->line);
 	if (n > 0 && t->line[n - 1] == '\n')
 		t->line[--n] = '\0';
+	else if (t->line[RAIL_TEXT_MAX_LINE + 1] != '\0' && (!feof(t->f) ||
+	    last_line_nul(t, n)))
+		return rail_fail("line %ld: a NUL byte at byte %zu of the line "
+		    "(not a text table)", t->lineno, n + 1);
 	else if (!feof(t->f))
 		return rail_fail("line %ld: longer than %u bytes", t->lineno,
 		    RAIL_TEXT_MAX_LINE);
 	if (n > 0 && t->line[n - 1] == '\r')
 		t->line[--n] = '\0';
-	if (t->lineno == 1 && strncmp(t->line, "\xef\xbb\xbf", 3) == 0)
-		memmove(t->line, t->line + 3, n - 2);
-	return 1;
+	return line_read(t, n);
+}
+
+/*
+ * Whether the lines of f end in CR alone: its first 64 KiB hold a CR and
+ * no LF.  f is back at its start.
+ */
+static int
+cr_line_ends(FILE *f)
+{
+	char b[65536];
+	size_t n = fread(b, 1, sizeof b, f);
+
+	rewind(f);
+	return n > 0 && memchr(b, '\n', n) == NULL && memchr(b, '\r', n) !=
+	    NULL;
 }
 
 static int
@@ -1093,6 +1175,23 @@ header_row(const char *s, char delim, char dec, int start, char *scratch,
 	return time_name(nm);
 }
 
+/* A line of the sample with more than MAX_COLS cells under one of the
+ * delimiters, or -1. */
+static int
+too_wide(struct sline *sl, int ns, char *scratch, char **fld)
+{
+	static const char delims[] = { '\t', ';', ',', ' ' };
+	int i, k;
+
+	for (i = 0; i < ns; i++)
+		for (k = 0; k < 4; k++) {
+			strcpy(scratch, sl[i].s);
+			if (split(scratch, delims[k], fld, MAX_COLS) < 0)
+				return i;
+		}
+	return -1;
+}
+
 /*
  * The first data row of the sample (of width w): in the last run of lines
  * of w cells, the one that reaches the end of the sample (a table's lines
@@ -1155,6 +1254,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    (fld = rail_malloc((MAX_COLS + 1) * sizeof *fld)) == NULL ||
 	    (sl = rail_calloc(RAIL_TEXT_SNIFF_LINES, sizeof *sl)) == NULL)
 		goto fail;
+	t->cr = cr_line_ends(f);
 	/* --skip N: lines before the header (or data), whatever they say. */
 	for (i = 0; o->skip_set && i < o->skip; i++) {
 		if ((k = read_line(t)) < 0)
@@ -1257,7 +1357,10 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	t->dec = dec;
 	first = first_data_row(sl, ns, delim, dec, width, scratch, fld);
 	if (first < 0) {
-		if (ns == RAIL_TEXT_SNIFF_LINES)
+		if ((k = too_wide(sl, ns, scratch, fld)) >= 0)
+			rail_fail("line %ld: more than %d columns (the limit)",
+			    sl[k].lineno, MAX_COLS);
+		else if (ns == RAIL_TEXT_SNIFF_LINES)
 			rail_fail("no data rows in the first %d lines (a longer "
 			    "preamble? give --skip)", RAIL_TEXT_SNIFF_LINES);
 		else

@@ -21,6 +21,9 @@
 
 typedef struct rail_text rail_text;
 
+/* Cells of a line at most (a longer line is refused, with its line). */
+#define RAIL_TEXT_MAX_COLS 4096
+
 /* Lines looked at to detect the layout (preamble, header, units row and
  * the first data rows); a longer preamble needs --skip. */
 #define RAIL_TEXT_SNIFF_LINES 400

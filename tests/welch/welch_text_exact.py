@@ -166,4 +166,46 @@ st, b, err = welch(["-q", "--rate", "10kHz", "numbered2.csv"])
 t.ok(st == 0, "header Kanal,1,2 without a time column: exit 0", err)
 against_scipy(b, x, fs, "header Kanal,1,2", names=["Kanal", "1", "2"])
 
+# ---- 26.14: messages that say what is wrong ----
+fs, n = 10000, 6000
+x = tones(n, fs, 1)
+rows = [b"%.4f,%.6f\n" % (i / fs, x[i, 0]) for i in range(n)]
+# A NUL byte in a short line past the first 4 KiB (the first bytes are
+# text, so the file is read as a table), and in a last line without '\n'.
+bad = list(rows)
+bad[2000] = bad[2000][:-1] + b"\x00\n"
+with open("nul.csv", "wb") as f:
+    f.write(b"time,a\n" + b"".join(bad))
+st, b, err = welch(["nul.csv"])
+t.ok(st == 1 and b == [] and err == "railwelch: nul.csv: line 2002: a NUL "
+     "byte at byte %d of the line (not a text table)\n" % len(rows[2000]),
+     "a NUL byte in a "
+     "short line: said so, with its line", err)
+with open("nul_last.csv", "wb") as f:
+    f.write(b"time,a\n" + b"".join(rows) + b"0.6000,0.5\x00x")
+st, b, err = welch(["nul_last.csv"])
+t.ok(st == 1 and "line %d: a NUL byte at byte 11 of the line" % (n + 2)
+     in err, "a NUL byte in a last line without a line end: said so", err)
+# A line longer than the limit is still said to be.
+with open("long.csv", "wb") as f:
+    f.write(b"time,a\n" + b"".join(rows[:100]) + b"0.0100," + b"1" * (1 << 20)
+            + b"\n")
+st, b, err = welch(["long.csv"])
+t.ok(st == 1 and "railwelch: long.csv: line 102: longer than 1048576 bytes"
+     in err, "a line over 1 MiB: said so", err)
+# CR-only line ends (classic Mac OS exports): read.
+with open("cr.csv", "wb") as f:
+    f.write(b"time,a\r" + b"".join(r[:-1] + b"\r" for r in rows))
+st, b, err = welch(["-q", "cr.csv"])
+t.ok(st == 0, "CR-only line ends: read", err)
+against_scipy(b, x, fs, "CR-only line ends")
+# 5,000 columns: the limit named.
+with open("wide.csv", "w") as f:
+    f.write(",".join("c%d" % i for i in range(5000)) + "\n")
+    for i in range(50):
+        f.write(",".join("%.3f" % v for v in rng.standard_normal(5000)) + "\n")
+st, b, err = welch(["--rate", "10kHz", "wide.csv"])
+t.ok(st == 1 and b == [] and err == "railwelch: wide.csv: line 1: more than "
+     "4096 columns (the limit)\n", "5,000 columns: the limit named", err)
+
 t.done()
