@@ -101,7 +101,9 @@ text_open(rail_recording *r, const rail_recording_opts *o)
 	else
 		return rail_fail("no sample rate: give --rate, or a time column "
 		    "(named t or time, or --time-column), or a preamble line "
-		    "'Sample rate: 10 kHz'");
+		    "'Sample rate: 10 kHz'%s%s",
+		    rail_text_warning(r->text) ? "; " : "",
+		    rail_text_warning(r->text) ? rail_text_warning(r->text) : "");
 	r->frames = -1;
 	snprintf(r->fmt, sizeof r->fmt, "%s", rail_text_format(r->text));
 	return 0;
@@ -736,6 +738,12 @@ const char *
 rail_recording_note(const rail_recording *r)
 {
 	return r->kind == K_TEXT ? rail_text_note(r->text) : NULL;
+}
+
+const char *
+rail_recording_warning(const rail_recording *r)
+{
+	return r->kind == K_TEXT ? rail_text_warning(r->text) : NULL;
 }
 
 const char *

@@ -164,6 +164,8 @@ const char *rail_recording_channel_name(const rail_recording *r, int ch);
 const char *rail_recording_channel_unit(const rail_recording *r, int ch);
 const char *rail_recording_note(const rail_recording *r);
 const char *rail_recording_time_origin(const rail_recording *r);
+/* What a text table's reader suspects (rail_text_warning), or NULL. */
+const char *rail_recording_warning(const rail_recording *r);
 /* The bad cell behind selected channel j's first NaN (first_bad of
  * rail_recording_stats) in a text table: "line 12, column 3: 'x' is not a
  * number"; NULL for a sound file or a channel without one. */

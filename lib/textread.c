@@ -51,7 +51,7 @@ struct rail_text {
 	long lineno, data_lineno;
 	off_t data_off;
 	char delim, dec;
-	int ncols, nch, tcol, drop_last;
+	int ncols, nch, tcol, drop_last, drop_first;
 	char **fld;
 	char **name, **unit;	/* per channel, or NULL */
 	struct bad *bad;
@@ -80,6 +80,7 @@ struct rail_text {
 	int npu;
 	char fmt[160];
 	char note[400];
+	char warn[200];
 };
 
 /* Line end of the line just read into t->line (n bytes): the BOM of the
@@ -619,7 +620,7 @@ time_name(const char *name)
 {
 	static const char *names[] = { "t", "time", "zeit", "timestamp",
 		"time stamp", "datetime", "date/time", "date time", "abs time",
-		"rel. time", "relative time", NULL };
+		"rel. time", "relative time", "x_value", NULL };
 	char b[32];
 	size_t i, n = strlen(name);
 
@@ -637,6 +638,20 @@ time_name(const char *name)
 			return 1;
 	}
 	return 0;
+}
+
+/* The unit of a time column's name with a unit ("time_ms": "ms"), or
+ * NULL ("Time", LabVIEW's "X_Value"). */
+static const char *
+time_suffix(const char *h)
+{
+	const char *u = strrchr(h, '_');
+	char b[32];
+
+	if (u == NULL || !time_name(h) || (size_t)(u - h) >= sizeof b)
+		return NULL;
+	snprintf(b, sizeof b, "%.*s", (int)(u - h), h);
+	return time_name(b) ? u + 1 : NULL;
 }
 
 /* The power of ten of a time unit: s 0, ms -3, us/µs/μs -6, ns -9. */
@@ -882,6 +897,8 @@ pre_unit_after(const char *p, char *u, size_t size)
 
 	while (*p == ' ' || *p == ';' || *p == ',' || *p == '\t')
 		p++;
+	if (isdigit((unsigned char)*p) || *p == '-' || *p == '+' || *p == '.')
+		p = "";		/* the next cell's number: no unit */
 	while (p[n] != '\0' && p[n] != ' ' && p[n] != ';' && p[n] != ',' &&
 	    p[n] != '\t' && n + 1 < size)
 		n++;
@@ -1056,14 +1073,15 @@ apply_pre_units(rail_text *t, int width)
 	int j, k, c;
 	const char *u;
 
-	for (j = 0, k = 0; j < width - t->drop_last && t->npu > 0; j++) {
+	for (j = t->drop_first, k = 0; j < width - t->drop_last && t->npu > 0;
+	    j++) {
 		if (j == t->tcol)
 			continue;
 		c = k++;
 		if (t->npu == 1)
 			u = t->pu[0];
-		else if (t->npu == width - t->drop_last)
-			u = t->pu[j];
+		else if (t->npu == width - t->drop_last - t->drop_first)
+			u = t->pu[j - t->drop_first];
 		else if (t->npu == t->nch)
 			u = t->pu[c];
 		else
@@ -1175,6 +1193,156 @@ header_row(const char *s, char delim, char dec, int start, char *scratch,
 	return time_name(nm);
 }
 
+/* LabVIEW's "Comment" header cell, over a column of comments. */
+static int
+comment_cell(const char *c)
+{
+	return c != NULL && strcasecmp(c, "comment") == 0;
+}
+
+/*
+ * Whether the first column of the table is empty in every sampled data
+ * row from first on (Siemens/LMS Test.Lab's ASCII export leaves it for
+ * row labels): its cells are then no channel.
+ */
+static int
+lead_empty_column(struct sline *sl, int ns, int first, char delim,
+    char dec, int w, char *scratch, char **fld)
+{
+	int i;
+
+	if (w < 2 || delim == ' ')
+		return 0;
+	for (i = first; i < ns; i++) {
+		if (shape_of(sl[i].s, delim, dec, scratch, fld).n != w)
+			continue;
+		strcpy(scratch, sl[i].s);
+		split(scratch, delim, fld, w);
+		if (*unquote(fld[0]) != '\0')
+			return 0;
+	}
+	return 1;
+}
+
+/*
+ * How the header line s lines up with the table's w columns: 0 cell for
+ * column, 1 when it has one more cell, "Comment", at the end (LabVIEW
+ * .lvm), -1 when it has one fewer and the table's first column is empty
+ * (lead: the names are of the columns after it); -2: not a header.
+ */
+static int
+header_cells(const char *s, char delim, int w, int lead, char *scratch,
+    char **fld)
+{
+	char *nm, *un;
+	int n;
+
+	if (preamble_line(s))
+		return -2;
+	strcpy(scratch, s);
+	if ((n = split(scratch, delim, fld, MAX_COLS)) == w)
+		return 0;
+	if (n == w + 1) {
+		name_unit(fld[w], &nm, &un);
+		return comment_cell(nm) ? 1 : -2;
+	}
+	return n == w - 1 && lead ? -1 : -2;
+}
+
+/*
+ * The names and units of the header line s into hdr[], uni[] (of w
+ * columns), lined up as header_cells says (shift); 0, or -1.
+ */
+static int
+read_header(const char *s, char delim, int w, int shift, char **hdr,
+    char **uni, char *scratch, char **fld)
+{
+	char *nm, *un;
+	int n, c, j;
+
+	strcpy(scratch, s);
+	n = split(scratch, delim, fld, w + 1);
+	for (c = 0; c < n; c++) {
+		if ((j = shift < 0 ? c + 1 : c) >= w)
+			break;
+		name_unit(fld[c], &nm, &un);
+		if ((*nm && (hdr[j] = strdup_or_null(nm)) == NULL) ||
+		    (un && *un && (uni[j] = strdup_or_null(un)) == NULL))
+			return -1;
+	}
+	return 0;
+}
+
+/*
+ * Whether column c of the sampled data rows (first..ns-1) is a ramp of
+ * constant step, as a time column or a sample counter is: 16 rows or more,
+ * increasing, each step within one unit of the printed resolution plus
+ * 1 % of the mean step.  Its mean step into *step.
+ */
+static int
+ramp_column(struct sline *sl, int first, int ns, char delim, char dec,
+    int w, int c, double *step, char *scratch, char **fld)
+{
+	double v, prev = 0, v0 = 0, tol;
+	int i, n = 0, res = INT_MIN;
+
+	for (i = first; i < ns; i++, n++) {
+		strcpy(scratch, sl[i].s);
+		if (split(scratch, delim, fld, w) != w ||
+		    number(fld[c], dec, &v) < 0 || !isfinite(v))
+			return 0;
+		if (resolution(fld[c]) > res)
+			res = resolution(fld[c]);
+		if (n == 0)
+			v0 = v;
+		else if (!(v > prev))
+			return 0;
+		prev = v;
+	}
+	if (n < 16)
+		return 0;
+	*step = (prev - v0) / (n - 1);
+	tol = pow(10, res) + 0.01 * *step;
+	for (i = first + 1, prev = v0; i < ns; i++) {
+		strcpy(scratch, sl[i].s);
+		split(scratch, delim, fld, w);
+		number(fld[c], dec, &v);
+		if (fabs(v - prev - *step) > tol)
+			return 0;
+		prev = v;
+	}
+	return 1;
+}
+
+/*
+ * A first column that is a ramp (ramp_column) and no time column found:
+ * with --rate and a step of 1/rate in s, ms, us or ns, it is the time
+ * column (its power of ten into *texp: 1); else a warning says what it is
+ * (0).  Not for a column with a unit of its own.
+ */
+static int
+ramp_time(rail_text *t, struct sline *sl, int first, int ns, int w,
+    double rate, const char *unit, int *texp, char *scratch, char **fld)
+{
+	static const int exps[] = { 0, -3, -6, -9 };
+	int c = t->drop_first, k;
+	double step;
+
+	if (w - t->drop_last - c < 2 || !ramp_column(sl, first, ns, t->delim,
+	    t->dec, w, c, &step, scratch, fld))
+		return 0;
+	for (k = 0; k < 4 && rate > 0 && unit == NULL; k++)
+		if (fabs(step * pow(10, exps[k]) * rate - 1) < 0.01) {
+			*texp = exps[k];
+			t->tcol = c;
+			return 1;
+		}
+	snprintf(t->warn, sizeof t->warn, "column %d, read as channel 1, is "
+	    "a ramp of constant step %.6g (a sample counter, or a time column: "
+	    "--time-column %d)", c + 1, step, c + 1);
+	return 0;
+}
+
 /* A line of the sample with more than MAX_COLS cells under one of the
  * delimiters, or -1. */
 static int
@@ -1230,11 +1398,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	int ncand = 4;
 	rail_text *t;
 	struct sline *sl = NULL;
-	char *scratch = NULL, **fld = NULL, *nm, *un, *cell;
+	char *scratch = NULL, **fld = NULL, *cell;
 	char **hdr = NULL, **uni = NULL;
 	size_t bytes = 0;
 	int ns = 0, i, j, c, k, best = -1, bestn = 0, width = 0, first = -1;
-	int hline = -1, uline = -1, nd, texp = 0, plain = 1;
+	int hline = -1, uline = -1, nd, texp = 0, plain = 1, lead, hshift = 0;
+	int ramp = 0, rexp = 0;
 	char delim = 0, dec = '.';
 	long dd;
 	double sod, pre_fs = 0, unc = 0, col_fs = 0;
@@ -1381,10 +1550,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    scratch, fld))
 		first--;
 	/* Header and units row. */
-	if (first >= 1 && shape_of(sl[first - 1].s, delim, dec, scratch,
-	    fld).n == width && !preamble_line(sl[first - 1].s)) {
+	lead = lead_empty_column(sl, ns, first, delim, dec, width, scratch,
+	    fld);
+	if (first >= 1 && (hshift = header_cells(sl[first - 1].s, delim,
+	    width, lead, scratch, fld)) > -2) {
 		hline = first - 1;
-		if (first >= 2 && shape_of(sl[first - 2].s, delim, dec,
+		if (hshift == 0 && first >= 2 && shape_of(sl[first - 2].s, delim, dec,
 		    scratch, fld).n == width && !preamble_line(sl[first - 2].s)) {
 			strcpy(scratch, sl[first - 1].s);
 			split(scratch, delim, fld, MAX_COLS);
@@ -1405,16 +1576,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    (hdr = rail_calloc((size_t)width, sizeof *hdr)) == NULL ||
 	    (uni = rail_calloc((size_t)width, sizeof *uni)) == NULL)
 		goto fail;
-	if (hline >= 0) {
-		strcpy(scratch, sl[hline].s);
-		split(scratch, delim, fld, width);
-		for (j = 0; j < width; j++) {
-			name_unit(fld[j], &nm, &un);
-			if ((*nm && (hdr[j] = strdup_or_null(nm)) == NULL) ||
-			    (un && *un && (uni[j] = strdup_or_null(un)) == NULL))
-				goto fail;
-		}
-	}
+	if (hline >= 0 && read_header(sl[hline].s, delim, width, hshift, hdr,
+	    uni, scratch, fld) < 0)
+		goto fail;
 	if (uline >= 0) {
 		strcpy(scratch, sl[uline].s);
 		split(scratch, delim, fld, width);
@@ -1436,8 +1600,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	strcpy(scratch, sl[first].s);
 	split(scratch, delim, fld, width);
 	if (width > 1 && delim != ' ' && *fld[width - 1] == '\0' &&
-	    (hline < 0 || hdr[width - 1] == NULL))
+	    (hline < 0 || hdr[width - 1] == NULL ||
+	    comment_cell(hdr[width - 1])))
 		t->drop_last = 1;
+	/* An empty first column, unnamed (LMS Test.Lab), is no channel. */
+	if (lead && (hline < 0 || hdr[0] == NULL) && width - t->drop_last > 1)
+		t->drop_first = 1;
 	/* The time column. */
 	if (o->time_column > 0) {
 		if (o->time_column > width - t->drop_last) {
@@ -1468,6 +1636,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 					t->tcol = j;
 					break;
 				}
+		if (t->tcol < 0)
+			ramp = ramp_time(t, sl, first, ns, width, o->rate,
+			    uni[t->drop_first], &rexp, scratch, fld);
 	}
 	if (t->tcol >= 0) {
 		const char *u = uni[t->tcol], *h = hdr[t->tcol];
@@ -1475,16 +1646,17 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		strcpy(scratch, sl[first].s);
 		split(scratch, delim, fld, width);
 		t->tiso = iso_cell(fld[t->tcol], &dd, &sod, &nd) == 0;
-		if (u == NULL && h != NULL && (u = strrchr(h, '_')) != NULL &&
-		    time_name(h))
-			u++;
-		else if (u == NULL)
+		if (u == NULL && h != NULL)
+			u = time_suffix(h);
+		if (u == NULL)
 			u = "";
 		if (!t->tiso && time_unit(u, &texp) < 0) {
 			rail_fail("time column '%s': unknown time unit '%s' (s, "
 			    "ms, us or ns)", h ? h : "", u);
 			goto fail;
 		}
+		if (ramp)
+			texp = rexp;
 		t->texp = texp;
 		if (t->tiso) {
 			t->day0 = dd;
@@ -1496,7 +1668,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 				t->origin[10] = 'T';
 		}
 	}
-	t->nch = width - t->drop_last - (t->tcol >= 0);
+	if (t->tcol == 0)
+		t->drop_first = 0;
+	t->nch = width - t->drop_last - t->drop_first - (t->tcol >= 0);
 	if (t->nch < 1) {
 		rail_fail("no data column besides the time column");
 		goto fail;
@@ -1505,7 +1679,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    (t->unit = rail_calloc((size_t)t->nch, sizeof *t->unit)) == NULL ||
 	    (t->bad = rail_calloc((size_t)t->nch, sizeof *t->bad)) == NULL)
 		goto fail;
-	for (j = 0, k = 0; j < width - t->drop_last; j++) {
+	for (j = t->drop_first, k = 0; j < width - t->drop_last; j++) {
 		if (j == t->tcol)
 			continue;
 		if ((hdr[j] && (t->name[k] = strdup_or_null(hdr[j])) == NULL) ||
@@ -1589,6 +1763,15 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		note(t, "%s", buf);
 		plain = 0;
 	}
+	if (ramp) {
+		snprintf(buf, sizeof buf, "%d", t->tcol + 1);
+		note(t, "time column %s (unnamed, a ramp of step 1/rate)", buf);
+		plain = 0;
+	}
+	if (t->npu > 0) {
+		note(t, "%s", "units from the preamble");
+		plain = 0;
+	}
 	if (t->tcol < 0 && pre_fs > 0) {
 		snprintf(buf, sizeof buf, "rate %.9g Hz from the preamble",
 		    pre_fs);
@@ -1597,6 +1780,10 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	}
 	if (t->drop_last) {
 		note(t, "%s", "an empty last column");
+		plain = 0;
+	}
+	if (t->drop_first) {
+		note(t, "%s", "an empty first column");
 		plain = 0;
 	}
 	if (plain)
@@ -1691,6 +1878,12 @@ const char *
 rail_text_note(const rail_text *t)
 {
 	return t->note[0] ? t->note : NULL;
+}
+
+const char *
+rail_text_warning(const rail_text *t)
+{
+	return t->warn[0] ? t->warn : NULL;
 }
 
 const char *
@@ -1873,7 +2066,7 @@ rail_text_next(rail_text *t, double *out)
 		    n, t->ncols);
 	}
 	n -= t->drop_last;
-	for (j = 0, c = 0; j < n; j++) {
+	for (j = t->drop_first, c = 0; j < n; j++) {
 		if (j == t->tcol) {
 			if (time_cell(t, fld[j], &tv) < 0)
 				return -1;

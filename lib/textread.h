@@ -52,6 +52,12 @@ const char *rail_text_format(const rail_text *t);
  * preamble, a units row, ';' with decimal commas, a time unit other than
  * s, ISO time stamps, a rate from the preamble); else NULL. */
 const char *rail_text_note(const rail_text *t);
+/* What the reader suspects and the caller should say, or NULL: a first
+ * column that is a ramp of constant step, read as a channel ("column 1,
+ * read as channel 1, is a ramp of constant step 1 (a sample counter, or
+ * a time column: --time-column 1)").  With --rate and a step of 1/rate it is the time
+ * column instead (in s, ms, us or ns), said in the note. */
+const char *rail_text_warning(const rail_text *t);
 /* The first time stamp of an ISO 8601 time column ("2024-05-14T10:35:00"),
  * or NULL. */
 const char *rail_text_origin(const rail_text *t);

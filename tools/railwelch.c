@@ -715,6 +715,8 @@ process(const char *path, const char *name)
 	native = rail_recording_native_rate(r);
 	if (!o.quiet && rail_recording_note(r) != NULL)
 		cli_warn(name, "read as %s", rail_recording_note(r));
+	if (!o.quiet && rail_recording_warning(r) != NULL)
+		cli_warn(name, "%s", rail_recording_warning(r));
 	if (!o.quiet && o.ropts.rate > 0 && native > 0 && native != fs)
 		cli_warn(name, "--rate %.9g Hz replaces the file's own rate "
 		    "%.9g Hz", fs, native);
