@@ -19,7 +19,8 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_loggers', 'scipy'], ['welch_metafile', 'cli'],
              ['welch_stdin', 'cli'], ['welch_extremes', 'scipy'],
              ['welch_calibration', 'scipy'],
-             ['welch_text_exact', 'scipy']]
+             ['welch_text_exact', 'scipy'],
+             ['welch_logger_exports', 'scipy']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
