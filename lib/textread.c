@@ -6,20 +6,27 @@
  *     with '.', and except ',' also with ',' as decimal mark), the one
  *     under which most lines are data rows (every cell a number, an ISO
  *     8601 time stamp or empty) of the most common width, two cells or
- *     more; otherwise one column;
- *   - the first data row: the first line that is such a row, or a line
- *     before it of that width (three cells or more) whose cells are mostly
- *     numbers (a row with an overload mark);
- *   - the header: the line before it, when it has as many cells and is
- *     not a preamble line ("Key:" first); a units row: the line before
- *     it, when there is a header line before that one too and every cell
- *     of the line looks like a unit (s, g, m/s², mV, ...);
- *   - the preamble: every line before the header, searched for a rate
- *     ("Abtastrate: 51200 Hz", "Sample rate;25,6;kHz");
+ *     more; otherwise one column (comma_is_decimal: "0,0213" one number,
+ *     or refused when it reads as well as two);
+ *   - the first data row: the first such row among the lines that end
+ *     the sample with that width (first_data_row), or a line before it
+ *     of that width (three cells or more) whose cells are mostly numbers
+ *     (a row with an overload mark) unless it is a header_row;
+ *   - the header: the line before it, when it has as many cells (or one
+ *     more, LabVIEW's "Comment", or one fewer over an empty first column:
+ *     header_cells) and is not a preamble line ("Key:" first); a units
+ *     row: the line before it, when there is a header line before that
+ *     one too and every cell of the line looks like a unit (s, g, m/s²,
+ *     mV, ...);
+ *   - the preamble: every line before the header, searched for a rate or
+ *     a sampling interval and a unit, in German, English and French
+ *     (read_preamble), its numbers in the table's notation (pre_number);
  *   - the time column: --time-column, else a header named t, time, zeit,
- *     timestamp or datetime (with or without a unit), else a column of
- *     ISO time stamps; its unit from the header ("Time [ms]", "time_ms")
- *     or the units row; s, ms, us (µs) or ns, anything else refused.
+ *     timestamp, datetime or X_Value (with or without a unit), else a
+ *     column of ISO time stamps, else a ramp that --rate matches
+ *     (choose_time_column); its unit from the header ("Time [ms]",
+ *     "time_ms") or the units row; s, ms, us (µs) or ns, anything else
+ *     refused.  Times are read from the first row's exactly (split_time).
  * Data rows are then split in place and parsed cell by cell; a cell that
  * is not a number reads as NaN and the first one of each channel is kept
  * with its line, so that only its channel is lost.
@@ -1066,11 +1073,12 @@ read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
 /*
  * The preamble's units given to the channels without one of their own:
  * one unit for all, one per column of the table, or one per channel.
+ * How many were given, or -1.
  */
 static int
 apply_pre_units(rail_text *t, int width)
 {
-	int j, k, c;
+	int j, k, c, n = 0;
 	const char *u;
 
 	for (j = t->drop_first, k = 0; j < width - t->drop_last && t->npu > 0;
@@ -1086,11 +1094,13 @@ apply_pre_units(rail_text *t, int width)
 			u = t->pu[c];
 		else
 			return 0;
-		if (t->unit[c] == NULL && u != NULL &&
-		    (t->unit[c] = rail_strdup(u)) == NULL)
+		if (t->unit[c] != NULL || u == NULL)
+			continue;
+		if ((t->unit[c] = rail_strdup(u)) == NULL)
 			return -1;
+		n++;
 	}
-	return 0;
+	return n;
 }
 
 /* Append to the note, ", "-separated. */
@@ -1390,6 +1400,90 @@ first_data_row(struct sline *sl, int ns, char delim, char dec, int w,
 	return -1;
 }
 
+/*
+ * The time column, of the table of width columns whose first data row is
+ * sl[first] and header hdr[] (line hline, or -1) with units uni[]: the
+ * one --time-column names, else one named as time (time_name), else one
+ * of ISO time stamps, else a ramp with a matching --rate (ramp_time,
+ * *ramp 1); into t->tcol (else -1) with its unit t->texp, or t->tiso and
+ * the origin of ISO stamps.  0, or -1 with a message.
+ */
+static int
+choose_time_column(rail_text *t, const rail_recording_opts *o,
+    struct sline *sl, int first, int ns, int width, int hline, char **hdr,
+    char **uni, int *ramp, char *scratch, char **fld)
+{
+	int j, nd, texp = 0, rexp = 0;
+	long dd;
+	double sod;
+
+	*ramp = 0;
+	strcpy(scratch, sl[first].s);
+	split(scratch, t->delim, fld, width);
+	if (o->time_column > 0) {
+		if (o->time_column > width - t->drop_last) {
+			rail_fail("--time-column %ld: the table has %d columns",
+			    o->time_column, width - t->drop_last);
+			return -1;
+		}
+		t->tcol = (int)o->time_column - 1;
+	} else if (o->time_name != NULL) {
+		for (j = 0; j < width; j++)
+			if (hdr[j] != NULL && strcmp(hdr[j], o->time_name) == 0)
+				break;
+		if (j == width) {
+			rail_fail("--time-column %s: no column of that name%s",
+			    o->time_name, hline < 0 ? " (no header)" : "");
+			return -1;
+		}
+		t->tcol = j;
+	} else if (o->time_column == 0) {
+		for (j = 0; j < width && hline >= 0; j++)
+			if (hdr[j] != NULL && time_name(hdr[j])) {
+				t->tcol = j;
+				break;
+			}
+		if (t->tcol < 0)
+			for (j = 0; j < width; j++)
+				if (iso_cell(fld[j], &dd, &sod, &nd) == 0) {
+					t->tcol = j;
+					break;
+				}
+		if (t->tcol < 0)
+			*ramp = ramp_time(t, sl, first, ns, width, o->rate,
+			    uni[t->drop_first], &rexp, scratch, fld);
+	}
+	if (t->tcol >= 0) {
+		const char *u = uni[t->tcol], *h = hdr[t->tcol];
+
+		strcpy(scratch, sl[first].s);
+		split(scratch, t->delim, fld, width);
+		t->tiso = iso_cell(fld[t->tcol], &dd, &sod, &nd) == 0;
+		if (u == NULL && h != NULL)
+			u = time_suffix(h);
+		if (u == NULL)
+			u = "";
+		if (!t->tiso && time_unit(u, &texp) < 0) {
+			rail_fail("time column '%s': unknown time unit '%s' (s, "
+			    "ms, us or ns)", h ? h : "", u);
+			return -1;
+		}
+		if (*ramp)
+			texp = rexp;
+		t->texp = texp;
+		if (t->tiso) {
+			t->day0 = dd;
+			t->sod0 = sod;
+			t->have0 = 1;
+			snprintf(t->origin, sizeof t->origin, "%.39s",
+			    unquote(fld[t->tcol]));
+			if (t->origin[10] == ' ')
+				t->origin[10] = 'T';
+		}
+	}
+	return 0;
+}
+
 rail_text *
 rail_text_open(FILE *f, const rail_recording_opts *o)
 {
@@ -1402,11 +1496,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	char **hdr = NULL, **uni = NULL;
 	size_t bytes = 0;
 	int ns = 0, i, j, c, k, best = -1, bestn = 0, width = 0, first = -1;
-	int hline = -1, uline = -1, nd, texp = 0, plain = 1, lead, hshift = 0;
-	int ramp = 0, rexp = 0;
+	int hline = -1, uline = -1, plain = 1, lead, hshift = 0, ramp = 0, npu;
 	char delim = 0, dec = '.';
-	long dd;
-	double sod, pre_fs = 0, unc = 0, col_fs = 0;
+	double pre_fs = 0, unc = 0, col_fs = 0;
 	off_t off;
 	const char *dn;
 	char buf[128];
@@ -1606,68 +1698,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	/* An empty first column, unnamed (LMS Test.Lab), is no channel. */
 	if (lead && (hline < 0 || hdr[0] == NULL) && width - t->drop_last > 1)
 		t->drop_first = 1;
-	/* The time column. */
-	if (o->time_column > 0) {
-		if (o->time_column > width - t->drop_last) {
-			rail_fail("--time-column %ld: the table has %d columns",
-			    o->time_column, width - t->drop_last);
-			goto fail;
-		}
-		t->tcol = (int)o->time_column - 1;
-	} else if (o->time_name != NULL) {
-		for (j = 0; j < width; j++)
-			if (hdr[j] != NULL && strcmp(hdr[j], o->time_name) == 0)
-				break;
-		if (j == width) {
-			rail_fail("--time-column %s: no column of that name%s",
-			    o->time_name, hline < 0 ? " (no header)" : "");
-			goto fail;
-		}
-		t->tcol = j;
-	} else if (o->time_column == 0) {
-		for (j = 0; j < width && hline >= 0; j++)
-			if (hdr[j] != NULL && time_name(hdr[j])) {
-				t->tcol = j;
-				break;
-			}
-		if (t->tcol < 0)
-			for (j = 0; j < width; j++)
-				if (iso_cell(fld[j], &dd, &sod, &nd) == 0) {
-					t->tcol = j;
-					break;
-				}
-		if (t->tcol < 0)
-			ramp = ramp_time(t, sl, first, ns, width, o->rate,
-			    uni[t->drop_first], &rexp, scratch, fld);
-	}
-	if (t->tcol >= 0) {
-		const char *u = uni[t->tcol], *h = hdr[t->tcol];
-
-		strcpy(scratch, sl[first].s);
-		split(scratch, delim, fld, width);
-		t->tiso = iso_cell(fld[t->tcol], &dd, &sod, &nd) == 0;
-		if (u == NULL && h != NULL)
-			u = time_suffix(h);
-		if (u == NULL)
-			u = "";
-		if (!t->tiso && time_unit(u, &texp) < 0) {
-			rail_fail("time column '%s': unknown time unit '%s' (s, "
-			    "ms, us or ns)", h ? h : "", u);
-			goto fail;
-		}
-		if (ramp)
-			texp = rexp;
-		t->texp = texp;
-		if (t->tiso) {
-			t->day0 = dd;
-			t->sod0 = sod;
-			t->have0 = 1;
-			snprintf(t->origin, sizeof t->origin, "%.39s",
-			    unquote(fld[t->tcol]));
-			if (t->origin[10] == ' ')
-				t->origin[10] = 'T';
-		}
-	}
+	if (choose_time_column(t, o, sl, first, ns, width, hline, hdr, uni,
+	    &ramp, scratch, fld) < 0)
+		goto fail;
 	if (t->tcol == 0)
 		t->drop_first = 0;
 	t->nch = width - t->drop_last - t->drop_first - (t->tcol >= 0);
@@ -1687,7 +1720,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			goto fail;
 		k++;
 	}
-	if (apply_pre_units(t, width) < 0)
+	if ((npu = apply_pre_units(t, width)) < 0)
 		goto fail;
 	/* Position at the first data row. */
 	off = first > 0 ? sl[first - 1].off : 0;
@@ -1751,15 +1784,15 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		note(t, "%s", "a units row");
 		plain = 0;
 	}
-	if (t->tcol >= 0 && (t->tiso || texp != 0 || (hdr[t->tcol] &&
+	if (t->tcol >= 0 && (t->tiso || t->texp != 0 || (hdr[t->tcol] &&
 	    !time_name(hdr[t->tcol])))) {
 		if (t->tiso)
 			snprintf(buf, sizeof buf, "time column %d: ISO 8601 time "
 			    "stamps from %.39s", t->tcol + 1, t->origin);
 		else
 			snprintf(buf, sizeof buf, "time column %d in %s",
-			    t->tcol + 1, texp == -3 ? "ms" : texp == -6 ? "us" :
-			    texp == -9 ? "ns" : "s");
+			    t->tcol + 1, t->texp == -3 ? "ms" : t->texp == -6 ?
+			    "us" : t->texp == -9 ? "ns" : "s");
 		note(t, "%s", buf);
 		plain = 0;
 	}
@@ -1768,7 +1801,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		note(t, "time column %s (unnamed, a ramp of step 1/rate)", buf);
 		plain = 0;
 	}
-	if (t->npu > 0) {
+	if (npu > 0) {
 		note(t, "%s", "units from the preamble");
 		plain = 0;
 	}

@@ -1,14 +1,16 @@
 /*
  * Text tables as loggers export them: CSV, TSV, ';' with decimal commas,
  * blank-separated columns; a preamble of instrument lines before the
- * header ("Abtastrate:";"10000 Hz"), quoted names with units in brackets
- * ("Zeit [s]"), a units row under the header (s,g,g), a time column in
- * s, ms, us or ns or as ISO 8601 time stamps, CRLF line ends.  The layout
- * is detected from the first lines (see rail_text_open); the caller's
- * options override what detection cannot decide.  Rows are read one at a
- * time, in constant memory; a bad or empty cell costs its own channel only
- * (it reads as NaN and the first one of each channel is kept with its
- * line), a bad time cell or a gap in the time column ends the reading.
+ * header ("Abtastrate:";"10000 Hz", "Abtastzeit: 0,1 ms", "Einheit:
+ * m/s²"), quoted names with units in brackets ("Zeit [s]"), a units row
+ * under the header (s,g,g), a time column in s, ms, us or ns or as ISO
+ * 8601 time stamps, LF, CRLF or CR line ends; LabVIEW .lvm, LMS Test.Lab
+ * and imc FAMOS ASCII exports among them.  The layout is detected from the
+ * first lines (see rail_text_open); the caller's options override what
+ * detection cannot decide.  Rows are read one at a time, in constant
+ * memory; a bad or empty cell costs its own channel only (it reads as NaN
+ * and the first one of each channel is kept with its line), a bad time
+ * cell or a gap in the time column ends the reading.
  */
 #ifndef RAIL_TEXTREAD_H
 #define RAIL_TEXTREAD_H
