@@ -8,10 +8,9 @@
  *     8601 time stamp or empty) of the most common width, two cells or
  *     more; otherwise one column (comma_is_decimal: "0,0213" one number,
  *     or refused when it reads as well as two);
- *   - the first data row: the first such row among the lines that end
- *     the sample with that width (first_data_row), or a line before it
- *     of that width (three cells or more) whose cells are mostly numbers
- *     (a row with an overload mark) unless it is a header_row;
+ *   - the first data row: the first line that is such a row, or a line
+ *     before it of that width (three cells or more) whose cells are mostly
+ *     numbers (a row with an overload mark) unless it is a header_row;
  *   - the header: the line before it, when it has as many cells (or one
  *     more, LabVIEW's "Comment", or one fewer over an empty first column:
  *     header_cells) and is not a preamble line ("Key:" first); a units
@@ -101,14 +100,20 @@ line_read(rail_text *t, size_t n)
 	return 1;
 }
 
-/* read_line for CR line ends alone (t->cr), byte by byte. */
+/* read_line for CR line ends alone (t->cr), byte by byte; a CRLF or LF
+ * further on ends a line too. */
 static int
 read_line_cr(rail_text *t)
 {
 	size_t n = 0;
-	int c;
+	int c, d;
 
-	while ((c = getc_unlocked(t->f)) != EOF && c != '\r') {
+	while ((c = getc_unlocked(t->f)) != EOF && c != '\n') {
+		if (c == '\r') {
+			if ((d = getc_unlocked(t->f)) != '\n' && d != EOF)
+				ungetc(d, t->f);
+			break;
+		}
 		if (n == RAIL_TEXT_MAX_LINE)
 			return rail_fail("line %ld: longer than %u bytes",
 			    t->lineno + 1, RAIL_TEXT_MAX_LINE);
@@ -1370,28 +1375,14 @@ too_wide(struct sline *sl, int ns, char *scratch, char **fld)
 	return -1;
 }
 
-/*
- * The first data row of the sample (of width w): in the last run of lines
- * of w cells, the one that reaches the end of the sample (a table's lines
- * all have w cells; a preamble line that reads as a row, LabVIEW's
- * "Samples\t10000\t10000", stands apart from them), else anywhere.  -1
- * if none.
- */
+/* The first data row of the sample of width w, or -1. */
 static int
 first_data_row(struct sline *sl, int ns, char delim, char dec, int w,
     char *scratch, char **fld)
 {
-	int i, run = ns;
+	int i;
 	struct shape sh;
 
-	while (run > 0 && shape_of(sl[run - 1].s, delim, dec, scratch,
-	    fld).n == w)
-		run--;
-	for (i = run < ns ? run : 0; i < ns; i++) {
-		sh = shape_of(sl[i].s, delim, dec, scratch, fld);
-		if (sh.data && sh.n == w)
-			return i;
-	}
 	for (i = 0; i < ns; i++) {
 		sh = shape_of(sl[i].s, delim, dec, scratch, fld);
 		if (sh.data && sh.n == w)
