@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -501,10 +502,10 @@ cal_of(const struct cal *l, size_t n, size_t j, size_t nsel, const char *opt)
 }
 
 /*
- * A text channel's unit from its header or units row ("m/s²", "[g]",
- * "mV"), converted to SI as --unit is (a header's g is standard gravity);
- * a unit the signal-unit parser does not know leaves the samples as they
- * are, in unit 1.
+ * A text channel's unit from its header, units row or preamble ("m/s²",
+ * "[g]", "mV"; LabVIEW's default label "Volts" as V), converted to SI as
+ * --unit is (a header's g is standard gravity); a unit the signal-unit
+ * parser does not know leaves the samples as they are, in unit 1.
  */
 static void
 header_unit(rail_recording *r, size_t j, double *scale, char *unit,
@@ -517,6 +518,8 @@ header_unit(rail_recording *r, size_t j, double *scale, char *unit,
 	given = rail_recording_channel_unit(r, rail_recording_selected(r, j));
 	if (given == NULL)
 		return;
+	if (strcasecmp(given, "volts") == 0 || strcasecmp(given, "volt") == 0)
+		given = "V";
 	if (rail_signal_unit(given, &f, si, sizeof si) < 0) {
 		rail_error_clear();
 		return;

@@ -68,7 +68,7 @@ def printed(cells, dec="."):
 # ***End_of_Header*** too, then the column names X_Value, the channels and
 # an extra "Comment"; tab-separated, CRLF, every header line ending in a
 # tab, the decimal mark as Decimal_Separator says.
-def lvm(name, fs, n, xcols, dec, trailing_tab):
+def lvm(name, fs, n, xcols, dec, trailing_tab, yunit="g"):
     x = tones(n, fs, 2)
     nl = "\r\n"
     hdr = ["LabVIEW Measurement\t", "Writer_Version\t2",
@@ -81,7 +81,8 @@ def lvm(name, fs, n, xcols, dec, trailing_tab):
            "Samples\t%d\t%d\t" % (n, n), "Date\t2024/05/14\t2024/05/14\t",
            "Time\t10:35:00.1234567890123456789\t"
            "10:35:00.1234567890123456789\t",
-           "Y_Unit_Label\tg\tg\t", "X_Dimension\tTime\tTime\t",
+           "Y_Unit_Label\t%s\t%s\t" % (yunit, yunit),
+           "X_Dimension\tTime\tTime\t",
            "X0\t0.0000000000000000E+0\t0.0000000000000000E+0\t",
            ("Delta_X\t%.6E\t%.6E\t" % (1 / fs, 1 / fs)).replace(".", dec),
            "***End_of_Header***\t\t\t"]
@@ -111,6 +112,16 @@ for name, fs, xcols, dec, trail in (("run1.lvm", 10000, True, ".", False),
         ", a tab after each row" if trail else "")
     t.ok(st == 0, desc + ": exit 0, no options", err)
     check(b, y, fs, desc, ["MP1_vertical", "MP2_lateral"], "m s-2", G)
+# LabVIEW's default Y_Unit_Label, "Volts": the PSD in V2 Hz-1.
+y = lvm("volts.lvm", 10000, 8000, True, ".", False, "Volts")
+st, b, err = welch(["-q", "volts.lvm"])
+t.ok(st == 0, "LabVIEW, Y_Unit_Label Volts: exit 0", err)
+check(b, y, 10000, "LabVIEW, Y_Unit_Label Volts", ["MP1_vertical",
+                                                   "MP2_lateral"], "V")
+if len(b) == 2:
+    t.ok(b[0].units[1] == "V2 Hz-1" and b[0].meta.get("channel_unit") ==
+         "Volts", "LabVIEW Volts: PSD in V2 Hz-1, channel_unit as written",
+         (b[0].units, b[0].meta.get("channel_unit")))
 # Delta_X disagreeing with X_Value: refused, both named.
 y = lvm("bad.lvm", 10000, 8000, True, ".", False)
 with open("bad.lvm") as f:
