@@ -157,6 +157,10 @@ for hdr in ("Time,1,2,3", "time,1,2,3", '"Time [s]",1,2,3'):
     st, b, err = welch(["-q", "numbered.csv"])
     t.ok(st == 0, "header %s: exit 0, rate from the time column" % hdr, err)
     against_scipy(b, x, fs, "header %s" % hdr, names=["1", "2", "3"])
+    st, b, err = welch(["-q", "--rate", "10kHz", "numbered.csv"])
+    t.ok(st == 0, "header %s with --rate: exit 0" % hdr, err)
+    against_scipy(b, x, fs, "header %s with --rate (no digit as a first "
+                  "sample)" % hdr, names=["1", "2", "3"])
 # No time column: a first cell that is not a number makes the row a header.
 with open("numbered2.csv", "w") as f:
     f.write("Kanal,1,2\n")
