@@ -746,22 +746,15 @@ rail_text_to_utf8(const char *s)
 	return *s == '\0' ? rail_strdup("") : strdup_or_null(s);
 }
 
-/* Exactly three digits at p. */
-static int
-group3(const char *p)
-{
-	return isdigit((unsigned char)p[0]) && isdigit((unsigned char)p[1]) &&
-	    isdigit((unsigned char)p[2]) && !isdigit((unsigned char)p[3]);
-}
-
 /*
  * The number at p in a preamble line, as the table's notation reads it:
  * in a decimal-comma table '.' groups thousands ("10.000 Hz" is ten
  * thousand, "1.200,5" 1200.5); in a decimal-point table ',' does when a
  * '.' follows ("10,000.5"), is a decimal comma when it is not followed by
  * a group of three digits ("25,6 kHz"), and "10,000" alone reads both
- * ways.  In a ','-separated line a ',' ends the number unless a group of
- * three digits follows it.  1
+ * ways; a mark after the decimal mark ("1.000,5" in a '.' table) too.
+ * In a ','-separated line a ',' ends the number unless a digit follows
+ * it.  1
  * with *v and *end, 0 when p holds no number, -1 when it reads two ways
  * (the number's text in amb).
  */
@@ -777,7 +770,7 @@ pre_number(const char *p, char dec, char delim, double *v, const char **end,
 	if (*q == '-' || *q == '+')
 		q++;
 	for (; isdigit((unsigned char)*q) || *q == '.' || (*q == ',' &&
-	    (delim != ',' || group3(q + 1))); q++) {
+	    (delim != ',' || isdigit((unsigned char)q[1]))); q++) {
 		if (isdigit((unsigned char)*q)) {
 			run++;
 			continue;
@@ -794,6 +787,12 @@ pre_number(const char *p, char dec, char delim, double *v, const char **end,
 		} else
 			break;		/* a second kind of mark after dec */
 		run = 0;
+	}
+	/* A mark after the decimal mark, "1.000,5" in a '.' table: the
+	 * notation is not the table's. */
+	if ((*q == '.' || *q == ',') && isdigit((unsigned char)q[1])) {
+		snprintf(amb, size, "%.*s", (int)(q - p) + 2, p);
+		return -1;
 	}
 	while (q > p && (q[-1] == '.' || q[-1] == ','))
 		q--;		/* "10000." at the end of a sentence */

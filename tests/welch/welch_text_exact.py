@@ -145,6 +145,23 @@ t.ok(st == 1 and b == [] and "10,000" in err and "--rate" in err,
 st, b, err = welch(["-q", "--rate", "10000", "thou_dot.csv"])
 t.ok(st == 0, "the same with --rate: read", err)
 against_scipy(b, x, 10000, "'10,000 Hz' with --rate")
+# In a CSV, a decimal comma in the preamble's free text is still one
+# ("25,6 kHz"), and a number in the other notation ("1.000,5 Hz") is
+# refused, not read as 1 Hz.
+for pre, want in (("Sample rate: 25,6 kHz", 25600),
+                  ("Sample rate,25600,Hz", 25600),
+                  ("Sample rate: 1.000,5 Hz", None)):
+    with open("pre_csv.csv", "w") as f:
+        f.write(pre + "\na,b\n")
+        for i in range(n):
+            f.write("%.6f,%.6f\n" % (x[i, 0], x[i, 1]))
+    st, b, err = welch(["-q", "pre_csv.csv"])
+    if want is None:
+        t.ok(st == 1 and b == [] and "'1.000,5' reads two ways" in err,
+             "CSV preamble '%s': refused" % pre, err)
+    else:
+        t.ok(st == 0, "CSV preamble '%s': exit 0" % pre, err)
+        against_scipy(b, x, want, "CSV preamble '%s'" % pre)
 
 # ---- 26.9: a header of numbered channels ----
 fs, n = 10000, 8000
