@@ -895,6 +895,8 @@ pre_value(const char *p, char *unit, size_t size)
 		if (isdigit((unsigned char)*p) || ((*p == '-' || *p == '+' ||
 		    *p == '.') && isdigit((unsigned char)p[1])))
 			return p;
+		if (*p == ',' && isdigit((unsigned char)p[1]))
+			return NULL;	/* ",5": a fraction without its 0 */
 		if (isalpha((unsigned char)*p) || (unsigned char)*p >= 0x80)
 			return NULL;
 	}
