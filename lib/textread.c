@@ -878,10 +878,11 @@ pre_key(const char *low, const char *const *keys, char delim)
 /*
  * From p (after a key) to the value: separators skipped, a unit in
  * brackets before it ("Sample rate [kHz]: 25.6") copied into unit (else
- * unit is ""); NULL when a word comes first ("Sample rate divider: 4").
+ * unit is ""); NULL when a word comes first ("Sample rate divider: 4") or
+ * a fraction without its whole part (",5", unless ',' is the delimiter).
  */
 static const char *
-pre_value(const char *p, char *unit, size_t size)
+pre_value(const char *p, char delim, char *unit, size_t size)
 {
 	const char *e;
 
@@ -895,7 +896,7 @@ pre_value(const char *p, char *unit, size_t size)
 		if (isdigit((unsigned char)*p) || ((*p == '-' || *p == '+' ||
 		    *p == '.') && isdigit((unsigned char)p[1])))
 			return p;
-		if (*p == ',' && isdigit((unsigned char)p[1]))
+		if (*p == ',' && delim != ',' && isdigit((unsigned char)p[1]))
 			return NULL;	/* ",5": a fraction without its 0 */
 		if (isalpha((unsigned char)*p) || (unsigned char)*p >= 0x80)
 			return NULL;
@@ -956,7 +957,7 @@ pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
 			p += strlen(rates[i]);
 	if (p == NULL && (p = pre_key(low, intervals, delim)) != NULL)
 		ival = 1;
-	if (p == NULL || (p = pre_value(p, bu, sizeof bu)) == NULL)
+	if (p == NULL || (p = pre_value(p, delim, bu, sizeof bu)) == NULL)
 		return 0;
 	if ((r = pre_number(p, dec, delim, &v, &end, &res, amb, size)) <= 0)
 		return r;
