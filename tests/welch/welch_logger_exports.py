@@ -144,12 +144,13 @@ fs, n = 10240, 8000
 x = tones(n, fs, 2)
 cells = [["%.6e" % v for v in r] for r in x]
 y = printed(cells)
-for variant in ("names with an empty first cell", "names without it"):
+for lead, variant in ((True, "names with an empty first cell"),
+                      (False, "names without it")):
     pre = ["Original file:\tC:\\LMS\\Bridge7\\Run12.lms", "Section:\tSection1",
            "Run:\tRun 12", "Start time:\t14-May-24 10:35:00",
            "Sampling frequency:\t%d\tHz" % fs, "Number of samples:\t%d" % n,
            "Number of channels:\t2", ""]
-    if variant.startswith("names with"):
+    if lead:
         body = ["\tPoint1:+Z\tPoint2:+Y", "\tg\tg"]
     else:
         body = ["Point1:+Z\tPoint2:+Y"]
@@ -159,9 +160,8 @@ for variant in ("names with an empty first cell", "names without it"):
     st, b, err = welch(["-q", "lms.txt"])
     desc = "LMS Test.Lab ASCII, " + variant
     t.ok(st == 0, desc + ": exit 0, no -c", err)
-    check(b, y, fs, desc, ["Point1:+Z", "Point2:+Y"],
-          "m s-2" if variant.startswith("names with") else "1",
-          G if variant.startswith("names with") else 1.0)
+    check(b, y, fs, desc, ["Point1:+Z", "Point2:+Y"], "m s-2" if lead else
+          "1", G if lead else 1.0)
 
 # ---- 23.8: imc FAMOS ASCII ----
 # Modelled on imc FAMOS's ASCII export of one channel: a preamble of
