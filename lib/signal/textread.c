@@ -6,20 +6,26 @@
  *     with '.', and except ',' also with ',' as decimal mark), the one
  *     under which most lines are data rows (every cell a number, an ISO
  *     8601 time stamp or empty) of the most common width, two cells or
- *     more; otherwise one column;
+ *     more; otherwise one column (comma_is_decimal: "0,0213" one number,
+ *     or refused when it reads as well as two);
  *   - the first data row: the first line that is such a row, or a line
  *     before it of that width (three cells or more) whose cells are mostly
- *     numbers (a row with an overload mark);
- *   - the header: the line before it, when it has as many cells and is
- *     not a preamble line ("Key:" first); a units row: the line before
- *     it, when there is a header line before that one too and every cell
- *     of the line looks like a unit (s, g, m/s², mV, ...);
- *   - the preamble: every line before the header, searched for a rate
- *     ("Abtastrate: 51200 Hz", "Sample rate;25,6;kHz");
+ *     numbers (a row with an overload mark) unless it is a header_row;
+ *   - the header: the line before it, when it has as many cells (or one
+ *     more, LabVIEW's "Comment", or one fewer over an empty first column:
+ *     header_cells) and is not a preamble line ("Key:" first); a units
+ *     row: the line before it, when there is a header line before that
+ *     one too and every cell of the line looks like a unit (s, g, m/s²,
+ *     mV, ...);
+ *   - the preamble: every line before the header, searched for a rate or
+ *     a sampling interval and a unit, in German, English and French
+ *     (read_preamble), its numbers in the table's notation (pre_number);
  *   - the time column: --time-column, else a header named t, time, zeit,
- *     timestamp or datetime (with or without a unit), else a column of
- *     ISO time stamps; its unit from the header ("Time [ms]", "time_ms")
- *     or the units row; s, ms, us (µs) or ns, anything else refused.
+ *     timestamp, datetime or X_Value (with or without a unit), else a
+ *     column of ISO time stamps, else a ramp that --rate matches
+ *     (choose_time_column); its unit from the header ("Time [ms]",
+ *     "time_ms") or the units row; s, ms, us (µs) or ns, anything else
+ *     refused.  Times are read from the first row's exactly (split_time).
  * Data rows are then split in place and parsed cell by cell; a cell that
  * is not a number reads as NaN and the first one of each channel is kept
  * with its line, so that only its channel is lost.
@@ -32,11 +38,12 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "rail.h"
 #include "stream.h"
 
-#define MAX_COLS 4096
+#define MAX_COLS RAIL_TEXT_MAX_COLS
 /* Bytes of sampled lines kept for detection at most. */
 #define SNIFF_BYTES (8u << 20)
 
@@ -51,11 +58,12 @@ struct rail_text {
 	long lineno, data_lineno;
 	off_t data_off;
 	char delim, dec;
-	int ncols, nch, tcol, drop_last;
+	int ncols, nch, tcol, drop_last, drop_first;
 	char **fld;
 	char **name, **unit;	/* per channel, or NULL */
 	struct bad *bad;
 
+	int cr;			/* lines end in CR alone */
 	int tiso, texp;		/* ISO stamps; else time unit 10^texp s */
 	long day0;		/* origin of ISO stamps */
 	double sod0;
@@ -64,20 +72,100 @@ struct rail_text {
 
 	double dt, tprev;	/* the column's step (INFINITY: no check) */
 	int tres, tres_prev;	/* resolution of the time cells, 10^tres s */
+	int tzero;		/* the last time cell printed a zero */
+	int torg_set;		/* numeric times: the first row's value */
+	int64_t torg_int;	/* its integer part (with its sign) */
+	double torg_frac;	/* its fraction (with its sign) */
+	double torg;		/* the whole of it, in seconds, for messages */
 	int pow_k;
 	double pow_v;
 	int64_t row, watch;
 	double fs;
+	double pre_fs, pre_unc;	/* the preamble's rate (0: none) */
+	char pre_amb[64];	/* its number when it reads two ways */
+	char **pu;		/* the preamble's units (npu cells) */
+	int npu;
 	char fmt[160];
 	char note[400];
+	char warn[200];
 };
 
-/* Next line into t->line without its end of line: 1, 0 at EOF, or -1. */
+/* Line end of the line just read into t->line (n bytes): the BOM of the
+ * first line removed. */
+static int
+line_read(rail_text *t, size_t n)
+{
+	t->line[n] = '\0';
+	if (t->lineno == 1 && strncmp(t->line, "\xef\xbb\xbf", 3) == 0)
+		memmove(t->line, t->line + 3, n - 2);
+	return 1;
+}
+
+/* read_line for CR line ends alone (t->cr), byte by byte; a CRLF or LF
+ * further on ends a line too. */
+static int
+read_line_cr(rail_text *t)
+{
+	size_t n = 0;
+	int c, d;
+
+	while ((c = getc_unlocked(t->f)) != EOF && c != '\n') {
+		if (c == '\r') {
+			if ((d = getc_unlocked(t->f)) != '\n' && d != EOF)
+				ungetc(d, t->f);
+			break;
+		}
+		if (n == RAIL_TEXT_MAX_LINE)
+			return rail_fail("line %ld: longer than %u bytes",
+			    t->lineno + 1, RAIL_TEXT_MAX_LINE);
+		if (c == '\0')
+			return rail_fail("line %ld: a NUL byte (not a text "
+			    "table)", t->lineno + 1);
+		t->line[n++] = (char)c;
+	}
+	if (c == EOF) {
+		if (ferror(t->f))
+			return rail_fail("read error: %s", strerror(errno));
+		if (n == 0)
+			return 0;
+	}
+	t->lineno++;
+	return line_read(t, n);
+}
+
+/*
+ * Whether the last line of the file, just read without a '\n' (n bytes
+ * before a NUL, if any), held a NUL byte: the byte before those n is then
+ * not the previous line's '\n'.
+ */
+static int
+last_line_nul(rail_text *t, size_t n)
+{
+	off_t end = ftello(t->f);
+	int c = '\n';
+
+	if (end > (off_t)n && fseeko(t->f, end - (off_t)n - 1, SEEK_SET) == 0)
+		c = getc(t->f);
+	if (fseeko(t->f, end, SEEK_SET) < 0)
+		return 0;
+	return c != '\n' && c != EOF;
+}
+
+/*
+ * Next line into t->line without its end of line (LF, CRLF, or, when
+ * t->cr, CR alone as old Mac software ends lines): 1, 0 at EOF, or -1 (a
+ * read error, a line longer than RAIL_TEXT_MAX_LINE, a NUL byte: not
+ * text).  fgets ends a line at a NUL for strlen: the last byte of the
+ * buffer, set before, tells a short line with a NUL from a long one.
+ */
 static int
 read_line(rail_text *t)
 {
 	size_t n;
 
+	if (t->cr)
+		return read_line_cr(t);
+	t->line[RAIL_TEXT_MAX_LINE + 1] = '\1';
 	if (fgets(t->line, RAIL_TEXT_MAX_LINE + 2, t->f) == NULL) {
 		if (ferror(t->f))
 			return rail_fail("read error: %s", strerror(errno));
@@ -87,14 +175,31 @@ read_line(rail_text *t)
 	n = strlen(t->line);
 	if (n > 0 && t->line[n - 1] == '\n')
 		t->line[--n] = '\0';
+	else if (t->line[RAIL_TEXT_MAX_LINE + 1] != '\0' && (!feof(t->f) ||
+	    last_line_nul(t, n)))
+		return rail_fail("line %ld: a NUL byte at byte %zu of the line "
+		    "(not a text table)", t->lineno, n + 1);
 	else if (!feof(t->f))
 		return rail_fail("line %ld: longer than %u bytes", t->lineno,
 		    RAIL_TEXT_MAX_LINE);
 	if (n > 0 && t->line[n - 1] == '\r')
 		t->line[--n] = '\0';
-	if (t->lineno == 1 && strncmp(t->line, "\xef\xbb\xbf", 3) == 0)
-		memmove(t->line, t->line + 3, n - 2);
-	return 1;
+	return line_read(t, n);
+}
+
+/*
+ * Whether the lines of f end in CR alone: its first 64 KiB hold a CR and
+ * no LF.  f is back at its start.
+ */
+static int
+cr_line_ends(FILE *f)
+{
+	char b[65536];
+	size_t n = fread(b, 1, sizeof b, f);
+
+	rewind(f);
+	return n > 0 && memchr(b, '\n', n) == NULL && memchr(b, '\r', n) !=
+	    NULL;
 }
 
 static int
@@ -392,15 +497,34 @@ shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
 }
 
 /*
+ * Whether the two cells of a comma reading of "0,0213" show a decimal
+ * comma: a fraction with a leading zero ("0213": no writer pads a whole
+ * number so) or a whole part "-0" (no whole number is written so).
+ */
+static int
+fraction_cells(const char *s, char *scratch, char **fld)
+{
+	strcpy(scratch, s);
+	if (split(scratch, ',', fld, 2) != 2)
+		return 0;
+	fld[0] = unquote(fld[0]);
+	return (fld[1][0] == '0' && isdigit((unsigned char)fld[1][1])) ||
+	    strcmp(fld[0], "-0") == 0 || strcmp(fld[0], "+0") == 0;
+}
+
+/*
  * Whether the comma reading of width w of the sample is better read as one
  * column with decimal commas: every data row of that reading is one
  * decimal-comma number, and the line before the first one (its header)
- * has another number of cells, or a line before it contains ';'.
+ * has another number of cells, or a line before it contains ';', or,
+ * with no line before the data, a row shows a decimal comma
+ * (fraction_cells).  1, 0, or -1 with a message when the rows read as
+ * well either way (header-less "1,5" lines: one number, or two).
  */
 static int
 comma_is_decimal(struct sline *sl, int ns, int w, char *scratch, char **fld)
 {
-	int i, first = -1, semi = 0;
+	int i, first = -1, semi = 0, frac = 0;
 	struct shape sh;
 
 	for (i = 0; i < ns; i++) {
@@ -412,14 +536,24 @@ comma_is_decimal(struct sline *sl, int ns, int w, char *scratch, char **fld)
 		sh = shape_of(sl[i].s, ';', ',', scratch, fld);
 		if (!sh.data || sh.n != 1)
 			return 0;
+		if (!frac && w == 2)
+			frac = fraction_cells(sl[i].s, scratch, fld);
 	}
 	if (first < 0)
 		return 0;
 	for (i = 0; i < first; i++)
 		if (strchr(sl[i].s, ';') != NULL)
 			semi = 1;
-	return semi || (first >= 1 && shape_of(sl[first - 1].s, ',', '.',
-	    scratch, fld).n != w);
+	if (semi || (first >= 1 && shape_of(sl[first - 1].s, ',', '.',
+	    scratch, fld).n != w))
+		return 1;
+	if (first >= 1)
+		return 0;
+	if (frac)
+		return 1;
+	return rail_fail("line %ld: every row reads as one number with a "
+	    "decimal comma or as two whole numbers: give --decimal , (one "
+	    "column) or --delimiter , (two)", sl[first].lineno);
 }
 
 /* How many cells of line s are numbers or ISO times. */
@@ -494,68 +628,12 @@ preamble_line(const char *s)
 	    c[1] == ';' || c[1] == ',' || c[1] == '\t')) || strchr(s, '=') != NULL;
 }
 
-/* A rate stated in a preamble line, in Hz, or 0. */
-static double
-preamble_rate(const char *line)
-{
-	static const char *keys[] = { "abtastrate", "abtastfrequenz",
-		"sample rate", "sampling rate", "samplerate", "sample_rate",
-		"sampling frequency", "sample frequency", "samplingrate",
-		NULL };
-	char low[512], *p, *end;
-	size_t i, n;
-	double v, k = 1;
-
-	for (i = 0, n = 0; line[i] != '\0' && n + 1 < sizeof low; i++)
-		if (line[i] != '"')
-			low[n++] = (char)tolower((unsigned char)line[i]);
-	low[n] = '\0';
-	for (i = 0; keys[i] != NULL; i++)
-		if ((p = strstr(low, keys[i])) != NULL)
-			break;
-	if (keys[i] == NULL)
-		return 0;
-	for (p += strlen(keys[i]); *p != '\0' && !isdigit((unsigned char)*p);
-	    p++) {
-		/* "Sample rate [Hz]: 10000": the unit before the value. */
-		if ((*p == '[' || *p == '(') && (end = strpbrk(p, "])")) != NULL) {
-			if (strncmp(p + 1, "khz", 3) == 0)
-				k = 1e3;
-			p = end;
-			continue;
-		}
-		if (isalpha((unsigned char)*p))
-			return 0;	/* "Sample rate divider: 4" */
-	}
-	if (*p == '\0')
-		return 0;
-	/* A decimal comma, unless the comma separates the cells. */
-	for (end = p; isdigit((unsigned char)*end) || *end == '.'; end++)
-		;
-	if (*end == ',' && isdigit((unsigned char)end[1]) &&
-	    strchr(p, '.') == NULL)
-		*end = '.';
-	errno = 0;
-	v = strtod(p, &end);
-	if (end == p || errno != 0 || !(v > 0) || !isfinite(v))
-		return 0;
-	while (*end == ' ' || *end == ';' || *end == ',' || *end == '\t')
-		end++;
-	if (*end == '\0' || strncmp(end, "hz", 2) == 0 ||
-	    strncmp(end, "s/s", 3) == 0 || strncmp(end, "sa/s", 4) == 0 ||
-	    strncmp(end, "samples/s", 9) == 0 || strncmp(end, "1/s", 3) == 0)
-		return v * k;
-	if (strncmp(end, "khz", 3) == 0 || strncmp(end, "ks/s", 4) == 0)
-		return v * 1e3;
-	return 0;
-}
-
 static int
 time_name(const char *name)
 {
 	static const char *names[] = { "t", "time", "zeit", "timestamp",
 		"time stamp", "datetime", "date/time", "date time", "abs time",
-		"rel. time", "relative time", NULL };
+		"rel. time", "relative time", "x_value", NULL };
 	char b[32];
 	size_t i, n = strlen(name);
 
@@ -573,6 +651,20 @@ time_name(const char *name)
 			return 1;
 	}
 	return 0;
+}
+
+/* The unit of a time column's name with a unit ("time_ms": "ms"), or
+ * NULL ("Time", LabVIEW's "X_Value"). */
+static const char *
+time_suffix(const char *h)
+{
+	const char *u = strrchr(h, '_');
+	char b[32];
+
+	if (u == NULL || !time_name(h) || (size_t)(u - h) >= sizeof b)
+		return NULL;
+	snprintf(b, sizeof b, "%.*s", (int)(u - h), h);
+	return time_name(b) ? u + 1 : NULL;
 }
 
 /* The power of ten of a time unit: s 0, ms -3, us/µs/μs -6, ns -9. */
@@ -654,6 +746,371 @@ rail_text_to_utf8(const char *s)
 	return *s == '\0' ? rail_strdup("") : strdup_or_null(s);
 }
 
+/*
+ * The number at p in a preamble line, as the table's notation reads it:
+ * in a decimal-comma table '.' groups thousands ("10.000 Hz" is ten
+ * thousand, "1.200,5" 1200.5); in a decimal-point table ',' does when a
+ * '.' follows ("10,000.5"), is a decimal comma when it is not followed by
+ * a group of three digits ("25,6 kHz"), and "10,000" alone reads both
+ * ways; a mark after the decimal mark ("1.000,5" in a '.' table) too.
+ * In a ','-separated line a ',' ends the number unless a digit follows
+ * it.  1
+ * with *v and *end, 0 when p holds no number, -1 when it reads two ways
+ * (the number's text in amb).
+ */
+static int
+pre_number(const char *p, char dec, char delim, double *v, const char **end,
+    int *res, char *amb, size_t size)
+{
+	char tok[64], *e;
+	const char *q = p;
+	char grp = dec == ',' ? '.' : ',';
+	int n = 0, ngrp = 0, ndec = 0, valid = 1, run = 0, lead = 0;
+
+	if (*q == '-' || *q == '+')
+		q++;
+	for (; isdigit((unsigned char)*q) || *q == '.' || (*q == ',' &&
+	    (delim != ',' || isdigit((unsigned char)q[1]))); q++) {
+		if (isdigit((unsigned char)*q)) {
+			run++;
+			continue;
+		}
+		if (*q == grp && ndec == 0) {
+			if (ngrp++ == 0)
+				lead = run;
+			else if (run != 3)
+				valid = 0;
+		} else if (*q == dec) {
+			if (ngrp > 0 && run != 3)
+				valid = 0;
+			ndec++;
+		} else
+			break;		/* a second kind of mark after dec */
+		run = 0;
+	}
+	/* A mark after the decimal mark, "1.000,5" in a '.' table: the
+	 * notation is not the table's. */
+	if ((*q == '.' || *q == ',') && isdigit((unsigned char)q[1])) {
+		snprintf(amb, size, "%.*s", (int)(q - p) + 2, p);
+		return -1;
+	}
+	while (q > p && (q[-1] == '.' || q[-1] == ','))
+		q--;		/* "10000." at the end of a sentence */
+	if (q == p || (q - p) >= (long)sizeof tok - 8)
+		return 0;
+	if (ngrp > 0 && ndec == 0 && run != 3)
+		valid = 0;
+	if (ngrp > 0 && (lead < 1 || lead > 3))
+		valid = 0;
+	if (ngrp > 0 && dec == '.' && ndec == 0 && valid) {
+		snprintf(amb, size, "%.*s", (int)(q - p), p);
+		return -1;
+	}
+	if (ngrp > 0 && !valid && !(ngrp == 1 && ndec == 0))
+		return 0;
+	for (; p < q; p++) {
+		if (*p == grp && valid && ngrp > 0)
+			continue;	/* thousands */
+		tok[n++] = *p == grp || *p == dec ? '.' : *p;
+	}
+	/* An exponent: "1.000000E-4". */
+	if ((*q == 'e' || *q == 'E') && (isdigit((unsigned char)q[1]) ||
+	    ((q[1] == '-' || q[1] == '+') && isdigit((unsigned char)q[2]))))
+		for (tok[n++] = *q++, tok[n++] = *q++; isdigit((unsigned char)*q) &&
+		    n < (int)sizeof tok - 1; q++)
+			tok[n++] = *q;
+	tok[n] = '\0';
+	errno = 0;
+	*v = strtod(tok, &e);
+	if (*e != '\0' || errno != 0 || !isfinite(*v))
+		return 0;
+	*end = q;
+	*res = resolution(tok);
+	return 1;
+}
+
+/* A copy of a preamble line in UTF-8 without quotes, the typographic
+ * apostrophe as ', and in lower case (ASCII) when low: NULL when out of
+ * memory.  Both copies have the same layout. */
+static char *
+pre_copy(const char *line, int low)
+{
+	char *u, *p, *q;
+
+	if ((u = strdup_or_null(line)) == NULL)
+		return *line == '\0' ? rail_strdup("") : NULL;
+	for (p = q = u; *p != '\0'; p++) {
+		if (*p == '"')
+			continue;
+		if (strncmp(p, "\xe2\x80\x99", 3) == 0) {
+			*q++ = '\'';
+			p += 2;
+			continue;
+		}
+		*q++ = low ? (char)tolower((unsigned char)*p) : *p;
+	}
+	*q = '\0';
+	return u;
+}
+
+/* The text after one of keys at the start of low (after blanks), when
+ * the key ends there (a blank, ':', '=', '[', '(', the delimiter or the
+ * end follows), else NULL. */
+static const char *
+pre_key(const char *low, const char *const *keys, char delim)
+{
+	const char *p;
+	size_t i, n;
+
+	while (*low == ' ' || *low == '\t')
+		low++;
+	for (i = 0; keys[i] != NULL; i++) {
+		n = strlen(keys[i]);
+		p = low + n;
+		if (strncmp(low, keys[i], n) == 0 && (*p == '\0' || *p == ' ' ||
+		    *p == ':' || *p == '=' || *p == '[' || *p == '(' ||
+		    *p == '\t' || *p == delim))
+			return p;
+	}
+	return NULL;
+}
+
+/*
+ * From p (after a key) to the value: separators skipped, a unit in
+ * brackets before it ("Sample rate [kHz]: 25.6") copied into unit (else
+ * unit is ""); NULL when a word comes first ("Sample rate divider: 4") or
+ * a fraction without its whole part (",5", unless ',' is the delimiter).
+ */
+static const char *
+pre_value(const char *p, char delim, char *unit, size_t size)
+{
+	const char *e;
+
+	*unit = '\0';
+	for (; *p != '\0'; p++) {
+		if ((*p == '[' || *p == '(') && (e = strpbrk(p, "])")) != NULL) {
+			snprintf(unit, size, "%.*s", (int)(e - p - 1), p + 1);
+			p = e;
+			continue;
+		}
+		if (isdigit((unsigned char)*p) || ((*p == '-' || *p == '+' ||
+		    *p == '.') && isdigit((unsigned char)p[1])))
+			return p;
+		if (*p == ',' && delim != ',' && isdigit((unsigned char)p[1]))
+			return NULL;	/* ",5": a fraction without its 0 */
+		if (isalpha((unsigned char)*p) || (unsigned char)*p >= 0x80)
+			return NULL;
+	}
+	return NULL;
+}
+
+/* The unit word at p (after blanks and separators) into u. */
+static void
+pre_unit_after(const char *p, char *u, size_t size)
+{
+	size_t n = 0;
+
+	while (*p == ' ' || *p == ';' || *p == ',' || *p == '\t')
+		p++;
+	if (isdigit((unsigned char)*p) || *p == '-' || *p == '+' || *p == '.')
+		p = "";		/* the next cell's number: no unit */
+	while (p[n] != '\0' && p[n] != ' ' && p[n] != ';' && p[n] != ',' &&
+	    p[n] != '\t' && n + 1 < size)
+		n++;
+	snprintf(u, size, "%.*s", (int)n, p);
+}
+
+/*
+ * A rate stated in a preamble line (low: pre_copy), in Hz: 1 with *fs
+ * and the rate's uncertainty *unc (from an interval, half a unit of its
+ * last digit), 0 when it states none, -1 when its number reads two ways
+ * (pre_number; the text in amb).  A rate: "Abtastrate: 51200 Hz",
+ * "Sample rate;25,6;kHz", "Fréquence d'échantillonnage : 10 kHz"; an
+ * interval: "Abtastzeit: 0,1 ms", "Sampling interval: 1e-4 s",
+ * "Période d'échantillonnage : 0,1 ms", "Delta_X\t1.000000E-4" (LabVIEW).
+ */
+static int
+pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
+    char *amb, size_t size)
+{
+	static const char *rates[] = { "abtastrate", "abtastfrequenz",
+		"sample rate", "sampling rate", "samplerate", "sample_rate",
+		"sampling frequency", "sample frequency", "samplingrate",
+		"fr\xc3\xa9quence d'\xc3\xa9" "chantillonnage",
+		"frequence d'echantillonnage",
+		"taux d'\xc3\xa9" "chantillonnage", NULL };
+	static const char *intervals[] = { "abtastzeit", "abtastintervall",
+		"abtastperiode", "sample interval", "sampling interval",
+		"sample period", "sampling period", "delta_x", "delta t",
+		"delta-t", "p\xc3\xa9riode d'\xc3\xa9" "chantillonnage",
+		"periode d'echantillonnage",
+		"intervalle d'\xc3\xa9" "chantillonnage",
+		"pas d'\xc3\xa9" "chantillonnage", NULL };
+	const char *p = NULL, *end;
+	char bu[16], u[16];
+	double v, k = 1;
+	size_t i;
+	int r, ival = 0, e, res;
+
+	for (i = 0; rates[i] != NULL && p == NULL; i++)
+		if ((p = strstr(low, rates[i])) != NULL)
+			p += strlen(rates[i]);
+	if (p == NULL && (p = pre_key(low, intervals, delim)) != NULL)
+		ival = 1;
+	if (p == NULL || (p = pre_value(p, delim, bu, sizeof bu)) == NULL)
+		return 0;
+	if ((r = pre_number(p, dec, delim, &v, &end, &res, amb, size)) <= 0)
+		return r;
+	if (!(v > 0))
+		return 0;
+	pre_unit_after(end, u, sizeof u);
+	if (*u == '\0' || strcmp(u, ".") == 0)
+		snprintf(u, sizeof u, "%s", bu);
+	if (ival) {
+		if (time_unit(u, &e) < 0)
+			return 0;
+		v *= pow(10, e);
+		/* Half a unit of the interval's last printed digit. */
+		*unc = 0.5 * pow(10, res + e) / (v * v);
+		*fs = 1 / v;
+		if (fabs(*fs - round(*fs)) <= *unc)
+			*fs = round(*fs);
+		return 1;
+	}
+	if (*u == '\0' || strcmp(u, "hz") == 0 || strcmp(u, "s/s") == 0 ||
+	    strcmp(u, "sa/s") == 0 || strcmp(u, "samples/s") == 0 ||
+	    strcmp(u, "1/s") == 0)
+		k = 1;
+	else if (strcmp(u, "khz") == 0 || strcmp(u, "ks/s") == 0)
+		k = 1e3;
+	else
+		return 0;
+	*fs = v * k;
+	*unc = 0;
+	return 1;
+}
+
+/*
+ * A unit stated in a preamble line ("Einheit: m/s²", "Unit: g",
+ * "Unité : m/s²", LabVIEW's "Y_Unit_Label\tVolts\tVolts"), from low and
+ * orig (pre_copy of the line, lowered and not): the cells of its value
+ * (split by delim, in orig, brackets removed) into fld[], their count, or
+ * 0 when the line states none.
+ */
+static int
+pre_units(char *orig, const char *low, char delim, char **fld, int max)
+{
+	static const char *keys[] = { "einheit", "einheiten", "unit", "units",
+		"unit\xc3\xa9", "unite", "y_unit_label", "y-einheit", "y unit",
+		"y-unit", NULL };
+	const char *p;
+	char *v;
+	int n, j;
+
+	if ((p = pre_key(low, keys, delim)) == NULL)
+		return 0;
+	for (v = orig + (p - low); *v == ' ' || *v == ':' || *v == '=' ||
+	    *v == '\t' || (delim != ' ' && *v == delim); v++)
+		;
+	if (*v == '\0')
+		return 0;
+	if ((n = split(v, delim == ' ' ? '\t' : delim, fld, max)) < 0)
+		return 0;
+	while (n > 0 && *fld[n - 1] == '\0')
+		n--;
+	for (j = 0; j < n; j++) {
+		if (*fld[j] == '[' || *fld[j] == '(') {
+			fld[j]++;
+			if (*fld[j] && strchr("])", fld[j][strlen(fld[j]) - 1]))
+				fld[j][strlen(fld[j]) - 1] = '\0';
+		}
+	}
+	return n;
+}
+
+/*
+ * The preamble's lines sl[0..n-1]: the first rate or interval stated
+ * (pre_rate) into t->pre_fs, t->pre_unc (or its number into t->pre_amb
+ * when it reads two ways), the first unit stated (pre_units) into t->pu.
+ * 0, or -1 when out of memory.
+ */
+static int
+read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
+{
+	char *low, *orig;
+	double fs, unc;
+	int i, j, r, k;
+
+	for (i = 0; i < n; i++) {
+		if ((low = pre_copy(sl[i].s, 1)) == NULL ||
+		    (orig = pre_copy(sl[i].s, 0)) == NULL) {
+			free(low);
+			return -1;
+		}
+		if (t->pre_fs == 0 && t->pre_amb[0] == '\0') {
+			r = pre_rate(low, t->dec, t->delim, &fs, &unc,
+			    t->pre_amb, sizeof t->pre_amb);
+			if (r > 0) {
+				t->pre_fs = fs;
+				t->pre_unc = unc;
+			}
+		}
+		if (t->pu == NULL && (k = pre_units(orig, low, t->delim, fld,
+		    MAX_COLS)) > 0) {
+			if ((t->pu = rail_calloc((size_t)k, sizeof *t->pu)) ==
+			    NULL) {
+				free(low);
+				free(orig);
+				return -1;
+			}
+			t->npu = k;
+			for (j = 0; j < k; j++)
+				if (*fld[j] != '\0' && (t->pu[j] =
+				    rail_strdup(fld[j])) == NULL) {
+					free(low);
+					free(orig);
+					return -1;
+				}
+		}
+		free(low);
+		free(orig);
+	}
+	return 0;
+}
+
+/*
+ * The preamble's units given to the channels without one of their own:
+ * one unit for all, one per column of the table, or one per channel.
+ * How many were given, or -1.
+ */
+static int
+apply_pre_units(rail_text *t, int width)
+{
+	int j, k, c, n = 0;
+	const char *u;
+
+	for (j = t->drop_first, k = 0; j < width - t->drop_last && t->npu > 0;
+	    j++) {
+		if (j == t->tcol)
+			continue;
+		c = k++;
+		if (t->npu == 1)
+			u = t->pu[0];
+		else if (t->npu == width - t->drop_last - t->drop_first)
+			u = t->pu[j - t->drop_first];
+		else if (t->npu == t->nch)
+			u = t->pu[c];
+		else
+			return 0;
+		if (t->unit[c] != NULL || u == NULL)
+			continue;
+		if ((t->unit[c] = rail_strdup(u)) == NULL)
+			return -1;
+		n++;
+	}
+	return n;
+}
+
 /* Append to the note, ", "-separated. */
 static void
 note(rail_text *t, const char *fmt, const char *a)
@@ -702,10 +1159,10 @@ measure_rate(rail_text *t, double *out, double *unc_out)
 		/* One unit of the last printed digit; a printed 0 is exact. */
 		if (rows == 0) {
 			t0 = t->tprev;
-			u0 = t0 == 0 ? 0 : tenpow(t, t->tres);
+			u0 = t->tzero ? 0 : tenpow(t, t->tres);
 		}
 		tl = t->tprev;
-		ul = tl == 0 ? 0 : tenpow(t, t->tres);
+		ul = t->tzero ? 0 : tenpow(t, t->tres);
 	}
 	free(row);
 	if (rows < 2)
@@ -727,6 +1184,300 @@ measure_rate(rail_text *t, double *out, double *unc_out)
 	return 0;
 }
 
+/*
+ * Whether the row s (of the table's width) is a header though it reads
+ * as a data row: its first cell names a time column ("Time,1,2,3": the
+ * channels numbered), or, at the start of the table (start), its first
+ * cell is not a number (nor a time stamp, nor empty).
+ */
+static int
+header_row(const char *s, char delim, char dec, int start, char *scratch,
+    char **fld)
+{
+	char *nm, *un;
+	double v, sod;
+	long dd;
+	int nd;
+
+	strcpy(scratch, s);
+	if (split(scratch, delim, fld, MAX_COLS) < 1)
+		return 0;
+	if (start && *unquote(fld[0]) != '\0' && number(fld[0], dec, &v) < 0 &&
+	    iso_cell(fld[0], &dd, &sod, &nd) < 0)
+		return 1;
+	strcpy(scratch, s);
+	split(scratch, delim, fld, MAX_COLS);
+	name_unit(fld[0], &nm, &un);
+	return time_name(nm);
+}
+
+/* LabVIEW's "Comment" header cell, over a column of comments. */
+static int
+comment_cell(const char *c)
+{
+	return c != NULL && strcasecmp(c, "comment") == 0;
+}
+
+/*
+ * Whether the first column of the table is empty in every sampled data
+ * row from first on (Siemens/LMS Test.Lab's ASCII export leaves it for
+ * row labels): its cells are then no channel.
+ */
+static int
+lead_empty_column(struct sline *sl, int ns, int first, char delim,
+    char dec, int w, char *scratch, char **fld)
+{
+	int i;
+
+	if (w < 2 || delim == ' ')
+		return 0;
+	for (i = first; i < ns; i++) {
+		if (shape_of(sl[i].s, delim, dec, scratch, fld).n != w)
+			continue;
+		strcpy(scratch, sl[i].s);
+		split(scratch, delim, fld, w);
+		if (*unquote(fld[0]) != '\0')
+			return 0;
+	}
+	return 1;
+}
+
+/*
+ * How the header line s lines up with the table's w columns: 0 cell for
+ * column, 1 when it has one more cell, "Comment", at the end (LabVIEW
+ * .lvm), -1 when it has one fewer and the table's first column is empty
+ * (lead: the names are of the columns after it); -2: not a header.
+ */
+static int
+header_cells(const char *s, char delim, int w, int lead, char *scratch,
+    char **fld)
+{
+	char *nm, *un;
+	int n;
+
+	if (preamble_line(s))
+		return -2;
+	strcpy(scratch, s);
+	if ((n = split(scratch, delim, fld, MAX_COLS)) == w)
+		return 0;
+	if (n == w + 1) {
+		name_unit(fld[w], &nm, &un);
+		return comment_cell(nm) ? 1 : -2;
+	}
+	return n == w - 1 && lead ? -1 : -2;
+}
+
+/*
+ * The names and units of the header line s into hdr[], uni[] (of w
+ * columns), lined up as header_cells says (shift); 0, or -1.
+ */
+static int
+read_header(const char *s, char delim, int w, int shift, char **hdr,
+    char **uni, char *scratch, char **fld)
+{
+	char *nm, *un;
+	int n, c, j;
+
+	strcpy(scratch, s);
+	n = split(scratch, delim, fld, w + 1);
+	for (c = 0; c < n; c++) {
+		if ((j = shift < 0 ? c + 1 : c) >= w)
+			break;
+		name_unit(fld[c], &nm, &un);
+		if ((*nm && (hdr[j] = strdup_or_null(nm)) == NULL) ||
+		    (un && *un && (uni[j] = strdup_or_null(un)) == NULL))
+			return -1;
+	}
+	return 0;
+}
+
+/*
+ * Whether column c of the sampled data rows (first..ns-1) is a ramp of
+ * constant step, as a time column or a sample counter is: 16 rows or more,
+ * increasing, each step within one unit of the printed resolution plus
+ * 1 % of the mean step.  Its mean step into *step.
+ */
+static int
+ramp_column(struct sline *sl, int first, int ns, char delim, char dec,
+    int w, int c, double *step, char *scratch, char **fld)
+{
+	double v, prev = 0, v0 = 0, tol;
+	int i, n = 0, res = INT_MIN;
+
+	for (i = first; i < ns; i++, n++) {
+		strcpy(scratch, sl[i].s);
+		if (split(scratch, delim, fld, w) != w ||
+		    number(fld[c], dec, &v) < 0 || !isfinite(v))
+			return 0;
+		if (resolution(fld[c]) > res)
+			res = resolution(fld[c]);
+		if (n == 0)
+			v0 = v;
+		else if (!(v > prev))
+			return 0;
+		prev = v;
+	}
+	if (n < 16)
+		return 0;
+	*step = (prev - v0) / (n - 1);
+	tol = pow(10, res) + 0.01 * *step;
+	for (i = first + 1, prev = v0; i < ns; i++) {
+		strcpy(scratch, sl[i].s);
+		split(scratch, delim, fld, w);
+		number(fld[c], dec, &v);
+		if (fabs(v - prev - *step) > tol)
+			return 0;
+		prev = v;
+	}
+	return 1;
+}
+
+/*
+ * A first column that is a ramp (ramp_column) and no time column found:
+ * with --rate and a step of 1/rate in s, ms, us or ns, it is the time
+ * column (its power of ten into *texp: 1); else a warning says what it is
+ * (0).  Not for a column with a unit of its own.
+ */
+static int
+ramp_time(rail_text *t, struct sline *sl, int first, int ns, int w,
+    double rate, const char *unit, int *texp, char *scratch, char **fld)
+{
+	static const int exps[] = { 0, -3, -6, -9 };
+	int c = t->drop_first, k;
+	double step;
+
+	if (w - t->drop_last - c < 2 || !ramp_column(sl, first, ns, t->delim,
+	    t->dec, w, c, &step, scratch, fld))
+		return 0;
+	for (k = 0; k < 4 && rate > 0 && unit == NULL; k++)
+		if (fabs(step * pow(10, exps[k]) * rate - 1) < 0.01) {
+			*texp = exps[k];
+			t->tcol = c;
+			return 1;
+		}
+	snprintf(t->warn, sizeof t->warn, "column %d, read as channel 1, is "
+	    "a ramp of constant step %.6g (a sample counter, or a time column: "
+	    "--time-column %d)", c + 1, step, c + 1);
+	return 0;
+}
+
+/* A line of the sample with more than MAX_COLS cells under one of the
+ * delimiters, or -1. */
+static int
+too_wide(struct sline *sl, int ns, char *scratch, char **fld)
+{
+	static const char delims[] = { '\t', ';', ',', ' ' };
+	int i, k;
+
+	for (i = 0; i < ns; i++)
+		for (k = 0; k < 4; k++) {
+			strcpy(scratch, sl[i].s);
+			if (split(scratch, delims[k], fld, MAX_COLS) < 0)
+				return i;
+		}
+	return -1;
+}
+
+/* The first data row of the sample of width w, or -1. */
+static int
+first_data_row(struct sline *sl, int ns, char delim, char dec, int w,
+    char *scratch, char **fld)
+{
+	int i;
+	struct shape sh;
+
+	for (i = 0; i < ns; i++) {
+		sh = shape_of(sl[i].s, delim, dec, scratch, fld);
+		if (sh.data && sh.n == w)
+			return i;
+	}
+	return -1;
+}
+
+/*
+ * The time column, of the table of width columns whose first data row is
+ * sl[first] and header hdr[] (line hline, or -1) with units uni[]: the
+ * one --time-column names, else one named as time (time_name), else one
+ * of ISO time stamps, else a ramp with a matching --rate (ramp_time,
+ * *ramp 1); into t->tcol (else -1) with its unit t->texp, or t->tiso and
+ * the origin of ISO stamps.  0, or -1 with a message.
+ */
+static int
+choose_time_column(rail_text *t, const rail_recording_opts *o,
+    struct sline *sl, int first, int ns, int width, int hline, char **hdr,
+    char **uni, int *ramp, char *scratch, char **fld)
+{
+	int j, nd, texp = 0, rexp = 0;
+	long dd;
+	double sod;
+
+	*ramp = 0;
+	strcpy(scratch, sl[first].s);
+	split(scratch, t->delim, fld, width);
+	if (o->time_column > 0) {
+		if (o->time_column > width - t->drop_last) {
+			rail_fail("--time-column %ld: the table has %d columns",
+			    o->time_column, width - t->drop_last);
+			return -1;
+		}
+		t->tcol = (int)o->time_column - 1;
+	} else if (o->time_name != NULL) {
+		for (j = 0; j < width; j++)
+			if (hdr[j] != NULL && strcmp(hdr[j], o->time_name) == 0)
+				break;
+		if (j == width) {
+			rail_fail("--time-column %s: no column of that name%s",
+			    o->time_name, hline < 0 ? " (no header)" : "");
+			return -1;
+		}
+		t->tcol = j;
+	} else if (o->time_column == 0) {
+		for (j = 0; j < width && hline >= 0; j++)
+			if (hdr[j] != NULL && time_name(hdr[j])) {
+				t->tcol = j;
+				break;
+			}
+		if (t->tcol < 0)
+			for (j = 0; j < width; j++)
+				if (iso_cell(fld[j], &dd, &sod, &nd) == 0) {
+					t->tcol = j;
+					break;
+				}
+		if (t->tcol < 0)
+			*ramp = ramp_time(t, sl, first, ns, width, o->rate,
+			    uni[t->drop_first], &rexp, scratch, fld);
+	}
+	if (t->tcol >= 0) {
+		const char *u = uni[t->tcol], *h = hdr[t->tcol];
+
+		strcpy(scratch, sl[first].s);
+		split(scratch, t->delim, fld, width);
+		t->tiso = iso_cell(fld[t->tcol], &dd, &sod, &nd) == 0;
+		if (u == NULL && h != NULL)
+			u = time_suffix(h);
+		if (u == NULL)
+			u = "";
+		if (!t->tiso && time_unit(u, &texp) < 0) {
+			rail_fail("time column '%s': unknown time unit '%s' (s, "
+			    "ms, us or ns)", h ? h : "", u);
+			return -1;
+		}
+		if (*ramp)
+			texp = rexp;
+		t->texp = texp;
+		if (t->tiso) {
+			t->day0 = dd;
+			t->sod0 = sod;
+			t->have0 = 1;
+			snprintf(t->origin, sizeof t->origin, "%.39s",
+			    unquote(fld[t->tcol]));
+			if (t->origin[10] == ' ')
+				t->origin[10] = 'T';
+		}
+	}
+	return 0;
+}
+
 rail_text *
 rail_text_open(FILE *f, const rail_recording_opts *o)
 {
@@ -735,14 +1486,13 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	int ncand = 4;
 	rail_text *t;
 	struct sline *sl = NULL;
-	char *scratch = NULL, **fld = NULL, *nm, *un, *cell;
+	char *scratch = NULL, **fld = NULL, *cell;
 	char **hdr = NULL, **uni = NULL;
 	size_t bytes = 0;
 	int ns = 0, i, j, c, k, best = -1, bestn = 0, width = 0, first = -1;
-	int hline = -1, uline = -1, nd, texp = 0, plain = 1;
+	int hline = -1, uline = -1, plain = 1, lead, hshift = 0, ramp = 0, npu;
 	char delim = 0, dec = '.';
-	long dd;
-	double sod, pre_fs = 0, v, unc = 0, col_fs = 0;
+	double pre_fs = 0, unc = 0, col_fs = 0;
 	off_t off;
 	const char *dn;
 	char buf[128];
@@ -759,6 +1509,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    (fld = rail_malloc((MAX_COLS + 1) * sizeof *fld)) == NULL ||
 	    (sl = rail_calloc(RAIL_TEXT_SNIFF_LINES, sizeof *sl)) == NULL)
 		goto fail;
+	t->cr = cr_line_ends(f);
 	/* --skip N: lines before the header (or data), whatever they say. */
 	for (i = 0; o->skip_set && i < o->skip; i++) {
 		if ((k = read_line(t)) < 0)
@@ -831,9 +1582,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	 * rows, or when a line before the data is ';'-separated (catman).
 	 */
 	if (best >= 0 && cand[best / 2] == ',' && best % 2 == 0 &&
-	    !o->delimiter && !o->decimal && comma_is_decimal(sl, ns, width,
-	    scratch, fld))
-		best = -1;
+	    !o->delimiter && !o->decimal) {
+		if ((k = comma_is_decimal(sl, ns, width, scratch, fld)) < 0)
+			goto fail;
+		if (k)
+			best = -1;
+	}
 	if (best >= 0) {
 		delim = cand[best / 2];
 		dec = best % 2 ? ',' : '.';
@@ -856,16 +1610,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	}
 	t->delim = delim;
 	t->dec = dec;
-	for (i = 0; i < ns; i++) {
-		struct shape sh = shape_of(sl[i].s, delim, dec, scratch, fld);
-
-		if (sh.data && sh.n == width) {
-			first = i;
-			break;
-		}
-	}
+	first = first_data_row(sl, ns, delim, dec, width, scratch, fld);
 	if (first < 0) {
-		if (ns == RAIL_TEXT_SNIFF_LINES)
+		if ((k = too_wide(sl, ns, scratch, fld)) >= 0)
+			rail_fail("line %ld: more than %d columns (the limit)",
+			    sl[k].lineno, MAX_COLS);
+		else if (ns == RAIL_TEXT_SNIFF_LINES)
 			rail_fail("no data rows in the first %d lines (a longer "
 			    "preamble? give --skip)", RAIL_TEXT_SNIFF_LINES);
 		else
@@ -875,18 +1625,23 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	/*
 	 * A line before it of the same width whose cells are mostly numbers
 	 * is a data row with bad cells ("0,003;ovl;1,25"), not a header: the
-	 * data begin there (its bad cells then cost their channels only).
+	 * data begin there (its bad cells then cost their channels only);
+	 * unless it is a header_row ("Time,1,2,3").
 	 */
 	while (first >= 1 && width >= 3 &&
 	    shape_of(sl[first - 1].s, delim, dec, scratch, fld).n == width &&
 	    2 * numeric_cells(sl[first - 1].s, delim, dec, scratch, fld) >
-	    width)
+	    width && !header_row(sl[first - 1].s, delim, dec, first == 1 ||
+	    shape_of(sl[first - 2].s, delim, dec, scratch, fld).n != width,
+	    scratch, fld))
 		first--;
 	/* Header and units row. */
-	if (first >= 1 && shape_of(sl[first - 1].s, delim, dec, scratch,
-	    fld).n == width && !preamble_line(sl[first - 1].s)) {
+	lead = lead_empty_column(sl, ns, first, delim, dec, width, scratch,
+	    fld);
+	if (first >= 1 && (hshift = header_cells(sl[first - 1].s, delim,
+	    width, lead, scratch, fld)) > -2) {
 		hline = first - 1;
-		if (first >= 2 && shape_of(sl[first - 2].s, delim, dec,
+		if (hshift == 0 && first >= 2 && shape_of(sl[first - 2].s, delim, dec,
 		    scratch, fld).n == width && !preamble_line(sl[first - 2].s)) {
 			strcpy(scratch, sl[first - 1].s);
 			split(scratch, delim, fld, MAX_COLS);
@@ -899,24 +1654,17 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			}
 		}
 	}
-	for (i = 0; i < (hline >= 0 ? hline : first); i++)
-		if ((v = preamble_rate(sl[i].s)) > 0 && pre_fs == 0)
-			pre_fs = v;
+	if (read_preamble(t, sl, hline >= 0 ? hline : first, fld) < 0)
+		goto fail;
+	pre_fs = t->pre_fs;
 	t->ncols = width;
 	if ((t->fld = rail_malloc(((size_t)width + 1) * sizeof *t->fld)) == NULL ||
 	    (hdr = rail_calloc((size_t)width, sizeof *hdr)) == NULL ||
 	    (uni = rail_calloc((size_t)width, sizeof *uni)) == NULL)
 		goto fail;
-	if (hline >= 0) {
-		strcpy(scratch, sl[hline].s);
-		split(scratch, delim, fld, width);
-		for (j = 0; j < width; j++) {
-			name_unit(fld[j], &nm, &un);
-			if ((*nm && (hdr[j] = strdup_or_null(nm)) == NULL) ||
-			    (un && *un && (uni[j] = strdup_or_null(un)) == NULL))
-				goto fail;
-		}
-	}
+	if (hline >= 0 && read_header(sl[hline].s, delim, width, hshift, hdr,
+	    uni, scratch, fld) < 0)
+		goto fail;
 	if (uline >= 0) {
 		strcpy(scratch, sl[uline].s);
 		split(scratch, delim, fld, width);
@@ -938,67 +1686,18 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	strcpy(scratch, sl[first].s);
 	split(scratch, delim, fld, width);
 	if (width > 1 && delim != ' ' && *fld[width - 1] == '\0' &&
-	    (hline < 0 || hdr[width - 1] == NULL))
+	    (hline < 0 || hdr[width - 1] == NULL ||
+	    comment_cell(hdr[width - 1])))
 		t->drop_last = 1;
-	/* The time column. */
-	if (o->time_column > 0) {
-		if (o->time_column > width - t->drop_last) {
-			rail_fail("--time-column %ld: the table has %d columns",
-			    o->time_column, width - t->drop_last);
-			goto fail;
-		}
-		t->tcol = (int)o->time_column - 1;
-	} else if (o->time_name != NULL) {
-		for (j = 0; j < width; j++)
-			if (hdr[j] != NULL && strcmp(hdr[j], o->time_name) == 0)
-				break;
-		if (j == width) {
-			rail_fail("--time-column %s: no column of that name%s",
-			    o->time_name, hline < 0 ? " (no header)" : "");
-			goto fail;
-		}
-		t->tcol = j;
-	} else if (o->time_column == 0) {
-		for (j = 0; j < width && hline >= 0; j++)
-			if (hdr[j] != NULL && time_name(hdr[j])) {
-				t->tcol = j;
-				break;
-			}
-		if (t->tcol < 0)
-			for (j = 0; j < width; j++)
-				if (iso_cell(fld[j], &dd, &sod, &nd) == 0) {
-					t->tcol = j;
-					break;
-				}
-	}
-	if (t->tcol >= 0) {
-		const char *u = uni[t->tcol], *h = hdr[t->tcol];
-
-		strcpy(scratch, sl[first].s);
-		split(scratch, delim, fld, width);
-		t->tiso = iso_cell(fld[t->tcol], &dd, &sod, &nd) == 0;
-		if (u == NULL && h != NULL && (u = strrchr(h, '_')) != NULL &&
-		    time_name(h))
-			u++;
-		else if (u == NULL)
-			u = "";
-		if (!t->tiso && time_unit(u, &texp) < 0) {
-			rail_fail("time column '%s': unknown time unit '%s' (s, "
-			    "ms, us or ns)", h ? h : "", u);
-			goto fail;
-		}
-		t->texp = texp;
-		if (t->tiso) {
-			t->day0 = dd;
-			t->sod0 = sod;
-			t->have0 = 1;
-			snprintf(t->origin, sizeof t->origin, "%.39s",
-			    unquote(fld[t->tcol]));
-			if (t->origin[10] == ' ')
-				t->origin[10] = 'T';
-		}
-	}
-	t->nch = width - t->drop_last - (t->tcol >= 0);
+	/* An empty first column, unnamed (LMS Test.Lab), is no channel. */
+	if (lead && (hline < 0 || hdr[0] == NULL) && width - t->drop_last > 1)
+		t->drop_first = 1;
+	if (choose_time_column(t, o, sl, first, ns, width, hline, hdr, uni,
+	    &ramp, scratch, fld) < 0)
+		goto fail;
+	if (t->tcol == 0)
+		t->drop_first = 0;
+	t->nch = width - t->drop_last - t->drop_first - (t->tcol >= 0);
 	if (t->nch < 1) {
 		rail_fail("no data column besides the time column");
 		goto fail;
@@ -1007,7 +1706,7 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    (t->unit = rail_calloc((size_t)t->nch, sizeof *t->unit)) == NULL ||
 	    (t->bad = rail_calloc((size_t)t->nch, sizeof *t->bad)) == NULL)
 		goto fail;
-	for (j = 0, k = 0; j < width - t->drop_last; j++) {
+	for (j = t->drop_first, k = 0; j < width - t->drop_last; j++) {
 		if (j == t->tcol)
 			continue;
 		if ((hdr[j] && (t->name[k] = strdup_or_null(hdr[j])) == NULL) ||
@@ -1015,6 +1714,8 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			goto fail;
 		k++;
 	}
+	if ((npu = apply_pre_units(t, width)) < 0)
+		goto fail;
 	/* Position at the first data row. */
 	off = first > 0 ? sl[first - 1].off : 0;
 	if (first == 0) {
@@ -1040,12 +1741,18 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	if (t->tcol >= 0) {
 		if (measure_rate(t, &col_fs, &unc) < 0 || rail_text_rewind(t, 0) < 0)
 			goto fail;
-		if (pre_fs > 0 && fabs(pre_fs - col_fs) > unc + 1e-6 * col_fs) {
+		if (pre_fs > 0 && fabs(pre_fs - col_fs) > unc + t->pre_unc +
+		    1e-6 * col_fs) {
 			rail_fail("the preamble says %.9g Hz, the time column "
 			    "%.9g Hz", pre_fs, col_fs);
 			goto fail;
 		}
 		t->fs = col_fs;
+	} else if (t->pre_amb[0] != '\0' && !(o->rate > 0)) {
+		rail_fail("the preamble's rate '%s' reads two ways (',' as a "
+		    "decimal comma or as a thousands separator): give --rate",
+		    t->pre_amb);
+		goto fail;
 	} else
 		t->fs = pre_fs;
 	/* What was detected, said when it is not plain. */
@@ -1071,16 +1778,25 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		note(t, "%s", "a units row");
 		plain = 0;
 	}
-	if (t->tcol >= 0 && (t->tiso || texp != 0 || (hdr[t->tcol] &&
+	if (t->tcol >= 0 && (t->tiso || t->texp != 0 || (hdr[t->tcol] &&
 	    !time_name(hdr[t->tcol])))) {
 		if (t->tiso)
 			snprintf(buf, sizeof buf, "time column %d: ISO 8601 time "
 			    "stamps from %.39s", t->tcol + 1, t->origin);
 		else
 			snprintf(buf, sizeof buf, "time column %d in %s",
-			    t->tcol + 1, texp == -3 ? "ms" : texp == -6 ? "us" :
-			    texp == -9 ? "ns" : "s");
+			    t->tcol + 1, t->texp == -3 ? "ms" : t->texp == -6 ?
+			    "us" : t->texp == -9 ? "ns" : "s");
 		note(t, "%s", buf);
+		plain = 0;
+	}
+	if (ramp) {
+		snprintf(buf, sizeof buf, "%d", t->tcol + 1);
+		note(t, "time column %s (unnamed, a ramp of step 1/rate)", buf);
+		plain = 0;
+	}
+	if (npu > 0) {
+		note(t, "%s", "units from the preamble");
 		plain = 0;
 	}
 	if (t->tcol < 0 && pre_fs > 0) {
@@ -1091,6 +1807,10 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	}
 	if (t->drop_last) {
 		note(t, "%s", "an empty last column");
+		plain = 0;
+	}
+	if (t->drop_first) {
+		note(t, "%s", "an empty first column");
 		plain = 0;
 	}
 	if (plain)
@@ -1142,6 +1862,9 @@ rail_text_close(rail_text *t)
 	}
 	free(t->name);
 	free(t->unit);
+	for (j = 0; j < t->npu; j++)
+		free(t->pu[j]);
+	free(t->pu);
 	free(t->bad);
 	free(t->fld);
 	free(t->line);
@@ -1182,6 +1905,12 @@ const char *
 rail_text_note(const rail_text *t)
 {
 	return t->note[0] ? t->note : NULL;
+}
+
+const char *
+rail_text_warning(const rail_text *t)
+{
+	return t->warn[0] ? t->warn : NULL;
 }
 
 const char *
@@ -1242,13 +1971,66 @@ bad_cell(rail_text *t, int c, int col, const char *cell, double v)
 	return NAN;
 }
 
-/* The time of cell s in seconds (from the first stamp when ISO). */
+/*
+ * A plain decimal time "[-]digits[.digits]" (the table's decimal mark) as
+ * its integer part, exactly (up to 19 digits), and its fraction, both with
+ * the sign: 0, or -1 (an exponent, a longer integer part, not a number).
+ * Epoch times in ns (1715678100000000000) or in s with 9 decimals have
+ * more digits than a double holds; their origin is subtracted from these
+ * parts, exactly, before anything is rounded.
+ */
+static int
+split_time(const char *s, char dec, int64_t *ip, double *frac)
+{
+	char buf[48];
+	int neg = 0, n = 0;
+	int64_t m = 0;
+	double f = 0;
+
+	if (*s == '"')
+		s++;
+	if (*s == '-' || *s == '+')
+		neg = *s++ == '-';
+	if (!isdigit((unsigned char)*s) && !(*s == dec &&
+	    isdigit((unsigned char)s[1])))
+		return -1;
+	for (; isdigit((unsigned char)*s); s++) {
+		if (m > (INT64_MAX - 9) / 10)
+			return -1;
+		m = m * 10 + (*s - '0');
+	}
+	if (*s == dec) {
+		buf[n++] = '0';
+		buf[n++] = '.';
+		for (s++; isdigit((unsigned char)*s); s++)
+			if (n < (int)sizeof buf - 1)
+				buf[n++] = *s;
+		buf[n] = '\0';
+		if (n > 2 && fast_decimal(buf, '.', &f) < 0 &&
+		    rail_parse_double(buf, &f) < 0)
+			return -1;
+	}
+	if (*s == '"')
+		s++;
+	if (*s != '\0')
+		return -1;
+	*ip = neg ? -m : m;
+	*frac = neg ? -f : f;
+	return 0;
+}
+
+/*
+ * The time of cell s in seconds from the first row's (from the first
+ * stamp when ISO): the difference of the printed decimals, exact to the
+ * rounding of the fractions (see split_time), when both are plain.
+ */
 static int
 time_cell(rail_text *t, char *s, double *tv)
 {
 	long dd;
-	double sod, v;
-	int nd;
+	double sod, v, rel;
+	int64_t ip;
+	int nd, exact;
 
 	if (t->tiso) {
 		if (iso_cell(s, &dd, &sod, &nd) < 0)
@@ -1256,15 +2038,38 @@ time_cell(rail_text *t, char *s, double *tv)
 			    "ISO 8601 time", t->lineno, t->tcol + 1, s);
 		*tv = (double)(dd - t->day0) * 86400 + (sod - t->sod0);
 		t->tres = -nd;
+		t->tzero = *tv == 0;
 		return 0;
 	}
-	if (number(s, t->dec, &v) < 0 || !isfinite(v))
+	exact = split_time(s, t->dec, &ip, &v) == 0;
+	if (number(s, t->dec, &sod) < 0 || !isfinite(sod))
 		return rail_fail("line %ld, column %d: time '%.40s' is not a "
 		    "number", t->lineno, t->tcol + 1, s);
+	if (!t->torg_set) {
+		t->torg_set = exact ? 1 : 2;
+		t->torg_int = exact ? ip : 0;
+		t->torg_frac = exact ? v : 0;
+		t->torg = sod;
+	}
+	/* Both integer parts of one sign: their difference fits. */
+	if (exact && t->torg_set == 1 && (ip >= 0) == (t->torg_int >= 0))
+		rel = (double)(ip - t->torg_int) + (v - t->torg_frac);
+	else
+		rel = sod - t->torg;
+	t->tzero = sod == 0;
 	t->tres = resolution(s) + t->texp;
-	*tv = t->texp == 0 ? v : v * tenpow(t, t->texp);
+	*tv = t->texp == 0 ? rel : rel * tenpow(t, t->texp);
 	/* tenpow remembers one power: the resolution's is asked next. */
 	return 0;
+}
+
+/* A time from the column's origin as the file prints it, for messages. */
+static double
+file_time(rail_text *t, double tv)
+{
+	if (t->tiso || !t->torg_set)
+		return tv;
+	return tv + (t->texp == 0 ? t->torg : t->torg * pow(10, t->texp));
 }
 
 int
@@ -1288,7 +2093,7 @@ rail_text_next(rail_text *t, double *out)
 		    n, t->ncols);
 	}
 	n -= t->drop_last;
-	for (j = 0, c = 0; j < n; j++) {
+	for (j = t->drop_first, c = 0; j < n; j++) {
 		if (j == t->tcol) {
 			if (time_cell(t, fld[j], &tv) < 0)
 				return -1;
@@ -1322,7 +2127,7 @@ rail_text_next(rail_text *t, double *out)
 					    "+- %.3g s): %lld sample%s missing "
 					    "after t = %.9g s", t->lineno, step,
 					    t->dt, tol, miss, miss > 1 ? "s" : "",
-					    t->tprev);
+					    file_time(t, t->tprev));
 				return -1;
 			}
 		}

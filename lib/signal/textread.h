@@ -1,14 +1,16 @@
 /*
  * Text tables as loggers export them: CSV, TSV, ';' with decimal commas,
  * blank-separated columns; a preamble of instrument lines before the
- * header ("Abtastrate:";"10000 Hz"), quoted names with units in brackets
- * ("Zeit [s]"), a units row under the header (s,g,g), a time column in
- * s, ms, us or ns or as ISO 8601 time stamps, CRLF line ends.  The layout
- * is detected from the first lines (see rail_text_open); the caller's
- * options override what detection cannot decide.  Rows are read one at a
- * time, in constant memory; a bad or empty cell costs its own channel only
- * (it reads as NaN and the first one of each channel is kept with its
- * line), a bad time cell or a gap in the time column ends the reading.
+ * header ("Abtastrate:";"10000 Hz", "Abtastzeit: 0,1 ms", "Einheit:
+ * m/s²"), quoted names with units in brackets ("Zeit [s]"), a units row
+ * under the header (s,g,g), a time column in s, ms, us or ns or as ISO
+ * 8601 time stamps, LF, CRLF or CR line ends; LabVIEW .lvm, LMS Test.Lab
+ * and imc FAMOS ASCII exports among them.  The layout is detected from the
+ * first lines (see rail_text_open); the caller's options override what
+ * detection cannot decide.  Rows are read one at a time, in constant
+ * memory; a bad or empty cell costs its own channel only (it reads as NaN
+ * and the first one of each channel is kept with its line), a bad time
+ * cell or a gap in the time column ends the reading.
  */
 #ifndef RAIL_TEXTREAD_H
 #define RAIL_TEXTREAD_H
@@ -20,6 +22,9 @@
 #include "recording.h"
 
 typedef struct rail_text rail_text;
+
+/* Cells of a line at most (a longer line is refused, with its line). */
+#define RAIL_TEXT_MAX_COLS 4096
 
 /* Lines looked at to detect the layout (preamble, header, units row and
  * the first data rows); a longer preamble needs --skip. */
@@ -49,6 +54,12 @@ const char *rail_text_format(const rail_text *t);
  * preamble, a units row, ';' with decimal commas, a time unit other than
  * s, ISO time stamps, a rate from the preamble); else NULL. */
 const char *rail_text_note(const rail_text *t);
+/* What the reader suspects and the caller should say, or NULL: a first
+ * column that is a ramp of constant step, read as a channel ("column 1,
+ * read as channel 1, is a ramp of constant step 1 (a sample counter, or
+ * a time column: --time-column 1)").  With --rate and a step of 1/rate it is the time
+ * column instead (in s, ms, us or ns), said in the note. */
+const char *rail_text_warning(const rail_text *t);
 /* The first time stamp of an ISO 8601 time column ("2024-05-14T10:35:00"),
  * or NULL. */
 const char *rail_text_origin(const rail_text *t);
