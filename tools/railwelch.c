@@ -1504,8 +1504,8 @@ main(int argc, char **argv)
 			/* Two blocks of one name would be one record
 			 * downstream: one of them lost. */
 			cli_warn(name, "its records would be named like those "
-			    "of %s: not read (give them to separate runs, or "
-			    "store them with -o)", stem_why[i]);
+			    "of %s: not read (rename one, or store them with "
+			    "-o)", stem_why[i]);
 			status = CLI_EXIT_DATA;
 			continue;
 		}

@@ -46,7 +46,7 @@ rail_escape_n(const char *s, size_t n, unsigned how, char *out)
 			    (c == ' ' && i == 0 &&
 			    (how & (RAIL_ESC_LEAD | RAIL_ESC_EDGE))) ||
 			    (c == ' ' && i + 1 == n && (how & RAIL_ESC_EDGE));
-		if (esc) {
+		if (esc && out != NULL) {
 			size_t j;
 
 			for (j = 0; j < k; j++) {
@@ -54,8 +54,11 @@ rail_escape_n(const char *s, size_t n, unsigned how, char *out)
 				out[m++] = hexdig[p[i + j] >> 4];
 				out[m++] = hexdig[p[i + j] & 15];
 			}
+		} else if (esc) {
+			m += 3 * k;
 		} else {
-			memcpy(out + m, p + i, k);
+			if (out != NULL)
+				memcpy(out + m, p + i, k);
 			m += k;
 		}
 	}

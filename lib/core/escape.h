@@ -25,7 +25,8 @@
 
 /*
  * The n bytes at s escaped into out (room for 3 * n bytes; not
- * terminated): the bytes written.
+ * terminated): the bytes written.  With out NULL, only their count: the
+ * length the escaped text will have.
  */
 size_t rail_escape_n(const char *s, size_t n, unsigned how, char *out);
 

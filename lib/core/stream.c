@@ -227,14 +227,10 @@ find_meta(const rail_block *b, const char *key)
 size_t
 rail_stream_meta_line(const char *key, const char *value)
 {
-	const unsigned char *p = (const unsigned char *)value;
-	size_t n = strlen(key) + 4, i, len = strlen(value);
-
-	/* As put_value escapes: control bytes, '%', a space at either end. */
-	for (i = 0; i < len; i++)
-		n += p[i] < 0x20 || p[i] == 0x7f || p[i] == '%' ||
-		    (p[i] == ' ' && (i == 0 || i + 1 == len)) ? 3 : 1;
-	return n;
+	/* "# key: " and the newline, and the value as put_value escapes it
+	 * (one rule: C1 and bidirectional controls are 3 bytes a byte). */
+	return strlen(key) + 4 + rail_escape_n(value, strlen(value),
+	    RAIL_ESC_PERCENT | RAIL_ESC_EDGE, NULL);
 }
 
 static int

@@ -429,6 +429,26 @@ test_long_value(void)
 	v[fits / 3 + 1] = '\0';
 	CHECK(rail_block_set(b, "note", v) < 0,
 	    "%zu bytes of '%%': refused", fits / 3 + 1);
+	/* So do C1 and bidirectional controls, escaped byte by byte: U+202E
+	 * (3 bytes) is written in 9, U+0085 (2 bytes) in 6. */
+	{
+		static const char *const cps[] = { "\xe2\x80\xae", "\xc2\x85" };
+		size_t c, i, len;
+
+		for (c = 0; c < 2; c++) {
+			len = strlen(cps[c]);
+			for (i = 0; i < fits / (3 * len); i++)
+				memcpy(v + i * len, cps[c], len);
+			v[i * len] = '\0';
+			CHECK(rail_block_set(b, "note", v) == 0,
+			    "%zu of U+%s (written 3 bytes a byte): set", i,
+			    c ? "0085" : "202E");
+			memcpy(v + i * len, cps[c], len);
+			v[(i + 1) * len] = '\0';
+			CHECK(rail_block_set(b, "note", v) < 0,
+			    "%zu of them: refused", i + 1);
+		}
+	}
 	rail_block_free(b);
 	memset(v, 'x', fits);
 	v[fits] = '\0';
