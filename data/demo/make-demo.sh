@@ -29,7 +29,7 @@ common="-r 10kHz -d 20s --full-scale 250 --model
   --track track-viaduct --vehicle vehicle-metro --corrugation 30mm:0.15um
   --noise 0.05:pink --hum 0.02 --dc 0.1 --passage 6:14 --ramp 1.5s"
 
-printf 'file;speed [km/h];train\r\n' > "$here/speeds.csv"
+printf 'file;speed [km/h];service\r\n' > "$here/speeds.csv"
 i=0
 for kmh in 45 55 65 75 85 95; do
   i=$((i + 1))
