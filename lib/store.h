@@ -121,9 +121,12 @@ int rail_store_sync(void);
 /*
  * Merge every record of the store shard into the store out (created when
  * absent).  A record is its name: one that out has with the same content
- * (and source_sha256) is skipped, so a merge can be repeated; the same
- * name with another source_sha256 or content, or a name inside another
- * record, is a conflict, refused with nothing merged.  A record added
+ * (and source_sha256) is skipped, so a merge can be repeated.  A record
+ * whose tables in out are equal to some of its own and that has more
+ * (its pipeline went on after a merge) replaces out's and counts as added;
+ * one that has fewer (a shard rerun and not yet finished) is skipped.  The
+ * same name with another source_sha256 or other content, or a name inside
+ * another record, is a conflict, refused with nothing merged.  A record added
  * with the source_sha256 of another record under another name is merged,
  * and warn(arg, record, message) says so (warn may be NULL).
  */

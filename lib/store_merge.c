@@ -82,31 +82,104 @@ table_equal(const rail_block *a, const rail_block *b)
 }
 
 /*
- * NULL when equal, else why not.  With the same source_sha256, where the
+ * How shard record a stands to the store's record b of the same name: 0
+ * equal; 1 a is b and more (an update: the shard's pipeline went on after
+ * a merge, b has some of the derived tables of a, each equal); 2 b is a
+ * and more (a shard merged before and then rerun, not yet finished); -1
+ * different, with why in *why.  With the same source_sha256, where the
  * source lay does not matter: shards of one campaign processed on two
  * machines, in the same layout under different folders, are equal.
  */
-static const char *
-rec_differs(const struct rec *a, const struct rec *b)
+static int
+rec_relation(const struct rec *a, const struct rec *b, const char **why)
 {
 	const char *sa = rail_block_get(a->meta, "source_sha256");
 	const char *sb = rail_block_get(b->meta, "source_sha256");
-	size_t i;
+	size_t i, common = 0;
 	long k;
 
-	if ((sa == NULL) != (sb == NULL) || (sa && strcmp(sa, sb) != 0))
-		return "different source_sha256 (the source file changed)";
-	if (!meta_equal(a->meta, b->meta, sa == NULL) || a->ntab != b->ntab)
-		return "different content";
+	*why = "different content";
+	if ((sa == NULL) != (sb == NULL) || (sa && strcmp(sa, sb) != 0)) {
+		*why = "different source_sha256 (the source file changed)";
+		return -1;
+	}
+	if (!meta_equal(a->meta, b->meta, sa == NULL))
+		return -1;
+	/* The tables of both are equal; the rest lie in one of them. */
 	for (i = 0; i < a->ntab; i++) {
 		k = rail_store_rec_find(b, rail_block_table(a->tab[i]));
-		if (k < 0 || !table_equal(a->tab[i], b->tab[k]))
-			return "different content";
+		if (k < 0)
+			continue;
+		if (!table_equal(a->tab[i], b->tab[k]))
+			return -1;
+		common++;
 	}
-	return NULL;
+	if (common == 0 && (a->ntab > 0 || b->ntab > 0))
+		return -1;
+	if (common == a->ntab)
+		return common == b->ntab ? 0 : 2;
+	return common == b->ntab ? 1 : -1;
 }
 
-/* The source_sha256 of each record of the index (NULL-free: "" if none). */
+/*
+ * Record name of out, which the decision found a part of r, replaced by
+ * r under the record's lock (a writer adding a table to it meanwhile,
+ * which takes that lock alone, is not lost: what it added is checked
+ * again).  0; 1 when the record changed so that r is no longer an update
+ * of it (told in rail_error); -1.
+ */
+static int
+merge_update(struct wctx *w, const char *out, const char *name,
+    const struct rec *r)
+{
+	char *target = NULL;
+	struct rec *old = NULL;
+	const char *why;
+	hid_t rf;
+	int rel;
+
+	if (rail_store_record_lock(w, name) < 0)
+		return -1;
+	if (rail_store_name_state(w->fid, &w->sp, name, &target) !=
+	    NAME_RECORD || (rf = rail_store_h5open(target, 0)) < 0) {
+		free(target);
+		rail_error_clear();
+		return rail_store_rec(w, name, r, 0);
+	}
+	old = rail_store_read_rec(rf, name);
+	H5Fclose(rf);
+	if (old == NULL) {
+		rail_error_prefix(target);
+		free(target);
+		return -1;
+	}
+	free(target);
+	rel = rec_relation(r, old, &why);
+	rail_store_rec_free(old);
+	if (rel == 0 || rel == 2)
+		return 1;
+	if (rel < 0) {
+		rail_fail("record %s of %s changed during the merge (%s); "
+		    "merge again", name, out, why);
+		return -1;
+	}
+	return rail_store_rec(w, name, r, 0);
+}
+
+/*
+ * What makes two records the same recording: its source_sha256 and its
+ * channel (the channels of one file share the file's digest).  Allocated;
+ * "" when the record has no digest; NULL on failure.
+ */
+static char *
+source_key(const char *sha, const char *channel)
+{
+	if (sha == NULL)
+		return rail_strdup("");
+	return rail_store_strfmt("%s\t%s", sha, channel ? channel : "");
+}
+
+/* The source_key of each record of the index. */
 static int
 index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 {
@@ -119,22 +192,26 @@ index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 		return -1;
 	}
 	for (i = 0; i < names->n; i++) {
-		char *target = NULL, *sha = NULL;
+		char *target = NULL, *sha = NULL, *ch = NULL, *key;
 		hid_t rf;
 
 		if (rail_store_name_state(w->fid, &w->sp, names->v[i],
 		    &target) ==
 		    NAME_RECORD && (rf = rail_store_h5open(target, 0)) >= 0) {
 			sha = rail_store_attr_get(rf, "source_sha256");
+			ch = rail_store_attr_get(rf, "channel");
 			H5Fclose(rf);
 		}
 		free(target);
 		rail_error_clear();
-		if (rail_store_strv_add(shas, sha ? sha : "") < 0) {
-			free(sha);
+		key = source_key(sha, ch);
+		free(sha);
+		free(ch);
+		if (key == NULL || rail_store_strv_add(shas, key) < 0) {
+			free(key);
 			return -1;
 		}
-		free(sha);
+		free(key);
 	}
 	return 0;
 }
@@ -170,13 +247,14 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 	/*
 	 * A record is its name.  First decide every record, so that a
 	 * conflict leaves OUT as it was; the lock holds the decisions true
-	 * until the end.  todo: 0 already there, 1 new, 2 relink (its file
-	 * is gone).
+	 * until the end, but for a record's tables, which a writer may add
+	 * under the record's lock alone.  todo: 0 already there (or more of
+	 * it), 1 new, 2 relink (its file is gone), 3 an update (more tables).
 	 */
 	for (i = 0; i < recs.n; i++) {
 		struct rec *r, *old = NULL;
 		const char *why, *sha;
-		char *target = NULL, *msg;
+		char *target = NULL, *msg, *key;
 		hid_t rf;
 		int st;
 
@@ -214,20 +292,26 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		}
 		free(target);
 		if (old != NULL) {
-			why = rec_differs(r, old);
+			int rel = rec_relation(r, old, &why);
+
 			rail_store_rec_free(old);
-			if (why != NULL) {
+			if (rel < 0) {
 				rail_fail("%s: record %s conflicts with record "
 				    "%s of %s: %s; nothing merged", shard,
 				    recs.v[i], recs.v[i], out, why);
 				rail_store_rec_free(r);
 				goto done;
 			}
-			todo[i] = 0;
+			todo[i] = rel == 1 ? 3 : 0;
 		}
 		sha = rail_block_get(r->meta, "source_sha256");
-		for (j = 0; todo[i] && sha != NULL && j < onames.n; j++) {
-			if (strcmp(oshas.v[j], sha) != 0 ||
+		if ((key = source_key(sha, rail_block_get(r->meta,
+		    "channel"))) == NULL) {
+			rail_store_rec_free(r);
+			goto done;
+		}
+		for (j = 0; todo[i] == 1 && sha != NULL && j < onames.n; j++) {
+			if (strcmp(oshas.v[j], key) != 0 ||
 			    strcmp(onames.v[j], recs.v[i]) == 0)
 				continue;
 			msg = rail_store_strfmt("same source_sha256 as record "
@@ -237,21 +321,27 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			    rail_store_strv_add(&warns, msg) < 0 ||
 			    rail_store_strv_add(&wrecs, recs.v[i]) < 0) {
 				free(msg);
+				free(key);
 				rail_store_rec_free(r);
 				goto done;
 			}
 			free(msg);
 			break;
 		}
-		if (todo[i] && (rail_store_strv_add(&onames, recs.v[i]) < 0 ||
-		    rail_store_strv_add(&oshas, sha ? sha : "") < 0)) {
+		if (todo[i] == 1 &&
+		    (rail_store_strv_add(&onames, recs.v[i]) < 0 ||
+		    rail_store_strv_add(&oshas, key) < 0)) {
+			free(key);
 			rail_store_rec_free(r);
 			goto done;
 		}
+		free(key);
 		rail_store_rec_free(r);
 	}
 	for (i = 0; i < recs.n; i++) {
 		struct rec *r;
+
+		int st;
 
 		if (!todo[i]) {
 			(*skipped)++;
@@ -262,12 +352,15 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 		if (r == NULL)
 			goto done;
 		/* The record keeps its name and its creation time. */
-		if (rail_store_rec(&w, recs.v[i], r, todo[i] == 1) < 0) {
-			rail_store_rec_free(r);
-			goto done;
-		}
+		st = todo[i] == 3 ? merge_update(&w, out, recs.v[i], r) :
+		    rail_store_rec(&w, recs.v[i], r, todo[i] == 1);
 		rail_store_rec_free(r);
-		(*added)++;
+		if (st < 0)
+			goto done;
+		if (st > 0)
+			(*skipped)++;
+		else
+			(*added)++;
 	}
 	if (rail_store_index_commit(&w) < 0)
 		goto done;

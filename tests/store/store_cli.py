@@ -137,6 +137,88 @@ t.ok(p.returncode == 1 and re.match(r"^railstore: st6\.h5: record a/run/ch1 "
      r"conflicts with .*nothing merged", err) is not None,
      "same name, other content: conflict", err)
 
+# A shard merged while its pipeline runs (issue 22): the survey's record has
+# the psd only; once the shard's record is complete, the next merge brings
+# its peaks and matches (an update, not a conflict).
+os.makedirs("live")
+run(["railsynth", "-d", "3", "-s", "31", "--full-scale", "1", "--tone",
+     "640:0.1", "--noise", "0.01", "live/run.wav"], expect=0)
+p = run(["railwelch", "-q", "-o", "live/shard.h5", "--meta", "speed=60km/h",
+         "live/run.wav"], expect=0)
+psd_stream = p.stdout
+p = run(["railstore", "merge", "-o", "live/survey.h5", "live/shard.h5"])
+with h5py.File("live/survey.h5", "r") as f:
+    t.ok(p.returncode == 0 and list(f["records/run/ch1"]) == ["psd"],
+         "merge of a shard whose pipeline runs: the psd", p.stderr.decode())
+sh = "%s | %s > /dev/null" % (P, M)
+q = subprocess.run(sh, shell=True, input=psd_stream, stderr=subprocess.PIPE)
+p = run(["railstore", "merge", "-o", "live/survey.h5", "live/shard.h5"])
+
+
+def tables(f, rec):
+    """Every dataset of a record, by its path below the record."""
+    out = {}
+    f["records/" + rec].visititems(
+        lambda n, o: out.__setitem__(n, o[()])
+        if isinstance(o, h5py.Dataset) else None)
+    return out
+
+
+with h5py.File("live/survey.h5", "r") as f, \
+        h5py.File("live/shard.h5", "r") as g:
+    got, want = tables(f, "run/ch1"), tables(g, "run/ch1")
+    t.ok(q.returncode == 0 and p.returncode == 0 and
+         sorted(f["records/run/ch1"]) ==
+         ["matches", "peaks", "predictions", "psd"] and
+         len(got["peaks/freq_hz"]) > 0 and sorted(got) == sorted(want) and
+         all(same_bits(got[k], want[k]) for k in want),
+         "the shard completed, merged again: the survey has its peaks and "
+         "matches, bit for bit", p.stderr.decode() + q.stderr.decode())
+t.ok(p.stderr.decode() ==
+     "railstore: live/shard.h5: 1 records added, 0 already there\n",
+     "the update counted as added", p.stderr.decode())
+# A shard rerun and not finished (its record has the psd only again): the
+# survey keeps its whole record.
+run(["railwelch", "-q", "-o", "live/shard.h5", "--meta", "speed=60km/h",
+     "live/run.wav"], expect=0)
+p = run(["railstore", "merge", "-o", "live/survey.h5", "live/shard.h5"])
+with h5py.File("live/survey.h5", "r") as f:
+    t.ok(p.returncode == 0 and "0 records added, 1 already there" in
+         p.stderr.decode() and sorted(f["records/run/ch1"]) ==
+         ["matches", "peaks", "predictions", "psd"],
+         "a rerun shard with fewer tables: skipped, the survey's kept",
+         p.stderr.decode())
+# Peaks of other content (another prominence) are still a conflict.
+sh = "%s -p 20 | %s > /dev/null" % (P, M)
+subprocess.run(sh, shell=True, input=psd_stream, check=True)
+p = run(["railstore", "merge", "-o", "live/survey.h5", "live/shard.h5"])
+t.ok(p.returncode == 1 and "different content; nothing merged" in
+     p.stderr.decode(), "other peaks under the same psd: a conflict",
+     p.stderr.decode())
+
+# The channels of one file share its digest: no warning of "the same
+# recording under two paths" (issue 23.11); a copy of the file under
+# another path is warned of, for each channel, against that channel.
+os.makedirs("multi/copy")
+run(["railsynth", "-c", "3", "-d", "2", "-s", "41", "--full-scale", "1",
+     "--noise", "0.05", "multi/three.wav"], expect=0)
+shutil.copy("multi/three.wav", "multi/copy/three.wav")
+run(["railwelch", "-q", "-o", "multi/a.h5", "multi/three.wav"], expect=0)
+run(["railwelch", "-q", "-o", "multi/b.h5", "multi/copy/three.wav"],
+    expect=0)
+p = run(["railstore", "merge", "-o", "multi/survey.h5", "multi/a.h5"])
+t.ok(p.returncode == 0 and p.stderr.decode() ==
+     "railstore: multi/a.h5: 3 records added, 0 already there\n",
+     "three channels of one file: merged without a warning",
+     p.stderr.decode())
+p = run(["railstore", "merge", "-o", "multi/survey.h5", "multi/b.h5"])
+warned = re.findall(r"record (copy/three/ch\d): warning: same source_sha256 "
+                    r"as record (three/ch\d) ", p.stderr.decode())
+t.ok(p.returncode == 0 and warned == [("copy/three/ch%d" % i,
+                                       "three/ch%d" % i) for i in (1, 2, 3)],
+     "a copy of it: one warning per channel, against the same channel",
+     p.stderr.decode())
+
 # A source outside the store's folder: its absolute path, never "..".
 os.makedirs("out")
 n = names(["-o", "out/s.h5", "runs/run01.wav"])
