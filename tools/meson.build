@@ -1,16 +1,64 @@
-tool_deps = {
-  'railwelch' : [rail_signal_dep, rail_store_dep],
-  'railpeaks' : [rail_signal_dep, rail_store_dep],
-  'railmatch' : [rail_model_dep, rail_store_dep],
-  'railfit'   : [rail_model_dep, rail_store_dep],
-  'railmodel' : [rail_model_dep],
-  'railsynth' : [rail_synth_dep],
-  'railplot'  : [rail_plot_dep, rail_store_dep],
-  'railstore' : [rail_store_dep],
-  'railreport' : [rail_report_dep, rail_store_dep],
+# The tools link librail statically, and HDF5 too when its static libraries
+# are there (-Dhdf5_static): Debian's shared libhdf5 loads 35 more shared
+# libraries (libcurl, gnutls, kerberos, ldap for its S3 driver), about 10 ms
+# of every tool's start (bench/scale); the static one brings only what the
+# store calls, and zlib and szip.
+tools_hdf5_dep = hdf5_dep
+if not get_option('hdf5_static').disabled()
+  h5_libdirs = []
+  h5_L = run_command('pkg-config', '--libs-only-L', 'hdf5', check : false)
+  foreach a : h5_L.stdout().strip().split()
+    if a.startswith('-L')
+      h5_libdirs += a.substring(2)
+    endif
+  endforeach
+  h5_a = cc.find_library('hdf5', static : true, dirs : h5_libdirs,
+    required : false)
+  h5hl_a = cc.find_library('hdf5_hl', static : true, dirs : h5_libdirs,
+    required : false)
+  # Its filters' libraries (szip through libaec, zlib): static too when
+  # they can be, each a shared library fewer to load.
+  sz_dep = cc.find_library('sz', static : true, required : false)
+  aec_dep = cc.find_library('aec', static : true, required : false)
+  if not (sz_dep.found() and aec_dep.found())
+    sz_dep = cc.find_library('sz', required : false)
+    aec_dep = declare_dependency()
+  endif
+  z_dep = cc.find_library('z', static : true, required : false)
+  if not z_dep.found()
+    z_dep = dependency('zlib', required : false)
+  endif
+  dl_dep = cc.find_library('dl', required : false)
+  if h5_a.found() and h5hl_a.found() and sz_dep.found() and z_dep.found()
+    tools_hdf5_dep = declare_dependency(
+      dependencies : [hdf5_dep.partial_dependency(compile_args : true,
+        includes : true), h5hl_a, h5_a, sz_dep, aec_dep, z_dep, dl_dep,
+        m_dep])
+  elif get_option('hdf5_static').enabled()
+    error('-Dhdf5_static=enabled: no static libhdf5.a, libhdf5_hl.a, ' +
+      'libsz or zlib found')
+  endif
+endif
+tools_rail_dep = declare_dependency(link_with : rail_lib.get_static_lib(),
+  include_directories : [lib_inc, config_inc],
+  dependencies : [m_dep, sndfile_dep, fftw_dep, lapacke_dep, plplot_dep,
+    tools_hdf5_dep])
+
+# cli_model.c: the model's options, for the tools that use the model (it
+# brings LAPACK, which the others need not load).
+tool_srcs = {
+  'railwelch' : [],
+  'railpeaks' : [],
+  'railmatch' : ['cli_model.c'],
+  'railfit'   : ['cli_model.c'],
+  'railmodel' : ['cli_model.c'],
+  'railsynth' : ['cli_model.c'],
+  'railplot'  : [],
+  'railstore' : [],
+  'railreport' : [],
 }
 tools = {}
-foreach name, deps : tool_deps
-  tools += { name : executable(name, [name + '.c', 'cli.c'],
-    dependencies : deps + [threads_dep], install : true) }
+foreach name, srcs : tool_srcs
+  tools += { name : executable(name, [name + '.c', 'cli.c'] + srcs,
+    dependencies : [tools_rail_dep, threads_dep], install : true) }
 endforeach
