@@ -7,7 +7,8 @@ test('test_recname', executable('test_recname', 'test_recname.c',
   dependencies : [rail_store_dep]),
   protocol : 'tap', suite : ['unit', 'store'])
 foreach t : ['store_h5py', 'store_cli', 'store_integrity', 'store_hostile',
-    'store_names', 'store_group', 'store_flushfail', 'store_spool']
+    'store_names', 'store_group', 'store_flushfail', 'store_spool',
+    'store_recipes']
   test(t, python, args : files(t + '.py'), env : test_env,
     protocol : 'tap', suite : ['scipy', 'store'], timeout : 120,
     depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],
@@ -19,3 +20,9 @@ test('store_crash', python, args : files('store_crash.py'), env : test_env,
 test('store_parallel', python, args : files('store_parallel.py'),
   env : test_env, protocol : 'tap', suite : ['slow', 'store'], timeout : 300,
   depends : [tools['railstore']])
+# The shipped Slurm script on a cluster of one node that the test starts
+# (munged, slurmctld, slurmd from .ci/packages), a task killed, recovered.
+test('store_slurm', python, args : files('store_slurm.py'), env : test_env,
+  protocol : 'tap', suite : ['slow', 'store'], timeout : 600,
+  depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railsynth']])
