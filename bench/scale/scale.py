@@ -14,8 +14,8 @@ campaign of pass-bys (railsynth, short) through:
   xargs    xargs -0 -P J -n N sh -c '...' into one store, N = files / J
   shards   GNU parallel -X -j J, a shard per job, then railstore merge
            (the recipe across machines)
-  slurm    contrib/slurm/railstore-array.sh, when sbatch is on PATH and a
-           cluster answers (the test's own cluster: tests/slurm)
+  slurm    contrib/slurm/railstore-array.sh -b N with --slurm, on a
+           cluster of one node started for it (tests/store/slurmlocal.py)
 
 and a writer's fixed cost: one pipeline over 1 file against the cost per
 file over all of them.  The ratio is one pipeline's wall time over the
@@ -160,17 +160,30 @@ recipes = [
 ]
 if not par:
     recipes = [r for r in recipes if r[0] not in ("parallel", "shards")]
-if a.slurm and shutil.which("sbatch"):
+cluster = None
+if a.slurm:
+    # The test's cluster of one node (tests/store/slurmlocal.py), started
+    # here and stopped at the end.
+    sys.path.insert(0, os.path.join(src, "tests", "store"))
+    from slurmlocal import Cluster, missing
+    if missing():
+        sys.exit("bench: --slurm: not installed: " + " ".join(missing()))
+    cluster = Cluster(tempfile.mkdtemp(prefix="bench_slurm."),
+                      os.path.join(B, "tools"))
+    if not cluster.start():
+        cluster.stop()
+        sys.exit("bench: --slurm: the cluster did not start")
+    for k in ("SLURM_CONF", "SBATCH_MEM_PER_NODE", "SBATCH_TIMELIMIT"):
+        os.environ[k] = cluster.env[k]
     script = os.path.join(src, "contrib", "slurm", "railstore-array.sh")
-    recipes.append(("slurm", "PATH=%s:$PATH RAILSTORE_WAIT=1 "
-                    "RAIL_TASKS=%d sh %s files.txt survey.h5 speeds.csv "
-                    "> /dev/null" % (q(os.path.join(B, "tools")), J,
-                                     q(script))))
+    recipes.append(("slurm", "PATH=%s:$PATH RAILSTORE_WAIT=1 bash %s -b %d "
+                    "files.txt survey.h5 --meta-file speeds.csv > /dev/null"
+                    % (q(os.path.join(B, "tools")), q(script), N)))
 
 
 def clean():
     for x in os.listdir("."):
-        if x.startswith(("survey.h5", "shard")):
+        if x.startswith(("survey.", "shard", "railstore-")):
             p = os.path.join(".", x)
             shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
 
@@ -195,11 +208,15 @@ def clock(cmd):
 print("\n%d pass-bys of %g s, %d jobs (%d files each), %d cores; best of "
       "%d, s" % (len(files), a.d, J, N, os.cpu_count(), a.repeat))
 best = {}
-for _ in range(a.repeat):
-    for name, cmd in recipes:
-        w, c = clock(cmd)
-        if name not in best or w < best[name][0]:
-            best[name] = (w, c)
+try:
+    for _ in range(a.repeat):
+        for name, cmd in recipes:
+            w, c = clock(cmd)
+            if name not in best or w < best[name][0]:
+                best[name] = (w, c)
+finally:
+    if cluster is not None:
+        cluster.stop()
 one = best["one"][0]
 print("%-9s %8s %8s %9s" % ("recipe", "wall", "cpu", "one/this"))
 for name, _ in recipes:

@@ -183,7 +183,10 @@ try:
          "no recording twice (source_sha256 unique)", shas)
     bad = []
     for r in want:
-        g = got.get(r, {})
+        if r not in got:
+            bad.append("%s: missing" % r)
+            continue
+        g = got[r]
         for k in want[r]:
             if not (k in g and same_bits(g[k], want[r][k])):
                 bad.append("%s %s" % (r, k))
