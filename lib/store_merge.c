@@ -124,9 +124,10 @@ rec_relation(const struct rec *a, const struct rec *b, const char **why)
 /*
  * Record name of out, which the decision found a part of r, replaced by
  * r under the record's lock (a writer adding a table to it meanwhile,
- * which takes that lock alone, is not lost: what it added is checked
- * again).  0; 1 when the record changed so that r is no longer an update
- * of it (told in rail_error); -1.
+ * which takes that lock alone, is not lost: the record is read again
+ * under the lock).  0 replaced; 1 nothing to do (it has all of r now);
+ * -1 with a message, also when it has changed so that r is no longer an
+ * update of it.
  */
 static int
 merge_update(struct wctx *w, const char *out, const char *name,
