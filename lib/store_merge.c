@@ -217,6 +217,107 @@ index_shas(struct wctx *w, struct strv *names, struct strv *shas)
 	return 0;
 }
 
+/*
+ * What a merge does with record name of shard: 0 nothing (out has it, or
+ * more of it), 1 add it, 2 write its file again (out's is gone), 3 replace
+ * out's (an update: more tables); -1 on a conflict or a failure, with a
+ * message.  For a new record only its attributes are read here (the
+ * copy reads the whole of it), and *key is its source_key.
+ */
+static int
+merge_decide(struct wctx *w, struct rctx *c, const char *out,
+    const char *shard, const char *name, char **key)
+{
+	struct rec *r, *old = NULL;
+	const char *why;
+	char *target = NULL;
+	hid_t rf;
+	int st, d = 1;
+
+	st = rail_store_name_state(w->fid, &w->sp, name, &target);
+	if (st < 0) {
+		rail_fail("%s: record %s: %s", out, name, rail_error());
+		return -1;
+	}
+	if (st == NAME_BLOCKED) {
+		free(target);
+		rail_fail("%s: record %s would lie inside a record of %s or "
+		    "contain one; nothing merged", shard, name, out);
+		return -1;
+	}
+	if (st == NAME_RECORD) {
+		d = 2;
+		if ((rf = rail_store_h5open(target, 0)) >= 0) {
+			old = rail_store_read_rec(rf, name);
+			H5Fclose(rf);
+			if (old == NULL) {
+				rail_error_prefix(target);
+				free(target);
+				return -1;
+			}
+		}
+	}
+	free(target);
+	r = old != NULL ? rail_store_load_record(shard, c->fid, &c->sp,
+	    c->layout, name) : rail_store_load_record_only(c->fid, &c->sp,
+	    c->layout, name, "");
+	if (r == NULL) {
+		if (old == NULL)
+			rail_fail("%s: record %s: %s", shard, name,
+			    rail_error());
+		rail_store_rec_free(old);
+		return -1;
+	}
+	if (old != NULL) {
+		int rel = rec_relation(r, old, &why);
+
+		rail_store_rec_free(old);
+		if (rel < 0) {
+			rail_fail("%s: record %s conflicts with record %s of "
+			    "%s: %s; nothing merged", shard, name, name, out,
+			    why);
+			rail_store_rec_free(r);
+			return -1;
+		}
+		d = rel == 1 ? 3 : 0;
+	}
+	*key = source_key(rail_block_get(r->meta, "source_sha256"),
+	    rail_block_get(r->meta, "channel"));
+	rail_store_rec_free(r);
+	return *key == NULL ? -1 : d;
+}
+
+/*
+ * A new record name whose recording (key) out holds under another name:
+ * a warning for the end; then name joins the names and keys of out.
+ */
+static int
+merge_same_source(const char *name, const char *key, struct strv *onames,
+    struct strv *oshas, struct strv *warns, struct strv *wrecs)
+{
+	size_t j;
+	char *msg;
+
+	for (j = 0; *key != '\0' && j < onames->n; j++) {
+		if (strcmp(oshas->v[j], key) != 0 ||
+		    strcmp(onames->v[j], name) == 0)
+			continue;
+		msg = rail_store_strfmt("same source_sha256 as record %s (the "
+		    "same recording stored under two paths)", onames->v[j]);
+		if (msg == NULL || rail_store_strv_add(warns, msg) < 0 ||
+		    rail_store_strv_add(wrecs, name) < 0) {
+			free(msg);
+			return -1;
+		}
+		free(msg);
+		break;
+	}
+	if (rail_store_strv_add(onames, name) < 0 ||
+	    rail_store_strv_add(oshas, key) < 0)
+		return -1;
+	return 0;
+}
+
 int
 rail_store_merge(const char *out, const char *shard, size_t *added,
     size_t *skipped, void (*warn)(void *arg, const char *record,
@@ -227,7 +328,7 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 	struct strv recs = { 0 }, onames = { 0 }, oshas = { 0 };
 	struct strv warns = { 0 }, wrecs = { 0 };
 	char *todo = NULL;
-	size_t i, j;
+	size_t i;
 	int rc = -1;
 
 	*added = *skipped = 0;
@@ -253,95 +354,19 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 	 * it), 1 new, 2 relink (its file is gone), 3 an update (more tables).
 	 */
 	for (i = 0; i < recs.n; i++) {
-		struct rec *r, *old = NULL;
-		const char *why, *sha;
-		char *target = NULL, *msg, *key;
-		hid_t rf;
-		int st;
+		char *key = NULL;
+		int d = merge_decide(&w, &c, out, shard, recs.v[i], &key);
 
-		r = rail_store_load_record(shard, c.fid, &c.sp, c.layout,
-		    recs.v[i]);
-		if (r == NULL)
-			goto done;
-		st = rail_store_name_state(w.fid, &w.sp, recs.v[i], &target);
-		if (st < 0) {
-			rail_fail("%s: record %s: %s", out, recs.v[i],
-			    rail_error());
-			rail_store_rec_free(r);
-			goto done;
-		}
-		if (st == NAME_BLOCKED) {
-			rail_fail("%s: record %s would lie inside a record of "
-			    "%s or contain one; nothing merged", shard,
-			    recs.v[i], out);
-			rail_store_rec_free(r);
-			goto done;
-		}
-		todo[i] = 1;
-		if (st == NAME_RECORD) {
-			todo[i] = 2;
-			if ((rf = rail_store_h5open(target, 0)) >= 0) {
-				old = rail_store_read_rec(rf, recs.v[i]);
-				H5Fclose(rf);
-				if (old == NULL) {
-					rail_error_prefix(target);
-					free(target);
-					rail_store_rec_free(r);
-					goto done;
-				}
-			}
-		}
-		free(target);
-		if (old != NULL) {
-			int rel = rec_relation(r, old, &why);
-
-			rail_store_rec_free(old);
-			if (rel < 0) {
-				rail_fail("%s: record %s conflicts with record "
-				    "%s of %s: %s; nothing merged", shard,
-				    recs.v[i], recs.v[i], out, why);
-				rail_store_rec_free(r);
-				goto done;
-			}
-			todo[i] = rel == 1 ? 3 : 0;
-		}
-		sha = rail_block_get(r->meta, "source_sha256");
-		if ((key = source_key(sha, rail_block_get(r->meta,
-		    "channel"))) == NULL) {
-			rail_store_rec_free(r);
-			goto done;
-		}
-		for (j = 0; todo[i] == 1 && sha != NULL && j < onames.n; j++) {
-			if (strcmp(oshas.v[j], key) != 0 ||
-			    strcmp(onames.v[j], recs.v[i]) == 0)
-				continue;
-			msg = rail_store_strfmt("same source_sha256 as record "
-			    "%s (the same recording stored under two paths)",
-			    onames.v[j]);
-			if (msg == NULL ||
-			    rail_store_strv_add(&warns, msg) < 0 ||
-			    rail_store_strv_add(&wrecs, recs.v[i]) < 0) {
-				free(msg);
-				free(key);
-				rail_store_rec_free(r);
-				goto done;
-			}
-			free(msg);
-			break;
-		}
-		if (todo[i] == 1 &&
-		    (rail_store_strv_add(&onames, recs.v[i]) < 0 ||
-		    rail_store_strv_add(&oshas, key) < 0)) {
+		if (d < 0 || (d == 1 && merge_same_source(recs.v[i], key,
+		    &onames, &oshas, &warns, &wrecs) < 0)) {
 			free(key);
-			rail_store_rec_free(r);
 			goto done;
 		}
 		free(key);
-		rail_store_rec_free(r);
+		todo[i] = (char)d;
 	}
 	for (i = 0; i < recs.n; i++) {
 		struct rec *r;
-
 		int st;
 
 		if (!todo[i]) {
