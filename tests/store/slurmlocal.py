@@ -150,11 +150,21 @@ class Cluster:
         return p.stdout.decode().strip()
 
     def stop(self):
-        """Cancel every job, then stop the daemons, in bounded time."""
+        """Cancel every job and wait (30 s at most) until they have left,
+        stop the daemons, then end any job step of this cluster that is
+        left (a slurmstepd outlives slurmd): in bounded time."""
         if self.procs:
             subprocess.run([which("scancel"), "--user", self.user],
                            env=self.env, stdout=subprocess.DEVNULL,
                            stderr=subprocess.DEVNULL, timeout=20)
+            deadline = time.monotonic() + 30
+            while time.monotonic() < deadline:
+                p = subprocess.run([which("squeue"), "-h", "-o", "%i"],
+                                   env=self.env, stdout=subprocess.PIPE,
+                                   stderr=subprocess.DEVNULL, timeout=20)
+                if p.returncode != 0 or not p.stdout.strip():
+                    break
+                time.sleep(0.5)
         for p in reversed(self.procs):
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
@@ -165,3 +175,28 @@ class Cluster:
                 p.kill()
                 p.wait()
         self.procs = []
+        for pid in steps(self.conf):
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+
+
+def steps(conf):
+    """The slurmstepd processes of the cluster whose configuration is
+    conf (found by the SLURM_CONF of their environment)."""
+    want = b"SLURM_CONF=" + os.fsencode(conf)
+    out = []
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open("/proc/%s/comm" % d, "rb") as f:
+                if not f.read().startswith(b"slurmstepd"):
+                    continue
+            with open("/proc/%s/environ" % d, "rb") as f:
+                if want in f.read().split(b"\0"):
+                    out.append(int(d))
+        except OSError:
+            continue
+    return out

@@ -111,6 +111,9 @@ try:
     time.sleep(1.0)
     t.ok(state(job + "_3") == "RUNNING", "task 3 runs, blocked on its "
          "recording", state(job + "_3"))
+    # The FIFO goes first (its railwelch stays blocked on it): the merge
+    # after the kill must not block on it in turn.
+    os.remove(slow)
     subprocess.run([which("scancel"), "--full", "--signal=KILL",
                     job + "_3"], env=env, timeout=20)
     try:
@@ -127,7 +130,6 @@ try:
 
     # Recovery as rail-store(5) gives it: the recording is complete now;
     # the same command again.
-    os.remove(slow)
     os.rename("incoming/" + os.path.basename(slow), slow)
     for x in os.listdir("."):
         if x.startswith("survey.merge-"):
