@@ -37,6 +37,10 @@ PROGRAMS = {
     "ninja": "ninja-build", "parallel": "parallel",
     "pkg-config": "pkg-config", "readelf": "binutils", "sh": "dash",
     "strace": "strace", "umount": "mount", "valgrind": "valgrind",
+    "ldd": "libc-bin", "munged": "munge",
+    # Slurm's daemons and clients; slurm-wlm brings them all.
+    "scancel": "slurm-wlm", "sinfo": "slurm-wlm", "slurmctld": "slurm-wlm",
+    "slurmd": "slurm-wlm", "squeue": "slurm-wlm",
 }
 
 
