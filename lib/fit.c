@@ -49,8 +49,10 @@
  */
 #include "fit.h"
 #include "peakloc.h"
+#include "welch.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -100,6 +102,10 @@ struct fit {
 	double scale;			/* robust scale of the residuals */
 	int phase;
 	double delta;			/* of the local curve (0: none needed) */
+	/* the start (every other parameter too) and its logarithms */
+	rail_params p0;
+	double x0[P], v0[P];
+	size_t nin;			/* peaks inside their record's band */
 };
 
 static double *
@@ -130,24 +136,26 @@ arg_eta(const rail_params *p, double f, double V, double L, double *g)
 	return 0;
 }
 
-/* The derivatives of a predicted root f (speed V, spacing L) at s. */
+/* The derivatives of a predicted root f (speed V, spacing L) of the
+ * parameters p with respect to the logarithms of the n named ones that are
+ * active (0 for the others). */
 static int
-root_derivatives(struct fit *F, const struct state *s, double f, double V,
-    double L, double *d)
+root_slopes(const rail_params *p, double f, double V, double L,
+    const char *const *names, const int *active, size_t n, double *d)
 {
-	rail_params q = s->p;
+	rail_params q = *p;
 	double g0, g1, gf, h = 1e-6;
 	size_t j;
 
-	if (arg_eta(&s->p, f, V, L, &g0) < 0 ||
-	    arg_eta(&s->p, f * (1 + h), V, L, &g1) < 0)
+	if (arg_eta(p, f, V, L, &g0) < 0 ||
+	    arg_eta(p, f * (1 + h), V, L, &g1) < 0)
 		return -1;
 	gf = (g1 - g0) / (f * h);
-	for (j = 0; j < F->np; j++) {
-		double *v = xfield(&q, F->o->names[j]), v0 = *v;
+	for (j = 0; j < n; j++) {
+		double *v = xfield(&q, names[j]), v0 = *v;
 
 		d[j] = 0;
-		if (!F->active[j])
+		if (!active[j])
 			continue;
 		*v = v0 * exp(h);
 		if (arg_eta(&q, f, V, L, &g1) < 0)
@@ -156,6 +164,14 @@ root_derivatives(struct fit *F, const struct state *s, double f, double V,
 		d[j] = gf != 0 ? -(g1 - g0) / h / gf : 0;
 	}
 	return 0;
+}
+
+/* The derivatives of a predicted root f (speed V, spacing L) at s. */
+static int
+root_derivatives(struct fit *F, const struct state *s, double f, double V,
+    double L, double *d)
+{
+	return root_slopes(&s->p, f, V, L, F->o->names, F->active, F->np, d);
 }
 
 #define PEAK_REACH 0.02			/* of the root, either way */
@@ -724,125 +740,128 @@ rail_fit_opts_init(rail_fit_opts *o)
 	o->min_eta = 0.5;
 }
 
-rail_block *
-rail_fit(const rail_params *p, const rail_fit_opts *o,
-    const rail_fit_record *rec, size_t nrec)
-{
-	struct fit F;
-	struct state cur, tmp;
-	rail_block *b = NULL;
-	double *start_fp = NULL, A[P * P], bb[P], cov[P * P], v0[P];
-	double vmin = INFINITY, vmax = -INFINITY, ssr = 0, t;
-	size_t r, i, j, k, npaired = 0, nused = 0, nact = 0;
-	int it1 = 0, it2 = 0, conv1 = 0, conv2 = 0;
-	char key[96];
+/* ------------------------------------------------------------------------
+ * The set-up: the names checked, the records' peaks counted, the band, the
+ * speed nodes and every per-peak array.
+ */
 
-	memset(&F, 0, sizeof F);
-	memset(&cur, 0, sizeof cur);
-	memset(&tmp, 0, sizeof tmp);
-	F.o = o;
-	F.rec = rec;
-	F.nrec = nrec;
-	F.np = o->nnames;
-	if (F.np == 0 || F.np > P) {
-		rail_fail("%zu parameters to fit: give 1 to %d", F.np, P);
-		return NULL;
+/* The speed nodes: the campaign's distinct speeds when few, else
+ * Chebyshev points of the first kind over its range; and their
+ * barycentric weights. */
+static int
+speed_nodes(struct fit *F)
+{
+	double *v = rail_calloc(F->nrec, sizeof *v), vmin, vmax;
+	size_t m = 0, r, k, j;
+
+	if (v == NULL)
+		return -1;
+	for (r = 0; r < F->nrec; r++)
+		v[r] = F->rec[r].speed;
+	qsort(v, F->nrec, sizeof *v, dbl_cmp);
+	vmin = v[0];
+	vmax = v[F->nrec - 1];
+	for (r = 0; r < F->nrec; r++)
+		if (m == 0 || v[r] != v[m - 1])
+			v[m++] = v[r];
+	if (m <= RAIL_FIT_NODES) {
+		memcpy(F->V, v, m * sizeof *v);
+		F->nodes = m;
+	} else {
+		F->nodes = RAIL_FIT_NODES;
+		for (k = 0; k < F->nodes; k++)
+			F->V[k] = 0.5 * (vmin + vmax) + 0.5 * (vmax - vmin) *
+			    cos((2.0 * (double)k + 1) * M_PI /
+			    (2.0 * RAIL_FIT_NODES));
 	}
-	cur.p = *p;
-	for (j = 0; j < F.np; j++) {
-		double *v = xfield(&cur.p, o->names[j]);
+	free(v);
+	for (k = 0; k < F->nodes; k++) {
+		F->bw[k] = 1;
+		for (j = 0; j < F->nodes; j++)
+			if (j != k)
+				F->bw[k] /= F->V[k] - F->V[j];
+	}
+	return 0;
+}
+
+static int
+check_names(struct fit *F)
+{
+	const rail_fit_opts *o = F->o;
+	size_t j, k;
+
+	if (F->np == 0 || F->np > P)
+		return rail_fail("%zu parameters to fit: give 1 to %d", F->np, P);
+	for (j = 0; j < F->np; j++) {
+		double *v = xfield(&F->p0, o->names[j]);
 
 		for (k = 0; k < j; k++)
-			if (strcmp(o->names[k], o->names[j]) == 0) {
-				rail_fail("%s: named twice", o->names[j]);
-				return NULL;
-			}
-		if (v == NULL) {
-			rail_fail("%s: not a model parameter", o->names[j]);
-			return NULL;
-		}
-		if (!(*v > 0)) {
-			rail_fail("%s: starts at %g; a fitted parameter must "
-			    "start positive", o->names[j], *v);
-			return NULL;
-		}
-		v0[j] = *v;
-		cur.x[j] = log(*v);
-		F.active[j] = 1;
+			if (strcmp(o->names[k], o->names[j]) == 0)
+				return rail_fail("%s: named twice", o->names[j]);
+		if (v == NULL)
+			return rail_fail("%s: not a model parameter",
+			    o->names[j]);
+		if (!(*v > 0))
+			return rail_fail("%s: starts at %g; a fitted parameter "
+			    "must start positive", o->names[j], *v);
+		F->v0[j] = *v;
+		F->x0[j] = log(*v);
 	}
-	if ((F.first = rail_calloc(nrec + 1, sizeof *F.first)) == NULL)
-		return NULL;
-	F.flo = INFINITY;
-	F.fhi = 0;
+	return 0;
+}
+
+static int
+fit_setup(struct fit *F, const rail_params *p, const rail_fit_opts *o,
+    const rail_fit_record *rec, size_t nrec)
+{
+	size_t r, i;
+
+	F->o = o;
+	F->rec = rec;
+	F->nrec = nrec;
+	F->np = o->nnames;
+	F->p0 = *p;
+	if (check_names(F) < 0 ||
+	    (F->first = rail_calloc(nrec + 1, sizeof *F->first)) == NULL)
+		return -1;
+	F->flo = INFINITY;
+	F->fhi = 0;
 	for (r = 0; r < nrec; r++) {
 		const rail_fit_record *R = &rec[r];
 
-		F.first[r] = F.npk;
-		F.npk += R->n;
-		vmin = fmin(vmin, R->speed);
-		vmax = fmax(vmax, R->speed);
-		F.flo = fmin(F.flo, R->band_lo -
+		F->first[r] = F->npk;
+		F->npk += R->n;
+		for (i = 0; i < R->n; i++)
+			F->nin += R->freq[i] >= R->band_lo &&
+			    R->freq[i] <= R->band_hi;
+		F->flo = fmin(F->flo, R->band_lo -
 		    rail_tolerance_hz(&o->tol, R->df, R->band_lo));
-		F.fhi = fmax(F.fhi, R->band_hi +
+		F->fhi = fmax(F->fhi, R->band_hi +
 		    rail_tolerance_hz(&o->tol, R->df, R->band_hi));
+		/* The local curves reach the bins an estimate may use
+		 * (measured_peak). */
+		if (R->parabolic && R->df > 0 && R->kernel_sd >= 0)
+			F->delta = fmax(F->delta, (2.5 * R->df + sqrt(3.0) *
+			    R->kernel_sd) / (NLOC / 2));
 	}
-	F.first[nrec] = F.npk;
-	/* The local curves reach the bins an estimate may use (measured_peak). */
-	for (r = 0; r < nrec; r++)
-		if (rec[r].parabolic && rec[r].df > 0 && rec[r].kernel_sd >= 0)
-			F.delta = fmax(F.delta, (2.5 * rec[r].df + sqrt(3.0) *
-			    rec[r].kernel_sd) / (NLOC / 2));
-	if (F.npk == 0) {
-		rail_fail("no peaks to fit");
-		goto fail;
-	}
+	F->first[nrec] = F->npk;
+	if (F->npk == 0)
+		return rail_fail("no peaks to fit");
 	/* The predictions are followed over the band, the tolerance and a
 	 * margin of 15 %, so that one near the band's edge is followed at
 	 * every speed node, and one that enters the reach of the band as the
 	 * fit moves is followed already; the peaks paired are the band's
 	 * own (evaluate), as in railmatch. */
-	F.flo = fmax(0, F.flo * 0.85);
-	F.fhi = fmin(RAIL_PREDICT_MAX_HZ, F.fhi * 1.15);
-	/* The speed nodes: the campaign's distinct speeds when few, else
-	 * Chebyshev points of the first kind over its range. */
-	{
-		double *v = rail_calloc(nrec, sizeof *v);
-		size_t m = 0;
-
-		if (v == NULL)
-			goto fail;
-		for (r = 0; r < nrec; r++)
-			v[r] = rec[r].speed;
-		qsort(v, nrec, sizeof *v, dbl_cmp);
-		for (r = 0; r < nrec; r++)
-			if (m == 0 || v[r] != v[m - 1])
-				v[m++] = v[r];
-		if (m <= RAIL_FIT_NODES) {
-			memcpy(F.V, v, m * sizeof *v);
-			F.nodes = m;
-		} else {
-			F.nodes = RAIL_FIT_NODES;
-			for (k = 0; k < F.nodes; k++)
-				F.V[k] = 0.5 * (vmin + vmax) + 0.5 * (vmax - vmin) *
-				    cos((2.0 * (double)k + 1) * M_PI /
-				    (2.0 * RAIL_FIT_NODES));
-		}
-		free(v);
-		for (k = 0; k < F.nodes; k++) {
-			F.bw[k] = 1;
-			for (j = 0; j < F.nodes; j++)
-				if (j != k)
-					F.bw[k] /= F.V[k] - F.V[j];
-		}
-	}
-	if ((F.pair = rail_calloc(F.npk, sizeof *F.pair)) == NULL ||
-	    (F.r = rail_calloc(F.npk, sizeof *F.r)) == NULL ||
-	    (F.J = rail_calloc(F.npk * P, sizeof *F.J)) == NULL ||
-	    (F.w = rail_calloc(F.npk, sizeof *F.w)) == NULL ||
-	    (F.sd = rail_calloc(F.npk, sizeof *F.sd)) == NULL ||
-	    (F.fp = rail_calloc(F.npk, sizeof *F.fp)) == NULL ||
-	    (start_fp = rail_calloc(F.npk, sizeof *start_fp)) == NULL)
-		goto fail;
+	F->flo = fmax(0, F->flo * 0.85);
+	F->fhi = fmin(RAIL_PREDICT_MAX_HZ, F->fhi * 1.15);
+	if (speed_nodes(F) < 0 ||
+	    (F->pair = rail_calloc(F->npk, sizeof *F->pair)) == NULL ||
+	    (F->r = rail_calloc(F->npk, sizeof *F->r)) == NULL ||
+	    (F->J = rail_calloc(F->npk * P, sizeof *F->J)) == NULL ||
+	    (F->w = rail_calloc(F->npk, sizeof *F->w)) == NULL ||
+	    (F->sd = rail_calloc(F->npk, sizeof *F->sd)) == NULL ||
+	    (F->fp = rail_calloc(F->npk, sizeof *F->fp)) == NULL)
+		return -1;
 	for (r = 0; r < nrec; r++)
 		for (i = 0; i < rec[r].n; i++) {
 			double sd = rec[r].sd ? rec[r].sd[i] : NAN;
@@ -850,222 +869,1010 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 			if (!(sd > 0))
 				sd = rec[r].df > 0 ? rec[r].df / sqrt(12.0) :
 				    1e-3 * rec[r].freq[i];
-			F.sd[F.first[r] + i] = sd;
+			F->sd[F->first[r] + i] = sd;
 		}
-	F.phase = 1;
-	if (predict_nodes(&F, &cur) < 0 || evaluate(&F, &cur, 1) < 0)
-		goto fail;
-	memcpy(start_fp, F.fp, F.npk * sizeof *start_fp);
-	for (i = 0; i < F.npk; i++)
-		npaired += F.pair[i] >= 0;
-	if (npaired == 0) {
-		rail_fail("no peak lies within the tolerance of a prediction "
-		    "at the start: nothing to fit");
-		goto fail;
+	return 0;
+}
+
+static void
+fit_free(struct fit *F)
+{
+	free(F->first);
+	free(F->pair);
+	free(F->r);
+	free(F->J);
+	free(F->w);
+	free(F->sd);
+	free(F->fp);
+}
+
+/* ------------------------------------------------------------------------
+ * The global stage.  The local fit below finds the minimum of the basin it
+ * starts in; where the peaks pair with other predictions (a ~400 Hz peak
+ * with the 3.55 m root instead of the 2.5 m one) that is a confident wrong
+ * fit, and a start far from the truth pairs nothing at all.  So the fitted
+ * parameters are first put on a grid over their ranges of real tracks and
+ * vehicles (railmodel(1), logarithmic), and at each point every peak is
+ * paired anew with the nearest prediction (the roots, at the campaign's
+ * middle speed node: the maxima lie 0.2 to 0.5 % below them and the speeds
+ * move them less, both far inside the tolerance): the cost of a peak is
+ * (d / tol)^2 within the tolerance tol of its prediction and 1 beyond it,
+ * or where a pinned-pinned mode is nearer, so that a basin is as wide as
+ * the reach of a prediction.  The grid's local minima, and the start, are
+ * polished by a compass search (steps halved three times from half the
+ * grid's) and the best of them, with those nearly as good, go to the
+ * local fit.
+ */
+#define GRID_BUDGET 400		/* points of the grid */
+#define GRID_MIN_STEP 0.15	/* in ln, per parameter */
+#define NCAND 5			/* local minima of the grid polished */
+#define NBEST 6			/* and best points of the grid */
+#define NLOCAL 4		/* of which fitted locally at most */
+
+struct cand {
+	double x[P];
+	double cost;
+};
+
+/*
+ * The roots of Arg(eta_r) = 0 mod 2 pi in [flo, fhi] at speed V, of
+ * |eta_r| >= min_eta, for every spacing, and the pinned-pinned modes (kind
+ * RAIL_PRED_PINNED_PINNED), into pr[0..*n) (at most max).  The global
+ * stage's own scan: the wrapped phase on steps of SCAN_STEP Hz (it turns
+ * by a few tenths of a radian a step for the spacings of a train in the
+ * band), a root where it changes sign without wrapping, placed by linear
+ * interpolation -- far cheaper than rail_predict's walk from 1 Hz with its
+ * refined roots, and as good for a cost whose reach is the tolerance.
+ */
+#define SCAN_STEP 4.0
+#define SCAN_MAX 256
+
+static int
+scan_roots(const struct fit *F, const rail_params *q, double V,
+    rail_prediction *pr, size_t max, size_t *n)
+{
+	double a0[SCAN_MAX], e0[SCAN_MAX], f0 = fmax(F->flo, 1), fpp;
+	size_t m = (size_t)ceil((F->fhi - f0) / SCAN_STEP) + 1, s, k;
+	int mode;
+
+	*n = 0;
+	if (m > SCAN_MAX)
+		m = SCAN_MAX;
+	for (s = 0; s < F->o->nspacing; s++)
+		for (k = 0; k < m; k++) {
+			double f = f0 + (F->fhi - f0) * (double)k /
+			    (double)(m - 1), t;
+			double complex er;
+
+			if (rail_eta(q, f, V, F->o->spacing[s], NULL, &er,
+			    NULL) < 0)
+				return -1;
+			a0[k] = carg(er);
+			e0[k] = cabs(er);
+			if (k == 0 || (a0[k] < 0) == (a0[k - 1] < 0) ||
+			    fabs(a0[k] - a0[k - 1]) >= M_PI || *n == max)
+				continue;
+			t = a0[k - 1] / (a0[k - 1] - a0[k]);
+			if (e0[k - 1] + t * (e0[k] - e0[k - 1]) <
+			    F->o->min_eta)
+				continue;
+			pr[*n].kind = RAIL_PRED_INTERFERENCE;
+			pr[(*n)++].freq_hz = f - (1 - t) * (F->fhi - f0) /
+			    (double)(m - 1);
+		}
+	for (mode = 1; mode <= 8 && *n < max; mode++) {
+		if (rail_pinned_pinned(q, q->d, mode, &fpp) < 0)
+			return -1;
+		if (fpp > F->fhi)
+			break;
+		pr[*n].kind = RAIL_PRED_PINNED_PINNED;
+		pr[(*n)++].freq_hz = fpp;
 	}
-	/* A parameter the paired predictions hardly depend on cannot be
-	 * fitted: one whose doubling moves them by less than one uncertainty
-	 * in all (sqrt(A_jj) ln 2 < 1, the cost's rise by less than 1).  The
-	 * maxima depend a little on every vehicle parameter, the car body's
-	 * mass too, where the phase condition does not depend at all. */
-	normal(&F, A, bb);
-	for (j = 0; j < F.np; j++)
-		if (!(sqrt(A[j * P + j]) * M_LN2 >= 1))
-			F.active[j] = 0;
-	/* With no more paired peaks than parameters, the peaks fix the
-	 * parameters exactly or not at all, and nothing says how well. */
-	for (j = 0; j < F.np; j++)
-		nact += F.active[j];
-	if (npaired < nact + 1) {
-		rail_fail("%zu peak%s paired with a prediction at the start: a "
-		    "fit of %zu parameter%s needs at least %zu", npaired,
-		    npaired == 1 ? "" : "s", nact, nact == 1 ? "" : "s",
-		    nact + 1);
-		goto fail;
+	return 0;
+}
+
+/* The cheap cost of the global stage at x (INFINITY where the model
+ * cannot be evaluated: parameters that cannot be, a critical speed). */
+static double
+grid_cost(const struct fit *F, const double *x)
+{
+	rail_params q = F->p0;
+	rail_prediction pr[128];
+	size_t npr = 0, r, i, t, j;
+	double cost = 0;
+
+	for (j = 0; j < F->np; j++)
+		*xfield(&q, F->o->names[j]) = exp(x[j]);
+	if (rail_params_check(&q) < 0 ||
+	    scan_roots(F, &q, F->V[F->nodes / 2], pr, 128, &npr) < 0) {
+		rail_error_clear();
+		return INFINITY;
 	}
-	nact = 0;
-	if ((it1 = minimise(&F, &cur, &tmp, &conv1)) < 0)
-		goto fail;
-	/* Phase 2: least squares on the peaks within KEEP_C robust scales
-	 * (the scale of phase 1's end, held). */
-	if (evaluate(&F, &cur, 1) < 0)
-		goto fail;
-	F.phase = 2;
-	if (predict_nodes(&F, &cur) < 0 || evaluate(&F, &cur, 0) < 0 ||
-	    (it2 = minimise(&F, &cur, &tmp, &conv2)) < 0 ||
-	    evaluate(&F, &cur, 0) < 0)
-		goto fail;
-	normal(&F, A, bb);
-	npaired = 0;
-	for (i = 0; i < F.npk; i++) {
-		npaired += F.pair[i] >= 0;
-		if (F.w[i] > 0) {
-			nused++;
-			ssr += F.r[i] * F.r[i];
+	for (r = 0; r < F->nrec; r++) {
+		const rail_fit_record *R = &F->rec[r];
+
+		for (i = 0; i < R->n; i++) {
+			double fi = R->freq[i], best = INFINITY, u;
+			int kind = -1;
+
+			if (!(fi >= R->band_lo && fi <= R->band_hi))
+				continue;
+			for (t = 0; t < npr; t++)
+				if (fabs(pr[t].freq_hz - fi) < best) {
+					best = fabs(pr[t].freq_hz - fi);
+					kind = pr[t].kind;
+				}
+			u = best / rail_tolerance_hz(&F->o->tol, R->df, fi);
+			cost += kind == RAIL_PRED_INTERFERENCE && u < 1 ?
+			    u * u : 1;
 		}
 	}
-	for (j = 0; j < F.np; j++)
-		nact += F.active[j];
-	/* The covariance s^2 A^-1 of the active parameters, column by
-	 * column; s^2 the residual scatter per degree of freedom.  When the
-	 * uncertainties are not the peaks' own (df / sqrt 12 for all, while
-	 * some records scatter more than others) that form is too narrow, so
-	 * each variance is the larger of it and White's heteroscedasticity-
-	 * consistent A^-1 (sum J J^T r^2) A^-1 n / (n - p) (Econometrica 48
-	 * (1980) 817-838). */
+	return cost;
+}
+
+/* The grid: each parameter's range (in ln; one from 0 from a thousandth of
+ * its top; a parameter without one over a factor of 10 either way of its
+ * start), widened to hold the start, at steps about equal in ln. */
+static void
+grid_box(const struct fit *F, double *lo, double *hi, size_t *n)
+{
+	double vol = 1, step;
+	size_t j, prod = 1, big;
+
+	for (j = 0; j < F->np; j++) {
+		double a, b;
+
+		if (rail_params_plausible_range(F->o->names[j], &a, &b) < 0) {
+			a = exp(F->x0[j]) / 10;
+			b = exp(F->x0[j]) * 10;
+		}
+		if (!(a > 0))
+			a = b * 1e-3;
+		lo[j] = fmin(log(a), F->x0[j]);
+		hi[j] = fmax(log(b), F->x0[j]);
+		vol *= hi[j] - lo[j];
+	}
+	step = fmax(GRID_MIN_STEP, pow(vol / GRID_BUDGET, 1.0 / (double)F->np));
+	for (j = 0; j < F->np; j++) {
+		n[j] = (size_t)fmax(2, floor((hi[j] - lo[j]) / step + 0.5) + 1);
+		prod *= n[j];
+	}
+	while (prod > GRID_BUDGET) {
+		for (big = 0, j = 1; j < F->np; j++)
+			if (n[j] > n[big])
+				big = j;
+		if (n[big] <= 2)
+			break;
+		prod = prod / n[big] * (n[big] - 1);
+		n[big]--;
+	}
+}
+
+/* Whether grid point k is a local minimum of c (ties to the lower index). */
+static int
+grid_minimum(const double *c, const size_t *n, size_t np, size_t k)
+{
+	size_t idx[P], m, j, nb, t, stride, n3 = 1;
+
+	for (j = 0, t = k; j < np; j++) {
+		idx[j] = t % n[j];
+		t /= n[j];
+		n3 *= 3;
+	}
+	for (m = 0; m < n3; m++) {
+		int ok = 1, centre = 1;
+
+		nb = 0;
+		stride = 1;
+		for (j = 0, t = m; j < np; j++, t /= 3) {
+			long v = (long)idx[j] + (long)(t % 3) - 1;
+
+			centre &= t % 3 == 1;
+			if (v < 0 || v >= (long)n[j])
+				ok = 0;
+			nb += (size_t)(v < 0 ? 0 : v) * stride;
+			stride *= n[j];
+		}
+		if (!ok || centre)
+			continue;
+		if (c[nb] < c[k] || (c[nb] == c[k] && nb < k))
+			return 0;
+	}
+	return 1;
+}
+
+/* Compass search on the cheap cost from x (steps h, halved 3 times). */
+static double
+polish(const struct fit *F, const double *lo, const double *hi,
+    const double *step, double *x, double c)
+{
+	double h[P], y[P], cy;
+	size_t j, evals = 0;
+	int round, moved, sg;
+
+	for (j = 0; j < F->np; j++)
+		h[j] = step[j] / 2;
+	for (round = 0; round < 3; round++) {
+		do {
+			moved = 0;
+			for (j = 0; j < F->np; j++)
+				for (sg = -1; sg <= 1; sg += 2) {
+					memcpy(y, x, sizeof y);
+					y[j] += sg * h[j];
+					if (y[j] < lo[j] || y[j] > hi[j])
+						continue;
+					cy = grid_cost(F, y);
+					evals++;
+					if (cy < c) {
+						memcpy(x, y, sizeof y);
+						c = cy;
+						moved = 1;
+					}
+				}
+		} while (moved && evals < 8 * F->np * (size_t)(round + 1));
+		for (j = 0; j < F->np; j++)
+			h[j] /= 2;
+	}
+	return c;
+}
+
+static void
+cand_insert(struct cand *c, size_t *nc, size_t max, const double *x,
+    size_t np, double cost)
+{
+	size_t i;
+
+	if (*nc == max && !(cost < c[max - 1].cost))
+		return;
+	i = *nc < max ? (*nc)++ : max - 1;
+	for (; i > 0 && cost < c[i - 1].cost; i--)
+		c[i] = c[i - 1];
+	memset(c[i].x, 0, sizeof c[i].x);
+	memcpy(c[i].x, x, np * sizeof *x);
+	c[i].cost = cost;
+}
+
+/*
+ * The starts of the local stage, best first: the grid's local minima and
+ * the start, polished, one of each basin (those that end within a grid
+ * step of a better one dropped), and of those only the ones whose cost is
+ * within one peak and half the peaks of the best.  *npoints: the
+ * cheap costs evaluated on the grid.
+ */
+static int
+global_stage(const struct fit *F, struct cand *out, size_t *nout,
+    size_t *npoints)
+{
+	double lo[P], hi[P], step[P], x[P], *c;
+	struct cand cd[NCAND + NBEST + 1];
+	size_t n[P], total = 1, k, j, t, nc = 0, nb = 0, i;
+
+	grid_box(F, lo, hi, n);
+	for (j = 0; j < F->np; j++) {
+		step[j] = (hi[j] - lo[j]) / (double)(n[j] - 1);
+		total *= n[j];
+	}
+	*npoints = total;
+	if ((c = rail_calloc(total, sizeof *c)) == NULL)
+		return -1;
+	for (k = 0; k < total; k++) {
+		for (j = 0, t = k; j < F->np; j++, t /= n[j - 1])
+			x[j] = lo[j] + step[j] * (double)(t % n[j]);
+		c[k] = grid_cost(F, x);
+	}
+	/* The best local minima, and the best points of all (a long
+	 * valley's floor holds more than one basin between grid points). */
+	for (k = 0; k < total; k++) {
+		if (!(c[k] < (double)F->nin))
+			continue;
+		for (j = 0, t = k; j < F->np; j++, t /= n[j - 1])
+			x[j] = lo[j] + step[j] * (double)(t % n[j]);
+		if (grid_minimum(c, n, F->np, k))
+			cand_insert(cd, &nc, NCAND, x, F->np, c[k]);
+		cand_insert(cd + NCAND, &nb, NBEST, x, F->np, c[k]);
+	}
+	free(c);
+	memmove(cd + nc, cd + NCAND, nb * sizeof *cd);
+	nc += nb;
+	/* The start, always (within the grid's box by construction). */
+	cd[nc].cost = grid_cost(F, F->x0);
+	memcpy(cd[nc].x, F->x0, sizeof cd[nc].x);
+	nc++;
+	for (i = 0; i < nc; i++)
+		cd[i].cost = polish(F, lo, hi, step, cd[i].x, cd[i].cost);
+	*nout = 0;
+	for (i = 0; i < nc; i++) {
+		size_t b = 0;
+		int dup = 0;
+
+		for (b = 0; b < nc && !dup; b++) {
+			int near = 1;
+
+			if (b == i || cd[b].cost > cd[i].cost ||
+			    (cd[b].cost == cd[i].cost && b > i))
+				continue;
+			for (j = 0; j < F->np; j++)
+				near &= fabs(cd[b].x[j] - cd[i].x[j]) <
+				    step[j] / 4;
+			dup = near;
+		}
+		if (!dup)
+			cand_insert(out, nout, NLOCAL, cd[i].x, F->np,
+			    cd[i].cost);
+	}
+	for (i = 1; i < *nout; i++)
+		if (out[i].cost > out[0].cost + 1 + 0.5 * (double)F->nin)
+			break;
+	*nout = i;
+	return 0;
+}
+
+/* ------------------------------------------------------------------------
+ * The local stage: the robust fit and the least squares from one start.
+ */
+
+/* What one local fit ends with; the per-peak arrays are copies of F's. */
+struct result {
+	int ok;				/* enough peaks paired to fit */
+	double x[P], cov[P * P], t, scale, ssr, q;
+	int active[P], it, conv;
+	size_t npaired, nused, nact;
+	long *pair;
+	double *r, *w, *fp, *J;
+	struct state st;
+};
+
+static void
+result_free(struct result *R)
+{
+	free(R->pair);
+	free(R->r);
+	free(R->w);
+	free(R->fp);
+	free(R->J);
+	state_free(&R->st);
+	memset(R, 0, sizeof *R);
+}
+
+/* F's per-peak arrays into R (copy 1) or back from it (copy 0). */
+static int
+result_copy(struct fit *F, struct result *R, int save)
+{
+	size_t n = F->npk;
+
+	if (save && ((R->pair = rail_calloc(n, sizeof *R->pair)) == NULL ||
+	    (R->r = rail_calloc(n, sizeof *R->r)) == NULL ||
+	    (R->w = rail_calloc(n, sizeof *R->w)) == NULL ||
+	    (R->fp = rail_calloc(n, sizeof *R->fp)) == NULL ||
+	    (R->J = rail_calloc(n * P, sizeof *R->J)) == NULL))
+		return -1;
+#define CP(a, b, m) (save ? memcpy(R->a, F->b, m) : memcpy(F->b, R->a, m))
+	CP(pair, pair, n * sizeof *F->pair);
+	CP(r, r, n * sizeof *F->r);
+	CP(w, w, n * sizeof *F->w);
+	CP(fp, fp, n * sizeof *F->fp);
+	CP(J, J, n * P * sizeof *F->J);
+#undef CP
+	if (save)
+		memcpy(R->active, F->active, sizeof R->active);
+	else {
+		memcpy(F->active, R->active, sizeof F->active);
+		F->scale = R->scale;
+	}
+	return 0;
+}
+
+/*
+ * The covariance s^2 A^-1 of the active parameters, column by column; s^2
+ * the residual scatter per degree of freedom.  When the uncertainties are
+ * not the peaks' own (df / sqrt 12 for all, while some records scatter
+ * more than others) that form is too narrow, so each variance is the
+ * larger of it and White's heteroscedasticity-consistent A^-1 (sum J J^T
+ * r^2) A^-1 n / (n - p) (Econometrica 48 (1980) 817-838).
+ */
+static void
+covariance(const struct fit *F, const double *A, size_t nused, size_t nact,
+    double ssr, double *cov)
+{
+	double s2, Ai[P * P], fac;
+	size_t i, j, k;
+
 	for (j = 0; j < P * P; j++)
 		cov[j] = NAN;
-	if (nused > nact) {
-		double s2 = ssr / (double)(nused - nact), Ai[P * P];
-		double fac = (double)nused / (double)(nused - nact);
-		int ok = 1;
+	if (nused <= nact)
+		return;
+	s2 = ssr / (double)(nused - nact);
+	fac = (double)nused / (double)(nused - nact);
+	memset(Ai, 0, sizeof Ai);
+	for (j = 0; j < F->np; j++) {
+		double e[P] = { 0 }, c[P];
 
-		memset(Ai, 0, sizeof Ai);
-		for (j = 0; j < F.np && ok; j++) {
-			double e[P] = { 0 }, c[P];
-
-			if (!F.active[j])
-				continue;
-			e[j] = 1;
-			if (lm_step(&F, A, e, 0, c) < 0)
-				ok = 0;
-			for (k = 0; ok && k < F.np; k++) {
-				Ai[k * P + j] = c[k];
-				cov[k * P + j] = F.active[k] ? s2 * c[k] : NAN;
-			}
+		if (!F->active[j])
+			continue;
+		e[j] = 1;
+		if (lm_step(F, A, e, 0, c) < 0) {
+			for (k = 0; k < P * P; k++)
+				cov[k] = NAN;
+			return;
 		}
-		for (j = 0; ok && j < F.np; j++) {
-			double v = 0;
+		for (k = 0; k < F->np; k++) {
+			Ai[k * P + j] = c[k];
+			cov[k * P + j] = F->active[k] ? s2 * c[k] : NAN;
+		}
+	}
+	for (j = 0; j < F->np; j++) {
+		double v = 0;
 
-			if (!F.active[j])
+		if (!F->active[j])
+			continue;
+		/* (A^-1 J_i)_j r_i, summed in squares. */
+		for (i = 0; i < F->npk; i++) {
+			double q = 0;
+
+			if (!(F->w[i] > 0))
 				continue;
-			/* (A^-1 J_i)_j r_i, summed in squares. */
-			for (i = 0; i < F.npk; i++) {
-				double q = 0;
+			for (k = 0; k < F->np; k++)
+				q += Ai[j * P + k] * F->J[i * P + k];
+			v += q * q * F->r[i] * F->r[i];
+		}
+		v *= fac;
+		if (v > cov[j * P + j]) {
+			/* Scale the row and column, so that the correlations
+			 * stay those of A^-1. */
+			double g = sqrt(v / cov[j * P + j]);
 
-				if (!(F.w[i] > 0))
-					continue;
-				for (k = 0; k < F.np; k++)
-					q += Ai[j * P + k] * F.J[i * P + k];
-				v += q * q * F.r[i] * F.r[i];
-			}
-			v *= fac;
-			if (v > cov[j * P + j]) {
-				/* Scale the row and column, so that the
-				 * correlations stay those of A^-1. */
-				double g = sqrt(v / cov[j * P + j]);
-
-				for (k = 0; k < F.np; k++) {
-					cov[j * P + k] *= g;
-					cov[k * P + j] *= g;	/* the diagonal twice */
-				}
+			for (k = 0; k < F->np; k++) {
+				cov[j * P + k] *= g;
+				cov[k * P + j] *= g;	/* the diagonal twice */
 			}
 		}
 	}
-	t = nused > nact ? rail_t975(nused - nact) : INFINITY;
+}
 
-	if ((b = rail_block_new("fit", "campaign")) == NULL ||
-	    rail_block_setf(b, "n_records", "%zu", nrec) < 0 ||
-	    rail_block_setf(b, "n_peaks", "%zu", F.npk) < 0 ||
-	    rail_block_setf(b, "n_paired", "%zu", npaired) < 0 ||
-	    rail_block_setf(b, "n_used", "%zu", nused) < 0 ||
-	    rail_block_setf(b, "n_outliers", "%zu", npaired - nused) < 0 ||
-	    rail_block_setf(b, "speed_nodes", "%zu", F.nodes) < 0 ||
-	    rail_block_setf(b, "iterations", "%d", it1 + it2) < 0 ||
-	    rail_block_set(b, "converged", conv1 && conv2 ? "yes" : "no") < 0 ||
-	    rail_block_set_double(b, "robust_scale", F.scale) < 0)
-		goto fail;
-	{
-		double q = 0;
+/*
+ * A parameter the paired predictions hardly depend on cannot be fitted:
+ * one whose doubling moves them by less than one uncertainty in all
+ * (sqrt(A_jj) ln 2 < 1, the cost's rise by less than 1).  The maxima
+ * depend a little on every vehicle parameter, the car body's mass too,
+ * where the phase condition does not depend at all.  Such a parameter is
+ * set back to its start: 1 when one was, else 0.
+ */
+static int
+deactivate(struct fit *F, double *x)
+{
+	double A[P * P], b[P];
+	size_t j;
+	int any = 0;
 
-		for (i = 0; i < F.npk; i++)
-			if (F.w[i] > 0)
-				q += (F.r[i] * F.sd[i]) * (F.r[i] * F.sd[i]);
-		if (rail_block_set_double(b, "residual_rms_hz", nused > 0 ?
-		    sqrt(q / (double)nused) : NAN) < 0 ||
-		    rail_block_set_double(b, "residual_chi2_dof",
-		    nused > nact ? ssr / (double)(nused - nact) : NAN) < 0)
-			goto fail;
+	normal(F, A, b);
+	for (j = 0; j < F->np; j++)
+		if (!(sqrt(A[j * P + j]) * M_LN2 >= 1)) {
+			F->active[j] = 0;
+			any |= x[j] != F->x0[j];
+			x[j] = F->x0[j];
+		}
+	return any;
+}
+
+/* The cost that compares fits: every peak's squared residual (in its
+ * uncertainties), KEEP_C^2 at most, and KEEP_C^2 for one not paired. */
+static double
+compare_cost(const struct fit *F)
+{
+	double q = 0;
+	size_t i;
+
+	for (i = 0; i < F->npk; i++)
+		q += F->pair[i] < 0 ? KEEP_C * KEEP_C :
+		    fmin(F->r[i] * F->r[i], KEEP_C * KEEP_C);
+	return q;
+}
+
+/*
+ * The local fit from x0: phase 1, the M-estimate with Tukey's biweight;
+ * phase 2, the least squares on the peaks within KEEP_C robust scales
+ * (the scale of phase 1's end, held); then the covariance.  R->ok is 0
+ * when fewer peaks pair at x0 than the active parameters + 1.
+ */
+static int
+local_fit(struct fit *F, const double *x0, struct result *R)
+{
+	struct state cur, tmp;
+	double A[P * P], bb[P], x[P];
+	size_t i, j;
+	int rc = -1, conv1 = 0, conv2 = 0, it1, it2;
+
+	memset(&cur, 0, sizeof cur);
+	memset(&tmp, 0, sizeof tmp);
+	memset(R, 0, sizeof *R);
+	memcpy(x, x0, sizeof x);
+	cur.p = F->p0;
+	set_x(F, &cur, x);
+	for (j = 0; j < F->np; j++)
+		F->active[j] = 1;
+	F->phase = 1;
+	/* A start where the model cannot be evaluated (a critical speed
+	 * below the train's) is no start: not an error of the fit. */
+	if (predict_nodes(F, &cur) < 0 || evaluate(F, &cur, 1) < 0) {
+		rail_error_clear();
+		rc = 0;
+		goto out;
 	}
-	for (j = 0; j < F.np; j++) {
-		const char *n = o->names[j];
-		double v = v0[j], lo = 0, hi = INFINITY;
+	if (deactivate(F, x)) {
+		set_x(F, &cur, x);
+		if (predict_nodes(F, &cur) < 0 || evaluate(F, &cur, 1) < 0)
+			goto out;
+	}
+	for (i = 0; i < F->npk; i++)
+		R->npaired += F->pair[i] >= 0;
+	for (j = 0; j < F->np; j++)
+		R->nact += F->active[j];
+	if (R->npaired < R->nact + 1) {
+		rc = 0;
+		goto out;
+	}
+	if ((it1 = minimise(F, &cur, &tmp, &conv1)) < 0 ||
+	    evaluate(F, &cur, 1) < 0)
+		goto out;
+	F->phase = 2;
+	if (predict_nodes(F, &cur) < 0 || evaluate(F, &cur, 0) < 0 ||
+	    (it2 = minimise(F, &cur, &tmp, &conv2)) < 0 ||
+	    evaluate(F, &cur, 0) < 0)
+		goto out;
+	normal(F, A, bb);
+	R->npaired = 0;
+	for (i = 0; i < F->npk; i++) {
+		R->npaired += F->pair[i] >= 0;
+		if (F->w[i] > 0) {
+			R->nused++;
+			R->ssr += F->r[i] * F->r[i];
+		}
+	}
+	covariance(F, A, R->nused, R->nact, R->ssr, R->cov);
+	R->t = R->nused > R->nact ? rail_t975(R->nused - R->nact) : INFINITY;
+	R->it = it1 + it2;
+	R->conv = conv1 && conv2;
+	R->scale = F->scale;
+	R->q = compare_cost(F);
+	memcpy(R->x, cur.x, sizeof R->x);
+	if (result_copy(F, R, 1) < 0)
+		goto out;
+	R->st = cur;
+	memset(&cur, 0, sizeof cur);
+	R->ok = 1;
+	rc = 0;
+out:
+	state_free(&cur);
+	state_free(&tmp);
+	return rc;
+}
+
+/* The 95 % half-width of ln(parameter j) of R, or NAN. */
+static double
+half_width(const struct result *R, size_t j)
+{
+	double v = R->cov[j * P + j];
+
+	return R->active[j] && isfinite(v) && v >= 0 && isfinite(R->t) ?
+	    R->t * sqrt(v) : NAN;
+}
+
+/* ------------------------------------------------------------------------
+ * The verdict.  The best fit is the one of least compare_cost.  Another
+ * is as good when it lies outside the best's interval (and the best
+ * outside its own) in some parameter and its cost exceeds the best's by
+ * less than the 95 % quantile of chi^2 with the active parameters' count
+ * of degrees of freedom, in units of the best's residual scatter per
+ * degree of freedom (1 at least): the peaks cannot reject it, and the fit
+ * is ambiguous.  The best fits badly when its chi^2 exceeds the 99.9 %
+ * quantile of chi^2 with its degrees of freedom: the model does not fit
+ * these peaks.
+ */
+enum { VERDICT_FITS, VERDICT_AMBIGUOUS, VERDICT_MISFIT };
+
+static const char *const verdict_name[] = { "fits", "ambiguous",
+    "does not fit" };
+
+static int
+verdict(const struct fit *F, const struct result *res, size_t nres,
+    size_t best, long *alt, double *limit)
+{
+	const struct result *B = &res[best];
+	double s2 = 1, dof = (double)B->nused - (double)B->nact, qa = INFINITY;
+	size_t i, j;
+
+	*alt = -1;
+	*limit = dof >= 1 ? rail_chi2_quantile(0.999, dof) / dof : NAN;
+	if (dof >= 1)
+		s2 = fmax(1, B->ssr / dof);
+	for (i = 0; i < nres; i++) {
+		int distinct = 0;
+
+		if (i == best || !res[i].ok)
+			continue;
+		for (j = 0; j < F->np; j++) {
+			double d = fabs(res[i].x[j] - B->x[j]);
+			double h = fmax(half_width(B, j), half_width(&res[i], j));
+
+			if (B->active[j] && res[i].active[j] &&
+			    (d > h || (isnan(h) && d > M_LN2)))
+				distinct = 1;
+		}
+		if (distinct && (res[i].q - B->q) / s2 <=
+		    rail_chi2_quantile(0.95, (double)B->nact) && res[i].q < qa) {
+			qa = res[i].q;
+			*alt = (long)i;
+		}
+	}
+	if (dof >= 1 && B->ssr / dof > *limit)
+		return VERDICT_MISFIT;
+	return *alt >= 0 ? VERDICT_AMBIGUOUS : VERDICT_FITS;
+}
+
+/* ------------------------------------------------------------------------
+ * The sensitivity to the parameters held fixed.  The fit is conditional on
+ * them: linearised at the fit, a held parameter q moves the fitted ones by
+ * d ln x / d ln q = -A^-1 J^T W g, g the derivatives of the used peaks'
+ * predictions with respect to ln q (in their uncertainties).  Those of the
+ * held parameters below that move some fitted one by more than a tenth of
+ * its interval's half-width for a change of 20 % are reported.
+ */
+static const char *const held_names[] = {
+	"kc", "s", "mw", "EI", "rhoA", "eta_s", "GA", "kappa", "rhoI",
+	"eta_rail", "k1", "c1", "mt",
+};
+#define NHELD (sizeof held_names / sizeof held_names[0])
+
+/* dm/d ln(name) of track x of s at node k. */
+static int
+held_slope(const struct fit *F, const struct state *s, const struct ftrack *x,
+    size_t k, const char *name, double *d)
+{
+	static const int one = 1;
+	double m = x->m[k], dm = 0;
+	int rc;
+
+	if (!x->peak)
+		return root_slopes(&s->p, x->f[k], F->V[k], x->L, &name, &one,
+		    1, d);
+	rc = rail_peakloc_polish(&s->p, F->V[k], &name, &one, 1, 0, &m, &dm,
+	    NULL);
+	if (rc < 0)
+		return -1;
+	/* A maximum that is not one any more (it was at the fit): the
+	 * root's slope stands in. */
+	if (rc == 0)
+		return root_slopes(&s->p, x->f[k], F->V[k], x->L, &name, &one,
+		    1, d);
+	*d = dm;
+	return 0;
+}
+
+/* e[j] = d ln x_j / d ln q of the result loaded into F. */
+static int
+elasticity(const struct fit *F, const struct result *R, const char *q,
+    double *e)
+{
+	double A[P * P], b[P] = { 0 }, (*g)[RAIL_FIT_NODES] = NULL, dx[P];
+	size_t i, j, k, r;
+
+	if ((g = rail_calloc(R->st.ntr + 1, sizeof *g)) == NULL)
+		return -1;
+	for (i = 0; i < R->st.ntr; i++)
+		for (k = 0; k < F->nodes; k++)
+			if (held_slope(F, &R->st, &R->st.tr[i], k, q,
+			    &g[i][k]) < 0) {
+				free(g);
+				return -1;
+			}
+	normal(F, A, dx);
+	for (r = 0; r < F->nrec; r++)
+		for (i = 0; i < F->rec[r].n; i++) {
+			size_t p = F->first[r] + i;
+			double gi;
+
+			if (!(F->w[p] > 0))
+				continue;
+			gi = interp(F, g[F->pair[p]], 1, F->rec[r].speed) /
+			    F->sd[p];
+			for (j = 0; j < F->np; j++)
+				b[j] += F->w[p] * F->J[p * P + j] * gi;
+		}
+	free(g);
+	if (lm_step(F, A, b, 0, dx) < 0) {
+		rail_error_clear();
+		for (j = 0; j < F->np; j++)
+			e[j] = NAN;
+		return 0;
+	}
+	for (j = 0; j < F->np; j++)
+		e[j] = F->active[j] ? -dx[j] : NAN;
+	return 0;
+}
+
+/* The sensitivity lines of the block: sens_NAME_HELD, and assumes_NAME,
+ * the held parameters that matter, largest first. */
+static int
+sensitivity(const struct fit *F, const struct result *R, rail_block *b)
+{
+	double e[NHELD][P], mag[NHELD];
+	char key[96], list[512];
+	size_t h, j, k, ord[NHELD];
+
+	for (h = 0; h < NHELD; h++) {
+		rail_params q = R->st.p;
+		double *v = xfield(&q, held_names[h]);
+		int fitted = 0;
+
+		for (j = 0; j < F->np; j++)
+			fitted |= strcmp(F->o->names[j], held_names[h]) == 0;
+		for (j = 0; j < F->np; j++)
+			e[h][j] = NAN;
+		if (!fitted && v != NULL && *v > 0 &&
+		    elasticity(F, R, held_names[h], e[h]) < 0)
+			return -1;
+	}
+	for (j = 0; j < F->np; j++) {
+		size_t n = 0, len = 0;
+		double hw = half_width(R, j);
+
+		if (!R->active[j])
+			continue;
+		for (h = 0; h < NHELD; h++) {
+			mag[h] = fabs(e[h][j]) * log(1.2);
+			if (!(mag[h] > 0.1 * hw) && !(isnan(hw) && mag[h] > 0))
+				continue;
+			for (k = n++; k > 0 && mag[ord[k - 1]] < mag[h]; k--)
+				ord[k] = ord[k - 1];
+			ord[k] = h;
+		}
+		list[0] = '\0';
+		for (k = 0; k < n; k++) {
+			h = ord[k];
+			snprintf(key, sizeof key, "sens_%s_%s", F->o->names[j],
+			    held_names[h]);
+			if (rail_block_set_double(b, key, e[h][j]) < 0)
+				return -1;
+			len += (size_t)snprintf(list + len, sizeof list - len,
+			    "%s%s", k ? "," : "", held_names[h]);
+			if (len >= sizeof list)
+				len = sizeof list - 1;
+		}
+		snprintf(key, sizeof key, "assumes_%s", F->o->names[j]);
+		if (rail_block_set(b, key, n ? list : "none") < 0)
+			return -1;
+	}
+	return 0;
+}
+
+/* ------------------------------------------------------------------------
+ * The block.
+ */
+static int
+set_param(rail_block *b, const char *pre, const char *name, const char *tail,
+    double v)
+{
+	char key[96];
+
+	snprintf(key, sizeof key, "%s%s%s", pre, name, tail);
+	return rail_block_set_double(b, key, v);
+}
+
+/* fit_NAME, its interval, start and status; alt_NAME and its interval
+ * for the other fit of an ambiguous one. */
+static int
+block_params(const struct fit *F, const struct result *R,
+    const struct result *alt, int vd, rail_block *b)
+{
+	char key[96];
+	size_t j, k;
+
+	for (j = 0; j < F->np; j++) {
+		const char *n = F->o->names[j];
+		double v = F->v0[j], lo = 0, hi = INFINITY;
+		double hw = half_width(R, j);
 		const char *status = "undetermined";
 
 		/* An undetermined parameter keeps its start value. */
-		if (F.active[j] && isfinite(cov[j * P + j]) &&
-		    cov[j * P + j] >= 0 && isfinite(t)) {
-			v = exp(cur.x[j]);
-			double hw = t * sqrt(cov[j * P + j]);
-
-			lo = exp(cur.x[j] - hw);
-			hi = exp(cur.x[j] + hw);
+		if (!isnan(hw)) {
+			v = exp(R->x[j]);
+			lo = exp(R->x[j] - hw);
+			hi = exp(R->x[j] + hw);
 			/* Wider than a factor of 2 either way: the peaks
 			 * hardly fix it. */
 			status = hw > M_LN2 ? "weak" : "determined";
+			if (vd != VERDICT_FITS)
+				status = verdict_name[vd];
 		}
-		snprintf(key, sizeof key, "fit_%s", n);
-		if (rail_block_set_double(b, key, v) < 0)
-			goto fail;
-		snprintf(key, sizeof key, "fit_%s_lo", n);
-		if (rail_block_set_double(b, key, lo) < 0)
-			goto fail;
-		snprintf(key, sizeof key, "fit_%s_hi", n);
-		if (rail_block_set_double(b, key, hi) < 0)
-			goto fail;
-		snprintf(key, sizeof key, "fit_%s_start", n);
-		if (rail_block_set_double(b, key, v0[j]) < 0)
-			goto fail;
 		snprintf(key, sizeof key, "fit_%s_status", n);
-		if (rail_block_set(b, key, status) < 0)
-			goto fail;
+		if (set_param(b, "fit_", n, "", v) < 0 ||
+		    set_param(b, "fit_", n, "_lo", lo) < 0 ||
+		    set_param(b, "fit_", n, "_hi", hi) < 0 ||
+		    set_param(b, "fit_", n, "_start", F->v0[j]) < 0 ||
+		    rail_block_set(b, key, status) < 0)
+			return -1;
+		hw = alt != NULL ? half_width(alt, j) : NAN;
+		if (alt != NULL && (set_param(b, "alt_", n, "",
+		    exp(alt->x[j])) < 0 ||
+		    set_param(b, "alt_", n, "_lo", isnan(hw) ? 0 :
+		    exp(alt->x[j] - hw)) < 0 ||
+		    set_param(b, "alt_", n, "_hi", isnan(hw) ? INFINITY :
+		    exp(alt->x[j] + hw)) < 0))
+			return -1;
 	}
-	for (j = 0; j < F.np; j++)
-		for (k = j + 1; k < F.np; k++) {
-			double c = cov[j * P + k] /
-			    sqrt(cov[j * P + j] * cov[k * P + k]);
+	for (j = 0; j < F->np; j++)
+		for (k = j + 1; k < F->np; k++) {
+			double c = R->cov[j * P + k] /
+			    sqrt(R->cov[j * P + j] * R->cov[k * P + k]);
 
-			snprintf(key, sizeof key, "corr_%s_%s", o->names[j],
-			    o->names[k]);
+			snprintf(key, sizeof key, "corr_%s_%s", F->o->names[j],
+			    F->o->names[k]);
 			if (rail_block_set_double(b, key, c) < 0)
-				goto fail;
+				return -1;
 		}
+	return 0;
+}
+
+static int
+block_summary(const struct fit *F, const struct result *R,
+    const struct result *alt, int vd, double limit, size_t nstarts,
+    size_t npoints, rail_block *b)
+{
+	double q = 0, dof = (double)R->nused - (double)R->nact;
+	size_t i;
+
+	for (i = 0; i < F->npk; i++)
+		if (F->w[i] > 0)
+			q += (F->r[i] * F->sd[i]) * (F->r[i] * F->sd[i]);
+	if (rail_block_setf(b, "n_records", "%zu", F->nrec) < 0 ||
+	    rail_block_setf(b, "n_peaks", "%zu", F->npk) < 0 ||
+	    rail_block_setf(b, "n_paired", "%zu", R->npaired) < 0 ||
+	    rail_block_setf(b, "n_used", "%zu", R->nused) < 0 ||
+	    rail_block_setf(b, "n_outliers", "%zu", R->npaired - R->nused) < 0 ||
+	    rail_block_setf(b, "speed_nodes", "%zu", F->nodes) < 0 ||
+	    rail_block_setf(b, "grid_points", "%zu", npoints) < 0 ||
+	    rail_block_setf(b, "local_fits", "%zu", nstarts) < 0 ||
+	    rail_block_setf(b, "iterations", "%d", R->it) < 0 ||
+	    rail_block_set(b, "converged", R->conv ? "yes" : "no") < 0 ||
+	    rail_block_set_double(b, "robust_scale", R->scale) < 0 ||
+	    rail_block_set_double(b, "residual_rms_hz", R->nused > 0 ?
+	    sqrt(q / (double)R->nused) : NAN) < 0 ||
+	    rail_block_set_double(b, "residual_chi2_dof", dof >= 1 ?
+	    R->ssr / dof : NAN) < 0 ||
+	    rail_block_set_double(b, "chi2_dof_limit", limit) < 0 ||
+	    rail_block_set(b, "verdict", verdict_name[vd]) < 0)
+		return -1;
+	if (alt != NULL && (rail_block_set_double(b, "alt_residual_chi2_dof",
+	    alt->nused > alt->nact ? alt->ssr / (double)(alt->nused -
+	    alt->nact) : NAN) < 0 ||
+	    rail_block_setf(b, "alt_n_used", "%zu", alt->nused) < 0))
+		return -1;
+	return 0;
+}
+
+/* One row per paired peak of the fit loaded into F. */
+static int
+block_rows(const struct fit *F, const struct result *R,
+    const double *start_fp, rail_block *b)
+{
+	size_t r, i, j;
+
 	for (j = 0; j < NFITCOLS; j++)
 		if (rail_block_add_column(b, fit_cols[j][0], fit_cols[j][1]) < 0)
-			goto fail;
-	for (r = 0; r < nrec; r++)
-		for (i = 0; i < rec[r].n; i++) {
-			size_t q = F.first[r] + i;
+			return -1;
+	for (r = 0; r < F->nrec; r++)
+		for (i = 0; i < F->rec[r].n; i++) {
+			size_t q = F->first[r] + i;
 			double row[NFITCOLS];
 
-			if (F.pair[q] < 0)
+			if (F->pair[q] < 0)
 				continue;
 			row[0] = (double)r;
-			row[1] = rec[r].speed;
-			row[2] = rec[r].freq[i];
-			row[3] = F.sd[q];
+			row[1] = F->rec[r].speed;
+			row[2] = F->rec[r].freq[i];
+			row[3] = F->sd[q];
 			row[4] = start_fp[q];
-			row[5] = F.fp[q];
-			row[6] = rec[r].freq[i] - F.fp[q];
-			row[7] = F.w[q] > 0;
-			row[8] = cur.tr[F.pair[q]].L;
+			row[5] = F->fp[q];
+			row[6] = F->rec[r].freq[i] - F->fp[q];
+			row[7] = F->w[q] > 0;
+			row[8] = R->st.tr[F->pair[q]].L;
 			if (rail_block_append_row(b, row) < 0)
-				goto fail;
+				return -1;
 		}
+	return 0;
+}
+
+/* The predictions paired at the start itself, for pred_start_hz. */
+static int
+start_predictions(struct fit *F, double *start_fp)
+{
+	struct state s;
+	size_t j;
+	int rc;
+
+	memset(&s, 0, sizeof s);
+	s.p = F->p0;
+	set_x(F, &s, F->x0);
+	for (j = 0; j < F->np; j++)
+		F->active[j] = 1;
+	F->phase = 1;
+	rc = predict_nodes(F, &s) < 0 || evaluate(F, &s, 1) < 0 ? -1 : 0;
+	if (rc == 0)
+		memcpy(start_fp, F->fp, F->npk * sizeof *start_fp);
+	state_free(&s);
+	return rc;
+}
+
+/* No local fit had enough peaks: why. */
+static void
+fail_unpaired(const struct fit *F, const struct result *res, size_t nres)
+{
+	size_t i, most = 0, nact = F->np;
+
+	for (i = 0; i < nres; i++)
+		if (res[i].npaired >= most) {
+			most = res[i].npaired;
+			nact = res[i].nact;
+		}
+	if (most == 0)
+		rail_fail("no peak lies within the tolerance of a prediction "
+		    "anywhere in the range of real tracks and vehicles: "
+		    "nothing to fit");
+	else
+		rail_fail("%zu peak%s paired with a prediction at best: a fit "
+		    "of %zu parameter%s needs at least %zu", most,
+		    most == 1 ? "" : "s", nact, nact == 1 ? "" : "s", nact + 1);
+}
+
+rail_block *
+rail_fit(const rail_params *p, const rail_fit_opts *o,
+    const rail_fit_record *rec, size_t nrec)
+{
+	struct fit F;
+	struct cand cd[NLOCAL];
+	struct result res[NLOCAL];
+	rail_block *b = NULL;
+	double *start_fp = NULL, limit;
+	size_t i, ncd = 0, npoints = 0, best = 0;
+	long alt = -1;
+	int vd, any = 0;
+
+	memset(&F, 0, sizeof F);
+	memset(res, 0, sizeof res);
+	if (fit_setup(&F, p, o, rec, nrec) < 0 ||
+	    (start_fp = rail_calloc(F.npk, sizeof *start_fp)) == NULL ||
+	    start_predictions(&F, start_fp) < 0 ||
+	    global_stage(&F, cd, &ncd, &npoints) < 0)
+		goto fail;
+	for (i = 0; i < ncd; i++) {
+		if (local_fit(&F, cd[i].x, &res[i]) < 0)
+			goto fail;
+		if (res[i].ok && (!any || res[i].q < res[best].q))
+			best = i;
+		any |= res[i].ok;
+	}
+	if (!any) {
+		fail_unpaired(&F, res, ncd);
+		goto fail;
+	}
+	vd = verdict(&F, res, ncd, best, &alt, &limit);
+	result_copy(&F, &res[best], 0);
+	if ((b = rail_block_new("fit", "campaign")) == NULL ||
+	    block_summary(&F, &res[best], alt >= 0 ? &res[alt] : NULL, vd,
+	    limit, ncd, npoints, b) < 0 ||
+	    block_params(&F, &res[best], alt >= 0 ? &res[alt] : NULL, vd,
+	    b) < 0 ||
+	    sensitivity(&F, &res[best], b) < 0 ||
+	    block_rows(&F, &res[best], start_fp, b) < 0)
+		goto fail;
 	goto out;
 fail:
 	rail_block_free(b);
 	b = NULL;
 out:
-	state_free(&cur);
-	state_free(&tmp);
-	free(F.first);
-	free(F.pair);
-	free(F.r);
-	free(F.J);
-	free(F.w);
-	free(F.sd);
-	free(F.fp);
+	for (i = 0; i < NLOCAL; i++)
+		result_free(&res[i]);
+	fit_free(&F);
 	free(start_fp);
 	return b;
 }

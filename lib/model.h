@@ -54,6 +54,9 @@ int rail_params_check(const rail_params *p);
  */
 int rail_params_implausible(const rail_params *p, size_t *pos, char *msg,
     size_t size);
+/* The range of real tracks and vehicles (SI) of the parameter of that name,
+ * as in that table: 0, or -1 (no message) for a name the table lacks. */
+int rail_params_plausible_range(const char *name, double *lo, double *hi);
 
 /* What made rail_params_build fail: the data (the defaults or a file:
  * missing, unreadable, malformed, or values impossible together), or the

@@ -516,6 +516,20 @@ rail_params_implausible(const rail_params *p, size_t *pos, char *msg,
 }
 
 int
+rail_params_plausible_range(const char *name, double *lo, double *hi)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof plaus / sizeof plaus[0]; i++)
+		if (strcmp(plaus[i].name, name) == 0) {
+			*lo = plaus[i].lo;
+			*hi = plaus[i].hi;
+			return 0;
+		}
+	return -1;
+}
+
+int
 rail_params_build(rail_params *p, const char *track, const char *vehicle,
     const char *const *sets, size_t n, rail_params_fault *fault)
 {

@@ -289,10 +289,24 @@ main(int argc, char **argv)
 	} else {
 		const char *conv = rail_block_get(b, "converged");
 
+		const char *vd = rail_block_get(b, "verdict");
+
 		/* Written, but not as an estimate. */
 		if (conv != NULL && strcmp(conv, "yes") != 0) {
 			cli_warn(input, "the fit did not converge: its values "
 			    "are not estimates");
+			status = 1;
+		}
+		if (vd != NULL && strcmp(vd, "does not fit") == 0) {
+			cli_warn(input, "the model does not fit these peaks "
+			    "(residual_chi2_dof %s, above %s): its values are "
+			    "not estimates", rail_block_get(b,
+			    "residual_chi2_dof"), rail_block_get(b,
+			    "chi2_dof_limit"));
+			status = 1;
+		} else if (vd != NULL && strcmp(vd, "ambiguous") == 0) {
+			cli_warn(input, "ambiguous: another fit (alt_*) is "
+			    "comparably good; the peaks cannot tell them apart");
 			status = 1;
 		}
 		if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,

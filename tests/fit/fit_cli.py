@@ -122,10 +122,14 @@ wrong = good.split("# rail-stream 1")[1].replace("table: peaks", "table: psd")
 res = run(["railfit", "--fit", "s"], input="# rail-stream 1" + wrong + good)
 t.ok(res.returncode == 1 and "not a peaks table" in res.stderr.decode(),
      "a psd block: refused, exit 1", res.stderr.decode())
+# Peaks far from the predictions of the start: the global stage looks over
+# the whole range of real pads, where some s may pair two of them, but none
+# places all three within their uncertainty.
 far = peaks("far/ch1", 20.0, [430.0, 700.0, 890.0])
 res = run(["railfit", "--fit", "s"], input=far)
-t.ok(res.returncode == 1 and "nothing to fit" in res.stderr.decode(),
-     "no peak near a prediction: exit 1", res.stderr.decode())
+t.ok(res.returncode == 1 and ("nothing to fit" in res.stderr.decode() or
+                              "does not fit" in res.stderr.decode()),
+     "no s explains the peaks: exit 1", res.stderr.decode())
 res = run(["railfit", "--fit", "eta_s", "--set", "eta_s=0"], input=good)
 t.ok(res.returncode == 1 and "start positive" in res.stderr.decode(),
      "a parameter starting at 0 cannot be fitted in logarithms: exit 1",
