@@ -698,10 +698,15 @@ minimise(struct fit *F, struct state *cur, struct state *tmp, int *converged)
 				lambda *= 4;
 				continue;
 			}
+			/* A step where the model cannot be evaluated (a
+			 * critical speed below the train's) costs more too. */
 			if ((rc = track_nodes(F, cur, tmp)) == -2 ||
 			    (rc == -1 && predict_nodes(F, tmp) < 0) ||
-			    evaluate(F, tmp, 0) < 0)
-				return -1;
+			    evaluate(F, tmp, 0) < 0) {
+				rail_error_clear();
+				lambda *= 4;
+				continue;
+			}
 			if (tmp->cost <= cur->cost)
 				break;
 			lambda *= 4;
@@ -1136,7 +1141,7 @@ cand_insert(struct cand *c, size_t *nc, size_t max, const double *x,
  * The starts of the local stage, best first: the grid's local minima and
  * the start, polished, one of each basin (those that end within a grid
  * step of a better one dropped), and of those only the ones whose cost is
- * within one peak and half the peaks of the best.  *npoints: the
+ * within one peak and a quarter of the peaks of the best.  *npoints: the
  * cheap costs evaluated on the grid.
  */
 static int
@@ -1201,7 +1206,7 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 			    cd[i].cost);
 	}
 	for (i = 1; i < *nout; i++)
-		if (out[i].cost > out[0].cost + 1 + 0.5 * (double)F->nin)
+		if (out[i].cost > out[0].cost + 1 + 0.25 * (double)F->nin)
 			break;
 	*nout = i;
 	return 0;

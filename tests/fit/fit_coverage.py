@@ -107,7 +107,9 @@ t.ok(b is not None and b.meta["fit_mb_status"] == "undetermined" and
      "the car body mass (it hardly moves the maxima): undetermined, 0 to inf, s still "
      "fitted", err)
 # eta_s moves the interference frequencies very little: a wide interval.
-b, err = fit(campaign(rng, tru, 4, give_sd=True), "eta_s")
+# (Peaks of the track held, Table 1: peaks of another s, with s held at
+# Table 1's, are peaks the model does not fit for any eta_s.)
+b, err = fit(campaign(rng, truth([]), 4, give_sd=True), "eta_s")
 t.ok(b is not None and b.meta["fit_eta_s_status"] in ("weak", "undetermined")
      and float(b.meta["fit_eta_s_hi"]) / max(float(b.meta["fit_eta_s_lo"]),
                                              1e-300) > 4,

@@ -15,3 +15,9 @@ test('fit_runaway.py', python, args : files('fit_runaway.py'), env : test_env,
 test('fit_synth.py', python, args : files('fit_synth.py'), env : test_env,
   protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
   tools['railpeaks']], suite : ['slow', 'fit'], timeout : 1800)
+test('fit_global.py', python, args : files('fit_global.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
+  tools['railpeaks']], suite : ['cli', 'fit'], timeout : 300)
+test('fit_global_coverage.py', python, args : files('fit_global_coverage.py'),
+  env : test_env, protocol : 'tap', depends : fit_tools, suite : ['slow', 'fit'],
+  timeout : 1800)
