@@ -726,6 +726,36 @@ text_wavelengths(FILE *out, const rail_block *s)
 		fputc('\n', out);
 }
 
+/* What a fitted value assumes: the three held parameters that move it
+ * most (railfit's assumes_NAME), and by how much for 20 % either way. */
+static void
+text_fit_assumes(FILE *out, const rail_block *fit, const char *name)
+{
+	char key[160], held[64], hn[128], nm[128], line[512];
+	const char *p;
+	size_t n, len;
+
+	snprintf(key, sizeof key, "assumes_%s", name);
+	if ((p = rail_block_get(fit, key)) == NULL || strcmp(p, "none") == 0)
+		return;
+	rail_report_put_escaped(nm, sizeof nm, 0, name, 0);
+	for (n = 0; *p != '\0' && n < 3; n++, p += len + (p[len] == ',')) {
+		double e, v;
+
+		len = strcspn(p, ",");
+		snprintf(held, sizeof held, "%.*s", (int)len, p);
+		rail_report_put_escaped(hn, sizeof hn, 0, held, 0);
+		snprintf(key, sizeof key, "sens_%s_%s", name, held);
+		e = rail_report_meta(fit, key);
+		snprintf(key, sizeof key, "param_%s", held);
+		v = rail_report_meta(fit, key);
+		snprintf(line, sizeof line, "    assumes %s = %.4g: %s -20 %% or "
+		    "+20 %% moves %s by %+.1f %% or %+.1f %%", hn, v, hn, nm,
+		    100 * (pow(0.8, e) - 1), 100 * (pow(1.2, e) - 1));
+		put_wrapped(out, line, 6);
+	}
+}
+
 /* railfit's fit: each parameter with its interval, the residuals. */
 static void
 text_fit(FILE *out, const rail_block *fit)
@@ -748,6 +778,7 @@ text_fit(FILE *out, const rail_block *fit)
 		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
 		    nm, v, lo, hi, st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);
+		text_fit_assumes(out, fit, name);
 	}
 }
 

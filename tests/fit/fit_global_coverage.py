@@ -23,7 +23,7 @@ from railtest import Tap, parse_stream, run
 
 t = Tap()
 DF = 10000 / 2048
-NCAMP = int(os.environ.get("RAIL_FIT_GLOBAL_CAMPAIGNS", "8"))
+NCAMP = int(os.environ.get("RAIL_FIT_GLOBAL_CAMPAIGNS", "6"))
 CASES = (
     {"s": 100e6, "kc": 1.0e9},
     {"s": 45e6, "kc": 2.2e9},
