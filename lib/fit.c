@@ -911,7 +911,7 @@ fit_free(struct fit *F)
 #define GRID_BUDGET 400		/* points of the grid */
 #define GRID_MIN_STEP 0.15	/* in ln, per parameter */
 #define NCAND 5			/* local minima of the grid polished */
-#define NBEST 6			/* and best points of the grid */
+#define NBEST 6			/* and best other points (2 for one parameter) */
 #define NLOCAL 4		/* of which fitted locally at most */
 
 struct cand {
@@ -1172,9 +1172,12 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 			continue;
 		for (j = 0, t = k; j < F->np; j++, t /= n[j - 1])
 			x[j] = lo[j] + step[j] * (double)(t % n[j]);
+		/* (A minimum is among the best points too: once.) */
 		if (grid_minimum(c, n, F->np, k))
 			cand_insert(cd, &nc, NCAND, x, F->np, c[k]);
-		cand_insert(cd + NCAND, &nb, NBEST, x, F->np, c[k]);
+		else
+			cand_insert(cd + NCAND, &nb, F->np == 1 ? 2 : NBEST, x,
+			    F->np, c[k]);
 	}
 	free(c);
 	memmove(cd + nc, cd + NCAND, nb * sizeof *cd);

@@ -726,8 +726,28 @@ text_wavelengths(FILE *out, const rail_block *s)
 		fputc('\n', out);
 }
 
+/* The other fit of an ambiguous one (railfit's alt_NAME). */
+static void
+text_fit_alt(FILE *out, const rail_block *fit, const char *name)
+{
+	char key[160], nm[128], line[512];
+	double v, lo, hi;
+
+	snprintf(key, sizeof key, "alt_%s", name);
+	if (isnan(v = rail_report_meta(fit, key)))
+		return;
+	snprintf(key, sizeof key, "alt_%s_lo", name);
+	lo = rail_report_meta(fit, key);
+	snprintf(key, sizeof key, "alt_%s_hi", name);
+	hi = rail_report_meta(fit, key);
+	rail_report_put_escaped(nm, sizeof nm, 0, name, 0);
+	snprintf(line, sizeof line, "    or %s = %.4g (95 %%: %.4g to %.4g): "
+	    "the peaks cannot tell which", nm, v, lo, hi);
+	put_wrapped(out, line, 6);
+}
+
 /* What a fitted value assumes: the three held parameters that move it
- * most (railfit's assumes_NAME), and by how much for 20 % either way. */
+ * most (railfit's assumes_NAME), and by how much for 1 % more. */
 static void
 text_fit_assumes(FILE *out, const rail_block *fit, const char *name)
 {
@@ -749,9 +769,11 @@ text_fit_assumes(FILE *out, const rail_block *fit, const char *name)
 		e = rail_report_meta(fit, key);
 		snprintf(key, sizeof key, "param_%s", held);
 		v = rail_report_meta(fit, key);
-		snprintf(line, sizeof line, "    assumes %s = %.4g: %s -20 %% or "
-		    "+20 %% moves %s by %+.1f %% or %+.1f %%", hn, v, hn, nm,
-		    100 * (pow(0.8, e) - 1), 100 * (pow(1.2, e) - 1));
+		/* Per percent: the elasticity is the fit's slope, and a
+		 * large one is far from proportional over 20 %. */
+		snprintf(line, sizeof line, "    assumes %s = %.4g: 1 %% more "
+		    "%s moves %s by %+.2g %%", hn, v, hn, nm,
+		    100 * (pow(1.01, e) - 1));
 		put_wrapped(out, line, 6);
 	}
 }
@@ -778,6 +800,7 @@ text_fit(FILE *out, const rail_block *fit)
 		snprintf(line, sizeof line, "  %s = %.4g (95 %%: %.4g to %.4g)%s%s",
 		    nm, v, lo, hi, st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);
+		text_fit_alt(out, fit, name);
 		text_fit_assumes(out, fit, name);
 	}
 }

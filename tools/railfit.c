@@ -304,11 +304,11 @@ main(int argc, char **argv)
 			    "residual_chi2_dof"), rail_block_get(b,
 			    "chi2_dof_limit"));
 			status = 1;
-		} else if (vd != NULL && strcmp(vd, "ambiguous") == 0) {
+		} else if (vd != NULL && strcmp(vd, "ambiguous") == 0)
+			/* Both are written, with that status: an answer, not
+			 * an error of the data. */
 			cli_warn(input, "ambiguous: another fit (alt_*) is "
 			    "comparably good; the peaks cannot tell them apart");
-			status = 1;
-		}
 		if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,
 		    opt.m.max_spacing, fo.min_eta, &fo.tol) < 0) {
 			cli_warn(NULL, "%s", rail_error());

@@ -9,8 +9,8 @@
    truth.  Now the truth is inside both, from the default start and from
    one far off.
 2. A softer contact, kc = 1.0 GN/m (peaks from numpy's model,
-   tests/fit/fitmodel.py): either fitted with the truth inside, or exit 1
-   with a verdict that says it cannot tell.
+   tests/fit/fitmodel.py): either fitted near the truth, or it says it
+   cannot tell (ambiguous, or exit 1: does not fit, not converged).
 3. Peaks that no pad stiffness explains (numpy's model with another
    contact and wheel mass, fitted for s alone with their own sd): exit 1,
    "does not fit", no parameter "determined".
@@ -107,12 +107,15 @@ res, b = fit(soft, "s,kc")
 # fit_global_coverage.py's).
 right = (res.returncode == 0 and b is not None and b.meta.get("verdict") == "fits"
          and inside(b, "s", 100e6, 2) and inside(b, "kc", 1.0e9, 2))
-says = (res.returncode == 1 and
-        (b is None or b.meta.get("verdict") in ("ambiguous", "does not fit") or
-         b.meta["converged"] == "no"))
+says = ((res.returncode == 1 and
+         (b is None or b.meta.get("verdict") == "does not fit" or
+          b.meta["converged"] == "no")) or
+        (b is not None and b.meta.get("verdict") == "ambiguous" and
+         b.meta["fit_s_status"] == "ambiguous" and "ambiguous" in
+         res.stderr.decode()))
 t.ok(right or says,
      "kc = 1.0 GN/m (numpy's model, 8 records): %s" %
-     ("fitted near the truth" if right else "exit 1, cannot tell")
+     ("fitted near the truth" if right else "says it cannot tell")
      + ": " + describe(b, ("s", "kc")), res.stderr.decode())
 
 # --- 3. Peaks no pad stiffness explains ------------------------------------------

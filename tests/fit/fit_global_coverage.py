@@ -7,8 +7,9 @@ an outlier now and then.  The held parameters (mw, eta_s) are given to
 railfit as a user who knows the vehicle gives them.
 
 Each fit is one of: right (exit 0, verdict fits, both truths inside their
-95 % intervals), cannot tell (exit 1: ambiguous, does not fit, too few
-peaks, not converged), or confidently wrong (exit 0 and a truth outside).
+95 % intervals), cannot tell (ambiguous; or exit 1: does not fit, too few
+peaks, not converged), or confidently wrong (verdict fits and a truth
+outside).
 Two 95 % intervals miss a truth with probability up to 10 %; the count of
 confident wrong fits must not exceed the 99 % quantile of Binomial(N,
 0.10), and the right ones must be most of them."""
@@ -65,7 +66,7 @@ for case in CASES:
         res = run(["railfit", "--no-store", "--fit", "s,kc"] + held,
                   input=text)
         b = parse_stream(res.stdout)[0] if res.stdout else None
-        if res.returncode != 0:
+        if res.returncode != 0 or b.meta["verdict"] == "ambiguous":
             c[1] += 1
             continue
         ok = all(float(b.meta["fit_%s_lo" % n]) <= case[n] <=
