@@ -57,6 +57,7 @@
 #include <string.h>
 
 #define RAIL_FIT_NODES 7
+#define SCAN_NWIN 32		/* windows of the global stage's scan */
 #define NLOC RAIL_PEAKLOC_NLOC
 #define TUKEY_C 4.685
 #define KEEP_C 3.5
@@ -106,6 +107,9 @@ struct fit {
 	rail_params p0;
 	double x0[P], v0[P];
 	size_t nin;			/* peaks inside their record's band */
+	/* where the global stage scans: the reach of the peaks, merged */
+	double win[2 * SCAN_NWIN];
+	size_t nwin;
 };
 
 static double *
@@ -815,6 +819,8 @@ check_names(struct fit *F)
 	return 0;
 }
 
+static int scan_windows(struct fit *F);
+
 static int
 fit_setup(struct fit *F, const rail_params *p, const rail_fit_opts *o,
     const rail_fit_record *rec, size_t nrec)
@@ -859,7 +865,7 @@ fit_setup(struct fit *F, const rail_params *p, const rail_fit_opts *o,
 	 * own (evaluate), as in railmatch. */
 	F->flo = fmax(0, F->flo * 0.85);
 	F->fhi = fmin(RAIL_PREDICT_MAX_HZ, F->fhi * 1.15);
-	if (speed_nodes(F) < 0 ||
+	if (speed_nodes(F) < 0 || scan_windows(F) < 0 ||
 	    (F->pair = rail_calloc(F->npk, sizeof *F->pair)) == NULL ||
 	    (F->r = rail_calloc(F->npk, sizeof *F->r)) == NULL ||
 	    (F->J = rail_calloc(F->npk * P, sizeof *F->J)) == NULL ||
@@ -930,41 +936,50 @@ struct cand {
  * refined roots, and as good for a cost whose reach is the tolerance.
  */
 #define SCAN_STEP 4.0
-#define SCAN_MAX 256
+
+static int
+scan_window(const rail_params *q, double V, double L, double min_eta,
+    double lo, double hi, rail_prediction *pr, size_t max, size_t *n)
+{
+	size_t m = (size_t)ceil((hi - lo) / SCAN_STEP) + 1, k;
+	double a = 0, e = 0, h = (hi - lo) / (double)(m < 2 ? 1 : m - 1);
+
+	for (k = 0; k < m; k++) {
+		double f = lo + h * (double)k, ak, ek, t;
+		double complex er;
+
+		if (rail_eta(q, f, V, L, NULL, &er, NULL) < 0)
+			return -1;
+		ak = carg(er);
+		ek = cabs(er);
+		if (k > 0 && (ak < 0) != (a < 0) && fabs(ak - a) < M_PI &&
+		    *n < max) {
+			t = a / (a - ak);
+			if (e + t * (ek - e) >= min_eta) {
+				pr[*n].kind = RAIL_PRED_INTERFERENCE;
+				pr[(*n)++].freq_hz = f - (1 - t) * h;
+			}
+		}
+		a = ak;
+		e = ek;
+	}
+	return 0;
+}
 
 static int
 scan_roots(const struct fit *F, const rail_params *q, double V,
     rail_prediction *pr, size_t max, size_t *n)
 {
-	double a0[SCAN_MAX], e0[SCAN_MAX], f0 = fmax(F->flo, 1), fpp;
-	size_t m = (size_t)ceil((F->fhi - f0) / SCAN_STEP) + 1, s, k;
+	double fpp;
+	size_t s, w;
 	int mode;
 
 	*n = 0;
-	if (m > SCAN_MAX)
-		m = SCAN_MAX;
 	for (s = 0; s < F->o->nspacing; s++)
-		for (k = 0; k < m; k++) {
-			double f = f0 + (F->fhi - f0) * (double)k /
-			    (double)(m - 1), t;
-			double complex er;
-
-			if (rail_eta(q, f, V, F->o->spacing[s], NULL, &er,
-			    NULL) < 0)
+		for (w = 0; w < F->nwin; w++)
+			if (scan_window(q, V, F->o->spacing[s], F->o->min_eta,
+			    F->win[2 * w], F->win[2 * w + 1], pr, max, n) < 0)
 				return -1;
-			a0[k] = carg(er);
-			e0[k] = cabs(er);
-			if (k == 0 || (a0[k] < 0) == (a0[k - 1] < 0) ||
-			    fabs(a0[k] - a0[k - 1]) >= M_PI || *n == max)
-				continue;
-			t = a0[k - 1] / (a0[k - 1] - a0[k]);
-			if (e0[k - 1] + t * (e0[k] - e0[k - 1]) <
-			    F->o->min_eta)
-				continue;
-			pr[*n].kind = RAIL_PRED_INTERFERENCE;
-			pr[(*n)++].freq_hz = f - (1 - t) * (F->fhi - f0) /
-			    (double)(m - 1);
-		}
 	for (mode = 1; mode <= 8 && *n < max; mode++) {
 		if (rail_pinned_pinned(q, q->d, mode, &fpp) < 0)
 			return -1;
@@ -973,6 +988,51 @@ scan_roots(const struct fit *F, const rail_params *q, double V,
 		pr[*n].kind = RAIL_PRED_PINNED_PINNED;
 		pr[(*n)++].freq_hz = fpp;
 	}
+	return 0;
+}
+
+/* The windows of the scan: each in-band peak's reach (its tolerance and a
+ * step more), merged; the whole band when there are too many.  A root
+ * outside them is beyond every peak's tolerance and costs nothing. */
+static int
+scan_windows(struct fit *F)
+{
+	double *w = rail_calloc(2 * F->nin + 2, sizeof *w);
+	size_t r, i, m = 0, k;
+
+	if (w == NULL)
+		return -1;
+	for (r = 0; r < F->nrec; r++)
+		for (i = 0; i < F->rec[r].n; i++) {
+			const rail_fit_record *R = &F->rec[r];
+			double fi = R->freq[i], tol;
+
+			if (!(fi >= R->band_lo && fi <= R->band_hi))
+				continue;
+			tol = rail_tolerance_hz(&F->o->tol, R->df, fi) +
+			    SCAN_STEP;
+			w[2 * m] = fmax(fi - tol, fmax(F->flo, 1));
+			w[2 * m++ + 1] = fi + tol;
+		}
+	/* Sorted by their low ends (pairs of doubles), then merged. */
+	qsort(w, m, 2 * sizeof *w, dbl_cmp);
+	F->nwin = 0;
+	for (k = 0; k < m; k++) {
+		if (F->nwin > 0 && w[2 * k] <= F->win[2 * F->nwin - 1]) {
+			F->win[2 * F->nwin - 1] = fmax(F->win[2 * F->nwin - 1],
+			    w[2 * k + 1]);
+			continue;
+		}
+		if (F->nwin == SCAN_NWIN) {
+			F->win[0] = fmax(F->flo, 1);
+			F->win[1] = F->fhi;
+			F->nwin = 1;
+			break;
+		}
+		F->win[2 * F->nwin] = w[2 * k];
+		F->win[2 * F->nwin++ + 1] = w[2 * k + 1];
+	}
+	free(w);
 	return 0;
 }
 
