@@ -3,6 +3,13 @@
  * a campaign, so that the predicted interference frequencies (Eq. 38) of
  * each record, at its own speed, meet the peaks paired with them.
  *
+ * rail_fit runs in stages: the set-up (fit_setup), the global stage over
+ * the ranges of real tracks and vehicles (global_stage, below), the local
+ * fit from its best starts (local_fit: the robust phase, the least
+ * squares, the covariance), the verdict between them (verdict: fits,
+ * ambiguous, does not fit), the sensitivity to the parameters held fixed
+ * (sensitivity) and the block.  What follows describes the local fit.
+ *
  * The parameters are fitted as x = ln(value), so that they stay positive
  * and the steps are relative.  The predictions of a record depend on its
  * speed only through the convection of the moving load, a fraction of a
@@ -909,10 +916,11 @@ fit_free(struct fit *F)
  * move them less, both far inside the tolerance): the cost of a peak is
  * (d / tol)^2 within the tolerance tol of its prediction and 1 beyond it,
  * or where a pinned-pinned mode is nearer, so that a basin is as wide as
- * the reach of a prediction.  The grid's local minima, and the start, are
- * polished by a compass search (steps halved three times from half the
- * grid's) and the best of them, with those nearly as good, go to the
- * local fit.
+ * the reach of a prediction.  The grid's best local minima, its best
+ * other points (a long valley's floor may hold two basins between grid
+ * points) and the start are polished by a compass search (steps halved
+ * three times from half the grid's), and the best of them, with those
+ * nearly as good, one of each basin, go to the local fit.
  */
 #define GRID_BUDGET 400		/* points of the grid */
 #define GRID_MIN_STEP 0.15	/* in ln, per parameter */

@@ -55,10 +55,14 @@ void rail_fit_opts_init(rail_fit_opts *o);
 
 /*
  * Fit o->names of *p (which holds the start and every other parameter)
- * to the records.  Returns the fit block (table fit, record campaign; see
- * railfit(1)) or NULL with a message: no parameter, an unknown or fixed
- * name, no peak paired at the start or fewer than the parameters + 1.
- * Only the peaks within each record's band are paired, and none that a
+ * to the records: a global stage over the parameters' ranges of real
+ * tracks and vehicles, then the local fit from its best starts.  Returns
+ * the fit block (table fit, record campaign; see railfit(1): its verdict
+ * says whether the fit is ambiguous or the model does not fit the peaks,
+ * its sens_ and assumes_ lines what the fit assumes of the parameters
+ * held) or NULL with a message: no parameter, an unknown or fixed name, no
+ * peak paired from any start or fewer than the parameters + 1.  Only the
+ * peaks within each record's band are paired, and none that a
  * pinned-pinned mode explains better; an undetermined parameter keeps its
  * start value.
  */

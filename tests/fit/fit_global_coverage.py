@@ -66,7 +66,7 @@ for case in CASES:
         res = run(["railfit", "--no-store", "--fit", "s,kc"] + held,
                   input=text)
         b = parse_stream(res.stdout)[0] if res.stdout else None
-        if res.returncode != 0 or b.meta["verdict"] == "ambiguous":
+        if res.returncode != 0 or b.meta.get("verdict") == "ambiguous":
             c[1] += 1
             continue
         ok = all(float(b.meta["fit_%s_lo" % n]) <= case[n] <=
