@@ -14,6 +14,9 @@
 3. Peaks that no pad stiffness explains (numpy's model with another
    contact and wheel mass, fitted for s alone with their own sd): exit 1,
    "does not fit", no parameter "determined".
+3b. One line of peaks (656 Hz, the 2.5 m n = 3 root at 70 MN/m2), fitted
+   for s: another s puts another root on it, and the fit says so
+   (ambiguous, both written, exit 0).
 4. The sensitivity to a held parameter: sens_s_kc predicts how far s moves
    when the peaks come from a kc 5 % above the one held (numpy's model).
 """
@@ -127,6 +130,31 @@ t.ok(res.returncode == 1 and b is not None and
      b.meta["fit_s_status"] != "determined",
      "peaks of another contact and wheel, fitted for s alone: exit 1, "
      "'does not fit' (%s)" % describe(b, ("s",)), res.stderr.decode())
+
+# --- 3b. One interference line: two pad stiffnesses place a root on it -----
+line = ""
+for i, V in enumerate(speeds[:4]):
+    f = maxima(V, ["s=70e6"], band="640:680")
+    line += peaks_block("l%d/ch1" % i, V, f + rng.normal(0, 0.3, f.size), 0.3)
+res, b = fit(line, "s")
+ok = (res.returncode == 0 and b is not None and
+      b.meta.get("verdict") == "ambiguous" and "alt_s" in b.meta and
+      b.meta["fit_s_status"] == "ambiguous" and "ambiguous" in
+      res.stderr.decode())
+if ok:
+    alt = float(b.meta["alt_s"])
+    ok = not (float(b.meta["fit_s_lo"]) <= alt <= float(b.meta["fit_s_hi"]))
+    # railmodel predict at the other s has a root within 1 % of the line
+    # (the maxima lie 0.2 to 0.5 % below the roots).
+    pr = parse_stream(run(["railmodel", "predict", "--speed",
+                           "%rm/s" % float(speeds[0]), "--band", "350:1000",
+                           "--set", "s=%r" % alt], expect=0).stdout)[0]
+    fr = pr.col("freq_hz")
+    target = float(parse_stream(line)[0].col("freq_hz")[0])
+    ok = ok and bool(np.any(np.abs(fr - target) < 0.01 * target))
+t.ok(ok, "one line of peaks (656 Hz), fitted for s: ambiguous, exit 0, the "
+     "other s (alt_s %s) outside the interval and with its own root on the "
+     "line" % (b.meta.get("alt_s") if b else "?"), res.stderr.decode())
 
 # --- 4. The sensitivity to a held parameter --------------------------------------
 base = numpy_campaign(rng, ["s=60e6"], speeds, 0.3)
