@@ -62,7 +62,8 @@ static const struct own exact[] = {
 	{ "converged", FIT }, { "iterations", FIT }, { "n_outliers", FIT },
 	{ "n_paired", FIT }, { "n_used", FIT }, { "residual_chi2_dof", FIT },
 	{ "residual_rms_hz", FIT }, { "robust_scale", FIT },
-	{ "speed_nodes", FIT },
+	{ "speed_nodes", FIT }, { "verdict", FIT }, { "grid_points", FIT },
+	{ "local_fits", FIT }, { "chi2_dof_limit", FIT },
 	/* The store (lib/store/store_rec.c). */
 	{ "created", STORE },
 	{ NULL, NULL }
@@ -72,7 +73,8 @@ static const struct own exact[] = {
 static const struct own prefix[] = {
 	{ "param_", "railmatch and railfit (a model parameter)" },
 	{ "prediction_", MATCH }, { "kind_", MATCH },
-	{ "fit_", FIT }, { "corr_", FIT },
+	{ "fit_", FIT }, { "corr_", FIT }, { "alt_", FIT },
+	{ "sens_", FIT }, { "assumes_", FIT },
 	{ NULL, NULL }
 };
 
