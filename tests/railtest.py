@@ -35,7 +35,7 @@ PROGRAMS = {
     "groff": "groff-base", "mandoc": "mandoc",
     "meson": "meson", "mount": "mount", "nm": "binutils",
     "ninja": "ninja-build", "parallel": "parallel",
-    "pkg-config": "pkg-config", "readelf": "binutils", "sh": "dash",
+    "pkg-config": "pkg-config", "readelf": "binutils",
     "strace": "strace", "umount": "mount", "valgrind": "valgrind",
     "ldd": "libc-bin", "munged": "munge",
     # Slurm's daemons and clients; slurm-wlm brings them all.

@@ -1259,9 +1259,9 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 	*nout = 0;
 	for (i = 0; i < nc; i++) {
 		size_t b = 0;
-		int dup = 0;
+		int twin = 0;
 
-		for (b = 0; b < nc && !dup; b++) {
+		for (b = 0; b < nc && !twin; b++) {
 			int near = 1;
 
 			if (b == i || cd[b].cost > cd[i].cost ||
@@ -1270,9 +1270,9 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 			for (j = 0; j < F->np; j++)
 				near &= fabs(cd[b].x[j] - cd[i].x[j]) <
 				    step[j] / 4;
-			dup = near;
+			twin = near;
 		}
-		if (!dup)
+		if (!twin)
 			cand_insert(out, nout, NLOCAL, cd[i].x, F->np,
 			    cd[i].cost);
 	}

@@ -12,10 +12,11 @@ import tempfile
 
 import h5py
 
-from railtest import SRC, Tap, run, tool
+from railtest import SRC, Tap, program, run, tool
 from storegen import records, same_bits
 
 t = Tap()
+program("parallel")  # the first recipe runs it: missing, it fails with its package
 
 
 def blocks(page, section):

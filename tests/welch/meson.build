@@ -28,11 +28,6 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)
 endforeach
-# The campaign recipes of rail-store(5), with GNU parallel.
-test('welch_recipes', python, args : files('welch_recipes.py'),
-  depends : [tools['railwelch'], tools['railsynth'], tools['railpeaks'],
-    tools['railmatch'], tools['railstore']], env : test_env,
-  protocol : 'tap', suite : ['cli', 'welch'], timeout : 300)
 # Keys a user brings never collide with the tools' own (issue 26.2).
 test('welch_ownkeys', python, args : files('welch_ownkeys.py'),
   depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch'],
