@@ -39,6 +39,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <time.h>
 
 #include "rail.h"
 #include "stream.h"
@@ -65,12 +66,16 @@ struct rail_text {
 
 	int cr;			/* lines end in CR alone */
 	int tiso, texp;		/* ISO stamps; else time unit 10^texp s */
+	int tinfer;		/* texp inferred from an epoch time's size */
 	long day0;		/* origin of ISO stamps */
 	double sod0;
 	int have0;
 	char origin[40];
 
 	double dt, tprev;	/* the column's step (INFINITY: no check) */
+	double g_u0, g_span;	/* half units of the first time, of the span */
+	double g_n;		/* steps the rate was measured over */
+	int g_exact;		/* the rate made whole: no slope error */
 	int tres, tres_prev;	/* resolution of the time cells, 10^tres s */
 	int tzero;		/* the last time cell printed a zero */
 	int torg_set;		/* numeric times: the first row's value */
@@ -644,8 +649,9 @@ time_name(const char *name)
 	for (i = 0; names[i] != NULL; i++)
 		if (strcmp(b, names[i]) == 0)
 			return 1;
-	/* "time_s", "t_ms", "zeit_us": the name and a unit. */
-	for (i = 0; names[i] != NULL && i < 3; i++) {
+	/* "time_s", "t_ms", "zeit_us", "timestamp_ns": the name and a
+	 * unit. */
+	for (i = 0; names[i] != NULL && i < 4; i++) {
 		n = strlen(names[i]);
 		if (strncmp(b, names[i], n) == 0 && b[n] == '_' && b[n + 1])
 			return 1;
@@ -1151,11 +1157,18 @@ measure_rate(rail_text *t, double *out, double *unc_out)
 			break;
 		/* A step far from the mean step so far (a gap, a repeated
 		 * time) ends the scan: the rate is of the rows before it, and
-		 * the reading reports the step. */
-		if (rows >= 2 && (t->tprev - tl > 1.5 * (tl - t0) /
-		    (double)(rows - 1) || t->tprev - tl < 0.5 * (tl - t0) /
-		    (double)(rows - 1)))
-			break;
+		 * the reading reports the step.  Times printed coarser than
+		 * half the step but finer than it may differ from it by a
+		 * unit of their last digit (on_grid checks them). */
+		if (rows >= 2) {
+			double mean = (tl - t0) / (double)(rows - 1), r, d;
+
+			r = fmax(ul, t->tzero ? 0 : tenpow(t, t->tres));
+			d = r < mean ? r : 0;
+			if (t->tprev - tl > 1.5 * mean + d ||
+			    t->tprev - tl < 0.5 * mean - d)
+				break;
+		}
 		/* One unit of the last printed digit; a printed 0 is exact. */
 		if (rows == 0) {
 			t0 = t->tprev;
@@ -1173,8 +1186,14 @@ measure_rate(rail_text *t, double *out, double *unc_out)
 	/* A whole rate within the uncertainty is the rate, when no other
 	 * whole rate is. */
 	unc = (double)(rows - 1) * (u0 + ul) / ((tl - t0) * (tl - t0));
-	if (unc < 0.5 && fabs(*out - round(*out)) <= unc)
+	t->g_exact = 0;
+	if (unc < 0.5 && fabs(*out - round(*out)) <= unc) {
 		*out = round(*out);
+		t->g_exact = 1;
+	}
+	t->g_u0 = 0.5 * u0;
+	t->g_span = 0.5 * (u0 + ul);
+	t->g_n = (double)(rows - 1);
 	/* Times in ms or us are scaled to s inexactly: a rate whole to a few
 	 * units of rounding is whole. */
 	if (fabs(*out - round(*out)) <= 1e-12 * *out)
@@ -1395,6 +1414,89 @@ first_data_row(struct sline *sl, int ns, char delim, char dec, int w,
 }
 
 /*
+ * The unit of a time column given in s or without a unit whose first
+ * time v is too large for seconds (above RAIL_EPOCH_S_MAX, year 5138):
+ * epoch times in ms, us or ns, told by v's size (epoch s are ~1.7e9, ms
+ * ~1.7e12, us ~1.7e15, ns ~1.7e18; each unit covers 1973 to 5138).
+ * Without a unit it is inferred (*texp, t->tinfer); a unit s given is
+ * refused with the unit to give.  0, or -1 with a message.
+ */
+#define RAIL_EPOCH_S_MAX 1e11
+static int
+epoch_unit(rail_text *t, const char *cell, const char *h, const char *u,
+    int *texp)
+{
+	static const char *units[] = { "ms", "us", "ns" };
+	double v;
+	int k;
+
+	if (*texp != 0 || number((char *)cell, t->dec, &v) < 0 ||
+	    !(fabs(v) > RAIL_EPOCH_S_MAX))
+		return 0;
+	for (k = 0; k < 3 && fabs(v) > RAIL_EPOCH_S_MAX * pow(10, 3 * k + 3);
+	    k++)
+		;
+	if (k == 3)
+		return rail_fail("time column '%s': first time %.6g is no time in "
+		    "s, ms, us or ns since 1970", h ? h : "", v);
+	if (*u != '\0')
+		return rail_fail("time column '%s': first time %.6g s is not "
+		    "seconds (more than 3000 years; epoch times in %s?): give "
+		    "the unit in the header ('time [%s]' or 'time_%s')",
+		    h ? h : "", v, units[k], units[k], units[k]);
+	*texp = -3 * (k + 1);
+	t->tinfer = 1;
+	return 0;
+}
+
+/*
+ * The origin of epoch times: the first time cell s (a plain decimal in
+ * units of 10^texp s) as an ISO 8601 UTC time "2024-05-14T10:40:00.0001Z",
+ * from its digits (the fraction to 15 digits), when it is at or after
+ * RAIL_EPOCH_MIN s (1973-03-03); else nothing (times from a start).
+ */
+#define RAIL_EPOCH_MIN 1e8
+static void
+epoch_origin(rail_text *t, const char *s, int texp)
+{
+	char d[80];
+	int n = 0, ni, nf, k;
+	long long sec = 0;
+	time_t tt;
+	struct tm tm;
+	size_t w;
+
+	if (*s == '"')
+		s++;
+	if (*s == '+')
+		s++;
+	for (; isdigit((unsigned char)*s) && n < 30; s++)
+		d[n++] = *s;
+	ni = n;
+	if (*s == t->dec)
+		for (s++; isdigit((unsigned char)*s) && n < 75; s++)
+			d[n++] = *s;
+	if (*s == '"')
+		s++;
+	if (*s != '\0' || ni == 0 || (ni += texp) < 9 || ni > 12)
+		return;		/* not plain, or under 1e8 s, or too large */
+	for (k = 0; k < ni; k++)
+		sec = sec * 10 + (d[k] - '0');
+	tt = (time_t)sec;
+	if (sec < RAIL_EPOCH_MIN || gmtime_r(&tt, &tm) == NULL ||
+	    (w = strftime(t->origin, sizeof t->origin, "%Y-%m-%dT%H:%M:%S",
+	    &tm)) == 0)
+		return;
+	for (nf = n - ni; nf > 0 && d[ni + nf - 1] == '0'; nf--)
+		;
+	if (nf > 15)
+		nf = 15;
+	snprintf(t->origin + w, sizeof t->origin - w, "%s%.*sZ", nf ? "." : "",
+	    nf, d + ni);
+	t->have0 = 1;
+}
+
+/*
  * The time column, of the table of width columns whose first data row is
  * sl[first] and header hdr[] (line hline, or -1) with units uni[]: the
  * one --time-column names, else one named as time (time_name), else one
@@ -1464,7 +1566,12 @@ choose_time_column(rail_text *t, const rail_recording_opts *o,
 		}
 		if (*ramp)
 			texp = rexp;
+		else if (!t->tiso && epoch_unit(t, fld[t->tcol], h, u,
+		    &texp) < 0)
+			return -1;
 		t->texp = texp;
+		if (!t->tiso)
+			epoch_origin(t, fld[t->tcol], texp);
 		if (t->tiso) {
 			t->day0 = dd;
 			t->sod0 = sod;
@@ -1778,16 +1885,19 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		note(t, "%s", "a units row");
 		plain = 0;
 	}
-	if (t->tcol >= 0 && (t->tiso || t->texp != 0 || (hdr[t->tcol] &&
-	    !time_name(hdr[t->tcol])))) {
+	if (t->tcol >= 0 && (t->tiso || t->texp != 0 || t->have0 ||
+	    (hdr[t->tcol] && !time_name(hdr[t->tcol])))) {
 		if (t->tiso)
 			snprintf(buf, sizeof buf, "time column %d: ISO 8601 time "
 			    "stamps from %.39s", t->tcol + 1, t->origin);
 		else
-			snprintf(buf, sizeof buf, "time column %d in %s",
+			snprintf(buf, sizeof buf, "time column %d in %s%s",
 			    t->tcol + 1, t->texp == -3 ? "ms" : t->texp == -6 ?
-			    "us" : t->texp == -9 ? "ns" : "s");
+			    "us" : t->texp == -9 ? "ns" : "s", t->tinfer ?
+			    " (epoch times too large for s)" : "");
 		note(t, "%s", buf);
+		if (t->have0 && !t->tiso)
+			note(t, "epoch times from %s", t->origin);
 		plain = 0;
 	}
 	if (ramp) {
@@ -2072,6 +2182,29 @@ file_time(rail_text *t, double tv)
 	return tv + (t->texp == 0 ? t->torg : t->torg * pow(10, t->texp));
 }
 
+/*
+ * Whether time tv of the current row, printed coarser than half the step
+ * but finer than it (a logger rounding its times to 10 us at 51.2 kHz:
+ * steps of 10, 20 and 30 us), lies on the grid of the rate: within half
+ * a unit of its last digit of i / rate from the first time, plus half a
+ * unit of the first time and the error of the rate's span at row i (none
+ * for a rate made whole) and RAIL_TIME_STEP_TOL of the step, and by less
+ * than half a step.  A missing sample or a repeated time moves the rows
+ * after it a whole step off the grid.
+ */
+static int
+on_grid(rail_text *t, double tv)
+{
+	double u = t->tzero ? 0 : tenpow(t, t->tres), i = (double)t->row, tol;
+
+	if (!(u < t->dt && u + RAIL_TIME_STEP_TOL * t->dt > 0.5 * t->dt) ||
+	    !(t->g_n > 0))
+		return 0;
+	tol = 0.5 * u + t->g_u0 + (t->g_exact ? 0 : i / t->g_n * t->g_span) +
+	    RAIL_TIME_STEP_TOL * t->dt;
+	return tol < 0.5 * t->dt && fabs(tv - i * t->dt) <= tol;
+}
+
 int
 rail_text_next(rail_text *t, double *out)
 {
@@ -2112,7 +2245,8 @@ rail_text_next(rail_text *t, double *out)
 			    t->tres_prev) + RAIL_TIME_STEP_TOL * t->dt;
 			if (tol > 0.5 * t->dt)
 				tol = 0.5 * t->dt;
-			if (!(dev <= tol) || !(dev < 0.5 * t->dt)) {
+			if ((!(dev <= tol) || !(dev < 0.5 * t->dt)) &&
+			    !on_grid(t, tv)) {
 				rail_fail("line %ld: time column not evenly spaced "
 				    "(step %.9g s, expected %.9g s +- %.3g s)",
 				    t->lineno, step, t->dt, tol);
