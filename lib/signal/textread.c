@@ -692,6 +692,32 @@ time_unit(const char *u, int *e)
 	return 0;
 }
 
+/*
+ * A first column's header named as a time followed by more words, with a
+ * time unit in brackets (name: without it, unit: the bracket's): catman's
+ * "Zeit  1 - Standardmessrate [s]", "Time 1 - default sample rate [s]",
+ * "Temps relatif [s]".
+ */
+static int
+time_words(const char *name, const char *unit)
+{
+	static const char *words[] = { "zeit", "time", "temps", "t", NULL };
+	size_t i, n;
+	int e;
+
+	if (name == NULL || unit == NULL || *unit == '\0' ||
+	    time_unit(unit, &e) < 0)
+		return 0;
+	for (i = 0; words[i] != NULL; i++) {
+		n = strlen(words[i]);
+		if (strncasecmp(name, words[i], n) == 0 && (name[n] == ' ' ||
+		    name[n] == '\t') && name[n + 1 + strspn(name + n + 1,
+		    " \t")] != '\0')
+			return 1;
+	}
+	return 0;
+}
+
 static void
 free_sample(struct sline *sl, int n)
 {
@@ -1294,11 +1320,19 @@ static int
 read_header(const char *s, char delim, int w, int shift, char **hdr,
     char **uni, char *scratch, char **fld)
 {
-	char *nm, *un;
+	char *nm, *un, *e;
 	int n, c, j;
 
 	strcpy(scratch, s);
 	n = split(scratch, delim, fld, w + 1);
+	/* One channel and LabVIEW's "Comment" after a tab, in a table of one
+	 * column (no delimiter): the name is the cell before it. */
+	if (w == 1 && n == 1 && (e = strrchr(fld[0], '\t')) != NULL &&
+	    comment_cell(e + 1)) {
+		while (e > fld[0] && (e[-1] == '\t' || e[-1] == ' '))
+			e--;
+		*e = '\0';
+	}
 	for (c = 0; c < n; c++) {
 		if ((j = shift < 0 ? c + 1 : c) >= w)
 			break;
@@ -1539,6 +1573,10 @@ choose_time_column(rail_text *t, const rail_recording_opts *o,
 				t->tcol = j;
 				break;
 			}
+		j = t->drop_first;
+		if (t->tcol < 0 && hline >= 0 && width - t->drop_last - j >= 2 &&
+		    time_words(hdr[j], uni[j]))
+			t->tcol = j;
 		if (t->tcol < 0)
 			for (j = 0; j < width; j++)
 				if (iso_cell(fld[j], &dd, &sod, &nd) == 0) {
