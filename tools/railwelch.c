@@ -997,6 +997,7 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
 	char stem[PATH_MAX], rec[PATH_MAX + 64], sha[65];
 	int has_row = 0;
+	long ntimed = 0, unplaced = 0;
 	size_t mrow = 0;
 	const char *cell;
 	rail_psd_opts po;
@@ -1152,8 +1153,21 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		    &mrow);
 		if (has_row < 0)
 			goto out;
-		if (has_row == 0 && !o.quiet)
+		if (has_row == 0 && !o.quiet && (ntimed = rail_metafile_timed(o.mf,
+		    path, rail_recording_time_origin(r), &unplaced)) < 0)
+			goto out;
+		if (has_row == 0 && !o.quiet && ntimed == 0)
 			cli_warn(name, "no row in the meta-file %s", o.meta_file);
+		else if (has_row == 0 && !o.quiet && unplaced == ntimed)
+			cli_warn(name, "the meta-file %s has %ld row%s for it, "
+			    "but an ISO start needs a time of day for the "
+			    "recording (ISO or epoch times in its time column)",
+			    o.meta_file, ntimed, ntimed > 1 ? "s" : "");
+		else if (has_row == 0 && !o.quiet)
+			cli_warn(name, "none of the meta-file %s's %ld row%s for "
+			    "it starts in %.6g..%.6g s", o.meta_file, ntimed,
+			    ntimed > 1 ? "s" : "", (double)first / fs,
+			    (double)(first + nread) / fs);
 	}
 	snprintf(stem, sizeof stem, "%s", o.stem);
 	if (label != NULL && strlen(stem) + strlen(label) + 1 < sizeof stem) {

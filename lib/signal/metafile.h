@@ -80,6 +80,14 @@ int rail_metafile_given(const rail_metafile *m, size_t i);
 int rail_metafile_match(rail_metafile *m, const char *path,
     double start_s, double end_s, const char *origin, size_t *row);
 /*
+ * For a record rail_metafile_match found no row for: how many rows name
+ * recording path with a start (none of them in the record's span), and
+ * of them *unplaced, those whose ISO start the origin cannot place (no
+ * origin).  -1 with a message.
+ */
+long rail_metafile_timed(rail_metafile *m, const char *path,
+    const char *origin, long *unplaced);
+/*
  * Whether row i has a start and names a recording matched since (by
  * rail_metafile_match) but never matched a record: a pass-by not found.
  */

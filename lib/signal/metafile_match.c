@@ -485,6 +485,34 @@ out:
 	return rc;
 }
 
+long
+rail_metafile_timed(rail_metafile *m, const char *path, const char *origin,
+    long *unplaced)
+{
+	struct mf_path *p;
+	size_t *rows = NULL;
+	long nr, k, n = 0;
+	double s;
+
+	*unplaced = 0;
+	if (m->nrows == 0 || m->scol < 0)
+		return 0;
+	if ((p = path_info(m, path)) == NULL ||
+	    (nr = naming_rows(m, p, &rows)) < 0)
+		return -1;
+	for (k = 0; k < nr; k++) {
+		if (m->cell[rows[k]][m->scol] == NULL)
+			continue;
+		n++;
+		if (row_start(m, rows[k], origin, &s) < 0) {
+			rail_error_clear();
+			(*unplaced)++;
+		}
+	}
+	free(rows);
+	return n;
+}
+
 int
 rail_metafile_missed(const rail_metafile *m, size_t i)
 {
