@@ -187,7 +187,9 @@ const char *rail_recording_bad_cell(const rail_recording *r, size_t j);
  * at most one unit of the last printed digit of its two times (the
  * coarser) plus RAIL_TIME_STEP_TOL of the step, and by less than half a
  * step (so that a missing sample or a repeated time is refused even
- * when the times are printed to the step).
+ * when the times are printed to the step).  Times printed coarser than
+ * half the step but finer than it may instead lie on the rate's grid
+ * (on_grid in textread.c).
  */
 #define RAIL_TIME_SCAN_MIN 1001
 #define RAIL_TIME_SCAN_MAX 1000001

@@ -22,10 +22,14 @@
  *     (read_preamble), its numbers in the table's notation (pre_number);
  *   - the time column: --time-column, else a header named t, time, zeit,
  *     timestamp, datetime or X_Value (with or without a unit), else a
- *     column of ISO time stamps, else a ramp that --rate matches
- *     (choose_time_column); its unit from the header ("Time [ms]",
- *     "time_ms") or the units row; s, ms, us (µs) or ns, anything else
- *     refused.  Times are read from the first row's exactly (split_time).
+ *     first column named as a time and more words with a time unit
+ *     (time_words), else a column of ISO time stamps, else a ramp that
+ *     --rate matches (choose_time_column); its unit from the header
+ *     ("Time [ms]", "time_ms") or the units row; s, ms, us (µs) or ns,
+ *     anything else refused; without one, epoch times too large for s
+ *     are in ms, us or ns by their size (epoch_unit).  Times are read
+ *     from the first row's exactly (split_time); epoch times keep their
+ *     first as an ISO origin (epoch_origin).
  * Data rows are then split in place and parsed cell by cell; a cell that
  * is not a number reads as NaN and the first one of each channel is kept
  * with its line, so that only its channel is lost.
