@@ -1465,10 +1465,13 @@ epoch_unit(rail_text *t, const char *cell, const char *h, const char *u,
     int *texp)
 {
 	static const char *units[] = { "ms", "us", "ns" };
+	char b[64];
 	double v;
 	int k;
 
-	if (*texp != 0 || number((char *)cell, t->dec, &v) < 0 ||
+	/* number() may change its cell: a copy, the cell is read again. */
+	snprintf(b, sizeof b, "%s", cell);
+	if (*texp != 0 || number(b, t->dec, &v) < 0 ||
 	    !(fabs(v) > RAIL_EPOCH_S_MAX))
 		return 0;
 	for (k = 0; k < 3 && fabs(v) > RAIL_EPOCH_S_MAX * pow(10, 3 * k + 3);

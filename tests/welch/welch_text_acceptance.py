@@ -61,6 +61,18 @@ for hdr, exp, unit, opt, fs in (
     t.ok(said in err and ("epoch times from " + ORIGIN) in err and
          (("too large for s" in err) == (hdr != "timestamp_ns" and exp != 0)),
          desc + ": the note says the unit and the origin", err)
+# Epoch seconds with decimal commas, ';'-separated, the cells quoted.
+with open("dc.csv", "w") as f:
+    f.write('"Zeit";"a"\n')
+    for i in range(4000):
+        f.write(('"%d,%04d";"%.5f"\n' % (T0 + i // 10000, i % 10000,
+                                          math.sin(i * 0.4)))
+                .replace(".", ","))
+st, b, err = welch(["dc.csv"])
+t.ok(st == 0 and len(b) == 1 and b[0].meta.get("fs_hz") == "10000" and
+     b[0].meta.get("time_origin") == ORIGIN,
+     "epoch seconds with decimal commas, quoted: time_origin", (err, b and
+                                                                b[0].meta))
 # A header that says s over ns values: refused, the unit to give named.
 epoch_file("es.csv", "time [s]", 10000, 2000, -9)
 st, b, err = welch(["es.csv"])
