@@ -1153,8 +1153,9 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 		    &mrow);
 		if (has_row < 0)
 			goto out;
-		if (has_row == 0 && !o.quiet && (ntimed = rail_metafile_timed(o.mf,
-		    path, rail_recording_time_origin(r), &unplaced)) < 0)
+		if (has_row == 0 && !o.quiet && (ntimed =
+		    rail_metafile_timed(o.mf, path,
+		    rail_recording_time_origin(r), &unplaced)) < 0)
 			goto out;
 		if (has_row == 0 && !o.quiet && ntimed == 0)
 			cli_warn(name, "no row in the meta-file %s", o.meta_file);
@@ -1164,9 +1165,9 @@ analyse(rail_recording *r, const char *path, const char *name, int64_t first,
 			    "recording (ISO or epoch times in its time column)",
 			    o.meta_file, ntimed, ntimed > 1 ? "s" : "");
 		else if (has_row == 0 && !o.quiet)
-			cli_warn(name, "none of the meta-file %s's %ld row%s for "
-			    "it starts in %.6g..%.6g s", o.meta_file, ntimed,
-			    ntimed > 1 ? "s" : "", (double)first / fs,
+			cli_warn(name, "none of the meta-file %s's %ld "
+			    "row%s for it starts in %.6g..%.6g s", o.meta_file,
+			    ntimed, ntimed > 1 ? "s" : "", (double)first / fs,
 			    (double)(first + nread) / fs);
 	}
 	snprintf(stem, sizeof stem, "%s", o.stem);

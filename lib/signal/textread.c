@@ -77,7 +77,7 @@ struct rail_text {
 	char origin[40];
 
 	double dt, tprev;	/* the column's step (INFINITY: no check) */
-	double g_u0, g_span;	/* half units of the first time, of the span */
+	double g_u0, g_span;	/* half units: of the first time, the span */
 	double g_n;		/* steps the rate was measured over */
 	int g_exact;		/* the rate made whole: no slope error */
 	int tres, tres_prev;	/* resolution of the time cells, 10^tres s */
@@ -1478,8 +1478,8 @@ epoch_unit(rail_text *t, const char *cell, const char *h, const char *u,
 	    k++)
 		;
 	if (k == 3)
-		return rail_fail("time column '%s': first time %.6g is no time in "
-		    "s, ms, us or ns since 1970", h ? h : "", v);
+		return rail_fail("time column '%s': first time %.6g is no "
+		    "time in s, ms, us or ns since 1970", h ? h : "", v);
 	if (*u != '\0')
 		return rail_fail("time column '%s': first time %.6g s is not "
 		    "seconds (more than 3000 years; epoch times in %s?): give "
@@ -1520,7 +1520,7 @@ epoch_origin(rail_text *t, const char *s, int texp)
 	if (*s == '"')
 		s++;
 	if (*s != '\0' || ni == 0 || (ni += texp) < 9 || ni > 12)
-		return;		/* not plain, or under 1e8 s, or too large */
+		return;		/* not plain, under 1e8 s, or too large */
 	for (k = 0; k < ni; k++)
 		sec = sec * 10 + (d[k] - '0');
 	tt = (time_t)sec;
@@ -1581,8 +1581,8 @@ choose_time_column(rail_text *t, const rail_recording_opts *o,
 				break;
 			}
 		j = t->drop_first;
-		if (t->tcol < 0 && hline >= 0 && width - t->drop_last - j >= 2 &&
-		    time_words(hdr[j], uni[j]))
+		if (t->tcol < 0 && hline >= 0 && width - t->drop_last - j >=
+		    2 && time_words(hdr[j], uni[j]))
 			t->tcol = j;
 		if (t->tcol < 0)
 			for (j = 0; j < width; j++)
