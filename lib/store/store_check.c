@@ -311,6 +311,7 @@ struct srec {
 	char *sha;		/* source_sha256, or NULL */
 	char *name;
 	unsigned has;		/* tables_of */
+	int claimed;		/* found by content for an input */
 };
 
 struct srecs {
@@ -348,6 +349,7 @@ srec_add(struct srecs *s, const char *name, const struct rec *r)
 	e->sha = h ? rail_strdup(h) : NULL;
 	e->name = rail_strdup(name);
 	e->has = tables_of(r);
+	e->claimed = 0;
 	if (e->canon == NULL || e->name == NULL || (h && e->sha == NULL)) {
 		free(e->canon);
 		free(e->sha);
@@ -392,9 +394,109 @@ srec_range(const struct srecs *s, const char *canon, size_t *count)
 	return lo;
 }
 
+/*
+ * Finding a record by its source's content, for a store moved with its
+ * recordings: only when no record's source_path names a file any more
+ * (else a recording that was never processed but whose bytes equal a
+ * stored one's, a silent or dead-channel recording, would be taken for
+ * it), and each source's records for one input only.  The records with a
+ * source_sha256, sorted by it once; cur[lo] is where the search of the
+ * run of one digest starting at lo goes on (its first ones claimed).
+ */
+struct byhash {
+	int state;		/* 0 not decided yet, 1 in use, -1 not */
+	struct srec **v;
+	size_t *cur;
+	size_t n;
+};
+
+static int
+srecp_sha_cmp(const void *a, const void *b)
+{
+	const struct srec *x = *(struct srec *const *)a;
+	const struct srec *y = *(struct srec *const *)b;
+	int c = strcmp(x->sha, y->sha);
+
+	return c ? c : strcmp(x->canon, y->canon);
+}
+
+/* 1 when no record's source (s sorted by it) is there any more. */
+static int
+sources_gone(const struct srecs *s)
+{
+	size_t i;
+
+	for (i = 0; i < s->n; i++) {
+		if (i > 0 && strcmp(s->v[i].canon, s->v[i - 1].canon) == 0)
+			continue;
+		if (access(s->v[i].canon, F_OK) == 0 ||
+		    (errno != ENOENT && errno != ENOTDIR))
+			return 0;
+	}
+	return 1;
+}
+
+static void
+byhash_build(struct byhash *h, struct srecs *s)
+{
+	size_t i;
+
+	h->state = -1;
+	if (!sources_gone(s))
+		return;
+	h->v = rail_calloc(s->n ? s->n : 1, sizeof *h->v);
+	h->cur = rail_calloc(s->n ? s->n : 1, sizeof *h->cur);
+	if (h->v == NULL || h->cur == NULL)
+		return;		/* found by path only */
+	for (i = 0; i < s->n; i++)
+		if (s->v[i].sha != NULL)
+			h->v[h->n++] = &s->v[i];
+	if (h->n > 0)
+		qsort(h->v, h->n, sizeof *h->v, srecp_sha_cmp);
+	h->state = 1;
+}
+
+static void
+byhash_free(struct byhash *h)
+{
+	free(h->v);
+	free(h->cur);
+}
+
+/* The records (first, *n) of the first source not claimed yet whose
+ * content has the digest hex, now claimed; *n 0 when none. */
+static size_t
+byhash_claim(struct byhash *h, struct srecs *s, const char *hex, size_t *n)
+{
+	size_t lo = 0, hi = h->n, i, first;
+
+	*n = 0;
+	while (lo < hi) {
+		size_t m = lo + (hi - lo) / 2;
+
+		if (strcmp(h->v[m]->sha, hex) < 0)
+			lo = m + 1;
+		else
+			hi = m;
+	}
+	if (lo == h->n || strcmp(h->v[lo]->sha, hex) != 0)
+		return 0;
+	for (i = h->cur[lo] > lo ? h->cur[lo] : lo; i < h->n &&
+	    strcmp(h->v[i]->sha, hex) == 0 && h->v[i]->claimed; i++)
+		;
+	h->cur[lo] = i;
+	if (i == h->n || strcmp(h->v[i]->sha, hex) != 0)
+		return 0;
+	first = srec_range(s, h->v[i]->canon, n);
+	for (i = first; i < first + *n; i++)
+		s->v[i].claimed = 1;
+	return first;
+}
+
 /* One input: complete, or said why not (1). */
 static int
-check_input(const struct chk *k, const struct srecs *s, const char *input)
+check_input(const struct chk *k, struct srecs *s, struct byhash *h,
+    const char *input)
 {
 	rail_block *b = rail_block_new("input", "input");
 	char *canon = NULL, *msg = NULL, hex[65], miss[40];
@@ -409,16 +511,11 @@ check_input(const struct chk *k, const struct srecs *s, const char *input)
 	}
 	rail_block_free(b);
 	first = srec_range(s, canon, &n);
-	if (n == 0 && access(input, R_OK) == 0 &&
-	    rail_sha256_file(input, hex) == 0) {
-		/* The store moved with its sources: the content. */
-		for (i = 0; i < s->n; i++)
-			if (s->v[i].sha != NULL && strcmp(s->v[i].sha,
-			    hex) == 0) {
-				first = srec_range(s, s->v[i].canon, &n);
-				break;
-			}
-	}
+	if (n == 0 && h->state == 0)
+		byhash_build(h, s);
+	if (n == 0 && h->state == 1 && access(input, R_OK) == 0 &&
+	    rail_sha256_file(input, hex) == 0)
+		first = byhash_claim(h, s, hex, &n);	/* a moved store */
 	rail_error_clear();
 	if (n == 0) {
 		msg = rail_strdup(access(input, F_OK) == 0 ? "no record: not "
@@ -456,6 +553,7 @@ rail_store_check_complete(const char *store, const char *const *inputs,
 	struct rctx c;
 	struct strv recs = { 0 }, known = { 0 }, cand = { 0 };
 	struct srecs s = { 0 };
+	struct byhash h = { 0 };
 	size_t i;
 	char miss[40];
 	int rc = 0;
@@ -515,8 +613,9 @@ rail_store_check_complete(const char *store, const char *const *inputs,
 			qsort(s.v, s.n, sizeof *s.v, srec_cmp);
 		for (i = 0; i < ninputs; i++)
 			counts->inputs_incomplete += (size_t)check_input(&k,
-			    &s, inputs[i]);
+			    &s, &h, inputs[i]);
 	}
+	byhash_free(&h);
 	srecs_free(&s);
 	rail_store_strv_free(&recs);
 	rail_store_strv_free(&known);

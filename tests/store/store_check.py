@@ -12,6 +12,9 @@ by their locks (issues 22, 23 item 11, 26 item 16).
 3. A writer at work (railwelch -o blocked on a FIFO) has its record's file
    in .tmp: check says a writer is at work; once it is killed (kill -9),
    check names that record as written but never stored.
+4. A recording of the same bytes as a stored one (silent recordings) is
+   found by its content only when the store moved (no stored source is
+   there any more), and a stored source for one input only.
 The expected sets come from how the campaign was made, the store's state
 from h5py and the folder itself."""
 
@@ -215,4 +218,46 @@ p = run(["railstore", "check", "--inputs", "-", "c.h5"],
         input="runs/b.wav\n")
 t.ok(p.returncode == 1 and p.stdout == b"runs/b.wav\n",
      "--inputs: that recording has no record", p.stderr)
+
+# --- 4. recordings of equal bytes (silent, or a dead channel) ----------
+# Three copies of one recording, processed; a fourth copy never was.  Its
+# content is a stored one's, but the stored sources are all still there:
+# it is no record's.  Moved with the store (no source where the records
+# say), each copy is found by its content, a stored source for one input.
+os.makedirs("camp/runs/new")
+os.chdir("camp")
+synth("tiny.wav", 5)
+copies = ["runs/p%04d/run.wav" % i for i in (1, 2, 3)]
+for c in copies:
+    os.makedirs(os.path.dirname(c))
+    shutil.copy("tiny.wav", c)
+shutil.copy("tiny.wav", "runs/new/run.wav")
+t.ok(pipeline("live.h5", copies) == [0, 0, 0] and
+     all(full <= tables("live.h5").get(c, set()) for c in copies),
+     "equal bytes: three copies, complete records (h5py)")
+p = run(["railstore", "check", "--inputs", "-", "live.h5"],
+        input="runs/new/run.wav\n")
+t.ok(p.returncode == 1 and p.stdout == b"runs/new/run.wav\n" and
+     b"input runs/new/run.wav: no record: not stored" in p.stderr,
+     "a copy never processed, its sources still there: no record, exit 1",
+     (p.returncode, p.stdout, p.stderr))
+p = run(["railstore", "check", "--inputs", "-", "live.h5"],
+        input="".join(c + "\n" for c in copies))
+t.ok(p.returncode == 0 and p.stdout == b"",
+     "the three processed: complete", (p.stdout, p.stderr))
+os.chdir(tmp)
+os.rename("camp", "moved")
+os.chdir("moved")
+p = run(["railstore", "check", "--inputs", "-", "live.h5"],
+        input="".join(c + "\n" for c in copies))
+t.ok(p.returncode == 0 and p.stdout == b"" and b"0 of 3 inputs" in
+     p.stderr, "moved with its recordings: each found by its content",
+     (p.stdout, p.stderr))
+p = run(["railstore", "check", "--inputs", "-", "live.h5"],
+        input="".join(c + "\n" for c in copies + ["runs/new/run.wav"]))
+t.ok(p.returncode == 1 and p.stdout == b"runs/new/run.wav\n" and
+     b"1 of 4 inputs" in p.stderr,
+     "moved: four of equal bytes, three records: a record for one input "
+     "only", (p.stdout, p.stderr))
+os.chdir(tmp)
 t.done()
