@@ -786,6 +786,9 @@ cmd_check(int argc, char **argv)
 	optind = 0;
 	while ((c = getopt_long(argc, argv, "+:", longopts, NULL)) != -1) {
 		if (c == OPT_INPUTS || c == OPT_INPUTS0) {
+			if (list != NULL)
+				cli_usage_error("check: one list of inputs "
+				    "(--inputs or --inputs0, once)");
 			list = optarg;
 			st.sep = c == OPT_INPUTS0 ? '\0' : '\n';
 		} else if (c == '?' || c == ':')

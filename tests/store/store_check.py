@@ -137,6 +137,13 @@ t.ok(p.returncode == 2 and b"check: its options are --inputs and --inputs0"
      in p.stderr and q.returncode == 2 and b"needs an argument" in q.stderr,
      "usage errors: another command's option, a missing list: exit 2",
      (p.stderr, q.stderr))
+for opts in (["--inputs", "list.txt", "--inputs0", "-"],
+             ["--inputs0", "-", "--inputs", "list.txt"],
+             ["--inputs", "list.txt", "--inputs", "list.txt"]):
+    p = run(["railstore", "check"] + opts + ["c.h5"], input="")
+    t.ok(p.returncode == 2 and p.stdout == b"" and
+         b"one list of inputs (--inputs or --inputs0, once)" in p.stderr,
+         "usage error: %s" % " ".join(opts), (p.returncode, p.stderr))
 p = run(["railstore", "check", "--inputs", "absent.txt", "c.h5"])
 t.ok(p.returncode == 1 and b"absent.txt" in p.stderr and p.stdout == b"",
      "a list that cannot be read: exit 1, said", p.stderr)
