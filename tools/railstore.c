@@ -271,11 +271,35 @@ tidy_with(struct tidy *t, const char *list)
 		    NULL)
 			return -1;
 		memcpy(t->with[t->nwith], p, (size_t)(q - p));
-		t->with[t->nwith++][q - p] = '\0';
+		t->with[t->nwith][q - p] = '\0';
+		/* A header names each column once (pandas renames a second
+		 * one, and reads the wrong column by the name). */
+		if (strcmp(t->with[t->nwith], "record") == 0)
+			cli_usage_error("--with: 'record' is a column already");
+		for (size_t j = 0; j < t->nwith; j++)
+			if (strcmp(t->with[j], t->with[t->nwith]) == 0)
+				cli_usage_error("--with: '%s' given twice",
+				    t->with[j]);
+		t->nwith++;
 		if (*q == '\0')
 			return 0;
 		p = q + 1;
 	}
+}
+
+/* A --with key that is a column of the table (or its kind_name) is a
+ * usage error, said before the header is written. */
+static void
+with_clash(const struct tidy *t, const rail_block *b)
+{
+	size_t i;
+
+	for (i = 0; i < t->nwith; i++)
+		if (rail_block_find_column(b, t->with[i]) >= 0 ||
+		    (strcmp(t->with[i], "kind_name") == 0 &&
+		    rail_block_find_column(b, "kind") >= 0))
+			cli_usage_error("--with: '%s' is a column of table %s "
+			    "already", t->with[i], rail_block_table(b));
 }
 
 /* The header, from the first table written. */
@@ -293,6 +317,7 @@ tidy_header(struct tidy *t, const rail_block *b)
 		if ((t->cols[j] = rail_strdup(rail_block_column_name(b, j))) ==
 		    NULL)
 			return -1;
+	with_clash(t, b);
 	tidy_field(t, "record", 0);
 	for (j = 0; j < t->nwith; j++) {
 		putchar(sep);

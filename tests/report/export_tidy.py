@@ -125,7 +125,18 @@ for args, why in ((["--format", "xml", store, "psd"], "csv, tsv or stream"),
                   (["--with", "a", store, "psd"], "--format"),
                   (["--format", "csv", "--with", "a,,b", store, "psd"],
                    "empty key"),
-                  (["--format", "csv", store], "STORE TABLE")):
+                  (["--format", "csv", store], "STORE TABLE"),
+                  # A header names each column once (pandas renames a
+                  # second one: df["freq_hz"] would be the empty one).
+                  (["--format", "csv", "--with", "speed_mps,freq_hz", store,
+                    "psd"], "'freq_hz' is a column of table psd"),
+                  (["--format", "tsv", "--with", "speed_mps,record", store,
+                    "psd"], "'record' is a column already"),
+                  (["--format", "csv", "--with", "speed_mps,speed_mps",
+                    store, "psd"], "'speed_mps' given twice"),
+                  (["--format", "csv", "--with", "kind_name", store,
+                    "predictions"], "'kind_name' is a column of table "
+                   "predictions")):
     p = run(S + args)
     t.ok(p.returncode == 2 and why.encode() in p.stderr and p.stdout == b"",
          "export %s: usage error" % " ".join(args[:-1]), p.stderr.decode())
