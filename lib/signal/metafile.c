@@ -205,10 +205,17 @@ parse_header(rail_metafile *m, char **fld, size_t n, long lineno,
 	m->keycol = rail_calloc(m->ncols, sizeof *m->keycol);
 	if (m->key == NULL || m->hunit == NULL || m->keycol == NULL)
 		return -1;
-	m->fcol = 0;
+	m->fcol = -1;
 	for (j = 0; j < m->ncols; j++)
-		if (strcasecmp(fld[j], "file") == 0)
+		if (strcasecmp(fld[j], "file") == 0) {
+			if (m->fcol >= 0)
+				return rail_fail("line %ld: column 'file' "
+				    "twice ('%s' and '%s')", lineno,
+				    fld[m->fcol], fld[j]);
 			m->fcol = (int)j;
+		}
+	if (m->fcol < 0)
+		m->fcol = 0;
 	for (j = 0; j < m->ncols; j++) {
 		if ((given = rail_strdup(fld[j])) == NULL)
 			return -1;
@@ -355,7 +362,7 @@ rail_metafile_open(const char *path, const char *speed_col)
 	size_t cap = 0, fcap = 0, j, rcap = 0;
 	ssize_t len;
 	long lineno = 0;
-	int n, header = 1;
+	int n, header = 1, trail = 0;
 
 	if ((f = fopen(path, "r")) == NULL) {
 		rail_fail("%s", strerror(errno));
@@ -386,6 +393,10 @@ rail_metafile_open(const char *path, const char *speed_col)
 			    ',';
 			if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
 				goto badline;
+			/* A delimiter ending every line, as Excel writes a
+			 * table: an empty last column, not a key. */
+			if ((trail = n > 1 && *fld[n - 1] == '\0'))
+				n--;
 			if (parse_header(m, fld, (size_t)n, lineno, speed_col) < 0)
 				goto fail;
 			header = 0;
@@ -393,6 +404,15 @@ rail_metafile_open(const char *path, const char *speed_col)
 		}
 		if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
 			goto badline;
+		if (trail && (size_t)n == m->ncols + 1) {
+			if (*fld[n - 1] != '\0') {
+				rail_fail("line %ld: '%s' in column %d, which "
+				    "the header leaves without a name", lineno,
+				    fld[n - 1], n);
+				goto fail;
+			}
+			n--;
+		}
 		if ((size_t)n > m->ncols) {
 			rail_fail("line %ld: %d cells, the header has %zu", lineno,
 			    n, m->ncols);

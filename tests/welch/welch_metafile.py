@@ -123,6 +123,14 @@ cases = [
     ("file,sp/eed\nr01.wav,3\n", "column 'sp/eed' is not a metadata key"),
     ("file,speed\n\"r01.wav,60 km/h\n", "line 2: a quote is not closed"),
     ("file,a\nr01.wav,1,2\n", "line 2: 3 cells, the header has 2"),
+    # Two file columns (names compared as the file column is found): the
+    # last one was used, nothing matched, exit 0.
+    ("file;speed [km/h];File\nr01.wav;60;r02.wav\n",
+     "line 1: column 'file' twice ('file' and 'File')"),
+    # A trailing delimiter: its empty column holds nothing, or it is
+    # refused.
+    ("file;speed [km/h];\nr01.wav;60;\nr02.wav;70;x\n",
+     "line 3: 'x' in column 3, which the header leaves without a name"),
 ]
 for text, msg in cases:
     with open("bad.csv", "w") as f:
@@ -142,6 +150,21 @@ p = run(["railwelch", "--meta-file", "pass.csv", "day1/pass.wav",
 t.ok(p.returncode == 2 and p.stdout == b"" and p.stderr.decode().startswith(
      "railwelch: --meta-file pass.csv: line 2 names both day1/pass.wav and "
      "day2/pass.wav"), "a row naming two recordings: usage error", p.stderr)
+
+# ---- a delimiter ending every line, as Excel writes a table ----
+with open("excel.csv", "wb") as f:
+    f.write("file;speed [km/h];train_name;\r\nr01.wav;60;ICE 3;\r\n"
+            "r02.wav;72,5;;\r\n".encode("cp1252"))
+st, b, err = welch(["--meta-file", "excel.csv", "runs/r01.wav",
+                    "runs/r02.wav"])
+s = by_source(b)
+t.ok(st == 0 and err == "" and len(b) == 2 and
+     abs(float(s["runs/r01.wav"].meta["speed_mps"]) - 60 * KMH) < 1e-12 and
+     abs(float(s["runs/r02.wav"].meta["speed_mps"]) - 72.5 * KMH) < 1e-12
+     and s["runs/r01.wav"].meta.get("train_name") == "ICE 3" and
+     "train_name" not in s["runs/r02.wav"].meta,
+     "a trailing ';' on every line (Excel): an empty last column, no key",
+     (st, err, [x.meta for x in b]))
 
 # ---- two rows for one recording: that recording's error only ----
 with open("twice.csv", "w") as f:
