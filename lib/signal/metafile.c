@@ -18,6 +18,7 @@
 #include <strings.h>
 #include <unistd.h>
 
+#include "escape.h"
 #include "quantity.h"
 #include "rail.h"
 #include "stream.h"
@@ -346,6 +347,28 @@ value(const char *cell, const char *unit, char delim)
 	return v;
 }
 
+/* A value the stream cannot carry (rail-stream(5)): 1, said, with its
+ * size as the stream counts it, escaped as its writer escapes it ('%'
+ * as %25). */
+static int
+too_long(long lineno, const char *key, const char *v)
+{
+	size_t esc, len = strlen(v);
+
+	if (rail_stream_meta_line(key, v) <= RAIL_STREAM_MAX_LINE)
+		return 0;
+	esc = rail_escape_n(v, len, RAIL_ESC_PERCENT | RAIL_ESC_EDGE, NULL);
+	if (esc == len)
+		rail_fail("line %ld, column '%s': a value of %zu bytes, longer "
+		    "than a stream line holds (%u bytes)", lineno, key, len,
+		    RAIL_STREAM_MAX_LINE);
+	else
+		rail_fail("line %ld, column '%s': a value of %zu bytes escaped "
+		    "(%zu as given), longer than a stream line holds (%u "
+		    "bytes)", lineno, key, esc, len, RAIL_STREAM_MAX_LINE);
+	return 1;
+}
+
 rail_metafile *
 rail_metafile_load(const char *path)
 {
@@ -448,15 +471,9 @@ rail_metafile_open(const char *path, const char *speed_col)
 				goto fail;
 			/* No value the stream cannot carry (rail-stream(5)). */
 			if (m->key[j] != NULL && (int)j != m->scol &&
-			    rail_stream_meta_line(m->key[j],
-			    m->cell[m->nrows - 1][j]) > RAIL_STREAM_MAX_LINE) {
-				rail_fail("line %ld, column '%s': a value of %zu "
-				    "bytes, longer than a stream line holds (%u "
-				    "bytes)", lineno, m->key[j],
-				    strlen(m->cell[m->nrows - 1][j]),
-				    RAIL_STREAM_MAX_LINE);
+			    too_long(lineno, m->key[j],
+			    m->cell[m->nrows - 1][j]))
 				goto fail;
-			}
 		}
 		if (m->cell[m->nrows - 1][m->fcol] == NULL) {
 			rail_fail("line %ld: no file named", lineno);

@@ -7,7 +7,8 @@ both fail at once with a message saying the limit; a duplicate pair far
 apart in a header of 4096 columns is still found.  A cell longer than a
 stream line holds (16 MiB, rail-stream(5)) used to make a stream that
 railpeaks refuses, with exit 0; it is refused naming the log, the line
-and the column, while the longest value that fits goes through."""
+and the column, while the longest value that fits goes through; a value
+that fits only unescaped is given the size it has escaped."""
 import os
 import subprocess
 import tempfile
@@ -95,11 +96,14 @@ for n, ok in ((fits, True), (fits + 1, False)):
              "bytes)\nTry 'railwelch --help' for more information.\n" %
              (n, MAX_LINE), "a value of %d bytes: refused, naming the log, "
              "the line and the column" % n, p.stderr[:300])
-# Escapes count: 6 MiB of '%' is 18 MiB written.
+# Escapes count: 6 MiB of '%' is 18 MiB written (each '%' as %25), and
+# the message gives the size the stream counts, not the 6 MiB that fit.
 with open("long.csv", "w") as f:
     f.write("file,%s\nr01.wav,%s\n" % (key, "%" * (6 << 20)))
 p = welch("--meta-file", "long.csv", "r01.wav")
-t.ok(p.returncode == 2 and b"line 2, column 'note': a value of 6291456 "
-     b"bytes, longer than a stream line holds" in p.stderr,
-     "a value that its escapes make too long: refused", p.stderr[:300])
+t.ok(p.returncode == 2 and ("line 2, column 'note': a value of %d bytes "
+     "escaped (%d as given), longer than a stream line holds (%d bytes)"
+     % (3 * (6 << 20), 6 << 20, MAX_LINE)).encode() in p.stderr,
+     "a value that its escapes make too long: refused, its escaped size "
+     "said", p.stderr[:300])
 t.done()
