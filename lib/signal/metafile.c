@@ -18,6 +18,7 @@
 #include <strings.h>
 #include <unistd.h>
 
+#include "escape.h"
 #include "quantity.h"
 #include "rail.h"
 #include "stream.h"
@@ -205,10 +206,17 @@ parse_header(rail_metafile *m, char **fld, size_t n, long lineno,
 	m->keycol = rail_calloc(m->ncols, sizeof *m->keycol);
 	if (m->key == NULL || m->hunit == NULL || m->keycol == NULL)
 		return -1;
-	m->fcol = 0;
+	m->fcol = -1;
 	for (j = 0; j < m->ncols; j++)
-		if (strcasecmp(fld[j], "file") == 0)
+		if (strcasecmp(fld[j], "file") == 0) {
+			if (m->fcol >= 0)
+				return rail_fail("line %ld: column 'file' "
+				    "twice ('%s' and '%s')", lineno,
+				    fld[m->fcol], fld[j]);
 			m->fcol = (int)j;
+		}
+	if (m->fcol < 0)
+		m->fcol = 0;
 	for (j = 0; j < m->ncols; j++) {
 		if ((given = rail_strdup(fld[j])) == NULL)
 			return -1;
@@ -339,6 +347,28 @@ value(const char *cell, const char *unit, char delim)
 	return v;
 }
 
+/* A value the stream cannot carry (rail-stream(5)): 1, said, with its
+ * size as the stream counts it, escaped as its writer escapes it ('%'
+ * as %25). */
+static int
+too_long(long lineno, const char *key, const char *v)
+{
+	size_t esc, len = strlen(v);
+
+	if (rail_stream_meta_line(key, v) <= RAIL_STREAM_MAX_LINE)
+		return 0;
+	esc = rail_escape_n(v, len, RAIL_ESC_PERCENT | RAIL_ESC_EDGE, NULL);
+	if (esc == len)
+		rail_fail("line %ld, column '%s': a value of %zu bytes, longer "
+		    "than a stream line holds (%u bytes)", lineno, key, len,
+		    RAIL_STREAM_MAX_LINE);
+	else
+		rail_fail("line %ld, column '%s': a value of %zu bytes escaped "
+		    "(%zu as given), longer than a stream line holds (%u "
+		    "bytes)", lineno, key, esc, len, RAIL_STREAM_MAX_LINE);
+	return 1;
+}
+
 rail_metafile *
 rail_metafile_load(const char *path)
 {
@@ -355,7 +385,7 @@ rail_metafile_open(const char *path, const char *speed_col)
 	size_t cap = 0, fcap = 0, j, rcap = 0;
 	ssize_t len;
 	long lineno = 0;
-	int n, header = 1;
+	int n, header = 1, trail = 0;
 
 	if ((f = fopen(path, "r")) == NULL) {
 		rail_fail("%s", strerror(errno));
@@ -386,6 +416,10 @@ rail_metafile_open(const char *path, const char *speed_col)
 			    ',';
 			if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
 				goto badline;
+			/* A delimiter ending every line, as Excel writes a
+			 * table: an empty last column, not a key. */
+			if ((trail = n > 1 && *fld[n - 1] == '\0'))
+				n--;
 			if (parse_header(m, fld, (size_t)n, lineno, speed_col) < 0)
 				goto fail;
 			header = 0;
@@ -393,6 +427,15 @@ rail_metafile_open(const char *path, const char *speed_col)
 		}
 		if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
 			goto badline;
+		if (trail && (size_t)n == m->ncols + 1) {
+			if (*fld[n - 1] != '\0') {
+				rail_fail("line %ld: '%s' in column %d, which "
+				    "the header leaves without a name", lineno,
+				    fld[n - 1], n);
+				goto fail;
+			}
+			n--;
+		}
 		if ((size_t)n > m->ncols) {
 			rail_fail("line %ld: %d cells, the header has %zu", lineno,
 			    n, m->ncols);
@@ -428,15 +471,9 @@ rail_metafile_open(const char *path, const char *speed_col)
 				goto fail;
 			/* No value the stream cannot carry (rail-stream(5)). */
 			if (m->key[j] != NULL && (int)j != m->scol &&
-			    rail_stream_meta_line(m->key[j],
-			    m->cell[m->nrows - 1][j]) > RAIL_STREAM_MAX_LINE) {
-				rail_fail("line %ld, column '%s': a value of %zu "
-				    "bytes, longer than a stream line holds (%u "
-				    "bytes)", lineno, m->key[j],
-				    strlen(m->cell[m->nrows - 1][j]),
-				    RAIL_STREAM_MAX_LINE);
+			    too_long(lineno, m->key[j],
+			    m->cell[m->nrows - 1][j]))
 				goto fail;
-			}
 		}
 		if (m->cell[m->nrows - 1][m->fcol] == NULL) {
 			rail_fail("line %ld: no file named", lineno);
