@@ -210,12 +210,18 @@ blank_or_comment(const char *s)
 	return *s == '\0' || *s == '#';
 }
 
-/* Split s in place into at most max fields; the count, or -1 if more. */
+/*
+ * Split s in place into at most max fields; the count, -1 if more, or -2
+ * when a quoted cell is not closed by the end of the line.  Cells are
+ * quoted as RFC 4180 says, except with blanks as the delimiter: a cell
+ * that begins with '"' (after blanks) runs to the next '"' not doubled,
+ * delimiters in it included; it is kept with its quotes (unquote).
+ */
 static int
 split(char *s, char delim, char **fld, int max)
 {
 	int n = 0;
-	char *p = s, *e;
+	char *p = s, *e, *q;
 
 	if (delim == ' ') {
 		for (;;) {
@@ -236,6 +242,14 @@ split(char *s, char delim, char **fld, int max)
 		if (n == max)
 			return -1;
 		fld[n++] = p;
+		for (q = p; *q == ' ' || (*q == '\t' && delim != '\t'); q++)
+			;
+		if (*q == '"') {
+			for (q++; *q != '"' || q[1] == '"'; q += 1 + (*q == '"'))
+				if (*q == '\0')
+					return -2;
+			p = q + 1;
+		}
 		e = strchr(p, delim);
 		if (e != NULL)
 			*e = '\0';
@@ -251,17 +265,33 @@ split(char *s, char delim, char **fld, int max)
 	}
 }
 
-/* A cell without the double quotes around it (in place). */
+static int
+open_quote(long lineno)
+{
+	return rail_fail("line %ld: a quoted cell is not closed by the end of "
+	    "the line (a cell cannot hold a line break)", lineno);
+}
+
+/* A cell without the double quotes around it, a doubled quote in it read
+ * as one (in place). */
 static char *
 unquote(char *s)
 {
 	size_t n;
+	char *p, *q;
 
 	if (*s != '"')
 		return s;
 	n = strlen(s);
-	if (n >= 2 && s[n - 1] == '"')
-		s[n - 1] = '\0';
+	if (n < 2 || s[n - 1] != '"')
+		return s + 1;
+	s[n - 1] = '\0';
+	for (p = q = s + 1; *p != '\0'; p++) {
+		if (*p == '"' && p[1] == '"')
+			p++;
+		*q++ = *p;
+	}
+	*q = '\0';
 	return s + 1;
 }
 
@@ -478,6 +508,10 @@ shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
 
 	strcpy(scratch, s);
 	sh.n = split(scratch, delim, fld, MAX_COLS);
+	if (sh.n == -2) {
+		sh.n = 0;	/* an open quote: no row (refused later) */
+		return sh;
+	}
 	if (sh.n < 0) {
 		sh.n = MAX_COLS + 1;
 		return sh;
@@ -1372,7 +1406,7 @@ too_wide(struct sline *sl, int ns, char *scratch, char **fld)
 	for (i = 0; i < ns; i++)
 		for (k = 0; k < 4; k++) {
 			strcpy(scratch, sl[i].s);
-			if (split(scratch, delims[k], fld, MAX_COLS) < 0)
+			if (split(scratch, delims[k], fld, MAX_COLS) == -1)
 				return i;
 		}
 	return -1;
@@ -1635,6 +1669,15 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    shape_of(sl[first - 2].s, delim, dec, scratch, fld).n != width,
 	    scratch, fld))
 		first--;
+	/* A header line with an open quote is refused, not taken for a
+	 * preamble line. */
+	if (first >= 1 && !preamble_line(sl[first - 1].s)) {
+		strcpy(scratch, sl[first - 1].s);
+		if (split(scratch, delim, fld, MAX_COLS) == -2) {
+			open_quote(sl[first - 1].lineno);
+			goto fail;
+		}
+	}
 	/* Header and units row. */
 	lead = lead_empty_column(sl, ns, first, delim, dec, width, scratch,
 	    fld);
@@ -2086,6 +2129,8 @@ rail_text_next(rail_text *t, double *out)
 	} while (blank_or_comment(t->line));
 	n = split(t->line, t->delim, fld, t->ncols);
 	if (n != t->ncols) {
+		if (n == -2)
+			return open_quote(t->lineno);
 		if (n < 0)
 			return rail_fail("line %ld: more than %d cells", t->lineno,
 			    t->ncols);

@@ -23,7 +23,8 @@ foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_default_segment', 'scipy'],
              ['welch_metafile_match', 'cli'], ['welch_nfc', 'cli'],
              ['welch_text_exact', 'scipy'],
-             ['welch_logger_exports', 'scipy']]
+             ['welch_logger_exports', 'scipy'],
+             ['welch_hostile_text', 'scipy']]
   test(t[0], python, args : files(t[0] + '.py'),
     depends : [welch_helper, tools['railwelch']], env : test_env,
     protocol : 'tap', suite : [t[1], 'welch'], timeout : 120)

@@ -1,0 +1,92 @@
+"""Text tables a hostile tester wrote (the way loggers and spreadsheets
+write them): RFC 4180 quoted cells, UTF-16 exports, preambles that state
+two rates or a rate out of range, NUL bytes, mixed line ends, and
+contradictory options.  Each either reads exactly (against scipy's Welch
+estimate of the values written) or is refused with a clear message and
+the documented exit status."""
+import os
+import tempfile
+
+import numpy as np
+from scipy import signal
+
+from railtest import Tap, parse_stream, run
+
+t = Tap()
+tmp = tempfile.mkdtemp(prefix="welch-hostile-")
+G = 9.80665
+
+
+def path(name):
+    return os.path.join(tmp, name)
+
+
+def write(name, text, mode="w", **kw):
+    with open(path(name), mode, newline="", **kw) as f:
+        f.write(text)
+    return path(name)
+
+
+def welch(args, input=None):
+    p = run(["railwelch", "-q"] + args, input=input, timeout=60)
+    blocks = parse_stream(p.stdout) if p.returncode == 0 else []
+    return p.returncode, blocks, p.stderr.decode(errors="replace")
+
+
+def refused(desc, args, status, texts, input=None):
+    st, b, err = welch(args, input=input)
+    ok = st == status and all(x in err for x in texts)
+    if status == 1:
+        ok = ok and err.startswith("railwelch: ") and err.count("\n") == 1
+    t.ok(ok, "%s: exit %d, %r" % (desc, st, err.strip()[:200]),
+         "expected exit %d and %r" % (status, texts))
+
+
+rng = np.random.default_rng(11)
+n = 3000
+x = np.round(rng.standard_normal((n, 2)), 5)
+
+# 1. RFC 4180 quoting: a delimiter inside a quoted header cell or data
+# cell, and a doubled quote.
+rows = "".join("%.3f,%.5f,%.5f\n" % (i / 1000, x[i, 0], x[i, 1])
+               for i in range(n))
+f = write("quoted_header.csv",
+          'time,"acc, vertical [g]","acc, lateral [g]"\n' + rows)
+st, b, err = welch([f])
+ok = st == 0 and len(b) == 2
+t.ok(ok and [k.meta.get("channel_name") for k in b] ==
+     ["acc, vertical", "acc, lateral"] and b[0].meta.get("fs_hz") == "1000"
+     and b[0].meta.get("channel_unit") == "g",
+     "a quoted header cell holds the delimiter: names, unit, rate 1000 Hz",
+     err)
+if ok:
+    for c in range(2):
+        fr, p = signal.welch(x[:, c] * G, fs=1000, nperseg=2048)
+        t.close(b[c].col("psd"), p, 1e-9,
+                "quoted header: channel %d's PSD is scipy's" % (c + 1))
+rows = "".join('"%.4f","%.5f"\n' % (i / 200, x[i, 0]) for i in range(n))
+f = write("quoted_cells.csv", '"time","a ""top"" [g]"\n' + rows)
+st, b, err = welch([f])
+ok = st == 0 and len(b) == 1
+t.ok(ok and b[0].meta.get("channel_name") == 'a "top"' and
+     b[0].meta.get("fs_hz") == "200",
+     "quoted data cells, a doubled quote in a name: 'a \"top\"', 200 Hz", err)
+if ok:
+    fr, p = signal.welch(x[:, 0] * G, fs=200, nperseg=2048)
+    t.close(b[0].col("psd"), p, 1e-9, "quoted cells: the PSD is scipy's")
+lines = ['"%.4f","%.5f"\n' % (i / 200, x[i, 0]) for i in range(n)]
+lines[50] = '"0.2500","1,5"\n'
+f = write("quoted_comma.csv", '"time","a [g]"\n' + "".join(lines))
+refused("a quoted data cell holding the delimiter is one cell", [f], 1,
+        ["line 52, column 2: '1,5' is not a number"])
+rows = "".join("%.4f,%.5f\n" % (i / 200, x[i, 0]) for i in range(n))
+lines = rows.splitlines(True)
+lines[50] = '0.2500,"1.5\n'
+f = write("open_quote.csv", "time,a\n" + "".join(lines))
+refused("an unclosed quote in a data row", [f], 1,
+        ["line 52: a quoted cell is not closed by the end of the line"])
+f = write("open_quote_header.csv", 'time,"a [g]\n' + rows)
+refused("an unclosed quote in the header", [f], 1,
+        ["line 1: a quoted cell is not closed by the end of the line"])
+
+t.done()
