@@ -82,6 +82,9 @@ struct rail_text {
 	int64_t row, watch;
 	double fs;
 	double pre_fs, pre_unc;	/* the preamble's rate (0: none) */
+	long pre_line;		/* its line */
+	char pre_two[200];	/* a second rate that disagrees with it */
+	char pre_bad[200];	/* a rate stated not positive or too high */
 	char pre_amb[64];	/* its number when it reads two ways */
 	char **pu;		/* the preamble's units (npu cells) */
 	int npu;
@@ -958,7 +961,8 @@ pre_unit_after(const char *p, char *u, size_t size)
  * A rate stated in a preamble line (low: pre_copy), in Hz: 1 with *fs
  * and the rate's uncertainty *unc (from an interval, half a unit of its
  * last digit), 0 when it states none, -1 when its number reads two ways
- * (pre_number; the text in amb).  A rate: "Abtastrate: 51200 Hz",
+ * (pre_number; the text in amb), -2 when the rate *fs it states is not
+ * positive or above RAIL_RATE_MAX.  A rate: "Abtastrate: 51200 Hz",
  * "Sample rate;25,6;kHz", "Fréquence d'échantillonnage : 10 kHz"; an
  * interval: "Abtastzeit: 0,1 ms", "Sampling interval: 1e-4 s",
  * "Période d'échantillonnage : 0,1 ms", "Delta_X\t1.000000E-4" (LabVIEW).
@@ -995,14 +999,16 @@ pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
 		return 0;
 	if ((r = pre_number(p, dec, delim, &v, &end, &res, amb, size)) <= 0)
 		return r;
-	if (!(v > 0))
-		return 0;
 	pre_unit_after(end, u, sizeof u);
 	if (*u == '\0' || strcmp(u, ".") == 0)
 		snprintf(u, sizeof u, "%s", bu);
 	if (ival) {
 		if (time_unit(u, &e) < 0)
 			return 0;
+		if (!(v > 0)) {
+			*fs = v;
+			return -2;
+		}
 		v *= pow(10, e);
 		/* Half a unit of the interval's last printed digit. */
 		*unc = 0.5 * pow(10, res + e) / (v * v);
@@ -1017,11 +1023,15 @@ pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
 		k = 1;
 	else if (strcmp(u, "khz") == 0 || strcmp(u, "ks/s") == 0)
 		k = 1e3;
+	else if (strcmp(u, "mhz") == 0 || strcmp(u, "ms/s") == 0)
+		k = 1e6;
+	else if (strcmp(u, "ghz") == 0 || strcmp(u, "gs/s") == 0)
+		k = 1e9;
 	else
 		return 0;
 	*fs = v * k;
 	*unc = 0;
-	return 1;
+	return v > 0 && *fs <= RAIL_RATE_MAX ? 1 : -2;
 }
 
 /*
@@ -1063,17 +1073,50 @@ pre_units(char *orig, const char *low, char delim, char **fld, int max)
 }
 
 /*
- * The preamble's lines sl[0..n-1]: the first rate or interval stated
- * (pre_rate) into t->pre_fs, t->pre_unc (or its number into t->pre_amb
- * when it reads two ways), the first unit stated (pre_units) into t->pu.
- * 0, or -1 when out of memory.
+ * The rate stated by preamble line sl (pre_rate of its copy low) against
+ * the first one stated: the first into t->pre_fs, t->pre_unc, t->pre_line
+ * (or its number into t->pre_amb when it reads two ways, or a message
+ * into t->pre_bad when not positive or too high), a later one that
+ * disagrees with it into t->pre_two.
+ */
+static void
+pre_rate_line(rail_text *t, const struct sline *sl, const char *low)
+{
+	char amb[sizeof t->pre_amb];
+	double fs = 0, unc = 0;
+	int r, first = t->pre_fs == 0 && t->pre_amb[0] == '\0' &&
+	    t->pre_bad[0] == '\0';
+
+	r = pre_rate(low, t->dec, t->delim, &fs, &unc, first ? t->pre_amb :
+	    amb, sizeof amb);
+	if (r == -2 && first)
+		snprintf(t->pre_bad, sizeof t->pre_bad, "line %ld: the "
+		    "preamble's rate '%.80s' is %s: give --rate", sl->lineno,
+		    sl->s, fs > 0 ? "out of range (at most 1e9 Hz)" :
+		    "not positive");
+	if (r <= 0)
+		return;
+	if (first) {
+		t->pre_fs = fs;
+		t->pre_unc = unc;
+		t->pre_line = sl->lineno;
+	} else if (t->pre_fs > 0 && t->pre_two[0] == '\0' &&
+	    fabs(fs - t->pre_fs) > unc + t->pre_unc + 1e-6 * t->pre_fs)
+		snprintf(t->pre_two, sizeof t->pre_two, "the preamble states "
+		    "two rates: line %ld %.9g Hz, line %ld %.9g Hz ('%.60s'): "
+		    "give --rate", t->pre_line, t->pre_fs, sl->lineno, fs,
+		    sl->s);
+}
+
+/*
+ * The preamble's lines sl[0..n-1]: the rates stated (pre_rate_line), the
+ * first unit stated (pre_units) into t->pu.  0, or -1 when out of memory.
  */
 static int
 read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
 {
 	char *low, *orig;
-	double fs, unc;
-	int i, j, r, k;
+	int i, j, k;
 
 	for (i = 0; i < n; i++) {
 		if ((low = pre_copy(sl[i].s, 1)) == NULL ||
@@ -1081,14 +1124,7 @@ read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
 			free(low);
 			return -1;
 		}
-		if (t->pre_fs == 0 && t->pre_amb[0] == '\0') {
-			r = pre_rate(low, t->dec, t->delim, &fs, &unc,
-			    t->pre_amb, sizeof t->pre_amb);
-			if (r > 0) {
-				t->pre_fs = fs;
-				t->pre_unc = unc;
-			}
-		}
+		pre_rate_line(t, &sl[i], low);
 		if (t->pu == NULL && (k = pre_units(orig, low, t->delim, fld,
 		    MAX_COLS)) > 0) {
 			if ((t->pu = rail_calloc((size_t)k, sizeof *t->pu)) ==
@@ -1781,6 +1817,10 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	t->data_off = off;
 	if (rail_text_rewind(t, 0) < 0)
 		goto fail;
+	if (t->pre_two[0] != '\0' && !(o->rate > 0)) {
+		rail_fail("%s", t->pre_two);
+		goto fail;
+	}
 	if (t->tcol >= 0) {
 		if (measure_rate(t, &col_fs, &unc) < 0 || rail_text_rewind(t, 0) < 0)
 			goto fail;
@@ -1795,6 +1835,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		rail_fail("the preamble's rate '%s' reads two ways (',' as a "
 		    "decimal comma or as a thousands separator): give --rate",
 		    t->pre_amb);
+		goto fail;
+	} else if (t->pre_bad[0] != '\0' && !(o->rate > 0)) {
+		rail_fail("%s", t->pre_bad);
 		goto fail;
 	} else
 		t->fs = pre_fs;

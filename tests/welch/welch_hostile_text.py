@@ -89,4 +89,40 @@ f = write("open_quote_header.csv", 'time,"a [g]\n' + rows)
 refused("an unclosed quote in the header", [f], 1,
         ["line 1: a quoted cell is not closed by the end of the line"])
 
+# 3. Two preamble rates that disagree: refused, naming both lines, unless
+# --rate; two that agree (a rate and its interval) read.
+col = "".join("%.5f\n" % v for v in x[:, 0])
+for pre, second in [("Sample rate: 10 kHz\nSample rate: 20 kHz\n", "20000 Hz"),
+                    ("Sample rate: 10 kHz\nSampling interval: 0.2 ms\n",
+                     "5000 Hz")]:
+    f = write("tworates.csv", "Logger: X1\n" + pre + "a [g]\n" + col)
+    refused("preamble %r" % pre, [f], 1,
+            ["the preamble states two rates: line 2 10000 Hz, line 3 " + second])
+    st, b, err = welch(["--rate", "2kHz", f])
+    t.ok(st == 0 and len(b) == 1 and b[0].meta.get("fs_hz") == "2000",
+         "preamble %r with --rate 2kHz: read at 2000 Hz" % pre, err)
+f = write("agree.csv", "Sample rate: 10 kHz\nSampling interval: 0.1 ms\n"
+          "a [g]\n" + col)
+st, b, err = welch([f])
+t.ok(st == 0 and len(b) == 1 and b[0].meta.get("fs_hz") == "10000",
+     "a rate and its interval that agree: 10000 Hz", err)
+
+# 6. A preamble rate not positive or out of range is said so; 10 MHz
+# (within the tools' 1e9 Hz, as --rate 10MHz is) is read.
+for pre, why in [("Sample rate: -10 kHz", "is not positive"),
+                 ("Sample rate: 0 Hz", "is not positive"),
+                 ("Sampling interval: -0.1 ms", "is not positive"),
+                 ("Sample rate: 10 GHz", "is out of range (at most 1e9 Hz)")]:
+    f = write("badrate.csv", pre + "\na [g]\n" + col)
+    refused("preamble %r" % pre, [f], 1,
+            ["line 1: the preamble's rate '%s' %s" % (pre, why)])
+f = write("mhz.csv", "Sample rate: 10 MHz\na [g]\n" + col)
+st, b, err = welch(["--nperseg", "256", f])
+ok = st == 0 and len(b) == 1 and b[0].meta.get("fs_hz") == "10000000"
+t.ok(ok, "preamble 'Sample rate: 10 MHz': 1e7 Hz", err)
+if ok:
+    fr, p = signal.welch(x[:, 0] * G, fs=1e7, nperseg=256)
+    t.close(b[0].col("freq_hz"), fr, 1e-12, "10 MHz: scipy's frequencies")
+    t.close(b[0].col("psd"), p, 1e-9, "10 MHz: scipy's PSD")
+
 t.done()
