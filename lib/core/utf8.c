@@ -225,3 +225,27 @@ rail_utf8_columns_prefix(const char *s, size_t cols)
 	}
 	return i;
 }
+
+int
+rail_utf16_bom(const unsigned char *b, size_t n)
+{
+	int le;
+	size_t i, low = 0, units = 0;
+	unsigned c;
+
+	if (n < 2 || !((b[0] == 0xff && b[1] == 0xfe) || (b[0] == 0xfe &&
+	    b[1] == 0xff)))
+		return 0;
+	le = b[0] == 0xff;
+	for (i = 2; i + 1 < n; i += 2, units++) {
+		c = le ? (unsigned)b[i] | (unsigned)b[i + 1] << 8 :
+		    (unsigned)b[i] << 8 | b[i + 1];
+		if (c < 0x20 && c != '\t' && c != '\n' && c != '\r' &&
+		    c != '\f')
+			return 0;
+		low += c < 0x100;
+	}
+	if (2 * low < units)
+		return 0;
+	return le ? 1 : 2;
+}

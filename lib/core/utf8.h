@@ -76,4 +76,18 @@ size_t rail_utf8_columns_prefix(const char *s, size_t cols);
  */
 char *rail_utf8_nfc(const char *s);
 
+/*
+ * Whether the n bytes at b begin UTF-16 text: a byte order mark (FF FE,
+ * little-endian, as Excel's "Unicode Text" writes; FE FF, big-endian)
+ * followed by code units that are no controls but tab, CR, LF and FF,
+ * half of them or more below U+0100 (so that an MPEG Layer I frame,
+ * which may begin FF FE too, is not taken for text).  1 little-endian,
+ * 2 big-endian, 0 not.
+ */
+int rail_utf16_bom(const unsigned char *b, size_t n);
+
+/* What the readers say of UTF-16 text, which they do not decode. */
+#define RAIL_UTF16_MSG \
+	"UTF-16 text: convert it to UTF-8 (iconv -f UTF-16 -t UTF-8)"
+
 #endif

@@ -22,6 +22,7 @@
 #include "rail.h"
 #include "stream.h"
 #include "textread.h"
+#include "utf8.h"
 #include "metafile_int.h"
 
 
@@ -356,11 +357,19 @@ rail_metafile_open(const char *path, const char *speed_col)
 	ssize_t len;
 	long lineno = 0;
 	int n, header = 1;
+	unsigned char head[512];
 
 	if ((f = fopen(path, "r")) == NULL) {
 		rail_fail("%s", strerror(errno));
 		return NULL;
 	}
+	/* UTF-16 would read as Latin-1 with a NUL every other byte. */
+	if (rail_utf16_bom(head, fread(head, 1, sizeof head, f))) {
+		fclose(f);
+		rail_fail("%s", RAIL_UTF16_MSG);
+		return NULL;
+	}
+	rewind(f);
 	if ((m = rail_calloc(1, sizeof *m)) == NULL) {
 		fclose(f);
 		return NULL;

@@ -29,6 +29,7 @@
 #include "spool.h"
 #include "stream.h"
 #include "textread.h"
+#include "utf8.h"
 
 enum { K_SOUND, K_TEXT };
 
@@ -254,6 +255,8 @@ open_stdin(rail_recording *r, const rail_recording_opts *o)
 		return -1;
 	if (sp.nhead == 0)
 		return rail_fail("empty input");
+	if (rail_utf16_bom(sp.head, sp.nhead))
+		return rail_fail("%s", RAIL_UTF16_MSG);
 	if (!is_text(sp.head, sp.nhead) &&
 	    !rail_spool_sound_magic(sp.head, sp.nhead, &name))
 		return rail_fail("not a sound file or a text table (its first "
@@ -302,6 +305,10 @@ rail_recording_open(const char *path, const rail_recording_opts *o)
 	}
 	if (n == 0) {
 		rail_fail("empty %s", strcmp(path, "-") == 0 ? "input" : "file");
+		goto fail;
+	}
+	if (rail_utf16_bom(head, (size_t)n)) {
+		rail_fail("%s", RAIL_UTF16_MSG);
 		goto fail;
 	}
 	if (is_text(head, (size_t)n)) {

@@ -125,4 +125,30 @@ if ok:
     t.close(b[0].col("freq_hz"), fr, 1e-12, "10 MHz: scipy's frequencies")
     t.close(b[0].col("psd"), p, 1e-9, "10 MHz: scipy's PSD")
 
+# 2. UTF-16 text (Excel's "Unicode Text": UTF-16LE with a BOM, tabs, CRLF)
+# is refused with what to do, from a file, from stdin, as big-endian and
+# as a --meta-file (a usage error there, as the meta-file's others).
+U16 = "UTF-16 text: convert it to UTF-8 (iconv -f UTF-16 -t UTF-8)"
+table = "time\ta [g]\r\n" + "".join("%.3f\t%.5f\r\n" % (i / 1000, x[i, 0])
+                                    for i in range(n))
+f16 = write("unicode.txt", table, encoding="utf-16")
+t.ok(open(f16, "rb").read(2) == b"\xff\xfe", "the fixture is UTF-16LE with a BOM")
+refused("UTF-16LE text", [f16], 1, [U16])
+refused("UTF-16LE text on stdin", ["-"], 1, ["railwelch: stdin: " + U16],
+        input=open(f16, "rb").read())
+f16be = write("unicode_be.txt", "\ufeff" + table, encoding="utf-16-be")
+refused("UTF-16BE text", [f16be], 1, [U16])
+f8 = write("utf8.txt", table)
+st, b, err = welch([f8])
+t.ok(st == 0 and len(b) == 1 and b[0].meta.get("fs_hz") == "1000",
+     "the same table in UTF-8 reads", err)
+m16 = write("meta16.txt", "file\tspeed [km/h]\r\nutf8\t60\r\n",
+            encoding="utf-16")
+refused("a UTF-16 --meta-file", ["--meta-file", m16, f8], 2,
+        ["railwelch: --meta-file %s: %s" % (m16, U16)])
+m8 = write("meta8.txt", "file\tspeed [km/h]\r\nutf8\t60\r\n")
+st, b, err = welch(["--meta-file", m8, f8])
+t.ok(st == 0 and len(b) == 1 and b[0].meta.get("speed") == "60 km/h",
+     "the same meta-file in UTF-8 gives the speed", err)
+
 t.done()
