@@ -1450,6 +1450,10 @@ main(int argc, char **argv)
 			cli_bad_option(argv, c);
 		}
 	}
+	if (o.ropts.decimal != 0 && o.ropts.decimal == o.ropts.delimiter)
+		cli_usage_error("--delimiter %c and --decimal %c: the delimiter "
+		    "cannot be the decimal mark too", o.ropts.delimiter,
+		    o.ropts.decimal);
 	argc -= optind;
 	argv += optind;
 	/* Without --nperseg the segment follows each file's rate (segment):

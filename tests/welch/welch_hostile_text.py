@@ -151,4 +151,13 @@ st, b, err = welch(["--meta-file", m8, f8])
 t.ok(st == 0 and len(b) == 1 and b[0].meta.get("speed") == "60 km/h",
      "the same meta-file in UTF-8 gives the speed", err)
 
+# 5. --delimiter , --decimal , contradict each other: a usage error.
+fc = write("comma.csv", "time,a\n" + "".join("%.3f,%.5f\n" % (i / 1000, x[i, 0])
+                                            for i in range(n)))
+refused("--delimiter , --decimal ,", ["--delimiter", ",", "--decimal", ",", fc],
+        2, ["railwelch: --delimiter , and --decimal ,: the delimiter cannot "
+            "be the decimal mark too"])
+st, b, err = welch(["--delimiter", ",", "--decimal", ".", fc])
+t.ok(st == 0 and len(b) == 1, "--delimiter , --decimal . reads", err)
+
 t.done()
