@@ -154,6 +154,29 @@ last_line_nul(rail_text *t, size_t n)
 	return c != '\n' && c != EOF;
 }
 
+/* Whether the n bytes at s hold a CR that ends a line: one followed by
+ * a byte other than CR (CRs at the end, "\r\r\n", are left as before). */
+static int
+bare_cr(const char *s, size_t n)
+{
+	const char *p;
+
+	while ((p = memchr(s, '\r', n)) != NULL) {
+		n -= (size_t)(p - s) + 1;
+		s = p + 1;
+		if (n > 0 && *s != '\r')
+			return 1;
+	}
+	return 0;
+}
+
+static int
+mixed_ends(rail_text *t)
+{
+	return rail_fail("line %ld: its line ends are mixed (LF, then CR "
+	    "only): make them one kind (tr '\\r' '\\n')", t->lineno);
+}
+
 /*
  * Next line into t->line without its end of line (LF, CRLF, or, when
  * t->cr, CR alone as old Mac software ends lines): 1, 0 at EOF, or -1 (a
@@ -183,10 +206,12 @@ read_line(rail_text *t)
 		return rail_fail("line %ld: a NUL byte at byte %zu of the line "
 		    "(not a text table)", t->lineno, n + 1);
 	else if (!feof(t->f))
-		return rail_fail("line %ld: longer than %u bytes", t->lineno,
-		    RAIL_TEXT_MAX_LINE);
+		return bare_cr(t->line, n) ? mixed_ends(t) : rail_fail("line "
+		    "%ld: longer than %u bytes", t->lineno, RAIL_TEXT_MAX_LINE);
 	if (n > 0 && t->line[n - 1] == '\r')
 		t->line[--n] = '\0';
+	if (bare_cr(t->line, n))
+		return mixed_ends(t);
 	return line_read(t, n);
 }
 

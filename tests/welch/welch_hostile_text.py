@@ -160,4 +160,21 @@ refused("--delimiter , --decimal ,", ["--delimiter", ",", "--decimal", ",", fc],
 st, b, err = welch(["--delimiter", ",", "--decimal", ".", fc])
 t.ok(st == 0 and len(b) == 1, "--delimiter , --decimal . reads", err)
 
+# 7. An LF header over CR-only data (a file edited on two systems): said
+# to be mixed line ends, whether the CR-only part is longer than a line
+# may be (1 MiB) or not.
+for rows_n in (n, 200000):
+    body = "".join("%.3f,%.5f\r" % (i / 1000, x[i % n, 0]) for i in range(rows_n))
+    f = write("mixed.csv", "time,a\n" + body)
+    refused("LF header, %d CR-only rows (%d bytes)" % (rows_n, len(body)), [f], 1,
+            ["line 2: its line ends are mixed (LF, then CR only)"])
+f = write("cr.csv", "time,a\r" + "".join("%.3f,%.5f\r" % (i / 1000, x[i, 0])
+                                         for i in range(n)))
+st, b, err = welch([f])
+ok = st == 0 and len(b) == 1 and b[0].meta.get("fs_hz") == "1000"
+t.ok(ok, "CR-only line ends throughout read", err)
+if ok:
+    fr, p = signal.welch(x[:, 0], fs=1000, nperseg=2048)
+    t.close(b[0].col("psd"), p, 1e-9, "CR-only: scipy's PSD")
+
 t.done()
