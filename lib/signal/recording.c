@@ -81,6 +81,39 @@ is_text(const unsigned char *b, size_t n)
 	return 1;
 }
 
+/*
+ * Whether the n bytes at b are text but for a few NUL bytes (one in 64 at
+ * most; nine in ten of the others ASCII, so that binary data is not taken
+ * for text): a text table with a NUL byte in its first SNIFF bytes, as
+ * the text reader reports one further on.  0, or -1 with that message.
+ */
+static int
+text_nul(const unsigned char *b, size_t n)
+{
+	size_t i, ascii = 0, nul = 0, at = n, start = 0;
+	long line = 1;
+	int lf = memchr(b, '\n', n) != NULL;
+
+	for (i = 0; i < n; i++) {
+		if (b[i] == '\0') {
+			if (nul++ == 0)
+				at = i;
+			continue;
+		}
+		if (!is_text(b + i, 1))
+			return 0;
+		ascii += b[i] < 0x80;
+		if (at == n && (b[i] == '\n' || (!lf && b[i] == '\r'))) {
+			line++;
+			start = i + 1;
+		}
+	}
+	if (nul == 0 || 64 * nul > n || 10 * ascii < 9 * (n - nul))
+		return 0;
+	return rail_fail("line %ld: a NUL byte at byte %zu of the line (not a "
+	    "text table)", line, at - start + 1);
+}
+
 /* ---- text (lib/signal/textread.c) ---- */
 
 static int
@@ -217,9 +250,11 @@ sound_open(rail_recording *r, const unsigned char *head, size_t n)
 		return -1;
 	memset(&r->info, 0, sizeof r->info);
 	r->sf = sf_open_virtual(&rail_sndio_virtual, SFM_READ, &r->info, &r->io);
-	if (r->sf == NULL)
+	if (r->sf == NULL && text_nul(head, n) == 0)
 		return rail_fail("not a sound file or a text table "
 		    "(libsndfile: %s)", sf_strerror(NULL));
+	if (r->sf == NULL)
+		return -1;
 	if ((codec = lossy(r->info.format)) != NULL)
 		return rail_fail("%s audio is lossy, not a measurement "
 		    "format: convert the recording to WAV or FLAC", codec);
@@ -259,7 +294,8 @@ open_stdin(rail_recording *r, const rail_recording_opts *o)
 		return rail_fail("%s", RAIL_UTF16_MSG);
 	if (!is_text(sp.head, sp.nhead) &&
 	    !rail_spool_sound_magic(sp.head, sp.nhead, &name))
-		return rail_fail("not a sound file or a text table (its first "
+		return text_nul(sp.head, sp.nhead) < 0 ? -1 :
+		    rail_fail("not a sound file or a text table (its first "
 		    "bytes are not those of a sound format; from stdin only "
 		    "formats with a signature are read)");
 	if (rail_spool_finish(&sp, o->stdin_max, &r->fd, r->sha) < 0)

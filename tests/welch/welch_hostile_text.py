@@ -22,7 +22,9 @@ def path(name):
 
 
 def write(name, text, mode="w", **kw):
-    with open(path(name), mode, newline="", **kw) as f:
+    if "b" not in mode:
+        kw["newline"] = ""
+    with open(path(name), mode, **kw) as f:
         f.write(text)
     return path(name)
 
@@ -176,5 +178,22 @@ t.ok(ok, "CR-only line ends throughout read", err)
 if ok:
     fr, p = signal.welch(x[:, 0], fs=1000, nperseg=2048)
     t.close(b[0].col("psd"), p, 1e-9, "CR-only: scipy's PSD")
+
+# 4. A NUL byte in the first 4 KiB of a text table is reported with its
+# line and byte, as one further on is, from a file and from stdin.
+tab = ("time,a\n" + "".join("%.3f,%.5f\n" % (i / 1000, x[i, 0])
+                            for i in range(n))).encode()
+for at in (0, 3, 1500, 4000, 30000):
+    off = tab.index(b"\n", at) + 3 if at else 3
+    b_ = bytearray(tab)
+    b_[off] = 0
+    line = b_[:off].count(b"\n") + 1
+    byte = off - (b_.rfind(b"\n", 0, off) + 1) + 1
+    f = write("nul.csv", bytes(b_), mode="wb")
+    msg = "line %d: a NUL byte at byte %d of the line (not a text table)" % (
+        line, byte)
+    refused("a NUL byte at offset %d" % off, [f], 1, [msg])
+    refused("a NUL byte at offset %d, on stdin" % off, ["-"], 1,
+            ["stdin: " + msg], input=bytes(b_))
 
 t.done()
