@@ -26,6 +26,7 @@
  *     (choose_time_column); its unit from the header ("Time [ms]",
  *     "time_ms") or the units row; s, ms, us (µs) or ns, anything else
  *     refused.  Times are read from the first row's exactly (split_time).
+ * Cells are quoted as RFC 4180 says (split), on one line.
  * Data rows are then split in place and parsed cell by cell; a cell that
  * is not a number reads as NaN and the first one of each channel is kept
  * with its line, so that only its channel is lost.
