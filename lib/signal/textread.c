@@ -30,6 +30,7 @@
  *     are in ms, us or ns by their size (epoch_unit).  Times are read
  *     from the first row's exactly (split_time); epoch times keep their
  *     first as an ISO origin (epoch_origin).
+ * Cells are quoted as RFC 4180 says (split), on one line.
  * Data rows are then split in place and parsed cell by cell; a cell that
  * is not a number reads as NaN and the first one of each channel is kept
  * with its line, so that only its channel is lost.
@@ -91,6 +92,9 @@ struct rail_text {
 	int64_t row, watch;
 	double fs;
 	double pre_fs, pre_unc;	/* the preamble's rate (0: none) */
+	long pre_line;		/* its line */
+	char pre_two[200];	/* a second rate that disagrees with it */
+	char pre_bad[200];	/* a rate stated not positive or too high */
 	char pre_amb[64];	/* its number when it reads two ways */
 	char **pu;		/* the preamble's units (npu cells) */
 	int npu;
@@ -160,6 +164,29 @@ last_line_nul(rail_text *t, size_t n)
 	return c != '\n' && c != EOF;
 }
 
+/* Whether the n bytes at s hold a CR that ends a line: one followed by
+ * a byte other than CR (CRs at the end, "\r\r\n", are left as before). */
+static int
+bare_cr(const char *s, size_t n)
+{
+	const char *p;
+
+	while ((p = memchr(s, '\r', n)) != NULL) {
+		n -= (size_t)(p - s) + 1;
+		s = p + 1;
+		if (n > 0 && *s != '\r')
+			return 1;
+	}
+	return 0;
+}
+
+static int
+mixed_ends(rail_text *t)
+{
+	return rail_fail("line %ld: its line ends are mixed (LF, then CR "
+	    "only): make them one kind (tr '\\r' '\\n')", t->lineno);
+}
+
 /*
  * Next line into t->line without its end of line (LF, CRLF, or, when
  * t->cr, CR alone as old Mac software ends lines): 1, 0 at EOF, or -1 (a
@@ -189,10 +216,12 @@ read_line(rail_text *t)
 		return rail_fail("line %ld: a NUL byte at byte %zu of the line "
 		    "(not a text table)", t->lineno, n + 1);
 	else if (!feof(t->f))
-		return rail_fail("line %ld: longer than %u bytes", t->lineno,
-		    RAIL_TEXT_MAX_LINE);
+		return bare_cr(t->line, n) ? mixed_ends(t) : rail_fail("line "
+		    "%ld: longer than %u bytes", t->lineno, RAIL_TEXT_MAX_LINE);
 	if (n > 0 && t->line[n - 1] == '\r')
 		t->line[--n] = '\0';
+	if (bare_cr(t->line, n))
+		return mixed_ends(t);
 	return line_read(t, n);
 }
 
@@ -219,12 +248,18 @@ blank_or_comment(const char *s)
 	return *s == '\0' || *s == '#';
 }
 
-/* Split s in place into at most max fields; the count, or -1 if more. */
+/*
+ * Split s in place into at most max fields; the count, -1 if more, or -2
+ * when a quoted cell is not closed by the end of the line.  Cells are
+ * quoted as RFC 4180 says, except with blanks as the delimiter: a cell
+ * that begins with '"' (after blanks) runs to the next '"' not doubled,
+ * delimiters in it included; it is kept with its quotes (unquote).
+ */
 static int
 split(char *s, char delim, char **fld, int max)
 {
 	int n = 0;
-	char *p = s, *e;
+	char *p = s, *e, *q;
 
 	if (delim == ' ') {
 		for (;;) {
@@ -245,6 +280,14 @@ split(char *s, char delim, char **fld, int max)
 		if (n == max)
 			return -1;
 		fld[n++] = p;
+		for (q = p; *q == ' ' || (*q == '\t' && delim != '\t'); q++)
+			;
+		if (*q == '"') {
+			for (q++; *q != '"' || q[1] == '"'; q += 1 + (*q == '"'))
+				if (*q == '\0')
+					return -2;
+			p = q + 1;
+		}
 		e = strchr(p, delim);
 		if (e != NULL)
 			*e = '\0';
@@ -260,17 +303,33 @@ split(char *s, char delim, char **fld, int max)
 	}
 }
 
-/* A cell without the double quotes around it (in place). */
+static int
+open_quote(long lineno)
+{
+	return rail_fail("line %ld: a quoted cell is not closed by the end of "
+	    "the line (a cell cannot hold a line break)", lineno);
+}
+
+/* A cell without the double quotes around it, a doubled quote in it read
+ * as one (in place). */
 static char *
 unquote(char *s)
 {
 	size_t n;
+	char *p, *q;
 
 	if (*s != '"')
 		return s;
 	n = strlen(s);
-	if (n >= 2 && s[n - 1] == '"')
-		s[n - 1] = '\0';
+	if (n < 2 || s[n - 1] != '"')
+		return s + 1;
+	s[n - 1] = '\0';
+	for (p = q = s + 1; *p != '\0'; p++) {
+		if (*p == '"' && p[1] == '"')
+			p++;
+		*q++ = *p;
+	}
+	*q = '\0';
 	return s + 1;
 }
 
@@ -487,6 +546,10 @@ shape_of(const char *s, char delim, char dec, char *scratch, char **fld)
 
 	strcpy(scratch, s);
 	sh.n = split(scratch, delim, fld, MAX_COLS);
+	if (sh.n == -2) {
+		sh.n = 0;	/* an open quote: no row (refused later) */
+		return sh;
+	}
 	if (sh.n < 0) {
 		sh.n = MAX_COLS + 1;
 		return sh;
@@ -960,7 +1023,8 @@ pre_unit_after(const char *p, char *u, size_t size)
  * A rate stated in a preamble line (low: pre_copy), in Hz: 1 with *fs
  * and the rate's uncertainty *unc (from an interval, half a unit of its
  * last digit), 0 when it states none, -1 when its number reads two ways
- * (pre_number; the text in amb).  A rate: "Abtastrate: 51200 Hz",
+ * (pre_number; the text in amb), -2 when the rate *fs it states is not
+ * positive or above RAIL_RATE_MAX.  A rate: "Abtastrate: 51200 Hz",
  * "Sample rate;25,6;kHz", "Fréquence d'échantillonnage : 10 kHz"; an
  * interval: "Abtastzeit: 0,1 ms", "Sampling interval: 1e-4 s",
  * "Période d'échantillonnage : 0,1 ms", "Delta_X\t1.000000E-4" (LabVIEW).
@@ -997,14 +1061,16 @@ pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
 		return 0;
 	if ((r = pre_number(p, dec, delim, &v, &end, &res, amb, size)) <= 0)
 		return r;
-	if (!(v > 0))
-		return 0;
 	pre_unit_after(end, u, sizeof u);
 	if (*u == '\0' || strcmp(u, ".") == 0)
 		snprintf(u, sizeof u, "%s", bu);
 	if (ival) {
 		if (time_unit(u, &e) < 0)
 			return 0;
+		if (!(v > 0)) {
+			*fs = v;
+			return -2;
+		}
 		v *= pow(10, e);
 		/* Half a unit of the interval's last printed digit. */
 		*unc = 0.5 * pow(10, res + e) / (v * v);
@@ -1019,11 +1085,15 @@ pre_rate(const char *low, char dec, char delim, double *fs, double *unc,
 		k = 1;
 	else if (strcmp(u, "khz") == 0 || strcmp(u, "ks/s") == 0)
 		k = 1e3;
+	else if (strcmp(u, "mhz") == 0 || strcmp(u, "ms/s") == 0)
+		k = 1e6;
+	else if (strcmp(u, "ghz") == 0 || strcmp(u, "gs/s") == 0)
+		k = 1e9;
 	else
 		return 0;
 	*fs = v * k;
 	*unc = 0;
-	return 1;
+	return v > 0 && *fs <= RAIL_RATE_MAX ? 1 : -2;
 }
 
 /*
@@ -1065,17 +1135,50 @@ pre_units(char *orig, const char *low, char delim, char **fld, int max)
 }
 
 /*
- * The preamble's lines sl[0..n-1]: the first rate or interval stated
- * (pre_rate) into t->pre_fs, t->pre_unc (or its number into t->pre_amb
- * when it reads two ways), the first unit stated (pre_units) into t->pu.
- * 0, or -1 when out of memory.
+ * The rate stated by preamble line sl (pre_rate of its copy low) against
+ * the first one stated: the first into t->pre_fs, t->pre_unc, t->pre_line
+ * (or its number into t->pre_amb when it reads two ways, or a message
+ * into t->pre_bad when not positive or too high), a later one that
+ * disagrees with it into t->pre_two.
+ */
+static void
+pre_rate_line(rail_text *t, const struct sline *sl, const char *low)
+{
+	char amb[sizeof t->pre_amb];
+	double fs = 0, unc = 0;
+	int r, first = t->pre_fs == 0 && t->pre_amb[0] == '\0' &&
+	    t->pre_bad[0] == '\0';
+
+	r = pre_rate(low, t->dec, t->delim, &fs, &unc, first ? t->pre_amb :
+	    amb, sizeof amb);
+	if (r == -2 && first)
+		snprintf(t->pre_bad, sizeof t->pre_bad, "line %ld: the "
+		    "preamble's rate '%.80s' is %s: give --rate", sl->lineno,
+		    sl->s, fs > 0 ? "out of range (at most 1e9 Hz)" :
+		    "not positive");
+	if (r <= 0)
+		return;
+	if (first) {
+		t->pre_fs = fs;
+		t->pre_unc = unc;
+		t->pre_line = sl->lineno;
+	} else if (t->pre_fs > 0 && t->pre_two[0] == '\0' &&
+	    fabs(fs - t->pre_fs) > unc + t->pre_unc + 1e-6 * t->pre_fs)
+		snprintf(t->pre_two, sizeof t->pre_two, "the preamble states "
+		    "two rates: line %ld %.9g Hz, line %ld %.9g Hz ('%.60s'): "
+		    "give --rate", t->pre_line, t->pre_fs, sl->lineno, fs,
+		    sl->s);
+}
+
+/*
+ * The preamble's lines sl[0..n-1]: the rates stated (pre_rate_line), the
+ * first unit stated (pre_units) into t->pu.  0, or -1 when out of memory.
  */
 static int
 read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
 {
 	char *low, *orig;
-	double fs, unc;
-	int i, j, r, k;
+	int i, j, k;
 
 	for (i = 0; i < n; i++) {
 		if ((low = pre_copy(sl[i].s, 1)) == NULL ||
@@ -1083,14 +1186,7 @@ read_preamble(rail_text *t, const struct sline *sl, int n, char **fld)
 			free(low);
 			return -1;
 		}
-		if (t->pre_fs == 0 && t->pre_amb[0] == '\0') {
-			r = pre_rate(low, t->dec, t->delim, &fs, &unc,
-			    t->pre_amb, sizeof t->pre_amb);
-			if (r > 0) {
-				t->pre_fs = fs;
-				t->pre_unc = unc;
-			}
-		}
+		pre_rate_line(t, &sl[i], low);
 		if (t->pu == NULL && (k = pre_units(orig, low, t->delim, fld,
 		    MAX_COLS)) > 0) {
 			if ((t->pu = rail_calloc((size_t)k, sizeof *t->pu)) ==
@@ -1429,7 +1525,7 @@ too_wide(struct sline *sl, int ns, char *scratch, char **fld)
 	for (i = 0; i < ns; i++)
 		for (k = 0; k < 4; k++) {
 			strcpy(scratch, sl[i].s);
-			if (split(scratch, delims[k], fld, MAX_COLS) < 0)
+			if (split(scratch, delims[k], fld, MAX_COLS) == -1)
 				return i;
 		}
 	return -1;
@@ -1787,6 +1883,15 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    shape_of(sl[first - 2].s, delim, dec, scratch, fld).n != width,
 	    scratch, fld))
 		first--;
+	/* A header line with an open quote is refused, not taken for a
+	 * preamble line. */
+	if (first >= 1 && !preamble_line(sl[first - 1].s)) {
+		strcpy(scratch, sl[first - 1].s);
+		if (split(scratch, delim, fld, MAX_COLS) == -2) {
+			open_quote(sl[first - 1].lineno);
+			goto fail;
+		}
+	}
 	/* Header and units row. */
 	lead = lead_empty_column(sl, ns, first, delim, dec, width, scratch,
 	    fld);
@@ -1890,6 +1995,10 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	t->data_off = off;
 	if (rail_text_rewind(t, 0) < 0)
 		goto fail;
+	if (t->pre_two[0] != '\0' && !(o->rate > 0)) {
+		rail_fail("%s", t->pre_two);
+		goto fail;
+	}
 	if (t->tcol >= 0) {
 		if (measure_rate(t, &col_fs, &unc) < 0 || rail_text_rewind(t, 0) < 0)
 			goto fail;
@@ -1904,6 +2013,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		rail_fail("the preamble's rate '%s' reads two ways (',' as a "
 		    "decimal comma or as a thousands separator): give --rate",
 		    t->pre_amb);
+		goto fail;
+	} else if (t->pre_bad[0] != '\0' && !(o->rate > 0)) {
+		rail_fail("%s", t->pre_bad);
 		goto fail;
 	} else
 		t->fs = pre_fs;
@@ -2264,6 +2376,8 @@ rail_text_next(rail_text *t, double *out)
 	} while (blank_or_comment(t->line));
 	n = split(t->line, t->delim, fld, t->ncols);
 	if (n != t->ncols) {
+		if (n == -2)
+			return open_quote(t->lineno);
 		if (n < 0)
 			return rail_fail("line %ld: more than %d cells", t->lineno,
 			    t->ncols);
