@@ -55,8 +55,10 @@ bsearch_has(const struct strv *sv, const char *s)
 }
 
 /* Files under STORE.d (but its dot files: .lock, .reclock, .tmp) that no
- * record names, added to out; known is sorted. */
-static void
+ * record names, added to out; known is sorted.  -1 when memory runs out
+ * (a file left out of out would be a stray never told, one put in
+ * wrongly a linked file called a stray). */
+static int
 orphans(const char *dir, const char *rel, const struct strv *known,
     struct strv *out)
 {
@@ -64,12 +66,15 @@ orphans(const char *dir, const char *rel, const struct strv *known,
 	    rel) : rail_strdup(dir);
 	DIR *d;
 	struct dirent *e;
+	int rc = 0;
 
-	if (path == NULL || (d = opendir(path)) == NULL) {
+	if (path == NULL)
+		return -1;
+	if ((d = opendir(path)) == NULL) {
 		free(path);
-		return;
+		return 0;
 	}
-	while ((e = readdir(d)) != NULL) {
+	while (rc == 0 && (e = readdir(d)) != NULL) {
 		char *sub, *full;
 		struct stat st;
 
@@ -78,17 +83,20 @@ orphans(const char *dir, const char *rel, const struct strv *known,
 		sub = *rel ? rail_store_strfmt("%s/%s", rel, e->d_name) :
 		    rail_strdup(e->d_name);
 		full = sub ? rail_store_strfmt("%s/%s", dir, sub) : NULL;
-		if (full != NULL && lstat(full, &st) == 0) {
+		if (full == NULL)
+			rc = -1;
+		else if (lstat(full, &st) == 0) {
 			if (S_ISDIR(st.st_mode))
-				orphans(dir, sub, known, out);
+				rc = orphans(dir, sub, known, out);
 			else if (!bsearch_has(known, sub))
-				rail_store_strv_add(out, sub);
+				rc = rail_store_strv_add(out, sub);
 		}
 		free(full);
 		free(sub);
 	}
 	closedir(d);
 	free(path);
+	return rc;
 }
 
 /* The record files the index names now, sorted (relative to STORE.d). */
@@ -108,8 +116,12 @@ known_files(const char *store, struct strv *known)
 	for (i = 0; i < recs.n; i++) {
 		char *rel = rail_store_record_relpath(recs.v[i]);
 
-		if (rel != NULL)
-			rail_store_strv_add(known, rel);
+		if (rel == NULL || rail_store_strv_add(known, rel) < 0) {
+			free(rel);
+			rail_store_strv_free(&recs);
+			rail_store_end_read(&c);
+			return -1;
+		}
 		free(rel);
 	}
 	rail_store_strv_free(&recs);
@@ -143,50 +155,84 @@ lock_shared(int fd)
 }
 
 /*
+ * Why the candidates could not be looked at again under the lock, in the
+ * note each of them gets: the lock file would not open, the lock was not
+ * given within LOCK_WAIT_S, or the index would not read again.
+ */
+static char *
+unsure_note(const char *why)
+{
+	return rail_store_strfmt("file not in the index (left by an "
+	    "interrupted writer, or one at work: %s; harmless)", why);
+}
+
+/*
  * The candidates (files no record named when the records were read)
  * looked at again under the store's lock, shared: a writer links what it
  * renames into place before it lets the lock go, so what the index still
  * does not name then is a dead writer's.  Without the lock (a store one
- * may read but not lock), the old look is all there is, and is said so.
+ * may read but not lock), the old look is all there is, and is said so,
+ * with the reason.  -1 when memory runs out.
  */
-static void
+static int
 strays(const struct chk *k, const struct spath *sp, struct strv *cand)
 {
 	struct strv known = { 0 }, now = { 0 };
-	char *lock = rail_store_strfmt("%s/.lock", sp->dir);
-	int fd = lock ? open(lock, O_RDONLY | O_NOFOLLOW | O_CLOEXEC) : -1;
-	int locked = 0;
+	char *lock = rail_store_strfmt("%s/.lock", sp->dir), *note = NULL;
+	int fd, err = 0, rc = 0, unsure = 1;
 	size_t i;
 
+	if (lock == NULL)
+		return -1;
+	fd = open(lock, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+	err = errno;
 	free(lock);
-	locked = fd >= 0 && lock_shared(fd);
-	if (locked && known_files(sp->name, &known) == 0) {
+	if (fd < 0) {
+		char why[300];
+
+		snprintf(why, sizeof why, "the store's lock file .lock could "
+		    "not be opened: %s", strerror(err));
+		note = unsure_note(why);
+	} else if (!lock_shared(fd))
+		note = unsure_note("the store's lock could not be taken "
+		    "within 10 s");
+	else if (known_files(sp->name, &known) < 0) {
+		char why[512];
+
+		snprintf(why, sizeof why, "the index could not be read "
+		    "again under the store's lock: %s", rail_error());
+		note = unsure_note(why);
+	} else {
 		/* Still there, and still not linked. */
-		for (i = 0; i < cand->n; i++) {
+		unsure = 0;
+		for (i = 0; rc == 0 && i < cand->n; i++) {
 			char *full = rail_store_strfmt("%s/%s", sp->dir,
 			    cand->v[i]);
 
-			if (full != NULL && access(full, F_OK) == 0 &&
+			if (full == NULL)
+				rc = -1;
+			else if (access(full, F_OK) == 0 &&
 			    !bsearch_has(&known, cand->v[i]))
-				rail_store_strv_add(&now, cand->v[i]);
+				rc = rail_store_strv_add(&now, cand->v[i]);
 			free(full);
 		}
-	} else {
-		locked = 0;
-		for (i = 0; i < cand->n; i++)
-			rail_store_strv_add(&now, cand->v[i]);
 	}
 	if (fd >= 0)
 		close(fd);	/* the lock with it */
-	for (i = 0; i < now.n; i++)
-		say(k, RAIL_CHECK_STRAY, now.v[i], locked ?
+	if (unsure && note == NULL)
+		rc = -1;	/* out of memory for the note */
+	for (i = 0; rc == 0 && unsure && i < cand->n; i++)
+		rc = rail_store_strv_add(&now, cand->v[i]);
+	for (i = 0; rc == 0 && i < now.n; i++)
+		say(k, RAIL_CHECK_STRAY, now.v[i], unsure ? note :
 		    "file not in the index (left by an interrupted writer; "
-		    "harmless)" : "file not in the index (left by an "
-		    "interrupted writer, or one at work: the store's lock "
-		    "could not be taken within 10 s; harmless)");
+		    "harmless)");
+	free(note);
 	rail_store_strv_free(&known);
 	rail_store_strv_free(&now);
-	rail_error_clear();
+	if (rc == 0)
+		rail_error_clear();
+	return rc;
 }
 
 /* What a record file in .tmp holds: its record's source and channel. */
@@ -223,9 +269,9 @@ tmp_what(const char *path)
  * at once, and held while they are read, so that no writer starts
  * meanwhile): records that a writer wrote and died before storing, for
  * example railwelch -o when the tool it fed left.  With a writer at work
- * they may be its own: one note says so.
+ * they may be its own: one note says so.  -1 when memory runs out.
  */
-static void
+static int
 tmp_left(const struct chk *k, const struct spath *sp)
 {
 	int fd = open(sp->tmp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
@@ -234,22 +280,28 @@ tmp_left(const struct chk *k, const struct spath *sp)
 	struct stat st;
 	DIR *d;
 	size_t i;
+	int rc = 0;
 
 	if (fd < 0)
-		return;
+		return 0;
 	if (flock(fd, LOCK_EX | LOCK_NB) < 0) {
 		close(fd);
 		k->n->busy = 1;
 		say(k, RAIL_CHECK_BUSY, ".tmp", "a writer is at work: the "
 		    "records it has not stored yet are not counted");
-		return;
+		return 0;
 	}
 	if ((d = opendir(sp->tmp)) != NULL) {
-		while ((e = readdir(d)) != NULL)
+		while (rc == 0 && (e = readdir(d)) != NULL)
 			if (e->d_name[0] != '.' && fstatat(fd, e->d_name, &st,
 			    AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(st.st_mode))
-				rail_store_strv_add(&files, e->d_name);
+				rc = rail_store_strv_add(&files, e->d_name);
 		closedir(d);
+	}
+	if (rc < 0) {
+		close(fd);
+		rail_store_strv_free(&files);
+		return -1;
 	}
 	if (files.n > 0)
 		qsort(files.v, files.n, sizeof *files.v, rail_store_cmpstr);
@@ -272,6 +324,7 @@ tmp_left(const struct chk *k, const struct spath *sp)
 	}
 	close(fd);
 	rail_store_strv_free(&files);
+	return 0;
 }
 
 /* The three tables of a processed record (rail_store_derivation). */
@@ -474,10 +527,13 @@ rail_store_check_complete(const char *store, const char *const *inputs,
 		unsigned has;
 
 		/* The file a link names is never a stray, even damaged. */
-		if ((rel = rail_store_record_relpath(recs.v[i])) != NULL) {
-			rail_store_strv_add(&known, rel);
+		if ((rel = rail_store_record_relpath(recs.v[i])) == NULL ||
+		    rail_store_strv_add(&known, rel) < 0) {
 			free(rel);
+			rc = -1;
+			break;
 		}
+		free(rel);
 		if ((r = rail_store_load_record_bare(c.fid, &c.sp, c.layout,
 		    recs.v[i])) == NULL) {
 			say(&k, RAIL_CHECK_DAMAGED, recs.v[i], rail_error());
@@ -505,10 +561,10 @@ rail_store_check_complete(const char *store, const char *const *inputs,
 		if (known.n > 0)
 			qsort(known.v, known.n, sizeof *known.v,
 			    rail_store_cmpstr);
-		orphans(c.sp.dir, "", &known, &cand);
-		if (cand.n > 0)
-			strays(&k, &c.sp, &cand);
-		tmp_left(&k, &c.sp);
+		if (orphans(c.sp.dir, "", &known, &cand) < 0 ||
+		    (cand.n > 0 && strays(&k, &c.sp, &cand) < 0) ||
+		    tmp_left(&k, &c.sp) < 0)
+			rc = -1;
 	}
 	if (rc == 0 && ninputs > 0) {
 		if (s.n > 0)

@@ -12,6 +12,8 @@ by their locks (issues 22, 23 item 11, 26 item 16).
 3. A writer at work (railwelch -o blocked on a FIFO) has its record's file
    in .tmp: check says a writer is at work; once it is killed (kill -9),
    check names that record as written but never stored.
+4. What check could not look at again under the lock says why (no .lock);
+   memory that runs out while it lists the linked files is an error.
 The expected sets come from how the campaign was made, the store's state
 from h5py and the folder itself."""
 
@@ -215,4 +217,47 @@ p = run(["railstore", "check", "--inputs", "-", "c.h5"],
         input="runs/b.wav\n")
 t.ok(p.returncode == 1 and p.stdout == b"runs/b.wav\n",
      "--inputs: that recording has no record", p.stderr)
+
+# --- 4. what check could not tell, and why ------------------------------
+# A store copied without its dot files has no .lock: the note says that
+# the lock file would not open, not that a writer kept the lock.
+shutil.copy("c.h5.d/runs/a/ch1.h5", "c.h5.d/runs/y.h5")
+os.rename("c.h5.d/.lock", "c.h5.d/.lock.away")
+t0 = time.time()
+p = run(["railstore", "check", "c.h5"])
+took = time.time() - t0
+os.rename("c.h5.d/.lock.away", "c.h5.d/.lock")
+t.ok(p.returncode == 0 and took < 5 * slow and
+     b"runs/y.h5: note: file not in the index (left by an interrupted "
+     b"writer, or one at work: the store's lock file .lock could not be "
+     b"opened: No such file or directory; harmless)" in p.stderr and
+     b"within 10 s" not in p.stderr,
+     "no .lock: said so at once (%.1f s), not as a lock held" % took,
+     p.stderr)
+os.remove("c.h5.d/runs/y.h5")
+# Memory that runs out while the linked files are listed (strdup of one
+# linked file's path fails, by a preloaded shim, on its 1st, 3rd, ... call:
+# the lists of linked files, read twice, lose it, the list of candidates
+# keeps it) is an error, exit 1: that file is never called a stray.
+with open("shim.c", "w") as fh:
+    fh.write("#include <errno.h>\n#include <stdlib.h>\n#include <string.h>\n"
+             "static int calls;\n"
+             "char *strdup(const char *s) {\n"
+             "  const char *f = getenv(\"SHIM_FAIL_STRDUP\");\n"
+             "  size_t n = strlen(s) + 1; char *p;\n"
+             "  if (f != NULL && strcmp(s, f) == 0 && calls++ % 2 == 0) {\n"
+             "    errno = ENOMEM; return NULL; }\n"
+             "  if ((p = malloc(n)) != NULL) memcpy(p, s, n);\n"
+             "  return p; }\n")
+subprocess.run([os.environ.get("RAIL_CC", "cc"), "-shared", "-fPIC", "-o",
+                "shim.so", "shim.c"], check=True)
+env = dict(os.environ, LD_PRELOAD=os.path.abspath("shim.so"),
+           SHIM_FAIL_STRDUP="runs/a/ch1.h5")
+env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + \
+    ":verify_asan_link_order=0"
+p = run(["railstore", "check", "c.h5"], env=env)
+t.ok(p.returncode == 1 and b"out of memory" in p.stderr and
+     b"ch1.h5" not in p.stderr and b"not in the index" not in p.stderr,
+     "out of memory listing the linked files: exit 1, no stray claimed",
+     (p.returncode, p.stderr))
 t.done()
