@@ -84,18 +84,6 @@ one_block(const char *name, const rail_block *in, void *arg)
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
-	/* A record is fitted once, and is one block. */
-	switch (rail_blockset_add(seen, in)) {
-	case 1:
-		cli_warn(name, "record %s: its peaks block is given twice: "
-		    "counted once", rail_block_record(in));
-		return 0;
-	case 2:
-		nconflicts++;
-		return -1;
-	case -1:
-		return -1;
-	}
 	if (rail_block_rows_distinct(in, "freq_hz") < 0)
 		return -1;
 	memset(&R, 0, sizeof R);
@@ -121,6 +109,20 @@ one_block(const char *name, const rail_block *in, void *arg)
 		if (!(v > 0) || !isfinite(v))
 			return rail_fail("freq_sd_hz is %g at row %zu: not a "
 			    "positive, finite uncertainty", v, i + 1);
+	}
+	/* A record is fitted once, and is one block: a valid one (one
+	 * refused above is not in the set, so that the record's corrected
+	 * block is taken). */
+	switch (rail_blockset_add(seen, in)) {
+	case 1:
+		cli_warn(name, "record %s: its peaks block is given twice: "
+		    "counted once", rail_block_record(in));
+		return 0;
+	case 2:
+		nconflicts++;
+		return -1;
+	case -1:
+		return -1;
 	}
 	if (n > 0 && ((f = rail_calloc(n, sizeof *f)) == NULL ||
 	    (js >= 0 && (sd = rail_calloc(n, sizeof *sd)) == NULL))) {

@@ -252,9 +252,15 @@ one_block(const char *name, const rail_block *in, void *arg)
 	if (strcmp(rail_block_table(in), "peaks") != 0)
 		return rail_fail("table '%s' is not a peaks table",
 		    rail_block_table(in));
+	if (rail_block_rows_distinct(in, "freq_hz") < 0)
+		return -1;
+	if (rail_block_speed(in, opt.m.speed, &speed) < 0 ||
+	    rail_block_band(in, opt.m.band_lo, opt.m.band_hi, &lo, &hi) < 0)
+		return -1;
 	/* A record counts once in the campaign, and is one block; without
 	 * --summary another block of a name is matched too (nothing is
-	 * lost) and said. */
+	 * lost) and said.  Only a valid block is in the set: one refused
+	 * above leaves the place to its record's corrected block. */
 	switch (rail_blockset_add(seen, in)) {
 	case 1:
 		cli_warn(name, "record %s: its peaks block is given twice: "
@@ -271,11 +277,6 @@ one_block(const char *name, const rail_block *in, void *arg)
 	case -1:
 		return -1;
 	}
-	if (rail_block_rows_distinct(in, "freq_hz") < 0)
-		return -1;
-	if (rail_block_speed(in, opt.m.speed, &speed) < 0 ||
-	    rail_block_band(in, opt.m.band_lo, opt.m.band_hi, &lo, &hi) < 0)
-		return -1;
 	df = rail_block_df(in);
 	if (predictions(speed, lo, hi, df) < 0)
 		return -1;

@@ -105,10 +105,12 @@ rail_report_add(rail_report *r, rail_block *b)
 		return 0;
 	}
 	/* A block given twice counts once; another of the same name is
-	 * not taken for it. */
-	if ((again = rail_blockset_add(r->seen, b)) != 0 ||
-	    ((strcmp(t, "peaks") == 0 || strcmp(t, "matches") == 0) &&
-	    rail_block_rows_distinct(b, "freq_hz") < 0)) {
+	 * not taken for it.  A block is checked before it is in the set: one
+	 * refused leaves the place to its record's corrected block. */
+	again = 0;
+	if (((strcmp(t, "peaks") == 0 || strcmp(t, "matches") == 0) &&
+	    rail_block_rows_distinct(b, "freq_hz") < 0) ||
+	    (again = rail_blockset_add(r->seen, b)) != 0) {
 		if (again == 2)
 			r->nconflicts++;
 		else if (again == 0) {

@@ -94,6 +94,29 @@ t.ok(r.returncode == 1 and "record p2/ch1: rows 2 and 3 have the same "
      (b is None or int(b.meta["n_records"]) == 4),
      "a row given twice in a block: the block refused, rows named", err)
 
+# ... and then the record's corrected block: the corrected one is fitted
+# (the fit of the campaign once), not refused as another block of the name.
+r = run(["railfit", "--fit", "s"],
+        input="".join(blocks[:2]) + dup + "".join(blocks[2:]))
+b = (parse_stream(r.stdout) or [None])[0]
+err = r.stderr.decode()
+t.ok(r.returncode == 1 and "rows 2 and 3 have the same freq_hz" in err and
+     "two different" not in err and b is not None and b1 is not None and
+     int(b.meta["n_records"]) == 5 and interval(b) == interval(b1),
+     "a refused block, then its record's corrected one: the fit of the "
+     "campaign once (%s)" % (interval(b) if b else None,), err)
+nospeed = "".join(ln + "\n" for ln in blocks[2].splitlines()
+                  if not ln.startswith("# speed_mps"))
+r = run(["railfit", "--fit", "s"],
+        input="".join(blocks[:2]) + nospeed + "".join(blocks[2:]))
+b = (parse_stream(r.stdout) or [None])[0]
+err = r.stderr.decode()
+t.ok(r.returncode == 1 and "speed" in err and "two different" not in err
+     and b is not None and b1 is not None and
+     int(b.meta["n_records"]) == 5 and interval(b) == interval(b1),
+     "a block without a speed, then the corrected one: the fit of the "
+     "campaign once", err)
+
 # --- freq_sd_hz that is no uncertainty ---------------------------------------
 for bad in ("-0.5", "0", "nan", "inf"):
     sd = ["0.4"] * len(noisy[speeds[1]])

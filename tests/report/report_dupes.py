@@ -210,5 +210,38 @@ with tempfile.TemporaryDirectory() as d:
     t.ok(p.returncode == 1 and "record a/run/ch1: rows 1 and 2 have the "
          "same freq_hz" in err and s and s[0].meta["n_records"] == "0",
          "railmatch --summary: a block with a row given twice refused", err)
+    # ... and then the record's corrected block (the logger's file fixed
+    # and run again, appended to the stream): the corrected one is taken,
+    # not refused as another block of the name.
+    p = run(["railmatch", "--summary"], input=dup + peaks_ab)
+    err = p.stderr.decode()
+    s = [b for b in parse_stream(p.stdout) if b.table == "summary"]
+    ms = [b.record for b in parse_stream(p.stdout) if b.table == "matches"]
+    t.ok(p.returncode == 1 and "rows 1 and 2 have the same freq_hz" in err
+         and "two different" not in err and s and
+         s[0].meta["n_records"] == "2" and
+         ms == ["a/run/ch1", "b/run/ch1"],
+         "railmatch --summary: a refused block, then its record's corrected "
+         "one: the corrected one counted (2 records)", err)
+    nospeed = b"\n".join(ln for ln in raw_blocks(peaks_ab)[0].split(b"\n")
+                         if not ln.startswith(b"# speed"))
+    p = run(["railmatch", "--summary"], input=nospeed + peaks_ab)
+    err = p.stderr.decode()
+    s = [b for b in parse_stream(p.stdout) if b.table == "summary"]
+    t.ok(p.returncode == 1 and "speed" in err and "two different" not in err
+         and s and s[0].meta["n_records"] == "2",
+         "railmatch --summary: a block without a speed, then the corrected "
+         "one: the corrected one counted", err)
+    # railreport: a matches block with a row given twice, then the
+    # corrected stream: the report of the corrected stream.
+    mlines = raw_blocks(per)[0].split(b"\n")
+    row = [i for i, x in enumerate(mlines) if x and not x.startswith(b"#")][0]
+    mdup = b"\n".join(mlines[:row + 1] + mlines[row:])
+    p = run(["railreport"], input=mdup + per)
+    err = p.stderr.decode()
+    t.ok(p.returncode == 1 and "have the same freq_hz" in err and
+         "two different" not in err and p.stdout == once.stdout,
+         "railreport: a refused matches block, then the corrected one: the "
+         "report of the corrected stream", err)
 
 t.done()
