@@ -498,6 +498,14 @@ check_options(struct opts *o)
 		cli_usage_error("--speed: %g m/s: the excitation of %s needs a "
 		    "positive speed", o->speed, o->model ? "--model" :
 		    "--corrugation");
+	/* The line at V/wavelength must be below Nyquist to be sampled. */
+	if (o->corrugation && o->speed > 0 &&
+	    !(o->speed / o->corr_wavelength < o->fs / 2))
+		cli_usage_error("--corrugation: a %g m wavelength at %g m/s is "
+		    "a line at %g Hz, at or above the Nyquist frequency %g Hz "
+		    "(half of --rate): a longer wavelength, a lower speed or a "
+		    "higher rate", o->corr_wavelength, o->speed,
+		    o->speed / o->corr_wavelength, o->fs / 2);
 	/* What sound files hold. */
 	if (o->fmt != RAIL_OUT_CSV && o->fs != floor(o->fs))
 		cli_usage_error("--rate: %.17g Hz: sound files need a whole "

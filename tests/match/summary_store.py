@@ -76,4 +76,17 @@ with tempfile.TemporaryDirectory() as d:
          "one record's summary later: not stored over the store's",
          p.stderr.decode())
 
+    # A summary of no record at all (no peaks block in the input) covers
+    # none of the store's: not stored, said; and no undefined behaviour
+    # (qsort and bsearch on an empty list: a sanitizer build's runtime
+    # error on stderr).
+    p = run(["railmatch", "--summary", "-o", store], input=b"")
+    with h5py.File(store, "r") as f:
+        n = int(f["records/campaign/summary"].attrs["n_records"])
+    err = p.stderr.decode()
+    t.ok(p.returncode == 1 and n == 6 and
+         "summary: not stored: it covers 0 of the 6 records" in err and
+         "runtime error" not in err,
+         "a summary of no record: not stored over the store's, said", err)
+
 t.done()

@@ -46,7 +46,15 @@ for kmh, lam, amp in ((72.0, 0.03, 5e-6), (90.0, 0.03, 5e-6), (60.0, 0.05, 2e-6)
 for args, why in ((["--corrugation", "30mm:5um"], "needs --speed"),
                   (["--speed", "60km/h", "--corrugation", "30mm"], "at least 2"),
                   (["--speed", "60km/h", "--corrugation", "-30mm:5um"], "positive"),
-                  (["--speed", "0km/h", "--corrugation", "30mm:5um"], "positive speed")):
+                  (["--speed", "0km/h", "--corrugation", "30mm:5um"], "positive speed"),
+                  # 100 km/h over 5 mm: 5556 Hz; 36 km/h over 2 mm: 5000 Hz,
+                  # Nyquist itself at the default 10 kHz; 20 mm at 1 kHz.
+                  (["--speed", "100km/h", "--corrugation", "5mm:5um"],
+                   "line at 5555.56 Hz, at or above the Nyquist frequency 5000 Hz"),
+                  (["--speed", "36km/h", "--corrugation", "2mm:5um"],
+                   "line at 5000 Hz, at or above the Nyquist frequency 5000 Hz"),
+                  (["--rate", "1000", "--speed", "36km/h", "--corrugation",
+                    "20mm:5um"], "at or above the Nyquist frequency 500 Hz")):
     p = run(["railsynth", "-E", "float"] + args + [os.path.join(tmp, "x.wav")])
     t.ok(p.returncode == 2 and why.encode() in p.stderr,
          "railsynth %s: usage error (%s)" % (" ".join(args), why), p.stderr)
