@@ -912,23 +912,31 @@ out:
 }
 
 /*
- * The segment at sample rate fs: --nperseg, or by default the power of
- * two nearest fs / 5 Hz but at least 2048 (2048 from 7.2 to 14.5 kHz, as
- * at 10 kHz; 8192 at 44.1 to 51.2 kHz), so that bins are about 5 Hz wide
- * at any rate and no narrow resonance is smeared into 25 Hz bins.
- * --noverlap (default half the segment) and --nfft (default the segment)
- * as given.  Bins wider than 10 Hz are warned about.
+ * The default segment at sample rate fs: the power of two nearest fs / 5 Hz
+ * but at least 2048 (2048 from 7.2 to 14.5 kHz, as at 10 kHz; 8192 at 44.1
+ * to 51.2 kHz), so that bins are about 5 Hz wide at any rate and no narrow
+ * resonance is smeared into 25 Hz bins.
+ */
+static size_t
+default_nperseg(double fs)
+{
+	size_t n = 2048;
+
+	while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
+		n *= 2;
+	return n;
+}
+
+/*
+ * The segment at sample rate fs: --nperseg, or by default
+ * default_nperseg(fs).  --noverlap (default half the segment) and --nfft
+ * (default the segment) as given.  Bins wider than 10 Hz are warned about.
  */
 static int
 segment(double fs, rail_welch_opts *wo)
 {
-	size_t n = 2048;
+	size_t n = o.nperseg_set ? o.nperseg : default_nperseg(fs);
 
-	if (o.nperseg_set)
-		n = o.nperseg;
-	else
-		while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
-			n *= 2;
 	wo->nperseg = n;
 	wo->noverlap = o.noverlap_set ? o.noverlap : n / 2;
 	wo->nfft = o.nfft_set ? o.nfft : n;
@@ -946,16 +954,13 @@ static void
 coarse_bins(const char *name, double fs, size_t nperseg)
 {
 	static const char *said;
-	size_t n = 2048;
 
 	if (o.quiet || said == name || !(fs / (double)nperseg > 10))
 		return;
 	said = name;
-	while (n < ((size_t)1 << 24) && fs / 5 >= (double)n * M_SQRT2)
-		n *= 2;
 	cli_warn(name, "bins of %.3g Hz (nperseg %zu at %g Hz): a resonance a "
 	    "few bins wide loses its prominence; --nperseg %zu gives about "
-	    "5 Hz", fs / (double)nperseg, nperseg, fs, n);
+	    "5 Hz", fs / (double)nperseg, nperseg, fs, default_nperseg(fs));
 }
 
 /*
@@ -1452,16 +1457,13 @@ main(int argc, char **argv)
 	}
 	argc -= optind;
 	argv += optind;
-	/* Without --nperseg the segment follows each file's rate (segment):
-	 * at least 2048. */
-	if (!o.noverlap_set)
-		o.noverlap = o.nperseg / 2;
-	if (o.noverlap >= o.nperseg && o.nperseg_set)
+	/* Without --nperseg the segment follows each file's rate, and so do
+	 * the defaults of --noverlap and --nfft (segment): what is given is
+	 * checked here when it can be. */
+	if (o.noverlap_set && o.nperseg_set && o.noverlap >= o.nperseg)
 		cli_usage_error("--noverlap %zu must be less than --nperseg %zu",
 		    o.noverlap, o.nperseg);
-	if (!o.nfft_set)
-		o.nfft = o.nperseg;
-	if (o.nfft < o.nperseg && o.nperseg_set)
+	if (o.nfft_set && o.nperseg_set && o.nfft < o.nperseg)
 		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
 		    o.nfft, o.nperseg);
 	if (o.passage && o.passages)
