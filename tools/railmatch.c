@@ -221,13 +221,16 @@ covers_store(const char *store)
 
 	if (rail_store_records(store, &names, &n) < 0)
 		return -1;
-	qsort(covered, ncovered, sizeof *covered, name_cmp);
+	/* (covered is NULL when no record was summarised: not a list for
+	 * qsort and bsearch.) */
+	if (ncovered > 0)
+		qsort(covered, ncovered, sizeof *covered, name_cmp);
 	for (i = 0; i < n; i++) {
 		if (strcmp(names[i], "campaign") == 0)
 			continue;
 		nrec++;
-		if (bsearch(&names[i], covered, ncovered, sizeof *covered,
-		    name_cmp) == NULL && nmiss++ == 0)
+		if ((ncovered == 0 || bsearch(&names[i], covered, ncovered,
+		    sizeof *covered, name_cmp) == NULL) && nmiss++ == 0)
 			miss = names[i];
 	}
 	if (nmiss > 0)
