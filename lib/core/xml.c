@@ -31,16 +31,25 @@ rail_xml_escape(FILE *f, const char *s)
 		default:
 			/* Control characters have no place in XML 1.0; a C1
 			 * control or a bidirectional override would reorder
-			 * the page's own text after it. */
+			 * the page's own text after it; a byte that is not
+			 * UTF-8 (a file name in Latin-1) would make the whole
+			 * document not well-formed, and U+FFFE, U+FFFF are
+			 * not XML characters either. */
 			p = (const unsigned char *)s;
-			k = *p >= 0x80 ? rail_utf8_seq(p, strnlen(s, 4)) : 1;
-			if (*p < 0x20 && *s != '\t' && *s != '\n')
+			k = rail_utf8_seq(p, strnlen(s, 4));
+			if (k == 0 || (*p < 0x20 && *s != '\t' && *s != '\n'))
 				fputs("\xef\xbf\xbd", f);
-			else if (k >= 2 && rail_cp_unsafe(rail_utf8_value(p,
-			    k))) {
-				fputs("\xef\xbf\xbd", f);
-				s += k - 1;
-			} else
+			else if (k == 1)
 				fputc(*s, f);
+			else {
+				unsigned long c = rail_utf8_value(p, k);
+
+				if (rail_cp_unsafe(c) || c == 0xfffe ||
+				    c == 0xffff)
+					fputs("\xef\xbf\xbd", f);
+				else
+					fwrite(s, 1, k, f);
+				s += k - 1;
+			}
 		}
 }

@@ -41,6 +41,11 @@ test('report_bidi', python, args : files('report_bidi.py'),
   timeout : 300, depends : [tools['railreport'], tools['railstore'],
     tools['railwelch'], tools['railpeaks'], tools['railmatch'],
     tools['railsynth']])
+test('report_latin1', python, args : files('report_latin1.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 300, depends : [tools['railreport'], tools['railstore'],
+    tools['railwelch'], tools['railpeaks'], tools['railmatch'],
+    tools['railsynth']])
 test('report_dupes', python, args : files('report_dupes.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 180, depends : [tools['railreport'], tools['railwelch'],
