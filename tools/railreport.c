@@ -191,6 +191,9 @@ write_output(rail_report *rp, const char *path, const char *title)
 		cli_warn(path, "%s", rail_error());
 		return 1;
 	}
+	/* Said on the page too. */
+	if (rail_report_psd_note(rp) != NULL)
+		cli_warn(path, "%s", rail_report_psd_note(rp));
 	return 0;
 }
 

@@ -378,6 +378,12 @@ rail_figure_render(rail_figure *fig, const char *path,
 			return rail_fail("no psd table with freq_hz and psd "
 			    "columns (use -x and -y for other tables)");
 		}
+		/* One axis (an overlay, the median, the waterfall's colour
+		 * scale) shows one unit; a grid gives each record its own. */
+		if (!o->grid && rail_plot_psd_units(j.recs, j.n) < 0) {
+			free(j.recs);
+			return -1;
+		}
 	}
 	/* The whole picture is width x height; a grid's cells share it. */
 	grid_shape(o->grid ? j.n : 1, &j.nx, &j.ny);

@@ -122,6 +122,15 @@ int rail_plot_meta_num(const rail_block *b, const char *key, double *v);
 int rail_plot_note_add(rail_figure *f, size_t i, const char *fmt, ...)
     RAIL_PRINTF(3, 4);
 
+/*
+ * plot_psd.c: 0 when the PSDs of r[0..n) are in one unit, else -1 with a
+ * message that names the records of each unit: one axis in dB re 1 unit
+ * cannot show them together (a record of a file processed without
+ * --sensitivity, in V2 Hz-1, would sit 40 dB or so below the others
+ * under their label).
+ */
+int rail_plot_psd_units(const struct rec *const *r, size_t n);
+
 /* The panels, each drawn in the current subpage. */
 void rail_plot_psd_range(const struct rec *const *r, size_t n,
     const rail_plot_opts *o, struct range *g, double *ytop);

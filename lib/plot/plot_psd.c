@@ -515,6 +515,62 @@ draw_peaks(const struct rec *const *r, size_t n, const struct range *g,
 	}
 }
 
+/* The unit of a record's psd column, "" when it has none. */
+static const char *
+psd_unit(const struct rec *r)
+{
+	long j = rail_block_find_column(r->psd, "psd");
+	const char *u = j >= 0 ? rail_block_column_unit(r->psd, (size_t)j) :
+	    NULL;
+
+	return u != NULL ? u : "";
+}
+
+#define UNITS_NAMED 3	/* records named per unit, then a count */
+
+int
+rail_plot_psd_units(const struct rec *const *r, size_t n)
+{
+	char msg[900];
+	size_t i, k, len, named, count, nunits = 0;
+	const char *u;
+
+	for (i = 1; i < n; i++)
+		if (strcmp(psd_unit(r[i]), psd_unit(r[0])) != 0)
+			break;
+	if (i >= n)
+		return 0;
+	len = (size_t)snprintf(msg, sizeof msg, "records of different PSD "
+	    "units, not drawn on one axis:");
+	/* Each unit at its first record, with its records. */
+	for (i = 0; i < n && len < sizeof msg; i++) {
+		u = psd_unit(r[i]);
+		for (k = 0; k < i && strcmp(psd_unit(r[k]), u) != 0; k++)
+			;
+		if (k < i)
+			continue;
+		for (k = i, count = 0; k < n; k++)
+			count += strcmp(psd_unit(r[k]), u) == 0;
+		len += (size_t)snprintf(msg + len, sizeof msg - len, "%s %s "
+		    "in %s", nunits++ ? ";" : "", count == 1 ? "record" :
+		    "records", *u ? u : "no unit");
+		for (k = i, named = 0; k < n && len < sizeof msg; k++) {
+			if (strcmp(psd_unit(r[k]), u) != 0)
+				continue;
+			if (named++ == UNITS_NAMED) {
+				len += (size_t)snprintf(msg + len, sizeof msg -
+				    len, " and %zu more", count - UNITS_NAMED);
+				break;
+			}
+			len += (size_t)snprintf(msg + len, sizeof msg - len,
+			    "%s %s", named > 1 ? "," : ":", r[k]->name);
+		}
+	}
+	return rail_fail("%s (a recording processed without its "
+	    "--sensitivity or --scale?); plot each unit apart, or use --grid "
+	    "(a panel and an axis each)", msg);
+}
+
 /* The frame, the axis labels and the title (shortened to fit). */
 static void
 psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,

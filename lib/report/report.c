@@ -54,6 +54,7 @@ rail_report_free(rail_report *r)
 	rail_block_free(r->summary);
 	rail_block_free(r->fit);
 	rail_blockset_free(r->seen);
+	free(r->psd_note);
 	free(r);
 }
 
@@ -211,6 +212,12 @@ size_t
 rail_report_nrecords(const rail_report *r)
 {
 	return r->n;
+}
+
+const char *
+rail_report_psd_note(const rail_report *r)
+{
+	return r->psd_note;
 }
 
 size_t

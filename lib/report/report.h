@@ -80,6 +80,13 @@ int rail_report_text(rail_report *r, FILE *out);
  */
 int rail_report_html(rail_report *r, FILE *out, const char *title);
 
+/*
+ * After rail_report_html: the records its campaign pictures left out, as
+ * their PSDs are in another unit than most records' (one axis cannot show
+ * two units), named with their units; NULL when none was.
+ */
+const char *rail_report_psd_note(const rail_report *r);
+
 #ifdef __cplusplus
 }
 #endif

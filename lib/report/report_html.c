@@ -404,6 +404,96 @@ out:
 	return rc;
 }
 
+/* The unit of a record's PSD, "" when it has none. */
+static const char *
+psd_unit(const struct rrec *q)
+{
+	long j = rail_block_find_column(q->psd, "psd");
+	const char *u = j >= 0 ? rail_block_column_unit(q->psd, (size_t)j) :
+	    NULL;
+
+	return u != NULL ? u : "";
+}
+
+/* A record the campaign's pictures draw (of the unit r->psd_unit, once
+ * campaign_unit has chosen it). */
+static int
+in_campaign(const rail_report *r, const struct rrec *q)
+{
+	return q->psd != NULL && q->matches != NULL &&
+	    rail_report_col(q->psd, "freq_hz") != NULL &&
+	    rail_report_col(q->psd, "psd") != NULL &&
+	    (r->psd_unit == NULL || strcmp(psd_unit(q), r->psd_unit) == 0);
+}
+
+#define LEFT_NAMED 4	/* records left out named, then a count */
+
+/*
+ * The unit of the campaign's pictures: that of most records (on a tie,
+ * that of the first in the report's order).  One axis in dB re 1 unit
+ * cannot show two units (a recording processed without --sensitivity, in
+ * V2 Hz-1, would sit tens of dB below the rest under their label): the
+ * records of other units are left out of them, and r->psd_note names
+ * them for the page and the tool.  -1 (out of memory) with a message.
+ */
+static int
+campaign_unit(rail_report *r)
+{
+	char note[900];
+	size_t i, k, best = 0, nbest = 0, cnt, nleft = 0, len;
+
+	free(r->psd_note);
+	r->psd_note = NULL;
+	r->psd_unit = NULL;
+	for (i = 0; i < r->n; i++) {
+		if (!in_campaign(r, &r->r[i]))
+			continue;
+		for (k = i, cnt = 0; k < r->n; k++)
+			cnt += in_campaign(r, &r->r[k]) && strcmp(psd_unit(
+			    &r->r[k]), psd_unit(&r->r[i])) == 0;
+		if (cnt > nbest) {
+			nbest = cnt;
+			best = i;
+		}
+	}
+	if (nbest == 0)
+		return 0;
+	r->psd_unit = psd_unit(&r->r[best]);
+	len = (size_t)snprintf(note, sizeof note, "the campaign's pictures "
+	    "show the %zu records whose PSD is in %s; left out, in another "
+	    "unit:", nbest, *r->psd_unit ? r->psd_unit : "no unit");
+	for (i = 0; i < r->n; i++) {
+		const struct rrec *q = &r->r[i];
+		const char *u;
+
+		if (q->psd == NULL || q->matches == NULL || in_campaign(r, q) ||
+		    rail_report_col(q->psd, "freq_hz") == NULL ||
+		    rail_report_col(q->psd, "psd") == NULL)
+			continue;
+		u = psd_unit(q);
+		if (nleft++ >= LEFT_NAMED || len >= sizeof note)
+			continue;
+		len += (size_t)snprintf(note + len, sizeof note - len, "%s ",
+		    nleft > 1 ? "," : "");
+		if (len < sizeof note)
+			len = rail_report_put_escaped(note, sizeof note, len,
+			    q->name, 0);
+		if (len < sizeof note)
+			len += (size_t)snprintf(note + len, sizeof note - len,
+			    " (%s)", *u ? u : "no unit");
+	}
+	if (nleft == 0)
+		return 0;
+	if (nleft > LEFT_NAMED && len < sizeof note)
+		len += (size_t)snprintf(note + len, sizeof note - len,
+		    " and %zu more", nleft - LEFT_NAMED);
+	if (len < sizeof note)
+		snprintf(note + len, sizeof note - len, " (a recording "
+		    "processed without its --sensitivity or --scale?); each "
+		    "record's own picture shows it in its unit");
+	return (r->psd_note = rail_strdup(note)) == NULL ? -1 : 0;
+}
+
 /* The records with a PSD, each in dB on the first one's frequencies
  * (linear interpolation where another's differ).  *db_out: nrec x nf. */
 static int
@@ -419,9 +509,7 @@ psd_matrix(const rail_report *r, const struct rrec ***recs, size_t *nrec,
 	if ((v = rail_calloc(r->n + 1, sizeof *v)) == NULL)
 		return rail_fail("out of memory");
 	for (i = 0; i < r->n; i++)
-		if (r->r[i].psd != NULL && r->r[i].matches != NULL &&
-		    rail_report_col(r->r[i].psd, "freq_hz") != NULL &&
-		    rail_report_col(r->r[i].psd, "psd") != NULL)
+		if (in_campaign(r, &r->r[i]))
 			v[n++] = &r->r[i];
 	if (n == 0) {
 		free(v);
@@ -502,7 +590,7 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	size_t nrec, nf, i, j, k, nl, nleg = 0, maxleg;
 	struct plab *pl = NULL;
 	svg_chart c;
-	char lab[160];
+	char lab[160], ylab[160];
 	int nlab = 0, rc = -1;
 
 	if (psd_matrix(r, &v, &nrec, &fr, &nf, &m) < 0)
@@ -550,7 +638,9 @@ campaign_psd_svg(FILE *f, const rail_report *r)
 	nl = (size_t)nlab;
 	nlab = 0;
 	label_rows(pl, nl, x0, x1, PIC_W - 64 - 16 - LEG_W);
-	psd_frame(&c, f, v[0], lab, "PSD (dB)", x0, x1, ylo, yhi, fr, top,
+	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", r->psd_unit != NULL &&
+	    *r->psd_unit ? r->psd_unit : "unit2 Hz-1");
+	psd_frame(&c, f, v[0], lab, ylab, x0, x1, ylo, yhi, fr, top,
 	    NULL, bot, nf, pl, nl, &blo, &bhi);
 	/* As many legend rows as fit under the box's top, the rest said. */
 	maxleg = (size_t)((c.h - 8) / 18);
@@ -1254,6 +1344,13 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 	    nrec == 1 ? "" : "s", npk, npk == 1 ? "" : "s", nexp);
 	summary_tables(f, r);
 	fputs("<h2 id=\"campaign\">Campaign</h2>\n", f);
+	if (campaign_unit(r) < 0)
+		return -1;
+	if (r->psd_note != NULL) {
+		fputs("<p class=\"note\">Note: ", f);
+		esc(f, r->psd_note);
+		fputs(".</p>\n", f);
+	}
 	if (campaign_psd_svg(f, r) < 0 || speed_svg(f, r) < 0 ||
 	    waterfall_svg(f, r) < 0)
 		return -1;

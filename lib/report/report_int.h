@@ -23,6 +23,8 @@ struct rail_report {
 	rail_tolerance tol;	/* the campaign's (rail_report_prepare) */
 	struct rail_blockset *seen;	/* the blocks added (blockset.h) */
 	size_t nconflicts;	/* two different blocks of one name */
+	const char *psd_unit;	/* the campaign pictures' (report_html.c) */
+	char *psd_note;		/* the records they leave out, or NULL */
 };
 
 /*

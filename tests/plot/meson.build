@@ -12,6 +12,11 @@ test('plot_campaign', python, args : files('plot_campaign.py'),
 test('plot_mode', python, args : files('plot_mode.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'])
+test('plot_units', python, args : files('plot_units.py'),
+  depends : [tools['railplot'], tools['railreport'], tools['railstore'],
+    tools['railwelch'], tools['railpeaks'], tools['railmatch'],
+    tools['railsynth']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
 test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
     dependencies : [rail_plot_dep, plplot_dep],
     include_directories : include_directories('..')),
