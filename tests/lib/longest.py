@@ -6,7 +6,8 @@ names them to their closing brace, longest first.
 Prints the N longest (default 15); with --over, exits 1 when one is longer
 than LINES.  The functions are found in the code as written here (OpenBSD
 style(9): the return type on a line of its own, the name at the start of the
-next, the body's braces in column 1)."""
+next, the body's braces in column 1).  Exits 2 when it finds 40 source
+files or fewer (a moved tree would otherwise list nothing, silently)."""
 import glob
 import os
 import re
@@ -38,10 +39,27 @@ def functions(path):
     return out
 
 
+# Fewer source files than this and the tree has moved (lib/ in other
+# folders, RAIL_SRC wrong): a list of nothing is not "no long function".
+MIN_FILES = 41
+
+
+def sources():
+    """The C files of lib/<layer>/ and tools/; exits 2 when there are fewer
+    than MIN_FILES."""
+    files = sorted(glob.glob(os.path.join(SRC, "lib", "*", "*.c")) +
+                   glob.glob(os.path.join(SRC, "tools", "*.c")))
+    if len(files) < MIN_FILES:
+        print("longest.py: %d C files under %s/lib/*/ and %s/tools/, "
+              "expected more than %d: has the tree moved?" %
+              (len(files), SRC, SRC, MIN_FILES - 1), file=sys.stderr)
+        sys.exit(2)
+    return files
+
+
 def longest():
     rows = []
-    for f in sorted(glob.glob(os.path.join(SRC, "lib", "*", "*.c")) +
-                    glob.glob(os.path.join(SRC, "tools", "*.c"))):
+    for f in sources():
         for name, line, n in functions(f):
             rows.append((n, "%s:%d" % (os.path.relpath(f, SRC), line), name))
     rows.sort(reverse=True)
