@@ -54,6 +54,7 @@ rail_report_free(rail_report *r)
 	rail_block_free(r->summary);
 	rail_block_free(r->fit);
 	rail_blockset_free(r->seen);
+	free(r->psd_note);
 	free(r);
 }
 
@@ -105,10 +106,12 @@ rail_report_add(rail_report *r, rail_block *b)
 		return 0;
 	}
 	/* A block given twice counts once; another of the same name is
-	 * not taken for it. */
-	if ((again = rail_blockset_add(r->seen, b)) != 0 ||
-	    ((strcmp(t, "peaks") == 0 || strcmp(t, "matches") == 0) &&
-	    rail_block_rows_distinct(b, "freq_hz") < 0)) {
+	 * not taken for it.  A block is checked before it is in the set: one
+	 * refused leaves the place to its record's corrected block. */
+	again = 0;
+	if (((strcmp(t, "peaks") == 0 || strcmp(t, "matches") == 0) &&
+	    rail_block_rows_distinct(b, "freq_hz") < 0) ||
+	    (again = rail_blockset_add(r->seen, b)) != 0) {
 		if (again == 2)
 			r->nconflicts++;
 		else if (again == 0) {
@@ -209,6 +212,12 @@ size_t
 rail_report_nrecords(const rail_report *r)
 {
 	return r->n;
+}
+
+const char *
+rail_report_psd_note(const rail_report *r)
+{
+	return r->psd_note;
 }
 
 size_t
