@@ -9,6 +9,7 @@
  * in the spectrum instead of one cut by an arbitrary edge.
  */
 #include "peaks.h"
+#include "psdblock.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -517,13 +518,12 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 	struct cand *c = NULL;
 	rail_find_opts fo;
 
+	/* A frequency, PSD or bound that cannot be one is a data error: no
+	 * peak is reported from a block that has one. */
+	if (rail_psd_check(psd) < 0)
+		return NULL;
 	jf = rail_block_find_column(psd, "freq_hz");
 	jp = rail_block_find_column(psd, "psd");
-	if (jf < 0 || jp < 0) {
-		rail_fail("table %s: no %s column", rail_block_table(psd),
-		    jf < 0 ? "freq_hz" : "psd");
-		return NULL;
-	}
 	jlo = rail_block_find_column(psd, "psd_lo");
 	jhi = rail_block_find_column(psd, "psd_hi");
 	n = rail_block_nrows(psd);
@@ -532,25 +532,6 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 	if (jlo >= 0 && jhi >= 0) {
 		plo = rail_block_column(psd, (size_t)jlo);
 		phi = rail_block_column(psd, (size_t)jhi);
-	}
-	/* A frequency or PSD that cannot be one is a data error: no peak
-	 * is reported from a block that has one.  A zero PSD is legal
-	 * (-inf dB); nan is refused rather than treated as a gap. */
-	for (i = 0; i < n; i++) {
-		if (!isfinite(f[i]) || f[i] < 0) {
-			rail_fail("freq_hz is %g at row %zu", f[i], i + 1);
-			return NULL;
-		}
-		if (i > 0 && !(f[i] > f[i - 1])) {
-			rail_fail("freq_hz does not increase at row %zu "
-			    "(%.17g Hz after %.17g Hz)", i + 1, f[i], f[i - 1]);
-			return NULL;
-		}
-		if (!(p[i] >= 0) || isinf(p[i])) {
-			rail_fail("psd at %.17g Hz is %g (row %zu)", f[i], p[i],
-			    i + 1);
-			return NULL;
-		}
 	}
 	if (psd_df(psd, f, n, &df) < 0)
 		return NULL;

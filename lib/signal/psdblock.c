@@ -5,10 +5,12 @@
 #include "psdblock.h"
 
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "colcheck.h"
 #include "quantity.h"
 #include "rail.h"
 
@@ -146,4 +148,49 @@ rail_psd_block(const char *record, const rail_psd_opts *o,
 		return NULL;
 	}
 	return b;
+}
+
+/* A bound is nan, or finite on its side of the psd (lo at least 0). */
+static int
+bound_ok(double v, double p, int upper)
+{
+	if (isnan(v))
+		return 1;
+	if (!isfinite(v))
+		return 0;
+	return upper ? v >= p : v >= 0 && v <= p;
+}
+
+int
+rail_psd_check(const rail_block *b)
+{
+	const double *f = rail_block_column_or_null(b, "freq_hz"),
+	    *p = rail_block_column_or_null(b, "psd"),
+	    *lo = rail_block_column_or_null(b, "psd_lo"),
+	    *hi = rail_block_column_or_null(b, "psd_hi");
+	size_t i, n = rail_block_nrows(b);
+
+	if (f == NULL || p == NULL)
+		return rail_fail("table %s: no %s column", rail_block_table(b),
+		    f == NULL ? "freq_hz" : "psd");
+	/* A zero PSD is legal (-inf dB); nan is refused rather than
+	 * treated as a gap. */
+	for (i = 0; i < n; i++) {
+		if (!isfinite(f[i]) || f[i] < 0)
+			return rail_fail("freq_hz is %g at row %zu", f[i], i + 1);
+		if (i > 0 && !(f[i] > f[i - 1]))
+			return rail_fail("freq_hz does not increase at row %zu "
+			    "(%.17g Hz after %.17g Hz)", i + 1, f[i], f[i - 1]);
+		if (!(p[i] >= 0) || isinf(p[i]))
+			return rail_fail("psd at %.17g Hz is %g (row %zu)", f[i],
+			    p[i], i + 1);
+		if (lo != NULL && !bound_ok(lo[i], p[i], 0))
+			return rail_fail("psd_lo is %g at row %zu: not a lower "
+			    "bound from 0 to the psd (%g)", lo[i], i + 1, p[i]);
+		if (hi != NULL && !bound_ok(hi[i], p[i], 1))
+			return rail_fail("psd_hi is %g at row %zu: not a finite "
+			    "upper bound at or above the psd (%g)", hi[i], i + 1,
+			    p[i]);
+	}
+	return 0;
 }

@@ -49,6 +49,15 @@ rail_block *rail_psd_block(const char *record, const rail_psd_opts *o,
     const rail_welch_opts *wo, const rail_welch *w, const double *freq,
     const double *psd, const double *lo, const double *hi, size_t nb);
 
+/*
+ * 0 when the columns of the psd block b can be a PSD (rail-stream(5) is
+ * untrusted input): freq_hz finite, >= 0 and increasing; psd finite and
+ * >= 0; psd_lo and psd_hi, when there, finite with 0 <= psd_lo <= psd <=
+ * psd_hi, or nan (no bound at that row).  Else -1 naming the column and
+ * the row.
+ */
+int rail_psd_check(const rail_block *b);
+
 #ifdef __cplusplus
 }
 #endif
