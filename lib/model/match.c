@@ -5,11 +5,14 @@
  */
 #include "match.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "colcheck.h"
+#include "peaks.h"
 #include "quantity.h"
 #include "stream.h"
 
@@ -366,14 +369,11 @@ rail_match_block(const rail_block *peaks, double speed,
 	lev = column_or_null(peaks, "level_db");
 	sig = column_or_null(peaks, "significant");
 	n = rail_block_nrows(peaks);
-	/* A peak is at a positive frequency: anything else is a data error,
+	/* A peak is at a positive frequency, of a prominence and
+	 * significance railpeaks can give: anything else is a data error,
 	 * not a row with a nan wavelength. */
-	for (i = 0; i < n; i++)
-		if (!(f[i] > 0) || !isfinite(f[i])) {
-			rail_fail("freq_hz is %g at row %zu: not a positive "
-			    "frequency", f[i], i + 1);
-			return NULL;
-		}
+	if (rail_peaks_check(peaks) < 0)
+		return NULL;
 	if (m == NULL && n > 0 && (m = rail_calloc(n, sizeof *m)) == NULL)
 		return NULL;
 	if (npred > 0 && (seen = rail_calloc(npred, 1)) == NULL)
@@ -1220,4 +1220,99 @@ fail:
 	free(s.slot);
 	rail_block_free(b);
 	return NULL;
+}
+
+/* The kind codes a prediction can have; a flag's values. */
+static const double pred_kinds[] = { RAIL_PRED_INTERFERENCE,
+    RAIL_PRED_PINNED_PINNED };
+static const double flag[] = { 0, 1 };
+
+/* What the prediction's columns hold, in a matches or predictions
+ * block; nan there (in a matches block) is a peak no prediction paired. */
+#define PRED_RULES(nan) \
+	{ "order", RAIL_COL_INT | (nan), -999999, 999999, NULL, 0, \
+	    "a whole order below 1e6 in size" }, \
+	{ "spacing_m", RAIL_COL_GT | (nan), 0, DBL_MAX, NULL, 0, \
+	    "a positive spacing" }, \
+	{ "eta_r_mag", RAIL_COL_NAN, 0, DBL_MAX, NULL, 0, \
+	    "a finite |eta_r| of 0 or more" }, \
+	{ "amplification", RAIL_COL_NAN | RAIL_COL_POSINF, 1, DBL_MAX, \
+	    NULL, 0, "an amplification of 1 or more" }
+
+/*
+ * A row with a prediction (its frequency fcol not nan) has the numbers of
+ * its kind: an order, a spacing and, for an interference, |eta_r| and the
+ * amplification (nan only for a pinned-pinned mode, railmodel(1)); kcol
+ * nan there is an interference only in a table without that column.
+ */
+static int
+paired_rows_check(const rail_block *b, const char *fcol, const char *kcol)
+{
+	static const char *const need[] = { "delta_hz", "order", "spacing_m",
+	    "eta_r_mag", "amplification" };
+	const double *f = rail_block_column_or_null(b, fcol),
+	    *k = rail_block_column_or_null(b, kcol), *c;
+	size_t i, j, n = rail_block_nrows(b);
+
+	for (i = 0; f != NULL && i < n; i++) {
+		if (isnan(f[i]))
+			continue;
+		if (k != NULL && isnan(k[i]))
+			return rail_fail("%s is nan at row %zu: not the kind of "
+			    "its prediction (%s %g)", kcol, i + 1, fcol, f[i]);
+		for (j = 0; j < sizeof need / sizeof need[0]; j++) {
+			if (j >= 3 && k != NULL && k[i] != RAIL_PRED_INTERFERENCE)
+				break;
+			if ((c = rail_block_column_or_null(b, need[j])) != NULL &&
+			    isnan(c[i]))
+				return rail_fail("%s is nan at row %zu: not a "
+				    "number of its prediction (%s %g)", need[j],
+				    i + 1, fcol, f[i]);
+		}
+	}
+	return 0;
+}
+
+int
+rail_matches_check(const rail_block *b)
+{
+	static const rail_colrule rules[] = {
+		{ "freq_hz", RAIL_COL_GT, 0, DBL_MAX, NULL, 0,
+		    "a positive frequency" },
+		{ "pred_hz", RAIL_COL_GT | RAIL_COL_NAN, 0, DBL_MAX, NULL, 0,
+		    "a positive frequency" },
+		{ "delta_hz", RAIL_COL_NAN, -DBL_MAX, DBL_MAX, NULL, 0,
+		    "a finite difference" },
+		PRED_RULES(RAIL_COL_NAN),
+		{ "prominence_db", RAIL_COL_NAN | RAIL_COL_POSINF, 0, DBL_MAX,
+		    NULL, 0, "a prominence of 0 dB or more" },
+		{ "wavelength_m", RAIL_COL_GT, 0, DBL_MAX, NULL, 0,
+		    "a positive wavelength" },
+		{ "level_db", RAIL_COL_NAN | RAIL_COL_NEGINF, -DBL_MAX, DBL_MAX,
+		    NULL, 0, "a level in dB (finite or -inf)" },
+		{ "significant", RAIL_COL_NAN, 0, 0, flag, 2, "0, 1 or nan" },
+		{ "pred_kind", RAIL_COL_NAN, 0, 0, pred_kinds, 2,
+		    "a prediction's kind (0 or 3) or nan" },
+	};
+
+	if (rail_block_check(b, rules, sizeof rules / sizeof rules[0]) < 0)
+		return -1;
+	return paired_rows_check(b, "pred_hz", "pred_kind");
+}
+
+int
+rail_predictions_check(const rail_block *b)
+{
+	static const rail_colrule rules[] = {
+		{ "kind", 0, 0, 0, pred_kinds, 2,
+		    "a prediction's kind (0 or 3)" },
+		{ "freq_hz", RAIL_COL_GT, 0, DBL_MAX, NULL, 0,
+		    "a positive frequency" },
+		PRED_RULES(0),
+		{ "observed", 0, 0, 0, flag, 2, "0 or 1" },
+	};
+
+	if (rail_block_check(b, rules, sizeof rules / sizeof rules[0]) < 0)
+		return -1;
+	return paired_rows_check(b, "freq_hz", "kind");
 }

@@ -105,6 +105,27 @@ rail_block *rail_match_block(const rail_block *peaks, double speed,
     double df, long *match);
 
 /*
+ * 0 when the columns of the matches block b hold what railmatch(1) writes
+ * in them (a stream is untrusted): freq_hz finite and positive; pred_hz,
+ * spacing_m positive, delta_hz, eta_r_mag (>= 0) finite, order a whole
+ * number below 1e6 in size, amplification >= 1 or inf, pred_kind a
+ * RAIL_PRED_*, each or nan (no prediction paired); prominence_db >= 0 or
+ * inf, level_db finite or -inf, significant 0 or 1, each or nan (the peaks
+ * lacked it); wavelength_m finite and positive.  A column b lacks is not
+ * checked.  Else -1 naming the column and the row.
+ */
+int rail_matches_check(const rail_block *b);
+
+/*
+ * The same for a predictions block: kind a RAIL_PRED_*, freq_hz and
+ * spacing_m finite and positive, order whole, eta_r_mag and amplification
+ * as in the matches, observed 0 or 1.  In both, a row with a prediction
+ * has its order, spacing, kind and, for an interference, |eta_r| and the
+ * amplification: none of them nan.
+ */
+int rail_predictions_check(const rail_block *b);
+
+/*
  * The kind codes, one numbering wherever a table has a kind column (the
  * predictions table, the matches' pred_kind, the summary): 0 interference,
  * 1 fixed frequency, unexplained (summary only), 2 fixed wavelength

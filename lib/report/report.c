@@ -10,6 +10,8 @@
 #include "blockset.h"
 #include "escape.h"
 #include "names.h"
+#include "peaks.h"
+#include "psdblock.h"
 #include "track.h"
 #include "utf8.h"
 
@@ -78,6 +80,22 @@ find_rec(rail_report *r, const char *name)
 	return q;
 }
 
+/* The values of a table the report reads can be what its tool writes
+ * (a stream is untrusted): 0, or -1 naming the column and the row. */
+static int
+check_columns(const rail_block *b, const char *t)
+{
+	if (strcmp(t, "psd") == 0)
+		return rail_psd_check(b);
+	if (strcmp(t, "peaks") == 0)
+		return rail_peaks_check(b);
+	if (strcmp(t, "matches") == 0)
+		return rail_matches_check(b);
+	if (strcmp(t, "predictions") == 0)
+		return rail_predictions_check(b);
+	return 0;
+}
+
 int
 rail_report_add(rail_report *r, rail_block *b)
 {
@@ -98,6 +116,14 @@ rail_report_add(rail_report *r, rail_block *b)
 			r->wheel_d = d;
 		rail_block_free(b);
 		return 0;
+	}
+	if (check_columns(b, t) < 0) {
+		char pre[512];
+
+		snprintf(pre, sizeof pre, "record %s", rail_block_record(b));
+		rail_error_prefix(pre);
+		rail_block_free(b);
+		return -1;
 	}
 	if (strcmp(t, "psd") != 0 && strcmp(t, "peaks") != 0 &&
 	    strcmp(t, "matches") != 0 && strcmp(t, "predictions") != 0) {

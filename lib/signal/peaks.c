@@ -9,8 +9,10 @@
  * in the spectrum instead of one cut by an arbitrary edge.
  */
 #include "peaks.h"
+#include "colcheck.h"
 #include "psdblock.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -631,4 +633,22 @@ fail:
 	free(pk);
 	free(c);
 	return NULL;
+}
+
+int
+rail_peaks_check(const rail_block *b)
+{
+	static const double flag[] = { 0, 1 };
+	static const rail_colrule rules[] = {
+		{ "freq_hz", RAIL_COL_GT, 0, DBL_MAX, NULL, 0,
+		    "a positive frequency" },
+		{ "psd", 0, 0, DBL_MAX, NULL, 0, "a finite PSD of 0 or more" },
+		{ "level_db", RAIL_COL_NEGINF, -DBL_MAX, DBL_MAX, NULL, 0,
+		    "a level in dB (finite or -inf)" },
+		{ "prominence_db", RAIL_COL_POSINF, 0, DBL_MAX, NULL, 0,
+		    "a prominence of 0 dB or more" },
+		{ "significant", RAIL_COL_NAN, 0, 0, flag, 2, "0, 1 or nan" },
+	};
+
+	return rail_block_check(b, rules, sizeof rules / sizeof rules[0]);
 }

@@ -134,6 +134,15 @@ void rail_peaks_opts_init(rail_peaks_opts *o);
  */
 rail_block *rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o);
 
+/*
+ * 0 when the columns of the peaks block b that a campaign tool reads hold
+ * what railpeaks(1) writes in them (a stream is untrusted): freq_hz
+ * finite and positive, psd finite and >= 0, level_db finite or -inf,
+ * prominence_db >= 0 or inf, significant 0, 1 or nan.  A column b lacks
+ * is not checked.  Else -1 naming the column and the row.
+ */
+int rail_peaks_check(const rail_block *b);
+
 #ifdef __cplusplus
 }
 #endif

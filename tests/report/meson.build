@@ -51,3 +51,8 @@ test('report_words', python, args : files('report_words.py'),
   timeout : 180, depends : [tools['railreport'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth'],
     tools['railstore']])
+test('report_hostile_values', python,
+  args : files('report_hostile_values.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
+  depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railsynth']])
