@@ -466,6 +466,58 @@ src_cmp(const void *x, const void *y)
 	return c != 0 ? c : (a->i > b->i) - (a->i < b->i);
 }
 
+struct file_id {
+	dev_t dev;
+	ino_t ino;
+	int i;			/* in argv */
+};
+
+static int
+file_id_cmp(const void *x, const void *y)
+{
+	const struct file_id *a = x, *b = y;
+
+	if (a->dev != b->dev)
+		return a->dev < b->dev ? -1 : 1;
+	if (a->ino != b->ino)
+		return a->ino < b->ino ? -1 : 1;
+	return (a->i > b->i) - (a->i < b->i);
+}
+
+/*
+ * For each source, the first source before it that is the same regular
+ * file (a symbolic or hard link to it, ./run.wav beside run.wav), or -1:
+ * one recording read under two names would be two records of one
+ * pass-by, counted twice by the campaign tools.
+ */
+static int *
+same_files(int argc, char **argv)
+{
+	struct file_id *v = rail_calloc((size_t)argc + 1, sizeof *v);
+	int *first = rail_calloc((size_t)argc + 1, sizeof *first);
+	struct stat sb;
+	int i, j, n = 0;
+
+	if (v == NULL || first == NULL)
+		cli_out_of_memory();
+	for (i = 0; i < argc; i++) {
+		first[i] = -1;
+		if (strcmp(argv[i], "-") != 0 && stat(argv[i], &sb) == 0 &&
+		    S_ISREG(sb.st_mode)) {
+			v[n].dev = sb.st_dev;
+			v[n].ino = sb.st_ino;
+			v[n++].i = i;
+		}
+	}
+	qsort(v, (size_t)n, sizeof *v, file_id_cmp);
+	for (i = 0; i < n; i = j)
+		for (j = i + 1; j < n && v[j].dev == v[i].dev &&
+		    v[j].ino == v[i].ino; j++)
+			first[v[j].i] = v[i].i;
+	free(v);
+	return first;
+}
+
 /*
  * The stem of each source's record names (SPEC §6: a stream's record
  * names are unique per source): the file's name without its extension,
@@ -1310,6 +1362,7 @@ main(int argc, char **argv)
 	int c, i, status = CLI_EXIT_OK;
 	size_t j;
 	char **stems, **stem_why;
+	int *same;
 
 	cli_init("railwelch");
 	rail_recording_opts_init(&o.ropts);
@@ -1497,9 +1550,15 @@ main(int argc, char **argv)
 	if (o.meta_file != NULL)
 		load_meta_file(argc, argv);
 	stems = source_stems(argc, argv, &stem_why);
+	same = same_files(argc, argv);
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
+		if (same[i] >= 0) {
+			cli_warn(name, "the same file as %s: read once",
+			    argv[same[i]]);
+			continue;
+		}
 		if ((o.stem = stems[i]) == NULL) {
 			/* Two blocks of one name would be one record
 			 * downstream: one of them lost. */
@@ -1526,6 +1585,7 @@ main(int argc, char **argv)
 	}
 	free(stems);
 	free(stem_why);
+	free(same);
 	for (j = 0; j < o.nchan; j++)
 		free(o.chan_name[j]);
 	free(o.chan_name);
