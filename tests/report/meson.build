@@ -56,3 +56,8 @@ test('report_hostile_values', python,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
   depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
     tools['railmatch'], tools['railsynth']])
+test('report_same_recording', python,
+  args : files('report_same_recording.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
+  depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
+    tools['railmatch'], tools['railfit'], tools['railsynth']])
