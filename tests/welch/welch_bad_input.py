@@ -100,7 +100,11 @@ for desc, args, stdin, status, text in cases:
          "expected exit %d and %r" % (status, text))
 
 # One bad file among good ones: the others are still processed, exit 1.
-p = run(["railwelch", "-q", good, path("garbage.wav"), good])
+# (Two good files: one file given twice is read once, railwelch(1).)
+good2 = path("good2.wav")
+scipy.io.wavfile.write(good2, 1000, (rng.standard_normal(5000) *
+                                     0.1).astype(np.float32))
+p = run(["railwelch", "-q", good, path("garbage.wav"), good2])
 blocks = parse_stream(p.stdout)
 err = p.stderr.decode()
 t.ok(p.returncode == 1 and len(blocks) == 2 and
