@@ -1,7 +1,8 @@
 # test_dtoa checks tens of millions of numbers with glibc's strtod and
 # printf: about 20 s, several times that under the sanitizers on a busy
 # machine.
-foreach name : ['test_stream', 'test_quantity', 'test_dtoa', 'test_blockset']
+foreach name : ['test_stream', 'test_quantity', 'test_dtoa', 'test_blockset',
+    'test_colcheck']
   test(name, executable(name, name + '.c', dependencies : rail_core_dep),
     protocol : 'tap', suite : ['unit', 'core'],
     timeout : name == 'test_dtoa' ? 300 : 30)
