@@ -14,8 +14,8 @@ rail_block_column_or_null(const rail_block *b, const char *name)
 	return j < 0 ? NULL : rail_block_column(b, (size_t)j);
 }
 
-static int
-keeps(const rail_colrule *r, double v)
+int
+rail_colrule_keeps(const rail_colrule *r, double v)
 {
 	size_t k;
 
@@ -50,7 +50,7 @@ rail_block_check(const rail_block *b, const rail_colrule *rules, size_t n)
 			if (j < 0)
 				continue;
 			v = rail_block_column(b, (size_t)j)[i];
-			if (!keeps(&rules[k], v))
+			if (!rail_colrule_keeps(&rules[k], v))
 				return rail_fail("%s is %.15g at row %zu: not %s",
 				    rules[k].column, v, i + 1, rules[k].what);
 		}

@@ -31,6 +31,9 @@ typedef struct {
 const double *rail_block_column_or_null(const rail_block *b,
     const char *name);
 
+/* 1 when v keeps rule r, else 0. */
+int rail_colrule_keeps(const rail_colrule *r, double v);
+
 /*
  * 0 when every row of b keeps every rule of rules[0..n); else -1 with
  * "COLUMN is V at row R: not WHAT" (the first row, the first rule).

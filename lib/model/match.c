@@ -1273,6 +1273,54 @@ paired_rows_check(const rail_block *b, const char *fcol, const char *kcol)
 	return 0;
 }
 
+/*
+ * The prediction_N strings of a matches block (railreport reads them when
+ * no predictions table came): each KEY=VALUE of a known key keeps the rule
+ * of that column.
+ */
+static int
+prediction_strings_check(const rail_block *b)
+{
+	static const rail_colrule rules[] = {
+		{ "freq_hz", RAIL_COL_GT, 0, DBL_MAX, NULL, 0,
+		    "a positive frequency" },
+		PRED_RULES(0),
+		{ "observed", 0, 0, 0, flag, 2, "0 or 1" },
+		{ "kind", 0, 0, 0, pred_kinds, 2, "a prediction's kind (0 or 3)" },
+	};
+	char buf[512], *tok, *save, *eq;
+	size_t i, k;
+	double v;
+
+	for (i = 0; i < rail_block_nmeta(b); i++) {
+		const char *key = rail_block_meta_key(b, i);
+
+		if (strncmp(key, "prediction_", 11) != 0)
+			continue;
+		if (strlen(rail_block_meta_value(b, i)) >= sizeof buf)
+			return rail_fail("%s: longer than a prediction", key);
+		strcpy(buf, rail_block_meta_value(b, i));
+		for (tok = strtok_r(buf, " ", &save); tok != NULL;
+		    tok = strtok_r(NULL, " ", &save)) {
+			if ((eq = strchr(tok, '=')) == NULL)
+				continue;
+			*eq++ = '\0';
+			for (k = 0; k < sizeof rules / sizeof rules[0] &&
+			    strcmp(rules[k].column, tok) != 0; k++)
+				;
+			if (k == sizeof rules / sizeof rules[0])
+				continue;
+			if (rail_parse_double(eq, &v) < 0)
+				return rail_fail("%s: %s '%s' is not a number", key,
+				    tok, eq);
+			if (!rail_colrule_keeps(&rules[k], v))
+				return rail_fail("%s: %s is %.15g: not %s", key, tok,
+				    v, rules[k].what);
+		}
+	}
+	return 0;
+}
+
 int
 rail_matches_check(const rail_block *b)
 {
@@ -1295,7 +1343,8 @@ rail_matches_check(const rail_block *b)
 		    "a prediction's kind (0 or 3) or nan" },
 	};
 
-	if (rail_block_check(b, rules, sizeof rules / sizeof rules[0]) < 0)
+	if (rail_block_check(b, rules, sizeof rules / sizeof rules[0]) < 0 ||
+	    prediction_strings_check(b) < 0)
 		return -1;
 	return paired_rows_check(b, "pred_hz", "pred_kind");
 }

@@ -13,6 +13,7 @@ prediction on the unexplained row, significant without bounds."""
 
 import math
 import os
+import re
 import tempfile
 
 import numpy as np
@@ -126,6 +127,34 @@ with tempfile.TemporaryDirectory() as d:
              "%s %s = %s at row %d: refused, exit 1, record, column and row "
              "named" % (table, col, v, row), "exit %d: %s" % (p.returncode,
                                                              err))
+
+    # The prediction_N strings of a matches block (what railreport reads
+    # of a stream without predictions tables) follow the same rules.
+    def change_pred(text, key, value):
+        out, cur, done = [], None, False
+        for ln in text.split("\n"):
+            if ln.startswith("# table: "):
+                cur = ln[9:]
+            elif ln.startswith("# record: "):
+                cur = (cur, ln[10:])
+            elif (ln.startswith("# prediction_1: ") and not done and
+                  cur == ("matches", "q2/ch1")):
+                ln = re.sub(r" %s=\S+" % key, " %s=%s" % (key, value), ln)
+                done = True
+            out.append(ln)
+        assert done
+        return "\n".join(out)
+
+    for key, v in [("order", "3.5"), ("order", "2147483647"),
+                   ("kind", "7"), ("kind", "nan"), ("spacing_m", "-1"),
+                   ("amplification", "0.5"), ("observed", "2"),
+                   ("order", "x")]:
+        p = run(["railreport", "-"], input=change_pred(mtext, key, v))
+        err = p.stderr.decode()
+        t.ok(p.returncode == 1 and
+             "record q2/ch1: prediction_1: %s " % key in err,
+             "matches prediction_1 %s=%s: refused, exit 1, record and key "
+             "named" % (key, v), "exit %d: %s" % (p.returncode, err))
 
     # What nan or inf means in a column stays accepted: an undamped
     # interference (amplification inf, railmodel(1)), a peaks block
