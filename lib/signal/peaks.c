@@ -9,7 +9,10 @@
  * in the spectrum instead of one cut by an arbitrary edge.
  */
 #include "peaks.h"
+#include "colcheck.h"
+#include "psdblock.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -517,13 +520,12 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 	struct cand *c = NULL;
 	rail_find_opts fo;
 
+	/* A frequency, PSD or bound that cannot be one is a data error: no
+	 * peak is reported from a block that has one. */
+	if (rail_psd_check(psd) < 0)
+		return NULL;
 	jf = rail_block_find_column(psd, "freq_hz");
 	jp = rail_block_find_column(psd, "psd");
-	if (jf < 0 || jp < 0) {
-		rail_fail("table %s: no %s column", rail_block_table(psd),
-		    jf < 0 ? "freq_hz" : "psd");
-		return NULL;
-	}
 	jlo = rail_block_find_column(psd, "psd_lo");
 	jhi = rail_block_find_column(psd, "psd_hi");
 	n = rail_block_nrows(psd);
@@ -532,25 +534,6 @@ rail_peaks_block(const rail_block *psd, const rail_peaks_opts *o)
 	if (jlo >= 0 && jhi >= 0) {
 		plo = rail_block_column(psd, (size_t)jlo);
 		phi = rail_block_column(psd, (size_t)jhi);
-	}
-	/* A frequency or PSD that cannot be one is a data error: no peak
-	 * is reported from a block that has one.  A zero PSD is legal
-	 * (-inf dB); nan is refused rather than treated as a gap. */
-	for (i = 0; i < n; i++) {
-		if (!isfinite(f[i]) || f[i] < 0) {
-			rail_fail("freq_hz is %g at row %zu", f[i], i + 1);
-			return NULL;
-		}
-		if (i > 0 && !(f[i] > f[i - 1])) {
-			rail_fail("freq_hz does not increase at row %zu "
-			    "(%.17g Hz after %.17g Hz)", i + 1, f[i], f[i - 1]);
-			return NULL;
-		}
-		if (!(p[i] >= 0) || isinf(p[i])) {
-			rail_fail("psd at %.17g Hz is %g (row %zu)", f[i], p[i],
-			    i + 1);
-			return NULL;
-		}
 	}
 	if (psd_df(psd, f, n, &df) < 0)
 		return NULL;
@@ -650,4 +633,22 @@ fail:
 	free(pk);
 	free(c);
 	return NULL;
+}
+
+int
+rail_peaks_check(const rail_block *b)
+{
+	static const double flag[] = { 0, 1 };
+	static const rail_colrule rules[] = {
+		{ "freq_hz", RAIL_COL_GT, 0, DBL_MAX, NULL, 0,
+		    "a positive frequency" },
+		{ "psd", 0, 0, DBL_MAX, NULL, 0, "a finite PSD of 0 or more" },
+		{ "level_db", RAIL_COL_NEGINF, -DBL_MAX, DBL_MAX, NULL, 0,
+		    "a level in dB (finite or -inf)" },
+		{ "prominence_db", RAIL_COL_POSINF, 0, DBL_MAX, NULL, 0,
+		    "a prominence of 0 dB or more" },
+		{ "significant", RAIL_COL_NAN, 0, 0, flag, 2, "0, 1 or nan" },
+	};
+
+	return rail_block_check(b, rules, sizeof rules / sizeof rules[0]);
 }
