@@ -49,9 +49,10 @@ LOSSY = [("vorbis", "a.ogg", "Vorbis"), ("opus", "a.opus", "Opus"),
          ("g723-24", "g723-24.au", "G.723 ADPCM"),
          ("g723-40", "g723-40.au", "G.723 ADPCM"),
          ("ulaw", "ulaw.wav", "u-law"), ("alaw", "alaw.wav", "A-law")]
-good = "good.wav"
-subprocess.run([helper, "write", "wav16", good, str(FS), "1"],
-               input=np.round(x * 32767).astype("<f8").tobytes(), check=True)
+good, good2 = "good.wav", "good2.wav"
+for g in (good, good2):  # two files: one file named twice is read once
+    subprocess.run([helper, "write", "wav16", g, str(FS), "1"],
+                   input=np.round(x * 32767).astype("<f8").tobytes(), check=True)
 
 for fmt, name, codec in LOSSY:
     rc = write(fmt, name)
@@ -70,7 +71,7 @@ for fmt, name, codec in LOSSY:
     t.ok(st == 1 and out == b"" and
          err == want.replace(name, "stdin", 1),
          "%s on stdin: refused the same way" % fmt, err)
-    st, out, err = welch([good, name, good])
+    st, out, err = welch([good, name, good2])
     b = parse_stream(out)
     t.ok(st == 1 and len(b) == 2 and err == want,
          "%s between two good files: they are processed, exit 1" % fmt, err)
