@@ -1194,6 +1194,11 @@ rail_campaign_summary(const rail_campaign *c)
 	if (rail_block_setf(b, "n_unexplained", "%zu", n1) < 0 ||
 	    rail_block_setf(b, "n_fixed_wavelength", "%zu", n2) < 0)
 		goto fail;
+	goto out;
+fail:
+	rail_block_free(b);
+	b = NULL;
+out:
 	free(tr);
 	free(idx);
 	free(rest);
@@ -1206,20 +1211,6 @@ rail_campaign_summary(const rail_campaign *c)
 	free(s.lam);
 	free(s.slot);
 	return b;
-fail:
-	free(tr);
-	free(idx);
-	free(rest);
-	free(taken);
-	free(rows2);
-	free(s.f);
-	free(s.p);
-	free(s.v);
-	free(s.df);
-	free(s.lam);
-	free(s.slot);
-	rail_block_free(b);
-	return NULL;
 }
 
 /* The kind codes a prediction can have; a flag's values. */
