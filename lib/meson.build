@@ -73,11 +73,3 @@ pkg.generate(rail_lib,
 
 librail_dep = declare_dependency(link_with : rail_lib.get_static_lib(),
   include_directories : [lib_inc, config_inc], dependencies : rail_ext_deps)
-# The names the tests and tools used when librail was six libraries.
-rail_core_dep = librail_dep
-rail_signal_dep = librail_dep
-rail_model_dep = librail_dep
-rail_store_dep = librail_dep
-rail_synth_dep = librail_dep
-rail_plot_dep = librail_dep
-rail_report_dep = librail_dep

@@ -3,21 +3,21 @@
 # machine.
 foreach name : ['test_stream', 'test_quantity', 'test_dtoa', 'test_blockset',
     'test_colcheck']
-  test(name, executable(name, name + '.c', dependencies : rail_core_dep),
+  test(name, executable(name, name + '.c', dependencies : librail_dep),
     protocol : 'tap', suite : ['unit', 'core'],
     timeout : name == 'test_dtoa' ? 300 : 30)
 endforeach
 test('test_atomicfile', executable('test_atomicfile', 'test_atomicfile.c',
-    dependencies : rail_core_dep, include_directories : include_directories('..')),
+    dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'core'])
-streamcat = executable('streamcat', 'streamcat.c', dependencies : rail_core_dep)
+streamcat = executable('streamcat', 'streamcat.c', dependencies : librail_dep)
 test('stream_numpy', python, args : files('stream_numpy.py'),
   depends : streamcat, env : test_env, protocol : 'tap',
   suite : ['scipy', 'core'])
 test('dtoa_python', python, args : files('dtoa_python.py'),
   depends : streamcat, env : test_env, protocol : 'tap',
   suite : ['scipy', 'core'], timeout : 120)
-sha256sum = executable('sha256sum', 'sha256sum.c', dependencies : rail_core_dep,
+sha256sum = executable('sha256sum', 'sha256sum.c', dependencies : librail_dep,
   include_directories : include_directories('../../lib'))
 test('sha256_hashlib', python, args : files('sha256_hashlib.py'),
   depends : sha256sum, env : test_env, protocol : 'tap', suite : ['unit', 'core'],

@@ -12,15 +12,15 @@ model_src = rail_model_src
 # name : [library sources besides the core, dependencies of the replay,
 #         external dependencies of the libFuzzer program]
 fuzz_targets = {
-  'stream' : [[], [rail_core_dep], []],
-  'roundtrip' : [[], [rail_core_dep], []],
-  'quantity' : [[], [rail_core_dep], []],
-  'params' : [model_src + rail_signal_src, [rail_model_dep],
+  'stream' : [[], [librail_dep], []],
+  'roundtrip' : [[], [librail_dep], []],
+  'quantity' : [[], [librail_dep], []],
+  'params' : [model_src + rail_signal_src, [librail_dep],
     [lapacke_dep, sndfile_dep, fftw_dep]],
-  'text' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
-  'sound' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
-  'window' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
-  'metafile' : [rail_signal_src, [rail_signal_dep], [sndfile_dep, fftw_dep]],
+  'text' : [rail_signal_src, [librail_dep], [sndfile_dep, fftw_dep]],
+  'sound' : [rail_signal_src, [librail_dep], [sndfile_dep, fftw_dep]],
+  'window' : [rail_signal_src, [librail_dep], [sndfile_dep, fftw_dep]],
+  'metafile' : [rail_signal_src, [librail_dep], [sndfile_dep, fftw_dep]],
 }
 
 fuzz_flags = ['-fsanitize=fuzzer,address,undefined',

@@ -1,5 +1,5 @@
 test('test_match', executable('test_match', 'test_match.c',
-    dependencies : rail_model_dep),
+    dependencies : librail_dep),
   protocol : 'tap', suite : ['unit', 'match'])
 match_tools = [tools['railwelch'], tools['railpeaks'], tools['railmatch']]
 test('match_cli.py', python, args : files('match_cli.py'), env : test_env,

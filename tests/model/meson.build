@@ -1,6 +1,6 @@
 # The library finds presets in $RAILTOOLS_DATA or the installed folder only.
 test('test_model', executable('test_model', 'test_model.c',
-    dependencies : rail_model_dep),
+    dependencies : librail_dep),
   env : ['RAILTOOLS_DATA=' + meson.project_source_root() / 'data'],
   protocol : 'tap', suite : ['unit', 'model'])
 test('receptance_quad', python, args : files('receptance_quad.py'),

@@ -1,5 +1,5 @@
 test('test_find_peaks', executable('test_find_peaks', 'test_find_peaks.c',
-    dependencies : rail_signal_dep),
+    dependencies : librail_dep),
   protocol : 'tap', suite : ['unit', 'peaks'])
 foreach t : ['peaks_scipy.py']
   test(t, python, args : files(t), env : test_env, protocol : 'tap',

@@ -18,13 +18,13 @@ test('plot_units', python, args : files('plot_units.py'),
     tools['railsynth']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
 test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
-    dependencies : [rail_plot_dep, plplot_dep],
+    dependencies : [librail_dep, plplot_dep],
     include_directories : include_directories('..')),
   env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
     + meson.current_source_dir() / 'lsan.supp'],
   protocol : 'tap', suite : ['unit', 'plot'])
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
-    dependencies : rail_plot_dep, include_directories : include_directories('..')),
+    dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])
 test('plot_titles', python, args : files('plot_titles.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',

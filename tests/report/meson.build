@@ -15,7 +15,7 @@ test('report_html', python, args : files('report_html.py'), env : report_env,
   depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth']])
 test('test_report', executable('test_report', 'test_report.c',
-    dependencies : rail_report_dep),
+    dependencies : librail_dep),
   protocol : 'tap', suite : ['unit', 'report'])
 test('report_kinds', python, args : files('report_kinds.py'), env : report_env,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 300,

@@ -1,10 +1,10 @@
 # The store: C unit tests on the library, h5py checks of the layout, the
 # concurrency and crash tests (slow), and the CLI through railwelch -o.
 test('test_store', executable('test_store', 'test_store.c',
-  dependencies : [rail_store_dep, hdf5_dep]),
+  dependencies : [librail_dep, hdf5_dep]),
   protocol : 'tap', suite : ['unit', 'store'])
 test('test_recname', executable('test_recname', 'test_recname.c',
-  dependencies : [rail_store_dep]),
+  dependencies : [librail_dep]),
   protocol : 'tap', suite : ['unit', 'store'])
 foreach t : ['store_h5py', 'store_cli', 'store_integrity', 'store_hostile',
     'store_names', 'store_group', 'store_flushfail', 'store_spool',

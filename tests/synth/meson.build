@@ -1,7 +1,7 @@
 test('test_synth', executable('test_synth', 'test_synth.c',
-    dependencies : rail_synth_dep, include_directories : include_directories('..')),
+    dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'synth'])
-model_psd = executable('model_psd', 'model_psd.c', dependencies : rail_model_dep)
+model_psd = executable('model_psd', 'model_psd.c', dependencies : librail_dep)
 test('synth_scipy', python, args : files('synth_scipy.py'),
   depends : [tools['railsynth'], model_psd], env : test_env, protocol : 'tap',
   suite : ['scipy', 'synth'], timeout : 120)

@@ -1,16 +1,16 @@
 welch_helper = executable('welch_helper', 'welch_helper.c',
-  dependencies : [rail_signal_dep])
+  dependencies : [librail_dep])
 test('welch_unit', executable('test_welch', 'test_welch.c',
-    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+    dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
 test('welch_recording', executable('test_recording', 'test_recording.c',
-    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+    dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
 test('welch_textread', executable('test_textread', 'test_textread.c',
-    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+    dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
 test('welch_psdblock', executable('test_psdblock', 'test_psdblock.c',
-    dependencies : [rail_signal_dep], include_directories : include_directories('..')),
+    dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
 foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
