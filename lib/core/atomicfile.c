@@ -9,17 +9,50 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "rail.h"
+
+/*
+ * A target that exists and is neither a regular file nor a folder: a
+ * device (/dev/null), a FIFO, a terminal, /dev/stdout.  A rename over it
+ * would put a regular file in its place (run as root, -o /dev/null would
+ * replace the system's /dev/null), so it is written into instead.
+ */
+static int
+special(const char *path)
+{
+	struct stat st;
+
+	return stat(path, &st) == 0 && !S_ISREG(st.st_mode) &&
+	    !S_ISDIR(st.st_mode);
+}
 
 int
 rail_file_tmp_beside(const char *path, char *tmp, size_t size)
 {
 	static atomic_ulong seq;
 	const char *slash = strrchr(path, '/');
+	const char *tmpdir = getenv("TMPDIR");
 	int fd, len, tries;
 
+	/* Beside a device the folder is /dev: the file waits in TMPDIR. */
+	if (special(path)) {
+		if (tmpdir == NULL || *tmpdir != '/')
+			tmpdir = "/tmp";
+		len = snprintf(tmp, size, "%s/.rail.XXXXXX", tmpdir);
+		if (len < 0 || (size_t)len >= size)
+			return rail_fail("file name too long");
+		if ((fd = mkstemp(tmp)) < 0)
+			return rail_fail("%s: %s", tmpdir, strerror(errno));
+		if (close(fd) != 0) {
+			rail_fail("%s", strerror(errno));
+			unlink(tmp);
+			return -1;
+		}
+		return 0;
+	}
 	for (tries = 0; tries < 100; tries++) {
 		unsigned long tag = (unsigned long)getpid() * 1000003UL ^
 		    (atomic_fetch_add(&seq, 1) + 1) * 2654435761UL ^
@@ -67,12 +100,50 @@ rail_file_fsync(const char *path, int dir)
 	return 0;
 }
 
+/* tmp's bytes written into the special file path, then tmp removed. */
+static int
+copy_into(const char *tmp, const char *path)
+{
+	char buf[65536];
+	ssize_t n, w, off;
+	int in, out, rc = 0;
+
+	if ((in = open(tmp, O_RDONLY | O_CLOEXEC)) < 0)
+		return rail_fail("%s", strerror(errno));
+	if ((out = open(path, O_WRONLY | O_CLOEXEC)) < 0) {
+		rail_fail("%s", strerror(errno));
+		close(in);
+		return -1;
+	}
+	while (rc == 0 && (n = read(in, buf, sizeof buf)) != 0) {
+		if (n < 0) {
+			if (errno != EINTR)
+				rc = rail_fail("%s", strerror(errno));
+			continue;
+		}
+		for (off = 0; rc == 0 && off < n; off += w)
+			if ((w = write(out, buf + off, (size_t)(n - off))) < 0) {
+				if (errno != EINTR)
+					rc = rail_fail("%s", strerror(errno));
+				w = 0;
+			}
+	}
+	close(in);
+	if (close(out) != 0 && rc == 0)
+		rc = rail_fail("%s", strerror(errno));
+	if (rc == 0)
+		unlink(tmp);
+	return rc;
+}
+
 int
 rail_file_commit(const char *tmp, const char *path, int flags)
 {
 	const char *slash;
 	char *dir;
 
+	if (special(path))
+		return copy_into(tmp, path);
 	if ((flags & RAIL_FILE_SYNC) && rail_file_fsync(tmp, 0) < 0)
 		return -1;
 	if (rename(tmp, path) != 0)

@@ -20,7 +20,10 @@
  * A new empty file beside path (same folder, so that the rename is
  * atomic), named .BASE.XXXXXX, its name into tmp (size bytes); created
  * 0666 with O_EXCL, so that the kernel applies the process's umask (which
- * the library neither reads nor changes).  0, or -1 with a message.
+ * the library neither reads nor changes).  When path is a device, a
+ * FIFO or the like (/dev/null, /dev/stdout), which a rename would replace
+ * by a regular file, the new file is made in TMPDIR (or /tmp) instead and
+ * rail_file_commit writes it into path.  0, or -1 with a message.
  */
 int rail_file_tmp_beside(const char *path, char *tmp, size_t size);
 /*
@@ -30,8 +33,9 @@ int rail_file_tmp_beside(const char *path, char *tmp, size_t size);
  */
 int rail_file_fsync(const char *path, int dir);
 /*
- * The finished file tmp renamed over path (flags: RAIL_FILE_SYNC).  On
- * failure tmp is left for the caller to remove; the message is the
+ * The finished file tmp renamed over path (flags: RAIL_FILE_SYNC), or
+ * for a device or FIFO written into it and removed.  On failure tmp is
+ * left for the caller to remove; the message is the
  * system's (strerror), for the caller to prefix.
  */
 int rail_file_commit(const char *tmp, const char *path, int flags);

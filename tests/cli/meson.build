@@ -15,3 +15,6 @@ test('units_cli', python, args : files('units_cli.py'),
 test('params_cli', python, args : files('params_cli.py'),
   depends : man_example_deps, env : test_env, protocol : 'tap',
   suite : ['cli'])
+test('out_special', python, args : files('out_special.py'),
+  depends : [tools['railplot'], tools['railreport']], env : test_env,
+  protocol : 'tap', suite : ['cli'])
