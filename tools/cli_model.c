@@ -4,7 +4,7 @@
  * the other tools do not link the model and LAPACK, nor load them at
  * start.
  */
-#include "cli.h"
+#include "cli_model.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "blockset.h"
-#include "cli.h"
+#include "cli_model.h"
 #include "fit.h"
 #include "match.h"
 #include "model.h"

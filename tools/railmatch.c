@@ -12,7 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "cli_model.h"
 #include "match.h"
 #include "model.h"
 #include "quantity.h"

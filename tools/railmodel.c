@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include "cli_model.h"
 #include "match.h"
 #include "model.h"
 #include "quantity.h"

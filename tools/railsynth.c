@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include "cli_model.h"
 #include "model.h"
 #include "quantity.h"
 #include "stream.h"
