@@ -38,7 +38,8 @@ rail_public_headers = files('core/rail.h', 'core/stream.h',
   'signal/metafile.h', 'signal/passage.h', 'signal/window.h',
   'signal/welch.h', 'signal/peaks.h', 'model/model.h', 'model/match.h',
   'model/fit.h', 'store/store.h', 'synth/synth.h', 'plot/plot.h',
-  'report/report.h', 'signal/psdblock.h', 'signal/calib.h')
+  'report/report.h', 'signal/psdblock.h', 'signal/calib.h',
+  'signal/source.h')
 
 rail_ext_deps = [m_dep, sndfile_dep, fftw_dep, lapacke_dep, hdf5_dep,
   plplot_dep]

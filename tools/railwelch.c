@@ -15,15 +15,16 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "calib.h"
 #include "cli.h"
 #include "escape.h"
 #include "metafile.h"
-#include "passage.h"
 #include "psdblock.h"
 #include "quantity.h"
 #include "rail.h"
 #include "recording.h"
 #include "sha256.h"
+#include "source.h"
 #include "store.h"
 #include "stream.h"
 #include "welch.h"
@@ -31,23 +32,14 @@
 
 #define BLOCK 32768
 
-/* A value in SI with its SI unit: --unit, --sensitivity, --full-scale. */
-struct cal {
-	double v;
-	char si[48];
-};
-
 static struct {
 	int *chan;		/* 0: by the name in chan_name */
 	char **chan_name;
 	size_t nchan;
 	double *scale;
-	size_t nscale;
-	struct cal *units, *sens, *fsc;	/* --unit, --sensitivity, --full-scale */
-	size_t nunits, nsens, nfsc;
-	rail_recording_opts ropts;
-	double start, end;
-	int has_end, passage, passages;
+	rail_cal_value *units, *sens, *fsc; /* --unit, --sensitivity, --full-scale */
+	rail_calibration cal;
+	rail_source_opts src;	/* how each source is opened */
 	char window[80];
 	size_t nperseg, noverlap, nfft;
 	int nperseg_set, noverlap_set, nfft_set;
@@ -67,13 +59,6 @@ static struct {
 	int quiet;
 	const char *stem;	/* the record name's stem of the source read */
 } o;
-
-
-static int clean_name(const char *name, char *out, size_t size);
-
-static int analyse(rail_recording *r, const char *path, const char *name,
-    int64_t first, int64_t last, const char *label, const double *cal_scale,
-    char (*cal_unit)[48]);
 
 static void
 usage(void)
@@ -325,73 +310,6 @@ parse_channels(const char *arg)
 	o.nchan = n;
 }
 
-/* The channel numbers of -c for recording r (names looked up in its
- * header); NULL with a message. */
-static int *
-channel_numbers(rail_recording *r)
-{
-	int *ch, k, nch = rail_recording_channels(r);
-	const char *nm;
-	char cl[64];
-	size_t i, j;
-
-	if ((ch = rail_malloc(o.nchan * sizeof *ch)) == NULL) {
-		rail_fail("out of memory");
-		return NULL;
-	}
-	for (i = 0; i < o.nchan; i++) {
-		ch[i] = o.chan[i];
-		if (o.chan_name[i] == NULL)
-			continue;
-		for (k = 1; k <= nch; k++)
-			if ((nm = rail_recording_channel_name(r, k)) != NULL &&
-			    (strcmp(nm, o.chan_name[i]) == 0 || (clean_name(nm,
-			    cl, sizeof cl) == 0 && strcmp(cl, o.chan_name[i]) ==
-			    0)))
-				break;
-		if (k > nch) {
-			rail_fail("no channel named '%s'", o.chan_name[i]);
-			free(ch);
-			return NULL;
-		}
-		ch[i] = k;
-		for (j = 0; j < i; j++)
-			if (ch[j] == k) {
-				rail_fail("--channel: channel %d is given twice",
-				    k);
-				free(ch);
-				return NULL;
-			}
-	}
-	return ch;
-}
-
-/*
- * The record name of channel ch: "stem/NAME" after a text header's name
- * when every channel of the file has a distinct one made of letters,
- * digits and _ . - + (others become _), else "stem/chN".
- */
-static void
-record_name(rail_recording *r, const char *stem, int ch, char *buf,
-    size_t size)
-{
-	char a[64], b[64];
-	int k, nch = rail_recording_channels(r);
-
-	snprintf(buf, size, "%s/ch%d", stem, ch);
-	if (clean_name(rail_recording_channel_name(r, ch), a, sizeof a) < 0)
-		return;
-	for (k = 1; k <= nch; k++) {
-		if (k == ch)
-			continue;
-		if (clean_name(rail_recording_channel_name(r, k), b,
-		    sizeof b) < 0 || strcmp(a, b) == 0)
-			return;
-	}
-	if ((size_t)snprintf(buf, size, "%s/%s", stem, a) >= size)
-		snprintf(buf, size, "%s/ch%d", stem, ch);
-}
-
 static void
 record_stem(const char *path, char *buf, size_t size)
 {
@@ -602,39 +520,6 @@ source_stems(int argc, char **argv, char ***why)
 	return out;
 }
 
-/* A channel name as a record component, or -1: none, too long, or one
- * shaped like another channel's "chN". */
-static int
-clean_name(const char *name, char *out, size_t size)
-{
-	size_t i, n;
-
-	if (name == NULL || *name == '\0' || (n = strlen(name)) >= size)
-		return -1;
-	for (i = 0; i < n; i++)
-		out[i] = isalnum((unsigned char)name[i]) ||
-		    strchr("_.-+", name[i]) != NULL ? name[i] : '_';
-	out[n] = '\0';
-	if (out[0] == '.' || (out[0] == 'c' && out[1] == 'h' &&
-	    strspn(out + 2, "0123456789") == n - 2))
-		return -1;
-	return 0;
-}
-
-/*
- * The frame at t >= 0 seconds.  Beyond 2^62 frames (no recording is that
- * long) it saturates: llround of a value outside int64_t is undefined.
- */
-static int64_t
-frame_at(double t, double fs)
-{
-	double f = t * fs;
-
-	if (!(f < 0x1p62))
-		return (int64_t)1 << 62;
-	return (int64_t)llround(f);
-}
-
 static double
 now(void)
 {
@@ -664,174 +549,23 @@ warn_clipping(const char *name, int ch, const rail_channel_stats *st,
 	    b, (double)st->first_clip / fs);
 }
 
-/* The value of list l (n values) for channel j of nsel, or NULL. */
-static const struct cal *
-cal_of(const struct cal *l, size_t n, size_t j, size_t nsel, const char *opt)
-{
-	if (n == 0)
-		return NULL;
-	if (n != 1 && n != nsel) {
-		rail_fail("%s: %zu values for %zu channel%s", opt, n, nsel,
-		    nsel == 1 ? "" : "s");
-		return NULL;
-	}
-	return &l[n == 1 ? 0 : j];
-}
-
-/*
- * A text channel's unit from its header, units row or preamble ("m/s²",
- * "[g]", "mV"; LabVIEW's default label "Volts" as V), converted to SI as
- * --unit is (a header's g is standard gravity); a unit the signal-unit
- * parser does not know leaves the samples as they are, in unit 1.
- */
-static void
-header_unit(rail_recording *r, size_t j, double *scale, char *unit,
-    size_t size)
-{
-	const char *given;
-	double f;
-	char si[48];
-
-	given = rail_recording_channel_unit(r, rail_recording_selected(r, j));
-	if (given == NULL)
-		return;
-	if (strcasecmp(given, "volts") == 0 || strcasecmp(given, "volt") == 0)
-		given = "V";
-	if (rail_signal_unit(given, &f, si, sizeof si) < 0) {
-		rail_error_clear();
-		return;
-	}
-	*scale *= f;
-	snprintf(unit, size, "%s", si);
-}
-
-/*
- * The factor and unit of each selected channel: from --scale (m s-2), or
- * the physical value of full scale (--full-scale, or the one the file
- * states), divided by a sensitivity in volts per unit, or a --unit.
- * Samples of a sound file are relative to full scale; of a text table,
- * as written (volts, for --sensitivity alone).
- */
-static int
-calibrate(rail_recording *r, size_t nsel, double *scale, char (*unit)[48])
-{
-	const struct cal *c;
-	struct cal stated;
-	int has_stated = 0, sound = rail_recording_full_scale(r);
-	size_t j;
-
-	if (sound && o.nscale == 0 && o.nfsc == 0 && o.nunits == 0)
-		has_stated = rail_recording_stated_full_scale(r, &stated.v,
-		    stated.si, sizeof stated.si);
-	if (o.nscale > 1 && o.nscale != nsel)
-		return rail_fail("--scale: %zu factors for %zu channel%s",
-		    o.nscale, nsel, nsel == 1 ? "" : "s");
-	for (j = 0; j < nsel; j++) {
-		scale[j] = o.nscale ? o.scale[o.nscale == 1 ? 0 : j] : 1;
-		snprintf(unit[j], sizeof unit[j], "%s", o.nscale ? "m s-2" :
-		    "1");
-		if (o.nfsc > 0) {
-			if (!sound)
-				return rail_fail("--full-scale: a text table's "
-				    "values are not relative to a full scale");
-			if ((c = cal_of(o.fsc, o.nfsc, j, nsel,
-			    "--full-scale")) == NULL)
-				return -1;
-			scale[j] = c->v;
-			snprintf(unit[j], sizeof unit[j], "%s", c->si);
-		} else if (has_stated) {
-			scale[j] = stated.v;
-			snprintf(unit[j], sizeof unit[j], "%s", stated.si);
-		}
-		if (o.nsens > 0) {
-			/* A header's unit says what the values are. */
-			if (!sound && o.nscale == 0)
-				header_unit(r, j, &scale[j], unit[j],
-				    sizeof unit[j]);
-			if (sound && o.nfsc == 0 && !has_stated)
-				return rail_fail("--sensitivity: a sound file's "
-				    "samples are relative to full scale: give "
-				    "--full-scale (e.g. 5V)");
-			if (strcmp(unit[j], "V") != 0 &&
-			    strcmp(unit[j], "1") != 0)
-				return rail_fail("--sensitivity: the samples are "
-				    "in %s, not volts", unit[j]);
-			if ((c = cal_of(o.sens, o.nsens, j, nsel,
-			    "--sensitivity")) == NULL)
-				return -1;
-			scale[j] /= c->v;
-			snprintf(unit[j], sizeof unit[j], "%s", c->si);
-		}
-		if (o.nunits > 0) {
-			if ((c = cal_of(o.units, o.nunits, j, nsel,
-			    "--unit")) == NULL)
-				return -1;
-			scale[j] *= c->v;
-			snprintf(unit[j], sizeof unit[j], "%s", c->si);
-		} else if (!sound && o.nscale == 0 && o.nsens == 0)
-			header_unit(r, j, &scale[j], unit[j], sizeof unit[j]);
-	}
-	return 0;
-}
-
 /* A comma-separated list for a calibration option (a usage error if bad). */
 static void
-parse_cal(const char *opt, const char *arg, struct cal **out, size_t *n)
+parse_cal(const char *opt, rail_cal_kind kind, const char *arg,
+    rail_cal_value **out, size_t *n)
 {
-	char *copy, *p, *q;
-	struct cal *l = NULL;
-	size_t k = 0;
-	int rc, depth;
+	rail_cal_value *l;
+	size_t k;
 
-	free(*out);
-	if ((copy = rail_strdup(arg)) == NULL)
-		cli_out_of_memory();
-	for (p = copy; ; p = q + 1) {
-		/* A comma inside parentheses belongs to the unit. */
-		for (q = p, depth = 0; *q != '\0' && (*q != ',' || depth > 0);
-		    q++)
-			depth += (*q == '(') - (*q == ')');
-		if ((l = rail_realloc(l, (k + 1) * sizeof *l)) == NULL)
+	if (rail_cal_parse(kind, arg, &l, &k) < 0) {
+		if (strncmp(rail_error(), "out of memory", 13) == 0)
 			cli_out_of_memory();
-		rc = 0;
-		if (*q == ',')
-			*q = '\0';
-		else
-			q = NULL;
-		if (strcmp(opt, "--unit") == 0)
-			rc = rail_signal_unit(p, &l[k].v, l[k].si, sizeof l[k].si);
-		else if (strcmp(opt, "--sensitivity") == 0)
-			rc = rail_sensitivity_parse(p, &l[k].v, l[k].si,
-			    sizeof l[k].si);
-		else {
-			/* --full-scale: volts, or a physical value (200m/s2). */
-			char *end;
-			double x;
-
-			x = strtod(p, &end);
-			if (end == p || !isfinite(x) || !(x > 0))
-				cli_usage_error("%s: '%s' is not a positive value",
-				    opt, p);
-			while (*end == ' ')
-				end++;
-			if (*end == '\0') {
-				l[k].v = x;
-				snprintf(l[k].si, sizeof l[k].si, "1");
-			} else if ((rc = rail_signal_unit(end, &l[k].v, l[k].si,
-			    sizeof l[k].si)) == 0)
-				l[k].v *= x;
-		}
-		if (rc < 0)
-			cli_usage_error("%s: %s", opt, rail_error());
-		k++;
-		if (q == NULL)
-			break;
+		cli_usage_error("%s: %s", opt, rail_error());
 	}
-	free(copy);
+	free(*out);
 	*out = l;
 	*n = k;
 }
-
 /* Whether a block could not be stored (the run's status is then 1). */
 static int store_failed;
 
@@ -868,99 +602,6 @@ pass_on(void)
 		rail_store_flush_idle();
 	else
 		rail_store_flush_due();
-}
-
-/*
- * One recording: every selected channel; -1 with a message when nothing
- * could be done, 1 when a failure was reported but some output written.
- */
-static int
-process(const char *path, const char *name)
-{
-	rail_recording *r;
-	double fs, native;
-	int64_t first, last, frames, *pa = NULL, *pb = NULL;
-	size_t k, np = 0;
-	int rc = -1, *chn = NULL;
-	double *cal_scale = NULL;
-	char (*cal_unit)[48] = NULL;
-	size_t nsel;
-	char label[32];
-
-	if ((r = rail_recording_open(path, &o.ropts)) == NULL)
-		return -1;
-	/* A NaN in one channel does not cost the others their PSD. */
-	rail_recording_tolerate_nonfinite(r, 1);
-	fs = rail_recording_rate(r);
-	native = rail_recording_native_rate(r);
-	if (!o.quiet && rail_recording_note(r) != NULL)
-		cli_warn(name, "read as %s", rail_recording_note(r));
-	if (!o.quiet && rail_recording_warning(r) != NULL)
-		cli_warn(name, "%s", rail_recording_warning(r));
-	if (!o.quiet && o.ropts.rate > 0 && native > 0 && native != fs)
-		cli_warn(name, "--rate %.9g Hz replaces the file's own rate "
-		    "%.9g Hz", fs, native);
-	if (o.nchan > 0 && (chn = channel_numbers(r)) == NULL)
-		goto out;
-	if (rail_recording_select(r, chn, o.nchan, NULL, 0) < 0)
-		goto out;
-	nsel = rail_recording_nselected(r);
-	cal_scale = rail_calloc(nsel, sizeof *cal_scale);
-	cal_unit = rail_calloc(nsel, sizeof *cal_unit);
-	if (cal_scale == NULL || cal_unit == NULL)
-		goto out;
-	if (calibrate(r, nsel, cal_scale, cal_unit) < 0 ||
-	    rail_recording_select(r, chn, o.nchan, cal_scale, nsel) < 0)
-		goto out;
-	frames = rail_recording_frames(r);
-	first = frame_at(o.start, fs);
-	last = o.has_end ? frame_at(o.end, fs) : -1;
-	if (frames == 0) {
-		rail_fail("no samples");
-		goto out;
-	}
-	if (frames >= 0 && first >= frames) {
-		rail_fail("--start %g s is beyond the end (%.6g s)", o.start,
-		    (double)frames / fs);
-		goto out;
-	}
-	if (!o.quiet && frames >= 0 && last > frames)
-		cli_warn(name, "--end %g s is beyond the end of the recording "
-		    "(%.6g s)", o.end, (double)frames / fs);
-	if (rail_recording_gate(r, first, last) < 0)
-		goto out;
-	if (o.passage && rail_recording_passage(r, &first, &last) < 0)
-		goto out;
-	if (!o.passages) {
-		rc = analyse(r, path, name, first, last, NULL, cal_scale, cal_unit);
-		goto out;
-	}
-	/* One record per pass-by, named by its start. */
-	if (rail_recording_passages(r, &pa, &pb, &np) < 0)
-		goto out;
-	for (rc = 0, k = 0; k < np; k++) {
-		snprintf(label, sizeof label, "t%07.1f", (double)pa[k] / fs);
-		if (rail_recording_gate(r, pa[k], pb[k]) < 0) {
-			rc = -1;
-			goto out;
-		}
-		switch (analyse(r, path, name, pa[k], pb[k], label, cal_scale,
-		    cal_unit)) {
-		case -1:
-			cli_warn(name, "%s: %s", label, rail_error());
-			/* FALLTHROUGH */
-		case 1:
-			rc = 1;
-		}
-	}
-out:
-	free(cal_scale);
-	free(cal_unit);
-	free(pa);
-	free(pb);
-	free(chn);
-	rail_recording_close(r);
-	return rc;
 }
 
 /*
@@ -1015,314 +656,487 @@ coarse_bins(const char *name, double fs, size_t nperseg)
 	    "5 Hz", fs / (double)nperseg, nperseg, fs, default_nperseg(fs));
 }
 
-/*
- * The PSDs of the gated span [first, last) of r, one block per selected
- * channel; label names a pass-by of --passages (else NULL).  -1 with a
- * message when nothing could be done, 1 when a failure was reported but
- * some output written.
- */
+/* The name on the progress line, or NULL when none is shown. */
+static const char *progress_name;
+
 /* "railwelch: NAME: 42% " on a terminal, the name escaped as in every
- * message; p < 0 clears it. */
+ * message. */
 static void
 show_progress(const char *name, double p)
 {
 	char *e = rail_escape(name, 0);
-	const char *s = e != NULL ? e : name;
 
-	if (p >= 0)
-		fprintf(stderr, "\r%s: %s: %3.0f%% ", cli_progname, s, 100 * p);
-	else
-		fprintf(stderr, "\r%*s\r", (int)(strlen(cli_progname) +
-		    strlen(s) + 10), "");
+	fprintf(stderr, "\r%s: %s: %3.0f%% ", cli_progname, e != NULL ? e :
+	    name, 100 * p);
 	free(e);
+	progress_name = name;
 }
 
-static int
-analyse(rail_recording *r, const char *path, const char *name, int64_t first,
-    int64_t last, const char *label, const double *cal_scale,
-    char (*cal_unit)[48])
+/* The progress line cleared, before a warning or at the end of a span. */
+static void
+progress_clear(void)
 {
-	rail_welch **w = NULL;
-	rail_welch_opts wo;
-	rail_channel_stats st;
-	double **chan = NULL, fs = rail_recording_rate(r), *freq = NULL;
-	double *psd = NULL, *lo = NULL, *hi = NULL, t_last = 0, t0 = now(), p;
-	double amp;
-	int64_t frames = rail_recording_frames(r), nread = 0;
-	size_t nsel = rail_recording_nselected(r), j, k, nb;
-	long got;
-	int rc = -1, progress = 0, ch, failed = 0, storing, nbad = 0;
-	char stem[PATH_MAX], rec[PATH_MAX + 64], sha[65];
-	int has_row = 0;
-	long ntimed = 0, unplaced = 0;
-	size_t mrow = 0;
-	const char *cell;
-	rail_psd_opts po;
-	char *bad = NULL;
-	const char *shap = NULL;
-	struct stat sb;
-	rail_block *b = NULL;
+	char *e;
 
-	rail_welch_opts_init(&wo);
-	if (segment(fs, &wo) < 0)
-		goto out;
+	if (progress_name == NULL)
+		return;
+	e = rail_escape(progress_name, 0);
+	fprintf(stderr, "\r%*s\r", (int)(strlen(cli_progname) +
+	    strlen(e != NULL ? e : progress_name) + 10), "");
+	free(e);
+	progress_name = NULL;
+}
+
+/* One record's analysis: a span of a source, every selected channel. */
+struct span {
+	rail_source *s;
+	rail_recording *r;
+	const char *path, *name, *label;
+	int64_t first, last, nread;
+	double fs;
+	size_t nsel, nb;
+	rail_welch_opts wo;
+	rail_welch **w;		/* one accumulator per channel */
+	char *bad;		/* a NaN or Inf in the channel */
+	double *freq, *psd, *lo, *hi;
+	int storing;
+	const char *shap;	/* the source's SHA-256, or NULL */
+	char sha[65];
+	int has_row;		/* the meta-file's row mrow is the record's */
+	size_t mrow;
+	int failed;
+};
+
+/* The accumulators, when the span holds one segment at least. */
+static int
+span_setup(struct span *sp)
+{
+	int64_t frames = rail_recording_frames(sp->r), end;
+	size_t j;
+
+	rail_welch_opts_init(&sp->wo);
+	if (segment(sp->fs, &sp->wo) < 0)
+		return -1;
 	/* Memory follows the recording: no segment longer than it is made. */
-	if (frames >= 0 && (last < 0 || last > frames ? frames : last) - first <
-	    (int64_t)wo.nperseg) {
-		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
-		    (long long)((last < 0 || last > frames ? frames : last) -
-		    first), wo.nperseg);
-		goto out;
-	}
-	wo.window_name = o.window;
-	wo.detrend = o.detrend;
-	wo.scaling = o.scaling;
-	wo.average = o.average;
-	chan = rail_calloc(nsel, sizeof *chan);
-	w = rail_calloc(nsel, sizeof *w);
-	if (chan == NULL || w == NULL)
-		goto out;
-	for (j = 0; j < nsel; j++)
-		if ((w[j] = rail_welch_new(&wo)) == NULL)
-			goto out;
-	progress = !o.quiet && isatty(STDERR_FILENO) &&
+	end = sp->last < 0 || sp->last > frames ? frames : sp->last;
+	if (frames >= 0 && end - sp->first < (int64_t)sp->wo.nperseg)
+		return rail_fail("shorter than one segment: %lld samples, "
+		    "nperseg %zu", (long long)(end - sp->first),
+		    sp->wo.nperseg);
+	sp->wo.window_name = o.window;
+	sp->wo.detrend = o.detrend;
+	sp->wo.scaling = o.scaling;
+	sp->wo.average = o.average;
+	if ((sp->w = rail_calloc(sp->nsel, sizeof *sp->w)) == NULL)
+		return -1;
+	for (j = 0; j < sp->nsel; j++)
+		if ((sp->w[j] = rail_welch_new(&sp->wo)) == NULL)
+			return -1;
+	return 0;
+}
+
+/* Every sample of the span, straight into each accumulator's segment
+ * buffer; the progress on a terminal. */
+static int
+accumulate(struct span *sp)
+{
+	int64_t frames = rail_recording_frames(sp->r);
+	double **chan, t_last = 0, t0 = now(), p;
+	int progress = !o.quiet && isatty(STDERR_FILENO) &&
 	    (frames > (int64_t)1 << 22 || frames < 0);
-	/* The samples go straight into each accumulator's segment buffer. */
+	size_t j;
+	long got;
+
+	if ((chan = rail_calloc(sp->nsel, sizeof *chan)) == NULL)
+		return -1;
 	for (;;) {
-		for (j = 0; j < nsel; j++)
-			if ((chan[j] = rail_welch_space(w[j], BLOCK)) == NULL)
-				goto out;
-		if ((got = rail_recording_read(r, chan, BLOCK)) <= 0)
+		for (j = 0; j < sp->nsel; j++)
+			if ((chan[j] = rail_welch_space(sp->w[j], BLOCK)) ==
+			    NULL)
+				goto fail;
+		if ((got = rail_source_read(sp->s, chan, BLOCK)) <= 0)
 			break;
-		for (j = 0; j < nsel; j++)
-			if (rail_welch_commit(w[j], (size_t)got) < 0)
-				goto out;
-		nread += got;
+		for (j = 0; j < sp->nsel; j++)
+			if (rail_welch_commit(sp->w[j], (size_t)got) < 0)
+				goto fail;
+		sp->nread += got;
 		/* Records of earlier files or passages are not held back by a
 		 * long recording. */
 		pass_on();
 		if (progress && now() - t_last > 0.25 && now() - t0 > 1) {
 			t_last = now();
-			p = rail_recording_progress(r);
+			p = rail_recording_progress(sp->r);
 			if (p >= 0)
-				show_progress(name, p);
+				show_progress(sp->name, p);
 		}
 	}
-	if (progress && t_last > 0)
-		show_progress(name, -1);
-	if (got < 0)
-		goto out;
-	if (nread == 0 && frames < 0) {
-		/* Text: its end is known now. */
-		if (first > 0)
-			rail_fail("--start %g s is beyond the end (%.6g s)",
-			    o.start, (double)rail_recording_position(r) / fs);
-		else
-			rail_fail("no samples");
-		goto out;
-	}
-	if (!o.quiet && frames < 0 && !o.passage && !o.passages &&
-	    last > first + nread)
-		cli_warn(name, "--end %g s is beyond the end of the recording "
-		    "(%.6g s)", o.end, (double)(first + nread) / fs);
-	if ((bad = rail_calloc(nsel, 1)) == NULL)
-		goto out;
-	for (j = 0; j < nsel; j++) {
-		rail_recording_stats(r, j, &st);
+	progress_clear();
+	free(chan);
+	return got < 0 ? -1 : 0;
+fail:
+	free(chan);
+	return -1;
+}
+
+/* The channels with a NaN or Inf, each said, in sp->bad; how many. */
+static size_t
+bad_channels(struct span *sp)
+{
+	rail_channel_stats st;
+	const char *cell;
+	size_t j, nbad = 0;
+	int ch;
+
+	for (j = 0; j < sp->nsel; j++) {
+		rail_recording_stats(sp->r, j, &st);
 		if (st.first_bad < 0)
 			continue;
+		ch = rail_recording_selected(sp->r, j);
 		/* A text cell: its line and column, and the time. */
-		if ((cell = rail_recording_bad_cell(r, j)) != NULL)
-			cli_warn(name, "%s (channel %d, t = %.6f s)", cell,
-			    rail_recording_selected(r, j),
-			    (double)st.first_bad / fs);
+		if ((cell = rail_recording_bad_cell(sp->r, j)) != NULL)
+			cli_warn(sp->name, "%s (channel %d, t = %.6f s)", cell,
+			    ch, (double)st.first_bad / sp->fs);
 		else
-			cli_warn(name, "channel %d: %s at sample %lld (t = %.6f s)",
-			    rail_recording_selected(r, j), st.bad_nan ? "NaN" :
-			    "Inf", (long long)st.first_bad,
-			    (double)st.first_bad / fs);
-		bad[j] = 1;
+			cli_warn(sp->name, "channel %d: %s at sample %lld (t = "
+			    "%.6f s)", ch, st.bad_nan ? "NaN" : "Inf",
+			    (long long)st.first_bad,
+			    (double)st.first_bad / sp->fs);
+		sp->bad[j] = 1;
 		nbad++;
-		failed = 1;
 	}
-	if (nbad == (int)nsel) {
-		rc = 1;
-		goto out;
-	}
-	if (rail_welch_nsegments(w[0]) == 0) {
-		rail_fail("shorter than one segment: %lld samples, nperseg %zu",
-		    (long long)nread, wo.nperseg);
-		goto out;
-	}
-	/* Warnings once the whole input is known to be good. */
-	coarse_bins(name, fs, wo.nperseg);
-	for (j = 0; j < nsel && !o.quiet; j++) {
-		if (bad[j])
-			continue;
-		rail_recording_stats(r, j, &st);
-		ch = rail_recording_selected(r, j);
-		if (rail_unit_quantity(cal_unit[j]) == NULL)
-			cli_warn(name, "channel %d: the samples are in %s, no "
-			    "quantity a rail sensor measures (acceleration m "
-			    "s-2, velocity m s-1, displacement m, force N, "
-			    "pressure Pa, strain 1, voltage V)%s", ch,
-			    cal_unit[j], strncmp(cal_unit[j], "s-", 2) == 0 ?
-			    "; 'ms' is milliseconds: for metres per second "
-			    "write 'm s-2', 'm/s2'" : "");
-		if (st.clip_max || st.clip_min)
-			warn_clipping(name, ch, &st, fs, cal_unit[j]);
-		/* (Samples out of the range of doubles' squares fail below.) */
-		if (fabs(st.mean) > 0.1 * st.std && st.mean != 0 &&
-		    fmax(fabs(st.max), fabs(st.min)) >=
-		    RAIL_WELCH_MIN_AMPLITUDE && fmax(fabs(st.max),
-		    fabs(st.min)) <= RAIL_WELCH_MAX_AMPLITUDE)
-			cli_warn(name, "channel %d: DC offset %.4g%s%s (%.3g "
-			    "standard deviations)", ch, st.mean,
-			    strcmp(cal_unit[j], "1") ? " " : "",
-			    strcmp(cal_unit[j], "1") ? cal_unit[j] : "",
-			    st.std > 0 ? fabs(st.mean) / st.std : INFINITY);
-	}
-	storing = o.store != NULL && o.store_err[0] == '\0';
-	if (o.store != NULL && !storing) {
-		cli_warn(name, "store %s", o.store_err);
-		failed = 1;
-	}
-	if (storing) {
-		if (strcmp(path, "-") == 0)
-			shap = rail_recording_sha256(r);
-		else if (stat(path, &sb) == 0 && S_ISREG(sb.st_mode)) {
-			if (rail_sha256_file(path, sha) < 0)
-				goto out;
-			shap = sha;
-		}
-	}
-	nb = rail_welch_nbins(w[0]);
-	freq = rail_calloc(nb, sizeof *freq);
-	psd = rail_calloc(nb, sizeof *psd);
-	lo = rail_calloc(nb, sizeof *lo);
-	hi = rail_calloc(nb, sizeof *hi);
-	if (freq == NULL || psd == NULL || lo == NULL || hi == NULL)
-		goto out;
-	/* The meta-file's row of this record. */
-	if (o.mf != NULL) {
-		has_row = rail_metafile_match(o.mf, path, (double)first / fs,
-		    (double)(first + nread) / fs, rail_recording_time_origin(r),
-		    &mrow);
-		if (has_row < 0)
-			goto out;
-		if (has_row == 0 && !o.quiet && (ntimed =
-		    rail_metafile_timed(o.mf, path,
-		    rail_recording_time_origin(r), &unplaced)) < 0)
-			goto out;
-		if (has_row == 0 && !o.quiet && ntimed == 0)
-			cli_warn(name, "no row in the meta-file %s", o.meta_file);
-		else if (has_row == 0 && !o.quiet && unplaced == ntimed)
-			cli_warn(name, "the meta-file %s has %ld row%s for it, "
-			    "but an ISO start needs a time of day for the "
-			    "recording (ISO or epoch times in its time column)",
-			    o.meta_file, ntimed, ntimed > 1 ? "s" : "");
-		else if (has_row == 0 && !o.quiet)
-			cli_warn(name, "none of the meta-file %s's %ld "
-			    "row%s for it starts in %.6g..%.6g s", o.meta_file,
-			    ntimed, ntimed > 1 ? "s" : "", (double)first / fs,
-			    (double)(first + nread) / fs);
-	}
-	snprintf(stem, sizeof stem, "%s", o.stem);
-	if (label != NULL && strlen(stem) + strlen(label) + 1 < sizeof stem) {
-		strcat(stem, "/");
-		strcat(stem, label);
-	}
-	for (j = 0; j < nsel; j++) {
-		if (bad[j])
-			continue;
-		ch = rail_recording_selected(r, j);
-		if (rail_welch_result(w[j], fs, freq, psd) < 0 ||
-		    rail_welch_interval(w[j], o.confidence, psd, lo, hi) < 0)
-			goto out;
-		/* Overflow or underflow costs this channel only. */
-		rail_recording_stats(r, j, &st);
-		amp = fmax(fabs(st.max), fabs(st.min));
-		if (rail_welch_check(psd, nb, amp) < 0 ||
-		    rail_welch_check(lo, nb, amp) < 0 ||
-		    rail_welch_check(hi, nb, amp) < 0) {
-			cli_warn(name, "channel %d: %s", ch, rail_error());
-			failed = 1;
-			continue;
-		}
-		record_name(r, stem, ch, rec, sizeof rec);
-		rail_psd_opts_init(&po);
-		po.source = path;
-		po.channel = ch;
-		po.fs_hz = fs;
-		po.n_samples = (long long)nread;
-		po.start_s = (double)first / fs;
-		po.end_s = (double)(first + nread) / fs;
-		po.unit = cal_unit[j];
-		po.scale = cal_scale[j];
-		po.confidence = o.confidence;
-		po.source_sha256 = shap;
-		po.passage = label;
-		/* A text header's name and unit of the channel, as given. */
-		po.channel_name = rail_recording_channel_name(r, ch);
-		po.channel_unit = rail_recording_channel_unit(r, ch);
-		po.time_origin = rail_recording_time_origin(r);
-		po.store = storing ? o.store_abs : NULL;
-		if ((b = rail_psd_block(rec, &po, &wo, w[j], freq, psd, lo, hi,
-		    nb)) == NULL)
-			goto out;
-		for (k = 0; has_row && k < rail_metafile_nkeys(o.mf); k++) {
-			const char *mk = rail_metafile_key(o.mf, k);
-			const char *mv = rail_metafile_value(o.mf, mrow, k);
+	return nbad;
+}
 
-			if (mv != NULL && !meta_given(mk) &&
-			    rail_block_set(b, mk, mv) < 0)
-				goto out;
-		}
-		for (k = 0; k < o.nmeta; k++) {
-			char key[128];
-			const char *eq = strchr(o.meta[k], '=');
+/* The warnings of a channel whose samples are all good: its unit, its
+ * clipping, its DC offset. */
+static void
+warn_channel(const struct span *sp, size_t j)
+{
+	rail_channel_stats st;
+	const char *unit = rail_source_unit(sp->s, j);
+	int ch = rail_recording_selected(sp->r, j), one = !strcmp(unit, "1");
+	double peak;
 
-			snprintf(key, sizeof key, "%.*s",
-			    (int)(eq - o.meta[k]), o.meta[k]);
-			if (rail_block_set(b, key, eq + 1) < 0)
-				goto out;
-		}
-		if (o.has_speed &&
-		    rail_block_set_double(b, "speed_mps", o.speed) < 0)
-			goto out;
-		if (!o.has_speed && has_row && !meta_given("speed") &&
-		    rail_metafile_speed(o.mf, mrow) > 0 &&
-		    rail_block_set_double(b, "speed_mps",
-		    rail_metafile_speed(o.mf, mrow)) < 0)
-			goto out;
-		/* Stored with a group of records: out when it is stored
-		 * (stored, below). */
-		if (storing) {
-			char *nm = rail_strdup(name);
+	rail_recording_stats(sp->r, j, &st);
+	if (rail_unit_quantity(unit) == NULL)
+		cli_warn(sp->name, "channel %d: the samples are in %s, no "
+		    "quantity a rail sensor measures (acceleration m s-2, "
+		    "velocity m s-1, displacement m, force N, pressure Pa, "
+		    "strain 1, voltage V)%s", ch, unit, strncmp(unit, "s-", 2) ==
+		    0 ? "; 'ms' is milliseconds: for metres per second write "
+		    "'m s-2', 'm/s2'" : "");
+	if (st.clip_max || st.clip_min)
+		warn_clipping(sp->name, ch, &st, sp->fs, unit);
+	/* (Samples out of the range of doubles' squares fail below.) */
+	peak = fmax(fabs(st.max), fabs(st.min));
+	if (fabs(st.mean) > 0.1 * st.std && st.mean != 0 &&
+	    peak >= RAIL_WELCH_MIN_AMPLITUDE && peak <= RAIL_WELCH_MAX_AMPLITUDE)
+		cli_warn(sp->name, "channel %d: DC offset %.4g%s%s (%.3g "
+		    "standard deviations)", ch, st.mean, one ? "" : " ",
+		    one ? "" : unit, st.std > 0 ? fabs(st.mean) / st.std :
+		    INFINITY);
+}
 
-			if (nm == NULL)
-				goto out;
-			rail_store_put_queued(o.store_abs, b, stored, nm);
-			pass_on();
-			b = NULL;
-			continue;
-		}
-		cli_write_block(b);
+/* Whether the records are stored, and the source's digest if so. */
+static int
+source_digest(struct span *sp)
+{
+	struct stat sb;
+
+	sp->storing = o.store != NULL && o.store_err[0] == '\0';
+	if (o.store != NULL && !sp->storing) {
+		cli_warn(sp->name, "store %s", o.store_err);
+		sp->failed = 1;
+	}
+	if (!sp->storing)
+		return 0;
+	if (strcmp(sp->path, "-") == 0)
+		sp->shap = rail_recording_sha256(sp->r);
+	else if (stat(sp->path, &sb) == 0 && S_ISREG(sb.st_mode)) {
+		if (rail_sha256_file(sp->path, sp->sha) < 0)
+			return -1;
+		sp->shap = sp->sha;
+	}
+	return 0;
+}
+
+/* The meta-file's row of this record, or a warning why there is none. */
+static int
+meta_row(struct span *sp)
+{
+	const char *origin = rail_recording_time_origin(sp->r);
+	double t0 = (double)sp->first / sp->fs;
+	double t1 = (double)(sp->first + sp->nread) / sp->fs;
+	long ntimed = 0, unplaced = 0;
+
+	if (o.mf == NULL)
+		return 0;
+	sp->has_row = rail_metafile_match(o.mf, sp->path, t0, t1, origin,
+	    &sp->mrow);
+	if (sp->has_row < 0)
+		return -1;
+	if (sp->has_row > 0 || o.quiet)
+		return 0;
+	if ((ntimed = rail_metafile_timed(o.mf, sp->path, origin,
+	    &unplaced)) < 0)
+		return -1;
+	if (ntimed == 0)
+		cli_warn(sp->name, "no row in the meta-file %s", o.meta_file);
+	else if (unplaced == ntimed)
+		cli_warn(sp->name, "the meta-file %s has %ld row%s for it, but "
+		    "an ISO start needs a time of day for the recording (ISO or "
+		    "epoch times in its time column)", o.meta_file, ntimed,
+		    ntimed > 1 ? "s" : "");
+	else
+		cli_warn(sp->name, "none of the meta-file %s's %ld row%s for it "
+		    "starts in %.6g..%.6g s", o.meta_file, ntimed,
+		    ntimed > 1 ? "s" : "", t0, t1);
+	return 0;
+}
+
+/* The user's metadata: the meta-file's row, --meta (which overrides
+ * it), the speed of either. */
+static int
+user_meta(const struct span *sp, rail_block *b)
+{
+	size_t k;
+
+	for (k = 0; sp->has_row && k < rail_metafile_nkeys(o.mf); k++) {
+		const char *mk = rail_metafile_key(o.mf, k);
+		const char *mv = rail_metafile_value(o.mf, sp->mrow, k);
+
+		if (mv != NULL && !meta_given(mk) &&
+		    rail_block_set(b, mk, mv) < 0)
+			return -1;
+	}
+	for (k = 0; k < o.nmeta; k++) {
+		char key[128];
+		const char *eq = strchr(o.meta[k], '=');
+
+		snprintf(key, sizeof key, "%.*s", (int)(eq - o.meta[k]),
+		    o.meta[k]);
+		if (rail_block_set(b, key, eq + 1) < 0)
+			return -1;
+	}
+	if (o.has_speed && rail_block_set_double(b, "speed_mps", o.speed) < 0)
+		return -1;
+	if (!o.has_speed && sp->has_row && !meta_given("speed") &&
+	    rail_metafile_speed(o.mf, sp->mrow) > 0 &&
+	    rail_block_set_double(b, "speed_mps",
+	    rail_metafile_speed(o.mf, sp->mrow)) < 0)
+		return -1;
+	return 0;
+}
+
+/* The block of selected channel j, record name rec. */
+static rail_block *
+channel_block(const struct span *sp, size_t j, const char *rec)
+{
+	rail_psd_opts po;
+	int ch = rail_recording_selected(sp->r, j);
+
+	rail_psd_opts_init(&po);
+	po.source = sp->path;
+	po.channel = ch;
+	po.fs_hz = sp->fs;
+	po.n_samples = (long long)sp->nread;
+	po.start_s = (double)sp->first / sp->fs;
+	po.end_s = (double)(sp->first + sp->nread) / sp->fs;
+	po.unit = rail_source_unit(sp->s, j);
+	po.scale = rail_source_scale(sp->s, j);
+	po.confidence = o.confidence;
+	po.source_sha256 = sp->shap;
+	po.passage = sp->label;
+	/* A text header's name and unit of the channel, as given. */
+	po.channel_name = rail_recording_channel_name(sp->r, ch);
+	po.channel_unit = rail_recording_channel_unit(sp->r, ch);
+	po.time_origin = rail_recording_time_origin(sp->r);
+	po.store = sp->storing ? o.store_abs : NULL;
+	return rail_psd_block(rec, &po, &sp->wo, sp->w[j], sp->freq, sp->psd,
+	    sp->lo, sp->hi, sp->nb);
+}
+
+/*
+ * Channel j's PSD out, stored first with -o (in a group of records: out
+ * when stored, see stored).  1 when its estimate failed (said), -1 with a
+ * message.
+ */
+static int
+emit(struct span *sp, size_t j, const char *stem)
+{
+	rail_channel_stats st;
+	rail_block *b;
+	char rec[PATH_MAX + 64], *nm;
+	int ch = rail_recording_selected(sp->r, j);
+	double amp;
+
+	if (rail_welch_result(sp->w[j], sp->fs, sp->freq, sp->psd) < 0 ||
+	    rail_welch_interval(sp->w[j], o.confidence, sp->psd, sp->lo,
+	    sp->hi) < 0)
+		return -1;
+	/* Overflow or underflow costs this channel only. */
+	rail_recording_stats(sp->r, j, &st);
+	amp = fmax(fabs(st.max), fabs(st.min));
+	if (rail_welch_check(sp->psd, sp->nb, amp) < 0 ||
+	    rail_welch_check(sp->lo, sp->nb, amp) < 0 ||
+	    rail_welch_check(sp->hi, sp->nb, amp) < 0) {
+		cli_warn(sp->name, "channel %d: %s", ch, rail_error());
+		return 1;
+	}
+	rail_source_record_name(sp->s, stem, ch, rec, sizeof rec);
+	if ((b = channel_block(sp, j, rec)) == NULL)
+		return -1;
+	if (user_meta(sp, b) < 0) {
 		rail_block_free(b);
-		b = NULL;
+		return -1;
 	}
-	rc = failed;
-out:
-	free(bad);
+	if (sp->storing) {
+		if ((nm = rail_strdup(sp->name)) == NULL) {
+			rail_block_free(b);
+			return -1;
+		}
+		rail_store_put_queued(o.store_abs, b, stored, nm);
+		pass_on();
+		return 0;
+	}
+	cli_write_block(b);
 	rail_block_free(b);
-	for (j = 0; w != NULL && j < nsel; j++)
-		rail_welch_free(w[j]);
-	free(w);
-	free(chan);
-	free(freq);
-	free(psd);
-	free(lo);
-	free(hi);
+	return 0;
+}
+
+/* The estimates, their warnings, then every good channel's block. */
+static int
+finish(struct span *sp)
+{
+	char stem[PATH_MAX];
+	size_t j;
+	int rc;
+
+	if (rail_welch_nsegments(sp->w[0]) == 0)
+		return rail_fail("shorter than one segment: %lld samples, "
+		    "nperseg %zu", (long long)sp->nread, sp->wo.nperseg);
+	/* Warnings once the whole input is known to be good. */
+	coarse_bins(sp->name, sp->fs, sp->wo.nperseg);
+	for (j = 0; j < sp->nsel && !o.quiet; j++)
+		if (!sp->bad[j])
+			warn_channel(sp, j);
+	if (source_digest(sp) < 0)
+		return -1;
+	sp->nb = rail_welch_nbins(sp->w[0]);
+	sp->freq = rail_calloc(sp->nb, sizeof *sp->freq);
+	sp->psd = rail_calloc(sp->nb, sizeof *sp->psd);
+	sp->lo = rail_calloc(sp->nb, sizeof *sp->lo);
+	sp->hi = rail_calloc(sp->nb, sizeof *sp->hi);
+	if (sp->freq == NULL || sp->psd == NULL || sp->lo == NULL ||
+	    sp->hi == NULL || meta_row(sp) < 0)
+		return -1;
+	snprintf(stem, sizeof stem, "%s", o.stem);
+	if (sp->label != NULL && strlen(stem) + strlen(sp->label) + 1 <
+	    sizeof stem) {
+		strcat(stem, "/");
+		strcat(stem, sp->label);
+	}
+	for (j = 0; j < sp->nsel; j++) {
+		if (sp->bad[j])
+			continue;
+		if ((rc = emit(sp, j, stem)) < 0)
+			return -1;
+		if (rc > 0)
+			sp->failed = 1;
+	}
+	return 0;
+}
+
+/*
+ * The PSDs of the span [first, last) of s, one block per selected
+ * channel; label names a pass-by of --passages (else NULL).  -1 with a
+ * message when nothing could be done, 1 when a failure was reported but
+ * some output written.
+ */
+static int
+analyse(rail_source *s, const char *path, const char *name, int64_t first,
+    int64_t last, const char *label)
+{
+	struct span sp;
+	size_t j, nbad;
+	int rc = -1;
+
+	memset(&sp, 0, sizeof sp);
+	sp.s = s;
+	sp.r = rail_source_recording(s);
+	sp.path = path;
+	sp.name = name;
+	sp.label = label;
+	sp.first = first;
+	sp.last = last;
+	sp.fs = rail_recording_rate(sp.r);
+	sp.nsel = rail_recording_nselected(sp.r);
+	if (span_setup(&sp) < 0 || accumulate(&sp) < 0 ||
+	    (sp.bad = rail_calloc(sp.nsel, 1)) == NULL)
+		goto out;
+	nbad = bad_channels(&sp);
+	if (nbad > 0)
+		sp.failed = 1;
+	if (nbad == sp.nsel)
+		rc = 1;
+	else if (finish(&sp) == 0)
+		rc = sp.failed;
+out:
+	free(sp.bad);
+	for (j = 0; sp.w != NULL && j < sp.nsel; j++)
+		rail_welch_free(sp.w[j]);
+	free(sp.w);
+	free(sp.freq);
+	free(sp.psd);
+	free(sp.lo);
+	free(sp.hi);
+	return rc;
+}
+
+/* A warning of the source (rail_source_opts.warn); arg: the name. */
+static void
+source_warn(void *arg, const char *msg)
+{
+	progress_clear();
+	cli_warn(*(const char *const *)arg, "%s", msg);
+}
+
+/*
+ * One recording: every selected channel of each span (the one of --start,
+ * --end and --passage, or one per pass-by, named by its start); -1 with a
+ * message when nothing could be done, 1 when a failure was reported but
+ * some output written.
+ */
+static int
+process(const char *path, const char *name)
+{
+	rail_source *s;
+	const char *label;
+	int64_t first, last;
+	size_t k, n;
+	int rc = 0;
+
+	o.src.warn_arg = &name;
+	if ((s = rail_source_open(path, &o.src)) == NULL)
+		return -1;
+	for (k = 0, n = rail_source_nspans(s); k < n; k++) {
+		if (rail_source_span(s, k, &first, &last, &label) < 0) {
+			rc = -1;
+			break;
+		}
+		switch (analyse(s, path, name, first, last, label)) {
+		case -1:
+			if (label == NULL) {
+				rc = -1;
+				break;
+			}
+			cli_warn(name, "%s: %s", label, rail_error());
+			/* FALLTHROUGH */
+		case 1:
+			rc = 1;
+		}
+	}
+	rail_source_close(s);
 	return rc;
 }
 
@@ -1336,14 +1150,204 @@ absolute_store(void)
 		snprintf(o.store_err, sizeof o.store_err, "%s", rail_error());
 }
 
-int
-main(int argc, char **argv)
+enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END, O_PASSAGE,
+	O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND, O_SCALING,
+	O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL, O_META_FILE,
+	O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY, O_META_SPEED };
+
+/* The options of the recording as it is read and selected. */
+static int
+source_option(int c, const char *arg)
 {
-	enum { O_SCALE = 256, O_UNIT, O_RATE, O_TCOL, O_START, O_END,
-		O_PASSAGE, O_WINDOW, O_NPERSEG, O_NOVERLAP, O_NFFT, O_DETREND,
-		O_SCALING, O_AVERAGE, O_CONF, O_META, O_SKIP, O_DELIM, O_DECIMAL,
-		O_META_FILE, O_PASSAGES, O_STDIN_MAX, O_FULL_SCALE, O_SENSITIVITY,
-		O_META_SPEED };
+	rail_recording_opts *ro = &o.src.read;
+	size_t j;
+
+	switch (c) {
+	case 'c':
+		free(o.chan);
+		for (j = 0; j < o.nchan; j++)
+			free(o.chan_name[j]);
+		free(o.chan_name);
+		parse_channels(arg);
+		break;
+	case O_DECIMAL:
+		if (strcmp(arg, ".") && strcmp(arg, ","))
+			cli_usage_error("--decimal: '%s' is not . or ,", arg);
+		ro->decimal = arg[0];
+		break;
+	case O_DELIM:
+		ro->delimiter = delimiter(arg);
+		break;
+	case O_END:
+		o.src.end_s = cli_quantity("--end", arg, "s");
+		o.src.has_end = 1;
+		break;
+	case O_FULL_SCALE:
+		parse_cal("--full-scale", RAIL_CAL_FULL_SCALE, arg, &o.fsc,
+		    &o.cal.nfsc);
+		break;
+	case O_PASSAGE:
+		o.src.passage = 1;
+		break;
+	case O_PASSAGES:
+		o.src.passages = 1;
+		break;
+	case O_RATE:
+		ro->rate = cli_quantity("--rate", arg, "Hz");
+		if (!(ro->rate > 0))
+			cli_usage_error("--rate: %s is not positive", arg);
+		break;
+	case O_SCALE:
+		free(o.scale);
+		if (rail_list_parse(arg, "1", &o.scale, &o.cal.nscale) < 0)
+			cli_usage_error("--scale: %s", rail_error());
+		for (j = 0; j < o.cal.nscale; j++)
+			if (o.scale[j] == 0)
+				cli_usage_error("--scale: a factor is 0");
+		break;
+	case O_SENSITIVITY:
+		parse_cal("--sensitivity", RAIL_CAL_SENSITIVITY, arg, &o.sens,
+		    &o.cal.nsens);
+		break;
+	case O_SKIP:
+		ro->skip = cli_long("--skip", arg, 0, 1000000);
+		ro->skip_set = 1;
+		break;
+	case O_START:
+		o.src.start_s = cli_quantity("--start", arg, "s");
+		if (o.src.start_s < 0)
+			cli_usage_error("--start: %s is negative", arg);
+		break;
+	case O_STDIN_MAX:
+		ro->stdin_max = parse_size("--stdin-max", arg);
+		break;
+	case O_TCOL:
+		/* A number, or a header's name. */
+		if (strspn(arg, "0123456789") == strlen(arg)) {
+			ro->time_column = cli_long("--time-column", arg, 1,
+			    4096);
+			ro->time_name = NULL;
+		} else {
+			ro->time_column = 0;
+			ro->time_name = arg;
+		}
+		break;
+	case O_UNIT:
+		parse_cal("--unit", RAIL_CAL_UNIT, arg, &o.units, &o.cal.nunit);
+		break;
+	default:
+		return 0;
+	}
+	return 1;
+}
+
+/* The options of the analysis and of its output; 0 for an unknown one. */
+static int
+analysis_option(int c, const char *arg, const char **window)
+{
+	switch (c) {
+	case 'h':
+		usage();
+		exit(cli_finish(CLI_EXIT_OK));
+	case 'o':
+		o.store = arg;
+		break;
+	case 'q':
+		o.quiet = 1;
+		break;
+	case 'V':
+		cli_version();
+	case O_AVERAGE:
+		o.average = pick("--average", arg, rail_average_names);
+		break;
+	case O_CONF:
+		o.confidence = cli_quantity("--confidence", arg, "1");
+		if (!(o.confidence > 0 && o.confidence < 1))
+			cli_usage_error("--confidence: %s is not between 0 and 1",
+			    arg);
+		break;
+	case O_DETREND:
+		o.detrend = pick("--detrend", arg, rail_detrend_names);
+		break;
+	case O_META:
+		add_meta(arg);
+		break;
+	case O_META_FILE:
+		o.meta_file = arg;
+		break;
+	case O_META_SPEED:
+		if (*arg == '\0')
+			cli_usage_error("--meta-speed-column: an empty name");
+		o.meta_speed_col = arg;
+		break;
+	case O_NFFT:
+		o.nfft = (size_t)cli_long("--nfft", arg, 1, 1L << 30);
+		o.nfft_set = 1;
+		break;
+	case O_NOVERLAP:
+		o.noverlap = (size_t)cli_long("--noverlap", arg, 0, 1L << 30);
+		o.noverlap_set = 1;
+		break;
+	case O_NPERSEG:
+		o.nperseg_set = 1;
+		o.nperseg = (size_t)cli_long("--nperseg", arg, 1, 1L << 30);
+		break;
+	case O_SCALING:
+		o.scaling = pick("--scaling", arg, rail_scaling_names);
+		break;
+	case O_WINDOW:
+		*window = arg;
+		break;
+	default:
+		return 0;
+	}
+	return 1;
+}
+
+/* The options together, once all are read: usage errors (exit 2). */
+static void
+check_options(const char *window)
+{
+	const rail_recording_opts *ro = &o.src.read;
+
+	if (ro->decimal != 0 && ro->decimal == ro->delimiter)
+		cli_usage_error("--delimiter %c and --decimal %c: the delimiter "
+		    "cannot be the decimal mark too", ro->delimiter,
+		    ro->decimal);
+	/* Without --nperseg the segment follows each file's rate, and so do
+	 * the defaults of --noverlap and --nfft (segment): what is given is
+	 * checked here when it can be. */
+	if (o.noverlap_set && o.nperseg_set && o.noverlap >= o.nperseg)
+		cli_usage_error("--noverlap %zu must be less than --nperseg %zu",
+		    o.noverlap, o.nperseg);
+	if (o.nfft_set && o.nperseg_set && o.nfft < o.nperseg)
+		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
+		    o.nfft, o.nperseg);
+	if (o.src.passage && o.src.passages)
+		cli_usage_error("--passage and --passages exclude each other");
+	if (o.src.has_end && o.src.end_s <= o.src.start_s)
+		cli_usage_error("--end must be after --start");
+	if (rail_window_canonical(window, o.window, sizeof o.window) < 0)
+		cli_usage_error("--window: %s", rail_error());
+	o.cal.scale = o.scale;
+	o.cal.unit = o.units;
+	o.cal.sens = o.sens;
+	o.cal.fsc = o.fsc;
+	if (rail_calibration_check(&o.cal, o.nchan) < 0)
+		cli_usage_error("%s", rail_error());
+	o.src.chan = o.chan;
+	o.src.chan_name = (const char *const *)o.chan_name;
+	o.src.nchan = o.nchan;
+	o.src.cal = &o.cal;
+	/* A NaN in one channel does not cost the others their PSD. */
+	o.src.tolerate_nonfinite = 1;
+	o.src.warn = o.quiet ? NULL : source_warn;
+}
+
+/* The options, checked; the index of the first operand. */
+static int
+parse_options(int argc, char **argv)
+{
 	static const struct option longopts[] = {
 		{ "average", required_argument, NULL, O_AVERAGE },
 		{ "channel", required_argument, NULL, 'c' },
@@ -1378,198 +1382,28 @@ main(int argc, char **argv)
 		{ "window", required_argument, NULL, O_WINDOW },
 		{ NULL, 0, NULL, 0 }
 	};
-	const char *window = "hann", *defpath = "-";
-	int c, i, status = CLI_EXIT_OK;
-	size_t j;
-	char **stems, **stem_why;
-	int *same;
+	const char *window = "hann";
+	int c;
 
-	cli_init("railwelch");
-	rail_recording_opts_init(&o.ropts);
+	rail_source_opts_init(&o.src);
 	o.nperseg = 2048;
 	o.detrend = RAIL_DETREND_CONSTANT;
 	o.confidence = 0.95;
-	while ((c = getopt_long(argc, argv, ":c:hqo:V", longopts, NULL)) != -1) {
-		switch (c) {
-		case 'c':
-			free(o.chan);
-			for (j = 0; j < o.nchan; j++)
-				free(o.chan_name[j]);
-			free(o.chan_name);
-			parse_channels(optarg);
-			break;
-		case 'h':
-			usage();
-			return cli_finish(CLI_EXIT_OK);
-		case 'o':
-			o.store = optarg;
-			break;
-		case 'q':
-			o.quiet = 1;
-			break;
-		case 'V':
-			cli_version();
-		case O_AVERAGE:
-			o.average = pick("--average", optarg, rail_average_names);
-			break;
-		case O_CONF:
-			o.confidence = cli_quantity("--confidence", optarg, "1");
-			if (!(o.confidence > 0 && o.confidence < 1))
-				cli_usage_error("--confidence: %s is not between "
-				    "0 and 1", optarg);
-			break;
-		case O_DECIMAL:
-			if (strcmp(optarg, ".") && strcmp(optarg, ","))
-				cli_usage_error("--decimal: '%s' is not . or ,",
-				    optarg);
-			o.ropts.decimal = optarg[0];
-			break;
-		case O_DELIM:
-			o.ropts.delimiter = delimiter(optarg);
-			break;
-		case O_DETREND:
-			o.detrend = pick("--detrend", optarg, rail_detrend_names);
-			break;
-		case O_END:
-			o.end = cli_quantity("--end", optarg, "s");
-			o.has_end = 1;
-			break;
-		case O_FULL_SCALE:
-			parse_cal("--full-scale", optarg, &o.fsc, &o.nfsc);
-			break;
-		case O_META:
-			add_meta(optarg);
-			break;
-		case O_META_FILE:
-			o.meta_file = optarg;
-			break;
-		case O_META_SPEED:
-			if (*optarg == '\0')
-				cli_usage_error("--meta-speed-column: an empty "
-				    "name");
-			o.meta_speed_col = optarg;
-			break;
-		case O_NFFT:
-			o.nfft = (size_t)cli_long("--nfft", optarg, 1, 1L << 30);
-			o.nfft_set = 1;
-			break;
-		case O_NOVERLAP:
-			o.noverlap = (size_t)cli_long("--noverlap", optarg, 0,
-			    1L << 30);
-			o.noverlap_set = 1;
-			break;
-		case O_NPERSEG:
-			o.nperseg_set = 1;
-			o.nperseg = (size_t)cli_long("--nperseg", optarg, 1,
-			    1L << 30);
-			break;
-		case O_PASSAGE:
-			o.passage = 1;
-			break;
-		case O_PASSAGES:
-			o.passages = 1;
-			break;
-		case O_RATE:
-			o.ropts.rate = cli_quantity("--rate", optarg, "Hz");
-			if (!(o.ropts.rate > 0))
-				cli_usage_error("--rate: %s is not positive",
-				    optarg);
-			break;
-		case O_SCALE:
-			free(o.scale);
-			if (rail_list_parse(optarg, "1", &o.scale,
-			    &o.nscale) < 0)
-				cli_usage_error("--scale: %s", rail_error());
-			for (j = 0; j < o.nscale; j++)
-				if (o.scale[j] == 0)
-					cli_usage_error("--scale: a factor is 0");
-			break;
-		case O_SENSITIVITY:
-			parse_cal("--sensitivity", optarg, &o.sens, &o.nsens);
-			break;
-		case O_SCALING:
-			o.scaling = pick("--scaling", optarg, rail_scaling_names);
-			break;
-		case O_SKIP:
-			o.ropts.skip = cli_long("--skip", optarg, 0, 1000000);
-			o.ropts.skip_set = 1;
-			break;
-		case O_START:
-			o.start = cli_quantity("--start", optarg, "s");
-			if (o.start < 0)
-				cli_usage_error("--start: %s is negative", optarg);
-			break;
-		case O_STDIN_MAX:
-			o.ropts.stdin_max = parse_size("--stdin-max", optarg);
-			break;
-		case O_TCOL:
-			/* A number, or a header's name. */
-			if (strspn(optarg, "0123456789") == strlen(optarg)) {
-				o.ropts.time_column = cli_long("--time-column",
-				    optarg, 1, 4096);
-				o.ropts.time_name = NULL;
-			} else {
-				o.ropts.time_column = 0;
-				o.ropts.time_name = optarg;
-			}
-			break;
-		case O_UNIT:
-			parse_cal("--unit", optarg, &o.units, &o.nunits);
-			break;
-		case O_WINDOW:
-			window = optarg;
-			break;
-		default:
+	while ((c = getopt_long(argc, argv, ":c:hqo:V", longopts, NULL)) != -1)
+		if (!source_option(c, optarg) &&
+		    !analysis_option(c, optarg, &window))
 			cli_bad_option(argv, c);
-		}
-	}
-	if (o.ropts.decimal != 0 && o.ropts.decimal == o.ropts.delimiter)
-		cli_usage_error("--delimiter %c and --decimal %c: the delimiter "
-		    "cannot be the decimal mark too", o.ropts.delimiter,
-		    o.ropts.decimal);
-	argc -= optind;
-	argv += optind;
-	/* Without --nperseg the segment follows each file's rate, and so do
-	 * the defaults of --noverlap and --nfft (segment): what is given is
-	 * checked here when it can be. */
-	if (o.noverlap_set && o.nperseg_set && o.noverlap >= o.nperseg)
-		cli_usage_error("--noverlap %zu must be less than --nperseg %zu",
-		    o.noverlap, o.nperseg);
-	if (o.nfft_set && o.nperseg_set && o.nfft < o.nperseg)
-		cli_usage_error("--nfft %zu must be at least --nperseg %zu",
-		    o.nfft, o.nperseg);
-	if (o.passage && o.passages)
-		cli_usage_error("--passage and --passages exclude each other");
-	if (o.has_end && o.end <= o.start)
-		cli_usage_error("--end must be after --start");
-	if (rail_window_canonical(window, o.window, sizeof o.window) < 0)
-		cli_usage_error("--window: %s", rail_error());
-	if (o.nchan > 0 && o.nscale > 1 && o.nscale != o.nchan)
-		cli_usage_error("--scale: %zu factors for %zu channels",
-		    o.nscale, o.nchan);
-	if ((o.nfsc > 0 || o.nsens > 0) && (o.nscale > 0 || o.nunits > 0))
-		cli_usage_error("--full-scale and --sensitivity give the scale "
-		    "and the unit: not with --scale or --unit");
-	if (o.nchan > 0 && ((o.nunits > 1 && o.nunits != o.nchan) ||
-	    (o.nsens > 1 && o.nsens != o.nchan) ||
-	    (o.nfsc > 1 && o.nfsc != o.nchan)))
-		cli_usage_error("--unit, --sensitivity, --full-scale: one value "
-		    "or one per channel (%zu)", o.nchan);
-	if (o.store != NULL) {
-		absolute_store();
-		/* Records are passed on a group at a time (rail_store_put_queued):
-		 * what the next tool has not read yet waits in memory, not this
-		 * run's analysis. */
-		cli_spool();
-	}
-	if (argc == 0) {
-		argc = 1;
-		argv = (char **)&defpath;
-	}
-	if (o.meta_speed_col != NULL && o.meta_file == NULL)
-		cli_usage_error("--meta-speed-column needs --meta-file");
-	if (o.meta_file != NULL)
-		load_meta_file(argc, argv);
+	check_options(window);
+	return optind;
+}
+
+/* Each source in turn; the run's status. */
+static int
+run(int argc, char **argv)
+{
+	char **stems, **stem_why;
+	int i, *same, status = CLI_EXIT_OK;
+
 	stems = source_stems(argc, argv, &stem_why);
 	same = same_files(argc, argv);
 	for (i = 0; i < argc; i++) {
@@ -1607,6 +1441,22 @@ main(int argc, char **argv)
 	free(stems);
 	free(stem_why);
 	free(same);
+	return status;
+}
+
+/* The meta-file's rows that no pass-by took, said; the options freed. */
+static void
+finish_run(void)
+{
+	size_t j;
+
+	for (j = 0; o.mf != NULL && !o.quiet && j < rail_metafile_rows(o.mf);
+	    j++)
+		if (rail_metafile_missed(o.mf, j))
+			cli_warn(o.meta_file, "line %ld: its start matches no "
+			    "pass-by of its recording",
+			    rail_metafile_line(o.mf, j));
+	rail_metafile_free(o.mf);
 	for (j = 0; j < o.nchan; j++)
 		free(o.chan_name[j]);
 	free(o.chan_name);
@@ -1617,13 +1467,35 @@ main(int argc, char **argv)
 	free(o.scale);
 	free(o.meta);
 	free(o.store_abs);
-	for (size_t mi = 0; o.mf != NULL && !o.quiet &&
-	    mi < rail_metafile_rows(o.mf); mi++)
-		if (rail_metafile_missed(o.mf, mi))
-			cli_warn(o.meta_file, "line %ld: its start matches no "
-			    "pass-by of its recording",
-			    rail_metafile_line(o.mf, mi));
-	rail_metafile_free(o.mf);
+}
+
+int
+main(int argc, char **argv)
+{
+	const char *defpath = "-";
+	int status, first;
+
+	cli_init("railwelch");
+	first = parse_options(argc, argv);
+	argc -= first;
+	argv += first;
+	if (o.store != NULL) {
+		absolute_store();
+		/* Records are passed on a group at a time (rail_store_put_queued):
+		 * what the next tool has not read yet waits in memory, not this
+		 * run's analysis. */
+		cli_spool();
+	}
+	if (argc == 0) {
+		argc = 1;
+		argv = (char **)&defpath;
+	}
+	if (o.meta_speed_col != NULL && o.meta_file == NULL)
+		cli_usage_error("--meta-speed-column needs --meta-file");
+	if (o.meta_file != NULL)
+		load_meta_file(argc, argv);
+	status = run(argc, argv);
+	finish_run();
 	rail_store_flush();
 	if (store_failed)
 		status = CLI_EXIT_DATA;

@@ -15,6 +15,9 @@ test('welch_psdblock', executable('test_psdblock', 'test_psdblock.c',
 test('welch_calib', executable('test_calib', 'test_calib.c',
     dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
+test('welch_source', executable('test_source', 'test_source.c',
+    dependencies : [librail_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'welch'])
 foreach t : [['welch_scipy', 'scipy'], ['welch_windows', 'scipy'],
              ['welch_readers', 'cli'], ['welch_bad_input', 'cli'],
              ['welch_edge_cases', 'cli'], ['welch_timecol', 'cli'],
