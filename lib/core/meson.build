@@ -5,7 +5,7 @@
 rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
   'sha256.c', 'digest.c', 'escape.c', 'atomicfile.c', 'utf8.c', 'files.c',
   'names.c', 'xml.c', 'quantile.c', 'track.c', 'blockset.c', 'ownkeys.c',
-  'nfc.c', 'colcheck.c')
+  'nfc.c', 'colcheck.c', 'psdkeys.c')
 rail_core_part = static_library('rail_core', rail_core_src,
   include_directories : [rail_layer_inc['core'], config_inc],
   dependencies : [m_dep], pic : true)

@@ -16,6 +16,8 @@
 
 #include <string.h>
 
+#include "psdkeys.h"
+
 struct own {
 	const char *key, *writer;
 };
@@ -30,16 +32,7 @@ static const struct own exact[] = {
 	/* The stream's own lines (rail-stream(5)). */
 	{ "table", "the stream" }, { "record", "the stream" },
 	{ "columns", "the stream" }, { "units", "the stream" },
-	/* railwelch: the psd (lib/signal/psdblock.c, tools/railwelch.c). */
-	{ "source", WELCH }, { "source_path", WELCH }, { "channel", WELCH },
-	{ "fs_hz", WELCH }, { "n_samples", WELCH }, { "start_s", WELCH },
-	{ "end_s", WELCH }, { "unit", WELCH }, { "scale", WELCH },
-	{ "window", WELCH }, { "nperseg", WELCH }, { "noverlap", WELCH },
-	{ "nfft", WELCH }, { "detrend", WELCH }, { "scaling", WELCH },
-	{ "average", WELCH }, { "n_segments", WELCH }, { "enbw_hz", WELCH },
-	{ "dof", WELCH }, { "confidence", WELCH }, { "passage", WELCH },
-	{ "channel_name", WELCH }, { "channel_unit", WELCH },
-	{ "time_origin", WELCH }, { "speed_mps", WELCH }, { "store", WELCH },
+	/* railwelch's, the psd's: rail_psd_keys (psdkeys.c). */
 	/* railpeaks (lib/signal/peaks.c). */
 	{ "band_lo_hz", PEAKS }, { "band_hi_hz", PEAKS },
 	{ "min_prominence_db", PEAKS }, { "wlen_hz", PEAKS },
@@ -95,5 +88,7 @@ rail_stream_own_key(const char *key)
 			return prefix[i].writer;
 	if (n >= m && strcmp(key + n - m, DIGEST_SUFFIX) == 0)
 		return "the tools (a digest)";
+	if (rail_psd_key_find(key) != NULL)
+		return WELCH;
 	return NULL;
 }

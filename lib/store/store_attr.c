@@ -15,21 +15,18 @@
 
 #include <hdf5.h>
 
-/* Record-level attributes (SPEC §6), in the order they are written. */
-const char *const rail_store_reckeys[] = {
-	"source", "source_path", "source_sha256", "channel", "fs_hz",
-	"n_samples", "start_s", "end_s", "speed_mps", NULL
-};
-/* Always numbers (doubles), whatever the digits look like. */
+#include "psdkeys.h"
+
+/* Besides the psd's keys, each of a kind in rail_psd_keys (psdkeys.c),
+ * and the record's attributes among them: always numbers (doubles),
+ * whatever the digits look like. */
 static const char *const dblkeys[] = {
-	"fs_hz", "start_s", "end_s", "scale", "enbw_hz", "dof", "confidence",
-	"speed_mps", "band_lo_hz", "band_hi_hz", "min_prominence_db",
-	"df_hz", "tolerance", NULL
+	"band_lo_hz", "band_hi_hz", "min_prominence_db", "df_hz", "tolerance",
+	NULL
 };
 /* Always strings (a file may be called "2024"). */
 static const char *const strkeys[] = {
-	"source", "source_path", "source_sha256", "unit", "window",
-	"detrend", "scaling", "average", "interpolation", "created", NULL
+	"interpolation", "created", NULL
 };
 
 static int
@@ -41,6 +38,15 @@ inlist(const char *const *l, const char *s)
 	return 0;
 }
 
+/* Whether k is a psd key of that kind. */
+static int
+psdkind(const char *k, rail_key_kind kind)
+{
+	const rail_psd_key *p = rail_psd_key_find(k);
+
+	return p != NULL && p->kind == kind;
+}
+
 /* Doubles by name: the vocabulary's numbers, SI-suffixed keys, parameters. */
 static int
 dblkey(const char *k)
@@ -49,7 +55,8 @@ dblkey(const char *k)
 	    NULL };
 	size_t i, n = strlen(k), m;
 
-	if (inlist(dblkeys, k) || strncmp(k, "param_", 6) == 0)
+	if (inlist(dblkeys, k) || psdkind(k, RAIL_KEY_NUMBER) ||
+	    strncmp(k, "param_", 6) == 0)
 		return 1;
 	for (i = 0; suf[i] != NULL; i++) {
 		m = strlen(suf[i]);
@@ -91,7 +98,7 @@ value_kind(const char *key, const char *val, long long *ll, double *d)
 	char buf[64];
 	const char *p = val;
 
-	if (inlist(strkeys, key))
+	if (inlist(strkeys, key) || psdkind(key, RAIL_KEY_TEXT))
 		return K_STR;
 	if (!dblkey(key)) {
 		if (*p == '-')

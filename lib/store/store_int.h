@@ -103,8 +103,7 @@ struct putop {
 	int verify;		/* a link that existed, to verify after that */
 };
 
-/* Record-level attributes (SPEC §6), in the order they are written. */
-extern const char *const rail_store_reckeys[];
+/* Record-level attributes (SPEC §6): rail_psd_record_key (psdkeys.h). */
 /* Tables made from one another, in order: each from the one before it. */
 extern const char *const rail_store_derivation[];
 

@@ -18,6 +18,7 @@
 #include <hdf5_hl.h>
 
 #include "digest.h"
+#include "psdkeys.h"
 #include "sha256.h"
 
 /* ------------------------------------------------------------- records */
@@ -136,8 +137,8 @@ rail_store_rec_from_block(const rail_block *b, const char *name,
 
 	if (r == NULL || (r->meta = rail_block_new("record", name)) == NULL)
 		goto fail;
-	for (i = 0; rail_store_reckeys[i] != NULL; i++) {
-		const char *k = rail_store_reckeys[i];
+	for (i = 0; rail_psd_record_key(i) != NULL; i++) {
+		const char *k = rail_psd_record_key(i);
 
 		if (strcmp(k, "source_path") == 0) {
 			if (*canon && rail_block_set(r->meta, k, canon) < 0)
