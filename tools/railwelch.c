@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -189,8 +188,6 @@ add_meta(const char *arg)
 	o.meta[o.nmeta++] = (char *)arg;
 }
 
-/* "1,3", "MP2_vertikal,MP3": numbers, or names of a text header's
- * columns (resolved per file by channel_numbers). */
 /* Whether --meta gives key (it overrides the meta-file). */
 static int
 meta_given(const char *key)
@@ -268,6 +265,8 @@ parse_size(const char *opt, const char *arg)
 	return (int64_t)v;
 }
 
+/* -c "1,3", "MP2_vertikal,MP3": numbers, or names of a text header's
+ * columns (resolved per file by rail_source_open). */
 static void
 parse_channels(const char *arg)
 {
@@ -566,6 +565,7 @@ parse_cal(const char *opt, rail_cal_kind kind, const char *arg,
 	*out = l;
 	*n = k;
 }
+
 /* Whether a block could not be stored (the run's status is then 1). */
 static int store_failed;
 
