@@ -44,7 +44,6 @@ main(void)
 	double x[NPERSEG * NSEG], freq[NPERSEG / 2 + 1], psd[NPERSEG / 2 + 1];
 	double lo[NPERSEG / 2 + 1], hi[NPERSEG / 2 + 1];
 	size_t i, nb;
-	int same;
 
 	for (i = 0; i < NPERSEG * NSEG; i++)
 		x[i] = sin(0.3 * (double)i) + 0.01 * (double)(i % 7);
@@ -150,16 +149,17 @@ main(void)
 	po.channel_unit = "V";
 	po.time_origin = "2024-05-14T08:00:00";
 	b = rail_psd_block("r/p2/ch2", &po, &wo, w, freq, psd, lo, hi, nb);
-	for (i = 0, same = b != NULL; same && rail_psd_keys[i].key != NULL &&
-	    strcmp(rail_psd_keys[i].key, "speed_mps") != 0; i++)
-		same = i < rail_block_nmeta(b) &&
-		    strcmp(rail_block_meta_key(b, i), rail_psd_keys[i].key) == 0;
-	CHECK(same && b != NULL && i == rail_block_nmeta(b) &&
+	for (i = 0; b != NULL && rail_psd_keys[i].key != NULL &&
+	    strcmp(rail_psd_keys[i].key, "speed_mps") != 0 &&
+	    i < rail_block_nmeta(b) && strcmp(rail_block_meta_key(b, i),
+	    rail_psd_keys[i].key) == 0; i++)
+		;
+	CHECK(b != NULL && i == rail_block_nmeta(b) &&
 	    strcmp(rail_psd_keys[i].key, "speed_mps") == 0 &&
-	    rail_psd_keys[i + 1].key == NULL, "the block's %zu keys are "
-	    "rail_psd_keys, in order, but for speed_mps (key %zu: %s)", i, i,
-	    b != NULL && i < rail_block_nmeta(b) ? rail_block_meta_key(b, i) :
-	    "none");
+	    rail_psd_keys[i + 1].key == NULL, "the block's keys are "
+	    "rail_psd_keys, in order, but for speed_mps (%zu alike; the "
+	    "block's next: %s)", i, b != NULL && i < rail_block_nmeta(b) ?
+	    rail_block_meta_key(b, i) : "none");
 	rail_block_free(b);
 	po.source_sha256 = po.channel_unit = po.time_origin = NULL;
 	wo.scaling = RAIL_SCALING_DENSITY;
