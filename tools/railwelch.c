@@ -24,6 +24,7 @@
 #include "recording.h"
 #include "sha256.h"
 #include "source.h"
+#include "srcname.h"
 #include "store.h"
 #include "stream.h"
 #include "welch.h"
@@ -307,216 +308,6 @@ parse_channels(const char *arg)
 	if (i != n || n == 0)
 		cli_usage_error("--channel: '%s' has an empty item", arg);
 	o.nchan = n;
-}
-
-static void
-record_stem(const char *path, char *buf, size_t size)
-{
-	const char *b = strrchr(path, '/'), *dot;
-	char *e;
-	size_t n;
-
-	if (strcmp(path, "-") == 0) {
-		snprintf(buf, size, "stdin");
-		return;
-	}
-	b = b ? b + 1 : path;
-	dot = strrchr(b, '.');
-	n = dot != NULL && dot != b ? (size_t)(dot - b) : strlen(b);
-	/* Escaped as the store escapes names (rail-store(5), Names), and cut
-	 * to fit before an escape, never inside one. */
-	if ((e = rail_malloc(3 * n + 1)) == NULL)
-		cli_out_of_memory();
-	n = rail_escape_n(b, n, RAIL_ESC_PERCENT | RAIL_ESC_NOT_UTF8 |
-	    RAIL_ESC_LEAD, e);
-	if (n >= size)
-		n = size - 1;
-	if (n >= 1 && e[n - 1] == '%')
-		n -= 1;
-	else if (n >= 2 && e[n - 2] == '%')
-		n -= 2;
-	snprintf(buf, size, "%.*s", (int)n, e);
-	free(e);
-}
-
-/*
- * The stem of a source given as path, by the store's rule from the
- * current directory (rail-store(5), Names): its canonical path relative
- * to the current directory, or absolute without its '/', without the
- * extension.  Allocated.
- */
-static char *
-path_stem(const char *path, const char *canon)
-{
-	char cwd[PATH_MAX], *s;
-	const char *rel = canon + 1;
-	size_t n;
-
-	if (getcwd(cwd, sizeof cwd) != NULL && strcmp(cwd, "/") != 0 &&
-	    strncmp(canon, cwd, (n = strlen(cwd))) == 0 && canon[n] == '/')
-		rel = canon + n + 1;
-	if (*rel == '\0' || (s = rail_store_path_name(rel)) == NULL) {
-		char stem[PATH_MAX];
-
-		/* No name of its path: its stem, as before. */
-		rail_error_clear();
-		record_stem(path, stem, sizeof stem);
-		if ((s = rail_strdup(stem)) == NULL)
-			cli_out_of_memory();
-	}
-	return s;
-}
-
-struct src {
-	size_t i;		/* in argv */
-	char *canon;		/* realpath, or the path as given */
-};
-
-static char **src_stem;		/* the stems, by argv index */
-
-static int
-src_cmp(const void *x, const void *y)
-{
-	const struct src *a = x, *b = y;
-	int c = strcmp(src_stem[a->i], src_stem[b->i]);
-
-	return c != 0 ? c : (a->i > b->i) - (a->i < b->i);
-}
-
-struct file_id {
-	dev_t dev;
-	ino_t ino;
-	int i;			/* in argv */
-};
-
-static int
-file_id_cmp(const void *x, const void *y)
-{
-	const struct file_id *a = x, *b = y;
-
-	if (a->dev != b->dev)
-		return a->dev < b->dev ? -1 : 1;
-	if (a->ino != b->ino)
-		return a->ino < b->ino ? -1 : 1;
-	return (a->i > b->i) - (a->i < b->i);
-}
-
-/*
- * For each source, the first source before it that is the same regular
- * file (a symbolic or hard link to it, ./run.wav beside run.wav), or -1:
- * one recording read under two names would be two records of one
- * pass-by, counted twice by the campaign tools.
- */
-static int *
-same_files(int argc, char **argv)
-{
-	struct file_id *v = rail_calloc((size_t)argc + 1, sizeof *v);
-	int *first = rail_calloc((size_t)argc + 1, sizeof *first);
-	struct stat sb;
-	int i, j, n = 0;
-
-	if (v == NULL || first == NULL)
-		cli_out_of_memory();
-	for (i = 0; i < argc; i++) {
-		first[i] = -1;
-		if (strcmp(argv[i], "-") != 0 && stat(argv[i], &sb) == 0 &&
-		    S_ISREG(sb.st_mode)) {
-			v[n].dev = sb.st_dev;
-			v[n].ino = sb.st_ino;
-			v[n++].i = i;
-		}
-	}
-	qsort(v, (size_t)n, sizeof *v, file_id_cmp);
-	for (i = 0; i < n; i = j)
-		for (j = i + 1; j < n && v[j].dev == v[i].dev &&
-		    v[j].ino == v[i].ino; j++)
-			first[v[j].i] = v[i].i;
-	free(v);
-	return first;
-}
-
-/*
- * The stem of each source's record names (SPEC §6: a stream's record
- * names are unique per source): the file's name without its extension,
- * unless another source of this run has that stem; then both are named by
- * their path (path_stem), "a/run" and "b/run".  A source whose stem is
- * still another's (run.wav and run.flac side by side) gets NULL, and in
- * *why the source that has it, unless a store is named: with -o, the store
- * names the records and refuses such a pair itself.
- */
-static char **
-source_stems(int argc, char **argv, char ***why)
-{
-	struct src *v;
-	char **out, **msg, *rp;
-	size_t i, j, k, n = (size_t)argc;
-
-	out = rail_calloc(n, sizeof *out);
-	msg = rail_calloc(n, sizeof *msg);
-	v = rail_calloc(n, sizeof *v);
-	if (out == NULL || msg == NULL || v == NULL)
-		cli_out_of_memory();
-	for (i = 0; i < n; i++) {
-		char stem[PATH_MAX];
-
-		record_stem(argv[i], stem, sizeof stem);
-		if ((out[i] = rail_strdup(stem)) == NULL)
-			cli_out_of_memory();
-		v[i].i = i;
-		v[i].canon = NULL;
-	}
-	src_stem = out;
-	qsort(v, n, sizeof *v, src_cmp);
-	for (i = 0; i < n; i = j) {
-		int distinct = 0;
-
-		for (j = i + 1; j < n && strcmp(out[v[j].i], out[v[i].i]) == 0;
-		    j++)
-			;
-		if (j - i < 2)
-			continue;
-		for (k = i; k < j; k++) {
-			const char *a = argv[v[k].i];
-
-			rp = strcmp(a, "-") == 0 ? NULL : realpath(a, NULL);
-			v[k].canon = rail_strdup(rp != NULL ? rp : a);
-			free(rp);
-			if (v[k].canon == NULL)
-				cli_out_of_memory();
-			if (strcmp(v[k].canon, v[i].canon) != 0)
-				distinct = 1;
-		}
-		for (k = i; distinct && k < j; k++) {
-			if (strcmp(argv[v[k].i], "-") == 0 ||
-			    v[k].canon[0] != '/')
-				continue;
-			free(out[v[k].i]);
-			out[v[k].i] = path_stem(argv[v[k].i], v[k].canon);
-		}
-	}
-	/* Names still shared by different sources: the later refused. */
-	qsort(v, n, sizeof *v, src_cmp);
-	for (i = 0; i < n; i = j) {
-		for (j = i + 1; j < n && strcmp(out[v[j].i], out[v[i].i]) == 0;
-		    j++)
-			if ((v[j].canon == NULL || v[i].canon == NULL ||
-			    strcmp(v[j].canon, v[i].canon) != 0) &&
-			    (msg[v[j].i] = rail_strdup(argv[v[i].i])) == NULL)
-				cli_out_of_memory();
-	}
-	for (i = 0; i < n; i++) {
-		free(v[i].canon);
-		if (msg[i] != NULL && o.store != NULL) {
-			free(msg[i]);
-			msg[i] = NULL;
-		} else if (msg[i] != NULL) {
-			free(out[i]);
-			out[i] = NULL;
-		}
-	}
-	free(v);
-	*why = msg;
-	return out;
 }
 
 static double
@@ -1404,8 +1195,10 @@ run(int argc, char **argv)
 	char **stems, **stem_why;
 	int i, *same, status = CLI_EXIT_OK;
 
-	stems = source_stems(argc, argv, &stem_why);
-	same = same_files(argc, argv);
+	if ((stems = rail_source_stems(argv, (size_t)argc, o.store != NULL,
+	    &stem_why)) == NULL || (same = rail_same_files(argv,
+	    (size_t)argc)) == NULL)
+		cli_out_of_memory();
 	for (i = 0; i < argc; i++) {
 		const char *name = strcmp(argv[i], "-") ? argv[i] : "stdin";
 
@@ -1434,12 +1227,8 @@ run(int argc, char **argv)
 		if (ferror(stdout))
 			break;
 	}
-	for (i = 0; i < argc; i++) {
-		free(stems[i]);
-		free(stem_why[i]);
-	}
-	free(stems);
-	free(stem_why);
+	rail_source_stems_free(stems, (size_t)argc);
+	rail_source_stems_free(stem_why, (size_t)argc);
 	free(same);
 	return status;
 }

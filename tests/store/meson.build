@@ -6,6 +6,9 @@ test('test_store', executable('test_store', 'test_store.c',
 test('test_recname', executable('test_recname', 'test_recname.c',
   dependencies : [librail_dep]),
   protocol : 'tap', suite : ['unit', 'store'])
+test('test_srcname', executable('test_srcname', 'test_srcname.c',
+  dependencies : [librail_dep], include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'store'])
 foreach t : ['store_h5py', 'store_cli', 'store_integrity', 'store_hostile',
     'store_names', 'store_group', 'store_flushfail', 'store_spool',
     'store_check', 'store_recipes']
