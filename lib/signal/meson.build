@@ -1,4 +1,5 @@
 # lib/signal: recordings (sound files, logger text exports, meta-files,
+# calibration, a recording opened with its options,
 # pass-by gating) and what is measured on them (Welch PSDs, peaks).  Sees
 # core.
 rail_signal_src = files('recording.c', 'chanstat.c', 'sndio.c', 'spool.c',
