@@ -1,0 +1,282 @@
+/*
+ * The figure model: what a picture shows, built by pure functions and
+ * drawn by one back-end.  A figure (fig_model) is a picture of width x
+ * height px holding panels; a panel has two axes (linear or logarithmic,
+ * their ticks and tick labels chosen once, by fig_axis_ticks), and the
+ * things drawn in it, in world coordinates: curves, bands, spans (the band
+ * of interest), straight lines (solid, dashed, dotted), markers (circle,
+ * diamond, triangle, ...), labels with a placement that overlaps no curve,
+ * no other label and no legend (fig_place_labels), a legend (at most
+ * FIG_LEGEND_MAX entries, then "+N more"), a title, and an image (a
+ * waterfall: a grid of values as colours) with its colour bar.
+ *
+ * Nothing here draws or keeps state outside the model: a model can be
+ * built, laid out and inspected without writing a byte (tests/plot/
+ * test_figure.c), and two threads may build and draw two models at once.
+ *
+ * How a caller makes a picture:
+ *
+ *	fig_model *m = fig_new(1000, 650);
+ *	fig_panel *p = fig_add_panel(m);		   one panel, whole
+ *	fig_panel_title(p, "run01/ch1 72.0 km/h");
+ *	fig_axis_set(&p->x, "Frequency (Hz)", 20, 2000, 1);  log x
+ *	fig_axis_set(&p->y, "PSD (dB re 1 m2 s-4 Hz-1)", -80, -20, 0);
+ *	fig_add_band(p, f, lo, hi, n, FIG_RGB(200, 200, 230), NULL);
+ *	fig_add_curve(p, f, db, n, FIG_RGB(0, 90, 180), FIG_SOLID, "run01");
+ *	fig_add_marker(p, 512, -31, FIG_TRI_DOWN, FIG_PEAK_RGB, "512 Hz");
+ *	fig_add_label(p, 512, -31, "512 Hz");
+ *	fig_layout(m);		  boxes, ticks, label places, legend cut
+ *	fig_svg_write(m, stdout) / fig_svg_string(m, &len) / fig_raster(...)
+ *	fig_free(m);
+ *
+ * A PSD of records, a speed scatter, a waterfall and a campaign's median
+ * are such models; fig_from_records (plot_build.c, the panels' table)
+ * builds them from railplot's records and options, so that railplot and
+ * railreport ask for exactly the same figure.  Text widths are estimated
+ * glyph by glyph (fig_text_width): a CJK glyph as about two Latin ones.
+ *
+ * The SVG is the one drawing (fig_svg.c): real <text> elements, with
+ * <title> and <desc>.  PNG and PDF are that SVG rasterised by librsvg onto
+ * cairo (fig_raster.c), so that every picture is drawn once.  Not
+ * installed.
+ */
+#ifndef RAIL_FIGURE_H
+#define RAIL_FIGURE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/* Colours: 0xRRGGBB. */
+typedef uint32_t fig_rgb;
+#define FIG_RGB(r, g, b) ((fig_rgb)(((r) << 16) | ((g) << 8) | (b)))
+/* The peaks' fill, drawn with nothing else (a picture's peaks can be
+ * counted): RAIL_PLOT_PEAK_RGB; the unexplained peaks of a scatter. */
+#define FIG_PEAK_RGB FIG_RGB(204, 0, 102)
+#define FIG_UNEXP_RGB FIG_RGB(224, 80, 0)
+
+enum fig_dash { FIG_SOLID, FIG_DASHED, FIG_DOTTED };
+enum fig_mark {
+	FIG_CIRCLE, FIG_DIAMOND, FIG_TRIANGLE, FIG_TRI_DOWN, FIG_SQUARE,
+	FIG_CROSS
+};
+
+/* No axis has more ticks than this. */
+#define FIG_MAX_TICKS 64
+/* A legend shows at most this many entries, then "+N more". */
+#define FIG_LEGEND_MAX 12
+
+typedef struct {
+	const char *title;	/* the axis label (borrowed; may be NULL) */
+	double lo, hi;		/* the world range shown */
+	int log;		/* logarithmic (lo > 0) */
+	/* Set by fig_axis_ticks: */
+	size_t nticks;
+	double tick[FIG_MAX_TICKS];	/* world values, lo <= t <= hi */
+	char tick_label[FIG_MAX_TICKS][24];
+	int minor;		/* log: tick at 2..9 x 10^k as well (unlabelled
+				 * ones have an empty label) */
+} fig_axis;
+
+typedef struct {
+	double *x, *y;		/* owned copies; NAN breaks the line */
+	size_t n;
+	fig_rgb colour;
+	double width;		/* px */
+	enum fig_dash dash;
+	const char *legend;	/* NULL: not in the legend (copied) */
+} fig_curve;
+
+typedef struct {
+	double *x, *lo, *hi;	/* owned copies; a non-finite point breaks it */
+	size_t n;
+	fig_rgb colour;
+	double opacity;
+	const char *legend;
+} fig_band;
+
+/* A vertical strip x0..x1 over the whole height (the band of interest),
+ * or (horizontal) y0..y1 over the whole width. */
+typedef struct {
+	double lo, hi;
+	int horizontal;
+	fig_rgb colour;
+	double opacity;
+	const char *legend;
+} fig_span;
+
+/* A straight line between two world points (NAN y: the box's edge). */
+typedef struct {
+	double x0, y0, x1, y1;
+	fig_rgb colour;
+	double width;
+	enum fig_dash dash;
+	const char *legend;
+} fig_line;
+
+typedef struct {
+	double x, y;
+	enum fig_mark shape;
+	double size;		/* px across */
+	fig_rgb colour;
+	const char *tip;	/* <title> of the marker, or NULL */
+	const char *legend;	/* entry text for the first of a kind */
+} fig_marker;
+
+/* A label attached to a world point; fig_place_labels sets where it is
+ * drawn (px, its box) so that it overlaps nothing. */
+typedef struct {
+	double x, y;		/* the point it names (world) */
+	const char *text;
+	fig_rgb colour;
+	double size;		/* font px */
+	/* Set by fig_place_labels: */
+	int placed;		/* 0: no room anywhere (not drawn) */
+	double px, py;		/* the text's anchor (middle, baseline) */
+	double bx0, by0, bx1, by1;	/* its box, px */
+} fig_label;
+
+/* A waterfall: nx x ny values (row-major, row j at y edges ye[j]..
+ * ye[j+1], column i at xe[i]..xe[i+1]) shown as colours from the
+ * viridis-like ramp over vlo..vhi, with a colour bar titled bar_title. */
+typedef struct {
+	double *v, *xe, *ye;	/* owned */
+	size_t nx, ny;
+	double vlo, vhi;
+	const char *bar_title;
+	fig_axis bar;		/* the colour bar's axis (ticks by layout) */
+	const char *const *row_label; /* ny labels, or NULL (copied) */
+} fig_image;
+
+typedef struct {
+	char kind;		/* 'l' line, 'b' band, 'm' marker */
+	fig_rgb colour;
+	enum fig_dash dash;
+	enum fig_mark shape;
+	const char *text;
+} fig_legend_entry;
+
+typedef struct fig_panel {
+	const char *title;
+	fig_axis x, y;
+	/* the plot box, px (fig_layout) */
+	double left, top, w, h;
+	fig_curve *curve;	size_t ncurve;
+	fig_band *band;		size_t nband;
+	fig_span *span;		size_t nspan;
+	fig_line *line;		size_t nline;
+	fig_marker *marker;	size_t nmarker;
+	fig_label *label;	size_t nlabel;
+	fig_image *image;	/* or NULL */
+	/* The legend as drawn (fig_layout): at most FIG_LEGEND_MAX entries
+	 * and, when more, a last "+N more". */
+	fig_legend_entry legend[FIG_LEGEND_MAX + 1];
+	size_t nlegend, legend_more;
+	double lx0, ly0, lx1, ly1;	/* the legend's box, px */
+	int legend_off;		/* no legend */
+} fig_panel;
+
+typedef struct fig_model {
+	int width, height;	/* px (points in PDF) */
+	double font;		/* font px of tick labels (titles scale) */
+	const char *title;	/* <title> of the SVG, or NULL: the first
+				 * panel's */
+	char *desc;		/* <desc>: the picture's text, for search */
+	fig_panel **panel;
+	size_t npanel;
+	size_t nx, ny;		/* the grid of panels */
+	/* Everything the builders copied, freed with the model. */
+	char **str;
+	size_t nstr;
+	int failed;		/* an allocation failed: fig_layout fails */
+} fig_model;
+
+/* A new empty model of width x height px; NULL (rail_error) when out of
+ * memory.  Panels are laid in a grid of nx x ny (fig_grid). */
+fig_model *fig_new(int width, int height);
+void fig_free(fig_model *m);
+void fig_grid(fig_model *m, size_t nx, size_t ny);
+/* The builders copy what they are given; they return NULL or -1 when out
+ * of memory (and mark the model failed). */
+fig_panel *fig_add_panel(fig_model *m);
+const char *fig_strdup(fig_model *m, const char *s);
+int fig_desc_add(fig_model *m, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+void fig_panel_title(fig_model *m, fig_panel *p, const char *title);
+void fig_axis_set(fig_model *m, fig_axis *a, const char *title, double lo,
+    double hi, int log);
+int fig_add_curve(fig_model *m, fig_panel *p, const double *x,
+    const double *y, size_t n, fig_rgb c, enum fig_dash dash,
+    const char *legend);
+int fig_add_band(fig_model *m, fig_panel *p, const double *x,
+    const double *lo, const double *hi, size_t n, fig_rgb c,
+    const char *legend);
+int fig_add_span(fig_model *m, fig_panel *p, double lo, double hi,
+    int horizontal, fig_rgb c, const char *legend);
+int fig_add_line(fig_model *m, fig_panel *p, double x0, double y0,
+    double x1, double y1, fig_rgb c, enum fig_dash dash,
+    const char *legend);
+int fig_add_marker(fig_model *m, fig_panel *p, double x, double y,
+    enum fig_mark shape, fig_rgb c, const char *tip, const char *legend);
+int fig_add_label(fig_model *m, fig_panel *p, double x, double y,
+    const char *text, fig_rgb c);
+/* Take over v (nx*ny values), xe (nx+1) and ye (ny+1), malloc'd. */
+int fig_set_image(fig_model *m, fig_panel *p, double *v, double *xe,
+    double *ye, size_t nx, size_t ny, double vlo, double vhi,
+    const char *bar_title);
+
+/* --- pure layout (figure.c, fig_ticks.c, fig_labels.c) ---------------- */
+
+/* Width in px of s at font px size: glyph by glyph, a wide (CJK) glyph
+ * as 1.1 em, narrow Latin letters 0.33 em, others 0.62 em (capitals
+ * 0.72, m/w/M/W/@/% 0.9), a combining mark nothing. */
+double fig_text_width(const char *s, double size);
+/* Round ticks of a: linear, a step of 1, 2 or 5 x 10^k giving about
+ * target ticks; logarithmic, one per decade (with 2 and 5 when fewer than
+ * three decades show); labels in %g of the value. */
+void fig_axis_ticks(fig_axis *a, int target);
+/* The step of about n ticks over [lo, hi] (1, 2 or 5 x 10^k). */
+double fig_tick_step(double lo, double hi, int n);
+/* World to px in panel p (log axes by log10); NAN for a value that the
+ * axis cannot show. */
+double fig_px_x(const fig_panel *p, double x);
+double fig_px_y(const fig_panel *p, double y);
+/* The legend of p: its entries in order of adding, the first
+ * FIG_LEGEND_MAX - 1 and "+N more" when they are more than
+ * FIG_LEGEND_MAX; its box in the top right corner of the plot box. */
+void fig_legend_build(fig_panel *p, double font);
+/* Place p's labels: above their point, else higher rows, never over a
+ * curve, a marker, another label or the legend, and inside the box. */
+void fig_place_labels(fig_panel *p, double font);
+/* Boxes, ticks, legend and labels of every panel; -1 when the model
+ * failed (out of memory). */
+int fig_layout(fig_model *m);
+/* Shorten t (in place, size bytes) in its middle with "..." so that it is
+ * at most w px wide at font size; 1 if it was shortened. */
+int fig_fit_text(char *t, size_t size, double w, double font);
+/* The viridis-like ramp at u in [0, 1]. */
+fig_rgb fig_ramp(double u);
+
+/* --- the back-ends ----------------------------------------------------- */
+
+/* The laid-out model as an SVG document (fig_svg.c). */
+int fig_svg_write(const fig_model *m, FILE *f);
+/* The same into a malloc'd, NUL-terminated buffer; NULL on failure. */
+char *fig_svg_string(const fig_model *m, size_t *len);
+/* The SVG inline in a page: the same document without the XML
+ * declaration. */
+int fig_svg_inline(const fig_model *m, FILE *f);
+
+enum fig_format { FIG_SVG, FIG_PNG, FIG_PDF };
+/* The format of a file name by its extension; -1 (rail_error) when it is
+ * not .svg, .png or .pdf. */
+int fig_format_of(const char *path);
+/* An SVG document rasterised by librsvg into f as PNG or PDF of width x
+ * height (fig_raster.c); -1 with librsvg's or cairo's message. */
+int fig_raster(const char *svg, size_t len, enum fig_format fmt, int width,
+    int height, FILE *f);
+/* The model written to path in the format of its name, through a
+ * temporary file renamed into place (atomicfile.c). */
+int fig_write_file(const fig_model *m, const char *path);
+
+#endif
