@@ -76,6 +76,7 @@ typedef struct {
 	char tick_label[FIG_MAX_TICKS][24];
 	int minor;		/* log: tick at 2..9 x 10^k as well (unlabelled
 				 * ones have an empty label) */
+	int fixed;		/* ticks given (fig_axis_fixed_ticks) */
 } fig_axis;
 
 typedef struct {
@@ -130,6 +131,8 @@ typedef struct {
 	const char *text;
 	fig_rgb colour;
 	double size;		/* font px */
+	int rot;		/* 0, or 90: reading upwards (a line's label) */
+	int fixed;		/* placed by the caller (px, py, box set) */
 	/* Set by fig_place_labels: */
 	int placed;		/* 0: no room anywhere (not drawn) */
 	double px, py;		/* the text's anchor (middle, baseline) */
@@ -168,6 +171,10 @@ typedef struct fig_panel {
 	fig_marker *marker;	size_t nmarker;
 	fig_label *label;	size_t nlabel;
 	fig_image *image;	/* or NULL */
+	/* Every legend entry, in the order the things were added (an
+	 * element's legend text, each text once). */
+	fig_legend_entry *entry;
+	size_t nentry;
 	/* The legend as drawn (fig_layout): at most FIG_LEGEND_MAX entries
 	 * and, when more, a last "+N more". */
 	fig_legend_entry legend[FIG_LEGEND_MAX + 1];
@@ -220,6 +227,16 @@ int fig_add_marker(fig_model *m, fig_panel *p, double x, double y,
     enum fig_mark shape, fig_rgb c, const char *tip, const char *legend);
 int fig_add_label(fig_model *m, fig_panel *p, double x, double y,
     const char *text, fig_rgb c);
+/* The last label added, or NULL (to set rot, size or a fixed place). */
+fig_label *fig_last_label(fig_panel *p);
+/* Ticks given by the caller (the waterfall's rows): n values with their
+ * labels (copied); fig_layout keeps them. */
+int fig_axis_fixed_ticks(fig_model *m, fig_axis *a, const double *v,
+    const char *const *label, size_t n);
+/* A legend entry of its own (an element added with a legend text makes
+ * one too). */
+int fig_add_legend(fig_model *m, fig_panel *p, char kind, fig_rgb c,
+    enum fig_dash dash, enum fig_mark shape, const char *text);
 /* Take over v (nx*ny values), xe (nx+1) and ye (ny+1), malloc'd. */
 int fig_set_image(fig_model *m, fig_panel *p, double *v, double *xe,
     double *ye, size_t nx, size_t ny, double vlo, double vhi,

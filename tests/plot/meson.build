@@ -34,3 +34,10 @@ test('plot_speed_labels', python, args : files('plot_speed_labels.py'),
     tools['railmatch'], tools['railsynth'], tools['railstore']],
   env : test_env, protocol : 'tap', suite : ['scipy', 'plot'],
   timeout : 300)
+test('test_figure', executable('test_figure', 'test_figure.c',
+    dependencies : librail_dep, include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'plot'])
+test('test_plot_threads', executable('test_plot_threads',
+    'test_plot_threads.c', dependencies : [librail_dep, threads_dep],
+    include_directories : include_directories('..')),
+  protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)

@@ -1,0 +1,195 @@
+/*
+ * A panel's furniture in SVG (fig_svg_private.h): the frame with its ticks
+ * inside and their labels outside, the axis titles, the panel's title
+ * (shortened in its middle to fit), the labels placed by fig_labels.c, the
+ * legend (its entries, then "+N more") and the colour bar of a waterfall.
+ */
+#include "fig_svg_private.h"
+#include "rail.h"
+#include "xml.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define BLACK FIG_RGB(0, 0, 0)
+
+static void
+ticks(FILE *f, const fig_model *m, const fig_panel *p)
+{
+	double fs = m->font, x, y, len;
+	size_t i;
+
+	fputs("<g style=\"stroke:rgb(0%,0%,0%);stroke-width:1;fill:none\">\n",
+	    f);
+	for (i = 0; i < p->x.nticks; i++) {
+		x = fig_px_x(p, p->x.tick[i]);
+		len = p->x.tick_label[i][0] ? 7 : 4;
+		fprintf(f, "<path d=\"M %.2f %.2f v %.1f M %.2f %.2f v %.1f\"/>"
+		    "\n", x, p->top + p->h, -len, x, p->top, len);
+	}
+	for (i = 0; i < p->y.nticks && !p->y.fixed; i++) {
+		y = fig_px_y(p, p->y.tick[i]);
+		len = p->y.tick_label[i][0] ? 7 : 4;
+		fprintf(f, "<path d=\"M %.2f %.2f h %.1f M %.2f %.2f h %.1f\"/>"
+		    "\n", p->left, y, len, p->left + p->w, y, -len);
+	}
+	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\""
+	    "/>\n</g>\n", p->left, p->top, p->w, p->h);
+	for (i = 0; i < p->x.nticks; i++)
+		if (p->x.tick_label[i][0] != '\0')
+			fig_svg_text(f, fig_px_x(p, p->x.tick[i]), p->top +
+			    p->h + 1.25 * fs, fs, "middle", 0, BLACK,
+			    p->x.tick_label[i]);
+	for (i = 0; i < p->y.nticks; i++)
+		if (p->y.tick_label[i][0] != '\0')
+			fig_svg_text(f, p->left - 0.5 * fs, fig_px_y(p,
+			    p->y.tick[i]) + 0.35 * fs, fs, "end", 0, BLACK,
+			    p->y.tick_label[i]);
+}
+
+static void
+titles(FILE *f, const fig_model *m, const fig_panel *p)
+{
+	double fs = m->font, yw = 0;
+	char t[1024];
+	size_t i;
+
+	for (i = 0; i < p->y.nticks; i++)
+		yw = fmax(yw, fig_text_width(p->y.tick_label[i], fs));
+	if (p->x.title != NULL)
+		fig_svg_text(f, p->left + p->w / 2, p->top + p->h + 2.85 * fs,
+		    1.1 * fs, "middle", 0, BLACK, p->x.title);
+	if (p->y.title != NULL)
+		fig_svg_text(f, p->left - yw - 1.1 * fs, p->top + p->h / 2,
+		    1.1 * fs, "middle", 90, BLACK, p->y.title);
+	if (p->title != NULL) {
+		double cw = (double)m->width / (double)m->nx;
+
+		snprintf(t, sizeof t, "%s", p->title);
+		fig_fit_text(t, sizeof t, cw - 16, 1.15 * fs);
+		/* Centred on the box, within the cell. */
+		fig_svg_text(f, p->left + p->w / 2, p->top - 1.1 * fs,
+		    1.15 * fs, "middle", 0, BLACK, t);
+	}
+}
+
+static void
+labels(FILE *f, const fig_panel *p)
+{
+	size_t i;
+
+	for (i = 0; i < p->nlabel; i++) {
+		const fig_label *l = &p->label[i];
+
+		if (l->placed || l->fixed)
+			fig_svg_text(f, l->px, l->py, l->size, l->rot ? "start" :
+			    "middle", l->rot, l->colour, l->text);
+	}
+}
+
+static void
+swatch(FILE *f, const fig_legend_entry *e, double x, double y, double fs)
+{
+	switch (e->kind) {
+	case 'b':
+		fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
+		    "height=\"%.2f\" style=\"stroke:none;fill:", x, y - 0.4 * fs,
+		    1.8 * fs, 0.8 * fs);
+		fig_svg_colour(f, e->colour);
+		fputs("\"/>\n", f);
+		break;
+	case 'm':
+		fputs("<path style=\"stroke:none;fill:", f);
+		fig_svg_colour(f, e->colour);
+		fputs("\" d=\"", f);
+		fig_svg_mark(f, e->shape == FIG_TRI_DOWN ? FIG_TRIANGLE :
+		    e->shape, x + 0.9 * fs, y, 0.75 * fs);
+		fputs("\"/>\n", f);
+		break;
+	default:
+		fputs("<path style=\"fill:none;stroke-width:1.5;stroke:", f);
+		fig_svg_colour(f, e->colour);
+		fprintf(f, ";%s\" d=\"M %.2f %.2f h %.2f\"/>\n",
+		    fig_svg_dash(e->dash), x, y, 1.8 * fs);
+		break;
+	}
+}
+
+static void
+legend(FILE *f, const fig_model *m, const fig_panel *p)
+{
+	double fs = 0.85 * m->font, y;
+	char more[32];
+	size_t i;
+
+	if (p->nlegend == 0)
+		return;
+	fprintf(f, "<g class=\"legend\">\n<rect x=\"%.2f\" y=\"%.2f\" "
+	    "width=\"%.2f\" height=\"%.2f\" style=\"fill:rgb(100%%,100%%,"
+	    "100%%);fill-opacity:0.9;stroke:rgb(70%%,70%%,70%%);"
+	    "stroke-width:1\"/>\n", p->lx0, p->ly0, p->lx1 - p->lx0,
+	    p->ly1 - p->ly0);
+	for (i = 0; i < p->nlegend; i++) {
+		y = p->ly0 + (double)(i + 1) * 1.5 * fs - 0.2 * fs;
+		swatch(f, &p->legend[i], p->lx0 + 0.5 * fs, y - 0.35 * fs, fs);
+		fig_svg_text(f, p->lx0 + 2.7 * fs, y, fs, "start", 0, BLACK,
+		    p->legend[i].text);
+	}
+	if (p->legend_more > 0) {
+		y = p->ly0 + (double)(i + 1) * 1.5 * fs - 0.2 * fs;
+		snprintf(more, sizeof more, "+%zu more", p->legend_more);
+		fig_svg_text(f, p->lx0 + 2.7 * fs, y, fs, "start", 0, BLACK,
+		    more);
+	}
+	fputs("</g>\n", f);
+}
+
+static void
+colour_bar(FILE *f, const fig_model *m, const fig_panel *p)
+{
+	const fig_image *im = p->image;
+	double fs = m->font, x = p->left + p->w + 0.8 * fs, w = 0.9 * fs;
+	double tw = 0, y;
+	int k, n = 64;
+	size_t i;
+
+	if (im == NULL || !(im->vhi > im->vlo))
+		return;
+	fputs("<g class=\"colourbar\">\n", f);
+	for (k = 0; k < n; k++) {
+		fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
+		    "height=\"%.2f\" style=\"stroke:none;fill:", x, p->top +
+		    p->h * (n - 1 - k) / n, w, p->h / n + 0.3);
+		fig_svg_colour(f, fig_ramp((k + 0.5) / n));
+		fputs("\"/>\n", f);
+	}
+	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
+	    "style=\"fill:none;stroke:rgb(0%%,0%%,0%%);stroke-width:1\"/>\n",
+	    x, p->top, w, p->h);
+	for (i = 0; i < im->bar.nticks; i++) {
+		if (im->bar.tick_label[i][0] == '\0')
+			continue;
+		y = p->top + p->h - (im->bar.tick[i] - im->vlo) /
+		    (im->vhi - im->vlo) * p->h;
+		fprintf(f, "<path style=\"stroke:rgb(0%%,0%%,0%%);"
+		    "stroke-width:1\" d=\"M %.2f %.2f h 4\"/>\n", x + w, y);
+		fig_svg_text(f, x + w + 6, y + 0.35 * fs, fs, "start", 0, BLACK,
+		    im->bar.tick_label[i]);
+		tw = fmax(tw, fig_text_width(im->bar.tick_label[i], fs));
+	}
+	if (im->bar_title != NULL)
+		fig_svg_text(f, x + w + 10 + tw + 1.0 * fs, p->top + p->h / 2,
+		    fs, "middle", 90, BLACK, im->bar_title);
+	fputs("</g>\n", f);
+}
+
+void
+fig_svg_axes(FILE *f, const fig_model *m, const fig_panel *p)
+{
+	ticks(f, m, p);
+	titles(f, m, p);
+	labels(f, p);
+	legend(f, m, p);
+	colour_bar(f, m, p);
+}

@@ -1,0 +1,27 @@
+/*
+ * What fig_svg.c and fig_svg_axes.c share: the SVG's text, colour, dash
+ * and marker spellings, and the axes of a panel.  Not installed.
+ */
+#ifndef RAIL_FIG_SVG_PRIVATE_H
+#define RAIL_FIG_SVG_PRIVATE_H
+
+#include <stdio.h>
+
+#include "figure.h"
+
+/* A <text> at (x, y) px, anchored start|middle|end, rotated rot degrees
+ * counter-clockwise, filled with c, s escaped. */
+void fig_svg_text(FILE *f, double x, double y, double size,
+    const char *anchor, int rot, fig_rgb c, const char *s);
+/* c as rgb(R%,G%,B%). */
+void fig_svg_colour(FILE *f, fig_rgb c);
+/* The stroke-dasharray of a dash, as a style property ("" when solid). */
+const char *fig_svg_dash(enum fig_dash d);
+/* A marker's path data centred at (x, y), s px across. */
+void fig_svg_mark(FILE *f, enum fig_mark shape, double x, double y,
+    double s);
+/* The frame, ticks and their labels, axis titles, the panel's title,
+ * its labels, legend and colour bar. */
+void fig_svg_axes(FILE *f, const fig_model *m, const fig_panel *p);
+
+#endif
