@@ -16,7 +16,6 @@ sndfile_dep = dependency('sndfile')
 fftw_dep = dependency('fftw3')
 hdf5_dep = dependency('hdf5', language : 'c', components : ['hl'])
 lapacke_dep = dependency('lapacke')
-plplot_dep = dependency('plplot')
 # The pictures: SVG written by librail, PNG and PDF by librsvg onto cairo.
 rsvg_dep = dependency('librsvg-2.0', version : '>= 2.46')
 cairo_dep = dependency('cairo')

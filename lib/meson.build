@@ -31,7 +31,7 @@ lib_inc = include_directories(rail_layers)
 # these and no other.  The rest of lib/*/*.h -- the *_private.h ones (test
 # hooks, internals shared by a module's files) and the headers of internal
 # modules (atomicfile.h, escape.h, sndio.h, textread.h, chanstat.h,
-# plot_guard.h, ...) -- is not installed, and what it declares is not
+# figure.h, ...) -- is not installed, and what it declares is not
 # exported.
 rail_public_headers = files('core/rail.h', 'core/stream.h',
   'core/quantity.h', 'core/sha256.h', 'core/digest.h', 'signal/recording.h',
@@ -41,7 +41,7 @@ rail_public_headers = files('core/rail.h', 'core/stream.h',
   'report/report.h', 'signal/psdblock.h')
 
 rail_ext_deps = [m_dep, sndfile_dep, fftw_dep, lapacke_dep, hdf5_dep,
-  plplot_dep, rsvg_dep, cairo_dep]
+  rsvg_dep, cairo_dep]
 
 # The shared library exports the functions of the public headers only
 # (lib/exports.py writes the version script from them).

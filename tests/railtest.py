@@ -207,9 +207,10 @@ class Tap:
 
 
 def plot_suppressions():
-    """Under LeakSanitizer, suppress what PLplot's fonts and drivers leak
-    inside fontconfig and libltdl, and only that (tests/plot/lsan.supp),
-    for the tools this test runs."""
+    """Under LeakSanitizer, suppress what the font and text libraries that
+    librsvg draws with keep for the process's life (fontconfig's, pango's,
+    glib's caches), and only that (tests/plot/lsan.supp), for the tools
+    this test runs."""
     supp = os.path.join(SRC, "tests", "plot", "lsan.supp")
     os.environ["LSAN_OPTIONS"] = ":".join(
         x for x in (os.environ.get("LSAN_OPTIONS"), "suppressions=" +

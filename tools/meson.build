@@ -41,8 +41,8 @@ if not get_option('hdf5_static').disabled()
 endif
 tools_rail_dep = declare_dependency(link_with : rail_lib.get_static_lib(),
   include_directories : [lib_inc, config_inc],
-  dependencies : [m_dep, sndfile_dep, fftw_dep, lapacke_dep, plplot_dep,
-    tools_hdf5_dep])
+  dependencies : [m_dep, sndfile_dep, fftw_dep, lapacke_dep, rsvg_dep,
+    cairo_dep, tools_hdf5_dep])
 
 # cli_model.c: the model's options, for the tools that use the model (it
 # brings LAPACK, which the others need not load).

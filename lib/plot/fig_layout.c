@@ -145,34 +145,91 @@ fig_px_y(const fig_panel *p, double y)
 	return p->top + p->h - (axis_u(&p->y, y) - u0) / (u1 - u0) * p->h;
 }
 
+/* The font px of panel p. */
+static double
+pfont(const fig_model *m, const fig_panel *p)
+{
+	return p->font > 0 ? p->font : m->font;
+}
+
+#define LEG_SCALE 0.85	/* the legend's text, of the panel's font */
+#define LEG_MAXC 40	/* code points of a legend text at most */
+
+/* The widest legend text at font px, the texts shortened to maxc code
+ * points (start and end kept). */
+static double
+legend_texts(fig_panel *p, size_t maxc, double font)
+{
+	size_t i, n = p->nentry > FIG_LEGEND_MAX ? FIG_LEGEND_MAX : p->nentry;
+	double w = 0;
+
+	for (i = 0; i < n; i++) {
+		rail_utf8_abbrev(p->legend_text[i], sizeof p->legend_text[i],
+		    p->entry[i].text, maxc, "~");
+		w = fmax(w, fig_text_width(p->legend_text[i], font));
+	}
+	return w;
+}
+
+double
+fig_legend_width(const fig_model *m, fig_panel *p)
+{
+	double font = LEG_SCALE * pfont(m, p), cap, w;
+	size_t maxc = LEG_MAXC;
+
+	if (p->legend_off || p->nentry == 0)
+		return 0;
+	cap = 0.4 * (double)m->width / (double)m->nx - 1.5 * font -
+	    p->right_extra;
+	w = legend_texts(p, maxc, font);
+	while (w + 4.4 * font > cap && maxc > 8)
+		w = legend_texts(p, --maxc, font);
+	if (p->nentry > 1) {
+		/* A "+N more" the box's height may call for. */
+		char more[32];
+
+		snprintf(more, sizeof more, "+%zu more", p->nentry);
+		w = fmax(w, fig_text_width(more, font));
+	}
+	/* The gap, the swatch, the text and a margin (fig_legend_build). */
+	return w + 4.4 * font;
+}
+
 void
 fig_legend_build(fig_panel *p, double font)
 {
-	size_t i, n = p->nentry, show = n;
-	double w = 0, rowh = 1.5 * font;
+	size_t i, n = p->nentry, show = n, fit;
+	double rowh = 1.5 * font, w = 0;
 
 	p->nlegend = p->legend_more = 0;
 	if (p->legend_off || n == 0)
 		return;
-	if (n > FIG_LEGEND_MAX) {
-		show = FIG_LEGEND_MAX - 1;
+	/* As many rows as the box's height holds, at most FIG_LEGEND_MAX. */
+	fit = (size_t)fmax(1, floor((p->h - 0.5 * font) / rowh));
+	if (fit > FIG_LEGEND_MAX)
+		fit = FIG_LEGEND_MAX;
+	if (n > fit) {
+		show = fit - 1;
 		p->legend_more = n - show;
 	}
 	for (i = 0; i < show; i++) {
 		p->legend[i] = p->entry[i];
-		w = fmax(w, fig_text_width(p->entry[i].text, font));
+		if (p->legend_text[i][0] == '\0')
+			snprintf(p->legend_text[i], sizeof p->legend_text[i],
+			    "%s", p->entry[i].text);
+		p->legend[i].text = p->legend_text[i];
+		w = fmax(w, fig_text_width(p->legend_text[i], font));
 	}
 	p->nlegend = show;
 	if (p->legend_more > 0) {
-		char more[32];
-
-		snprintf(more, sizeof more, "+%zu more", p->legend_more);
-		w = fmax(w, fig_text_width(more, font));
+		snprintf(p->legend_text[show], sizeof p->legend_text[show],
+		    "+%zu more", p->legend_more);
+		w = fmax(w, fig_text_width(p->legend_text[show], font));
 	}
-	/* A swatch of 2.2 em, the text, a margin each side. */
-	p->lx1 = p->left + p->w - 6;
-	p->lx0 = p->lx1 - (w + 3.2 * font);
-	p->ly0 = p->top + 6;
+	/* Right of the box, outside it: a swatch of 2.2 em, the text. */
+	p->lx0 = p->left + p->w + 0.8 * font;
+	p->lx1 = p->lx0 + w + 3.2 * font;
+	p->ly0 = p->top;
 	p->ly1 = p->ly0 + (double)(show + (p->legend_more > 0)) * rowh +
 	    0.5 * font;
 }
@@ -209,15 +266,19 @@ ticks_width(const fig_axis *a, double font)
 	return w;
 }
 
-/* The box of panel i in its cell of the grid. */
-static void
-panel_box(const fig_model *m, size_t i, fig_panel *p)
+void
+fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra)
 {
 	double cw = (double)m->width / (double)m->nx;
 	double ch = (double)m->height / (double)m->ny;
 	double cx = (double)(i % m->nx) * cw, cy = (double)(i / m->nx) * ch;
-	double f = m->font, left, right, top, bottom;
+	double f = pfont(m, p), left, right, top, bottom;
 
+	/* The tick labels' width is that of the labels of the range. */
+	fig_axis_ticks(&p->y, ch < 350 ? 4 : 6);
+	fig_axis_ticks(&p->x, cw < 500 ? 5 : 8);
+	if (p->image != NULL)
+		fig_axis_ticks(&p->image->bar, ch < 350 ? 4 : 6);
 	left = ticks_width(&p->y, f) + 0.8 * f + (p->y.title ? 1.8 * f : 0) +
 	    8;
 	top = p->title != NULL ? 2.6 * f : f;
@@ -227,10 +288,13 @@ panel_box(const fig_model *m, size_t i, fig_panel *p)
 	if (p->image != NULL)
 		right = fmax(right, 1.5 * f + 14 + ticks_width(&p->image->bar,
 		    f) + (p->image->bar_title ? 1.8 * f : 0));
+	if (extra > 0)
+		right = fmin(fmax(right, extra + 4), 0.45 * cw);
 	p->left = cx + left;
 	p->top = cy + top;
 	p->w = fmax(cw - left - right, 10);
 	p->h = fmax(ch - top - bottom, 10);
+	p->boxed = 1;
 }
 
 int
@@ -245,13 +309,15 @@ fig_layout(fig_model *m)
 		int nx = m->width / (int)m->nx < 500 ? 5 : 8;
 		int ny = m->height / (int)m->ny < 350 ? 4 : 6;
 
-		fig_axis_ticks(&p->x, nx);
-		fig_axis_ticks(&p->y, ny);
 		if (p->image != NULL)
 			fig_axis_ticks(&p->image->bar, ny);
-		panel_box(m, i, p);
-		fig_legend_build(p, 0.85 * m->font);
-		fig_place_labels(p, 0.85 * m->font);
+		if (!p->boxed)
+			fig_panel_box(m, i, p, fig_legend_width(m, p) +
+			    p->right_extra);
+		fig_axis_ticks(&p->x, nx);
+		fig_axis_ticks(&p->y, ny);
+		fig_legend_build(p, LEG_SCALE * pfont(m, p));
+		fig_place_labels(p, LEG_SCALE * pfont(m, p));
 	}
 	return 0;
 }

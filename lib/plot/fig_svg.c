@@ -179,7 +179,8 @@ draw_image(FILE *f, const fig_panel *p)
 			/* A hair wider, so that no seam shows. */
 			fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
 			    "height=\"%.2f\" style=\"stroke:none;fill:", x0,
-			    fmin(y0, y1), fabs(x1 - x0) + 0.3, fabs(y1 - y0));
+			    fmin(y0, y1) - 0.3, fabs(x1 - x0) + 0.3,
+			    fabs(y1 - y0) + 0.3);
 			colour(f, fig_ramp((v - im->vlo) / (im->vhi -
 			    im->vlo)));
 			fputs("\"/>\n", f);

@@ -17,7 +17,7 @@
 static void
 ticks(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = m->font, x, y, len;
+	double fs = p->font > 0 ? p->font : m->font, x, y, len;
 	size_t i;
 
 	fputs("<g style=\"stroke:rgb(0%,0%,0%);stroke-width:1;fill:none\">\n",
@@ -51,7 +51,7 @@ ticks(FILE *f, const fig_model *m, const fig_panel *p)
 static void
 titles(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = m->font, yw = 0;
+	double fs = p->font > 0 ? p->font : m->font, yw = 0;
 	char t[1024];
 	size_t i;
 
@@ -119,7 +119,7 @@ swatch(FILE *f, const fig_legend_entry *e, double x, double y, double fs)
 static void
 legend(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = 0.85 * m->font, y;
+	double fs = 0.85 * (p->font > 0 ? p->font : m->font), y;
 	char more[32];
 	size_t i;
 
@@ -149,7 +149,8 @@ static void
 colour_bar(FILE *f, const fig_model *m, const fig_panel *p)
 {
 	const fig_image *im = p->image;
-	double fs = m->font, x = p->left + p->w + 0.8 * fs, w = 0.9 * fs;
+	double fs = p->font > 0 ? p->font : m->font;
+	double x = p->left + p->w + 0.8 * fs, w = 0.9 * fs;
 	double tw = 0, y;
 	int k, n = 64;
 	size_t i;

@@ -181,6 +181,12 @@ typedef struct fig_panel {
 	size_t nlegend, legend_more;
 	double lx0, ly0, lx1, ly1;	/* the legend's box, px */
 	int legend_off;		/* no legend */
+	/* The legend's texts as drawn: shortened (start and end kept, "~"
+	 * between) so that the legend takes at most 40 % of the cell. */
+	char legend_text[FIG_LEGEND_MAX + 1][160];
+	int boxed;		/* the box was set by fig_panel_box: kept */
+	double font;		/* font px of this panel (0: the model's) */
+	double right_extra;	/* px kept free right of the legend */
 } fig_panel;
 
 typedef struct fig_model {
@@ -260,8 +266,17 @@ double fig_px_x(const fig_panel *p, double x);
 double fig_px_y(const fig_panel *p, double y);
 /* The legend of p: its entries in order of adding, the first
  * FIG_LEGEND_MAX - 1 and "+N more" when they are more than
- * FIG_LEGEND_MAX; its box in the top right corner of the plot box. */
+ * FIG_LEGEND_MAX (or than the box's height holds); its box right of the
+ * plot box, outside it, where it hides no curve. */
 void fig_legend_build(fig_panel *p, double font);
+/* The legend's width in px (0 without one), its texts shortened to fit;
+ * call after the entries are added. */
+double fig_legend_width(const fig_model *m, fig_panel *p);
+/* Set the box of panel p (the i-th) in its cell now, with room on its
+ * right for the legend and extra px, so that a builder can reckon in px
+ * (label rows, a y range that leaves them room) before the layout;
+ * fig_layout keeps it. */
+void fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra);
 /* Place p's labels: above their point, else higher rows, never over a
  * curve, a marker, another label or the legend, and inside the box. */
 void fig_place_labels(fig_panel *p, double font);

@@ -1,22 +1,17 @@
 /*
- * railplot's pictures, drawn with PLplot: the options and the picture's
- * size, the figure (the blocks given, sorted into records: psd, peaks,
- * matches, predictions; the notes of what a picture left out), and
- * rail_figure_render, which picks the panel and writes the file.
- *
- * PLplot keeps global state: one figure is drawn at a time (plinit ...
- * plend), under the guard of plot_guard.c, which keeps PLplot off the
- * standard streams and turns its fatal errors into a -1 return.  Where
- * the picture goes (a temporary file renamed into place, the SVG's
- * <desc>) is in plot_output.c and atomicfile.c.  The panels: plot_psd.c,
- * plot_xy.c, plot_scatter.c, plot_waterfall.c; what they share:
- * plot_private.h.
+ * railplot's pictures: the options and the picture's size, the figure
+ * (the blocks given, sorted into records: psd, peaks, matches,
+ * predictions; the notes of what a picture left out), and the table of
+ * panels from which rail_plot_model builds the figure model (figure.h)
+ * and rail_figure_render writes it (SVG by librail, PNG and PDF from that
+ * SVG by librsvg, fig_raster.c).  No state outside the figure and the
+ * model: two threads may draw two figures at once.  The panels:
+ * plot_psd.c, plot_xy.c, plot_scatter.c, plot_waterfall.c, one signature
+ * (struct pctx); what they share: plot_private.h.
  */
 #include "plot.h"
+#include "plot_model.h"
 #include "plot_private.h"
-#include "plot_guard.h"
-#include "plot_output.h"
-#include "atomicfile.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -237,197 +232,227 @@ rail_plot_note_add(rail_figure *f, size_t i, const char *fmt, ...)
 const char *
 rail_plot_device(const char *path)
 {
-	const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
-
-	if (dot != NULL && (slash == NULL || dot > slash)) {
-		if (strcasecmp(dot, ".png") == 0)
-			return "pngcairo";
-		if (strcasecmp(dot, ".svg") == 0)
-			return "svgcairo";
-		if (strcasecmp(dot, ".pdf") == 0)
-			return "pdfcairo";
+	switch (fig_format_of(path)) {
+	case FIG_PNG:	return "png";
+	case FIG_SVG:	return "svg";
+	case FIG_PDF:	return "pdf";
+	default:	return NULL;
 	}
-	rail_fail("%s: the file name must end in .png, .svg or .pdf", path);
-	return NULL;
 }
 
-/* What rail_figure_render draws, for draw_figure under PLplot's guard;
- * what it allocates is here, so that a PLplot failure leaks nothing. */
+/* What a figure's panels are drawn from: its records with a PSD. */
 struct job {
 	rail_figure *fig;
 	const rail_plot_opts *o;
-	const char *dev, *tmp;
 	const struct rec **recs;
-	size_t n, nx, ny;
-	int width, height, npeaks;
-	struct desc d;
-	const char **menu, **names;
+	size_t n;
 };
 
 static int
-draw_figure(void *arg)
+is_scatter(const struct job *j)
 {
-	struct job *j = arg;
+	return j->o->xcol != NULL && rail_plot_is_scatter(j->fig, j->o);
+}
+
+static int
+is_xy(const struct job *j)
+{
+	return j->o->xcol != NULL;
+}
+
+static int
+is_waterfall(const struct job *j)
+{
+	return j->o->waterfall;
+}
+
+static int
+is_grid(const struct job *j)
+{
+	return j->o->grid;
+}
+
+static int
+is_psd(const struct job *j)
+{
+	(void)j;
+	return 1;
+}
+
+/* The waterfall, saying when its order key orders nothing. */
+static int
+waterfall(struct pctx *c)
+{
+	const char *key = c->o->order ? c->o->order : "speed_mps";
+	size_t i, nk = 0;
+	double kv;
+
+	/* A misspelt or text key orders nothing: say so. */
+	for (i = 0; i < c->n; i++)
+		nk += rail_plot_meta_num(c->r[i]->psd, key, &kv);
+	if (nk == 0 && c->n > 1 && rail_plot_note_add(c->fig, 0, "--order %s: "
+	    "no record has a number for this key; the rows are by name",
+	    key) < 0)
+		return -1;
+	return rail_plot_waterfall_panel(c);
+}
+
+/*
+ * The panels: the first that applies draws the figure (cells: how many
+ * panels; 0 for one per record).  A new panel is one function, one line
+ * here and its option.
+ */
+static const struct panel_kind {
+	const char *name;
+	int (*applies)(const struct job *);
+	int (*draw)(struct pctx *);
+	int percell;		/* one panel per record (a grid) */
+	int records;		/* drawn from the records' PSDs */
+} panel_kinds[] = {
+	{ "scatter", is_scatter, rail_plot_scatter_panel, 0, 0 },
+	{ "xy", is_xy, rail_plot_xy_panel, 0, 0 },
+	{ "waterfall", is_waterfall, waterfall, 0, 1 },
+	{ "grid", is_grid, rail_plot_psd_panel, 1, 1 },
+	{ "psd", is_psd, rail_plot_psd_panel, 0, 1 },
+};
+
+/* The records with a PSD drawable, one unit on one axis. */
+static int
+job_records(struct job *j)
+{
 	rail_figure *fig = j->fig;
-	const rail_plot_opts *o = j->o;
-	const struct rec **recs = j->recs;
-	size_t i, n = j->n, nx = j->nx, ny = j->ny;
-	int rc;
+	size_t i;
 
-	/* A device PLplot does not have would make plinit ask for another
-	 * on stdin. */
-	{
-		int nd = 64, k;
+	if ((j->recs = rail_calloc(fig->nr + 1, sizeof *j->recs)) == NULL)
+		return -1;
+	for (i = 0; i < fig->nr; i++)
+		if (fig->r[i].psd != NULL && col(fig->r[i].psd, "freq_hz") !=
+		    NULL && col(fig->r[i].psd, "psd") != NULL)
+			j->recs[j->n++] = &fig->r[i];
+	if (j->n == 0)
+		return rail_fail("no psd table with freq_hz and psd columns "
+		    "(use -x and -y for other tables)");
+	/* One axis (an overlay, the median, the waterfall's colour scale)
+	 * shows one unit; a grid gives each record its own. */
+	if (!j->o->grid && rail_plot_psd_units(j->recs, j->n) < 0)
+		return -1;
+	return 0;
+}
 
-		j->menu = rail_calloc((size_t)nd, sizeof *j->menu);
-		j->names = rail_calloc((size_t)nd, sizeof *j->names);
-		if (j->menu == NULL || j->names == NULL)
-			rail_plot_guard_fail("%s", rail_error());
-		plgDevs(&j->menu, &j->names, &nd);
-		for (k = 0; k < nd; k++)
-			if (strcmp(j->names[k], j->dev) == 0)
-				break;
-		free(j->menu);
-		free(j->names);
-		j->menu = j->names = NULL;
-		if (k == nd)
-			rail_plot_guard_fail("PLplot has no %s driver (package "
-			    "plplot-driver-cairo)", j->dev);
-	}
-	plsdev(j->dev);
-	plsfnam(j->tmp);
-	plspage(0, 0, j->width, j->height, 0, 0);
-	rail_plot_set_colours();
-	plinit();
-	rail_plot_base_chr = nx > 1 ? 0.8 : 1;
-	if (nx * ny > 1)
-		plssub((PLINT)nx, (PLINT)ny);
-	plschr(0, rail_plot_base_chr);
-	if (o->xcol != NULL) {
-		pladv(0);
-		if (rail_plot_is_scatter(fig, o))
-			rc = rail_plot_scatter_panel(fig, o, &j->d, &j->npeaks);
-		else
-			rc = rail_plot_xy_panel(fig, o, &j->d);
-	} else if (o->waterfall) {
-		const char *key = o->order ? o->order : "speed_mps";
-		size_t nk = 0;
-		double kv;
+/* A grid's one y range, so that levels compare at a glance: that of all
+ * records, with room above for the labels. */
+static void
+grid_range(const struct job *j, rail_plot_opts *og)
+{
+	struct range gr;
+	double top;
 
-		/* A misspelt or text key orders nothing: say so. */
-		for (i = 0; i < n; i++)
-			nk += rail_plot_meta_num(recs[i]->psd, key, &kv);
-		pladv(0);
-		if (nk == 0 && n > 1 && rail_plot_note_add(fig, 0, "--order %s: "
-		    "no record has a number for this key; the rows are by name",
-		    key) < 0)
-			rc = -1;
-		else
-			rc = rail_plot_waterfall_panel(recs, n, o, &j->d);
-	} else if (o->grid) {
-		/* One y range for every panel, so that levels compare at a
-		 * glance: that of all records, with room above for the
-		 * labels. */
-		rail_plot_opts og = *o;
-		struct range gr;
-		double top;
+	if (isfinite(j->o->ylo))
+		return;
+	rail_plot_psd_range(j->recs, j->n, j->o, &gr, &top);
+	og->ylo = gr.ylo;
+	og->yhi = 5 * ceil((top + 0.25 * (top - gr.ylo)) / 5);
+}
 
-		if (!isfinite(o->ylo)) {
-			rail_plot_psd_range(recs, n, o, &gr, &top);
-			og.ylo = gr.ylo;
-			og.yhi = 5 * ceil((top + 0.25 * (top - gr.ylo)) / 5);
-		}
-		for (i = 0, rc = 0; i < n && rc == 0; i++) {
-			pladv(0);
-			rc = rail_plot_psd_panel(fig, &recs[i], 1, &og, &j->d,
-			    &j->npeaks);
-		}
-	} else {
-		pladv(0);
-		rc = rail_plot_psd_panel(fig, recs, n, o, &j->d, &j->npeaks);
+/* The panels of kind k into model m. */
+static int
+draw_panels(const struct panel_kind *k, struct job *j, fig_model *m,
+    struct desc *d, int *npeaks)
+{
+	rail_plot_opts og = *j->o;
+	size_t i, cells = k->percell ? j->n : 1;
+	int rc = 0;
+
+	if (k->percell)
+		grid_range(j, &og);
+	for (i = 0; i < cells && rc == 0; i++) {
+		struct pctx c;
+
+		memset(&c, 0, sizeof c);
+		c.fig = j->fig;
+		c.o = &og;
+		c.r = k->percell ? &j->recs[i] : j->recs;
+		c.n = k->percell ? 1 : j->n;
+		c.m = m;
+		c.index = i;
+		c.d = d;
+		c.chr = m->nx > 1 ? 0.8 * m->font : m->font;
+		if ((c.p = fig_add_panel(m)) == NULL)
+			return -1;
+		rc = k->draw(&c);
+		*npeaks += c.npeaks;
 	}
 	return rc;
+}
+
+fig_model *
+rail_plot_model(rail_figure *fig, const rail_plot_opts *o)
+{
+	const struct panel_kind *k = panel_kinds;
+	struct job j;
+	struct desc d;
+	fig_model *m = NULL;
+	size_t nx, ny, i;
+	int width, height, npeaks = 0, rc = -1;
+
+	memset(&j, 0, sizeof j);
+	memset(&d, 0, sizeof d);
+	j.fig = fig;
+	j.o = o;
+	notes_clear(fig);
+	while (!k->applies(&j))
+		k++;
+	if (k->records && job_records(&j) < 0)
+		goto out;
+	/* The whole picture is width x height; a grid's cells share it. */
+	grid_shape(k->percell ? j.n : 1, &nx, &ny);
+	if (rail_plot_size(o, k->percell ? j.n : 1, &width, &height) < 0 ||
+	    (m = fig_new(width, height)) == NULL)
+		goto out;
+	fig_grid(m, nx, ny);
+	if (draw_panels(k, &j, m, &d, &npeaks) < 0 || fig_layout(m) < 0)
+		goto out;
+	for (i = 0; i < m->npanel; i++)
+		rail_plot_leg_desc(m->panel[i], &d);
+	if (k->percell)
+		m->title = fig_strdup(m, j.n == 1 ? m->panel[0]->title :
+		    o->title);
+	if (k->percell && j.n > 1 && o->title == NULL) {
+		char t[64];
+
+		snprintf(t, sizeof t, "%zu records", j.n);
+		m->title = fig_strdup(m, t);
+	}
+	rail_plot_desc_add(&d, "peaks: %d", npeaks);
+	if (d.failed || m->failed) {
+		rail_fail("out of memory");
+		goto out;
+	}
+	m->desc = d.s;
+	d.s = NULL;
+	rc = 0;
+out:
+	free(j.recs);
+	free(d.s);
+	if (rc != 0) {
+		fig_free(m);
+		m = NULL;
+	}
+	return m;
 }
 
 int
 rail_figure_render(rail_figure *fig, const char *path,
     const rail_plot_opts *o)
 {
-	struct job j;
-	char tmp[4096], title[512];
-	size_t i;
+	fig_model *m;
 	int rc;
 
-	memset(&j, 0, sizeof j);
-	j.fig = fig;
-	j.o = o;
-	j.tmp = tmp;
-	notes_clear(fig);
-	if ((j.dev = rail_plot_device(path)) == NULL)
+	if (rail_plot_device(path) == NULL)
 		return -1;
-	if (o->xcol == NULL) {
-		if ((j.recs = rail_calloc(fig->nr + 1, sizeof *j.recs)) == NULL)
-			return -1;
-		for (i = 0; i < fig->nr; i++)
-			if (fig->r[i].psd != NULL &&
-			    col(fig->r[i].psd, "freq_hz") != NULL &&
-			    col(fig->r[i].psd, "psd") != NULL)
-				j.recs[j.n++] = &fig->r[i];
-		if (j.n == 0) {
-			free(j.recs);
-			return rail_fail("no psd table with freq_hz and psd "
-			    "columns (use -x and -y for other tables)");
-		}
-		/* One axis (an overlay, the median, the waterfall's colour
-		 * scale) shows one unit; a grid gives each record its own. */
-		if (!o->grid && rail_plot_psd_units(j.recs, j.n) < 0) {
-			free(j.recs);
-			return -1;
-		}
-	}
-	/* The whole picture is width x height; a grid's cells share it. */
-	grid_shape(o->grid ? j.n : 1, &j.nx, &j.ny);
-	if (rail_plot_size(o, o->grid ? j.n : 1, &j.width, &j.height) < 0) {
-		free(j.recs);
+	if ((m = rail_plot_model(fig, o)) == NULL)
 		return -1;
-	}
-	/* Draw into a new file beside path, renamed over it on success:
-	 * a failure never leaves a partial picture (nor PLplot a prompt
-	 * for another file name). */
-	if (rail_file_tmp_beside(path, tmp, sizeof tmp) < 0) {
-		free(j.recs);
-		return -1;
-	}
-	rc = rail_plot_guarded(draw_figure, &j);
-	free(j.menu);
-	free(j.names);
-	if (rc == 0 && strcmp(j.dev, "svgcairo") == 0) {
-		if (o->title != NULL)
-			snprintf(title, sizeof title, "%s", o->title);
-		else if (j.recs != NULL && o->waterfall) {
-			const char *key = o->order ? o->order : "speed_mps";
-
-			/* The title drawn (plot_waterfall.c). */
-			snprintf(title, sizeof title, "%zu records by %s, PSD "
-			    "in dB", j.n, strcmp(key, "speed_mps") == 0 ?
-			    "speed" : key);
-		} else if (j.recs != NULL && j.n == 1)
-			rail_plot_record_title(j.recs[0], title, sizeof title);
-		else if (j.recs != NULL)
-			snprintf(title, sizeof title, "%zu records", j.n);
-		else
-			snprintf(title, sizeof title, "%s against %s",
-			    o->ycols[0], o->xcol);
-		rail_plot_desc_add(&j.d, "peaks: %d", j.npeaks);
-		rc = j.d.failed ? rail_fail("out of memory") :
-		    rail_plot_svg_annotate(tmp, title, j.d.s != NULL ? j.d.s :
-		    "");
-	}
-	if (rc == 0)
-		rc = rail_file_commit(tmp, path, RAIL_FILE_SYNC);
-	if (rc != 0)
-		unlink(tmp);
-	free(j.recs);
-	free(j.d.s);
+	rc = fig_write_file(m, path);
+	fig_free(m);
 	return rc;
 }

@@ -9,9 +9,9 @@
 #define RAIL_PLOT_PRIVATE_H
 
 #include <math.h>
-#include <plplot.h>
 #include <stddef.h>
 
+#include "figure.h"
 #include "plot.h"
 #include "rail.h"
 #include "stream.h"
@@ -33,7 +33,7 @@ struct rail_figure {
 	size_t nr;
 };
 
-/* Colour map 0 entries. */
+/* The pictures' colours (rail_plot_rgb). */
 enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID,
 	COL_FAINT,
@@ -41,19 +41,15 @@ enum {
 	NCURVE = 8, NRAMP = 5, COL_WL = 24, NCOL = 25
 };
 
-/* The waterfall's colours, low to high (a perceptually even ramp from
- * dark blue-violet through teal and green to yellow, as viridis). */
-static const int ramp_rgb[NRAMP][3] = {
-	{ 68, 1, 84 }, { 59, 82, 139 }, { 33, 145, 140 }, { 94, 201, 98 },
-	{ 253, 231, 37 }
-};
+/* The colour of entry c (COL_*). */
+fig_rgb rail_plot_rgb(int c);
 
 struct range {
 	double xlo, xhi, ylo, yhi;
 };
 
 /* Text extents, in character heights: along the text, per character, and
- * across it (measured on PLplot's cairo fonts, with a margin). */
+ * across it (with a margin). */
 #define CHR_W 0.8
 #define CHR_ACROSS 1.2
 
@@ -89,34 +85,49 @@ col(const rail_block *b, const char *name)
 	return rail_block_column(b, (size_t)j);
 }
 
-/* Character height (mm) at the current scale. */
-static inline double
-chr_mm(void)
-{
-	PLFLT def, ht;
+/*
+ * What a panel draws into: the figure and options, the model and its
+ * panel (the i-th), the picture's text, and the panel's font (px; smaller
+ * in grids) -- passed down, never kept in a global.  A panel reckons in
+ * px of the box that rail_plot_set_box set.
+ */
+struct pctx {
+	rail_figure *fig;
+	const rail_plot_opts *o;
+	const struct rec *const *r;	/* the records of the panel */
+	size_t n;
+	fig_model *m;
+	fig_panel *p;
+	size_t index;
+	struct desc *d;
+	double chr;		/* the panel's font, px */
+	int npeaks;		/* markers drawn (peaks, points) */
+};
 
-	plgchr(&def, &ht);
-	return ht;
+/* The panel's font size at scale s of it (px). */
+static inline double
+chr_px(const struct pctx *c, double s)
+{
+	return s * c->chr;
 }
 
-/* Character height of the panels (smaller in grids), set per figure. */
-extern double rail_plot_base_chr;
-/* The narrower of the margins left and right of the last box set (mm). */
-extern double rail_plot_box_margin;
-
 /* plot_draw.c */
-void rail_plot_set_colours(void);
-void rail_plot_line_runs(const double *x, const double *y, size_t n);
 size_t rail_plot_record_title(const struct rec *r, char *buf, size_t size);
-void rail_plot_set_box(double lw, double *wmm, double *hmm);
-void rail_plot_fit_title(char *t, double wmm);
-void rail_plot_fit_title_keep(char *t, double wmm, size_t head);
-double rail_plot_title_room(double wmm);
+/* The box of the panel, with room on its right for its legend (the
+ * entries added so far) and extra px; its size in px. */
+void rail_plot_set_box(struct pctx *c, double extra, double *wpx,
+    double *hpx);
+void rail_plot_fit_title_keep(char *t, double wpx, double font,
+    size_t head);
 double rail_plot_text_w(const char *s);
-/* The line style of a dotted line (railplot(1): predicted, no peak);
- * pllsty(1) ends it. */
-void rail_plot_dotted(void);
 int rail_plot_meta_num(const rail_block *b, const char *key, double *v);
+/* A curve of the panel with x, y in the axes' world (log10 on a log
+ * axis, as wx gives), NAN for a gap. */
+int rail_plot_curve(struct pctx *c, const double *x, const double *y,
+    size_t n, int logx, int logy, int colour, enum fig_dash dash,
+    double width);
+/* The legend's entries, for the SVG description (after the layout). */
+void rail_plot_leg_desc(const fig_panel *p, struct desc *d);
 
 /* plot.c: a note about block i of the figure (rail_figure_note). */
 int rail_plot_note_add(rail_figure *f, size_t i, const char *fmt, ...)
@@ -130,17 +141,15 @@ int rail_plot_note_add(rail_figure *f, size_t i, const char *fmt, ...)
  * under their label).
  */
 int rail_plot_psd_units(const struct rec *const *r, size_t n);
-
-/* The panels, each drawn in the current subpage. */
+/* plot_range.c: the x and y ranges of the PSDs of records r[0..n) and
+ * the top of their data (dB). */
 void rail_plot_psd_range(const struct rec *const *r, size_t n,
     const rail_plot_opts *o, struct range *g, double *ytop);
-int rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
-    size_t n, const rail_plot_opts *o, struct desc *d, int *npeaks);
-int rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o,
-    struct desc *d);
-int rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
-    struct desc *d, int *npoints);
-int rail_plot_waterfall_panel(const struct rec *const *r, size_t n,
-    const rail_plot_opts *o, struct desc *d);
+
+/* The panels: one signature, one table (plot.c). */
+int rail_plot_psd_panel(struct pctx *c);
+int rail_plot_xy_panel(struct pctx *c);
+int rail_plot_scatter_panel(struct pctx *c);
+int rail_plot_waterfall_panel(struct pctx *c);
 
 #endif

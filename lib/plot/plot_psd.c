@@ -6,7 +6,6 @@
  */
 #include "plot_private.h"
 #include "plot_labels.h"
-#include "plot_legend.h"
 #include "plot_median.h"
 
 #include <stdio.h>
@@ -14,74 +13,6 @@
 #include <string.h>
 
 #include "track.h"
-
-/*
- * The x and y ranges of the PSD panel of records r[0..n), and the top of
- * the data in dB (*ytop).  Without --xrange, a linear axis goes from the
- * first frequency to the highest, or, when a record has peaks, to 1.5
- * times the upper edge of the band they were searched in, so that the band
- * is seen with what lies around it.
- */
-void
-rail_plot_psd_range(const struct rec *const *r, size_t n,
-    const rail_plot_opts *o, struct range *g, double *ytop)
-{
-	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	double cut = INFINITY, v;
-	size_t i, k, m;
-
-	for (i = 0; i < n && !isfinite(o->xhi); i++)
-		if (r[i]->peaks != NULL && rail_block_get_double(r[i]->peaks,
-		    "band_hi_hz", &v) == 0 && v > 0)
-			cut = isfinite(cut) ? fmax(cut, 1.5 * v) : 1.5 * v;
-	rail_error_clear();
-	for (i = 0; i < n; i++) {
-		const double *f = col(r[i]->psd, "freq_hz");
-		const double *p = col(r[i]->psd, "psd");
-		const double *hi = col(r[i]->psd, "psd_hi");
-		const double *lo = col(r[i]->psd, "psd_lo");
-
-		m = rail_block_nrows(r[i]->psd);
-		for (k = 0; k < m; k++) {
-			if (!isfinite(f[k]) || (o->logx && f[k] <= 0))
-				continue;
-			if ((isfinite(o->xlo) && f[k] < o->xlo) ||
-			    (isfinite(o->xhi) && f[k] > o->xhi) || f[k] > cut)
-				continue;
-			xlo = fmin(xlo, f[k]);
-			xhi = fmax(xhi, f[k]);
-			if (isfinite(db(p[k]))) {
-				ylo = fmin(ylo, db(p[k]));
-				yhi = fmax(yhi, db(p[k]));
-			}
-			if (hi != NULL && isfinite(db(hi[k])))
-				yhi = fmax(yhi, db(hi[k]));
-			if (lo != NULL && isfinite(db(lo[k])))
-				ylo = fmin(ylo, db(lo[k]));
-		}
-	}
-	if (!isfinite(xlo)) {
-		xlo = 1;
-		xhi = 10;
-	}
-	if (xhi <= xlo)
-		xhi = xlo + 1;
-	if (!isfinite(ylo)) {
-		ylo = -100;
-		yhi = 0;
-	}
-	if (yhi <= ylo)
-		yhi = ylo + 1;
-	/* Whole 10 dB below; the top is set with the label rows. */
-	*ytop = yhi + 1;
-	ylo = 10 * floor((ylo - 3) / 10);
-	g->xlo = isfinite(o->xlo) ? o->xlo : xlo;
-	g->xhi = isfinite(o->xhi) ? o->xhi : xhi;
-	g->ylo = isfinite(o->ylo) ? o->ylo : ylo;
-	g->yhi = isfinite(o->yhi) ? o->yhi : NAN;
-	if (isfinite(o->ylo) && *ytop <= g->ylo)
-		*ytop = g->ylo + 1;
-}
 
 static void
 band_of(const struct rec *const *r, size_t n, const rail_plot_opts *o,
@@ -197,26 +128,15 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 	return 0;
 }
 
-static void
-marker(double x, double y, const struct range *g, int logx)
-{
-	PLFLT tx[3], ty[3];
-	double dx = (wx(logx, g->xhi) - wx(logx, g->xlo)) * 0.006;
-	double dy = (g->yhi - g->ylo) * 0.025;
-
-	x = wx(logx, x);
-	tx[0] = x - dx;
-	tx[1] = x + dx;
-	tx[2] = x;
-	ty[0] = ty[1] = y + 0.4 * dy + dy;
-	ty[2] = y + 0.4 * dy;
-	plfill(3, tx, ty);
-}
-
-/* Units as PLplot text: "m2 s-4 Hz-1" with superscript exponents. */
+/* A unit in the picture's text: "m2 s-4 Hz-1" with its exponents as
+ * superscripts (m² s⁻⁴ Hz⁻¹), real text that a search finds. */
 static void
 unit_text(const char *u, char *buf, size_t size)
 {
+	static const char *const sup[10] = {
+		"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074", "\u2075",
+		"\u2076", "\u2077", "\u2078", "\u2079"
+	};
 	size_t len = 0;
 	const char *p;
 
@@ -229,13 +149,11 @@ unit_text(const char *u, char *buf, size_t size)
 		for (p = u; *p != '\0' && *p != ' ' && !(*p == '-' ||
 		    (*p >= '0' && *p <= '9')); p++)
 			buf[len++] = *p;
-		if (p > u && (*p == '-' || (*p >= '0' && *p <= '9'))) {
-			len += (size_t)snprintf(buf + len, size - len, "#u");
-			for (; *p == '-' || (*p >= '0' && *p <= '9'); p++)
-				if (len + 8 < size)
-					buf[len++] = *p;
-			len += (size_t)snprintf(buf + len, size - len, "#d");
-		}
+		/* An exponent after a unit's letters. */
+		for (; p > u && len + 8 < size && (*p == '-' ||
+		    (*p >= '0' && *p <= '9')); p++)
+			len += (size_t)snprintf(buf + len, size - len, "%s",
+			    *p == '-' ? "\u207b" : sup[*p - '0']);
 		for (; *p != '\0' && *p != ' '; p++)
 			if (len + 8 < size)
 				buf[len++] = *p;
@@ -280,112 +198,121 @@ column_min(const struct rec *const *r, size_t n, const struct mband *mb,
 
 /*
  * The band between up and dn (values at frequencies f[0..n), in dB, or
- * power when power is set), one polygon per run of finite values within
- * the x range; xs and ys hold 2 n.
+ * power when power is set) within the x range, clamped to the y range;
+ * a gap where a value is missing.
  */
-static void
-fill_between(const double *f, const double *up, const double *dn, size_t n,
-    int power, const struct range *g, int logx, double *xs, double *ys)
+static int
+fill_between(struct pctx *c, const double *f, const double *up,
+    const double *dn, size_t n, int power, const struct range *g, int logx)
 {
-	size_t a = 0, b, c, q;
+	double *lo = rail_calloc(n + 1, sizeof *lo);
+	double *hi = rail_calloc(n + 1, sizeof *hi);
+	size_t k;
+	int rc = -1;
 
-#define IN(k) (isfinite(wx(logx, f[k])) && f[k] >= g->xlo && f[k] <= g->xhi && \
-	(power ? up[k] > 0 && dn[k] > 0 : isfinite(dn[k]) && isfinite(up[k])))
-#define DB(v) (power ? db(v) : (v))
-	while (a < n) {
-		for (; a < n; a++)
-			if (IN(a))
-				break;
-		for (b = a; b < n; b++)
-			if (!IN(b))
-				break;
-		if (b - a >= 2) {
-			for (q = 0, c = a; c < b; c++, q++) {
-				xs[q] = wx(logx, f[c]);
-				ys[q] = fmin(fmax(DB(up[c]), g->ylo), g->yhi);
-			}
-			for (c = b; c-- > a; q++) {
-				xs[q] = wx(logx, f[c]);
-				ys[q] = fmin(fmax(DB(dn[c]), g->ylo), g->yhi);
-			}
-			plcol0(COL_CONF);
-			plfill((PLINT)q, xs, ys);
+	if (lo != NULL && hi != NULL) {
+		for (k = 0; k < n; k++) {
+			int in = isfinite(wx(logx, f[k])) && f[k] >= g->xlo &&
+			    f[k] <= g->xhi && (power ? up[k] > 0 && dn[k] > 0 :
+			    isfinite(dn[k]) && isfinite(up[k]));
+
+			hi[k] = in ? fmin(fmax(power ? db(up[k]) : up[k],
+			    g->ylo), g->yhi) : NAN;
+			lo[k] = in ? fmin(fmax(power ? db(dn[k]) : dn[k],
+			    g->ylo), g->yhi) : NAN;
 		}
-		a = b;
+		rc = fig_add_band(c->m, c->p, f, lo, hi, n,
+		    rail_plot_rgb(COL_CONF), NULL);
 	}
-#undef IN
-#undef DB
+	free(lo);
+	free(hi);
+	return rc;
 }
 
 /* The curve v (dB, or power when power is set) at f[0..n) within the x
- * range, clipped to the y range; xs and ys hold n. */
-static void
-draw_curve(const double *f, const double *v, size_t n, int power,
-    const struct range *g, int logx, double *xs, double *ys)
+ * range, clamped to the y range. */
+static int
+draw_curve(struct pctx *c, const double *f, const double *v, size_t n,
+    int power, const struct range *g, int colour, double width)
 {
+	double *ys = rail_calloc(n + 1, sizeof *ys);
+	double *xs = rail_calloc(n + 1, sizeof *xs);
 	size_t k;
+	int rc = -1;
 
-	for (k = 0; k < n; k++) {
-		int in = f[k] >= g->xlo && f[k] <= g->xhi;
+	if (xs != NULL && ys != NULL) {
+		for (k = 0; k < n; k++) {
+			int in = f[k] >= g->xlo && f[k] <= g->xhi;
 
-		xs[k] = in ? wx(logx, f[k]) : NAN;
-		ys[k] = in ? fmin(fmax(power ? db(v[k]) : v[k], g->ylo),
-		    g->yhi) : NAN;
+			xs[k] = in ? f[k] : NAN;
+			ys[k] = in ? fmin(fmax(power ? db(v[k]) : v[k],
+			    g->ylo), g->yhi) : NAN;
+		}
+		rc = rail_plot_curve(c, xs, ys, n, 0, 0, colour, FIG_SOLID,
+		    width);
 	}
-	rail_plot_line_runs(xs, ys, n);
+	free(xs);
+	free(ys);
+	return rc;
+}
+
+/* An entry of the legend. */
+static void
+leg(struct pctx *c, char kind, int colour, enum fig_dash dash,
+    const char *text)
+{
+	fig_add_legend(c->m, c->p, kind, rail_plot_rgb(colour), dash,
+	    FIG_TRI_DOWN, text);
 }
 
 /* The legend of a PSD panel (none for one panel of a grid). */
 static void
-psd_legend(struct legend *leg, const struct rec *const *r, size_t n,
-    const rail_plot_opts *o, int campaign, int any_conf, int any_peak,
+psd_legend(struct pctx *c, int campaign, int any_conf, int any_peak,
     int any_pred, int any_faint, double blo, double bhi,
     const struct range *g)
 {
+	const struct rec *const *r = c->r;
+	size_t i, n = c->n;
 	char lab[64];
-	size_t i;
 
 	if (campaign) {
 		snprintf(lab, sizeof lab, "median of %zu records", n);
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_CURVE0, 1, lab);
-		rail_plot_leg_add(leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1,
-		    "10-90 % of records");
+		leg(c, 'l', COL_CURVE0, FIG_SOLID, lab);
+		leg(c, 'b', COL_CONF, FIG_SOLID, "10-90 % of records");
 		any_peak = 0;
 	}
-	if (o->grid)
+	if (c->o->grid)
 		return;
 	for (i = 0; i < n && n > 1 && !campaign; i++)
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_CURVE0 +
-		    (int)(i % NCURVE), 1, r[i]->name);
+		leg(c, 'l', COL_CURVE0 + (int)(i % NCURVE), FIG_SOLID,
+		    r[i]->name);
 	if (n == 1)
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_CURVE0, 1, "PSD");
+		leg(c, 'l', COL_CURVE0, FIG_SOLID, "PSD");
 	if (any_conf && n == 1) {
-		const char *c = rail_block_get(r[0]->psd, "confidence");
+		const char *cs = rail_block_get(r[0]->psd, "confidence");
 		double cv;
 
-		if (c != NULL && sscanf(c, "%lf", &cv) == 1 && cv > 0 && cv < 1)
+		if (cs != NULL && sscanf(cs, "%lf", &cv) == 1 && cv > 0 &&
+		    cv < 1)
 			snprintf(lab, sizeof lab, "%g%% confidence", 100 * cv);
 		else
 			snprintf(lab, sizeof lab, "confidence band");
-		rail_plot_leg_add(leg, PL_LEGEND_COLOR_BOX, COL_CONF, 1, lab);
+		leg(c, 'b', COL_CONF, FIG_SOLID, lab);
 	}
 	if (any_peak)
-		rail_plot_leg_add(leg, PL_LEGEND_SYMBOL, COL_PEAK_KEY, 1,
-		    "peak");
+		leg(c, 'm', COL_PEAK_KEY, FIG_SOLID, "peak");
 	if (any_pred)
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_PRED, 2,
-		    "predicted");
+		leg(c, 'l', COL_PRED, FIG_DASHED, "predicted");
 	if (any_faint)
-		rail_plot_leg_add(leg, PL_LEGEND_LINE, COL_FAINT, LSTY_DOTTED,
-		    "predicted, no peak");
+		leg(c, 'l', COL_FAINT, FIG_DOTTED, "predicted, no peak");
 	if (bhi > blo && bhi > g->xlo && blo < g->xhi) {
 		snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
-		rail_plot_leg_add(leg, PL_LEGEND_COLOR_BOX, COL_BAND, 1, lab);
+		leg(c, 'b', COL_BAND, FIG_SOLID, lab);
 	}
 }
 
-/* Where the labels of the predicted lines go in the box: wmm x hmm mm,
- * nrow rows of pitch rowh mm in characters lht mm high. */
+/* Where the labels of the predicted lines go in the box: wmm x hmm px,
+ * nrow rows of pitch rowh px in characters lht px high. */
 struct rows {
 	double wmm, hmm, lht, rowh, x0, x1;
 	int nrow;
@@ -435,33 +362,29 @@ psd_yrange(struct range *g, double ytop, const rail_plot_opts *o,
 /*
  * Predicted interference frequencies: dashed lines from their label up;
  * dotted, unlabelled and above the labels (from top) when no peak matched
- * them.
+ * them.  A label reads upwards, its middle at its place in its row.
  */
-static void
-draw_predictions(const struct pred *pr, size_t npr, const struct range *g,
-    const struct rows *w, double top, int logx, struct desc *d)
+static int
+draw_predictions(struct pctx *c, const struct pred *pr, size_t npr,
+    const struct range *g, const struct rows *w, double top, int logx)
 {
+	double size = w->lht;
 	char lab[64];
 	size_t i;
 
-	plschr(0, 0.7 * rail_plot_base_chr);
 	for (i = 0; i < npr; i++) {
-		PLFLT lx[2], ly[2];
+		fig_label *l;
+		double x, y;
 
 		if (pr[i].f < g->xlo || pr[i].f > g->xhi)
 			continue;
-		lx[0] = lx[1] = wx(logx, pr[i].f);
-		ly[0] = pr[i].row >= 0 ? g->ylo : top;
-		ly[1] = g->yhi;
-		plcol0(pr[i].faint ? COL_FAINT : COL_PRED);
-		if (pr[i].faint)
-			rail_plot_dotted();
-		else
-			pllsty(2);
-		plline(2, lx, ly);
-		pllsty(1);
+		if (fig_add_line(c->m, c->p, pr[i].f, pr[i].row >= 0 ? g->ylo :
+		    top, pr[i].f, g->yhi, rail_plot_rgb(pr[i].faint ?
+		    COL_FAINT : COL_PRED), pr[i].faint ? FIG_DOTTED :
+		    FIG_DASHED, NULL) < 0)
+			return -1;
 		if (pr[i].faint) {
-			rail_plot_desc_add(d,
+			rail_plot_desc_add(c->d,
 			    "predicted (not observed): %.6g Hz "
 			    "n=%d %.3g m; ", pr[i].f, pr[i].order,
 			    pr[i].spacing);
@@ -469,29 +392,41 @@ draw_predictions(const struct pred *pr, size_t npr, const struct range *g,
 		}
 		rail_plot_pred_label(&pr[i], lab, sizeof lab);
 		if (pr[i].row < 0) {
-			rail_plot_desc_add(d, "predicted: %.6g Hz %s (no room "
+			rail_plot_desc_add(c->d, "predicted: %.6g Hz %s (no room "
 			    "for the label); ", pr[i].f, lab);
 			continue;
 		}
-		/* Rotated text: the reference point is at the middle of its
-		 * height, at its start for justification 0. */
-		plptex(w->x0 + pr[i].lx / w->wmm * (w->x1 - w->x0),
-		    g->ylo + (pr[i].row * w->rowh + 0.3 * w->lht) / w->hmm *
-		    (g->yhi - g->ylo), 0, 1, 0, lab);
-		rail_plot_desc_add(d, "predicted: %.6g Hz %s; ", pr[i].f, lab);
+		if (fig_add_label(c->m, c->p, pr[i].f, g->ylo, lab,
+		    rail_plot_rgb(COL_PRED)) < 0)
+			return -1;
+		l = fig_last_label(c->p);
+		x = c->p->left + pr[i].lx;
+		y = c->p->top + c->p->h - (pr[i].row * w->rowh + 0.3 * w->lht);
+		l->size = size;
+		l->rot = 90;
+		l->fixed = 1;
+		l->px = x + 0.35 * size;
+		l->py = y;
+		l->bx0 = x - 0.6 * size;
+		l->bx1 = x + 0.6 * size;
+		l->by0 = y - fig_text_width(lab, size);
+		l->by1 = y;
+		rail_plot_desc_add(c->d, "predicted: %.6g Hz %s; ", pr[i].f,
+		    lab);
 	}
-	plschr(0, rail_plot_base_chr);
+	(void)logx;
+	return 0;
 }
 
 /* Peaks: filled triangles of a colour used for nothing else. */
-static void
-draw_peaks(const struct rec *const *r, size_t n, const struct range *g,
-    int logx, struct desc *d, int *npeaks)
+static int
+draw_peaks(struct pctx *c, const struct range *g, int logx)
 {
+	const struct rec *const *r = c->r;
 	size_t i, k, m;
+	char tip[64];
 
-	plcol0(COL_PEAK);
-	for (i = 0; i < n; i++) {
+	for (i = 0; i < c->n; i++) {
 		const double *pf = col(r[i]->peaks, "freq_hz");
 		const double *pp = col(r[i]->peaks, "psd");
 		const double *pl = col(r[i]->peaks, "level_db");
@@ -507,12 +442,17 @@ draw_peaks(const struct rec *const *r, size_t n, const struct range *g,
 				continue;
 			if (logx && pf[k] <= 0)
 				continue;
-			marker(pf[k], y, g, logx);
-			(*npeaks)++;
-			rail_plot_desc_add(d, "peak: %.6g Hz %.4g dB; ", pf[k],
+			snprintf(tip, sizeof tip, "peak %.6g Hz %.4g dB", pf[k],
 			    y);
+			if (fig_add_marker(c->m, c->p, pf[k], y, FIG_TRI_DOWN,
+			    FIG_PEAK_RGB, tip, NULL) < 0)
+				return -1;
+			c->npeaks++;
+			rail_plot_desc_add(c->d, "peak: %.6g Hz %.4g dB; ",
+			    pf[k], y);
 		}
 	}
+	return 0;
 }
 
 /* The unit of a record's psd column, "" when it has none. */
@@ -571,24 +511,23 @@ rail_plot_psd_units(const struct rec *const *r, size_t n)
 	    "(a panel and an axis each)", msg);
 }
 
-/* The frame, the axis labels and the title (shortened to fit). */
+/* The axis labels and the title (shortened to fit). */
 static void
-psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
-    double wmm, int logx, struct desc *d)
+psd_titles(struct pctx *c, const struct range *g, int logx)
 {
-	char title[512], lab[64], ylab[128], ytext[192];
+	const struct rec *const *r = c->r;
+	const rail_plot_opts *o = c->o;
+	char title[512], lab[96], ylab[128], ytext[192];
 	const char *u;
 	size_t head = 0;
 
-	plcol0(COL_FG);
-	plbox(logx ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
 	if (o->title != NULL)
 		snprintf(title, sizeof title, "%s", o->title);
-	else if (n == 1)
+	else if (c->n == 1)
 		head = rail_plot_record_title(r[0], title, sizeof title);
 	else
-		snprintf(title, sizeof title, "%zu records", n);
-	if (o->title != NULL || n != 1)
+		snprintf(title, sizeof title, "%zu records", c->n);
+	if (o->title != NULL || c->n != 1)
 		head = strlen(title);
 	u = rail_block_column_unit(r[0]->psd,
 	    (size_t)rail_block_find_column(r[0]->psd, "psd"));
@@ -597,54 +536,98 @@ psd_titles(const struct rec *const *r, size_t n, const rail_plot_opts *o,
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	rail_plot_fit_title_keep(title, rail_plot_title_room(wmm), head);
-	pllab("Frequency (Hz)", ytext, title);
-	rail_plot_desc_add(d, "title: %s; x: Frequency (Hz); y: %s; ", title,
+	rail_plot_fit_title_keep(title, (double)c->m->width /
+	    (double)c->m->nx - 16, 1.15 * c->chr, head);
+	fig_panel_title(c->m, c->p, title);
+	fig_axis_set(c->m, &c->p->x, "Frequency (Hz)", g->xlo, g->xhi, logx);
+	fig_axis_set(c->m, &c->p->y, ytext, g->ylo, g->yhi, 0);
+	rail_plot_desc_add(c->d, "title: %s; x: Frequency (Hz); y: %s; ", title,
 	    ylab);
 }
 
-/* One PSD panel with records r[0..n). */
-int
-rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
-    size_t n, const rail_plot_opts *o, struct desc *d, int *npeaks)
+/* The campaign's median and band: its y range (the band's, not the
+ * deepest notch or highest bound of any one record). */
+static void
+campaign_range(const struct mband *mb, const rail_plot_opts *o,
+    struct range *g, double *ytop)
 {
-	struct range g;
+	double lo = INFINITY, hi = -INFINITY;
+	size_t k;
+
+	for (k = 0; k < mb->n; k++)
+		if (mb->f[k] >= g->xlo && mb->f[k] <= g->xhi &&
+		    isfinite(mb->q10[k]) && isfinite(mb->q90[k])) {
+			lo = fmin(lo, mb->q10[k]);
+			hi = fmax(hi, mb->q90[k]);
+		}
+	if (isfinite(lo)) {
+		*ytop = hi + 1;
+		if (!isfinite(o->ylo))
+			g->ylo = 10 * floor((lo - 3) / 10);
+	}
+}
+
+/* The curves: the median over its band, or each record (with its
+ * confidence band when alone). */
+static int
+psd_curves(struct pctx *c, const struct mband *mb, int campaign,
+    const struct range *g)
+{
+	size_t i, m, n = c->n;
+
+	if (campaign) {
+		rail_plot_desc_add(c->d, "median of %zu records; 10-90%% band; ",
+		    n);
+		return fill_between(c, mb->f, mb->q90, mb->q10, mb->n, 0, g,
+		    c->o->logx) < 0 || draw_curve(c, mb->f, mb->med, mb->n, 0,
+		    g, COL_CURVE0, 1.6 * 1.5) < 0 ? -1 : 0;
+	}
+	for (i = 0; i < n; i++) {
+		const rail_block *b = c->r[i]->psd;
+		const double *f = col(b, "freq_hz"), *p = col(b, "psd");
+		const double *lo = col(b, "psd_lo"), *hi = col(b, "psd_hi");
+
+		m = rail_block_nrows(b);
+		/* Confidence band: psd_hi above, psd_lo below. */
+		if (lo != NULL && hi != NULL && n == 1) {
+			if (fill_between(c, f, hi, lo, m, 1, g, c->o->logx) < 0)
+				return -1;
+			rail_plot_desc_add(c->d, "confidence band; ");
+		}
+		if (draw_curve(c, f, p, m, 1, g, n == 1 ? COL_CURVE0 :
+		    COL_CURVE0 + (int)(i % NCURVE), 1.2 * 1.5) < 0)
+			return -1;
+		rail_plot_desc_add(c->d, "record: %s; ", c->r[i]->name);
+	}
+	return 0;
+}
+
+/* One PSD panel with the records c->r[0..c->n). */
+int
+rail_plot_psd_panel(struct pctx *c)
+{
+	const struct rec *const *r = c->r;
+	const rail_plot_opts *o = c->o;
+	size_t i, npr = 0, n = c->n;
 	struct pred *pr = NULL;
-	struct legend leg;
+	struct range g;
 	struct rows w;
-	size_t i, k, m, npr = 0;
-	double blo, bhi, *xs = NULL, *ys = NULL, top, ytop;
+	double blo, bhi, top, ytop;
 	int logx = o->logx, rc = -1, any_conf = 0, any_faint = 0;
 	int any_pred = 0, any_peak = 0, campaign;
 	struct mband mb;
-	PLFLT bx[4], by[4];
 
-	memset(&leg, 0, sizeof leg);
 	memset(&mb, 0, sizeof mb);
 	band_of(r, n, o, &blo, &bhi);
 	rail_plot_psd_range(r, n, o, &g, &ytop);
 	campaign = n > HANDFUL && !o->grid;
 	if (campaign) {
-		double lo = INFINITY, hi = -INFINITY;
-
 		if (rail_plot_mband_make(r, n, &mb) < 0)
 			return -1;
-		/* The y range of what is drawn: the band, not the deepest
-		 * notch or highest bound of any one record. */
-		for (k = 0; k < mb.n; k++)
-			if (mb.f[k] >= g.xlo && mb.f[k] <= g.xhi &&
-			    isfinite(mb.q10[k]) && isfinite(mb.q90[k])) {
-				lo = fmin(lo, mb.q10[k]);
-				hi = fmax(hi, mb.q90[k]);
-			}
-		if (isfinite(lo)) {
-			ytop = hi + 1;
-			if (!isfinite(o->ylo))
-				g.ylo = 10 * floor((lo - 3) / 10);
-		}
+		campaign_range(&mb, o, &g, &ytop);
 	}
-	if (predictions(fig, r, n, &pr, &npr) < 0)
-		return -1;
+	if (predictions(c->fig, r, n, &pr, &npr) < 0)
+		goto out;
 	if (npr > 0)
 		qsort(pr, npr, sizeof *pr, rail_plot_pred_cmp);
 	for (i = 0; i < npr; i++) {
@@ -659,84 +642,41 @@ rail_plot_psd_panel(const rail_figure *fig, const struct rec *const *r,
 		any_peak |= r[i]->peaks != NULL &&
 		    rail_block_nrows(r[i]->peaks) > 0;
 	}
-	psd_legend(&leg, r, n, o, campaign, any_conf, any_peak, any_pred,
-	    any_faint, blo, bhi, &g);
-	rail_plot_set_box(rail_plot_leg_room(&leg, 0), &w.wmm, &w.hmm);
-	rail_plot_leg_fit(&leg, w.hmm);
+	psd_legend(c, campaign, any_conf, any_peak, any_pred, any_faint, blo,
+	    bhi, &g);
+	/* A provisional y axis, for the width of its tick labels. */
+	fig_axis_set(c->m, &c->p->y, "PSD", g.ylo, fmax(ytop, g.ylo + 1), 0);
+	fig_axis_set(c->m, &c->p->x, "Frequency (Hz)", g.xlo, g.xhi, logx);
+	c->p->title = "";
+	rail_plot_set_box(c, 0, &w.wmm, &w.hmm);
 	w.x0 = wx(logx, g.xlo);
 	w.x1 = wx(logx, g.xhi);
-	plschr(0, 0.7 * rail_plot_base_chr);
-	w.lht = chr_mm();
-	plschr(0, rail_plot_base_chr);
+	w.lht = chr_px(c, 0.75);
 	if ((w.nrow = rail_plot_place_labels(pr, npr, logx, w.x0, w.x1, w.wmm,
 	    w.lht, &w.rowh)) < 0)
 		goto out;
 	w.rowh += 0.5 * w.lht;	/* the pitch of the rows */
 	psd_yrange(&g, ytop, o, &w, pr, npr, r, n, campaign ? &mb : NULL,
 	    logx);
-	plwind(w.x0, w.x1, g.ylo, g.yhi);
-	rail_plot_desc_add(d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
-	rail_plot_desc_add(d, "y range: %g-%g dB; ", g.ylo, g.yhi);
+	psd_titles(c, &g, logx);
+	rail_plot_desc_add(c->d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
+	rail_plot_desc_add(c->d, "y range: %g-%g dB; ", g.ylo, g.yhi);
 	/* The top of the label rows, in dB. */
 	top = g.ylo + (w.nrow * w.rowh + 0.3 * w.lht) / w.hmm * (g.yhi - g.ylo);
 	/* The band of interest, shaded, under everything. */
 	if (bhi > blo && bhi > g.xlo && blo < g.xhi) {
-		plcol0(COL_BAND);
-		bx[0] = bx[3] = wx(logx, fmax(blo, g.xlo));
-		bx[1] = bx[2] = wx(logx, fmin(bhi, g.xhi));
-		by[0] = by[1] = g.ylo;
-		by[2] = by[3] = g.yhi;
-		plfill(4, bx, by);
-		rail_plot_desc_add(d, "band: %g-%g Hz; ", blo, bhi);
-	}
-	plcol0(COL_GRID);
-	plbox(logx ? "glh" : "g", 0, 0, "g", 0, 0);
-	if (campaign && (xs = rail_calloc(2 * mb.n + 1, sizeof *xs)) != NULL &&
-	    (ys = rail_calloc(2 * mb.n + 1, sizeof *ys)) != NULL) {
-		/* The 10-90 % band, then the median over it. */
-		fill_between(mb.f, mb.q90, mb.q10, mb.n, 0, &g, logx, xs, ys);
-		plcol0(COL_CURVE0);
-		plwidth(1.6);
-		draw_curve(mb.f, mb.med, mb.n, 0, &g, logx, xs, ys);
-		plwidth(1);
-		rail_plot_desc_add(d, "median of %zu records; 10-90%% band; ",
-		    n);
-	}
-	for (i = 0; i < n && !campaign; i++) {
-		const double *f = col(r[i]->psd, "freq_hz");
-		const double *p = col(r[i]->psd, "psd");
-		const double *lo = col(r[i]->psd, "psd_lo");
-		const double *hi = col(r[i]->psd, "psd_hi");
-
-		m = rail_block_nrows(r[i]->psd);
-		free(xs);
-		free(ys);
-		xs = rail_calloc(2 * m + 1, sizeof *xs);
-		ys = rail_calloc(2 * m + 1, sizeof *ys);
-		if (xs == NULL || ys == NULL)
+		if (fig_add_span(c->m, c->p, fmax(blo, g.xlo), fmin(bhi,
+		    g.xhi), 0, rail_plot_rgb(COL_BAND), NULL) < 0)
 			goto out;
-		/* Confidence band: psd_hi forward, psd_lo back. */
-		if (lo != NULL && hi != NULL && n == 1) {
-			fill_between(f, hi, lo, m, 1, &g, logx, xs, ys);
-			rail_plot_desc_add(d, "confidence band; ");
-		}
-		plcol0(n == 1 ? COL_CURVE0 : COL_CURVE0 + (int)(i % NCURVE));
-		plwidth(1.2);
-		draw_curve(f, p, m, 1, &g, logx, xs, ys);
-		plwidth(1);
-		rail_plot_desc_add(d, "record: %s; ", r[i]->name);
+		rail_plot_desc_add(c->d, "band: %g-%g Hz; ", blo, bhi);
 	}
-	draw_predictions(pr, npr, &g, &w, top, logx, d);
-	if (!campaign)
-		draw_peaks(r, n, &g, logx, d, npeaks);
-	psd_titles(r, n, o, w.wmm, logx, d);
-	rail_plot_leg_draw(&leg, w.wmm);
-	rail_plot_leg_desc(&leg, d);
+	if (psd_curves(c, &mb, campaign, &g) < 0 ||
+	    draw_predictions(c, pr, npr, &g, &w, top, logx) < 0 ||
+	    (!campaign && draw_peaks(c, &g, logx) < 0))
+		goto out;
 	rc = 0;
 out:
 	rail_plot_mband_free(&mb);
-	free(xs);
-	free(ys);
 	free(pr);
 	return rc;
 }

@@ -10,7 +10,6 @@
  */
 #include "plot_private.h"
 #include "plot_labels.h"
-#include "plot_legend.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -60,6 +59,20 @@ scatter_source(const rail_figure *fig, const rail_block *b, const char *y)
 			return 0;
 	}
 	return strcmp(t, "psd") != 0;
+}
+
+/* The x of a point: metadata key k of b, in km/h for a speed in m/s
+ * (key_unit); 0 when b has no number for it. */
+static int
+x_of(const rail_block *b, const char *k, double *v)
+{
+	size_t n = strlen(k);
+
+	if (!rail_plot_meta_num(b, k, v))
+		return 0;
+	if (n > 4 && strcmp(k + n - 4, "_mps") == 0)
+		*v *= 3.6;
+	return 1;
 }
 
 struct sline {
@@ -118,24 +131,8 @@ sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
 	return 0;
 }
 
-/* A filled marker of radius rad mm: a circle (12-gon), or a diamond. */
-static void
-dot(double x, double y, double rx, double ry, int diamond)
-{
-	PLFLT px[12], py[12];
-	int k, m = diamond ? 4 : 12;
-
-	for (k = 0; k < m; k++) {
-		double a = 2 * M_PI * k / m;
-
-		px[k] = x + (diamond ? 1.3 : 1) * rx * cos(a);
-		py[k] = y + (diamond ? 1.3 : 1) * ry * sin(a);
-	}
-	plfill(m, px, py);
-}
-
 /* An axis's word for a column or metadata key, as the HTML report's
- * pictures say it ("Speed (m/s)", "Frequency (Hz)"); other keys as they
+ * pictures say it ("Speed (km/h)", "Frequency (Hz)"); other keys as they
  * are. */
 static const char *
 key_word(const char *k)
@@ -160,8 +157,10 @@ key_unit(const char *k)
 {
 	size_t n = strlen(k);
 
+	/* A speed is drawn in km/h, as rail engineers read it and the HTML
+	 * report shows it (the column stays speed_mps). */
 	if (n > 4 && strcmp(k + n - 4, "_mps") == 0)
-		return "m/s";
+		return "km/h";
 	if (n > 3 && strcmp(k + n - 3, "_hz") == 0)
 		return "Hz";
 	if (n > 2 && strcmp(k + n - 2, "_s") == 0)
@@ -217,7 +216,7 @@ scatter_lines(const rail_figure *fig, const rail_plot_opts *o,
 		const rail_block *pb = r->pred ? r->pred : r->matches;
 		const double *pf, *ps, *po, *ob, *kd;
 
-		if (pb == NULL || !rail_plot_meta_num(pb, o->xcol, &v))
+		if (pb == NULL || !x_of(pb, o->xcol, &v))
 			continue;
 		kd = col(pb, r->pred ? "kind" : "pred_kind");
 		pf = col(pb, r->pred ? "freq_hz" : "pred_hz");
@@ -242,13 +241,6 @@ scatter_lines(const rail_figure *fig, const rail_plot_opts *o,
 	return 0;
 }
 
-/* The markers (world coordinates) a label must not cover. */
-struct pts {
-	double *x, *y;
-	size_t n;
-	double rx, ry;	/* a marker's half size */
-};
-
 /* y of line q at x: linear between its points, its ends beyond them. */
 static double
 sline_at(const struct sline *q, double x)
@@ -265,176 +257,121 @@ sline_at(const struct sline *q, double x)
 	return q->y[q->n - 1];
 }
 
-/* Whether box b (x0, x1, y0, y1) is clear of every marker and of the
- * boxes placed before (nb of them) and inside the frame g. */
-static int
-box_clear(const double *b, const struct pts *p, const double (*done)[4],
-    size_t nb, const struct range *g)
+/* The line of prediction q sorted by x. */
+static void
+sline_sort(struct sline *q)
 {
-	size_t i;
+	size_t a, b;
+	double t;
 
-	if (b[0] < g->xlo || b[1] > g->xhi || b[2] < g->ylo || b[3] > g->yhi)
-		return 0;
-	for (i = 0; i < p->n; i++)
-		if (p->x[i] + 1.3 * p->rx > b[0] &&
-		    p->x[i] - 1.3 * p->rx < b[1] &&
-		    p->y[i] + 1.3 * p->ry > b[2] &&
-		    p->y[i] - 1.3 * p->ry < b[3])
-			return 0;
-	for (i = 0; i < nb; i++)
-		if (done[i][0] < b[1] && done[i][1] > b[0] &&
-		    done[i][2] < b[3] && done[i][3] > b[2])
-			return 0;
-	return 1;
+	for (a = 1; a < q->n; a++)
+		for (b = a; b > 0 && q->x[b - 1] > q->x[b]; b--) {
+			t = q->x[b];
+			q->x[b] = q->x[b - 1];
+			q->x[b - 1] = t;
+			t = q->y[b];
+			q->y[b] = q->y[b - 1];
+			q->y[b - 1] = t;
+		}
 }
 
 /*
- * The predicted lines under the points, each labelled once: right-aligned
- * just above or below its line (else above or below the markers on it),
- * at the right end of the box or, when a marker or another label is
- * there, at the first place leftwards where none is (steps of half a
- * label); a label that finds no such place in the frame is left out (its
- * line and the legend remain).  wmm x hmm: the
- * box (mm); p: the markers.
+ * The predicted lines under the points, each with its label near the
+ * right end of the box, where fig_place_labels finds it room clear of
+ * every marker, line and label (else it is left out: its line and the
+ * legend remain).  The labels are placed when the points are in.
  */
-static void
-draw_slines(struct sline *ln, size_t nln, const struct range *g, double wmm,
-    double hmm, const struct pts *p, struct desc *d)
+static int
+draw_slines(struct pctx *c, struct sline *ln, size_t nln,
+    const struct range *g)
 {
-	double (*done)[4] = rail_calloc(nln + 1, sizeof *done);
-	double dx = g->xhi - g->xlo, dy = g->yhi - g->ylo;
+	double dx = g->xhi - g->xlo;
 	char lab[64];
-	size_t k, nb = 0;
+	size_t k, a;
 
-	plschr(0, 0.7 * rail_plot_base_chr);
 	for (k = 0; k < nln; k++) {
 		struct sline *q = &ln[k];
-		size_t a, b;
-		PLFLT lx[2], ly[2];
-		double t, lw, lh, gap, xr;
-		int side, placed = 0;
+		int colour = q->seen ? COL_PRED : COL_FAINT;
+		enum fig_dash dash = q->seen ? FIG_DASHED : FIG_DOTTED;
+		double t, lw, xl;
 
-		for (a = 1; a < q->n; a++)
-			for (b = a; b > 0 &&
-			    q->x[b - 1] > q->x[b]; b--) {
-				t = q->x[b];
-				q->x[b] = q->x[b - 1];
-				q->x[b - 1] = t;
-				t = q->y[b];
-				q->y[b] = q->y[b - 1];
-				q->y[b - 1] = t;
-			}
-		plcol0(q->seen ? COL_PRED : COL_FAINT);
-		if (q->seen)
-			pllsty(2);
-		else
-			rail_plot_dotted();
+		sline_sort(q);
 		if (q->x[q->n - 1] == q->x[0]) {
 			/* One x: its frequency across the range. */
 			for (a = 1, t = q->y[0]; a < q->n; a++)
 				t += q->y[a];
-			lx[0] = g->xlo;
-			lx[1] = g->xhi;
-			ly[0] = ly[1] = t / (double)q->n;
-			plline(2, lx, ly);
+			t /= (double)q->n;
+			if (fig_add_line(c->m, c->p, g->xlo, t, g->xhi, t,
+			    rail_plot_rgb(colour), dash, NULL) < 0)
+				return -1;
 			for (a = 0; a < q->n; a++)
-				q->y[a] = ly[0];
-		} else
-			rail_plot_line_runs(q->x, q->y, q->n);
-		pllsty(1);
+				q->y[a] = t;
+		} else if (rail_plot_curve(c, q->x, q->y, q->n, 0, 0, colour,
+		    dash, 1) < 0)
+			return -1;
 		rail_plot_pred_label(&(struct pred){ .order = q->order,
 		    .spacing = q->spacing, .kind = q->kind }, lab,
 		    sizeof lab);
-		rail_plot_desc_add(d, "predicted%s: %s; ", q->seen ?
-		    "" :
+		rail_plot_desc_add(c->d, "predicted%s: %s; ", q->seen ? "" :
 		    " (not observed)", lab);
-		if (!q->seen || done == NULL)
+		if (!q->seen)
 			continue;
-		/* The label's box in world units: its text measured, a line
-		 * and a half of height; a quarter line off the line. */
-		lw = rail_plot_text_w(lab) * chr_mm() / wmm * dx;
-		lh = 1.5 * chr_mm() / hmm * dy;
-		gap = 0.25 * chr_mm() / hmm * dy;
-		for (xr = g->xhi - 0.01 * dx; !placed && xr - lw >= g->xlo;
-		    xr -= 0.5 * lw)
-			for (side = 0; side < 4 && !placed; side++) {
-				double yl = sline_at(q, xr - 0.5 * lw), bx[4];
-				/* Just off the line, else past the markers on
-				 * it. */
-				double off = side < 2 ? gap : 1.3 * p->ry + gap;
-
-				bx[0] = xr - lw;
-				bx[1] = xr;
-				bx[2] = side % 2 == 0 ? yl + off : yl - off - lh;
-				bx[3] = bx[2] + lh;
-				if (!box_clear(bx, p, (const double (*)[4])done,
-				    nb, g))
-					continue;
-				memcpy(done[nb++], bx, sizeof bx);
-				plcol0(COL_PRED);
-				/* plptex's point: the text's right end, half
-				 * way up its height. */
-				plptex(xr, 0.5 * (bx[2] + bx[3]), 1, 0, 1,
-				    lab);
-				rail_plot_desc_add(d, "label: %s; ", lab);
-				placed = 1;
-			}
+		/* Its middle a label's width in from the right end. */
+		lw = fig_text_width(lab, chr_px(c, 0.75)) / c->p->w * dx;
+		xl = g->xhi - 0.01 * dx - 0.5 * lw;
+		if (fig_add_label(c->m, c->p, xl, sline_at(q, xl), lab,
+		    rail_plot_rgb(COL_PRED)) < 0)
+			return -1;
+		fig_last_label(c->p)->size = chr_px(c, 0.75);
 	}
-	free(done);
-	plschr(0, rail_plot_base_chr);
+	return 0;
 }
 
-/* The summary's fixed wavelengths: f = V / lambda, the part inside the
- * box. */
-static void
-draw_wavelengths(const rail_figure *fig, const rail_plot_opts *o,
-    const struct range *g, struct desc *d)
+/* The summary's fixed wavelengths: f = V / lambda (V in m/s, the axis in
+ * km/h), the part inside the box. */
+static int
+draw_wavelengths(struct pctx *c, const struct range *g)
 {
-	double lam[NLEG];
-	size_t nw = wavelengths(fig, o, lam, NLEG), j;
-	PLFLT lx[2], ly[2];
+	double lam[FIG_LEGEND_MAX * 2], x0, x1, k = 1;
+	size_t nw = wavelengths(c->fig, c->o, lam, FIG_LEGEND_MAX * 2), j;
 
-	plcol0(COL_WL);
-	pllsty(4);
+	if (strcmp(c->o->xcol, "speed_mps") == 0)
+		k = 3.6;
 	for (j = 0; j < nw; j++) {
-		lx[0] = fmax(g->xlo, g->ylo * lam[j]);
-		lx[1] = fmin(g->xhi, g->yhi * lam[j]);
-		if (!(lx[1] > lx[0]))
+		x0 = fmax(g->xlo, g->ylo * lam[j] * k);
+		x1 = fmin(g->xhi, g->yhi * lam[j] * k);
+		if (!(x1 > x0))
 			continue;
-		ly[0] = lx[0] / lam[j];
-		ly[1] = lx[1] / lam[j];
-		plline(2, lx, ly);
-		rail_plot_desc_add(d,
-		    "fixed wavelength: %g m; ", lam[j]);
+		if (fig_add_line(c->m, c->p, x0, x0 / lam[j] / k, x1,
+		    x1 / lam[j] / k, rail_plot_rgb(COL_WL), FIG_DASHED,
+		    NULL) < 0)
+			return -1;
+		rail_plot_desc_add(c->d, "fixed wavelength: %g m; ", lam[j]);
 	}
-	pllsty(1);
+	return 0;
 }
 
-int
-rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
-    struct desc *d, int *npoints)
+/* The ranges of the points (x of key, y column y) and the predicted
+ * lines, padded, or --xrange and --yrange. */
+static int
+scatter_range(struct pctx *c, struct sline **ln, size_t *nln,
+    struct range *g, const char **yunit)
 {
-	const char *y = o->ycols[0], *yunit = NULL;
+	const rail_plot_opts *o = c->o;
+	const char *y = o->ycols[0];
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	double wmm = 1, hmm = 1, rx = 0, ry = 0, v;
-	struct sline *ln = NULL;
-	struct pts pt = { NULL, NULL, 0, 0, 0 };
-	struct legend lg;
-	size_t i, k, m, nln = 0, nex = 0, nun = 0;
-	char xl[160], yl[160], tbuf[512];
-	int pass, rc = -1, freq = strcmp(y, "freq_hz") == 0, paired = 0;
+	double v;
+	size_t i, k, m;
 
-	memset(&lg, 0, sizeof lg);
-	for (i = 0; i < fig->nb; i++) {
-		const rail_block *b = fig->b[i];
+	for (i = 0; i < c->fig->nb; i++) {
+		const rail_block *b = c->fig->b[i];
 		const double *yc;
 
-		if (!rail_plot_meta_num(b, o->xcol, &v) || !scatter_source(fig,
-		    b, y))
+		if (!x_of(b, o->xcol, &v) || !scatter_source(c->fig, b, y))
 			continue;
 		yc = col(b, y);
-		if (yunit == NULL)
-			yunit = rail_block_column_unit(b,
+		if (*yunit == NULL)
+			*yunit = rail_block_column_unit(b,
 			    (size_t)rail_block_find_column(b, y));
 		m = rail_block_nrows(b);
 		for (k = 0; k < m; k++)
@@ -448,8 +385,9 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 	if (!isfinite(xlo))
 		return rail_fail("no finite values of %s in the tables with a "
 		    "%s value", y, o->xcol);
-	if (freq && scatter_lines(fig, o, &ln, &nln, &ylo, &yhi) < 0)
-		goto out;
+	if (strcmp(y, "freq_hz") == 0 && scatter_lines(c->fig, o, ln, nln,
+	    &ylo, &yhi) < 0)
+		return -1;
 	if (xhi - xlo < 1e-9 * fmax(fabs(xlo), 1)) {
 		double h = fmax(0.1 * fabs(xlo), 1);
 
@@ -461,7 +399,7 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 		xlo -= pad;
 		/* Room on the right for the lines' labels, past the last
 		 * points. */
-		xhi += nln > 0 ? 4 * pad : pad;
+		xhi += *nln > 0 ? 4 * pad : pad;
 	}
 	if (!(yhi > ylo)) {
 		ylo -= 1;
@@ -472,118 +410,132 @@ rail_plot_scatter_panel(rail_figure *fig, const rail_plot_opts *o,
 		ylo -= pad;
 		yhi += pad;
 	}
-	if (isfinite(o->xlo)) {
-		xlo = o->xlo;
-		xhi = o->xhi;
-	}
-	if (isfinite(o->ylo)) {
-		ylo = o->ylo;
-		yhi = o->yhi;
-	}
-	/* The markers, for the labels to keep clear of. */
-	for (i = 0, m = 0; i < fig->nb; i++)
-		m += rail_block_nrows(fig->b[i]);
-	if ((pt.x = rail_calloc(m + 1, sizeof *pt.x)) == NULL ||
-	    (pt.y = rail_calloc(m + 1, sizeof *pt.y)) == NULL)
-		goto out;
-	/* The legend: what was drawn. */
-	for (pass = 0; pass < 2; pass++) {
-		for (i = 0; i < fig->nb; i++) {
-			const rail_block *b = fig->b[i];
-			const double *yc = col(b, y), *ph = col(b, "pred_hz");
+	g->xlo = isfinite(o->xlo) ? o->xlo : xlo;
+	g->xhi = isfinite(o->xlo) ? o->xhi : xhi;
+	g->ylo = isfinite(o->ylo) ? o->ylo : ylo;
+	g->yhi = isfinite(o->ylo) ? o->yhi : yhi;
+	return 0;
+}
 
-			if (!rail_plot_meta_num(b, o->xcol, &v) ||
-			    !scatter_source(fig, b, y))
+/* The points: explained peaks (a pred_hz) as circles, unexplained ones as
+ * diamonds; pass 0 counts them, pass 1 draws them. */
+static int
+scatter_points(struct pctx *c, const struct range *g, int pass,
+    size_t *nex, size_t *nun, int *paired)
+{
+	const char *y = c->o->ycols[0];
+	size_t i, k, m;
+	double v;
+
+	for (i = 0; i < c->fig->nb; i++) {
+		const rail_block *b = c->fig->b[i];
+		const double *yc = col(b, y), *ph = col(b, "pred_hz");
+
+		if (!x_of(b, c->o->xcol, &v) || !scatter_source(c->fig, b, y))
+			continue;
+		m = rail_block_nrows(b);
+		for (k = 0; k < m; k++) {
+			int un = ph != NULL && isnan(ph[k]);
+
+			if (!isfinite(yc[k]) || yc[k] < g->ylo ||
+			    yc[k] > g->yhi || v < g->xlo || v > g->xhi)
 				continue;
-			m = rail_block_nrows(b);
-			for (k = 0; k < m; k++) {
-				int un = ph != NULL && isnan(ph[k]);
-
-				if (!isfinite(yc[k]) || yc[k] < ylo ||
-				    yc[k] > yhi || v < xlo || v > xhi)
-					continue;
-				if (pass == 0) {
-					if (pt.x != NULL) {
-						pt.x[pt.n] = v;
-						pt.y[pt.n++] = yc[k];
-					}
-					nun += un;
-					nex += !un;
-					paired |= ph != NULL;
-					continue;
-				}
-				plcol0(un ? COL_UNEXP : COL_PEAK);
-				dot(v, yc[k], rx, ry, un);
-				(*npoints)++;
-				rail_plot_desc_add(d, "%s: %g %g; ", un ?
-				    "unexplained" :
-				    "point", v, yc[k]);
+			if (pass == 0) {
+				*nun += un;
+				*nex += !un;
+				*paired |= ph != NULL;
+				continue;
 			}
-		}
-		if (pass == 1)
-			break;
-		if (nex > 0)
-			rail_plot_leg_add(&lg, PL_LEGEND_COLOR_BOX,
-			    COL_PEAK_KEY, 1,
-			    paired ? "peak, explained" : freq ? "peak" : y);
-		if (nun > 0)
-			rail_plot_leg_add(&lg, PL_LEGEND_COLOR_BOX,
-			    COL_UNEXP_KEY, 1,
-			    "peak, unexplained");
-		for (k = 0, v = 0; k < nln; k++)
-			v += ln[k].seen ? 1 : 0;
-		if (v > 0)
-			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_PRED, 2,
-			    "predicted");
-		if (v < (double)nln)
-			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_FAINT,
-			    LSTY_DOTTED,
-			    "predicted, no peak");
-		if (wavelengths(fig, o, NULL, 0) > 0)
-			rail_plot_leg_add(&lg, PL_LEGEND_LINE, COL_WL, 4,
-			    "fixed wavelength");
-		rail_plot_set_box(rail_plot_leg_room(&lg, 0), &wmm, &hmm);
-		rail_plot_leg_fit(&lg, hmm);
-		plwind(xlo, xhi, ylo, yhi);
-		plcol0(COL_GRID);
-		plbox("g", 0, 0, "g", 0, 0);
-		rx = 0.9 * chr_mm() * 0.45 / wmm * (xhi - xlo);
-		ry = 0.9 * chr_mm() * 0.45 / hmm * (yhi - ylo);
-		{
-			struct range g = { xlo, xhi, ylo, yhi };
-
-			pt.rx = rx;
-			pt.ry = ry;
-			draw_slines(ln, nln, &g, wmm, hmm, &pt, d);
-		}
-		{
-			struct range g = { xlo, xhi, ylo, yhi };
-
-			draw_wavelengths(fig, o, &g, d);
+			if (fig_add_marker(c->m, c->p, v, yc[k], un ?
+			    FIG_DIAMOND : FIG_CIRCLE, rail_plot_rgb(un ?
+			    COL_UNEXP : COL_PEAK), NULL, NULL) < 0)
+				return -1;
+			c->p->marker[c->p->nmarker - 1].size = chr_px(c, 0.8);
+			c->npeaks++;
+			rail_plot_desc_add(c->d, "%s: %g %g; ", un ?
+			    "unexplained" : "point", v, yc[k]);
 		}
 	}
-	plcol0(COL_FG);
-	plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+	return 0;
+}
+
+/* The legend: what is drawn. */
+static void
+scatter_legend(struct pctx *c, const struct sline *ln, size_t nln,
+    size_t nex, size_t nun, int paired)
+{
+	int freq = strcmp(c->o->ycols[0], "freq_hz") == 0;
+	size_t k, seen = 0;
+
+	if (nex > 0)
+		fig_add_legend(c->m, c->p, 'm', rail_plot_rgb(COL_PEAK_KEY),
+		    FIG_SOLID, FIG_CIRCLE, paired ? "peak, explained" : freq ?
+		    "peak" : c->o->ycols[0]);
+	if (nun > 0)
+		fig_add_legend(c->m, c->p, 'm', rail_plot_rgb(COL_UNEXP_KEY),
+		    FIG_SOLID, FIG_DIAMOND, "peak, unexplained");
+	for (k = 0; k < nln; k++)
+		seen += ln[k].seen != 0;
+	if (seen > 0)
+		fig_add_legend(c->m, c->p, 'l', rail_plot_rgb(COL_PRED),
+		    FIG_DASHED, FIG_CIRCLE, "predicted");
+	if (seen < nln)
+		fig_add_legend(c->m, c->p, 'l', rail_plot_rgb(COL_FAINT),
+		    FIG_DOTTED, FIG_CIRCLE, "predicted, no peak");
+	if (wavelengths(c->fig, c->o, NULL, 0) > 0)
+		fig_add_legend(c->m, c->p, 'l', rail_plot_rgb(COL_WL),
+		    FIG_DASHED, FIG_CIRCLE, "fixed wavelength");
+}
+
+int
+rail_plot_scatter_panel(struct pctx *c)
+{
+	const rail_plot_opts *o = c->o;
+	const char *y = o->ycols[0], *yunit = NULL;
+	struct sline *ln = NULL;
+	struct range g;
+	size_t i, nln = 0, nex = 0, nun = 0;
+	char xl[160], yl[160], tbuf[512];
+	int rc = -1, freq = strcmp(y, "freq_hz") == 0, paired = 0;
+	double wpx, hpx;
+
+	memset(&g, 0, sizeof g);
+	if (scatter_range(c, &ln, &nln, &g, &yunit) < 0)
+		goto out;
 	snprintf(xl, sizeof xl, "%s (%s)", key_word(o->xcol),
 	    key_unit(o->xcol));
 	snprintf(yl, sizeof yl, "%s (%s)", key_word(y), yunit && *yunit ?
 	    yunit : "1");
+	fig_axis_set(c->m, &c->p->x, xl, g.xlo, g.xhi, 0);
+	fig_axis_set(c->m, &c->p->y, yl, g.ylo, g.yhi, 0);
+	scatter_points(c, &g, 0, &nex, &nun, &paired);
+	scatter_legend(c, ln, nln, nex, nun, paired);
+	c->p->title = "";
+	rail_plot_set_box(c, 0, &wpx, &hpx);
+	if (draw_slines(c, ln, nln, &g) < 0 || draw_wavelengths(c, &g) < 0 ||
+	    scatter_points(c, &g, 1, &nex, &nun, &paired) < 0)
+		goto out;
+	/* The labels now that every marker and line is in. */
+	fig_place_labels(c->p, chr_px(c, 0.75));
+	for (i = 0; i < c->p->nlabel; i++) {
+		c->p->label[i].fixed = c->p->label[i].placed;
+		if (c->p->label[i].placed)
+			rail_plot_desc_add(c->d, "label: %s; ",
+			    c->p->label[i].text);
+	}
 	snprintf(tbuf, sizeof tbuf, "%s", o->title ? o->title : freq ?
 	    "Peak frequency against speed" : "");
 	if (o->title == NULL && !freq)
 		snprintf(tbuf, sizeof tbuf, "%s against %s", y, o->xcol);
-	rail_plot_fit_title(tbuf, rail_plot_title_room(wmm));
-	pllab(xl, yl, tbuf);
-	rail_plot_leg_draw(&lg, wmm);
-	rail_plot_leg_desc(&lg, d);
-	rail_plot_desc_add(d,
+	rail_plot_fit_title_keep(tbuf, (double)c->m->width /
+	    (double)c->m->nx - 16, 1.15 * c->chr, strlen(tbuf));
+	fig_panel_title(c->m, c->p, tbuf);
+	rail_plot_desc_add(c->d,
 	    "x range: %g-%g; title: %s; x: %s; y: %s; points: %zu "
-	    "explained, %zu unexplained; lines: %zu; ", xlo, xhi, tbuf, xl, yl,
-	    nex, nun, nln);
+	    "explained, %zu unexplained; lines: %zu; ", g.xlo, g.xhi, tbuf, xl,
+	    yl, nex, nun, nln);
 	rc = 0;
 out:
-	free(pt.x);
-	free(pt.y);
 	sline_free(ln, nln);
 	return rc;
 }

@@ -4,7 +4,6 @@
  * noted (rail_figure_note).
  */
 #include "plot_private.h"
-#include "plot_legend.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,10 +35,10 @@ struct xy {
 	rail_figure *fig;
 	const rail_plot_opts *o;
 	struct desc *d;
+	struct pctx *c;
 	int pass;
 	double xlo, xhi, ylo, yhi;	/* the data's, on the axes' scales */
 	size_t ncurve, nfound, ndata;
-	struct legend lg;
 	const char *xunit, *yunit, *title;
 	double *xs, *ys;		/* the curve being drawn */
 };
@@ -120,12 +119,14 @@ xy_curve(struct xy *s, size_t i, const double *x, const double *y,
 			    "log axis): %s; ", leg);
 		return 0;
 	}
-	if (s->pass == 0)
-		rail_plot_leg_add(&s->lg, PL_LEGEND_LINE, COL_CURVE0 +
-		    (int)(s->ncurve % NCURVE), 1, leg);
+	if (s->pass == 0 && fig_add_legend(s->c->m, s->c->p, 'l',
+	    rail_plot_rgb(COL_CURVE0 + (int)(s->ncurve % NCURVE)), FIG_SOLID,
+	    FIG_CIRCLE, leg) < 0)
+		return -1;
 	if (s->pass == 1) {
-		plcol0(COL_CURVE0 + (int)(s->ncurve % NCURVE));
-		rail_plot_line_runs(s->xs, s->ys, q);
+		if (rail_plot_curve(s->c, s->xs, s->ys, q, o->logx, o->logy,
+		    COL_CURVE0 + (int)(s->ncurve % NCURVE), FIG_SOLID, 1) < 0)
+			return -1;
 		rail_plot_desc_add(s->d, "curve: %s", leg);
 		if (ns < nd)
 			rail_plot_desc_add(s->d, " (%zu of %zu values <= 0 not "
@@ -234,12 +235,13 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
 		s->xhi = wx(o->logx, o->xhi);
 	}
 	if (s->ndata < 2)
-		s->lg.n = 0;
-	rail_plot_set_box(rail_plot_leg_room(&s->lg, 0), wmm, hmm);
-	rail_plot_leg_fit(&s->lg, *hmm);
-	plwind(s->xlo, s->xhi, s->ylo, s->yhi);
-	plcol0(COL_GRID);
-	plbox(o->logx ? "glh" : "g", 0, 0, o->logy ? "glh" : "g", 0, 0);
+		s->c->p->legend_off = 1;
+	fig_axis_set(s->c->m, &s->c->p->x, "x", o->logx ? pow(10, s->xlo) :
+	    s->xlo, o->logx ? pow(10, s->xhi) : s->xhi, o->logx);
+	fig_axis_set(s->c->m, &s->c->p->y, "y", o->logy ? pow(10, s->ylo) :
+	    s->ylo, o->logy ? pow(10, s->yhi) : s->yhi, o->logy);
+	s->c->p->title = "";
+	rail_plot_set_box(s->c, 0, wmm, hmm);
 	return 0;
 }
 
@@ -251,8 +253,11 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
  * left is not drawn, not in the legend, and noted (rail_figure_note).
  */
 int
-rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
+rail_plot_xy_panel(struct pctx *c)
 {
+	rail_figure *fig = c->fig;
+	const rail_plot_opts *o = c->o;
+	struct desc *d = c->d;
 	struct xy s;
 	double *vals = NULL, wmm = 1, hmm = 1;
 	char xl[128], yl[256], tbuf[512];
@@ -263,6 +268,7 @@ rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	s.fig = fig;
 	s.o = o;
 	s.d = d;
+	s.c = c;
 	s.xlo = s.ylo = INFINITY;
 	s.xhi = s.yhi = -INFINITY;
 	for (s.pass = 0; s.pass < 2; s.pass++) {
@@ -273,9 +279,6 @@ rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 		if (s.pass == 0 && xy_frame(&s, &wmm, &hmm) < 0)
 			goto out;
 	}
-	plcol0(COL_FG);
-	plbox(o->logx ? "bcnstl" : "bcnst", 0, 0,
-	    o->logy ? "bcnstvl" : "bcnstv", 0, 0);
 	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, s.xunit && *s.xunit ?
 	    s.xunit : "1");
 	if (o->nycols == 1)
@@ -287,10 +290,11 @@ rail_plot_xy_panel(rail_figure *fig, const rail_plot_opts *o, struct desc *d)
 	if (o->title != NULL)
 		s.title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", s.title ? s.title : "");
-	rail_plot_fit_title(tbuf, rail_plot_title_room(wmm));
-	pllab(xl, yl, tbuf);
-	rail_plot_leg_draw(&s.lg, wmm);
-	rail_plot_leg_desc(&s.lg, d);
+	rail_plot_fit_title_keep(tbuf, (double)c->m->width /
+	    (double)c->m->nx - 16, 1.15 * c->chr, strlen(tbuf));
+	fig_panel_title(c->m, c->p, tbuf);
+	c->p->x.title = fig_strdup(c->m, xl);
+	c->p->y.title = fig_strdup(c->m, yl);
 	rail_plot_desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; ",
 	    o->logx ? pow(10, s.xlo) : s.xlo, o->logx ? pow(10, s.xhi) :
 	    s.xhi, s.title, xl, yl);

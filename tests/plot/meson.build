@@ -17,12 +17,6 @@ test('plot_units', python, args : files('plot_units.py'),
     tools['railwelch'], tools['railpeaks'], tools['railmatch'],
     tools['railsynth']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
-test('test_plot_guard', executable('test_plot_guard', 'test_plot_guard.c',
-    dependencies : [librail_dep, plplot_dep],
-    include_directories : include_directories('..')),
-  env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
-    + meson.current_source_dir() / 'lsan.supp'],
-  protocol : 'tap', suite : ['unit', 'plot'])
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])

@@ -169,8 +169,9 @@ legend(void)
 	    "20 entries: the first %d and +%d more (%zu, +%zu)",
 	    FIG_LEGEND_MAX - 1, 20 - (FIG_LEGEND_MAX - 1), p->nlegend,
 	    p->legend_more);
-	CHECK(p->lx1 <= p->left + p->w && p->ly0 >= p->top && p->lx0 > p->left,
-	    "the legend inside the box's top right");
+	CHECK(p->lx0 >= p->left + p->w && p->lx1 <= 1000 && p->ly0 >= p->top &&
+	    p->ly1 <= p->top + p->h, "the legend right of the box, in the "
+	    "picture (%.0f-%.0f of 1000)", p->lx0, p->lx1);
 	fig_free(m);
 	m = fig_new(1000, 650);
 	p = fig_add_panel(m);
