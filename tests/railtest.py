@@ -206,6 +206,96 @@ class Tap:
         sys.exit(1 if self.failed else 0)
 
 
+_ADVANCE = {}
+
+
+def _font_advances(path="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"):
+    """{code point: advance in em} of a TrueType font, read from its cmap
+    (format 4) and hmtx tables: the widths the font itself gives."""
+    if path in _ADVANCE:
+        return _ADVANCE[path]
+    data = open(path, "rb").read()
+    ntab = struct.unpack(">H", data[4:6])[0]
+    tab = {}
+    for i in range(ntab):
+        tag, _, off, ln = struct.unpack(">4sIII", data[12 + 16 * i:28 + 16 * i])
+        tab[tag] = (off, ln)
+    upem = struct.unpack(">H", data[tab[b"head"][0] + 18:tab[b"head"][0] + 20])[0]
+    nhm = struct.unpack(">H", data[tab[b"hhea"][0] + 34:tab[b"hhea"][0] + 36])[0]
+    hm = tab[b"hmtx"][0]
+    adv = [struct.unpack(">H", data[hm + 4 * i:hm + 4 * i + 2])[0] for i in range(nhm)]
+    co = tab[b"cmap"][0]
+    nsub = struct.unpack(">H", data[co + 2:co + 4])[0]
+    cmap = {}
+    for i in range(nsub):
+        pid, eid, off = struct.unpack(">HHI", data[co + 4 + 8 * i:co + 12 + 8 * i])
+        st = co + off
+        if struct.unpack(">H", data[st:st + 2])[0] != 4 or pid != 3:
+            continue
+        seg = struct.unpack(">H", data[st + 6:st + 8])[0] // 2
+        ends = struct.unpack(">%dH" % seg, data[st + 14:st + 14 + 2 * seg])
+        b = st + 16 + 2 * seg
+        starts = struct.unpack(">%dH" % seg, data[b:b + 2 * seg])
+        deltas = struct.unpack(">%dh" % seg, data[b + 2 * seg:b + 4 * seg])
+        ro = b + 4 * seg
+        roffs = struct.unpack(">%dH" % seg, data[ro:ro + 2 * seg])
+        for k in range(seg):
+            for c in range(starts[k], ends[k] + 1):
+                if c == 0xFFFF:
+                    continue
+                if roffs[k] == 0:
+                    g = (c + deltas[k]) & 0xFFFF
+                else:
+                    a = ro + 2 * k + roffs[k] + 2 * (c - starts[k])
+                    g = struct.unpack(">H", data[a:a + 2])[0]
+                    g = (g + deltas[k]) & 0xFFFF if g else 0
+                if g:
+                    cmap[c] = adv[min(g, nhm - 1)] / upem
+        break
+    _ADVANCE[path] = cmap
+    return cmap
+
+
+def text_width(s, size):
+    """The advance of s at size px in DejaVu Sans (the pictures' font), from
+    the font file; a glyph it lacks (CJK, from WenQuanYi) as one em."""
+    adv = _font_advances()
+    return size * sum(adv.get(ord(ch), 1.0) for ch in s)
+
+
+def svg_texts(path_or_text):
+    """The <text> elements of an SVG picture: dicts of text, x, y, size,
+    rot (degrees, counter-clockwise), anchor and style."""
+    import re
+    s = path_or_text
+    if not s.lstrip().startswith("<"):
+        s = open(path_or_text, encoding="utf-8").read()
+    out = []
+    for attrs, body in re.findall(r"<text ([^>]*)>(.*?)</text>", s, re.S):
+        a = dict(re.findall(r'([\w-]+)="([^"]*)"', attrs))
+        rot = re.search(r"rotate\((-?[\d.]+)", a.get("transform", ""))
+        body = (body.replace("&lt;", "<").replace("&gt;", ">")
+                .replace("&quot;", '"').replace("&#39;", "'").replace("&amp;", "&"))
+        out.append(dict(text=body, x=float(a["x"]), y=float(a["y"]),
+                        size=float(a.get("font-size", "13")),
+                        rot=-float(rot.group(1)) if rot else 0.0,
+                        anchor=a.get("text-anchor", "start"),
+                        style=a.get("style", "")))
+    return out
+
+
+def text_box(t):
+    """The box (x0, x1, y0, y1) px that a text of svg_texts covers: its
+    advance along (text_width), from 0.8 of its size above the baseline to
+    0.25 below, turned with it (0 or 90 degrees)."""
+    w = text_width(t["text"], t["size"])
+    a = {"start": 0, "middle": 0.5, "end": 1}[t["anchor"]]
+    up, dn = 0.8 * t["size"], 0.25 * t["size"]
+    if t["rot"] == 90:
+        return (t["x"] - up, t["x"] + dn, t["y"] - (1 - a) * w, t["y"] + a * w)
+    return (t["x"] - a * w, t["x"] + (1 - a) * w, t["y"] - up, t["y"] + dn)
+
+
 def plot_suppressions():
     """Under LeakSanitizer, suppress what the font and text libraries that
     librsvg draws with keep for the process's life (fontconfig's, pango's,

@@ -126,7 +126,9 @@ static int
 candidate(const fig_label *l, double ax, double ay, int k, double *px,
     double *py, struct box *b)
 {
-	double tw = fig_text_width(l->text, l->size), th = 1.2 * l->size;
+	/* A tenth more than the rule reckons: a margin for the font's own
+	 * advances (digits and "=" run wider than 0.62 em). */
+	double tw = 1.1 * fig_text_width(l->text, l->size), th = 1.2 * l->size;
 	double gap = 0.5 * l->size, step = th;
 	int row = k / 6, side = k % 6;
 

@@ -266,6 +266,19 @@ ticks_width(const fig_axis *a, double font)
 	return w;
 }
 
+double
+fig_title_room(const fig_model *m, const fig_panel *p)
+{
+	double cw = (double)m->width / (double)m->nx;
+	size_t i;
+	double x0, cx = p->left + p->w / 2;
+
+	for (i = 0; i < m->npanel && m->panel[i] != p; i++)
+		;
+	x0 = (double)(i % m->nx) * cw;
+	return 2 * fmin(cx - x0, x0 + cw - cx) - 8;
+}
+
 void
 fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra)
 {

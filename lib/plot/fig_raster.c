@@ -113,6 +113,9 @@ fig_raster(const char *svg, size_t len, enum fig_format fmt, int width,
 		    cairo_status_to_string(st));
 	cairo_surface_destroy(s);
 	g_object_unref(h);
+	/* A write that failed in stdio's buffer, which cairo did not see. */
+	if (rc == 0 && (fflush(f) != 0 || ferror(f)))
+		rc = rail_fail("writing the picture: %s", strerror(errno));
 	return rc;
 }
 

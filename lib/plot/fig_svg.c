@@ -12,6 +12,7 @@
 #include "rail.h"
 #include "xml.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,7 +51,7 @@ static const char *
 dash_of(enum fig_dash d)
 {
 	return d == FIG_DASHED ? "stroke-dasharray:6,4;" :
-	    d == FIG_DOTTED ? "stroke-dasharray:1.5,3;" : "";
+	    d == FIG_DOTTED ? "stroke-dasharray:1,4;" : "";
 }
 
 static void
@@ -208,6 +209,28 @@ draw_grid(FILE *f, const fig_panel *p)
 	fputs("</g>\n", f);
 }
 
+/* A point of a curve alone between gaps, which a line cannot show: a
+ * dot of the curve's colour. */
+static void
+lone_points(FILE *f, const fig_panel *p, const fig_curve *c)
+{
+	size_t k;
+
+#define IN(j) (isfinite(fig_px_x(p, c->x[j])) && isfinite(c->y[j]) && \
+	isfinite(fig_px_y(p, c->y[j])))
+	for (k = 0; k < c->n; k++) {
+		if (!IN(k) || (k > 0 && IN(k - 1)) || (k + 1 < c->n &&
+		    IN(k + 1)))
+			continue;
+		fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%g\" "
+		    "style=\"stroke:none;fill:", fig_px_x(p, c->x[k]),
+		    fig_px_y(p, c->y[k]), c->width + 0.5);
+		colour(f, c->colour);
+		fputs("\"/>\n", f);
+	}
+#undef IN
+}
+
 static void
 draw_curves(FILE *f, const fig_panel *p, size_t id)
 {
@@ -223,6 +246,7 @@ draw_curves(FILE *f, const fig_panel *p, size_t id)
 		    c->width, dash_of(c->dash));
 		path_d(f, p, c->x, c->y, c->n);
 		fputs("\"/>\n", f);
+		lone_points(f, p, c);
 	}
 	for (i = 0; i < p->nline; i++) {
 		const fig_line *l = &p->line[i];
@@ -285,21 +309,28 @@ draw_markers(FILE *f, const fig_panel *p)
 
 		if (!isfinite(x) || !isfinite(y))
 			continue;
-		fputs("<path style=\"stroke:none;fill:", f);
-		colour(f, k->colour);
-		if (k->shape == FIG_CROSS) {
-			fputs(";stroke-width:1.5;stroke:", f);
+		if (k->shape == FIG_CIRCLE) {
+			fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" "
+			    "style=\"stroke:none;fill:", x, y, k->size / 2);
 			colour(f, k->colour);
+			fputs("\">", f);
+		} else {
+			fputs("<path style=\"stroke:none;fill:", f);
+			colour(f, k->colour);
+			if (k->shape == FIG_CROSS) {
+				fputs(";stroke-width:1.5;stroke:", f);
+				colour(f, k->colour);
+			}
+			fputs("\" d=\"", f);
+			fig_svg_mark(f, k->shape, x, y, k->size);
+			fputs("\">", f);
 		}
-		fputs("\" d=\"", f);
-		fig_svg_mark(f, k->shape, x, y, k->size);
-		fputs("\">", f);
 		if (k->tip != NULL) {
 			fputs("<title>", f);
 			rail_xml_escape(f, k->tip);
 			fputs("</title>", f);
 		}
-		fputs("</path>\n", f);
+		fputs(k->shape == FIG_CIRCLE ? "</circle>\n" : "</path>\n", f);
 	}
 }
 
@@ -346,7 +377,9 @@ write_doc(const fig_model *m, FILE *f, int decl)
 		fputs("</g>\n", f);
 	}
 	fputs("</svg>\n", f);
-	return ferror(f) ? rail_fail("writing the picture failed") : 0;
+	if (fflush(f) != 0 || ferror(f))
+		return rail_fail("writing the picture: %s", strerror(errno));
+	return 0;
 }
 
 int

@@ -64,10 +64,8 @@ titles(FILE *f, const fig_model *m, const fig_panel *p)
 		fig_svg_text(f, p->left - yw - 1.1 * fs, p->top + p->h / 2,
 		    1.1 * fs, "middle", 90, BLACK, p->y.title);
 	if (p->title != NULL) {
-		double cw = (double)m->width / (double)m->nx;
-
 		snprintf(t, sizeof t, "%s", p->title);
-		fig_fit_text(t, sizeof t, cw - 16, 1.15 * fs);
+		fig_fit_text(t, sizeof t, fig_title_room(m, p), 1.15 * fs);
 		/* Centred on the box, within the cell. */
 		fig_svg_text(f, p->left + p->w / 2, p->top - 1.1 * fs,
 		    1.15 * fs, "middle", 0, BLACK, t);

@@ -9,6 +9,13 @@
 
 #include "figure.h"
 
+/* rail_ names (figure.h). */
+#define fig_svg_axes rail_fig_svg_axes
+#define fig_svg_colour rail_fig_svg_colour
+#define fig_svg_dash rail_fig_svg_dash
+#define fig_svg_mark rail_fig_svg_mark
+#define fig_svg_text rail_fig_svg_text
+
 /* A <text> at (x, y) px, anchored start|middle|end, rotated rot degrees
  * counter-clockwise, filled with c, s escaped. */
 void fig_svg_text(FILE *f, double x, double y, double size,

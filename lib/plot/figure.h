@@ -47,6 +47,48 @@
 #include <stdint.h>
 #include <stdio.h>
 
+/*
+ * Every global name of librail is rail_ (tests/lib/exports.py): the
+ * functions are rail_fig_*, called by their short names.
+ */
+#define fig_add_band rail_fig_add_band
+#define fig_add_curve rail_fig_add_curve
+#define fig_add_label rail_fig_add_label
+#define fig_add_legend rail_fig_add_legend
+#define fig_add_line rail_fig_add_line
+#define fig_add_marker rail_fig_add_marker
+#define fig_add_panel rail_fig_add_panel
+#define fig_add_span rail_fig_add_span
+#define fig_axis_fixed_ticks rail_fig_axis_fixed_ticks
+#define fig_axis_set rail_fig_axis_set
+#define fig_axis_ticks rail_fig_axis_ticks
+#define fig_desc_add rail_fig_desc_add
+#define fig_fit_text rail_fig_fit_text
+#define fig_format_of rail_fig_format_of
+#define fig_free rail_fig_free
+#define fig_grid rail_fig_grid
+#define fig_last_label rail_fig_last_label
+#define fig_layout rail_fig_layout
+#define fig_legend_build rail_fig_legend_build
+#define fig_legend_width rail_fig_legend_width
+#define fig_new rail_fig_new
+#define fig_panel_box rail_fig_panel_box
+#define fig_panel_title rail_fig_panel_title
+#define fig_place_labels rail_fig_place_labels
+#define fig_px_x rail_fig_px_x
+#define fig_px_y rail_fig_px_y
+#define fig_ramp rail_fig_ramp
+#define fig_raster rail_fig_raster
+#define fig_set_image rail_fig_set_image
+#define fig_strdup rail_fig_strdup
+#define fig_svg_inline rail_fig_svg_inline
+#define fig_svg_string rail_fig_svg_string
+#define fig_svg_write rail_fig_svg_write
+#define fig_text_width rail_fig_text_width
+#define fig_tick_step rail_fig_tick_step
+#define fig_title_room rail_fig_title_room
+#define fig_write_file rail_fig_write_file
+
 /* Colours: 0xRRGGBB. */
 typedef uint32_t fig_rgb;
 #define FIG_RGB(r, g, b) ((fig_rgb)(((r) << 16) | ((g) << 8) | (b)))
@@ -283,6 +325,9 @@ void fig_place_labels(fig_panel *p, double font);
 /* Boxes, ticks, legend and labels of every panel; -1 when the model
  * failed (out of memory). */
 int fig_layout(fig_model *m);
+/* The width a title centred on p's box may take without leaving p's cell
+ * (a margin of 4 px each side); at 1.15 times the panel's font. */
+double fig_title_room(const fig_model *m, const fig_panel *p);
 /* Shorten t (in place, size bytes) in its middle with "..." so that it is
  * at most w px wide at font size; 1 if it was shortened. */
 int fig_fit_text(char *t, size_t size, double w, double font);

@@ -536,8 +536,7 @@ psd_titles(struct pctx *c, const struct range *g, int logx)
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
 	unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
-	rail_plot_fit_title_keep(title, (double)c->m->width /
-	    (double)c->m->nx - 16, 1.15 * c->chr, head);
+	rail_plot_fit_title_keep(title, fig_title_room(c->m, c->p), 1.15 * c->chr, head);
 	fig_panel_title(c->m, c->p, title);
 	fig_axis_set(c->m, &c->p->x, "Frequency (Hz)", g->xlo, g->xhi, logx);
 	fig_axis_set(c->m, &c->p->y, ytext, g->ylo, g->yhi, 0);

@@ -527,8 +527,7 @@ rail_plot_scatter_panel(struct pctx *c)
 	    "Peak frequency against speed" : "");
 	if (o->title == NULL && !freq)
 		snprintf(tbuf, sizeof tbuf, "%s against %s", y, o->xcol);
-	rail_plot_fit_title_keep(tbuf, (double)c->m->width /
-	    (double)c->m->nx - 16, 1.15 * c->chr, strlen(tbuf));
+	rail_plot_fit_title_keep(tbuf, fig_title_room(c->m, c->p), 1.15 * c->chr, strlen(tbuf));
 	fig_panel_title(c->m, c->p, tbuf);
 	rail_plot_desc_add(c->d,
 	    "x range: %g-%g; title: %s; x: %s; y: %s; points: %zu "

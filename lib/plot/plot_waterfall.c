@@ -181,8 +181,7 @@ rail_plot_waterfall_panel(struct pctx *c)
 	if (o->title == NULL)
 		snprintf(tbuf, sizeof tbuf, "%zu records by %s, PSD in dB", n,
 		    strcmp(key, "speed_mps") == 0 ? "speed" : key);
-	rail_plot_fit_title_keep(tbuf, (double)c->m->width /
-	    (double)c->m->nx - 16, 1.15 * c->chr, strlen(tbuf));
+	rail_plot_fit_title_keep(tbuf, fig_title_room(c->m, c->p), 1.15 * c->chr, strlen(tbuf));
 	fig_panel_title(c->m, c->p, tbuf);
 	rail_plot_desc_add(c->d, "colour scale: %.0f-%.0f dB; ", lo, hi);
 	rail_plot_desc_add(c->d, "waterfall: %zu records ordered by %s; x range: "

@@ -290,8 +290,7 @@ rail_plot_xy_panel(struct pctx *c)
 	if (o->title != NULL)
 		s.title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", s.title ? s.title : "");
-	rail_plot_fit_title_keep(tbuf, (double)c->m->width /
-	    (double)c->m->nx - 16, 1.15 * c->chr, strlen(tbuf));
+	rail_plot_fit_title_keep(tbuf, fig_title_room(c->m, c->p), 1.15 * c->chr, strlen(tbuf));
 	fig_panel_title(c->m, c->p, tbuf);
 	c->p->x.title = fig_strdup(c->m, xl);
 	c->p->y.title = fig_strdup(c->m, yl);

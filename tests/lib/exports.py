@@ -69,7 +69,7 @@ t.ok(all(k in "TW" for k in exported.values()),
 t.ok(rc2 == 0 and len(internal) > 50 and not internal & set(exported),
      "the %d rail_ names of internal headers (e.g. %s) are defined in "
      "librail.a, not exported" % (len(internal), ", ".join(
-         n for n in ("rail_plot_guarded", "rail_chanstat_get",
+         n for n in ("rail_fig_layout", "rail_chanstat_get",
                      "rail_sndio_virtual") if n in internal)),
      err2 + " ".join(sorted(internal & set(exported))))
 # A program linked with librail.a meets every global name of it: none but

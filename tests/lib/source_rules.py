@@ -42,15 +42,76 @@ bad = ["%s: umask" % os.path.relpath(f, SRC) for f in files
        if f.startswith(os.path.join(SRC, "lib")) and umask.search(code(f))]
 t.ok(not bad, "the library never calls umask", "\n".join(bad))
 process = re.compile(r"(?<![A-Za-z0-9_])(dup|dup2|dup3|freopen|fork|setjmp|"
-                     r"longjmp|sigsetjmp|siglongjmp|jmp_buf|plsexit|plsabort)"
-                     r"(?![A-Za-z0-9_])|F_DUPFD")
+                     r"longjmp|sigsetjmp|siglongjmp|jmp_buf|sigjmp_buf|atexit|"
+                     r"at_quick_exit|on_exit|signal|sigaction|plsexit|plsabort)"
+                     r"\s*\(|(?<![A-Za-z0-9_])(jmp_buf|sigjmp_buf)(?![A-Za-z0-9_])"
+                     r"|F_DUPFD")
+lib_sources = sorted(glob.glob(os.path.join(SRC, "lib", "*", "*.[ch]")))
 bad = ["%s:%d: %s" % (os.path.relpath(f, SRC), i, line.strip())
-       for f in files if f.startswith(os.path.join(SRC, "lib")) and
-       os.path.basename(f) != "plot_guard.c"
+       for f in lib_sources
        for i, line in enumerate(code(f).splitlines(), 1)
        if process.search(line)]
-t.ok(not bad, "only lib/plot/plot_guard.c moves descriptors, forks or keeps "
-     "a jmp_buf (PLplot's guard)", "\n".join(bad))
+t.ok(len(lib_sources) > 40 and not bad, "nothing in lib/ (%d files) moves "
+     "descriptors, forks, jumps or installs exit or signal handlers"
+     % len(lib_sources), "\n".join(bad))
+
+
+def mutable(decl):
+    """A declaration (up to its = or ;) of a variable that can change:
+    not const, or a pointer whose last * is not const."""
+    decl = decl.split("=")[0]
+    if "*" in decl:
+        return not re.search(r"\*\s*const\s+\w+\s*(\[[^]]*\]\s*)*$", decl.strip())
+    return not re.search(r"\bconst\b", decl)
+
+
+def statics(path):
+    """The mutable variables of a C file outside functions, and its
+    static ones inside: (line, text)."""
+    s = code(path).replace("\\\n", " ")
+    s = re.sub(r"^\s*#.*$", "", s, flags=re.M)
+    # A header's extern "C" { ... } holds its declarations at file scope.
+    s = re.sub(r'extern\s*""\s*\{', "", s)
+    out, depth, top, line, where = [], 0, [], 1, []
+    for k, ch in enumerate(s):
+        if ch == "\n":
+            line += 1
+        if ch == "{":
+            depth += 1
+            if depth == 1:
+                top.append("{}")
+            continue
+        if ch == "}":
+            depth = max(depth - 1, 0)     # extern "C"'s, at the end
+            continue
+        if depth == 0:
+            top.append(ch)
+            where.append(line)
+        elif s.startswith("static", k) and not re.match(r"\w", s[k - 1]) \
+                and not re.match(r"\w", s[k + 6]):
+            decl = re.match(r"static[^;={]*", s[k:]).group(0)
+            if "(" not in decl and mutable(decl):
+                out.append((line, decl.strip()))
+    text = re.sub(r"\)\s*\{\}", ");", "".join(top))
+    for piece in text.split(";"):
+        d = " ".join(piece.split())
+        if not d or d.startswith("typedef") or \
+                re.fullmatch(r"(static\s+)?(struct|enum|union)\s+\w*\s*\{\}", d):
+            continue
+        if "(" in d and "=" not in d and "(*" not in d:
+            continue      # a prototype
+        if mutable(re.sub(r"\{\}.*", "", d) if "=" not in d.split("{}")[0] else d):
+            out.append((0, d[:80]))
+    return out
+
+
+pictures = sorted(glob.glob(os.path.join(SRC, "lib", "plot", "*.[ch]")) +
+                  glob.glob(os.path.join(SRC, "lib", "report", "*.[ch]")))
+bad = ["%s: %s" % (os.path.relpath(f, SRC), d)
+       for f in pictures for _, d in statics(f)]
+t.ok(len(pictures) > 10 and not bad, "no mutable file-scope or static-local "
+     "variable in lib/plot and lib/report (%d files)" % len(pictures),
+     "\n".join(bad))
 
 # The layers (lib/meson.build): a folder's sources include headers of its
 # own folder and of the layers its meson.build lets it see, and no other

@@ -4,7 +4,7 @@ handful of records, the legend never listing more than fits, one label per
 prediction, the y range from the data, titles that fit, peak frequency
 against speed (-x speed_mps -y freq_hz) and the waterfall (--waterfall,
 --order).  The pictures' structure is read from their SVG: the <desc>
-railplot writes (cairo draws text as outlines) and the fill colours of the
+railplot writes and the fill colours of the
 markers; the reference numbers from the store read by h5py."""
 
 import os
@@ -107,12 +107,12 @@ t.ok([x for x in legend(desc) if x.startswith("runs/")] == few and
 
 # --- the legend never lists more than fits ---------------------------------
 p, desc, svg = plot("many.svg", ["-x", "freq_hz", "-y", "psd_lo", "--logy",
-                                 "--height", "300", store])
+                                 "--height", "200", store])
 leg = legend(desc)
 t.ok(desc.count("curve: ") == 12 and 0 < len(leg) < 12 and
      re.fullmatch(r"\+\d+ more", leg[-1]) and
      int(leg[-1][1:].split()[0]) + len(leg) - 1 == 12,
-     "12 curves in 300 px: the legend lists what fits and '+N more'", leg)
+     "12 curves in 200 px: the legend lists what fits and '+N more'", leg)
 # --- titles fit ------------------------------------------------------------
 long = "Viaduct survey " + "with a very long title " * 12
 p, desc, svg = plot("title.svg", ["--title", long, "--width", "600", store,
@@ -158,12 +158,13 @@ t.ok("lines: %d;" % len(groups) in desc and
      "a line per prediction over the speeds (%d), the two seen labelled "
      "once" % len(groups), desc[-600:])
 xs = [float(x) for x in re.findall(r"point: ([\d.]+) ", desc)]
-speeds = [v[1]["speed_mps"] for v in mt.values()]
+# The speed axis in km/h, as the HTML report's (the column stays speed_mps).
+speeds = [3.6 * v[1]["speed_mps"] for v in mt.values()]
 t.ok(np.allclose(sorted(set(np.round(xs, 3))),
-                 sorted(set(np.round(speeds, 3)))) and
-     "x: Speed (m/s)" in desc and "y: Frequency (Hz)" in desc,
-     "points at the records' speed_mps (metadata as a column), the axes "
-     "titled in words as the HTML report's: Speed (m/s), Frequency (Hz)")
+                 sorted(set(np.round(speeds, 3))), atol=2e-3) and
+     "x: Speed (km/h)" in desc and "y: Frequency (Hz)" in desc,
+     "points at the records' speed_mps in km/h (metadata as a column), the "
+     "axes titled in words as the HTML report's: Speed (km/h), Frequency (Hz)")
 # Peaks alone (no matches): points, called peaks, no lines.
 pk = os.path.join(d, "peaks.txt")
 open(pk, "wb").write(run(["railstore", "export", "-a", store, "peaks"],

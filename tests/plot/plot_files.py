@@ -5,6 +5,7 @@ peaks and predictions are known independently of the other tools."""
 
 import os
 import struct
+import subprocess
 import tempfile
 import xml.etree.ElementTree as ET
 
@@ -53,7 +54,7 @@ with open(p("all.txt"), "w") as fh:
 r = run(["railplot", "-o", p("a.png"), "--width", "800", "--height", "500",
          p("all.txt")])
 tap.ok(r.returncode == 0 and r.stdout == b"" and r.stderr == b"",
-       "PNG written, nothing on stdout nor stderr (PLplot's warnings kept out)",
+       "PNG written, nothing on stdout nor stderr",
        r.stderr.decode())
 data = open(p("a.png"), "rb").read() if os.path.exists(p("a.png")) else b""
 tap.ok(data[:8] == b"\x89PNG\r\n\x1a\n", "PNG signature")
@@ -189,14 +190,25 @@ with open(p("keep.png"), "w") as fh:
 r = run(["railplot", "-o", p("keep.png"), "-x", "freq_hz", "-y", "nope", p("long.txt")])
 tap.ok(r.returncode == 1 and open(p("keep.png")).read() == "keep",
        "a failed run leaves an existing file as it was")
-env = dict(os.environ, PLPLOT_DRV_DIR=os.path.join(tmp, "no-drivers"))
-r = run(["railplot", "-o", p("drv.png"), p("all.txt")], env=env)
-err = r.stderr.decode()
-tap.ok(r.returncode == 1 and r.stdout == b"" and err.count("\n") == 1
-       and err.startswith("railplot: %s: plotting failed: " % p("drv.png")),
-       "PLplot fatal error (no drivers): exit 1, one railplot message, nothing on stdout",
-       err + r.stdout.decode(errors="replace")[:300])
-tap.ok(not os.path.exists(p("drv.png")), "PLplot failure: no picture left")
+# A write that fails after the picture is drawn (a file-size limit of 4 KiB,
+# SIGXFSZ ignored so that write(2) says EFBIG, as a full disk would fail it):
+# cairo's PNG stream fails, one message, no picture, no temporary file.
+def small_files():
+    import resource
+    import signal
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
+
+for ext in ("png", "svg", "pdf"):
+    pr = subprocess.run([railtest.tool("railplot"), "-o", p("drv." + ext), p("all.txt")],
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=small_files)
+    err = pr.stderr.decode()
+    tap.ok(pr.returncode == 1 and pr.stdout == b"" and err.count("\n") == 1
+           and err.startswith("railplot: %s: " % p("drv." + ext)),
+           "%s write failing (EFBIG): exit 1, one railplot message, nothing on stdout" % ext,
+           err + pr.stdout.decode(errors="replace")[:300])
+    tap.ok(not os.path.exists(p("drv." + ext)), "%s write failure: no picture left" % ext)
 left = [n for n in os.listdir(tmp) if n.startswith(".")]
 tap.ok(left == [], "no temporary files left next to the pictures", left)
 
@@ -210,24 +222,20 @@ tap.ok("x range: 650-1000 Hz" in desc_of(p("b.svg")), "--xrange 650:1000 kept")
 run(["railplot", "-o", p("psdonly.svg")], input=psd_txt, expect=0)
 tap.ok("x range: 0-5000 Hz" in desc_of(p("psdonly.svg")), "PSD alone: the whole range 0-5000 Hz")
 
-# Labels of close predicted lines never overlap.  Each label is one group
-# of glyphs filled with the predicted lines' grey (90 90 90); the text runs
-# upwards, so a label's glyphs share one x.  Boxes: 12 px across (the
-# labels' font is about 10 px), their glyphs' extent (+ one glyph) along.
+# Labels of close predicted lines never overlap.  Each label is one <text>
+# filled with the predicted lines' grey (90 90 90), reading upwards
+# (rotated 90 degrees); its box from the font's own advances
+# (railtest.text_box).
 PRED_FILL = "fill:rgb(35.294118%,35.294118%,35.294118%)"
 
 
 def label_boxes(path):
     boxes = []
-    for g in ET.parse(path).getroot().iter(ns + "g"):
-        if PRED_FILL not in (g.get("style") or ""):
+    for t in railtest.svg_texts(path):
+        if PRED_FILL not in t["style"]:
             continue
-        us = [(float(u.get("x")), float(u.get("y"))) for u in g.iter(ns + "use")]
-        if not us:
-            continue
-        xs = {round(x, 3) for x, _ in us}
-        ys = [y for _, y in us]
-        boxes.append((min(xs) - 9, max(xs) + 3, min(ys) - 10, max(ys) + 1, len(xs)))
+        x0, x1, y0, y1 = railtest.text_box(t)
+        boxes.append((x0, x1, y0, y1, 1 if t["rot"] == 90 else 0))
     return boxes
 
 

@@ -182,15 +182,18 @@ def runs(y):
 
 
 def paths(svgtext, rgb, width="1"):
-    """Point lists of the stroked paths of a colour and width."""
+    """Point lists of the stroked lines of a colour and width: each
+    subpath (from an M) of their paths."""
     root = ET.fromstring(svgtext)
     out = []
     for e in root.iter(NS + "path"):
         st = e.get("style") or ""
         if "stroke:" + pct(rgb) + ";" not in st or "stroke-width:%s;" % width not in st:
             continue
-        nums = [float(v) for v in re.findall(r"-?[\d.]+(?:e-?\d+)?", e.get("d"))]
-        out.append(list(zip(nums[0::2], nums[1::2])))
+        for sub in re.split(r"(?=M)", e.get("d")):
+            nums = [float(v) for v in re.findall(r"-?[\d.]+(?:e-?\d+)?", sub)]
+            if nums:
+                out.append(list(zip(nums[0::2], nums[1::2])))
     return out
 
 
@@ -201,15 +204,15 @@ tap.ok([len(g) for g in got] == [len(w) for w in want],
        "re xi_m=2.5: one line per run of positive values (%d runs)" % len(want),
        "%s vs %s" % ([len(g) for g in got], [len(w) for w in want]))
 # The x axis: fit the picture's x of those points against their frequency,
-# then read the frequencies of the box's left and right edges (the box's
-# bottom is the longest black horizontal line).
+# then read the frequencies of the box's left and right edges (the box is
+# the rectangle its curves are clipped to).
 if len(got) == len(want) and got:
     fx = np.array([f[k] for w in want for k in w])
     px = np.array([pt[0] for g in got for pt in g])
     a, b = np.polyfit(fx, px, 1)
-    black = [g for g in paths(svg, (0, 0, 0)) if len(g) == 2 and abs(g[0][1] - g[1][1]) < 1e-6]
-    edge = max(black, key=lambda g: abs(g[1][0] - g[0][0]))
-    left, right = sorted((edge[0][0], edge[1][0]))
+    clip = next(ET.fromstring(svg).iter(NS + "clipPath")).find(NS + "rect")
+    left = float(clip.get("x"))
+    right = left + float(clip.get("width"))
     lo, hi = (left - b) / a, (right - b) / a
     resid = np.max(np.abs(a * fx + b - px))
 else:
@@ -251,8 +254,8 @@ with open(p("alt.txt"), "w") as fh:
                    [(k, (-1.0) ** k) for k in range(1, 21)]))
 r = run(["railplot", "-o", p("alt.svg"), "-x", "x", "-y", "y", "--logy", p("alt.txt")])
 alt = open(p("alt.svg")).read() if r.returncode == 0 else ""
-dots = ET.fromstring(alt).iter(NS + "g") if alt else []
-ndots = sum(1 for g in dots if "fill:" + pct(colours[0]) + ";" in (g.get("style") or ""))
+dots = ET.fromstring(alt).iter(NS + "circle") if alt else []
+ndots = sum(1 for g in dots if "fill:" + pct(colours[0]) in (g.get("style") or ""))
 tap.ok(r.returncode == 0 and r.stderr == b"" and ndots == 10,
        "alternating signs: the 10 positive points drawn as dots, no warning",
        "%d dots %s" % (ndots, r.stderr.decode()))

@@ -1,6 +1,6 @@
 """railplot's peak frequency against speed: the labels of the predicted
-lines lie on no marker (the labels' glyphs, read from the SVG cairo
-writes, against the markers' outlines), one per prediction seen.  The
+lines lie on no marker (the labels' <text>, measured with the font's own
+advances, against the markers' outlines), one per prediction seen.  The
 campaign of tests/report/campaign.py: its fastest pass has peaks on the
 lines' right ends, where the labels used to go.  And, as railplot(1)
 says, the predicted lines matched by a peak are dashed, those without
@@ -31,62 +31,46 @@ run(["railplot", "-x", "speed_mps", "-y", "freq_hz", "-o", out, store],
 s = open(out, encoding="utf-8").read()
 PRED_FILL = "fill:rgb(35.294118%,35.294118%,35.294118%)"  # COL_PRED
 MARKER_FILLS = ("fill:rgb(80%,0%,40%)", "fill:rgb(87.843137%,31.372549%,0%)")
-# Label glyphs: the <use>s of the groups filled in the prediction colour.
-glyphs = []
-for g in re.findall(r'<g style="%s[^"]*">(.*?)</g>' % re.escape(PRED_FILL),
-                    s, re.S):
-    glyphs += [(float(x), float(y)) for x, y in re.findall(
-        r'<use xlink:href="#glyph[^"]*" x="([-\d.]+)" y="([-\d.]+)"', g)]
-# Markers: their outlines' bounding boxes (y flipped by the transform).
+# Labels: the <text>s filled in the prediction colour, their boxes.
+texts = [railtest.text_box(x) for x in railtest.svg_texts(s)
+         if PRED_FILL in x["style"]]
+# Markers: circles (explained) and diamonds (unexplained), their boxes.
 boxes = []
-for st, dd, tr in re.findall(
-        r'<path style="([^"]*)" d="([^"]*)" transform="matrix\(1,0,0,-1,0,'
-        r'([\d.]+)\)"', s):
-    if not any(f + ";" in st for f in MARKER_FILLS):
+for st, cx, cy, r in [(st, cx, cy, r) for cx, cy, r, st in re.findall(
+        r'<circle cx="([-\d.]+)" cy="([-\d.]+)" r="([-\d.]+)" style="([^"]*)"',
+        s)]:
+    if any(f in st for f in MARKER_FILLS):
+        cx, cy, r = float(cx), float(cy), float(r)
+        boxes.append((cx - r, cx + r, cy - r, cy + r))
+for st, dd in re.findall(r'<path style="([^"]*)" d="([^"]*)"', s):
+    if not any(f in st for f in MARKER_FILLS):
         continue
-    pts = [(float(a), float(tr) - float(b))
-           for a, b in re.findall(r"([-\d.]+) ([-\d.]+)", dd)]
+    pts = [(float(a), float(b)) for a, b in re.findall(r"([-\d.]+) ([-\d.]+)", dd)]
     boxes.append((min(p[0] for p in pts), max(p[0] for p in pts),
                   min(p[1] for p in pts), max(p[1] for p in pts)))
 labels = re.findall(r"label: ([^;]*);", s)
-t.ok(len(labels) == 2 and len(glyphs) >= 12 and len(boxes) >= 8,
-     "two labels (the predictions seen), their %d glyphs, %d markers" %
-     (len(glyphs), len(boxes)), labels)
-# A glyph at (x, y): its advance right of x, its height above the
-# baseline y (0.7 of the tick labels' size: about 9 px by 11).
-hit = [(gx, gy, b) for gx, gy in glyphs for b in boxes
-       if gx < b[1] and gx + 9 > b[0] and gy - 11 < b[3] and gy + 2 > b[2]]
-t.ok(not hit, "no label glyph over a marker", hit[:3])
-t.ok("x: Speed (m/s)" in s and "y: Frequency (Hz)" in s,
-     "the axes titled Speed (m/s) and Frequency (Hz)")
+t.ok(len(labels) == 2 and len(texts) == 2 and len(boxes) >= 8,
+     "two labels (the predictions seen), %d drawn, %d markers" %
+     (len(texts), len(boxes)), labels)
+hit = [(a, b) for a in texts for b in boxes
+       if a[0] < b[1] and a[1] > b[0] and a[2] < b[3] and a[3] > b[2]]
+t.ok(not hit, "no label over a marker", hit[:3])
+t.ok("x: Speed (km/h)" in s and "y: Frequency (Hz)" in s,
+     "the axes titled Speed (km/h) and Frequency (Hz)")
 FAINT = "stroke:rgb(72.54902%,72.54902%,72.54902%)"    # COL_FAINT
 PRED = "stroke:rgb(35.294118%,35.294118%,35.294118%)"  # COL_PRED
 
 
 def dash_ratio(svg, colour):
-    """Median dash length over median gap of the straight lines PLplot
-    drew dashed in colour (each dash a two-point path)."""
-    runs = {}
-    for st, x0, y0, x1, y1 in re.findall(
-            r'<path style="([^"]*)" d="M ([-\d.]+) ([-\d.]+) L ([-\d.]+) '
-            r'([-\d.]+) "', svg):
-        if colour + ";" not in st:
+    """Dash length over gap of the lines drawn in colour (their
+    stroke-dasharray), or None when they are not all dashed alike."""
+    ratios = set()
+    for st in re.findall(r'<path style="([^"]*)" d="M [^"]*"', svg):
+        if colour + ";" not in st or "fill:none" not in st:
             continue
-        x0, y0, x1, y1 = map(float, (x0, y0, x1, y1))
-        if abs(x0 - x1) < 0.01:
-            runs.setdefault(("v", round(x0, 1)), []).append(
-                tuple(sorted((y0, y1))))
-        elif abs(y0 - y1) < 0.01:
-            runs.setdefault(("h", round(y0, 1)), []).append(
-                tuple(sorted((x0, x1))))
-    segs, gaps = [], []
-    for r in runs.values():
-        r.sort()
-        segs += [b - a for a, b in r]
-        gaps += [c[0] - p[1] for p, c in zip(r, r[1:]) if c[0] > p[1]]
-    if len(segs) < 10 or len(gaps) < 10:
-        return None
-    return statistics.median(segs) / statistics.median(gaps)
+        m = re.search(r"stroke-dasharray:([\d.]+),([\d.]+)", st)
+        ratios.add(float(m.group(1)) / float(m.group(2)) if m else None)
+    return ratios.pop() if len(ratios) == 1 else None
 
 
 names = run(["railstore", "ls", store], expect=0).stdout.decode().split()

@@ -1,8 +1,9 @@
 """railplot's record titles fit their panel: whole when the panel has room
 (a 3-column grid 2400 px wide: 800 px a panel for 44 characters), and
-when it has not (1200 px: 400 a panel) shortened in the name part only,
+when it has not (750 px: 250 a panel) shortened in the name part only,
 the speed and the sampling rate kept whole.  The titles are read from the
-SVG's <desc>, their extent from the glyphs cairo places (<use x= y=>).
+SVG's <desc>, their extent from their <text> elements measured with the
+font's own advances (railtest.text_box).
 The legend of records named in CJK characters (twice as wide as most
 Latin ones) stays inside the picture."""
 
@@ -42,29 +43,27 @@ def titles(width):
     s = open(out, encoding="utf-8").read()
     desc = re.search(r"<desc>(.*?)</desc>", s, re.S).group(1)
     tl = re.findall(r"title: (.*?); x: ", desc)
-    glyphs = [(float(x), float(y)) for x, y in re.findall(
-        r'<use xlink:href="#glyph[^"]*" x="([-\d.]+)" y="([-\d.]+)"', s)]
-    return tl, glyphs
+    return tl, railtest.svg_texts(s)
 
 
 tl, _ = titles(2400)
 t.ok(tl == WANT, "800 px panels: each title whole (%s)" % tl[:1], tl)
-tl, gl = titles(1200)
+tl, gl = titles(750)
 tails = [", %d km/h, fs 10000 Hz" % v for v in SPEEDS]
 ok = len(tl) == 6 and all(
     x.endswith(tail) and x.startswith("pass") and "..." in x and
     len(x) < len(w) for x, tail, w in zip(tl, tails, WANT))
-t.ok(ok, "400 px panels: each title shortened in its name, its speed and "
+t.ok(ok, "250 px panels: each title shortened in its name, its speed and "
      "rate whole (%s)" % tl[:1], tl)
-# The title row: the glyphs highest in the picture, 3 titles a row.
-top = min(y for _, y in gl)
-row = [x for x, y in gl if abs(y - top) < 1]
-cols = [[x for x in row if 400 * k <= x < 400 * (k + 1)] for k in range(3)]
-# A glyph's x is where it begins: the last one needs about 10 px more.
-t.ok(all(c and max(c) + 10 <= 400 * (k + 1) and min(c) >= 400 * k
-         for k, c in enumerate(cols)) and sum(map(len, cols)) == len(row),
+# The title row: the texts highest in the picture, 3 titles a row.
+top = min(x["y"] for x in gl)
+row = [railtest.text_box(x) for x in gl if abs(x["y"] - top) < 1]
+cols = [[b for b in row if 250 * k <= (b[0] + b[1]) / 2 < 250 * (k + 1)]
+        for k in range(3)]
+t.ok(len(row) == 3 and all(len(c) == 1 and c[0][1] <= 250 * (k + 1) and
+                           c[0][0] >= 250 * k for k, c in enumerate(cols)),
      "each shortened title within its own panel (%s)" %
-     ["%.0f-%.0f" % (min(c), max(c)) for c in cols if c])
+     ["%.0f-%.0f" % (c[0][0], c[0][1]) for c in cols if c])
 
 # The waterfall's <title> is the title drawn.
 wf = os.path.join(d, "wf.svg")
@@ -87,14 +86,14 @@ out = os.path.join(d, "cjk.svg")
 run(["railplot", "-o", out, src], expect=0)
 s = open(out, encoding="utf-8").read()
 W = float(re.search(r'viewBox="0 0 ([\d.]+) ', s).group(1))
-xs = [float(x) for x in re.findall(
-    r'<use xlink:href="#glyph[^"]*" x="([-\d.]+)"', s)]
+xs = [railtest.text_box(x)[1] for x in railtest.svg_texts(s)]
 leg = re.search(r"legend: (.*?);", s).group(1)
-# The legend's frame among the paths (absolute coordinates, x first).
-px = [float(n[0]) for dd in re.findall(r'<path[^>]* d="([^"]*)"', s)
-      for n in re.findall(r"([-\d.]+)[ ,]([-\d.]+)", dd)]
-t.ok(xs and max(xs) + 12 <= W and max(px) < W - 2 and "~" in leg,
+# The legend's frame: the rectangle of its group.
+fr = re.search(r'<g class="legend">\s*<rect x="([-\d.]+)" y="[-\d.]+" '
+               r'width="([-\d.]+)"', s)
+px = float(fr.group(1)) + float(fr.group(2)) if fr else W + 1
+t.ok(xs and max(xs) <= W and px < W - 2 and "~" in leg,
      "a legend of CJK names shortened to stay inside the picture (last "
-     "glyph at %.0f, the frame to %.0f of %.0f px): %s" %
-     (max(xs), max(px), W, leg[:40]))
+     "text to %.0f, the frame to %.0f of %.0f px): %s" %
+     (max(xs), px, W, leg[:40]))
 t.done()

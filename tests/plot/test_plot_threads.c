@@ -4,8 +4,12 @@
  * the picture code).  Each picture is built as a figure model, written as
  * SVG and rasterised to PNG by librsvg, in memory; the bytes drawn
  * sequentially are the reference, then both are drawn together, eight
- * rounds, and compared byte for byte.  Also: the descriptors 0-2 are the
- * same files before and after (nothing moved them).
+ * rounds, and compared byte for byte.  Then the same through railplot's
+ * public API (plot.h: rail_figure_render of two figures into files, a
+ * PSD to PNG and an x-y picture to SVG), which on the PLplot engine
+ * (one stream, the guard's static jmp_buf and its dup2 of 0-2) could not
+ * hold.  Also: the descriptors 0-2 are the same files before and after
+ * (nothing moved them).
  */
 #include <math.h>
 #include <pthread.h>
@@ -13,8 +17,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "figure.h"
+#include "plot.h"
 #include "rail.h"
 #include "unit.h"
 
@@ -98,6 +104,123 @@ draw(void *arg)
 	return NULL;
 }
 
+/* --- through rail_figure_render ------------------------------------- */
+
+static rail_figure *
+figure_of(int which)
+{
+	rail_figure *f = rail_figure_new();
+	rail_block *b = rail_block_new(which ? "t" : "psd", "run01/ch1");
+	double row[2];
+	int k;
+
+	if (f == NULL || b == NULL)
+		return NULL;
+	rail_block_add_column(b, which ? "x" : "freq_hz", "Hz");
+	rail_block_add_column(b, which ? "y" : "psd", "m2 s-4 Hz-1");
+	rail_block_set(b, "speed_mps", "20");
+	for (k = 0; k < 500; k++) {
+		row[0] = 2.0 * k;
+		row[1] = 1e-3 * (1 + 40 / (1 + pow((row[0] - 640) / 10, 2))) *
+		    (1 + 0.3 * sin(k * (which ? 0.1 : 0.37)));
+		rail_block_append_row(b, row);
+	}
+	rail_figure_add(f, b);
+	return f;
+}
+
+struct job {
+	int which;
+	const char *path;
+	int rc;
+};
+
+static void *
+render(void *arg)
+{
+	struct job *j = arg;
+	rail_figure *f = figure_of(j->which);
+	rail_plot_opts o;
+	const char *const ycols[] = { "y" };
+
+	rail_plot_opts_init(&o);
+	if (j->which) {
+		o.xcol = "x";
+		o.ycols = ycols;
+		o.nycols = 1;
+	}
+	j->rc = f != NULL ? rail_figure_render(f, j->path, &o) : -1;
+	rail_figure_free(f);
+	return NULL;
+}
+
+static char *
+slurp(const char *path, size_t *n)
+{
+	FILE *f = fopen(path, "rb");
+	char *buf = NULL;
+	long len;
+
+	*n = 0;
+	if (f == NULL)
+		return NULL;
+	if (fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) > 0 &&
+	    fseek(f, 0, SEEK_SET) == 0 && (buf = malloc((size_t)len)) != NULL)
+		*n = fread(buf, 1, (size_t)len, f);
+	fclose(f);
+	return buf;
+}
+
+static void
+through_render(void)
+{
+	char dir[] = "/tmp/test_plot_threads.XXXXXX", p[4][4200];
+	char *ref[2] = { NULL, NULL }, *got;
+	size_t nref[2], n;
+	struct job j[2];
+	pthread_t th[2];
+	int i, round, same = 1;
+
+	if (mkdtemp(dir) == NULL) {
+		CHECK(0, "a temporary folder");
+		return;
+	}
+	for (i = 0; i < 2; i++) {
+		snprintf(p[i], sizeof p[i], "%s/seq%d.%s", dir, i, i ? "svg" :
+		    "png");
+		snprintf(p[2 + i], sizeof p[2 + i], "%s/par%d.%s", dir, i,
+		    i ? "svg" : "png");
+		j[i].which = i;
+		j[i].path = p[i];
+		render(&j[i]);
+		ref[i] = slurp(p[i], &nref[i]);
+	}
+	CHECK(j[0].rc == 0 && j[1].rc == 0 && nref[0] > 1000 && nref[1] > 1000,
+	    "rail_figure_render one after the other: a PNG and an SVG");
+	for (round = 0; round < 6; round++) {
+		for (i = 0; i < 2; i++) {
+			j[i].path = p[2 + i];
+			pthread_create(&th[i], NULL, render, &j[i]);
+		}
+		for (i = 0; i < 2; i++)
+			pthread_join(th[i], NULL);
+		for (i = 0; i < 2; i++) {
+			got = slurp(p[2 + i], &n);
+			same &= j[i].rc == 0 && got != NULL && ref[i] != NULL &&
+			    n == nref[i] && memcmp(got, ref[i], n) == 0;
+			free(got);
+			remove(p[2 + i]);
+		}
+	}
+	CHECK(same, "rail_figure_render in two threads at once, 6 rounds: the "
+	    "same files as one after the other");
+	for (i = 0; i < 2; i++) {
+		remove(p[i]);
+		free(ref[i]);
+	}
+	rmdir(dir);
+}
+
 static void
 clear(struct out *o)
 {
@@ -167,6 +290,7 @@ main(int argc, char **argv)
 	}
 	CHECK(same, "two threads at once, 8 rounds: the same SVG and PNG bytes "
 	    "as one after the other");
+	through_render();
 	for (fd = 0; fd < 3; fd++)
 		fstat(fd, &after[fd]);
 	for (fd = 0, same = 1; fd < 3; fd++)
