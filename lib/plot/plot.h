@@ -1,8 +1,10 @@
 /*
  * Pictures of rail streams (railplot): the PSD of a record in dB with its
  * confidence band, detected peaks, predicted interference frequencies and
- * the band of interest; or x-y curves of any columns.  Drawn with PLplot's
- * cairo drivers; the format follows the output file's extension.
+ * the band of interest; or x-y curves of any columns.  Drawn once as SVG
+ * (lib/plot/figure.h); PNG and PDF are that SVG rendered by librsvg; the
+ * format follows the output file's extension.  Nothing process-wide: two
+ * threads may draw two figures at once.
  */
 #ifndef RAIL_PLOT_H
 #define RAIL_PLOT_H
@@ -60,11 +62,12 @@ int rail_figure_add_from(rail_figure *f, rail_block *b, const char *source);
 size_t rail_figure_nrecords(const rail_figure *f);
 size_t rail_figure_nblocks(const rail_figure *f);
 
-/* The PLplot device for a file name (by extension): "pngcairo",
- * "svgcairo" or "pdfcairo"; NULL with a message when unknown. */
+/* The format of a file name (by extension): "png", "svg" or "pdf"; NULL
+ * with a message when unknown. */
 const char *rail_plot_device(const char *path);
-/* Draw the figure into path.  SVG files also carry the title and axis
- * labels in <title> and <desc> (cairo draws text as glyph outlines). */
+/* Draw the figure into path (through a temporary file renamed into
+ * place).  An SVG's texts are <text> elements; its <title> is the title
+ * drawn and its <desc> lists what it shows. */
 int rail_figure_render(rail_figure *f, const char *path,
     const rail_plot_opts *o);
 

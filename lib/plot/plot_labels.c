@@ -1,6 +1,7 @@
 /*
  * Where the labels of predicted lines go in a PSD panel: pure reckoning
- * on the box's size in mm, no PLplot call (plot_psd.c draws them).
+ * on the box's size in px, no drawing (plot_psd.c adds them to the figure
+ * model).
  *
  * Labels of the predicted lines: written upwards, beside their line (on
  * its left, else on its right), in rows under the top of the box.  A label
@@ -22,7 +23,7 @@
 #define NROW 2
 
 struct slot {
-	double a, b;	/* mm from the box's left */
+	double a, b;	/* px from the box's left */
 };
 
 static int
@@ -58,7 +59,7 @@ rail_plot_pred_cmp(const void *a, const void *b)
 /*
  * Place the labels of pr[0..n): their row and centre.  x0, x1: the x
  * range (world); wmm: the box's width; ht: the labels' character height
- * (mm); *len: the longest label (mm).  The number of rows used, or -1.
+ * (px); *len: the longest label (px).  The number of rows used, or -1.
  */
 int
 rail_plot_place_labels(struct pred *pr, size_t n, int logx, double x0,

@@ -14,7 +14,7 @@ struct pred {
 	int order, kind;
 	int faint;	/* predicted but not matched: unlabelled */
 	int row;	/* label row, -1: no label */
-	double lx;	/* label centre, mm from the box's left */
+	double lx;	/* label centre, px from the box's left */
 };
 
 /* The label's text ("n=3 2.50 m", as railreport writes a spacing). */
@@ -24,7 +24,7 @@ int rail_plot_pred_cmp(const void *a, const void *b);
 /*
  * Place the labels of pr[0..n): their row and centre.  x0, x1: the x
  * range (world, log10 of the frequency when logx); wmm: the box's width;
- * ht: the labels' character height (mm); *len: the longest label (mm).
+ * ht: the labels' character height (px); *len: the longest label (px).
  * The number of rows used, or -1.
  */
 int rail_plot_place_labels(struct pred *pr, size_t n, int logx, double x0,

@@ -1,6 +1,6 @@
 /*
  * Where the labels of predicted lines go (lib/plot/plot_labels.c), without
- * PLplot: hand-reckoned cases, then the rule of plot_labels.c's comment
+ * drawing: hand-reckoned cases, then the rule of plot_labels.c's comment
  * checked on 3000 random panels.  A label is 1.2 ht across, written beside
  * its line at a gap of 0.25 ht (its centre 0.85 ht from the line), inside
  * the box; in its row it meets no other label and no labelled line (0.1 ht
