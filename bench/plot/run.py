@@ -1,15 +1,21 @@
 """railplot's campaign picture of 300 records: wall time, median of 5.
 
-    /usr/bin/python3 bench/plot/run.py [BUILD] [RECORDS] [RUNS]
+    /usr/bin/python3 bench/plot/run.py [BUILD] [RECORDS] [RUNS] [OTHER]
 
 Writes a stream of RECORDS psd blocks (2049 bins, 0-5 kHz, a resonance
 whose frequency follows the record's speed, chi-square scatter as Welch
 gives with 20 degrees of freedom, psd_lo/psd_hi) with their peaks, then
 times `railplot -o camp.png` and `-o camp.svg` on it (a median and 10-90 %
-band beyond five records), RUNS times each, and prints the median.
+band beyond five records), RUNS times each, and prints the median.  With
+OTHER (another railplot binary, e.g. one built from an older commit) the
+two are run in turn, so that a busy machine weighs on both alike.
 
-Before the one engine (PLplot, main 48d7ed8, this machine, 300 records):
-see the numbers recorded in bench/README.md."""
+Recorded on the 2-core shared machine, 300 records, 5 runs each, the two
+binaries in turn (PLplot's is main 48d7ed8, before the one engine):
+    PLplot  png 0.984 s  svg 0.992 s   (median)
+    engine  png 0.982 s  svg 0.883 s
+Most of the time is reading the 34 MB stream and the median (strtod,
+the sort of each bin's values), the same in both."""
 
 import os
 import statistics
@@ -27,6 +33,7 @@ rng = np.random.default_rng(7)
 nbin, fs = 2049, 10000.0
 f = np.arange(nbin) * fs / (2 * (nbin - 1))
 railplot = os.path.join(build, "tools", "railplot")
+other = sys.argv[4] if len(sys.argv) > 4 else None
 
 with tempfile.TemporaryDirectory() as d:
     path = os.path.join(d, "camp.txt")
@@ -45,13 +52,17 @@ with tempfile.TemporaryDirectory() as d:
                      % (name, v))
             fh.write("".join("%.9g\t%.9g\t%.9g\t%.9g\n" % (a, b, 0.6 * b, 1.8 * b)
                              for a, b in zip(f, p)))
+    exes = [("", railplot)] + ([(" (other)", other)] if other else [])
     for ext in ("png", "svg"):
         out = os.path.join(d, "camp." + ext)
-        times = []
+        times = {name: [] for name, _ in exes}
         for _ in range(runs):
-            t0 = time.perf_counter()
-            subprocess.run([railplot, "-o", out, path], check=True)
-            times.append(time.perf_counter() - t0)
-        print("railplot -o camp.%s, %d records: median %.3f s of %d "
-              "(min %.3f, max %.3f)" % (ext, nrec, statistics.median(times),
-                                        runs, min(times), max(times)))
+            for name, exe in exes:
+                t0 = time.perf_counter()
+                subprocess.run([exe, "-o", out, path], check=True)
+                times[name].append(time.perf_counter() - t0)
+        for name, _ in exes:
+            v = times[name]
+            print("railplot%s -o camp.%s, %d records: median %.3f s of %d "
+                  "(min %.3f, max %.3f)" % (name, ext, nrec, statistics.median(v),
+                                            runs, min(v), max(v)))
