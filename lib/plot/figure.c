@@ -21,7 +21,7 @@ fig_new(int width, int height)
 		return NULL;
 	m->width = width;
 	m->height = height;
-	m->font = 13;
+	m->font = 15;
 	m->nx = m->ny = 1;
 	return m;
 }

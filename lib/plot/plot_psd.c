@@ -650,7 +650,7 @@ rail_plot_psd_panel(struct pctx *c)
 	rail_plot_set_box(c, 0, &w.wmm, &w.hmm);
 	w.x0 = wx(logx, g.xlo);
 	w.x1 = wx(logx, g.xhi);
-	w.lht = chr_px(c, 0.75);
+	w.lht = chr_px(c, 0.8);
 	if ((w.nrow = rail_plot_place_labels(pr, npr, logx, w.x0, w.x1, w.wmm,
 	    w.lht, &w.rowh)) < 0)
 		goto out;

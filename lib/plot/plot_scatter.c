@@ -317,12 +317,12 @@ draw_slines(struct pctx *c, struct sline *ln, size_t nln,
 		if (!q->seen)
 			continue;
 		/* Its middle a label's width in from the right end. */
-		lw = fig_text_width(lab, chr_px(c, 0.75)) / c->p->w * dx;
+		lw = fig_text_width(lab, chr_px(c, 0.8)) / c->p->w * dx;
 		xl = g->xhi - 0.01 * dx - 0.5 * lw;
 		if (fig_add_label(c->m, c->p, xl, sline_at(q, xl), lab,
 		    rail_plot_rgb(COL_PRED)) < 0)
 			return -1;
-		fig_last_label(c->p)->size = chr_px(c, 0.75);
+		fig_last_label(c->p)->size = chr_px(c, 0.8);
 	}
 	return 0;
 }
@@ -516,7 +516,7 @@ rail_plot_scatter_panel(struct pctx *c)
 	    scatter_points(c, &g, 1, &nex, &nun, &paired) < 0)
 		goto out;
 	/* The labels now that every marker and line is in. */
-	fig_place_labels(c->p, chr_px(c, 0.75));
+	fig_place_labels(c->p, chr_px(c, 0.8));
 	for (i = 0; i < c->p->nlabel; i++) {
 		c->p->label[i].fixed = c->p->label[i].placed;
 		if (c->p->label[i].placed)

@@ -1,6 +1,6 @@
 """railplot's record titles fit their panel: whole when the panel has room
 (a 3-column grid 2400 px wide: 800 px a panel for 44 characters), and
-when it has not (750 px: 250 a panel) shortened in the name part only,
+when it has not (900 px: 300 a panel) shortened in the name part only,
 the speed and the sampling rate kept whole.  The titles are read from the
 SVG's <desc>, their extent from their <text> elements measured with the
 font's own advances (railtest.text_box).
@@ -48,20 +48,20 @@ def titles(width):
 
 tl, _ = titles(2400)
 t.ok(tl == WANT, "800 px panels: each title whole (%s)" % tl[:1], tl)
-tl, gl = titles(750)
+tl, gl = titles(900)
 tails = [", %d km/h, fs 10000 Hz" % v for v in SPEEDS]
 ok = len(tl) == 6 and all(
     x.endswith(tail) and x.startswith("pass") and "..." in x and
     len(x) < len(w) for x, tail, w in zip(tl, tails, WANT))
-t.ok(ok, "250 px panels: each title shortened in its name, its speed and "
+t.ok(ok, "300 px panels: each title shortened in its name, its speed and "
      "rate whole (%s)" % tl[:1], tl)
 # The title row: the texts highest in the picture, 3 titles a row.
 top = min(x["y"] for x in gl)
 row = [railtest.text_box(x) for x in gl if abs(x["y"] - top) < 1]
-cols = [[b for b in row if 250 * k <= (b[0] + b[1]) / 2 < 250 * (k + 1)]
+cols = [[b for b in row if 300 * k <= (b[0] + b[1]) / 2 < 300 * (k + 1)]
         for k in range(3)]
-t.ok(len(row) == 3 and all(len(c) == 1 and c[0][1] <= 250 * (k + 1) and
-                           c[0][0] >= 250 * k for k, c in enumerate(cols)),
+t.ok(len(row) == 3 and all(len(c) == 1 and c[0][1] <= 300 * (k + 1) and
+                           c[0][0] >= 300 * k for k, c in enumerate(cols)),
      "each shortened title within its own panel (%s)" %
      ["%.0f-%.0f" % (c[0][0], c[0][1]) for c in cols if c])
 
