@@ -19,6 +19,7 @@ lapacke_dep = dependency('lapacke')
 # The pictures: SVG written by librail, PNG and PDF by librsvg onto cairo.
 rsvg_dep = dependency('librsvg-2.0', version : '>= 2.46')
 cairo_dep = dependency('cairo')
+zlib_dep = dependency('zlib')
 threads_dep = dependency('threads')
 
 # One interpreter for every Python-based test: the first python3 that has

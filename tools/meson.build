@@ -42,7 +42,7 @@ endif
 tools_rail_dep = declare_dependency(link_with : rail_lib.get_static_lib(),
   include_directories : [lib_inc, config_inc],
   dependencies : [m_dep, sndfile_dep, fftw_dep, lapacke_dep, rsvg_dep,
-    cairo_dep, tools_hdf5_dep])
+    cairo_dep, zlib_dep, tools_hdf5_dep])
 
 # cli_model.c: the model's options, for the tools that use the model (it
 # brings LAPACK, which the others need not load).

@@ -158,14 +158,16 @@ draw_spans(FILE *f, const fig_panel *p)
 	}
 }
 
-static void
+static int
 draw_image(FILE *f, const fig_panel *p)
 {
 	const fig_image *im = p->image;
 	size_t i, j;
 
 	if (im == NULL)
-		return;
+		return 0;
+	if (im->nx * im->ny > FIG_IMAGE_CELLS)
+		return fig_svg_image_png(f, p);
 	for (j = 0; j < im->ny; j++) {
 		double y0 = fig_px_y(p, im->ye[j + 1]), y1 = fig_px_y(p,
 		    im->ye[j]);
@@ -187,6 +189,7 @@ draw_image(FILE *f, const fig_panel *p)
 			fputs("\"/>\n", f);
 		}
 	}
+	return 0;
 }
 
 static void
@@ -344,7 +347,8 @@ write_doc(const fig_model *m, FILE *f, int decl)
 		title = m->panel[0]->title;
 	if (decl)
 		fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", f);
-	fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
+	fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" "
+	    "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%d\" "
 	    "height=\"%d\" viewBox=\"0 0 %d %d\" role=\"img\" "
 	    "font-family=\"" FONT_FAMILY "\" aria-label=\"", m->width,
 	    m->height, m->width, m->height);
@@ -364,7 +368,8 @@ write_doc(const fig_model *m, FILE *f, int decl)
 		    "x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/>"
 		    "</clipPath>\n", i, p->left, p->top, p->w, p->h);
 		draw_spans(f, p);
-		draw_image(f, p);
+		if (draw_image(f, p) < 0)
+			return -1;
 		draw_grid(f, p);
 		fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", i);
 		draw_bands(f, p);

@@ -14,6 +14,7 @@
 #define fig_svg_colour rail_fig_svg_colour
 #define fig_svg_dash rail_fig_svg_dash
 #define fig_svg_mark rail_fig_svg_mark
+#define fig_svg_image_png rail_fig_svg_image_png
 #define fig_svg_text rail_fig_svg_text
 
 /* A <text> at (x, y) px, anchored start|middle|end, rotated rot degrees
@@ -27,6 +28,11 @@ const char *fig_svg_dash(enum fig_dash d);
 /* A marker's path data centred at (x, y), s px across. */
 void fig_svg_mark(FILE *f, enum fig_mark shape, double x, double y,
     double s);
+/* More cells than this in a waterfall: drawn as one PNG <image>
+ * (fig_image.c) rather than a <rect> each. */
+#define FIG_IMAGE_CELLS 20000
+/* The panel's image sampled at its box's pixels, a PNG in a data: URL. */
+int fig_svg_image_png(FILE *f, const fig_panel *p);
 /* The frame, ticks and their labels, axis titles, the panel's title,
  * its labels, legend and colour bar. */
 void fig_svg_axes(FILE *f, const fig_model *m, const fig_panel *p);

@@ -35,3 +35,6 @@ test('test_plot_threads', executable('test_plot_threads',
     'test_plot_threads.c', dependencies : [librail_dep, threads_dep],
     include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)
+test('plot_waterfall_image', python, args : files('plot_waterfall_image.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'], timeout : 120)
