@@ -84,18 +84,23 @@ linear_ticks(fig_axis *a, int target)
 }
 
 static void
-log_ticks(fig_axis *a)
+log_ticks(fig_axis *a, int target)
 {
 	double l0 = floor(log10(a->lo)), l1 = ceil(log10(a->hi)), e, t;
-	int few = log10(a->hi / a->lo) < 3, j;
+	double span = log10(a->hi / a->lo);
+	int few = span < 3, j, every, minor = span <= 6;
 
+	/* More decades than labels: a label every few decades. */
+	every = target > 0 && span > target ? (int)ceil(span / target) : 1;
 	for (e = l0; e <= l1 && a->nticks < FIG_MAX_TICKS; e++)
 		for (j = 1; j <= 9 && a->nticks < FIG_MAX_TICKS; j++) {
 			t = j * pow(10, e);
-			if (t < a->lo * (1 - 1e-9) || t > a->hi * (1 + 1e-9))
+			if (t < a->lo * (1 - 1e-9) || t > a->hi * (1 + 1e-9) ||
+			    (j > 1 && !minor))
 				continue;
 			a->tick[a->nticks] = t;
-			if (j == 1 || (few && (j == 2 || j == 5)))
+			if ((j == 1 && fmod(e - l0, every) == 0) ||
+			    (few && (j == 2 || j == 5)))
 				snprintf(a->tick_label[a->nticks],
 				    sizeof a->tick_label[0], "%.6g", t);
 			else
@@ -115,7 +120,7 @@ fig_axis_ticks(fig_axis *a, int target)
 	if (!(a->hi > a->lo) || !isfinite(a->lo) || !isfinite(a->hi))
 		return;
 	if (a->log && a->lo > 0)
-		log_ticks(a);
+		log_ticks(a, target);
 	else
 		linear_ticks(a, target);
 }

@@ -57,12 +57,20 @@ titles(FILE *f, const fig_model *m, const fig_panel *p)
 
 	for (i = 0; i < p->y.nticks; i++)
 		yw = fmax(yw, fig_text_width(p->y.tick_label[i], fs));
-	if (p->x.title != NULL)
+	/* The axis titles shortened in their middle to their axis's length
+	 * (and a little more). */
+	if (p->x.title != NULL) {
+		snprintf(t, sizeof t, "%s", p->x.title);
+		fig_fit_text(t, sizeof t, p->w + 2 * fs, 1.1 * fs);
 		fig_svg_text(f, p->left + p->w / 2, p->top + p->h + 2.85 * fs,
-		    1.1 * fs, "middle", 0, BLACK, p->x.title);
-	if (p->y.title != NULL)
+		    1.1 * fs, "middle", 0, BLACK, t);
+	}
+	if (p->y.title != NULL) {
+		snprintf(t, sizeof t, "%s", p->y.title);
+		fig_fit_text(t, sizeof t, p->h + 2 * fs, 1.1 * fs);
 		fig_svg_text(f, p->left - yw - 1.1 * fs, p->top + p->h / 2,
-		    1.1 * fs, "middle", 90, BLACK, p->y.title);
+		    1.1 * fs, "middle", 90, BLACK, t);
+	}
 	if (p->title != NULL) {
 		snprintf(t, sizeof t, "%s", p->title);
 		fig_fit_text(t, sizeof t, fig_title_room(m, p), 1.15 * fs);

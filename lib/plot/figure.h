@@ -298,7 +298,8 @@ int fig_set_image(fig_model *m, fig_panel *p, double *v, double *xe,
 double fig_text_width(const char *s, double size);
 /* Round ticks of a: linear, a step of 1, 2 or 5 x 10^k giving about
  * target ticks; logarithmic, one per decade (with 2 and 5 when fewer than
- * three decades show); labels in %g of the value. */
+ * three decades show; a label every few decades when more than target
+ * show, and no minor ticks beyond six); labels in %g of the value. */
 void fig_axis_ticks(fig_axis *a, int target);
 /* The step of about n ticks over [lo, hi] (1, 2 or 5 x 10^k). */
 double fig_tick_step(double lo, double hi, int n);

@@ -78,6 +78,18 @@ ticks(void)
 		labelled += a.tick_label[i][0] != '\0';
 	CHECK(labelled == 7 && has_tick(&a, 1e6, "1e+06"),
 	    "log 1-1e6: 7 labelled ticks (%zu)", labelled);
+	/* Twelve decades in 4 labels: every third (1e-12, 1e-9, 1e-6,
+	 * 1e-3, 1) labelled, no minor ticks: 13 ticks. */
+	memset(&a, 0, sizeof a);
+	a.lo = 1e-12;
+	a.hi = 1;
+	a.log = 1;
+	fig_axis_ticks(&a, 4);
+	for (i = 0, labelled = 0; i < a.nticks; i++)
+		labelled += a.tick_label[i][0] != '\0';
+	CHECK(labelled == 5 && a.nticks == 13 && has_tick(&a, 1e-9, "1e-09") &&
+	    has_tick(&a, 1e-10, ""), "log 1e-12-1 in 4: every third decade "
+	    "labelled (%zu of %zu)", labelled, a.nticks);
 	/* A huge range is capped. */
 	memset(&a, 0, sizeof a);
 	a.lo = 0;
