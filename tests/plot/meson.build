@@ -34,6 +34,8 @@ test('test_figure', executable('test_figure', 'test_figure.c',
 test('test_plot_threads', executable('test_plot_threads',
     'test_plot_threads.c', dependencies : [librail_dep, threads_dep],
     include_directories : include_directories('..')),
+  env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
+    + meson.current_source_dir() / 'lsan.supp'],
   protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)
 test('plot_waterfall_image', python, args : files('plot_waterfall_image.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
