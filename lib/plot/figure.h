@@ -26,13 +26,14 @@
  *	fig_add_marker(p, 512, -31, FIG_TRI_DOWN, FIG_PEAK_RGB, "512 Hz");
  *	fig_add_label(p, 512, -31, "512 Hz");
  *	fig_layout(m);		  boxes, ticks, label places, legend cut
+ *				  (fig_panel_box first, to reckon in px)
  *	fig_svg_write(m, stdout) / fig_svg_string(m, &len) / fig_raster(...)
  *	fig_free(m);
  *
  * A PSD of records, a speed scatter, a waterfall and a campaign's median
- * are such models; fig_from_records (plot_build.c, the panels' table)
- * builds them from railplot's records and options, so that railplot and
- * railreport ask for exactly the same figure.  Text widths are estimated
+ * are such models; rail_plot_model (plot_model.h, the panels' table in
+ * plot.c) builds them from railplot's records and options, so that
+ * railplot and railreport can ask for exactly the same figure.  Text widths are estimated
  * glyph by glyph (fig_text_width): a CJK glyph as about two Latin ones.
  *
  * The SVG is the one drawing (fig_svg.c): real <text> elements, with
