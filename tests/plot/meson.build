@@ -40,3 +40,8 @@ test('test_plot_threads', executable('test_plot_threads',
 test('plot_waterfall_image', python, args : files('plot_waterfall_image.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'], timeout : 120)
+test('test_plot_model', executable('test_plot_model', 'test_plot_model.c',
+    dependencies : librail_dep, include_directories : include_directories('..')),
+  env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
+    + meson.current_source_dir() / 'lsan.supp'],
+  protocol : 'tap', suite : ['unit', 'plot'])
