@@ -1,0 +1,341 @@
+/*
+ * The figure model's layout (figure.h), pure: text widths, round ticks,
+ * world to px, the legend and its "+N more", titles shortened in their
+ * middle, and the boxes of the panels in their grid.  Label placement is
+ * in fig_labels.c.
+ */
+#include "figure.h"
+#include "rail.h"
+#include "utf8.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+double
+fig_text_width(const char *s, double size)
+{
+	const char *narrow = " .,:;'|!ijlI/()[]ft";
+	double em = 0;
+	size_t k;
+
+	while (s != NULL && *s != '\0') {
+		unsigned long c = rail_utf8_cp(s, &k);
+		int cols = rail_cp_columns(c);
+
+		if (cols == 2)
+			em += 1.1;
+		else if (cols == 0)
+			;
+		else if (c < 0x80 && strchr(narrow, (int)c) != NULL)
+			em += 0.33;
+		else if (c < 0x80 && strchr("mwMW@%", (int)c) != NULL)
+			em += 0.9;
+		else if (c >= 'A' && c <= 'Z')
+			em += 0.72;
+		else
+			em += 0.62;
+		s += k > 0 ? k : 1;
+	}
+	return em * size;
+}
+
+double
+fig_tick_step(double lo, double hi, int n)
+{
+	double raw, mag, f;
+
+	if (!(hi > lo) || n < 1)
+		return 1;
+	raw = (hi - lo) / n;
+	mag = pow(10, floor(log10(raw)));
+	f = raw / mag;
+	return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * mag;
+}
+
+/* A tick's label: %g of the value, rounded to the step (no -0, no
+ * 1e-17 for 0). */
+static void
+tick_text(char *buf, size_t size, double v, double step)
+{
+	if (fabs(v) < 1e-9 * step)
+		v = 0;
+	snprintf(buf, size, "%.6g", v);
+}
+
+static void
+linear_ticks(fig_axis *a, int target)
+{
+	double step = fig_tick_step(a->lo, a->hi, target), t;
+	long k, k0;
+
+	while ((a->hi - a->lo) / step > FIG_MAX_TICKS - 1)
+		step *= 2;
+	k0 = (long)ceil(a->lo / step - 1e-9);
+	for (k = k0; a->nticks < FIG_MAX_TICKS; k++) {
+		t = (double)k * step;
+		if (t > a->hi + 1e-9 * step)
+			break;
+		a->tick[a->nticks] = t;
+		tick_text(a->tick_label[a->nticks], sizeof a->tick_label[0], t,
+		    step);
+		a->nticks++;
+	}
+}
+
+static void
+log_ticks(fig_axis *a, int target)
+{
+	double l0 = floor(log10(a->lo)), l1 = ceil(log10(a->hi)), e, t;
+	double span = log10(a->hi / a->lo);
+	int few = span < 3, j, every, minor = span <= 6;
+
+	/* More decades than labels: a label every few decades. */
+	every = target > 0 && span > target ? (int)ceil(span / target) : 1;
+	for (e = l0; e <= l1 && a->nticks < FIG_MAX_TICKS; e++)
+		for (j = 1; j <= 9 && a->nticks < FIG_MAX_TICKS; j++) {
+			t = j * pow(10, e);
+			if (t < a->lo * (1 - 1e-9) || t > a->hi * (1 + 1e-9) ||
+			    (j > 1 && !minor))
+				continue;
+			a->tick[a->nticks] = t;
+			if ((j == 1 && fmod(e - l0, every) == 0) ||
+			    (few && (j == 2 || j == 5)))
+				snprintf(a->tick_label[a->nticks],
+				    sizeof a->tick_label[0], "%.6g", t);
+			else
+				a->tick_label[a->nticks][0] = '\0';
+			a->nticks++;
+		}
+	a->minor = 1;
+}
+
+void
+fig_axis_ticks(fig_axis *a, int target)
+{
+	if (a->fixed)
+		return;
+	a->nticks = 0;
+	a->minor = 0;
+	if (!(a->hi > a->lo) || !isfinite(a->lo) || !isfinite(a->hi))
+		return;
+	if (a->log && a->lo > 0)
+		log_ticks(a, target);
+	else
+		linear_ticks(a, target);
+}
+
+/* The axis coordinate of v: log10 on a log axis. */
+static double
+axis_u(const fig_axis *a, double v)
+{
+	if (!a->log)
+		return v;
+	return v > 0 ? log10(v) : NAN;
+}
+
+double
+fig_px_x(const fig_panel *p, double x)
+{
+	double u0 = axis_u(&p->x, p->x.lo), u1 = axis_u(&p->x, p->x.hi);
+
+	return p->left + (axis_u(&p->x, x) - u0) / (u1 - u0) * p->w;
+}
+
+double
+fig_px_y(const fig_panel *p, double y)
+{
+	double u0 = axis_u(&p->y, p->y.lo), u1 = axis_u(&p->y, p->y.hi);
+
+	return p->top + p->h - (axis_u(&p->y, y) - u0) / (u1 - u0) * p->h;
+}
+
+/* The font px of panel p. */
+static double
+pfont(const fig_model *m, const fig_panel *p)
+{
+	return p->font > 0 ? p->font : m->font;
+}
+
+#define LEG_SCALE 0.85	/* the legend's text, of the panel's font */
+#define LEG_MAXC 40	/* code points of a legend text at most */
+
+/* The widest legend text at font px, the texts shortened to maxc code
+ * points (start and end kept). */
+static double
+legend_texts(fig_panel *p, size_t maxc, double font)
+{
+	size_t i, n = p->nentry > FIG_LEGEND_MAX ? FIG_LEGEND_MAX : p->nentry;
+	double w = 0;
+
+	for (i = 0; i < n; i++) {
+		rail_utf8_abbrev(p->legend_text[i], sizeof p->legend_text[i],
+		    p->entry[i].text, maxc, "~");
+		w = fmax(w, fig_text_width(p->legend_text[i], font));
+	}
+	return w;
+}
+
+double
+fig_legend_width(const fig_model *m, fig_panel *p)
+{
+	double font = LEG_SCALE * pfont(m, p), cap, w;
+	size_t maxc = LEG_MAXC;
+
+	if (p->legend_off || p->nentry == 0)
+		return 0;
+	cap = 0.4 * (double)m->width / (double)m->nx - 1.5 * font -
+	    p->right_extra;
+	w = legend_texts(p, maxc, font);
+	while (w + 4.4 * font > cap && maxc > 8)
+		w = legend_texts(p, --maxc, font);
+	if (p->nentry > 1) {
+		/* A "+N more" the box's height may call for. */
+		char more[32];
+
+		snprintf(more, sizeof more, "+%zu more", p->nentry);
+		w = fmax(w, fig_text_width(more, font));
+	}
+	/* The gap, the swatch, the text and a margin (fig_legend_build). */
+	return w + 4.4 * font;
+}
+
+void
+fig_legend_build(fig_panel *p, double font)
+{
+	size_t i, n = p->nentry, show = n, fit;
+	double rowh = 1.5 * font, w = 0;
+
+	p->nlegend = p->legend_more = 0;
+	if (p->legend_off || n == 0)
+		return;
+	/* As many rows as the box's height holds, at most FIG_LEGEND_MAX. */
+	fit = (size_t)fmax(1, floor((p->h - 0.5 * font) / rowh));
+	if (fit > FIG_LEGEND_MAX)
+		fit = FIG_LEGEND_MAX;
+	if (n > fit) {
+		show = fit - 1;
+		p->legend_more = n - show;
+	}
+	for (i = 0; i < show; i++) {
+		p->legend[i] = p->entry[i];
+		if (p->legend_text[i][0] == '\0')
+			snprintf(p->legend_text[i], sizeof p->legend_text[i],
+			    "%s", p->entry[i].text);
+		p->legend[i].text = p->legend_text[i];
+		w = fmax(w, fig_text_width(p->legend_text[i], font));
+	}
+	p->nlegend = show;
+	if (p->legend_more > 0) {
+		snprintf(p->legend_text[show], sizeof p->legend_text[show],
+		    "+%zu more", p->legend_more);
+		w = fmax(w, fig_text_width(p->legend_text[show], font));
+	}
+	/* Right of the box, outside it: a swatch of 2.2 em, the text. */
+	p->lx0 = p->left + p->w + 0.8 * font;
+	p->lx1 = p->lx0 + w + 3.2 * font;
+	p->ly0 = p->top;
+	p->ly1 = p->ly0 + (double)(show + (p->legend_more > 0)) * rowh +
+	    0.5 * font;
+}
+
+int
+fig_fit_text(char *t, size_t size, double w, double font)
+{
+	char o[1024];
+	size_t m;
+
+	if (fig_text_width(t, font) <= w)
+		return 0;
+	for (m = rail_utf8_len(t); m-- > 4;) {
+		rail_utf8_abbrev(o, sizeof o, t, m, "...");
+		if (fig_text_width(o, font) <= w) {
+			snprintf(t, size, "%s", o);
+			return 1;
+		}
+	}
+	rail_utf8_abbrev(o, sizeof o, t, 4, "...");
+	snprintf(t, size, "%s", o);
+	return 1;
+}
+
+/* The widest tick label of a. */
+static double
+ticks_width(const fig_axis *a, double font)
+{
+	double w = 0;
+	size_t i;
+
+	for (i = 0; i < a->nticks; i++)
+		w = fmax(w, fig_text_width(a->tick_label[i], font));
+	return w;
+}
+
+double
+fig_title_room(const fig_model *m, const fig_panel *p)
+{
+	double cw = (double)m->width / (double)m->nx;
+	size_t i;
+	double x0, cx = p->left + p->w / 2;
+
+	for (i = 0; i < m->npanel && m->panel[i] != p; i++)
+		;
+	x0 = (double)(i % m->nx) * cw;
+	return 2 * fmin(cx - x0, x0 + cw - cx) - 8;
+}
+
+void
+fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra)
+{
+	double cw = (double)m->width / (double)m->nx;
+	double ch = (double)m->height / (double)m->ny;
+	double cx = (double)(i % m->nx) * cw, cy = (double)(i / m->nx) * ch;
+	double f = pfont(m, p), left, right, top, bottom;
+
+	/* The tick labels' width is that of the labels of the range. */
+	fig_axis_ticks(&p->y, ch < 350 ? 4 : 6);
+	fig_axis_ticks(&p->x, cw < 500 ? 5 : 8);
+	if (p->image != NULL)
+		fig_axis_ticks(&p->image->bar, ch < 350 ? 4 : 6);
+	left = ticks_width(&p->y, f) + 0.8 * f + (p->y.title ? 1.8 * f : 0) +
+	    8;
+	top = p->title != NULL ? 2.6 * f : f;
+	bottom = 1.9 * f + (p->x.title ? 1.6 * f : 0) + 6;
+	right = 0.9 * f + fig_text_width(
+	    p->x.nticks ? p->x.tick_label[p->x.nticks - 1] : "", f) / 2;
+	if (p->image != NULL)
+		right = fmax(right, 1.5 * f + 14 + ticks_width(&p->image->bar,
+		    f) + (p->image->bar_title ? 1.8 * f : 0));
+	if (extra > 0)
+		right = fmin(fmax(right, extra + 4), 0.45 * cw);
+	p->left = cx + left;
+	p->top = cy + top;
+	p->w = fmax(cw - left - right, 10);
+	p->h = fmax(ch - top - bottom, 10);
+	p->boxed = 1;
+}
+
+int
+fig_layout(fig_model *m)
+{
+	size_t i;
+
+	if (m->failed)
+		return rail_fail("out of memory");
+	for (i = 0; i < m->npanel; i++) {
+		fig_panel *p = m->panel[i];
+		int nx = m->width / (int)m->nx < 500 ? 5 : 8;
+		int ny = m->height / (int)m->ny < 350 ? 4 : 6;
+
+		if (p->image != NULL)
+			fig_axis_ticks(&p->image->bar, ny);
+		if (!p->boxed)
+			fig_panel_box(m, i, p, fig_legend_width(m, p) +
+			    p->right_extra);
+		fig_axis_ticks(&p->x, nx);
+		fig_axis_ticks(&p->y, ny);
+		fig_legend_build(p, LEG_SCALE * pfont(m, p));
+		fig_place_labels(p, LEG_SCALE * pfont(m, p));
+	}
+	return 0;
+}
