@@ -66,3 +66,8 @@ test('report_same_recording', python,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
   depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
     tools['railmatch'], tools['railfit'], tools['railsynth']])
+test('report_same_figure', python, args : files('report_same_figure.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 300, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railfit'],
+    tools['railplot']])
