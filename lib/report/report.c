@@ -973,55 +973,73 @@ text_wavelengths(FILE *out, const rail_block *s)
 		fputc('\n', out);
 }
 
-/* The other fit of an ambiguous one (railfit's alt_NAME). */
-static void
-text_fit_alt(FILE *out, const rail_block *fit, const char *name)
+int
+rail_report_fit_alt(const rail_block *fit, const char *name, char *buf,
+    size_t size)
 {
-	char key[160], nm[128], line[512];
+	char key[160], nm[128];
 	double v, lo, hi;
 
 	snprintf(key, sizeof key, "alt_%s", name);
 	if (isnan(v = rail_report_meta(fit, key)))
-		return;
+		return 0;
 	snprintf(key, sizeof key, "alt_%s_lo", name);
 	lo = rail_report_meta(fit, key);
 	snprintf(key, sizeof key, "alt_%s_hi", name);
 	hi = rail_report_meta(fit, key);
 	rail_report_put_escaped(nm, sizeof nm, 0, name, 0);
-	snprintf(line, sizeof line, "    or %s = %.4g (95 %%: %.4g to %.4g): "
-	    "the peaks cannot tell which", nm, v, lo, hi);
-	put_wrapped(out, line, 6);
+	snprintf(buf, size, "or %s = %.4g (95 %%: %.4g to %.4g): the peaks "
+	    "cannot tell which", nm, v, lo, hi);
+	return 1;
 }
 
-/* What a fitted value assumes: the three held parameters that move it
- * most (railfit's assumes_NAME), and by how much for 1 % more. */
-static void
-text_fit_assumes(FILE *out, const rail_block *fit, const char *name)
+int
+rail_report_fit_assumes(const rail_block *fit, const char *name, size_t k,
+    char *buf, size_t size)
 {
-	char key[160], held[64], hn[128], nm[128], line[512];
+	char key[160], held[64], hn[128], nm[128];
 	const char *p;
 	size_t n, len;
+	double e, v;
 
 	snprintf(key, sizeof key, "assumes_%s", name);
-	if ((p = rail_block_get(fit, key)) == NULL || strcmp(p, "none") == 0)
-		return;
+	if (k >= 3 || (p = rail_block_get(fit, key)) == NULL ||
+	    strcmp(p, "none") == 0)
+		return 0;
+	for (n = 0; *p != '\0' && n < k; n++)
+		p += strcspn(p, ",") + (p[strcspn(p, ",")] == ',');
+	if (*p == '\0')
+		return 0;
+	len = strcspn(p, ",");
+	snprintf(held, sizeof held, "%.*s", (int)len, p);
+	rail_report_put_escaped(hn, sizeof hn, 0, held, 0);
 	rail_report_put_escaped(nm, sizeof nm, 0, name, 0);
-	for (n = 0; *p != '\0' && n < 3; n++, p += len + (p[len] == ',')) {
-		double e, v;
+	snprintf(key, sizeof key, "sens_%s_%s", name, held);
+	e = rail_report_meta(fit, key);
+	snprintf(key, sizeof key, "param_%s", held);
+	v = rail_report_meta(fit, key);
+	/* Per percent: the elasticity is the fit's slope, and a large one
+	 * is far from proportional over 20 %. */
+	snprintf(buf, size, "assumes %s = %.4g: 1 %% more %s moves %s by "
+	    "%+.2g %%", hn, v, hn, nm, 100 * (pow(1.01, e) - 1));
+	return 1;
+}
 
-		len = strcspn(p, ",");
-		snprintf(held, sizeof held, "%.*s", (int)len, p);
-		rail_report_put_escaped(hn, sizeof hn, 0, held, 0);
-		snprintf(key, sizeof key, "sens_%s_%s", name, held);
-		e = rail_report_meta(fit, key);
-		snprintf(key, sizeof key, "param_%s", held);
-		v = rail_report_meta(fit, key);
-		/* Per percent: the elasticity is the fit's slope, and a
-		 * large one is far from proportional over 20 %. */
-		snprintf(line, sizeof line, "    assumes %s = %.4g: 1 %% more "
-		    "%s moves %s by %+.2g %%", hn, v, hn, nm,
-		    100 * (pow(1.01, e) - 1));
-		put_wrapped(out, line, 6);
+/* A fit's lines under a parameter: its other fit, what it assumes. */
+static void
+text_fit_notes(FILE *out, const rail_block *fit, const char *name)
+{
+	char line[512], ind[520];
+	size_t k;
+
+	if (rail_report_fit_alt(fit, name, line, sizeof line)) {
+		snprintf(ind, sizeof ind, "    %s", line);
+		put_wrapped(out, ind, 6);
+	}
+	for (k = 0; rail_report_fit_assumes(fit, name, k, line, sizeof line);
+	    k++) {
+		snprintf(ind, sizeof ind, "    %s", line);
+		put_wrapped(out, ind, 6);
 	}
 }
 
@@ -1052,8 +1070,7 @@ text_fit(FILE *out, const rail_block *fit)
 		    "%.4g%s%s)%s%s", nm, v / k, sp, u, lo / k, hi / k, sp, u,
 		    st ? ", " : "", st ? st : "");
 		put_wrapped(out, line, 4);
-		text_fit_alt(out, fit, name);
-		text_fit_assumes(out, fit, name);
+		text_fit_notes(out, fit, name);
 	}
 }
 

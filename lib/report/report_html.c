@@ -32,6 +32,7 @@ static const char style[] =
     "text-align:right}\n"
     "th{background:#f3f3f3}td.t,th.t{text-align:left}\n"
     "tr.un td{color:#b03000}\n"
+    "tr.alt td,tr.assumes td{color:#555;padding-left:2em}\n"
     "section.record{margin-top:1.4em}\n"
     "svg{display:block;margin:.5em 0;max-width:100%;height:auto}\n"
     "svg .bg{fill:#fff}svg .grid{stroke:#e6e6e6}\n"
@@ -1144,6 +1145,28 @@ wavelength_table(FILE *f, const rail_block *s)
 		fputs("</tbody></table>\n", f);
 }
 
+/* Under a parameter's row, the lines the text report prints under it:
+ * its other fit when ambiguous, the held parameters it depends on most. */
+static void
+fit_notes(FILE *f, const rail_block *fit, const char *name)
+{
+	char line[512];
+	size_t k;
+
+	if (rail_report_fit_alt(fit, name, line, sizeof line)) {
+		fputs("<tr class=\"alt\"><td class=\"t\" colspan=\"6\">", f);
+		esc(f, line);
+		fputs("</td></tr>\n", f);
+	}
+	for (k = 0; rail_report_fit_assumes(fit, name, k, line, sizeof line);
+	    k++) {
+		fputs("<tr class=\"assumes\"><td class=\"t\" colspan=\"6\">",
+		    f);
+		esc(f, line);
+		fputs("</td></tr>\n", f);
+	}
+}
+
 /* railfit's fit: the parameters with their intervals, the residuals. */
 static void
 fit_table(FILE *f, const rail_block *fit)
@@ -1180,6 +1203,7 @@ fit_table(FILE *f, const rail_block *fit)
 		fputs("<td class=\"t\">", f);
 		esc(f, st != NULL ? st : "-");
 		fputs("</td></tr>\n", f);
+		fit_notes(f, fit, name);
 	}
 	fputs("</tbody></table>\n", f);
 }

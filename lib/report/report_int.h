@@ -115,6 +115,17 @@ int rail_report_int(double v);
  * order, through *name (NULL when no more); i from 0. */
 const char *rail_report_fit_param(const rail_block *fit, size_t *i);
 
+/* The other fit of an ambiguous parameter (railfit's alt_NAME): "or s =
+ * ... (95 %: ... to ...): the peaks cannot tell which" in buf; 0 when
+ * there is none.  What it assumes (assumes_NAME, sens_NAME_HELD): line k
+ * (from 0, at most 3) "assumes rhoA = 60: 1 % more rhoA moves s by +22 %";
+ * 0 when no more.  As the text report prints them (names escaped as
+ * there); the HTML report shows the same lines. */
+int rail_report_fit_alt(const rail_block *fit, const char *name, char *buf,
+    size_t size);
+int rail_report_fit_assumes(const rail_block *fit, const char *name, size_t k,
+    char *buf, size_t size);
+
 /* Fit parameter name's value, its 95 % interval and status (NULL: none). */
 void rail_report_fit_entry(const rail_block *fit, const char *name, double *v,
     double *lo, double *hi, const char **status);

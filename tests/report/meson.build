@@ -71,3 +71,7 @@ test('report_same_figure', python, args : files('report_same_figure.py'),
   timeout : 300, depends : [tools['railreport'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railfit'],
     tools['railplot']])
+test('report_fit_notes', python, args : files('report_fit_notes.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 180, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth']])
