@@ -48,6 +48,7 @@ static const char style[] =
     "svg .faint{stroke:#bbb;stroke-dasharray:2 3;fill:none}\n"
     "svg .wl{stroke:#2ca02c;stroke-dasharray:8 3 2 3;fill:none}\n"
     "svg .peak{fill:#cc0066;stroke:none}\n"
+    "svg .wlpk{fill:#2ca02c;stroke:none}\n"
     "svg .unexp{fill:none;stroke:#e05000;stroke-width:2}\n"
     "svg .unexpl{stroke:#e05000;stroke-dasharray:2 3;fill:none}\n"
     "svg .c0{fill:none;stroke:#1f77b4}svg .c1{fill:none;stroke:#ff7f0e}\n"
@@ -280,10 +281,40 @@ pred_text(char *buf, size_t size, int kind, int order, double spacing)
 }
 
 
+/* What a peak's marker says: explained by a prediction, on a fixed
+ * wavelength of the campaign (its summary's kind 2 rows, as the record's
+ * table and the text say), or neither. */
+enum { PK_EXPLAINED, PK_WL, PK_UNEXP };
+static const char *const peak_cls[] = { "peak", "wlpk", "unexp" };
+
+/* Peak k of record q's matches: its kind, and in why the words its
+ * marker's tip ends with ("", ", fixed wavelength 0.0300 m",
+ * ", unexplained"). */
+static int
+peak_kind(const rail_report *r, const struct rrec *q, size_t k, char *why,
+    size_t size)
+{
+	char buf[512];
+	int on;
+
+	*why = '\0';
+	if (rail_report_explained(q->matches, k))
+		return PK_EXPLAINED;
+	rail_report_record_explanation(r, q, k, buf, sizeof buf, &on);
+	if (on) {
+		/* "fixed wavelength 0.0300 m, in 6 of 6 records...": its
+		 * first words. */
+		snprintf(why, size, ", %.*s", (int)strcspn(buf, ","), buf);
+		return PK_WL;
+	}
+	snprintf(why, size, ", unexplained");
+	return PK_UNEXP;
+}
+
 /* One record's PSD: band, confidence band, curve, predictions, peaks.
  * -1 (out of memory) with a message. */
 static int
-record_svg(FILE *f, const struct rrec *q)
+record_svg(FILE *f, const rail_report *r, const struct rrec *q)
 {
 	const rail_block *p = q->psd;
 	const double *fr = rail_report_col(p, "freq_hz"),
@@ -297,7 +328,7 @@ record_svg(FILE *f, const struct rrec *q)
 	struct plab *pl = NULL;
 	svg_chart c;
 	char lab[128];
-	int leg = 0, nl = 0, rc = -1, *seen = NULL;
+	int leg = 0, nl = 0, rc = -1, *seen = NULL, any_wl = 0;
 
 	if (fr == NULL || ps == NULL)
 		return 0;
@@ -361,7 +392,8 @@ record_svg(FILE *f, const struct rrec *q)
 			rail_svg_legend(&c, leg++ + 4, "line", "faint",
 			    "predicted, no peak");
 	}
-	/* Peaks: magenta when explained, orange crosses when not. */
+	/* Peaks: magenta when explained, green on a fixed wavelength of the
+	 * campaign, orange crosses when neither. */
 	if (q->matches != NULL) {
 		const rail_block *m = q->matches;
 		size_t k, nm = rail_block_nrows(m);
@@ -369,15 +401,16 @@ record_svg(FILE *f, const struct rrec *q)
 		for (k = 0; k < nm; k++) {
 			double fk = rail_report_val(m, "freq_hz", k);
 			double lv = rail_report_val(m, "level_db", k);
-			int ex = rail_report_explained(m, k);
-			char tip[160];
+			char tip[160], why[48];
+			int kind = peak_kind(r, q, k, why, sizeof why);
 
 			if (!isfinite(lv) && q->peaks != NULL)
 				lv = rail_report_val(q->peaks, "level_db", k);
 			snprintf(tip, sizeof tip, "peak %.1f Hz, %.1f dB%s",
-			    fk, lv, ex ? "" : ", unexplained");
-			rail_svg_marker(&c, fk, lv, ex ? "tri" : "cross",
-			    ex ? "peak" : "unexp", tip);
+			    fk, lv, why);
+			any_wl |= kind == PK_WL;
+			rail_svg_marker(&c, fk, lv, kind == PK_UNEXP ? "cross" :
+			    "tri", peak_cls[kind], tip);
 		}
 	}
 	rail_svg_legend(&c, 0, "line", "psd", "PSD");
@@ -391,6 +424,9 @@ record_svg(FILE *f, const struct rrec *q)
 	}
 	rail_svg_legend(&c, 2, "tri", "peak", "peak, explained");
 	rail_svg_legend(&c, 3, "cross", "unexp", "peak, unexplained");
+	if (any_wl)
+		rail_svg_legend(&c, 4 + leg++, "tri", "wlpk",
+		    "peak, fixed wavelength");
 	snprintf(lab, sizeof lab, "band %g-%g Hz", blo, bhi);
 	rail_svg_legend(&c, 4 + leg, "band", "band", lab);
 	rail_svg_end(&c);
@@ -738,16 +774,43 @@ next_point(const rail_report *r, struct point *p)
 	return 0;
 }
 
+/* The speed picture's legend: its entries (predicted, then those of the
+ * lines and peaks drawn), counted before the labels are placed so that
+ * no label goes over it. */
+static size_t
+speed_legend_rows(const rail_report *r)
+{
+	const rail_block *s = r->summary;
+	size_t k, rows = 1;
+	int has[3] = { 0, 0, 0 }, faint = 0, wl = 0;
+	struct point pt;
+	char why[48];
+
+	for (k = 0; k < rail_block_nrows(s); k++) {
+		int kind = rail_report_int(rail_report_val(s, "kind", k));
+
+		wl |= kind == 2 && rail_report_val(s, "wavelength_mean_m", k) >
+		    0;
+		faint |= (kind == RAIL_PRED_INTERFERENCE ||
+		    kind == RAIL_PRED_PINNED_PINNED) &&
+		    !(rail_report_val(s, "n_observed", k) > 0);
+	}
+	for (memset(&pt, 0, sizeof pt); next_point(r, &pt); )
+		has[peak_kind(r, &r->r[pt.i], pt.k, why, sizeof why)] = 1;
+	return rows + (size_t)(faint + wl + has[0] + has[1] + has[2]);
+}
+
 static int
 speed_svg(FILE *f, const rail_report *r)
 {
 	const rail_block *s = r->summary;
 	double v0 = INFINITY, v1 = -INFINITY, f0 = INFINITY, f1 = -INFINITY;
-	double *xs = NULL, *ys = NULL, lastlab = -1e9, tmp, y0, y1;
+	double *xs = NULL, *ys = NULL, lastlab = -1e9, tmp, y0, y1, legtop;
 	size_t i, k, ns = rail_block_nrows(s), npts = 0;
 	svg_chart c;
 	struct point pt;
 	int any_un = 0, any_ex = 0, any_faint = 0, any_wl = 0, leg = 0;
+	int any_wlpk = 0;
 	int rc = -1;
 
 	for (memset(&pt, 0, sizeof pt); next_point(r, &pt); npts++) {
@@ -789,8 +852,12 @@ speed_svg(FILE *f, const rail_report *r)
 		goto out;
 	rail_svg_begin(&c, f, PIC_W, PIC_H, LEG_W,
 	    "Peak frequency against speed");
-	/* The lines' labels at their right ends; the legend under them. */
+	/* The lines' labels at their right ends; the legend under them,
+	 * its top (the first entry's sample 5 px over its text's middle)
+	 * where the labels stop. */
 	c.leg_bottom = 1;
+	legtop = c.top + c.h - 8 - 18 * ((double)speed_legend_rows(r) - 1) -
+	    7;
 	rail_svg_axes(&c, v0, v1, y0, y1, "Speed (km/h)", "Frequency (Hz)",
 	    "Peak frequency against speed");
 	/* Each prediction of the summary as a line through the speeds of
@@ -878,24 +945,27 @@ speed_svg(FILE *f, const rail_report *r)
 		fprintf(f, "<g><title>predicted: %.1f Hz, %s</title>", ph, lab);
 		rail_svg_curve(&c, xs, ys, n, seen ? "pred" : "faint");
 		fputs("</g>\n", f);
-		if (n > 0 && seen && fabs(rail_svg_y(&c,
-		    ys[n - 1]) - lastlab) >= 13) {
-			lastlab = rail_svg_y(&c, ys[n - 1]);
+		/* Its baseline 4 px under the line's end, its glyphs 9 px
+		 * over that: above the legend, or lifted to just above it. */
+		if (n > 0 && seen && (tmp = fmin(rail_svg_y(&c, ys[n - 1]),
+		    legtop - 6)) >= c.top && fabs(tmp - lastlab) >= 13) {
+			lastlab = tmp;
 			rail_svg_text(&c, c.left + c.w + 6, lastlab + 4, 0,
 			    "start",
 			    "plab", lab);
 		}
 	}
 	for (memset(&pt, 0, sizeof pt); next_point(r, &pt); ) {
-		int ex = rail_report_explained(r->r[pt.i].matches, pt.k);
-		char tip[256];
+		char tip[256], why[48];
+		int kind = peak_kind(r, &r->r[pt.i], pt.k, why, sizeof why);
 
 		snprintf(tip, sizeof tip, "%s: %.1f Hz at %.1f km/h%s",
-		    r->r[pt.i].name, pt.fq, pt.v, ex ? "" : ", unexplained");
-		rail_svg_marker(&c, pt.v, pt.fq, ex ? "dot" : "cross",
-		    ex ? "peak" : "unexp", tip);
-		any_ex |= ex;
-		any_un |= !ex;
+		    r->r[pt.i].name, pt.fq, pt.v, why);
+		rail_svg_marker(&c, pt.v, pt.fq, kind == PK_UNEXP ? "cross" :
+		    "dot", peak_cls[kind], tip);
+		any_ex |= kind == PK_EXPLAINED;
+		any_un |= kind == PK_UNEXP;
+		any_wlpk |= kind == PK_WL;
 	}
 	rail_svg_legend(&c, leg++, "line", "pred", "predicted");
 	if (any_faint)
@@ -906,6 +976,9 @@ speed_svg(FILE *f, const rail_report *r)
 	if (any_un)
 		rail_svg_legend(&c, leg++, "cross", "unexp",
 		    "peak, unexplained");
+	if (any_wlpk)
+		rail_svg_legend(&c, leg++, "dot", "wlpk",
+		    "peak, fixed wavelength");
 	if (any_ex)
 		rail_svg_legend(&c, leg++, "dot", "peak", "peak, explained");
 	rail_svg_end(&c);
@@ -1390,7 +1463,7 @@ rail_report_html(rail_report *r, FILE *f, const char *title)
 		isolated(f, head);
 		fputs("</h3>\n", f);
 		record_meta(f, q);
-		if (q->psd != NULL && record_svg(f, q) < 0)
+		if (q->psd != NULL && record_svg(f, r, q) < 0)
 			return -1;
 		record_table(f, r, q);
 		fputs("</section>\n", f);

@@ -75,3 +75,7 @@ test('report_fit_notes', python, args : files('report_fit_notes.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 180, depends : [tools['railreport'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth']])
+test('report_labels', python, args : files('report_labels.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 180, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth']])

@@ -184,7 +184,8 @@ wrows = [r for _, r in tab.get("wavelengths", [])][1:]
 t.ok(len(wrows) == 1 and abs(float(wrows[0][0]) -
                              summ.col("wavelength_mean_m")[wl[0]]) < 1e-4,
      "HTML: the fixed wavelength in a table of its own", wrows)
-frows = [r for _, r in tab.get("fit", [])][1:]
+# The parameters' rows (under each, its notes: report_fit_notes.py).
+frows = [r for c, r in tab.get("fit", []) if c not in ("alt", "assumes")][1:]
 t.ok(len(frows) == 1 and frows[0][0] == "s" and
      np.allclose([1e6 * float(x) for x in frows[0][1:4]], [fs, flo, fhi],
                  rtol=5e-4) and frows[0][4] == "MN/m²" and
@@ -199,6 +200,37 @@ t.ok(len(wl_lines) == 1 and len(wtitles) == 1 and
      abs(float(wtitles[0].split()[2]) - LAMBDA) < 0.03 * LAMBDA,
      "HTML speed picture: one line f = V / lambda of the fixed wavelength",
      (len(wl_lines), wtitles))
+
+# The peaks on the fixed wavelength (those the recordings were made with
+# at f = V / lambda) are marked as such, in the speed picture and in each
+# record's, never as unexplained (issue 23, finding 10): their tips say
+# so, and they are drawn apart from the unexplained peaks.
+ok, why = True, []
+for pic in [x for x in h.svgs if x["label"] in names] + sp:
+    for tip in pic["titles"]:
+        # A record's peak ("peak 416.3 Hz, 12.0 dB, ...") or one of the
+        # speed picture ("runs/pass01/ch1: 416.3 Hz at 45.0 km/h, ...").
+        m = re.match(r"peak ([0-9.]+) Hz", tip) if pic is not sp[0] else \
+            re.match(r"\S+: ([0-9.]+) Hz at ([0-9.]+) km/h", tip)
+        if m is None:
+            continue
+        v = float(m.group(2)) if pic is sp[0] else \
+            SPEEDS[names.index(pic["label"])]
+        on = abs(float(m.group(1)) - v / 3.6 / LAMBDA) < 0.03 * v / 3.6 / \
+            LAMBDA
+        said = re.search(r"fixed wavelength ([0-9.]+) m", tip)
+        if on != (said is not None) or (on and "unexplained" in tip) or \
+                (said and abs(float(said.group(1)) - LAMBDA) > 0.03 * LAMBDA):
+            ok = False
+            why.append((pic["label"], tip))
+wlpk = [sum(1 for e in x["els"] if e[1].get("class") == "wlpk")
+        for x in h.svgs if x["label"] in names]
+wlsp = sum(1 for e in sp[0]["els"] if e[0] == "circle" and
+           e[1].get("class") == "wlpk") if sp else 0
+t.ok(ok and wlpk == [1] * len(names) and wlsp == len(SPEEDS),
+     "HTML: the peak at V / lambda of each record marked 'fixed wavelength "
+     "0.0300 m', not 'unexplained', in its picture and in the speed "
+     "picture (%s and %d markers)" % (wlpk, wlsp), why[:6])
 
 # --- railplot: the same lines in the scatter --------------------------------
 svg = os.path.join(d, "speed.svg")
