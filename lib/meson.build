@@ -15,7 +15,8 @@
 #   store   (core)  the HDF5 store
 #   synth   (core)  synthetic recordings
 #   plot    (core)  railplot's pictures
-#   report  (model, signal, core)  the campaign report, text and HTML
+#   report  (model, signal, plot, core)  the campaign report, text and
+#                   HTML (its pictures by plot's figure model)
 rail_layers = ['core', 'signal', 'model', 'store', 'synth', 'plot', 'report']
 rail_layer_inc = {}
 foreach l : rail_layers
