@@ -6,7 +6,6 @@ characters wrapped at 100 code points, never inside a character; long
 names in the legends kept apart by their ends; the output written whole or
 not at all."""
 
-import html.parser
 import os
 import re
 import stat
@@ -15,6 +14,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 import campaign
+import svgread
 import railtest
 from railtest import Tap, block_text, parse_stream, run
 
@@ -89,41 +89,21 @@ seen_f = sorted(round(f, 1) for f, o in zip(truth.col("freq_hz"),
                                             truth.col("observed")) if o == 1)
 
 
-class Titles(html.parser.HTMLParser):
-    """The <title> of every <g> in the record's PSD picture."""
-
-    def __init__(self):
-        super().__init__(convert_charrefs=True)
-        self.stack, self.svg, self.out = [], None, []
-
-    def handle_starttag(self, tag, attrs):
-        if tag == "svg":
-            self.svg = dict(attrs).get("aria-label")
-        if tag not in ("meta", "line", "rect", "polyline", "polygon",
-                       "path", "circle"):
-            self.stack.append(tag)
-
-    def handle_startendtag(self, tag, attrs):
-        pass
-
-    def handle_endtag(self, tag):
-        if self.stack and self.stack[-1] == tag:
-            self.stack.pop()
-
-    def handle_data(self, data):
-        if self.svg == "a/ch1" and self.stack[-2:] == ["g", "title"]:
-            self.out.append(data)
-
-
 def marked(stream_text):
+    """The predictions of record a/ch1's picture: the frequencies of those
+    seen, and how many there are -- from the picture's words (its <desc>,
+    one entry a line) and from its lines drawn, which must agree."""
     out = os.path.join(d, "marks.html")
     run(["railreport", "-o", out], input=stream_text, expect=0)
-    h = Titles()
-    h.feed(open(out, encoding="utf-8").read())
-    got = [x for x in h.out if x.startswith("predicted ")]
+    pic = [p for p in svgread.pictures(open(out, encoding="utf-8").read())
+           if p.label == "a/ch1"][0]
+    got = [x for x in pic.desc.split("; ") if x.startswith("predicted ")]
     seen = sorted(float(re.match(r"predicted ([0-9.]+) Hz", x).group(1))
                   for x in got if not x.endswith("(no peak)"))
-    return seen, len(got)
+    drawn = len(pic.curves(svgread.PRED)) + len(pic.curves(svgread.FAINT))
+    nseen = len(pic.curves(svgread.PRED))
+    return seen, len(got) if drawn == len(got) and nseen == len(seen) \
+        else -1
 
 
 # The rows rotated by one: no row keeps its place.

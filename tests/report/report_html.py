@@ -6,6 +6,7 @@ are skipped, saying so, only where chromium is not installed."""
 
 import html.parser
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -16,6 +17,7 @@ import h5py
 import numpy as np
 
 import campaign
+import svgread
 from railtest import Tap, program, run
 
 t = Tap()
@@ -85,8 +87,10 @@ names = [tg for tg, _, _ in pp.tags]
 t.ok(names.count("html") == names.count("head") == names.count("body") == 1
      and "script" not in names and "link" not in names and
      "img" not in names and "iframe" not in names and not pp.external and
-     "@import" not in page and "url(" not in page,
-     "self-contained: no script, no link, no image, nothing fetched",
+     "@import" not in page and
+     page.count("url(") == page.count('clip-path="url(#'),
+     "self-contained: no script, no link, no image, nothing fetched (a "
+     "url() only as a picture's clip path, a fragment of the page)",
      pp.external[:5])
 titles = [x for p, x in pp.text if p[-1:] == ["title"] and "svg" not in p]
 t.ok(titles == ["Survey <2026> & co"] and
@@ -152,71 +156,23 @@ t.ok(labels[:3] == ["Median PSD of %d records, 10-90 %% band" % len(passes),
      "waterfall), then one per record", labels)
 
 
-def cls(p, tag, c):
-    return sum(1 for tg, a in p["els"] if tg == tag and a.get("class") == c)
-
-
-texts = {}
-for p in pics:
-    texts[p["label"]] = [x for st, x in pp.text if "svg" in st]
-med = pics[0]
-t.ok(cls(med, "polyline", "median") >= 1 and cls(med, "polygon", "q") >= 1 and
-     cls(med, "polyline", "c0") == 0,
+# Each picture read back from its SVG (svgread.py: the engine's
+# elements, found by the report's colours).
+sv = svgread.pictures(page)
+med = sv[0]
+t.ok(len(med.curves(svgread.MEDIAN)) >= 1 and
+     len(med.fills(svgread.CONF)) >= 1 and
+     not any(med.curves(c) for c in svgread.CURVES),
      "more than a handful of records: the median and its band, no curve "
      "per record")
-
-
-class Svg(html.parser.HTMLParser):
-    """Each <svg>: its elements with their attributes, and each <text>
-    with its attributes and its text."""
-
-    def __init__(self):
-        super().__init__(convert_charrefs=True)
-        self.pics, self.cur, self.intext, self.g = [], None, None, None
-
-    def handle_starttag(self, tag, attrs):
-        a = dict(attrs)
-        if tag == "svg":
-            self.cur = {"els": [], "texts": []}
-            self.pics.append(self.cur)
-        elif self.cur is not None:
-            if tag == "g":
-                self.g = a.get("class")
-            a["_g"] = self.g
-            self.cur["els"].append((tag, a))
-            if tag == "text":
-                self.intext = [a, ""]
-                self.cur["texts"].append(self.intext)
-
-    def handle_endtag(self, tag):
-        if tag == "svg":
-            self.cur = None
-        if tag == "text":
-            self.intext = None
-        if tag == "g":
-            self.g = None
-
-    def handle_data(self, data):
-        if self.intext is not None:
-            self.intext[1] += data
-
-
-sv = Svg()
-sv.feed(page)
-m0 = sv.pics[0]
-frame = [a for tg, a in m0["els"] if tg == "rect" and a.get("class") ==
-         "frame"][0]
-top, bot = float(frame["y"]), float(frame["y"]) + float(frame["height"])
-legy = [float(a["y"]) for a, _ in m0["texts"] if a.get("_g") == "legend"]
+top, bot = med.box[1], med.box[1] + med.box[3]
+legy = [x["y"] for x in med.texts if x["legend"]]
 t.ok(len(legy) > 0 and all(top <= y <= bot + 4 for y in legy),
      "the legend's entries all lie within the height of the box (%d)" %
      len(legy), (top, bot, legy))
 # The median and the 10-90 % band against numpy.percentile of the records'
 # PSDs in dB (h5py), the SVG's points mapped back through its tick labels.
-xt = [(float(a["x"]), float(x)) for a, x in m0["texts"]
-      if a.get("class") == "tick" and a.get("text-anchor") == "middle"]
-yt = [(float(a["y"]) - 4, float(x)) for a, x in m0["texts"]
-      if a.get("class") == "tick" and a.get("text-anchor") == "end"]
+xt, yt = med.xticks(), med.yticks()
 ax = np.polyfit([p for p, _ in xt], [v for _, v in xt], 1)
 ay = np.polyfit([p for p, _ in yt], [v for _, v in yt], 1)
 with h5py.File(store, "r") as f:
@@ -227,72 +183,98 @@ with h5py.File(store, "r") as f:
 want = {"median": np.percentile(P, 50, axis=0)}
 q10, q90 = np.percentile(P, 10, axis=0), np.percentile(P, 90, axis=0)
 err, npts = 0.0, 0
-for tg, a in m0["els"]:
-    if tg == "polyline" and a.get("class") == "median":
-        for q in a["points"].split():
-            px, py = map(float, q.split(","))
+for c in med.curves(svgread.MEDIAN):
+    for sub in c["pts"]:
+        for px, py in sub:
             j = int(np.argmin(abs(F - np.polyval(ax, px))))
             err = max(err, abs(np.polyval(ay, py) - want["median"][j]))
             npts += 1
-bp = [tuple(map(float, q.split(","))) for tg, a in m0["els"]
-      if tg == "polygon" and a.get("class") == "q" for q in a["points"].split()]
-half = len(bp) // 2
-for i, (px, py) in enumerate(bp):
-    j = int(np.argmin(abs(F - np.polyval(ax, px))))
-    ref = q90[j] if i < half else q10[j]
-    err = max(err, abs(np.polyval(ay, py) - ref))
-# dB per pixel: the points and the tick labels are written to 0.1 px, each
-# off by up to 0.05 px (the y range, from the data, need not end on a tick).
+nb = 0
+for band in med.fills(svgread.CONF):
+    for bp in band["pts"]:
+        half = len(bp) // 2
+        nb += len(bp)
+        for i, (px, py) in enumerate(bp):
+            j = int(np.argmin(abs(F - np.polyval(ax, px))))
+            ref = q90[j] if i < half else q10[j]
+            err = max(err, abs(np.polyval(ay, py) - ref))
+# dB per pixel: the points and the tick labels are written to 0.01 px, each
+# off by up to 0.005 px (the y range, from the data, need not end on a
+# tick); the tolerance is that of a tenth of a pixel, as before.
 dbpx = abs(ay[0])
-t.ok(npts > 100 and len(bp) > 100 and err <= 0.1 * dbpx + 1e-6,
+t.ok(npts > 100 and nb > 100 and err <= 0.1 * dbpx + 1e-6,
      "median and 10-90 %% band = numpy.percentile of the records' dB "
-     "(%d + %d points, worst %.3f dB, %.3f dB a pixel)" % (npts, len(bp), err,
+     "(%d + %d points, worst %.3f dB, %.3f dB a pixel)" % (npts, nb, err,
                                                           dbpx))
-sp = pics[1]
+# Many pictures in one page: each id once, and each picture refers only
+# to its own (a clip path of another picture would cut this one).
+ids = re.findall(r' id="([^"]*)"', page)
+refs_ok = all(set(re.findall(r'url\(#([^)]*)\)', x)) <=
+              set(re.findall(r' id="([^"]*)"', x))
+              for x in re.findall(r"<svg\b.*?</svg>", page, re.S))
+t.ok(len(ids) == len(set(ids)) and len(ids) >= len(sv) and refs_ok,
+     "every id of the page once (%d), each picture's references its own" %
+     len(ids), sorted(i for i in ids if ids.count(i) > 1)[:5])
+sp = sv[1]
 nun = sum(1 for x in ex[1:] if x.split(",")[2] == "nan")
-t.ok(cls(sp, "circle", "peak") == npk - nun and cls(sp, "path", "unexp") ==
-     nun, "speed picture: a dot per explained peak, a cross per unexplained "
-     "(%d and %d)" % (npk - nun, nun),
-     (cls(sp, "circle", "peak"), cls(sp, "path", "unexp")))
-t.ok(cls(sp, "polyline", "pred") == 2 and cls(sp, "polyline", "faint") == 3,
+
+
+def shape(p):
+    """A marker's shape from its path: arcs a circle, four corners a
+    diamond, two strokes a cross, three corners a triangle."""
+    d = p["d"]
+    if " A " in d:
+        return "circle"
+    if d.count("M") == 2:
+        return "cross"
+    return {4: "diamond", 3: "triangle"}.get(len(p["pts"][0]), "?")
+
+
+dots = [shape(p) for p in sp.marks(svgread.PEAK)]
+dia = [shape(p) for p in sp.marks(svgread.UNEXP)]
+t.ok(dots == ["circle"] * (npk - nun) and dia == ["diamond"] * nun and
+     not sp.marks(svgread.WL),
+     "speed picture: a dot per explained peak, a diamond per unexplained "
+     "(%d and %d)" % (npk - nun, nun), (dots, dia))
+t.ok(len(sp.curves(svgread.PRED)) == 2 and
+     len(sp.curves(svgread.FAINT)) == 3,
      "speed picture: the 2 predictions seen and the 3 not seen as lines "
-     "over the speeds")
-wf = pics[2]
-cells = [(float(a["y"]), float(a["x"]), float(a["width"]), a["fill"])
-         for tg, a in wf["els"] if tg == "rect" and "fill" in a]
-wfr = [a for tg, a in wf["els"] if tg == "rect" and a.get("class") == "frame"]
-# The cells inside the frame (the colour scale's boxes lie right of it).
-cells = [c for c in cells if wfr and c[1] < float(wfr[0]["x"]) +
-         float(wfr[0]["width"])]
+     "over the speeds", (len(sp.curves(svgread.PRED)),
+                         len(sp.curves(svgread.FAINT))))
+wf = sv[2]
+bx, by, bw, bh = wf.box
+cells = [(r["y"], r["x"], r["width"], r["fill"]) for r in wf.rects
+         if bx - 0.5 <= r["x"] < bx + bw and by - 0.5 <= r["y"] < by + bh
+         and not r["legend"] and r["fill"] is not None]
 rowsy = sorted(set(round(c[0], 1) for c in cells))
-ok, why = len(wfr) >= 1, []  # the box first, then the scale's frame
-for y in rowsy[:len(passes)]:
+ok, why = len(rowsy) == len(passes), []
+for y in rowsy:
     r = sorted(c for c in cells if round(c[0], 1) == y)
-    span = sum(c[2] for c in r) - 0.3 * (len(r) - 1)
-    # Across the box to within one cell (3 px; the last may lack data).
-    ok &= abs(span - (float(wfr[0]["width"]) + 0.3)) < 4 and \
-        all(a[3] != b[3] for a, b in zip(r, r[1:])) and \
-        all(abs(a[1] + a[2] - 0.3 - b[1]) < 0.2 for a, b in zip(r, r[1:]))
+    # Across the box to within one cell, the cells side by side (each
+    # drawn 0.3 px wider, against seams), none narrower than 2.5 px.
+    span = r[-1][1] + r[-1][2] - 0.3 - r[0][1]
+    ok &= abs(r[0][1] - bx) < 0.05 and abs(span - bw) < 4 and \
+        all(abs(a[1] + a[2] - 0.3 - b[1]) < 0.05 for a, b in zip(r, r[1:]))
+    ok &= all(c[2] >= 2.5 for c in r)
     why.append((y, len(r), span))
-t.ok(ok and len(rowsy) >= len(passes),
-     "waterfall: each record a row across the box, one <rect> per run of "
-     "one colour (%d rects)" % len(cells), why[:3])
+t.ok(ok, "waterfall: each record a row across the box in cells of about "
+     "3 px (%d rects)" % len(cells), why[:3])
 # A record's PSD: markers per peak, a line per prediction, each label once.
 ok, why = True, []
 with h5py.File(store, "r") as f:
-    for p in pics[3:]:
-        r = p["label"]
+    for p in sv[3:]:
+        r = p.label
         g = f["records/" + r]
         nm = len(g["matches/freq_hz"])
         npred = len(g["predictions/freq_hz"])
         nobs = int(g["predictions/observed"][()].sum())
-        mk = cls(p, "path", "peak") + cls(p, "path", "unexp")
-        ln = cls(p, "line", "pred") + cls(p, "line", "faint")
-        lab = [a for tg, a in p["els"] if tg == "text" and
-               a.get("class") == "plab"]
-        if mk != nm or ln != npred or cls(p, "line", "pred") != nobs or \
-                len(lab) > nobs or cls(p, "polygon", "conf") < 1 or \
-                cls(p, "polyline", "psd") < 1:
+        mk = len(p.marks(svgread.PEAK)) + len(p.marks(svgread.UNEXP)) + \
+            len(p.marks(svgread.WL))
+        ln = len(p.curves(svgread.PRED)) + len(p.curves(svgread.FAINT))
+        lab = p.labels()
+        if mk != nm or ln != npred or len(p.curves(svgread.PRED)) != nobs \
+                or len(lab) > nobs or len(p.fills(svgread.CONF)) < 1 or \
+                len(p.curves(svgread.PSD)) < 1:
             ok = False
             why.append("%s: %d markers for %d peaks, %d lines for %d "
                        "predictions, %d labels" % (r, mk, nm, ln, npred,
@@ -308,22 +290,13 @@ t.ok(all(len(x) * 14 * 0.6 <= 960 for x in tt), "every text of the pictures "
 # A handful of records: each curve, its name in the legend.
 few = os.path.join(d, "few.html")
 run(["railreport", "-o", few, "-r", "runs/pass0[123]/*", store], expect=0)
-fp = Page()
-fp.feed(open(few, encoding="utf-8").read())
-first = []
-for tg, a, st in fp.tags:
-    if tg == "svg" and first:
-        break
-    if tg == "svg" or first:
-        first.append((tg, a))
-curves = [a.get("class") for tg, a in first if tg == "polyline"]
-keys = [a.get("class") for tg, a in first if tg == "line" and
-        (a.get("class") or "").endswith(" key")]
-t.ok(first[0][1].get("aria-label") == "PSD of the 3 records" and
-     sorted(curves) == ["c0", "c1", "c2"] and
-     sum(k in ("c0 key", "c1 key", "c2 key") for k in keys) == 3,
+first = svgread.pictures(open(few, encoding="utf-8").read())[0]
+curves = [len(first.curves(c)) for c in svgread.CURVES]
+names3 = ["runs/pass0%d/ch1" % i for i in (1, 2, 3)]
+t.ok(first.label == "PSD of the 3 records" and curves == [1, 1, 1, 0, 0] and
+     all(n in first.legend for n in names3),
      "a handful (3 records): one curve each, each in the legend",
-     (curves, keys))
+     (curves, first.legend))
 
 
 # --- chromium -------------------------------------------------------------

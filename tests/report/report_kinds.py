@@ -17,6 +17,7 @@ import h5py
 import numpy as np
 
 import campaign
+import svgread
 import railtest
 from railtest import Tap, parse_stream, run
 
@@ -192,12 +193,15 @@ t.ok(len(frows) == 1 and frows[0][0] == "s" and
      frows[0][5] == fitb.meta["fit_s_status"],
      "HTML: the fit table, s with its interval in MN/m² and status", frows)
 sp = [s for s in h.svgs if s["label"] == "Peak frequency against speed"]
-wl_lines = [e for e in sp[0]["els"] if e[0] == "polyline" and
-            e[1].get("class") == "wl"] if sp else []
-wtitles = [x for x in (sp[0]["titles"] if sp else [])
-           if x.startswith("fixed wavelength")]
+# The engine's SVG of that picture (svgread.py): its lines by colour, the
+# line's words in the picture's <desc>.
+spic = [x for x in svgread.pictures(page)
+        if x.label == "Peak frequency against speed"]
+wl_lines = spic[0].curves(svgread.WL) if spic else []
+wtitles = re.findall(r"fixed wavelength ([0-9.]+) m: f = V", spic[0].desc) \
+    if spic else []
 t.ok(len(wl_lines) == 1 and len(wtitles) == 1 and
-     abs(float(wtitles[0].split()[2]) - LAMBDA) < 0.03 * LAMBDA,
+     abs(float(wtitles[0]) - LAMBDA) < 0.03 * LAMBDA,
      "HTML speed picture: one line f = V / lambda of the fixed wavelength",
      (len(wl_lines), wtitles))
 
@@ -223,10 +227,9 @@ for pic in [x for x in h.svgs if x["label"] in names] + sp:
                 (said and abs(float(said.group(1)) - LAMBDA) > 0.03 * LAMBDA):
             ok = False
             why.append((pic["label"], tip))
-wlpk = [sum(1 for e in x["els"] if e[1].get("class") == "wlpk")
-        for x in h.svgs if x["label"] in names]
-wlsp = sum(1 for e in sp[0]["els"] if e[0] == "circle" and
-           e[1].get("class") == "wlpk") if sp else 0
+wlpk = [len(x.marks(svgread.WL)) for x in svgread.pictures(page)
+        if x.label in names]
+wlsp = len(spic[0].marks(svgread.WL)) if spic else 0
 t.ok(ok and wlpk == [1] * len(names) and wlsp == len(SPEEDS),
      "HTML: the peak at V / lambda of each record marked 'fixed wavelength "
      "0.0300 m', not 'unexplained', in its picture and in the speed "

@@ -6,12 +6,12 @@ the curves in its column leave it room).  Records made in the test: a
 floor with two peaks at predicted frequencies, 6 records (the median
 picture) and one alone (its PSD)."""
 
-import html.parser
 import os
 import tempfile
 
 import numpy as np
 
+import svgread
 from railtest import Tap, block_text, run
 
 t = Tap()
@@ -44,42 +44,9 @@ def record(name, k):
                             rows, meta), db
 
 
-class Svg(html.parser.HTMLParser):
-    """Each <svg>: its elements (tag, attributes) and texts."""
-
-    def __init__(self):
-        super().__init__(convert_charrefs=True)
-        self.pics, self.cur, self.text = [], None, None
-
-    def handle_starttag(self, tag, attrs):
-        a = dict(attrs)
-        if tag == "svg":
-            self.cur = {"label": a.get("aria-label"), "els": [],
-                        "texts": []}
-            self.pics.append(self.cur)
-        elif self.cur is not None:
-            self.cur["els"].append((tag, a))
-            if tag == "text":
-                self.text = [a, ""]
-                self.cur["texts"].append(self.text)
-
-    def handle_endtag(self, tag):
-        if tag == "svg":
-            self.cur = None
-        if tag == "text":
-            self.text = None
-
-    def handle_data(self, data):
-        if self.text is not None:
-            self.text[1] += data
-
-
 def check(pic, dbmax, dbmin, what):
-    fr = [a for tg, a in pic["els"] if tg == "rect" and
-          a.get("class") == "frame"][0]
-    top, h = float(fr["y"]), float(fr["height"])
-    yt = [(float(a["y"]) - 4, float(x)) for a, x in pic["texts"]
-          if a.get("class") == "tick" and a.get("text-anchor") == "end"]
+    bx, top, bw, h = pic.box
+    yt = pic.yticks()
     ay = np.polyfit([p for p, _ in yt], [v for _, v in yt], 1)
     y1, y0 = np.polyval(ay, top), np.polyval(ay, top + h)
     span = dbmax - dbmin
@@ -87,20 +54,22 @@ def check(pic, dbmax, dbmin, what):
          dbmin - 0.1 * span <= y0 < dbmin,
          "%s: y range %.1f to %.1f dB, the data %.1f to %.1f dB (within a "
          "tenth of the span)" % (what, y0, y1, dbmin, dbmax))
-    # The curves' points (polylines and bands) against each label's box:
-    # rotated upright text, 0.6 em (6.6 px) a character along y, its
-    # glyphs from 9 px left of its x to 3 px right.
-    pts = [tuple(map(float, q.split(","))) for tg, a in pic["els"]
-           if tg in ("polyline", "polygon") for q in a["points"].split()]
-    labs = [(a, x) for a, x in pic["texts"] if a.get("class") == "plab"]
+    # The curves' points (curves and bands) against each label's box:
+    # text turned to read upwards from its (x, y), 0.6 em a character
+    # along y, its glyphs from 0.8 em left of its x to 0.25 em right.
+    pts = [q for c in pic.paths if not c["legend"] and c["tip"] is None and
+           (c["stroke"] in (svgread.PSD, svgread.MEDIAN) or
+            c["fill"] == svgread.CONF) for sub in c["pts"] for q in sub]
+    labs = pic.labels()
     hits = []
-    for a, x in labs:
-        lx, ly, n = float(a["x"]), float(a["y"]), len(x) * 6.6
-        ya, yb = (ly, ly + n) if a["text-anchor"] == "end" else (ly - n, ly)
-        hits += [(x, p) for p in pts if lx - 9 <= p[0] <= lx + 3 and
-                 ya <= p[1] <= yb]
-    t.ok(len(labs) == 2 and not hits, "%s: the %d prediction labels clear "
-         "of every curve" % (what, len(labs)), hits[:5])
+    for a in labs:
+        lx, ly, n = a["x"], a["y"], len(a["text"]) * 0.6 * a["size"]
+        hits += [(a["text"], p) for p in pts
+                 if lx - 0.8 * a["size"] <= p[0] <= lx + 0.25 * a["size"]
+                 and ly - n <= p[1] <= ly]
+    t.ok(len(labs) == 2 and all(a["rot"] == -90 for a in labs) and
+         not hits, "%s: the %d prediction labels clear of every curve" %
+         (what, len(labs)), hits[:5])
 
 
 inp, dbs = "", []
@@ -110,19 +79,17 @@ for k in range(6):
     dbs.append(db)
 out = os.path.join(d, "six.html")
 run(["railreport", "-o", out], input=inp, expect=0)
-sv = Svg()
-sv.feed(open(out, encoding="utf-8").read())
+sv = svgread.pictures(open(out, encoding="utf-8").read())
 P = np.array(dbs)
 q10, q90 = np.percentile(P, 10, axis=0), np.percentile(P, 90, axis=0)
-check(sv.pics[0], q90.max(), q10.min(), "median of 6 records")
+check(sv[0], q90.max(), q10.min(), "median of 6 records")
 one, db = record("solo/ch1", 9)
 out = os.path.join(d, "one.html")
 run(["railreport", "-o", out], input=one, expect=0)
-sv = Svg()
-sv.feed(open(out, encoding="utf-8").read())
-rec = [p for p in sv.pics if p["label"] == "solo/ch1"][0]
-t.ok(sv.pics[0]["label"] == "PSD of the record", "one record: its campaign "
-     "picture titled %r" % sv.pics[0]["label"])
+sv = svgread.pictures(open(out, encoding="utf-8").read())
+rec = [p for p in sv if p.label == "solo/ch1"][0]
+t.ok(sv[0].label == "PSD of the record", "one record: its campaign "
+     "picture titled %r" % sv[0].label)
 check(rec, db.max() + 10 * np.log10(1.25), db.min() - 10 * np.log10(1.25),
       "one record's PSD and its confidence band")
 t.done()
