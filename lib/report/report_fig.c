@@ -95,11 +95,103 @@ one_panel(const char *title, fig_panel **p)
 	return m;
 }
 
+/* The highest data point of panel p (world y) whose px x falls in the
+ * legend's width: curves, the tops of bands, markers (their size above
+ * them, in px through *extra); -INFINITY when none. */
+static double
+under_legend(const fig_panel *p, double *extra)
+{
+	double top = -INFINITY, x;
+	size_t i, k;
+
+	*extra = 0;
+#define IN(xv) ((x = fig_px_x(p, (xv))) >= p->lx0 - 2 && x <= p->lx1 + 2)
+	for (i = 0; i < p->ncurve; i++)
+		for (k = 0; k < p->curve[i].n; k++)
+			if (IN(p->curve[i].x[k]) && isfinite(p->curve[i].y[k]))
+				top = fmax(top, p->curve[i].y[k]);
+	for (i = 0; i < p->nband; i++)
+		for (k = 0; k < p->band[i].n; k++)
+			if (IN(p->band[i].x[k]) && isfinite(p->band[i].hi[k]))
+				top = fmax(top, p->band[i].hi[k]);
+	for (i = 0; i < p->nmarker; i++)
+		if (IN(p->marker[i].x) && p->marker[i].y > top) {
+			top = p->marker[i].y;
+			*extra = 2 + 1.6 * p->marker[i].size;
+		}
+	/* A label written over its point needs its height above it. */
+	for (i = 0; i < p->nlabel; i++)
+		if (p->label[i].rot == 0 && IN(p->label[i].x) &&
+		    p->label[i].y >= top) {
+			top = p->label[i].y;
+			*extra = 1.9 * p->label[i].size;
+		}
+#undef IN
+	return top;
+}
+
+/* A label the engine could only place far from the point it names (more
+ * than two heights of its text away) would name something else: it is
+ * not drawn (the picture's <desc> keeps its words). */
+static void
+drop_far_labels(fig_panel *p)
+{
+	size_t i;
+
+	for (i = 0; i < p->nlabel; i++) {
+		fig_label *l = &p->label[i];
+		double ax = fig_px_x(p, l->x), ay = fig_px_y(p, l->y);
+		double dx = fmax(fmax(l->bx0 - ax, ax - l->bx1), 0);
+		double dy = fmax(fmax(l->by0 - ay, ay - l->by1), 0);
+
+		if (l->placed && !l->fixed && l->rot == 0 &&
+		    hypot(dx, dy) > 2 * l->size)
+			l->placed = 0;
+	}
+}
+
+/*
+ * Lay m out with nothing drawn under the legend of its panel (the engine
+ * puts it in the box's top right corner): while the highest data point
+ * in the legend's width reaches into it, the y range grows at its top by
+ * what brings that point under the legend (a few passes: new ticks move
+ * the box).  A line across the whole height may still pass behind it.
+ */
+int
+rail_report_fig_layout(fig_model *m)
+{
+	int pass;
+
+	fig_panel *p = m->panel[0];
+
+	for (pass = 0; pass < 4; pass++) {
+		double extra, y, a, want;
+
+		if (fig_layout(m) < 0)
+			return -1;
+		if (p->nlegend == 0 || p->y.log || !isfinite(y = under_legend(p,
+		    &extra)) || !(y <= p->y.hi))
+			break;
+		/* The point's px under the legend's bottom, with a margin. */
+		want = p->ly1 + 4 + extra;
+		if (fig_px_y(p, y) >= want)
+			break;
+		a = (want - p->top) / p->h;
+		if (!(a > 0 && a < 0.8))
+			break;
+		p->y.hi = (y - a * p->y.lo) / (1 - a);
+	}
+	if (pass == 4 && fig_layout(m) < 0)
+		return -1;
+	drop_far_labels(p);
+	return 0;
+}
+
 /* Laid out, or freed and -1. */
 static int
 done(fig_model *m, fig_model **out)
 {
-	if (fig_layout(m) < 0) {
+	if (rail_report_fig_layout(m) < 0) {
 		fig_free(m);
 		*out = NULL;
 		return -1;

@@ -160,7 +160,7 @@ track_points(const rail_report *r, int kind, double sp, double ph,
 	return (long)n;
 }
 
-/* Summary row k of kind 0 or 3 as its line, labelled at its right end
+/* Summary row k of kind 0 or 3 as its line, labelled near its right end
  * when seen. */
 static int
 prediction_line(fig_model *m, fig_panel *p, const rail_report *r, size_t k,
@@ -192,8 +192,13 @@ prediction_line(fig_model *m, fig_panel *p, const rail_report *r, size_t k,
 	    seen ? FIG_DASHED : FIG_DOTTED, seen ? "predicted" :
 	    "predicted, no peak");
 	fig_desc_add(m, "predicted: %.1f Hz, %s; ", ph, lab);
-	if (n > 0 && seen)
-		fig_add_label(m, p, xs[n - 1], ys[n - 1], lab, C_LABEL);
+	/* Its label over the middle of its last stretch, clear of the
+	 * peaks at the stretch's ends. */
+	if (n > 1 && seen)
+		fig_add_label(m, p, (xs[n - 2] + xs[n - 1]) / 2,
+		    (ys[n - 2] + ys[n - 1]) / 2, lab, C_LABEL);
+	else if (n > 0 && seen)
+		fig_add_label(m, p, xs[0], ys[0], lab, C_LABEL);
 	return 0;
 }
 
@@ -253,7 +258,7 @@ rail_report_fig_speed(const rail_report *r, fig_model **out)
 			goto out;
 	}
 	speed_points(m, p, r);
-	rc = fig_layout(m);
+	rc = rail_report_fig_layout(m);
 out:
 	free(xs);
 	free(ys);

@@ -177,6 +177,10 @@ int rail_report_fig_campaign_psd(const rail_report *r, fig_model **out);
 int rail_report_fig_speed(const rail_report *r, fig_model **out);
 int rail_report_fig_waterfall(const rail_report *r, fig_model **out);
 
+/* fig_layout with nothing drawn under the legend (the y range grown at
+ * its top for it); -1 when the model failed. */
+int rail_report_fig_layout(fig_model *m);
+
 /* The unit of the campaign's pictures: that of most records (on a tie,
  * that of the first in the report's order); r->psd_note names the records
  * left out.  -1 (out of memory) with a message. */
