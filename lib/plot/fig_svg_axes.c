@@ -17,7 +17,7 @@
 static void
 ticks(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = m->font, x, y, len;
+	double fs = p->font > 0 ? p->font : m->font, x, y, len;
 	size_t i;
 
 	fputs("<g style=\"stroke:rgb(0%,0%,0%);stroke-width:1;fill:none\">\n",
@@ -51,7 +51,7 @@ ticks(FILE *f, const fig_model *m, const fig_panel *p)
 static void
 titles(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = m->font, yw = 0;
+	double fs = p->font > 0 ? p->font : m->font, yw = 0;
 	char t[1024];
 	size_t i;
 
@@ -64,10 +64,8 @@ titles(FILE *f, const fig_model *m, const fig_panel *p)
 		fig_svg_text(f, p->left - yw - 1.1 * fs, p->top + p->h / 2,
 		    1.1 * fs, "middle", 90, BLACK, p->y.title);
 	if (p->title != NULL) {
-		double cw = (double)m->width / (double)m->nx;
-
 		snprintf(t, sizeof t, "%s", p->title);
-		fig_fit_text(t, sizeof t, cw - 16, 1.15 * fs);
+		fig_fit_text(t, sizeof t, fig_title_room(m, p), 1.15 * fs);
 		/* Centred on the box, within the cell. */
 		fig_svg_text(f, p->left + p->w / 2, p->top - 1.1 * fs,
 		    1.15 * fs, "middle", 0, BLACK, t);
@@ -119,7 +117,7 @@ swatch(FILE *f, const fig_legend_entry *e, double x, double y, double fs)
 static void
 legend(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = 0.85 * m->font, y;
+	double fs = 0.85 * (p->font > 0 ? p->font : m->font), y;
 	char more[32];
 	size_t i;
 
@@ -149,7 +147,8 @@ static void
 colour_bar(FILE *f, const fig_model *m, const fig_panel *p)
 {
 	const fig_image *im = p->image;
-	double fs = m->font, x = p->left + p->w + 0.8 * fs, w = 0.9 * fs;
+	double fs = p->font > 0 ? p->font : m->font;
+	double x = p->left + p->w + 0.8 * fs, w = 0.9 * fs;
 	double tw = 0, y;
 	int k, n = 64;
 	size_t i;
