@@ -149,27 +149,19 @@ void rail_report_heading_parts(const struct rrec *rec, const char **src,
 void rail_report_spacing_name(char *buf, size_t size, double spacing_m,
     double half_wheelbase);
 
-/* --- the pictures (report_fig*.c): figure models of the one engine ---- */
+/* --- the pictures (report_fig.c): railplot's figures ------------------ */
 
-/* The size of the report's pictures, px. */
+/* The size of the report's pictures, px (railplot --width, --height). */
 #define RAIL_REPORT_PIC_W 960
 #define RAIL_REPORT_PIC_H 380
 
-/* Their colours. */
-#define C_PSD FIG_RGB(31, 119, 180)
-#define C_MEDIAN FIG_RGB(31, 63, 143)
-#define C_CONF FIG_RGB(200, 214, 235)
-#define C_BAND FIG_RGB(255, 244, 204)
-#define C_PRED FIG_RGB(85, 85, 85)
-#define C_FAINT FIG_RGB(187, 187, 187)
-#define C_WL FIG_RGB(44, 160, 44)
-#define C_LABEL FIG_RGB(68, 68, 68)
-
 /*
- * The pictures, laid out: a record's PSD; the campaign's PSD; every peak
- * against speed; the waterfall of the records by speed.  0 with *out
- * NULL when there is nothing to draw, -1 (out of memory) with a message.
- * The campaign's follow rail_report_campaign_unit.
+ * The pictures, laid out, as railplot draws them from the same tables
+ * (rail_plot_model): a record's PSD (railplot STORE RECORD); the
+ * campaign's PSD (railplot STORE); every peak against speed (railplot -x
+ * speed_mps -y freq_hz STORE); the waterfall (railplot --waterfall
+ * STORE).  0 with *out NULL when there is nothing to draw, -1 (out of
+ * memory) with a message.  The campaign's follow rail_report_campaign_unit.
  */
 int rail_report_fig_record(const rail_report *r, const struct rrec *q,
     fig_model **out);
@@ -177,40 +169,11 @@ int rail_report_fig_campaign_psd(const rail_report *r, fig_model **out);
 int rail_report_fig_speed(const rail_report *r, fig_model **out);
 int rail_report_fig_waterfall(const rail_report *r, fig_model **out);
 
-/* fig_layout with nothing drawn under the legend (the y range grown at
- * its top for it); -1 when the model failed. */
-int rail_report_fig_layout(fig_model *m);
-
 /* The unit of the campaign's pictures: that of most records (on a tie,
  * that of the first in the report's order); r->psd_note names the records
  * left out.  -1 (out of memory) with a message. */
 int rail_report_campaign_unit(rail_report *r);
 /* The unit of a record's PSD, "" when it has none. */
 const char *rail_report_psd_unit(const struct rrec *q);
-
-/* What a peak's marker says: explained by a prediction, on a fixed
- * wavelength of the campaign (its summary's kind 2 rows, as the record's
- * table and the text say), or neither; with its legend text and colour.
- * Peak k of record q: its kind, and in why the words its marker's tip
- * ends with ("", ", fixed wavelength 0.0300 m", ", unexplained"). */
-enum { RAIL_PK_EXPLAINED, RAIL_PK_WL, RAIL_PK_UNEXP };
-extern const char *const rail_report_peak_legend[];
-extern const fig_rgb rail_report_peak_rgb[];
-int rail_report_peak_kind(const rail_report *r, const struct rrec *q,
-    size_t k, char *why, size_t size);
-
-/* The records of the campaign's pictures, each in dB on the first one's
- * frequencies (linear interpolation where another's differ): *m nrec x
- * nf, *recs (free both).  -1 when out of memory. */
-int rail_report_psd_matrix(const rail_report *r, const struct rrec ***recs,
-    size_t *nrec, const double **freq, size_t *nf, double **m);
-/* The upper x of a PSD picture: 1.5 times the top of the band the peaks
- * were searched in, else fmax. */
-double rail_report_x_top(const struct rrec *q, double fmax);
-/* A prediction's label: "n=3 2.50 m", "pinned-pinned 0.60 m". */
-void rail_report_pred_text(char *buf, size_t size, int kind, int order,
-    double spacing);
-/* 10 log10 v, nan for v <= 0. */
-double rail_report_dbv(double v);
 
 #endif
