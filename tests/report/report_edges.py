@@ -95,11 +95,12 @@ def marked(stream_text):
     one entry a line) and from its lines drawn, which must agree."""
     out = os.path.join(d, "marks.html")
     run(["railreport", "-o", out], input=stream_text, expect=0)
-    pic = [p for p in svgread.pictures(open(out, encoding="utf-8").read())
-           if p.label == "a/ch1"][0]
-    got = [x for x in pic.desc.split("; ") if x.startswith("predicted ")]
-    seen = sorted(float(re.match(r"predicted ([0-9.]+) Hz", x).group(1))
-                  for x in got if not x.endswith("(no peak)"))
+    pic = svgread.records(open(out, encoding="utf-8").read())["a/ch1"]
+    got = [re.match(r"predicted( \(not observed\))?: ([0-9.]+) Hz", x)
+           for x in pic.desc.split("; ")]
+    got = [m for m in got if m is not None]
+    seen = sorted(round(float(m.group(2)), 1) for m in got
+                  if m.group(1) is None)
     drawn = len(pic.curves(svgread.PRED)) + len(pic.curves(svgread.FAINT))
     nseen = len(pic.curves(svgread.PRED))
     return seen, len(got) if drawn == len(got) and nseen == len(seen) \

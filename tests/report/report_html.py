@@ -148,9 +148,10 @@ def svgs():
 
 pics = svgs()
 labels = [p["label"] for p in pics]
-t.ok(labels[:3] == ["Median PSD of %d records, 10-90 %% band" % len(passes),
+# The titles railplot gives them (the report's pictures are railplot's).
+t.ok(labels[:3] == ["%d records" % len(passes),
                     "Peak frequency against speed",
-                    "Waterfall: records by speed"] and
+                    "%d records by speed, PSD in dB" % len(passes)] and
      len(pics) == 3 + len(passes),
      "3 campaign pictures (median PSD with band, peaks against speed, "
      "waterfall), then one per record", labels)
@@ -160,9 +161,11 @@ t.ok(labels[:3] == ["Median PSD of %d records, 10-90 %% band" % len(passes),
 # elements, found by the report's colours).
 sv = svgread.pictures(page)
 med = sv[0]
-t.ok(len(med.curves(svgread.MEDIAN)) >= 1 and
+t.ok(len(med.curves(svgread.MEDIAN)) == 1 and
      len(med.fills(svgread.CONF)) >= 1 and
-     not any(med.curves(c) for c in svgread.CURVES),
+     not any(med.curves(c) for c in svgread.CURVES[1:]) and
+     any(x.startswith("median of %d records" % len(passes))
+         for x in med.legend),
      "more than a handful of records: the median and its band, no curve "
      "per record")
 top, bot = med.box[1], med.box[1] + med.box[3]
@@ -223,7 +226,7 @@ def shape(p):
     """A marker's shape from its path: arcs a circle, four corners a
     diamond, two strokes a cross, three corners a triangle."""
     d = p["d"]
-    if " A " in d:
+    if p.get("shape") == "circle" or " A " in d:
         return "circle"
     if d.count("M") == 2:
         return "cross"
@@ -261,9 +264,13 @@ t.ok(ok, "waterfall: each record a row across the box in cells of about "
      "3 px (%d rects)" % len(cells), why[:3])
 # A record's PSD: markers per peak, a line per prediction, each label once.
 ok, why = True, []
+byrec = svgread.records(page)
+t.ok(sorted(byrec) == sorted(stored) and
+     all(byrec[r].label.startswith(r + ", ") for r in byrec),
+     "each record's section has its picture, titled with its name",
+     sorted(byrec))
 with h5py.File(store, "r") as f:
-    for p in sv[3:]:
-        r = p.label
+    for r, p in sorted(byrec.items()):
         g = f["records/" + r]
         nm = len(g["matches/freq_hz"])
         npred = len(g["predictions/freq_hz"])
@@ -293,7 +300,7 @@ run(["railreport", "-o", few, "-r", "runs/pass0[123]/*", store], expect=0)
 first = svgread.pictures(open(few, encoding="utf-8").read())[0]
 curves = [len(first.curves(c)) for c in svgread.CURVES]
 names3 = ["runs/pass0%d/ch1" % i for i in (1, 2, 3)]
-t.ok(first.label == "PSD of the 3 records" and curves == [1, 1, 1, 0, 0] and
+t.ok(first.label == "3 records" and curves == [1, 1, 1, 0, 0, 0, 0, 0] and
      all(n in first.legend for n in names3),
      "a handful (3 records): one curve each, each in the legend",
      (curves, first.legend))

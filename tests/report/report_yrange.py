@@ -1,8 +1,9 @@
-"""The y range of railreport's PSD pictures comes from the data: its top
-no more than a tenth of the data's span above the highest curve value (no
-room reserved across the whole box for the prediction labels), and yet no
-label over a curve (each goes at the top or the bottom of the box, where
-the curves in its column leave it room).  Records made in the test: a
+"""The y range of railreport's PSD pictures comes from the data, by
+railplot's rule (the report's pictures are railplot's): its top 8 % of the
+data's span above the highest curve value, in whole 5 dB (no room reserved
+across the whole box for the prediction labels), and yet no label over a
+curve (each stands at the foot of its line, where the curves in its
+column leave it room).  Records made in the test: a
 floor with two peaks at predicted frequencies, 6 records (the median
 picture) and one alone (its PSD)."""
 
@@ -50,10 +51,17 @@ def check(pic, dbmax, dbmin, what):
     ay = np.polyfit([p for p, _ in yt], [v for _, v in yt], 1)
     y1, y0 = np.polyval(ay, top), np.polyval(ay, top + h)
     span = dbmax - dbmin
-    t.ok(dbmax < y1 <= dbmax + 0.1 * span and
-         dbmin - 0.1 * span <= y0 < dbmin,
-         "%s: y range %.1f to %.1f dB, the data %.1f to %.1f dB (within a "
-         "tenth of the span)" % (what, y0, y1, dbmin, dbmax))
+    # railplot's rule (plot_psd.c psd_yrange), worked here from the data:
+    # the top 8 % of the span above the data, up to whole 5 dB; the
+    # bottom under the data, down to whole 10 dB (lower only where a
+    # label's column needs it: not here, the labels stand where the
+    # floor is).
+    top = 5 * np.ceil((dbmax + 0.08 * span) / 5)
+    t.ok(abs(y1 - top) < 0.05 and dbmin - 10 < y0 < dbmin and
+         abs(y0 / 10 - round(y0 / 10)) < 0.005,
+         "%s: y range %.1f to %.1f dB, the data %.1f to %.1f dB (8 %% of "
+         "the span above, in whole 5 dB; the next 10 dB below)" % (
+             what, y0, y1, dbmin, dbmax))
     # The curves' points (curves and bands) against each label's box:
     # text turned to read upwards from its (x, y), 0.6 em a character
     # along y, its glyphs from 0.8 em left of its x to 0.25 em right.
@@ -87,9 +95,9 @@ one, db = record("solo/ch1", 9)
 out = os.path.join(d, "one.html")
 run(["railreport", "-o", out], input=one, expect=0)
 sv = svgread.pictures(open(out, encoding="utf-8").read())
-rec = [p for p in sv if p.label == "solo/ch1"][0]
-t.ok(sv[0].label == "PSD of the record", "one record: its campaign "
-     "picture titled %r" % sv[0].label)
+rec = svgread.records(open(out, encoding="utf-8").read())["solo/ch1"]
+t.ok(sv[0].label.startswith("solo/ch1"), "one record: its campaign "
+     "picture titled with its name, %r" % sv[0].label)
 check(rec, db.max() + 10 * np.log10(1.25), db.min() - 10 * np.log10(1.25),
       "one record's PSD and its confidence band")
 t.done()

@@ -21,19 +21,20 @@ def rgb(r, g, b):
     return "rgb(%s%%,%s%%,%s%%)" % (pct(r), pct(g), pct(b))
 
 
-# The report's colours (lib/report/report_int.h) and the engine's peaks.
-PSD = rgb(31, 119, 180)
-MEDIAN = rgb(31, 63, 143)
+# railplot's colours (lib/plot/plot_draw.c), which the report's pictures
+# are drawn with, and the engine's peaks.
+CURVES = [rgb(31, 119, 180), rgb(255, 127, 14), rgb(44, 160, 44),
+          rgb(148, 103, 189), rgb(140, 86, 75), rgb(23, 190, 207),
+          rgb(127, 127, 127), rgb(188, 189, 34)]
+PSD = MEDIAN = CURVES[0]
 CONF = rgb(200, 214, 235)
 BAND = rgb(255, 244, 204)
-PRED = rgb(85, 85, 85)
-FAINT = rgb(187, 187, 187)
+PRED = rgb(90, 90, 90)
+FAINT = rgb(185, 185, 185)
 WL = rgb(44, 160, 44)
-LABEL = rgb(68, 68, 68)
+LABEL = PRED
 PEAK = rgb(204, 0, 102)
 UNEXP = rgb(224, 80, 0)
-CURVES = [rgb(31, 119, 180), rgb(255, 127, 14), rgb(44, 160, 44),
-          rgb(148, 103, 189), rgb(140, 86, 75)]
 
 
 def style(el):
@@ -117,7 +118,23 @@ class Picture:
                      "tip": c.findtext(NS + "title"), "legend": leg,
                      "closed": "Z" in (c.get("d") or "")}
                 self.paths.append(p)
-                if p["tip"] is not None and not leg:
+                # A marker: a small filled shape (a band is wide).
+                xs = [q[0] for sub in p["pts"] for q in sub]
+                ys = [q[1] for sub in p["pts"] for q in sub]
+                small = xs and max(xs) - min(xs) <= 16 and \
+                    max(ys) - min(ys) <= 16
+                if not leg and small and (p["fill"] not in (None, "none")
+                                          or p["tip"] is not None):
+                    self.markers.append(p)
+            elif tag == "circle":
+                s = style(c)
+                p = {"stroke": s.get("stroke"), "fill": s.get("fill"),
+                     "dash": None, "d": "circle",
+                     "pts": [[(float(c.get("cx")), float(c.get("cy")))]],
+                     "tip": c.findtext(NS + "title"), "legend": leg,
+                     "closed": True, "shape": "circle"}
+                self.paths.append(p)
+                if not leg:
                     self.markers.append(p)
             elif tag == "rect":
                 s = style(c)
@@ -130,16 +147,19 @@ class Picture:
     def curves(self, colour):
         """Paths stroked in colour outside the legend (curves, lines)."""
         return [p for p in self.paths if p["stroke"] == colour and
-                not p["legend"] and p["fill"] == "none"]
+                not p["legend"] and p["fill"] == "none" and
+                p not in self.markers]
 
     def fills(self, colour):
         """Closed paths filled with colour outside the legend (bands)."""
         return [p for p in self.paths if p["fill"] == colour and
                 p["stroke"] == "none" and not p["legend"] and
-                p["tip"] is None]
+                p not in self.markers]
 
     def marks(self, colour):
-        return [p for p in self.markers if p["fill"] == colour]
+        """Markers of colour (a cross is stroked in it)."""
+        return [p for p in self.markers if p["fill"] == colour or
+                (p["fill"] in (None, "none") and p["stroke"] == colour)]
 
     def xticks(self):
         """(px, value) of the x axis's tick labels: centred under the box."""
@@ -166,3 +186,17 @@ class Picture:
 def pictures(page):
     """Every <svg> of the page, in order."""
     return [Picture(s) for s in re.findall(r"<svg\b.*?</svg>", page, re.S)]
+
+
+def records(page):
+    """{record name: its picture} from the page's record sections (the
+    heading's name, HTML-unescaped)."""
+    import html
+    out = {}
+    for name, body in re.findall(r'<section class="record"[^>]*>\s*<h3>'
+                                 r'<bdi>(.*?)</bdi></h3>(.*?)</section>',
+                                 page, re.S):
+        m = re.search(r"<svg\b.*?</svg>", body, re.S)
+        if m:
+            out[html.unescape(name)] = Picture(m.group(0))
+    return out
