@@ -209,41 +209,42 @@ campaign_records(const rail_report *r, rail_figure *fig)
 	return n;
 }
 
-int
-rail_report_fig_campaign_psd(const rail_report *r, fig_model **out)
+/* railplot's figure of the campaign's records with options o, when they
+ * are at least least. */
+static int
+campaign_figure(const rail_report *r, rail_plot_opts *o, long least,
+    fig_model **out)
 {
 	rail_figure *fig = rail_figure_new();
-	rail_plot_opts o;
 	long n;
 
 	*out = NULL;
-	rail_plot_opts_init(&o);
 	if (fig == NULL)
 		return rail_fail("out of memory");
-	if ((n = campaign_records(r, fig)) == 0) {
+	if ((n = campaign_records(r, fig)) >= 0 && n < least) {
 		rail_figure_free(fig);
 		return 0;
 	}
-	return railplot_figure(fig, &o, n < 0, out);
+	return railplot_figure(fig, o, n < 0, out);
+}
+
+int
+rail_report_fig_campaign_psd(const rail_report *r, fig_model **out)
+{
+	rail_plot_opts o;
+
+	rail_plot_opts_init(&o);
+	return campaign_figure(r, &o, 1, out);
 }
 
 int
 rail_report_fig_waterfall(const rail_report *r, fig_model **out)
 {
-	rail_figure *fig = rail_figure_new();
 	rail_plot_opts o;
-	long n;
 
-	*out = NULL;
 	rail_plot_opts_init(&o);
 	o.waterfall = 1;
-	if (fig == NULL)
-		return rail_fail("out of memory");
-	if ((n = campaign_records(r, fig)) >= 0 && n < 2) {
-		rail_figure_free(fig);
-		return 0;
-	}
-	return railplot_figure(fig, &o, n < 0, out);
+	return campaign_figure(r, &o, 2, out);
 }
 
 int
