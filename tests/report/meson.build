@@ -79,3 +79,6 @@ test('report_labels', python, args : files('report_labels.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 180, depends : [tools['railreport'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch'], tools['railsynth']])
+test('report_many', python, args : files('report_many.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 300, depends : [tools['railreport']])
