@@ -93,14 +93,14 @@ with tempfile.TemporaryDirectory(prefix="plot_units.") as d:
          "... and on the page")
     pics = re.findall(r'<svg\b[^>]*aria-label="([^"]*)"(.*?)</svg>', page,
                       re.S)
-    camp = [body for lab, body in pics if lab.startswith("PSD of the") or
-            lab.startswith("Median PSD")]
+    # The report's pictures are railplot's: titled as railplot titles them.
+    camp = [body for lab, body in pics if re.match(r"\d+ records$", lab)]
     labels = [lab for lab, _ in pics]
-    t.ok("PSD of the 5 records" in labels and camp and
+    t.ok("5 records" in labels and camp and
          "PSD (dB re 1 %s)" % ACC in camp[0] and VOLT not in camp[0],
          "the campaign PSD: the 5 records, labelled dB re 1 %s" % ACC,
          labels)
-    own = [body for lab, body in pics if lab == "p3/ch1"]
+    own = [body for lab, body in pics if lab.split(",")[0] == "p3/ch1"]
     t.ok(own and "PSD (dB re 1 %s)" % VOLT in own[0],
          "p3's own picture: in %s" % VOLT)
 t.done()
