@@ -264,14 +264,15 @@ rail_report_fig_speed(const rail_report *r, fig_model **out)
 	if (fig == NULL)
 		return rail_fail("out of memory");
 	/* Every record's tables and the campaign's summary (its fixed
-	 * wavelengths), as railplot reads a store for a scatter. */
+	 * wavelengths), as railplot reads a store for a scatter, or the
+	 * streams given (a record of matches without its psd too). */
 	for (i = 0; i < r->n; i++) {
 		const rail_block *m = r->r[i].matches;
 
 		for (k = 0; m != NULL && isfinite(rail_report_meta(m,
 		    "speed_mps")) && k < rail_block_nrows(m); k++)
 			npts += isfinite(rail_report_val(m, "freq_hz", k));
-		if (r->r[i].psd != NULL)
+		if (m != NULL)
 			failed |= add_record(fig, &r->r[i]) < 0;
 	}
 	failed |= add_copy(fig, r->summary) < 0;

@@ -34,7 +34,7 @@ sh = " | ".join([
     sh_words(["railwelch", "-q", "--scale", "250", "--passage",
                  "--meta-file", "speeds.csv", "-o", "survey.h5"] + flacs),
     sh_words(["railpeaks"]), "tee peaks.txt",
-    sh_words(["railmatch", "--summary"])])
+    sh_words(["railmatch", "--summary"]), "tee matches.txt"])
 subprocess.run(sh, shell=True, cwd=d, stdout=subprocess.DEVNULL, check=True)
 run(["railfit", "--fit", "s", "-o", os.path.join(d, "survey.h5"),
      os.path.join(d, "peaks.txt")], expect=0)
@@ -143,4 +143,16 @@ for name, body in sections:
         bad.append("%s: %s" % (rec, first_difference(a, b)))
 t.ok(not bad, "each record's PSD in the report is railplot STORE RECORD's",
      "\n".join(bad[:3]))
+
+# The same of streams: railmatch's output alone (matches, no psd), the
+# one picture it makes, the peaks against speed.
+out = os.path.join(d, "matches.html")
+mt = os.path.join(d, "matches.txt")
+run(["railreport", "-o", out, mt], expect=0)
+ms = re.findall(r"<svg\b.*?</svg>", open(out, encoding="utf-8").read(), re.S)
+a = canon(inline(ms[0])) if len(ms) == 1 else []
+b = canon(railplot("matches", ["-x", "speed_mps", "-y", "freq_hz", mt]))
+t.ok(len(ms) == 1 and a == b, "a report of railmatch's stream alone: its "
+     "one picture is railplot -x speed_mps -y freq_hz of that stream",
+     (len(ms), first_difference(a, b)))
 t.done()
