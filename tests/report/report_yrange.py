@@ -53,15 +53,17 @@ def check(pic, dbmax, dbmin, what):
     span = dbmax - dbmin
     # railplot's rule (plot_psd.c psd_yrange), worked here from the data:
     # the top 8 % of the span above the data, up to whole 5 dB; the
-    # bottom under the data, down to whole 10 dB (lower only where a
-    # label's column needs it: not here, the labels stand where the
-    # floor is).
-    top = 5 * np.ceil((dbmax + 0.08 * span) / 5)
-    t.ok(abs(y1 - top) < 0.05 and dbmin - 10 < y0 < dbmin and
-         abs(y0 / 10 - round(y0 / 10)) < 0.005,
+    # bottom under the data in whole 10 dB, lower where the labels, which
+    # stand at the foot of their lines, need room under the curves of
+    # their columns (so the lowest label starts at the box's foot).
+    want = 5 * np.ceil((dbmax + 0.08 * span) / 5)
+    feet = [a["y"] for a in pic.labels()]
+    t.ok(abs(y1 - want) < 0.05 and y0 < dbmin and
+         abs(y0 / 10 - round(y0 / 10)) < 0.005 and feet and
+         top + h - 2 * pic.labels()[0]["size"] <= max(feet) <= top + h,
          "%s: y range %.1f to %.1f dB, the data %.1f to %.1f dB (8 %% of "
-         "the span above, in whole 5 dB; the next 10 dB below)" % (
-             what, y0, y1, dbmin, dbmax))
+         "the span above, in whole 5 dB; whole 10 dB below, the labels "
+         "from the box's foot)" % (what, y0, y1, dbmin, dbmax), feet)
     # The curves' points (curves and bands) against each label's box:
     # text turned to read upwards from its (x, y), 0.6 em a character
     # along y, its glyphs from 0.8 em left of its x to 0.25 em right.
