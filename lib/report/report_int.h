@@ -5,6 +5,7 @@
 #ifndef RAIL_REPORT_INT_H
 #define RAIL_REPORT_INT_H
 
+#include "figure.h"
 #include "match.h"
 #include "report.h"
 
@@ -115,6 +116,17 @@ int rail_report_int(double v);
  * order, through *name (NULL when no more); i from 0. */
 const char *rail_report_fit_param(const rail_block *fit, size_t *i);
 
+/* The other fit of an ambiguous parameter (railfit's alt_NAME): "or s =
+ * ... (95 %: ... to ...): the peaks cannot tell which" in buf; 0 when
+ * there is none.  What it assumes (assumes_NAME, sens_NAME_HELD): line k
+ * (from 0, at most 3) "assumes rhoA = 60: 1 % more rhoA moves s by +22 %";
+ * 0 when no more.  As the text report prints them (names escaped as
+ * there); the HTML report shows the same lines. */
+int rail_report_fit_alt(const rail_block *fit, const char *name, char *buf,
+    size_t size);
+int rail_report_fit_assumes(const rail_block *fit, const char *name, size_t k,
+    char *buf, size_t size);
+
 /* Fit parameter name's value, its 95 % interval and status (NULL: none). */
 void rail_report_fit_entry(const rail_block *fit, const char *name, double *v,
     double *lo, double *hi, const char **status);
@@ -136,5 +148,32 @@ void rail_report_heading_parts(const struct rrec *rec, const char **src,
 /* The name of a spacing: "2.50 m wheelbase" or "3.55 m spacing". */
 void rail_report_spacing_name(char *buf, size_t size, double spacing_m,
     double half_wheelbase);
+
+/* --- the pictures (report_fig.c): railplot's figures ------------------ */
+
+/* The size of the report's pictures, px (railplot --width, --height). */
+#define RAIL_REPORT_PIC_W 960
+#define RAIL_REPORT_PIC_H 380
+
+/*
+ * The pictures, laid out, as railplot draws them from the same tables
+ * (rail_plot_model): a record's PSD (railplot STORE RECORD); the
+ * campaign's PSD (railplot STORE); every peak against speed (railplot -x
+ * speed_mps -y freq_hz STORE); the waterfall (railplot --waterfall
+ * STORE).  0 with *out NULL when there is nothing to draw, -1 (out of
+ * memory) with a message.  The campaign's follow rail_report_campaign_unit.
+ */
+int rail_report_fig_record(const rail_report *r, const struct rrec *q,
+    fig_model **out);
+int rail_report_fig_campaign_psd(const rail_report *r, fig_model **out);
+int rail_report_fig_speed(const rail_report *r, fig_model **out);
+int rail_report_fig_waterfall(const rail_report *r, fig_model **out);
+
+/* The unit of the campaign's pictures: that of most records (on a tie,
+ * that of the first in the report's order); r->psd_note names the records
+ * left out.  -1 (out of memory) with a message. */
+int rail_report_campaign_unit(rail_report *r);
+/* The unit of a record's PSD, "" when it has none. */
+const char *rail_report_psd_unit(const struct rrec *q);
 
 #endif

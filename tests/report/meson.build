@@ -66,3 +66,19 @@ test('report_same_recording', python,
   protocol : 'tap', suite : ['scipy', 'report'], timeout : 180,
   depends : [tools['railreport'], tools['railwelch'], tools['railpeaks'],
     tools['railmatch'], tools['railfit'], tools['railsynth']])
+test('report_same_figure', python, args : files('report_same_figure.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 300, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railfit'],
+    tools['railplot']])
+test('report_fit_notes', python, args : files('report_fit_notes.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 180, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth']])
+test('report_labels', python, args : files('report_labels.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 180, depends : [tools['railreport'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth']])
+test('report_many', python, args : files('report_many.py'),
+  env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
+  timeout : 300, depends : [tools['railreport']])

@@ -17,6 +17,7 @@ import h5py
 import numpy as np
 
 import campaign
+import svgread
 import railtest
 from railtest import Tap, parse_stream, run
 
@@ -184,19 +185,23 @@ wrows = [r for _, r in tab.get("wavelengths", [])][1:]
 t.ok(len(wrows) == 1 and abs(float(wrows[0][0]) -
                              summ.col("wavelength_mean_m")[wl[0]]) < 1e-4,
      "HTML: the fixed wavelength in a table of its own", wrows)
-frows = [r for _, r in tab.get("fit", [])][1:]
+# The parameters' rows (under each, its notes: report_fit_notes.py).
+frows = [r for c, r in tab.get("fit", []) if c not in ("alt", "assumes")][1:]
 t.ok(len(frows) == 1 and frows[0][0] == "s" and
      np.allclose([1e6 * float(x) for x in frows[0][1:4]], [fs, flo, fhi],
                  rtol=5e-4) and frows[0][4] == "MN/m²" and
      frows[0][5] == fitb.meta["fit_s_status"],
      "HTML: the fit table, s with its interval in MN/m² and status", frows)
 sp = [s for s in h.svgs if s["label"] == "Peak frequency against speed"]
-wl_lines = [e for e in sp[0]["els"] if e[0] == "polyline" and
-            e[1].get("class") == "wl"] if sp else []
-wtitles = [x for x in (sp[0]["titles"] if sp else [])
-           if x.startswith("fixed wavelength")]
+# The engine's SVG of that picture (svgread.py): its lines by colour, the
+# line's words in the picture's <desc>.
+spic = [x for x in svgread.pictures(page)
+        if x.label == "Peak frequency against speed"]
+wl_lines = spic[0].curves(svgread.WL) if spic else []
+wtitles = re.findall(r"fixed wavelength: ([0-9.e+-]+) m", spic[0].desc) \
+    if spic else []
 t.ok(len(wl_lines) == 1 and len(wtitles) == 1 and
-     abs(float(wtitles[0].split()[2]) - LAMBDA) < 0.03 * LAMBDA,
+     abs(float(wtitles[0]) - LAMBDA) < 0.03 * LAMBDA,
      "HTML speed picture: one line f = V / lambda of the fixed wavelength",
      (len(wl_lines), wtitles))
 
