@@ -1726,101 +1726,136 @@ choose_time_column(rail_text *t, const rail_recording_opts *o,
 	return 0;
 }
 
-rail_text *
-rail_text_open(FILE *f, const rail_recording_opts *o)
-{
-	static const char cands[] = { '\t', ';', ',', ' ' };
-	const char *cand = cands;
-	int ncand = 4;
-	rail_text *t;
-	struct sline *sl = NULL;
-	char *scratch = NULL, **fld = NULL, *cell;
-	char **hdr = NULL, **uni = NULL;
-	size_t bytes = 0;
-	int ns = 0, i, j, c, k, best = -1, bestn = 0, width = 0, first = -1;
-	int hline = -1, uline = -1, plain = 1, lead, hshift = 0, ramp = 0, npu;
-	char delim = 0, dec = '.';
-	double pre_fs = 0, unc = 0, col_fs = 0;
-	off_t off;
-	const char *dn;
-	char buf[128];
+/*
+ * What detection learns from the sample, handed from stage to stage of
+ * rail_text_open; the handle keeps only what reading the rows needs.
+ */
+struct sniff {
+	struct sline *sl;	/* the sampled lines */
+	int ns;
+	char *scratch;		/* a copy of one line, split in place */
+	char **fld;		/* its cells (MAX_COLS + 1) */
+	int width;		/* cells of a data row */
+	int first;		/* the first data row, in sl[] */
+	int hline, uline;	/* the header and units row in sl[], or -1 */
+	int hshift;		/* the header's shift (header_cells) */
+	int lead;		/* an empty first column (lead_empty_column) */
+	char **hdr, **uni;	/* per column: name and unit, or NULL */
+	int ramp;		/* the time column is a ramp of --rate */
+	int npu;		/* channels with a unit from the preamble */
+};
 
-	if ((t = rail_calloc(1, sizeof *t)) == NULL) {
-		fclose(f);
-		return NULL;
+static void
+sniff_free(struct sniff *s)
+{
+	int j;
+
+	free(s->scratch);
+	free(s->fld);
+	if (s->sl != NULL)
+		free_sample(s->sl, s->ns);
+	for (j = 0; j < s->width; j++) {
+		if (s->hdr != NULL)
+			free(s->hdr[j]);
+		if (s->uni != NULL)
+			free(s->uni[j]);
 	}
-	t->f = f;
-	t->tcol = -1;
-	t->pow_k = INT_MIN;
-	if ((t->line = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL ||
-	    (scratch = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL ||
-	    (fld = rail_malloc((MAX_COLS + 1) * sizeof *fld)) == NULL ||
-	    (sl = rail_calloc(RAIL_TEXT_SNIFF_LINES, sizeof *sl)) == NULL)
-		goto fail;
-	t->cr = cr_line_ends(f);
-	/* --skip N: lines before the header (or data), whatever they say. */
+	free(s->hdr);
+	free(s->uni);
+}
+
+/*
+ * The sample: after --skip N lines (whatever they say), up to
+ * RAIL_TEXT_SNIFF_LINES lines that are not blank or comments, SNIFF_BYTES
+ * at most.  0, or -1 with a message.
+ */
+static int
+sample_lines(rail_text *t, const rail_recording_opts *o, struct sniff *s)
+{
+	size_t bytes = 0;
+	int i, k;
+
 	for (i = 0; o->skip_set && i < o->skip; i++) {
 		if ((k = read_line(t)) < 0)
-			goto fail;
-		if (k == 0) {
-			rail_fail("--skip %ld: the file has %ld lines", o->skip,
-			    t->lineno);
-			goto fail;
-		}
+			return -1;
+		if (k == 0)
+			return rail_fail("--skip %ld: the file has %ld lines",
+			    o->skip, t->lineno);
 	}
-	while (ns < RAIL_TEXT_SNIFF_LINES && bytes < SNIFF_BYTES) {
+	while (s->ns < RAIL_TEXT_SNIFF_LINES && bytes < SNIFF_BYTES) {
 		if ((k = read_line(t)) < 0)
-			goto fail;
+			return -1;
 		if (k == 0)
 			break;
 		if (blank_or_comment(t->line))
 			continue;
-		if ((sl[ns].s = rail_strdup(t->line)) == NULL)
-			goto fail;
-		sl[ns].off = ftello(t->f);
-		sl[ns].lineno = t->lineno;
+		if ((s->sl[s->ns].s = rail_strdup(t->line)) == NULL)
+			return -1;
+		s->sl[s->ns].off = ftello(t->f);
+		s->sl[s->ns].lineno = t->lineno;
 		bytes += strlen(t->line);
-		ns++;
+		s->ns++;
 	}
-	if (ns == 0) {
-		rail_fail("no data rows");
-		goto fail;
+	if (s->ns == 0)
+		return rail_fail("no data rows");
+	return 0;
+}
+
+/* How many sampled lines are data rows of the most common width under
+ * delimiter d and decimal mark m; that width into *width (0: none). */
+static int
+rows_of_reading(struct sniff *s, char d, char m, int *width)
+{
+	int count[8] = { 0 }, wid[8] = { 0 }, nw = 0, w, n, i;
+
+	for (i = 0; i < s->ns; i++) {
+		struct shape sh = shape_of(s->sl[i].s, d, m, s->scratch,
+		    s->fld);
+
+		if (!sh.data)
+			continue;
+		for (w = 0; w < nw && wid[w] != sh.n; w++)
+			;
+		if (w == nw && nw < 8)
+			wid[nw++] = sh.n;
+		if (w < nw)
+			count[w]++;
 	}
-	/*
-	 * Delimiter and decimal mark: the reading under which most lines are
-	 * data rows of one width (two cells or more).
-	 */
+	for (w = 0, n = 0, *width = 0; w < nw; w++)
+		if (count[w] > n) {
+			n = count[w];
+			*width = wid[w];
+		}
+	return n;
+}
+
+/*
+ * Delimiter and decimal mark (into t) and the width of a data row: the
+ * reading under which most lines are data rows of one width (two cells or
+ * more), else one column.  0, or -1 with a message.
+ */
+static int
+choose_reading(rail_text *t, const rail_recording_opts *o, struct sniff *s)
+{
+	static const char cands[] = { '\t', ';', ',', ' ' };
+	const char *cand = cands;
+	int ncand = 4, c, i, k, n, best = -1, bestn = 0;
+	char delim, dec;
+
 	if (o->delimiter) {
 		cand = &o->delimiter;
 		ncand = 1;
 	}
 	for (c = 0; c < ncand * 2; c++) {
 		char d = cand[c / 2], m = c % 2 ? ',' : '.';
-		int count[8] = { 0 }, wid[8] = { 0 }, nw = 0, w, n;
 
 		if ((o->decimal && m != o->decimal) || (d == ',' && m == ','))
 			continue;
-		for (i = 0; i < ns; i++) {
-			struct shape sh = shape_of(sl[i].s, d, m, scratch, fld);
-
-			if (!sh.data)
-				continue;
-			for (w = 0; w < nw && wid[w] != sh.n; w++)
-				;
-			if (w == nw && nw < 8)
-				wid[nw++] = sh.n;
-			if (w < nw)
-				count[w]++;
-		}
-		for (w = 0, n = 0, k = 0; w < nw; w++)
-			if (count[w] > n) {
-				n = count[w];
-				k = wid[w];
-			}
+		n = rows_of_reading(s, d, m, &k);
 		if (n > 0 && (k >= 2 || o->delimiter) && n > bestn) {
 			best = c;
 			bestn = n;
-			width = k;
+			s->width = k;
 		}
 	}
 	/*
@@ -1831,8 +1866,9 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	 */
 	if (best >= 0 && cand[best / 2] == ',' && best % 2 == 0 &&
 	    !o->delimiter && !o->decimal) {
-		if ((k = comma_is_decimal(sl, ns, width, scratch, fld)) < 0)
-			goto fail;
+		if ((k = comma_is_decimal(s->sl, s->ns, s->width, s->scratch,
+		    s->fld)) < 0)
+			return -1;
 		if (k)
 			best = -1;
 	}
@@ -1846,29 +1882,46 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		 */
 		delim = o->delimiter ? o->delimiter : ';';
 		dec = o->decimal ? o->decimal : '.';
-		for (i = 0; i < ns; i++)
-			if (shape_of(sl[i].s, delim, dec, scratch, fld).data ||
-			    (!o->decimal && shape_of(sl[i].s, delim, ',',
-			    scratch, fld).data))
+		for (i = 0; i < s->ns; i++)
+			if (shape_of(s->sl[i].s, delim, dec, s->scratch,
+			    s->fld).data || (!o->decimal && shape_of(s->sl[i].s,
+			    delim, ',', s->scratch, s->fld).data))
 				break;
-		if (i < ns && dec == '.' && !o->decimal && strchr(sl[i].s, ',')
-		    != NULL && shape_of(sl[i].s, delim, ',', scratch, fld).data)
+		if (i < s->ns && dec == '.' && !o->decimal &&
+		    strchr(s->sl[i].s, ',') != NULL && shape_of(s->sl[i].s,
+		    delim, ',', s->scratch, s->fld).data)
 			dec = ',';
-		width = 1;
+		s->width = 1;
 	}
 	t->delim = delim;
 	t->dec = dec;
-	first = first_data_row(sl, ns, delim, dec, width, scratch, fld);
+	return 0;
+}
+
+/*
+ * The first data row (into s->first): the first line that is a data row
+ * of the width, or a line before it that is one with bad cells.  0, or -1
+ * with a message (none found, or a header line with an open quote).
+ */
+static int
+find_first_row(rail_text *t, struct sniff *s)
+{
+	struct sline *sl = s->sl;
+	char delim = t->delim, dec = t->dec, *scratch = s->scratch;
+	char **fld = s->fld;
+	int k, width = s->width, first;
+
+	first = first_data_row(sl, s->ns, delim, dec, width, scratch, fld);
 	if (first < 0) {
-		if ((k = too_wide(sl, ns, scratch, fld)) >= 0)
+		if ((k = too_wide(sl, s->ns, scratch, fld)) >= 0)
 			rail_fail("line %ld: more than %d columns (the limit)",
 			    sl[k].lineno, MAX_COLS);
-		else if (ns == RAIL_TEXT_SNIFF_LINES)
+		else if (s->ns == RAIL_TEXT_SNIFF_LINES)
 			rail_fail("no data rows in the first %d lines (a longer "
 			    "preamble? give --skip)", RAIL_TEXT_SNIFF_LINES);
 		else
 			rail_fail("no data rows");
-		goto fail;
+		return -1;
 	}
 	/*
 	 * A line before it of the same width whose cells are mostly numbers
@@ -1883,147 +1936,206 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	    shape_of(sl[first - 2].s, delim, dec, scratch, fld).n != width,
 	    scratch, fld))
 		first--;
+	s->first = first;
 	/* A header line with an open quote is refused, not taken for a
 	 * preamble line. */
 	if (first >= 1 && !preamble_line(sl[first - 1].s)) {
 		strcpy(scratch, sl[first - 1].s);
-		if (split(scratch, delim, fld, MAX_COLS) == -2) {
-			open_quote(sl[first - 1].lineno);
-			goto fail;
-		}
+		if (split(scratch, delim, fld, MAX_COLS) == -2)
+			return open_quote(sl[first - 1].lineno);
 	}
-	/* Header and units row. */
-	lead = lead_empty_column(sl, ns, first, delim, dec, width, scratch,
-	    fld);
-	if (first >= 1 && (hshift = header_cells(sl[first - 1].s, delim,
-	    width, lead, scratch, fld)) > -2) {
-		hline = first - 1;
-		if (hshift == 0 && first >= 2 && shape_of(sl[first - 2].s, delim, dec,
-		    scratch, fld).n == width && !preamble_line(sl[first - 2].s)) {
+	return 0;
+}
+
+/* The header line and units row before the first data row (s->hline,
+ * s->uline), and whether the first column is empty (s->lead). */
+static void
+find_header(const rail_text *t, struct sniff *s)
+{
+	struct sline *sl = s->sl;
+	char delim = t->delim, dec = t->dec, *scratch = s->scratch;
+	char **fld = s->fld;
+	int j, width = s->width, first = s->first;
+
+	s->lead = lead_empty_column(sl, s->ns, first, delim, dec, width,
+	    scratch, fld);
+	if (first >= 1 && (s->hshift = header_cells(sl[first - 1].s, delim,
+	    width, s->lead, scratch, fld)) > -2) {
+		s->hline = first - 1;
+		if (s->hshift == 0 && first >= 2 && shape_of(sl[first - 2].s,
+		    delim, dec, scratch, fld).n == width &&
+		    !preamble_line(sl[first - 2].s)) {
 			strcpy(scratch, sl[first - 1].s);
 			split(scratch, delim, fld, MAX_COLS);
 			for (j = 0; j < width; j++)
 				if (!unit_like(unquote(fld[j])))
 					break;
 			if (j == width) {
-				uline = first - 1;
-				hline = first - 2;
+				s->uline = first - 1;
+				s->hline = first - 2;
 			}
 		}
 	}
-	if (read_preamble(t, sl, hline >= 0 ? hline : first, fld) < 0)
-		goto fail;
-	pre_fs = t->pre_fs;
+}
+
+/* The columns' names and units (s->hdr, s->uni) from the header and the
+ * units row.  0, or -1 with a message. */
+static int
+read_names(rail_text *t, struct sniff *s)
+{
+	int j, width = s->width;
+	char *cell;
+
 	t->ncols = width;
-	if ((t->fld = rail_malloc(((size_t)width + 1) * sizeof *t->fld)) == NULL ||
-	    (hdr = rail_calloc((size_t)width, sizeof *hdr)) == NULL ||
-	    (uni = rail_calloc((size_t)width, sizeof *uni)) == NULL)
-		goto fail;
-	if (hline >= 0 && read_header(sl[hline].s, delim, width, hshift, hdr,
-	    uni, scratch, fld) < 0)
-		goto fail;
-	if (uline >= 0) {
-		strcpy(scratch, sl[uline].s);
-		split(scratch, delim, fld, width);
-		for (j = 0; j < width; j++) {
-			cell = unquote(fld[j]);
-			if (*cell == '[' || *cell == '(') {
-				cell++;
-				if (*cell && strchr("])", cell[strlen(cell) - 1]))
-					cell[strlen(cell) - 1] = '\0';
-			}
-			if (*cell != '\0') {
-				free(uni[j]);
-				if ((uni[j] = strdup_or_null(cell)) == NULL)
-					goto fail;
-			}
+	if ((t->fld = rail_malloc(((size_t)width + 1) * sizeof *t->fld)) ==
+	    NULL ||
+	    (s->hdr = rail_calloc((size_t)width, sizeof *s->hdr)) == NULL ||
+	    (s->uni = rail_calloc((size_t)width, sizeof *s->uni)) == NULL)
+		return -1;
+	if (s->hline >= 0 && read_header(s->sl[s->hline].s, t->delim, width,
+	    s->hshift, s->hdr, s->uni, s->scratch, s->fld) < 0)
+		return -1;
+	if (s->uline < 0)
+		return 0;
+	strcpy(s->scratch, s->sl[s->uline].s);
+	split(s->scratch, t->delim, s->fld, width);
+	for (j = 0; j < width; j++) {
+		cell = unquote(s->fld[j]);
+		if (*cell == '[' || *cell == '(') {
+			cell++;
+			if (*cell && strchr("])", cell[strlen(cell) - 1]))
+				cell[strlen(cell) - 1] = '\0';
+		}
+		if (*cell != '\0') {
+			free(s->uni[j]);
+			if ((s->uni[j] = strdup_or_null(cell)) == NULL)
+				return -1;
 		}
 	}
+	return 0;
+}
+
+/*
+ * The channels: every column but an empty last or first one and the time
+ * column, with their names and units (the preamble's where the header
+ * has none).  0, or -1 with a message.
+ */
+static int
+find_channels(rail_text *t, const rail_recording_opts *o, struct sniff *s)
+{
+	int j, k, width = s->width;
+	char **hdr = s->hdr, **uni = s->uni, **fld = s->fld;
+
 	/* A trailing delimiter on every line makes an empty last column. */
-	strcpy(scratch, sl[first].s);
-	split(scratch, delim, fld, width);
-	if (width > 1 && delim != ' ' && *fld[width - 1] == '\0' &&
-	    (hline < 0 || hdr[width - 1] == NULL ||
+	strcpy(s->scratch, s->sl[s->first].s);
+	split(s->scratch, t->delim, fld, width);
+	if (width > 1 && t->delim != ' ' && *fld[width - 1] == '\0' &&
+	    (s->hline < 0 || hdr[width - 1] == NULL ||
 	    comment_cell(hdr[width - 1])))
 		t->drop_last = 1;
 	/* An empty first column, unnamed (LMS Test.Lab), is no channel. */
-	if (lead && (hline < 0 || hdr[0] == NULL) && width - t->drop_last > 1)
+	if (s->lead && (s->hline < 0 || hdr[0] == NULL) &&
+	    width - t->drop_last > 1)
 		t->drop_first = 1;
-	if (choose_time_column(t, o, sl, first, ns, width, hline, hdr, uni,
-	    &ramp, scratch, fld) < 0)
-		goto fail;
+	if (choose_time_column(t, o, s->sl, s->first, s->ns, width, s->hline,
+	    hdr, uni, &s->ramp, s->scratch, fld) < 0)
+		return -1;
 	if (t->tcol == 0)
 		t->drop_first = 0;
 	t->nch = width - t->drop_last - t->drop_first - (t->tcol >= 0);
-	if (t->nch < 1) {
-		rail_fail("no data column besides the time column");
-		goto fail;
-	}
+	if (t->nch < 1)
+		return rail_fail("no data column besides the time column");
 	if ((t->name = rail_calloc((size_t)t->nch, sizeof *t->name)) == NULL ||
 	    (t->unit = rail_calloc((size_t)t->nch, sizeof *t->unit)) == NULL ||
 	    (t->bad = rail_calloc((size_t)t->nch, sizeof *t->bad)) == NULL)
-		goto fail;
+		return -1;
 	for (j = t->drop_first, k = 0; j < width - t->drop_last; j++) {
 		if (j == t->tcol)
 			continue;
 		if ((hdr[j] && (t->name[k] = strdup_or_null(hdr[j])) == NULL) ||
 		    (uni[j] && (t->unit[k] = strdup_or_null(uni[j])) == NULL))
-			goto fail;
+			return -1;
 		k++;
 	}
-	if ((npu = apply_pre_units(t, width)) < 0)
-		goto fail;
-	/* Position at the first data row. */
-	off = first > 0 ? sl[first - 1].off : 0;
-	if (first == 0) {
-		/* The data begin with the first line kept: after --skip and
-		 * any blank or comment lines (read again, skipped again). */
-		t->data_lineno = 0;
-		off = 0;
-		if (o->skip_set) {
-			if (fseeko(t->f, 0, SEEK_SET) < 0)
-				goto seekfail;
-			t->lineno = 0;
-			for (i = 0; i < o->skip; i++)
-				if (read_line(t) <= 0)
-					goto fail;
-			off = ftello(t->f);
-			t->data_lineno = t->lineno;
-		}
-	} else
-		t->data_lineno = sl[first - 1].lineno;
-	t->data_off = off;
-	if (rail_text_rewind(t, 0) < 0)
-		goto fail;
-	if (t->pre_two[0] != '\0' && !(o->rate > 0)) {
-		rail_fail("%s", t->pre_two);
-		goto fail;
+	if ((s->npu = apply_pre_units(t, width)) < 0)
+		return -1;
+	return 0;
+}
+
+/* Where the data begin (t->data_off, t->data_lineno): after the line
+ * before the first data row.  0, or -1 with a message. */
+static int
+data_start(rail_text *t, const rail_recording_opts *o, const struct sniff *s)
+{
+	int i;
+
+	if (s->first > 0) {
+		t->data_off = s->sl[s->first - 1].off;
+		t->data_lineno = s->sl[s->first - 1].lineno;
+		return 0;
 	}
+	/* The data begin with the first line kept: after --skip and any
+	 * blank or comment lines (read again, skipped again). */
+	t->data_off = 0;
+	t->data_lineno = 0;
+	if (!o->skip_set)
+		return 0;
+	if (fseeko(t->f, 0, SEEK_SET) < 0)
+		return rail_fail("cannot rewind: %s", strerror(errno));
+	t->lineno = 0;
+	for (i = 0; i < o->skip; i++)
+		if (read_line(t) <= 0)
+			return -1;
+	t->data_off = ftello(t->f);
+	t->data_lineno = t->lineno;
+	return 0;
+}
+
+/*
+ * The rate (t->fs): the time column's, which must agree with the
+ * preamble's, else the preamble's (0: none; --rate then gives it).  A
+ * preamble's rate that cannot be used is refused unless --rate is given.
+ * 0, or -1 with a message.
+ */
+static int
+settle_rate(rail_text *t, const rail_recording_opts *o)
+{
+	double col_fs = 0, unc = 0;
+
+	if (t->pre_two[0] != '\0' && !(o->rate > 0))
+		return rail_fail("%s", t->pre_two);
 	if (t->tcol >= 0) {
-		if (measure_rate(t, &col_fs, &unc) < 0 || rail_text_rewind(t, 0) < 0)
-			goto fail;
-		if (pre_fs > 0 && fabs(pre_fs - col_fs) > unc + t->pre_unc +
-		    1e-6 * col_fs) {
-			rail_fail("the preamble says %.9g Hz, the time column "
-			    "%.9g Hz", pre_fs, col_fs);
-			goto fail;
-		}
+		if (measure_rate(t, &col_fs, &unc) < 0 ||
+		    rail_text_rewind(t, 0) < 0)
+			return -1;
+		if (t->pre_fs > 0 && fabs(t->pre_fs - col_fs) > unc +
+		    t->pre_unc + 1e-6 * col_fs)
+			return rail_fail("the preamble says %.9g Hz, the time "
+			    "column %.9g Hz", t->pre_fs, col_fs);
 		t->fs = col_fs;
-	} else if (t->pre_amb[0] != '\0' && !(o->rate > 0)) {
-		rail_fail("the preamble's rate '%s' reads two ways (',' as a "
-		    "decimal comma or as a thousands separator): give --rate",
-		    t->pre_amb);
-		goto fail;
-	} else if (t->pre_bad[0] != '\0' && !(o->rate > 0)) {
-		rail_fail("%s", t->pre_bad);
-		goto fail;
-	} else
-		t->fs = pre_fs;
-	/* What was detected, said when it is not plain. */
-	if (hline > 0 || (hline < 0 && first > 0)) {
+	} else if (t->pre_amb[0] != '\0' && !(o->rate > 0))
+		return rail_fail("the preamble's rate '%s' reads two ways (',' "
+		    "as a decimal comma or as a thousands separator): give "
+		    "--rate", t->pre_amb);
+	else if (t->pre_bad[0] != '\0' && !(o->rate > 0))
+		return rail_fail("%s", t->pre_bad);
+	else
+		t->fs = t->pre_fs;
+	return 0;
+}
+
+/* The note (what was detected, when it is not plain) and the format. */
+static void
+describe(rail_text *t, const rail_recording_opts *o, const struct sniff *s)
+{
+	int plain = 1, width = s->width, hline = s->hline;
+	char delim = t->delim, dec = t->dec, buf[128];
+	const char *dn;
+
+	if (hline > 0 || (hline < 0 && s->first > 0)) {
 		/* Lines of the file before the header (blank ones too). */
-		snprintf(buf, sizeof buf, "%ld", sl[hline >= 0 ? hline :
-		    first].lineno - 1 - (o->skip_set ? o->skip : 0));
+		snprintf(buf, sizeof buf, "%ld", s->sl[hline >= 0 ? hline :
+		    s->first].lineno - 1 - (o->skip_set ? o->skip : 0));
 		note(t, strcmp(buf, "1") ? "%s preamble lines" :
 		    "%s preamble line", buf);
 		plain = 0;
@@ -2038,12 +2150,12 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 		note(t, "%s", "decimal comma");
 		plain = 0;
 	}
-	if (uline >= 0) {
+	if (s->uline >= 0) {
 		note(t, "%s", "a units row");
 		plain = 0;
 	}
 	if (t->tcol >= 0 && (t->tiso || t->texp != 0 || t->have0 ||
-	    (hdr[t->tcol] && !time_name(hdr[t->tcol])))) {
+	    (s->hdr[t->tcol] && !time_name(s->hdr[t->tcol])))) {
 		if (t->tiso)
 			snprintf(buf, sizeof buf, "time column %d: ISO 8601 time "
 			    "stamps from %.39s", t->tcol + 1, t->origin);
@@ -2057,18 +2169,18 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 			note(t, "epoch times from %s", t->origin);
 		plain = 0;
 	}
-	if (ramp) {
+	if (s->ramp) {
 		snprintf(buf, sizeof buf, "%d", t->tcol + 1);
 		note(t, "time column %s (unnamed, a ramp of step 1/rate)", buf);
 		plain = 0;
 	}
-	if (npu > 0) {
+	if (s->npu > 0) {
 		note(t, "%s", "units from the preamble");
 		plain = 0;
 	}
-	if (t->tcol < 0 && pre_fs > 0) {
+	if (t->tcol < 0 && t->pre_fs > 0) {
 		snprintf(buf, sizeof buf, "rate %.9g Hz from the preamble",
-		    pre_fs);
+		    t->pre_fs);
 		note(t, "%s", buf);
 		plain = 0;
 	}
@@ -2085,29 +2197,48 @@ rail_text_open(FILE *f, const rail_recording_opts *o)
 	snprintf(t->fmt, sizeof t->fmt, "text (%s-separated%s%s%s)", dn,
 	    dec == ',' ? ", decimal comma" : "", hline >= 0 ? ", header" : "",
 	    t->tcol >= 0 ? ", time column" : "");
-	free(scratch);
-	free(fld);
-	free_sample(sl, ns);
-	for (j = 0; j < width; j++) {
-		free(hdr[j]);
-		free(uni[j]);
+}
+
+/*
+ * Open a text table: its sample read, the reading chosen, its rows, names,
+ * channels and rate found in named stages (the file head says how), the
+ * handle positioned at the first data row.  NULL with a message; f is
+ * closed then.
+ */
+rail_text *
+rail_text_open(FILE *f, const rail_recording_opts *o)
+{
+	struct sniff s = { 0 };
+	rail_text *t;
+
+	if ((t = rail_calloc(1, sizeof *t)) == NULL) {
+		fclose(f);
+		return NULL;
 	}
-	free(hdr);
-	free(uni);
+	t->f = f;
+	t->tcol = -1;
+	t->pow_k = INT_MIN;
+	s.first = s.hline = s.uline = -1;
+	if ((t->line = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL ||
+	    (s.scratch = rail_malloc(RAIL_TEXT_MAX_LINE + 2)) == NULL ||
+	    (s.fld = rail_malloc((MAX_COLS + 1) * sizeof *s.fld)) == NULL ||
+	    (s.sl = rail_calloc(RAIL_TEXT_SNIFF_LINES, sizeof *s.sl)) == NULL)
+		goto fail;
+	t->cr = cr_line_ends(f);
+	if (sample_lines(t, o, &s) < 0 || choose_reading(t, o, &s) < 0 ||
+	    find_first_row(t, &s) < 0)
+		goto fail;
+	find_header(t, &s);
+	if (read_preamble(t, s.sl, s.hline >= 0 ? s.hline : s.first,
+	    s.fld) < 0 || read_names(t, &s) < 0 ||
+	    find_channels(t, o, &s) < 0 || data_start(t, o, &s) < 0 ||
+	    rail_text_rewind(t, 0) < 0 || settle_rate(t, o) < 0)
+		goto fail;
+	describe(t, o, &s);
+	sniff_free(&s);
 	return t;
-seekfail:
-	rail_fail("cannot rewind: %s", strerror(errno));
 fail:
-	free(scratch);
-	free(fld);
-	if (sl != NULL)
-		free_sample(sl, ns);
-	for (j = 0; j < t->ncols && hdr != NULL; j++) {
-		free(hdr[j]);
-		free(uni[j]);
-	}
-	free(hdr);
-	free(uni);
+	sniff_free(&s);
 	rail_text_close(t);
 	return NULL;
 }
