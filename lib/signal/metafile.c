@@ -376,6 +376,127 @@ rail_metafile_load(const char *path)
 	return rail_metafile_open(path, NULL);
 }
 
+/*
+ * The start and the speed of row i (line lineno, its cells fld as split):
+ * a start in seconds or an ISO 8601 time, a speed a number with a unit
+ * and positive, into m->speed[i].  0, or -1 with a message.
+ */
+static int
+check_row(rail_metafile *m, size_t i, char **fld, long lineno)
+{
+	size_t j;
+
+	for (j = 0; j < m->ncols; j++) {
+		const char *v = m->cell[i][j];
+		char *end;
+		double sp;
+
+		if (v == NULL || m->key[j] == NULL)
+			continue;
+		if ((int)j == m->scol) {
+			long dd;
+			double sod;
+			int nd;
+
+			if (rail_iso_time(v, &dd, &sod, &nd) < 0 &&
+			    rail_quantity_parse(v, "s", &sp) < 0)
+				return rail_fail("line %ld: start '%s' is neither "
+				    "seconds nor an ISO 8601 time", lineno, v);
+		}
+		if (strcmp(m->key[j], "speed") != 0)
+			continue;
+		strtod(v, &end);
+		if (end == v)
+			return rail_fail("line %ld: speed '%s' is not a number",
+			    lineno, fld[j]);
+		if (!has_unit(v))
+			return rail_fail("line %ld: speed '%s' has no unit: give "
+			    "a unit: 60km/h or 16.7m/s (in the cell, or in the "
+			    "header: 'speed [km/h]')", lineno, v);
+		if (rail_quantity_parse(v, "m/s", &sp) < 0) {
+			char why[256];
+
+			snprintf(why, sizeof why, "%s", rail_error());
+			return rail_fail("line %ld: speed: %s", lineno, why);
+		}
+		if (!(sp > 0))
+			return rail_fail("line %ld: speed '%s' is not positive",
+			    lineno, v);
+		m->speed[i] = sp;
+	}
+	return 0;
+}
+
+/* Room for one more row: the row arrays doubled when full (*rcap). */
+static int
+grow_rows(rail_metafile *m, size_t *rcap)
+{
+	char ***c;
+	long *l;
+	double *s;
+
+	if (m->nrows != *rcap)
+		return 0;
+	*rcap = *rcap ? 2 * *rcap : 64;
+	if ((c = rail_realloc(m->cell, *rcap * sizeof *c)) == NULL)
+		return -1;
+	m->cell = c;
+	if ((l = rail_realloc(m->line, *rcap * sizeof *l)) == NULL)
+		return -1;
+	m->line = l;
+	if ((s = rail_realloc(m->speed, *rcap * sizeof *s)) == NULL)
+		return -1;
+	m->speed = s;
+	return 0;
+}
+
+/*
+ * A data row of n cells fld (line lineno) into m: the empty cell a
+ * delimiter ending every line makes (trail) dropped, each cell read as
+ * a value in the header's unit, the file named, start and speed checked.
+ * 0, or -1 with a message.
+ */
+static int
+add_row(rail_metafile *m, char **fld, int n, long lineno, char delim,
+    int trail, size_t *rcap)
+{
+	char **row;
+	size_t j;
+
+	if (trail && (size_t)n == m->ncols + 1) {
+		if (*fld[n - 1] != '\0')
+			return rail_fail("line %ld: '%s' in column %d, which the "
+			    "header leaves without a name", lineno, fld[n - 1],
+			    n);
+		n--;
+	}
+	if ((size_t)n > m->ncols)
+		return rail_fail("line %ld: %d cells, the header has %zu",
+		    lineno, n, m->ncols);
+	if (grow_rows(m, rcap) < 0 ||
+	    (m->cell[m->nrows] = rail_calloc(m->ncols, sizeof **m->cell)) ==
+	    NULL)
+		return -1;
+	row = m->cell[m->nrows];
+	m->line[m->nrows] = lineno;
+	m->speed[m->nrows] = 0;
+	m->nrows++;
+	for (j = 0; j < (size_t)n; j++) {
+		if (*fld[j] == '\0')
+			continue;
+		if ((row[j] = value(fld[j], (int)j == m->fcol ? NULL :
+		    m->hunit[j], delim)) == NULL)
+			return -1;
+		/* No value the stream cannot carry (rail-stream(5)). */
+		if (m->key[j] != NULL && (int)j != m->scol &&
+		    too_long(lineno, m->key[j], row[j]))
+			return -1;
+	}
+	if (row[m->fcol] == NULL)
+		return rail_fail("line %ld: no file named", lineno);
+	return check_row(m, m->nrows - 1, fld, lineno);
+}
+
 rail_metafile *
 rail_metafile_open(const char *path, const char *speed_col)
 {
@@ -383,7 +504,7 @@ rail_metafile_open(const char *path, const char *speed_col)
 	rail_metafile *m;
 	char *line = NULL, **fld = NULL, delim = ',', *p;
 	char *u8 = NULL;
-	size_t cap = 0, fcap = 0, j, rcap = 0;
+	size_t cap = 0, fcap = 0, rcap = 0;
 	ssize_t len;
 	long lineno = 0;
 	int n, header = 1, trail = 0;
@@ -436,105 +557,8 @@ rail_metafile_open(const char *path, const char *speed_col)
 		}
 		if ((n = split_csv(p, delim, &fld, &fcap)) < 0)
 			goto badline;
-		if (trail && (size_t)n == m->ncols + 1) {
-			if (*fld[n - 1] != '\0') {
-				rail_fail("line %ld: '%s' in column %d, which "
-				    "the header leaves without a name", lineno,
-				    fld[n - 1], n);
-				goto fail;
-			}
-			n--;
-		}
-		if ((size_t)n > m->ncols) {
-			rail_fail("line %ld: %d cells, the header has %zu", lineno,
-			    n, m->ncols);
+		if (add_row(m, fld, n, lineno, delim, trail, &rcap) < 0)
 			goto fail;
-		}
-		if (m->nrows == rcap) {
-			char ***c;
-			long *l;
-			double *s;
-
-			rcap = rcap ? 2 * rcap : 64;
-			if ((c = rail_realloc(m->cell, rcap * sizeof *c)) == NULL)
-				goto fail;
-			m->cell = c;
-			if ((l = rail_realloc(m->line, rcap * sizeof *l)) == NULL)
-				goto fail;
-			m->line = l;
-			if ((s = rail_realloc(m->speed, rcap * sizeof *s)) == NULL)
-				goto fail;
-			m->speed = s;
-		}
-		if ((m->cell[m->nrows] = rail_calloc(m->ncols,
-		    sizeof **m->cell)) == NULL)
-			goto fail;
-		m->line[m->nrows] = lineno;
-		m->speed[m->nrows] = 0;
-		m->nrows++;
-		for (j = 0; j < (size_t)n; j++) {
-			if (*fld[j] == '\0')
-				continue;
-			if ((m->cell[m->nrows - 1][j] = value(fld[j],
-			    (int)j == m->fcol ? NULL : m->hunit[j], delim)) == NULL)
-				goto fail;
-			/* No value the stream cannot carry (rail-stream(5)). */
-			if (m->key[j] != NULL && (int)j != m->scol &&
-			    too_long(lineno, m->key[j],
-			    m->cell[m->nrows - 1][j]))
-				goto fail;
-		}
-		if (m->cell[m->nrows - 1][m->fcol] == NULL) {
-			rail_fail("line %ld: no file named", lineno);
-			goto fail;
-		}
-		for (j = 0; j < m->ncols; j++) {
-			const char *v = m->cell[m->nrows - 1][j];
-			char *end;
-			double sp;
-
-			if (v == NULL || m->key[j] == NULL)
-				continue;
-			if ((int)j == m->scol) {
-				long dd;
-				double sod;
-				int nd;
-
-				if (rail_iso_time(v, &dd, &sod, &nd) < 0 &&
-				    rail_quantity_parse(v, "s", &sp) < 0) {
-					rail_fail("line %ld: start '%s' is neither "
-					    "seconds nor an ISO 8601 time", lineno, v);
-					goto fail;
-				}
-			}
-			if (strcmp(m->key[j], "speed") != 0)
-				continue;
-			strtod(v, &end);
-			if (end == v) {
-				rail_fail("line %ld: speed '%s' is not a number",
-				    lineno, fld[j]);
-				goto fail;
-			}
-			if (!has_unit(v)) {
-				rail_fail("line %ld: speed '%s' has no unit: give "
-				    "a unit: 60km/h or 16.7m/s (in the cell, or "
-				    "in the header: 'speed [km/h]')", lineno, v);
-				goto fail;
-			}
-			if (rail_quantity_parse(v, "m/s", &sp) < 0) {
-				char why[256];
-
-				snprintf(why, sizeof why, "%s", rail_error());
-				rail_fail("line %ld: speed: %s", lineno, why);
-				goto fail;
-			}
-			if (!(sp > 0)) {
-				rail_fail("line %ld: speed '%s' is not positive",
-				    lineno, v);
-				goto fail;
-			}
-			m->speed[m->nrows - 1] = sp;
-		}
 	}
 	if (ferror(f)) {
 		rail_fail("read error: %s", strerror(errno));
