@@ -400,8 +400,9 @@ check_row(rail_metafile *m, size_t i, char **fld, long lineno)
 
 			if (rail_iso_time(v, &dd, &sod, &nd) < 0 &&
 			    rail_quantity_parse(v, "s", &sp) < 0)
-				return rail_fail("line %ld: start '%s' is neither "
-				    "seconds nor an ISO 8601 time", lineno, v);
+				return rail_fail("line %ld: start '%s' is "
+				    "neither seconds nor an ISO 8601 time",
+				    lineno, v);
 		}
 		if (strcmp(m->key[j], "speed") != 0)
 			continue;
@@ -410,9 +411,9 @@ check_row(rail_metafile *m, size_t i, char **fld, long lineno)
 			return rail_fail("line %ld: speed '%s' is not a number",
 			    lineno, fld[j]);
 		if (!has_unit(v))
-			return rail_fail("line %ld: speed '%s' has no unit: give "
-			    "a unit: 60km/h or 16.7m/s (in the cell, or in the "
-			    "header: 'speed [km/h]')", lineno, v);
+			return rail_fail("line %ld: speed '%s' has no unit: "
+			    "give a unit: 60km/h or 16.7m/s (in the cell, or in "
+			    "the header: 'speed [km/h]')", lineno, v);
 		if (rail_quantity_parse(v, "m/s", &sp) < 0) {
 			char why[256];
 
@@ -465,9 +466,9 @@ add_row(rail_metafile *m, char **fld, int n, long lineno, char delim,
 
 	if (trail && (size_t)n == m->ncols + 1) {
 		if (*fld[n - 1] != '\0')
-			return rail_fail("line %ld: '%s' in column %d, which the "
-			    "header leaves without a name", lineno, fld[n - 1],
-			    n);
+			return rail_fail("line %ld: '%s' in column %d, which "
+			    "the header leaves without a name", lineno,
+			    fld[n - 1], n);
 		n--;
 	}
 	if ((size_t)n > m->ncols)
