@@ -603,6 +603,189 @@ check_also(const struct wctx *w, const rail_block *b, const rail_block *also,
 	return 0;
 }
 
+/* A put under way: what rail_store_put_one's stages hand on. */
+struct put {
+	struct wctx *w;
+	const char *store;
+	struct putop *op;
+	const rail_block *b;
+	int istable;
+	char *canon, *final;	/* the source, the record's name */
+	struct rec *old, *r;	/* the record there was, the one written */
+	char *oldfile;		/* its file */
+	int linked;		/* the name had a link already */
+};
+
+/*
+ * The record's name, claimed (claim_name): a table whose stream names
+ * this store carries the name the store gave its record (railwelch -o);
+ * it is kept when that record is its source's, even if the source's path
+ * reads otherwise from here.  Else the source's name, p->final.  0, or -1
+ * with a message.
+ */
+static int
+put_claim(struct put *p, const char *only)
+{
+	const char *proposed = rail_block_record(p->b), *bst;
+
+	bst = rail_block_get(p->b, "store");
+	if (p->istable && *p->canon && strcmp(p->final, proposed) != 0 &&
+	    bst != NULL && same_store(bst, &p->w->sp)) {
+		if (claim_name(p->w, proposed, p->canon, p->b, only, &p->old,
+		    &p->linked, &p->oldfile) == 0 &&
+		    p->old != NULL) {
+			free(p->final);
+			if ((p->final = rail_strdup(proposed)) == NULL)
+				return -1;
+		} else {
+			rail_error_clear();
+			rail_store_rec_free(p->old);
+			p->old = NULL;
+		}
+	}
+	if (p->old == NULL &&
+	    claim_name(p->w, p->final, p->canon, p->b, only, &p->old,
+	    &p->linked, &p->oldfile) < 0)
+		return -1;
+	return 0;
+}
+
+/*
+ * The common case, a new table of the record (railpeaks after railwelch
+ * -o): the record file as it is, and the table (with op->also), the index
+ * written (rail_store_index_commit: the links of a renamed store, if any)
+ * and the record verified.  0, or -1 with a message.
+ */
+static int
+put_append(struct put *p)
+{
+	struct wctx *w = p->w;
+	rail_block *t, *t2 = NULL;
+	int rc;
+
+	if ((t = rail_store_table_from_block(p->b, p->old->meta)) == NULL ||
+	    (p->op->also != NULL &&
+	    (t2 = rail_store_table_from_block(p->op->also,
+	    p->old->meta)) == NULL)) {
+		rail_block_free(t);
+		rail_error_prefix(p->store);
+		return -1;
+	}
+	rc = store_append(w, p->final, p->oldfile, t, t2);
+	rail_block_free(t);
+	rail_block_free(t2);
+	if (rc < 0 || rail_store_index_commit(w) < 0 ||
+	    (w->fid < 0 &&
+	    (w->fid = rail_store_h5open(w->sp.abs, 0)) < 0) ||
+	    verify_record(w, p->final) < 0) {
+		if (w->fid < 0)
+			rail_fail("%s: cannot open the index", p->store);
+		return -1;
+	}
+	return 0;
+}
+
+/*
+ * The record to write whole (p->r) with its new tables: the old one read
+ * all, its tables made from the replaced one dropped (new peaks make the
+ * old matches stale: psd -> peaks -> matches), or a new one (a psd makes a
+ * new record; pre_psd may have written it already).  0, or -1 with a
+ * message.
+ */
+static int
+put_record(struct put *p)
+{
+	struct wctx *w = p->w;
+	struct putop *op = p->op;
+	rail_block *t, *t2;
+
+	if (p->istable && p->old != NULL) {
+		/* (from the copy claim_name read, when it kept one) */
+		hid_t rf = w->recf >= 0 ? w->recf :
+		    rail_store_h5open(p->oldfile, 0);
+
+		rail_store_rec_free(p->old);
+		p->old = NULL;
+		if (rf < 0)
+			return rail_fail("%s: record %s: cannot open %s",
+			    p->store, p->final, p->oldfile);
+		p->r = rail_store_read_rec(rf, p->final);
+		if (rf != w->recf)
+			H5Fclose(rf);
+		if (p->r == NULL) {
+			rail_error_prefix(p->store);
+			return -1;
+		}
+		rail_store_rec_drop_derived(p->r, rail_block_table(p->b));
+	} else if (op->pc.r != NULL) {
+		p->r = op->pc.r;	/* written already, by pre_psd */
+		op->pc.r = NULL;
+	} else if ((p->r = rail_store_rec_from_block(p->b, p->final,
+	    p->canon)) == NULL)
+		return -1;
+	if (w->pre == NULL && ((t = rail_store_table_from_block(p->b,
+	    p->r->meta)) == NULL ||
+	    rail_store_rec_set_table(p->r, t) < 0 || (op->also != NULL &&
+	    ((t2 = rail_store_table_from_block(op->also, p->r->meta)) ==
+	    NULL || rail_store_rec_set_table(p->r, t2) < 0)))) {
+		rail_error_prefix(p->store);
+		return -1;
+	}
+	return 0;
+}
+
+/*
+ * The record p->r written under its name and, unless defer, the index
+ * with it: rail_store_index_commit verifies the new links; an old one is
+ * verified after it (deferred: by the caller, op->verify).  0, or -1 with
+ * a message.
+ */
+static int
+put_write(struct put *p, int defer)
+{
+	struct wctx *w = p->w;
+	struct putop *op = p->op;
+
+	if (op->name != NULL && op->namesz > 0 &&
+	    strlen(p->final) >= op->namesz)
+		return rail_fail("%s: record name %s too long", p->store,
+		    p->final);
+	if (rail_store_rec(w, p->final, p->r, !p->linked) < 0)
+		return -1;
+	if (defer) {
+		op->verify = p->linked;
+		return 0;
+	}
+	if (rail_store_index_commit(w) < 0)
+		return -1;
+	if (p->linked && w->fid < 0 &&
+	    (w->fid = rail_store_h5open(w->sp.abs, 0)) < 0)
+		return rail_fail("%s: cannot open the index", p->store);
+	if (p->linked && verify_record(w, p->final) < 0)
+		return -1;
+	return 0;
+}
+
+/* Stored: the final name to the caller (op->name) and to the blocks
+ * that carry the record's name on (op->renamed, op->also).  0 or -1. */
+static int
+put_stored(const struct put *p)
+{
+	struct putop *op = p->op;
+
+	if (op->name != NULL && op->namesz > 0)
+		strcpy(op->name, p->final);
+	if (op->renamed != NULL &&
+	    strcmp(p->final, rail_block_record(op->renamed)) != 0 &&
+	    rail_block_set_record(op->renamed, p->final) < 0)
+		return -1;
+	if (op->renamed != NULL && op->also != NULL &&
+	    strcmp(p->final, rail_block_record(op->also)) != 0 &&
+	    rail_block_set_record(op->also, p->final) < 0)
+		return -1;
+	return 0;
+}
+
 /*
  * The part of a put under the store's lock (or, fast, its record's): the
  * claim of the name, the parent's check and the record's file.  Unless
@@ -615,167 +798,59 @@ int
 rail_store_put_one(struct wctx *w, const char *store, struct putop *op,
     int defer)
 {
-	const rail_block *b = op->b;
-	struct rec *r = NULL, *old = NULL;
-	rail_block *t, *t2 = NULL;
-	char *canon, *final, *oldfile = NULL;
-	const char *proposed = rail_block_record(b), *bst, *only = "";
-	long rank = rail_store_derived_rank(rail_block_table(b));
-	int rc = -1, linked, istable = op->istable;
+	struct put p = { 0 };
+	const char *only = "";
+	long rank = rail_store_derived_rank(rail_block_table(op->b));
+	int rc = -1;
 
+	p.w = w;
+	p.store = store;
+	p.op = op;
+	p.b = op->b;
+	p.istable = op->istable;
 	/* What a writer reads of the old record: the parent table alone
 	 * (check_parent), or nothing but its attributes and table names. */
-	if (istable && rank >= 1)
+	if (p.istable && rank >= 1)
 		only = rail_store_derivation[rank - 1];
-	canon = op->pc.canon;
-	final = op->pc.final;
+	p.canon = op->pc.canon;
+	p.final = op->pc.final;
 	op->pc.canon = op->pc.final = NULL;
-	if ((canon == NULL &&
-	    (canon = rail_store_canonical_source(b)) == NULL) ||
-	    (final == NULL && (final = source_name(&w->sp, b, canon)) == NULL))
+	if ((p.canon == NULL &&
+	    (p.canon = rail_store_canonical_source(p.b)) == NULL) ||
+	    (p.final == NULL &&
+	    (p.final = source_name(&w->sp, p.b, p.canon)) == NULL) ||
+	    put_claim(&p, only) < 0)
 		goto out;
-	/*
-	 * A table whose stream names this store carries the name the store
-	 * gave its record (railwelch -o): keep it when that record is its
-	 * source's, even if the source's path reads otherwise from here.
-	 */
-	bst = rail_block_get(b, "store");
-	if (istable && *canon && strcmp(final, proposed) != 0 &&
-	    bst != NULL && same_store(bst, &w->sp)) {
-		if (claim_name(w, proposed, canon, b, only, &old, &linked,
-		    &oldfile) == 0 &&
-		    old != NULL) {
-			free(final);
-			if ((final = rail_strdup(proposed)) == NULL)
-				goto out;
-		} else {
-			rail_error_clear();
-			rail_store_rec_free(old);
-			old = NULL;
-		}
-	}
-	if (old == NULL &&
-	    claim_name(w, final, canon, b, only, &old, &linked,
-	    &oldfile) < 0)
+	if (p.istable && check_parent(w, p.b, p.old, p.final, p.canon,
+	    op->strict) < 0)
 		goto out;
-	if (istable && check_parent(w, b, old, final, canon, op->strict) < 0)
-		goto out;
-	if (op->also != NULL && (!istable || check_also(w, b, op->also,
-	    final) < 0)) {
-		if (!istable)
+	if (op->also != NULL && (!p.istable || check_also(w, p.b, op->also,
+	    p.final) < 0)) {
+		if (!p.istable)
 			rail_fail("%s: a psd is stored alone", store);
 		goto out;
 	}
-	if (linked && link_moved(w, final, &op->stale) < 0)
+	if (p.linked && link_moved(w, p.final, &op->stale) < 0)
 		goto out;
-	if (w->fast && (old == NULL || w->pending.n > 0 ||
-	    !appends(old, rail_block_table(b)))) {
+	if (w->fast && (p.old == NULL || w->pending.n > 0 ||
+	    !appends(p.old, rail_block_table(p.b)))) {
 		rc = 1;			/* not an addition: under the lock */
 		goto out;
 	}
-	if (istable && old != NULL && appends(old, rail_block_table(b))) {
-		/* The common case, a new table of the record (railpeaks after
-		 * railwelch -o): the record file as it is, and the table. */
-		if ((t = rail_store_table_from_block(b, old->meta)) == NULL ||
-		    (op->also != NULL &&
-		    (t2 = rail_store_table_from_block(op->also,
-		    old->meta)) == NULL)) {
-			rail_block_free(t);
-			rail_error_prefix(store);
+	if (p.istable && p.old != NULL &&
+	    appends(p.old, rail_block_table(p.b))) {
+		if (put_append(&p) < 0)
 			goto out;
-		}
-		rc = store_append(w, final, oldfile, t, t2);
-		rail_block_free(t);
-		rail_block_free(t2);
-		/* (rail_store_index_commit: the links of a renamed store, if
-		 * any) */
-		if (rc < 0 || rail_store_index_commit(w) < 0 ||
-		    (w->fid < 0 &&
-		    (w->fid = rail_store_h5open(w->sp.abs, 0)) < 0) ||
-		    verify_record(w, final) < 0) {
-			if (w->fid < 0)
-				rail_fail("%s: cannot open the index", store);
-			rc = -1;
-			goto out;
-		}
-		goto stored;
-	}
-	if (istable && old != NULL) {
-		/* New peaks make the old matches stale (psd -> peaks ->
-		 * matches); a new psd makes a new record, below.  The whole
-		 * record is rewritten: read it all. */
-		/* (from the copy claim_name read, when it kept one) */
-		hid_t rf = w->recf >= 0 ? w->recf : rail_store_h5open(oldfile,
-		    0);
-
-		rail_store_rec_free(old);
-		old = NULL;
-		if (rf < 0) {
-			rail_fail("%s: record %s: cannot open %s", store, final,
-			    oldfile);
-			goto out;
-		}
-		r = rail_store_read_rec(rf, final);
-		if (rf != w->recf)
-			H5Fclose(rf);
-		if (r == NULL) {
-			rail_error_prefix(store);
-			goto out;
-		}
-		rail_store_rec_drop_derived(r, rail_block_table(b));
-	} else if (op->pc.r != NULL) {
-		r = op->pc.r;		/* written already, by pre_psd */
-		op->pc.r = NULL;
-	} else if ((r = rail_store_rec_from_block(b, final, canon)) == NULL)
+	} else if (put_record(&p) < 0 || put_write(&p, defer) < 0)
 		goto out;
-	if (w->pre == NULL && ((t = rail_store_table_from_block(b,
-	    r->meta)) == NULL ||
-	    rail_store_rec_set_table(r, t) < 0 || (op->also != NULL &&
-	    ((t2 = rail_store_table_from_block(op->also, r->meta)) == NULL ||
-	    rail_store_rec_set_table(r, t2) < 0)))) {
-		rail_error_prefix(store);
-		goto out;
-	}
-	if (op->name != NULL && op->namesz > 0 &&
-	    strlen(final) >= op->namesz) {
-		rail_fail("%s: record name %s too long", store, final);
-		goto out;
-	}
-	/* rail_store_index_commit verifies the new links; an old one is
-	 * verified after it. */
-	if (rail_store_rec(w, final, r, !linked) < 0)
-		goto out;
-	if (defer) {
-		op->verify = linked;
-		goto stored;
-	}
-	if (rail_store_index_commit(w) < 0)
-		goto out;
-	if (linked && w->fid < 0 && (w->fid = rail_store_h5open(w->sp.abs,
-	    0)) < 0) {
-		rail_fail("%s: cannot open the index", store);
-		goto out;
-	}
-	if (linked && verify_record(w, final) < 0)
-		goto out;
-stored:
-	if (op->name != NULL && op->namesz > 0)
-		strcpy(op->name, final);
-	if (op->renamed != NULL &&
-	    strcmp(final, rail_block_record(op->renamed)) != 0 &&
-	    rail_block_set_record(op->renamed, final) < 0)
-		goto out;
-	if (op->renamed != NULL && op->also != NULL &&
-	    strcmp(final, rail_block_record(op->also)) != 0 &&
-	    rail_block_set_record(op->also, final) < 0)
-		goto out;
-	rc = 0;
+	if (put_stored(&p) == 0)
+		rc = 0;
 out:
-	rail_store_rec_free(r);
-	rail_store_rec_free(old);
-	free(canon);
-	free(oldfile);
-	op->final = final;
+	rail_store_rec_free(p.r);
+	rail_store_rec_free(p.old);
+	free(p.canon);
+	free(p.oldfile);
+	op->final = p.final;
 	return rc;
 }
 
