@@ -1047,22 +1047,13 @@ speed_meta(const rail_campaign *c, rail_block *b, double plo, double phi)
 	    "frequency against fixed wavelength over %s to %s m/s", a, z);
 }
 
-rail_block *
-rail_campaign_summary(const rail_campaign *c)
+/* The summary's metadata and columns. */
+static int
+summary_head(const rail_campaign *c, rail_block *b, double plo, double phi)
 {
-	rail_block *b;
-	struct ctrack *tr = NULL;
-	double row[NSUMCOLS], tol, plo, phi, *rows2 = NULL;
-	size_t *idx = NULL, *rest = NULL, i, j, k, nrest, n1 = 0, n2 = 0;
-	unsigned char *taken = NULL;
-	struct per_record s;
-	rail_speed_fit fit;
 	char buf[64];
+	size_t j;
 
-	memset(&s, 0, sizeof s);
-	if ((b = rail_block_new("summary", "campaign")) == NULL)
-		return NULL;
-	model_drift(c, &plo, &phi);
 	rail_tolerance_format(&c->tol, buf, sizeof buf);
 	if (rail_block_setf(b, "n_records", "%zu", c->nrecords) < 0 ||
 	    rail_block_set(b, "tolerance", buf) < 0 ||
@@ -1075,14 +1066,26 @@ rail_campaign_summary(const rail_campaign *c)
 	    (c->wheel_d > 0 &&
 	    rail_block_set_double(b, "wheel_diameter_m", c->wheel_d) < 0) ||
 	    (c->store != NULL && rail_block_set(b, "store", c->store) < 0))
-		goto fail;
+		return -1;
 	for (j = 0; j < NSUMCOLS; j++)
 		if (rail_block_add_column(b, summary_cols[j][0],
 		    summary_cols[j][1]) < 0)
-			goto fail;
+			return -1;
+	return 0;
+}
+
+/* A row per predicted track, in track_cmp's order. */
+static int
+summary_tracks(const rail_campaign *c, rail_block *b)
+{
+	struct ctrack *tr = NULL;
+	double row[NSUMCOLS];
+	size_t i, j;
+	int rc = -1;
+
 	if (c->ntr > 0) {
 		if ((tr = rail_calloc(c->ntr, sizeof *tr)) == NULL)
-			goto fail;
+			return -1;
 		memcpy(tr, c->tr, c->ntr * sizeof *tr);
 		qsort(tr, c->ntr, sizeof *tr, track_cmp);
 	}
@@ -1103,114 +1106,184 @@ rail_campaign_summary(const rail_campaign *c)
 		for (j = C_SLOPE; j < NSUMCOLS; j++)
 			row[j] = NAN;
 		if (rail_block_append_row(b, row) < 0)
-			goto fail;
+			goto out;
 	}
-	if (c->nlo > 0) {
-		size_t nr = c->nrecords;
+	rc = 0;
+out:
+	free(tr);
+	return rc;
+}
 
-		if ((idx = rail_calloc(c->nlo, sizeof *idx)) == NULL ||
-		    (rest = rail_calloc(c->nlo, sizeof *rest)) == NULL ||
-		    (taken = rail_calloc(c->nlo, 1)) == NULL ||
-		    (rows2 = rail_calloc(c->nlo * NSUMCOLS,
-		    sizeof *rows2)) == NULL ||
-		    (s.f = rail_calloc(nr, sizeof *s.f)) == NULL ||
-		    (s.p = rail_calloc(nr, sizeof *s.p)) == NULL ||
-		    (s.v = rail_calloc(nr, sizeof *s.v)) == NULL ||
-		    (s.df = rail_calloc(nr, sizeof *s.df)) == NULL ||
-		    (s.lam = rail_calloc(nr, sizeof *s.lam)) == NULL ||
-		    (s.slot = rail_calloc(nr, sizeof *s.slot)) == NULL)
-			goto fail;
-	}
+/* The clustering of the loose peaks: its work arrays (c->nlo entries,
+ * per_record's c->nrecords) and the kind 2 rows it keeps for the end. */
+struct clusters {
+	size_t *idx, *rest;
+	unsigned char *taken;	/* by a kind 2 cluster */
+	double *rows2;		/* n2 rows of NSUMCOLS */
+	size_t n1, n2;
+	struct per_record s;
+};
+
+static int
+clusters_alloc(const rail_campaign *c, struct clusters *w)
+{
+	size_t nr = c->nrecords, i;
+
+	memset(w, 0, sizeof *w);
+	if (c->nlo > 0 &&
+	    ((w->idx = rail_calloc(c->nlo, sizeof *w->idx)) == NULL ||
+	    (w->rest = rail_calloc(c->nlo, sizeof *w->rest)) == NULL ||
+	    (w->taken = rail_calloc(c->nlo, 1)) == NULL ||
+	    (w->rows2 = rail_calloc(c->nlo * NSUMCOLS,
+	    sizeof *w->rows2)) == NULL ||
+	    (w->s.f = rail_calloc(nr, sizeof *w->s.f)) == NULL ||
+	    (w->s.p = rail_calloc(nr, sizeof *w->s.p)) == NULL ||
+	    (w->s.v = rail_calloc(nr, sizeof *w->s.v)) == NULL ||
+	    (w->s.df = rail_calloc(nr, sizeof *w->s.df)) == NULL ||
+	    (w->s.lam = rail_calloc(nr, sizeof *w->s.lam)) == NULL ||
+	    (w->s.slot = rail_calloc(nr, sizeof *w->s.slot)) == NULL))
+		return -1;
 	for (i = 0; i < c->nlo; i++)
-		idx[i] = i;
-	/*
-	 * Fixed wavelengths first: the loose peaks sorted by V/f form
-	 * clusters, a cluster taking the peaks whose wavelength is within the
-	 * relative tolerance of its shortest one's; a cluster whose exponent
-	 * says fixed wavelength, not fixed frequency, is a kind 2 row and its
-	 * peaks are taken, so that they are not listed again below.
-	 */
-	if (sort_loose(c->lo, idx, c->nlo, 1) < 0)
-		goto fail;
+		w->idx[i] = i;
+	return 0;
+}
+
+static void
+clusters_free(struct clusters *w)
+{
+	free(w->idx);
+	free(w->rest);
+	free(w->taken);
+	free(w->rows2);
+	free(w->s.f);
+	free(w->s.p);
+	free(w->s.v);
+	free(w->s.df);
+	free(w->s.lam);
+	free(w->s.slot);
+}
+
+/*
+ * Fixed wavelengths first: the loose peaks sorted by V/f form clusters,
+ * a cluster taking the peaks whose wavelength is within the relative
+ * tolerance of its shortest one's; a cluster whose exponent says fixed
+ * wavelength, not fixed frequency, is a kind 2 row (w->rows2) and its
+ * peaks are taken, so that they are not listed again below.
+ */
+static int
+wavelength_clusters(const rail_campaign *c, struct clusters *w, double plo,
+    double phi)
+{
+	rail_speed_fit fit;
+	size_t i, j, k;
+	double tol;
+
+	if (sort_loose(c->lo, w->idx, c->nlo, 1) < 0)
+		return -1;
 	for (i = 0; i < c->nlo; i = k) {
-		const struct loose *x = &c->lo[idx[i]];
+		const struct loose *x = &c->lo[w->idx[i]];
 		double l0 = x->speed / x->freq;
 
 		tol = rail_tolerance_hz(&c->tol, x->df, x->freq) / x->freq;
 		for (k = i + 1; k < c->nlo; k++) {
-			const struct loose *y = &c->lo[idx[k]];
+			const struct loose *y = &c->lo[w->idx[k]];
 
 			if (y->speed / y->freq - l0 > tol * l0)
 				break;
 		}
-		for (j = i; j < k && c->lo[idx[j]].paired; j++)
+		for (j = i; j < k && c->lo[w->idx[j]].paired; j++)
 			;
 		if (j == k)
 			continue;	/* every peak explained already */
-		cluster_stats(c->lo, idx, i, k, c->nrecords, &s);
-		rail_speed_slope(s.v, s.f, s.df, s.m, &fit);
+		cluster_stats(c->lo, w->idx, i, k, c->nrecords, &w->s);
+		rail_speed_slope(w->s.v, w->s.f, w->s.df, w->s.m, &fit);
 		if (rail_speed_verdict(&fit, plo, phi) !=
 		    RAIL_SPEED_FIXED_WAVELENGTH)
 			continue;
-		cluster_row(c, 2, &s, &fit, 1, rows2 + n2 * NSUMCOLS);
-		n2++;
+		cluster_row(c, 2, &w->s, &fit, 1, w->rows2 + w->n2 * NSUMCOLS);
+		w->n2++;
 		for (j = i; j < k; j++)
-			taken[idx[j]] = 1;
+			w->taken[w->idx[j]] = 1;
 	}
-	/*
-	 * Then fixed frequencies: the peaks left, sorted by frequency, form
-	 * clusters within the tolerance of their lowest peak; those seen in
-	 * two records or more are kind 1 rows, with speed_test 1 where the
-	 * exponent says fixed frequency, 0 where it rules that out, nan where
-	 * the records cannot tell.
-	 */
+	return 0;
+}
+
+/*
+ * Then fixed frequencies: the peaks left, sorted by frequency, form
+ * clusters within the tolerance of their lowest peak; those seen in two
+ * records or more are kind 1 rows, with speed_test 1 where the exponent
+ * says fixed frequency, 0 where it rules that out, nan where the records
+ * cannot tell.
+ */
+static int
+frequency_clusters(const rail_campaign *c, rail_block *b,
+    struct clusters *w, double plo, double phi)
+{
+	rail_speed_fit fit;
+	double row[NSUMCOLS], tol;
+	size_t i, k, nrest;
+
 	for (i = nrest = 0; i < c->nlo; i++)
-		if (!taken[i] && !c->lo[i].paired)
-			rest[nrest++] = i;
-	if (sort_loose(c->lo, rest, nrest, 0) < 0)
-		goto fail;
+		if (!w->taken[i] && !c->lo[i].paired)
+			w->rest[nrest++] = i;
+	if (sort_loose(c->lo, w->rest, nrest, 0) < 0)
+		return -1;
 	for (i = 0; i < nrest; i = k) {
-		const struct loose *x = &c->lo[rest[i]];
+		const struct loose *x = &c->lo[w->rest[i]];
 		int v;
 
 		tol = rail_tolerance_hz(&c->tol, x->df, x->freq);
 		for (k = i + 1; k < nrest &&
-		    c->lo[rest[k]].freq - x->freq <= tol; k++)
+		    c->lo[w->rest[k]].freq - x->freq <= tol; k++)
 			;
-		cluster_stats(c->lo, rest, i, k, c->nrecords, &s);
-		if (s.m < 2)
+		cluster_stats(c->lo, w->rest, i, k, c->nrecords, &w->s);
+		if (w->s.m < 2)
 			continue;
-		rail_speed_slope(s.v, s.f, s.df, s.m, &fit);
+		rail_speed_slope(w->s.v, w->s.f, w->s.df, w->s.m, &fit);
 		v = rail_speed_verdict(&fit, plo, phi);
-		cluster_row(c, 1, &s, &fit, v == RAIL_SPEED_FIXED_FREQUENCY ? 1 :
-		    v == RAIL_SPEED_CANNOT_TELL ? NAN : 0, row);
+		cluster_row(c, 1, &w->s, &fit, v == RAIL_SPEED_FIXED_FREQUENCY ?
+		    1 : v == RAIL_SPEED_CANNOT_TELL ? NAN : 0, row);
 		if (rail_block_append_row(b, row) < 0)
-			goto fail;
-		n1++;
+			return -1;
+		w->n1++;
 	}
-	for (i = 0; i < n2; i++)
-		if (rail_block_append_row(b, rows2 + i * NSUMCOLS) < 0)
-			goto fail;
-	if (rail_block_setf(b, "n_unexplained", "%zu", n1) < 0 ||
-	    rail_block_setf(b, "n_fixed_wavelength", "%zu", n2) < 0)
+	return 0;
+}
+
+/*
+ * The campaign's summary: a row per predicted track, then the loose
+ * peaks that recur in clusters (kind 1, fixed frequency, before kind 2,
+ * fixed wavelength, though the wavelengths are clustered first).
+ */
+rail_block *
+rail_campaign_summary(const rail_campaign *c)
+{
+	rail_block *b;
+	struct clusters w;
+	double plo, phi;
+	size_t i;
+
+	memset(&w, 0, sizeof w);
+	if ((b = rail_block_new("summary", "campaign")) == NULL)
+		return NULL;
+	model_drift(c, &plo, &phi);
+	if (summary_head(c, b, plo, phi) < 0 || summary_tracks(c, b) < 0 ||
+	    clusters_alloc(c, &w) < 0 ||
+	    wavelength_clusters(c, &w, plo, phi) < 0 ||
+	    frequency_clusters(c, b, &w, plo, phi) < 0)
 		goto fail;
-	goto out;
-fail:
-	rail_block_free(b);
-	b = NULL;
-out:
-	free(tr);
-	free(idx);
-	free(rest);
-	free(taken);
-	free(rows2);
-	free(s.f);
-	free(s.p);
-	free(s.v);
-	free(s.df);
-	free(s.lam);
-	free(s.slot);
+	for (i = 0; i < w.n2; i++)
+		if (rail_block_append_row(b, w.rows2 + i * NSUMCOLS) < 0)
+			goto fail;
+	if (rail_block_setf(b, "n_unexplained", "%zu", w.n1) < 0 ||
+	    rail_block_setf(b, "n_fixed_wavelength", "%zu", w.n2) < 0)
+		goto fail;
+	clusters_free(&w);
 	return b;
+fail:
+	clusters_free(&w);
+	rail_block_free(b);
+	return NULL;
 }
 
 /* The kind codes a prediction can have; a flag's values. */
