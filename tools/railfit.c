@@ -189,6 +189,127 @@ describe(rail_block *b, const char *train, const double *sp, size_t nsp,
 	return 0;
 }
 
+/* The parameters --fit names (fitlist, split in place) into fo. */
+static void
+fit_names(char *fitlist, rail_fit_opts *fo)
+{
+	char *tok, *save;
+	size_t i;
+
+	for (tok = strtok_r(fitlist, ",", &save); tok != NULL;
+	    tok = strtok_r(NULL, ",", &save)) {
+		rail_params probe;
+
+		if (fo->nnames == RAIL_FIT_MAX)
+			cli_usage_error("--fit: at most %d parameters",
+			    RAIL_FIT_MAX);
+		if (rail_params_field(&probe, tok) == NULL)
+			cli_usage_error("--fit: '%s' is not a model parameter",
+			    tok);
+		for (i = 0; i < fo->nnames; i++)
+			if (strcmp(fo->names[i], tok) == 0)
+				cli_usage_error("--fit: %s named twice", tok);
+		fo->names[fo->nnames++] = tok;
+	}
+	if (fo->nnames == 0)
+		cli_usage_error("--fit: no parameter named");
+}
+
+/* The peaks blocks of the files (stdin when there are none) into recs;
+ * 1 when one could not be read. */
+static int
+read_inputs(int argc, char **argv)
+{
+	int i, status = 0;
+	FILE *f;
+
+	if (argc == 0)
+		status |= cli_each_block("-", stdin, one_block, NULL);
+	for (i = 0; i < argc; i++) {
+		if ((f = cli_open(argv[i])) == NULL) {
+			cli_warn(argv[i], "%s", rail_error());
+			status = 1;
+			continue;
+		}
+		status |= cli_each_block(argv[i], f, one_block, NULL);
+		cli_close(f);
+	}
+	return status;
+}
+
+/* The name of the whole input, which the fit's messages give: "-", or
+ * the files as given, blank-separated.  NULL with a message. */
+static char *
+input_name(int argc, char **argv)
+{
+	size_t len;
+	char *input;
+	int i;
+
+	for (i = 0, len = 0; i < argc; i++)
+		len += strlen(argv[i]) + 1;
+	if ((input = rail_calloc(len + 2, 1)) == NULL)
+		return NULL;
+	strcpy(input, argc == 0 ? "-" : "");
+	for (i = 0; i < argc; i++) {
+		if (i > 0)
+			strcat(input, " ");
+		strcat(input, argv[i]);
+	}
+	return input;
+}
+
+/*
+ * The fit b of input: what it is worth said (not converged, does not
+ * fit, ambiguous), described, stored with -o, written.  1 when it is not
+ * an estimate or could not be described or stored.
+ */
+static int
+write_fit(rail_block *b, const char *input, const rail_fit_opts *fo)
+{
+	const char *conv = rail_block_get(b, "converged");
+	const char *vd = rail_block_get(b, "verdict");
+	const char *store;
+	int status = 0;
+
+	/* Written, but not as an estimate. */
+	if (conv != NULL && strcmp(conv, "yes") != 0) {
+		cli_warn(input, "the fit did not converge: its values are not "
+		    "estimates");
+		status = 1;
+	}
+	if (vd != NULL && strcmp(vd, "does not fit") == 0) {
+		cli_warn(input, "the model does not fit these peaks "
+		    "(residual_chi2_dof %s, above %s): its values are not "
+		    "estimates", rail_block_get(b, "residual_chi2_dof"),
+		    rail_block_get(b, "chi2_dof_limit"));
+		status = 1;
+	} else if (vd != NULL && strcmp(vd, "ambiguous") == 0)
+		/* Both are written, with that status: an answer, not an
+		 * error of the data. */
+		cli_warn(input, "ambiguous: another fit (alt_*) is comparably "
+		    "good; the peaks cannot tell them apart");
+	if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,
+	    opt.m.max_spacing, fo->min_eta, &fo->tol) < 0) {
+		cli_warn(NULL, "%s", rail_error());
+		status = 1;
+	}
+	store = opt.store != NULL ? opt.store : opt.stream_store;
+	if (store != NULL && rail_block_set(b, "store", store) < 0)
+		status = 1;
+	/* Only -o stores: a trial fit does not replace the fit a store
+	 * holds because its stream names the store. */
+	if (opt.store != NULL && rail_store_put(opt.store, b) < 0) {
+		cli_warn(NULL, "record campaign: storing the fit: %s",
+		    rail_error());
+		status = 1;
+	} else if (opt.store == NULL && store != NULL && !opt.no_store)
+		cli_warn(input, "the fit is not stored (to keep it as the "
+		    "campaign's fit: -o %s)", store);
+	cli_write_block(b);
+	return status;
+}
+
 enum { OPT_NO_STORE = 256 };
 
 int
@@ -204,12 +325,10 @@ main(int argc, char **argv)
 		{ "version", no_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 }
 	};
-	char *fitlist = NULL, *tok, *save, *input;
-	size_t i, len;
+	char *fitlist = NULL, *input;
+	size_t i;
 	rail_fit_opts fo;
 	rail_block *b;
-	const char *store;
-	FILE *f;
 	int ch, status = 0;
 
 	cli_init("railfit");
@@ -255,23 +374,7 @@ main(int argc, char **argv)
 		cli_usage_error("--fit: name the parameters to fit (--fit s,kc)");
 	if (opt.no_store && opt.store != NULL)
 		cli_usage_error("--store and --no-store exclude each other");
-	for (tok = strtok_r(fitlist, ",", &save); tok != NULL;
-	    tok = strtok_r(NULL, ",", &save)) {
-		rail_params probe;
-
-		if (fo.nnames == RAIL_FIT_MAX)
-			cli_usage_error("--fit: at most %d parameters",
-			    RAIL_FIT_MAX);
-		if (rail_params_field(&probe, tok) == NULL)
-			cli_usage_error("--fit: '%s' is not a model parameter",
-			    tok);
-		for (i = 0; i < fo.nnames; i++)
-			if (strcmp(fo.names[i], tok) == 0)
-				cli_usage_error("--fit: %s named twice", tok);
-		fo.names[fo.nnames++] = tok;
-	}
-	if (fo.nnames == 0)
-		cli_usage_error("--fit: no parameter named");
+	fit_names(fitlist, &fo);
 
 	/* The model, as every tool loads it (cli_params), and the spacings. */
 	if (cli_model_finish(&opt.m) < 0)
@@ -285,30 +388,11 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	if (argc == 0)
-		status |= cli_each_block("-", stdin, one_block, NULL);
-	for (i = 0; i < (size_t)argc; i++) {
-		if ((f = cli_open(argv[i])) == NULL) {
-			cli_warn(argv[i], "%s", rail_error());
-			status = 1;
-			continue;
-		}
-		status |= cli_each_block(argv[i], f, one_block, NULL);
-		cli_close(f);
-	}
-	/* The fit is of the whole input: its messages name it ("-", or
-	 * the files, as given). */
-	for (i = 0, len = 0; i < (size_t)argc; i++)
-		len += strlen(argv[i]) + 1;
-	if ((input = rail_calloc(len + 2, 1)) == NULL) {
+	status |= read_inputs(argc, argv);
+	/* The fit is of the whole input: its messages name it. */
+	if ((input = input_name(argc, argv)) == NULL) {
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
-	}
-	strcpy(input, argc == 0 ? "-" : "");
-	for (i = 0; i < (size_t)argc; i++) {
-		if (i > 0)
-			strcat(input, " ");
-		strcat(input, argv[i]);
 	}
 	if (nconflicts > 0) {
 		/* Which of two blocks is the record, the fit cannot tell. */
@@ -323,46 +407,7 @@ main(int argc, char **argv)
 		cli_warn(input, "%s", rail_error());
 		status = 1;
 	} else {
-		const char *conv = rail_block_get(b, "converged");
-
-		const char *vd = rail_block_get(b, "verdict");
-
-		/* Written, but not as an estimate. */
-		if (conv != NULL && strcmp(conv, "yes") != 0) {
-			cli_warn(input, "the fit did not converge: its values "
-			    "are not estimates");
-			status = 1;
-		}
-		if (vd != NULL && strcmp(vd, "does not fit") == 0) {
-			cli_warn(input, "the model does not fit these peaks "
-			    "(residual_chi2_dof %s, above %s): its values are "
-			    "not estimates", rail_block_get(b,
-			    "residual_chi2_dof"), rail_block_get(b,
-			    "chi2_dof_limit"));
-			status = 1;
-		} else if (vd != NULL && strcmp(vd, "ambiguous") == 0)
-			/* Both are written, with that status: an answer, not
-			 * an error of the data. */
-			cli_warn(input, "ambiguous: another fit (alt_*) is "
-			    "comparably good; the peaks cannot tell them apart");
-		if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,
-		    opt.m.max_spacing, fo.min_eta, &fo.tol) < 0) {
-			cli_warn(NULL, "%s", rail_error());
-			status = 1;
-		}
-		store = opt.store != NULL ? opt.store : opt.stream_store;
-		if (store != NULL && rail_block_set(b, "store", store) < 0)
-			status = 1;
-		/* Only -o stores: a trial fit does not replace the fit a
-		 * store holds because its stream names the store. */
-		if (opt.store != NULL && rail_store_put(opt.store, b) < 0) {
-			cli_warn(NULL, "record campaign: storing the fit: %s",
-			    rail_error());
-			status = 1;
-		} else if (opt.store == NULL && store != NULL && !opt.no_store)
-			cli_warn(input, "the fit is not stored (to keep it as "
-			    "the campaign's fit: -o %s)", store);
-		cli_write_block(b);
+		status |= write_fit(b, input, &fo);
 		rail_block_free(b);
 	}
 	for (i = 0; i < nrecs; i++) {
