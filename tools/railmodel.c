@@ -315,26 +315,30 @@ do_eta(const struct opts *o, const rail_params *p)
 	free(f);
 }
 
-static void
-do_forces(const struct opts *o, const rail_params *p)
+/*
+ * The wheels of forces (into sys: their number, positions and whether
+ * they are the vehicle's): --positions, else the vehicle's four at +-a
+ * +-b (--wheels vehicle or 4), else N at --spacing.  The positions are the
+ * caller's to free; usage errors exit.
+ */
+static double *
+wheel_positions(const struct opts *o, const rail_params *p,
+    rail_system *sys)
 {
-	double *f, *x = NULL, *psd, *upsd, *ph;
-	size_t nf, i, j, n = 0;
-	rail_system sys;
-	rail_block *b;
-	char buf[64];
+	double *x = NULL;
+	size_t i, n;
 
-	memset(&sys, 0, sizeof sys);
 	if (o->wheels == NULL || strcmp(o->wheels, "vehicle") == 0) {
-		sys.vehicle = 1;
+		sys->vehicle = 1;
 		n = 4;
 	} else {
 		n = (size_t)cli_long("--wheels", o->wheels, 1, 1000);
 	}
 	/* --spacing places 2 or N != 4 wheels; anything else would ignore it. */
-	if (o->nspacing > 0 && (o->positions || sys.vehicle || n == 1 || n == 4))
+	if (o->nspacing > 0 && (o->positions || sys->vehicle || n == 1 ||
+	    n == 4))
 		cli_usage_error("--spacing: %s", o->positions ? "excludes "
-		    "--positions" : sys.vehicle || n == 4 ? "the four wheels "
+		    "--positions" : sys->vehicle || n == 4 ? "the four wheels "
 		    "are at +-a +-b; use --positions or --set a=... b=..." :
 		    "one wheel has no spacing");
 	if (o->positions) {
@@ -349,7 +353,7 @@ do_forces(const struct opts *o, const rail_params *p)
 			if (!(x[i] < x[i - 1]))
 				cli_usage_error("--positions: must decrease from "
 				    "the leading wheel");
-		if (sys.vehicle) {
+		if (sys->vehicle) {
 			double w[4];
 
 			/* The vehicle's layout, shifted anywhere. */
@@ -372,20 +376,42 @@ do_forces(const struct opts *o, const rail_params *p)
 				x[i] = i == 0 ? 0 : -(double)i * L;
 		}
 	}
-	sys.n = n;
-	sys.x = x;
-	sys.moving_irregularity = o->moving_irregularity;
+	sys->n = n;
+	sys->x = x;
+	return x;
+}
+
+/* --excitation into sys (of sys->n wheels); a usage error exits. */
+static void
+excitation_of(const struct opts *o, rail_system *sys)
+{
 	if (o->excitation == NULL || strcmp(o->excitation, "uncorrelated") == 0)
-		sys.excitation = RAIL_EXC_UNCORRELATED;
+		sys->excitation = RAIL_EXC_UNCORRELATED;
 	else if (strcmp(o->excitation, "correlated") == 0)
-		sys.excitation = RAIL_EXC_CORRELATED;
+		sys->excitation = RAIL_EXC_CORRELATED;
 	else if (strncmp(o->excitation, "active:", 7) == 0) {
-		sys.excitation = RAIL_EXC_ACTIVE;
-		sys.active = (size_t)cli_long("--excitation", o->excitation + 7,
-		    1, (long)n) - 1;
+		sys->excitation = RAIL_EXC_ACTIVE;
+		sys->active = (size_t)cli_long("--excitation", o->excitation + 7,
+		    1, (long)sys->n) - 1;
 	} else
 		cli_usage_error("--excitation: '%s': expected uncorrelated, "
 		    "correlated or active:N", o->excitation);
+}
+
+static void
+do_forces(const struct opts *o, const rail_params *p)
+{
+	double *f, *x, *psd, *upsd, *ph;
+	size_t nf, i, j, n;
+	rail_system sys;
+	rail_block *b;
+	char buf[64];
+
+	memset(&sys, 0, sizeof sys);
+	x = wheel_positions(o, p, &sys);
+	n = sys.n;
+	sys.moving_irregularity = o->moving_irregularity;
+	excitation_of(o, &sys);
 	if (!(o->speed > 0))
 		cli_usage_error("--speed: forces need a positive speed");
 
@@ -575,6 +601,105 @@ add_spacings(struct opts *o, const char *arg)
 	free(v);
 }
 
+/* The option ch (getopt_long's, with optarg) into o: 1 for --help,
+ * else 0; a usage error exits. */
+static int
+set_option(struct opts *o, int ch, char **argv)
+{
+	switch (ch) {
+	case 'A':
+		o->given |= B(O_ALL_SPACINGS);
+		o->all_spacings = 1;
+		break;
+	case 'E':
+		o->given |= B(O_MIN_ETA);
+		o->min_eta = cli_quantity("--min-eta", optarg, "1");
+		if (!(o->min_eta >= 0 && o->min_eta < 1))
+			cli_usage_error("--min-eta: %s is not in [0, 1)",
+			    optarg);
+		break;
+	case 'M':
+		o->given |= B(O_MAX_SPACING);
+		o->max_spacing = cli_quantity("--max-spacing", optarg,
+		    "m");
+		if (!(o->max_spacing > 0))
+			cli_usage_error("--max-spacing: %s is not "
+			    "positive", optarg);
+		break;
+	case 'T':
+		o->given |= B(O_TRAIN);
+		o->train = once("--train", o->train, optarg);
+		break;
+	case 'b':
+		o->given |= B(O_BAND);
+		if (rail_band_parse(optarg, "Hz", &o->band_lo,
+		    &o->band_hi) < 0)
+			cli_usage_error("--band: %s", rail_error());
+		if (o->band_lo < 0)
+			cli_usage_error("--band: LO must not be negative");
+		if (o->band_hi > RAIL_PREDICT_MAX_HZ)
+			cli_usage_error("--band: %s: predictions go up to "
+			    "%g Hz", optarg, RAIL_PREDICT_MAX_HZ);
+		if (o->band_hi <= RAIL_PREDICT_MIN_HZ)
+			cli_usage_error("--band: %s: predictions start at "
+			    "%g Hz", optarg, RAIL_PREDICT_MIN_HZ);
+		break;
+	case 'c':
+		o->vehicle = once("--vehicle", o->vehicle, optarg);
+		break;
+	case 'e':
+		o->given |= B(O_EXCITATION);
+		o->excitation = optarg;
+		break;
+	case 'f':
+		o->given |= B(O_FREQ);
+		o->freq = optarg;
+		break;
+	case 'h':
+		return 1;
+	case 'L':
+		o->given |= B(O_SPACING);
+		add_spacings(o, optarg);
+		break;
+	case 'm':
+		o->moving_irregularity = 1;
+		break;
+	case 'o':
+		o->given |= B(O_TOLERANCE);
+		if (rail_tolerance_parse(optarg, &o->tol) < 0)
+			cli_usage_error("--tolerance: %s", rail_error());
+		break;
+	case 'p':
+		o->given |= B(O_POSITIONS);
+		o->positions = optarg;
+		break;
+	case 'S':
+		o->sets[o->nsets++] = optarg;
+		break;
+	case 't':
+		o->track = once("--track", o->track, optarg);
+		break;
+	case 'v':
+		o->speed = cli_speed("--speed", optarg);
+		if (o->speed < 0)
+			cli_usage_error("--speed: must not be negative");
+		break;
+	case 'V':
+		cli_version();
+	case 'w':
+		o->given |= B(O_WHEELS);
+		o->wheels = optarg;
+		break;
+	case 'x':
+		o->given |= B(O_XI);
+		o->xi = optarg;
+		break;
+	default:
+		cli_bad_option(argv, ch);
+	}
+	return 0;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -615,101 +740,12 @@ main(int argc, char **argv)
 	if ((o.sets = rail_calloc((size_t)argc, sizeof *o.sets)) == NULL)
 		cli_out_of_memory();
 	opterr = 0;
-	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1) {
-		switch (ch) {
-		case 'A':
-			o.given |= B(O_ALL_SPACINGS);
-			o.all_spacings = 1;
-			break;
-		case 'E':
-			o.given |= B(O_MIN_ETA);
-			o.min_eta = cli_quantity("--min-eta", optarg, "1");
-			if (!(o.min_eta >= 0 && o.min_eta < 1))
-				cli_usage_error("--min-eta: %s is not in [0, 1)",
-				    optarg);
-			break;
-		case 'M':
-			o.given |= B(O_MAX_SPACING);
-			o.max_spacing = cli_quantity("--max-spacing", optarg,
-			    "m");
-			if (!(o.max_spacing > 0))
-				cli_usage_error("--max-spacing: %s is not "
-				    "positive", optarg);
-			break;
-		case 'T':
-			o.given |= B(O_TRAIN);
-			o.train = once("--train", o.train, optarg);
-			break;
-		case 'b':
-			o.given |= B(O_BAND);
-			if (rail_band_parse(optarg, "Hz", &o.band_lo,
-			    &o.band_hi) < 0)
-				cli_usage_error("--band: %s", rail_error());
-			if (o.band_lo < 0)
-				cli_usage_error("--band: LO must not be negative");
-			if (o.band_hi > RAIL_PREDICT_MAX_HZ)
-				cli_usage_error("--band: %s: predictions go up to "
-				    "%g Hz", optarg, RAIL_PREDICT_MAX_HZ);
-			if (o.band_hi <= RAIL_PREDICT_MIN_HZ)
-				cli_usage_error("--band: %s: predictions start at "
-				    "%g Hz", optarg, RAIL_PREDICT_MIN_HZ);
-			break;
-		case 'c':
-			o.vehicle = once("--vehicle", o.vehicle, optarg);
-			break;
-		case 'e':
-			o.given |= B(O_EXCITATION);
-			o.excitation = optarg;
-			break;
-		case 'f':
-			o.given |= B(O_FREQ);
-			o.freq = optarg;
-			break;
-		case 'h':
+	while ((ch = getopt_long(argc, argv, ":hV", longopts, NULL)) != -1)
+		if (set_option(&o, ch, argv)) {
 			usage(stdout);
 			free(o.sets);
 			return cli_finish(CLI_EXIT_OK);
-		case 'L':
-			o.given |= B(O_SPACING);
-			add_spacings(&o, optarg);
-			break;
-		case 'm':
-			o.moving_irregularity = 1;
-			break;
-		case 'o':
-			o.given |= B(O_TOLERANCE);
-			if (rail_tolerance_parse(optarg, &o.tol) < 0)
-				cli_usage_error("--tolerance: %s", rail_error());
-			break;
-		case 'p':
-			o.given |= B(O_POSITIONS);
-			o.positions = optarg;
-			break;
-		case 'S':
-			o.sets[o.nsets++] = optarg;
-			break;
-		case 't':
-			o.track = once("--track", o.track, optarg);
-			break;
-		case 'v':
-			o.speed = cli_speed("--speed", optarg);
-			if (o.speed < 0)
-				cli_usage_error("--speed: must not be negative");
-			break;
-		case 'V':
-			cli_version();
-		case 'w':
-			o.given |= B(O_WHEELS);
-			o.wheels = optarg;
-			break;
-		case 'x':
-			o.given |= B(O_XI);
-			o.xi = optarg;
-			break;
-		default:
-			cli_bad_option(argv, ch);
 		}
-	}
 	argc -= optind;
 	argv += optind;
 	if (argc != 1)
