@@ -16,3 +16,7 @@ test('lib_exports', python, args : [files('exports.py'),
   env : lib_env, protocol : 'tap', suite : ['cli', 'lib'])
 test('programs', python, args : files('programs.py'),
   env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
+# No function over 150 lines in lib/ or tools/ but those longest.allow lets
+# off while their branches shorten them (issue 24).
+test('longest_check', python, args : files('longest_check.py'),
+  env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
