@@ -9,6 +9,13 @@ test('welch_recording', executable('test_recording', 'test_recording.c',
 test('welch_textread', executable('test_textread', 'test_textread.c',
     dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
+# rail_text_open when each of its allocations fails in turn (issue 24):
+# the allocator wrapped at link time, which needs the static librail.
+test('welch_text_oom', executable('test_text_oom', 'test_text_oom.c',
+    dependencies : [librail_dep], include_directories : include_directories('..'),
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc',
+      '-Wl,--wrap=realloc', '-Wl,--wrap=strdup']),
+  protocol : 'tap', suite : ['unit', 'welch'])
 test('welch_psdblock', executable('test_psdblock', 'test_psdblock.c',
     dependencies : [librail_dep], include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'welch'])
