@@ -457,6 +457,27 @@ cli_each_block(const char *name, FILE *f,
 	return status;
 }
 
+int
+cli_each_input(int n, char **argv,
+    int (*fn)(const char *name, const rail_block *in, void *arg), void *arg)
+{
+	FILE *f;
+	int i, status = 0;
+
+	if (n == 0)
+		return cli_each_block("-", stdin, fn, arg);
+	for (i = 0; i < n; i++) {
+		if ((f = cli_open(argv[i])) == NULL) {
+			cli_warn(argv[i], "%s", rail_error());
+			status = 1;
+			continue;
+		}
+		status |= cli_each_block(argv[i], f, fn, arg);
+		cli_close(f);
+	}
+	return status;
+}
+
 void
 cli_write_block(const rail_block *b)
 {

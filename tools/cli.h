@@ -55,6 +55,14 @@ void cli_warn_stdout(const char *msg);
 int cli_each_block(const char *name, FILE *f,
     int (*fn)(const char *name, const rail_block *in, void *arg), void *arg);
 /*
+ * cli_each_block over the operands: each file of argv (n of them) in turn,
+ * "-" the standard input, or the standard input when there are none.  A
+ * file that cannot be opened is reported and passed over.  1 when
+ * anything failed, else 0.
+ */
+int cli_each_input(int n, char **argv,
+    int (*fn)(const char *name, const rail_block *in, void *arg), void *arg);
+/*
  * The one output path of every tool: write a block to stdout and flush.
  * On failure exit 1: silently for a closed pipe (`| head`), else with the
  * message (a write error, or an earlier step that failed on the block,

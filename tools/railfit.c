@@ -220,21 +220,7 @@ fit_names(char *fitlist, rail_fit_opts *fo)
 static int
 read_inputs(int argc, char **argv)
 {
-	int i, status = 0;
-	FILE *f;
-
-	if (argc == 0)
-		status |= cli_each_block("-", stdin, one_block, NULL);
-	for (i = 0; i < argc; i++) {
-		if ((f = cli_open(argv[i])) == NULL) {
-			cli_warn(argv[i], "%s", rail_error());
-			status = 1;
-			continue;
-		}
-		status |= cli_each_block(argv[i], f, one_block, NULL);
-		cli_close(f);
-	}
-	return status;
+	return cli_each_input(argc, argv, one_block, NULL);
 }
 
 /* The name of the whole input, which the fit's messages give: "-", or

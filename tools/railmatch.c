@@ -336,7 +336,6 @@ main(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	size_t i;
-	FILE *f;
 	int ch, status = 0;
 
 	cli_init("railmatch");
@@ -405,17 +404,7 @@ main(int argc, char **argv)
 		return CLI_EXIT_DATA;
 	}
 
-	if (argc == 0)
-		status |= cli_each_block("-", stdin, one_block, NULL);
-	for (i = 0; i < (size_t)argc; i++) {
-		if ((f = cli_open(argv[i])) == NULL) {
-			cli_warn(argv[i], "%s", rail_error());
-			status = 1;
-			continue;
-		}
-		status |= cli_each_block(argv[i], f, one_block, NULL);
-		cli_close(f);
-	}
+	status |= cli_each_input(argc, argv, one_block, NULL);
 	if (campaign != NULL && nconflicts > 0) {
 		/* Which of two blocks is the record, the summary cannot tell. */
 		cli_warn(NULL, "summary: not written: %zu peaks block%s of a "

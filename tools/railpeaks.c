@@ -186,8 +186,7 @@ main(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	rail_peaks_opts o;
-	FILE *f;
-	int ch, i, status = 0;
+	int ch, status = 0;
 
 	cli_init("railpeaks");
 	rail_peaks_opts_init(&o);
@@ -276,17 +275,7 @@ main(int argc, char **argv)
 		cli_usage_error("--store and --no-store exclude each other");
 	argc -= optind;
 	argv += optind;
-	if (argc == 0)
-		status |= cli_each_block("-", stdin, one_block, &o);
-	for (i = 0; i < argc; i++) {
-		if ((f = cli_open(argv[i])) == NULL) {
-			cli_warn(argv[i], "%s", rail_error());
-			status = 1;
-			continue;
-		}
-		status |= cli_each_block(argv[i], f, one_block, &o);
-		cli_close(f);
-	}
+	status |= cli_each_input(argc, argv, one_block, &o);
 	free(store_opt);
 	return cli_finish(status ? CLI_EXIT_DATA : CLI_EXIT_OK);
 }
