@@ -39,10 +39,45 @@ if not get_option('hdf5_static').disabled()
       'libsz or zlib found')
   endif
 endif
+# FFTW and LAPACKE (with LAPACK, BLAS and the Fortran run-time under it)
+# likewise (-Dmath_static): each shared library a tool loads costs it
+# mappings, relocations and page faults at every start, about 0.3 ms each
+# on a virtual machine, and LAPACKE brings six (bench/scale).  The static
+# archives give a tool only the routines it calls.  Each is put before
+# the shared library that librail's own dependencies add to the link, so
+# that it resolves the symbols and --as-needed drops the shared one.
+tools_fftw_dep = fftw_dep
+tools_lapacke_dep = lapacke_dep
+if not get_option('math_static').disabled()
+  math_a = {}
+  foreach l : ['fftw3', 'lapacke', 'lapack', 'blas', 'gfortran', 'quadmath']
+    math_a += { l : cc.find_library(l, static : true, required : false) }
+  endforeach
+  if math_a['fftw3'].found()
+    tools_fftw_dep = declare_dependency(dependencies : [
+      fftw_dep.partial_dependency(compile_args : true, includes : true),
+      math_a['fftw3'], m_dep])
+  endif
+  lapack_found = true
+  foreach l : ['lapacke', 'lapack', 'blas', 'gfortran', 'quadmath']
+    lapack_found = lapack_found and math_a[l].found()
+  endforeach
+  if lapack_found
+    tools_lapacke_dep = declare_dependency(dependencies : [
+      lapacke_dep.partial_dependency(compile_args : true, includes : true),
+      math_a['lapacke'], math_a['lapack'], math_a['blas'],
+      math_a['gfortran'], math_a['quadmath'], m_dep])
+  endif
+  if get_option('math_static').enabled() and not (math_a['fftw3'].found()
+      and lapack_found)
+    error('-Dmath_static=enabled: no static libfftw3.a, or no liblapacke.a, '
+      + 'liblapack.a, libblas.a, libgfortran.a and libquadmath.a found')
+  endif
+endif
 tools_rail_dep = declare_dependency(link_with : rail_lib.get_static_lib(),
   include_directories : [lib_inc, config_inc],
-  dependencies : [m_dep, sndfile_dep, fftw_dep, lapacke_dep, plplot_dep,
-    tools_hdf5_dep])
+  dependencies : [m_dep, sndfile_dep, tools_fftw_dep, tools_lapacke_dep,
+    plplot_dep, tools_hdf5_dep])
 
 # cli_model.c: the model's options, for the tools that use the model (it
 # brings LAPACK, which the others need not load).

@@ -16,3 +16,13 @@ test('lib_exports', python, args : [files('exports.py'),
   env : lib_env, protocol : 'tap', suite : ['cli', 'lib'])
 test('programs', python, args : files('programs.py'),
   env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
+tool_links_env = lib_env
+tool_links_env.set('RAIL_HDF5_STATIC',
+  get_option('hdf5_static').disabled() ? 'disabled' : 'auto')
+tool_links_env.set('RAIL_MATH_STATIC',
+  get_option('math_static').disabled() ? 'disabled' : 'auto')
+test('tool_links', python, args : files('tool_links.py'),
+  depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch'],
+    tools['railfit'], tools['railmodel'], tools['railsynth'],
+    tools['railplot'], tools['railstore'], tools['railreport']],
+  env : tool_links_env, protocol : 'tap', suite : ['cli', 'lib'])

@@ -1,0 +1,106 @@
+"""What each tool loads at its start: the shared libraries that its ELF
+file NEEDs (readelf -d), against what the tool uses (issue 22: every
+shared library costs every start its mappings, relocations and page
+faults).  The tools but railplot need only the C library and libm,
+libgcc_s (LAPACK's Fortran run-time unwinds through it) and, for the two
+that read or write sound files, libsndfile.  HDF5, FFTW and LAPACKE
+(with LAPACK, BLAS and the Fortran run-time) are linked in when this
+machine has their static archives (looked for here with cc
+-print-file-name and pkg-config, not with meson's answer) and the build
+did not turn it off (-Dhdf5_static, -Dmath_static: RAIL_HDF5_STATIC and
+RAIL_MATH_STATIC); then no tool, railplot neither, may load the shared
+ones.  The drawing libraries (PLplot, or cairo and librsvg)
+are railplot's alone: meson links with --as-needed, and a tool that
+references no drawing function must not load them."""
+import os
+import re
+import subprocess
+
+from railtest import Tap, program, tool
+
+t = Tap()
+READELF = program("readelf")
+CC = os.environ.get("RAIL_CC", "cc")
+PKG = os.environ.get("RAIL_PKG_CONFIG", "pkg-config")
+# The archives that make each of them static, and the option that may turn
+# it off.
+ARCHIVES = {
+    "hdf5": (["libhdf5.a", "libhdf5_hl.a"], "RAIL_HDF5_STATIC"),
+    "fftw3": (["libfftw3.a"], "RAIL_MATH_STATIC"),
+    "lapacke": (["liblapacke.a", "liblapack.a", "libblas.a",
+                 "libgfortran.a", "libquadmath.a"], "RAIL_MATH_STATIC"),
+}
+
+
+def archive(name):
+    """Whether the compiler or HDF5's pkg-config folder has NAME."""
+    p = subprocess.run([CC, "-print-file-name=" + name],
+                       stdout=subprocess.PIPE).stdout.decode().strip()
+    if os.path.isabs(p) and os.path.exists(p):
+        return True
+    L = subprocess.run([PKG, "--libs-only-L", "hdf5"], stdout=subprocess.PIPE,
+                       stderr=subprocess.DEVNULL).stdout.decode().split()
+    return any(os.path.exists(os.path.join(d[2:], name)) for d in L
+               if d.startswith("-L"))
+
+
+static = {k for k, (names, opt) in ARCHIVES.items()
+          if os.environ.get(opt, "auto") != "disabled"
+          and all(archive(n) for n in names)}
+
+BASE = {"libc", "libm", "ld-linux-x86-64", "libgcc_s", "libpthread", "libdl"}
+SOUND = {"libsndfile"}
+# The shared libraries that a static archive replaces (the key), each with
+# those it brings.
+REPLACED = {
+    "hdf5": {"libhdf5", "libhdf5_hl", "libhdf5_serial", "libhdf5_serial_hl",
+             "libsz", "libaec", "libcurl"},
+    "fftw3": {"libfftw3"},
+    "lapacke": {"liblapacke", "liblapack", "libblas", "libgfortran",
+                "libquadmath", "libtmglib", "libopenblas"},
+}
+# What each tool may load beyond BASE when nothing came static (a shared
+# library's own dependencies are not NEEDED by the tool: the shared HDF5
+# is libhdf5_serial and libhdf5_serial_hl here, whatever they bring).
+USES = {
+    "railwelch": SOUND | REPLACED["fftw3"] | REPLACED["hdf5"] | {"libz"},
+    "railsynth": SOUND | REPLACED["fftw3"] | REPLACED["lapacke"],
+    "railpeaks": REPLACED["fftw3"] | REPLACED["hdf5"],
+    "railmatch": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
+    "railfit": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
+    "railmodel": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
+    "railreport": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
+    "railstore": REPLACED["hdf5"] | {"libz"},
+}
+def needed(path):
+    out = subprocess.run([READELF, "-d", path], stdout=subprocess.PIPE,
+                         check=True).stdout.decode()
+    libs = re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", out)
+    # libfoo.so.3 -> libfoo; ld-linux-x86-64.so.2 -> ld-linux-x86-64
+    return {re.sub(r"\.so(\.[0-9]+)*$", "", x) for x in libs}
+
+
+banned = set()
+for k in static:
+    banned |= REPLACED.get(k, set())
+print("# static archives here, not turned off: %s"
+      % (", ".join(sorted(static)) or "none"))
+for name in sorted(USES) + ["railplot"]:
+    path = tool(name)
+    if not os.path.exists(path):
+        t.ok(False, "%s: built" % name)
+        continue
+    libs = needed(path)
+    bad = libs & banned
+    t.ok(not bad, "%s loads none of the shared libraries that came static"
+         % name, "loads %s" % ", ".join(sorted(bad)))
+    if name == "railplot":
+        continue
+    allowed = BASE | USES[name]
+    extra = libs - allowed
+    t.ok(not extra, "%s loads only what it uses (%s)" % (
+        name, ", ".join(sorted(libs))), "also %s" % ", ".join(sorted(extra)))
+    if name in ("railsynth", "railwelch"):
+        t.ok("libsndfile" in libs, "%s loads libsndfile (the check sees "
+             "the NEEDED entries)" % name)
+t.done()
