@@ -118,8 +118,9 @@ if par:
     r = starts([["/bin/true"], ["sh", "-c", "parallel -j1 true ::: 1"],
                 ["sh", "-c", "parallel -j1 true ::: 1 2 3 4 5 6 7 8 9 10 "
                  "11"]], max(10, a.starts // 20))
-    print("GNU parallel: %.1f ms a job (11 jobs against 1)" %
-          ((r[2][0] - r[1][0]) / 10 * 1e3))
+    print("GNU parallel: %.1f ms a job (11 jobs against 1), %.0f ms its "
+          "own start (one job)" % ((r[2][0] - r[1][0]) / 10 * 1e3,
+                                   (r[1][0] - r[0][0]) * 1e3))
 
 # ---------------------------------------------------------------- campaign
 B = builds[0]
@@ -158,6 +159,8 @@ recipes = [
      "--meta-file speeds.csv {} %s' > m.txt && %s merge -o survey.h5 "
      "shard*.h5 2>/dev/null" % (J, q(W), tail, q(S))),
 ]
+# The merge of the shards alone (made by the shards recipe just before).
+MERGE = "%s merge -o survey.h5 shard*.h5 2>/dev/null" % q(S)
 if not par:
     recipes = [r for r in recipes if r[0] not in ("parallel", "shards")]
 cluster = None
@@ -188,8 +191,14 @@ def clean():
             shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
 
 
-def clock(cmd):
-    clean()
+def clock(cmd, keep_shards=False):
+    if keep_shards:
+        for x in os.listdir("."):
+            if x.startswith("survey."):
+                p = os.path.join(".", x)
+                shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
+    else:
+        clean()
     c0, w0 = cpu(), time.monotonic()
     p = subprocess.run(cmd, shell=True, stderr=subprocess.PIPE,
                        executable="/bin/bash")
@@ -205,6 +214,37 @@ def clock(cmd):
     return w, c
 
 
+def slurm_latency(reps=5):
+    """Slurm's own cost on this cluster, with jobs that do nothing: the
+    median submit-to-end time of one job (sbatch --wait), of an array of J
+    tasks, and the delay from the end of a job to the start of one that
+    depends on it (afterany), each job's times taken by the jobs
+    themselves (date)."""
+    sb = shutil.which("sbatch") or "/usr/bin/sbatch"
+    one, arr, dep = [], [], []
+    for _ in range(reps):
+        w0 = time.monotonic()
+        subprocess.run([sb, "--wait", "-o", "/dev/null", "--wrap", "true"],
+                       check=True, stdout=subprocess.DEVNULL)
+        one.append(time.monotonic() - w0)
+        w0 = time.monotonic()
+        subprocess.run([sb, "--wait", "-o", "/dev/null", "--array=0-%d"
+                        % (J - 1), "--wrap", "true"], check=True,
+                       stdout=subprocess.DEVNULL)
+        arr.append(time.monotonic() - w0)
+        a = subprocess.run([sb, "--parsable", "-o", "/dev/null", "--wrap",
+                            "date +%s.%N > lat.a"], check=True,
+                           stdout=subprocess.PIPE).stdout.decode().strip()
+        subprocess.run([sb, "--wait", "-o", "/dev/null",
+                        "--dependency=afterany:" + a.split(";")[0],
+                        "--wrap", "date +%s.%N > lat.b"], check=True,
+                       stdout=subprocess.DEVNULL)
+        with open("lat.a") as fa, open("lat.b") as fb:
+            dep.append(float(fb.read()) - float(fa.read()))
+    return (statistics.median(one), statistics.median(arr),
+            statistics.median(dep))
+
+
 print("\n%d pass-bys of %g s, %d jobs (%d files each), %d cores; best of "
       "%d, s" % (len(files), a.d, J, N, os.cpu_count(), a.repeat))
 best = {}
@@ -214,14 +254,22 @@ try:
             w, c = clock(cmd)
             if name not in best or w < best[name][0]:
                 best[name] = (w, c)
+            if name == "shards":
+                w, c = clock(MERGE, keep_shards=True)
+                if "merge" not in best or w < best["merge"][0]:
+                    best["merge"] = (w, c)
+    lat = slurm_latency() if cluster is not None else None
 finally:
     if cluster is not None:
         cluster.stop()
 one = best["one"][0]
 print("%-9s %8s %8s %9s" % ("recipe", "wall", "cpu", "one/this"))
-for name, _ in recipes:
+for name in [r[0] for r in recipes] + (["merge"] if "merge" in best
+                                       else []):
     w, c = best[name]
-    print("%-9s %8.3f %8.3f %9.2f" % (name, w, c, one / w))
+    print("%-9s %8.3f %8.3f %9.2f%s" % (name, w, c, one / w,
+                                       "  (the shards' merge alone)"
+                                       if name == "merge" else ""))
 
 # A writer's fixed cost: one file, one pipeline, against the cost per file.
 w1 = []
@@ -242,3 +290,39 @@ print("\none file, one pipeline: %.1f ms into a new store, %.1f ms without "
       "a store; over all files %.1f ms a file" % (
           statistics.median(w1) * 1e3, statistics.median(w0) * 1e3,
           one / len(files) * 1e3))
+
+# Where the time of the recipes goes, and what it allows (rail-store(5)):
+# a recipe of J jobs takes about  T(n) = L + n * wJ + M(n)  for n files,
+# with L its fixed start (GNU parallel's; Slurm's task start and the merge
+# job's dependency wait), wJ the time a file of J pipelines at once, and
+# M(n) = n * m the merge of the shards; one pipeline takes n * w1.  The
+# ratio one/recipe is then n * w1 / T(n), which tends to w1 / (wJ + m) as
+# the campaign grows; 0.9 of one pipeline is reached from
+# n = 0.9 * L / (w1 - 0.9 * (wJ + m)) files on, when that is positive.
+n = len(files)
+w1 = one / n
+wJ = best["xargs"][0] / n
+m = best["merge"][0] / n if "merge" in best else 0.0
+
+
+def reach(L, per):
+    d = w1 - 0.9 * per
+    return "never (%.2f at most)" % (w1 / per) if d <= 0 else \
+        "from %d files" % max(1, int(0.9 * L / d + 0.999))
+
+
+print("\nmodel T(n) = L + n * wJ + n * m; w1 = %.2f ms a file (one "
+      "pipeline), wJ = %.2f ms (%d at once, xargs), m = %.2f ms a record "
+      "(merge)" % (w1 * 1e3, wJ * 1e3, J, m * 1e3))
+if par and "parallel" in best:
+    Lp = best["parallel"][0] - n * wJ
+    print("  parallel: L = %.0f ms (its wall less xargs'): 0.9x %s" % (
+        Lp * 1e3, reach(max(Lp, 0), wJ)))
+print("  shards:   merge %.0f ms for %d records: 0.9x %s" % (
+    m * n * 1e3, n, reach(0, wJ + m)))
+if lat is not None:
+    L = lat[1] + lat[2]
+    print("  slurm: an empty job %.2f s from submit to end, an array of %d "
+          "empty tasks %.2f s, a dependent job starts %.2f s after the end "
+          "of the one it waits for; L = %.2f s: 0.9x %s" % (
+              lat[0], J, lat[1], lat[2], L, reach(L, wJ + m)))
