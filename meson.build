@@ -18,6 +18,7 @@ hdf5_dep = dependency('hdf5', language : 'c', components : ['hl'])
 lapacke_dep = dependency('lapacke')
 plplot_dep = dependency('plplot')
 threads_dep = dependency('threads')
+dl_dep = cc.find_library('dl', required : false)
 
 # One interpreter for every Python-based test: the first python3 that has
 # the modules the tests import (a pyenv python3 earlier on PATH may lack

@@ -41,7 +41,7 @@ rail_public_headers = files('core/rail.h', 'core/stream.h',
   'report/report.h', 'signal/psdblock.h')
 
 rail_ext_deps = [m_dep, sndfile_dep, fftw_dep, lapacke_dep, hdf5_dep,
-  plplot_dep]
+  plplot_dep, dl_dep, threads_dep]
 
 # The shared library exports the functions of the public headers only
 # (lib/exports.py writes the version script from them).

@@ -28,7 +28,6 @@ if not get_option('hdf5_static').disabled()
   if not z_dep.found()
     z_dep = dependency('zlib', required : false)
   endif
-  dl_dep = cc.find_library('dl', required : false)
   if h5_a.found() and h5hl_a.found() and sz_dep.found() and z_dep.found()
     tools_hdf5_dep = declare_dependency(
       dependencies : [hdf5_dep.partial_dependency(compile_args : true,

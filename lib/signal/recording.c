@@ -18,7 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <sndfile.h>
+#include "sndload.h"
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif

@@ -9,7 +9,7 @@
 
 #include <sys/types.h>
 
-#include <sndfile.h>
+#include "sndload.h"
 
 /* At most this many LIST chunks are masked; a file with more is refused. */
 #define RAIL_SNDIO_MASKS 16

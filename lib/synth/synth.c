@@ -19,7 +19,7 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
-#include <sndfile.h>
+#include "sndload.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -703,6 +703,8 @@ rail_writer_open(const char *path, rail_out_format fmt, rail_out_encoding enc,
 	info.format = (fmt == RAIL_OUT_FLAC ? SF_FORMAT_FLAC : SF_FORMAT_WAV) |
 	    (enc == RAIL_OUT_PCM16 ? SF_FORMAT_PCM_16 :
 	    enc == RAIL_OUT_PCM24 ? SF_FORMAT_PCM_24 : SF_FORMAT_FLOAT);
+	if (rail_sndfile_load() < 0)
+		goto fail;
 	if (!sf_format_check(&info)) {
 		rail_fail("libsndfile cannot write this format");
 		goto fail;

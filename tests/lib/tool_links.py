@@ -1,9 +1,11 @@
 """What each tool loads at its start: the shared libraries that its ELF
 file NEEDs (readelf -d), against what the tool uses (issue 22: every
 shared library costs every start its mappings, relocations and page
-faults).  The tools but railplot need only the C library and libm,
-libgcc_s (LAPACK's Fortran run-time unwinds through it) and, for the two
-that read or write sound files, libsndfile.  HDF5, FFTW and LAPACKE
+faults).  The tools but railplot need only the C library and libm, and
+libgcc_s (LAPACK's Fortran run-time unwinds through it).  libsndfile and
+the codec libraries under it are opened at the first sound file
+(lib/core/sndload.c), so no tool NEEDs it, and railsynth and railwelch
+still write and read sound files through it.  HDF5, FFTW and LAPACKE
 (with LAPACK, BLAS and the Fortran run-time) are linked in when this
 machine has their static archives (looked for here with cc
 -print-file-name and pkg-config, not with meson's answer) and the build
@@ -14,9 +16,13 @@ are railplot's alone: meson links with --as-needed, and a tool that
 references no drawing function must not load them."""
 import os
 import re
+import shutil
 import subprocess
+import tempfile
 
-from railtest import Tap, program, tool
+import numpy as np
+
+from railtest import Tap, parse_stream, program, tool
 
 t = Tap()
 READELF = program("readelf")
@@ -49,7 +55,6 @@ static = {k for k, (names, opt) in ARCHIVES.items()
           and all(archive(n) for n in names)}
 
 BASE = {"libc", "libm", "ld-linux-x86-64", "libgcc_s", "libpthread", "libdl"}
-SOUND = {"libsndfile"}
 # The shared libraries that a static archive replaces (the key), each with
 # those it brings.
 REPLACED = {
@@ -63,8 +68,8 @@ REPLACED = {
 # library's own dependencies are not NEEDED by the tool: the shared HDF5
 # is libhdf5_serial and libhdf5_serial_hl here, whatever they bring).
 USES = {
-    "railwelch": SOUND | REPLACED["fftw3"] | REPLACED["hdf5"] | {"libz"},
-    "railsynth": SOUND | REPLACED["fftw3"] | REPLACED["lapacke"],
+    "railwelch": REPLACED["fftw3"] | REPLACED["hdf5"] | {"libz"},
+    "railsynth": REPLACED["fftw3"] | REPLACED["lapacke"],
     "railpeaks": REPLACED["fftw3"] | REPLACED["hdf5"],
     "railmatch": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
     "railfit": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
@@ -100,7 +105,31 @@ for name in sorted(USES) + ["railplot"]:
     extra = libs - allowed
     t.ok(not extra, "%s loads only what it uses (%s)" % (
         name, ", ".join(sorted(libs))), "also %s" % ", ".join(sorted(extra)))
-    if name in ("railsynth", "railwelch"):
-        t.ok("libsndfile" in libs, "%s loads libsndfile (the check sees "
-             "the NEEDED entries)" % name)
+    t.ok("libc" in libs, "%s: its NEEDED entries are read (libc among "
+         "them)" % name)
+    t.ok("libsndfile" not in libs, "%s NEEDs no libsndfile" % name)
+
+# The library opened when it is used: a FLAC and a WAV written by
+# railsynth, read back by railwelch (a tone at 1 kHz, its PSD's peak).
+tmp = tempfile.mkdtemp(prefix="tool_links.")
+for ext in ("flac", "wav"):
+    out = os.path.join(tmp, "tone." + ext)
+    p = subprocess.run([tool("railsynth"), "-d", "1", "--full-scale", "1",
+                        "-E", "pcm16", "--tone", "1000:0.5", out],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    t.ok(p.returncode == 0 and os.path.getsize(out) > 1000,
+         "railsynth writes %s through the libsndfile it opens" % ext,
+         p.stderr.decode())
+    p = subprocess.run([tool("railwelch"), out], stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE)
+    blocks = [b for b in parse_stream(p.stdout.decode())
+              if b.table == "psd"] if p.returncode == 0 else []
+    peak = None
+    if len(blocks) == 1:
+        f, v = blocks[0].col("freq_hz"), blocks[0].col("psd")
+        peak = f[int(np.argmax(v))]
+    t.ok(peak is not None and abs(peak - 1000) <= 2 * (f[1] - f[0]),
+         "railwelch reads it back: its PSD peaks at 1 kHz", "exit %d, "
+         "peak %s, %s" % (p.returncode, peak, p.stderr.decode()))
+shutil.rmtree(tmp)
 t.done()
