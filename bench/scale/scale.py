@@ -14,7 +14,7 @@ campaign of pass-bys (railsynth, short) through:
   xargs    xargs -0 -P J -n N sh -c '...' into one store, N = files / J
   shards   GNU parallel -X -j J, a shard per job, then railstore merge
            (the recipe across machines)
-  slurm    contrib/slurm/railstore-array.sh -b N with --slurm, on a
+  slurm    contrib/slurm/railstore-array.sh -t J with --slurm, on a
            cluster of one node started for it (tests/store/slurmlocal.py)
 
 and a writer's fixed cost: one pipeline over 1 file against the cost per
@@ -179,9 +179,9 @@ if a.slurm:
     for k in ("SLURM_CONF", "SBATCH_MEM_PER_NODE", "SBATCH_TIMELIMIT"):
         os.environ[k] = cluster.env[k]
     script = os.path.join(src, "contrib", "slurm", "railstore-array.sh")
-    recipes.append(("slurm", "PATH=%s:$PATH RAILSTORE_WAIT=1 bash %s -b %d "
+    recipes.append(("slurm", "PATH=%s:$PATH RAILSTORE_WAIT=1 bash %s -t %d "
                     "files.txt survey.h5 --meta-file speeds.csv > /dev/null"
-                    % (q(os.path.join(B, "tools")), q(script), N)))
+                    % (q(os.path.join(B, "tools")), q(script), J)))
 
 
 def clean():

@@ -4,7 +4,7 @@
 # store when every task has ended, and checked complete (rail-store(5),
 # CAMPAIGNS ON MANY MACHINES).
 #
-#   railstore-array.sh [-b FILES] LIST SURVEY [RAILWELCH OPTION ...]
+#   railstore-array.sh [-b FILES | -t TASKS] LIST SURVEY [RAILWELCH OPTION ...]
 #
 # LIST names the recordings, one path per line (names may hold spaces and
 # quotes; a name with a line break cannot be listed; empty lines are
@@ -12,8 +12,12 @@
 # to merge into; the shards are SURVEY's name with .shardN.h5 in its
 # folder, where the records get the same names as in SURVEY.  Each task
 # takes FILES recordings (default 25), so the array has as many tasks as
-# the list needs, and no task without work.  The options after SURVEY go
-# to railwelch (for example --meta-file speeds.csv).
+# the list needs, and no task without work; -t TASKS makes TASKS tasks
+# (fewer when the list is shorter) of as many recordings each as that
+# needs, for example one task per core of the cluster: Slurm takes about
+# a second to start each task, the work of hundreds of short recordings.
+# The options after SURVEY go to railwelch (for example --meta-file
+# speeds.csv).
 #
 # Run it again with the same arguments after a task failed (killed, out
 # of time, a bad file): each task skips the recordings its shard has
@@ -87,19 +91,28 @@ merge() {
 }
 
 submit() {
-	local per=25 list survey n tasks jid here
+	local per=25 want= list survey n tasks jid here
 
 	here=$(cd "$(dirname "$0")" && pwd)/$(basename "$0")
 
-	if [ "${1-}" = -b ]; then
+	case ${1-} in
+	-b)
 		per=${2:?-b needs a number of files}
 		shift 2
-	fi
-	[ $# -ge 2 ] || die "usage: railstore-array.sh [-b FILES] LIST SURVEY" \
-		"[RAILWELCH OPTION ...]"
-	case $per in
-	'' | *[!0-9]* | 0*) die "-b $per: a positive number of files" ;;
+		case $per in
+		'' | *[!0-9]* | 0*) die "-b $per: a positive number of files" ;;
+		esac
+		;;
+	-t)
+		want=${2:?-t needs a number of tasks}
+		shift 2
+		case $want in
+		'' | *[!0-9]* | 0*) die "-t $want: a positive number of tasks" ;;
+		esac
+		;;
 	esac
+	[ $# -ge 2 ] || die "usage: railstore-array.sh [-b FILES | -t TASKS]" \
+		"LIST SURVEY [RAILWELCH OPTION ...]"
 	list=$1 survey=$2
 	[ -r "$list" ] || die "$list: cannot read"
 	case $survey in
@@ -108,6 +121,7 @@ submit() {
 	esac
 	n=$(grep -c . "$list" || true)
 	[ "$n" -gt 0 ] || die "$list: no recordings"
+	[ -z "$want" ] || per=$(((n + want - 1) / want))
 	tasks=$(((n + per - 1) / per))
 	jid=$(sbatch --parsable --array=0-$((tasks - 1)) "$here" task \
 		"$list" "$survey" "$per" "${@:3}")
