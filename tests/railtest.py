@@ -39,7 +39,8 @@ PROGRAMS = {
     "strace": "strace", "umount": "mount", "valgrind": "valgrind",
     "ldd": "libc-bin", "munged": "munge",
     # Slurm's daemons and clients; slurm-wlm brings them all.
-    "scancel": "slurm-wlm", "sinfo": "slurm-wlm", "slurmctld": "slurm-wlm",
+    "sbatch": "slurm-wlm", "scancel": "slurm-wlm", "sinfo": "slurm-wlm",
+    "slurmctld": "slurm-wlm",
     "slurmd": "slurm-wlm", "squeue": "slurm-wlm",
 }
 

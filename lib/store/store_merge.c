@@ -318,6 +318,105 @@ merge_same_source(const char *name, const char *key, struct strv *onames,
 	return 0;
 }
 
+/*
+ * The bytes of file fd into a new file path (0666 less the umask,
+ * O_EXCL): 0, or -1 with a message (the file then removed).
+ */
+static int
+copy_fd(int fd, const char *path)
+{
+	char buf[65536];
+	int o = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+	ssize_t n;
+
+	if (o < 0)
+		return rail_fail("cannot create %s: %s", path, strerror(errno));
+	if (lseek(fd, 0, SEEK_SET) != 0)
+		goto fail;
+	while ((n = read(fd, buf, sizeof buf)) != 0) {
+		char *p = buf;
+
+		if (n < 0) {
+			if (errno == EINTR)
+				continue;
+			goto fail;
+		}
+		while (n > 0) {
+			ssize_t k = write(o, p, (size_t)n);
+
+			if (k < 0 && errno == EINTR)
+				continue;
+			if (k <= 0)
+				goto fail;
+			p += k;
+			n -= k;
+		}
+	}
+	if (close(o) != 0) {
+		o = -1;
+		goto fail;
+	}
+	return 0;
+fail:
+	rail_fail("cannot copy a record into %s: %s", path,
+	    strerror(errno ? errno : EIO));
+	if (o >= 0)
+		close(o);
+	unlink(path);
+	return -1;
+}
+
+/*
+ * The shard's record name, read whole (so that a damaged one is refused)
+ * into *rp, and, for a shard of record files, the very file that was
+ * read copied into the survey's .tmp as w->pre, so that rail_store_rec
+ * stores that copy instead of writing the record again through HDF5
+ * (which costs the merge as much again as the reading).  A record file
+ * is never changed in place, only replaced (rename(2)): the file read is
+ * the one opened first when the name still leads to the same inode
+ * after the reading; when it does not (a writer replaced it meanwhile),
+ * or the shard is packed, no copy is made and the record is written from
+ * *rp.  0, or -1 with a message.
+ */
+static int
+merge_load(struct wctx *w, struct rctx *c, const char *shard,
+    const char *name, struct rec **rp)
+{
+	struct stat a, b;
+	char *target = NULL, *tmp;
+	int fd = -1;
+
+	if (c->layout != ST_PACKED && rail_store_name_state(c->fid, &c->sp,
+	    name, &target) == NAME_RECORD)
+		fd = open(target, O_RDONLY | O_CLOEXEC);
+	rail_error_clear();
+	if (fd >= 0 && fstat(fd, &a) != 0) {
+		close(fd);
+		fd = -1;
+	}
+	*rp = rail_store_load_record(shard, c->fid, &c->sp, c->layout, name);
+	if (*rp == NULL || fd < 0 || stat(target, &b) != 0 ||
+	    a.st_dev != b.st_dev || a.st_ino != b.st_ino) {
+		if (fd >= 0)
+			close(fd);
+		free(target);
+		return *rp == NULL ? -1 : 0;
+	}
+	free(target);
+	if ((tmp = rail_store_tmp_name(w)) == NULL || copy_fd(fd, tmp) < 0) {
+		if (tmp != NULL)
+			rail_error_prefix(w->sp.name);
+		free(tmp);
+		close(fd);
+		rail_store_rec_free(*rp);
+		*rp = NULL;
+		return -1;
+	}
+	close(fd);
+	w->pre = tmp;
+	return 0;
+}
+
 int
 rail_store_merge(const char *out, const char *shard, size_t *added,
     size_t *skipped, void (*warn)(void *arg, const char *record,
@@ -373,13 +472,18 @@ rail_store_merge(const char *out, const char *shard, size_t *added,
 			(*skipped)++;
 			continue;
 		}
-		r = rail_store_load_record(shard, c.fid, &c.sp, c.layout,
-		    recs.v[i]);
-		if (r == NULL)
-			goto done;
 		/* The record keeps its name and its creation time. */
-		st = todo[i] == 3 ? merge_update(&w, out, recs.v[i], r) :
-		    rail_store_rec(&w, recs.v[i], r, todo[i] == 1);
+		if (todo[i] == 3) {
+			r = rail_store_load_record(shard, c.fid, &c.sp,
+			    c.layout, recs.v[i]);
+			if (r == NULL)
+				goto done;
+			st = merge_update(&w, out, recs.v[i], r);
+		} else {
+			if (merge_load(&w, &c, shard, recs.v[i], &r) < 0)
+				goto done;
+			st = rail_store_rec(&w, recs.v[i], r, todo[i] == 1);
+		}
 		rail_store_rec_free(r);
 		if (st < 0)
 			goto done;
