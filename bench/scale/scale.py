@@ -153,8 +153,8 @@ recipes = [
     ("one", "%s runs/*.wav %s > m.txt" % (pipe, tail)),
     ("parallel", "parallel -X -j %d -a files.txt '%s {} %s' > m.txt"
      % (J, pipe, tail)),
-    ("xargs", "xargs -0 -P %d -n %d -a files.nul sh -c '%s \"$@\" %s' sh "
-     "> m.txt" % (J, N, pipe, tail)),
+    ("xargs", "xargs -0 -r -P %d -n %d -a files.nul sh -c '%s -- \"$@\" %s' "
+     "sh > m.txt" % (J, N, pipe, tail)),
     ("shards", "parallel -X -j %d -a files.txt '%s -o shard{%%}.h5 "
      "--meta-file speeds.csv {} %s' > m.txt && %s merge -o survey.h5 "
      "shard*.h5 2>/dev/null" % (J, q(W), tail, q(S))),
@@ -217,11 +217,11 @@ def clock(cmd, keep_shards=False):
 def slurm_latency(reps=5):
     """Slurm's own cost on this cluster, with jobs that do nothing: the
     median submit-to-end time of one job (sbatch --wait), of an array of J
-    tasks, and the delay from the end of a job to the start of one that
+    tasks and of 5 J (the time of a task beyond one per core), and the delay from the end of a job to the start of one that
     depends on it (afterany), each job's times taken by the jobs
     themselves (date)."""
     sb = shutil.which("sbatch") or "/usr/bin/sbatch"
-    one, arr, dep = [], [], []
+    one, arr, arr5, dep = [], [], [], []
     for _ in range(reps):
         w0 = time.monotonic()
         subprocess.run([sb, "--wait", "-o", "/dev/null", "--wrap", "true"],
@@ -232,6 +232,11 @@ def slurm_latency(reps=5):
                         % (J - 1), "--wrap", "true"], check=True,
                        stdout=subprocess.DEVNULL)
         arr.append(time.monotonic() - w0)
+        w0 = time.monotonic()
+        subprocess.run([sb, "--wait", "-o", "/dev/null", "--array=0-%d"
+                        % (5 * J - 1), "--wrap", "true"], check=True,
+                       stdout=subprocess.DEVNULL)
+        arr5.append(time.monotonic() - w0)
         a = subprocess.run([sb, "--parsable", "-o", "/dev/null", "--wrap",
                             "date +%s.%N > lat.a"], check=True,
                            stdout=subprocess.PIPE).stdout.decode().strip()
@@ -242,7 +247,7 @@ def slurm_latency(reps=5):
         with open("lat.a") as fa, open("lat.b") as fb:
             dep.append(float(fb.read()) - float(fa.read()))
     return (statistics.median(one), statistics.median(arr),
-            statistics.median(dep))
+            statistics.median(dep), statistics.median(arr5))
 
 
 print("\n%d pass-bys of %g s, %d jobs (%d files each), %d cores; best of "
@@ -323,6 +328,8 @@ print("  shards:   merge %.0f ms for %d records: 0.9x %s" % (
 if lat is not None:
     L = lat[1] + lat[2]
     print("  slurm: an empty job %.2f s from submit to end, an array of %d "
-          "empty tasks %.2f s, a dependent job starts %.2f s after the end "
-          "of the one it waits for; L = %.2f s: 0.9x %s" % (
-              lat[0], J, lat[1], lat[2], L, reach(L, wJ + m)))
+          "empty tasks %.2f s, of %d %.2f s (%.2f s more for each task a "
+          "core runs after its first), a dependent job starts %.2f s after the end of the one it "
+          "waits for; L = %.2f s: 0.9x %s" % (
+              lat[0], J, lat[1], 5 * J, lat[3], (lat[3] - lat[1]) / 4,
+              lat[2], L, reach(L, wJ + m)))

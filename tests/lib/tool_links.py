@@ -55,6 +55,9 @@ static = {k for k, (names, opt) in ARCHIVES.items()
           and all(archive(n) for n in names)}
 
 BASE = {"libc", "libm", "ld-linux-x86-64", "libgcc_s", "libpthread", "libdl"}
+# A sanitizer build's run-times (b_sanitize, RAIL_SANITIZE).
+if os.environ.get("RAIL_SANITIZE", "none") not in ("", "none"):
+    BASE |= {"libasan", "libubsan", "liblsan", "libtsan", "libstdc++"}
 # The shared libraries that a static archive replaces (the key), each with
 # those it brings.
 REPLACED = {
