@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "escape.h"
+#include "finish.h"
 #include "quantity.h"
 #include "rail_config.h"
 #include "store.h"
@@ -411,8 +412,10 @@ cli_finish(int status)
 	}
 	spool_on = 0;
 	/* The group commit of what this run stored (rail-store(5)), here so
-	 * that no tool that stores can forget it. */
-	if (rail_store_sync() < 0) {
+	 * that no tool that stores can forget it: the store registers it
+	 * when it first writes (rail_at_finish), so that a tool that never
+	 * stores links no store. */
+	if (rail_finish() < 0) {
 		cli_warn(NULL, "%s", rail_error());
 		if (status == CLI_EXIT_OK)
 			status = CLI_EXIT_DATA;

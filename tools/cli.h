@@ -41,7 +41,8 @@ long cli_long(const char *opt, const char *arg, long lo, long hi);
 /* Open a named input ("-" is stdin); NULL with a message in rail_error(). */
 FILE *cli_open(const char *path);
 void cli_close(FILE *f);
-/* The exit status, after the store's group commit (rail_store_sync) and
+/* The exit status, after the store's group commit (rail_finish: what the store
+ * registered when it wrote, rail_store_sync) and
  * the flush of stdout, either of which failing makes it CLI_EXIT_DATA. */
 int cli_finish(int status);
 /* "tool: stdout: msg" for a failed write to stdout, once a run (nothing

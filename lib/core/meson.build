@@ -5,7 +5,7 @@
 rail_core_src = files('error.c', 'stream.c', 'dtoa.c', 'quantity.c',
   'sha256.c', 'digest.c', 'escape.c', 'atomicfile.c', 'utf8.c', 'files.c',
   'names.c', 'xml.c', 'quantile.c', 'track.c', 'blockset.c', 'ownkeys.c',
-  'nfc.c', 'colcheck.c', 'sndload.c')
+  'nfc.c', 'colcheck.c', 'sndload.c', 'finish.c')
 # sndload.c opens libsndfile with dlopen(3) (dl_dep: libdl, where the C
 # library has not taken it in) and needs its header alone.
 rail_core_part = static_library('rail_core', rail_core_src,

@@ -20,6 +20,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "finish.h"
+
 /* A group is stored when it has this many records, or when its first is
  * this old at the writer's next record (or, railwelch, next read): a
  * reader of the writer's stream waits about no longer for a record. */
@@ -305,6 +307,8 @@ rail_store_put_queued(const char *store, rail_block *b,
 	struct qitem *it;
 	int rc;
 
+	/* The tool's end stores the queued group (cli_finish). */
+	rail_at_finish(rail_store_sync);
 	/* Anything else is stored at once, after the group, in order. */
 	if (strcmp(rail_block_table(b), "psd") != 0 ||
 	    (q.n > 0 && strcmp(q.store, store) != 0)) {

@@ -17,6 +17,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "finish.h"
+
 /*
  * The group commit.  A kill (even -9) cannot undo a rename(2): the page
  * cache belongs to the kernel, so a record renamed into place survives its
@@ -45,6 +47,8 @@ rail_store_mono_now(void)
 void
 rail_store_mark_dirty(const char *dir)
 {
+	/* The tool's end flushes what is marked (cli_finish). */
+	rail_at_finish(rail_store_disk_sync);
 	if (dirty.n == 0)
 		dirty_since = rail_store_mono_now();
 	if (!rail_store_strv_has(&dirty, dir) && rail_store_strv_add(&dirty,

@@ -5,7 +5,11 @@ faults).  The tools but railplot need only the C library and libm, and
 libgcc_s (LAPACK's Fortran run-time unwinds through it).  libsndfile and
 the codec libraries under it are opened at the first sound file
 (lib/core/sndload.c), so no tool NEEDs it, and railsynth and railwelch
-still write and read sound files through it.  HDF5, FFTW and LAPACKE
+still write and read sound files through it.  The tools that never
+store (railsynth, railmodel) link no store and no HDF5 (nm: no H5
+function in them): the store registers its commit to the disk for the
+tool's end when it first writes (lib/core/finish.c), so that each writer
+of a pipeline into a store still ends with its syncfs(2) (strace).  HDF5, FFTW and LAPACKE
 (with LAPACK, BLAS and the Fortran run-time) are linked in when this
 machine has their static archives (looked for here with cc
 -print-file-name and pkg-config, not with meson's answer) and the build
@@ -134,5 +138,45 @@ for ext in ("flac", "wav"):
     t.ok(peak is not None and abs(peak - 1000) <= 2 * (f[1] - f[0]),
          "railwelch reads it back: its PSD peaks at 1 kHz", "exit %d, "
          "peak %s, %s" % (p.returncode, peak, p.stderr.decode()))
+
+# No store in the tools that never store, and none of HDF5.
+NM = program("nm")
+for name in ("railsynth", "railmodel"):
+    syms = subprocess.run([NM, tool(name)], stdout=subprocess.PIPE,
+                          check=True).stdout.decode().split("\n")
+    h5 = [x for x in syms if re.search(r" T (H5\w+|rail_store_\w+)$", x)]
+    t.ok(not h5 and any(x.endswith(" T main") for x in syms),
+         "%s links neither the store nor HDF5" % name,
+         "%d such functions, e.g. %s" % (len(h5), h5[:3]))
+
+# Each writer of a pipeline into a store still flushes it to the disk at
+# its end: one syncfs(2) at least in each of the three tools.
+STRACE = program("strace")
+wav = os.path.join(tmp, "tone.wav")
+log = os.path.join(tmp, "strace")
+cmd = ("%s -o %s --meta speed=60km/h %s | %s | %s > /dev/null" % (
+    tool("railwelch"), os.path.join(tmp, "s.h5"), wav, tool("railpeaks"),
+    tool("railmatch")))
+# -ff: a log of its own for each process (log.PID), whose lines are whole.
+p = subprocess.run([STRACE, "-ff", "-qq", "-e", "trace=execve,syncfs", "-o",
+                    log, "sh", "-c", cmd], stdout=subprocess.PIPE,
+                   stderr=subprocess.PIPE)
+pids, synced = {}, set()
+for f in os.listdir(tmp):
+    if not f.startswith("strace."):
+        continue
+    pid = f.split(".", 1)[1]
+    for line in open(os.path.join(tmp, f), errors="replace"):
+        m = re.match(r'execve\("[^"]*/(rail\w+)".* = 0$', line.strip())
+        if m:
+            pids[pid] = m.group(1)
+        if re.match(r"syncfs\(\d+\)\s+= 0", line):
+            synced.add(pid)
+who = {v: k for k, v in pids.items()}
+t.ok(p.returncode == 0 and all(x in who and who[x] in synced for x in
+                               ("railwelch", "railpeaks", "railmatch")),
+     "railwelch -o, railpeaks and railmatch into a store: each ends with "
+     "its syncfs", "exit %d, %s; tools %s, synced %s" % (
+         p.returncode, p.stderr.decode()[-500:], pids, sorted(synced)))
 shutil.rmtree(tmp)
 t.done()
