@@ -158,9 +158,12 @@ cmd = ("%s -o %s --meta speed=60km/h %s | %s | %s > /dev/null" % (
     tool("railwelch"), os.path.join(tmp, "s.h5"), wav, tool("railpeaks"),
     tool("railmatch")))
 # -ff: a log of its own for each process (log.PID), whose lines are whole.
+# (LeakSanitizer cannot work under ptrace: off for this run.)
+env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") +
+           ":detect_leaks=0")
 p = subprocess.run([STRACE, "-ff", "-qq", "-e", "trace=execve,syncfs", "-o",
                     log, "sh", "-c", cmd], stdout=subprocess.PIPE,
-                   stderr=subprocess.PIPE)
+                   stderr=subprocess.PIPE, env=env)
 pids, synced = {}, set()
 for f in os.listdir(tmp):
     if not f.startswith("strace."):
