@@ -12,10 +12,12 @@
 # to merge into; the shards are SURVEY's name with .shardN.h5 in its
 # folder, where the records get the same names as in SURVEY.  Each task
 # takes FILES recordings (default 25), so the array has as many tasks as
-# the list needs, and no task without work; -t TASKS makes TASKS tasks
-# (fewer when the list is shorter) of as many recordings each as that
-# needs, for example one task per core of the cluster: Slurm takes about
-# a second to start each task, the work of hundreds of short recordings.
+# the list needs, and no task without work; -t TASKS makes at most TASKS
+# tasks, each of the batch the longest of TASKS tasks would have
+# (FILES = the recordings / TASKS, rounded up: as soon done, with fewer
+# tasks to start), for example one task per core of the cluster: Slurm
+# takes seconds to start a task that waits for a core, the work of
+# hundreds of short recordings.
 # The options after SURVEY go to railwelch (for example --meta-file
 # speeds.csv).
 #

@@ -8,7 +8,7 @@ test('test_recname', executable('test_recname', 'test_recname.c',
   protocol : 'tap', suite : ['unit', 'store'])
 foreach t : ['store_h5py', 'store_cli', 'store_integrity', 'store_hostile',
     'store_names', 'store_group', 'store_flushfail', 'store_spool',
-    'store_check', 'store_recipes', 'store_merge_copy']
+    'store_check', 'store_recipes', 'store_merge_copy', 'slurm_sizing']
   test(t, python, args : files(t + '.py'), env : test_env,
     protocol : 'tap', suite : ['scipy', 'store'], timeout : 120,
     depends : [tools['railstore'], tools['railwelch'], tools['railpeaks'],
