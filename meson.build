@@ -21,6 +21,7 @@ rsvg_dep = dependency('librsvg-2.0', version : '>= 2.46')
 cairo_dep = dependency('cairo')
 zlib_dep = dependency('zlib')
 threads_dep = dependency('threads')
+dl_dep = cc.find_library('dl', required : false)
 
 # One interpreter for every Python-based test: the first python3 that has
 # the modules the tests import (a pyenv python3 earlier on PATH may lack

@@ -20,3 +20,13 @@ test('programs', python, args : files('programs.py'),
 # off while their branches shorten them (issue 24).
 test('longest_check', python, args : files('longest_check.py'),
   env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
+tool_links_env = lib_env
+tool_links_env.set('RAIL_HDF5_STATIC',
+  get_option('hdf5_static').disabled() ? 'disabled' : 'auto')
+tool_links_env.set('RAIL_MATH_STATIC',
+  get_option('math_static').disabled() ? 'disabled' : 'auto')
+test('tool_links', python, args : files('tool_links.py'),
+  depends : [tools['railwelch'], tools['railpeaks'], tools['railmatch'],
+    tools['railfit'], tools['railmodel'], tools['railsynth'],
+    tools['railplot'], tools['railstore'], tools['railreport']],
+  env : tool_links_env, protocol : 'tap', suite : ['cli', 'lib'])
