@@ -125,14 +125,20 @@ one_block(const char *name, const rail_block *in, void *arg)
 		return -1;
 	}
 	if (n > 0 && ((f = rail_calloc(n, sizeof *f)) == NULL ||
-	    (js >= 0 && (sd = rail_calloc(n, sizeof *sd)) == NULL))) {
+	    (sd = rail_calloc(n, sizeof *sd)) == NULL)) {
 		free(f);
 		return -1;
 	}
 	if (n > 0)
 		memcpy(f, rail_block_column(in, (size_t)jf), n * sizeof *f);
-	if (sd != NULL)
+	/* Without an uncertainty of their own, railpeaks' peaks of a
+	 * Welch PSD have the scatter of their vertex (railfit(1)). */
+	if (js >= 0)
 		memcpy(sd, rail_block_column(in, (size_t)js), n * sizeof *sd);
+	else if (sd != NULL && rail_fit_peak_sd(in, R.df, sd, n) == 0) {
+		free(sd);
+		sd = NULL;
+	}
 	if (nrecs == caprecs) {
 		size_t cap = caprecs ? 2 * caprecs : 64;
 		rail_fit_record *q = rail_realloc(recs, cap * sizeof *q);

@@ -44,6 +44,16 @@ typedef struct {
  */
 int rail_fit_record_welch(rail_fit_record *R, const rail_block *b);
 
+/*
+ * The frequency uncertainty (Hz) of each of the n peaks of a peaks block
+ * that railpeaks found in a Welch PSD (its interpolation parabolic-db,
+ * its PSD's dof, its columns level_db, width_height_db and width_hz), bin
+ * spacing df: the vertex's scatter under the estimate's noise, from the
+ * peak's curvature (peaksd.c; railfit(1)).  1 with sd[] filled, 0 when
+ * the block does not say enough (sd untouched).
+ */
+int rail_fit_peak_sd(const rail_block *b, double df, double *sd, size_t n);
+
 typedef struct {
 	const char *names[RAIL_FIT_MAX];	/* parameters to fit */
 	size_t nnames;

@@ -23,3 +23,5 @@ test('fit_global.py', python, args : files('fit_global.py'), env : test_env,
 test('fit_global_coverage.py', python, args : files('fit_global_coverage.py'),
   env : test_env, protocol : 'tap', depends : fit_tools, suite : ['slow', 'fit'],
   timeout : 1800)
+test('fit_peak_sd.py', python, args : files('fit_peak_sd.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 120)
