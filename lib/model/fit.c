@@ -1044,6 +1044,8 @@ scan_windows(struct fit *F)
 	return 0;
 }
 
+static double peak_cap(const struct fit *F, size_t r, size_t i);
+
 /* The cheap cost of the global stage at x (INFINITY where the model
  * cannot be evaluated: parameters that cannot be, a critical speed). */
 static double
@@ -1076,8 +1078,9 @@ grid_cost(const struct fit *F, const double *x)
 					kind = pr[t].kind;
 				}
 			u = best / rail_tolerance_hz(&F->o->tol, R->df, fi);
-			cost += kind == RAIL_PRED_INTERFERENCE && u < 1 ?
-			    u * u : 1;
+			/* A peak counts as much as it can say (peak_cap). */
+			cost += (kind == RAIL_PRED_INTERFERENCE && u < 1 ?
+			    u * u : 1) * peak_cap(F, r, i) / (KEEP_C * KEEP_C);
 		}
 	}
 	return cost;
@@ -1339,6 +1342,67 @@ result_copy(struct fit *F, struct result *R, int save)
 }
 
 /*
+ * The variances of the active parameters from the scatter between the
+ * predictions paired, not between the peaks: the peaks of one prediction
+ * (one spacing and order, at every record's speed) share its error, the
+ * model's at that frequency with every parameter held fixed and the
+ * background's under that peak, so that more records of the same
+ * predictions do not average it away.  Clustered by prediction, the
+ * sandwich A^-1 (sum_g u_g u_g^T) A^-1 G / (G - p), u_g = sum over the
+ * peaks of prediction g of J_i r_i (Liang and Zeger, Biometrika 73 (1986)
+ * 13-22), with Student's t for G - p degrees of freedom, G the
+ * predictions used and p the active parameters; folded into var[j] as
+ * the variance that Student's t for tn degrees of freedom turns into the
+ * same half-width.  INFINITY when G <= p: as many predictions as
+ * parameters fix them exactly and say nothing of that error.  Returns G,
+ * or 0 when out of memory (var is then untouched).
+ */
+static size_t
+cluster_variance(const struct fit *F, const double *Ai, size_t nact,
+    double tn, double *var)
+{
+	long *id = rail_calloc(F->npk + 1, sizeof *id);
+	double *u = rail_calloc((F->npk + 1) * P, sizeof *u), tg;
+	size_t G = 0, i, g, j, k;
+
+	if (id == NULL || u == NULL) {
+		rail_error_clear();
+		free(id);
+		free(u);
+		return 0;
+	}
+	for (i = 0; i < F->npk; i++) {
+		if (!(F->w[i] > 0))
+			continue;
+		for (g = 0; g < G && id[g] != F->pair[i]; g++)
+			;
+		if (g == G)
+			id[G++] = F->pair[i];
+		for (k = 0; k < F->np; k++)
+			u[g * P + k] += F->J[i * P + k] * F->r[i];
+	}
+	tg = G > nact ? rail_t975(G - nact) : INFINITY;
+	for (j = 0; j < F->np; j++) {
+		double v = 0;
+
+		if (!F->active[j])
+			continue;
+		for (g = 0; g < G && isfinite(tg); g++) {
+			double q = 0;
+
+			for (k = 0; k < F->np; k++)
+				q += Ai[j * P + k] * u[g * P + k];
+			v += q * q;
+		}
+		var[j] = isfinite(tg) ? v * (double)G / (double)(G - nact) *
+		    (tg / tn) * (tg / tn) : INFINITY;
+	}
+	free(id);
+	free(u);
+	return G;
+}
+
+/*
  * The covariance s^2 A^-1 of the active parameters, column by column; s^2
  * the residual scatter per degree of freedom.  When the uncertainties are
  * not the peaks' own (df / sqrt 12 for all, while some records scatter
@@ -1350,13 +1414,15 @@ static void
 covariance(const struct fit *F, const double *A, size_t nused, size_t nact,
     double ssr, double *cov)
 {
-	double s2, Ai[P * P], fac;
+	double s2, Ai[P * P], fac, vc[P];
 	size_t i, j, k;
 
 	for (j = 0; j < P * P; j++)
 		cov[j] = NAN;
 	if (nused <= nact)
 		return;
+	for (j = 0; j < P; j++)
+		vc[j] = 0;
 	s2 = ssr / (double)(nused - nact);
 	fac = (double)nused / (double)(nused - nact);
 	memset(Ai, 0, sizeof Ai);
@@ -1376,6 +1442,7 @@ covariance(const struct fit *F, const double *A, size_t nused, size_t nact,
 			cov[k * P + j] = F->active[k] ? s2 * c[k] : NAN;
 		}
 	}
+	cluster_variance(F, Ai, nact, rail_t975(nused - nact), vc);
 	for (j = 0; j < F->np; j++) {
 		double v = 0;
 
@@ -1392,6 +1459,14 @@ covariance(const struct fit *F, const double *A, size_t nused, size_t nact,
 			v += q * q * F->r[i] * F->r[i];
 		}
 		v *= fac;
+		if (isfinite(vc[j]) && vc[j] > v)
+			v = vc[j];
+		if (!isfinite(vc[j])) {
+			for (k = 0; k < F->np; k++)
+				cov[j * P + k] = cov[k * P + j] = NAN;
+			cov[j * P + j] = INFINITY;
+			continue;
+		}
 		if (v > cov[j * P + j]) {
 			/* Scale the row and column, so that the correlations
 			 * stay those of A^-1. */
@@ -1410,37 +1485,52 @@ covariance(const struct fit *F, const double *A, size_t nused, size_t nact,
  * one whose doubling moves them by less than one uncertainty in all
  * (sqrt(A_jj) ln 2 < 1, the cost's rise by less than 1).  The maxima
  * depend a little on every vehicle parameter, the car body's mass too,
- * where the phase condition does not depend at all.  Such a parameter is
- * set back to its start: 1 when one was, else 0.
+ * where the phase condition does not depend at all.  Such a parameter
+ * stays where the local fit starts: set back to the user's start, it
+ * would undo the global stage (a kc that does not matter at the
+ * candidate's soft pads matters at the start's, and nothing pairs).
  */
-static int
-deactivate(struct fit *F, double *x)
+static void
+deactivate(struct fit *F)
 {
 	double A[P * P], b[P];
 	size_t j;
-	int any = 0;
 
 	normal(F, A, b);
 	for (j = 0; j < F->np; j++)
-		if (!(sqrt(A[j * P + j]) * M_LN2 >= 1)) {
+		if (!(sqrt(A[j * P + j]) * M_LN2 >= 1))
 			F->active[j] = 0;
-			any |= x[j] != F->x0[j];
-			x[j] = F->x0[j];
-		}
-	return any;
+}
+
+/* The most a peak's squared residual (in its uncertainty) counts in the
+ * comparison of fits: KEEP_C^2, or less for a peak so uncertain that the
+ * tolerance is fewer of its uncertainties: one cannot tell where its
+ * partner is (paired at the tolerance, or not, it costs the same). */
+static double
+peak_cap(const struct fit *F, size_t r, size_t i)
+{
+	const rail_fit_record *R = &F->rec[r];
+	double u = rail_tolerance_hz(&F->o->tol, R->df, R->freq[i]) /
+	    F->sd[F->first[r] + i];
+
+	return fmin(KEEP_C * KEEP_C, u * u);
 }
 
 /* The cost that compares fits: every peak's squared residual (in its
- * uncertainties), KEEP_C^2 at most, and KEEP_C^2 for one not paired. */
+ * uncertainties), at most its peak_cap, and that for one not paired. */
 static double
 compare_cost(const struct fit *F)
 {
 	double q = 0;
-	size_t i;
+	size_t r, i, k;
 
-	for (i = 0; i < F->npk; i++)
-		q += F->pair[i] < 0 ? KEEP_C * KEEP_C :
-		    fmin(F->r[i] * F->r[i], KEEP_C * KEEP_C);
+	for (r = 0; r < F->nrec; r++)
+		for (i = 0; i < F->rec[r].n; i++) {
+			double c = peak_cap(F, r, i);
+
+			k = F->first[r] + i;
+			q += F->pair[k] < 0 ? c : fmin(F->r[k] * F->r[k], c);
+		}
 	return q;
 }
 
@@ -1474,11 +1564,7 @@ local_fit(struct fit *F, const double *x0, struct result *R)
 		rc = 0;
 		goto out;
 	}
-	if (deactivate(F, x)) {
-		set_x(F, &cur, x);
-		if (predict_nodes(F, &cur) < 0 || evaluate(F, &cur, 1) < 0)
-			goto out;
-	}
+	deactivate(F);
 	for (i = 0; i < F->npk; i++)
 		R->npaired += F->pair[i] >= 0;
 	for (j = 0; j < F->np; j++)
@@ -1529,6 +1615,8 @@ half_width(const struct result *R, size_t j)
 {
 	double v = R->cov[j * P + j];
 
+	if (R->active[j] && v == INFINITY)
+		return INFINITY;	/* no more predictions than parameters */
 	return R->active[j] && isfinite(v) && v >= 0 && isfinite(R->t) ?
 	    R->t * sqrt(v) : NAN;
 }
@@ -1568,7 +1656,7 @@ verdict(const struct fit *F, const struct result *res, size_t nres,
 			continue;
 		for (j = 0; j < F->np; j++) {
 			double d = fabs(res[i].x[j] - B->x[j]);
-			double h = fmax(half_width(B, j), half_width(&res[i], j));
+			double h = fmin(half_width(B, j), half_width(&res[i], j));
 
 			if (B->active[j] && res[i].active[j] &&
 			    (d > h || (isnan(h) && d > M_LN2)))
@@ -1696,7 +1784,8 @@ sensitivity(const struct fit *F, const struct result *R, rail_block *b)
 			continue;
 		for (h = 0; h < NHELD; h++) {
 			mag[h] = fabs(e[h][j]) * log(1.2);
-			if (!(mag[h] > 0.1 * hw) && !(isnan(hw) && mag[h] > 0))
+			if (!(mag[h] > 0.1 * hw) &&
+			    !(!isfinite(hw) && mag[h] > 0))
 				continue;
 			for (k = n++; k > 0 && mag[ord[k - 1]] < mag[h]; k--)
 				ord[k] = ord[k - 1];
