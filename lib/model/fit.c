@@ -1659,7 +1659,7 @@ verdict(const struct fit *F, const struct result *res, size_t nres,
 			double h = fmin(half_width(B, j), half_width(&res[i], j));
 
 			if (B->active[j] && res[i].active[j] &&
-			    (d > h || (isnan(h) && d > M_LN2)))
+			    (d > h || (!isfinite(h) && d > M_LN2)))
 				distinct = 1;
 		}
 		if (distinct && (res[i].q - B->q) / s2 <=

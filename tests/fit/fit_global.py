@@ -16,7 +16,8 @@
    "does not fit", no parameter "determined".
 3b. One line of peaks (656 Hz, the 2.5 m n = 3 root at 70 MN/m2), fitted
    for s: another s puts another root on it, and the fit says so
-   (ambiguous, both written, exit 0).
+   (ambiguous, both written, exit 0; the interval of one prediction has
+   no bound, and the other s lies more than a factor of 2 off).
 4. The sensitivity to a held parameter: sens_s_kc predicts how far s moves
    when the peaks come from a kc 5 % above the one held (numpy's model).
 """
@@ -143,7 +144,11 @@ ok = (res.returncode == 0 and b is not None and
       res.stderr.decode())
 if ok:
     alt = float(b.meta["alt_s"])
-    ok = not (float(b.meta["fit_s_lo"]) <= alt <= float(b.meta["fit_s_hi"]))
+    # One prediction cannot bound its own error (railfit(1), Fit): the
+    # interval is 0 to inf, and the other s more than a factor 2 off.
+    ok = (not (float(b.meta["fit_s_lo"]) <= alt <= float(b.meta["fit_s_hi"]))
+          or (b.meta["fit_s_hi"] == "inf" and
+              abs(math.log(alt / float(b.meta["fit_s"]))) > math.log(2)))
     # railmodel predict at the other s has a root within 1 % of the line
     # (the maxima lie 0.2 to 0.5 % below the roots).
     pr = parse_stream(run(["railmodel", "predict", "--speed",

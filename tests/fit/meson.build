@@ -25,3 +25,6 @@ test('fit_global_coverage.py', python, args : files('fit_global_coverage.py'),
   timeout : 1800)
 test('fit_peak_sd.py', python, args : files('fit_peak_sd.py'), env : test_env,
   protocol : 'tap', depends : fit_tools, suite : ['cli', 'fit'], timeout : 120)
+test('fit_weak.py', python, args : files('fit_weak.py'), env : test_env,
+  protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
+  tools['railpeaks']], suite : ['cli', 'fit'], timeout : 300)
