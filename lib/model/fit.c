@@ -1616,15 +1616,16 @@ half_width(const struct result *R, size_t j)
 	double v = R->cov[j * P + j];
 
 	if (R->active[j] && v == INFINITY)
-		return INFINITY;	/* no more predictions than parameters */
+		return INFINITY;	/* as many predictions as parameters */
 	return R->active[j] && isfinite(v) && v >= 0 && isfinite(R->t) ?
 	    R->t * sqrt(v) : NAN;
 }
 
 /* ------------------------------------------------------------------------
  * The verdict.  The best fit is the one of least compare_cost.  Another
- * is as good when it lies outside the best's interval (and the best
- * outside its own) in some parameter and its cost exceeds the best's by
+ * is as good when it lies outside the best's interval, or the best
+ * outside its own, in some parameter (by more than a factor of 2 where an
+ * interval has no bound) and its cost exceeds the best's by
  * less than the 95 % quantile of chi^2 with the active parameters' count
  * of degrees of freedom, in units of the best's residual scatter per
  * degree of freedom (1 at least): the peaks cannot reject it, and the fit
@@ -1656,7 +1657,8 @@ verdict(const struct fit *F, const struct result *res, size_t nres,
 			continue;
 		for (j = 0; j < F->np; j++) {
 			double d = fabs(res[i].x[j] - B->x[j]);
-			double h = fmin(half_width(B, j), half_width(&res[i], j));
+			double h = fmin(half_width(B, j),
+			    half_width(&res[i], j));
 
 			if (B->active[j] && res[i].active[j] &&
 			    (d > h || (!isfinite(h) && d > M_LN2)))
