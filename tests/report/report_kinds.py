@@ -101,7 +101,8 @@ t.ok(all(abs(float(m) - s / 3.6 / LAMBDA) > 10
      un)
 
 fl = [x for x in lines if x.startswith("  s = ")]
-vals = [float(v) for v in re.findall(r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?", fl[0])] if fl else []
+# (A fit of one line of peaks has no upper bound: railfit(1), Fit.)
+vals = [float(v) for v in re.findall(r"[-+]?(?:\d+(?:\.\d*)?(?:e[-+]?\d+)?|inf)", fl[0])] if fl else []
 fs, flo, fhi = (float(fitb.meta[k]) for k in ("fit_s", "fit_s_lo",
                                               "fit_s_hi"))
 rms = float(fitb.meta["residual_rms_hz"])
@@ -186,7 +187,8 @@ t.ok(len(wrows) == 1 and abs(float(wrows[0][0]) -
      "HTML: the fixed wavelength in a table of its own", wrows)
 frows = [r for _, r in tab.get("fit", [])][1:]
 t.ok(len(frows) == 1 and frows[0][0] == "s" and
-     np.allclose([1e6 * float(x) for x in frows[0][1:4]], [fs, flo, fhi],
+     np.allclose([1e6 * float(x if x != "-" else "inf")
+                  for x in frows[0][1:4]], [fs, flo, fhi],
                  rtol=5e-4) and frows[0][4] == "MN/m²" and
      frows[0][5] == fitb.meta["fit_s_status"],
      "HTML: the fit table, s with its interval in MN/m² and status", frows)
