@@ -15,44 +15,89 @@
 #include "rail.h"
 
 /*
- * A target that exists and is neither a regular file nor a folder: a
- * device (/dev/null), a FIFO, a terminal, /dev/stdout.  A rename over it
- * would put a regular file in its place (run as root, -o /dev/null would
- * replace the system's /dev/null), so it is written into instead.
+ * A target that is written into, not renamed over: a device (/dev/null),
+ * a FIFO, a terminal, and whatever /dev/stdout, /dev/fd/N or
+ * /proc/self/fd/N lead to (a pipe, or the file the shell opened for a
+ * redirection).  A rename over it would put a regular file in its place
+ * (run as root, -o /dev/null replaced the system's /dev/null; -o
+ * /dev/stdout the link /dev/stdout) and the reader would never see it.
  */
 static int
 special(const char *path)
 {
-	struct stat st;
+	struct stat st, lst;
 
-	return stat(path, &st) == 0 && !S_ISREG(st.st_mode) &&
-	    !S_ISDIR(st.st_mode);
+	if (stat(path, &st) != 0 || S_ISDIR(st.st_mode))
+		return 0;
+	if (!S_ISREG(st.st_mode))
+		return 1;
+	return lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode) &&
+	    (strncmp(path, "/dev/", 5) == 0 || strncmp(path, "/proc/", 6) == 0);
 }
+
+/*
+ * The name the new file is renamed to: path, or for a symbolic link to a
+ * regular file the file it leads to, so that the link stays a link (as
+ * an editor saving through a link does).  Allocated; NULL with a message.
+ */
+static char *
+final_path(const char *path)
+{
+	struct stat lst;
+	char *real;
+
+	if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode) &&
+	    (real = realpath(path, NULL)) != NULL)
+		return real;
+	return rail_strdup(path);
+}
+
+/* Beside a device the folder is /dev: the file waits in TMPDIR. */
+static int
+tmp_in_tmpdir(char *tmp, size_t size)
+{
+	const char *tmpdir = getenv("TMPDIR");
+	int fd, len;
+
+	if (tmpdir == NULL || *tmpdir != '/')
+		tmpdir = "/tmp";
+	len = snprintf(tmp, size, "%s/.rail.XXXXXX", tmpdir);
+	if (len < 0 || (size_t)len >= size)
+		return rail_fail("file name too long");
+	if ((fd = mkstemp(tmp)) < 0)
+		return rail_fail("%s: %s", tmpdir, strerror(errno));
+	if (close(fd) != 0) {
+		rail_fail("%s", strerror(errno));
+		unlink(tmp);
+		return -1;
+	}
+	return 0;
+}
+
+static int tmp_beside(const char *path, char *tmp, size_t size);
 
 int
 rail_file_tmp_beside(const char *path, char *tmp, size_t size)
 {
+	char *final;
+	int rc;
+
+	if (special(path))
+		return tmp_in_tmpdir(tmp, size);
+	if ((final = final_path(path)) == NULL)
+		return -1;
+	rc = tmp_beside(final, tmp, size);
+	free(final);
+	return rc;
+}
+
+static int
+tmp_beside(const char *path, char *tmp, size_t size)
+{
 	static atomic_ulong seq;
 	const char *slash = strrchr(path, '/');
-	const char *tmpdir = getenv("TMPDIR");
 	int fd, len, tries;
 
-	/* Beside a device the folder is /dev: the file waits in TMPDIR. */
-	if (special(path)) {
-		if (tmpdir == NULL || *tmpdir != '/')
-			tmpdir = "/tmp";
-		len = snprintf(tmp, size, "%s/.rail.XXXXXX", tmpdir);
-		if (len < 0 || (size_t)len >= size)
-			return rail_fail("file name too long");
-		if ((fd = mkstemp(tmp)) < 0)
-			return rail_fail("%s: %s", tmpdir, strerror(errno));
-		if (close(fd) != 0) {
-			rail_fail("%s", strerror(errno));
-			unlink(tmp);
-			return -1;
-		}
-		return 0;
-	}
 	for (tries = 0; tries < 100; tries++) {
 		unsigned long tag = (unsigned long)getpid() * 1000003UL ^
 		    (atomic_fetch_add(&seq, 1) + 1) * 2654435761UL ^
@@ -100,6 +145,8 @@ rail_file_fsync(const char *path, int dir)
 	return 0;
 }
 
+static int commit(const char *tmp, const char *path, int flags);
+
 /* tmp's bytes written into the special file path, then tmp removed. */
 static int
 copy_into(const char *tmp, const char *path)
@@ -110,7 +157,7 @@ copy_into(const char *tmp, const char *path)
 
 	if ((in = open(tmp, O_RDONLY | O_CLOEXEC)) < 0)
 		return rail_fail("%s", strerror(errno));
-	if ((out = open(path, O_WRONLY | O_CLOEXEC)) < 0) {
+	if ((out = open(path, O_WRONLY | O_TRUNC | O_CLOEXEC)) < 0) {
 		rail_fail("%s", strerror(errno));
 		close(in);
 		return -1;
@@ -139,11 +186,24 @@ copy_into(const char *tmp, const char *path)
 int
 rail_file_commit(const char *tmp, const char *path, int flags)
 {
-	const char *slash;
-	char *dir;
+	char *final;
+	int rc;
 
 	if (special(path))
 		return copy_into(tmp, path);
+	if ((final = final_path(path)) == NULL)
+		return -1;
+	rc = commit(tmp, final, flags);
+	free(final);
+	return rc;
+}
+
+static int
+commit(const char *tmp, const char *path, int flags)
+{
+	const char *slash;
+	char *dir;
+
 	if ((flags & RAIL_FILE_SYNC) && rail_file_fsync(tmp, 0) < 0)
 		return -1;
 	if (rename(tmp, path) != 0)

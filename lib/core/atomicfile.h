@@ -21,9 +21,11 @@
  * atomic), named .BASE.XXXXXX, its name into tmp (size bytes); created
  * 0666 with O_EXCL, so that the kernel applies the process's umask (which
  * the library neither reads nor changes).  When path is a device, a
- * FIFO or the like (/dev/null, /dev/stdout), which a rename would replace
- * by a regular file, the new file is made in TMPDIR (or /tmp) instead and
- * rail_file_commit writes it into path.  0, or -1 with a message.
+ * FIFO or what /dev/stdout, /dev/fd/N or /proc/self/fd/N lead to, which a
+ * rename would replace by a regular file, the new file is made in TMPDIR
+ * (or /tmp) instead and rail_file_commit writes it into path; when path
+ * is a symbolic link to a regular file, the new file goes beside that file
+ * and replaces it, and the link stays.  0, or -1 with a message.
  */
 int rail_file_tmp_beside(const char *path, char *tmp, size_t size);
 /*

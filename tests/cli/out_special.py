@@ -74,6 +74,29 @@ t.ok(p.returncode == 0 and b"run01/ch1" in p.stdout,
      "railreport -o /dev/stdout writes the report to standard output",
      p.stderr.decode())
 
+# /dev/stdout when standard output is a file the shell opened: the
+# report in that file, /dev/stdout still the system's link.
+cap = os.path.join(d, "cap.txt")
+with open(cap, "wb") as out:
+    p = subprocess.run(command(["railreport", "-o", "/dev/stdout", stream]),
+                       stdout=out, stderr=subprocess.PIPE, timeout=60)
+t.ok(p.returncode == 0 and b"run01/ch1" in open(cap, "rb").read(),
+     "railreport -o /dev/stdout > file: the report in the file",
+     p.stderr.decode())
+t.ok(os.path.islink("/dev/stdout"), "/dev/stdout is still a link")
+
+# A link of the user's to a regular file: the file replaced, the link kept.
+real = os.path.join(d, "real.svg")
+with open(real, "w") as fh:
+    fh.write("old")
+link = os.path.join(d, "link.svg")
+os.symlink("real.svg", link)
+p = run(["railplot", "-o", link, stream], timeout=60)
+t.ok(p.returncode == 0 and os.path.islink(link) and
+     b"<svg" in open(real, "rb").read()[:4096],
+     "railplot -o a link: the file it leads to written, the link kept",
+     p.stderr.decode())
+
 # A character device (root can make one; the device of /dev/null).
 if os.geteuid() == 0:
     dev = os.path.join(d, "null.svg")
