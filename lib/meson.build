@@ -14,7 +14,8 @@
 #   model   (signal, core)  the track/vehicle model, matches, fits
 #   store   (core)  the HDF5 store
 #   synth   (core)  synthetic recordings
-#   plot    (core)  railplot's pictures
+#   plot    (model, signal, core)  railplot's pictures (a peak on a
+#                   fixed wavelength called as the report calls it)
 #   report  (model, signal, plot, core)  the campaign report, text and
 #                   HTML (its pictures by plot's figure model)
 rail_layers = ['core', 'signal', 'model', 'store', 'synth', 'plot', 'report']

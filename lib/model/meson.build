@@ -3,7 +3,7 @@
 # the window) and core.
 rail_model_src = files('params.c', 'receptance.c', 'vehicle.c', 'coupling.c',
   'interference.c', 'pinned.c', 'match.c', 'speedfit.c', 'fit.c',
-  'peakloc.c')
+  'peakloc.c', 'wavelength.c')
 # Complex arithmetic without C99's infinity recovery (every value in the
 # model is finite, and a non-finite result is caught where it matters):
 # inline products and quotients instead of calls to __muldc3/__divdc3.

@@ -70,6 +70,9 @@ rail_plot_rgb(int c)
 	case COL_GRID:	return FIG_RGB(225, 225, 225);
 	case COL_FAINT:	return FIG_RGB(185, 185, 185);
 	case COL_WL:	return FIG_RGB(44, 160, 44); /* as in the HTML */
+	/* A fixed-wavelength peak's legend sample, beside its markers'
+	 * COL_WL (counted apart, as COL_PEAK_KEY). */
+	case COL_WL_KEY: return FIG_RGB(45, 160, 44);
 	/* The legend's sample of a peak: nearly the markers' colour, but
 	 * not it, so that the markers can still be counted. */
 	case COL_PEAK_KEY: return FIG_RGB(205, 0, 102);

@@ -38,7 +38,7 @@ enum {
 	COL_BG, COL_FG, COL_BAND = 10, COL_CONF, COL_PEAK, COL_PRED, COL_GRID,
 	COL_FAINT,
 	COL_PEAK_KEY, COL_UNEXP, COL_UNEXP_KEY, COL_RAMP0, COL_CURVE0 = 2,
-	NCURVE = 8, NRAMP = 5, COL_WL = 24, NCOL = 25
+	NCURVE = 8, NRAMP = 5, COL_WL = 24, COL_WL_KEY, NCOL
 };
 
 /* The colour of entry c (COL_*). */
@@ -145,6 +145,19 @@ int rail_plot_psd_units(const struct rec *const *r, size_t n);
  * the top of their data (dB). */
 void rail_plot_psd_range(const struct rec *const *r, size_t n,
     const rail_plot_opts *o, struct range *g, double *ytop);
+
+/*
+ * plot_peakclass.c: the campaign's summary among fig's blocks (the first
+ * with fixed wavelengths' columns), or NULL; and what the peak at f Hz of
+ * row k of block b (matches: a pred_hz; peaks: none) is by summary s
+ * (NULL: no fixed wavelengths), RAIL_PEAK_*, its words into why ("fixed
+ * wavelength 0.0500 m", "n=3 2.50 m, or fixed wavelength 0.0500 m",
+ * "unexplained").
+ */
+enum { RAIL_PEAK_UNEXPLAINED, RAIL_PEAK_EXPLAINED, RAIL_PEAK_WAVELENGTH };
+const rail_block *rail_plot_summary(const rail_figure *fig);
+int rail_plot_peak_class(const rail_block *s, const rail_block *b, size_t k,
+    double f, char *why, size_t size);
 
 /* The panels: one signature, one table (plot.c). */
 int rail_plot_psd_panel(struct pctx *c);

@@ -256,6 +256,59 @@ draw_curve(struct pctx *c, const double *f, const double *v, size_t n,
 	return rc;
 }
 
+/* Row of matches m whose freq_hz is f (railmatch copies the peaks'), or
+ * -1. */
+static long
+match_row(const rail_block *m, double f)
+{
+	const double *mf = col(m, "freq_hz");
+	size_t k, n = m != NULL ? rail_block_nrows(m) : 0;
+
+	for (k = 0; mf != NULL && k < n; k++)
+		if (mf[k] == f)
+			return (long)k;
+	return -1;
+}
+
+/*
+ * What peak k of record r is (RAIL_PEAK_*, its words into why): by its
+ * row of the record's matches and the campaign's summary s; a peak of a
+ * record without matches is just a peak (-1).
+ */
+static int
+peak_class(const rail_block *s, const struct rec *r, double f, char *why,
+    size_t size)
+{
+	long j = match_row(r->matches, f);
+
+	*why = '\0';
+	if (j < 0)
+		return -1;
+	return rail_plot_peak_class(s, r->matches, (size_t)j, f, why, size);
+}
+
+/* Which kinds of peak (RAIL_PEAK_*) the panel's records have: bit 1 << k
+ * for kind k, bit 8 for a peak of a record without matches. */
+static int
+peak_kinds(const struct pctx *c)
+{
+	const rail_block *s = rail_plot_summary(c->fig);
+	size_t i, k, m;
+	char why[160];
+	int cl, bits = 0;
+
+	for (i = 0; i < c->n; i++) {
+		const double *pf = col(c->r[i]->peaks, "freq_hz");
+
+		m = pf != NULL ? rail_block_nrows(c->r[i]->peaks) : 0;
+		for (k = 0; k < m; k++) {
+			cl = peak_class(s, c->r[i], pf[k], why, sizeof why);
+			bits |= cl < 0 ? 8 : 1 << cl;
+		}
+	}
+	return bits;
+}
+
 /* An entry of the legend. */
 static void
 leg(struct pctx *c, char kind, int colour, enum fig_dash dash,
@@ -299,8 +352,19 @@ psd_legend(struct pctx *c, int campaign, int any_conf, int any_peak,
 			snprintf(lab, sizeof lab, "confidence band");
 		leg(c, 'b', COL_CONF, FIG_SOLID, lab);
 	}
-	if (any_peak)
-		leg(c, 'm', COL_PEAK_KEY, FIG_SOLID, "peak");
+	if (any_peak) {
+		int kinds = peak_kinds(c);
+
+		if (kinds & (8 | 1 << RAIL_PEAK_EXPLAINED))
+			leg(c, 'm', COL_PEAK_KEY, FIG_SOLID, kinds & 8 ?
+			    "peak" : "peak, explained");
+		if (kinds & 1 << RAIL_PEAK_WAVELENGTH)
+			leg(c, 'm', COL_WL_KEY, FIG_SOLID,
+			    "peak, fixed wavelength");
+		if (kinds & 1 << RAIL_PEAK_UNEXPLAINED)
+			leg(c, 'm', COL_UNEXP_KEY, FIG_SOLID,
+			    "peak, unexplained");
+	}
 	if (any_pred)
 		leg(c, 'l', COL_PRED, FIG_DASHED, "predicted");
 	if (any_faint)
@@ -418,13 +482,18 @@ draw_predictions(struct pctx *c, const struct pred *pr, size_t npr,
 	return 0;
 }
 
-/* Peaks: filled triangles of a colour used for nothing else. */
+/* Peaks: filled triangles, explained ones of a colour used for nothing
+ * else, unexplained ones orange, those on a fixed wavelength of the
+ * campaign green (as the speed picture's). */
 static int
 draw_peaks(struct pctx *c, const struct range *g, int logx)
 {
+	static const int colour[] = { COL_UNEXP, COL_PEAK, COL_WL };
 	const struct rec *const *r = c->r;
+	const rail_block *s = rail_plot_summary(c->fig);
 	size_t i, k, m;
-	char tip[64];
+	char tip[224], why[160];
+	int cl;
 
 	for (i = 0; i < c->n; i++) {
 		const double *pf = col(r[i]->peaks, "freq_hz");
@@ -442,14 +511,16 @@ draw_peaks(struct pctx *c, const struct range *g, int logx)
 				continue;
 			if (logx && pf[k] <= 0)
 				continue;
-			snprintf(tip, sizeof tip, "peak %.6g Hz %.4g dB", pf[k],
-			    y);
+			cl = peak_class(s, r[i], pf[k], why, sizeof why);
+			snprintf(tip, sizeof tip, "peak %.6g Hz %.4g dB%s%s",
+			    pf[k], y, *why ? ": " : "", why);
 			if (fig_add_marker(c->m, c->p, pf[k], y, FIG_TRI_DOWN,
-			    FIG_PEAK_RGB, tip, NULL) < 0)
+			    cl < 0 ? FIG_PEAK_RGB : rail_plot_rgb(colour[cl]),
+			    tip, NULL) < 0)
 				return -1;
 			c->npeaks++;
-			rail_plot_desc_add(c->d, "peak: %.6g Hz %.4g dB; ",
-			    pf[k], y);
+			rail_plot_desc_add(c->d, "peak: %.6g Hz %.4g dB%s%s; ",
+			    pf[k], y, *why ? " " : "", why);
 		}
 	}
 	return 0;

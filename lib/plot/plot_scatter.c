@@ -417,14 +417,30 @@ scatter_range(struct pctx *c, struct sline **ln, size_t *nln,
 	return 0;
 }
 
+/* The count of each kind of point (RAIL_PEAK_*) and whether any table
+ * tells explained peaks from the others (a pred_hz column). */
+struct npts {
+	size_t n[3];
+	int paired;
+};
+
 /* The points: explained peaks (a pred_hz) as circles, unexplained ones as
- * diamonds; pass 0 counts them, pass 1 draws them. */
+ * diamonds, those on a fixed wavelength of the campaign's summary as
+ * squares in its lines' green (a peak on both drawn as what the campaign
+ * puts first); pass 0 counts them, pass 1 draws them. */
 static int
 scatter_points(struct pctx *c, const struct range *g, int pass,
-    size_t *nex, size_t *nun, int *paired)
+    struct npts *np)
 {
+	static const enum fig_mark shape[] = { FIG_DIAMOND, FIG_CIRCLE,
+	    FIG_SQUARE };
+	static const int colour[] = { COL_UNEXP, COL_PEAK, COL_WL };
 	const char *y = c->o->ycols[0];
+	const rail_block *s = strcmp(y, "freq_hz") == 0 &&
+	    strcmp(c->o->xcol, "speed_mps") == 0 ? rail_plot_summary(c->fig) :
+	    NULL;
 	size_t i, k, m;
+	char why[160], tip[224];
 	double v;
 
 	for (i = 0; i < c->fig->nb; i++) {
@@ -435,25 +451,37 @@ scatter_points(struct pctx *c, const struct range *g, int pass,
 			continue;
 		m = rail_block_nrows(b);
 		for (k = 0; k < m; k++) {
-			int un = ph != NULL && isnan(ph[k]);
+			int cl;
 
 			if (!isfinite(yc[k]) || yc[k] < g->ylo ||
 			    yc[k] > g->yhi || v < g->xlo || v > g->xhi)
 				continue;
+			cl = rail_plot_peak_class(s, b, k, yc[k], why,
+			    sizeof why);
+			/* A table without pred_hz: no explanation to tell. */
+			if (ph == NULL && cl == RAIL_PEAK_UNEXPLAINED)
+				cl = RAIL_PEAK_EXPLAINED;
 			if (pass == 0) {
-				*nun += un;
-				*nex += !un;
-				*paired |= ph != NULL;
+				np->n[cl]++;
+				np->paired |= ph != NULL;
 				continue;
 			}
-			if (fig_add_marker(c->m, c->p, v, yc[k], un ?
-			    FIG_DIAMOND : FIG_CIRCLE, rail_plot_rgb(un ?
-			    COL_UNEXP : COL_PEAK), NULL, NULL) < 0)
+			snprintf(tip, sizeof tip, "%.4g km/h %.6g Hz: %s", v,
+			    yc[k], why);
+			if (fig_add_marker(c->m, c->p, v, yc[k], shape[cl],
+			    rail_plot_rgb(colour[cl]), s != NULL ||
+			    ph != NULL ? tip : NULL, NULL) < 0)
 				return -1;
 			c->p->marker[c->p->nmarker - 1].size = chr_px(c, 0.8);
 			c->npeaks++;
-			rail_plot_desc_add(c->d, "%s: %g %g; ", un ?
-			    "unexplained" : "point", v, yc[k]);
+			if (cl == RAIL_PEAK_WAVELENGTH || strstr(why,
+			    ", or ") != NULL)
+				rail_plot_desc_add(c->d, "%s: %g %g; ", why, v,
+				    yc[k]);
+			else
+				rail_plot_desc_add(c->d, "%s: %g %g; ",
+				    cl == RAIL_PEAK_UNEXPLAINED ?
+				    "unexplained" : "point", v, yc[k]);
 		}
 	}
 	return 0;
@@ -462,16 +490,19 @@ scatter_points(struct pctx *c, const struct range *g, int pass,
 /* The legend: what is drawn. */
 static void
 scatter_legend(struct pctx *c, const struct sline *ln, size_t nln,
-    size_t nex, size_t nun, int paired)
+    const struct npts *np)
 {
 	int freq = strcmp(c->o->ycols[0], "freq_hz") == 0;
 	size_t k, seen = 0;
 
-	if (nex > 0)
+	if (np->n[RAIL_PEAK_EXPLAINED] > 0)
 		fig_add_legend(c->m, c->p, 'm', rail_plot_rgb(COL_PEAK_KEY),
-		    FIG_SOLID, FIG_CIRCLE, paired ? "peak, explained" : freq ?
-		    "peak" : c->o->ycols[0]);
-	if (nun > 0)
+		    FIG_SOLID, FIG_CIRCLE, np->paired ? "peak, explained" :
+		    freq ? "peak" : c->o->ycols[0]);
+	if (np->n[RAIL_PEAK_WAVELENGTH] > 0)
+		fig_add_legend(c->m, c->p, 'm', rail_plot_rgb(COL_WL_KEY),
+		    FIG_SOLID, FIG_SQUARE, "peak, fixed wavelength");
+	if (np->n[RAIL_PEAK_UNEXPLAINED] > 0)
 		fig_add_legend(c->m, c->p, 'm', rail_plot_rgb(COL_UNEXP_KEY),
 		    FIG_SOLID, FIG_DIAMOND, "peak, unexplained");
 	for (k = 0; k < nln; k++)
@@ -494,12 +525,14 @@ rail_plot_scatter_panel(struct pctx *c)
 	const char *y = o->ycols[0], *yunit = NULL;
 	struct sline *ln = NULL;
 	struct range g;
-	size_t i, nln = 0, nex = 0, nun = 0;
+	size_t i, nln = 0;
+	struct npts np;
 	char xl[160], yl[160], tbuf[512];
-	int rc = -1, freq = strcmp(y, "freq_hz") == 0, paired = 0;
+	int rc = -1, freq = strcmp(y, "freq_hz") == 0;
 	double wpx, hpx;
 
 	memset(&g, 0, sizeof g);
+	memset(&np, 0, sizeof np);
 	if (scatter_range(c, &ln, &nln, &g, &yunit) < 0)
 		goto out;
 	snprintf(xl, sizeof xl, "%s (%s)", key_word(o->xcol),
@@ -508,12 +541,12 @@ rail_plot_scatter_panel(struct pctx *c)
 	    yunit : "1");
 	fig_axis_set(c->m, &c->p->x, xl, g.xlo, g.xhi, 0);
 	fig_axis_set(c->m, &c->p->y, yl, g.ylo, g.yhi, 0);
-	scatter_points(c, &g, 0, &nex, &nun, &paired);
-	scatter_legend(c, ln, nln, nex, nun, paired);
+	scatter_points(c, &g, 0, &np);
+	scatter_legend(c, ln, nln, &np);
 	c->p->title = "";
 	rail_plot_set_box(c, 0, &wpx, &hpx);
 	if (draw_slines(c, ln, nln, &g) < 0 || draw_wavelengths(c, &g) < 0 ||
-	    scatter_points(c, &g, 1, &nex, &nun, &paired) < 0)
+	    scatter_points(c, &g, 1, &np) < 0)
 		goto out;
 	/* The labels now that every marker and line is in. */
 	fig_place_labels(c->p, chr_px(c, 0.8));
@@ -531,8 +564,9 @@ rail_plot_scatter_panel(struct pctx *c)
 	fig_panel_title(c->m, c->p, tbuf);
 	rail_plot_desc_add(c->d,
 	    "x range: %g-%g; title: %s; x: %s; y: %s; points: %zu "
-	    "explained, %zu unexplained; lines: %zu; ", g.xlo, g.xhi, tbuf, xl,
-	    yl, nex, nun, nln);
+	    "explained, %zu unexplained, %zu fixed wavelength; lines: %zu; ",
+	    g.xlo, g.xhi, tbuf, xl, yl, np.n[RAIL_PEAK_EXPLAINED],
+	    np.n[RAIL_PEAK_UNEXPLAINED], np.n[RAIL_PEAK_WAVELENGTH], nln);
 	rc = 0;
 out:
 	sline_free(ln, nln);

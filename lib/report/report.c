@@ -14,6 +14,7 @@
 #include "psdblock.h"
 #include "track.h"
 #include "utf8.h"
+#include "wavelength.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -457,27 +458,6 @@ rail_report_same_track(const rail_prediction *p, int kind, double spacing_m,
 	    spacing_m, freq_hz);
 }
 
-/* The tolerance railmatch wrote ("max(2 bins, 3%)", "5 Hz", "2%"). */
-static void
-block_tolerance(const rail_block *b, rail_tolerance *t)
-{
-	const char *s = rail_block_get(b, "tolerance");
-	char buf[64];
-	size_t i, j = 0;
-
-	t->abs_hz = t->rel = 0;
-	if (s == NULL || strncmp(s, "max(", 4) == 0)
-		return;
-	for (i = 0; s[i] != '\0' && j + 1 < sizeof buf; i++)
-		if (s[i] != ' ')
-			buf[j++] = s[i];
-	buf[j] = '\0';
-	if (rail_tolerance_parse(buf, t) < 0) {
-		t->abs_hz = t->rel = 0;
-		rail_error_clear();
-	}
-}
-
 int
 rail_report_prepare(rail_report *r)
 {
@@ -503,7 +483,7 @@ rail_report_prepare(rail_report *r)
 		if (q->matches == NULL)
 			continue;
 		if (first) {
-			block_tolerance(q->matches, &tol);
+			rail_block_tolerance(q->matches, &tol);
 			r->tol = tol;
 			if ((c = rail_campaign_new(&tol)) == NULL)
 				return -1;
@@ -583,72 +563,21 @@ rail_report_peak_explanation(char *buf, size_t size, const rail_block *m,
 		    half_wheelbase, ph, rail_report_val(m, "amplification", i));
 }
 
-/* The summary's fixed wavelength row (kind 2) that a peak at f Hz of a
- * record at V m/s (bins df) lies on, the nearest, or -1. */
-static long
-wavelength_row(const rail_report *r, double V, double f, double df)
-{
-	const rail_block *s = r->summary;
-	size_t j, n = rail_block_nrows(s);
-	double lam = V / f, tol, best = INFINITY;
-	long k = -1;
-
-	if (!(lam > 0) || !isfinite(lam))
-		return -1;
-	tol = rail_tolerance_hz(&r->tol, df, f) / f;
-	for (j = 0; j < n; j++) {
-		double l = rail_report_val(s, "wavelength_mean_m", j);
-		double d = fabs(lam - l) / l;
-
-		if (rail_report_val(s, "kind", j) == 2 && d <= tol && d < best) {
-			best = d;
-			k = (long)j;
-		}
-	}
-	return k;
-}
-
-/* The share of the campaign's records that saw the interference track of
- * peak i of matches m (its summary row), or nan. */
-static double
-track_share(const rail_report *r, const rail_block *m, size_t i)
-{
-	const rail_block *s = r->summary;
-	size_t j, n = rail_block_nrows(s);
-	double ph = rail_report_val(m, "pred_hz", i), sp = rail_report_val(m,
-	    "spacing_m", i), best = INFINITY, share = NAN;
-	int kind = rail_report_int(rail_report_val(m, "pred_kind", i));
-
-	for (j = 0; j < n; j++) {
-		double rp = rail_report_val(s, "pred_hz", j);
-		int rk = rail_report_int(rail_report_val(s, "kind", j));
-
-		if ((rk != RAIL_PRED_INTERFERENCE &&
-		    rk != RAIL_PRED_PINNED_PINNED) ||
-		    !rail_same_track(kind, sp, ph, rk, rail_report_val(s,
-		    "spacing_m", j), rp) || !(fabs(rp - ph) < best))
-			continue;
-		best = fabs(rp - ph);
-		share = rail_report_val(s, "n_observed", j) /
-		    rail_report_val(s, "n_records", j);
-	}
-	return share;
-}
-
 void
 rail_report_record_explanation(const rail_report *r, const struct rrec *q,
     size_t i, char *buf, size_t size, int *wl)
 {
 	const rail_block *m = q->matches, *s = r->summary;
 	double V = rail_report_meta(m, "speed_mps");
-	double f = rail_report_val(m, "freq_hz", i), ord, share;
+	double f = rail_report_val(m, "freq_hz", i), ord;
 	char own[256], lam[160], po[48];
 	long k;
 
 	rail_report_peak_explanation(own, sizeof own, m, i,
 	    rail_report_meta(m, "param_b"));
 	*wl = 0;
-	if (s == NULL || (k = wavelength_row(r, V, f, rail_block_df(m))) < 0) {
+	if (s == NULL || (k = rail_wavelength_row(s, &r->tol, V, f,
+	    rail_block_df(m))) < 0) {
 		snprintf(buf, size, "%s", own);
 		return;
 	}
@@ -665,9 +594,9 @@ rail_report_record_explanation(const rail_report *r, const struct rrec *q,
 		return;
 	}
 	/* Both: the campaign's evidence first. */
-	share = track_share(r, m, i);
-	if (rail_report_val(s, "n_observed", (size_t)k) /
-	    rail_report_val(s, "n_records", (size_t)k) > share)
+	if (rail_wavelength_first(s, (size_t)k, rail_report_int(
+	    rail_report_val(m, "pred_kind", i)), rail_report_val(m,
+	    "spacing_m", i), rail_report_val(m, "pred_hz", i)))
 		snprintf(buf, size, "%s; or %s", lam, own);
 	else
 		snprintf(buf, size, "%s; or %s", own, lam);

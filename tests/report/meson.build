@@ -82,3 +82,9 @@ test('report_labels', python, args : files('report_labels.py'),
 test('report_many', python, args : files('report_many.py'),
   env : report_env, protocol : 'tap', suite : ['scipy', 'report'],
   timeout : 300, depends : [tools['railreport']])
+test('report_wavelength_peaks', python,
+  args : files('report_wavelength_peaks.py'), env : report_env,
+  protocol : 'tap', suite : ['scipy', 'report', 'plot'], timeout : 300,
+  depends : [tools['railreport'], tools['railstore'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch'], tools['railsynth'],
+    tools['railplot']])
