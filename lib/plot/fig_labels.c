@@ -1,7 +1,7 @@
 /*
  * Where a panel's labels go (figure.h fig_place_labels): each near the
  * point it names, in the first of its candidate places that lies inside
- * the plot box and overlaps no curve, line, band edge, marker, legend or
+ * the plot box (a margin in from its frame) and overlaps no curve, line, band edge, marker, legend or
  * label placed before it.  A label with no such place is not drawn (its
  * placed flag says so, for the picture's <desc>).  Pure: boxes in px.
  */
@@ -73,14 +73,19 @@ line_y(const fig_panel *p, double y, int top)
 	return isfinite(y) ? fig_px_y(p, y) : top ? p->top : p->top + p->h;
 }
 
+/* A label's margin inside the plot box, in its character heights: its
+ * text clear of the frame, not touching it. */
+#define FRAME_MARGIN 0.4
+
 static int
 free_place(const fig_panel *p, size_t self, const struct box *b)
 {
 	struct box leg = { p->lx0, p->ly0, p->lx1, p->ly1 };
+	double m = FRAME_MARGIN * p->label[self].size;
 	size_t i;
 
-	if (b->x0 < p->left || b->x1 > p->left + p->w || b->y0 < p->top ||
-	    b->y1 > p->top + p->h)
+	if (b->x0 < p->left + m || b->x1 > p->left + p->w - m ||
+	    b->y0 < p->top + m || b->y1 > p->top + p->h - m)
 		return 0;
 	if (p->nlegend > 0 && boxes_meet(b, &leg))
 		return 0;

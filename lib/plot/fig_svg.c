@@ -51,7 +51,7 @@ static const char *
 dash_of(enum fig_dash d)
 {
 	return d == FIG_DASHED ? "stroke-dasharray:6,4;" :
-	    d == FIG_DOTTED ? "stroke-dasharray:1,4;" : "";
+	    d == FIG_DOTTED ? "stroke-dasharray:1.2,3.3;" : "";
 }
 
 static void

@@ -68,7 +68,7 @@ rail_plot_rgb(int c)
 	case COL_PEAK:	return FIG_PEAK_RGB;
 	case COL_PRED:	return FIG_RGB(90, 90, 90);
 	case COL_GRID:	return FIG_RGB(225, 225, 225);
-	case COL_FAINT:	return FIG_RGB(185, 185, 185);
+	case COL_FAINT:	return FIG_RGB(130, 130, 130);
 	case COL_WL:	return FIG_RGB(44, 160, 44); /* as in the HTML */
 	/* A fixed-wavelength peak's legend sample, beside its markers'
 	 * COL_WL (counted apart, as COL_PEAK_KEY). */

@@ -316,9 +316,11 @@ draw_slines(struct pctx *c, struct sline *ln, size_t nln,
 		    " (not observed)", lab);
 		if (!q->seen)
 			continue;
-		/* Its middle a label's width in from the right end. */
-		lw = fig_text_width(lab, chr_px(c, 0.8)) / c->p->w * dx;
-		xl = g->xhi - 0.01 * dx - 0.5 * lw;
+		/* Its middle half a label's width (and the margin that
+		 * fig_place_labels keeps from the frame) in from the right
+		 * end. */
+		lw = fig_text_width(lab, chr_px(c, 0.8));
+		xl = g->xhi - (0.55 * lw + 0.5 * chr_px(c, 0.8)) / c->p->w * dx;
 		if (fig_add_label(c->m, c->p, xl, sline_at(q, xl), lab,
 		    rail_plot_rgb(COL_PRED)) < 0)
 			return -1;

@@ -30,7 +30,7 @@ PSD = MEDIAN = CURVES[0]
 CONF = rgb(200, 214, 235)
 BAND = rgb(255, 244, 204)
 PRED = rgb(90, 90, 90)
-FAINT = rgb(185, 185, 185)
+FAINT = rgb(130, 130, 130)
 WL = rgb(44, 160, 44)
 LABEL = PRED
 PEAK = rgb(204, 0, 102)
