@@ -235,11 +235,11 @@ lone_points(FILE *f, const fig_panel *p, const fig_curve *c)
 }
 
 static void
-draw_curves(FILE *f, const fig_panel *p, size_t id)
+draw_curves(FILE *f, const fig_panel *p, const char *pre, size_t id)
 {
 	size_t i;
 
-	fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", id);
+	fprintf(f, "<g clip-path=\"url(#%sbox%zu)\">\n", pre, id);
 	for (i = 0; i < p->ncurve; i++) {
 		const fig_curve *c = &p->curve[i];
 
@@ -337,8 +337,10 @@ draw_markers(FILE *f, const fig_panel *p)
 	}
 }
 
+/* The document, with its XML declaration when decl; every id (the panels'
+ * clip paths) begins with pre. */
 static int
-write_doc(const fig_model *m, FILE *f, int decl)
+write_doc(const fig_model *m, FILE *f, int decl, const char *pre)
 {
 	const char *title = m->title;
 	size_t i;
@@ -364,18 +366,19 @@ write_doc(const fig_model *m, FILE *f, int decl)
 	for (i = 0; i < m->npanel; i++) {
 		const fig_panel *p = m->panel[i];
 
-		fprintf(f, "<g class=\"panel\">\n<clipPath id=\"box%zu\"><rect "
-		    "x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/>"
-		    "</clipPath>\n", i, p->left, p->top, p->w, p->h);
+		fprintf(f, "<g class=\"panel\">\n<clipPath id=\"%sbox%zu\">"
+		    "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
+		    "height=\"%.2f\"/></clipPath>\n", pre, i, p->left, p->top,
+		    p->w, p->h);
 		draw_spans(f, p);
 		if (draw_image(f, p) < 0)
 			return -1;
 		draw_grid(f, p);
-		fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", i);
+		fprintf(f, "<g clip-path=\"url(#%sbox%zu)\">\n", pre, i);
 		draw_bands(f, p);
 		fputs("</g>\n", f);
-		draw_curves(f, p, i);
-		fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", i);
+		draw_curves(f, p, pre, i);
+		fprintf(f, "<g clip-path=\"url(#%sbox%zu)\">\n", pre, i);
 		draw_markers(f, p);
 		fputs("</g>\n", f);
 		fig_svg_axes(f, m, p);
@@ -390,13 +393,22 @@ write_doc(const fig_model *m, FILE *f, int decl)
 int
 fig_svg_write(const fig_model *m, FILE *f)
 {
-	return write_doc(m, f, 1);
+	return write_doc(m, f, 1, "");
 }
 
 int
-fig_svg_inline(const fig_model *m, FILE *f)
+fig_svg_inline(const fig_model *m, FILE *f, const char *id_prefix)
 {
-	return write_doc(m, f, 0);
+	const char *s;
+
+	/* An id's characters only (XML names), nothing to escape. */
+	for (s = id_prefix; s != NULL && *s != '\0'; s++)
+		if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') ||
+		    (*s >= '0' && *s <= '9') || *s == '-' || *s == '_' ||
+		    *s == '.'))
+			return rail_fail("id prefix \"%s\": letters, digits, "
+			    "'-', '_' and '.' only", id_prefix);
+	return write_doc(m, f, 0, id_prefix != NULL ? id_prefix : "");
 }
 
 char *
@@ -411,7 +423,7 @@ fig_svg_string(const fig_model *m, size_t *len)
 		rail_fail("out of memory");
 		return NULL;
 	}
-	rc = write_doc(m, f, 1);
+	rc = write_doc(m, f, 1, "");
 	if (fclose(f) != 0 || rc != 0) {
 		free(buf);
 		if (rc == 0)

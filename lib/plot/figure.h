@@ -343,8 +343,11 @@ int fig_svg_write(const fig_model *m, FILE *f);
 /* The same into a malloc'd, NUL-terminated buffer; NULL on failure. */
 char *fig_svg_string(const fig_model *m, size_t *len);
 /* The SVG inline in a page: the same document without the XML
- * declaration. */
-int fig_svg_inline(const fig_model *m, FILE *f);
+ * declaration, every id in it (and every reference to one) beginning
+ * with id_prefix (NULL: none), so that the pictures of one page share
+ * none; -1 (rail_error) for a prefix of other than letters, digits, '-',
+ * '_' and '.'. */
+int fig_svg_inline(const fig_model *m, FILE *f, const char *id_prefix);
 
 enum fig_format { FIG_SVG, FIG_PNG, FIG_PDF };
 /* The format of a file name by its extension; -1 (rail_error) when it is

@@ -41,53 +41,21 @@ esc(FILE *f, const char *s)
 
 /*
  * A picture inline, as the engine writes it without its XML declaration.
- * A page holds many: each one's ids (its clip paths) get the prefix
- * "fig<n>-" so that no two pictures share one, in the attributes id="..."
- * and clip-path="url(#...)" only (their quotes cannot occur in the
- * escaped text and values the engine writes).  Frees m.
+ * A page holds many: each one's ids (its clip paths) begin with "fig<n>-"
+ * so that no two pictures share one.  Frees m.
  */
 static int
 picture(FILE *f, fig_model *m, size_t n)
 {
-	static const char *const pat[] = { " id=\"", " clip-path=\"url(#" };
-	char *buf = NULL, *s;
-	size_t len = 0, k;
-	FILE *mem;
+	char pre[32];
 	int rc;
 
 	if (m == NULL)
 		return 0;
-	if ((mem = open_memstream(&buf, &len)) == NULL) {
-		fig_free(m);
-		return rail_fail("out of memory");
-	}
-	rc = fig_svg_inline(m, mem);
+	snprintf(pre, sizeof pre, "fig%zu-", n);
+	rc = fig_svg_inline(m, f, pre);
 	fig_free(m);
-	if (fclose(mem) != 0 || rc < 0) {
-		free(buf);
-		return rc < 0 ? -1 : rail_fail("out of memory");
-	}
-	for (s = buf; *s != '\0';) {
-		size_t best = strlen(s), which = 0;
-
-		for (k = 0; k < 2; k++) {
-			char *hit = strstr(s, pat[k]);
-
-			if (hit != NULL && (size_t)(hit - s) < best) {
-				best = (size_t)(hit - s);
-				which = k + 1;
-			}
-		}
-		fwrite(s, 1, best, f);
-		s += best;
-		if (which == 0)
-			break;
-		fputs(pat[which - 1], f);
-		fprintf(f, "fig%zu-", n);
-		s += strlen(pat[which - 1]);
-	}
-	free(buf);
-	return 0;
+	return rc;
 }
 
 /* The campaign's pictures, in the order of the page; *n counts them. */

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "figure.h"
+#include "rail.h"
 #include "unit.h"
 
 static int
@@ -300,7 +301,7 @@ labels_crowded(void)
 static void
 labels_random(void)
 {
-	int t, bad = 0, placed = 0, total = 0;
+	int t, bad = 0, placed = 0, total = 0, edge = 0;
 	size_t i;
 
 	srand(25);
@@ -327,14 +328,75 @@ labels_random(void)
 			fig_last_label(p)->rot = 90;
 		fig_layout(m);
 		bad += overlaps(p);
-		for (i = 0; i < p->nlabel; i++)
-			placed += p->label[i].placed;
+		for (i = 0; i < p->nlabel; i++) {
+			const fig_label *l = &p->label[i];
+			double e = 0.4 * l->size - 1e-9;
+
+			placed += l->placed;
+			/* Clear of the frame by 0.4 em, not touching it. */
+			edge += l->placed && (l->bx0 < p->left + e ||
+			    l->bx1 > p->left + p->w - e || l->by0 < p->top + e ||
+			    l->by1 > p->top + p->h - e);
+		}
 		total += nl;
 		fig_free(m);
 	}
 	CHECK(bad == 0, "500 random panels: no overlap (%d found)", bad);
+	CHECK(edge == 0, "every placed label 0.4 em inside the plot box (%d "
+	    "not)", edge);
 	CHECK(placed > total / 2, "and most labels placed (%d of %d)", placed,
 	    total);
+}
+
+/* Count of the occurrences of needle in hay. */
+static int
+count(const char *hay, const char *needle)
+{
+	int n = 0;
+
+	for (; (hay = strstr(hay, needle)) != NULL; hay++)
+		n++;
+	return n;
+}
+
+/* fig_svg_inline's id prefix: every id and every reference to one carry
+ * it, none without; a prefix that would need escaping is refused. */
+static void
+inline_ids(void)
+{
+	fig_model *m = fig_new(400, 300);
+	fig_panel *p[2];
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *f;
+	int k, rc;
+
+	for (k = 0; k < 2; k++) {
+		p[k] = fig_add_panel(m);
+		fig_axis_set(m, &p[k]->x, "x", 0, 1, 0);
+		fig_axis_set(m, &p[k]->y, "y", 0, 1, 0);
+	}
+	fig_layout(m);
+	if ((f = open_memstream(&buf, &len)) == NULL)
+		abort();
+	rc = fig_svg_inline(m, f, "fig7-");
+	fclose(f);
+	CHECK(rc == 0 && count(buf, " id=\"") == 2 &&
+	    count(buf, " id=\"fig7-box") == 2 &&
+	    count(buf, "url(#") == count(buf, "url(#fig7-box") &&
+	    count(buf, "url(#") >= 6 && strstr(buf, "<?xml") == NULL,
+	    "inline: 2 ids, each and each reference prefixed fig7-");
+	free(buf);
+	buf = NULL;
+	if ((f = open_memstream(&buf, &len)) == NULL)
+		abort();
+	rc = fig_svg_inline(m, f, "a\"b");
+	fclose(f);
+	CHECK(rc == -1 && strstr(rail_error(), "id prefix") != NULL &&
+	    len == 0, "inline: a prefix with a quote refused, nothing "
+	    "written (%s)", rail_error());
+	free(buf);
+	fig_free(m);
 }
 
 int
@@ -347,5 +409,6 @@ main(void)
 	legend();
 	labels_crowded();
 	labels_random();
+	inline_ids();
 	return unit_done();
 }
