@@ -158,6 +158,27 @@ draw_spans(FILE *f, const fig_panel *p)
 	}
 }
 
+/* v rounded to the hundredth that %.2f writes: a tile's far edge, as
+ * written, is then its neighbour's near one. */
+static double
+cent(double v)
+{
+	return round(v * 100) / 100;
+}
+
+void
+fig_svg_tile(FILE *f, double x0, double y0, double x1, double y1,
+    fig_rgb c)
+{
+	double a = cent(fmin(x0, x1)), b = cent(fmin(y0, y1));
+
+	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
+	    "style=\"stroke:none;shape-rendering:crispEdges;fill:", a, b,
+	    cent(fmax(x0, x1)) - a, cent(fmax(y0, y1)) - b);
+	colour(f, c);
+	fputs("\"/>\n", f);
+}
+
 static int
 draw_image(FILE *f, const fig_panel *p)
 {
@@ -179,14 +200,8 @@ draw_image(FILE *f, const fig_panel *p)
 
 			if (!isfinite(v) || !isfinite(x0) || !isfinite(x1))
 				continue;
-			/* A hair wider, so that no seam shows. */
-			fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
-			    "height=\"%.2f\" style=\"stroke:none;fill:", x0,
-			    fmin(y0, y1) - 0.3, fabs(x1 - x0) + 0.3,
-			    fabs(y1 - y0) + 0.3);
-			colour(f, fig_ramp((v - im->vlo) / (im->vhi -
-			    im->vlo)));
-			fputs("\"/>\n", f);
+			fig_svg_tile(f, x0, y0, x1, y1, fig_ramp((v - im->vlo) /
+			    (im->vhi - im->vlo)));
 		}
 	}
 	return 0;

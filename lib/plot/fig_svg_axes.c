@@ -164,13 +164,9 @@ colour_bar(FILE *f, const fig_model *m, const fig_panel *p)
 	if (im == NULL || !(im->vhi > im->vlo))
 		return;
 	fputs("<g class=\"colourbar\">\n", f);
-	for (k = 0; k < n; k++) {
-		fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
-		    "height=\"%.2f\" style=\"stroke:none;fill:", x, p->top +
-		    p->h * (n - 1 - k) / n, w, p->h / n + 0.3);
-		fig_svg_colour(f, fig_ramp((k + 0.5) / n));
-		fputs("\"/>\n", f);
-	}
+	for (k = 0; k < n; k++)
+		fig_svg_tile(f, x, p->top + p->h * (n - 1 - k) / n, x + w,
+		    p->top + p->h * (n - k) / n, fig_ramp((k + 0.5) / n));
 	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
 	    "style=\"fill:none;stroke:rgb(0%%,0%%,0%%);stroke-width:1\"/>\n",
 	    x, p->top, w, p->h);

@@ -16,6 +16,7 @@
 #define fig_svg_mark rail_fig_svg_mark
 #define fig_svg_image_png rail_fig_svg_image_png
 #define fig_svg_text rail_fig_svg_text
+#define fig_svg_tile rail_fig_svg_tile
 
 /* A <text> at (x, y) px, anchored start|middle|end, rotated rot degrees
  * counter-clockwise, filled with c, s escaped. */
@@ -28,6 +29,12 @@ const char *fig_svg_dash(enum fig_dash d);
 /* A marker's path data centred at (x, y), s px across. */
 void fig_svg_mark(FILE *f, enum fig_mark shape, double x, double y,
     double s);
+/* A <rect> from (x0, y0) to (x1, y1) px filled with c, a tile of a
+ * waterfall or of its colour bar: its edges unsmoothed and written as its
+ * neighbours' are, so that two tiles that share an edge share its pixels
+ * out with no blend of white (a seam) between them. */
+void fig_svg_tile(FILE *f, double x0, double y0, double x1, double y1,
+    fig_rgb c);
 /* More cells than this in a waterfall: drawn as one PNG <image>
  * (fig_image.c) rather than a <rect> each. */
 #define FIG_IMAGE_CELLS 20000

@@ -37,6 +37,9 @@ test('test_plot_threads', executable('test_plot_threads',
   env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
     + meson.current_source_dir() / 'lsan.supp'],
   protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)
+test('plot_waterfall_seams', python, args : files('plot_waterfall_seams.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['scipy', 'plot'], timeout : 120)
 test('plot_waterfall_image', python, args : files('plot_waterfall_image.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'], timeout : 120)

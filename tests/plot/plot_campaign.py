@@ -100,10 +100,12 @@ few = ["runs/run01/ch1", "runs/run02/ch1", "runs/run03/ch1"]
 p, desc, svg = plot("few.svg", [store] + few)
 mt = h5("matches")
 npk = sum(len(mt[r][0]["freq_hz"]) for r in few)
+nun3 = sum(int(np.isnan(mt[r][0]["pred_hz"]).sum()) for r in few)
 t.ok([x for x in legend(desc) if x.startswith("runs/")] == few and
-     desc.count("record: ") == 3 and svg.count(EXPLAINED_FILL) == npk,
+     desc.count("record: ") == 3 and svg.count(EXPLAINED_FILL) ==
+     npk - nun3 and svg.count(UNEXPLAINED_FILL) == nun3 and nun3 > 0,
      "3 records: three curves, three names in the legend, a marker per "
-     "peak (%d)" % npk, desc)
+     "peak (%d, %d of them unexplained: orange)" % (npk, nun3), desc)
 
 # --- the legend never lists more than fits ---------------------------------
 p, desc, svg = plot("many.svg", ["-x", "freq_hz", "-y", "psd_lo", "--logy",

@@ -19,6 +19,12 @@ tap = Tap()
 railtest.plot_suppressions()
 tmp = tempfile.mkdtemp(prefix="plot-")
 PEAK_FILL = "fill:rgb(80%,0%,40%)"     # RAIL_PLOT_PEAK_RGB, 204 0 102
+UNEXP_FILL = "fill:rgb(87.843137%,31.372549%,0%)"  # RAIL_PLOT_UNEXP_RGB
+
+
+def marks(root, fill):
+    return sum(1 for e in root.iter("{http://www.w3.org/2000/svg}path")
+               if fill in (e.get("style") or ""))
 
 
 def p(name):
@@ -74,8 +80,10 @@ tap.ok(title is not None and "run01/ch1" in title.text and "60 km/h" in title.te
        "SVG title from the metadata (record, speed)", title.text if title is not None else None)
 tap.ok(desc is not None and "Frequency (Hz)" in desc.text and "PSD (dB re 1 m2 s-4 Hz-1)" in desc.text,
        "SVG carries the axis labels", desc.text if desc is not None else None)
-nmark = sum(1 for e in root.iter(ns + "path") if PEAK_FILL in (e.get("style") or ""))
-tap.ok(nmark == 3, "one marker per peak (3 filled triangles)", "found %d" % nmark)
+nmark = marks(root, PEAK_FILL), marks(root, UNEXP_FILL)
+tap.ok(nmark == (2, 1), "one marker per peak (3 filled triangles): the 2 "
+       "matched in the peak colour, 700 Hz (no pred_hz) orange",
+       "found %d, %d" % nmark)
 tap.ok("n=3 2.50 m" in desc.text and "n=4 2.50 m" in desc.text and desc.text.count("predicted:") == 2,
        "two labelled predicted lines (the NaN prediction skipped)", desc.text)
 tap.ok("band: 400-1000 Hz" in desc.text and "confidence band" in desc.text,
@@ -84,7 +92,7 @@ tap.ok("band: 400-1000 Hz" in desc.text and "confidence band" in desc.text,
 # Peaks outside --xrange are not drawn.
 run(["railplot", "-o", p("b.svg"), "--xrange", "650:1000", p("all.txt")], expect=0)
 root = ET.parse(p("b.svg")).getroot()
-nmark = sum(1 for e in root.iter(ns + "path") if PEAK_FILL in (e.get("style") or ""))
+nmark = marks(root, PEAK_FILL) + marks(root, UNEXP_FILL)
 tap.ok(nmark == 2, "--xrange 650:1000 keeps 2 of the 3 markers", "found %d" % nmark)
 
 # Two records: overlaid (markers of both), and as a grid; PDF header.

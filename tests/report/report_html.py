@@ -254,11 +254,12 @@ ok, why = len(rowsy) == len(passes), []
 for y in rowsy:
     r = sorted(c for c in cells if round(c[0], 1) == y)
     # Across the box to within one cell, the cells side by side (each
-    # drawn 0.3 px wider, against seams), none narrower than 2.5 px.
-    span = r[-1][1] + r[-1][2] - 0.3 - r[0][1]
+    # ending where the next begins, to the hundredth of a px written),
+    # none narrower than 2.2 px.
+    span = r[-1][1] + r[-1][2] - r[0][1]
     ok &= abs(r[0][1] - bx) < 0.05 and abs(span - bw) < 4 and \
-        all(abs(a[1] + a[2] - 0.3 - b[1]) < 0.05 for a, b in zip(r, r[1:]))
-    ok &= all(c[2] >= 2.5 for c in r)
+        all(abs(a[1] + a[2] - b[1]) < 0.015 for a, b in zip(r, r[1:]))
+    ok &= all(c[2] >= 2.2 for c in r)
     why.append((y, len(r), span))
 t.ok(ok, "waterfall: each record a row across the box in cells of about "
      "3 px (%d rects)" % len(cells), why[:3])
