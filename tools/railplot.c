@@ -127,9 +127,51 @@ has_table(char **t, size_t n, const char *name)
 }
 
 /*
+ * The campaign's summary (railmatch --summary: a record with a summary
+ * table and no psd), when the store has one: its fixed wavelengths tell
+ * which peaks of the named records lie on them (railplot(1)).
+ */
+static int
+read_summary(rail_figure *fig, const char *store)
+{
+	char **all = NULL, **tabs;
+	size_t nall = 0, ntab, i, t;
+	int rc = 0, done = 0;
+	rail_block *b;
+
+	if (rail_store_records(store, &all, &nall) < 0) {
+		cli_warn(store, "%s", store_error(store));
+		return -1;
+	}
+	for (i = 0; i < nall; i++) {
+		if (!done && rail_store_tables(store, all[i], &tabs,
+		    &ntab) == 0) {
+			if (has_table(tabs, ntab, "summary") &&
+			    !has_table(tabs, ntab, "psd")) {
+				done = 1;
+				if ((b = rail_store_get(store, all[i],
+				    "summary")) == NULL ||
+				    rail_figure_add_from(fig, b, store) < 0) {
+					cli_warn(store, "%s", store_error(store));
+					rc = -1;
+				}
+			}
+			for (t = 0; t < ntab; t++)
+				free(tabs[t]);
+			free(tabs);
+		}
+		free(all[i]);
+	}
+	free(all);
+	return rc;
+}
+
+/*
  * The psd, peaks and matches tables of the named records, or of every
  * record that has a psd (records without one, such as railmatch's
- * campaign summary, are not pictures and are passed over).
+ * campaign summary, are not pictures and are passed over), and the
+ * campaign's summary; a record named that has no psd is refused, unless
+ * summary (a scatter) and it is the summary.
  */
 static int
 read_store(rail_figure *fig, const char *store, char **names, size_t n,
@@ -139,7 +181,7 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n,
 	    "predictions" };
 	char **all = NULL, **tabs;
 	size_t nall = 0, ntab, i, t, ndrawn = 0;
-	int named = n > 0, rc = 0;
+	int named = n > 0, rc = 0, got = 0;
 	rail_block *b;
 
 	if (!named) {
@@ -156,10 +198,11 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n,
 			rc = -1;
 			continue;
 		}
-		if (summary && has_table(tabs, ntab, "summary") &&
+		if ((summary || !named) && has_table(tabs, ntab, "summary") &&
 		    !has_table(tabs, ntab, "psd")) {
 			/* The campaign's fixed wavelengths, for the lines of
-			 * a speed scatter. */
+			 * a speed scatter and the peaks on them. */
+			got = 1;
 			if ((b = rail_store_get(store, names[i], "summary")) ==
 			    NULL || rail_figure_add_from(fig, b, store) < 0) {
 				cli_warn(store, "%s", store_error(store));
@@ -187,6 +230,8 @@ read_store(rail_figure *fig, const char *store, char **names, size_t n,
 			free(tabs[t]);
 		free(tabs);
 	}
+	if (named && !got && rc == 0 && read_summary(fig, store) < 0)
+		rc = -1;
 	if (!named && ndrawn == 0) {
 		cli_warn(store, nall == 0 ? "no records" :
 		    "no record has a psd table");

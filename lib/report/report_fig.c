@@ -94,11 +94,13 @@ rail_report_fig_record(const rail_report *r, const struct rrec *q,
 	rail_figure *fig = rail_figure_new();
 	rail_plot_opts o;
 
-	(void)r;
 	rail_plot_opts_init(&o);
 	if (fig == NULL)
 		return rail_fail("out of memory");
-	return railplot_figure(fig, &o, add_record(fig, q) < 0, out);
+	/* With the campaign's summary, as railplot reads it with a named
+	 * record: the peaks on its fixed wavelengths drawn as such. */
+	return railplot_figure(fig, &o, add_record(fig, q) < 0 ||
+	    add_copy(fig, r->summary) < 0, out);
 }
 
 const char *

@@ -11,8 +11,9 @@ In railplot -x speed_mps -y freq_hz's SVG and in the HTML report's speed
 picture, every corrugation peak is a fixed-wavelength marker (the green of
 the fixed-wavelength line, its tip "fixed wavelength 0.0500 m"), none an
 unexplained one; the counts of each kind are those of the stored matches
-read with h5py against the known wavelength.  A record's PSD with the
-campaign's summary tells the three kinds apart in its markers and legend."""
+read with h5py against the known wavelength.  A record's PSD (railplot
+STORE RECORD, the report's record picture, railplot of a stream with the
+summary) tells the three kinds apart in its markers and legend."""
 
 import os
 import re
@@ -131,28 +132,43 @@ t.ok(len(speed) == 1, "the report has one speed picture", len(speed))
 if speed:
     check("the report", speed[0])
 
-# A record's PSD, with the campaign's summary: its three peaks' kinds.
+# A record's PSD: railplot STORE RECORD (which reads the campaign's
+# summary too), the same record's picture in the report, and railplot of
+# the record's tables with the summary as a stream: its three kinds of
+# peak told apart, in the markers and in the legend.
 stream = b"".join(run(["railstore", "export", store, "p70/ch1", tab],
                       expect=0).stdout for tab in ("psd", "peaks", "matches"))
 stream += run(["railstore", "export", store, "campaign", "summary"],
               expect=0).stdout
-psd = os.path.join(d, "p70.svg")
-run(["railplot", "-o", psd, "-"], input=stream, expect=0)
-pic = svgread.Picture(open(psd, encoding="utf-8").read())
-fills = {}
-for mk in pic.markers:
-    m = re.match(r"peak ([\d.]+) Hz", mk["tip"] or "")
-    if m:
-        fills[round(float(m.group(1)))] = (mk["fill"], mk["tip"])
-f70 = round(70 / 3.6 / LAMBDA)
-t.ok(any(abs(k - f70) <= 2 and v[0] == svgread.WL for k, v in fills.items())
-     and any(abs(k - 520) <= 3 and v[0] == svgread.UNEXP
-             for k, v in fills.items())
-     and any(abs(k - 656) <= 3 and v[0] == svgread.PEAK
-             for k, v in fills.items()),
-     "a record's PSD: the corrugation green, 520 Hz unexplained, 656 Hz "
-     "explained", fills)
-t.ok(all(x in pic.legend for x in ("peak, explained", "peak, unexplained",
-                                   "peak, fixed wavelength")),
-     "a record's PSD: the legend tells the three kinds apart", pic.legend)
+one = os.path.join(d, "p70.svg")
+run(["railplot", "-o", one, store, "p70/ch1"], expect=0)
+two = os.path.join(d, "p70s.svg")
+run(["railplot", "-o", two, "-"], input=stream, expect=0)
+recs = svgread.records(open(page, encoding="utf-8").read())
+f70 = 70 / 3.6 / LAMBDA
+for who, pic in (("railplot STORE p70/ch1",
+                  svgread.Picture(open(one, encoding="utf-8").read())),
+                 ("the report's p70/ch1", recs.get("p70/ch1")),
+                 ("railplot of a stream with the summary",
+                  svgread.Picture(open(two, encoding="utf-8").read()))):
+    fills = []
+    for mk in pic.markers if pic else []:
+        m = re.match(r"peak ([\d.]+) Hz", mk["tip"] or "")
+        if m:
+            fills.append((float(m.group(1)), mk["fill"], mk["tip"]))
+    ok = len(fills) == 3
+    for fr, fill, tip in fills:
+        want_fill = svgread.WL if abs(fr - f70) < 0.01 * f70 else \
+            svgread.UNEXP if abs(fr - 520) < 10 else \
+            svgread.PEAK if abs(fr - 656) < 10 else None
+        ok &= fill == want_fill
+    ok &= any(abs(fr - f70) < 0.01 * f70 and tip.endswith(
+        "fixed wavelength 0.0500 m, or n=2 2.50 m") for fr, _, tip in fills)
+    t.ok(ok, "%s: the corrugation (%.0f Hz) green, 'fixed wavelength "
+         "0.0500 m, or n=2 2.50 m'; 520 Hz unexplained, 656 Hz explained" %
+         (who, f70), fills)
+    t.ok(pic is not None and all(x in pic.legend for x in (
+        "peak, explained", "peak, unexplained", "peak, fixed wavelength")),
+         "%s: the legend tells the three kinds apart" % who,
+         pic.legend if pic else None)
 t.done()
