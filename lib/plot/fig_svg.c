@@ -51,7 +51,7 @@ static const char *
 dash_of(enum fig_dash d)
 {
 	return d == FIG_DASHED ? "stroke-dasharray:6,4;" :
-	    d == FIG_DOTTED ? "stroke-dasharray:1,4;" : "";
+	    d == FIG_DOTTED ? "stroke-dasharray:1.2,3.3;" : "";
 }
 
 static void
@@ -158,6 +158,27 @@ draw_spans(FILE *f, const fig_panel *p)
 	}
 }
 
+/* v rounded to the hundredth that %.2f writes: a tile's far edge, as
+ * written, is then its neighbour's near one. */
+static double
+cent(double v)
+{
+	return round(v * 100) / 100;
+}
+
+void
+fig_svg_tile(FILE *f, double x0, double y0, double x1, double y1,
+    fig_rgb c)
+{
+	double a = cent(fmin(x0, x1)), b = cent(fmin(y0, y1));
+
+	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
+	    "style=\"stroke:none;shape-rendering:crispEdges;fill:", a, b,
+	    cent(fmax(x0, x1)) - a, cent(fmax(y0, y1)) - b);
+	colour(f, c);
+	fputs("\"/>\n", f);
+}
+
 static int
 draw_image(FILE *f, const fig_panel *p)
 {
@@ -179,14 +200,8 @@ draw_image(FILE *f, const fig_panel *p)
 
 			if (!isfinite(v) || !isfinite(x0) || !isfinite(x1))
 				continue;
-			/* A hair wider, so that no seam shows. */
-			fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
-			    "height=\"%.2f\" style=\"stroke:none;fill:", x0,
-			    fmin(y0, y1) - 0.3, fabs(x1 - x0) + 0.3,
-			    fabs(y1 - y0) + 0.3);
-			colour(f, fig_ramp((v - im->vlo) / (im->vhi -
-			    im->vlo)));
-			fputs("\"/>\n", f);
+			fig_svg_tile(f, x0, y0, x1, y1, fig_ramp((v - im->vlo) /
+			    (im->vhi - im->vlo)));
 		}
 	}
 	return 0;
@@ -235,11 +250,11 @@ lone_points(FILE *f, const fig_panel *p, const fig_curve *c)
 }
 
 static void
-draw_curves(FILE *f, const fig_panel *p, size_t id)
+draw_curves(FILE *f, const fig_panel *p, const char *pre, size_t id)
 {
 	size_t i;
 
-	fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", id);
+	fprintf(f, "<g clip-path=\"url(#%sbox%zu)\">\n", pre, id);
 	for (i = 0; i < p->ncurve; i++) {
 		const fig_curve *c = &p->curve[i];
 
@@ -337,8 +352,10 @@ draw_markers(FILE *f, const fig_panel *p)
 	}
 }
 
+/* The document, with its XML declaration when decl; every id (the panels'
+ * clip paths) begins with pre. */
 static int
-write_doc(const fig_model *m, FILE *f, int decl)
+write_doc(const fig_model *m, FILE *f, int decl, const char *pre)
 {
 	const char *title = m->title;
 	size_t i;
@@ -364,18 +381,19 @@ write_doc(const fig_model *m, FILE *f, int decl)
 	for (i = 0; i < m->npanel; i++) {
 		const fig_panel *p = m->panel[i];
 
-		fprintf(f, "<g class=\"panel\">\n<clipPath id=\"box%zu\"><rect "
-		    "x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/>"
-		    "</clipPath>\n", i, p->left, p->top, p->w, p->h);
+		fprintf(f, "<g class=\"panel\">\n<clipPath id=\"%sbox%zu\">"
+		    "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
+		    "height=\"%.2f\"/></clipPath>\n", pre, i, p->left, p->top,
+		    p->w, p->h);
 		draw_spans(f, p);
 		if (draw_image(f, p) < 0)
 			return -1;
 		draw_grid(f, p);
-		fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", i);
+		fprintf(f, "<g clip-path=\"url(#%sbox%zu)\">\n", pre, i);
 		draw_bands(f, p);
 		fputs("</g>\n", f);
-		draw_curves(f, p, i);
-		fprintf(f, "<g clip-path=\"url(#box%zu)\">\n", i);
+		draw_curves(f, p, pre, i);
+		fprintf(f, "<g clip-path=\"url(#%sbox%zu)\">\n", pre, i);
 		draw_markers(f, p);
 		fputs("</g>\n", f);
 		fig_svg_axes(f, m, p);
@@ -390,13 +408,22 @@ write_doc(const fig_model *m, FILE *f, int decl)
 int
 fig_svg_write(const fig_model *m, FILE *f)
 {
-	return write_doc(m, f, 1);
+	return write_doc(m, f, 1, "");
 }
 
 int
-fig_svg_inline(const fig_model *m, FILE *f)
+fig_svg_inline(const fig_model *m, FILE *f, const char *id_prefix)
 {
-	return write_doc(m, f, 0);
+	const char *s;
+
+	/* An id's characters only (XML names), nothing to escape. */
+	for (s = id_prefix; s != NULL && *s != '\0'; s++)
+		if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') ||
+		    (*s >= '0' && *s <= '9') || *s == '-' || *s == '_' ||
+		    *s == '.'))
+			return rail_fail("id prefix \"%s\": letters, digits, "
+			    "'-', '_' and '.' only", id_prefix);
+	return write_doc(m, f, 0, id_prefix != NULL ? id_prefix : "");
 }
 
 char *
@@ -411,7 +438,7 @@ fig_svg_string(const fig_model *m, size_t *len)
 		rail_fail("out of memory");
 		return NULL;
 	}
-	rc = write_doc(m, f, 1);
+	rc = write_doc(m, f, 1, "");
 	if (fclose(f) != 0 || rc != 0) {
 		free(buf);
 		if (rc == 0)
