@@ -18,3 +18,6 @@ test('params_cli', python, args : files('params_cli.py'),
 test('out_special', python, args : files('out_special.py'),
   depends : [tools['railplot'], tools['railreport']], env : test_env,
   protocol : 'tap', suite : ['cli'])
+test('in_pipes', python, args : files('in_pipes.py'),
+  depends : [tools['railplot'], tools['railreport']], env : test_env,
+  protocol : 'tap', suite : ['cli'], timeout : 120)
