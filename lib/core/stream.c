@@ -963,7 +963,8 @@ parse_row(rail_reader *r, rail_block *b, double *row)
 		p = end;
 	}
 	if (j != ncols)
-		return rfail(r, "%zu values in a row of %zu columns", j, ncols);
+		return rfail(r, "%zu value%s in a row of %zu columns", j,
+		    j == 1 ? "" : "s", ncols);
 	return rail_block_append_row(b, row);
 }
 

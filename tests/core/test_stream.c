@@ -169,7 +169,7 @@ test_malformed(void)
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n1\n",
 	    "without a '# columns:'", "missing columns");
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\tb\n1\t2\n3\n",
-	    "line 6: 1 values in a row of 2", "short row");
+	    "line 6: 1 value in a row of 2", "short row");
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n2\t3\n",
 	    "line 6: more than 1", "long row");
 	expect_error("# rail-stream 1\n# table: t\n# record: r\n# columns: a\n1\n1x\n",
