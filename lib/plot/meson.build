@@ -3,7 +3,8 @@
 # panels on it (psd, xy, scatter, waterfall), a campaign's median.
 # Sees model (a peak on a campaign's fixed wavelength, as the report
 # calls it: wavelength.h), signal and core.
-rail_plot_src = files('plot.c', 'plot_draw.c', 'plot_labels.c',
+rail_plot_src = files('plot.c', 'plot_figure.c', 'plot_render.c',
+  'plot_draw.c', 'plot_labels.c',
   'plot_median.c', 'plot_psd.c', 'plot_xy.c', 'plot_scatter.c',
   'plot_waterfall.c', 'plot_range.c', 'plot_peakclass.c', 'figure.c',
   'fig_layout.c',

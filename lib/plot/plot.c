@@ -1,19 +1,17 @@
 /*
- * railplot's pictures: the options and the picture's size, the figure
- * (the blocks given, sorted into records: psd, peaks, matches,
- * predictions; the notes of what a picture left out), and the table of
- * panels from which rail_plot_model builds the figure model (figure.h)
- * and rail_figure_render writes it (SVG by librail, PNG and PDF from that
- * SVG by librsvg, fig_raster.c).  No state outside the figure and the
- * model: two threads may draw two figures at once.  The panels:
- * plot_psd.c, plot_xy.c, plot_scatter.c, plot_waterfall.c, one signature
- * (struct pctx); what they share: plot_private.h.
+ * railplot's pictures: the options and the picture's size, and the table
+ * of panels from which rail_plot_model builds the figure model
+ * (figure.h) of a figure's records (plot_figure.c).  The file is written
+ * by plot_render.c (SVG by librail, PNG and PDF from that SVG by librsvg,
+ * fig_raster.c).  No state outside the figure and the model: two threads
+ * may draw two figures at once.  The panels: plot_psd.c, plot_xy.c,
+ * plot_scatter.c, plot_waterfall.c, one signature (struct pctx); what
+ * they share: plot_private.h.
  */
 #include "plot.h"
 #include "plot_model.h"
 #include "plot_private.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,177 +65,6 @@ rail_plot_size(const rail_plot_opts *o, size_t ncells, int *width,
 		    ny * RAIL_PLOT_MIN_CELL_H, RAIL_PLOT_MIN_CELL_W,
 		    RAIL_PLOT_MIN_CELL_H, *width, *height);
 	return 0;
-}
-
-rail_figure *
-rail_figure_new(void)
-{
-	return rail_calloc(1, sizeof(rail_figure));
-}
-
-void
-rail_figure_free(rail_figure *f)
-{
-	size_t i;
-
-	if (f == NULL)
-		return;
-	for (i = 0; i < f->nb; i++) {
-		rail_block_free(f->b[i]);
-		free(f->src[i]);
-	}
-	for (i = 0; i < f->nr; i++)
-		free(f->r[i].name);
-	for (i = 0; i < f->nnote; i++)
-		free(f->note[i]);
-	free(f->note);
-	free(f->note_src);
-	free(f->src);
-	free(f->b);
-	free(f->r);
-	free(f);
-}
-
-static struct rec *
-find_rec(rail_figure *f, const char *name)
-{
-	struct rec *r;
-	size_t i;
-
-	for (i = 0; i < f->nr; i++)
-		if (strcmp(f->r[i].name, name) == 0)
-			return &f->r[i];
-	if ((r = rail_realloc(f->r, (f->nr + 1) * sizeof *r)) == NULL)
-		return NULL;
-	f->r = r;
-	r = &f->r[f->nr];
-	memset(r, 0, sizeof *r);
-	if ((r->name = rail_strdup(name)) == NULL)
-		return NULL;
-	f->nr++;
-	return r;
-}
-
-int
-rail_figure_add(rail_figure *f, rail_block *b)
-{
-	return rail_figure_add_from(f, b, NULL);
-}
-
-int
-rail_figure_add_from(rail_figure *f, rail_block *b, const char *source)
-{
-	const char *t = rail_block_table(b);
-	rail_block **nb;
-	char **ns, *sc = NULL;
-	struct rec *r;
-
-	if ((nb = rail_realloc(f->b, (f->nb + 1) * sizeof *nb)) != NULL)
-		f->b = nb;
-	if ((ns = rail_realloc(f->src, (f->nb + 1) * sizeof *ns)) != NULL)
-		f->src = ns;
-	if (nb == NULL || ns == NULL ||
-	    (source != NULL && (sc = rail_strdup(source)) == NULL)) {
-		rail_block_free(b);
-		return -1;
-	}
-	f->src[f->nb] = sc;
-	f->b[f->nb++] = b;
-	if (strcmp(t, "psd") != 0 && strcmp(t, "peaks") != 0 &&
-	    strcmp(t, "matches") != 0 && strcmp(t, "predictions") != 0)
-		return 0;
-	if ((r = find_rec(f, rail_block_record(b))) == NULL)
-		return -1;
-	if (strcmp(t, "psd") == 0)
-		r->psd = b;
-	else if (strcmp(t, "peaks") == 0)
-		r->peaks = b;
-	else if (strcmp(t, "matches") == 0)
-		r->matches = b;
-	else
-		r->pred = b;
-	return 0;
-}
-
-size_t
-rail_figure_nrecords(const rail_figure *f)
-{
-	size_t i, n = 0;
-
-	for (i = 0; i < f->nr; i++)
-		n += f->r[i].psd != NULL;
-	return n;
-}
-
-size_t
-rail_figure_nblocks(const rail_figure *f)
-{
-	return f->nb;
-}
-
-size_t
-rail_figure_nnotes(const rail_figure *f)
-{
-	return f->nnote;
-}
-
-const char *
-rail_figure_note(const rail_figure *f, size_t i, const char **source)
-{
-	if (i >= f->nnote) {
-		*source = NULL;
-		return NULL;
-	}
-	*source = f->note_src[i];
-	return f->note[i];
-}
-
-static void
-notes_clear(rail_figure *f)
-{
-	size_t i;
-
-	for (i = 0; i < f->nnote; i++)
-		free(f->note[i]);
-	free(f->note);
-	free(f->note_src);
-	f->note = NULL;
-	f->note_src = NULL;
-	f->nnote = 0;
-}
-
-/* A note about block i; -1 (out of memory) with a message. */
-int
-rail_plot_note_add(rail_figure *f, size_t i, const char *fmt, ...)
-{
-	va_list ap;
-	char buf[512], **n, *s;
-	const char **ns;
-
-	va_start(ap, fmt);
-	vsnprintf(buf, sizeof buf, fmt, ap);
-	va_end(ap);
-	if ((n = rail_realloc(f->note, (f->nnote + 1) * sizeof *n)) != NULL)
-		f->note = n;
-	if ((ns = rail_realloc(f->note_src, (f->nnote + 1) * sizeof *ns)) !=
-	    NULL)
-		f->note_src = ns;
-	if (n == NULL || ns == NULL || (s = rail_strdup(buf)) == NULL)
-		return -1;
-	f->note[f->nnote] = s;
-	f->note_src[f->nnote++] = f->src[i];
-	return 0;
-}
-
-const char *
-rail_plot_device(const char *path)
-{
-	switch (fig_format_of(path)) {
-	case FIG_PNG:	return "png";
-	case FIG_SVG:	return "svg";
-	case FIG_PDF:	return "pdf";
-	default:	return NULL;
-	}
 }
 
 /* What a figure's panels are drawn from: its records with a PSD. */
@@ -399,7 +226,7 @@ rail_plot_model(rail_figure *fig, const rail_plot_opts *o)
 	memset(&d, 0, sizeof d);
 	j.fig = fig;
 	j.o = o;
-	notes_clear(fig);
+	rail_plot_notes_clear(fig);
 	while (!k->applies(&j))
 		k++;
 	if (k->records && job_records(&j) < 0)
@@ -439,20 +266,4 @@ out:
 		m = NULL;
 	}
 	return m;
-}
-
-int
-rail_figure_render(rail_figure *fig, const char *path,
-    const rail_plot_opts *o)
-{
-	fig_model *m;
-	int rc;
-
-	if (rail_plot_device(path) == NULL)
-		return -1;
-	if ((m = rail_plot_model(fig, o)) == NULL)
-		return -1;
-	rc = fig_write_file(m, path);
-	fig_free(m);
-	return rc;
 }

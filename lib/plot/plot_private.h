@@ -1,5 +1,6 @@
 /*
- * What the files of railplot's pictures share (plot.c, plot_draw.c,
+ * What the files of railplot's pictures share (plot.c, plot_figure.c,
+ * plot_render.c, plot_draw.c,
  * plot_legend.c, plot_labels.c, plot_median.c and the panels plot_psd.c,
  * plot_xy.c, plot_scatter.c, plot_waterfall.c): the figure's records, the
  * colour map, the picture's text for SVG, and the helpers every panel
@@ -129,9 +130,11 @@ int rail_plot_curve(struct pctx *c, const double *x, const double *y,
 /* The legend's entries, for the SVG description (after the layout). */
 void rail_plot_leg_desc(const fig_panel *p, struct desc *d);
 
-/* plot.c: a note about block i of the figure (rail_figure_note). */
+/* plot_figure.c: a note about block i of the figure (rail_figure_note);
+ * the notes dropped (a new picture). */
 int rail_plot_note_add(rail_figure *f, size_t i, const char *fmt, ...)
     RAIL_PRINTF(3, 4);
+void rail_plot_notes_clear(rail_figure *f);
 
 /*
  * plot_psd.c: 0 when the PSDs of r[0..n) are in one unit, else -1 with a

@@ -81,7 +81,10 @@ USES = {
     "railmatch": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
     "railfit": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
     "railmodel": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
-    "railreport": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"],
+    # The report's waterfall is a PNG inside its SVG (fig_image.c deflates
+    # it with zlib); its pictures are SVG only: never librsvg, cairo, glib.
+    "railreport": REPLACED["lapacke"] | REPLACED["fftw3"] | REPLACED["hdf5"]
+    | {"libz"},
     "railstore": REPLACED["hdf5"] | {"libz"},
 }
 def needed(path):
