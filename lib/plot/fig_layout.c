@@ -182,7 +182,7 @@ fig_legend_width(const fig_model *m, fig_panel *p)
 	double font = LEG_SCALE * pfont(m, p), cap, w;
 	size_t maxc = LEG_MAXC;
 
-	if (p->legend_off || p->nentry == 0)
+	if (m->failed || p->legend_off || p->nentry == 0)
 		return 0;
 	cap = 0.4 * (double)m->width / (double)m->nx - 1.5 * font -
 	    p->right_extra;

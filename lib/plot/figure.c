@@ -323,7 +323,10 @@ fig_add_label(fig_model *m, fig_panel *p, double x, double y,
 		return -1;
 	l->x = x;
 	l->y = y;
-	l->text = fig_strdup(m, text);
+	if ((l->text = fig_strdup(m, text)) == NULL && text != NULL) {
+		p->nlabel--;
+		return -1;
+	}
 	l->colour = c;
 	l->size = 0.8 * m->font;
 	return m->failed ? -1 : 0;
@@ -349,9 +352,13 @@ fig_add_legend(fig_model *m, fig_panel *p, char kind, fig_rgb c,
 	e->colour = c;
 	e->dash = dash;
 	e->shape = shape;
-	/* Kept by the model (the element's copy, or a new one). */
-	e->text = fig_strdup(m, text);
-	return m->failed ? -1 : 0;
+	/* Kept by the model (the element's copy, or a new one); an entry
+	 * without its text is dropped, never left for the layout to read. */
+	if ((e->text = fig_strdup(m, text)) == NULL) {
+		p->nentry--;
+		return -1;
+	}
+	return 0;
 }
 
 fig_label *

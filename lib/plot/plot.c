@@ -237,8 +237,13 @@ rail_plot_model(rail_figure *fig, const rail_plot_opts *o)
 	    (m = fig_new(width, height)) == NULL)
 		goto out;
 	fig_grid(m, nx, ny);
-	if (draw_panels(k, &j, m, &d, &npeaks) < 0 || fig_layout(m) < 0)
+	if (draw_panels(k, &j, m, &d, &npeaks) < 0 || fig_layout(m) < 0) {
+		/* The panel's own message may since have been cleared (a
+		 * metadata look-up that found nothing). */
+		if (m->failed || d.failed)
+			rail_fail("out of memory");
 		goto out;
+	}
 	for (i = 0; i < m->npanel; i++)
 		rail_plot_leg_desc(m->panel[i], &d);
 	if (k->percell)

@@ -48,3 +48,10 @@ test('test_plot_model', executable('test_plot_model', 'test_plot_model.c',
   env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
     + meson.current_source_dir() / 'lsan.supp'],
   protocol : 'tap', suite : ['unit', 'plot'])
+# The pictures when each allocation fails in turn (the reviewer's finding:
+# a legend entry without its text); the allocator wrapped at link time.
+test('test_plot_oom', executable('test_plot_oom', 'test_plot_oom.c',
+    dependencies : librail_dep, include_directories : include_directories('..'),
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc',
+      '-Wl,--wrap=realloc', '-Wl,--wrap=strdup']),
+  protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)
