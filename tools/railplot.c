@@ -249,6 +249,10 @@ range(const char *opt, const char *arg, const char *unit, double *lo,
 {
 	if (rail_band_parse(arg, unit, lo, hi) < 0)
 		cli_usage_error("%s: %s", opt, rail_error());
+	/* An axis of -1e308 to 1e308 is as wide as no number. */
+	if (!isfinite(*hi - *lo))
+		cli_usage_error("%s: %s is wider than a number can hold", opt,
+		    arg);
 }
 
 int

@@ -87,12 +87,15 @@ static void
 log_ticks(fig_axis *a, int target)
 {
 	double l0 = floor(log10(a->lo)), l1 = ceil(log10(a->hi)), e, t;
-	double span = log10(a->hi / a->lo);
+	/* Not log10(hi / lo): 1e300 / 1e-300 overflows. */
+	double span = log10(a->hi) - log10(a->lo);
 	int few = span < 3, j, every, minor = span <= 6;
 
-	/* More decades than labels: a label every few decades. */
+	/* More decades than labels: a label every few decades, and only
+	 * those decades ticked (the ticks then reach the axis' end). */
 	every = target > 0 && span > target ? (int)ceil(span / target) : 1;
-	for (e = l0; e <= l1 && a->nticks < FIG_MAX_TICKS; e++)
+	for (e = l0; e <= l1 && a->nticks < FIG_MAX_TICKS;
+	    e += minor ? 1 : every)
 		for (j = 1; j <= 9 && a->nticks < FIG_MAX_TICKS; j++) {
 			t = j * pow(10, e);
 			if (t < a->lo * (1 - 1e-9) || t > a->hi * (1 + 1e-9) ||
@@ -315,6 +318,17 @@ fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra)
 	p->boxed = 1;
 }
 
+/* -1 with a message when axis a's range is wider than a double holds
+ * (-1e308 to 1e308): its ticks and positions would be NaN. */
+static int
+too_wide(const fig_axis *a, const char *name)
+{
+	if (!isfinite(a->lo) || !isfinite(a->hi) || isfinite(a->hi - a->lo))
+		return 0;
+	return rail_fail("the %s axis from %g to %g is wider than a number "
+	    "can hold", name, a->lo, a->hi);
+}
+
 int
 fig_layout(fig_model *m)
 {
@@ -322,6 +336,10 @@ fig_layout(fig_model *m)
 
 	if (m->failed)
 		return rail_fail("out of memory");
+	for (i = 0; i < m->npanel; i++)
+		if (too_wide(&m->panel[i]->x, "x") < 0 ||
+		    too_wide(&m->panel[i]->y, "y") < 0)
+			return -1;
 	for (i = 0; i < m->npanel; i++) {
 		fig_panel *p = m->panel[i];
 		int nx = m->width / (int)m->nx < 500 ? 5 : 8;

@@ -55,3 +55,6 @@ test('test_plot_oom', executable('test_plot_oom', 'test_plot_oom.c',
     link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc',
       '-Wl,--wrap=realloc', '-Wl,--wrap=strdup']),
   protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)
+test('plot_ranges', python, args : files('plot_ranges.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'])
