@@ -173,15 +173,19 @@ row_max(const fig_image *im, long r, long c0, long c1)
 	return v;
 }
 
-/* The pixels of the box (white where there is no cell). */
-static void
+/* The pixels of the box (white where there is no cell); -1 (out of
+ * memory) with a message. */
+static int
 sample(const fig_panel *p, int w, int h, unsigned char *raw)
 {
 	const fig_image *im = p->image;
 	long *col = rail_calloc(2 * (size_t)w, sizeof *col);
 	int i, j;
 
-	for (i = 0; col != NULL && i < w; i++)
+	/* Without the columns' cells every pixel would be white. */
+	if (col == NULL)
+		return -1;
+	for (i = 0; i < w; i++)
 		columns(p, i, w, &col[2 * i], &col[2 * i + 1]);
 	for (j = 0; j < h; j++) {
 		unsigned char *row = raw + (size_t)j * (size_t)(3 * w + 1);
@@ -190,8 +194,7 @@ sample(const fig_panel *p, int w, int h, unsigned char *raw)
 
 		row[0] = 0;
 		for (i = 0; i < w; i++) {
-			double v = col != NULL ? row_max(im, r, col[2 * i],
-			    col[2 * i + 1]) : NAN;
+			double v = row_max(im, r, col[2 * i], col[2 * i + 1]);
 			fig_rgb c = isfinite(v) ? fig_ramp((v - im->vlo) /
 			    (im->vhi - im->vlo)) : FIG_RGB(255, 255, 255);
 
@@ -201,6 +204,7 @@ sample(const fig_panel *p, int w, int h, unsigned char *raw)
 		}
 	}
 	free(col);
+	return 0;
 }
 
 int
@@ -214,7 +218,10 @@ fig_svg_image_png(FILE *f, const fig_panel *p)
 		return rail_fail("a waterfall of %d x %d px", w, h);
 	if ((raw = rail_malloc((size_t)h * (size_t)(3 * w + 1))) == NULL)
 		return -1;
-	sample(p, w, h, raw);
+	if (sample(p, w, h, raw) < 0) {
+		free(raw);
+		return -1;
+	}
 	png = png_of(raw, w, h, &len);
 	free(raw);
 	if (png == NULL)

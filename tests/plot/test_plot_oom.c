@@ -1,13 +1,14 @@
 /*
  * railplot's pictures when memory runs out: each allocation of
  * rail_plot_model and fig_svg_string fails in turn (the allocator wrapped
- * at link time: -Wl,--wrap) for a PSD picture, a scatter, a waterfall and
- * a grid of two records with peaks.  Each must then give no picture and a
- * message: never a crash (a legend entry whose text could not be copied
- * was kept with a NULL text, and the layout read it), never a picture
- * drawn without what could not be had.  Each try runs in a child, so that
- * a crash is counted, not the end of the test; a sanitizer build also
- * sees leaks there.
+ * at link time: -Wl,--wrap) for a PSD picture, a scatter, a waterfall (in
+ * rectangles and as a PNG) and a grid of two records with peaks.  Each
+ * must then give no picture and a message: never a crash (a legend entry
+ * whose text could not be copied was kept with a NULL text, and the
+ * layout read it), never a picture drawn without what could not be had
+ * (a waterfall's pixels all white when the table of its columns could not
+ * be had).  Each try runs in a child, so that a crash is counted, not the
+ * end of the test; a sanitizer build also sees leaks there.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,10 +63,10 @@ __wrap_strdup(const char *s)
 	return fails() ? NULL : __real_strdup(s);
 }
 
-/* A record's PSD (a resonance at f0 Hz on a flat floor, m s-2) and its
- * peak there, at speed v m/s. */
+/* A record's PSD of rows frequencies 5 Hz apart (a resonance at f0 Hz on
+ * a flat floor, m s-2) and its peak there, at speed v m/s. */
 static void
-record(rail_figure *f, const char *name, double f0, double v)
+record(rail_figure *f, const char *name, double f0, double v, int rows)
 {
 	rail_block *b = rail_block_new("psd", name);
 	rail_block *p = rail_block_new("peaks", name);
@@ -77,7 +78,7 @@ record(rail_figure *f, const char *name, double f0, double v)
 	rail_block_add_column(b, "freq_hz", "Hz");
 	rail_block_add_column(b, "psd", "m2 s-4 Hz-1");
 	rail_block_set(b, "speed_mps", sp);
-	for (k = 0; k <= 200; k++) {
+	for (k = 0; k < rows; k++) {
 		row[0] = 5.0 * k;
 		row[1] = 1e-3 * (1 + 40 / (1 + pow((row[0] - f0) / 10, 2)));
 		rail_block_append_row(b, row);
@@ -105,7 +106,7 @@ mode(rail_plot_opts *o, int k)
 		o->ycols = ycol;
 		o->nycols = 1;
 	}
-	o->waterfall = k == 2;
+	o->waterfall = k == 2 || k == 4;
 	o->grid = k == 3;
 }
 
@@ -120,8 +121,10 @@ picture(int k, long at)
 	char *svg = NULL;
 	size_t n;
 
-	record(f, "run01/ch1", 320, 20);
-	record(f, "run02/ch1", 480, 30);
+	/* Mode 4: a waterfall of more cells than SVG rectangles, drawn as
+	 * a PNG inside the SVG (fig_image.c). */
+	record(f, "run01/ch1", 320, 20, k == 4 ? 12001 : 201);
+	record(f, "run02/ch1", 480, 30, k == 4 ? 12001 : 201);
 	mode(&o, k);
 	kind = k;
 	rail_error_clear();
@@ -145,12 +148,12 @@ int
 main(void)
 {
 	static const char *const name[] = { "PSD", "scatter", "waterfall",
-	    "grid" };
+	    "grid", "waterfall (a PNG)" };
 	long at, n, crash, bad, drawn;
 	int k, st, r;
 	pid_t pid;
 
-	for (k = 0; k < 4; k++) {
+	for (k = 0; k < 5; k++) {
 		r = picture(k, 0);
 		n = count;
 		CHECK(r == 1 && n > 10, "the %s picture is drawn when no "
