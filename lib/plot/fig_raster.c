@@ -8,7 +8,10 @@
  *
  * fig_write_file puts a model into a file by its extension, through a
  * temporary file beside it renamed into place (atomicfile.c): a failure
- * never leaves a partial picture.
+ * never leaves a partial picture in a regular file, nor the temporary
+ * file.  A device or FIFO (-o /dev/stdout into a pipe) is written into
+ * once the picture is whole, and a write that fails there may have left a
+ * part of it in the pipe or device.
  */
 #include "figure.h"
 #include "atomicfile.h"
@@ -130,8 +133,11 @@ fig_write_file(const fig_model *m, const char *path)
 	if ((fmt = fig_format_of(path)) < 0 ||
 	    rail_file_tmp_beside(path, tmp, sizeof tmp) < 0)
 		return -1;
-	if ((f = fopen(tmp, "wb")) == NULL)
-		return rail_fail("%s", strerror(errno));
+	if ((f = fopen(tmp, "wb")) == NULL) {
+		rc = rail_fail("%s", strerror(errno));
+		unlink(tmp);	/* made by rail_file_tmp_beside */
+		return rc;
+	}
 	if (fmt == FIG_SVG)
 		rc = fig_svg_write(m, f);
 	else if ((svg = fig_svg_string(m, &len)) == NULL)

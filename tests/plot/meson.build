@@ -58,3 +58,10 @@ test('test_plot_oom', executable('test_plot_oom', 'test_plot_oom.c',
 test('plot_ranges', python, args : files('plot_ranges.py'),
   depends : tools['railplot'], env : test_env, protocol : 'tap',
   suite : ['cli', 'plot'])
+# A picture's temporary file removed when it cannot be opened (fopen
+# wrapped at link time).
+test('test_plot_tmpfile', executable('test_plot_tmpfile',
+    'test_plot_tmpfile.c', dependencies : librail_dep,
+    include_directories : include_directories('..'),
+    link_args : ['-Wl,--wrap=fopen', '-Wl,--wrap=fopen64']),
+  protocol : 'tap', suite : ['unit', 'plot'])
