@@ -142,6 +142,11 @@ rail_plot_waterfall_panel(struct pctx *c)
 		goto out;
 	for (i = 0; i < n; i++)
 		wrow_values(&w[i], f0 + j0, nx, z + i * nx, all, &nall);
+	/* No finite dB (a PSD of zeros): no colour scale, no picture. */
+	if (nall == 0) {
+		rail_fail("no finite PSD in the x range");
+		goto out;
+	}
 	qsort(all, nall, sizeof *all, rail_dbl_cmp);
 	lo = rail_quantile(all, nall, 0.02);
 	hi = rail_quantile(all, nall, 0.995);

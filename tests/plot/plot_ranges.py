@@ -4,7 +4,7 @@ place of every position) is a usage error naming the option, with no
 picture written; --log --xrange 1e-300:1e300 (600 decades; log10(hi/lo)
 overflowed and ceil(inf) was cast to int) draws an axis whose labelled
 decades reach both ends, every position a number; data as wide fails
-with a message.  The input is a rail
+with a message.  A waterfall with no finite dB in it is an error.  The input is a rail
 stream written here."""
 
 import os
@@ -68,4 +68,22 @@ tap.ok(r.returncode == 1 and "wider than a number can hold" in err
        and not os.path.exists(out),
        "-x a -y b of data from -1e308 to 1e308: exit 1 with a message, "
        "no picture", "exit %d: %s" % (r.returncode, err))
+
+# A waterfall of PSDs that are zero everywhere has no finite dB, so no
+# colour scale: an error as for fewer than two frequencies (it was a blank
+# picture, exit 0, "colour scale: nan-nan dB").
+zero = os.path.join(tmp, "zero.txt")
+with open(zero, "w") as fh:
+    for i in range(3):
+        fh.write(block_text("psd", "r%d/ch1" % i, ["freq_hz", "psd"],
+                            ["Hz", "m2 s-4 Hz-1"], np.c_[f, np.zeros_like(f)],
+                            [("speed_mps", str(10 + i))]))
+for ext in ("svg", "png"):
+    out = os.path.join(tmp, "zero." + ext)
+    r = run(["railplot", "--waterfall", "-o", out, zero])
+    err = r.stderr.decode()
+    tap.ok(r.returncode == 1 and err.startswith("railplot: ") and
+           "no finite PSD in the x range" in err and not os.path.exists(out),
+           "--waterfall of PSDs of zeros (%s): exit 1, 'no finite PSD in the "
+           "x range', no picture" % ext, "exit %d: %s" % (r.returncode, err))
 tap.done()
