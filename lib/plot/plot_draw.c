@@ -149,14 +149,6 @@ rail_plot_record_title(const struct rec *r, char *buf, size_t size)
 	return head;
 }
 
-/* The length of s along the text, in character heights: the figure's
- * glyph rule (fig_text_width, in em) at an em of 1.3 character heights. */
-double
-rail_plot_text_w(const char *s)
-{
-	return 1.3 * fig_text_width(s, 1);
-}
-
 /* Set the box of the panel, with room on its right for its legend and
  * extra px. */
 void

@@ -17,5 +17,9 @@
  * fig_free frees it.
  */
 fig_model *rail_plot_model(rail_figure *fig, const rail_plot_opts *o);
+/* The unit of a PSD block's psd column, "" when it has none: one axis
+ * shows one unit (plot_psd.c; the report's campaign pictures choose
+ * theirs by it). */
+const char *rail_plot_psd_unit(const rail_block *psd);
 
 #endif

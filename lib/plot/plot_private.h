@@ -120,7 +120,6 @@ void rail_plot_set_box(struct pctx *c, double extra, double *wpx,
     double *hpx);
 void rail_plot_fit_title_keep(char *t, double wpx, double font,
     size_t head);
-double rail_plot_text_w(const char *s);
 int rail_plot_meta_num(const rail_block *b, const char *key, double *v);
 /* A curve of the panel with x, y in the axes' world (log10 on a log
  * axis, as wx gives), NAN for a gap. */

@@ -4,6 +4,7 @@
  * the confidence band, the band of interest, the peaks, and the predicted
  * lines with their labels (placed by plot_labels.c); its x and y ranges.
  */
+#include "plot_model.h"
 #include "plot_private.h"
 #include "plot_labels.h"
 #include "plot_median.h"
@@ -526,15 +527,23 @@ draw_peaks(struct pctx *c, const struct range *g, int logx)
 	return 0;
 }
 
-/* The unit of a record's psd column, "" when it has none. */
-static const char *
-psd_unit(const struct rec *r)
+/* The unit of a PSD block's psd column, "" when it has none
+ * (plot_model.h). */
+const char *
+rail_plot_psd_unit(const rail_block *psd)
 {
-	long j = rail_block_find_column(r->psd, "psd");
-	const char *u = j >= 0 ? rail_block_column_unit(r->psd, (size_t)j) :
+	long j = rail_block_find_column(psd, "psd");
+	const char *u = j >= 0 ? rail_block_column_unit(psd, (size_t)j) :
 	    NULL;
 
 	return u != NULL ? u : "";
+}
+
+/* Of a record's PSD. */
+static const char *
+psd_unit(const struct rec *r)
+{
+	return rail_plot_psd_unit(r->psd);
 }
 
 #define UNITS_NAMED 3	/* records named per unit, then a count */

@@ -451,14 +451,6 @@ fail:
 }
 
 int
-rail_report_same_track(const rail_prediction *p, int kind, double spacing_m,
-    double freq_hz)
-{
-	return rail_same_track(p->kind, p->spacing_m, p->freq_hz, kind,
-	    spacing_m, freq_hz);
-}
-
-int
 rail_report_prepare(rail_report *r)
 {
 	rail_campaign *c = NULL;

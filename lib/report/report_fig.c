@@ -103,16 +103,6 @@ rail_report_fig_record(const rail_report *r, const struct rrec *q,
 	    add_copy(fig, r->summary) < 0, out);
 }
 
-const char *
-rail_report_psd_unit(const struct rrec *q)
-{
-	long j = rail_block_find_column(q->psd, "psd");
-	const char *u = j >= 0 ? rail_block_column_unit(q->psd, (size_t)j) :
-	    NULL;
-
-	return u != NULL ? u : "";
-}
-
 /* A record the campaign's pictures draw (of the unit r->psd_unit, once
  * rail_report_campaign_unit has chosen it). */
 static int
@@ -121,7 +111,7 @@ in_campaign(const rail_report *r, const struct rrec *q)
 	return q->psd != NULL && q->matches != NULL &&
 	    rail_report_col(q->psd, "freq_hz") != NULL &&
 	    rail_report_col(q->psd, "psd") != NULL &&
-	    (r->psd_unit == NULL || strcmp(rail_report_psd_unit(q),
+	    (r->psd_unit == NULL || strcmp(rail_plot_psd_unit(q->psd),
 	    r->psd_unit) == 0);
 }
 
@@ -140,7 +130,7 @@ left_out_note(rail_report *r, char *note, size_t size, size_t len)
 		    rail_report_col(q->psd, "freq_hz") == NULL ||
 		    rail_report_col(q->psd, "psd") == NULL)
 			continue;
-		u = rail_report_psd_unit(q);
+		u = rail_plot_psd_unit(q->psd);
 		if (nleft++ >= LEFT_NAMED || len >= size)
 			continue;
 		len += (size_t)snprintf(note + len, size - len, "%s ",
@@ -178,8 +168,8 @@ rail_report_campaign_unit(rail_report *r)
 			continue;
 		for (k = i, cnt = 0; k < r->n; k++)
 			cnt += in_campaign(r, &r->r[k]) && strcmp(
-			    rail_report_psd_unit(&r->r[k]),
-			    rail_report_psd_unit(&r->r[i])) == 0;
+			    rail_plot_psd_unit(r->r[k].psd),
+			    rail_plot_psd_unit(r->r[i].psd)) == 0;
 		if (cnt > nbest) {
 			nbest = cnt;
 			best = i;
@@ -187,7 +177,7 @@ rail_report_campaign_unit(rail_report *r)
 	}
 	if (nbest == 0)
 		return 0;
-	r->psd_unit = rail_report_psd_unit(&r->r[best]);
+	r->psd_unit = rail_plot_psd_unit(r->r[best].psd);
 	len = (size_t)snprintf(note, sizeof note, "the campaign's pictures "
 	    "show the %zu records whose PSD is in %s; left out, in another "
 	    "unit:", nbest, *r->psd_unit ? r->psd_unit : "no unit");

@@ -49,11 +49,6 @@ double rail_report_meta(const rail_block *b, const char *key);
 int rail_report_predictions(const struct rrec *rec, rail_prediction **out,
     int **seen, size_t *n);
 
-/* Is p (a record's prediction) on the track of a summary row of this kind,
- * spacing and mean predicted frequency (rail_same_track, track.h)? */
-int rail_report_same_track(const rail_prediction *p, int kind, double spacing_m,
-    double freq_hz);
-
 /* The explanation of peak i of a matches block, by its pred_kind: "n=3
  * interference of the 2.50 m wheelbase, ...", "pinned-pinned resonance,
  * d = 0.60 m, predicted 1070.1 Hz" or "unexplained". */
@@ -173,7 +168,5 @@ int rail_report_fig_waterfall(const rail_report *r, fig_model **out);
  * that of the first in the report's order); r->psd_note names the records
  * left out.  -1 (out of memory) with a message. */
 int rail_report_campaign_unit(rail_report *r);
-/* The unit of a record's PSD, "" when it has none. */
-const char *rail_report_psd_unit(const struct rrec *q);
 
 #endif

@@ -9,6 +9,8 @@ test('lib_install', python, args : files('install.py'),
   depends : [rail_lib.get_shared_lib(), rail_lib.get_static_lib()],
   env : lib_env, protocol : 'tap', suite : ['cli', 'lib'], timeout : 300,
   is_parallel : false)
+test('lib_unused', python, args : files('unused.py'),
+  env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
 test('source_rules', python, args : files('source_rules.py'),
   env : test_env, protocol : 'tap', suite : ['cli', 'lib'])
 test('lib_exports', python, args : [files('exports.py'),
