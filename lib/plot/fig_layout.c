@@ -86,16 +86,17 @@ linear_ticks(fig_axis *a, int target)
 static void
 log_ticks(fig_axis *a, int target)
 {
-	double l0 = floor(log10(a->lo)), l1 = ceil(log10(a->hi)), e, t;
+	double l0 = floor(log10(a->lo)), l1 = ceil(log10(a->hi)), e, t, step;
 	/* Not log10(hi / lo): 1e300 / 1e-300 overflows. */
 	double span = log10(a->hi) - log10(a->lo);
 	int few = span < 3, j, every, minor = span <= 6;
 
-	/* More decades than labels: a label every few decades, and only
-	 * those decades ticked (the ticks then reach the axis' end). */
+	/* More decades than labels: a label every few decades; more than
+	 * ticks can hold: only those decades ticked (so that the ticks
+	 * reach the axis' end). */
 	every = target > 0 && span > target ? (int)ceil(span / target) : 1;
-	for (e = l0; e <= l1 && a->nticks < FIG_MAX_TICKS;
-	    e += minor ? 1 : every)
+	step = l1 - l0 + 1 > FIG_MAX_TICKS ? every : 1;
+	for (e = l0; e <= l1 && a->nticks < FIG_MAX_TICKS; e += step)
 		for (j = 1; j <= 9 && a->nticks < FIG_MAX_TICKS; j++) {
 			t = j * pow(10, e);
 			if (t < a->lo * (1 - 1e-9) || t > a->hi * (1 + 1e-9) ||
