@@ -109,8 +109,10 @@ swatch(FILE *f, const fig_legend_entry *e, double x, double y, double fs)
 		fputs("<path style=\"stroke:none;fill:", f);
 		fig_svg_colour(f, e->colour);
 		fputs("\" d=\"", f);
-		fig_svg_mark(f, e->shape == FIG_TRI_DOWN ? FIG_TRIANGLE :
-		    e->shape, x + 0.9 * fs, y, 0.75 * fs);
+		/* The marker as the panel draws it; a peak's, which stands
+		 * above its point (fig_svg_mark), centred on the line. */
+		fig_svg_mark(f, e->shape, x + 0.9 * fs, e->shape ==
+		    FIG_TRI_DOWN ? y + 2 + 0.3 * fs : y, 0.75 * fs);
 		fputs("\"/>\n", f);
 		break;
 	default:

@@ -65,3 +65,6 @@ test('test_plot_tmpfile', executable('test_plot_tmpfile',
     include_directories : include_directories('..'),
     link_args : ['-Wl,--wrap=fopen', '-Wl,--wrap=fopen64']),
   protocol : 'tap', suite : ['unit', 'plot'])
+test('plot_legend_marks', python, args : files('plot_legend_marks.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'])
