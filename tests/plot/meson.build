@@ -48,3 +48,23 @@ test('test_plot_model', executable('test_plot_model', 'test_plot_model.c',
   env : ['LSAN_OPTIONS=print_suppressions=0:suppressions='
     + meson.current_source_dir() / 'lsan.supp'],
   protocol : 'tap', suite : ['unit', 'plot'])
+# The pictures when each allocation fails in turn (the reviewer's finding:
+# a legend entry without its text); the allocator wrapped at link time.
+test('test_plot_oom', executable('test_plot_oom', 'test_plot_oom.c',
+    dependencies : librail_dep, include_directories : include_directories('..'),
+    link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc',
+      '-Wl,--wrap=realloc', '-Wl,--wrap=strdup']),
+  protocol : 'tap', suite : ['unit', 'plot'], timeout : 120)
+test('plot_ranges', python, args : files('plot_ranges.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'])
+# A picture's temporary file removed when it cannot be opened (fopen
+# wrapped at link time).
+test('test_plot_tmpfile', executable('test_plot_tmpfile',
+    'test_plot_tmpfile.c', dependencies : librail_dep,
+    include_directories : include_directories('..'),
+    link_args : ['-Wl,--wrap=fopen', '-Wl,--wrap=fopen64']),
+  protocol : 'tap', suite : ['unit', 'plot'])
+test('plot_legend_marks', python, args : files('plot_legend_marks.py'),
+  depends : tools['railplot'], env : test_env, protocol : 'tap',
+  suite : ['cli', 'plot'])
