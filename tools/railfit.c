@@ -252,6 +252,33 @@ input_name(int argc, char **argv)
 }
 
 /*
+ * A parameter the peaks do not pin down (status weak or undetermined: an
+ * interval of more than a factor of 2 either way, or 0 to inf) said on
+ * stderr too, so that a value in the block is not quoted as an estimate
+ * by one who reads only the exit status and the number.
+ */
+static void
+warn_weak(const rail_block *b, const char *input)
+{
+	size_t i, n = rail_block_nmeta(b), len;
+	const char *k, *v;
+
+	for (i = 0; i < n; i++) {
+		k = rail_block_meta_key(b, i);
+		v = rail_block_meta_value(b, i);
+		len = strlen(k);
+		if (strncmp(k, "fit_", 4) != 0 || len < 12 ||
+		    strcmp(k + len - 7, "_status") != 0)
+			continue;
+		if (strcmp(v, "weak") == 0 || strcmp(v, "undetermined") == 0)
+			cli_warn(input, "%.*s is %s: these peaks do not pin it "
+			    "down (its interval, fit_%.*s_lo to _hi, spans more "
+			    "than a factor of 2); not an estimate to quote",
+			    (int)(len - 11), k + 4, v, (int)(len - 11), k + 4);
+	}
+}
+
+/*
  * The fit b of input: what it is worth said (not converged, does not
  * fit, ambiguous), described, stored with -o, written.  1 when it is not
  * an estimate or could not be described or stored.
@@ -281,6 +308,7 @@ write_fit(rail_block *b, const char *input, const rail_fit_opts *fo)
 		 * error of the data. */
 		cli_warn(input, "ambiguous: another fit (alt_*) is comparably "
 		    "good; the peaks cannot tell them apart");
+	warn_weak(b, input);
 	if (describe(b, opt.m.train, opt.m.spacing, opt.m.nspacing,
 	    opt.m.max_spacing, fo->min_eta, &fo->tol) < 0) {
 		cli_warn(NULL, "%s", rail_error());

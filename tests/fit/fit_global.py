@@ -161,6 +161,22 @@ t.ok(ok, "one line of peaks (656 Hz), fitted for s: ambiguous, exit 0, the "
      "other s (alt_s %s) outside the interval and with its own root on the "
      "line" % (b.meta.get("alt_s") if b else "?"), res.stderr.decode())
 
+# --- 3c. Two parameters from two lines: fixed exactly, bounded by nothing ---
+two = ""
+for i, V in enumerate(speeds[:4]):
+    f = np.r_[maxima(V, ["s=70e6"], band="640:680"),
+              maxima(V, ["s=70e6"], band="940:990")]
+    two += peaks_block("w%d/ch1" % i, V, f + rng.normal(0, 0.3, f.size), 0.3)
+res, b = fit(two, "s,kc")
+err = res.stderr.decode()
+weak = [n for n in ("s", "kc")
+        if b is not None and b.meta.get("fit_%s_status" % n) in
+        ("weak", "undetermined")]
+t.ok(b is not None and weak and
+     all(("%s is %s" % (n, b.meta["fit_%s_status" % n])) in err for n in weak),
+     "two lines of peaks fitted for s,kc: each weak parameter (%s) said on "
+     "stderr, not only in the block" % ",".join(weak), err)
+
 # --- 4. The sensitivity to a held parameter --------------------------------------
 base = numpy_campaign(rng, ["s=60e6"], speeds, 0.3)
 res0, b0 = fit(base, "s")
