@@ -339,21 +339,6 @@ job_records(struct job *j)
 	return 0;
 }
 
-/* A grid's one y range, so that levels compare at a glance: that of all
- * records, with room above for the labels. */
-static void
-grid_range(const struct job *j, rail_plot_opts *og)
-{
-	struct range gr;
-	double top;
-
-	if (isfinite(j->o->ylo))
-		return;
-	rail_plot_psd_range(j->recs, j->n, j->o, &gr, &top);
-	og->ylo = gr.ylo;
-	og->yhi = 5 * ceil((top + 0.25 * (top - gr.ylo)) / 5);
-}
-
 /* The panels of kind k into model m. */
 static int
 draw_panels(const struct panel_kind *k, struct job *j, fig_model *m,
@@ -363,8 +348,8 @@ draw_panels(const struct panel_kind *k, struct job *j, fig_model *m,
 	size_t i, cells = k->percell ? j->n : 1;
 	int rc = 0;
 
-	if (k->percell)
-		grid_range(j, &og);
+	/* A grid's panels each by the rule of a record drawn alone: each its
+	 * own axis in its record's unit, its top the data's (railplot(1)). */
 	for (i = 0; i < cells && rc == 0; i++) {
 		struct pctx c;
 

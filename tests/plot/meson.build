@@ -17,6 +17,9 @@ test('plot_units', python, args : files('plot_units.py'),
     tools['railwelch'], tools['railpeaks'], tools['railmatch'],
     tools['railsynth']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
+test('plot_grid_range', python, args : files('plot_grid_range.py'),
+  depends : [tools['railplot']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])

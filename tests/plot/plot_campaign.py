@@ -257,13 +257,17 @@ for key in ("nokey", "source"):
              "--order", key, tie], expect=0)
     t.ok(("--order %s: no record has a number" % key).encode() in p.stderr,
          "--order %s: a warning that it orders nothing" % key, p.stderr)
-# A grid of the three records 20 dB apart: one y range for every panel,
-# holding the loudest.
+# A grid of the three records 20 dB apart: each panel its own y range
+# (railplot(1)), its top the data's: above each record's highest (plus the
+# 1 dB and 8 % for the markers, up to a whole 5 dB), not the loudest's.
 p, desc, svg = plot("grid-lv.svg", ["--grid", lvf])
-yr = re.findall(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)
-top = max(10 * np.log10(max(r[ci] for r in blk.rows)) + 40, 0)
-t.ok(len(yr) == 3 and len(set(yr)) == 1 and float(yr[0][1]) >= top,
-     "--grid: the panels share one y range, up to the loudest record", yr)
+yr = [(float(a), float(b)) for a, b in
+      re.findall(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)]
+top0 = 10 * np.log10(max(r[ci] for r in blk.rows))
+tops = [top0 + 20 * i for i in range(3)]
+t.ok(len(yr) == 3 and all(top + 1 <= hi <= top + 1 + 0.08 * (top + 1 - lo) + 5
+                          for (lo, hi), top in zip(yr, tops)),
+     "--grid: each panel's y range up to its own record's top", (yr, tops))
 # PNG at the default size too.
 p, _, _ = plot("wf.png", ["--waterfall", store])
 png = open(os.path.join(d, "wf.png"), "rb").read()
