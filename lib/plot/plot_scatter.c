@@ -544,6 +544,14 @@ rail_plot_scatter_panel(struct pctx *c)
 	fig_axis_set(c->m, &c->p->x, xl, g.xlo, g.xhi, 0);
 	fig_axis_set(c->m, &c->p->y, yl, g.ylo, g.yhi, 0);
 	scatter_points(c, &g, 0, &np);
+	/* Lines and labels alone are not a picture (railplot(1)). */
+	if (np.n[0] + np.n[1] + np.n[2] == 0) {
+		rail_fail("nothing to draw: no value of %s within the %s "
+		    "%g to %g and the %s %g to %g", y, isfinite(o->xlo) ?
+		    "--xrange" : "x range", g.xlo, g.xhi, isfinite(o->ylo) ?
+		    "--yrange" : "y range", g.ylo, g.yhi);
+		goto out;
+	}
 	scatter_legend(c, ln, nln, &np);
 	c->p->title = "";
 	rail_plot_set_box(c, 0, &wpx, &hpx);

@@ -20,6 +20,9 @@ test('plot_units', python, args : files('plot_units.py'),
 test('plot_grid_range', python, args : files('plot_grid_range.py'),
   depends : [tools['railplot']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
+test('plot_empty_range', python, args : files('plot_empty_range.py'),
+  depends : [tools['railplot']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])
