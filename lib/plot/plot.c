@@ -408,6 +408,9 @@ rail_plot_model(rail_figure *fig, const rail_plot_opts *o)
 		snprintf(t, sizeof t, "%zu records", j.n);
 		m->title = fig_strdup(m, t);
 	}
+	/* The <title> holds --title whole (the drawn one may be shortened). */
+	if (o->title != NULL)
+		m->title = fig_strdup(m, o->title);
 	rail_plot_desc_add(&d, "peaks: %d", npeaks);
 	if (d.failed || m->failed) {
 		rail_fail("out of memory");

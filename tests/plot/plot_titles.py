@@ -74,6 +74,24 @@ drawn = re.search(r"title: (.*?); ", s).group(1)
 t.ok(tt == drawn == "6 records by speed, PSD in dB", "the waterfall's "
      "<title> is the title drawn (%r, %r)" % (tt, drawn))
 
+# A --title too long for a 400 px picture: drawn shortened in its middle,
+# whole in <title> (what a viewer's tab and a search show).
+open(src.replace("six", "one"), "w").write(psd(1, 60))
+LONG = ("Line 4 down, km 12.300 to 14.850, night possession 2026-03-14, "
+        "grinding train before and after")
+for args in ([], [src.replace("six", "one")]):
+    out = os.path.join(d, "long.svg")
+    run(["railplot", "-o", out, "--width", "400", "--height", "300",
+         "--title", LONG] + (args or [src]), expect=0)
+    s = open(out, encoding="utf-8").read()
+    tt = re.search(r"<title>(.*?)</title>", s).group(1)
+    drawn = [x["text"] for x in railtest.svg_texts(s) if "..." in x["text"]]
+    t.ok(tt == LONG and len(drawn) >= 1 and drawn[0].startswith("Line 4")
+         and drawn[0].endswith("after"),
+         "--title, %s: <title> whole, drawn shortened" %
+         ("one record" if args else "a median of six"),
+         (tt, drawn))
+
 
 # --- A legend of wide characters ---------------------------------------------
 CJK = "鉄道振動測定"
