@@ -315,6 +315,74 @@ fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra)
 	p->boxed = 1;
 }
 
+/* Whether two neighbouring labels of a, on an axis len px long, come
+ * closer than a gap of half an em: side by side (across, x) by their
+ * estimated widths, one above the other (y, the colour bar) by their
+ * height. */
+static int
+ticks_crowded(const fig_axis *a, double len, double font, int across)
+{
+	double u0 = axis_u(a, a->lo), u1 = axis_u(a, a->hi), prev = NAN;
+	double pw = 0, at, w;
+	size_t i;
+
+	for (i = 0; i < a->nticks; i++) {
+		if (a->tick_label[i][0] == '\0')
+			continue;
+		at = (axis_u(a, a->tick[i]) - u0) / (u1 - u0) * len;
+		w = across ? fig_text_width(a->tick_label[i], font) : 1.05 *
+		    font;
+		if (isfinite(prev) && fabs(at - prev) < (pw + w) / 2 +
+		    0.5 * font)
+			return 1;
+		prev = at;
+		pw = w;
+	}
+	return 0;
+}
+
+/* The labels of log axis a thinned to level: 1, none at 2 x 10^k; 2, none
+ * at 5 x 10^k either; 3 and more, one every level - 2 decades. */
+static void
+log_thin(fig_axis *a, int level)
+{
+	double l0 = floor(log10(a->lo)), e;
+	size_t i;
+	long j;
+
+	for (i = 0; i < a->nticks; i++) {
+		e = floor(log10(a->tick[i]) + 1e-9);
+		j = lround(a->tick[i] / pow(10, e));
+		if ((j == 2 && level >= 1) || (j == 5 && level >= 2) ||
+		    (j == 1 && level >= 3 && fmod(e - l0, level - 2) != 0))
+			a->tick_label[i][0] = '\0';
+		else if (j == 1 && level >= 3)
+			snprintf(a->tick_label[i], sizeof a->tick_label[i],
+			    "%.6g", a->tick[i]);
+	}
+}
+
+/* The ticks of a, about target of them, fewer while their labels would
+ * touch (ticks_crowded): a larger linear step; on a log axis the labels at
+ * 2, then at 5 x 10^k left out, then a label every 2, 3, ... decades. */
+static void
+axis_fit(fig_axis *a, int target, double len, double font, int across)
+{
+	int level = 0;
+
+	fig_axis_ticks(a, target);
+	if (a->fixed || a->nticks == 0)
+		return;
+	if (a->log) {
+		while (level < 3 + FIG_MAX_TICKS && ticks_crowded(a, len, font,
+		    across))
+			log_thin(a, ++level);
+		return;
+	}
+	while (target > 1 && ticks_crowded(a, len, font, across))
+		fig_axis_ticks(a, --target);
+}
+
 int
 fig_layout(fig_model *m)
 {
@@ -332,8 +400,10 @@ fig_layout(fig_model *m)
 		if (!p->boxed)
 			fig_panel_box(m, i, p, fig_legend_width(m, p) +
 			    p->right_extra);
-		fig_axis_ticks(&p->x, nx);
-		fig_axis_ticks(&p->y, ny);
+		axis_fit(&p->x, nx, p->w, pfont(m, p), 1);
+		axis_fit(&p->y, ny, p->h, pfont(m, p), 0);
+		if (p->image != NULL)
+			axis_fit(&p->image->bar, ny, p->h, pfont(m, p), 0);
 		fig_legend_build(p, LEG_SCALE * pfont(m, p));
 		fig_place_labels(p, LEG_SCALE * pfont(m, p));
 	}

@@ -325,7 +325,11 @@ void fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra);
  * curve, a marker, another label or the legend, and inside the box. */
 void fig_place_labels(fig_panel *p, double font);
 /* Boxes, ticks, legend and labels of every panel; -1 when the model
- * failed (out of memory). */
+ * failed (out of memory).  An axis's ticks (and the colour bar's) get
+ * fewer while neighbouring labels, by fig_text_width across and their
+ * height up the axis, would come closer than half an em: a larger linear
+ * step; on a log axis no labels at 2, then at 5 x 10^k, then one every
+ * few decades. */
 int fig_layout(fig_model *m);
 /* The width a title centred on p's box may take without leaving p's cell
  * (a margin of 4 px each side); at 1.15 times the panel's font. */
