@@ -71,8 +71,14 @@ xy_curve(struct xy *s, size_t i, const double *x, const double *y,
 {
 	const rail_plot_opts *o = s->o;
 	size_t k, q = 0, nd = 0, ns = 0;
-	int anypx = 0;
+	int anypx = 0, colour;
+	enum fig_dash dash;
 
+	/* The style by the curve's place among all, drawn or not, so that a
+	 * curve keeps it on a log axis that leaves another out; past the
+	 * palette, dashed, then dotted. */
+	colour = COL_CURVE0 + (int)(s->nfound % NCURVE);
+	dash = (enum fig_dash)(s->nfound / NCURVE % 3);
 	s->nfound++;
 	free(s->xs);
 	free(s->ys);
@@ -120,12 +126,11 @@ xy_curve(struct xy *s, size_t i, const double *x, const double *y,
 		return 0;
 	}
 	if (s->pass == 0 && fig_add_legend(s->c->m, s->c->p, 'l',
-	    rail_plot_rgb(COL_CURVE0 + (int)(s->ncurve % NCURVE)), FIG_SOLID,
-	    FIG_CIRCLE, leg) < 0)
+	    rail_plot_rgb(colour), dash, FIG_CIRCLE, leg) < 0)
 		return -1;
 	if (s->pass == 1) {
 		if (rail_plot_curve(s->c, s->xs, s->ys, q, o->logx, o->logy,
-		    COL_CURVE0 + (int)(s->ncurve % NCURVE), FIG_SOLID, 1) < 0)
+		    colour, dash, 1) < 0)
 			return -1;
 		rail_plot_desc_add(s->d, "curve: %s", leg);
 		if (ns < nd)
