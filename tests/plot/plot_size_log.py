@@ -153,7 +153,9 @@ leg = re.search(r"legend: ([^;]*);", d)
 tap.ok(leg is not None and leg.group(1).split(", ") == ["re xi_m=0", "re xi_m=2.5", "im xi_m=2.5"],
        "legend: the three drawn curves, not im xi_m=0", d)
 # Each legend entry has the colour of its curve; the curves take the
-# colours in order, so the fourth colour (148 103 189) is used by nothing.
+# colours by their place among all curves (re 0, re 2.5, im 0, im 2.5), so
+# that each looks as on a linear axis: the third colour (44 160 44), that
+# of the left-out im xi_m=0, is used by nothing.
 svg = open(p("rec.svg")).read() if r.returncode == 0 else ""
 
 
@@ -163,8 +165,8 @@ def pct(rgb):
 
 colours = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (148, 103, 189)]
 used = [svg.count("stroke:" + pct(c)) for c in colours]
-tap.ok(all(u > 0 for u in used[:3]) and used[3] == 0,
-       "three curve colours drawn, no fourth (nothing drawn for the left-out curve)", used)
+tap.ok(used[0] > 0 and used[1] > 0 and used[3] > 0 and used[2] == 0,
+       "curve colours 1, 2 and 4 drawn, not the left-out curve's third", used)
 
 
 def runs(y):
