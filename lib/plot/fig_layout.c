@@ -158,44 +158,105 @@ pfont(const fig_model *m, const fig_panel *p)
 }
 
 #define LEG_SCALE 0.85	/* the legend's text, of the panel's font */
-#define LEG_MAXC 40	/* code points of a legend text at most */
 
-/* The widest legend text at font px, the texts shortened to maxc code
- * points (start and end kept). */
+/* The widest legend text at font px, each text shortened in its middle
+ * with "..." to at most w px. */
 static double
-legend_texts(fig_panel *p, size_t maxc, double font)
+legend_texts(fig_panel *p, double w, double font)
 {
 	size_t i, n = p->nentry > FIG_LEGEND_MAX ? FIG_LEGEND_MAX : p->nentry;
-	double w = 0;
+	double widest = 0;
 
 	for (i = 0; i < n; i++) {
-		rail_utf8_abbrev(p->legend_text[i], sizeof p->legend_text[i],
-		    p->entry[i].text, maxc, "~");
-		w = fmax(w, fig_text_width(p->legend_text[i], font));
+		snprintf(p->legend_text[i], sizeof p->legend_text[i], "%s",
+		    p->entry[i].text);
+		fig_fit_text(p->legend_text[i], sizeof p->legend_text[i], w,
+		    font);
+		widest = fmax(widest, fig_text_width(p->legend_text[i], font));
 	}
-	return w;
+	return widest;
+}
+
+/* The legend under the box at font px: as many columns of entries as the
+ * cell's width holds, their texts whole unless one alone is wider than
+ * the cell; its height in p->legend_h. */
+static void
+legend_under(const fig_model *m, fig_panel *p, double font)
+{
+	double cw = (double)m->width / (double)m->nx - 8, colw, w;
+	size_t n = p->nentry > FIG_LEGEND_MAX ? FIG_LEGEND_MAX : p->nentry;
+	size_t rows;
+	char more[32];
+
+	w = legend_texts(p, cw - 3.2 * font, font);
+	snprintf(more, sizeof more, "+%zu more", p->nentry);
+	if (p->nentry > FIG_LEGEND_MAX)
+		w = fmax(w, fig_text_width(more, font));
+	colw = w + 4.2 * font;
+	p->legend_cols = (size_t)fmax(1, floor((cw + font) / colw));
+	if (p->legend_cols > n)
+		p->legend_cols = n;
+	rows = (n + p->legend_cols - 1) / p->legend_cols;
+	p->legend_h = (double)rows * 1.5 * font + 0.5 * font;
+	p->legend_font = font;
+}
+
+/* Whether a legend text was shortened (legend_texts). */
+static int
+legend_cut(const fig_panel *p)
+{
+	size_t i, n = p->nentry > FIG_LEGEND_MAX ? FIG_LEGEND_MAX : p->nentry;
+
+	for (i = 0; i < n; i++)
+		if (strcmp(p->legend_text[i], p->entry[i].text) != 0)
+			return 1;
+	return 0;
 }
 
 double
 fig_legend_width(const fig_model *m, fig_panel *p)
 {
-	double font = LEG_SCALE * pfont(m, p), cap, w;
-	size_t maxc = LEG_MAXC;
+	static const double scale[] = { LEG_SCALE, 0.72, 0.62 };
+	double font = LEG_SCALE * pfont(m, p), cap, w = 0;
+	int k;
 
+	p->legend_under = 0;
+	p->legend_cols = 1;
+	p->legend_h = p->legend_font = 0;
 	if (p->legend_off || p->nentry == 0)
 		return 0;
-	cap = 0.4 * (double)m->width / (double)m->nx - 1.5 * font -
-	    p->right_extra;
-	w = legend_texts(p, maxc, font);
-	while (w + 4.4 * font > cap && maxc > 8)
-		w = legend_texts(p, --maxc, font);
-	if (p->nentry > 1) {
-		/* A "+N more" the box's height may call for. */
-		char more[32];
+	if ((double)m->width / (double)m->nx < FIG_LEGEND_UNDER &&
+	    (double)m->height / (double)m->ny >= FIG_LEGEND_UNDER_H) {
+		double ch = (double)m->height / (double)m->ny;
 
-		snprintf(more, sizeof more, "+%zu more", p->nentry);
-		w = fmax(w, fig_text_width(more, font));
+		p->legend_under = 1;
+		/* Smaller, down to 0.62 em, while it takes more than 30 % of
+		 * the cell's height. */
+		legend_under(m, p, font);
+		if (p->legend_h > 0.3 * ch)
+			legend_under(m, p, 0.72 * pfont(m, p));
+		if (p->legend_h > 0.3 * ch)
+			legend_under(m, p, 0.62 * pfont(m, p));
+		return 0;
 	}
+	/* Right of the box, at most 40 % of the cell: smaller, down to 0.62
+	 * em, before a text is shortened. */
+	for (k = 0; k < 3; k++) {
+		font = scale[k] * pfont(m, p);
+		cap = 0.4 * (double)m->width / (double)m->nx - 1.5 * font -
+		    p->right_extra;
+		w = legend_texts(p, fmax(cap - 4.4 * font, 5 * font), font);
+		if (p->nentry > 1) {
+			/* A "+N more" the box's height may call for. */
+			char more[32];
+
+			snprintf(more, sizeof more, "+%zu more", p->nentry);
+			w = fmax(w, fig_text_width(more, font));
+		}
+		if (!legend_cut(p))
+			break;
+	}
+	p->legend_font = font;
 	/* The gap, the swatch, the text and a margin (fig_legend_build). */
 	return w + 4.4 * font;
 }
@@ -203,14 +264,16 @@ fig_legend_width(const fig_model *m, fig_panel *p)
 void
 fig_legend_build(fig_panel *p, double font)
 {
-	size_t i, n = p->nentry, show = n, fit;
+	size_t i, n = p->nentry, show = n, fit, rows;
 	double rowh = 1.5 * font, w = 0;
 
 	p->nlegend = p->legend_more = 0;
 	if (p->legend_off || n == 0)
 		return;
-	/* As many rows as the box's height holds, at most FIG_LEGEND_MAX. */
-	fit = (size_t)fmax(1, floor((p->h - 0.5 * font) / rowh));
+	/* As many rows as the box's height holds, at most FIG_LEGEND_MAX;
+	 * under the box, FIG_LEGEND_MAX. */
+	fit = p->legend_under ? FIG_LEGEND_MAX :
+	    (size_t)fmax(1, floor((p->h - 0.5 * font) / rowh));
 	if (fit > FIG_LEGEND_MAX)
 		fit = FIG_LEGEND_MAX;
 	if (n > fit) {
@@ -231,12 +294,23 @@ fig_legend_build(fig_panel *p, double font)
 		    "+%zu more", p->legend_more);
 		w = fmax(w, fig_text_width(p->legend_text[show], font));
 	}
-	/* Right of the box, outside it: a swatch of 2.2 em, the text. */
-	p->lx0 = p->left + p->w + 0.8 * font;
-	p->lx1 = p->lx0 + w + 3.2 * font;
-	p->ly0 = p->top;
-	p->ly1 = p->ly0 + (double)(show + (p->legend_more > 0)) * rowh +
-	    0.5 * font;
+	rows = show + (p->legend_more > 0);
+	if (p->legend_under && p->legend_cols > 1) {
+		/* Under the box (its left and top set by fig_panel_box):
+		 * columns of a swatch, the text and a gap. */
+		rows = (rows + p->legend_cols - 1) / p->legend_cols;
+		p->lx1 = p->lx0 + (double)p->legend_cols * (w + 4.2 * font) -
+		    font;
+	} else if (p->legend_under) {
+		p->lx1 = p->lx0 + w + 3.2 * font;
+	} else {
+		/* Right of the box, outside it: a swatch of 2.2 em, the
+		 * text. */
+		p->lx0 = p->left + p->w + 0.8 * font;
+		p->lx1 = p->lx0 + w + 3.2 * font;
+		p->ly0 = p->top;
+	}
+	p->ly1 = p->ly0 + (double)rows * rowh + 0.5 * font;
 }
 
 int
@@ -308,11 +382,20 @@ fig_panel_box(const fig_model *m, size_t i, fig_panel *p, double extra)
 		    f) + (p->image->bar_title ? 1.8 * f : 0));
 	if (extra > 0)
 		right = fmin(fmax(right, extra + 4), 0.45 * cw);
+	if (p->legend_under)
+		bottom += p->legend_h + 0.3 * f;
 	p->left = cx + left;
 	p->top = cy + top;
 	p->w = fmax(cw - left - right, 10);
 	p->h = fmax(ch - top - bottom, 10);
 	p->boxed = 1;
+	if (p->legend_under) {
+		/* The legend's corner: under the axis title, from the cell's
+		 * left margin. */
+		p->lx0 = cx + 4;
+		p->ly0 = p->top + p->h + 1.9 * f + (p->x.title ? 1.6 * f : 0) +
+		    6;
+	}
 }
 
 /* Whether two neighbouring labels of a, on an axis len px long, come
@@ -404,7 +487,8 @@ fig_layout(fig_model *m)
 		axis_fit(&p->y, ny, p->h, pfont(m, p), 0);
 		if (p->image != NULL)
 			axis_fit(&p->image->bar, ny, p->h, pfont(m, p), 0);
-		fig_legend_build(p, LEG_SCALE * pfont(m, p));
+		fig_legend_build(p, p->legend_font > 0 ? p->legend_font :
+		    LEG_SCALE * pfont(m, p));
 		fig_place_labels(p, LEG_SCALE * pfont(m, p));
 	}
 	return 0;

@@ -125,28 +125,37 @@ swatch(FILE *f, const fig_legend_entry *e, double x, double y, double fs)
 static void
 legend(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = 0.85 * (p->font > 0 ? p->font : m->font), y;
+	double fs = 0.85 * (p->font > 0 ? p->font : m->font), x, y, colw;
 	char more[32];
-	size_t i;
+	size_t i, cols;
 
 	if (p->nlegend == 0)
 		return;
+	if (p->legend_font > 0)
+		fs = p->legend_font;
 	fprintf(f, "<g class=\"legend\">\n<rect x=\"%.2f\" y=\"%.2f\" "
 	    "width=\"%.2f\" height=\"%.2f\" style=\"fill:rgb(100%%,100%%,"
 	    "100%%);fill-opacity:0.9;stroke:rgb(70%%,70%%,70%%);"
 	    "stroke-width:1\"/>\n", p->lx0, p->ly0, p->lx1 - p->lx0,
 	    p->ly1 - p->ly0);
-	for (i = 0; i < p->nlegend; i++) {
-		y = p->ly0 + (double)(i + 1) * 1.5 * fs - 0.2 * fs;
-		swatch(f, &p->legend[i], p->lx0 + 0.5 * fs, y - 0.35 * fs, fs);
-		fig_svg_text(f, p->lx0 + 2.7 * fs, y, fs, "start", 0, BLACK,
+	/* In columns when under the box (fig_legend_build). */
+	cols = p->legend_cols > 1 ? p->legend_cols : 1;
+	colw = (p->lx1 - p->lx0 + fs) / (double)cols;
+	for (i = 0; i <= p->nlegend; i++) {
+		if (i == p->nlegend && p->legend_more == 0)
+			break;
+		x = p->lx0 + (double)(i % cols) * colw;
+		y = p->ly0 + (double)(i / cols + 1) * 1.5 * fs - 0.2 * fs;
+		if (i == p->nlegend) {
+			snprintf(more, sizeof more, "+%zu more",
+			    p->legend_more);
+			fig_svg_text(f, x + 2.7 * fs, y, fs, "start", 0, BLACK,
+			    more);
+			break;
+		}
+		swatch(f, &p->legend[i], x + 0.5 * fs, y - 0.35 * fs, fs);
+		fig_svg_text(f, x + 2.7 * fs, y, fs, "start", 0, BLACK,
 		    p->legend[i].text);
-	}
-	if (p->legend_more > 0) {
-		y = p->ly0 + (double)(i + 1) * 1.5 * fs - 0.2 * fs;
-		snprintf(more, sizeof more, "+%zu more", p->legend_more);
-		fig_svg_text(f, p->lx0 + 2.7 * fs, y, fs, "start", 0, BLACK,
-		    more);
 	}
 	fputs("</g>\n", f);
 }

@@ -108,6 +108,10 @@ enum fig_mark {
 #define FIG_MAX_TICKS 64
 /* A legend shows at most this many entries, then "+N more". */
 #define FIG_LEGEND_MAX 12
+/* A cell narrower than this (px), and at least FIG_LEGEND_UNDER_H high,
+ * has its legend under the box. */
+#define FIG_LEGEND_UNDER 600
+#define FIG_LEGEND_UNDER_H 250
 
 typedef struct {
 	const char *title;	/* the axis label (borrowed; may be NULL) */
@@ -224,12 +228,23 @@ typedef struct fig_panel {
 	size_t nlegend, legend_more;
 	double lx0, ly0, lx1, ly1;	/* the legend's box, px */
 	int legend_off;		/* no legend */
-	/* The legend's texts as drawn: shortened (start and end kept, "~"
-	 * between) so that the legend takes at most 40 % of the cell. */
+	/* The legend's texts as drawn: shortened (start and end kept, "..."
+	 * between) so that the legend takes at most 40 % of the cell, or,
+	 * under the box, the cell's width. */
 	char legend_text[FIG_LEGEND_MAX + 1][160];
 	int boxed;		/* the box was set by fig_panel_box: kept */
 	double font;		/* font px of this panel (0: the model's) */
 	double right_extra;	/* px kept free right of the legend */
+	/* In a cell narrower than FIG_LEGEND_UNDER px and at least
+	 * FIG_LEGEND_UNDER_H high the legend is under the box (its texts
+	 * whole), in legend_cols columns, legend_h px high, its font smaller
+	 * (to 0.62 em) while it would take more than 30 % of the cell's
+	 * height (fig_legend_width). */
+	int legend_under;
+	size_t legend_cols;
+	double legend_h;
+	double legend_font;	/* its font px (fig_legend_width; 0: 0.85 of
+				 * the panel's) */
 } fig_panel;
 
 typedef struct fig_model {
@@ -313,8 +328,9 @@ double fig_px_y(const fig_panel *p, double y);
  * FIG_LEGEND_MAX (or than the box's height holds); its box right of the
  * plot box, outside it, where it hides no curve. */
 void fig_legend_build(fig_panel *p, double font);
-/* The legend's width in px (0 without one), its texts shortened to fit;
- * call after the entries are added. */
+/* The legend's width in px right of the box (0 without one, or when it
+ * is under the box: p->legend_under, p->legend_h), its texts shortened
+ * to fit; call after the entries are added. */
 double fig_legend_width(const fig_model *m, fig_panel *p);
 /* Set the box of panel p (the i-th) in its cell now, with room on its
  * right for the legend and extra px, so that a builder can reckon in px

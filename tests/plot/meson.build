@@ -30,6 +30,10 @@ test('plot_ticks', python, args : files('plot_ticks.py'),
 test('plot_curve_styles', python, args : files('plot_curve_styles.py'),
   depends : [tools['railplot']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
+test('plot_legend_small', python, args : files('plot_legend_small.py'),
+  depends : [tools['railplot'], tools['railsynth'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])

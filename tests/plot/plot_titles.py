@@ -85,7 +85,8 @@ for args in ([], [src.replace("six", "one")]):
          "--title", LONG] + (args or [src]), expect=0)
     s = open(out, encoding="utf-8").read()
     tt = re.search(r"<title>(.*?)</title>", s).group(1)
-    drawn = [x["text"] for x in railtest.svg_texts(s) if "..." in x["text"]]
+    drawn = [x["text"] for x in railtest.svg_texts(s) if "..." in x["text"]
+             and x["text"].startswith("Line")]
     t.ok(tt == LONG and len(drawn) >= 1 and drawn[0].startswith("Line 4")
          and drawn[0].endswith("after"),
          "--title, %s: <title> whole, drawn shortened" %
@@ -110,7 +111,7 @@ leg = re.search(r"legend: (.*?);", s).group(1)
 fr = re.search(r'<g class="legend">\s*<rect x="([-\d.]+)" y="[-\d.]+" '
                r'width="([-\d.]+)"', s)
 px = float(fr.group(1)) + float(fr.group(2)) if fr else W + 1
-t.ok(xs and max(xs) <= W and px < W - 2 and "~" in leg,
+t.ok(xs and max(xs) <= W and px < W - 2 and "..." in leg,
      "a legend of CJK names shortened to stay inside the picture (last "
      "text to %.0f, the frame to %.0f of %.0f px): %s" %
      (max(xs), px, W, leg[:40]))
