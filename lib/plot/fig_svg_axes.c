@@ -14,6 +14,36 @@
 
 #define BLACK FIG_RGB(0, 0, 0)
 
+/* The length of a tick mark at px x on the bottom or top edge (across,
+ * the edge at px y) or at px y on the left or right edge (the edge at px
+ * x), going in by dir (+1 or -1) len px: cut short so that it stops 2 px
+ * before a placed label's box. */
+static double
+tick_len(const fig_panel *p, double x, double y, double dir, int across,
+    double len)
+{
+	double at = across ? x : y, from = across ? y : x, lo, hi, a0, a1;
+	double b0, b1;
+	size_t i;
+
+	for (i = 0; i < p->nlabel; i++) {
+		const fig_label *l = &p->label[i];
+
+		a0 = across ? l->bx0 : l->by0;
+		a1 = across ? l->bx1 : l->by1;
+		b0 = across ? l->by0 : l->bx0;
+		b1 = across ? l->by1 : l->bx1;
+		lo = fmin(from, from + dir * len);
+		hi = fmax(from, from + dir * len);
+		if (!(l->placed || l->fixed) || at < a0 - 1 || at > a1 + 1 ||
+		    !(lo < b1 + 1 && b0 - 1 < hi))
+			continue;
+		len = fmax((dir < 0 ? from - b1 : b0 - from) - 2, 0);
+	}
+	/* A stub is no mark. */
+	return len < 2 ? 0 : len;
+}
+
 static void
 ticks(FILE *f, const fig_model *m, const fig_panel *p)
 {
@@ -22,17 +52,21 @@ ticks(FILE *f, const fig_model *m, const fig_panel *p)
 
 	fputs("<g style=\"stroke:rgb(0%,0%,0%);stroke-width:1;fill:none\">\n",
 	    f);
+	/* Each mark stops short of a label's box (tick_len). */
 	for (i = 0; i < p->x.nticks; i++) {
 		x = fig_px_x(p, p->x.tick[i]);
 		len = p->x.tick_label[i][0] ? 7 : 4;
 		fprintf(f, "<path d=\"M %.2f %.2f v %.1f M %.2f %.2f v %.1f\"/>"
-		    "\n", x, p->top + p->h, -len, x, p->top, len);
+		    "\n", x, p->top + p->h, -tick_len(p, x, p->top + p->h, -1,
+		    1, len), x, p->top, tick_len(p, x, p->top, 1, 1, len));
 	}
 	for (i = 0; i < p->y.nticks && !p->y.fixed; i++) {
 		y = fig_px_y(p, p->y.tick[i]);
 		len = p->y.tick_label[i][0] ? 7 : 4;
 		fprintf(f, "<path d=\"M %.2f %.2f h %.1f M %.2f %.2f h %.1f\"/>"
-		    "\n", p->left, y, len, p->left + p->w, y, -len);
+		    "\n", p->left, y, tick_len(p, p->left, y, 1, 0, len),
+		    p->left + p->w, y, -tick_len(p, p->left + p->w, y, -1, 0,
+		    len));
 	}
 	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\""
 	    "/>\n</g>\n", p->left, p->top, p->w, p->h);

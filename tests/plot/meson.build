@@ -34,6 +34,10 @@ test('plot_legend_small', python, args : files('plot_legend_small.py'),
   depends : [tools['railplot'], tools['railsynth'], tools['railwelch'],
     tools['railpeaks'], tools['railmatch']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
+test('plot_tick_marks', python, args : files('plot_tick_marks.py'),
+  depends : [tools['railplot'], tools['railsynth'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])
