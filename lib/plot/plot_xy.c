@@ -218,6 +218,13 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
 	if (s->ncurve == 0)
 		return rail_fail("no curve has a value that the logarithmic "
 		    "axis can show");
+	if (isfinite(o->ylo) && (s->yhi < wx(o->logy, o->ylo) ||
+	    s->ylo > wx(o->logy, o->yhi)))
+		/* Every value above or below --yrange: an empty frame. */
+		return rail_fail("nothing to draw: no value of %s within "
+		    "--yrange %g:%g (the values: %g to %g)", o->ycols[0],
+		    o->ylo, o->yhi, o->logy ? pow(10, s->ylo) : s->ylo,
+		    o->logy ? pow(10, s->yhi) : s->yhi);
 	if (s->xhi <= s->xlo) {
 		s->xlo -= 0.5;
 		s->xhi = s->xlo + 1;

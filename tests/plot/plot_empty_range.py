@@ -1,5 +1,5 @@
 """railplot -x speed_mps -y freq_hz with --xrange or --yrange that hold no
-peak: "When no curve has anything to draw, that is an error"
+peak, and -x -y of columns with a --yrange that holds no value: "When no curve has anything to draw, that is an error"
 (railplot(1)): exit 1, a message that says so, no picture (the predicted
 lines and their labels alone are not one).  Peaks tables of three passes at
 50, 60 and 70 km/h, written here as a logger's pipeline writes them."""
@@ -43,4 +43,24 @@ with tempfile.TemporaryDirectory(prefix="plot_empty_range.") as d:
     t.ok(r.returncode == 0 and os.path.exists(out) and
          "points: 6 " in open(out).read(),
          "--xrange 40:80 holding the six peaks: drawn", r.stderr)
+    # An x-y picture of columns: a --yrange above every value.
+    os.remove(out)
+    xy = os.path.join(d, "sweep.txt")
+    open(xy, "w").write(block_text(
+        "sweep", "rig/ch1", ["freq_hz", "resp"], ["Hz", "m s-2"],
+        [(10.0 + 5 * k, 1e-3 * (10.0 + 5 * k)) for k in range(20)]))
+    for args in (["--yrange", "100:200"], ["--logy", "--yrange", "100:200"],
+                 ["--yrange", "-5:-1"]):
+        r = run(["railplot", "-o", out, "-x", "freq_hz", "-y", "resp"] +
+                args + [xy])
+        err = r.stderr.decode()
+        t.ok(r.returncode == 1 and "nothing to draw" in err and
+             err.count("\n") == 1 and not os.path.exists(out),
+             "-x freq_hz -y resp %s (values 0.01 to 0.105): exit 1, no "
+             "picture" % " ".join(args), (r.returncode, err))
+    r = run(["railplot", "-o", out, "-x", "freq_hz", "-y", "resp",
+             "--yrange", "0.05:200", xy])
+    t.ok(r.returncode == 0 and os.path.exists(out),
+         "-x freq_hz -y resp --yrange 0.05:200 (part of the values): drawn",
+         r.stderr)
 t.done()
