@@ -14,6 +14,36 @@
 
 #define BLACK FIG_RGB(0, 0, 0)
 
+/* The length of a tick mark at px x on the bottom or top edge (across,
+ * the edge at px y) or at px y on the left or right edge (the edge at px
+ * x), going in by dir (+1 or -1) len px: cut short so that it stops 2 px
+ * before a placed label's box. */
+static double
+tick_len(const fig_panel *p, double x, double y, double dir, int across,
+    double len)
+{
+	double at = across ? x : y, from = across ? y : x, lo, hi, a0, a1;
+	double b0, b1;
+	size_t i;
+
+	for (i = 0; i < p->nlabel; i++) {
+		const fig_label *l = &p->label[i];
+
+		a0 = across ? l->bx0 : l->by0;
+		a1 = across ? l->bx1 : l->by1;
+		b0 = across ? l->by0 : l->bx0;
+		b1 = across ? l->by1 : l->bx1;
+		lo = fmin(from, from + dir * len);
+		hi = fmax(from, from + dir * len);
+		if (!(l->placed || l->fixed) || at < a0 - 1 || at > a1 + 1 ||
+		    !(lo < b1 + 1 && b0 - 1 < hi))
+			continue;
+		len = fmax((dir < 0 ? from - b1 : b0 - from) - 2, 0);
+	}
+	/* A stub is no mark. */
+	return len < 2 ? 0 : len;
+}
+
 static void
 ticks(FILE *f, const fig_model *m, const fig_panel *p)
 {
@@ -22,17 +52,21 @@ ticks(FILE *f, const fig_model *m, const fig_panel *p)
 
 	fputs("<g style=\"stroke:rgb(0%,0%,0%);stroke-width:1;fill:none\">\n",
 	    f);
+	/* Each mark stops short of a label's box (tick_len). */
 	for (i = 0; i < p->x.nticks; i++) {
 		x = fig_px_x(p, p->x.tick[i]);
 		len = p->x.tick_label[i][0] ? 7 : 4;
 		fprintf(f, "<path d=\"M %.2f %.2f v %.1f M %.2f %.2f v %.1f\"/>"
-		    "\n", x, p->top + p->h, -len, x, p->top, len);
+		    "\n", x, p->top + p->h, -tick_len(p, x, p->top + p->h, -1,
+		    1, len), x, p->top, tick_len(p, x, p->top, 1, 1, len));
 	}
 	for (i = 0; i < p->y.nticks && !p->y.fixed; i++) {
 		y = fig_px_y(p, p->y.tick[i]);
 		len = p->y.tick_label[i][0] ? 7 : 4;
 		fprintf(f, "<path d=\"M %.2f %.2f h %.1f M %.2f %.2f h %.1f\"/>"
-		    "\n", p->left, y, len, p->left + p->w, y, -len);
+		    "\n", p->left, y, tick_len(p, p->left, y, 1, 0, len),
+		    p->left + p->w, y, -tick_len(p, p->left + p->w, y, -1, 0,
+		    len));
 	}
 	fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\""
 	    "/>\n</g>\n", p->left, p->top, p->w, p->h);
@@ -127,28 +161,37 @@ swatch(FILE *f, const fig_legend_entry *e, double x, double y, double fs)
 static void
 legend(FILE *f, const fig_model *m, const fig_panel *p)
 {
-	double fs = 0.85 * (p->font > 0 ? p->font : m->font), y;
+	double fs = 0.85 * (p->font > 0 ? p->font : m->font), x, y, colw;
 	char more[32];
-	size_t i;
+	size_t i, cols;
 
 	if (p->nlegend == 0)
 		return;
+	if (p->legend_font > 0)
+		fs = p->legend_font;
 	fprintf(f, "<g class=\"legend\">\n<rect x=\"%.2f\" y=\"%.2f\" "
 	    "width=\"%.2f\" height=\"%.2f\" style=\"fill:rgb(100%%,100%%,"
 	    "100%%);fill-opacity:0.9;stroke:rgb(70%%,70%%,70%%);"
 	    "stroke-width:1\"/>\n", p->lx0, p->ly0, p->lx1 - p->lx0,
 	    p->ly1 - p->ly0);
-	for (i = 0; i < p->nlegend; i++) {
-		y = p->ly0 + (double)(i + 1) * 1.5 * fs - 0.2 * fs;
-		swatch(f, &p->legend[i], p->lx0 + 0.5 * fs, y - 0.35 * fs, fs);
-		fig_svg_text(f, p->lx0 + 2.7 * fs, y, fs, "start", 0, BLACK,
+	/* In columns when under the box (fig_legend_build). */
+	cols = p->legend_cols > 1 ? p->legend_cols : 1;
+	colw = (p->lx1 - p->lx0 + fs) / (double)cols;
+	for (i = 0; i <= p->nlegend; i++) {
+		if (i == p->nlegend && p->legend_more == 0)
+			break;
+		x = p->lx0 + (double)(i % cols) * colw;
+		y = p->ly0 + (double)(i / cols + 1) * 1.5 * fs - 0.2 * fs;
+		if (i == p->nlegend) {
+			snprintf(more, sizeof more, "+%zu more",
+			    p->legend_more);
+			fig_svg_text(f, x + 2.7 * fs, y, fs, "start", 0, BLACK,
+			    more);
+			break;
+		}
+		swatch(f, &p->legend[i], x + 0.5 * fs, y - 0.35 * fs, fs);
+		fig_svg_text(f, x + 2.7 * fs, y, fs, "start", 0, BLACK,
 		    p->legend[i].text);
-	}
-	if (p->legend_more > 0) {
-		y = p->ly0 + (double)(i + 1) * 1.5 * fs - 0.2 * fs;
-		snprintf(more, sizeof more, "+%zu more", p->legend_more);
-		fig_svg_text(f, p->lx0 + 2.7 * fs, y, fs, "start", 0, BLACK,
-		    more);
 	}
 	fputs("</g>\n", f);
 }

@@ -17,6 +17,27 @@ test('plot_units', python, args : files('plot_units.py'),
     tools['railwelch'], tools['railpeaks'], tools['railmatch'],
     tools['railsynth']],
   env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
+test('plot_grid_range', python, args : files('plot_grid_range.py'),
+  depends : [tools['railplot']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
+test('plot_empty_range', python, args : files('plot_empty_range.py'),
+  depends : [tools['railplot']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
+test('plot_ticks', python, args : files('plot_ticks.py'),
+  depends : [tools['railplot'], tools['railsynth'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
+test('plot_curve_styles', python, args : files('plot_curve_styles.py'),
+  depends : [tools['railplot']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 120)
+test('plot_legend_small', python, args : files('plot_legend_small.py'),
+  depends : [tools['railplot'], tools['railsynth'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
+test('plot_tick_marks', python, args : files('plot_tick_marks.py'),
+  depends : [tools['railplot'], tools['railsynth'], tools['railwelch'],
+    tools['railpeaks'], tools['railmatch']],
+  env : test_env, protocol : 'tap', suite : ['cli', 'plot'], timeout : 300)
 test('test_plot_labels', executable('test_plot_labels', 'test_plot_labels.c',
     dependencies : librail_dep, include_directories : include_directories('..')),
   protocol : 'tap', suite : ['unit', 'plot'])

@@ -74,6 +74,25 @@ drawn = re.search(r"title: (.*?); ", s).group(1)
 t.ok(tt == drawn == "6 records by speed, PSD in dB", "the waterfall's "
      "<title> is the title drawn (%r, %r)" % (tt, drawn))
 
+# A --title too long for a 400 px picture: drawn shortened in its middle,
+# whole in <title> (what a viewer's tab and a search show).
+open(src.replace("six", "one"), "w").write(psd(1, 60))
+LONG = ("Line 4 down, km 12.300 to 14.850, night possession 2026-03-14, "
+        "grinding train before and after")
+for args in ([], [src.replace("six", "one")]):
+    out = os.path.join(d, "long.svg")
+    run(["railplot", "-o", out, "--width", "400", "--height", "300",
+         "--title", LONG] + (args or [src]), expect=0)
+    s = open(out, encoding="utf-8").read()
+    tt = re.search(r"<title>(.*?)</title>", s).group(1)
+    drawn = [x["text"] for x in railtest.svg_texts(s) if "..." in x["text"]
+             and x["text"].startswith("Line")]
+    t.ok(tt == LONG and len(drawn) >= 1 and drawn[0].startswith("Line 4")
+         and drawn[0].endswith("after"),
+         "--title, %s: <title> whole, drawn shortened" %
+         ("one record" if args else "a median of six"),
+         (tt, drawn))
+
 
 # --- A legend of wide characters ---------------------------------------------
 CJK = "鉄道振動測定"
@@ -92,7 +111,7 @@ leg = re.search(r"legend: (.*?);", s).group(1)
 fr = re.search(r'<g class="legend">\s*<rect x="([-\d.]+)" y="[-\d.]+" '
                r'width="([-\d.]+)"', s)
 px = float(fr.group(1)) + float(fr.group(2)) if fr else W + 1
-t.ok(xs and max(xs) <= W and px < W - 2 and "~" in leg,
+t.ok(xs and max(xs) <= W and px < W - 2 and "..." in leg,
      "a legend of CJK names shortened to stay inside the picture (last "
      "text to %.0f, the frame to %.0f of %.0f px): %s" %
      (max(xs), px, W, leg[:40]))
