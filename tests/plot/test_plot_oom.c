@@ -17,51 +17,10 @@
 #include <unistd.h>
 
 #include "plot_model.h"
+#include "oom.h"
 #include "unit.h"
 
-void *__real_malloc(size_t);
-void *__real_calloc(size_t, size_t);
-void *__real_realloc(void *, size_t);
-char *__real_strdup(const char *);
-void *__wrap_malloc(size_t);
-void *__wrap_calloc(size_t, size_t);
-void *__wrap_realloc(void *, size_t);
-char *__wrap_strdup(const char *);
-
-/* Allocations counted while armed; the fail_at-th fails (0: none). */
-static int armed;
-static long count, fail_at;
 static int kind;	/* the picture drawn (a debugger's condition) */
-
-static int
-fails(void)
-{
-	return armed && ++count == fail_at;
-}
-
-void *
-__wrap_malloc(size_t n)
-{
-	return fails() ? NULL : __real_malloc(n);
-}
-
-void *
-__wrap_calloc(size_t n, size_t s)
-{
-	return fails() ? NULL : __real_calloc(n, s);
-}
-
-void *
-__wrap_realloc(void *p, size_t n)
-{
-	return fails() ? NULL : __real_realloc(p, n);
-}
-
-char *
-__wrap_strdup(const char *s)
-{
-	return fails() ? NULL : __real_strdup(s);
-}
 
 /* A record's PSD of rows frequencies 5 Hz apart (a resonance at f0 Hz on
  * a flat floor, m s-2) and its peak there, at speed v m/s. */

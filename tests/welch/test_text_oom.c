@@ -15,50 +15,9 @@
 #include "rail.h"
 #include "recording.h"
 #include "textread.h"
+#include "oom.h"
 #include "unit.h"
 
-void *__real_malloc(size_t);
-void *__real_calloc(size_t, size_t);
-void *__real_realloc(void *, size_t);
-char *__real_strdup(const char *);
-void *__wrap_malloc(size_t);
-void *__wrap_calloc(size_t, size_t);
-void *__wrap_realloc(void *, size_t);
-char *__wrap_strdup(const char *);
-
-/* Allocations counted while armed; the fail_at-th fails (0: none). */
-static int armed;
-static long count, fail_at;
-
-static int
-fails(void)
-{
-	return armed && ++count == fail_at;
-}
-
-void *
-__wrap_malloc(size_t n)
-{
-	return fails() ? NULL : __real_malloc(n);
-}
-
-void *
-__wrap_calloc(size_t n, size_t s)
-{
-	return fails() ? NULL : __real_calloc(n, s);
-}
-
-void *
-__wrap_realloc(void *p, size_t n)
-{
-	return fails() ? NULL : __real_realloc(p, n);
-}
-
-char *
-__wrap_strdup(const char *s)
-{
-	return fails() ? NULL : __real_strdup(s);
-}
 
 /* Open path with allocation k failing: 1 opened, 0 failed with a
  * message, -1 failed without one. */
