@@ -167,6 +167,34 @@ candidate(const fig_label *l, double ax, double ay, int k, double *px,
 	return 1;
 }
 
+/*
+ * Is a horizontal label of point y, its box's middle at c (px), nearer
+ * its own point than every other horizontal line and labelled point, so
+ * that it names its own line?  Else it names another: the speed
+ * picture's "n=4 2.50 m" drifted 170 Hz, beside the 817 Hz line.  Upward
+ * labels run along their own line and are not asked.
+ */
+static int
+names_own(const fig_panel *p, size_t self, double y, double c)
+{
+	double own = fabs(c - y), o;
+	size_t i;
+
+	for (i = 0; i < p->nline; i++)
+		if (p->line[i].y0 == p->line[i].y1) {
+			o = fig_px_y(p, p->line[i].y0);
+			if (fabs(o - y) > 0.5 && fabs(c - o) <= own)
+				return 0;
+		}
+	for (i = 0; i < p->nlabel; i++)
+		if (i != self && p->label[i].rot != 90) {
+			o = fig_px_y(p, p->label[i].y);
+			if (fabs(o - y) > 0.5 && fabs(c - o) <= own)
+				return 0;
+		}
+	return 1;
+}
+
 void
 fig_place_labels(fig_panel *p, double font)
 {
@@ -185,7 +213,9 @@ fig_place_labels(fig_panel *p, double font)
 		if (!isfinite(ax) || !isfinite(ay) || l->text == NULL)
 			continue;
 		for (k = 0; candidate(l, ax, ay, k, &px, &py, &b); k++)
-			if (free_place(p, i, &b)) {
+			if ((l->rot == 90 ||
+			    names_own(p, i, ay, 0.5 * (b.y0 + b.y1))) &&
+			    free_place(p, i, &b)) {
 				l->placed = 1;
 				l->px = px;
 				l->py = py;

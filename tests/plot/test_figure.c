@@ -298,10 +298,27 @@ labels_crowded(void)
 	fig_free(m);
 }
 
+/* Is label i's middle as near another horizontal label's point as its
+ * own, in y? */
+static int
+nearer_other(const fig_panel *p, size_t i)
+{
+	const fig_label *l = &p->label[i];
+	double mid = 0.5 * (l->by0 + l->by1), own = fabs(mid - fig_px_y(p, l->y));
+	size_t j;
+
+	for (j = 0; j < p->nlabel; j++)
+		if (j != i && p->label[j].rot != 90 &&
+		    fabs(fig_px_y(p, p->label[j].y) - fig_px_y(p, l->y)) > 0.5 &&
+		    fabs(mid - fig_px_y(p, p->label[j].y)) <= own)
+			return 1;
+	return 0;
+}
+
 static void
 labels_random(void)
 {
-	int t, bad = 0, placed = 0, total = 0, edge = 0;
+	int t, bad = 0, placed = 0, total = 0, edge = 0, far = 0;
 	size_t i;
 
 	srand(25);
@@ -333,6 +350,10 @@ labels_random(void)
 			double e = 0.4 * l->size - 1e-9;
 
 			placed += l->placed;
+			/* A horizontal label nearer its own point than
+			 * any other label's: else it names another. */
+			far += l->placed && l->rot != 90 &&
+			    nearer_other(p, i);
 			/* Clear of the frame by 0.4 em, not touching it. */
 			edge += l->placed && (l->bx0 < p->left + e ||
 			    l->bx1 > p->left + p->w - e || l->by0 < p->top + e ||
@@ -346,6 +367,8 @@ labels_random(void)
 	    "not)", edge);
 	CHECK(placed > total / 2, "and most labels placed (%d of %d)", placed,
 	    total);
+	CHECK(far == 0, "every placed horizontal label nearer its own point "
+	    "than another's (%d not)", far);
 }
 
 /* Count of the occurrences of needle in hay. */
