@@ -1212,7 +1212,8 @@ cand_insert(struct cand *c, size_t *nc, size_t max, const double *x,
  * The starts of the local stage, best first: the grid's local minima and
  * the start, polished, one of each basin (those that end within a grid
  * step of a better one dropped), and of those only the ones whose cost is
- * within one peak and a quarter of the peaks of the best.  *npoints: the
+ * within one peak and a quarter of the peaks of the best, and the start's
+ * basin whatever its cost (out: room for NLOCAL + 1).  *npoints: the
  * cheap costs evaluated on the grid.
  */
 static int
@@ -1221,7 +1222,7 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 {
 	double lo[P], hi[P], step[P], x[P], *c;
 	struct cand cd[NCAND + NBEST + 1];
-	size_t n[P], total = 1, k, j, t, nc = 0, nb = 0, i;
+	size_t n[P], total = 1, k, j, t, nc = 0, nb = 0, i, istart;
 
 	grid_box(F, lo, hi, n);
 	for (j = 0; j < F->np; j++) {
@@ -1254,6 +1255,7 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 	memmove(cd + nc, cd + NCAND, nb * sizeof *cd);
 	nc += nb;
 	/* The start, always (within the grid's box by construction). */
+	istart = nc;
 	cd[nc].cost = grid_cost(F, F->x0);
 	memcpy(cd[nc].x, F->x0, sizeof cd[nc].x);
 	nc++;
@@ -1283,6 +1285,22 @@ global_stage(const struct fit *F, struct cand *out, size_t *nout,
 		if (out[i].cost > out[0].cost + 1 + 0.25 * (double)F->nin)
 			break;
 	*nout = i;
+	/* And the start's basin, fitted locally however the grid's cost ranks
+	 * it: that cost caps a bad pairing at an unpaired peak's, so that a
+	 * basin pairing a corrugation with interference roots could rank
+	 * above the start's, whose local fit holds the peaks at chi^2/dof
+	 * 0.9 where the other's is 10 (the verdict prefers a fit that holds
+	 * them, fits_peaks). */
+	for (i = 0; i < *nout; i++) {
+		int near = 1;
+
+		for (j = 0; j < F->np; j++)
+			near &= fabs(out[i].x[j] - cd[istart].x[j]) < step[j] / 4;
+		if (near)
+			break;
+	}
+	if (i == *nout)
+		out[(*nout)++] = cd[istart];
 	return 0;
 }
 
@@ -1638,6 +1656,32 @@ enum { VERDICT_FITS, VERDICT_AMBIGUOUS, VERDICT_MISFIT };
 static const char *const verdict_name[] = { "fits", "ambiguous",
     "does not fit" };
 
+/*
+ * Does the model place r's peaks within their uncertainty: its chi^2
+ * within the 99.9 % quantile for its degrees of freedom (or too few
+ * degrees of freedom to tell)?  A fit that does not is not chosen over
+ * one that does, nor named as the best's alternative, whatever its cost:
+ * the cost caps a bad pairing at what a peak left unpaired costs, so that
+ * pairing a corrugation's peaks with interference roots at chi^2/dof 10
+ * could cost less than the fit that leaves them out at 0.9.
+ */
+static int
+fits_peaks(const struct result *r)
+{
+	double dof = (double)r->nused - (double)r->nact;
+
+	return !(dof >= 1) ||
+	    r->ssr / dof <= rail_chi2_quantile(0.999, dof) / dof;
+}
+
+/* A fit that fitted every parameter (none left undetermined at its
+ * start) and whose peaks the model holds (fits_peaks). */
+static int
+holds(const struct fit *F, const struct result *r)
+{
+	return r->nact == F->np && fits_peaks(r);
+}
+
 static int
 verdict(const struct fit *F, const struct result *res, size_t nres,
     size_t best, long *alt, double *limit)
@@ -1653,7 +1697,7 @@ verdict(const struct fit *F, const struct result *res, size_t nres,
 	for (i = 0; i < nres; i++) {
 		int distinct = 0;
 
-		if (i == best || !res[i].ok)
+		if (i == best || !res[i].ok || !fits_peaks(&res[i]))
 			continue;
 		for (j = 0; j < F->np; j++) {
 			double d = fabs(res[i].x[j] - B->x[j]);
@@ -1996,8 +2040,8 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
     const rail_fit_record *rec, size_t nrec)
 {
 	struct fit F;
-	struct cand cd[NLOCAL];
-	struct result res[NLOCAL];
+	struct cand cd[NLOCAL + 1];	/* and the start's basin */
+	struct result res[NLOCAL + 1];
 	rail_block *b = NULL;
 	double *start_fp = NULL, limit;
 	size_t i, ncd = 0, npoints = 0, best = 0;
@@ -2014,7 +2058,12 @@ rail_fit(const rail_params *p, const rail_fit_opts *o,
 	for (i = 0; i < ncd; i++) {
 		if (local_fit(&F, cd[i].x, &res[i]) < 0)
 			goto fail;
-		if (res[i].ok && (!any || res[i].q < res[best].q))
+		/* The least cost among the fits that fit every parameter
+		 * and whose peaks the model holds, if there is one. */
+		if (res[i].ok && (!any ||
+		    holds(&F, &res[i]) > holds(&F, &res[best]) ||
+		    (holds(&F, &res[i]) == holds(&F, &res[best]) &&
+		    res[i].q < res[best].q)))
 			best = i;
 		any |= res[i].ok;
 	}
@@ -2037,7 +2086,7 @@ fail:
 	rail_block_free(b);
 	b = NULL;
 out:
-	for (i = 0; i < NLOCAL; i++)
+	for (i = 0; i < NLOCAL + 1; i++)
 		result_free(&res[i]);
 	fit_free(&F);
 	free(start_fp);

@@ -28,3 +28,7 @@ test('fit_peak_sd.py', python, args : files('fit_peak_sd.py'), env : test_env,
 test('fit_weak.py', python, args : files('fit_weak.py'), env : test_env,
   protocol : 'tap', depends : fit_tools + [tools['railsynth'], tools['railwelch'],
   tools['railpeaks']], suite : ['cli', 'fit'], timeout : 300)
+test('fit_corrugated.py', python, args : files('fit_corrugated.py'),
+  env : test_env, protocol : 'tap', depends : fit_tools + [tools['railsynth'],
+  tools['railwelch'], tools['railpeaks']], suite : ['cli', 'fit'],
+  timeout : 300)
