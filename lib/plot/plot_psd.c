@@ -738,8 +738,8 @@ rail_plot_psd_panel(struct pctx *c)
 	psd_yrange(&g, ytop, o, &w, pr, npr, r, n, campaign ? &mb : NULL,
 	    logx);
 	psd_titles(c, &g, logx);
-	rail_plot_desc_add(c->d, "x range: %g-%g Hz; ", g.xlo, g.xhi);
-	rail_plot_desc_add(c->d, "y range: %g-%g dB; ", g.ylo, g.yhi);
+	rail_plot_desc_add(c->d, "x range: %g to %g Hz; ", g.xlo, g.xhi);
+	rail_plot_desc_add(c->d, "y range: %g to %g dB; ", g.ylo, g.yhi);
 	/* The top of the label rows, in dB. */
 	top = g.ylo + (w.nrow * w.rowh + 0.3 * w.lht) / w.hmm * (g.yhi - g.ylo);
 	/* The band of interest, shaded, under everything. */
@@ -747,7 +747,7 @@ rail_plot_psd_panel(struct pctx *c)
 		if (fig_add_span(c->m, c->p, fmax(blo, g.xlo), fmin(bhi,
 		    g.xhi), 0, rail_plot_rgb(COL_BAND), NULL) < 0)
 			goto out;
-		rail_plot_desc_add(c->d, "band: %g-%g Hz; ", blo, bhi);
+		rail_plot_desc_add(c->d, "band: %g to %g Hz; ", blo, bhi);
 	}
 	if (psd_curves(c, &mb, campaign, &g) < 0 ||
 	    draw_predictions(c, pr, npr, &g, &w, top, logx) < 0 ||

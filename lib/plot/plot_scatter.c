@@ -573,9 +573,9 @@ rail_plot_scatter_panel(struct pctx *c)
 	rail_plot_fit_title_keep(tbuf, fig_title_room(c->m, c->p), 1.15 * c->chr, strlen(tbuf));
 	fig_panel_title(c->m, c->p, tbuf);
 	rail_plot_desc_add(c->d,
-	    "x range: %g-%g; title: %s; x: %s; y: %s; points: %zu "
+	    "x range: %g to %g %s; title: %s; x: %s; y: %s; points: %zu "
 	    "explained, %zu unexplained, %zu fixed wavelength; lines: %zu; ",
-	    g.xlo, g.xhi, tbuf, xl, yl, np.n[RAIL_PEAK_EXPLAINED],
+	    g.xlo, g.xhi, key_unit(o->xcol), tbuf, xl, yl, np.n[RAIL_PEAK_EXPLAINED],
 	    np.n[RAIL_PEAK_UNEXPLAINED], np.n[RAIL_PEAK_WAVELENGTH], nln);
 	rc = 0;
 out:

@@ -188,9 +188,9 @@ rail_plot_waterfall_panel(struct pctx *c)
 		    strcmp(key, "speed_mps") == 0 ? "speed" : key);
 	rail_plot_fit_title_keep(tbuf, fig_title_room(c->m, c->p), 1.15 * c->chr, strlen(tbuf));
 	fig_panel_title(c->m, c->p, tbuf);
-	rail_plot_desc_add(c->d, "colour scale: %.0f-%.0f dB; ", lo, hi);
+	rail_plot_desc_add(c->d, "colour scale: %.0f to %.0f dB; ", lo, hi);
 	rail_plot_desc_add(c->d, "waterfall: %zu records ordered by %s; x range: "
-	    "%g-%g Hz; title: %s; ", n, key, g.xlo, g.xhi, tbuf);
+	    "%g to %g Hz; title: %s; ", n, key, g.xlo, g.xhi, tbuf);
 	rc = 0;
 out:
 	free(z);

@@ -306,9 +306,10 @@ rail_plot_xy_panel(struct pctx *c)
 	fig_panel_title(c->m, c->p, tbuf);
 	c->p->x.title = fig_strdup(c->m, xl);
 	c->p->y.title = fig_strdup(c->m, yl);
-	rail_plot_desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; ",
+	rail_plot_desc_add(d, "x range: %g to %g%s%s; title: %s; x: %s; y: %s; ",
 	    o->logx ? pow(10, s.xlo) : s.xlo, o->logx ? pow(10, s.xhi) :
-	    s.xhi, s.title, xl, yl);
+	    s.xhi, s.xunit && *s.xunit ? " " : "", s.xunit ? s.xunit : "",
+	    s.title, xl, yl);
 	rc = 0;
 out:
 	free(s.xs);

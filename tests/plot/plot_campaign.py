@@ -81,11 +81,11 @@ t.ok(len(labels) == len(set(labels)) == 2 and
 psd = h5("psd")
 f0 = next(iter(psd.values()))[0]["freq_hz"]
 dbm = np.array([10 * np.log10(v[0]["psd"]) for v in psd.values()])
-xr = re.search(r"x range: ([\d.]+)-([\d.]+) Hz", desc)
+xr = re.search(r"x range: (-?[\d.]+) to (-?[\d.]+) Hz", desc)
 inx = (f0 >= float(xr.group(1))) & (f0 <= float(xr.group(2)))
 q10 = np.percentile(dbm, 10, axis=0)[inx]
 q90 = np.percentile(dbm, 90, axis=0)[inx]
-yr = re.search(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)
+yr = re.search(r"y range: (-?[\d.]+) to (-?[\d.]+) dB", desc)
 y0, y1 = float(yr.group(1)), float(yr.group(2))
 # Above the data: 1 dB, 8 % of the range for the markers, then up to the
 # next 5 dB.
@@ -167,6 +167,12 @@ t.ok(np.allclose(sorted(set(np.round(xs, 3))),
      "x: Speed (km/h)" in desc and "y: Frequency (Hz)" in desc,
      "points at the records' speed_mps in km/h (metadata as a column), the "
      "axes titled in words as the HTML report's: Speed (km/h), Frequency (Hz)")
+# The x range in <desc> with its unit (it was "x range: 200-300", no unit).
+sx = re.search(r"x range: (-?[\d.]+) to (-?[\d.]+) km/h;", desc)
+t.ok(sx is not None and float(sx.group(1)) <= min(speeds) and
+     float(sx.group(2)) >= max(speeds),
+     "<desc>: the speed axis's x range in km/h, 'LO to HI km/h', holding "
+     "every record's speed", desc[:300])
 # Peaks alone (no matches): points, called peaks, no lines.
 pk = os.path.join(d, "peaks.txt")
 open(pk, "wb").write(run(["railstore", "export", "-a", store, "peaks"],
@@ -262,7 +268,7 @@ for key in ("nokey", "source"):
 # 1 dB and 8 % for the markers, up to a whole 5 dB), not the loudest's.
 p, desc, svg = plot("grid-lv.svg", ["--grid", lvf])
 yr = [(float(a), float(b)) for a, b in
-      re.findall(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)]
+      re.findall(r"y range: (-?[\d.]+) to (-?[\d.]+) dB", desc)]
 top0 = 10 * np.log10(max(r[ci] for r in blk.rows))
 tops = [top0 + 20 * i for i in range(3)]
 t.ok(len(yr) == 3 and all(top + 1 <= hi <= top + 1 + 0.08 * (top + 1 - lo) + 5

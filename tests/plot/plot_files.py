@@ -86,7 +86,7 @@ tap.ok(nmark == (2, 1), "one marker per peak (3 filled triangles): the 2 "
        "found %d, %d" % nmark)
 tap.ok("n=3 2.50 m" in desc.text and "n=4 2.50 m" in desc.text and desc.text.count("predicted:") == 2,
        "two labelled predicted lines (the NaN prediction skipped)", desc.text)
-tap.ok("band: 400-1000 Hz" in desc.text and "confidence band" in desc.text,
+tap.ok("band: 400 to 1000 Hz" in desc.text and "confidence band" in desc.text,
        "band shaded, confidence band drawn")
 
 # Peaks outside --xrange are not drawn.
@@ -225,10 +225,10 @@ tap.ok(left == [], "no temporary files left next to the pictures", left)
 def desc_of(path):
     return ET.parse(path).getroot().find(ns + "desc").text
 
-tap.ok("x range: 0-1500 Hz" in desc_of(p("a.svg")), "with peaks: x range 0-1500 Hz")
-tap.ok("x range: 650-1000 Hz" in desc_of(p("b.svg")), "--xrange 650:1000 kept")
+tap.ok("x range: 0 to 1500 Hz" in desc_of(p("a.svg")), "with peaks: x range 0-1500 Hz")
+tap.ok("x range: 650 to 1000 Hz" in desc_of(p("b.svg")), "--xrange 650:1000 kept")
 run(["railplot", "-o", p("psdonly.svg")], input=psd_txt, expect=0)
-tap.ok("x range: 0-5000 Hz" in desc_of(p("psdonly.svg")), "PSD alone: the whole range 0-5000 Hz")
+tap.ok("x range: 0 to 5000 Hz" in desc_of(p("psdonly.svg")), "PSD alone: the whole range 0-5000 Hz")
 
 # Labels of close predicted lines never overlap.  Each label is one <text>
 # filled with the predicted lines' grey (90 90 90), reading upwards

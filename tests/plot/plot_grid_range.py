@@ -29,7 +29,7 @@ def expected(psd):
 def ranges(path):
     desc = ET.parse(path).getroot().find(NS + "desc").text
     return [(float(a), float(b)) for a, b in
-            re.findall(r"y range: (-?[\d.]+)-(-?[\d.]+) dB", desc)]
+            re.findall(r"y range: (-?[\d.]+) to (-?[\d.]+) dB", desc)]
 
 
 f = np.arange(5.0, 2000.0, 5.0)

@@ -222,7 +222,7 @@ else:
 tap.ok(abs(lo - 50) < 2 and abs(hi - 2000) < 2 and resid < 0.5,
        "x axis from the picture: 50 to 2000 Hz, the data's range (not 1800 Hz)",
        "%.2f..%.2f Hz (fit residual %.3g px)" % (lo, hi, resid))
-tap.ok("x range: 50-2000;" in d, "<desc>: x range 50-2000", d)
+tap.ok("x range: 50 to 2000 Hz;" in d, "<desc>: x range 50 to 2000 Hz, with its unit", d)
 # The points left out of the drawn curves are counted in <desc>.
 for (name, xi), y in curves.items():
     npos = int(np.sum(y > 0))

@@ -46,7 +46,7 @@ imgs = re.findall(r'<image x="([\d.]+)" y="([\d.]+)" width="([\d.]+)" '
 t.ok(len(imgs) == 1 and len(s) < 2 << 20 and "<rect" not in s[s.find("<image"):s.find("<image") + 10],
      "%d cells: one PNG image, an SVG of %d bytes (%.2f s)" % (N * (NB - 1),
                                                            len(s), dt))
-xr = re.search(r"x range: ([\d.]+)-([\d.]+) Hz", s)
+xr = re.search(r"x range: (-?[\d.]+) to (-?[\d.]+) Hz", s)
 x0, y0, w, h, b64 = imgs[0] if imgs else (0, 0, 1, 1, "")
 x0, y0, w, h = map(float, (x0, y0, w, h))
 png = os.path.join(d, "img.png")

@@ -66,7 +66,7 @@ main(void)
 	CHECK(svg != NULL && got == n && memcmp(svg, file, n) == 0,
 	    "the model's SVG is railplot's file, byte for byte (%zu bytes)", n);
 	x = m != NULL && m->desc != NULL ? strstr(m->desc, "x range: ") : NULL;
-	CHECK(x != NULL && sscanf(x, "x range: %lf-%lf Hz", &lo, &hi) == 2 &&
+	CHECK(x != NULL && sscanf(x, "x range: %lf to %lf Hz", &lo, &hi) == 2 &&
 	    lo == 100 && hi == 1200 && m->panel[0]->x.lo == 100 &&
 	    m->panel[0]->x.hi == 1200, "--xrange 100:1200: the panel's x axis "
 	    "and its <desc> say 100-1200 Hz");
