@@ -173,6 +173,22 @@ read_summary(rail_figure *fig, const char *store)
  * campaign's summary; a record named that has no psd is refused, unless
  * summary (a scatter) and it is the summary.
  */
+/* The inputs, for a message about what they hold: "-" for standard input,
+ * a store (its record names are not files), or the files joined by ", ". */
+static void
+inputs_name(char *buf, size_t size, int argc, char **argv, int store)
+{
+	size_t len = 0;
+	int i, n = store ? 1 : argc;
+
+	snprintf(buf, size, "%s", argc == 0 ? "-" : "");
+	for (i = 0; i < n && len < size; i++)
+		len += (size_t)snprintf(buf + len, size - len, "%s%s",
+		    i > 0 ? ", " : "", argv[i]);
+	if (len >= size && size > 4)
+		memcpy(buf + size - 4, "...", 4);
+}
+
 static int
 read_store(rail_figure *fig, const char *store, char **names, size_t n,
     int summary)
@@ -262,6 +278,7 @@ main(int argc, char **argv)
 	rail_figure *fig;
 	const char *out = NULL, *note, *src;
 	char *ylist = NULL, *p, **ycols = NULL;
+	char names[1024];
 	size_t ny = 0, k;
 	int ch, i, rc, status = CLI_EXIT_OK;
 
@@ -391,7 +408,13 @@ main(int argc, char **argv)
 			note = rail_figure_note(fig, k, &src);
 			cli_warn(src, "%s", note);
 		}
-		if (rc < 0) {
+		if (rc < 0 && rail_figure_input_error(fig)) {
+			/* The message is about the inputs, not the picture. */
+			inputs_name(names, sizeof names, argc, argv,
+			    argc > 0 && rail_is_store(argv[0]));
+			cli_warn(names, "%s", rail_error());
+			status = CLI_EXIT_DATA;
+		} else if (rc < 0) {
 			cli_warn(out, "%s", rail_error());
 			status = CLI_EXIT_DATA;
 		}

@@ -212,6 +212,7 @@ rail_plot_model(rail_figure *fig, const rail_plot_opts *o)
 	j.fig = fig;
 	j.o = o;
 	rail_plot_notes_clear(fig);
+	fig->input_err = 0;
 	while (!k->applies(&j))
 		k++;
 	if (k->records && job_records(&j) < 0)

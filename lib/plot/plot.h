@@ -90,6 +90,13 @@ size_t rail_figure_nnotes(const rail_figure *f);
 const char *rail_figure_note(const rail_figure *f, size_t i,
     const char **source);
 
+/*
+ * Did the last rail_figure_render fail on what the inputs hold (no table
+ * with the columns asked for, no value to draw) rather than on the output
+ * file?  The caller then names the inputs with the message.
+ */
+int rail_figure_input_error(const rail_figure *f);
+
 /* The fill colour of the peak markers (R, G, B), drawn with nothing else,
  * so that a picture's peaks can be counted. */
 #define RAIL_PLOT_PEAK_RGB 204, 0, 102

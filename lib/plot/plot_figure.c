@@ -118,6 +118,12 @@ rail_figure_nblocks(const rail_figure *f)
 	return f->nb;
 }
 
+int
+rail_figure_input_error(const rail_figure *f)
+{
+	return f->input_err;
+}
+
 size_t
 rail_figure_nnotes(const rail_figure *f)
 {

@@ -30,6 +30,7 @@ struct rail_figure {
 	char **note;		/* what the last picture left out (owned) */
 	const char **note_src;	/* the note's block's source, or NULL */
 	size_t nnote;
+	int input_err;		/* the last picture failed on the inputs */
 	struct rec *r;
 	size_t nr;
 };

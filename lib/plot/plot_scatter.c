@@ -384,9 +384,11 @@ scatter_range(struct pctx *c, struct sline **ln, size_t *nln,
 				yhi = fmax(yhi, yc[k]);
 			}
 	}
-	if (!isfinite(xlo))
+	if (!isfinite(xlo)) {
+		c->fig->input_err = 1;
 		return rail_fail("no finite values of %s in the tables with a "
 		    "%s value", y, o->xcol);
+	}
 	if (strcmp(y, "freq_hz") == 0 && scatter_lines(c->fig, o, ln, nln,
 	    &ylo, &yhi) < 0)
 		return -1;
@@ -546,6 +548,7 @@ rail_plot_scatter_panel(struct pctx *c)
 	scatter_points(c, &g, 0, &np);
 	/* Lines and labels alone are not a picture (railplot(1)). */
 	if (np.n[0] + np.n[1] + np.n[2] == 0) {
+		c->fig->input_err = 1;
 		rail_fail("nothing to draw: no value of %s within the %s "
 		    "%g to %g and the %s %g to %g", y, isfinite(o->xlo) ?
 		    "--xrange" : "x range", g.xlo, g.xhi, isfinite(o->ylo) ?

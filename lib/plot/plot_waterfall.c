@@ -132,8 +132,10 @@ rail_plot_waterfall_panel(struct pctx *c)
 		;
 	for (j = j0; j < nb && f0[j] <= g.xhi; j++)
 		nx++;
-	if (nx < 2)
+	if (nx < 2) {
+		c->fig->input_err = 1;
 		return rail_fail("fewer than two frequencies in the x range");
+	}
 	if ((w = wrows(r, n, key)) == NULL ||
 	    (z = rail_calloc(nx * n + 1, sizeof *z)) == NULL ||
 	    (all = rail_calloc(nx * n + 1, sizeof *all)) == NULL ||
@@ -144,6 +146,7 @@ rail_plot_waterfall_panel(struct pctx *c)
 		wrow_values(&w[i], f0 + j0, nx, z + i * nx, all, &nall);
 	/* No finite dB (a PSD of zeros): no colour scale, no picture. */
 	if (nall == 0) {
+		c->fig->input_err = 1;
 		rail_fail("no finite PSD in the x range");
 		goto out;
 	}

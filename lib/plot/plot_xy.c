@@ -202,6 +202,8 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
 {
 	const rail_plot_opts *o = s->o;
 
+	/* What follows fails on the inputs' content (railplot names them). */
+	s->fig->input_err = 1;
 	if (s->nfound == 0)
 		/* x may be a metadata key (speed_mps) that the tables
 		 * lack: say that too. */
@@ -225,6 +227,7 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
 		    "--yrange %g:%g (the values: %g to %g)", o->ycols[0],
 		    o->ylo, o->yhi, o->logy ? pow(10, s->ylo) : s->ylo,
 		    o->logy ? pow(10, s->yhi) : s->yhi);
+	s->fig->input_err = 0;
 	if (s->xhi <= s->xlo) {
 		s->xlo -= 0.5;
 		s->xhi = s->xlo + 1;

@@ -86,4 +86,25 @@ for ext in ("svg", "png"):
            "no finite PSD in the x range" in err and not os.path.exists(out),
            "--waterfall of PSDs of zeros (%s): exit 1, 'no finite PSD in the "
            "x range', no picture" % ext, "exit %d: %s" % (r.returncode, err))
+
+# A column that no input has: the message is about the inputs, so the
+# inputs are named in the "tool: file:" slot (it named the picture,
+# "railplot: x.png: no table has the columns ...").
+out = os.path.join(tmp, "nosuch.png")
+for ins, name in (([src], src), ([src, wide], "%s, %s" % (src, wide)),
+                  ([], "-")):
+    r = run(["railplot", "-o", out, "-x", "freq_hz", "-y", "nosuch"] + ins,
+            input=None if ins else open(src).read())
+    err = r.stderr.decode()
+    tap.ok(r.returncode == 1 and err == "railplot: %s: no table has the "
+           "columns freq_hz and nosuch, nor a metadata entry freq_hz\n" % name
+           and not os.path.exists(out),
+           "-y nosuch of %d input(s): exit 1, the message under the input "
+           "name(s) '%s', not the picture's" % (len(ins), name),
+           "exit %d: %s" % (r.returncode, err))
+r = run(["railplot", "--waterfall", "-o", out, zero])
+err = r.stderr.decode()
+tap.ok(r.returncode == 1 and err.startswith("railplot: %s: no finite PSD" %
+                                            zero),
+       "--waterfall of zeros: the message names the input", err)
 tap.done()
