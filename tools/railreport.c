@@ -210,7 +210,7 @@ main(int argc, char **argv)
 	};
 	const char *out = NULL, *title = NULL;
 	rail_report *rp;
-	int ch, i, status = 0;
+	int ch, i, rc, nread = 0, status = 0;
 	FILE *f;
 
 	cli_init("railreport");
@@ -245,11 +245,16 @@ main(int argc, char **argv)
 		cli_warn(NULL, "%s", rail_error());
 		return CLI_EXIT_DATA;
 	}
-	if (argc == 0)
-		status |= read_stream(rp, "-", stdin);
+	if (argc == 0) {
+		rc = read_stream(rp, "-", stdin);
+		status |= rc;
+		nread += rc == 0;
+	}
 	for (i = 0; i < argc; i++) {
 		if (rail_is_store(argv[i])) {
-			status |= read_store(rp, argv[i]);
+			rc = read_store(rp, argv[i]);
+			status |= rc;
+			nread += rc == 0;
 			continue;
 		}
 		if ((f = cli_open(argv[i])) == NULL) {
@@ -257,7 +262,9 @@ main(int argc, char **argv)
 			status = 1;
 			continue;
 		}
-		status |= read_stream(rp, argv[i], f);
+		rc = read_stream(rp, argv[i], f);
+		status |= rc;
+		nread += rc == 0;
 		cli_close(f);
 	}
 	if (rail_report_nconflicts(rp) > 0) {
@@ -281,7 +288,8 @@ main(int argc, char **argv)
 				    "'%s'%s", globs[0], nglobs > 1 ? " (nor the "
 				    "other patterns)" : "");
 		}
-		else
+		else if (nread > 0 || status == 0)
+			/* Not when no input could be read: its error said it. */
 			cli_warn(NULL, "no matches table in the input (run "
 			    "railpeaks | railmatch first)");
 		rail_report_free(rp);

@@ -187,6 +187,17 @@ for args, inp, code, msg in (
          msg.replace("railreport: ", "") in err.split("\n")[0] and
          p.stdout == b"", "railreport %s: exit %d, %r" %
          (" ".join(args), code, msg), p.stderr.decode())
+# No input could be read: its error alone, not a second line "no matches
+# table in the input" after it.
+for args, inp in (([os.path.join(d, "nosuch.h5")], None),
+                  ([os.path.join(d, "nosuch"), os.path.join(d, "nosuch2")],
+                   None), ([], b"garbage\n")):
+    p = run(["railreport"] + args, input=inp)
+    lines = p.stderr.decode().splitlines()
+    t.ok(p.returncode == 1 and len(lines) == max(1, len(args)) and
+         "no matches table" not in p.stderr.decode(),
+         "railreport %s, nothing readable: exit 1, only the error(s) of the "
+         "input(s)" % (" ".join(args) or "-"), p.stderr.decode())
 # One bad file among good ones: the others reported, exit 1.
 good = os.path.join(d, "m.stream")
 open(good, "wb").write(stream)
