@@ -102,6 +102,15 @@ rail_cal_header_unit(const char *given, double *f, char *si, size_t size)
 int
 rail_calibration_check(const rail_calibration *c, size_t nchan)
 {
+	size_t k;
+
+	/* A bare number is a voltage or a value of the quantity: with a
+	 * sensitivity, which one cannot be told (railwelch(1)). */
+	for (k = 0; c->nsens > 0 && k < c->nfsc; k++)
+		if (strcmp(c->fsc[k].si, "1") == 0)
+			return rail_fail("--full-scale: %g without a unit is "
+			    "ambiguous with --sensitivity: write the voltage "
+			    "with its unit (%gV)", c->fsc[k].v, c->fsc[k].v);
 	if (nchan > 0 && c->nscale > 1 && c->nscale != nchan)
 		return rail_fail("--scale: %zu factors for %zu channels",
 		    c->nscale, nchan);

@@ -69,7 +69,8 @@ typedef struct {
  * The options together, before any recording, for nchan channels
  * selected by number or name (0: all, unknown yet): --full-scale and
  * --sensitivity exclude --scale and --unit, and a list has one value or
- * one per channel.  -1 with a message: a usage error.
+ * one per channel, and with --sensitivity a full scale has a unit (5V, not
+ * a bare 5).  -1 with a message: a usage error.
  */
 int rail_calibration_check(const rail_calibration *c, size_t nchan);
 

@@ -137,7 +137,14 @@ for args, status, msg in (
         (["--sensitivity", "100m/gn", "logger.wav"], 2,
          "railwelch: --sensitivity: sensitivity '100m/gn': "),
         (["--full-scale", "-5V", "logger.wav"], 2,
-         "railwelch: --full-scale: '-5V' is not a positive value")):
+         "railwelch: --full-scale: '-5V' is not a positive value"),
+        # A bare full scale with a sensitivity: volts or the quantity?
+        # (it was taken as volts, silently.)
+        (["--full-scale", "5", "--sensitivity", "100mV/gn", "logger.wav"],
+         2, "railwelch: --full-scale: 5 without a unit is ambiguous with "
+         "--sensitivity: write the voltage with its unit (5V)"),
+        (["--full-scale", "5V,5", "--sensitivity", "100mV/gn",
+          "logger.wav"], 2, "railwelch: --full-scale: 5 without a unit")):
     p = run(["railwelch"] + args, timeout=60)
     err = p.stderr.decode(errors="replace")
     t.ok(p.returncode == status and err.startswith(msg) and p.stdout == b"",
