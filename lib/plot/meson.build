@@ -6,7 +6,7 @@
 rail_plot_src = files('plot.c', 'plot_figure.c', 'plot_render.c',
   'plot_draw.c', 'plot_labels.c',
   'plot_median.c', 'plot_psd.c', 'plot_xy.c', 'plot_scatter.c',
-  'plot_waterfall.c', 'plot_range.c', 'plot_peakclass.c', 'figure.c',
+  'plot_waterfall.c', 'plot_units.c', 'plot_range.c', 'plot_peakclass.c', 'figure.c',
   'fig_layout.c',
   'fig_labels.c', 'fig_svg.c', 'fig_svg_axes.c', 'fig_image.c',
   'fig_raster.c')

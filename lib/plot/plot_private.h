@@ -144,6 +144,14 @@ void rail_plot_notes_clear(rail_figure *f);
  * under their label).
  */
 int rail_plot_psd_units(const struct rec *const *r, size_t n);
+
+/* plot_units.c: unit u ("m2 s-4 Hz-1") as an axis writes it, exponents
+ * as superscripts (m² s⁻⁴ Hz⁻¹), into buf; an axis's word for a column
+ * or metadata key ("Speed", "Start", else the key); the unit it is drawn
+ * in ("km/h" for a speed in m/s, "s", "Hz", "m", else "1"). */
+void rail_plot_unit_text(const char *u, char *buf, size_t size);
+const char *rail_plot_key_word(const char *k);
+const char *rail_plot_key_unit(const char *k);
 /* plot_range.c: the x and y ranges of the PSDs of records r[0..n) and
  * the top of their data (dB). */
 void rail_plot_psd_range(const struct rec *const *r, size_t n,

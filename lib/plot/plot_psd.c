@@ -129,40 +129,6 @@ predictions(const rail_figure *f, const struct rec *const *r, size_t n,
 	return 0;
 }
 
-/* A unit in the picture's text: "m2 s-4 Hz-1" with its exponents as
- * superscripts (m² s⁻⁴ Hz⁻¹), real text that a search finds. */
-static void
-unit_text(const char *u, char *buf, size_t size)
-{
-	static const char *const sup[10] = {
-		"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074", "\u2075",
-		"\u2076", "\u2077", "\u2078", "\u2079"
-	};
-	size_t len = 0;
-	const char *p;
-
-	buf[0] = '\0';
-	while (*u != '\0' && len + 16 < size) {
-		if (*u == ' ') {
-			buf[len++] = *u++;
-			continue;
-		}
-		for (p = u; *p != '\0' && *p != ' ' && !(*p == '-' ||
-		    (*p >= '0' && *p <= '9')); p++)
-			buf[len++] = *p;
-		/* An exponent after a unit's letters. */
-		for (; p > u && len + 8 < size && (*p == '-' ||
-		    (*p >= '0' && *p <= '9')); p++)
-			len += (size_t)snprintf(buf + len, size - len, "%s",
-			    *p == '-' ? "\u207b" : sup[*p - '0']);
-		for (; *p != '\0' && *p != ' '; p++)
-			if (len + 8 < size)
-				buf[len++] = *p;
-		u = p;
-	}
-	buf[len] = '\0';
-}
-
 /* The lowest value drawn (dB) between world x a and b: the 10 % curve of
  * a campaign, else each record's PSD and lower bound. */
 static double
@@ -614,7 +580,7 @@ psd_titles(struct pctx *c, const struct range *g, int logx)
 	if (u == NULL || *u == '\0')
 		u = "unit2 Hz-1";
 	snprintf(ylab, sizeof ylab, "PSD (dB re 1 %s)", u);
-	unit_text(u, lab, sizeof lab);
+	rail_plot_unit_text(u, lab, sizeof lab);
 	snprintf(ytext, sizeof ytext, "PSD (dB re 1 %s)", lab);
 	rail_plot_fit_title_keep(title, fig_title_room(c->m, c->p), 1.15 * c->chr, head);
 	fig_panel_title(c->m, c->p, title);

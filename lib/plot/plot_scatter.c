@@ -62,7 +62,7 @@ scatter_source(const rail_figure *fig, const rail_block *b, const char *y)
 }
 
 /* The x of a point: metadata key k of b, in km/h for a speed in m/s
- * (key_unit); 0 when b has no number for it. */
+ * (rail_plot_key_unit); 0 when b has no number for it. */
 static int
 x_of(const rail_block *b, const char *k, double *v)
 {
@@ -129,45 +129,6 @@ sline_add(struct sline **l, size_t *n, double x, double f, double spacing,
 	q->y[q->n++] = f;
 	q->seen |= seen;
 	return 0;
-}
-
-/* An axis's word for a column or metadata key, as the HTML report's
- * pictures say it ("Speed (km/h)", "Frequency (Hz)"); other keys as they
- * are. */
-static const char *
-key_word(const char *k)
-{
-	static const char *const w[][2] = {
-		{ "speed_mps", "Speed" }, { "freq_hz", "Frequency" },
-		{ "pred_hz", "Predicted frequency" },
-		{ "prominence_db", "Prominence" }, { "level_db", "Level" },
-		{ "start_s", "Start" },
-	};
-	size_t i;
-
-	for (i = 0; i < sizeof w / sizeof w[0]; i++)
-		if (strcmp(k, w[i][0]) == 0)
-			return w[i][1];
-	return k;
-}
-
-/* A unit for a metadata key from its suffix (SPEC: SI everywhere). */
-static const char *
-key_unit(const char *k)
-{
-	size_t n = strlen(k);
-
-	/* A speed is drawn in km/h, as rail engineers read it and the HTML
-	 * report shows it (the column stays speed_mps). */
-	if (n > 4 && strcmp(k + n - 4, "_mps") == 0)
-		return "km/h";
-	if (n > 3 && strcmp(k + n - 3, "_hz") == 0)
-		return "Hz";
-	if (n > 2 && strcmp(k + n - 2, "_s") == 0)
-		return "s";
-	if (n > 2 && strcmp(k + n - 2, "_m") == 0)
-		return "m";
-	return "1";
 }
 
 /*
@@ -531,7 +492,7 @@ rail_plot_scatter_panel(struct pctx *c)
 	struct range g;
 	size_t i, nln = 0;
 	struct npts np;
-	char xl[160], yl[160], tbuf[512];
+	char xl[160], yl[160], ut[96], tbuf[512];
 	int rc = -1, freq = strcmp(y, "freq_hz") == 0;
 	double wpx, hpx;
 
@@ -539,10 +500,10 @@ rail_plot_scatter_panel(struct pctx *c)
 	memset(&np, 0, sizeof np);
 	if (scatter_range(c, &ln, &nln, &g, &yunit) < 0)
 		goto out;
-	snprintf(xl, sizeof xl, "%s (%s)", key_word(o->xcol),
-	    key_unit(o->xcol));
-	snprintf(yl, sizeof yl, "%s (%s)", key_word(y), yunit && *yunit ?
-	    yunit : "1");
+	rail_plot_unit_text(rail_plot_key_unit(o->xcol), ut, sizeof ut);
+	snprintf(xl, sizeof xl, "%s (%s)", rail_plot_key_word(o->xcol), ut);
+	rail_plot_unit_text(yunit && *yunit ? yunit : "1", ut, sizeof ut);
+	snprintf(yl, sizeof yl, "%s (%s)", rail_plot_key_word(y), ut);
 	fig_axis_set(c->m, &c->p->x, xl, g.xlo, g.xhi, 0);
 	fig_axis_set(c->m, &c->p->y, yl, g.ylo, g.yhi, 0);
 	scatter_points(c, &g, 0, &np);
@@ -578,7 +539,7 @@ rail_plot_scatter_panel(struct pctx *c)
 	rail_plot_desc_add(c->d,
 	    "x range: %g to %g %s; title: %s; x: %s; y: %s; points: %zu "
 	    "explained, %zu unexplained, %zu fixed wavelength; lines: %zu; ",
-	    g.xlo, g.xhi, key_unit(o->xcol), tbuf, xl, yl, np.n[RAIL_PEAK_EXPLAINED],
+	    g.xlo, g.xhi, rail_plot_key_unit(o->xcol), tbuf, xl, yl, np.n[RAIL_PEAK_EXPLAINED],
 	    np.n[RAIL_PEAK_UNEXPLAINED], np.n[RAIL_PEAK_WAVELENGTH], nln);
 	rc = 0;
 out:

@@ -8,6 +8,7 @@
 #include "plot_private.h"
 #include "plot_median.h"
 
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,15 +78,36 @@ wrow_values(const struct wrow *w, const double *f0, size_t nx, double *z,
 	}
 }
 
-/* The rows' labels (the order's values), as many as fit the box's
- * height, as the y axis's ticks. */
+/* The y axis's title: "records by speed (km/h)", "records by start (s)",
+ * a key without a word or unit as it is ("records by train_no"). */
+static void
+axis_title(const char *key, char *buf, size_t size)
+{
+	const char *word = rail_plot_key_word(key), *u;
+	char ut[48];
+	int n;
+
+	n = snprintf(buf, size, "records by %s", word);
+	/* The word in lower case within the title ("Start": start). */
+	if (word != key && n > 11 && (size_t)n < size)
+		buf[11] = (char)tolower((unsigned char)buf[11]);
+	u = rail_plot_key_unit(key);
+	if (strcmp(u, "1") != 0 && n > 0 && (size_t)n < size) {
+		rail_plot_unit_text(u, ut, sizeof ut);
+		snprintf(buf + n, size - (size_t)n, " (%s)", ut);
+	}
+}
+
+/* The rows' labels (the order's values with their unit: a speed in km/h,
+ * "24.7 s"), as many as fit the box's height, as the y axis's ticks. */
 static int
 row_ticks(struct pctx *c, const struct wrow *w, size_t n, const char *key,
     double hpx, int say)
 {
 	double tv[FIG_MAX_TICKS];
-	char lab[FIG_MAX_TICKS][24];
+	char lab[FIG_MAX_TICKS][32];
 	const char *lp[FIG_MAX_TICKS];
+	const char *u = rail_plot_key_unit(key);
 	size_t i, nt = 0;
 	int step = (int)ceil(1.3 * chr_px(c, 0.8) / (hpx / (double)n));
 
@@ -96,11 +118,14 @@ row_ticks(struct pctx *c, const struct wrow *w, size_t n, const char *key,
 	for (i = 0; i < n; i += (size_t)step) {
 		if (!isfinite(w[i].key))
 			snprintf(lab[nt], sizeof lab[nt], "-");
-		else if (strcmp(key, "speed_mps") == 0)
+		else if (strcmp(u, "km/h") == 0)
 			snprintf(lab[nt], sizeof lab[nt], "%.0f km/h",
 			    3.6 * w[i].key);
-		else
+		else if (strcmp(u, "1") == 0)
 			snprintf(lab[nt], sizeof lab[nt], "%.4g", w[i].key);
+		else
+			snprintf(lab[nt], sizeof lab[nt], "%.4g %s", w[i].key,
+			    u);
 		if (say)
 			rail_plot_desc_add(c->d, "row %zu: %s %s; ", i + 1,
 			    w[i].r->name, lab[nt]);
@@ -124,7 +149,7 @@ rail_plot_waterfall_panel(struct pctx *c)
 	struct range g;
 	double ytop, *z = NULL, *all = NULL, *xe = NULL, *ye = NULL, lo, hi;
 	double wpx, hpx;
-	char lab[64], tbuf[512];
+	char lab[160], tbuf[512];
 	int rc = -1;
 
 	rail_plot_psd_range(r, n, o, &g, &ytop);
@@ -166,8 +191,7 @@ rail_plot_waterfall_panel(struct pctx *c)
 		xe[j] = f0[j0 + j];
 	for (i = 0; i <= n; i++)
 		ye[i] = (double)i;
-	snprintf(lab, sizeof lab, "records by %s", strcmp(key, "speed_mps") ==
-	    0 ? "speed" : key);
+	axis_title(key, lab, sizeof lab);
 	fig_axis_set(c->m, &c->p->x, "Frequency (Hz)", f0[j0],
 	    f0[j0 + nx - 1], 0);
 	fig_axis_set(c->m, &c->p->y, lab, 0, (double)n, 0);

@@ -275,7 +275,7 @@ rail_plot_xy_panel(struct pctx *c)
 	struct desc *d = c->d;
 	struct xy s;
 	double *vals = NULL, wmm = 1, hmm = 1;
-	char xl[128], yl[256], tbuf[512];
+	char xl[128], yl[256], ut[96], tbuf[512];
 	size_t i;
 	int rc = -1;
 
@@ -294,14 +294,15 @@ rail_plot_xy_panel(struct pctx *c)
 		if (s.pass == 0 && xy_frame(&s, &wmm, &hmm) < 0)
 			goto out;
 	}
-	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, s.xunit && *s.xunit ?
-	    s.xunit : "1");
+	rail_plot_unit_text(s.xunit && *s.xunit ? s.xunit : "1", ut,
+	    sizeof ut);
+	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, ut);
+	rail_plot_unit_text(s.yunit && *s.yunit ? s.yunit : "1", ut,
+	    sizeof ut);
 	if (o->nycols == 1)
-		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], s.yunit &&
-		    *s.yunit ? s.yunit : "1");
+		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], ut);
 	else
-		snprintf(yl, sizeof yl, "(%s)", s.yunit && *s.yunit ?
-		    s.yunit : "1");
+		snprintf(yl, sizeof yl, "(%s)", ut);
 	if (o->title != NULL)
 		s.title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", s.title ? s.title : "");

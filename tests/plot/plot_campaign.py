@@ -197,6 +197,17 @@ key = sorted(ps, key=lambda r: (float(ps[r][1]["start_s"]), r))
 t.ok("ordered by start_s" in desc and rows == key[:len(rows)] and
      len(rows) >= 6,
      "--order start_s: the rows by start_s, then by name", (rows, key))
+# The rows' labels and the axis with the key's unit (they were "24.7" and
+# "records by start_s"); a speed's in km/h.
+lab = re.findall(r"row \d+: (\S+) ([-\d.e+]+) s;", desc)
+t.ok(len(lab) == len(rows) and
+     all(v == "%.4g" % float(ps[r][1]["start_s"]) for r, v in lab) and
+     ">records by start (s)<" in svg,
+     "--order start_s: row labels 'VALUE s' (the records' start_s), the "
+     "axis 'records by start (s)'", (lab, desc[:400]))
+wf = open(os.path.join(d, "wf.svg")).read()
+t.ok(">records by speed (km/h)<" in wf, "waterfall by speed: the axis "
+     "'records by speed (km/h)'")
 # Records of the same speed: by name as railreport orders them (pass2
 # before pass10), not by bytes.
 one = run(["railstore", "export", store, "runs/run01/ch1", "psd"],

@@ -121,7 +121,7 @@ r = run(["railplot", "-o", p("xy.svg"), "-x", "freq_hz", "-y", "re", "--by", "wh
          p("long.txt")])
 d = ET.parse(p("xy.svg")).getroot().find(ns + "desc").text if r.returncode == 0 else ""
 tap.ok(r.returncode == 0 and d.count("curve:") == 3 and "x: freq_hz (Hz)" in d
-       and "y: re (m N-1)" in d, "x-y plot, --by wheel: 3 curves, labels with units",
+       and "y: re (m N\u207b\u00b9)" in d, "x-y plot, --by wheel: 3 curves, labels with units",
        r.stderr.decode() + d)
 r = run(["railplot", "-o", p("xy2.png"), "-x", "freq_hz", "-y", "re,im", p("long.txt")])
 tap.ok(r.returncode == 0, "x-y plot of two columns")
