@@ -189,6 +189,31 @@ inputs_name(char *buf, size_t size, int argc, char **argv, int store)
 		memcpy(buf + size - 4, "...", 4);
 }
 
+/* Draw fig into out, with the notes of what was left out; an error on
+ * what the inputs hold names the inputs, any other the picture. */
+static int
+render(rail_figure *fig, const char *out, const rail_plot_opts *o,
+    int argc, char **argv)
+{
+	const char *note, *src;
+	char names[1024];
+	size_t k;
+	int rc;
+
+	rc = rail_figure_render(fig, out, o);
+	for (k = 0; k < rail_figure_nnotes(fig); k++) {
+		note = rail_figure_note(fig, k, &src);
+		cli_warn(src, "%s", note);
+	}
+	if (rc < 0 && rail_figure_input_error(fig)) {
+		inputs_name(names, sizeof names, argc, argv,
+		    argc > 0 && rail_is_store(argv[0]));
+		cli_warn(names, "%s", rail_error());
+	} else if (rc < 0)
+		cli_warn(out, "%s", rail_error());
+	return rc;
+}
+
 static int
 read_store(rail_figure *fig, const char *store, char **names, size_t n,
     int summary)
@@ -276,11 +301,10 @@ main(int argc, char **argv)
 {
 	rail_plot_opts o;
 	rail_figure *fig;
-	const char *out = NULL, *note, *src;
+	const char *out = NULL;
 	char *ylist = NULL, *p, **ycols = NULL;
-	char names[1024];
-	size_t ny = 0, k;
-	int ch, i, rc, status = CLI_EXIT_OK;
+	size_t ny = 0;
+	int ch, i, status = CLI_EXIT_OK;
 
 	cli_init("railplot");
 	rail_plot_opts_init(&o);
@@ -402,23 +426,8 @@ main(int argc, char **argv)
 		if (status == CLI_EXIT_OK)
 			cli_warn(NULL, "no tables to plot");
 		status = CLI_EXIT_DATA;
-	} else {
-		rc = rail_figure_render(fig, out, &o);
-		for (k = 0; k < rail_figure_nnotes(fig); k++) {
-			note = rail_figure_note(fig, k, &src);
-			cli_warn(src, "%s", note);
-		}
-		if (rc < 0 && rail_figure_input_error(fig)) {
-			/* The message is about the inputs, not the picture. */
-			inputs_name(names, sizeof names, argc, argv,
-			    argc > 0 && rail_is_store(argv[0]));
-			cli_warn(names, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		} else if (rc < 0) {
-			cli_warn(out, "%s", rail_error());
-			status = CLI_EXIT_DATA;
-		}
-	}
+	} else if (render(fig, out, &o, argc, argv) < 0)
+		status = CLI_EXIT_DATA;
 	rail_figure_free(fig);
 	free(ycols);
 	return cli_finish(status);

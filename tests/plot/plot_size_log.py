@@ -244,7 +244,7 @@ r = run(["railplot", "-o", p("none.png"), "-x", "freq_hz", "-y", "im", "--by", "
          "--logy", "--xrange", "1600:2000", p("rec.txt")])
 err = r.stderr.decode()
 tap.ok(r.returncode == 1 and err.count("\n") == 3 and "curve im (xi_m 0)" in err
-       and "curve im (xi_m 2.5)" in err and "railplot: %s: " % p("none.png") in err
+       and "curve im (xi_m 2.5)" in err and "railplot: %s: no curve has" % p("rec.txt") in err
        and not os.path.exists(p("none.png")),
        "no curve with a positive value (im over 1600-2000 Hz): two warnings, exit 1, no picture",
        err)
