@@ -202,6 +202,8 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
 {
 	const rail_plot_opts *o = s->o;
 
+	/* What follows fails on the inputs' content (railplot names them). */
+	s->fig->input_err = 1;
 	if (s->nfound == 0)
 		/* x may be a metadata key (speed_mps) that the tables
 		 * lack: say that too. */
@@ -225,6 +227,7 @@ xy_frame(struct xy *s, double *wmm, double *hmm)
 		    "--yrange %g:%g (the values: %g to %g)", o->ycols[0],
 		    o->ylo, o->yhi, o->logy ? pow(10, s->ylo) : s->ylo,
 		    o->logy ? pow(10, s->yhi) : s->yhi);
+	s->fig->input_err = 0;
 	if (s->xhi <= s->xlo) {
 		s->xlo -= 0.5;
 		s->xhi = s->xlo + 1;
@@ -272,7 +275,7 @@ rail_plot_xy_panel(struct pctx *c)
 	struct desc *d = c->d;
 	struct xy s;
 	double *vals = NULL, wmm = 1, hmm = 1;
-	char xl[128], yl[256], tbuf[512];
+	char xl[128], yl[256], ut[96], tbuf[512];
 	size_t i;
 	int rc = -1;
 
@@ -291,14 +294,15 @@ rail_plot_xy_panel(struct pctx *c)
 		if (s.pass == 0 && xy_frame(&s, &wmm, &hmm) < 0)
 			goto out;
 	}
-	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, s.xunit && *s.xunit ?
-	    s.xunit : "1");
+	rail_plot_unit_text(s.xunit && *s.xunit ? s.xunit : "1", ut,
+	    sizeof ut);
+	snprintf(xl, sizeof xl, "%s (%s)", o->xcol, ut);
+	rail_plot_unit_text(s.yunit && *s.yunit ? s.yunit : "1", ut,
+	    sizeof ut);
 	if (o->nycols == 1)
-		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], s.yunit &&
-		    *s.yunit ? s.yunit : "1");
+		snprintf(yl, sizeof yl, "%s (%s)", o->ycols[0], ut);
 	else
-		snprintf(yl, sizeof yl, "(%s)", s.yunit && *s.yunit ?
-		    s.yunit : "1");
+		snprintf(yl, sizeof yl, "(%s)", ut);
 	if (o->title != NULL)
 		s.title = o->title;
 	snprintf(tbuf, sizeof tbuf, "%s", s.title ? s.title : "");
@@ -306,9 +310,10 @@ rail_plot_xy_panel(struct pctx *c)
 	fig_panel_title(c->m, c->p, tbuf);
 	c->p->x.title = fig_strdup(c->m, xl);
 	c->p->y.title = fig_strdup(c->m, yl);
-	rail_plot_desc_add(d, "x range: %g-%g; title: %s; x: %s; y: %s; ",
+	rail_plot_desc_add(d, "x range: %g to %g%s%s; title: %s; x: %s; y: %s; ",
 	    o->logx ? pow(10, s.xlo) : s.xlo, o->logx ? pow(10, s.xhi) :
-	    s.xhi, s.title, xl, yl);
+	    s.xhi, s.xunit && *s.xunit ? " " : "", s.xunit ? s.xunit : "",
+	    s.title, xl, yl);
 	rc = 0;
 out:
 	free(s.xs);

@@ -222,7 +222,7 @@ else:
 tap.ok(abs(lo - 50) < 2 and abs(hi - 2000) < 2 and resid < 0.5,
        "x axis from the picture: 50 to 2000 Hz, the data's range (not 1800 Hz)",
        "%.2f..%.2f Hz (fit residual %.3g px)" % (lo, hi, resid))
-tap.ok("x range: 50-2000;" in d, "<desc>: x range 50-2000", d)
+tap.ok("x range: 50 to 2000 Hz;" in d, "<desc>: x range 50 to 2000 Hz, with its unit", d)
 # The points left out of the drawn curves are counted in <desc>.
 for (name, xi), y in curves.items():
     npos = int(np.sum(y > 0))
@@ -244,7 +244,7 @@ r = run(["railplot", "-o", p("none.png"), "-x", "freq_hz", "-y", "im", "--by", "
          "--logy", "--xrange", "1600:2000", p("rec.txt")])
 err = r.stderr.decode()
 tap.ok(r.returncode == 1 and err.count("\n") == 3 and "curve im (xi_m 0)" in err
-       and "curve im (xi_m 2.5)" in err and "railplot: %s: " % p("none.png") in err
+       and "curve im (xi_m 2.5)" in err and "railplot: %s: no curve has" % p("rec.txt") in err
        and not os.path.exists(p("none.png")),
        "no curve with a positive value (im over 1600-2000 Hz): two warnings, exit 1, no picture",
        err)
