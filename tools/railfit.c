@@ -133,7 +133,7 @@ one_block(const char *name, const rail_block *in, void *arg)
 		memcpy(f, rail_block_column(in, (size_t)jf), n * sizeof *f);
 	/* Without an uncertainty of their own, railpeaks' peaks of a
 	 * Welch PSD have the scatter of their vertex (railfit(1)). */
-	if (js >= 0)
+	if (js >= 0 && n > 0)
 		memcpy(sd, rail_block_column(in, (size_t)js), n * sizeof *sd);
 	else if (sd != NULL && rail_fit_peak_sd(in, R.df, sd, n) == 0) {
 		free(sd);

@@ -137,6 +137,18 @@ t.ok(r.returncode == 0 and b is not None and len(b.rows) > 0 and
      "positive freq_sd_hz: fitted with it as given, exit 0",
      r.stderr.decode())
 
+# A record without peaks in its band, its block with a freq_sd_hz column
+# and no row (railpeaks writes one so): counted, nothing read from it (the
+# copy of its empty column was a memcpy from NULL, which UBSan stops).
+empty = peaks("p5/ch1", 21.0, [], sd=[])
+r, b = fit("".join(peaks("p%d/ch1" % i, V, noisy[V], sd=sd[i])
+                   for i, V in enumerate(speeds)) + empty)
+t.ok(r.returncode == 0 and b is not None and
+     int(b.meta["n_records"]) == len(speeds) + 1 and
+     "runtime error" not in r.stderr.decode(),
+     "a peaks block with freq_sd_hz and no row: counted, exit 0",
+     r.stderr.decode())
+
 # --- Storing is a choice (issue 23 item 10) -----------------------------------
 # A stream that names a store (railwelch -o upstream) does not make every
 # trial fit replace the stored one: only -o stores.
