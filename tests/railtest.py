@@ -178,14 +178,19 @@ class Tap:
 
     def ok(self, cond, desc, detail=None):
         self.n += 1
+        # A description is one TAP line: what follows a newline in it (a
+        # tool's stderr quoted whole) goes on as comment lines.
+        desc, *more = str(desc).split("\n")
         if cond:
             print("ok %d - %s" % (self.n, desc))
         else:
             self.failed += 1
             print("not ok %d - %s" % (self.n, desc))
-            if detail is not None:
-                for line in str(detail).splitlines():
-                    print("#   " + line)
+        for line in more:
+            print("#   " + line)
+        if not cond and detail is not None:
+            for line in str(detail).splitlines():
+                print("#   " + line)
         sys.stdout.flush()
         return cond
 
