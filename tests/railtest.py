@@ -100,6 +100,24 @@ def run(args, input=None, expect=None, env=None, timeout=600):
     return p
 
 
+def one_pass_store(d):
+    """A store in folder d of one pass measured and analysed as in the
+    field (railsynth --model at 60 km/h over a 30 mm corrugation, then
+    railwelch -o | railpeaks | railmatch): a PSD with peaks and predictions
+    for the picture tests.  Returns the store's path."""
+    store = os.path.join(d, "survey.h5")
+    wav = os.path.join(d, "pass2.flac")
+    run(["railsynth", "-d", "6s", "--model", "--speed", "60km/h",
+         "--corrugation", "30mm:1um", "--noise", "0.3:pink", "--full-scale",
+         "1000", "-s", "2", wav], expect=0)
+    sh = "%s | %s | %s" % (
+        " ".join(command(["railwelch", "-q", "--meta", "speed=60km/h", "-o",
+                          store, wav])),
+        " ".join(command(["railpeaks"])), " ".join(command(["railmatch"])))
+    subprocess.run(sh, shell=True, check=True, stdout=subprocess.DEVNULL)
+    return store
+
+
 class Block:
     def __init__(self):
         self.meta = {}

@@ -6,11 +6,10 @@ as titles are (never "95% ~dence").  A pass measured and analysed as in
 the field: its PSD with confidence band, peaks and predicted lines."""
 import os
 import re
-import subprocess
 import tempfile
 
 import railtest
-from railtest import Tap, command, run
+from railtest import Tap, run
 
 railtest.plot_suppressions()
 t = Tap()
@@ -35,16 +34,7 @@ def parts(path):
 
 
 with tempfile.TemporaryDirectory(prefix="plot_legend_small.") as d:
-    store = os.path.join(d, "survey.h5")
-    wav = os.path.join(d, "pass2.flac")
-    run(["railsynth", "-d", "6s", "--model", "--speed", "60km/h",
-         "--corrugation", "30mm:1um", "--noise", "0.3:pink", "--full-scale",
-         "1000", "-s", "2", wav], expect=0)
-    sh = "%s | %s | %s" % (
-        " ".join(command(["railwelch", "-q", "--meta", "speed=60km/h", "-o",
-                          store, wav])),
-        " ".join(command(["railpeaks"])), " ".join(command(["railmatch"])))
-    subprocess.run(sh, shell=True, check=True, stdout=subprocess.DEVNULL)
+    store = railtest.one_pass_store(d)
     out = os.path.join(d, "l.svg")
     for w, h in ((300, 300), (400, 300), (500, 300)):
         run(["railplot", "-o", out, "--width", str(w), "--height", str(h),

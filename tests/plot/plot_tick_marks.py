@@ -6,11 +6,10 @@ labels' boxes from their <text> elements with the font's own advances
 (railtest.text_box).  A pass measured and analysed as in the field."""
 import os
 import re
-import subprocess
 import tempfile
 
 import railtest
-from railtest import Tap, command, run
+from railtest import Tap, run
 
 railtest.plot_suppressions()
 t = Tap()
@@ -29,16 +28,7 @@ def marks(s):
 
 
 with tempfile.TemporaryDirectory(prefix="plot_tick_marks.") as d:
-    store = os.path.join(d, "survey.h5")
-    wav = os.path.join(d, "pass2.flac")
-    run(["railsynth", "-d", "6s", "--model", "--speed", "60km/h",
-         "--corrugation", "30mm:1um", "--noise", "0.3:pink", "--full-scale",
-         "1000", "-s", "2", wav], expect=0)
-    sh = "%s | %s | %s" % (
-        " ".join(command(["railwelch", "-q", "--meta", "speed=60km/h", "-o",
-                          store, wav])),
-        " ".join(command(["railpeaks"])), " ".join(command(["railmatch"])))
-    subprocess.run(sh, shell=True, check=True, stdout=subprocess.DEVNULL)
+    store = railtest.one_pass_store(d)
     out = os.path.join(d, "m.svg")
     for w, h in ((1000, 650), (800, 500), (600, 400)):
         for log in (["--log"], []):

@@ -6,13 +6,12 @@ SVG's <text> elements and measured with the font's own advances
 axis must not overlap, and each axis keeps at least two labels."""
 import os
 import re
-import subprocess
 import tempfile
 
 import numpy as np
 
 import railtest
-from railtest import Tap, block_text, command, run
+from railtest import Tap, block_text, run
 
 railtest.plot_suppressions()
 t = Tap()
@@ -56,16 +55,7 @@ def check(svg, what, kinds, least):
 with tempfile.TemporaryDirectory(prefix="plot_ticks.") as d:
     # A pass measured and analysed as in the field: PSD to 1500 Hz (the
     # peaks' band 400-1000 Hz), peaks and predictions, a full legend.
-    store = os.path.join(d, "survey.h5")
-    wav = os.path.join(d, "pass2.flac")
-    run(["railsynth", "-d", "6s", "--model", "--speed", "60km/h",
-         "--corrugation", "30mm:1um", "--noise", "0.3:pink", "--full-scale",
-         "1000", "-s", "2", wav], expect=0)
-    sh = "%s | %s | %s" % (
-        " ".join(command(["railwelch", "-q", "--meta", "speed=60km/h", "-o", store,
-                            wav])),
-        " ".join(command(["railpeaks"])), " ".join(command(["railmatch"])))
-    subprocess.run(sh, shell=True, check=True, stdout=subprocess.DEVNULL)
+    store = railtest.one_pass_store(d)
     for w in (300, 400, 500):
         for log in ([], ["--log"]):
             out = os.path.join(d, "psd.svg")
